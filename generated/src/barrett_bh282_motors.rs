@@ -365,11 +365,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (73 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
+    /// Computed from the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 73 (22 add, 42 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -394,27 +394,21 @@ pub mod f64 {
         let t14 = libm::sin(0.0026666666666666666 * m3 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
-        let t17 = -0.5 * m4_d;
-        let t18 = 0.5 * m4_d;
-        let t19 = t03 * (2.6662915072e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
-        let t20 = (t03 * t06 + t02 * t07)
+        let t17 = 0.5 * m4_d;
+        let t18 = t03 * (2.6662915072e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
+        let t19 = (t03 * t06 + t02 * t07)
             * (8.17152e-11 * t02 + 3.735552e-11 * t15 + 5.8368e-11);
-        let t21 = t19 + t20;
-        let t22 = t10 * (2.6662915072e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
-        let t23 = (t10 * t12 + t09 * t13)
+        let t20 = t10 * (2.6662915072e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
+        let t21 = (t10 * t12 + t09 * t13)
             * (8.17152e-11 * t09 + 3.735552e-11 * t16 + 5.8368e-11);
-        let t24 = t22 + t23;
+        let t22 = -t18 - t19;
+        let t23 = -t20 - t21;
         // outputs
         [
-            [-1.36192e-11 * t07 * m1_d, 0.0, 0.0, t18 * t21],
-            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t18 * t24],
+            [-1.36192e-11 * t07 * m1_d, 0.0, 0.0, t17 * (t18 + t19)],
+            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t17 * (t20 + t21)],
             [0.0, 0.0, -1.36192e-11 * t14 * m3_d, 0.0],
-            [
-                t17 * t21,
-                t17 * t24,
-                0.0,
-                0.5 * (m1_d * (-t19 - t20) + m2_d * (-t22 - t23)),
-            ],
+            [t17 * t22, t17 * t23, 0.0, 0.5 * (m1_d * t22 + m2_d * t23)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -1102,11 +1096,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (73 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
+    /// Computed from the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 73 (22 add, 42 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1131,27 +1125,21 @@ pub mod f32 {
         let t14 = libm::sinf(0.0026666666 * m3 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
-        let t17 = -0.5 * m4_d;
-        let t18 = 0.5 * m4_d;
-        let t19 = t03 * (2.6662916e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
-        let t20 = (t03 * t06 + t02 * t07)
+        let t17 = 0.5 * m4_d;
+        let t18 = t03 * (2.6662916e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
+        let t19 = (t03 * t06 + t02 * t07)
             * (8.17152e-11 * t02 + 3.735552e-11 * t15 + 5.8368e-11);
-        let t21 = t19 + t20;
-        let t22 = t10 * (2.6662916e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
-        let t23 = (t10 * t12 + t09 * t13)
+        let t20 = t10 * (2.6662916e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
+        let t21 = (t10 * t12 + t09 * t13)
             * (8.17152e-11 * t09 + 3.735552e-11 * t16 + 5.8368e-11);
-        let t24 = t22 + t23;
+        let t22 = -t18 - t19;
+        let t23 = -t20 - t21;
         // outputs
         [
-            [-1.36192e-11 * t07 * m1_d, 0.0, 0.0, t18 * t21],
-            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t18 * t24],
+            [-1.36192e-11 * t07 * m1_d, 0.0, 0.0, t17 * (t18 + t19)],
+            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t17 * (t20 + t21)],
             [0.0, 0.0, -1.36192e-11 * t14 * m3_d, 0.0],
-            [
-                t17 * t21,
-                t17 * t24,
-                0.0,
-                0.5 * (m1_d * (-t19 - t20) + m2_d * (-t22 - t23)),
-            ],
+            [t17 * t22, t17 * t23, 0.0, 0.5 * (m1_d * t22 + m2_d * t23)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.

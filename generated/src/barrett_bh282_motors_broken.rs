@@ -352,11 +352,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
+    /// Computed from the Lagrangian terms (35 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -379,16 +379,17 @@ pub mod f64 {
         let t06 = libm::cos(j21_break + t00);
         let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
         let (t09, t08) = libm::sincos(t07);
-        let t10 = -0.5 * m4_d;
-        let t11 = 0.5 * m4_d;
-        let t12 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
-        let t13 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t10 = 0.5 * m4_d;
+        let t11 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
+        let t12 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t13 = -t11;
+        let t14 = -t12;
         // outputs
         [
-            [0.0, 0.0, 0.0, t11 * t12],
-            [0.0, 0.0, 0.0, t11 * t13],
+            [0.0, 0.0, 0.0, t10 * t11],
+            [0.0, 0.0, 0.0, t10 * t12],
             [0.0, 0.0, 0.0, 0.0],
-            [t10 * t12, t10 * t13, 0.0, 0.5 * (m1_d * -t12 + m2_d * -t13)],
+            [t10 * t13, t10 * t14, 0.0, 0.5 * (m1_d * t13 + m2_d * t14)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -1067,11 +1068,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
+    /// Computed from the Lagrangian terms (35 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1094,16 +1095,17 @@ pub mod f32 {
         let t06 = libm::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
         let (t09, t08) = libm::sincosf(t07);
-        let t10 = -0.5 * m4_d;
-        let t11 = 0.5 * m4_d;
-        let t12 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
-        let t13 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t10 = 0.5 * m4_d;
+        let t11 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
+        let t12 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t13 = -t11;
+        let t14 = -t12;
         // outputs
         [
-            [0.0, 0.0, 0.0, t11 * t12],
-            [0.0, 0.0, 0.0, t11 * t13],
+            [0.0, 0.0, 0.0, t10 * t11],
+            [0.0, 0.0, 0.0, t10 * t12],
             [0.0, 0.0, 0.0, 0.0],
-            [t10 * t12, t10 * t13, 0.0, 0.5 * (m1_d * -t12 + m2_d * -t13)],
+            [t10 * t13, t10 * t14, 0.0, 0.5 * (m1_d * t13 + m2_d * t14)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.

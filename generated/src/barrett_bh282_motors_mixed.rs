@@ -487,11 +487,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
+    /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -524,29 +524,28 @@ pub mod f64 {
         let (t16, t15) = libm::sincos(t14);
         let t17 = t04 * t12 - t05 * t13;
         let t18 = t08 * t15 - t09 * t16;
-        let t19 = -0.5 * m4_d;
-        let t20 = 0.5 * m4_d;
-        let t21 = e1 * t13 * (2.6662915072e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
-        let t22 = (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
+        let t19 = 0.5 * m4_d;
+        let t20 = e1 * t13 * (2.6662915072e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t21 = (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
             * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
-        let t23 = t21 + t22;
-        let t24 = e2 * t16 * (2.6662915072e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
-        let t25 = (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
+        let t22 = e2 * t16 * (2.6662915072e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t23 = (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
             * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
-        let t26 = t24 + t25;
+        let t24 = -t20 - t21;
+        let t25 = -t22 - t23;
         // outputs
         [
             [
                 0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
-                t20 * t23,
+                t19 * (t20 + t21),
             ],
             [
                 0.0,
                 0.5 * m2_d * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
-                t20 * t26,
+                t19 * (t22 + t23),
             ],
             [
                 0.0,
@@ -554,12 +553,7 @@ pub mod f64 {
                 0.5 * m3_d * -t10 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
                 0.0,
             ],
-            [
-                t19 * t23,
-                t19 * t26,
-                0.0,
-                0.5 * (m1_d * (-t21 - t22) + m2_d * (-t24 - t25)),
-            ],
+            [t19 * t24, t19 * t25, 0.0, 0.5 * (m1_d * t24 + m2_d * t25)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -1475,11 +1469,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
+    /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1512,29 +1506,28 @@ pub mod f32 {
         let (t16, t15) = libm::sincosf(t14);
         let t17 = t04 * t12 - t05 * t13;
         let t18 = t08 * t15 - t09 * t16;
-        let t19 = -0.5 * m4_d;
-        let t20 = 0.5 * m4_d;
-        let t21 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
-        let t22 = (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
+        let t19 = 0.5 * m4_d;
+        let t20 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t21 = (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
             * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
-        let t23 = t21 + t22;
-        let t24 = e2 * t16 * (2.6662916e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
-        let t25 = (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
+        let t22 = e2 * t16 * (2.6662916e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t23 = (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
             * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
-        let t26 = t24 + t25;
+        let t24 = -t20 - t21;
+        let t25 = -t22 - t23;
         // outputs
         [
             [
                 0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
-                t20 * t23,
+                t19 * (t20 + t21),
             ],
             [
                 0.0,
                 0.5 * m2_d * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
-                t20 * t26,
+                t19 * (t22 + t23),
             ],
             [
                 0.0,
@@ -1542,12 +1535,7 @@ pub mod f32 {
                 0.5 * m3_d * -t10 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
                 0.0,
             ],
-            [
-                t19 * t23,
-                t19 * t26,
-                0.0,
-                0.5 * (m1_d * (-t21 - t22) + m2_d * (-t24 - t25)),
-            ],
+            [t19 * t24, t19 * t25, 0.0, 0.5 * (m1_d * t24 + m2_d * t25)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.

@@ -328,18 +328,18 @@ pub mod f64 {
         let t03 = -0.015 * t02;
         let t04 = t03 - 0.1875 * s_phi2;
         let t05 = t03 - 0.0125 * s_phi3;
-        let t06 = 0.015 * t02;
-        let t07 = 0.5 * phi3_d * t05;
-        let t08 = phi3_d * t01;
+        let t06 = phi3_d * t01;
+        let t07 = 0.015 * t02;
+        let t08 = 0.5 * phi3_d * t05;
         let t09 = phi2_d * t00;
         let t10 = 0.5 * phi2_d;
-        let t11 = t07 + t04 * t10;
+        let t11 = t08 + t04 * t10;
         let t12 = 0.5 * phi1_d;
         // outputs
         [
-            [t11, t11 + t04 * t12, t07 + t05 * (t10 + t12)],
-            [t08 + (0.1875 * s_phi2 + t06) * t12, t08, t08 + (phi1_d + phi2_d) * t01],
-            [t09 + (0.0125 * s_phi3 + t06) * t12, t09 + phi1_d * t00, 0.0],
+            [t11, t11 + t04 * t12, t08 + t05 * (t10 + t12)],
+            [t06 + (0.1875 * s_phi2 + t07) * t12, t06, t06 + (phi1_d + phi2_d) * t01],
+            [t09 + (0.0125 * s_phi3 + t07) * t12, t09 + phi1_d * t00, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -886,18 +886,18 @@ pub mod f32 {
         let t03 = -0.015 * t02;
         let t04 = t03 - 0.1875 * s_phi2;
         let t05 = t03 - 0.0125 * s_phi3;
-        let t06 = 0.015 * t02;
-        let t07 = 0.5 * phi3_d * t05;
-        let t08 = phi3_d * t01;
+        let t06 = phi3_d * t01;
+        let t07 = 0.015 * t02;
+        let t08 = 0.5 * phi3_d * t05;
         let t09 = phi2_d * t00;
         let t10 = 0.5 * phi2_d;
-        let t11 = t07 + t04 * t10;
+        let t11 = t08 + t04 * t10;
         let t12 = 0.5 * phi1_d;
         // outputs
         [
-            [t11, t11 + t04 * t12, t07 + t05 * (t10 + t12)],
-            [t08 + (0.1875 * s_phi2 + t06) * t12, t08, t08 + (phi1_d + phi2_d) * t01],
-            [t09 + (0.0125 * s_phi3 + t06) * t12, t09 + phi1_d * t00, 0.0],
+            [t11, t11 + t04 * t12, t08 + t05 * (t10 + t12)],
+            [t06 + (0.1875 * s_phi2 + t07) * t12, t06, t06 + (phi1_d + phi2_d) * t01],
+            [t09 + (0.0125 * s_phi3 + t07) * t12, t09 + phi1_d * t00, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.

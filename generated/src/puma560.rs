@@ -3579,7 +3579,7 @@ pub mod f64 {
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
+        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
             - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s14_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
@@ -3588,9 +3588,9 @@ pub mod f64 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy);
+            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + tv0_cq_link3_wx * (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx)
+            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -3657,9 +3657,9 @@ pub mod f64 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy);
+            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + tv0_cq_link3_wx * (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx)
+            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -3777,25 +3777,25 @@ pub mod f64 {
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
             + 0.025375 * (cq_link3_wx + s58_t0);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.3251198455 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
-            - s_q4 * tv1_cq_link4_ny + 0.3586500705 * cq_link3_wy
+            + 0.3586500705 * cq_link3_wy + 0.3251198455 * tv1_cq_link3_dwx
+            + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
             + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx + tv1_cq_link4_nz
-            - 0.011273199 * tv1_cq_link3_dwx - 0.3586500705 * cq_link3_wx
-            - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
+        let tv1_cq_link3_ny = cq_link3_iwx - 0.3586500705 * cq_link3_wx + tv1_cq_link4_nz
+            - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
+            - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
             - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s58_t0 - cq_link3_wx);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
-            - 0.0070992 * tv1_cq_link2_dwy - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d + 0.1462528 * cq_link2_wy;
+        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
+            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
         let tv1_cq_link2_ny = cq_link2_iwx - 0.6903913435 * q2_d
-            - 0.0070992 * cq_link2_wy - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
-            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx
-            - 1.748114002 * cq_link2_wx;
+            - 0.0070992 * cq_link2_wy - 1.748114002 * cq_link2_wx
+            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
+            + 0.15005 * tv1_cq_link3_rfx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
             + 0.023751 * (-cq_link2_wx - tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
@@ -3866,12 +3866,11 @@ pub mod f64 {
         let s79_t0 = -tv2_cq_link3_dwy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
+        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
             + 0.025375 * (cq_link3_wx + s79_t0);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
-            + 0.683769916 * cq_link3_wy;
+            + 0.683769916 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
+            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
         let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
             - 0.3586500705 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
@@ -3918,9 +3917,9 @@ pub mod f64 {
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
-            + 0.0019 * cq_link4_wy;
-        let tv3_cq_link4_ny = cq_link4_iwx - tv3_cq_link5_nz - 0.0016 * cq_link4_wx;
+        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
+            - s_q5 * tv3_cq_link5_ny;
+        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -3946,9 +3945,9 @@ pub mod f64 {
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
         let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
         let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
-            + 0.00088432 * cq_link5_wy;
-        let tv4_cq_link5_ny = cq_link5_iwx + tv4_cq_link6_nz - 0.00064216 * cq_link5_wx;
+        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
+            - s_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -5272,7 +5271,7 @@ pub mod f64 {
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
+        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
             - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s63_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
@@ -5281,9 +5280,9 @@ pub mod f64 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy);
+            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + tv0_cq_link3_wx * (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx)
+            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -5350,9 +5349,9 @@ pub mod f64 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy);
+            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + tv0_cq_link3_wx * (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx)
+            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -5469,25 +5468,25 @@ pub mod f64 {
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
             + 0.025375 * (cq_link3_wx - tv1_cq_link3_dwy);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.3251198455 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
-            - s_q4 * tv1_cq_link4_ny + 0.3586500705 * cq_link3_wy
+            + 0.3586500705 * cq_link3_wy + 0.3251198455 * tv1_cq_link3_dwx
+            + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
             + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx + tv1_cq_link4_nz
-            - 0.011273199 * tv1_cq_link3_dwx - 0.3586500705 * cq_link3_wx
-            - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
+        let tv1_cq_link3_ny = cq_link3_iwx - 0.3586500705 * cq_link3_wx + tv1_cq_link4_nz
+            - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
+            - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
             - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (cq_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
-            - 0.0070992 * tv1_cq_link2_dwy - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d + 0.1462528 * cq_link2_wy;
+        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
+            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
         let tv1_cq_link2_ny = cq_link2_iwx - 0.6903913435 * q2_d
-            - 0.0070992 * cq_link2_wy - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
-            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx
-            - 1.748114002 * cq_link2_wx;
+            - 0.0070992 * cq_link2_wy - 1.748114002 * cq_link2_wx
+            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
+            + 0.15005 * tv1_cq_link3_rfx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
             - 0.023751 * (cq_link2_wx + tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
@@ -5557,12 +5556,11 @@ pub mod f64 {
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
+        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
             + 0.025375 * (cq_link3_wx - tv2_cq_link3_dwy);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
-            + 0.683769916 * cq_link3_wy;
+            + 0.683769916 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
+            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
         let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
             - 0.3586500705 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
@@ -5609,9 +5607,9 @@ pub mod f64 {
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
-            + 0.0019 * cq_link4_wy;
-        let tv3_cq_link4_ny = cq_link4_iwx - tv3_cq_link5_nz - 0.0016 * cq_link4_wx;
+        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
+            - s_q5 * tv3_cq_link5_ny;
+        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -5637,9 +5635,9 @@ pub mod f64 {
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
         let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
         let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
-            + 0.00088432 * cq_link5_wy;
-        let tv4_cq_link5_ny = cq_link5_iwx + tv4_cq_link6_nz - 0.00064216 * cq_link5_wx;
+        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
+            - s_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -12515,7 +12513,7 @@ pub mod f32 {
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
+        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
             - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s14_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
@@ -12524,9 +12522,9 @@ pub mod f32 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy);
+            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + tv0_cq_link3_wx * (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx)
+            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -12593,9 +12591,9 @@ pub mod f32 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy);
+            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + tv0_cq_link3_wx * (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx)
+            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -12713,24 +12711,24 @@ pub mod f32 {
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
             + 0.025375 * (cq_link3_wx + s58_t0);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.32511985 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
-            - s_q4 * tv1_cq_link4_ny + 0.35865006 * cq_link3_wy
+            + 0.35865006 * cq_link3_wy + 0.32511985 * tv1_cq_link3_dwx
+            + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
             + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx + tv1_cq_link4_nz
-            - 0.011273199 * tv1_cq_link3_dwx - 0.35865006 * cq_link3_wx
-            - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
+        let tv1_cq_link3_ny = cq_link3_iwx - 0.35865006 * cq_link3_wx + tv1_cq_link4_nz
+            - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
+            - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
             - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s58_t0 - cq_link3_wx);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
-            - 0.0070992 * tv1_cq_link2_dwy - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d + 0.1462528 * cq_link2_wy;
+        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
+            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
         let tv1_cq_link2_ny = cq_link2_iwx - 0.69039136 * q2_d - 0.0070992 * cq_link2_wy
-            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
-            + 0.15005 * tv1_cq_link3_rfx - 1.748114 * cq_link2_wx;
+            - 1.748114 * cq_link2_wx - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
+            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
             + 0.023751 * (-cq_link2_wx - tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
@@ -12801,12 +12799,11 @@ pub mod f32 {
         let s79_t0 = -tv2_cq_link3_dwy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
+        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
             + 0.025375 * (cq_link3_wx + s79_t0);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
-            + 0.68376994 * cq_link3_wy;
+            + 0.68376994 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
+            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
         let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
             - 0.35865006 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
@@ -12853,9 +12850,9 @@ pub mod f32 {
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
-            + 0.0019 * cq_link4_wy;
-        let tv3_cq_link4_ny = cq_link4_iwx - tv3_cq_link5_nz - 0.0016 * cq_link4_wx;
+        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
+            - s_q5 * tv3_cq_link5_ny;
+        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -12881,9 +12878,9 @@ pub mod f32 {
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
         let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
         let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
-            + 0.00088432 * cq_link5_wy;
-        let tv4_cq_link5_ny = cq_link5_iwx + tv4_cq_link6_nz - 0.00064216 * cq_link5_wx;
+        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
+            - s_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -14205,7 +14202,7 @@ pub mod f32 {
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
+        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
             - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s63_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
@@ -14214,9 +14211,9 @@ pub mod f32 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy);
+            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + tv0_cq_link3_wx * (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx)
+            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -14283,9 +14280,9 @@ pub mod f32 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + tv0_cq_link3_wy * (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy);
+            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + tv0_cq_link3_wx * (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx)
+            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
             + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -14402,24 +14399,24 @@ pub mod f32 {
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
             + 0.025375 * (cq_link3_wx - tv1_cq_link3_dwy);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.32511985 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
-            - s_q4 * tv1_cq_link4_ny + 0.35865006 * cq_link3_wy
+            + 0.35865006 * cq_link3_wy + 0.32511985 * tv1_cq_link3_dwx
+            + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
             + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx + tv1_cq_link4_nz
-            - 0.011273199 * tv1_cq_link3_dwx - 0.35865006 * cq_link3_wx
-            - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
+        let tv1_cq_link3_ny = cq_link3_iwx - 0.35865006 * cq_link3_wx + tv1_cq_link4_nz
+            - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
+            - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
             - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (cq_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
-            - 0.0070992 * tv1_cq_link2_dwy - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d + 0.1462528 * cq_link2_wy;
+        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
+            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
         let tv1_cq_link2_ny = cq_link2_iwx - 0.69039136 * q2_d - 0.0070992 * cq_link2_wy
-            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
-            + 0.15005 * tv1_cq_link3_rfx - 1.748114 * cq_link2_wx;
+            - 1.748114 * cq_link2_wx - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
+            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
             - 0.023751 * (cq_link2_wx + tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
@@ -14489,12 +14486,11 @@ pub mod f32 {
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
+        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
             + 0.025375 * (cq_link3_wx - tv2_cq_link3_dwy);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
-            + 0.68376994 * cq_link3_wy;
+            + 0.68376994 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
+            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
         let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
             - 0.35865006 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
@@ -14541,9 +14537,9 @@ pub mod f32 {
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
-            + 0.0019 * cq_link4_wy;
-        let tv3_cq_link4_ny = cq_link4_iwx - tv3_cq_link5_nz - 0.0016 * cq_link4_wx;
+        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
+            - s_q5 * tv3_cq_link5_ny;
+        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -14569,9 +14565,9 @@ pub mod f32 {
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
         let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
         let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
-            + 0.00088432 * cq_link5_wy;
-        let tv4_cq_link5_ny = cq_link5_iwx + tv4_cq_link6_nz - 0.00064216 * cq_link5_wx;
+        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
+            - s_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;

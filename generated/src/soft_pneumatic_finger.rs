@@ -24,6 +24,7 @@
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `cv0_cq_sec1_wx`, `cv0_cq_sec1_wy`, `cv0_cq_sec1_wz`, `cv0_cq_sec1_dwx`, `cv0_cq_sec1_dwy`, `cv0_cq_sec1_dwz`, `cv0_cq_sec1_ux`, `cv0_cq_sec1_uy`, ...: other named intermediates.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -1201,11 +1202,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4121 ops for this part; the Lagrangian terms would take 4631).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1690 ops for this part; the Lagrangian terms would take 4631).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4121 (1447 add, 2644 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 4 negations.
+    /// Operation count after CSE: 1690 (563 add, 1097 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1216,1647 +1217,696 @@ pub mod f64 {
         // inputs
         let [dx1, dy1, dx2, dy2] = *q;
         let [dx1_d, dy1_d, dx2_d, dy2_d] = *qd;
-        // dd0_: derivatives along dx1
-        let s0_t000 = dx1 * dx1;
-        let s0_t001 = dy1 * dy1;
-        let s0_t002 = libm::sqrt(s0_t000 + s0_t001);
-        let s0_t003 = 0.5 * s0_t002;
-        let s0_t004 = sphj0(s0_t003);
-        let s0_t005 = s0_t004 * s0_t004;
-        let s0_t006 = sphj0(s0_t002);
-        let s0_t007 = dx1 * s0_t005;
-        let s0_t008 = dy1 * s0_t005;
-        let s0_t009 = sphj1(s0_t003);
-        let s0_t010 = 0.0315 * s0_t005;
-        let s0_t011 = sphj1(s0_t002);
-        let s0_t012 = dy1 * s0_t011;
-        let s0_t013 = dx2 * dx2;
-        let s0_t014 = dy2 * dy2;
-        let s0_t015 = libm::sqrt(s0_t013 + s0_t014);
-        let s0_t016 = dx2 * dy2;
-        let s0_t017 = dx1 * dx1 * dx1;
-        let s0_t018 = s0_t004 * s0_t004 * s0_t004 * s0_t004;
-        let s0_t019 = dy1 * dy1 * dy1;
-        let s0_t020 = dy1 * dy1 * dy1 * dy1;
-        let s0_t021 = dx1 * dx1 * dx1 * dx1;
-        let s0_t022 = s0_t004 * s0_t009;
-        let s0_t023 = -0.063 * s0_t011;
-        let s0_t024 = dy1 * s0_t017;
-        let s0_t025 = s0_t005 * s0_t011;
-        let s0_t026 = dx1 * s0_t019;
-        let s0_t027 = s0_t000 * s0_t001;
-        let s0_t028 = s0_t006 * s0_t011;
-        let s0_t029 = 0.21132486540518713 * s0_t002;
-        let s0_t030 = 0.10566243270259357 * s0_t002;
-        let s0_t031 = sphj0(s0_t030);
-        let s0_t032 = s0_t031 * s0_t031;
-        let s0_t033 = 0.7886751345948129 * s0_t002;
-        let s0_t034 = 0.39433756729740643 * s0_t002;
-        let s0_t035 = sphj0(s0_t034);
-        let s0_t036 = s0_t035 * s0_t035;
-        let s0_t037 = 0.21132486540518716 * s0_t015;
-        let s0_t038 = 0.10566243270259358 * s0_t015;
-        let s0_t039 = sphj0(s0_t038);
-        let s0_t040 = s0_t039 * s0_t039;
-        let s0_t041 = sphj0(s0_t037);
-        let s0_t042 = 0.01183419246269048 * s0_t041;
-        let s0_t043 = 0.788675134594813 * s0_t015;
-        let s0_t044 = 0.3943375672974065 * s0_t015;
-        let s0_t045 = sphj0(s0_t044);
-        let s0_t046 = s0_t045 * s0_t045;
-        let s0_t047 = sphj0(s0_t043);
-        let s0_t048 = 0.044165807537309525 * s0_t047;
-        let s0_t049 = sphj1(s0_t030);
-        let s0_t050 = sphj1(s0_t029);
-        let s0_t051 = s0_t031 * s0_t031 * s0_t031;
-        let s0_t052 = s0_t050 * s0_t050;
-        let s0_t053 = sphj1(s0_t034);
-        let s0_t054 = sphj1(s0_t033);
-        let s0_t055 = s0_t035 * s0_t035 * s0_t035;
-        let s0_t056 = s0_t054 * s0_t054;
-        let s0_t057 = sphj1(s0_t038);
-        let s0_t058 = 0.001250429564678573 * s0_t040;
-        let s0_t059 = sphj1(s0_t037);
-        let s0_t060 = dx2 * s0_t040;
-        let s0_t061 = dy2 * s0_t040;
-        let s0_t062 = s0_t004 * s0_t004 * s0_t004;
-        let s0_t063 = -0.01183419246269048 * s0_t041;
-        let s0_t064 = s0_t039 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t065 = sphj1(s0_t044);
-        let s0_t066 = 0.017416237101988096 * s0_t046;
-        let s0_t067 = sphj1(s0_t043);
-        let s0_t068 = dx2 * s0_t046;
-        let s0_t069 = dy2 * s0_t046;
-        let s0_t070 = -0.044165807537309525 * s0_t047;
-        let s0_t071 = s0_t045 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t072 = sphj2(s0_t002);
-        let s0_t073 = sphj2(s0_t003);
-        let s0_t074 = s0_t009 * s0_t009;
-        let s0_t075 = dx1 * dx1 * dx1 * dx1 * dx1;
-        let s0_t076 = s0_t011 * s0_t011;
-        let s0_t077 = dy1 * s0_t018;
-        let s0_t078 = sphj2(s0_t030);
-        let s0_t079 = sphj2(s0_t029);
-        let s0_t080 = sphj2(s0_t034);
-        let s0_t081 = sphj2(s0_t033);
-        let s0_t082 = s0_t039 * s0_t057;
-        let s0_t083 = -2.7920966003968674e-5 * s0_t082;
-        let s0_t084 = s0_t045 * s0_t065;
-        let s0_t085 = -0.005416523478440478 * s0_t084;
-        let s0_t086 = s0_t009 * s0_t062;
-        let s0_t087 = 0.007875 * s0_t086;
-        let s0_t088 = s0_t006 * s0_t010;
-        let s0_t089 = dx1 * s0_t001;
-        let s0_t090 = s0_t010 * s0_t011;
-        let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t018 + s0_t022;
-        let s0_t093 = s0_t000 * s0_t022;
-        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t095 = s0_t049 * s0_t051;
-        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t097 = s0_t053 * s0_t055;
-        let s0_t098 = s0_t006 * s0_t022;
-        let s0_t099 = -0.01575 * s0_t098;
-        let s0_t100 = s0_t040 * s0_t059;
-        let s0_t101 = 2.6036771555757624e-7 * s0_t059;
-        let s0_t102 = s0_t016 * s0_t082;
-        let s0_t103 = 3.4388857778788026e-9 * s0_t102;
-        let s0_t104 = s0_t041 * s0_t102;
-        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t106 = -1.5400915733363648e-7 * s0_t040;
-        let s0_t107 = s0_t046 * s0_t067;
-        let s0_t108 = s0_t016 * s0_t084;
-        let s0_t109 = s0_t047 * s0_t108;
-        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t111 = 6.671261142221216e-7 * s0_t108;
-        let s0_t112 = -2.145070842666364e-6 * s0_t046;
-        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t114 = s0_t042 + s0_t113;
-        let s0_t115 = s0_t048 + s0_t113;
-        let s0_t116 = 5.16780141620658e-9 * s0_t100 + 3.741481087472685e-6 * s0_t107;
-        let s0_t117 = s0_t101 + 1.3534112284442431e-5 * s0_t067;
-        let s0_t118 = 0.0006252147823392865 * s0_t005 - 0.001250429564678573 * s0_t011;
-        let s0_t119 = -0.0006252147823392865 * s0_t005;
-        let s0_t120 = 0.008708118550994048 * s0_t005 - 0.017416237101988096 * s0_t011;
-        let s0_t121 = -0.008708118550994048 * s0_t005;
-        let s0_t122 = s0_t041 * s0_t082;
-        let s0_t123 = s0_t047 * s0_t084;
-        let s0_t124 = 3.4388857778788026e-9 * s0_t082 + 6.671261142221216e-7 * s0_t084;
-        let s0_t125 = s0_t041
-            * (0.00591709623134524 * s0_t005 - 0.01183419246269048 * s0_t011);
-        let s0_t126 = s0_t047
-            * (0.022082903768654762 * s0_t005 - 0.044165807537309525 * s0_t011);
-        let s0_t127 = 1.3018385777878812e-7 * s0_t059 + 6.767056142221216e-6 * s0_t067;
-        let s0_t128 = s0_t004 * s0_t073;
-        let s0_t129 = dy1 * s0_t022;
-        let s0_t130 = s0_t019 * s0_t086;
-        let s0_t131 = s0_t062 * s0_t073;
-        let s0_t132 = -0.00196875 * s0_t131;
-        let s0_t133 = s0_t086 * s0_t089;
-        let s0_t134 = s0_t001 * s0_t017;
-        let s0_t135 = s0_t074 * s0_t091;
-        let s0_t136 = s0_t091 * s0_t128;
-        let s0_t137 = s0_t086 * s0_t091;
-        let s0_t138 = 0.007875 * s0_t130;
-        let s0_t139 = s0_t000 * s0_t019;
-        let s0_t140 = s0_t006 * s0_t012;
-        let s0_t141 = s0_t076 * s0_t091;
-        let s0_t142 = s0_t072 * s0_t091;
-        let s0_t143 = s0_t006 * s0_t142;
-        let s0_t144 = dx1 * s0_t020;
-        let s0_t145 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
-        let s0_t146 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
-        let s0_t147 = 0.00591709623134524 * s0_t041;
-        let s0_t148 = s0_t022 * s0_t091;
-        let s0_t149 = 0.022082903768654762 * s0_t047;
-        let s0_t150 = s0_t016 * s0_t100;
-        let s0_t151 = 1.375554311151521e-8 * s0_t102;
-        let s0_t152 = -8.597214444697006e-10 * s0_t102;
-        let s0_t153 = s0_t016 * s0_t107;
-        let s0_t154 = 2.6685044568884863e-6 * s0_t108;
-        let s0_t155 = -1.667815285555304e-7 * s0_t108;
-        let s0_t156 = -6.160366293345459e-7 * s0_t040;
-        let s0_t157 = -1.925114466670456e-8 * s0_t040;
-        let s0_t158 = s0_t040 * s0_t041;
-        let s0_t159 = 3.850228933340912e-8 * s0_t040;
-        let s0_t160 = s0_t046 * s0_t047;
-        let s0_t161 = -8.580283370665456e-6 * s0_t046;
-        let s0_t162 = -2.681338553332955e-7 * s0_t046;
-        let s0_t163 = 5.36267710666591e-7 * s0_t046;
-        let s0_t164 = s0_t072 * s0_t127;
-        let s0_t165 = s0_t006 * s0_t072;
-        let s0_t166 = s0_t076 + s0_t165;
-        let s0_t167 = 1.375554311151521e-8 * s0_t006 - 2.58390070810329e-9 * s0_t041;
-        let s0_t168 = 2.6685044568884863e-6 * s0_t006 - 1.8707405437363424e-6 * s0_t047;
-        let s0_t169 = s0_t005 * s0_t074;
-        let s0_t170 = -0.00590625 * s0_t169;
-        let s0_t171 = s0_t078 * s0_t032 * s0_t049;
-        let s0_t172 = s0_t080 * s0_t036 * s0_t053;
-        let s0_t173 = -5.775343400011368e-8 * s0_t040;
-        let s0_t174 = -8.044015659998865e-7 * s0_t046;
-        let s0_t175 = 0.00295854811567262 * s0_t022 - 0.01183419246269048 * s0_t072;
-        let s0_t176 = 0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072;
-        let s0_t177 = 0.001250429564678573 * s0_t011 + s0_t000 * s0_t176;
-        let s0_t178 = 0.011041451884327381 * s0_t022 - 0.044165807537309525 * s0_t072;
-        let s0_t179 = 0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072;
-        let s0_t180 = 0.017416237101988096 * s0_t011 + s0_t000 * s0_t179;
-        let s0_t181 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s0_t093);
-        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059275497024 * s0_t093);
-        let s0_t183 = s0_t004 * s0_t009
-            * (1.291950354051645e-9 * s0_t100 + 9.353702718681712e-7 * s0_t107);
-        let s0_t184 = s0_t004 * s0_t009
-            * (6.825530867003693e-11 * s0_t105 + 1.8442581876540416e-7 * s0_t110);
-        let s0_t185 = s0_t074
-            * (1.2895821667045509e-9 * s0_t082 + 2.501722928332956e-7 * s0_t084);
-        let s0_t186 = s0_t062 * s0_t073
-            * (4.298607222348503e-10 * s0_t082 + 8.33907642777652e-8 * s0_t084);
-        let s0_t187 = s0_t005 * s0_t185 + s0_t186;
-        let s0_t188 = s0_t072 * s0_t116;
-        let s0_t189 = s0_t021 * s0_t074;
-        let s0_t190 = s0_t132 * s0_t134 + s0_t134 * s0_t170;
-        let s0_t191 = 1.6272982222348515e-8 * s0_t059 + 8.45882017777652e-7 * s0_t067;
-        let s0_t192 = s0_t073 * s0_t191;
-        let s0_t193 = s0_t074 + s0_t128;
-        let s0_t194 = s0_t004 * s0_t009
-            * (3.0567873581144906e-9 * s0_t064 + 5.930009904196636e-7 * s0_t071);
-        let s0_t195 = 4.920656940090408e-13 * (s0_t145 + s0_t171)
-            + 2.57928043090556e-7 * (s0_t146 + s0_t172);
-        let s0_t196 = s0_t183 - s0_t188;
-        let s0_t197 = 6.459751770258225e-10 * s0_t122 - 1.291950354051645e-9 * s0_t100
-            - 9.353702718681712e-7 * s0_t107 + 4.676851359340856e-7 * s0_t123;
-        let s0_t198 = dx1 * s0_t129;
-        let s0_t199 = dx1 * s0_t012;
-        let s0_t200 = s0_t008 * s0_t189;
-        let s0_t201 = 0.0039375 * s0_t006;
-        let s0_t202 = s0_t128 * s0_t201;
-        let s0_t203 = 1.2895821667045509e-9 * s0_t102;
-        let s0_t204 = 2.501722928332956e-7 * s0_t108;
-        let s0_t205 = s0_t131 * s0_t139;
-        let s0_t206 = s0_t131 * s0_t134;
-        let s0_t207 = s0_t134 * s0_t169;
-        let s0_t208 = -1.9738342047756906e-9 * s0_t095 - 5.333299290795223e-6 * s0_t097;
-        let s0_t209 = -0.01575 * s0_t001;
-        let s0_t210 = -0.0006252147823392865 * s0_t008 * s0_t061;
-        let s0_t211 = dx1 * s0_t008;
-        let s0_t212 = 0.063 * s0_t000;
-        let s0_t213 = -0.01575 * dx1;
-        let s0_t214 = 0.063 * dx1;
-        let s0_t215 = -0.008708118550994048 * s0_t008 * s0_t069;
-        let s0_t216 = 0.0039375 * s0_t017;
-        let s0_t217 = -0.063 * s0_t017;
-        let s0_t218 = s0_t021 * s0_t131;
-        let s0_t219 = dy1 * s0_t218;
-        let s0_t220 = s0_t139 * s0_t169;
-        let s0_t221 = s0_t074 * s0_t201;
-        let s0_t222 = -0.0315 * s0_t072;
-        let s0_t223 = s0_t005 * s0_t222;
-        let s0_t224 = 0.0039375 * s0_t089;
-        let s0_t225 = -0.063 * s0_t089;
-        let s0_t226 = -4.920656940090408e-13 * s0_t134;
-        let s0_t227 = -2.57928043090556e-7 * s0_t134;
-        let s0_t228 = 4.298607222348503e-10 * s0_t102;
-        let s0_t229 = 8.33907642777652e-8 * s0_t108;
-        let s0_t230 = (2.2036970048440567e-11 * s0_t051 * s0_t078
-            - 7.051830415500981e-10 * s0_t050 * s0_t079)
-            + (8.293393302174515e-7 * s0_t055 * s0_t080
-                - 2.6538858566958453e-5 * s0_t054 * s0_t081);
-        let s0_t231 = (dx1 * s0_t138 + s0_t077 * s0_t213)
-            + ((s0_t024 * s0_t087 - 0.01575 * s0_t198) + s0_t140 * s0_t214);
-        let s0_t232 = s0_t231 + (s0_t063 * s0_t199 + s0_t147 * s0_t211);
-        let s0_t233 = 0.0006252147823392865 * s0_t008 * s0_t060 + s0_t232;
-        let s0_t234 = 0.0006252147823392865 * s0_t007 * s0_t061 + s0_t232;
-        let s0_t235 = s0_t231 + (s0_t070 * s0_t199 + s0_t149 * s0_t211);
-        let s0_t236 = 0.008708118550994048 * s0_t008 * s0_t068 + s0_t235;
-        let s0_t237 = 0.008708118550994048 * s0_t007 * s0_t069 + s0_t235;
-        let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
-        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
-            + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
-                + (dx1 * s0_t023 + dx1 * s0_t088));
-        let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
-            + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
-        let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
-            + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
-        let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
-            + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
-            + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
-                + ((0.039375 * s0_t137 - 0.00590625 * s0_t200)
-                    + (-0.063 * s0_t141 - 0.063 * s0_t143)));
-        let s0_t243 = (s0_t008 * s0_t147 - 0.00295854811567262 * s0_t041 * s0_t148)
-            + ((s0_t012 * s0_t063 + s0_t042 * s0_t142) + s0_t242);
-        let s0_t244 = s0_t243 - 0.00031260739116964324 * s0_t060 * s0_t198;
-        let s0_t245 = (s0_t008 * s0_t149 - 0.011041451884327381 * s0_t047 * s0_t148)
-            + ((s0_t012 * s0_t070 + s0_t048 * s0_t142) + s0_t242);
-        let s0_t246 = s0_t245 - 0.004354059275497024 * s0_t068 * s0_t198;
-        let s0_t247 = ((s0_t165 * s0_t217 - 0.04725 * dx1 * s0_t022)
-            + (s0_t190 + 0.04725 * s0_t017 * s0_t086))
-            + (((s0_t075 * s0_t132 - 0.0315 * dx1 * s0_t018)
-                + (0.01575 * s0_t133 + s0_t075 * s0_t170))
-                + ((s0_t074 * s0_t216 + s0_t128 * s0_t216)
-                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
-        let s0_t248 = dx1
-            * (s0_t001 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t061 * s0_t129)
-            + s0_t247;
-        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
-            + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
-            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
-                + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
-                + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
-                    + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
-        let s0_t250 = dx1
-            * (s0_t001 * s0_t047 * s0_t178 + 0.004354059275497024 * s0_t069 * s0_t129)
-            + s0_t247;
-        let s0_t251 = (s0_t145 * s0_t226 + s0_t171 * s0_t226)
-            + (s0_t146 * s0_t227 + s0_t172 * s0_t227);
-        let s0_t252 = ((s0_t144 * s0_t170 + s0_t022 * s0_t213)
-            + (s0_t074 * s0_t224 + s0_t128 * s0_t224))
-            + ((s0_t076 * s0_t225 + s0_t165 * s0_t225)
-                + (s0_t190 + (s0_t132 * s0_t144 + 0.0315 * s0_t133)));
-        let s0_t253 = ((dy1 * s0_t072 * s0_t214 - 0.04725 * s0_t006 * s0_t198)
-            + (s0_t024 * s0_t221 + s0_t026 * s0_t221))
-            + ((s0_t008 * s0_t017 * s0_t222 + s0_t007 * s0_t019 * s0_t222)
-                + (0.0315 * s0_t011 * s0_t211
-                    + (s0_t024 * s0_t202 + s0_t026 * s0_t202)));
-        let s0_t254 = ((((5.16780141620658e-9 * s0_t142 * s0_t150
-            - 5.16780141620658e-9 * s0_t012 * s0_t150)
-            + (2.58390070810329e-9 * s0_t008 * s0_t150
-                - 1.291950354051645e-9 * s0_t148 * s0_t150))
-            + ((-1.375554311151521e-8 * s0_t102 * s0_t140
-                - 1.7194428889394013e-9 * s0_t102 * s0_t130)
-                + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
-            + (((s0_t219 * s0_t228 + 2.58390070810329e-9 * s0_t012 * s0_t104)
-                + (3.741481087472685e-6 * s0_t142 * s0_t153
-                    - 3.741481087472685e-6 * s0_t012 * s0_t153))
-                + ((1.8707405437363424e-6 * s0_t008 * s0_t153
-                    - 9.353702718681712e-7 * s0_t148 * s0_t153)
-                    + (1.8707405437363424e-6 * s0_t012 * s0_t109
-                        - 2.6685044568884863e-6 * s0_t108 * s0_t140))))
-            + ((((s0_t205 * s0_t229 - 3.335630571110608e-7 * s0_t108 * s0_t130)
-                + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
-                + ((-8.597214444697005e-9 * s0_t102 * s0_t137
-                    - 1.667815285555304e-6 * s0_t108 * s0_t137)
-                    + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
-                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
-                + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
-                    + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
-                    + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
-                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
-                    + (((s0_t200 * s0_t203 - 1.291950354051645e-9 * s0_t008 * s0_t104)
-                        + (6.459751770258225e-10 * s0_t104 * s0_t148
-                            - 2.58390070810329e-9 * s0_t104 * s0_t142))
-                        + ((4.676851359340856e-7 * s0_t109 * s0_t148
-                            - 9.353702718681712e-7 * s0_t008 * s0_t109)
-                            + (s0_t200 * s0_t204
-                                - 1.8707405437363424e-6 * s0_t109 * s0_t142)))));
-        let s0_t255 = ((((6.160366293345459e-7 * s0_t040 * s0_t140
-            + 7.700457866681824e-8 * s0_t040 * s0_t130)
-            + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
-            + ((8.580283370665456e-6 * s0_t046 * s0_t140
-                + 1.072535421333182e-6 * s0_t046 * s0_t130)
-                + (s0_t162 * s0_t205 + s0_t174 * s0_t200)))
-            + (((3.8502289333409124e-7 * s0_t040 * s0_t137
-                + 5.36267710666591e-6 * s0_t046 * s0_t137)
-                + (s0_t173 * s0_t220 + s0_t157 * s0_t219))
-                + ((5.7859492346128036e-8 * s0_t008 * s0_t158
-                    - 2.8929746173064018e-8 * s0_t148 * s0_t158)
-                    + (1.1571898469225607e-7 * s0_t142 * s0_t158
-                        - 1.1571898469225607e-7 * s0_t012 * s0_t158))))
-            + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
-                + (3.0075805076538734e-6 * s0_t008 * s0_t160
-                    - 1.5037902538269367e-6 * s0_t148 * s0_t160))
-                + ((6.015161015307747e-6 * s0_t142 * s0_t160
-                    - 6.015161015307747e-6 * s0_t012 * s0_t160)
-                    + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
-                + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
-                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
-                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
-                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
-                        + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
-                        + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
-                            + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
-        let s0_t256 = s0_t006 * (s0_t074 * s0_t191 + s0_t004 * s0_t192)
-            - s0_t005 * s0_t164;
-        let s0_t257 = s0_t019
-            * (s0_t000 * s0_t187
-                - s0_t009 * s0_t062
-                    * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084))
+        // cq_: Newton-Euler pass, C qd
+        let s0_t00 = dx1 * dx1;
+        let s0_t01 = dy1 * dy1;
+        let s0_t02 = libm::sqrt(s0_t00 + s0_t01);
+        let s0_t03 = sphj0(0.5 * s0_t02);
+        let s0_t04 = sphj0(s0_t02);
+        let s0_t05 = dx1 * s0_t04;
+        let s0_t06 = dy1 * s0_t04;
+        let s0_t07 = -0.5 * s0_t03 * s0_t03;
+        let s0_t08 = s0_t00 * s0_t07 + 1.0;
+        let s0_t09 = s0_t01 * s0_t07;
+        let s0_t10 = dx1 * dy1 * s0_t07;
+        let cq_sec1_r00 = s0_t08;
+        let cq_sec1_r01 = s0_t10;
+        let cq_sec1_r02 = s0_t05;
+        let cq_sec1_r10 = s0_t10;
+        let cq_sec1_r11 = s0_t09 + 1.0;
+        let cq_sec1_r12 = s0_t06;
+        let cq_sec1_r20 = -s0_t05;
+        let cq_sec1_r21 = -s0_t06;
+        let cq_sec1_r22 = s0_t08 + s0_t09;
+        let s1_t0 = s0_t03 * s0_t03;
+        let s1_t1 = sphj1(s0_t02);
+        let s1_t2 = 0.5 * s1_t0 - s1_t1;
+        let s1_t3 = s1_t2 * dy1_d;
+        let s1_t4 = s1_t2 * dx1_d;
+        let cq_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let cq_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let cq_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
+        // intermediates
+        let cv0_cq_sec1_wx = dx1 * dy1 * s1_t1 + s0_t10;
+        let cv0_cq_sec1_wy = s0_t01 * s1_t1 + s0_t09 + 1.0;
+        let cv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
+        let s3_t00 = 0.5 * s1_t0;
+        let s3_t01 = sphj1(0.5 * s0_t02);
+        let s3_t02 = -s1_t1;
+        let s3_t03 = s0_t03 * s3_t01;
+        let s3_t04 = sphj2(s0_t02);
+        let s3_t05 = 0.25 * s3_t03;
+        let s3_t06 = s0_t00 * s1_t3;
+        let s3_t07 = dx1 * dy1 * s1_t3;
+        let s3_t08 = dy1 * dx1_d;
+        let s3_t09 = s1_t2 * cq_sec1_wz;
+        let s3_t10 = s3_t05 - s3_t04;
+        let s3_t11 = dx1 * dy1_d;
+        let s3_t12 = dy1_d * s3_t05;
+        let s3_t13 = s3_t00 * s3_t11;
+        let s3_t14 = 0.5 * s3_t03 - 2.0 * s3_t04;
+        let s3_t15 = s0_t01 * s1_t4;
+        let s3_t16 = dx1 * dy1 * s1_t4;
+        let cv0_cq_sec1_dwx = s0_t01 * s3_t09 - cq_sec1_wz + s3_t13
             + dy1
-                * (s0_t005
-                    * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
-                    - s0_t011 * s0_t116
-                    + s0_t000
-                        * (s0_t039 * s0_t057
-                            * (1.375554311151521e-8 * s0_t076
-                                - 8.597214444697006e-10 * s0_t074
-                                + s0_t004
-                                    * (6.459751770258225e-10 * s0_t009 * s0_t041
-                                        - 8.597214444697006e-10 * s0_t073) + s0_t072 * s0_t167
-                                - 8.597214444697005e-9 * s0_t086)
-                            + s0_t045 * s0_t065
-                                * (2.6685044568884863e-6 * s0_t076
-                                    - 1.667815285555304e-7 * s0_t074
-                                    + s0_t004
-                                        * (4.676851359340856e-7 * s0_t009 * s0_t047
-                                            - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
-                                    - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
-                    + s0_t039 * s0_t057
-                        * (3.4388857778788026e-9 * s0_t092
-                            + s0_t005
-                                * (1.2895821667045509e-9 * s0_t189
-                                    - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
-                            + 4.298607222348503e-10 * s0_t218)
-                    + s0_t045 * s0_t065
-                        * (6.671261142221216e-7 * s0_t092
-                            + s0_t005
-                                * (2.501722928332956e-7 * s0_t189
-                                    - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
-                            + 8.33907642777652e-8 * s0_t218));
-        let s0_t258 = dy1
-            * (s0_t059
-                * (1.9527578666818218e-7 * s0_t098 - 2.6036771555757624e-7 * s0_t072
-                    - 1.3018385777878812e-7 * s0_t025)
-                + s0_t067
-                    * (1.0150584213331824e-5 * s0_t098 - 1.3534112284442431e-5 * s0_t072
-                        - 6.767056142221216e-6 * s0_t025)) - s0_t019 * s0_t256;
-        let s0_t259 = (2.58390070810329e-9 * s0_t122 - 5.16780141620658e-9 * s0_t100)
-            + (1.8707405437363424e-6 * s0_t123 - 3.741481087472685e-6 * s0_t107);
-        let s0_t260 = -s0_t072 * s0_t259;
-        let s0_t261 = 8.597214444697006e-10 * s0_t193 - 1.375554311151521e-8 * s0_t166;
-        let s0_t262 = 1.667815285555304e-7 * s0_t193 - 2.6685044568884863e-6 * s0_t166;
-        let s0_t263 = (s0_t000 * s0_t072 * s0_t117
-            + s0_t006
-                * (s0_t004
-                    * (s0_t000 * (s0_t001 * s0_t192 - s0_t009 * s0_t117)
-                        - s0_t001 * s0_t009
-                            * (6.509192888939406e-8 * s0_t059
-                                + 3.383528071110608e-6 * s0_t067) + s0_t021 * s0_t192)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t021 * s0_t191)
-                    + s0_t005 * s0_t127))
-            + (-s0_t005
-                * (s0_t021 * s0_t164
-                    + s0_t000
-                        * (s0_t001 * s0_t164
-                            - s0_t011 * (s0_t101 + 1.3534112284442433e-5 * s0_t067))
-                    - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
-        let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
-        let s0_t265 = s0_t239
-            - s0_t040
-                * (dx1 * dy1 * dy2 * s0_t118
-                    - dx2 * (s0_t001 * s0_t118 - 0.001250429564678573));
-        let s0_t266 = s0_t114 - s0_t000 * s0_t125
-            - 0.0006252147823392865 * s0_t007 * s0_t060 + s0_t240;
-        let s0_t267 = s0_t241
-            - s0_t040
-                * (dx1 * dy1 * dx2 * s0_t118
-                    - dy2 * (s0_t000 * s0_t118 - 0.001250429564678573));
-        let s0_t268 = s0_t115 - s0_t001 * s0_t126 + s0_t215 + s0_t238;
-        let s0_t269 = s0_t239
-            - s0_t046
-                * (dx1 * dy1 * dy2 * s0_t120
-                    - dx2 * (s0_t001 * s0_t120 - 0.017416237101988096));
-        let s0_t270 = s0_t115 - s0_t000 * s0_t126
-            - 0.008708118550994048 * s0_t007 * s0_t068 + s0_t240;
-        let s0_t271 = s0_t241
-            - s0_t046
-                * (dx1 * dy1 * dx2 * s0_t120
-                    - dy2 * (s0_t000 * s0_t120 - 0.017416237101988096));
-        let s0_t272 = s0_t210
-            - s0_t040 * (dx1 * dx2 * s0_t001 * s0_t176 - dy1 * dy2 * s0_t177) + s0_t249;
-        let s0_t273 = s0_t215
-            - s0_t046 * (dx1 * dx2 * s0_t001 * s0_t179 - dy1 * dy2 * s0_t180) + s0_t249;
-        let s0_t274 = s0_t243 - dy2 * s0_t181;
-        let s0_t275 = dx2 * s0_t181
-            - s0_t041
-                * (dx1 * (0.01183419246269048 * s0_t005 - 0.02366838492538096 * s0_t011)
-                    - s0_t017 * s0_t175) + s0_t252;
-        let s0_t276 = s0_t253
-            + s0_t040
+                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t00 * s3_t14))
+            + cv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
+            + cv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+            + dy1_d * (dx1 * (s3_t02 + s0_t01 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
+        let cv0_cq_sec1_dwy = dx1 * s0_t01 * dx1_d * s3_t14
+            + dy1 * dy1 * dy1 * dy1_d * s3_t10
+            + cv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
+            + cv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
+            - dy1
+                * (dx1 * s3_t09 + s3_t00 * cq_sec1_wx
+                    + dy1_d * (s3_t00 + s3_t02 + s0_t00 * s3_t10));
+        let cv0_cq_sec1_dwz = cq_sec1_wx + s0_t00 * s3_t12
+            - s0_t01 * (s1_t2 * cq_sec1_wx + s3_t12)
+            + cv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
+            + cv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
+            - dx1 * dy1
+                * (s1_t1 * cq_sec1_wy + 0.5 * (s3_t03 * dx1_d - s1_t0 * cq_sec1_wy));
+        let s4_t0 = dx1 * dx1 * dx1;
+        let s4_t1 = sphj2(0.5 * s0_t02);
+        let s4_t2 = s3_t01 * s3_t01;
+        let s4_t3 = dy1 * s0_t00;
+        let s4_t4 = -0.0315 * s3_t01;
+        let s4_t5 = 0.007875 * s4_t1;
+        let s4_t6 = s4_t4 + s0_t00 * s4_t5;
+        let cv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s0_t03
+                * (dx1_d * (0.0945 * dx1 * s3_t01 - 0.007875 * s4_t0 * s4_t1)
+                    - dy1 * dy1_d * s4_t6);
+        let cv0_cq_sec1_uy = s0_t03
+            * (dx1 * dy1_d * (s4_t4 + s0_t01 * s4_t5) + dy1 * dx1_d * s4_t6)
+            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
+        let cv0_cq_sec1_uz = 0.126
+            * (dx1_d * (s3_t02 + s0_t00 * s3_t04) + dy1 * s3_t04 * s3_t11);
+        let cv0_cq_sec1_ax = cq_sec1_r00 * cv0_cq_sec1_ux + cq_sec1_r10 * cv0_cq_sec1_uy
+            + cq_sec1_r20 * cv0_cq_sec1_uz;
+        let cv0_cq_sec1_ay = cq_sec1_r01 * cv0_cq_sec1_ux + cq_sec1_r11 * cv0_cq_sec1_uy
+            + cq_sec1_r21 * cv0_cq_sec1_uz;
+        let cv0_cq_sec1_az = cq_sec1_r02 * cv0_cq_sec1_ux + cq_sec1_r12 * cv0_cq_sec1_uy
+            + cq_sec1_r22 * cv0_cq_sec1_uz;
+        let s6_t00 = 0.21132486540518713 * s0_t02;
+        let s6_t01 = 0.10566243270259357 * s0_t02;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = sphj1(s6_t01);
+        let s6_t04 = sphj1(s6_t00);
+        let s6_t05 = s6_t03 * s6_t03;
+        let s6_t06 = sphj2(s6_t01);
+        let s6_t07 = sphj2(s6_t00);
+        let s6_t08 = -6.282217350892949e-5 * s6_t03;
+        let s6_t09 = 5.310354944494335e-5 * s6_t07;
+        let s6_t10 = 7.013812774368971e-7 * s6_t06;
+        let s6_t11 = s6_t08 + s0_t00 * s6_t10;
+        let cv0_cq_base_m1_ux = s6_t05 * 7.013812774368971e-7
+            * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s6_t02
+                * (dx1_d
+                    * (0.00018846652052678848 * dx1 * s6_t03
+                        - 7.013812774368971e-7 * s4_t0 * s6_t06) - dy1 * dy1_d * s6_t11);
+        let cv0_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
+            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t01 * s6_t10) + dy1 * dx1_d * s6_t11);
+        let cv0_cq_base_m1_uz = dx1_d
+            * (s0_t00 * s6_t09 - 0.0011891108675446476 * s6_t04)
+            + dx1 * dy1 * dy1_d * s6_t09;
+        let s7_t00 = 0.7886751345948129 * s0_t02;
+        let s7_t01 = 0.39433756729740643 * s0_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = sphj1(s7_t01);
+        let s7_t04 = sphj1(s7_t00);
+        let s7_t05 = s7_t03 * s7_t03;
+        let s7_t06 = sphj2(s7_t01);
+        let s7_t07 = sphj2(s7_t00);
+        let s7_t08 = -0.012187177826491069 * s7_t03;
+        let s7_t09 = 0.03844689645055506 * s7_t07;
+        let s7_t10 = 0.0018951319520558961 * s7_t06;
+        let s7_t11 = s7_t08 + s0_t00 * s7_t10;
+        let cv0_cq_base_m2_ux = s7_t05 * 0.0018951319520558961
+            * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s7_t02
+                * (dx1_d
+                    * (0.036561533479473204 * dx1 * s7_t03
+                        - 0.0018951319520558961 * s4_t0 * s7_t06)
+                    - dy1 * dy1_d * s7_t11);
+        let cv0_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
+            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t01 * s7_t10) + dy1 * dx1_d * s7_t11);
+        let cv0_cq_base_m2_uz = dx1_d * (s0_t00 * s7_t09 - 0.06181088913245535 * s7_t04)
+            + dx1 * dy1 * dy1_d * s7_t09;
+        let s8_t00 = dx2 * dx2;
+        let s8_t01 = dy2 * dy2;
+        let s8_t02 = libm::sqrt(s8_t00 + s8_t01);
+        let s8_t03 = 0.21132486540518716 * s8_t02;
+        let s8_t04 = 0.10566243270259358 * s8_t02;
+        let s8_t05 = sphj0(s8_t04);
+        let s8_t06 = s8_t05 * s8_t05;
+        let s8_t07 = sphj0(s8_t03);
+        let s8_t08 = 0.01183419246269048 * s8_t07;
+        let s8_t09 = sphj1(s8_t04);
+        let s8_t10 = 0.001250429564678573 * s8_t06;
+        let s8_t11 = sphj1(s8_t03);
+        let s8_t12 = -0.001250429564678573 * s8_t06;
+        let s8_t13 = 5.584193200793735e-5 * s8_t05 * s8_t09;
+        let s8_t14 = -0.002500859129357146 * s8_t06;
+        let s8_t15 = 0.002500859129357146 * s8_t06;
+        let s8_t16 = dy2_d * (s8_t14 + s8_t01 * s8_t13);
+        let s8_t17 = dx2_d * (s8_t14 + s8_t00 * s8_t13);
+        let s8_t18 = -0.001056987437817465 * s8_t11 * dy2_d;
+        let s8_t19 = dx2 * s8_t10;
+        let s8_t20 = s8_t08 * cq_sec1_wz;
+        let s8_t21 = cq_sec1_wx * s8_t19;
+        let s8_t22 = -0.02366838492538096 * s8_t07;
+        let s8_t23 = 0.001056987437817465 * s8_t11 * dx2_d;
+        let s8_t24 = s8_t10 * cq_sec1_wy;
+        let s8_t25 = dy2 * s8_t24;
+        let s8_t26 = dy2 * dx2_d * s8_t13;
+        let s8_t27 = dx2 * dy2_d * s8_t13;
+        let cv0_cq_sec1_m1_ux = cv0_cq_sec1_ax + s8_t08 * cv0_cq_sec1_dwy
+            + dy2 * s8_t12 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s8_t20 + s8_t25)
+            + cv0_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+            + cv0_cq_sec1_wy
+                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
+                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
+        let cv0_cq_sec1_m1_uy = cv0_cq_sec1_ay
+            - 0.01183419246269048 * s8_t07 * cv0_cq_sec1_dwx
+            + cv0_cq_sec1_wy * (s8_t20 + s8_t21) + cv0_cq_sec1_dwz * s8_t19
+            + cv0_cq_sec1_wx
+                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+            + cv0_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
+        let cv0_cq_sec1_m1_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s8_t21 + s8_t25)
+            - s8_t06 * 0.001250429564678573
+                * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
+            + cv0_cq_sec1_wy
+                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+            + cv0_cq_sec1_wx
+                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
+        let s9_t00 = 0.788675134594813 * s8_t02;
+        let s9_t01 = 0.3943375672974065 * s8_t02;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = 0.044165807537309525 * s9_t04;
+        let s9_t06 = sphj1(s9_t01);
+        let s9_t07 = 0.017416237101988096 * s9_t03;
+        let s9_t08 = sphj1(s9_t00);
+        let s9_t09 = -0.017416237101988096 * s9_t03;
+        let s9_t10 = 0.010833046956880955 * s9_t02 * s9_t06;
+        let s9_t11 = -0.03483247420397619 * s9_t03;
+        let s9_t12 = 0.03483247420397619 * s9_t03;
+        let s9_t13 = dy2_d * (s9_t11 + s8_t01 * s9_t10);
+        let s9_t14 = dx2_d * (s9_t11 + s8_t00 * s9_t10);
+        let s9_t15 = -0.05494301256218255 * s9_t08 * dy2_d;
+        let s9_t16 = dx2 * s9_t07;
+        let s9_t17 = s9_t05 * cq_sec1_wz;
+        let s9_t18 = cq_sec1_wx * s9_t16;
+        let s9_t19 = -0.08833161507461905 * s9_t04;
+        let s9_t20 = 0.05494301256218255 * s9_t08 * dx2_d;
+        let s9_t21 = s9_t07 * cq_sec1_wy;
+        let s9_t22 = dy2 * s9_t21;
+        let s9_t23 = dy2 * dx2_d * s9_t10;
+        let s9_t24 = dx2 * dy2_d * s9_t10;
+        let cv0_cq_sec1_m2_ux = cv0_cq_sec1_ax + s9_t05 * cv0_cq_sec1_dwy
+            + dy2 * s9_t09 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s9_t17 + s9_t22)
+            + cv0_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+            + cv0_cq_sec1_wy
+                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
+                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
+        let cv0_cq_sec1_m2_uy = cv0_cq_sec1_ay
+            - 0.044165807537309525 * s9_t04 * cv0_cq_sec1_dwx
+            + cv0_cq_sec1_wy * (s9_t17 + s9_t18) + cv0_cq_sec1_dwz * s9_t16
+            + cv0_cq_sec1_wx
+                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+            + cv0_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
+        let cv0_cq_sec1_m2_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s9_t18 + s9_t22)
+            - s9_t03 * 0.017416237101988096
+                * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
+            + cv0_cq_sec1_wy
+                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+            + cv0_cq_sec1_wx
+                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+        let cv0_cq_sec1_m2_fbx = 0.007820000000000002 * cv0_cq_sec1_m2_ux;
+        let cv0_cq_sec1_m2_fby = 0.007820000000000002 * cv0_cq_sec1_m2_uy;
+        let cv0_cq_sec1_m2_fbz = 0.007820000000000002 * cv0_cq_sec1_m2_uz;
+        let cv0_cq_sec1_m1_fbx = 0.007820000000000002 * cv0_cq_sec1_m1_ux;
+        let cv0_cq_sec1_m1_fby = 0.007820000000000002 * cv0_cq_sec1_m1_uy;
+        let cv0_cq_sec1_m1_fbz = 0.007820000000000002 * cv0_cq_sec1_m1_uz;
+        let cv0_cq_base_m2_fbx = 0.022335000000000004 * cv0_cq_base_m2_ux;
+        let cv0_cq_base_m2_fby = 0.022335000000000004 * cv0_cq_base_m2_uy;
+        let cv0_cq_base_m2_fbz = 0.022335000000000004 * cv0_cq_base_m2_uz;
+        let cv0_cq_base_m1_fbx = 0.022335000000000004 * cv0_cq_base_m1_ux;
+        let cv0_cq_base_m1_fby = 0.022335000000000004 * cv0_cq_base_m1_uy;
+        let cv0_cq_base_m1_fbz = 0.022335000000000004 * cv0_cq_base_m1_uz;
+        let s14_t0 = s9_t07 * cv0_cq_sec1_m2_fbz + s8_t10 * cv0_cq_sec1_m1_fbz;
+        let cv0_cq_sec1_fx = cv0_cq_sec1_m2_fbx + cv0_cq_sec1_m1_fbx;
+        let cv0_cq_sec1_fy = cv0_cq_sec1_m2_fby + cv0_cq_sec1_m1_fby;
+        let cv0_cq_sec1_fz = cv0_cq_sec1_m2_fbz + cv0_cq_sec1_m1_fbz;
+        let cv0_cq_sec1_nx = dy2 * s14_t0
+            - 0.044165807537309525 * s9_t04 * cv0_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * cv0_cq_sec1_m1_fby;
+        let cv0_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv0_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * cv0_cq_sec1_m1_fbx - dx2 * s14_t0;
+        let cv0_cq_sec1_nz = dx2
+            * (s9_t07 * cv0_cq_sec1_m2_fby + s8_t10 * cv0_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv0_cq_sec1_m2_fbx + s8_t10 * cv0_cq_sec1_m1_fbx);
+        let cv1_cq_sec1_wx = s0_t00 * s1_t2 - 1.0;
+        let cv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
+        let cv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
+        let s16_t0 = s0_t07 * s3_t08;
+        let s16_t1 = s3_t03 * -0.25 * dx1_d;
+        let cv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * cv1_cq_sec1_wy
+            + cv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+            - dx1
+                * (s3_t00 * cq_sec1_wy + dy1 * s3_t09
+                    - dx1_d * (s3_t00 + s3_t02 + s0_t01 * s3_t10))
+            - dy1 * s0_t00 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
+        let cv1_cq_sec1_dwy = s0_t00 * s3_t09 - cq_sec1_wz + s16_t0
+            + cv1_cq_sec1_wx * (s16_t0 + s3_t13)
+            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * cv1_cq_sec1_wz
+            - dx1_d * (dy1 * (s3_t02 + s0_t00 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
+            - dx1
+                * (s0_t07 * cq_sec1_wx
+                    + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t01 * s3_t14));
+        let cv1_cq_sec1_dwz = cq_sec1_wy
+            + dx1 * dy1
+                * (0.5 * (s3_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
+            + (dx1_d + s3_t07 - s0_t01 * s1_t4) * cv1_cq_sec1_wx
+            + cv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t01 * s16_t1
+            - s0_t00 * (s1_t2 * cq_sec1_wy + s16_t1);
+        let s17_t0 = dy1 * dy1 * dy1;
+        let s17_t1 = dx1 * dx1_d;
+        let s17_t2 = s4_t4 + s0_t01 * s4_t5;
+        let cv1_cq_sec1_ux = s0_t03 * (dx1 * dy1_d * s17_t2 + dy1 * dx1_d * s4_t6)
+            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
+        let cv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+            + s0_t03
+                * (dx1 * dx1_d * s17_t2
+                    - dy1_d * (0.0945 * dy1 * s3_t01 - 0.007875 * s17_t0 * s4_t1));
+        let cv1_cq_sec1_uz = 0.126
+            * (dy1_d * (s3_t02 + s0_t01 * s3_t04) + dy1 * s3_t04 * s17_t1);
+        let cv1_cq_sec1_ax = cq_sec1_r00 * cv1_cq_sec1_ux + cq_sec1_r10 * cv1_cq_sec1_uy
+            + cq_sec1_r20 * cv1_cq_sec1_uz;
+        let cv1_cq_sec1_ay = cq_sec1_r01 * cv1_cq_sec1_ux + cq_sec1_r11 * cv1_cq_sec1_uy
+            + cq_sec1_r21 * cv1_cq_sec1_uz;
+        let cv1_cq_sec1_az = cq_sec1_r02 * cv1_cq_sec1_ux + cq_sec1_r12 * cv1_cq_sec1_uy
+            + cq_sec1_r22 * cv1_cq_sec1_uz;
+        let s19_t0 = s6_t08 + s0_t01 * s6_t10;
+        let cv1_cq_base_m1_ux = s6_t05 * 7.013812774368971e-7
+            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s6_t02 * (dx1 * dy1_d * s19_t0 + dy1 * dx1_d * s6_t11);
+        let cv1_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
+            * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+            + s6_t02
+                * (dx1 * dx1_d * s19_t0
+                    - dy1_d
+                        * (0.00018846652052678848 * dy1 * s6_t03
+                            - 7.013812774368971e-7 * s17_t0 * s6_t06));
+        let cv1_cq_base_m1_uz = dy1_d
+            * (s0_t01 * s6_t09 - 0.0011891108675446476 * s6_t04)
+            + dx1 * dy1 * dx1_d * s6_t09;
+        let s20_t0 = s7_t08 + s0_t01 * s7_t10;
+        let cv1_cq_base_m2_ux = s7_t05 * 0.0018951319520558961
+            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s7_t02 * (dx1 * dy1_d * s20_t0 + dy1 * dx1_d * s7_t11);
+        let cv1_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
+            * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+            + s7_t02
+                * (dx1 * dx1_d * s20_t0
+                    - dy1_d
+                        * (0.036561533479473204 * dy1 * s7_t03
+                            - 0.0018951319520558961 * s17_t0 * s7_t06));
+        let cv1_cq_base_m2_uz = dy1_d * (s0_t01 * s7_t09 - 0.06181088913245535 * s7_t04)
+            + dx1 * dy1 * dx1_d * s7_t09;
+        let s21_t0 = s8_t06 * cv1_cq_sec1_dwz;
+        let cv1_cq_sec1_m1_ux = cv1_cq_sec1_ax
+            + 0.01183419246269048 * s8_t07 * cv1_cq_sec1_dwy
+            + cv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.001250429564678573 * dy2 * s21_t0
+            + cv1_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+            + cv1_cq_sec1_wy
+                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
+                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
+        let cv1_cq_sec1_m1_uy = cv1_cq_sec1_ay
+            - 0.01183419246269048 * s8_t07 * cv1_cq_sec1_dwx
+            + cv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.001250429564678573 * dx2 * s21_t0
+            + cv1_cq_sec1_wx
+                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+            + cv1_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
+        let cv1_cq_sec1_m1_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s8_t21 + s8_t25)
+            - s8_t06 * 0.001250429564678573
+                * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
+            + cv1_cq_sec1_wy
+                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+            + cv1_cq_sec1_wx
+                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
+        let s22_t0 = s9_t03 * cv1_cq_sec1_dwz;
+        let cv1_cq_sec1_m2_ux = cv1_cq_sec1_ax
+            + 0.044165807537309525 * s9_t04 * cv1_cq_sec1_dwy
+            + cv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237101988096 * dy2 * s22_t0
+            + cv1_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+            + cv1_cq_sec1_wy
+                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
+                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
+        let cv1_cq_sec1_m2_uy = cv1_cq_sec1_ay
+            - 0.044165807537309525 * s9_t04 * cv1_cq_sec1_dwx
+            + cv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237101988096 * dx2 * s22_t0
+            + cv1_cq_sec1_wx
+                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+            + cv1_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
+        let cv1_cq_sec1_m2_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s9_t18 + s9_t22)
+            - s9_t03 * 0.017416237101988096
+                * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
+            + cv1_cq_sec1_wy
+                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+            + cv1_cq_sec1_wx
+                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+        let cv1_cq_sec1_m2_fbx = 0.007820000000000002 * cv1_cq_sec1_m2_ux;
+        let cv1_cq_sec1_m2_fby = 0.007820000000000002 * cv1_cq_sec1_m2_uy;
+        let cv1_cq_sec1_m2_fbz = 0.007820000000000002 * cv1_cq_sec1_m2_uz;
+        let cv1_cq_sec1_m1_fbx = 0.007820000000000002 * cv1_cq_sec1_m1_ux;
+        let cv1_cq_sec1_m1_fby = 0.007820000000000002 * cv1_cq_sec1_m1_uy;
+        let cv1_cq_sec1_m1_fbz = 0.007820000000000002 * cv1_cq_sec1_m1_uz;
+        let cv1_cq_base_m2_fbx = 0.022335000000000004 * cv1_cq_base_m2_ux;
+        let cv1_cq_base_m2_fby = 0.022335000000000004 * cv1_cq_base_m2_uy;
+        let cv1_cq_base_m2_fbz = 0.022335000000000004 * cv1_cq_base_m2_uz;
+        let cv1_cq_base_m1_fbx = 0.022335000000000004 * cv1_cq_base_m1_ux;
+        let cv1_cq_base_m1_fby = 0.022335000000000004 * cv1_cq_base_m1_uy;
+        let cv1_cq_base_m1_fbz = 0.022335000000000004 * cv1_cq_base_m1_uz;
+        let s27_t0 = s9_t07 * cv1_cq_sec1_m2_fbz + s8_t10 * cv1_cq_sec1_m1_fbz;
+        let cv1_cq_sec1_fx = cv1_cq_sec1_m2_fbx + cv1_cq_sec1_m1_fbx;
+        let cv1_cq_sec1_fy = cv1_cq_sec1_m2_fby + cv1_cq_sec1_m1_fby;
+        let cv1_cq_sec1_fz = cv1_cq_sec1_m2_fbz + cv1_cq_sec1_m1_fbz;
+        let cv1_cq_sec1_nx = dy2 * s27_t0
+            - 0.044165807537309525 * s9_t04 * cv1_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * cv1_cq_sec1_m1_fby;
+        let cv1_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv1_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * cv1_cq_sec1_m1_fbx - dx2 * s27_t0;
+        let cv1_cq_sec1_nz = dx2
+            * (s9_t07 * cv1_cq_sec1_m2_fby + s8_t10 * cv1_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv1_cq_sec1_m2_fbx + s8_t10 * cv1_cq_sec1_m1_fbx);
+        let s28_t0 = dx2 * dx2 * dx2;
+        let s28_t1 = s8_t09 * s8_t09;
+        let s28_t2 = sphj2(s8_t04);
+        let s28_t3 = sphj2(s8_t03);
+        let s28_t4 = 6.234500243883534e-7 * s28_t1;
+        let s28_t5 = -0.001056987437817465 * s8_t11;
+        let s28_t6 = dx2 * dy2_d;
+        let s28_t7 = dy2 * s8_t00;
+        let s28_t8 = dx2_d * s28_t7;
+        let cv2_cq_sec1_m1_ux = s28_t1 * 6.234500243883534e-7
+            * (s28_t0 * dx2_d + dy2_d * s28_t7)
+            + s8_t05
                 * (dy2
-                    * (dx1
-                        * (0.001250429564678573 * s0_t005
-                            - 0.002500859129357146 * s0_t011) - s0_t017 * s0_t176)
-                    + dy1 * dx2 * (s0_t119 + s0_t177));
-        let s0_t277 = s0_t245 - dy2 * s0_t182;
-        let s0_t278 = dx2 * s0_t182
-            - s0_t047
-                * (dx1 * (0.044165807537309525 * s0_t005 - 0.08833161507461905 * s0_t011)
-                    - s0_t017 * s0_t178) + s0_t252;
-        let s0_t279 = s0_t253
-            + s0_t046
+                    * (6.234500243883534e-7 * s8_t00 * dy2_d * s28_t2
+                        + s8_t09 * 5.584193200793735e-5 * (dx2 * cq_sec1_wz - dy2_d))
+                    - dx2_d
+                        * (0.00016752579602381204 * dx2 * s8_t09
+                            - 6.234500243883534e-7 * s28_t0 * s28_t2))
+            + dx2 * cq_sec1_wy * s28_t5;
+        let cv2_cq_sec1_m1_uy = s28_t4 * s28_t8
+            + dx2
+                * (0.001056987437817465 * s8_t11 * cq_sec1_wx + s8_t01 * dy2_d * s28_t4)
+            + cq_sec1_wz * s8_t15
+            + s8_t05
+                * (s28_t2 * 6.234500243883534e-7 * (s28_t8 + s8_t01 * s28_t6)
+                    - s8_t09 * 5.584193200793735e-5
+                        * (dy2 * dx2_d + s28_t6 + s8_t00 * cq_sec1_wz));
+        let cv2_cq_sec1_m1_uz = dx2_d * s28_t5
+            - 0.002500859129357146 * s8_t06 * cq_sec1_wy
+            + s8_t00 * (cq_sec1_wy * s8_t13 + 4.720315506217189e-5 * dx2_d * s28_t3)
+            - dx2 * dy2 * (cq_sec1_wx * s8_t13 - 4.720315506217189e-5 * dy2_d * s28_t3);
+        let s29_t0 = s9_t06 * s9_t06;
+        let s29_t1 = sphj2(s9_t01);
+        let s29_t2 = sphj2(s9_t00);
+        let s29_t3 = -0.05494301256218255 * s9_t08;
+        let s29_t4 = dy2 * dx2_d;
+        let s29_t5 = 0.0016845617351607977 * s8_t00;
+        let cv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617351607977
+            * (s28_t0 * dx2_d + dy2_d * s28_t7) + dx2 * cq_sec1_wy * s29_t3
+            + s9_t02
                 * (dy2
-                    * (dx1
-                        * (0.017416237101988096 * s0_t005
-                            - 0.03483247420397619 * s0_t011) - s0_t017 * s0_t179)
-                    + dy1 * dx2 * (s0_t121 + s0_t180));
-        let dd0_0_0 = dx1
-            * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
-                + s0_t001
-                    * (4.4073940096881134e-11 * s0_t094
-                        + 1.6586786604349031e-6 * s0_t096)) - s0_t075 * s0_t195
-            + s0_t017
-                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
-                    + s0_t230) + s0_t251
-            + 0.015640000000000005
-                * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
-                    + s0_t265 * s0_t272 + s0_t250 * s0_t268 + s0_t269 * s0_t273);
-        let dd0_0_1 = 0.007820000000000002
-            * (s0_t234 * s0_t248 + s0_t237 * s0_t250 + s0_t264 * s0_t274
-                + s0_t244 * s0_t266 + s0_t233 * s0_t275 + s0_t267 * s0_t272
-                + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
-                + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
-            - s0_t019
-                * (s0_t000 * s0_t195 - 2.2036970048440567e-11 * s0_t094
-                    - 8.293393302174516e-7 * s0_t096)
-            + dy1
-                * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
-                    + s0_t208
-                    + s0_t000
-                        * (1.322218202906434e-10 * s0_t094
-                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
-                    - s0_t021 * s0_t195);
-        let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s0_t248
-                    + (s0_t066 + s0_t013 * s0_t085) * s0_t250) + s0_t254 - dx2 * s0_t263;
-        let dd0_0_3 = s0_t255 - dx1 * dy1 * dx2 * s0_t194 + s0_t014 * s0_t257
-            - dy2
+                    * (s9_t06 * 0.010833046956880955 * (dx2 * cq_sec1_wz - dy2_d)
+                        + dy2_d * s29_t1 * s29_t5)
+                    - dx2_d
+                        * (0.032499140870642866 * dx2 * s9_t06
+                            - 0.0016845617351607977 * s28_t0 * s29_t1));
+        let cv2_cq_sec1_m2_uy = dx2
+            * (0.0016845617351607977 * s8_t01 * s29_t0 * dy2_d
+                + 0.05494301256218255 * s9_t08 * cq_sec1_wx) + s29_t0 * s29_t4 * s29_t5
+            + cq_sec1_wz * s9_t12
+            + s9_t02
+                * (s29_t1 * 0.0016845617351607977 * (s28_t8 + s8_t01 * s28_t6)
+                    - s9_t06 * 0.010833046956880955
+                        * (s29_t4 + s28_t6 + s8_t00 * cq_sec1_wz));
+        let cv2_cq_sec1_m2_uz = dx2_d * s29_t3
+            - 0.03483247420397619 * s9_t03 * cq_sec1_wy
+            + s8_t00 * (cq_sec1_wy * s9_t10 + 0.03417501906716006 * dx2_d * s29_t2)
+            - dx2 * dy2 * (cq_sec1_wx * s9_t10 - 0.03417501906716006 * dy2_d * s29_t2);
+        let cv2_cq_sec1_m2_fbx = 0.007820000000000002 * cv2_cq_sec1_m2_ux;
+        let cv2_cq_sec1_m2_fby = 0.007820000000000002 * cv2_cq_sec1_m2_uy;
+        let cv2_cq_sec1_m2_fbz = 0.007820000000000002 * cv2_cq_sec1_m2_uz;
+        let cv2_cq_sec1_m1_fbx = 0.007820000000000002 * cv2_cq_sec1_m1_ux;
+        let cv2_cq_sec1_m1_fby = 0.007820000000000002 * cv2_cq_sec1_m1_uy;
+        let cv2_cq_sec1_m1_fbz = 0.007820000000000002 * cv2_cq_sec1_m1_uz;
+        let s32_t0 = s9_t07 * cv2_cq_sec1_m2_fbz + s8_t10 * cv2_cq_sec1_m1_fbz;
+        let cv2_cq_sec1_fx = cv2_cq_sec1_m2_fbx + cv2_cq_sec1_m1_fbx;
+        let cv2_cq_sec1_fy = cv2_cq_sec1_m2_fby + cv2_cq_sec1_m1_fby;
+        let cv2_cq_sec1_fz = cv2_cq_sec1_m2_fbz + cv2_cq_sec1_m1_fbz;
+        let cv2_cq_sec1_nx = dy2 * s32_t0
+            - 0.044165807537309525 * s9_t04 * cv2_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * cv2_cq_sec1_m1_fby;
+        let cv2_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv2_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * cv2_cq_sec1_m1_fbx - dx2 * s32_t0;
+        let cv2_cq_sec1_nz = dx2
+            * (s9_t07 * cv2_cq_sec1_m2_fby + s8_t10 * cv2_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv2_cq_sec1_m2_fbx + s8_t10 * cv2_cq_sec1_m1_fbx);
+        let s33_t0 = dy2 * dy2 * dy2;
+        let s33_t1 = dx2 * s8_t01;
+        let s33_t2 = -6.234500243883534e-7 * s28_t2;
+        let cv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
+            + dy2
+                * (s8_t00 * dx2_d * s28_t4 - 0.001056987437817465 * s8_t11 * cq_sec1_wy)
+            + s8_t05
+                * (s28_t2 * 6.234500243883534e-7 * (s28_t8 + s8_t01 * s28_t6)
+                    - s8_t09 * 5.584193200793735e-5
+                        * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz));
+        let cv3_cq_sec1_m1_uy = 0.001056987437817465 * dy2 * s8_t11 * cq_sec1_wx
+            + s28_t1 * 6.234500243883534e-7 * (s33_t0 * dy2_d + dx2_d * s33_t1)
+            - s8_t05
                 * (dx2
-                    * (dx1
-                        * (s0_t001
-                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
-                                + s0_t260)
-                            - s0_t039 * s0_t057
-                                * (6.877771555757605e-9 * s0_t018
-                                    - 2.751108622303042e-8 * s0_t028
-                                    + 1.0316657333636407e-8 * s0_t022)
-                            - s0_t045 * s0_t065
-                                * (1.3342522284442432e-6 * s0_t018
-                                    - 5.337008913776973e-6 * s0_t028
-                                    + 2.0013783426663646e-6 * s0_t022)) - s0_t075 * s0_t187
-                        + s0_t017
-                            * (s0_t039 * s0_t057
-                                * (1.0316657333636407e-8 * s0_t086 + s0_t261)
-                                + s0_t045 * s0_t065
-                                    * (2.0013783426663646e-6 * s0_t086 + s0_t262))) + s0_t263);
-        let dd0_1_1 = s0_t251
-            + 0.015640000000000005
-                * (s0_t234 * s0_t274 + s0_t266 * s0_t275 + s0_t267 * s0_t276
-                    + s0_t237 * s0_t277 + s0_t270 * s0_t278 + s0_t271 * s0_t279)
-            + dx1
-                * (s0_t208
-                    + s0_t001
-                        * (1.1018485024220284e-10 * s0_t094
-                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
-                    - s0_t020 * s0_t195);
-        let dd0_1_2 = s0_t255
-            - dy2
-                * (s0_t000 * s0_t194
-                    - s0_t005
-                        * (6.113574716228981e-9 * s0_t064
-                            + 1.1860019808393272e-6 * s0_t071)) + s0_t013 * s0_t257
-            + dx2
-                * (dx1
-                    * (s0_t258
-                        - dy2
-                            * (s0_t011
-                                * (5.16780141620658e-9 * s0_t122
-                                    - 1.033560283241316e-8 * s0_t100
-                                    - 7.48296217494537e-6 * s0_t107
-                                    + 3.741481087472685e-6 * s0_t123)
-                                - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
-                                + s0_t001
-                                    * (s0_t039 * s0_t057
-                                        * (6.877771555757605e-9 * s0_t086 + s0_t261)
-                                        + s0_t045 * s0_t065
-                                            * (1.3342522284442432e-6 * s0_t086 + s0_t262))
-                                - s0_t005 * (s0_t020 * s0_t185 + s0_t259)))
-                    - s0_t017
-                        * (dy1 * s0_t256
-                            + dy2 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
-        let dd0_1_3 = s0_t254
-            - s0_t014
-                * (dx1
-                    * (s0_t005 * s0_t116
-                        - s0_t011
-                            * (1.033560283241316e-8 * s0_t100
-                                + 7.48296217494537e-6 * s0_t107))
-                    - dx2
-                        * (s0_t000 * s0_t184
-                            - s0_t005
-                                * (1.3651061734007387e-10 * s0_t105
-                                    + 3.688516375308083e-7 * s0_t110)) - s0_t017 * s0_t196)
-            + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
-                    + (s0_t066 + s0_t014 * s0_t085) * s0_t278);
-        // dd1_: derivatives along dy1
-        let s1_t00 = dx1 * dx2;
-        let s1_t01 = dy1 * dy1 * dy1 * dy1 * dy1;
-        let s1_t02 = s0_t001 * s0_t022;
-        let s1_t03 = s0_t062
-            * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084);
-        let s1_t04 = s0_t017 * s0_t086;
-        let s1_t05 = 1.375554311151521e-8 * s0_t076;
-        let s1_t06 = -8.597214444697006e-10 * s0_t074;
-        let s1_t07 = 2.6685044568884863e-6 * s0_t076;
-        let s1_t08 = -1.667815285555304e-7 * s0_t074;
-        let s1_t09 = s0_t011 * s0_t041;
-        let s1_t10 = s0_t005 * s0_t041;
-        let s1_t11 = s0_t011 * s0_t047;
-        let s1_t12 = s0_t005 * s0_t047;
-        let s1_t13 = s0_t041 * s0_t072;
-        let s1_t14 = s0_t047 * s0_t072;
-        let s1_t15 = dy2 * s1_t00;
-        let s1_t16 = s0_t001 * s1_t15;
-        let s1_t17 = s0_t082 * s1_t16;
-        let s1_t18 = s0_t084 * s1_t16;
-        let s1_t19 = s0_t011 * s1_t15;
-        let s1_t20 = s0_t072 * s1_t16;
-        let s1_t21 = s0_t005 * s1_t15;
-        let s1_t22 = s0_t022 * s1_t16;
-        let s1_t23 = s0_t016 * s1_t04;
-        let s1_t24 = dx1 * s0_t040;
-        let s1_t25 = s0_t040 * s0_t089;
-        let s1_t26 = dx1 * s0_t046;
-        let s1_t27 = s0_t046 * s0_t089;
-        let s1_t28 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s1_t02);
-        let s1_t29 = s0_t119 + 0.001250429564678573 * s0_t011 + s0_t001 * s0_t176;
-        let s1_t30 = s0_t046 * (s0_t121 + 0.004354059275497024 * s1_t02);
-        let s1_t31 = s0_t121 + 0.017416237101988096 * s0_t011 + s0_t001 * s0_t179;
-        let s1_t32 = s0_t020 * s0_t074;
-        let s1_t33 = 0.0039375 * s0_t019;
-        let s1_t34 = -0.063 * s0_t019;
-        let s1_t35 = 0.063 * s0_t001;
-        let s1_t36 = -4.920656940090408e-13 * s0_t139;
-        let s1_t37 = -2.57928043090556e-7 * s0_t139;
-        let s1_t38 = s0_t082 * s1_t15;
-        let s1_t39 = 3.4388857778788026e-9 * s1_t38;
-        let s1_t40 = s0_t084 * s1_t15;
-        let s1_t41 = 6.671261142221216e-7 * s1_t40;
-        let s1_t42 = s0_t020 * s0_t131;
-        let s1_t43 = 4.298607222348503e-10 * s1_t42;
-        let s1_t44 = s0_t020 * s0_t169;
-        let s1_t45 = 8.33907642777652e-8 * s1_t42;
-        let s1_t46 = s0_t022 * s0_t041;
-        let s1_t47 = s0_t022 * s0_t047;
-        let s1_t48 = dy2 * s0_t129;
-        let s1_t49 = -6.160366293345459e-7 * s1_t25;
-        let s1_t50 = s0_t040 * s0_t134;
-        let s1_t51 = -1.5400915733363648e-7 * s1_t24;
-        let s1_t52 = 3.850228933340912e-8 * s1_t25;
-        let s1_t53 = -8.580283370665456e-6 * s1_t27;
-        let s1_t54 = s0_t046 * s0_t134;
-        let s1_t55 = -2.145070842666364e-6 * s1_t26;
-        let s1_t56 = 5.36267710666591e-7 * s1_t27;
-        let s1_t57 = s1_t00 * s0_t022;
-        let s1_t58 = ((s0_t165 * s0_t225 + 0.063 * dx1 * s0_t028)
-            + (0.039375 * s0_t086 * s0_t089
-                + (s0_t132 * s0_t134 - 0.01575 * dx1 * s0_t018)))
-            + (((0.007875 * s1_t04 + s0_t132 * s0_t144)
-                + (s0_t134 * s0_t170 + s0_t144 * s0_t170))
-                + ((s0_t022 * s0_t213 + s0_t074 * s0_t224)
-                    + (s0_t128 * s0_t224 + s0_t076 * s0_t225)));
-        let s1_t59 = (0.00591709623134524 * dx1 * s1_t10
-            - 0.00295854811567262 * s0_t089 * s1_t46)
-            + (s1_t58
-                + (0.01183419246269048 * s0_t089 * s1_t13
-                    - 0.01183419246269048 * dx1 * s1_t09));
-        let s1_t60 = s1_t59 - 0.00031260739116964324 * s1_t24 * s1_t48;
-        let s1_t61 = (0.022082903768654762 * dx1 * s1_t12
-            - 0.011041451884327381 * s0_t089 * s1_t47)
-            + (s1_t58
-                + (0.044165807537309525 * s0_t089 * s1_t14
-                    - 0.044165807537309525 * dx1 * s1_t11));
-        let s1_t62 = s1_t61 - 0.004354059275497024 * s1_t26 * s1_t48;
-        let s1_t63 = -0.00196875 * s0_t205 - 0.00590625 * s0_t220;
-        let s1_t64 = ((0.0039375 * s0_t136 - 0.063 * s0_t141)
-            + (0.0315 * s0_t137 - 0.063 * s0_t143))
-            + ((-0.00590625 * s0_t200 - 0.00196875 * s0_t219)
-                + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) + s1_t63));
-        let s1_t65 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t34)
-            + (s0_t165 * s1_t34 + s1_t63))
-            + (((0.01575 * s0_t137 - 0.0315 * dy1 * s0_t018)
-                + (s0_t074 * s1_t33 - 0.04725 * s0_t129))
-                + ((s0_t128 * s1_t33 + 0.04725 * s0_t019 * s0_t086)
-                    + (-0.00196875 * s1_t01 * s0_t131 - 0.00590625 * s1_t01 * s0_t169)));
-        let s1_t66 = dy1
-            * (s0_t000 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t040 * s1_t57)
-            + s1_t65;
-        let s1_t67 = dy1
-            * (s0_t000 * s0_t047 * s0_t178 + 0.004354059275497024 * s0_t046 * s1_t57)
-            + s1_t65;
-        let s1_t68 = ((s0_t020 * s0_t128 * s0_t201 + 0.0315 * s0_t000 * s0_t025)
-            + (s0_t025 * s1_t35 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
-            + (((s0_t088 + s0_t027 * s0_t202)
-                + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
-                + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
-                    + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t69 = ((((2.58390070810329e-9 * s0_t100 * s1_t21
-            - 1.291950354051645e-9 * s0_t100 * s1_t22)
-            + (-1.375554311151521e-8 * s0_t028 * s1_t38
-                - 1.7194428889394013e-9 * s0_t082 * s1_t23))
-            + ((s0_t018 * s1_t39 - 1.291950354051645e-9 * s1_t10 * s1_t38)
-                + (6.459751770258225e-10 * s1_t17 * s1_t46
-                    + 2.58390070810329e-9 * s1_t09 * s1_t38)))
-            + (((-2.58390070810329e-9 * s1_t13 * s1_t17
-                - 3.741481087472685e-6 * s0_t107 * s1_t19)
-                + (3.741481087472685e-6 * s0_t107 * s1_t20
-                    + 1.8707405437363424e-6 * s0_t107 * s1_t21))
-                + ((-9.353702718681712e-7 * s0_t107 * s1_t22
-                    - 9.353702718681712e-7 * s1_t12 * s1_t40)
-                    + (4.676851359340856e-7 * s1_t18 * s1_t47
-                        + 1.8707405437363424e-6 * s1_t11 * s1_t40))))
-            + ((((-1.8707405437363424e-6 * s1_t14 * s1_t18
-                - 2.6685044568884863e-6 * s0_t028 * s1_t40)
-                + (s0_t018 * s1_t41 - 3.335630571110608e-7 * s0_t084 * s1_t23))
-                + ((-8.597214444697005e-9 * s0_t086 * s1_t17
-                    - 1.667815285555304e-6 * s0_t086 * s1_t18)
-                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
-                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
-                + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
-                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
-                    + ((s0_t022 * s1_t39 + s0_t022 * s1_t41)
-                        + (1.375554311151521e-8 * s0_t165 * s1_t17 + s1_t38 * s1_t43)))
-                    + (((1.2895821667045509e-9 * s1_t38 * s1_t44
-                        - 8.597214444697006e-10 * s0_t128 * s1_t17)
-                        + (2.6685044568884863e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
-                        + ((2.501722928332956e-7 * s1_t40 * s1_t44
-                            - 1.667815285555304e-7 * s0_t128 * s1_t18)
-                            + (5.16780141620658e-9 * s0_t100 * s1_t20
-                                - 5.16780141620658e-9 * s0_t100 * s1_t19)))));
-        let s1_t70 = ((((s0_t018 * s1_t51 - 5.775343400011368e-8 * s0_t169 * s1_t50)
-            + (5.7859492346128036e-8 * s1_t10 * s1_t24
-                - 2.8929746173064018e-8 * s1_t25 * s1_t46))
-            + ((1.1571898469225607e-7 * s1_t13 * s1_t25
-                - 1.1571898469225607e-7 * s1_t09 * s1_t24)
-                + (s0_t022 * s1_t51 + s0_t074 * s1_t52)))
-            + (((s0_t128 * s1_t52 + 3.0075805076538734e-6 * s1_t12 * s1_t26)
-                + (-1.5037902538269367e-6 * s1_t27 * s1_t47
-                    - 6.015161015307747e-6 * s1_t11 * s1_t26))
-                + ((6.015161015307747e-6 * s1_t14 * s1_t27
-                    + 8.580283370665456e-6 * s0_t028 * s1_t26)
-                    + (s0_t076 * s1_t53 + s0_t165 * s1_t53))))
-            + ((((-2.681338553332955e-7 * s1_t26 * s1_t42
-                - 8.044015659998865e-7 * s1_t26 * s1_t44)
-                + (-2.681338553332955e-7 * s0_t131 * s1_t54
-                    - 8.044015659998865e-7 * s0_t169 * s1_t54))
-                + ((s0_t018 * s1_t55 + s0_t022 * s1_t55)
-                    + (s0_t074 * s1_t56 + s0_t128 * s1_t56)))
-                + (((3.8502289333409124e-7 * s0_t086 * s1_t25
-                    + 5.36267710666591e-6 * s0_t086 * s1_t27)
-                    + ((s0_t205 * s0_t228 + s0_t203 * s0_t220)
-                        + (7.700457866681824e-8 * s0_t040 * s1_t04
-                            + 1.072535421333182e-6 * s0_t046 * s1_t04)))
-                    + (((s0_t205 * s0_t229 + s0_t204 * s0_t220)
-                        + (6.160366293345459e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t49))
-                        + ((s0_t165 * s1_t49 - 1.925114466670456e-8 * s1_t24 * s1_t42)
-                            + (-5.775343400011368e-8 * s1_t24 * s1_t44
-                                - 1.925114466670456e-8 * s0_t131 * s1_t50)))));
-        let s1_t71 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t36
-            + s0_t032 * s0_t049 * s0_t078 * s1_t36)
-            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
-                + s0_t036 * s0_t053 * s0_t080 * s1_t37);
-        let s1_t72 = dy1 * s0_t017 * s0_t256;
-        let s1_t73 = s0_t005
-            * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
-            - s0_t011 * s0_t116
-            + s0_t001
-                * (s0_t039 * s0_t057
-                    * (s1_t05 + s1_t06
-                        + s0_t004
-                            * (6.459751770258225e-10 * s0_t009 * s0_t041
-                                - 8.597214444697006e-10 * s0_t073) + s0_t072 * s0_t167
-                        - 8.597214444697005e-9 * s0_t086)
-                    + s0_t045 * s0_t065
-                        * (s1_t07 + s1_t08
-                            + s0_t004
-                                * (4.676851359340856e-7 * s0_t009 * s0_t047
-                                    - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
-                            - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
-            + s0_t039 * s0_t057
-                * (3.4388857778788026e-9 * s0_t092
-                    + s0_t005
-                        * (1.2895821667045509e-9 * s1_t32
-                            - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
-                    + s1_t43)
-            + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t092
-                    + s0_t005
-                        * (2.501722928332956e-7 * s1_t32
-                            - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
-                    + s1_t45);
-        let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
-            + (s0_t006
-                * (s0_t005 * s0_t127
-                    + s0_t004
-                        * (s0_t000
-                            * (s0_t001 * s0_t192
-                                - s0_t009
-                                    * (6.509192888939406e-8 * s0_t059
-                                        + 3.383528071110608e-6 * s0_t067))
-                            - s0_t001 * s0_t009 * s0_t117 + s0_t020 * s0_t192)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t020 * s0_t191))
-                - s0_t005
-                    * (s0_t020 * s0_t164
-                        + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
-                        - s0_t001 * s0_t011
-                            * (s0_t101 + 1.3534112284442433e-5 * s0_t067)));
-        let s1_t75 = s0_t040
-            * (dx1 * dy2 * s1_t29
-                + dx2
-                    * (dy1
-                        * (0.001250429564678573 * s0_t005
-                            - 0.002500859129357146 * s0_t011) - s0_t019 * s0_t176))
-            + s0_t253;
-        let s1_t76 = s0_t046
-            * (dx1 * dy2 * s1_t31
-                + dx2
-                    * (dy1
-                        * (0.017416237101988096 * s0_t005
-                            - 0.03483247420397619 * s0_t011) - s0_t019 * s0_t179))
-            + s0_t253;
-        let s1_t77 = dy2 * s1_t28
-            - s0_t041
-                * (dy1 * (0.01183419246269048 * s0_t005 - 0.02366838492538096 * s0_t011)
-                    - s0_t019 * s0_t175) + s1_t64;
-        let s1_t78 = s1_t59 - dx2 * s1_t28;
-        let s1_t79 = dy2 * s1_t30
-            - s0_t047
-                * (dy1 * (0.044165807537309525 * s0_t005 - 0.08833161507461905 * s0_t011)
-                    - s0_t019 * s0_t178) + s1_t64;
-        let s1_t80 = s1_t61 - dx2 * s1_t30;
-        let s1_t81 = s1_t68
-            + s0_t040 * (dx1 * dx2 * s1_t29 - dy1 * dy2 * s0_t000 * s0_t176);
-        let s1_t82 = s1_t68
-            + s0_t046 * (dx1 * dx2 * s1_t31 - dy1 * dy2 * s0_t000 * s0_t179);
-        let dd1_0_0 = s1_t71
-            + dy1
-                * (s0_t208
-                    + s0_t000
-                        * (1.1018485024220284e-10 * s0_t094
-                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
-                    - s0_t021 * s0_t195)
-            + 0.015640000000000005
-                * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
-                    + s0_t233 * s1_t78 + s0_t268 * s1_t79 + s0_t236 * s1_t80);
-        let dd1_0_1 = s0_t017
-            * (2.2036970048440567e-11 * s0_t032 * s0_t049 * s0_t049
-                + 8.293393302174516e-7 * s0_t036 * s0_t053 * s0_t053) + s0_t145 * s0_t226
-            + s0_t171 * s0_t226 + s0_t146 * s0_t227 + s0_t172 * s0_t227
-            + dx1
-                * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
-                    + s0_t208
-                    + s0_t001
-                        * (1.322218202906434e-10 * s0_t094
-                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
-                    - s0_t020 * s0_t195)
-            + 0.007820000000000002
-                * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
-                    + s0_t271 * s1_t76 + s0_t234 * s1_t77 + s1_t60 * s0_t264
-                    + s0_t266 * s1_t78 + s0_t237 * s1_t79 + s1_t62 * s0_t268
-                    + s0_t270 * s1_t80 + s0_t265 * s1_t81 + s0_t269 * s1_t82);
-        let dd1_0_2 = s1_t69
-            - s0_t013
-                * (dy1
-                    * (s0_t005 * s0_t116
-                        - s0_t011
-                            * (1.033560283241316e-8 * s0_t100
-                                + 7.48296217494537e-6 * s0_t107))
-                    - dy2
-                        * (s0_t001 * s0_t184
-                            - s0_t005
-                                * (1.3651061734007387e-10 * s0_t105
-                                    + 3.688516375308083e-7 * s0_t110)) - s0_t019 * s0_t196)
-            + dx2 * (dx1 * s0_t258 - s1_t72)
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
-                    + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
-        let dd1_0_3 = dx2 * s0_t005
-            * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071)
-            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
-            + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
-            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
-            + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
-            + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
-            - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
-            - s0_t009 * s0_t014 * s0_t017 * s1_t03
-            + dx1 * (dy2 * s0_t258 + s0_t014 * s1_t73)
-            - dy2
-                * (s1_t72
-                    + dx2
-                        * (dy1
-                            * (s0_t011
-                                * (5.16780141620658e-9 * s0_t122
-                                    - 1.033560283241316e-8 * s0_t100
-                                    - 7.48296217494537e-6 * s0_t107
-                                    + 3.741481087472685e-6 * s0_t123)
-                                + s0_t000 * s0_t009 * s0_t062
-                                    * (6.877771555757605e-9 * s0_t082
-                                        + 1.3342522284442432e-6 * s0_t084) - s0_t005 * s0_t259)
-                            + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
-        let dd1_1_1 = dy1
-            * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
-                + s0_t000
-                    * (4.4073940096881134e-11 * s0_t094
-                        + 1.6586786604349031e-6 * s0_t096)) - s1_t01 * s0_t195
-            + s0_t019
-                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
-                    + s0_t230) + s1_t71
-            + 0.015640000000000005
-                * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
-                    + s1_t67 * s0_t270 + s0_t267 * s1_t81 + s0_t271 * s1_t82);
-        let dd1_1_2 = s1_t70 - dx1 * dy1 * dy2 * s0_t194
-            + s0_t013 * (s0_t017 * (s0_t001 * s0_t187 - s0_t009 * s1_t03) + dx1 * s1_t73)
-            - dx2
-                * (dy2
-                    * (dy1
-                        * (s0_t000
-                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
-                                + s0_t260)
-                            - s0_t039 * s0_t057
-                                * (6.877771555757605e-9 * s0_t018
-                                    - 2.751108622303042e-8 * s0_t028
-                                    + 1.0316657333636407e-8 * s0_t022)
-                            - s0_t045 * s0_t065
-                                * (1.3342522284442432e-6 * s0_t018
-                                    - 5.337008913776973e-6 * s0_t028
-                                    + 2.0013783426663646e-6 * s0_t022)) - s1_t01 * s0_t187
-                        + s0_t019
-                            * (s0_t039 * s0_t057
-                                * (1.0316657333636407e-8 * s0_t086 + s0_t261)
-                                + s0_t045 * s0_t065
-                                    * (2.0013783426663646e-6 * s0_t086 + s0_t262))) + s1_t74);
-        let dd1_1_3 = dy1 * s0_t014 * (dx1 * dx2 * s0_t184 + s0_t000 * s0_t196)
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s1_t66
-                    + (s0_t066 + s0_t014 * s0_t085) * s1_t67) + s1_t69 - dy2 * s1_t74;
-        // dd2_: derivatives along dx2
-        let s2_t000 = dx1 * dy1;
-        let s2_t001 = s0_t000 * s0_t011;
-        let s2_t002 = dx2 * dx2 * dx2;
-        let s2_t003 = s0_t011 * s2_t000;
-        let s2_t004 = s0_t005 * s2_t000;
-        let s2_t005 = dx2 * s0_t059;
-        let s2_t006 = s0_t057 * s0_t057;
-        let s2_t007 = s0_t059 * s0_t059;
-        let s2_t008 = dx2 * s0_t067;
-        let s2_t009 = s0_t065 * s0_t065;
-        let s2_t010 = s0_t067 * s0_t067;
-        let s2_t011 = sphj2(s0_t038);
-        let s2_t012 = sphj2(s0_t037);
-        let s2_t013 = sphj2(s0_t044);
-        let s2_t014 = sphj2(s0_t043);
-        let s2_t015 = dy2 * s0_t005;
-        let s2_t016 = dy1 * s2_t015;
-        let s2_t017 = s0_t040 * s2_t006;
-        let s2_t018 = -5.460424693602955e-10 * s0_t105;
-        let s2_t019 = s0_t046 * s2_t009;
-        let s2_t020 = -2.58390070810329e-9 * s0_t100 - 1.8707405437363424e-6 * s0_t107;
-        let s2_t021 = dx1 * dy2;
-        let s2_t022 = -1.7194428889394013e-9 * s0_t082;
-        let s2_t023 = 3.4388857778788026e-9 * s0_t082;
-        let s2_t024 = -2.58390070810329e-9 * s0_t122;
-        let s2_t025 = -3.335630571110608e-7 * s0_t084;
-        let s2_t026 = 6.671261142221216e-7 * s0_t084;
-        let s2_t027 = -1.8707405437363424e-6 * s0_t123;
-        let s2_t028 = s0_t039 * s0_t057
-            * (3.4388857778788026e-9 * s0_t092 - 1.375554311151521e-8 * s0_t028)
-            + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t092 - 2.6685044568884863e-6 * s0_t028);
-        let s2_t029 = s0_t039 * s2_t011;
-        let s2_t030 = s0_t045 * s2_t013;
-        let s2_t031 = s2_t006 + s2_t029;
-        let s2_t032 = s2_t009 + s2_t030;
-        let s2_t033 = -0.0005284937189087325 * s2_t005;
-        let s2_t034 = -0.027471506281091275 * s2_t008;
-        let s2_t035 = dy2 * s0_t013;
-        let s2_t036 = s0_t005 * s2_t035;
-        let s2_t037 = s0_t059 * s0_t082;
-        let s2_t038 = s0_t040 * s2_t012;
-        let s2_t039 = -2.30784702686161e-10 * s2_t038;
-        let s2_t040 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
-        let s2_t041 = s0_t067 * s0_t084;
-        let s2_t042 = s0_t046 * s2_t014;
-        let s2_t043 = -2.3272329190010194e-6 * s2_t042;
-        let s2_t044 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
-        let s2_t045 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
-        let s2_t046 = s0_t014 * s2_t002;
-        let s2_t047 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
-        let s2_t048 = 5.769617567154025e-11 * s2_t037 + 1.153923513430805e-10 * s2_t038
-            + 5.818082297502549e-7 * s2_t041 + 1.1636164595005097e-6 * s2_t042;
-        let s2_t049 = 5.8137765932324035e-9 * s2_t012 + 4.209166223406771e-6 * s2_t014;
-        let s2_t050 = s2_t039 + s2_t043;
-        let s2_t051 = 1.5240795697727845e-12 * s2_t040 + 5.735721048833151e-8 * s2_t044
-            + 4.572238709318353e-12 * s2_t017 + 1.7207163146499453e-7 * s2_t019;
-        let s2_t052 = 3.117250121941767e-7 * s2_t031;
-        let s2_t053 = 0.0008422808675803988 * s2_t032;
-        let s2_t054 = 1.3960483001984337e-5 * s0_t005 - 2.7920966003968674e-5 * s0_t011;
-        let s2_t055 = 0.002708261739220239 * s0_t005 - 0.005416523478440478 * s0_t011;
-        let s2_t056 = -3.839361112689578e-11 * s2_t006;
-        let s2_t057 = -1.0373952305553985e-7 * s2_t009;
-        let s2_t058 = 1.5357444450758312e-10 * s2_t031 + 4.149580922221594e-7 * s2_t032;
-        let s2_t059 = s0_t041 * 2.8848087835770124e-11 * s2_t031;
-        let s2_t060 = s0_t047 * 2.9090411487512743e-7 * s2_t032;
-        let s2_t061 = 1.919680556344789e-11 * s2_t031 + 5.1869761527769925e-8 * s2_t032;
-        let s2_t062 = s0_t062 * s2_t061;
-        let s2_t063 = 1.3960483001984337e-5 * s0_t082;
-        let s2_t064 = 0.002708261739220239 * s0_t084;
-        let s2_t065 = 2.30784702686161e-10 * s2_t038;
-        let s2_t066 = -1.153923513430805e-10 * s2_t038;
-        let s2_t067 = 2.3272329190010194e-6 * s2_t042;
-        let s2_t068 = -1.1636164595005097e-6 * s2_t042;
-        let s2_t069 = s2_t011 * s0_t040 * s0_t057;
-        let s2_t070 = s2_t013 * s0_t046 * s0_t065;
-        let s2_t071 = s0_t013 * s2_t063 - 0.0006252147823392865 * s0_t040;
-        let s2_t072 = s0_t013 * s2_t064 - 0.008708118550994048 * s0_t046;
-        let s2_t073 = s0_t005
-            * (s0_t041 * 1.4424043917885062e-11 * s2_t031
-                + s0_t047 * 1.4545205743756371e-7 * s2_t032 + s2_t066 + s2_t068);
-        let s2_t074 = 2.9068882966162018e-9 * s2_t012 + 2.1045831117033854e-6 * s2_t014;
-        let s2_t075 = 1.1627553186464807e-8 * s2_t012 + 8.418332446813542e-6 * s2_t014;
-        let s2_t076 = 3.839361112689578e-11 * s2_t031 + 1.0373952305553985e-7 * s2_t032;
-        let s2_t077 = 2.7302123468014774e-10 * s0_t105;
-        let s2_t078 = s2_t077 + 7.377032750616167e-7 * s0_t110;
-        let s2_t079 = s0_t062
-            * (dx2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
-                - s2_t002 * s2_t061);
-        let s2_t080 = 1.3612529664046356e-13 * (s2_t045 + s2_t069)
-            + 7.13533412409586e-8 * (s2_t047 + s2_t070);
-        let s2_t081 = s0_t004 * s0_t009 * s2_t076 + s0_t018 * s2_t076;
-        let s2_t082 = s2_t081 - s0_t006 * s0_t011 * s2_t058;
-        let s2_t083 = s2_t065 + s2_t067;
-        let s2_t084 = s0_t041 * s2_t006;
-        let s2_t085 = s0_t041 * s2_t029;
-        let s2_t086 = s0_t047 * s2_t009;
-        let s2_t087 = s0_t047 * s2_t030;
-        let s2_t088 = s0_t005 * s0_t011 * s2_t049;
-        let s2_t089 = s0_t013 * s2_t049 - 1.3018385777878812e-7 * s0_t059
-            - 6.767056142221216e-6 * s0_t067;
-        let s2_t090 = s0_t011 * s2_t089;
-        let s2_t091 = s0_t006 * s2_t089;
-        let s2_t092 = dx2 * s0_t005 * s2_t021;
-        let s2_t093 = dy1 * s2_t021;
-        let s2_t094 = s0_t011 * s2_t093;
-        let s2_t095 = s0_t013 * s2_t093;
-        let s2_t096 = s0_t011 * s2_t095;
-        let s2_t097 = s0_t005 * s2_t093;
-        let s2_t098 = s0_t005 * s2_t095;
-        let s2_t099 = s0_t006 * s2_t094;
-        let s2_t100 = s0_t006 * s2_t096;
-        let s2_t101 = 1.5357444450758312e-10 * s2_t100;
-        let s2_t102 = s0_t086 * s0_t019 * s2_t021;
-        let s2_t103 = s0_t013 * s2_t102;
-        let s2_t104 = 1.919680556344789e-11 * s2_t103;
-        let s2_t105 = dy2 * s0_t086;
-        let s2_t106 = s0_t024 * s2_t105;
-        let s2_t107 = s0_t086 * s2_t035;
-        let s2_t108 = 1.919680556344789e-11 * s2_t107;
-        let s2_t109 = s2_t006 * s2_t108;
-        let s2_t110 = s2_t029 * s2_t108;
-        let s2_t111 = s0_t018 * s2_t093;
-        let s2_t112 = s0_t018 * s2_t095;
-        let s2_t113 = -3.839361112689578e-11 * s2_t029;
-        let s2_t114 = 1.4424043917885062e-11 * s2_t098;
-        let s2_t115 = -2.8848087835770124e-11 * s2_t096;
-        let s2_t116 = s0_t022 * s2_t093;
-        let s2_t117 = s0_t022 * s2_t095;
-        let s2_t118 = 1.4545205743756371e-7 * s2_t098;
-        let s2_t119 = -2.9090411487512743e-7 * s2_t096;
-        let s2_t120 = 4.149580922221594e-7 * s2_t100;
-        let s2_t121 = 5.1869761527769925e-8 * s2_t103;
-        let s2_t122 = 5.1869761527769925e-8 * s2_t107;
-        let s2_t123 = s2_t009 * s2_t122;
-        let s2_t124 = s2_t030 * s2_t122;
-        let s2_t125 = -1.0373952305553985e-7 * s2_t030;
-        let s2_t126 = s0_t027 * s2_t105;
-        let s2_t127 = 2.8848087835770124e-11 * s2_t035;
-        let s2_t128 = 7.678722225379156e-11 * s2_t036;
-        let s2_t129 = 2.9090411487512743e-7 * s2_t035;
-        let s2_t130 = 2.074790461110797e-7 * s2_t036;
-        let s2_t131 = -1.3612529664046356e-13 * s2_t046;
-        let s2_t132 = -7.13533412409586e-8 * s2_t046;
-        let s2_t133 = 1.0316657333636407e-8 * s0_t082 + 2.0013783426663646e-6 * s0_t084;
-        let s2_t134 = s2_t023 + 6.671261142221215e-7 * s0_t084;
-        let s2_t135 = s0_t062
-            * (s2_t022 - 3.3356305711106074e-7 * s0_t084 + s0_t014 * s2_t061);
-        let s2_t136 = (6.096318279091138e-12 * s2_t040 + 2.2942884195332604e-7 * s2_t044)
-            + (-1.9508218493091644e-10 * s0_t059 * s2_t012
-                - 7.341722942506434e-6 * s0_t067 * s2_t014);
-        let s2_t137 = 0.0005284937189087325 * s2_t003 * s2_t005
-            - 0.00026424685945436623 * s2_t004 * s2_t005;
-        let s2_t138 = s2_t137 - 1.3960483001984337e-5 * s0_t082 * s2_t092;
-        let s2_t139 = 0.027471506281091275 * s2_t003 * s2_t008
-            - 0.013735753140545637 * s2_t004 * s2_t008;
-        let s2_t140 = s2_t139 - 0.002708261739220239 * s0_t084 * s2_t092;
-        let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
-            + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
-        let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
-            + (3.741481087472685e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
-            + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
-                + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
-            + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
-                + ((s2_t035 * s2_t039 + s2_t035 * s2_t043)
-                    + (dy2 * s2_t024 + dy2 * s2_t027)))
-                + (((-6.877771555757605e-9 * s0_t082 * s2_t015
-                    - 1.3342522284442432e-6 * s0_t084 * s2_t015)
-                    + (5.16780141620658e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
-                    + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
-                        + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
-        let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.001250429564678573)
-            + s0_t039 * s0_t057
-                * (dx1 * dy1 * dx2 * dy2 * s2_t054
-                    - s0_t013 * (s0_t001 * s2_t054 - 2.7920966003968674e-5));
-        let s2_t144 = s0_t046 * (s0_t001 * s0_t120 - 0.017416237101988096)
-            + s0_t045 * s0_t065
-                * (dx1 * dy1 * dx2 * dy2 * s2_t055
-                    - s0_t013 * (s0_t001 * s2_t055 - 0.005416523478440478));
-        let s2_t145 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t013 * s2_t054
-                - dx2 * dy2 * (s0_t000 * s2_t054 - 2.7920966003968674e-5))
-            - dx1 * dy1 * s0_t040 * s0_t118;
-        let s2_t146 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t013 * s2_t055
-                - dx2 * dy2 * (s0_t000 * s2_t055 - 0.005416523478440478))
-            - dx1 * dy1 * s0_t046 * s0_t120;
-        let s2_t147 = s0_t013 * s2_t074 - 6.509192888939406e-8 * s0_t059
-            - 3.383528071110608e-6 * s0_t067;
-        let s2_t148 = s0_t004 * s0_t006 * s2_t147;
-        let s2_t149 = s0_t011
-            * (s0_t013 * s2_t075 - 2.6036771555757624e-7 * s0_t059
-                - 1.3534112284442431e-5 * s0_t067);
-        let s2_t150 = s2_t033
-            + dx2
-                * (s0_t001 * s0_t059
-                    * (0.00026424685945436623 * s0_t005
-                        - 0.0005284937189087325 * s0_t011) + s2_t016 * s2_t063);
-        let s2_t151 = s2_t034
-            + dx2
-                * (s0_t001 * s0_t067
-                    * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
-                    + s2_t016 * s2_t064);
-        let s2_t152 = s2_t033 + s2_t001 * s2_t033
-            + s0_t005 * (dx1 * s2_t071 + 0.00026424685945436623 * s0_t000 * s2_t005);
-        let s2_t153 = s2_t034 + s2_t001 * s2_t034
-            + s0_t005 * (dx1 * s2_t072 + 0.013735753140545637 * s0_t000 * s2_t008);
-        let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
-        let s2_t155 = 1.291950354051645e-9 * s0_t122 + 9.353702718681712e-7 * s0_t123;
-        let s2_t156 = 1.153923513430805e-10 * s2_t037 + 1.1636164595005097e-6 * s2_t041
-            + s2_t083;
-        let s2_t157 = dx2
-            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
-            - s2_t002 * s2_t156;
-        let s2_t158 = s2_t081 - s2_t073
-            - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
-        let s2_t159 = s2_t073 - s0_t011 * (s2_t050 + s2_t059 + s2_t060);
-        let s2_t160 = s2_t137 - dy1 * s0_t005 * s2_t071;
-        let s2_t161 = s2_t139 - dy1 * s0_t005 * s2_t072;
-        let s2_t162 = s0_t011 * s2_t075 - s0_t005 * s0_t006 * s2_t049;
-        let s2_t163 = s0_t005 * (s2_t020 + s2_t155) - s0_t011 * s0_t259;
-        let s2_t164 = ((((s2_t009 * s2_t121 + s2_t030 * s2_t121)
-            + (s2_t025 * s2_t106 + s0_t024 * s2_t123))
-            + ((s0_t024 * s2_t124 + s2_t026 * s2_t111)
-                + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
-            + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
-                + (s2_t117 * s2_t125 - 1.375554311151521e-8 * s0_t082 * s2_t099))
-                + (((s2_t065 * s2_t096 - 5.16780141620658e-9 * s0_t100 * s2_t094)
-                    + (2.58390070810329e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
-                    + (-1.291950354051645e-9 * s0_t122 * s2_t097
-                        - 9.353702718681712e-7 * s0_t123 * s2_t097))))
-            + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
-                + (s2_t022 * s2_t102 + s2_t006 * s2_t104))
-                + ((s2_t029 * s2_t104 + s2_t022 * s2_t106)
-                    + (s0_t024 * s2_t109 + s0_t024 * s2_t110)))
-                + (((s2_t023 * s2_t111 + s2_t056 * s2_t112)
-                    + (s2_t112 * s2_t113 + s2_t084 * s2_t114))
-                    + ((s2_t085 * s2_t114 + 2.58390070810329e-9 * s0_t122 * s2_t094)
-                        + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
-                + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
-                    + (s2_t113 * s2_t117 - 3.741481087472685e-6 * s0_t107 * s2_t094))
-                    + ((s2_t067 * s2_t096 + 1.8707405437363424e-6 * s0_t107 * s2_t097)
-                        + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
-                    + (((s2_t087 * s2_t118 + 1.8707405437363424e-6 * s0_t123 * s2_t094)
-                        + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
-                        + ((s2_t009 * s2_t120
-                            - 2.6685044568884863e-6 * s0_t084 * s2_t099)
-                            + (s2_t030 * s2_t120 + s2_t025 * s2_t102)))));
-        let dd2_0_0 = 0.015640000000000005
-            * (s2_t143 * s0_t265 + s2_t144 * s0_t269 + s2_t150 * s0_t264
-                + s2_t151 * s0_t268 + s0_t233 * s2_t160 + s0_t236 * s2_t161);
-        let dd2_0_1 = 0.007820000000000002
-            * (s2_t143 * s0_t267 + s2_t145 * s0_t265 + s2_t144 * s0_t271
-                + s2_t146 * s0_t269 + s0_t234 * s2_t150 + s0_t233 * s2_t152
-                + s0_t237 * s2_t151 + s0_t236 * s2_t153 + s2_t138 * s0_t264
-                + s0_t266 * s2_t160 + s2_t140 * s0_t268 + s0_t270 * s2_t161);
-        let dd2_0_2 = s0_t005
-            * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
-                - dy1 * dy2
-                    * (dx2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
-                        - s2_t002 * s2_t051)
-                + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
-            - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s2_t150
-                    + (s0_t066 + s0_t013 * s0_t085) * s2_t151
-                    + (s2_t002 * s2_t052 - 8.376289801190602e-5 * dx2 * s0_t082)
-                        * s0_t264
-                    + (s2_t002 * s2_t053 - 0.016249570435321433 * dx2 * s0_t084)
-                        * s0_t268) + s2_t157
-            - s0_t001 * (dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t147 - s0_t011 * s2_t157)
-            + s2_t164;
-        let dd2_0_3 = s2_t142
-            - dy1 * s0_t005
-                * (s0_t013 * s2_t078 - 6.113574716228981e-9 * s0_t064
-                    - 1.1860019808393272e-6 * s0_t071)
-            - dx2
-                * (dx1
-                    * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
-                        + dy1
-                            * (s0_t011
-                                * (s2_t024 - 5.16780141620658e-9 * s0_t100
-                                    - 3.741481087472685e-6 * s0_t107 + s2_t027
-                                    + s0_t006
-                                        * (1.375554311151521e-8 * s0_t082
-                                            + 2.668504456888486e-6 * s0_t084))
-                                - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
-                                + s0_t014 * s2_t158
-                                + s0_t005
-                                    * (2.58390070810329e-9 * s0_t100
-                                        + 1.8707405437363424e-6 * s0_t107 + s2_t155)))
-                    - s0_t017
-                        * (dy2 * s2_t088
-                            + s0_t009
-                                * (dy1 * s2_t135 - dy2 * s0_t004 * s0_t006 * s2_t074)))
-            - dy2
-                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
-                    + s0_t013
-                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
-                            + s0_t001 * s2_t159) - s0_t001 * s2_t163);
-        let dd2_1_1 = 0.015640000000000005
-            * (s0_t234 * s2_t138 + s0_t237 * s2_t140 + s2_t145 * s0_t267
-                + s2_t146 * s0_t271 + s2_t152 * s0_t266 + s2_t153 * s0_t270);
-        let dd2_1_2 = s2_t142
-            - s0_t019 * (s0_t009 * (dx1 * s2_t079 + s2_t148) - s0_t005 * s2_t090)
-            + dy1
-                * (s0_t005 * (s0_t000 * s2_t090 + s2_t091)
-                    - s0_t009 * (s0_t017 * s2_t079 + s0_t000 * s2_t148) - s2_t149
-                    + dx1
-                        * (dx2
-                            * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
-                                - s0_t011
-                                    * (5.16780141620658e-9 * s0_t100
-                                        + 3.741481087472685e-6 * s0_t107
-                                        - 7.75170212430987e-9 * s0_t122
-                                        - 5.612221631209027e-6 * s0_t123
-                                        + s0_t006
-                                            * (4.126662933454563e-8 * s0_t082
-                                                + 8.005513370665459e-6 * s0_t084))
-                                - s0_t005
-                                    * (s2_t020 + 3.875851062154935e-9 * s0_t122
-                                        + 2.8061108156045135e-6 * s0_t123)) - s2_t002 * s2_t158))
-            - dy2
-                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
-                    + dx1 * dx2 * s0_t005 * s2_t078
-                    + s0_t013
-                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
-                            + s0_t000 * s2_t159) - s0_t000 * s2_t163);
-        let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t051 - 1.3651061734007387e-10 * s0_t105
-                - 3.688516375308083e-7 * s0_t110)
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
-                    + (s0_t066 + s0_t014 * s0_t085) * s2_t153
-                    + dx2 * (s0_t083 + s0_t014 * s2_t052) * s0_t266
-                    + dx2 * (s0_t085 + s0_t014 * s2_t053) * s0_t270)
-            - dx2
-                * (dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
-                    - s0_t014
-                        * (s2_t050 - 1.153923513430805e-10 * s2_t037
-                            - 1.1636164595005097e-6 * s2_t041
-                            + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
-            + s2_t164;
-        let dd2_2_2 = dx2
-            * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
-                + s0_t014
-                    * (1.2192636558182276e-11 * s2_t017
-                        + 4.588576839066522e-7 * s2_t019))
-            - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
-            + s2_t002
-                * (4.2674227953637965e-11 * s2_t017 + 1.6060018936732825e-6 * s2_t019
-                    + s2_t136) + s2_t141;
-        let dd2_2_3 = dy2
-            * (s2_t018 + 2.1841698774411823e-9 * s2_t007
-                - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
-                + s0_t013
-                    * (3.657790967454682e-11 * s2_t017 + 1.3765730517199565e-6 * s2_t019
-                        + s2_t136) - dx2 * dx2 * dx2 * dx2 * s2_t080)
-            - dy2 * dy2 * dy2
-                * (s0_t013 * s2_t080 - 6.096318279091138e-12 * s2_t017
-                    - 2.294288419533261e-7 * s2_t019);
-        let dd2_3_3 = s2_t141
-            + dx2
-                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
-                    + s0_t014
-                        * (3.0481591395455685e-11 * s2_t017
-                            + 1.1471442097666302e-6 * s2_t019 + s2_t136)
-                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
-        // dd3_: derivatives along dy2
-        let s3_t00 = dy1 * dy2;
-        let s3_t01 = dy2 * dy2 * dy2;
-        let s3_t02 = -0.0005284937189087325 * dy2 * s0_t059;
-        let s3_t03 = -0.027471506281091275 * dy2 * s0_t067;
-        let s3_t04 = s0_t005 * s1_t00;
-        let s3_t05 = dx2 * s0_t082;
-        let s3_t06 = dx2 * s0_t014;
-        let s3_t07 = dx2 * s0_t084;
-        let s3_t08 = s0_t005 * s3_t06;
-        let s3_t09 = s0_t013 * s3_t01;
-        let s3_t10 = s0_t005 * s3_t00;
-        let s3_t11 = s0_t011 * s0_t059;
-        let s3_t12 = s0_t011 * s0_t067;
-        let s3_t13 = dy1 * s1_t00;
-        let s3_t14 = dx1 * s3_t00;
-        let s3_t15 = s0_t005 * s3_t13;
-        let s3_t16 = s0_t005 * s3_t14;
-        let s3_t17 = s0_t014 * s3_t13;
-        let s3_t18 = s0_t011 * s3_t17;
-        let s3_t19 = s0_t005 * s3_t17;
-        let s3_t20 = s1_t00 * s0_t130;
-        let s3_t21 = s0_t014 * s3_t20;
-        let s3_t22 = s0_t011 * s3_t13;
-        let s3_t23 = -3.3356305711106074e-7 * s0_t084;
-        let s3_t24 = dy2 * s0_t001;
-        let s3_t25 = s0_t014 * s2_t063 - 0.0006252147823392865 * s0_t040;
-        let s3_t26 = s0_t014 * s2_t064 - 0.008708118550994048 * s0_t046;
-        let s3_t27 = s0_t062
-            * (dy2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
-                - s3_t01 * s2_t061);
-        let s3_t28 = -1.7194428889394013e-9 * s0_t086 * s3_t05;
-        let s3_t29 = -3.335630571110608e-7 * s0_t086 * s3_t07;
-        let s3_t30 = s0_t014 * s2_t049 - 1.3018385777878812e-7 * s0_t059
-            - 6.767056142221216e-6 * s0_t067;
-        let s3_t31 = s0_t011 * s3_t30;
-        let s3_t32 = s0_t006 * s3_t30;
-        let s3_t33 = s0_t006 * s3_t18;
-        let s3_t34 = 1.5357444450758312e-10 * s3_t33;
-        let s3_t35 = 1.919680556344789e-11 * s3_t21;
-        let s3_t36 = s0_t086 * s3_t06;
-        let s3_t37 = 1.919680556344789e-11 * s3_t36;
-        let s3_t38 = s2_t006 * s3_t37;
-        let s3_t39 = s2_t029 * s3_t37;
-        let s3_t40 = s0_t018 * s3_t17;
-        let s3_t41 = s0_t018 * s3_t13;
-        let s3_t42 = 1.4424043917885062e-11 * s3_t19;
-        let s3_t43 = -2.8848087835770124e-11 * s3_t18;
-        let s3_t44 = s0_t022 * s3_t17;
-        let s3_t45 = s0_t022 * s3_t13;
-        let s3_t46 = 1.4545205743756371e-7 * s3_t19;
-        let s3_t47 = -2.9090411487512743e-7 * s3_t18;
-        let s3_t48 = 4.149580922221594e-7 * s3_t33;
-        let s3_t49 = 5.1869761527769925e-8 * s3_t21;
-        let s3_t50 = 5.1869761527769925e-8 * s3_t36;
-        let s3_t51 = s2_t009 * s3_t50;
-        let s3_t52 = s2_t030 * s3_t50;
-        let s3_t53 = -1.3612529664046356e-13 * s3_t09;
-        let s3_t54 = -7.13533412409586e-8 * s3_t09;
-        let s3_t55 = s0_t006 * s0_t084;
-        let s3_t56 = 2.8848087835770124e-11 * s3_t06;
-        let s3_t57 = 7.678722225379156e-11 * s3_t08;
-        let s3_t58 = 2.9090411487512743e-7 * s3_t06;
-        let s3_t59 = 2.074790461110797e-7 * s3_t08;
-        let s3_t60 = 0.0005284937189087325 * s3_t11 * s3_t14
-            - 0.00026424685945436623 * s0_t059 * s3_t16;
-        let s3_t61 = s3_t60 - 1.3960483001984337e-5 * s3_t05 * s3_t10;
-        let s3_t62 = 0.027471506281091275 * s3_t12 * s3_t14
-            - 0.013735753140545637 * s0_t067 * s3_t16;
-        let s3_t63 = s3_t62 - 0.002708261739220239 * s3_t07 * s3_t10;
-        let s3_t64 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t53
-            + s0_t040 * s0_t057 * s2_t011 * s3_t53)
-            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
-                + s0_t046 * s0_t065 * s2_t013 * s3_t54);
-        let s3_t65 = (((s2_t029 * s3_t57 + 3.741481087472685e-6 * dx2 * s0_t107)
-            + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
-            + ((s0_t027 * s3_t52 - 1.8707405437363424e-6 * s0_t047 * s3_t07)
-                + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
-            + (((s2_t009 * s3_t59 + s2_t030 * s3_t59)
-                + ((-6.877771555757605e-9 * s0_t005 * s3_t05
-                    - 1.3342522284442432e-6 * s0_t005 * s3_t07)
-                    + (-2.30784702686161e-10 * s3_t06 * s2_t038
-                        - 2.3272329190010194e-6 * s3_t06 * s2_t042)))
-                + (((5.16780141620658e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
-                    + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
-                    + ((s2_t084 * s3_t56 - 2.58390070810329e-9 * s0_t041 * s3_t05)
-                        + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
-        let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
-            + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
-            + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
-                + (2.58390070810329e-9 * s0_t100 * s3_t15
-                    - 5.16780141620658e-9 * s0_t100 * s3_t22)))
-            + (((1.8707405437363424e-6 * s0_t107 * s3_t15
-                - 3.741481087472685e-6 * s0_t107 * s3_t22)
-                + (-2.6685044568884863e-6 * s3_t22 * s3_t55
-                    - 3.335630571110608e-7 * s0_t084 * s3_t20))
-                + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
-                    + ((s0_t024 * s3_t29 + 2.30784702686161e-10 * s2_t038 * s3_t18)
-                        + (s2_t006 * s3_t34
-                            - 1.153923513430805e-10 * s2_t038 * s3_t19)))))
-            + (((((s2_t029 * s3_t34 - 1.375554311151521e-8 * s0_t006 * s0_t082 * s3_t22)
-                + (s2_t006 * s3_t35 + s2_t029 * s3_t35))
-                + ((s0_t024 * s3_t38 - 1.7194428889394013e-9 * s0_t082 * s3_t20)
-                    + (s0_t024 * s3_t39 + s0_t024 * s3_t28)))
-                + (((s2_t056 * s3_t40 + s2_t113 * s3_t40)
-                    + (s2_t023 * s3_t41 + s2_t084 * s3_t42))
-                    + ((s2_t085 * s3_t42 - 1.291950354051645e-9 * s0_t122 * s3_t15)
-                        + (s2_t084 * s3_t43 + s2_t085 * s3_t43))))
-                + ((((2.58390070810329e-9 * s0_t122 * s3_t22 + s2_t056 * s3_t44)
-                    + (s2_t113 * s3_t44 + s2_t023 * s3_t45))
-                    + ((2.3272329190010194e-6 * s2_t042 * s3_t18
-                        - 1.1636164595005097e-6 * s2_t042 * s3_t19)
-                        + (s2_t086 * s3_t46 + s2_t087 * s3_t46)))
-                    + (((s2_t086 * s3_t47 - 9.353702718681712e-7 * s0_t123 * s3_t15)
-                        + (s2_t087 * s3_t47 + 1.8707405437363424e-6 * s0_t123 * s3_t22))
-                        + ((s2_t009 * s3_t48 + s2_t030 * s3_t48)
-                            + (s2_t009 * s3_t49 + s2_t030 * s3_t49)))));
-        let s3_t67 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t014 * s2_t054
-                - dx2 * dy2 * (s0_t001 * s2_t054 - 2.7920966003968674e-5))
-            - dx1 * dy1 * s0_t040 * s0_t118;
-        let s3_t68 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t014 * s2_t055
-                - dx2 * dy2 * (s0_t001 * s2_t055 - 0.005416523478440478))
-            - dx1 * dy1 * s0_t046 * s0_t120;
-        let s3_t69 = s0_t040 * (s0_t000 * s0_t118 - 0.001250429564678573)
-            + s0_t039 * s0_t057
-                * (dx1 * dy1 * dx2 * dy2 * s2_t054
-                    - s0_t014 * (s0_t000 * s2_t054 - 2.7920966003968674e-5));
-        let s3_t70 = s0_t046 * (s0_t000 * s0_t120 - 0.017416237101988096)
-            + s0_t045 * s0_t065
-                * (dx1 * dy1 * dx2 * dy2 * s2_t055
-                    - s0_t014 * (s0_t000 * s2_t055 - 0.005416523478440478));
-        let s3_t71 = s0_t014 * s2_t074 - 6.509192888939406e-8 * s0_t059
-            - 3.383528071110608e-6 * s0_t067;
-        let s3_t72 = s0_t004 * s0_t006 * s3_t71;
-        let s3_t73 = s0_t011
-            * (s0_t014 * s2_t075 - 2.6036771555757624e-7 * s0_t059
-                - 1.3534112284442431e-5 * s0_t067);
-        let s3_t74 = s3_t02 - 0.0005284937189087325 * s3_t11 * s3_t24
-            + s0_t005 * (dy1 * s3_t25 + 0.00026424685945436623 * s0_t059 * s3_t24);
-        let s3_t75 = s3_t03 - 0.027471506281091275 * s3_t12 * s3_t24
-            + s0_t005 * (dy1 * s3_t26 + 0.013735753140545637 * s0_t067 * s3_t24);
-        let s3_t76 = s3_t02
+                    * (s8_t09 * 5.584193200793735e-5 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s8_t01 * dx2_d * s33_t2)
+                    + dy2_d * (0.00016752579602381204 * dy2 * s8_t09 + s33_t0 * s33_t2));
+        let cv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
+            + dx2 * dy2 * (cq_sec1_wy * s8_t13 + 4.720315506217189e-5 * dx2_d * s28_t3)
+            - s8_t01 * (cq_sec1_wx * s8_t13 - 4.720315506217189e-5 * dy2_d * s28_t3);
+        let s34_t0 = 0.0016845617351607977 * s29_t0;
+        let s34_t1 = -0.0016845617351607977 * s29_t1;
+        let cv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
+            + s9_t02
+                * (s29_t1 * 0.0016845617351607977 * (s28_t8 + s8_t01 * s28_t6)
+                    - s9_t06 * 0.010833046956880955
+                        * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz))
+            + dx2 * s8_t01 * dy2_d * s34_t0
             + dy2
-                * (s0_t000 * s0_t059
-                    * (0.00026424685945436623 * s0_t005
-                        - 0.0005284937189087325 * s0_t011) + s3_t04 * s2_t063);
-        let s3_t77 = s3_t03
-            + dy2
-                * (s0_t000 * s0_t067
-                    * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
-                    + s3_t04 * s2_t064);
-        let s3_t78 = dy2
-            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
-            - s3_t01 * s2_t156;
-        let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
-        let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
-        let dd3_0_0 = 0.015640000000000005
-            * (s0_t233 * s3_t61 + s0_t236 * s3_t63 + s3_t67 * s0_t265 + s3_t68 * s0_t269
-                + s3_t74 * s0_t264 + s3_t75 * s0_t268);
-        let dd3_0_1 = 0.007820000000000002
-            * (s3_t67 * s0_t267 + s3_t69 * s0_t265 + s3_t68 * s0_t271 + s3_t70 * s0_t269
-                + s0_t234 * s3_t74 + s0_t233 * s3_t76 + s0_t237 * s3_t75
-                + s0_t236 * s3_t77 + s0_t264 * s3_t79 + s3_t61 * s0_t266
-                + s0_t268 * s3_t80 + s3_t63 * s0_t270);
-        let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
-            + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t051 - 1.3651061734007387e-10 * s0_t105
-                    - 3.688516375308083e-7 * s0_t110) + s3_t66
-            - dy2
-                * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
-                    - s0_t013
-                        * (s0_t001 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)
-                            - 1.153923513430805e-10 * s2_t037
-                            - 1.1636164595005097e-6 * s2_t041))
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s3_t74
-                    + (s0_t066 + s0_t013 * s0_t085) * s3_t75
-                    + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
-                    + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
-        let dd3_0_3 = 2.58390070810329e-9 * s0_t100 * s2_t097
-            - 5.16780141620658e-9 * s0_t100 * s2_t094
-            - 3.741481087472685e-6 * s0_t107 * s2_t094
-            + 1.8707405437363424e-6 * s0_t107 * s2_t097 + s3_t65
-            - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
-            - dx2
-                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
-                    + dy1 * dy2 * s0_t005 * s2_t078 - s0_t001 * s2_t163
-                    + s0_t014
-                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
-                            + s0_t001 * s2_t159))
-            + dx1
-                * (s0_t005 * (s0_t001 * s3_t31 + s3_t32)
-                    - s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t72) - s3_t73
-                    + dy1
-                        * (dy2
-                            * (s0_t039 * s0_t057
-                                * (1.0316657333636407e-8 * s0_t092
-                                    - 3.875851062154935e-9 * s0_t005 * s0_t041
-                                    - s0_t011
-                                        * (4.126662933454563e-8 * s0_t006
-                                            - 7.75170212430987e-9 * s0_t041))
-                                + s0_t045 * s0_t065
-                                    * (2.0013783426663646e-6 * s0_t092
-                                        - 2.8061108156045135e-6 * s0_t005 * s0_t047
-                                        - s0_t011
-                                            * (8.005513370665459e-6 * s0_t006
-                                                - 5.612221631209027e-6 * s0_t047))) - s3_t01 * s2_t158));
-        let dd3_1_1 = 0.015640000000000005
-            * (s3_t69 * s0_t267 + s3_t70 * s0_t271 + s3_t76 * s0_t266 + s3_t77 * s0_t270
-                + s0_t234 * s3_t79 + s0_t237 * s3_t80);
-        let dd3_1_2 = s2_t065 * s2_t096 + s2_t066 * s2_t098 + s2_t006 * s2_t101
-            + s2_t029 * s2_t101 + s2_t022 * s2_t102 + s2_t006 * s2_t104
-            + s2_t029 * s2_t104 + s2_t022 * s2_t106 + s0_t024 * s2_t109
-            + s0_t024 * s2_t110 + s2_t023 * s2_t111 + s2_t056 * s2_t112
-            + s2_t112 * s2_t113 + s2_t084 * s2_t114 + s2_t085 * s2_t114
-            + 2.58390070810329e-9 * s0_t122 * s2_t094 + s2_t084 * s2_t115
-            + s2_t085 * s2_t115 + s2_t023 * s2_t116 + s2_t056 * s2_t117
-            + s2_t113 * s2_t117 + s2_t067 * s2_t096 + s2_t068 * s2_t098
-            + s2_t086 * s2_t118 + s2_t087 * s2_t118
-            + 1.8707405437363424e-6 * s0_t123 * s2_t094 + s2_t086 * s2_t119
-            + s2_t087 * s2_t119 + s2_t009 * s2_t120 + s2_t030 * s2_t120
-            + s2_t009 * s2_t121 + s2_t030 * s2_t121 + s0_t024 * s2_t123
-            + s0_t024 * s2_t124 + s2_t057 * s2_t112 + s2_t112 * s2_t125
-            + s2_t057 * s2_t117 + s2_t117 * s2_t125 + s3_t00 * s0_t017 * s0_t086 * s3_t23
-            + s3_t65 - 1.375554311151521e-8 * s0_t082 * s2_t099
-            - 1.291950354051645e-9 * s0_t122 * s2_t097
-            - 9.353702718681712e-7 * s0_t123 * s2_t097
-            + dx1
-                * (dy2
-                    * (s0_t130 * s3_t23
-                        + dy1
-                            * (s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t092
-                                - s0_t005
-                                    * (2.58390070810329e-9 * s0_t100
-                                        + 1.8707405437363424e-6 * s0_t107)
-                                - s0_t011
-                                    * (2.668504456888486e-6 * s3_t55
-                                        - 5.16780141620658e-9 * s0_t100
-                                        - 3.741481087472685e-6 * s0_t107)))
-                    - s0_t005
-                        * (s0_t014 * s2_t078 - 6.113574716228981e-9 * s0_t064
-                            - 1.1860019808393272e-6 * s0_t071))
-            - dx2
-                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
-                    + dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
-                    - s0_t000 * s2_t163
-                    + s0_t014
-                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
-                            + s0_t000 * s2_t159));
-        let dd3_1_3 = s3_t66 - dy1 * s3_t73
-            - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
-            - s0_t005
-                * (dx1 * dx2
-                    * (dy2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
-                        - s3_t01 * s2_t051) - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
-                    - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
-            + s3_t78
-            - s0_t000 * (dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t71 - s0_t011 * s3_t78)
-            + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s3_t76
-                    + (s0_t066 + s0_t014 * s0_t085) * s3_t77
-                    + (s3_t01 * s2_t052 - 8.376289801190602e-5 * dy2 * s0_t082) * s0_t266
-                    + (s3_t01 * s2_t053 - 0.016249570435321433 * dy2 * s0_t084)
-                        * s0_t270);
-        let dd3_2_2 = s3_t64
-            + dy2
-                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
-                    + s0_t013
-                        * (3.0481591395455685e-11 * s2_t017
-                            + 1.1471442097666302e-6 * s2_t019 + s2_t136)
-                    - dx2 * dx2 * dx2 * dx2 * s2_t080);
-        let dd3_2_3 = s2_t002
-            * (6.096318279091138e-12 * s0_t040 * s2_t006
-                + 2.294288419533261e-7 * s0_t046 * s2_t009) + s2_t045 * s2_t131
-            + s2_t069 * s2_t131 + s2_t047 * s2_t132 + s2_t070 * s2_t132
-            + dx2
-                * (s2_t018 + 2.1841698774411823e-9 * s2_t007
-                    - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
-                    + s0_t014
-                        * (3.657790967454682e-11 * s2_t017
-                            + 1.3765730517199565e-6 * s2_t019 + s2_t136)
-                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
-        let dd3_3_3 = dy2
-            * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
-                + s0_t013
-                    * (1.2192636558182276e-11 * s2_t017
-                        + 4.588576839066522e-7 * s2_t019))
-            - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
-            + s3_t01
-                * (4.2674227953637965e-11 * s2_t017 + 1.6060018936732825e-6 * s2_t019
-                    + s2_t136) + s3_t64;
+                * (s8_t00 * dx2_d * s34_t0 - 0.05494301256218255 * s9_t08 * cq_sec1_wy);
+        let cv3_cq_sec1_m2_uy = 0.05494301256218255 * dy2 * s9_t08 * cq_sec1_wx
+            + s29_t0 * 0.0016845617351607977 * (s33_t0 * dy2_d + dx2_d * s33_t1)
+            - s9_t02
+                * (dx2
+                    * (s9_t06 * 0.010833046956880955 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s8_t01 * dx2_d * s34_t1)
+                    + dy2_d * (0.032499140870642866 * dy2 * s9_t06 + s33_t0 * s34_t1));
+        let cv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
+            + dx2 * dy2 * (cq_sec1_wy * s9_t10 + 0.03417501906716006 * dx2_d * s29_t2)
+            - s8_t01 * (cq_sec1_wx * s9_t10 - 0.03417501906716006 * dy2_d * s29_t2);
+        let cv3_cq_sec1_m2_fbx = 0.007820000000000002 * cv3_cq_sec1_m2_ux;
+        let cv3_cq_sec1_m2_fby = 0.007820000000000002 * cv3_cq_sec1_m2_uy;
+        let cv3_cq_sec1_m2_fbz = 0.007820000000000002 * cv3_cq_sec1_m2_uz;
+        let cv3_cq_sec1_m1_fbx = 0.007820000000000002 * cv3_cq_sec1_m1_ux;
+        let cv3_cq_sec1_m1_fby = 0.007820000000000002 * cv3_cq_sec1_m1_uy;
+        let cv3_cq_sec1_m1_fbz = 0.007820000000000002 * cv3_cq_sec1_m1_uz;
+        let s37_t0 = s9_t07 * cv3_cq_sec1_m2_fbz + s8_t10 * cv3_cq_sec1_m1_fbz;
+        let cv3_cq_sec1_fx = cv3_cq_sec1_m2_fbx + cv3_cq_sec1_m1_fbx;
+        let cv3_cq_sec1_fy = cv3_cq_sec1_m2_fby + cv3_cq_sec1_m1_fby;
+        let cv3_cq_sec1_fz = cv3_cq_sec1_m2_fbz + cv3_cq_sec1_m1_fbz;
+        let cv3_cq_sec1_nx = dy2 * s37_t0
+            - 0.044165807537309525 * s9_t04 * cv3_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * cv3_cq_sec1_m1_fby;
+        let cv3_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv3_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * cv3_cq_sec1_m1_fbx - dx2 * s37_t0;
+        let cv3_cq_sec1_nz = dx2
+            * (s9_t07 * cv3_cq_sec1_m2_fby + s8_t10 * cv3_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv3_cq_sec1_m2_fbx + s8_t10 * cv3_cq_sec1_m1_fbx);
         // outputs
-        let s4_t00 = dx1_d * (dd1_0_0 - dd0_0_1);
-        let s4_t01 = dy1_d * (dd1_0_1 - dd0_1_1);
-        let s4_t02 = -dd0_1_2;
-        let s4_t03 = dx2_d * (dd1_0_2 + s4_t02);
-        let s4_t04 = -dd0_1_3;
-        let s4_t05 = dy2_d * (dd1_0_3 + s4_t04);
-        let s4_t06 = dx1_d * (dd2_0_0 - dd0_0_2);
-        let s4_t07 = dy1_d * (dd2_0_1 + s4_t02);
-        let s4_t08 = dy2_d * dd2_0_3;
-        let s4_t09 = dx1_d * (dd3_0_0 - dd0_0_3);
-        let s4_t10 = dy1_d * (dd3_0_1 + s4_t04);
-        let s4_t11 = dx2_d * dd3_0_2;
-        let s4_t12 = dx1_d * (dd2_0_1 - dd1_0_2);
-        let s4_t13 = dy1_d * (dd2_1_1 - dd1_1_2);
-        let s4_t14 = dy2_d * dd2_1_3;
-        let s4_t15 = dx1_d * (dd3_0_1 - dd1_0_3);
-        let s4_t16 = dy1_d * (dd3_1_1 - dd1_1_3);
-        let s4_t17 = dx2_d * dd3_1_2;
-        let s4_t18 = dx2_d * dd2_2_3 + dy2_d * dd3_2_3;
-        let s4_t19 = dx1_d * (dd3_0_2 - dd2_0_3);
-        let s4_t20 = dy1_d * (dd3_1_2 - dd2_1_3);
-        let s4_t21 = dx2_d * (dd3_2_2 - dd2_2_3);
-        let s4_t22 = dy2_d * (dd3_2_3 - dd2_3_3);
-        let s4_t23 = 2.0 * dx2_d;
-        let s4_t24 = 2.0 * dy2_d;
-        let s4_t25 = (dx1_d * dd0_0_1 + dy1_d * dd1_0_1)
-            + (dx2_d * dd2_0_1 + dy2_d * dd3_0_1);
-        let s4_t26 = dy2_d * dd3_0_2 + (dx1_d * dd0_0_2 + dy1_d * dd1_0_2);
-        let s4_t27 = dx2_d * dd2_0_3 + (dx1_d * dd0_0_3 + dy1_d * dd1_0_3);
-        let s4_t28 = dy2_d * dd3_1_2 + (dx1_d * dd0_1_2 + dy1_d * dd1_1_2);
-        let s4_t29 = dx2_d * dd2_1_3 + (dx1_d * dd0_1_3 + dy1_d * dd1_1_3);
+        let s38_t00 = -0.0315 * s1_t0;
+        let s38_t01 = 0.0014067332602633945 * s6_t02 * s6_t02;
+        let s38_t02 = 0.019593266739736603 * s7_t02 * s7_t02;
+        let s38_t03 = dx1 * dy1 * s1_t1 + s0_t10;
+        let s38_t04 = s0_t01 * s1_t1 + s0_t09 + 1.0;
+        let s38_t05 = s6_t02 * s6_t03;
+        let s38_t06 = -3.1411086754464745e-5 * s38_t05;
+        let s38_t07 = s38_t01 + s0_t00 * s38_t06;
+        let s38_t08 = s7_t02 * s7_t03;
+        let s38_t09 = -0.006093588913245534 * s38_t08;
+        let s38_t10 = s38_t02 + s0_t00 * s38_t09;
+        let s38_t11 = s8_t05 * s8_t09;
+        let s38_t12 = -2.7920966003968674e-5 * s38_t11;
+        let s38_t13 = s8_t10 + s8_t00 * s38_t12;
+        let s38_t14 = s9_t02 * s9_t06;
+        let s38_t15 = -0.005416523478440478 * s38_t14;
+        let s38_t16 = s9_t07 + s8_t00 * s38_t15;
+        let s38_t17 = 0.007875 * s3_t01 * s0_t03 * s0_t03 * s0_t03;
+        let s38_t18 = s0_t00 * s1_t2 - 1.0;
+        let s38_t19 = dx1 * dy1 * s1_t2;
+        let s38_t20 = 0.063 * s1_t1;
+        let s38_t21 = s0_t04 * s38_t20
+            - 0.01575 * (s0_t03 * s0_t03 * s0_t03 * s0_t03 + s3_t03);
+        let s38_t22 = 0.027471506281091275 * s9_t08;
+        let s38_t23 = 0.0005284937189087325 * s8_t11;
+        let s38_t24 = 0.005416523478440478 * s38_t14;
+        let s38_t25 = 2.7920966003968674e-5 * s38_t11;
+        let s38_t26 = s8_t10 + s8_t01 * s38_t12;
+        let s38_t27 = s9_t07 + s8_t01 * s38_t15;
+        let s38_t28 = s38_t20 + s0_t04 * s38_t00;
+        let s38_t29 = s38_t01 + s0_t01 * s38_t06;
+        let s38_t30 = s38_t02 + s0_t01 * s38_t09;
+        let s38_t31 = -0.5 * dx1 * s1_t0;
+        let s38_t32 = 0.030905444566227677 * s7_t04;
+        let s38_t33 = 0.0005945554337723238 * s6_t04;
+        let s38_t34 = 0.006093588913245534 * s38_t08;
+        let s38_t35 = 3.1411086754464745e-5 * s38_t05;
+        let s38_t36 = s1_t0 * 0.5 * dy1;
+        let s38_t37 = 0.0315 * s1_t0 + s0_t00 * s0_t01 * s38_t17;
+        let s38_t38 = 0.01575 * s0_t03 * s0_t04 * s3_t01 + s1_t1 * s38_t00;
+        let s38_t39 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
+        let s38_t40 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t37 + s0_t00 * s38_t21;
+        let s38_t41 = -s4_t0 * s38_t38 - dx1 * (s38_t28 + s0_t01 * s38_t38);
+        let s38_t42 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t37 + s0_t01 * s38_t21;
+        let s38_t43 = -s17_t0 * s38_t38 - dy1 * (s38_t28 + s0_t00 * s38_t38);
+        let s38_t44 = s38_t32 * cv0_cq_base_m2_fbz + s38_t33 * cv0_cq_base_m1_fbz;
+        let s38_t45 = s38_t22 * cv0_cq_sec1_m2_fbz + s38_t23 * cv0_cq_sec1_m1_fbz;
+        let s38_t46 = s38_t32 * cv1_cq_base_m2_fbz + s38_t33 * cv1_cq_base_m1_fbz;
+        let s38_t47 = s38_t22 * cv1_cq_sec1_m2_fbz + s38_t23 * cv1_cq_sec1_m1_fbz;
+        let s38_t48 = s38_t22 * cv2_cq_sec1_m2_fbz + s38_t23 * cv2_cq_sec1_m1_fbz;
+        let s38_t49 = s38_t22 * cv3_cq_sec1_m2_fbz + s38_t23 * cv3_cq_sec1_m1_fbz;
         [
             [
                 0.5
-                    * (dx1_d * dd0_0_0 + dy1_d * dd1_0_0 + dx2_d * dd2_0_0
-                        + dy2_d * dd3_0_0),
-                0.5 * (s4_t00 + s4_t01 + s4_t03 + s4_t05 + s4_t25),
-                0.5 * (s4_t06 + s4_t07 + s4_t08 + dd2_0_2 * s4_t23 + s4_t26),
-                0.5 * (s4_t09 + s4_t10 + s4_t11 + dd3_0_3 * s4_t24 + s4_t27),
-            ],
-            [
-                0.5 * (s4_t25 - s4_t05 - s4_t03 - s4_t01 - s4_t00),
+                    * (s38_t03 * cv0_cq_sec1_nx + s38_t04 * cv0_cq_sec1_ny
+                        + s38_t10 * cv0_cq_base_m2_fbx + s38_t07 * cv0_cq_base_m1_fbx
+                        + cv0_cq_sec1_nz * s38_t36 + cv0_cq_sec1_fy * s38_t39
+                        + cv0_cq_sec1_fx * s38_t40 + cv0_cq_sec1_fz * s38_t41
+                        - dx1
+                            * (dy1
+                                * (s38_t34 * cv0_cq_base_m2_fby
+                                    + s38_t35 * cv0_cq_base_m1_fby) + s38_t44)),
                 0.5
-                    * (dx1_d * dd0_1_1 + dy1_d * dd1_1_1 + dx2_d * dd2_1_1
-                        + dy2_d * dd3_1_1),
-                0.5 * (s4_t12 + s4_t13 + s4_t14 + dd2_1_2 * s4_t23 + s4_t28),
-                0.5 * (s4_t15 + s4_t16 + s4_t17 + dd3_1_3 * s4_t24 + s4_t29),
+                    * (s38_t03 * cv1_cq_sec1_nx + s38_t04 * cv1_cq_sec1_ny
+                        + s38_t10 * cv1_cq_base_m2_fbx + s38_t07 * cv1_cq_base_m1_fbx
+                        + cv1_cq_sec1_nz * s38_t36 + cv1_cq_sec1_fy * s38_t39
+                        + cv1_cq_sec1_fx * s38_t40 + cv1_cq_sec1_fz * s38_t41
+                        - dx1
+                            * (dy1
+                                * (s38_t34 * cv1_cq_base_m2_fby
+                                    + s38_t35 * cv1_cq_base_m1_fby) + s38_t46)),
+                0.5
+                    * (s38_t03 * cv2_cq_sec1_nx + s38_t04 * cv2_cq_sec1_ny
+                        + cv2_cq_sec1_nz * s38_t36 + cv2_cq_sec1_fy * s38_t39
+                        + cv2_cq_sec1_fx * s38_t40 + cv2_cq_sec1_fz * s38_t41),
+                0.5
+                    * (s38_t03 * cv3_cq_sec1_nx + s38_t04 * cv3_cq_sec1_ny
+                        + cv3_cq_sec1_nz * s38_t36 + cv3_cq_sec1_fy * s38_t39
+                        + cv3_cq_sec1_fx * s38_t40 + cv3_cq_sec1_fz * s38_t41),
             ],
             [
-                0.5 * (s4_t26 - s4_t08 - s4_t07 - s4_t06),
-                0.5 * (s4_t28 - s4_t14 - s4_t13 - s4_t12),
-                0.5 * (dx2_d * dd2_2_2 + dy2_d * dd3_2_2),
-                0.5 * (s4_t18 + s4_t19 + s4_t20 + s4_t21 + s4_t22),
+                0.5
+                    * (s38_t30 * cv0_cq_base_m2_fby + s38_t29 * cv0_cq_base_m1_fby
+                        + s38_t31 * cv0_cq_sec1_nz + s38_t18 * cv0_cq_sec1_nx
+                        + s38_t19 * cv0_cq_sec1_ny + cv0_cq_sec1_fx * s38_t39
+                        + cv0_cq_sec1_fy * s38_t42 + cv0_cq_sec1_fz * s38_t43
+                        - dy1
+                            * (dx1
+                                * (s38_t34 * cv0_cq_base_m2_fbx
+                                    + s38_t35 * cv0_cq_base_m1_fbx) + s38_t44)),
+                0.5
+                    * (s38_t30 * cv1_cq_base_m2_fby + s38_t29 * cv1_cq_base_m1_fby
+                        + s38_t31 * cv1_cq_sec1_nz + s38_t18 * cv1_cq_sec1_nx
+                        + s38_t19 * cv1_cq_sec1_ny + cv1_cq_sec1_fx * s38_t39
+                        + cv1_cq_sec1_fy * s38_t42 + cv1_cq_sec1_fz * s38_t43
+                        - dy1
+                            * (dx1
+                                * (s38_t34 * cv1_cq_base_m2_fbx
+                                    + s38_t35 * cv1_cq_base_m1_fbx) + s38_t46)),
+                0.5
+                    * (s38_t31 * cv2_cq_sec1_nz + s38_t18 * cv2_cq_sec1_nx
+                        + s38_t19 * cv2_cq_sec1_ny + cv2_cq_sec1_fx * s38_t39
+                        + cv2_cq_sec1_fy * s38_t42 + cv2_cq_sec1_fz * s38_t43),
+                0.5
+                    * (s38_t31 * cv3_cq_sec1_nz + s38_t18 * cv3_cq_sec1_nx
+                        + s38_t19 * cv3_cq_sec1_ny + cv3_cq_sec1_fx * s38_t39
+                        + cv3_cq_sec1_fy * s38_t42 + cv3_cq_sec1_fz * s38_t43),
             ],
             [
-                0.5 * (s4_t27 - s4_t11 - s4_t10 - s4_t09),
-                0.5 * (s4_t29 - s4_t17 - s4_t16 - s4_t15),
-                0.5 * (s4_t18 - s4_t22 - s4_t21 - s4_t20 - s4_t19),
-                0.5 * (dx2_d * dd2_3_3 + dy2_d * dd3_3_3),
+                0.5
+                    * (s38_t16 * cv0_cq_sec1_m2_fbx + s38_t13 * cv0_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv0_cq_sec1_m2_fby
+                                    + s38_t25 * cv0_cq_sec1_m1_fby) + s38_t45)),
+                0.5
+                    * (s38_t16 * cv1_cq_sec1_m2_fbx + s38_t13 * cv1_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv1_cq_sec1_m2_fby
+                                    + s38_t25 * cv1_cq_sec1_m1_fby) + s38_t47)),
+                0.5
+                    * (s38_t16 * cv2_cq_sec1_m2_fbx + s38_t13 * cv2_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv2_cq_sec1_m2_fby
+                                    + s38_t25 * cv2_cq_sec1_m1_fby) + s38_t48)),
+                0.5
+                    * (s38_t16 * cv3_cq_sec1_m2_fbx + s38_t13 * cv3_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv3_cq_sec1_m2_fby
+                                    + s38_t25 * cv3_cq_sec1_m1_fby) + s38_t49)),
+            ],
+            [
+                0.5
+                    * (s38_t27 * cv0_cq_sec1_m2_fby + s38_t26 * cv0_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv0_cq_sec1_m2_fbx
+                                    + s38_t25 * cv0_cq_sec1_m1_fbx) + s38_t45)),
+                0.5
+                    * (s38_t27 * cv1_cq_sec1_m2_fby + s38_t26 * cv1_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv1_cq_sec1_m2_fbx
+                                    + s38_t25 * cv1_cq_sec1_m1_fbx) + s38_t47)),
+                0.5
+                    * (s38_t27 * cv2_cq_sec1_m2_fby + s38_t26 * cv2_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv2_cq_sec1_m2_fbx
+                                    + s38_t25 * cv2_cq_sec1_m1_fbx) + s38_t48)),
+                0.5
+                    * (s38_t27 * cv3_cq_sec1_m2_fby + s38_t26 * cv3_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv3_cq_sec1_m2_fbx
+                                    + s38_t25 * cv3_cq_sec1_m1_fbx) + s38_t49)),
             ],
         ]
     }
@@ -5588,26 +4638,26 @@ pub mod f64 {
                     + ((6.160366293345459e-7 * s14_t018 * s14_t090 + s14_t007 * s14_t091)
                         + (s14_t011 * s14_t091 + s14_t017 * s14_t084))));
         let s14_t152 = 0.063 * s1_t1 + s0_t04 * s14_t005;
-        let s14_t153 = s0_t01 * bi_sec1_ny;
-        let s14_t154 = s1_t1 * bi_sec1_fz;
-        let s14_t155 = s0_t00 * bi_sec1_nx;
-        let s14_t156 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
-        let s14_t157 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t158 = bi_sec1_fy * s14_t040;
-        let s14_t159 = bi_sec1_fx * s14_t040;
-        let s14_t160 = (1.2831733142857142
+        let s14_t153 = s14_t029 + s14_t077;
+        let s14_t154 = s0_t01 * bi_sec1_ny;
+        let s14_t155 = s1_t1 * bi_sec1_fz;
+        let s14_t156 = s0_t00 * bi_sec1_nx;
+        let s14_t157 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
+        let s14_t158 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
+        let s14_t159 = bi_sec1_fy * s14_t040;
+        let s14_t160 = bi_sec1_fx * s14_t040;
+        let s14_t161 = (1.2831733142857142
             - 0.030905444566227677 * s6_t04 * bi_base_m2_fbz)
             - 0.0005945554337723238 * s5_t04 * bi_base_m1_fbz;
-        let s14_t161 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
-        let s14_t162 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
-        let s14_t163 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
+        let s14_t162 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
+        let s14_t163 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t164 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
             + (0.027471506281091275 * s8_t07 * bi_sec1_m2_fbz - 0.3088634142857143);
-        let s14_t164 = -0.0014067332602633945 * s14_t020;
-        let s14_t165 = -0.019593266739736603 * s14_t021;
-        let s14_t166 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
-        let s14_t167 = s14_t077 - 0.01575 * s14_t041;
-        let s14_t168 = s0_t04 * bi_sec1_fz * s14_t037;
-        let s14_t169 = s14_t029 + s14_t077;
+        let s14_t165 = -0.0014067332602633945 * s14_t020;
+        let s14_t166 = -0.019593266739736603 * s14_t021;
+        let s14_t167 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
+        let s14_t168 = s14_t077 - 0.01575 * s14_t041;
+        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t037;
         let d0_0 = s14_t065 + s14_t010 * s14_t067 - s0_t00 * s14_t119
             + 0.007820000000000002
                 * (s14_t134 * s14_t134 + s14_t137 * s14_t137 + s14_t139 * s14_t139
@@ -5649,37 +4699,37 @@ pub mod f64 {
         let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t069
             - dx2 * (dy2 * s14_t129 - dy2 * dy2 * dy2 * s14_t069);
         let d3_3 = s14_t066 + dy2 * dy2 * dy2 * dy2 * s14_t069 - s7_t01 * s14_t129;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t164
-            + bi_base_m2_fbx * s14_t165 - s1_t1 * s14_t153
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t165
+            + bi_base_m2_fbx * s14_t166 - s1_t1 * s14_t154
             - s1_t0
-                * (0.5 * (dy1 * bi_sec1_nz - s14_t153)
-                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t154))
-            - s2_t01 * (s14_t010 * s14_t159 + s14_t006 * (dy1 * s14_t158 + s14_t168))
+                * (0.5 * (dy1 * bi_sec1_nz - s14_t154)
+                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t155))
+            - s2_t01 * (s14_t010 * s14_t160 + s14_t006 * (dy1 * s14_t159 + s14_t169))
             - dx1
-                * (s14_t160 + s14_t008 * bi_sec1_fy * s14_t031
-                    + dy1 * (s14_t157 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t167)
-                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t166))
+                * (s14_t161 + s14_t008 * bi_sec1_fy * s14_t031
+                    + dy1 * (s14_t158 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
+                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t167))
             - s0_t00
-                * (s14_t156
-                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t169));
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t164
-            + bi_base_m2_fby * s14_t165 + s1_t1 * s14_t155
-            + s1_t0
-                * (0.5 * (dx1 * bi_sec1_nz - s14_t155)
-                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t154))
-            - s2_t01 * (s14_t009 * s14_t158 + s14_t008 * (dx1 * s14_t159 + s14_t168))
-            - dy1
-                * (s14_t160 + s14_t006 * bi_sec1_fx * s14_t031
-                    + dx1 * (s14_t156 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t167)
-                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t166))
-            - s0_t01
                 * (s14_t157
-                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t169));
+                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t153));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t165
+            + bi_base_m2_fby * s14_t166 + s1_t1 * s14_t156
+            + s1_t0
+                * (0.5 * (dx1 * bi_sec1_nz - s14_t156)
+                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t155))
+            - s2_t01 * (s14_t009 * s14_t159 + s14_t008 * (dx1 * s14_t160 + s14_t169))
+            - dy1
+                * (s14_t161 + s14_t006 * bi_sec1_fx * s14_t031
+                    + dx1 * (s14_t157 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
+                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t167))
+            - s0_t01
+                * (s14_t158
+                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t153));
         let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
-            - 0.001 * dx2_d + s7_t00 * s14_t162 + dx2 * (dy2 * s14_t161 + s14_t163);
+            - 0.001 * dx2_d + s7_t00 * s14_t163 + dx2 * (dy2 * s14_t162 + s14_t164);
         let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
-            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t161
-            + dy2 * (dx2 * s14_t162 + s14_t163);
+            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t162
+            + dy2 * (dx2 * s14_t163 + s14_t164);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -5766,7 +4816,7 @@ pub mod f64 {
         let s2_t4 = s2_t2 * dy1_d;
         let p_sec1_ux = s2_t1 * dx1_d + s0_t00 * s2_t3 + s1_t2 * s2_t4;
         let p_sec1_uy = s1_t2 * s2_t3 + s2_t1 * dy1_d + s0_t01 * s2_t4;
-        let p_sec1_uz = -0.063 * s1_t1 * (dx1 * dx1_d + dy1 * dy1_d);
+        let p_sec1_uz = -0.063 * s1_t1 * (dy1 * dy1_d + dx1 * dx1_d);
         let p_sec1_ax = p_sec1_r00 * p_sec1_ux + p_sec1_r10 * p_sec1_uy
             + p_sec1_r20 * p_sec1_uz;
         let p_sec1_ay = p_sec1_r01 * p_sec1_ux + p_sec1_r11 * p_sec1_uy
@@ -5783,7 +4833,7 @@ pub mod f64 {
         let s4_t7 = dy1_d * s4_t5;
         let p_base_m1_ux = s4_t3 * dx1_d + s0_t00 * s4_t6 + s1_t2 * s4_t7;
         let p_base_m1_uy = s1_t2 * s4_t6 + s4_t3 * dy1_d + s0_t01 * s4_t7;
-        let p_base_m1_uz = -0.0005945554337723238 * s4_t4 * (dx1 * dx1_d + dy1 * dy1_d);
+        let p_base_m1_uz = -0.0005945554337723238 * s4_t4 * (dy1 * dy1_d + dx1 * dx1_d);
         let s5_t0 = 0.39433756729740643 * s0_t02;
         let s5_t1 = sphj0(s5_t0);
         let s5_t2 = sphj1(s5_t0);
@@ -5794,7 +4844,7 @@ pub mod f64 {
         let s5_t7 = dy1_d * s5_t5;
         let p_base_m2_ux = s5_t3 * dx1_d + s0_t00 * s5_t6 + s1_t2 * s5_t7;
         let p_base_m2_uy = s1_t2 * s5_t6 + s5_t3 * dy1_d + s0_t01 * s5_t7;
-        let p_base_m2_uz = -0.030905444566227677 * s5_t4 * (dx1 * dx1_d + dy1 * dy1_d);
+        let p_base_m2_uz = -0.030905444566227677 * s5_t4 * (dy1 * dy1_d + dx1 * dx1_d);
         let s6_t00 = dx2 * dx2;
         let s6_t01 = dy2 * dy2;
         let s6_t02 = libm::sqrt(s6_t00 + s6_t01);
@@ -5880,48 +4930,48 @@ pub mod f64 {
         let s13_t07 = s13_t00 * s1_t1;
         let s13_t08 = s2_t2 + s13_t04;
         let s13_t09 = s1_t1 * p_sec1_fz;
-        let s13_t10 = p_base_m2_fbx * s5_t5;
-        let s13_t11 = p_base_m2_fby * s5_t5;
-        let s13_t12 = p_base_m1_fbx * s4_t5;
-        let s13_t13 = p_base_m1_fby * s4_t5;
-        let s13_t14 = p_sec1_fx * s13_t05;
-        let s13_t15 = p_sec1_fy * s13_t05;
-        let s13_t16 = s0_t04 * p_sec1_fz;
-        let s13_t17 = s7_t08 * p_sec1_m2_fbz + s6_t12 * p_sec1_m1_fbz;
-        let s13_t18 = p_sec1_m2_fbx * s7_t09 + p_sec1_m1_fbx * s6_t13;
-        let s13_t19 = p_sec1_m2_fby * s7_t09 + p_sec1_m1_fby * s6_t13;
+        let s13_t10 = p_sec1_m2_fby * s7_t09 + p_sec1_m1_fby * s6_t13;
+        let s13_t11 = p_base_m2_fbx * s5_t5;
+        let s13_t12 = p_base_m2_fby * s5_t5;
+        let s13_t13 = p_base_m1_fbx * s4_t5;
+        let s13_t14 = p_base_m1_fby * s4_t5;
+        let s13_t15 = p_sec1_fx * s13_t05;
+        let s13_t16 = p_sec1_fy * s13_t05;
+        let s13_t17 = s0_t04 * p_sec1_fz;
+        let s13_t18 = s7_t08 * p_sec1_m2_fbz + s6_t12 * p_sec1_m1_fbz;
+        let s13_t19 = p_sec1_m2_fbx * s7_t09 + p_sec1_m1_fbx * s6_t13;
         let s13_t20 = -0.030905444566227677 * s5_t4 * p_base_m2_fbz
             + -0.0005945554337723238 * s4_t4 * p_base_m1_fbz - 0.063 * s13_t09
-            + s2_t1 * s13_t16;
-        let s13_t21 = s2_t2 * s13_t16 + s2_t1 * s13_t09;
+            + s2_t1 * s13_t17;
+        let s13_t21 = s2_t2 * s13_t17 + s2_t1 * s13_t09;
         0.5
             * (dx1_d
                 * (p_sec1_ny + s5_t3 * p_base_m2_fbx + s4_t3 * p_base_m1_fbx
                     + s1_t3 * p_sec1_nx + dy1 * s1_t0 * p_sec1_nz + s2_t1 * p_sec1_fx
-                    + dx1 * dx1 * dx1 * dx1 * s13_t14 + p_sec1_fy * s13_t06
+                    + dx1 * dx1 * dx1 * dx1 * s13_t15 + p_sec1_fy * s13_t06
                     + dx1 * s13_t20
                     + (s2_t2 + s13_t04 + s13_t07 + s0_t01 * s13_t05) * s0_t00 * p_sec1_fx
-                    + s1_t2 * (s13_t11 + s13_t13 + s0_t07 * p_sec1_nx)
-                    + s0_t00 * (s13_t10 + s13_t12) + s13_t01 * s13_t21
+                    + s1_t2 * (s13_t12 + s13_t14 + s0_t07 * p_sec1_nx)
+                    + s0_t00 * (s13_t11 + s13_t13) + s13_t01 * s13_t21
                     + dx1 * s0_t01 * s13_t21 + (s1_t1 + s0_t07) * s0_t01 * p_sec1_ny
-                    + s13_t08 * s1_t2 * p_sec1_fy + s13_t03 * s13_t15)
+                    + s13_t08 * s1_t2 * p_sec1_fy + s13_t03 * s13_t16)
                 + dy1_d
                     * (s5_t3 * p_base_m2_fby - p_sec1_nx + s4_t3 * p_base_m1_fby
                         - s1_t3 * p_sec1_ny + dx1 * s0_t07 * p_sec1_nz
                         + p_sec1_fx * s13_t06 + s2_t1 * p_sec1_fy
-                        + dy1 * dy1 * dy1 * dy1 * s13_t15 + dy1 * s13_t20
+                        + dy1 * dy1 * dy1 * dy1 * s13_t16 + dy1 * s13_t20
                         + (s2_t2 + s13_t04 + s13_t07 + s0_t00 * s13_t05) * s0_t01
-                            * p_sec1_fy + s1_t2 * (s13_t10 + s13_t12 + s1_t0 * p_sec1_ny)
-                        + s0_t01 * (s13_t11 + s13_t13) + s13_t02 * s13_t21
-                        + dy1 * s0_t00 * s13_t21 + s13_t03 * s13_t14
+                            * p_sec1_fy + s1_t2 * (s13_t11 + s13_t13 + s1_t0 * p_sec1_ny)
+                        + s0_t01 * (s13_t12 + s13_t14) + s13_t02 * s13_t21
+                        + dy1 * s0_t00 * s13_t21 + s13_t03 * s13_t15
                         + (s1_t0 - s1_t1) * s0_t00 * p_sec1_nx
                         + s13_t08 * s1_t2 * p_sec1_fx)
                 + dx2_d
-                    * (s7_t06 * p_sec1_m2_fbx + s6_t10 * p_sec1_m1_fbx + dx2 * s13_t17
-                        + s6_t00 * s13_t18 + s6_t03 * s13_t19)
+                    * (s7_t06 * p_sec1_m2_fbx + s6_t10 * p_sec1_m1_fbx + dx2 * s13_t18
+                        + s6_t00 * s13_t19 + s6_t03 * s13_t10)
                 + dy2_d
-                    * (s7_t06 * p_sec1_m2_fby + s6_t10 * p_sec1_m1_fby + dy2 * s13_t17
-                        + s6_t01 * s13_t19 + s6_t03 * s13_t18))
+                    * (s7_t06 * p_sec1_m2_fby + s6_t10 * p_sec1_m1_fby + dy2 * s13_t18
+                        + s6_t01 * s13_t10 + s6_t03 * s13_t19))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -7144,11 +6194,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4121 ops for this part; the Lagrangian terms would take 4631).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1690 ops for this part; the Lagrangian terms would take 4631).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4121 (1447 add, 2644 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 4 negations.
+    /// Operation count after CSE: 1690 (563 add, 1097 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -7159,1489 +6209,657 @@ pub mod f32 {
         // inputs
         let [dx1, dy1, dx2, dy2] = *q;
         let [dx1_d, dy1_d, dx2_d, dy2_d] = *qd;
-        // dd0_: derivatives along dx1
-        let s0_t000 = dx1 * dx1;
-        let s0_t001 = dy1 * dy1;
-        let s0_t002 = libm::sqrtf(s0_t000 + s0_t001);
-        let s0_t003 = 0.5 * s0_t002;
-        let s0_t004 = sphj0(s0_t003);
-        let s0_t005 = s0_t004 * s0_t004;
-        let s0_t006 = sphj0(s0_t002);
-        let s0_t007 = dx1 * s0_t005;
-        let s0_t008 = dy1 * s0_t005;
-        let s0_t009 = sphj1(s0_t003);
-        let s0_t010 = 0.0315 * s0_t005;
-        let s0_t011 = sphj1(s0_t002);
-        let s0_t012 = dy1 * s0_t011;
-        let s0_t013 = dx2 * dx2;
-        let s0_t014 = dy2 * dy2;
-        let s0_t015 = libm::sqrtf(s0_t013 + s0_t014);
-        let s0_t016 = dx2 * dy2;
-        let s0_t017 = dx1 * dx1 * dx1;
-        let s0_t018 = s0_t004 * s0_t004 * s0_t004 * s0_t004;
-        let s0_t019 = dy1 * dy1 * dy1;
-        let s0_t020 = dy1 * dy1 * dy1 * dy1;
-        let s0_t021 = dx1 * dx1 * dx1 * dx1;
-        let s0_t022 = s0_t004 * s0_t009;
-        let s0_t023 = -0.063 * s0_t011;
-        let s0_t024 = dy1 * s0_t017;
-        let s0_t025 = s0_t005 * s0_t011;
-        let s0_t026 = dx1 * s0_t019;
-        let s0_t027 = s0_t000 * s0_t001;
-        let s0_t028 = s0_t006 * s0_t011;
-        let s0_t029 = 0.21132487 * s0_t002;
-        let s0_t030 = 0.105662435 * s0_t002;
-        let s0_t031 = sphj0(s0_t030);
-        let s0_t032 = s0_t031 * s0_t031;
-        let s0_t033 = 0.7886751 * s0_t002;
-        let s0_t034 = 0.39433756 * s0_t002;
-        let s0_t035 = sphj0(s0_t034);
-        let s0_t036 = s0_t035 * s0_t035;
-        let s0_t037 = 0.21132487 * s0_t015;
-        let s0_t038 = 0.105662435 * s0_t015;
-        let s0_t039 = sphj0(s0_t038);
-        let s0_t040 = s0_t039 * s0_t039;
-        let s0_t041 = sphj0(s0_t037);
-        let s0_t042 = 0.011834192 * s0_t041;
-        let s0_t043 = 0.7886751 * s0_t015;
-        let s0_t044 = 0.39433756 * s0_t015;
-        let s0_t045 = sphj0(s0_t044);
-        let s0_t046 = s0_t045 * s0_t045;
-        let s0_t047 = sphj0(s0_t043);
-        let s0_t048 = 0.04416581 * s0_t047;
-        let s0_t049 = sphj1(s0_t030);
-        let s0_t050 = sphj1(s0_t029);
-        let s0_t051 = s0_t031 * s0_t031 * s0_t031;
-        let s0_t052 = s0_t050 * s0_t050;
-        let s0_t053 = sphj1(s0_t034);
-        let s0_t054 = sphj1(s0_t033);
-        let s0_t055 = s0_t035 * s0_t035 * s0_t035;
-        let s0_t056 = s0_t054 * s0_t054;
-        let s0_t057 = sphj1(s0_t038);
-        let s0_t058 = 0.0012504295 * s0_t040;
-        let s0_t059 = sphj1(s0_t037);
-        let s0_t060 = dx2 * s0_t040;
-        let s0_t061 = dy2 * s0_t040;
-        let s0_t062 = s0_t004 * s0_t004 * s0_t004;
-        let s0_t063 = -0.011834192 * s0_t041;
-        let s0_t064 = s0_t039 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t065 = sphj1(s0_t044);
-        let s0_t066 = 0.017416237 * s0_t046;
-        let s0_t067 = sphj1(s0_t043);
-        let s0_t068 = dx2 * s0_t046;
-        let s0_t069 = dy2 * s0_t046;
-        let s0_t070 = -0.04416581 * s0_t047;
-        let s0_t071 = s0_t045 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t072 = sphj2(s0_t002);
-        let s0_t073 = sphj2(s0_t003);
-        let s0_t074 = s0_t009 * s0_t009;
-        let s0_t075 = dx1 * dx1 * dx1 * dx1 * dx1;
-        let s0_t076 = s0_t011 * s0_t011;
-        let s0_t077 = dy1 * s0_t018;
-        let s0_t078 = sphj2(s0_t030);
-        let s0_t079 = sphj2(s0_t029);
-        let s0_t080 = sphj2(s0_t034);
-        let s0_t081 = sphj2(s0_t033);
-        let s0_t082 = s0_t039 * s0_t057;
-        let s0_t083 = -2.7920965e-5 * s0_t082;
-        let s0_t084 = s0_t045 * s0_t065;
-        let s0_t085 = -0.0054165237 * s0_t084;
-        let s0_t086 = s0_t009 * s0_t062;
-        let s0_t087 = 0.007875 * s0_t086;
-        let s0_t088 = s0_t006 * s0_t010;
-        let s0_t089 = dx1 * s0_t001;
-        let s0_t090 = s0_t010 * s0_t011;
-        let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t018 + s0_t022;
-        let s0_t093 = s0_t000 * s0_t022;
-        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t095 = s0_t049 * s0_t051;
-        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t097 = s0_t053 * s0_t055;
-        let s0_t098 = s0_t006 * s0_t022;
-        let s0_t099 = -0.01575 * s0_t098;
-        let s0_t100 = s0_t040 * s0_t059;
-        let s0_t101 = 2.6036773e-7 * s0_t059;
-        let s0_t102 = s0_t016 * s0_t082;
-        let s0_t103 = 3.4388858e-9 * s0_t102;
-        let s0_t104 = s0_t041 * s0_t102;
-        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t106 = -1.5400916e-7 * s0_t040;
-        let s0_t107 = s0_t046 * s0_t067;
-        let s0_t108 = s0_t016 * s0_t084;
-        let s0_t109 = s0_t047 * s0_t108;
-        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t111 = 6.6712613e-7 * s0_t108;
-        let s0_t112 = -2.1450708e-6 * s0_t046;
-        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t114 = s0_t042 + s0_t113;
-        let s0_t115 = s0_t048 + s0_t113;
-        let s0_t116 = 5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107;
-        let s0_t117 = s0_t101 + 1.3534112e-5 * s0_t067;
-        let s0_t118 = 0.0006252148 * s0_t005 - 0.0012504295 * s0_t011;
-        let s0_t119 = -0.0006252148 * s0_t005;
-        let s0_t120 = 0.008708118 * s0_t005 - 0.017416237 * s0_t011;
-        let s0_t121 = -0.008708118 * s0_t005;
-        let s0_t122 = s0_t041 * s0_t082;
-        let s0_t123 = s0_t047 * s0_t084;
-        let s0_t124 = 3.4388858e-9 * s0_t082 + 6.6712613e-7 * s0_t084;
-        let s0_t125 = s0_t041 * (0.005917096 * s0_t005 - 0.011834192 * s0_t011);
-        let s0_t126 = s0_t047 * (0.022082904 * s0_t005 - 0.04416581 * s0_t011);
-        let s0_t127 = 1.3018386e-7 * s0_t059 + 6.767056e-6 * s0_t067;
-        let s0_t128 = s0_t004 * s0_t073;
-        let s0_t129 = dy1 * s0_t022;
-        let s0_t130 = s0_t019 * s0_t086;
-        let s0_t131 = s0_t062 * s0_t073;
-        let s0_t132 = -0.00196875 * s0_t131;
-        let s0_t133 = s0_t086 * s0_t089;
-        let s0_t134 = s0_t001 * s0_t017;
-        let s0_t135 = s0_t074 * s0_t091;
-        let s0_t136 = s0_t091 * s0_t128;
-        let s0_t137 = s0_t086 * s0_t091;
-        let s0_t138 = 0.007875 * s0_t130;
-        let s0_t139 = s0_t000 * s0_t019;
-        let s0_t140 = s0_t006 * s0_t012;
-        let s0_t141 = s0_t076 * s0_t091;
-        let s0_t142 = s0_t072 * s0_t091;
-        let s0_t143 = s0_t006 * s0_t142;
-        let s0_t144 = dx1 * s0_t020;
-        let s0_t145 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
-        let s0_t146 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
-        let s0_t147 = 0.005917096 * s0_t041;
-        let s0_t148 = s0_t022 * s0_t091;
-        let s0_t149 = 0.022082904 * s0_t047;
-        let s0_t150 = s0_t016 * s0_t100;
-        let s0_t151 = 1.3755543e-8 * s0_t102;
-        let s0_t152 = -8.5972146e-10 * s0_t102;
-        let s0_t153 = s0_t016 * s0_t107;
-        let s0_t154 = 2.6685045e-6 * s0_t108;
-        let s0_t155 = -1.6678153e-7 * s0_t108;
-        let s0_t156 = -6.1603663e-7 * s0_t040;
-        let s0_t157 = -1.9251145e-8 * s0_t040;
-        let s0_t158 = s0_t040 * s0_t041;
-        let s0_t159 = 3.850229e-8 * s0_t040;
-        let s0_t160 = s0_t046 * s0_t047;
-        let s0_t161 = -8.580283e-6 * s0_t046;
-        let s0_t162 = -2.6813385e-7 * s0_t046;
-        let s0_t163 = 5.362677e-7 * s0_t046;
-        let s0_t164 = s0_t072 * s0_t127;
-        let s0_t165 = s0_t006 * s0_t072;
-        let s0_t166 = s0_t076 + s0_t165;
-        let s0_t167 = 1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041;
-        let s0_t168 = 2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047;
-        let s0_t169 = s0_t005 * s0_t074;
-        let s0_t170 = -0.00590625 * s0_t169;
-        let s0_t171 = s0_t078 * s0_t032 * s0_t049;
-        let s0_t172 = s0_t080 * s0_t036 * s0_t053;
-        let s0_t173 = -5.7753432e-8 * s0_t040;
-        let s0_t174 = -8.0440157e-7 * s0_t046;
-        let s0_t175 = 0.002958548 * s0_t022 - 0.011834192 * s0_t072;
-        let s0_t176 = 0.0003126074 * s0_t022 - 0.0012504295 * s0_t072;
-        let s0_t177 = 0.0012504295 * s0_t011 + s0_t000 * s0_t176;
-        let s0_t178 = 0.011041452 * s0_t022 - 0.04416581 * s0_t072;
-        let s0_t179 = 0.004354059 * s0_t022 - 0.017416237 * s0_t072;
-        let s0_t180 = 0.017416237 * s0_t011 + s0_t000 * s0_t179;
-        let s0_t181 = s0_t040 * (s0_t119 + 0.0003126074 * s0_t093);
-        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059 * s0_t093);
-        let s0_t183 = s0_t004 * s0_t009
-            * (1.2919503e-9 * s0_t100 + 9.353703e-7 * s0_t107);
-        let s0_t184 = s0_t004 * s0_t009
-            * (6.825531e-11 * s0_t105 + 1.8442582e-7 * s0_t110);
-        let s0_t185 = s0_t074 * (1.2895822e-9 * s0_t082 + 2.501723e-7 * s0_t084);
-        let s0_t186 = s0_t062 * s0_t073
-            * (4.2986073e-10 * s0_t082 + 8.3390766e-8 * s0_t084);
-        let s0_t187 = s0_t005 * s0_t185 + s0_t186;
-        let s0_t188 = s0_t072 * s0_t116;
-        let s0_t189 = s0_t021 * s0_t074;
-        let s0_t190 = s0_t132 * s0_t134 + s0_t134 * s0_t170;
-        let s0_t191 = 1.6272983e-8 * s0_t059 + 8.45882e-7 * s0_t067;
-        let s0_t192 = s0_t073 * s0_t191;
-        let s0_t193 = s0_t074 + s0_t128;
-        let s0_t194 = s0_t004 * s0_t009
-            * (3.0567873e-9 * s0_t064 + 5.93001e-7 * s0_t071);
-        let s0_t195 = 4.920657e-13 * (s0_t145 + s0_t171)
-            + 2.5792804e-7 * (s0_t146 + s0_t172);
-        let s0_t196 = s0_t183 - s0_t188;
-        let s0_t197 = 6.4597516e-10 * s0_t122 - 1.2919503e-9 * s0_t100
-            - 9.353703e-7 * s0_t107 + 4.6768514e-7 * s0_t123;
-        let s0_t198 = dx1 * s0_t129;
-        let s0_t199 = dx1 * s0_t012;
-        let s0_t200 = s0_t008 * s0_t189;
-        let s0_t201 = 0.0039375 * s0_t006;
-        let s0_t202 = s0_t128 * s0_t201;
-        let s0_t203 = 1.2895822e-9 * s0_t102;
-        let s0_t204 = 2.501723e-7 * s0_t108;
-        let s0_t205 = s0_t131 * s0_t139;
-        let s0_t206 = s0_t131 * s0_t134;
-        let s0_t207 = s0_t134 * s0_t169;
-        let s0_t208 = -1.9738342e-9 * s0_t095 - 5.333299e-6 * s0_t097;
-        let s0_t209 = -0.01575 * s0_t001;
-        let s0_t210 = -0.0006252148 * s0_t008 * s0_t061;
-        let s0_t211 = dx1 * s0_t008;
-        let s0_t212 = 0.063 * s0_t000;
-        let s0_t213 = -0.01575 * dx1;
-        let s0_t214 = 0.063 * dx1;
-        let s0_t215 = -0.008708118 * s0_t008 * s0_t069;
-        let s0_t216 = 0.0039375 * s0_t017;
-        let s0_t217 = -0.063 * s0_t017;
-        let s0_t218 = s0_t021 * s0_t131;
-        let s0_t219 = dy1 * s0_t218;
-        let s0_t220 = s0_t139 * s0_t169;
-        let s0_t221 = s0_t074 * s0_t201;
-        let s0_t222 = -0.0315 * s0_t072;
-        let s0_t223 = s0_t005 * s0_t222;
-        let s0_t224 = 0.0039375 * s0_t089;
-        let s0_t225 = -0.063 * s0_t089;
-        let s0_t226 = -4.920657e-13 * s0_t134;
-        let s0_t227 = -2.5792804e-7 * s0_t134;
-        let s0_t228 = 4.2986073e-10 * s0_t102;
-        let s0_t229 = 8.3390766e-8 * s0_t108;
-        let s0_t230 = (2.203697e-11 * s0_t051 * s0_t078
-            - 7.05183e-10 * s0_t050 * s0_t079)
-            + (8.2933934e-7 * s0_t055 * s0_t080 - 2.6538859e-5 * s0_t054 * s0_t081);
-        let s0_t231 = (dx1 * s0_t138 + s0_t077 * s0_t213)
-            + ((s0_t024 * s0_t087 - 0.01575 * s0_t198) + s0_t140 * s0_t214);
-        let s0_t232 = s0_t231 + (s0_t063 * s0_t199 + s0_t147 * s0_t211);
-        let s0_t233 = 0.0006252148 * s0_t008 * s0_t060 + s0_t232;
-        let s0_t234 = 0.0006252148 * s0_t007 * s0_t061 + s0_t232;
-        let s0_t235 = s0_t231 + (s0_t070 * s0_t199 + s0_t149 * s0_t211);
-        let s0_t236 = 0.008708118 * s0_t008 * s0_t068 + s0_t235;
-        let s0_t237 = 0.008708118 * s0_t007 * s0_t069 + s0_t235;
-        let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
-        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
-            + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
-                + (dx1 * s0_t023 + dx1 * s0_t088));
-        let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
-            + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
-        let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
-            + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
-        let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
-            + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
-            + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
-                + ((0.039375 * s0_t137 - 0.00590625 * s0_t200)
-                    + (-0.063 * s0_t141 - 0.063 * s0_t143)));
-        let s0_t243 = (s0_t008 * s0_t147 - 0.002958548 * s0_t041 * s0_t148)
-            + ((s0_t012 * s0_t063 + s0_t042 * s0_t142) + s0_t242);
-        let s0_t244 = s0_t243 - 0.0003126074 * s0_t060 * s0_t198;
-        let s0_t245 = (s0_t008 * s0_t149 - 0.011041452 * s0_t047 * s0_t148)
-            + ((s0_t012 * s0_t070 + s0_t048 * s0_t142) + s0_t242);
-        let s0_t246 = s0_t245 - 0.004354059 * s0_t068 * s0_t198;
-        let s0_t247 = ((s0_t165 * s0_t217 - 0.04725 * dx1 * s0_t022)
-            + (s0_t190 + 0.04725 * s0_t017 * s0_t086))
-            + (((s0_t075 * s0_t132 - 0.0315 * dx1 * s0_t018)
-                + (0.01575 * s0_t133 + s0_t075 * s0_t170))
-                + ((s0_t074 * s0_t216 + s0_t128 * s0_t216)
-                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
-        let s0_t248 = dx1
-            * (s0_t001 * s0_t041 * s0_t175 + 0.0003126074 * s0_t061 * s0_t129) + s0_t247;
-        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
-            + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
-            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
-                + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
-                + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
-                    + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
-        let s0_t250 = dx1
-            * (s0_t001 * s0_t047 * s0_t178 + 0.004354059 * s0_t069 * s0_t129) + s0_t247;
-        let s0_t251 = (s0_t145 * s0_t226 + s0_t171 * s0_t226)
-            + (s0_t146 * s0_t227 + s0_t172 * s0_t227);
-        let s0_t252 = ((s0_t144 * s0_t170 + s0_t022 * s0_t213)
-            + (s0_t074 * s0_t224 + s0_t128 * s0_t224))
-            + ((s0_t076 * s0_t225 + s0_t165 * s0_t225)
-                + (s0_t190 + (s0_t132 * s0_t144 + 0.0315 * s0_t133)));
-        let s0_t253 = ((dy1 * s0_t072 * s0_t214 - 0.04725 * s0_t006 * s0_t198)
-            + (s0_t024 * s0_t221 + s0_t026 * s0_t221))
-            + ((s0_t008 * s0_t017 * s0_t222 + s0_t007 * s0_t019 * s0_t222)
-                + (0.0315 * s0_t011 * s0_t211
-                    + (s0_t024 * s0_t202 + s0_t026 * s0_t202)));
-        let s0_t254 = ((((5.1678013e-9 * s0_t142 * s0_t150
-            - 5.1678013e-9 * s0_t012 * s0_t150)
-            + (2.5839006e-9 * s0_t008 * s0_t150 - 1.2919503e-9 * s0_t148 * s0_t150))
-            + ((-1.3755543e-8 * s0_t102 * s0_t140 - 1.7194429e-9 * s0_t102 * s0_t130)
-                + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
-            + (((s0_t219 * s0_t228 + 2.5839006e-9 * s0_t012 * s0_t104)
-                + (3.7414811e-6 * s0_t142 * s0_t153 - 3.7414811e-6 * s0_t012 * s0_t153))
-                + ((1.8707406e-6 * s0_t008 * s0_t153 - 9.353703e-7 * s0_t148 * s0_t153)
-                    + (1.8707406e-6 * s0_t012 * s0_t109
-                        - 2.6685045e-6 * s0_t108 * s0_t140))))
-            + ((((s0_t205 * s0_t229 - 3.3356307e-7 * s0_t108 * s0_t130)
-                + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
-                + ((-8.5972145e-9 * s0_t102 * s0_t137 - 1.6678152e-6 * s0_t108 * s0_t137)
-                    + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
-                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
-                + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
-                    + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
-                    + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
-                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
-                    + (((s0_t200 * s0_t203 - 1.2919503e-9 * s0_t008 * s0_t104)
-                        + (6.4597516e-10 * s0_t104 * s0_t148
-                            - 2.5839006e-9 * s0_t104 * s0_t142))
-                        + ((4.6768514e-7 * s0_t109 * s0_t148
-                            - 9.353703e-7 * s0_t008 * s0_t109)
-                            + (s0_t200 * s0_t204 - 1.8707406e-6 * s0_t109 * s0_t142)))));
-        let s0_t255 = ((((6.1603663e-7 * s0_t040 * s0_t140
-            + 7.700458e-8 * s0_t040 * s0_t130) + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
-            + ((8.580283e-6 * s0_t046 * s0_t140 + 1.0725354e-6 * s0_t046 * s0_t130)
-                + (s0_t162 * s0_t205 + s0_t174 * s0_t200)))
-            + (((3.850229e-7 * s0_t040 * s0_t137 + 5.3626773e-6 * s0_t046 * s0_t137)
-                + (s0_t173 * s0_t220 + s0_t157 * s0_t219))
-                + ((5.785949e-8 * s0_t008 * s0_t158 - 2.8929746e-8 * s0_t148 * s0_t158)
-                    + (1.1571898e-7 * s0_t142 * s0_t158
-                        - 1.1571898e-7 * s0_t012 * s0_t158))))
-            + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
-                + (3.0075805e-6 * s0_t008 * s0_t160 - 1.5037903e-6 * s0_t148 * s0_t160))
-                + ((6.015161e-6 * s0_t142 * s0_t160 - 6.015161e-6 * s0_t012 * s0_t160)
-                    + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
-                + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
-                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
-                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
-                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
-                        + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
-                        + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
-                            + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
-        let s0_t256 = s0_t006 * (s0_t074 * s0_t191 + s0_t004 * s0_t192)
-            - s0_t005 * s0_t164;
-        let s0_t257 = s0_t019
-            * (s0_t000 * s0_t187
-                - s0_t009 * s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084))
+        // cq_: Newton-Euler pass, C qd
+        let s0_t00 = dx1 * dx1;
+        let s0_t01 = dy1 * dy1;
+        let s0_t02 = libm::sqrtf(s0_t00 + s0_t01);
+        let s0_t03 = sphj0(0.5 * s0_t02);
+        let s0_t04 = sphj0(s0_t02);
+        let s0_t05 = dx1 * s0_t04;
+        let s0_t06 = dy1 * s0_t04;
+        let s0_t07 = -0.5 * s0_t03 * s0_t03;
+        let s0_t08 = s0_t00 * s0_t07 + 1.0;
+        let s0_t09 = s0_t01 * s0_t07;
+        let s0_t10 = dx1 * dy1 * s0_t07;
+        let cq_sec1_r00 = s0_t08;
+        let cq_sec1_r01 = s0_t10;
+        let cq_sec1_r02 = s0_t05;
+        let cq_sec1_r10 = s0_t10;
+        let cq_sec1_r11 = s0_t09 + 1.0;
+        let cq_sec1_r12 = s0_t06;
+        let cq_sec1_r20 = -s0_t05;
+        let cq_sec1_r21 = -s0_t06;
+        let cq_sec1_r22 = s0_t08 + s0_t09;
+        let s1_t0 = s0_t03 * s0_t03;
+        let s1_t1 = sphj1(s0_t02);
+        let s1_t2 = 0.5 * s1_t0 - s1_t1;
+        let s1_t3 = s1_t2 * dy1_d;
+        let s1_t4 = s1_t2 * dx1_d;
+        let cq_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let cq_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let cq_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
+        // intermediates
+        let cv0_cq_sec1_wx = dx1 * dy1 * s1_t1 + s0_t10;
+        let cv0_cq_sec1_wy = s0_t01 * s1_t1 + s0_t09 + 1.0;
+        let cv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
+        let s3_t00 = 0.5 * s1_t0;
+        let s3_t01 = sphj1(0.5 * s0_t02);
+        let s3_t02 = -s1_t1;
+        let s3_t03 = s0_t03 * s3_t01;
+        let s3_t04 = sphj2(s0_t02);
+        let s3_t05 = 0.25 * s3_t03;
+        let s3_t06 = s0_t00 * s1_t3;
+        let s3_t07 = dx1 * dy1 * s1_t3;
+        let s3_t08 = dy1 * dx1_d;
+        let s3_t09 = s1_t2 * cq_sec1_wz;
+        let s3_t10 = s3_t05 - s3_t04;
+        let s3_t11 = dx1 * dy1_d;
+        let s3_t12 = dy1_d * s3_t05;
+        let s3_t13 = s3_t00 * s3_t11;
+        let s3_t14 = 0.5 * s3_t03 - 2.0 * s3_t04;
+        let s3_t15 = s0_t01 * s1_t4;
+        let s3_t16 = dx1 * dy1 * s1_t4;
+        let cv0_cq_sec1_dwx = s0_t01 * s3_t09 - cq_sec1_wz + s3_t13
             + dy1
-                * (s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
-                    - s0_t011 * s0_t116
-                    + s0_t000
-                        * (s0_t039 * s0_t057
-                            * (1.3755543e-8 * s0_t076 - 8.5972146e-10 * s0_t074
-                                + s0_t004
-                                    * (6.4597516e-10 * s0_t009 * s0_t041
-                                        - 8.5972146e-10 * s0_t073) + s0_t072 * s0_t167
-                                - 8.5972145e-9 * s0_t086)
-                            + s0_t045 * s0_t065
-                                * (2.6685045e-6 * s0_t076 - 1.6678153e-7 * s0_t074
-                                    + s0_t004
-                                        * (4.6768514e-7 * s0_t009 * s0_t047
-                                            - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
-                                    - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
-                    + s0_t039 * s0_t057
-                        * (3.4388858e-9 * s0_t092
-                            + s0_t005 * (1.2895822e-9 * s0_t189 - 1.2919503e-9 * s0_t041)
-                            - s0_t011 * s0_t167 + 4.2986073e-10 * s0_t218)
-                    + s0_t045 * s0_t065
-                        * (6.6712613e-7 * s0_t092
-                            + s0_t005 * (2.501723e-7 * s0_t189 - 9.353703e-7 * s0_t047)
-                            - s0_t011 * s0_t168 + 8.3390766e-8 * s0_t218));
-        let s0_t258 = dy1
-            * (s0_t059
-                * (1.9527579e-7 * s0_t098 - 2.6036773e-7 * s0_t072
-                    - 1.3018386e-7 * s0_t025)
-                + s0_t067
-                    * (1.0150584e-5 * s0_t098 - 1.3534112e-5 * s0_t072
-                        - 6.767056e-6 * s0_t025)) - s0_t019 * s0_t256;
-        let s0_t259 = (2.5839006e-9 * s0_t122 - 5.1678013e-9 * s0_t100)
-            + (1.8707406e-6 * s0_t123 - 3.7414811e-6 * s0_t107);
-        let s0_t260 = -s0_t072 * s0_t259;
-        let s0_t261 = 8.5972146e-10 * s0_t193 - 1.3755543e-8 * s0_t166;
-        let s0_t262 = 1.6678153e-7 * s0_t193 - 2.6685045e-6 * s0_t166;
-        let s0_t263 = (s0_t000 * s0_t072 * s0_t117
-            + s0_t006
-                * (s0_t004
-                    * (s0_t000 * (s0_t001 * s0_t192 - s0_t009 * s0_t117)
-                        - s0_t001 * s0_t009
-                            * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067)
-                        + s0_t021 * s0_t192)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t021 * s0_t191)
-                    + s0_t005 * s0_t127))
-            + (-s0_t005
-                * (s0_t021 * s0_t164
-                    + s0_t000
-                        * (s0_t001 * s0_t164
-                            - s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067))
-                    - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
-        let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
-        let s0_t265 = s0_t239
-            - s0_t040
-                * (dx1 * dy1 * dy2 * s0_t118 - dx2 * (s0_t001 * s0_t118 - 0.0012504295));
-        let s0_t266 = s0_t114 - s0_t000 * s0_t125 - 0.0006252148 * s0_t007 * s0_t060
-            + s0_t240;
-        let s0_t267 = s0_t241
-            - s0_t040
-                * (dx1 * dy1 * dx2 * s0_t118 - dy2 * (s0_t000 * s0_t118 - 0.0012504295));
-        let s0_t268 = s0_t115 - s0_t001 * s0_t126 + s0_t215 + s0_t238;
-        let s0_t269 = s0_t239
-            - s0_t046
-                * (dx1 * dy1 * dy2 * s0_t120 - dx2 * (s0_t001 * s0_t120 - 0.017416237));
-        let s0_t270 = s0_t115 - s0_t000 * s0_t126 - 0.008708118 * s0_t007 * s0_t068
-            + s0_t240;
-        let s0_t271 = s0_t241
-            - s0_t046
-                * (dx1 * dy1 * dx2 * s0_t120 - dy2 * (s0_t000 * s0_t120 - 0.017416237));
-        let s0_t272 = s0_t210
-            - s0_t040 * (dx1 * dx2 * s0_t001 * s0_t176 - dy1 * dy2 * s0_t177) + s0_t249;
-        let s0_t273 = s0_t215
-            - s0_t046 * (dx1 * dx2 * s0_t001 * s0_t179 - dy1 * dy2 * s0_t180) + s0_t249;
-        let s0_t274 = s0_t243 - dy2 * s0_t181;
-        let s0_t275 = dx2 * s0_t181
-            - s0_t041
-                * (dx1 * (0.011834192 * s0_t005 - 0.023668384 * s0_t011)
-                    - s0_t017 * s0_t175) + s0_t252;
-        let s0_t276 = s0_t253
-            + s0_t040
+                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t00 * s3_t14))
+            + cv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
+            + cv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+            + dy1_d * (dx1 * (s3_t02 + s0_t01 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
+        let cv0_cq_sec1_dwy = dx1 * s0_t01 * dx1_d * s3_t14
+            + dy1 * dy1 * dy1 * dy1_d * s3_t10
+            + cv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
+            + cv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
+            - dy1
+                * (dx1 * s3_t09 + s3_t00 * cq_sec1_wx
+                    + dy1_d * (s3_t00 + s3_t02 + s0_t00 * s3_t10));
+        let cv0_cq_sec1_dwz = cq_sec1_wx + s0_t00 * s3_t12
+            - s0_t01 * (s1_t2 * cq_sec1_wx + s3_t12)
+            + cv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
+            + cv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
+            - dx1 * dy1
+                * (s1_t1 * cq_sec1_wy + 0.5 * (s3_t03 * dx1_d - s1_t0 * cq_sec1_wy));
+        let s4_t0 = dx1 * dx1 * dx1;
+        let s4_t1 = sphj2(0.5 * s0_t02);
+        let s4_t2 = s3_t01 * s3_t01;
+        let s4_t3 = dy1 * s0_t00;
+        let s4_t4 = -0.0315 * s3_t01;
+        let s4_t5 = 0.007875 * s4_t1;
+        let s4_t6 = s4_t4 + s0_t00 * s4_t5;
+        let cv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s0_t03
+                * (dx1_d * (0.0945 * dx1 * s3_t01 - 0.007875 * s4_t0 * s4_t1)
+                    - dy1 * dy1_d * s4_t6);
+        let cv0_cq_sec1_uy = s0_t03
+            * (dx1 * dy1_d * (s4_t4 + s0_t01 * s4_t5) + dy1 * dx1_d * s4_t6)
+            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
+        let cv0_cq_sec1_uz = 0.126
+            * (dx1_d * (s3_t02 + s0_t00 * s3_t04) + dy1 * s3_t04 * s3_t11);
+        let cv0_cq_sec1_ax = cq_sec1_r00 * cv0_cq_sec1_ux + cq_sec1_r10 * cv0_cq_sec1_uy
+            + cq_sec1_r20 * cv0_cq_sec1_uz;
+        let cv0_cq_sec1_ay = cq_sec1_r01 * cv0_cq_sec1_ux + cq_sec1_r11 * cv0_cq_sec1_uy
+            + cq_sec1_r21 * cv0_cq_sec1_uz;
+        let cv0_cq_sec1_az = cq_sec1_r02 * cv0_cq_sec1_ux + cq_sec1_r12 * cv0_cq_sec1_uy
+            + cq_sec1_r22 * cv0_cq_sec1_uz;
+        let s6_t00 = 0.21132487 * s0_t02;
+        let s6_t01 = 0.105662435 * s0_t02;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = sphj1(s6_t01);
+        let s6_t04 = sphj1(s6_t00);
+        let s6_t05 = s6_t03 * s6_t03;
+        let s6_t06 = sphj2(s6_t01);
+        let s6_t07 = sphj2(s6_t00);
+        let s6_t08 = -6.2822175e-5 * s6_t03;
+        let s6_t09 = 5.310355e-5 * s6_t07;
+        let s6_t10 = 7.013813e-7 * s6_t06;
+        let s6_t11 = s6_t08 + s0_t00 * s6_t10;
+        let cv0_cq_base_m1_ux = s6_t05 * 7.013813e-7 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s6_t02
+                * (dx1_d * (0.00018846653 * dx1 * s6_t03 - 7.013813e-7 * s4_t0 * s6_t06)
+                    - dy1 * dy1_d * s6_t11);
+        let cv0_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t01 * s6_t10) + dy1 * dx1_d * s6_t11);
+        let cv0_cq_base_m1_uz = dx1_d * (s0_t00 * s6_t09 - 0.0011891109 * s6_t04)
+            + dx1 * dy1 * dy1_d * s6_t09;
+        let s7_t00 = 0.7886751 * s0_t02;
+        let s7_t01 = 0.39433756 * s0_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = sphj1(s7_t01);
+        let s7_t04 = sphj1(s7_t00);
+        let s7_t05 = s7_t03 * s7_t03;
+        let s7_t06 = sphj2(s7_t01);
+        let s7_t07 = sphj2(s7_t00);
+        let s7_t08 = -0.012187178 * s7_t03;
+        let s7_t09 = 0.038446896 * s7_t07;
+        let s7_t10 = 0.001895132 * s7_t06;
+        let s7_t11 = s7_t08 + s0_t00 * s7_t10;
+        let cv0_cq_base_m2_ux = s7_t05 * 0.001895132 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s7_t02
+                * (dx1_d * (0.036561534 * dx1 * s7_t03 - 0.001895132 * s4_t0 * s7_t06)
+                    - dy1 * dy1_d * s7_t11);
+        let cv0_cq_base_m2_uy = s7_t05 * 0.001895132 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t01 * s7_t10) + dy1 * dx1_d * s7_t11);
+        let cv0_cq_base_m2_uz = dx1_d * (s0_t00 * s7_t09 - 0.06181089 * s7_t04)
+            + dx1 * dy1 * dy1_d * s7_t09;
+        let s8_t00 = dx2 * dx2;
+        let s8_t01 = dy2 * dy2;
+        let s8_t02 = libm::sqrtf(s8_t00 + s8_t01);
+        let s8_t03 = 0.21132487 * s8_t02;
+        let s8_t04 = 0.105662435 * s8_t02;
+        let s8_t05 = sphj0(s8_t04);
+        let s8_t06 = s8_t05 * s8_t05;
+        let s8_t07 = sphj0(s8_t03);
+        let s8_t08 = 0.011834192 * s8_t07;
+        let s8_t09 = sphj1(s8_t04);
+        let s8_t10 = 0.0012504295 * s8_t06;
+        let s8_t11 = sphj1(s8_t03);
+        let s8_t12 = -0.0012504295 * s8_t06;
+        let s8_t13 = 5.584193e-5 * s8_t05 * s8_t09;
+        let s8_t14 = -0.002500859 * s8_t06;
+        let s8_t15 = 0.002500859 * s8_t06;
+        let s8_t16 = dy2_d * (s8_t14 + s8_t01 * s8_t13);
+        let s8_t17 = dx2_d * (s8_t14 + s8_t00 * s8_t13);
+        let s8_t18 = -0.0010569874 * s8_t11 * dy2_d;
+        let s8_t19 = dx2 * s8_t10;
+        let s8_t20 = s8_t08 * cq_sec1_wz;
+        let s8_t21 = cq_sec1_wx * s8_t19;
+        let s8_t22 = -0.023668384 * s8_t07;
+        let s8_t23 = 0.0010569874 * s8_t11 * dx2_d;
+        let s8_t24 = s8_t10 * cq_sec1_wy;
+        let s8_t25 = dy2 * s8_t24;
+        let s8_t26 = dy2 * dx2_d * s8_t13;
+        let s8_t27 = dx2 * dy2_d * s8_t13;
+        let cv0_cq_sec1_m1_ux = cv0_cq_sec1_ax + s8_t08 * cv0_cq_sec1_dwy
+            + dy2 * s8_t12 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s8_t20 + s8_t25)
+            + cv0_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+            + cv0_cq_sec1_wy
+                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
+                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
+        let cv0_cq_sec1_m1_uy = cv0_cq_sec1_ay - 0.011834192 * s8_t07 * cv0_cq_sec1_dwx
+            + cv0_cq_sec1_wy * (s8_t20 + s8_t21) + cv0_cq_sec1_dwz * s8_t19
+            + cv0_cq_sec1_wx
+                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+            + cv0_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
+        let cv0_cq_sec1_m1_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s8_t21 + s8_t25)
+            - s8_t06 * 0.0012504295 * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
+            + cv0_cq_sec1_wy
+                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+            + cv0_cq_sec1_wx
+                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
+        let s9_t00 = 0.7886751 * s8_t02;
+        let s9_t01 = 0.39433756 * s8_t02;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = 0.04416581 * s9_t04;
+        let s9_t06 = sphj1(s9_t01);
+        let s9_t07 = 0.017416237 * s9_t03;
+        let s9_t08 = sphj1(s9_t00);
+        let s9_t09 = -0.017416237 * s9_t03;
+        let s9_t10 = 0.010833047 * s9_t02 * s9_t06;
+        let s9_t11 = -0.034832474 * s9_t03;
+        let s9_t12 = 0.034832474 * s9_t03;
+        let s9_t13 = dy2_d * (s9_t11 + s8_t01 * s9_t10);
+        let s9_t14 = dx2_d * (s9_t11 + s8_t00 * s9_t10);
+        let s9_t15 = -0.054943014 * s9_t08 * dy2_d;
+        let s9_t16 = dx2 * s9_t07;
+        let s9_t17 = s9_t05 * cq_sec1_wz;
+        let s9_t18 = cq_sec1_wx * s9_t16;
+        let s9_t19 = -0.08833162 * s9_t04;
+        let s9_t20 = 0.054943014 * s9_t08 * dx2_d;
+        let s9_t21 = s9_t07 * cq_sec1_wy;
+        let s9_t22 = dy2 * s9_t21;
+        let s9_t23 = dy2 * dx2_d * s9_t10;
+        let s9_t24 = dx2 * dy2_d * s9_t10;
+        let cv0_cq_sec1_m2_ux = cv0_cq_sec1_ax + s9_t05 * cv0_cq_sec1_dwy
+            + dy2 * s9_t09 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s9_t17 + s9_t22)
+            + cv0_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+            + cv0_cq_sec1_wy
+                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
+                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
+        let cv0_cq_sec1_m2_uy = cv0_cq_sec1_ay - 0.04416581 * s9_t04 * cv0_cq_sec1_dwx
+            + cv0_cq_sec1_wy * (s9_t17 + s9_t18) + cv0_cq_sec1_dwz * s9_t16
+            + cv0_cq_sec1_wx
+                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+            + cv0_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
+        let cv0_cq_sec1_m2_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s9_t18 + s9_t22)
+            - s9_t03 * 0.017416237 * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
+            + cv0_cq_sec1_wy
+                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+            + cv0_cq_sec1_wx
+                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+        let cv0_cq_sec1_m2_fbx = 0.00782 * cv0_cq_sec1_m2_ux;
+        let cv0_cq_sec1_m2_fby = 0.00782 * cv0_cq_sec1_m2_uy;
+        let cv0_cq_sec1_m2_fbz = 0.00782 * cv0_cq_sec1_m2_uz;
+        let cv0_cq_sec1_m1_fbx = 0.00782 * cv0_cq_sec1_m1_ux;
+        let cv0_cq_sec1_m1_fby = 0.00782 * cv0_cq_sec1_m1_uy;
+        let cv0_cq_sec1_m1_fbz = 0.00782 * cv0_cq_sec1_m1_uz;
+        let cv0_cq_base_m2_fbx = 0.022335 * cv0_cq_base_m2_ux;
+        let cv0_cq_base_m2_fby = 0.022335 * cv0_cq_base_m2_uy;
+        let cv0_cq_base_m2_fbz = 0.022335 * cv0_cq_base_m2_uz;
+        let cv0_cq_base_m1_fbx = 0.022335 * cv0_cq_base_m1_ux;
+        let cv0_cq_base_m1_fby = 0.022335 * cv0_cq_base_m1_uy;
+        let cv0_cq_base_m1_fbz = 0.022335 * cv0_cq_base_m1_uz;
+        let s14_t0 = s9_t07 * cv0_cq_sec1_m2_fbz + s8_t10 * cv0_cq_sec1_m1_fbz;
+        let cv0_cq_sec1_fx = cv0_cq_sec1_m2_fbx + cv0_cq_sec1_m1_fbx;
+        let cv0_cq_sec1_fy = cv0_cq_sec1_m2_fby + cv0_cq_sec1_m1_fby;
+        let cv0_cq_sec1_fz = cv0_cq_sec1_m2_fbz + cv0_cq_sec1_m1_fbz;
+        let cv0_cq_sec1_nx = dy2 * s14_t0 - 0.04416581 * s9_t04 * cv0_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * cv0_cq_sec1_m1_fby;
+        let cv0_cq_sec1_ny = 0.04416581 * s9_t04 * cv0_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * cv0_cq_sec1_m1_fbx - dx2 * s14_t0;
+        let cv0_cq_sec1_nz = dx2
+            * (s9_t07 * cv0_cq_sec1_m2_fby + s8_t10 * cv0_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv0_cq_sec1_m2_fbx + s8_t10 * cv0_cq_sec1_m1_fbx);
+        let cv1_cq_sec1_wx = s0_t00 * s1_t2 - 1.0;
+        let cv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
+        let cv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
+        let s16_t0 = s0_t07 * s3_t08;
+        let s16_t1 = s3_t03 * -0.25 * dx1_d;
+        let cv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * cv1_cq_sec1_wy
+            + cv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+            - dx1
+                * (s3_t00 * cq_sec1_wy + dy1 * s3_t09
+                    - dx1_d * (s3_t00 + s3_t02 + s0_t01 * s3_t10))
+            - dy1 * s0_t00 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
+        let cv1_cq_sec1_dwy = s0_t00 * s3_t09 - cq_sec1_wz + s16_t0
+            + cv1_cq_sec1_wx * (s16_t0 + s3_t13)
+            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * cv1_cq_sec1_wz
+            - dx1_d * (dy1 * (s3_t02 + s0_t00 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
+            - dx1
+                * (s0_t07 * cq_sec1_wx
+                    + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t01 * s3_t14));
+        let cv1_cq_sec1_dwz = cq_sec1_wy
+            + dx1 * dy1
+                * (0.5 * (s3_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
+            + (dx1_d + s3_t07 - s0_t01 * s1_t4) * cv1_cq_sec1_wx
+            + cv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t01 * s16_t1
+            - s0_t00 * (s1_t2 * cq_sec1_wy + s16_t1);
+        let s17_t0 = dy1 * dy1 * dy1;
+        let s17_t1 = dx1 * dx1_d;
+        let s17_t2 = s4_t4 + s0_t01 * s4_t5;
+        let cv1_cq_sec1_ux = s0_t03 * (dx1 * dy1_d * s17_t2 + dy1 * dx1_d * s4_t6)
+            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
+        let cv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+            + s0_t03
+                * (dx1 * dx1_d * s17_t2
+                    - dy1_d * (0.0945 * dy1 * s3_t01 - 0.007875 * s17_t0 * s4_t1));
+        let cv1_cq_sec1_uz = 0.126
+            * (dy1_d * (s3_t02 + s0_t01 * s3_t04) + dy1 * s3_t04 * s17_t1);
+        let cv1_cq_sec1_ax = cq_sec1_r00 * cv1_cq_sec1_ux + cq_sec1_r10 * cv1_cq_sec1_uy
+            + cq_sec1_r20 * cv1_cq_sec1_uz;
+        let cv1_cq_sec1_ay = cq_sec1_r01 * cv1_cq_sec1_ux + cq_sec1_r11 * cv1_cq_sec1_uy
+            + cq_sec1_r21 * cv1_cq_sec1_uz;
+        let cv1_cq_sec1_az = cq_sec1_r02 * cv1_cq_sec1_ux + cq_sec1_r12 * cv1_cq_sec1_uy
+            + cq_sec1_r22 * cv1_cq_sec1_uz;
+        let s19_t0 = s6_t08 + s0_t01 * s6_t10;
+        let cv1_cq_base_m1_ux = s6_t05 * 7.013813e-7 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s6_t02 * (dx1 * dy1_d * s19_t0 + dy1 * dx1_d * s6_t11);
+        let cv1_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+            + s6_t02
+                * (dx1 * dx1_d * s19_t0
+                    - dy1_d
+                        * (0.00018846653 * dy1 * s6_t03
+                            - 7.013813e-7 * s17_t0 * s6_t06));
+        let cv1_cq_base_m1_uz = dy1_d * (s0_t01 * s6_t09 - 0.0011891109 * s6_t04)
+            + dx1 * dy1 * dx1_d * s6_t09;
+        let s20_t0 = s7_t08 + s0_t01 * s7_t10;
+        let cv1_cq_base_m2_ux = s7_t05 * 0.001895132 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
+            + s7_t02 * (dx1 * dy1_d * s20_t0 + dy1 * dx1_d * s7_t11);
+        let cv1_cq_base_m2_uy = s7_t05 * 0.001895132 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+            + s7_t02
+                * (dx1 * dx1_d * s20_t0
+                    - dy1_d
+                        * (0.036561534 * dy1 * s7_t03 - 0.001895132 * s17_t0 * s7_t06));
+        let cv1_cq_base_m2_uz = dy1_d * (s0_t01 * s7_t09 - 0.06181089 * s7_t04)
+            + dx1 * dy1 * dx1_d * s7_t09;
+        let s21_t0 = s8_t06 * cv1_cq_sec1_dwz;
+        let cv1_cq_sec1_m1_ux = cv1_cq_sec1_ax + 0.011834192 * s8_t07 * cv1_cq_sec1_dwy
+            + cv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.0012504295 * dy2 * s21_t0
+            + cv1_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+            + cv1_cq_sec1_wy
+                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
+                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
+        let cv1_cq_sec1_m1_uy = cv1_cq_sec1_ay - 0.011834192 * s8_t07 * cv1_cq_sec1_dwx
+            + cv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.0012504295 * dx2 * s21_t0
+            + cv1_cq_sec1_wx
+                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+            + cv1_cq_sec1_wz
+                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
+        let cv1_cq_sec1_m1_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s8_t21 + s8_t25)
+            - s8_t06 * 0.0012504295 * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
+            + cv1_cq_sec1_wy
+                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+            + cv1_cq_sec1_wx
+                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
+        let s22_t0 = s9_t03 * cv1_cq_sec1_dwz;
+        let cv1_cq_sec1_m2_ux = cv1_cq_sec1_ax + 0.04416581 * s9_t04 * cv1_cq_sec1_dwy
+            + cv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237 * dy2 * s22_t0
+            + cv1_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+            + cv1_cq_sec1_wy
+                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
+                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
+        let cv1_cq_sec1_m2_uy = cv1_cq_sec1_ay - 0.04416581 * s9_t04 * cv1_cq_sec1_dwx
+            + cv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237 * dx2 * s22_t0
+            + cv1_cq_sec1_wx
+                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+            + cv1_cq_sec1_wz
+                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
+        let cv1_cq_sec1_m2_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s9_t18 + s9_t22)
+            - s9_t03 * 0.017416237 * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
+            + cv1_cq_sec1_wy
+                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+            + cv1_cq_sec1_wx
+                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+        let cv1_cq_sec1_m2_fbx = 0.00782 * cv1_cq_sec1_m2_ux;
+        let cv1_cq_sec1_m2_fby = 0.00782 * cv1_cq_sec1_m2_uy;
+        let cv1_cq_sec1_m2_fbz = 0.00782 * cv1_cq_sec1_m2_uz;
+        let cv1_cq_sec1_m1_fbx = 0.00782 * cv1_cq_sec1_m1_ux;
+        let cv1_cq_sec1_m1_fby = 0.00782 * cv1_cq_sec1_m1_uy;
+        let cv1_cq_sec1_m1_fbz = 0.00782 * cv1_cq_sec1_m1_uz;
+        let cv1_cq_base_m2_fbx = 0.022335 * cv1_cq_base_m2_ux;
+        let cv1_cq_base_m2_fby = 0.022335 * cv1_cq_base_m2_uy;
+        let cv1_cq_base_m2_fbz = 0.022335 * cv1_cq_base_m2_uz;
+        let cv1_cq_base_m1_fbx = 0.022335 * cv1_cq_base_m1_ux;
+        let cv1_cq_base_m1_fby = 0.022335 * cv1_cq_base_m1_uy;
+        let cv1_cq_base_m1_fbz = 0.022335 * cv1_cq_base_m1_uz;
+        let s27_t0 = s9_t07 * cv1_cq_sec1_m2_fbz + s8_t10 * cv1_cq_sec1_m1_fbz;
+        let cv1_cq_sec1_fx = cv1_cq_sec1_m2_fbx + cv1_cq_sec1_m1_fbx;
+        let cv1_cq_sec1_fy = cv1_cq_sec1_m2_fby + cv1_cq_sec1_m1_fby;
+        let cv1_cq_sec1_fz = cv1_cq_sec1_m2_fbz + cv1_cq_sec1_m1_fbz;
+        let cv1_cq_sec1_nx = dy2 * s27_t0 - 0.04416581 * s9_t04 * cv1_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * cv1_cq_sec1_m1_fby;
+        let cv1_cq_sec1_ny = 0.04416581 * s9_t04 * cv1_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * cv1_cq_sec1_m1_fbx - dx2 * s27_t0;
+        let cv1_cq_sec1_nz = dx2
+            * (s9_t07 * cv1_cq_sec1_m2_fby + s8_t10 * cv1_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv1_cq_sec1_m2_fbx + s8_t10 * cv1_cq_sec1_m1_fbx);
+        let s28_t0 = dx2 * dx2 * dx2;
+        let s28_t1 = s8_t09 * s8_t09;
+        let s28_t2 = sphj2(s8_t04);
+        let s28_t3 = sphj2(s8_t03);
+        let s28_t4 = 6.2345003e-7 * s28_t1;
+        let s28_t5 = -0.0010569874 * s8_t11;
+        let s28_t6 = dx2 * dy2_d;
+        let s28_t7 = dy2 * s8_t00;
+        let s28_t8 = dx2_d * s28_t7;
+        let cv2_cq_sec1_m1_ux = s28_t1 * 6.2345003e-7 * (s28_t0 * dx2_d + dy2_d * s28_t7)
+            + s8_t05
                 * (dy2
-                    * (dx1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
-                        - s0_t017 * s0_t176) + dy1 * dx2 * (s0_t119 + s0_t177));
-        let s0_t277 = s0_t245 - dy2 * s0_t182;
-        let s0_t278 = dx2 * s0_t182
-            - s0_t047
-                * (dx1 * (0.04416581 * s0_t005 - 0.08833162 * s0_t011)
-                    - s0_t017 * s0_t178) + s0_t252;
-        let s0_t279 = s0_t253
-            + s0_t046
+                    * (6.2345003e-7 * s8_t00 * dy2_d * s28_t2
+                        + s8_t09 * 5.584193e-5 * (dx2 * cq_sec1_wz - dy2_d))
+                    - dx2_d
+                        * (0.0001675258 * dx2 * s8_t09 - 6.2345003e-7 * s28_t0 * s28_t2))
+            + dx2 * cq_sec1_wy * s28_t5;
+        let cv2_cq_sec1_m1_uy = s28_t4 * s28_t8
+            + dx2 * (0.0010569874 * s8_t11 * cq_sec1_wx + s8_t01 * dy2_d * s28_t4)
+            + cq_sec1_wz * s8_t15
+            + s8_t05
+                * (s28_t2 * 6.2345003e-7 * (s28_t8 + s8_t01 * s28_t6)
+                    - s8_t09 * 5.584193e-5
+                        * (dy2 * dx2_d + s28_t6 + s8_t00 * cq_sec1_wz));
+        let cv2_cq_sec1_m1_uz = dx2_d * s28_t5 - 0.002500859 * s8_t06 * cq_sec1_wy
+            + s8_t00 * (cq_sec1_wy * s8_t13 + 4.7203153e-5 * dx2_d * s28_t3)
+            - dx2 * dy2 * (cq_sec1_wx * s8_t13 - 4.7203153e-5 * dy2_d * s28_t3);
+        let s29_t0 = s9_t06 * s9_t06;
+        let s29_t1 = sphj2(s9_t01);
+        let s29_t2 = sphj2(s9_t00);
+        let s29_t3 = -0.054943014 * s9_t08;
+        let s29_t4 = dy2 * dx2_d;
+        let s29_t5 = 0.0016845617 * s8_t00;
+        let cv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617 * (s28_t0 * dx2_d + dy2_d * s28_t7)
+            + dx2 * cq_sec1_wy * s29_t3
+            + s9_t02
                 * (dy2
-                    * (dx1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
-                        - s0_t017 * s0_t179) + dy1 * dx2 * (s0_t121 + s0_t180));
-        let dd0_0_0 = dx1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
-                - 1.5999898e-5 * s0_t097
-                + s0_t001 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
-            - s0_t075 * s0_t195
-            + s0_t017 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
-            + s0_t251
-            + 0.01564
-                * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
-                    + s0_t265 * s0_t272 + s0_t250 * s0_t268 + s0_t269 * s0_t273);
-        let dd0_0_1 = 0.00782
-            * (s0_t234 * s0_t248 + s0_t237 * s0_t250 + s0_t264 * s0_t274
-                + s0_t244 * s0_t266 + s0_t233 * s0_t275 + s0_t267 * s0_t272
-                + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
-                + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
-            - s0_t019
-                * (s0_t000 * s0_t195 - 2.203697e-11 * s0_t094 - 8.2933934e-7 * s0_t096)
-            + dy1
-                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
-                    + s0_t000
-                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
-                    - s0_t021 * s0_t195);
-        let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
-            + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s0_t248
-                    + (s0_t066 + s0_t013 * s0_t085) * s0_t250) + s0_t254 - dx2 * s0_t263;
-        let dd0_0_3 = s0_t255 - dx1 * dy1 * dx2 * s0_t194 + s0_t014 * s0_t257
-            - dy2
+                    * (s9_t06 * 0.010833047 * (dx2 * cq_sec1_wz - dy2_d)
+                        + dy2_d * s29_t1 * s29_t5)
+                    - dx2_d
+                        * (0.032499142 * dx2 * s9_t06 - 0.0016845617 * s28_t0 * s29_t1));
+        let cv2_cq_sec1_m2_uy = dx2
+            * (0.0016845617 * s8_t01 * s29_t0 * dy2_d
+                + 0.054943014 * s9_t08 * cq_sec1_wx) + s29_t0 * s29_t4 * s29_t5
+            + cq_sec1_wz * s9_t12
+            + s9_t02
+                * (s29_t1 * 0.0016845617 * (s28_t8 + s8_t01 * s28_t6)
+                    - s9_t06 * 0.010833047 * (s29_t4 + s28_t6 + s8_t00 * cq_sec1_wz));
+        let cv2_cq_sec1_m2_uz = dx2_d * s29_t3 - 0.034832474 * s9_t03 * cq_sec1_wy
+            + s8_t00 * (cq_sec1_wy * s9_t10 + 0.03417502 * dx2_d * s29_t2)
+            - dx2 * dy2 * (cq_sec1_wx * s9_t10 - 0.03417502 * dy2_d * s29_t2);
+        let cv2_cq_sec1_m2_fbx = 0.00782 * cv2_cq_sec1_m2_ux;
+        let cv2_cq_sec1_m2_fby = 0.00782 * cv2_cq_sec1_m2_uy;
+        let cv2_cq_sec1_m2_fbz = 0.00782 * cv2_cq_sec1_m2_uz;
+        let cv2_cq_sec1_m1_fbx = 0.00782 * cv2_cq_sec1_m1_ux;
+        let cv2_cq_sec1_m1_fby = 0.00782 * cv2_cq_sec1_m1_uy;
+        let cv2_cq_sec1_m1_fbz = 0.00782 * cv2_cq_sec1_m1_uz;
+        let s32_t0 = s9_t07 * cv2_cq_sec1_m2_fbz + s8_t10 * cv2_cq_sec1_m1_fbz;
+        let cv2_cq_sec1_fx = cv2_cq_sec1_m2_fbx + cv2_cq_sec1_m1_fbx;
+        let cv2_cq_sec1_fy = cv2_cq_sec1_m2_fby + cv2_cq_sec1_m1_fby;
+        let cv2_cq_sec1_fz = cv2_cq_sec1_m2_fbz + cv2_cq_sec1_m1_fbz;
+        let cv2_cq_sec1_nx = dy2 * s32_t0 - 0.04416581 * s9_t04 * cv2_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * cv2_cq_sec1_m1_fby;
+        let cv2_cq_sec1_ny = 0.04416581 * s9_t04 * cv2_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * cv2_cq_sec1_m1_fbx - dx2 * s32_t0;
+        let cv2_cq_sec1_nz = dx2
+            * (s9_t07 * cv2_cq_sec1_m2_fby + s8_t10 * cv2_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv2_cq_sec1_m2_fbx + s8_t10 * cv2_cq_sec1_m1_fbx);
+        let s33_t0 = dy2 * dy2 * dy2;
+        let s33_t1 = dx2 * s8_t01;
+        let s33_t2 = -6.2345003e-7 * s28_t2;
+        let cv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
+            + dy2 * (s8_t00 * dx2_d * s28_t4 - 0.0010569874 * s8_t11 * cq_sec1_wy)
+            + s8_t05
+                * (s28_t2 * 6.2345003e-7 * (s28_t8 + s8_t01 * s28_t6)
+                    - s8_t09 * 5.584193e-5 * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz));
+        let cv3_cq_sec1_m1_uy = 0.0010569874 * dy2 * s8_t11 * cq_sec1_wx
+            + s28_t1 * 6.2345003e-7 * (s33_t0 * dy2_d + dx2_d * s33_t1)
+            - s8_t05
                 * (dx2
-                    * (dx1
-                        * (s0_t001
-                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
-                                + s0_t260)
-                            - s0_t039 * s0_t057
-                                * (6.8777717e-9 * s0_t018 - 2.7511087e-8 * s0_t028
-                                    + 1.0316658e-8 * s0_t022)
-                            - s0_t045 * s0_t065
-                                * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
-                                    + 2.0013783e-6 * s0_t022)) - s0_t075 * s0_t187
-                        + s0_t017
-                            * (s0_t039 * s0_t057 * (1.0316658e-8 * s0_t086 + s0_t261)
-                                + s0_t045 * s0_t065 * (2.0013783e-6 * s0_t086 + s0_t262)))
-                    + s0_t263);
-        let dd0_1_1 = s0_t251
-            + 0.01564
-                * (s0_t234 * s0_t274 + s0_t266 * s0_t275 + s0_t267 * s0_t276
-                    + s0_t237 * s0_t277 + s0_t270 * s0_t278 + s0_t271 * s0_t279)
-            + dx1
-                * (s0_t208
-                    + s0_t001
-                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
-                    - s0_t020 * s0_t195);
-        let dd0_1_2 = s0_t255
-            - dy2
-                * (s0_t000 * s0_t194
-                    - s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071))
-            + s0_t013 * s0_t257
-            + dx2
-                * (dx1
-                    * (s0_t258
-                        - dy2
-                            * (s0_t011
-                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
-                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
-                                - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
-                                + s0_t001
-                                    * (s0_t039 * s0_t057 * (6.8777717e-9 * s0_t086 + s0_t261)
-                                        + s0_t045 * s0_t065 * (1.3342523e-6 * s0_t086 + s0_t262))
-                                - s0_t005 * (s0_t020 * s0_t185 + s0_t259)))
-                    - s0_t017
-                        * (dy1 * s0_t256
-                            + dy2 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
-        let dd0_1_3 = s0_t254
-            - s0_t014
-                * (dx1
-                    * (s0_t005 * s0_t116
-                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
-                    - dx2
-                        * (s0_t000 * s0_t184
-                            - s0_t005
-                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
-                    - s0_t017 * s0_t196)
-            + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
-            + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
-                    + (s0_t066 + s0_t014 * s0_t085) * s0_t278);
-        // dd1_: derivatives along dy1
-        let s1_t00 = dx1 * dx2;
-        let s1_t01 = dy1 * dy1 * dy1 * dy1 * dy1;
-        let s1_t02 = s0_t001 * s0_t022;
-        let s1_t03 = s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084);
-        let s1_t04 = s0_t017 * s0_t086;
-        let s1_t05 = 1.3755543e-8 * s0_t076;
-        let s1_t06 = -8.5972146e-10 * s0_t074;
-        let s1_t07 = 2.6685045e-6 * s0_t076;
-        let s1_t08 = -1.6678153e-7 * s0_t074;
-        let s1_t09 = s0_t011 * s0_t041;
-        let s1_t10 = s0_t005 * s0_t041;
-        let s1_t11 = s0_t011 * s0_t047;
-        let s1_t12 = s0_t005 * s0_t047;
-        let s1_t13 = s0_t041 * s0_t072;
-        let s1_t14 = s0_t047 * s0_t072;
-        let s1_t15 = dy2 * s1_t00;
-        let s1_t16 = s0_t001 * s1_t15;
-        let s1_t17 = s0_t082 * s1_t16;
-        let s1_t18 = s0_t084 * s1_t16;
-        let s1_t19 = s0_t011 * s1_t15;
-        let s1_t20 = s0_t072 * s1_t16;
-        let s1_t21 = s0_t005 * s1_t15;
-        let s1_t22 = s0_t022 * s1_t16;
-        let s1_t23 = s0_t016 * s1_t04;
-        let s1_t24 = dx1 * s0_t040;
-        let s1_t25 = s0_t040 * s0_t089;
-        let s1_t26 = dx1 * s0_t046;
-        let s1_t27 = s0_t046 * s0_t089;
-        let s1_t28 = s0_t040 * (s0_t119 + 0.0003126074 * s1_t02);
-        let s1_t29 = s0_t119 + 0.0012504295 * s0_t011 + s0_t001 * s0_t176;
-        let s1_t30 = s0_t046 * (s0_t121 + 0.004354059 * s1_t02);
-        let s1_t31 = s0_t121 + 0.017416237 * s0_t011 + s0_t001 * s0_t179;
-        let s1_t32 = s0_t020 * s0_t074;
-        let s1_t33 = 0.0039375 * s0_t019;
-        let s1_t34 = -0.063 * s0_t019;
-        let s1_t35 = 0.063 * s0_t001;
-        let s1_t36 = -4.920657e-13 * s0_t139;
-        let s1_t37 = -2.5792804e-7 * s0_t139;
-        let s1_t38 = s0_t082 * s1_t15;
-        let s1_t39 = 3.4388858e-9 * s1_t38;
-        let s1_t40 = s0_t084 * s1_t15;
-        let s1_t41 = 6.6712613e-7 * s1_t40;
-        let s1_t42 = s0_t020 * s0_t131;
-        let s1_t43 = 4.2986073e-10 * s1_t42;
-        let s1_t44 = s0_t020 * s0_t169;
-        let s1_t45 = 8.3390766e-8 * s1_t42;
-        let s1_t46 = s0_t022 * s0_t041;
-        let s1_t47 = s0_t022 * s0_t047;
-        let s1_t48 = dy2 * s0_t129;
-        let s1_t49 = -6.1603663e-7 * s1_t25;
-        let s1_t50 = s0_t040 * s0_t134;
-        let s1_t51 = -1.5400916e-7 * s1_t24;
-        let s1_t52 = 3.850229e-8 * s1_t25;
-        let s1_t53 = -8.580283e-6 * s1_t27;
-        let s1_t54 = s0_t046 * s0_t134;
-        let s1_t55 = -2.1450708e-6 * s1_t26;
-        let s1_t56 = 5.362677e-7 * s1_t27;
-        let s1_t57 = s1_t00 * s0_t022;
-        let s1_t58 = ((s0_t165 * s0_t225 + 0.063 * dx1 * s0_t028)
-            + (0.039375 * s0_t086 * s0_t089
-                + (s0_t132 * s0_t134 - 0.01575 * dx1 * s0_t018)))
-            + (((0.007875 * s1_t04 + s0_t132 * s0_t144)
-                + (s0_t134 * s0_t170 + s0_t144 * s0_t170))
-                + ((s0_t022 * s0_t213 + s0_t074 * s0_t224)
-                    + (s0_t128 * s0_t224 + s0_t076 * s0_t225)));
-        let s1_t59 = (0.005917096 * dx1 * s1_t10 - 0.002958548 * s0_t089 * s1_t46)
-            + (s1_t58 + (0.011834192 * s0_t089 * s1_t13 - 0.011834192 * dx1 * s1_t09));
-        let s1_t60 = s1_t59 - 0.0003126074 * s1_t24 * s1_t48;
-        let s1_t61 = (0.022082904 * dx1 * s1_t12 - 0.011041452 * s0_t089 * s1_t47)
-            + (s1_t58 + (0.04416581 * s0_t089 * s1_t14 - 0.04416581 * dx1 * s1_t11));
-        let s1_t62 = s1_t61 - 0.004354059 * s1_t26 * s1_t48;
-        let s1_t63 = -0.00196875 * s0_t205 - 0.00590625 * s0_t220;
-        let s1_t64 = ((0.0039375 * s0_t136 - 0.063 * s0_t141)
-            + (0.0315 * s0_t137 - 0.063 * s0_t143))
-            + ((-0.00590625 * s0_t200 - 0.00196875 * s0_t219)
-                + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) + s1_t63));
-        let s1_t65 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t34)
-            + (s0_t165 * s1_t34 + s1_t63))
-            + (((0.01575 * s0_t137 - 0.0315 * dy1 * s0_t018)
-                + (s0_t074 * s1_t33 - 0.04725 * s0_t129))
-                + ((s0_t128 * s1_t33 + 0.04725 * s0_t019 * s0_t086)
-                    + (-0.00196875 * s1_t01 * s0_t131 - 0.00590625 * s1_t01 * s0_t169)));
-        let s1_t66 = dy1
-            * (s0_t000 * s0_t041 * s0_t175 + 0.0003126074 * s0_t040 * s1_t57) + s1_t65;
-        let s1_t67 = dy1 * (s0_t000 * s0_t047 * s0_t178 + 0.004354059 * s0_t046 * s1_t57)
-            + s1_t65;
-        let s1_t68 = ((s0_t020 * s0_t128 * s0_t201 + 0.0315 * s0_t000 * s0_t025)
-            + (s0_t025 * s1_t35 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
-            + (((s0_t088 + s0_t027 * s0_t202)
-                + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
-                + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
-                    + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t69 = ((((2.5839006e-9 * s0_t100 * s1_t21
-            - 1.2919503e-9 * s0_t100 * s1_t22)
-            + (-1.3755543e-8 * s0_t028 * s1_t38 - 1.7194429e-9 * s0_t082 * s1_t23))
-            + ((s0_t018 * s1_t39 - 1.2919503e-9 * s1_t10 * s1_t38)
-                + (6.4597516e-10 * s1_t17 * s1_t46 + 2.5839006e-9 * s1_t09 * s1_t38)))
-            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t107 * s1_t19)
-                + (3.7414811e-6 * s0_t107 * s1_t20 + 1.8707406e-6 * s0_t107 * s1_t21))
-                + ((-9.353703e-7 * s0_t107 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t40)
-                    + (4.6768514e-7 * s1_t18 * s1_t47
-                        + 1.8707406e-6 * s1_t11 * s1_t40))))
-            + ((((-1.8707406e-6 * s1_t14 * s1_t18 - 2.6685045e-6 * s0_t028 * s1_t40)
-                + (s0_t018 * s1_t41 - 3.3356307e-7 * s0_t084 * s1_t23))
-                + ((-8.5972145e-9 * s0_t086 * s1_t17 - 1.6678152e-6 * s0_t086 * s1_t18)
-                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
-                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
-                + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
-                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
-                    + ((s0_t022 * s1_t39 + s0_t022 * s1_t41)
-                        + (1.3755543e-8 * s0_t165 * s1_t17 + s1_t38 * s1_t43)))
-                    + (((1.2895822e-9 * s1_t38 * s1_t44
-                        - 8.5972146e-10 * s0_t128 * s1_t17)
-                        + (2.6685045e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
-                        + ((2.501723e-7 * s1_t40 * s1_t44
-                            - 1.6678153e-7 * s0_t128 * s1_t18)
-                            + (5.1678013e-9 * s0_t100 * s1_t20
-                                - 5.1678013e-9 * s0_t100 * s1_t19)))));
-        let s1_t70 = ((((s0_t018 * s1_t51 - 5.7753432e-8 * s0_t169 * s1_t50)
-            + (5.785949e-8 * s1_t10 * s1_t24 - 2.8929746e-8 * s1_t25 * s1_t46))
-            + ((1.1571898e-7 * s1_t13 * s1_t25 - 1.1571898e-7 * s1_t09 * s1_t24)
-                + (s0_t022 * s1_t51 + s0_t074 * s1_t52)))
-            + (((s0_t128 * s1_t52 + 3.0075805e-6 * s1_t12 * s1_t26)
-                + (-1.5037903e-6 * s1_t27 * s1_t47 - 6.015161e-6 * s1_t11 * s1_t26))
-                + ((6.015161e-6 * s1_t14 * s1_t27 + 8.580283e-6 * s0_t028 * s1_t26)
-                    + (s0_t076 * s1_t53 + s0_t165 * s1_t53))))
-            + ((((-2.6813385e-7 * s1_t26 * s1_t42 - 8.0440157e-7 * s1_t26 * s1_t44)
-                + (-2.6813385e-7 * s0_t131 * s1_t54 - 8.0440157e-7 * s0_t169 * s1_t54))
-                + ((s0_t018 * s1_t55 + s0_t022 * s1_t55)
-                    + (s0_t074 * s1_t56 + s0_t128 * s1_t56)))
-                + (((3.850229e-7 * s0_t086 * s1_t25 + 5.3626773e-6 * s0_t086 * s1_t27)
-                    + ((s0_t205 * s0_t228 + s0_t203 * s0_t220)
-                        + (7.700458e-8 * s0_t040 * s1_t04
-                            + 1.0725354e-6 * s0_t046 * s1_t04)))
-                    + (((s0_t205 * s0_t229 + s0_t204 * s0_t220)
-                        + (6.1603663e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t49))
-                        + ((s0_t165 * s1_t49 - 1.9251145e-8 * s1_t24 * s1_t42)
-                            + (-5.7753432e-8 * s1_t24 * s1_t44
-                                - 1.9251145e-8 * s0_t131 * s1_t50)))));
-        let s1_t71 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t36
-            + s0_t032 * s0_t049 * s0_t078 * s1_t36)
-            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
-                + s0_t036 * s0_t053 * s0_t080 * s1_t37);
-        let s1_t72 = dy1 * s0_t017 * s0_t256;
-        let s1_t73 = s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
-            - s0_t011 * s0_t116
-            + s0_t001
-                * (s0_t039 * s0_t057
-                    * (s1_t05 + s1_t06
-                        + s0_t004
-                            * (6.4597516e-10 * s0_t009 * s0_t041
-                                - 8.5972146e-10 * s0_t073) + s0_t072 * s0_t167
-                        - 8.5972145e-9 * s0_t086)
-                    + s0_t045 * s0_t065
-                        * (s1_t07 + s1_t08
-                            + s0_t004
-                                * (4.6768514e-7 * s0_t009 * s0_t047
-                                    - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
-                            - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
-            + s0_t039 * s0_t057
-                * (3.4388858e-9 * s0_t092
-                    + s0_t005 * (1.2895822e-9 * s1_t32 - 1.2919503e-9 * s0_t041)
-                    - s0_t011 * s0_t167 + s1_t43)
-            + s0_t045 * s0_t065
-                * (6.6712613e-7 * s0_t092
-                    + s0_t005 * (2.501723e-7 * s1_t32 - 9.353703e-7 * s0_t047)
-                    - s0_t011 * s0_t168 + s1_t45);
-        let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
-            + (s0_t006
-                * (s0_t005 * s0_t127
-                    + s0_t004
-                        * (s0_t000
-                            * (s0_t001 * s0_t192
-                                - s0_t009 * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067))
-                            - s0_t001 * s0_t009 * s0_t117 + s0_t020 * s0_t192)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t020 * s0_t191))
-                - s0_t005
-                    * (s0_t020 * s0_t164
-                        + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
-                        - s0_t001 * s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067)));
-        let s1_t75 = s0_t040
-            * (dx1 * dy2 * s1_t29
-                + dx2
-                    * (dy1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
-                        - s0_t019 * s0_t176)) + s0_t253;
-        let s1_t76 = s0_t046
-            * (dx1 * dy2 * s1_t31
-                + dx2
-                    * (dy1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
-                        - s0_t019 * s0_t179)) + s0_t253;
-        let s1_t77 = dy2 * s1_t28
-            - s0_t041
-                * (dy1 * (0.011834192 * s0_t005 - 0.023668384 * s0_t011)
-                    - s0_t019 * s0_t175) + s1_t64;
-        let s1_t78 = s1_t59 - dx2 * s1_t28;
-        let s1_t79 = dy2 * s1_t30
-            - s0_t047
-                * (dy1 * (0.04416581 * s0_t005 - 0.08833162 * s0_t011)
-                    - s0_t019 * s0_t178) + s1_t64;
-        let s1_t80 = s1_t61 - dx2 * s1_t30;
-        let s1_t81 = s1_t68
-            + s0_t040 * (dx1 * dx2 * s1_t29 - dy1 * dy2 * s0_t000 * s0_t176);
-        let s1_t82 = s1_t68
-            + s0_t046 * (dx1 * dx2 * s1_t31 - dy1 * dy2 * s0_t000 * s0_t179);
-        let dd1_0_0 = s1_t71
-            + dy1
-                * (s0_t208
-                    + s0_t000
-                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
-                    - s0_t021 * s0_t195)
-            + 0.01564
-                * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
-                    + s0_t233 * s1_t78 + s0_t268 * s1_t79 + s0_t236 * s1_t80);
-        let dd1_0_1 = s0_t017
-            * (2.203697e-11 * s0_t032 * s0_t049 * s0_t049
-                + 8.2933934e-7 * s0_t036 * s0_t053 * s0_t053) + s0_t145 * s0_t226
-            + s0_t171 * s0_t226 + s0_t146 * s0_t227 + s0_t172 * s0_t227
-            + dx1
-                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
-                    + s0_t001
-                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
-                    - s0_t020 * s0_t195)
-            + 0.00782
-                * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
-                    + s0_t271 * s1_t76 + s0_t234 * s1_t77 + s1_t60 * s0_t264
-                    + s0_t266 * s1_t78 + s0_t237 * s1_t79 + s1_t62 * s0_t268
-                    + s0_t270 * s1_t80 + s0_t265 * s1_t81 + s0_t269 * s1_t82);
-        let dd1_0_2 = s1_t69
-            - s0_t013
-                * (dy1
-                    * (s0_t005 * s0_t116
-                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
-                    - dy2
-                        * (s0_t001 * s0_t184
-                            - s0_t005
-                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
-                    - s0_t019 * s0_t196) + dx2 * (dx1 * s0_t258 - s1_t72)
-            + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
-                    + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
-        let dd1_0_3 = dx2 * s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071)
-            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
-            + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
-            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
-            + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
-            + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
-            - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
-            - s0_t009 * s0_t014 * s0_t017 * s1_t03
-            + dx1 * (dy2 * s0_t258 + s0_t014 * s1_t73)
-            - dy2
-                * (s1_t72
-                    + dx2
-                        * (dy1
-                            * (s0_t011
-                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
-                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
-                                + s0_t000 * s0_t009 * s0_t062
-                                    * (6.8777717e-9 * s0_t082 + 1.3342523e-6 * s0_t084)
-                                - s0_t005 * s0_t259)
-                            + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
-        let dd1_1_1 = dy1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
-                - 1.5999898e-5 * s0_t097
-                + s0_t000 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
-            - s1_t01 * s0_t195
-            + s0_t019 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
-            + s1_t71
-            + 0.01564
-                * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
-                    + s1_t67 * s0_t270 + s0_t267 * s1_t81 + s0_t271 * s1_t82);
-        let dd1_1_2 = s1_t70 - dx1 * dy1 * dy2 * s0_t194
-            + s0_t013 * (s0_t017 * (s0_t001 * s0_t187 - s0_t009 * s1_t03) + dx1 * s1_t73)
-            - dx2
-                * (dy2
-                    * (dy1
-                        * (s0_t000
-                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
-                                + s0_t260)
-                            - s0_t039 * s0_t057
-                                * (6.8777717e-9 * s0_t018 - 2.7511087e-8 * s0_t028
-                                    + 1.0316658e-8 * s0_t022)
-                            - s0_t045 * s0_t065
-                                * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
-                                    + 2.0013783e-6 * s0_t022)) - s1_t01 * s0_t187
-                        + s0_t019
-                            * (s0_t039 * s0_t057 * (1.0316658e-8 * s0_t086 + s0_t261)
-                                + s0_t045 * s0_t065 * (2.0013783e-6 * s0_t086 + s0_t262)))
-                    + s1_t74);
-        let dd1_1_3 = dy1 * s0_t014 * (dx1 * dx2 * s0_t184 + s0_t000 * s0_t196)
-            + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s1_t66
-                    + (s0_t066 + s0_t014 * s0_t085) * s1_t67) + s1_t69 - dy2 * s1_t74;
-        // dd2_: derivatives along dx2
-        let s2_t000 = dx1 * dy1;
-        let s2_t001 = s0_t000 * s0_t011;
-        let s2_t002 = dx2 * dx2 * dx2;
-        let s2_t003 = s0_t011 * s2_t000;
-        let s2_t004 = s0_t005 * s2_t000;
-        let s2_t005 = dx2 * s0_t059;
-        let s2_t006 = s0_t057 * s0_t057;
-        let s2_t007 = s0_t059 * s0_t059;
-        let s2_t008 = dx2 * s0_t067;
-        let s2_t009 = s0_t065 * s0_t065;
-        let s2_t010 = s0_t067 * s0_t067;
-        let s2_t011 = sphj2(s0_t038);
-        let s2_t012 = sphj2(s0_t037);
-        let s2_t013 = sphj2(s0_t044);
-        let s2_t014 = sphj2(s0_t043);
-        let s2_t015 = dy2 * s0_t005;
-        let s2_t016 = dy1 * s2_t015;
-        let s2_t017 = s0_t040 * s2_t006;
-        let s2_t018 = -5.460425e-10 * s0_t105;
-        let s2_t019 = s0_t046 * s2_t009;
-        let s2_t020 = -2.5839006e-9 * s0_t100 - 1.8707406e-6 * s0_t107;
-        let s2_t021 = dx1 * dy2;
-        let s2_t022 = -1.7194429e-9 * s0_t082;
-        let s2_t023 = 3.4388858e-9 * s0_t082;
-        let s2_t024 = -2.5839006e-9 * s0_t122;
-        let s2_t025 = -3.3356307e-7 * s0_t084;
-        let s2_t026 = 6.6712613e-7 * s0_t084;
-        let s2_t027 = -1.8707406e-6 * s0_t123;
-        let s2_t028 = s0_t039 * s0_t057
-            * (3.4388858e-9 * s0_t092 - 1.3755543e-8 * s0_t028)
-            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t092 - 2.6685045e-6 * s0_t028);
-        let s2_t029 = s0_t039 * s2_t011;
-        let s2_t030 = s0_t045 * s2_t013;
-        let s2_t031 = s2_t006 + s2_t029;
-        let s2_t032 = s2_t009 + s2_t030;
-        let s2_t033 = -0.0005284937 * s2_t005;
-        let s2_t034 = -0.027471507 * s2_t008;
-        let s2_t035 = dy2 * s0_t013;
-        let s2_t036 = s0_t005 * s2_t035;
-        let s2_t037 = s0_t059 * s0_t082;
-        let s2_t038 = s0_t040 * s2_t012;
-        let s2_t039 = -2.307847e-10 * s2_t038;
-        let s2_t040 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
-        let s2_t041 = s0_t067 * s0_t084;
-        let s2_t042 = s0_t046 * s2_t014;
-        let s2_t043 = -2.327233e-6 * s2_t042;
-        let s2_t044 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
-        let s2_t045 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
-        let s2_t046 = s0_t014 * s2_t002;
-        let s2_t047 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
-        let s2_t048 = 5.7696174e-11 * s2_t037 + 1.1539235e-10 * s2_t038
-            + 5.8180825e-7 * s2_t041 + 1.1636165e-6 * s2_t042;
-        let s2_t049 = 5.8137766e-9 * s2_t012 + 4.209166e-6 * s2_t014;
-        let s2_t050 = s2_t039 + s2_t043;
-        let s2_t051 = 1.5240796e-12 * s2_t040 + 5.735721e-8 * s2_t044
-            + 4.572239e-12 * s2_t017 + 1.7207164e-7 * s2_t019;
-        let s2_t052 = 3.1172502e-7 * s2_t031;
-        let s2_t053 = 0.00084228086 * s2_t032;
-        let s2_t054 = 1.3960483e-5 * s0_t005 - 2.7920965e-5 * s0_t011;
-        let s2_t055 = 0.0027082618 * s0_t005 - 0.0054165237 * s0_t011;
-        let s2_t056 = -3.839361e-11 * s2_t006;
-        let s2_t057 = -1.03739524e-7 * s2_t009;
-        let s2_t058 = 1.5357444e-10 * s2_t031 + 4.149581e-7 * s2_t032;
-        let s2_t059 = s0_t041 * 2.8848087e-11 * s2_t031;
-        let s2_t060 = s0_t047 * 2.9090413e-7 * s2_t032;
-        let s2_t061 = 1.9196806e-11 * s2_t031 + 5.1869762e-8 * s2_t032;
-        let s2_t062 = s0_t062 * s2_t061;
-        let s2_t063 = 1.3960483e-5 * s0_t082;
-        let s2_t064 = 0.0027082618 * s0_t084;
-        let s2_t065 = 2.307847e-10 * s2_t038;
-        let s2_t066 = -1.1539235e-10 * s2_t038;
-        let s2_t067 = 2.327233e-6 * s2_t042;
-        let s2_t068 = -1.1636165e-6 * s2_t042;
-        let s2_t069 = s2_t011 * s0_t040 * s0_t057;
-        let s2_t070 = s2_t013 * s0_t046 * s0_t065;
-        let s2_t071 = s0_t013 * s2_t063 - 0.0006252148 * s0_t040;
-        let s2_t072 = s0_t013 * s2_t064 - 0.008708118 * s0_t046;
-        let s2_t073 = s0_t005
-            * (s0_t041 * 1.44240436e-11 * s2_t031 + s0_t047 * 1.4545206e-7 * s2_t032
-                + s2_t066 + s2_t068);
-        let s2_t074 = 2.9068883e-9 * s2_t012 + 2.104583e-6 * s2_t014;
-        let s2_t075 = 1.1627553e-8 * s2_t012 + 8.418332e-6 * s2_t014;
-        let s2_t076 = 3.839361e-11 * s2_t031 + 1.03739524e-7 * s2_t032;
-        let s2_t077 = 2.7302124e-10 * s0_t105;
-        let s2_t078 = s2_t077 + 7.3770326e-7 * s0_t110;
-        let s2_t079 = s0_t062
-            * (dx2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
-                - s2_t002 * s2_t061);
-        let s2_t080 = 1.361253e-13 * (s2_t045 + s2_t069)
-            + 7.135334e-8 * (s2_t047 + s2_t070);
-        let s2_t081 = s0_t004 * s0_t009 * s2_t076 + s0_t018 * s2_t076;
-        let s2_t082 = s2_t081 - s0_t006 * s0_t011 * s2_t058;
-        let s2_t083 = s2_t065 + s2_t067;
-        let s2_t084 = s0_t041 * s2_t006;
-        let s2_t085 = s0_t041 * s2_t029;
-        let s2_t086 = s0_t047 * s2_t009;
-        let s2_t087 = s0_t047 * s2_t030;
-        let s2_t088 = s0_t005 * s0_t011 * s2_t049;
-        let s2_t089 = s0_t013 * s2_t049 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s2_t090 = s0_t011 * s2_t089;
-        let s2_t091 = s0_t006 * s2_t089;
-        let s2_t092 = dx2 * s0_t005 * s2_t021;
-        let s2_t093 = dy1 * s2_t021;
-        let s2_t094 = s0_t011 * s2_t093;
-        let s2_t095 = s0_t013 * s2_t093;
-        let s2_t096 = s0_t011 * s2_t095;
-        let s2_t097 = s0_t005 * s2_t093;
-        let s2_t098 = s0_t005 * s2_t095;
-        let s2_t099 = s0_t006 * s2_t094;
-        let s2_t100 = s0_t006 * s2_t096;
-        let s2_t101 = 1.5357444e-10 * s2_t100;
-        let s2_t102 = s0_t086 * s0_t019 * s2_t021;
-        let s2_t103 = s0_t013 * s2_t102;
-        let s2_t104 = 1.9196806e-11 * s2_t103;
-        let s2_t105 = dy2 * s0_t086;
-        let s2_t106 = s0_t024 * s2_t105;
-        let s2_t107 = s0_t086 * s2_t035;
-        let s2_t108 = 1.9196806e-11 * s2_t107;
-        let s2_t109 = s2_t006 * s2_t108;
-        let s2_t110 = s2_t029 * s2_t108;
-        let s2_t111 = s0_t018 * s2_t093;
-        let s2_t112 = s0_t018 * s2_t095;
-        let s2_t113 = -3.839361e-11 * s2_t029;
-        let s2_t114 = 1.44240436e-11 * s2_t098;
-        let s2_t115 = -2.8848087e-11 * s2_t096;
-        let s2_t116 = s0_t022 * s2_t093;
-        let s2_t117 = s0_t022 * s2_t095;
-        let s2_t118 = 1.4545206e-7 * s2_t098;
-        let s2_t119 = -2.9090413e-7 * s2_t096;
-        let s2_t120 = 4.149581e-7 * s2_t100;
-        let s2_t121 = 5.1869762e-8 * s2_t103;
-        let s2_t122 = 5.1869762e-8 * s2_t107;
-        let s2_t123 = s2_t009 * s2_t122;
-        let s2_t124 = s2_t030 * s2_t122;
-        let s2_t125 = -1.03739524e-7 * s2_t030;
-        let s2_t126 = s0_t027 * s2_t105;
-        let s2_t127 = 2.8848087e-11 * s2_t035;
-        let s2_t128 = 7.678722e-11 * s2_t036;
-        let s2_t129 = 2.9090413e-7 * s2_t035;
-        let s2_t130 = 2.0747905e-7 * s2_t036;
-        let s2_t131 = -1.361253e-13 * s2_t046;
-        let s2_t132 = -7.135334e-8 * s2_t046;
-        let s2_t133 = 1.0316658e-8 * s0_t082 + 2.0013783e-6 * s0_t084;
-        let s2_t134 = s2_t023 + 6.6712613e-7 * s0_t084;
-        let s2_t135 = s0_t062 * (s2_t022 - 3.3356307e-7 * s0_t084 + s0_t014 * s2_t061);
-        let s2_t136 = (6.0963183e-12 * s2_t040 + 2.2942884e-7 * s2_t044)
-            + (-1.9508219e-10 * s0_t059 * s2_t012 - 7.3417227e-6 * s0_t067 * s2_t014);
-        let s2_t137 = 0.0005284937 * s2_t003 * s2_t005
-            - 0.00026424686 * s2_t004 * s2_t005;
-        let s2_t138 = s2_t137 - 1.3960483e-5 * s0_t082 * s2_t092;
-        let s2_t139 = 0.027471507 * s2_t003 * s2_t008 - 0.0137357535 * s2_t004 * s2_t008;
-        let s2_t140 = s2_t139 - 0.0027082618 * s0_t084 * s2_t092;
-        let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
-            + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
-        let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
-            + (3.7414811e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
-            + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
-                + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
-            + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
-                + ((s2_t035 * s2_t039 + s2_t035 * s2_t043)
-                    + (dy2 * s2_t024 + dy2 * s2_t027)))
-                + (((-6.8777717e-9 * s0_t082 * s2_t015
-                    - 1.3342523e-6 * s0_t084 * s2_t015)
-                    + (5.1678013e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
-                    + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
-                        + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
-        let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.0012504295)
-            + s0_t039 * s0_t057
-                * (dx1 * dy1 * dx2 * dy2 * s2_t054
-                    - s0_t013 * (s0_t001 * s2_t054 - 2.7920965e-5));
-        let s2_t144 = s0_t046 * (s0_t001 * s0_t120 - 0.017416237)
-            + s0_t045 * s0_t065
-                * (dx1 * dy1 * dx2 * dy2 * s2_t055
-                    - s0_t013 * (s0_t001 * s2_t055 - 0.0054165237));
-        let s2_t145 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t013 * s2_t054
-                - dx2 * dy2 * (s0_t000 * s2_t054 - 2.7920965e-5))
-            - dx1 * dy1 * s0_t040 * s0_t118;
-        let s2_t146 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t013 * s2_t055
-                - dx2 * dy2 * (s0_t000 * s2_t055 - 0.0054165237))
-            - dx1 * dy1 * s0_t046 * s0_t120;
-        let s2_t147 = s0_t013 * s2_t074 - 6.509193e-8 * s0_t059 - 3.383528e-6 * s0_t067;
-        let s2_t148 = s0_t004 * s0_t006 * s2_t147;
-        let s2_t149 = s0_t011
-            * (s0_t013 * s2_t075 - 2.6036773e-7 * s0_t059 - 1.3534112e-5 * s0_t067);
-        let s2_t150 = s2_t033
-            + dx2
-                * (s0_t001 * s0_t059 * (0.00026424686 * s0_t005 - 0.0005284937 * s0_t011)
-                    + s2_t016 * s2_t063);
-        let s2_t151 = s2_t034
-            + dx2
-                * (s0_t001 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
-                    + s2_t016 * s2_t064);
-        let s2_t152 = s2_t033 + s2_t001 * s2_t033
-            + s0_t005 * (dx1 * s2_t071 + 0.00026424686 * s0_t000 * s2_t005);
-        let s2_t153 = s2_t034 + s2_t001 * s2_t034
-            + s0_t005 * (dx1 * s2_t072 + 0.0137357535 * s0_t000 * s2_t008);
-        let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
-        let s2_t155 = 1.2919503e-9 * s0_t122 + 9.353703e-7 * s0_t123;
-        let s2_t156 = 1.1539235e-10 * s2_t037 + 1.1636165e-6 * s2_t041 + s2_t083;
-        let s2_t157 = dx2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
-            - s2_t002 * s2_t156;
-        let s2_t158 = s2_t081 - s2_t073
-            - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
-        let s2_t159 = s2_t073 - s0_t011 * (s2_t050 + s2_t059 + s2_t060);
-        let s2_t160 = s2_t137 - dy1 * s0_t005 * s2_t071;
-        let s2_t161 = s2_t139 - dy1 * s0_t005 * s2_t072;
-        let s2_t162 = s0_t011 * s2_t075 - s0_t005 * s0_t006 * s2_t049;
-        let s2_t163 = s0_t005 * (s2_t020 + s2_t155) - s0_t011 * s0_t259;
-        let s2_t164 = ((((s2_t009 * s2_t121 + s2_t030 * s2_t121)
-            + (s2_t025 * s2_t106 + s0_t024 * s2_t123))
-            + ((s0_t024 * s2_t124 + s2_t026 * s2_t111)
-                + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
-            + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
-                + (s2_t117 * s2_t125 - 1.3755543e-8 * s0_t082 * s2_t099))
-                + (((s2_t065 * s2_t096 - 5.1678013e-9 * s0_t100 * s2_t094)
-                    + (2.5839006e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
-                    + (-1.2919503e-9 * s0_t122 * s2_t097
-                        - 9.353703e-7 * s0_t123 * s2_t097))))
-            + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
-                + (s2_t022 * s2_t102 + s2_t006 * s2_t104))
-                + ((s2_t029 * s2_t104 + s2_t022 * s2_t106)
-                    + (s0_t024 * s2_t109 + s0_t024 * s2_t110)))
-                + (((s2_t023 * s2_t111 + s2_t056 * s2_t112)
-                    + (s2_t112 * s2_t113 + s2_t084 * s2_t114))
-                    + ((s2_t085 * s2_t114 + 2.5839006e-9 * s0_t122 * s2_t094)
-                        + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
-                + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
-                    + (s2_t113 * s2_t117 - 3.7414811e-6 * s0_t107 * s2_t094))
-                    + ((s2_t067 * s2_t096 + 1.8707406e-6 * s0_t107 * s2_t097)
-                        + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
-                    + (((s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094)
-                        + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
-                        + ((s2_t009 * s2_t120 - 2.6685045e-6 * s0_t084 * s2_t099)
-                            + (s2_t030 * s2_t120 + s2_t025 * s2_t102)))));
-        let dd2_0_0 = 0.01564
-            * (s2_t143 * s0_t265 + s2_t144 * s0_t269 + s2_t150 * s0_t264
-                + s2_t151 * s0_t268 + s0_t233 * s2_t160 + s0_t236 * s2_t161);
-        let dd2_0_1 = 0.00782
-            * (s2_t143 * s0_t267 + s2_t145 * s0_t265 + s2_t144 * s0_t271
-                + s2_t146 * s0_t269 + s0_t234 * s2_t150 + s0_t233 * s2_t152
-                + s0_t237 * s2_t151 + s0_t236 * s2_t153 + s2_t138 * s0_t264
-                + s0_t266 * s2_t160 + s2_t140 * s0_t268 + s0_t270 * s2_t161);
-        let dd2_0_2 = s0_t005
-            * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
-                - dy1 * dy2
-                    * (dx2 * (7.3770326e-7 * s0_t110 + s2_t077) - s2_t002 * s2_t051)
-                + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
-            - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
-            + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s2_t150
-                    + (s0_t066 + s0_t013 * s0_t085) * s2_t151
-                    + (s2_t002 * s2_t052 - 8.37629e-5 * dx2 * s0_t082) * s0_t264
-                    + (s2_t002 * s2_t053 - 0.016249571 * dx2 * s0_t084) * s0_t268)
-            + s2_t157
-            - s0_t001 * (dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t147 - s0_t011 * s2_t157)
-            + s2_t164;
-        let dd2_0_3 = s2_t142
-            - dy1 * s0_t005
-                * (s0_t013 * s2_t078 - 6.1135745e-9 * s0_t064 - 1.186002e-6 * s0_t071)
-            - dx2
-                * (dx1
-                    * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
-                        + dy1
-                            * (s0_t011
-                                * (s2_t024 - 5.1678013e-9 * s0_t100 - 3.7414811e-6 * s0_t107
-                                    + s2_t027
-                                    + s0_t006
-                                        * (1.3755543e-8 * s0_t082 + 2.6685045e-6 * s0_t084))
-                                - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
-                                + s0_t014 * s2_t158
-                                + s0_t005
-                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107
-                                        + s2_t155)))
-                    - s0_t017
-                        * (dy2 * s2_t088
-                            + s0_t009
-                                * (dy1 * s2_t135 - dy2 * s0_t004 * s0_t006 * s2_t074)))
-            - dy2
-                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
-                    + s0_t013
-                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
-                            + s0_t001 * s2_t159) - s0_t001 * s2_t163);
-        let dd2_1_1 = 0.01564
-            * (s0_t234 * s2_t138 + s0_t237 * s2_t140 + s2_t145 * s0_t267
-                + s2_t146 * s0_t271 + s2_t152 * s0_t266 + s2_t153 * s0_t270);
-        let dd2_1_2 = s2_t142
-            - s0_t019 * (s0_t009 * (dx1 * s2_t079 + s2_t148) - s0_t005 * s2_t090)
-            + dy1
-                * (s0_t005 * (s0_t000 * s2_t090 + s2_t091)
-                    - s0_t009 * (s0_t017 * s2_t079 + s0_t000 * s2_t148) - s2_t149
-                    + dx1
-                        * (dx2
-                            * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
-                                - s0_t011
-                                    * (5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107
-                                        - 7.751702e-9 * s0_t122 - 5.6122217e-6 * s0_t123
-                                        + s0_t006 * (4.126663e-8 * s0_t082 + 8.005513e-6 * s0_t084))
-                                - s0_t005
-                                    * (s2_t020 + 3.875851e-9 * s0_t122
-                                        + 2.8061108e-6 * s0_t123)) - s2_t002 * s2_t158))
-            - dy2
-                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
-                    + dx1 * dx2 * s0_t005 * s2_t078
-                    + s0_t013
-                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
-                            + s0_t000 * s2_t159) - s0_t000 * s2_t163);
-        let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
-            + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
-                    + (s0_t066 + s0_t014 * s0_t085) * s2_t153
-                    + dx2 * (s0_t083 + s0_t014 * s2_t052) * s0_t266
-                    + dx2 * (s0_t085 + s0_t014 * s2_t053) * s0_t270)
-            - dx2
-                * (dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
-                    - s0_t014
-                        * (s2_t050 - 1.1539235e-10 * s2_t037 - 1.1636165e-6 * s2_t041
-                            + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
-            + s2_t164;
-        let dd2_2_2 = dx2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
-                - 4.4262197e-6 * s0_t110
-                + s0_t014 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
-            - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
-            + s2_t002 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
-            + s2_t141;
-        let dd2_2_3 = dy2
-            * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
-                + 5.901626e-6 * s2_t010
-                + s0_t013 * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
-                - dx2 * dx2 * dx2 * dx2 * s2_t080)
-            - dy2 * dy2 * dy2
-                * (s0_t013 * s2_t080 - 6.0963183e-12 * s2_t017 - 2.2942884e-7 * s2_t019);
-        let dd2_3_3 = s2_t141
-            + dx2
-                * (s2_t018 - 1.4754065e-6 * s0_t110
-                    + s0_t014
-                        * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
-                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
-        // dd3_: derivatives along dy2
-        let s3_t00 = dy1 * dy2;
-        let s3_t01 = dy2 * dy2 * dy2;
-        let s3_t02 = -0.0005284937 * dy2 * s0_t059;
-        let s3_t03 = -0.027471507 * dy2 * s0_t067;
-        let s3_t04 = s0_t005 * s1_t00;
-        let s3_t05 = dx2 * s0_t082;
-        let s3_t06 = dx2 * s0_t014;
-        let s3_t07 = dx2 * s0_t084;
-        let s3_t08 = s0_t005 * s3_t06;
-        let s3_t09 = s0_t013 * s3_t01;
-        let s3_t10 = s0_t005 * s3_t00;
-        let s3_t11 = s0_t011 * s0_t059;
-        let s3_t12 = s0_t011 * s0_t067;
-        let s3_t13 = dy1 * s1_t00;
-        let s3_t14 = dx1 * s3_t00;
-        let s3_t15 = s0_t005 * s3_t13;
-        let s3_t16 = s0_t005 * s3_t14;
-        let s3_t17 = s0_t014 * s3_t13;
-        let s3_t18 = s0_t011 * s3_t17;
-        let s3_t19 = s0_t005 * s3_t17;
-        let s3_t20 = s1_t00 * s0_t130;
-        let s3_t21 = s0_t014 * s3_t20;
-        let s3_t22 = s0_t011 * s3_t13;
-        let s3_t23 = -3.3356307e-7 * s0_t084;
-        let s3_t24 = dy2 * s0_t001;
-        let s3_t25 = s0_t014 * s2_t063 - 0.0006252148 * s0_t040;
-        let s3_t26 = s0_t014 * s2_t064 - 0.008708118 * s0_t046;
-        let s3_t27 = s0_t062
-            * (dy2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
-                - s3_t01 * s2_t061);
-        let s3_t28 = -1.7194429e-9 * s0_t086 * s3_t05;
-        let s3_t29 = -3.3356307e-7 * s0_t086 * s3_t07;
-        let s3_t30 = s0_t014 * s2_t049 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s3_t31 = s0_t011 * s3_t30;
-        let s3_t32 = s0_t006 * s3_t30;
-        let s3_t33 = s0_t006 * s3_t18;
-        let s3_t34 = 1.5357444e-10 * s3_t33;
-        let s3_t35 = 1.9196806e-11 * s3_t21;
-        let s3_t36 = s0_t086 * s3_t06;
-        let s3_t37 = 1.9196806e-11 * s3_t36;
-        let s3_t38 = s2_t006 * s3_t37;
-        let s3_t39 = s2_t029 * s3_t37;
-        let s3_t40 = s0_t018 * s3_t17;
-        let s3_t41 = s0_t018 * s3_t13;
-        let s3_t42 = 1.44240436e-11 * s3_t19;
-        let s3_t43 = -2.8848087e-11 * s3_t18;
-        let s3_t44 = s0_t022 * s3_t17;
-        let s3_t45 = s0_t022 * s3_t13;
-        let s3_t46 = 1.4545206e-7 * s3_t19;
-        let s3_t47 = -2.9090413e-7 * s3_t18;
-        let s3_t48 = 4.149581e-7 * s3_t33;
-        let s3_t49 = 5.1869762e-8 * s3_t21;
-        let s3_t50 = 5.1869762e-8 * s3_t36;
-        let s3_t51 = s2_t009 * s3_t50;
-        let s3_t52 = s2_t030 * s3_t50;
-        let s3_t53 = -1.361253e-13 * s3_t09;
-        let s3_t54 = -7.135334e-8 * s3_t09;
-        let s3_t55 = s0_t006 * s0_t084;
-        let s3_t56 = 2.8848087e-11 * s3_t06;
-        let s3_t57 = 7.678722e-11 * s3_t08;
-        let s3_t58 = 2.9090413e-7 * s3_t06;
-        let s3_t59 = 2.0747905e-7 * s3_t08;
-        let s3_t60 = 0.0005284937 * s3_t11 * s3_t14 - 0.00026424686 * s0_t059 * s3_t16;
-        let s3_t61 = s3_t60 - 1.3960483e-5 * s3_t05 * s3_t10;
-        let s3_t62 = 0.027471507 * s3_t12 * s3_t14 - 0.0137357535 * s0_t067 * s3_t16;
-        let s3_t63 = s3_t62 - 0.0027082618 * s3_t07 * s3_t10;
-        let s3_t64 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t53
-            + s0_t040 * s0_t057 * s2_t011 * s3_t53)
-            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
-                + s0_t046 * s0_t065 * s2_t013 * s3_t54);
-        let s3_t65 = (((s2_t029 * s3_t57 + 3.7414811e-6 * dx2 * s0_t107)
-            + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
-            + ((s0_t027 * s3_t52 - 1.8707406e-6 * s0_t047 * s3_t07)
-                + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
-            + (((s2_t009 * s3_t59 + s2_t030 * s3_t59)
-                + ((-6.8777717e-9 * s0_t005 * s3_t05 - 1.3342523e-6 * s0_t005 * s3_t07)
-                    + (-2.307847e-10 * s3_t06 * s2_t038
-                        - 2.327233e-6 * s3_t06 * s2_t042)))
-                + (((5.1678013e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
-                    + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
-                    + ((s2_t084 * s3_t56 - 2.5839006e-9 * s0_t041 * s3_t05)
-                        + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
-        let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
-            + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
-            + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
-                + (2.5839006e-9 * s0_t100 * s3_t15 - 5.1678013e-9 * s0_t100 * s3_t22)))
-            + (((1.8707406e-6 * s0_t107 * s3_t15 - 3.7414811e-6 * s0_t107 * s3_t22)
-                + (-2.6685045e-6 * s3_t22 * s3_t55 - 3.3356307e-7 * s0_t084 * s3_t20))
-                + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
-                    + ((s0_t024 * s3_t29 + 2.307847e-10 * s2_t038 * s3_t18)
-                        + (s2_t006 * s3_t34 - 1.1539235e-10 * s2_t038 * s3_t19)))))
-            + (((((s2_t029 * s3_t34 - 1.3755543e-8 * s0_t006 * s0_t082 * s3_t22)
-                + (s2_t006 * s3_t35 + s2_t029 * s3_t35))
-                + ((s0_t024 * s3_t38 - 1.7194429e-9 * s0_t082 * s3_t20)
-                    + (s0_t024 * s3_t39 + s0_t024 * s3_t28)))
-                + (((s2_t056 * s3_t40 + s2_t113 * s3_t40)
-                    + (s2_t023 * s3_t41 + s2_t084 * s3_t42))
-                    + ((s2_t085 * s3_t42 - 1.2919503e-9 * s0_t122 * s3_t15)
-                        + (s2_t084 * s3_t43 + s2_t085 * s3_t43))))
-                + ((((2.5839006e-9 * s0_t122 * s3_t22 + s2_t056 * s3_t44)
-                    + (s2_t113 * s3_t44 + s2_t023 * s3_t45))
-                    + ((2.327233e-6 * s2_t042 * s3_t18 - 1.1636165e-6 * s2_t042 * s3_t19)
-                        + (s2_t086 * s3_t46 + s2_t087 * s3_t46)))
-                    + (((s2_t086 * s3_t47 - 9.353703e-7 * s0_t123 * s3_t15)
-                        + (s2_t087 * s3_t47 + 1.8707406e-6 * s0_t123 * s3_t22))
-                        + ((s2_t009 * s3_t48 + s2_t030 * s3_t48)
-                            + (s2_t009 * s3_t49 + s2_t030 * s3_t49)))));
-        let s3_t67 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t014 * s2_t054
-                - dx2 * dy2 * (s0_t001 * s2_t054 - 2.7920965e-5))
-            - dx1 * dy1 * s0_t040 * s0_t118;
-        let s3_t68 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t014 * s2_t055
-                - dx2 * dy2 * (s0_t001 * s2_t055 - 0.0054165237))
-            - dx1 * dy1 * s0_t046 * s0_t120;
-        let s3_t69 = s0_t040 * (s0_t000 * s0_t118 - 0.0012504295)
-            + s0_t039 * s0_t057
-                * (dx1 * dy1 * dx2 * dy2 * s2_t054
-                    - s0_t014 * (s0_t000 * s2_t054 - 2.7920965e-5));
-        let s3_t70 = s0_t046 * (s0_t000 * s0_t120 - 0.017416237)
-            + s0_t045 * s0_t065
-                * (dx1 * dy1 * dx2 * dy2 * s2_t055
-                    - s0_t014 * (s0_t000 * s2_t055 - 0.0054165237));
-        let s3_t71 = s0_t014 * s2_t074 - 6.509193e-8 * s0_t059 - 3.383528e-6 * s0_t067;
-        let s3_t72 = s0_t004 * s0_t006 * s3_t71;
-        let s3_t73 = s0_t011
-            * (s0_t014 * s2_t075 - 2.6036773e-7 * s0_t059 - 1.3534112e-5 * s0_t067);
-        let s3_t74 = s3_t02 - 0.0005284937 * s3_t11 * s3_t24
-            + s0_t005 * (dy1 * s3_t25 + 0.00026424686 * s0_t059 * s3_t24);
-        let s3_t75 = s3_t03 - 0.027471507 * s3_t12 * s3_t24
-            + s0_t005 * (dy1 * s3_t26 + 0.0137357535 * s0_t067 * s3_t24);
-        let s3_t76 = s3_t02
-            + dy2
-                * (s0_t000 * s0_t059 * (0.00026424686 * s0_t005 - 0.0005284937 * s0_t011)
-                    + s3_t04 * s2_t063);
-        let s3_t77 = s3_t03
-            + dy2
-                * (s0_t000 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
-                    + s3_t04 * s2_t064);
-        let s3_t78 = dy2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
-            - s3_t01 * s2_t156;
-        let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
-        let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
-        let dd3_0_0 = 0.01564
-            * (s0_t233 * s3_t61 + s0_t236 * s3_t63 + s3_t67 * s0_t265 + s3_t68 * s0_t269
-                + s3_t74 * s0_t264 + s3_t75 * s0_t268);
-        let dd3_0_1 = 0.00782
-            * (s3_t67 * s0_t267 + s3_t69 * s0_t265 + s3_t68 * s0_t271 + s3_t70 * s0_t269
-                + s0_t234 * s3_t74 + s0_t233 * s3_t76 + s0_t237 * s3_t75
-                + s0_t236 * s3_t77 + s0_t264 * s3_t79 + s3_t61 * s0_t266
-                + s0_t268 * s3_t80 + s3_t63 * s0_t270);
-        let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
-            + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
-            + s3_t66
-            - dy2
-                * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
-                    - s0_t013
-                        * (s0_t001 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)
-                            - 1.1539235e-10 * s2_t037 - 1.1636165e-6 * s2_t041))
-            + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s3_t74
-                    + (s0_t066 + s0_t013 * s0_t085) * s3_t75
-                    + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
-                    + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
-        let dd3_0_3 = 2.5839006e-9 * s0_t100 * s2_t097 - 5.1678013e-9 * s0_t100 * s2_t094
-            - 3.7414811e-6 * s0_t107 * s2_t094 + 1.8707406e-6 * s0_t107 * s2_t097
-            + s3_t65 - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
-            - dx2
-                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
-                    + dy1 * dy2 * s0_t005 * s2_t078 - s0_t001 * s2_t163
-                    + s0_t014
-                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
-                            + s0_t001 * s2_t159))
-            + dx1
-                * (s0_t005 * (s0_t001 * s3_t31 + s3_t32)
-                    - s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t72) - s3_t73
-                    + dy1
-                        * (dy2
-                            * (s0_t039 * s0_t057
-                                * (1.0316658e-8 * s0_t092 - 3.875851e-9 * s0_t005 * s0_t041
-                                    - s0_t011 * (4.126663e-8 * s0_t006 - 7.751702e-9 * s0_t041))
-                                + s0_t045 * s0_t065
-                                    * (2.0013783e-6 * s0_t092 - 2.8061108e-6 * s0_t005 * s0_t047
-                                        - s0_t011
-                                            * (8.005513e-6 * s0_t006 - 5.6122217e-6 * s0_t047)))
-                            - s3_t01 * s2_t158));
-        let dd3_1_1 = 0.01564
-            * (s3_t69 * s0_t267 + s3_t70 * s0_t271 + s3_t76 * s0_t266 + s3_t77 * s0_t270
-                + s0_t234 * s3_t79 + s0_t237 * s3_t80);
-        let dd3_1_2 = s2_t065 * s2_t096 + s2_t066 * s2_t098 + s2_t006 * s2_t101
-            + s2_t029 * s2_t101 + s2_t022 * s2_t102 + s2_t006 * s2_t104
-            + s2_t029 * s2_t104 + s2_t022 * s2_t106 + s0_t024 * s2_t109
-            + s0_t024 * s2_t110 + s2_t023 * s2_t111 + s2_t056 * s2_t112
-            + s2_t112 * s2_t113 + s2_t084 * s2_t114 + s2_t085 * s2_t114
-            + 2.5839006e-9 * s0_t122 * s2_t094 + s2_t084 * s2_t115 + s2_t085 * s2_t115
-            + s2_t023 * s2_t116 + s2_t056 * s2_t117 + s2_t113 * s2_t117
-            + s2_t067 * s2_t096 + s2_t068 * s2_t098 + s2_t086 * s2_t118
-            + s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094 + s2_t086 * s2_t119
-            + s2_t087 * s2_t119 + s2_t009 * s2_t120 + s2_t030 * s2_t120
-            + s2_t009 * s2_t121 + s2_t030 * s2_t121 + s0_t024 * s2_t123
-            + s0_t024 * s2_t124 + s2_t057 * s2_t112 + s2_t112 * s2_t125
-            + s2_t057 * s2_t117 + s2_t117 * s2_t125 + s3_t00 * s0_t017 * s0_t086 * s3_t23
-            + s3_t65 - 1.3755543e-8 * s0_t082 * s2_t099
-            - 1.2919503e-9 * s0_t122 * s2_t097 - 9.353703e-7 * s0_t123 * s2_t097
-            + dx1
-                * (dy2
-                    * (s0_t130 * s3_t23
-                        + dy1
-                            * (s0_t045 * s0_t065 * 6.6712613e-7 * s0_t092
-                                - s0_t005
-                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
-                                - s0_t011
-                                    * (2.6685045e-6 * s3_t55 - 5.1678013e-9 * s0_t100
-                                        - 3.7414811e-6 * s0_t107)))
-                    - s0_t005
-                        * (s0_t014 * s2_t078 - 6.1135745e-9 * s0_t064
-                            - 1.186002e-6 * s0_t071))
-            - dx2
-                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
-                    + dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
-                    - s0_t000 * s2_t163
-                    + s0_t014
-                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
-                            + s0_t000 * s2_t159));
-        let dd3_1_3 = s3_t66 - dy1 * s3_t73
-            - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
-            - s0_t005
-                * (dx1 * dx2
-                    * (dy2 * (7.3770326e-7 * s0_t110 + s2_t077) - s3_t01 * s2_t051)
-                    - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
-                    - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
-            + s3_t78
-            - s0_t000 * (dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t71 - s0_t011 * s3_t78)
-            + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s3_t76
-                    + (s0_t066 + s0_t014 * s0_t085) * s3_t77
-                    + (s3_t01 * s2_t052 - 8.37629e-5 * dy2 * s0_t082) * s0_t266
-                    + (s3_t01 * s2_t053 - 0.016249571 * dy2 * s0_t084) * s0_t270);
-        let dd3_2_2 = s3_t64
-            + dy2
-                * (s2_t018 - 1.4754065e-6 * s0_t110
-                    + s0_t013
-                        * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
-                    - dx2 * dx2 * dx2 * dx2 * s2_t080);
-        let dd3_2_3 = s2_t002
-            * (6.0963183e-12 * s0_t040 * s2_t006 + 2.2942884e-7 * s0_t046 * s2_t009)
-            + s2_t045 * s2_t131 + s2_t069 * s2_t131 + s2_t047 * s2_t132
-            + s2_t070 * s2_t132
-            + dx2
-                * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
-                    + 5.901626e-6 * s2_t010
-                    + s0_t014
-                        * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
-                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
-        let dd3_3_3 = dy2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
-                - 4.4262197e-6 * s0_t110
-                + s0_t013 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
-            - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
-            + s3_t01 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
-            + s3_t64;
+                    * (s8_t09 * 5.584193e-5 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s8_t01 * dx2_d * s33_t2)
+                    + dy2_d * (0.0001675258 * dy2 * s8_t09 + s33_t0 * s33_t2));
+        let cv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
+            + dx2 * dy2 * (cq_sec1_wy * s8_t13 + 4.7203153e-5 * dx2_d * s28_t3)
+            - s8_t01 * (cq_sec1_wx * s8_t13 - 4.7203153e-5 * dy2_d * s28_t3);
+        let s34_t0 = 0.0016845617 * s29_t0;
+        let s34_t1 = -0.0016845617 * s29_t1;
+        let cv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
+            + s9_t02
+                * (s29_t1 * 0.0016845617 * (s28_t8 + s8_t01 * s28_t6)
+                    - s9_t06 * 0.010833047 * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz))
+            + dx2 * s8_t01 * dy2_d * s34_t0
+            + dy2 * (s8_t00 * dx2_d * s34_t0 - 0.054943014 * s9_t08 * cq_sec1_wy);
+        let cv3_cq_sec1_m2_uy = 0.054943014 * dy2 * s9_t08 * cq_sec1_wx
+            + s29_t0 * 0.0016845617 * (s33_t0 * dy2_d + dx2_d * s33_t1)
+            - s9_t02
+                * (dx2
+                    * (s9_t06 * 0.010833047 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s8_t01 * dx2_d * s34_t1)
+                    + dy2_d * (0.032499142 * dy2 * s9_t06 + s33_t0 * s34_t1));
+        let cv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
+            + dx2 * dy2 * (cq_sec1_wy * s9_t10 + 0.03417502 * dx2_d * s29_t2)
+            - s8_t01 * (cq_sec1_wx * s9_t10 - 0.03417502 * dy2_d * s29_t2);
+        let cv3_cq_sec1_m2_fbx = 0.00782 * cv3_cq_sec1_m2_ux;
+        let cv3_cq_sec1_m2_fby = 0.00782 * cv3_cq_sec1_m2_uy;
+        let cv3_cq_sec1_m2_fbz = 0.00782 * cv3_cq_sec1_m2_uz;
+        let cv3_cq_sec1_m1_fbx = 0.00782 * cv3_cq_sec1_m1_ux;
+        let cv3_cq_sec1_m1_fby = 0.00782 * cv3_cq_sec1_m1_uy;
+        let cv3_cq_sec1_m1_fbz = 0.00782 * cv3_cq_sec1_m1_uz;
+        let s37_t0 = s9_t07 * cv3_cq_sec1_m2_fbz + s8_t10 * cv3_cq_sec1_m1_fbz;
+        let cv3_cq_sec1_fx = cv3_cq_sec1_m2_fbx + cv3_cq_sec1_m1_fbx;
+        let cv3_cq_sec1_fy = cv3_cq_sec1_m2_fby + cv3_cq_sec1_m1_fby;
+        let cv3_cq_sec1_fz = cv3_cq_sec1_m2_fbz + cv3_cq_sec1_m1_fbz;
+        let cv3_cq_sec1_nx = dy2 * s37_t0 - 0.04416581 * s9_t04 * cv3_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * cv3_cq_sec1_m1_fby;
+        let cv3_cq_sec1_ny = 0.04416581 * s9_t04 * cv3_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * cv3_cq_sec1_m1_fbx - dx2 * s37_t0;
+        let cv3_cq_sec1_nz = dx2
+            * (s9_t07 * cv3_cq_sec1_m2_fby + s8_t10 * cv3_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * cv3_cq_sec1_m2_fbx + s8_t10 * cv3_cq_sec1_m1_fbx);
         // outputs
-        let s4_t00 = dx1_d * (dd1_0_0 - dd0_0_1);
-        let s4_t01 = dy1_d * (dd1_0_1 - dd0_1_1);
-        let s4_t02 = -dd0_1_2;
-        let s4_t03 = dx2_d * (dd1_0_2 + s4_t02);
-        let s4_t04 = -dd0_1_3;
-        let s4_t05 = dy2_d * (dd1_0_3 + s4_t04);
-        let s4_t06 = dx1_d * (dd2_0_0 - dd0_0_2);
-        let s4_t07 = dy1_d * (dd2_0_1 + s4_t02);
-        let s4_t08 = dy2_d * dd2_0_3;
-        let s4_t09 = dx1_d * (dd3_0_0 - dd0_0_3);
-        let s4_t10 = dy1_d * (dd3_0_1 + s4_t04);
-        let s4_t11 = dx2_d * dd3_0_2;
-        let s4_t12 = dx1_d * (dd2_0_1 - dd1_0_2);
-        let s4_t13 = dy1_d * (dd2_1_1 - dd1_1_2);
-        let s4_t14 = dy2_d * dd2_1_3;
-        let s4_t15 = dx1_d * (dd3_0_1 - dd1_0_3);
-        let s4_t16 = dy1_d * (dd3_1_1 - dd1_1_3);
-        let s4_t17 = dx2_d * dd3_1_2;
-        let s4_t18 = dx2_d * dd2_2_3 + dy2_d * dd3_2_3;
-        let s4_t19 = dx1_d * (dd3_0_2 - dd2_0_3);
-        let s4_t20 = dy1_d * (dd3_1_2 - dd2_1_3);
-        let s4_t21 = dx2_d * (dd3_2_2 - dd2_2_3);
-        let s4_t22 = dy2_d * (dd3_2_3 - dd2_3_3);
-        let s4_t23 = 2.0 * dx2_d;
-        let s4_t24 = 2.0 * dy2_d;
-        let s4_t25 = (dx1_d * dd0_0_1 + dy1_d * dd1_0_1)
-            + (dx2_d * dd2_0_1 + dy2_d * dd3_0_1);
-        let s4_t26 = dy2_d * dd3_0_2 + (dx1_d * dd0_0_2 + dy1_d * dd1_0_2);
-        let s4_t27 = dx2_d * dd2_0_3 + (dx1_d * dd0_0_3 + dy1_d * dd1_0_3);
-        let s4_t28 = dy2_d * dd3_1_2 + (dx1_d * dd0_1_2 + dy1_d * dd1_1_2);
-        let s4_t29 = dx2_d * dd2_1_3 + (dx1_d * dd0_1_3 + dy1_d * dd1_1_3);
+        let s38_t00 = -0.0315 * s1_t0;
+        let s38_t01 = 0.0014067333 * s6_t02 * s6_t02;
+        let s38_t02 = 0.019593267 * s7_t02 * s7_t02;
+        let s38_t03 = dx1 * dy1 * s1_t1 + s0_t10;
+        let s38_t04 = s0_t01 * s1_t1 + s0_t09 + 1.0;
+        let s38_t05 = s6_t02 * s6_t03;
+        let s38_t06 = -3.1411088e-5 * s38_t05;
+        let s38_t07 = s38_t01 + s0_t00 * s38_t06;
+        let s38_t08 = s7_t02 * s7_t03;
+        let s38_t09 = -0.006093589 * s38_t08;
+        let s38_t10 = s38_t02 + s0_t00 * s38_t09;
+        let s38_t11 = s8_t05 * s8_t09;
+        let s38_t12 = -2.7920965e-5 * s38_t11;
+        let s38_t13 = s8_t10 + s8_t00 * s38_t12;
+        let s38_t14 = s9_t02 * s9_t06;
+        let s38_t15 = -0.0054165237 * s38_t14;
+        let s38_t16 = s9_t07 + s8_t00 * s38_t15;
+        let s38_t17 = 0.007875 * s3_t01 * s0_t03 * s0_t03 * s0_t03;
+        let s38_t18 = s0_t00 * s1_t2 - 1.0;
+        let s38_t19 = dx1 * dy1 * s1_t2;
+        let s38_t20 = 0.063 * s1_t1;
+        let s38_t21 = s0_t04 * s38_t20
+            - 0.01575 * (s0_t03 * s0_t03 * s0_t03 * s0_t03 + s3_t03);
+        let s38_t22 = 0.027471507 * s9_t08;
+        let s38_t23 = 0.0005284937 * s8_t11;
+        let s38_t24 = 0.0054165237 * s38_t14;
+        let s38_t25 = 2.7920965e-5 * s38_t11;
+        let s38_t26 = s8_t10 + s8_t01 * s38_t12;
+        let s38_t27 = s9_t07 + s8_t01 * s38_t15;
+        let s38_t28 = s38_t20 + s0_t04 * s38_t00;
+        let s38_t29 = s38_t01 + s0_t01 * s38_t06;
+        let s38_t30 = s38_t02 + s0_t01 * s38_t09;
+        let s38_t31 = -0.5 * dx1 * s1_t0;
+        let s38_t32 = 0.030905444 * s7_t04;
+        let s38_t33 = 0.00059455546 * s6_t04;
+        let s38_t34 = 0.006093589 * s38_t08;
+        let s38_t35 = 3.1411088e-5 * s38_t05;
+        let s38_t36 = s1_t0 * 0.5 * dy1;
+        let s38_t37 = 0.0315 * s1_t0 + s0_t00 * s0_t01 * s38_t17;
+        let s38_t38 = 0.01575 * s0_t03 * s0_t04 * s3_t01 + s1_t1 * s38_t00;
+        let s38_t39 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
+        let s38_t40 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t37 + s0_t00 * s38_t21;
+        let s38_t41 = -s4_t0 * s38_t38 - dx1 * (s38_t28 + s0_t01 * s38_t38);
+        let s38_t42 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t37 + s0_t01 * s38_t21;
+        let s38_t43 = -s17_t0 * s38_t38 - dy1 * (s38_t28 + s0_t00 * s38_t38);
+        let s38_t44 = s38_t32 * cv0_cq_base_m2_fbz + s38_t33 * cv0_cq_base_m1_fbz;
+        let s38_t45 = s38_t22 * cv0_cq_sec1_m2_fbz + s38_t23 * cv0_cq_sec1_m1_fbz;
+        let s38_t46 = s38_t32 * cv1_cq_base_m2_fbz + s38_t33 * cv1_cq_base_m1_fbz;
+        let s38_t47 = s38_t22 * cv1_cq_sec1_m2_fbz + s38_t23 * cv1_cq_sec1_m1_fbz;
+        let s38_t48 = s38_t22 * cv2_cq_sec1_m2_fbz + s38_t23 * cv2_cq_sec1_m1_fbz;
+        let s38_t49 = s38_t22 * cv3_cq_sec1_m2_fbz + s38_t23 * cv3_cq_sec1_m1_fbz;
         [
             [
                 0.5
-                    * (dx1_d * dd0_0_0 + dy1_d * dd1_0_0 + dx2_d * dd2_0_0
-                        + dy2_d * dd3_0_0),
-                0.5 * (s4_t00 + s4_t01 + s4_t03 + s4_t05 + s4_t25),
-                0.5 * (s4_t06 + s4_t07 + s4_t08 + dd2_0_2 * s4_t23 + s4_t26),
-                0.5 * (s4_t09 + s4_t10 + s4_t11 + dd3_0_3 * s4_t24 + s4_t27),
-            ],
-            [
-                0.5 * (s4_t25 - s4_t05 - s4_t03 - s4_t01 - s4_t00),
+                    * (s38_t03 * cv0_cq_sec1_nx + s38_t04 * cv0_cq_sec1_ny
+                        + s38_t10 * cv0_cq_base_m2_fbx + s38_t07 * cv0_cq_base_m1_fbx
+                        + cv0_cq_sec1_nz * s38_t36 + cv0_cq_sec1_fy * s38_t39
+                        + cv0_cq_sec1_fx * s38_t40 + cv0_cq_sec1_fz * s38_t41
+                        - dx1
+                            * (dy1
+                                * (s38_t34 * cv0_cq_base_m2_fby
+                                    + s38_t35 * cv0_cq_base_m1_fby) + s38_t44)),
                 0.5
-                    * (dx1_d * dd0_1_1 + dy1_d * dd1_1_1 + dx2_d * dd2_1_1
-                        + dy2_d * dd3_1_1),
-                0.5 * (s4_t12 + s4_t13 + s4_t14 + dd2_1_2 * s4_t23 + s4_t28),
-                0.5 * (s4_t15 + s4_t16 + s4_t17 + dd3_1_3 * s4_t24 + s4_t29),
+                    * (s38_t03 * cv1_cq_sec1_nx + s38_t04 * cv1_cq_sec1_ny
+                        + s38_t10 * cv1_cq_base_m2_fbx + s38_t07 * cv1_cq_base_m1_fbx
+                        + cv1_cq_sec1_nz * s38_t36 + cv1_cq_sec1_fy * s38_t39
+                        + cv1_cq_sec1_fx * s38_t40 + cv1_cq_sec1_fz * s38_t41
+                        - dx1
+                            * (dy1
+                                * (s38_t34 * cv1_cq_base_m2_fby
+                                    + s38_t35 * cv1_cq_base_m1_fby) + s38_t46)),
+                0.5
+                    * (s38_t03 * cv2_cq_sec1_nx + s38_t04 * cv2_cq_sec1_ny
+                        + cv2_cq_sec1_nz * s38_t36 + cv2_cq_sec1_fy * s38_t39
+                        + cv2_cq_sec1_fx * s38_t40 + cv2_cq_sec1_fz * s38_t41),
+                0.5
+                    * (s38_t03 * cv3_cq_sec1_nx + s38_t04 * cv3_cq_sec1_ny
+                        + cv3_cq_sec1_nz * s38_t36 + cv3_cq_sec1_fy * s38_t39
+                        + cv3_cq_sec1_fx * s38_t40 + cv3_cq_sec1_fz * s38_t41),
             ],
             [
-                0.5 * (s4_t26 - s4_t08 - s4_t07 - s4_t06),
-                0.5 * (s4_t28 - s4_t14 - s4_t13 - s4_t12),
-                0.5 * (dx2_d * dd2_2_2 + dy2_d * dd3_2_2),
-                0.5 * (s4_t18 + s4_t19 + s4_t20 + s4_t21 + s4_t22),
+                0.5
+                    * (s38_t30 * cv0_cq_base_m2_fby + s38_t29 * cv0_cq_base_m1_fby
+                        + s38_t31 * cv0_cq_sec1_nz + s38_t18 * cv0_cq_sec1_nx
+                        + s38_t19 * cv0_cq_sec1_ny + cv0_cq_sec1_fx * s38_t39
+                        + cv0_cq_sec1_fy * s38_t42 + cv0_cq_sec1_fz * s38_t43
+                        - dy1
+                            * (dx1
+                                * (s38_t34 * cv0_cq_base_m2_fbx
+                                    + s38_t35 * cv0_cq_base_m1_fbx) + s38_t44)),
+                0.5
+                    * (s38_t30 * cv1_cq_base_m2_fby + s38_t29 * cv1_cq_base_m1_fby
+                        + s38_t31 * cv1_cq_sec1_nz + s38_t18 * cv1_cq_sec1_nx
+                        + s38_t19 * cv1_cq_sec1_ny + cv1_cq_sec1_fx * s38_t39
+                        + cv1_cq_sec1_fy * s38_t42 + cv1_cq_sec1_fz * s38_t43
+                        - dy1
+                            * (dx1
+                                * (s38_t34 * cv1_cq_base_m2_fbx
+                                    + s38_t35 * cv1_cq_base_m1_fbx) + s38_t46)),
+                0.5
+                    * (s38_t31 * cv2_cq_sec1_nz + s38_t18 * cv2_cq_sec1_nx
+                        + s38_t19 * cv2_cq_sec1_ny + cv2_cq_sec1_fx * s38_t39
+                        + cv2_cq_sec1_fy * s38_t42 + cv2_cq_sec1_fz * s38_t43),
+                0.5
+                    * (s38_t31 * cv3_cq_sec1_nz + s38_t18 * cv3_cq_sec1_nx
+                        + s38_t19 * cv3_cq_sec1_ny + cv3_cq_sec1_fx * s38_t39
+                        + cv3_cq_sec1_fy * s38_t42 + cv3_cq_sec1_fz * s38_t43),
             ],
             [
-                0.5 * (s4_t27 - s4_t11 - s4_t10 - s4_t09),
-                0.5 * (s4_t29 - s4_t17 - s4_t16 - s4_t15),
-                0.5 * (s4_t18 - s4_t22 - s4_t21 - s4_t20 - s4_t19),
-                0.5 * (dx2_d * dd2_3_3 + dy2_d * dd3_3_3),
+                0.5
+                    * (s38_t16 * cv0_cq_sec1_m2_fbx + s38_t13 * cv0_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv0_cq_sec1_m2_fby
+                                    + s38_t25 * cv0_cq_sec1_m1_fby) + s38_t45)),
+                0.5
+                    * (s38_t16 * cv1_cq_sec1_m2_fbx + s38_t13 * cv1_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv1_cq_sec1_m2_fby
+                                    + s38_t25 * cv1_cq_sec1_m1_fby) + s38_t47)),
+                0.5
+                    * (s38_t16 * cv2_cq_sec1_m2_fbx + s38_t13 * cv2_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv2_cq_sec1_m2_fby
+                                    + s38_t25 * cv2_cq_sec1_m1_fby) + s38_t48)),
+                0.5
+                    * (s38_t16 * cv3_cq_sec1_m2_fbx + s38_t13 * cv3_cq_sec1_m1_fbx
+                        - dx2
+                            * (dy2
+                                * (s38_t24 * cv3_cq_sec1_m2_fby
+                                    + s38_t25 * cv3_cq_sec1_m1_fby) + s38_t49)),
+            ],
+            [
+                0.5
+                    * (s38_t27 * cv0_cq_sec1_m2_fby + s38_t26 * cv0_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv0_cq_sec1_m2_fbx
+                                    + s38_t25 * cv0_cq_sec1_m1_fbx) + s38_t45)),
+                0.5
+                    * (s38_t27 * cv1_cq_sec1_m2_fby + s38_t26 * cv1_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv1_cq_sec1_m2_fbx
+                                    + s38_t25 * cv1_cq_sec1_m1_fbx) + s38_t47)),
+                0.5
+                    * (s38_t27 * cv2_cq_sec1_m2_fby + s38_t26 * cv2_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv2_cq_sec1_m2_fbx
+                                    + s38_t25 * cv2_cq_sec1_m1_fbx) + s38_t48)),
+                0.5
+                    * (s38_t27 * cv3_cq_sec1_m2_fby + s38_t26 * cv3_cq_sec1_m1_fby
+                        - dy2
+                            * (dx2
+                                * (s38_t24 * cv3_cq_sec1_m2_fbx
+                                    + s38_t25 * cv3_cq_sec1_m1_fbx) + s38_t49)),
             ],
         ]
     }
@@ -11155,25 +9373,25 @@ pub mod f32 {
                     + ((6.1603663e-7 * s14_t018 * s14_t090 + s14_t007 * s14_t091)
                         + (s14_t011 * s14_t091 + s14_t017 * s14_t084))));
         let s14_t152 = 0.063 * s1_t1 + s0_t04 * s14_t005;
-        let s14_t153 = s0_t01 * bi_sec1_ny;
-        let s14_t154 = s1_t1 * bi_sec1_fz;
-        let s14_t155 = s0_t00 * bi_sec1_nx;
-        let s14_t156 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
-        let s14_t157 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t158 = bi_sec1_fy * s14_t040;
-        let s14_t159 = bi_sec1_fx * s14_t040;
-        let s14_t160 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
+        let s14_t153 = s14_t029 + s14_t077;
+        let s14_t154 = s0_t01 * bi_sec1_ny;
+        let s14_t155 = s1_t1 * bi_sec1_fz;
+        let s14_t156 = s0_t00 * bi_sec1_nx;
+        let s14_t157 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
+        let s14_t158 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
+        let s14_t159 = bi_sec1_fy * s14_t040;
+        let s14_t160 = bi_sec1_fx * s14_t040;
+        let s14_t161 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
             - 0.00059455546 * s5_t04 * bi_base_m1_fbz;
-        let s14_t161 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
-        let s14_t162 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
-        let s14_t163 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
+        let s14_t162 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
+        let s14_t163 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t164 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
             + (0.027471507 * s8_t07 * bi_sec1_m2_fbz - 0.3088634);
-        let s14_t164 = -0.0014067333 * s14_t020;
-        let s14_t165 = -0.019593267 * s14_t021;
-        let s14_t166 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
-        let s14_t167 = s14_t077 - 0.01575 * s14_t041;
-        let s14_t168 = s0_t04 * bi_sec1_fz * s14_t037;
-        let s14_t169 = s14_t029 + s14_t077;
+        let s14_t165 = -0.0014067333 * s14_t020;
+        let s14_t166 = -0.019593267 * s14_t021;
+        let s14_t167 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
+        let s14_t168 = s14_t077 - 0.01575 * s14_t041;
+        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t037;
         let d0_0 = s14_t065 + s14_t010 * s14_t067 - s0_t00 * s14_t119
             + 0.00782
                 * (s14_t134 * s14_t134 + s14_t137 * s14_t137 + s14_t139 * s14_t139
@@ -11215,37 +9433,37 @@ pub mod f32 {
         let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t069
             - dx2 * (dy2 * s14_t129 - dy2 * dy2 * dy2 * s14_t069);
         let d3_3 = s14_t066 + dy2 * dy2 * dy2 * dy2 * s14_t069 - s7_t01 * s14_t129;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t164
-            + bi_base_m2_fbx * s14_t165 - s1_t1 * s14_t153
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t165
+            + bi_base_m2_fbx * s14_t166 - s1_t1 * s14_t154
             - s1_t0
-                * (0.5 * (dy1 * bi_sec1_nz - s14_t153)
-                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t154))
-            - s2_t01 * (s14_t010 * s14_t159 + s14_t006 * (dy1 * s14_t158 + s14_t168))
+                * (0.5 * (dy1 * bi_sec1_nz - s14_t154)
+                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t155))
+            - s2_t01 * (s14_t010 * s14_t160 + s14_t006 * (dy1 * s14_t159 + s14_t169))
             - dx1
-                * (s14_t160 + s14_t008 * bi_sec1_fy * s14_t031
-                    + dy1 * (s14_t157 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t167)
-                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t166))
+                * (s14_t161 + s14_t008 * bi_sec1_fy * s14_t031
+                    + dy1 * (s14_t158 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
+                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t167))
             - s0_t00
-                * (s14_t156
-                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t169));
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t164
-            + bi_base_m2_fby * s14_t165 + s1_t1 * s14_t155
-            + s1_t0
-                * (0.5 * (dx1 * bi_sec1_nz - s14_t155)
-                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t154))
-            - s2_t01 * (s14_t009 * s14_t158 + s14_t008 * (dx1 * s14_t159 + s14_t168))
-            - dy1
-                * (s14_t160 + s14_t006 * bi_sec1_fx * s14_t031
-                    + dx1 * (s14_t156 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t167)
-                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t166))
-            - s0_t01
                 * (s14_t157
-                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t169));
+                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t153));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t165
+            + bi_base_m2_fby * s14_t166 + s1_t1 * s14_t156
+            + s1_t0
+                * (0.5 * (dx1 * bi_sec1_nz - s14_t156)
+                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t155))
+            - s2_t01 * (s14_t009 * s14_t159 + s14_t008 * (dx1 * s14_t160 + s14_t169))
+            - dy1
+                * (s14_t161 + s14_t006 * bi_sec1_fx * s14_t031
+                    + dx1 * (s14_t157 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
+                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t167))
+            - s0_t01
+                * (s14_t158
+                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t153));
         let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
-            - 0.001 * dx2_d + s7_t00 * s14_t162 + dx2 * (dy2 * s14_t161 + s14_t163);
+            - 0.001 * dx2_d + s7_t00 * s14_t163 + dx2 * (dy2 * s14_t162 + s14_t164);
         let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
-            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t161
-            + dy2 * (dx2 * s14_t162 + s14_t163);
+            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t162
+            + dy2 * (dx2 * s14_t163 + s14_t164);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -11332,7 +9550,7 @@ pub mod f32 {
         let s2_t4 = s2_t2 * dy1_d;
         let p_sec1_ux = s2_t1 * dx1_d + s0_t00 * s2_t3 + s1_t2 * s2_t4;
         let p_sec1_uy = s1_t2 * s2_t3 + s2_t1 * dy1_d + s0_t01 * s2_t4;
-        let p_sec1_uz = -0.063 * s1_t1 * (dx1 * dx1_d + dy1 * dy1_d);
+        let p_sec1_uz = -0.063 * s1_t1 * (dy1 * dy1_d + dx1 * dx1_d);
         let p_sec1_ax = p_sec1_r00 * p_sec1_ux + p_sec1_r10 * p_sec1_uy
             + p_sec1_r20 * p_sec1_uz;
         let p_sec1_ay = p_sec1_r01 * p_sec1_ux + p_sec1_r11 * p_sec1_uy
@@ -11349,7 +9567,7 @@ pub mod f32 {
         let s4_t7 = dy1_d * s4_t5;
         let p_base_m1_ux = s4_t3 * dx1_d + s0_t00 * s4_t6 + s1_t2 * s4_t7;
         let p_base_m1_uy = s1_t2 * s4_t6 + s4_t3 * dy1_d + s0_t01 * s4_t7;
-        let p_base_m1_uz = -0.00059455546 * s4_t4 * (dx1 * dx1_d + dy1 * dy1_d);
+        let p_base_m1_uz = -0.00059455546 * s4_t4 * (dy1 * dy1_d + dx1 * dx1_d);
         let s5_t0 = 0.39433756 * s0_t02;
         let s5_t1 = sphj0(s5_t0);
         let s5_t2 = sphj1(s5_t0);
@@ -11360,7 +9578,7 @@ pub mod f32 {
         let s5_t7 = dy1_d * s5_t5;
         let p_base_m2_ux = s5_t3 * dx1_d + s0_t00 * s5_t6 + s1_t2 * s5_t7;
         let p_base_m2_uy = s1_t2 * s5_t6 + s5_t3 * dy1_d + s0_t01 * s5_t7;
-        let p_base_m2_uz = -0.030905444 * s5_t4 * (dx1 * dx1_d + dy1 * dy1_d);
+        let p_base_m2_uz = -0.030905444 * s5_t4 * (dy1 * dy1_d + dx1 * dx1_d);
         let s6_t00 = dx2 * dx2;
         let s6_t01 = dy2 * dy2;
         let s6_t02 = libm::sqrtf(s6_t00 + s6_t01);
@@ -11441,47 +9659,47 @@ pub mod f32 {
         let s13_t07 = s13_t00 * s1_t1;
         let s13_t08 = s2_t2 + s13_t04;
         let s13_t09 = s1_t1 * p_sec1_fz;
-        let s13_t10 = p_base_m2_fbx * s5_t5;
-        let s13_t11 = p_base_m2_fby * s5_t5;
-        let s13_t12 = p_base_m1_fbx * s4_t5;
-        let s13_t13 = p_base_m1_fby * s4_t5;
-        let s13_t14 = p_sec1_fx * s13_t05;
-        let s13_t15 = p_sec1_fy * s13_t05;
-        let s13_t16 = s0_t04 * p_sec1_fz;
-        let s13_t17 = s7_t08 * p_sec1_m2_fbz + s6_t12 * p_sec1_m1_fbz;
-        let s13_t18 = p_sec1_m2_fbx * s7_t09 + p_sec1_m1_fbx * s6_t13;
-        let s13_t19 = p_sec1_m2_fby * s7_t09 + p_sec1_m1_fby * s6_t13;
+        let s13_t10 = p_sec1_m2_fby * s7_t09 + p_sec1_m1_fby * s6_t13;
+        let s13_t11 = p_base_m2_fbx * s5_t5;
+        let s13_t12 = p_base_m2_fby * s5_t5;
+        let s13_t13 = p_base_m1_fbx * s4_t5;
+        let s13_t14 = p_base_m1_fby * s4_t5;
+        let s13_t15 = p_sec1_fx * s13_t05;
+        let s13_t16 = p_sec1_fy * s13_t05;
+        let s13_t17 = s0_t04 * p_sec1_fz;
+        let s13_t18 = s7_t08 * p_sec1_m2_fbz + s6_t12 * p_sec1_m1_fbz;
+        let s13_t19 = p_sec1_m2_fbx * s7_t09 + p_sec1_m1_fbx * s6_t13;
         let s13_t20 = -0.030905444 * s5_t4 * p_base_m2_fbz
-            + -0.00059455546 * s4_t4 * p_base_m1_fbz - 0.063 * s13_t09 + s2_t1 * s13_t16;
-        let s13_t21 = s2_t2 * s13_t16 + s2_t1 * s13_t09;
+            + -0.00059455546 * s4_t4 * p_base_m1_fbz - 0.063 * s13_t09 + s2_t1 * s13_t17;
+        let s13_t21 = s2_t2 * s13_t17 + s2_t1 * s13_t09;
         0.5
             * (dx1_d
                 * (p_sec1_ny + s5_t3 * p_base_m2_fbx + s4_t3 * p_base_m1_fbx
                     + s1_t3 * p_sec1_nx + dy1 * s1_t0 * p_sec1_nz + s2_t1 * p_sec1_fx
-                    + dx1 * dx1 * dx1 * dx1 * s13_t14 + p_sec1_fy * s13_t06
+                    + dx1 * dx1 * dx1 * dx1 * s13_t15 + p_sec1_fy * s13_t06
                     + dx1 * s13_t20
                     + (s2_t2 + s13_t04 + s13_t07 + s0_t01 * s13_t05) * s0_t00 * p_sec1_fx
-                    + s1_t2 * (s13_t11 + s13_t13 + s0_t07 * p_sec1_nx)
-                    + s0_t00 * (s13_t10 + s13_t12) + s13_t01 * s13_t21
+                    + s1_t2 * (s13_t12 + s13_t14 + s0_t07 * p_sec1_nx)
+                    + s0_t00 * (s13_t11 + s13_t13) + s13_t01 * s13_t21
                     + dx1 * s0_t01 * s13_t21 + (s1_t1 + s0_t07) * s0_t01 * p_sec1_ny
-                    + s13_t08 * s1_t2 * p_sec1_fy + s13_t03 * s13_t15)
+                    + s13_t08 * s1_t2 * p_sec1_fy + s13_t03 * s13_t16)
                 + dy1_d
                     * (s5_t3 * p_base_m2_fby - p_sec1_nx + s4_t3 * p_base_m1_fby
                         - s1_t3 * p_sec1_ny + dx1 * s0_t07 * p_sec1_nz
                         + p_sec1_fx * s13_t06 + s2_t1 * p_sec1_fy
-                        + dy1 * dy1 * dy1 * dy1 * s13_t15 + dy1 * s13_t20
+                        + dy1 * dy1 * dy1 * dy1 * s13_t16 + dy1 * s13_t20
                         + (s2_t2 + s13_t04 + s13_t07 + s0_t00 * s13_t05) * s0_t01
-                            * p_sec1_fy + s1_t2 * (s13_t10 + s13_t12 + s1_t0 * p_sec1_ny)
-                        + s0_t01 * (s13_t11 + s13_t13) + s13_t02 * s13_t21
-                        + dy1 * s0_t00 * s13_t21 + s13_t03 * s13_t14
+                            * p_sec1_fy + s1_t2 * (s13_t11 + s13_t13 + s1_t0 * p_sec1_ny)
+                        + s0_t01 * (s13_t12 + s13_t14) + s13_t02 * s13_t21
+                        + dy1 * s0_t00 * s13_t21 + s13_t03 * s13_t15
                         + (s1_t0 - s1_t1) * s0_t00 * p_sec1_nx
                         + s13_t08 * s1_t2 * p_sec1_fx)
                 + dx2_d
-                    * (s7_t06 * p_sec1_m2_fbx + s6_t10 * p_sec1_m1_fbx + dx2 * s13_t17
-                        + s6_t00 * s13_t18 + s6_t03 * s13_t19)
+                    * (s7_t06 * p_sec1_m2_fbx + s6_t10 * p_sec1_m1_fbx + dx2 * s13_t18
+                        + s6_t00 * s13_t19 + s6_t03 * s13_t10)
                 + dy2_d
-                    * (s7_t06 * p_sec1_m2_fby + s6_t10 * p_sec1_m1_fby + dy2 * s13_t17
-                        + s6_t01 * s13_t19 + s6_t03 * s13_t18))
+                    * (s7_t06 * p_sec1_m2_fby + s6_t10 * p_sec1_m1_fby + dy2 * s13_t18
+                        + s6_t01 * s13_t10 + s6_t03 * s13_t19))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

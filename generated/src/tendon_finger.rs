@@ -26,6 +26,7 @@
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `cv0_cq_proximal_uz`, `cv0_cq_proximal_ay`, `cv0_cq_proximal_az`, `cv0_cq_proximal_end_uz`, `cv0_cq_middle_rolling_ay`, `cv0_cq_middle_rolling_az`, `cv0_cq_middle_uz`, `cv0_cq_middle_ay`, ...: other named intermediates.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -1380,11 +1381,11 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (550 ops for this part; the Lagrangian terms would take 1250).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 550 (204 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1395,399 +1396,164 @@ pub mod f64 {
         // inputs
         let [th1, th2, th3] = *q;
         let [th1_d, th2_d, th3_d] = *qd;
-        // cr_: composite-rigid-body algorithm, D
-        let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
-        let cr_middle_hz = cr_middle_end_hz + 0.000203;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
-            + 0.00024;
-        let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
-            - s3_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
-            + s3_t1 * cr_middle_rolling_hz;
-        let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
-        let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
-        let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
-        let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
-        let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s3_t1 * cr_middle_rolling_0_fy
-            - s3_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s3_t2 * cr_middle_rolling_0_fy
-            + s3_t1 * cr_middle_rolling_0_fz;
-        let cr_middle_0_fy = -0.5 * cr_middle_hz;
-        let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s3_t1 * cr_middle_0_fy
-            - s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
-            + s3_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s3_t2 * cr_middle_0_middle_rolling_fy
-            + s3_t1 * cr_middle_0_middle_rolling_fz;
-        let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
-        let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s3_t2
-            * cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s3_t2
-            * cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
-            + s3_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s3_t2 * cr_distal_0_middle_rolling_fy
-            + s3_t1 * cr_distal_0_middle_rolling_fz;
-        // dd0_: derivatives along th1
-        let s20_t0 = 0.5 * th1;
-        let (s20_t2, s20_t1) = libm::sincos(s20_t0);
-        let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
-        let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
-        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
-        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
-        let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_0_proximal_end_fy
-                + s20_t1 * cr_middle_0_proximal_end_fz);
-        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
-        let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_0_proximal_end_fy
-                + s20_t1 * cr_distal_0_proximal_end_fz);
-        let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_proximal_rolling_0_nx;
-        let dd0_0_1 = 0.5
-            * (dd0_cr_middle_rolling_0_proximal_rolling_nx
-                + dd0_cr_middle_0_proximal_rolling_nx);
-        let dd0_0_2 = 0.5
-            * (dd0_cr_distal_rolling_0_proximal_rolling_nx
-                + dd0_cr_distal_0_proximal_rolling_nx);
-        // dd1_: derivatives along th2
-        let s28_t0 = -0.5 * s3_t2;
-        let s28_t1 = s3_t1 * cr_middle_end_hy;
-        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
-            - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
-        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
-            - s3_t2 * dd1_cr_middle_rolling_hz
-            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
-            + s28_t0 * cr_middle_rolling_hz
-            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
-        let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
-            + 0.05 * dd1_cr_proximal_end_hz;
-        let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
-        let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
-        let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
-        let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
-        let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
-        let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
-        let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
-        let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
-        let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
-            - s3_t2 * dd1_cr_middle_rolling_0_fz
-            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
-            + s28_t0 * cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
-            - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
-        let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s39_t0 = s3_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_middle_0_fy + s39_t0);
-        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            + s28_t0 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s3_t1
-                * (0.5 * cr_middle_0_middle_rolling_fz
-                    - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s28_t0 * cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fz
-                    + 0.5 * cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
-            - 0.025 * dd1_cr_middle_0_proximal_end_fy;
-        let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
-            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
-            * cr_distal_rolling_0_middle_end_fy
-            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
-            * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s3_t1
-                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
-                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
-            * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fz
-                    + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
-            - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
-        let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
-        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
-            - 0.5 * s47_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            + s28_t0 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s3_t1
-                * (0.5 * cr_distal_0_middle_rolling_fz
-                    - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s28_t0 * cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fz
-                    + 0.5 * cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
-            - 0.025 * dd1_cr_distal_0_proximal_end_fy;
-        let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
-        let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
-        let dd1_0_1 = 0.5
-            * (dd1_cr_middle_rolling_0_proximal_nx
-                + dd1_cr_middle_rolling_0_proximal_rolling_nx
-                + dd1_cr_middle_0_proximal_nx + dd1_cr_middle_0_proximal_rolling_nx);
-        let dd1_0_2 = 0.5
-            * (dd1_cr_distal_rolling_0_proximal_nx
-                + dd1_cr_distal_rolling_0_proximal_rolling_nx
-                + dd1_cr_distal_0_proximal_nx + dd1_cr_distal_0_proximal_rolling_nx);
-        let dd1_1_1 = dd1_cr_middle_0_middle_rolling_nx
-            + 0.5 * dd1_cr_middle_rolling_0_nx;
-        let dd1_1_2 = 0.5
-            * (dd1_cr_distal_rolling_0_middle_rolling_nx
-                + dd1_cr_distal_0_middle_rolling_nx);
-        // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
-        let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
-        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s53_t0 = -0.5 * s0_t2;
-        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
-            - s0_t2 * dd2_cr_distal_rolling_hz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
-        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
-            + s53_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
-        let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
-            - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s55_t0;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
-        let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
-            - s3_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
-            + s3_t1 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
-            + 0.05 * dd2_cr_proximal_end_hz;
-        let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
-        let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
-        let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
-        let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
-        let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
-        let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
-        let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
-        let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd2_cr_middle_rolling_0_fy
-            - s3_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd2_cr_middle_rolling_0_fy
-            + s3_t1 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
-            - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
-        let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
-        let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
-        let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
-            + s3_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s3_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
-            - 0.025 * dd2_cr_middle_0_proximal_end_fy;
-        let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
-        let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
-        let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
-            - s0_t2 * dd2_cr_distal_rolling_0_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s53_t0 * cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
-            - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
-            * dd2_cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s3_t2
-            * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
-            - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
-        let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
-        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            - s0_t1
-                * (0.5 * cr_distal_0_distal_rolling_fz
-                    - dd2_cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s53_t0 * cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fz
-                    + 0.5 * cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
-            - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s3_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
-            - 0.025 * dd2_cr_distal_0_proximal_end_fy;
-        let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
-        let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
-        let dd2_0_1 = 0.5
-            * (dd2_cr_middle_rolling_0_proximal_nx
-                + dd2_cr_middle_rolling_0_proximal_rolling_nx
-                + dd2_cr_middle_0_proximal_nx + dd2_cr_middle_0_proximal_rolling_nx);
-        let dd2_0_2 = 0.5
-            * (dd2_cr_distal_rolling_0_proximal_nx
-                + dd2_cr_distal_rolling_0_proximal_rolling_nx
-                + dd2_cr_distal_0_proximal_nx + dd2_cr_distal_0_proximal_rolling_nx);
-        let dd2_1_1 = dd2_cr_middle_0_middle_rolling_nx
-            + 0.5 * (dd2_cr_middle_rolling_0_nx + dd2_cr_middle_0_nx);
-        let dd2_1_2 = 0.5
-            * (dd2_cr_distal_rolling_0_middle_nx
-                + dd2_cr_distal_rolling_0_middle_rolling_nx + dd2_cr_distal_0_middle_nx
-                + dd2_cr_distal_0_middle_rolling_nx);
-        let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
-            + 0.5 * dd2_cr_distal_rolling_0_nx;
+        // cq_: Newton-Euler pass, C qd
+        let cq_proximal_rolling_wx = 0.5 * th1_d;
+        let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
+        let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
+        let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
+        let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
+        let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
+        // intermediates
+        let cv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
+        let s7_t0 = 0.5 * th1;
+        let (s7_t2, s7_t1) = libm::sincos(s7_t0);
+        let cv0_cq_proximal_ay = s7_t2 * cv0_cq_proximal_uz;
+        let cv0_cq_proximal_az = s7_t1 * cv0_cq_proximal_uz;
+        let cv0_cq_proximal_end_uz = cv0_cq_proximal_az - 0.05 * cq_proximal_wx;
+        let s9_t0 = 0.5 * th2;
+        let (s9_t2, s9_t1) = libm::sincos(s9_t0);
+        let cv0_cq_middle_rolling_ay = s9_t1 * cv0_cq_proximal_ay
+            + s9_t2 * cv0_cq_proximal_end_uz;
+        let cv0_cq_middle_rolling_az = s9_t1 * cv0_cq_proximal_end_uz
+            - s9_t2 * cv0_cq_proximal_ay;
+        let cv0_cq_middle_uz = cv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
+        let cv0_cq_middle_ay = s9_t1 * cv0_cq_middle_rolling_ay
+            + s9_t2 * cv0_cq_middle_uz;
+        let cv0_cq_middle_az = s9_t1 * cv0_cq_middle_uz
+            - s9_t2 * cv0_cq_middle_rolling_ay;
+        let cv0_cq_middle_end_uz = cv0_cq_middle_az - 0.029 * cq_middle_wx;
+        let s13_t0 = 0.5 * th3;
+        let (s13_t2, s13_t1) = libm::sincos(s13_t0);
+        let cv0_cq_distal_rolling_ay = s13_t1 * cv0_cq_middle_ay
+            + s13_t2 * cv0_cq_middle_end_uz;
+        let cv0_cq_distal_rolling_az = s13_t1 * cv0_cq_middle_end_uz
+            - s13_t2 * cv0_cq_middle_ay;
+        let cv0_cq_distal_uz = cv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let cv0_cq_distal_ay = s13_t1 * cv0_cq_distal_rolling_ay
+            + s13_t2 * cv0_cq_distal_uz;
+        let cv0_cq_distal_az = s13_t1 * cv0_cq_distal_uz
+            - s13_t2 * cv0_cq_distal_rolling_ay;
+        let cv0_cq_distal_fby = 0.008 * cv0_cq_distal_ay;
+        let cv0_cq_distal_fbz = 0.008 * cv0_cq_distal_az - 0.000124 * cq_distal_wx;
+        let cv0_cq_distal_nx = -0.00775 * cv0_cq_distal_fby;
+        let cv0_cq_distal_rfy = s13_t1 * cv0_cq_distal_fby - s13_t2 * cv0_cq_distal_fbz;
+        let cv0_cq_distal_rfz = s13_t2 * cv0_cq_distal_fby + s13_t1 * cv0_cq_distal_fbz;
+        let cv0_cq_distal_rolling_nx = cv0_cq_distal_nx - 0.009 * cv0_cq_distal_rfy;
+        let cv0_cq_distal_rolling_rfy = s13_t1 * cv0_cq_distal_rfy
+            - s13_t2 * cv0_cq_distal_rfz;
+        let cv0_cq_distal_rolling_rfz = s13_t2 * cv0_cq_distal_rfy
+            + s13_t1 * cv0_cq_distal_rfz;
+        let cv0_cq_middle_fby = 0.012 * cv0_cq_middle_ay;
+        let cv0_cq_middle_fbz = 0.012 * cv0_cq_middle_az - 0.000174 * cq_middle_wx;
+        let cv0_cq_middle_fy = cv0_cq_distal_rolling_rfy + cv0_cq_middle_fby;
+        let cv0_cq_middle_fz = cv0_cq_distal_rolling_rfz + cv0_cq_middle_fbz;
+        let cv0_cq_middle_nx = cv0_cq_distal_rolling_nx
+            - 0.0145 * cv0_cq_distal_rolling_rfy - 0.00725 * cv0_cq_middle_fby;
+        let cv0_cq_middle_rfy = s9_t1 * cv0_cq_middle_fy - s9_t2 * cv0_cq_middle_fz;
+        let cv0_cq_middle_rfz = s9_t2 * cv0_cq_middle_fy + s9_t1 * cv0_cq_middle_fz;
+        let cv0_cq_middle_rolling_nx = cv0_cq_middle_nx - 0.012 * cv0_cq_middle_rfy;
+        let cv0_cq_middle_rolling_rfy = s9_t1 * cv0_cq_middle_rfy
+            - s9_t2 * cv0_cq_middle_rfz;
+        let cv0_cq_middle_rolling_rfz = s9_t2 * cv0_cq_middle_rfy
+            + s9_t1 * cv0_cq_middle_rfz;
+        let cv0_cq_proximal_fby = 0.02 * cv0_cq_proximal_ay;
+        let cv0_cq_proximal_fbz = 0.02 * cv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
+        let cv0_cq_proximal_fy = cv0_cq_middle_rolling_rfy + cv0_cq_proximal_fby;
+        let cv0_cq_proximal_fz = cv0_cq_middle_rolling_rfz + cv0_cq_proximal_fbz;
+        let cv0_cq_proximal_nx = cv0_cq_middle_rolling_nx
+            - 0.025 * cv0_cq_middle_rolling_rfy - 0.0125 * cv0_cq_proximal_fby;
+        let cv0_cq_proximal_rfy = s7_t1 * cv0_cq_proximal_fy
+            - s7_t2 * cv0_cq_proximal_fz;
+        let cv0_cq_proximal_rolling_nx = cv0_cq_proximal_nx
+            - 0.018 * cv0_cq_proximal_rfy;
+        let cv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
+        let cv1_cq_middle_ay = s9_t2 * cv1_cq_middle_uz;
+        let cv1_cq_middle_az = s9_t1 * cv1_cq_middle_uz;
+        let cv1_cq_middle_end_uz = cv1_cq_middle_az - 0.029 * cq_middle_wx;
+        let cv1_cq_distal_rolling_ay = s13_t1 * cv1_cq_middle_ay
+            + s13_t2 * cv1_cq_middle_end_uz;
+        let cv1_cq_distal_rolling_az = s13_t1 * cv1_cq_middle_end_uz
+            - s13_t2 * cv1_cq_middle_ay;
+        let cv1_cq_distal_uz = cv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let cv1_cq_distal_ay = s13_t1 * cv1_cq_distal_rolling_ay
+            + s13_t2 * cv1_cq_distal_uz;
+        let cv1_cq_distal_az = s13_t1 * cv1_cq_distal_uz
+            - s13_t2 * cv1_cq_distal_rolling_ay;
+        let cv1_cq_distal_fby = 0.008 * cv1_cq_distal_ay;
+        let cv1_cq_distal_fbz = 0.008 * cv1_cq_distal_az - 0.000124 * cq_distal_wx;
+        let cv1_cq_distal_nx = -0.00775 * cv1_cq_distal_fby;
+        let cv1_cq_distal_rfy = s13_t1 * cv1_cq_distal_fby - s13_t2 * cv1_cq_distal_fbz;
+        let cv1_cq_distal_rfz = s13_t2 * cv1_cq_distal_fby + s13_t1 * cv1_cq_distal_fbz;
+        let cv1_cq_distal_rolling_nx = cv1_cq_distal_nx - 0.009 * cv1_cq_distal_rfy;
+        let cv1_cq_distal_rolling_rfy = s13_t1 * cv1_cq_distal_rfy
+            - s13_t2 * cv1_cq_distal_rfz;
+        let cv1_cq_distal_rolling_rfz = s13_t2 * cv1_cq_distal_rfy
+            + s13_t1 * cv1_cq_distal_rfz;
+        let cv1_cq_middle_fby = 0.012 * cv1_cq_middle_ay;
+        let cv1_cq_middle_fbz = 0.012 * cv1_cq_middle_az - 0.000174 * cq_middle_wx;
+        let cv1_cq_middle_fy = cv1_cq_distal_rolling_rfy + cv1_cq_middle_fby;
+        let cv1_cq_middle_fz = cv1_cq_distal_rolling_rfz + cv1_cq_middle_fbz;
+        let cv1_cq_middle_nx = cv1_cq_distal_rolling_nx
+            - 0.0145 * cv1_cq_distal_rolling_rfy - 0.00725 * cv1_cq_middle_fby;
+        let cv1_cq_middle_rfy = s9_t1 * cv1_cq_middle_fy - s9_t2 * cv1_cq_middle_fz;
+        let cv1_cq_middle_rfz = s9_t2 * cv1_cq_middle_fy + s9_t1 * cv1_cq_middle_fz;
+        let cv1_cq_middle_rolling_nx = cv1_cq_middle_nx - 0.012 * cv1_cq_middle_rfy;
+        let cv1_cq_middle_rolling_rfy = s9_t1 * cv1_cq_middle_rfy
+            - s9_t2 * cv1_cq_middle_rfz;
+        let cv1_cq_middle_rolling_rfz = s9_t2 * cv1_cq_middle_rfy
+            + s9_t1 * cv1_cq_middle_rfz;
+        let cv1_cq_proximal_nx = cv1_cq_middle_rolling_nx
+            - 0.025 * cv1_cq_middle_rolling_rfy;
+        let cv1_cq_proximal_rfy = s7_t1 * cv1_cq_middle_rolling_rfy
+            - s7_t2 * cv1_cq_middle_rolling_rfz;
+        let cv1_cq_proximal_rolling_nx = cv1_cq_proximal_nx
+            - 0.018 * cv1_cq_proximal_rfy;
+        let cv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
+        let cv2_cq_distal_ay = s13_t2 * cv2_cq_distal_uz;
+        let cv2_cq_distal_az = s13_t1 * cv2_cq_distal_uz;
+        let cv2_cq_distal_fby = 0.008 * cv2_cq_distal_ay;
+        let cv2_cq_distal_fbz = 0.008 * cv2_cq_distal_az - 0.000124 * cq_distal_wx;
+        let cv2_cq_distal_nx = -0.00775 * cv2_cq_distal_fby;
+        let cv2_cq_distal_rfy = s13_t1 * cv2_cq_distal_fby - s13_t2 * cv2_cq_distal_fbz;
+        let cv2_cq_distal_rfz = s13_t2 * cv2_cq_distal_fby + s13_t1 * cv2_cq_distal_fbz;
+        let cv2_cq_distal_rolling_nx = cv2_cq_distal_nx - 0.009 * cv2_cq_distal_rfy;
+        let cv2_cq_distal_rolling_rfy = s13_t1 * cv2_cq_distal_rfy
+            - s13_t2 * cv2_cq_distal_rfz;
+        let cv2_cq_distal_rolling_rfz = s13_t2 * cv2_cq_distal_rfy
+            + s13_t1 * cv2_cq_distal_rfz;
+        let cv2_cq_middle_nx = cv2_cq_distal_rolling_nx
+            - 0.0145 * cv2_cq_distal_rolling_rfy;
+        let cv2_cq_middle_rfy = s9_t1 * cv2_cq_distal_rolling_rfy
+            - s9_t2 * cv2_cq_distal_rolling_rfz;
+        let cv2_cq_middle_rfz = s9_t2 * cv2_cq_distal_rolling_rfy
+            + s9_t1 * cv2_cq_distal_rolling_rfz;
+        let cv2_cq_middle_rolling_nx = cv2_cq_middle_nx - 0.012 * cv2_cq_middle_rfy;
+        let cv2_cq_middle_rolling_rfy = s9_t1 * cv2_cq_middle_rfy
+            - s9_t2 * cv2_cq_middle_rfz;
+        let cv2_cq_middle_rolling_rfz = s9_t2 * cv2_cq_middle_rfy
+            + s9_t1 * cv2_cq_middle_rfz;
+        let cv2_cq_proximal_nx = cv2_cq_middle_rolling_nx
+            - 0.025 * cv2_cq_middle_rolling_rfy;
+        let cv2_cq_proximal_rfy = s7_t1 * cv2_cq_middle_rolling_rfy
+            - s7_t2 * cv2_cq_middle_rolling_rfz;
+        let cv2_cq_proximal_rolling_nx = cv2_cq_proximal_nx
+            - 0.018 * cv2_cq_proximal_rfy;
         // outputs
-        let s86_t00 = th1_d * (dd1_0_0 - dd0_0_1);
-        let s86_t01 = th3_d * dd1_0_2;
-        let s86_t02 = th1_d * (dd2_0_0 - dd0_0_2);
-        let s86_t03 = th2_d * dd2_0_1;
-        let s86_t04 = th2_d * dd1_1_2;
-        let s86_t05 = th1_d * (dd2_0_1 - dd1_0_2);
-        let s86_t06 = th2_d * (dd2_1_1 - dd1_1_2);
-        let s86_t07 = 2.0 * th3_d;
-        let s86_t08 = th1_d * dd0_0_1 + th3_d * dd2_0_1;
-        let s86_t09 = th1_d * dd0_0_2 + th2_d * dd1_0_2;
         [
             [
-                0.5 * (th1_d * dd0_0_0 + th2_d * dd1_0_0 + th3_d * dd2_0_0),
-                0.5 * (s86_t00 + s86_t01 + 2.0 * th2_d * dd1_0_1 + s86_t08),
-                0.5 * (s86_t02 + s86_t03 + dd2_0_2 * s86_t07 + s86_t09),
+                0.5 * 0.5 * (cv0_cq_proximal_nx + cv0_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (cv1_cq_proximal_nx + cv1_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (cv2_cq_proximal_nx + cv2_cq_proximal_rolling_nx),
             ],
             [
-                0.5 * (s86_t08 - s86_t01 - s86_t00),
-                0.5 * (th2_d * dd1_1_1 + th3_d * dd2_1_1),
-                0.5 * (s86_t04 + s86_t05 + s86_t06 + dd2_1_2 * s86_t07),
+                0.5 * 0.5 * (cv0_cq_middle_nx + cv0_cq_middle_rolling_nx),
+                0.5 * 0.5 * (cv1_cq_middle_nx + cv1_cq_middle_rolling_nx),
+                0.5 * 0.5 * (cv2_cq_middle_nx + cv2_cq_middle_rolling_nx),
             ],
             [
-                0.5 * (s86_t09 - s86_t03 - s86_t02),
-                0.5 * (s86_t04 - s86_t06 - s86_t05),
-                0.5 * th3_d * dd2_2_2,
+                0.5 * 0.5 * (cv0_cq_distal_nx + cv0_cq_distal_rolling_nx),
+                0.5 * 0.5 * (cv1_cq_distal_nx + cv1_cq_distal_rolling_nx),
+                0.5 * 0.5 * (cv2_cq_distal_nx + cv2_cq_distal_rolling_nx),
             ],
         ]
     }
@@ -4017,11 +3783,11 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (550 ops for this part; the Lagrangian terms would take 1250).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 550 (204 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4032,399 +3798,164 @@ pub mod f32 {
         // inputs
         let [th1, th2, th3] = *q;
         let [th1_d, th2_d, th3_d] = *qd;
-        // cr_: composite-rigid-body algorithm, D
-        let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
-        let cr_middle_hz = cr_middle_end_hz + 0.000203;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
-            + 0.00024;
-        let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
-            - s3_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
-            + s3_t1 * cr_middle_rolling_hz;
-        let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
-        let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
-        let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
-        let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
-        let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s3_t1 * cr_middle_rolling_0_fy
-            - s3_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s3_t2 * cr_middle_rolling_0_fy
-            + s3_t1 * cr_middle_rolling_0_fz;
-        let cr_middle_0_fy = -0.5 * cr_middle_hz;
-        let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s3_t1 * cr_middle_0_fy
-            - s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
-            + s3_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s3_t2 * cr_middle_0_middle_rolling_fy
-            + s3_t1 * cr_middle_0_middle_rolling_fz;
-        let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
-        let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s3_t2
-            * cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s3_t2
-            * cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
-            + s3_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s3_t2 * cr_distal_0_middle_rolling_fy
-            + s3_t1 * cr_distal_0_middle_rolling_fz;
-        // dd0_: derivatives along th1
-        let s20_t0 = 0.5 * th1;
-        let (s20_t2, s20_t1) = libm::sincosf(s20_t0);
-        let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
-        let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
-        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
-        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
-        let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_0_proximal_end_fy
-                + s20_t1 * cr_middle_0_proximal_end_fz);
-        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
-        let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_0_proximal_end_fy
-                + s20_t1 * cr_distal_0_proximal_end_fz);
-        let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_proximal_rolling_0_nx;
-        let dd0_0_1 = 0.5
-            * (dd0_cr_middle_rolling_0_proximal_rolling_nx
-                + dd0_cr_middle_0_proximal_rolling_nx);
-        let dd0_0_2 = 0.5
-            * (dd0_cr_distal_rolling_0_proximal_rolling_nx
-                + dd0_cr_distal_0_proximal_rolling_nx);
-        // dd1_: derivatives along th2
-        let s28_t0 = -0.5 * s3_t2;
-        let s28_t1 = s3_t1 * cr_middle_end_hy;
-        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
-            - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
-        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
-            - s3_t2 * dd1_cr_middle_rolling_hz
-            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
-            + s28_t0 * cr_middle_rolling_hz
-            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
-        let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
-            + 0.05 * dd1_cr_proximal_end_hz;
-        let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
-        let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
-        let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
-        let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
-        let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
-        let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
-        let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
-        let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
-        let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
-            - s3_t2 * dd1_cr_middle_rolling_0_fz
-            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
-            + s28_t0 * cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
-            - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
-        let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s39_t0 = s3_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_middle_0_fy + s39_t0);
-        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            + s28_t0 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s3_t1
-                * (0.5 * cr_middle_0_middle_rolling_fz
-                    - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s28_t0 * cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fz
-                    + 0.5 * cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
-            - 0.025 * dd1_cr_middle_0_proximal_end_fy;
-        let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
-            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
-            * cr_distal_rolling_0_middle_end_fy
-            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
-            * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s3_t1
-                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
-                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
-            * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fz
-                    + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
-            - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
-        let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
-        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
-            - 0.5 * s47_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            + s28_t0 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s3_t1
-                * (0.5 * cr_distal_0_middle_rolling_fz
-                    - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s28_t0 * cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fz
-                    + 0.5 * cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
-            - 0.025 * dd1_cr_distal_0_proximal_end_fy;
-        let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
-        let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
-        let dd1_0_1 = 0.5
-            * (dd1_cr_middle_rolling_0_proximal_nx
-                + dd1_cr_middle_rolling_0_proximal_rolling_nx
-                + dd1_cr_middle_0_proximal_nx + dd1_cr_middle_0_proximal_rolling_nx);
-        let dd1_0_2 = 0.5
-            * (dd1_cr_distal_rolling_0_proximal_nx
-                + dd1_cr_distal_rolling_0_proximal_rolling_nx
-                + dd1_cr_distal_0_proximal_nx + dd1_cr_distal_0_proximal_rolling_nx);
-        let dd1_1_1 = dd1_cr_middle_0_middle_rolling_nx
-            + 0.5 * dd1_cr_middle_rolling_0_nx;
-        let dd1_1_2 = 0.5
-            * (dd1_cr_distal_rolling_0_middle_rolling_nx
-                + dd1_cr_distal_0_middle_rolling_nx);
-        // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
-        let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
-        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s53_t0 = -0.5 * s0_t2;
-        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
-            - s0_t2 * dd2_cr_distal_rolling_hz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
-        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
-            + s53_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
-        let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
-            - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s55_t0;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
-        let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
-            - s3_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
-            + s3_t1 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
-            + 0.05 * dd2_cr_proximal_end_hz;
-        let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
-        let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
-        let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
-        let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
-        let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
-        let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
-        let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
-        let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd2_cr_middle_rolling_0_fy
-            - s3_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd2_cr_middle_rolling_0_fy
-            + s3_t1 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
-            - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
-        let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
-        let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
-        let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
-            + s3_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s3_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
-            - 0.025 * dd2_cr_middle_0_proximal_end_fy;
-        let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
-        let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
-        let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
-            - s0_t2 * dd2_cr_distal_rolling_0_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s53_t0 * cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
-            - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
-            * dd2_cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s3_t2
-            * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
-            - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
-        let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
-        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            - s0_t1
-                * (0.5 * cr_distal_0_distal_rolling_fz
-                    - dd2_cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s53_t0 * cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fz
-                    + 0.5 * cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
-            - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s3_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
-            - 0.025 * dd2_cr_distal_0_proximal_end_fy;
-        let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            - 0.018
-                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
-        let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
-        let dd2_0_1 = 0.5
-            * (dd2_cr_middle_rolling_0_proximal_nx
-                + dd2_cr_middle_rolling_0_proximal_rolling_nx
-                + dd2_cr_middle_0_proximal_nx + dd2_cr_middle_0_proximal_rolling_nx);
-        let dd2_0_2 = 0.5
-            * (dd2_cr_distal_rolling_0_proximal_nx
-                + dd2_cr_distal_rolling_0_proximal_rolling_nx
-                + dd2_cr_distal_0_proximal_nx + dd2_cr_distal_0_proximal_rolling_nx);
-        let dd2_1_1 = dd2_cr_middle_0_middle_rolling_nx
-            + 0.5 * (dd2_cr_middle_rolling_0_nx + dd2_cr_middle_0_nx);
-        let dd2_1_2 = 0.5
-            * (dd2_cr_distal_rolling_0_middle_nx
-                + dd2_cr_distal_rolling_0_middle_rolling_nx + dd2_cr_distal_0_middle_nx
-                + dd2_cr_distal_0_middle_rolling_nx);
-        let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
-            + 0.5 * dd2_cr_distal_rolling_0_nx;
+        // cq_: Newton-Euler pass, C qd
+        let cq_proximal_rolling_wx = 0.5 * th1_d;
+        let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
+        let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
+        let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
+        let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
+        let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
+        // intermediates
+        let cv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
+        let s7_t0 = 0.5 * th1;
+        let (s7_t2, s7_t1) = libm::sincosf(s7_t0);
+        let cv0_cq_proximal_ay = s7_t2 * cv0_cq_proximal_uz;
+        let cv0_cq_proximal_az = s7_t1 * cv0_cq_proximal_uz;
+        let cv0_cq_proximal_end_uz = cv0_cq_proximal_az - 0.05 * cq_proximal_wx;
+        let s9_t0 = 0.5 * th2;
+        let (s9_t2, s9_t1) = libm::sincosf(s9_t0);
+        let cv0_cq_middle_rolling_ay = s9_t1 * cv0_cq_proximal_ay
+            + s9_t2 * cv0_cq_proximal_end_uz;
+        let cv0_cq_middle_rolling_az = s9_t1 * cv0_cq_proximal_end_uz
+            - s9_t2 * cv0_cq_proximal_ay;
+        let cv0_cq_middle_uz = cv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
+        let cv0_cq_middle_ay = s9_t1 * cv0_cq_middle_rolling_ay
+            + s9_t2 * cv0_cq_middle_uz;
+        let cv0_cq_middle_az = s9_t1 * cv0_cq_middle_uz
+            - s9_t2 * cv0_cq_middle_rolling_ay;
+        let cv0_cq_middle_end_uz = cv0_cq_middle_az - 0.029 * cq_middle_wx;
+        let s13_t0 = 0.5 * th3;
+        let (s13_t2, s13_t1) = libm::sincosf(s13_t0);
+        let cv0_cq_distal_rolling_ay = s13_t1 * cv0_cq_middle_ay
+            + s13_t2 * cv0_cq_middle_end_uz;
+        let cv0_cq_distal_rolling_az = s13_t1 * cv0_cq_middle_end_uz
+            - s13_t2 * cv0_cq_middle_ay;
+        let cv0_cq_distal_uz = cv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let cv0_cq_distal_ay = s13_t1 * cv0_cq_distal_rolling_ay
+            + s13_t2 * cv0_cq_distal_uz;
+        let cv0_cq_distal_az = s13_t1 * cv0_cq_distal_uz
+            - s13_t2 * cv0_cq_distal_rolling_ay;
+        let cv0_cq_distal_fby = 0.008 * cv0_cq_distal_ay;
+        let cv0_cq_distal_fbz = 0.008 * cv0_cq_distal_az - 0.000124 * cq_distal_wx;
+        let cv0_cq_distal_nx = -0.00775 * cv0_cq_distal_fby;
+        let cv0_cq_distal_rfy = s13_t1 * cv0_cq_distal_fby - s13_t2 * cv0_cq_distal_fbz;
+        let cv0_cq_distal_rfz = s13_t2 * cv0_cq_distal_fby + s13_t1 * cv0_cq_distal_fbz;
+        let cv0_cq_distal_rolling_nx = cv0_cq_distal_nx - 0.009 * cv0_cq_distal_rfy;
+        let cv0_cq_distal_rolling_rfy = s13_t1 * cv0_cq_distal_rfy
+            - s13_t2 * cv0_cq_distal_rfz;
+        let cv0_cq_distal_rolling_rfz = s13_t2 * cv0_cq_distal_rfy
+            + s13_t1 * cv0_cq_distal_rfz;
+        let cv0_cq_middle_fby = 0.012 * cv0_cq_middle_ay;
+        let cv0_cq_middle_fbz = 0.012 * cv0_cq_middle_az - 0.000174 * cq_middle_wx;
+        let cv0_cq_middle_fy = cv0_cq_distal_rolling_rfy + cv0_cq_middle_fby;
+        let cv0_cq_middle_fz = cv0_cq_distal_rolling_rfz + cv0_cq_middle_fbz;
+        let cv0_cq_middle_nx = cv0_cq_distal_rolling_nx
+            - 0.0145 * cv0_cq_distal_rolling_rfy - 0.00725 * cv0_cq_middle_fby;
+        let cv0_cq_middle_rfy = s9_t1 * cv0_cq_middle_fy - s9_t2 * cv0_cq_middle_fz;
+        let cv0_cq_middle_rfz = s9_t2 * cv0_cq_middle_fy + s9_t1 * cv0_cq_middle_fz;
+        let cv0_cq_middle_rolling_nx = cv0_cq_middle_nx - 0.012 * cv0_cq_middle_rfy;
+        let cv0_cq_middle_rolling_rfy = s9_t1 * cv0_cq_middle_rfy
+            - s9_t2 * cv0_cq_middle_rfz;
+        let cv0_cq_middle_rolling_rfz = s9_t2 * cv0_cq_middle_rfy
+            + s9_t1 * cv0_cq_middle_rfz;
+        let cv0_cq_proximal_fby = 0.02 * cv0_cq_proximal_ay;
+        let cv0_cq_proximal_fbz = 0.02 * cv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
+        let cv0_cq_proximal_fy = cv0_cq_middle_rolling_rfy + cv0_cq_proximal_fby;
+        let cv0_cq_proximal_fz = cv0_cq_middle_rolling_rfz + cv0_cq_proximal_fbz;
+        let cv0_cq_proximal_nx = cv0_cq_middle_rolling_nx
+            - 0.025 * cv0_cq_middle_rolling_rfy - 0.0125 * cv0_cq_proximal_fby;
+        let cv0_cq_proximal_rfy = s7_t1 * cv0_cq_proximal_fy
+            - s7_t2 * cv0_cq_proximal_fz;
+        let cv0_cq_proximal_rolling_nx = cv0_cq_proximal_nx
+            - 0.018 * cv0_cq_proximal_rfy;
+        let cv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
+        let cv1_cq_middle_ay = s9_t2 * cv1_cq_middle_uz;
+        let cv1_cq_middle_az = s9_t1 * cv1_cq_middle_uz;
+        let cv1_cq_middle_end_uz = cv1_cq_middle_az - 0.029 * cq_middle_wx;
+        let cv1_cq_distal_rolling_ay = s13_t1 * cv1_cq_middle_ay
+            + s13_t2 * cv1_cq_middle_end_uz;
+        let cv1_cq_distal_rolling_az = s13_t1 * cv1_cq_middle_end_uz
+            - s13_t2 * cv1_cq_middle_ay;
+        let cv1_cq_distal_uz = cv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let cv1_cq_distal_ay = s13_t1 * cv1_cq_distal_rolling_ay
+            + s13_t2 * cv1_cq_distal_uz;
+        let cv1_cq_distal_az = s13_t1 * cv1_cq_distal_uz
+            - s13_t2 * cv1_cq_distal_rolling_ay;
+        let cv1_cq_distal_fby = 0.008 * cv1_cq_distal_ay;
+        let cv1_cq_distal_fbz = 0.008 * cv1_cq_distal_az - 0.000124 * cq_distal_wx;
+        let cv1_cq_distal_nx = -0.00775 * cv1_cq_distal_fby;
+        let cv1_cq_distal_rfy = s13_t1 * cv1_cq_distal_fby - s13_t2 * cv1_cq_distal_fbz;
+        let cv1_cq_distal_rfz = s13_t2 * cv1_cq_distal_fby + s13_t1 * cv1_cq_distal_fbz;
+        let cv1_cq_distal_rolling_nx = cv1_cq_distal_nx - 0.009 * cv1_cq_distal_rfy;
+        let cv1_cq_distal_rolling_rfy = s13_t1 * cv1_cq_distal_rfy
+            - s13_t2 * cv1_cq_distal_rfz;
+        let cv1_cq_distal_rolling_rfz = s13_t2 * cv1_cq_distal_rfy
+            + s13_t1 * cv1_cq_distal_rfz;
+        let cv1_cq_middle_fby = 0.012 * cv1_cq_middle_ay;
+        let cv1_cq_middle_fbz = 0.012 * cv1_cq_middle_az - 0.000174 * cq_middle_wx;
+        let cv1_cq_middle_fy = cv1_cq_distal_rolling_rfy + cv1_cq_middle_fby;
+        let cv1_cq_middle_fz = cv1_cq_distal_rolling_rfz + cv1_cq_middle_fbz;
+        let cv1_cq_middle_nx = cv1_cq_distal_rolling_nx
+            - 0.0145 * cv1_cq_distal_rolling_rfy - 0.00725 * cv1_cq_middle_fby;
+        let cv1_cq_middle_rfy = s9_t1 * cv1_cq_middle_fy - s9_t2 * cv1_cq_middle_fz;
+        let cv1_cq_middle_rfz = s9_t2 * cv1_cq_middle_fy + s9_t1 * cv1_cq_middle_fz;
+        let cv1_cq_middle_rolling_nx = cv1_cq_middle_nx - 0.012 * cv1_cq_middle_rfy;
+        let cv1_cq_middle_rolling_rfy = s9_t1 * cv1_cq_middle_rfy
+            - s9_t2 * cv1_cq_middle_rfz;
+        let cv1_cq_middle_rolling_rfz = s9_t2 * cv1_cq_middle_rfy
+            + s9_t1 * cv1_cq_middle_rfz;
+        let cv1_cq_proximal_nx = cv1_cq_middle_rolling_nx
+            - 0.025 * cv1_cq_middle_rolling_rfy;
+        let cv1_cq_proximal_rfy = s7_t1 * cv1_cq_middle_rolling_rfy
+            - s7_t2 * cv1_cq_middle_rolling_rfz;
+        let cv1_cq_proximal_rolling_nx = cv1_cq_proximal_nx
+            - 0.018 * cv1_cq_proximal_rfy;
+        let cv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
+        let cv2_cq_distal_ay = s13_t2 * cv2_cq_distal_uz;
+        let cv2_cq_distal_az = s13_t1 * cv2_cq_distal_uz;
+        let cv2_cq_distal_fby = 0.008 * cv2_cq_distal_ay;
+        let cv2_cq_distal_fbz = 0.008 * cv2_cq_distal_az - 0.000124 * cq_distal_wx;
+        let cv2_cq_distal_nx = -0.00775 * cv2_cq_distal_fby;
+        let cv2_cq_distal_rfy = s13_t1 * cv2_cq_distal_fby - s13_t2 * cv2_cq_distal_fbz;
+        let cv2_cq_distal_rfz = s13_t2 * cv2_cq_distal_fby + s13_t1 * cv2_cq_distal_fbz;
+        let cv2_cq_distal_rolling_nx = cv2_cq_distal_nx - 0.009 * cv2_cq_distal_rfy;
+        let cv2_cq_distal_rolling_rfy = s13_t1 * cv2_cq_distal_rfy
+            - s13_t2 * cv2_cq_distal_rfz;
+        let cv2_cq_distal_rolling_rfz = s13_t2 * cv2_cq_distal_rfy
+            + s13_t1 * cv2_cq_distal_rfz;
+        let cv2_cq_middle_nx = cv2_cq_distal_rolling_nx
+            - 0.0145 * cv2_cq_distal_rolling_rfy;
+        let cv2_cq_middle_rfy = s9_t1 * cv2_cq_distal_rolling_rfy
+            - s9_t2 * cv2_cq_distal_rolling_rfz;
+        let cv2_cq_middle_rfz = s9_t2 * cv2_cq_distal_rolling_rfy
+            + s9_t1 * cv2_cq_distal_rolling_rfz;
+        let cv2_cq_middle_rolling_nx = cv2_cq_middle_nx - 0.012 * cv2_cq_middle_rfy;
+        let cv2_cq_middle_rolling_rfy = s9_t1 * cv2_cq_middle_rfy
+            - s9_t2 * cv2_cq_middle_rfz;
+        let cv2_cq_middle_rolling_rfz = s9_t2 * cv2_cq_middle_rfy
+            + s9_t1 * cv2_cq_middle_rfz;
+        let cv2_cq_proximal_nx = cv2_cq_middle_rolling_nx
+            - 0.025 * cv2_cq_middle_rolling_rfy;
+        let cv2_cq_proximal_rfy = s7_t1 * cv2_cq_middle_rolling_rfy
+            - s7_t2 * cv2_cq_middle_rolling_rfz;
+        let cv2_cq_proximal_rolling_nx = cv2_cq_proximal_nx
+            - 0.018 * cv2_cq_proximal_rfy;
         // outputs
-        let s86_t00 = th1_d * (dd1_0_0 - dd0_0_1);
-        let s86_t01 = th3_d * dd1_0_2;
-        let s86_t02 = th1_d * (dd2_0_0 - dd0_0_2);
-        let s86_t03 = th2_d * dd2_0_1;
-        let s86_t04 = th2_d * dd1_1_2;
-        let s86_t05 = th1_d * (dd2_0_1 - dd1_0_2);
-        let s86_t06 = th2_d * (dd2_1_1 - dd1_1_2);
-        let s86_t07 = 2.0 * th3_d;
-        let s86_t08 = th1_d * dd0_0_1 + th3_d * dd2_0_1;
-        let s86_t09 = th1_d * dd0_0_2 + th2_d * dd1_0_2;
         [
             [
-                0.5 * (th1_d * dd0_0_0 + th2_d * dd1_0_0 + th3_d * dd2_0_0),
-                0.5 * (s86_t00 + s86_t01 + 2.0 * th2_d * dd1_0_1 + s86_t08),
-                0.5 * (s86_t02 + s86_t03 + dd2_0_2 * s86_t07 + s86_t09),
+                0.5 * 0.5 * (cv0_cq_proximal_nx + cv0_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (cv1_cq_proximal_nx + cv1_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (cv2_cq_proximal_nx + cv2_cq_proximal_rolling_nx),
             ],
             [
-                0.5 * (s86_t08 - s86_t01 - s86_t00),
-                0.5 * (th2_d * dd1_1_1 + th3_d * dd2_1_1),
-                0.5 * (s86_t04 + s86_t05 + s86_t06 + dd2_1_2 * s86_t07),
+                0.5 * 0.5 * (cv0_cq_middle_nx + cv0_cq_middle_rolling_nx),
+                0.5 * 0.5 * (cv1_cq_middle_nx + cv1_cq_middle_rolling_nx),
+                0.5 * 0.5 * (cv2_cq_middle_nx + cv2_cq_middle_rolling_nx),
             ],
             [
-                0.5 * (s86_t09 - s86_t03 - s86_t02),
-                0.5 * (s86_t04 - s86_t06 - s86_t05),
-                0.5 * th3_d * dd2_2_2,
+                0.5 * 0.5 * (cv0_cq_distal_nx + cv0_cq_distal_rolling_nx),
+                0.5 * 0.5 * (cv1_cq_distal_nx + cv1_cq_distal_rolling_nx),
+                0.5 * 0.5 * (cv2_cq_distal_nx + cv2_cq_distal_rolling_nx),
             ],
         ]
     }
