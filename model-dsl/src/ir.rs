@@ -551,6 +551,13 @@ pub struct Outputs {
     /// `mass_coriolis_gravity(q, qd)`: `(D, C qd, G)` from one body that
     /// shares their trigonometry, link poses and passes.
     pub mass_coriolis_gravity: bool,
+    /// `inverse_dynamics_dq_dqd(q, qd, qdd)`: `(d tau / dq, d tau / dqd)`
+    /// from one body that computes what the two share once.
+    pub inverse_dynamics_dq_dqd: bool,
+    /// `forward_dynamics_dq_dqd(q, qd, tau)`: `(d qdd / dq, d qdd / dqd)`
+    /// from one body that computes what the two share once (the forward
+    /// dynamics and the factorisation of `D` among them).
+    pub forward_dynamics_dq_dqd: bool,
 }
 
 impl Outputs {
@@ -569,5 +576,19 @@ impl Outputs {
             || self.mass_matrix_derivative
             || self.regressor
             || self.mass_coriolis_gravity
+            || self.inverse_dynamics_dq_dqd
+            || self.forward_dynamics_dq_dqd
+    }
+
+    /// Whether `d tau / dq` and `d tau / dqd` are derived: for their own
+    /// kernels or for `inverse_dynamics_dq_dqd`.
+    pub fn inverse_dynamics_partials(&self) -> bool {
+        self.inverse_dynamics_derivatives || self.inverse_dynamics_dq_dqd
+    }
+
+    /// Whether `d qdd / dq` and `d qdd / dqd` are derived: for their own
+    /// kernels or for `forward_dynamics_dq_dqd`.
+    pub fn forward_dynamics_partials(&self) -> bool {
+        self.forward_dynamics_derivatives || self.forward_dynamics_dq_dqd
     }
 }

@@ -19,8 +19,9 @@ pub(crate) const DYNAMICS: &[&str] = &[
 
 /// Outputs asked for by name in `dynamics`, not part of `"all"`: the
 /// derivatives (each about `n` times the size of the kernel it
-/// differentiates), the identification regressor, and the combined
-/// `M`, `C qd`, `G` kernel (which repeats three kernels of `"all"`).
+/// differentiates) and the kernels returning both partials at once, the
+/// identification regressor, and the combined `M`, `C qd`, `G` kernel
+/// (which repeats three kernels of `"all"`).
 pub(crate) const DERIVATIVES: &[&str] = &[
     "inverse_dynamics_derivatives",
     "forward_dynamics_derivatives",
@@ -28,6 +29,8 @@ pub(crate) const DERIVATIVES: &[&str] = &[
     "mass_matrix_derivative",
     "regressor",
     "mass_coriolis_gravity",
+    "inverse_dynamics_dq_dqd",
+    "forward_dynamics_dq_dqd",
 ];
 
 fn known(name: &str) -> bool {
@@ -208,6 +211,8 @@ pub(crate) fn lower(
             "mass_matrix_derivative" => o.mass_matrix_derivative = true,
             "regressor" => o.regressor = true,
             "mass_coriolis_gravity" => o.mass_coriolis_gravity = true,
+            "inverse_dynamics_dq_dqd" => o.inverse_dynamics_dq_dqd = true,
+            "forward_dynamics_dq_dqd" => o.forward_dynamics_dq_dqd = true,
             _ => o.energy = true,
         }
     }

@@ -135,8 +135,9 @@ const SOFT_MODELS: [(&str, &str); 6] = [
 /// (against the rolling-joint geometry, central differences, the power
 /// balance and an SVD solve: the rigid-body references here have no
 /// tendons); the derivatives of the dynamics and of the Jacobians in
-/// `dynamics_derivatives.rs` and `jacobian_rate.rs` (central differences
-/// of these references); the identification kernels in `regressor.rs`.
+/// `dynamics_derivatives.rs`, `paired_derivatives.rs` and `jacobian_rate.rs`
+/// (central differences of these references); the identification kernels
+/// in `regressor.rs`.
 fn tendon_kernel(name: &str) -> bool {
     [
         "tendon_lengths",
@@ -148,6 +149,8 @@ fn tendon_kernel(name: &str) -> bool {
         "inverse_dynamics_dqd",
         "forward_dynamics_dq",
         "forward_dynamics_dqd",
+        "inverse_dynamics_dq_dqd",
+        "forward_dynamics_dq_dqd",
         "mass_matrix_inverse",
         "mass_matrix_dot",
         "regressor",

@@ -33,7 +33,7 @@ pub(crate) fn kernels(
     let n = dy.n;
     let q_doc = set.q_doc();
     let layout = format!("Returns an {n} x {n} matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.");
-    if o.inverse_dynamics_derivatives {
+    if o.inverse_dynamics_partials() {
         for (wrt, name, what, args) in [
             (
                 Wrt::Q,
@@ -71,7 +71,7 @@ pub(crate) fn kernels(
             budget.check(cx, name)?;
         }
     }
-    if o.forward_dynamics_derivatives {
+    if o.forward_dynamics_partials() {
         for (wrt, name, what) in [
             (
                 Wrt::Q,

@@ -90,7 +90,7 @@ pub(super) fn kernels(
             forms: Vec::<Report>::new(),
         });
     };
-    if o.inverse_dynamics_derivatives {
+    if o.inverse_dynamics_partials() {
         progress("inverse_dynamics_dq");
         let dq = jacobian(cx, tau, &low.q);
         push(
@@ -123,7 +123,7 @@ pub(super) fn kernels(
         let factor = ldlt::bind_and_factor(cx, &mut stages, &flat, n);
         (stages, factor)
     };
-    if o.forward_dynamics_derivatives {
+    if o.forward_dynamics_partials() {
         for (name, xs, tag, what, units) in [
             (
                 "forward_dynamics_dq",

@@ -12,6 +12,7 @@
 //! | [`identification`] | `regressor`, `standard_parameters`, `base_regressor`, `base_parameters`, `energy_regressor`, `energy_base_regressor` |
 //! | [`energies`] | the same kernels for a model given by its energies, its input map and Euler-Lagrange residual |
 //! | [`energy_derivatives`] | the derivative kernels of a model given by its energies |
+//! | [`paired`] | `inverse_dynamics_dq_dqd`, `forward_dynamics_dq_dqd`: both partials from one body |
 //! | [`soft`] | backbone shapes, cable lengths and Jacobians, cable steps and inverse maps, pressure equilibria and forces, tube curvatures |
 //! | [`tendons`] | tendon lengths, motor positions, their Jacobians, torques from tensions, fingertip tension maps, motor-to-joint inversion of antagonistic pairs |
 //!
@@ -24,6 +25,7 @@ pub(crate) mod energies;
 mod energy_derivatives;
 pub(crate) mod identification;
 pub(crate) mod kinematics;
+mod paired;
 pub(crate) mod soft;
 pub(crate) mod tendons;
 
@@ -185,6 +187,7 @@ pub fn derive_with<'m>(
     tendons::kernels(&mut cx, &low, &kin, &set, &mut kernels);
     budget.check(&cx, "the tendon kernels").map_err(hit)?;
     dynamics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(hit)?;
+    paired::pair_derivatives(&mut cx, &model.outputs, &mut kernels);
     if !kernels.is_empty() {
         if let Some(k) = soft::pressure_forces_kernel(&mut cx, &low, &set) {
             kernels.push(k);

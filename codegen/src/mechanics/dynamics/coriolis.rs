@@ -15,7 +15,8 @@ use crate::kernel::{bind_named, jvp, Choice, Stage, Staged};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id};
 
-const RATE_TANGENT_NAME: &str = "`1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate";
+const RATE_TANGENT_NAME: &str =
+    "`1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate";
 
 impl DynamicsTerms {
     /// `C = 1/2 (Ddot + A)` over the staged, bound `dD/dq_i`: upper
