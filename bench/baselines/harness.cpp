@@ -271,6 +271,7 @@ std::vector<double> ref_value(const std::string &k, const S &st, int s) {
   if (k == "C qd") return one(R::coriolis_vector, qdd, n);
   if (k == "G") return one(R::gravity, qdd, n);
   if (k == "M+C+G") return one(R::mcg, qdd, 2 * n * n + n);
+  if (k == "M+Cqd+G") return one(R::mcqg, qdd, n * n + 2 * n);
   if (k == "ID") return one(R::inverse_dynamics, qdd, n);
   if (k == "FD") return one(R::forward_dynamics, tau, n);
   if (k == "FK") return one(R::fk, qdd, 16);
@@ -347,6 +348,7 @@ void run_model(const char *name, bool f32) {
   ours("C qd", Ours::coriolis_vector, n, false);
   ours("G", Ours::gravity, n, false);
   ours("M+C+G", Ours::mcg, 2 * n * n + n, false);
+  ours("M+Cqd+G", Ours::mcqg, n * n + 2 * n, false);
   ours("ID", Ours::inverse_dynamics, n, false);
   ours("FD", Ours::forward_dynamics, n, true);
   ours("FK", Ours::fk, 16, false);
@@ -356,12 +358,10 @@ void run_model(const char *name, bool f32) {
     ours("ID d/dqd", Ours::id_dqd, n * n, false);
     ours("FD d/dq", Ours::fd_dq, n * n, true);
     ours("FD d/dqd", Ours::fd_dqd, n * n, true);
-    add("ID d/dq+d/dqd", "generated",
-        [=](int s) { Ours::id_dq(st.Q(s), st.QD(s), st.QDD(s), o); Ours::id_dqd(st.Q(s), st.QD(s), st.QDD(s), o + n * n); },
-        [=](int s) { Ours::id_dq(st.Q(s), st.QD(s), st.QDD(s), o); Ours::id_dqd(st.Q(s), st.QD(s), st.QDD(s), o + n * n); return vec(o, 2 * n * n); });
-    add("FD d/dq+d/dqd", "generated",
-        [=](int s) { Ours::fd_dq(st.Q(s), st.QD(s), st.TAU(s), o); Ours::fd_dqd(st.Q(s), st.QD(s), st.TAU(s), o + n * n); },
-        [=](int s) { Ours::fd_dq(st.Q(s), st.QD(s), st.TAU(s), o); Ours::fd_dqd(st.Q(s), st.QD(s), st.TAU(s), o + n * n); return vec(o, 2 * n * n); });
+    // both partials from the kernels returning them together (checked
+    // against the two separate kernels, the reference of these rows)
+    ours("ID d/dq+d/dqd", Ours::id_pair, 2 * n * n, false);
+    ours("FD d/dq+d/dqd", Ours::fd_pair, 2 * n * n, true);
   }
   // --- Pinocchio
   auto sym = [&](PData<T> &d) {
@@ -387,6 +387,25 @@ void run_model(const char *name, bool f32) {
         pin_mcg(s);
         auto v = rows(data.M);
         auto c = rows(data.C);
+        auto g = rows(data.g);
+        v.insert(v.end(), c.begin(), c.end());
+        v.insert(v.end(), g.begin(), g.end());
+        return v;
+      });
+  // M, C qd and G as a Pinocchio user gets them: crba, nonLinearEffects
+  // (C qd + G) and computeGeneralizedGravity, C qd = nle - g
+  VecT cqd(n);
+  auto pin_mcqg = [&](int s) {
+    pin_m(s);
+    pinocchio::nonLinearEffects(model, data, qv(s), qdv(s));
+    pinocchio::computeGeneralizedGravity(model, data, qv(s));
+    cqd = data.nle - data.g;
+  };
+  add("M+Cqd+G", "Pinocchio", [&](int s) { pin_mcqg(s); clobber(); },
+      [&](int s) {
+        pin_mcqg(s);
+        auto v = rows(data.M);
+        auto c = rows(cqd);
         auto g = rows(data.g);
         v.insert(v.end(), c.begin(), c.end());
         v.insert(v.end(), g.begin(), g.end());
@@ -486,6 +505,23 @@ void run_model(const char *name, bool f32) {
           auto v = vec(o, 2 * n * n + n);
           col_to_row(v, 0, n, n);
           col_to_row(v, n * n, n, n);
+          return v;
+        });
+  }
+  {
+    // M, C qd, G by the three Newton-Euler traces
+    auto cm = std::make_shared<Casadi<T>>(Cas::ne_m()), cc = std::make_shared<Casadi<T>>(Cas::ne_cqd()),
+         cg = std::make_shared<Casadi<T>>(Cas::ne_g());
+    auto call = [=](int s) {
+      (*cm)(st.Q(s), st.QD(s), st.QDD(s), o);
+      (*cc)(st.Q(s), st.QD(s), st.QDD(s), o + n * n);
+      (*cg)(st.Q(s), st.QD(s), st.QDD(s), o + n * n + n);
+    };
+    add("M+Cqd+G", "CasADi NE", [=](int s) { call(s); clobber(); },
+        [=](int s) {
+          call(s);
+          auto v = vec(o, n * n + 2 * n);
+          col_to_row(v, 0, n, n);
           return v;
         });
   }

@@ -7,10 +7,11 @@ hand them to the harness, and the `RUN_MODELS_F64()` and `RUN_MODELS_F32()` list
 
 import sys
 
-BASIC = ["mass_matrix", "coriolis_matrix", "coriolis_vector", "gravity", "mcg",
+BASIC = ["mass_matrix", "coriolis_matrix", "coriolis_vector", "gravity", "mcg", "mcqg",
          "inverse_dynamics", "forward_dynamics", "fk", "jacobian"]
 DERIV = {"id_dq": "inverse_dynamics_dq", "id_dqd": "inverse_dynamics_dqd",
-         "fd_dq": "forward_dynamics_dq", "fd_dqd": "forward_dynamics_dqd"}
+         "fd_dq": "forward_dynamics_dq", "fd_dqd": "forward_dynamics_dqd",
+         "id_pair": "inverse_dynamics_dq_dqd", "fd_pair": "forward_dynamics_dq_dqd"}
 CAS = ["ne_m", "ne_cqd", "ne_g", "ne_id", "aba_fd", "fk", "jac", "lag_mcg"]
 CAS_DERIV = {"id_dq": "ne_id_dq", "id_dqd": "ne_id_dqd", "fd_dq": "aba_fd_dq", "fd_dqd": "aba_fd_dqd"}
 

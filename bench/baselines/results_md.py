@@ -51,6 +51,8 @@ def ours_counts(root, model):
 GOALS = [
     ("ID", 5, "Pinocchio", 4.0),
     ("M+C+G", 5, "Pinocchio", 4.0),
+    ("M+Cqd+G", 5, "Pinocchio", 4.0),
+    ("M+Cqd+G", 7, "CasADi NE", 1.5),
     ("M", 7, "CasADi NE", 1.5),
     ("C qd", 7, "CasADi NE", 1.5),
     ("G", 7, "CasADi NE", 1.5),
@@ -130,10 +132,13 @@ def main():
         "What is timed (ns per call; ratio = competitor / generated, > 1: the generated kernel is faster):",
         "",
         "- *generated*: the committed kernels of `generated/`, through `extern \"C\"` wrappers (`bench/baselines/ffi/`), "
-        "so every call is a real function call; `M+C+G` calls `mass_matrix`, `coriolis_matrix` and `gravity`; "
-        "`ID d/dq+d/dqd` and `FD d/dq+d/dqd` call the two derivative kernels.",
+        "so every call is a real function call; `M+C+G` (with the Coriolis matrix) calls `mass_matrix`, `coriolis_matrix` and `gravity`; "
+        "`M+Cqd+G` (with the Coriolis forces `C qd`, what a computed-torque loop needs) calls `mass_coriolis_gravity`; "
+        "`ID d/dq+d/dqd` and `FD d/dq+d/dqd` call the kernels returning both partials, `inverse_dynamics_dq_dqd` and "
+        "`forward_dynamics_dq_dqd` (their values checked against the two separate derivative kernels).",
         "- *Pinocchio*: `crba` (+ copying the upper triangle down), `computeCoriolisMatrix`, `C qd` = `rnea` with "
-        "gravity zero and `qdd = 0`, `computeGeneralizedGravity`, `M+C+G` = the three, `rnea` (+ viscous `B qd`), "
+        "gravity zero and `qdd = 0`, `computeGeneralizedGravity`, `M+C+G` = the three, `M+Cqd+G` = `crba`, "
+        "`nonLinearEffects` and `computeGeneralizedGravity` (`C qd = nle - g`), `rnea` (+ viscous `B qd`), "
         "`aba` (on `tau - B qd`), FK = `forwardKinematics` + `updateFramePlacement`, J = `computeFrameJacobian` "
         "(`LOCAL_WORLD_ALIGNED`), `ID d/dq+d/dqd` = `computeRNEADerivatives` (+ `B` on d/dqd), `FD d/dq+d/dqd` = "
         "`computeABADerivatives` on `tau - B qd` (- `M^-1 B` on d/dqd), both into preallocated matrices: one call "
@@ -144,7 +149,8 @@ def main():
         "- *CasADi*: SX traces in Python, `cse` on, dense outputs, generated C compiled with the flags above: "
         "*NE* = recursive Newton-Euler (Luh-Walker-Paul 3-vector form; `M` by its columns), *ABA* = articulated-body "
         "algorithm, *Lagrangian* = `M` as the Hessian of the kinetic energy, `C` from its Christoffel symbols, `G` as the "
-        "gradient of the potential energy; derivatives are CasADi `jacobian`s of the NE and ABA traces. "
+        "gradient of the potential energy; `M+Cqd+G` by NE is its three traces called one after the other; "
+        "derivatives are CasADi `jacobian`s of the NE and ABA traces. "
         "The Christoffel `C` alone has no CasADi row (it comes with `M+C+G`).",
         "",
     ]

@@ -78,7 +78,12 @@ macro_rules! kernels {
 /// Every model of `models/` that asks for `mass_coriolis_gravity`
 /// ([`every_model_asking_for_it_is_listed`] keeps this true).
 fn all() -> Vec<Kernels> {
-    vec![kernels!(barrett_bh282), kernels!(chain7), kernels!(puma560)]
+    vec![
+        kernels!(barrett_bh282),
+        kernels!(barrett_finger),
+        kernels!(chain7),
+        kernels!(puma560),
+    ]
 }
 
 fn model(module: &str) -> Model {

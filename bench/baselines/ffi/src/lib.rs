@@ -16,8 +16,11 @@
 //! vectors, `n x n` for matrices, `4 x 4` for forward kinematics, `6 x n`
 //! for the Jacobian (linear rows first, base frame). `mcg` writes `M`, then
 //! `C` (the Christoffel-consistent Coriolis matrix), then `G`: `2 n^2 + n`
-//! entries. The caller owns all memory; pointers must be valid and aligned
-//! (the references below state it).
+//! entries; `mcqg` writes `M`, `C qd`, `G` of `mass_coriolis_gravity`
+//! (`n^2 + 2 n`), and `inverse_dynamics_dq_dqd`, `forward_dynamics_dq_dqd`
+//! the two partials, `d/dq` then `d/dqd` (`2 n^2`). The caller owns all
+//! memory; pointers must be valid and aligned (the references below state
+//! it).
 
 #[path = "../../../../generated/src/puma560.rs"]
 #[allow(missing_docs, dead_code, clippy::all)]
@@ -37,6 +40,21 @@ pub struct Mcg<T, const N: usize> {
     m: [[T; N]; N],
     c: [[T; N]; N],
     g: [T; N],
+}
+
+/// `M`, `C qd`, `G` laid out one after the other, as the C side reads them.
+#[repr(C)]
+pub struct Mcqg<T, const N: usize> {
+    m: [[T; N]; N],
+    cqd: [T; N],
+    g: [T; N],
+}
+
+/// The two partials `d/dq`, `d/dqd` one after the other.
+#[repr(C)]
+pub struct Partials<T, const N: usize> {
+    dq: [[T; N]; N],
+    dqd: [[T; N]; N],
 }
 
 /// The wrappers of the basic dynamics set and one frame's FK and Jacobian.
@@ -67,6 +85,10 @@ macro_rules! basic {
                 out.m = k::mass_matrix(q);
                 out.c = k::coriolis_matrix(q, qd);
                 out.g = k::gravity(q);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_mcqg")]
+            pub extern "C" fn mcqg(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut crate::Mcqg<T, N>) {
+                (out.m, out.cqd, out.g) = k::mass_coriolis_gravity(q, qd);
             }
             #[export_name = concat!(stringify!($m), "_", stringify!($p), "_inverse_dynamics")]
             pub extern "C" fn inverse_dynamics(q: &[T; N], qd: &[T; N], qdd: &[T; N], out: &mut [T; N]) {
@@ -110,6 +132,24 @@ macro_rules! derivatives {
             #[export_name = concat!(stringify!($m), "_", stringify!($p), "_forward_dynamics_dqd")]
             pub extern "C" fn forward_dynamics_dqd(q: &[T; N], qd: &[T; N], tau: &[T; N], out: &mut [[T; N]; N]) {
                 *out = k::forward_dynamics_dqd(q, qd, tau);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_inverse_dynamics_dq_dqd")]
+            pub extern "C" fn inverse_dynamics_dq_dqd(
+                q: &[T; N],
+                qd: &[T; N],
+                qdd: &[T; N],
+                out: &mut crate::Partials<T, N>,
+            ) {
+                (out.dq, out.dqd) = k::inverse_dynamics_dq_dqd(q, qd, qdd);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_forward_dynamics_dq_dqd")]
+            pub extern "C" fn forward_dynamics_dq_dqd(
+                q: &[T; N],
+                qd: &[T; N],
+                tau: &[T; N],
+                out: &mut crate::Partials<T, N>,
+            ) {
+                (out.dq, out.dqd) = k::forward_dynamics_dq_dqd(q, qd, tau);
             }
         }
     };
