@@ -100,7 +100,8 @@ impl DynamicsTerms {
         let mut stages = base.stages.clone();
         let mut c = vec![cx.zero(); n * n];
         for j in 0..n {
-            let t = jvp(cx, base, &[(low.qd[j], one)], &format!("cv{j}_"));
+            // the tangents `d tau / dqd` takes too, under the same names
+            let t = jvp(cx, base, &[(low.qd[j], one)], &format!("tv{j}_"));
             stages.extend(t.stages);
             for k in 0..n {
                 c[k * n + j] = cx.mul(half, t.values[k]);
