@@ -4,6 +4,7 @@
 //! lowering to straight-line programs.
 
 use super::choice::Report;
+use super::staged::Staged;
 use crate::sym::{Ctx, Id, OpCount, Program, SymId};
 use std::collections::HashSet;
 
@@ -235,12 +236,23 @@ fn live_bindings(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Vec<Vec<(SymId, Id
     kept
 }
 
-/// Stages and outputs with the sines and cosines of angle sums taken from
+/// Stages and outputs with every binding whose value (or its negation) an
+/// earlier binding holds replaced by that one ([`Staged::merged`] of the
+/// one body: global value numbering over the stages), the sines and
+/// cosines of angle sums taken from
 /// those of their parts where that is cheaper ([`Ctx::split_angle_sums`]),
 /// then the factor and term pairs their products and
 /// sums share computed once ([`Ctx::share_pairs`], kept only when it
 /// lowers the count after CSE); the bindings nothing uses are dropped.
 pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Stage>, Vec<Id>) {
+    let numbered = Staged::merged(
+        cx,
+        &[Staged {
+            stages: stages.to_vec(),
+            values: exprs.to_vec(),
+        }],
+    );
+    let (stages, exprs) = (&numbered.stages[..], &numbered.values[..]);
     let kept: Vec<Vec<(SymId, Id)>> = live_bindings(cx, stages, exprs)
         .into_iter()
         .filter(|s| !s.is_empty())

@@ -46,10 +46,14 @@ impl Staged {
     /// Several staged values computed by one body: the parts' stages one
     /// after the other and their values concatenated, with every
     /// intermediate a later part binds to a value an earlier binding
-    /// already holds replaced by that binding (global value numbering over
-    /// the bindings: the link rotations and poses that separate passes
-    /// bind under their own names are computed once, and so is everything
-    /// built only from them). An intermediate bound again to a different
+    /// already holds replaced by that binding, and one bound to the
+    /// negation of such a value by the negated binding (global value
+    /// numbering over the bindings: the link rotations and poses that
+    /// separate passes bind under their own names are computed once, and
+    /// so is everything built only from them; within one part, a tangent
+    /// that is a rotated value of the pass it differentiates, as
+    /// `d/dtheta (Rz(theta)^T w)` is, up to sign, a component of `Rz^T w`,
+    /// is not computed again). An intermediate bound again to a different
     /// value gets a new name.
     pub(crate) fn merged(cx: &mut Ctx, parts: &[Staged]) -> Staged {
         let mut held: HashMap<Id, Id> = HashMap::new(); // value -> the symbol holding it
@@ -68,6 +72,12 @@ impl Staged {
                         map.insert(s, e);
                     } else if let Some(&h) = held.get(&e) {
                         map.insert(s, h);
+                    } else if let Some(&h) = {
+                        let ne = cx.neg(e);
+                        held.get(&ne)
+                    } {
+                        let v = cx.neg(h);
+                        map.insert(s, v);
                     } else {
                         let s = if bound.insert(s) {
                             s
