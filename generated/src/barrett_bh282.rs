@@ -91,7 +91,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -200,7 +200,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -319,7 +319,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -449,7 +449,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 214).
+    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1011,7 +1011,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 278).
+    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1096,11 +1096,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 234). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 460 (167 add, 274 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1152,33 +1152,12 @@ pub mod f64 {
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
             + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
-        let d0_4 = 0.0;
-        let d0_5 = 0.0;
-        let d0_6 = 0.0;
         let d1_1 = 0.0001197 * s0_t06 + 0.0002938867;
         let d1_2 = 5.985e-5 * s0_t06 + 2.964e-5;
-        let d1_3 = 0.0;
-        let d1_4 = 0.0;
-        let d1_5 = 0.0;
-        let d1_6 = 0.0;
-        let d2_2 = 2.964e-5;
-        let d2_3 = 0.0;
-        let d2_4 = 0.0;
-        let d2_5 = 0.0;
-        let d2_6 = 0.0;
         let d3_3 = 0.0001197 * s0_t12 + 0.0002938867;
         let d3_4 = 5.985e-5 * s0_t12 + 2.964e-5;
-        let d3_5 = 0.0;
-        let d3_6 = 0.0;
-        let d4_4 = 2.964e-5;
-        let d4_5 = 0.0;
-        let d4_6 = 0.0;
         let d5_5 = 0.0001197 * s0_t18 + 0.0002938867;
         let d5_6 = 5.985e-5 * s0_t18 + 2.964e-5;
-        let d6_6 = 2.964e-5;
         let b0 = j41_tau
             - j41_d
                 * (j11_d * s0_t27 + j21_d * s0_t29 + j12_d * s0_t30 + j22_d * s0_t31);
@@ -1192,98 +1171,34 @@ pub mod f64 {
             + s0_t19 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b6 = j32_tau - 5.985e-5 * s0_t19 * j31_d * j31_d + s0_t35;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_l6_0 = d0_6 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_l6_1 = ldl_r1 * (d1_6 - ldl_d0 * ldl_l1_0 * ldl_l6_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l2_1 = d1_2 * ldl_r1;
+        let ldl_d2 = 2.964e-5 - d1_1 * ldl_l2_1 * ldl_l2_1;
         let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
-        let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_l6_2 = ldl_r2
-            * (d2_6 - ldl_d0 * ldl_l2_0 * ldl_l6_0 - ldl_d1 * ldl_l2_1 * ldl_l6_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
-        let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_l6_3 = ldl_r3
-            * (d3_6 - ldl_d0 * ldl_l3_0 * ldl_l6_0 - ldl_d1 * ldl_l3_1 * ldl_l6_1
-                - ldl_d2 * ldl_l3_2 * ldl_l6_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_l4_3 = d3_4 * ldl_r3;
+        let ldl_d4 = 2.964e-5 - d3_3 * ldl_l4_3 * ldl_l4_3;
         let ldl_r4 = 1.0 / ldl_d4;
-        let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_l6_4 = ldl_r4
-            * (d4_6 - ldl_d0 * ldl_l4_0 * ldl_l6_0 - ldl_d1 * ldl_l4_1 * ldl_l6_1
-                - ldl_d2 * ldl_l4_2 * ldl_l6_2 - ldl_d3 * ldl_l4_3 * ldl_l6_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
-            - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
-        let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_l6_5 = ldl_r5
-            * (d5_6 - ldl_d0 * ldl_l5_0 * ldl_l6_0 - ldl_d1 * ldl_l5_1 * ldl_l6_1
-                - ldl_d2 * ldl_l5_2 * ldl_l6_2 - ldl_d3 * ldl_l5_3 * ldl_l6_3
-                - ldl_d4 * ldl_l5_4 * ldl_l6_4);
-        let ldl_d6 = d6_6 - ldl_d0 * ldl_l6_0 * ldl_l6_0 - ldl_d1 * ldl_l6_1 * ldl_l6_1
-            - ldl_d2 * ldl_l6_2 * ldl_l6_2 - ldl_d3 * ldl_l6_3 * ldl_l6_3
-            - ldl_d4 * ldl_l6_4 * ldl_l6_4 - ldl_d5 * ldl_l6_5 * ldl_l6_5;
+        let ldl_r5 = 1.0 / d5_5;
+        let ldl_l6_5 = d5_6 * ldl_r5;
+        let ldl_d6 = 2.964e-5 - d5_5 * ldl_l6_5 * ldl_l6_5;
         let ldl_r6 = 1.0 / ldl_d6;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_y4 = b4 - ldl_l4_0 * ldl_y0 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2
-            - ldl_l4_3 * ldl_y3;
-        let ldl_y5 = b5 - ldl_l5_0 * ldl_y0 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2
-            - ldl_l5_3 * ldl_y3 - ldl_l5_4 * ldl_y4;
-        let ldl_y6 = b6 - ldl_l6_0 * ldl_y0 - ldl_l6_1 * ldl_y1 - ldl_l6_2 * ldl_y2
-            - ldl_l6_3 * ldl_y3 - ldl_l6_4 * ldl_y4 - ldl_l6_5 * ldl_y5;
+        let ldl_y2 = b2 - b1 * ldl_l2_1;
+        let ldl_y4 = b4 - b3 * ldl_l4_3;
+        let ldl_y6 = b6 - b5 * ldl_l6_5;
         let ldl_x6 = ldl_r6 * ldl_y6;
-        let ldl_x5 = ldl_r5 * ldl_y5 - ldl_l6_5 * ldl_x6;
-        let ldl_x4 = ldl_r4 * ldl_y4 - ldl_l5_4 * ldl_x5 - ldl_l6_4 * ldl_x6;
-        let ldl_x3 = ldl_r3 * ldl_y3 - ldl_l4_3 * ldl_x4 - ldl_l5_3 * ldl_x5
-            - ldl_l6_3 * ldl_x6;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3 - ldl_l4_2 * ldl_x4
-            - ldl_l5_2 * ldl_x5 - ldl_l6_2 * ldl_x6;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3
-            - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5 - ldl_l6_1 * ldl_x6;
+        let ldl_x5 = b5 * ldl_r5 - ldl_l6_5 * ldl_x6;
+        let ldl_x4 = ldl_r4 * ldl_y4;
+        let ldl_x3 = b3 * ldl_r3 - ldl_l4_3 * ldl_x4;
+        let ldl_x2 = ldl_r2 * ldl_y2;
+        let ldl_x1 = b1 * ldl_r1 - ldl_l2_1 * ldl_x2;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3
-                - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5 - ldl_l6_0 * ldl_x6,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-            ldl_x4,
-            ldl_x5,
-            ldl_x6,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3, ldl_x4, ldl_x5, ldl_x6]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 140).
+    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1361,7 +1276,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 214). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
     ///
@@ -1473,7 +1388,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 65 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 63 negations.
     ///
     /// # Arguments
     ///
@@ -1521,19 +1436,17 @@ pub mod f64 {
         let rg_f2_link2_wy = s8_t1 * j41_d;
         let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
         let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ux = -0.05 * j41_d * j41_d;
-        let rg_f2_link2_uy = 0.05 * j41_dd;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f2_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f2_link2_ux;
-        let rg_f2_link2_az = -rg_f2_link2_uy;
-        let s12_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s12_t2, s12_t1) = libm::sincos(s12_t0);
-        let rg_f2_link3_wx = s12_t1 * rg_f2_link2_wx + s12_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s12_t1 * rg_f2_link2_wy - s12_t2 * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_az = -rg_f1_link2_uy;
+        let s11_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s11_t2, s11_t1) = libm::sincos(s11_t0);
+        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s12_t1 * rg_f2_link2_dwx + s12_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s12_t1 * rg_f2_link2_dwy - s12_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -1542,26 +1455,25 @@ pub mod f64 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s12_t1 * rg_f2_link3_ux + s12_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s12_t1 * rg_f2_link3_uy - s12_t2 * rg_f2_link3_ux;
-        let s16_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s16_t2, s16_t1) = libm::sincos(s16_t0);
-        let rg_f3_link2_ax = 9.81 * s16_t2;
-        let rg_f3_link2_ay = 9.81 * s16_t1;
+        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
+        let s15_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s15_t2, s15_t1) = libm::sincos(s15_t0);
+        let rg_f3_link2_ax = 9.81 * s15_t2;
+        let rg_f3_link2_ay = 9.81 * s15_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s20_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s20_t2, s20_t1) = libm::sincos(s20_t0);
-        let rg_f3_link3_ax = s20_t1 * rg_f3_link3_ux + s20_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s20_t1 * rg_f3_link3_uy - s20_t2 * rg_f3_link3_ux;
+        let s19_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s19_t2, s19_t1) = libm::sincos(s19_t0);
+        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
         // y10_: regressor column 10
         let y10_rg_f1_link1_nz = 0.05 * rg_f1_link2_uy;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link2_ny = -rg_f1_link2_uy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * y11_rg_f1_link2_ny;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
@@ -1578,11 +1490,10 @@ pub mod f64 {
         let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
-        let y15_rg_f1_link2_ny = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
         let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y15_rg_f1_link2_ny;
+            - s0_t1 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
@@ -1591,7 +1502,6 @@ pub mod f64 {
             - s0_t1 * y16_rg_f1_link2_ny;
         // y17_: regressor column 17
         let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
-        let y17_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wy;
         let y17_rg_f1_link1_nz = -s0_t2 * y17_rg_f1_link2_nx - s0_t1 * rg_f1_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
@@ -1600,10 +1510,7 @@ pub mod f64 {
         let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
             - s0_t1 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link2_nx = j11_d * rg_f1_link2_wy;
-        let y19_rg_f1_link2_ny = -j11_d * rg_f1_link2_wx;
-        let y19_rg_f1_link1_nz = -s0_t2 * y19_rg_f1_link2_nx
-            - s0_t1 * y19_rg_f1_link2_ny;
+        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
         // y20_: regressor column 20
         let y20_rg_f1_link3_rfy = s4_t2 * rg_f1_link3_ax + s4_t1 * rg_f1_link3_ay;
         let y20_rg_f1_link2_ny = -0.07 * rg_f1_link3_uz;
@@ -1658,25 +1565,22 @@ pub mod f64 {
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
-        let y25_rg_f1_link3_ny = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y25_rg_f1_link3_ny;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y25_rg_f1_link3_ny;
+        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_f1_link3_nx = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y26_rg_f1_link3_nx - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y26_rg_f1_link3_nx + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
-        let y27_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wy;
         let y27_rg_f1_link2_nx = s4_t1 * y27_rg_f1_link3_nx - s4_t2 * rg_f1_link3_dwy;
         let y27_rg_f1_link2_ny = s4_t2 * y27_rg_f1_link3_nx + s4_t1 * rg_f1_link3_dwy;
         let y27_rg_f1_link1_nz = -s0_t2 * y27_rg_f1_link2_nx
@@ -1685,16 +1589,14 @@ pub mod f64 {
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link3_nz = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wz;
-        let y29_rg_f1_link3_ny = -rg_f1_link3_wx * rg_f1_link3_wz;
-        let y29_rg_f1_link2_nx = s4_t1 * y29_rg_f1_link3_nx - s4_t2 * y29_rg_f1_link3_ny;
-        let y29_rg_f1_link2_ny = s4_t2 * y29_rg_f1_link3_nx + s4_t1 * y29_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
+            - s4_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
@@ -1702,9 +1604,9 @@ pub mod f64 {
         let y40_rg_f2_link1_nz = 0.05 * y40_rg_f2_link2_rfy;
         // y41_: regressor column 41
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
-        let y41_rg_f2_link2_ny = -rg_f2_link2_az;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
-        let y41_rg_f2_link1_nz = s8_t1 * y41_rg_f2_link2_ny + 0.05 * y41_rg_f2_link2_rfy;
+        let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
+            + s8_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
@@ -1723,10 +1625,9 @@ pub mod f64 {
         let y44_rg_f2_link1_nz = s8_t2 * rg_f2_link2_dwx + s8_t1 * y44_rg_f2_link2_ny;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
-        let y45_rg_f2_link2_ny = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y45_rg_f2_link2_ny;
+        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
@@ -1734,7 +1635,6 @@ pub mod f64 {
         let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wy;
         let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
@@ -1742,11 +1642,10 @@ pub mod f64 {
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
         let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link2_nx = j21_d * rg_f2_link2_wy;
-        let y49_rg_f2_link2_ny = -j21_d * rg_f2_link2_wx;
-        let y49_rg_f2_link1_nz = s8_t2 * y49_rg_f2_link2_nx + s8_t1 * y49_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
+            - s8_t1 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
-        let y50_rg_f2_link3_rfy = s12_t2 * rg_f2_link3_ax + s12_t1 * rg_f2_link3_ay;
+        let y50_rg_f2_link3_rfy = s11_t2 * rg_f2_link3_ax + s11_t1 * rg_f2_link3_ay;
         let y50_rg_f2_link2_ny = -0.07 * rg_f2_link3_uz;
         let y50_rg_f2_link2_nz = 0.07 * y50_rg_f2_link3_rfy;
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
@@ -1756,11 +1655,11 @@ pub mod f64 {
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_ny = -rg_f2_link3_uz;
-        let y51_rg_f2_link3_rfy = s12_t2 * y51_rg_f2_link3_fx
-            + s12_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s12_t2 * y51_rg_f2_link3_ny;
-        let y51_rg_f2_link2_ny = s12_t1 * y51_rg_f2_link3_ny - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
+            + s11_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
+            - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
         let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
@@ -1771,10 +1670,10 @@ pub mod f64 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s12_t2 * y52_rg_f2_link3_fx
-            + s12_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s12_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s12_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
+            + s11_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
         let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
@@ -1785,11 +1684,11 @@ pub mod f64 {
         let y53_rg_f2_link3_fz = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y53_rg_f2_link3_nx = -rg_f2_link3_ay;
-        let y53_rg_f2_link3_rfy = s12_t2 * y53_rg_f2_link3_fx
-            + s12_t1 * y53_rg_f2_link3_fy;
-        let y53_rg_f2_link2_nx = s12_t1 * y53_rg_f2_link3_nx - s12_t2 * rg_f2_link3_ax;
-        let y53_rg_f2_link2_ny = s12_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
-            + s12_t2 * y53_rg_f2_link3_nx;
+        let y53_rg_f2_link3_rfy = s11_t2 * y53_rg_f2_link3_fx
+            + s11_t1 * y53_rg_f2_link3_fy;
+        let y53_rg_f2_link2_nx = s11_t1 * y53_rg_f2_link3_nx - s11_t2 * rg_f2_link3_ax;
+        let y53_rg_f2_link2_ny = s11_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
+            + s11_t2 * y53_rg_f2_link3_nx;
         let y53_rg_f2_link2_nz = 0.07 * y53_rg_f2_link3_rfy;
         let y53_rg_f2_link2_rfy = -y53_rg_f2_link3_fz;
         let y53_rg_f2_link1_nz = s8_t2 * y53_rg_f2_link2_nx + s8_t1 * y53_rg_f2_link2_ny
@@ -1797,70 +1696,65 @@ pub mod f64 {
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s12_t1 * rg_f2_link3_dwx - s12_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s12_t2 * rg_f2_link3_dwx + s12_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
         let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
-        let y55_rg_f2_link3_ny = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s12_t1 * y55_rg_f2_link3_nx
-            - s12_t2 * y55_rg_f2_link3_ny;
-        let y55_rg_f2_link2_ny = s12_t2 * y55_rg_f2_link3_nx
-            + s12_t1 * y55_rg_f2_link3_ny;
+        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
+            - s11_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
+            + s11_t1 * y52_rg_f2_link3_fz;
         let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_f2_link3_nx = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s12_t1 * y56_rg_f2_link3_nx
-            - s12_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s12_t2 * y56_rg_f2_link3_nx
-            + s12_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
+            - s11_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
+            + s11_t1 * y56_rg_f2_link3_ny;
         let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
-        let y57_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wy;
-        let y57_rg_f2_link2_nx = s12_t1 * y57_rg_f2_link3_nx - s12_t2 * rg_f2_link3_dwy;
-        let y57_rg_f2_link2_ny = s12_t2 * y57_rg_f2_link3_nx + s12_t1 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_nx = s11_t1 * y57_rg_f2_link3_nx - s11_t2 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_ny = s11_t2 * y57_rg_f2_link3_nx + s11_t1 * rg_f2_link3_dwy;
         let y57_rg_f2_link1_nz = s8_t2 * y57_rg_f2_link2_nx + s8_t1 * y57_rg_f2_link2_ny;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link3_nz = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
-        let y58_rg_f2_link2_nx = s12_t1 * y58_rg_f2_link3_nx
-            - s12_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s12_t2 * y58_rg_f2_link3_nx
-            + s12_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
+            - s11_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
+            + s11_t1 * y58_rg_f2_link3_ny;
         let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wz;
-        let y59_rg_f2_link3_ny = -rg_f2_link3_wx * rg_f2_link3_wz;
-        let y59_rg_f2_link2_nx = s12_t1 * y59_rg_f2_link3_nx
-            - s12_t2 * y59_rg_f2_link3_ny;
-        let y59_rg_f2_link2_ny = s12_t2 * y59_rg_f2_link3_nx
-            + s12_t1 * y59_rg_f2_link3_ny;
+        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
+            - s11_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
+            - s11_t1 * y54_rg_f2_link3_ny;
         let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y80_: regressor column 80
-        let y80_rg_f3_link3_rfy = s20_t2 * rg_f3_link3_ax + s20_t1 * rg_f3_link3_ay;
+        let y80_rg_f3_link3_rfy = s19_t2 * rg_f3_link3_ax + s19_t1 * rg_f3_link3_ay;
         let y80_rg_f3_link2_nz = 0.07 * y80_rg_f3_link3_rfy;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s20_t2 * y81_rg_f3_link3_fx + s20_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
-        let y82_rg_f3_link3_fy = -rg_f3_link3_wz * rg_f3_link3_wz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s20_t2 * y82_rg_f3_link3_fx
-            + s20_t1 * y82_rg_f3_link3_fy;
+        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
+            + s19_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
+        let s137_t0 = -y54_rg_f2_link3_nz;
+        let s137_t1 = -y24_rg_f1_link3_nz;
         [
             [
                 0.0,
@@ -1972,7 +1866,7 @@ pub mod f64 {
                 y14_rg_f1_link2_nz,
                 y15_rg_f1_link2_nz,
                 y16_rg_f1_link2_nz,
-                y17_rg_f1_link2_nz,
+                -y14_rg_f1_link2_nz,
                 y18_rg_f1_link2_nz,
                 j11_dd,
                 y20_rg_f1_link2_nz,
@@ -1982,8 +1876,8 @@ pub mod f64 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y27_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                s137_t1,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -2074,8 +1968,8 @@ pub mod f64 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y27_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                s137_t1,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -2186,7 +2080,7 @@ pub mod f64 {
                 y44_rg_f2_link2_nz,
                 y45_rg_f2_link2_nz,
                 y46_rg_f2_link2_nz,
-                y47_rg_f2_link2_nz,
+                -y44_rg_f2_link2_nz,
                 y48_rg_f2_link2_nz,
                 j21_dd,
                 y50_rg_f2_link2_nz,
@@ -2196,8 +2090,8 @@ pub mod f64 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y57_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                s137_t0,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -2288,8 +2182,8 @@ pub mod f64 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y57_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                s137_t0,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -2616,7 +2510,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 47 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 48 negations.
     ///
     /// # Arguments
     ///
@@ -2668,19 +2562,17 @@ pub mod f64 {
         let rg_f2_link2_wy = s8_t1 * j41_d;
         let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
         let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ux = -0.05 * j41_d * j41_d;
-        let rg_f2_link2_uy = 0.05 * j41_dd;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f2_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f2_link2_ux;
-        let rg_f2_link2_az = -rg_f2_link2_uy;
-        let s12_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s12_t2, s12_t1) = libm::sincos(s12_t0);
-        let rg_f2_link3_wx = s12_t1 * rg_f2_link2_wx + s12_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s12_t1 * rg_f2_link2_wy - s12_t2 * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_az = -rg_f1_link2_uy;
+        let s11_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s11_t2, s11_t1) = libm::sincos(s11_t0);
+        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s12_t1 * rg_f2_link2_dwx + s12_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s12_t1 * rg_f2_link2_dwy - s12_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -2689,24 +2581,23 @@ pub mod f64 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s12_t1 * rg_f2_link3_ux + s12_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s12_t1 * rg_f2_link3_uy - s12_t2 * rg_f2_link3_ux;
-        let s16_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s16_t2, s16_t1) = libm::sincos(s16_t0);
-        let rg_f3_link2_ax = 9.81 * s16_t2;
-        let rg_f3_link2_ay = 9.81 * s16_t1;
+        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
+        let s15_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s15_t2, s15_t1) = libm::sincos(s15_t0);
+        let rg_f3_link2_ax = 9.81 * s15_t2;
+        let rg_f3_link2_ay = 9.81 * s15_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s20_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s20_t2, s20_t1) = libm::sincos(s20_t0);
-        let rg_f3_link3_ax = s20_t1 * rg_f3_link3_ux + s20_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s20_t1 * rg_f3_link3_uy - s20_t2 * rg_f3_link3_ux;
+        let s19_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s19_t2, s19_t1) = libm::sincos(s19_t0);
+        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link2_ny = -rg_f1_link2_uy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * y11_rg_f1_link2_ny;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
@@ -2717,17 +2608,18 @@ pub mod f64 {
         let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
-        let y15_rg_f1_link2_ny = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
         let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y15_rg_f1_link2_ny;
+            - s0_t1 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
         let y16_rg_f1_link2_nz = rg_f1_link2_dwx - j11_d * rg_f1_link2_wy;
         let y16_rg_f1_link1_nz = -s0_t2 * y16_rg_f1_link2_nx
             - s0_t1 * y16_rg_f1_link2_ny;
+        // y17_: regressor column 17
+        let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
         let y18_rg_f1_link2_ny = j11_dd - rg_f1_link2_wx * rg_f1_link2_wy;
@@ -2735,10 +2627,7 @@ pub mod f64 {
         let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
             - s0_t1 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link2_nx = j11_d * rg_f1_link2_wy;
-        let y19_rg_f1_link2_ny = -j11_d * rg_f1_link2_wx;
-        let y19_rg_f1_link1_nz = -s0_t2 * y19_rg_f1_link2_nx
-            - s0_t1 * y19_rg_f1_link2_ny;
+        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
         // y21_: regressor column 21
         let y21_rg_f1_link3_fx = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
@@ -2765,6 +2654,8 @@ pub mod f64 {
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
         let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
             - s0_t1 * y22_rg_f1_link2_ny;
+        // y23_: regressor column 23
+        let y23_rg_f1_link3_fx = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
@@ -2774,54 +2665,56 @@ pub mod f64 {
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
-        let y25_rg_f1_link3_ny = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y25_rg_f1_link3_ny;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y25_rg_f1_link3_ny;
+        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_f1_link3_nx = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y26_rg_f1_link3_nx - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y26_rg_f1_link3_nx + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
+        // y27_: regressor column 27
+        let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link3_nz = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wz;
-        let y29_rg_f1_link3_ny = -rg_f1_link3_wx * rg_f1_link3_wz;
-        let y29_rg_f1_link2_nx = s4_t1 * y29_rg_f1_link3_nx - s4_t2 * y29_rg_f1_link3_ny;
-        let y29_rg_f1_link2_ny = s4_t2 * y29_rg_f1_link3_nx + s4_t1 * y29_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
+            - s4_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
+        // y40_: regressor column 40
+        let y40_rg_f2_link2_rfy = -rg_f2_link2_az;
         // y41_: regressor column 41
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
-        let y41_rg_f2_link2_ny = -rg_f2_link2_az;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
-        let y41_rg_f2_link1_nz = s8_t1 * y41_rg_f2_link2_ny + 0.05 * y41_rg_f2_link2_rfy;
+        let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
+            + s8_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
         let y42_rg_f2_link1_nz = s8_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        // y44_: regressor column 44
+        let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
+        let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
-        let y45_rg_f2_link2_ny = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y45_rg_f2_link2_ny;
+        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
@@ -2829,7 +2722,6 @@ pub mod f64 {
         let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wy;
         let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
@@ -2837,19 +2729,20 @@ pub mod f64 {
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
         let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link2_nx = j21_d * rg_f2_link2_wy;
-        let y49_rg_f2_link2_ny = -j21_d * rg_f2_link2_wx;
-        let y49_rg_f2_link1_nz = s8_t2 * y49_rg_f2_link2_nx + s8_t1 * y49_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
+            - s8_t1 * y44_rg_f2_link2_ny;
+        // y50_: regressor column 50
+        let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
         // y51_: regressor column 51
         let y51_rg_f2_link3_fx = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_ny = -rg_f2_link3_uz;
-        let y51_rg_f2_link3_rfy = s12_t2 * y51_rg_f2_link3_fx
-            + s12_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s12_t2 * y51_rg_f2_link3_ny;
-        let y51_rg_f2_link2_ny = s12_t1 * y51_rg_f2_link3_ny - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
+            + s11_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
+            - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
         let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
@@ -2860,70 +2753,68 @@ pub mod f64 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s12_t2 * y52_rg_f2_link3_fx
-            + s12_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s12_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s12_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
+            + s11_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
         let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
+        // y53_: regressor column 53
+        let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s12_t1 * rg_f2_link3_dwx - s12_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s12_t2 * rg_f2_link3_dwx + s12_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
         let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
-        let y55_rg_f2_link3_ny = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s12_t1 * y55_rg_f2_link3_nx
-            - s12_t2 * y55_rg_f2_link3_ny;
-        let y55_rg_f2_link2_ny = s12_t2 * y55_rg_f2_link3_nx
-            + s12_t1 * y55_rg_f2_link3_ny;
+        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
+            - s11_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
+            + s11_t1 * y52_rg_f2_link3_fz;
         let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_f2_link3_nx = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s12_t1 * y56_rg_f2_link3_nx
-            - s12_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s12_t2 * y56_rg_f2_link3_nx
-            + s12_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
+            - s11_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
+            + s11_t1 * y56_rg_f2_link3_ny;
         let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
+        // y57_: regressor column 57
+        let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link3_nz = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
-        let y58_rg_f2_link2_nx = s12_t1 * y58_rg_f2_link3_nx
-            - s12_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s12_t2 * y58_rg_f2_link3_nx
-            + s12_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
+            - s11_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
+            + s11_t1 * y58_rg_f2_link3_ny;
         let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wz;
-        let y59_rg_f2_link3_ny = -rg_f2_link3_wx * rg_f2_link3_wz;
-        let y59_rg_f2_link2_nx = s12_t1 * y59_rg_f2_link3_nx
-            - s12_t2 * y59_rg_f2_link3_ny;
-        let y59_rg_f2_link2_ny = s12_t2 * y59_rg_f2_link3_nx
-            + s12_t1 * y59_rg_f2_link3_ny;
+        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
+            - s11_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
+            - s11_t1 * y54_rg_f2_link3_ny;
         let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s20_t2 * y81_rg_f3_link3_fx + s20_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
-        let y82_rg_f3_link3_fy = -rg_f3_link3_wz * rg_f3_link3_wz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s20_t2 * y82_rg_f3_link3_fx
-            + s20_t1 * y82_rg_f3_link3_fy;
+        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
+            + s19_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         [
@@ -2977,7 +2868,7 @@ pub mod f64 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -3014,7 +2905,7 @@ pub mod f64 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -3058,7 +2949,7 @@ pub mod f64 {
                 y42_rg_f2_link2_nz,
                 y45_rg_f2_link2_nz,
                 y46_rg_f2_link2_nz,
-                y47_rg_f2_link2_nz,
+                -y44_rg_f2_link2_nz,
                 y48_rg_f2_link2_nz,
                 j21_dd,
                 y51_rg_f2_link2_nz,
@@ -3066,7 +2957,7 @@ pub mod f64 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -3103,7 +2994,7 @@ pub mod f64 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -3263,7 +3154,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3293,7 +3184,6 @@ pub mod f64 {
         let (s2_t2, s2_t1) = libm::sincos(s2_t0);
         let he_f2_link2_wx = s2_t2 * j41_d;
         let he_f2_link2_wy = s2_t1 * j41_d;
-        let he_f2_link2_vz = -0.05 * j41_d;
         let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
         let s3_t3 = 0.07 * j21_d;
@@ -3302,7 +3192,7 @@ pub mod f64 {
         let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
         let he_f2_link3_vy = s3_t1 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
-        let he_f2_link3_vz = he_f2_link2_vz - 0.07 * he_f2_link2_wy;
+        let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
         let (s4_t2, s4_t1) = libm::sincos(s4_t0);
         let s4_t3 = 0.07 * j31_d;
@@ -3329,6 +3219,7 @@ pub mod f64 {
         let fk_f3_link3_pz = 0.07 * fk_f3_link2_r20;
         // outputs
         let s11_t0 = 0.5 * j41_d * j41_d;
+        let s11_t1 = 0.5 * he_f1_link2_vz * he_f1_link2_vz;
         [
             [
                 0.0,
@@ -3341,7 +3232,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 s11_t0,
-                0.5 * he_f1_link2_vz * he_f1_link2_vz,
+                s11_t1,
                 9.81 * fk_f1_link2_r20 - he_f1_link2_wy * he_f1_link2_vz,
                 he_f1_link2_wx * he_f1_link2_vz + 9.81 * fk_f1_link2_r21,
                 0.0,
@@ -3375,9 +3266,9 @@ pub mod f64 {
                 0.0,
                 0.0,
                 s11_t0,
-                0.5 * he_f2_link2_vz * he_f2_link2_vz,
-                9.81 * fk_f2_link2_r20 - he_f2_link2_wy * he_f2_link2_vz,
-                he_f2_link2_wx * he_f2_link2_vz + 9.81 * fk_f2_link2_r21,
+                s11_t1,
+                9.81 * fk_f2_link2_r20 + he_f1_link2_vz * he_f2_link2_wy,
+                9.81 * fk_f2_link2_r21 - he_f1_link2_vz * he_f2_link2_wx,
                 0.0,
                 0.5 * he_f2_link2_wx * he_f2_link2_wx,
                 he_f2_link2_wx * he_f2_link2_wy,
@@ -3443,7 +3334,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3473,7 +3364,6 @@ pub mod f64 {
         let (s2_t2, s2_t1) = libm::sincos(s2_t0);
         let he_f2_link2_wx = s2_t2 * j41_d;
         let he_f2_link2_wy = s2_t1 * j41_d;
-        let he_f2_link2_vz = -0.05 * j41_d;
         let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
         let s3_t3 = 0.07 * j21_d;
@@ -3482,7 +3372,7 @@ pub mod f64 {
         let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
         let he_f2_link3_vy = s3_t1 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
-        let he_f2_link3_vz = he_f2_link2_vz - 0.07 * he_f2_link2_wy;
+        let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
         let (s4_t2, s4_t1) = libm::sincos(s4_t0);
         let s4_t3 = 0.07 * j31_d;
@@ -3524,8 +3414,8 @@ pub mod f64 {
                 he_f1_link3_wy * he_f1_link3_wz,
                 0.5 * he_f1_link3_wz * he_f1_link3_wz,
                 0.5 * j41_d * j41_d,
-                9.81 * fk_f2_link2_r20 - he_f2_link2_wy * he_f2_link2_vz,
-                he_f2_link2_wx * he_f2_link2_vz + 9.81 * fk_f2_link2_r21,
+                9.81 * fk_f2_link2_r20 + he_f1_link2_vz * he_f2_link2_wy,
+                9.81 * fk_f2_link2_r21 - he_f1_link2_vz * he_f2_link2_wx,
                 he_f2_link2_wx * he_f2_link2_wy,
                 j21_d * he_f2_link2_wx,
                 0.5 * he_f2_link2_wy * he_f2_link2_wy,
@@ -3897,7 +3787,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4006,7 +3896,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4125,7 +4015,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4255,7 +4145,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 214).
+    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4817,7 +4707,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 278).
+    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4902,11 +4792,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 234). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 460 (167 add, 274 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4958,33 +4848,12 @@ pub mod f32 {
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
             + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
-        let d0_4 = 0.0;
-        let d0_5 = 0.0;
-        let d0_6 = 0.0;
         let d1_1 = 0.0001197 * s0_t06 + 0.0002938867;
         let d1_2 = 5.985e-5 * s0_t06 + 2.964e-5;
-        let d1_3 = 0.0;
-        let d1_4 = 0.0;
-        let d1_5 = 0.0;
-        let d1_6 = 0.0;
-        let d2_2 = 2.964e-5;
-        let d2_3 = 0.0;
-        let d2_4 = 0.0;
-        let d2_5 = 0.0;
-        let d2_6 = 0.0;
         let d3_3 = 0.0001197 * s0_t12 + 0.0002938867;
         let d3_4 = 5.985e-5 * s0_t12 + 2.964e-5;
-        let d3_5 = 0.0;
-        let d3_6 = 0.0;
-        let d4_4 = 2.964e-5;
-        let d4_5 = 0.0;
-        let d4_6 = 0.0;
         let d5_5 = 0.0001197 * s0_t18 + 0.0002938867;
         let d5_6 = 5.985e-5 * s0_t18 + 2.964e-5;
-        let d6_6 = 2.964e-5;
         let b0 = j41_tau
             - j41_d
                 * (j11_d * s0_t27 + j21_d * s0_t29 + j12_d * s0_t30 + j22_d * s0_t31);
@@ -4998,98 +4867,34 @@ pub mod f32 {
             + s0_t19 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b6 = j32_tau - 5.985e-5 * s0_t19 * j31_d * j31_d + s0_t35;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_l6_0 = d0_6 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_l6_1 = ldl_r1 * (d1_6 - ldl_d0 * ldl_l1_0 * ldl_l6_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l2_1 = d1_2 * ldl_r1;
+        let ldl_d2 = 2.964e-5 - d1_1 * ldl_l2_1 * ldl_l2_1;
         let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
-        let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_l6_2 = ldl_r2
-            * (d2_6 - ldl_d0 * ldl_l2_0 * ldl_l6_0 - ldl_d1 * ldl_l2_1 * ldl_l6_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
-        let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_l6_3 = ldl_r3
-            * (d3_6 - ldl_d0 * ldl_l3_0 * ldl_l6_0 - ldl_d1 * ldl_l3_1 * ldl_l6_1
-                - ldl_d2 * ldl_l3_2 * ldl_l6_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_l4_3 = d3_4 * ldl_r3;
+        let ldl_d4 = 2.964e-5 - d3_3 * ldl_l4_3 * ldl_l4_3;
         let ldl_r4 = 1.0 / ldl_d4;
-        let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_l6_4 = ldl_r4
-            * (d4_6 - ldl_d0 * ldl_l4_0 * ldl_l6_0 - ldl_d1 * ldl_l4_1 * ldl_l6_1
-                - ldl_d2 * ldl_l4_2 * ldl_l6_2 - ldl_d3 * ldl_l4_3 * ldl_l6_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
-            - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
-        let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_l6_5 = ldl_r5
-            * (d5_6 - ldl_d0 * ldl_l5_0 * ldl_l6_0 - ldl_d1 * ldl_l5_1 * ldl_l6_1
-                - ldl_d2 * ldl_l5_2 * ldl_l6_2 - ldl_d3 * ldl_l5_3 * ldl_l6_3
-                - ldl_d4 * ldl_l5_4 * ldl_l6_4);
-        let ldl_d6 = d6_6 - ldl_d0 * ldl_l6_0 * ldl_l6_0 - ldl_d1 * ldl_l6_1 * ldl_l6_1
-            - ldl_d2 * ldl_l6_2 * ldl_l6_2 - ldl_d3 * ldl_l6_3 * ldl_l6_3
-            - ldl_d4 * ldl_l6_4 * ldl_l6_4 - ldl_d5 * ldl_l6_5 * ldl_l6_5;
+        let ldl_r5 = 1.0 / d5_5;
+        let ldl_l6_5 = d5_6 * ldl_r5;
+        let ldl_d6 = 2.964e-5 - d5_5 * ldl_l6_5 * ldl_l6_5;
         let ldl_r6 = 1.0 / ldl_d6;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_y4 = b4 - ldl_l4_0 * ldl_y0 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2
-            - ldl_l4_3 * ldl_y3;
-        let ldl_y5 = b5 - ldl_l5_0 * ldl_y0 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2
-            - ldl_l5_3 * ldl_y3 - ldl_l5_4 * ldl_y4;
-        let ldl_y6 = b6 - ldl_l6_0 * ldl_y0 - ldl_l6_1 * ldl_y1 - ldl_l6_2 * ldl_y2
-            - ldl_l6_3 * ldl_y3 - ldl_l6_4 * ldl_y4 - ldl_l6_5 * ldl_y5;
+        let ldl_y2 = b2 - b1 * ldl_l2_1;
+        let ldl_y4 = b4 - b3 * ldl_l4_3;
+        let ldl_y6 = b6 - b5 * ldl_l6_5;
         let ldl_x6 = ldl_r6 * ldl_y6;
-        let ldl_x5 = ldl_r5 * ldl_y5 - ldl_l6_5 * ldl_x6;
-        let ldl_x4 = ldl_r4 * ldl_y4 - ldl_l5_4 * ldl_x5 - ldl_l6_4 * ldl_x6;
-        let ldl_x3 = ldl_r3 * ldl_y3 - ldl_l4_3 * ldl_x4 - ldl_l5_3 * ldl_x5
-            - ldl_l6_3 * ldl_x6;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3 - ldl_l4_2 * ldl_x4
-            - ldl_l5_2 * ldl_x5 - ldl_l6_2 * ldl_x6;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3
-            - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5 - ldl_l6_1 * ldl_x6;
+        let ldl_x5 = b5 * ldl_r5 - ldl_l6_5 * ldl_x6;
+        let ldl_x4 = ldl_r4 * ldl_y4;
+        let ldl_x3 = b3 * ldl_r3 - ldl_l4_3 * ldl_x4;
+        let ldl_x2 = ldl_r2 * ldl_y2;
+        let ldl_x1 = b1 * ldl_r1 - ldl_l2_1 * ldl_x2;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3
-                - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5 - ldl_l6_0 * ldl_x6,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-            ldl_x4,
-            ldl_x5,
-            ldl_x6,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3, ldl_x4, ldl_x5, ldl_x6]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 140).
+    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -5167,7 +4972,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 214). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
     ///
@@ -5279,7 +5084,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 65 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 63 negations.
     ///
     /// # Arguments
     ///
@@ -5327,19 +5132,17 @@ pub mod f32 {
         let rg_f2_link2_wy = s8_t1 * j41_d;
         let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
         let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ux = -0.05 * j41_d * j41_d;
-        let rg_f2_link2_uy = 0.05 * j41_dd;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f2_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f2_link2_ux;
-        let rg_f2_link2_az = -rg_f2_link2_uy;
-        let s12_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s12_t2, s12_t1) = libm::sincosf(s12_t0);
-        let rg_f2_link3_wx = s12_t1 * rg_f2_link2_wx + s12_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s12_t1 * rg_f2_link2_wy - s12_t2 * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_az = -rg_f1_link2_uy;
+        let s11_t0 = j22 + 0.2777778 * core::f32::consts::PI;
+        let (s11_t2, s11_t1) = libm::sincosf(s11_t0);
+        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s12_t1 * rg_f2_link2_dwx + s12_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s12_t1 * rg_f2_link2_dwy - s12_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -5348,26 +5151,25 @@ pub mod f32 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s12_t1 * rg_f2_link3_ux + s12_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s12_t1 * rg_f2_link3_uy - s12_t2 * rg_f2_link3_ux;
-        let s16_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s16_t2, s16_t1) = libm::sincosf(s16_t0);
-        let rg_f3_link2_ax = 9.81 * s16_t2;
-        let rg_f3_link2_ay = 9.81 * s16_t1;
+        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
+        let s15_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s15_t2, s15_t1) = libm::sincosf(s15_t0);
+        let rg_f3_link2_ax = 9.81 * s15_t2;
+        let rg_f3_link2_ay = 9.81 * s15_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s20_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s20_t2, s20_t1) = libm::sincosf(s20_t0);
-        let rg_f3_link3_ax = s20_t1 * rg_f3_link3_ux + s20_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s20_t1 * rg_f3_link3_uy - s20_t2 * rg_f3_link3_ux;
+        let s19_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s19_t2, s19_t1) = libm::sincosf(s19_t0);
+        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
         // y10_: regressor column 10
         let y10_rg_f1_link1_nz = 0.05 * rg_f1_link2_uy;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link2_ny = -rg_f1_link2_uy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * y11_rg_f1_link2_ny;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
@@ -5384,11 +5186,10 @@ pub mod f32 {
         let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
-        let y15_rg_f1_link2_ny = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
         let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y15_rg_f1_link2_ny;
+            - s0_t1 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
@@ -5397,7 +5198,6 @@ pub mod f32 {
             - s0_t1 * y16_rg_f1_link2_ny;
         // y17_: regressor column 17
         let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
-        let y17_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wy;
         let y17_rg_f1_link1_nz = -s0_t2 * y17_rg_f1_link2_nx - s0_t1 * rg_f1_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
@@ -5406,10 +5206,7 @@ pub mod f32 {
         let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
             - s0_t1 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link2_nx = j11_d * rg_f1_link2_wy;
-        let y19_rg_f1_link2_ny = -j11_d * rg_f1_link2_wx;
-        let y19_rg_f1_link1_nz = -s0_t2 * y19_rg_f1_link2_nx
-            - s0_t1 * y19_rg_f1_link2_ny;
+        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
         // y20_: regressor column 20
         let y20_rg_f1_link3_rfy = s4_t2 * rg_f1_link3_ax + s4_t1 * rg_f1_link3_ay;
         let y20_rg_f1_link2_ny = -0.07 * rg_f1_link3_uz;
@@ -5464,25 +5261,22 @@ pub mod f32 {
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
-        let y25_rg_f1_link3_ny = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y25_rg_f1_link3_ny;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y25_rg_f1_link3_ny;
+        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_f1_link3_nx = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y26_rg_f1_link3_nx - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y26_rg_f1_link3_nx + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
-        let y27_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wy;
         let y27_rg_f1_link2_nx = s4_t1 * y27_rg_f1_link3_nx - s4_t2 * rg_f1_link3_dwy;
         let y27_rg_f1_link2_ny = s4_t2 * y27_rg_f1_link3_nx + s4_t1 * rg_f1_link3_dwy;
         let y27_rg_f1_link1_nz = -s0_t2 * y27_rg_f1_link2_nx
@@ -5491,16 +5285,14 @@ pub mod f32 {
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link3_nz = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wz;
-        let y29_rg_f1_link3_ny = -rg_f1_link3_wx * rg_f1_link3_wz;
-        let y29_rg_f1_link2_nx = s4_t1 * y29_rg_f1_link3_nx - s4_t2 * y29_rg_f1_link3_ny;
-        let y29_rg_f1_link2_ny = s4_t2 * y29_rg_f1_link3_nx + s4_t1 * y29_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
+            - s4_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
@@ -5508,9 +5300,9 @@ pub mod f32 {
         let y40_rg_f2_link1_nz = 0.05 * y40_rg_f2_link2_rfy;
         // y41_: regressor column 41
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
-        let y41_rg_f2_link2_ny = -rg_f2_link2_az;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
-        let y41_rg_f2_link1_nz = s8_t1 * y41_rg_f2_link2_ny + 0.05 * y41_rg_f2_link2_rfy;
+        let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
+            + s8_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
@@ -5529,10 +5321,9 @@ pub mod f32 {
         let y44_rg_f2_link1_nz = s8_t2 * rg_f2_link2_dwx + s8_t1 * y44_rg_f2_link2_ny;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
-        let y45_rg_f2_link2_ny = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y45_rg_f2_link2_ny;
+        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
@@ -5540,7 +5331,6 @@ pub mod f32 {
         let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wy;
         let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
@@ -5548,11 +5338,10 @@ pub mod f32 {
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
         let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link2_nx = j21_d * rg_f2_link2_wy;
-        let y49_rg_f2_link2_ny = -j21_d * rg_f2_link2_wx;
-        let y49_rg_f2_link1_nz = s8_t2 * y49_rg_f2_link2_nx + s8_t1 * y49_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
+            - s8_t1 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
-        let y50_rg_f2_link3_rfy = s12_t2 * rg_f2_link3_ax + s12_t1 * rg_f2_link3_ay;
+        let y50_rg_f2_link3_rfy = s11_t2 * rg_f2_link3_ax + s11_t1 * rg_f2_link3_ay;
         let y50_rg_f2_link2_ny = -0.07 * rg_f2_link3_uz;
         let y50_rg_f2_link2_nz = 0.07 * y50_rg_f2_link3_rfy;
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
@@ -5562,11 +5351,11 @@ pub mod f32 {
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_ny = -rg_f2_link3_uz;
-        let y51_rg_f2_link3_rfy = s12_t2 * y51_rg_f2_link3_fx
-            + s12_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s12_t2 * y51_rg_f2_link3_ny;
-        let y51_rg_f2_link2_ny = s12_t1 * y51_rg_f2_link3_ny - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
+            + s11_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
+            - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
         let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
@@ -5577,10 +5366,10 @@ pub mod f32 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s12_t2 * y52_rg_f2_link3_fx
-            + s12_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s12_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s12_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
+            + s11_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
         let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
@@ -5591,11 +5380,11 @@ pub mod f32 {
         let y53_rg_f2_link3_fz = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y53_rg_f2_link3_nx = -rg_f2_link3_ay;
-        let y53_rg_f2_link3_rfy = s12_t2 * y53_rg_f2_link3_fx
-            + s12_t1 * y53_rg_f2_link3_fy;
-        let y53_rg_f2_link2_nx = s12_t1 * y53_rg_f2_link3_nx - s12_t2 * rg_f2_link3_ax;
-        let y53_rg_f2_link2_ny = s12_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
-            + s12_t2 * y53_rg_f2_link3_nx;
+        let y53_rg_f2_link3_rfy = s11_t2 * y53_rg_f2_link3_fx
+            + s11_t1 * y53_rg_f2_link3_fy;
+        let y53_rg_f2_link2_nx = s11_t1 * y53_rg_f2_link3_nx - s11_t2 * rg_f2_link3_ax;
+        let y53_rg_f2_link2_ny = s11_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
+            + s11_t2 * y53_rg_f2_link3_nx;
         let y53_rg_f2_link2_nz = 0.07 * y53_rg_f2_link3_rfy;
         let y53_rg_f2_link2_rfy = -y53_rg_f2_link3_fz;
         let y53_rg_f2_link1_nz = s8_t2 * y53_rg_f2_link2_nx + s8_t1 * y53_rg_f2_link2_ny
@@ -5603,70 +5392,65 @@ pub mod f32 {
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s12_t1 * rg_f2_link3_dwx - s12_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s12_t2 * rg_f2_link3_dwx + s12_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
         let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
-        let y55_rg_f2_link3_ny = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s12_t1 * y55_rg_f2_link3_nx
-            - s12_t2 * y55_rg_f2_link3_ny;
-        let y55_rg_f2_link2_ny = s12_t2 * y55_rg_f2_link3_nx
-            + s12_t1 * y55_rg_f2_link3_ny;
+        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
+            - s11_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
+            + s11_t1 * y52_rg_f2_link3_fz;
         let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_f2_link3_nx = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s12_t1 * y56_rg_f2_link3_nx
-            - s12_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s12_t2 * y56_rg_f2_link3_nx
-            + s12_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
+            - s11_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
+            + s11_t1 * y56_rg_f2_link3_ny;
         let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
-        let y57_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wy;
-        let y57_rg_f2_link2_nx = s12_t1 * y57_rg_f2_link3_nx - s12_t2 * rg_f2_link3_dwy;
-        let y57_rg_f2_link2_ny = s12_t2 * y57_rg_f2_link3_nx + s12_t1 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_nx = s11_t1 * y57_rg_f2_link3_nx - s11_t2 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_ny = s11_t2 * y57_rg_f2_link3_nx + s11_t1 * rg_f2_link3_dwy;
         let y57_rg_f2_link1_nz = s8_t2 * y57_rg_f2_link2_nx + s8_t1 * y57_rg_f2_link2_ny;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link3_nz = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
-        let y58_rg_f2_link2_nx = s12_t1 * y58_rg_f2_link3_nx
-            - s12_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s12_t2 * y58_rg_f2_link3_nx
-            + s12_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
+            - s11_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
+            + s11_t1 * y58_rg_f2_link3_ny;
         let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wz;
-        let y59_rg_f2_link3_ny = -rg_f2_link3_wx * rg_f2_link3_wz;
-        let y59_rg_f2_link2_nx = s12_t1 * y59_rg_f2_link3_nx
-            - s12_t2 * y59_rg_f2_link3_ny;
-        let y59_rg_f2_link2_ny = s12_t2 * y59_rg_f2_link3_nx
-            + s12_t1 * y59_rg_f2_link3_ny;
+        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
+            - s11_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
+            - s11_t1 * y54_rg_f2_link3_ny;
         let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y80_: regressor column 80
-        let y80_rg_f3_link3_rfy = s20_t2 * rg_f3_link3_ax + s20_t1 * rg_f3_link3_ay;
+        let y80_rg_f3_link3_rfy = s19_t2 * rg_f3_link3_ax + s19_t1 * rg_f3_link3_ay;
         let y80_rg_f3_link2_nz = 0.07 * y80_rg_f3_link3_rfy;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s20_t2 * y81_rg_f3_link3_fx + s20_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
-        let y82_rg_f3_link3_fy = -rg_f3_link3_wz * rg_f3_link3_wz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s20_t2 * y82_rg_f3_link3_fx
-            + s20_t1 * y82_rg_f3_link3_fy;
+        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
+            + s19_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
+        let s137_t0 = -y54_rg_f2_link3_nz;
+        let s137_t1 = -y24_rg_f1_link3_nz;
         [
             [
                 0.0,
@@ -5778,7 +5562,7 @@ pub mod f32 {
                 y14_rg_f1_link2_nz,
                 y15_rg_f1_link2_nz,
                 y16_rg_f1_link2_nz,
-                y17_rg_f1_link2_nz,
+                -y14_rg_f1_link2_nz,
                 y18_rg_f1_link2_nz,
                 j11_dd,
                 y20_rg_f1_link2_nz,
@@ -5788,8 +5572,8 @@ pub mod f32 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y27_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                s137_t1,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -5880,8 +5664,8 @@ pub mod f32 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y27_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                s137_t1,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -5992,7 +5776,7 @@ pub mod f32 {
                 y44_rg_f2_link2_nz,
                 y45_rg_f2_link2_nz,
                 y46_rg_f2_link2_nz,
-                y47_rg_f2_link2_nz,
+                -y44_rg_f2_link2_nz,
                 y48_rg_f2_link2_nz,
                 j21_dd,
                 y50_rg_f2_link2_nz,
@@ -6002,8 +5786,8 @@ pub mod f32 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y57_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                s137_t0,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -6094,8 +5878,8 @@ pub mod f32 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y57_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                s137_t0,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -6422,7 +6206,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 47 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 48 negations.
     ///
     /// # Arguments
     ///
@@ -6474,19 +6258,17 @@ pub mod f32 {
         let rg_f2_link2_wy = s8_t1 * j41_d;
         let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
         let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ux = -0.05 * j41_d * j41_d;
-        let rg_f2_link2_uy = 0.05 * j41_dd;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f2_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f2_link2_ux;
-        let rg_f2_link2_az = -rg_f2_link2_uy;
-        let s12_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s12_t2, s12_t1) = libm::sincosf(s12_t0);
-        let rg_f2_link3_wx = s12_t1 * rg_f2_link2_wx + s12_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s12_t1 * rg_f2_link2_wy - s12_t2 * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_az = -rg_f1_link2_uy;
+        let s11_t0 = j22 + 0.2777778 * core::f32::consts::PI;
+        let (s11_t2, s11_t1) = libm::sincosf(s11_t0);
+        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s12_t1 * rg_f2_link2_dwx + s12_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s12_t1 * rg_f2_link2_dwy - s12_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -6495,24 +6277,23 @@ pub mod f32 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s12_t1 * rg_f2_link3_ux + s12_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s12_t1 * rg_f2_link3_uy - s12_t2 * rg_f2_link3_ux;
-        let s16_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s16_t2, s16_t1) = libm::sincosf(s16_t0);
-        let rg_f3_link2_ax = 9.81 * s16_t2;
-        let rg_f3_link2_ay = 9.81 * s16_t1;
+        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
+        let s15_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s15_t2, s15_t1) = libm::sincosf(s15_t0);
+        let rg_f3_link2_ax = 9.81 * s15_t2;
+        let rg_f3_link2_ay = 9.81 * s15_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s20_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s20_t2, s20_t1) = libm::sincosf(s20_t0);
-        let rg_f3_link3_ax = s20_t1 * rg_f3_link3_ux + s20_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s20_t1 * rg_f3_link3_uy - s20_t2 * rg_f3_link3_ux;
+        let s19_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s19_t2, s19_t1) = libm::sincosf(s19_t0);
+        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link2_ny = -rg_f1_link2_uy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * y11_rg_f1_link2_ny;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
@@ -6523,17 +6304,18 @@ pub mod f32 {
         let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
-        let y15_rg_f1_link2_ny = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
         let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y15_rg_f1_link2_ny;
+            - s0_t1 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
         let y16_rg_f1_link2_nz = rg_f1_link2_dwx - j11_d * rg_f1_link2_wy;
         let y16_rg_f1_link1_nz = -s0_t2 * y16_rg_f1_link2_nx
             - s0_t1 * y16_rg_f1_link2_ny;
+        // y17_: regressor column 17
+        let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
         let y18_rg_f1_link2_ny = j11_dd - rg_f1_link2_wx * rg_f1_link2_wy;
@@ -6541,10 +6323,7 @@ pub mod f32 {
         let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
             - s0_t1 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link2_nx = j11_d * rg_f1_link2_wy;
-        let y19_rg_f1_link2_ny = -j11_d * rg_f1_link2_wx;
-        let y19_rg_f1_link1_nz = -s0_t2 * y19_rg_f1_link2_nx
-            - s0_t1 * y19_rg_f1_link2_ny;
+        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
         // y21_: regressor column 21
         let y21_rg_f1_link3_fx = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
@@ -6571,6 +6350,8 @@ pub mod f32 {
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
         let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
             - s0_t1 * y22_rg_f1_link2_ny;
+        // y23_: regressor column 23
+        let y23_rg_f1_link3_fx = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
@@ -6580,54 +6361,56 @@ pub mod f32 {
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
-        let y25_rg_f1_link3_ny = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y25_rg_f1_link3_ny;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y25_rg_f1_link3_ny;
+        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_f1_link3_nx = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y26_rg_f1_link3_nx - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y26_rg_f1_link3_nx + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
+        // y27_: regressor column 27
+        let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link3_nz = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wz;
-        let y29_rg_f1_link3_ny = -rg_f1_link3_wx * rg_f1_link3_wz;
-        let y29_rg_f1_link2_nx = s4_t1 * y29_rg_f1_link3_nx - s4_t2 * y29_rg_f1_link3_ny;
-        let y29_rg_f1_link2_ny = s4_t2 * y29_rg_f1_link3_nx + s4_t1 * y29_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
+            - s4_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
+        // y40_: regressor column 40
+        let y40_rg_f2_link2_rfy = -rg_f2_link2_az;
         // y41_: regressor column 41
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
-        let y41_rg_f2_link2_ny = -rg_f2_link2_az;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
-        let y41_rg_f2_link1_nz = s8_t1 * y41_rg_f2_link2_ny + 0.05 * y41_rg_f2_link2_rfy;
+        let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
+            + s8_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
         let y42_rg_f2_link1_nz = s8_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        // y44_: regressor column 44
+        let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
+        let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
-        let y45_rg_f2_link2_ny = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y45_rg_f2_link2_ny;
+        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
@@ -6635,7 +6418,6 @@ pub mod f32 {
         let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wy;
         let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
@@ -6643,19 +6425,20 @@ pub mod f32 {
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
         let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link2_nx = j21_d * rg_f2_link2_wy;
-        let y49_rg_f2_link2_ny = -j21_d * rg_f2_link2_wx;
-        let y49_rg_f2_link1_nz = s8_t2 * y49_rg_f2_link2_nx + s8_t1 * y49_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
+            - s8_t1 * y44_rg_f2_link2_ny;
+        // y50_: regressor column 50
+        let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
         // y51_: regressor column 51
         let y51_rg_f2_link3_fx = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_ny = -rg_f2_link3_uz;
-        let y51_rg_f2_link3_rfy = s12_t2 * y51_rg_f2_link3_fx
-            + s12_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s12_t2 * y51_rg_f2_link3_ny;
-        let y51_rg_f2_link2_ny = s12_t1 * y51_rg_f2_link3_ny - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
+            + s11_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
+            - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
         let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
@@ -6666,70 +6449,68 @@ pub mod f32 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s12_t2 * y52_rg_f2_link3_fx
-            + s12_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s12_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s12_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
+            + s11_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
         let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
+        // y53_: regressor column 53
+        let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s12_t1 * rg_f2_link3_dwx - s12_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s12_t2 * rg_f2_link3_dwx + s12_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
         let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
-        let y55_rg_f2_link3_ny = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s12_t1 * y55_rg_f2_link3_nx
-            - s12_t2 * y55_rg_f2_link3_ny;
-        let y55_rg_f2_link2_ny = s12_t2 * y55_rg_f2_link3_nx
-            + s12_t1 * y55_rg_f2_link3_ny;
+        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
+            - s11_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
+            + s11_t1 * y52_rg_f2_link3_fz;
         let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_f2_link3_nx = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s12_t1 * y56_rg_f2_link3_nx
-            - s12_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s12_t2 * y56_rg_f2_link3_nx
-            + s12_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
+            - s11_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
+            + s11_t1 * y56_rg_f2_link3_ny;
         let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
+        // y57_: regressor column 57
+        let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link3_nz = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
-        let y58_rg_f2_link2_nx = s12_t1 * y58_rg_f2_link3_nx
-            - s12_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s12_t2 * y58_rg_f2_link3_nx
-            + s12_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
+            - s11_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
+            + s11_t1 * y58_rg_f2_link3_ny;
         let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wz;
-        let y59_rg_f2_link3_ny = -rg_f2_link3_wx * rg_f2_link3_wz;
-        let y59_rg_f2_link2_nx = s12_t1 * y59_rg_f2_link3_nx
-            - s12_t2 * y59_rg_f2_link3_ny;
-        let y59_rg_f2_link2_ny = s12_t2 * y59_rg_f2_link3_nx
-            + s12_t1 * y59_rg_f2_link3_ny;
+        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
+            - s11_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
+            - s11_t1 * y54_rg_f2_link3_ny;
         let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s20_t2 * y81_rg_f3_link3_fx + s20_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
-        let y82_rg_f3_link3_fy = -rg_f3_link3_wz * rg_f3_link3_wz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s20_t2 * y82_rg_f3_link3_fx
-            + s20_t1 * y82_rg_f3_link3_fy;
+        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
+            + s19_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         [
@@ -6783,7 +6564,7 @@ pub mod f32 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -6820,7 +6601,7 @@ pub mod f32 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                y28_rg_f1_link3_nz,
+                y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
                 0.0,
@@ -6864,7 +6645,7 @@ pub mod f32 {
                 y42_rg_f2_link2_nz,
                 y45_rg_f2_link2_nz,
                 y46_rg_f2_link2_nz,
-                y47_rg_f2_link2_nz,
+                -y44_rg_f2_link2_nz,
                 y48_rg_f2_link2_nz,
                 j21_dd,
                 y51_rg_f2_link2_nz,
@@ -6872,7 +6653,7 @@ pub mod f32 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -6909,7 +6690,7 @@ pub mod f32 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                y58_rg_f2_link3_nz,
+                y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
                 0.0,
@@ -7068,7 +6849,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -7098,7 +6879,6 @@ pub mod f32 {
         let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
         let he_f2_link2_wx = s2_t2 * j41_d;
         let he_f2_link2_wy = s2_t1 * j41_d;
-        let he_f2_link2_vz = -0.05 * j41_d;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
         let s3_t3 = 0.07 * j21_d;
@@ -7107,7 +6887,7 @@ pub mod f32 {
         let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
         let he_f2_link3_vy = s3_t1 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
-        let he_f2_link3_vz = he_f2_link2_vz - 0.07 * he_f2_link2_wy;
+        let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
         let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
         let s4_t3 = 0.07 * j31_d;
@@ -7134,6 +6914,7 @@ pub mod f32 {
         let fk_f3_link3_pz = 0.07 * fk_f3_link2_r20;
         // outputs
         let s11_t0 = 0.5 * j41_d * j41_d;
+        let s11_t1 = 0.5 * he_f1_link2_vz * he_f1_link2_vz;
         [
             [
                 0.0,
@@ -7146,7 +6927,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 s11_t0,
-                0.5 * he_f1_link2_vz * he_f1_link2_vz,
+                s11_t1,
                 9.81 * fk_f1_link2_r20 - he_f1_link2_wy * he_f1_link2_vz,
                 he_f1_link2_wx * he_f1_link2_vz + 9.81 * fk_f1_link2_r21,
                 0.0,
@@ -7180,9 +6961,9 @@ pub mod f32 {
                 0.0,
                 0.0,
                 s11_t0,
-                0.5 * he_f2_link2_vz * he_f2_link2_vz,
-                9.81 * fk_f2_link2_r20 - he_f2_link2_wy * he_f2_link2_vz,
-                he_f2_link2_wx * he_f2_link2_vz + 9.81 * fk_f2_link2_r21,
+                s11_t1,
+                9.81 * fk_f2_link2_r20 + he_f1_link2_vz * he_f2_link2_wy,
+                9.81 * fk_f2_link2_r21 - he_f1_link2_vz * he_f2_link2_wx,
                 0.0,
                 0.5 * he_f2_link2_wx * he_f2_link2_wx,
                 he_f2_link2_wx * he_f2_link2_wy,
@@ -7248,7 +7029,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -7278,7 +7059,6 @@ pub mod f32 {
         let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
         let he_f2_link2_wx = s2_t2 * j41_d;
         let he_f2_link2_wy = s2_t1 * j41_d;
-        let he_f2_link2_vz = -0.05 * j41_d;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
         let s3_t3 = 0.07 * j21_d;
@@ -7287,7 +7067,7 @@ pub mod f32 {
         let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
         let he_f2_link3_vy = s3_t1 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
-        let he_f2_link3_vz = he_f2_link2_vz - 0.07 * he_f2_link2_wy;
+        let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
         let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
         let s4_t3 = 0.07 * j31_d;
@@ -7329,8 +7109,8 @@ pub mod f32 {
                 he_f1_link3_wy * he_f1_link3_wz,
                 0.5 * he_f1_link3_wz * he_f1_link3_wz,
                 0.5 * j41_d * j41_d,
-                9.81 * fk_f2_link2_r20 - he_f2_link2_wy * he_f2_link2_vz,
-                he_f2_link2_wx * he_f2_link2_vz + 9.81 * fk_f2_link2_r21,
+                9.81 * fk_f2_link2_r20 + he_f1_link2_vz * he_f2_link2_wy,
+                9.81 * fk_f2_link2_r21 - he_f1_link2_vz * he_f2_link2_wx,
                 he_f2_link2_wx * he_f2_link2_wy,
                 j21_d * he_f2_link2_wx,
                 0.5 * he_f2_link2_wy * he_f2_link2_wy,

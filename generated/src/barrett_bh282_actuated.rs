@@ -85,7 +85,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -178,7 +178,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -287,7 +287,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -399,7 +399,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 227).
+    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -607,7 +607,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 291).
+    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -675,11 +675,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 247). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 196 (71 add, 109 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -723,14 +723,8 @@ pub mod f64 {
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
             + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = 0.0001596 * s0_t06 + 0.0003169400333333333;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
         let d2_2 = 0.0001596 * s0_t12 + 0.0003169400333333333;
-        let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t18 + 0.0003169400333333333;
         let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
         let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
@@ -740,40 +734,19 @@ pub mod f64 {
         let b3 = 2.66e-5 * s0_t19 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t15
             - 0.0111834 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_r2 = 1.0 / d2_2;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = b2 * ldl_r2;
+        let ldl_x1 = b1 * ldl_r1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 143).
+    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -947,7 +920,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1040,7 +1013,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1138,7 +1111,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1250,7 +1223,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 227).
+    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1458,7 +1431,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 291).
+    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1526,11 +1499,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 247). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 196 (71 add, 109 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1574,14 +1547,8 @@ pub mod f32 {
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
             + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = 0.0001596 * s0_t06 + 0.00031694004;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
         let d2_2 = 0.0001596 * s0_t12 + 0.00031694004;
-        let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t18 + 0.00031694004;
         let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
         let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
@@ -1591,40 +1558,19 @@ pub mod f32 {
         let b3 = 2.66e-5 * s0_t19 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t15
             - 0.0111834 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_r2 = 1.0 / d2_2;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = b2 * ldl_r2;
+        let ldl_x1 = b1 * ldl_r1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 143).
+    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///

@@ -87,7 +87,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 33).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -196,7 +196,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -317,7 +317,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 245).
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -530,7 +530,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 334).
+    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -598,11 +598,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 266). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -642,14 +642,8 @@ pub mod f64 {
             + s0_t22 * (-8.17152e-11 * s0_t09 - 3.735552e-11 * s0_t23 - 5.8368e-11);
         let s0_t26 = 0.5 * m4_d * m4_d;
         let d0_0 = 1.02144e-8 * s0_t06 + 2.0202841621333335e-6;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = 1.02144e-8 * s0_t12 + 2.0202841621333335e-6;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
         let d2_2 = 1.02144e-8 * s0_t18 + 2.0202841621333335e-6;
-        let d2_3 = 0.0;
         let d3_3 = s0_t02 * (7.6608e-9 * s0_t21 + 2.83136e-8)
             + s0_t09 * (7.6608e-9 * s0_t23 + 2.83136e-8)
             + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
@@ -665,40 +659,19 @@ pub mod f64 {
             - 0.00034719552 * s0_t15 - 8.94672e-5 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t24 + m2_d * s0_t25) - 1e-5);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_r2 = 1.0 / d2_2;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = b2 * ldl_r2;
+        let ldl_x1 = b1 * ldl_r1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 165).
+    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -842,7 +815,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 33).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -937,7 +910,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1048,7 +1021,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 245).
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1261,7 +1234,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 334).
+    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1329,11 +1302,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 266). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1373,14 +1346,8 @@ pub mod f32 {
             + s0_t22 * (-8.17152e-11 * s0_t09 - 3.735552e-11 * s0_t23 - 5.8368e-11);
         let s0_t26 = 0.5 * m4_d * m4_d;
         let d0_0 = 1.02144e-8 * s0_t06 + 2.0202842e-6;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = 1.02144e-8 * s0_t12 + 2.0202842e-6;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
         let d2_2 = 1.02144e-8 * s0_t18 + 2.0202842e-6;
-        let d2_3 = 0.0;
         let d3_3 = s0_t02 * (7.6608e-9 * s0_t21 + 2.83136e-8)
             + s0_t09 * (7.6608e-9 * s0_t23 + 2.83136e-8)
             + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
@@ -1396,40 +1363,19 @@ pub mod f32 {
             - 0.0003471955 * s0_t15 - 8.94672e-5 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t24 + m2_d * s0_t25) - 1e-5);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_r2 = 1.0 / d2_2;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = b2 * ldl_r2;
+        let ldl_x1 = b1 * ldl_r1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 165).
+    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

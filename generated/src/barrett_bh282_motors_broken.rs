@@ -110,7 +110,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -210,7 +210,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 36).
+    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -315,7 +315,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 126).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -505,7 +505,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 231).
+    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -567,11 +567,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 150). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -610,15 +610,6 @@ pub mod f64 {
         let s0_t16 = s0_t13
             * (-2.04288e-11 * s0_t09 - 9.33888e-12 * s0_t12 - 1.4592e-11);
         let s0_t17 = 0.5 * m4_d * m4_d;
-        let d0_0 = 2.0002107733333332e-6;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
-        let d1_1 = 2.0002107733333332e-6;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
-        let d2_2 = 2.0002107733333332e-6;
-        let d2_3 = 0.0;
         let d3_3 = s0_t02 * (7.6608e-9 * s0_t06 + 2.83136e-8)
             + s0_t09 * (7.6608e-9 * s0_t12 + 2.83136e-8)
             + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
@@ -631,40 +622,16 @@ pub mod f64 {
         let b2 = m3_tau - 1e-5 * m3_d - 2.23668e-5 * s0_t14;
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t15 + m2_d * s0_t16) - 1e-5);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = 499947.31221925624 * b2;
+        let ldl_x1 = 499947.31221925624 * b1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [499947.31221925624 * b0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 125).
+    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -830,7 +797,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -927,7 +894,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 36).
+    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1031,7 +998,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 126).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1221,7 +1188,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 231).
+    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1283,11 +1250,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 150). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1326,15 +1293,6 @@ pub mod f32 {
         let s0_t16 = s0_t13
             * (-2.04288e-11 * s0_t09 - 9.33888e-12 * s0_t12 - 1.4592e-11);
         let s0_t17 = 0.5 * m4_d * m4_d;
-        let d0_0 = 2.0002108e-6;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
-        let d1_1 = 2.0002108e-6;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
-        let d2_2 = 2.0002108e-6;
-        let d2_3 = 0.0;
         let d3_3 = s0_t02 * (7.6608e-9 * s0_t06 + 2.83136e-8)
             + s0_t09 * (7.6608e-9 * s0_t12 + 2.83136e-8)
             + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
@@ -1347,40 +1305,16 @@ pub mod f32 {
         let b2 = m3_tau - 1e-5 * m3_d - 2.23668e-5 * s0_t14;
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t15 + m2_d * s0_t16) - 1e-5);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = 499947.3 * b2;
+        let ldl_x1 = 499947.3 * b1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [499947.3 * b0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 125).
+    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

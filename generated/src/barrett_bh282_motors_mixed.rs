@@ -123,7 +123,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 37).
+    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -255,7 +255,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 49).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -427,7 +427,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 259).
+    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -683,7 +683,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 353).
+    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -786,11 +786,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 284). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 267 (98 add, 153 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -851,16 +851,10 @@ pub mod f64 {
             + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t20 - 3.50208e-9 * s0_t32 - 5.472e-9);
         let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
             + s0_t25 * (7.6608e-9 * s0_t04 + 1.88087488e-8) + 2.0002107733333332e-6;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
             + s0_t26 * (7.6608e-9 * s0_t08 + 1.88087488e-8) + 2.0002107733333332e-6;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
         let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
             + s0_t27 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
-        let d2_3 = 0.0;
         let d3_3 = s0_t16 * (7.6608e-9 * s0_t30 + 2.83136e-8)
             + s0_t20 * (7.6608e-9 * s0_t32 + 2.83136e-8)
             + 2.4746688e-10 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
@@ -884,40 +878,19 @@ pub mod f64 {
             - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_r2 = 1.0 / d2_2;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = b2 * ldl_r2;
+        let ldl_x1 = b1 * ldl_r1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 177).
+    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1122,7 +1095,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 37).
+    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1241,7 +1214,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 49).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1409,7 +1382,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 259).
+    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1665,7 +1638,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 353).
+    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1765,11 +1738,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 284). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 267 (98 add, 153 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1830,16 +1803,10 @@ pub mod f32 {
             + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t20 - 3.50208e-9 * s0_t32 - 5.472e-9);
         let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
             + s0_t25 * (7.6608e-9 * s0_t04 + 1.8808748e-8) + 2.0002108e-6;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
             + s0_t26 * (7.6608e-9 * s0_t08 + 1.8808748e-8) + 2.0002108e-6;
-        let d1_2 = 0.0;
-        let d1_3 = 0.0;
         let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
             + s0_t27 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
-        let d2_3 = 0.0;
         let d3_3 = s0_t16 * (7.6608e-9 * s0_t30 + 2.83136e-8)
             + s0_t20 * (7.6608e-9 * s0_t32 + 2.83136e-8)
             + 2.4746688e-10 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
@@ -1862,40 +1829,19 @@ pub mod f32 {
             - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
-        let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_r2 = 1.0 / d2_2;
+        let ldl_r3 = 1.0 / d3_3;
+        let ldl_x3 = b3 * ldl_r3;
+        let ldl_x2 = b2 * ldl_r2;
+        let ldl_x1 = b1 * ldl_r1;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 177).
+    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -55,7 +55,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -363,7 +363,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -404,7 +404,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -427,9 +427,9 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
     ///
@@ -479,7 +479,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -553,7 +553,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -604,9 +604,9 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 34 = 125 ops.
     ///
@@ -702,7 +702,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -729,7 +729,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1037,7 +1037,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1078,7 +1078,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1101,9 +1101,9 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
     ///
@@ -1153,7 +1153,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1227,7 +1227,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1278,9 +1278,9 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 34 = 125 ops.
     ///

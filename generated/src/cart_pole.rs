@@ -198,7 +198,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 20 (4 add, 12 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -207,28 +207,19 @@ pub mod f64 {
     /// * `u: &[f64; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`)
     #[inline]
     pub fn forward_dynamics(q: &[f64; 2], qd: &[f64; 2], u: &[f64; 1]) -> [f64; 2] {
-        // inputs
         let [_, th] = *q;
         let [_, th_d] = *qd;
         let [u_0] = *u;
-        // D and tau - C qd - G - F for the solve
         let (s_th, c_th) = libm::sincos(th);
-        let d0_0 = 1.1;
         let d0_1 = 0.05 * c_th;
-        let d1_1 = 0.025;
         let b0 = u_0 + 0.05 * th_d * th_d * s_th;
         let b1 = -0.4905 * s_th;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.9090909090909091 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
         let ldl_x1 = ldl_r1 * ldl_y1;
-        // outputs
-        [ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1, ldl_x1]
+        [0.9090909090909091 * b0 - ldl_l1_0 * ldl_x1, ldl_x1]
     }
     /// Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
     ///
@@ -386,7 +377,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 35 (8 add, 23 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -407,23 +398,21 @@ pub mod f64 {
         let c_th = libm::cos(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 1.1;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.025 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.9090909090909091 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
         let s_th = libm::sin(th);
         let ldl_y0 = u_0 + 0.05 * th_d * th_d * s_th;
         let ldl_y1 = -0.4905 * s_th - ldl_l1_0 * ldl_y0;
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
+        let fd_qdd0 = 0.9090909090909091 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
         let ldl_yq1_0 = 0.05 * (c_th * th_d * th_d + s_th * ldl_x1);
         let ldl_yq1_1 = 0.05 * s_th * fd_qdd0 - 0.4905 * c_th - ldl_l1_0 * ldl_yq1_0;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
-        [[0.0, ldl_r0 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1], [0.0, ldl_xq1_1]]
+        [[0.0, 0.9090909090909091 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1], [0.0, ldl_xq1_1]]
     }
     /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
     ///
@@ -437,7 +426,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (2 add, 10 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -450,24 +439,18 @@ pub mod f64 {
         qd: &[f64; 2],
         _u: &[f64; 1],
     ) -> [[f64; 2]; 2] {
-        // inputs
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        // D and tau - C qd - G - F for the solve
         let c_th = libm::cos(th);
         let d0_1 = 0.05 * c_th;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 1.1;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.025 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.9090909090909091 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
         let s_th = libm::sin(th);
         let ldl_yv1_0 = 0.1 * th_d * s_th;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
-        // outputs
-        [[0.0, ldl_r0 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1], [0.0, ldl_xv1_1]]
+        [[0.0, 0.9090909090909091 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1], [0.0, ldl_xv1_1]]
     }
     /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
     ///
@@ -477,7 +460,7 @@ pub mod f64 {
     ///
     /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s per rad/s (or per m/s). Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). Derived from the energies of the model file.
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 35 + 16 = 51 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 34 + 15 = 49 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
@@ -538,33 +521,24 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 11 (2 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     #[inline]
     pub fn mass_matrix_inverse(q: &[f64; 2]) -> [[f64; 2]; 2] {
-        // inputs
         let [_, th] = *q;
-        // D and tau - C qd - G - F for the solve
         let c_th = libm::cos(th);
         let d0_1 = 0.05 * c_th;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 1.1;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.025 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.9090909090909091 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye0_1 = -ldl_l1_0 * ldl_ye0_0;
+        let ldl_ye0_1 = -ldl_l1_0;
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1;
-        let ldl_ye1_1 = 1.0;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1;
-        // outputs
         [
-            [ldl_r0 * ldl_ye0_0 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_xe1_1],
-            [ldl_xe0_1, ldl_xe1_1],
+            [0.9090909090909091 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_r1],
+            [ldl_xe0_1, ldl_r1],
         ]
     }
     /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
@@ -776,7 +750,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 20 (4 add, 12 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -785,28 +759,19 @@ pub mod f32 {
     /// * `u: &[f32; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`)
     #[inline]
     pub fn forward_dynamics(q: &[f32; 2], qd: &[f32; 2], u: &[f32; 1]) -> [f32; 2] {
-        // inputs
         let [_, th] = *q;
         let [_, th_d] = *qd;
         let [u_0] = *u;
-        // D and tau - C qd - G - F for the solve
         let (s_th, c_th) = libm::sincosf(th);
-        let d0_0 = 1.1;
         let d0_1 = 0.05 * c_th;
-        let d1_1 = 0.025;
         let b0 = u_0 + 0.05 * th_d * th_d * s_th;
         let b1 = -0.4905 * s_th;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.90909094 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
         let ldl_x1 = ldl_r1 * ldl_y1;
-        // outputs
-        [ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1, ldl_x1]
+        [0.90909094 * b0 - ldl_l1_0 * ldl_x1, ldl_x1]
     }
     /// Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
     ///
@@ -964,7 +929,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 35 (8 add, 23 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -985,23 +950,21 @@ pub mod f32 {
         let c_th = libm::cosf(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 1.1;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.025 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.90909094 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
         let s_th = libm::sinf(th);
         let ldl_y0 = u_0 + 0.05 * th_d * th_d * s_th;
         let ldl_y1 = -0.4905 * s_th - ldl_l1_0 * ldl_y0;
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
+        let fd_qdd0 = 0.90909094 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
         let ldl_yq1_0 = 0.05 * (c_th * th_d * th_d + s_th * ldl_x1);
         let ldl_yq1_1 = 0.05 * s_th * fd_qdd0 - 0.4905 * c_th - ldl_l1_0 * ldl_yq1_0;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
-        [[0.0, ldl_r0 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1], [0.0, ldl_xq1_1]]
+        [[0.0, 0.90909094 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1], [0.0, ldl_xq1_1]]
     }
     /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
     ///
@@ -1015,7 +978,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (2 add, 10 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1028,24 +991,18 @@ pub mod f32 {
         qd: &[f32; 2],
         _u: &[f32; 1],
     ) -> [[f32; 2]; 2] {
-        // inputs
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        // D and tau - C qd - G - F for the solve
         let c_th = libm::cosf(th);
         let d0_1 = 0.05 * c_th;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 1.1;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.025 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.90909094 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
         let s_th = libm::sinf(th);
         let ldl_yv1_0 = 0.1 * th_d * s_th;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
-        // outputs
-        [[0.0, ldl_r0 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1], [0.0, ldl_xv1_1]]
+        [[0.0, 0.90909094 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1], [0.0, ldl_xv1_1]]
     }
     /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
     ///
@@ -1055,7 +1012,7 @@ pub mod f32 {
     ///
     /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s per rad/s (or per m/s). Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). Derived from the energies of the model file.
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 35 + 16 = 51 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 34 + 15 = 49 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
@@ -1110,34 +1067,22 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 11 (2 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     #[inline]
     pub fn mass_matrix_inverse(q: &[f32; 2]) -> [[f32; 2]; 2] {
-        // inputs
         let [_, th] = *q;
-        // D and tau - C qd - G - F for the solve
         let c_th = libm::cosf(th);
         let d0_1 = 0.05 * c_th;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 1.1;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.025 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 0.90909094 * d0_1;
+        let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye0_1 = -ldl_l1_0 * ldl_ye0_0;
+        let ldl_ye0_1 = -ldl_l1_0;
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1;
-        let ldl_ye1_1 = 1.0;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1;
-        // outputs
-        [
-            [ldl_r0 * ldl_ye0_0 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_xe1_1],
-            [ldl_xe0_1, ldl_xe1_1],
-        ]
+        [[0.90909094 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_r1], [ldl_xe0_1, ldl_r1]]
     }
     /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
     ///

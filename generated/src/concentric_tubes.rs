@@ -26,11 +26,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 36).
+    /// Computed by link-by-link products of the frame transforms (33 ops for this part; the expanded products would take 36).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
+    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -39,29 +39,36 @@ pub mod f64 {
     pub fn fk_ctr(q: &[f64; 2]) -> [[f64; 4]; 4] {
         // inputs
         let [th_inner, th_outer] = *q;
-        // intermediates
+        // fk_: frame poses, link by link
         let (s_th_inner, c_th_inner) = libm::sincos(th_inner);
         let (s_th_outer, c_th_outer) = libm::sincos(th_outer);
-        let t00 = 3.681393593167247 * c_th_inner + 6.159303203416377 * c_th_outer;
-        let t01 = 3.681393593167247 * s_th_inner + 6.159303203416377 * s_th_outer;
-        let t02 = t00 * t00;
-        let t03 = t01 * t01;
-        let t04 = libm::sqrt(0.0036 * (t02 + t03));
-        let t05 = sphj0(0.5 * t04);
-        let t06 = t05 * t05;
-        let t07 = sphj0(t04);
-        let t08 = 0.06 * t07;
-        let t09 = 0.0018 * t06;
-        let t10 = -0.0018 * t06;
-        let t11 = t02 * t10 + 1.0;
-        let t12 = t03 * t10;
-        let t13 = t00 * t01 * t10;
-        let t14 = -0.06 * t07;
+        let s0_t00 = 3.681393593167247 * c_th_inner + 6.159303203416377 * c_th_outer;
+        let s0_t01 = 3.681393593167247 * s_th_inner + 6.159303203416377 * s_th_outer;
+        let s0_t02 = s0_t00 * s0_t00;
+        let s0_t03 = s0_t01 * s0_t01;
+        let s0_t04 = libm::sqrt(0.0036 * (s0_t02 + s0_t03));
+        let s0_t05 = sphj0(0.5 * s0_t04);
+        let s0_t06 = s0_t05 * s0_t05;
+        let s0_t07 = sphj0(s0_t04);
+        let s0_t08 = 0.06 * s0_t07;
+        let s0_t09 = 0.0018 * s0_t06;
+        let s0_t10 = -0.0018 * s0_t06;
+        let s0_t11 = s0_t02 * s0_t10 + 1.0;
+        let s0_t12 = s0_t03 * s0_t10;
+        let fk_ctr_r00 = s0_t11;
+        let fk_ctr_r01 = s0_t00 * s0_t01 * s0_t10;
+        let fk_ctr_r02 = s0_t00 * s0_t08;
+        let fk_ctr_r11 = s0_t12 + 1.0;
+        let fk_ctr_r12 = s0_t01 * s0_t08;
+        let fk_ctr_r22 = s0_t11 + s0_t12;
+        let fk_ctr_px = s0_t00 * s0_t09;
+        let fk_ctr_py = s0_t01 * s0_t09;
+        let fk_ctr_pz = s0_t08;
         // outputs
         [
-            [t11, t13, t00 * t08, t00 * t09],
-            [t13, t12 + 1.0, t01 * t08, t01 * t09],
-            [t00 * t14, t01 * t14, t11 + t12, t08],
+            [fk_ctr_r00, fk_ctr_r01, fk_ctr_r02, fk_ctr_px],
+            [fk_ctr_r01, fk_ctr_r11, fk_ctr_r12, fk_ctr_py],
+            [-fk_ctr_r02, -fk_ctr_r12, fk_ctr_r22, fk_ctr_pz],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -93,20 +100,20 @@ pub mod f64 {
         let s0_t05 = sphj0(0.5 * s0_t04);
         let s0_t06 = sphj0(s0_t04);
         let s0_t07 = 0.06 * s0_t06;
-        let s0_t08 = -0.0018 * s0_t05 * s0_t05;
-        let s0_t09 = s0_t02 * s0_t08 + 1.0;
-        let s0_t10 = s0_t03 * s0_t08;
-        let s0_t11 = s0_t00 * s0_t01 * s0_t08;
-        let s0_t12 = -0.06 * s0_t06;
-        let fk_ctr_r00 = s0_t09;
-        let fk_ctr_r01 = s0_t11;
+        let s0_t08 = -0.06 * s0_t06;
+        let s0_t09 = -0.0018 * s0_t05 * s0_t05;
+        let s0_t10 = s0_t02 * s0_t09 + 1.0;
+        let s0_t11 = s0_t03 * s0_t09;
+        let s0_t12 = s0_t00 * s0_t01 * s0_t09;
+        let fk_ctr_r00 = s0_t10;
+        let fk_ctr_r01 = s0_t12;
         let fk_ctr_r02 = s0_t00 * s0_t07;
-        let fk_ctr_r10 = s0_t11;
-        let fk_ctr_r11 = s0_t10 + 1.0;
+        let fk_ctr_r10 = s0_t12;
+        let fk_ctr_r11 = s0_t11 + 1.0;
         let fk_ctr_r12 = s0_t01 * s0_t07;
-        let fk_ctr_r20 = s0_t00 * s0_t12;
-        let fk_ctr_r21 = s0_t01 * s0_t12;
-        let fk_ctr_r22 = s0_t09 + s0_t10;
+        let fk_ctr_r20 = s0_t00 * s0_t08;
+        let fk_ctr_r21 = s0_t01 * s0_t08;
+        let fk_ctr_r22 = s0_t10 + s0_t11;
         // outputs
         let s1_t00 = c_th_inner * s0_t02;
         let s1_t01 = s_th_inner * s0_t03;
@@ -260,11 +267,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 36).
+    /// Computed by link-by-link products of the frame transforms (33 ops for this part; the expanded products would take 36).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
+    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -273,29 +280,36 @@ pub mod f32 {
     pub fn fk_ctr(q: &[f32; 2]) -> [[f32; 4]; 4] {
         // inputs
         let [th_inner, th_outer] = *q;
-        // intermediates
+        // fk_: frame poses, link by link
         let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
         let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
-        let t00 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
-        let t01 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
-        let t02 = t00 * t00;
-        let t03 = t01 * t01;
-        let t04 = libm::sqrtf(0.0036 * (t02 + t03));
-        let t05 = sphj0(0.5 * t04);
-        let t06 = t05 * t05;
-        let t07 = sphj0(t04);
-        let t08 = 0.06 * t07;
-        let t09 = 0.0018 * t06;
-        let t10 = -0.0018 * t06;
-        let t11 = t02 * t10 + 1.0;
-        let t12 = t03 * t10;
-        let t13 = t00 * t01 * t10;
-        let t14 = -0.06 * t07;
+        let s0_t00 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
+        let s0_t01 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
+        let s0_t02 = s0_t00 * s0_t00;
+        let s0_t03 = s0_t01 * s0_t01;
+        let s0_t04 = libm::sqrtf(0.0036 * (s0_t02 + s0_t03));
+        let s0_t05 = sphj0(0.5 * s0_t04);
+        let s0_t06 = s0_t05 * s0_t05;
+        let s0_t07 = sphj0(s0_t04);
+        let s0_t08 = 0.06 * s0_t07;
+        let s0_t09 = 0.0018 * s0_t06;
+        let s0_t10 = -0.0018 * s0_t06;
+        let s0_t11 = s0_t02 * s0_t10 + 1.0;
+        let s0_t12 = s0_t03 * s0_t10;
+        let fk_ctr_r00 = s0_t11;
+        let fk_ctr_r01 = s0_t00 * s0_t01 * s0_t10;
+        let fk_ctr_r02 = s0_t00 * s0_t08;
+        let fk_ctr_r11 = s0_t12 + 1.0;
+        let fk_ctr_r12 = s0_t01 * s0_t08;
+        let fk_ctr_r22 = s0_t11 + s0_t12;
+        let fk_ctr_px = s0_t00 * s0_t09;
+        let fk_ctr_py = s0_t01 * s0_t09;
+        let fk_ctr_pz = s0_t08;
         // outputs
         [
-            [t11, t13, t00 * t08, t00 * t09],
-            [t13, t12 + 1.0, t01 * t08, t01 * t09],
-            [t00 * t14, t01 * t14, t11 + t12, t08],
+            [fk_ctr_r00, fk_ctr_r01, fk_ctr_r02, fk_ctr_px],
+            [fk_ctr_r01, fk_ctr_r11, fk_ctr_r12, fk_ctr_py],
+            [-fk_ctr_r02, -fk_ctr_r12, fk_ctr_r22, fk_ctr_pz],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -327,20 +341,20 @@ pub mod f32 {
         let s0_t05 = sphj0(0.5 * s0_t04);
         let s0_t06 = sphj0(s0_t04);
         let s0_t07 = 0.06 * s0_t06;
-        let s0_t08 = -0.0018 * s0_t05 * s0_t05;
-        let s0_t09 = s0_t02 * s0_t08 + 1.0;
-        let s0_t10 = s0_t03 * s0_t08;
-        let s0_t11 = s0_t00 * s0_t01 * s0_t08;
-        let s0_t12 = -0.06 * s0_t06;
-        let fk_ctr_r00 = s0_t09;
-        let fk_ctr_r01 = s0_t11;
+        let s0_t08 = -0.06 * s0_t06;
+        let s0_t09 = -0.0018 * s0_t05 * s0_t05;
+        let s0_t10 = s0_t02 * s0_t09 + 1.0;
+        let s0_t11 = s0_t03 * s0_t09;
+        let s0_t12 = s0_t00 * s0_t01 * s0_t09;
+        let fk_ctr_r00 = s0_t10;
+        let fk_ctr_r01 = s0_t12;
         let fk_ctr_r02 = s0_t00 * s0_t07;
-        let fk_ctr_r10 = s0_t11;
-        let fk_ctr_r11 = s0_t10 + 1.0;
+        let fk_ctr_r10 = s0_t12;
+        let fk_ctr_r11 = s0_t11 + 1.0;
         let fk_ctr_r12 = s0_t01 * s0_t07;
-        let fk_ctr_r20 = s0_t00 * s0_t12;
-        let fk_ctr_r21 = s0_t01 * s0_t12;
-        let fk_ctr_r22 = s0_t09 + s0_t10;
+        let fk_ctr_r20 = s0_t00 * s0_t08;
+        let fk_ctr_r21 = s0_t01 * s0_t08;
+        let fk_ctr_r22 = s0_t10 + s0_t11;
         // outputs
         let s1_t00 = c_th_inner * s0_t02;
         let s1_t01 = s_th_inner * s0_t03;

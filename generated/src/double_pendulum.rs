@@ -211,7 +211,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -232,22 +232,17 @@ pub mod f64 {
         let s0_t2 = th1_d * s0_t1;
         let s0_t3 = -0.14 * s0_t2;
         let s0_t4 = s0_t3 + s0_t0 * s0_t1;
-        let d0_0 = 0.425;
         let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
-        let d1_1 = 0.112;
         let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t3 - s0_t4);
         let b1 = th2_tau - 2.7468 * s_th2 + s0_t0 * s0_t2 - th1_d * s0_t4;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529411764705883 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
         let ldl_x1 = ldl_r1 * ldl_y1;
         // outputs
-        [ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1, ldl_x1]
+        [2.3529411764705883 * b0 - ldl_l1_0 * ldl_x1, ldl_x1]
     }
     /// Kinetic energy `T(q, qd)` (J), as written in the model file.
     ///
@@ -373,7 +368,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 102 (32 add, 64 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -395,40 +390,38 @@ pub mod f64 {
         let (s_th2, c_th2) = libm::sincos(th2);
         let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 0.425;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529411764705883 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s6_t0 = c_th2 * s_th1 - c_th1 * s_th2;
-        let s6_t1 = th2_d * s6_t0;
-        let s6_t2 = -0.14 * th1_d;
-        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s6_t1 * s6_t2
-            - th2_d * (0.14 * s6_t1 + s6_t0 * s6_t2);
+        let s4_t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s4_t1 = th2_d * s4_t0;
+        let s4_t2 = -0.14 * th1_d;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s4_t1 * s4_t2
+            - th2_d * (0.14 * s4_t1 + s4_t0 * s4_t2);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (0.14 * th2_d * s6_t0 - (0.14 * s6_t1 + s6_t0 * s6_t2));
+            + th1_d * (0.14 * th2_d * s4_t0 - (0.14 * s4_t1 + s4_t0 * s4_t2));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
+        let fd_qdd0 = 2.3529411764705883 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let s10_t0 = c_th1 * c_th2 + s_th1 * s_th2;
-        let s10_t1 = th2_d * s10_t0;
-        let ldl_yq0_0 = 0.14 * ldl_x1 * s6_t0 - 8.3385 * c_th1 + s10_t1 * s6_t2
-            - th2_d * (0.14 * s10_t1 + s10_t0 * s6_t2);
-        let ldl_yq0_1 = 0.14 * fd_qdd0 * s6_t0 - ldl_l1_0 * ldl_yq0_0
-            + th1_d * (0.14 * th2_d * s10_t0 - (0.14 * s10_t1 + s10_t0 * s6_t2));
+        let s8_t0 = c_th1 * c_th2 + s_th1 * s_th2;
+        let s8_t1 = th2_d * s8_t0;
+        let ldl_yq0_0 = 0.14 * ldl_x1 * s4_t0 - 8.3385 * c_th1 + s8_t1 * s4_t2
+            - th2_d * (0.14 * s8_t1 + s8_t0 * s4_t2);
+        let ldl_yq0_1 = 0.14 * fd_qdd0 * s4_t0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (0.14 * th2_d * s8_t0 - (0.14 * s8_t1 + s8_t0 * s4_t2));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let s13_t0 = 0.14 * th1_d;
-        let ldl_yq1_0 = s10_t1 * s13_t0 - 0.14 * ldl_x1 * s6_t0
-            - th2_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
-        let ldl_yq1_1 = s10_t1 * s6_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
-            - 0.14 * fd_qdd0 * s6_t0 - th1_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
+        let s11_t0 = 0.14 * th1_d;
+        let ldl_yq1_0 = s8_t1 * s11_t0 - 0.14 * ldl_x1 * s4_t0
+            - th2_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
+        let ldl_yq1_1 = s8_t1 * s4_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
+            - 0.14 * fd_qdd0 * s4_t0 - th1_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
             [
-                ldl_r0 * ldl_yq0_0 - ldl_l1_0 * ldl_xq0_1,
-                ldl_r0 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1,
+                2.3529411764705883 * ldl_yq0_0 - ldl_l1_0 * ldl_xq0_1,
+                2.3529411764705883 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1,
             ],
             [ldl_xq0_1, ldl_xq1_1],
         ]
@@ -445,7 +438,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 22 (4 add, 14 mul, 2 div, 2 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 21 (4 add, 14 mul, 1 div, 2 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -465,20 +458,21 @@ pub mod f64 {
         let s0_t0 = libm::cos(th1 - th2);
         let d0_1 = 0.14 * s0_t0;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 0.425;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529411764705883 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s6_t0 = libm::sin(th1 - th2);
-        let ldl_yv0_1 = 0.28 * th1_d * s6_t0;
+        let s4_t0 = libm::sin(th1 - th2);
+        let ldl_yv0_1 = 0.28 * th1_d * s4_t0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = -0.28 * th2_d * s6_t0;
+        let ldl_yv1_0 = -0.28 * th2_d * s4_t0;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
         [
-            [-ldl_l1_0 * ldl_xv0_1, ldl_r0 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1],
+            [
+                -ldl_l1_0 * ldl_xv0_1,
+                2.3529411764705883 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1,
+            ],
             [ldl_xv0_1, ldl_xv1_1],
         ]
     }
@@ -490,33 +484,24 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 16 (3 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 12 (3 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 2]`: joint positions (rad)
     #[inline]
     pub fn mass_matrix_inverse(q: &[f64; 2]) -> [[f64; 2]; 2] {
-        // inputs
         let [th1, th2] = *q;
-        // D and tau - C qd - G - F for the solve
         let s0_t0 = libm::cos(th1 - th2);
         let d0_1 = 0.14 * s0_t0;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 0.425;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529411764705883 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye0_1 = -ldl_l1_0 * ldl_ye0_0;
+        let ldl_ye0_1 = -ldl_l1_0;
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1;
-        let ldl_ye1_1 = 1.0;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1;
-        // outputs
         [
-            [ldl_r0 * ldl_ye0_0 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_xe1_1],
-            [ldl_xe0_1, ldl_xe1_1],
+            [2.3529411764705883 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_r1],
+            [ldl_xe0_1, ldl_r1],
         ]
     }
     /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
@@ -741,7 +726,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -762,22 +747,17 @@ pub mod f32 {
         let s0_t2 = th1_d * s0_t1;
         let s0_t3 = -0.14 * s0_t2;
         let s0_t4 = s0_t3 + s0_t0 * s0_t1;
-        let d0_0 = 0.425;
         let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
-        let d1_1 = 0.112;
         let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t3 - s0_t4);
         let b1 = th2_tau - 2.7468 * s_th2 + s0_t0 * s0_t2 - th1_d * s0_t4;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529413 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
         let ldl_x1 = ldl_r1 * ldl_y1;
         // outputs
-        [ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1, ldl_x1]
+        [2.3529413 * b0 - ldl_l1_0 * ldl_x1, ldl_x1]
     }
     /// Kinetic energy `T(q, qd)` (J), as written in the model file.
     ///
@@ -903,7 +883,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 102 (32 add, 64 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -925,40 +905,38 @@ pub mod f32 {
         let (s_th2, c_th2) = libm::sincosf(th2);
         let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 0.425;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529413 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s6_t0 = c_th2 * s_th1 - c_th1 * s_th2;
-        let s6_t1 = th2_d * s6_t0;
-        let s6_t2 = -0.14 * th1_d;
-        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s6_t1 * s6_t2
-            - th2_d * (0.14 * s6_t1 + s6_t0 * s6_t2);
+        let s4_t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s4_t1 = th2_d * s4_t0;
+        let s4_t2 = -0.14 * th1_d;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s4_t1 * s4_t2
+            - th2_d * (0.14 * s4_t1 + s4_t0 * s4_t2);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (0.14 * th2_d * s6_t0 - (0.14 * s6_t1 + s6_t0 * s6_t2));
+            + th1_d * (0.14 * th2_d * s4_t0 - (0.14 * s4_t1 + s4_t0 * s4_t2));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
+        let fd_qdd0 = 2.3529413 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let s10_t0 = c_th1 * c_th2 + s_th1 * s_th2;
-        let s10_t1 = th2_d * s10_t0;
-        let ldl_yq0_0 = 0.14 * ldl_x1 * s6_t0 - 8.3385 * c_th1 + s10_t1 * s6_t2
-            - th2_d * (0.14 * s10_t1 + s10_t0 * s6_t2);
-        let ldl_yq0_1 = 0.14 * fd_qdd0 * s6_t0 - ldl_l1_0 * ldl_yq0_0
-            + th1_d * (0.14 * th2_d * s10_t0 - (0.14 * s10_t1 + s10_t0 * s6_t2));
+        let s8_t0 = c_th1 * c_th2 + s_th1 * s_th2;
+        let s8_t1 = th2_d * s8_t0;
+        let ldl_yq0_0 = 0.14 * ldl_x1 * s4_t0 - 8.3385 * c_th1 + s8_t1 * s4_t2
+            - th2_d * (0.14 * s8_t1 + s8_t0 * s4_t2);
+        let ldl_yq0_1 = 0.14 * fd_qdd0 * s4_t0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (0.14 * th2_d * s8_t0 - (0.14 * s8_t1 + s8_t0 * s4_t2));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let s13_t0 = 0.14 * th1_d;
-        let ldl_yq1_0 = s10_t1 * s13_t0 - 0.14 * ldl_x1 * s6_t0
-            - th2_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
-        let ldl_yq1_1 = s10_t1 * s6_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
-            - 0.14 * fd_qdd0 * s6_t0 - th1_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
+        let s11_t0 = 0.14 * th1_d;
+        let ldl_yq1_0 = s8_t1 * s11_t0 - 0.14 * ldl_x1 * s4_t0
+            - th2_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
+        let ldl_yq1_1 = s8_t1 * s4_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
+            - 0.14 * fd_qdd0 * s4_t0 - th1_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
             [
-                ldl_r0 * ldl_yq0_0 - ldl_l1_0 * ldl_xq0_1,
-                ldl_r0 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1,
+                2.3529413 * ldl_yq0_0 - ldl_l1_0 * ldl_xq0_1,
+                2.3529413 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1,
             ],
             [ldl_xq0_1, ldl_xq1_1],
         ]
@@ -975,7 +953,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 22 (4 add, 14 mul, 2 div, 2 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 21 (4 add, 14 mul, 1 div, 2 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -995,20 +973,18 @@ pub mod f32 {
         let s0_t0 = libm::cosf(th1 - th2);
         let d0_1 = 0.14 * s0_t0;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 0.425;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529413 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s6_t0 = libm::sinf(th1 - th2);
-        let ldl_yv0_1 = 0.28 * th1_d * s6_t0;
+        let s4_t0 = libm::sinf(th1 - th2);
+        let ldl_yv0_1 = 0.28 * th1_d * s4_t0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = -0.28 * th2_d * s6_t0;
+        let ldl_yv1_0 = -0.28 * th2_d * s4_t0;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
         [
-            [-ldl_l1_0 * ldl_xv0_1, ldl_r0 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1],
+            [-ldl_l1_0 * ldl_xv0_1, 2.3529413 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1],
             [ldl_xv0_1, ldl_xv1_1],
         ]
     }
@@ -1020,34 +996,22 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 16 (3 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 12 (3 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 2]`: joint positions (rad)
     #[inline]
     pub fn mass_matrix_inverse(q: &[f32; 2]) -> [[f32; 2]; 2] {
-        // inputs
         let [th1, th2] = *q;
-        // D and tau - C qd - G - F for the solve
         let s0_t0 = libm::cosf(th1 - th2);
         let d0_1 = 0.14 * s0_t0;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = 0.425;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_l1_0 = 2.3529413 * d0_1;
+        let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye0_1 = -ldl_l1_0 * ldl_ye0_0;
+        let ldl_ye0_1 = -ldl_l1_0;
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1;
-        let ldl_ye1_1 = 1.0;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1;
-        // outputs
-        [
-            [ldl_r0 * ldl_ye0_0 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_xe1_1],
-            [ldl_xe0_1, ldl_xe1_1],
-        ]
+        [[2.3529413 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_r1], [ldl_xe0_1, ldl_r1]]
     }
     /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
     ///

@@ -188,7 +188,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 13 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (7 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -197,29 +197,15 @@ pub mod f64 {
     /// * `u: &[f64; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see `input_map`)
     #[inline]
     pub fn forward_dynamics(q: &[f64; 2], qd: &[f64; 2], u: &[f64; 1]) -> [f64; 2] {
-        // inputs
         let [ql, qm] = *q;
         let [ql_d, qm_d] = *qd;
         let [u_0] = *u;
-        // D and tau - C qd - G - F for the solve
         let s0_t0 = ql - qm;
         let s_ql = libm::sin(ql);
-        let d0_0 = 0.05;
-        let d0_1 = 0.0;
-        let d1_1 = 0.02;
         let b0 = -30.0 * s0_t0 - 0.05 * (ql_d - qm_d) - 1.962 * s_ql;
         let b1 = 0.05 * ql_d + 30.0 * s0_t0 + u_0 - 0.06 * qm_d;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_x1 = ldl_r1 * ldl_y1;
-        // outputs
-        [ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1, ldl_x1]
+        let ldl_x1 = 50.0 * b1;
+        [20.0 * b0, ldl_x1]
     }
     /// Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
     ///
@@ -470,7 +456,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 13 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (7 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -479,29 +465,15 @@ pub mod f32 {
     /// * `u: &[f32; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see `input_map`)
     #[inline]
     pub fn forward_dynamics(q: &[f32; 2], qd: &[f32; 2], u: &[f32; 1]) -> [f32; 2] {
-        // inputs
         let [ql, qm] = *q;
         let [ql_d, qm_d] = *qd;
         let [u_0] = *u;
-        // D and tau - C qd - G - F for the solve
         let s0_t0 = ql - qm;
         let s_ql = libm::sinf(ql);
-        let d0_0 = 0.05;
-        let d0_1 = 0.0;
-        let d1_1 = 0.02;
         let b0 = -30.0 * s0_t0 - 0.05 * (ql_d - qm_d) - 1.962 * s_ql;
         let b1 = 0.05 * ql_d + 30.0 * s0_t0 + u_0 - 0.06 * qm_d;
-        // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_x1 = ldl_r1 * ldl_y1;
-        // outputs
-        [ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1, ldl_x1]
+        let ldl_x1 = 50.0 * b1;
+        [20.0 * b0, ldl_x1]
     }
     /// Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
     ///

@@ -369,7 +369,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -396,50 +396,23 @@ pub mod f64 {
         let s0_t8 = s0_t7 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
         let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
             + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = s0_t3 + 0.000182503;
-        let d1_2 = 0.0;
-        let d1_3 = 1.0833e-5;
-        let d2_2 = 0.15;
-        let d2_3 = 0.0;
-        let d3_3 = 1.0833e-5;
         let b0 = q1_tau - q1_d * (q4_d * s0_t7 + q2_d * s0_t8 + 0.3 * d3_d * s0_t5);
         let b1 = q2_tau + 0.5 * s0_t6 * s0_t8 + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d);
         let b2 = d3_tau - 1.962 * c_q2 + 0.15 * (d3 * q2_d * q2_d + s0_t5 * s0_t6);
         let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t6;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l3_1 = 1.0833e-5 * ldl_r1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
+        let ldl_y3 = b3 - b1 * ldl_l3_1;
         let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_x2 = 6.666666666666667 * b2;
+        let ldl_x1 = b1 * ldl_r1 - ldl_l3_1 * ldl_x3;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
@@ -491,7 +464,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
+    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -557,7 +530,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
+    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -601,11 +574,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -621,7 +594,7 @@ pub mod f64 {
         // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
-        let [q1_tau, q2_tau, d3_tau, q4_tau] = *tau;
+        let [q1_tau, q2_tau, _, q4_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let (s_q2, c_q2) = libm::sincos(q2);
         let s0_t0 = q2 + q4;
@@ -635,95 +608,57 @@ pub mod f64 {
         let s0_t7 = s0_t6 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
         let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
             + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = s0_t3 + 0.000182503;
-        let d1_2 = 0.0;
-        let d1_3 = 1.0833e-5;
-        let d2_2 = 0.15;
-        let d2_3 = 0.0;
-        let d3_3 = 1.0833e-5;
         let b0 = q1_tau - q1_d * (0.3 * d3 * s0_t2 * d3_d + q4_d * s0_t6 + q2_d * s0_t7);
         let b1 = q2_tau + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d) + 0.5 * s0_t5 * s0_t7;
-        let b2 = d3_tau - 1.962 * c_q2 + d3 * 0.15 * (q2_d * q2_d + s0_t2 * s0_t5);
         let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t5;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l3_1 = 1.0833e-5 * ldl_r1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
+        let ldl_y3 = b3 - b1 * ldl_l3_1;
         let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_x1 = b1 * ldl_r1 - ldl_l3_1 * ldl_x3;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
-            - ldl_l3_0 * ldl_x3;
+        let fd_qdd0 = b0 * ldl_r0;
         // ldl_: LDL^T factorisation and solve
-        let s23_t0 = c_q2 * c_q2 - s0_t2;
-        let s23_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
+        let s10_t0 = c_q2 * c_q2 - s0_t2;
+        let s10_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
         let ldl_yq1_0 = -q1_d
             * (0.6 * d3 * c_q2 * s_q2 * d3_d
-                + q2_d * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1)
-                + q4_d * s23_t1) - s0_t7 * fd_qdd0;
-        let ldl_yq1_1 = 1.962 * d3 * c_q2 - ldl_l1_0 * ldl_yq1_0
-            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1);
-        let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962) - ldl_l2_0 * ldl_yq1_0
-            - ldl_l2_1 * ldl_yq1_1;
+                + q2_d * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1)
+                + q4_d * s10_t1) - s0_t7 * fd_qdd0;
+        let ldl_yq1_1 = 1.962 * d3 * c_q2
+            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1);
+        let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962);
         let ldl_yq1_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
-            - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1 - ldl_l3_2 * ldl_yq1_2;
+            - ldl_l3_1 * ldl_yq1_1;
         let ldl_xq1_3 = ldl_r3 * ldl_yq1_3;
-        let ldl_xq1_2 = ldl_r2 * ldl_yq1_2 - ldl_l3_2 * ldl_xq1_3;
-        let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l2_1 * ldl_xq1_2 - ldl_l3_1 * ldl_xq1_3;
+        let ldl_xq1_2 = 6.666666666666667 * ldl_yq1_2;
+        let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l3_1 * ldl_xq1_3;
         let ldl_yq2_0 = -0.3 * d3 * s0_t2 * fd_qdd0
             - q1_d * (0.6 * d3 * c_q2 * s_q2 * q2_d + 0.3 * s0_t2 * d3_d);
-        let ldl_yq2_1 = 1.962 * s_q2 - ldl_l1_0 * ldl_yq2_0
+        let ldl_yq2_1 = 1.962 * s_q2
             + 0.3 * (d3 * (c_q2 * s_q2 * s0_t5 - ldl_x1) - q2_d * d3_d);
-        let ldl_yq2_2 = 0.15 * (q2_d * q2_d + s0_t2 * s0_t5) - ldl_l2_0 * ldl_yq2_0
-            - ldl_l2_1 * ldl_yq2_1;
-        let ldl_yq2_3 = -ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
-            - ldl_l3_2 * ldl_yq2_2;
+        let ldl_yq2_2 = 0.15 * (q2_d * q2_d + s0_t2 * s0_t5);
+        let ldl_yq2_3 = -ldl_l3_1 * ldl_yq2_1;
         let ldl_xq2_3 = ldl_r3 * ldl_yq2_3;
-        let ldl_xq2_2 = ldl_r2 * ldl_yq2_2 - ldl_l3_2 * ldl_xq2_3;
-        let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l2_1 * ldl_xq2_2 - ldl_l3_1 * ldl_xq2_3;
+        let ldl_xq2_2 = 6.666666666666667 * ldl_yq2_2;
+        let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l3_1 * ldl_xq2_3;
         let ldl_yq3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * fd_qdd0
-            - q1_d * (q4_d * s23_t1 + q2_d * s23_t1);
-        let ldl_yq3_1 = 0.5 * s0_t5 * s23_t1 - ldl_l1_0 * ldl_yq3_0;
-        let ldl_yq3_2 = -ldl_l2_0 * ldl_yq3_0 - ldl_l2_1 * ldl_yq3_1;
+            - q1_d * (q4_d * s10_t1 + q2_d * s10_t1);
+        let ldl_yq3_1 = 0.5 * s0_t5 * s10_t1;
         let ldl_yq3_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
-            - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1 - ldl_l3_2 * ldl_yq3_2;
+            - ldl_l3_1 * ldl_yq3_1;
         let ldl_xq3_3 = ldl_r3 * ldl_yq3_3;
-        let ldl_xq3_2 = ldl_r2 * ldl_yq3_2 - ldl_l3_2 * ldl_xq3_3;
-        let ldl_xq3_1 = ldl_r1 * ldl_yq3_1 - ldl_l2_1 * ldl_xq3_2 - ldl_l3_1 * ldl_xq3_3;
+        let ldl_xq3_1 = ldl_r1 * ldl_yq3_1 - ldl_l3_1 * ldl_xq3_3;
         // outputs
         [
-            [
-                0.0,
-                ldl_r0 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1 - ldl_l2_0 * ldl_xq1_2
-                    - ldl_l3_0 * ldl_xq1_3,
-                ldl_r0 * ldl_yq2_0 - ldl_l1_0 * ldl_xq2_1 - ldl_l2_0 * ldl_xq2_2
-                    - ldl_l3_0 * ldl_xq2_3,
-                ldl_r0 * ldl_yq3_0 - ldl_l1_0 * ldl_xq3_1 - ldl_l2_0 * ldl_xq3_2
-                    - ldl_l3_0 * ldl_xq3_3,
-            ],
+            [0.0, ldl_r0 * ldl_yq1_0, ldl_r0 * ldl_yq2_0, ldl_r0 * ldl_yq3_0],
             [0.0, ldl_xq1_1, ldl_xq2_1, ldl_xq3_1],
-            [0.0, ldl_xq1_2, ldl_xq2_2, ldl_xq3_2],
+            [0.0, ldl_xq1_2, ldl_xq2_2, 0.0],
             [0.0, ldl_xq1_3, ldl_xq2_3, ldl_xq3_3],
         ]
     }
@@ -735,11 +670,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 7 negations.
+    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -763,86 +698,45 @@ pub mod f64 {
         let s0_t2 = 0.15 * d3 * d3;
         let d0_0 = 0.00017167 * s0_t1 + 1e-5 * c_q2 * c_q2
             + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t1 * s0_t2;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = s0_t2 + 0.000182503;
-        let d1_2 = 0.0;
-        let d1_3 = 1.0833e-5;
-        let d2_2 = 0.15;
-        let d2_3 = 0.0;
-        let d3_3 = 1.0833e-5;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l3_1 = 1.0833e-5 * ldl_r1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let s15_t0 = c_q2 * s_q2;
-        let s15_t1 = c_q2_q4 * s_q2_q4;
-        let ldl_yv0_0 = 1.8334e-5 * q4_d * s15_t1 - 0.3 * d3 * s0_t1 * d3_d
-            - q2_d * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
+        let s6_t0 = c_q2 * s_q2;
+        let s6_t1 = c_q2_q4 * s_q2_q4;
+        let ldl_yv0_0 = 1.8334e-5 * q4_d * s6_t1 - 0.3 * d3 * s0_t1 * d3_d
+            - q2_d * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
         let ldl_yv0_1 = q1_d
-            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1)
-            - ldl_l1_0 * ldl_yv0_0;
-        let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d - ldl_l2_0 * ldl_yv0_0
-            - ldl_l2_1 * ldl_yv0_1;
-        let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_0 * ldl_yv0_0
-            - ldl_l3_1 * ldl_yv0_1 - ldl_l3_2 * ldl_yv0_2;
+            * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
+        let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d;
+        let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_1 * ldl_yv0_1;
         let ldl_xv0_3 = ldl_r3 * ldl_yv0_3;
-        let ldl_xv0_2 = ldl_r2 * ldl_yv0_2 - ldl_l3_2 * ldl_xv0_3;
-        let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l2_1 * ldl_xv0_2 - ldl_l3_1 * ldl_xv0_3;
-        let ldl_yv1_0 = -q1_d
-            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
-        let ldl_yv1_1 = -0.3 * d3 * d3_d - ldl_l1_0 * ldl_yv1_0;
-        let ldl_yv1_2 = 0.3 * d3 * q2_d - ldl_l2_0 * ldl_yv1_0 - ldl_l2_1 * ldl_yv1_1;
-        let ldl_yv1_3 = -ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
-            - ldl_l3_2 * ldl_yv1_2;
+        let ldl_xv0_2 = 6.666666666666667 * ldl_yv0_2;
+        let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l3_1 * ldl_xv0_3;
+        let ldl_yv1_1 = -0.3 * d3 * d3_d;
+        let ldl_yv1_2 = 0.3 * d3 * q2_d;
+        let ldl_yv1_3 = -ldl_l3_1 * ldl_yv1_1;
         let ldl_xv1_3 = ldl_r3 * ldl_yv1_3;
-        let ldl_xv1_2 = ldl_r2 * ldl_yv1_2 - ldl_l3_2 * ldl_xv1_3;
-        let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l2_1 * ldl_xv1_2 - ldl_l3_1 * ldl_xv1_3;
-        let ldl_yv2_0 = -0.3 * d3 * s0_t1 * q1_d;
-        let ldl_yv2_1 = -0.3 * d3 * q2_d - ldl_l1_0 * ldl_yv2_0;
-        let ldl_yv2_2 = -ldl_l2_0 * ldl_yv2_0 - ldl_l2_1 * ldl_yv2_1;
-        let ldl_yv2_3 = -ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
-            - ldl_l3_2 * ldl_yv2_2;
+        let ldl_xv1_2 = 6.666666666666667 * ldl_yv1_2;
+        let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l3_1 * ldl_xv1_3;
+        let ldl_yv2_3 = ldl_l3_1 * ldl_yv1_2;
         let ldl_xv2_3 = ldl_r3 * ldl_yv2_3;
-        let ldl_xv2_2 = ldl_r2 * ldl_yv2_2 - ldl_l3_2 * ldl_xv2_3;
-        let ldl_xv2_1 = ldl_r1 * ldl_yv2_1 - ldl_l2_1 * ldl_xv2_2 - ldl_l3_1 * ldl_xv2_3;
+        let ldl_xv2_1 = -ldl_l3_1 * ldl_xv2_3 - ldl_r1 * ldl_yv1_2;
         let ldl_yv3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d;
-        let ldl_yv3_1 = -ldl_l1_0 * ldl_yv3_0;
-        let ldl_yv3_2 = -ldl_l2_0 * ldl_yv3_0 - ldl_l2_1 * ldl_yv3_1;
-        let ldl_yv3_3 = -ldl_l3_0 * ldl_yv3_0 - ldl_l3_1 * ldl_yv3_1
-            - ldl_l3_2 * ldl_yv3_2;
-        let ldl_xv3_3 = ldl_r3 * ldl_yv3_3;
-        let ldl_xv3_2 = ldl_r2 * ldl_yv3_2 - ldl_l3_2 * ldl_xv3_3;
-        let ldl_xv3_1 = ldl_r1 * ldl_yv3_1 - ldl_l2_1 * ldl_xv3_2 - ldl_l3_1 * ldl_xv3_3;
         // outputs
         [
             [
-                ldl_r0 * ldl_yv0_0 - ldl_l1_0 * ldl_xv0_1 - ldl_l2_0 * ldl_xv0_2
-                    - ldl_l3_0 * ldl_xv0_3,
-                ldl_r0 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1 - ldl_l2_0 * ldl_xv1_2
-                    - ldl_l3_0 * ldl_xv1_3,
-                ldl_r0 * ldl_yv2_0 - ldl_l1_0 * ldl_xv2_1 - ldl_l2_0 * ldl_xv2_2
-                    - ldl_l3_0 * ldl_xv2_3,
-                ldl_r0 * ldl_yv3_0 - ldl_l1_0 * ldl_xv3_1 - ldl_l2_0 * ldl_xv3_2
-                    - ldl_l3_0 * ldl_xv3_3,
+                ldl_r0 * ldl_yv0_0,
+                -ldl_r0 * ldl_yv0_1,
+                -ldl_r0 * ldl_yv0_2,
+                ldl_r0 * ldl_yv3_0,
             ],
-            [ldl_xv0_1, ldl_xv1_1, ldl_xv2_1, ldl_xv3_1],
-            [ldl_xv0_2, ldl_xv1_2, ldl_xv2_2, ldl_xv3_2],
-            [ldl_xv0_3, ldl_xv1_3, ldl_xv2_3, ldl_xv3_3],
+            [ldl_xv0_1, ldl_xv1_1, ldl_xv2_1, 0.0],
+            [ldl_xv0_2, ldl_xv1_2, 0.0, 0.0],
+            [ldl_xv0_3, ldl_xv1_3, ldl_xv2_3, 0.0],
         ]
     }
     /// Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
@@ -853,7 +747,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -871,31 +765,21 @@ pub mod f64 {
             + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (s0_t1 + 0.00017167);
         let d1_1 = s0_t1 + 0.000182503;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_d1 = d1_1;
-        let ldl_r1 = 1.0 / ldl_d1;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
         let ldl_l3_1 = 1.0833e-5 * ldl_r1;
-        let ldl_d2 = 0.15;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_d3 = 1.0833e-5 - ldl_d1 * ldl_l3_1 * ldl_l3_1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye1_1 = 1.0;
-        let ldl_ye1_3 = -ldl_l3_1 * ldl_ye1_1;
+        let ldl_ye1_3 = -ldl_l3_1;
         let ldl_xe1_3 = ldl_r3 * ldl_ye1_3;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1 - ldl_l3_1 * ldl_xe1_3;
-        let ldl_ye2_2 = 1.0;
-        let ldl_xe2_2 = ldl_r2 * ldl_ye2_2;
-        let ldl_ye3_3 = 1.0;
-        let ldl_xe3_3 = ldl_r3 * ldl_ye3_3;
-        let ldl_xe3_1 = -ldl_l3_1 * ldl_xe3_3;
+        let ldl_xe1_1 = ldl_r1 - ldl_l3_1 * ldl_xe1_3;
+        let ldl_xe3_1 = -ldl_l3_1 * ldl_r3;
         // outputs
         [
-            [ldl_r0 * ldl_ye0_0, 0.0, 0.0, 0.0],
+            [ldl_r0, 0.0, 0.0, 0.0],
             [0.0, ldl_xe1_1, 0.0, ldl_xe3_1],
-            [0.0, 0.0, ldl_xe2_2, 0.0],
-            [0.0, ldl_xe1_3, 0.0, ldl_xe3_3],
+            [0.0, 0.0, 6.666666666666667, 0.0],
+            [0.0, ldl_xe1_3, 0.0, ldl_r3],
         ]
     }
     /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
@@ -1292,7 +1176,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1319,50 +1203,23 @@ pub mod f32 {
         let s0_t8 = s0_t7 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
         let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
             + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = s0_t3 + 0.000182503;
-        let d1_2 = 0.0;
-        let d1_3 = 1.0833e-5;
-        let d2_2 = 0.15;
-        let d2_3 = 0.0;
-        let d3_3 = 1.0833e-5;
         let b0 = q1_tau - q1_d * (q4_d * s0_t7 + q2_d * s0_t8 + 0.3 * d3_d * s0_t5);
         let b1 = q2_tau + 0.5 * s0_t6 * s0_t8 + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d);
         let b2 = d3_tau - 1.962 * c_q2 + 0.15 * (d3 * q2_d * q2_d + s0_t5 * s0_t6);
         let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t6;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l3_1 = 1.0833e-5 * ldl_r1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
+        let ldl_y3 = b3 - b1 * ldl_l3_1;
         let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_x2 = 6.6666665 * b2;
+        let ldl_x1 = b1 * ldl_r1 - ldl_l3_1 * ldl_x3;
         // outputs
-        [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
-            ldl_x1,
-            ldl_x2,
-            ldl_x3,
-        ]
+        [b0 * ldl_r0, ldl_x1, ldl_x2, ldl_x3]
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
@@ -1414,7 +1271,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
+    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1480,7 +1337,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
+    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1524,11 +1381,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1544,7 +1401,7 @@ pub mod f32 {
         // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
-        let [q1_tau, q2_tau, d3_tau, q4_tau] = *tau;
+        let [q1_tau, q2_tau, _, q4_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let (s_q2, c_q2) = libm::sincosf(q2);
         let s0_t0 = q2 + q4;
@@ -1558,95 +1415,57 @@ pub mod f32 {
         let s0_t7 = s0_t6 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
         let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
             + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = s0_t3 + 0.000182503;
-        let d1_2 = 0.0;
-        let d1_3 = 1.0833e-5;
-        let d2_2 = 0.15;
-        let d2_3 = 0.0;
-        let d3_3 = 1.0833e-5;
         let b0 = q1_tau - q1_d * (0.3 * d3 * s0_t2 * d3_d + q4_d * s0_t6 + q2_d * s0_t7);
         let b1 = q2_tau + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d) + 0.5 * s0_t5 * s0_t7;
-        let b2 = d3_tau - 1.962 * c_q2 + d3 * 0.15 * (q2_d * q2_d + s0_t2 * s0_t5);
         let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t5;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l3_1 = 1.0833e-5 * ldl_r1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
+        let ldl_y3 = b3 - b1 * ldl_l3_1;
         let ldl_x3 = ldl_r3 * ldl_y3;
-        let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
-        let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
+        let ldl_x1 = b1 * ldl_r1 - ldl_l3_1 * ldl_x3;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
-            - ldl_l3_0 * ldl_x3;
+        let fd_qdd0 = b0 * ldl_r0;
         // ldl_: LDL^T factorisation and solve
-        let s23_t0 = c_q2 * c_q2 - s0_t2;
-        let s23_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
+        let s10_t0 = c_q2 * c_q2 - s0_t2;
+        let s10_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
         let ldl_yq1_0 = -q1_d
             * (0.6 * d3 * c_q2 * s_q2 * d3_d
-                + q2_d * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1)
-                + q4_d * s23_t1) - s0_t7 * fd_qdd0;
-        let ldl_yq1_1 = 1.962 * d3 * c_q2 - ldl_l1_0 * ldl_yq1_0
-            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1);
-        let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962) - ldl_l2_0 * ldl_yq1_0
-            - ldl_l2_1 * ldl_yq1_1;
+                + q2_d * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1)
+                + q4_d * s10_t1) - s0_t7 * fd_qdd0;
+        let ldl_yq1_1 = 1.962 * d3 * c_q2
+            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1);
+        let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962);
         let ldl_yq1_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
-            - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1 - ldl_l3_2 * ldl_yq1_2;
+            - ldl_l3_1 * ldl_yq1_1;
         let ldl_xq1_3 = ldl_r3 * ldl_yq1_3;
-        let ldl_xq1_2 = ldl_r2 * ldl_yq1_2 - ldl_l3_2 * ldl_xq1_3;
-        let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l2_1 * ldl_xq1_2 - ldl_l3_1 * ldl_xq1_3;
+        let ldl_xq1_2 = 6.6666665 * ldl_yq1_2;
+        let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l3_1 * ldl_xq1_3;
         let ldl_yq2_0 = -0.3 * d3 * s0_t2 * fd_qdd0
             - q1_d * (0.6 * d3 * c_q2 * s_q2 * q2_d + 0.3 * s0_t2 * d3_d);
-        let ldl_yq2_1 = 1.962 * s_q2 - ldl_l1_0 * ldl_yq2_0
+        let ldl_yq2_1 = 1.962 * s_q2
             + 0.3 * (d3 * (c_q2 * s_q2 * s0_t5 - ldl_x1) - q2_d * d3_d);
-        let ldl_yq2_2 = 0.15 * (q2_d * q2_d + s0_t2 * s0_t5) - ldl_l2_0 * ldl_yq2_0
-            - ldl_l2_1 * ldl_yq2_1;
-        let ldl_yq2_3 = -ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
-            - ldl_l3_2 * ldl_yq2_2;
+        let ldl_yq2_2 = 0.15 * (q2_d * q2_d + s0_t2 * s0_t5);
+        let ldl_yq2_3 = -ldl_l3_1 * ldl_yq2_1;
         let ldl_xq2_3 = ldl_r3 * ldl_yq2_3;
-        let ldl_xq2_2 = ldl_r2 * ldl_yq2_2 - ldl_l3_2 * ldl_xq2_3;
-        let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l2_1 * ldl_xq2_2 - ldl_l3_1 * ldl_xq2_3;
+        let ldl_xq2_2 = 6.6666665 * ldl_yq2_2;
+        let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l3_1 * ldl_xq2_3;
         let ldl_yq3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * fd_qdd0
-            - q1_d * (q4_d * s23_t1 + q2_d * s23_t1);
-        let ldl_yq3_1 = 0.5 * s0_t5 * s23_t1 - ldl_l1_0 * ldl_yq3_0;
-        let ldl_yq3_2 = -ldl_l2_0 * ldl_yq3_0 - ldl_l2_1 * ldl_yq3_1;
+            - q1_d * (q4_d * s10_t1 + q2_d * s10_t1);
+        let ldl_yq3_1 = 0.5 * s0_t5 * s10_t1;
         let ldl_yq3_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
-            - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1 - ldl_l3_2 * ldl_yq3_2;
+            - ldl_l3_1 * ldl_yq3_1;
         let ldl_xq3_3 = ldl_r3 * ldl_yq3_3;
-        let ldl_xq3_2 = ldl_r2 * ldl_yq3_2 - ldl_l3_2 * ldl_xq3_3;
-        let ldl_xq3_1 = ldl_r1 * ldl_yq3_1 - ldl_l2_1 * ldl_xq3_2 - ldl_l3_1 * ldl_xq3_3;
+        let ldl_xq3_1 = ldl_r1 * ldl_yq3_1 - ldl_l3_1 * ldl_xq3_3;
         // outputs
         [
-            [
-                0.0,
-                ldl_r0 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1 - ldl_l2_0 * ldl_xq1_2
-                    - ldl_l3_0 * ldl_xq1_3,
-                ldl_r0 * ldl_yq2_0 - ldl_l1_0 * ldl_xq2_1 - ldl_l2_0 * ldl_xq2_2
-                    - ldl_l3_0 * ldl_xq2_3,
-                ldl_r0 * ldl_yq3_0 - ldl_l1_0 * ldl_xq3_1 - ldl_l2_0 * ldl_xq3_2
-                    - ldl_l3_0 * ldl_xq3_3,
-            ],
+            [0.0, ldl_r0 * ldl_yq1_0, ldl_r0 * ldl_yq2_0, ldl_r0 * ldl_yq3_0],
             [0.0, ldl_xq1_1, ldl_xq2_1, ldl_xq3_1],
-            [0.0, ldl_xq1_2, ldl_xq2_2, ldl_xq3_2],
+            [0.0, ldl_xq1_2, ldl_xq2_2, 0.0],
             [0.0, ldl_xq1_3, ldl_xq2_3, ldl_xq3_3],
         ]
     }
@@ -1658,11 +1477,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 7 negations.
+    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -1686,86 +1505,45 @@ pub mod f32 {
         let s0_t2 = 0.15 * d3 * d3;
         let d0_0 = 0.00017167 * s0_t1 + 1e-5 * c_q2 * c_q2
             + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t1 * s0_t2;
-        let d0_1 = 0.0;
-        let d0_2 = 0.0;
-        let d0_3 = 0.0;
         let d1_1 = s0_t2 + 0.000182503;
-        let d1_2 = 0.0;
-        let d1_3 = 1.0833e-5;
-        let d2_2 = 0.15;
-        let d2_3 = 0.0;
-        let d3_3 = 1.0833e-5;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
-        let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
+        let ldl_l3_1 = 1.0833e-5 * ldl_r1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let s15_t0 = c_q2 * s_q2;
-        let s15_t1 = c_q2_q4 * s_q2_q4;
-        let ldl_yv0_0 = 1.8334e-5 * q4_d * s15_t1 - 0.3 * d3 * s0_t1 * d3_d
-            - q2_d * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
+        let s6_t0 = c_q2 * s_q2;
+        let s6_t1 = c_q2_q4 * s_q2_q4;
+        let ldl_yv0_0 = 1.8334e-5 * q4_d * s6_t1 - 0.3 * d3 * s0_t1 * d3_d
+            - q2_d * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
         let ldl_yv0_1 = q1_d
-            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1)
-            - ldl_l1_0 * ldl_yv0_0;
-        let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d - ldl_l2_0 * ldl_yv0_0
-            - ldl_l2_1 * ldl_yv0_1;
-        let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_0 * ldl_yv0_0
-            - ldl_l3_1 * ldl_yv0_1 - ldl_l3_2 * ldl_yv0_2;
+            * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
+        let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d;
+        let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_1 * ldl_yv0_1;
         let ldl_xv0_3 = ldl_r3 * ldl_yv0_3;
-        let ldl_xv0_2 = ldl_r2 * ldl_yv0_2 - ldl_l3_2 * ldl_xv0_3;
-        let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l2_1 * ldl_xv0_2 - ldl_l3_1 * ldl_xv0_3;
-        let ldl_yv1_0 = -q1_d
-            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
-        let ldl_yv1_1 = -0.3 * d3 * d3_d - ldl_l1_0 * ldl_yv1_0;
-        let ldl_yv1_2 = 0.3 * d3 * q2_d - ldl_l2_0 * ldl_yv1_0 - ldl_l2_1 * ldl_yv1_1;
-        let ldl_yv1_3 = -ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
-            - ldl_l3_2 * ldl_yv1_2;
+        let ldl_xv0_2 = 6.6666665 * ldl_yv0_2;
+        let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l3_1 * ldl_xv0_3;
+        let ldl_yv1_1 = -0.3 * d3 * d3_d;
+        let ldl_yv1_2 = 0.3 * d3 * q2_d;
+        let ldl_yv1_3 = -ldl_l3_1 * ldl_yv1_1;
         let ldl_xv1_3 = ldl_r3 * ldl_yv1_3;
-        let ldl_xv1_2 = ldl_r2 * ldl_yv1_2 - ldl_l3_2 * ldl_xv1_3;
-        let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l2_1 * ldl_xv1_2 - ldl_l3_1 * ldl_xv1_3;
-        let ldl_yv2_0 = -0.3 * d3 * s0_t1 * q1_d;
-        let ldl_yv2_1 = -0.3 * d3 * q2_d - ldl_l1_0 * ldl_yv2_0;
-        let ldl_yv2_2 = -ldl_l2_0 * ldl_yv2_0 - ldl_l2_1 * ldl_yv2_1;
-        let ldl_yv2_3 = -ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
-            - ldl_l3_2 * ldl_yv2_2;
+        let ldl_xv1_2 = 6.6666665 * ldl_yv1_2;
+        let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l3_1 * ldl_xv1_3;
+        let ldl_yv2_3 = ldl_l3_1 * ldl_yv1_2;
         let ldl_xv2_3 = ldl_r3 * ldl_yv2_3;
-        let ldl_xv2_2 = ldl_r2 * ldl_yv2_2 - ldl_l3_2 * ldl_xv2_3;
-        let ldl_xv2_1 = ldl_r1 * ldl_yv2_1 - ldl_l2_1 * ldl_xv2_2 - ldl_l3_1 * ldl_xv2_3;
+        let ldl_xv2_1 = -ldl_l3_1 * ldl_xv2_3 - ldl_r1 * ldl_yv1_2;
         let ldl_yv3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d;
-        let ldl_yv3_1 = -ldl_l1_0 * ldl_yv3_0;
-        let ldl_yv3_2 = -ldl_l2_0 * ldl_yv3_0 - ldl_l2_1 * ldl_yv3_1;
-        let ldl_yv3_3 = -ldl_l3_0 * ldl_yv3_0 - ldl_l3_1 * ldl_yv3_1
-            - ldl_l3_2 * ldl_yv3_2;
-        let ldl_xv3_3 = ldl_r3 * ldl_yv3_3;
-        let ldl_xv3_2 = ldl_r2 * ldl_yv3_2 - ldl_l3_2 * ldl_xv3_3;
-        let ldl_xv3_1 = ldl_r1 * ldl_yv3_1 - ldl_l2_1 * ldl_xv3_2 - ldl_l3_1 * ldl_xv3_3;
         // outputs
         [
             [
-                ldl_r0 * ldl_yv0_0 - ldl_l1_0 * ldl_xv0_1 - ldl_l2_0 * ldl_xv0_2
-                    - ldl_l3_0 * ldl_xv0_3,
-                ldl_r0 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1 - ldl_l2_0 * ldl_xv1_2
-                    - ldl_l3_0 * ldl_xv1_3,
-                ldl_r0 * ldl_yv2_0 - ldl_l1_0 * ldl_xv2_1 - ldl_l2_0 * ldl_xv2_2
-                    - ldl_l3_0 * ldl_xv2_3,
-                ldl_r0 * ldl_yv3_0 - ldl_l1_0 * ldl_xv3_1 - ldl_l2_0 * ldl_xv3_2
-                    - ldl_l3_0 * ldl_xv3_3,
+                ldl_r0 * ldl_yv0_0,
+                -ldl_r0 * ldl_yv0_1,
+                -ldl_r0 * ldl_yv0_2,
+                ldl_r0 * ldl_yv3_0,
             ],
-            [ldl_xv0_1, ldl_xv1_1, ldl_xv2_1, ldl_xv3_1],
-            [ldl_xv0_2, ldl_xv1_2, ldl_xv2_2, ldl_xv3_2],
-            [ldl_xv0_3, ldl_xv1_3, ldl_xv2_3, ldl_xv3_3],
+            [ldl_xv0_1, ldl_xv1_1, ldl_xv2_1, 0.0],
+            [ldl_xv0_2, ldl_xv1_2, 0.0, 0.0],
+            [ldl_xv0_3, ldl_xv1_3, ldl_xv2_3, 0.0],
         ]
     }
     /// Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
@@ -1776,7 +1554,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1794,31 +1572,21 @@ pub mod f32 {
             + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (s0_t1 + 0.00017167);
         let d1_1 = s0_t1 + 0.000182503;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_d1 = d1_1;
-        let ldl_r1 = 1.0 / ldl_d1;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_r1 = 1.0 / d1_1;
         let ldl_l3_1 = 1.0833e-5 * ldl_r1;
-        let ldl_d2 = 0.15;
-        let ldl_r2 = 1.0 / ldl_d2;
-        let ldl_d3 = 1.0833e-5 - ldl_d1 * ldl_l3_1 * ldl_l3_1;
+        let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye1_1 = 1.0;
-        let ldl_ye1_3 = -ldl_l3_1 * ldl_ye1_1;
+        let ldl_ye1_3 = -ldl_l3_1;
         let ldl_xe1_3 = ldl_r3 * ldl_ye1_3;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1 - ldl_l3_1 * ldl_xe1_3;
-        let ldl_ye2_2 = 1.0;
-        let ldl_xe2_2 = ldl_r2 * ldl_ye2_2;
-        let ldl_ye3_3 = 1.0;
-        let ldl_xe3_3 = ldl_r3 * ldl_ye3_3;
-        let ldl_xe3_1 = -ldl_l3_1 * ldl_xe3_3;
+        let ldl_xe1_1 = ldl_r1 - ldl_l3_1 * ldl_xe1_3;
+        let ldl_xe3_1 = -ldl_l3_1 * ldl_r3;
         // outputs
         [
-            [ldl_r0 * ldl_ye0_0, 0.0, 0.0, 0.0],
+            [ldl_r0, 0.0, 0.0, 0.0],
             [0.0, ldl_xe1_1, 0.0, ldl_xe3_1],
-            [0.0, 0.0, ldl_xe2_2, 0.0],
-            [0.0, ldl_xe1_3, 0.0, ldl_xe3_3],
+            [0.0, 0.0, 6.6666665, 0.0],
+            [0.0, ldl_xe1_3, 0.0, ldl_r3],
         ]
     }
     /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).

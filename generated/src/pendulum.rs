@@ -11,7 +11,6 @@
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -176,7 +175,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
     ///
-    /// Operation count after CSE: 7 (2 add, 3 mul, 1 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -189,12 +188,8 @@ pub mod f64 {
         let [th_d] = *qd;
         let [th_tau] = *tau;
         let s_th = libm::sin(th);
-        let d0_0 = 0.045;
         let b0 = th_tau - 0.02 * th_d - 1.4715 * s_th;
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_y0 = b0;
-        [ldl_r0 * ldl_y0]
+        [22.22222222222222 * b0]
     }
     /// Kinetic energy `T(q, qd)` (J), as written in the model file.
     ///
@@ -417,7 +412,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
     ///
-    /// Operation count after CSE: 7 (2 add, 3 mul, 1 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -430,12 +425,8 @@ pub mod f32 {
         let [th_d] = *qd;
         let [th_tau] = *tau;
         let s_th = libm::sinf(th);
-        let d0_0 = 0.045;
         let b0 = th_tau - 0.02 * th_d - 1.4715 * s_th;
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_y0 = b0;
-        [ldl_r0 * ldl_y0]
+        [22.222221 * b0]
     }
     /// Kinetic energy `T(q, qd)` (J), as written in the model file.
     ///

@@ -55,7 +55,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 19).
+    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 14).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -81,7 +81,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 37).
+    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 30).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -109,7 +109,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 41).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -137,7 +137,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -171,7 +171,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -204,7 +204,7 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -446,7 +446,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -525,7 +525,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
+    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 57).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -613,7 +613,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 19).
+    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 14).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -639,7 +639,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 37).
+    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 30).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -667,7 +667,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 41).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -695,7 +695,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -729,7 +729,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -762,7 +762,7 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -1004,7 +1004,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -1083,7 +1083,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
+    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 57).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///

@@ -127,23 +127,23 @@ pub mod f64 {
         let t05 = s_q1 * s_q2_q3;
         let (s_q4, c_q4) = libm::sincos(q4);
         let (s_q5, c_q5) = libm::sincos(q5);
-        let t06 = c_q4 * s_q5;
-        let t07 = s_q4 * s_q5;
-        let t08 = 0.0203 * c_q2_q3;
-        let t09 = t08 + 0.4318 * (c_q2 - s_q2_q3);
-        let t10 = -0.4318 * s_q2;
-        let t11 = t08 - 0.4318 * s_q2_q3;
+        let t06 = -0.4318 * s_q2;
+        let t07 = c_q4 * s_q5;
+        let t08 = s_q4 * s_q5;
+        let t09 = 0.0203 * c_q2_q3;
+        let t10 = t09 + 0.4318 * (c_q2 - s_q2_q3);
+        let t11 = t09 - 0.4318 * s_q2_q3;
         let t12 = -0.0203 * t03 - 0.4318 * t02;
         let t13 = -0.4318 * t04 - 0.0203 * t05;
-        let t14 = s_q2_q3 * c_q5 + c_q2_q3 * t06;
+        let t14 = s_q2_q3 * c_q5 + c_q2_q3 * t07;
         // outputs
         [
-            [0.15005 * c_q1 - s_q1 * t09, t12 + c_q1 * t10, t12, 0.0, 0.0, 0.0],
-            [0.15005 * s_q1 + c_q1 * t09, t13 + s_q1 * t10, t13, 0.0, 0.0, 0.0],
+            [0.15005 * c_q1 - s_q1 * t10, t12 + c_q1 * t06, t12, 0.0, 0.0, 0.0],
+            [0.15005 * s_q1 + c_q1 * t10, t13 + s_q1 * t06, t13, 0.0, 0.0, 0.0],
             [0.0, 0.4318 * c_q2 + t11, t11, 0.0, 0.0, 0.0],
-            [0.0, s_q1, s_q1, -t03, s_q1 * c_q4 + t02 * s_q4, s_q1 * t07 - c_q1 * t14],
-            [0.0, t00, t00, -t05, t04 * s_q4 - c_q1 * c_q4, -c_q1 * t07 - s_q1 * t14],
-            [1.0, 0.0, 0.0, c_q2_q3, s_q2_q3 * s_q4, c_q2_q3 * c_q5 - s_q2_q3 * t06],
+            [0.0, s_q1, s_q1, -t03, s_q1 * c_q4 + t02 * s_q4, s_q1 * t08 - c_q1 * t14],
+            [0.0, t00, t00, -t05, t04 * s_q4 - c_q1 * c_q4, -c_q1 * t08 - s_q1 * t14],
+            [1.0, 0.0, 0.0, c_q2_q3, s_q2_q3 * s_q4, c_q2_q3 * c_q5 - s_q2_q3 * t07],
         ]
     }
     /// Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
@@ -174,29 +174,29 @@ pub mod f64 {
         let t02 = s_q1 * c_q2_q3;
         let (s_q4, c_q4) = libm::sincos(q4);
         let (s_q5, c_q5) = libm::sincos(q5);
-        let t03 = c_q4 * s_q5;
-        let t04 = s_q4 * s_q5;
-        let t05 = 0.0203 * c_q2_q3;
-        let t06 = t05 + 0.4318 * (c_q2 - s_q2_q3);
-        let t07 = -0.4318 * s_q2;
-        let t08 = t05 - 0.4318 * s_q2_q3;
+        let t03 = -0.4318 * s_q2;
+        let t04 = c_q4 * s_q5;
+        let t05 = s_q4 * s_q5;
+        let t06 = 0.0203 * c_q2_q3;
+        let t07 = t06 + 0.4318 * (c_q2 - s_q2_q3);
+        let t08 = t06 - 0.4318 * s_q2_q3;
         let t09 = -0.0203 * s_q2_q3;
-        let t10 = s_q2_q3 * c_q5 + c_q2_q3 * t03;
+        let t10 = s_q2_q3 * c_q5 + c_q2_q3 * t04;
         let t11 = s_q1 * w_mx - c_q1 * w_my;
         let t12 = c_q1 * t09 - 0.4318 * t01;
         let t13 = s_q1 * t09 - 0.4318 * t02;
         // outputs
         [
-            w_mz + (0.15005 * s_q1 + c_q1 * t06) * w_fy
-                + (0.15005 * c_q1 - s_q1 * t06) * w_fx,
-            (0.4318 * c_q2 + t08) * w_fz + t11 + w_fx * (c_q1 * t07 + t12)
-                + w_fy * (s_q1 * t07 + t13),
+            w_mz + (0.15005 * s_q1 + c_q1 * t07) * w_fy
+                + (0.15005 * c_q1 - s_q1 * t07) * w_fx,
+            (0.4318 * c_q2 + t08) * w_fz + t11 + w_fx * (c_q1 * t03 + t12)
+                + w_fy * (s_q1 * t03 + t13),
             t08 * w_fz + t11 + w_fx * t12 + w_fy * t13,
             c_q2_q3 * w_mz - s_q2_q3 * (c_q1 * w_mx + s_q1 * w_my),
             s_q2_q3 * s_q4 * w_mz + (s_q1 * c_q4 + t01 * s_q4) * w_mx
                 + (t02 * s_q4 - c_q1 * c_q4) * w_my,
-            (c_q2_q3 * c_q5 - s_q2_q3 * t03) * w_mz + (s_q1 * t04 - c_q1 * t10) * w_mx
-                + (-c_q1 * t04 - s_q1 * t10) * w_my,
+            (c_q2_q3 * c_q5 - s_q2_q3 * t04) * w_mz + (s_q1 * t05 - c_q1 * t10) * w_mx
+                + (-c_q1 * t05 - s_q1 * t10) * w_my,
         ]
     }
     /// Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
@@ -397,11 +397,11 @@ pub mod f64 {
     ///
     /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372).
+    /// Computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 257 (107 add, 142 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -499,19 +499,18 @@ pub mod f64 {
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s14_t0;
         let cr_link5_0_link3_ny = c_q4 * s14_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s15_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
@@ -531,9 +530,9 @@ pub mod f64 {
         let s21_t0 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let s21_t1 = -cr_link4_0_link3_ny;
         let s21_t2 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s21_t3 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let s21_t4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s21_t5 = -cr_link6_0_link3_ny;
+        let s21_t3 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s21_t4 = -cr_link6_0_link3_ny;
+        let s21_t5 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         [
             [
                 cr_link1_iyy + 0.784029968642,
@@ -548,7 +547,7 @@ pub mod f64 {
                 cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845,
                 s21_t0,
                 s21_t2,
-                s21_t4,
+                s21_t3,
                 cr_link6_0_link2_nz,
             ],
             [
@@ -556,8 +555,8 @@ pub mod f64 {
                 s21_t0,
                 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938,
                 s21_t1,
-                s21_t3,
                 s21_t5,
+                s21_t4,
             ],
             [
                 cr_link4_0_link1_ny,
@@ -567,11 +566,11 @@ pub mod f64 {
                 0.0,
                 cr_link6_0_link4_ny,
             ],
-            [cr_link5_0_link1_ny, s21_t4, s21_t3, 0.0, 0.171348451657, 0.0],
+            [cr_link5_0_link1_ny, s21_t3, s21_t5, 0.0, 0.171348451657, 0.0],
             [
                 cr_link6_0_link1_ny,
                 cr_link6_0_link2_nz,
-                s21_t5,
+                s21_t4,
                 cr_link6_0_link4_ny,
                 0.0,
                 0.194104505668,
@@ -763,11 +762,11 @@ pub mod f64 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1005 ops for this part; the Lagrangian terms would take 1469).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1005 (412 add, 585 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 46 negations.
+    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 44 negations.
     ///
     /// # Arguments
     ///
@@ -821,58 +820,63 @@ pub mod f64 {
             + s_q3 * (c_q3 * s2_t8 - 0.0406 * s2_t3) + 3.866165315625;
         let cr_link2_iyz = s_q3 * s2_t5 - c_q3 * s2_t6 - 0.023751;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
+        let (s_q2, c_q2) = libm::sincos(q2);
+        let cr_link2_0_link1_nx = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
         let cr_link3_0_nx = 0.0203 * cr_link3_hy - cr_link3_ixy;
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
+        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
+            + 0.15005 * s6_t0;
+        let cr_link3_0_link2_fx = s6_t0;
+        let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
+            - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s8_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
+        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
+        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy);
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
+        let cr_link5_0_link2_fx = s14_t0;
+        let cr_link5_0_link2_fy = s14_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
+        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
+        let cr_link6_0_link3_ny = s_q4 * cr_link6_0_link4_nx;
         let cr_link6_0_link2_nx = c_q3 * cr_link6_0_link3_nx
             - s_q3 * cr_link6_0_link4_ny;
         let cr_link6_0_link2_ny = s_q3 * cr_link6_0_link3_nx
             + c_q3 * cr_link6_0_link4_ny;
+        let cr_link6_0_link1_nx = c_q2 * cr_link6_0_link2_nx
+            - s_q2 * cr_link6_0_link2_ny;
         // dd1_: derivatives along q2
-        let (s_q2, c_q2) = libm::sincos(q2);
         let dd1_cr_link1_iyy = c_q2
             * (s_q2 * (2.0 * (cr_link2_ixx - cr_link2_iyy) - 8.744563156)
                 - 0.8636 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy))
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
-        let dd1_cr_link2_0_link1_ny = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
-        let dd1_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
-            - s_q2 * cr_link3_0_link2_ny;
-        let dd1_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
-            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
-        let dd1_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
-            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
-        let dd1_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
-            - s_q2 * cr_link6_0_link2_ny;
         // dd2_: derivatives along q3
         let s21_t0 = s_q3 * s2_t2;
         let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
@@ -894,385 +898,338 @@ pub mod f64 {
         let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
             + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
+        let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
-        let dd2_cr_link2_0_link1_ny = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
-        let s25_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s25_t0;
-        let dd2_cr_link3_0_link2_ny = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
-        let dd2_cr_link3_0_link2_fy = s25_t0;
-        let dd2_cr_link3_0_link1_ny = s_q2 * dd2_cr_link3_0_link2_nx
-            + c_q2 * dd2_cr_link3_0_link2_ny;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_ny = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_fy = c_q3 * cr_link4_0_link3_fx;
-        let dd2_cr_link4_0_link1_ny = s_q2 * dd2_cr_link4_0_link2_nx
-            + c_q2 * dd2_cr_link4_0_link2_ny;
-        let s29_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy;
-        let s29_t1 = -0.0203 * cr_link5_0_link3_fy;
-        let dd2_cr_link5_0_link2_nx = c_q3 * s29_t1 - s_q3 * cr_link5_0_link3_nx
-            - 0.15005 * s29_t0;
-        let dd2_cr_link5_0_link2_ny = c_q3 * cr_link5_0_link3_nx
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy)
-            + s_q3 * s29_t1;
-        let dd2_cr_link5_0_link2_fy = s29_t0;
-        let dd2_cr_link5_0_link1_ny = s_q2 * dd2_cr_link5_0_link2_nx
-            + c_q2 * dd2_cr_link5_0_link2_ny;
+            - 0.15005 * s6_t0;
+        let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
+            + s_q2 * dd2_cr_link3_0_link2_nx;
+        let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * dd2_cr_link4_0_link2_nx;
+        let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
+        let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+        let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * dd2_cr_link5_0_link2_nx;
+        let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
         let dd2_cr_link6_0_link2_nx = -s_q3 * cr_link6_0_link3_nx
             - c_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link2_ny = c_q3 * cr_link6_0_link3_nx
-            - s_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link1_ny = s_q2 * dd2_cr_link6_0_link2_nx
-            + c_q2 * dd2_cr_link6_0_link2_ny;
-        let dd2_1_1 = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
-        let dd2_1_2 = 0.4318 * dd2_cr_link3_0_link2_fy;
-        let dd2_1_3 = 0.4318 * dd2_cr_link4_0_link2_fy;
-        let dd2_1_4 = 0.4318 * dd2_cr_link5_0_link2_fy;
+        let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
+            + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s34_t0 = 0.00273818 - cr_link4_ixx;
-        let s34_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s33_t0 = 0.00273818 - cr_link4_ixx;
+        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s34_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s34_t0 - c_q4 * c_q4 * s34_t0;
+        let dd3_cr_link3_ixx = -s33_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s34_t1;
+        let dd3_cr_link3_iyy = s33_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s35_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s35_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s35_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s35_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s35_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s35_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s35_t3;
-        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s35_t2;
-        let dd3_cr_link2_iyz = s_q3 * s35_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s35_t1;
+            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
+        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
+        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
         let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
             + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
         let dd3_cr_link2_0_link1_ny = c_q2 * dd3_cr_link2_iyz + s_q2 * dd3_cr_link2_0_nx;
+        let dd3_cr_link2_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s40_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s40_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s40_t0;
+        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_cr_link3_0_link2_fy = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
-        let s42_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_nx = -s_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_ny = c_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_fx = c_q4 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_fy = s_q4 * cr_link4_0_fz;
-        let s43_t0 = 0.15005 * dd3_cr_link4_0_link3_fx
-            + 0.0203 * dd3_cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_nz = -dd3_cr_link4_0_link3_ny;
-        let dd3_cr_link4_0_link2_fy = s_q3 * dd3_cr_link4_0_link3_fx;
-        let dd3_cr_link4_0_link2_fz = -dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
+        let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
+        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
+        let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
         let dd3_cr_link4_0_link1_ny = s_q2 * dd3_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link4_0_link2_fz - dd3_cr_link4_0_link2_ny);
-        let s45_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let dd3_cr_link5_0_link3_nx = -c_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_ny = -s_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_fx = -s_q4 * cr_link5_0_link4_fx;
-        let dd3_cr_link5_0_link3_fy = c_q4 * cr_link5_0_link4_fx;
-        let s46_t0 = 0.15005 * dd3_cr_link5_0_link3_fx
-            + 0.0203 * dd3_cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_nz = -dd3_cr_link5_0_link3_ny;
-        let dd3_cr_link5_0_link2_fy = s_q3 * dd3_cr_link5_0_link3_fx;
-        let dd3_cr_link5_0_link2_fz = -dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link4_0_link1_nz = dd3_cr_link4_0_link2_nz
+            + 0.4318 * dd3_cr_link4_0_link2_fy;
+        let dd3_cr_link5_0_link3_nx = -c_q4
+            * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
+        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
+        let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
         let dd3_cr_link5_0_link1_ny = s_q2 * dd3_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link5_0_link2_fz - dd3_cr_link5_0_link2_ny);
-        let dd3_cr_link6_0_link3_nx = -s_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link3_ny = c_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link2_nx = c_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_ny = s_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_nz = -dd3_cr_link6_0_link3_ny;
+        let dd3_cr_link5_0_link1_nz = dd3_cr_link5_0_link2_nz
+            + 0.4318 * dd3_cr_link5_0_link2_fy;
+        let dd3_cr_link6_0_link2_nx = -c_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_ny = -s_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_nz = -cr_link6_0_link3_nx;
         let dd3_cr_link6_0_link1_ny = s_q2 * dd3_cr_link6_0_link2_nx
             + c_q2 * dd3_cr_link6_0_link2_ny;
-        let dd3_1_1 = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
-        let dd3_1_2 = dd3_cr_link3_0_link2_nz + 0.4318 * dd3_cr_link3_0_link2_fy;
-        let dd3_1_3 = dd3_cr_link4_0_link2_nz + 0.4318 * dd3_cr_link4_0_link2_fy;
-        let dd3_1_4 = dd3_cr_link5_0_link2_nz + 0.4318 * dd3_cr_link5_0_link2_fy;
-        let dd3_2_2 = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_2_3 = -dd3_cr_link4_0_link3_ny;
-        let dd3_2_4 = -dd3_cr_link5_0_link3_ny;
-        let dd3_2_5 = -dd3_cr_link6_0_link3_ny;
         // dd4_: derivatives along q5
-        let s52_t0 = c_q5 * s_q5;
-        let dd4_cr_link4_hx = -0.00288 * c_q5;
-        let dd4_cr_link4_hy = -0.00288 * s_q5;
-        let dd4_cr_link4_ixx = -0.00040432 * s52_t0;
+        let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let dd4_cr_link4_iyy = 0.00040432 * s52_t0;
-        let s53_t0 = 0.8636 * dd4_cr_link4_hy;
-        let s53_t1 = 0.4318 * dd4_cr_link4_hx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_hx = c_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_hy = s_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_ixx = s53_t0 + c_q4 * c_q4 * dd4_cr_link4_ixx;
+        let s50_t0 = 0.8636 * cr_link4_hx;
+        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s53_t1;
-        let dd4_cr_link3_iyy = s53_t0 + s_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_iyz = -s_q4 * s53_t1;
-        let s54_t0 = s2_t0 - s2_t1;
-        let s54_t1 = -0.3001 * dd4_cr_link3_hy;
-        let s54_t2 = 0.0406 * dd4_cr_link3_hx;
-        let s54_t3 = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy
-            - 0.15005 * dd4_cr_link3_hx;
-        let s54_t4 = dd4_cr_link3_iyz + 0.15005 * dd4_cr_link4_hy;
-        let s54_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * dd4_cr_link4_hy);
-        let dd4_cr_link2_hx = c_q3 * dd4_cr_link3_hx - s_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hy = s_q3 * dd4_cr_link3_hx + c_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hz = -dd4_cr_link3_hy;
-        let dd4_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd4_cr_link3_hx + s54_t1
-            + s2_t0 * dd4_cr_link3_ixx + s2_t1 * dd4_cr_link4_iyy - s54_t5;
-        let dd4_cr_link2_ixy = s54_t0 * dd4_cr_link3_ixz
-            + dd4_cr_link4_hy * -0.0203 * s54_t0
-            - c_q3 * s_q3 * (dd4_cr_link4_iyy + s54_t2 - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s54_t3 + s_q3 * s54_t4;
-        let dd4_cr_link2_iyy = s54_t1 + (0.0406 - 0.0406 * s2_t1) * dd4_cr_link3_hx
-            + s2_t1 * dd4_cr_link3_ixx + s2_t0 * dd4_cr_link4_iyy + s54_t5;
-        let dd4_cr_link2_iyz = s_q3 * s54_t3 - c_q3 * s54_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s54_t2;
-        let dd4_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd4_cr_link2_hx
-            + s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * dd4_cr_link2_hy);
-        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * dd4_cr_link2_hz;
-        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * dd4_cr_link2_hx;
+        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
+        let s51_t0 = s2_t0 - s2_t1;
+        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+            - 0.15005 * cr_link5_0_link3_fx;
+        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
+            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
+        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
+            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
+            + s51_t5;
+        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
+        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
+        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
+        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
         let dd4_cr_link2_0_link1_ny = c_q2 * dd4_cr_link2_iyz + s_q2 * dd4_cr_link2_0_nx;
-        let dd4_cr_link3_0_nx = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy;
-        let dd4_cr_link3_0_ny = -0.0203 * dd4_cr_link3_hx - dd4_cr_link3_iyy;
+        let dd4_cr_link2_0_link1_nz = dd4_cr_link2_0_nz + 0.4318 * cr_link5_0_link2_fx;
+        let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
+        let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let dd4_cr_link3_0_fx = -dd4_cr_link4_hy;
-        let s59_t0 = c_q3 * dd4_cr_link3_hx + s_q3 * dd4_cr_link3_0_fx;
+        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s59_t0;
+            - 0.15005 * s56_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
-            + 0.15005 * (c_q3 * dd4_cr_link3_0_fx - s_q3 * dd4_cr_link3_hx);
-        let dd4_cr_link3_0_link2_nz = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s59_t0;
+            + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
+        let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
+        let dd4_cr_link3_0_link2_fy = s56_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
-        let dd4_cr_link4_0_fz = -dd4_cr_link4_hx;
-        let s62_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s62_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s62_t0;
+        let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
+            + 0.4318 * dd4_cr_link3_0_link2_fy;
+        let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
+        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s63_t0 = dd4_cr_link4_iyy + 0.15005 * dd4_cr_link4_0_link3_fx
+        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s63_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s63_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
         let dd4_cr_link4_0_link1_ny = s_q2 * dd4_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link4_0_link2_fz - dd4_cr_link4_0_link2_ny);
-        let dd4_cr_link5_0_link4_fx = 0.00288 * s_q5;
-        let dd4_cr_link5_0_link4_fy = -0.00288 * c_q5;
-        let s66_t0 = s_q4 * dd4_cr_link5_0_link4_fx;
-        let s66_t1 = c_q4 * dd4_cr_link5_0_link4_fx;
-        let dd4_cr_link5_0_link3_nx = -0.4318 * s66_t0;
-        let dd4_cr_link5_0_link3_ny = 0.4318 * s66_t1;
-        let dd4_cr_link5_0_link3_fx = s66_t1;
-        let dd4_cr_link5_0_link3_fy = s66_t0;
-        let s67_t0 = c_q3 * dd4_cr_link5_0_link4_fy + s_q3 * dd4_cr_link5_0_link3_fx;
+        let dd4_cr_link4_0_link1_nz = dd4_cr_link4_0_link2_nz
+            + 0.4318 * dd4_cr_link4_0_link2_fy;
+        let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
+        let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
+        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd4_cr_link5_0_link3_fy - 0.15005 * s67_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * dd4_cr_link5_0_link3_fy
-            + 0.15005
-                * (c_q3 * dd4_cr_link5_0_link3_fx - s_q3 * dd4_cr_link5_0_link4_fy);
-        let dd4_cr_link5_0_link2_nz = 0.0203 * dd4_cr_link5_0_link4_fy
+            + 0.0203 * c_q3 * dd3_cr_link3_hx
+            - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
+        let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s67_t0;
-        let dd4_cr_link5_0_link2_fz = -dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
-        let dd4_cr_link6_0_link4_nx = -4e-5 * c_q5;
-        let dd4_cr_link6_0_link4_ny = -4e-5 * s_q5;
-        let dd4_cr_link6_0_link3_nx = c_q4 * dd4_cr_link6_0_link4_nx;
-        let dd4_cr_link6_0_link3_ny = s_q4 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link5_0_link1_nz = dd4_cr_link5_0_link2_nz
+            + 0.4318 * dd4_cr_link5_0_link2_fy;
+        let dd4_cr_link6_0_link3_nx = -c_q4 * cr_link6_0_link4_ny;
+        let dd4_cr_link6_0_link3_ny = -s_q4 * cr_link6_0_link4_ny;
         let dd4_cr_link6_0_link2_nx = c_q3 * dd4_cr_link6_0_link3_nx
-            - s_q3 * dd4_cr_link6_0_link4_ny;
-        let dd4_cr_link6_0_link2_ny = c_q3 * dd4_cr_link6_0_link4_ny
-            + s_q3 * dd4_cr_link6_0_link3_nx;
+            - s_q3 * cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link2_ny = s_q3 * dd4_cr_link6_0_link3_nx
+            + c_q3 * cr_link6_0_link4_nx;
         let dd4_cr_link6_0_link2_nz = -dd4_cr_link6_0_link3_ny;
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
-        let dd4_1_1 = 0.4318 * dd4_cr_link2_hx + dd4_cr_link2_0_nz;
-        let dd4_1_2 = dd4_cr_link3_0_link2_nz + 0.4318 * dd4_cr_link3_0_link2_fy;
-        let dd4_1_3 = dd4_cr_link4_0_link2_nz + 0.4318 * dd4_cr_link4_0_link2_fy;
-        let dd4_1_4 = dd4_cr_link5_0_link2_nz + 0.4318 * dd4_cr_link5_0_link2_fy;
-        let dd4_2_2 = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_2_3 = -dd4_cr_link4_0_link3_ny;
-        let dd4_2_4 = 0.0203 * dd4_cr_link5_0_link4_fy - dd4_cr_link5_0_link3_ny;
-        let dd4_2_5 = -dd4_cr_link6_0_link3_ny;
         // outputs
-        let s74_t00 = q1_d * dd1_cr_link1_iyy;
-        let s74_t01 = q3_d * dd1_cr_link3_0_link1_ny;
-        let s74_t02 = q4_d * dd1_cr_link4_0_link1_ny;
-        let s74_t03 = q5_d * dd1_cr_link5_0_link1_ny;
-        let s74_t04 = q6_d * dd1_cr_link6_0_link1_ny;
-        let s74_t05 = q1_d * dd2_cr_link1_iyy;
-        let s74_t06 = q2_d * dd2_cr_link2_0_link1_ny;
-        let s74_t07 = q4_d * dd2_cr_link4_0_link1_ny;
-        let s74_t08 = q5_d * dd2_cr_link5_0_link1_ny;
-        let s74_t09 = q6_d * dd2_cr_link6_0_link1_ny;
-        let s74_t10 = q1_d * dd3_cr_link1_iyy;
-        let s74_t11 = q2_d * dd3_cr_link2_0_link1_ny;
-        let s74_t12 = q3_d * dd3_cr_link3_0_link1_ny;
-        let s74_t13 = q5_d * dd3_cr_link5_0_link1_ny;
-        let s74_t14 = q6_d * dd3_cr_link6_0_link1_ny;
-        let s74_t15 = q1_d * dd4_cr_link1_iyy;
-        let s74_t16 = q2_d * dd4_cr_link2_0_link1_ny;
-        let s74_t17 = q3_d * dd4_cr_link3_0_link1_ny;
-        let s74_t18 = q4_d * dd4_cr_link4_0_link1_ny;
-        let s74_t19 = q6_d * dd4_cr_link6_0_link1_ny;
-        let s74_t20 = 0.5
-            * (q2_d * dd1_cr_link6_0_link1_ny + q3_d * dd2_cr_link6_0_link1_ny
-                + q4_d * dd3_cr_link6_0_link1_ny + q5_d * dd4_cr_link6_0_link1_ny);
-        let s74_t21 = q1_d * (dd2_cr_link2_0_link1_ny - dd1_cr_link3_0_link1_ny);
-        let s74_t22 = q2_d * dd2_1_1;
-        let s74_t23 = q4_d * dd2_1_3;
-        let s74_t24 = q5_d * dd2_1_4;
-        let s74_t25 = q1_d * (dd3_cr_link2_0_link1_ny - dd1_cr_link4_0_link1_ny);
-        let s74_t26 = q2_d * dd3_1_1;
-        let s74_t27 = q3_d * dd3_1_2;
-        let s74_t28 = q5_d * dd3_1_4;
-        let s74_t29 = q6_d * dd3_cr_link6_0_link2_nz;
-        let s74_t30 = q1_d * (dd4_cr_link2_0_link1_ny - dd1_cr_link5_0_link1_ny);
-        let s74_t31 = q2_d * dd4_1_1;
-        let s74_t32 = q3_d * dd4_1_2;
-        let s74_t33 = q4_d * dd4_1_3;
-        let s74_t34 = q6_d * dd4_cr_link6_0_link2_nz;
-        let s74_t35 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
-        let s74_t36 = q1_d * dd1_cr_link6_0_link1_ny;
-        let s74_t37 = q5_d * dd4_2_3;
-        let s74_t38 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s74_t39 = q2_d * (dd3_1_2 - dd2_1_3);
-        let s74_t40 = q3_d * dd3_2_2;
-        let s74_t41 = q5_d * dd3_2_4;
-        let s74_t42 = q6_d * dd3_2_5;
-        let s74_t43 = q4_d * dd3_2_4;
-        let s74_t44 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s74_t45 = q2_d * (dd4_1_2 - dd2_1_4);
-        let s74_t46 = q3_d * dd4_2_2;
-        let s74_t47 = q4_d * dd4_2_3;
-        let s74_t48 = q6_d * dd4_2_5;
-        let s74_t49 = q4_d * dd3_2_5 + q5_d * dd4_2_5;
-        let s74_t50 = q1_d * dd2_cr_link6_0_link1_ny;
-        let s74_t51 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s74_t52 = q2_d * (dd4_1_3 - dd3_1_4);
-        let s74_t53 = q3_d * (dd4_2_3 - dd3_2_4);
-        let s74_t54 = q4_d * dd4_cr_link4_iyy;
-        let s74_t55 = q6_d * dd4_cr_link6_0_link4_ny;
-        let s74_t56 = q5_d * dd4_cr_link6_0_link4_ny;
-        let s74_t57 = q1_d * dd3_cr_link6_0_link1_ny;
-        let s74_t58 = q2_d * dd3_cr_link6_0_link2_nz;
-        let s74_t59 = q3_d * dd3_2_5;
-        let s74_t60 = q1_d * dd4_cr_link6_0_link1_ny;
-        let s74_t61 = q2_d * dd4_cr_link6_0_link2_nz;
-        let s74_t62 = q3_d * dd4_2_5;
-        let s74_t63 = q4_d * dd4_cr_link6_0_link4_ny;
-        let s74_t64 = 2.0 * q3_d;
-        let s74_t65 = 2.0 * q4_d;
-        let s74_t66 = 2.0 * q5_d;
-        let s74_t67 = q5_d * dd4_cr_link2_0_link1_ny
-            + (q3_d * dd2_cr_link2_0_link1_ny + q4_d * dd3_cr_link2_0_link1_ny);
-        let s74_t68 = q5_d * dd4_cr_link3_0_link1_ny
-            + (q2_d * dd1_cr_link3_0_link1_ny + q4_d * dd3_cr_link3_0_link1_ny);
-        let s74_t69 = q5_d * dd4_cr_link4_0_link1_ny
-            + (q2_d * dd1_cr_link4_0_link1_ny + q3_d * dd2_cr_link4_0_link1_ny);
-        let s74_t70 = q4_d * dd3_cr_link5_0_link1_ny
-            + (q2_d * dd1_cr_link5_0_link1_ny + q3_d * dd2_cr_link5_0_link1_ny);
-        let s74_t71 = q4_d * dd3_1_2 + q5_d * dd4_1_2;
-        let s74_t72 = q3_d * dd2_1_3 + q5_d * dd4_1_3;
-        let s74_t73 = q3_d * dd2_1_4 + q4_d * dd3_1_4;
+        let s68_t00 = q2_d + q3_d;
+        let s68_t01 = q1_d * dd1_cr_link1_iyy;
+        let s68_t02 = q1_d * dd2_cr_link1_iyy;
+        let s68_t03 = q4_d * dd2_cr_link4_0_link1_ny;
+        let s68_t04 = q5_d * dd2_cr_link5_0_link1_ny;
+        let s68_t05 = q6_d * dd2_cr_link6_0_link1_ny;
+        let s68_t06 = q1_d * dd3_cr_link1_iyy;
+        let s68_t07 = q2_d * dd3_cr_link2_0_link1_ny;
+        let s68_t08 = q3_d * dd3_cr_link3_0_link1_ny;
+        let s68_t09 = q5_d * dd3_cr_link5_0_link1_ny;
+        let s68_t10 = q6_d * dd3_cr_link6_0_link1_ny;
+        let s68_t11 = q1_d * dd4_cr_link1_iyy;
+        let s68_t12 = q2_d * dd4_cr_link2_0_link1_ny;
+        let s68_t13 = q3_d * dd4_cr_link3_0_link1_ny;
+        let s68_t14 = q4_d * dd4_cr_link4_0_link1_ny;
+        let s68_t15 = q6_d * dd4_cr_link6_0_link1_ny;
+        let s68_t16 = q6_d * dd3_cr_link6_0_link2_nz;
+        let s68_t17 = q6_d * dd4_cr_link6_0_link2_nz;
+        let s68_t18 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
+        let s68_t19 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s68_t20 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s68_t21 = q1_d * dd2_cr_link6_0_link1_ny;
+        let s68_t22 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s68_t23 = q1_d * dd3_cr_link6_0_link1_ny;
+        let s68_t24 = q1_d * dd4_cr_link6_0_link1_ny;
+        let s68_t25 = q3_d * cr_link3_0_link1_nx;
+        let s68_t26 = q4_d * cr_link4_0_link1_nx;
+        let s68_t27 = q5_d * cr_link5_0_link1_nx;
+        let s68_t28 = q6_d * cr_link6_0_link1_nx;
+        let s68_t29 = q2_d * dd2_cr_link1_iyz;
+        let s68_t30 = 0.5
+            * (q3_d * dd2_cr_link6_0_link1_ny + q4_d * dd3_cr_link6_0_link1_ny
+                + q5_d * dd4_cr_link6_0_link1_ny + q2_d * cr_link6_0_link1_nx);
+        let s68_t31 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s68_t32 = q2_d * dd2_cr_link2_0_link1_nz;
+        let s68_t33 = q4_d * dd2_cr_link4_0_link1_nz;
+        let s68_t34 = q5_d * dd2_cr_link5_0_link1_nz;
+        let s68_t35 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s68_t36 = q2_d * dd3_cr_link2_0_link1_nz;
+        let s68_t37 = q3_d * dd3_cr_link3_0_link1_nz;
+        let s68_t38 = q5_d * dd3_cr_link5_0_link1_nz;
+        let s68_t39 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s68_t40 = q2_d * dd4_cr_link2_0_link1_nz;
+        let s68_t41 = q3_d * dd4_cr_link3_0_link1_nz;
+        let s68_t42 = q4_d * dd4_cr_link4_0_link1_nz;
+        let s68_t43 = q1_d * cr_link6_0_link1_nx;
+        let s68_t44 = q5_d * dd4_cr_link4_0_link2_nz;
+        let s68_t45 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s68_t46 = q3_d * dd3_cr_link3_0_link2_nz;
+        let s68_t47 = q5_d * dd3_cr_link5_0_link2_nz;
+        let s68_t48 = q4_d * dd3_cr_link5_0_link2_nz;
+        let s68_t49 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s68_t50 = q3_d * dd4_cr_link3_0_link2_nz;
+        let s68_t51 = q4_d * dd4_cr_link4_0_link2_nz;
+        let s68_t52 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s68_t53 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s68_t54 = q6_d * cr_link6_0_link4_nx;
+        let s68_t55 = q4_d * dd4_cr_link4_ixx;
+        let s68_t56 = q5_d * cr_link6_0_link4_nx;
+        let s68_t57 = q4_d * cr_link6_0_link4_nx;
+        let s68_t58 = 2.0 * q3_d;
+        let s68_t59 = 2.0 * q4_d;
+        let s68_t60 = 2.0 * q5_d;
+        let s68_t61 = -s68_t16;
+        let s68_t62 = -s68_t17;
+        let s68_t63 = q3_d * dd2_cr_link1_iyz
+            + (q4_d * dd3_cr_link2_0_link1_ny + q5_d * dd4_cr_link2_0_link1_ny);
+        let s68_t64 = q2_d * cr_link3_0_link1_nx
+            + (q4_d * dd3_cr_link3_0_link1_ny + q5_d * dd4_cr_link3_0_link1_ny);
+        let s68_t65 = q2_d * cr_link4_0_link1_nx
+            + (q3_d * dd2_cr_link4_0_link1_ny + q5_d * dd4_cr_link4_0_link1_ny);
+        let s68_t66 = q2_d * cr_link5_0_link1_nx
+            + (q3_d * dd2_cr_link5_0_link1_ny + q4_d * dd3_cr_link5_0_link1_ny);
+        let s68_t67 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
+        let s68_t68 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
+        let s68_t69 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
+        let s68_t70 = s68_t00 * dd3_cr_link6_0_link2_nz;
+        let s68_t71 = s68_t00 * dd4_cr_link6_0_link2_nz;
         [
             [
                 0.5
                     * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
                         + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
                 0.5
-                    * (s74_t00 + s74_t01 + s74_t02 + s74_t03 + s74_t04
-                        + 2.0 * q2_d * dd1_cr_link2_0_link1_ny + s74_t67),
+                    * (s68_t01 + s68_t25 + s68_t26 + s68_t27 + s68_t28
+                        + 2.0 * q2_d * cr_link2_0_link1_nx + s68_t63),
                 0.5
-                    * (s74_t05 + s74_t06 + s74_t07 + s74_t08 + s74_t09
-                        + dd2_cr_link3_0_link1_ny * s74_t64 + s74_t68),
+                    * (s68_t02 + s68_t03 + s68_t04 + s68_t05 + s68_t29
+                        + dd2_cr_link3_0_link1_ny * s68_t58 + s68_t64),
                 0.5
-                    * (s74_t10 + s74_t11 + s74_t12 + s74_t13 + s74_t14
-                        + dd3_cr_link4_0_link1_ny * s74_t65 + s74_t69),
+                    * (s68_t06 + s68_t07 + s68_t08 + s68_t09 + s68_t10
+                        + dd3_cr_link4_0_link1_ny * s68_t59 + s68_t65),
                 0.5
-                    * (s74_t15 + s74_t16 + s74_t17 + s74_t18 + s74_t19
-                        + dd4_cr_link5_0_link1_ny * s74_t66 + s74_t70),
-                s74_t20,
+                    * (s68_t11 + s68_t12 + s68_t13 + s68_t14 + s68_t15
+                        + dd4_cr_link5_0_link1_ny * s68_t60 + s68_t66),
+                s68_t30,
             ],
             [
-                0.5 * (s74_t67 - s74_t04 - s74_t03 - s74_t02 - s74_t01 - s74_t00),
-                0.5 * (q3_d * dd2_1_1 + q4_d * dd3_1_1 + q5_d * dd4_1_1),
+                0.5 * (s68_t63 - s68_t01 - s68_t28 - s68_t27 - s68_t26 - s68_t25),
                 0.5
-                    * (s74_t21 + s74_t22 + s74_t23 + s74_t24 + dd2_1_2 * s74_t64
-                        + s74_t71),
+                    * (q3_d * dd2_cr_link2_0_link1_nz + q4_d * dd3_cr_link2_0_link1_nz
+                        + q5_d * dd4_cr_link2_0_link1_nz),
                 0.5
-                    * (s74_t25 + s74_t26 + s74_t27 + s74_t28 + s74_t29
-                        + dd3_1_3 * s74_t65 + s74_t72),
+                    * (s68_t31 + s68_t32 + s68_t33 + s68_t34
+                        + dd2_cr_link3_0_link1_nz * s68_t58 + s68_t67),
                 0.5
-                    * (s74_t30 + s74_t31 + s74_t32 + s74_t33 + s74_t34
-                        + dd4_1_4 * s74_t66 + s74_t73),
-                0.5 * (s74_t35 - s74_t36),
+                    * (s68_t16 + s68_t35 + s68_t36 + s68_t37 + s68_t38
+                        + dd3_cr_link4_0_link1_nz * s68_t59 + s68_t68),
+                0.5
+                    * (s68_t17 + s68_t39 + s68_t40 + s68_t41 + s68_t42
+                        + dd4_cr_link5_0_link1_nz * s68_t60 + s68_t69),
+                0.5 * (s68_t18 - s68_t43),
             ],
             [
-                0.5 * (s74_t68 - s74_t09 - s74_t08 - s74_t07 - s74_t06 - s74_t05),
-                0.5 * (s74_t71 - s74_t24 - s74_t23 - s74_t22 - s74_t21),
-                0.5 * (q4_d * dd3_2_2 + q5_d * dd4_2_2),
+                0.5 * (s68_t64 - s68_t05 - s68_t04 - s68_t03 - s68_t02 - s68_t29),
+                0.5 * (s68_t67 - s68_t34 - s68_t33 - s68_t32 - s68_t31),
+                0.5 * (q4_d * dd3_cr_link3_0_link2_nz + q5_d * dd4_cr_link3_0_link2_nz),
                 0.5
-                    * (s74_t37 + s74_t38 + s74_t39 + s74_t40 + s74_t41 + s74_t42
-                        + dd3_2_3 * s74_t65),
+                    * (s68_t16 + s68_t19 + s68_t44 + s68_t45 + s68_t46 + s68_t47
+                        + dd3_cr_link4_0_link2_nz * s68_t59),
                 0.5
-                    * (s74_t43 + s74_t44 + s74_t45 + s74_t46 + s74_t47 + s74_t48
-                        + dd4_2_4 * s74_t66),
-                0.5 * (s74_t49 - s74_t50),
+                    * (s68_t17 + s68_t20 + s68_t48 + s68_t49 + s68_t50 + s68_t51
+                        + dd4_cr_link5_0_link2_nz * s68_t60),
+                0.5 * (s68_t18 - s68_t21),
             ],
             [
-                0.5 * (s74_t69 - s74_t14 - s74_t13 - s74_t12 - s74_t11 - s74_t10),
-                0.5 * (s74_t72 - s74_t29 - s74_t28 - s74_t27 - s74_t26 - s74_t25),
-                0.5 * (s74_t37 - s74_t42 - s74_t41 - s74_t40 - s74_t39 - s74_t38),
-                0.5 * q5_d * dd4_cr_link4_iyy,
-                0.5 * (s74_t51 + s74_t52 + s74_t53 + s74_t54 + s74_t55),
-                0.5 * (s74_t56 - s74_t57 - s74_t58 - s74_t59),
+                0.5 * (s68_t65 - s68_t10 - s68_t09 - s68_t08 - s68_t07 - s68_t06),
+                0.5 * (s68_t61 - s68_t38 - s68_t37 - s68_t36 - s68_t35 + s68_t68),
+                0.5 * (s68_t44 + s68_t61 - s68_t19 - s68_t47 - s68_t46 - s68_t45),
+                -0.5 * q5_d * dd4_cr_link4_ixx,
+                0.5 * (s68_t22 + s68_t52 + s68_t53 + s68_t54 - s68_t55),
+                0.5 * (s68_t56 - s68_t23 - s68_t70),
             ],
             [
-                0.5 * (s74_t70 - s74_t19 - s74_t18 - s74_t17 - s74_t16 - s74_t15),
-                0.5 * (s74_t73 - s74_t34 - s74_t33 - s74_t32 - s74_t31 - s74_t30),
-                0.5 * (s74_t43 - s74_t48 - s74_t47 - s74_t46 - s74_t45 - s74_t44),
-                0.5 * (-s74_t55 - s74_t54 - s74_t53 - s74_t52 - s74_t51),
+                0.5 * (s68_t66 - s68_t15 - s68_t14 - s68_t13 - s68_t12 - s68_t11),
+                0.5 * (s68_t62 - s68_t42 - s68_t41 - s68_t40 - s68_t39 + s68_t69),
+                0.5 * (s68_t48 + s68_t62 - s68_t20 - s68_t51 - s68_t50 - s68_t49),
+                0.5 * (s68_t55 - s68_t22 - s68_t54 - s68_t53 - s68_t52),
                 0.0,
-                0.5 * (-s74_t60 - s74_t61 - s74_t62 - s74_t63),
+                0.5 * (-s68_t24 - s68_t57 - s68_t71),
             ],
             [
-                s74_t20,
-                0.5 * (s74_t35 + s74_t36),
-                0.5 * (s74_t49 + s74_t50),
-                0.5 * (s74_t56 + s74_t57 + s74_t58 + s74_t59),
-                0.5 * (s74_t60 + s74_t61 + s74_t62 + s74_t63),
+                s68_t30,
+                0.5 * (s68_t18 + s68_t43),
+                0.5 * (s68_t18 + s68_t21),
+                0.5 * (s68_t23 + s68_t56 + s68_t70),
+                0.5 * (s68_t24 + s68_t57 + s68_t71),
                 0.0,
             ],
         ]
@@ -1281,11 +1238,11 @@ pub mod f64 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (807 ops for this part; the Lagrangian terms would take 1616).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (745 ops for this part; the Lagrangian terms would take 1616).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 807 (289 add, 510 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 44 negations.
+    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 41 negations.
     ///
     /// # Arguments
     ///
@@ -1337,58 +1294,63 @@ pub mod f64 {
             + s_q3 * (c_q3 * s2_t8 - 0.0406 * s2_t3) + 3.866165315625;
         let cr_link2_iyz = s_q3 * s2_t5 - c_q3 * s2_t6 - 0.023751;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
+        let (s_q2, c_q2) = libm::sincos(q2);
+        let cr_link2_0_link1_nx = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
         let cr_link3_0_nx = 0.0203 * cr_link3_hy - cr_link3_ixy;
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
+        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
+            + 0.15005 * s6_t0;
+        let cr_link3_0_link2_fx = s6_t0;
+        let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
+            - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s8_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
+        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
+        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy);
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
+        let cr_link5_0_link2_fx = s14_t0;
+        let cr_link5_0_link2_fy = s14_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
+        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
+        let cr_link6_0_link3_ny = s_q4 * cr_link6_0_link4_nx;
         let cr_link6_0_link2_nx = c_q3 * cr_link6_0_link3_nx
             - s_q3 * cr_link6_0_link4_ny;
         let cr_link6_0_link2_ny = s_q3 * cr_link6_0_link3_nx
             + c_q3 * cr_link6_0_link4_ny;
+        let cr_link6_0_link1_nx = c_q2 * cr_link6_0_link2_nx
+            - s_q2 * cr_link6_0_link2_ny;
         // dd1_: derivatives along q2
-        let (s_q2, c_q2) = libm::sincos(q2);
         let dd1_cr_link1_iyy = c_q2
             * (s_q2 * (2.0 * (cr_link2_ixx - cr_link2_iyy) - 8.744563156)
                 - 0.8636 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy))
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
-        let dd1_cr_link2_0_link1_ny = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
-        let dd1_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
-            - s_q2 * cr_link3_0_link2_ny;
-        let dd1_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
-            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
-        let dd1_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
-            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
-        let dd1_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
-            - s_q2 * cr_link6_0_link2_ny;
         // dd2_: derivatives along q3
         let s21_t0 = s_q3 * s2_t2;
         let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
@@ -1410,296 +1372,245 @@ pub mod f64 {
         let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
             + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
+        let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
-        let dd2_cr_link2_0_link1_ny = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
-        let s25_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s25_t0;
-        let dd2_cr_link3_0_link2_ny = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
-        let dd2_cr_link3_0_link2_fy = s25_t0;
-        let dd2_cr_link3_0_link1_ny = s_q2 * dd2_cr_link3_0_link2_nx
-            + c_q2 * dd2_cr_link3_0_link2_ny;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_ny = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_fy = c_q3 * cr_link4_0_link3_fx;
-        let dd2_cr_link4_0_link1_ny = s_q2 * dd2_cr_link4_0_link2_nx
-            + c_q2 * dd2_cr_link4_0_link2_ny;
-        let s29_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy;
-        let s29_t1 = -0.0203 * cr_link5_0_link3_fy;
-        let dd2_cr_link5_0_link2_nx = c_q3 * s29_t1 - s_q3 * cr_link5_0_link3_nx
-            - 0.15005 * s29_t0;
-        let dd2_cr_link5_0_link2_ny = c_q3 * cr_link5_0_link3_nx
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy)
-            + s_q3 * s29_t1;
-        let dd2_cr_link5_0_link2_fy = s29_t0;
-        let dd2_cr_link5_0_link1_ny = s_q2 * dd2_cr_link5_0_link2_nx
-            + c_q2 * dd2_cr_link5_0_link2_ny;
+            - 0.15005 * s6_t0;
+        let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
+            + s_q2 * dd2_cr_link3_0_link2_nx;
+        let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * dd2_cr_link4_0_link2_nx;
+        let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
+        let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+        let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * dd2_cr_link5_0_link2_nx;
+        let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
         let dd2_cr_link6_0_link2_nx = -s_q3 * cr_link6_0_link3_nx
             - c_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link2_ny = c_q3 * cr_link6_0_link3_nx
-            - s_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link1_ny = s_q2 * dd2_cr_link6_0_link2_nx
-            + c_q2 * dd2_cr_link6_0_link2_ny;
-        let dd2_1_1 = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
-        let dd2_1_2 = 0.4318 * dd2_cr_link3_0_link2_fy;
-        let dd2_1_3 = 0.4318 * dd2_cr_link4_0_link2_fy;
-        let dd2_1_4 = 0.4318 * dd2_cr_link5_0_link2_fy;
+        let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
+            + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s34_t0 = 0.00273818 - cr_link4_ixx;
-        let s34_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s33_t0 = 0.00273818 - cr_link4_ixx;
+        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s34_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s34_t0 - c_q4 * c_q4 * s34_t0;
+        let dd3_cr_link3_ixx = -s33_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s34_t1;
+        let dd3_cr_link3_iyy = s33_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s35_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s35_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s35_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s35_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s35_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s35_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s35_t3;
-        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s35_t2;
-        let dd3_cr_link2_iyz = s_q3 * s35_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s35_t1;
+            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
+        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
+        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
         let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
             + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
         let dd3_cr_link2_0_link1_ny = c_q2 * dd3_cr_link2_iyz + s_q2 * dd3_cr_link2_0_nx;
+        let dd3_cr_link2_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s40_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s40_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s40_t0;
+        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_cr_link3_0_link2_fy = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
-        let s42_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_nx = -s_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_ny = c_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_fx = c_q4 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_fy = s_q4 * cr_link4_0_fz;
-        let s43_t0 = 0.15005 * dd3_cr_link4_0_link3_fx
-            + 0.0203 * dd3_cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_nz = -dd3_cr_link4_0_link3_ny;
-        let dd3_cr_link4_0_link2_fy = s_q3 * dd3_cr_link4_0_link3_fx;
-        let dd3_cr_link4_0_link2_fz = -dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
+        let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
+        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
+        let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
         let dd3_cr_link4_0_link1_ny = s_q2 * dd3_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link4_0_link2_fz - dd3_cr_link4_0_link2_ny);
-        let s45_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let dd3_cr_link5_0_link3_nx = -c_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_ny = -s_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_fx = -s_q4 * cr_link5_0_link4_fx;
-        let dd3_cr_link5_0_link3_fy = c_q4 * cr_link5_0_link4_fx;
-        let s46_t0 = 0.15005 * dd3_cr_link5_0_link3_fx
-            + 0.0203 * dd3_cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_nz = -dd3_cr_link5_0_link3_ny;
-        let dd3_cr_link5_0_link2_fy = s_q3 * dd3_cr_link5_0_link3_fx;
-        let dd3_cr_link5_0_link2_fz = -dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link4_0_link1_nz = dd3_cr_link4_0_link2_nz
+            + 0.4318 * dd3_cr_link4_0_link2_fy;
+        let dd3_cr_link5_0_link3_nx = -c_q4
+            * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
+        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
+        let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
         let dd3_cr_link5_0_link1_ny = s_q2 * dd3_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link5_0_link2_fz - dd3_cr_link5_0_link2_ny);
-        let dd3_cr_link6_0_link3_nx = -s_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link3_ny = c_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link2_nx = c_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_ny = s_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_nz = -dd3_cr_link6_0_link3_ny;
+        let dd3_cr_link5_0_link1_nz = dd3_cr_link5_0_link2_nz
+            + 0.4318 * dd3_cr_link5_0_link2_fy;
+        let dd3_cr_link6_0_link2_nx = -c_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_ny = -s_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_nz = -cr_link6_0_link3_nx;
         let dd3_cr_link6_0_link1_ny = s_q2 * dd3_cr_link6_0_link2_nx
             + c_q2 * dd3_cr_link6_0_link2_ny;
-        let dd3_1_1 = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
-        let dd3_1_2 = dd3_cr_link3_0_link2_nz + 0.4318 * dd3_cr_link3_0_link2_fy;
-        let dd3_1_3 = dd3_cr_link4_0_link2_nz + 0.4318 * dd3_cr_link4_0_link2_fy;
-        let dd3_1_4 = dd3_cr_link5_0_link2_nz + 0.4318 * dd3_cr_link5_0_link2_fy;
-        let dd3_2_2 = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_2_3 = -dd3_cr_link4_0_link3_ny;
-        let dd3_2_4 = -dd3_cr_link5_0_link3_ny;
-        let dd3_2_5 = -dd3_cr_link6_0_link3_ny;
         // dd4_: derivatives along q5
-        let s52_t0 = c_q5 * s_q5;
-        let dd4_cr_link4_hx = -0.00288 * c_q5;
-        let dd4_cr_link4_hy = -0.00288 * s_q5;
-        let dd4_cr_link4_ixx = -0.00040432 * s52_t0;
+        let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let dd4_cr_link4_iyy = 0.00040432 * s52_t0;
-        let s53_t0 = 0.8636 * dd4_cr_link4_hy;
-        let s53_t1 = 0.4318 * dd4_cr_link4_hx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_hx = c_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_hy = s_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_ixx = s53_t0 + c_q4 * c_q4 * dd4_cr_link4_ixx;
+        let s50_t0 = 0.8636 * cr_link4_hx;
+        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s53_t1;
-        let dd4_cr_link3_iyy = s53_t0 + s_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_iyz = -s_q4 * s53_t1;
-        let s54_t0 = s2_t0 - s2_t1;
-        let s54_t1 = -0.3001 * dd4_cr_link3_hy;
-        let s54_t2 = 0.0406 * dd4_cr_link3_hx;
-        let s54_t3 = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy
-            - 0.15005 * dd4_cr_link3_hx;
-        let s54_t4 = dd4_cr_link3_iyz + 0.15005 * dd4_cr_link4_hy;
-        let s54_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * dd4_cr_link4_hy);
-        let dd4_cr_link2_hx = c_q3 * dd4_cr_link3_hx - s_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hy = s_q3 * dd4_cr_link3_hx + c_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hz = -dd4_cr_link3_hy;
-        let dd4_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd4_cr_link3_hx + s54_t1
-            + s2_t0 * dd4_cr_link3_ixx + s2_t1 * dd4_cr_link4_iyy - s54_t5;
-        let dd4_cr_link2_ixy = s54_t0 * dd4_cr_link3_ixz
-            + dd4_cr_link4_hy * -0.0203 * s54_t0
-            - c_q3 * s_q3 * (dd4_cr_link4_iyy + s54_t2 - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s54_t3 + s_q3 * s54_t4;
-        let dd4_cr_link2_iyy = s54_t1 + (0.0406 - 0.0406 * s2_t1) * dd4_cr_link3_hx
-            + s2_t1 * dd4_cr_link3_ixx + s2_t0 * dd4_cr_link4_iyy + s54_t5;
-        let dd4_cr_link2_iyz = s_q3 * s54_t3 - c_q3 * s54_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s54_t2;
-        let dd4_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd4_cr_link2_hx
-            + s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * dd4_cr_link2_hy);
-        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * dd4_cr_link2_hz;
-        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * dd4_cr_link2_hx;
+        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
+        let s51_t0 = s2_t0 - s2_t1;
+        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+            - 0.15005 * cr_link5_0_link3_fx;
+        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
+            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
+        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
+            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
+            + s51_t5;
+        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
+        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
+        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
+        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
         let dd4_cr_link2_0_link1_ny = c_q2 * dd4_cr_link2_iyz + s_q2 * dd4_cr_link2_0_nx;
-        let dd4_cr_link3_0_nx = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy;
-        let dd4_cr_link3_0_ny = -0.0203 * dd4_cr_link3_hx - dd4_cr_link3_iyy;
+        let dd4_cr_link2_0_link1_nz = dd4_cr_link2_0_nz + 0.4318 * cr_link5_0_link2_fx;
+        let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
+        let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let dd4_cr_link3_0_fx = -dd4_cr_link4_hy;
-        let s59_t0 = c_q3 * dd4_cr_link3_hx + s_q3 * dd4_cr_link3_0_fx;
+        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s59_t0;
+            - 0.15005 * s56_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
-            + 0.15005 * (c_q3 * dd4_cr_link3_0_fx - s_q3 * dd4_cr_link3_hx);
-        let dd4_cr_link3_0_link2_nz = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s59_t0;
+            + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
+        let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
+        let dd4_cr_link3_0_link2_fy = s56_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
-        let dd4_cr_link4_0_fz = -dd4_cr_link4_hx;
-        let s62_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s62_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s62_t0;
+        let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
+            + 0.4318 * dd4_cr_link3_0_link2_fy;
+        let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
+        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s63_t0 = dd4_cr_link4_iyy + 0.15005 * dd4_cr_link4_0_link3_fx
+        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s63_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s63_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
         let dd4_cr_link4_0_link1_ny = s_q2 * dd4_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link4_0_link2_fz - dd4_cr_link4_0_link2_ny);
-        let dd4_cr_link5_0_link4_fx = 0.00288 * s_q5;
-        let dd4_cr_link5_0_link4_fy = -0.00288 * c_q5;
-        let s66_t0 = s_q4 * dd4_cr_link5_0_link4_fx;
-        let s66_t1 = c_q4 * dd4_cr_link5_0_link4_fx;
-        let dd4_cr_link5_0_link3_nx = -0.4318 * s66_t0;
-        let dd4_cr_link5_0_link3_ny = 0.4318 * s66_t1;
-        let dd4_cr_link5_0_link3_fx = s66_t1;
-        let dd4_cr_link5_0_link3_fy = s66_t0;
-        let s67_t0 = c_q3 * dd4_cr_link5_0_link4_fy + s_q3 * dd4_cr_link5_0_link3_fx;
+        let dd4_cr_link4_0_link1_nz = dd4_cr_link4_0_link2_nz
+            + 0.4318 * dd4_cr_link4_0_link2_fy;
+        let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
+        let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
+        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd4_cr_link5_0_link3_fy - 0.15005 * s67_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * dd4_cr_link5_0_link3_fy
-            + 0.15005
-                * (c_q3 * dd4_cr_link5_0_link3_fx - s_q3 * dd4_cr_link5_0_link4_fy);
-        let dd4_cr_link5_0_link2_nz = 0.0203 * dd4_cr_link5_0_link4_fy
+            + 0.0203 * c_q3 * dd3_cr_link3_hx
+            - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
+        let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s67_t0;
-        let dd4_cr_link5_0_link2_fz = -dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
-        let dd4_cr_link6_0_link4_nx = -4e-5 * c_q5;
-        let dd4_cr_link6_0_link4_ny = -4e-5 * s_q5;
-        let dd4_cr_link6_0_link3_nx = c_q4 * dd4_cr_link6_0_link4_nx;
-        let dd4_cr_link6_0_link3_ny = s_q4 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link5_0_link1_nz = dd4_cr_link5_0_link2_nz
+            + 0.4318 * dd4_cr_link5_0_link2_fy;
+        let dd4_cr_link6_0_link3_nx = -c_q4 * cr_link6_0_link4_ny;
+        let dd4_cr_link6_0_link3_ny = -s_q4 * cr_link6_0_link4_ny;
         let dd4_cr_link6_0_link2_nx = c_q3 * dd4_cr_link6_0_link3_nx
-            - s_q3 * dd4_cr_link6_0_link4_ny;
-        let dd4_cr_link6_0_link2_ny = c_q3 * dd4_cr_link6_0_link4_ny
-            + s_q3 * dd4_cr_link6_0_link3_nx;
+            - s_q3 * cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link2_ny = s_q3 * dd4_cr_link6_0_link3_nx
+            + c_q3 * cr_link6_0_link4_nx;
         let dd4_cr_link6_0_link2_nz = -dd4_cr_link6_0_link3_ny;
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
-        let dd4_1_1 = 0.4318 * dd4_cr_link2_hx + dd4_cr_link2_0_nz;
-        let dd4_1_2 = dd4_cr_link3_0_link2_nz + 0.4318 * dd4_cr_link3_0_link2_fy;
-        let dd4_1_3 = dd4_cr_link4_0_link2_nz + 0.4318 * dd4_cr_link4_0_link2_fy;
-        let dd4_1_4 = dd4_cr_link5_0_link2_nz + 0.4318 * dd4_cr_link5_0_link2_fy;
-        let dd4_2_2 = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_2_3 = -dd4_cr_link4_0_link3_ny;
-        let dd4_2_4 = 0.0203 * dd4_cr_link5_0_link4_fy - dd4_cr_link5_0_link3_ny;
-        let dd4_2_5 = -dd4_cr_link6_0_link3_ny;
         // outputs
-        let s74_t00 = 0.5 * dd1_cr_link1_iyy;
-        let s74_t01 = 0.5 * (dd1_cr_link3_0_link1_ny - dd2_cr_link2_0_link1_ny);
-        let s74_t02 = 0.5 * (dd1_cr_link4_0_link1_ny - dd3_cr_link2_0_link1_ny);
-        let s74_t03 = 0.5 * (dd1_cr_link5_0_link1_ny - dd4_cr_link2_0_link1_ny);
-        let s74_t04 = 0.5 * dd1_cr_link6_0_link1_ny;
-        let s74_t05 = 0.5 * dd2_cr_link1_iyy;
-        let s74_t06 = 0.5 * (dd2_cr_link2_0_link1_ny - dd1_cr_link3_0_link1_ny);
-        let s74_t07 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
-        let s74_t08 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
-        let s74_t09 = 0.5 * dd2_cr_link6_0_link1_ny;
-        let s74_t10 = 0.5 * dd3_cr_link1_iyy;
-        let s74_t11 = 0.5 * (dd3_cr_link2_0_link1_ny - dd1_cr_link4_0_link1_ny);
-        let s74_t12 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s74_t13 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
-        let s74_t14 = 0.5 * dd3_cr_link6_0_link1_ny;
-        let s74_t15 = 0.5 * dd4_cr_link1_iyy;
-        let s74_t16 = 0.5 * (dd4_cr_link2_0_link1_ny - dd1_cr_link5_0_link1_ny);
-        let s74_t17 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s74_t18 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s74_t19 = 0.5 * dd4_cr_link6_0_link1_ny;
-        let s74_t20 = -0.5 * dd1_cr_link6_0_link1_ny;
-        let s74_t21 = -0.5 * dd2_cr_link6_0_link1_ny;
-        let s74_t22 = -0.5 * dd3_cr_link6_0_link1_ny;
-        let s74_t23 = -0.5 * dd4_cr_link6_0_link1_ny;
-        let s74_t24 = 0.5 * (dd1_cr_link3_0_link1_ny + dd2_cr_link2_0_link1_ny);
-        let s74_t25 = 0.5 * dd2_1_1;
-        let s74_t26 = 0.5 * (dd2_1_3 - dd3_1_2);
-        let s74_t27 = 0.5 * (dd2_1_4 - dd4_1_2);
-        let s74_t28 = 0.5 * (dd1_cr_link4_0_link1_ny + dd3_cr_link2_0_link1_ny);
-        let s74_t29 = 0.5 * dd3_1_1;
-        let s74_t30 = 0.5 * (dd3_1_2 - dd2_1_3);
-        let s74_t31 = 0.5 * (dd3_1_4 - dd4_1_3);
-        let s74_t32 = 0.5 * dd3_cr_link6_0_link2_nz;
-        let s74_t33 = 0.5 * (dd1_cr_link5_0_link1_ny + dd4_cr_link2_0_link1_ny);
-        let s74_t34 = 0.5 * dd4_1_1;
-        let s74_t35 = 0.5 * (dd4_1_2 - dd2_1_4);
-        let s74_t36 = 0.5 * (dd4_1_3 - dd3_1_4);
-        let s74_t37 = 0.5 * dd4_cr_link6_0_link2_nz;
-        let s74_t38 = -0.5 * dd3_cr_link6_0_link2_nz;
-        let s74_t39 = -0.5 * dd4_cr_link6_0_link2_nz;
-        let s74_t40 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
-        let s74_t41 = 0.5 * (dd2_1_3 + dd3_1_2);
-        let s74_t42 = 0.5 * dd3_2_2;
-        let s74_t43 = 0.5 * (dd3_2_4 - dd4_2_3);
-        let s74_t44 = 0.5 * dd3_2_5;
-        let s74_t45 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
-        let s74_t46 = 0.5 * (dd2_1_4 + dd4_1_2);
-        let s74_t47 = 0.5 * dd4_2_2;
-        let s74_t48 = 0.5 * (dd4_2_3 - dd3_2_4);
-        let s74_t49 = 0.5 * dd4_2_5;
-        let s74_t50 = -0.5 * dd3_2_5;
-        let s74_t51 = -0.5 * dd4_2_5;
-        let s74_t52 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
-        let s74_t53 = 0.5 * (dd3_1_4 + dd4_1_3);
-        let s74_t54 = 0.5 * (dd3_2_4 + dd4_2_3);
-        let s74_t55 = 0.5 * dd4_cr_link4_iyy;
-        let s74_t56 = 0.5 * dd4_cr_link6_0_link4_ny;
-        let s74_t57 = -0.5 * dd4_cr_link6_0_link4_ny;
+        let s68_t00 = 0.5 * dd1_cr_link1_iyy;
+        let s68_t01 = 0.5 * dd2_cr_link1_iyy;
+        let s68_t02 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
+        let s68_t03 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
+        let s68_t04 = 0.5 * dd2_cr_link6_0_link1_ny;
+        let s68_t05 = 0.5 * dd3_cr_link1_iyy;
+        let s68_t06 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s68_t07 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
+        let s68_t08 = 0.5 * dd3_cr_link6_0_link1_ny;
+        let s68_t09 = 0.5 * dd4_cr_link1_iyy;
+        let s68_t10 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s68_t11 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s68_t12 = 0.5 * dd4_cr_link6_0_link1_ny;
+        let s68_t13 = -0.5 * dd2_cr_link6_0_link1_ny;
+        let s68_t14 = -0.5 * dd3_cr_link6_0_link1_ny;
+        let s68_t15 = -0.5 * dd4_cr_link6_0_link1_ny;
+        let s68_t16 = 0.5 * dd3_cr_link6_0_link2_nz;
+        let s68_t17 = 0.5 * dd4_cr_link6_0_link2_nz;
+        let s68_t18 = -0.5 * dd3_cr_link6_0_link2_nz;
+        let s68_t19 = -0.5 * dd4_cr_link6_0_link2_nz;
+        let s68_t20 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
+        let s68_t21 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
+        let s68_t22 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
+        let s68_t23 = 0.5 * (cr_link3_0_link1_nx - dd2_cr_link1_iyz);
+        let s68_t24 = 0.5 * (cr_link4_0_link1_nx - dd3_cr_link2_0_link1_ny);
+        let s68_t25 = 0.5 * (cr_link5_0_link1_nx - dd4_cr_link2_0_link1_ny);
+        let s68_t26 = 0.5 * cr_link6_0_link1_nx;
+        let s68_t27 = 0.5 * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s68_t28 = 0.5 * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s68_t29 = 0.5 * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s68_t30 = -0.5 * cr_link6_0_link1_nx;
+        let s68_t31 = 0.5 * (cr_link3_0_link1_nx + dd2_cr_link1_iyz);
+        let s68_t32 = 0.5 * dd2_cr_link2_0_link1_nz;
+        let s68_t33 = 0.5 * (dd2_cr_link4_0_link1_nz - dd3_cr_link3_0_link1_nz);
+        let s68_t34 = 0.5 * (dd2_cr_link5_0_link1_nz - dd4_cr_link3_0_link1_nz);
+        let s68_t35 = 0.5 * (cr_link4_0_link1_nx + dd3_cr_link2_0_link1_ny);
+        let s68_t36 = 0.5 * dd3_cr_link2_0_link1_nz;
+        let s68_t37 = 0.5 * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s68_t38 = 0.5 * (dd3_cr_link5_0_link1_nz - dd4_cr_link4_0_link1_nz);
+        let s68_t39 = 0.5 * (cr_link5_0_link1_nx + dd4_cr_link2_0_link1_ny);
+        let s68_t40 = 0.5 * dd4_cr_link2_0_link1_nz;
+        let s68_t41 = 0.5 * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s68_t42 = 0.5 * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s68_t43 = 0.5 * (dd2_cr_link4_0_link1_nz + dd3_cr_link3_0_link1_nz);
+        let s68_t44 = 0.5 * dd3_cr_link3_0_link2_nz;
+        let s68_t45 = 0.5 * (dd3_cr_link5_0_link2_nz - dd4_cr_link4_0_link2_nz);
+        let s68_t46 = 0.5 * (dd2_cr_link5_0_link1_nz + dd4_cr_link3_0_link1_nz);
+        let s68_t47 = 0.5 * dd4_cr_link3_0_link2_nz;
+        let s68_t48 = 0.5 * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s68_t49 = 0.5 * (dd3_cr_link5_0_link1_nz + dd4_cr_link4_0_link1_nz);
+        let s68_t50 = 0.5 * (dd3_cr_link5_0_link2_nz + dd4_cr_link4_0_link2_nz);
+        let s68_t51 = -0.5 * dd4_cr_link4_ixx;
+        let s68_t52 = 0.5 * cr_link6_0_link4_nx;
+        let s68_t53 = -0.5 * cr_link6_0_link4_nx;
         [
             [
                 0.0,
@@ -1708,218 +1619,218 @@ pub mod f64 {
                 -0.5 * dd3_cr_link1_iyy,
                 -0.5 * dd4_cr_link1_iyy,
                 0.0,
-                s74_t00,
+                s68_t00,
                 0.0,
-                s74_t01,
-                s74_t02,
-                s74_t03,
-                s74_t04,
-                s74_t05,
-                s74_t06,
+                s68_t23,
+                s68_t24,
+                s68_t25,
+                s68_t26,
+                s68_t01,
+                s68_t27,
                 0.0,
-                s74_t07,
-                s74_t08,
-                s74_t09,
-                s74_t10,
-                s74_t11,
-                s74_t12,
+                s68_t02,
+                s68_t03,
+                s68_t04,
+                s68_t05,
+                s68_t28,
+                s68_t06,
                 0.0,
-                s74_t13,
-                s74_t14,
-                s74_t15,
-                s74_t16,
-                s74_t17,
-                s74_t18,
+                s68_t07,
+                s68_t08,
+                s68_t09,
+                s68_t29,
+                s68_t10,
+                s68_t11,
                 0.0,
-                s74_t19,
+                s68_t12,
                 0.0,
-                s74_t20,
-                s74_t21,
-                s74_t22,
-                s74_t23,
-                0.0,
-            ],
-            [
-                s74_t00,
-                0.0,
-                s74_t01,
-                s74_t02,
-                s74_t03,
-                s74_t04,
-                dd1_cr_link2_0_link1_ny,
-                0.0,
-                -0.5 * dd2_1_1,
-                -0.5 * dd3_1_1,
-                -0.5 * dd4_1_1,
-                0.0,
-                s74_t24,
-                s74_t25,
-                0.0,
-                s74_t26,
-                s74_t27,
-                0.0,
-                s74_t28,
-                s74_t29,
-                s74_t30,
-                0.0,
-                s74_t31,
-                s74_t32,
-                s74_t33,
-                s74_t34,
-                s74_t35,
-                s74_t36,
-                0.0,
-                s74_t37,
-                s74_t04,
-                0.0,
-                0.0,
-                s74_t38,
-                s74_t39,
+                s68_t30,
+                s68_t13,
+                s68_t14,
+                s68_t15,
                 0.0,
             ],
             [
-                s74_t05,
-                s74_t06,
+                s68_t00,
                 0.0,
-                s74_t07,
-                s74_t08,
-                s74_t09,
-                s74_t24,
-                s74_t25,
+                s68_t23,
+                s68_t24,
+                s68_t25,
+                s68_t26,
+                cr_link2_0_link1_nx,
                 0.0,
-                s74_t26,
-                s74_t27,
+                -0.5 * dd2_cr_link2_0_link1_nz,
+                -0.5 * dd3_cr_link2_0_link1_nz,
+                -0.5 * dd4_cr_link2_0_link1_nz,
+                0.0,
+                s68_t31,
+                s68_t32,
+                0.0,
+                s68_t33,
+                s68_t34,
+                0.0,
+                s68_t35,
+                s68_t36,
+                s68_t37,
+                0.0,
+                s68_t38,
+                s68_t16,
+                s68_t39,
+                s68_t40,
+                s68_t41,
+                s68_t42,
+                0.0,
+                s68_t17,
+                s68_t26,
+                0.0,
+                0.0,
+                s68_t18,
+                s68_t19,
+                0.0,
+            ],
+            [
+                s68_t01,
+                s68_t27,
+                0.0,
+                s68_t02,
+                s68_t03,
+                s68_t04,
+                s68_t31,
+                s68_t32,
+                0.0,
+                s68_t33,
+                s68_t34,
                 0.0,
                 dd2_cr_link3_0_link1_ny,
-                dd2_1_2,
+                dd2_cr_link3_0_link1_nz,
                 0.0,
-                -0.5 * dd3_2_2,
-                -0.5 * dd4_2_2,
+                -0.5 * dd3_cr_link3_0_link2_nz,
+                -0.5 * dd4_cr_link3_0_link2_nz,
                 0.0,
-                s74_t40,
-                s74_t41,
-                s74_t42,
+                s68_t20,
+                s68_t43,
+                s68_t44,
                 0.0,
-                s74_t43,
-                s74_t44,
-                s74_t45,
-                s74_t46,
-                s74_t47,
-                s74_t48,
+                s68_t45,
+                s68_t16,
+                s68_t21,
+                s68_t46,
+                s68_t47,
+                s68_t48,
                 0.0,
-                s74_t49,
-                s74_t09,
+                s68_t17,
+                s68_t04,
                 0.0,
                 0.0,
-                s74_t50,
-                s74_t51,
+                s68_t18,
+                s68_t19,
                 0.0,
             ],
             [
-                s74_t10,
-                s74_t11,
-                s74_t12,
+                s68_t05,
+                s68_t28,
+                s68_t06,
                 0.0,
-                s74_t13,
-                s74_t14,
-                s74_t28,
-                s74_t29,
-                s74_t30,
+                s68_t07,
+                s68_t08,
+                s68_t35,
+                s68_t36,
+                s68_t37,
                 0.0,
-                s74_t31,
-                s74_t32,
-                s74_t40,
-                s74_t41,
-                s74_t42,
+                s68_t38,
+                s68_t16,
+                s68_t20,
+                s68_t43,
+                s68_t44,
                 0.0,
-                s74_t43,
-                s74_t44,
+                s68_t45,
+                s68_t16,
                 dd3_cr_link4_0_link1_ny,
-                dd3_1_3,
-                dd3_2_3,
+                dd3_cr_link4_0_link1_nz,
+                dd3_cr_link4_0_link2_nz,
                 0.0,
-                -0.5 * dd4_cr_link4_iyy,
+                0.5 * dd4_cr_link4_ixx,
                 0.0,
-                s74_t52,
-                s74_t53,
-                s74_t54,
-                s74_t55,
+                s68_t22,
+                s68_t49,
+                s68_t50,
+                s68_t51,
                 0.0,
-                s74_t56,
-                s74_t14,
-                s74_t32,
-                s74_t44,
+                s68_t52,
+                s68_t08,
+                s68_t16,
+                s68_t16,
                 0.0,
-                s74_t57,
+                s68_t53,
                 0.0,
             ],
             [
-                s74_t15,
-                s74_t16,
-                s74_t17,
-                s74_t18,
+                s68_t09,
+                s68_t29,
+                s68_t10,
+                s68_t11,
                 0.0,
-                s74_t19,
-                s74_t33,
-                s74_t34,
-                s74_t35,
-                s74_t36,
+                s68_t12,
+                s68_t39,
+                s68_t40,
+                s68_t41,
+                s68_t42,
                 0.0,
-                s74_t37,
-                s74_t45,
-                s74_t46,
-                s74_t47,
-                s74_t48,
+                s68_t17,
+                s68_t21,
+                s68_t46,
+                s68_t47,
+                s68_t48,
                 0.0,
-                s74_t49,
-                s74_t52,
-                s74_t53,
-                s74_t54,
-                s74_t55,
+                s68_t17,
+                s68_t22,
+                s68_t49,
+                s68_t50,
+                s68_t51,
                 0.0,
-                s74_t56,
+                s68_t52,
                 dd4_cr_link5_0_link1_ny,
-                dd4_1_4,
-                dd4_2_4,
+                dd4_cr_link5_0_link1_nz,
+                dd4_cr_link5_0_link2_nz,
                 0.0,
                 0.0,
                 0.0,
-                s74_t19,
-                s74_t37,
-                s74_t49,
-                s74_t56,
+                s68_t12,
+                s68_t17,
+                s68_t17,
+                s68_t52,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                s74_t20,
-                s74_t21,
-                s74_t22,
-                s74_t23,
+                s68_t30,
+                s68_t13,
+                s68_t14,
+                s68_t15,
                 0.0,
-                s74_t04,
-                0.0,
-                0.0,
-                s74_t38,
-                s74_t39,
-                0.0,
-                s74_t09,
+                s68_t26,
                 0.0,
                 0.0,
-                s74_t50,
-                s74_t51,
+                s68_t18,
+                s68_t19,
                 0.0,
-                s74_t14,
-                s74_t32,
-                s74_t44,
+                s68_t04,
                 0.0,
-                s74_t57,
                 0.0,
-                s74_t19,
-                s74_t37,
-                s74_t49,
-                s74_t56,
+                s68_t18,
+                s68_t19,
+                0.0,
+                s68_t08,
+                s68_t16,
+                s68_t16,
+                0.0,
+                s68_t53,
+                0.0,
+                s68_t12,
+                s68_t17,
+                s68_t17,
+                s68_t52,
                 0.0,
                 0.0,
                 0.0,
@@ -2102,11 +2013,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 791 (316 add, 459 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
     ///
     /// # Arguments
     ///
@@ -2315,6 +2226,7 @@ pub mod f64 {
         let cr_link3_0_link2_fy = s36_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
         let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
         let cr_link4_0_link3_nx = c_q4 * s39_t0;
@@ -2330,24 +2242,25 @@ pub mod f64 {
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s43_t0;
         let cr_link5_0_link3_ny = c_q4 * s43_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s44_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -2361,26 +2274,9 @@ pub mod f64 {
             + c_q2 * cr_link6_0_link2_ny;
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.784029968642;
-        let d0_1 = cr_link2_0_link1_ny;
-        let d0_2 = cr_link3_0_link1_ny;
-        let d0_3 = cr_link4_0_link1_ny;
-        let d0_4 = cr_link5_0_link1_ny;
-        let d0_5 = cr_link6_0_link1_ny;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let d1_5 = cr_link6_0_link2_nz;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062612368;
-        let d3_4 = 0.0;
-        let d3_5 = cr_link6_0_link4_ny;
-        let d4_4 = 0.171348451657;
-        let d4_5 = 0.0;
-        let d5_5 = 0.194104505668;
         let b0 = q1_tau - 5.8018217679508 * q1_d - bi_link1_nz;
         let b1 = q2_tau - bi_link2_nz - 9.496868641825 * q2_d;
         let b2 = q3_tau - 3.9804259903722 * q3_d - bi_link3_nz;
@@ -2388,54 +2284,56 @@ pub mod f64 {
         let b4 = q5_tau - bi_link5_nz - 0.4272830209354 * q5_d;
         let b5 = q6_tau - 0.2158232532732 * q6_d - bi_link6_nz;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
+        let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
+        let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
+        let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
+        let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.171348451657 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.194104505668 - ldl_d1 * ldl_l5_1 * ldl_l5_1
             - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_y4 = b4 - ldl_l4_0 * ldl_y0 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2
-            - ldl_l4_3 * ldl_y3;
-        let ldl_y5 = b5 - ldl_l5_0 * ldl_y0 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2
-            - ldl_l5_3 * ldl_y3 - ldl_l5_4 * ldl_y4;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
+        let ldl_y2 = b2 - ldl_l2_1 * ldl_y1 - b0 * ldl_l2_0;
+        let ldl_y3 = b3 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2 - b0 * ldl_l3_0;
+        let ldl_y4 = b4 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2 - ldl_l4_3 * ldl_y3
+            - b0 * ldl_l4_0;
+        let ldl_y5 = b5 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2 - ldl_l5_3 * ldl_y3
+            - ldl_l5_4 * ldl_y4 - b0 * ldl_l5_0;
         let ldl_x5 = ldl_r5 * ldl_y5;
         let ldl_x4 = ldl_r4 * ldl_y4 - ldl_l5_4 * ldl_x5;
         let ldl_x3 = ldl_r3 * ldl_y3 - ldl_l4_3 * ldl_x4 - ldl_l5_3 * ldl_x5;
@@ -2445,7 +2343,7 @@ pub mod f64 {
             - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5;
         // outputs
         [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3
+            b0 * ldl_r0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3
                 - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5,
             ldl_x1,
             ldl_x2,
@@ -2571,9 +2469,9 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 257 + 324 + 29 = 610 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
@@ -2833,13 +2731,13 @@ pub mod f64 {
         let s49_t02 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let s49_t03 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let s49_t04 = -cr_link6_0_link3_ny;
-        let s49_t05 = s_q2 * c_q3 + c_q2 * s_q3;
-        let s49_t06 = c_q2 * c_q3 - s_q2 * s_q3;
-        let s49_t07 = s_q5 * s49_t06;
-        let s49_t08 = c_q5 * s49_t05;
-        let s49_t09 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let s49_t10 = (0.24892875 * s49_t06 - 8.7439473 * s49_t05)
-            + (-0.0282528 * s49_t08 - 0.0282528 * c_q4 * s49_t07);
+        let s49_t05 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s49_t06 = s_q2 * c_q3 + c_q2 * s_q3;
+        let s49_t07 = c_q2 * c_q3 - s_q2 * s_q3;
+        let s49_t08 = s_q5 * s49_t07;
+        let s49_t09 = c_q5 * s49_t06;
+        let s49_t10 = (0.24892875 * s49_t07 - 8.7439473 * s49_t06)
+            + (-0.0282528 * s49_t09 - 0.0282528 * c_q4 * s49_t08);
         (
             [
                 [
@@ -2863,7 +2761,7 @@ pub mod f64 {
                     s49_t00,
                     0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938,
                     s49_t01,
-                    s49_t09,
+                    s49_t05,
                     s49_t04,
                 ],
                 [
@@ -2874,7 +2772,7 @@ pub mod f64 {
                     0.0,
                     cr_link6_0_link4_ny,
                 ],
-                [cr_link5_0_link1_ny, s49_t03, s49_t09, 0.0, 0.171348451657, 0.0],
+                [cr_link5_0_link1_ny, s49_t03, s49_t05, 0.0, 0.171348451657, 0.0],
                 [
                     cr_link6_0_link1_ny,
                     cr_link6_0_link2_nz,
@@ -2896,8 +2794,8 @@ pub mod f64 {
                 0.0,
                 37.2347379 * c_q2 - 1.024164 * s_q2 + s49_t10,
                 s49_t10,
-                0.0282528 * s_q4 * s_q5 * s49_t05,
-                -0.0282528 * (s49_t07 + c_q4 * s49_t08),
+                0.0282528 * s_q4 * s_q5 * s49_t06,
+                -0.0282528 * (s49_t08 + c_q4 * s49_t09),
                 0.0,
             ],
         )
@@ -2908,11 +2806,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1274 (510 add, 754 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 60 negations.
+    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 50 negations.
     ///
     /// # Arguments
     ///
@@ -2986,6 +2884,7 @@ pub mod f64 {
             - q5_d * id_link5_wx;
         let id_link5_dwz = q5_dd - id_link4_dwy;
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
+        let id_link5_ay = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
         let id_link5_az = -id_link4_ay;
         let (s_q6, c_q6) = libm::sincos(q6);
         let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
@@ -3054,40 +2953,33 @@ pub mod f64 {
             - 0.023751 * q2_dd + s_q3 * id_link3_nx + c_q3 * id_link3_ny
             + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wx = c_q2 * q1_d;
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = c_q2 * q1_dd + q2_d * tq1_id_link2_wy;
-        let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * tq1_id_link2_wx;
-        let tq1_id_link2_ax = 9.81 * c_q2;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * id_link2_wy;
+        let tq1_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let s34_t0 = id_link2_wy * tq1_id_link2_wy;
-        let tq1_id_link3_ux = tq1_id_link2_ax - 0.8636 * s34_t0
-            + 0.15005 * (q2_d * tq1_id_link2_wx + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay + 0.4318 * id_link2_wy * tq1_id_link2_wx
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tq1_id_link2_wy
-            - 0.15005 * tq1_id_link2_dwx;
-        let tq1_id_link3_uz = tq1_id_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
-            - 0.4318 * tq1_id_link2_dwy - 0.3001 * s34_t0;
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * id_link3_wy;
+        let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
+            + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+            - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
+            - 0.15005 * id_link2_dwy;
+        let tq1_id_link3_uz = id_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * id_link2_wx) + 0.3001 * id_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * id_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * id_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link4_ux = 0.4318 * id_link3_wy * id_link3_wy + tq1_id_link3_ax
             + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
-        let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
-            + 0.0203 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.0203 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
         let tq1_id_link4_uz = tq1_id_link3_uz
             + 0.4318 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.0203 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -3145,187 +3037,153 @@ pub mod f64 {
             - id_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.3251198455 * tq1_id_link3_wx
+        let tq1_id_link3_iwx = 0.3251198455 * id_link3_wy
             - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwy = -0.011273199 * id_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy + tq1_id_link4_rfx
             + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
-        let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
-            + 0.025375 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link3_fy = tq1_id_link5_rfz + 0.025375 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq1_id_link3_fz = tq1_id_link4_rfz
             + 0.89133 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.025375 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
             + 0.3251198455 * tq1_id_link3_dwx - 0.011273199 * tq1_id_link3_dwy
             + c_q4 * tq1_id_link4_nx - s_q4 * tq1_id_link4_ny
             - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.89133 * tq1_id_link3_uz + 0.4318 * tq1_id_link4_rfz;
-        let tq1_id_link3_ny = tq1_id_link4_nz - id_link3_iwz * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_iwx
-            - id_link3_wx * tq1_id_link3_iwz - 0.025375 * tq1_id_link3_uz
-            - 0.0203 * tq1_id_link4_rfz;
-        let tq1_id_link3_nz = id_link3_iwy * tq1_id_link3_wx
-            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq1_id_link3_dwy
-            - 0.89133 * tq1_id_link3_ax + 0.025375 * tq1_id_link3_ay
+        let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz
+            - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - id_link3_iwx * tq1_id_link3_wy
+            - 0.0047376 * tq1_id_link3_dwy - 0.89133 * tq1_id_link3_ax
             + 0.0203 * tq1_id_link5_rfz - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny
-            - 0.4318 * tq1_id_link4_rfx - id_link3_wy * tq1_id_link3_iwx
-            + id_link3_wx * tq1_id_link3_iwy;
+            - 0.4318 * tq1_id_link4_rfx + id_link3_wx * tq1_id_link3_iwy
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -1.601861202 * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_wy;
-        let tq1_id_link2_iwy = -0.0070992 * tq1_id_link2_wx;
-        let tq1_id_link2_iwz = -0.6903913435 * tq1_id_link2_wx
-            - 0.023751 * tq1_id_link2_wy;
-        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy
-            - 1.601861202 * tq1_id_link2_dwx - 0.0070992 * tq1_id_link2_dwy
-            + c_q3 * tq1_id_link3_nx - s_q3 * tq1_id_link3_ny
+        let tq1_id_link2_iwx = 0.0070992 * id_link2_wx - 1.601861202 * id_link2_wy;
+        let tq1_id_link2_iwy = -0.0070992 * id_link2_wy;
+        let tq1_id_link2_iwz = 0.023751 * id_link2_wx - 0.6903913435 * id_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - id_link2_wx * id_link2_iwz
+            - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + id_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - id_link2_iwz * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_dwx - 0.4318 * tq1_id_link3_fz
-            + c_q3 * tq1_id_link3_ny + 0.15005 * tq1_id_link3_rfx
-            + q2_d * tq1_id_link2_iwx - id_link2_wx * tq1_id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz + id_link2_iwy * tq1_id_link2_wx
-            - id_link2_iwx * tq1_id_link2_wy - 0.6903913435 * tq1_id_link2_dwx
-            - 0.023751 * tq1_id_link2_dwy - 0.1044 * tq1_id_link2_ax
-            + 3.79559 * tq1_id_link2_ay + 0.4318 * tq1_id_link3_rfy
-            - id_link2_wy * tq1_id_link2_iwx + id_link2_wx * tq1_id_link2_iwy;
+            + id_link2_wy * tq1_id_link2_iwz - 1.601861202 * id_link2_dwy;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
+            - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
+            + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
+            - id_link2_wx * tq1_id_link2_iwz - id_link2_wy * id_link2_iwz;
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.6903913435 * id_link2_dwy
+            - 0.1044 * id_link2_ay - 3.79559 * id_link2_ax
+            + id_link2_wx * (id_link2_iwx + tq1_id_link2_iwy)
+            + id_link2_wy * (id_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let tq2_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * tq2_id_link3_wx;
-        let tq2_id_link3_ax = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
+            - q3_d * id_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_wy = -s_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
-        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wy * tq2_id_link3_wx
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link4_uy = tq2_id_link3_ay
-            + (0.0203 * id_link3_wy - 0.8636 * id_link3_wx) * tq2_id_link3_wx
-            + 0.0203 * id_link3_wx * tq2_id_link3_wy;
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_ux = id_link3_ay + 0.4318 * id_link3_wy * id_link3_wy
+            + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
+        let tq2_id_link4_uy = 0.0203 * id_link3_wx * tq1_id_link3_wy + tq2_id_link3_ay
+            + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
+        let tq2_id_link4_uz = 0.4318 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
+            + 0.0203 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
-            + id_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -id_link6_iwz * tq2_id_link6_wx
-            - id_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (id_link5_wy * tq2_id_link5_wx + id_link5_wx * tq2_id_link5_wy
+            * (id_link5_wy * tq1_id_link5_wx + id_link5_wx * tq1_id_link5_wy
                 - tq2_id_link5_dwz);
-        let tq2_id_link5_fy = -0.00576
-            * (id_link5_wx * tq2_id_link5_wx + id_link5_wz * tq2_id_link5_wz);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + id_link5_wz * tq2_id_link5_wy
-                + id_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
-            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + id_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - id_link5_iwz * tq2_id_link5_wx
-            + id_link5_iwx * tq2_id_link5_wz + id_link5_wz * tq2_id_link5_iwx
-            - id_link5_wx * tq2_id_link5_iwz;
+            * (id_link5_wz * tq1_id_link5_wy + id_link5_wy * tq1_id_link5_wz
+                + tq2_id_link5_dwx);
+        let tq2_id_link5_nx = id_link5_iwz * tq1_id_link5_wy + c_q6 * tq1_id_link6_nx
+            - s_q6 * tq1_id_link6_ny + id_link5_wy * tq1_id_link5_iwz
+            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az;
+        let tq2_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + id_link5_wz * tq1_id_link5_iwx
+            - id_link5_wx * tq1_id_link5_iwz + tq2_id_link6_nz;
         let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz
-            - id_link5_iwx * tq2_id_link5_wy - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - id_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            - id_link5_iwx * tq1_id_link5_wy - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - id_link5_wy * tq1_id_link5_iwx
+            - 0.00288 * tq2_id_link5_ax;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
-        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link4_wy + 0.0003 * tq2_id_link4_dwx
-            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny
-            + id_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link3_wy
-            - id_link4_iwz * tq2_id_link4_wx - tq2_id_link5_nz
-            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
-        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq2_id_link4_wy
-            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_ny
-            - id_link4_wy * tq2_id_link4_iwx;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
+        let tq2_id_link4_nx = id_link4_iwz * tq1_id_link4_wy
+            + id_link4_wy * tq1_id_link4_iwz + 0.0003 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny;
+        let tq2_id_link4_ny = id_link4_iwx * tq1_id_link3_wy
+            - id_link4_iwz * tq1_id_link4_wx + id_link4_wz * tq1_id_link4_iwx
+            - id_link4_wx * tq1_id_link4_iwz - tq2_id_link5_nz;
+        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq1_id_link4_wy
+            - id_link4_wy * tq1_id_link4_iwx + s_q5 * tq2_id_link5_nx
+            + c_q5 * tq2_id_link5_ny;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.3251198455 * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * tq2_id_link3_wx;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
-        let tq2_id_link3_fx = tq2_id_link4_rfx + 0.89133 * id_link3_wy * tq2_id_link3_wx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link3_fy = tq2_id_link5_rfz
-            + (0.025375 * id_link3_wy - 1.78266 * id_link3_wx) * tq2_id_link3_wx
-            + 0.025375 * id_link3_wx * tq2_id_link3_wy;
+        let tq2_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy
+            + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy)
+            + tq2_id_link4_rfx;
+        let tq2_id_link3_fy = 0.025375 * id_link3_wx * tq1_id_link3_wy + tq2_id_link5_rfz
+            + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
-        let tq2_id_link3_nx = id_link3_iwz * tq2_id_link3_wy
+            + 0.89133 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
+            + 0.025375 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
+        let tq2_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
+            - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.3251198455 * tq2_id_link3_dwx - 0.011273199 * tq2_id_link3_dwy
             + c_q4 * tq2_id_link4_nx - s_q4 * tq2_id_link4_ny
-            - id_link3_wz * tq2_id_link3_iwy + id_link3_wy * tq2_id_link3_iwz
             + 0.4318 * tq2_id_link4_rfz;
-        let tq2_id_link3_ny = tq2_id_link4_nz - id_link3_iwz * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_iwx
-            - id_link3_wx * tq2_id_link3_iwz - 0.0203 * tq2_id_link4_rfz;
-        let tq2_id_link3_nz = id_link3_iwy * tq2_id_link3_wx
-            - id_link3_iwx * tq2_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
-            - 0.89133 * tq2_id_link3_ax + 0.025375 * tq2_id_link3_ay
-            + 0.0203 * tq2_id_link5_rfz - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny
-            - 0.4318 * tq2_id_link4_rfx - id_link3_wy * tq2_id_link3_iwx
-            + id_link3_wx * tq2_id_link3_iwy;
-        let s79_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s79_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s79_t1 - s_q3 * s79_t0;
-        let tq2_id_link3_rfy = c_q3 * s79_t0 - s_q3 * s79_t1;
-        let s80_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s80_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s80_t1
-            - s_q3 * s80_t0;
+        let tq2_id_link3_ny = id_link3_wz * tq1_id_link3_iwx
+            - id_link3_wx * tq1_id_link3_iwz + tq2_id_link4_nz
+            - 0.011273199 * tq2_id_link3_dwx - 0.0203 * tq2_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq2_id_link3_nz = id_link3_wx * tq1_id_link3_iwy - 0.89133 * id_link3_ay
+            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
+            + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
+            - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
+        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
+        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
+        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
+            - s_q3 * s70_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s80_t0 - s_q3 * s80_t1;
+            + c_q3 * s70_t0 - s_q3 * s70_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
-        let tq3_id_link4_wx = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
         let tq3_id_link4_wy = s_q4 * id_link3_wz - c_q4 * id_link3_wx;
         let tq3_id_link4_dwx = q4_d * tq3_id_link4_wy - s_q4 * id_link3_dwx
             - c_q4 * id_link3_dwz;
         let tq3_id_link4_dwy = s_q4 * id_link3_dwz - c_q4 * id_link3_dwx
-            - q4_d * tq3_id_link4_wx;
-        let tq3_id_link4_ax = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
+            - q4_d * id_link4_wy;
         let tq3_id_link4_ay = s_q4 * id_link4_uz - c_q4 * id_link4_ux;
-        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
-        let tq3_id_link5_wy = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wx = c_q5 * id_link4_wy;
+        let tq3_id_link5_wy = -s_q5 * id_link4_wy;
         let tq3_id_link5_wz = -tq3_id_link4_wy;
         let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wy;
         let tq3_id_link5_dwy = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
         let tq3_id_link5_dwz = -tq3_id_link4_dwy;
-        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ax = c_q5 * id_link4_ay;
         let tq3_id_link5_az = -tq3_id_link4_ay;
         let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx - s_q6 * tq3_id_link5_wz;
         let tq3_id_link6_wy = -s_q6 * tq3_id_link5_wx - c_q6 * tq3_id_link5_wz;
@@ -3359,23 +3217,23 @@ pub mod f64 {
         let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fy;
         let tq3_id_link5_rfy = -tq3_id_link5_fz;
         let tq3_id_link5_rfz = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fy;
-        let tq3_id_link4_iwx = 0.0003 * tq3_id_link4_wx;
+        let tq3_id_link4_iwx = 0.0003 * id_link4_wy;
         let tq3_id_link4_nx = id_link4_iwz * tq3_id_link4_wy + 0.0003 * tq3_id_link4_dwx
             + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_ny;
-        let tq3_id_link4_ny = id_link4_wz * tq3_id_link4_iwx
-            - id_link4_iwz * tq3_id_link4_wx - tq3_id_link5_nz;
+        let tq3_id_link4_ny = id_link4_wz * tq3_id_link4_iwx - tq3_id_link5_nz
+            - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s96_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s96_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s96_t0 - s_q4 * s96_t1;
-        let tq3_id_link4_rfz = s_q4 * s96_t0 - c_q4 * s96_t1;
-        let s97_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s97_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s97_t0 - s_q4 * s97_t1;
+        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
+        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
+        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s97_t0 - c_q4 * s97_t1;
+            + s_q4 * s87_t0 - c_q4 * s87_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -3385,45 +3243,43 @@ pub mod f64 {
         let tq3_id_link2_nz = tq3_id_link3_nz + 0.4318 * tq3_id_link3_rfy;
         let tq3_id_link1_nz = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_ny;
         // tq4_: Newton-Euler tangents along q5
-        let tq4_id_link5_wx = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
         let tq4_id_link5_wy = -c_q5 * id_link4_wx - s_q5 * id_link4_wz;
         let tq4_id_link5_dwx = c_q5 * id_link4_dwz - s_q5 * id_link4_dwx
             + q5_d * tq4_id_link5_wy;
         let tq4_id_link5_dwy = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwz
-            - q5_d * tq4_id_link5_wx;
-        let tq4_id_link5_ax = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
-        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
-        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+            - q5_d * id_link5_wy;
+        let tq4_id_link6_wx = c_q6 * id_link5_wy;
+        let tq4_id_link6_wy = -s_q6 * id_link5_wy;
         let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wy;
         let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
             + id_link6_wy * tq4_id_link6_iwz;
         let tq4_id_link6_ny = -id_link6_iwz * tq4_id_link6_wx
             - id_link6_wx * tq4_id_link6_iwz;
         let tq4_id_link6_nz = 4e-5 * tq4_id_link5_dwy;
-        let tq4_id_link5_iwx = 0.00024216 * tq4_id_link5_wx;
+        let tq4_id_link5_iwx = 0.00024216 * id_link5_wy;
         let tq4_id_link5_fx = 0.00288
-            * (id_link5_wy * tq4_id_link5_wx + id_link5_wx * tq4_id_link5_wy);
-        let tq4_id_link5_fy = -0.00576 * id_link5_wx * tq4_id_link5_wx;
+            * (id_link5_wy * id_link5_wy + id_link5_wx * tq4_id_link5_wy);
+        let tq4_id_link5_fy = -0.00576 * id_link5_wx * id_link5_wy;
         let tq4_id_link5_fz = 0.00288
             * (tq4_id_link5_dwx + id_link5_wz * tq4_id_link5_wy);
         let tq4_id_link5_nx = id_link5_iwz * tq4_id_link5_wy
             + 0.00024216 * tq4_id_link5_dwx + c_q6 * tq4_id_link6_nx
             - s_q6 * tq4_id_link6_ny;
-        let tq4_id_link5_ny = tq4_id_link6_nz - id_link5_iwz * tq4_id_link5_wx
-            + id_link5_wz * tq4_id_link5_iwx;
-        let tq4_id_link5_nz = -id_link5_iwx * tq4_id_link5_wy - 0.00288 * tq4_id_link5_ax
+        let tq4_id_link5_ny = tq4_id_link6_nz + id_link5_wz * tq4_id_link5_iwx
+            - id_link5_wy * id_link5_iwz;
+        let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s109_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s109_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s109_t1 - s_q5 * s109_t0;
+        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s109_t0 - s_q5 * s109_t1;
-        let s110_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s110_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s110_t1 - s_q5 * s110_t0;
+        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
+        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s110_t0 - s_q5 * s110_t1;
+        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -3440,14 +3296,11 @@ pub mod f64 {
         let tq4_id_link2_nz = tq4_id_link3_nz + 0.4318 * tq4_id_link3_rfy;
         let tq4_id_link1_nz = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_ny;
         // tq5_: Newton-Euler tangents along q6
-        let tq5_id_link6_wx = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -id_link6_iwz * tq5_id_link6_wx;
-        let s118_t0 = id_link6_ny - tq5_id_link6_nx;
-        let s118_t1 = id_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s118_t0 - s_q6 * s118_t1;
-        let tq5_id_link5_nz = s_q6 * s118_t0 - c_q6 * s118_t1;
+        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s107_t0;
+        let tq5_id_link5_nz = s_q6 * s107_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -3514,11 +3367,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1034 (410 add, 614 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 65 negations.
+    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 58 negations.
     ///
     /// # Arguments
     ///
@@ -3579,7 +3432,7 @@ pub mod f64 {
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
+        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
             - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s14_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
@@ -3588,9 +3441,9 @@ pub mod f64 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy);
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx)
             + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -3657,9 +3510,9 @@ pub mod f64 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy);
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx)
             + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -3777,105 +3630,88 @@ pub mod f64 {
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
             + 0.025375 * (cq_link3_wx + s58_t0);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.3586500705 * cq_link3_wy + 0.3251198455 * tv1_cq_link3_dwx
-            + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
+            + 0.3251198455 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
+            - s_q4 * tv1_cq_link4_ny + 0.3586500705 * cq_link3_wy
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
             + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx - 0.3586500705 * cq_link3_wx + tv1_cq_link4_nz
-            - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
-            - 0.0203 * tv1_cq_link4_rfz;
+        let tv1_cq_link3_ny = cq_link3_iwx + tv1_cq_link4_nz
+            - 0.011273199 * tv1_cq_link3_dwx - 0.3586500705 * cq_link3_wx
+            - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
             - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s58_t0 - cq_link3_wx);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
-            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
-            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
+            - 0.0070992 * tv1_cq_link2_dwy - s_q3 * tv1_cq_link3_ny
+            - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d + 0.1462528 * cq_link2_wy;
         let tv1_cq_link2_ny = cq_link2_iwx - 0.6903913435 * q2_d
-            - 0.0070992 * cq_link2_wy - 1.748114002 * cq_link2_wx
-            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
-            + 0.15005 * tv1_cq_link3_rfx;
+            - 0.0070992 * cq_link2_wy - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
+            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx
+            - 1.748114002 * cq_link2_wx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
             + 0.023751 * (-cq_link2_wx - tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
         // tv2_: Newton-Euler tangents along the rate of q3
         let tv2_cq_link3_dwy = -cq_link3_wx;
-        let tv2_cq_link4_wx = -s_q4;
-        let tv2_cq_link4_wy = -c_q4;
-        let tv2_cq_link4_dwx = c_q4 * cq_link3_wy + q4_d * tv2_cq_link4_wy;
-        let tv2_cq_link4_dwy = -s_q4 * cq_link3_wy - q4_d * tv2_cq_link4_wx;
+        let tv2_cq_link4_dwx = c_q4 * cq_link3_wy + q4_d * tv1_cq_link4_wy;
+        let tv2_cq_link4_dwy = -q4_d * tv1_cq_link4_wx - s_q4 * cq_link3_wy;
         let tv2_cq_link4_ux = -0.0406 * cq_link3_wz;
         let tv2_cq_link4_uy = -0.8636 * cq_link3_wz;
         let tv2_cq_link4_uz = 0.8636 * cq_link3_wy
             + 0.0203 * (cq_link3_wx - tv2_cq_link3_dwy);
         let tv2_cq_link4_ax = c_q4 * tv2_cq_link4_ux - s_q4 * tv2_cq_link4_uz;
         let tv2_cq_link4_ay = -s_q4 * tv2_cq_link4_ux - c_q4 * tv2_cq_link4_uz;
-        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wy = -s_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wz = -tv2_cq_link4_wy;
-        let tv2_cq_link5_dwx = c_q5 * tv2_cq_link4_dwx + q5_d * tv2_cq_link5_wy
+        let tv2_cq_link5_dwx = q5_d * tv1_cq_link5_wy + c_q5 * tv2_cq_link4_dwx
             + s_q5 * tv2_cq_link3_dwy;
-        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - s_q5 * tv2_cq_link4_dwx
-            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - q5_d * tv1_cq_link5_wx
+            - s_q5 * tv2_cq_link4_dwx;
         let tv2_cq_link5_dwz = -tv2_cq_link4_dwy;
         let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uy + c_q5 * tv2_cq_link4_ax;
         let tv2_cq_link5_az = -tv2_cq_link4_ay;
-        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx - s_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_wy = -s_q6 * tv2_cq_link5_wx - c_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wy;
-        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
-            + cq_link6_wy * tv2_cq_link6_iwz;
-        let tv2_cq_link6_ny = -cq_link6_iwz * tv2_cq_link6_wx
-            - cq_link6_wx * tv2_cq_link6_iwz;
         let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwy;
-        let tv2_cq_link5_iwx = 0.00024216 * tv2_cq_link5_wx;
-        let tv2_cq_link5_iwz = 0.00064216 * tv2_cq_link5_wz;
         let tv2_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv2_cq_link5_wx + cq_link5_wx * tv2_cq_link5_wy
+            * (cq_link5_wy * tv1_cq_link5_wx + cq_link5_wx * tv1_cq_link5_wy
                 - tv2_cq_link5_dwz);
-        let tv2_cq_link5_fy = 0.00576
-            * (-cq_link5_wx * tv2_cq_link5_wx - cq_link5_wz * tv2_cq_link5_wz);
         let tv2_cq_link5_fz = 0.00288
-            * (tv2_cq_link5_dwx + cq_link5_wz * tv2_cq_link5_wy
-                + cq_link5_wy * tv2_cq_link5_wz);
-        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
-            + 0.00024216 * tv2_cq_link5_dwx + 0.00288 * tv2_cq_link5_az
-            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
-            + cq_link5_wy * tv2_cq_link5_iwz;
-        let tv2_cq_link5_ny = tv2_cq_link6_nz - cq_link5_iwz * tv2_cq_link5_wx
-            + cq_link5_iwx * tv2_cq_link5_wz + cq_link5_wz * tv2_cq_link5_iwx
-            - cq_link5_wx * tv2_cq_link5_iwz;
+            * (cq_link5_wz * tv1_cq_link5_wy + cq_link5_wy * tv1_cq_link5_wz
+                + tv2_cq_link5_dwx);
+        let tv2_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy + c_q6 * tv1_cq_link6_nx
+            - s_q6 * tv1_cq_link6_ny + cq_link5_wy * tv1_cq_link5_iwz
+            + 0.00024216 * tv2_cq_link5_dwx + 0.00288 * tv2_cq_link5_az;
+        let tv2_cq_link5_ny = cq_link5_iwx * tv1_cq_link5_wz
+            - cq_link5_iwz * tv1_cq_link5_wx + cq_link5_wz * tv1_cq_link5_iwx
+            - cq_link5_wx * tv1_cq_link5_iwz + tv2_cq_link6_nz;
         let tv2_cq_link5_nz = 0.00064216 * tv2_cq_link5_dwz
-            - cq_link5_iwx * tv2_cq_link5_wy - 0.00288 * tv2_cq_link5_ax
-            - s_q6 * tv2_cq_link6_nx - c_q6 * tv2_cq_link6_ny
-            - cq_link5_wy * tv2_cq_link5_iwx;
-        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fy;
+            - cq_link5_iwx * tv1_cq_link5_wy - s_q6 * tv1_cq_link6_nx
+            - c_q6 * tv1_cq_link6_ny - cq_link5_wy * tv1_cq_link5_iwx
+            - 0.00288 * tv2_cq_link5_ax;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv1_cq_link5_fy;
         let tv2_cq_link5_rfy = -tv2_cq_link5_fz;
-        let tv2_cq_link5_rfz = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fy;
-        let tv2_cq_link4_iwx = 0.0003 * tv2_cq_link4_wx;
-        let tv2_cq_link4_nx = cq_link4_iwz * tv2_cq_link4_wy + 0.0003 * tv2_cq_link4_dwx
+        let tv2_cq_link5_rfz = c_q5 * tv1_cq_link5_fy + s_q5 * tv2_cq_link5_fx;
+        let tv2_cq_link4_nx = cq_link4_iwz * tv1_cq_link4_wy + 0.0003 * tv2_cq_link4_dwx
             + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_ny;
-        let tv2_cq_link4_ny = cq_link4_wz * tv2_cq_link4_iwx
-            - cq_link4_iwz * tv2_cq_link4_wx - tv2_cq_link5_nz;
-        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx - cq_link4_iwx * tv2_cq_link4_wy
-            + c_q5 * tv2_cq_link5_ny - cq_link4_wy * tv2_cq_link4_iwx
+        let tv2_cq_link4_ny = cq_link4_wz * tv1_cq_link4_iwx
+            - cq_link4_iwz * tv1_cq_link4_wx - tv2_cq_link5_nz;
+        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx - cq_link4_iwx * tv1_cq_link4_wy
+            - cq_link4_wy * tv1_cq_link4_iwx + c_q5 * tv2_cq_link5_ny
             + 0.0016 * tv2_cq_link3_dwy;
         let tv2_cq_link4_rfx = c_q4 * tv2_cq_link5_rfx - s_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
-        let s79_t0 = -tv2_cq_link3_dwy;
+        let s73_t0 = -tv2_cq_link3_dwy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
-            + 0.025375 * (cq_link3_wx + s79_t0);
+        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
+            + 0.025375 * (cq_link3_wx + s73_t0);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.683769916 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
+            + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
+            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
+            + 0.683769916 * cq_link3_wy;
         let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
             - 0.3586500705 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
             - c_q4 * tv2_cq_link4_ny - 0.4318 * tv2_cq_link4_rfx
-            + 0.0047376 * (s79_t0 - cq_link3_wx);
+            + 0.0047376 * (s73_t0 - cq_link3_wx);
         let tv2_cq_link3_rfx = c_q3 * tv2_cq_link3_fx - s_q3 * tv2_cq_link3_fy;
         let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fy;
         let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_nx - s_q3 * tv2_cq_link3_ny
@@ -3917,9 +3753,9 @@ pub mod f64 {
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
-            - s_q5 * tv3_cq_link5_ny;
-        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
+        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
+            + 0.0019 * cq_link4_wy;
+        let tv3_cq_link4_ny = cq_link4_iwx - tv3_cq_link5_nz - 0.0016 * cq_link4_wx;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -3945,9 +3781,9 @@ pub mod f64 {
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
         let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
         let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
-            - s_q6 * tv4_cq_link6_ny;
-        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
+            + 0.00088432 * cq_link5_wy;
+        let tv4_cq_link5_ny = cq_link5_iwx + tv4_cq_link6_nz - 0.00064216 * cq_link5_wx;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -4039,15 +3875,15 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1274 + 1034 = 2308 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2196 (889 add, 1297 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 107 negations.
+    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 101 negations.
     ///
     /// # Arguments
     ///
@@ -4190,38 +4026,33 @@ pub mod f64 {
             - 0.023751 * q2_dd + s_q3 * id_link3_nx + c_q3 * id_link3_ny
             + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = c_q2 * q1_dd + q2_d * tq1_id_link2_wy;
         let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * id_link2_wy;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * id_link2_wy + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * id_link2_wy;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let tq1_id_link3_ux = id_link2_ay - 0.8636 * id_link2_wy * tq1_id_link2_wy
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * id_link3_wy;
+        let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
             + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tq1_id_link2_wy
-            - 0.15005 * tq1_id_link2_dwx + 0.4318 * s5_t1;
-        let tq1_id_link3_uz = -0.4318 * tq1_id_link2_dwy
-            - id_link2_wy
-                * (0.3001 * tq1_id_link2_wy - (0.4318 * q2_d - 0.3001 * id_link2_wx));
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+            - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
+            - 0.15005 * id_link2_dwy;
+        let tq1_id_link3_uz = id_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * id_link2_wx) + 0.3001 * id_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * id_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * id_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link4_ux = 0.4318 * id_link3_wy * id_link3_wy + tq1_id_link3_ax
             + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
-        let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
-            + 0.0203 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.0203 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
         let tq1_id_link4_uz = tq1_id_link3_uz
             + 0.4318 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.0203 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -4279,162 +4110,137 @@ pub mod f64 {
             - id_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.3251198455 * tq1_id_link3_wx
+        let tq1_id_link3_iwx = 0.3251198455 * id_link3_wy
             - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwy = -0.011273199 * id_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy + tq1_id_link4_rfx
             + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
-        let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
-            + 0.025375 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link3_fy = tq1_id_link5_rfz + 0.025375 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq1_id_link3_fz = tq1_id_link4_rfz
             + 0.89133 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.025375 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
             + 0.3251198455 * tq1_id_link3_dwx - 0.011273199 * tq1_id_link3_dwy
             + c_q4 * tq1_id_link4_nx - s_q4 * tq1_id_link4_ny
             - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.89133 * tq1_id_link3_uz + 0.4318 * tq1_id_link4_rfz;
-        let tq1_id_link3_ny = tq1_id_link4_nz - id_link3_iwz * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_iwx
-            - id_link3_wx * tq1_id_link3_iwz - 0.025375 * tq1_id_link3_uz
-            - 0.0203 * tq1_id_link4_rfz;
-        let tq1_id_link3_nz = id_link3_iwy * tq1_id_link3_wx
-            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq1_id_link3_dwy
-            - 0.89133 * tq1_id_link3_ax + 0.025375 * tq1_id_link3_ay
+        let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz
+            - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - id_link3_iwx * tq1_id_link3_wy
+            - 0.0047376 * tq1_id_link3_dwy - 0.89133 * tq1_id_link3_ax
             + 0.0203 * tq1_id_link5_rfz - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny
-            - 0.4318 * tq1_id_link4_rfx - id_link3_wy * tq1_id_link3_iwx
-            + id_link3_wx * tq1_id_link3_iwy;
+            - 0.4318 * tq1_id_link4_rfx + id_link3_wx * tq1_id_link3_iwy
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -0.0070992 * tq1_id_link2_wy - 1.601861202 * id_link2_wy;
+        let tq1_id_link2_iwx = 0.0070992 * id_link2_wx - 1.601861202 * id_link2_wy;
         let tq1_id_link2_iwy = -0.0070992 * id_link2_wy;
-        let tq1_id_link2_iwz = -0.023751 * tq1_id_link2_wy - 0.6903913435 * id_link2_wy;
-        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy
-            - 1.601861202 * tq1_id_link2_dwx - 0.0070992 * tq1_id_link2_dwy
-            + c_q3 * tq1_id_link3_nx - s_q3 * tq1_id_link3_ny
+        let tq1_id_link2_iwz = 0.023751 * id_link2_wx - 0.6903913435 * id_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - id_link2_wx * id_link2_iwz
+            - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + id_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * tq1_id_link2_dwx
+            + id_link2_wy * tq1_id_link2_iwz - 1.601861202 * id_link2_dwy;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
             - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
             + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
             - id_link2_wx * tq1_id_link2_iwz - id_link2_wy * id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz - id_link2_iwx * tq1_id_link2_wy
-            - 0.6903913435 * tq1_id_link2_dwx - 0.023751 * tq1_id_link2_dwy
-            + 3.79559 * tq1_id_link2_ay + 0.4318 * tq1_id_link3_rfy
-            + id_link2_wx * tq1_id_link2_iwy - 0.1044 * id_link2_ay
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.6903913435 * id_link2_dwy
+            - 0.1044 * id_link2_ay - 3.79559 * id_link2_ax
+            + id_link2_wx * (id_link2_iwx + tq1_id_link2_iwy)
             + id_link2_wy * (id_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
             - q3_d * id_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * id_link3_wy;
-        let tq2_id_link4_wy = -s_q4 * id_link3_wy;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
         let tq2_id_link4_ux = id_link3_ay + 0.4318 * id_link3_wy * id_link3_wy
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link4_uy = tq2_id_link3_ay + 0.0203 * id_link3_wx * tq2_id_link3_wy
+            + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
+        let tq2_id_link4_uy = 0.0203 * id_link3_wx * tq1_id_link3_wy + tq2_id_link3_ay
             + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
+        let tq2_id_link4_uz = 0.4318 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
             + 0.0203 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
-            + id_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -id_link6_iwz * tq2_id_link6_wx
-            - id_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (id_link5_wy * tq2_id_link5_wx + id_link5_wx * tq2_id_link5_wy
+            * (id_link5_wy * tq1_id_link5_wx + id_link5_wx * tq1_id_link5_wy
                 - tq2_id_link5_dwz);
-        let tq2_id_link5_fy = -0.00576
-            * (id_link5_wx * tq2_id_link5_wx + id_link5_wz * tq2_id_link5_wz);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + id_link5_wz * tq2_id_link5_wy
-                + id_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
-            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + id_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - id_link5_iwz * tq2_id_link5_wx
-            + id_link5_iwx * tq2_id_link5_wz + id_link5_wz * tq2_id_link5_iwx
-            - id_link5_wx * tq2_id_link5_iwz;
+            * (id_link5_wz * tq1_id_link5_wy + id_link5_wy * tq1_id_link5_wz
+                + tq2_id_link5_dwx);
+        let tq2_id_link5_nx = id_link5_iwz * tq1_id_link5_wy + c_q6 * tq1_id_link6_nx
+            - s_q6 * tq1_id_link6_ny + id_link5_wy * tq1_id_link5_iwz
+            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az;
+        let tq2_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + id_link5_wz * tq1_id_link5_iwx
+            - id_link5_wx * tq1_id_link5_iwz + tq2_id_link6_nz;
         let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz
-            - id_link5_iwx * tq2_id_link5_wy - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - id_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            - id_link5_iwx * tq1_id_link5_wy - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - id_link5_wy * tq1_id_link5_iwx
+            - 0.00288 * tq2_id_link5_ax;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
-        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link4_wy + 0.0003 * tq2_id_link4_dwx
-            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny
-            + id_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link3_wy
-            - id_link4_iwz * tq2_id_link4_wx - tq2_id_link5_nz
-            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
-        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq2_id_link4_wy
-            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_ny
-            - id_link4_wy * tq2_id_link4_iwx;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
+        let tq2_id_link4_nx = id_link4_iwz * tq1_id_link4_wy
+            + id_link4_wy * tq1_id_link4_iwz + 0.0003 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny;
+        let tq2_id_link4_ny = id_link4_iwx * tq1_id_link3_wy
+            - id_link4_iwz * tq1_id_link4_wx + id_link4_wz * tq1_id_link4_iwx
+            - id_link4_wx * tq1_id_link4_iwz - tq2_id_link5_nz;
+        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq1_id_link4_wy
+            - id_link4_wy * tq1_id_link4_iwx + s_q5 * tq2_id_link5_nx
+            + c_q5 * tq2_id_link5_ny;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.3251198455 * id_link3_wy
-            - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * id_link3_wy;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
-        let tq2_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy + tq2_id_link4_rfx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link3_fy = tq2_id_link5_rfz + 0.025375 * id_link3_wx * tq2_id_link3_wy
+        let tq2_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy
+            + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy)
+            + tq2_id_link4_rfx;
+        let tq2_id_link3_fy = 0.025375 * id_link3_wx * tq1_id_link3_wy + tq2_id_link5_rfz
             + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
+            + 0.89133 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
             + 0.025375 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
-        let tq2_id_link3_nx = id_link3_iwz * tq2_id_link3_wy
+        let tq2_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
+            - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.3251198455 * tq2_id_link3_dwx - 0.011273199 * tq2_id_link3_dwy
             + c_q4 * tq2_id_link4_nx - s_q4 * tq2_id_link4_ny
-            - id_link3_wz * tq2_id_link3_iwy + id_link3_wy * tq2_id_link3_iwz
             + 0.4318 * tq2_id_link4_rfz;
-        let tq2_id_link3_ny = tq2_id_link4_nz - 0.011273199 * tq2_id_link3_dwx
-            + id_link3_wz * tq2_id_link3_iwx - id_link3_wx * tq2_id_link3_iwz
-            - 0.0203 * tq2_id_link4_rfz - id_link3_wy * id_link3_iwz;
-        let tq2_id_link3_nz = 0.025375 * tq2_id_link3_ay - 0.89133 * id_link3_ay
-            - id_link3_iwx * tq2_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
-            + 0.0203 * tq2_id_link5_rfz - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny
-            - 0.4318 * tq2_id_link4_rfx + id_link3_wx * tq2_id_link3_iwy
-            + id_link3_wy * (id_link3_iwy - tq2_id_link3_iwx);
-        let s79_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s79_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s79_t1 - s_q3 * s79_t0;
-        let tq2_id_link3_rfy = c_q3 * s79_t0 - s_q3 * s79_t1;
-        let s80_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s80_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s80_t1
-            - s_q3 * s80_t0;
+        let tq2_id_link3_ny = id_link3_wz * tq1_id_link3_iwx
+            - id_link3_wx * tq1_id_link3_iwz + tq2_id_link4_nz
+            - 0.011273199 * tq2_id_link3_dwx - 0.0203 * tq2_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq2_id_link3_nz = id_link3_wx * tq1_id_link3_iwy - 0.89133 * id_link3_ay
+            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
+            + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
+            - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
+        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
+        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
+        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
+            - s_q3 * s70_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s80_t0 - s_q3 * s80_t1;
+            + c_q3 * s70_t0 - s_q3 * s70_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -4491,16 +4297,16 @@ pub mod f64 {
             - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s96_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s96_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s96_t0 - s_q4 * s96_t1;
-        let tq3_id_link4_rfz = s_q4 * s96_t0 - c_q4 * s96_t1;
-        let s97_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s97_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s97_t0 - s_q4 * s97_t1;
+        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
+        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
+        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s97_t0 - c_q4 * s97_t1;
+            + s_q4 * s87_t0 - c_q4 * s87_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -4537,16 +4343,16 @@ pub mod f64 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s108_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s108_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s108_t1 - s_q5 * s108_t0;
+        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s108_t0 - s_q5 * s108_t1;
-        let s109_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s109_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s109_t1 - s_q5 * s109_t0;
+        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
+        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s109_t0 - s_q5 * s109_t1;
+        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -4565,11 +4371,9 @@ pub mod f64 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -id_link6_wy * id_link6_iwz;
-        let s117_t0 = id_link6_ny - tq5_id_link6_nx;
-        let s117_t1 = id_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s117_t0 - s_q6 * s117_t1;
-        let tq5_id_link5_nz = s_q6 * s117_t0 - c_q6 * s117_t1;
+        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s107_t0;
+        let tq5_id_link5_nz = s_q6 * s107_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -4589,14 +4393,14 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s126_t0 = id_link2_wy * tv0_cq_link2_wy;
+        let s116_t0 = id_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s126_t0;
+            - 0.8636 * s116_t0;
         let tv0_cq_link3_uy = 0.4318 * id_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tv0_cq_link2_wy;
-        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * id_link2_wx) * tv0_cq_link2_wx
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s126_t0;
+            + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * id_link2_wx);
+        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s116_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -4604,9 +4408,9 @@ pub mod f64 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * id_link3_wy * tv0_cq_link3_wx
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + (0.0203 * id_link3_wy - 0.8636 * id_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
             + 0.0203 * id_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + id_link3_wz * tv0_cq_link3_wy)
@@ -4671,9 +4475,9 @@ pub mod f64 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * id_link3_wy * tv0_cq_link3_wx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + (0.025375 * id_link3_wy - 1.78266 * id_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
             + 0.025375 * id_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + id_link3_wz * tv0_cq_link3_wy)
@@ -4797,9 +4601,9 @@ pub mod f64 {
             - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (id_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - 0.0070992 * tv1_cq_link2_dwy
-            + c_q3 * tv1_cq_link3_nx - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy - id_link2_iwy + 0.1462528 * id_link2_wy;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - 0.0070992 * tv1_cq_link2_dwy
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d
+            - id_link2_iwy + 0.1462528 * id_link2_wy;
         let tv1_cq_link2_ny = id_link2_iwx - 0.6903913435 * q2_d
             - 0.0070992 * id_link2_wy - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
             + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx
@@ -5082,11 +4886,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2384 (975 add, 1393 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 113 negations.
+    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 100 negations.
     ///
     /// # Arguments
     ///
@@ -5299,6 +5103,7 @@ pub mod f64 {
         let cr_link3_0_link2_fy = s36_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
         let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
         let cr_link4_0_link3_nx = c_q4 * s39_t0;
@@ -5314,24 +5119,25 @@ pub mod f64 {
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s43_t0;
         let cr_link5_0_link3_ny = c_q4 * s43_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s44_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -5345,26 +5151,9 @@ pub mod f64 {
             + c_q2 * cr_link6_0_link2_ny;
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.784029968642;
-        let d0_1 = cr_link2_0_link1_ny;
-        let d0_2 = cr_link3_0_link1_ny;
-        let d0_3 = cr_link4_0_link1_ny;
-        let d0_4 = cr_link5_0_link1_ny;
-        let d0_5 = cr_link6_0_link1_ny;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let d1_5 = cr_link6_0_link2_nz;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062612368;
-        let d3_4 = 0.0;
-        let d3_5 = cr_link6_0_link4_ny;
-        let d4_4 = 0.171348451657;
-        let d4_5 = 0.0;
-        let d5_5 = 0.194104505668;
         let b0 = q1_tau - 5.8018217679508 * q1_d - bi_link1_nz;
         let b1 = q2_tau - bi_link2_nz - 9.496868641825 * q2_d;
         let b2 = q3_tau - 3.9804259903722 * q3_d - bi_link3_nz;
@@ -5372,54 +5161,56 @@ pub mod f64 {
         let b4 = q5_tau - bi_link5_nz - 0.4272830209354 * q5_d;
         let b5 = q6_tau - 0.2158232532732 * q6_d - bi_link6_nz;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
+        let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
+        let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
+        let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
+        let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.171348451657 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.194104505668 - ldl_d1 * ldl_l5_1 * ldl_l5_1
             - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_y4 = b4 - ldl_l4_0 * ldl_y0 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2
-            - ldl_l4_3 * ldl_y3;
-        let ldl_y5 = b5 - ldl_l5_0 * ldl_y0 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2
-            - ldl_l5_3 * ldl_y3 - ldl_l5_4 * ldl_y4;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
+        let ldl_y2 = b2 - ldl_l2_1 * ldl_y1 - b0 * ldl_l2_0;
+        let ldl_y3 = b3 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2 - b0 * ldl_l3_0;
+        let ldl_y4 = b4 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2 - ldl_l4_3 * ldl_y3
+            - b0 * ldl_l4_0;
+        let ldl_y5 = b5 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2 - ldl_l5_3 * ldl_y3
+            - ldl_l5_4 * ldl_y4 - b0 * ldl_l5_0;
         let ldl_x5 = ldl_r5 * ldl_y5;
         let ldl_x4 = ldl_r4 * ldl_y4 - ldl_l5_4 * ldl_x5;
         let ldl_x3 = ldl_r3 * ldl_y3 - ldl_l4_3 * ldl_x4 - ldl_l5_3 * ldl_x5;
@@ -5428,162 +5219,118 @@ pub mod f64 {
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3
             - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
+        let fd_qdd0 = b0 * ldl_r0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3 - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let id_link2_wx = s_q2 * q1_d;
-        let id_link2_wy = c_q2 * q1_d;
-        let id_link2_dwx = q2_d * id_link2_wy + s_q2 * fd_qdd0;
-        let id_link2_dwy = c_q2 * fd_qdd0 - q2_d * id_link2_wx;
-        let id_link2_ax = 9.81 * s_q2;
-        let id_link2_ay = 9.81 * c_q2;
-        let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
-        let id_link3_wy = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let id_link3_wz = q2_d + q3_d;
+        let id_link2_dwx = q2_d * bi_link2_wy + s_q2 * fd_qdd0;
+        let id_link2_dwy = c_q2 * fd_qdd0 - q2_d * bi_link2_wx;
         let id_link3_dwx = c_q3 * id_link2_dwx + s_q3 * id_link2_dwy
-            + q3_d * id_link3_wy;
+            + q3_d * bi_link3_wy;
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            - q3_d * id_link3_wx;
+            - q3_d * bi_link3_wx;
         let id_link3_dwz = ldl_x2 + ldl_x1;
-        let s95_t0 = q2_d * id_link2_wx;
-        let s95_t1 = id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.15005 * (s95_t0 + id_link2_dwy)
-            - 0.4318 * (s95_t1 + q2_d * q2_d);
-        let id_link3_uy = id_link2_ay + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx)
-            + 0.4318 * (id_link2_wx * id_link2_wy + ldl_x1);
-        let id_link3_uz = 0.4318 * (s95_t0 - id_link2_dwy)
-            - 0.15005 * (s95_t1 + id_link2_wx * id_link2_wx);
+        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s5_t1)
+            + 0.15005 * (id_link2_dwy + s5_t0);
+        let id_link3_uy = bi_link2_ay + 0.4318 * (bi_link2_wx * bi_link2_wy + ldl_x1)
+            + 0.15005 * (q2_d * bi_link2_wy - id_link2_dwx);
+        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
+            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
-        let id_link4_wx = c_q4 * id_link3_wx - s_q4 * id_link3_wz;
-        let id_link4_wy = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
-        let id_link4_wz = q4_d + id_link3_wy;
         let id_link4_dwx = c_q4 * id_link3_dwx - s_q4 * id_link3_dwz
-            + q4_d * id_link4_wy;
+            + q4_d * bi_link4_wy;
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
-            - q4_d * id_link4_wx;
+            - q4_d * bi_link4_wx;
         let id_link4_dwz = id_link3_dwy + ldl_x3;
-        let s99_t0 = id_link3_wx * id_link3_wy;
-        let s99_t1 = id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.4318 * (s99_t0 - id_link3_dwz)
-            - 0.0203 * (id_link3_wy * id_link3_wy + s99_t1);
-        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s99_t0)
-            - 0.4318 * (s99_t1 + id_link3_wx * id_link3_wx);
+        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1)
+            - 0.4318 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
+        let id_link4_uy = id_link3_ay - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.0203 * (id_link3_dwz + s9_t0);
         let id_link4_uz = id_link3_uz
-            + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
-            + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
+            + 0.4318 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
+            - 0.0203 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
         let id_link4_ax = c_q4 * id_link4_ux - s_q4 * id_link4_uz;
         let id_link4_ay = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
-        let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wz;
-        let id_link5_wy = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
-        let id_link5_wz = q5_d - id_link4_wy;
         let id_link5_dwx = c_q5 * id_link4_dwx + s_q5 * id_link4_dwz
-            + q5_d * id_link5_wy;
+            + q5_d * bi_link5_wy;
         let id_link5_dwy = c_q5 * id_link4_dwz - s_q5 * id_link4_dwx
-            - q5_d * id_link5_wx;
+            - q5_d * bi_link5_wx;
         let id_link5_dwz = ldl_x4 - id_link4_dwy;
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
+        let id_link5_ay = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
         let id_link5_az = -id_link4_ay;
-        let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
-        let id_link6_wy = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
-        let id_link6_wz = q6_d + id_link5_wy;
         let id_link6_dwz = id_link5_dwy + ldl_x5;
-        let id_link6_iwz = 4e-5 * id_link6_wz;
-        let id_link6_nx = id_link6_wy * id_link6_iwz;
-        let id_link6_ny = -id_link6_wx * id_link6_iwz;
         let id_link6_nz = 4e-5 * id_link6_dwz;
-        let id_link5_iwx = 0.00024216 * id_link5_wx;
-        let id_link5_iwz = 0.00064216 * id_link5_wz;
-        let id_link5_fx = 0.00288 * (id_link5_wx * id_link5_wy - id_link5_dwz);
-        let id_link5_fy = -0.00288
-            * (id_link5_wx * id_link5_wx + id_link5_wz * id_link5_wz);
-        let id_link5_fz = 0.00288 * (id_link5_dwx + id_link5_wy * id_link5_wz);
-        let id_link5_nx = c_q6 * id_link6_nx - s_q6 * id_link6_ny
-            + id_link5_wy * id_link5_iwz + 0.00024216 * id_link5_dwx
-            + 0.00288 * id_link5_az;
-        let id_link5_ny = id_link6_nz + id_link5_wz * id_link5_iwx
-            - id_link5_wx * id_link5_iwz;
-        let id_link5_nz = 0.00064216 * id_link5_dwz - id_link5_wy * id_link5_iwx
-            - s_q6 * id_link6_nx - c_q6 * id_link6_ny - 0.00288 * id_link5_ax;
-        let id_link5_rfx = c_q5 * id_link5_fx - s_q5 * id_link5_fy;
+        let id_link5_fx = -0.00288 * (id_link5_dwz - bi_link5_wx * bi_link5_wy);
+        let id_link5_fz = 0.00288 * (id_link5_dwx + bi_link5_wy * bi_link5_wz);
+        let id_link5_nx = 0.00024216 * id_link5_dwx + 0.00288 * id_link5_az
+            + c_q6 * bi_link6_nx - s_q6 * bi_link6_ny + bi_link5_wy * bi_link5_iwz;
+        let id_link5_ny = id_link6_nz + bi_link5_wz * bi_link5_iwx
+            - bi_link5_wx * bi_link5_iwz;
+        let id_link5_nz = 0.00064216 * id_link5_dwz - 0.00288 * id_link5_ax
+            - bi_link5_wy * bi_link5_iwx - s_q6 * bi_link6_nx - c_q6 * bi_link6_ny;
+        let id_link5_rfx = c_q5 * id_link5_fx - s_q5 * bi_link5_fy;
         let id_link5_rfy = -id_link5_fz;
-        let id_link5_rfz = s_q5 * id_link5_fx + c_q5 * id_link5_fy;
-        let id_link4_iwx = 0.0003 * id_link4_wx;
-        let id_link4_iwz = 0.0016 * id_link4_wz;
-        let id_link4_nx = c_q5 * id_link5_nx + id_link4_wy * id_link4_iwz
-            + 0.0003 * id_link4_dwx - s_q5 * id_link5_ny;
-        let id_link4_ny = id_link4_wz * id_link4_iwx - id_link4_wx * id_link4_iwz
-            - id_link5_nz;
-        let id_link4_nz = s_q5 * id_link5_nx - id_link4_wy * id_link4_iwx
-            + c_q5 * id_link5_ny + 0.0016 * id_link4_dwz;
+        let id_link5_rfz = s_q5 * id_link5_fx + c_q5 * bi_link5_fy;
+        let id_link4_nx = c_q5 * id_link5_nx + 0.0003 * id_link4_dwx - s_q5 * id_link5_ny
+            + bi_link4_wy * bi_link4_iwz;
+        let id_link4_ny = bi_link4_wz * bi_link4_iwx - id_link5_nz
+            - bi_link4_wx * bi_link4_iwz;
+        let id_link4_nz = s_q5 * id_link5_nx + c_q5 * id_link5_ny + 0.0016 * id_link4_dwz
+            - bi_link4_wy * bi_link4_iwx;
         let id_link4_rfx = c_q4 * id_link5_rfx - s_q4 * id_link5_rfy;
         let id_link4_rfz = -s_q4 * id_link5_rfx - c_q4 * id_link5_rfy;
-        let id_link3_iwx = 0.3251198455 * id_link3_wx - 0.011273199 * id_link3_wy;
-        let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
-        let id_link3_iwz = 0.3586500705 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.89133 * (s99_t0 - id_link3_dwz)
-            - 0.025375 * (id_link3_wy * id_link3_wy + s99_t1);
-        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s99_t0)
-            - 0.89133 * (s99_t1 + id_link3_wx * id_link3_wx);
+        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1)
+            - 0.89133 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
+        let id_link3_fy = id_link5_rfz - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.025375 * (id_link3_dwz + s9_t0);
         let id_link3_fz = id_link4_rfz
-            + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
-            + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
-        let id_link3_nx = c_q4 * id_link4_nx + id_link3_wy * id_link3_iwz
-            - id_link3_wz * id_link3_iwy + 0.3251198455 * id_link3_dwx
+            + 0.89133 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
+            - 0.025375 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
+        let id_link3_nx = c_q4 * id_link4_nx + 0.3251198455 * id_link3_dwx
             - s_q4 * id_link4_ny + 0.4318 * id_link4_rfz - 0.011273199 * id_link3_dwy
-            + 0.89133 * id_link3_uz;
-        let id_link3_ny = id_link4_nz + id_link3_wz * id_link3_iwx
-            - id_link3_wx * id_link3_iwz - 0.0203 * id_link4_rfz
+            + 0.89133 * id_link3_uz + bi_link3_wy * bi_link3_iwz
+            - bi_link3_wz * bi_link3_iwy;
+        let id_link3_ny = id_link4_nz - 0.0203 * id_link4_rfz
             - 0.011273199 * id_link3_dwx - 0.0047376 * id_link3_dwz
-            - 0.025375 * id_link3_uz;
+            - 0.025375 * id_link3_uz + bi_link3_wz * bi_link3_iwx
+            - bi_link3_wx * bi_link3_iwz;
         let id_link3_rfx = c_q3 * id_link3_fx - s_q3 * id_link3_fy;
         let id_link3_rfy = s_q3 * id_link3_fx + c_q3 * id_link3_fy;
-        let id_link2_iwx = -1.601861202 * id_link2_wx - 0.6903913435 * q2_d
-            - 0.0070992 * id_link2_wy;
-        let id_link2_iwy = -0.023751 * q2_d - 0.0070992 * id_link2_wx;
-        let id_link2_iwz = 1.748114002 * q2_d - 0.6903913435 * id_link2_wx
-            - 0.023751 * id_link2_wy;
-        let id_link2_nx = id_link2_wy * id_link2_iwz - q2_d * id_link2_iwy
-            - 1.601861202 * id_link2_dwx + c_q3 * id_link3_nx - s_q3 * id_link3_ny
-            - 0.15005 * id_link3_rfy - 0.0070992 * id_link2_dwy - 0.6903913435 * ldl_x1;
-        let id_link2_ny = q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz
-            + s_q3 * id_link3_nx + c_q3 * id_link3_ny + 0.15005 * id_link3_rfx
-            - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx - 0.023751 * ldl_x1;
+        let id_link2_nx = c_q3 * id_link3_nx - 1.601861202 * id_link2_dwx
+            - s_q3 * id_link3_ny - 0.15005 * id_link3_rfy - 0.0070992 * id_link2_dwy
+            + bi_link2_wy * bi_link2_iwz - q2_d * bi_link2_iwy - 0.6903913435 * ldl_x1;
+        let id_link2_ny = s_q3 * id_link3_nx + c_q3 * id_link3_ny
+            + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx
+            + q2_d * bi_link2_iwx - bi_link2_wx * bi_link2_iwz - 0.023751 * ldl_x1;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wx = c_q2 * q1_d;
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = q2_d * tq1_id_link2_wy + c_q2 * fd_qdd0;
-        let tq1_id_link2_dwy = -q2_d * tq1_id_link2_wx - s_q2 * fd_qdd0;
-        let tq1_id_link2_ax = 9.81 * c_q2;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link2_dwy = -q2_d * bi_link2_wy - s_q2 * fd_qdd0;
+        let tq1_id_link3_wy = -s_q3 * bi_link2_wy - c_q3 * bi_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let s124_t0 = id_link2_wy * tq1_id_link2_wy;
-        let tq1_id_link3_ux = tq1_id_link2_ax - 0.8636 * s124_t0
-            + 0.15005 * (q2_d * tq1_id_link2_wx + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay + 0.4318 * id_link2_wy * tq1_id_link2_wx
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tq1_id_link2_wy
-            - 0.15005 * tq1_id_link2_dwx;
-        let tq1_id_link3_uz = tq1_id_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
-            - 0.4318 * tq1_id_link2_dwy - 0.3001 * s124_t0;
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * bi_link3_wy;
+        let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
+            + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+            - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
+        let tq1_id_link3_uz = bi_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * bi_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * bi_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wy * tq1_id_link3_wx
-            + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
+        let tq1_id_link4_ux = 0.4318 * bi_link3_wy * bi_link3_wy + tq1_id_link3_ax
+            + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
-            + 0.0203 * id_link3_wx * tq1_id_link3_wy;
+            + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link4_uz = tq1_id_link3_uz
-            + 0.4318 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.4318 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.0203 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -5599,280 +5346,242 @@ pub mod f64 {
         let tq1_id_link6_wx = c_q6 * tq1_id_link5_wx - s_q6 * tq1_id_link5_wz;
         let tq1_id_link6_wy = -s_q6 * tq1_id_link5_wx - c_q6 * tq1_id_link5_wz;
         let tq1_id_link6_iwz = 4e-5 * tq1_id_link5_wy;
-        let tq1_id_link6_nx = id_link6_iwz * tq1_id_link6_wy
-            + id_link6_wy * tq1_id_link6_iwz;
-        let tq1_id_link6_ny = -id_link6_iwz * tq1_id_link6_wx
-            - id_link6_wx * tq1_id_link6_iwz;
+        let tq1_id_link6_nx = bi_link6_iwz * tq1_id_link6_wy
+            + bi_link6_wy * tq1_id_link6_iwz;
+        let tq1_id_link6_ny = -bi_link6_iwz * tq1_id_link6_wx
+            - bi_link6_wx * tq1_id_link6_iwz;
         let tq1_id_link6_nz = 4e-5 * tq1_id_link5_dwy;
         let tq1_id_link5_iwx = 0.00024216 * tq1_id_link5_wx;
         let tq1_id_link5_iwz = 0.00064216 * tq1_id_link5_wz;
         let tq1_id_link5_fx = 0.00288
-            * (id_link5_wy * tq1_id_link5_wx + id_link5_wx * tq1_id_link5_wy
-                - tq1_id_link5_dwz);
+            * (bi_link5_wy * tq1_id_link5_wx - tq1_id_link5_dwz
+                + bi_link5_wx * tq1_id_link5_wy);
         let tq1_id_link5_fy = -0.00576
-            * (id_link5_wx * tq1_id_link5_wx + id_link5_wz * tq1_id_link5_wz);
+            * (bi_link5_wx * tq1_id_link5_wx + bi_link5_wz * tq1_id_link5_wz);
         let tq1_id_link5_fz = 0.00288
-            * (tq1_id_link5_dwx + id_link5_wz * tq1_id_link5_wy
-                + id_link5_wy * tq1_id_link5_wz);
-        let tq1_id_link5_nx = id_link5_iwz * tq1_id_link5_wy
-            + 0.00024216 * tq1_id_link5_dwx + 0.00288 * tq1_id_link5_az
+            * (tq1_id_link5_dwx + bi_link5_wz * tq1_id_link5_wy
+                + bi_link5_wy * tq1_id_link5_wz);
+        let tq1_id_link5_nx = 0.00024216 * tq1_id_link5_dwx + 0.00288 * tq1_id_link5_az
             + c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
-            + id_link5_wy * tq1_id_link5_iwz;
-        let tq1_id_link5_ny = tq1_id_link6_nz - id_link5_iwz * tq1_id_link5_wx
-            + id_link5_iwx * tq1_id_link5_wz + id_link5_wz * tq1_id_link5_iwx
-            - id_link5_wx * tq1_id_link5_iwz;
-        let tq1_id_link5_nz = 0.00064216 * tq1_id_link5_dwz
-            - id_link5_iwx * tq1_id_link5_wy - 0.00288 * tq1_id_link5_ax
+            + bi_link5_iwz * tq1_id_link5_wy + bi_link5_wy * tq1_id_link5_iwz;
+        let tq1_id_link5_ny = tq1_id_link6_nz - bi_link5_iwz * tq1_id_link5_wx
+            + bi_link5_iwx * tq1_id_link5_wz + bi_link5_wz * tq1_id_link5_iwx
+            - bi_link5_wx * tq1_id_link5_iwz;
+        let tq1_id_link5_nz = 0.00064216 * tq1_id_link5_dwz - 0.00288 * tq1_id_link5_ax
             - s_q6 * tq1_id_link6_nx - c_q6 * tq1_id_link6_ny
-            - id_link5_wy * tq1_id_link5_iwx;
+            - bi_link5_iwx * tq1_id_link5_wy - bi_link5_wy * tq1_id_link5_iwx;
         let tq1_id_link5_rfx = c_q5 * tq1_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq1_id_link5_rfy = -tq1_id_link5_fz;
         let tq1_id_link5_rfz = s_q5 * tq1_id_link5_fx + c_q5 * tq1_id_link5_fy;
         let tq1_id_link4_iwx = 0.0003 * tq1_id_link4_wx;
         let tq1_id_link4_iwz = 0.0016 * tq1_id_link3_wy;
-        let tq1_id_link4_nx = id_link4_iwz * tq1_id_link4_wy + 0.0003 * tq1_id_link4_dwx
-            + c_q5 * tq1_id_link5_nx - s_q5 * tq1_id_link5_ny
-            + id_link4_wy * tq1_id_link4_iwz;
-        let tq1_id_link4_ny = id_link4_iwx * tq1_id_link3_wy
-            - id_link4_iwz * tq1_id_link4_wx - tq1_id_link5_nz
-            + id_link4_wz * tq1_id_link4_iwx - id_link4_wx * tq1_id_link4_iwz;
-        let tq1_id_link4_nz = 0.0016 * tq1_id_link3_dwy - id_link4_iwx * tq1_id_link4_wy
-            + s_q5 * tq1_id_link5_nx + c_q5 * tq1_id_link5_ny
-            - id_link4_wy * tq1_id_link4_iwx;
+        let tq1_id_link4_nx = 0.0003 * tq1_id_link4_dwx + c_q5 * tq1_id_link5_nx
+            - s_q5 * tq1_id_link5_ny + bi_link4_iwz * tq1_id_link4_wy
+            + bi_link4_wy * tq1_id_link4_iwz;
+        let tq1_id_link4_ny = bi_link4_iwx * tq1_id_link3_wy - tq1_id_link5_nz
+            - bi_link4_iwz * tq1_id_link4_wx + bi_link4_wz * tq1_id_link4_iwx
+            - bi_link4_wx * tq1_id_link4_iwz;
+        let tq1_id_link4_nz = 0.0016 * tq1_id_link3_dwy + s_q5 * tq1_id_link5_nx
+            + c_q5 * tq1_id_link5_ny - bi_link4_iwx * tq1_id_link4_wy
+            - bi_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.3251198455 * tq1_id_link3_wx
+        let tq1_id_link3_iwx = 0.3251198455 * bi_link3_wy
             - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwy = -0.011273199 * bi_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * id_link3_wy * tq1_id_link3_wx
-            + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
+        let tq1_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq1_id_link4_rfx
+            + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
-            + 0.025375 * id_link3_wx * tq1_id_link3_wy;
+            + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link3_fz = tq1_id_link4_rfz
-            + 0.89133 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
-        let tq1_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
-            + 0.3251198455 * tq1_id_link3_dwx - 0.011273199 * tq1_id_link3_dwy
-            + c_q4 * tq1_id_link4_nx - s_q4 * tq1_id_link4_ny
-            - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
-            + 0.89133 * tq1_id_link3_uz + 0.4318 * tq1_id_link4_rfz;
-        let tq1_id_link3_ny = tq1_id_link4_nz - id_link3_iwz * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_iwx
-            - id_link3_wx * tq1_id_link3_iwz - 0.025375 * tq1_id_link3_uz
-            - 0.0203 * tq1_id_link4_rfz;
-        let tq1_id_link3_nz = id_link3_iwy * tq1_id_link3_wx
-            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq1_id_link3_dwy
-            - 0.89133 * tq1_id_link3_ax + 0.025375 * tq1_id_link3_ay
-            + 0.0203 * tq1_id_link5_rfz - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny
-            - 0.4318 * tq1_id_link4_rfx - id_link3_wy * tq1_id_link3_iwx
-            + id_link3_wx * tq1_id_link3_iwy;
+            + 0.89133 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.025375 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
+        let tq1_id_link3_nx = 0.3251198455 * tq1_id_link3_dwx
+            - 0.011273199 * tq1_id_link3_dwy + c_q4 * tq1_id_link4_nx
+            - s_q4 * tq1_id_link4_ny + 0.89133 * tq1_id_link3_uz
+            + 0.4318 * tq1_id_link4_rfz + bi_link3_iwz * tq1_id_link3_wy
+            - bi_link3_wz * tq1_id_link3_iwy + bi_link3_wy * tq1_id_link3_iwz;
+        let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
+            - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
+            - bi_link3_wy * bi_link3_iwz + bi_link3_wz * tq1_id_link3_iwx
+            - bi_link3_wx * tq1_id_link3_iwz;
+        let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - 0.0047376 * tq1_id_link3_dwy
+            - 0.89133 * tq1_id_link3_ax + 0.0203 * tq1_id_link5_rfz
+            - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny - 0.4318 * tq1_id_link4_rfx
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -1.601861202 * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_wy;
-        let tq1_id_link2_iwy = -0.0070992 * tq1_id_link2_wx;
-        let tq1_id_link2_iwz = -0.6903913435 * tq1_id_link2_wx
-            - 0.023751 * tq1_id_link2_wy;
-        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy
-            - 1.601861202 * tq1_id_link2_dwx - 0.0070992 * tq1_id_link2_dwy
-            + c_q3 * tq1_id_link3_nx - s_q3 * tq1_id_link3_ny
+        let tq1_id_link2_iwx = 0.0070992 * bi_link2_wx - 1.601861202 * bi_link2_wy;
+        let tq1_id_link2_iwy = -0.0070992 * bi_link2_wy;
+        let tq1_id_link2_iwz = 0.023751 * bi_link2_wx - 0.6903913435 * bi_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - bi_link2_wx * bi_link2_iwz
+            - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + id_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - id_link2_iwz * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_dwx - 0.4318 * tq1_id_link3_fz
-            + c_q3 * tq1_id_link3_ny + 0.15005 * tq1_id_link3_rfx
-            + q2_d * tq1_id_link2_iwx - id_link2_wx * tq1_id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz + id_link2_iwy * tq1_id_link2_wx
-            - id_link2_iwx * tq1_id_link2_wy - 0.6903913435 * tq1_id_link2_dwx
-            - 0.023751 * tq1_id_link2_dwy - 0.1044 * tq1_id_link2_ax
-            + 3.79559 * tq1_id_link2_ay + 0.4318 * tq1_id_link3_rfy
-            - id_link2_wy * tq1_id_link2_iwx + id_link2_wx * tq1_id_link2_iwy;
+            - 1.601861202 * id_link2_dwy + bi_link2_wy * tq1_id_link2_iwz;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
+            - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
+            + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
+            - bi_link2_wy * bi_link2_iwz - bi_link2_wx * tq1_id_link2_iwz;
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.6903913435 * id_link2_dwy
+            - 0.1044 * bi_link2_ay - 3.79559 * bi_link2_ax
+            + bi_link2_wx * (bi_link2_iwx + tq1_id_link2_iwy)
+            + bi_link2_wy * (bi_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let tq2_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * tq2_id_link3_wx;
-        let tq2_id_link3_ax = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
+            - q3_d * bi_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_wy = -s_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
-        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wy * tq2_id_link3_wx
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tq2_id_link3_wy;
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_ux = id_link3_ay + 0.4318 * bi_link3_wy * bi_link3_wy
+            + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq2_id_link4_uy = tq2_id_link3_ay
-            + (0.0203 * id_link3_wy - 0.8636 * id_link3_wx) * tq2_id_link3_wx
-            + 0.0203 * id_link3_wx * tq2_id_link3_wy;
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
+            + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
+        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.0203 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
-            + id_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -id_link6_iwz * tq2_id_link6_wx
-            - id_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (id_link5_wy * tq2_id_link5_wx + id_link5_wx * tq2_id_link5_wy
-                - tq2_id_link5_dwz);
-        let tq2_id_link5_fy = -0.00576
-            * (id_link5_wx * tq2_id_link5_wx + id_link5_wz * tq2_id_link5_wz);
+            * (bi_link5_wy * tq1_id_link5_wx - tq2_id_link5_dwz
+                + bi_link5_wx * tq1_id_link5_wy);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + id_link5_wz * tq2_id_link5_wy
-                + id_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
+            * (tq2_id_link5_dwx + bi_link5_wz * tq1_id_link5_wy
+                + bi_link5_wy * tq1_id_link5_wz);
+        let tq2_id_link5_nx = c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
             + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + id_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - id_link5_iwz * tq2_id_link5_wx
-            + id_link5_iwx * tq2_id_link5_wz + id_link5_wz * tq2_id_link5_iwx
-            - id_link5_wx * tq2_id_link5_iwz;
-        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz
-            - id_link5_iwx * tq2_id_link5_wy - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - id_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            + bi_link5_iwz * tq1_id_link5_wy + bi_link5_wy * tq1_id_link5_iwz;
+        let tq2_id_link5_ny = tq2_id_link6_nz - bi_link5_iwz * tq1_id_link5_wx
+            + bi_link5_iwx * tq1_id_link5_wz + bi_link5_wz * tq1_id_link5_iwx
+            - bi_link5_wx * tq1_id_link5_iwz;
+        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - 0.00288 * tq2_id_link5_ax
+            - bi_link5_iwx * tq1_id_link5_wy - bi_link5_wy * tq1_id_link5_iwx;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
-        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link4_wy + 0.0003 * tq2_id_link4_dwx
-            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny
-            + id_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link3_wy
-            - id_link4_iwz * tq2_id_link4_wx - tq2_id_link5_nz
-            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
-        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq2_id_link4_wy
-            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_ny
-            - id_link4_wy * tq2_id_link4_iwx;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
+        let tq2_id_link4_nx = 0.0003 * tq2_id_link4_dwx + c_q5 * tq2_id_link5_nx
+            - s_q5 * tq2_id_link5_ny + bi_link4_iwz * tq1_id_link4_wy
+            + bi_link4_wy * tq1_id_link4_iwz;
+        let tq2_id_link4_ny = bi_link4_iwx * tq1_id_link3_wy - tq2_id_link5_nz
+            - bi_link4_iwz * tq1_id_link4_wx + bi_link4_wz * tq1_id_link4_iwx
+            - bi_link4_wx * tq1_id_link4_iwz;
+        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy + s_q5 * tq2_id_link5_nx
+            + c_q5 * tq2_id_link5_ny - bi_link4_iwx * tq1_id_link4_wy
+            - bi_link4_wy * tq1_id_link4_iwx;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.3251198455 * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * tq2_id_link3_wx;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
-        let tq2_id_link3_fx = tq2_id_link4_rfx + 0.89133 * id_link3_wy * tq2_id_link3_wx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tq2_id_link3_wy;
+        let tq2_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq2_id_link4_rfx
+            + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq2_id_link3_fy = tq2_id_link5_rfz
-            + (0.025375 * id_link3_wy - 1.78266 * id_link3_wx) * tq2_id_link3_wx
-            + 0.025375 * id_link3_wx * tq2_id_link3_wy;
+            + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
-        let tq2_id_link3_nx = id_link3_iwz * tq2_id_link3_wy
-            + 0.3251198455 * tq2_id_link3_dwx - 0.011273199 * tq2_id_link3_dwy
-            + c_q4 * tq2_id_link4_nx - s_q4 * tq2_id_link4_ny
-            - id_link3_wz * tq2_id_link3_iwy + id_link3_wy * tq2_id_link3_iwz
-            + 0.4318 * tq2_id_link4_rfz;
-        let tq2_id_link3_ny = tq2_id_link4_nz - id_link3_iwz * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_iwx
-            - id_link3_wx * tq2_id_link3_iwz - 0.0203 * tq2_id_link4_rfz;
-        let tq2_id_link3_nz = id_link3_iwy * tq2_id_link3_wx
-            - id_link3_iwx * tq2_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
-            - 0.89133 * tq2_id_link3_ax + 0.025375 * tq2_id_link3_ay
-            + 0.0203 * tq2_id_link5_rfz - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny
-            - 0.4318 * tq2_id_link4_rfx - id_link3_wy * tq2_id_link3_iwx
-            + id_link3_wx * tq2_id_link3_iwy;
-        let s169_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s169_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s169_t1 - s_q3 * s169_t0;
-        let tq2_id_link3_rfy = c_q3 * s169_t0 - s_q3 * s169_t1;
-        let s170_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s170_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s170_t1
-            - s_q3 * s170_t0;
+            + 0.89133 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.025375 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
+        let tq2_id_link3_nx = 0.3251198455 * tq2_id_link3_dwx
+            - 0.011273199 * tq2_id_link3_dwy + c_q4 * tq2_id_link4_nx
+            - s_q4 * tq2_id_link4_ny + 0.4318 * tq2_id_link4_rfz
+            + bi_link3_iwz * tq1_id_link3_wy - bi_link3_wz * tq1_id_link3_iwy
+            + bi_link3_wy * tq1_id_link3_iwz;
+        let tq2_id_link3_ny = tq2_id_link4_nz - 0.011273199 * tq2_id_link3_dwx
+            - 0.0203 * tq2_id_link4_rfz - bi_link3_wy * bi_link3_iwz
+            + bi_link3_wz * tq1_id_link3_iwx - bi_link3_wx * tq1_id_link3_iwz;
+        let tq2_id_link3_nz = 0.025375 * tq2_id_link3_ay - 0.89133 * id_link3_ay
+            - 0.0047376 * tq2_id_link3_dwy + 0.0203 * tq2_id_link5_rfz
+            - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
+        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
+        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
+        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
+            - s_q3 * s147_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s170_t0 - s_q3 * s170_t1;
+            + c_q3 * s147_t0 - s_q3 * s147_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
-        let tq3_id_link4_wx = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
-        let tq3_id_link4_wy = s_q4 * id_link3_wz - c_q4 * id_link3_wx;
+        let tq3_id_link4_wy = s_q4 * bi_link3_wz - c_q4 * bi_link3_wx;
         let tq3_id_link4_dwx = q4_d * tq3_id_link4_wy - s_q4 * id_link3_dwx
             - c_q4 * id_link3_dwz;
         let tq3_id_link4_dwy = s_q4 * id_link3_dwz - c_q4 * id_link3_dwx
-            - q4_d * tq3_id_link4_wx;
-        let tq3_id_link4_ax = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
+            - q4_d * bi_link4_wy;
         let tq3_id_link4_ay = s_q4 * id_link4_uz - c_q4 * id_link4_ux;
-        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
-        let tq3_id_link5_wy = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wx = c_q5 * bi_link4_wy;
+        let tq3_id_link5_wy = -s_q5 * bi_link4_wy;
         let tq3_id_link5_wz = -tq3_id_link4_wy;
         let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wy;
         let tq3_id_link5_dwy = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
         let tq3_id_link5_dwz = -tq3_id_link4_dwy;
-        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ax = c_q5 * id_link4_ay;
         let tq3_id_link5_az = -tq3_id_link4_ay;
         let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx - s_q6 * tq3_id_link5_wz;
         let tq3_id_link6_wy = -s_q6 * tq3_id_link5_wx - c_q6 * tq3_id_link5_wz;
         let tq3_id_link6_iwz = 4e-5 * tq3_id_link5_wy;
-        let tq3_id_link6_nx = id_link6_iwz * tq3_id_link6_wy
-            + id_link6_wy * tq3_id_link6_iwz;
-        let tq3_id_link6_ny = -id_link6_iwz * tq3_id_link6_wx
-            - id_link6_wx * tq3_id_link6_iwz;
+        let tq3_id_link6_nx = bi_link6_iwz * tq3_id_link6_wy
+            + bi_link6_wy * tq3_id_link6_iwz;
+        let tq3_id_link6_ny = -bi_link6_iwz * tq3_id_link6_wx
+            - bi_link6_wx * tq3_id_link6_iwz;
         let tq3_id_link6_nz = 4e-5 * tq3_id_link5_dwy;
         let tq3_id_link5_iwx = 0.00024216 * tq3_id_link5_wx;
         let tq3_id_link5_iwz = 0.00064216 * tq3_id_link5_wz;
         let tq3_id_link5_fx = 0.00288
-            * (id_link5_wy * tq3_id_link5_wx + id_link5_wx * tq3_id_link5_wy
-                - tq3_id_link5_dwz);
+            * (bi_link5_wy * tq3_id_link5_wx - tq3_id_link5_dwz
+                + bi_link5_wx * tq3_id_link5_wy);
         let tq3_id_link5_fy = -0.00576
-            * (id_link5_wx * tq3_id_link5_wx + id_link5_wz * tq3_id_link5_wz);
+            * (bi_link5_wx * tq3_id_link5_wx + bi_link5_wz * tq3_id_link5_wz);
         let tq3_id_link5_fz = 0.00288
-            * (tq3_id_link5_dwx + id_link5_wz * tq3_id_link5_wy
-                + id_link5_wy * tq3_id_link5_wz);
-        let tq3_id_link5_nx = id_link5_iwz * tq3_id_link5_wy
-            + 0.00024216 * tq3_id_link5_dwx + 0.00288 * tq3_id_link5_az
+            * (tq3_id_link5_dwx + bi_link5_wz * tq3_id_link5_wy
+                + bi_link5_wy * tq3_id_link5_wz);
+        let tq3_id_link5_nx = 0.00024216 * tq3_id_link5_dwx + 0.00288 * tq3_id_link5_az
             + c_q6 * tq3_id_link6_nx - s_q6 * tq3_id_link6_ny
-            + id_link5_wy * tq3_id_link5_iwz;
-        let tq3_id_link5_ny = tq3_id_link6_nz - id_link5_iwz * tq3_id_link5_wx
-            + id_link5_iwx * tq3_id_link5_wz + id_link5_wz * tq3_id_link5_iwx
-            - id_link5_wx * tq3_id_link5_iwz;
-        let tq3_id_link5_nz = 0.00064216 * tq3_id_link5_dwz
-            - id_link5_iwx * tq3_id_link5_wy - 0.00288 * tq3_id_link5_ax
+            + bi_link5_iwz * tq3_id_link5_wy + bi_link5_wy * tq3_id_link5_iwz;
+        let tq3_id_link5_ny = tq3_id_link6_nz - bi_link5_iwz * tq3_id_link5_wx
+            + bi_link5_iwx * tq3_id_link5_wz + bi_link5_wz * tq3_id_link5_iwx
+            - bi_link5_wx * tq3_id_link5_iwz;
+        let tq3_id_link5_nz = 0.00064216 * tq3_id_link5_dwz - 0.00288 * tq3_id_link5_ax
             - s_q6 * tq3_id_link6_nx - c_q6 * tq3_id_link6_ny
-            - id_link5_wy * tq3_id_link5_iwx;
+            - bi_link5_iwx * tq3_id_link5_wy - bi_link5_wy * tq3_id_link5_iwx;
         let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fy;
         let tq3_id_link5_rfy = -tq3_id_link5_fz;
         let tq3_id_link5_rfz = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fy;
-        let tq3_id_link4_iwx = 0.0003 * tq3_id_link4_wx;
-        let tq3_id_link4_nx = id_link4_iwz * tq3_id_link4_wy + 0.0003 * tq3_id_link4_dwx
-            + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_ny;
-        let tq3_id_link4_ny = id_link4_wz * tq3_id_link4_iwx
-            - id_link4_iwz * tq3_id_link4_wx - tq3_id_link5_nz;
-        let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
-            + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s186_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s186_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s186_t0 - s_q4 * s186_t1;
-        let tq3_id_link4_rfz = s_q4 * s186_t0 - c_q4 * s186_t1;
-        let s187_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s187_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s187_t0
-            - s_q4 * s187_t1;
+        let tq3_id_link4_iwx = 0.0003 * bi_link4_wy;
+        let tq3_id_link4_nx = 0.0003 * tq3_id_link4_dwx + c_q5 * tq3_id_link5_nx
+            - s_q5 * tq3_id_link5_ny + bi_link4_iwz * tq3_id_link4_wy;
+        let tq3_id_link4_ny = bi_link4_wz * tq3_id_link4_iwx - tq3_id_link5_nz
+            - bi_link4_wy * bi_link4_iwz;
+        let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
+            - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
+        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
+        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
+        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
+            - s_q4 * s164_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s187_t0 - c_q4 * s187_t1;
+            + s_q4 * s164_t0 - c_q4 * s164_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -5882,45 +5591,42 @@ pub mod f64 {
         let tq3_id_link2_nz = tq3_id_link3_nz + 0.4318 * tq3_id_link3_rfy;
         let tq3_id_link1_nz = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_ny;
         // tq4_: Newton-Euler tangents along q5
-        let tq4_id_link5_wx = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
-        let tq4_id_link5_wy = -c_q5 * id_link4_wx - s_q5 * id_link4_wz;
+        let tq4_id_link5_wy = -c_q5 * bi_link4_wx - s_q5 * bi_link4_wz;
         let tq4_id_link5_dwx = c_q5 * id_link4_dwz - s_q5 * id_link4_dwx
             + q5_d * tq4_id_link5_wy;
         let tq4_id_link5_dwy = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwz
-            - q5_d * tq4_id_link5_wx;
-        let tq4_id_link5_ax = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
-        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
-        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+            - q5_d * bi_link5_wy;
+        let tq4_id_link6_wx = c_q6 * bi_link5_wy;
+        let tq4_id_link6_wy = -s_q6 * bi_link5_wy;
         let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wy;
-        let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
-            + id_link6_wy * tq4_id_link6_iwz;
-        let tq4_id_link6_ny = -id_link6_iwz * tq4_id_link6_wx
-            - id_link6_wx * tq4_id_link6_iwz;
+        let tq4_id_link6_nx = bi_link6_iwz * tq4_id_link6_wy
+            + bi_link6_wy * tq4_id_link6_iwz;
+        let tq4_id_link6_ny = -bi_link6_iwz * tq4_id_link6_wx
+            - bi_link6_wx * tq4_id_link6_iwz;
         let tq4_id_link6_nz = 4e-5 * tq4_id_link5_dwy;
-        let tq4_id_link5_iwx = 0.00024216 * tq4_id_link5_wx;
+        let tq4_id_link5_iwx = 0.00024216 * bi_link5_wy;
         let tq4_id_link5_fx = 0.00288
-            * (id_link5_wy * tq4_id_link5_wx + id_link5_wx * tq4_id_link5_wy);
-        let tq4_id_link5_fy = -0.00576 * id_link5_wx * tq4_id_link5_wx;
+            * (bi_link5_wy * bi_link5_wy + bi_link5_wx * tq4_id_link5_wy);
+        let tq4_id_link5_fy = -0.00576 * bi_link5_wx * bi_link5_wy;
         let tq4_id_link5_fz = 0.00288
-            * (tq4_id_link5_dwx + id_link5_wz * tq4_id_link5_wy);
-        let tq4_id_link5_nx = id_link5_iwz * tq4_id_link5_wy
-            + 0.00024216 * tq4_id_link5_dwx + c_q6 * tq4_id_link6_nx
-            - s_q6 * tq4_id_link6_ny;
-        let tq4_id_link5_ny = tq4_id_link6_nz - id_link5_iwz * tq4_id_link5_wx
-            + id_link5_wz * tq4_id_link5_iwx;
-        let tq4_id_link5_nz = -id_link5_iwx * tq4_id_link5_wy - 0.00288 * tq4_id_link5_ax
-            - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
-            - id_link5_wy * tq4_id_link5_iwx;
-        let s199_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s199_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s199_t1 - s_q5 * s199_t0;
+            * (tq4_id_link5_dwx + bi_link5_wz * tq4_id_link5_wy);
+        let tq4_id_link5_nx = 0.00024216 * tq4_id_link5_dwx + c_q6 * tq4_id_link6_nx
+            - s_q6 * tq4_id_link6_ny + bi_link5_iwz * tq4_id_link5_wy;
+        let tq4_id_link5_ny = tq4_id_link6_nz - bi_link5_wy * bi_link5_iwz
+            + bi_link5_wz * tq4_id_link5_iwx;
+        let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
+            - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
+            - bi_link5_wy * tq4_id_link5_iwx;
+        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s199_t0 - s_q5 * s199_t1;
-        let s200_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s200_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s200_t1 - s_q5 * s200_t0;
+        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
+        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s200_t0 - s_q5 * s200_t1;
+        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -5937,14 +5643,11 @@ pub mod f64 {
         let tq4_id_link2_nz = tq4_id_link3_nz + 0.4318 * tq4_id_link3_rfy;
         let tq4_id_link1_nz = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_ny;
         // tq5_: Newton-Euler tangents along q6
-        let tq5_id_link6_wx = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
-        let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
-        let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -id_link6_iwz * tq5_id_link6_wx;
-        let s208_t0 = id_link6_ny - tq5_id_link6_nx;
-        let s208_t1 = id_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s208_t0 - s_q6 * s208_t1;
-        let tq5_id_link5_nz = s_q6 * s208_t0 - c_q6 * s208_t1;
+        let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
+        let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
+        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s184_t0;
+        let tq5_id_link5_nz = s_q6 * s184_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -6064,11 +5767,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1805 (732 add, 1057 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 108 negations.
+    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 102 negations.
     ///
     /// # Arguments
     ///
@@ -6084,56 +5787,85 @@ pub mod f64 {
         // inputs
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
-        // cr_: composite-rigid-body algorithm, D
+        // bi_: Newton-Euler pass, C qd + G
+        let (s_q2, c_q2) = libm::sincos(q2);
+        let bi_link2_wx = s_q2 * q1_d;
+        let bi_link2_wy = c_q2 * q1_d;
+        let (s_q3, c_q3) = libm::sincos(q3);
+        let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
+        let bi_link3_wy = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
+        let bi_link3_wz = q2_d + q3_d;
+        let (s_q4, c_q4) = libm::sincos(q4);
+        let bi_link4_wx = c_q4 * bi_link3_wx - s_q4 * bi_link3_wz;
+        let bi_link4_wy = -s_q4 * bi_link3_wx - c_q4 * bi_link3_wz;
+        let bi_link4_wz = q4_d + bi_link3_wy;
         let (s_q5, c_q5) = libm::sincos(q5);
-        let s0_t0 = c_q5 * c_q5;
-        let s0_t1 = s_q5 * s_q5;
+        let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wz;
+        let bi_link5_wy = c_q5 * bi_link4_wz - s_q5 * bi_link4_wx;
+        let bi_link5_wz = q5_d - bi_link4_wy;
+        let (s_q6, c_q6) = libm::sincos(q6);
+        let bi_link6_wx = c_q6 * bi_link5_wx - s_q6 * bi_link5_wz;
+        let bi_link6_wy = -s_q6 * bi_link5_wx - c_q6 * bi_link5_wz;
+        let bi_link6_wz = q6_d + bi_link5_wy;
+        let bi_link6_iwz = 4e-5 * bi_link6_wz;
+        let bi_link5_iwx = 0.00024216 * bi_link5_wx;
+        let bi_link5_iwz = 0.00064216 * bi_link5_wz;
+        let bi_link4_iwx = 0.0003 * bi_link4_wx;
+        let bi_link4_iwz = 0.0016 * bi_link4_wz;
+        let bi_link3_iwx = 0.3251198455 * bi_link3_wx - 0.011273199 * bi_link3_wy;
+        let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
+        let bi_link3_iwz = 0.3586500705 * bi_link3_wz - 0.0047376 * bi_link3_wy;
+        let bi_link2_iwx = -0.6903913435 * q2_d - 1.601861202 * bi_link2_wx
+            - 0.0070992 * bi_link2_wy;
+        let bi_link2_iwy = -0.023751 * q2_d - 0.0070992 * bi_link2_wx;
+        let bi_link2_iwz = 1.748114002 * q2_d - 0.6903913435 * bi_link2_wx
+            - 0.023751 * bi_link2_wy;
+        // cr_: composite-rigid-body algorithm, D
+        let s10_t0 = c_q5 * c_q5;
+        let s10_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s10_t0 + 0.00034 * s10_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincos(q4);
-        let s1_t0 = c_q4 * c_q4;
-        let s1_t1 = s_q4 * s_q4;
-        let s1_t2 = 0.8636 * cr_link4_hy;
-        let s1_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s10_t1 + 0.00034 * s10_t0 + 0.0013;
+        let s11_t0 = c_q4 * c_q4;
+        let s11_t1 = s_q4 * s_q4;
+        let s11_t2 = 0.8636 * cr_link4_hy;
+        let s11_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s1_t0 * cr_link4_ixx + 0.00273818 * s1_t1 + s1_t2
+        let cr_link3_ixx = s11_t0 * cr_link4_ixx + 0.00273818 * s11_t1 + s11_t2
             + 0.323538338;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s1_t3;
-        let cr_link3_iyy = s1_t1 * cr_link4_ixx + 0.00273818 * s1_t0 + s1_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s11_t3;
+        let cr_link3_iyy = s11_t1 * cr_link4_ixx + 0.00273818 * s11_t0 + s11_t2
             + 0.344562082;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s11_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincos(q3);
-        let s2_t00 = c_q3 * c_q3;
-        let s2_t01 = s_q3 * s_q3;
-        let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s2_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s2_t04 = 0.0406 * cr_link3_hx;
-        let s2_t05 = s2_t04 - 0.3001 * cr_link3_hy;
-        let s2_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s12_t00 = c_q3 * c_q3;
+        let s12_t01 = s_q3 * s_q3;
+        let s12_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s12_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s12_t04 = 0.0406 * cr_link3_hx;
+        let s12_t05 = s12_t04 - 0.3001 * cr_link3_hy;
+        let s12_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839075;
-        let s2_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s2_t08 = 0.0024931445 - cr_link3_ixx;
-        let s2_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s2_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s2_t03 + 0.122815 * s_q3 + 0.1044;
+        let s12_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s12_t08 = 0.0024931445 - cr_link3_ixx;
+        let s12_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s12_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s12_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s2_t01 * cr_link3_izz + s2_t05 - s2_t00 * s2_t08
-            - c_q3 * (0.0406 * s2_t02 + s_q3 * s2_t09) + 1.169894059625;
-        let cr_link2_ixy = cr_link3_ixz * (s2_t00 - s2_t01) - 0.0203 * s_q3 * s2_t02
-            - c_q3 * (0.0203 * s2_t03 + s_q3 * (cr_link3_izz + s2_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s2_t06 + s_q3 * s2_t07 + 1.4401023;
-        let cr_link2_iyy = s2_t00 * cr_link3_izz + s2_t05 - s2_t01 * s2_t08
-            + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.866165315625;
-        let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172005;
-        let (s_q2, c_q2) = libm::sincos(q2);
+        let cr_link2_ixx = s12_t01 * cr_link3_izz + s12_t05 - s12_t00 * s12_t08
+            - c_q3 * (0.0406 * s12_t02 + s_q3 * s12_t09) + 1.169894059625;
+        let cr_link2_ixy = cr_link3_ixz * (s12_t00 - s12_t01) - 0.0203 * s_q3 * s12_t02
+            - c_q3 * (0.0203 * s12_t03 + s_q3 * (cr_link3_izz + s12_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s12_t06 + s_q3 * s12_t07 + 1.4401023;
+        let cr_link2_iyy = s12_t00 * cr_link3_izz + s12_t05 - s12_t01 * s12_t08
+            + s_q3 * (c_q3 * s12_t09 - 0.0406 * s12_t03) + 3.866165315625;
+        let cr_link2_iyz = s_q3 * s12_t06 - c_q3 * s12_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s12_t04 + 2.8450172005;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -6148,48 +5880,50 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s17_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s17_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s17_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s20_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s20_t0;
+        let cr_link4_0_link3_ny = s_q4 * s20_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s21_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s21_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s21_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s24_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s24_t0;
+        let cr_link5_0_link3_ny = c_q4 * s24_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s25_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s25_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let cr_link5_0_link2_fy = s25_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -6203,96 +5937,53 @@ pub mod f64 {
             + c_q2 * cr_link6_0_link2_ny;
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.784029968642;
-        let d0_1 = cr_link2_0_link1_ny;
-        let d0_2 = cr_link3_0_link1_ny;
-        let d0_3 = cr_link4_0_link1_ny;
-        let d0_4 = cr_link5_0_link1_ny;
-        let d0_5 = cr_link6_0_link1_ny;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let d1_5 = cr_link6_0_link2_nz;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062612368;
-        let d3_4 = 0.0;
-        let d3_5 = cr_link6_0_link4_ny;
-        let d4_4 = 0.171348451657;
-        let d4_5 = 0.0;
-        let d5_5 = 0.194104505668;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
+        let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
+        let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
+        let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
+        let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.171348451657 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.194104505668 - ldl_d1 * ldl_l5_1 * ldl_l5_1
             - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        // cq_: Newton-Euler pass, C qd
-        let cq_link2_wx = s_q2 * q1_d;
-        let cq_link2_wy = c_q2 * q1_d;
-        let cq_link3_wx = c_q3 * cq_link2_wx + s_q3 * cq_link2_wy;
-        let cq_link3_wy = c_q3 * cq_link2_wy - s_q3 * cq_link2_wx;
-        let cq_link3_wz = q2_d + q3_d;
-        let cq_link4_wx = c_q4 * cq_link3_wx - s_q4 * cq_link3_wz;
-        let cq_link4_wy = -s_q4 * cq_link3_wx - c_q4 * cq_link3_wz;
-        let cq_link4_wz = q4_d + cq_link3_wy;
-        let cq_link5_wx = c_q5 * cq_link4_wx + s_q5 * cq_link4_wz;
-        let cq_link5_wy = c_q5 * cq_link4_wz - s_q5 * cq_link4_wx;
-        let cq_link5_wz = q5_d - cq_link4_wy;
-        let (s_q6, c_q6) = libm::sincos(q6);
-        let cq_link6_wx = c_q6 * cq_link5_wx - s_q6 * cq_link5_wz;
-        let cq_link6_wy = -s_q6 * cq_link5_wx - c_q6 * cq_link5_wz;
-        let cq_link6_wz = q6_d + cq_link5_wy;
-        let cq_link6_iwz = 4e-5 * cq_link6_wz;
-        let cq_link5_iwx = 0.00024216 * cq_link5_wx;
-        let cq_link5_iwz = 0.00064216 * cq_link5_wz;
-        let cq_link4_iwx = 0.0003 * cq_link4_wx;
-        let cq_link4_iwz = 0.0016 * cq_link4_wz;
-        let cq_link3_iwx = 0.3251198455 * cq_link3_wx - 0.011273199 * cq_link3_wy;
-        let cq_link3_iwy = -0.011273199 * cq_link3_wx - 0.0047376 * cq_link3_wz;
-        let cq_link3_iwz = 0.3586500705 * cq_link3_wz - 0.0047376 * cq_link3_wy;
-        let cq_link2_iwx = -0.6903913435 * q2_d - 1.601861202 * cq_link2_wx
-            - 0.0070992 * cq_link2_wy;
-        let cq_link2_iwy = -0.023751 * q2_d - 0.0070992 * cq_link2_wx;
-        let cq_link2_iwz = 1.748114002 * q2_d - 0.6903913435 * cq_link2_wx
-            - 0.023751 * cq_link2_wy;
         // tv0_: Newton-Euler tangents along the rate of q1
         let tv0_cq_link2_wx = s_q2;
         let tv0_cq_link2_wy = c_q2;
@@ -6304,28 +5995,28 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s63_t0 = cq_link2_wy * tv0_cq_link2_wy;
+        let s62_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s63_t0;
-        let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
-            + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
-            - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s63_t0;
+            - 0.8636 * s62_t0;
+        let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
+            - 0.15005 * tv0_cq_link2_dwx
+            + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
+        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s62_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
         let tv0_cq_link4_wy = -s_q4 * tv0_cq_link3_wx;
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
-        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
+        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * bi_link3_wy * tv0_cq_link3_wx
+            + tv0_cq_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
-            + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
+            + tv0_cq_link3_wx * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + 0.0203 * bi_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
-            + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
-            + 0.0203 * (cq_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
+            + 0.4318 * (tv0_cq_link3_dwx + bi_link3_wz * tv0_cq_link3_wy)
+            + 0.0203 * (bi_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
         let tv0_cq_link4_ax = c_q4 * tv0_cq_link4_ux - s_q4 * tv0_cq_link4_uz;
         let tv0_cq_link4_ay = -s_q4 * tv0_cq_link4_ux - c_q4 * tv0_cq_link4_uz;
         let tv0_cq_link5_wx = c_q5 * tv0_cq_link4_wx + s_q5 * tv0_cq_link3_wy;
@@ -6341,75 +6032,72 @@ pub mod f64 {
         let tv0_cq_link6_wx = c_q6 * tv0_cq_link5_wx - s_q6 * tv0_cq_link5_wz;
         let tv0_cq_link6_wy = -s_q6 * tv0_cq_link5_wx - c_q6 * tv0_cq_link5_wz;
         let tv0_cq_link6_iwz = 4e-5 * tv0_cq_link5_wy;
-        let tv0_cq_link6_nx = cq_link6_iwz * tv0_cq_link6_wy
-            + cq_link6_wy * tv0_cq_link6_iwz;
-        let tv0_cq_link6_ny = -cq_link6_iwz * tv0_cq_link6_wx
-            - cq_link6_wx * tv0_cq_link6_iwz;
+        let tv0_cq_link6_nx = bi_link6_iwz * tv0_cq_link6_wy
+            + bi_link6_wy * tv0_cq_link6_iwz;
+        let tv0_cq_link6_ny = -bi_link6_iwz * tv0_cq_link6_wx
+            - bi_link6_wx * tv0_cq_link6_iwz;
         let tv0_cq_link6_nz = 4e-5 * tv0_cq_link5_dwy;
         let tv0_cq_link5_iwx = 0.00024216 * tv0_cq_link5_wx;
         let tv0_cq_link5_iwz = 0.00064216 * tv0_cq_link5_wz;
         let tv0_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv0_cq_link5_wx + cq_link5_wx * tv0_cq_link5_wy
-                - tv0_cq_link5_dwz);
+            * (bi_link5_wy * tv0_cq_link5_wx - tv0_cq_link5_dwz
+                + bi_link5_wx * tv0_cq_link5_wy);
         let tv0_cq_link5_fy = -0.00576
-            * (cq_link5_wx * tv0_cq_link5_wx + cq_link5_wz * tv0_cq_link5_wz);
+            * (bi_link5_wx * tv0_cq_link5_wx + bi_link5_wz * tv0_cq_link5_wz);
         let tv0_cq_link5_fz = 0.00288
-            * (tv0_cq_link5_dwx + cq_link5_wz * tv0_cq_link5_wy
-                + cq_link5_wy * tv0_cq_link5_wz);
-        let tv0_cq_link5_nx = cq_link5_iwz * tv0_cq_link5_wy
-            + 0.00024216 * tv0_cq_link5_dwx + 0.00288 * tv0_cq_link5_az
+            * (tv0_cq_link5_dwx + bi_link5_wz * tv0_cq_link5_wy
+                + bi_link5_wy * tv0_cq_link5_wz);
+        let tv0_cq_link5_nx = 0.00024216 * tv0_cq_link5_dwx + 0.00288 * tv0_cq_link5_az
             + c_q6 * tv0_cq_link6_nx - s_q6 * tv0_cq_link6_ny
-            + cq_link5_wy * tv0_cq_link5_iwz;
-        let tv0_cq_link5_ny = tv0_cq_link6_nz - cq_link5_iwz * tv0_cq_link5_wx
-            + cq_link5_iwx * tv0_cq_link5_wz + cq_link5_wz * tv0_cq_link5_iwx
-            - cq_link5_wx * tv0_cq_link5_iwz;
-        let tv0_cq_link5_nz = 0.00064216 * tv0_cq_link5_dwz
-            - cq_link5_iwx * tv0_cq_link5_wy - 0.00288 * tv0_cq_link5_ax
+            + bi_link5_iwz * tv0_cq_link5_wy + bi_link5_wy * tv0_cq_link5_iwz;
+        let tv0_cq_link5_ny = tv0_cq_link6_nz - bi_link5_iwz * tv0_cq_link5_wx
+            + bi_link5_iwx * tv0_cq_link5_wz + bi_link5_wz * tv0_cq_link5_iwx
+            - bi_link5_wx * tv0_cq_link5_iwz;
+        let tv0_cq_link5_nz = 0.00064216 * tv0_cq_link5_dwz - 0.00288 * tv0_cq_link5_ax
             - s_q6 * tv0_cq_link6_nx - c_q6 * tv0_cq_link6_ny
-            - cq_link5_wy * tv0_cq_link5_iwx;
+            - bi_link5_iwx * tv0_cq_link5_wy - bi_link5_wy * tv0_cq_link5_iwx;
         let tv0_cq_link5_rfx = c_q5 * tv0_cq_link5_fx - s_q5 * tv0_cq_link5_fy;
         let tv0_cq_link5_rfy = -tv0_cq_link5_fz;
         let tv0_cq_link5_rfz = s_q5 * tv0_cq_link5_fx + c_q5 * tv0_cq_link5_fy;
         let tv0_cq_link4_iwx = 0.0003 * tv0_cq_link4_wx;
         let tv0_cq_link4_iwz = 0.0016 * tv0_cq_link3_wy;
-        let tv0_cq_link4_nx = cq_link4_iwz * tv0_cq_link4_wy + 0.0003 * tv0_cq_link4_dwx
-            + c_q5 * tv0_cq_link5_nx - s_q5 * tv0_cq_link5_ny
-            + cq_link4_wy * tv0_cq_link4_iwz;
-        let tv0_cq_link4_ny = cq_link4_iwx * tv0_cq_link3_wy
-            - cq_link4_iwz * tv0_cq_link4_wx - tv0_cq_link5_nz
-            + cq_link4_wz * tv0_cq_link4_iwx - cq_link4_wx * tv0_cq_link4_iwz;
-        let tv0_cq_link4_nz = s_q5 * tv0_cq_link5_nx - cq_link4_iwx * tv0_cq_link4_wy
-            + c_q5 * tv0_cq_link5_ny - cq_link4_wy * tv0_cq_link4_iwx
-            + 0.0016 * tv0_cq_link3_dwy;
+        let tv0_cq_link4_nx = 0.0003 * tv0_cq_link4_dwx + c_q5 * tv0_cq_link5_nx
+            - s_q5 * tv0_cq_link5_ny + bi_link4_iwz * tv0_cq_link4_wy
+            + bi_link4_wy * tv0_cq_link4_iwz;
+        let tv0_cq_link4_ny = bi_link4_iwx * tv0_cq_link3_wy - tv0_cq_link5_nz
+            - bi_link4_iwz * tv0_cq_link4_wx + bi_link4_wz * tv0_cq_link4_iwx
+            - bi_link4_wx * tv0_cq_link4_iwz;
+        let tv0_cq_link4_nz = s_q5 * tv0_cq_link5_nx + c_q5 * tv0_cq_link5_ny
+            + 0.0016 * tv0_cq_link3_dwy - bi_link4_iwx * tv0_cq_link4_wy
+            - bi_link4_wy * tv0_cq_link4_iwx;
         let tv0_cq_link4_rfx = c_q4 * tv0_cq_link5_rfx - s_q4 * tv0_cq_link5_rfy;
         let tv0_cq_link4_rfz = -s_q4 * tv0_cq_link5_rfx - c_q4 * tv0_cq_link5_rfy;
         let tv0_cq_link3_iwx = 0.3251198455 * tv0_cq_link3_wx
             - 0.011273199 * tv0_cq_link3_wy;
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
-        let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
+        let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * bi_link3_wy * tv0_cq_link3_wx
+            + tv0_cq_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
-            + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
+            + tv0_cq_link3_wx * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + 0.025375 * bi_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
-            + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
-            + 0.025375 * (cq_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
-        let tv0_cq_link3_nx = cq_link3_iwz * tv0_cq_link3_wy
-            + 0.3251198455 * tv0_cq_link3_dwx + c_q4 * tv0_cq_link4_nx
-            - s_q4 * tv0_cq_link4_ny - cq_link3_wz * tv0_cq_link3_iwy
-            + cq_link3_wy * tv0_cq_link3_iwz - 0.011273199 * tv0_cq_link3_dwy
-            + 0.89133 * tv0_cq_link3_uz + 0.4318 * tv0_cq_link4_rfz;
-        let tv0_cq_link3_ny = tv0_cq_link4_nz - cq_link3_iwz * tv0_cq_link3_wx
-            - 0.011273199 * tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_iwx
-            - cq_link3_wx * tv0_cq_link3_iwz - 0.025375 * tv0_cq_link3_uz
-            - 0.0203 * tv0_cq_link4_rfz;
-        let tv0_cq_link3_nz = cq_link3_iwy * tv0_cq_link3_wx
-            - cq_link3_iwx * tv0_cq_link3_wy - 0.89133 * tv0_cq_link3_ax
-            + 0.025375 * tv0_cq_link3_ay + 0.0203 * tv0_cq_link5_rfz
-            - s_q4 * tv0_cq_link4_nx - c_q4 * tv0_cq_link4_ny - 0.4318 * tv0_cq_link4_rfx
-            - cq_link3_wy * tv0_cq_link3_iwx + cq_link3_wx * tv0_cq_link3_iwy
-            - 0.0047376 * tv0_cq_link3_dwy;
+            + 0.89133 * (tv0_cq_link3_dwx + bi_link3_wz * tv0_cq_link3_wy)
+            + 0.025375 * (bi_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
+        let tv0_cq_link3_nx = 0.3251198455 * tv0_cq_link3_dwx + c_q4 * tv0_cq_link4_nx
+            - s_q4 * tv0_cq_link4_ny - 0.011273199 * tv0_cq_link3_dwy
+            + 0.89133 * tv0_cq_link3_uz + 0.4318 * tv0_cq_link4_rfz
+            + bi_link3_iwz * tv0_cq_link3_wy - bi_link3_wz * tv0_cq_link3_iwy
+            + bi_link3_wy * tv0_cq_link3_iwz;
+        let tv0_cq_link3_ny = tv0_cq_link4_nz - 0.011273199 * tv0_cq_link3_dwx
+            - 0.025375 * tv0_cq_link3_uz - 0.0203 * tv0_cq_link4_rfz
+            - bi_link3_iwz * tv0_cq_link3_wx + bi_link3_wz * tv0_cq_link3_iwx
+            - bi_link3_wx * tv0_cq_link3_iwz;
+        let tv0_cq_link3_nz = 0.025375 * tv0_cq_link3_ay - 0.89133 * tv0_cq_link3_ax
+            + 0.0203 * tv0_cq_link5_rfz - s_q4 * tv0_cq_link4_nx - c_q4 * tv0_cq_link4_ny
+            - 0.4318 * tv0_cq_link4_rfx - 0.0047376 * tv0_cq_link3_dwy
+            + bi_link3_iwy * tv0_cq_link3_wx - bi_link3_iwx * tv0_cq_link3_wy
+            - bi_link3_wy * tv0_cq_link3_iwx + bi_link3_wx * tv0_cq_link3_iwy;
         let tv0_cq_link3_rfx = c_q3 * tv0_cq_link3_fx - s_q3 * tv0_cq_link3_fy;
         let tv0_cq_link3_rfy = s_q3 * tv0_cq_link3_fx + c_q3 * tv0_cq_link3_fy;
         let tv0_cq_link2_iwx = -1.601861202 * tv0_cq_link2_wx
@@ -6417,36 +6105,35 @@ pub mod f64 {
         let tv0_cq_link2_iwy = -0.0070992 * tv0_cq_link2_wx;
         let tv0_cq_link2_iwz = -0.6903913435 * tv0_cq_link2_wx
             - 0.023751 * tv0_cq_link2_wy;
-        let tv0_cq_link2_nx = cq_link2_iwz * tv0_cq_link2_wy
-            - 1.601861202 * tv0_cq_link2_dwx - 0.0070992 * tv0_cq_link2_dwy
-            + c_q3 * tv0_cq_link3_nx - s_q3 * tv0_cq_link3_ny
+        let tv0_cq_link2_nx = c_q3 * tv0_cq_link3_nx - 1.601861202 * tv0_cq_link2_dwx
+            - 0.0070992 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link3_ny
             - 0.15005 * tv0_cq_link3_rfy - q2_d * tv0_cq_link2_iwy
-            + cq_link2_wy * tv0_cq_link2_iwz;
-        let tv0_cq_link2_ny = s_q3 * tv0_cq_link3_nx - cq_link2_iwz * tv0_cq_link2_wx
-            - 0.0070992 * tv0_cq_link2_dwx - 0.4318 * tv0_cq_link3_fz
-            + c_q3 * tv0_cq_link3_ny + 0.15005 * tv0_cq_link3_rfx
-            + q2_d * tv0_cq_link2_iwx - cq_link2_wx * tv0_cq_link2_iwz;
-        let tv0_cq_link2_nz = tv0_cq_link3_nz + cq_link2_iwy * tv0_cq_link2_wx
-            - cq_link2_iwx * tv0_cq_link2_wy - 0.6903913435 * tv0_cq_link2_dwx
+            + bi_link2_iwz * tv0_cq_link2_wy + bi_link2_wy * tv0_cq_link2_iwz;
+        let tv0_cq_link2_ny = s_q3 * tv0_cq_link3_nx - 0.0070992 * tv0_cq_link2_dwx
+            - 0.4318 * tv0_cq_link3_fz + c_q3 * tv0_cq_link3_ny
+            + 0.15005 * tv0_cq_link3_rfx + q2_d * tv0_cq_link2_iwx
+            - bi_link2_iwz * tv0_cq_link2_wx - bi_link2_wx * tv0_cq_link2_iwz;
+        let tv0_cq_link2_nz = tv0_cq_link3_nz - 0.6903913435 * tv0_cq_link2_dwx
             - 0.023751 * tv0_cq_link2_dwy + 0.4318 * tv0_cq_link3_rfy
-            - cq_link2_wy * tv0_cq_link2_iwx + cq_link2_wx * tv0_cq_link2_iwy;
+            + bi_link2_iwy * tv0_cq_link2_wx - bi_link2_iwx * tv0_cq_link2_wy
+            - bi_link2_wy * tv0_cq_link2_iwx + bi_link2_wx * tv0_cq_link2_iwy;
         let tv0_cq_link1_nz = s_q2 * tv0_cq_link2_nx + c_q2 * tv0_cq_link2_ny;
         // tv1_: Newton-Euler tangents along the rate of q2
-        let tv1_cq_link2_dwy = -cq_link2_wx;
-        let tv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * tv1_cq_link2_dwy;
-        let tv1_cq_link3_dwy = c_q3 * tv1_cq_link2_dwy - s_q3 * cq_link2_wy;
-        let tv1_cq_link3_ux = 0.15005 * (cq_link2_wx + tv1_cq_link2_dwy) - 0.8636 * q2_d;
-        let tv1_cq_link3_uz = 0.4318 * (cq_link2_wx - tv1_cq_link2_dwy);
+        let tv1_cq_link2_dwy = -bi_link2_wx;
+        let tv1_cq_link3_dwx = c_q3 * bi_link2_wy + s_q3 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwy = c_q3 * tv1_cq_link2_dwy - s_q3 * bi_link2_wy;
+        let tv1_cq_link3_ux = 0.15005 * (bi_link2_wx + tv1_cq_link2_dwy) - 0.8636 * q2_d;
+        let tv1_cq_link3_uz = 0.4318 * (bi_link2_wx - tv1_cq_link2_dwy);
         let tv1_cq_link3_ax = c_q3 * tv1_cq_link3_ux;
         let tv1_cq_link3_ay = -s_q3 * tv1_cq_link3_ux;
         let tv1_cq_link4_wx = -s_q4;
         let tv1_cq_link4_wy = -c_q4;
         let tv1_cq_link4_dwx = c_q4 * tv1_cq_link3_dwx + q4_d * tv1_cq_link4_wy;
         let tv1_cq_link4_dwy = -s_q4 * tv1_cq_link3_dwx - q4_d * tv1_cq_link4_wx;
-        let tv1_cq_link4_ux = tv1_cq_link3_ax - 0.0406 * cq_link3_wz;
-        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.8636 * cq_link3_wz;
-        let tv1_cq_link4_uz = tv1_cq_link3_uz + 0.4318 * (cq_link3_wy + tv1_cq_link3_dwx)
-            + 0.0203 * (cq_link3_wx - tv1_cq_link3_dwy);
+        let tv1_cq_link4_ux = tv1_cq_link3_ax - 0.0406 * bi_link3_wz;
+        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.8636 * bi_link3_wz;
+        let tv1_cq_link4_uz = tv1_cq_link3_uz + 0.4318 * (bi_link3_wy + tv1_cq_link3_dwx)
+            + 0.0203 * (bi_link3_wx - tv1_cq_link3_dwy);
         let tv1_cq_link4_ax = c_q4 * tv1_cq_link4_ux - s_q4 * tv1_cq_link4_uz;
         let tv1_cq_link4_ay = -s_q4 * tv1_cq_link4_ux - c_q4 * tv1_cq_link4_uz;
         let tv1_cq_link5_wx = c_q5 * tv1_cq_link4_wx;
@@ -6462,149 +6149,127 @@ pub mod f64 {
         let tv1_cq_link6_wx = c_q6 * tv1_cq_link5_wx - s_q6 * tv1_cq_link5_wz;
         let tv1_cq_link6_wy = -s_q6 * tv1_cq_link5_wx - c_q6 * tv1_cq_link5_wz;
         let tv1_cq_link6_iwz = 4e-5 * tv1_cq_link5_wy;
-        let tv1_cq_link6_nx = cq_link6_iwz * tv1_cq_link6_wy
-            + cq_link6_wy * tv1_cq_link6_iwz;
-        let tv1_cq_link6_ny = -cq_link6_iwz * tv1_cq_link6_wx
-            - cq_link6_wx * tv1_cq_link6_iwz;
+        let tv1_cq_link6_nx = bi_link6_iwz * tv1_cq_link6_wy
+            + bi_link6_wy * tv1_cq_link6_iwz;
+        let tv1_cq_link6_ny = -bi_link6_iwz * tv1_cq_link6_wx
+            - bi_link6_wx * tv1_cq_link6_iwz;
         let tv1_cq_link6_nz = 4e-5 * tv1_cq_link5_dwy;
         let tv1_cq_link5_iwx = 0.00024216 * tv1_cq_link5_wx;
         let tv1_cq_link5_iwz = 0.00064216 * tv1_cq_link5_wz;
         let tv1_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv1_cq_link5_wx + cq_link5_wx * tv1_cq_link5_wy
-                - tv1_cq_link5_dwz);
+            * (bi_link5_wy * tv1_cq_link5_wx - tv1_cq_link5_dwz
+                + bi_link5_wx * tv1_cq_link5_wy);
         let tv1_cq_link5_fy = -0.00576
-            * (cq_link5_wx * tv1_cq_link5_wx + cq_link5_wz * tv1_cq_link5_wz);
+            * (bi_link5_wx * tv1_cq_link5_wx + bi_link5_wz * tv1_cq_link5_wz);
         let tv1_cq_link5_fz = 0.00288
-            * (tv1_cq_link5_dwx + cq_link5_wz * tv1_cq_link5_wy
-                + cq_link5_wy * tv1_cq_link5_wz);
-        let tv1_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy
-            + 0.00024216 * tv1_cq_link5_dwx + 0.00288 * tv1_cq_link5_az
+            * (tv1_cq_link5_dwx + bi_link5_wz * tv1_cq_link5_wy
+                + bi_link5_wy * tv1_cq_link5_wz);
+        let tv1_cq_link5_nx = 0.00024216 * tv1_cq_link5_dwx + 0.00288 * tv1_cq_link5_az
             + c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
-            + cq_link5_wy * tv1_cq_link5_iwz;
-        let tv1_cq_link5_ny = tv1_cq_link6_nz - cq_link5_iwz * tv1_cq_link5_wx
-            + cq_link5_iwx * tv1_cq_link5_wz + cq_link5_wz * tv1_cq_link5_iwx
-            - cq_link5_wx * tv1_cq_link5_iwz;
-        let tv1_cq_link5_nz = 0.00064216 * tv1_cq_link5_dwz
-            - cq_link5_iwx * tv1_cq_link5_wy - 0.00288 * tv1_cq_link5_ax
+            + bi_link5_iwz * tv1_cq_link5_wy + bi_link5_wy * tv1_cq_link5_iwz;
+        let tv1_cq_link5_ny = tv1_cq_link6_nz - bi_link5_iwz * tv1_cq_link5_wx
+            + bi_link5_iwx * tv1_cq_link5_wz + bi_link5_wz * tv1_cq_link5_iwx
+            - bi_link5_wx * tv1_cq_link5_iwz;
+        let tv1_cq_link5_nz = 0.00064216 * tv1_cq_link5_dwz - 0.00288 * tv1_cq_link5_ax
             - s_q6 * tv1_cq_link6_nx - c_q6 * tv1_cq_link6_ny
-            - cq_link5_wy * tv1_cq_link5_iwx;
+            - bi_link5_iwx * tv1_cq_link5_wy - bi_link5_wy * tv1_cq_link5_iwx;
         let tv1_cq_link5_rfx = c_q5 * tv1_cq_link5_fx - s_q5 * tv1_cq_link5_fy;
         let tv1_cq_link5_rfy = -tv1_cq_link5_fz;
         let tv1_cq_link5_rfz = s_q5 * tv1_cq_link5_fx + c_q5 * tv1_cq_link5_fy;
         let tv1_cq_link4_iwx = 0.0003 * tv1_cq_link4_wx;
-        let tv1_cq_link4_nx = cq_link4_iwz * tv1_cq_link4_wy + 0.0003 * tv1_cq_link4_dwx
-            + c_q5 * tv1_cq_link5_nx - s_q5 * tv1_cq_link5_ny;
-        let tv1_cq_link4_ny = cq_link4_wz * tv1_cq_link4_iwx
-            - cq_link4_iwz * tv1_cq_link4_wx - tv1_cq_link5_nz;
-        let tv1_cq_link4_nz = s_q5 * tv1_cq_link5_nx - cq_link4_iwx * tv1_cq_link4_wy
-            + c_q5 * tv1_cq_link5_ny - cq_link4_wy * tv1_cq_link4_iwx
-            + 0.0016 * tv1_cq_link3_dwy;
+        let tv1_cq_link4_nx = 0.0003 * tv1_cq_link4_dwx + c_q5 * tv1_cq_link5_nx
+            - s_q5 * tv1_cq_link5_ny + bi_link4_iwz * tv1_cq_link4_wy;
+        let tv1_cq_link4_ny = bi_link4_wz * tv1_cq_link4_iwx - tv1_cq_link5_nz
+            - bi_link4_iwz * tv1_cq_link4_wx;
+        let tv1_cq_link4_nz = s_q5 * tv1_cq_link5_nx + c_q5 * tv1_cq_link5_ny
+            + 0.0016 * tv1_cq_link3_dwy - bi_link4_iwx * tv1_cq_link4_wy
+            - bi_link4_wy * tv1_cq_link4_iwx;
         let tv1_cq_link4_rfx = c_q4 * tv1_cq_link5_rfx - s_q4 * tv1_cq_link5_rfy;
         let tv1_cq_link4_rfz = -s_q4 * tv1_cq_link5_rfx - c_q4 * tv1_cq_link5_rfy;
-        let tv1_cq_link3_fx = tv1_cq_link4_rfx - 0.05075 * cq_link3_wz;
-        let tv1_cq_link3_fy = tv1_cq_link5_rfz - 1.78266 * cq_link3_wz;
+        let tv1_cq_link3_fx = tv1_cq_link4_rfx - 0.05075 * bi_link3_wz;
+        let tv1_cq_link3_fy = tv1_cq_link5_rfz - 1.78266 * bi_link3_wz;
         let tv1_cq_link3_fz = tv1_cq_link4_rfz
-            + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
-            + 0.025375 * (cq_link3_wx - tv1_cq_link3_dwy);
-        let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.3586500705 * cq_link3_wy + 0.3251198455 * tv1_cq_link3_dwx
+            + 0.89133 * (bi_link3_wy + tv1_cq_link3_dwx)
+            + 0.025375 * (bi_link3_wx - tv1_cq_link3_dwy);
+        let tv1_cq_link3_nx = 0.0047376 * bi_link3_wz + 0.3251198455 * tv1_cq_link3_dwx
             + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
-            + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx - 0.3586500705 * cq_link3_wx + tv1_cq_link4_nz
+            + 0.4318 * tv1_cq_link4_rfz - bi_link3_iwy + 0.3586500705 * bi_link3_wy;
+        let tv1_cq_link3_ny = bi_link3_iwx + tv1_cq_link4_nz
             - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
-            - 0.0203 * tv1_cq_link4_rfz;
+            - 0.0203 * tv1_cq_link4_rfz - 0.3586500705 * bi_link3_wx;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
-            - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (cq_link3_wx + tv1_cq_link3_dwy);
+            - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (bi_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
-            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
-            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
-        let tv1_cq_link2_ny = cq_link2_iwx - 0.6903913435 * q2_d
-            - 0.0070992 * cq_link2_wy - 1.748114002 * cq_link2_wx
-            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
-            + 0.15005 * tv1_cq_link3_rfx;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - 0.0070992 * tv1_cq_link2_dwy
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d
+            - bi_link2_iwy + 0.1462528 * bi_link2_wy;
+        let tv1_cq_link2_ny = bi_link2_iwx - 0.6903913435 * q2_d
+            - 0.0070992 * bi_link2_wy - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
+            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx
+            - 1.748114002 * bi_link2_wx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
-            - 0.023751 * (cq_link2_wx + tv1_cq_link2_dwy);
+            - 0.023751 * (bi_link2_wx + tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
         // tv2_: Newton-Euler tangents along the rate of q3
-        let tv2_cq_link3_dwy = -cq_link3_wx;
-        let tv2_cq_link4_wx = -s_q4;
-        let tv2_cq_link4_wy = -c_q4;
-        let tv2_cq_link4_dwx = c_q4 * cq_link3_wy + q4_d * tv2_cq_link4_wy;
-        let tv2_cq_link4_dwy = -s_q4 * cq_link3_wy - q4_d * tv2_cq_link4_wx;
-        let tv2_cq_link4_ux = -0.0406 * cq_link3_wz;
-        let tv2_cq_link4_uy = -0.8636 * cq_link3_wz;
-        let tv2_cq_link4_uz = 0.8636 * cq_link3_wy
-            + 0.0203 * (cq_link3_wx - tv2_cq_link3_dwy);
+        let tv2_cq_link3_dwy = -bi_link3_wx;
+        let tv2_cq_link4_dwx = c_q4 * bi_link3_wy + q4_d * tv1_cq_link4_wy;
+        let tv2_cq_link4_dwy = -q4_d * tv1_cq_link4_wx - s_q4 * bi_link3_wy;
+        let tv2_cq_link4_ux = -0.0406 * bi_link3_wz;
+        let tv2_cq_link4_uy = -0.8636 * bi_link3_wz;
+        let tv2_cq_link4_uz = 0.8636 * bi_link3_wy
+            + 0.0203 * (bi_link3_wx - tv2_cq_link3_dwy);
         let tv2_cq_link4_ax = c_q4 * tv2_cq_link4_ux - s_q4 * tv2_cq_link4_uz;
         let tv2_cq_link4_ay = -s_q4 * tv2_cq_link4_ux - c_q4 * tv2_cq_link4_uz;
-        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wy = -s_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wz = -tv2_cq_link4_wy;
-        let tv2_cq_link5_dwx = c_q5 * tv2_cq_link4_dwx + q5_d * tv2_cq_link5_wy
+        let tv2_cq_link5_dwx = q5_d * tv1_cq_link5_wy + c_q5 * tv2_cq_link4_dwx
             + s_q5 * tv2_cq_link3_dwy;
-        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - s_q5 * tv2_cq_link4_dwx
-            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - q5_d * tv1_cq_link5_wx
+            - s_q5 * tv2_cq_link4_dwx;
         let tv2_cq_link5_dwz = -tv2_cq_link4_dwy;
         let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uy + c_q5 * tv2_cq_link4_ax;
         let tv2_cq_link5_az = -tv2_cq_link4_ay;
-        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx - s_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_wy = -s_q6 * tv2_cq_link5_wx - c_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wy;
-        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
-            + cq_link6_wy * tv2_cq_link6_iwz;
-        let tv2_cq_link6_ny = -cq_link6_iwz * tv2_cq_link6_wx
-            - cq_link6_wx * tv2_cq_link6_iwz;
         let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwy;
-        let tv2_cq_link5_iwx = 0.00024216 * tv2_cq_link5_wx;
-        let tv2_cq_link5_iwz = 0.00064216 * tv2_cq_link5_wz;
         let tv2_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv2_cq_link5_wx + cq_link5_wx * tv2_cq_link5_wy
-                - tv2_cq_link5_dwz);
-        let tv2_cq_link5_fy = -0.00576
-            * (cq_link5_wx * tv2_cq_link5_wx + cq_link5_wz * tv2_cq_link5_wz);
+            * (bi_link5_wy * tv1_cq_link5_wx - tv2_cq_link5_dwz
+                + bi_link5_wx * tv1_cq_link5_wy);
         let tv2_cq_link5_fz = 0.00288
-            * (tv2_cq_link5_dwx + cq_link5_wz * tv2_cq_link5_wy
-                + cq_link5_wy * tv2_cq_link5_wz);
-        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
+            * (tv2_cq_link5_dwx + bi_link5_wz * tv1_cq_link5_wy
+                + bi_link5_wy * tv1_cq_link5_wz);
+        let tv2_cq_link5_nx = c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
             + 0.00024216 * tv2_cq_link5_dwx + 0.00288 * tv2_cq_link5_az
-            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
-            + cq_link5_wy * tv2_cq_link5_iwz;
-        let tv2_cq_link5_ny = tv2_cq_link6_nz - cq_link5_iwz * tv2_cq_link5_wx
-            + cq_link5_iwx * tv2_cq_link5_wz + cq_link5_wz * tv2_cq_link5_iwx
-            - cq_link5_wx * tv2_cq_link5_iwz;
-        let tv2_cq_link5_nz = 0.00064216 * tv2_cq_link5_dwz
-            - cq_link5_iwx * tv2_cq_link5_wy - 0.00288 * tv2_cq_link5_ax
-            - s_q6 * tv2_cq_link6_nx - c_q6 * tv2_cq_link6_ny
-            - cq_link5_wy * tv2_cq_link5_iwx;
-        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fy;
+            + bi_link5_iwz * tv1_cq_link5_wy + bi_link5_wy * tv1_cq_link5_iwz;
+        let tv2_cq_link5_ny = tv2_cq_link6_nz - bi_link5_iwz * tv1_cq_link5_wx
+            + bi_link5_iwx * tv1_cq_link5_wz + bi_link5_wz * tv1_cq_link5_iwx
+            - bi_link5_wx * tv1_cq_link5_iwz;
+        let tv2_cq_link5_nz = 0.00064216 * tv2_cq_link5_dwz - s_q6 * tv1_cq_link6_nx
+            - c_q6 * tv1_cq_link6_ny - 0.00288 * tv2_cq_link5_ax
+            - bi_link5_iwx * tv1_cq_link5_wy - bi_link5_wy * tv1_cq_link5_iwx;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv1_cq_link5_fy;
         let tv2_cq_link5_rfy = -tv2_cq_link5_fz;
-        let tv2_cq_link5_rfz = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fy;
-        let tv2_cq_link4_iwx = 0.0003 * tv2_cq_link4_wx;
-        let tv2_cq_link4_nx = cq_link4_iwz * tv2_cq_link4_wy + 0.0003 * tv2_cq_link4_dwx
-            + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_ny;
-        let tv2_cq_link4_ny = cq_link4_wz * tv2_cq_link4_iwx
-            - cq_link4_iwz * tv2_cq_link4_wx - tv2_cq_link5_nz;
-        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx - cq_link4_iwx * tv2_cq_link4_wy
-            + c_q5 * tv2_cq_link5_ny - cq_link4_wy * tv2_cq_link4_iwx
-            + 0.0016 * tv2_cq_link3_dwy;
+        let tv2_cq_link5_rfz = c_q5 * tv1_cq_link5_fy + s_q5 * tv2_cq_link5_fx;
+        let tv2_cq_link4_nx = 0.0003 * tv2_cq_link4_dwx + c_q5 * tv2_cq_link5_nx
+            - s_q5 * tv2_cq_link5_ny + bi_link4_iwz * tv1_cq_link4_wy;
+        let tv2_cq_link4_ny = bi_link4_wz * tv1_cq_link4_iwx - tv2_cq_link5_nz
+            - bi_link4_iwz * tv1_cq_link4_wx;
+        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx + c_q5 * tv2_cq_link5_ny
+            + 0.0016 * tv2_cq_link3_dwy - bi_link4_iwx * tv1_cq_link4_wy
+            - bi_link4_wy * tv1_cq_link4_iwx;
         let tv2_cq_link4_rfx = c_q4 * tv2_cq_link5_rfx - s_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
-        let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
-        let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
-            + 0.025375 * (cq_link3_wx - tv2_cq_link3_dwy);
-        let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.683769916 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
-        let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
-            - 0.3586500705 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
+        let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * bi_link3_wz;
+        let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * bi_link3_wz;
+        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * bi_link3_wy
+            + 0.025375 * (bi_link3_wx - tv2_cq_link3_dwy);
+        let tv2_cq_link3_nx = 0.0047376 * bi_link3_wz + c_q4 * tv2_cq_link4_nx
+            - s_q4 * tv2_cq_link4_ny - 0.011273199 * tv2_cq_link3_dwy
+            + 0.4318 * tv2_cq_link4_rfz - bi_link3_iwy + 0.683769916 * bi_link3_wy;
+        let tv2_cq_link3_ny = bi_link3_iwx - 0.011273199 * bi_link3_wy + tv2_cq_link4_nz
+            - 0.0203 * tv2_cq_link4_rfz - 0.3586500705 * bi_link3_wx;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
             - c_q4 * tv2_cq_link4_ny - 0.4318 * tv2_cq_link4_rfx
-            - 0.0047376 * (cq_link3_wx + tv2_cq_link3_dwy);
+            - 0.0047376 * (bi_link3_wx + tv2_cq_link3_dwy);
         let tv2_cq_link3_rfx = c_q3 * tv2_cq_link3_fx - s_q3 * tv2_cq_link3_fy;
         let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fy;
         let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_nx - s_q3 * tv2_cq_link3_ny
@@ -6614,41 +6279,40 @@ pub mod f64 {
         let tv2_cq_link2_nz = tv2_cq_link3_nz + 0.4318 * tv2_cq_link3_rfy;
         let tv2_cq_link1_nz = s_q2 * tv2_cq_link2_nx + c_q2 * tv2_cq_link2_ny;
         // tv3_: Newton-Euler tangents along the rate of q4
-        let tv3_cq_link4_dwy = -cq_link4_wx;
+        let tv3_cq_link4_dwy = -bi_link4_wx;
         let tv3_cq_link5_wx = s_q5;
         let tv3_cq_link5_wy = c_q5;
-        let tv3_cq_link5_dwx = c_q5 * cq_link4_wy + q5_d * tv3_cq_link5_wy;
-        let tv3_cq_link5_dwy = -s_q5 * cq_link4_wy - q5_d * tv3_cq_link5_wx;
+        let tv3_cq_link5_dwx = c_q5 * bi_link4_wy + q5_d * tv3_cq_link5_wy;
+        let tv3_cq_link5_dwy = -q5_d * tv3_cq_link5_wx - s_q5 * bi_link4_wy;
         let tv3_cq_link5_dwz = -tv3_cq_link4_dwy;
         let tv3_cq_link6_wx = c_q6 * tv3_cq_link5_wx;
         let tv3_cq_link6_wy = -s_q6 * tv3_cq_link5_wx;
         let tv3_cq_link6_iwz = 4e-5 * tv3_cq_link5_wy;
-        let tv3_cq_link6_nx = cq_link6_iwz * tv3_cq_link6_wy
-            + cq_link6_wy * tv3_cq_link6_iwz;
-        let tv3_cq_link6_ny = -cq_link6_iwz * tv3_cq_link6_wx
-            - cq_link6_wx * tv3_cq_link6_iwz;
+        let tv3_cq_link6_nx = bi_link6_iwz * tv3_cq_link6_wy
+            + bi_link6_wy * tv3_cq_link6_iwz;
+        let tv3_cq_link6_ny = -bi_link6_iwz * tv3_cq_link6_wx
+            - bi_link6_wx * tv3_cq_link6_iwz;
         let tv3_cq_link6_nz = 4e-5 * tv3_cq_link5_dwy;
         let tv3_cq_link5_iwx = 0.00024216 * tv3_cq_link5_wx;
         let tv3_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv3_cq_link5_wx + cq_link5_wx * tv3_cq_link5_wy
-                - tv3_cq_link5_dwz);
-        let tv3_cq_link5_fy = -0.00576 * cq_link5_wx * tv3_cq_link5_wx;
+            * (bi_link5_wy * tv3_cq_link5_wx - tv3_cq_link5_dwz
+                + bi_link5_wx * tv3_cq_link5_wy);
+        let tv3_cq_link5_fy = -0.00576 * bi_link5_wx * tv3_cq_link5_wx;
         let tv3_cq_link5_fz = 0.00288
-            * (tv3_cq_link5_dwx + cq_link5_wz * tv3_cq_link5_wy);
-        let tv3_cq_link5_nx = cq_link5_iwz * tv3_cq_link5_wy
-            + 0.00024216 * tv3_cq_link5_dwx + c_q6 * tv3_cq_link6_nx
-            - s_q6 * tv3_cq_link6_ny;
-        let tv3_cq_link5_ny = tv3_cq_link6_nz - cq_link5_iwz * tv3_cq_link5_wx
-            + cq_link5_wz * tv3_cq_link5_iwx;
-        let tv3_cq_link5_nz = 0.00064216 * tv3_cq_link5_dwz
-            - cq_link5_iwx * tv3_cq_link5_wy - s_q6 * tv3_cq_link6_nx
-            - c_q6 * tv3_cq_link6_ny - cq_link5_wy * tv3_cq_link5_iwx;
+            * (tv3_cq_link5_dwx + bi_link5_wz * tv3_cq_link5_wy);
+        let tv3_cq_link5_nx = 0.00024216 * tv3_cq_link5_dwx + c_q6 * tv3_cq_link6_nx
+            - s_q6 * tv3_cq_link6_ny + bi_link5_iwz * tv3_cq_link5_wy;
+        let tv3_cq_link5_ny = tv3_cq_link6_nz - bi_link5_iwz * tv3_cq_link5_wx
+            + bi_link5_wz * tv3_cq_link5_iwx;
+        let tv3_cq_link5_nz = 0.00064216 * tv3_cq_link5_dwz - s_q6 * tv3_cq_link6_nx
+            - c_q6 * tv3_cq_link6_ny - bi_link5_iwx * tv3_cq_link5_wy
+            - bi_link5_wy * tv3_cq_link5_iwx;
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
-            - s_q5 * tv3_cq_link5_ny;
-        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
+        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
+            + 0.0019 * bi_link4_wy;
+        let tv3_cq_link4_ny = bi_link4_iwx - tv3_cq_link5_nz - 0.0016 * bi_link4_wx;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -6666,17 +6330,17 @@ pub mod f64 {
         let tv3_cq_link2_nz = tv3_cq_link3_nz + 0.4318 * tv3_cq_link3_rfy;
         let tv3_cq_link1_nz = s_q2 * tv3_cq_link2_nx + c_q2 * tv3_cq_link2_ny;
         // tv4_: Newton-Euler tangents along the rate of q5
-        let tv4_cq_link5_dwy = -cq_link5_wx;
+        let tv4_cq_link5_dwy = -bi_link5_wx;
         let tv4_cq_link6_wx = -s_q6;
         let tv4_cq_link6_wy = -c_q6;
-        let tv4_cq_link6_nx = cq_link6_iwz * tv4_cq_link6_wy;
-        let tv4_cq_link6_ny = -cq_link6_iwz * tv4_cq_link6_wx;
+        let tv4_cq_link6_nx = bi_link6_iwz * tv4_cq_link6_wy;
+        let tv4_cq_link6_ny = -bi_link6_iwz * tv4_cq_link6_wx;
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
-        let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
-        let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
-            - s_q6 * tv4_cq_link6_ny;
-        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
+        let tv4_cq_link5_fy = -0.00576 * bi_link5_wz;
+        let tv4_cq_link5_fz = 0.00576 * bi_link5_wy;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
+            + 0.00088432 * bi_link5_wy;
+        let tv4_cq_link5_ny = bi_link5_iwx + tv4_cq_link6_nz - 0.00064216 * bi_link5_wx;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -6700,8 +6364,8 @@ pub mod f64 {
         let tv4_cq_link2_nz = tv4_cq_link3_nz + 0.4318 * tv4_cq_link3_rfy;
         let tv4_cq_link1_nz = s_q2 * tv4_cq_link2_nx + c_q2 * tv4_cq_link2_ny;
         // tv5_: Newton-Euler tangents along the rate of q6
-        let tv5_cq_link6_nx = 4e-5 * cq_link6_wy;
-        let tv5_cq_link6_ny = -4e-5 * cq_link6_wx;
+        let tv5_cq_link6_nx = 4e-5 * bi_link6_wy;
+        let tv5_cq_link6_ny = -4e-5 * bi_link6_wx;
         let tv5_cq_link5_nx = c_q6 * tv5_cq_link6_nx - s_q6 * tv5_cq_link6_ny;
         let tv5_cq_link5_nz = -s_q6 * tv5_cq_link6_nx - c_q6 * tv5_cq_link6_ny;
         let tv5_cq_link4_nx = c_q5 * tv5_cq_link5_nx;
@@ -6838,15 +6502,15 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2384 + 1805 = 4189 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 3630 (1510 add, 2104 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 193 negations.
+    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 187 negations.
     ///
     /// # Arguments
     ///
@@ -7260,37 +6924,33 @@ pub mod f64 {
             + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx
             + q2_d * bi_link2_iwx - bi_link2_wx * bi_link2_iwz - 0.023751 * ldl_x1;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = q2_d * tq1_id_link2_wy + c_q2 * fd_qdd0;
-        let tq1_id_link2_dwy = -s_q2 * fd_qdd0 - q2_d * bi_link2_wy;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * bi_link2_wy + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * bi_link2_wy;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link2_dwy = -q2_d * bi_link2_wy - s_q2 * fd_qdd0;
+        let tq1_id_link3_wy = -s_q3 * bi_link2_wy - c_q3 * bi_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let tq1_id_link3_ux = bi_link2_ay - 0.8636 * bi_link2_wy * tq1_id_link2_wy
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * bi_link3_wy;
+        let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
             + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay - 0.15005 * tq1_id_link2_dwx
-            + 0.4318 * s5_t1 + (0.15005 * q2_d + 0.4318 * bi_link2_wx) * tq1_id_link2_wy;
-        let tq1_id_link3_uz = -0.4318 * tq1_id_link2_dwy
-            - bi_link2_wy
-                * (0.3001 * tq1_id_link2_wy - (0.4318 * q2_d - 0.3001 * bi_link2_wx));
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+            - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
+        let tq1_id_link3_uz = bi_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * bi_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * bi_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * bi_link3_wy * tq1_id_link3_wx
+        let tq1_id_link4_ux = 0.4318 * bi_link3_wy * bi_link3_wy + tq1_id_link3_ax
             + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
             + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link4_uz = tq1_id_link3_uz
             + 0.4318 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (bi_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.0203 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -7346,18 +7006,18 @@ pub mod f64 {
             - bi_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.3251198455 * tq1_id_link3_wx
+        let tq1_id_link3_iwx = 0.3251198455 * bi_link3_wy
             - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwy = -0.011273199 * bi_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * bi_link3_wy * tq1_id_link3_wx
+        let tq1_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq1_id_link4_rfx
             + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
             + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link3_fz = tq1_id_link4_rfz
             + 0.89133 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (bi_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.025375 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link3_nx = 0.3251198455 * tq1_id_link3_dwx
             - 0.011273199 * tq1_id_link3_dwy + c_q4 * tq1_id_link4_nx
             - s_q4 * tq1_id_link4_ny + 0.89133 * tq1_id_link3_uz
@@ -7365,141 +7025,118 @@ pub mod f64 {
             - bi_link3_wz * tq1_id_link3_iwy + bi_link3_wy * tq1_id_link3_iwz;
         let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
             - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
-            - bi_link3_iwz * tq1_id_link3_wx + bi_link3_wz * tq1_id_link3_iwx
+            - bi_link3_wy * bi_link3_iwz + bi_link3_wz * tq1_id_link3_iwx
             - bi_link3_wx * tq1_id_link3_iwz;
         let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - 0.0047376 * tq1_id_link3_dwy
             - 0.89133 * tq1_id_link3_ax + 0.0203 * tq1_id_link5_rfz
             - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny - 0.4318 * tq1_id_link4_rfx
-            + bi_link3_iwy * tq1_id_link3_wx - bi_link3_iwx * tq1_id_link3_wy
-            - bi_link3_wy * tq1_id_link3_iwx + bi_link3_wx * tq1_id_link3_iwy;
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -0.0070992 * tq1_id_link2_wy - 1.601861202 * bi_link2_wy;
+        let tq1_id_link2_iwx = 0.0070992 * bi_link2_wx - 1.601861202 * bi_link2_wy;
         let tq1_id_link2_iwy = -0.0070992 * bi_link2_wy;
-        let tq1_id_link2_iwz = -0.023751 * tq1_id_link2_wy - 0.6903913435 * bi_link2_wy;
-        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - 1.601861202 * tq1_id_link2_dwx
+        let tq1_id_link2_iwz = 0.023751 * bi_link2_wx - 0.6903913435 * bi_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - bi_link2_wx * bi_link2_iwz
             - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + bi_link2_iwz * tq1_id_link2_wy + bi_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * tq1_id_link2_dwx
+            - 1.601861202 * id_link2_dwy + bi_link2_wy * tq1_id_link2_iwz;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
             - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
             + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
             - bi_link2_wy * bi_link2_iwz - bi_link2_wx * tq1_id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz - 0.6903913435 * tq1_id_link2_dwx
-            - 0.023751 * tq1_id_link2_dwy + 3.79559 * tq1_id_link2_ay
-            + 0.4318 * tq1_id_link3_rfy - bi_link2_iwx * tq1_id_link2_wy
-            - 0.1044 * bi_link2_ay + bi_link2_wx * tq1_id_link2_iwy
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.6903913435 * id_link2_dwy
+            - 0.1044 * bi_link2_ay - 3.79559 * bi_link2_ax
+            + bi_link2_wx * (bi_link2_iwx + tq1_id_link2_iwy)
             + bi_link2_wy * (bi_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wy = -s_q3 * bi_link2_wy - c_q3 * bi_link2_wx;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
             - q3_d * bi_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * bi_link3_wy;
-        let tq2_id_link4_wy = -s_q4 * bi_link3_wy;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
         let tq2_id_link4_ux = id_link3_ay + 0.4318 * bi_link3_wy * bi_link3_wy
-            + tq2_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
+            + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq2_id_link4_uy = tq2_id_link3_ay
             + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
-            + 0.0203 * bi_link3_wx * tq2_id_link3_wy;
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + bi_link3_wz * tq2_id_link3_wy)
+            + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
+        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
             + 0.0203 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = bi_link6_iwz * tq2_id_link6_wy
-            + bi_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -bi_link6_iwz * tq2_id_link6_wx
-            - bi_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (bi_link5_wy * tq2_id_link5_wx - tq2_id_link5_dwz
-                + bi_link5_wx * tq2_id_link5_wy);
-        let tq2_id_link5_fy = -0.00576
-            * (bi_link5_wx * tq2_id_link5_wx + bi_link5_wz * tq2_id_link5_wz);
+            * (bi_link5_wy * tq1_id_link5_wx - tq2_id_link5_dwz
+                + bi_link5_wx * tq1_id_link5_wy);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + bi_link5_wz * tq2_id_link5_wy
-                + bi_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + bi_link5_iwz * tq2_id_link5_wy + bi_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - bi_link5_iwz * tq2_id_link5_wx
-            + bi_link5_iwx * tq2_id_link5_wz + bi_link5_wz * tq2_id_link5_iwx
-            - bi_link5_wx * tq2_id_link5_iwz;
-        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - bi_link5_iwx * tq2_id_link5_wy - bi_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            * (tq2_id_link5_dwx + bi_link5_wz * tq1_id_link5_wy
+                + bi_link5_wy * tq1_id_link5_wz);
+        let tq2_id_link5_nx = c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
+            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
+            + bi_link5_iwz * tq1_id_link5_wy + bi_link5_wy * tq1_id_link5_iwz;
+        let tq2_id_link5_ny = tq2_id_link6_nz - bi_link5_iwz * tq1_id_link5_wx
+            + bi_link5_iwx * tq1_id_link5_wz + bi_link5_wz * tq1_id_link5_iwx
+            - bi_link5_wx * tq1_id_link5_iwz;
+        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - 0.00288 * tq2_id_link5_ax
+            - bi_link5_iwx * tq1_id_link5_wy - bi_link5_wy * tq1_id_link5_iwx;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
         let tq2_id_link4_nx = 0.0003 * tq2_id_link4_dwx + c_q5 * tq2_id_link5_nx
-            - s_q5 * tq2_id_link5_ny + bi_link4_iwz * tq2_id_link4_wy
-            + bi_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = bi_link4_iwx * tq2_id_link3_wy - tq2_id_link5_nz
-            - bi_link4_iwz * tq2_id_link4_wx + bi_link4_wz * tq2_id_link4_iwx
-            - bi_link4_wx * tq2_id_link4_iwz;
+            - s_q5 * tq2_id_link5_ny + bi_link4_iwz * tq1_id_link4_wy
+            + bi_link4_wy * tq1_id_link4_iwz;
+        let tq2_id_link4_ny = bi_link4_iwx * tq1_id_link3_wy - tq2_id_link5_nz
+            - bi_link4_iwz * tq1_id_link4_wx + bi_link4_wz * tq1_id_link4_iwx
+            - bi_link4_wx * tq1_id_link4_iwz;
         let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy + s_q5 * tq2_id_link5_nx
-            + c_q5 * tq2_id_link5_ny - bi_link4_iwx * tq2_id_link4_wy
-            - bi_link4_wy * tq2_id_link4_iwx;
+            + c_q5 * tq2_id_link5_ny - bi_link4_iwx * tq1_id_link4_wy
+            - bi_link4_wy * tq1_id_link4_iwx;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.3251198455 * bi_link3_wy
-            - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * bi_link3_wy;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
         let tq2_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq2_id_link4_rfx
-            + tq2_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
+            + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq2_id_link3_fy = tq2_id_link5_rfz
             + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
-            + 0.025375 * bi_link3_wx * tq2_id_link3_wy;
+            + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + bi_link3_wz * tq2_id_link3_wy)
+            + 0.89133 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
             + 0.025375 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link3_nx = 0.3251198455 * tq2_id_link3_dwx
             - 0.011273199 * tq2_id_link3_dwy + c_q4 * tq2_id_link4_nx
             - s_q4 * tq2_id_link4_ny + 0.4318 * tq2_id_link4_rfz
-            + bi_link3_iwz * tq2_id_link3_wy - bi_link3_wz * tq2_id_link3_iwy
-            + bi_link3_wy * tq2_id_link3_iwz;
+            + bi_link3_iwz * tq1_id_link3_wy - bi_link3_wz * tq1_id_link3_iwy
+            + bi_link3_wy * tq1_id_link3_iwz;
         let tq2_id_link3_ny = tq2_id_link4_nz - 0.011273199 * tq2_id_link3_dwx
             - 0.0203 * tq2_id_link4_rfz - bi_link3_wy * bi_link3_iwz
-            + bi_link3_wz * tq2_id_link3_iwx - bi_link3_wx * tq2_id_link3_iwz;
+            + bi_link3_wz * tq1_id_link3_iwx - bi_link3_wx * tq1_id_link3_iwz;
         let tq2_id_link3_nz = 0.025375 * tq2_id_link3_ay - 0.89133 * id_link3_ay
             - 0.0047376 * tq2_id_link3_dwy + 0.0203 * tq2_id_link5_rfz
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
-            - bi_link3_iwx * tq2_id_link3_wy + bi_link3_wx * tq2_id_link3_iwy
-            + bi_link3_wy * (bi_link3_iwy - tq2_id_link3_iwx);
-        let s156_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s156_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s156_t1 - s_q3 * s156_t0;
-        let tq2_id_link3_rfy = c_q3 * s156_t0 - s_q3 * s156_t1;
-        let s157_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s157_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s157_t1
-            - s_q3 * s157_t0;
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
+        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
+        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
+        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
+            - s_q3 * s147_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s157_t0 - s_q3 * s157_t1;
+            + c_q3 * s147_t0 - s_q3 * s147_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -7554,17 +7191,17 @@ pub mod f64 {
             - bi_link4_wy * bi_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
             - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
-        let s173_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s173_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s173_t0 - s_q4 * s173_t1;
-        let tq3_id_link4_rfz = s_q4 * s173_t0 - c_q4 * s173_t1;
-        let s174_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s174_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s174_t0
-            - s_q4 * s174_t1;
+        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
+        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
+        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
+            - s_q4 * s164_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s174_t0 - c_q4 * s174_t1;
+            + s_q4 * s164_t0 - c_q4 * s164_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -7600,16 +7237,16 @@ pub mod f64 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
             - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
             - bi_link5_wy * tq4_id_link5_iwx;
-        let s185_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s185_t1 = bi_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -s_q5 * s185_t0 - c_q5 * s185_t1;
+        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s185_t0 - s_q5 * s185_t1;
-        let s186_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s186_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s186_t1 - s_q5 * s186_t0;
+        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
+        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s186_t0 - s_q5 * s186_t1;
+        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -7628,11 +7265,9 @@ pub mod f64 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
         let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -bi_link6_wy * bi_link6_iwz;
-        let s194_t0 = bi_link6_ny - tq5_id_link6_nx;
-        let s194_t1 = bi_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s194_t0 - s_q6 * s194_t1;
-        let tq5_id_link5_nz = s_q6 * s194_t0 - c_q6 * s194_t1;
+        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s184_t0;
+        let tq5_id_link5_nz = s_q6 * s184_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -7733,14 +7368,14 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s258_t0 = bi_link2_wy * tv0_cq_link2_wy;
+        let s248_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s258_t0;
+            - 0.8636 * s248_t0;
         let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
-            + (0.15005 * q2_d + 0.4318 * bi_link2_wx) * tv0_cq_link2_wy;
+            + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s258_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s248_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -7941,9 +7576,9 @@ pub mod f64 {
             - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (bi_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - 0.0070992 * tv1_cq_link2_dwy
-            + c_q3 * tv1_cq_link3_nx - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy - bi_link2_iwy + 0.1462528 * bi_link2_wy;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - 0.0070992 * tv1_cq_link2_dwy
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d
+            - bi_link2_iwy + 0.1462528 * bi_link2_wy;
         let tv1_cq_link2_ny = bi_link2_iwx - 0.6903913435 * q2_d
             - 0.0070992 * bi_link2_wy - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
             + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx
@@ -8273,11 +7908,11 @@ pub mod f64 {
     ///
     /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 622 (235 add, 373 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 45 negations.
+    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 43 negations.
     ///
     /// # Arguments
     ///
@@ -8359,6 +7994,7 @@ pub mod f64 {
         let cr_link3_0_link2_fy = s7_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
         let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
         let cr_link4_0_link3_nx = c_q4 * s10_t0;
@@ -8374,24 +8010,25 @@ pub mod f64 {
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s14_t0;
         let cr_link5_0_link3_ny = c_q4 * s14_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s15_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -8406,65 +8043,59 @@ pub mod f64 {
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.784029968642;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062612368;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
+        let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
         let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
         let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
         let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
         let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (-ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (cr_link6_0_link4_ny - ldl_d0 * ldl_l3_0 * ldl_l5_0
-                - ldl_d1 * ldl_l3_1 * ldl_l5_1 - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = 0.171348451657 - ldl_d0 * ldl_l4_0 * ldl_l4_0
-            - ldl_d1 * ldl_l4_1 * ldl_l4_1 - ldl_d2 * ldl_l4_2 * ldl_l4_2
-            - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.171348451657 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (-ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = 0.194104505668 - ldl_d0 * ldl_l5_0 * ldl_l5_0
-            - ldl_d1 * ldl_l5_1 * ldl_l5_1 - ldl_d2 * ldl_l5_2 * ldl_l5_2
-            - ldl_d3 * ldl_l5_3 * ldl_l5_3 - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.194104505668 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye0_1 = -ldl_l1_0 * ldl_ye0_0;
-        let ldl_ye0_2 = -ldl_l2_0 * ldl_ye0_0 - ldl_l2_1 * ldl_ye0_1;
-        let ldl_ye0_3 = -ldl_l3_0 * ldl_ye0_0 - ldl_l3_1 * ldl_ye0_1
-            - ldl_l3_2 * ldl_ye0_2;
-        let ldl_ye0_4 = -ldl_l4_0 * ldl_ye0_0 - ldl_l4_1 * ldl_ye0_1
-            - ldl_l4_2 * ldl_ye0_2 - ldl_l4_3 * ldl_ye0_3;
-        let ldl_ye0_5 = -ldl_l5_0 * ldl_ye0_0 - ldl_l5_1 * ldl_ye0_1
-            - ldl_l5_2 * ldl_ye0_2 - ldl_l5_3 * ldl_ye0_3 - ldl_l5_4 * ldl_ye0_4;
+        let ldl_ye0_1 = -ldl_l1_0;
+        let ldl_ye0_2 = -ldl_l2_1 * ldl_ye0_1 - ldl_l2_0;
+        let ldl_ye0_3 = -ldl_l3_1 * ldl_ye0_1 - ldl_l3_2 * ldl_ye0_2 - ldl_l3_0;
+        let ldl_ye0_4 = -ldl_l4_1 * ldl_ye0_1 - ldl_l4_2 * ldl_ye0_2
+            - ldl_l4_3 * ldl_ye0_3 - ldl_l4_0;
+        let ldl_ye0_5 = -ldl_l5_1 * ldl_ye0_1 - ldl_l5_2 * ldl_ye0_2
+            - ldl_l5_3 * ldl_ye0_3 - ldl_l5_4 * ldl_ye0_4 - ldl_l5_0;
         let ldl_xe0_5 = ldl_r5 * ldl_ye0_5;
         let ldl_xe0_4 = ldl_r4 * ldl_ye0_4 - ldl_l5_4 * ldl_xe0_5;
         let ldl_xe0_3 = ldl_r3 * ldl_ye0_3 - ldl_l4_3 * ldl_xe0_4 - ldl_l5_3 * ldl_xe0_5;
@@ -8472,63 +8103,54 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xe0_5;
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1 - ldl_l2_1 * ldl_xe0_2 - ldl_l3_1 * ldl_xe0_3
             - ldl_l4_1 * ldl_xe0_4 - ldl_l5_1 * ldl_xe0_5;
-        let ldl_ye1_1 = 1.0;
-        let ldl_ye1_2 = -ldl_l2_1 * ldl_ye1_1;
-        let ldl_ye1_3 = -ldl_l3_1 * ldl_ye1_1 - ldl_l3_2 * ldl_ye1_2;
-        let ldl_ye1_4 = -ldl_l4_1 * ldl_ye1_1 - ldl_l4_2 * ldl_ye1_2
-            - ldl_l4_3 * ldl_ye1_3;
-        let ldl_ye1_5 = -ldl_l5_1 * ldl_ye1_1 - ldl_l5_2 * ldl_ye1_2
-            - ldl_l5_3 * ldl_ye1_3 - ldl_l5_4 * ldl_ye1_4;
+        let ldl_ye1_2 = -ldl_l2_1;
+        let ldl_ye1_3 = -ldl_l3_2 * ldl_ye1_2 - ldl_l3_1;
+        let ldl_ye1_4 = -ldl_l4_2 * ldl_ye1_2 - ldl_l4_3 * ldl_ye1_3 - ldl_l4_1;
+        let ldl_ye1_5 = -ldl_l5_2 * ldl_ye1_2 - ldl_l5_3 * ldl_ye1_3
+            - ldl_l5_4 * ldl_ye1_4 - ldl_l5_1;
         let ldl_xe1_5 = ldl_r5 * ldl_ye1_5;
         let ldl_xe1_4 = ldl_r4 * ldl_ye1_4 - ldl_l5_4 * ldl_xe1_5;
         let ldl_xe1_3 = ldl_r3 * ldl_ye1_3 - ldl_l4_3 * ldl_xe1_4 - ldl_l5_3 * ldl_xe1_5;
         let ldl_xe1_2 = ldl_r2 * ldl_ye1_2 - ldl_l3_2 * ldl_xe1_3 - ldl_l4_2 * ldl_xe1_4
             - ldl_l5_2 * ldl_xe1_5;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1 - ldl_l2_1 * ldl_xe1_2 - ldl_l3_1 * ldl_xe1_3
+        let ldl_xe1_1 = ldl_r1 - ldl_l2_1 * ldl_xe1_2 - ldl_l3_1 * ldl_xe1_3
             - ldl_l4_1 * ldl_xe1_4 - ldl_l5_1 * ldl_xe1_5;
-        let ldl_ye2_2 = 1.0;
-        let ldl_ye2_3 = -ldl_l3_2 * ldl_ye2_2;
-        let ldl_ye2_4 = -ldl_l4_2 * ldl_ye2_2 - ldl_l4_3 * ldl_ye2_3;
-        let ldl_ye2_5 = -ldl_l5_2 * ldl_ye2_2 - ldl_l5_3 * ldl_ye2_3
-            - ldl_l5_4 * ldl_ye2_4;
+        let ldl_ye2_3 = -ldl_l3_2;
+        let ldl_ye2_4 = -ldl_l4_3 * ldl_ye2_3 - ldl_l4_2;
+        let ldl_ye2_5 = -ldl_l5_3 * ldl_ye2_3 - ldl_l5_4 * ldl_ye2_4 - ldl_l5_2;
         let ldl_xe2_5 = ldl_r5 * ldl_ye2_5;
         let ldl_xe2_4 = ldl_r4 * ldl_ye2_4 - ldl_l5_4 * ldl_xe2_5;
         let ldl_xe2_3 = ldl_r3 * ldl_ye2_3 - ldl_l4_3 * ldl_xe2_4 - ldl_l5_3 * ldl_xe2_5;
-        let ldl_xe2_2 = ldl_r2 * ldl_ye2_2 - ldl_l3_2 * ldl_xe2_3 - ldl_l4_2 * ldl_xe2_4
+        let ldl_xe2_2 = ldl_r2 - ldl_l3_2 * ldl_xe2_3 - ldl_l4_2 * ldl_xe2_4
             - ldl_l5_2 * ldl_xe2_5;
         let ldl_xe2_1 = -ldl_l2_1 * ldl_xe2_2 - ldl_l3_1 * ldl_xe2_3
             - ldl_l4_1 * ldl_xe2_4 - ldl_l5_1 * ldl_xe2_5;
-        let ldl_ye3_3 = 1.0;
-        let ldl_ye3_4 = -ldl_l4_3 * ldl_ye3_3;
-        let ldl_ye3_5 = -ldl_l5_3 * ldl_ye3_3 - ldl_l5_4 * ldl_ye3_4;
+        let ldl_ye3_4 = -ldl_l4_3;
+        let ldl_ye3_5 = -ldl_l5_4 * ldl_ye3_4 - ldl_l5_3;
         let ldl_xe3_5 = ldl_r5 * ldl_ye3_5;
         let ldl_xe3_4 = ldl_r4 * ldl_ye3_4 - ldl_l5_4 * ldl_xe3_5;
-        let ldl_xe3_3 = ldl_r3 * ldl_ye3_3 - ldl_l4_3 * ldl_xe3_4 - ldl_l5_3 * ldl_xe3_5;
+        let ldl_xe3_3 = ldl_r3 - ldl_l4_3 * ldl_xe3_4 - ldl_l5_3 * ldl_xe3_5;
         let ldl_xe3_2 = -ldl_l3_2 * ldl_xe3_3 - ldl_l4_2 * ldl_xe3_4
             - ldl_l5_2 * ldl_xe3_5;
         let ldl_xe3_1 = -ldl_l2_1 * ldl_xe3_2 - ldl_l3_1 * ldl_xe3_3
             - ldl_l4_1 * ldl_xe3_4 - ldl_l5_1 * ldl_xe3_5;
-        let ldl_ye4_4 = 1.0;
-        let ldl_ye4_5 = -ldl_l5_4 * ldl_ye4_4;
+        let ldl_ye4_5 = -ldl_l5_4;
         let ldl_xe4_5 = ldl_r5 * ldl_ye4_5;
-        let ldl_xe4_4 = ldl_r4 * ldl_ye4_4 - ldl_l5_4 * ldl_xe4_5;
+        let ldl_xe4_4 = ldl_r4 - ldl_l5_4 * ldl_xe4_5;
         let ldl_xe4_3 = -ldl_l4_3 * ldl_xe4_4 - ldl_l5_3 * ldl_xe4_5;
         let ldl_xe4_2 = -ldl_l3_2 * ldl_xe4_3 - ldl_l4_2 * ldl_xe4_4
             - ldl_l5_2 * ldl_xe4_5;
         let ldl_xe4_1 = -ldl_l2_1 * ldl_xe4_2 - ldl_l3_1 * ldl_xe4_3
             - ldl_l4_1 * ldl_xe4_4 - ldl_l5_1 * ldl_xe4_5;
-        let ldl_ye5_5 = 1.0;
-        let ldl_xe5_5 = ldl_r5 * ldl_ye5_5;
-        let ldl_xe5_4 = -ldl_l5_4 * ldl_xe5_5;
-        let ldl_xe5_3 = -ldl_l4_3 * ldl_xe5_4 - ldl_l5_3 * ldl_xe5_5;
-        let ldl_xe5_2 = -ldl_l3_2 * ldl_xe5_3 - ldl_l4_2 * ldl_xe5_4
-            - ldl_l5_2 * ldl_xe5_5;
+        let ldl_xe5_4 = -ldl_l5_4 * ldl_r5;
+        let ldl_xe5_3 = -ldl_l4_3 * ldl_xe5_4 - ldl_l5_3 * ldl_r5;
+        let ldl_xe5_2 = -ldl_l3_2 * ldl_xe5_3 - ldl_l4_2 * ldl_xe5_4 - ldl_l5_2 * ldl_r5;
         let ldl_xe5_1 = -ldl_l2_1 * ldl_xe5_2 - ldl_l3_1 * ldl_xe5_3
-            - ldl_l4_1 * ldl_xe5_4 - ldl_l5_1 * ldl_xe5_5;
+            - ldl_l4_1 * ldl_xe5_4 - ldl_l5_1 * ldl_r5;
         // outputs
         [
             [
-                ldl_r0 * ldl_ye0_0 - ldl_l1_0 * ldl_xe0_1 - ldl_l2_0 * ldl_xe0_2
+                ldl_r0 - ldl_l1_0 * ldl_xe0_1 - ldl_l2_0 * ldl_xe0_2
                     - ldl_l3_0 * ldl_xe0_3 - ldl_l4_0 * ldl_xe0_4 - ldl_l5_0 * ldl_xe0_5,
                 -ldl_l1_0 * ldl_xe1_1 - ldl_l2_0 * ldl_xe1_2 - ldl_l3_0 * ldl_xe1_3
                     - ldl_l4_0 * ldl_xe1_4 - ldl_l5_0 * ldl_xe1_5,
@@ -8539,24 +8161,24 @@ pub mod f64 {
                 -ldl_l1_0 * ldl_xe4_1 - ldl_l2_0 * ldl_xe4_2 - ldl_l3_0 * ldl_xe4_3
                     - ldl_l4_0 * ldl_xe4_4 - ldl_l5_0 * ldl_xe4_5,
                 -ldl_l1_0 * ldl_xe5_1 - ldl_l2_0 * ldl_xe5_2 - ldl_l3_0 * ldl_xe5_3
-                    - ldl_l4_0 * ldl_xe5_4 - ldl_l5_0 * ldl_xe5_5,
+                    - ldl_l4_0 * ldl_xe5_4 - ldl_l5_0 * ldl_r5,
             ],
             [ldl_xe0_1, ldl_xe1_1, ldl_xe2_1, ldl_xe3_1, ldl_xe4_1, ldl_xe5_1],
             [ldl_xe0_2, ldl_xe1_2, ldl_xe2_2, ldl_xe3_2, ldl_xe4_2, ldl_xe5_2],
             [ldl_xe0_3, ldl_xe1_3, ldl_xe2_3, ldl_xe3_3, ldl_xe4_3, ldl_xe5_3],
             [ldl_xe0_4, ldl_xe1_4, ldl_xe2_4, ldl_xe3_4, ldl_xe4_4, ldl_xe5_4],
-            [ldl_xe0_5, ldl_xe1_5, ldl_xe2_5, ldl_xe3_5, ldl_xe4_5, ldl_xe5_5],
+            [ldl_xe0_5, ldl_xe1_5, ldl_xe2_5, ldl_xe3_5, ldl_xe4_5, ldl_r5],
         ]
     }
     /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (629 ops for this part; the Lagrangian terms would take 1109).
+    /// Computed by forward-mode tangents of the staged mass matrix (624 ops for this part; the Lagrangian terms would take 1109).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 629 (241 add, 380 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 27 negations.
+    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 29 negations.
     ///
     /// # Arguments
     ///
@@ -8628,16 +8250,15 @@ pub mod f64 {
         let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy);
+            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx);
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
@@ -8648,12 +8269,10 @@ pub mod f64 {
             + c_q3 * cr_link6_0_link4_ny;
         // dt_: time derivatives
         let s15_t0 = c_q5 * q5_d;
-        let s15_t1 = s_q5 * s15_t0;
         let dt_cr_link4_hx = -0.00288 * s15_t0;
         let dt_cr_link4_hy = -0.00288 * s_q5 * q5_d;
-        let dt_cr_link4_ixx = -0.00040432 * s15_t1;
+        let dt_cr_link4_ixx = -0.00040432 * s_q5 * s15_t0;
         let dt_cr_link4_ixy = q5_d * 0.00020216 * (s0_t0 - s0_t1);
-        let dt_cr_link4_iyy = 0.00040432 * s15_t1;
         let s16_t0 = c_q4 * c_q4;
         let s16_t1 = s_q4 * s_q4;
         let s16_t2 = 0.00273818 - cr_link4_ixx;
@@ -8688,20 +8307,20 @@ pub mod f64 {
             + s_q3 * dt_cr_link3_hx + c_q3 * dt_cr_link4_hy;
         let dt_cr_link2_hz = -dt_cr_link3_hy;
         let dt_cr_link2_ixx = dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t0) + s17_t05
-            + s2_t0 * dt_cr_link3_ixx + s2_t1 * dt_cr_link4_iyy
+            + s2_t0 * dt_cr_link3_ixx - s2_t1 * dt_cr_link4_ixx
             + q3_d
                 * (0.0406 * s17_t00 - c_q3 * (s17_t07 + 0.0406 * s17_t04)
                     - 2.0 * s17_t02) - s17_t10;
         let dt_cr_link2_ixy = s17_t01 * dt_cr_link3_ixz
             + dt_cr_link4_hy * -0.0203 * s17_t01
-            - c_q3 * s_q3 * (dt_cr_link4_iyy + s17_t06 - dt_cr_link3_ixx)
             + q3_d
                 * (s_q3 * (0.0203 * (s2_t3 - s17_t04) - 4.0 * c_q3 * cr_link3_ixz)
-                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03);
+                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03)
+            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx);
         let dt_cr_link2_ixz = c_q3 * s17_t08 + s_q3 * s17_t09
             + q3_d * (c_q3 * s2_t6 - s_q3 * s2_t5);
         let dt_cr_link2_iyy = s17_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
-            + s2_t1 * dt_cr_link3_ixx + s2_t0 * dt_cr_link4_iyy + s17_t10
+            + s2_t1 * dt_cr_link3_ixx - s2_t0 * dt_cr_link4_ixx + s17_t10
             + q3_d
                 * (c_q3 * (s17_t07 - 0.0406 * s2_t3) + 2.0 * s17_t02 - 0.0406 * s17_t00);
         let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s17_t08
@@ -8751,12 +8370,12 @@ pub mod f64 {
         let dt_cr_link4_0_link3_ny = s_q4 * s25_t1 + q4_d * c_q4 * s25_t0;
         let dt_cr_link4_0_link3_fx = s_q4 * dt_cr_link4_0_fz + c_q4 * s25_t2;
         let dt_cr_link4_0_link3_fy = s_q4 * s25_t2 - c_q4 * dt_cr_link4_0_fz;
-        let s26_t0 = dt_cr_link4_iyy + 0.15005 * dt_cr_link4_0_link3_fx
+        let s26_t0 = 0.15005 * dt_cr_link4_0_link3_fx - dt_cr_link4_ixx
             + 0.0203 * dt_cr_link4_0_link3_fy;
         let dt_cr_link4_0_link2_nx = c_q3 * dt_cr_link4_0_link3_nx
             + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0) - s_q3 * s26_t0;
-        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s26_t0
-            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0);
+        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx
+            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0) + c_q3 * s26_t0;
         let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
         let dt_cr_link4_0_link2_fy = s_q3 * dt_cr_link4_0_link3_fx
             + c_q3 * q3_d * cr_link4_0_link3_fx;
@@ -8766,46 +8385,43 @@ pub mod f64 {
                 * (c_q2 * cr_link4_0_link2_nx
                     + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link4_0_link2_fz - dt_cr_link4_0_link2_ny);
-        let dt_cr_link5_0_link4_fx = 0.00288 * s_q5 * q5_d;
-        let dt_cr_link5_0_link4_fy = -0.00288 * s15_t0;
-        let s29_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let s29_t1 = s_q4 * dt_cr_link5_0_link4_fx;
-        let s29_t2 = c_q4 * dt_cr_link5_0_link4_fx;
-        let s29_t3 = q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_nx = q4_d * -c_q4 * s29_t0 - 0.4318 * s29_t1;
-        let dt_cr_link5_0_link3_ny = 0.4318 * s29_t2 + q4_d * -s_q4 * s29_t0;
-        let dt_cr_link5_0_link3_fx = s29_t2 - s_q4 * s29_t3;
-        let dt_cr_link5_0_link3_fy = s29_t1 + c_q4 * s29_t3;
-        let s30_t0 = -0.0203 * s_q3;
-        let s30_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy;
-        let s30_t2 = c_q3 * dt_cr_link5_0_link4_fy + s_q3 * dt_cr_link5_0_link3_fx;
+        let s28_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let s28_t1 = s_q4 * dt_cr_link4_hy;
+        let s28_t2 = c_q4 * dt_cr_link4_hy;
+        let s28_t3 = q4_d * cr_link5_0_link4_fx;
+        let dt_cr_link5_0_link3_nx = q4_d * -c_q4 * s28_t0 + 0.4318 * s28_t1;
+        let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s28_t0 - 0.4318 * s28_t2;
+        let dt_cr_link5_0_link3_fx = -s_q4 * s28_t3 - s28_t2;
+        let dt_cr_link5_0_link3_fy = c_q4 * s28_t3 - s28_t1;
+        let s29_t0 = -0.0203 * s_q3;
+        let s29_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s29_t2 = s_q3 * dt_cr_link5_0_link3_fx + c_q3 * dt_cr_link4_hx;
         let dt_cr_link5_0_link2_nx = c_q3 * dt_cr_link5_0_link3_nx
-            + s30_t0 * dt_cr_link5_0_link3_fy
+            + s29_t0 * dt_cr_link5_0_link3_fy
             + q3_d
                 * (-0.0203 * c_q3 * cr_link5_0_link3_fy - s_q3 * cr_link5_0_link3_nx
-                    - 0.15005 * s30_t1) - 0.15005 * s30_t2;
+                    - 0.15005 * s29_t1) - 0.15005 * s29_t2;
         let dt_cr_link5_0_link2_ny = s_q3 * dt_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dt_cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * dt_cr_link5_0_link3_fx - s_q3 * dt_cr_link5_0_link4_fy)
+            + 0.15005 * (c_q3 * dt_cr_link5_0_link3_fx - s_q3 * dt_cr_link4_hx)
             + q3_d
                 * (c_q3 * cr_link5_0_link3_nx
-                    - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy)
-                    + s30_t0 * cr_link5_0_link3_fy);
-        let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link5_0_link4_fy
-            - dt_cr_link5_0_link3_ny;
-        let dt_cr_link5_0_link2_fy = q3_d * s30_t1 + s30_t2;
+                    - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx)
+                    + s29_t0 * cr_link5_0_link3_fy);
+        let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
+        let dt_cr_link5_0_link2_fy = q3_d * s29_t1 + s29_t2;
         let dt_cr_link5_0_link2_fz = -dt_cr_link5_0_link3_fy;
         let dt_cr_link5_0_link1_ny = s_q2 * dt_cr_link5_0_link2_nx
             + q2_d
                 * (c_q2 * cr_link5_0_link2_nx
                     + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link5_0_link2_fz - dt_cr_link5_0_link2_ny);
-        let s32_t0 = -4e-5 * q5_d;
-        let dt_cr_link6_0_link4_nx = c_q5 * s32_t0;
-        let dt_cr_link6_0_link4_ny = s_q5 * s32_t0;
-        let s33_t0 = q4_d * cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s33_t0;
-        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s33_t0;
+        let s31_t0 = -4e-5 * q5_d;
+        let dt_cr_link6_0_link4_nx = c_q5 * s31_t0;
+        let dt_cr_link6_0_link4_ny = s_q5 * s31_t0;
+        let s32_t0 = q4_d * cr_link6_0_link4_nx;
+        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s32_t0;
+        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s32_t0;
         let dt_cr_link6_0_link2_nx = q3_d
             * (-s_q3 * cr_link6_0_link3_nx - c_q3 * cr_link6_0_link4_ny)
             - s_q3 * dt_cr_link6_0_link4_ny + c_q3 * dt_cr_link6_0_link3_nx;
@@ -8817,12 +8433,12 @@ pub mod f64 {
             * (c_q2 * cr_link6_0_link2_nx - s_q2 * cr_link6_0_link2_ny)
             + s_q2 * dt_cr_link6_0_link2_nx + c_q2 * dt_cr_link6_0_link2_ny;
         // outputs
-        let s36_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
-        let s36_t1 = -dt_cr_link4_0_link3_ny;
-        let s36_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
-        let s36_t3 = 0.0203 * dt_cr_link5_0_link4_fy - dt_cr_link5_0_link3_ny;
-        let s36_t4 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
-        let s36_t5 = -dt_cr_link6_0_link3_ny;
+        let s35_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
+        let s35_t1 = -dt_cr_link4_0_link3_ny;
+        let s35_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
+        let s35_t3 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
+        let s35_t4 = -dt_cr_link6_0_link3_ny;
+        let s35_t5 = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
         [
             [
                 dt_cr_link1_iyy,
@@ -8835,32 +8451,32 @@ pub mod f64 {
             [
                 dt_cr_link2_0_link1_ny,
                 0.4318 * dt_cr_link2_hx + dt_cr_link2_0_nz,
-                s36_t0,
-                s36_t2,
-                s36_t4,
+                s35_t0,
+                s35_t2,
+                s35_t3,
                 dt_cr_link6_0_link2_nz,
             ],
             [
                 dt_cr_link3_0_link1_ny,
-                s36_t0,
+                s35_t0,
                 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny,
-                s36_t1,
-                s36_t3,
-                s36_t5,
+                s35_t1,
+                s35_t5,
+                s35_t4,
             ],
             [
                 dt_cr_link4_0_link1_ny,
-                s36_t2,
-                s36_t1,
-                dt_cr_link4_iyy,
+                s35_t2,
+                s35_t1,
+                -dt_cr_link4_ixx,
                 0.0,
                 dt_cr_link6_0_link4_ny,
             ],
-            [dt_cr_link5_0_link1_ny, s36_t4, s36_t3, 0.0, 0.0, 0.0],
+            [dt_cr_link5_0_link1_ny, s35_t3, s35_t5, 0.0, 0.0, 0.0],
             [
                 dt_cr_link6_0_link1_ny,
                 dt_cr_link6_0_link2_nz,
-                s36_t5,
+                s35_t4,
                 dt_cr_link6_0_link4_ny,
                 0.0,
                 0.0,
@@ -8877,7 +8493,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 177 negations.
+    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 171 negations.
     ///
     /// # Arguments
     ///
@@ -8986,17 +8602,14 @@ pub mod f64 {
         let y14_rg_link1_ny = s_q2 * rg_link2_dwx + c_q2 * y14_rg_link2_ny;
         // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
-        let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
-        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y12_rg_link2_fz;
         // y16_: regressor column 16
-        let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
-        let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        let y16_rg_link1_ny = s_q2 * y11_rg_link2_fy + c_q2 * y16_rg_link2_ny;
         // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
-        let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
@@ -9004,9 +8617,7 @@ pub mod f64 {
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_link2_nx = q2_d * rg_link2_wy;
-        let y19_rg_link2_ny = -q2_d * rg_link2_wx;
-        let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        let y19_rg_link1_ny = -s_q2 * y17_rg_link2_nx - c_q2 * y14_rg_link2_ny;
         // y20_: regressor column 20
         let y20_rg_link3_rfy = s_q3 * rg_link3_ax + c_q3 * rg_link3_az;
         let y20_rg_link3_rfz = -rg_link3_ay;
@@ -9054,10 +8665,9 @@ pub mod f64 {
         let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
         let y23_rg_link3_fy = rg_link3_wy * rg_link3_wz - rg_link3_dwx;
         let y23_rg_link3_fz = -rg_link3_wy * rg_link3_wy - rg_link3_wx * rg_link3_wx;
-        let y23_rg_link3_nx = -rg_link3_ay;
         let y23_rg_link3_rfy = s_q3 * y23_rg_link3_fx + c_q3 * y23_rg_link3_fz;
         let y23_rg_link3_rfz = -y23_rg_link3_fy;
-        let y23_rg_link3_mx = y23_rg_link3_nx - 0.15005 * y23_rg_link3_fz;
+        let y23_rg_link3_mx = y20_rg_link3_rfz - 0.15005 * y23_rg_link3_fz;
         let y23_rg_link3_my = rg_link3_ax - 0.0203 * y23_rg_link3_fz;
         let y23_rg_link3_mz = 0.15005 * y23_rg_link3_fx + 0.0203 * y23_rg_link3_fy;
         let y23_rg_link2_nx = c_q3 * y23_rg_link3_mx - s_q3 * y23_rg_link3_mz;
@@ -9074,41 +8684,34 @@ pub mod f64 {
         let y24_rg_link1_ny = s_q2 * y24_rg_link2_nx + c_q2 * y24_rg_link2_ny;
         // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
-        let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
         let y25_rg_link2_nx = c_q3 * y25_rg_link3_nx - s_q3 * y25_rg_link3_nz;
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
-        let y25_rg_link2_nz = -y25_rg_link3_ny;
+        let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_nx = rg_link3_dwz + s5_t0;
         let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
-        let y26_rg_link2_nx = c_q3 * y26_rg_link3_nx - s_q3 * y26_rg_link3_nz;
-        let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
         // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
-        let y27_rg_link3_nz = s5_t0;
-        let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
-        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
+        let y27_rg_link2_nx = s_q3 * y24_rg_link3_nz + c_q3 * y27_rg_link3_nx;
+        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx - c_q3 * y24_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
         let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
-        let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
-        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y28_rg_link3_nz;
-        let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
+        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
+        let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_link3_nx = rg_link3_wy * rg_link3_wz;
-        let y29_rg_link3_ny = -rg_link3_wx * rg_link3_wz;
-        let y29_rg_link2_nx = c_q3 * y29_rg_link3_nx - s_q3 * rg_link3_dwz;
-        let y29_rg_link2_ny = s_q3 * y29_rg_link3_nx + c_q3 * rg_link3_dwz;
-        let y29_rg_link2_nz = -y29_rg_link3_ny;
+        let y29_rg_link2_nx = -s_q3 * rg_link3_dwz - c_q3 * y27_rg_link3_nx;
+        let y29_rg_link2_ny = c_q3 * rg_link3_dwz - s_q3 * y27_rg_link3_nx;
         let y29_rg_link1_ny = s_q2 * y29_rg_link2_nx + c_q2 * y29_rg_link2_ny;
         // y30_: regressor column 30
         let y30_rg_link4_rfx = c_q4 * rg_link4_ax + s_q4 * rg_link4_az;
@@ -9129,7 +8732,6 @@ pub mod f64 {
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
-        let y31_rg_link4_ny = -rg_link4_az;
         let y31_rg_link4_rfx = c_q4 * y31_rg_link4_fx + s_q4 * y31_rg_link4_fz;
         let y31_rg_link4_rfy = s_q4 * y31_rg_link4_fx - c_q4 * y31_rg_link4_fz;
         let y31_rg_link3_nx = s_q4 * rg_link4_uz - 0.4318 * y31_rg_link4_rfy;
@@ -9138,7 +8740,7 @@ pub mod f64 {
         let y31_rg_link3_rfz = -y31_rg_link4_rfy;
         let y31_rg_link3_mx = y31_rg_link3_nx - 0.15005 * y31_rg_link4_fy;
         let y31_rg_link3_my = y31_rg_link3_ny - 0.0203 * y31_rg_link4_fy;
-        let y31_rg_link3_mz = y31_rg_link4_ny + 0.15005 * y31_rg_link4_rfx
+        let y31_rg_link3_mz = rg_link5_ay + 0.15005 * y31_rg_link4_rfx
             + 0.0203 * y31_rg_link4_rfy;
         let y31_rg_link2_nx = c_q3 * y31_rg_link3_mx - s_q3 * y31_rg_link3_mz;
         let y31_rg_link2_ny = s_q3 * y31_rg_link3_mx + c_q3 * y31_rg_link3_mz;
@@ -9197,29 +8799,26 @@ pub mod f64 {
         let y34_rg_link1_ny = s_q2 * y34_rg_link2_nx + c_q2 * y34_rg_link2_ny;
         // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
-        let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
         let y35_rg_link3_nx = c_q4 * y35_rg_link4_nx + s_q4 * y35_rg_link4_nz;
         let y35_rg_link3_ny = s_q4 * y35_rg_link4_nx - c_q4 * y35_rg_link4_nz;
-        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y35_rg_link4_ny;
-        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
+        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y32_rg_link4_fz;
+        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y32_rg_link4_fz;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
         // y36_: regressor column 36
-        let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
-        let y36_rg_link3_nx = c_q4 * y36_rg_link4_nx + s_q4 * y36_rg_link4_nz;
-        let y36_rg_link3_ny = s_q4 * y36_rg_link4_nx - c_q4 * y36_rg_link4_nz;
+        let y36_rg_link3_nx = s_q4 * y36_rg_link4_nz + c_q4 * y31_rg_link4_fy;
+        let y36_rg_link3_ny = s_q4 * y31_rg_link4_fy - c_q4 * y36_rg_link4_nz;
         let y36_rg_link2_nx = c_q3 * y36_rg_link3_nx - s_q3 * y36_rg_link4_ny;
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
         // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
-        let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
-        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
-        let y37_rg_link3_ny = s_q4 * y37_rg_link4_nx - c_q4 * y37_rg_link4_nz;
+        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx - s_q4 * y34_rg_link4_nz;
+        let y37_rg_link3_ny = c_q4 * y34_rg_link4_nz + s_q4 * y37_rg_link4_nx;
         let y37_rg_link2_nx = c_q3 * y37_rg_link3_nx - s_q3 * rg_link4_dwy;
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
@@ -9227,20 +8826,17 @@ pub mod f64 {
         // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
-        let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
-        let y38_rg_link3_nx = c_q4 * y38_rg_link4_nx + s_q4 * y38_rg_link4_nz;
-        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y38_rg_link4_nz;
+        let y38_rg_link3_nx = s_q4 * y33_rg_link4_fx + c_q4 * y38_rg_link4_nx;
+        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y33_rg_link4_fx;
         let y38_rg_link2_nx = c_q3 * y38_rg_link3_nx - s_q3 * y38_rg_link4_ny;
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
         // y39_: regressor column 39
-        let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
-        let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
-        let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
-        let y39_rg_link3_ny = s_q4 * y39_rg_link4_nx - c_q4 * rg_link4_dwz;
-        let y39_rg_link2_nx = c_q3 * y39_rg_link3_nx - s_q3 * y39_rg_link4_ny;
-        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
+        let y39_rg_link3_nx = s_q4 * rg_link4_dwz - c_q4 * y37_rg_link4_nx;
+        let y39_rg_link3_ny = -c_q4 * rg_link4_dwz - s_q4 * y37_rg_link4_nx;
+        let y39_rg_link2_nx = s_q3 * y34_rg_link4_ny + c_q3 * y39_rg_link3_nx;
+        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx - c_q3 * y34_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
         // y40_: regressor column 40
@@ -9318,19 +8914,17 @@ pub mod f64 {
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
-        let y43_rg_link5_nx = -rg_link5_ay;
         let y43_rg_link5_rfx = c_q5 * y43_rg_link5_fx - s_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfy = s_q5 * y43_rg_link5_fx + c_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfz = -y43_rg_link5_fy;
-        let y43_rg_link4_nx = c_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_ny = s_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_nz = -rg_link5_ax;
+        let y43_rg_link4_nx = c_q5 * y40_rg_link5_rfz;
+        let y43_rg_link4_ny = s_q5 * y40_rg_link5_rfz;
         let y43_rg_link4_rfx = c_q4 * y43_rg_link5_rfx + s_q4 * y43_rg_link5_rfz;
         let y43_rg_link4_rfy = s_q4 * y43_rg_link5_rfx - c_q4 * y43_rg_link5_rfz;
-        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx + s_q4 * y43_rg_link4_nz
-            - 0.4318 * y43_rg_link4_rfy;
-        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx - c_q4 * y43_rg_link4_nz
-            + 0.4318 * y43_rg_link4_rfx;
+        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx - 0.4318 * y43_rg_link4_rfy
+            + s_q4 * y42_rg_link5_nz;
+        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx + 0.4318 * y43_rg_link4_rfx
+            - c_q4 * y42_rg_link5_nz;
         let y43_rg_link3_rfy = s_q3 * y43_rg_link4_rfx + c_q3 * y43_rg_link5_rfy;
         let y43_rg_link3_rfz = -y43_rg_link4_rfy;
         let y43_rg_link3_mx = y43_rg_link3_nx - 0.15005 * y43_rg_link5_rfy;
@@ -9356,11 +8950,10 @@ pub mod f64 {
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
         // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
-        let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
         let y45_rg_link4_nx = c_q5 * y45_rg_link5_nx - s_q5 * y45_rg_link5_nz;
         let y45_rg_link4_ny = s_q5 * y45_rg_link5_nx + c_q5 * y45_rg_link5_nz;
-        let y45_rg_link4_nz = -y45_rg_link5_ny;
+        let y45_rg_link4_nz = -y42_rg_link5_fz;
         let y45_rg_link3_nx = c_q4 * y45_rg_link4_nx + s_q4 * y45_rg_link4_nz;
         let y45_rg_link3_ny = s_q4 * y45_rg_link4_nx - c_q4 * y45_rg_link4_nz;
         let y45_rg_link2_nx = c_q3 * y45_rg_link3_nx - s_q3 * y45_rg_link4_ny;
@@ -9368,11 +8961,10 @@ pub mod f64 {
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
         // y46_: regressor column 46
-        let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
-        let y46_rg_link4_nx = c_q5 * y46_rg_link5_nx - s_q5 * y46_rg_link5_nz;
-        let y46_rg_link4_ny = s_q5 * y46_rg_link5_nx + c_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_nx = c_q5 * y41_rg_link5_fy - s_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_ny = c_q5 * y46_rg_link5_nz + s_q5 * y41_rg_link5_fy;
         let y46_rg_link4_nz = -y46_rg_link5_ny;
         let y46_rg_link3_nx = c_q4 * y46_rg_link4_nx + s_q4 * y46_rg_link4_nz;
         let y46_rg_link3_ny = s_q4 * y46_rg_link4_nx - c_q4 * y46_rg_link4_nz;
@@ -9382,9 +8974,8 @@ pub mod f64 {
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
         // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
-        let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
-        let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
-        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx + c_q5 * y47_rg_link5_nz;
+        let y47_rg_link4_nx = s_q5 * y44_rg_link5_nz + c_q5 * y47_rg_link5_nx;
+        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx - c_q5 * y44_rg_link5_nz;
         let y47_rg_link4_nz = -rg_link5_dwy;
         let y47_rg_link3_nx = c_q4 * y47_rg_link4_nx + s_q4 * y47_rg_link4_nz;
         let y47_rg_link3_ny = s_q4 * y47_rg_link4_nx - c_q4 * y47_rg_link4_nz;
@@ -9395,9 +8986,8 @@ pub mod f64 {
         // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
-        let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
-        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y48_rg_link5_nz;
-        let y48_rg_link4_ny = s_q5 * y48_rg_link5_nx + c_q5 * y48_rg_link5_nz;
+        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y43_rg_link5_fx;
+        let y48_rg_link4_ny = c_q5 * y43_rg_link5_fx + s_q5 * y48_rg_link5_nx;
         let y48_rg_link4_nz = -y48_rg_link5_ny;
         let y48_rg_link3_nx = c_q4 * y48_rg_link4_nx + s_q4 * y48_rg_link4_nz;
         let y48_rg_link3_ny = s_q4 * y48_rg_link4_nx - c_q4 * y48_rg_link4_nz;
@@ -9406,13 +8996,10 @@ pub mod f64 {
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
-        let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
-        let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
-        let y49_rg_link4_ny = s_q5 * y49_rg_link5_nx + c_q5 * rg_link5_dwz;
-        let y49_rg_link4_nz = -y49_rg_link5_ny;
-        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y49_rg_link4_nz;
-        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y49_rg_link4_nz;
+        let y49_rg_link4_nx = -s_q5 * rg_link5_dwz - c_q5 * y47_rg_link5_nx;
+        let y49_rg_link4_ny = c_q5 * rg_link5_dwz - s_q5 * y47_rg_link5_nx;
+        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y44_rg_link5_ny;
+        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y44_rg_link5_ny;
         let y49_rg_link2_nx = c_q3 * y49_rg_link3_nx - s_q3 * y49_rg_link4_ny;
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
@@ -9441,11 +9028,10 @@ pub mod f64 {
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
-        let y51_rg_link6_ny = -rg_link5_az;
         let y51_rg_link6_rfx = c_q6 * y51_rg_link6_fx - s_q6 * y51_rg_link6_fy;
         let y51_rg_link6_rfy = s_q6 * y51_rg_link6_fx + c_q6 * y51_rg_link6_fy;
-        let y51_rg_link5_nx = -s_q6 * y51_rg_link6_ny;
-        let y51_rg_link5_ny = c_q6 * y51_rg_link6_ny;
+        let y51_rg_link5_nx = -s_q6 * y41_rg_link5_ny;
+        let y51_rg_link5_ny = c_q6 * y41_rg_link5_ny;
         let y51_rg_link5_rfx = c_q5 * y51_rg_link6_rfx - s_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfy = s_q5 * y51_rg_link6_rfx + c_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfz = -y51_rg_link6_rfy;
@@ -9549,10 +9135,9 @@ pub mod f64 {
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
         // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
-        let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
-        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y55_rg_link6_ny;
-        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y55_rg_link6_ny;
+        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y52_rg_link6_fz;
+        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y52_rg_link6_fz;
         let y55_rg_link4_nx = c_q5 * y55_rg_link5_nx - s_q5 * y55_rg_link6_nz;
         let y55_rg_link4_ny = s_q5 * y55_rg_link5_nx + c_q5 * y55_rg_link6_nz;
         let y55_rg_link4_nz = -y55_rg_link5_ny;
@@ -9563,11 +9148,10 @@ pub mod f64 {
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
-        let y56_rg_link5_nx = c_q6 * y56_rg_link6_nx - s_q6 * y56_rg_link6_ny;
-        let y56_rg_link5_ny = s_q6 * y56_rg_link6_nx + c_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_nx = c_q6 * y51_rg_link6_fy - s_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_ny = s_q6 * y51_rg_link6_fy + c_q6 * y56_rg_link6_ny;
         let y56_rg_link4_nx = c_q5 * y56_rg_link5_nx - s_q5 * y56_rg_link6_nz;
         let y56_rg_link4_ny = s_q5 * y56_rg_link5_nx + c_q5 * y56_rg_link6_nz;
         let y56_rg_link4_nz = -y56_rg_link5_ny;
@@ -9579,11 +9163,10 @@ pub mod f64 {
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
         // y57_: regressor column 57
         let y57_rg_link6_nx = -rg_link6_wy * rg_link6_wz;
-        let y57_rg_link6_nz = rg_link6_wx * rg_link6_wy;
         let y57_rg_link5_nx = c_q6 * y57_rg_link6_nx - s_q6 * rg_link6_dwy;
         let y57_rg_link5_ny = s_q6 * y57_rg_link6_nx + c_q6 * rg_link6_dwy;
-        let y57_rg_link4_nx = c_q5 * y57_rg_link5_nx - s_q5 * y57_rg_link6_nz;
-        let y57_rg_link4_ny = s_q5 * y57_rg_link5_nx + c_q5 * y57_rg_link6_nz;
+        let y57_rg_link4_nx = s_q5 * y54_rg_link6_nz + c_q5 * y57_rg_link5_nx;
+        let y57_rg_link4_ny = s_q5 * y57_rg_link5_nx - c_q5 * y54_rg_link6_nz;
         let y57_rg_link4_nz = -y57_rg_link5_ny;
         let y57_rg_link3_nx = c_q4 * y57_rg_link4_nx + s_q4 * y57_rg_link4_nz;
         let y57_rg_link3_ny = s_q4 * y57_rg_link4_nx - c_q4 * y57_rg_link4_nz;
@@ -9594,11 +9177,10 @@ pub mod f64 {
         // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
-        let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         let y58_rg_link5_nx = c_q6 * y58_rg_link6_nx - s_q6 * y58_rg_link6_ny;
         let y58_rg_link5_ny = s_q6 * y58_rg_link6_nx + c_q6 * y58_rg_link6_ny;
-        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y58_rg_link6_nz;
-        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y58_rg_link6_nz;
+        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y53_rg_link6_fx;
+        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y53_rg_link6_fx;
         let y58_rg_link4_nz = -y58_rg_link5_ny;
         let y58_rg_link3_nx = c_q4 * y58_rg_link4_nx + s_q4 * y58_rg_link4_nz;
         let y58_rg_link3_ny = s_q4 * y58_rg_link4_nx - c_q4 * y58_rg_link4_nz;
@@ -9607,10 +9189,8 @@ pub mod f64 {
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
-        let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
-        let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
-        let y59_rg_link5_ny = s_q6 * y59_rg_link6_nx + c_q6 * y59_rg_link6_ny;
+        let y59_rg_link5_nx = s_q6 * y54_rg_link6_ny - c_q6 * y57_rg_link6_nx;
+        let y59_rg_link5_ny = -s_q6 * y57_rg_link6_nx - c_q6 * y54_rg_link6_ny;
         let y59_rg_link4_nx = c_q5 * y59_rg_link5_nx - s_q5 * rg_link6_dwz;
         let y59_rg_link4_ny = s_q5 * y59_rg_link5_nx + c_q5 * rg_link6_dwz;
         let y59_rg_link4_nz = -y59_rg_link5_ny;
@@ -9714,7 +9294,7 @@ pub mod f64 {
                 y14_rg_link2_nz,
                 y15_rg_link2_nz,
                 y16_rg_link2_nz,
-                y17_rg_link2_nz,
+                -y14_rg_link2_nz,
                 y18_rg_link2_nz,
                 q2_dd,
                 y20_rg_link2_nz + 0.4318 * y20_rg_link3_rfy,
@@ -9726,7 +9306,7 @@ pub mod f64 {
                 y26_rg_link2_nz,
                 y27_rg_link2_nz,
                 y28_rg_link2_nz,
-                y29_rg_link2_nz,
+                y24_rg_link3_ny,
                 y30_rg_link2_nz + 0.4318 * y30_rg_link3_rfy,
                 y31_rg_link2_nz + 0.4318 * y31_rg_link3_rfy,
                 y32_rg_link2_nz + 0.4318 * y32_rg_link3_rfy,
@@ -9796,11 +9376,11 @@ pub mod f64 {
                 0.0203 * y22_rg_link3_fz,
                 0.0203 * y23_rg_link3_fz - rg_link3_ax,
                 -y24_rg_link3_ny,
-                -y25_rg_link3_ny,
+                -y22_rg_link3_fz,
                 -y26_rg_link3_ny,
                 -rg_link3_dwy,
                 -y28_rg_link3_ny,
-                -y29_rg_link3_ny,
+                y24_rg_link3_ny,
                 0.0203 * rg_link4_uz - y30_rg_link3_ny,
                 0.0203 * y31_rg_link4_fy - y31_rg_link3_ny,
                 0.0203 * y32_rg_link4_fy - y32_rg_link3_ny,
@@ -9876,15 +9456,15 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                y31_rg_link4_ny,
+                rg_link5_ay,
                 0.0,
                 rg_link4_ax,
                 y34_rg_link4_ny,
-                y35_rg_link4_ny,
+                y32_rg_link4_fz,
                 y36_rg_link4_ny,
                 rg_link4_dwy,
                 y38_rg_link4_ny,
-                y39_rg_link4_ny,
+                -y34_rg_link4_ny,
                 0.0,
                 y41_rg_link4_ny,
                 y42_rg_link4_ny,
@@ -9964,11 +9544,11 @@ pub mod f64 {
                 0.0,
                 -rg_link5_ax,
                 -y44_rg_link5_ny,
-                -y45_rg_link5_ny,
+                -y42_rg_link5_fz,
                 -y46_rg_link5_ny,
                 -rg_link5_dwy,
                 -y48_rg_link5_ny,
-                -y49_rg_link5_ny,
+                y44_rg_link5_ny,
                 0.0,
                 -y51_rg_link5_ny,
                 -y52_rg_link5_ny,
@@ -10050,8 +9630,8 @@ pub mod f64 {
                 y54_rg_link6_nz,
                 y55_rg_link6_nz,
                 y56_rg_link6_nz,
-                y57_rg_link6_nz,
-                y58_rg_link6_nz,
+                -y54_rg_link6_nz,
+                y53_rg_link6_fx,
                 rg_link6_dwz,
                 0.0,
                 0.0,
@@ -10158,7 +9738,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 131 negations.
+    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 132 negations.
     ///
     /// # Arguments
     ///
@@ -10256,19 +9836,19 @@ pub mod f64 {
         let y12_rg_link2_nz = -rg_link2_ax;
         let y12_rg_link2_my = -0.4318 * y12_rg_link2_fz;
         let y12_rg_link1_ny = s_q2 * rg_link2_az + c_q2 * y12_rg_link2_my;
+        // y14_: regressor column 14
+        let y14_rg_link2_ny = q2_d * rg_link2_wx;
+        let y14_rg_link2_nz = -rg_link2_wx * rg_link2_wy;
         // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
-        let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
-        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y12_rg_link2_fz;
         // y16_: regressor column 16
-        let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
-        let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        let y16_rg_link1_ny = s_q2 * y11_rg_link2_fy + c_q2 * y16_rg_link2_ny;
         // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
-        let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
@@ -10276,9 +9856,7 @@ pub mod f64 {
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_link2_nx = q2_d * rg_link2_wy;
-        let y19_rg_link2_ny = -q2_d * rg_link2_wx;
-        let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        let y19_rg_link1_ny = -s_q2 * y17_rg_link2_nx - c_q2 * y14_rg_link2_ny;
         // y21_: regressor column 21
         let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t1;
         let y21_rg_link3_fy = rg_link3_dwz + s5_t0;
@@ -10295,42 +9873,43 @@ pub mod f64 {
         let y21_rg_link2_nz = -y21_rg_link3_my;
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
+        // y22_: regressor column 22
+        let y22_rg_link3_fz = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
+        // y23_: regressor column 23
+        let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
+        // y24_: regressor column 24
+        let y24_rg_link3_nz = -s5_t0;
         // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
-        let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
         let y25_rg_link2_nx = c_q3 * y25_rg_link3_nx - s_q3 * y25_rg_link3_nz;
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
-        let y25_rg_link2_nz = -y25_rg_link3_ny;
+        let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_nx = rg_link3_dwz + s5_t0;
         let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
-        let y26_rg_link2_nx = c_q3 * y26_rg_link3_nx - s_q3 * y26_rg_link3_nz;
-        let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
         // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
-        let y27_rg_link3_nz = s5_t0;
-        let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
-        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
+        let y27_rg_link2_nx = s_q3 * y24_rg_link3_nz + c_q3 * y27_rg_link3_nx;
+        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx - c_q3 * y24_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
         let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
-        let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
-        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y28_rg_link3_nz;
-        let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
+        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
+        let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
         // y31_: regressor column 31
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
-        let y31_rg_link4_ny = -rg_link4_az;
         let y31_rg_link4_rfx = c_q4 * y31_rg_link4_fx + s_q4 * y31_rg_link4_fz;
         let y31_rg_link4_rfy = s_q4 * y31_rg_link4_fx - c_q4 * y31_rg_link4_fz;
         let y31_rg_link3_nx = s_q4 * rg_link4_uz - 0.4318 * y31_rg_link4_rfy;
@@ -10339,7 +9918,7 @@ pub mod f64 {
         let y31_rg_link3_rfz = -y31_rg_link4_rfy;
         let y31_rg_link3_mx = y31_rg_link3_nx - 0.15005 * y31_rg_link4_fy;
         let y31_rg_link3_my = y31_rg_link3_ny - 0.0203 * y31_rg_link4_fy;
-        let y31_rg_link3_mz = y31_rg_link4_ny + 0.15005 * y31_rg_link4_rfx
+        let y31_rg_link3_mz = rg_link5_ay + 0.15005 * y31_rg_link4_rfx
             + 0.0203 * y31_rg_link4_rfy;
         let y31_rg_link2_nx = c_q3 * y31_rg_link3_mx - s_q3 * y31_rg_link3_mz;
         let y31_rg_link2_ny = s_q3 * y31_rg_link3_mx + c_q3 * y31_rg_link3_mz;
@@ -10367,31 +9946,33 @@ pub mod f64 {
         let y32_rg_link2_nz = -y32_rg_link3_my;
         let y32_rg_link2_my = y32_rg_link2_ny - 0.4318 * y32_rg_link3_rfz;
         let y32_rg_link1_ny = s_q2 * y32_rg_link2_nx + c_q2 * y32_rg_link2_my;
+        // y33_: regressor column 33
+        let y33_rg_link4_fx = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
+        // y34_: regressor column 34
+        let y34_rg_link4_ny = rg_link4_wx * rg_link4_wz;
+        let y34_rg_link4_nz = -rg_link4_wx * rg_link4_wy;
         // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
-        let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
         let y35_rg_link3_nx = c_q4 * y35_rg_link4_nx + s_q4 * y35_rg_link4_nz;
         let y35_rg_link3_ny = s_q4 * y35_rg_link4_nx - c_q4 * y35_rg_link4_nz;
-        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y35_rg_link4_ny;
-        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
+        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y32_rg_link4_fz;
+        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y32_rg_link4_fz;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
         // y36_: regressor column 36
-        let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
-        let y36_rg_link3_nx = c_q4 * y36_rg_link4_nx + s_q4 * y36_rg_link4_nz;
-        let y36_rg_link3_ny = s_q4 * y36_rg_link4_nx - c_q4 * y36_rg_link4_nz;
+        let y36_rg_link3_nx = s_q4 * y36_rg_link4_nz + c_q4 * y31_rg_link4_fy;
+        let y36_rg_link3_ny = s_q4 * y31_rg_link4_fy - c_q4 * y36_rg_link4_nz;
         let y36_rg_link2_nx = c_q3 * y36_rg_link3_nx - s_q3 * y36_rg_link4_ny;
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
         // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
-        let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
-        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
-        let y37_rg_link3_ny = s_q4 * y37_rg_link4_nx - c_q4 * y37_rg_link4_nz;
+        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx - s_q4 * y34_rg_link4_nz;
+        let y37_rg_link3_ny = c_q4 * y34_rg_link4_nz + s_q4 * y37_rg_link4_nx;
         let y37_rg_link2_nx = c_q3 * y37_rg_link3_nx - s_q3 * rg_link4_dwy;
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
@@ -10399,22 +9980,21 @@ pub mod f64 {
         // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
-        let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
-        let y38_rg_link3_nx = c_q4 * y38_rg_link4_nx + s_q4 * y38_rg_link4_nz;
-        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y38_rg_link4_nz;
+        let y38_rg_link3_nx = s_q4 * y33_rg_link4_fx + c_q4 * y38_rg_link4_nx;
+        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y33_rg_link4_fx;
         let y38_rg_link2_nx = c_q3 * y38_rg_link3_nx - s_q3 * y38_rg_link4_ny;
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
         // y39_: regressor column 39
-        let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
-        let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
-        let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
-        let y39_rg_link3_ny = s_q4 * y39_rg_link4_nx - c_q4 * rg_link4_dwz;
-        let y39_rg_link2_nx = c_q3 * y39_rg_link3_nx - s_q3 * y39_rg_link4_ny;
-        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
+        let y39_rg_link3_nx = s_q4 * rg_link4_dwz - c_q4 * y37_rg_link4_nx;
+        let y39_rg_link3_ny = -c_q4 * rg_link4_dwz - s_q4 * y37_rg_link4_nx;
+        let y39_rg_link2_nx = s_q3 * y34_rg_link4_ny + c_q3 * y39_rg_link3_nx;
+        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx - c_q3 * y34_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
+        // y40_: regressor column 40
+        let y40_rg_link5_rfz = -rg_link5_ay;
         // y41_: regressor column 41
         let y41_rg_link5_fx = -rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y41_rg_link5_fy = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
@@ -10472,19 +10052,17 @@ pub mod f64 {
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
-        let y43_rg_link5_nx = -rg_link5_ay;
         let y43_rg_link5_rfx = c_q5 * y43_rg_link5_fx - s_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfy = s_q5 * y43_rg_link5_fx + c_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfz = -y43_rg_link5_fy;
-        let y43_rg_link4_nx = c_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_ny = s_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_nz = -rg_link5_ax;
+        let y43_rg_link4_nx = c_q5 * y40_rg_link5_rfz;
+        let y43_rg_link4_ny = s_q5 * y40_rg_link5_rfz;
         let y43_rg_link4_rfx = c_q4 * y43_rg_link5_rfx + s_q4 * y43_rg_link5_rfz;
         let y43_rg_link4_rfy = s_q4 * y43_rg_link5_rfx - c_q4 * y43_rg_link5_rfz;
-        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx + s_q4 * y43_rg_link4_nz
-            - 0.4318 * y43_rg_link4_rfy;
-        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx - c_q4 * y43_rg_link4_nz
-            + 0.4318 * y43_rg_link4_rfx;
+        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx - 0.4318 * y43_rg_link4_rfy
+            + s_q4 * y42_rg_link5_nz;
+        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx + 0.4318 * y43_rg_link4_rfx
+            - c_q4 * y42_rg_link5_nz;
         let y43_rg_link3_rfy = s_q3 * y43_rg_link4_rfx + c_q3 * y43_rg_link5_rfy;
         let y43_rg_link3_rfz = -y43_rg_link4_rfy;
         let y43_rg_link3_mx = y43_rg_link3_nx - 0.15005 * y43_rg_link5_rfy;
@@ -10510,11 +10088,10 @@ pub mod f64 {
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
         // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
-        let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
         let y45_rg_link4_nx = c_q5 * y45_rg_link5_nx - s_q5 * y45_rg_link5_nz;
         let y45_rg_link4_ny = s_q5 * y45_rg_link5_nx + c_q5 * y45_rg_link5_nz;
-        let y45_rg_link4_nz = -y45_rg_link5_ny;
+        let y45_rg_link4_nz = -y42_rg_link5_fz;
         let y45_rg_link3_nx = c_q4 * y45_rg_link4_nx + s_q4 * y45_rg_link4_nz;
         let y45_rg_link3_ny = s_q4 * y45_rg_link4_nx - c_q4 * y45_rg_link4_nz;
         let y45_rg_link2_nx = c_q3 * y45_rg_link3_nx - s_q3 * y45_rg_link4_ny;
@@ -10522,11 +10099,10 @@ pub mod f64 {
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
         // y46_: regressor column 46
-        let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
-        let y46_rg_link4_nx = c_q5 * y46_rg_link5_nx - s_q5 * y46_rg_link5_nz;
-        let y46_rg_link4_ny = s_q5 * y46_rg_link5_nx + c_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_nx = c_q5 * y41_rg_link5_fy - s_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_ny = c_q5 * y46_rg_link5_nz + s_q5 * y41_rg_link5_fy;
         let y46_rg_link4_nz = -y46_rg_link5_ny;
         let y46_rg_link3_nx = c_q4 * y46_rg_link4_nx + s_q4 * y46_rg_link4_nz;
         let y46_rg_link3_ny = s_q4 * y46_rg_link4_nx - c_q4 * y46_rg_link4_nz;
@@ -10536,9 +10112,8 @@ pub mod f64 {
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
         // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
-        let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
-        let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
-        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx + c_q5 * y47_rg_link5_nz;
+        let y47_rg_link4_nx = s_q5 * y44_rg_link5_nz + c_q5 * y47_rg_link5_nx;
+        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx - c_q5 * y44_rg_link5_nz;
         let y47_rg_link4_nz = -rg_link5_dwy;
         let y47_rg_link3_nx = c_q4 * y47_rg_link4_nx + s_q4 * y47_rg_link4_nz;
         let y47_rg_link3_ny = s_q4 * y47_rg_link4_nx - c_q4 * y47_rg_link4_nz;
@@ -10549,9 +10124,8 @@ pub mod f64 {
         // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
-        let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
-        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y48_rg_link5_nz;
-        let y48_rg_link4_ny = s_q5 * y48_rg_link5_nx + c_q5 * y48_rg_link5_nz;
+        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y43_rg_link5_fx;
+        let y48_rg_link4_ny = c_q5 * y43_rg_link5_fx + s_q5 * y48_rg_link5_nx;
         let y48_rg_link4_nz = -y48_rg_link5_ny;
         let y48_rg_link3_nx = c_q4 * y48_rg_link4_nx + s_q4 * y48_rg_link4_nz;
         let y48_rg_link3_ny = s_q4 * y48_rg_link4_nx - c_q4 * y48_rg_link4_nz;
@@ -10560,13 +10134,10 @@ pub mod f64 {
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
-        let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
-        let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
-        let y49_rg_link4_ny = s_q5 * y49_rg_link5_nx + c_q5 * rg_link5_dwz;
-        let y49_rg_link4_nz = -y49_rg_link5_ny;
-        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y49_rg_link4_nz;
-        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y49_rg_link4_nz;
+        let y49_rg_link4_nx = -s_q5 * rg_link5_dwz - c_q5 * y47_rg_link5_nx;
+        let y49_rg_link4_ny = c_q5 * rg_link5_dwz - s_q5 * y47_rg_link5_nx;
+        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y44_rg_link5_ny;
+        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y44_rg_link5_ny;
         let y49_rg_link2_nx = c_q3 * y49_rg_link3_nx - s_q3 * y49_rg_link4_ny;
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
@@ -10575,11 +10146,10 @@ pub mod f64 {
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
-        let y51_rg_link6_ny = -rg_link5_az;
         let y51_rg_link6_rfx = c_q6 * y51_rg_link6_fx - s_q6 * y51_rg_link6_fy;
         let y51_rg_link6_rfy = s_q6 * y51_rg_link6_fx + c_q6 * y51_rg_link6_fy;
-        let y51_rg_link5_nx = -s_q6 * y51_rg_link6_ny;
-        let y51_rg_link5_ny = c_q6 * y51_rg_link6_ny;
+        let y51_rg_link5_nx = -s_q6 * y41_rg_link5_ny;
+        let y51_rg_link5_ny = c_q6 * y41_rg_link5_ny;
         let y51_rg_link5_rfx = c_q5 * y51_rg_link6_rfx - s_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfy = s_q5 * y51_rg_link6_rfx + c_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfz = -y51_rg_link6_rfy;
@@ -10635,6 +10205,8 @@ pub mod f64 {
         let y52_rg_link2_nz = -y52_rg_link3_my;
         let y52_rg_link2_my = y52_rg_link2_ny - 0.4318 * y52_rg_link3_rfz;
         let y52_rg_link1_ny = s_q2 * y52_rg_link2_nx + c_q2 * y52_rg_link2_my;
+        // y53_: regressor column 53
+        let y53_rg_link6_fx = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         // y54_: regressor column 54
         let y54_rg_link6_ny = rg_link6_wx * rg_link6_wz;
         let y54_rg_link6_nz = -rg_link6_wx * rg_link6_wy;
@@ -10651,10 +10223,9 @@ pub mod f64 {
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
         // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
-        let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
-        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y55_rg_link6_ny;
-        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y55_rg_link6_ny;
+        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y52_rg_link6_fz;
+        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y52_rg_link6_fz;
         let y55_rg_link4_nx = c_q5 * y55_rg_link5_nx - s_q5 * y55_rg_link6_nz;
         let y55_rg_link4_ny = s_q5 * y55_rg_link5_nx + c_q5 * y55_rg_link6_nz;
         let y55_rg_link4_nz = -y55_rg_link5_ny;
@@ -10665,11 +10236,10 @@ pub mod f64 {
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
-        let y56_rg_link5_nx = c_q6 * y56_rg_link6_nx - s_q6 * y56_rg_link6_ny;
-        let y56_rg_link5_ny = s_q6 * y56_rg_link6_nx + c_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_nx = c_q6 * y51_rg_link6_fy - s_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_ny = s_q6 * y51_rg_link6_fy + c_q6 * y56_rg_link6_ny;
         let y56_rg_link4_nx = c_q5 * y56_rg_link5_nx - s_q5 * y56_rg_link6_nz;
         let y56_rg_link4_ny = s_q5 * y56_rg_link5_nx + c_q5 * y56_rg_link6_nz;
         let y56_rg_link4_nz = -y56_rg_link5_ny;
@@ -10679,14 +10249,15 @@ pub mod f64 {
         let y56_rg_link2_ny = s_q3 * y56_rg_link3_nx + c_q3 * y56_rg_link4_ny;
         let y56_rg_link2_nz = -y56_rg_link3_ny;
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
+        // y57_: regressor column 57
+        let y57_rg_link6_nx = -rg_link6_wy * rg_link6_wz;
         // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
-        let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         let y58_rg_link5_nx = c_q6 * y58_rg_link6_nx - s_q6 * y58_rg_link6_ny;
         let y58_rg_link5_ny = s_q6 * y58_rg_link6_nx + c_q6 * y58_rg_link6_ny;
-        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y58_rg_link6_nz;
-        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y58_rg_link6_nz;
+        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y53_rg_link6_fx;
+        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y53_rg_link6_fx;
         let y58_rg_link4_nz = -y58_rg_link5_ny;
         let y58_rg_link3_nx = c_q4 * y58_rg_link4_nx + s_q4 * y58_rg_link4_nz;
         let y58_rg_link3_ny = s_q4 * y58_rg_link4_nx - c_q4 * y58_rg_link4_nz;
@@ -10695,10 +10266,8 @@ pub mod f64 {
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
-        let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
-        let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
-        let y59_rg_link5_ny = s_q6 * y59_rg_link6_nx + c_q6 * y59_rg_link6_ny;
+        let y59_rg_link5_nx = s_q6 * y54_rg_link6_ny - c_q6 * y57_rg_link6_nx;
+        let y59_rg_link5_ny = -s_q6 * y57_rg_link6_nx - c_q6 * y54_rg_link6_ny;
         let y59_rg_link4_nx = c_q5 * y59_rg_link5_nx - s_q5 * rg_link6_dwz;
         let y59_rg_link4_ny = s_q5 * y59_rg_link5_nx + c_q5 * rg_link6_dwz;
         let y59_rg_link4_nz = -y59_rg_link5_ny;
@@ -10764,7 +10333,7 @@ pub mod f64 {
                 y12_rg_link2_nz + 0.4318 * y12_rg_link2_fy,
                 y15_rg_link2_nz,
                 y16_rg_link2_nz,
-                y17_rg_link2_nz,
+                -y14_rg_link2_nz,
                 y18_rg_link2_nz,
                 q2_dd,
                 y21_rg_link2_nz + 0.4318 * y21_rg_link3_rfy,
@@ -10816,7 +10385,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0203 * y21_rg_link3_fz - y21_rg_link3_ny,
-                -y25_rg_link3_ny,
+                -y22_rg_link3_fz,
                 -y26_rg_link3_ny,
                 -rg_link3_dwy,
                 -y28_rg_link3_ny,
@@ -10868,13 +10437,13 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                y31_rg_link4_ny,
+                rg_link5_ay,
                 0.0,
-                y35_rg_link4_ny,
+                y32_rg_link4_fz,
                 y36_rg_link4_ny,
                 rg_link4_dwy,
                 y38_rg_link4_ny,
-                y39_rg_link4_ny,
+                -y34_rg_link4_ny,
                 y41_rg_link4_ny,
                 y42_rg_link4_ny,
                 y43_rg_link4_ny,
@@ -10927,11 +10496,11 @@ pub mod f64 {
                 0.0,
                 -rg_link5_ax,
                 -y44_rg_link5_ny,
-                -y45_rg_link5_ny,
+                -y42_rg_link5_fz,
                 -y46_rg_link5_ny,
                 -rg_link5_dwy,
                 -y48_rg_link5_ny,
-                -y49_rg_link5_ny,
+                y44_rg_link5_ny,
                 -y51_rg_link5_ny,
                 -y52_rg_link5_ny,
                 -y54_rg_link5_ny,
@@ -10985,7 +10554,7 @@ pub mod f64 {
                 y54_rg_link6_nz,
                 y55_rg_link6_nz,
                 y56_rg_link6_nz,
-                y58_rg_link6_nz,
+                y53_rg_link6_fx,
                 rg_link6_dwz,
                 0.0,
                 0.0,
@@ -11543,23 +11112,23 @@ pub mod f32 {
         let t05 = s_q1 * s_q2_q3;
         let (s_q4, c_q4) = libm::sincosf(q4);
         let (s_q5, c_q5) = libm::sincosf(q5);
-        let t06 = c_q4 * s_q5;
-        let t07 = s_q4 * s_q5;
-        let t08 = 0.0203 * c_q2_q3;
-        let t09 = t08 + 0.4318 * (c_q2 - s_q2_q3);
-        let t10 = -0.4318 * s_q2;
-        let t11 = t08 - 0.4318 * s_q2_q3;
+        let t06 = -0.4318 * s_q2;
+        let t07 = c_q4 * s_q5;
+        let t08 = s_q4 * s_q5;
+        let t09 = 0.0203 * c_q2_q3;
+        let t10 = t09 + 0.4318 * (c_q2 - s_q2_q3);
+        let t11 = t09 - 0.4318 * s_q2_q3;
         let t12 = -0.0203 * t03 - 0.4318 * t02;
         let t13 = -0.4318 * t04 - 0.0203 * t05;
-        let t14 = s_q2_q3 * c_q5 + c_q2_q3 * t06;
+        let t14 = s_q2_q3 * c_q5 + c_q2_q3 * t07;
         // outputs
         [
-            [0.15005 * c_q1 - s_q1 * t09, t12 + c_q1 * t10, t12, 0.0, 0.0, 0.0],
-            [0.15005 * s_q1 + c_q1 * t09, t13 + s_q1 * t10, t13, 0.0, 0.0, 0.0],
+            [0.15005 * c_q1 - s_q1 * t10, t12 + c_q1 * t06, t12, 0.0, 0.0, 0.0],
+            [0.15005 * s_q1 + c_q1 * t10, t13 + s_q1 * t06, t13, 0.0, 0.0, 0.0],
             [0.0, 0.4318 * c_q2 + t11, t11, 0.0, 0.0, 0.0],
-            [0.0, s_q1, s_q1, -t03, s_q1 * c_q4 + t02 * s_q4, s_q1 * t07 - c_q1 * t14],
-            [0.0, t00, t00, -t05, t04 * s_q4 - c_q1 * c_q4, -c_q1 * t07 - s_q1 * t14],
-            [1.0, 0.0, 0.0, c_q2_q3, s_q2_q3 * s_q4, c_q2_q3 * c_q5 - s_q2_q3 * t06],
+            [0.0, s_q1, s_q1, -t03, s_q1 * c_q4 + t02 * s_q4, s_q1 * t08 - c_q1 * t14],
+            [0.0, t00, t00, -t05, t04 * s_q4 - c_q1 * c_q4, -c_q1 * t08 - s_q1 * t14],
+            [1.0, 0.0, 0.0, c_q2_q3, s_q2_q3 * s_q4, c_q2_q3 * c_q5 - s_q2_q3 * t07],
         ]
     }
     /// Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
@@ -11590,29 +11159,29 @@ pub mod f32 {
         let t02 = s_q1 * c_q2_q3;
         let (s_q4, c_q4) = libm::sincosf(q4);
         let (s_q5, c_q5) = libm::sincosf(q5);
-        let t03 = c_q4 * s_q5;
-        let t04 = s_q4 * s_q5;
-        let t05 = 0.0203 * c_q2_q3;
-        let t06 = t05 + 0.4318 * (c_q2 - s_q2_q3);
-        let t07 = -0.4318 * s_q2;
-        let t08 = t05 - 0.4318 * s_q2_q3;
+        let t03 = -0.4318 * s_q2;
+        let t04 = c_q4 * s_q5;
+        let t05 = s_q4 * s_q5;
+        let t06 = 0.0203 * c_q2_q3;
+        let t07 = t06 + 0.4318 * (c_q2 - s_q2_q3);
+        let t08 = t06 - 0.4318 * s_q2_q3;
         let t09 = -0.0203 * s_q2_q3;
-        let t10 = s_q2_q3 * c_q5 + c_q2_q3 * t03;
+        let t10 = s_q2_q3 * c_q5 + c_q2_q3 * t04;
         let t11 = s_q1 * w_mx - c_q1 * w_my;
         let t12 = c_q1 * t09 - 0.4318 * t01;
         let t13 = s_q1 * t09 - 0.4318 * t02;
         // outputs
         [
-            w_mz + (0.15005 * s_q1 + c_q1 * t06) * w_fy
-                + (0.15005 * c_q1 - s_q1 * t06) * w_fx,
-            (0.4318 * c_q2 + t08) * w_fz + t11 + w_fx * (c_q1 * t07 + t12)
-                + w_fy * (s_q1 * t07 + t13),
+            w_mz + (0.15005 * s_q1 + c_q1 * t07) * w_fy
+                + (0.15005 * c_q1 - s_q1 * t07) * w_fx,
+            (0.4318 * c_q2 + t08) * w_fz + t11 + w_fx * (c_q1 * t03 + t12)
+                + w_fy * (s_q1 * t03 + t13),
             t08 * w_fz + t11 + w_fx * t12 + w_fy * t13,
             c_q2_q3 * w_mz - s_q2_q3 * (c_q1 * w_mx + s_q1 * w_my),
             s_q2_q3 * s_q4 * w_mz + (s_q1 * c_q4 + t01 * s_q4) * w_mx
                 + (t02 * s_q4 - c_q1 * c_q4) * w_my,
-            (c_q2_q3 * c_q5 - s_q2_q3 * t03) * w_mz + (s_q1 * t04 - c_q1 * t10) * w_mx
-                + (-c_q1 * t04 - s_q1 * t10) * w_my,
+            (c_q2_q3 * c_q5 - s_q2_q3 * t04) * w_mz + (s_q1 * t05 - c_q1 * t10) * w_mx
+                + (-c_q1 * t05 - s_q1 * t10) * w_my,
         ]
     }
     /// Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
@@ -11813,11 +11382,11 @@ pub mod f32 {
     ///
     /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372).
+    /// Computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 257 (107 add, 142 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -11915,19 +11484,18 @@ pub mod f32 {
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s14_t0;
         let cr_link5_0_link3_ny = c_q4 * s14_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s15_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
@@ -11947,9 +11515,9 @@ pub mod f32 {
         let s21_t0 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let s21_t1 = -cr_link4_0_link3_ny;
         let s21_t2 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s21_t3 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let s21_t4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s21_t5 = -cr_link6_0_link3_ny;
+        let s21_t3 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s21_t4 = -cr_link6_0_link3_ny;
+        let s21_t5 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         [
             [
                 cr_link1_iyy + 0.78402996,
@@ -11964,7 +11532,7 @@ pub mod f32 {
                 cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148,
                 s21_t0,
                 s21_t2,
-                s21_t4,
+                s21_t3,
                 cr_link6_0_link2_nz,
             ],
             [
@@ -11972,8 +11540,8 @@ pub mod f32 {
                 s21_t0,
                 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733,
                 s21_t1,
-                s21_t3,
                 s21_t5,
+                s21_t4,
             ],
             [
                 cr_link4_0_link1_ny,
@@ -11983,11 +11551,11 @@ pub mod f32 {
                 0.0,
                 cr_link6_0_link4_ny,
             ],
-            [cr_link5_0_link1_ny, s21_t4, s21_t3, 0.0, 0.17134845, 0.0],
+            [cr_link5_0_link1_ny, s21_t3, s21_t5, 0.0, 0.17134845, 0.0],
             [
                 cr_link6_0_link1_ny,
                 cr_link6_0_link2_nz,
-                s21_t5,
+                s21_t4,
                 cr_link6_0_link4_ny,
                 0.0,
                 0.19410451,
@@ -12178,11 +11746,11 @@ pub mod f32 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1005 ops for this part; the Lagrangian terms would take 1469).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1005 (412 add, 585 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 46 negations.
+    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 44 negations.
     ///
     /// # Arguments
     ///
@@ -12236,58 +11804,63 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t8 - 0.0406 * s2_t3) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t5 - c_q3 * s2_t6 - 0.023751;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
+        let (s_q2, c_q2) = libm::sincosf(q2);
+        let cr_link2_0_link1_nx = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
         let cr_link3_0_nx = 0.0203 * cr_link3_hy - cr_link3_ixy;
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
+        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
+            + 0.15005 * s6_t0;
+        let cr_link3_0_link2_fx = s6_t0;
+        let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
+            - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s8_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
+        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
+        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy);
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
+        let cr_link5_0_link2_fx = s14_t0;
+        let cr_link5_0_link2_fy = s14_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
+        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
+        let cr_link6_0_link3_ny = s_q4 * cr_link6_0_link4_nx;
         let cr_link6_0_link2_nx = c_q3 * cr_link6_0_link3_nx
             - s_q3 * cr_link6_0_link4_ny;
         let cr_link6_0_link2_ny = s_q3 * cr_link6_0_link3_nx
             + c_q3 * cr_link6_0_link4_ny;
+        let cr_link6_0_link1_nx = c_q2 * cr_link6_0_link2_nx
+            - s_q2 * cr_link6_0_link2_ny;
         // dd1_: derivatives along q2
-        let (s_q2, c_q2) = libm::sincosf(q2);
         let dd1_cr_link1_iyy = c_q2
             * (s_q2 * (2.0 * (cr_link2_ixx - cr_link2_iyy) - 8.744563)
                 - 0.8636 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy))
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
-        let dd1_cr_link2_0_link1_ny = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
-        let dd1_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
-            - s_q2 * cr_link3_0_link2_ny;
-        let dd1_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
-            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
-        let dd1_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
-            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
-        let dd1_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
-            - s_q2 * cr_link6_0_link2_ny;
         // dd2_: derivatives along q3
         let s21_t0 = s_q3 * s2_t2;
         let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
@@ -12309,385 +11882,338 @@ pub mod f32 {
         let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
             + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
+        let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
-        let dd2_cr_link2_0_link1_ny = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
-        let s25_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s25_t0;
-        let dd2_cr_link3_0_link2_ny = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
-        let dd2_cr_link3_0_link2_fy = s25_t0;
-        let dd2_cr_link3_0_link1_ny = s_q2 * dd2_cr_link3_0_link2_nx
-            + c_q2 * dd2_cr_link3_0_link2_ny;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_ny = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_fy = c_q3 * cr_link4_0_link3_fx;
-        let dd2_cr_link4_0_link1_ny = s_q2 * dd2_cr_link4_0_link2_nx
-            + c_q2 * dd2_cr_link4_0_link2_ny;
-        let s29_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy;
-        let s29_t1 = -0.0203 * cr_link5_0_link3_fy;
-        let dd2_cr_link5_0_link2_nx = c_q3 * s29_t1 - s_q3 * cr_link5_0_link3_nx
-            - 0.15005 * s29_t0;
-        let dd2_cr_link5_0_link2_ny = c_q3 * cr_link5_0_link3_nx
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy)
-            + s_q3 * s29_t1;
-        let dd2_cr_link5_0_link2_fy = s29_t0;
-        let dd2_cr_link5_0_link1_ny = s_q2 * dd2_cr_link5_0_link2_nx
-            + c_q2 * dd2_cr_link5_0_link2_ny;
+            - 0.15005 * s6_t0;
+        let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
+            + s_q2 * dd2_cr_link3_0_link2_nx;
+        let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * dd2_cr_link4_0_link2_nx;
+        let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
+        let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+        let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * dd2_cr_link5_0_link2_nx;
+        let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
         let dd2_cr_link6_0_link2_nx = -s_q3 * cr_link6_0_link3_nx
             - c_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link2_ny = c_q3 * cr_link6_0_link3_nx
-            - s_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link1_ny = s_q2 * dd2_cr_link6_0_link2_nx
-            + c_q2 * dd2_cr_link6_0_link2_ny;
-        let dd2_1_1 = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
-        let dd2_1_2 = 0.4318 * dd2_cr_link3_0_link2_fy;
-        let dd2_1_3 = 0.4318 * dd2_cr_link4_0_link2_fy;
-        let dd2_1_4 = 0.4318 * dd2_cr_link5_0_link2_fy;
+        let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
+            + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s34_t0 = 0.00273818 - cr_link4_ixx;
-        let s34_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s33_t0 = 0.00273818 - cr_link4_ixx;
+        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s34_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s34_t0 - c_q4 * c_q4 * s34_t0;
+        let dd3_cr_link3_ixx = -s33_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s34_t1;
+        let dd3_cr_link3_iyy = s33_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s35_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s35_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s35_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s35_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s35_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s35_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s35_t3;
-        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s35_t2;
-        let dd3_cr_link2_iyz = s_q3 * s35_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s35_t1;
+            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
+        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
+        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
         let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
             + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
         let dd3_cr_link2_0_link1_ny = c_q2 * dd3_cr_link2_iyz + s_q2 * dd3_cr_link2_0_nx;
+        let dd3_cr_link2_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s40_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s40_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s40_t0;
+        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_cr_link3_0_link2_fy = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
-        let s42_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_nx = -s_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_ny = c_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_fx = c_q4 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_fy = s_q4 * cr_link4_0_fz;
-        let s43_t0 = 0.15005 * dd3_cr_link4_0_link3_fx
-            + 0.0203 * dd3_cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_nz = -dd3_cr_link4_0_link3_ny;
-        let dd3_cr_link4_0_link2_fy = s_q3 * dd3_cr_link4_0_link3_fx;
-        let dd3_cr_link4_0_link2_fz = -dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
+        let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
+        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
+        let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
         let dd3_cr_link4_0_link1_ny = s_q2 * dd3_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link4_0_link2_fz - dd3_cr_link4_0_link2_ny);
-        let s45_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let dd3_cr_link5_0_link3_nx = -c_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_ny = -s_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_fx = -s_q4 * cr_link5_0_link4_fx;
-        let dd3_cr_link5_0_link3_fy = c_q4 * cr_link5_0_link4_fx;
-        let s46_t0 = 0.15005 * dd3_cr_link5_0_link3_fx
-            + 0.0203 * dd3_cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_nz = -dd3_cr_link5_0_link3_ny;
-        let dd3_cr_link5_0_link2_fy = s_q3 * dd3_cr_link5_0_link3_fx;
-        let dd3_cr_link5_0_link2_fz = -dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link4_0_link1_nz = dd3_cr_link4_0_link2_nz
+            + 0.4318 * dd3_cr_link4_0_link2_fy;
+        let dd3_cr_link5_0_link3_nx = -c_q4
+            * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
+        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
+        let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
         let dd3_cr_link5_0_link1_ny = s_q2 * dd3_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link5_0_link2_fz - dd3_cr_link5_0_link2_ny);
-        let dd3_cr_link6_0_link3_nx = -s_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link3_ny = c_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link2_nx = c_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_ny = s_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_nz = -dd3_cr_link6_0_link3_ny;
+        let dd3_cr_link5_0_link1_nz = dd3_cr_link5_0_link2_nz
+            + 0.4318 * dd3_cr_link5_0_link2_fy;
+        let dd3_cr_link6_0_link2_nx = -c_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_ny = -s_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_nz = -cr_link6_0_link3_nx;
         let dd3_cr_link6_0_link1_ny = s_q2 * dd3_cr_link6_0_link2_nx
             + c_q2 * dd3_cr_link6_0_link2_ny;
-        let dd3_1_1 = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
-        let dd3_1_2 = dd3_cr_link3_0_link2_nz + 0.4318 * dd3_cr_link3_0_link2_fy;
-        let dd3_1_3 = dd3_cr_link4_0_link2_nz + 0.4318 * dd3_cr_link4_0_link2_fy;
-        let dd3_1_4 = dd3_cr_link5_0_link2_nz + 0.4318 * dd3_cr_link5_0_link2_fy;
-        let dd3_2_2 = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_2_3 = -dd3_cr_link4_0_link3_ny;
-        let dd3_2_4 = -dd3_cr_link5_0_link3_ny;
-        let dd3_2_5 = -dd3_cr_link6_0_link3_ny;
         // dd4_: derivatives along q5
-        let s52_t0 = c_q5 * s_q5;
-        let dd4_cr_link4_hx = -0.00288 * c_q5;
-        let dd4_cr_link4_hy = -0.00288 * s_q5;
-        let dd4_cr_link4_ixx = -0.00040432 * s52_t0;
+        let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let dd4_cr_link4_iyy = 0.00040432 * s52_t0;
-        let s53_t0 = 0.8636 * dd4_cr_link4_hy;
-        let s53_t1 = 0.4318 * dd4_cr_link4_hx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_hx = c_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_hy = s_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_ixx = s53_t0 + c_q4 * c_q4 * dd4_cr_link4_ixx;
+        let s50_t0 = 0.8636 * cr_link4_hx;
+        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s53_t1;
-        let dd4_cr_link3_iyy = s53_t0 + s_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_iyz = -s_q4 * s53_t1;
-        let s54_t0 = s2_t0 - s2_t1;
-        let s54_t1 = -0.3001 * dd4_cr_link3_hy;
-        let s54_t2 = 0.0406 * dd4_cr_link3_hx;
-        let s54_t3 = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy
-            - 0.15005 * dd4_cr_link3_hx;
-        let s54_t4 = dd4_cr_link3_iyz + 0.15005 * dd4_cr_link4_hy;
-        let s54_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * dd4_cr_link4_hy);
-        let dd4_cr_link2_hx = c_q3 * dd4_cr_link3_hx - s_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hy = s_q3 * dd4_cr_link3_hx + c_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hz = -dd4_cr_link3_hy;
-        let dd4_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd4_cr_link3_hx + s54_t1
-            + s2_t0 * dd4_cr_link3_ixx + s2_t1 * dd4_cr_link4_iyy - s54_t5;
-        let dd4_cr_link2_ixy = s54_t0 * dd4_cr_link3_ixz
-            + dd4_cr_link4_hy * -0.0203 * s54_t0
-            - c_q3 * s_q3 * (dd4_cr_link4_iyy + s54_t2 - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s54_t3 + s_q3 * s54_t4;
-        let dd4_cr_link2_iyy = s54_t1 + (0.0406 - 0.0406 * s2_t1) * dd4_cr_link3_hx
-            + s2_t1 * dd4_cr_link3_ixx + s2_t0 * dd4_cr_link4_iyy + s54_t5;
-        let dd4_cr_link2_iyz = s_q3 * s54_t3 - c_q3 * s54_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s54_t2;
-        let dd4_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd4_cr_link2_hx
-            + s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * dd4_cr_link2_hy);
-        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * dd4_cr_link2_hz;
-        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * dd4_cr_link2_hx;
+        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
+        let s51_t0 = s2_t0 - s2_t1;
+        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+            - 0.15005 * cr_link5_0_link3_fx;
+        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
+            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
+        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
+            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
+            + s51_t5;
+        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
+        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
+        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
+        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
         let dd4_cr_link2_0_link1_ny = c_q2 * dd4_cr_link2_iyz + s_q2 * dd4_cr_link2_0_nx;
-        let dd4_cr_link3_0_nx = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy;
-        let dd4_cr_link3_0_ny = -0.0203 * dd4_cr_link3_hx - dd4_cr_link3_iyy;
+        let dd4_cr_link2_0_link1_nz = dd4_cr_link2_0_nz + 0.4318 * cr_link5_0_link2_fx;
+        let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
+        let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let dd4_cr_link3_0_fx = -dd4_cr_link4_hy;
-        let s59_t0 = c_q3 * dd4_cr_link3_hx + s_q3 * dd4_cr_link3_0_fx;
+        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s59_t0;
+            - 0.15005 * s56_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
-            + 0.15005 * (c_q3 * dd4_cr_link3_0_fx - s_q3 * dd4_cr_link3_hx);
-        let dd4_cr_link3_0_link2_nz = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s59_t0;
+            + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
+        let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
+        let dd4_cr_link3_0_link2_fy = s56_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
-        let dd4_cr_link4_0_fz = -dd4_cr_link4_hx;
-        let s62_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s62_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s62_t0;
+        let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
+            + 0.4318 * dd4_cr_link3_0_link2_fy;
+        let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
+        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s63_t0 = dd4_cr_link4_iyy + 0.15005 * dd4_cr_link4_0_link3_fx
+        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s63_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s63_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
         let dd4_cr_link4_0_link1_ny = s_q2 * dd4_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link4_0_link2_fz - dd4_cr_link4_0_link2_ny);
-        let dd4_cr_link5_0_link4_fx = 0.00288 * s_q5;
-        let dd4_cr_link5_0_link4_fy = -0.00288 * c_q5;
-        let s66_t0 = s_q4 * dd4_cr_link5_0_link4_fx;
-        let s66_t1 = c_q4 * dd4_cr_link5_0_link4_fx;
-        let dd4_cr_link5_0_link3_nx = -0.4318 * s66_t0;
-        let dd4_cr_link5_0_link3_ny = 0.4318 * s66_t1;
-        let dd4_cr_link5_0_link3_fx = s66_t1;
-        let dd4_cr_link5_0_link3_fy = s66_t0;
-        let s67_t0 = c_q3 * dd4_cr_link5_0_link4_fy + s_q3 * dd4_cr_link5_0_link3_fx;
+        let dd4_cr_link4_0_link1_nz = dd4_cr_link4_0_link2_nz
+            + 0.4318 * dd4_cr_link4_0_link2_fy;
+        let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
+        let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
+        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd4_cr_link5_0_link3_fy - 0.15005 * s67_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * dd4_cr_link5_0_link3_fy
-            + 0.15005
-                * (c_q3 * dd4_cr_link5_0_link3_fx - s_q3 * dd4_cr_link5_0_link4_fy);
-        let dd4_cr_link5_0_link2_nz = 0.0203 * dd4_cr_link5_0_link4_fy
+            + 0.0203 * c_q3 * dd3_cr_link3_hx
+            - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
+        let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s67_t0;
-        let dd4_cr_link5_0_link2_fz = -dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
-        let dd4_cr_link6_0_link4_nx = -4e-5 * c_q5;
-        let dd4_cr_link6_0_link4_ny = -4e-5 * s_q5;
-        let dd4_cr_link6_0_link3_nx = c_q4 * dd4_cr_link6_0_link4_nx;
-        let dd4_cr_link6_0_link3_ny = s_q4 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link5_0_link1_nz = dd4_cr_link5_0_link2_nz
+            + 0.4318 * dd4_cr_link5_0_link2_fy;
+        let dd4_cr_link6_0_link3_nx = -c_q4 * cr_link6_0_link4_ny;
+        let dd4_cr_link6_0_link3_ny = -s_q4 * cr_link6_0_link4_ny;
         let dd4_cr_link6_0_link2_nx = c_q3 * dd4_cr_link6_0_link3_nx
-            - s_q3 * dd4_cr_link6_0_link4_ny;
-        let dd4_cr_link6_0_link2_ny = c_q3 * dd4_cr_link6_0_link4_ny
-            + s_q3 * dd4_cr_link6_0_link3_nx;
+            - s_q3 * cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link2_ny = s_q3 * dd4_cr_link6_0_link3_nx
+            + c_q3 * cr_link6_0_link4_nx;
         let dd4_cr_link6_0_link2_nz = -dd4_cr_link6_0_link3_ny;
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
-        let dd4_1_1 = 0.4318 * dd4_cr_link2_hx + dd4_cr_link2_0_nz;
-        let dd4_1_2 = dd4_cr_link3_0_link2_nz + 0.4318 * dd4_cr_link3_0_link2_fy;
-        let dd4_1_3 = dd4_cr_link4_0_link2_nz + 0.4318 * dd4_cr_link4_0_link2_fy;
-        let dd4_1_4 = dd4_cr_link5_0_link2_nz + 0.4318 * dd4_cr_link5_0_link2_fy;
-        let dd4_2_2 = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_2_3 = -dd4_cr_link4_0_link3_ny;
-        let dd4_2_4 = 0.0203 * dd4_cr_link5_0_link4_fy - dd4_cr_link5_0_link3_ny;
-        let dd4_2_5 = -dd4_cr_link6_0_link3_ny;
         // outputs
-        let s74_t00 = q1_d * dd1_cr_link1_iyy;
-        let s74_t01 = q3_d * dd1_cr_link3_0_link1_ny;
-        let s74_t02 = q4_d * dd1_cr_link4_0_link1_ny;
-        let s74_t03 = q5_d * dd1_cr_link5_0_link1_ny;
-        let s74_t04 = q6_d * dd1_cr_link6_0_link1_ny;
-        let s74_t05 = q1_d * dd2_cr_link1_iyy;
-        let s74_t06 = q2_d * dd2_cr_link2_0_link1_ny;
-        let s74_t07 = q4_d * dd2_cr_link4_0_link1_ny;
-        let s74_t08 = q5_d * dd2_cr_link5_0_link1_ny;
-        let s74_t09 = q6_d * dd2_cr_link6_0_link1_ny;
-        let s74_t10 = q1_d * dd3_cr_link1_iyy;
-        let s74_t11 = q2_d * dd3_cr_link2_0_link1_ny;
-        let s74_t12 = q3_d * dd3_cr_link3_0_link1_ny;
-        let s74_t13 = q5_d * dd3_cr_link5_0_link1_ny;
-        let s74_t14 = q6_d * dd3_cr_link6_0_link1_ny;
-        let s74_t15 = q1_d * dd4_cr_link1_iyy;
-        let s74_t16 = q2_d * dd4_cr_link2_0_link1_ny;
-        let s74_t17 = q3_d * dd4_cr_link3_0_link1_ny;
-        let s74_t18 = q4_d * dd4_cr_link4_0_link1_ny;
-        let s74_t19 = q6_d * dd4_cr_link6_0_link1_ny;
-        let s74_t20 = 0.5
-            * (q2_d * dd1_cr_link6_0_link1_ny + q3_d * dd2_cr_link6_0_link1_ny
-                + q4_d * dd3_cr_link6_0_link1_ny + q5_d * dd4_cr_link6_0_link1_ny);
-        let s74_t21 = q1_d * (dd2_cr_link2_0_link1_ny - dd1_cr_link3_0_link1_ny);
-        let s74_t22 = q2_d * dd2_1_1;
-        let s74_t23 = q4_d * dd2_1_3;
-        let s74_t24 = q5_d * dd2_1_4;
-        let s74_t25 = q1_d * (dd3_cr_link2_0_link1_ny - dd1_cr_link4_0_link1_ny);
-        let s74_t26 = q2_d * dd3_1_1;
-        let s74_t27 = q3_d * dd3_1_2;
-        let s74_t28 = q5_d * dd3_1_4;
-        let s74_t29 = q6_d * dd3_cr_link6_0_link2_nz;
-        let s74_t30 = q1_d * (dd4_cr_link2_0_link1_ny - dd1_cr_link5_0_link1_ny);
-        let s74_t31 = q2_d * dd4_1_1;
-        let s74_t32 = q3_d * dd4_1_2;
-        let s74_t33 = q4_d * dd4_1_3;
-        let s74_t34 = q6_d * dd4_cr_link6_0_link2_nz;
-        let s74_t35 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
-        let s74_t36 = q1_d * dd1_cr_link6_0_link1_ny;
-        let s74_t37 = q5_d * dd4_2_3;
-        let s74_t38 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s74_t39 = q2_d * (dd3_1_2 - dd2_1_3);
-        let s74_t40 = q3_d * dd3_2_2;
-        let s74_t41 = q5_d * dd3_2_4;
-        let s74_t42 = q6_d * dd3_2_5;
-        let s74_t43 = q4_d * dd3_2_4;
-        let s74_t44 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s74_t45 = q2_d * (dd4_1_2 - dd2_1_4);
-        let s74_t46 = q3_d * dd4_2_2;
-        let s74_t47 = q4_d * dd4_2_3;
-        let s74_t48 = q6_d * dd4_2_5;
-        let s74_t49 = q4_d * dd3_2_5 + q5_d * dd4_2_5;
-        let s74_t50 = q1_d * dd2_cr_link6_0_link1_ny;
-        let s74_t51 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s74_t52 = q2_d * (dd4_1_3 - dd3_1_4);
-        let s74_t53 = q3_d * (dd4_2_3 - dd3_2_4);
-        let s74_t54 = q4_d * dd4_cr_link4_iyy;
-        let s74_t55 = q6_d * dd4_cr_link6_0_link4_ny;
-        let s74_t56 = q5_d * dd4_cr_link6_0_link4_ny;
-        let s74_t57 = q1_d * dd3_cr_link6_0_link1_ny;
-        let s74_t58 = q2_d * dd3_cr_link6_0_link2_nz;
-        let s74_t59 = q3_d * dd3_2_5;
-        let s74_t60 = q1_d * dd4_cr_link6_0_link1_ny;
-        let s74_t61 = q2_d * dd4_cr_link6_0_link2_nz;
-        let s74_t62 = q3_d * dd4_2_5;
-        let s74_t63 = q4_d * dd4_cr_link6_0_link4_ny;
-        let s74_t64 = 2.0 * q3_d;
-        let s74_t65 = 2.0 * q4_d;
-        let s74_t66 = 2.0 * q5_d;
-        let s74_t67 = q5_d * dd4_cr_link2_0_link1_ny
-            + (q3_d * dd2_cr_link2_0_link1_ny + q4_d * dd3_cr_link2_0_link1_ny);
-        let s74_t68 = q5_d * dd4_cr_link3_0_link1_ny
-            + (q2_d * dd1_cr_link3_0_link1_ny + q4_d * dd3_cr_link3_0_link1_ny);
-        let s74_t69 = q5_d * dd4_cr_link4_0_link1_ny
-            + (q2_d * dd1_cr_link4_0_link1_ny + q3_d * dd2_cr_link4_0_link1_ny);
-        let s74_t70 = q4_d * dd3_cr_link5_0_link1_ny
-            + (q2_d * dd1_cr_link5_0_link1_ny + q3_d * dd2_cr_link5_0_link1_ny);
-        let s74_t71 = q4_d * dd3_1_2 + q5_d * dd4_1_2;
-        let s74_t72 = q3_d * dd2_1_3 + q5_d * dd4_1_3;
-        let s74_t73 = q3_d * dd2_1_4 + q4_d * dd3_1_4;
+        let s68_t00 = q2_d + q3_d;
+        let s68_t01 = q1_d * dd1_cr_link1_iyy;
+        let s68_t02 = q1_d * dd2_cr_link1_iyy;
+        let s68_t03 = q4_d * dd2_cr_link4_0_link1_ny;
+        let s68_t04 = q5_d * dd2_cr_link5_0_link1_ny;
+        let s68_t05 = q6_d * dd2_cr_link6_0_link1_ny;
+        let s68_t06 = q1_d * dd3_cr_link1_iyy;
+        let s68_t07 = q2_d * dd3_cr_link2_0_link1_ny;
+        let s68_t08 = q3_d * dd3_cr_link3_0_link1_ny;
+        let s68_t09 = q5_d * dd3_cr_link5_0_link1_ny;
+        let s68_t10 = q6_d * dd3_cr_link6_0_link1_ny;
+        let s68_t11 = q1_d * dd4_cr_link1_iyy;
+        let s68_t12 = q2_d * dd4_cr_link2_0_link1_ny;
+        let s68_t13 = q3_d * dd4_cr_link3_0_link1_ny;
+        let s68_t14 = q4_d * dd4_cr_link4_0_link1_ny;
+        let s68_t15 = q6_d * dd4_cr_link6_0_link1_ny;
+        let s68_t16 = q6_d * dd3_cr_link6_0_link2_nz;
+        let s68_t17 = q6_d * dd4_cr_link6_0_link2_nz;
+        let s68_t18 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
+        let s68_t19 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s68_t20 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s68_t21 = q1_d * dd2_cr_link6_0_link1_ny;
+        let s68_t22 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s68_t23 = q1_d * dd3_cr_link6_0_link1_ny;
+        let s68_t24 = q1_d * dd4_cr_link6_0_link1_ny;
+        let s68_t25 = q3_d * cr_link3_0_link1_nx;
+        let s68_t26 = q4_d * cr_link4_0_link1_nx;
+        let s68_t27 = q5_d * cr_link5_0_link1_nx;
+        let s68_t28 = q6_d * cr_link6_0_link1_nx;
+        let s68_t29 = q2_d * dd2_cr_link1_iyz;
+        let s68_t30 = 0.5
+            * (q3_d * dd2_cr_link6_0_link1_ny + q4_d * dd3_cr_link6_0_link1_ny
+                + q5_d * dd4_cr_link6_0_link1_ny + q2_d * cr_link6_0_link1_nx);
+        let s68_t31 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s68_t32 = q2_d * dd2_cr_link2_0_link1_nz;
+        let s68_t33 = q4_d * dd2_cr_link4_0_link1_nz;
+        let s68_t34 = q5_d * dd2_cr_link5_0_link1_nz;
+        let s68_t35 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s68_t36 = q2_d * dd3_cr_link2_0_link1_nz;
+        let s68_t37 = q3_d * dd3_cr_link3_0_link1_nz;
+        let s68_t38 = q5_d * dd3_cr_link5_0_link1_nz;
+        let s68_t39 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s68_t40 = q2_d * dd4_cr_link2_0_link1_nz;
+        let s68_t41 = q3_d * dd4_cr_link3_0_link1_nz;
+        let s68_t42 = q4_d * dd4_cr_link4_0_link1_nz;
+        let s68_t43 = q1_d * cr_link6_0_link1_nx;
+        let s68_t44 = q5_d * dd4_cr_link4_0_link2_nz;
+        let s68_t45 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s68_t46 = q3_d * dd3_cr_link3_0_link2_nz;
+        let s68_t47 = q5_d * dd3_cr_link5_0_link2_nz;
+        let s68_t48 = q4_d * dd3_cr_link5_0_link2_nz;
+        let s68_t49 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s68_t50 = q3_d * dd4_cr_link3_0_link2_nz;
+        let s68_t51 = q4_d * dd4_cr_link4_0_link2_nz;
+        let s68_t52 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s68_t53 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s68_t54 = q6_d * cr_link6_0_link4_nx;
+        let s68_t55 = q4_d * dd4_cr_link4_ixx;
+        let s68_t56 = q5_d * cr_link6_0_link4_nx;
+        let s68_t57 = q4_d * cr_link6_0_link4_nx;
+        let s68_t58 = 2.0 * q3_d;
+        let s68_t59 = 2.0 * q4_d;
+        let s68_t60 = 2.0 * q5_d;
+        let s68_t61 = -s68_t16;
+        let s68_t62 = -s68_t17;
+        let s68_t63 = q3_d * dd2_cr_link1_iyz
+            + (q4_d * dd3_cr_link2_0_link1_ny + q5_d * dd4_cr_link2_0_link1_ny);
+        let s68_t64 = q2_d * cr_link3_0_link1_nx
+            + (q4_d * dd3_cr_link3_0_link1_ny + q5_d * dd4_cr_link3_0_link1_ny);
+        let s68_t65 = q2_d * cr_link4_0_link1_nx
+            + (q3_d * dd2_cr_link4_0_link1_ny + q5_d * dd4_cr_link4_0_link1_ny);
+        let s68_t66 = q2_d * cr_link5_0_link1_nx
+            + (q3_d * dd2_cr_link5_0_link1_ny + q4_d * dd3_cr_link5_0_link1_ny);
+        let s68_t67 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
+        let s68_t68 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
+        let s68_t69 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
+        let s68_t70 = s68_t00 * dd3_cr_link6_0_link2_nz;
+        let s68_t71 = s68_t00 * dd4_cr_link6_0_link2_nz;
         [
             [
                 0.5
                     * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
                         + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
                 0.5
-                    * (s74_t00 + s74_t01 + s74_t02 + s74_t03 + s74_t04
-                        + 2.0 * q2_d * dd1_cr_link2_0_link1_ny + s74_t67),
+                    * (s68_t01 + s68_t25 + s68_t26 + s68_t27 + s68_t28
+                        + 2.0 * q2_d * cr_link2_0_link1_nx + s68_t63),
                 0.5
-                    * (s74_t05 + s74_t06 + s74_t07 + s74_t08 + s74_t09
-                        + dd2_cr_link3_0_link1_ny * s74_t64 + s74_t68),
+                    * (s68_t02 + s68_t03 + s68_t04 + s68_t05 + s68_t29
+                        + dd2_cr_link3_0_link1_ny * s68_t58 + s68_t64),
                 0.5
-                    * (s74_t10 + s74_t11 + s74_t12 + s74_t13 + s74_t14
-                        + dd3_cr_link4_0_link1_ny * s74_t65 + s74_t69),
+                    * (s68_t06 + s68_t07 + s68_t08 + s68_t09 + s68_t10
+                        + dd3_cr_link4_0_link1_ny * s68_t59 + s68_t65),
                 0.5
-                    * (s74_t15 + s74_t16 + s74_t17 + s74_t18 + s74_t19
-                        + dd4_cr_link5_0_link1_ny * s74_t66 + s74_t70),
-                s74_t20,
+                    * (s68_t11 + s68_t12 + s68_t13 + s68_t14 + s68_t15
+                        + dd4_cr_link5_0_link1_ny * s68_t60 + s68_t66),
+                s68_t30,
             ],
             [
-                0.5 * (s74_t67 - s74_t04 - s74_t03 - s74_t02 - s74_t01 - s74_t00),
-                0.5 * (q3_d * dd2_1_1 + q4_d * dd3_1_1 + q5_d * dd4_1_1),
+                0.5 * (s68_t63 - s68_t01 - s68_t28 - s68_t27 - s68_t26 - s68_t25),
                 0.5
-                    * (s74_t21 + s74_t22 + s74_t23 + s74_t24 + dd2_1_2 * s74_t64
-                        + s74_t71),
+                    * (q3_d * dd2_cr_link2_0_link1_nz + q4_d * dd3_cr_link2_0_link1_nz
+                        + q5_d * dd4_cr_link2_0_link1_nz),
                 0.5
-                    * (s74_t25 + s74_t26 + s74_t27 + s74_t28 + s74_t29
-                        + dd3_1_3 * s74_t65 + s74_t72),
+                    * (s68_t31 + s68_t32 + s68_t33 + s68_t34
+                        + dd2_cr_link3_0_link1_nz * s68_t58 + s68_t67),
                 0.5
-                    * (s74_t30 + s74_t31 + s74_t32 + s74_t33 + s74_t34
-                        + dd4_1_4 * s74_t66 + s74_t73),
-                0.5 * (s74_t35 - s74_t36),
+                    * (s68_t16 + s68_t35 + s68_t36 + s68_t37 + s68_t38
+                        + dd3_cr_link4_0_link1_nz * s68_t59 + s68_t68),
+                0.5
+                    * (s68_t17 + s68_t39 + s68_t40 + s68_t41 + s68_t42
+                        + dd4_cr_link5_0_link1_nz * s68_t60 + s68_t69),
+                0.5 * (s68_t18 - s68_t43),
             ],
             [
-                0.5 * (s74_t68 - s74_t09 - s74_t08 - s74_t07 - s74_t06 - s74_t05),
-                0.5 * (s74_t71 - s74_t24 - s74_t23 - s74_t22 - s74_t21),
-                0.5 * (q4_d * dd3_2_2 + q5_d * dd4_2_2),
+                0.5 * (s68_t64 - s68_t05 - s68_t04 - s68_t03 - s68_t02 - s68_t29),
+                0.5 * (s68_t67 - s68_t34 - s68_t33 - s68_t32 - s68_t31),
+                0.5 * (q4_d * dd3_cr_link3_0_link2_nz + q5_d * dd4_cr_link3_0_link2_nz),
                 0.5
-                    * (s74_t37 + s74_t38 + s74_t39 + s74_t40 + s74_t41 + s74_t42
-                        + dd3_2_3 * s74_t65),
+                    * (s68_t16 + s68_t19 + s68_t44 + s68_t45 + s68_t46 + s68_t47
+                        + dd3_cr_link4_0_link2_nz * s68_t59),
                 0.5
-                    * (s74_t43 + s74_t44 + s74_t45 + s74_t46 + s74_t47 + s74_t48
-                        + dd4_2_4 * s74_t66),
-                0.5 * (s74_t49 - s74_t50),
+                    * (s68_t17 + s68_t20 + s68_t48 + s68_t49 + s68_t50 + s68_t51
+                        + dd4_cr_link5_0_link2_nz * s68_t60),
+                0.5 * (s68_t18 - s68_t21),
             ],
             [
-                0.5 * (s74_t69 - s74_t14 - s74_t13 - s74_t12 - s74_t11 - s74_t10),
-                0.5 * (s74_t72 - s74_t29 - s74_t28 - s74_t27 - s74_t26 - s74_t25),
-                0.5 * (s74_t37 - s74_t42 - s74_t41 - s74_t40 - s74_t39 - s74_t38),
-                0.5 * q5_d * dd4_cr_link4_iyy,
-                0.5 * (s74_t51 + s74_t52 + s74_t53 + s74_t54 + s74_t55),
-                0.5 * (s74_t56 - s74_t57 - s74_t58 - s74_t59),
+                0.5 * (s68_t65 - s68_t10 - s68_t09 - s68_t08 - s68_t07 - s68_t06),
+                0.5 * (s68_t61 - s68_t38 - s68_t37 - s68_t36 - s68_t35 + s68_t68),
+                0.5 * (s68_t44 + s68_t61 - s68_t19 - s68_t47 - s68_t46 - s68_t45),
+                -0.5 * q5_d * dd4_cr_link4_ixx,
+                0.5 * (s68_t22 + s68_t52 + s68_t53 + s68_t54 - s68_t55),
+                0.5 * (s68_t56 - s68_t23 - s68_t70),
             ],
             [
-                0.5 * (s74_t70 - s74_t19 - s74_t18 - s74_t17 - s74_t16 - s74_t15),
-                0.5 * (s74_t73 - s74_t34 - s74_t33 - s74_t32 - s74_t31 - s74_t30),
-                0.5 * (s74_t43 - s74_t48 - s74_t47 - s74_t46 - s74_t45 - s74_t44),
-                0.5 * (-s74_t55 - s74_t54 - s74_t53 - s74_t52 - s74_t51),
+                0.5 * (s68_t66 - s68_t15 - s68_t14 - s68_t13 - s68_t12 - s68_t11),
+                0.5 * (s68_t62 - s68_t42 - s68_t41 - s68_t40 - s68_t39 + s68_t69),
+                0.5 * (s68_t48 + s68_t62 - s68_t20 - s68_t51 - s68_t50 - s68_t49),
+                0.5 * (s68_t55 - s68_t22 - s68_t54 - s68_t53 - s68_t52),
                 0.0,
-                0.5 * (-s74_t60 - s74_t61 - s74_t62 - s74_t63),
+                0.5 * (-s68_t24 - s68_t57 - s68_t71),
             ],
             [
-                s74_t20,
-                0.5 * (s74_t35 + s74_t36),
-                0.5 * (s74_t49 + s74_t50),
-                0.5 * (s74_t56 + s74_t57 + s74_t58 + s74_t59),
-                0.5 * (s74_t60 + s74_t61 + s74_t62 + s74_t63),
+                s68_t30,
+                0.5 * (s68_t18 + s68_t43),
+                0.5 * (s68_t18 + s68_t21),
+                0.5 * (s68_t23 + s68_t56 + s68_t70),
+                0.5 * (s68_t24 + s68_t57 + s68_t71),
                 0.0,
             ],
         ]
@@ -12696,11 +12222,11 @@ pub mod f32 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (807 ops for this part; the Lagrangian terms would take 1616).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (745 ops for this part; the Lagrangian terms would take 1616).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 807 (289 add, 510 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 44 negations.
+    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 41 negations.
     ///
     /// # Arguments
     ///
@@ -12752,58 +12278,63 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t8 - 0.0406 * s2_t3) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t5 - c_q3 * s2_t6 - 0.023751;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
+        let (s_q2, c_q2) = libm::sincosf(q2);
+        let cr_link2_0_link1_nx = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
         let cr_link3_0_nx = 0.0203 * cr_link3_hy - cr_link3_ixy;
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
+        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
+            + 0.15005 * s6_t0;
+        let cr_link3_0_link2_fx = s6_t0;
+        let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
+            - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s8_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
+        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
+        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy);
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
+        let cr_link5_0_link2_fx = s14_t0;
+        let cr_link5_0_link2_fy = s14_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
+        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
+        let cr_link6_0_link3_ny = s_q4 * cr_link6_0_link4_nx;
         let cr_link6_0_link2_nx = c_q3 * cr_link6_0_link3_nx
             - s_q3 * cr_link6_0_link4_ny;
         let cr_link6_0_link2_ny = s_q3 * cr_link6_0_link3_nx
             + c_q3 * cr_link6_0_link4_ny;
+        let cr_link6_0_link1_nx = c_q2 * cr_link6_0_link2_nx
+            - s_q2 * cr_link6_0_link2_ny;
         // dd1_: derivatives along q2
-        let (s_q2, c_q2) = libm::sincosf(q2);
         let dd1_cr_link1_iyy = c_q2
             * (s_q2 * (2.0 * (cr_link2_ixx - cr_link2_iyy) - 8.744563)
                 - 0.8636 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy))
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
-        let dd1_cr_link2_0_link1_ny = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
-        let dd1_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
-            - s_q2 * cr_link3_0_link2_ny;
-        let dd1_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
-            + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
-        let dd1_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
-            + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
-        let dd1_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
-            - s_q2 * cr_link6_0_link2_ny;
         // dd2_: derivatives along q3
         let s21_t0 = s_q3 * s2_t2;
         let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
@@ -12825,296 +12356,245 @@ pub mod f32 {
         let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
             + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
+        let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
-        let dd2_cr_link2_0_link1_ny = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
-        let s25_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s25_t0;
-        let dd2_cr_link3_0_link2_ny = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
-        let dd2_cr_link3_0_link2_fy = s25_t0;
-        let dd2_cr_link3_0_link1_ny = s_q2 * dd2_cr_link3_0_link2_nx
-            + c_q2 * dd2_cr_link3_0_link2_ny;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_ny = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let dd2_cr_link4_0_link2_fy = c_q3 * cr_link4_0_link3_fx;
-        let dd2_cr_link4_0_link1_ny = s_q2 * dd2_cr_link4_0_link2_nx
-            + c_q2 * dd2_cr_link4_0_link2_ny;
-        let s29_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy;
-        let s29_t1 = -0.0203 * cr_link5_0_link3_fy;
-        let dd2_cr_link5_0_link2_nx = c_q3 * s29_t1 - s_q3 * cr_link5_0_link3_nx
-            - 0.15005 * s29_t0;
-        let dd2_cr_link5_0_link2_ny = c_q3 * cr_link5_0_link3_nx
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy)
-            + s_q3 * s29_t1;
-        let dd2_cr_link5_0_link2_fy = s29_t0;
-        let dd2_cr_link5_0_link1_ny = s_q2 * dd2_cr_link5_0_link2_nx
-            + c_q2 * dd2_cr_link5_0_link2_ny;
+            - 0.15005 * s6_t0;
+        let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
+            + s_q2 * dd2_cr_link3_0_link2_nx;
+        let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
+            + s_q2 * dd2_cr_link4_0_link2_nx;
+        let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
+        let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+        let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
+            + s_q2 * dd2_cr_link5_0_link2_nx;
+        let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
         let dd2_cr_link6_0_link2_nx = -s_q3 * cr_link6_0_link3_nx
             - c_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link2_ny = c_q3 * cr_link6_0_link3_nx
-            - s_q3 * cr_link6_0_link4_ny;
-        let dd2_cr_link6_0_link1_ny = s_q2 * dd2_cr_link6_0_link2_nx
-            + c_q2 * dd2_cr_link6_0_link2_ny;
-        let dd2_1_1 = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
-        let dd2_1_2 = 0.4318 * dd2_cr_link3_0_link2_fy;
-        let dd2_1_3 = 0.4318 * dd2_cr_link4_0_link2_fy;
-        let dd2_1_4 = 0.4318 * dd2_cr_link5_0_link2_fy;
+        let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
+            + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s34_t0 = 0.00273818 - cr_link4_ixx;
-        let s34_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s33_t0 = 0.00273818 - cr_link4_ixx;
+        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s34_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s34_t0 - c_q4 * c_q4 * s34_t0;
+        let dd3_cr_link3_ixx = -s33_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s34_t1;
+        let dd3_cr_link3_iyy = s33_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s35_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s35_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s35_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s35_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s35_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s35_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s35_t3;
-        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s35_t2;
-        let dd3_cr_link2_iyz = s_q3 * s35_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s35_t1;
+            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
+        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
+        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
         let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
             + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
         let dd3_cr_link2_0_link1_ny = c_q2 * dd3_cr_link2_iyz + s_q2 * dd3_cr_link2_0_nx;
+        let dd3_cr_link2_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s40_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s40_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s40_t0;
+        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_cr_link3_0_link2_fy = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
-        let s42_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_nx = -s_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_ny = c_q4 * s42_t0;
-        let dd3_cr_link4_0_link3_fx = c_q4 * cr_link4_0_fz;
-        let dd3_cr_link4_0_link3_fy = s_q4 * cr_link4_0_fz;
-        let s43_t0 = 0.15005 * dd3_cr_link4_0_link3_fx
-            + 0.0203 * dd3_cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_nz = -dd3_cr_link4_0_link3_ny;
-        let dd3_cr_link4_0_link2_fy = s_q3 * dd3_cr_link4_0_link3_fx;
-        let dd3_cr_link4_0_link2_fz = -dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
+        let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
+        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
+        let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
         let dd3_cr_link4_0_link1_ny = s_q2 * dd3_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link4_0_link2_fz - dd3_cr_link4_0_link2_ny);
-        let s45_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let dd3_cr_link5_0_link3_nx = -c_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_ny = -s_q4 * s45_t0;
-        let dd3_cr_link5_0_link3_fx = -s_q4 * cr_link5_0_link4_fx;
-        let dd3_cr_link5_0_link3_fy = c_q4 * cr_link5_0_link4_fx;
-        let s46_t0 = 0.15005 * dd3_cr_link5_0_link3_fx
-            + 0.0203 * dd3_cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_nz = -dd3_cr_link5_0_link3_ny;
-        let dd3_cr_link5_0_link2_fy = s_q3 * dd3_cr_link5_0_link3_fx;
-        let dd3_cr_link5_0_link2_fz = -dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link4_0_link1_nz = dd3_cr_link4_0_link2_nz
+            + 0.4318 * dd3_cr_link4_0_link2_fy;
+        let dd3_cr_link5_0_link3_nx = -c_q4
+            * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
+        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
+        let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
         let dd3_cr_link5_0_link1_ny = s_q2 * dd3_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd3_cr_link5_0_link2_fz - dd3_cr_link5_0_link2_ny);
-        let dd3_cr_link6_0_link3_nx = -s_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link3_ny = c_q4 * cr_link6_0_link4_nx;
-        let dd3_cr_link6_0_link2_nx = c_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_ny = s_q3 * dd3_cr_link6_0_link3_nx;
-        let dd3_cr_link6_0_link2_nz = -dd3_cr_link6_0_link3_ny;
+        let dd3_cr_link5_0_link1_nz = dd3_cr_link5_0_link2_nz
+            + 0.4318 * dd3_cr_link5_0_link2_fy;
+        let dd3_cr_link6_0_link2_nx = -c_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_ny = -s_q3 * cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link2_nz = -cr_link6_0_link3_nx;
         let dd3_cr_link6_0_link1_ny = s_q2 * dd3_cr_link6_0_link2_nx
             + c_q2 * dd3_cr_link6_0_link2_ny;
-        let dd3_1_1 = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
-        let dd3_1_2 = dd3_cr_link3_0_link2_nz + 0.4318 * dd3_cr_link3_0_link2_fy;
-        let dd3_1_3 = dd3_cr_link4_0_link2_nz + 0.4318 * dd3_cr_link4_0_link2_fy;
-        let dd3_1_4 = dd3_cr_link5_0_link2_nz + 0.4318 * dd3_cr_link5_0_link2_fy;
-        let dd3_2_2 = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
-        let dd3_2_3 = -dd3_cr_link4_0_link3_ny;
-        let dd3_2_4 = -dd3_cr_link5_0_link3_ny;
-        let dd3_2_5 = -dd3_cr_link6_0_link3_ny;
         // dd4_: derivatives along q5
-        let s52_t0 = c_q5 * s_q5;
-        let dd4_cr_link4_hx = -0.00288 * c_q5;
-        let dd4_cr_link4_hy = -0.00288 * s_q5;
-        let dd4_cr_link4_ixx = -0.00040432 * s52_t0;
+        let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let dd4_cr_link4_iyy = 0.00040432 * s52_t0;
-        let s53_t0 = 0.8636 * dd4_cr_link4_hy;
-        let s53_t1 = 0.4318 * dd4_cr_link4_hx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_hx = c_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_hy = s_q4 * dd4_cr_link4_hx;
-        let dd4_cr_link3_ixx = s53_t0 + c_q4 * c_q4 * dd4_cr_link4_ixx;
+        let s50_t0 = 0.8636 * cr_link4_hx;
+        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s53_t1;
-        let dd4_cr_link3_iyy = s53_t0 + s_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_iyz = -s_q4 * s53_t1;
-        let s54_t0 = s2_t0 - s2_t1;
-        let s54_t1 = -0.3001 * dd4_cr_link3_hy;
-        let s54_t2 = 0.0406 * dd4_cr_link3_hx;
-        let s54_t3 = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy
-            - 0.15005 * dd4_cr_link3_hx;
-        let s54_t4 = dd4_cr_link3_iyz + 0.15005 * dd4_cr_link4_hy;
-        let s54_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * dd4_cr_link4_hy);
-        let dd4_cr_link2_hx = c_q3 * dd4_cr_link3_hx - s_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hy = s_q3 * dd4_cr_link3_hx + c_q3 * dd4_cr_link4_hy;
-        let dd4_cr_link2_hz = -dd4_cr_link3_hy;
-        let dd4_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd4_cr_link3_hx + s54_t1
-            + s2_t0 * dd4_cr_link3_ixx + s2_t1 * dd4_cr_link4_iyy - s54_t5;
-        let dd4_cr_link2_ixy = s54_t0 * dd4_cr_link3_ixz
-            + dd4_cr_link4_hy * -0.0203 * s54_t0
-            - c_q3 * s_q3 * (dd4_cr_link4_iyy + s54_t2 - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s54_t3 + s_q3 * s54_t4;
-        let dd4_cr_link2_iyy = s54_t1 + (0.0406 - 0.0406 * s2_t1) * dd4_cr_link3_hx
-            + s2_t1 * dd4_cr_link3_ixx + s2_t0 * dd4_cr_link4_iyy + s54_t5;
-        let dd4_cr_link2_iyz = s_q3 * s54_t3 - c_q3 * s54_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s54_t2;
-        let dd4_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd4_cr_link2_hx
-            + s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * dd4_cr_link2_hy);
-        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * dd4_cr_link2_hz;
-        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * dd4_cr_link2_hx;
+        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
+        let s51_t0 = s2_t0 - s2_t1;
+        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+            - 0.15005 * cr_link5_0_link3_fx;
+        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
+            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
+        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
+            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
+            + s51_t5;
+        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
+        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
+        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
+        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
         let dd4_cr_link2_0_link1_ny = c_q2 * dd4_cr_link2_iyz + s_q2 * dd4_cr_link2_0_nx;
-        let dd4_cr_link3_0_nx = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy;
-        let dd4_cr_link3_0_ny = -0.0203 * dd4_cr_link3_hx - dd4_cr_link3_iyy;
+        let dd4_cr_link2_0_link1_nz = dd4_cr_link2_0_nz + 0.4318 * cr_link5_0_link2_fx;
+        let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
+        let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let dd4_cr_link3_0_fx = -dd4_cr_link4_hy;
-        let s59_t0 = c_q3 * dd4_cr_link3_hx + s_q3 * dd4_cr_link3_0_fx;
+        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s59_t0;
+            - 0.15005 * s56_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
-            + 0.15005 * (c_q3 * dd4_cr_link3_0_fx - s_q3 * dd4_cr_link3_hx);
-        let dd4_cr_link3_0_link2_nz = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s59_t0;
+            + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
+        let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
+        let dd4_cr_link3_0_link2_fy = s56_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
-        let dd4_cr_link4_0_fz = -dd4_cr_link4_hx;
-        let s62_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s62_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s62_t0;
+        let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
+            + 0.4318 * dd4_cr_link3_0_link2_fy;
+        let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
+        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s63_t0 = dd4_cr_link4_iyy + 0.15005 * dd4_cr_link4_0_link3_fx
+        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s63_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s63_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
         let dd4_cr_link4_0_link1_ny = s_q2 * dd4_cr_link4_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link4_0_link2_fz - dd4_cr_link4_0_link2_ny);
-        let dd4_cr_link5_0_link4_fx = 0.00288 * s_q5;
-        let dd4_cr_link5_0_link4_fy = -0.00288 * c_q5;
-        let s66_t0 = s_q4 * dd4_cr_link5_0_link4_fx;
-        let s66_t1 = c_q4 * dd4_cr_link5_0_link4_fx;
-        let dd4_cr_link5_0_link3_nx = -0.4318 * s66_t0;
-        let dd4_cr_link5_0_link3_ny = 0.4318 * s66_t1;
-        let dd4_cr_link5_0_link3_fx = s66_t1;
-        let dd4_cr_link5_0_link3_fy = s66_t0;
-        let s67_t0 = c_q3 * dd4_cr_link5_0_link4_fy + s_q3 * dd4_cr_link5_0_link3_fx;
+        let dd4_cr_link4_0_link1_nz = dd4_cr_link4_0_link2_nz
+            + 0.4318 * dd4_cr_link4_0_link2_fy;
+        let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
+        let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
+        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd4_cr_link5_0_link3_fy - 0.15005 * s67_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * dd4_cr_link5_0_link3_fy
-            + 0.15005
-                * (c_q3 * dd4_cr_link5_0_link3_fx - s_q3 * dd4_cr_link5_0_link4_fy);
-        let dd4_cr_link5_0_link2_nz = 0.0203 * dd4_cr_link5_0_link4_fy
+            + 0.0203 * c_q3 * dd3_cr_link3_hx
+            - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
+        let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s67_t0;
-        let dd4_cr_link5_0_link2_fz = -dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
-        let dd4_cr_link6_0_link4_nx = -4e-5 * c_q5;
-        let dd4_cr_link6_0_link4_ny = -4e-5 * s_q5;
-        let dd4_cr_link6_0_link3_nx = c_q4 * dd4_cr_link6_0_link4_nx;
-        let dd4_cr_link6_0_link3_ny = s_q4 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link5_0_link1_nz = dd4_cr_link5_0_link2_nz
+            + 0.4318 * dd4_cr_link5_0_link2_fy;
+        let dd4_cr_link6_0_link3_nx = -c_q4 * cr_link6_0_link4_ny;
+        let dd4_cr_link6_0_link3_ny = -s_q4 * cr_link6_0_link4_ny;
         let dd4_cr_link6_0_link2_nx = c_q3 * dd4_cr_link6_0_link3_nx
-            - s_q3 * dd4_cr_link6_0_link4_ny;
-        let dd4_cr_link6_0_link2_ny = c_q3 * dd4_cr_link6_0_link4_ny
-            + s_q3 * dd4_cr_link6_0_link3_nx;
+            - s_q3 * cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link2_ny = s_q3 * dd4_cr_link6_0_link3_nx
+            + c_q3 * cr_link6_0_link4_nx;
         let dd4_cr_link6_0_link2_nz = -dd4_cr_link6_0_link3_ny;
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
-        let dd4_1_1 = 0.4318 * dd4_cr_link2_hx + dd4_cr_link2_0_nz;
-        let dd4_1_2 = dd4_cr_link3_0_link2_nz + 0.4318 * dd4_cr_link3_0_link2_fy;
-        let dd4_1_3 = dd4_cr_link4_0_link2_nz + 0.4318 * dd4_cr_link4_0_link2_fy;
-        let dd4_1_4 = dd4_cr_link5_0_link2_nz + 0.4318 * dd4_cr_link5_0_link2_fy;
-        let dd4_2_2 = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
-        let dd4_2_3 = -dd4_cr_link4_0_link3_ny;
-        let dd4_2_4 = 0.0203 * dd4_cr_link5_0_link4_fy - dd4_cr_link5_0_link3_ny;
-        let dd4_2_5 = -dd4_cr_link6_0_link3_ny;
         // outputs
-        let s74_t00 = 0.5 * dd1_cr_link1_iyy;
-        let s74_t01 = 0.5 * (dd1_cr_link3_0_link1_ny - dd2_cr_link2_0_link1_ny);
-        let s74_t02 = 0.5 * (dd1_cr_link4_0_link1_ny - dd3_cr_link2_0_link1_ny);
-        let s74_t03 = 0.5 * (dd1_cr_link5_0_link1_ny - dd4_cr_link2_0_link1_ny);
-        let s74_t04 = 0.5 * dd1_cr_link6_0_link1_ny;
-        let s74_t05 = 0.5 * dd2_cr_link1_iyy;
-        let s74_t06 = 0.5 * (dd2_cr_link2_0_link1_ny - dd1_cr_link3_0_link1_ny);
-        let s74_t07 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
-        let s74_t08 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
-        let s74_t09 = 0.5 * dd2_cr_link6_0_link1_ny;
-        let s74_t10 = 0.5 * dd3_cr_link1_iyy;
-        let s74_t11 = 0.5 * (dd3_cr_link2_0_link1_ny - dd1_cr_link4_0_link1_ny);
-        let s74_t12 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s74_t13 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
-        let s74_t14 = 0.5 * dd3_cr_link6_0_link1_ny;
-        let s74_t15 = 0.5 * dd4_cr_link1_iyy;
-        let s74_t16 = 0.5 * (dd4_cr_link2_0_link1_ny - dd1_cr_link5_0_link1_ny);
-        let s74_t17 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s74_t18 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s74_t19 = 0.5 * dd4_cr_link6_0_link1_ny;
-        let s74_t20 = -0.5 * dd1_cr_link6_0_link1_ny;
-        let s74_t21 = -0.5 * dd2_cr_link6_0_link1_ny;
-        let s74_t22 = -0.5 * dd3_cr_link6_0_link1_ny;
-        let s74_t23 = -0.5 * dd4_cr_link6_0_link1_ny;
-        let s74_t24 = 0.5 * (dd1_cr_link3_0_link1_ny + dd2_cr_link2_0_link1_ny);
-        let s74_t25 = 0.5 * dd2_1_1;
-        let s74_t26 = 0.5 * (dd2_1_3 - dd3_1_2);
-        let s74_t27 = 0.5 * (dd2_1_4 - dd4_1_2);
-        let s74_t28 = 0.5 * (dd1_cr_link4_0_link1_ny + dd3_cr_link2_0_link1_ny);
-        let s74_t29 = 0.5 * dd3_1_1;
-        let s74_t30 = 0.5 * (dd3_1_2 - dd2_1_3);
-        let s74_t31 = 0.5 * (dd3_1_4 - dd4_1_3);
-        let s74_t32 = 0.5 * dd3_cr_link6_0_link2_nz;
-        let s74_t33 = 0.5 * (dd1_cr_link5_0_link1_ny + dd4_cr_link2_0_link1_ny);
-        let s74_t34 = 0.5 * dd4_1_1;
-        let s74_t35 = 0.5 * (dd4_1_2 - dd2_1_4);
-        let s74_t36 = 0.5 * (dd4_1_3 - dd3_1_4);
-        let s74_t37 = 0.5 * dd4_cr_link6_0_link2_nz;
-        let s74_t38 = -0.5 * dd3_cr_link6_0_link2_nz;
-        let s74_t39 = -0.5 * dd4_cr_link6_0_link2_nz;
-        let s74_t40 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
-        let s74_t41 = 0.5 * (dd2_1_3 + dd3_1_2);
-        let s74_t42 = 0.5 * dd3_2_2;
-        let s74_t43 = 0.5 * (dd3_2_4 - dd4_2_3);
-        let s74_t44 = 0.5 * dd3_2_5;
-        let s74_t45 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
-        let s74_t46 = 0.5 * (dd2_1_4 + dd4_1_2);
-        let s74_t47 = 0.5 * dd4_2_2;
-        let s74_t48 = 0.5 * (dd4_2_3 - dd3_2_4);
-        let s74_t49 = 0.5 * dd4_2_5;
-        let s74_t50 = -0.5 * dd3_2_5;
-        let s74_t51 = -0.5 * dd4_2_5;
-        let s74_t52 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
-        let s74_t53 = 0.5 * (dd3_1_4 + dd4_1_3);
-        let s74_t54 = 0.5 * (dd3_2_4 + dd4_2_3);
-        let s74_t55 = 0.5 * dd4_cr_link4_iyy;
-        let s74_t56 = 0.5 * dd4_cr_link6_0_link4_ny;
-        let s74_t57 = -0.5 * dd4_cr_link6_0_link4_ny;
+        let s68_t00 = 0.5 * dd1_cr_link1_iyy;
+        let s68_t01 = 0.5 * dd2_cr_link1_iyy;
+        let s68_t02 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
+        let s68_t03 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
+        let s68_t04 = 0.5 * dd2_cr_link6_0_link1_ny;
+        let s68_t05 = 0.5 * dd3_cr_link1_iyy;
+        let s68_t06 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s68_t07 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
+        let s68_t08 = 0.5 * dd3_cr_link6_0_link1_ny;
+        let s68_t09 = 0.5 * dd4_cr_link1_iyy;
+        let s68_t10 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s68_t11 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s68_t12 = 0.5 * dd4_cr_link6_0_link1_ny;
+        let s68_t13 = -0.5 * dd2_cr_link6_0_link1_ny;
+        let s68_t14 = -0.5 * dd3_cr_link6_0_link1_ny;
+        let s68_t15 = -0.5 * dd4_cr_link6_0_link1_ny;
+        let s68_t16 = 0.5 * dd3_cr_link6_0_link2_nz;
+        let s68_t17 = 0.5 * dd4_cr_link6_0_link2_nz;
+        let s68_t18 = -0.5 * dd3_cr_link6_0_link2_nz;
+        let s68_t19 = -0.5 * dd4_cr_link6_0_link2_nz;
+        let s68_t20 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
+        let s68_t21 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
+        let s68_t22 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
+        let s68_t23 = 0.5 * (cr_link3_0_link1_nx - dd2_cr_link1_iyz);
+        let s68_t24 = 0.5 * (cr_link4_0_link1_nx - dd3_cr_link2_0_link1_ny);
+        let s68_t25 = 0.5 * (cr_link5_0_link1_nx - dd4_cr_link2_0_link1_ny);
+        let s68_t26 = 0.5 * cr_link6_0_link1_nx;
+        let s68_t27 = 0.5 * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s68_t28 = 0.5 * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s68_t29 = 0.5 * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s68_t30 = -0.5 * cr_link6_0_link1_nx;
+        let s68_t31 = 0.5 * (cr_link3_0_link1_nx + dd2_cr_link1_iyz);
+        let s68_t32 = 0.5 * dd2_cr_link2_0_link1_nz;
+        let s68_t33 = 0.5 * (dd2_cr_link4_0_link1_nz - dd3_cr_link3_0_link1_nz);
+        let s68_t34 = 0.5 * (dd2_cr_link5_0_link1_nz - dd4_cr_link3_0_link1_nz);
+        let s68_t35 = 0.5 * (cr_link4_0_link1_nx + dd3_cr_link2_0_link1_ny);
+        let s68_t36 = 0.5 * dd3_cr_link2_0_link1_nz;
+        let s68_t37 = 0.5 * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s68_t38 = 0.5 * (dd3_cr_link5_0_link1_nz - dd4_cr_link4_0_link1_nz);
+        let s68_t39 = 0.5 * (cr_link5_0_link1_nx + dd4_cr_link2_0_link1_ny);
+        let s68_t40 = 0.5 * dd4_cr_link2_0_link1_nz;
+        let s68_t41 = 0.5 * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s68_t42 = 0.5 * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s68_t43 = 0.5 * (dd2_cr_link4_0_link1_nz + dd3_cr_link3_0_link1_nz);
+        let s68_t44 = 0.5 * dd3_cr_link3_0_link2_nz;
+        let s68_t45 = 0.5 * (dd3_cr_link5_0_link2_nz - dd4_cr_link4_0_link2_nz);
+        let s68_t46 = 0.5 * (dd2_cr_link5_0_link1_nz + dd4_cr_link3_0_link1_nz);
+        let s68_t47 = 0.5 * dd4_cr_link3_0_link2_nz;
+        let s68_t48 = 0.5 * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s68_t49 = 0.5 * (dd3_cr_link5_0_link1_nz + dd4_cr_link4_0_link1_nz);
+        let s68_t50 = 0.5 * (dd3_cr_link5_0_link2_nz + dd4_cr_link4_0_link2_nz);
+        let s68_t51 = -0.5 * dd4_cr_link4_ixx;
+        let s68_t52 = 0.5 * cr_link6_0_link4_nx;
+        let s68_t53 = -0.5 * cr_link6_0_link4_nx;
         [
             [
                 0.0,
@@ -13123,218 +12603,218 @@ pub mod f32 {
                 -0.5 * dd3_cr_link1_iyy,
                 -0.5 * dd4_cr_link1_iyy,
                 0.0,
-                s74_t00,
+                s68_t00,
                 0.0,
-                s74_t01,
-                s74_t02,
-                s74_t03,
-                s74_t04,
-                s74_t05,
-                s74_t06,
+                s68_t23,
+                s68_t24,
+                s68_t25,
+                s68_t26,
+                s68_t01,
+                s68_t27,
                 0.0,
-                s74_t07,
-                s74_t08,
-                s74_t09,
-                s74_t10,
-                s74_t11,
-                s74_t12,
+                s68_t02,
+                s68_t03,
+                s68_t04,
+                s68_t05,
+                s68_t28,
+                s68_t06,
                 0.0,
-                s74_t13,
-                s74_t14,
-                s74_t15,
-                s74_t16,
-                s74_t17,
-                s74_t18,
+                s68_t07,
+                s68_t08,
+                s68_t09,
+                s68_t29,
+                s68_t10,
+                s68_t11,
                 0.0,
-                s74_t19,
+                s68_t12,
                 0.0,
-                s74_t20,
-                s74_t21,
-                s74_t22,
-                s74_t23,
-                0.0,
-            ],
-            [
-                s74_t00,
-                0.0,
-                s74_t01,
-                s74_t02,
-                s74_t03,
-                s74_t04,
-                dd1_cr_link2_0_link1_ny,
-                0.0,
-                -0.5 * dd2_1_1,
-                -0.5 * dd3_1_1,
-                -0.5 * dd4_1_1,
-                0.0,
-                s74_t24,
-                s74_t25,
-                0.0,
-                s74_t26,
-                s74_t27,
-                0.0,
-                s74_t28,
-                s74_t29,
-                s74_t30,
-                0.0,
-                s74_t31,
-                s74_t32,
-                s74_t33,
-                s74_t34,
-                s74_t35,
-                s74_t36,
-                0.0,
-                s74_t37,
-                s74_t04,
-                0.0,
-                0.0,
-                s74_t38,
-                s74_t39,
+                s68_t30,
+                s68_t13,
+                s68_t14,
+                s68_t15,
                 0.0,
             ],
             [
-                s74_t05,
-                s74_t06,
+                s68_t00,
                 0.0,
-                s74_t07,
-                s74_t08,
-                s74_t09,
-                s74_t24,
-                s74_t25,
+                s68_t23,
+                s68_t24,
+                s68_t25,
+                s68_t26,
+                cr_link2_0_link1_nx,
                 0.0,
-                s74_t26,
-                s74_t27,
+                -0.5 * dd2_cr_link2_0_link1_nz,
+                -0.5 * dd3_cr_link2_0_link1_nz,
+                -0.5 * dd4_cr_link2_0_link1_nz,
+                0.0,
+                s68_t31,
+                s68_t32,
+                0.0,
+                s68_t33,
+                s68_t34,
+                0.0,
+                s68_t35,
+                s68_t36,
+                s68_t37,
+                0.0,
+                s68_t38,
+                s68_t16,
+                s68_t39,
+                s68_t40,
+                s68_t41,
+                s68_t42,
+                0.0,
+                s68_t17,
+                s68_t26,
+                0.0,
+                0.0,
+                s68_t18,
+                s68_t19,
+                0.0,
+            ],
+            [
+                s68_t01,
+                s68_t27,
+                0.0,
+                s68_t02,
+                s68_t03,
+                s68_t04,
+                s68_t31,
+                s68_t32,
+                0.0,
+                s68_t33,
+                s68_t34,
                 0.0,
                 dd2_cr_link3_0_link1_ny,
-                dd2_1_2,
+                dd2_cr_link3_0_link1_nz,
                 0.0,
-                -0.5 * dd3_2_2,
-                -0.5 * dd4_2_2,
+                -0.5 * dd3_cr_link3_0_link2_nz,
+                -0.5 * dd4_cr_link3_0_link2_nz,
                 0.0,
-                s74_t40,
-                s74_t41,
-                s74_t42,
+                s68_t20,
+                s68_t43,
+                s68_t44,
                 0.0,
-                s74_t43,
-                s74_t44,
-                s74_t45,
-                s74_t46,
-                s74_t47,
-                s74_t48,
+                s68_t45,
+                s68_t16,
+                s68_t21,
+                s68_t46,
+                s68_t47,
+                s68_t48,
                 0.0,
-                s74_t49,
-                s74_t09,
+                s68_t17,
+                s68_t04,
                 0.0,
                 0.0,
-                s74_t50,
-                s74_t51,
+                s68_t18,
+                s68_t19,
                 0.0,
             ],
             [
-                s74_t10,
-                s74_t11,
-                s74_t12,
+                s68_t05,
+                s68_t28,
+                s68_t06,
                 0.0,
-                s74_t13,
-                s74_t14,
-                s74_t28,
-                s74_t29,
-                s74_t30,
+                s68_t07,
+                s68_t08,
+                s68_t35,
+                s68_t36,
+                s68_t37,
                 0.0,
-                s74_t31,
-                s74_t32,
-                s74_t40,
-                s74_t41,
-                s74_t42,
+                s68_t38,
+                s68_t16,
+                s68_t20,
+                s68_t43,
+                s68_t44,
                 0.0,
-                s74_t43,
-                s74_t44,
+                s68_t45,
+                s68_t16,
                 dd3_cr_link4_0_link1_ny,
-                dd3_1_3,
-                dd3_2_3,
+                dd3_cr_link4_0_link1_nz,
+                dd3_cr_link4_0_link2_nz,
                 0.0,
-                -0.5 * dd4_cr_link4_iyy,
+                0.5 * dd4_cr_link4_ixx,
                 0.0,
-                s74_t52,
-                s74_t53,
-                s74_t54,
-                s74_t55,
+                s68_t22,
+                s68_t49,
+                s68_t50,
+                s68_t51,
                 0.0,
-                s74_t56,
-                s74_t14,
-                s74_t32,
-                s74_t44,
+                s68_t52,
+                s68_t08,
+                s68_t16,
+                s68_t16,
                 0.0,
-                s74_t57,
+                s68_t53,
                 0.0,
             ],
             [
-                s74_t15,
-                s74_t16,
-                s74_t17,
-                s74_t18,
+                s68_t09,
+                s68_t29,
+                s68_t10,
+                s68_t11,
                 0.0,
-                s74_t19,
-                s74_t33,
-                s74_t34,
-                s74_t35,
-                s74_t36,
+                s68_t12,
+                s68_t39,
+                s68_t40,
+                s68_t41,
+                s68_t42,
                 0.0,
-                s74_t37,
-                s74_t45,
-                s74_t46,
-                s74_t47,
-                s74_t48,
+                s68_t17,
+                s68_t21,
+                s68_t46,
+                s68_t47,
+                s68_t48,
                 0.0,
-                s74_t49,
-                s74_t52,
-                s74_t53,
-                s74_t54,
-                s74_t55,
+                s68_t17,
+                s68_t22,
+                s68_t49,
+                s68_t50,
+                s68_t51,
                 0.0,
-                s74_t56,
+                s68_t52,
                 dd4_cr_link5_0_link1_ny,
-                dd4_1_4,
-                dd4_2_4,
+                dd4_cr_link5_0_link1_nz,
+                dd4_cr_link5_0_link2_nz,
                 0.0,
                 0.0,
                 0.0,
-                s74_t19,
-                s74_t37,
-                s74_t49,
-                s74_t56,
+                s68_t12,
+                s68_t17,
+                s68_t17,
+                s68_t52,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                s74_t20,
-                s74_t21,
-                s74_t22,
-                s74_t23,
+                s68_t30,
+                s68_t13,
+                s68_t14,
+                s68_t15,
                 0.0,
-                s74_t04,
-                0.0,
-                0.0,
-                s74_t38,
-                s74_t39,
-                0.0,
-                s74_t09,
+                s68_t26,
                 0.0,
                 0.0,
-                s74_t50,
-                s74_t51,
+                s68_t18,
+                s68_t19,
                 0.0,
-                s74_t14,
-                s74_t32,
-                s74_t44,
+                s68_t04,
                 0.0,
-                s74_t57,
                 0.0,
-                s74_t19,
-                s74_t37,
-                s74_t49,
-                s74_t56,
+                s68_t18,
+                s68_t19,
+                0.0,
+                s68_t08,
+                s68_t16,
+                s68_t16,
+                0.0,
+                s68_t53,
+                0.0,
+                s68_t12,
+                s68_t17,
+                s68_t17,
+                s68_t52,
                 0.0,
                 0.0,
                 0.0,
@@ -13515,11 +12995,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 791 (316 add, 459 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
     ///
     /// # Arguments
     ///
@@ -13727,6 +13207,7 @@ pub mod f32 {
         let cr_link3_0_link2_fy = s36_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
         let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
         let cr_link4_0_link3_nx = c_q4 * s39_t0;
@@ -13742,24 +13223,25 @@ pub mod f32 {
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s43_t0;
         let cr_link5_0_link3_ny = c_q4 * s43_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s44_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -13773,26 +13255,9 @@ pub mod f32 {
             + c_q2 * cr_link6_0_link2_ny;
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.78402996;
-        let d0_1 = cr_link2_0_link1_ny;
-        let d0_2 = cr_link3_0_link1_ny;
-        let d0_3 = cr_link4_0_link1_ny;
-        let d0_4 = cr_link5_0_link1_ny;
-        let d0_5 = cr_link6_0_link1_ny;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let d1_5 = cr_link6_0_link2_nz;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062;
-        let d3_4 = 0.0;
-        let d3_5 = cr_link6_0_link4_ny;
-        let d4_4 = 0.17134845;
-        let d4_5 = 0.0;
-        let d5_5 = 0.19410451;
         let b0 = q1_tau - 5.8018217 * q1_d - bi_link1_nz;
         let b1 = q2_tau - bi_link2_nz - 9.496869 * q2_d;
         let b2 = q3_tau - 3.980426 * q3_d - bi_link3_nz;
@@ -13800,54 +13265,56 @@ pub mod f32 {
         let b4 = q5_tau - bi_link5_nz - 0.42728302 * q5_d;
         let b5 = q6_tau - 0.21582325 * q6_d - bi_link6_nz;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
+        let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
+        let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
+        let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
+        let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.17134845 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.19410451 - ldl_d1 * ldl_l5_1 * ldl_l5_1
             - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_y4 = b4 - ldl_l4_0 * ldl_y0 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2
-            - ldl_l4_3 * ldl_y3;
-        let ldl_y5 = b5 - ldl_l5_0 * ldl_y0 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2
-            - ldl_l5_3 * ldl_y3 - ldl_l5_4 * ldl_y4;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
+        let ldl_y2 = b2 - ldl_l2_1 * ldl_y1 - b0 * ldl_l2_0;
+        let ldl_y3 = b3 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2 - b0 * ldl_l3_0;
+        let ldl_y4 = b4 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2 - ldl_l4_3 * ldl_y3
+            - b0 * ldl_l4_0;
+        let ldl_y5 = b5 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2 - ldl_l5_3 * ldl_y3
+            - ldl_l5_4 * ldl_y4 - b0 * ldl_l5_0;
         let ldl_x5 = ldl_r5 * ldl_y5;
         let ldl_x4 = ldl_r4 * ldl_y4 - ldl_l5_4 * ldl_x5;
         let ldl_x3 = ldl_r3 * ldl_y3 - ldl_l4_3 * ldl_x4 - ldl_l5_3 * ldl_x5;
@@ -13857,7 +13324,7 @@ pub mod f32 {
             - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5;
         // outputs
         [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3
+            b0 * ldl_r0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3
                 - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5,
             ldl_x1,
             ldl_x2,
@@ -13981,9 +13448,9 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 257 + 324 + 29 = 610 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
@@ -14242,13 +13709,13 @@ pub mod f32 {
         let s49_t02 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let s49_t03 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let s49_t04 = -cr_link6_0_link3_ny;
-        let s49_t05 = s_q2 * c_q3 + c_q2 * s_q3;
-        let s49_t06 = c_q2 * c_q3 - s_q2 * s_q3;
-        let s49_t07 = s_q5 * s49_t06;
-        let s49_t08 = c_q5 * s49_t05;
-        let s49_t09 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let s49_t10 = (0.24892876 * s49_t06 - 8.743947 * s49_t05)
-            + (-0.0282528 * s49_t08 - 0.0282528 * c_q4 * s49_t07);
+        let s49_t05 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s49_t06 = s_q2 * c_q3 + c_q2 * s_q3;
+        let s49_t07 = c_q2 * c_q3 - s_q2 * s_q3;
+        let s49_t08 = s_q5 * s49_t07;
+        let s49_t09 = c_q5 * s49_t06;
+        let s49_t10 = (0.24892876 * s49_t07 - 8.743947 * s49_t06)
+            + (-0.0282528 * s49_t09 - 0.0282528 * c_q4 * s49_t08);
         (
             [
                 [
@@ -14272,7 +13739,7 @@ pub mod f32 {
                     s49_t00,
                     0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733,
                     s49_t01,
-                    s49_t09,
+                    s49_t05,
                     s49_t04,
                 ],
                 [
@@ -14283,7 +13750,7 @@ pub mod f32 {
                     0.0,
                     cr_link6_0_link4_ny,
                 ],
-                [cr_link5_0_link1_ny, s49_t03, s49_t09, 0.0, 0.17134845, 0.0],
+                [cr_link5_0_link1_ny, s49_t03, s49_t05, 0.0, 0.17134845, 0.0],
                 [
                     cr_link6_0_link1_ny,
                     cr_link6_0_link2_nz,
@@ -14305,8 +13772,8 @@ pub mod f32 {
                 0.0,
                 37.234737 * c_q2 - 1.024164 * s_q2 + s49_t10,
                 s49_t10,
-                0.0282528 * s_q4 * s_q5 * s49_t05,
-                -0.0282528 * (s49_t07 + c_q4 * s49_t08),
+                0.0282528 * s_q4 * s_q5 * s49_t06,
+                -0.0282528 * (s49_t08 + c_q4 * s49_t09),
                 0.0,
             ],
         )
@@ -14317,11 +13784,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1274 (510 add, 754 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 60 negations.
+    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 50 negations.
     ///
     /// # Arguments
     ///
@@ -14395,6 +13862,7 @@ pub mod f32 {
             - q5_d * id_link5_wx;
         let id_link5_dwz = q5_dd - id_link4_dwy;
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
+        let id_link5_ay = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
         let id_link5_az = -id_link4_ay;
         let (s_q6, c_q6) = libm::sincosf(q6);
         let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
@@ -14462,40 +13930,33 @@ pub mod f32 {
             - 0.023751 * q2_dd + s_q3 * id_link3_nx + c_q3 * id_link3_ny
             + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wx = c_q2 * q1_d;
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = c_q2 * q1_dd + q2_d * tq1_id_link2_wy;
-        let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * tq1_id_link2_wx;
-        let tq1_id_link2_ax = 9.81 * c_q2;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * id_link2_wy;
+        let tq1_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let s34_t0 = id_link2_wy * tq1_id_link2_wy;
-        let tq1_id_link3_ux = tq1_id_link2_ax - 0.8636 * s34_t0
-            + 0.15005 * (q2_d * tq1_id_link2_wx + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay + 0.4318 * id_link2_wy * tq1_id_link2_wx
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tq1_id_link2_wy
-            - 0.15005 * tq1_id_link2_dwx;
-        let tq1_id_link3_uz = tq1_id_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
-            - 0.4318 * tq1_id_link2_dwy - 0.3001 * s34_t0;
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * id_link3_wy;
+        let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
+            + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+            - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
+            - 0.15005 * id_link2_dwy;
+        let tq1_id_link3_uz = id_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * id_link2_wx) + 0.3001 * id_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * id_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * id_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link4_ux = 0.4318 * id_link3_wy * id_link3_wy + tq1_id_link3_ax
             + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
-        let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
-            + 0.0203 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.0203 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
         let tq1_id_link4_uz = tq1_id_link3_uz
             + 0.4318 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.0203 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -14553,187 +14014,152 @@ pub mod f32 {
             - id_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.32511985 * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwx = 0.32511985 * id_link3_wy - 0.011273199 * tq1_id_link3_wy;
+        let tq1_id_link3_iwy = -0.011273199 * id_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy + tq1_id_link4_rfx
             + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
-        let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
-            + 0.025375 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link3_fy = tq1_id_link5_rfz + 0.025375 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq1_id_link3_fz = tq1_id_link4_rfz
             + 0.89133 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.025375 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
             + 0.32511985 * tq1_id_link3_dwx - 0.011273199 * tq1_id_link3_dwy
             + c_q4 * tq1_id_link4_nx - s_q4 * tq1_id_link4_ny
             - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.89133 * tq1_id_link3_uz + 0.4318 * tq1_id_link4_rfz;
-        let tq1_id_link3_ny = tq1_id_link4_nz - id_link3_iwz * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_iwx
-            - id_link3_wx * tq1_id_link3_iwz - 0.025375 * tq1_id_link3_uz
-            - 0.0203 * tq1_id_link4_rfz;
-        let tq1_id_link3_nz = id_link3_iwy * tq1_id_link3_wx
-            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq1_id_link3_dwy
-            - 0.89133 * tq1_id_link3_ax + 0.025375 * tq1_id_link3_ay
+        let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz
+            - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - id_link3_iwx * tq1_id_link3_wy
+            - 0.0047376 * tq1_id_link3_dwy - 0.89133 * tq1_id_link3_ax
             + 0.0203 * tq1_id_link5_rfz - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny
-            - 0.4318 * tq1_id_link4_rfx - id_link3_wy * tq1_id_link3_iwx
-            + id_link3_wx * tq1_id_link3_iwy;
+            - 0.4318 * tq1_id_link4_rfx + id_link3_wx * tq1_id_link3_iwy
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -1.6018612 * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_wy;
-        let tq1_id_link2_iwy = -0.0070992 * tq1_id_link2_wx;
-        let tq1_id_link2_iwz = -0.69039136 * tq1_id_link2_wx
-            - 0.023751 * tq1_id_link2_wy;
-        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy
-            - 1.6018612 * tq1_id_link2_dwx - 0.0070992 * tq1_id_link2_dwy
-            + c_q3 * tq1_id_link3_nx - s_q3 * tq1_id_link3_ny
+        let tq1_id_link2_iwx = 0.0070992 * id_link2_wx - 1.6018612 * id_link2_wy;
+        let tq1_id_link2_iwy = -0.0070992 * id_link2_wy;
+        let tq1_id_link2_iwz = 0.023751 * id_link2_wx - 0.69039136 * id_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - id_link2_wx * id_link2_iwz
+            - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + id_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - id_link2_iwz * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_dwx - 0.4318 * tq1_id_link3_fz
-            + c_q3 * tq1_id_link3_ny + 0.15005 * tq1_id_link3_rfx
-            + q2_d * tq1_id_link2_iwx - id_link2_wx * tq1_id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz + id_link2_iwy * tq1_id_link2_wx
-            - id_link2_iwx * tq1_id_link2_wy - 0.69039136 * tq1_id_link2_dwx
-            - 0.023751 * tq1_id_link2_dwy - 0.1044 * tq1_id_link2_ax
-            + 3.79559 * tq1_id_link2_ay + 0.4318 * tq1_id_link3_rfy
-            - id_link2_wy * tq1_id_link2_iwx + id_link2_wx * tq1_id_link2_iwy;
+            + id_link2_wy * tq1_id_link2_iwz - 1.6018612 * id_link2_dwy;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
+            - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
+            + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
+            - id_link2_wx * tq1_id_link2_iwz - id_link2_wy * id_link2_iwz;
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.69039136 * id_link2_dwy
+            - 0.1044 * id_link2_ay - 3.79559 * id_link2_ax
+            + id_link2_wx * (id_link2_iwx + tq1_id_link2_iwy)
+            + id_link2_wy * (id_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let tq2_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * tq2_id_link3_wx;
-        let tq2_id_link3_ax = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
+            - q3_d * id_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_wy = -s_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
-        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wy * tq2_id_link3_wx
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link4_uy = tq2_id_link3_ay
-            + (0.0203 * id_link3_wy - 0.8636 * id_link3_wx) * tq2_id_link3_wx
-            + 0.0203 * id_link3_wx * tq2_id_link3_wy;
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_ux = id_link3_ay + 0.4318 * id_link3_wy * id_link3_wy
+            + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
+        let tq2_id_link4_uy = 0.0203 * id_link3_wx * tq1_id_link3_wy + tq2_id_link3_ay
+            + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
+        let tq2_id_link4_uz = 0.4318 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
+            + 0.0203 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
-            + id_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -id_link6_iwz * tq2_id_link6_wx
-            - id_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (id_link5_wy * tq2_id_link5_wx + id_link5_wx * tq2_id_link5_wy
+            * (id_link5_wy * tq1_id_link5_wx + id_link5_wx * tq1_id_link5_wy
                 - tq2_id_link5_dwz);
-        let tq2_id_link5_fy = -0.00576
-            * (id_link5_wx * tq2_id_link5_wx + id_link5_wz * tq2_id_link5_wz);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + id_link5_wz * tq2_id_link5_wy
-                + id_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
-            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + id_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - id_link5_iwz * tq2_id_link5_wx
-            + id_link5_iwx * tq2_id_link5_wz + id_link5_wz * tq2_id_link5_iwx
-            - id_link5_wx * tq2_id_link5_iwz;
+            * (id_link5_wz * tq1_id_link5_wy + id_link5_wy * tq1_id_link5_wz
+                + tq2_id_link5_dwx);
+        let tq2_id_link5_nx = id_link5_iwz * tq1_id_link5_wy + c_q6 * tq1_id_link6_nx
+            - s_q6 * tq1_id_link6_ny + id_link5_wy * tq1_id_link5_iwz
+            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az;
+        let tq2_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + id_link5_wz * tq1_id_link5_iwx
+            - id_link5_wx * tq1_id_link5_iwz + tq2_id_link6_nz;
         let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz
-            - id_link5_iwx * tq2_id_link5_wy - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - id_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            - id_link5_iwx * tq1_id_link5_wy - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - id_link5_wy * tq1_id_link5_iwx
+            - 0.00288 * tq2_id_link5_ax;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
-        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link4_wy + 0.0003 * tq2_id_link4_dwx
-            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny
-            + id_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link3_wy
-            - id_link4_iwz * tq2_id_link4_wx - tq2_id_link5_nz
-            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
-        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq2_id_link4_wy
-            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_ny
-            - id_link4_wy * tq2_id_link4_iwx;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
+        let tq2_id_link4_nx = id_link4_iwz * tq1_id_link4_wy
+            + id_link4_wy * tq1_id_link4_iwz + 0.0003 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny;
+        let tq2_id_link4_ny = id_link4_iwx * tq1_id_link3_wy
+            - id_link4_iwz * tq1_id_link4_wx + id_link4_wz * tq1_id_link4_iwx
+            - id_link4_wx * tq1_id_link4_iwz - tq2_id_link5_nz;
+        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq1_id_link4_wy
+            - id_link4_wy * tq1_id_link4_iwx + s_q5 * tq2_id_link5_nx
+            + c_q5 * tq2_id_link5_ny;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.32511985 * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * tq2_id_link3_wx;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
-        let tq2_id_link3_fx = tq2_id_link4_rfx + 0.89133 * id_link3_wy * tq2_id_link3_wx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link3_fy = tq2_id_link5_rfz
-            + (0.025375 * id_link3_wy - 1.78266 * id_link3_wx) * tq2_id_link3_wx
-            + 0.025375 * id_link3_wx * tq2_id_link3_wy;
+        let tq2_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy
+            + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy)
+            + tq2_id_link4_rfx;
+        let tq2_id_link3_fy = 0.025375 * id_link3_wx * tq1_id_link3_wy + tq2_id_link5_rfz
+            + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
-        let tq2_id_link3_nx = id_link3_iwz * tq2_id_link3_wy
+            + 0.89133 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
+            + 0.025375 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
+        let tq2_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
+            - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.32511985 * tq2_id_link3_dwx - 0.011273199 * tq2_id_link3_dwy
             + c_q4 * tq2_id_link4_nx - s_q4 * tq2_id_link4_ny
-            - id_link3_wz * tq2_id_link3_iwy + id_link3_wy * tq2_id_link3_iwz
             + 0.4318 * tq2_id_link4_rfz;
-        let tq2_id_link3_ny = tq2_id_link4_nz - id_link3_iwz * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_iwx
-            - id_link3_wx * tq2_id_link3_iwz - 0.0203 * tq2_id_link4_rfz;
-        let tq2_id_link3_nz = id_link3_iwy * tq2_id_link3_wx
-            - id_link3_iwx * tq2_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
-            - 0.89133 * tq2_id_link3_ax + 0.025375 * tq2_id_link3_ay
-            + 0.0203 * tq2_id_link5_rfz - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny
-            - 0.4318 * tq2_id_link4_rfx - id_link3_wy * tq2_id_link3_iwx
-            + id_link3_wx * tq2_id_link3_iwy;
-        let s79_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s79_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s79_t1 - s_q3 * s79_t0;
-        let tq2_id_link3_rfy = c_q3 * s79_t0 - s_q3 * s79_t1;
-        let s80_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s80_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s80_t1
-            - s_q3 * s80_t0;
+        let tq2_id_link3_ny = id_link3_wz * tq1_id_link3_iwx
+            - id_link3_wx * tq1_id_link3_iwz + tq2_id_link4_nz
+            - 0.011273199 * tq2_id_link3_dwx - 0.0203 * tq2_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq2_id_link3_nz = id_link3_wx * tq1_id_link3_iwy - 0.89133 * id_link3_ay
+            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
+            + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
+            - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
+        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
+        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
+        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
+            - s_q3 * s70_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s80_t0 - s_q3 * s80_t1;
+            + c_q3 * s70_t0 - s_q3 * s70_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
-        let tq3_id_link4_wx = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
         let tq3_id_link4_wy = s_q4 * id_link3_wz - c_q4 * id_link3_wx;
         let tq3_id_link4_dwx = q4_d * tq3_id_link4_wy - s_q4 * id_link3_dwx
             - c_q4 * id_link3_dwz;
         let tq3_id_link4_dwy = s_q4 * id_link3_dwz - c_q4 * id_link3_dwx
-            - q4_d * tq3_id_link4_wx;
-        let tq3_id_link4_ax = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
+            - q4_d * id_link4_wy;
         let tq3_id_link4_ay = s_q4 * id_link4_uz - c_q4 * id_link4_ux;
-        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
-        let tq3_id_link5_wy = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wx = c_q5 * id_link4_wy;
+        let tq3_id_link5_wy = -s_q5 * id_link4_wy;
         let tq3_id_link5_wz = -tq3_id_link4_wy;
         let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wy;
         let tq3_id_link5_dwy = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
         let tq3_id_link5_dwz = -tq3_id_link4_dwy;
-        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ax = c_q5 * id_link4_ay;
         let tq3_id_link5_az = -tq3_id_link4_ay;
         let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx - s_q6 * tq3_id_link5_wz;
         let tq3_id_link6_wy = -s_q6 * tq3_id_link5_wx - c_q6 * tq3_id_link5_wz;
@@ -14767,23 +14193,23 @@ pub mod f32 {
         let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fy;
         let tq3_id_link5_rfy = -tq3_id_link5_fz;
         let tq3_id_link5_rfz = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fy;
-        let tq3_id_link4_iwx = 0.0003 * tq3_id_link4_wx;
+        let tq3_id_link4_iwx = 0.0003 * id_link4_wy;
         let tq3_id_link4_nx = id_link4_iwz * tq3_id_link4_wy + 0.0003 * tq3_id_link4_dwx
             + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_ny;
-        let tq3_id_link4_ny = id_link4_wz * tq3_id_link4_iwx
-            - id_link4_iwz * tq3_id_link4_wx - tq3_id_link5_nz;
+        let tq3_id_link4_ny = id_link4_wz * tq3_id_link4_iwx - tq3_id_link5_nz
+            - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s96_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s96_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s96_t0 - s_q4 * s96_t1;
-        let tq3_id_link4_rfz = s_q4 * s96_t0 - c_q4 * s96_t1;
-        let s97_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s97_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s97_t0 - s_q4 * s97_t1;
+        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
+        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
+        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s97_t0 - c_q4 * s97_t1;
+            + s_q4 * s87_t0 - c_q4 * s87_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -14793,45 +14219,43 @@ pub mod f32 {
         let tq3_id_link2_nz = tq3_id_link3_nz + 0.4318 * tq3_id_link3_rfy;
         let tq3_id_link1_nz = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_ny;
         // tq4_: Newton-Euler tangents along q5
-        let tq4_id_link5_wx = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
         let tq4_id_link5_wy = -c_q5 * id_link4_wx - s_q5 * id_link4_wz;
         let tq4_id_link5_dwx = c_q5 * id_link4_dwz - s_q5 * id_link4_dwx
             + q5_d * tq4_id_link5_wy;
         let tq4_id_link5_dwy = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwz
-            - q5_d * tq4_id_link5_wx;
-        let tq4_id_link5_ax = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
-        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
-        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+            - q5_d * id_link5_wy;
+        let tq4_id_link6_wx = c_q6 * id_link5_wy;
+        let tq4_id_link6_wy = -s_q6 * id_link5_wy;
         let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wy;
         let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
             + id_link6_wy * tq4_id_link6_iwz;
         let tq4_id_link6_ny = -id_link6_iwz * tq4_id_link6_wx
             - id_link6_wx * tq4_id_link6_iwz;
         let tq4_id_link6_nz = 4e-5 * tq4_id_link5_dwy;
-        let tq4_id_link5_iwx = 0.00024216 * tq4_id_link5_wx;
+        let tq4_id_link5_iwx = 0.00024216 * id_link5_wy;
         let tq4_id_link5_fx = 0.00288
-            * (id_link5_wy * tq4_id_link5_wx + id_link5_wx * tq4_id_link5_wy);
-        let tq4_id_link5_fy = -0.00576 * id_link5_wx * tq4_id_link5_wx;
+            * (id_link5_wy * id_link5_wy + id_link5_wx * tq4_id_link5_wy);
+        let tq4_id_link5_fy = -0.00576 * id_link5_wx * id_link5_wy;
         let tq4_id_link5_fz = 0.00288
             * (tq4_id_link5_dwx + id_link5_wz * tq4_id_link5_wy);
         let tq4_id_link5_nx = id_link5_iwz * tq4_id_link5_wy
             + 0.00024216 * tq4_id_link5_dwx + c_q6 * tq4_id_link6_nx
             - s_q6 * tq4_id_link6_ny;
-        let tq4_id_link5_ny = tq4_id_link6_nz - id_link5_iwz * tq4_id_link5_wx
-            + id_link5_wz * tq4_id_link5_iwx;
-        let tq4_id_link5_nz = -id_link5_iwx * tq4_id_link5_wy - 0.00288 * tq4_id_link5_ax
+        let tq4_id_link5_ny = tq4_id_link6_nz + id_link5_wz * tq4_id_link5_iwx
+            - id_link5_wy * id_link5_iwz;
+        let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s109_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s109_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s109_t1 - s_q5 * s109_t0;
+        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s109_t0 - s_q5 * s109_t1;
-        let s110_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s110_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s110_t1 - s_q5 * s110_t0;
+        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
+        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s110_t0 - s_q5 * s110_t1;
+        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -14848,14 +14272,11 @@ pub mod f32 {
         let tq4_id_link2_nz = tq4_id_link3_nz + 0.4318 * tq4_id_link3_rfy;
         let tq4_id_link1_nz = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_ny;
         // tq5_: Newton-Euler tangents along q6
-        let tq5_id_link6_wx = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -id_link6_iwz * tq5_id_link6_wx;
-        let s118_t0 = id_link6_ny - tq5_id_link6_nx;
-        let s118_t1 = id_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s118_t0 - s_q6 * s118_t1;
-        let tq5_id_link5_nz = s_q6 * s118_t0 - c_q6 * s118_t1;
+        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s107_t0;
+        let tq5_id_link5_nz = s_q6 * s107_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -14922,11 +14343,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1034 (410 add, 614 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 65 negations.
+    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 58 negations.
     ///
     /// # Arguments
     ///
@@ -14987,7 +14408,7 @@ pub mod f32 {
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
+        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
             - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s14_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
@@ -14996,9 +14417,9 @@ pub mod f32 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy);
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx)
             + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -15065,9 +14486,9 @@ pub mod f32 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy);
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx)
             + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
@@ -15185,104 +14606,87 @@ pub mod f32 {
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
             + 0.025375 * (cq_link3_wx + s58_t0);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.35865006 * cq_link3_wy + 0.32511985 * tv1_cq_link3_dwx
-            + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
+            + 0.32511985 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
+            - s_q4 * tv1_cq_link4_ny + 0.35865006 * cq_link3_wy
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
             + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx - 0.35865006 * cq_link3_wx + tv1_cq_link4_nz
-            - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
-            - 0.0203 * tv1_cq_link4_rfz;
+        let tv1_cq_link3_ny = cq_link3_iwx + tv1_cq_link4_nz
+            - 0.011273199 * tv1_cq_link3_dwx - 0.35865006 * cq_link3_wx
+            - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
             - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s58_t0 - cq_link3_wx);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
-            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
-            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
+            - 0.0070992 * tv1_cq_link2_dwy - s_q3 * tv1_cq_link3_ny
+            - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d + 0.1462528 * cq_link2_wy;
         let tv1_cq_link2_ny = cq_link2_iwx - 0.69039136 * q2_d - 0.0070992 * cq_link2_wy
-            - 1.748114 * cq_link2_wx - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
-            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx;
+            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
+            + 0.15005 * tv1_cq_link3_rfx - 1.748114 * cq_link2_wx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
             + 0.023751 * (-cq_link2_wx - tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
         // tv2_: Newton-Euler tangents along the rate of q3
         let tv2_cq_link3_dwy = -cq_link3_wx;
-        let tv2_cq_link4_wx = -s_q4;
-        let tv2_cq_link4_wy = -c_q4;
-        let tv2_cq_link4_dwx = c_q4 * cq_link3_wy + q4_d * tv2_cq_link4_wy;
-        let tv2_cq_link4_dwy = -s_q4 * cq_link3_wy - q4_d * tv2_cq_link4_wx;
+        let tv2_cq_link4_dwx = c_q4 * cq_link3_wy + q4_d * tv1_cq_link4_wy;
+        let tv2_cq_link4_dwy = -q4_d * tv1_cq_link4_wx - s_q4 * cq_link3_wy;
         let tv2_cq_link4_ux = -0.0406 * cq_link3_wz;
         let tv2_cq_link4_uy = -0.8636 * cq_link3_wz;
         let tv2_cq_link4_uz = 0.8636 * cq_link3_wy
             + 0.0203 * (cq_link3_wx - tv2_cq_link3_dwy);
         let tv2_cq_link4_ax = c_q4 * tv2_cq_link4_ux - s_q4 * tv2_cq_link4_uz;
         let tv2_cq_link4_ay = -s_q4 * tv2_cq_link4_ux - c_q4 * tv2_cq_link4_uz;
-        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wy = -s_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wz = -tv2_cq_link4_wy;
-        let tv2_cq_link5_dwx = c_q5 * tv2_cq_link4_dwx + q5_d * tv2_cq_link5_wy
+        let tv2_cq_link5_dwx = q5_d * tv1_cq_link5_wy + c_q5 * tv2_cq_link4_dwx
             + s_q5 * tv2_cq_link3_dwy;
-        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - s_q5 * tv2_cq_link4_dwx
-            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - q5_d * tv1_cq_link5_wx
+            - s_q5 * tv2_cq_link4_dwx;
         let tv2_cq_link5_dwz = -tv2_cq_link4_dwy;
         let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uy + c_q5 * tv2_cq_link4_ax;
         let tv2_cq_link5_az = -tv2_cq_link4_ay;
-        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx - s_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_wy = -s_q6 * tv2_cq_link5_wx - c_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wy;
-        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
-            + cq_link6_wy * tv2_cq_link6_iwz;
-        let tv2_cq_link6_ny = -cq_link6_iwz * tv2_cq_link6_wx
-            - cq_link6_wx * tv2_cq_link6_iwz;
         let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwy;
-        let tv2_cq_link5_iwx = 0.00024216 * tv2_cq_link5_wx;
-        let tv2_cq_link5_iwz = 0.00064216 * tv2_cq_link5_wz;
         let tv2_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv2_cq_link5_wx + cq_link5_wx * tv2_cq_link5_wy
+            * (cq_link5_wy * tv1_cq_link5_wx + cq_link5_wx * tv1_cq_link5_wy
                 - tv2_cq_link5_dwz);
-        let tv2_cq_link5_fy = 0.00576
-            * (-cq_link5_wx * tv2_cq_link5_wx - cq_link5_wz * tv2_cq_link5_wz);
         let tv2_cq_link5_fz = 0.00288
-            * (tv2_cq_link5_dwx + cq_link5_wz * tv2_cq_link5_wy
-                + cq_link5_wy * tv2_cq_link5_wz);
-        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
-            + 0.00024216 * tv2_cq_link5_dwx + 0.00288 * tv2_cq_link5_az
-            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
-            + cq_link5_wy * tv2_cq_link5_iwz;
-        let tv2_cq_link5_ny = tv2_cq_link6_nz - cq_link5_iwz * tv2_cq_link5_wx
-            + cq_link5_iwx * tv2_cq_link5_wz + cq_link5_wz * tv2_cq_link5_iwx
-            - cq_link5_wx * tv2_cq_link5_iwz;
+            * (cq_link5_wz * tv1_cq_link5_wy + cq_link5_wy * tv1_cq_link5_wz
+                + tv2_cq_link5_dwx);
+        let tv2_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy + c_q6 * tv1_cq_link6_nx
+            - s_q6 * tv1_cq_link6_ny + cq_link5_wy * tv1_cq_link5_iwz
+            + 0.00024216 * tv2_cq_link5_dwx + 0.00288 * tv2_cq_link5_az;
+        let tv2_cq_link5_ny = cq_link5_iwx * tv1_cq_link5_wz
+            - cq_link5_iwz * tv1_cq_link5_wx + cq_link5_wz * tv1_cq_link5_iwx
+            - cq_link5_wx * tv1_cq_link5_iwz + tv2_cq_link6_nz;
         let tv2_cq_link5_nz = 0.00064216 * tv2_cq_link5_dwz
-            - cq_link5_iwx * tv2_cq_link5_wy - 0.00288 * tv2_cq_link5_ax
-            - s_q6 * tv2_cq_link6_nx - c_q6 * tv2_cq_link6_ny
-            - cq_link5_wy * tv2_cq_link5_iwx;
-        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fy;
+            - cq_link5_iwx * tv1_cq_link5_wy - s_q6 * tv1_cq_link6_nx
+            - c_q6 * tv1_cq_link6_ny - cq_link5_wy * tv1_cq_link5_iwx
+            - 0.00288 * tv2_cq_link5_ax;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv1_cq_link5_fy;
         let tv2_cq_link5_rfy = -tv2_cq_link5_fz;
-        let tv2_cq_link5_rfz = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fy;
-        let tv2_cq_link4_iwx = 0.0003 * tv2_cq_link4_wx;
-        let tv2_cq_link4_nx = cq_link4_iwz * tv2_cq_link4_wy + 0.0003 * tv2_cq_link4_dwx
+        let tv2_cq_link5_rfz = c_q5 * tv1_cq_link5_fy + s_q5 * tv2_cq_link5_fx;
+        let tv2_cq_link4_nx = cq_link4_iwz * tv1_cq_link4_wy + 0.0003 * tv2_cq_link4_dwx
             + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_ny;
-        let tv2_cq_link4_ny = cq_link4_wz * tv2_cq_link4_iwx
-            - cq_link4_iwz * tv2_cq_link4_wx - tv2_cq_link5_nz;
-        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx - cq_link4_iwx * tv2_cq_link4_wy
-            + c_q5 * tv2_cq_link5_ny - cq_link4_wy * tv2_cq_link4_iwx
+        let tv2_cq_link4_ny = cq_link4_wz * tv1_cq_link4_iwx
+            - cq_link4_iwz * tv1_cq_link4_wx - tv2_cq_link5_nz;
+        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx - cq_link4_iwx * tv1_cq_link4_wy
+            - cq_link4_wy * tv1_cq_link4_iwx + c_q5 * tv2_cq_link5_ny
             + 0.0016 * tv2_cq_link3_dwy;
         let tv2_cq_link4_rfx = c_q4 * tv2_cq_link5_rfx - s_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
-        let s79_t0 = -tv2_cq_link3_dwy;
+        let s73_t0 = -tv2_cq_link3_dwy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
-            + 0.025375 * (cq_link3_wx + s79_t0);
+        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
+            + 0.025375 * (cq_link3_wx + s73_t0);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.68376994 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
+            + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
+            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
+            + 0.68376994 * cq_link3_wy;
         let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
             - 0.35865006 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
             - c_q4 * tv2_cq_link4_ny - 0.4318 * tv2_cq_link4_rfx
-            + 0.0047376 * (s79_t0 - cq_link3_wx);
+            + 0.0047376 * (s73_t0 - cq_link3_wx);
         let tv2_cq_link3_rfx = c_q3 * tv2_cq_link3_fx - s_q3 * tv2_cq_link3_fy;
         let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fy;
         let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_nx - s_q3 * tv2_cq_link3_ny
@@ -15324,9 +14728,9 @@ pub mod f32 {
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
-            - s_q5 * tv3_cq_link5_ny;
-        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
+        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
+            + 0.0019 * cq_link4_wy;
+        let tv3_cq_link4_ny = cq_link4_iwx - tv3_cq_link5_nz - 0.0016 * cq_link4_wx;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -15352,9 +14756,9 @@ pub mod f32 {
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
         let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
         let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
-            - s_q6 * tv4_cq_link6_ny;
-        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
+            + 0.00088432 * cq_link5_wy;
+        let tv4_cq_link5_ny = cq_link5_iwx + tv4_cq_link6_nz - 0.00064216 * cq_link5_wx;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -15446,15 +14850,15 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1274 + 1034 = 2308 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2196 (889 add, 1297 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 107 negations.
+    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 101 negations.
     ///
     /// # Arguments
     ///
@@ -15596,38 +15000,33 @@ pub mod f32 {
             - 0.023751 * q2_dd + s_q3 * id_link3_nx + c_q3 * id_link3_ny
             + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = c_q2 * q1_dd + q2_d * tq1_id_link2_wy;
         let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * id_link2_wy;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * id_link2_wy + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * id_link2_wy;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let tq1_id_link3_ux = id_link2_ay - 0.8636 * id_link2_wy * tq1_id_link2_wy
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * id_link3_wy;
+        let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
             + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tq1_id_link2_wy
-            - 0.15005 * tq1_id_link2_dwx + 0.4318 * s5_t1;
-        let tq1_id_link3_uz = -0.4318 * tq1_id_link2_dwy
-            - id_link2_wy
-                * (0.3001 * tq1_id_link2_wy - (0.4318 * q2_d - 0.3001 * id_link2_wx));
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+            - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
+            - 0.15005 * id_link2_dwy;
+        let tq1_id_link3_uz = id_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * id_link2_wx) + 0.3001 * id_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * id_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * id_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link4_ux = 0.4318 * id_link3_wy * id_link3_wy + tq1_id_link3_ax
             + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
-        let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
-            + 0.0203 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.0203 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
         let tq1_id_link4_uz = tq1_id_link3_uz
             + 0.4318 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.0203 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -15685,161 +15084,136 @@ pub mod f32 {
             - id_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.32511985 * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwx = 0.32511985 * id_link3_wy - 0.011273199 * tq1_id_link3_wy;
+        let tq1_id_link3_iwy = -0.011273199 * id_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * id_link3_wy * tq1_id_link3_wx
+        let tq1_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy + tq1_id_link4_rfx
             + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
-        let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
-            + 0.025375 * id_link3_wx * tq1_id_link3_wy;
+        let tq1_id_link3_fy = tq1_id_link5_rfz + 0.025375 * id_link3_wx * tq1_id_link3_wy
+            + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq1_id_link3_fz = tq1_id_link4_rfz
             + 0.89133 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.025375 * (id_link3_wy * id_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
             + 0.32511985 * tq1_id_link3_dwx - 0.011273199 * tq1_id_link3_dwy
             + c_q4 * tq1_id_link4_nx - s_q4 * tq1_id_link4_ny
             - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.89133 * tq1_id_link3_uz + 0.4318 * tq1_id_link4_rfz;
-        let tq1_id_link3_ny = tq1_id_link4_nz - id_link3_iwz * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_iwx
-            - id_link3_wx * tq1_id_link3_iwz - 0.025375 * tq1_id_link3_uz
-            - 0.0203 * tq1_id_link4_rfz;
-        let tq1_id_link3_nz = id_link3_iwy * tq1_id_link3_wx
-            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq1_id_link3_dwy
-            - 0.89133 * tq1_id_link3_ax + 0.025375 * tq1_id_link3_ay
+        let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz
+            - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - id_link3_iwx * tq1_id_link3_wy
+            - 0.0047376 * tq1_id_link3_dwy - 0.89133 * tq1_id_link3_ax
             + 0.0203 * tq1_id_link5_rfz - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny
-            - 0.4318 * tq1_id_link4_rfx - id_link3_wy * tq1_id_link3_iwx
-            + id_link3_wx * tq1_id_link3_iwy;
+            - 0.4318 * tq1_id_link4_rfx + id_link3_wx * tq1_id_link3_iwy
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -0.0070992 * tq1_id_link2_wy - 1.6018612 * id_link2_wy;
+        let tq1_id_link2_iwx = 0.0070992 * id_link2_wx - 1.6018612 * id_link2_wy;
         let tq1_id_link2_iwy = -0.0070992 * id_link2_wy;
-        let tq1_id_link2_iwz = -0.023751 * tq1_id_link2_wy - 0.69039136 * id_link2_wy;
-        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy
-            - 1.6018612 * tq1_id_link2_dwx - 0.0070992 * tq1_id_link2_dwy
-            + c_q3 * tq1_id_link3_nx - s_q3 * tq1_id_link3_ny
+        let tq1_id_link2_iwz = 0.023751 * id_link2_wx - 0.69039136 * id_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - id_link2_wx * id_link2_iwz
+            - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + id_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * tq1_id_link2_dwx
+            + id_link2_wy * tq1_id_link2_iwz - 1.6018612 * id_link2_dwy;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
             - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
             + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
             - id_link2_wx * tq1_id_link2_iwz - id_link2_wy * id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz - id_link2_iwx * tq1_id_link2_wy
-            - 0.69039136 * tq1_id_link2_dwx - 0.023751 * tq1_id_link2_dwy
-            + 3.79559 * tq1_id_link2_ay + 0.4318 * tq1_id_link3_rfy
-            + id_link2_wx * tq1_id_link2_iwy - 0.1044 * id_link2_ay
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.69039136 * id_link2_dwy
+            - 0.1044 * id_link2_ay - 3.79559 * id_link2_ax
+            + id_link2_wx * (id_link2_iwx + tq1_id_link2_iwy)
             + id_link2_wy * (id_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
             - q3_d * id_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * id_link3_wy;
-        let tq2_id_link4_wy = -s_q4 * id_link3_wy;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
         let tq2_id_link4_ux = id_link3_ay + 0.4318 * id_link3_wy * id_link3_wy
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link4_uy = tq2_id_link3_ay + 0.0203 * id_link3_wx * tq2_id_link3_wy
+            + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
+        let tq2_id_link4_uy = 0.0203 * id_link3_wx * tq1_id_link3_wy + tq2_id_link3_ay
             + id_link3_wy * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx);
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
+        let tq2_id_link4_uz = 0.4318 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
             + 0.0203 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
-            + id_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -id_link6_iwz * tq2_id_link6_wx
-            - id_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (id_link5_wy * tq2_id_link5_wx + id_link5_wx * tq2_id_link5_wy
+            * (id_link5_wy * tq1_id_link5_wx + id_link5_wx * tq1_id_link5_wy
                 - tq2_id_link5_dwz);
-        let tq2_id_link5_fy = -0.00576
-            * (id_link5_wx * tq2_id_link5_wx + id_link5_wz * tq2_id_link5_wz);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + id_link5_wz * tq2_id_link5_wy
-                + id_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
-            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + id_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - id_link5_iwz * tq2_id_link5_wx
-            + id_link5_iwx * tq2_id_link5_wz + id_link5_wz * tq2_id_link5_iwx
-            - id_link5_wx * tq2_id_link5_iwz;
+            * (id_link5_wz * tq1_id_link5_wy + id_link5_wy * tq1_id_link5_wz
+                + tq2_id_link5_dwx);
+        let tq2_id_link5_nx = id_link5_iwz * tq1_id_link5_wy + c_q6 * tq1_id_link6_nx
+            - s_q6 * tq1_id_link6_ny + id_link5_wy * tq1_id_link5_iwz
+            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az;
+        let tq2_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + id_link5_wz * tq1_id_link5_iwx
+            - id_link5_wx * tq1_id_link5_iwz + tq2_id_link6_nz;
         let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz
-            - id_link5_iwx * tq2_id_link5_wy - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - id_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            - id_link5_iwx * tq1_id_link5_wy - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - id_link5_wy * tq1_id_link5_iwx
+            - 0.00288 * tq2_id_link5_ax;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
-        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link4_wy + 0.0003 * tq2_id_link4_dwx
-            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny
-            + id_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link3_wy
-            - id_link4_iwz * tq2_id_link4_wx - tq2_id_link5_nz
-            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
-        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq2_id_link4_wy
-            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_ny
-            - id_link4_wy * tq2_id_link4_iwx;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
+        let tq2_id_link4_nx = id_link4_iwz * tq1_id_link4_wy
+            + id_link4_wy * tq1_id_link4_iwz + 0.0003 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny;
+        let tq2_id_link4_ny = id_link4_iwx * tq1_id_link3_wy
+            - id_link4_iwz * tq1_id_link4_wx + id_link4_wz * tq1_id_link4_iwx
+            - id_link4_wx * tq1_id_link4_iwz - tq2_id_link5_nz;
+        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq1_id_link4_wy
+            - id_link4_wy * tq1_id_link4_iwx + s_q5 * tq2_id_link5_nx
+            + c_q5 * tq2_id_link5_ny;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.32511985 * id_link3_wy - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * id_link3_wy;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
-        let tq2_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy + tq2_id_link4_rfx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tq2_id_link3_wy;
-        let tq2_id_link3_fy = tq2_id_link5_rfz + 0.025375 * id_link3_wx * tq2_id_link3_wy
+        let tq2_id_link3_fx = 0.89133 * id_link3_wy * id_link3_wy
+            + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy)
+            + tq2_id_link4_rfx;
+        let tq2_id_link3_fy = 0.025375 * id_link3_wx * tq1_id_link3_wy + tq2_id_link5_rfz
             + id_link3_wy * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx);
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
+            + 0.89133 * (id_link3_wz * tq1_id_link3_wy + tq2_id_link3_dwx)
             + 0.025375 * (id_link3_wy * id_link3_wz - tq2_id_link3_dwy);
-        let tq2_id_link3_nx = id_link3_iwz * tq2_id_link3_wy
+        let tq2_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
+            - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
             + 0.32511985 * tq2_id_link3_dwx - 0.011273199 * tq2_id_link3_dwy
             + c_q4 * tq2_id_link4_nx - s_q4 * tq2_id_link4_ny
-            - id_link3_wz * tq2_id_link3_iwy + id_link3_wy * tq2_id_link3_iwz
             + 0.4318 * tq2_id_link4_rfz;
-        let tq2_id_link3_ny = tq2_id_link4_nz - 0.011273199 * tq2_id_link3_dwx
-            + id_link3_wz * tq2_id_link3_iwx - id_link3_wx * tq2_id_link3_iwz
-            - 0.0203 * tq2_id_link4_rfz - id_link3_wy * id_link3_iwz;
-        let tq2_id_link3_nz = 0.025375 * tq2_id_link3_ay - 0.89133 * id_link3_ay
-            - id_link3_iwx * tq2_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
-            + 0.0203 * tq2_id_link5_rfz - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny
-            - 0.4318 * tq2_id_link4_rfx + id_link3_wx * tq2_id_link3_iwy
-            + id_link3_wy * (id_link3_iwy - tq2_id_link3_iwx);
-        let s79_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s79_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s79_t1 - s_q3 * s79_t0;
-        let tq2_id_link3_rfy = c_q3 * s79_t0 - s_q3 * s79_t1;
-        let s80_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s80_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s80_t1
-            - s_q3 * s80_t0;
+        let tq2_id_link3_ny = id_link3_wz * tq1_id_link3_iwx
+            - id_link3_wx * tq1_id_link3_iwz + tq2_id_link4_nz
+            - 0.011273199 * tq2_id_link3_dwx - 0.0203 * tq2_id_link4_rfz
+            - id_link3_wy * id_link3_iwz;
+        let tq2_id_link3_nz = id_link3_wx * tq1_id_link3_iwy - 0.89133 * id_link3_ay
+            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
+            + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
+            - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
+            + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
+        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
+        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
+        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
+            - s_q3 * s70_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s80_t0 - s_q3 * s80_t1;
+            + c_q3 * s70_t0 - s_q3 * s70_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -15896,16 +15270,16 @@ pub mod f32 {
             - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s96_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s96_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s96_t0 - s_q4 * s96_t1;
-        let tq3_id_link4_rfz = s_q4 * s96_t0 - c_q4 * s96_t1;
-        let s97_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s97_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s97_t0 - s_q4 * s97_t1;
+        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
+        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
+        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s97_t0 - c_q4 * s97_t1;
+            + s_q4 * s87_t0 - c_q4 * s87_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -15942,16 +15316,16 @@ pub mod f32 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s108_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s108_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s108_t1 - s_q5 * s108_t0;
+        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s108_t0 - s_q5 * s108_t1;
-        let s109_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s109_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s109_t1 - s_q5 * s109_t0;
+        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
+        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s109_t0 - s_q5 * s109_t1;
+        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -15970,11 +15344,9 @@ pub mod f32 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -id_link6_wy * id_link6_iwz;
-        let s117_t0 = id_link6_ny - tq5_id_link6_nx;
-        let s117_t1 = id_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s117_t0 - s_q6 * s117_t1;
-        let tq5_id_link5_nz = s_q6 * s117_t0 - c_q6 * s117_t1;
+        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s107_t0;
+        let tq5_id_link5_nz = s_q6 * s107_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -15994,14 +15366,14 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s126_t0 = id_link2_wy * tv0_cq_link2_wy;
+        let s116_t0 = id_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s126_t0;
+            - 0.8636 * s116_t0;
         let tv0_cq_link3_uy = 0.4318 * id_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tv0_cq_link2_wy;
-        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * id_link2_wx) * tv0_cq_link2_wx
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s126_t0;
+            + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * id_link2_wx);
+        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s116_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -16009,9 +15381,9 @@ pub mod f32 {
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
         let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * id_link3_wy * tv0_cq_link3_wx
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + (0.0203 * id_link3_wy - 0.8636 * id_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
             + 0.0203 * id_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
             + 0.4318 * (tv0_cq_link3_dwx + id_link3_wz * tv0_cq_link3_wy)
@@ -16076,9 +15448,9 @@ pub mod f32 {
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
         let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * id_link3_wy * tv0_cq_link3_wx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tv0_cq_link3_wy;
+            + tv0_cq_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + (0.025375 * id_link3_wy - 1.78266 * id_link3_wx) * tv0_cq_link3_wx
+            + tv0_cq_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
             + 0.025375 * id_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
             + 0.89133 * (tv0_cq_link3_dwx + id_link3_wz * tv0_cq_link3_wy)
@@ -16202,9 +15574,9 @@ pub mod f32 {
             - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (id_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - 0.0070992 * tv1_cq_link2_dwy
-            + c_q3 * tv1_cq_link3_nx - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy - id_link2_iwy + 0.1462528 * id_link2_wy;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - 0.0070992 * tv1_cq_link2_dwy
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d
+            - id_link2_iwy + 0.1462528 * id_link2_wy;
         let tv1_cq_link2_ny = id_link2_iwx - 0.69039136 * q2_d - 0.0070992 * id_link2_wy
             - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
             + 0.15005 * tv1_cq_link3_rfx - 1.748114 * id_link2_wx;
@@ -16486,11 +15858,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2384 (975 add, 1393 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 113 negations.
+    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 100 negations.
     ///
     /// # Arguments
     ///
@@ -16702,6 +16074,7 @@ pub mod f32 {
         let cr_link3_0_link2_fy = s36_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
         let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
         let cr_link4_0_link3_nx = c_q4 * s39_t0;
@@ -16717,24 +16090,25 @@ pub mod f32 {
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s43_t0;
         let cr_link5_0_link3_ny = c_q4 * s43_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s44_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -16748,26 +16122,9 @@ pub mod f32 {
             + c_q2 * cr_link6_0_link2_ny;
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.78402996;
-        let d0_1 = cr_link2_0_link1_ny;
-        let d0_2 = cr_link3_0_link1_ny;
-        let d0_3 = cr_link4_0_link1_ny;
-        let d0_4 = cr_link5_0_link1_ny;
-        let d0_5 = cr_link6_0_link1_ny;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let d1_5 = cr_link6_0_link2_nz;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062;
-        let d3_4 = 0.0;
-        let d3_5 = cr_link6_0_link4_ny;
-        let d4_4 = 0.17134845;
-        let d4_5 = 0.0;
-        let d5_5 = 0.19410451;
         let b0 = q1_tau - 5.8018217 * q1_d - bi_link1_nz;
         let b1 = q2_tau - bi_link2_nz - 9.496869 * q2_d;
         let b2 = q3_tau - 3.980426 * q3_d - bi_link3_nz;
@@ -16775,54 +16132,56 @@ pub mod f32 {
         let b4 = q5_tau - bi_link5_nz - 0.42728302 * q5_d;
         let b5 = q6_tau - 0.21582325 * q6_d - bi_link6_nz;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
+        let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
+        let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
+        let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
+        let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.17134845 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.19410451 - ldl_d1 * ldl_l5_1 * ldl_l5_1
             - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
-        let ldl_y4 = b4 - ldl_l4_0 * ldl_y0 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2
-            - ldl_l4_3 * ldl_y3;
-        let ldl_y5 = b5 - ldl_l5_0 * ldl_y0 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2
-            - ldl_l5_3 * ldl_y3 - ldl_l5_4 * ldl_y4;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
+        let ldl_y2 = b2 - ldl_l2_1 * ldl_y1 - b0 * ldl_l2_0;
+        let ldl_y3 = b3 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2 - b0 * ldl_l3_0;
+        let ldl_y4 = b4 - ldl_l4_1 * ldl_y1 - ldl_l4_2 * ldl_y2 - ldl_l4_3 * ldl_y3
+            - b0 * ldl_l4_0;
+        let ldl_y5 = b5 - ldl_l5_1 * ldl_y1 - ldl_l5_2 * ldl_y2 - ldl_l5_3 * ldl_y3
+            - ldl_l5_4 * ldl_y4 - b0 * ldl_l5_0;
         let ldl_x5 = ldl_r5 * ldl_y5;
         let ldl_x4 = ldl_r4 * ldl_y4 - ldl_l5_4 * ldl_x5;
         let ldl_x3 = ldl_r3 * ldl_y3 - ldl_l4_3 * ldl_x4 - ldl_l5_3 * ldl_x5;
@@ -16831,161 +16190,118 @@ pub mod f32 {
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3
             - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5;
         // fd_qdd: forward dynamics qdd
-        let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
+        let fd_qdd0 = b0 * ldl_r0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3 - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let id_link2_wx = s_q2 * q1_d;
-        let id_link2_wy = c_q2 * q1_d;
-        let id_link2_dwx = q2_d * id_link2_wy + s_q2 * fd_qdd0;
-        let id_link2_dwy = c_q2 * fd_qdd0 - q2_d * id_link2_wx;
-        let id_link2_ax = 9.81 * s_q2;
-        let id_link2_ay = 9.81 * c_q2;
-        let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
-        let id_link3_wy = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let id_link3_wz = q2_d + q3_d;
+        let id_link2_dwx = q2_d * bi_link2_wy + s_q2 * fd_qdd0;
+        let id_link2_dwy = c_q2 * fd_qdd0 - q2_d * bi_link2_wx;
         let id_link3_dwx = c_q3 * id_link2_dwx + s_q3 * id_link2_dwy
-            + q3_d * id_link3_wy;
+            + q3_d * bi_link3_wy;
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            - q3_d * id_link3_wx;
+            - q3_d * bi_link3_wx;
         let id_link3_dwz = ldl_x2 + ldl_x1;
-        let s95_t0 = q2_d * id_link2_wx;
-        let s95_t1 = id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.15005 * (s95_t0 + id_link2_dwy)
-            - 0.4318 * (s95_t1 + q2_d * q2_d);
-        let id_link3_uy = id_link2_ay + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx)
-            + 0.4318 * (id_link2_wx * id_link2_wy + ldl_x1);
-        let id_link3_uz = 0.4318 * (s95_t0 - id_link2_dwy)
-            - 0.15005 * (s95_t1 + id_link2_wx * id_link2_wx);
+        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s5_t1)
+            + 0.15005 * (id_link2_dwy + s5_t0);
+        let id_link3_uy = bi_link2_ay + 0.4318 * (bi_link2_wx * bi_link2_wy + ldl_x1)
+            + 0.15005 * (q2_d * bi_link2_wy - id_link2_dwx);
+        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
+            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
-        let id_link4_wx = c_q4 * id_link3_wx - s_q4 * id_link3_wz;
-        let id_link4_wy = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
-        let id_link4_wz = q4_d + id_link3_wy;
         let id_link4_dwx = c_q4 * id_link3_dwx - s_q4 * id_link3_dwz
-            + q4_d * id_link4_wy;
+            + q4_d * bi_link4_wy;
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
-            - q4_d * id_link4_wx;
+            - q4_d * bi_link4_wx;
         let id_link4_dwz = id_link3_dwy + ldl_x3;
-        let s99_t0 = id_link3_wx * id_link3_wy;
-        let s99_t1 = id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.4318 * (s99_t0 - id_link3_dwz)
-            - 0.0203 * (id_link3_wy * id_link3_wy + s99_t1);
-        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s99_t0)
-            - 0.4318 * (s99_t1 + id_link3_wx * id_link3_wx);
+        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1)
+            - 0.4318 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
+        let id_link4_uy = id_link3_ay - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.0203 * (id_link3_dwz + s9_t0);
         let id_link4_uz = id_link3_uz
-            + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
-            + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
+            + 0.4318 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
+            - 0.0203 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
         let id_link4_ax = c_q4 * id_link4_ux - s_q4 * id_link4_uz;
         let id_link4_ay = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
-        let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wz;
-        let id_link5_wy = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
-        let id_link5_wz = q5_d - id_link4_wy;
         let id_link5_dwx = c_q5 * id_link4_dwx + s_q5 * id_link4_dwz
-            + q5_d * id_link5_wy;
+            + q5_d * bi_link5_wy;
         let id_link5_dwy = c_q5 * id_link4_dwz - s_q5 * id_link4_dwx
-            - q5_d * id_link5_wx;
+            - q5_d * bi_link5_wx;
         let id_link5_dwz = ldl_x4 - id_link4_dwy;
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
+        let id_link5_ay = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
         let id_link5_az = -id_link4_ay;
-        let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
-        let id_link6_wy = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
-        let id_link6_wz = q6_d + id_link5_wy;
         let id_link6_dwz = id_link5_dwy + ldl_x5;
-        let id_link6_iwz = 4e-5 * id_link6_wz;
-        let id_link6_nx = id_link6_wy * id_link6_iwz;
-        let id_link6_ny = -id_link6_wx * id_link6_iwz;
         let id_link6_nz = 4e-5 * id_link6_dwz;
-        let id_link5_iwx = 0.00024216 * id_link5_wx;
-        let id_link5_iwz = 0.00064216 * id_link5_wz;
-        let id_link5_fx = 0.00288 * (id_link5_wx * id_link5_wy - id_link5_dwz);
-        let id_link5_fy = -0.00288
-            * (id_link5_wx * id_link5_wx + id_link5_wz * id_link5_wz);
-        let id_link5_fz = 0.00288 * (id_link5_dwx + id_link5_wy * id_link5_wz);
-        let id_link5_nx = c_q6 * id_link6_nx - s_q6 * id_link6_ny
-            + id_link5_wy * id_link5_iwz + 0.00024216 * id_link5_dwx
-            + 0.00288 * id_link5_az;
-        let id_link5_ny = id_link6_nz + id_link5_wz * id_link5_iwx
-            - id_link5_wx * id_link5_iwz;
-        let id_link5_nz = 0.00064216 * id_link5_dwz - id_link5_wy * id_link5_iwx
-            - s_q6 * id_link6_nx - c_q6 * id_link6_ny - 0.00288 * id_link5_ax;
-        let id_link5_rfx = c_q5 * id_link5_fx - s_q5 * id_link5_fy;
+        let id_link5_fx = -0.00288 * (id_link5_dwz - bi_link5_wx * bi_link5_wy);
+        let id_link5_fz = 0.00288 * (id_link5_dwx + bi_link5_wy * bi_link5_wz);
+        let id_link5_nx = 0.00024216 * id_link5_dwx + 0.00288 * id_link5_az
+            + c_q6 * bi_link6_nx - s_q6 * bi_link6_ny + bi_link5_wy * bi_link5_iwz;
+        let id_link5_ny = id_link6_nz + bi_link5_wz * bi_link5_iwx
+            - bi_link5_wx * bi_link5_iwz;
+        let id_link5_nz = 0.00064216 * id_link5_dwz - 0.00288 * id_link5_ax
+            - bi_link5_wy * bi_link5_iwx - s_q6 * bi_link6_nx - c_q6 * bi_link6_ny;
+        let id_link5_rfx = c_q5 * id_link5_fx - s_q5 * bi_link5_fy;
         let id_link5_rfy = -id_link5_fz;
-        let id_link5_rfz = s_q5 * id_link5_fx + c_q5 * id_link5_fy;
-        let id_link4_iwx = 0.0003 * id_link4_wx;
-        let id_link4_iwz = 0.0016 * id_link4_wz;
-        let id_link4_nx = c_q5 * id_link5_nx + id_link4_wy * id_link4_iwz
-            + 0.0003 * id_link4_dwx - s_q5 * id_link5_ny;
-        let id_link4_ny = id_link4_wz * id_link4_iwx - id_link4_wx * id_link4_iwz
-            - id_link5_nz;
-        let id_link4_nz = s_q5 * id_link5_nx - id_link4_wy * id_link4_iwx
-            + c_q5 * id_link5_ny + 0.0016 * id_link4_dwz;
+        let id_link5_rfz = s_q5 * id_link5_fx + c_q5 * bi_link5_fy;
+        let id_link4_nx = c_q5 * id_link5_nx + 0.0003 * id_link4_dwx - s_q5 * id_link5_ny
+            + bi_link4_wy * bi_link4_iwz;
+        let id_link4_ny = bi_link4_wz * bi_link4_iwx - id_link5_nz
+            - bi_link4_wx * bi_link4_iwz;
+        let id_link4_nz = s_q5 * id_link5_nx + c_q5 * id_link5_ny + 0.0016 * id_link4_dwz
+            - bi_link4_wy * bi_link4_iwx;
         let id_link4_rfx = c_q4 * id_link5_rfx - s_q4 * id_link5_rfy;
         let id_link4_rfz = -s_q4 * id_link5_rfx - c_q4 * id_link5_rfy;
-        let id_link3_iwx = 0.32511985 * id_link3_wx - 0.011273199 * id_link3_wy;
-        let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
-        let id_link3_iwz = 0.35865006 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.89133 * (s99_t0 - id_link3_dwz)
-            - 0.025375 * (id_link3_wy * id_link3_wy + s99_t1);
-        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s99_t0)
-            - 0.89133 * (s99_t1 + id_link3_wx * id_link3_wx);
+        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1)
+            - 0.89133 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
+        let id_link3_fy = id_link5_rfz - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.025375 * (id_link3_dwz + s9_t0);
         let id_link3_fz = id_link4_rfz
-            + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
-            + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
-        let id_link3_nx = c_q4 * id_link4_nx + id_link3_wy * id_link3_iwz
-            - id_link3_wz * id_link3_iwy + 0.32511985 * id_link3_dwx - s_q4 * id_link4_ny
-            + 0.4318 * id_link4_rfz - 0.011273199 * id_link3_dwy + 0.89133 * id_link3_uz;
-        let id_link3_ny = id_link4_nz + id_link3_wz * id_link3_iwx
-            - id_link3_wx * id_link3_iwz - 0.0203 * id_link4_rfz
+            + 0.89133 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
+            - 0.025375 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
+        let id_link3_nx = c_q4 * id_link4_nx + 0.32511985 * id_link3_dwx
+            - s_q4 * id_link4_ny + 0.4318 * id_link4_rfz - 0.011273199 * id_link3_dwy
+            + 0.89133 * id_link3_uz + bi_link3_wy * bi_link3_iwz
+            - bi_link3_wz * bi_link3_iwy;
+        let id_link3_ny = id_link4_nz - 0.0203 * id_link4_rfz
             - 0.011273199 * id_link3_dwx - 0.0047376 * id_link3_dwz
-            - 0.025375 * id_link3_uz;
+            - 0.025375 * id_link3_uz + bi_link3_wz * bi_link3_iwx
+            - bi_link3_wx * bi_link3_iwz;
         let id_link3_rfx = c_q3 * id_link3_fx - s_q3 * id_link3_fy;
         let id_link3_rfy = s_q3 * id_link3_fx + c_q3 * id_link3_fy;
-        let id_link2_iwx = -1.6018612 * id_link2_wx - 0.69039136 * q2_d
-            - 0.0070992 * id_link2_wy;
-        let id_link2_iwy = -0.023751 * q2_d - 0.0070992 * id_link2_wx;
-        let id_link2_iwz = 1.748114 * q2_d - 0.69039136 * id_link2_wx
-            - 0.023751 * id_link2_wy;
-        let id_link2_nx = id_link2_wy * id_link2_iwz - q2_d * id_link2_iwy
-            - 1.6018612 * id_link2_dwx + c_q3 * id_link3_nx - s_q3 * id_link3_ny
-            - 0.15005 * id_link3_rfy - 0.0070992 * id_link2_dwy - 0.69039136 * ldl_x1;
-        let id_link2_ny = q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz
-            + s_q3 * id_link3_nx + c_q3 * id_link3_ny + 0.15005 * id_link3_rfx
-            - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx - 0.023751 * ldl_x1;
+        let id_link2_nx = c_q3 * id_link3_nx - 1.6018612 * id_link2_dwx
+            - s_q3 * id_link3_ny - 0.15005 * id_link3_rfy - 0.0070992 * id_link2_dwy
+            + bi_link2_wy * bi_link2_iwz - q2_d * bi_link2_iwy - 0.69039136 * ldl_x1;
+        let id_link2_ny = s_q3 * id_link3_nx + c_q3 * id_link3_ny
+            + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx
+            + q2_d * bi_link2_iwx - bi_link2_wx * bi_link2_iwz - 0.023751 * ldl_x1;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wx = c_q2 * q1_d;
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = q2_d * tq1_id_link2_wy + c_q2 * fd_qdd0;
-        let tq1_id_link2_dwy = -q2_d * tq1_id_link2_wx - s_q2 * fd_qdd0;
-        let tq1_id_link2_ax = 9.81 * c_q2;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link2_dwy = -q2_d * bi_link2_wy - s_q2 * fd_qdd0;
+        let tq1_id_link3_wy = -s_q3 * bi_link2_wy - c_q3 * bi_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let s124_t0 = id_link2_wy * tq1_id_link2_wy;
-        let tq1_id_link3_ux = tq1_id_link2_ax - 0.8636 * s124_t0
-            + 0.15005 * (q2_d * tq1_id_link2_wx + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay + 0.4318 * id_link2_wy * tq1_id_link2_wx
-            + (0.15005 * q2_d + 0.4318 * id_link2_wx) * tq1_id_link2_wy
-            - 0.15005 * tq1_id_link2_dwx;
-        let tq1_id_link3_uz = tq1_id_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
-            - 0.4318 * tq1_id_link2_dwy - 0.3001 * s124_t0;
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * bi_link3_wy;
+        let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
+            + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+            - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
+        let tq1_id_link3_uz = bi_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * bi_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * bi_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wy * tq1_id_link3_wx
-            + tq1_id_link3_wy * (0.4318 * id_link3_wx - 0.0406 * id_link3_wy);
+        let tq1_id_link4_ux = 0.4318 * bi_link3_wy * bi_link3_wy + tq1_id_link3_ax
+            + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * id_link3_wy - 0.8636 * id_link3_wx)
-            + 0.0203 * id_link3_wx * tq1_id_link3_wy;
+            + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link4_uz = tq1_id_link3_uz
-            + 0.4318 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.4318 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.0203 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -17001,280 +16317,241 @@ pub mod f32 {
         let tq1_id_link6_wx = c_q6 * tq1_id_link5_wx - s_q6 * tq1_id_link5_wz;
         let tq1_id_link6_wy = -s_q6 * tq1_id_link5_wx - c_q6 * tq1_id_link5_wz;
         let tq1_id_link6_iwz = 4e-5 * tq1_id_link5_wy;
-        let tq1_id_link6_nx = id_link6_iwz * tq1_id_link6_wy
-            + id_link6_wy * tq1_id_link6_iwz;
-        let tq1_id_link6_ny = -id_link6_iwz * tq1_id_link6_wx
-            - id_link6_wx * tq1_id_link6_iwz;
+        let tq1_id_link6_nx = bi_link6_iwz * tq1_id_link6_wy
+            + bi_link6_wy * tq1_id_link6_iwz;
+        let tq1_id_link6_ny = -bi_link6_iwz * tq1_id_link6_wx
+            - bi_link6_wx * tq1_id_link6_iwz;
         let tq1_id_link6_nz = 4e-5 * tq1_id_link5_dwy;
         let tq1_id_link5_iwx = 0.00024216 * tq1_id_link5_wx;
         let tq1_id_link5_iwz = 0.00064216 * tq1_id_link5_wz;
         let tq1_id_link5_fx = 0.00288
-            * (id_link5_wy * tq1_id_link5_wx + id_link5_wx * tq1_id_link5_wy
-                - tq1_id_link5_dwz);
+            * (bi_link5_wy * tq1_id_link5_wx - tq1_id_link5_dwz
+                + bi_link5_wx * tq1_id_link5_wy);
         let tq1_id_link5_fy = -0.00576
-            * (id_link5_wx * tq1_id_link5_wx + id_link5_wz * tq1_id_link5_wz);
+            * (bi_link5_wx * tq1_id_link5_wx + bi_link5_wz * tq1_id_link5_wz);
         let tq1_id_link5_fz = 0.00288
-            * (tq1_id_link5_dwx + id_link5_wz * tq1_id_link5_wy
-                + id_link5_wy * tq1_id_link5_wz);
-        let tq1_id_link5_nx = id_link5_iwz * tq1_id_link5_wy
-            + 0.00024216 * tq1_id_link5_dwx + 0.00288 * tq1_id_link5_az
+            * (tq1_id_link5_dwx + bi_link5_wz * tq1_id_link5_wy
+                + bi_link5_wy * tq1_id_link5_wz);
+        let tq1_id_link5_nx = 0.00024216 * tq1_id_link5_dwx + 0.00288 * tq1_id_link5_az
             + c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
-            + id_link5_wy * tq1_id_link5_iwz;
-        let tq1_id_link5_ny = tq1_id_link6_nz - id_link5_iwz * tq1_id_link5_wx
-            + id_link5_iwx * tq1_id_link5_wz + id_link5_wz * tq1_id_link5_iwx
-            - id_link5_wx * tq1_id_link5_iwz;
-        let tq1_id_link5_nz = 0.00064216 * tq1_id_link5_dwz
-            - id_link5_iwx * tq1_id_link5_wy - 0.00288 * tq1_id_link5_ax
+            + bi_link5_iwz * tq1_id_link5_wy + bi_link5_wy * tq1_id_link5_iwz;
+        let tq1_id_link5_ny = tq1_id_link6_nz - bi_link5_iwz * tq1_id_link5_wx
+            + bi_link5_iwx * tq1_id_link5_wz + bi_link5_wz * tq1_id_link5_iwx
+            - bi_link5_wx * tq1_id_link5_iwz;
+        let tq1_id_link5_nz = 0.00064216 * tq1_id_link5_dwz - 0.00288 * tq1_id_link5_ax
             - s_q6 * tq1_id_link6_nx - c_q6 * tq1_id_link6_ny
-            - id_link5_wy * tq1_id_link5_iwx;
+            - bi_link5_iwx * tq1_id_link5_wy - bi_link5_wy * tq1_id_link5_iwx;
         let tq1_id_link5_rfx = c_q5 * tq1_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq1_id_link5_rfy = -tq1_id_link5_fz;
         let tq1_id_link5_rfz = s_q5 * tq1_id_link5_fx + c_q5 * tq1_id_link5_fy;
         let tq1_id_link4_iwx = 0.0003 * tq1_id_link4_wx;
         let tq1_id_link4_iwz = 0.0016 * tq1_id_link3_wy;
-        let tq1_id_link4_nx = id_link4_iwz * tq1_id_link4_wy + 0.0003 * tq1_id_link4_dwx
-            + c_q5 * tq1_id_link5_nx - s_q5 * tq1_id_link5_ny
-            + id_link4_wy * tq1_id_link4_iwz;
-        let tq1_id_link4_ny = id_link4_iwx * tq1_id_link3_wy
-            - id_link4_iwz * tq1_id_link4_wx - tq1_id_link5_nz
-            + id_link4_wz * tq1_id_link4_iwx - id_link4_wx * tq1_id_link4_iwz;
-        let tq1_id_link4_nz = 0.0016 * tq1_id_link3_dwy - id_link4_iwx * tq1_id_link4_wy
-            + s_q5 * tq1_id_link5_nx + c_q5 * tq1_id_link5_ny
-            - id_link4_wy * tq1_id_link4_iwx;
+        let tq1_id_link4_nx = 0.0003 * tq1_id_link4_dwx + c_q5 * tq1_id_link5_nx
+            - s_q5 * tq1_id_link5_ny + bi_link4_iwz * tq1_id_link4_wy
+            + bi_link4_wy * tq1_id_link4_iwz;
+        let tq1_id_link4_ny = bi_link4_iwx * tq1_id_link3_wy - tq1_id_link5_nz
+            - bi_link4_iwz * tq1_id_link4_wx + bi_link4_wz * tq1_id_link4_iwx
+            - bi_link4_wx * tq1_id_link4_iwz;
+        let tq1_id_link4_nz = 0.0016 * tq1_id_link3_dwy + s_q5 * tq1_id_link5_nx
+            + c_q5 * tq1_id_link5_ny - bi_link4_iwx * tq1_id_link4_wy
+            - bi_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.32511985 * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwx = 0.32511985 * bi_link3_wy - 0.011273199 * tq1_id_link3_wy;
+        let tq1_id_link3_iwy = -0.011273199 * bi_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * id_link3_wy * tq1_id_link3_wx
-            + tq1_id_link3_wy * (0.89133 * id_link3_wx - 0.05075 * id_link3_wy);
+        let tq1_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq1_id_link4_rfx
+            + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * id_link3_wy - 1.78266 * id_link3_wx)
-            + 0.025375 * id_link3_wx * tq1_id_link3_wy;
+            + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link3_fz = tq1_id_link4_rfz
-            + 0.89133 * (tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
-        let tq1_id_link3_nx = id_link3_iwz * tq1_id_link3_wy
-            + 0.32511985 * tq1_id_link3_dwx - 0.011273199 * tq1_id_link3_dwy
-            + c_q4 * tq1_id_link4_nx - s_q4 * tq1_id_link4_ny
-            - id_link3_wz * tq1_id_link3_iwy + id_link3_wy * tq1_id_link3_iwz
-            + 0.89133 * tq1_id_link3_uz + 0.4318 * tq1_id_link4_rfz;
-        let tq1_id_link3_ny = tq1_id_link4_nz - id_link3_iwz * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_dwx + id_link3_wz * tq1_id_link3_iwx
-            - id_link3_wx * tq1_id_link3_iwz - 0.025375 * tq1_id_link3_uz
-            - 0.0203 * tq1_id_link4_rfz;
-        let tq1_id_link3_nz = id_link3_iwy * tq1_id_link3_wx
-            - id_link3_iwx * tq1_id_link3_wy - 0.0047376 * tq1_id_link3_dwy
-            - 0.89133 * tq1_id_link3_ax + 0.025375 * tq1_id_link3_ay
-            + 0.0203 * tq1_id_link5_rfz - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny
-            - 0.4318 * tq1_id_link4_rfx - id_link3_wy * tq1_id_link3_iwx
-            + id_link3_wx * tq1_id_link3_iwy;
+            + 0.89133 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.025375 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
+        let tq1_id_link3_nx = 0.32511985 * tq1_id_link3_dwx
+            - 0.011273199 * tq1_id_link3_dwy + c_q4 * tq1_id_link4_nx
+            - s_q4 * tq1_id_link4_ny + 0.89133 * tq1_id_link3_uz
+            + 0.4318 * tq1_id_link4_rfz + bi_link3_iwz * tq1_id_link3_wy
+            - bi_link3_wz * tq1_id_link3_iwy + bi_link3_wy * tq1_id_link3_iwz;
+        let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
+            - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
+            - bi_link3_wy * bi_link3_iwz + bi_link3_wz * tq1_id_link3_iwx
+            - bi_link3_wx * tq1_id_link3_iwz;
+        let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - 0.0047376 * tq1_id_link3_dwy
+            - 0.89133 * tq1_id_link3_ax + 0.0203 * tq1_id_link5_rfz
+            - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny - 0.4318 * tq1_id_link4_rfx
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -1.6018612 * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_wy;
-        let tq1_id_link2_iwy = -0.0070992 * tq1_id_link2_wx;
-        let tq1_id_link2_iwz = -0.69039136 * tq1_id_link2_wx
-            - 0.023751 * tq1_id_link2_wy;
-        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy
-            - 1.6018612 * tq1_id_link2_dwx - 0.0070992 * tq1_id_link2_dwy
-            + c_q3 * tq1_id_link3_nx - s_q3 * tq1_id_link3_ny
+        let tq1_id_link2_iwx = 0.0070992 * bi_link2_wx - 1.6018612 * bi_link2_wy;
+        let tq1_id_link2_iwy = -0.0070992 * bi_link2_wy;
+        let tq1_id_link2_iwz = 0.023751 * bi_link2_wx - 0.69039136 * bi_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - bi_link2_wx * bi_link2_iwz
+            - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + id_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - id_link2_iwz * tq1_id_link2_wx
-            - 0.0070992 * tq1_id_link2_dwx - 0.4318 * tq1_id_link3_fz
-            + c_q3 * tq1_id_link3_ny + 0.15005 * tq1_id_link3_rfx
-            + q2_d * tq1_id_link2_iwx - id_link2_wx * tq1_id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz + id_link2_iwy * tq1_id_link2_wx
-            - id_link2_iwx * tq1_id_link2_wy - 0.69039136 * tq1_id_link2_dwx
-            - 0.023751 * tq1_id_link2_dwy - 0.1044 * tq1_id_link2_ax
-            + 3.79559 * tq1_id_link2_ay + 0.4318 * tq1_id_link3_rfy
-            - id_link2_wy * tq1_id_link2_iwx + id_link2_wx * tq1_id_link2_iwy;
+            - 1.6018612 * id_link2_dwy + bi_link2_wy * tq1_id_link2_iwz;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
+            - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
+            + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
+            - bi_link2_wy * bi_link2_iwz - bi_link2_wx * tq1_id_link2_iwz;
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.69039136 * id_link2_dwy
+            - 0.1044 * bi_link2_ay - 3.79559 * bi_link2_ax
+            + bi_link2_wx * (bi_link2_iwx + tq1_id_link2_iwy)
+            + bi_link2_wy * (bi_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let tq2_id_link3_wy = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * tq2_id_link3_wx;
-        let tq2_id_link3_ax = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
+            - q3_d * bi_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_wy = -s_q4 * tq2_id_link3_wx;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
-        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wy * tq2_id_link3_wx
-            + (0.4318 * id_link3_wx - 0.0406 * id_link3_wy) * tq2_id_link3_wy;
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_ux = id_link3_ay + 0.4318 * bi_link3_wy * bi_link3_wy
+            + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq2_id_link4_uy = tq2_id_link3_ay
-            + (0.0203 * id_link3_wy - 0.8636 * id_link3_wx) * tq2_id_link3_wx
-            + 0.0203 * id_link3_wx * tq2_id_link3_wy;
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.0203 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
+            + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
+        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.0203 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
-            + id_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -id_link6_iwz * tq2_id_link6_wx
-            - id_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (id_link5_wy * tq2_id_link5_wx + id_link5_wx * tq2_id_link5_wy
-                - tq2_id_link5_dwz);
-        let tq2_id_link5_fy = -0.00576
-            * (id_link5_wx * tq2_id_link5_wx + id_link5_wz * tq2_id_link5_wz);
+            * (bi_link5_wy * tq1_id_link5_wx - tq2_id_link5_dwz
+                + bi_link5_wx * tq1_id_link5_wy);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + id_link5_wz * tq2_id_link5_wy
-                + id_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
+            * (tq2_id_link5_dwx + bi_link5_wz * tq1_id_link5_wy
+                + bi_link5_wy * tq1_id_link5_wz);
+        let tq2_id_link5_nx = c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
             + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + id_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - id_link5_iwz * tq2_id_link5_wx
-            + id_link5_iwx * tq2_id_link5_wz + id_link5_wz * tq2_id_link5_iwx
-            - id_link5_wx * tq2_id_link5_iwz;
-        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz
-            - id_link5_iwx * tq2_id_link5_wy - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - id_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            + bi_link5_iwz * tq1_id_link5_wy + bi_link5_wy * tq1_id_link5_iwz;
+        let tq2_id_link5_ny = tq2_id_link6_nz - bi_link5_iwz * tq1_id_link5_wx
+            + bi_link5_iwx * tq1_id_link5_wz + bi_link5_wz * tq1_id_link5_iwx
+            - bi_link5_wx * tq1_id_link5_iwz;
+        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - 0.00288 * tq2_id_link5_ax
+            - bi_link5_iwx * tq1_id_link5_wy - bi_link5_wy * tq1_id_link5_iwx;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
-        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link4_wy + 0.0003 * tq2_id_link4_dwx
-            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_ny
-            + id_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link3_wy
-            - id_link4_iwz * tq2_id_link4_wx - tq2_id_link5_nz
-            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
-        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy - id_link4_iwx * tq2_id_link4_wy
-            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_ny
-            - id_link4_wy * tq2_id_link4_iwx;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
+        let tq2_id_link4_nx = 0.0003 * tq2_id_link4_dwx + c_q5 * tq2_id_link5_nx
+            - s_q5 * tq2_id_link5_ny + bi_link4_iwz * tq1_id_link4_wy
+            + bi_link4_wy * tq1_id_link4_iwz;
+        let tq2_id_link4_ny = bi_link4_iwx * tq1_id_link3_wy - tq2_id_link5_nz
+            - bi_link4_iwz * tq1_id_link4_wx + bi_link4_wz * tq1_id_link4_iwx
+            - bi_link4_wx * tq1_id_link4_iwz;
+        let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy + s_q5 * tq2_id_link5_nx
+            + c_q5 * tq2_id_link5_ny - bi_link4_iwx * tq1_id_link4_wy
+            - bi_link4_wy * tq1_id_link4_iwx;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.32511985 * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * tq2_id_link3_wx;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
-        let tq2_id_link3_fx = tq2_id_link4_rfx + 0.89133 * id_link3_wy * tq2_id_link3_wx
-            + (0.89133 * id_link3_wx - 0.05075 * id_link3_wy) * tq2_id_link3_wy;
+        let tq2_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq2_id_link4_rfx
+            + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq2_id_link3_fy = tq2_id_link5_rfz
-            + (0.025375 * id_link3_wy - 1.78266 * id_link3_wx) * tq2_id_link3_wx
-            + 0.025375 * id_link3_wx * tq2_id_link3_wy;
+            + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_wy)
-            + 0.025375 * (id_link3_wz * tq2_id_link3_wx - tq2_id_link3_dwy);
-        let tq2_id_link3_nx = id_link3_iwz * tq2_id_link3_wy
-            + 0.32511985 * tq2_id_link3_dwx - 0.011273199 * tq2_id_link3_dwy
-            + c_q4 * tq2_id_link4_nx - s_q4 * tq2_id_link4_ny
-            - id_link3_wz * tq2_id_link3_iwy + id_link3_wy * tq2_id_link3_iwz
-            + 0.4318 * tq2_id_link4_rfz;
-        let tq2_id_link3_ny = tq2_id_link4_nz - id_link3_iwz * tq2_id_link3_wx
-            - 0.011273199 * tq2_id_link3_dwx + id_link3_wz * tq2_id_link3_iwx
-            - id_link3_wx * tq2_id_link3_iwz - 0.0203 * tq2_id_link4_rfz;
-        let tq2_id_link3_nz = id_link3_iwy * tq2_id_link3_wx
-            - id_link3_iwx * tq2_id_link3_wy - 0.0047376 * tq2_id_link3_dwy
-            - 0.89133 * tq2_id_link3_ax + 0.025375 * tq2_id_link3_ay
-            + 0.0203 * tq2_id_link5_rfz - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny
-            - 0.4318 * tq2_id_link4_rfx - id_link3_wy * tq2_id_link3_iwx
-            + id_link3_wx * tq2_id_link3_iwy;
-        let s169_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s169_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s169_t1 - s_q3 * s169_t0;
-        let tq2_id_link3_rfy = c_q3 * s169_t0 - s_q3 * s169_t1;
-        let s170_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s170_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s170_t1
-            - s_q3 * s170_t0;
+            + 0.89133 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
+            + 0.025375 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
+        let tq2_id_link3_nx = 0.32511985 * tq2_id_link3_dwx
+            - 0.011273199 * tq2_id_link3_dwy + c_q4 * tq2_id_link4_nx
+            - s_q4 * tq2_id_link4_ny + 0.4318 * tq2_id_link4_rfz
+            + bi_link3_iwz * tq1_id_link3_wy - bi_link3_wz * tq1_id_link3_iwy
+            + bi_link3_wy * tq1_id_link3_iwz;
+        let tq2_id_link3_ny = tq2_id_link4_nz - 0.011273199 * tq2_id_link3_dwx
+            - 0.0203 * tq2_id_link4_rfz - bi_link3_wy * bi_link3_iwz
+            + bi_link3_wz * tq1_id_link3_iwx - bi_link3_wx * tq1_id_link3_iwz;
+        let tq2_id_link3_nz = 0.025375 * tq2_id_link3_ay - 0.89133 * id_link3_ay
+            - 0.0047376 * tq2_id_link3_dwy + 0.0203 * tq2_id_link5_rfz
+            - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
+        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
+        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
+        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
+            - s_q3 * s147_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s170_t0 - s_q3 * s170_t1;
+            + c_q3 * s147_t0 - s_q3 * s147_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
-        let tq3_id_link4_wx = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
-        let tq3_id_link4_wy = s_q4 * id_link3_wz - c_q4 * id_link3_wx;
+        let tq3_id_link4_wy = s_q4 * bi_link3_wz - c_q4 * bi_link3_wx;
         let tq3_id_link4_dwx = q4_d * tq3_id_link4_wy - s_q4 * id_link3_dwx
             - c_q4 * id_link3_dwz;
         let tq3_id_link4_dwy = s_q4 * id_link3_dwz - c_q4 * id_link3_dwx
-            - q4_d * tq3_id_link4_wx;
-        let tq3_id_link4_ax = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
+            - q4_d * bi_link4_wy;
         let tq3_id_link4_ay = s_q4 * id_link4_uz - c_q4 * id_link4_ux;
-        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
-        let tq3_id_link5_wy = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wx = c_q5 * bi_link4_wy;
+        let tq3_id_link5_wy = -s_q5 * bi_link4_wy;
         let tq3_id_link5_wz = -tq3_id_link4_wy;
         let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wy;
         let tq3_id_link5_dwy = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
         let tq3_id_link5_dwz = -tq3_id_link4_dwy;
-        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ax = c_q5 * id_link4_ay;
         let tq3_id_link5_az = -tq3_id_link4_ay;
         let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx - s_q6 * tq3_id_link5_wz;
         let tq3_id_link6_wy = -s_q6 * tq3_id_link5_wx - c_q6 * tq3_id_link5_wz;
         let tq3_id_link6_iwz = 4e-5 * tq3_id_link5_wy;
-        let tq3_id_link6_nx = id_link6_iwz * tq3_id_link6_wy
-            + id_link6_wy * tq3_id_link6_iwz;
-        let tq3_id_link6_ny = -id_link6_iwz * tq3_id_link6_wx
-            - id_link6_wx * tq3_id_link6_iwz;
+        let tq3_id_link6_nx = bi_link6_iwz * tq3_id_link6_wy
+            + bi_link6_wy * tq3_id_link6_iwz;
+        let tq3_id_link6_ny = -bi_link6_iwz * tq3_id_link6_wx
+            - bi_link6_wx * tq3_id_link6_iwz;
         let tq3_id_link6_nz = 4e-5 * tq3_id_link5_dwy;
         let tq3_id_link5_iwx = 0.00024216 * tq3_id_link5_wx;
         let tq3_id_link5_iwz = 0.00064216 * tq3_id_link5_wz;
         let tq3_id_link5_fx = 0.00288
-            * (id_link5_wy * tq3_id_link5_wx + id_link5_wx * tq3_id_link5_wy
-                - tq3_id_link5_dwz);
+            * (bi_link5_wy * tq3_id_link5_wx - tq3_id_link5_dwz
+                + bi_link5_wx * tq3_id_link5_wy);
         let tq3_id_link5_fy = -0.00576
-            * (id_link5_wx * tq3_id_link5_wx + id_link5_wz * tq3_id_link5_wz);
+            * (bi_link5_wx * tq3_id_link5_wx + bi_link5_wz * tq3_id_link5_wz);
         let tq3_id_link5_fz = 0.00288
-            * (tq3_id_link5_dwx + id_link5_wz * tq3_id_link5_wy
-                + id_link5_wy * tq3_id_link5_wz);
-        let tq3_id_link5_nx = id_link5_iwz * tq3_id_link5_wy
-            + 0.00024216 * tq3_id_link5_dwx + 0.00288 * tq3_id_link5_az
+            * (tq3_id_link5_dwx + bi_link5_wz * tq3_id_link5_wy
+                + bi_link5_wy * tq3_id_link5_wz);
+        let tq3_id_link5_nx = 0.00024216 * tq3_id_link5_dwx + 0.00288 * tq3_id_link5_az
             + c_q6 * tq3_id_link6_nx - s_q6 * tq3_id_link6_ny
-            + id_link5_wy * tq3_id_link5_iwz;
-        let tq3_id_link5_ny = tq3_id_link6_nz - id_link5_iwz * tq3_id_link5_wx
-            + id_link5_iwx * tq3_id_link5_wz + id_link5_wz * tq3_id_link5_iwx
-            - id_link5_wx * tq3_id_link5_iwz;
-        let tq3_id_link5_nz = 0.00064216 * tq3_id_link5_dwz
-            - id_link5_iwx * tq3_id_link5_wy - 0.00288 * tq3_id_link5_ax
+            + bi_link5_iwz * tq3_id_link5_wy + bi_link5_wy * tq3_id_link5_iwz;
+        let tq3_id_link5_ny = tq3_id_link6_nz - bi_link5_iwz * tq3_id_link5_wx
+            + bi_link5_iwx * tq3_id_link5_wz + bi_link5_wz * tq3_id_link5_iwx
+            - bi_link5_wx * tq3_id_link5_iwz;
+        let tq3_id_link5_nz = 0.00064216 * tq3_id_link5_dwz - 0.00288 * tq3_id_link5_ax
             - s_q6 * tq3_id_link6_nx - c_q6 * tq3_id_link6_ny
-            - id_link5_wy * tq3_id_link5_iwx;
+            - bi_link5_iwx * tq3_id_link5_wy - bi_link5_wy * tq3_id_link5_iwx;
         let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fy;
         let tq3_id_link5_rfy = -tq3_id_link5_fz;
         let tq3_id_link5_rfz = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fy;
-        let tq3_id_link4_iwx = 0.0003 * tq3_id_link4_wx;
-        let tq3_id_link4_nx = id_link4_iwz * tq3_id_link4_wy + 0.0003 * tq3_id_link4_dwx
-            + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_ny;
-        let tq3_id_link4_ny = id_link4_wz * tq3_id_link4_iwx
-            - id_link4_iwz * tq3_id_link4_wx - tq3_id_link5_nz;
-        let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
-            + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s186_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s186_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s186_t0 - s_q4 * s186_t1;
-        let tq3_id_link4_rfz = s_q4 * s186_t0 - c_q4 * s186_t1;
-        let s187_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s187_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s187_t0
-            - s_q4 * s187_t1;
+        let tq3_id_link4_iwx = 0.0003 * bi_link4_wy;
+        let tq3_id_link4_nx = 0.0003 * tq3_id_link4_dwx + c_q5 * tq3_id_link5_nx
+            - s_q5 * tq3_id_link5_ny + bi_link4_iwz * tq3_id_link4_wy;
+        let tq3_id_link4_ny = bi_link4_wz * tq3_id_link4_iwx - tq3_id_link5_nz
+            - bi_link4_wy * bi_link4_iwz;
+        let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
+            - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
+        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
+        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
+        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
+            - s_q4 * s164_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s187_t0 - c_q4 * s187_t1;
+            + s_q4 * s164_t0 - c_q4 * s164_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -17284,45 +16561,42 @@ pub mod f32 {
         let tq3_id_link2_nz = tq3_id_link3_nz + 0.4318 * tq3_id_link3_rfy;
         let tq3_id_link1_nz = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_ny;
         // tq4_: Newton-Euler tangents along q5
-        let tq4_id_link5_wx = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
-        let tq4_id_link5_wy = -c_q5 * id_link4_wx - s_q5 * id_link4_wz;
+        let tq4_id_link5_wy = -c_q5 * bi_link4_wx - s_q5 * bi_link4_wz;
         let tq4_id_link5_dwx = c_q5 * id_link4_dwz - s_q5 * id_link4_dwx
             + q5_d * tq4_id_link5_wy;
         let tq4_id_link5_dwy = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwz
-            - q5_d * tq4_id_link5_wx;
-        let tq4_id_link5_ax = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
-        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
-        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+            - q5_d * bi_link5_wy;
+        let tq4_id_link6_wx = c_q6 * bi_link5_wy;
+        let tq4_id_link6_wy = -s_q6 * bi_link5_wy;
         let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wy;
-        let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
-            + id_link6_wy * tq4_id_link6_iwz;
-        let tq4_id_link6_ny = -id_link6_iwz * tq4_id_link6_wx
-            - id_link6_wx * tq4_id_link6_iwz;
+        let tq4_id_link6_nx = bi_link6_iwz * tq4_id_link6_wy
+            + bi_link6_wy * tq4_id_link6_iwz;
+        let tq4_id_link6_ny = -bi_link6_iwz * tq4_id_link6_wx
+            - bi_link6_wx * tq4_id_link6_iwz;
         let tq4_id_link6_nz = 4e-5 * tq4_id_link5_dwy;
-        let tq4_id_link5_iwx = 0.00024216 * tq4_id_link5_wx;
+        let tq4_id_link5_iwx = 0.00024216 * bi_link5_wy;
         let tq4_id_link5_fx = 0.00288
-            * (id_link5_wy * tq4_id_link5_wx + id_link5_wx * tq4_id_link5_wy);
-        let tq4_id_link5_fy = -0.00576 * id_link5_wx * tq4_id_link5_wx;
+            * (bi_link5_wy * bi_link5_wy + bi_link5_wx * tq4_id_link5_wy);
+        let tq4_id_link5_fy = -0.00576 * bi_link5_wx * bi_link5_wy;
         let tq4_id_link5_fz = 0.00288
-            * (tq4_id_link5_dwx + id_link5_wz * tq4_id_link5_wy);
-        let tq4_id_link5_nx = id_link5_iwz * tq4_id_link5_wy
-            + 0.00024216 * tq4_id_link5_dwx + c_q6 * tq4_id_link6_nx
-            - s_q6 * tq4_id_link6_ny;
-        let tq4_id_link5_ny = tq4_id_link6_nz - id_link5_iwz * tq4_id_link5_wx
-            + id_link5_wz * tq4_id_link5_iwx;
-        let tq4_id_link5_nz = -id_link5_iwx * tq4_id_link5_wy - 0.00288 * tq4_id_link5_ax
-            - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
-            - id_link5_wy * tq4_id_link5_iwx;
-        let s199_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s199_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s199_t1 - s_q5 * s199_t0;
+            * (tq4_id_link5_dwx + bi_link5_wz * tq4_id_link5_wy);
+        let tq4_id_link5_nx = 0.00024216 * tq4_id_link5_dwx + c_q6 * tq4_id_link6_nx
+            - s_q6 * tq4_id_link6_ny + bi_link5_iwz * tq4_id_link5_wy;
+        let tq4_id_link5_ny = tq4_id_link6_nz - bi_link5_wy * bi_link5_iwz
+            + bi_link5_wz * tq4_id_link5_iwx;
+        let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
+            - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
+            - bi_link5_wy * tq4_id_link5_iwx;
+        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s199_t0 - s_q5 * s199_t1;
-        let s200_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s200_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s200_t1 - s_q5 * s200_t0;
+        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
+        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s200_t0 - s_q5 * s200_t1;
+        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -17339,14 +16613,11 @@ pub mod f32 {
         let tq4_id_link2_nz = tq4_id_link3_nz + 0.4318 * tq4_id_link3_rfy;
         let tq4_id_link1_nz = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_ny;
         // tq5_: Newton-Euler tangents along q6
-        let tq5_id_link6_wx = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
-        let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
-        let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -id_link6_iwz * tq5_id_link6_wx;
-        let s208_t0 = id_link6_ny - tq5_id_link6_nx;
-        let s208_t1 = id_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s208_t0 - s_q6 * s208_t1;
-        let tq5_id_link5_nz = s_q6 * s208_t0 - c_q6 * s208_t1;
+        let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
+        let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
+        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s184_t0;
+        let tq5_id_link5_nz = s_q6 * s184_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -17466,11 +16737,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1805 (732 add, 1057 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 108 negations.
+    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 102 negations.
     ///
     /// # Arguments
     ///
@@ -17486,56 +16757,85 @@ pub mod f32 {
         // inputs
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
-        // cr_: composite-rigid-body algorithm, D
+        // bi_: Newton-Euler pass, C qd + G
+        let (s_q2, c_q2) = libm::sincosf(q2);
+        let bi_link2_wx = s_q2 * q1_d;
+        let bi_link2_wy = c_q2 * q1_d;
+        let (s_q3, c_q3) = libm::sincosf(q3);
+        let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
+        let bi_link3_wy = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
+        let bi_link3_wz = q2_d + q3_d;
+        let (s_q4, c_q4) = libm::sincosf(q4);
+        let bi_link4_wx = c_q4 * bi_link3_wx - s_q4 * bi_link3_wz;
+        let bi_link4_wy = -s_q4 * bi_link3_wx - c_q4 * bi_link3_wz;
+        let bi_link4_wz = q4_d + bi_link3_wy;
         let (s_q5, c_q5) = libm::sincosf(q5);
-        let s0_t0 = c_q5 * c_q5;
-        let s0_t1 = s_q5 * s_q5;
+        let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wz;
+        let bi_link5_wy = c_q5 * bi_link4_wz - s_q5 * bi_link4_wx;
+        let bi_link5_wz = q5_d - bi_link4_wy;
+        let (s_q6, c_q6) = libm::sincosf(q6);
+        let bi_link6_wx = c_q6 * bi_link5_wx - s_q6 * bi_link5_wz;
+        let bi_link6_wy = -s_q6 * bi_link5_wx - c_q6 * bi_link5_wz;
+        let bi_link6_wz = q6_d + bi_link5_wy;
+        let bi_link6_iwz = 4e-5 * bi_link6_wz;
+        let bi_link5_iwx = 0.00024216 * bi_link5_wx;
+        let bi_link5_iwz = 0.00064216 * bi_link5_wz;
+        let bi_link4_iwx = 0.0003 * bi_link4_wx;
+        let bi_link4_iwz = 0.0016 * bi_link4_wz;
+        let bi_link3_iwx = 0.32511985 * bi_link3_wx - 0.011273199 * bi_link3_wy;
+        let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
+        let bi_link3_iwz = 0.35865006 * bi_link3_wz - 0.0047376 * bi_link3_wy;
+        let bi_link2_iwx = -0.69039136 * q2_d - 1.6018612 * bi_link2_wx
+            - 0.0070992 * bi_link2_wy;
+        let bi_link2_iwy = -0.023751 * q2_d - 0.0070992 * bi_link2_wx;
+        let bi_link2_iwz = 1.748114 * q2_d - 0.69039136 * bi_link2_wx
+            - 0.023751 * bi_link2_wy;
+        // cr_: composite-rigid-body algorithm, D
+        let s10_t0 = c_q5 * c_q5;
+        let s10_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s10_t0 + 0.00034 * s10_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
-        let s1_t0 = c_q4 * c_q4;
-        let s1_t1 = s_q4 * s_q4;
-        let s1_t2 = 0.8636 * cr_link4_hy;
-        let s1_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s10_t1 + 0.00034 * s10_t0 + 0.0013;
+        let s11_t0 = c_q4 * c_q4;
+        let s11_t1 = s_q4 * s_q4;
+        let s11_t2 = 0.8636 * cr_link4_hy;
+        let s11_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s1_t0 * cr_link4_ixx + 0.00273818 * s1_t1 + s1_t2
+        let cr_link3_ixx = s11_t0 * cr_link4_ixx + 0.00273818 * s11_t1 + s11_t2
             + 0.32353833;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s1_t3;
-        let cr_link3_iyy = s1_t1 * cr_link4_ixx + 0.00273818 * s1_t0 + s1_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s11_t3;
+        let cr_link3_iyy = s11_t1 * cr_link4_ixx + 0.00273818 * s11_t0 + s11_t2
             + 0.34456208;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s11_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
-        let s2_t00 = c_q3 * c_q3;
-        let s2_t01 = s_q3 * s_q3;
-        let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s2_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s2_t04 = 0.0406 * cr_link3_hx;
-        let s2_t05 = s2_t04 - 0.3001 * cr_link3_hy;
-        let s2_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s12_t00 = c_q3 * c_q3;
+        let s12_t01 = s_q3 * s_q3;
+        let s12_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s12_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s12_t04 = 0.0406 * cr_link3_hx;
+        let s12_t05 = s12_t04 - 0.3001 * cr_link3_hy;
+        let s12_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839;
-        let s2_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s2_t08 = 0.0024931445 - cr_link3_ixx;
-        let s2_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s2_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s2_t03 + 0.122815 * s_q3 + 0.1044;
+        let s12_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s12_t08 = 0.0024931445 - cr_link3_ixx;
+        let s12_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s12_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s12_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s2_t01 * cr_link3_izz + s2_t05 - s2_t00 * s2_t08
-            - c_q3 * (0.0406 * s2_t02 + s_q3 * s2_t09) + 1.1698941;
-        let cr_link2_ixy = cr_link3_ixz * (s2_t00 - s2_t01) - 0.0203 * s_q3 * s2_t02
-            - c_q3 * (0.0203 * s2_t03 + s_q3 * (cr_link3_izz + s2_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s2_t06 + s_q3 * s2_t07 + 1.4401023;
-        let cr_link2_iyy = s2_t00 * cr_link3_izz + s2_t05 - s2_t01 * s2_t08
-            + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.8661654;
-        let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let cr_link2_ixx = s12_t01 * cr_link3_izz + s12_t05 - s12_t00 * s12_t08
+            - c_q3 * (0.0406 * s12_t02 + s_q3 * s12_t09) + 1.1698941;
+        let cr_link2_ixy = cr_link3_ixz * (s12_t00 - s12_t01) - 0.0203 * s_q3 * s12_t02
+            - c_q3 * (0.0203 * s12_t03 + s_q3 * (cr_link3_izz + s12_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s12_t06 + s_q3 * s12_t07 + 1.4401023;
+        let cr_link2_iyy = s12_t00 * cr_link3_izz + s12_t05 - s12_t01 * s12_t08
+            + s_q3 * (c_q3 * s12_t09 - 0.0406 * s12_t03) + 3.8661654;
+        let cr_link2_iyz = s_q3 * s12_t06 - c_q3 * s12_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s12_t04 + 2.8450172;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -17550,48 +16850,50 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s17_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s17_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s17_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s20_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s20_t0;
+        let cr_link4_0_link3_ny = s_q4 * s20_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s21_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s21_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s21_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s24_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s24_t0;
+        let cr_link5_0_link3_ny = c_q4 * s24_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s25_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s25_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let cr_link5_0_link2_fy = s25_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -17605,96 +16907,53 @@ pub mod f32 {
             + c_q2 * cr_link6_0_link2_ny;
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.78402996;
-        let d0_1 = cr_link2_0_link1_ny;
-        let d0_2 = cr_link3_0_link1_ny;
-        let d0_3 = cr_link4_0_link1_ny;
-        let d0_4 = cr_link5_0_link1_ny;
-        let d0_5 = cr_link6_0_link1_ny;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let d1_5 = cr_link6_0_link2_nz;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062;
-        let d3_4 = 0.0;
-        let d3_5 = cr_link6_0_link4_ny;
-        let d4_4 = 0.17134845;
-        let d4_5 = 0.0;
-        let d5_5 = 0.19410451;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
-        let ldl_l1_0 = d0_1 * ldl_r0;
-        let ldl_l2_0 = d0_2 * ldl_r0;
-        let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_l4_0 = d0_4 * ldl_r0;
-        let ldl_l5_0 = d0_5 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_r0 = 1.0 / d0_0;
+        let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
+        let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
+        let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
+        let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
+        let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (d1_5 - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (d3_4 - ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (d3_5 - ldl_d0 * ldl_l3_0 * ldl_l5_0 - ldl_d1 * ldl_l3_1 * ldl_l5_1
-                - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = d4_4 - ldl_d0 * ldl_l4_0 * ldl_l4_0 - ldl_d1 * ldl_l4_1 * ldl_l4_1
-            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.17134845 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (d4_5 - ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = d5_5 - ldl_d0 * ldl_l5_0 * ldl_l5_0 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.19410451 - ldl_d1 * ldl_l5_1 * ldl_l5_1
             - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
-            - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        // cq_: Newton-Euler pass, C qd
-        let cq_link2_wx = s_q2 * q1_d;
-        let cq_link2_wy = c_q2 * q1_d;
-        let cq_link3_wx = c_q3 * cq_link2_wx + s_q3 * cq_link2_wy;
-        let cq_link3_wy = c_q3 * cq_link2_wy - s_q3 * cq_link2_wx;
-        let cq_link3_wz = q2_d + q3_d;
-        let cq_link4_wx = c_q4 * cq_link3_wx - s_q4 * cq_link3_wz;
-        let cq_link4_wy = -s_q4 * cq_link3_wx - c_q4 * cq_link3_wz;
-        let cq_link4_wz = q4_d + cq_link3_wy;
-        let cq_link5_wx = c_q5 * cq_link4_wx + s_q5 * cq_link4_wz;
-        let cq_link5_wy = c_q5 * cq_link4_wz - s_q5 * cq_link4_wx;
-        let cq_link5_wz = q5_d - cq_link4_wy;
-        let (s_q6, c_q6) = libm::sincosf(q6);
-        let cq_link6_wx = c_q6 * cq_link5_wx - s_q6 * cq_link5_wz;
-        let cq_link6_wy = -s_q6 * cq_link5_wx - c_q6 * cq_link5_wz;
-        let cq_link6_wz = q6_d + cq_link5_wy;
-        let cq_link6_iwz = 4e-5 * cq_link6_wz;
-        let cq_link5_iwx = 0.00024216 * cq_link5_wx;
-        let cq_link5_iwz = 0.00064216 * cq_link5_wz;
-        let cq_link4_iwx = 0.0003 * cq_link4_wx;
-        let cq_link4_iwz = 0.0016 * cq_link4_wz;
-        let cq_link3_iwx = 0.32511985 * cq_link3_wx - 0.011273199 * cq_link3_wy;
-        let cq_link3_iwy = -0.011273199 * cq_link3_wx - 0.0047376 * cq_link3_wz;
-        let cq_link3_iwz = 0.35865006 * cq_link3_wz - 0.0047376 * cq_link3_wy;
-        let cq_link2_iwx = -0.69039136 * q2_d - 1.6018612 * cq_link2_wx
-            - 0.0070992 * cq_link2_wy;
-        let cq_link2_iwy = -0.023751 * q2_d - 0.0070992 * cq_link2_wx;
-        let cq_link2_iwz = 1.748114 * q2_d - 0.69039136 * cq_link2_wx
-            - 0.023751 * cq_link2_wy;
         // tv0_: Newton-Euler tangents along the rate of q1
         let tv0_cq_link2_wx = s_q2;
         let tv0_cq_link2_wy = c_q2;
@@ -17706,28 +16965,28 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s63_t0 = cq_link2_wy * tv0_cq_link2_wy;
+        let s62_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s63_t0;
-        let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
-            + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
-            - 0.15005 * tv0_cq_link2_dwx;
-        let tv0_cq_link3_uz = (0.4318 * q2_d - 0.3001 * cq_link2_wx) * tv0_cq_link2_wx
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s63_t0;
+            - 0.8636 * s62_t0;
+        let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
+            - 0.15005 * tv0_cq_link2_dwx
+            + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
+        let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s62_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
         let tv0_cq_link4_wy = -s_q4 * tv0_cq_link3_wx;
         let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wy;
         let tv0_cq_link4_dwy = -s_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wx;
-        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.4318 * cq_link3_wx - 0.0406 * cq_link3_wy) * tv0_cq_link3_wy;
+        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * bi_link3_wy * tv0_cq_link3_wx
+            + tv0_cq_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tv0_cq_link4_uy = tv0_cq_link3_ay
-            + (0.0203 * cq_link3_wy - 0.8636 * cq_link3_wx) * tv0_cq_link3_wx
-            + 0.0203 * cq_link3_wx * tv0_cq_link3_wy;
+            + tv0_cq_link3_wx * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + 0.0203 * bi_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link4_uz = tv0_cq_link3_uz
-            + 0.4318 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
-            + 0.0203 * (cq_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
+            + 0.4318 * (tv0_cq_link3_dwx + bi_link3_wz * tv0_cq_link3_wy)
+            + 0.0203 * (bi_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
         let tv0_cq_link4_ax = c_q4 * tv0_cq_link4_ux - s_q4 * tv0_cq_link4_uz;
         let tv0_cq_link4_ay = -s_q4 * tv0_cq_link4_ux - c_q4 * tv0_cq_link4_uz;
         let tv0_cq_link5_wx = c_q5 * tv0_cq_link4_wx + s_q5 * tv0_cq_link3_wy;
@@ -17743,75 +17002,72 @@ pub mod f32 {
         let tv0_cq_link6_wx = c_q6 * tv0_cq_link5_wx - s_q6 * tv0_cq_link5_wz;
         let tv0_cq_link6_wy = -s_q6 * tv0_cq_link5_wx - c_q6 * tv0_cq_link5_wz;
         let tv0_cq_link6_iwz = 4e-5 * tv0_cq_link5_wy;
-        let tv0_cq_link6_nx = cq_link6_iwz * tv0_cq_link6_wy
-            + cq_link6_wy * tv0_cq_link6_iwz;
-        let tv0_cq_link6_ny = -cq_link6_iwz * tv0_cq_link6_wx
-            - cq_link6_wx * tv0_cq_link6_iwz;
+        let tv0_cq_link6_nx = bi_link6_iwz * tv0_cq_link6_wy
+            + bi_link6_wy * tv0_cq_link6_iwz;
+        let tv0_cq_link6_ny = -bi_link6_iwz * tv0_cq_link6_wx
+            - bi_link6_wx * tv0_cq_link6_iwz;
         let tv0_cq_link6_nz = 4e-5 * tv0_cq_link5_dwy;
         let tv0_cq_link5_iwx = 0.00024216 * tv0_cq_link5_wx;
         let tv0_cq_link5_iwz = 0.00064216 * tv0_cq_link5_wz;
         let tv0_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv0_cq_link5_wx + cq_link5_wx * tv0_cq_link5_wy
-                - tv0_cq_link5_dwz);
+            * (bi_link5_wy * tv0_cq_link5_wx - tv0_cq_link5_dwz
+                + bi_link5_wx * tv0_cq_link5_wy);
         let tv0_cq_link5_fy = -0.00576
-            * (cq_link5_wx * tv0_cq_link5_wx + cq_link5_wz * tv0_cq_link5_wz);
+            * (bi_link5_wx * tv0_cq_link5_wx + bi_link5_wz * tv0_cq_link5_wz);
         let tv0_cq_link5_fz = 0.00288
-            * (tv0_cq_link5_dwx + cq_link5_wz * tv0_cq_link5_wy
-                + cq_link5_wy * tv0_cq_link5_wz);
-        let tv0_cq_link5_nx = cq_link5_iwz * tv0_cq_link5_wy
-            + 0.00024216 * tv0_cq_link5_dwx + 0.00288 * tv0_cq_link5_az
+            * (tv0_cq_link5_dwx + bi_link5_wz * tv0_cq_link5_wy
+                + bi_link5_wy * tv0_cq_link5_wz);
+        let tv0_cq_link5_nx = 0.00024216 * tv0_cq_link5_dwx + 0.00288 * tv0_cq_link5_az
             + c_q6 * tv0_cq_link6_nx - s_q6 * tv0_cq_link6_ny
-            + cq_link5_wy * tv0_cq_link5_iwz;
-        let tv0_cq_link5_ny = tv0_cq_link6_nz - cq_link5_iwz * tv0_cq_link5_wx
-            + cq_link5_iwx * tv0_cq_link5_wz + cq_link5_wz * tv0_cq_link5_iwx
-            - cq_link5_wx * tv0_cq_link5_iwz;
-        let tv0_cq_link5_nz = 0.00064216 * tv0_cq_link5_dwz
-            - cq_link5_iwx * tv0_cq_link5_wy - 0.00288 * tv0_cq_link5_ax
+            + bi_link5_iwz * tv0_cq_link5_wy + bi_link5_wy * tv0_cq_link5_iwz;
+        let tv0_cq_link5_ny = tv0_cq_link6_nz - bi_link5_iwz * tv0_cq_link5_wx
+            + bi_link5_iwx * tv0_cq_link5_wz + bi_link5_wz * tv0_cq_link5_iwx
+            - bi_link5_wx * tv0_cq_link5_iwz;
+        let tv0_cq_link5_nz = 0.00064216 * tv0_cq_link5_dwz - 0.00288 * tv0_cq_link5_ax
             - s_q6 * tv0_cq_link6_nx - c_q6 * tv0_cq_link6_ny
-            - cq_link5_wy * tv0_cq_link5_iwx;
+            - bi_link5_iwx * tv0_cq_link5_wy - bi_link5_wy * tv0_cq_link5_iwx;
         let tv0_cq_link5_rfx = c_q5 * tv0_cq_link5_fx - s_q5 * tv0_cq_link5_fy;
         let tv0_cq_link5_rfy = -tv0_cq_link5_fz;
         let tv0_cq_link5_rfz = s_q5 * tv0_cq_link5_fx + c_q5 * tv0_cq_link5_fy;
         let tv0_cq_link4_iwx = 0.0003 * tv0_cq_link4_wx;
         let tv0_cq_link4_iwz = 0.0016 * tv0_cq_link3_wy;
-        let tv0_cq_link4_nx = cq_link4_iwz * tv0_cq_link4_wy + 0.0003 * tv0_cq_link4_dwx
-            + c_q5 * tv0_cq_link5_nx - s_q5 * tv0_cq_link5_ny
-            + cq_link4_wy * tv0_cq_link4_iwz;
-        let tv0_cq_link4_ny = cq_link4_iwx * tv0_cq_link3_wy
-            - cq_link4_iwz * tv0_cq_link4_wx - tv0_cq_link5_nz
-            + cq_link4_wz * tv0_cq_link4_iwx - cq_link4_wx * tv0_cq_link4_iwz;
-        let tv0_cq_link4_nz = s_q5 * tv0_cq_link5_nx - cq_link4_iwx * tv0_cq_link4_wy
-            + c_q5 * tv0_cq_link5_ny - cq_link4_wy * tv0_cq_link4_iwx
-            + 0.0016 * tv0_cq_link3_dwy;
+        let tv0_cq_link4_nx = 0.0003 * tv0_cq_link4_dwx + c_q5 * tv0_cq_link5_nx
+            - s_q5 * tv0_cq_link5_ny + bi_link4_iwz * tv0_cq_link4_wy
+            + bi_link4_wy * tv0_cq_link4_iwz;
+        let tv0_cq_link4_ny = bi_link4_iwx * tv0_cq_link3_wy - tv0_cq_link5_nz
+            - bi_link4_iwz * tv0_cq_link4_wx + bi_link4_wz * tv0_cq_link4_iwx
+            - bi_link4_wx * tv0_cq_link4_iwz;
+        let tv0_cq_link4_nz = s_q5 * tv0_cq_link5_nx + c_q5 * tv0_cq_link5_ny
+            + 0.0016 * tv0_cq_link3_dwy - bi_link4_iwx * tv0_cq_link4_wy
+            - bi_link4_wy * tv0_cq_link4_iwx;
         let tv0_cq_link4_rfx = c_q4 * tv0_cq_link5_rfx - s_q4 * tv0_cq_link5_rfy;
         let tv0_cq_link4_rfz = -s_q4 * tv0_cq_link5_rfx - c_q4 * tv0_cq_link5_rfy;
         let tv0_cq_link3_iwx = 0.32511985 * tv0_cq_link3_wx
             - 0.011273199 * tv0_cq_link3_wy;
         let tv0_cq_link3_iwy = -0.011273199 * tv0_cq_link3_wx;
         let tv0_cq_link3_iwz = -0.0047376 * tv0_cq_link3_wy;
-        let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * cq_link3_wy * tv0_cq_link3_wx
-            + (0.89133 * cq_link3_wx - 0.05075 * cq_link3_wy) * tv0_cq_link3_wy;
+        let tv0_cq_link3_fx = tv0_cq_link4_rfx + 0.89133 * bi_link3_wy * tv0_cq_link3_wx
+            + tv0_cq_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tv0_cq_link3_fy = tv0_cq_link5_rfz
-            + (0.025375 * cq_link3_wy - 1.78266 * cq_link3_wx) * tv0_cq_link3_wx
-            + 0.025375 * cq_link3_wx * tv0_cq_link3_wy;
+            + tv0_cq_link3_wx * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + 0.025375 * bi_link3_wx * tv0_cq_link3_wy;
         let tv0_cq_link3_fz = tv0_cq_link4_rfz
-            + 0.89133 * (tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_wy)
-            + 0.025375 * (cq_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
-        let tv0_cq_link3_nx = cq_link3_iwz * tv0_cq_link3_wy
-            + 0.32511985 * tv0_cq_link3_dwx + c_q4 * tv0_cq_link4_nx
-            - s_q4 * tv0_cq_link4_ny - cq_link3_wz * tv0_cq_link3_iwy
-            + cq_link3_wy * tv0_cq_link3_iwz - 0.011273199 * tv0_cq_link3_dwy
-            + 0.89133 * tv0_cq_link3_uz + 0.4318 * tv0_cq_link4_rfz;
-        let tv0_cq_link3_ny = tv0_cq_link4_nz - cq_link3_iwz * tv0_cq_link3_wx
-            - 0.011273199 * tv0_cq_link3_dwx + cq_link3_wz * tv0_cq_link3_iwx
-            - cq_link3_wx * tv0_cq_link3_iwz - 0.025375 * tv0_cq_link3_uz
-            - 0.0203 * tv0_cq_link4_rfz;
-        let tv0_cq_link3_nz = cq_link3_iwy * tv0_cq_link3_wx
-            - cq_link3_iwx * tv0_cq_link3_wy - 0.89133 * tv0_cq_link3_ax
-            + 0.025375 * tv0_cq_link3_ay + 0.0203 * tv0_cq_link5_rfz
-            - s_q4 * tv0_cq_link4_nx - c_q4 * tv0_cq_link4_ny - 0.4318 * tv0_cq_link4_rfx
-            - cq_link3_wy * tv0_cq_link3_iwx + cq_link3_wx * tv0_cq_link3_iwy
-            - 0.0047376 * tv0_cq_link3_dwy;
+            + 0.89133 * (tv0_cq_link3_dwx + bi_link3_wz * tv0_cq_link3_wy)
+            + 0.025375 * (bi_link3_wz * tv0_cq_link3_wx - tv0_cq_link3_dwy);
+        let tv0_cq_link3_nx = 0.32511985 * tv0_cq_link3_dwx + c_q4 * tv0_cq_link4_nx
+            - s_q4 * tv0_cq_link4_ny - 0.011273199 * tv0_cq_link3_dwy
+            + 0.89133 * tv0_cq_link3_uz + 0.4318 * tv0_cq_link4_rfz
+            + bi_link3_iwz * tv0_cq_link3_wy - bi_link3_wz * tv0_cq_link3_iwy
+            + bi_link3_wy * tv0_cq_link3_iwz;
+        let tv0_cq_link3_ny = tv0_cq_link4_nz - 0.011273199 * tv0_cq_link3_dwx
+            - 0.025375 * tv0_cq_link3_uz - 0.0203 * tv0_cq_link4_rfz
+            - bi_link3_iwz * tv0_cq_link3_wx + bi_link3_wz * tv0_cq_link3_iwx
+            - bi_link3_wx * tv0_cq_link3_iwz;
+        let tv0_cq_link3_nz = 0.025375 * tv0_cq_link3_ay - 0.89133 * tv0_cq_link3_ax
+            + 0.0203 * tv0_cq_link5_rfz - s_q4 * tv0_cq_link4_nx - c_q4 * tv0_cq_link4_ny
+            - 0.4318 * tv0_cq_link4_rfx - 0.0047376 * tv0_cq_link3_dwy
+            + bi_link3_iwy * tv0_cq_link3_wx - bi_link3_iwx * tv0_cq_link3_wy
+            - bi_link3_wy * tv0_cq_link3_iwx + bi_link3_wx * tv0_cq_link3_iwy;
         let tv0_cq_link3_rfx = c_q3 * tv0_cq_link3_fx - s_q3 * tv0_cq_link3_fy;
         let tv0_cq_link3_rfy = s_q3 * tv0_cq_link3_fx + c_q3 * tv0_cq_link3_fy;
         let tv0_cq_link2_iwx = -1.6018612 * tv0_cq_link2_wx
@@ -17819,36 +17075,35 @@ pub mod f32 {
         let tv0_cq_link2_iwy = -0.0070992 * tv0_cq_link2_wx;
         let tv0_cq_link2_iwz = -0.69039136 * tv0_cq_link2_wx
             - 0.023751 * tv0_cq_link2_wy;
-        let tv0_cq_link2_nx = cq_link2_iwz * tv0_cq_link2_wy
-            - 1.6018612 * tv0_cq_link2_dwx - 0.0070992 * tv0_cq_link2_dwy
-            + c_q3 * tv0_cq_link3_nx - s_q3 * tv0_cq_link3_ny
+        let tv0_cq_link2_nx = c_q3 * tv0_cq_link3_nx - 1.6018612 * tv0_cq_link2_dwx
+            - 0.0070992 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link3_ny
             - 0.15005 * tv0_cq_link3_rfy - q2_d * tv0_cq_link2_iwy
-            + cq_link2_wy * tv0_cq_link2_iwz;
-        let tv0_cq_link2_ny = s_q3 * tv0_cq_link3_nx - cq_link2_iwz * tv0_cq_link2_wx
-            - 0.0070992 * tv0_cq_link2_dwx - 0.4318 * tv0_cq_link3_fz
-            + c_q3 * tv0_cq_link3_ny + 0.15005 * tv0_cq_link3_rfx
-            + q2_d * tv0_cq_link2_iwx - cq_link2_wx * tv0_cq_link2_iwz;
-        let tv0_cq_link2_nz = tv0_cq_link3_nz + cq_link2_iwy * tv0_cq_link2_wx
-            - cq_link2_iwx * tv0_cq_link2_wy - 0.69039136 * tv0_cq_link2_dwx
+            + bi_link2_iwz * tv0_cq_link2_wy + bi_link2_wy * tv0_cq_link2_iwz;
+        let tv0_cq_link2_ny = s_q3 * tv0_cq_link3_nx - 0.0070992 * tv0_cq_link2_dwx
+            - 0.4318 * tv0_cq_link3_fz + c_q3 * tv0_cq_link3_ny
+            + 0.15005 * tv0_cq_link3_rfx + q2_d * tv0_cq_link2_iwx
+            - bi_link2_iwz * tv0_cq_link2_wx - bi_link2_wx * tv0_cq_link2_iwz;
+        let tv0_cq_link2_nz = tv0_cq_link3_nz - 0.69039136 * tv0_cq_link2_dwx
             - 0.023751 * tv0_cq_link2_dwy + 0.4318 * tv0_cq_link3_rfy
-            - cq_link2_wy * tv0_cq_link2_iwx + cq_link2_wx * tv0_cq_link2_iwy;
+            + bi_link2_iwy * tv0_cq_link2_wx - bi_link2_iwx * tv0_cq_link2_wy
+            - bi_link2_wy * tv0_cq_link2_iwx + bi_link2_wx * tv0_cq_link2_iwy;
         let tv0_cq_link1_nz = s_q2 * tv0_cq_link2_nx + c_q2 * tv0_cq_link2_ny;
         // tv1_: Newton-Euler tangents along the rate of q2
-        let tv1_cq_link2_dwy = -cq_link2_wx;
-        let tv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * tv1_cq_link2_dwy;
-        let tv1_cq_link3_dwy = c_q3 * tv1_cq_link2_dwy - s_q3 * cq_link2_wy;
-        let tv1_cq_link3_ux = 0.15005 * (cq_link2_wx + tv1_cq_link2_dwy) - 0.8636 * q2_d;
-        let tv1_cq_link3_uz = 0.4318 * (cq_link2_wx - tv1_cq_link2_dwy);
+        let tv1_cq_link2_dwy = -bi_link2_wx;
+        let tv1_cq_link3_dwx = c_q3 * bi_link2_wy + s_q3 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwy = c_q3 * tv1_cq_link2_dwy - s_q3 * bi_link2_wy;
+        let tv1_cq_link3_ux = 0.15005 * (bi_link2_wx + tv1_cq_link2_dwy) - 0.8636 * q2_d;
+        let tv1_cq_link3_uz = 0.4318 * (bi_link2_wx - tv1_cq_link2_dwy);
         let tv1_cq_link3_ax = c_q3 * tv1_cq_link3_ux;
         let tv1_cq_link3_ay = -s_q3 * tv1_cq_link3_ux;
         let tv1_cq_link4_wx = -s_q4;
         let tv1_cq_link4_wy = -c_q4;
         let tv1_cq_link4_dwx = c_q4 * tv1_cq_link3_dwx + q4_d * tv1_cq_link4_wy;
         let tv1_cq_link4_dwy = -s_q4 * tv1_cq_link3_dwx - q4_d * tv1_cq_link4_wx;
-        let tv1_cq_link4_ux = tv1_cq_link3_ax - 0.0406 * cq_link3_wz;
-        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.8636 * cq_link3_wz;
-        let tv1_cq_link4_uz = tv1_cq_link3_uz + 0.4318 * (cq_link3_wy + tv1_cq_link3_dwx)
-            + 0.0203 * (cq_link3_wx - tv1_cq_link3_dwy);
+        let tv1_cq_link4_ux = tv1_cq_link3_ax - 0.0406 * bi_link3_wz;
+        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.8636 * bi_link3_wz;
+        let tv1_cq_link4_uz = tv1_cq_link3_uz + 0.4318 * (bi_link3_wy + tv1_cq_link3_dwx)
+            + 0.0203 * (bi_link3_wx - tv1_cq_link3_dwy);
         let tv1_cq_link4_ax = c_q4 * tv1_cq_link4_ux - s_q4 * tv1_cq_link4_uz;
         let tv1_cq_link4_ay = -s_q4 * tv1_cq_link4_ux - c_q4 * tv1_cq_link4_uz;
         let tv1_cq_link5_wx = c_q5 * tv1_cq_link4_wx;
@@ -17864,148 +17119,126 @@ pub mod f32 {
         let tv1_cq_link6_wx = c_q6 * tv1_cq_link5_wx - s_q6 * tv1_cq_link5_wz;
         let tv1_cq_link6_wy = -s_q6 * tv1_cq_link5_wx - c_q6 * tv1_cq_link5_wz;
         let tv1_cq_link6_iwz = 4e-5 * tv1_cq_link5_wy;
-        let tv1_cq_link6_nx = cq_link6_iwz * tv1_cq_link6_wy
-            + cq_link6_wy * tv1_cq_link6_iwz;
-        let tv1_cq_link6_ny = -cq_link6_iwz * tv1_cq_link6_wx
-            - cq_link6_wx * tv1_cq_link6_iwz;
+        let tv1_cq_link6_nx = bi_link6_iwz * tv1_cq_link6_wy
+            + bi_link6_wy * tv1_cq_link6_iwz;
+        let tv1_cq_link6_ny = -bi_link6_iwz * tv1_cq_link6_wx
+            - bi_link6_wx * tv1_cq_link6_iwz;
         let tv1_cq_link6_nz = 4e-5 * tv1_cq_link5_dwy;
         let tv1_cq_link5_iwx = 0.00024216 * tv1_cq_link5_wx;
         let tv1_cq_link5_iwz = 0.00064216 * tv1_cq_link5_wz;
         let tv1_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv1_cq_link5_wx + cq_link5_wx * tv1_cq_link5_wy
-                - tv1_cq_link5_dwz);
+            * (bi_link5_wy * tv1_cq_link5_wx - tv1_cq_link5_dwz
+                + bi_link5_wx * tv1_cq_link5_wy);
         let tv1_cq_link5_fy = -0.00576
-            * (cq_link5_wx * tv1_cq_link5_wx + cq_link5_wz * tv1_cq_link5_wz);
+            * (bi_link5_wx * tv1_cq_link5_wx + bi_link5_wz * tv1_cq_link5_wz);
         let tv1_cq_link5_fz = 0.00288
-            * (tv1_cq_link5_dwx + cq_link5_wz * tv1_cq_link5_wy
-                + cq_link5_wy * tv1_cq_link5_wz);
-        let tv1_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy
-            + 0.00024216 * tv1_cq_link5_dwx + 0.00288 * tv1_cq_link5_az
+            * (tv1_cq_link5_dwx + bi_link5_wz * tv1_cq_link5_wy
+                + bi_link5_wy * tv1_cq_link5_wz);
+        let tv1_cq_link5_nx = 0.00024216 * tv1_cq_link5_dwx + 0.00288 * tv1_cq_link5_az
             + c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
-            + cq_link5_wy * tv1_cq_link5_iwz;
-        let tv1_cq_link5_ny = tv1_cq_link6_nz - cq_link5_iwz * tv1_cq_link5_wx
-            + cq_link5_iwx * tv1_cq_link5_wz + cq_link5_wz * tv1_cq_link5_iwx
-            - cq_link5_wx * tv1_cq_link5_iwz;
-        let tv1_cq_link5_nz = 0.00064216 * tv1_cq_link5_dwz
-            - cq_link5_iwx * tv1_cq_link5_wy - 0.00288 * tv1_cq_link5_ax
+            + bi_link5_iwz * tv1_cq_link5_wy + bi_link5_wy * tv1_cq_link5_iwz;
+        let tv1_cq_link5_ny = tv1_cq_link6_nz - bi_link5_iwz * tv1_cq_link5_wx
+            + bi_link5_iwx * tv1_cq_link5_wz + bi_link5_wz * tv1_cq_link5_iwx
+            - bi_link5_wx * tv1_cq_link5_iwz;
+        let tv1_cq_link5_nz = 0.00064216 * tv1_cq_link5_dwz - 0.00288 * tv1_cq_link5_ax
             - s_q6 * tv1_cq_link6_nx - c_q6 * tv1_cq_link6_ny
-            - cq_link5_wy * tv1_cq_link5_iwx;
+            - bi_link5_iwx * tv1_cq_link5_wy - bi_link5_wy * tv1_cq_link5_iwx;
         let tv1_cq_link5_rfx = c_q5 * tv1_cq_link5_fx - s_q5 * tv1_cq_link5_fy;
         let tv1_cq_link5_rfy = -tv1_cq_link5_fz;
         let tv1_cq_link5_rfz = s_q5 * tv1_cq_link5_fx + c_q5 * tv1_cq_link5_fy;
         let tv1_cq_link4_iwx = 0.0003 * tv1_cq_link4_wx;
-        let tv1_cq_link4_nx = cq_link4_iwz * tv1_cq_link4_wy + 0.0003 * tv1_cq_link4_dwx
-            + c_q5 * tv1_cq_link5_nx - s_q5 * tv1_cq_link5_ny;
-        let tv1_cq_link4_ny = cq_link4_wz * tv1_cq_link4_iwx
-            - cq_link4_iwz * tv1_cq_link4_wx - tv1_cq_link5_nz;
-        let tv1_cq_link4_nz = s_q5 * tv1_cq_link5_nx - cq_link4_iwx * tv1_cq_link4_wy
-            + c_q5 * tv1_cq_link5_ny - cq_link4_wy * tv1_cq_link4_iwx
-            + 0.0016 * tv1_cq_link3_dwy;
+        let tv1_cq_link4_nx = 0.0003 * tv1_cq_link4_dwx + c_q5 * tv1_cq_link5_nx
+            - s_q5 * tv1_cq_link5_ny + bi_link4_iwz * tv1_cq_link4_wy;
+        let tv1_cq_link4_ny = bi_link4_wz * tv1_cq_link4_iwx - tv1_cq_link5_nz
+            - bi_link4_iwz * tv1_cq_link4_wx;
+        let tv1_cq_link4_nz = s_q5 * tv1_cq_link5_nx + c_q5 * tv1_cq_link5_ny
+            + 0.0016 * tv1_cq_link3_dwy - bi_link4_iwx * tv1_cq_link4_wy
+            - bi_link4_wy * tv1_cq_link4_iwx;
         let tv1_cq_link4_rfx = c_q4 * tv1_cq_link5_rfx - s_q4 * tv1_cq_link5_rfy;
         let tv1_cq_link4_rfz = -s_q4 * tv1_cq_link5_rfx - c_q4 * tv1_cq_link5_rfy;
-        let tv1_cq_link3_fx = tv1_cq_link4_rfx - 0.05075 * cq_link3_wz;
-        let tv1_cq_link3_fy = tv1_cq_link5_rfz - 1.78266 * cq_link3_wz;
+        let tv1_cq_link3_fx = tv1_cq_link4_rfx - 0.05075 * bi_link3_wz;
+        let tv1_cq_link3_fy = tv1_cq_link5_rfz - 1.78266 * bi_link3_wz;
         let tv1_cq_link3_fz = tv1_cq_link4_rfz
-            + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
-            + 0.025375 * (cq_link3_wx - tv1_cq_link3_dwy);
-        let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.35865006 * cq_link3_wy + 0.32511985 * tv1_cq_link3_dwx
+            + 0.89133 * (bi_link3_wy + tv1_cq_link3_dwx)
+            + 0.025375 * (bi_link3_wx - tv1_cq_link3_dwy);
+        let tv1_cq_link3_nx = 0.0047376 * bi_link3_wz + 0.32511985 * tv1_cq_link3_dwx
             + c_q4 * tv1_cq_link4_nx - s_q4 * tv1_cq_link4_ny
             - 0.011273199 * tv1_cq_link3_dwy + 0.89133 * tv1_cq_link3_uz
-            + 0.4318 * tv1_cq_link4_rfz;
-        let tv1_cq_link3_ny = cq_link3_iwx - 0.35865006 * cq_link3_wx + tv1_cq_link4_nz
+            + 0.4318 * tv1_cq_link4_rfz - bi_link3_iwy + 0.35865006 * bi_link3_wy;
+        let tv1_cq_link3_ny = bi_link3_iwx + tv1_cq_link4_nz
             - 0.011273199 * tv1_cq_link3_dwx - 0.025375 * tv1_cq_link3_uz
-            - 0.0203 * tv1_cq_link4_rfz;
+            - 0.0203 * tv1_cq_link4_rfz - 0.35865006 * bi_link3_wx;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
-            - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (cq_link3_wx + tv1_cq_link3_dwy);
+            - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (bi_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - cq_link2_iwy + 0.1462528 * cq_link2_wy
-            - 0.0070992 * tv1_cq_link2_dwy + c_q3 * tv1_cq_link3_nx
-            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy;
-        let tv1_cq_link2_ny = cq_link2_iwx - 0.69039136 * q2_d - 0.0070992 * cq_link2_wy
-            - 1.748114 * cq_link2_wx - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx
-            + c_q3 * tv1_cq_link3_ny + 0.15005 * tv1_cq_link3_rfx;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - 0.0070992 * tv1_cq_link2_dwy
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d
+            - bi_link2_iwy + 0.1462528 * bi_link2_wy;
+        let tv1_cq_link2_ny = bi_link2_iwx - 0.69039136 * q2_d - 0.0070992 * bi_link2_wy
+            - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
+            + 0.15005 * tv1_cq_link3_rfx - 1.748114 * bi_link2_wx;
         let tv1_cq_link2_nz = tv1_cq_link3_nz + 0.4318 * tv1_cq_link3_rfy
-            - 0.023751 * (cq_link2_wx + tv1_cq_link2_dwy);
+            - 0.023751 * (bi_link2_wx + tv1_cq_link2_dwy);
         let tv1_cq_link1_nz = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_ny;
         // tv2_: Newton-Euler tangents along the rate of q3
-        let tv2_cq_link3_dwy = -cq_link3_wx;
-        let tv2_cq_link4_wx = -s_q4;
-        let tv2_cq_link4_wy = -c_q4;
-        let tv2_cq_link4_dwx = c_q4 * cq_link3_wy + q4_d * tv2_cq_link4_wy;
-        let tv2_cq_link4_dwy = -s_q4 * cq_link3_wy - q4_d * tv2_cq_link4_wx;
-        let tv2_cq_link4_ux = -0.0406 * cq_link3_wz;
-        let tv2_cq_link4_uy = -0.8636 * cq_link3_wz;
-        let tv2_cq_link4_uz = 0.8636 * cq_link3_wy
-            + 0.0203 * (cq_link3_wx - tv2_cq_link3_dwy);
+        let tv2_cq_link3_dwy = -bi_link3_wx;
+        let tv2_cq_link4_dwx = c_q4 * bi_link3_wy + q4_d * tv1_cq_link4_wy;
+        let tv2_cq_link4_dwy = -q4_d * tv1_cq_link4_wx - s_q4 * bi_link3_wy;
+        let tv2_cq_link4_ux = -0.0406 * bi_link3_wz;
+        let tv2_cq_link4_uy = -0.8636 * bi_link3_wz;
+        let tv2_cq_link4_uz = 0.8636 * bi_link3_wy
+            + 0.0203 * (bi_link3_wx - tv2_cq_link3_dwy);
         let tv2_cq_link4_ax = c_q4 * tv2_cq_link4_ux - s_q4 * tv2_cq_link4_uz;
         let tv2_cq_link4_ay = -s_q4 * tv2_cq_link4_ux - c_q4 * tv2_cq_link4_uz;
-        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wy = -s_q5 * tv2_cq_link4_wx;
-        let tv2_cq_link5_wz = -tv2_cq_link4_wy;
-        let tv2_cq_link5_dwx = c_q5 * tv2_cq_link4_dwx + q5_d * tv2_cq_link5_wy
+        let tv2_cq_link5_dwx = q5_d * tv1_cq_link5_wy + c_q5 * tv2_cq_link4_dwx
             + s_q5 * tv2_cq_link3_dwy;
-        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - s_q5 * tv2_cq_link4_dwx
-            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_dwy = c_q5 * tv2_cq_link3_dwy - q5_d * tv1_cq_link5_wx
+            - s_q5 * tv2_cq_link4_dwx;
         let tv2_cq_link5_dwz = -tv2_cq_link4_dwy;
         let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uy + c_q5 * tv2_cq_link4_ax;
         let tv2_cq_link5_az = -tv2_cq_link4_ay;
-        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx - s_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_wy = -s_q6 * tv2_cq_link5_wx - c_q6 * tv2_cq_link5_wz;
-        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wy;
-        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
-            + cq_link6_wy * tv2_cq_link6_iwz;
-        let tv2_cq_link6_ny = -cq_link6_iwz * tv2_cq_link6_wx
-            - cq_link6_wx * tv2_cq_link6_iwz;
         let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwy;
-        let tv2_cq_link5_iwx = 0.00024216 * tv2_cq_link5_wx;
-        let tv2_cq_link5_iwz = 0.00064216 * tv2_cq_link5_wz;
         let tv2_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv2_cq_link5_wx + cq_link5_wx * tv2_cq_link5_wy
-                - tv2_cq_link5_dwz);
-        let tv2_cq_link5_fy = -0.00576
-            * (cq_link5_wx * tv2_cq_link5_wx + cq_link5_wz * tv2_cq_link5_wz);
+            * (bi_link5_wy * tv1_cq_link5_wx - tv2_cq_link5_dwz
+                + bi_link5_wx * tv1_cq_link5_wy);
         let tv2_cq_link5_fz = 0.00288
-            * (tv2_cq_link5_dwx + cq_link5_wz * tv2_cq_link5_wy
-                + cq_link5_wy * tv2_cq_link5_wz);
-        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
+            * (tv2_cq_link5_dwx + bi_link5_wz * tv1_cq_link5_wy
+                + bi_link5_wy * tv1_cq_link5_wz);
+        let tv2_cq_link5_nx = c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
             + 0.00024216 * tv2_cq_link5_dwx + 0.00288 * tv2_cq_link5_az
-            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
-            + cq_link5_wy * tv2_cq_link5_iwz;
-        let tv2_cq_link5_ny = tv2_cq_link6_nz - cq_link5_iwz * tv2_cq_link5_wx
-            + cq_link5_iwx * tv2_cq_link5_wz + cq_link5_wz * tv2_cq_link5_iwx
-            - cq_link5_wx * tv2_cq_link5_iwz;
-        let tv2_cq_link5_nz = 0.00064216 * tv2_cq_link5_dwz
-            - cq_link5_iwx * tv2_cq_link5_wy - 0.00288 * tv2_cq_link5_ax
-            - s_q6 * tv2_cq_link6_nx - c_q6 * tv2_cq_link6_ny
-            - cq_link5_wy * tv2_cq_link5_iwx;
-        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fy;
+            + bi_link5_iwz * tv1_cq_link5_wy + bi_link5_wy * tv1_cq_link5_iwz;
+        let tv2_cq_link5_ny = tv2_cq_link6_nz - bi_link5_iwz * tv1_cq_link5_wx
+            + bi_link5_iwx * tv1_cq_link5_wz + bi_link5_wz * tv1_cq_link5_iwx
+            - bi_link5_wx * tv1_cq_link5_iwz;
+        let tv2_cq_link5_nz = 0.00064216 * tv2_cq_link5_dwz - s_q6 * tv1_cq_link6_nx
+            - c_q6 * tv1_cq_link6_ny - 0.00288 * tv2_cq_link5_ax
+            - bi_link5_iwx * tv1_cq_link5_wy - bi_link5_wy * tv1_cq_link5_iwx;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv1_cq_link5_fy;
         let tv2_cq_link5_rfy = -tv2_cq_link5_fz;
-        let tv2_cq_link5_rfz = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fy;
-        let tv2_cq_link4_iwx = 0.0003 * tv2_cq_link4_wx;
-        let tv2_cq_link4_nx = cq_link4_iwz * tv2_cq_link4_wy + 0.0003 * tv2_cq_link4_dwx
-            + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_ny;
-        let tv2_cq_link4_ny = cq_link4_wz * tv2_cq_link4_iwx
-            - cq_link4_iwz * tv2_cq_link4_wx - tv2_cq_link5_nz;
-        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx - cq_link4_iwx * tv2_cq_link4_wy
-            + c_q5 * tv2_cq_link5_ny - cq_link4_wy * tv2_cq_link4_iwx
-            + 0.0016 * tv2_cq_link3_dwy;
+        let tv2_cq_link5_rfz = c_q5 * tv1_cq_link5_fy + s_q5 * tv2_cq_link5_fx;
+        let tv2_cq_link4_nx = 0.0003 * tv2_cq_link4_dwx + c_q5 * tv2_cq_link5_nx
+            - s_q5 * tv2_cq_link5_ny + bi_link4_iwz * tv1_cq_link4_wy;
+        let tv2_cq_link4_ny = bi_link4_wz * tv1_cq_link4_iwx - tv2_cq_link5_nz
+            - bi_link4_iwz * tv1_cq_link4_wx;
+        let tv2_cq_link4_nz = s_q5 * tv2_cq_link5_nx + c_q5 * tv2_cq_link5_ny
+            + 0.0016 * tv2_cq_link3_dwy - bi_link4_iwx * tv1_cq_link4_wy
+            - bi_link4_wy * tv1_cq_link4_iwx;
         let tv2_cq_link4_rfx = c_q4 * tv2_cq_link5_rfx - s_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
-        let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
-        let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
-        let tv2_cq_link3_fz = 1.78266 * cq_link3_wy + tv2_cq_link4_rfz
-            + 0.025375 * (cq_link3_wx - tv2_cq_link3_dwy);
-        let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
-            + 0.68376994 * cq_link3_wy + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
-            - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz;
-        let tv2_cq_link3_ny = cq_link3_iwx - 0.011273199 * cq_link3_wy
-            - 0.35865006 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
+        let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * bi_link3_wz;
+        let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * bi_link3_wz;
+        let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * bi_link3_wy
+            + 0.025375 * (bi_link3_wx - tv2_cq_link3_dwy);
+        let tv2_cq_link3_nx = 0.0047376 * bi_link3_wz + c_q4 * tv2_cq_link4_nx
+            - s_q4 * tv2_cq_link4_ny - 0.011273199 * tv2_cq_link3_dwy
+            + 0.4318 * tv2_cq_link4_rfz - bi_link3_iwy + 0.68376994 * bi_link3_wy;
+        let tv2_cq_link3_ny = bi_link3_iwx - 0.011273199 * bi_link3_wy + tv2_cq_link4_nz
+            - 0.0203 * tv2_cq_link4_rfz - 0.35865006 * bi_link3_wx;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
             - c_q4 * tv2_cq_link4_ny - 0.4318 * tv2_cq_link4_rfx
-            - 0.0047376 * (cq_link3_wx + tv2_cq_link3_dwy);
+            - 0.0047376 * (bi_link3_wx + tv2_cq_link3_dwy);
         let tv2_cq_link3_rfx = c_q3 * tv2_cq_link3_fx - s_q3 * tv2_cq_link3_fy;
         let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fy;
         let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_nx - s_q3 * tv2_cq_link3_ny
@@ -18015,41 +17248,40 @@ pub mod f32 {
         let tv2_cq_link2_nz = tv2_cq_link3_nz + 0.4318 * tv2_cq_link3_rfy;
         let tv2_cq_link1_nz = s_q2 * tv2_cq_link2_nx + c_q2 * tv2_cq_link2_ny;
         // tv3_: Newton-Euler tangents along the rate of q4
-        let tv3_cq_link4_dwy = -cq_link4_wx;
+        let tv3_cq_link4_dwy = -bi_link4_wx;
         let tv3_cq_link5_wx = s_q5;
         let tv3_cq_link5_wy = c_q5;
-        let tv3_cq_link5_dwx = c_q5 * cq_link4_wy + q5_d * tv3_cq_link5_wy;
-        let tv3_cq_link5_dwy = -s_q5 * cq_link4_wy - q5_d * tv3_cq_link5_wx;
+        let tv3_cq_link5_dwx = c_q5 * bi_link4_wy + q5_d * tv3_cq_link5_wy;
+        let tv3_cq_link5_dwy = -q5_d * tv3_cq_link5_wx - s_q5 * bi_link4_wy;
         let tv3_cq_link5_dwz = -tv3_cq_link4_dwy;
         let tv3_cq_link6_wx = c_q6 * tv3_cq_link5_wx;
         let tv3_cq_link6_wy = -s_q6 * tv3_cq_link5_wx;
         let tv3_cq_link6_iwz = 4e-5 * tv3_cq_link5_wy;
-        let tv3_cq_link6_nx = cq_link6_iwz * tv3_cq_link6_wy
-            + cq_link6_wy * tv3_cq_link6_iwz;
-        let tv3_cq_link6_ny = -cq_link6_iwz * tv3_cq_link6_wx
-            - cq_link6_wx * tv3_cq_link6_iwz;
+        let tv3_cq_link6_nx = bi_link6_iwz * tv3_cq_link6_wy
+            + bi_link6_wy * tv3_cq_link6_iwz;
+        let tv3_cq_link6_ny = -bi_link6_iwz * tv3_cq_link6_wx
+            - bi_link6_wx * tv3_cq_link6_iwz;
         let tv3_cq_link6_nz = 4e-5 * tv3_cq_link5_dwy;
         let tv3_cq_link5_iwx = 0.00024216 * tv3_cq_link5_wx;
         let tv3_cq_link5_fx = 0.00288
-            * (cq_link5_wy * tv3_cq_link5_wx + cq_link5_wx * tv3_cq_link5_wy
-                - tv3_cq_link5_dwz);
-        let tv3_cq_link5_fy = -0.00576 * cq_link5_wx * tv3_cq_link5_wx;
+            * (bi_link5_wy * tv3_cq_link5_wx - tv3_cq_link5_dwz
+                + bi_link5_wx * tv3_cq_link5_wy);
+        let tv3_cq_link5_fy = -0.00576 * bi_link5_wx * tv3_cq_link5_wx;
         let tv3_cq_link5_fz = 0.00288
-            * (tv3_cq_link5_dwx + cq_link5_wz * tv3_cq_link5_wy);
-        let tv3_cq_link5_nx = cq_link5_iwz * tv3_cq_link5_wy
-            + 0.00024216 * tv3_cq_link5_dwx + c_q6 * tv3_cq_link6_nx
-            - s_q6 * tv3_cq_link6_ny;
-        let tv3_cq_link5_ny = tv3_cq_link6_nz - cq_link5_iwz * tv3_cq_link5_wx
-            + cq_link5_wz * tv3_cq_link5_iwx;
-        let tv3_cq_link5_nz = 0.00064216 * tv3_cq_link5_dwz
-            - cq_link5_iwx * tv3_cq_link5_wy - s_q6 * tv3_cq_link6_nx
-            - c_q6 * tv3_cq_link6_ny - cq_link5_wy * tv3_cq_link5_iwx;
+            * (tv3_cq_link5_dwx + bi_link5_wz * tv3_cq_link5_wy);
+        let tv3_cq_link5_nx = 0.00024216 * tv3_cq_link5_dwx + c_q6 * tv3_cq_link6_nx
+            - s_q6 * tv3_cq_link6_ny + bi_link5_iwz * tv3_cq_link5_wy;
+        let tv3_cq_link5_ny = tv3_cq_link6_nz - bi_link5_iwz * tv3_cq_link5_wx
+            + bi_link5_wz * tv3_cq_link5_iwx;
+        let tv3_cq_link5_nz = 0.00064216 * tv3_cq_link5_dwz - s_q6 * tv3_cq_link6_nx
+            - c_q6 * tv3_cq_link6_ny - bi_link5_iwx * tv3_cq_link5_wy
+            - bi_link5_wy * tv3_cq_link5_iwx;
         let tv3_cq_link5_rfx = c_q5 * tv3_cq_link5_fx - s_q5 * tv3_cq_link5_fy;
         let tv3_cq_link5_rfy = -tv3_cq_link5_fz;
         let tv3_cq_link5_rfz = s_q5 * tv3_cq_link5_fx + c_q5 * tv3_cq_link5_fy;
-        let tv3_cq_link4_nx = 0.0019 * cq_link4_wy + c_q5 * tv3_cq_link5_nx
-            - s_q5 * tv3_cq_link5_ny;
-        let tv3_cq_link4_ny = cq_link4_iwx - 0.0016 * cq_link4_wx - tv3_cq_link5_nz;
+        let tv3_cq_link4_nx = c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_ny
+            + 0.0019 * bi_link4_wy;
+        let tv3_cq_link4_ny = bi_link4_iwx - tv3_cq_link5_nz - 0.0016 * bi_link4_wx;
         let tv3_cq_link4_nz = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_ny;
         let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx - s_q4 * tv3_cq_link5_rfy;
         let tv3_cq_link4_rfz = -s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link5_rfy;
@@ -18067,17 +17299,17 @@ pub mod f32 {
         let tv3_cq_link2_nz = tv3_cq_link3_nz + 0.4318 * tv3_cq_link3_rfy;
         let tv3_cq_link1_nz = s_q2 * tv3_cq_link2_nx + c_q2 * tv3_cq_link2_ny;
         // tv4_: Newton-Euler tangents along the rate of q5
-        let tv4_cq_link5_dwy = -cq_link5_wx;
+        let tv4_cq_link5_dwy = -bi_link5_wx;
         let tv4_cq_link6_wx = -s_q6;
         let tv4_cq_link6_wy = -c_q6;
-        let tv4_cq_link6_nx = cq_link6_iwz * tv4_cq_link6_wy;
-        let tv4_cq_link6_ny = -cq_link6_iwz * tv4_cq_link6_wx;
+        let tv4_cq_link6_nx = bi_link6_iwz * tv4_cq_link6_wy;
+        let tv4_cq_link6_ny = -bi_link6_iwz * tv4_cq_link6_wx;
         let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwy;
-        let tv4_cq_link5_fy = -0.00576 * cq_link5_wz;
-        let tv4_cq_link5_fz = 0.00576 * cq_link5_wy;
-        let tv4_cq_link5_nx = 0.00088432 * cq_link5_wy + c_q6 * tv4_cq_link6_nx
-            - s_q6 * tv4_cq_link6_ny;
-        let tv4_cq_link5_ny = cq_link5_iwx - 0.00064216 * cq_link5_wx + tv4_cq_link6_nz;
+        let tv4_cq_link5_fy = -0.00576 * bi_link5_wz;
+        let tv4_cq_link5_fz = 0.00576 * bi_link5_wy;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - s_q6 * tv4_cq_link6_ny
+            + 0.00088432 * bi_link5_wy;
+        let tv4_cq_link5_ny = bi_link5_iwx + tv4_cq_link6_nz - 0.00064216 * bi_link5_wx;
         let tv4_cq_link5_nz = -s_q6 * tv4_cq_link6_nx - c_q6 * tv4_cq_link6_ny;
         let tv4_cq_link5_rfx = -s_q5 * tv4_cq_link5_fy;
         let tv4_cq_link5_rfy = -tv4_cq_link5_fz;
@@ -18101,8 +17333,8 @@ pub mod f32 {
         let tv4_cq_link2_nz = tv4_cq_link3_nz + 0.4318 * tv4_cq_link3_rfy;
         let tv4_cq_link1_nz = s_q2 * tv4_cq_link2_nx + c_q2 * tv4_cq_link2_ny;
         // tv5_: Newton-Euler tangents along the rate of q6
-        let tv5_cq_link6_nx = 4e-5 * cq_link6_wy;
-        let tv5_cq_link6_ny = -4e-5 * cq_link6_wx;
+        let tv5_cq_link6_nx = 4e-5 * bi_link6_wy;
+        let tv5_cq_link6_ny = -4e-5 * bi_link6_wx;
         let tv5_cq_link5_nx = c_q6 * tv5_cq_link6_nx - s_q6 * tv5_cq_link6_ny;
         let tv5_cq_link5_nz = -s_q6 * tv5_cq_link6_nx - c_q6 * tv5_cq_link6_ny;
         let tv5_cq_link4_nx = c_q5 * tv5_cq_link5_nx;
@@ -18239,15 +17471,15 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1274 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1034 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2384 + 1805 = 4189 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 3630 (1510 add, 2104 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 193 negations.
+    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 187 negations.
     ///
     /// # Arguments
     ///
@@ -18660,37 +17892,33 @@ pub mod f32 {
             + 0.15005 * id_link3_rfx - 0.4318 * id_link3_fz - 0.0070992 * id_link2_dwx
             + q2_d * bi_link2_iwx - bi_link2_wx * bi_link2_iwz - 0.023751 * ldl_x1;
         // tq1_: Newton-Euler tangents along q2
-        let tq1_id_link2_wy = -s_q2 * q1_d;
-        let tq1_id_link2_dwx = q2_d * tq1_id_link2_wy + c_q2 * fd_qdd0;
-        let tq1_id_link2_dwy = -s_q2 * fd_qdd0 - q2_d * bi_link2_wy;
-        let tq1_id_link2_ay = -9.81 * s_q2;
-        let tq1_id_link3_wx = c_q3 * bi_link2_wy + s_q3 * tq1_id_link2_wy;
-        let tq1_id_link3_wy = c_q3 * tq1_id_link2_wy - s_q3 * bi_link2_wy;
-        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+        let tq1_id_link2_dwy = -q2_d * bi_link2_wy - s_q2 * fd_qdd0;
+        let tq1_id_link3_wy = -s_q3 * bi_link2_wy - c_q3 * bi_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * id_link2_dwy + s_q3 * tq1_id_link2_dwy
             + q3_d * tq1_id_link3_wy;
-        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
-            - q3_d * tq1_id_link3_wx;
-        let tq1_id_link3_ux = bi_link2_ay - 0.8636 * bi_link2_wy * tq1_id_link2_wy
+        let tq1_id_link3_dwy = c_q3 * tq1_id_link2_dwy - s_q3 * id_link2_dwy
+            - q3_d * bi_link3_wy;
+        let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
             + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = tq1_id_link2_ay - 0.15005 * tq1_id_link2_dwx
-            + 0.4318 * s5_t1 + (0.15005 * q2_d + 0.4318 * bi_link2_wx) * tq1_id_link2_wy;
-        let tq1_id_link3_uz = -0.4318 * tq1_id_link2_dwy
-            - bi_link2_wy
-                * (0.3001 * tq1_id_link2_wy - (0.4318 * q2_d - 0.3001 * bi_link2_wx));
+        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+            - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
+        let tq1_id_link3_uz = bi_link2_wy
+            * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
+            - 0.4318 * tq1_id_link2_dwy;
         let tq1_id_link3_ax = c_q3 * tq1_id_link3_ux + s_q3 * tq1_id_link3_uy;
         let tq1_id_link3_ay = c_q3 * tq1_id_link3_uy - s_q3 * tq1_id_link3_ux;
-        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
-        let tq1_id_link4_wy = -s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wx = c_q4 * bi_link3_wy;
+        let tq1_id_link4_wy = -s_q4 * bi_link3_wy;
         let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wy;
         let tq1_id_link4_dwy = -s_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wx;
-        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * bi_link3_wy * tq1_id_link3_wx
+        let tq1_id_link4_ux = 0.4318 * bi_link3_wy * bi_link3_wy + tq1_id_link3_ax
             + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq1_id_link4_uy = tq1_id_link3_ay
-            + tq1_id_link3_wx * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
+            + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
             + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link4_uz = tq1_id_link3_uz
             + 0.4318 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
-            + 0.0203 * (bi_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.0203 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux - s_q4 * tq1_id_link4_uz;
         let tq1_id_link4_ay = -s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uz;
         let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wy;
@@ -18746,18 +17974,17 @@ pub mod f32 {
             - bi_link4_wy * tq1_id_link4_iwx;
         let tq1_id_link4_rfx = c_q4 * tq1_id_link5_rfx - s_q4 * tq1_id_link5_rfy;
         let tq1_id_link4_rfz = -s_q4 * tq1_id_link5_rfx - c_q4 * tq1_id_link5_rfy;
-        let tq1_id_link3_iwx = 0.32511985 * tq1_id_link3_wx
-            - 0.011273199 * tq1_id_link3_wy;
-        let tq1_id_link3_iwy = -0.011273199 * tq1_id_link3_wx;
+        let tq1_id_link3_iwx = 0.32511985 * bi_link3_wy - 0.011273199 * tq1_id_link3_wy;
+        let tq1_id_link3_iwy = -0.011273199 * bi_link3_wy;
         let tq1_id_link3_iwz = -0.0047376 * tq1_id_link3_wy;
-        let tq1_id_link3_fx = tq1_id_link4_rfx + 0.89133 * bi_link3_wy * tq1_id_link3_wx
+        let tq1_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq1_id_link4_rfx
             + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq1_id_link3_fy = tq1_id_link5_rfz
-            + tq1_id_link3_wx * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
+            + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
             + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq1_id_link3_fz = tq1_id_link4_rfz
             + 0.89133 * (tq1_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
-            + 0.025375 * (bi_link3_wz * tq1_id_link3_wx - tq1_id_link3_dwy);
+            + 0.025375 * (bi_link3_wy * bi_link3_wz - tq1_id_link3_dwy);
         let tq1_id_link3_nx = 0.32511985 * tq1_id_link3_dwx
             - 0.011273199 * tq1_id_link3_dwy + c_q4 * tq1_id_link4_nx
             - s_q4 * tq1_id_link4_ny + 0.89133 * tq1_id_link3_uz
@@ -18765,140 +17992,118 @@ pub mod f32 {
             - bi_link3_wz * tq1_id_link3_iwy + bi_link3_wy * tq1_id_link3_iwz;
         let tq1_id_link3_ny = tq1_id_link4_nz - 0.011273199 * tq1_id_link3_dwx
             - 0.025375 * tq1_id_link3_uz - 0.0203 * tq1_id_link4_rfz
-            - bi_link3_iwz * tq1_id_link3_wx + bi_link3_wz * tq1_id_link3_iwx
+            - bi_link3_wy * bi_link3_iwz + bi_link3_wz * tq1_id_link3_iwx
             - bi_link3_wx * tq1_id_link3_iwz;
         let tq1_id_link3_nz = 0.025375 * tq1_id_link3_ay - 0.0047376 * tq1_id_link3_dwy
             - 0.89133 * tq1_id_link3_ax + 0.0203 * tq1_id_link5_rfz
             - s_q4 * tq1_id_link4_nx - c_q4 * tq1_id_link4_ny - 0.4318 * tq1_id_link4_rfx
-            + bi_link3_iwy * tq1_id_link3_wx - bi_link3_iwx * tq1_id_link3_wy
-            - bi_link3_wy * tq1_id_link3_iwx + bi_link3_wx * tq1_id_link3_iwy;
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
         let tq1_id_link3_rfx = c_q3 * tq1_id_link3_fx - s_q3 * tq1_id_link3_fy;
         let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fy;
-        let tq1_id_link2_iwx = -0.0070992 * tq1_id_link2_wy - 1.6018612 * bi_link2_wy;
+        let tq1_id_link2_iwx = 0.0070992 * bi_link2_wx - 1.6018612 * bi_link2_wy;
         let tq1_id_link2_iwy = -0.0070992 * bi_link2_wy;
-        let tq1_id_link2_iwz = -0.023751 * tq1_id_link2_wy - 0.69039136 * bi_link2_wy;
-        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - 1.6018612 * tq1_id_link2_dwx
+        let tq1_id_link2_iwz = 0.023751 * bi_link2_wx - 0.69039136 * bi_link2_wy;
+        let tq1_id_link2_nx = c_q3 * tq1_id_link3_nx - bi_link2_wx * bi_link2_iwz
             - 0.0070992 * tq1_id_link2_dwy - s_q3 * tq1_id_link3_ny
             - 0.15005 * tq1_id_link3_rfy - q2_d * tq1_id_link2_iwy
-            + bi_link2_iwz * tq1_id_link2_wy + bi_link2_wy * tq1_id_link2_iwz;
-        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * tq1_id_link2_dwx
+            - 1.6018612 * id_link2_dwy + bi_link2_wy * tq1_id_link2_iwz;
+        let tq1_id_link2_ny = s_q3 * tq1_id_link3_nx - 0.0070992 * id_link2_dwy
             - 0.4318 * tq1_id_link3_fz + c_q3 * tq1_id_link3_ny
             + 0.15005 * tq1_id_link3_rfx + q2_d * tq1_id_link2_iwx
             - bi_link2_wy * bi_link2_iwz - bi_link2_wx * tq1_id_link2_iwz;
-        let tq1_id_link2_nz = tq1_id_link3_nz - 0.69039136 * tq1_id_link2_dwx
-            - 0.023751 * tq1_id_link2_dwy + 3.79559 * tq1_id_link2_ay
-            + 0.4318 * tq1_id_link3_rfy - bi_link2_iwx * tq1_id_link2_wy
-            - 0.1044 * bi_link2_ay + bi_link2_wx * tq1_id_link2_iwy
+        let tq1_id_link2_nz = tq1_id_link3_nz - 0.023751 * tq1_id_link2_dwy
+            + 0.4318 * tq1_id_link3_rfy - 0.69039136 * id_link2_dwy
+            - 0.1044 * bi_link2_ay - 3.79559 * bi_link2_ax
+            + bi_link2_wx * (bi_link2_iwx + tq1_id_link2_iwy)
             + bi_link2_wy * (bi_link2_iwy - tq1_id_link2_iwx);
         let tq1_id_link1_nz = c_q2 * (id_link2_nx + tq1_id_link2_ny)
             - s_q2 * (id_link2_ny - tq1_id_link2_nx);
         // tq2_: Newton-Euler tangents along q3
-        let tq2_id_link3_wy = -s_q3 * bi_link2_wy - c_q3 * bi_link2_wx;
         let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * tq2_id_link3_wy;
+            + q3_d * tq1_id_link3_wy;
         let tq2_id_link3_dwy = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
             - q3_d * bi_link3_wy;
         let tq2_id_link3_ay = -c_q3 * id_link3_ux - s_q3 * id_link3_uy;
-        let tq2_id_link4_wx = c_q4 * bi_link3_wy;
-        let tq2_id_link4_wy = -s_q4 * bi_link3_wy;
-        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wy;
-        let tq2_id_link4_dwy = -s_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_dwx = q4_d * tq1_id_link4_wy + c_q4 * tq2_id_link3_dwx;
+        let tq2_id_link4_dwy = -q4_d * tq1_id_link4_wx - s_q4 * tq2_id_link3_dwx;
         let tq2_id_link4_ux = id_link3_ay + 0.4318 * bi_link3_wy * bi_link3_wy
-            + tq2_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
+            + tq1_id_link3_wy * (0.4318 * bi_link3_wx - 0.0406 * bi_link3_wy);
         let tq2_id_link4_uy = tq2_id_link3_ay
             + bi_link3_wy * (0.0203 * bi_link3_wy - 0.8636 * bi_link3_wx)
-            + 0.0203 * bi_link3_wx * tq2_id_link3_wy;
-        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + bi_link3_wz * tq2_id_link3_wy)
+            + 0.0203 * bi_link3_wx * tq1_id_link3_wy;
+        let tq2_id_link4_uz = 0.4318 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
             + 0.0203 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux - s_q4 * tq2_id_link4_uz;
         let tq2_id_link4_ay = -s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uz;
-        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wy;
-        let tq2_id_link5_wy = c_q5 * tq2_id_link3_wy - s_q5 * tq2_id_link4_wx;
-        let tq2_id_link5_wz = -tq2_id_link4_wy;
-        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwy
-            + q5_d * tq2_id_link5_wy;
-        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - s_q5 * tq2_id_link4_dwx
-            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_dwx = q5_d * tq1_id_link5_wy + c_q5 * tq2_id_link4_dwx
+            + s_q5 * tq2_id_link3_dwy;
+        let tq2_id_link5_dwy = c_q5 * tq2_id_link3_dwy - q5_d * tq1_id_link5_wx
+            - s_q5 * tq2_id_link4_dwx;
         let tq2_id_link5_dwz = -tq2_id_link4_dwy;
         let tq2_id_link5_ax = s_q5 * tq2_id_link4_uy + c_q5 * tq2_id_link4_ax;
         let tq2_id_link5_az = -tq2_id_link4_ay;
-        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx - s_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_wy = -s_q6 * tq2_id_link5_wx - c_q6 * tq2_id_link5_wz;
-        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wy;
-        let tq2_id_link6_nx = bi_link6_iwz * tq2_id_link6_wy
-            + bi_link6_wy * tq2_id_link6_iwz;
-        let tq2_id_link6_ny = -bi_link6_iwz * tq2_id_link6_wx
-            - bi_link6_wx * tq2_id_link6_iwz;
         let tq2_id_link6_nz = 4e-5 * tq2_id_link5_dwy;
-        let tq2_id_link5_iwx = 0.00024216 * tq2_id_link5_wx;
-        let tq2_id_link5_iwz = 0.00064216 * tq2_id_link5_wz;
         let tq2_id_link5_fx = 0.00288
-            * (bi_link5_wy * tq2_id_link5_wx - tq2_id_link5_dwz
-                + bi_link5_wx * tq2_id_link5_wy);
-        let tq2_id_link5_fy = -0.00576
-            * (bi_link5_wx * tq2_id_link5_wx + bi_link5_wz * tq2_id_link5_wz);
+            * (bi_link5_wy * tq1_id_link5_wx - tq2_id_link5_dwz
+                + bi_link5_wx * tq1_id_link5_wy);
         let tq2_id_link5_fz = 0.00288
-            * (tq2_id_link5_dwx + bi_link5_wz * tq2_id_link5_wy
-                + bi_link5_wy * tq2_id_link5_wz);
-        let tq2_id_link5_nx = 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
-            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
-            + bi_link5_iwz * tq2_id_link5_wy + bi_link5_wy * tq2_id_link5_iwz;
-        let tq2_id_link5_ny = tq2_id_link6_nz - bi_link5_iwz * tq2_id_link5_wx
-            + bi_link5_iwx * tq2_id_link5_wz + bi_link5_wz * tq2_id_link5_iwx
-            - bi_link5_wx * tq2_id_link5_iwz;
-        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz - 0.00288 * tq2_id_link5_ax
-            - s_q6 * tq2_id_link6_nx - c_q6 * tq2_id_link6_ny
-            - bi_link5_iwx * tq2_id_link5_wy - bi_link5_wy * tq2_id_link5_iwx;
-        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fy;
+            * (tq2_id_link5_dwx + bi_link5_wz * tq1_id_link5_wy
+                + bi_link5_wy * tq1_id_link5_wz);
+        let tq2_id_link5_nx = c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
+            + 0.00024216 * tq2_id_link5_dwx + 0.00288 * tq2_id_link5_az
+            + bi_link5_iwz * tq1_id_link5_wy + bi_link5_wy * tq1_id_link5_iwz;
+        let tq2_id_link5_ny = tq2_id_link6_nz - bi_link5_iwz * tq1_id_link5_wx
+            + bi_link5_iwx * tq1_id_link5_wz + bi_link5_wz * tq1_id_link5_iwx
+            - bi_link5_wx * tq1_id_link5_iwz;
+        let tq2_id_link5_nz = 0.00064216 * tq2_id_link5_dwz - s_q6 * tq1_id_link6_nx
+            - c_q6 * tq1_id_link6_ny - 0.00288 * tq2_id_link5_ax
+            - bi_link5_iwx * tq1_id_link5_wy - bi_link5_wy * tq1_id_link5_iwx;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq1_id_link5_fy;
         let tq2_id_link5_rfy = -tq2_id_link5_fz;
-        let tq2_id_link5_rfz = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fy;
-        let tq2_id_link4_iwx = 0.0003 * tq2_id_link4_wx;
-        let tq2_id_link4_iwz = 0.0016 * tq2_id_link3_wy;
+        let tq2_id_link5_rfz = c_q5 * tq1_id_link5_fy + s_q5 * tq2_id_link5_fx;
         let tq2_id_link4_nx = 0.0003 * tq2_id_link4_dwx + c_q5 * tq2_id_link5_nx
-            - s_q5 * tq2_id_link5_ny + bi_link4_iwz * tq2_id_link4_wy
-            + bi_link4_wy * tq2_id_link4_iwz;
-        let tq2_id_link4_ny = bi_link4_iwx * tq2_id_link3_wy - tq2_id_link5_nz
-            - bi_link4_iwz * tq2_id_link4_wx + bi_link4_wz * tq2_id_link4_iwx
-            - bi_link4_wx * tq2_id_link4_iwz;
+            - s_q5 * tq2_id_link5_ny + bi_link4_iwz * tq1_id_link4_wy
+            + bi_link4_wy * tq1_id_link4_iwz;
+        let tq2_id_link4_ny = bi_link4_iwx * tq1_id_link3_wy - tq2_id_link5_nz
+            - bi_link4_iwz * tq1_id_link4_wx + bi_link4_wz * tq1_id_link4_iwx
+            - bi_link4_wx * tq1_id_link4_iwz;
         let tq2_id_link4_nz = 0.0016 * tq2_id_link3_dwy + s_q5 * tq2_id_link5_nx
-            + c_q5 * tq2_id_link5_ny - bi_link4_iwx * tq2_id_link4_wy
-            - bi_link4_wy * tq2_id_link4_iwx;
+            + c_q5 * tq2_id_link5_ny - bi_link4_iwx * tq1_id_link4_wy
+            - bi_link4_wy * tq1_id_link4_iwx;
         let tq2_id_link4_rfx = c_q4 * tq2_id_link5_rfx - s_q4 * tq2_id_link5_rfy;
         let tq2_id_link4_rfz = -s_q4 * tq2_id_link5_rfx - c_q4 * tq2_id_link5_rfy;
-        let tq2_id_link3_iwx = 0.32511985 * bi_link3_wy - 0.011273199 * tq2_id_link3_wy;
-        let tq2_id_link3_iwy = -0.011273199 * bi_link3_wy;
-        let tq2_id_link3_iwz = -0.0047376 * tq2_id_link3_wy;
         let tq2_id_link3_fx = 0.89133 * bi_link3_wy * bi_link3_wy + tq2_id_link4_rfx
-            + tq2_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
+            + tq1_id_link3_wy * (0.89133 * bi_link3_wx - 0.05075 * bi_link3_wy);
         let tq2_id_link3_fy = tq2_id_link5_rfz
             + bi_link3_wy * (0.025375 * bi_link3_wy - 1.78266 * bi_link3_wx)
-            + 0.025375 * bi_link3_wx * tq2_id_link3_wy;
+            + 0.025375 * bi_link3_wx * tq1_id_link3_wy;
         let tq2_id_link3_fz = tq2_id_link4_rfz
-            + 0.89133 * (tq2_id_link3_dwx + bi_link3_wz * tq2_id_link3_wy)
+            + 0.89133 * (tq2_id_link3_dwx + bi_link3_wz * tq1_id_link3_wy)
             + 0.025375 * (bi_link3_wy * bi_link3_wz - tq2_id_link3_dwy);
         let tq2_id_link3_nx = 0.32511985 * tq2_id_link3_dwx
             - 0.011273199 * tq2_id_link3_dwy + c_q4 * tq2_id_link4_nx
             - s_q4 * tq2_id_link4_ny + 0.4318 * tq2_id_link4_rfz
-            + bi_link3_iwz * tq2_id_link3_wy - bi_link3_wz * tq2_id_link3_iwy
-            + bi_link3_wy * tq2_id_link3_iwz;
+            + bi_link3_iwz * tq1_id_link3_wy - bi_link3_wz * tq1_id_link3_iwy
+            + bi_link3_wy * tq1_id_link3_iwz;
         let tq2_id_link3_ny = tq2_id_link4_nz - 0.011273199 * tq2_id_link3_dwx
             - 0.0203 * tq2_id_link4_rfz - bi_link3_wy * bi_link3_iwz
-            + bi_link3_wz * tq2_id_link3_iwx - bi_link3_wx * tq2_id_link3_iwz;
+            + bi_link3_wz * tq1_id_link3_iwx - bi_link3_wx * tq1_id_link3_iwz;
         let tq2_id_link3_nz = 0.025375 * tq2_id_link3_ay - 0.89133 * id_link3_ay
             - 0.0047376 * tq2_id_link3_dwy + 0.0203 * tq2_id_link5_rfz
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
-            - bi_link3_iwx * tq2_id_link3_wy + bi_link3_wx * tq2_id_link3_iwy
-            + bi_link3_wy * (bi_link3_iwy - tq2_id_link3_iwx);
-        let s156_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s156_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s156_t1 - s_q3 * s156_t0;
-        let tq2_id_link3_rfy = c_q3 * s156_t0 - s_q3 * s156_t1;
-        let s157_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s157_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s157_t1
-            - s_q3 * s157_t0;
+            - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
+            + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
+        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
+        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
+        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
+            - s_q3 * s147_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s157_t0 - s_q3 * s157_t1;
+            + c_q3 * s147_t0 - s_q3 * s147_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -18953,17 +18158,17 @@ pub mod f32 {
             - bi_link4_wy * bi_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
             - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
-        let s173_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s173_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s173_t0 - s_q4 * s173_t1;
-        let tq3_id_link4_rfz = s_q4 * s173_t0 - c_q4 * s173_t1;
-        let s174_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s174_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s174_t0
-            - s_q4 * s174_t1;
+        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
+        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
+        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
+            - s_q4 * s164_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s174_t0 - c_q4 * s174_t1;
+            + s_q4 * s164_t0 - c_q4 * s164_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -18999,16 +18204,16 @@ pub mod f32 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
             - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
             - bi_link5_wy * tq4_id_link5_iwx;
-        let s185_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s185_t1 = bi_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -s_q5 * s185_t0 - c_q5 * s185_t1;
+        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s185_t0 - s_q5 * s185_t1;
-        let s186_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s186_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s186_t1 - s_q5 * s186_t0;
+        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
+        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s186_t0 - s_q5 * s186_t1;
+        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -19027,11 +18232,9 @@ pub mod f32 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
         let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
-        let tq5_id_link6_ny = -bi_link6_wy * bi_link6_iwz;
-        let s194_t0 = bi_link6_ny - tq5_id_link6_nx;
-        let s194_t1 = bi_link6_nx + tq5_id_link6_ny;
-        let tq5_id_link5_nx = -c_q6 * s194_t0 - s_q6 * s194_t1;
-        let tq5_id_link5_nz = s_q6 * s194_t0 - c_q6 * s194_t1;
+        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s184_t0;
+        let tq5_id_link5_nz = s_q6 * s184_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -19132,14 +18335,14 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s258_t0 = bi_link2_wy * tv0_cq_link2_wy;
+        let s248_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s258_t0;
+            - 0.8636 * s248_t0;
         let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
-            + (0.15005 * q2_d + 0.4318 * bi_link2_wx) * tv0_cq_link2_wy;
+            + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s258_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s248_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -19340,9 +18543,9 @@ pub mod f32 {
             - 0.4318 * tv1_cq_link4_rfx - 0.0047376 * (bi_link3_wx + tv1_cq_link3_dwy);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
-        let tv1_cq_link2_nx = 0.023751 * q2_d - 0.0070992 * tv1_cq_link2_dwy
-            + c_q3 * tv1_cq_link3_nx - s_q3 * tv1_cq_link3_ny
-            - 0.15005 * tv1_cq_link3_rfy - bi_link2_iwy + 0.1462528 * bi_link2_wy;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - 0.0070992 * tv1_cq_link2_dwy
+            - s_q3 * tv1_cq_link3_ny - 0.15005 * tv1_cq_link3_rfy + 0.023751 * q2_d
+            - bi_link2_iwy + 0.1462528 * bi_link2_wy;
         let tv1_cq_link2_ny = bi_link2_iwx - 0.69039136 * q2_d - 0.0070992 * bi_link2_wy
             - 0.4318 * tv1_cq_link3_fz + s_q3 * tv1_cq_link3_nx + c_q3 * tv1_cq_link3_ny
             + 0.15005 * tv1_cq_link3_rfx - 1.748114 * bi_link2_wx;
@@ -19671,11 +18874,11 @@ pub mod f32 {
     ///
     /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (257 ops for this part; the Lagrangian terms would take 372).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 622 (235 add, 373 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 45 negations.
+    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 43 negations.
     ///
     /// # Arguments
     ///
@@ -19757,6 +18960,7 @@ pub mod f32 {
         let cr_link3_0_link2_fy = s7_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
+        let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
         let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
         let cr_link4_0_link3_nx = c_q4 * s10_t0;
@@ -19772,24 +18976,25 @@ pub mod f32 {
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
+        let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
         let cr_link5_0_link3_nx = -s_q4 * s14_t0;
         let cr_link5_0_link3_ny = c_q4 * s14_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy;
+        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
-        let cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
+        let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         let cr_link5_0_link2_fy = s15_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
+        let cr_link5_0_link1_nz = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -19804,65 +19009,59 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_link1_iyy + 0.78402996;
         let d1_1 = cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148;
-        let d1_2 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let d1_3 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let d1_4 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
         let d2_2 = 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733;
-        let d2_3 = -cr_link4_0_link3_ny;
-        let d2_4 = 0.0203 * cr_link5_0_link4_fy - cr_link5_0_link3_ny;
-        let d2_5 = -cr_link6_0_link3_ny;
         let d3_3 = cr_link4_iyy + 0.19079062;
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
+        let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = cr_link2_0_link1_ny * ldl_r0;
         let ldl_l2_0 = cr_link3_0_link1_ny * ldl_r0;
         let ldl_l3_0 = cr_link4_0_link1_ny * ldl_r0;
         let ldl_l4_0 = cr_link5_0_link1_ny * ldl_r0;
         let ldl_l5_0 = cr_link6_0_link1_ny * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_l4_1 = ldl_r1 * (d1_4 - ldl_d0 * ldl_l1_0 * ldl_l4_0);
-        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - ldl_d0 * ldl_l1_0 * ldl_l5_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (cr_link3_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (cr_link4_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_l4_1 = ldl_r1 * (cr_link5_0_link1_nz - d0_0 * ldl_l1_0 * ldl_l4_0);
+        let ldl_l5_1 = ldl_r1 * (cr_link6_0_link2_nz - d0_0 * ldl_l1_0 * ldl_l5_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
+            * (cr_link4_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l3_1
+                - d0_0 * ldl_l2_0 * ldl_l3_0);
         let ldl_l4_2 = ldl_r2
-            * (d2_4 - ldl_d0 * ldl_l2_0 * ldl_l4_0 - ldl_d1 * ldl_l2_1 * ldl_l4_1);
+            * (cr_link5_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l4_1
+                - d0_0 * ldl_l2_0 * ldl_l4_0);
         let ldl_l5_2 = ldl_r2
-            * (d2_5 - ldl_d0 * ldl_l2_0 * ldl_l5_0 - ldl_d1 * ldl_l2_1 * ldl_l5_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (cr_link6_0_link2_nz - ldl_d1 * ldl_l2_1 * ldl_l5_1
+                - d0_0 * ldl_l2_0 * ldl_l5_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
         let ldl_l4_3 = ldl_r3
-            * (-ldl_d0 * ldl_l3_0 * ldl_l4_0 - ldl_d1 * ldl_l3_1 * ldl_l4_1
-                - ldl_d2 * ldl_l3_2 * ldl_l4_2);
+            * (-ldl_d1 * ldl_l3_1 * ldl_l4_1 - ldl_d2 * ldl_l3_2 * ldl_l4_2
+                - d0_0 * ldl_l3_0 * ldl_l4_0);
         let ldl_l5_3 = ldl_r3
-            * (cr_link6_0_link4_ny - ldl_d0 * ldl_l3_0 * ldl_l5_0
-                - ldl_d1 * ldl_l3_1 * ldl_l5_1 - ldl_d2 * ldl_l3_2 * ldl_l5_2);
-        let ldl_d4 = 0.17134845 - ldl_d0 * ldl_l4_0 * ldl_l4_0
-            - ldl_d1 * ldl_l4_1 * ldl_l4_1 - ldl_d2 * ldl_l4_2 * ldl_l4_2
-            - ldl_d3 * ldl_l4_3 * ldl_l4_3;
+            * (cr_link6_0_link4_ny - ldl_d1 * ldl_l3_1 * ldl_l5_1
+                - ldl_d2 * ldl_l3_2 * ldl_l5_2 - d0_0 * ldl_l3_0 * ldl_l5_0);
+        let ldl_d4 = 0.17134845 - ldl_d1 * ldl_l4_1 * ldl_l4_1
+            - ldl_d2 * ldl_l4_2 * ldl_l4_2 - ldl_d3 * ldl_l4_3 * ldl_l4_3
+            - d0_0 * ldl_l4_0 * ldl_l4_0;
         let ldl_r4 = 1.0 / ldl_d4;
         let ldl_l5_4 = ldl_r4
-            * (-ldl_d0 * ldl_l4_0 * ldl_l5_0 - ldl_d1 * ldl_l4_1 * ldl_l5_1
-                - ldl_d2 * ldl_l4_2 * ldl_l5_2 - ldl_d3 * ldl_l4_3 * ldl_l5_3);
-        let ldl_d5 = 0.19410451 - ldl_d0 * ldl_l5_0 * ldl_l5_0
-            - ldl_d1 * ldl_l5_1 * ldl_l5_1 - ldl_d2 * ldl_l5_2 * ldl_l5_2
-            - ldl_d3 * ldl_l5_3 * ldl_l5_3 - ldl_d4 * ldl_l5_4 * ldl_l5_4;
+            * (-ldl_d1 * ldl_l4_1 * ldl_l5_1 - ldl_d2 * ldl_l4_2 * ldl_l5_2
+                - ldl_d3 * ldl_l4_3 * ldl_l5_3 - d0_0 * ldl_l4_0 * ldl_l5_0);
+        let ldl_d5 = 0.19410451 - ldl_d1 * ldl_l5_1 * ldl_l5_1
+            - ldl_d2 * ldl_l5_2 * ldl_l5_2 - ldl_d3 * ldl_l5_3 * ldl_l5_3
+            - ldl_d4 * ldl_l5_4 * ldl_l5_4 - d0_0 * ldl_l5_0 * ldl_l5_0;
         let ldl_r5 = 1.0 / ldl_d5;
-        let ldl_ye0_0 = 1.0;
-        let ldl_ye0_1 = -ldl_l1_0 * ldl_ye0_0;
-        let ldl_ye0_2 = -ldl_l2_0 * ldl_ye0_0 - ldl_l2_1 * ldl_ye0_1;
-        let ldl_ye0_3 = -ldl_l3_0 * ldl_ye0_0 - ldl_l3_1 * ldl_ye0_1
-            - ldl_l3_2 * ldl_ye0_2;
-        let ldl_ye0_4 = -ldl_l4_0 * ldl_ye0_0 - ldl_l4_1 * ldl_ye0_1
-            - ldl_l4_2 * ldl_ye0_2 - ldl_l4_3 * ldl_ye0_3;
-        let ldl_ye0_5 = -ldl_l5_0 * ldl_ye0_0 - ldl_l5_1 * ldl_ye0_1
-            - ldl_l5_2 * ldl_ye0_2 - ldl_l5_3 * ldl_ye0_3 - ldl_l5_4 * ldl_ye0_4;
+        let ldl_ye0_1 = -ldl_l1_0;
+        let ldl_ye0_2 = -ldl_l2_1 * ldl_ye0_1 - ldl_l2_0;
+        let ldl_ye0_3 = -ldl_l3_1 * ldl_ye0_1 - ldl_l3_2 * ldl_ye0_2 - ldl_l3_0;
+        let ldl_ye0_4 = -ldl_l4_1 * ldl_ye0_1 - ldl_l4_2 * ldl_ye0_2
+            - ldl_l4_3 * ldl_ye0_3 - ldl_l4_0;
+        let ldl_ye0_5 = -ldl_l5_1 * ldl_ye0_1 - ldl_l5_2 * ldl_ye0_2
+            - ldl_l5_3 * ldl_ye0_3 - ldl_l5_4 * ldl_ye0_4 - ldl_l5_0;
         let ldl_xe0_5 = ldl_r5 * ldl_ye0_5;
         let ldl_xe0_4 = ldl_r4 * ldl_ye0_4 - ldl_l5_4 * ldl_xe0_5;
         let ldl_xe0_3 = ldl_r3 * ldl_ye0_3 - ldl_l4_3 * ldl_xe0_4 - ldl_l5_3 * ldl_xe0_5;
@@ -19870,63 +19069,54 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xe0_5;
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1 - ldl_l2_1 * ldl_xe0_2 - ldl_l3_1 * ldl_xe0_3
             - ldl_l4_1 * ldl_xe0_4 - ldl_l5_1 * ldl_xe0_5;
-        let ldl_ye1_1 = 1.0;
-        let ldl_ye1_2 = -ldl_l2_1 * ldl_ye1_1;
-        let ldl_ye1_3 = -ldl_l3_1 * ldl_ye1_1 - ldl_l3_2 * ldl_ye1_2;
-        let ldl_ye1_4 = -ldl_l4_1 * ldl_ye1_1 - ldl_l4_2 * ldl_ye1_2
-            - ldl_l4_3 * ldl_ye1_3;
-        let ldl_ye1_5 = -ldl_l5_1 * ldl_ye1_1 - ldl_l5_2 * ldl_ye1_2
-            - ldl_l5_3 * ldl_ye1_3 - ldl_l5_4 * ldl_ye1_4;
+        let ldl_ye1_2 = -ldl_l2_1;
+        let ldl_ye1_3 = -ldl_l3_2 * ldl_ye1_2 - ldl_l3_1;
+        let ldl_ye1_4 = -ldl_l4_2 * ldl_ye1_2 - ldl_l4_3 * ldl_ye1_3 - ldl_l4_1;
+        let ldl_ye1_5 = -ldl_l5_2 * ldl_ye1_2 - ldl_l5_3 * ldl_ye1_3
+            - ldl_l5_4 * ldl_ye1_4 - ldl_l5_1;
         let ldl_xe1_5 = ldl_r5 * ldl_ye1_5;
         let ldl_xe1_4 = ldl_r4 * ldl_ye1_4 - ldl_l5_4 * ldl_xe1_5;
         let ldl_xe1_3 = ldl_r3 * ldl_ye1_3 - ldl_l4_3 * ldl_xe1_4 - ldl_l5_3 * ldl_xe1_5;
         let ldl_xe1_2 = ldl_r2 * ldl_ye1_2 - ldl_l3_2 * ldl_xe1_3 - ldl_l4_2 * ldl_xe1_4
             - ldl_l5_2 * ldl_xe1_5;
-        let ldl_xe1_1 = ldl_r1 * ldl_ye1_1 - ldl_l2_1 * ldl_xe1_2 - ldl_l3_1 * ldl_xe1_3
+        let ldl_xe1_1 = ldl_r1 - ldl_l2_1 * ldl_xe1_2 - ldl_l3_1 * ldl_xe1_3
             - ldl_l4_1 * ldl_xe1_4 - ldl_l5_1 * ldl_xe1_5;
-        let ldl_ye2_2 = 1.0;
-        let ldl_ye2_3 = -ldl_l3_2 * ldl_ye2_2;
-        let ldl_ye2_4 = -ldl_l4_2 * ldl_ye2_2 - ldl_l4_3 * ldl_ye2_3;
-        let ldl_ye2_5 = -ldl_l5_2 * ldl_ye2_2 - ldl_l5_3 * ldl_ye2_3
-            - ldl_l5_4 * ldl_ye2_4;
+        let ldl_ye2_3 = -ldl_l3_2;
+        let ldl_ye2_4 = -ldl_l4_3 * ldl_ye2_3 - ldl_l4_2;
+        let ldl_ye2_5 = -ldl_l5_3 * ldl_ye2_3 - ldl_l5_4 * ldl_ye2_4 - ldl_l5_2;
         let ldl_xe2_5 = ldl_r5 * ldl_ye2_5;
         let ldl_xe2_4 = ldl_r4 * ldl_ye2_4 - ldl_l5_4 * ldl_xe2_5;
         let ldl_xe2_3 = ldl_r3 * ldl_ye2_3 - ldl_l4_3 * ldl_xe2_4 - ldl_l5_3 * ldl_xe2_5;
-        let ldl_xe2_2 = ldl_r2 * ldl_ye2_2 - ldl_l3_2 * ldl_xe2_3 - ldl_l4_2 * ldl_xe2_4
+        let ldl_xe2_2 = ldl_r2 - ldl_l3_2 * ldl_xe2_3 - ldl_l4_2 * ldl_xe2_4
             - ldl_l5_2 * ldl_xe2_5;
         let ldl_xe2_1 = -ldl_l2_1 * ldl_xe2_2 - ldl_l3_1 * ldl_xe2_3
             - ldl_l4_1 * ldl_xe2_4 - ldl_l5_1 * ldl_xe2_5;
-        let ldl_ye3_3 = 1.0;
-        let ldl_ye3_4 = -ldl_l4_3 * ldl_ye3_3;
-        let ldl_ye3_5 = -ldl_l5_3 * ldl_ye3_3 - ldl_l5_4 * ldl_ye3_4;
+        let ldl_ye3_4 = -ldl_l4_3;
+        let ldl_ye3_5 = -ldl_l5_4 * ldl_ye3_4 - ldl_l5_3;
         let ldl_xe3_5 = ldl_r5 * ldl_ye3_5;
         let ldl_xe3_4 = ldl_r4 * ldl_ye3_4 - ldl_l5_4 * ldl_xe3_5;
-        let ldl_xe3_3 = ldl_r3 * ldl_ye3_3 - ldl_l4_3 * ldl_xe3_4 - ldl_l5_3 * ldl_xe3_5;
+        let ldl_xe3_3 = ldl_r3 - ldl_l4_3 * ldl_xe3_4 - ldl_l5_3 * ldl_xe3_5;
         let ldl_xe3_2 = -ldl_l3_2 * ldl_xe3_3 - ldl_l4_2 * ldl_xe3_4
             - ldl_l5_2 * ldl_xe3_5;
         let ldl_xe3_1 = -ldl_l2_1 * ldl_xe3_2 - ldl_l3_1 * ldl_xe3_3
             - ldl_l4_1 * ldl_xe3_4 - ldl_l5_1 * ldl_xe3_5;
-        let ldl_ye4_4 = 1.0;
-        let ldl_ye4_5 = -ldl_l5_4 * ldl_ye4_4;
+        let ldl_ye4_5 = -ldl_l5_4;
         let ldl_xe4_5 = ldl_r5 * ldl_ye4_5;
-        let ldl_xe4_4 = ldl_r4 * ldl_ye4_4 - ldl_l5_4 * ldl_xe4_5;
+        let ldl_xe4_4 = ldl_r4 - ldl_l5_4 * ldl_xe4_5;
         let ldl_xe4_3 = -ldl_l4_3 * ldl_xe4_4 - ldl_l5_3 * ldl_xe4_5;
         let ldl_xe4_2 = -ldl_l3_2 * ldl_xe4_3 - ldl_l4_2 * ldl_xe4_4
             - ldl_l5_2 * ldl_xe4_5;
         let ldl_xe4_1 = -ldl_l2_1 * ldl_xe4_2 - ldl_l3_1 * ldl_xe4_3
             - ldl_l4_1 * ldl_xe4_4 - ldl_l5_1 * ldl_xe4_5;
-        let ldl_ye5_5 = 1.0;
-        let ldl_xe5_5 = ldl_r5 * ldl_ye5_5;
-        let ldl_xe5_4 = -ldl_l5_4 * ldl_xe5_5;
-        let ldl_xe5_3 = -ldl_l4_3 * ldl_xe5_4 - ldl_l5_3 * ldl_xe5_5;
-        let ldl_xe5_2 = -ldl_l3_2 * ldl_xe5_3 - ldl_l4_2 * ldl_xe5_4
-            - ldl_l5_2 * ldl_xe5_5;
+        let ldl_xe5_4 = -ldl_l5_4 * ldl_r5;
+        let ldl_xe5_3 = -ldl_l4_3 * ldl_xe5_4 - ldl_l5_3 * ldl_r5;
+        let ldl_xe5_2 = -ldl_l3_2 * ldl_xe5_3 - ldl_l4_2 * ldl_xe5_4 - ldl_l5_2 * ldl_r5;
         let ldl_xe5_1 = -ldl_l2_1 * ldl_xe5_2 - ldl_l3_1 * ldl_xe5_3
-            - ldl_l4_1 * ldl_xe5_4 - ldl_l5_1 * ldl_xe5_5;
+            - ldl_l4_1 * ldl_xe5_4 - ldl_l5_1 * ldl_r5;
         // outputs
         [
             [
-                ldl_r0 * ldl_ye0_0 - ldl_l1_0 * ldl_xe0_1 - ldl_l2_0 * ldl_xe0_2
+                ldl_r0 - ldl_l1_0 * ldl_xe0_1 - ldl_l2_0 * ldl_xe0_2
                     - ldl_l3_0 * ldl_xe0_3 - ldl_l4_0 * ldl_xe0_4 - ldl_l5_0 * ldl_xe0_5,
                 -ldl_l1_0 * ldl_xe1_1 - ldl_l2_0 * ldl_xe1_2 - ldl_l3_0 * ldl_xe1_3
                     - ldl_l4_0 * ldl_xe1_4 - ldl_l5_0 * ldl_xe1_5,
@@ -19937,24 +19127,24 @@ pub mod f32 {
                 -ldl_l1_0 * ldl_xe4_1 - ldl_l2_0 * ldl_xe4_2 - ldl_l3_0 * ldl_xe4_3
                     - ldl_l4_0 * ldl_xe4_4 - ldl_l5_0 * ldl_xe4_5,
                 -ldl_l1_0 * ldl_xe5_1 - ldl_l2_0 * ldl_xe5_2 - ldl_l3_0 * ldl_xe5_3
-                    - ldl_l4_0 * ldl_xe5_4 - ldl_l5_0 * ldl_xe5_5,
+                    - ldl_l4_0 * ldl_xe5_4 - ldl_l5_0 * ldl_r5,
             ],
             [ldl_xe0_1, ldl_xe1_1, ldl_xe2_1, ldl_xe3_1, ldl_xe4_1, ldl_xe5_1],
             [ldl_xe0_2, ldl_xe1_2, ldl_xe2_2, ldl_xe3_2, ldl_xe4_2, ldl_xe5_2],
             [ldl_xe0_3, ldl_xe1_3, ldl_xe2_3, ldl_xe3_3, ldl_xe4_3, ldl_xe5_3],
             [ldl_xe0_4, ldl_xe1_4, ldl_xe2_4, ldl_xe3_4, ldl_xe4_4, ldl_xe5_4],
-            [ldl_xe0_5, ldl_xe1_5, ldl_xe2_5, ldl_xe3_5, ldl_xe4_5, ldl_xe5_5],
+            [ldl_xe0_5, ldl_xe1_5, ldl_xe2_5, ldl_xe3_5, ldl_xe4_5, ldl_r5],
         ]
     }
     /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (629 ops for this part; the Lagrangian terms would take 1109).
+    /// Computed by forward-mode tangents of the staged mass matrix (624 ops for this part; the Lagrangian terms would take 1109).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 629 (241 add, 380 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 27 negations.
+    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 29 negations.
     ///
     /// # Arguments
     ///
@@ -20026,16 +19216,15 @@ pub mod f32 {
         let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let cr_link5_0_link4_fy = -0.00288 * s_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
             - 0.0203 * s_q3 * cr_link5_0_link3_fy
-            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy);
+            - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx);
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy);
+            + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
@@ -20046,12 +19235,10 @@ pub mod f32 {
             + c_q3 * cr_link6_0_link4_ny;
         // dt_: time derivatives
         let s15_t0 = c_q5 * q5_d;
-        let s15_t1 = s_q5 * s15_t0;
         let dt_cr_link4_hx = -0.00288 * s15_t0;
         let dt_cr_link4_hy = -0.00288 * s_q5 * q5_d;
-        let dt_cr_link4_ixx = -0.00040432 * s15_t1;
+        let dt_cr_link4_ixx = -0.00040432 * s_q5 * s15_t0;
         let dt_cr_link4_ixy = q5_d * 0.00020216 * (s0_t0 - s0_t1);
-        let dt_cr_link4_iyy = 0.00040432 * s15_t1;
         let s16_t0 = c_q4 * c_q4;
         let s16_t1 = s_q4 * s_q4;
         let s16_t2 = 0.00273818 - cr_link4_ixx;
@@ -20086,20 +19273,20 @@ pub mod f32 {
             + s_q3 * dt_cr_link3_hx + c_q3 * dt_cr_link4_hy;
         let dt_cr_link2_hz = -dt_cr_link3_hy;
         let dt_cr_link2_ixx = dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t0) + s17_t05
-            + s2_t0 * dt_cr_link3_ixx + s2_t1 * dt_cr_link4_iyy
+            + s2_t0 * dt_cr_link3_ixx - s2_t1 * dt_cr_link4_ixx
             + q3_d
                 * (0.0406 * s17_t00 - c_q3 * (s17_t07 + 0.0406 * s17_t04)
                     - 2.0 * s17_t02) - s17_t10;
         let dt_cr_link2_ixy = s17_t01 * dt_cr_link3_ixz
             + dt_cr_link4_hy * -0.0203 * s17_t01
-            - c_q3 * s_q3 * (dt_cr_link4_iyy + s17_t06 - dt_cr_link3_ixx)
             + q3_d
                 * (s_q3 * (0.0203 * (s2_t3 - s17_t04) - 4.0 * c_q3 * cr_link3_ixz)
-                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03);
+                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03)
+            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx);
         let dt_cr_link2_ixz = c_q3 * s17_t08 + s_q3 * s17_t09
             + q3_d * (c_q3 * s2_t6 - s_q3 * s2_t5);
         let dt_cr_link2_iyy = s17_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
-            + s2_t1 * dt_cr_link3_ixx + s2_t0 * dt_cr_link4_iyy + s17_t10
+            + s2_t1 * dt_cr_link3_ixx - s2_t0 * dt_cr_link4_ixx + s17_t10
             + q3_d
                 * (c_q3 * (s17_t07 - 0.0406 * s2_t3) + 2.0 * s17_t02 - 0.0406 * s17_t00);
         let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s17_t08
@@ -20149,12 +19336,12 @@ pub mod f32 {
         let dt_cr_link4_0_link3_ny = s_q4 * s25_t1 + q4_d * c_q4 * s25_t0;
         let dt_cr_link4_0_link3_fx = s_q4 * dt_cr_link4_0_fz + c_q4 * s25_t2;
         let dt_cr_link4_0_link3_fy = s_q4 * s25_t2 - c_q4 * dt_cr_link4_0_fz;
-        let s26_t0 = dt_cr_link4_iyy + 0.15005 * dt_cr_link4_0_link3_fx
+        let s26_t0 = 0.15005 * dt_cr_link4_0_link3_fx - dt_cr_link4_ixx
             + 0.0203 * dt_cr_link4_0_link3_fy;
         let dt_cr_link4_0_link2_nx = c_q3 * dt_cr_link4_0_link3_nx
             + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0) - s_q3 * s26_t0;
-        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s26_t0
-            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0);
+        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx
+            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0) + c_q3 * s26_t0;
         let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
         let dt_cr_link4_0_link2_fy = s_q3 * dt_cr_link4_0_link3_fx
             + c_q3 * q3_d * cr_link4_0_link3_fx;
@@ -20164,46 +19351,43 @@ pub mod f32 {
                 * (c_q2 * cr_link4_0_link2_nx
                     + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link4_0_link2_fz - dt_cr_link4_0_link2_ny);
-        let dt_cr_link5_0_link4_fx = 0.00288 * s_q5 * q5_d;
-        let dt_cr_link5_0_link4_fy = -0.00288 * s15_t0;
-        let s29_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let s29_t1 = s_q4 * dt_cr_link5_0_link4_fx;
-        let s29_t2 = c_q4 * dt_cr_link5_0_link4_fx;
-        let s29_t3 = q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_nx = q4_d * -c_q4 * s29_t0 - 0.4318 * s29_t1;
-        let dt_cr_link5_0_link3_ny = 0.4318 * s29_t2 + q4_d * -s_q4 * s29_t0;
-        let dt_cr_link5_0_link3_fx = s29_t2 - s_q4 * s29_t3;
-        let dt_cr_link5_0_link3_fy = s29_t1 + c_q4 * s29_t3;
-        let s30_t0 = -0.0203 * s_q3;
-        let s30_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link5_0_link4_fy;
-        let s30_t2 = c_q3 * dt_cr_link5_0_link4_fy + s_q3 * dt_cr_link5_0_link3_fx;
+        let s28_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let s28_t1 = s_q4 * dt_cr_link4_hy;
+        let s28_t2 = c_q4 * dt_cr_link4_hy;
+        let s28_t3 = q4_d * cr_link5_0_link4_fx;
+        let dt_cr_link5_0_link3_nx = q4_d * -c_q4 * s28_t0 + 0.4318 * s28_t1;
+        let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s28_t0 - 0.4318 * s28_t2;
+        let dt_cr_link5_0_link3_fx = -s_q4 * s28_t3 - s28_t2;
+        let dt_cr_link5_0_link3_fy = c_q4 * s28_t3 - s28_t1;
+        let s29_t0 = -0.0203 * s_q3;
+        let s29_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s29_t2 = s_q3 * dt_cr_link5_0_link3_fx + c_q3 * dt_cr_link4_hx;
         let dt_cr_link5_0_link2_nx = c_q3 * dt_cr_link5_0_link3_nx
-            + s30_t0 * dt_cr_link5_0_link3_fy
+            + s29_t0 * dt_cr_link5_0_link3_fy
             + q3_d
                 * (-0.0203 * c_q3 * cr_link5_0_link3_fy - s_q3 * cr_link5_0_link3_nx
-                    - 0.15005 * s30_t1) - 0.15005 * s30_t2;
+                    - 0.15005 * s29_t1) - 0.15005 * s29_t2;
         let dt_cr_link5_0_link2_ny = s_q3 * dt_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dt_cr_link5_0_link3_fy
-            + 0.15005 * (c_q3 * dt_cr_link5_0_link3_fx - s_q3 * dt_cr_link5_0_link4_fy)
+            + 0.15005 * (c_q3 * dt_cr_link5_0_link3_fx - s_q3 * dt_cr_link4_hx)
             + q3_d
                 * (c_q3 * cr_link5_0_link3_nx
-                    - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link5_0_link4_fy)
-                    + s30_t0 * cr_link5_0_link3_fy);
-        let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link5_0_link4_fy
-            - dt_cr_link5_0_link3_ny;
-        let dt_cr_link5_0_link2_fy = q3_d * s30_t1 + s30_t2;
+                    - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx)
+                    + s29_t0 * cr_link5_0_link3_fy);
+        let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
+        let dt_cr_link5_0_link2_fy = q3_d * s29_t1 + s29_t2;
         let dt_cr_link5_0_link2_fz = -dt_cr_link5_0_link3_fy;
         let dt_cr_link5_0_link1_ny = s_q2 * dt_cr_link5_0_link2_nx
             + q2_d
                 * (c_q2 * cr_link5_0_link2_nx
                     + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link5_0_link2_fz - dt_cr_link5_0_link2_ny);
-        let s32_t0 = -4e-5 * q5_d;
-        let dt_cr_link6_0_link4_nx = c_q5 * s32_t0;
-        let dt_cr_link6_0_link4_ny = s_q5 * s32_t0;
-        let s33_t0 = q4_d * cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s33_t0;
-        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s33_t0;
+        let s31_t0 = -4e-5 * q5_d;
+        let dt_cr_link6_0_link4_nx = c_q5 * s31_t0;
+        let dt_cr_link6_0_link4_ny = s_q5 * s31_t0;
+        let s32_t0 = q4_d * cr_link6_0_link4_nx;
+        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s32_t0;
+        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s32_t0;
         let dt_cr_link6_0_link2_nx = q3_d
             * (-s_q3 * cr_link6_0_link3_nx - c_q3 * cr_link6_0_link4_ny)
             - s_q3 * dt_cr_link6_0_link4_ny + c_q3 * dt_cr_link6_0_link3_nx;
@@ -20215,12 +19399,12 @@ pub mod f32 {
             * (c_q2 * cr_link6_0_link2_nx - s_q2 * cr_link6_0_link2_ny)
             + s_q2 * dt_cr_link6_0_link2_nx + c_q2 * dt_cr_link6_0_link2_ny;
         // outputs
-        let s36_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
-        let s36_t1 = -dt_cr_link4_0_link3_ny;
-        let s36_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
-        let s36_t3 = 0.0203 * dt_cr_link5_0_link4_fy - dt_cr_link5_0_link3_ny;
-        let s36_t4 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
-        let s36_t5 = -dt_cr_link6_0_link3_ny;
+        let s35_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
+        let s35_t1 = -dt_cr_link4_0_link3_ny;
+        let s35_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
+        let s35_t3 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
+        let s35_t4 = -dt_cr_link6_0_link3_ny;
+        let s35_t5 = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
         [
             [
                 dt_cr_link1_iyy,
@@ -20233,32 +19417,32 @@ pub mod f32 {
             [
                 dt_cr_link2_0_link1_ny,
                 0.4318 * dt_cr_link2_hx + dt_cr_link2_0_nz,
-                s36_t0,
-                s36_t2,
-                s36_t4,
+                s35_t0,
+                s35_t2,
+                s35_t3,
                 dt_cr_link6_0_link2_nz,
             ],
             [
                 dt_cr_link3_0_link1_ny,
-                s36_t0,
+                s35_t0,
                 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny,
-                s36_t1,
-                s36_t3,
-                s36_t5,
+                s35_t1,
+                s35_t5,
+                s35_t4,
             ],
             [
                 dt_cr_link4_0_link1_ny,
-                s36_t2,
-                s36_t1,
-                dt_cr_link4_iyy,
+                s35_t2,
+                s35_t1,
+                -dt_cr_link4_ixx,
                 0.0,
                 dt_cr_link6_0_link4_ny,
             ],
-            [dt_cr_link5_0_link1_ny, s36_t4, s36_t3, 0.0, 0.0, 0.0],
+            [dt_cr_link5_0_link1_ny, s35_t3, s35_t5, 0.0, 0.0, 0.0],
             [
                 dt_cr_link6_0_link1_ny,
                 dt_cr_link6_0_link2_nz,
-                s36_t5,
+                s35_t4,
                 dt_cr_link6_0_link4_ny,
                 0.0,
                 0.0,
@@ -20275,7 +19459,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 177 negations.
+    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 171 negations.
     ///
     /// # Arguments
     ///
@@ -20384,17 +19568,14 @@ pub mod f32 {
         let y14_rg_link1_ny = s_q2 * rg_link2_dwx + c_q2 * y14_rg_link2_ny;
         // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
-        let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
-        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y12_rg_link2_fz;
         // y16_: regressor column 16
-        let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
-        let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        let y16_rg_link1_ny = s_q2 * y11_rg_link2_fy + c_q2 * y16_rg_link2_ny;
         // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
-        let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
@@ -20402,9 +19583,7 @@ pub mod f32 {
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_link2_nx = q2_d * rg_link2_wy;
-        let y19_rg_link2_ny = -q2_d * rg_link2_wx;
-        let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        let y19_rg_link1_ny = -s_q2 * y17_rg_link2_nx - c_q2 * y14_rg_link2_ny;
         // y20_: regressor column 20
         let y20_rg_link3_rfy = s_q3 * rg_link3_ax + c_q3 * rg_link3_az;
         let y20_rg_link3_rfz = -rg_link3_ay;
@@ -20452,10 +19631,9 @@ pub mod f32 {
         let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
         let y23_rg_link3_fy = rg_link3_wy * rg_link3_wz - rg_link3_dwx;
         let y23_rg_link3_fz = -rg_link3_wy * rg_link3_wy - rg_link3_wx * rg_link3_wx;
-        let y23_rg_link3_nx = -rg_link3_ay;
         let y23_rg_link3_rfy = s_q3 * y23_rg_link3_fx + c_q3 * y23_rg_link3_fz;
         let y23_rg_link3_rfz = -y23_rg_link3_fy;
-        let y23_rg_link3_mx = y23_rg_link3_nx - 0.15005 * y23_rg_link3_fz;
+        let y23_rg_link3_mx = y20_rg_link3_rfz - 0.15005 * y23_rg_link3_fz;
         let y23_rg_link3_my = rg_link3_ax - 0.0203 * y23_rg_link3_fz;
         let y23_rg_link3_mz = 0.15005 * y23_rg_link3_fx + 0.0203 * y23_rg_link3_fy;
         let y23_rg_link2_nx = c_q3 * y23_rg_link3_mx - s_q3 * y23_rg_link3_mz;
@@ -20472,41 +19650,34 @@ pub mod f32 {
         let y24_rg_link1_ny = s_q2 * y24_rg_link2_nx + c_q2 * y24_rg_link2_ny;
         // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
-        let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
         let y25_rg_link2_nx = c_q3 * y25_rg_link3_nx - s_q3 * y25_rg_link3_nz;
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
-        let y25_rg_link2_nz = -y25_rg_link3_ny;
+        let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_nx = rg_link3_dwz + s5_t0;
         let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
-        let y26_rg_link2_nx = c_q3 * y26_rg_link3_nx - s_q3 * y26_rg_link3_nz;
-        let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
         // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
-        let y27_rg_link3_nz = s5_t0;
-        let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
-        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
+        let y27_rg_link2_nx = s_q3 * y24_rg_link3_nz + c_q3 * y27_rg_link3_nx;
+        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx - c_q3 * y24_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
         let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
-        let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
-        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y28_rg_link3_nz;
-        let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
+        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
+        let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_link3_nx = rg_link3_wy * rg_link3_wz;
-        let y29_rg_link3_ny = -rg_link3_wx * rg_link3_wz;
-        let y29_rg_link2_nx = c_q3 * y29_rg_link3_nx - s_q3 * rg_link3_dwz;
-        let y29_rg_link2_ny = s_q3 * y29_rg_link3_nx + c_q3 * rg_link3_dwz;
-        let y29_rg_link2_nz = -y29_rg_link3_ny;
+        let y29_rg_link2_nx = -s_q3 * rg_link3_dwz - c_q3 * y27_rg_link3_nx;
+        let y29_rg_link2_ny = c_q3 * rg_link3_dwz - s_q3 * y27_rg_link3_nx;
         let y29_rg_link1_ny = s_q2 * y29_rg_link2_nx + c_q2 * y29_rg_link2_ny;
         // y30_: regressor column 30
         let y30_rg_link4_rfx = c_q4 * rg_link4_ax + s_q4 * rg_link4_az;
@@ -20527,7 +19698,6 @@ pub mod f32 {
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
-        let y31_rg_link4_ny = -rg_link4_az;
         let y31_rg_link4_rfx = c_q4 * y31_rg_link4_fx + s_q4 * y31_rg_link4_fz;
         let y31_rg_link4_rfy = s_q4 * y31_rg_link4_fx - c_q4 * y31_rg_link4_fz;
         let y31_rg_link3_nx = s_q4 * rg_link4_uz - 0.4318 * y31_rg_link4_rfy;
@@ -20536,7 +19706,7 @@ pub mod f32 {
         let y31_rg_link3_rfz = -y31_rg_link4_rfy;
         let y31_rg_link3_mx = y31_rg_link3_nx - 0.15005 * y31_rg_link4_fy;
         let y31_rg_link3_my = y31_rg_link3_ny - 0.0203 * y31_rg_link4_fy;
-        let y31_rg_link3_mz = y31_rg_link4_ny + 0.15005 * y31_rg_link4_rfx
+        let y31_rg_link3_mz = rg_link5_ay + 0.15005 * y31_rg_link4_rfx
             + 0.0203 * y31_rg_link4_rfy;
         let y31_rg_link2_nx = c_q3 * y31_rg_link3_mx - s_q3 * y31_rg_link3_mz;
         let y31_rg_link2_ny = s_q3 * y31_rg_link3_mx + c_q3 * y31_rg_link3_mz;
@@ -20595,29 +19765,26 @@ pub mod f32 {
         let y34_rg_link1_ny = s_q2 * y34_rg_link2_nx + c_q2 * y34_rg_link2_ny;
         // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
-        let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
         let y35_rg_link3_nx = c_q4 * y35_rg_link4_nx + s_q4 * y35_rg_link4_nz;
         let y35_rg_link3_ny = s_q4 * y35_rg_link4_nx - c_q4 * y35_rg_link4_nz;
-        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y35_rg_link4_ny;
-        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
+        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y32_rg_link4_fz;
+        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y32_rg_link4_fz;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
         // y36_: regressor column 36
-        let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
-        let y36_rg_link3_nx = c_q4 * y36_rg_link4_nx + s_q4 * y36_rg_link4_nz;
-        let y36_rg_link3_ny = s_q4 * y36_rg_link4_nx - c_q4 * y36_rg_link4_nz;
+        let y36_rg_link3_nx = s_q4 * y36_rg_link4_nz + c_q4 * y31_rg_link4_fy;
+        let y36_rg_link3_ny = s_q4 * y31_rg_link4_fy - c_q4 * y36_rg_link4_nz;
         let y36_rg_link2_nx = c_q3 * y36_rg_link3_nx - s_q3 * y36_rg_link4_ny;
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
         // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
-        let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
-        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
-        let y37_rg_link3_ny = s_q4 * y37_rg_link4_nx - c_q4 * y37_rg_link4_nz;
+        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx - s_q4 * y34_rg_link4_nz;
+        let y37_rg_link3_ny = c_q4 * y34_rg_link4_nz + s_q4 * y37_rg_link4_nx;
         let y37_rg_link2_nx = c_q3 * y37_rg_link3_nx - s_q3 * rg_link4_dwy;
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
@@ -20625,20 +19792,17 @@ pub mod f32 {
         // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
-        let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
-        let y38_rg_link3_nx = c_q4 * y38_rg_link4_nx + s_q4 * y38_rg_link4_nz;
-        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y38_rg_link4_nz;
+        let y38_rg_link3_nx = s_q4 * y33_rg_link4_fx + c_q4 * y38_rg_link4_nx;
+        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y33_rg_link4_fx;
         let y38_rg_link2_nx = c_q3 * y38_rg_link3_nx - s_q3 * y38_rg_link4_ny;
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
         // y39_: regressor column 39
-        let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
-        let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
-        let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
-        let y39_rg_link3_ny = s_q4 * y39_rg_link4_nx - c_q4 * rg_link4_dwz;
-        let y39_rg_link2_nx = c_q3 * y39_rg_link3_nx - s_q3 * y39_rg_link4_ny;
-        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
+        let y39_rg_link3_nx = s_q4 * rg_link4_dwz - c_q4 * y37_rg_link4_nx;
+        let y39_rg_link3_ny = -c_q4 * rg_link4_dwz - s_q4 * y37_rg_link4_nx;
+        let y39_rg_link2_nx = s_q3 * y34_rg_link4_ny + c_q3 * y39_rg_link3_nx;
+        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx - c_q3 * y34_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
         // y40_: regressor column 40
@@ -20716,19 +19880,17 @@ pub mod f32 {
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
-        let y43_rg_link5_nx = -rg_link5_ay;
         let y43_rg_link5_rfx = c_q5 * y43_rg_link5_fx - s_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfy = s_q5 * y43_rg_link5_fx + c_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfz = -y43_rg_link5_fy;
-        let y43_rg_link4_nx = c_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_ny = s_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_nz = -rg_link5_ax;
+        let y43_rg_link4_nx = c_q5 * y40_rg_link5_rfz;
+        let y43_rg_link4_ny = s_q5 * y40_rg_link5_rfz;
         let y43_rg_link4_rfx = c_q4 * y43_rg_link5_rfx + s_q4 * y43_rg_link5_rfz;
         let y43_rg_link4_rfy = s_q4 * y43_rg_link5_rfx - c_q4 * y43_rg_link5_rfz;
-        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx + s_q4 * y43_rg_link4_nz
-            - 0.4318 * y43_rg_link4_rfy;
-        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx - c_q4 * y43_rg_link4_nz
-            + 0.4318 * y43_rg_link4_rfx;
+        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx - 0.4318 * y43_rg_link4_rfy
+            + s_q4 * y42_rg_link5_nz;
+        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx + 0.4318 * y43_rg_link4_rfx
+            - c_q4 * y42_rg_link5_nz;
         let y43_rg_link3_rfy = s_q3 * y43_rg_link4_rfx + c_q3 * y43_rg_link5_rfy;
         let y43_rg_link3_rfz = -y43_rg_link4_rfy;
         let y43_rg_link3_mx = y43_rg_link3_nx - 0.15005 * y43_rg_link5_rfy;
@@ -20754,11 +19916,10 @@ pub mod f32 {
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
         // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
-        let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
         let y45_rg_link4_nx = c_q5 * y45_rg_link5_nx - s_q5 * y45_rg_link5_nz;
         let y45_rg_link4_ny = s_q5 * y45_rg_link5_nx + c_q5 * y45_rg_link5_nz;
-        let y45_rg_link4_nz = -y45_rg_link5_ny;
+        let y45_rg_link4_nz = -y42_rg_link5_fz;
         let y45_rg_link3_nx = c_q4 * y45_rg_link4_nx + s_q4 * y45_rg_link4_nz;
         let y45_rg_link3_ny = s_q4 * y45_rg_link4_nx - c_q4 * y45_rg_link4_nz;
         let y45_rg_link2_nx = c_q3 * y45_rg_link3_nx - s_q3 * y45_rg_link4_ny;
@@ -20766,11 +19927,10 @@ pub mod f32 {
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
         // y46_: regressor column 46
-        let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
-        let y46_rg_link4_nx = c_q5 * y46_rg_link5_nx - s_q5 * y46_rg_link5_nz;
-        let y46_rg_link4_ny = s_q5 * y46_rg_link5_nx + c_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_nx = c_q5 * y41_rg_link5_fy - s_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_ny = c_q5 * y46_rg_link5_nz + s_q5 * y41_rg_link5_fy;
         let y46_rg_link4_nz = -y46_rg_link5_ny;
         let y46_rg_link3_nx = c_q4 * y46_rg_link4_nx + s_q4 * y46_rg_link4_nz;
         let y46_rg_link3_ny = s_q4 * y46_rg_link4_nx - c_q4 * y46_rg_link4_nz;
@@ -20780,9 +19940,8 @@ pub mod f32 {
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
         // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
-        let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
-        let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
-        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx + c_q5 * y47_rg_link5_nz;
+        let y47_rg_link4_nx = s_q5 * y44_rg_link5_nz + c_q5 * y47_rg_link5_nx;
+        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx - c_q5 * y44_rg_link5_nz;
         let y47_rg_link4_nz = -rg_link5_dwy;
         let y47_rg_link3_nx = c_q4 * y47_rg_link4_nx + s_q4 * y47_rg_link4_nz;
         let y47_rg_link3_ny = s_q4 * y47_rg_link4_nx - c_q4 * y47_rg_link4_nz;
@@ -20793,9 +19952,8 @@ pub mod f32 {
         // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
-        let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
-        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y48_rg_link5_nz;
-        let y48_rg_link4_ny = s_q5 * y48_rg_link5_nx + c_q5 * y48_rg_link5_nz;
+        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y43_rg_link5_fx;
+        let y48_rg_link4_ny = c_q5 * y43_rg_link5_fx + s_q5 * y48_rg_link5_nx;
         let y48_rg_link4_nz = -y48_rg_link5_ny;
         let y48_rg_link3_nx = c_q4 * y48_rg_link4_nx + s_q4 * y48_rg_link4_nz;
         let y48_rg_link3_ny = s_q4 * y48_rg_link4_nx - c_q4 * y48_rg_link4_nz;
@@ -20804,13 +19962,10 @@ pub mod f32 {
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
-        let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
-        let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
-        let y49_rg_link4_ny = s_q5 * y49_rg_link5_nx + c_q5 * rg_link5_dwz;
-        let y49_rg_link4_nz = -y49_rg_link5_ny;
-        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y49_rg_link4_nz;
-        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y49_rg_link4_nz;
+        let y49_rg_link4_nx = -s_q5 * rg_link5_dwz - c_q5 * y47_rg_link5_nx;
+        let y49_rg_link4_ny = c_q5 * rg_link5_dwz - s_q5 * y47_rg_link5_nx;
+        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y44_rg_link5_ny;
+        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y44_rg_link5_ny;
         let y49_rg_link2_nx = c_q3 * y49_rg_link3_nx - s_q3 * y49_rg_link4_ny;
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
@@ -20839,11 +19994,10 @@ pub mod f32 {
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
-        let y51_rg_link6_ny = -rg_link5_az;
         let y51_rg_link6_rfx = c_q6 * y51_rg_link6_fx - s_q6 * y51_rg_link6_fy;
         let y51_rg_link6_rfy = s_q6 * y51_rg_link6_fx + c_q6 * y51_rg_link6_fy;
-        let y51_rg_link5_nx = -s_q6 * y51_rg_link6_ny;
-        let y51_rg_link5_ny = c_q6 * y51_rg_link6_ny;
+        let y51_rg_link5_nx = -s_q6 * y41_rg_link5_ny;
+        let y51_rg_link5_ny = c_q6 * y41_rg_link5_ny;
         let y51_rg_link5_rfx = c_q5 * y51_rg_link6_rfx - s_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfy = s_q5 * y51_rg_link6_rfx + c_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfz = -y51_rg_link6_rfy;
@@ -20947,10 +20101,9 @@ pub mod f32 {
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
         // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
-        let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
-        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y55_rg_link6_ny;
-        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y55_rg_link6_ny;
+        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y52_rg_link6_fz;
+        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y52_rg_link6_fz;
         let y55_rg_link4_nx = c_q5 * y55_rg_link5_nx - s_q5 * y55_rg_link6_nz;
         let y55_rg_link4_ny = s_q5 * y55_rg_link5_nx + c_q5 * y55_rg_link6_nz;
         let y55_rg_link4_nz = -y55_rg_link5_ny;
@@ -20961,11 +20114,10 @@ pub mod f32 {
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
-        let y56_rg_link5_nx = c_q6 * y56_rg_link6_nx - s_q6 * y56_rg_link6_ny;
-        let y56_rg_link5_ny = s_q6 * y56_rg_link6_nx + c_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_nx = c_q6 * y51_rg_link6_fy - s_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_ny = s_q6 * y51_rg_link6_fy + c_q6 * y56_rg_link6_ny;
         let y56_rg_link4_nx = c_q5 * y56_rg_link5_nx - s_q5 * y56_rg_link6_nz;
         let y56_rg_link4_ny = s_q5 * y56_rg_link5_nx + c_q5 * y56_rg_link6_nz;
         let y56_rg_link4_nz = -y56_rg_link5_ny;
@@ -20977,11 +20129,10 @@ pub mod f32 {
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
         // y57_: regressor column 57
         let y57_rg_link6_nx = -rg_link6_wy * rg_link6_wz;
-        let y57_rg_link6_nz = rg_link6_wx * rg_link6_wy;
         let y57_rg_link5_nx = c_q6 * y57_rg_link6_nx - s_q6 * rg_link6_dwy;
         let y57_rg_link5_ny = s_q6 * y57_rg_link6_nx + c_q6 * rg_link6_dwy;
-        let y57_rg_link4_nx = c_q5 * y57_rg_link5_nx - s_q5 * y57_rg_link6_nz;
-        let y57_rg_link4_ny = s_q5 * y57_rg_link5_nx + c_q5 * y57_rg_link6_nz;
+        let y57_rg_link4_nx = s_q5 * y54_rg_link6_nz + c_q5 * y57_rg_link5_nx;
+        let y57_rg_link4_ny = s_q5 * y57_rg_link5_nx - c_q5 * y54_rg_link6_nz;
         let y57_rg_link4_nz = -y57_rg_link5_ny;
         let y57_rg_link3_nx = c_q4 * y57_rg_link4_nx + s_q4 * y57_rg_link4_nz;
         let y57_rg_link3_ny = s_q4 * y57_rg_link4_nx - c_q4 * y57_rg_link4_nz;
@@ -20992,11 +20143,10 @@ pub mod f32 {
         // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
-        let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         let y58_rg_link5_nx = c_q6 * y58_rg_link6_nx - s_q6 * y58_rg_link6_ny;
         let y58_rg_link5_ny = s_q6 * y58_rg_link6_nx + c_q6 * y58_rg_link6_ny;
-        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y58_rg_link6_nz;
-        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y58_rg_link6_nz;
+        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y53_rg_link6_fx;
+        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y53_rg_link6_fx;
         let y58_rg_link4_nz = -y58_rg_link5_ny;
         let y58_rg_link3_nx = c_q4 * y58_rg_link4_nx + s_q4 * y58_rg_link4_nz;
         let y58_rg_link3_ny = s_q4 * y58_rg_link4_nx - c_q4 * y58_rg_link4_nz;
@@ -21005,10 +20155,8 @@ pub mod f32 {
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
-        let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
-        let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
-        let y59_rg_link5_ny = s_q6 * y59_rg_link6_nx + c_q6 * y59_rg_link6_ny;
+        let y59_rg_link5_nx = s_q6 * y54_rg_link6_ny - c_q6 * y57_rg_link6_nx;
+        let y59_rg_link5_ny = -s_q6 * y57_rg_link6_nx - c_q6 * y54_rg_link6_ny;
         let y59_rg_link4_nx = c_q5 * y59_rg_link5_nx - s_q5 * rg_link6_dwz;
         let y59_rg_link4_ny = s_q5 * y59_rg_link5_nx + c_q5 * rg_link6_dwz;
         let y59_rg_link4_nz = -y59_rg_link5_ny;
@@ -21112,7 +20260,7 @@ pub mod f32 {
                 y14_rg_link2_nz,
                 y15_rg_link2_nz,
                 y16_rg_link2_nz,
-                y17_rg_link2_nz,
+                -y14_rg_link2_nz,
                 y18_rg_link2_nz,
                 q2_dd,
                 y20_rg_link2_nz + 0.4318 * y20_rg_link3_rfy,
@@ -21124,7 +20272,7 @@ pub mod f32 {
                 y26_rg_link2_nz,
                 y27_rg_link2_nz,
                 y28_rg_link2_nz,
-                y29_rg_link2_nz,
+                y24_rg_link3_ny,
                 y30_rg_link2_nz + 0.4318 * y30_rg_link3_rfy,
                 y31_rg_link2_nz + 0.4318 * y31_rg_link3_rfy,
                 y32_rg_link2_nz + 0.4318 * y32_rg_link3_rfy,
@@ -21194,11 +20342,11 @@ pub mod f32 {
                 0.0203 * y22_rg_link3_fz,
                 0.0203 * y23_rg_link3_fz - rg_link3_ax,
                 -y24_rg_link3_ny,
-                -y25_rg_link3_ny,
+                -y22_rg_link3_fz,
                 -y26_rg_link3_ny,
                 -rg_link3_dwy,
                 -y28_rg_link3_ny,
-                -y29_rg_link3_ny,
+                y24_rg_link3_ny,
                 0.0203 * rg_link4_uz - y30_rg_link3_ny,
                 0.0203 * y31_rg_link4_fy - y31_rg_link3_ny,
                 0.0203 * y32_rg_link4_fy - y32_rg_link3_ny,
@@ -21274,15 +20422,15 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                y31_rg_link4_ny,
+                rg_link5_ay,
                 0.0,
                 rg_link4_ax,
                 y34_rg_link4_ny,
-                y35_rg_link4_ny,
+                y32_rg_link4_fz,
                 y36_rg_link4_ny,
                 rg_link4_dwy,
                 y38_rg_link4_ny,
-                y39_rg_link4_ny,
+                -y34_rg_link4_ny,
                 0.0,
                 y41_rg_link4_ny,
                 y42_rg_link4_ny,
@@ -21362,11 +20510,11 @@ pub mod f32 {
                 0.0,
                 -rg_link5_ax,
                 -y44_rg_link5_ny,
-                -y45_rg_link5_ny,
+                -y42_rg_link5_fz,
                 -y46_rg_link5_ny,
                 -rg_link5_dwy,
                 -y48_rg_link5_ny,
-                -y49_rg_link5_ny,
+                y44_rg_link5_ny,
                 0.0,
                 -y51_rg_link5_ny,
                 -y52_rg_link5_ny,
@@ -21448,8 +20596,8 @@ pub mod f32 {
                 y54_rg_link6_nz,
                 y55_rg_link6_nz,
                 y56_rg_link6_nz,
-                y57_rg_link6_nz,
-                y58_rg_link6_nz,
+                -y54_rg_link6_nz,
+                y53_rg_link6_fx,
                 rg_link6_dwz,
                 0.0,
                 0.0,
@@ -21556,7 +20704,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 131 negations.
+    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 132 negations.
     ///
     /// # Arguments
     ///
@@ -21654,19 +20802,19 @@ pub mod f32 {
         let y12_rg_link2_nz = -rg_link2_ax;
         let y12_rg_link2_my = -0.4318 * y12_rg_link2_fz;
         let y12_rg_link1_ny = s_q2 * rg_link2_az + c_q2 * y12_rg_link2_my;
+        // y14_: regressor column 14
+        let y14_rg_link2_ny = q2_d * rg_link2_wx;
+        let y14_rg_link2_nz = -rg_link2_wx * rg_link2_wy;
         // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
-        let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
-        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y12_rg_link2_fz;
         // y16_: regressor column 16
-        let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
-        let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        let y16_rg_link1_ny = s_q2 * y11_rg_link2_fy + c_q2 * y16_rg_link2_ny;
         // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
-        let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
@@ -21674,9 +20822,7 @@ pub mod f32 {
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_link2_nx = q2_d * rg_link2_wy;
-        let y19_rg_link2_ny = -q2_d * rg_link2_wx;
-        let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        let y19_rg_link1_ny = -s_q2 * y17_rg_link2_nx - c_q2 * y14_rg_link2_ny;
         // y21_: regressor column 21
         let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t1;
         let y21_rg_link3_fy = rg_link3_dwz + s5_t0;
@@ -21693,42 +20839,43 @@ pub mod f32 {
         let y21_rg_link2_nz = -y21_rg_link3_my;
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
+        // y22_: regressor column 22
+        let y22_rg_link3_fz = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
+        // y23_: regressor column 23
+        let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
+        // y24_: regressor column 24
+        let y24_rg_link3_nz = -s5_t0;
         // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
-        let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
         let y25_rg_link2_nx = c_q3 * y25_rg_link3_nx - s_q3 * y25_rg_link3_nz;
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
-        let y25_rg_link2_nz = -y25_rg_link3_ny;
+        let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_nx = rg_link3_dwz + s5_t0;
         let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
-        let y26_rg_link2_nx = c_q3 * y26_rg_link3_nx - s_q3 * y26_rg_link3_nz;
-        let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
+        let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
         // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
-        let y27_rg_link3_nz = s5_t0;
-        let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
-        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
+        let y27_rg_link2_nx = s_q3 * y24_rg_link3_nz + c_q3 * y27_rg_link3_nx;
+        let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx - c_q3 * y24_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
         let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
-        let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
-        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y28_rg_link3_nz;
-        let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
+        let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
+        let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
         // y31_: regressor column 31
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
-        let y31_rg_link4_ny = -rg_link4_az;
         let y31_rg_link4_rfx = c_q4 * y31_rg_link4_fx + s_q4 * y31_rg_link4_fz;
         let y31_rg_link4_rfy = s_q4 * y31_rg_link4_fx - c_q4 * y31_rg_link4_fz;
         let y31_rg_link3_nx = s_q4 * rg_link4_uz - 0.4318 * y31_rg_link4_rfy;
@@ -21737,7 +20884,7 @@ pub mod f32 {
         let y31_rg_link3_rfz = -y31_rg_link4_rfy;
         let y31_rg_link3_mx = y31_rg_link3_nx - 0.15005 * y31_rg_link4_fy;
         let y31_rg_link3_my = y31_rg_link3_ny - 0.0203 * y31_rg_link4_fy;
-        let y31_rg_link3_mz = y31_rg_link4_ny + 0.15005 * y31_rg_link4_rfx
+        let y31_rg_link3_mz = rg_link5_ay + 0.15005 * y31_rg_link4_rfx
             + 0.0203 * y31_rg_link4_rfy;
         let y31_rg_link2_nx = c_q3 * y31_rg_link3_mx - s_q3 * y31_rg_link3_mz;
         let y31_rg_link2_ny = s_q3 * y31_rg_link3_mx + c_q3 * y31_rg_link3_mz;
@@ -21765,31 +20912,33 @@ pub mod f32 {
         let y32_rg_link2_nz = -y32_rg_link3_my;
         let y32_rg_link2_my = y32_rg_link2_ny - 0.4318 * y32_rg_link3_rfz;
         let y32_rg_link1_ny = s_q2 * y32_rg_link2_nx + c_q2 * y32_rg_link2_my;
+        // y33_: regressor column 33
+        let y33_rg_link4_fx = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
+        // y34_: regressor column 34
+        let y34_rg_link4_ny = rg_link4_wx * rg_link4_wz;
+        let y34_rg_link4_nz = -rg_link4_wx * rg_link4_wy;
         // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
-        let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
         let y35_rg_link3_nx = c_q4 * y35_rg_link4_nx + s_q4 * y35_rg_link4_nz;
         let y35_rg_link3_ny = s_q4 * y35_rg_link4_nx - c_q4 * y35_rg_link4_nz;
-        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y35_rg_link4_ny;
-        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
+        let y35_rg_link2_nx = c_q3 * y35_rg_link3_nx - s_q3 * y32_rg_link4_fz;
+        let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y32_rg_link4_fz;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
         // y36_: regressor column 36
-        let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
-        let y36_rg_link3_nx = c_q4 * y36_rg_link4_nx + s_q4 * y36_rg_link4_nz;
-        let y36_rg_link3_ny = s_q4 * y36_rg_link4_nx - c_q4 * y36_rg_link4_nz;
+        let y36_rg_link3_nx = s_q4 * y36_rg_link4_nz + c_q4 * y31_rg_link4_fy;
+        let y36_rg_link3_ny = s_q4 * y31_rg_link4_fy - c_q4 * y36_rg_link4_nz;
         let y36_rg_link2_nx = c_q3 * y36_rg_link3_nx - s_q3 * y36_rg_link4_ny;
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
         // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
-        let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
-        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
-        let y37_rg_link3_ny = s_q4 * y37_rg_link4_nx - c_q4 * y37_rg_link4_nz;
+        let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx - s_q4 * y34_rg_link4_nz;
+        let y37_rg_link3_ny = c_q4 * y34_rg_link4_nz + s_q4 * y37_rg_link4_nx;
         let y37_rg_link2_nx = c_q3 * y37_rg_link3_nx - s_q3 * rg_link4_dwy;
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
@@ -21797,22 +20946,21 @@ pub mod f32 {
         // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
-        let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
-        let y38_rg_link3_nx = c_q4 * y38_rg_link4_nx + s_q4 * y38_rg_link4_nz;
-        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y38_rg_link4_nz;
+        let y38_rg_link3_nx = s_q4 * y33_rg_link4_fx + c_q4 * y38_rg_link4_nx;
+        let y38_rg_link3_ny = s_q4 * y38_rg_link4_nx - c_q4 * y33_rg_link4_fx;
         let y38_rg_link2_nx = c_q3 * y38_rg_link3_nx - s_q3 * y38_rg_link4_ny;
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
         // y39_: regressor column 39
-        let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
-        let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
-        let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
-        let y39_rg_link3_ny = s_q4 * y39_rg_link4_nx - c_q4 * rg_link4_dwz;
-        let y39_rg_link2_nx = c_q3 * y39_rg_link3_nx - s_q3 * y39_rg_link4_ny;
-        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
+        let y39_rg_link3_nx = s_q4 * rg_link4_dwz - c_q4 * y37_rg_link4_nx;
+        let y39_rg_link3_ny = -c_q4 * rg_link4_dwz - s_q4 * y37_rg_link4_nx;
+        let y39_rg_link2_nx = s_q3 * y34_rg_link4_ny + c_q3 * y39_rg_link3_nx;
+        let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx - c_q3 * y34_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
+        // y40_: regressor column 40
+        let y40_rg_link5_rfz = -rg_link5_ay;
         // y41_: regressor column 41
         let y41_rg_link5_fx = -rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y41_rg_link5_fy = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
@@ -21870,19 +21018,17 @@ pub mod f32 {
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
-        let y43_rg_link5_nx = -rg_link5_ay;
         let y43_rg_link5_rfx = c_q5 * y43_rg_link5_fx - s_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfy = s_q5 * y43_rg_link5_fx + c_q5 * y43_rg_link5_fz;
         let y43_rg_link5_rfz = -y43_rg_link5_fy;
-        let y43_rg_link4_nx = c_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_ny = s_q5 * y43_rg_link5_nx;
-        let y43_rg_link4_nz = -rg_link5_ax;
+        let y43_rg_link4_nx = c_q5 * y40_rg_link5_rfz;
+        let y43_rg_link4_ny = s_q5 * y40_rg_link5_rfz;
         let y43_rg_link4_rfx = c_q4 * y43_rg_link5_rfx + s_q4 * y43_rg_link5_rfz;
         let y43_rg_link4_rfy = s_q4 * y43_rg_link5_rfx - c_q4 * y43_rg_link5_rfz;
-        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx + s_q4 * y43_rg_link4_nz
-            - 0.4318 * y43_rg_link4_rfy;
-        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx - c_q4 * y43_rg_link4_nz
-            + 0.4318 * y43_rg_link4_rfx;
+        let y43_rg_link3_nx = c_q4 * y43_rg_link4_nx - 0.4318 * y43_rg_link4_rfy
+            + s_q4 * y42_rg_link5_nz;
+        let y43_rg_link3_ny = s_q4 * y43_rg_link4_nx + 0.4318 * y43_rg_link4_rfx
+            - c_q4 * y42_rg_link5_nz;
         let y43_rg_link3_rfy = s_q3 * y43_rg_link4_rfx + c_q3 * y43_rg_link5_rfy;
         let y43_rg_link3_rfz = -y43_rg_link4_rfy;
         let y43_rg_link3_mx = y43_rg_link3_nx - 0.15005 * y43_rg_link5_rfy;
@@ -21908,11 +21054,10 @@ pub mod f32 {
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
         // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
-        let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
         let y45_rg_link4_nx = c_q5 * y45_rg_link5_nx - s_q5 * y45_rg_link5_nz;
         let y45_rg_link4_ny = s_q5 * y45_rg_link5_nx + c_q5 * y45_rg_link5_nz;
-        let y45_rg_link4_nz = -y45_rg_link5_ny;
+        let y45_rg_link4_nz = -y42_rg_link5_fz;
         let y45_rg_link3_nx = c_q4 * y45_rg_link4_nx + s_q4 * y45_rg_link4_nz;
         let y45_rg_link3_ny = s_q4 * y45_rg_link4_nx - c_q4 * y45_rg_link4_nz;
         let y45_rg_link2_nx = c_q3 * y45_rg_link3_nx - s_q3 * y45_rg_link4_ny;
@@ -21920,11 +21065,10 @@ pub mod f32 {
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
         // y46_: regressor column 46
-        let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
-        let y46_rg_link4_nx = c_q5 * y46_rg_link5_nx - s_q5 * y46_rg_link5_nz;
-        let y46_rg_link4_ny = s_q5 * y46_rg_link5_nx + c_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_nx = c_q5 * y41_rg_link5_fy - s_q5 * y46_rg_link5_nz;
+        let y46_rg_link4_ny = c_q5 * y46_rg_link5_nz + s_q5 * y41_rg_link5_fy;
         let y46_rg_link4_nz = -y46_rg_link5_ny;
         let y46_rg_link3_nx = c_q4 * y46_rg_link4_nx + s_q4 * y46_rg_link4_nz;
         let y46_rg_link3_ny = s_q4 * y46_rg_link4_nx - c_q4 * y46_rg_link4_nz;
@@ -21934,9 +21078,8 @@ pub mod f32 {
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
         // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
-        let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
-        let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
-        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx + c_q5 * y47_rg_link5_nz;
+        let y47_rg_link4_nx = s_q5 * y44_rg_link5_nz + c_q5 * y47_rg_link5_nx;
+        let y47_rg_link4_ny = s_q5 * y47_rg_link5_nx - c_q5 * y44_rg_link5_nz;
         let y47_rg_link4_nz = -rg_link5_dwy;
         let y47_rg_link3_nx = c_q4 * y47_rg_link4_nx + s_q4 * y47_rg_link4_nz;
         let y47_rg_link3_ny = s_q4 * y47_rg_link4_nx - c_q4 * y47_rg_link4_nz;
@@ -21947,9 +21090,8 @@ pub mod f32 {
         // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
-        let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
-        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y48_rg_link5_nz;
-        let y48_rg_link4_ny = s_q5 * y48_rg_link5_nx + c_q5 * y48_rg_link5_nz;
+        let y48_rg_link4_nx = c_q5 * y48_rg_link5_nx - s_q5 * y43_rg_link5_fx;
+        let y48_rg_link4_ny = c_q5 * y43_rg_link5_fx + s_q5 * y48_rg_link5_nx;
         let y48_rg_link4_nz = -y48_rg_link5_ny;
         let y48_rg_link3_nx = c_q4 * y48_rg_link4_nx + s_q4 * y48_rg_link4_nz;
         let y48_rg_link3_ny = s_q4 * y48_rg_link4_nx - c_q4 * y48_rg_link4_nz;
@@ -21958,13 +21100,10 @@ pub mod f32 {
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
-        let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
-        let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
-        let y49_rg_link4_ny = s_q5 * y49_rg_link5_nx + c_q5 * rg_link5_dwz;
-        let y49_rg_link4_nz = -y49_rg_link5_ny;
-        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y49_rg_link4_nz;
-        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y49_rg_link4_nz;
+        let y49_rg_link4_nx = -s_q5 * rg_link5_dwz - c_q5 * y47_rg_link5_nx;
+        let y49_rg_link4_ny = c_q5 * rg_link5_dwz - s_q5 * y47_rg_link5_nx;
+        let y49_rg_link3_nx = c_q4 * y49_rg_link4_nx + s_q4 * y44_rg_link5_ny;
+        let y49_rg_link3_ny = s_q4 * y49_rg_link4_nx - c_q4 * y44_rg_link5_ny;
         let y49_rg_link2_nx = c_q3 * y49_rg_link3_nx - s_q3 * y49_rg_link4_ny;
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
@@ -21973,11 +21112,10 @@ pub mod f32 {
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
-        let y51_rg_link6_ny = -rg_link5_az;
         let y51_rg_link6_rfx = c_q6 * y51_rg_link6_fx - s_q6 * y51_rg_link6_fy;
         let y51_rg_link6_rfy = s_q6 * y51_rg_link6_fx + c_q6 * y51_rg_link6_fy;
-        let y51_rg_link5_nx = -s_q6 * y51_rg_link6_ny;
-        let y51_rg_link5_ny = c_q6 * y51_rg_link6_ny;
+        let y51_rg_link5_nx = -s_q6 * y41_rg_link5_ny;
+        let y51_rg_link5_ny = c_q6 * y41_rg_link5_ny;
         let y51_rg_link5_rfx = c_q5 * y51_rg_link6_rfx - s_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfy = s_q5 * y51_rg_link6_rfx + c_q5 * y51_rg_link6_fz;
         let y51_rg_link5_rfz = -y51_rg_link6_rfy;
@@ -22033,6 +21171,8 @@ pub mod f32 {
         let y52_rg_link2_nz = -y52_rg_link3_my;
         let y52_rg_link2_my = y52_rg_link2_ny - 0.4318 * y52_rg_link3_rfz;
         let y52_rg_link1_ny = s_q2 * y52_rg_link2_nx + c_q2 * y52_rg_link2_my;
+        // y53_: regressor column 53
+        let y53_rg_link6_fx = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         // y54_: regressor column 54
         let y54_rg_link6_ny = rg_link6_wx * rg_link6_wz;
         let y54_rg_link6_nz = -rg_link6_wx * rg_link6_wy;
@@ -22049,10 +21189,9 @@ pub mod f32 {
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
         // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
-        let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
-        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y55_rg_link6_ny;
-        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y55_rg_link6_ny;
+        let y55_rg_link5_nx = c_q6 * y55_rg_link6_nx - s_q6 * y52_rg_link6_fz;
+        let y55_rg_link5_ny = s_q6 * y55_rg_link6_nx + c_q6 * y52_rg_link6_fz;
         let y55_rg_link4_nx = c_q5 * y55_rg_link5_nx - s_q5 * y55_rg_link6_nz;
         let y55_rg_link4_ny = s_q5 * y55_rg_link5_nx + c_q5 * y55_rg_link6_nz;
         let y55_rg_link4_nz = -y55_rg_link5_ny;
@@ -22063,11 +21202,10 @@ pub mod f32 {
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
         // y56_: regressor column 56
-        let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
-        let y56_rg_link5_nx = c_q6 * y56_rg_link6_nx - s_q6 * y56_rg_link6_ny;
-        let y56_rg_link5_ny = s_q6 * y56_rg_link6_nx + c_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_nx = c_q6 * y51_rg_link6_fy - s_q6 * y56_rg_link6_ny;
+        let y56_rg_link5_ny = s_q6 * y51_rg_link6_fy + c_q6 * y56_rg_link6_ny;
         let y56_rg_link4_nx = c_q5 * y56_rg_link5_nx - s_q5 * y56_rg_link6_nz;
         let y56_rg_link4_ny = s_q5 * y56_rg_link5_nx + c_q5 * y56_rg_link6_nz;
         let y56_rg_link4_nz = -y56_rg_link5_ny;
@@ -22077,14 +21215,15 @@ pub mod f32 {
         let y56_rg_link2_ny = s_q3 * y56_rg_link3_nx + c_q3 * y56_rg_link4_ny;
         let y56_rg_link2_nz = -y56_rg_link3_ny;
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
+        // y57_: regressor column 57
+        let y57_rg_link6_nx = -rg_link6_wy * rg_link6_wz;
         // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
-        let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         let y58_rg_link5_nx = c_q6 * y58_rg_link6_nx - s_q6 * y58_rg_link6_ny;
         let y58_rg_link5_ny = s_q6 * y58_rg_link6_nx + c_q6 * y58_rg_link6_ny;
-        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y58_rg_link6_nz;
-        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y58_rg_link6_nz;
+        let y58_rg_link4_nx = c_q5 * y58_rg_link5_nx - s_q5 * y53_rg_link6_fx;
+        let y58_rg_link4_ny = s_q5 * y58_rg_link5_nx + c_q5 * y53_rg_link6_fx;
         let y58_rg_link4_nz = -y58_rg_link5_ny;
         let y58_rg_link3_nx = c_q4 * y58_rg_link4_nx + s_q4 * y58_rg_link4_nz;
         let y58_rg_link3_ny = s_q4 * y58_rg_link4_nx - c_q4 * y58_rg_link4_nz;
@@ -22093,10 +21232,8 @@ pub mod f32 {
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
-        let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
-        let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
-        let y59_rg_link5_ny = s_q6 * y59_rg_link6_nx + c_q6 * y59_rg_link6_ny;
+        let y59_rg_link5_nx = s_q6 * y54_rg_link6_ny - c_q6 * y57_rg_link6_nx;
+        let y59_rg_link5_ny = -s_q6 * y57_rg_link6_nx - c_q6 * y54_rg_link6_ny;
         let y59_rg_link4_nx = c_q5 * y59_rg_link5_nx - s_q5 * rg_link6_dwz;
         let y59_rg_link4_ny = s_q5 * y59_rg_link5_nx + c_q5 * rg_link6_dwz;
         let y59_rg_link4_nz = -y59_rg_link5_ny;
@@ -22162,7 +21299,7 @@ pub mod f32 {
                 y12_rg_link2_nz + 0.4318 * y12_rg_link2_fy,
                 y15_rg_link2_nz,
                 y16_rg_link2_nz,
-                y17_rg_link2_nz,
+                -y14_rg_link2_nz,
                 y18_rg_link2_nz,
                 q2_dd,
                 y21_rg_link2_nz + 0.4318 * y21_rg_link3_rfy,
@@ -22214,7 +21351,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0203 * y21_rg_link3_fz - y21_rg_link3_ny,
-                -y25_rg_link3_ny,
+                -y22_rg_link3_fz,
                 -y26_rg_link3_ny,
                 -rg_link3_dwy,
                 -y28_rg_link3_ny,
@@ -22266,13 +21403,13 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                y31_rg_link4_ny,
+                rg_link5_ay,
                 0.0,
-                y35_rg_link4_ny,
+                y32_rg_link4_fz,
                 y36_rg_link4_ny,
                 rg_link4_dwy,
                 y38_rg_link4_ny,
-                y39_rg_link4_ny,
+                -y34_rg_link4_ny,
                 y41_rg_link4_ny,
                 y42_rg_link4_ny,
                 y43_rg_link4_ny,
@@ -22325,11 +21462,11 @@ pub mod f32 {
                 0.0,
                 -rg_link5_ax,
                 -y44_rg_link5_ny,
-                -y45_rg_link5_ny,
+                -y42_rg_link5_fz,
                 -y46_rg_link5_ny,
                 -rg_link5_dwy,
                 -y48_rg_link5_ny,
-                -y49_rg_link5_ny,
+                y44_rg_link5_ny,
                 -y51_rg_link5_ny,
                 -y52_rg_link5_ny,
                 -y54_rg_link5_ny,
@@ -22383,7 +21520,7 @@ pub mod f32 {
                 y54_rg_link6_nz,
                 y55_rg_link6_nz,
                 y56_rg_link6_nz,
-                y58_rg_link6_nz,
+                y53_rg_link6_fx,
                 rg_link6_dwz,
                 0.0,
                 0.0,

@@ -34,32 +34,42 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed by link-by-link products of the frame transforms (27 ops for this part; the expanded products would take 31).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 6]`: joint positions (1/m for curvature, rad for revolute coordinates)
     #[inline]
     pub fn fk_seg1(q: &[f64; 6]) -> [[f64; 4]; 4] {
+        // inputs
         let [kappa1, phi1, _, _, _, _] = *q;
+        // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let t0 = sphj0(0.008 * kappa1);
-        let t1 = t0 * t0;
-        let t2 = sphj0(0.016 * kappa1);
-        let t3 = 0.000128 * kappa1 * t1;
-        let t4 = kappa1 * t2;
-        let t5 = 0.016 * t4;
-        let t6 = -0.000128 * t1 * kappa1 * kappa1;
-        let t7 = c_phi1 * s_phi1 * t6;
-        let t8 = -0.016 * t4;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
+        // outputs
         [
-            [c_phi1 * c_phi1 * t6 + 1.0, t7, c_phi1 * t5, c_phi1 * t3],
-            [t7, s_phi1 * s_phi1 * t6 + 1.0, s_phi1 * t5, s_phi1 * t3],
-            [c_phi1 * t8, s_phi1 * t8, t6 + 1.0, 0.016 * t2],
+            [fk_seg1_r00, fk_seg1_r01, fk_seg1_r02, fk_seg1_px],
+            [fk_seg1_r01, fk_seg1_r11, fk_seg1_r12, fk_seg1_py],
+            [-fk_seg1_r02, -fk_seg1_r12, fk_seg1_r22, fk_seg1_pz],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -67,11 +77,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 157).
+    /// Computed by link-by-link products of the frame transforms (123 ops for this part; the expanded products would take 157).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -81,71 +91,68 @@ pub mod f64 {
         // inputs
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = c_phi2 * c_phi2;
+        let s1_t05 = s_phi2 * s_phi2;
+        let s1_t06 = s1_t01 * kappa2 * kappa2;
+        let s1_t07 = -1.8e-5 * s1_t06;
+        let s1_t08 = c_phi2 * s_phi2;
+        let s1_t09 = kappa2 * s1_t02;
+        let s1_t10 = -0.006 * s1_t09;
+        let s1_t11 = c_phi2 * s1_t10;
+        let s1_t12 = fk_seg1_r02 * s1_t11;
+        let s1_t13 = s_phi2 * s1_t10;
+        let s1_t14 = 0.006 * s1_t09;
+        let s1_t15 = fk_seg1_r12 * s1_t13;
+        let s1_t16 = kappa2 * s1_t01;
+        let s1_t17 = 1.8e-5 * s1_t16;
+        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t19 = 1.8e-5 * s1_t06;
+        let s1_t20 = fk_seg1_r00 * s1_t07;
+        let s1_t21 = fk_seg1_r01 * s1_t07;
+        let s1_t22 = s1_t08 * s1_t21;
+        let s1_t23 = fk_seg1_r11 * s1_t07;
+        let s1_t24 = fk_seg1_r02 * s1_t19;
+        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
+            + s1_t05 * s1_t21;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
+        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
+            + s1_t04 * s1_t21;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
+            + s1_t08 * s1_t25;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
+            + s1_t05 * s1_t25;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         // outputs
         [
             [fk_seg2_r00, fk_seg2_r01, fk_seg2_r02, fk_seg2_px],
@@ -158,11 +165,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 524).
+    /// Computed by link-by-link products of the frame transforms (223 ops for this part; the expanded products would take 524).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -172,71 +179,68 @@ pub mod f64 {
         // inputs
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = c_phi2 * c_phi2;
+        let s1_t05 = s_phi2 * s_phi2;
+        let s1_t06 = s1_t01 * kappa2 * kappa2;
+        let s1_t07 = -1.8e-5 * s1_t06;
+        let s1_t08 = c_phi2 * s_phi2;
+        let s1_t09 = kappa2 * s1_t02;
+        let s1_t10 = -0.006 * s1_t09;
+        let s1_t11 = c_phi2 * s1_t10;
+        let s1_t12 = fk_seg1_r02 * s1_t11;
+        let s1_t13 = s_phi2 * s1_t10;
+        let s1_t14 = 0.006 * s1_t09;
+        let s1_t15 = fk_seg1_r12 * s1_t13;
+        let s1_t16 = kappa2 * s1_t01;
+        let s1_t17 = 1.8e-5 * s1_t16;
+        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t19 = 1.8e-5 * s1_t06;
+        let s1_t20 = fk_seg1_r00 * s1_t07;
+        let s1_t21 = fk_seg1_r01 * s1_t07;
+        let s1_t22 = s1_t08 * s1_t21;
+        let s1_t23 = fk_seg1_r11 * s1_t07;
+        let s1_t24 = fk_seg1_r02 * s1_t19;
+        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
+            + s1_t05 * s1_t21;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
+        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
+            + s1_t04 * s1_t21;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
+            + s1_t08 * s1_t25;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
+            + s1_t05 * s1_t25;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -439,41 +443,41 @@ pub mod f64 {
         let s3_t21 = 1.8e-5 * s1_t01;
         let s3_t22 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
         let s3_t23 = c_phi2 * s3_t21;
-        let s3_t24 = 0.0018 * s2_t01;
-        let s3_t25 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
-        let s3_t26 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
-        let s3_t27 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
-        let s3_t28 = s0_t4 * s3_t17;
-        let s3_t29 = s3_t04 * s0_t4;
-        let s3_t30 = fk_seg1_r00 * s3_t28 + fk_seg1_r01 * s3_t29 + fk_seg1_r02 * s0_t6;
-        let s3_t31 = fk_seg1_r10 * s3_t28 + fk_seg1_r11 * s3_t29 + fk_seg1_r12 * s0_t6;
-        let s3_t32 = fk_seg1_r20 * s3_t28 + fk_seg1_r21 * s3_t29 + fk_seg1_r22 * s0_t6;
-        let s3_t33 = s3_t05 * s0_t4;
-        let s3_t34 = s0_t4 * s3_t19;
-        let s3_t35 = 0.000128 * s0_t1 * s3_t00;
-        let s3_t36 = fk_seg1_r12 * s3_t35;
-        let s3_t37 = fk_seg1_r22 * s3_t35;
-        let s3_t38 = fk_seg1_r02 * s3_t35;
-        let s3_t39 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
-        let s3_t40 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
-        let s3_t41 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
-        let s3_t42 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
-        let s3_t43 = -2.16e-7 * kappa2 * s3_t08;
-        let s3_t44 = s1_t07 * s3_t18;
-        let s3_t45 = s3_t09 * s1_t07;
-        let s3_t46 = -1.8e-5 * s1_t01;
-        let s3_t47 = s3_t06 * s3_t46;
-        let s3_t48 = fk_seg2_r00 * s3_t44 + fk_seg2_r01 * s3_t45 + fk_seg2_r02 * s3_t47;
-        let s3_t49 = fk_seg2_r10 * s3_t44 + fk_seg2_r11 * s3_t45 + fk_seg2_r12 * s3_t47;
-        let s3_t50 = fk_seg2_r20 * s3_t44 + fk_seg2_r21 * s3_t45 + fk_seg2_r22 * s3_t47;
-        let s3_t51 = s3_t10 * s1_t07;
-        let s3_t52 = s1_t07 * s3_t16;
-        let s3_t53 = s3_t06 * s3_t21;
-        let s3_t54 = fk_seg2_r12 * s3_t53;
-        let s3_t55 = fk_seg2_r22 * s3_t53;
-        let s3_t56 = fk_seg2_r02 * s3_t53;
-        let s3_t57 = s3_t46 * kappa2 * s_phi2;
-        let s3_t58 = kappa2 * s3_t23;
+        let s3_t24 = kappa2 * s3_t23;
+        let s3_t25 = 0.0018 * s2_t01;
+        let s3_t26 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t27 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
+        let s3_t28 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
+        let s3_t29 = s0_t4 * s3_t17;
+        let s3_t30 = s3_t04 * s0_t4;
+        let s3_t31 = fk_seg1_r00 * s3_t29 + fk_seg1_r01 * s3_t30 + fk_seg1_r02 * s0_t6;
+        let s3_t32 = fk_seg1_r10 * s3_t29 + fk_seg1_r11 * s3_t30 + fk_seg1_r12 * s0_t6;
+        let s3_t33 = fk_seg1_r20 * s3_t29 + fk_seg1_r21 * s3_t30 + fk_seg1_r22 * s0_t6;
+        let s3_t34 = s3_t05 * s0_t4;
+        let s3_t35 = s0_t4 * s3_t19;
+        let s3_t36 = 0.000128 * s0_t1 * s3_t00;
+        let s3_t37 = fk_seg1_r12 * s3_t36;
+        let s3_t38 = fk_seg1_r22 * s3_t36;
+        let s3_t39 = fk_seg1_r02 * s3_t36;
+        let s3_t40 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
+        let s3_t41 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
+        let s3_t42 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
+        let s3_t43 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
+        let s3_t44 = -2.16e-7 * kappa2 * s3_t08;
+        let s3_t45 = s1_t07 * s3_t18;
+        let s3_t46 = s3_t09 * s1_t07;
+        let s3_t47 = -1.8e-5 * s1_t01;
+        let s3_t48 = s3_t06 * s3_t47;
+        let s3_t49 = fk_seg2_r00 * s3_t45 + fk_seg2_r01 * s3_t46 + fk_seg2_r02 * s3_t48;
+        let s3_t50 = fk_seg2_r10 * s3_t45 + fk_seg2_r11 * s3_t46 + fk_seg2_r12 * s3_t48;
+        let s3_t51 = fk_seg2_r20 * s3_t45 + fk_seg2_r21 * s3_t46 + fk_seg2_r22 * s3_t48;
+        let s3_t52 = s3_t10 * s1_t07;
+        let s3_t53 = s1_t07 * s3_t16;
+        let s3_t54 = s3_t06 * s3_t21;
+        let s3_t55 = fk_seg2_r12 * s3_t54;
+        let s3_t56 = fk_seg2_r22 * s3_t54;
+        let s3_t57 = fk_seg2_r02 * s3_t54;
+        let s3_t58 = s3_t47 * kappa2 * s_phi2;
         let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
         let s3_t60 = -0.000216 * kappa3 * s3_t13;
         let s3_t61 = kappa3 * c_phi3;
@@ -483,89 +487,89 @@ pub mod f64 {
         let s3_t65 = -0.0018 * s2_t01;
         let s3_t66 = s3_t11 * s3_t65;
         let s3_t67 = s3_t63 * s3_t65;
-        let s3_t68 = s3_t24 * s3_t61;
+        let s3_t68 = s3_t25 * s3_t61;
         let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
         let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
         let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
         let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
         let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
         let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
-        let s3_t75 = s3_t23 + c_phi2 * s3_t42;
-        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t42;
+        let s3_t75 = s3_t23 + c_phi2 * s3_t43;
+        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t43;
         let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
         let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
         let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
         let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
         let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
         let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
-        let s3_t83 = c_phi3 * s3_t24 + c_phi3 * s3_t59;
-        let s3_t84 = s_phi3 * s3_t24 + s_phi3 * s3_t59;
+        let s3_t83 = c_phi3 * s3_t25 + c_phi3 * s3_t59;
+        let s3_t84 = s_phi3 * s3_t25 + s_phi3 * s3_t59;
         [
             [
-                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t27
-                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t26,
-                fk_seg1_pz * s3_t36 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t37
-                    + fk_seg1_py * s3_t32 + fk_seg3_pz * s3_t31 + s3_t33 * s3_t70
-                    + s3_t34 * s3_t69,
-                fk_seg1_r02 * s3_t43 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
-                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + s3_t18 * s3_t78
-                    + fk_seg3_pz * s3_t40,
-                fk_seg2_pz * s3_t54 + fk_seg3_py * s3_t55 + fk_seg1_r00 * s3_t57
-                    + fk_seg1_r01 * s3_t58 + fk_seg2_py * s3_t50 + fk_seg3_pz * s3_t49
-                    + s3_t51 * s3_t77 + s3_t52 * s3_t78,
+                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t28
+                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t27,
+                fk_seg1_pz * s3_t37 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t38
+                    + fk_seg1_py * s3_t33 + fk_seg3_pz * s3_t32 + s3_t34 * s3_t70
+                    + s3_t35 * s3_t69,
+                fk_seg1_r02 * s3_t44 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
+                    + fk_seg2_py * s3_t42 + s3_t16 * s3_t77 + s3_t18 * s3_t78
+                    + fk_seg3_pz * s3_t41,
+                fk_seg1_r01 * s3_t24 + fk_seg2_pz * s3_t55 + fk_seg3_py * s3_t56
+                    + fk_seg1_r00 * s3_t58 + fk_seg2_py * s3_t51 + fk_seg3_pz * s3_t50
+                    + s3_t52 * s3_t77 + s3_t53 * s3_t78,
                 fk_seg2_r02 * s3_t60 + fk_seg2_r00 * s3_t83 + fk_seg2_r01 * s3_t84,
                 fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
             ],
             [
-                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t25
-                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t27,
-                c_phi1 * s0_t3 + fk_seg1_px * s3_t37 + fk_seg3_pz * s3_t38
-                    + fk_seg1_pz * s3_t30 + fk_seg3_px * s3_t32 + s3_t33 * s3_t72
-                    + s3_t34 * s3_t71,
-                fk_seg1_r12 * s3_t43 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
-                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + s3_t18 * s3_t80
-                    + fk_seg3_px * s3_t41,
-                fk_seg2_px * s3_t55 + fk_seg3_pz * s3_t56 + fk_seg1_r10 * s3_t57
-                    + fk_seg1_r11 * s3_t58 + fk_seg2_pz * s3_t48 + fk_seg3_px * s3_t50
-                    + s3_t51 * s3_t79 + s3_t52 * s3_t80,
+                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t26
+                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t28,
+                c_phi1 * s0_t3 + fk_seg1_px * s3_t38 + fk_seg3_pz * s3_t39
+                    + fk_seg1_pz * s3_t31 + fk_seg3_px * s3_t33 + s3_t34 * s3_t72
+                    + s3_t35 * s3_t71,
+                fk_seg1_r12 * s3_t44 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
+                    + fk_seg2_pz * s3_t40 + s3_t16 * s3_t79 + s3_t18 * s3_t80
+                    + fk_seg3_px * s3_t42,
+                fk_seg2_px * s3_t56 + fk_seg3_pz * s3_t57 + fk_seg1_r10 * s3_t58
+                    + fk_seg1_r11 * s3_t24 + fk_seg2_pz * s3_t49 + fk_seg3_px * s3_t51
+                    + s3_t52 * s3_t79 + s3_t53 * s3_t80,
                 fk_seg2_r12 * s3_t60 + fk_seg2_r10 * s3_t83 + fk_seg2_r11 * s3_t84,
                 fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
             ],
             [
-                fk_seg1_px * s3_t26 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
-                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t25,
-                fk_seg1_py * s3_t38 + fk_seg3_px * s3_t36 + fk_seg1_px * s3_t31
-                    + fk_seg3_py * s3_t30 + s3_t33 * s3_t74 + s3_t34 * s3_t73,
-                fk_seg1_r22 * s3_t43 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
-                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + s3_t18 * s3_t82
-                    + fk_seg3_py * s3_t39,
-                fk_seg2_py * s3_t56 + fk_seg3_px * s3_t54 + fk_seg1_r20 * s3_t57
-                    + fk_seg1_r21 * s3_t58 + fk_seg2_px * s3_t49 + fk_seg3_py * s3_t48
-                    + s3_t51 * s3_t81 + s3_t52 * s3_t82,
+                fk_seg1_px * s3_t27 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
+                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t26,
+                fk_seg1_py * s3_t39 + fk_seg3_px * s3_t37 + fk_seg1_px * s3_t32
+                    + fk_seg3_py * s3_t31 + s3_t34 * s3_t74 + s3_t35 * s3_t73,
+                fk_seg1_r22 * s3_t44 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
+                    + fk_seg2_px * s3_t41 + s3_t16 * s3_t81 + s3_t18 * s3_t82
+                    + fk_seg3_py * s3_t40,
+                fk_seg2_py * s3_t57 + fk_seg3_px * s3_t55 + fk_seg1_r20 * s3_t58
+                    + fk_seg1_r21 * s3_t24 + fk_seg2_px * s3_t50 + fk_seg3_py * s3_t49
+                    + s3_t52 * s3_t81 + s3_t53 * s3_t82,
                 fk_seg2_r22 * s3_t60 + fk_seg2_r20 * s3_t83 + fk_seg2_r21 * s3_t84,
                 fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
-            ],
-            [
-                s3_t25,
-                s3_t30,
-                s3_t39,
-                s3_t48,
-                s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
-                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
                 s3_t26,
                 s3_t31,
                 s3_t40,
                 s3_t49,
-                s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
-                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
+                s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
+                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
                 s3_t27,
                 s3_t32,
                 s3_t41,
                 s3_t50,
+                s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
+                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
+            ],
+            [
+                s3_t28,
+                s3_t33,
+                s3_t42,
+                s3_t51,
                 s3_t14 * fk_seg3_r20 + s3_t15 * fk_seg3_r21,
                 fk_seg3_r20 * s3_t62 + fk_seg3_r21 * s3_t64 + fk_seg3_r22 * s3_t66,
             ],
@@ -1001,7 +1005,7 @@ pub mod f64 {
         let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
         let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
         let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
         let s6_t035 = s0_t2 * s6_t034;
         let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
         let s6_t037 = s0_t2 * s6_t036;
@@ -1034,83 +1038,83 @@ pub mod f64 {
         let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
         let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
         let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
-        let s6_t068 = sphj2(0.008 * kappa1);
-        let s6_t069 = sphj2(0.003 * kappa2);
-        let s6_t070 = s4_t03 * s4_t03;
-        let s6_t071 = sphj2(0.006 * kappa2);
-        let s6_t072 = sphj2(0.03 * kappa3);
-        let s6_t073 = s5_t03 * s5_t03;
-        let s6_t074 = sphj2(0.06 * kappa3);
-        let s6_t075 = sphj2(0.016 * kappa1);
-        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
-        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
-        let s6_t078 = s_phi1 * s6_t017;
-        let s6_t079 = c_phi1 * s6_t016;
-        let s6_t080 = s0_t2 * s6_t017;
-        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
-        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
-        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t084 = kappa1 * 0.016 * s6_t037;
-        let s6_t085 = kappa1 * 0.016 * s6_t039;
-        let s6_t086 = 2.916e-15 * s1_t08;
-        let s6_t087 = s_phi2 * s6_t026;
-        let s6_t088 = c_phi2 * s6_t025;
-        let s6_t089 = s1_t02 * s6_t026;
-        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
-        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
-        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t093 = kappa2 * 0.006 * s6_t055;
-        let s6_t094 = kappa2 * 0.006 * s6_t057;
-        let s6_t095 = 2.916e-9 * s2_t08;
-        let s6_t096 = c_phi1 * s6_t017;
-        let s6_t097 = s_phi1 * s6_t018;
-        let s6_t098 = s0_t2 * s6_t018;
-        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
-        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
-        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t102 = kappa1 * 0.016 * s6_t035;
-        let s6_t103 = 2.916e-15 * s1_t09;
-        let s6_t104 = c_phi2 * s6_t026;
-        let s6_t105 = s_phi2 * s6_t027;
-        let s6_t106 = s1_t02 * s6_t027;
-        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
-        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
-        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t110 = kappa2 * 0.006 * s6_t053;
-        let s6_t111 = 2.916e-9 * s2_t09;
-        let s6_t112 = s_phi1 * s6_t016;
-        let s6_t113 = c_phi1 * s6_t018;
-        let s6_t114 = s0_t2 * s6_t016;
-        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
-        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
-        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t118 = 2.916e-15 * s1_t10;
-        let s6_t119 = s_phi2 * s6_t025;
-        let s6_t120 = c_phi2 * s6_t027;
-        let s6_t121 = s1_t02 * s6_t025;
-        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
-        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
-        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t125 = 2.916e-9 * s2_t10;
-        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
-        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
-        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
-        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
-            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
-        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
-            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t069 = sphj2(0.008 * kappa1);
+        let s6_t070 = sphj2(0.003 * kappa2);
+        let s6_t071 = s4_t03 * s4_t03;
+        let s6_t072 = sphj2(0.006 * kappa2);
+        let s6_t073 = sphj2(0.03 * kappa3);
+        let s6_t074 = s5_t03 * s5_t03;
+        let s6_t075 = sphj2(0.06 * kappa3);
+        let s6_t076 = sphj2(0.016 * kappa1);
+        let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
+        let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
+        let s6_t079 = s_phi1 * s6_t017;
+        let s6_t080 = c_phi1 * s6_t016;
+        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
+        let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t085 = kappa1 * 0.016 * s6_t037;
+        let s6_t086 = kappa1 * 0.016 * s6_t039;
+        let s6_t087 = 2.916e-15 * s1_t08;
+        let s6_t088 = s_phi2 * s6_t026;
+        let s6_t089 = c_phi2 * s6_t025;
+        let s6_t090 = s1_t02 * s6_t026;
+        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
+        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
+        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t094 = kappa2 * 0.006 * s6_t055;
+        let s6_t095 = kappa2 * 0.006 * s6_t057;
+        let s6_t096 = 2.916e-9 * s2_t08;
+        let s6_t097 = c_phi1 * s6_t017;
+        let s6_t098 = s_phi1 * s6_t018;
+        let s6_t099 = s0_t2 * s6_t018;
+        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
+        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
+        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t103 = kappa1 * 0.016 * s6_t035;
+        let s6_t104 = 2.916e-15 * s1_t09;
+        let s6_t105 = c_phi2 * s6_t026;
+        let s6_t106 = s_phi2 * s6_t027;
+        let s6_t107 = s1_t02 * s6_t027;
+        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
+        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
+        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t111 = kappa2 * 0.006 * s6_t053;
+        let s6_t112 = 2.916e-9 * s2_t09;
+        let s6_t113 = s_phi1 * s6_t016;
+        let s6_t114 = c_phi1 * s6_t018;
+        let s6_t115 = s0_t2 * s6_t016;
+        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
+        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
+        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t119 = 2.916e-15 * s1_t10;
+        let s6_t120 = s_phi2 * s6_t025;
+        let s6_t121 = c_phi2 * s6_t027;
+        let s6_t122 = s1_t02 * s6_t025;
+        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
+        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
+        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t126 = 2.916e-9 * s2_t10;
+        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
+        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
+        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
+        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
+            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
+        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
+            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
         let s6_t141 = -0.016 * s6_t012;
         let s6_t142 = -0.016 * s6_t014;
         let s6_t143 = -0.006 * s6_t021;
@@ -1124,57 +1128,57 @@ pub mod f64 {
         let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
         let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
         let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
         let s6_t160 = -1.048576e-12 * s6_t001;
         let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
         [
             [
-                dt_fk_seg1_r10 * 0.016 * s6_t078 + dt_fk_seg1_r21 * 0.016 * s6_t079
+                dt_fk_seg1_r10 * 0.016 * s6_t079 + dt_fk_seg1_r21 * 0.016 * s6_t080
                     + s6_t015 * dt_fk_seg1_py + s6_t013 * dt_fk_seg3_pz
-                    + dt_fk_seg1_r11 * -0.016 * s6_t096
-                    + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                    + dt_fk_seg1_r11 * -0.016 * s6_t097
+                    + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
                     + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
                     + phi1_d * (0.016 * s6_t042 + s6_t162),
-                dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
-                    + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
+                    + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
                     + dt_fk_seg3_py * s6_t132
                     + phi1_d * kappa1
                         * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
-                    + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
+                    + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
                     + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                     + kappa1_d
                         * (0.016 * s0_t2 * s6_t042 - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
                             + kappa1 * s0_t1 * 0.000256 * s6_t043
                             - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162),
-                dt_fk_seg2_r10 * 0.006 * s6_t087 + dt_fk_seg2_r21 * 0.006 * s6_t088
+                dt_fk_seg2_r10 * 0.006 * s6_t088 + dt_fk_seg2_r21 * 0.006 * s6_t089
                     + s6_t024 * dt_fk_seg2_py + s6_t022 * dt_fk_seg3_pz
                     + kappa2_d
-                        * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                        * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
                             - s1_t00
                                 * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                    - s6_t002 * s6_t069 * s6_t086))
-                    + dt_fk_seg2_r11 * -0.006 * s6_t104
-                    + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                                    - s6_t002 * s6_t070 * s6_t087))
+                    + dt_fk_seg2_r11 * -0.006 * s6_t105
+                    + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
                     + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
                     + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
                     + phi2_d * (s6_t137 + 0.006 * s6_t058),
-                dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
-                    + dt_fk_seg2_r12 * s6_t092
+                dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
+                    + dt_fk_seg2_r12 * s6_t093
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
                     + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
                     + phi2_d * kappa2
                         * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
-                    + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
+                    + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
                     + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                     + kappa2_d
                         * (0.006 * s1_t02 * s6_t058 + s6_t137
@@ -1182,10 +1186,10 @@ pub mod f64 {
                             + kappa2 * s1_t01 * 3.6e-5 * s6_t059
                             - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059),
                 kappa3_d
-                    * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                    * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                                - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
                     + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
                     + s6_t009 * dt_fk_seg2_r02,
                 kappa3 * s2_t01 * 0.0018
@@ -1193,48 +1197,48 @@ pub mod f64 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151,
             ],
             [
-                dt_fk_seg1_r01 * 0.016 * s6_t096 + dt_fk_seg1_r20 * 0.016 * s6_t097
+                dt_fk_seg1_r01 * 0.016 * s6_t097 + dt_fk_seg1_r20 * 0.016 * s6_t098
                     + s6_t011 * dt_fk_seg1_pz + s6_t015 * dt_fk_seg3_px
-                    + dt_fk_seg1_r00 * -0.016 * s6_t078
-                    + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                    + dt_fk_seg1_r00 * -0.016 * s6_t079
+                    + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
                     + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
                     + phi1_d * (s6_t138 - 0.016 * s6_t044),
-                dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
-                    + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
+                    + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
                     + dt_fk_seg3_pz * s6_t135
                     + phi1_d * -kappa1
                         * (0.000128 * s6_t000
                             + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                    + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
-                    + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                    + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
+                    + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
                     + dt_fk_seg3_px * s6_t156
                     + kappa1_d
                         * (s6_t138 - 0.016 * s0_t2 * s6_t044
                             + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
                             - kappa1 * s0_t1 * 0.000256 * s6_t045
                             + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045),
-                dt_fk_seg2_r01 * 0.006 * s6_t104 + dt_fk_seg2_r20 * 0.006 * s6_t105
+                dt_fk_seg2_r01 * 0.006 * s6_t105 + dt_fk_seg2_r20 * 0.006 * s6_t106
                     + s6_t020 * dt_fk_seg2_pz + s6_t024 * dt_fk_seg3_px
                     + kappa2_d
-                        * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                        * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
                             - s1_t00
                                 * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                    - s6_t002 * s6_t069 * s6_t103))
-                    + dt_fk_seg2_r00 * -0.006 * s6_t087
-                    + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                                    - s6_t002 * s6_t070 * s6_t104))
+                    + dt_fk_seg2_r00 * -0.006 * s6_t088
+                    + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
                     + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
                     + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
                     + phi2_d * (s6_t139 - 0.006 * s6_t060),
-                dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
-                    + dt_fk_seg2_r22 * s6_t109
+                dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
+                    + dt_fk_seg2_r22 * s6_t110
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
                     + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                     + phi2_d * -kappa2
                         * (s1_t01 * 1.8e-5 * s1_t09
                             + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                    + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
-                    + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                    + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
+                    + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
                     + dt_fk_seg3_px * s6_t159
                     + kappa2_d
                         * (s6_t139 - 0.006 * s1_t02 * s6_t060
@@ -1242,10 +1246,10 @@ pub mod f64 {
                             - kappa2 * s1_t01 * 3.6e-5 * s6_t061
                             + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061),
                 kappa3_d
-                    * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                    * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                                - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
                     + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
                     + s6_t009 * dt_fk_seg2_r12,
                 kappa3 * s2_t01 * 0.0018
@@ -1253,14 +1257,14 @@ pub mod f64 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152,
             ],
             [
-                kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
                     + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
-                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
+                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
                     + dt_fk_seg3_px * s6_t141,
-                dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
-                    + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
+                    + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
                     + dt_fk_seg3_px * s6_t131
                     + kappa1_d
                         * (0.016 * s0_t2 * s6_t040 - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
@@ -1268,30 +1272,30 @@ pub mod f64 {
                             - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
                     + phi1_d * kappa1 * 0.016 * s0_t2
                         * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                    + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
-                    + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                    + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
+                    + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
                     + dt_fk_seg3_py * s6_t154,
-                dt_fk_seg2_r00 * 0.006 * s6_t119 + dt_fk_seg2_r11 * 0.006 * s6_t120
+                dt_fk_seg2_r00 * 0.006 * s6_t120 + dt_fk_seg2_r11 * 0.006 * s6_t121
                     + s6_t022 * dt_fk_seg2_px + s6_t020 * dt_fk_seg3_py
                     + kappa2_d
-                        * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                        * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
                             - s1_t00
                                 * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                    - s6_t002 * s6_t069 * s6_t118))
-                    + dt_fk_seg2_r01 * -0.006 * s6_t088
-                    + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                                    - s6_t002 * s6_t070 * s6_t119))
+                    + dt_fk_seg2_r01 * -0.006 * s6_t089
+                    + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
                     + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
                     + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
                     + phi2_d * (s6_t140 + 0.006 * s6_t062),
-                dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
-                    + dt_fk_seg2_r02 * s6_t124
+                dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
+                    + dt_fk_seg2_r02 * s6_t125
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
                     + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
                     + phi2_d * kappa2
                         * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
-                    + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
+                    + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
                     + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
                     + kappa2_d
                         * (0.006 * s1_t02 * s6_t062 + s6_t140
@@ -1299,10 +1303,10 @@ pub mod f64 {
                             + kappa2 * s1_t01 * 3.6e-5 * s6_t063
                             - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063),
                 kappa3_d
-                    * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                    * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                                - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
                     + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
                     + s6_t009 * dt_fk_seg2_r22,
                 kappa3 * s2_t01 * 0.0018
@@ -1314,7 +1318,7 @@ pub mod f64 {
                     + phi1_d * -0.016 * s6_t034,
                 s0_t6 * dt_fk_seg1_r02 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
                     - kappa1 * 0.016 * s0_t2
-                        * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
+                        * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
                     + kappa1_d
                         * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
                             - fk_seg1_r02 * s3_t11),
@@ -1822,7 +1826,7 @@ pub mod f64 {
         let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
         let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
         let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
         let s6_t035 = s0_t2 * s6_t034;
         let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
         let s6_t037 = s0_t2 * s6_t036;
@@ -1855,83 +1859,83 @@ pub mod f64 {
         let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
         let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
         let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
-        let s6_t068 = sphj2(0.008 * kappa1);
-        let s6_t069 = sphj2(0.003 * kappa2);
-        let s6_t070 = s4_t03 * s4_t03;
-        let s6_t071 = sphj2(0.006 * kappa2);
-        let s6_t072 = sphj2(0.03 * kappa3);
-        let s6_t073 = s5_t03 * s5_t03;
-        let s6_t074 = sphj2(0.06 * kappa3);
-        let s6_t075 = sphj2(0.016 * kappa1);
-        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
-        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
-        let s6_t078 = s_phi1 * s6_t017;
-        let s6_t079 = c_phi1 * s6_t016;
-        let s6_t080 = s0_t2 * s6_t017;
-        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
-        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
-        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t084 = kappa1 * 0.016 * s6_t037;
-        let s6_t085 = kappa1 * 0.016 * s6_t039;
-        let s6_t086 = 2.916e-15 * s1_t08;
-        let s6_t087 = s_phi2 * s6_t026;
-        let s6_t088 = c_phi2 * s6_t025;
-        let s6_t089 = s1_t02 * s6_t026;
-        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
-        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
-        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t093 = kappa2 * 0.006 * s6_t055;
-        let s6_t094 = kappa2 * 0.006 * s6_t057;
-        let s6_t095 = 2.916e-9 * s2_t08;
-        let s6_t096 = c_phi1 * s6_t017;
-        let s6_t097 = s_phi1 * s6_t018;
-        let s6_t098 = s0_t2 * s6_t018;
-        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
-        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
-        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t102 = kappa1 * 0.016 * s6_t035;
-        let s6_t103 = 2.916e-15 * s1_t09;
-        let s6_t104 = c_phi2 * s6_t026;
-        let s6_t105 = s_phi2 * s6_t027;
-        let s6_t106 = s1_t02 * s6_t027;
-        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
-        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
-        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t110 = kappa2 * 0.006 * s6_t053;
-        let s6_t111 = 2.916e-9 * s2_t09;
-        let s6_t112 = s_phi1 * s6_t016;
-        let s6_t113 = c_phi1 * s6_t018;
-        let s6_t114 = s0_t2 * s6_t016;
-        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
-        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
-        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t118 = 2.916e-15 * s1_t10;
-        let s6_t119 = s_phi2 * s6_t025;
-        let s6_t120 = c_phi2 * s6_t027;
-        let s6_t121 = s1_t02 * s6_t025;
-        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
-        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
-        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t125 = 2.916e-9 * s2_t10;
-        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
-        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
-        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
-        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
-            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
-        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
-            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t069 = sphj2(0.008 * kappa1);
+        let s6_t070 = sphj2(0.003 * kappa2);
+        let s6_t071 = s4_t03 * s4_t03;
+        let s6_t072 = sphj2(0.006 * kappa2);
+        let s6_t073 = sphj2(0.03 * kappa3);
+        let s6_t074 = s5_t03 * s5_t03;
+        let s6_t075 = sphj2(0.06 * kappa3);
+        let s6_t076 = sphj2(0.016 * kappa1);
+        let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
+        let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
+        let s6_t079 = s_phi1 * s6_t017;
+        let s6_t080 = c_phi1 * s6_t016;
+        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
+        let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t085 = kappa1 * 0.016 * s6_t037;
+        let s6_t086 = kappa1 * 0.016 * s6_t039;
+        let s6_t087 = 2.916e-15 * s1_t08;
+        let s6_t088 = s_phi2 * s6_t026;
+        let s6_t089 = c_phi2 * s6_t025;
+        let s6_t090 = s1_t02 * s6_t026;
+        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
+        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
+        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t094 = kappa2 * 0.006 * s6_t055;
+        let s6_t095 = kappa2 * 0.006 * s6_t057;
+        let s6_t096 = 2.916e-9 * s2_t08;
+        let s6_t097 = c_phi1 * s6_t017;
+        let s6_t098 = s_phi1 * s6_t018;
+        let s6_t099 = s0_t2 * s6_t018;
+        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
+        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
+        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t103 = kappa1 * 0.016 * s6_t035;
+        let s6_t104 = 2.916e-15 * s1_t09;
+        let s6_t105 = c_phi2 * s6_t026;
+        let s6_t106 = s_phi2 * s6_t027;
+        let s6_t107 = s1_t02 * s6_t027;
+        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
+        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
+        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t111 = kappa2 * 0.006 * s6_t053;
+        let s6_t112 = 2.916e-9 * s2_t09;
+        let s6_t113 = s_phi1 * s6_t016;
+        let s6_t114 = c_phi1 * s6_t018;
+        let s6_t115 = s0_t2 * s6_t016;
+        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
+        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
+        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t119 = 2.916e-15 * s1_t10;
+        let s6_t120 = s_phi2 * s6_t025;
+        let s6_t121 = c_phi2 * s6_t027;
+        let s6_t122 = s1_t02 * s6_t025;
+        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
+        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
+        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t126 = 2.916e-9 * s2_t10;
+        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
+        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
+        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
+        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
+            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
+        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
+            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
         let s6_t141 = -0.016 * s6_t012;
         let s6_t142 = -0.016 * s6_t014;
         let s6_t143 = -0.006 * s6_t021;
@@ -1945,16 +1949,16 @@ pub mod f64 {
         let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
         let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
         let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
         let s6_t160 = -1.048576e-12 * s6_t001;
         let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
         [
             phi3_d
                 * (kappa3 * s2_t01 * 0.0018
@@ -1962,27 +1966,27 @@ pub mod f64 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                        * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                    - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                                    - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
                         + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
                         + s6_t009 * dt_fk_seg2_r02)
                 + kappa1_d
-                    * (dt_fk_seg1_r10 * 0.016 * s6_t078
-                        + dt_fk_seg1_r21 * 0.016 * s6_t079 + s6_t015 * dt_fk_seg1_py
-                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t096
-                        + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                    * (dt_fk_seg1_r10 * 0.016 * s6_t079
+                        + dt_fk_seg1_r21 * 0.016 * s6_t080 + s6_t015 * dt_fk_seg1_py
+                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t097
+                        + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
                         + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
                         + phi1_d * (0.016 * s6_t042 + s6_t162))
                 + phi1_d
-                    * (dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
-                        + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                    * (dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
+                        + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
                         + dt_fk_seg3_py * s6_t132
                         + phi1_d * kappa1
                             * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
-                        + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
+                        + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
                         + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                         + kappa1_d
                             * (0.016 * s0_t2 * s6_t042
@@ -1990,15 +1994,15 @@ pub mod f64 {
                                 + kappa1 * s0_t1 * 0.000256 * s6_t043
                                 - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162))
                 + phi2_d
-                    * (dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
-                        + dt_fk_seg2_r12 * s6_t092
+                    * (dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
+                        + dt_fk_seg2_r12 * s6_t093
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
                         + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
                         + phi2_d * kappa2
                             * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
-                        + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
+                        + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
                         + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                         + kappa2_d
                             * (0.006 * s1_t02 * s6_t058 + s6_t137
@@ -2006,16 +2010,16 @@ pub mod f64 {
                                 + kappa2 * s1_t01 * 3.6e-5 * s6_t059
                                 - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059))
                 + kappa2_d
-                    * (dt_fk_seg2_r10 * 0.006 * s6_t087
-                        + dt_fk_seg2_r21 * 0.006 * s6_t088 + s6_t024 * dt_fk_seg2_py
+                    * (dt_fk_seg2_r10 * 0.006 * s6_t088
+                        + dt_fk_seg2_r21 * 0.006 * s6_t089 + s6_t024 * dt_fk_seg2_py
                         + s6_t022 * dt_fk_seg3_pz
                         + kappa2_d
-                            * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                            * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
                                 - s1_t00
                                     * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                        - s6_t002 * s6_t069 * s6_t086))
-                        + dt_fk_seg2_r11 * -0.006 * s6_t104
-                        + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                                        - s6_t002 * s6_t070 * s6_t087))
+                        + dt_fk_seg2_r11 * -0.006 * s6_t105
+                        + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
                         + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
                         + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
                         + phi2_d * (s6_t137 + 0.006 * s6_t058)),
@@ -2025,28 +2029,28 @@ pub mod f64 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                        * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                    - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                                    - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
                         + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
                         + s6_t009 * dt_fk_seg2_r12)
                 + kappa1_d
-                    * (dt_fk_seg1_r01 * 0.016 * s6_t096
-                        + dt_fk_seg1_r20 * 0.016 * s6_t097 + s6_t011 * dt_fk_seg1_pz
-                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t078
-                        + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                    * (dt_fk_seg1_r01 * 0.016 * s6_t097
+                        + dt_fk_seg1_r20 * 0.016 * s6_t098 + s6_t011 * dt_fk_seg1_pz
+                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t079
+                        + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
                         + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
                         + phi1_d * (s6_t138 - 0.016 * s6_t044))
                 + phi1_d
-                    * (dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
-                        + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                    * (dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
+                        + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
                         + dt_fk_seg3_pz * s6_t135
                         + phi1_d * -kappa1
                             * (0.000128 * s6_t000
                                 + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                        + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
-                        + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                        + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
+                        + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
                         + dt_fk_seg3_px * s6_t156
                         + kappa1_d
                             * (s6_t138 - 0.016 * s0_t2 * s6_t044
@@ -2054,16 +2058,16 @@ pub mod f64 {
                                 - kappa1 * s0_t1 * 0.000256 * s6_t045
                                 + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045))
                 + phi2_d
-                    * (dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
-                        + dt_fk_seg2_r22 * s6_t109
+                    * (dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
+                        + dt_fk_seg2_r22 * s6_t110
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
                         + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                         + phi2_d * -kappa2
                             * (s1_t01 * 1.8e-5 * s1_t09
                                 + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                        + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
-                        + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                        + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
+                        + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
                         + dt_fk_seg3_px * s6_t159
                         + kappa2_d
                             * (s6_t139 - 0.006 * s1_t02 * s6_t060
@@ -2071,25 +2075,25 @@ pub mod f64 {
                                 - kappa2 * s1_t01 * 3.6e-5 * s6_t061
                                 + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061))
                 + kappa2_d
-                    * (dt_fk_seg2_r01 * 0.006 * s6_t104
-                        + dt_fk_seg2_r20 * 0.006 * s6_t105 + s6_t020 * dt_fk_seg2_pz
+                    * (dt_fk_seg2_r01 * 0.006 * s6_t105
+                        + dt_fk_seg2_r20 * 0.006 * s6_t106 + s6_t020 * dt_fk_seg2_pz
                         + s6_t024 * dt_fk_seg3_px
                         + kappa2_d
-                            * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                            * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
                                 - s1_t00
                                     * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                        - s6_t002 * s6_t069 * s6_t103))
-                        + dt_fk_seg2_r00 * -0.006 * s6_t087
-                        + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                                        - s6_t002 * s6_t070 * s6_t104))
+                        + dt_fk_seg2_r00 * -0.006 * s6_t088
+                        + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
                         + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
                         + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
                         + phi2_d * (s6_t139 - 0.006 * s6_t060)),
             kappa1_d
-                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
                     + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
-                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
+                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
                     + dt_fk_seg3_px * s6_t141)
                 + phi3_d
                     * (kappa3 * s2_t01 * 0.0018
@@ -2097,8 +2101,8 @@ pub mod f64 {
                         + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10
                         + kappa3_d * s6_t153)
                 + phi1_d
-                    * (dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
-                        + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                    * (dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
+                        + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
                         + dt_fk_seg3_px * s6_t131
                         + kappa1_d
                             * (0.016 * s0_t2 * s6_t040
@@ -2107,27 +2111,27 @@ pub mod f64 {
                                 - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
                         + phi1_d * kappa1 * 0.016 * s0_t2
                             * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                        + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
-                        + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                        + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
+                        + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
                         + dt_fk_seg3_py * s6_t154)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                        * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                    - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                                    - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
                         + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
                         + s6_t009 * dt_fk_seg2_r22)
                 + phi2_d
-                    * (dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
-                        + dt_fk_seg2_r02 * s6_t124
+                    * (dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
+                        + dt_fk_seg2_r02 * s6_t125
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
                         + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
                         + phi2_d * kappa2
                             * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
-                        + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
+                        + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
                         + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
                         + kappa2_d
                             * (0.006 * s1_t02 * s6_t062 + s6_t140
@@ -2135,16 +2139,16 @@ pub mod f64 {
                                 + kappa2 * s1_t01 * 3.6e-5 * s6_t063
                                 - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063))
                 + kappa2_d
-                    * (dt_fk_seg2_r00 * 0.006 * s6_t119
-                        + dt_fk_seg2_r11 * 0.006 * s6_t120 + s6_t022 * dt_fk_seg2_px
+                    * (dt_fk_seg2_r00 * 0.006 * s6_t120
+                        + dt_fk_seg2_r11 * 0.006 * s6_t121 + s6_t022 * dt_fk_seg2_px
                         + s6_t020 * dt_fk_seg3_py
                         + kappa2_d
-                            * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                            * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
                                 - s1_t00
                                     * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                        - s6_t002 * s6_t069 * s6_t118))
-                        + dt_fk_seg2_r01 * -0.006 * s6_t088
-                        + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                                        - s6_t002 * s6_t070 * s6_t119))
+                        + dt_fk_seg2_r01 * -0.006 * s6_t089
+                        + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
                         + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
                         + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
                         + phi2_d * (s6_t140 + 0.006 * s6_t062)),
@@ -2161,7 +2165,7 @@ pub mod f64 {
                     * (s0_t6 * dt_fk_seg1_r02
                         + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
                         - kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
+                            * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
                         + kappa1_d
                             * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
                                 - fk_seg1_r02 * s3_t11))
@@ -2567,7 +2571,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -2593,87 +2597,40 @@ pub mod f64 {
         let s0_t8 = kappa1 * c_phi1;
         let jv_0_0 = c_phi1 * s0_t6;
         let jv_0_1 = -0.000128 * s0_t2 * s0_t7;
-        let jv_0_2 = 0.0;
-        let jv_0_3 = 0.0;
-        let jv_0_4 = 0.0;
-        let jv_0_5 = 0.0;
         let jv_1_0 = s_phi1 * s0_t6;
         let jv_1_1 = s0_t5 * s0_t8;
-        let jv_1_2 = 0.0;
-        let jv_1_3 = 0.0;
-        let jv_1_4 = 0.0;
-        let jv_1_5 = 0.0;
         let jv_2_0 = -4.096e-6 * kappa1 * s0_t4;
-        let jv_2_1 = 0.0;
-        let jv_2_2 = 0.0;
-        let jv_2_3 = 0.0;
-        let jv_2_4 = 0.0;
-        let jv_2_5 = 0.0;
         let lq_0_0 = -0.001616 * s_phi1;
         let lq_0_1 = -0.001616 * s0_t8;
-        let lq_0_2 = 0.0;
-        let lq_0_3 = 0.0;
-        let lq_0_4 = 0.0;
-        let lq_0_5 = 0.0;
         let lq_1_0 = 0.0008080000000000002 * s_phi1 + 0.0013994970525156528 * c_phi1;
         let lq_1_1 = 0.0008080000000000002 * s0_t8 - 0.0013994970525156528 * s0_t7;
-        let lq_1_2 = 0.0;
-        let lq_1_3 = 0.0;
-        let lq_1_4 = 0.0;
-        let lq_1_5 = 0.0;
         let lq_2_0 = 0.0008080000000000008 * s_phi1 - 0.0013994970525156524 * c_phi1;
         let lq_2_1 = 0.0008080000000000008 * s0_t8 + 0.0013994970525156524 * s0_t7;
-        let lq_2_2 = 0.0;
-        let lq_2_3 = 0.0;
-        let lq_2_4 = 0.0;
-        let lq_2_5 = 0.0;
         // a_: J_v J_v^T + lambda^2 I
         let s1_t0 = lambda_dls * lambda_dls;
-        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
-            + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;
-        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3
-            + jv_0_4 * jv_1_4 + jv_0_5 * jv_1_5;
-        let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3
-            + jv_0_4 * jv_2_4 + jv_0_5 * jv_2_5;
-        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
-            + jv_1_3 * jv_1_3 + jv_1_4 * jv_1_4 + jv_1_5 * jv_1_5;
-        let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3
-            + jv_1_4 * jv_2_4 + jv_1_5 * jv_2_5;
-        let a_22 = s1_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
-            + jv_2_3 * jv_2_3 + jv_2_4 * jv_2_4 + jv_2_5 * jv_2_5;
+        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1;
+        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1;
+        let a_02 = jv_0_0 * jv_2_0;
+        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1;
+        let a_12 = jv_1_0 * jv_2_0;
+        let a_22 = s1_t0 + jv_2_0 * jv_2_0;
         // outputs
-        let s2_t00 = a_11 * a_22 - a_12 * a_12;
-        let s2_t01 = a_02 * a_12 - a_01 * a_22;
-        let s2_t02 = a_01 * a_12 - a_02 * a_11;
-        let s2_t03 = a_01 * a_02 - a_00 * a_12;
-        let s2_t04 = dp_x * s2_t00 + dp_y * s2_t01 + dp_z * s2_t02;
-        let s2_t05 = dp_x * s2_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t03;
-        let s2_t06 = dp_x * s2_t02 + dp_y * s2_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s2_t07 = jv_0_0 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_0 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_0 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t08 = jv_0_1 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_1 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_1 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t09 = jv_0_2 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_2 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_2 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t10 = jv_0_3 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_3 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_3 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t11 = jv_0_4 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_4 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_4 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t12 = jv_0_5 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_5 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_5 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
+        let s2_t0 = a_11 * a_22 - a_12 * a_12;
+        let s2_t1 = a_02 * a_12 - a_01 * a_22;
+        let s2_t2 = a_01 * a_12 - a_02 * a_11;
+        let s2_t3 = a_01 * a_02 - a_00 * a_12;
+        let s2_t4 = dp_x * s2_t0 + dp_y * s2_t1 + dp_z * s2_t2;
+        let s2_t5 = dp_x * s2_t1 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t3;
+        let s2_t6 = jv_0_0 * s2_t4 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2)
+            + jv_1_0 * s2_t5 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2)
+            + jv_2_0 * (dp_x * s2_t2 + dp_y * s2_t3 + dp_z * (a_00 * a_11 - a_01 * a_01))
+                / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2);
+        let s2_t7 = jv_0_1 * s2_t4 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2)
+            + jv_1_1 * s2_t5 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2);
         [
-            lq_0_0 * s2_t07 + lq_0_1 * s2_t08 + lq_0_2 * s2_t09 + lq_0_3 * s2_t10
-                + lq_0_4 * s2_t11 + lq_0_5 * s2_t12,
-            lq_1_0 * s2_t07 + lq_1_1 * s2_t08 + lq_1_2 * s2_t09 + lq_1_3 * s2_t10
-                + lq_1_4 * s2_t11 + lq_1_5 * s2_t12,
-            lq_2_0 * s2_t07 + lq_2_1 * s2_t08 + lq_2_2 * s2_t09 + lq_2_3 * s2_t10
-                + lq_2_4 * s2_t11 + lq_2_5 * s2_t12,
+            lq_0_0 * s2_t6 + lq_0_1 * s2_t7,
+            lq_1_0 * s2_t6 + lq_1_1 * s2_t7,
+            lq_2_0 * s2_t6 + lq_2_1 * s2_t7,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
@@ -3071,7 +3028,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 518 (165 add, 323 mul, 18 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special), and 2 negations.
+    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3085,28 +3042,23 @@ pub mod f64 {
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let s1_t0 = sphj0(0.003 * kappa2);
         let s1_t1 = s1_t0 * s1_t0;
@@ -3115,98 +3067,87 @@ pub mod f64 {
         let fk_seg2_px = fk_seg1_px + s1_t3 * fk_seg1_r02
             + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01);
         let fk_seg2_py = fk_seg1_py + s1_t3 * fk_seg1_r12
-            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11);
+            + kappa2 * s1_t1 * 1.8e-5 * (s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01);
         let fk_seg2_pz = fk_seg1_pz + s1_t3 * fk_seg1_r22
-            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21);
+            - kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         // jv_, lq_: J_v and L
         let s2_t00 = kappa1 * kappa1;
         let s2_t01 = sphj1(0.008 * kappa1);
-        let s2_t02 = sphj1(0.016 * kappa1);
+        let s2_t02 = sphj1(s0_t0);
         let s2_t03 = sphj1(0.003 * kappa2);
         let s2_t04 = sphj1(0.006 * kappa2);
         let s2_t05 = -2.16e-7 * kappa2 * s2_t04;
-        let s2_t06 = -0.000128 * s0_t1;
-        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
+        let s2_t06 = -0.000128 * s0_t2;
+        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t1 * s2_t00 * s2_t01;
         let s2_t08 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
-        let s2_t09 = fk_seg1_py - fk_seg2_py;
-        let s2_t10 = fk_seg1_pz - fk_seg2_pz;
-        let s2_t11 = fk_seg1_px - fk_seg2_px;
-        let s2_t12 = fk_seg1_r11 * s2_t10 - fk_seg1_r21 * s2_t09;
-        let s2_t13 = fk_seg1_r10 * s2_t10 - fk_seg1_r20 * s2_t09;
-        let s2_t14 = fk_seg1_r01 * s2_t10 - fk_seg1_r21 * s2_t11;
-        let s2_t15 = fk_seg1_r00 * s2_t10 - fk_seg1_r20 * s2_t11;
-        let s2_t16 = fk_seg1_r01 * s2_t09 - fk_seg1_r11 * s2_t11;
-        let s2_t17 = fk_seg1_r00 * s2_t09 - fk_seg1_r10 * s2_t11;
-        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t12 - s_phi1 * s2_t13);
-        let jv_0_1 = s0_t1 * 0.000128 * s2_t00
-            * (fk_seg1_r12 * s2_t10 - fk_seg1_r22 * s2_t09)
+        let s2_t09 = fk_seg1_r01 * s2_t08;
+        let s2_t10 = fk_seg1_py - fk_seg2_py;
+        let s2_t11 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t12 = fk_seg1_r01 * s2_t11;
+        let s2_t13 = fk_seg1_px - fk_seg2_px;
+        let s2_t14 = fk_seg1_r02 * s2_t10;
+        let s2_t15 = fk_seg1_r01 * s2_t10 - fk_seg1_r11 * s2_t13;
+        let s2_t16 = s2_t12 + s2_t14;
+        let s2_t17 = fk_seg1_r12 * s2_t13;
+        let s2_t18 = s2_t12 + s2_t17;
+        let s2_t19 = fk_seg1_r11 * s2_t11 + fk_seg1_r12 * s2_t10;
+        let s2_t20 = fk_seg1_r00 * s2_t11 + fk_seg1_r02 * s2_t13;
+        let s2_t21 = fk_seg1_r00 * s2_t10 - fk_seg1_r01 * s2_t13;
+        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t19 - s_phi1 * s2_t16);
+        let jv_0_1 = s0_t2 * 0.000128 * s2_t00
+            * (fk_seg1_r12 * s2_t11 - fk_seg1_r22 * s2_t10)
             + kappa1
                 * (s_phi1 * s2_t06
-                    + 0.016 * s0_t2 * (c_phi1 * s2_t13 + s_phi1 * s2_t12));
+                    + 0.016 * s0_t3 * (c_phi1 * s2_t16 + s_phi1 * s2_t19));
         let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t08
-            - s_phi2 * fk_seg1_r01 * s2_t08;
+            - s_phi2 * s2_t09;
         let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
-        let jv_0_4 = 0.0;
-        let jv_0_5 = 0.0;
-        let jv_1_0 = 0.016 * (c_phi1 * s2_t14 - s_phi1 * s2_t15) - s_phi1 * s2_t07;
-        let jv_1_1 = -s0_t1 * 0.000128 * s2_t00
-            * (fk_seg1_r02 * s2_t10 - fk_seg1_r22 * s2_t11)
+        let jv_1_0 = 0.016 * (c_phi1 * s2_t18 - s_phi1 * s2_t20) - s_phi1 * s2_t07;
+        let jv_1_1 = -s0_t2 * 0.000128 * s2_t00
+            * (fk_seg1_r02 * s2_t11 - fk_seg1_r22 * s2_t13)
             - kappa1
                 * (c_phi1 * s2_t06
-                    + 0.016 * s0_t2 * (c_phi1 * s2_t15 + s_phi1 * s2_t14));
-        let jv_1_2 = fk_seg1_r12 * s2_t05 - c_phi2 * fk_seg1_r10 * s2_t08
-            - s_phi2 * fk_seg1_r11 * s2_t08;
+                    + 0.016 * s0_t3 * (c_phi1 * s2_t20 + s_phi1 * s2_t18));
+        let jv_1_2 = fk_seg1_r12 * s2_t05 - s_phi2 * fk_seg1_r11 * s2_t08
+            - c_phi2 * s2_t09;
         let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
-            * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10);
-        let jv_1_4 = 0.0;
-        let jv_1_5 = 0.0;
+            * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01);
         let jv_2_0 = -4.096e-6 * kappa1 * s2_t02
-            - 0.016 * (c_phi1 * s2_t16 - s_phi1 * s2_t17);
-        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s2_t17 + s_phi1 * s2_t16)
-            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t09 - fk_seg1_r12 * s2_t11);
-        let jv_2_2 = fk_seg1_r22 * s2_t05 - c_phi2 * fk_seg1_r20 * s2_t08
-            - s_phi2 * fk_seg1_r21 * s2_t08;
-        let jv_2_3 = kappa2 * s1_t1 * 1.8e-5
-            * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20);
-        let jv_2_4 = 0.0;
-        let jv_2_5 = 0.0;
+            - 0.016 * (c_phi1 * s2_t15 - s_phi1 * s2_t21);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s2_t15 + c_phi1 * s2_t21)
+            + s0_t2 * 0.000128 * s2_t00 * (s2_t14 - s2_t17);
+        let jv_2_2 = fk_seg1_r22 * s2_t05 + c_phi2 * fk_seg1_r02 * s2_t08
+            + s_phi2 * fk_seg1_r12 * s2_t08;
+        let jv_2_3 = -kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02);
         let lq_0_0 = -0.001376 * s_phi1;
         let lq_0_1 = -0.001376 * kappa1 * c_phi1;
         let lq_0_2 = -0.000516 * s_phi2;
         let lq_0_3 = -0.000516 * kappa2 * c_phi2;
-        let lq_0_4 = 0.0;
-        let lq_0_5 = 0.0;
         let lq_1_0 = 0.0006880000000000001 * s_phi1 + 0.0011916509556073873 * c_phi1;
         let lq_1_1 = kappa1
             * (0.0006880000000000001 * c_phi1 - 0.0011916509556073873 * s_phi1);
         let lq_1_2 = 0.00025800000000000004 * s_phi2 + 0.0004468691083527703 * c_phi2;
         let lq_1_3 = kappa2
             * (0.00025800000000000004 * c_phi2 - 0.0004468691083527703 * s_phi2);
-        let lq_1_4 = 0.0;
-        let lq_1_5 = 0.0;
         let lq_2_0 = 0.0006880000000000006 * s_phi1 - 0.001191650955607387 * c_phi1;
         let lq_2_1 = kappa1
             * (0.0006880000000000006 * c_phi1 + 0.001191650955607387 * s_phi1);
         let lq_2_2 = 0.0002580000000000002 * s_phi2 - 0.00044686910835277014 * c_phi2;
         let lq_2_3 = kappa2
             * (0.0002580000000000002 * c_phi2 + 0.00044686910835277014 * s_phi2);
-        let lq_2_4 = 0.0;
-        let lq_2_5 = 0.0;
         // a_: J_v J_v^T + lambda^2 I
         let s3_t0 = lambda_dls * lambda_dls;
         let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
-            + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;
-        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3
-            + jv_0_4 * jv_1_4 + jv_0_5 * jv_1_5;
-        let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3
-            + jv_0_4 * jv_2_4 + jv_0_5 * jv_2_5;
+            + jv_0_3 * jv_0_3;
+        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3;
+        let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3;
         let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
-            + jv_1_3 * jv_1_3 + jv_1_4 * jv_1_4 + jv_1_5 * jv_1_5;
-        let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3
-            + jv_1_4 * jv_2_4 + jv_1_5 * jv_2_5;
+            + jv_1_3 * jv_1_3;
+        let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3;
         let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
-            + jv_2_3 * jv_2_3 + jv_2_4 * jv_2_4 + jv_2_5 * jv_2_5;
+            + jv_2_3 * jv_2_3;
         // outputs
         let s4_t00 = a_11 * a_22 - a_12 * a_12;
         let s4_t01 = a_02 * a_12 - a_01 * a_22;
@@ -3227,19 +3168,10 @@ pub mod f64 {
         let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
             + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
             + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t11 = jv_0_4 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_4 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_4 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t12 = jv_0_5 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_5 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_5 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
         [
-            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10
-                + lq_0_4 * s4_t11 + lq_0_5 * s4_t12,
-            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10
-                + lq_1_4 * s4_t11 + lq_1_5 * s4_t12,
-            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10
-                + lq_2_4 * s4_t11 + lq_2_5 * s4_t12,
+            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10,
+            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10,
+            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
@@ -3408,7 +3340,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 790 (246 add, 506 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 5 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -3422,71 +3354,67 @@ pub mod f64 {
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = s1_t01 * kappa2 * kappa2;
-        let s1_t05 = -1.8e-5 * s1_t04;
-        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
-        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
-        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = 1.8e-5 * s1_t04;
-        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t04 = c_phi2 * c_phi2;
+        let s1_t05 = s_phi2 * s_phi2;
+        let s1_t06 = s1_t01 * kappa2 * kappa2;
+        let s1_t07 = -1.8e-5 * s1_t06;
+        let s1_t08 = -0.006 * kappa2 * s1_t02;
+        let s1_t09 = c_phi2 * fk_seg1_r00;
+        let s1_t10 = s1_t09 + s_phi2 * fk_seg1_r01;
+        let s1_t11 = s_phi2 * fk_seg1_r11;
+        let s1_t12 = 1.8e-5 * s1_t06;
         let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r02 * s1_t13;
-        let s1_t15 = c_phi2 * s1_t11;
-        let s1_t16 = fk_seg1_r12 * s1_t13;
-        let s1_t17 = fk_seg1_r22 * s1_t13;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
-            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
-            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
-            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
+        let s1_t14 = fk_seg1_r22 * s1_t13;
+        let s1_t15 = fk_seg1_r01 * s1_t07;
+        let s1_t16 = s1_t11 + c_phi2 * fk_seg1_r01;
+        let s1_t17 = c_phi2 * fk_seg1_r02;
+        let s1_t18 = s_phi2 * fk_seg1_r12;
+        let s1_t19 = c_phi2 * s_phi2 * s1_t15;
+        let s1_t20 = s1_t08 * s1_t17;
+        let s1_t21 = s1_t08 * s1_t18;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * fk_seg1_r00 * s1_t07 + s1_t19 + s1_t20;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t05 * s1_t15
+            - s_phi2 * (fk_seg1_r02 * s1_t13 + s1_t09 * s1_t12);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07
             + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t04 * s1_t15
+            - c_phi2 * (fk_seg1_r12 * s1_t13 + s1_t11 * s1_t12);
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t19 + s1_t05 * fk_seg1_r11 * s1_t07 + s1_t21;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07
+            + kappa2 * 0.006 * s1_t02 * s1_t16;
+        let fk_seg2_r20 = s1_t04 * fk_seg1_r02 * s1_t12 - fk_seg1_r02
+            - c_phi2 * (s1_t14 + s1_t07 * s1_t18);
+        let fk_seg2_r21 = s1_t05 * fk_seg1_r12 * s1_t12 - fk_seg1_r12
+            - s_phi2 * (s1_t14 + s1_t07 * s1_t17);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t07 + s1_t20 + s1_t21;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
-        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
-        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
             + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t16;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            - kappa2 * s1_t01 * 1.8e-5 * (s1_t17 + s1_t18);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
@@ -3501,7 +3429,7 @@ pub mod f64 {
         // jv_, lq_: J_v and L
         let s3_t00 = kappa1 * kappa1;
         let s3_t01 = sphj1(0.008 * kappa1);
-        let s3_t02 = sphj1(0.016 * kappa1);
+        let s3_t02 = sphj1(s0_t0);
         let s3_t03 = kappa2 * kappa2;
         let s3_t04 = sphj1(0.003 * kappa2);
         let s3_t05 = sphj1(0.006 * kappa2);
@@ -3514,91 +3442,97 @@ pub mod f64 {
         let s3_t12 = -0.000216 * kappa3 * s3_t07;
         let s3_t13 = fk_seg1_py + s3_t09;
         let s3_t14 = fk_seg1_pz + s3_t10;
-        let s3_t15 = fk_seg1_px + s3_t08;
-        let s3_t16 = fk_seg2_py + s3_t09;
-        let s3_t17 = fk_seg2_pz + s3_t10;
-        let s3_t18 = fk_seg2_px + s3_t08;
-        let s3_t19 = -0.000128 * s0_t1;
-        let s3_t20 = fk_seg1_r11 * s3_t14 - fk_seg1_r21 * s3_t13;
-        let s3_t21 = fk_seg1_r10 * s3_t14 - fk_seg1_r20 * s3_t13;
-        let s3_t22 = s3_t19 + 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
-        let s3_t23 = fk_seg1_r01 * s3_t14 - fk_seg1_r21 * s3_t15;
-        let s3_t24 = fk_seg1_r00 * s3_t14 - fk_seg1_r20 * s3_t15;
-        let s3_t25 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t15;
-        let s3_t26 = fk_seg1_r00 * s3_t13 - fk_seg1_r10 * s3_t15;
-        let s3_t27 = fk_seg2_r11 * s3_t17 - fk_seg2_r21 * s3_t16;
-        let s3_t28 = fk_seg2_r10 * s3_t17 - fk_seg2_r20 * s3_t16;
-        let s3_t29 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
-        let s3_t30 = fk_seg2_r01 * s3_t17 - fk_seg2_r21 * s3_t18;
-        let s3_t31 = fk_seg2_r00 * s3_t17 - fk_seg2_r20 * s3_t18;
-        let s3_t32 = fk_seg2_r01 * s3_t16 - fk_seg2_r11 * s3_t18;
-        let s3_t33 = fk_seg2_r00 * s3_t16 - fk_seg2_r10 * s3_t18;
-        let s3_t34 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
-        let s3_t35 = 0.003 * kappa3;
-        let s3_t36 = sphj0(s3_t35);
-        let s3_t37 = sphj1(s3_t35);
-        let s3_t38 = 0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3;
-        let s3_t39 = s3_t37 * -9e-6 * kappa3;
-        let s3_t40 = -0.00426 * kappa3;
-        let jv_0_0 = -0.016 * (c_phi1 * s3_t20 - s_phi1 * s3_t21) - c_phi1 * s3_t22;
-        let jv_0_1 = s0_t1 * 0.000128 * s3_t00
+        let s3_t15 = fk_seg1_r01 * s3_t14;
+        let s3_t16 = fk_seg1_px + s3_t08;
+        let s3_t17 = fk_seg1_r02 * s3_t13;
+        let s3_t18 = fk_seg2_py + s3_t09;
+        let s3_t19 = fk_seg2_pz + s3_t10;
+        let s3_t20 = fk_seg2_px + s3_t08;
+        let s3_t21 = -0.000128 * s0_t2;
+        let s3_t22 = s3_t21 + 1.6384e-8 * s0_t1 * s3_t00 * s3_t01;
+        let s3_t23 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t16;
+        let s3_t24 = fk_seg2_r11 * s3_t19 - fk_seg2_r21 * s3_t18;
+        let s3_t25 = fk_seg2_r10 * s3_t19 - fk_seg2_r20 * s3_t18;
+        let s3_t26 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
+        let s3_t27 = fk_seg1_r01 * s3_t26;
+        let s3_t28 = fk_seg2_r01 * s3_t19 - fk_seg2_r21 * s3_t20;
+        let s3_t29 = fk_seg2_r00 * s3_t19 - fk_seg2_r20 * s3_t20;
+        let s3_t30 = fk_seg2_r01 * s3_t18 - fk_seg2_r11 * s3_t20;
+        let s3_t31 = fk_seg2_r00 * s3_t18 - fk_seg2_r10 * s3_t20;
+        let s3_t32 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
+        let s3_t33 = s3_t15 + s3_t17;
+        let s3_t34 = fk_seg1_r12 * s3_t16;
+        let s3_t35 = s3_t15 + s3_t34;
+        let s3_t36 = fk_seg1_r11 * s3_t14 + fk_seg1_r12 * s3_t13;
+        let s3_t37 = fk_seg1_r00 * s3_t14 + fk_seg1_r02 * s3_t16;
+        let s3_t38 = fk_seg1_r00 * s3_t13 - fk_seg1_r01 * s3_t16;
+        let s3_t39 = 0.003 * kappa3;
+        let s3_t40 = sphj0(s3_t39);
+        let s3_t41 = sphj1(s3_t39);
+        let s3_t42 = 0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3;
+        let s3_t43 = s3_t41 * -9e-6 * kappa3;
+        let s3_t44 = -0.00426 * kappa3;
+        let jv_0_0 = -c_phi1 * s3_t22 - 0.016 * (c_phi1 * s3_t36 - s_phi1 * s3_t33);
+        let jv_0_1 = s0_t2 * 0.000128 * s3_t00
             * (fk_seg1_r12 * s3_t14 - fk_seg1_r22 * s3_t13)
             + kappa1
-                * (s_phi1 * s3_t19
-                    + 0.016 * s0_t2 * (c_phi1 * s3_t21 + s_phi1 * s3_t20));
-        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t27 - s_phi2 * s3_t28)
-            - c_phi2 * fk_seg1_r00 * s3_t29 - s_phi2 * fk_seg1_r01 * s3_t29;
+                * (s_phi1 * s3_t21
+                    + 0.016 * s0_t3 * (c_phi1 * s3_t33 + s_phi1 * s3_t36));
+        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t24 - s_phi2 * s3_t25)
+            - c_phi2 * fk_seg1_r00 * s3_t26 - s_phi2 * s3_t27;
         let jv_0_3 = kappa2
             * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00)
-                + 0.006 * s1_t02 * (c_phi2 * s3_t28 + s_phi2 * s3_t27))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t17 - fk_seg2_r22 * s3_t16);
-        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t34
-            - s_phi3 * fk_seg2_r01 * s3_t34;
+                + 0.006 * s1_t02 * (c_phi2 * s3_t25 + s_phi2 * s3_t24))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t19 - fk_seg2_r22 * s3_t18);
+        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t32
+            - s_phi3 * fk_seg2_r01 * s3_t32;
         let jv_0_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
-        let jv_1_0 = 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t24) - s_phi1 * s3_t22;
-        let jv_1_1 = -s0_t1 * 0.000128 * s3_t00
-            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t15)
+        let jv_1_0 = 0.016 * (c_phi1 * s3_t35 - s_phi1 * s3_t37) - s_phi1 * s3_t22;
+        let jv_1_1 = -s0_t2 * 0.000128 * s3_t00
+            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t16)
             - kappa1
-                * (0.016 * s0_t2 * (c_phi1 * s3_t24 + s_phi1 * s3_t23)
-                    + c_phi1 * s3_t19);
-        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
-            - c_phi2 * fk_seg1_r10 * s3_t29 - s_phi2 * fk_seg1_r11 * s3_t29;
-        let jv_1_3 = -kappa2
-            * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
-                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
-            - s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t17 - fk_seg2_r22 * s3_t18);
-        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t34
-            - s_phi3 * fk_seg2_r11 * s3_t34;
+                * (c_phi1 * s3_t21
+                    + 0.016 * s0_t3 * (c_phi1 * s3_t37 + s_phi1 * s3_t35));
+        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t28 - s_phi2 * s3_t29)
+            - s_phi2 * fk_seg1_r11 * s3_t26 - c_phi2 * s3_t27;
+        let jv_1_3 = -s1_t01 * 1.8e-5 * s3_t03
+            * (fk_seg2_r02 * s3_t19 - fk_seg2_r22 * s3_t20)
+            - kappa2
+                * (0.006 * s1_t02 * (c_phi2 * s3_t29 + s_phi2 * s3_t28)
+                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01));
+        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t32
+            - s_phi3 * fk_seg2_r11 * s3_t32;
         let jv_1_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
         let jv_2_0 = -4.096e-6 * kappa1 * s3_t02
-            - 0.016 * (c_phi1 * s3_t25 - s_phi1 * s3_t26);
-        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s3_t26 + s_phi1 * s3_t25)
-            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t13 - fk_seg1_r12 * s3_t15);
-        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t32 - s_phi2 * s3_t33)
-            - c_phi2 * fk_seg1_r20 * s3_t29 - s_phi2 * fk_seg1_r21 * s3_t29;
-        let jv_2_3 = kappa2
-            * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20)
-                + 0.006 * s1_t02 * (c_phi2 * s3_t33 + s_phi2 * s3_t32))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t16 - fk_seg2_r12 * s3_t18);
-        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t34
-            - s_phi3 * fk_seg2_r21 * s3_t34;
+            - 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t38);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s3_t23 + c_phi1 * s3_t38)
+            + s0_t2 * 0.000128 * s3_t00 * (s3_t17 - s3_t34);
+        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
+            + c_phi2 * fk_seg1_r02 * s3_t26 + s_phi2 * fk_seg1_r12 * s3_t26;
+        let jv_2_3 = s1_t01 * 1.8e-5 * s3_t03
+            * (fk_seg2_r02 * s3_t18 - fk_seg2_r12 * s3_t20)
+            + kappa2
+                * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
+                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02));
+        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t32
+            - s_phi3 * fk_seg2_r21 * s3_t32;
         let jv_2_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
         let lq_0_1 = -0.001136 * kappa1 * c_phi1;
         let lq_0_2 = -0.000426 * s_phi2;
         let lq_0_3 = -0.000426 * kappa2 * c_phi2;
-        let lq_0_4 = s3_t39 * (s_phi3 * s3_t40 + 0.06) - 0.00426 * s_phi3 * s3_t36;
-        let lq_0_5 = c_phi3 * s3_t36 * s3_t40;
+        let lq_0_4 = s3_t43 * (s_phi3 * s3_t44 + 0.06) - 0.00426 * s_phi3 * s3_t40;
+        let lq_0_5 = c_phi3 * s3_t40 * s3_t44;
         let lq_1_0 = 0.000568 * s_phi1 + 0.0009838048586991222 * c_phi1;
         let lq_1_1 = kappa1 * (0.000568 * c_phi1 - 0.0009838048586991222 * s_phi1);
         let lq_1_2 = 0.00021300000000000005 * s_phi2 + 0.00036892682201217084 * c_phi2;
         let lq_1_3 = kappa2
             * (0.00021300000000000005 * c_phi2 - 0.00036892682201217084 * s_phi2);
-        let lq_1_4 = s3_t36 * s3_t38 + s3_t39 * (kappa3 * s3_t38 + 0.06);
-        let lq_1_5 = s3_t36 * kappa3
+        let lq_1_4 = s3_t40 * s3_t42 + s3_t43 * (kappa3 * s3_t42 + 0.06);
+        let lq_1_5 = s3_t40 * kappa3
             * (0.0021300000000000004 * c_phi3 - 0.0036892682201217076 * s_phi3);
         let lq_2_0 = 0.0005680000000000005 * s_phi1 - 0.0009838048586991218 * c_phi1;
         let lq_2_1 = kappa1
@@ -3606,14 +3540,14 @@ pub mod f64 {
         let lq_2_2 = 0.00021300000000000016 * s_phi2 - 0.0003689268220121707 * c_phi2;
         let lq_2_3 = kappa2
             * (0.00021300000000000016 * c_phi2 + 0.0003689268220121707 * s_phi2);
-        let lq_2_4 = s3_t36
+        let lq_2_4 = s3_t40
             * (0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3)
-            + s3_t39
+            + s3_t43
                 * (0.06
                     - kappa3
                         * (0.0036892682201217068 * c_phi3
                             - 0.0021300000000000017 * s_phi3));
-        let lq_2_5 = s3_t36 * kappa3
+        let lq_2_5 = s3_t40 * kappa3
             * (0.0021300000000000017 * c_phi3 + 0.0036892682201217068 * s_phi3);
         // a_: J_v J_v^T + lambda^2 I
         let s4_t0 = lambda_dls * lambda_dls;
@@ -3779,32 +3713,42 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed by link-by-link products of the frame transforms (27 ops for this part; the expanded products would take 31).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 6]`: joint positions (1/m for curvature, rad for revolute coordinates)
     #[inline]
     pub fn fk_seg1(q: &[f32; 6]) -> [[f32; 4]; 4] {
+        // inputs
         let [kappa1, phi1, _, _, _, _] = *q;
+        // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let t0 = sphj0(0.008 * kappa1);
-        let t1 = t0 * t0;
-        let t2 = sphj0(0.016 * kappa1);
-        let t3 = 0.000128 * kappa1 * t1;
-        let t4 = kappa1 * t2;
-        let t5 = 0.016 * t4;
-        let t6 = -0.000128 * t1 * kappa1 * kappa1;
-        let t7 = c_phi1 * s_phi1 * t6;
-        let t8 = -0.016 * t4;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
+        // outputs
         [
-            [c_phi1 * c_phi1 * t6 + 1.0, t7, c_phi1 * t5, c_phi1 * t3],
-            [t7, s_phi1 * s_phi1 * t6 + 1.0, s_phi1 * t5, s_phi1 * t3],
-            [c_phi1 * t8, s_phi1 * t8, t6 + 1.0, 0.016 * t2],
+            [fk_seg1_r00, fk_seg1_r01, fk_seg1_r02, fk_seg1_px],
+            [fk_seg1_r01, fk_seg1_r11, fk_seg1_r12, fk_seg1_py],
+            [-fk_seg1_r02, -fk_seg1_r12, fk_seg1_r22, fk_seg1_pz],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -3812,11 +3756,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 157).
+    /// Computed by link-by-link products of the frame transforms (123 ops for this part; the expanded products would take 157).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3826,71 +3770,68 @@ pub mod f32 {
         // inputs
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = c_phi2 * c_phi2;
+        let s1_t05 = s_phi2 * s_phi2;
+        let s1_t06 = s1_t01 * kappa2 * kappa2;
+        let s1_t07 = -1.8e-5 * s1_t06;
+        let s1_t08 = c_phi2 * s_phi2;
+        let s1_t09 = kappa2 * s1_t02;
+        let s1_t10 = -0.006 * s1_t09;
+        let s1_t11 = c_phi2 * s1_t10;
+        let s1_t12 = fk_seg1_r02 * s1_t11;
+        let s1_t13 = s_phi2 * s1_t10;
+        let s1_t14 = 0.006 * s1_t09;
+        let s1_t15 = fk_seg1_r12 * s1_t13;
+        let s1_t16 = kappa2 * s1_t01;
+        let s1_t17 = 1.8e-5 * s1_t16;
+        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t19 = 1.8e-5 * s1_t06;
+        let s1_t20 = fk_seg1_r00 * s1_t07;
+        let s1_t21 = fk_seg1_r01 * s1_t07;
+        let s1_t22 = s1_t08 * s1_t21;
+        let s1_t23 = fk_seg1_r11 * s1_t07;
+        let s1_t24 = fk_seg1_r02 * s1_t19;
+        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
+            + s1_t05 * s1_t21;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
+        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
+            + s1_t04 * s1_t21;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
+            + s1_t08 * s1_t25;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
+            + s1_t05 * s1_t25;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         // outputs
         [
             [fk_seg2_r00, fk_seg2_r01, fk_seg2_r02, fk_seg2_px],
@@ -3903,11 +3844,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 524).
+    /// Computed by link-by-link products of the frame transforms (223 ops for this part; the expanded products would take 524).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -3917,71 +3858,68 @@ pub mod f32 {
         // inputs
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = c_phi2 * c_phi2;
+        let s1_t05 = s_phi2 * s_phi2;
+        let s1_t06 = s1_t01 * kappa2 * kappa2;
+        let s1_t07 = -1.8e-5 * s1_t06;
+        let s1_t08 = c_phi2 * s_phi2;
+        let s1_t09 = kappa2 * s1_t02;
+        let s1_t10 = -0.006 * s1_t09;
+        let s1_t11 = c_phi2 * s1_t10;
+        let s1_t12 = fk_seg1_r02 * s1_t11;
+        let s1_t13 = s_phi2 * s1_t10;
+        let s1_t14 = 0.006 * s1_t09;
+        let s1_t15 = fk_seg1_r12 * s1_t13;
+        let s1_t16 = kappa2 * s1_t01;
+        let s1_t17 = 1.8e-5 * s1_t16;
+        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t19 = 1.8e-5 * s1_t06;
+        let s1_t20 = fk_seg1_r00 * s1_t07;
+        let s1_t21 = fk_seg1_r01 * s1_t07;
+        let s1_t22 = s1_t08 * s1_t21;
+        let s1_t23 = fk_seg1_r11 * s1_t07;
+        let s1_t24 = fk_seg1_r02 * s1_t19;
+        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
+            + s1_t05 * s1_t21;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
+        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
+            + s1_t04 * s1_t21;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
+            + s1_t08 * s1_t25;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
+            + s1_t05 * s1_t25;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -4184,41 +4122,41 @@ pub mod f32 {
         let s3_t21 = 1.8e-5 * s1_t01;
         let s3_t22 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
         let s3_t23 = c_phi2 * s3_t21;
-        let s3_t24 = 0.0018 * s2_t01;
-        let s3_t25 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
-        let s3_t26 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
-        let s3_t27 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
-        let s3_t28 = s0_t4 * s3_t17;
-        let s3_t29 = s3_t04 * s0_t4;
-        let s3_t30 = fk_seg1_r00 * s3_t28 + fk_seg1_r01 * s3_t29 + fk_seg1_r02 * s0_t6;
-        let s3_t31 = fk_seg1_r10 * s3_t28 + fk_seg1_r11 * s3_t29 + fk_seg1_r12 * s0_t6;
-        let s3_t32 = fk_seg1_r20 * s3_t28 + fk_seg1_r21 * s3_t29 + fk_seg1_r22 * s0_t6;
-        let s3_t33 = s3_t05 * s0_t4;
-        let s3_t34 = s0_t4 * s3_t19;
-        let s3_t35 = 0.000128 * s0_t1 * s3_t00;
-        let s3_t36 = fk_seg1_r12 * s3_t35;
-        let s3_t37 = fk_seg1_r22 * s3_t35;
-        let s3_t38 = fk_seg1_r02 * s3_t35;
-        let s3_t39 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
-        let s3_t40 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
-        let s3_t41 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
-        let s3_t42 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
-        let s3_t43 = -2.16e-7 * kappa2 * s3_t08;
-        let s3_t44 = s1_t07 * s3_t18;
-        let s3_t45 = s3_t09 * s1_t07;
-        let s3_t46 = -1.8e-5 * s1_t01;
-        let s3_t47 = s3_t06 * s3_t46;
-        let s3_t48 = fk_seg2_r00 * s3_t44 + fk_seg2_r01 * s3_t45 + fk_seg2_r02 * s3_t47;
-        let s3_t49 = fk_seg2_r10 * s3_t44 + fk_seg2_r11 * s3_t45 + fk_seg2_r12 * s3_t47;
-        let s3_t50 = fk_seg2_r20 * s3_t44 + fk_seg2_r21 * s3_t45 + fk_seg2_r22 * s3_t47;
-        let s3_t51 = s3_t10 * s1_t07;
-        let s3_t52 = s1_t07 * s3_t16;
-        let s3_t53 = s3_t06 * s3_t21;
-        let s3_t54 = fk_seg2_r12 * s3_t53;
-        let s3_t55 = fk_seg2_r22 * s3_t53;
-        let s3_t56 = fk_seg2_r02 * s3_t53;
-        let s3_t57 = s3_t46 * kappa2 * s_phi2;
-        let s3_t58 = kappa2 * s3_t23;
+        let s3_t24 = kappa2 * s3_t23;
+        let s3_t25 = 0.0018 * s2_t01;
+        let s3_t26 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t27 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
+        let s3_t28 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
+        let s3_t29 = s0_t4 * s3_t17;
+        let s3_t30 = s3_t04 * s0_t4;
+        let s3_t31 = fk_seg1_r00 * s3_t29 + fk_seg1_r01 * s3_t30 + fk_seg1_r02 * s0_t6;
+        let s3_t32 = fk_seg1_r10 * s3_t29 + fk_seg1_r11 * s3_t30 + fk_seg1_r12 * s0_t6;
+        let s3_t33 = fk_seg1_r20 * s3_t29 + fk_seg1_r21 * s3_t30 + fk_seg1_r22 * s0_t6;
+        let s3_t34 = s3_t05 * s0_t4;
+        let s3_t35 = s0_t4 * s3_t19;
+        let s3_t36 = 0.000128 * s0_t1 * s3_t00;
+        let s3_t37 = fk_seg1_r12 * s3_t36;
+        let s3_t38 = fk_seg1_r22 * s3_t36;
+        let s3_t39 = fk_seg1_r02 * s3_t36;
+        let s3_t40 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
+        let s3_t41 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
+        let s3_t42 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
+        let s3_t43 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
+        let s3_t44 = -2.16e-7 * kappa2 * s3_t08;
+        let s3_t45 = s1_t07 * s3_t18;
+        let s3_t46 = s3_t09 * s1_t07;
+        let s3_t47 = -1.8e-5 * s1_t01;
+        let s3_t48 = s3_t06 * s3_t47;
+        let s3_t49 = fk_seg2_r00 * s3_t45 + fk_seg2_r01 * s3_t46 + fk_seg2_r02 * s3_t48;
+        let s3_t50 = fk_seg2_r10 * s3_t45 + fk_seg2_r11 * s3_t46 + fk_seg2_r12 * s3_t48;
+        let s3_t51 = fk_seg2_r20 * s3_t45 + fk_seg2_r21 * s3_t46 + fk_seg2_r22 * s3_t48;
+        let s3_t52 = s3_t10 * s1_t07;
+        let s3_t53 = s1_t07 * s3_t16;
+        let s3_t54 = s3_t06 * s3_t21;
+        let s3_t55 = fk_seg2_r12 * s3_t54;
+        let s3_t56 = fk_seg2_r22 * s3_t54;
+        let s3_t57 = fk_seg2_r02 * s3_t54;
+        let s3_t58 = s3_t47 * kappa2 * s_phi2;
         let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
         let s3_t60 = -0.000216 * kappa3 * s3_t13;
         let s3_t61 = kappa3 * c_phi3;
@@ -4228,89 +4166,89 @@ pub mod f32 {
         let s3_t65 = -0.0018 * s2_t01;
         let s3_t66 = s3_t11 * s3_t65;
         let s3_t67 = s3_t63 * s3_t65;
-        let s3_t68 = s3_t24 * s3_t61;
+        let s3_t68 = s3_t25 * s3_t61;
         let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
         let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
         let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
         let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
         let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
         let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
-        let s3_t75 = s3_t23 + c_phi2 * s3_t42;
-        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t42;
+        let s3_t75 = s3_t23 + c_phi2 * s3_t43;
+        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t43;
         let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
         let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
         let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
         let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
         let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
         let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
-        let s3_t83 = c_phi3 * s3_t24 + c_phi3 * s3_t59;
-        let s3_t84 = s_phi3 * s3_t24 + s_phi3 * s3_t59;
+        let s3_t83 = c_phi3 * s3_t25 + c_phi3 * s3_t59;
+        let s3_t84 = s_phi3 * s3_t25 + s_phi3 * s3_t59;
         [
             [
-                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t27
-                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t26,
-                fk_seg1_pz * s3_t36 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t37
-                    + fk_seg1_py * s3_t32 + fk_seg3_pz * s3_t31 + s3_t33 * s3_t70
-                    + s3_t34 * s3_t69,
-                fk_seg1_r02 * s3_t43 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
-                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + s3_t18 * s3_t78
-                    + fk_seg3_pz * s3_t40,
-                fk_seg2_pz * s3_t54 + fk_seg3_py * s3_t55 + fk_seg1_r00 * s3_t57
-                    + fk_seg1_r01 * s3_t58 + fk_seg2_py * s3_t50 + fk_seg3_pz * s3_t49
-                    + s3_t51 * s3_t77 + s3_t52 * s3_t78,
+                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t28
+                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t27,
+                fk_seg1_pz * s3_t37 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t38
+                    + fk_seg1_py * s3_t33 + fk_seg3_pz * s3_t32 + s3_t34 * s3_t70
+                    + s3_t35 * s3_t69,
+                fk_seg1_r02 * s3_t44 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
+                    + fk_seg2_py * s3_t42 + s3_t16 * s3_t77 + s3_t18 * s3_t78
+                    + fk_seg3_pz * s3_t41,
+                fk_seg1_r01 * s3_t24 + fk_seg2_pz * s3_t55 + fk_seg3_py * s3_t56
+                    + fk_seg1_r00 * s3_t58 + fk_seg2_py * s3_t51 + fk_seg3_pz * s3_t50
+                    + s3_t52 * s3_t77 + s3_t53 * s3_t78,
                 fk_seg2_r02 * s3_t60 + fk_seg2_r00 * s3_t83 + fk_seg2_r01 * s3_t84,
                 fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
             ],
             [
-                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t25
-                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t27,
-                c_phi1 * s0_t3 + fk_seg1_px * s3_t37 + fk_seg3_pz * s3_t38
-                    + fk_seg1_pz * s3_t30 + fk_seg3_px * s3_t32 + s3_t33 * s3_t72
-                    + s3_t34 * s3_t71,
-                fk_seg1_r12 * s3_t43 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
-                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + s3_t18 * s3_t80
-                    + fk_seg3_px * s3_t41,
-                fk_seg2_px * s3_t55 + fk_seg3_pz * s3_t56 + fk_seg1_r10 * s3_t57
-                    + fk_seg1_r11 * s3_t58 + fk_seg2_pz * s3_t48 + fk_seg3_px * s3_t50
-                    + s3_t51 * s3_t79 + s3_t52 * s3_t80,
+                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t26
+                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t28,
+                c_phi1 * s0_t3 + fk_seg1_px * s3_t38 + fk_seg3_pz * s3_t39
+                    + fk_seg1_pz * s3_t31 + fk_seg3_px * s3_t33 + s3_t34 * s3_t72
+                    + s3_t35 * s3_t71,
+                fk_seg1_r12 * s3_t44 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
+                    + fk_seg2_pz * s3_t40 + s3_t16 * s3_t79 + s3_t18 * s3_t80
+                    + fk_seg3_px * s3_t42,
+                fk_seg2_px * s3_t56 + fk_seg3_pz * s3_t57 + fk_seg1_r10 * s3_t58
+                    + fk_seg1_r11 * s3_t24 + fk_seg2_pz * s3_t49 + fk_seg3_px * s3_t51
+                    + s3_t52 * s3_t79 + s3_t53 * s3_t80,
                 fk_seg2_r12 * s3_t60 + fk_seg2_r10 * s3_t83 + fk_seg2_r11 * s3_t84,
                 fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
             ],
             [
-                fk_seg1_px * s3_t26 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
-                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t25,
-                fk_seg1_py * s3_t38 + fk_seg3_px * s3_t36 + fk_seg1_px * s3_t31
-                    + fk_seg3_py * s3_t30 + s3_t33 * s3_t74 + s3_t34 * s3_t73,
-                fk_seg1_r22 * s3_t43 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
-                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + s3_t18 * s3_t82
-                    + fk_seg3_py * s3_t39,
-                fk_seg2_py * s3_t56 + fk_seg3_px * s3_t54 + fk_seg1_r20 * s3_t57
-                    + fk_seg1_r21 * s3_t58 + fk_seg2_px * s3_t49 + fk_seg3_py * s3_t48
-                    + s3_t51 * s3_t81 + s3_t52 * s3_t82,
+                fk_seg1_px * s3_t27 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
+                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t26,
+                fk_seg1_py * s3_t39 + fk_seg3_px * s3_t37 + fk_seg1_px * s3_t32
+                    + fk_seg3_py * s3_t31 + s3_t34 * s3_t74 + s3_t35 * s3_t73,
+                fk_seg1_r22 * s3_t44 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
+                    + fk_seg2_px * s3_t41 + s3_t16 * s3_t81 + s3_t18 * s3_t82
+                    + fk_seg3_py * s3_t40,
+                fk_seg2_py * s3_t57 + fk_seg3_px * s3_t55 + fk_seg1_r20 * s3_t58
+                    + fk_seg1_r21 * s3_t24 + fk_seg2_px * s3_t50 + fk_seg3_py * s3_t49
+                    + s3_t52 * s3_t81 + s3_t53 * s3_t82,
                 fk_seg2_r22 * s3_t60 + fk_seg2_r20 * s3_t83 + fk_seg2_r21 * s3_t84,
                 fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
-            ],
-            [
-                s3_t25,
-                s3_t30,
-                s3_t39,
-                s3_t48,
-                s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
-                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
                 s3_t26,
                 s3_t31,
                 s3_t40,
                 s3_t49,
-                s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
-                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
+                s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
+                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
                 s3_t27,
                 s3_t32,
                 s3_t41,
                 s3_t50,
+                s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
+                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
+            ],
+            [
+                s3_t28,
+                s3_t33,
+                s3_t42,
+                s3_t51,
                 s3_t14 * fk_seg3_r20 + s3_t15 * fk_seg3_r21,
                 fk_seg3_r20 * s3_t62 + fk_seg3_r21 * s3_t64 + fk_seg3_r22 * s3_t66,
             ],
@@ -4746,7 +4684,7 @@ pub mod f32 {
         let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
         let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
         let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
         let s6_t035 = s0_t2 * s6_t034;
         let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
         let s6_t037 = s0_t2 * s6_t036;
@@ -4779,83 +4717,83 @@ pub mod f32 {
         let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
         let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
         let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
-        let s6_t068 = sphj2(0.008 * kappa1);
-        let s6_t069 = sphj2(0.003 * kappa2);
-        let s6_t070 = s4_t03 * s4_t03;
-        let s6_t071 = sphj2(0.006 * kappa2);
-        let s6_t072 = sphj2(0.03 * kappa3);
-        let s6_t073 = s5_t03 * s5_t03;
-        let s6_t074 = sphj2(0.06 * kappa3);
-        let s6_t075 = sphj2(0.016 * kappa1);
-        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
-        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
-        let s6_t078 = s_phi1 * s6_t017;
-        let s6_t079 = c_phi1 * s6_t016;
-        let s6_t080 = s0_t2 * s6_t017;
-        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
-        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
-        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t084 = kappa1 * 0.016 * s6_t037;
-        let s6_t085 = kappa1 * 0.016 * s6_t039;
-        let s6_t086 = 2.916e-15 * s1_t08;
-        let s6_t087 = s_phi2 * s6_t026;
-        let s6_t088 = c_phi2 * s6_t025;
-        let s6_t089 = s1_t02 * s6_t026;
-        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
-        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
-        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t093 = kappa2 * 0.006 * s6_t055;
-        let s6_t094 = kappa2 * 0.006 * s6_t057;
-        let s6_t095 = 2.916e-9 * s2_t08;
-        let s6_t096 = c_phi1 * s6_t017;
-        let s6_t097 = s_phi1 * s6_t018;
-        let s6_t098 = s0_t2 * s6_t018;
-        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
-        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
-        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t102 = kappa1 * 0.016 * s6_t035;
-        let s6_t103 = 2.916e-15 * s1_t09;
-        let s6_t104 = c_phi2 * s6_t026;
-        let s6_t105 = s_phi2 * s6_t027;
-        let s6_t106 = s1_t02 * s6_t027;
-        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
-        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
-        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t110 = kappa2 * 0.006 * s6_t053;
-        let s6_t111 = 2.916e-9 * s2_t09;
-        let s6_t112 = s_phi1 * s6_t016;
-        let s6_t113 = c_phi1 * s6_t018;
-        let s6_t114 = s0_t2 * s6_t016;
-        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
-        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
-        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t118 = 2.916e-15 * s1_t10;
-        let s6_t119 = s_phi2 * s6_t025;
-        let s6_t120 = c_phi2 * s6_t027;
-        let s6_t121 = s1_t02 * s6_t025;
-        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
-        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
-        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t125 = 2.916e-9 * s2_t10;
-        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
-        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
-        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
-        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
-            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
-        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
-            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t069 = sphj2(0.008 * kappa1);
+        let s6_t070 = sphj2(0.003 * kappa2);
+        let s6_t071 = s4_t03 * s4_t03;
+        let s6_t072 = sphj2(0.006 * kappa2);
+        let s6_t073 = sphj2(0.03 * kappa3);
+        let s6_t074 = s5_t03 * s5_t03;
+        let s6_t075 = sphj2(0.06 * kappa3);
+        let s6_t076 = sphj2(0.016 * kappa1);
+        let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
+        let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
+        let s6_t079 = s_phi1 * s6_t017;
+        let s6_t080 = c_phi1 * s6_t016;
+        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
+        let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t085 = kappa1 * 0.016 * s6_t037;
+        let s6_t086 = kappa1 * 0.016 * s6_t039;
+        let s6_t087 = 2.916e-15 * s1_t08;
+        let s6_t088 = s_phi2 * s6_t026;
+        let s6_t089 = c_phi2 * s6_t025;
+        let s6_t090 = s1_t02 * s6_t026;
+        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
+        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
+        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t094 = kappa2 * 0.006 * s6_t055;
+        let s6_t095 = kappa2 * 0.006 * s6_t057;
+        let s6_t096 = 2.916e-9 * s2_t08;
+        let s6_t097 = c_phi1 * s6_t017;
+        let s6_t098 = s_phi1 * s6_t018;
+        let s6_t099 = s0_t2 * s6_t018;
+        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
+        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
+        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t103 = kappa1 * 0.016 * s6_t035;
+        let s6_t104 = 2.916e-15 * s1_t09;
+        let s6_t105 = c_phi2 * s6_t026;
+        let s6_t106 = s_phi2 * s6_t027;
+        let s6_t107 = s1_t02 * s6_t027;
+        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
+        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
+        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t111 = kappa2 * 0.006 * s6_t053;
+        let s6_t112 = 2.916e-9 * s2_t09;
+        let s6_t113 = s_phi1 * s6_t016;
+        let s6_t114 = c_phi1 * s6_t018;
+        let s6_t115 = s0_t2 * s6_t016;
+        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
+        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
+        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t119 = 2.916e-15 * s1_t10;
+        let s6_t120 = s_phi2 * s6_t025;
+        let s6_t121 = c_phi2 * s6_t027;
+        let s6_t122 = s1_t02 * s6_t025;
+        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
+        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
+        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t126 = 2.916e-9 * s2_t10;
+        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
+        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
+        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
+        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
+            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
+        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
+            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
         let s6_t141 = -0.016 * s6_t012;
         let s6_t142 = -0.016 * s6_t014;
         let s6_t143 = -0.006 * s6_t021;
@@ -4869,57 +4807,57 @@ pub mod f32 {
         let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
         let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
         let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
         let s6_t160 = -1.048576e-12 * s6_t001;
         let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
         [
             [
-                dt_fk_seg1_r10 * 0.016 * s6_t078 + dt_fk_seg1_r21 * 0.016 * s6_t079
+                dt_fk_seg1_r10 * 0.016 * s6_t079 + dt_fk_seg1_r21 * 0.016 * s6_t080
                     + s6_t015 * dt_fk_seg1_py + s6_t013 * dt_fk_seg3_pz
-                    + dt_fk_seg1_r11 * -0.016 * s6_t096
-                    + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                    + dt_fk_seg1_r11 * -0.016 * s6_t097
+                    + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
                     + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
                     + phi1_d * (0.016 * s6_t042 + s6_t162),
-                dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
-                    + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
+                    + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
                     + dt_fk_seg3_py * s6_t132
                     + phi1_d * kappa1
                         * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
-                    + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
+                    + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
                     + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                     + kappa1_d
                         * (0.016 * s0_t2 * s6_t042 - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
                             + kappa1 * s0_t1 * 0.000256 * s6_t043
                             - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162),
-                dt_fk_seg2_r10 * 0.006 * s6_t087 + dt_fk_seg2_r21 * 0.006 * s6_t088
+                dt_fk_seg2_r10 * 0.006 * s6_t088 + dt_fk_seg2_r21 * 0.006 * s6_t089
                     + s6_t024 * dt_fk_seg2_py + s6_t022 * dt_fk_seg3_pz
                     + kappa2_d
-                        * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                        * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
                             - s1_t00
                                 * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                    - s6_t002 * s6_t069 * s6_t086))
-                    + dt_fk_seg2_r11 * -0.006 * s6_t104
-                    + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                                    - s6_t002 * s6_t070 * s6_t087))
+                    + dt_fk_seg2_r11 * -0.006 * s6_t105
+                    + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
                     + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
                     + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
                     + phi2_d * (s6_t137 + 0.006 * s6_t058),
-                dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
-                    + dt_fk_seg2_r12 * s6_t092
+                dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
+                    + dt_fk_seg2_r12 * s6_t093
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
                     + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
                     + phi2_d * kappa2
                         * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
-                    + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
+                    + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
                     + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                     + kappa2_d
                         * (0.006 * s1_t02 * s6_t058 + s6_t137
@@ -4927,10 +4865,10 @@ pub mod f32 {
                             + kappa2 * s1_t01 * 3.6e-5 * s6_t059
                             - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059),
                 kappa3_d
-                    * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                    * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                                - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
                     + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
                     + s6_t009 * dt_fk_seg2_r02,
                 kappa3 * s2_t01 * 0.0018
@@ -4938,48 +4876,48 @@ pub mod f32 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151,
             ],
             [
-                dt_fk_seg1_r01 * 0.016 * s6_t096 + dt_fk_seg1_r20 * 0.016 * s6_t097
+                dt_fk_seg1_r01 * 0.016 * s6_t097 + dt_fk_seg1_r20 * 0.016 * s6_t098
                     + s6_t011 * dt_fk_seg1_pz + s6_t015 * dt_fk_seg3_px
-                    + dt_fk_seg1_r00 * -0.016 * s6_t078
-                    + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                    + dt_fk_seg1_r00 * -0.016 * s6_t079
+                    + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
                     + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
                     + phi1_d * (s6_t138 - 0.016 * s6_t044),
-                dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
-                    + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
+                    + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
                     + dt_fk_seg3_pz * s6_t135
                     + phi1_d * -kappa1
                         * (0.000128 * s6_t000
                             + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                    + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
-                    + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                    + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
+                    + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
                     + dt_fk_seg3_px * s6_t156
                     + kappa1_d
                         * (s6_t138 - 0.016 * s0_t2 * s6_t044
                             + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
                             - kappa1 * s0_t1 * 0.000256 * s6_t045
                             + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045),
-                dt_fk_seg2_r01 * 0.006 * s6_t104 + dt_fk_seg2_r20 * 0.006 * s6_t105
+                dt_fk_seg2_r01 * 0.006 * s6_t105 + dt_fk_seg2_r20 * 0.006 * s6_t106
                     + s6_t020 * dt_fk_seg2_pz + s6_t024 * dt_fk_seg3_px
                     + kappa2_d
-                        * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                        * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
                             - s1_t00
                                 * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                    - s6_t002 * s6_t069 * s6_t103))
-                    + dt_fk_seg2_r00 * -0.006 * s6_t087
-                    + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                                    - s6_t002 * s6_t070 * s6_t104))
+                    + dt_fk_seg2_r00 * -0.006 * s6_t088
+                    + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
                     + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
                     + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
                     + phi2_d * (s6_t139 - 0.006 * s6_t060),
-                dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
-                    + dt_fk_seg2_r22 * s6_t109
+                dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
+                    + dt_fk_seg2_r22 * s6_t110
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
                     + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                     + phi2_d * -kappa2
                         * (s1_t01 * 1.8e-5 * s1_t09
                             + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                    + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
-                    + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                    + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
+                    + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
                     + dt_fk_seg3_px * s6_t159
                     + kappa2_d
                         * (s6_t139 - 0.006 * s1_t02 * s6_t060
@@ -4987,10 +4925,10 @@ pub mod f32 {
                             - kappa2 * s1_t01 * 3.6e-5 * s6_t061
                             + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061),
                 kappa3_d
-                    * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                    * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                                - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
                     + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
                     + s6_t009 * dt_fk_seg2_r12,
                 kappa3 * s2_t01 * 0.0018
@@ -4998,14 +4936,14 @@ pub mod f32 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152,
             ],
             [
-                kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
                     + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
-                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
+                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
                     + dt_fk_seg3_px * s6_t141,
-                dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
-                    + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
+                    + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
                     + dt_fk_seg3_px * s6_t131
                     + kappa1_d
                         * (0.016 * s0_t2 * s6_t040 - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
@@ -5013,30 +4951,30 @@ pub mod f32 {
                             - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
                     + phi1_d * kappa1 * 0.016 * s0_t2
                         * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                    + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
-                    + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                    + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
+                    + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
                     + dt_fk_seg3_py * s6_t154,
-                dt_fk_seg2_r00 * 0.006 * s6_t119 + dt_fk_seg2_r11 * 0.006 * s6_t120
+                dt_fk_seg2_r00 * 0.006 * s6_t120 + dt_fk_seg2_r11 * 0.006 * s6_t121
                     + s6_t022 * dt_fk_seg2_px + s6_t020 * dt_fk_seg3_py
                     + kappa2_d
-                        * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                        * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
                             - s1_t00
                                 * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                    - s6_t002 * s6_t069 * s6_t118))
-                    + dt_fk_seg2_r01 * -0.006 * s6_t088
-                    + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                                    - s6_t002 * s6_t070 * s6_t119))
+                    + dt_fk_seg2_r01 * -0.006 * s6_t089
+                    + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
                     + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
                     + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
                     + phi2_d * (s6_t140 + 0.006 * s6_t062),
-                dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
-                    + dt_fk_seg2_r02 * s6_t124
+                dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
+                    + dt_fk_seg2_r02 * s6_t125
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
                     + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
                     + phi2_d * kappa2
                         * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
-                    + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
+                    + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
                     + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
                     + kappa2_d
                         * (0.006 * s1_t02 * s6_t062 + s6_t140
@@ -5044,10 +4982,10 @@ pub mod f32 {
                             + kappa2 * s1_t01 * 3.6e-5 * s6_t063
                             - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063),
                 kappa3_d
-                    * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                    * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                                - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
                     + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
                     + s6_t009 * dt_fk_seg2_r22,
                 kappa3 * s2_t01 * 0.0018
@@ -5059,7 +4997,7 @@ pub mod f32 {
                     + phi1_d * -0.016 * s6_t034,
                 s0_t6 * dt_fk_seg1_r02 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
                     - kappa1 * 0.016 * s0_t2
-                        * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
+                        * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
                     + kappa1_d
                         * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
                             - fk_seg1_r02 * s3_t11),
@@ -5567,7 +5505,7 @@ pub mod f32 {
         let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
         let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
         let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
         let s6_t035 = s0_t2 * s6_t034;
         let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
         let s6_t037 = s0_t2 * s6_t036;
@@ -5600,83 +5538,83 @@ pub mod f32 {
         let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
         let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
         let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
-        let s6_t068 = sphj2(0.008 * kappa1);
-        let s6_t069 = sphj2(0.003 * kappa2);
-        let s6_t070 = s4_t03 * s4_t03;
-        let s6_t071 = sphj2(0.006 * kappa2);
-        let s6_t072 = sphj2(0.03 * kappa3);
-        let s6_t073 = s5_t03 * s5_t03;
-        let s6_t074 = sphj2(0.06 * kappa3);
-        let s6_t075 = sphj2(0.016 * kappa1);
-        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
-        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
-        let s6_t078 = s_phi1 * s6_t017;
-        let s6_t079 = c_phi1 * s6_t016;
-        let s6_t080 = s0_t2 * s6_t017;
-        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
-        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
-        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t084 = kappa1 * 0.016 * s6_t037;
-        let s6_t085 = kappa1 * 0.016 * s6_t039;
-        let s6_t086 = 2.916e-15 * s1_t08;
-        let s6_t087 = s_phi2 * s6_t026;
-        let s6_t088 = c_phi2 * s6_t025;
-        let s6_t089 = s1_t02 * s6_t026;
-        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
-        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
-        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t093 = kappa2 * 0.006 * s6_t055;
-        let s6_t094 = kappa2 * 0.006 * s6_t057;
-        let s6_t095 = 2.916e-9 * s2_t08;
-        let s6_t096 = c_phi1 * s6_t017;
-        let s6_t097 = s_phi1 * s6_t018;
-        let s6_t098 = s0_t2 * s6_t018;
-        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
-        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
-        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t102 = kappa1 * 0.016 * s6_t035;
-        let s6_t103 = 2.916e-15 * s1_t09;
-        let s6_t104 = c_phi2 * s6_t026;
-        let s6_t105 = s_phi2 * s6_t027;
-        let s6_t106 = s1_t02 * s6_t027;
-        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
-        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
-        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t110 = kappa2 * 0.006 * s6_t053;
-        let s6_t111 = 2.916e-9 * s2_t09;
-        let s6_t112 = s_phi1 * s6_t016;
-        let s6_t113 = c_phi1 * s6_t018;
-        let s6_t114 = s0_t2 * s6_t016;
-        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
-        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
-        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t118 = 2.916e-15 * s1_t10;
-        let s6_t119 = s_phi2 * s6_t025;
-        let s6_t120 = c_phi2 * s6_t027;
-        let s6_t121 = s1_t02 * s6_t025;
-        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
-        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
-        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t125 = 2.916e-9 * s2_t10;
-        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
-        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
-        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
-        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
-            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
-        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
-            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t069 = sphj2(0.008 * kappa1);
+        let s6_t070 = sphj2(0.003 * kappa2);
+        let s6_t071 = s4_t03 * s4_t03;
+        let s6_t072 = sphj2(0.006 * kappa2);
+        let s6_t073 = sphj2(0.03 * kappa3);
+        let s6_t074 = s5_t03 * s5_t03;
+        let s6_t075 = sphj2(0.06 * kappa3);
+        let s6_t076 = sphj2(0.016 * kappa1);
+        let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
+        let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
+        let s6_t079 = s_phi1 * s6_t017;
+        let s6_t080 = c_phi1 * s6_t016;
+        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
+        let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t085 = kappa1 * 0.016 * s6_t037;
+        let s6_t086 = kappa1 * 0.016 * s6_t039;
+        let s6_t087 = 2.916e-15 * s1_t08;
+        let s6_t088 = s_phi2 * s6_t026;
+        let s6_t089 = c_phi2 * s6_t025;
+        let s6_t090 = s1_t02 * s6_t026;
+        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
+        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
+        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t094 = kappa2 * 0.006 * s6_t055;
+        let s6_t095 = kappa2 * 0.006 * s6_t057;
+        let s6_t096 = 2.916e-9 * s2_t08;
+        let s6_t097 = c_phi1 * s6_t017;
+        let s6_t098 = s_phi1 * s6_t018;
+        let s6_t099 = s0_t2 * s6_t018;
+        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
+        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
+        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t103 = kappa1 * 0.016 * s6_t035;
+        let s6_t104 = 2.916e-15 * s1_t09;
+        let s6_t105 = c_phi2 * s6_t026;
+        let s6_t106 = s_phi2 * s6_t027;
+        let s6_t107 = s1_t02 * s6_t027;
+        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
+        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
+        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t111 = kappa2 * 0.006 * s6_t053;
+        let s6_t112 = 2.916e-9 * s2_t09;
+        let s6_t113 = s_phi1 * s6_t016;
+        let s6_t114 = c_phi1 * s6_t018;
+        let s6_t115 = s0_t2 * s6_t016;
+        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
+        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
+        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t119 = 2.916e-15 * s1_t10;
+        let s6_t120 = s_phi2 * s6_t025;
+        let s6_t121 = c_phi2 * s6_t027;
+        let s6_t122 = s1_t02 * s6_t025;
+        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
+        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
+        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t126 = 2.916e-9 * s2_t10;
+        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
+        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
+        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
+        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
+            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
+        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
+            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
         let s6_t141 = -0.016 * s6_t012;
         let s6_t142 = -0.016 * s6_t014;
         let s6_t143 = -0.006 * s6_t021;
@@ -5690,16 +5628,16 @@ pub mod f32 {
         let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
         let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
         let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
         let s6_t160 = -1.048576e-12 * s6_t001;
         let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
         [
             phi3_d
                 * (kappa3 * s2_t01 * 0.0018
@@ -5707,27 +5645,27 @@ pub mod f32 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                        * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                    - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                                    - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
                         + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
                         + s6_t009 * dt_fk_seg2_r02)
                 + kappa1_d
-                    * (dt_fk_seg1_r10 * 0.016 * s6_t078
-                        + dt_fk_seg1_r21 * 0.016 * s6_t079 + s6_t015 * dt_fk_seg1_py
-                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t096
-                        + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                    * (dt_fk_seg1_r10 * 0.016 * s6_t079
+                        + dt_fk_seg1_r21 * 0.016 * s6_t080 + s6_t015 * dt_fk_seg1_py
+                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t097
+                        + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
                         + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
                         + phi1_d * (0.016 * s6_t042 + s6_t162))
                 + phi1_d
-                    * (dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
-                        + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                    * (dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
+                        + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
                         + dt_fk_seg3_py * s6_t132
                         + phi1_d * kappa1
                             * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
-                        + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
+                        + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
                         + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                         + kappa1_d
                             * (0.016 * s0_t2 * s6_t042
@@ -5735,15 +5673,15 @@ pub mod f32 {
                                 + kappa1 * s0_t1 * 0.000256 * s6_t043
                                 - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162))
                 + phi2_d
-                    * (dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
-                        + dt_fk_seg2_r12 * s6_t092
+                    * (dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
+                        + dt_fk_seg2_r12 * s6_t093
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
                         + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
                         + phi2_d * kappa2
                             * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
-                        + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
+                        + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
                         + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                         + kappa2_d
                             * (0.006 * s1_t02 * s6_t058 + s6_t137
@@ -5751,16 +5689,16 @@ pub mod f32 {
                                 + kappa2 * s1_t01 * 3.6e-5 * s6_t059
                                 - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059))
                 + kappa2_d
-                    * (dt_fk_seg2_r10 * 0.006 * s6_t087
-                        + dt_fk_seg2_r21 * 0.006 * s6_t088 + s6_t024 * dt_fk_seg2_py
+                    * (dt_fk_seg2_r10 * 0.006 * s6_t088
+                        + dt_fk_seg2_r21 * 0.006 * s6_t089 + s6_t024 * dt_fk_seg2_py
                         + s6_t022 * dt_fk_seg3_pz
                         + kappa2_d
-                            * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                            * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
                                 - s1_t00
                                     * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                        - s6_t002 * s6_t069 * s6_t086))
-                        + dt_fk_seg2_r11 * -0.006 * s6_t104
-                        + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                                        - s6_t002 * s6_t070 * s6_t087))
+                        + dt_fk_seg2_r11 * -0.006 * s6_t105
+                        + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
                         + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
                         + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
                         + phi2_d * (s6_t137 + 0.006 * s6_t058)),
@@ -5770,28 +5708,28 @@ pub mod f32 {
                     + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                        * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                    - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                                    - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
                         + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
                         + s6_t009 * dt_fk_seg2_r12)
                 + kappa1_d
-                    * (dt_fk_seg1_r01 * 0.016 * s6_t096
-                        + dt_fk_seg1_r20 * 0.016 * s6_t097 + s6_t011 * dt_fk_seg1_pz
-                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t078
-                        + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                    * (dt_fk_seg1_r01 * 0.016 * s6_t097
+                        + dt_fk_seg1_r20 * 0.016 * s6_t098 + s6_t011 * dt_fk_seg1_pz
+                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t079
+                        + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
                         + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
                         + phi1_d * (s6_t138 - 0.016 * s6_t044))
                 + phi1_d
-                    * (dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
-                        + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                    * (dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
+                        + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
                         + dt_fk_seg3_pz * s6_t135
                         + phi1_d * -kappa1
                             * (0.000128 * s6_t000
                                 + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                        + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
-                        + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                        + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
+                        + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
                         + dt_fk_seg3_px * s6_t156
                         + kappa1_d
                             * (s6_t138 - 0.016 * s0_t2 * s6_t044
@@ -5799,16 +5737,16 @@ pub mod f32 {
                                 - kappa1 * s0_t1 * 0.000256 * s6_t045
                                 + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045))
                 + phi2_d
-                    * (dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
-                        + dt_fk_seg2_r22 * s6_t109
+                    * (dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
+                        + dt_fk_seg2_r22 * s6_t110
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
                         + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                         + phi2_d * -kappa2
                             * (s1_t01 * 1.8e-5 * s1_t09
                                 + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                        + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
-                        + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                        + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
+                        + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
                         + dt_fk_seg3_px * s6_t159
                         + kappa2_d
                             * (s6_t139 - 0.006 * s1_t02 * s6_t060
@@ -5816,25 +5754,25 @@ pub mod f32 {
                                 - kappa2 * s1_t01 * 3.6e-5 * s6_t061
                                 + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061))
                 + kappa2_d
-                    * (dt_fk_seg2_r01 * 0.006 * s6_t104
-                        + dt_fk_seg2_r20 * 0.006 * s6_t105 + s6_t020 * dt_fk_seg2_pz
+                    * (dt_fk_seg2_r01 * 0.006 * s6_t105
+                        + dt_fk_seg2_r20 * 0.006 * s6_t106 + s6_t020 * dt_fk_seg2_pz
                         + s6_t024 * dt_fk_seg3_px
                         + kappa2_d
-                            * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                            * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
                                 - s1_t00
                                     * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                        - s6_t002 * s6_t069 * s6_t103))
-                        + dt_fk_seg2_r00 * -0.006 * s6_t087
-                        + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                                        - s6_t002 * s6_t070 * s6_t104))
+                        + dt_fk_seg2_r00 * -0.006 * s6_t088
+                        + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
                         + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
                         + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
                         + phi2_d * (s6_t139 - 0.006 * s6_t060)),
             kappa1_d
-                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
                     + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
-                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
+                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
                     + dt_fk_seg3_px * s6_t141)
                 + phi3_d
                     * (kappa3 * s2_t01 * 0.0018
@@ -5842,8 +5780,8 @@ pub mod f32 {
                         + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10
                         + kappa3_d * s6_t153)
                 + phi1_d
-                    * (dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
-                        + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                    * (dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
+                        + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
                         + dt_fk_seg3_px * s6_t131
                         + kappa1_d
                             * (0.016 * s0_t2 * s6_t040
@@ -5852,27 +5790,27 @@ pub mod f32 {
                                 - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
                         + phi1_d * kappa1 * 0.016 * s0_t2
                             * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                        + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
-                        + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                        + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
+                        + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
                         + dt_fk_seg3_py * s6_t154)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                        * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                    - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                                    - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
                         + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
                         + s6_t009 * dt_fk_seg2_r22)
                 + phi2_d
-                    * (dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
-                        + dt_fk_seg2_r02 * s6_t124
+                    * (dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
+                        + dt_fk_seg2_r02 * s6_t125
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
                         + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
                         + phi2_d * kappa2
                             * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
-                        + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
+                        + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
                         + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
                         + kappa2_d
                             * (0.006 * s1_t02 * s6_t062 + s6_t140
@@ -5880,16 +5818,16 @@ pub mod f32 {
                                 + kappa2 * s1_t01 * 3.6e-5 * s6_t063
                                 - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063))
                 + kappa2_d
-                    * (dt_fk_seg2_r00 * 0.006 * s6_t119
-                        + dt_fk_seg2_r11 * 0.006 * s6_t120 + s6_t022 * dt_fk_seg2_px
+                    * (dt_fk_seg2_r00 * 0.006 * s6_t120
+                        + dt_fk_seg2_r11 * 0.006 * s6_t121 + s6_t022 * dt_fk_seg2_px
                         + s6_t020 * dt_fk_seg3_py
                         + kappa2_d
-                            * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                            * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
                                 - s1_t00
                                     * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                        - s6_t002 * s6_t069 * s6_t118))
-                        + dt_fk_seg2_r01 * -0.006 * s6_t088
-                        + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                                        - s6_t002 * s6_t070 * s6_t119))
+                        + dt_fk_seg2_r01 * -0.006 * s6_t089
+                        + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
                         + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
                         + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
                         + phi2_d * (s6_t140 + 0.006 * s6_t062)),
@@ -5906,7 +5844,7 @@ pub mod f32 {
                     * (s0_t6 * dt_fk_seg1_r02
                         + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
                         - kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
+                            * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
                         + kappa1_d
                             * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
                                 - fk_seg1_r02 * s3_t11))
@@ -6292,7 +6230,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -6318,87 +6256,40 @@ pub mod f32 {
         let s0_t8 = kappa1 * c_phi1;
         let jv_0_0 = c_phi1 * s0_t6;
         let jv_0_1 = -0.000128 * s0_t2 * s0_t7;
-        let jv_0_2 = 0.0;
-        let jv_0_3 = 0.0;
-        let jv_0_4 = 0.0;
-        let jv_0_5 = 0.0;
         let jv_1_0 = s_phi1 * s0_t6;
         let jv_1_1 = s0_t5 * s0_t8;
-        let jv_1_2 = 0.0;
-        let jv_1_3 = 0.0;
-        let jv_1_4 = 0.0;
-        let jv_1_5 = 0.0;
         let jv_2_0 = -4.096e-6 * kappa1 * s0_t4;
-        let jv_2_1 = 0.0;
-        let jv_2_2 = 0.0;
-        let jv_2_3 = 0.0;
-        let jv_2_4 = 0.0;
-        let jv_2_5 = 0.0;
         let lq_0_0 = -0.001616 * s_phi1;
         let lq_0_1 = -0.001616 * s0_t8;
-        let lq_0_2 = 0.0;
-        let lq_0_3 = 0.0;
-        let lq_0_4 = 0.0;
-        let lq_0_5 = 0.0;
         let lq_1_0 = 0.000808 * s_phi1 + 0.001399497 * c_phi1;
         let lq_1_1 = 0.000808 * s0_t8 - 0.001399497 * s0_t7;
-        let lq_1_2 = 0.0;
-        let lq_1_3 = 0.0;
-        let lq_1_4 = 0.0;
-        let lq_1_5 = 0.0;
         let lq_2_0 = 0.000808 * s_phi1 - 0.001399497 * c_phi1;
         let lq_2_1 = 0.000808 * s0_t8 + 0.001399497 * s0_t7;
-        let lq_2_2 = 0.0;
-        let lq_2_3 = 0.0;
-        let lq_2_4 = 0.0;
-        let lq_2_5 = 0.0;
         // a_: J_v J_v^T + lambda^2 I
         let s1_t0 = lambda_dls * lambda_dls;
-        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
-            + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;
-        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3
-            + jv_0_4 * jv_1_4 + jv_0_5 * jv_1_5;
-        let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3
-            + jv_0_4 * jv_2_4 + jv_0_5 * jv_2_5;
-        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
-            + jv_1_3 * jv_1_3 + jv_1_4 * jv_1_4 + jv_1_5 * jv_1_5;
-        let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3
-            + jv_1_4 * jv_2_4 + jv_1_5 * jv_2_5;
-        let a_22 = s1_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
-            + jv_2_3 * jv_2_3 + jv_2_4 * jv_2_4 + jv_2_5 * jv_2_5;
+        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1;
+        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1;
+        let a_02 = jv_0_0 * jv_2_0;
+        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1;
+        let a_12 = jv_1_0 * jv_2_0;
+        let a_22 = s1_t0 + jv_2_0 * jv_2_0;
         // outputs
-        let s2_t00 = a_11 * a_22 - a_12 * a_12;
-        let s2_t01 = a_02 * a_12 - a_01 * a_22;
-        let s2_t02 = a_01 * a_12 - a_02 * a_11;
-        let s2_t03 = a_01 * a_02 - a_00 * a_12;
-        let s2_t04 = dp_x * s2_t00 + dp_y * s2_t01 + dp_z * s2_t02;
-        let s2_t05 = dp_x * s2_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t03;
-        let s2_t06 = dp_x * s2_t02 + dp_y * s2_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s2_t07 = jv_0_0 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_0 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_0 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t08 = jv_0_1 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_1 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_1 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t09 = jv_0_2 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_2 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_2 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t10 = jv_0_3 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_3 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_3 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t11 = jv_0_4 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_4 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_4 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t12 = jv_0_5 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_5 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_5 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
+        let s2_t0 = a_11 * a_22 - a_12 * a_12;
+        let s2_t1 = a_02 * a_12 - a_01 * a_22;
+        let s2_t2 = a_01 * a_12 - a_02 * a_11;
+        let s2_t3 = a_01 * a_02 - a_00 * a_12;
+        let s2_t4 = dp_x * s2_t0 + dp_y * s2_t1 + dp_z * s2_t2;
+        let s2_t5 = dp_x * s2_t1 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t3;
+        let s2_t6 = jv_0_0 * s2_t4 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2)
+            + jv_1_0 * s2_t5 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2)
+            + jv_2_0 * (dp_x * s2_t2 + dp_y * s2_t3 + dp_z * (a_00 * a_11 - a_01 * a_01))
+                / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2);
+        let s2_t7 = jv_0_1 * s2_t4 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2)
+            + jv_1_1 * s2_t5 / (a_00 * s2_t0 + a_01 * s2_t1 + a_02 * s2_t2);
         [
-            lq_0_0 * s2_t07 + lq_0_1 * s2_t08 + lq_0_2 * s2_t09 + lq_0_3 * s2_t10
-                + lq_0_4 * s2_t11 + lq_0_5 * s2_t12,
-            lq_1_0 * s2_t07 + lq_1_1 * s2_t08 + lq_1_2 * s2_t09 + lq_1_3 * s2_t10
-                + lq_1_4 * s2_t11 + lq_1_5 * s2_t12,
-            lq_2_0 * s2_t07 + lq_2_1 * s2_t08 + lq_2_2 * s2_t09 + lq_2_3 * s2_t10
-                + lq_2_4 * s2_t11 + lq_2_5 * s2_t12,
+            lq_0_0 * s2_t6 + lq_0_1 * s2_t7,
+            lq_1_0 * s2_t6 + lq_1_1 * s2_t7,
+            lq_2_0 * s2_t6 + lq_2_1 * s2_t7,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
@@ -6775,7 +6666,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 518 (165 add, 323 mul, 18 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special), and 2 negations.
+    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6789,28 +6680,23 @@ pub mod f32 {
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let s1_t0 = sphj0(0.003 * kappa2);
         let s1_t1 = s1_t0 * s1_t0;
@@ -6819,94 +6705,83 @@ pub mod f32 {
         let fk_seg2_px = fk_seg1_px + s1_t3 * fk_seg1_r02
             + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01);
         let fk_seg2_py = fk_seg1_py + s1_t3 * fk_seg1_r12
-            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11);
+            + kappa2 * s1_t1 * 1.8e-5 * (s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01);
         let fk_seg2_pz = fk_seg1_pz + s1_t3 * fk_seg1_r22
-            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21);
+            - kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         // jv_, lq_: J_v and L
         let s2_t00 = kappa1 * kappa1;
         let s2_t01 = sphj1(0.008 * kappa1);
-        let s2_t02 = sphj1(0.016 * kappa1);
+        let s2_t02 = sphj1(s0_t0);
         let s2_t03 = sphj1(0.003 * kappa2);
         let s2_t04 = sphj1(0.006 * kappa2);
         let s2_t05 = -2.16e-7 * kappa2 * s2_t04;
-        let s2_t06 = -0.000128 * s0_t1;
-        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
+        let s2_t06 = -0.000128 * s0_t2;
+        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t1 * s2_t00 * s2_t01;
         let s2_t08 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
-        let s2_t09 = fk_seg1_py - fk_seg2_py;
-        let s2_t10 = fk_seg1_pz - fk_seg2_pz;
-        let s2_t11 = fk_seg1_px - fk_seg2_px;
-        let s2_t12 = fk_seg1_r11 * s2_t10 - fk_seg1_r21 * s2_t09;
-        let s2_t13 = fk_seg1_r10 * s2_t10 - fk_seg1_r20 * s2_t09;
-        let s2_t14 = fk_seg1_r01 * s2_t10 - fk_seg1_r21 * s2_t11;
-        let s2_t15 = fk_seg1_r00 * s2_t10 - fk_seg1_r20 * s2_t11;
-        let s2_t16 = fk_seg1_r01 * s2_t09 - fk_seg1_r11 * s2_t11;
-        let s2_t17 = fk_seg1_r00 * s2_t09 - fk_seg1_r10 * s2_t11;
-        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t12 - s_phi1 * s2_t13);
-        let jv_0_1 = s0_t1 * 0.000128 * s2_t00
-            * (fk_seg1_r12 * s2_t10 - fk_seg1_r22 * s2_t09)
+        let s2_t09 = fk_seg1_r01 * s2_t08;
+        let s2_t10 = fk_seg1_py - fk_seg2_py;
+        let s2_t11 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t12 = fk_seg1_r01 * s2_t11;
+        let s2_t13 = fk_seg1_px - fk_seg2_px;
+        let s2_t14 = fk_seg1_r02 * s2_t10;
+        let s2_t15 = fk_seg1_r01 * s2_t10 - fk_seg1_r11 * s2_t13;
+        let s2_t16 = s2_t12 + s2_t14;
+        let s2_t17 = fk_seg1_r12 * s2_t13;
+        let s2_t18 = s2_t12 + s2_t17;
+        let s2_t19 = fk_seg1_r11 * s2_t11 + fk_seg1_r12 * s2_t10;
+        let s2_t20 = fk_seg1_r00 * s2_t11 + fk_seg1_r02 * s2_t13;
+        let s2_t21 = fk_seg1_r00 * s2_t10 - fk_seg1_r01 * s2_t13;
+        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t19 - s_phi1 * s2_t16);
+        let jv_0_1 = s0_t2 * 0.000128 * s2_t00
+            * (fk_seg1_r12 * s2_t11 - fk_seg1_r22 * s2_t10)
             + kappa1
                 * (s_phi1 * s2_t06
-                    + 0.016 * s0_t2 * (c_phi1 * s2_t13 + s_phi1 * s2_t12));
+                    + 0.016 * s0_t3 * (c_phi1 * s2_t16 + s_phi1 * s2_t19));
         let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t08
-            - s_phi2 * fk_seg1_r01 * s2_t08;
+            - s_phi2 * s2_t09;
         let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
-        let jv_0_4 = 0.0;
-        let jv_0_5 = 0.0;
-        let jv_1_0 = 0.016 * (c_phi1 * s2_t14 - s_phi1 * s2_t15) - s_phi1 * s2_t07;
-        let jv_1_1 = -s0_t1 * 0.000128 * s2_t00
-            * (fk_seg1_r02 * s2_t10 - fk_seg1_r22 * s2_t11)
+        let jv_1_0 = 0.016 * (c_phi1 * s2_t18 - s_phi1 * s2_t20) - s_phi1 * s2_t07;
+        let jv_1_1 = -s0_t2 * 0.000128 * s2_t00
+            * (fk_seg1_r02 * s2_t11 - fk_seg1_r22 * s2_t13)
             - kappa1
                 * (c_phi1 * s2_t06
-                    + 0.016 * s0_t2 * (c_phi1 * s2_t15 + s_phi1 * s2_t14));
-        let jv_1_2 = fk_seg1_r12 * s2_t05 - c_phi2 * fk_seg1_r10 * s2_t08
-            - s_phi2 * fk_seg1_r11 * s2_t08;
+                    + 0.016 * s0_t3 * (c_phi1 * s2_t20 + s_phi1 * s2_t18));
+        let jv_1_2 = fk_seg1_r12 * s2_t05 - s_phi2 * fk_seg1_r11 * s2_t08
+            - c_phi2 * s2_t09;
         let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
-            * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10);
-        let jv_1_4 = 0.0;
-        let jv_1_5 = 0.0;
+            * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01);
         let jv_2_0 = -4.096e-6 * kappa1 * s2_t02
-            - 0.016 * (c_phi1 * s2_t16 - s_phi1 * s2_t17);
-        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s2_t17 + s_phi1 * s2_t16)
-            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t09 - fk_seg1_r12 * s2_t11);
-        let jv_2_2 = fk_seg1_r22 * s2_t05 - c_phi2 * fk_seg1_r20 * s2_t08
-            - s_phi2 * fk_seg1_r21 * s2_t08;
-        let jv_2_3 = kappa2 * s1_t1 * 1.8e-5
-            * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20);
-        let jv_2_4 = 0.0;
-        let jv_2_5 = 0.0;
+            - 0.016 * (c_phi1 * s2_t15 - s_phi1 * s2_t21);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s2_t15 + c_phi1 * s2_t21)
+            + s0_t2 * 0.000128 * s2_t00 * (s2_t14 - s2_t17);
+        let jv_2_2 = fk_seg1_r22 * s2_t05 + c_phi2 * fk_seg1_r02 * s2_t08
+            + s_phi2 * fk_seg1_r12 * s2_t08;
+        let jv_2_3 = -kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02);
         let lq_0_0 = -0.001376 * s_phi1;
         let lq_0_1 = -0.001376 * kappa1 * c_phi1;
         let lq_0_2 = -0.000516 * s_phi2;
         let lq_0_3 = -0.000516 * kappa2 * c_phi2;
-        let lq_0_4 = 0.0;
-        let lq_0_5 = 0.0;
         let lq_1_0 = 0.000688 * s_phi1 + 0.001191651 * c_phi1;
         let lq_1_1 = kappa1 * (0.000688 * c_phi1 - 0.001191651 * s_phi1);
         let lq_1_2 = 0.000258 * s_phi2 + 0.00044686912 * c_phi2;
         let lq_1_3 = kappa2 * (0.000258 * c_phi2 - 0.00044686912 * s_phi2);
-        let lq_1_4 = 0.0;
-        let lq_1_5 = 0.0;
         let lq_2_0 = 0.000688 * s_phi1 - 0.001191651 * c_phi1;
         let lq_2_1 = kappa1 * (0.000688 * c_phi1 + 0.001191651 * s_phi1);
         let lq_2_2 = 0.000258 * s_phi2 - 0.00044686912 * c_phi2;
         let lq_2_3 = kappa2 * (0.000258 * c_phi2 + 0.00044686912 * s_phi2);
-        let lq_2_4 = 0.0;
-        let lq_2_5 = 0.0;
         // a_: J_v J_v^T + lambda^2 I
         let s3_t0 = lambda_dls * lambda_dls;
         let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
-            + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;
-        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3
-            + jv_0_4 * jv_1_4 + jv_0_5 * jv_1_5;
-        let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3
-            + jv_0_4 * jv_2_4 + jv_0_5 * jv_2_5;
+            + jv_0_3 * jv_0_3;
+        let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3;
+        let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3;
         let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
-            + jv_1_3 * jv_1_3 + jv_1_4 * jv_1_4 + jv_1_5 * jv_1_5;
-        let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3
-            + jv_1_4 * jv_2_4 + jv_1_5 * jv_2_5;
+            + jv_1_3 * jv_1_3;
+        let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3;
         let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
-            + jv_2_3 * jv_2_3 + jv_2_4 * jv_2_4 + jv_2_5 * jv_2_5;
+            + jv_2_3 * jv_2_3;
         // outputs
         let s4_t00 = a_11 * a_22 - a_12 * a_12;
         let s4_t01 = a_02 * a_12 - a_01 * a_22;
@@ -6927,19 +6802,10 @@ pub mod f32 {
         let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
             + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
             + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t11 = jv_0_4 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_4 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_4 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t12 = jv_0_5 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_5 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_5 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
         [
-            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10
-                + lq_0_4 * s4_t11 + lq_0_5 * s4_t12,
-            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10
-                + lq_1_4 * s4_t11 + lq_1_5 * s4_t12,
-            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10
-                + lq_2_4 * s4_t11 + lq_2_5 * s4_t12,
+            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10,
+            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10,
+            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
@@ -7107,7 +6973,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 790 (246 add, 506 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 5 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -7121,71 +6987,67 @@ pub mod f32 {
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
+        let s0_t0 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let s0_t0 = sphj0(0.008 * kappa1);
-        let s0_t1 = s0_t0 * s0_t0;
-        let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
-        let fk_seg1_r20 = c_phi1 * s0_t8;
-        let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
-        let fk_seg1_px = c_phi1 * s0_t3;
-        let fk_seg1_py = s_phi1 * s0_t3;
-        let fk_seg1_pz = 0.016 * s0_t2;
+        let s0_t1 = sphj0(0.008 * kappa1);
+        let s0_t2 = s0_t1 * s0_t1;
+        let s0_t3 = sphj0(s0_t0);
+        let s0_t4 = 0.000128 * kappa1 * s0_t2;
+        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let s0_t6 = s0_t0 * s0_t3;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t6;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t6;
+        let fk_seg1_r22 = s0_t5 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t4;
+        let fk_seg1_py = s_phi1 * s0_t4;
+        let fk_seg1_pz = 0.016 * s0_t3;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = s1_t01 * kappa2 * kappa2;
-        let s1_t05 = -1.8e-5 * s1_t04;
-        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
-        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
-        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = 1.8e-5 * s1_t04;
-        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t04 = c_phi2 * c_phi2;
+        let s1_t05 = s_phi2 * s_phi2;
+        let s1_t06 = s1_t01 * kappa2 * kappa2;
+        let s1_t07 = -1.8e-5 * s1_t06;
+        let s1_t08 = -0.006 * kappa2 * s1_t02;
+        let s1_t09 = c_phi2 * fk_seg1_r00;
+        let s1_t10 = s1_t09 + s_phi2 * fk_seg1_r01;
+        let s1_t11 = s_phi2 * fk_seg1_r11;
+        let s1_t12 = 1.8e-5 * s1_t06;
         let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r02 * s1_t13;
-        let s1_t15 = c_phi2 * s1_t11;
-        let s1_t16 = fk_seg1_r12 * s1_t13;
-        let s1_t17 = fk_seg1_r22 * s1_t13;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
-            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
-            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
-            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
+        let s1_t14 = fk_seg1_r22 * s1_t13;
+        let s1_t15 = fk_seg1_r01 * s1_t07;
+        let s1_t16 = s1_t11 + c_phi2 * fk_seg1_r01;
+        let s1_t17 = c_phi2 * fk_seg1_r02;
+        let s1_t18 = s_phi2 * fk_seg1_r12;
+        let s1_t19 = c_phi2 * s_phi2 * s1_t15;
+        let s1_t20 = s1_t08 * s1_t17;
+        let s1_t21 = s1_t08 * s1_t18;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * fk_seg1_r00 * s1_t07 + s1_t19 + s1_t20;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t05 * s1_t15
+            - s_phi2 * (fk_seg1_r02 * s1_t13 + s1_t09 * s1_t12);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07
             + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t04 * s1_t15
+            - c_phi2 * (fk_seg1_r12 * s1_t13 + s1_t11 * s1_t12);
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t19 + s1_t05 * fk_seg1_r11 * s1_t07 + s1_t21;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07
+            + kappa2 * 0.006 * s1_t02 * s1_t16;
+        let fk_seg2_r20 = s1_t04 * fk_seg1_r02 * s1_t12 - fk_seg1_r02
+            - c_phi2 * (s1_t14 + s1_t07 * s1_t18);
+        let fk_seg2_r21 = s1_t05 * fk_seg1_r12 * s1_t12 - fk_seg1_r12
+            - s_phi2 * (s1_t14 + s1_t07 * s1_t17);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t07 + s1_t20 + s1_t21;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
-        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
-        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
             + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t16;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            - kappa2 * s1_t01 * 1.8e-5 * (s1_t17 + s1_t18);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
@@ -7200,7 +7062,7 @@ pub mod f32 {
         // jv_, lq_: J_v and L
         let s3_t00 = kappa1 * kappa1;
         let s3_t01 = sphj1(0.008 * kappa1);
-        let s3_t02 = sphj1(0.016 * kappa1);
+        let s3_t02 = sphj1(s0_t0);
         let s3_t03 = kappa2 * kappa2;
         let s3_t04 = sphj1(0.003 * kappa2);
         let s3_t05 = sphj1(0.006 * kappa2);
@@ -7213,97 +7075,103 @@ pub mod f32 {
         let s3_t12 = -0.000216 * kappa3 * s3_t07;
         let s3_t13 = fk_seg1_py + s3_t09;
         let s3_t14 = fk_seg1_pz + s3_t10;
-        let s3_t15 = fk_seg1_px + s3_t08;
-        let s3_t16 = fk_seg2_py + s3_t09;
-        let s3_t17 = fk_seg2_pz + s3_t10;
-        let s3_t18 = fk_seg2_px + s3_t08;
-        let s3_t19 = -0.000128 * s0_t1;
-        let s3_t20 = fk_seg1_r11 * s3_t14 - fk_seg1_r21 * s3_t13;
-        let s3_t21 = fk_seg1_r10 * s3_t14 - fk_seg1_r20 * s3_t13;
-        let s3_t22 = s3_t19 + 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
-        let s3_t23 = fk_seg1_r01 * s3_t14 - fk_seg1_r21 * s3_t15;
-        let s3_t24 = fk_seg1_r00 * s3_t14 - fk_seg1_r20 * s3_t15;
-        let s3_t25 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t15;
-        let s3_t26 = fk_seg1_r00 * s3_t13 - fk_seg1_r10 * s3_t15;
-        let s3_t27 = fk_seg2_r11 * s3_t17 - fk_seg2_r21 * s3_t16;
-        let s3_t28 = fk_seg2_r10 * s3_t17 - fk_seg2_r20 * s3_t16;
-        let s3_t29 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
-        let s3_t30 = fk_seg2_r01 * s3_t17 - fk_seg2_r21 * s3_t18;
-        let s3_t31 = fk_seg2_r00 * s3_t17 - fk_seg2_r20 * s3_t18;
-        let s3_t32 = fk_seg2_r01 * s3_t16 - fk_seg2_r11 * s3_t18;
-        let s3_t33 = fk_seg2_r00 * s3_t16 - fk_seg2_r10 * s3_t18;
-        let s3_t34 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
-        let s3_t35 = 0.003 * kappa3;
-        let s3_t36 = sphj0(s3_t35);
-        let s3_t37 = sphj1(s3_t35);
-        let s3_t38 = 0.00213 * s_phi3 + 0.0036892681 * c_phi3;
-        let s3_t39 = s3_t37 * -9e-6 * kappa3;
-        let s3_t40 = -0.00426 * kappa3;
-        let jv_0_0 = -0.016 * (c_phi1 * s3_t20 - s_phi1 * s3_t21) - c_phi1 * s3_t22;
-        let jv_0_1 = s0_t1 * 0.000128 * s3_t00
+        let s3_t15 = fk_seg1_r01 * s3_t14;
+        let s3_t16 = fk_seg1_px + s3_t08;
+        let s3_t17 = fk_seg1_r02 * s3_t13;
+        let s3_t18 = fk_seg2_py + s3_t09;
+        let s3_t19 = fk_seg2_pz + s3_t10;
+        let s3_t20 = fk_seg2_px + s3_t08;
+        let s3_t21 = -0.000128 * s0_t2;
+        let s3_t22 = s3_t21 + 1.6384e-8 * s0_t1 * s3_t00 * s3_t01;
+        let s3_t23 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t16;
+        let s3_t24 = fk_seg2_r11 * s3_t19 - fk_seg2_r21 * s3_t18;
+        let s3_t25 = fk_seg2_r10 * s3_t19 - fk_seg2_r20 * s3_t18;
+        let s3_t26 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
+        let s3_t27 = fk_seg1_r01 * s3_t26;
+        let s3_t28 = fk_seg2_r01 * s3_t19 - fk_seg2_r21 * s3_t20;
+        let s3_t29 = fk_seg2_r00 * s3_t19 - fk_seg2_r20 * s3_t20;
+        let s3_t30 = fk_seg2_r01 * s3_t18 - fk_seg2_r11 * s3_t20;
+        let s3_t31 = fk_seg2_r00 * s3_t18 - fk_seg2_r10 * s3_t20;
+        let s3_t32 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
+        let s3_t33 = s3_t15 + s3_t17;
+        let s3_t34 = fk_seg1_r12 * s3_t16;
+        let s3_t35 = s3_t15 + s3_t34;
+        let s3_t36 = fk_seg1_r11 * s3_t14 + fk_seg1_r12 * s3_t13;
+        let s3_t37 = fk_seg1_r00 * s3_t14 + fk_seg1_r02 * s3_t16;
+        let s3_t38 = fk_seg1_r00 * s3_t13 - fk_seg1_r01 * s3_t16;
+        let s3_t39 = 0.003 * kappa3;
+        let s3_t40 = sphj0(s3_t39);
+        let s3_t41 = sphj1(s3_t39);
+        let s3_t42 = 0.00213 * s_phi3 + 0.0036892681 * c_phi3;
+        let s3_t43 = s3_t41 * -9e-6 * kappa3;
+        let s3_t44 = -0.00426 * kappa3;
+        let jv_0_0 = -c_phi1 * s3_t22 - 0.016 * (c_phi1 * s3_t36 - s_phi1 * s3_t33);
+        let jv_0_1 = s0_t2 * 0.000128 * s3_t00
             * (fk_seg1_r12 * s3_t14 - fk_seg1_r22 * s3_t13)
             + kappa1
-                * (s_phi1 * s3_t19
-                    + 0.016 * s0_t2 * (c_phi1 * s3_t21 + s_phi1 * s3_t20));
-        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t27 - s_phi2 * s3_t28)
-            - c_phi2 * fk_seg1_r00 * s3_t29 - s_phi2 * fk_seg1_r01 * s3_t29;
+                * (s_phi1 * s3_t21
+                    + 0.016 * s0_t3 * (c_phi1 * s3_t33 + s_phi1 * s3_t36));
+        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t24 - s_phi2 * s3_t25)
+            - c_phi2 * fk_seg1_r00 * s3_t26 - s_phi2 * s3_t27;
         let jv_0_3 = kappa2
             * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00)
-                + 0.006 * s1_t02 * (c_phi2 * s3_t28 + s_phi2 * s3_t27))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t17 - fk_seg2_r22 * s3_t16);
-        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t34
-            - s_phi3 * fk_seg2_r01 * s3_t34;
+                + 0.006 * s1_t02 * (c_phi2 * s3_t25 + s_phi2 * s3_t24))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t19 - fk_seg2_r22 * s3_t18);
+        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t32
+            - s_phi3 * fk_seg2_r01 * s3_t32;
         let jv_0_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
-        let jv_1_0 = 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t24) - s_phi1 * s3_t22;
-        let jv_1_1 = -s0_t1 * 0.000128 * s3_t00
-            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t15)
+        let jv_1_0 = 0.016 * (c_phi1 * s3_t35 - s_phi1 * s3_t37) - s_phi1 * s3_t22;
+        let jv_1_1 = -s0_t2 * 0.000128 * s3_t00
+            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t16)
             - kappa1
-                * (0.016 * s0_t2 * (c_phi1 * s3_t24 + s_phi1 * s3_t23)
-                    + c_phi1 * s3_t19);
-        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
-            - c_phi2 * fk_seg1_r10 * s3_t29 - s_phi2 * fk_seg1_r11 * s3_t29;
-        let jv_1_3 = -kappa2
-            * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
-                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
-            - s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t17 - fk_seg2_r22 * s3_t18);
-        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t34
-            - s_phi3 * fk_seg2_r11 * s3_t34;
+                * (c_phi1 * s3_t21
+                    + 0.016 * s0_t3 * (c_phi1 * s3_t37 + s_phi1 * s3_t35));
+        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t28 - s_phi2 * s3_t29)
+            - s_phi2 * fk_seg1_r11 * s3_t26 - c_phi2 * s3_t27;
+        let jv_1_3 = -s1_t01 * 1.8e-5 * s3_t03
+            * (fk_seg2_r02 * s3_t19 - fk_seg2_r22 * s3_t20)
+            - kappa2
+                * (0.006 * s1_t02 * (c_phi2 * s3_t29 + s_phi2 * s3_t28)
+                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01));
+        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t32
+            - s_phi3 * fk_seg2_r11 * s3_t32;
         let jv_1_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
         let jv_2_0 = -4.096e-6 * kappa1 * s3_t02
-            - 0.016 * (c_phi1 * s3_t25 - s_phi1 * s3_t26);
-        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s3_t26 + s_phi1 * s3_t25)
-            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t13 - fk_seg1_r12 * s3_t15);
-        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t32 - s_phi2 * s3_t33)
-            - c_phi2 * fk_seg1_r20 * s3_t29 - s_phi2 * fk_seg1_r21 * s3_t29;
-        let jv_2_3 = kappa2
-            * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20)
-                + 0.006 * s1_t02 * (c_phi2 * s3_t33 + s_phi2 * s3_t32))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t16 - fk_seg2_r12 * s3_t18);
-        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t34
-            - s_phi3 * fk_seg2_r21 * s3_t34;
+            - 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t38);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s3_t23 + c_phi1 * s3_t38)
+            + s0_t2 * 0.000128 * s3_t00 * (s3_t17 - s3_t34);
+        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
+            + c_phi2 * fk_seg1_r02 * s3_t26 + s_phi2 * fk_seg1_r12 * s3_t26;
+        let jv_2_3 = s1_t01 * 1.8e-5 * s3_t03
+            * (fk_seg2_r02 * s3_t18 - fk_seg2_r12 * s3_t20)
+            + kappa2
+                * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
+                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02));
+        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t32
+            - s_phi3 * fk_seg2_r21 * s3_t32;
         let jv_2_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
         let lq_0_1 = -0.001136 * kappa1 * c_phi1;
         let lq_0_2 = -0.000426 * s_phi2;
         let lq_0_3 = -0.000426 * kappa2 * c_phi2;
-        let lq_0_4 = s3_t39 * (s_phi3 * s3_t40 + 0.06) - 0.00426 * s_phi3 * s3_t36;
-        let lq_0_5 = c_phi3 * s3_t36 * s3_t40;
+        let lq_0_4 = s3_t43 * (s_phi3 * s3_t44 + 0.06) - 0.00426 * s_phi3 * s3_t40;
+        let lq_0_5 = c_phi3 * s3_t40 * s3_t44;
         let lq_1_0 = 0.000568 * s_phi1 + 0.0009838048 * c_phi1;
         let lq_1_1 = kappa1 * (0.000568 * c_phi1 - 0.0009838048 * s_phi1);
         let lq_1_2 = 0.000213 * s_phi2 + 0.00036892682 * c_phi2;
         let lq_1_3 = kappa2 * (0.000213 * c_phi2 - 0.00036892682 * s_phi2);
-        let lq_1_4 = s3_t36 * s3_t38 + s3_t39 * (kappa3 * s3_t38 + 0.06);
-        let lq_1_5 = s3_t36 * kappa3 * (0.00213 * c_phi3 - 0.0036892681 * s_phi3);
+        let lq_1_4 = s3_t40 * s3_t42 + s3_t43 * (kappa3 * s3_t42 + 0.06);
+        let lq_1_5 = s3_t40 * kappa3 * (0.00213 * c_phi3 - 0.0036892681 * s_phi3);
         let lq_2_0 = 0.000568 * s_phi1 - 0.0009838048 * c_phi1;
         let lq_2_1 = kappa1 * (0.000568 * c_phi1 + 0.0009838048 * s_phi1);
         let lq_2_2 = 0.000213 * s_phi2 - 0.00036892682 * c_phi2;
         let lq_2_3 = kappa2 * (0.000213 * c_phi2 + 0.00036892682 * s_phi2);
-        let lq_2_4 = s3_t36 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
-            + s3_t39 * (0.06 - kappa3 * (0.0036892681 * c_phi3 - 0.00213 * s_phi3));
-        let lq_2_5 = s3_t36 * kappa3 * (0.00213 * c_phi3 + 0.0036892681 * s_phi3);
+        let lq_2_4 = s3_t40 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
+            + s3_t43 * (0.06 - kappa3 * (0.0036892681 * c_phi3 - 0.00213 * s_phi3));
+        let lq_2_5 = s3_t40 * kappa3 * (0.00213 * c_phi3 + 0.0036892681 * s_phi3);
         // a_: J_v J_v^T + lambda^2 I
         let s4_t0 = lambda_dls * lambda_dls;
         let a_00 = s4_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2

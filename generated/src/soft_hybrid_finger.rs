@@ -24,9 +24,9 @@
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
 /// - `jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame origin and of the actuator Jacobian `L = dl/dq`.
 /// - `a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`.
-/// - `cv0_cq_knuckle_ax`, `cv0_cq_soft_dwx`, `cv0_cq_soft_dwy`, `cv0_cq_soft_dwz`, `cv0_cq_soft_ux`, `cv0_cq_soft_uz`, `cv0_cq_soft_ax`, `cv0_cq_soft_ay`, ...: other named intermediates.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -121,26 +121,26 @@ pub mod f64 {
         let t08 = -7812.5 * t06;
         let t09 = -125.0 * t07;
         let t10 = 125.0 * t07;
-        let t11 = dx * s_q1;
-        let t12 = dx * c_q1;
-        let t13 = s_q1 * t08;
-        let t14 = 7812.5 * t06;
-        let t15 = t01 * t13 + (s_q1 + t10 * t12);
+        let t11 = 7812.5 * t06;
+        let t12 = dx * s_q1;
+        let t13 = dx * c_q1;
+        let t14 = s_q1 * t08;
+        let t15 = t01 * t14 + (s_q1 + t10 * t13);
         let t16 = 62.5 * t00 * t06 + 1.875 * t07;
         let t17 = dx * t16 + 0.03;
         let t18 = t00 * t07 - t06 * 117.1875 * t03 + 0.015;
         // outputs
         [
             [
-                c_q1 + c_q1 * t01 * t08 + t09 * t11,
-                -dy * (t12 * t14 + s_q1 * t10),
-                t02 * t13 + t15,
+                c_q1 + c_q1 * t01 * t08 + t09 * t12,
+                -dy * (t11 * t13 + s_q1 * t10),
+                t02 * t14 + t15,
                 c_q1 * t17 + s_q1 * t18,
             ],
             [
                 t15,
-                -dy * (t11 * t14 + c_q1 * t09),
-                t10 * t11 - c_q1 + c_q1 * t06 * 7812.5 * t03,
+                -dy * (t11 * t12 + c_q1 * t09),
+                t10 * t12 - c_q1 + c_q1 * t06 * 7812.5 * t03,
                 s_q1 * t17 - c_q1 * t18,
             ],
             [dx * dy * t08, t02 * t08 + 1.0, dy * t10, dy * t16],
@@ -267,7 +267,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 311).
+    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 307).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -558,7 +558,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -778,7 +778,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 240).
+    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 237).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -828,11 +828,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (971 ops for this part; the Lagrangian terms would take 2073).
+    /// Computed by symbolic recursive Newton-Euler passes (968 ops for this part; the Lagrangian terms would take 2073).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 971 (282 add, 664 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 968 (282 add, 661 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -845,122 +845,117 @@ pub mod f64 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
         let cq_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrt(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let cq_soft_r00 = s1_t08 + 1.0;
-        let cq_soft_r01 = s1_t10;
-        let cq_soft_r02 = 125.0 * s1_t09;
-        let cq_soft_r10 = s1_t10;
-        let cq_soft_r11 = s1_t07;
-        let cq_soft_r12 = 125.0 * s1_t05;
-        let cq_soft_r20 = -125.0 * s1_t09;
-        let cq_soft_r21 = -125.0 * s1_t05;
-        let cq_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let cq_soft_r00 = s1_t7 + 1.0;
+        let cq_soft_r01 = dx * dy * s1_t5;
+        let cq_soft_r02 = dx * s1_t8;
+        let cq_soft_r11 = s1_t6;
+        let cq_soft_r12 = dy * s1_t8;
+        let cq_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let cq_soft_wx = q1_d * cq_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
             - dx * dy * s2_t2 * dx_d;
         let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t01 * s2_t2) * dx_d;
+            + (125.0 - s1_t1 * s2_t2) * dx_d;
         let cq_soft_wz = q1_d * cq_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t02);
+        let s3_t00 = sphj1(62.5 * s1_t2);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = 125.0 - s1_t00 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t03 = s1_t3 * s3_t00;
+        let s3_t04 = 125.0 - s1_t0 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t2);
         let s3_t06 = dx_d * dx_d;
         let s3_t07 = dy_d * dy_d;
         let s3_t08 = s3_t06 - s3_t07;
         let s3_t09 = s2_t2 * cq_soft_wx;
         let s3_t10 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t05;
-        let s3_t11 = s1_t03 * s3_t00 * 7629394531.25 * s3_t08
+        let s3_t11 = s1_t3 * s3_t00 * 7629394531.25 * s3_t08
             - s3_t05 * 30517578125.0 * s3_t08;
         let s3_t12 = s2_t2 * cq_soft_wz;
         let s3_t13 = s3_t03 * 61035156.25 * dy_d;
         let cq_soft_dwx = dx_d
-            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t01 * s2_t2) * cq_soft_wz
-                + dy_d * (dx * (s2_t2 + s1_t01 * s3_t10) - dx * dx * dx * s3_t10))
+            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t1 * s2_t2) * cq_soft_wz
+                + dy_d * (dx * (s2_t2 + s1_t1 * s3_t10) - dx * dx * dx * s3_t10))
             - 7812.5 * s3_t02 * dy_d * cq_soft_wy
-            - dy * (dx * dy_d * s3_t12 - s1_t00 * s3_t11 + s2_t2 * s3_t06);
+            - dy * (dx * dy_d * s3_t12 - s1_t0 * s3_t11 + s2_t2 * s3_t06);
         let cq_soft_dwy = dy_d
             * (7812.5 * s3_t02 * cq_soft_wx - s3_t04 * cq_soft_wz
-                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t10) - dy * dy * dy * s3_t10))
+                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t10) - dy * dy * dy * s3_t10))
             - 7812.5 * s3_t01 * dx_d * cq_soft_wx
-            - dx * (dy * dx_d * s3_t12 - s1_t01 * s3_t11 - s2_t2 * s3_t07);
+            - dx * (dy * dx_d * s3_t12 - s1_t1 * s3_t11 - s2_t2 * s3_t07);
         let cq_soft_dwz = dy_d * (dx * dy * s3_t09 + s3_t04 * cq_soft_wy)
-            - dx * dy * s1_t03 * s3_t00 * 61035156.25 * s3_t08
+            - dx * dy * s1_t3 * s3_t00 * 61035156.25 * s3_t08
             + dx_d
-                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t00 * s3_t13
-                    - s1_t01 * (s3_t09 + s3_t13));
+                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t0 * s3_t13
+                    - s1_t1 * (s3_t09 + s3_t13));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t02);
+        let s4_t02 = sphj2(62.5 * s1_t2);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
         let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t00 * s3_t06;
-        let s4_t07 = s1_t01 * s3_t07;
+        let s4_t06 = s1_t0 * s3_t06;
+        let s4_t07 = s1_t1 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
         let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t03 * s4_t02;
+        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
         let s4_t11 = 1907348632.8125 * s4_t02;
-        let s4_t12 = 3814697265.625 * s1_t01;
+        let s4_t12 = 3814697265.625 * s1_t1;
         let s4_t13 = -125.0 * s2_t0;
         let s4_t14 = dx_d * s4_t13
-            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
         let s4_t15 = -31250.0 * s2_t1 * q1_d;
         let s4_t16 = 31250.0 * s2_t1;
         let cq_soft_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 1907348632.8125 * s3_t06 * s4_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 3814697265.625 * s4_t10 + s1_t03 * s4_t08)
+                        * (dx_d * (s1_t0 * 3814697265.625 * s4_t10 + s1_t3 * s4_t08)
                             + s4_t15)
                     + dx
                         * (1907348632.8125 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
                             + dx_d * s4_t15
-                            + s1_t03
+                            + s1_t3
                                 * (s4_t07 * s4_t11
                                     - s3_t00 * (1464843.75 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
+            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
         let cq_soft_uy = s4_t00
             * (s4_t03 * (1907348632.8125 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t03
+                + s1_t3
                     * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
                         + dy
                             * (s4_t06 * s4_t11
                                 - s3_t00 * (488281.25 * s3_t06 + 1464843.75 * s3_t07))))
             - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d));
+                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d));
         let cq_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
                 + s3_t05
                     * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
             - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
-        let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r10 * cq_soft_uy
-            + cq_soft_r20 * cq_soft_uz;
+        let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r01 * cq_soft_uy
+            - cq_soft_r02 * cq_soft_uz;
         let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
-            + cq_soft_r21 * cq_soft_uz;
+            - cq_soft_r12 * cq_soft_uz;
         let cq_soft_az = cq_soft_r02 * cq_soft_ux + cq_soft_r12 * cq_soft_uy
             + cq_soft_r22 * cq_soft_uz;
         let cq_tip_ux = cq_soft_ax + 0.015 * (cq_soft_dwy + cq_soft_wx * cq_soft_wz);
         let cq_tip_uy = cq_soft_ay + 0.015 * (cq_soft_wy * cq_soft_wz - cq_soft_dwx);
         let cq_tip_uz = cq_soft_az
             - 0.015 * (cq_soft_wx * cq_soft_wx + cq_soft_wy * cq_soft_wy);
-        let s7_t00 = 14.087708172407288 * s1_t02;
-        let s7_t01 = 7.043854086203644 * s1_t02;
+        let s7_t00 = 14.087708172407288 * s1_t2;
+        let s7_t01 = 7.043854086203644 * s1_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = s7_t02 * s7_t02;
         let s7_t04 = sphj0(s7_t00);
@@ -971,20 +966,20 @@ pub mod f64 {
         let s7_t09 = sphj2(s7_t00);
         let s7_t10 = dy * dy_d;
         let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t01 * dy_d;
+        let s7_t12 = s1_t1 * dy_d;
         let s7_t13 = -157.55107754555578 * s7_t05;
         let s7_t14 = s7_t07 + s7_t02 * s7_t08;
         let s7_t15 = 3908.517709228959 * s7_t08;
         let s7_t16 = -1.5877081724072886 * s7_t03;
         let s7_t17 = -44.73433879164 * s7_t06 * q1_d;
         let s7_t18 = s7_t02 * s7_t05 * 157.55107754555578
-            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
+            * (s1_t0 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
         let s7_t19 = 44.73433879164 * s7_t06;
         let cq_knuckle_m1_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 3908.517709228959 * s3_t06 * s7_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
+                        * (dx_d * (s1_t0 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
                             + s7_t17)
                     + dx
                         * (3908.517709228959 * s7_t07 * s4_t07
@@ -1000,10 +995,10 @@ pub mod f64 {
                 * (3908.517709228959 * (s4_t09 + dy * s4_t06)
                     + 7817.035418457918 * s7_t11 * s7_t12)
                 + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t01 * s7_t08)
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t1 * s7_t08)
                         + dy * dy * dy * s3_t07 * s7_t15
                         + dy
-                            * (s1_t00 * s3_t06 * s7_t15
+                            * (s1_t0 * s3_t06 * s7_t15
                                 - s7_t05
                                     * (78.77553877277789 * s3_t06
                                         + 236.32661631833366 * s3_t07))))
@@ -1019,8 +1014,8 @@ pub mod f64 {
             - dl_d
                 * (s7_t10 * s7_t19
                     + dx * (1.5877081724072886 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t02;
-        let s8_t01 = 31.25 * s1_t02;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -1034,9 +1029,9 @@ pub mod f64 {
         let s8_t12 = 29802322.387695313 * s8_t08;
         let s8_t13 = -31.25 * s8_t03;
         let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s8_t13;
-        let s8_t16 = 59604644.775390625 * s1_t01;
+        let s8_t16 = 59604644.775390625 * s1_t1;
         let s8_t17 = 3906.25 * s8_t06;
         let cq_knuckle_m2_ux = cq_knuckle_ax
             + s4_t00
@@ -1044,7 +1039,7 @@ pub mod f64 {
                     + dy * dy_d
                         * (s8_t14
                             + dx_d
-                                * (s1_t00 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
+                                * (s1_t0 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.387695313 * s8_t07 * s4_t07
                             - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t14
@@ -1060,7 +1055,7 @@ pub mod f64 {
                     * (dy * dy * dy * s3_t07 * s8_t12
                         + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
                         + dy
-                            * (s1_t00 * s3_t06 * s8_t12
+                            * (s1_t0 * s3_t06 * s8_t12
                                 - s8_t05
                                     * (30517.578125 * s3_t06 + 91552.734375 * s3_t07))))
             - dl_d
@@ -1072,8 +1067,8 @@ pub mod f64 {
                 - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
                 - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
             - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229182759271 * s1_t02;
-        let s9_t01 = 55.456145913796355 * s1_t02;
+        let s9_t00 = 110.91229182759271 * s1_t2;
+        let s9_t01 = 55.456145913796355 * s1_t2;
         let s9_t02 = sphj0(s9_t01);
         let s9_t03 = s9_t02 * s9_t02;
         let s9_t04 = sphj0(s9_t00);
@@ -1085,18 +1080,17 @@ pub mod f64 {
         let s9_t10 = -605311.1989224544 * s9_t05;
         let s9_t11 = s9_t07 + s9_t02 * s9_t08;
         let s9_t12 = 930782224.2947906 * s9_t08;
-        let s9_t13 = 1861564448.5895813 * s1_t01;
+        let s9_t13 = 1861564448.5895813 * s1_t1;
         let s9_t14 = -98.41229182759271 * s9_t03;
         let s9_t15 = -21830.26566120836 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544
-            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s9_t14;
+        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544 * (s1_t0 * dx_d + s4_t01 * dy_d)
+            + dx_d * s9_t14;
         let s9_t17 = 21830.26566120836 * s9_t06;
         let cq_knuckle_m3_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 930782224.2947906 * s3_t06 * s9_t11
                     + dy * dy_d
-                        * (dx_d
-                            * (s1_t00 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
+                        * (dx_d * (s1_t0 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
                             + s9_t15)
                     + dx
                         * (930782224.2947906 * s9_t07 * s4_t07
@@ -1114,7 +1108,7 @@ pub mod f64 {
                     * (dy * dy * dy * s3_t07 * s9_t12
                         + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
                         + dy
-                            * (s1_t00 * s3_t06 * s9_t12
+                            * (s1_t0 * s3_t06 * s9_t12
                                 - s9_t05
                                     * (302655.5994612272 * s3_t06
                                         + 907966.7983836816 * s3_t07))))
@@ -1149,12 +1143,12 @@ pub mod f64 {
         let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fbx;
         let cq_soft_rfx = cq_soft_r00 * cq_tip_fbx + cq_soft_r01 * cq_tip_fby
             + cq_soft_r02 * cq_tip_fbz;
-        let cq_soft_rfz = cq_soft_r20 * cq_tip_fbx + cq_soft_r21 * cq_tip_fby
-            + cq_soft_r22 * cq_tip_fbz;
+        let cq_soft_rfz = cq_soft_r22 * cq_tip_fbz - cq_soft_r02 * cq_tip_fbx
+            - cq_soft_r12 * cq_tip_fby;
         let cq_knuckle_fz = cq_knuckle_m3_fbz + cq_knuckle_m2_fbz + cq_knuckle_m1_fbz
             + cq_soft_rfz;
-        let cq_knuckle_ny = cq_soft_r10 * cq_soft_nx + cq_soft_r11 * cq_soft_ny
-            + cq_soft_r12 * cq_tip_nz
+        let cq_knuckle_ny = cq_soft_r11 * cq_soft_ny + cq_soft_r12 * cq_tip_nz
+            + cq_soft_r01 * cq_soft_nx
             - s4_t00
                 * (dx
                     * (49.206145913796355 * s9_t03 * cq_knuckle_m3_fbz
@@ -1164,26 +1158,26 @@ pub mod f64 {
                     - 0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbx
                     - 0.5 * s8_t04 * cq_knuckle_m2_fbx
                     - 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbx
-                    - s1_t04 * cq_soft_rfx);
+                    - s1_t4 * cq_soft_rfx);
         // outputs
         let s18_t00 = dx * dx * dx;
-        let s18_t01 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t01 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s18_t02 = dy * dy * dy;
-        let s18_t03 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t03 = s1_t3 * s1_t3 * s1_t3;
         let s18_t04 = s7_t02 * s7_t05;
         let s18_t05 = -78.77553877277789 * s18_t04;
         let s18_t06 = s8_t02 * s8_t05;
         let s18_t07 = -30517.578125 * s18_t06;
         let s18_t08 = s9_t02 * s9_t05;
         let s18_t09 = -302655.5994612272 * s18_t08;
-        let s18_t10 = -488281.25 * s1_t03;
+        let s18_t10 = -488281.25 * s1_t3;
         let s18_t11 = 3814697265.625 * s18_t03;
-        let s18_t12 = s1_t03 * s1_t04;
+        let s18_t12 = s1_t3 * s1_t4;
         let s18_t13 = -0.7938540862036443 * s7_t03;
         let s18_t14 = -15.625 * s8_t03;
         let s18_t15 = -49.206145913796355 * s9_t03;
         let s18_t16 = 488281.25 * s18_t01;
-        let s18_t17 = s1_t04 * s2_t1;
+        let s18_t17 = s1_t4 * s2_t1;
         let s18_t18 = -3814697265.625 * s3_t00 * s18_t03;
         let s18_t19 = 302655.5994612272 * s18_t08;
         let s18_t20 = 30517.578125 * s18_t06;
@@ -1191,15 +1185,15 @@ pub mod f64 {
         let s18_t22 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
         let s18_t23 = 61035156.25 * s3_t00 * s18_t12 - 122070312.5 * s2_t0 * s2_t1;
         let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
-        let s18_t25 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
-        let s18_t26 = 125.0 * s1_t04 * s1_t04 - 62.5 * s2_t0;
+        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
+        let s18_t26 = 125.0 * s1_t4 * s1_t4 - 62.5 * s2_t0;
         let s18_t27 = cq_tip_fby * s18_t11;
         let s18_t28 = cq_tip_fbx * s18_t11;
         let s18_t29 = cq_tip_fbz * 122070312.5 * s2_t1;
         let s18_t30 = s18_t00 * cq_tip_fbx;
         let s18_t31 = s18_t02 * cq_tip_fby;
         let s18_t32 = -61035156.25 * cq_tip_fbz * s18_t12;
-        let s18_t33 = s1_t06 * cq_tip_nz;
+        let s18_t33 = s1_t5 * cq_tip_nz;
         let s18_t34 = 22.36716939582 * s7_t06 * cq_knuckle_m1_fbz
             + (10915.13283060418 * s9_t06 * cq_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
@@ -1209,7 +1203,7 @@ pub mod f64 {
             + (cq_knuckle_m3_fby * s18_t15 + cq_knuckle_m2_fby * s18_t14);
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            (125.0 - s1_t01 * s2_t2) * cq_soft_ny
+            (125.0 - s1_t1 * s2_t2) * cq_soft_ny
                 - dy * (dx * s2_t2 * cq_soft_nx + s18_t33)
                 - s4_t00
                     * (dx
@@ -1217,16 +1211,16 @@ pub mod f64 {
                             + dy
                                 * (cq_knuckle_m3_fby * s18_t19 + cq_knuckle_m2_fby * s18_t20
                                     + cq_knuckle_m1_fby * s18_t21 + cq_tip_fby * s18_t22)
-                            + cq_tip_fbz * (s1_t01 * s18_t23 + s18_t25) + s18_t34)
+                            + cq_tip_fbz * (s1_t1 * s18_t23 + s18_t25) + s18_t34)
                         - s3_t00
                             * (dx * dx * dx * dx * s18_t28
                                 + s18_t00 * (dy * s18_t27 + s18_t32))
                         - s2_t0 * (62.5 * cq_tip_fbx + s18_t00 * s18_t29)
-                        - s1_t00
+                        - s1_t0
                             * (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t07
                                 + cq_knuckle_m1_fbx * s18_t05
                                 + cq_tip_fbx
-                                    * (s3_t00 * (s18_t10 + s1_t01 * s18_t11) + s18_t24))
+                                    * (s3_t00 * (s18_t10 + s1_t1 * s18_t11) + s18_t24))
                         + s18_t35),
             dx * (dy * s2_t2 * cq_soft_ny + s18_t33) - s3_t04 * cq_soft_nx
                 - s4_t00
@@ -1235,34 +1229,34 @@ pub mod f64 {
                             + dx
                                 * (cq_knuckle_m3_fbx * s18_t19 + cq_knuckle_m2_fbx * s18_t20
                                     + cq_knuckle_m1_fbx * s18_t21 + cq_tip_fbx * s18_t22)
-                            + s18_t34 + cq_tip_fbz * (s1_t00 * s18_t23 + s18_t25))
+                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t23 + s18_t25))
                         - s3_t00
                             * (dy * dy * dy * dy * s18_t27
                                 + s18_t02 * (dx * s18_t28 + s18_t32))
                         - s2_t0 * (62.5 * cq_tip_fby + s18_t02 * s18_t29)
-                        - s1_t01
+                        - s1_t1
                             * (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t07
                                 + cq_knuckle_m1_fby * s18_t05
                                 + cq_tip_fby
-                                    * (s3_t00 * (s18_t10 + s1_t00 * s18_t11) + s18_t24))
+                                    * (s3_t00 * (s18_t10 + s1_t0 * s18_t11) + s18_t24))
                         + s18_t36),
             0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbz
                 + 0.5 * s8_t04 * cq_knuckle_m2_fbz
-                + 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbz + s1_t04 * cq_tip_fbz
+                + 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbz + s1_t4 * cq_tip_fbz
                 - s18_t01 * 488281.25 * (s18_t30 + s18_t31)
-                - dx * (s18_t35 + cq_tip_fbx * (s1_t01 * s18_t16 + s18_t26))
-                - dy * (s18_t36 + cq_tip_fby * (s1_t00 * s18_t16 + s18_t26)),
+                - dx * (s18_t35 + cq_tip_fbx * (s1_t1 * s18_t16 + s18_t26))
+                - dy * (s18_t36 + cq_tip_fby * (s1_t0 * s18_t16 + s18_t26)),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1850 ops for this part; the Lagrangian terms would take 2415).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2415).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1850 (573 add, 1252 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
+    /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
     ///
     /// # Arguments
     ///
@@ -1274,71 +1268,66 @@ pub mod f64 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let s0_t00 = dx * dx;
-        let s0_t01 = dy * dy;
-        let s0_t02 = libm::sqrt(s0_t00 + s0_t01);
-        let s0_t03 = sphj0(62.5 * s0_t02);
-        let s0_t04 = sphj0(125.0 * s0_t02);
-        let s0_t05 = dy * s0_t04;
-        let s0_t06 = -7812.5 * s0_t03 * s0_t03;
-        let s0_t07 = s0_t01 * s0_t06 + 1.0;
-        let s0_t08 = s0_t00 * s0_t06;
-        let s0_t09 = dx * s0_t04;
-        let s0_t10 = dx * dy * s0_t06;
-        let cq_soft_r00 = s0_t08 + 1.0;
-        let cq_soft_r01 = s0_t10;
-        let cq_soft_r02 = 125.0 * s0_t09;
-        let cq_soft_r10 = s0_t10;
-        let cq_soft_r11 = s0_t07;
-        let cq_soft_r12 = 125.0 * s0_t05;
-        let cq_soft_r20 = -125.0 * s0_t09;
-        let cq_soft_r21 = -125.0 * s0_t05;
-        let cq_soft_r22 = s0_t07 + s0_t08;
-        let s1_t0 = s0_t03 * s0_t03;
-        let s1_t1 = sphj1(125.0 * s0_t02);
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t6 = s0_t1 * s0_t5 + 1.0;
+        let s0_t7 = s0_t0 * s0_t5;
+        let s0_t8 = 125.0 * s0_t4;
+        let cq_soft_r00 = s0_t7 + 1.0;
+        let cq_soft_r01 = dx * dy * s0_t5;
+        let cq_soft_r02 = dx * s0_t8;
+        let cq_soft_r11 = s0_t6;
+        let cq_soft_r12 = dy * s0_t8;
+        let cq_soft_r22 = s0_t6 + s0_t7;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
         let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
-        let cq_soft_wx = q1_d * cq_soft_r10 - (125.0 - s0_t00 * s1_t2) * dy_d
+        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s0_t0 * s1_t2) * dy_d
             - dx * dy * s1_t2 * dx_d;
         let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s1_t2 * dy_d
-            + (125.0 - s0_t01 * s1_t2) * dx_d;
+            + (125.0 - s0_t1 * s1_t2) * dx_d;
         let cq_soft_wz = q1_d * cq_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        // intermediates
-        let cv0_cq_knuckle_ax = -0.06 * q1_d;
+        // tv0_: Newton-Euler tangents along the rate of q1
+        let tv0_cq_knuckle_ax = -0.06 * q1_d;
         let s3_t0 = dx * dy * s1_t2 * dy_d;
-        let s3_t1 = (125.0 - s0_t01 * s1_t2) * dx_d;
+        let s3_t1 = (125.0 - s0_t1 * s1_t2) * dx_d;
         let s3_t2 = s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         let s3_t3 = dx * dy * s1_t2 * dx_d;
-        let s3_t4 = (125.0 - s0_t00 * s1_t2) * dy_d;
-        let cv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
-        let cv0_cq_soft_dwy = cq_soft_r10 * s3_t2 + cq_soft_r12 * (-s3_t4 - s3_t3);
-        let cv0_cq_soft_dwz = cq_soft_r10 * (s3_t0 + s3_t1)
-            + cq_soft_r11 * (s3_t3 + s3_t4);
+        let s3_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
+        let tv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
+        let tv0_cq_soft_dwy = cq_soft_r12 * (-s3_t4 - s3_t3) + cq_soft_r01 * s3_t2;
+        let tv0_cq_soft_dwz = cq_soft_r11 * (s3_t3 + s3_t4)
+            + cq_soft_r01 * (s3_t0 + s3_t1);
         let s4_t0 = dl + 0.06;
-        let s4_t1 = sphj1(62.5 * s0_t02);
+        let s4_t1 = sphj1(62.5 * s0_t2);
         let s4_t2 = dy * dy_d;
         let s4_t3 = -125.0 * s1_t0;
         let s4_t4 = 31250.0 * s1_t1;
-        let cv0_cq_soft_ux = cv0_cq_knuckle_ax + 2.0 * s0_t04 * dl_d
+        let tv0_cq_soft_ux = tv0_cq_knuckle_ax + 2.0 * s0_t4 * dl_d
             - s4_t0 * (dx * (125.0 * s1_t0 * q1_d + dx_d * s4_t4) + s4_t2 * s4_t4);
-        let cv0_cq_soft_uz = dx * dl_d * s4_t3
+        let tv0_cq_soft_uz = dx * dl_d * s4_t3
             + s4_t0
-                * (dx_d * s4_t3 - 2.0 * s0_t04 * q1_d
-                    + s0_t03 * s4_t1 * 976562.5 * (s0_t00 * dx_d + dx * s4_t2));
-        let cv0_cq_soft_ax = cq_soft_r00 * cv0_cq_soft_ux + cq_soft_r20 * cv0_cq_soft_uz;
-        let cv0_cq_soft_ay = cq_soft_r01 * cv0_cq_soft_ux + cq_soft_r21 * cv0_cq_soft_uz;
-        let cv0_cq_soft_az = cq_soft_r02 * cv0_cq_soft_ux + cq_soft_r22 * cv0_cq_soft_uz;
-        let cv0_cq_tip_ux = cv0_cq_soft_ax
+                * (dx_d * s4_t3 - 2.0 * s0_t4 * q1_d
+                    + s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2));
+        let tv0_cq_soft_ax = cq_soft_r00 * tv0_cq_soft_ux - cq_soft_r02 * tv0_cq_soft_uz;
+        let tv0_cq_soft_ay = cq_soft_r01 * tv0_cq_soft_ux - cq_soft_r12 * tv0_cq_soft_uz;
+        let tv0_cq_soft_az = cq_soft_r02 * tv0_cq_soft_ux + cq_soft_r22 * tv0_cq_soft_uz;
+        let tv0_cq_tip_ux = tv0_cq_soft_ax
             + 0.015
-                * (cv0_cq_soft_dwy + cq_soft_r10 * cq_soft_wz
-                    + cq_soft_r12 * cq_soft_wx);
-        let cv0_cq_tip_uy = cv0_cq_soft_ay
+                * (tv0_cq_soft_dwy + cq_soft_r12 * cq_soft_wx
+                    + cq_soft_r01 * cq_soft_wz);
+        let tv0_cq_tip_uy = tv0_cq_soft_ay
             + 0.015
                 * (cq_soft_r11 * cq_soft_wz + cq_soft_r12 * cq_soft_wy
-                    - cv0_cq_soft_dwx);
-        let cv0_cq_tip_uz = cv0_cq_soft_az
-            - 0.03 * (cq_soft_r10 * cq_soft_wx + cq_soft_r11 * cq_soft_wy);
-        let s7_t0 = 14.087708172407288 * s0_t02;
-        let s7_t1 = 7.043854086203644 * s0_t02;
+                    - tv0_cq_soft_dwx);
+        let tv0_cq_tip_uz = tv0_cq_soft_az
+            - 0.03 * (cq_soft_r11 * cq_soft_wy + cq_soft_r01 * cq_soft_wx);
+        let s7_t0 = 14.087708172407288 * s0_t2;
+        let s7_t1 = 7.043854086203644 * s0_t2;
         let s7_t2 = sphj0(s7_t1);
         let s7_t3 = s7_t2 * s7_t2;
         let s7_t4 = sphj0(s7_t0);
@@ -1346,16 +1335,16 @@ pub mod f64 {
         let s7_t6 = sphj1(s7_t0);
         let s7_t7 = -1.5877081724072886 * s7_t3;
         let s7_t8 = 44.73433879164 * s7_t6;
-        let cv0_cq_knuckle_m1_ux = cv0_cq_knuckle_ax + 0.2254033307585166 * s7_t4 * dl_d
+        let tv0_cq_knuckle_m1_ux = tv0_cq_knuckle_ax + 0.2254033307585166 * s7_t4 * dl_d
             - s4_t0
                 * (dx * (1.5877081724072886 * s7_t3 * q1_d + dx_d * s7_t8)
                     + dy * dy_d * s7_t8);
-        let cv0_cq_knuckle_m1_uz = dx * dl_d * s7_t7
+        let tv0_cq_knuckle_m1_uz = dx * dl_d * s7_t7
             + s4_t0
                 * (dx_d * s7_t7 - 0.2254033307585166 * s7_t4 * q1_d
-                    + s7_t2 * s7_t5 * 157.55107754555578 * (s0_t00 * dx_d + dx * s4_t2));
-        let s8_t0 = 62.5 * s0_t02;
-        let s8_t1 = 31.25 * s0_t02;
+                    + s7_t2 * s7_t5 * 157.55107754555578 * (s0_t0 * dx_d + dx * s4_t2));
+        let s8_t0 = 62.5 * s0_t2;
+        let s8_t1 = 31.25 * s0_t2;
         let s8_t2 = sphj0(s8_t1);
         let s8_t3 = s8_t2 * s8_t2;
         let s8_t4 = sphj0(s8_t0);
@@ -1363,14 +1352,14 @@ pub mod f64 {
         let s8_t6 = sphj1(s8_t0);
         let s8_t7 = -31.25 * s8_t3;
         let s8_t8 = 3906.25 * s8_t6;
-        let cv0_cq_knuckle_m2_ux = s8_t4 * dl_d + cv0_cq_knuckle_ax
+        let tv0_cq_knuckle_m2_ux = s8_t4 * dl_d + tv0_cq_knuckle_ax
             - s4_t0 * (dx * (31.25 * s8_t3 * q1_d + dx_d * s8_t8) + dy * dy_d * s8_t8);
-        let cv0_cq_knuckle_m2_uz = dx * dl_d * s8_t7
+        let tv0_cq_knuckle_m2_uz = dx * dl_d * s8_t7
             + s4_t0
                 * (dx_d * s8_t7 - s8_t4 * q1_d
-                    + s8_t2 * s8_t5 * 61035.15625 * (s0_t00 * dx_d + dx * s4_t2));
-        let s9_t0 = 110.91229182759271 * s0_t02;
-        let s9_t1 = 55.456145913796355 * s0_t02;
+                    + s8_t2 * s8_t5 * 61035.15625 * (s0_t0 * dx_d + dx * s4_t2));
+        let s9_t0 = 110.91229182759271 * s0_t2;
+        let s9_t1 = 55.456145913796355 * s0_t2;
         let s9_t2 = sphj0(s9_t1);
         let s9_t3 = s9_t2 * s9_t2;
         let s9_t4 = sphj0(s9_t0);
@@ -1378,116 +1367,117 @@ pub mod f64 {
         let s9_t6 = sphj1(s9_t0);
         let s9_t7 = -98.41229182759271 * s9_t3;
         let s9_t8 = 21830.26566120836 * s9_t6;
-        let cv0_cq_knuckle_m3_ux = cv0_cq_knuckle_ax + 1.7745966692414834 * s9_t4 * dl_d
+        let tv0_cq_knuckle_m3_ux = tv0_cq_knuckle_ax + 1.7745966692414834 * s9_t4 * dl_d
             - s4_t0
                 * (dx * (98.41229182759271 * s9_t3 * q1_d + dx_d * s9_t8)
                     + dy * dy_d * s9_t8);
-        let cv0_cq_knuckle_m3_uz = dx * dl_d * s9_t7
+        let tv0_cq_knuckle_m3_uz = dx * dl_d * s9_t7
             + s4_t0
                 * (dx_d * s9_t7 - 1.7745966692414834 * s9_t4 * q1_d
-                    + s9_t2 * s9_t5 * 605311.1989224544 * (s0_t00 * dx_d + dx * s4_t2));
-        let cv0_cq_knuckle_m3_fbx = 0.005555555555555552 * cv0_cq_knuckle_m3_ux;
-        let cv0_cq_knuckle_m3_fbz = 0.005555555555555552 * cv0_cq_knuckle_m3_uz;
-        let cv0_cq_knuckle_m2_fbx = 0.008888888888888889 * cv0_cq_knuckle_m2_ux;
-        let cv0_cq_knuckle_m2_fbz = 0.008888888888888889 * cv0_cq_knuckle_m2_uz;
-        let cv0_cq_knuckle_m1_fbx = 0.005555555555555552 * cv0_cq_knuckle_m1_ux;
-        let cv0_cq_knuckle_m1_fbz = 0.005555555555555552 * cv0_cq_knuckle_m1_uz;
-        let cv0_cq_tip_fbx = 0.005 * cv0_cq_tip_ux;
-        let cv0_cq_tip_fby = 0.005 * cv0_cq_tip_uy;
-        let cv0_cq_tip_fbz = 0.005 * cv0_cq_tip_uz;
-        let cv0_cq_tip_nx = 1e-8 * cv0_cq_soft_dwx;
-        let cv0_cq_tip_ny = 1e-8 * cv0_cq_soft_dwy;
-        let cv0_cq_tip_nz = 1e-8 * cv0_cq_soft_dwz;
-        let cv0_cq_soft_nx = cv0_cq_tip_nx - 0.015 * cv0_cq_tip_fby;
-        let cv0_cq_soft_ny = cv0_cq_tip_ny + 0.015 * cv0_cq_tip_fbx;
-        let cv0_cq_soft_rfx = cq_soft_r00 * cv0_cq_tip_fbx + cq_soft_r01 * cv0_cq_tip_fby
-            + cq_soft_r02 * cv0_cq_tip_fbz;
-        let cv0_cq_soft_rfz = cq_soft_r20 * cv0_cq_tip_fbx + cq_soft_r21 * cv0_cq_tip_fby
-            + cq_soft_r22 * cv0_cq_tip_fbz;
-        let cv0_cq_knuckle_fz = cv0_cq_knuckle_m3_fbz + cv0_cq_knuckle_m2_fbz
-            + cv0_cq_knuckle_m1_fbz + cv0_cq_soft_rfz;
-        let cv0_cq_knuckle_ny = cq_soft_r12 * cv0_cq_tip_nz
-            + cq_soft_r10 * cv0_cq_soft_nx + cq_soft_r11 * cv0_cq_soft_ny
+                    + s9_t2 * s9_t5 * 605311.1989224544 * (s0_t0 * dx_d + dx * s4_t2));
+        let tv0_cq_knuckle_m3_fbx = 0.005555555555555552 * tv0_cq_knuckle_m3_ux;
+        let tv0_cq_knuckle_m3_fbz = 0.005555555555555552 * tv0_cq_knuckle_m3_uz;
+        let tv0_cq_knuckle_m2_fbx = 0.008888888888888889 * tv0_cq_knuckle_m2_ux;
+        let tv0_cq_knuckle_m2_fbz = 0.008888888888888889 * tv0_cq_knuckle_m2_uz;
+        let tv0_cq_knuckle_m1_fbx = 0.005555555555555552 * tv0_cq_knuckle_m1_ux;
+        let tv0_cq_knuckle_m1_fbz = 0.005555555555555552 * tv0_cq_knuckle_m1_uz;
+        let tv0_cq_tip_fbx = 0.005 * tv0_cq_tip_ux;
+        let tv0_cq_tip_fby = 0.005 * tv0_cq_tip_uy;
+        let tv0_cq_tip_fbz = 0.005 * tv0_cq_tip_uz;
+        let tv0_cq_tip_nx = 1e-8 * tv0_cq_soft_dwx;
+        let tv0_cq_tip_ny = 1e-8 * tv0_cq_soft_dwy;
+        let tv0_cq_tip_nz = 1e-8 * tv0_cq_soft_dwz;
+        let tv0_cq_soft_nx = tv0_cq_tip_nx - 0.015 * tv0_cq_tip_fby;
+        let tv0_cq_soft_ny = tv0_cq_tip_ny + 0.015 * tv0_cq_tip_fbx;
+        let tv0_cq_soft_rfx = cq_soft_r00 * tv0_cq_tip_fbx + cq_soft_r01 * tv0_cq_tip_fby
+            + cq_soft_r02 * tv0_cq_tip_fbz;
+        let tv0_cq_soft_rfz = cq_soft_r22 * tv0_cq_tip_fbz - cq_soft_r02 * tv0_cq_tip_fbx
+            - cq_soft_r12 * tv0_cq_tip_fby;
+        let tv0_cq_knuckle_fz = tv0_cq_knuckle_m3_fbz + tv0_cq_knuckle_m2_fbz
+            + tv0_cq_knuckle_m1_fbz + tv0_cq_soft_rfz;
+        let tv0_cq_knuckle_ny = cq_soft_r12 * tv0_cq_tip_nz
+            + cq_soft_r11 * tv0_cq_soft_ny + cq_soft_r01 * tv0_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * cv0_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv0_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * cv0_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv0_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * cv0_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv0_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * cv0_cq_knuckle_m1_fbx
-                    - s0_t04 * cv0_cq_soft_rfx);
-        let cv1_cq_soft_wx = -dx * dy * s1_t2;
-        let cv1_cq_soft_wy = 125.0 - s0_t01 * s1_t2;
-        let cv1_cq_soft_wz = 7812.5 * dy * s1_t0;
+                    * (49.206145913796355 * s9_t3 * tv0_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv0_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s7_t3 * tv0_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv0_cq_soft_rfz)
+                    - 0.8872983346207417 * s9_t4 * tv0_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv0_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s7_t4 * tv0_cq_knuckle_m1_fbx
+                    - s0_t4 * tv0_cq_soft_rfx);
+        // tv1_: Newton-Euler tangents along the rate of dx
+        let tv1_cq_soft_wx = -dx * dy * s1_t2;
+        let tv1_cq_soft_wy = 125.0 - s0_t1 * s1_t2;
+        let tv1_cq_soft_wz = 7812.5 * dy * s1_t0;
         let s19_t0 = 7812.5 * s1_t0;
-        let s19_t1 = s0_t03 * s4_t1;
-        let s19_t2 = sphj2(125.0 * s0_t02);
+        let s19_t1 = s0_t3 * s4_t1;
+        let s19_t2 = sphj2(125.0 * s0_t2);
         let s19_t3 = 7629394531.25 * s19_t1 - 30517578125.0 * s19_t2;
         let s19_t4 = s19_t1 * 61035156.25 * dy_d;
         let s19_t5 = 15258789062.5 * s19_t1 - 61035156250.0 * s19_t2;
-        let cv1_cq_soft_dwx = dy_d
-            * (dx * (s1_t2 + s0_t01 * s19_t3) - dx * dx * dx * s19_t3)
-            - (125.0 - s0_t01 * s1_t2) * cq_soft_wz
-            + -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * cv1_cq_soft_wy
-            + cv1_cq_soft_wz * (-s3_t1 - s3_t0)
+        let tv1_cq_soft_dwx = dy_d
+            * (dx * (s1_t2 + s0_t1 * s19_t3) - dx * dx * dx * s19_t3)
+            - (125.0 - s0_t1 * s1_t2) * cq_soft_wz
+            + -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv1_cq_soft_wy
+            + tv1_cq_soft_wz * (-s3_t1 - s3_t0)
             + dy
-                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t00 * s19_t5)
+                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t0 * s19_t5)
                     + s19_t0 * cq_soft_wy);
-        let cv1_cq_soft_dwy = cv1_cq_soft_wx * s3_t2 + dx * s0_t01 * dx_d * s19_t5
-            + dy * dy * dy * dy_d * s19_t3 + cv1_cq_soft_wz * (-s3_t4 - s3_t3)
+        let tv1_cq_soft_dwy = tv1_cq_soft_wx * s3_t2 + dx * s0_t1 * dx_d * s19_t5
+            + dy * dy * dy * dy_d * s19_t3 + tv1_cq_soft_wz * (-s3_t4 - s3_t3)
             - dy
                 * (dx * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wx
-                    + dy_d * (s1_t2 + s0_t00 * s19_t3));
-        let cv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t00 * s19_t4
-            - s0_t01 * (s1_t2 * cq_soft_wx + s19_t4) + cv1_cq_soft_wx * (s3_t0 + s3_t1)
-            + cv1_cq_soft_wy * (s3_t3 + s3_t4)
+                    + dy_d * (s1_t2 + s0_t0 * s19_t3));
+        let tv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t0 * s19_t4
+            - s0_t1 * (s1_t2 * cq_soft_wx + s19_t4) + tv1_cq_soft_wx * (s3_t0 + s3_t1)
+            + tv1_cq_soft_wy * (s3_t3 + s3_t4)
             - dx * dy * (122070312.5 * s19_t1 * dx_d - s1_t2 * cq_soft_wy);
         let s20_t00 = dx * dy;
         let s20_t01 = dx * dx * dx;
-        let s20_t02 = dy * s0_t00;
-        let s20_t03 = dx * s1_t1;
-        let s20_t04 = sphj2(62.5 * s0_t02);
+        let s20_t02 = dx * s1_t1;
+        let s20_t03 = dy * s0_t0;
+        let s20_t04 = sphj2(62.5 * s0_t2);
         let s20_t05 = s4_t1 * s4_t1;
         let s20_t06 = -976562.5 * s4_t1;
         let s20_t07 = 3814697265.625 * s20_t04;
         let s20_t08 = 488281250.0 * s19_t2;
         let s20_t09 = -976562.5 * s19_t1;
-        let s20_t10 = s20_t06 + s0_t00 * s20_t07;
-        let cv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t00 * s20_t09)
+        let s20_t10 = s20_t06 + s0_t0 * s20_t07;
+        let tv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t0 * s20_t09)
             - s4_t0
-                * (31250.0 * s20_t03 * q1_d
-                    + s0_t03
+                * (31250.0 * s20_t02 * q1_d
+                    + s0_t3
                         * (dx_d
                             * (2929687.5 * dx * s4_t1
                                 - 3814697265.625 * s20_t01 * s20_t04) - dy * dy_d * s20_t10)
-                    - 3814697265.625 * s20_t05 * (s20_t01 * dx_d + s20_t02 * dy_d));
-        let cv1_cq_soft_uy = s20_t00 * dl_d * s20_t09
+                    - 3814697265.625 * s20_t05 * (s20_t01 * dx_d + s20_t03 * dy_d));
+        let tv1_cq_soft_uy = s20_t00 * dl_d * s20_t09
             + s4_t0
-                * (s0_t03
-                    * (dx * dy_d * (s20_t06 + s0_t01 * s20_t07) + dy * dx_d * s20_t10)
-                    + 3814697265.625 * s20_t05 * (dx * s0_t01 * dy_d + s20_t02 * dx_d));
-        let cv1_cq_soft_uz = s4_t0
+                * (s0_t3
+                    * (dx * dy_d * (s20_t06 + s0_t1 * s20_t07) + dy * dx_d * s20_t10)
+                    + 3814697265.625 * s20_t05 * (dx * s0_t1 * dy_d + s20_t03 * dx_d));
+        let tv1_cq_soft_uz = s4_t0
             * (s20_t00 * dy_d * s20_t08 - 31250.0 * s1_t1 * dx_d - 125.0 * s1_t0 * q1_d
-                + s0_t00 * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d))
-            - 31250.0 * s20_t03 * dl_d;
-        let cv1_cq_soft_ax = cq_soft_r00 * cv1_cq_soft_ux + cq_soft_r10 * cv1_cq_soft_uy
-            + cq_soft_r20 * cv1_cq_soft_uz;
-        let cv1_cq_soft_ay = cq_soft_r01 * cv1_cq_soft_ux + cq_soft_r11 * cv1_cq_soft_uy
-            + cq_soft_r21 * cv1_cq_soft_uz;
-        let cv1_cq_soft_az = cq_soft_r02 * cv1_cq_soft_ux + cq_soft_r12 * cv1_cq_soft_uy
-            + cq_soft_r22 * cv1_cq_soft_uz;
-        let cv1_cq_tip_ux = cv1_cq_soft_ax
+                + s0_t0 * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d))
+            - 31250.0 * s20_t02 * dl_d;
+        let tv1_cq_soft_ax = cq_soft_r00 * tv1_cq_soft_ux + cq_soft_r01 * tv1_cq_soft_uy
+            - cq_soft_r02 * tv1_cq_soft_uz;
+        let tv1_cq_soft_ay = cq_soft_r01 * tv1_cq_soft_ux + cq_soft_r11 * tv1_cq_soft_uy
+            - cq_soft_r12 * tv1_cq_soft_uz;
+        let tv1_cq_soft_az = cq_soft_r02 * tv1_cq_soft_ux + cq_soft_r12 * tv1_cq_soft_uy
+            + cq_soft_r22 * tv1_cq_soft_uz;
+        let tv1_cq_tip_ux = tv1_cq_soft_ax
             + 0.015
-                * (cv1_cq_soft_dwy + cq_soft_wz * cv1_cq_soft_wx
-                    + cq_soft_wx * cv1_cq_soft_wz);
-        let cv1_cq_tip_uy = cv1_cq_soft_ay
+                * (tv1_cq_soft_dwy + cq_soft_wz * tv1_cq_soft_wx
+                    + cq_soft_wx * tv1_cq_soft_wz);
+        let tv1_cq_tip_uy = tv1_cq_soft_ay
             + 0.015
-                * (cq_soft_wz * cv1_cq_soft_wy + cq_soft_wy * cv1_cq_soft_wz
-                    - cv1_cq_soft_dwx);
-        let cv1_cq_tip_uz = cv1_cq_soft_az
-            - 0.03 * (cq_soft_wx * cv1_cq_soft_wx + cq_soft_wy * cv1_cq_soft_wy);
+                * (cq_soft_wz * tv1_cq_soft_wy + cq_soft_wy * tv1_cq_soft_wz
+                    - tv1_cq_soft_dwx);
+        let tv1_cq_tip_uz = tv1_cq_soft_az
+            - 0.03 * (cq_soft_wx * tv1_cq_soft_wx + cq_soft_wy * tv1_cq_soft_wy);
         let s23_t00 = s7_t5 * s7_t5;
         let s23_t01 = sphj2(s7_t1);
         let s23_t02 = sphj2(s7_t0);
@@ -1497,25 +1487,25 @@ pub mod f64 {
         let s23_t06 = 157.55107754555578 * s23_t04;
         let s23_t07 = 8878.134410840403 * s23_t02;
         let s23_t08 = 7817.035418457918 * s23_t01;
-        let s23_t09 = s23_t05 + s0_t00 * s23_t08;
-        let cv1_cq_knuckle_m1_ux = -dl_d * (s7_t7 + s0_t00 * s23_t06)
+        let s23_t09 = s23_t05 + s0_t0 * s23_t08;
+        let tv1_cq_knuckle_m1_ux = -dl_d * (s7_t7 + s0_t0 * s23_t06)
             - s4_t0
                 * (44.73433879164 * q1_d * s23_t03
-                    - s23_t00 * 7817.035418457918 * (s20_t01 * dx_d + s20_t02 * dy_d)
+                    - s23_t00 * 7817.035418457918 * (s20_t01 * dx_d + s20_t03 * dy_d)
                     + s7_t2
                         * (dx_d
                             * (472.6532326366673 * dx * s7_t5
                                 - 7817.035418457918 * s20_t01 * s23_t01)
                             - dy * dy_d * s23_t09));
-        let cv1_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.035418457918 * (dx * s0_t01 * dy_d + s20_t02 * dx_d)
+        let tv1_cq_knuckle_m1_uy = s4_t0
+            * (s23_t00 * 7817.035418457918 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
                 + s7_t2
-                    * (dx * dy_d * (s23_t05 + s0_t01 * s23_t08) + dy * dx_d * s23_t09))
+                    * (dx * dy_d * (s23_t05 + s0_t1 * s23_t08) + dy * dx_d * s23_t09))
             - 157.55107754555578 * s20_t00 * dl_d * s23_t04;
-        let cv1_cq_knuckle_m1_uz = s4_t0
+        let tv1_cq_knuckle_m1_uz = s4_t0
             * (s20_t00 * dy_d * s23_t07 - 44.73433879164 * s7_t6 * dx_d
                 - 1.5877081724072886 * s7_t3 * q1_d
-                + s0_t00 * (dx_d * s23_t07 + q1_d * s23_t06))
+                + s0_t0 * (dx_d * s23_t07 + q1_d * s23_t06))
             - 44.73433879164 * dl_d * s23_t03;
         let s24_t00 = s8_t5 * s8_t5;
         let s24_t01 = sphj2(s8_t1);
@@ -1526,24 +1516,24 @@ pub mod f64 {
         let s24_t06 = 61035.15625 * s24_t04;
         let s24_t07 = 15258789.0625 * s24_t02;
         let s24_t08 = 59604644.775390625 * s24_t01;
-        let s24_t09 = s24_t05 + s0_t00 * s24_t08;
-        let cv1_cq_knuckle_m2_ux = -dl_d * (s8_t7 + s0_t00 * s24_t06)
+        let s24_t09 = s24_t05 + s0_t0 * s24_t08;
+        let tv1_cq_knuckle_m2_ux = -dl_d * (s8_t7 + s0_t0 * s24_t06)
             - s4_t0
                 * (3906.25 * q1_d * s24_t03
-                    - s24_t00 * 59604644.775390625 * (s20_t01 * dx_d + s20_t02 * dy_d)
+                    - s24_t00 * 59604644.775390625 * (s20_t01 * dx_d + s20_t03 * dy_d)
                     + s8_t2
                         * (dx_d
                             * (183105.46875 * dx * s8_t5
                                 - 59604644.775390625 * s20_t01 * s24_t01)
                             - dy * dy_d * s24_t09));
-        let cv1_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.775390625 * (dx * s0_t01 * dy_d + s20_t02 * dx_d)
+        let tv1_cq_knuckle_m2_uy = s4_t0
+            * (s24_t00 * 59604644.775390625 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
                 + s8_t2
-                    * (dx * dy_d * (s24_t05 + s0_t01 * s24_t08) + dy * dx_d * s24_t09))
+                    * (dx * dy_d * (s24_t05 + s0_t1 * s24_t08) + dy * dx_d * s24_t09))
             - 61035.15625 * s20_t00 * dl_d * s24_t04;
-        let cv1_cq_knuckle_m2_uz = s4_t0
+        let tv1_cq_knuckle_m2_uz = s4_t0
             * (s20_t00 * dy_d * s24_t07 - 3906.25 * s8_t6 * dx_d - 31.25 * s8_t3 * q1_d
-                + s0_t00 * (dx_d * s24_t07 + q1_d * s24_t06)) - 3906.25 * dl_d * s24_t03;
+                + s0_t0 * (dx_d * s24_t07 + q1_d * s24_t06)) - 3906.25 * dl_d * s24_t03;
         let s25_t00 = s9_t5 * s9_t5;
         let s25_t01 = sphj2(s9_t1);
         let s25_t02 = sphj2(s9_t0);
@@ -1553,281 +1543,283 @@ pub mod f64 {
         let s25_t06 = 605311.1989224544 * s25_t04;
         let s25_t07 = 268545809.36558914 * s25_t02;
         let s25_t08 = 1861564448.5895813 * s25_t01;
-        let s25_t09 = s25_t05 + s0_t00 * s25_t08;
-        let cv1_cq_knuckle_m3_ux = -dl_d * (s9_t7 + s0_t00 * s25_t06)
+        let s25_t09 = s25_t05 + s0_t0 * s25_t08;
+        let tv1_cq_knuckle_m3_ux = -dl_d * (s9_t7 + s0_t0 * s25_t06)
             - s4_t0
                 * (21830.26566120836 * q1_d * s25_t03
-                    - s25_t00 * 1861564448.5895813 * (s20_t01 * dx_d + s20_t02 * dy_d)
+                    - s25_t00 * 1861564448.5895813 * (s20_t01 * dx_d + s20_t03 * dy_d)
                     + s9_t2
                         * (dx_d
                             * (1815933.5967673631 * dx * s9_t5
                                 - 1861564448.5895813 * s20_t01 * s25_t01)
                             - dy * dy_d * s25_t09));
-        let cv1_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564448.5895813 * (dx * s0_t01 * dy_d + s20_t02 * dx_d)
+        let tv1_cq_knuckle_m3_uy = s4_t0
+            * (s25_t00 * 1861564448.5895813 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
                 + s9_t2
-                    * (dx * dy_d * (s25_t05 + s0_t01 * s25_t08) + dy * dx_d * s25_t09))
+                    * (dx * dy_d * (s25_t05 + s0_t1 * s25_t08) + dy * dx_d * s25_t09))
             - 605311.1989224544 * s20_t00 * dl_d * s25_t04;
-        let cv1_cq_knuckle_m3_uz = s4_t0
+        let tv1_cq_knuckle_m3_uz = s4_t0
             * (s20_t00 * dy_d * s25_t07 - 21830.26566120836 * s9_t6 * dx_d
                 - 98.41229182759271 * s9_t3 * q1_d
-                + s0_t00 * (dx_d * s25_t07 + q1_d * s25_t06))
+                + s0_t0 * (dx_d * s25_t07 + q1_d * s25_t06))
             - 21830.26566120836 * dl_d * s25_t03;
-        let cv1_cq_knuckle_m3_fbx = 0.005555555555555552 * cv1_cq_knuckle_m3_ux;
-        let cv1_cq_knuckle_m3_fby = 0.005555555555555552 * cv1_cq_knuckle_m3_uy;
-        let cv1_cq_knuckle_m3_fbz = 0.005555555555555552 * cv1_cq_knuckle_m3_uz;
-        let cv1_cq_knuckle_m2_fbx = 0.008888888888888889 * cv1_cq_knuckle_m2_ux;
-        let cv1_cq_knuckle_m2_fby = 0.008888888888888889 * cv1_cq_knuckle_m2_uy;
-        let cv1_cq_knuckle_m2_fbz = 0.008888888888888889 * cv1_cq_knuckle_m2_uz;
-        let cv1_cq_knuckle_m1_fbx = 0.005555555555555552 * cv1_cq_knuckle_m1_ux;
-        let cv1_cq_knuckle_m1_fby = 0.005555555555555552 * cv1_cq_knuckle_m1_uy;
-        let cv1_cq_knuckle_m1_fbz = 0.005555555555555552 * cv1_cq_knuckle_m1_uz;
-        let cv1_cq_tip_fbx = 0.005 * cv1_cq_tip_ux;
-        let cv1_cq_tip_fby = 0.005 * cv1_cq_tip_uy;
-        let cv1_cq_tip_fbz = 0.005 * cv1_cq_tip_uz;
-        let cv1_cq_tip_nx = 1e-8 * cv1_cq_soft_dwx;
-        let cv1_cq_tip_ny = 1e-8 * cv1_cq_soft_dwy;
-        let cv1_cq_tip_nz = 1e-8 * cv1_cq_soft_dwz;
-        let cv1_cq_soft_nx = cv1_cq_tip_nx - 0.015 * cv1_cq_tip_fby;
-        let cv1_cq_soft_ny = cv1_cq_tip_ny + 0.015 * cv1_cq_tip_fbx;
-        let cv1_cq_soft_rfx = cq_soft_r00 * cv1_cq_tip_fbx + cq_soft_r01 * cv1_cq_tip_fby
-            + cq_soft_r02 * cv1_cq_tip_fbz;
-        let cv1_cq_soft_rfz = cq_soft_r20 * cv1_cq_tip_fbx + cq_soft_r21 * cv1_cq_tip_fby
-            + cq_soft_r22 * cv1_cq_tip_fbz;
-        let cv1_cq_knuckle_fz = cv1_cq_knuckle_m3_fbz + cv1_cq_knuckle_m2_fbz
-            + cv1_cq_knuckle_m1_fbz + cv1_cq_soft_rfz;
-        let cv1_cq_knuckle_ny = cq_soft_r12 * cv1_cq_tip_nz
-            + cq_soft_r10 * cv1_cq_soft_nx + cq_soft_r11 * cv1_cq_soft_ny
+        let tv1_cq_knuckle_m3_fbx = 0.005555555555555552 * tv1_cq_knuckle_m3_ux;
+        let tv1_cq_knuckle_m3_fby = 0.005555555555555552 * tv1_cq_knuckle_m3_uy;
+        let tv1_cq_knuckle_m3_fbz = 0.005555555555555552 * tv1_cq_knuckle_m3_uz;
+        let tv1_cq_knuckle_m2_fbx = 0.008888888888888889 * tv1_cq_knuckle_m2_ux;
+        let tv1_cq_knuckle_m2_fby = 0.008888888888888889 * tv1_cq_knuckle_m2_uy;
+        let tv1_cq_knuckle_m2_fbz = 0.008888888888888889 * tv1_cq_knuckle_m2_uz;
+        let tv1_cq_knuckle_m1_fbx = 0.005555555555555552 * tv1_cq_knuckle_m1_ux;
+        let tv1_cq_knuckle_m1_fby = 0.005555555555555552 * tv1_cq_knuckle_m1_uy;
+        let tv1_cq_knuckle_m1_fbz = 0.005555555555555552 * tv1_cq_knuckle_m1_uz;
+        let tv1_cq_tip_fbx = 0.005 * tv1_cq_tip_ux;
+        let tv1_cq_tip_fby = 0.005 * tv1_cq_tip_uy;
+        let tv1_cq_tip_fbz = 0.005 * tv1_cq_tip_uz;
+        let tv1_cq_tip_nx = 1e-8 * tv1_cq_soft_dwx;
+        let tv1_cq_tip_ny = 1e-8 * tv1_cq_soft_dwy;
+        let tv1_cq_tip_nz = 1e-8 * tv1_cq_soft_dwz;
+        let tv1_cq_soft_nx = tv1_cq_tip_nx - 0.015 * tv1_cq_tip_fby;
+        let tv1_cq_soft_ny = tv1_cq_tip_ny + 0.015 * tv1_cq_tip_fbx;
+        let tv1_cq_soft_rfx = cq_soft_r00 * tv1_cq_tip_fbx + cq_soft_r01 * tv1_cq_tip_fby
+            + cq_soft_r02 * tv1_cq_tip_fbz;
+        let tv1_cq_soft_rfz = cq_soft_r22 * tv1_cq_tip_fbz - cq_soft_r02 * tv1_cq_tip_fbx
+            - cq_soft_r12 * tv1_cq_tip_fby;
+        let tv1_cq_knuckle_fz = tv1_cq_knuckle_m3_fbz + tv1_cq_knuckle_m2_fbz
+            + tv1_cq_knuckle_m1_fbz + tv1_cq_soft_rfz;
+        let tv1_cq_knuckle_ny = cq_soft_r12 * tv1_cq_tip_nz
+            + cq_soft_r11 * tv1_cq_soft_ny + cq_soft_r01 * tv1_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * cv1_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv1_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * cv1_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv1_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * cv1_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv1_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * cv1_cq_knuckle_m1_fbx
-                    - s0_t04 * cv1_cq_soft_rfx);
-        let cv2_cq_soft_wx = s0_t00 * s1_t2 - 125.0;
-        let cv2_cq_soft_wy = dx * dy * s1_t2;
-        let cv2_cq_soft_wz = -7812.5 * dx * s1_t0;
+                    * (49.206145913796355 * s9_t3 * tv1_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv1_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s7_t3 * tv1_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv1_cq_soft_rfz)
+                    - 0.8872983346207417 * s9_t4 * tv1_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv1_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s7_t4 * tv1_cq_knuckle_m1_fbx
+                    - s0_t4 * tv1_cq_soft_rfx);
+        // tv2_: Newton-Euler tangents along the rate of dy
+        let tv2_cq_soft_wx = s0_t0 * s1_t2 - 125.0;
+        let tv2_cq_soft_wy = dx * dy * s1_t2;
+        let tv2_cq_soft_wz = -7812.5 * dx * s1_t0;
         let s35_t0 = s19_t1 * dx_d;
-        let cv2_cq_soft_dwx = -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * cv2_cq_soft_wy
-            + cv2_cq_soft_wz * (-s3_t1 - s3_t0) - dy * s0_t00 * dy_d * s19_t5
+        let tv2_cq_soft_dwx = -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv2_cq_soft_wy
+            + tv2_cq_soft_wz * (-s3_t1 - s3_t0) - dy * s0_t0 * dy_d * s19_t5
             - s20_t01 * dx_d * s19_t3
             - dx
                 * (dy * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wy
-                    - dx_d * (s1_t2 + s0_t01 * s19_t3));
-        let cv2_cq_soft_dwy = cv2_cq_soft_wx * s3_t2
-            - (125.0 - s0_t00 * s1_t2) * cq_soft_wz
-            - dx_d * (dy * (s1_t2 + s0_t00 * s19_t3) - dy * dy * dy * s19_t3)
-            + cv2_cq_soft_wz * (-s3_t4 - s3_t3)
+                    - dx_d * (s1_t2 + s0_t1 * s19_t3));
+        let tv2_cq_soft_dwy = tv2_cq_soft_wx * s3_t2
+            - (125.0 - s0_t0 * s1_t2) * cq_soft_wz
+            - dx_d * (dy * (s1_t2 + s0_t0 * s19_t3) - dy * dy * dy * s19_t3)
+            + tv2_cq_soft_wz * (-s3_t4 - s3_t3)
             - dx
-                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t01 * s19_t5)
+                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t1 * s19_t5)
                     - 7812.5 * s1_t0 * cq_soft_wx);
-        let cv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.25 * s0_t01 * s35_t0
+        let tv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.25 * s0_t1 * s35_t0
             + dx * dy * (s1_t2 * cq_soft_wx + 122070312.5 * s19_t1 * dy_d)
-            + cv2_cq_soft_wx * (s3_t0 + s3_t1) + cv2_cq_soft_wy * (s3_t3 + s3_t4)
-            + s0_t00 * (61035156.25 * s35_t0 - s1_t2 * cq_soft_wy);
+            + tv2_cq_soft_wx * (s3_t0 + s3_t1) + tv2_cq_soft_wy * (s3_t3 + s3_t4)
+            + s0_t0 * (61035156.25 * s35_t0 - s1_t2 * cq_soft_wy);
         let s36_t0 = dy * dy * dy;
-        let s36_t1 = 3814697265.625 * (s20_t05 + s0_t03 * s20_t04);
+        let s36_t1 = 3814697265.625 * (s20_t05 + s0_t3 * s20_t04);
         let s36_t2 = -31250.0 * s1_t1;
-        let cv2_cq_soft_ux = s20_t00 * dl_d * s20_t09
+        let tv2_cq_soft_ux = s20_t00 * dl_d * s20_t09
             + s4_t0
-                * (dy * (q1_d * s36_t2 + dx_d * (s0_t00 * s36_t1 + s20_t09))
-                    + dx * dy_d * (s20_t09 + s0_t01 * s36_t1));
-        let cv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t01 * s20_t09)
+                * (dy * (q1_d * s36_t2 + dx_d * (s0_t0 * s36_t1 + s20_t09))
+                    + dx * dy_d * (s20_t09 + s0_t1 * s36_t1));
+        let tv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t1 * s20_t09)
             + s4_t0
-                * (3814697265.625 * s20_t05 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
-                    + s0_t03
-                        * (dx * dx_d * (s20_t06 + s0_t01 * s20_t07)
+                * (3814697265.625 * s20_t05 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
+                    + s0_t3
+                        * (dx * dx_d * (s20_t06 + s0_t1 * s20_t07)
                             - dy_d
                                 * (2929687.5 * dy * s4_t1
                                     - 3814697265.625 * s36_t0 * s20_t04)));
-        let cv2_cq_soft_uz = dy * dl_d * s36_t2
+        let tv2_cq_soft_uz = dy * dl_d * s36_t2
             + s4_t0
-                * (dy_d * (s36_t2 + 488281250.0 * s0_t01 * s19_t2)
+                * (dy_d * (s36_t2 + 488281250.0 * s0_t1 * s19_t2)
                     + dx * dy * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d));
-        let cv2_cq_soft_ax = cq_soft_r00 * cv2_cq_soft_ux + cq_soft_r10 * cv2_cq_soft_uy
-            + cq_soft_r20 * cv2_cq_soft_uz;
-        let cv2_cq_soft_ay = cq_soft_r01 * cv2_cq_soft_ux + cq_soft_r11 * cv2_cq_soft_uy
-            + cq_soft_r21 * cv2_cq_soft_uz;
-        let cv2_cq_soft_az = cq_soft_r02 * cv2_cq_soft_ux + cq_soft_r12 * cv2_cq_soft_uy
-            + cq_soft_r22 * cv2_cq_soft_uz;
-        let cv2_cq_tip_ux = cv2_cq_soft_ax
+        let tv2_cq_soft_ax = cq_soft_r00 * tv2_cq_soft_ux + cq_soft_r01 * tv2_cq_soft_uy
+            - cq_soft_r02 * tv2_cq_soft_uz;
+        let tv2_cq_soft_ay = cq_soft_r01 * tv2_cq_soft_ux + cq_soft_r11 * tv2_cq_soft_uy
+            - cq_soft_r12 * tv2_cq_soft_uz;
+        let tv2_cq_soft_az = cq_soft_r02 * tv2_cq_soft_ux + cq_soft_r12 * tv2_cq_soft_uy
+            + cq_soft_r22 * tv2_cq_soft_uz;
+        let tv2_cq_tip_ux = tv2_cq_soft_ax
             + 0.015
-                * (cv2_cq_soft_dwy + cq_soft_wz * cv2_cq_soft_wx
-                    + cq_soft_wx * cv2_cq_soft_wz);
-        let cv2_cq_tip_uy = cv2_cq_soft_ay
+                * (tv2_cq_soft_dwy + cq_soft_wz * tv2_cq_soft_wx
+                    + cq_soft_wx * tv2_cq_soft_wz);
+        let tv2_cq_tip_uy = tv2_cq_soft_ay
             + 0.015
-                * (cq_soft_wz * cv2_cq_soft_wy + cq_soft_wy * cv2_cq_soft_wz
-                    - cv2_cq_soft_dwx);
-        let cv2_cq_tip_uz = cv2_cq_soft_az
-            - 0.03 * (cq_soft_wx * cv2_cq_soft_wx + cq_soft_wy * cv2_cq_soft_wy);
+                * (cq_soft_wz * tv2_cq_soft_wy + cq_soft_wy * tv2_cq_soft_wz
+                    - tv2_cq_soft_dwx);
+        let tv2_cq_tip_uz = tv2_cq_soft_az
+            - 0.03 * (cq_soft_wx * tv2_cq_soft_wx + cq_soft_wy * tv2_cq_soft_wy);
         let s39_t0 = 7817.035418457918 * (s23_t00 + s7_t2 * s23_t01);
         let s39_t1 = -44.73433879164 * s7_t6;
         let s39_t2 = -157.55107754555578 * s23_t04;
-        let cv2_cq_knuckle_m1_ux = s4_t0
-            * (dy * (q1_d * s39_t1 + dx_d * (s0_t00 * s39_t0 + s39_t2))
-                + dx * dy_d * (s39_t2 + s0_t01 * s39_t0))
+        let tv2_cq_knuckle_m1_ux = s4_t0
+            * (dy * (q1_d * s39_t1 + dx_d * (s0_t0 * s39_t0 + s39_t2))
+                + dx * dy_d * (s39_t2 + s0_t1 * s39_t0))
             - 157.55107754555578 * s20_t00 * dl_d * s23_t04;
-        let cv2_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.035418457918 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_knuckle_m1_uy = s4_t0
+            * (s23_t00 * 7817.035418457918 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
                 + s7_t2
-                    * (dx * dx_d * (s23_t05 + s0_t01 * s23_t08)
+                    * (dx * dx_d * (s23_t05 + s0_t1 * s23_t08)
                         - dy_d
                             * (472.6532326366673 * dy * s7_t5
                                 - 7817.035418457918 * s36_t0 * s23_t01)))
-            - dl_d * (s7_t7 + 157.55107754555578 * s0_t01 * s23_t04);
-        let cv2_cq_knuckle_m1_uz = dy * dl_d * s39_t1
+            - dl_d * (s7_t7 + 157.55107754555578 * s0_t1 * s23_t04);
+        let tv2_cq_knuckle_m1_uz = dy * dl_d * s39_t1
             + s4_t0
-                * (dy_d * (s39_t1 + 8878.134410840403 * s0_t01 * s23_t02)
+                * (dy_d * (s39_t1 + 8878.134410840403 * s0_t1 * s23_t02)
                     + dx * dy * (dx_d * s23_t07 + q1_d * s23_t06));
         let s40_t0 = -3906.25 * s8_t6;
         let s40_t1 = 59604644.775390625 * (s24_t00 + s8_t2 * s24_t01);
         let s40_t2 = -61035.15625 * s24_t04;
-        let cv2_cq_knuckle_m2_ux = s4_t0
-            * (dy * (q1_d * s40_t0 + dx_d * (s0_t00 * s40_t1 + s40_t2))
-                + dx * dy_d * (s40_t2 + s0_t01 * s40_t1))
+        let tv2_cq_knuckle_m2_ux = s4_t0
+            * (dy * (q1_d * s40_t0 + dx_d * (s0_t0 * s40_t1 + s40_t2))
+                + dx * dy_d * (s40_t2 + s0_t1 * s40_t1))
             - 61035.15625 * s20_t00 * dl_d * s24_t04;
-        let cv2_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.775390625 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_knuckle_m2_uy = s4_t0
+            * (s24_t00 * 59604644.775390625 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
                 + s8_t2
-                    * (dx * dx_d * (s24_t05 + s0_t01 * s24_t08)
+                    * (dx * dx_d * (s24_t05 + s0_t1 * s24_t08)
                         - dy_d
                             * (183105.46875 * dy * s8_t5
                                 - 59604644.775390625 * s36_t0 * s24_t01)))
-            - dl_d * (s8_t7 + 61035.15625 * s0_t01 * s24_t04);
-        let cv2_cq_knuckle_m2_uz = dy * dl_d * s40_t0
+            - dl_d * (s8_t7 + 61035.15625 * s0_t1 * s24_t04);
+        let tv2_cq_knuckle_m2_uz = dy * dl_d * s40_t0
             + s4_t0
-                * (dy_d * (s40_t0 + 15258789.0625 * s0_t01 * s24_t02)
+                * (dy_d * (s40_t0 + 15258789.0625 * s0_t1 * s24_t02)
                     + dx * dy * (dx_d * s24_t07 + q1_d * s24_t06));
         let s41_t0 = 1861564448.5895813 * (s25_t00 + s9_t2 * s25_t01);
         let s41_t1 = -21830.26566120836 * s9_t6;
         let s41_t2 = -605311.1989224544 * s25_t04;
-        let cv2_cq_knuckle_m3_ux = s4_t0
-            * (dy * (q1_d * s41_t1 + dx_d * (s0_t00 * s41_t0 + s41_t2))
-                + dx * dy_d * (s41_t2 + s0_t01 * s41_t0))
+        let tv2_cq_knuckle_m3_ux = s4_t0
+            * (dy * (q1_d * s41_t1 + dx_d * (s0_t0 * s41_t0 + s41_t2))
+                + dx * dy_d * (s41_t2 + s0_t1 * s41_t0))
             - 605311.1989224544 * s20_t00 * dl_d * s25_t04;
-        let cv2_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564448.5895813 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_knuckle_m3_uy = s4_t0
+            * (s25_t00 * 1861564448.5895813 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
                 + s9_t2
-                    * (dx * dx_d * (s25_t05 + s0_t01 * s25_t08)
+                    * (dx * dx_d * (s25_t05 + s0_t1 * s25_t08)
                         - dy_d
                             * (1815933.5967673631 * dy * s9_t5
                                 - 1861564448.5895813 * s36_t0 * s25_t01)))
-            - dl_d * (s9_t7 + 605311.1989224544 * s0_t01 * s25_t04);
-        let cv2_cq_knuckle_m3_uz = dy * dl_d * s41_t1
+            - dl_d * (s9_t7 + 605311.1989224544 * s0_t1 * s25_t04);
+        let tv2_cq_knuckle_m3_uz = dy * dl_d * s41_t1
             + s4_t0
-                * (dy_d * (s41_t1 + 268545809.36558914 * s0_t01 * s25_t02)
+                * (dy_d * (s41_t1 + 268545809.36558914 * s0_t1 * s25_t02)
                     + dx * dy * (dx_d * s25_t07 + q1_d * s25_t06));
-        let cv2_cq_knuckle_m3_fbx = 0.005555555555555552 * cv2_cq_knuckle_m3_ux;
-        let cv2_cq_knuckle_m3_fby = 0.005555555555555552 * cv2_cq_knuckle_m3_uy;
-        let cv2_cq_knuckle_m3_fbz = 0.005555555555555552 * cv2_cq_knuckle_m3_uz;
-        let cv2_cq_knuckle_m2_fbx = 0.008888888888888889 * cv2_cq_knuckle_m2_ux;
-        let cv2_cq_knuckle_m2_fby = 0.008888888888888889 * cv2_cq_knuckle_m2_uy;
-        let cv2_cq_knuckle_m2_fbz = 0.008888888888888889 * cv2_cq_knuckle_m2_uz;
-        let cv2_cq_knuckle_m1_fbx = 0.005555555555555552 * cv2_cq_knuckle_m1_ux;
-        let cv2_cq_knuckle_m1_fby = 0.005555555555555552 * cv2_cq_knuckle_m1_uy;
-        let cv2_cq_knuckle_m1_fbz = 0.005555555555555552 * cv2_cq_knuckle_m1_uz;
-        let cv2_cq_tip_fbx = 0.005 * cv2_cq_tip_ux;
-        let cv2_cq_tip_fby = 0.005 * cv2_cq_tip_uy;
-        let cv2_cq_tip_fbz = 0.005 * cv2_cq_tip_uz;
-        let cv2_cq_tip_nx = 1e-8 * cv2_cq_soft_dwx;
-        let cv2_cq_tip_ny = 1e-8 * cv2_cq_soft_dwy;
-        let cv2_cq_tip_nz = 1e-8 * cv2_cq_soft_dwz;
-        let cv2_cq_soft_nx = cv2_cq_tip_nx - 0.015 * cv2_cq_tip_fby;
-        let cv2_cq_soft_ny = cv2_cq_tip_ny + 0.015 * cv2_cq_tip_fbx;
-        let cv2_cq_soft_rfx = cq_soft_r00 * cv2_cq_tip_fbx + cq_soft_r01 * cv2_cq_tip_fby
-            + cq_soft_r02 * cv2_cq_tip_fbz;
-        let cv2_cq_soft_rfz = cq_soft_r20 * cv2_cq_tip_fbx + cq_soft_r21 * cv2_cq_tip_fby
-            + cq_soft_r22 * cv2_cq_tip_fbz;
-        let cv2_cq_knuckle_fz = cv2_cq_knuckle_m3_fbz + cv2_cq_knuckle_m2_fbz
-            + cv2_cq_knuckle_m1_fbz + cv2_cq_soft_rfz;
-        let cv2_cq_knuckle_ny = cq_soft_r12 * cv2_cq_tip_nz
-            + cq_soft_r10 * cv2_cq_soft_nx + cq_soft_r11 * cv2_cq_soft_ny
+        let tv2_cq_knuckle_m3_fbx = 0.005555555555555552 * tv2_cq_knuckle_m3_ux;
+        let tv2_cq_knuckle_m3_fby = 0.005555555555555552 * tv2_cq_knuckle_m3_uy;
+        let tv2_cq_knuckle_m3_fbz = 0.005555555555555552 * tv2_cq_knuckle_m3_uz;
+        let tv2_cq_knuckle_m2_fbx = 0.008888888888888889 * tv2_cq_knuckle_m2_ux;
+        let tv2_cq_knuckle_m2_fby = 0.008888888888888889 * tv2_cq_knuckle_m2_uy;
+        let tv2_cq_knuckle_m2_fbz = 0.008888888888888889 * tv2_cq_knuckle_m2_uz;
+        let tv2_cq_knuckle_m1_fbx = 0.005555555555555552 * tv2_cq_knuckle_m1_ux;
+        let tv2_cq_knuckle_m1_fby = 0.005555555555555552 * tv2_cq_knuckle_m1_uy;
+        let tv2_cq_knuckle_m1_fbz = 0.005555555555555552 * tv2_cq_knuckle_m1_uz;
+        let tv2_cq_tip_fbx = 0.005 * tv2_cq_tip_ux;
+        let tv2_cq_tip_fby = 0.005 * tv2_cq_tip_uy;
+        let tv2_cq_tip_fbz = 0.005 * tv2_cq_tip_uz;
+        let tv2_cq_tip_nx = 1e-8 * tv2_cq_soft_dwx;
+        let tv2_cq_tip_ny = 1e-8 * tv2_cq_soft_dwy;
+        let tv2_cq_tip_nz = 1e-8 * tv2_cq_soft_dwz;
+        let tv2_cq_soft_nx = tv2_cq_tip_nx - 0.015 * tv2_cq_tip_fby;
+        let tv2_cq_soft_ny = tv2_cq_tip_ny + 0.015 * tv2_cq_tip_fbx;
+        let tv2_cq_soft_rfx = cq_soft_r00 * tv2_cq_tip_fbx + cq_soft_r01 * tv2_cq_tip_fby
+            + cq_soft_r02 * tv2_cq_tip_fbz;
+        let tv2_cq_soft_rfz = cq_soft_r22 * tv2_cq_tip_fbz - cq_soft_r02 * tv2_cq_tip_fbx
+            - cq_soft_r12 * tv2_cq_tip_fby;
+        let tv2_cq_knuckle_fz = tv2_cq_knuckle_m3_fbz + tv2_cq_knuckle_m2_fbz
+            + tv2_cq_knuckle_m1_fbz + tv2_cq_soft_rfz;
+        let tv2_cq_knuckle_ny = cq_soft_r12 * tv2_cq_tip_nz
+            + cq_soft_r11 * tv2_cq_soft_ny + cq_soft_r01 * tv2_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * cv2_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv2_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * cv2_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv2_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * cv2_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv2_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * cv2_cq_knuckle_m1_fbx
-                    - s0_t04 * cv2_cq_soft_rfx);
+                    * (49.206145913796355 * s9_t3 * tv2_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv2_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s7_t3 * tv2_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv2_cq_soft_rfz)
+                    - 0.8872983346207417 * s9_t4 * tv2_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv2_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s7_t4 * tv2_cq_knuckle_m1_fbx
+                    - s0_t4 * tv2_cq_soft_rfx);
+        // tv3_: Newton-Euler tangents along the rate of dl
         let s50_t0 = 125.0 * s1_t0;
-        let cv3_cq_soft_ux = 2.0 * s0_t04 * q1_d + dx_d * s50_t0
-            - s0_t03 * s4_t1 * 976562.5 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_soft_uy = dy_d * s50_t0
-            - s0_t03 * s4_t1 * 976562.5 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_soft_uz = -31250.0 * dy * s1_t1 * dy_d
+        let tv3_cq_soft_ux = 2.0 * s0_t4 * q1_d + dx_d * s50_t0
+            - s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_soft_uy = dy_d * s50_t0
+            - s0_t3 * s4_t1 * 976562.5 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_soft_uz = -31250.0 * dy * s1_t1 * dy_d
             - dx * (dx_d * s4_t4 + q1_d * s50_t0);
-        let cv3_cq_soft_ax = cq_soft_r00 * cv3_cq_soft_ux + cq_soft_r10 * cv3_cq_soft_uy
-            + cq_soft_r20 * cv3_cq_soft_uz;
-        let cv3_cq_soft_ay = cq_soft_r01 * cv3_cq_soft_ux + cq_soft_r11 * cv3_cq_soft_uy
-            + cq_soft_r21 * cv3_cq_soft_uz;
-        let cv3_cq_soft_az = cq_soft_r02 * cv3_cq_soft_ux + cq_soft_r12 * cv3_cq_soft_uy
-            + cq_soft_r22 * cv3_cq_soft_uz;
+        let tv3_cq_soft_ax = cq_soft_r00 * tv3_cq_soft_ux + cq_soft_r01 * tv3_cq_soft_uy
+            - cq_soft_r02 * tv3_cq_soft_uz;
+        let tv3_cq_soft_ay = cq_soft_r01 * tv3_cq_soft_ux + cq_soft_r11 * tv3_cq_soft_uy
+            - cq_soft_r12 * tv3_cq_soft_uz;
+        let tv3_cq_soft_az = cq_soft_r02 * tv3_cq_soft_ux + cq_soft_r12 * tv3_cq_soft_uy
+            + cq_soft_r22 * tv3_cq_soft_uz;
         let s52_t0 = 1.5877081724072886 * s7_t3;
-        let cv3_cq_knuckle_m1_ux = 0.2254033307585166 * s7_t4 * q1_d + dx_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107754555578 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_knuckle_m1_uy = dy_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107754555578 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_knuckle_m1_uz = -44.73433879164 * dy * s7_t6 * dy_d
+        let tv3_cq_knuckle_m1_ux = 0.2254033307585166 * s7_t4 * q1_d + dx_d * s52_t0
+            - s7_t2 * s7_t5 * 157.55107754555578 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_knuckle_m1_uy = dy_d * s52_t0
+            - s7_t2 * s7_t5 * 157.55107754555578 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m1_uz = -44.73433879164 * dy * s7_t6 * dy_d
             - dx * (dx_d * s7_t8 + q1_d * s52_t0);
         let s53_t0 = 31.25 * s8_t3;
-        let cv3_cq_knuckle_m2_ux = s8_t4 * q1_d + dx_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.15625 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_knuckle_m2_uy = dy_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.15625 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_knuckle_m2_uz = -3906.25 * dy * s8_t6 * dy_d
+        let tv3_cq_knuckle_m2_ux = s8_t4 * q1_d + dx_d * s53_t0
+            - s8_t2 * s8_t5 * 61035.15625 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_knuckle_m2_uy = dy_d * s53_t0
+            - s8_t2 * s8_t5 * 61035.15625 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m2_uz = -3906.25 * dy * s8_t6 * dy_d
             - dx * (dx_d * s8_t8 + q1_d * s53_t0);
         let s54_t0 = 98.41229182759271 * s9_t3;
-        let cv3_cq_knuckle_m3_ux = 1.7745966692414834 * s9_t4 * q1_d + dx_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.1989224544 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_knuckle_m3_uy = dy_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.1989224544 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_knuckle_m3_uz = -21830.26566120836 * dy * s9_t6 * dy_d
+        let tv3_cq_knuckle_m3_ux = 1.7745966692414834 * s9_t4 * q1_d + dx_d * s54_t0
+            - s9_t2 * s9_t5 * 605311.1989224544 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_knuckle_m3_uy = dy_d * s54_t0
+            - s9_t2 * s9_t5 * 605311.1989224544 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m3_uz = -21830.26566120836 * dy * s9_t6 * dy_d
             - dx * (dx_d * s9_t8 + q1_d * s54_t0);
-        let cv3_cq_knuckle_m3_fbx = 0.005555555555555552 * cv3_cq_knuckle_m3_ux;
-        let cv3_cq_knuckle_m3_fby = 0.005555555555555552 * cv3_cq_knuckle_m3_uy;
-        let cv3_cq_knuckle_m3_fbz = 0.005555555555555552 * cv3_cq_knuckle_m3_uz;
-        let cv3_cq_knuckle_m2_fbx = 0.008888888888888889 * cv3_cq_knuckle_m2_ux;
-        let cv3_cq_knuckle_m2_fby = 0.008888888888888889 * cv3_cq_knuckle_m2_uy;
-        let cv3_cq_knuckle_m2_fbz = 0.008888888888888889 * cv3_cq_knuckle_m2_uz;
-        let cv3_cq_knuckle_m1_fbx = 0.005555555555555552 * cv3_cq_knuckle_m1_ux;
-        let cv3_cq_knuckle_m1_fby = 0.005555555555555552 * cv3_cq_knuckle_m1_uy;
-        let cv3_cq_knuckle_m1_fbz = 0.005555555555555552 * cv3_cq_knuckle_m1_uz;
-        let cv3_cq_tip_fbx = 0.005 * cv3_cq_soft_ax;
-        let cv3_cq_tip_fby = 0.005 * cv3_cq_soft_ay;
-        let cv3_cq_tip_fbz = 0.005 * cv3_cq_soft_az;
-        let cv3_cq_soft_nx = -0.015 * cv3_cq_tip_fby;
-        let cv3_cq_soft_ny = 0.015 * cv3_cq_tip_fbx;
-        let cv3_cq_soft_rfx = cq_soft_r00 * cv3_cq_tip_fbx + cq_soft_r01 * cv3_cq_tip_fby
-            + cq_soft_r02 * cv3_cq_tip_fbz;
-        let cv3_cq_soft_rfz = cq_soft_r20 * cv3_cq_tip_fbx + cq_soft_r21 * cv3_cq_tip_fby
-            + cq_soft_r22 * cv3_cq_tip_fbz;
-        let cv3_cq_knuckle_fz = cv3_cq_knuckle_m3_fbz + cv3_cq_knuckle_m2_fbz
-            + cv3_cq_knuckle_m1_fbz + cv3_cq_soft_rfz;
-        let cv3_cq_knuckle_ny = cq_soft_r10 * cv3_cq_soft_nx
-            + cq_soft_r11 * cv3_cq_soft_ny
+        let tv3_cq_knuckle_m3_fbx = 0.005555555555555552 * tv3_cq_knuckle_m3_ux;
+        let tv3_cq_knuckle_m3_fby = 0.005555555555555552 * tv3_cq_knuckle_m3_uy;
+        let tv3_cq_knuckle_m3_fbz = 0.005555555555555552 * tv3_cq_knuckle_m3_uz;
+        let tv3_cq_knuckle_m2_fbx = 0.008888888888888889 * tv3_cq_knuckle_m2_ux;
+        let tv3_cq_knuckle_m2_fby = 0.008888888888888889 * tv3_cq_knuckle_m2_uy;
+        let tv3_cq_knuckle_m2_fbz = 0.008888888888888889 * tv3_cq_knuckle_m2_uz;
+        let tv3_cq_knuckle_m1_fbx = 0.005555555555555552 * tv3_cq_knuckle_m1_ux;
+        let tv3_cq_knuckle_m1_fby = 0.005555555555555552 * tv3_cq_knuckle_m1_uy;
+        let tv3_cq_knuckle_m1_fbz = 0.005555555555555552 * tv3_cq_knuckle_m1_uz;
+        let tv3_cq_tip_fbx = 0.005 * tv3_cq_soft_ax;
+        let tv3_cq_tip_fby = 0.005 * tv3_cq_soft_ay;
+        let tv3_cq_tip_fbz = 0.005 * tv3_cq_soft_az;
+        let tv3_cq_soft_nx = -0.015 * tv3_cq_tip_fby;
+        let tv3_cq_soft_ny = 0.015 * tv3_cq_tip_fbx;
+        let tv3_cq_soft_rfx = cq_soft_r00 * tv3_cq_tip_fbx + cq_soft_r01 * tv3_cq_tip_fby
+            + cq_soft_r02 * tv3_cq_tip_fbz;
+        let tv3_cq_soft_rfz = cq_soft_r22 * tv3_cq_tip_fbz - cq_soft_r02 * tv3_cq_tip_fbx
+            - cq_soft_r12 * tv3_cq_tip_fby;
+        let tv3_cq_knuckle_fz = tv3_cq_knuckle_m3_fbz + tv3_cq_knuckle_m2_fbz
+            + tv3_cq_knuckle_m1_fbz + tv3_cq_soft_rfz;
+        let tv3_cq_knuckle_ny = cq_soft_r11 * tv3_cq_soft_ny
+            + cq_soft_r01 * tv3_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * cv3_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv3_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * cv3_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv3_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * cv3_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv3_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * cv3_cq_knuckle_m1_fbx
-                    - s0_t04 * cv3_cq_soft_rfx);
+                    * (49.206145913796355 * s9_t3 * tv3_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv3_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s7_t3 * tv3_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv3_cq_soft_rfz)
+                    - 0.8872983346207417 * s9_t4 * tv3_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv3_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s7_t4 * tv3_cq_knuckle_m1_fbx
+                    - s0_t4 * tv3_cq_soft_rfx);
         // outputs
-        let s62_t00 = dx * s0_t06;
-        let s62_t01 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s62_t00 = dx * s0_t5;
+        let s62_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
         let s62_t02 = 7812.5 * dy * s1_t0;
-        let s62_t03 = s0_t00 * s1_t2 - 125.0;
-        let s62_t04 = 125.0 - s0_t01 * s1_t2;
+        let s62_t03 = s0_t0 * s1_t2 - 125.0;
+        let s62_t04 = 125.0 - s0_t1 * s1_t2;
         let s62_t05 = 0.1127016653792583 * s7_t4;
         let s62_t06 = 0.5 * s8_t4;
         let s62_t07 = 0.8872983346207417 * s9_t4;
@@ -1838,12 +1830,12 @@ pub mod f64 {
         let s62_t12 = -30517.578125 * s24_t04;
         let s62_t13 = -302655.5994612272 * s25_t04;
         let s62_t14 = s4_t0 * s62_t10;
-        let s62_t15 = s4_t0 * s0_t00;
+        let s62_t15 = s4_t0 * s0_t0;
         let s62_t16 = s4_t0 * s62_t09;
         let s62_t17 = s4_t0 * s62_t08;
         let s62_t18 = -488281.25 * s62_t01;
-        let s62_t19 = s4_t1 * s0_t03 * s0_t03 * s0_t03;
-        let s62_t20 = s4_t0 * s0_t01;
+        let s62_t19 = s4_t1 * s0_t3 * s0_t3 * s0_t3;
+        let s62_t20 = s4_t0 * s0_t1;
         let s62_t21 = s62_t14 + s62_t13 * s62_t15;
         let s62_t22 = s62_t16 + s62_t12 * s62_t15;
         let s62_t23 = s62_t17 + s62_t11 * s62_t15;
@@ -1852,9 +1844,8 @@ pub mod f64 {
         let s62_t26 = s62_t17 + s62_t11 * s62_t20;
         let s62_t27 = dx * dy * s1_t2;
         let s62_t28 = 488281.25 * s62_t01;
-        let s62_t29 = 488281.25 * (s62_t01 + s19_t1) - 1953125.0 * s0_t04 * s1_t1;
-        let s62_t30 = 61035156.25 * s0_t03 * s0_t04 * s4_t1
-            - 122070312.5 * s1_t0 * s1_t1;
+        let s62_t29 = 488281.25 * (s62_t01 + s19_t1) - 1953125.0 * s0_t4 * s1_t1;
+        let s62_t30 = 61035156.25 * s0_t3 * s0_t4 * s4_t1 - 122070312.5 * s1_t0 * s1_t1;
         let s62_t31 = 10915.13283060418 * s9_t6;
         let s62_t32 = 1953.125 * s8_t6;
         let s62_t33 = 22.36716939582 * s7_t6;
@@ -1862,165 +1853,165 @@ pub mod f64 {
         let s62_t35 = 302655.5994612272 * s25_t04;
         let s62_t36 = 30517.578125 * s24_t04;
         let s62_t37 = 78.77553877277789 * s23_t04;
-        let s62_t38 = 15625.0 * s1_t1 + s0_t04 * s0_t06;
-        let s62_t39 = 125.0 * s0_t04 * s0_t04 - 62.5 * s1_t0;
+        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t5;
+        let s62_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
         let s62_t40 = -s62_t27;
         let s62_t41 = -s4_t0
             * (dy * s20_t01 * s62_t34 + dx * (s36_t0 * s62_t34 + dy * s62_t29));
-        let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t01 * s62_t30 + s62_t38));
-        let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t00 * s62_t30 + s62_t38));
-        let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t01 * s62_t28 + s62_t39);
-        let s62_t45 = s36_t0 * s62_t18 - dy * (s0_t00 * s62_t28 + s62_t39);
-        let s62_t46 = 62.5 * s4_t0 * s1_t0 + 3814697265.625 * s0_t01 * s62_t15 * s62_t19;
-        let s62_t47 = s62_t46 - s4_t0 * (s0_t00 * s62_t29 + dx * dx * dx * dx * s62_t34);
-        let s62_t48 = s62_t46 - s4_t0 * (s0_t01 * s62_t29 + dy * dy * dy * dy * s62_t34);
-        let s62_t49 = s62_t33 * cv0_cq_knuckle_m1_fbz
-            + (s62_t31 * cv0_cq_knuckle_m3_fbz + s62_t32 * cv0_cq_knuckle_m2_fbz);
-        let s62_t50 = s62_t33 * cv1_cq_knuckle_m1_fbz
-            + (s62_t31 * cv1_cq_knuckle_m3_fbz + s62_t32 * cv1_cq_knuckle_m2_fbz);
-        let s62_t51 = s62_t33 * cv2_cq_knuckle_m1_fbz
-            + (s62_t31 * cv2_cq_knuckle_m3_fbz + s62_t32 * cv2_cq_knuckle_m2_fbz);
-        let s62_t52 = s62_t33 * cv3_cq_knuckle_m1_fbz
-            + (s62_t31 * cv3_cq_knuckle_m3_fbz + s62_t32 * cv3_cq_knuckle_m2_fbz);
+        let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t1 * s62_t30 + s62_t38));
+        let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t0 * s62_t30 + s62_t38));
+        let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t1 * s62_t28 + s62_t39);
+        let s62_t45 = s36_t0 * s62_t18 - dy * (s0_t0 * s62_t28 + s62_t39);
+        let s62_t46 = 62.5 * s4_t0 * s1_t0 + 3814697265.625 * s0_t1 * s62_t15 * s62_t19;
+        let s62_t47 = s62_t46 - s4_t0 * (s0_t0 * s62_t29 + dx * dx * dx * dx * s62_t34);
+        let s62_t48 = s62_t46 - s4_t0 * (s0_t1 * s62_t29 + dy * dy * dy * dy * s62_t34);
+        let s62_t49 = s62_t33 * tv0_cq_knuckle_m1_fbz
+            + (s62_t31 * tv0_cq_knuckle_m3_fbz + s62_t32 * tv0_cq_knuckle_m2_fbz);
+        let s62_t50 = s62_t33 * tv1_cq_knuckle_m1_fbz
+            + (s62_t31 * tv1_cq_knuckle_m3_fbz + s62_t32 * tv1_cq_knuckle_m2_fbz);
+        let s62_t51 = s62_t33 * tv2_cq_knuckle_m1_fbz
+            + (s62_t31 * tv2_cq_knuckle_m3_fbz + s62_t32 * tv2_cq_knuckle_m2_fbz);
+        let s62_t52 = s62_t33 * tv3_cq_knuckle_m1_fbz
+            + (s62_t31 * tv3_cq_knuckle_m3_fbz + s62_t32 * tv3_cq_knuckle_m2_fbz);
         [
             [
-                0.5 * (cv0_cq_knuckle_ny - 0.03 * cv0_cq_knuckle_fz),
-                0.5 * (cv1_cq_knuckle_ny - 0.03 * cv1_cq_knuckle_fz),
-                0.5 * (cv2_cq_knuckle_ny - 0.03 * cv2_cq_knuckle_fz),
-                0.5 * (cv3_cq_knuckle_ny - 0.03 * cv3_cq_knuckle_fz),
+                0.5 * (tv0_cq_knuckle_ny - 0.03 * tv0_cq_knuckle_fz),
+                0.5 * (tv1_cq_knuckle_ny - 0.03 * tv1_cq_knuckle_fz),
+                0.5 * (tv2_cq_knuckle_ny - 0.03 * tv2_cq_knuckle_fz),
+                0.5 * (tv3_cq_knuckle_ny - 0.03 * tv3_cq_knuckle_fz),
             ],
             [
                 0.5
-                    * (s62_t21 * cv0_cq_knuckle_m3_fbx + s62_t22 * cv0_cq_knuckle_m2_fbx
-                        + s62_t23 * cv0_cq_knuckle_m1_fbx + s62_t04 * cv0_cq_soft_ny
-                        + s62_t02 * cv0_cq_tip_nz + s62_t40 * cv0_cq_soft_nx
-                        + cv0_cq_tip_fby * s62_t41 + cv0_cq_tip_fbx * s62_t47
-                        + cv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
+                    * (s62_t21 * tv0_cq_knuckle_m3_fbx + s62_t22 * tv0_cq_knuckle_m2_fbx
+                        + s62_t23 * tv0_cq_knuckle_m1_fbx + s62_t04 * tv0_cq_soft_ny
+                        + s62_t02 * tv0_cq_tip_nz + s62_t40 * tv0_cq_soft_nx
+                        + tv0_cq_tip_fby * s62_t41 + tv0_cq_tip_fbx * s62_t47
+                        + tv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
                 0.5
-                    * (s62_t21 * cv1_cq_knuckle_m3_fbx + s62_t22 * cv1_cq_knuckle_m2_fbx
-                        + s62_t23 * cv1_cq_knuckle_m1_fbx + s62_t04 * cv1_cq_soft_ny
-                        + s62_t02 * cv1_cq_tip_nz + s62_t40 * cv1_cq_soft_nx
-                        + cv1_cq_tip_fby * s62_t41 + cv1_cq_tip_fbx * s62_t47
-                        + cv1_cq_tip_fbz * s62_t42
+                    * (s62_t21 * tv1_cq_knuckle_m3_fbx + s62_t22 * tv1_cq_knuckle_m2_fbx
+                        + s62_t23 * tv1_cq_knuckle_m1_fbx + s62_t04 * tv1_cq_soft_ny
+                        + s62_t02 * tv1_cq_tip_nz + s62_t40 * tv1_cq_soft_nx
+                        + tv1_cq_tip_fby * s62_t41 + tv1_cq_tip_fbx * s62_t47
+                        + tv1_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
-                                * (s62_t35 * cv1_cq_knuckle_m3_fby
-                                    + s62_t36 * cv1_cq_knuckle_m2_fby
-                                    + s62_t37 * cv1_cq_knuckle_m1_fby) + s62_t50)),
+                                * (s62_t35 * tv1_cq_knuckle_m3_fby
+                                    + s62_t36 * tv1_cq_knuckle_m2_fby
+                                    + s62_t37 * tv1_cq_knuckle_m1_fby) + s62_t50)),
                 0.5
-                    * (s62_t21 * cv2_cq_knuckle_m3_fbx + s62_t22 * cv2_cq_knuckle_m2_fbx
-                        + s62_t23 * cv2_cq_knuckle_m1_fbx + s62_t04 * cv2_cq_soft_ny
-                        + s62_t02 * cv2_cq_tip_nz + s62_t40 * cv2_cq_soft_nx
-                        + cv2_cq_tip_fby * s62_t41 + cv2_cq_tip_fbx * s62_t47
-                        + cv2_cq_tip_fbz * s62_t42
+                    * (s62_t21 * tv2_cq_knuckle_m3_fbx + s62_t22 * tv2_cq_knuckle_m2_fbx
+                        + s62_t23 * tv2_cq_knuckle_m1_fbx + s62_t04 * tv2_cq_soft_ny
+                        + s62_t02 * tv2_cq_tip_nz + s62_t40 * tv2_cq_soft_nx
+                        + tv2_cq_tip_fby * s62_t41 + tv2_cq_tip_fbx * s62_t47
+                        + tv2_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
-                                * (s62_t35 * cv2_cq_knuckle_m3_fby
-                                    + s62_t36 * cv2_cq_knuckle_m2_fby
-                                    + s62_t37 * cv2_cq_knuckle_m1_fby) + s62_t51)),
+                                * (s62_t35 * tv2_cq_knuckle_m3_fby
+                                    + s62_t36 * tv2_cq_knuckle_m2_fby
+                                    + s62_t37 * tv2_cq_knuckle_m1_fby) + s62_t51)),
                 0.5
-                    * (s62_t21 * cv3_cq_knuckle_m3_fbx + s62_t22 * cv3_cq_knuckle_m2_fbx
-                        + s62_t23 * cv3_cq_knuckle_m1_fbx + s62_t04 * cv3_cq_soft_ny
-                        + s62_t40 * cv3_cq_soft_nx + cv3_cq_tip_fby * s62_t41
-                        + cv3_cq_tip_fbx * s62_t47 + cv3_cq_tip_fbz * s62_t42
+                    * (s62_t21 * tv3_cq_knuckle_m3_fbx + s62_t22 * tv3_cq_knuckle_m2_fbx
+                        + s62_t23 * tv3_cq_knuckle_m1_fbx + s62_t04 * tv3_cq_soft_ny
+                        + s62_t40 * tv3_cq_soft_nx + tv3_cq_tip_fby * s62_t41
+                        + tv3_cq_tip_fbx * s62_t47 + tv3_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
-                                * (s62_t35 * cv3_cq_knuckle_m3_fby
-                                    + s62_t36 * cv3_cq_knuckle_m2_fby
-                                    + s62_t37 * cv3_cq_knuckle_m1_fby) + s62_t52)),
+                                * (s62_t35 * tv3_cq_knuckle_m3_fby
+                                    + s62_t36 * tv3_cq_knuckle_m2_fby
+                                    + s62_t37 * tv3_cq_knuckle_m1_fby) + s62_t52)),
             ],
             [
                 0.5
-                    * (s62_t03 * cv0_cq_soft_nx + s62_t27 * cv0_cq_soft_ny
-                        + s62_t00 * cv0_cq_tip_nz + cv0_cq_tip_fbx * s62_t41
-                        + cv0_cq_tip_fby * s62_t48 + cv0_cq_tip_fbz * s62_t43
+                    * (s62_t03 * tv0_cq_soft_nx + s62_t27 * tv0_cq_soft_ny
+                        + s62_t00 * tv0_cq_tip_nz + tv0_cq_tip_fbx * s62_t41
+                        + tv0_cq_tip_fby * s62_t48 + tv0_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv0_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv0_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv0_cq_knuckle_m1_fbx) + s62_t49)),
+                                * (s62_t35 * tv0_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv0_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv0_cq_knuckle_m1_fbx) + s62_t49)),
                 0.5
-                    * (s62_t24 * cv1_cq_knuckle_m3_fby + s62_t25 * cv1_cq_knuckle_m2_fby
-                        + s62_t26 * cv1_cq_knuckle_m1_fby + s62_t03 * cv1_cq_soft_nx
-                        + s62_t27 * cv1_cq_soft_ny + s62_t00 * cv1_cq_tip_nz
-                        + cv1_cq_tip_fbx * s62_t41 + cv1_cq_tip_fby * s62_t48
-                        + cv1_cq_tip_fbz * s62_t43
+                    * (s62_t24 * tv1_cq_knuckle_m3_fby + s62_t25 * tv1_cq_knuckle_m2_fby
+                        + s62_t26 * tv1_cq_knuckle_m1_fby + s62_t03 * tv1_cq_soft_nx
+                        + s62_t27 * tv1_cq_soft_ny + s62_t00 * tv1_cq_tip_nz
+                        + tv1_cq_tip_fbx * s62_t41 + tv1_cq_tip_fby * s62_t48
+                        + tv1_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv1_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv1_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv1_cq_knuckle_m1_fbx) + s62_t50)),
+                                * (s62_t35 * tv1_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv1_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv1_cq_knuckle_m1_fbx) + s62_t50)),
                 0.5
-                    * (s62_t24 * cv2_cq_knuckle_m3_fby + s62_t25 * cv2_cq_knuckle_m2_fby
-                        + s62_t26 * cv2_cq_knuckle_m1_fby + s62_t03 * cv2_cq_soft_nx
-                        + s62_t27 * cv2_cq_soft_ny + s62_t00 * cv2_cq_tip_nz
-                        + cv2_cq_tip_fbx * s62_t41 + cv2_cq_tip_fby * s62_t48
-                        + cv2_cq_tip_fbz * s62_t43
+                    * (s62_t24 * tv2_cq_knuckle_m3_fby + s62_t25 * tv2_cq_knuckle_m2_fby
+                        + s62_t26 * tv2_cq_knuckle_m1_fby + s62_t03 * tv2_cq_soft_nx
+                        + s62_t27 * tv2_cq_soft_ny + s62_t00 * tv2_cq_tip_nz
+                        + tv2_cq_tip_fbx * s62_t41 + tv2_cq_tip_fby * s62_t48
+                        + tv2_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv2_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv2_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv2_cq_knuckle_m1_fbx) + s62_t51)),
+                                * (s62_t35 * tv2_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv2_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv2_cq_knuckle_m1_fbx) + s62_t51)),
                 0.5
-                    * (s62_t24 * cv3_cq_knuckle_m3_fby + s62_t25 * cv3_cq_knuckle_m2_fby
-                        + s62_t26 * cv3_cq_knuckle_m1_fby + s62_t03 * cv3_cq_soft_nx
-                        + s62_t27 * cv3_cq_soft_ny + cv3_cq_tip_fbx * s62_t41
-                        + cv3_cq_tip_fby * s62_t48 + cv3_cq_tip_fbz * s62_t43
+                    * (s62_t24 * tv3_cq_knuckle_m3_fby + s62_t25 * tv3_cq_knuckle_m2_fby
+                        + s62_t26 * tv3_cq_knuckle_m1_fby + s62_t03 * tv3_cq_soft_nx
+                        + s62_t27 * tv3_cq_soft_ny + tv3_cq_tip_fbx * s62_t41
+                        + tv3_cq_tip_fby * s62_t48 + tv3_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv3_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv3_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv3_cq_knuckle_m1_fbx) + s62_t52)),
+                                * (s62_t35 * tv3_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv3_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv3_cq_knuckle_m1_fbx) + s62_t52)),
             ],
             [
                 0.5
-                    * (s0_t04 * cv0_cq_tip_fbz + s62_t07 * cv0_cq_knuckle_m3_fbz
-                        + s62_t06 * cv0_cq_knuckle_m2_fbz
-                        + s62_t05 * cv0_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv0_cq_tip_fbz + s62_t07 * tv0_cq_knuckle_m3_fbz
+                        + s62_t06 * tv0_cq_knuckle_m2_fbz
+                        + s62_t05 * tv0_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv0_cq_knuckle_m3_fbx
-                                + s62_t09 * cv0_cq_knuckle_m2_fbx
-                                + s62_t08 * cv0_cq_knuckle_m1_fbx)
-                        + cv0_cq_tip_fbx * s62_t44 + cv0_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv0_cq_knuckle_m3_fbx
+                                + s62_t09 * tv0_cq_knuckle_m2_fbx
+                                + s62_t08 * tv0_cq_knuckle_m1_fbx)
+                        + tv0_cq_tip_fbx * s62_t44 + tv0_cq_tip_fby * s62_t45),
                 0.5
-                    * (s0_t04 * cv1_cq_tip_fbz + s62_t07 * cv1_cq_knuckle_m3_fbz
-                        + s62_t06 * cv1_cq_knuckle_m2_fbz
-                        + s62_t05 * cv1_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv1_cq_tip_fbz + s62_t07 * tv1_cq_knuckle_m3_fbz
+                        + s62_t06 * tv1_cq_knuckle_m2_fbz
+                        + s62_t05 * tv1_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv1_cq_knuckle_m3_fbx
-                                + s62_t09 * cv1_cq_knuckle_m2_fbx
-                                + s62_t08 * cv1_cq_knuckle_m1_fbx)
+                            * (s62_t10 * tv1_cq_knuckle_m3_fbx
+                                + s62_t09 * tv1_cq_knuckle_m2_fbx
+                                + s62_t08 * tv1_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * cv1_cq_knuckle_m3_fby
-                                + s62_t09 * cv1_cq_knuckle_m2_fby
-                                + s62_t08 * cv1_cq_knuckle_m1_fby)
-                        + cv1_cq_tip_fbx * s62_t44 + cv1_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv1_cq_knuckle_m3_fby
+                                + s62_t09 * tv1_cq_knuckle_m2_fby
+                                + s62_t08 * tv1_cq_knuckle_m1_fby)
+                        + tv1_cq_tip_fbx * s62_t44 + tv1_cq_tip_fby * s62_t45),
                 0.5
-                    * (s0_t04 * cv2_cq_tip_fbz + s62_t07 * cv2_cq_knuckle_m3_fbz
-                        + s62_t06 * cv2_cq_knuckle_m2_fbz
-                        + s62_t05 * cv2_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv2_cq_tip_fbz + s62_t07 * tv2_cq_knuckle_m3_fbz
+                        + s62_t06 * tv2_cq_knuckle_m2_fbz
+                        + s62_t05 * tv2_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv2_cq_knuckle_m3_fbx
-                                + s62_t09 * cv2_cq_knuckle_m2_fbx
-                                + s62_t08 * cv2_cq_knuckle_m1_fbx)
+                            * (s62_t10 * tv2_cq_knuckle_m3_fbx
+                                + s62_t09 * tv2_cq_knuckle_m2_fbx
+                                + s62_t08 * tv2_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * cv2_cq_knuckle_m3_fby
-                                + s62_t09 * cv2_cq_knuckle_m2_fby
-                                + s62_t08 * cv2_cq_knuckle_m1_fby)
-                        + cv2_cq_tip_fbx * s62_t44 + cv2_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv2_cq_knuckle_m3_fby
+                                + s62_t09 * tv2_cq_knuckle_m2_fby
+                                + s62_t08 * tv2_cq_knuckle_m1_fby)
+                        + tv2_cq_tip_fbx * s62_t44 + tv2_cq_tip_fby * s62_t45),
                 0.5
-                    * (s0_t04 * cv3_cq_tip_fbz + s62_t07 * cv3_cq_knuckle_m3_fbz
-                        + s62_t06 * cv3_cq_knuckle_m2_fbz
-                        + s62_t05 * cv3_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv3_cq_tip_fbz + s62_t07 * tv3_cq_knuckle_m3_fbz
+                        + s62_t06 * tv3_cq_knuckle_m2_fbz
+                        + s62_t05 * tv3_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv3_cq_knuckle_m3_fbx
-                                + s62_t09 * cv3_cq_knuckle_m2_fbx
-                                + s62_t08 * cv3_cq_knuckle_m1_fbx)
+                            * (s62_t10 * tv3_cq_knuckle_m3_fbx
+                                + s62_t09 * tv3_cq_knuckle_m2_fbx
+                                + s62_t08 * tv3_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * cv3_cq_knuckle_m3_fby
-                                + s62_t09 * cv3_cq_knuckle_m2_fby
-                                + s62_t08 * cv3_cq_knuckle_m1_fby)
-                        + cv3_cq_tip_fbx * s62_t44 + cv3_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv3_cq_knuckle_m3_fby
+                                + s62_t09 * tv3_cq_knuckle_m2_fby
+                                + s62_t08 * tv3_cq_knuckle_m1_fby)
+                        + tv3_cq_tip_fbx * s62_t44 + tv3_cq_tip_fby * s62_t45),
             ],
         ]
     }
@@ -2063,10 +2054,10 @@ pub mod f64 {
         let s0_t018 = s0_t007 * s0_t011;
         let s0_t019 = -488281.25 * s0_t018;
         let s0_t020 = -15625.0 * s0_t010;
-        let s0_t021 = dy * s0_t013;
-        let s0_t022 = s0_t001 * s0_t002;
-        let s0_t023 = s0_t008 * s0_t010;
-        let s0_t024 = dx * s0_t010;
+        let s0_t021 = dx * s0_t010;
+        let s0_t022 = dy * s0_t013;
+        let s0_t023 = s0_t001 * s0_t002;
+        let s0_t024 = s0_t008 * s0_t010;
         let s0_t025 = dx * s0_t002;
         let s0_t026 = s0_t009 * s0_t009;
         let s0_t027 = s0_t002 * s0_t013;
@@ -2131,7 +2122,7 @@ pub mod f64 {
         let s0_t085 = s0_t000 * s0_t084;
         let s0_t086 = 62.5 * s0_t008 - 125.0 * s0_t026;
         let s0_t087 = s0_t009 * s0_t010;
-        let s0_t088 = 122070312.5 * s0_t023;
+        let s0_t088 = 122070312.5 * s0_t024;
         let s0_t089 = 3.75 * s0_t009;
         let s0_t090 = s0_t033 * s0_t051;
         let s0_t091 = s0_t050 * s0_t054;
@@ -2147,7 +2138,7 @@ pub mod f64 {
         let s0_t101 = 234.375 * s0_t026 + s0_t100;
         let s0_t102 = 2983.8423262843226 * s0_t043 * s0_t064;
         let s0_t103 = -s0_t047;
-        let s0_t104 = s0_t023 + s0_t103;
+        let s0_t104 = s0_t024 + s0_t103;
         let s0_t105 = s0_t033 * s0_t055;
         let s0_t106 = s0_t038 * s0_t061;
         let s0_t107 = s0_t043 * s0_t067;
@@ -2218,7 +2209,7 @@ pub mod f64 {
         let s0_t167 = 114440917.96875 * s0_t018 - 457763671.875 * s0_t069;
         let s0_t168 = 2384185.791015625 * s0_t123
             + s0_t011 * 1192092.8955078125 * (s0_t146 - s0_t045);
-        let s0_t169 = -9155.2734375 * s0_t115 - 18310.546875 * s0_t023;
+        let s0_t169 = -9155.2734375 * s0_t115 - 18310.546875 * s0_t024;
         let s0_t170 = 3421.062092749497 * (-s0_t132 - s0_t156)
             + 16168794698.18539 * (-s0_t134 - s0_t157)
             + 3130071689575.49 * (-s0_t136 - s0_t158);
@@ -2240,7 +2231,7 @@ pub mod f64 {
                     * s0_t007);
         let s0_t178 = 7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087;
         let s0_t179 = s0_t047 + s0_t121;
-        let s0_t180 = -15625.0 * s0_t000 * s0_t024;
+        let s0_t180 = -15625.0 * s0_t000 * s0_t021;
         let s0_t181 = s0_t000
             * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
         let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
@@ -2271,7 +2262,7 @@ pub mod f64 {
             * (s0_t020 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008
-                        + 238418579101.5625 * s0_t071 * (s0_t017 + s0_t022)
+                        + 238418579101.5625 * s0_t071 * (s0_t017 + s0_t023)
                         + s0_t007
                             * (s0_t017 * s0_t159 - 61035156.25 * s0_t002 * s0_t011
                                 + s0_t001 * (s0_t002 * s0_t159 - 244140625.0 * s0_t011)))
@@ -2305,11 +2296,11 @@ pub mod f64 {
             + ((34.47547504967461 * s0_t133 + 8278422.88547092 * s0_t135)
                 + (508891177.1401929 * s0_t137
                     - 1103.2152015895877 * s0_t051 * s0_t074));
-        let s0_t202 = s0_t022 * s0_t085 + (62.5 * s0_t012 + 1.875);
+        let s0_t202 = s0_t023 * s0_t085 + (62.5 * s0_t012 + 1.875);
         let s0_t203 = s0_t002 * s0_t098
             + s0_t000 * (s0_t001 * s0_t108 + 3814697265.625 * s0_t163) + s0_t202;
         let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t110))
-            + s0_t021 * s0_t085;
+            + s0_t022 * s0_t085;
         let s0_t205 = s0_t001 * s0_t098
             + s0_t000 * (s0_t016 * s0_t084 + s0_t002 * s0_t108) + s0_t202;
         let s0_t206 = s0_t008 * 234.375 * s0_t003
@@ -2318,11 +2309,11 @@ pub mod f64 {
             + s0_t001
                 * (s0_t120 - 1464843.75 * s0_t014
                     + s0_t011 * (s0_t166 - 488281.25 * s0_t007));
-        let s0_t208 = s0_t021 * s0_t119
+        let s0_t208 = s0_t022 * s0_t119
             + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
         let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305114746.09375 * s0_t163 - 58593.75 * s0_t024
+                * (s0_t101 - 14305114746.09375 * s0_t163 - 58593.75 * s0_t021
                     + s0_t001 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152));
         let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
@@ -2340,7 +2331,7 @@ pub mod f64 {
         let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
             + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486328125 * dx * s0_t048 + 76293.9453125 * s0_t025 * s0_t047)))
-            + (((s0_t027 * s0_t069 * s0_t148 - 76293.9453125 * s0_t023 * s0_t025)
+            + (((s0_t027 * s0_t069 * s0_t148 - 76293.9453125 * s0_t024 * s0_t025)
                 + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
                 + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
                     + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
@@ -2362,7 +2353,7 @@ pub mod f64 {
             * (s0_t002
                 * (152.587890625 * s0_t014 - 305.17578125 * s0_t069
                     + s0_t007 * s0_t011 * (152.587890625 - 76.2939453125 * s0_t009)
-                    - 457.763671875 * s0_t023) + s0_t016 * s0_t168)
+                    - 457.763671875 * s0_t024) + s0_t016 * s0_t168)
             + s0_t002 * s0_t013 * s0_t168
             + s0_t052
                 * (s0_t013 * s0_t191
@@ -2376,7 +2367,7 @@ pub mod f64 {
                 * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
                     + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
         let dd1_0_2 = s0_t015
-            * (152.587890625 * s0_t023 - 76.2939453125 * s0_t014
+            * (152.587890625 * s0_t024 - 76.2939453125 * s0_t014
                 + s0_t001
                     * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t146)
                         - 2384185.791015625 * s0_t123))
@@ -2386,7 +2377,7 @@ pub mod f64 {
                         * (305.17578125 * s0_t069 - 228.8818359375 * s0_t014
                             + s0_t007 * s0_t011
                                 * (76.2939453125 * s0_t009 - 152.587890625)
-                            + 610.3515625 * s0_t023)
+                            + 610.3515625 * s0_t024)
                     + s0_t008
                         * (0.01953125 - 0.009765625 * s0_t009
                             - 2384185.791015625 * s0_t160) + dx * s0_t000 * s0_t144
@@ -2482,7 +2473,7 @@ pub mod f64 {
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
             * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
-                + 152587.890625 * (s0_t047 - s0_t023))
+                + 152587.890625 * (s0_t047 - s0_t024))
             + s0_t072
                 * (s0_t130 + s0_t131
                     + s0_t010 * (s0_t154 - 1192092895.5078125 * s0_t069)) + s0_t212
@@ -2562,7 +2553,7 @@ pub mod f64 {
             * (s0_t020
                 + s0_t009
                     * (7812.5 * s0_t008
-                        + 238418579101.5625 * s0_t071 * (s0_t016 + s0_t022)
+                        + 238418579101.5625 * s0_t071 * (s0_t016 + s0_t023)
                         + s0_t007
                             * (238418579101.5625 * s0_t016 * s0_t070
                                 - 244140625.0 * s0_t002 * s0_t011
@@ -2658,7 +2649,7 @@ pub mod f64 {
                 * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
                     + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
         let dd2_0_2 = s0_t013
-            * (152.587890625 * s0_t023 - 76.2939453125 * s0_t014
+            * (152.587890625 * s0_t024 - 76.2939453125 * s0_t014
                 + s0_t002
                     * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t146)
                         - 2384185.791015625 * s0_t123))
@@ -2676,14 +2667,14 @@ pub mod f64 {
                         * (305.17578125 * s0_t069 - 228.8818359375 * s0_t014
                             + s0_t007 * s0_t011
                                 * (76.2939453125 * s0_t009 - 152.587890625)
-                            + 610.3515625 * s0_t023)
+                            + 610.3515625 * s0_t024)
                     + s0_t010 * (-1192092.8955078125 * s0_t016 * s0_t018 - 0.01953125))
             + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
                 * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
                     + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
         let dd2_0_3 = s0_t015
-            * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t115 - 18310.546875 * s0_t023)
+            * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t115 - 18310.546875 * s0_t024)
             + 0.005
                 * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
                     + s1_t24 * s0_t196)
@@ -2697,7 +2688,7 @@ pub mod f64 {
                             + s0_t013 * s1_t19));
         let dd2_1_1 = s0_t015
             * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
-                + 152587.890625 * (s0_t047 - s0_t023))
+                + 152587.890625 * (s0_t047 - s0_t024))
             + s1_t02 * (s0_t130 + s0_t131 + s0_t010 * (s1_t07 + s0_t154))
             + dy
                 * (1.220703125 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
@@ -2825,7 +2816,7 @@ pub mod f64 {
             + 542.5347222222222 * s0_t038 * s0_t058
             - 2983.8423262843216 * s0_t042 * s0_t044 * s0_t063
             + 5967.684652568645 * s0_t043 * s0_t064;
-        let s2_t05 = 62.5 * s0_t008 + s0_t022 * s0_t084;
+        let s2_t05 = 62.5 * s0_t008 + s0_t023 * s0_t084;
         let s2_t06 = s0_t020 + s0_t151;
         let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
         let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
@@ -2836,7 +2827,7 @@ pub mod f64 {
         let s2_t10 = s0_t186 - 0.34742379637590726 * s0_t091
             - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
             - 305175.78125 * s0_t125;
-        let s2_t11 = s0_t000 * s0_t022;
+        let s2_t11 = s0_t000 * s0_t023;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
         let s2_t13 = 1.8191888051006957 * s0_t064 + s0_t143;
         let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697265.625 * s0_t163;
@@ -2990,11 +2981,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1172 ops for this part; the Lagrangian terms would take 2437).
+    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2437).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1172 (370 add, 774 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
+    /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -3010,100 +3001,94 @@ pub mod f64 {
         // id_: Newton-Euler pass, D qdd + C qd + G
         let id_knuckle_ax = -0.03 * q1_d * q1_d;
         let id_knuckle_az = -0.03 * q1_dd;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrt(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let id_soft_r00 = s1_t08 + 1.0;
-        let id_soft_r01 = s1_t10;
-        let id_soft_r02 = 125.0 * s1_t09;
-        let id_soft_r10 = s1_t10;
-        let id_soft_r11 = s1_t07;
-        let id_soft_r12 = 125.0 * s1_t05;
-        let id_soft_r20 = -125.0 * s1_t09;
-        let id_soft_r21 = -125.0 * s1_t05;
-        let id_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let id_soft_r00 = s1_t7 + 1.0;
+        let id_soft_r01 = dx * dy * s1_t5;
+        let id_soft_r02 = dx * s1_t8;
+        let id_soft_r11 = s1_t6;
+        let id_soft_r12 = dy * s1_t8;
+        let id_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
         let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let id_soft_wx = q1_d * id_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let id_soft_wy = q1_d * id_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
+        let id_soft_wx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+            + q1_d * id_soft_r01;
+        let id_soft_wy = q1_d * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
             + dx * dy * s2_t3 * dy_d;
         let id_soft_wz = q1_d * id_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
-        let s3_t00 = sphj1(62.5 * s1_t02);
+        let s3_t00 = sphj1(62.5 * s1_t2);
         let s3_t01 = 1953125.0 * s2_t1;
         let s3_t02 = -1953125.0 * s2_t1;
-        let s3_t03 = s1_t00 * s2_t3 - 125.0;
-        let s3_t04 = s1_t03 * s3_t00;
-        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t03 = s1_t0 * s2_t3 - 125.0;
+        let s3_t04 = s1_t3 * s3_t00;
+        let s3_t05 = sphj2(125.0 * s1_t2);
         let s3_t06 = dx_d * dx_d;
         let s3_t07 = dy_d * dy_d;
         let s3_t08 = dx_d * id_soft_wz;
         let s3_t09 = dy_d * id_soft_wz;
         let s3_t10 = s3_t07 - s3_t06;
-        let s3_t11 = s1_t03 * s3_t00 * 7629394531.25 * (s3_t06 - s3_t07)
+        let s3_t11 = s1_t3 * s3_t00 * 7629394531.25 * (s3_t06 - s3_t07)
             + s3_t05 * 30517578125.0 * s3_t10;
         let s3_t12 = 7629394531.25 * s3_t04 - 30517578125.0 * s3_t05;
         let s3_t13 = 30517578125.0 * s3_t05 - 7629394531.25 * s3_t04;
         let s3_t14 = s3_t04 * dy_d;
         let s3_t15 = dx_d * id_soft_wy;
         let s3_t16 = dy_d * id_soft_wx;
-        let id_soft_dwx = q1_dd * id_soft_r10 + s3_t03 * dy_dd
-            + dx * s1_t06 * dy_d * id_soft_wy
+        let id_soft_dwx = q1_dd * id_soft_r01 + s3_t03 * dy_dd
+            + dx * s1_t5 * dy_d * id_soft_wy
             + dy
-                * (s1_t00 * s3_t11 + s3_t01 * s3_t06
+                * (s1_t0 * s3_t11 + s3_t01 * s3_t06
                     + dx
                         * (s2_t1 * 1953125.0 * (dx_dd + s3_t09)
                             + s2_t0 * 976562.5 * (-s3_t09 - dx_dd))
                     + s2_t0 * (7812.5 * s3_t15 - 976562.5 * s3_t06))
             + dx_d
                 * (dy_d
-                    * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t01 * s3_t12)
-                        + dx * dx * dx * s3_t13)
-                    + id_soft_wz * (s1_t01 * s2_t3 - 125.0));
-        let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_dd
-            + dy * s1_t06 * dx_d * id_soft_wx
+                    * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t1 * s3_t12)
+                        + dx * dx * dx * s3_t13) + id_soft_wz * (s1_t1 * s2_t3 - 125.0));
+        let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_dd
+            + dy * s1_t5 * dx_d * id_soft_wx
             + dx
-                * (s1_t01 * s3_t11 + s3_t02 * s3_t07
+                * (s1_t1 * s3_t11 + s3_t02 * s3_t07
                     + dy
                         * (s2_t1 * 1953125.0 * (s3_t08 - dy_dd)
                             + s2_t0 * 976562.5 * (dy_dd - s3_t08))
                     + s2_t0 * (976562.5 * s3_t07 + 7812.5 * s3_t16))
             + dy_d
                 * (dx_d
-                    * (dy * (s3_t01 - 976562.5 * s2_t0 + s1_t00 * s3_t13)
+                    * (dy * (s3_t01 - 976562.5 * s2_t0 + s1_t0 * s3_t13)
                         + dy * dy * dy * s3_t12) + s3_t03 * id_soft_wz);
         let id_soft_dwz = 7812.5 * dy * s2_t0 * dx_dd + q1_dd * id_soft_r12
-            + dy_d * id_soft_wy * (s1_t00 * s2_t2 + 125.0)
+            + dy_d * id_soft_wy * (s1_t0 * s2_t2 + 125.0)
             + dx
-                * (s1_t06 * dy_dd
+                * (s1_t5 * dy_dd
                     + dy
-                        * (s1_t03 * s3_t00 * 61035156.25 * s3_t10
+                        * (s1_t3 * s3_t00 * 61035156.25 * s3_t10
                             + s2_t0 * 976562.5 * (s3_t15 + s3_t16)
                             + s2_t1 * 1953125.0 * (-s3_t16 - s3_t15)))
             + dx_d
-                * (61035156.25 * s1_t00 * s3_t14 + 125.0 * id_soft_wx
-                    + s1_t01 * (s2_t2 * id_soft_wx - 61035156.25 * s3_t14));
+                * (61035156.25 * s1_t0 * s3_t14 + 125.0 * id_soft_wx
+                    + s1_t1 * (s2_t2 * id_soft_wx - 61035156.25 * s3_t14));
         let s4_t00 = dl + 0.06;
         let s4_t01 = 62.5 * s2_t0;
         let s4_t02 = -62.5 * s2_t0;
-        let s4_t03 = sphj2(62.5 * s1_t02);
+        let s4_t03 = sphj2(62.5 * s1_t2);
         let s4_t04 = s3_t00 * s3_t00;
         let s4_t05 = q1_d * q1_d;
         let s4_t06 = dy * dy_d;
-        let s4_t07 = s1_t00 * dx_d;
+        let s4_t07 = s1_t0 * dx_d;
         let s4_t08 = dx * dx_d;
-        let s4_t09 = s1_t01 * dy_d;
-        let s4_t10 = s1_t01 * s3_t07;
+        let s4_t09 = s1_t1 * dy_d;
+        let s4_t10 = s1_t1 * s3_t07;
         let s4_t11 = -s3_t06;
         let s4_t12 = 125.0 * s2_t0;
         let s4_t13 = -125.0 * s2_t0;
@@ -3115,19 +3100,19 @@ pub mod f64 {
         let s4_t19 = s4_t01 * dl_dd;
         let s4_t20 = -s3_t07 - dy * dy_dd;
         let s4_t21 = dx * dx * dx * s3_t06;
-        let s4_t22 = 1907348632.8125 * (dy * s1_t00 * s3_t06 + dy * dy * dy * s3_t07)
+        let s4_t22 = 1907348632.8125 * (dy * s1_t0 * s3_t06 + dy * dy * dy * s3_t07)
             + 3814697265.625 * s4_t08 * s4_t09;
         let s4_t23 = 3814697265.625 * s4_t07;
         let id_soft_ux = id_knuckle_ax + dx * s4_t19
             + dl_d
-                * (2.0 * s1_t04 * q1_d + dx_d * s4_t12
-                    + s1_t03 * s3_t00 * 976562.5 * (-s4_t07 - dx * s4_t06))
+                * (2.0 * s1_t4 * q1_d + dx_d * s4_t12
+                    + s1_t3 * s3_t00 * 976562.5 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (s1_t04 * q1_dd + s4_t15 * s4_t21 + s4_t01 * dx_dd
-                    + s1_t03
+                * (s1_t4 * q1_dd + s4_t15 * s4_t21 + s4_t01 * dx_dd
+                    + s1_t3
                         * (s3_t00
                             * (dx * (488281.25 * s4_t20 - 1464843.75 * s3_t06)
-                                - 488281.25 * s1_t00 * dx_dd - 976562.5 * dx_d * s4_t06)
+                                - 488281.25 * s1_t0 * dx_dd - 976562.5 * dx_d * s4_t06)
                             + s4_t03
                                 * (s4_t06 * s4_t23
                                     + 1907348632.8125 * (s4_t21 + dx * s4_t10)))
@@ -3135,37 +3120,37 @@ pub mod f64 {
                     + dy * dy_d * (q1_d * s4_t14 + s4_t04 * s4_t23));
         let id_soft_uy = dy * s4_t19
             + dl_d
-                * (dy_d * s4_t12 + s1_t03 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s4_t12 + s1_t3 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
             + s4_t00
                 * (s4_t04 * s4_t22 + s4_t01 * dy_dd
-                    + s1_t03
+                    + s1_t3
                         * (s3_t00
                             * (dy
                                 * (488281.25 * (s4_t11 - dx * dx_dd) - 1464843.75 * s3_t07)
-                                - 488281.25 * s1_t01 * dy_dd - 976562.5 * dy_d * s4_t08)
+                                - 488281.25 * s1_t1 * dy_dd - 976562.5 * dy_d * s4_t08)
                             + s4_t03 * s4_t22)) + 9.81;
-        let id_soft_uz = id_knuckle_az + s1_t04 * dl_dd
+        let id_soft_uz = id_knuckle_az + s1_t4 * dl_dd
             + dl_d * (dx * (dx_d * s4_t14 + q1_d * s4_t13) + s4_t06 * s4_t14)
             + s4_t00
-                * (s4_t10 * s4_t16 - s1_t04 * s4_t05 + s4_t13 * s4_t17
+                * (s4_t10 * s4_t16 - s1_t4 * s4_t05 + s4_t13 * s4_t17
                     + dx
                         * (s4_t02 * q1_dd - 15625.0 * s2_t1 * dx_dd
                             + dy * dy_d * (488281250.0 * dx_d * s3_t05 + q1_d * s4_t18))
-                    + s1_t00 * (s3_t06 * s4_t16 + s4_t17 * s4_t18)
+                    + s1_t0 * (s3_t06 * s4_t16 + s4_t17 * s4_t18)
                     + s2_t1 * 15625.0 * (s4_t11 + s4_t20));
-        let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r10 * id_soft_uy
-            + id_soft_r20 * id_soft_uz;
+        let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r01 * id_soft_uy
+            - id_soft_r02 * id_soft_uz;
         let id_soft_ay = id_soft_r01 * id_soft_ux + id_soft_r11 * id_soft_uy
-            + id_soft_r21 * id_soft_uz;
+            - id_soft_r12 * id_soft_uz;
         let id_soft_az = id_soft_r02 * id_soft_ux + id_soft_r12 * id_soft_uy
             + id_soft_r22 * id_soft_uz;
         let id_tip_ux = id_soft_ax + 0.015 * (id_soft_dwy + id_soft_wx * id_soft_wz);
         let id_tip_uy = id_soft_ay + 0.015 * (id_soft_wy * id_soft_wz - id_soft_dwx);
         let id_tip_uz = id_soft_az
             + 0.015 * (-id_soft_wx * id_soft_wx - id_soft_wy * id_soft_wy);
-        let s7_t00 = dy * s1_t00;
-        let s7_t01 = 14.087708172407288 * s1_t02;
-        let s7_t02 = 7.043854086203644 * s1_t02;
+        let s7_t00 = dy * s1_t0;
+        let s7_t01 = 14.087708172407288 * s1_t2;
+        let s7_t02 = 7.043854086203644 * s1_t2;
         let s7_t03 = sphj0(s7_t02);
         let s7_t04 = s7_t03 * s7_t03;
         let s7_t05 = sphj0(s7_t01);
@@ -3186,7 +3171,7 @@ pub mod f64 {
         let s7_t20 = 157.55107754555578 * s7_t03 * s7_t06;
         let s7_t21 = 1.5877081724072886 * s7_t04;
         let s7_t22 = dl_dd * s7_t12;
-        let s7_t23 = 7817.035418457918 * s1_t01 * s7_t15
+        let s7_t23 = 7817.035418457918 * s1_t1 * s7_t15
             + 3908.517709228959 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t22
             + dl_d
@@ -3196,12 +3181,12 @@ pub mod f64 {
                 * (dx * dx * dx * s3_t06 * s7_t19 + dx_dd * s7_t12 + s7_t08 * q1_dd
                     + dx * (s4_t10 * s7_t19 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
                     + dy * dy_d
-                        * (7817.035418457918 * s1_t00 * s7_t09 * dx_d + q1_d * s7_t16)
+                        * (7817.035418457918 * s1_t0 * s7_t09 * dx_d + q1_d * s7_t16)
                     + s7_t03
                         * (s7_t06
                             * (dx
                                 * (78.77553877277789 * s4_t20 - 236.32661631833366 * s3_t06)
-                                - 78.77553877277789 * s1_t00 * dx_dd
+                                - 78.77553877277789 * s1_t0 * dx_dd
                                 - 157.55107754555578 * dy * s7_t13)
                             + s7_t10
                                 * (3908.517709228959 * (s4_t21 + dx * s4_t10)
@@ -3214,7 +3199,7 @@ pub mod f64 {
                             * (dy
                                 * (78.77553877277789 * (s4_t11 - dx * dx_dd)
                                     - 236.32661631833366 * s3_t07)
-                                - 78.77553877277789 * s1_t01 * dy_dd
+                                - 78.77553877277789 * s1_t1 * dy_dd
                                 - 157.55107754555578 * s7_t15) + s7_t10 * s7_t23))
             + dl_d
                 * (dy_d * s7_t21
@@ -3229,10 +3214,10 @@ pub mod f64 {
                         * (q1_dd * s7_t14 - 22.36716939582 * s7_t07 * dx_dd
                             + dy * dy_d
                                 * (8878.134410840403 * dx_d * s7_t11 + q1_d * s7_t20))
-                    + s1_t00 * (s3_t06 * s7_t18 + s4_t17 * s7_t20)
+                    + s1_t0 * (s3_t06 * s7_t18 + s4_t17 * s7_t20)
                     + s7_t07 * 22.36716939582 * (s4_t11 + s4_t20));
-        let s8_t00 = 62.5 * s1_t02;
-        let s8_t01 = 31.25 * s1_t02;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -3251,7 +3236,7 @@ pub mod f64 {
         let s8_t17 = 29802322.387695313 * s8_t08;
         let s8_t18 = 61035.15625 * s8_t02 * s8_t05;
         let s8_t19 = dl_dd * s8_t11;
-        let s8_t20 = 59604644.775390625 * s1_t01 * s7_t15
+        let s8_t20 = 59604644.775390625 * s1_t1 * s7_t15
             + 29802322.387695313 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t19
             + dl_d
@@ -3261,11 +3246,11 @@ pub mod f64 {
                 * (dx * dx * dx * s3_t06 * s8_t17 + dx_dd * s8_t11 + s8_t07 * q1_dd
                     + dx * (s4_t10 * s8_t17 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
                     + dy * dy_d
-                        * (59604644.775390625 * s1_t00 * s8_t08 * dx_d + q1_d * s8_t13)
+                        * (59604644.775390625 * s1_t0 * s8_t08 * dx_d + q1_d * s8_t13)
                     + s8_t02
                         * (s8_t05
                             * (dx * (30517.578125 * s4_t20 - 91552.734375 * s3_t06)
-                                - 30517.578125 * s1_t00 * dx_dd - 61035.15625 * dy * s7_t13)
+                                - 30517.578125 * s1_t0 * dx_dd - 61035.15625 * dy * s7_t13)
                             + s8_t09
                                 * (29802322.387695313 * (s4_t21 + dx * s4_t10)
                                     + 59604644.775390625 * s7_t00 * s7_t13)));
@@ -3276,7 +3261,7 @@ pub mod f64 {
                         * (s8_t05
                             * (dy
                                 * (30517.578125 * (s4_t11 - dx * dx_dd)
-                                    - 91552.734375 * s3_t07) - 30517.578125 * s1_t01 * dy_dd
+                                    - 91552.734375 * s3_t07) - 30517.578125 * s1_t1 * dy_dd
                                 - 61035.15625 * s7_t15) + s8_t09 * s8_t20))
             + dl_d
                 * (dy_d * s8_t14
@@ -3289,10 +3274,10 @@ pub mod f64 {
                         * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
                             + dy * dy_d
                                 * (15258789.0625 * dx_d * s8_t10 + q1_d * s8_t18))
-                    + s1_t00 * (s3_t06 * s8_t16 + s4_t17 * s8_t18)
+                    + s1_t0 * (s3_t06 * s8_t16 + s4_t17 * s8_t18)
                     + 1953.125 * s8_t06 * (s4_t11 + s4_t20));
-        let s9_t00 = 110.91229182759271 * s1_t02;
-        let s9_t01 = 55.456145913796355 * s1_t02;
+        let s9_t00 = 110.91229182759271 * s1_t2;
+        let s9_t01 = 55.456145913796355 * s1_t2;
         let s9_t02 = sphj0(s9_t01);
         let s9_t03 = s9_t02 * s9_t02;
         let s9_t04 = sphj0(s9_t00);
@@ -3311,7 +3296,7 @@ pub mod f64 {
         let s9_t17 = 605311.1989224544 * s9_t02 * s9_t05;
         let s9_t18 = 98.41229182759271 * s9_t03;
         let s9_t19 = dl_dd * s9_t11;
-        let s9_t20 = 1861564448.5895813 * s1_t01 * s7_t15
+        let s9_t20 = 1861564448.5895813 * s1_t1 * s7_t15
             + 930782224.2947906 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t19
             + dl_d
@@ -3321,12 +3306,12 @@ pub mod f64 {
                 * (dx * dx * dx * s3_t06 * s9_t16 + dx_dd * s9_t11 + s9_t07 * q1_dd
                     + dx * (s4_t10 * s9_t16 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
                     + dy * dy_d
-                        * (1861564448.5895813 * s1_t00 * s9_t08 * dx_d + q1_d * s9_t13)
+                        * (1861564448.5895813 * s1_t0 * s9_t08 * dx_d + q1_d * s9_t13)
                     + s9_t02
                         * (s9_t05
                             * (dx
                                 * (302655.5994612272 * s4_t20 - 907966.7983836816 * s3_t06)
-                                - 302655.5994612272 * s1_t00 * dx_dd
+                                - 302655.5994612272 * s1_t0 * dx_dd
                                 - 605311.1989224544 * dy * s7_t13)
                             + s9_t09
                                 * (930782224.2947906 * (s4_t21 + dx * s4_t10)
@@ -3339,7 +3324,7 @@ pub mod f64 {
                             * (dy
                                 * (302655.5994612272 * (s4_t11 - dx * dx_dd)
                                     - 907966.7983836816 * s3_t07)
-                                - 302655.5994612272 * s1_t01 * dy_dd
+                                - 302655.5994612272 * s1_t1 * dy_dd
                                 - 605311.1989224544 * s7_t15) + s9_t09 * s9_t20))
             + dl_d
                 * (dy_d * s9_t18
@@ -3354,7 +3339,7 @@ pub mod f64 {
                         * (q1_dd * s9_t12 - 10915.13283060418 * s9_t06 * dx_dd
                             + dy * dy_d
                                 * (268545809.36558914 * dx_d * s9_t10 + q1_d * s9_t17))
-                    + s1_t00 * (s3_t06 * s9_t15 + s4_t17 * s9_t17)
+                    + s1_t0 * (s3_t06 * s9_t15 + s4_t17 * s9_t17)
                     + s9_t06 * 10915.13283060418 * (s4_t11 + s4_t20));
         let id_knuckle_m3_fx = 0.005555555555555552 * id_knuckle_m3_ux;
         let id_knuckle_m3_fy = 0.005555555555555552 * id_knuckle_m3_uy;
@@ -3375,14 +3360,14 @@ pub mod f64 {
         let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
         let id_soft_rfx = id_soft_r00 * id_tip_fx + id_soft_r01 * id_tip_fy
             + id_soft_r02 * id_tip_fz;
-        let id_soft_rfz = id_soft_r20 * id_tip_fx + id_soft_r21 * id_tip_fy
-            + id_soft_r22 * id_tip_fz;
+        let id_soft_rfz = id_soft_r22 * id_tip_fz - id_soft_r02 * id_tip_fx
+            - id_soft_r12 * id_tip_fy;
         let id_knuckle_fz = id_soft_rfz + id_knuckle_m3_fz + id_knuckle_m2_fz
             + id_knuckle_m1_fz - 0.00015 * q1_dd;
-        let id_knuckle_ny = id_soft_r10 * id_soft_nx + id_soft_r11 * id_soft_ny
-            + id_soft_r12 * id_tip_nz - 6e-6 * q1_dd - 0.00015 * id_knuckle_az
+        let id_knuckle_ny = id_soft_r11 * id_soft_ny + id_soft_r12 * id_tip_nz
+            - 6e-6 * q1_dd - 0.00015 * id_knuckle_az + id_soft_r01 * id_soft_nx
             + s4_t00
-                * (s1_t04 * id_soft_rfx + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fx
+                * (s1_t4 * id_soft_rfx + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fx
                     + 0.5 * s8_t04 * id_knuckle_m2_fx
                     + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fx
                     + dx
@@ -3393,22 +3378,22 @@ pub mod f64 {
         // outputs
         let s17_t00 = 7812.5 * s2_t0;
         let s17_t01 = dx * dx * dx;
-        let s17_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s17_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s17_t03 = dy * dy * dy;
         let s17_t04 = -78.77553877277789 * s7_t03 * s7_t06;
         let s17_t05 = -30517.578125 * s8_t02 * s8_t05;
         let s17_t06 = -302655.5994612272 * s9_t02 * s9_t05;
         let s17_t07 = -488281.25 * s17_t02;
         let s17_t08 = 122070312.5 * s2_t1;
-        let s17_t09 = s1_t04 * s17_t00 - 15625.0 * s2_t1;
-        let s17_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s17_t11 = s17_t10 + 488281.25 * (-s1_t03 * s3_t00 - s17_t02);
-        let s17_t12 = -488281.25 * s1_t03;
-        let s17_t13 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
-        let s17_t14 = -61035156.25 * s1_t03 * s1_t04;
+        let s17_t09 = s1_t4 * s17_t00 - 15625.0 * s2_t1;
+        let s17_t10 = 1953125.0 * s1_t4 * s2_t1;
+        let s17_t11 = s17_t10 + 488281.25 * (-s1_t3 * s3_t00 - s17_t02);
+        let s17_t12 = -488281.25 * s1_t3;
+        let s17_t13 = 3814697265.625 * s1_t3 * s1_t3 * s1_t3;
+        let s17_t14 = -61035156.25 * s1_t3 * s1_t4;
         let s17_t15 = s2_t0 * s17_t08 + s3_t00 * s17_t14;
         let s17_t16 = s17_t07 + s17_t10;
-        let s17_t17 = s4_t01 - 125.0 * s1_t04 * s1_t04;
+        let s17_t17 = s4_t01 - 125.0 * s1_t4 * s1_t4;
         let s17_t18 = id_tip_fy * s17_t13;
         let s17_t19 = id_tip_fx * s17_t13;
         let s17_t20 = id_tip_fz * s17_t14;
@@ -3426,7 +3411,7 @@ pub mod f64 {
             + (s9_t11 * id_knuckle_m3_fy + s8_t11 * id_knuckle_m2_fy);
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
-            50.0 * dx / s4_t00 + 0.0001 * dx_d + (s1_t01 * s2_t2 + 125.0) * id_soft_ny
+            50.0 * dx / s4_t00 + 0.0001 * dx_d + (s1_t1 * s2_t2 + 125.0) * id_soft_ny
                 + dy * (dx * s2_t2 * id_soft_nx + s17_t00 * id_tip_nz)
                 + s4_t00
                     * (s3_t00
@@ -3436,10 +3421,10 @@ pub mod f64 {
                         + dx
                             * (s3_t00 * s17_t03 * s17_t18
                                 + dy * (id_tip_fy * s17_t11 + s17_t22)
-                                + id_tip_fz * (s17_t09 + s1_t01 * s17_t15) + s17_t23)
-                        + s1_t00
+                                + id_tip_fz * (s17_t09 + s1_t1 * s17_t15) + s17_t23)
+                        + s1_t0
                             * (id_tip_fx
-                                * (s3_t00 * (s17_t12 + s1_t01 * s17_t13) + s17_t16)
+                                * (s3_t00 * (s17_t12 + s1_t1 * s17_t13) + s17_t16)
                                 + s17_t24) + s17_t25),
             50.0 * dy / s4_t00 + 0.0001 * dy_d
                 + dx * (dy * s2_t3 * id_soft_ny - 7812.5 * s2_t0 * id_tip_nz)
@@ -3452,20 +3437,20 @@ pub mod f64 {
                         + dy
                             * (s3_t00 * s17_t01 * s17_t19 + s17_t23
                                 + dx * (id_tip_fx * s17_t11 + s17_t24)
-                                + id_tip_fz * (s17_t09 + s1_t00 * s17_t15))
-                        + s1_t01
+                                + id_tip_fz * (s17_t09 + s1_t0 * s17_t15))
+                        + s1_t1
                             * (s17_t22
                                 + id_tip_fy
-                                    * (s3_t00 * (s17_t12 + s1_t00 * s17_t13) + s17_t16))
+                                    * (s3_t00 * (s17_t12 + s1_t0 * s17_t13) + s17_t16))
                         + s17_t26),
-            200.0 * dl - 25.0 * (s1_t00 + s1_t01) / (s4_t00 * s4_t00)
+            200.0 * dl - 25.0 * (s1_t0 + s1_t1) / (s4_t00 * s4_t00)
                 + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fz
                 + 0.5 * s8_t04 * id_knuckle_m2_fz
-                + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fz + s1_t04 * id_tip_fz
+                + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fz + s1_t4 * id_tip_fz
                 + 0.0001 * dl_d
                 + s17_t02 * 488281.25 * (-s17_t01 * id_tip_fx - s17_t03 * id_tip_fy)
-                + dx * (s17_t25 + id_tip_fx * (s1_t01 * s17_t07 + s17_t17))
-                + dy * (s17_t26 + id_tip_fy * (s1_t00 * s17_t07 + s17_t17)),
+                + dx * (s17_t25 + id_tip_fx * (s1_t1 * s17_t07 + s17_t17))
+                + dy * (s17_t26 + id_tip_fy * (s1_t0 * s17_t07 + s17_t17)),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -3474,11 +3459,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (988 ops for this part; the Lagrangian terms would take 2115). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2115). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1545 (483 add, 1030 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
+    /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3493,123 +3478,117 @@ pub mod f64 {
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
         let bi_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrt(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let bi_soft_r00 = s1_t08 + 1.0;
-        let bi_soft_r01 = s1_t10;
-        let bi_soft_r02 = 125.0 * s1_t09;
-        let bi_soft_r10 = s1_t10;
-        let bi_soft_r11 = s1_t07;
-        let bi_soft_r12 = 125.0 * s1_t05;
-        let bi_soft_r20 = -125.0 * s1_t09;
-        let bi_soft_r21 = -125.0 * s1_t05;
-        let bi_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let bi_soft_r00 = s1_t7 + 1.0;
+        let bi_soft_r01 = dx * dy * s1_t5;
+        let bi_soft_r02 = dx * s1_t8;
+        let bi_soft_r11 = s1_t6;
+        let bi_soft_r12 = dy * s1_t8;
+        let bi_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let bi_soft_wx = q1_d * bi_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+        let bi_soft_wx = q1_d * bi_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
             - dx * dy * s2_t2 * dx_d;
         let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t01 * s2_t2) * dx_d;
+            + (125.0 - s1_t1 * s2_t2) * dx_d;
         let bi_soft_wz = q1_d * bi_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t02);
+        let s3_t00 = sphj1(62.5 * s1_t2);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = 125.0 - s1_t00 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t03 = s1_t3 * s3_t00;
+        let s3_t04 = 125.0 - s1_t0 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t2);
         let s3_t06 = dx_d * dx_d;
         let s3_t07 = dy_d * dy_d;
         let s3_t08 = s3_t06 - s3_t07;
         let s3_t09 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t05;
-        let s3_t10 = s1_t03 * s3_t00 * 7629394531.25 * s3_t08
+        let s3_t10 = s1_t3 * s3_t00 * 7629394531.25 * s3_t08
             - s3_t05 * 30517578125.0 * s3_t08;
         let s3_t11 = s3_t03 * 61035156.25 * dy_d;
         let s3_t12 = s2_t2 * bi_soft_wx;
         let s3_t13 = s2_t2 * bi_soft_wz;
         let bi_soft_dwx = dx_d
-            * (dy_d * (dx * (s2_t2 + s1_t01 * s3_t09) - dx * dx * dx * s3_t09)
-                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t01 * s2_t2) * bi_soft_wz)
+            * (dy_d * (dx * (s2_t2 + s1_t1 * s3_t09) - dx * dx * dx * s3_t09)
+                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t1 * s2_t2) * bi_soft_wz)
             - 7812.5 * s3_t02 * dy_d * bi_soft_wy
-            - dy * (s2_t2 * s3_t06 - s1_t00 * s3_t10 + dx * dy_d * s3_t13);
+            - dy * (s2_t2 * s3_t06 - s1_t0 * s3_t10 + dx * dy_d * s3_t13);
         let bi_soft_dwy = dy_d
             * (7812.5 * s3_t02 * bi_soft_wx
-                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t09) - dy * dy * dy * s3_t09)
+                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t09) - dy * dy * dy * s3_t09)
                 - s3_t04 * bi_soft_wz) - 7812.5 * s3_t01 * dx_d * bi_soft_wx
-            - dx * (dy * dx_d * s3_t13 - s1_t01 * s3_t10 - s2_t2 * s3_t07);
+            - dx * (dy * dx_d * s3_t13 - s1_t1 * s3_t10 - s2_t2 * s3_t07);
         let bi_soft_dwz = dy_d * (dx * dy * s3_t12 + s3_t04 * bi_soft_wy)
-            - dx * dy * s1_t03 * s3_t00 * 61035156.25 * s3_t08
+            - dx * dy * s1_t3 * s3_t00 * 61035156.25 * s3_t08
             + dx_d
-                * (s1_t00 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
-                    - s1_t01 * (s3_t11 + s3_t12));
+                * (s1_t0 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
+                    - s1_t1 * (s3_t11 + s3_t12));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t02);
+        let s4_t02 = sphj2(62.5 * s1_t2);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
         let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t00 * s3_t06;
-        let s4_t07 = s1_t01 * s3_t07;
+        let s4_t06 = s1_t0 * s3_t06;
+        let s4_t07 = s1_t1 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
         let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t03 * s4_t02;
+        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
         let s4_t11 = 1907348632.8125 * s4_t02;
-        let s4_t12 = 3814697265.625 * s1_t01;
+        let s4_t12 = 3814697265.625 * s1_t1;
         let s4_t13 = -125.0 * s2_t0;
         let s4_t14 = dx_d * s4_t13
-            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
         let s4_t15 = -31250.0 * s2_t1 * q1_d;
         let s4_t16 = 31250.0 * s2_t1;
         let bi_soft_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 1907348632.8125 * s3_t06 * s4_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 3814697265.625 * s4_t10 + s1_t03 * s4_t08)
+                        * (dx_d * (s1_t0 * 3814697265.625 * s4_t10 + s1_t3 * s4_t08)
                             + s4_t15)
                     + dx
                         * (1907348632.8125 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
                             + dx_d * s4_t15
-                            + s1_t03
+                            + s1_t3
                                 * (s4_t07 * s4_t11
                                     - s3_t00 * (1464843.75 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
+            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
         let bi_soft_uy = s4_t00
             * (s4_t03 * (1907348632.8125 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t03
+                + s1_t3
                     * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
                         + dy
                             * (s4_t06 * s4_t11
                                 - s3_t00 * (488281.25 * s3_t06 + 1464843.75 * s3_t07))))
             - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d))
-            + 9.81;
+                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d)) + 9.81;
         let bi_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
                 + s3_t05
                     * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
             - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
-        let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r10 * bi_soft_uy
-            + bi_soft_r20 * bi_soft_uz;
+        let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r01 * bi_soft_uy
+            - bi_soft_r02 * bi_soft_uz;
         let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
-            + bi_soft_r21 * bi_soft_uz;
+            - bi_soft_r12 * bi_soft_uz;
         let bi_soft_az = bi_soft_r02 * bi_soft_ux + bi_soft_r12 * bi_soft_uy
             + bi_soft_r22 * bi_soft_uz;
         let bi_tip_ux = bi_soft_ax + 0.015 * (bi_soft_dwy + bi_soft_wx * bi_soft_wz);
         let bi_tip_uy = bi_soft_ay + 0.015 * (bi_soft_wy * bi_soft_wz - bi_soft_dwx);
         let bi_tip_uz = bi_soft_az
             - 0.015 * (bi_soft_wx * bi_soft_wx + bi_soft_wy * bi_soft_wy);
-        let s7_t00 = 14.087708172407288 * s1_t02;
-        let s7_t01 = 7.043854086203644 * s1_t02;
+        let s7_t00 = 14.087708172407288 * s1_t2;
+        let s7_t01 = 7.043854086203644 * s1_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = s7_t02 * s7_t02;
         let s7_t04 = sphj0(s7_t00);
@@ -3620,20 +3599,20 @@ pub mod f64 {
         let s7_t09 = sphj2(s7_t00);
         let s7_t10 = dy * dy_d;
         let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t01 * dy_d;
+        let s7_t12 = s1_t1 * dy_d;
         let s7_t13 = -157.55107754555578 * s7_t05;
         let s7_t14 = s7_t07 + s7_t02 * s7_t08;
         let s7_t15 = 3908.517709228959 * s7_t08;
         let s7_t16 = -1.5877081724072886 * s7_t03;
         let s7_t17 = -44.73433879164 * s7_t06 * q1_d;
         let s7_t18 = s7_t02 * s7_t05 * 157.55107754555578
-            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
+            * (s1_t0 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
         let s7_t19 = 44.73433879164 * s7_t06;
         let bi_knuckle_m1_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 3908.517709228959 * s3_t06 * s7_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
+                        * (dx_d * (s1_t0 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
                             + s7_t17)
                     + dx
                         * (3908.517709228959 * s7_t07 * s4_t07
@@ -3649,10 +3628,10 @@ pub mod f64 {
                 * (3908.517709228959 * (s4_t09 + dy * s4_t06)
                     + 7817.035418457918 * s7_t11 * s7_t12)
                 + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t01 * s7_t08)
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t1 * s7_t08)
                         + dy * dy * dy * s3_t07 * s7_t15
                         + dy
-                            * (s1_t00 * s3_t06 * s7_t15
+                            * (s1_t0 * s3_t06 * s7_t15
                                 - s7_t05
                                     * (78.77553877277789 * s3_t06
                                         + 236.32661631833366 * s3_t07))))
@@ -3668,8 +3647,8 @@ pub mod f64 {
             - dl_d
                 * (s7_t10 * s7_t19
                     + dx * (1.5877081724072886 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t02;
-        let s8_t01 = 31.25 * s1_t02;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -3683,9 +3662,9 @@ pub mod f64 {
         let s8_t12 = 29802322.387695313 * s8_t08;
         let s8_t13 = -31.25 * s8_t03;
         let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s8_t13;
-        let s8_t16 = 59604644.775390625 * s1_t01;
+        let s8_t16 = 59604644.775390625 * s1_t1;
         let s8_t17 = 3906.25 * s8_t06;
         let bi_knuckle_m2_ux = bi_knuckle_ax
             + s4_t00
@@ -3693,7 +3672,7 @@ pub mod f64 {
                     + dy * dy_d
                         * (s8_t14
                             + dx_d
-                                * (s1_t00 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
+                                * (s1_t0 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.387695313 * s8_t07 * s4_t07
                             - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t14
@@ -3709,7 +3688,7 @@ pub mod f64 {
                     * (dy * dy * dy * s3_t07 * s8_t12
                         + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
                         + dy
-                            * (s1_t00 * s3_t06 * s8_t12
+                            * (s1_t0 * s3_t06 * s8_t12
                                 - s8_t05
                                     * (30517.578125 * s3_t06 + 91552.734375 * s3_t07))))
             - dl_d
@@ -3721,8 +3700,8 @@ pub mod f64 {
                 - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
                 - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
             - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229182759271 * s1_t02;
-        let s9_t01 = 55.456145913796355 * s1_t02;
+        let s9_t00 = 110.91229182759271 * s1_t2;
+        let s9_t01 = 55.456145913796355 * s1_t2;
         let s9_t02 = sphj0(s9_t01);
         let s9_t03 = s9_t02 * s9_t02;
         let s9_t04 = sphj0(s9_t00);
@@ -3734,18 +3713,17 @@ pub mod f64 {
         let s9_t10 = -605311.1989224544 * s9_t05;
         let s9_t11 = s9_t07 + s9_t02 * s9_t08;
         let s9_t12 = 930782224.2947906 * s9_t08;
-        let s9_t13 = 1861564448.5895813 * s1_t01;
+        let s9_t13 = 1861564448.5895813 * s1_t1;
         let s9_t14 = -98.41229182759271 * s9_t03;
         let s9_t15 = -21830.26566120836 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544
-            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s9_t14;
+        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544 * (s1_t0 * dx_d + s4_t01 * dy_d)
+            + dx_d * s9_t14;
         let s9_t17 = 21830.26566120836 * s9_t06;
         let bi_knuckle_m3_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 930782224.2947906 * s3_t06 * s9_t11
                     + dy * dy_d
-                        * (dx_d
-                            * (s1_t00 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
+                        * (dx_d * (s1_t0 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
                             + s9_t15)
                     + dx
                         * (930782224.2947906 * s9_t07 * s4_t07
@@ -3763,7 +3741,7 @@ pub mod f64 {
                     * (dy * dy * dy * s3_t07 * s9_t12
                         + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
                         + dy
-                            * (s1_t00 * s3_t06 * s9_t12
+                            * (s1_t0 * s3_t06 * s9_t12
                                 - s9_t05
                                     * (302655.5994612272 * s3_t06
                                         + 907966.7983836816 * s3_t07))))
@@ -3798,12 +3776,12 @@ pub mod f64 {
         let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fbx;
         let bi_soft_rfx = bi_soft_r00 * bi_tip_fbx + bi_soft_r01 * bi_tip_fby
             + bi_soft_r02 * bi_tip_fbz;
-        let bi_soft_rfz = bi_soft_r20 * bi_tip_fbx + bi_soft_r21 * bi_tip_fby
-            + bi_soft_r22 * bi_tip_fbz;
+        let bi_soft_rfz = bi_soft_r22 * bi_tip_fbz - bi_soft_r02 * bi_tip_fbx
+            - bi_soft_r12 * bi_tip_fby;
         let bi_knuckle_fz = bi_knuckle_m3_fbz + bi_knuckle_m2_fbz + bi_knuckle_m1_fbz
             + bi_soft_rfz;
-        let bi_knuckle_ny = bi_soft_r10 * bi_soft_nx + bi_soft_r11 * bi_soft_ny
-            + bi_soft_r12 * bi_tip_nz
+        let bi_knuckle_ny = bi_soft_r11 * bi_soft_ny + bi_soft_r12 * bi_tip_nz
+            + bi_soft_r01 * bi_soft_nx
             - s4_t00
                 * (dx
                     * (49.206145913796355 * s9_t03 * bi_knuckle_m3_fbz
@@ -3813,26 +3791,25 @@ pub mod f64 {
                     - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbx
                     - 0.5 * s8_t04 * bi_knuckle_m2_fbx
                     - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbx
-                    - s1_t04 * bi_soft_rfx);
+                    - s1_t4 * bi_soft_rfx);
         // D and tau - C qd - G - F for the solve
-        let s18_t000 = s1_t00 + s1_t01;
+        let s18_t000 = s1_t0 + s1_t1;
         let s18_t001 = dx * dx * dx;
-        let s18_t002 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t002 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s18_t003 = dy * dy * dy;
         let s18_t004 = dy * dy * dy * dy;
         let s18_t005 = dx * dx * dx * dx;
-        let s18_t006 = s1_t00 * s1_t01;
+        let s18_t006 = s1_t0 * s1_t1;
         let s18_t007 = s2_t0 * s2_t1;
-        let s18_t008 = s1_t04 * s1_t04;
+        let s18_t008 = s1_t4 * s1_t4;
         let s18_t009 = s2_t0 * s18_t008;
-        let s18_t010 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t010 = s1_t3 * s1_t3 * s1_t3;
         let s18_t011 = s18_t001 * s18_t002;
         let s18_t012 = s2_t1 * s2_t1;
-        let s18_t013 = s1_t01 * s18_t002;
-        let s18_t014 = s1_t00 * s18_t002;
-        let s18_t015 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t016 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03
-            * s1_t03;
+        let s18_t013 = s1_t1 * s18_t002;
+        let s18_t014 = s1_t0 * s18_t002;
+        let s18_t015 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t016 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s18_t017 = s4_t00 * s4_t00;
         let s18_t018 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
         let s18_t019 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
@@ -3844,21 +3821,21 @@ pub mod f64 {
         let s18_t025 = s9_t02 * s9_t05;
         let s18_t026 = -302655.5994612272 * s18_t025;
         let s18_t027 = -488281.25 * s18_t002;
-        let s18_t028 = -488281.25 * s1_t03;
+        let s18_t028 = -488281.25 * s1_t3;
         let s18_t029 = 3814697265.625 * s18_t010;
-        let s18_t030 = s1_t03 * s1_t04;
+        let s18_t030 = s1_t3 * s1_t4;
         let s18_t031 = dy * s18_t029;
         let s18_t032 = -0.7938540862036443 * s7_t03;
         let s18_t033 = -15.625 * s8_t03;
         let s18_t034 = -49.206145913796355 * s9_t03;
-        let s18_t035 = s1_t04 * s2_t1;
+        let s18_t035 = s1_t4 * s2_t1;
         let s18_t036 = -3814697265.625 * s3_t00 * s18_t010;
         let s18_t037 = 302655.5994612272 * s18_t025;
         let s18_t038 = 30517.578125 * s18_t023;
         let s18_t039 = 78.77553877277789 * s18_t021;
         let s18_t040 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
         let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
-        let s18_t042 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
+        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
         let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
         let s18_t044 = 0.0035011350565679043 * s18_t018;
         let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
@@ -3884,7 +3861,7 @@ pub mod f64 {
         let s18_t061 = s2_t0 - s18_t008;
         let s18_t062 = 38146.97265625 * (s18_t007 - s18_t012)
             - 9536.7431640625 * s18_t002;
-        let s18_t063 = s18_t009 - s1_t04 * s1_t04 * s1_t04 * s1_t04;
+        let s18_t063 = s18_t009 - s1_t4 * s1_t4 * s1_t4 * s1_t4;
         let s18_t064 = 0.6948475927518145 * s18_t045
             - 2.7793903710072585 * s7_t06 * s7_t06 - 33908.42013888889 * s8_t06 * s8_t06
             - 661889.5817207396 * s9_t06 * s9_t06 + 8477.105034722223 * s18_t047
@@ -3913,7 +3890,7 @@ pub mod f64 {
         let s18_t080 = s18_t001 * bi_tip_fbx;
         let s18_t081 = s18_t003 * bi_tip_fby;
         let s18_t082 = -61035156.25 * bi_tip_fbz * s18_t030;
-        let s18_t083 = s1_t06 * bi_tip_nz;
+        let s18_t083 = s1_t5 * bi_tip_nz;
         let s18_t084 = 22.36716939582 * s7_t06 * bi_knuckle_m1_fbz
             + (10915.13283060418 * s9_t06 * bi_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
@@ -3925,30 +3902,30 @@ pub mod f64 {
             - dx
                 * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t040)
                     + s4_t00 * s18_t003 * s18_t036);
-        let s18_t088 = s1_t04 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t01 * s2_t0
-            + s1_t00 * (915527.34375 * s18_t013 - 234.375 * s18_t061)
+        let s18_t088 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
+            + s1_t0 * (915527.34375 * s18_t013 - 234.375 * s18_t061)
             + s18_t005 * s18_t076 + 0.015;
         let s18_t089 = dx * s18_t003 * s18_t076
             - dy
-                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t04
+                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t4
                     - 915527.34375 * s18_t011);
         let s18_t090 = 0.04932296894911332 * s7_t04 * s18_t021
             - 0.09864593789822663 * s7_t03 * s7_t06 - 271.2673611111111 * s8_t03 * s8_t06
             - 2983.8423262843226 * s9_t03 * s9_t06
             + 135.63368055555554 * s8_t04 * s18_t023
             + 1491.9211631421608 * s9_t04 * s18_t025;
-        let s18_t091 = 305175.78125 * s1_t03 * s3_t00 * s18_t008
-            - 610351.5625 * s1_t04 * s18_t007 + 0.34742379637590726 * s18_t045
+        let s18_t091 = 305175.78125 * s1_t3 * s3_t00 * s18_t008
+            - 610351.5625 * s1_t4 * s18_t007 + 0.34742379637590726 * s18_t045
             + 4238.552517361111 * s18_t047 + 82736.19771509245 * s18_t049;
-        let s18_t092 = s18_t042 + s1_t01 * s18_t075;
-        let s18_t093 = s18_t042 + s1_t00 * s18_t075;
+        let s18_t092 = s18_t042 + s1_t1 * s18_t075;
+        let s18_t093 = s18_t042 + s1_t0 * s18_t075;
         let s18_t094 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t092);
         let s18_t095 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
-        let s18_t096 = s18_t095 - s1_t01 * s18_t060
-            - s4_t00 * (s18_t005 * s18_t036 + s1_t00 * s18_t040);
+        let s18_t096 = s18_t095 - s1_t1 * s18_t060
+            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t040);
         let s18_t097 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t093);
-        let s18_t098 = s18_t095 - s1_t00 * s18_t060
-            - s4_t00 * (s18_t004 * s18_t036 + s1_t01 * s18_t040);
+        let s18_t098 = s18_t095 - s1_t0 * s18_t060
+            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t040);
         let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
             + (s18_t052 * s18_t055 + 9536.7431640625 * s18_t002 * s18_t006))
             + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
@@ -3959,18 +3936,18 @@ pub mod f64 {
             + dx * s4_t00
                 * (0.00026461802873454794 * s7_t03 + 0.008333333333333333 * s8_t03
                     + 0.01640204863793211 * s9_t03)
-            + s18_t017 * (s1_t00 * s18_t058 + s18_t059)
-            + s1_t01 * (0.6103515625 * s18_t014 - 0.00015625 * s18_t061)
+            + s18_t017 * (s1_t0 * s18_t058 + s18_t059)
+            + s1_t1 * (0.6103515625 * s18_t014 - 0.00015625 * s18_t061)
             + 0.005 * (s18_t067 * s18_t067 + s18_t088 * s18_t088 + s18_t089 * s18_t089)
             + 2.1009999999999994e-5;
         let d0_1 = dx * s18_t051
-            - s1_t01
+            - s1_t1
                 * (s2_t0
-                    * (152.587890625 * s1_t00 * s2_t1 - 0.009765625 * s1_t04
-                        + 0.01953125) - 0.01953125 * s2_t1 - 76.2939453125 * s18_t014)
+                    * (152.587890625 * s1_t0 * s2_t1 - 0.009765625 * s1_t4 + 0.01953125)
+                    - 0.01953125 * s2_t1 - 76.2939453125 * s18_t014)
             - s18_t004 * s18_t056
             - s18_t017
-                * (s1_t00 * s18_t090 - 0.0004970482087959996 * s7_t03 * s7_t04
+                * (s1_t0 * s18_t090 - 0.0004970482087959996 * s7_t03 * s7_t04
                     - 0.06944444444444445 * s8_t03 * s8_t04
                     - 0.24255850734675943 * s9_t03 * s9_t04)
             + 0.005 * (s18_t087 * s18_t089 + s18_t088 * s18_t096 + s18_t067 * s18_t094)
@@ -3978,54 +3955,54 @@ pub mod f64 {
         let d0_2 = dx * s18_t003 * s18_t056
             - dy
                 * (dx
-                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t04 - 0.01953125)
+                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t4 - 0.01953125)
                         + s18_t017 * s18_t090) - s18_t051 - s18_t001 * s18_t056)
             + 0.005 * (s18_t087 * s18_t088 + s18_t089 * s18_t098 + s18_t067 * s18_t097);
-        let d0_3 = 0.625 * dx * s4_t00 * s1_t04 * s1_t04 * s1_t04
+        let d0_3 = 0.625 * dx * s4_t00 * s1_t4 * s1_t4 * s1_t4
             - 1.8783610896543038e-5 * s7_t04 - 0.00013333333333333334 * s8_t04
             - 0.0001478830557701235 * s9_t04
-            + s1_t04
+            + s1_t4
                 * (s2_t0 * 1.171875 * s18_t000
                     + s4_t00
                         * (2441.40625 * s18_t011
                             + dx * (2441.40625 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
             + 0.005 * (s18_t072 * s18_t088 + s18_t077 * s18_t089);
         let d1_1 = 0.005 * (s18_t096 * s18_t096 + s18_t094 * s18_t094)
-            - s18_t004 * s18_t062 - s18_t017 * (s1_t00 * s18_t064 - s18_t005 * s18_t057)
-            - s1_t01 * s18_t069 + s18_t099;
+            - s18_t004 * s18_t062 - s18_t017 * (s1_t0 * s18_t064 - s18_t005 * s18_t057)
+            - s1_t1 * s18_t069 + s18_t099;
         let d1_2 = dy * s18_t001 * s18_t068
             + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
             + 0.005 * (s18_t094 * s18_t097 + s18_t087 * (s18_t096 + s18_t098));
         let d1_3 = 0.005 * (s18_t072 * s18_t096 + s18_t077 * s18_t087)
-            - s4_t00 * (s18_t001 * s18_t091 + dx * (s18_t073 + s1_t01 * s18_t091));
+            - s4_t00 * (s18_t001 * s18_t091 + dx * (s18_t073 + s1_t1 * s18_t091));
         let d2_2 = s18_t099 - s18_t005 * s18_t062
-            - s18_t017 * (s1_t01 * s18_t064 - s18_t004 * s18_t057) - s1_t00 * s18_t069
+            - s18_t017 * (s1_t1 * s18_t064 - s18_t004 * s18_t057) - s1_t0 * s18_t069
             + 0.005 * (s18_t098 * s18_t098 + s18_t097 * s18_t097);
         let d2_3 = 0.005 * (s18_t072 * s18_t087 + s18_t077 * s18_t098)
-            - s4_t00 * (s18_t003 * s18_t091 + dy * (s18_t073 + s1_t00 * s18_t091));
+            - s4_t00 * (s18_t003 * s18_t091 + dy * (s18_t073 + s1_t0 * s18_t091));
         let d3_3 = s18_t008 * (s18_t002 * 610351.5625 * s18_t050 + 0.005)
             + s18_t016 * 1192092895.5078125
                 * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
             - s18_t015 * 305175.78125 * s18_t050
-            + s1_t00
+            + s1_t0
                 * (3576278686.5234375 * s18_t004 * s18_t016 + 19.53125 * s18_t002
-                    + s1_t01
+                    + s1_t1
                         * (1220703.125 * s18_t002 * s18_t008 - 610351.5625 * s18_t015)
                     + s18_t058 - 78.125 * s18_t063)
-            - s1_t01
+            - s1_t1
                 * (78.125 * s18_t063 - 3576278686.5234375 * s18_t005 * s18_t016
                     - 19.53125 * s18_t002 + s18_t070);
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 0.0001 * dx_d - 50.0 * dx / s4_t00
-            - (125.0 - s1_t01 * s2_t2) * bi_soft_ny
+            - (125.0 - s1_t1 * s2_t2) * bi_soft_ny
             + dy * (dx * s2_t2 * bi_soft_nx + s18_t083)
             + s4_t00
                 * (s18_t085 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t079)
-                    - s1_t00
+                    - s1_t0
                         * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
                             + bi_knuckle_m1_fbx * s18_t022
                             + bi_tip_fbx
-                                * (s3_t00 * (s18_t028 + s1_t01 * s18_t029) + s18_t041))
+                                * (s3_t00 * (s18_t028 + s1_t1 * s18_t029) + s18_t041))
                     - s3_t00
                         * (s18_t005 * s18_t078
                             + s18_t001 * (s18_t082 + bi_tip_fby * s18_t031))
@@ -4040,11 +4017,11 @@ pub mod f64 {
             - dx * (dy * s2_t2 * bi_soft_ny + s18_t083)
             + s4_t00
                 * (s18_t086 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t079)
-                    - s1_t01
+                    - s1_t1
                         * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
                             + bi_knuckle_m1_fby * s18_t022
                             + bi_tip_fby
-                                * (s3_t00 * (s18_t028 + s1_t00 * s18_t029) + s18_t041))
+                                * (s3_t00 * (s18_t028 + s1_t0 * s18_t029) + s18_t041))
                     - s3_t00
                         * (s18_t003 * (dx * s18_t078 + s18_t082)
                             + s18_t004 * bi_tip_fby * s18_t029)
@@ -4055,7 +4032,7 @@ pub mod f64 {
                                     + bi_knuckle_m2_fbx * s18_t038
                                     + bi_knuckle_m1_fbx * s18_t039 + bi_tip_fbx * s18_t040)
                             + s18_t084 + bi_tip_fbz * s18_t093));
-        let b3 = dl_tau - 0.0001 * dl_d - s1_t04 * bi_tip_fbz
+        let b3 = dl_tau - 0.0001 * dl_d - s1_t4 * bi_tip_fbz
             - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbz
             - 0.5 * s8_t04 * bi_knuckle_m2_fbz
             - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
@@ -4064,32 +4041,30 @@ pub mod f64 {
             + dx * (s18_t085 + bi_tip_fbx * s18_t065)
             + dy * (s18_t086 + bi_tip_fby * s18_t071);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
+        let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_l2_0 = d0_2 * ldl_r0;
         let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (d1_2 - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (d1_3 - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (d2_3 - ldl_d1 * ldl_l2_1 * ldl_l3_1 - d0_0 * ldl_l2_0 * ldl_l3_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
+        let ldl_y2 = b2 - ldl_l2_1 * ldl_y1 - b0 * ldl_l2_0;
+        let ldl_y3 = b3 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2 - b0 * ldl_l3_0;
         let ldl_x3 = ldl_r3 * ldl_y3;
         let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
         // outputs
         [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
+            b0 * ldl_r0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
             ldl_x1,
             ldl_x2,
             ldl_x3,
@@ -4097,11 +4072,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (531 ops for this part; `1/2 qd^T D qd` would take 589).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (528 ops for this part; `1/2 qd^T D qd` would take 589).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 531 (158 add, 356 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
+    /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
     ///
     /// # Arguments
     ///
@@ -4114,61 +4089,56 @@ pub mod f64 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
         let p_knuckle_az = -0.03 * q1_d;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrt(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let p_soft_r00 = s1_t08 + 1.0;
-        let p_soft_r01 = s1_t10;
-        let p_soft_r02 = 125.0 * s1_t09;
-        let p_soft_r10 = s1_t10;
-        let p_soft_r11 = s1_t07;
-        let p_soft_r12 = 125.0 * s1_t05;
-        let p_soft_r20 = -125.0 * s1_t09;
-        let p_soft_r21 = -125.0 * s1_t05;
-        let p_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let p_soft_r00 = s1_t7 + 1.0;
+        let p_soft_r01 = dx * dy * s1_t5;
+        let p_soft_r02 = dx * s1_t8;
+        let p_soft_r11 = s1_t6;
+        let p_soft_r12 = dy * s1_t8;
+        let p_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
         let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let p_soft_dwx = q1_d * p_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let p_soft_dwy = q1_d * p_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
+        let p_soft_dwx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+            + q1_d * p_soft_r01;
+        let p_soft_dwy = q1_d * p_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
             + dx * dy * s2_t3 * dy_d;
         let p_soft_dwz = q1_d * p_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
         let s3_t0 = dl + 0.06;
-        let s3_t1 = sphj1(62.5 * s1_t02);
+        let s3_t1 = sphj1(62.5 * s1_t2);
         let s3_t2 = dx * dy;
         let s3_t3 = 62.5 * s2_t0;
         let s3_t4 = -15625.0 * s2_t1;
         let s3_t5 = s3_t3 * dl_d;
         let p_soft_ux = dx * s3_t5
             + s3_t0
-                * (s1_t04 * q1_d + s3_t3 * dx_d
-                    + s1_t03 * s3_t1 * 488281.25 * (-s1_t00 * dx_d - s3_t2 * dy_d));
+                * (s1_t4 * q1_d + s3_t3 * dx_d
+                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t0 * dx_d - s3_t2 * dy_d));
         let p_soft_uy = dy * s3_t5
             + s3_t0
                 * (s3_t3 * dy_d
-                    + s1_t03 * s3_t1 * 488281.25 * (-s1_t01 * dy_d - s3_t2 * dx_d));
-        let p_soft_uz = s1_t04 * dl_d + p_knuckle_az
+                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t1 * dy_d - s3_t2 * dx_d));
+        let p_soft_uz = s1_t4 * dl_d + p_knuckle_az
             + s3_t0 * (dy * s3_t4 * dy_d + dx * (s3_t4 * dx_d - 62.5 * s2_t0 * q1_d));
-        let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r10 * p_soft_uy
-            + p_soft_r20 * p_soft_uz;
+        let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r01 * p_soft_uy
+            - p_soft_r02 * p_soft_uz;
         let p_soft_ay = p_soft_r01 * p_soft_ux + p_soft_r11 * p_soft_uy
-            + p_soft_r21 * p_soft_uz;
+            - p_soft_r12 * p_soft_uz;
         let p_soft_az = p_soft_r02 * p_soft_ux + p_soft_r12 * p_soft_uy
             + p_soft_r22 * p_soft_uz;
         let p_tip_ux = p_soft_ax + 0.015 * p_soft_dwy;
         let p_tip_uy = p_soft_ay - 0.015 * p_soft_dwx;
-        let s6_t00 = 14.087708172407288 * s1_t02;
-        let s6_t01 = 7.043854086203644 * s1_t02;
+        let s6_t00 = 14.087708172407288 * s1_t2;
+        let s6_t01 = 7.043854086203644 * s1_t2;
         let s6_t02 = sphj0(s6_t01);
         let s6_t03 = s6_t02 * s6_t02;
         let s6_t04 = sphj0(s6_t00);
@@ -4182,18 +4152,18 @@ pub mod f64 {
             + s3_t0
                 * (dx_d * s6_t08
                     + s6_t02 * s6_t05 * 78.77553877277789
-                        * (-s1_t00 * dx_d - s3_t2 * dy_d) + s6_t07 * q1_d);
+                        * (-s1_t0 * dx_d - s3_t2 * dy_d) + s6_t07 * q1_d);
         let p_knuckle_m1_uy = dy * s6_t10
             + s3_t0
                 * (dy_d * s6_t08
                     + s6_t02 * s6_t05 * 78.77553877277789
-                        * (-s1_t01 * dy_d - s3_t2 * dx_d));
+                        * (-s1_t1 * dy_d - s3_t2 * dx_d));
         let p_knuckle_m1_uz = p_knuckle_az + s6_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s6_t09
                     + dx * (dx_d * s6_t09 - 0.7938540862036443 * s6_t03 * q1_d));
-        let s7_t00 = 62.5 * s1_t02;
-        let s7_t01 = 31.25 * s1_t02;
+        let s7_t00 = 62.5 * s1_t2;
+        let s7_t01 = 31.25 * s1_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = s7_t02 * s7_t02;
         let s7_t04 = sphj0(s7_t00);
@@ -4206,17 +4176,17 @@ pub mod f64 {
         let p_knuckle_m2_ux = dx * s7_t10
             + s3_t0
                 * (dx_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578125 * (-s1_t00 * dx_d - s3_t2 * dy_d)
+                    + s7_t02 * s7_t05 * 30517.578125 * (-s1_t0 * dx_d - s3_t2 * dy_d)
                     + s7_t07 * q1_d);
         let p_knuckle_m2_uy = dy * s7_t10
             + s3_t0
                 * (dy_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578125 * (-s1_t01 * dy_d - s3_t2 * dx_d));
+                    + s7_t02 * s7_t05 * 30517.578125 * (-s1_t1 * dy_d - s3_t2 * dx_d));
         let p_knuckle_m2_uz = p_knuckle_az + s7_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s7_t09 + dx * (dx_d * s7_t09 - 15.625 * s7_t03 * q1_d));
-        let s8_t00 = 110.91229182759271 * s1_t02;
-        let s8_t01 = 55.456145913796355 * s1_t02;
+        let s8_t00 = 110.91229182759271 * s1_t2;
+        let s8_t01 = 55.456145913796355 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -4230,12 +4200,12 @@ pub mod f64 {
             + s3_t0
                 * (dx_d * s8_t08
                     + s8_t02 * s8_t05 * 302655.5994612272
-                        * (-s1_t00 * dx_d - s3_t2 * dy_d) + s8_t07 * q1_d);
+                        * (-s1_t0 * dx_d - s3_t2 * dy_d) + s8_t07 * q1_d);
         let p_knuckle_m3_uy = dy * s8_t10
             + s3_t0
                 * (dy_d * s8_t08
                     + s8_t02 * s8_t05 * 302655.5994612272
-                        * (-s1_t01 * dy_d - s3_t2 * dx_d));
+                        * (-s1_t1 * dy_d - s3_t2 * dx_d));
         let p_knuckle_m3_uz = p_knuckle_az + s8_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s8_t09
@@ -4259,14 +4229,14 @@ pub mod f64 {
         let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
         let p_soft_rfx = p_soft_r00 * p_tip_fx + p_soft_r01 * p_tip_fy
             + p_soft_r02 * p_tip_fz;
-        let p_soft_rfz = p_soft_r20 * p_tip_fx + p_soft_r21 * p_tip_fy
-            + p_soft_r22 * p_tip_fz;
+        let p_soft_rfz = p_soft_r22 * p_tip_fz - p_soft_r02 * p_tip_fx
+            - p_soft_r12 * p_tip_fy;
         let p_knuckle_fz = p_soft_rfz - 0.00015 * q1_d + p_knuckle_m3_fz
             + p_knuckle_m2_fz + p_knuckle_m1_fz;
-        let p_knuckle_ny = p_soft_r10 * p_soft_nx - 6e-6 * q1_d + p_soft_r11 * p_soft_ny
-            + p_soft_r12 * p_tip_nz - 0.00015 * p_knuckle_az
+        let p_knuckle_ny = p_soft_r11 * p_soft_ny - 6e-6 * q1_d + p_soft_r12 * p_tip_nz
+            - 0.00015 * p_knuckle_az + p_soft_r01 * p_soft_nx
             + s3_t0
-                * (s1_t04 * p_soft_rfx + 0.8872983346207417 * s8_t04 * p_knuckle_m3_fx
+                * (s1_t4 * p_soft_rfx + 0.8872983346207417 * s8_t04 * p_knuckle_m3_fx
                     + 0.5 * s7_t04 * p_knuckle_m2_fx
                     + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fx
                     + dx
@@ -4277,22 +4247,22 @@ pub mod f64 {
         // outputs
         let s16_t00 = 7812.5 * s2_t0;
         let s16_t01 = dx * dx * dx;
-        let s16_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s16_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s16_t03 = dy * dy * dy;
         let s16_t04 = -78.77553877277789 * s6_t02 * s6_t05;
         let s16_t05 = -30517.578125 * s7_t02 * s7_t05;
         let s16_t06 = -302655.5994612272 * s8_t02 * s8_t05;
         let s16_t07 = -488281.25 * s16_t02;
         let s16_t08 = 122070312.5 * s2_t1;
-        let s16_t09 = s3_t4 + s1_t04 * s16_t00;
-        let s16_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s16_t11 = s16_t10 + 488281.25 * (-s1_t03 * s3_t1 - s16_t02);
-        let s16_t12 = -488281.25 * s1_t03;
-        let s16_t13 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
-        let s16_t14 = -61035156.25 * s1_t03 * s1_t04;
+        let s16_t09 = s3_t4 + s1_t4 * s16_t00;
+        let s16_t10 = 1953125.0 * s1_t4 * s2_t1;
+        let s16_t11 = s16_t10 + 488281.25 * (-s1_t3 * s3_t1 - s16_t02);
+        let s16_t12 = -488281.25 * s1_t3;
+        let s16_t13 = 3814697265.625 * s1_t3 * s1_t3 * s1_t3;
+        let s16_t14 = -61035156.25 * s1_t3 * s1_t4;
         let s16_t15 = s2_t0 * s16_t08 + s3_t1 * s16_t14;
         let s16_t16 = s16_t07 + s16_t10;
-        let s16_t17 = s3_t3 - 125.0 * s1_t04 * s1_t04;
+        let s16_t17 = s3_t3 - 125.0 * s1_t4 * s1_t4;
         let s16_t18 = p_tip_fy * s16_t13;
         let s16_t19 = p_tip_fx * s16_t13;
         let s16_t20 = p_tip_fz * s16_t14;
@@ -4311,7 +4281,7 @@ pub mod f64 {
         0.5
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
-                    * ((s1_t01 * s2_t2 + 125.0) * p_soft_ny
+                    * ((s1_t1 * s2_t2 + 125.0) * p_soft_ny
                         + dy * (s16_t00 * p_tip_nz + dx * s2_t2 * p_soft_nx)
                         + s3_t0
                             * (s3_t1
@@ -4321,14 +4291,14 @@ pub mod f64 {
                                 + dx
                                     * (s3_t1 * s16_t03 * s16_t18
                                         + dy * (p_tip_fy * s16_t11 + s16_t22)
-                                        + p_tip_fz * (s16_t09 + s1_t01 * s16_t15) + s16_t23)
-                                + s1_t00
+                                        + p_tip_fz * (s16_t09 + s1_t1 * s16_t15) + s16_t23)
+                                + s1_t0
                                     * (p_tip_fx
-                                        * (s3_t1 * (s16_t12 + s1_t01 * s16_t13) + s16_t16)
-                                        + s16_t24) + s16_t25))
+                                        * (s3_t1 * (s16_t12 + s1_t1 * s16_t13) + s16_t16) + s16_t24)
+                                + s16_t25))
                 + dy_d
                     * (dx * (dy * s2_t3 * p_soft_ny - 7812.5 * s2_t0 * p_tip_nz)
-                        + (s1_t00 * s2_t3 - 125.0) * p_soft_nx
+                        + (s1_t0 * s2_t3 - 125.0) * p_soft_nx
                         + s3_t0
                             * (s3_t1
                                 * (dy * dy * dy * dy * s16_t18
@@ -4337,21 +4307,21 @@ pub mod f64 {
                                 + dy
                                     * (s3_t1 * s16_t01 * s16_t19 + s16_t23
                                         + dx * (p_tip_fx * s16_t11 + s16_t24)
-                                        + p_tip_fz * (s16_t09 + s1_t00 * s16_t15))
-                                + s1_t01
+                                        + p_tip_fz * (s16_t09 + s1_t0 * s16_t15))
+                                + s1_t1
                                     * (s16_t22
                                         + p_tip_fy
-                                            * (s3_t1 * (s16_t12 + s1_t00 * s16_t13) + s16_t16))
+                                            * (s3_t1 * (s16_t12 + s1_t0 * s16_t13) + s16_t16))
                                 + s16_t26))
                 + dl_d
                     * (0.8872983346207417 * s8_t04 * p_knuckle_m3_fz
                         + 0.5 * s7_t04 * p_knuckle_m2_fz
                         + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fz
-                        + s1_t04 * p_tip_fz
+                        + s1_t4 * p_tip_fz
                         + s16_t02 * 488281.25
                             * (-s16_t01 * p_tip_fx - s16_t03 * p_tip_fy)
-                        + dx * (s16_t25 + p_tip_fx * (s1_t01 * s16_t07 + s16_t17))
-                        + dy * (s16_t26 + p_tip_fy * (s1_t00 * s16_t07 + s16_t17))))
+                        + dx * (s16_t25 + p_tip_fx * (s1_t1 * s16_t07 + s16_t17))
+                        + dy * (s16_t26 + p_tip_fy * (s1_t0 * s16_t07 + s16_t17))))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -4480,26 +4450,26 @@ pub mod f32 {
         let t08 = -7812.5 * t06;
         let t09 = -125.0 * t07;
         let t10 = 125.0 * t07;
-        let t11 = dx * s_q1;
-        let t12 = dx * c_q1;
-        let t13 = s_q1 * t08;
-        let t14 = 7812.5 * t06;
-        let t15 = t01 * t13 + (s_q1 + t10 * t12);
+        let t11 = 7812.5 * t06;
+        let t12 = dx * s_q1;
+        let t13 = dx * c_q1;
+        let t14 = s_q1 * t08;
+        let t15 = t01 * t14 + (s_q1 + t10 * t13);
         let t16 = 62.5 * t00 * t06 + 1.875 * t07;
         let t17 = dx * t16 + 0.03;
         let t18 = t00 * t07 - t06 * 117.1875 * t03 + 0.015;
         // outputs
         [
             [
-                c_q1 + c_q1 * t01 * t08 + t09 * t11,
-                -dy * (t12 * t14 + s_q1 * t10),
-                t02 * t13 + t15,
+                c_q1 + c_q1 * t01 * t08 + t09 * t12,
+                -dy * (t11 * t13 + s_q1 * t10),
+                t02 * t14 + t15,
                 c_q1 * t17 + s_q1 * t18,
             ],
             [
                 t15,
-                -dy * (t11 * t14 + c_q1 * t09),
-                t10 * t11 - c_q1 + c_q1 * t06 * 7812.5 * t03,
+                -dy * (t11 * t12 + c_q1 * t09),
+                t10 * t12 - c_q1 + c_q1 * t06 * 7812.5 * t03,
                 s_q1 * t17 - c_q1 * t18,
             ],
             [dx * dy * t08, t02 * t08 + 1.0, dy * t10, dy * t16],
@@ -4626,7 +4596,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 311).
+    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 307).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -4908,7 +4878,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -5118,7 +5088,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 240).
+    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 237).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -5168,11 +5138,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (971 ops for this part; the Lagrangian terms would take 2073).
+    /// Computed by symbolic recursive Newton-Euler passes (968 ops for this part; the Lagrangian terms would take 2073).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 971 (282 add, 664 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 968 (282 add, 661 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -5185,122 +5155,117 @@ pub mod f32 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
         let cq_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrtf(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let cq_soft_r00 = s1_t08 + 1.0;
-        let cq_soft_r01 = s1_t10;
-        let cq_soft_r02 = 125.0 * s1_t09;
-        let cq_soft_r10 = s1_t10;
-        let cq_soft_r11 = s1_t07;
-        let cq_soft_r12 = 125.0 * s1_t05;
-        let cq_soft_r20 = -125.0 * s1_t09;
-        let cq_soft_r21 = -125.0 * s1_t05;
-        let cq_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let cq_soft_r00 = s1_t7 + 1.0;
+        let cq_soft_r01 = dx * dy * s1_t5;
+        let cq_soft_r02 = dx * s1_t8;
+        let cq_soft_r11 = s1_t6;
+        let cq_soft_r12 = dy * s1_t8;
+        let cq_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let cq_soft_wx = q1_d * cq_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
             - dx * dy * s2_t2 * dx_d;
         let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t01 * s2_t2) * dx_d;
+            + (125.0 - s1_t1 * s2_t2) * dx_d;
         let cq_soft_wz = q1_d * cq_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t02);
+        let s3_t00 = sphj1(62.5 * s1_t2);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = 125.0 - s1_t00 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t03 = s1_t3 * s3_t00;
+        let s3_t04 = 125.0 - s1_t0 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t2);
         let s3_t06 = dx_d * dx_d;
         let s3_t07 = dy_d * dy_d;
         let s3_t08 = s3_t06 - s3_t07;
         let s3_t09 = s2_t2 * cq_soft_wx;
         let s3_t10 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t05;
-        let s3_t11 = s1_t03 * s3_t00 * 7629394400.0 * s3_t08
+        let s3_t11 = s1_t3 * s3_t00 * 7629394400.0 * s3_t08
             - s3_t05 * 30517578000.0 * s3_t08;
         let s3_t12 = s2_t2 * cq_soft_wz;
         let s3_t13 = s3_t03 * 61035156.0 * dy_d;
         let cq_soft_dwx = dx_d
-            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t01 * s2_t2) * cq_soft_wz
-                + dy_d * (dx * (s2_t2 + s1_t01 * s3_t10) - dx * dx * dx * s3_t10))
+            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t1 * s2_t2) * cq_soft_wz
+                + dy_d * (dx * (s2_t2 + s1_t1 * s3_t10) - dx * dx * dx * s3_t10))
             - 7812.5 * s3_t02 * dy_d * cq_soft_wy
-            - dy * (dx * dy_d * s3_t12 - s1_t00 * s3_t11 + s2_t2 * s3_t06);
+            - dy * (dx * dy_d * s3_t12 - s1_t0 * s3_t11 + s2_t2 * s3_t06);
         let cq_soft_dwy = dy_d
             * (7812.5 * s3_t02 * cq_soft_wx - s3_t04 * cq_soft_wz
-                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t10) - dy * dy * dy * s3_t10))
+                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t10) - dy * dy * dy * s3_t10))
             - 7812.5 * s3_t01 * dx_d * cq_soft_wx
-            - dx * (dy * dx_d * s3_t12 - s1_t01 * s3_t11 - s2_t2 * s3_t07);
+            - dx * (dy * dx_d * s3_t12 - s1_t1 * s3_t11 - s2_t2 * s3_t07);
         let cq_soft_dwz = dy_d * (dx * dy * s3_t09 + s3_t04 * cq_soft_wy)
-            - dx * dy * s1_t03 * s3_t00 * 61035156.0 * s3_t08
+            - dx * dy * s1_t3 * s3_t00 * 61035156.0 * s3_t08
             + dx_d
-                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t00 * s3_t13
-                    - s1_t01 * (s3_t09 + s3_t13));
+                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t0 * s3_t13
+                    - s1_t1 * (s3_t09 + s3_t13));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t02);
+        let s4_t02 = sphj2(62.5 * s1_t2);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
         let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t00 * s3_t06;
-        let s4_t07 = s1_t01 * s3_t07;
+        let s4_t06 = s1_t0 * s3_t06;
+        let s4_t07 = s1_t1 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
         let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t03 * s4_t02;
+        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
         let s4_t11 = 1907348600.0 * s4_t02;
-        let s4_t12 = 3814697200.0 * s1_t01;
+        let s4_t12 = 3814697200.0 * s1_t1;
         let s4_t13 = -125.0 * s2_t0;
         let s4_t14 = dx_d * s4_t13
-            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
         let s4_t15 = -31250.0 * s2_t1 * q1_d;
         let s4_t16 = 31250.0 * s2_t1;
         let cq_soft_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 1907348600.0 * s3_t06 * s4_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 3814697200.0 * s4_t10 + s1_t03 * s4_t08)
+                        * (dx_d * (s1_t0 * 3814697200.0 * s4_t10 + s1_t3 * s4_t08)
                             + s4_t15)
                     + dx
                         * (1907348600.0 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
                             + dx_d * s4_t15
-                            + s1_t03
+                            + s1_t3
                                 * (s4_t07 * s4_t11
                                     - s3_t00 * (1464843.8 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
+            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
         let cq_soft_uy = s4_t00
             * (s4_t03 * (1907348600.0 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t03
+                + s1_t3
                     * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
                         + dy
                             * (s4_t06 * s4_t11
                                 - s3_t00 * (488281.25 * s3_t06 + 1464843.8 * s3_t07))))
             - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d));
+                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d));
         let cq_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
                 + s3_t05
                     * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
             - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
-        let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r10 * cq_soft_uy
-            + cq_soft_r20 * cq_soft_uz;
+        let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r01 * cq_soft_uy
+            - cq_soft_r02 * cq_soft_uz;
         let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
-            + cq_soft_r21 * cq_soft_uz;
+            - cq_soft_r12 * cq_soft_uz;
         let cq_soft_az = cq_soft_r02 * cq_soft_ux + cq_soft_r12 * cq_soft_uy
             + cq_soft_r22 * cq_soft_uz;
         let cq_tip_ux = cq_soft_ax + 0.015 * (cq_soft_dwy + cq_soft_wx * cq_soft_wz);
         let cq_tip_uy = cq_soft_ay + 0.015 * (cq_soft_wy * cq_soft_wz - cq_soft_dwx);
         let cq_tip_uz = cq_soft_az
             - 0.015 * (cq_soft_wx * cq_soft_wx + cq_soft_wy * cq_soft_wy);
-        let s7_t00 = 14.087708 * s1_t02;
-        let s7_t01 = 7.043854 * s1_t02;
+        let s7_t00 = 14.087708 * s1_t2;
+        let s7_t01 = 7.043854 * s1_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = s7_t02 * s7_t02;
         let s7_t04 = sphj0(s7_t00);
@@ -5311,20 +5276,20 @@ pub mod f32 {
         let s7_t09 = sphj2(s7_t00);
         let s7_t10 = dy * dy_d;
         let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t01 * dy_d;
+        let s7_t12 = s1_t1 * dy_d;
         let s7_t13 = -157.55107 * s7_t05;
         let s7_t14 = s7_t07 + s7_t02 * s7_t08;
         let s7_t15 = 3908.5178 * s7_t08;
         let s7_t16 = -1.5877081 * s7_t03;
         let s7_t17 = -44.73434 * s7_t06 * q1_d;
-        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s7_t16;
         let s7_t19 = 44.73434 * s7_t06;
         let cq_knuckle_m1_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 3908.5178 * s3_t06 * s7_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
+                        * (dx_d * (s1_t0 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
                             + s7_t17)
                     + dx
                         * (3908.5178 * s7_t07 * s4_t07 - 0.79385406 * s7_t03 * s4_t04
@@ -5337,10 +5302,10 @@ pub mod f32 {
             * (s7_t07
                 * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t11 * s7_t12)
                 + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t01 * s7_t08)
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t1 * s7_t08)
                         + dy * dy * dy * s3_t07 * s7_t15
                         + dy
-                            * (s1_t00 * s3_t06 * s7_t15
+                            * (s1_t0 * s3_t06 * s7_t15
                                 - s7_t05 * (78.775536 * s3_t06 + 236.32661 * s3_t07))))
             - dl_d
                 * (s7_t02 * s7_t05 * 157.55107 * (s7_t12 + s4_t01 * dx_d)
@@ -5351,8 +5316,8 @@ pub mod f32 {
                 + q1_d * s7_t18)
             - dl_d
                 * (s7_t10 * s7_t19 + dx * (1.5877081 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t02;
-        let s8_t01 = 31.25 * s1_t02;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -5366,16 +5331,16 @@ pub mod f32 {
         let s8_t12 = 29802322.0 * s8_t08;
         let s8_t13 = -31.25 * s8_t03;
         let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s8_t13;
-        let s8_t16 = 59604644.0 * s1_t01;
+        let s8_t16 = 59604644.0 * s1_t1;
         let s8_t17 = 3906.25 * s8_t06;
         let cq_knuckle_m2_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 29802322.0 * s3_t06 * s8_t11
                     + dy * dy_d
                         * (s8_t14
-                            + dx_d * (s1_t00 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
+                            + dx_d * (s1_t0 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.0 * s8_t07 * s4_t07 - 15.625 * s8_t03 * s4_t04
                             + dx_d * s8_t14
@@ -5389,7 +5354,7 @@ pub mod f32 {
                     * (dy * dy * dy * s3_t07 * s8_t12
                         + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
                         + dy
-                            * (s1_t00 * s3_t06 * s8_t12
+                            * (s1_t0 * s3_t06 * s8_t12
                                 - s8_t05 * (30517.578 * s3_t06 + 91552.734 * s3_t07))))
             - dl_d
                 * (s8_t02 * s8_t05 * 61035.156 * (s7_t12 + s4_t01 * dx_d)
@@ -5399,8 +5364,8 @@ pub mod f32 {
                 - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
                 - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
             - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229 * s1_t02;
-        let s9_t01 = 55.456146 * s1_t02;
+        let s9_t00 = 110.91229 * s1_t2;
+        let s9_t01 = 55.456146 * s1_t2;
         let s9_t02 = sphj0(s9_t01);
         let s9_t03 = s9_t02 * s9_t02;
         let s9_t04 = sphj0(s9_t00);
@@ -5412,17 +5377,17 @@ pub mod f32 {
         let s9_t10 = -605311.2 * s9_t05;
         let s9_t11 = s9_t07 + s9_t02 * s9_t08;
         let s9_t12 = 930782200.0 * s9_t08;
-        let s9_t13 = 1861564400.0 * s1_t01;
+        let s9_t13 = 1861564400.0 * s1_t1;
         let s9_t14 = -98.41229 * s9_t03;
         let s9_t15 = -21830.266 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s9_t14;
         let s9_t17 = 21830.266 * s9_t06;
         let cq_knuckle_m3_ux = cq_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 930782200.0 * s3_t06 * s9_t11
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
+                        * (dx_d * (s1_t0 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
                             + s9_t15)
                     + dx
                         * (930782200.0 * s9_t07 * s4_t07 - 49.206146 * s9_t03 * s4_t04
@@ -5437,7 +5402,7 @@ pub mod f32 {
                     * (dy * dy * dy * s3_t07 * s9_t12
                         + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
                         + dy
-                            * (s1_t00 * s3_t06 * s9_t12
+                            * (s1_t0 * s3_t06 * s9_t12
                                 - s9_t05 * (302655.6 * s3_t06 + 907966.8 * s3_t07))))
             - dl_d
                 * (s9_t02 * s9_t05 * 605311.2 * (s7_t12 + s4_t01 * dx_d)
@@ -5466,12 +5431,12 @@ pub mod f32 {
         let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fbx;
         let cq_soft_rfx = cq_soft_r00 * cq_tip_fbx + cq_soft_r01 * cq_tip_fby
             + cq_soft_r02 * cq_tip_fbz;
-        let cq_soft_rfz = cq_soft_r20 * cq_tip_fbx + cq_soft_r21 * cq_tip_fby
-            + cq_soft_r22 * cq_tip_fbz;
+        let cq_soft_rfz = cq_soft_r22 * cq_tip_fbz - cq_soft_r02 * cq_tip_fbx
+            - cq_soft_r12 * cq_tip_fby;
         let cq_knuckle_fz = cq_knuckle_m3_fbz + cq_knuckle_m2_fbz + cq_knuckle_m1_fbz
             + cq_soft_rfz;
-        let cq_knuckle_ny = cq_soft_r10 * cq_soft_nx + cq_soft_r11 * cq_soft_ny
-            + cq_soft_r12 * cq_tip_nz
+        let cq_knuckle_ny = cq_soft_r11 * cq_soft_ny + cq_soft_r12 * cq_tip_nz
+            + cq_soft_r01 * cq_soft_nx
             - s4_t00
                 * (dx
                     * (49.206146 * s9_t03 * cq_knuckle_m3_fbz
@@ -5480,26 +5445,26 @@ pub mod f32 {
                         + 62.5 * s2_t0 * cq_soft_rfz)
                     - 0.88729835 * s9_t04 * cq_knuckle_m3_fbx
                     - 0.5 * s8_t04 * cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t04 * cq_knuckle_m1_fbx - s1_t04 * cq_soft_rfx);
+                    - 0.11270166 * s7_t04 * cq_knuckle_m1_fbx - s1_t4 * cq_soft_rfx);
         // outputs
         let s18_t00 = dx * dx * dx;
-        let s18_t01 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t01 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s18_t02 = dy * dy * dy;
-        let s18_t03 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t03 = s1_t3 * s1_t3 * s1_t3;
         let s18_t04 = s7_t02 * s7_t05;
         let s18_t05 = -78.775536 * s18_t04;
         let s18_t06 = s8_t02 * s8_t05;
         let s18_t07 = -30517.578 * s18_t06;
         let s18_t08 = s9_t02 * s9_t05;
         let s18_t09 = -302655.6 * s18_t08;
-        let s18_t10 = -488281.25 * s1_t03;
+        let s18_t10 = -488281.25 * s1_t3;
         let s18_t11 = 3814697200.0 * s18_t03;
-        let s18_t12 = s1_t03 * s1_t04;
+        let s18_t12 = s1_t3 * s1_t4;
         let s18_t13 = -0.79385406 * s7_t03;
         let s18_t14 = -15.625 * s8_t03;
         let s18_t15 = -49.206146 * s9_t03;
         let s18_t16 = 488281.25 * s18_t01;
-        let s18_t17 = s1_t04 * s2_t1;
+        let s18_t17 = s1_t4 * s2_t1;
         let s18_t18 = -3814697200.0 * s3_t00 * s18_t03;
         let s18_t19 = 302655.6 * s18_t08;
         let s18_t20 = 30517.578 * s18_t06;
@@ -5507,15 +5472,15 @@ pub mod f32 {
         let s18_t22 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
         let s18_t23 = 61035156.0 * s3_t00 * s18_t12 - 122070310.0 * s2_t0 * s2_t1;
         let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
-        let s18_t25 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
-        let s18_t26 = 125.0 * s1_t04 * s1_t04 - 62.5 * s2_t0;
+        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
+        let s18_t26 = 125.0 * s1_t4 * s1_t4 - 62.5 * s2_t0;
         let s18_t27 = cq_tip_fby * s18_t11;
         let s18_t28 = cq_tip_fbx * s18_t11;
         let s18_t29 = cq_tip_fbz * 122070310.0 * s2_t1;
         let s18_t30 = s18_t00 * cq_tip_fbx;
         let s18_t31 = s18_t02 * cq_tip_fby;
         let s18_t32 = -61035156.0 * cq_tip_fbz * s18_t12;
-        let s18_t33 = s1_t06 * cq_tip_nz;
+        let s18_t33 = s1_t5 * cq_tip_nz;
         let s18_t34 = 22.36717 * s7_t06 * cq_knuckle_m1_fbz
             + (10915.133 * s9_t06 * cq_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
@@ -5525,7 +5490,7 @@ pub mod f32 {
             + (cq_knuckle_m3_fby * s18_t15 + cq_knuckle_m2_fby * s18_t14);
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            (125.0 - s1_t01 * s2_t2) * cq_soft_ny
+            (125.0 - s1_t1 * s2_t2) * cq_soft_ny
                 - dy * (dx * s2_t2 * cq_soft_nx + s18_t33)
                 - s4_t00
                     * (dx
@@ -5533,16 +5498,16 @@ pub mod f32 {
                             + dy
                                 * (cq_knuckle_m3_fby * s18_t19 + cq_knuckle_m2_fby * s18_t20
                                     + cq_knuckle_m1_fby * s18_t21 + cq_tip_fby * s18_t22)
-                            + cq_tip_fbz * (s1_t01 * s18_t23 + s18_t25) + s18_t34)
+                            + cq_tip_fbz * (s1_t1 * s18_t23 + s18_t25) + s18_t34)
                         - s3_t00
                             * (dx * dx * dx * dx * s18_t28
                                 + s18_t00 * (dy * s18_t27 + s18_t32))
                         - s2_t0 * (62.5 * cq_tip_fbx + s18_t00 * s18_t29)
-                        - s1_t00
+                        - s1_t0
                             * (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t07
                                 + cq_knuckle_m1_fbx * s18_t05
                                 + cq_tip_fbx
-                                    * (s3_t00 * (s18_t10 + s1_t01 * s18_t11) + s18_t24))
+                                    * (s3_t00 * (s18_t10 + s1_t1 * s18_t11) + s18_t24))
                         + s18_t35),
             dx * (dy * s2_t2 * cq_soft_ny + s18_t33) - s3_t04 * cq_soft_nx
                 - s4_t00
@@ -5551,33 +5516,33 @@ pub mod f32 {
                             + dx
                                 * (cq_knuckle_m3_fbx * s18_t19 + cq_knuckle_m2_fbx * s18_t20
                                     + cq_knuckle_m1_fbx * s18_t21 + cq_tip_fbx * s18_t22)
-                            + s18_t34 + cq_tip_fbz * (s1_t00 * s18_t23 + s18_t25))
+                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t23 + s18_t25))
                         - s3_t00
                             * (dy * dy * dy * dy * s18_t27
                                 + s18_t02 * (dx * s18_t28 + s18_t32))
                         - s2_t0 * (62.5 * cq_tip_fby + s18_t02 * s18_t29)
-                        - s1_t01
+                        - s1_t1
                             * (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t07
                                 + cq_knuckle_m1_fby * s18_t05
                                 + cq_tip_fby
-                                    * (s3_t00 * (s18_t10 + s1_t00 * s18_t11) + s18_t24))
+                                    * (s3_t00 * (s18_t10 + s1_t0 * s18_t11) + s18_t24))
                         + s18_t36),
             0.88729835 * s9_t04 * cq_knuckle_m3_fbz + 0.5 * s8_t04 * cq_knuckle_m2_fbz
-                + 0.11270166 * s7_t04 * cq_knuckle_m1_fbz + s1_t04 * cq_tip_fbz
+                + 0.11270166 * s7_t04 * cq_knuckle_m1_fbz + s1_t4 * cq_tip_fbz
                 - s18_t01 * 488281.25 * (s18_t30 + s18_t31)
-                - dx * (s18_t35 + cq_tip_fbx * (s1_t01 * s18_t16 + s18_t26))
-                - dy * (s18_t36 + cq_tip_fby * (s1_t00 * s18_t16 + s18_t26)),
+                - dx * (s18_t35 + cq_tip_fbx * (s1_t1 * s18_t16 + s18_t26))
+                - dy * (s18_t36 + cq_tip_fby * (s1_t0 * s18_t16 + s18_t26)),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1850 ops for this part; the Lagrangian terms would take 2415).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2415).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1850 (573 add, 1252 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
+    /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
     ///
     /// # Arguments
     ///
@@ -5589,71 +5554,66 @@ pub mod f32 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let s0_t00 = dx * dx;
-        let s0_t01 = dy * dy;
-        let s0_t02 = libm::sqrtf(s0_t00 + s0_t01);
-        let s0_t03 = sphj0(62.5 * s0_t02);
-        let s0_t04 = sphj0(125.0 * s0_t02);
-        let s0_t05 = dy * s0_t04;
-        let s0_t06 = -7812.5 * s0_t03 * s0_t03;
-        let s0_t07 = s0_t01 * s0_t06 + 1.0;
-        let s0_t08 = s0_t00 * s0_t06;
-        let s0_t09 = dx * s0_t04;
-        let s0_t10 = dx * dy * s0_t06;
-        let cq_soft_r00 = s0_t08 + 1.0;
-        let cq_soft_r01 = s0_t10;
-        let cq_soft_r02 = 125.0 * s0_t09;
-        let cq_soft_r10 = s0_t10;
-        let cq_soft_r11 = s0_t07;
-        let cq_soft_r12 = 125.0 * s0_t05;
-        let cq_soft_r20 = -125.0 * s0_t09;
-        let cq_soft_r21 = -125.0 * s0_t05;
-        let cq_soft_r22 = s0_t07 + s0_t08;
-        let s1_t0 = s0_t03 * s0_t03;
-        let s1_t1 = sphj1(125.0 * s0_t02);
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t6 = s0_t1 * s0_t5 + 1.0;
+        let s0_t7 = s0_t0 * s0_t5;
+        let s0_t8 = 125.0 * s0_t4;
+        let cq_soft_r00 = s0_t7 + 1.0;
+        let cq_soft_r01 = dx * dy * s0_t5;
+        let cq_soft_r02 = dx * s0_t8;
+        let cq_soft_r11 = s0_t6;
+        let cq_soft_r12 = dy * s0_t8;
+        let cq_soft_r22 = s0_t6 + s0_t7;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
         let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
-        let cq_soft_wx = q1_d * cq_soft_r10 - (125.0 - s0_t00 * s1_t2) * dy_d
+        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s0_t0 * s1_t2) * dy_d
             - dx * dy * s1_t2 * dx_d;
         let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s1_t2 * dy_d
-            + (125.0 - s0_t01 * s1_t2) * dx_d;
+            + (125.0 - s0_t1 * s1_t2) * dx_d;
         let cq_soft_wz = q1_d * cq_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        // intermediates
-        let cv0_cq_knuckle_ax = -0.06 * q1_d;
+        // tv0_: Newton-Euler tangents along the rate of q1
+        let tv0_cq_knuckle_ax = -0.06 * q1_d;
         let s3_t0 = dx * dy * s1_t2 * dy_d;
-        let s3_t1 = (125.0 - s0_t01 * s1_t2) * dx_d;
+        let s3_t1 = (125.0 - s0_t1 * s1_t2) * dx_d;
         let s3_t2 = s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         let s3_t3 = dx * dy * s1_t2 * dx_d;
-        let s3_t4 = (125.0 - s0_t00 * s1_t2) * dy_d;
-        let cv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
-        let cv0_cq_soft_dwy = cq_soft_r10 * s3_t2 + cq_soft_r12 * (-s3_t4 - s3_t3);
-        let cv0_cq_soft_dwz = cq_soft_r10 * (s3_t0 + s3_t1)
-            + cq_soft_r11 * (s3_t3 + s3_t4);
+        let s3_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
+        let tv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
+        let tv0_cq_soft_dwy = cq_soft_r12 * (-s3_t4 - s3_t3) + cq_soft_r01 * s3_t2;
+        let tv0_cq_soft_dwz = cq_soft_r11 * (s3_t3 + s3_t4)
+            + cq_soft_r01 * (s3_t0 + s3_t1);
         let s4_t0 = dl + 0.06;
-        let s4_t1 = sphj1(62.5 * s0_t02);
+        let s4_t1 = sphj1(62.5 * s0_t2);
         let s4_t2 = dy * dy_d;
         let s4_t3 = -125.0 * s1_t0;
         let s4_t4 = 31250.0 * s1_t1;
-        let cv0_cq_soft_ux = cv0_cq_knuckle_ax + 2.0 * s0_t04 * dl_d
+        let tv0_cq_soft_ux = tv0_cq_knuckle_ax + 2.0 * s0_t4 * dl_d
             - s4_t0 * (dx * (125.0 * s1_t0 * q1_d + dx_d * s4_t4) + s4_t2 * s4_t4);
-        let cv0_cq_soft_uz = dx * dl_d * s4_t3
+        let tv0_cq_soft_uz = dx * dl_d * s4_t3
             + s4_t0
-                * (dx_d * s4_t3 - 2.0 * s0_t04 * q1_d
-                    + s0_t03 * s4_t1 * 976562.5 * (s0_t00 * dx_d + dx * s4_t2));
-        let cv0_cq_soft_ax = cq_soft_r00 * cv0_cq_soft_ux + cq_soft_r20 * cv0_cq_soft_uz;
-        let cv0_cq_soft_ay = cq_soft_r01 * cv0_cq_soft_ux + cq_soft_r21 * cv0_cq_soft_uz;
-        let cv0_cq_soft_az = cq_soft_r02 * cv0_cq_soft_ux + cq_soft_r22 * cv0_cq_soft_uz;
-        let cv0_cq_tip_ux = cv0_cq_soft_ax
+                * (dx_d * s4_t3 - 2.0 * s0_t4 * q1_d
+                    + s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2));
+        let tv0_cq_soft_ax = cq_soft_r00 * tv0_cq_soft_ux - cq_soft_r02 * tv0_cq_soft_uz;
+        let tv0_cq_soft_ay = cq_soft_r01 * tv0_cq_soft_ux - cq_soft_r12 * tv0_cq_soft_uz;
+        let tv0_cq_soft_az = cq_soft_r02 * tv0_cq_soft_ux + cq_soft_r22 * tv0_cq_soft_uz;
+        let tv0_cq_tip_ux = tv0_cq_soft_ax
             + 0.015
-                * (cv0_cq_soft_dwy + cq_soft_r10 * cq_soft_wz
-                    + cq_soft_r12 * cq_soft_wx);
-        let cv0_cq_tip_uy = cv0_cq_soft_ay
+                * (tv0_cq_soft_dwy + cq_soft_r12 * cq_soft_wx
+                    + cq_soft_r01 * cq_soft_wz);
+        let tv0_cq_tip_uy = tv0_cq_soft_ay
             + 0.015
                 * (cq_soft_r11 * cq_soft_wz + cq_soft_r12 * cq_soft_wy
-                    - cv0_cq_soft_dwx);
-        let cv0_cq_tip_uz = cv0_cq_soft_az
-            - 0.03 * (cq_soft_r10 * cq_soft_wx + cq_soft_r11 * cq_soft_wy);
-        let s7_t0 = 14.087708 * s0_t02;
-        let s7_t1 = 7.043854 * s0_t02;
+                    - tv0_cq_soft_dwx);
+        let tv0_cq_tip_uz = tv0_cq_soft_az
+            - 0.03 * (cq_soft_r11 * cq_soft_wy + cq_soft_r01 * cq_soft_wx);
+        let s7_t0 = 14.087708 * s0_t2;
+        let s7_t1 = 7.043854 * s0_t2;
         let s7_t2 = sphj0(s7_t1);
         let s7_t3 = s7_t2 * s7_t2;
         let s7_t4 = sphj0(s7_t0);
@@ -5661,15 +5621,15 @@ pub mod f32 {
         let s7_t6 = sphj1(s7_t0);
         let s7_t7 = -1.5877081 * s7_t3;
         let s7_t8 = 44.73434 * s7_t6;
-        let cv0_cq_knuckle_m1_ux = cv0_cq_knuckle_ax + 0.22540332 * s7_t4 * dl_d
+        let tv0_cq_knuckle_m1_ux = tv0_cq_knuckle_ax + 0.22540332 * s7_t4 * dl_d
             - s4_t0
                 * (dx * (1.5877081 * s7_t3 * q1_d + dx_d * s7_t8) + dy * dy_d * s7_t8);
-        let cv0_cq_knuckle_m1_uz = dx * dl_d * s7_t7
+        let tv0_cq_knuckle_m1_uz = dx * dl_d * s7_t7
             + s4_t0
                 * (dx_d * s7_t7 - 0.22540332 * s7_t4 * q1_d
-                    + s7_t2 * s7_t5 * 157.55107 * (s0_t00 * dx_d + dx * s4_t2));
-        let s8_t0 = 62.5 * s0_t02;
-        let s8_t1 = 31.25 * s0_t02;
+                    + s7_t2 * s7_t5 * 157.55107 * (s0_t0 * dx_d + dx * s4_t2));
+        let s8_t0 = 62.5 * s0_t2;
+        let s8_t1 = 31.25 * s0_t2;
         let s8_t2 = sphj0(s8_t1);
         let s8_t3 = s8_t2 * s8_t2;
         let s8_t4 = sphj0(s8_t0);
@@ -5677,14 +5637,14 @@ pub mod f32 {
         let s8_t6 = sphj1(s8_t0);
         let s8_t7 = -31.25 * s8_t3;
         let s8_t8 = 3906.25 * s8_t6;
-        let cv0_cq_knuckle_m2_ux = s8_t4 * dl_d + cv0_cq_knuckle_ax
+        let tv0_cq_knuckle_m2_ux = s8_t4 * dl_d + tv0_cq_knuckle_ax
             - s4_t0 * (dx * (31.25 * s8_t3 * q1_d + dx_d * s8_t8) + dy * dy_d * s8_t8);
-        let cv0_cq_knuckle_m2_uz = dx * dl_d * s8_t7
+        let tv0_cq_knuckle_m2_uz = dx * dl_d * s8_t7
             + s4_t0
                 * (dx_d * s8_t7 - s8_t4 * q1_d
-                    + s8_t2 * s8_t5 * 61035.156 * (s0_t00 * dx_d + dx * s4_t2));
-        let s9_t0 = 110.91229 * s0_t02;
-        let s9_t1 = 55.456146 * s0_t02;
+                    + s8_t2 * s8_t5 * 61035.156 * (s0_t0 * dx_d + dx * s4_t2));
+        let s9_t0 = 110.91229 * s0_t2;
+        let s9_t1 = 55.456146 * s0_t2;
         let s9_t2 = sphj0(s9_t1);
         let s9_t3 = s9_t2 * s9_t2;
         let s9_t4 = sphj0(s9_t0);
@@ -5692,115 +5652,116 @@ pub mod f32 {
         let s9_t6 = sphj1(s9_t0);
         let s9_t7 = -98.41229 * s9_t3;
         let s9_t8 = 21830.266 * s9_t6;
-        let cv0_cq_knuckle_m3_ux = cv0_cq_knuckle_ax + 1.7745967 * s9_t4 * dl_d
+        let tv0_cq_knuckle_m3_ux = tv0_cq_knuckle_ax + 1.7745967 * s9_t4 * dl_d
             - s4_t0
                 * (dx * (98.41229 * s9_t3 * q1_d + dx_d * s9_t8) + dy * dy_d * s9_t8);
-        let cv0_cq_knuckle_m3_uz = dx * dl_d * s9_t7
+        let tv0_cq_knuckle_m3_uz = dx * dl_d * s9_t7
             + s4_t0
                 * (dx_d * s9_t7 - 1.7745967 * s9_t4 * q1_d
-                    + s9_t2 * s9_t5 * 605311.2 * (s0_t00 * dx_d + dx * s4_t2));
-        let cv0_cq_knuckle_m3_fbx = 0.0055555557 * cv0_cq_knuckle_m3_ux;
-        let cv0_cq_knuckle_m3_fbz = 0.0055555557 * cv0_cq_knuckle_m3_uz;
-        let cv0_cq_knuckle_m2_fbx = 0.008888889 * cv0_cq_knuckle_m2_ux;
-        let cv0_cq_knuckle_m2_fbz = 0.008888889 * cv0_cq_knuckle_m2_uz;
-        let cv0_cq_knuckle_m1_fbx = 0.0055555557 * cv0_cq_knuckle_m1_ux;
-        let cv0_cq_knuckle_m1_fbz = 0.0055555557 * cv0_cq_knuckle_m1_uz;
-        let cv0_cq_tip_fbx = 0.005 * cv0_cq_tip_ux;
-        let cv0_cq_tip_fby = 0.005 * cv0_cq_tip_uy;
-        let cv0_cq_tip_fbz = 0.005 * cv0_cq_tip_uz;
-        let cv0_cq_tip_nx = 1e-8 * cv0_cq_soft_dwx;
-        let cv0_cq_tip_ny = 1e-8 * cv0_cq_soft_dwy;
-        let cv0_cq_tip_nz = 1e-8 * cv0_cq_soft_dwz;
-        let cv0_cq_soft_nx = cv0_cq_tip_nx - 0.015 * cv0_cq_tip_fby;
-        let cv0_cq_soft_ny = cv0_cq_tip_ny + 0.015 * cv0_cq_tip_fbx;
-        let cv0_cq_soft_rfx = cq_soft_r00 * cv0_cq_tip_fbx + cq_soft_r01 * cv0_cq_tip_fby
-            + cq_soft_r02 * cv0_cq_tip_fbz;
-        let cv0_cq_soft_rfz = cq_soft_r20 * cv0_cq_tip_fbx + cq_soft_r21 * cv0_cq_tip_fby
-            + cq_soft_r22 * cv0_cq_tip_fbz;
-        let cv0_cq_knuckle_fz = cv0_cq_knuckle_m3_fbz + cv0_cq_knuckle_m2_fbz
-            + cv0_cq_knuckle_m1_fbz + cv0_cq_soft_rfz;
-        let cv0_cq_knuckle_ny = cq_soft_r12 * cv0_cq_tip_nz
-            + cq_soft_r10 * cv0_cq_soft_nx + cq_soft_r11 * cv0_cq_soft_ny
+                    + s9_t2 * s9_t5 * 605311.2 * (s0_t0 * dx_d + dx * s4_t2));
+        let tv0_cq_knuckle_m3_fbx = 0.0055555557 * tv0_cq_knuckle_m3_ux;
+        let tv0_cq_knuckle_m3_fbz = 0.0055555557 * tv0_cq_knuckle_m3_uz;
+        let tv0_cq_knuckle_m2_fbx = 0.008888889 * tv0_cq_knuckle_m2_ux;
+        let tv0_cq_knuckle_m2_fbz = 0.008888889 * tv0_cq_knuckle_m2_uz;
+        let tv0_cq_knuckle_m1_fbx = 0.0055555557 * tv0_cq_knuckle_m1_ux;
+        let tv0_cq_knuckle_m1_fbz = 0.0055555557 * tv0_cq_knuckle_m1_uz;
+        let tv0_cq_tip_fbx = 0.005 * tv0_cq_tip_ux;
+        let tv0_cq_tip_fby = 0.005 * tv0_cq_tip_uy;
+        let tv0_cq_tip_fbz = 0.005 * tv0_cq_tip_uz;
+        let tv0_cq_tip_nx = 1e-8 * tv0_cq_soft_dwx;
+        let tv0_cq_tip_ny = 1e-8 * tv0_cq_soft_dwy;
+        let tv0_cq_tip_nz = 1e-8 * tv0_cq_soft_dwz;
+        let tv0_cq_soft_nx = tv0_cq_tip_nx - 0.015 * tv0_cq_tip_fby;
+        let tv0_cq_soft_ny = tv0_cq_tip_ny + 0.015 * tv0_cq_tip_fbx;
+        let tv0_cq_soft_rfx = cq_soft_r00 * tv0_cq_tip_fbx + cq_soft_r01 * tv0_cq_tip_fby
+            + cq_soft_r02 * tv0_cq_tip_fbz;
+        let tv0_cq_soft_rfz = cq_soft_r22 * tv0_cq_tip_fbz - cq_soft_r02 * tv0_cq_tip_fbx
+            - cq_soft_r12 * tv0_cq_tip_fby;
+        let tv0_cq_knuckle_fz = tv0_cq_knuckle_m3_fbz + tv0_cq_knuckle_m2_fbz
+            + tv0_cq_knuckle_m1_fbz + tv0_cq_soft_rfz;
+        let tv0_cq_knuckle_ny = cq_soft_r12 * tv0_cq_tip_nz
+            + cq_soft_r11 * tv0_cq_soft_ny + cq_soft_r01 * tv0_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206146 * s9_t3 * cv0_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv0_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * cv0_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv0_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * cv0_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv0_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * cv0_cq_knuckle_m1_fbx
-                    - s0_t04 * cv0_cq_soft_rfx);
-        let cv1_cq_soft_wx = -dx * dy * s1_t2;
-        let cv1_cq_soft_wy = 125.0 - s0_t01 * s1_t2;
-        let cv1_cq_soft_wz = 7812.5 * dy * s1_t0;
+                    * (49.206146 * s9_t3 * tv0_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv0_cq_knuckle_m2_fbz
+                        + 0.79385406 * s7_t3 * tv0_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv0_cq_soft_rfz)
+                    - 0.88729835 * s9_t4 * tv0_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv0_cq_knuckle_m2_fbx
+                    - 0.11270166 * s7_t4 * tv0_cq_knuckle_m1_fbx
+                    - s0_t4 * tv0_cq_soft_rfx);
+        // tv1_: Newton-Euler tangents along the rate of dx
+        let tv1_cq_soft_wx = -dx * dy * s1_t2;
+        let tv1_cq_soft_wy = 125.0 - s0_t1 * s1_t2;
+        let tv1_cq_soft_wz = 7812.5 * dy * s1_t0;
         let s19_t0 = 7812.5 * s1_t0;
-        let s19_t1 = s0_t03 * s4_t1;
-        let s19_t2 = sphj2(125.0 * s0_t02);
+        let s19_t1 = s0_t3 * s4_t1;
+        let s19_t2 = sphj2(125.0 * s0_t2);
         let s19_t3 = 7629394400.0 * s19_t1 - 30517578000.0 * s19_t2;
         let s19_t4 = s19_t1 * 61035156.0 * dy_d;
         let s19_t5 = 15258789000.0 * s19_t1 - 61035155000.0 * s19_t2;
-        let cv1_cq_soft_dwx = dy_d
-            * (dx * (s1_t2 + s0_t01 * s19_t3) - dx * dx * dx * s19_t3)
-            - (125.0 - s0_t01 * s1_t2) * cq_soft_wz
-            + -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * cv1_cq_soft_wy
-            + cv1_cq_soft_wz * (-s3_t1 - s3_t0)
+        let tv1_cq_soft_dwx = dy_d
+            * (dx * (s1_t2 + s0_t1 * s19_t3) - dx * dx * dx * s19_t3)
+            - (125.0 - s0_t1 * s1_t2) * cq_soft_wz
+            + -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv1_cq_soft_wy
+            + tv1_cq_soft_wz * (-s3_t1 - s3_t0)
             + dy
-                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t00 * s19_t5)
+                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t0 * s19_t5)
                     + s19_t0 * cq_soft_wy);
-        let cv1_cq_soft_dwy = cv1_cq_soft_wx * s3_t2 + dx * s0_t01 * dx_d * s19_t5
-            + dy * dy * dy * dy_d * s19_t3 + cv1_cq_soft_wz * (-s3_t4 - s3_t3)
+        let tv1_cq_soft_dwy = tv1_cq_soft_wx * s3_t2 + dx * s0_t1 * dx_d * s19_t5
+            + dy * dy * dy * dy_d * s19_t3 + tv1_cq_soft_wz * (-s3_t4 - s3_t3)
             - dy
                 * (dx * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wx
-                    + dy_d * (s1_t2 + s0_t00 * s19_t3));
-        let cv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t00 * s19_t4
-            - s0_t01 * (s1_t2 * cq_soft_wx + s19_t4) + cv1_cq_soft_wx * (s3_t0 + s3_t1)
-            + cv1_cq_soft_wy * (s3_t3 + s3_t4)
+                    + dy_d * (s1_t2 + s0_t0 * s19_t3));
+        let tv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t0 * s19_t4
+            - s0_t1 * (s1_t2 * cq_soft_wx + s19_t4) + tv1_cq_soft_wx * (s3_t0 + s3_t1)
+            + tv1_cq_soft_wy * (s3_t3 + s3_t4)
             - dx * dy * (122070310.0 * s19_t1 * dx_d - s1_t2 * cq_soft_wy);
         let s20_t00 = dx * dy;
         let s20_t01 = dx * dx * dx;
-        let s20_t02 = dy * s0_t00;
-        let s20_t03 = dx * s1_t1;
-        let s20_t04 = sphj2(62.5 * s0_t02);
+        let s20_t02 = dx * s1_t1;
+        let s20_t03 = dy * s0_t0;
+        let s20_t04 = sphj2(62.5 * s0_t2);
         let s20_t05 = s4_t1 * s4_t1;
         let s20_t06 = -976562.5 * s4_t1;
         let s20_t07 = 3814697200.0 * s20_t04;
         let s20_t08 = 488281250.0 * s19_t2;
         let s20_t09 = -976562.5 * s19_t1;
-        let s20_t10 = s20_t06 + s0_t00 * s20_t07;
-        let cv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t00 * s20_t09)
+        let s20_t10 = s20_t06 + s0_t0 * s20_t07;
+        let tv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t0 * s20_t09)
             - s4_t0
-                * (31250.0 * s20_t03 * q1_d
-                    + s0_t03
+                * (31250.0 * s20_t02 * q1_d
+                    + s0_t3
                         * (dx_d
                             * (2929687.5 * dx * s4_t1 - 3814697200.0 * s20_t01 * s20_t04)
                             - dy * dy_d * s20_t10)
-                    - 3814697200.0 * s20_t05 * (s20_t01 * dx_d + s20_t02 * dy_d));
-        let cv1_cq_soft_uy = s20_t00 * dl_d * s20_t09
+                    - 3814697200.0 * s20_t05 * (s20_t01 * dx_d + s20_t03 * dy_d));
+        let tv1_cq_soft_uy = s20_t00 * dl_d * s20_t09
             + s4_t0
-                * (s0_t03
-                    * (dx * dy_d * (s20_t06 + s0_t01 * s20_t07) + dy * dx_d * s20_t10)
-                    + 3814697200.0 * s20_t05 * (dx * s0_t01 * dy_d + s20_t02 * dx_d));
-        let cv1_cq_soft_uz = s4_t0
+                * (s0_t3
+                    * (dx * dy_d * (s20_t06 + s0_t1 * s20_t07) + dy * dx_d * s20_t10)
+                    + 3814697200.0 * s20_t05 * (dx * s0_t1 * dy_d + s20_t03 * dx_d));
+        let tv1_cq_soft_uz = s4_t0
             * (s20_t00 * dy_d * s20_t08 - 31250.0 * s1_t1 * dx_d - 125.0 * s1_t0 * q1_d
-                + s0_t00 * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d))
-            - 31250.0 * s20_t03 * dl_d;
-        let cv1_cq_soft_ax = cq_soft_r00 * cv1_cq_soft_ux + cq_soft_r10 * cv1_cq_soft_uy
-            + cq_soft_r20 * cv1_cq_soft_uz;
-        let cv1_cq_soft_ay = cq_soft_r01 * cv1_cq_soft_ux + cq_soft_r11 * cv1_cq_soft_uy
-            + cq_soft_r21 * cv1_cq_soft_uz;
-        let cv1_cq_soft_az = cq_soft_r02 * cv1_cq_soft_ux + cq_soft_r12 * cv1_cq_soft_uy
-            + cq_soft_r22 * cv1_cq_soft_uz;
-        let cv1_cq_tip_ux = cv1_cq_soft_ax
+                + s0_t0 * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d))
+            - 31250.0 * s20_t02 * dl_d;
+        let tv1_cq_soft_ax = cq_soft_r00 * tv1_cq_soft_ux + cq_soft_r01 * tv1_cq_soft_uy
+            - cq_soft_r02 * tv1_cq_soft_uz;
+        let tv1_cq_soft_ay = cq_soft_r01 * tv1_cq_soft_ux + cq_soft_r11 * tv1_cq_soft_uy
+            - cq_soft_r12 * tv1_cq_soft_uz;
+        let tv1_cq_soft_az = cq_soft_r02 * tv1_cq_soft_ux + cq_soft_r12 * tv1_cq_soft_uy
+            + cq_soft_r22 * tv1_cq_soft_uz;
+        let tv1_cq_tip_ux = tv1_cq_soft_ax
             + 0.015
-                * (cv1_cq_soft_dwy + cq_soft_wz * cv1_cq_soft_wx
-                    + cq_soft_wx * cv1_cq_soft_wz);
-        let cv1_cq_tip_uy = cv1_cq_soft_ay
+                * (tv1_cq_soft_dwy + cq_soft_wz * tv1_cq_soft_wx
+                    + cq_soft_wx * tv1_cq_soft_wz);
+        let tv1_cq_tip_uy = tv1_cq_soft_ay
             + 0.015
-                * (cq_soft_wz * cv1_cq_soft_wy + cq_soft_wy * cv1_cq_soft_wz
-                    - cv1_cq_soft_dwx);
-        let cv1_cq_tip_uz = cv1_cq_soft_az
-            - 0.03 * (cq_soft_wx * cv1_cq_soft_wx + cq_soft_wy * cv1_cq_soft_wy);
+                * (cq_soft_wz * tv1_cq_soft_wy + cq_soft_wy * tv1_cq_soft_wz
+                    - tv1_cq_soft_dwx);
+        let tv1_cq_tip_uz = tv1_cq_soft_az
+            - 0.03 * (cq_soft_wx * tv1_cq_soft_wx + cq_soft_wy * tv1_cq_soft_wy);
         let s23_t00 = s7_t5 * s7_t5;
         let s23_t01 = sphj2(s7_t1);
         let s23_t02 = sphj2(s7_t0);
@@ -5810,23 +5771,23 @@ pub mod f32 {
         let s23_t06 = 157.55107 * s23_t04;
         let s23_t07 = 8878.135 * s23_t02;
         let s23_t08 = 7817.0356 * s23_t01;
-        let s23_t09 = s23_t05 + s0_t00 * s23_t08;
-        let cv1_cq_knuckle_m1_ux = -dl_d * (s7_t7 + s0_t00 * s23_t06)
+        let s23_t09 = s23_t05 + s0_t0 * s23_t08;
+        let tv1_cq_knuckle_m1_ux = -dl_d * (s7_t7 + s0_t0 * s23_t06)
             - s4_t0
                 * (44.73434 * q1_d * s23_t03
-                    - s23_t00 * 7817.0356 * (s20_t01 * dx_d + s20_t02 * dy_d)
+                    - s23_t00 * 7817.0356 * (s20_t01 * dx_d + s20_t03 * dy_d)
                     + s7_t2
                         * (dx_d
                             * (472.65323 * dx * s7_t5 - 7817.0356 * s20_t01 * s23_t01)
                             - dy * dy_d * s23_t09));
-        let cv1_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.0356 * (dx * s0_t01 * dy_d + s20_t02 * dx_d)
+        let tv1_cq_knuckle_m1_uy = s4_t0
+            * (s23_t00 * 7817.0356 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
                 + s7_t2
-                    * (dx * dy_d * (s23_t05 + s0_t01 * s23_t08) + dy * dx_d * s23_t09))
+                    * (dx * dy_d * (s23_t05 + s0_t1 * s23_t08) + dy * dx_d * s23_t09))
             - 157.55107 * s20_t00 * dl_d * s23_t04;
-        let cv1_cq_knuckle_m1_uz = s4_t0
+        let tv1_cq_knuckle_m1_uz = s4_t0
             * (s20_t00 * dy_d * s23_t07 - 44.73434 * s7_t6 * dx_d
-                - 1.5877081 * s7_t3 * q1_d + s0_t00 * (dx_d * s23_t07 + q1_d * s23_t06))
+                - 1.5877081 * s7_t3 * q1_d + s0_t0 * (dx_d * s23_t07 + q1_d * s23_t06))
             - 44.73434 * dl_d * s23_t03;
         let s24_t00 = s8_t5 * s8_t5;
         let s24_t01 = sphj2(s8_t1);
@@ -5837,23 +5798,23 @@ pub mod f32 {
         let s24_t06 = 61035.156 * s24_t04;
         let s24_t07 = 15258789.0 * s24_t02;
         let s24_t08 = 59604644.0 * s24_t01;
-        let s24_t09 = s24_t05 + s0_t00 * s24_t08;
-        let cv1_cq_knuckle_m2_ux = -dl_d * (s8_t7 + s0_t00 * s24_t06)
+        let s24_t09 = s24_t05 + s0_t0 * s24_t08;
+        let tv1_cq_knuckle_m2_ux = -dl_d * (s8_t7 + s0_t0 * s24_t06)
             - s4_t0
                 * (3906.25 * q1_d * s24_t03
-                    - s24_t00 * 59604644.0 * (s20_t01 * dx_d + s20_t02 * dy_d)
+                    - s24_t00 * 59604644.0 * (s20_t01 * dx_d + s20_t03 * dy_d)
                     + s8_t2
                         * (dx_d
                             * (183105.47 * dx * s8_t5 - 59604644.0 * s20_t01 * s24_t01)
                             - dy * dy_d * s24_t09));
-        let cv1_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.0 * (dx * s0_t01 * dy_d + s20_t02 * dx_d)
+        let tv1_cq_knuckle_m2_uy = s4_t0
+            * (s24_t00 * 59604644.0 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
                 + s8_t2
-                    * (dx * dy_d * (s24_t05 + s0_t01 * s24_t08) + dy * dx_d * s24_t09))
+                    * (dx * dy_d * (s24_t05 + s0_t1 * s24_t08) + dy * dx_d * s24_t09))
             - 61035.156 * s20_t00 * dl_d * s24_t04;
-        let cv1_cq_knuckle_m2_uz = s4_t0
+        let tv1_cq_knuckle_m2_uz = s4_t0
             * (s20_t00 * dy_d * s24_t07 - 3906.25 * s8_t6 * dx_d - 31.25 * s8_t3 * q1_d
-                + s0_t00 * (dx_d * s24_t07 + q1_d * s24_t06)) - 3906.25 * dl_d * s24_t03;
+                + s0_t0 * (dx_d * s24_t07 + q1_d * s24_t06)) - 3906.25 * dl_d * s24_t03;
         let s25_t00 = s9_t5 * s9_t5;
         let s25_t01 = sphj2(s9_t1);
         let s25_t02 = sphj2(s9_t0);
@@ -5863,277 +5824,279 @@ pub mod f32 {
         let s25_t06 = 605311.2 * s25_t04;
         let s25_t07 = 268545820.0 * s25_t02;
         let s25_t08 = 1861564400.0 * s25_t01;
-        let s25_t09 = s25_t05 + s0_t00 * s25_t08;
-        let cv1_cq_knuckle_m3_ux = -dl_d * (s9_t7 + s0_t00 * s25_t06)
+        let s25_t09 = s25_t05 + s0_t0 * s25_t08;
+        let tv1_cq_knuckle_m3_ux = -dl_d * (s9_t7 + s0_t0 * s25_t06)
             - s4_t0
                 * (21830.266 * q1_d * s25_t03
-                    - s25_t00 * 1861564400.0 * (s20_t01 * dx_d + s20_t02 * dy_d)
+                    - s25_t00 * 1861564400.0 * (s20_t01 * dx_d + s20_t03 * dy_d)
                     + s9_t2
                         * (dx_d
                             * (1815933.6 * dx * s9_t5 - 1861564400.0 * s20_t01 * s25_t01)
                             - dy * dy_d * s25_t09));
-        let cv1_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564400.0 * (dx * s0_t01 * dy_d + s20_t02 * dx_d)
+        let tv1_cq_knuckle_m3_uy = s4_t0
+            * (s25_t00 * 1861564400.0 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
                 + s9_t2
-                    * (dx * dy_d * (s25_t05 + s0_t01 * s25_t08) + dy * dx_d * s25_t09))
+                    * (dx * dy_d * (s25_t05 + s0_t1 * s25_t08) + dy * dx_d * s25_t09))
             - 605311.2 * s20_t00 * dl_d * s25_t04;
-        let cv1_cq_knuckle_m3_uz = s4_t0
+        let tv1_cq_knuckle_m3_uz = s4_t0
             * (s20_t00 * dy_d * s25_t07 - 21830.266 * s9_t6 * dx_d
-                - 98.41229 * s9_t3 * q1_d + s0_t00 * (dx_d * s25_t07 + q1_d * s25_t06))
+                - 98.41229 * s9_t3 * q1_d + s0_t0 * (dx_d * s25_t07 + q1_d * s25_t06))
             - 21830.266 * dl_d * s25_t03;
-        let cv1_cq_knuckle_m3_fbx = 0.0055555557 * cv1_cq_knuckle_m3_ux;
-        let cv1_cq_knuckle_m3_fby = 0.0055555557 * cv1_cq_knuckle_m3_uy;
-        let cv1_cq_knuckle_m3_fbz = 0.0055555557 * cv1_cq_knuckle_m3_uz;
-        let cv1_cq_knuckle_m2_fbx = 0.008888889 * cv1_cq_knuckle_m2_ux;
-        let cv1_cq_knuckle_m2_fby = 0.008888889 * cv1_cq_knuckle_m2_uy;
-        let cv1_cq_knuckle_m2_fbz = 0.008888889 * cv1_cq_knuckle_m2_uz;
-        let cv1_cq_knuckle_m1_fbx = 0.0055555557 * cv1_cq_knuckle_m1_ux;
-        let cv1_cq_knuckle_m1_fby = 0.0055555557 * cv1_cq_knuckle_m1_uy;
-        let cv1_cq_knuckle_m1_fbz = 0.0055555557 * cv1_cq_knuckle_m1_uz;
-        let cv1_cq_tip_fbx = 0.005 * cv1_cq_tip_ux;
-        let cv1_cq_tip_fby = 0.005 * cv1_cq_tip_uy;
-        let cv1_cq_tip_fbz = 0.005 * cv1_cq_tip_uz;
-        let cv1_cq_tip_nx = 1e-8 * cv1_cq_soft_dwx;
-        let cv1_cq_tip_ny = 1e-8 * cv1_cq_soft_dwy;
-        let cv1_cq_tip_nz = 1e-8 * cv1_cq_soft_dwz;
-        let cv1_cq_soft_nx = cv1_cq_tip_nx - 0.015 * cv1_cq_tip_fby;
-        let cv1_cq_soft_ny = cv1_cq_tip_ny + 0.015 * cv1_cq_tip_fbx;
-        let cv1_cq_soft_rfx = cq_soft_r00 * cv1_cq_tip_fbx + cq_soft_r01 * cv1_cq_tip_fby
-            + cq_soft_r02 * cv1_cq_tip_fbz;
-        let cv1_cq_soft_rfz = cq_soft_r20 * cv1_cq_tip_fbx + cq_soft_r21 * cv1_cq_tip_fby
-            + cq_soft_r22 * cv1_cq_tip_fbz;
-        let cv1_cq_knuckle_fz = cv1_cq_knuckle_m3_fbz + cv1_cq_knuckle_m2_fbz
-            + cv1_cq_knuckle_m1_fbz + cv1_cq_soft_rfz;
-        let cv1_cq_knuckle_ny = cq_soft_r12 * cv1_cq_tip_nz
-            + cq_soft_r10 * cv1_cq_soft_nx + cq_soft_r11 * cv1_cq_soft_ny
+        let tv1_cq_knuckle_m3_fbx = 0.0055555557 * tv1_cq_knuckle_m3_ux;
+        let tv1_cq_knuckle_m3_fby = 0.0055555557 * tv1_cq_knuckle_m3_uy;
+        let tv1_cq_knuckle_m3_fbz = 0.0055555557 * tv1_cq_knuckle_m3_uz;
+        let tv1_cq_knuckle_m2_fbx = 0.008888889 * tv1_cq_knuckle_m2_ux;
+        let tv1_cq_knuckle_m2_fby = 0.008888889 * tv1_cq_knuckle_m2_uy;
+        let tv1_cq_knuckle_m2_fbz = 0.008888889 * tv1_cq_knuckle_m2_uz;
+        let tv1_cq_knuckle_m1_fbx = 0.0055555557 * tv1_cq_knuckle_m1_ux;
+        let tv1_cq_knuckle_m1_fby = 0.0055555557 * tv1_cq_knuckle_m1_uy;
+        let tv1_cq_knuckle_m1_fbz = 0.0055555557 * tv1_cq_knuckle_m1_uz;
+        let tv1_cq_tip_fbx = 0.005 * tv1_cq_tip_ux;
+        let tv1_cq_tip_fby = 0.005 * tv1_cq_tip_uy;
+        let tv1_cq_tip_fbz = 0.005 * tv1_cq_tip_uz;
+        let tv1_cq_tip_nx = 1e-8 * tv1_cq_soft_dwx;
+        let tv1_cq_tip_ny = 1e-8 * tv1_cq_soft_dwy;
+        let tv1_cq_tip_nz = 1e-8 * tv1_cq_soft_dwz;
+        let tv1_cq_soft_nx = tv1_cq_tip_nx - 0.015 * tv1_cq_tip_fby;
+        let tv1_cq_soft_ny = tv1_cq_tip_ny + 0.015 * tv1_cq_tip_fbx;
+        let tv1_cq_soft_rfx = cq_soft_r00 * tv1_cq_tip_fbx + cq_soft_r01 * tv1_cq_tip_fby
+            + cq_soft_r02 * tv1_cq_tip_fbz;
+        let tv1_cq_soft_rfz = cq_soft_r22 * tv1_cq_tip_fbz - cq_soft_r02 * tv1_cq_tip_fbx
+            - cq_soft_r12 * tv1_cq_tip_fby;
+        let tv1_cq_knuckle_fz = tv1_cq_knuckle_m3_fbz + tv1_cq_knuckle_m2_fbz
+            + tv1_cq_knuckle_m1_fbz + tv1_cq_soft_rfz;
+        let tv1_cq_knuckle_ny = cq_soft_r12 * tv1_cq_tip_nz
+            + cq_soft_r11 * tv1_cq_soft_ny + cq_soft_r01 * tv1_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206146 * s9_t3 * cv1_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv1_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * cv1_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv1_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * cv1_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv1_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * cv1_cq_knuckle_m1_fbx
-                    - s0_t04 * cv1_cq_soft_rfx);
-        let cv2_cq_soft_wx = s0_t00 * s1_t2 - 125.0;
-        let cv2_cq_soft_wy = dx * dy * s1_t2;
-        let cv2_cq_soft_wz = -7812.5 * dx * s1_t0;
+                    * (49.206146 * s9_t3 * tv1_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv1_cq_knuckle_m2_fbz
+                        + 0.79385406 * s7_t3 * tv1_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv1_cq_soft_rfz)
+                    - 0.88729835 * s9_t4 * tv1_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv1_cq_knuckle_m2_fbx
+                    - 0.11270166 * s7_t4 * tv1_cq_knuckle_m1_fbx
+                    - s0_t4 * tv1_cq_soft_rfx);
+        // tv2_: Newton-Euler tangents along the rate of dy
+        let tv2_cq_soft_wx = s0_t0 * s1_t2 - 125.0;
+        let tv2_cq_soft_wy = dx * dy * s1_t2;
+        let tv2_cq_soft_wz = -7812.5 * dx * s1_t0;
         let s35_t0 = s19_t1 * dx_d;
-        let cv2_cq_soft_dwx = -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * cv2_cq_soft_wy
-            + cv2_cq_soft_wz * (-s3_t1 - s3_t0) - dy * s0_t00 * dy_d * s19_t5
+        let tv2_cq_soft_dwx = -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv2_cq_soft_wy
+            + tv2_cq_soft_wz * (-s3_t1 - s3_t0) - dy * s0_t0 * dy_d * s19_t5
             - s20_t01 * dx_d * s19_t3
             - dx
                 * (dy * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wy
-                    - dx_d * (s1_t2 + s0_t01 * s19_t3));
-        let cv2_cq_soft_dwy = cv2_cq_soft_wx * s3_t2
-            - (125.0 - s0_t00 * s1_t2) * cq_soft_wz
-            - dx_d * (dy * (s1_t2 + s0_t00 * s19_t3) - dy * dy * dy * s19_t3)
-            + cv2_cq_soft_wz * (-s3_t4 - s3_t3)
+                    - dx_d * (s1_t2 + s0_t1 * s19_t3));
+        let tv2_cq_soft_dwy = tv2_cq_soft_wx * s3_t2
+            - (125.0 - s0_t0 * s1_t2) * cq_soft_wz
+            - dx_d * (dy * (s1_t2 + s0_t0 * s19_t3) - dy * dy * dy * s19_t3)
+            + tv2_cq_soft_wz * (-s3_t4 - s3_t3)
             - dx
-                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t01 * s19_t5)
+                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t1 * s19_t5)
                     - 7812.5 * s1_t0 * cq_soft_wx);
-        let cv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.0 * s0_t01 * s35_t0
+        let tv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.0 * s0_t1 * s35_t0
             + dx * dy * (s1_t2 * cq_soft_wx + 122070310.0 * s19_t1 * dy_d)
-            + cv2_cq_soft_wx * (s3_t0 + s3_t1) + cv2_cq_soft_wy * (s3_t3 + s3_t4)
-            + s0_t00 * (61035156.0 * s35_t0 - s1_t2 * cq_soft_wy);
+            + tv2_cq_soft_wx * (s3_t0 + s3_t1) + tv2_cq_soft_wy * (s3_t3 + s3_t4)
+            + s0_t0 * (61035156.0 * s35_t0 - s1_t2 * cq_soft_wy);
         let s36_t0 = dy * dy * dy;
-        let s36_t1 = 3814697200.0 * (s20_t05 + s0_t03 * s20_t04);
+        let s36_t1 = 3814697200.0 * (s20_t05 + s0_t3 * s20_t04);
         let s36_t2 = -31250.0 * s1_t1;
-        let cv2_cq_soft_ux = s20_t00 * dl_d * s20_t09
+        let tv2_cq_soft_ux = s20_t00 * dl_d * s20_t09
             + s4_t0
-                * (dy * (q1_d * s36_t2 + dx_d * (s0_t00 * s36_t1 + s20_t09))
-                    + dx * dy_d * (s20_t09 + s0_t01 * s36_t1));
-        let cv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t01 * s20_t09)
+                * (dy * (q1_d * s36_t2 + dx_d * (s0_t0 * s36_t1 + s20_t09))
+                    + dx * dy_d * (s20_t09 + s0_t1 * s36_t1));
+        let tv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t1 * s20_t09)
             + s4_t0
-                * (3814697200.0 * s20_t05 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
-                    + s0_t03
-                        * (dx * dx_d * (s20_t06 + s0_t01 * s20_t07)
+                * (3814697200.0 * s20_t05 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
+                    + s0_t3
+                        * (dx * dx_d * (s20_t06 + s0_t1 * s20_t07)
                             - dy_d
                                 * (2929687.5 * dy * s4_t1
                                     - 3814697200.0 * s36_t0 * s20_t04)));
-        let cv2_cq_soft_uz = dy * dl_d * s36_t2
+        let tv2_cq_soft_uz = dy * dl_d * s36_t2
             + s4_t0
-                * (dy_d * (s36_t2 + 488281250.0 * s0_t01 * s19_t2)
+                * (dy_d * (s36_t2 + 488281250.0 * s0_t1 * s19_t2)
                     + dx * dy * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d));
-        let cv2_cq_soft_ax = cq_soft_r00 * cv2_cq_soft_ux + cq_soft_r10 * cv2_cq_soft_uy
-            + cq_soft_r20 * cv2_cq_soft_uz;
-        let cv2_cq_soft_ay = cq_soft_r01 * cv2_cq_soft_ux + cq_soft_r11 * cv2_cq_soft_uy
-            + cq_soft_r21 * cv2_cq_soft_uz;
-        let cv2_cq_soft_az = cq_soft_r02 * cv2_cq_soft_ux + cq_soft_r12 * cv2_cq_soft_uy
-            + cq_soft_r22 * cv2_cq_soft_uz;
-        let cv2_cq_tip_ux = cv2_cq_soft_ax
+        let tv2_cq_soft_ax = cq_soft_r00 * tv2_cq_soft_ux + cq_soft_r01 * tv2_cq_soft_uy
+            - cq_soft_r02 * tv2_cq_soft_uz;
+        let tv2_cq_soft_ay = cq_soft_r01 * tv2_cq_soft_ux + cq_soft_r11 * tv2_cq_soft_uy
+            - cq_soft_r12 * tv2_cq_soft_uz;
+        let tv2_cq_soft_az = cq_soft_r02 * tv2_cq_soft_ux + cq_soft_r12 * tv2_cq_soft_uy
+            + cq_soft_r22 * tv2_cq_soft_uz;
+        let tv2_cq_tip_ux = tv2_cq_soft_ax
             + 0.015
-                * (cv2_cq_soft_dwy + cq_soft_wz * cv2_cq_soft_wx
-                    + cq_soft_wx * cv2_cq_soft_wz);
-        let cv2_cq_tip_uy = cv2_cq_soft_ay
+                * (tv2_cq_soft_dwy + cq_soft_wz * tv2_cq_soft_wx
+                    + cq_soft_wx * tv2_cq_soft_wz);
+        let tv2_cq_tip_uy = tv2_cq_soft_ay
             + 0.015
-                * (cq_soft_wz * cv2_cq_soft_wy + cq_soft_wy * cv2_cq_soft_wz
-                    - cv2_cq_soft_dwx);
-        let cv2_cq_tip_uz = cv2_cq_soft_az
-            - 0.03 * (cq_soft_wx * cv2_cq_soft_wx + cq_soft_wy * cv2_cq_soft_wy);
+                * (cq_soft_wz * tv2_cq_soft_wy + cq_soft_wy * tv2_cq_soft_wz
+                    - tv2_cq_soft_dwx);
+        let tv2_cq_tip_uz = tv2_cq_soft_az
+            - 0.03 * (cq_soft_wx * tv2_cq_soft_wx + cq_soft_wy * tv2_cq_soft_wy);
         let s39_t0 = 7817.0356 * (s23_t00 + s7_t2 * s23_t01);
         let s39_t1 = -44.73434 * s7_t6;
         let s39_t2 = -157.55107 * s23_t04;
-        let cv2_cq_knuckle_m1_ux = s4_t0
-            * (dy * (q1_d * s39_t1 + dx_d * (s0_t00 * s39_t0 + s39_t2))
-                + dx * dy_d * (s39_t2 + s0_t01 * s39_t0))
+        let tv2_cq_knuckle_m1_ux = s4_t0
+            * (dy * (q1_d * s39_t1 + dx_d * (s0_t0 * s39_t0 + s39_t2))
+                + dx * dy_d * (s39_t2 + s0_t1 * s39_t0))
             - 157.55107 * s20_t00 * dl_d * s23_t04;
-        let cv2_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.0356 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_knuckle_m1_uy = s4_t0
+            * (s23_t00 * 7817.0356 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
                 + s7_t2
-                    * (dx * dx_d * (s23_t05 + s0_t01 * s23_t08)
+                    * (dx * dx_d * (s23_t05 + s0_t1 * s23_t08)
                         - dy_d
                             * (472.65323 * dy * s7_t5 - 7817.0356 * s36_t0 * s23_t01)))
-            - dl_d * (s7_t7 + 157.55107 * s0_t01 * s23_t04);
-        let cv2_cq_knuckle_m1_uz = dy * dl_d * s39_t1
+            - dl_d * (s7_t7 + 157.55107 * s0_t1 * s23_t04);
+        let tv2_cq_knuckle_m1_uz = dy * dl_d * s39_t1
             + s4_t0
-                * (dy_d * (s39_t1 + 8878.135 * s0_t01 * s23_t02)
+                * (dy_d * (s39_t1 + 8878.135 * s0_t1 * s23_t02)
                     + dx * dy * (dx_d * s23_t07 + q1_d * s23_t06));
         let s40_t0 = -3906.25 * s8_t6;
         let s40_t1 = 59604644.0 * (s24_t00 + s8_t2 * s24_t01);
         let s40_t2 = -61035.156 * s24_t04;
-        let cv2_cq_knuckle_m2_ux = s4_t0
-            * (dy * (q1_d * s40_t0 + dx_d * (s0_t00 * s40_t1 + s40_t2))
-                + dx * dy_d * (s40_t2 + s0_t01 * s40_t1))
+        let tv2_cq_knuckle_m2_ux = s4_t0
+            * (dy * (q1_d * s40_t0 + dx_d * (s0_t0 * s40_t1 + s40_t2))
+                + dx * dy_d * (s40_t2 + s0_t1 * s40_t1))
             - 61035.156 * s20_t00 * dl_d * s24_t04;
-        let cv2_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.0 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_knuckle_m2_uy = s4_t0
+            * (s24_t00 * 59604644.0 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
                 + s8_t2
-                    * (dx * dx_d * (s24_t05 + s0_t01 * s24_t08)
+                    * (dx * dx_d * (s24_t05 + s0_t1 * s24_t08)
                         - dy_d
                             * (183105.47 * dy * s8_t5 - 59604644.0 * s36_t0 * s24_t01)))
-            - dl_d * (s8_t7 + 61035.156 * s0_t01 * s24_t04);
-        let cv2_cq_knuckle_m2_uz = dy * dl_d * s40_t0
+            - dl_d * (s8_t7 + 61035.156 * s0_t1 * s24_t04);
+        let tv2_cq_knuckle_m2_uz = dy * dl_d * s40_t0
             + s4_t0
-                * (dy_d * (s40_t0 + 15258789.0 * s0_t01 * s24_t02)
+                * (dy_d * (s40_t0 + 15258789.0 * s0_t1 * s24_t02)
                     + dx * dy * (dx_d * s24_t07 + q1_d * s24_t06));
         let s41_t0 = 1861564400.0 * (s25_t00 + s9_t2 * s25_t01);
         let s41_t1 = -21830.266 * s9_t6;
         let s41_t2 = -605311.2 * s25_t04;
-        let cv2_cq_knuckle_m3_ux = s4_t0
-            * (dy * (q1_d * s41_t1 + dx_d * (s0_t00 * s41_t0 + s41_t2))
-                + dx * dy_d * (s41_t2 + s0_t01 * s41_t0))
+        let tv2_cq_knuckle_m3_ux = s4_t0
+            * (dy * (q1_d * s41_t1 + dx_d * (s0_t0 * s41_t0 + s41_t2))
+                + dx * dy_d * (s41_t2 + s0_t1 * s41_t0))
             - 605311.2 * s20_t00 * dl_d * s25_t04;
-        let cv2_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564400.0 * (dx * s0_t01 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_knuckle_m3_uy = s4_t0
+            * (s25_t00 * 1861564400.0 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
                 + s9_t2
-                    * (dx * dx_d * (s25_t05 + s0_t01 * s25_t08)
+                    * (dx * dx_d * (s25_t05 + s0_t1 * s25_t08)
                         - dy_d
                             * (1815933.6 * dy * s9_t5
                                 - 1861564400.0 * s36_t0 * s25_t01)))
-            - dl_d * (s9_t7 + 605311.2 * s0_t01 * s25_t04);
-        let cv2_cq_knuckle_m3_uz = dy * dl_d * s41_t1
+            - dl_d * (s9_t7 + 605311.2 * s0_t1 * s25_t04);
+        let tv2_cq_knuckle_m3_uz = dy * dl_d * s41_t1
             + s4_t0
-                * (dy_d * (s41_t1 + 268545820.0 * s0_t01 * s25_t02)
+                * (dy_d * (s41_t1 + 268545820.0 * s0_t1 * s25_t02)
                     + dx * dy * (dx_d * s25_t07 + q1_d * s25_t06));
-        let cv2_cq_knuckle_m3_fbx = 0.0055555557 * cv2_cq_knuckle_m3_ux;
-        let cv2_cq_knuckle_m3_fby = 0.0055555557 * cv2_cq_knuckle_m3_uy;
-        let cv2_cq_knuckle_m3_fbz = 0.0055555557 * cv2_cq_knuckle_m3_uz;
-        let cv2_cq_knuckle_m2_fbx = 0.008888889 * cv2_cq_knuckle_m2_ux;
-        let cv2_cq_knuckle_m2_fby = 0.008888889 * cv2_cq_knuckle_m2_uy;
-        let cv2_cq_knuckle_m2_fbz = 0.008888889 * cv2_cq_knuckle_m2_uz;
-        let cv2_cq_knuckle_m1_fbx = 0.0055555557 * cv2_cq_knuckle_m1_ux;
-        let cv2_cq_knuckle_m1_fby = 0.0055555557 * cv2_cq_knuckle_m1_uy;
-        let cv2_cq_knuckle_m1_fbz = 0.0055555557 * cv2_cq_knuckle_m1_uz;
-        let cv2_cq_tip_fbx = 0.005 * cv2_cq_tip_ux;
-        let cv2_cq_tip_fby = 0.005 * cv2_cq_tip_uy;
-        let cv2_cq_tip_fbz = 0.005 * cv2_cq_tip_uz;
-        let cv2_cq_tip_nx = 1e-8 * cv2_cq_soft_dwx;
-        let cv2_cq_tip_ny = 1e-8 * cv2_cq_soft_dwy;
-        let cv2_cq_tip_nz = 1e-8 * cv2_cq_soft_dwz;
-        let cv2_cq_soft_nx = cv2_cq_tip_nx - 0.015 * cv2_cq_tip_fby;
-        let cv2_cq_soft_ny = cv2_cq_tip_ny + 0.015 * cv2_cq_tip_fbx;
-        let cv2_cq_soft_rfx = cq_soft_r00 * cv2_cq_tip_fbx + cq_soft_r01 * cv2_cq_tip_fby
-            + cq_soft_r02 * cv2_cq_tip_fbz;
-        let cv2_cq_soft_rfz = cq_soft_r20 * cv2_cq_tip_fbx + cq_soft_r21 * cv2_cq_tip_fby
-            + cq_soft_r22 * cv2_cq_tip_fbz;
-        let cv2_cq_knuckle_fz = cv2_cq_knuckle_m3_fbz + cv2_cq_knuckle_m2_fbz
-            + cv2_cq_knuckle_m1_fbz + cv2_cq_soft_rfz;
-        let cv2_cq_knuckle_ny = cq_soft_r12 * cv2_cq_tip_nz
-            + cq_soft_r10 * cv2_cq_soft_nx + cq_soft_r11 * cv2_cq_soft_ny
+        let tv2_cq_knuckle_m3_fbx = 0.0055555557 * tv2_cq_knuckle_m3_ux;
+        let tv2_cq_knuckle_m3_fby = 0.0055555557 * tv2_cq_knuckle_m3_uy;
+        let tv2_cq_knuckle_m3_fbz = 0.0055555557 * tv2_cq_knuckle_m3_uz;
+        let tv2_cq_knuckle_m2_fbx = 0.008888889 * tv2_cq_knuckle_m2_ux;
+        let tv2_cq_knuckle_m2_fby = 0.008888889 * tv2_cq_knuckle_m2_uy;
+        let tv2_cq_knuckle_m2_fbz = 0.008888889 * tv2_cq_knuckle_m2_uz;
+        let tv2_cq_knuckle_m1_fbx = 0.0055555557 * tv2_cq_knuckle_m1_ux;
+        let tv2_cq_knuckle_m1_fby = 0.0055555557 * tv2_cq_knuckle_m1_uy;
+        let tv2_cq_knuckle_m1_fbz = 0.0055555557 * tv2_cq_knuckle_m1_uz;
+        let tv2_cq_tip_fbx = 0.005 * tv2_cq_tip_ux;
+        let tv2_cq_tip_fby = 0.005 * tv2_cq_tip_uy;
+        let tv2_cq_tip_fbz = 0.005 * tv2_cq_tip_uz;
+        let tv2_cq_tip_nx = 1e-8 * tv2_cq_soft_dwx;
+        let tv2_cq_tip_ny = 1e-8 * tv2_cq_soft_dwy;
+        let tv2_cq_tip_nz = 1e-8 * tv2_cq_soft_dwz;
+        let tv2_cq_soft_nx = tv2_cq_tip_nx - 0.015 * tv2_cq_tip_fby;
+        let tv2_cq_soft_ny = tv2_cq_tip_ny + 0.015 * tv2_cq_tip_fbx;
+        let tv2_cq_soft_rfx = cq_soft_r00 * tv2_cq_tip_fbx + cq_soft_r01 * tv2_cq_tip_fby
+            + cq_soft_r02 * tv2_cq_tip_fbz;
+        let tv2_cq_soft_rfz = cq_soft_r22 * tv2_cq_tip_fbz - cq_soft_r02 * tv2_cq_tip_fbx
+            - cq_soft_r12 * tv2_cq_tip_fby;
+        let tv2_cq_knuckle_fz = tv2_cq_knuckle_m3_fbz + tv2_cq_knuckle_m2_fbz
+            + tv2_cq_knuckle_m1_fbz + tv2_cq_soft_rfz;
+        let tv2_cq_knuckle_ny = cq_soft_r12 * tv2_cq_tip_nz
+            + cq_soft_r11 * tv2_cq_soft_ny + cq_soft_r01 * tv2_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206146 * s9_t3 * cv2_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv2_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * cv2_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv2_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * cv2_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv2_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * cv2_cq_knuckle_m1_fbx
-                    - s0_t04 * cv2_cq_soft_rfx);
+                    * (49.206146 * s9_t3 * tv2_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv2_cq_knuckle_m2_fbz
+                        + 0.79385406 * s7_t3 * tv2_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv2_cq_soft_rfz)
+                    - 0.88729835 * s9_t4 * tv2_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv2_cq_knuckle_m2_fbx
+                    - 0.11270166 * s7_t4 * tv2_cq_knuckle_m1_fbx
+                    - s0_t4 * tv2_cq_soft_rfx);
+        // tv3_: Newton-Euler tangents along the rate of dl
         let s50_t0 = 125.0 * s1_t0;
-        let cv3_cq_soft_ux = 2.0 * s0_t04 * q1_d + dx_d * s50_t0
-            - s0_t03 * s4_t1 * 976562.5 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_soft_uy = dy_d * s50_t0
-            - s0_t03 * s4_t1 * 976562.5 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_soft_uz = -31250.0 * dy * s1_t1 * dy_d
+        let tv3_cq_soft_ux = 2.0 * s0_t4 * q1_d + dx_d * s50_t0
+            - s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_soft_uy = dy_d * s50_t0
+            - s0_t3 * s4_t1 * 976562.5 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_soft_uz = -31250.0 * dy * s1_t1 * dy_d
             - dx * (dx_d * s4_t4 + q1_d * s50_t0);
-        let cv3_cq_soft_ax = cq_soft_r00 * cv3_cq_soft_ux + cq_soft_r10 * cv3_cq_soft_uy
-            + cq_soft_r20 * cv3_cq_soft_uz;
-        let cv3_cq_soft_ay = cq_soft_r01 * cv3_cq_soft_ux + cq_soft_r11 * cv3_cq_soft_uy
-            + cq_soft_r21 * cv3_cq_soft_uz;
-        let cv3_cq_soft_az = cq_soft_r02 * cv3_cq_soft_ux + cq_soft_r12 * cv3_cq_soft_uy
-            + cq_soft_r22 * cv3_cq_soft_uz;
+        let tv3_cq_soft_ax = cq_soft_r00 * tv3_cq_soft_ux + cq_soft_r01 * tv3_cq_soft_uy
+            - cq_soft_r02 * tv3_cq_soft_uz;
+        let tv3_cq_soft_ay = cq_soft_r01 * tv3_cq_soft_ux + cq_soft_r11 * tv3_cq_soft_uy
+            - cq_soft_r12 * tv3_cq_soft_uz;
+        let tv3_cq_soft_az = cq_soft_r02 * tv3_cq_soft_ux + cq_soft_r12 * tv3_cq_soft_uy
+            + cq_soft_r22 * tv3_cq_soft_uz;
         let s52_t0 = 1.5877081 * s7_t3;
-        let cv3_cq_knuckle_m1_ux = 0.22540332 * s7_t4 * q1_d + dx_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_knuckle_m1_uy = dy_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_knuckle_m1_uz = -44.73434 * dy * s7_t6 * dy_d
+        let tv3_cq_knuckle_m1_ux = 0.22540332 * s7_t4 * q1_d + dx_d * s52_t0
+            - s7_t2 * s7_t5 * 157.55107 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_knuckle_m1_uy = dy_d * s52_t0
+            - s7_t2 * s7_t5 * 157.55107 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m1_uz = -44.73434 * dy * s7_t6 * dy_d
             - dx * (dx_d * s7_t8 + q1_d * s52_t0);
         let s53_t0 = 31.25 * s8_t3;
-        let cv3_cq_knuckle_m2_ux = s8_t4 * q1_d + dx_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.156 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_knuckle_m2_uy = dy_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.156 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_knuckle_m2_uz = -3906.25 * dy * s8_t6 * dy_d
+        let tv3_cq_knuckle_m2_ux = s8_t4 * q1_d + dx_d * s53_t0
+            - s8_t2 * s8_t5 * 61035.156 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_knuckle_m2_uy = dy_d * s53_t0
+            - s8_t2 * s8_t5 * 61035.156 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m2_uz = -3906.25 * dy * s8_t6 * dy_d
             - dx * (dx_d * s8_t8 + q1_d * s53_t0);
         let s54_t0 = 98.41229 * s9_t3;
-        let cv3_cq_knuckle_m3_ux = 1.7745967 * s9_t4 * q1_d + dx_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.2 * (s0_t00 * dx_d + dx * s4_t2);
-        let cv3_cq_knuckle_m3_uy = dy_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.2 * (s0_t01 * dy_d + dx * dy * dx_d);
-        let cv3_cq_knuckle_m3_uz = -21830.266 * dy * s9_t6 * dy_d
+        let tv3_cq_knuckle_m3_ux = 1.7745967 * s9_t4 * q1_d + dx_d * s54_t0
+            - s9_t2 * s9_t5 * 605311.2 * (s0_t0 * dx_d + dx * s4_t2);
+        let tv3_cq_knuckle_m3_uy = dy_d * s54_t0
+            - s9_t2 * s9_t5 * 605311.2 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m3_uz = -21830.266 * dy * s9_t6 * dy_d
             - dx * (dx_d * s9_t8 + q1_d * s54_t0);
-        let cv3_cq_knuckle_m3_fbx = 0.0055555557 * cv3_cq_knuckle_m3_ux;
-        let cv3_cq_knuckle_m3_fby = 0.0055555557 * cv3_cq_knuckle_m3_uy;
-        let cv3_cq_knuckle_m3_fbz = 0.0055555557 * cv3_cq_knuckle_m3_uz;
-        let cv3_cq_knuckle_m2_fbx = 0.008888889 * cv3_cq_knuckle_m2_ux;
-        let cv3_cq_knuckle_m2_fby = 0.008888889 * cv3_cq_knuckle_m2_uy;
-        let cv3_cq_knuckle_m2_fbz = 0.008888889 * cv3_cq_knuckle_m2_uz;
-        let cv3_cq_knuckle_m1_fbx = 0.0055555557 * cv3_cq_knuckle_m1_ux;
-        let cv3_cq_knuckle_m1_fby = 0.0055555557 * cv3_cq_knuckle_m1_uy;
-        let cv3_cq_knuckle_m1_fbz = 0.0055555557 * cv3_cq_knuckle_m1_uz;
-        let cv3_cq_tip_fbx = 0.005 * cv3_cq_soft_ax;
-        let cv3_cq_tip_fby = 0.005 * cv3_cq_soft_ay;
-        let cv3_cq_tip_fbz = 0.005 * cv3_cq_soft_az;
-        let cv3_cq_soft_nx = -0.015 * cv3_cq_tip_fby;
-        let cv3_cq_soft_ny = 0.015 * cv3_cq_tip_fbx;
-        let cv3_cq_soft_rfx = cq_soft_r00 * cv3_cq_tip_fbx + cq_soft_r01 * cv3_cq_tip_fby
-            + cq_soft_r02 * cv3_cq_tip_fbz;
-        let cv3_cq_soft_rfz = cq_soft_r20 * cv3_cq_tip_fbx + cq_soft_r21 * cv3_cq_tip_fby
-            + cq_soft_r22 * cv3_cq_tip_fbz;
-        let cv3_cq_knuckle_fz = cv3_cq_knuckle_m3_fbz + cv3_cq_knuckle_m2_fbz
-            + cv3_cq_knuckle_m1_fbz + cv3_cq_soft_rfz;
-        let cv3_cq_knuckle_ny = cq_soft_r10 * cv3_cq_soft_nx
-            + cq_soft_r11 * cv3_cq_soft_ny
+        let tv3_cq_knuckle_m3_fbx = 0.0055555557 * tv3_cq_knuckle_m3_ux;
+        let tv3_cq_knuckle_m3_fby = 0.0055555557 * tv3_cq_knuckle_m3_uy;
+        let tv3_cq_knuckle_m3_fbz = 0.0055555557 * tv3_cq_knuckle_m3_uz;
+        let tv3_cq_knuckle_m2_fbx = 0.008888889 * tv3_cq_knuckle_m2_ux;
+        let tv3_cq_knuckle_m2_fby = 0.008888889 * tv3_cq_knuckle_m2_uy;
+        let tv3_cq_knuckle_m2_fbz = 0.008888889 * tv3_cq_knuckle_m2_uz;
+        let tv3_cq_knuckle_m1_fbx = 0.0055555557 * tv3_cq_knuckle_m1_ux;
+        let tv3_cq_knuckle_m1_fby = 0.0055555557 * tv3_cq_knuckle_m1_uy;
+        let tv3_cq_knuckle_m1_fbz = 0.0055555557 * tv3_cq_knuckle_m1_uz;
+        let tv3_cq_tip_fbx = 0.005 * tv3_cq_soft_ax;
+        let tv3_cq_tip_fby = 0.005 * tv3_cq_soft_ay;
+        let tv3_cq_tip_fbz = 0.005 * tv3_cq_soft_az;
+        let tv3_cq_soft_nx = -0.015 * tv3_cq_tip_fby;
+        let tv3_cq_soft_ny = 0.015 * tv3_cq_tip_fbx;
+        let tv3_cq_soft_rfx = cq_soft_r00 * tv3_cq_tip_fbx + cq_soft_r01 * tv3_cq_tip_fby
+            + cq_soft_r02 * tv3_cq_tip_fbz;
+        let tv3_cq_soft_rfz = cq_soft_r22 * tv3_cq_tip_fbz - cq_soft_r02 * tv3_cq_tip_fbx
+            - cq_soft_r12 * tv3_cq_tip_fby;
+        let tv3_cq_knuckle_fz = tv3_cq_knuckle_m3_fbz + tv3_cq_knuckle_m2_fbz
+            + tv3_cq_knuckle_m1_fbz + tv3_cq_soft_rfz;
+        let tv3_cq_knuckle_ny = cq_soft_r11 * tv3_cq_soft_ny
+            + cq_soft_r01 * tv3_cq_soft_nx
             - s4_t0
                 * (dx
-                    * (49.206146 * s9_t3 * cv3_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * cv3_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * cv3_cq_knuckle_m1_fbz
-                        + 62.5 * s1_t0 * cv3_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * cv3_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * cv3_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * cv3_cq_knuckle_m1_fbx
-                    - s0_t04 * cv3_cq_soft_rfx);
+                    * (49.206146 * s9_t3 * tv3_cq_knuckle_m3_fbz
+                        + 15.625 * s8_t3 * tv3_cq_knuckle_m2_fbz
+                        + 0.79385406 * s7_t3 * tv3_cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * tv3_cq_soft_rfz)
+                    - 0.88729835 * s9_t4 * tv3_cq_knuckle_m3_fbx
+                    - 0.5 * s8_t4 * tv3_cq_knuckle_m2_fbx
+                    - 0.11270166 * s7_t4 * tv3_cq_knuckle_m1_fbx
+                    - s0_t4 * tv3_cq_soft_rfx);
         // outputs
-        let s62_t00 = dx * s0_t06;
-        let s62_t01 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s62_t00 = dx * s0_t5;
+        let s62_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
         let s62_t02 = 7812.5 * dy * s1_t0;
-        let s62_t03 = s0_t00 * s1_t2 - 125.0;
-        let s62_t04 = 125.0 - s0_t01 * s1_t2;
+        let s62_t03 = s0_t0 * s1_t2 - 125.0;
+        let s62_t04 = 125.0 - s0_t1 * s1_t2;
         let s62_t05 = 0.11270166 * s7_t4;
         let s62_t06 = 0.5 * s8_t4;
         let s62_t07 = 0.88729835 * s9_t4;
@@ -6144,12 +6107,12 @@ pub mod f32 {
         let s62_t12 = -30517.578 * s24_t04;
         let s62_t13 = -302655.6 * s25_t04;
         let s62_t14 = s4_t0 * s62_t10;
-        let s62_t15 = s4_t0 * s0_t00;
+        let s62_t15 = s4_t0 * s0_t0;
         let s62_t16 = s4_t0 * s62_t09;
         let s62_t17 = s4_t0 * s62_t08;
         let s62_t18 = -488281.25 * s62_t01;
-        let s62_t19 = s4_t1 * s0_t03 * s0_t03 * s0_t03;
-        let s62_t20 = s4_t0 * s0_t01;
+        let s62_t19 = s4_t1 * s0_t3 * s0_t3 * s0_t3;
+        let s62_t20 = s4_t0 * s0_t1;
         let s62_t21 = s62_t14 + s62_t13 * s62_t15;
         let s62_t22 = s62_t16 + s62_t12 * s62_t15;
         let s62_t23 = s62_t17 + s62_t11 * s62_t15;
@@ -6158,8 +6121,8 @@ pub mod f32 {
         let s62_t26 = s62_t17 + s62_t11 * s62_t20;
         let s62_t27 = dx * dy * s1_t2;
         let s62_t28 = 488281.25 * s62_t01;
-        let s62_t29 = 488281.25 * (s62_t01 + s19_t1) - 1953125.0 * s0_t04 * s1_t1;
-        let s62_t30 = 61035156.0 * s0_t03 * s0_t04 * s4_t1 - 122070310.0 * s1_t0 * s1_t1;
+        let s62_t29 = 488281.25 * (s62_t01 + s19_t1) - 1953125.0 * s0_t4 * s1_t1;
+        let s62_t30 = 61035156.0 * s0_t3 * s0_t4 * s4_t1 - 122070310.0 * s1_t0 * s1_t1;
         let s62_t31 = 10915.133 * s9_t6;
         let s62_t32 = 1953.125 * s8_t6;
         let s62_t33 = 22.36717 * s7_t6;
@@ -6167,165 +6130,165 @@ pub mod f32 {
         let s62_t35 = 302655.6 * s25_t04;
         let s62_t36 = 30517.578 * s24_t04;
         let s62_t37 = 78.775536 * s23_t04;
-        let s62_t38 = 15625.0 * s1_t1 + s0_t04 * s0_t06;
-        let s62_t39 = 125.0 * s0_t04 * s0_t04 - 62.5 * s1_t0;
+        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t5;
+        let s62_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
         let s62_t40 = -s62_t27;
         let s62_t41 = -s4_t0
             * (dy * s20_t01 * s62_t34 + dx * (s36_t0 * s62_t34 + dy * s62_t29));
-        let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t01 * s62_t30 + s62_t38));
-        let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t00 * s62_t30 + s62_t38));
-        let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t01 * s62_t28 + s62_t39);
-        let s62_t45 = s36_t0 * s62_t18 - dy * (s0_t00 * s62_t28 + s62_t39);
-        let s62_t46 = 62.5 * s4_t0 * s1_t0 + 3814697200.0 * s0_t01 * s62_t15 * s62_t19;
-        let s62_t47 = s62_t46 - s4_t0 * (s0_t00 * s62_t29 + dx * dx * dx * dx * s62_t34);
-        let s62_t48 = s62_t46 - s4_t0 * (s0_t01 * s62_t29 + dy * dy * dy * dy * s62_t34);
-        let s62_t49 = s62_t33 * cv0_cq_knuckle_m1_fbz
-            + (s62_t31 * cv0_cq_knuckle_m3_fbz + s62_t32 * cv0_cq_knuckle_m2_fbz);
-        let s62_t50 = s62_t33 * cv1_cq_knuckle_m1_fbz
-            + (s62_t31 * cv1_cq_knuckle_m3_fbz + s62_t32 * cv1_cq_knuckle_m2_fbz);
-        let s62_t51 = s62_t33 * cv2_cq_knuckle_m1_fbz
-            + (s62_t31 * cv2_cq_knuckle_m3_fbz + s62_t32 * cv2_cq_knuckle_m2_fbz);
-        let s62_t52 = s62_t33 * cv3_cq_knuckle_m1_fbz
-            + (s62_t31 * cv3_cq_knuckle_m3_fbz + s62_t32 * cv3_cq_knuckle_m2_fbz);
+        let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t1 * s62_t30 + s62_t38));
+        let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t0 * s62_t30 + s62_t38));
+        let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t1 * s62_t28 + s62_t39);
+        let s62_t45 = s36_t0 * s62_t18 - dy * (s0_t0 * s62_t28 + s62_t39);
+        let s62_t46 = 62.5 * s4_t0 * s1_t0 + 3814697200.0 * s0_t1 * s62_t15 * s62_t19;
+        let s62_t47 = s62_t46 - s4_t0 * (s0_t0 * s62_t29 + dx * dx * dx * dx * s62_t34);
+        let s62_t48 = s62_t46 - s4_t0 * (s0_t1 * s62_t29 + dy * dy * dy * dy * s62_t34);
+        let s62_t49 = s62_t33 * tv0_cq_knuckle_m1_fbz
+            + (s62_t31 * tv0_cq_knuckle_m3_fbz + s62_t32 * tv0_cq_knuckle_m2_fbz);
+        let s62_t50 = s62_t33 * tv1_cq_knuckle_m1_fbz
+            + (s62_t31 * tv1_cq_knuckle_m3_fbz + s62_t32 * tv1_cq_knuckle_m2_fbz);
+        let s62_t51 = s62_t33 * tv2_cq_knuckle_m1_fbz
+            + (s62_t31 * tv2_cq_knuckle_m3_fbz + s62_t32 * tv2_cq_knuckle_m2_fbz);
+        let s62_t52 = s62_t33 * tv3_cq_knuckle_m1_fbz
+            + (s62_t31 * tv3_cq_knuckle_m3_fbz + s62_t32 * tv3_cq_knuckle_m2_fbz);
         [
             [
-                0.5 * (cv0_cq_knuckle_ny - 0.03 * cv0_cq_knuckle_fz),
-                0.5 * (cv1_cq_knuckle_ny - 0.03 * cv1_cq_knuckle_fz),
-                0.5 * (cv2_cq_knuckle_ny - 0.03 * cv2_cq_knuckle_fz),
-                0.5 * (cv3_cq_knuckle_ny - 0.03 * cv3_cq_knuckle_fz),
+                0.5 * (tv0_cq_knuckle_ny - 0.03 * tv0_cq_knuckle_fz),
+                0.5 * (tv1_cq_knuckle_ny - 0.03 * tv1_cq_knuckle_fz),
+                0.5 * (tv2_cq_knuckle_ny - 0.03 * tv2_cq_knuckle_fz),
+                0.5 * (tv3_cq_knuckle_ny - 0.03 * tv3_cq_knuckle_fz),
             ],
             [
                 0.5
-                    * (s62_t21 * cv0_cq_knuckle_m3_fbx + s62_t22 * cv0_cq_knuckle_m2_fbx
-                        + s62_t23 * cv0_cq_knuckle_m1_fbx + s62_t04 * cv0_cq_soft_ny
-                        + s62_t02 * cv0_cq_tip_nz + s62_t40 * cv0_cq_soft_nx
-                        + cv0_cq_tip_fby * s62_t41 + cv0_cq_tip_fbx * s62_t47
-                        + cv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
+                    * (s62_t21 * tv0_cq_knuckle_m3_fbx + s62_t22 * tv0_cq_knuckle_m2_fbx
+                        + s62_t23 * tv0_cq_knuckle_m1_fbx + s62_t04 * tv0_cq_soft_ny
+                        + s62_t02 * tv0_cq_tip_nz + s62_t40 * tv0_cq_soft_nx
+                        + tv0_cq_tip_fby * s62_t41 + tv0_cq_tip_fbx * s62_t47
+                        + tv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
                 0.5
-                    * (s62_t21 * cv1_cq_knuckle_m3_fbx + s62_t22 * cv1_cq_knuckle_m2_fbx
-                        + s62_t23 * cv1_cq_knuckle_m1_fbx + s62_t04 * cv1_cq_soft_ny
-                        + s62_t02 * cv1_cq_tip_nz + s62_t40 * cv1_cq_soft_nx
-                        + cv1_cq_tip_fby * s62_t41 + cv1_cq_tip_fbx * s62_t47
-                        + cv1_cq_tip_fbz * s62_t42
+                    * (s62_t21 * tv1_cq_knuckle_m3_fbx + s62_t22 * tv1_cq_knuckle_m2_fbx
+                        + s62_t23 * tv1_cq_knuckle_m1_fbx + s62_t04 * tv1_cq_soft_ny
+                        + s62_t02 * tv1_cq_tip_nz + s62_t40 * tv1_cq_soft_nx
+                        + tv1_cq_tip_fby * s62_t41 + tv1_cq_tip_fbx * s62_t47
+                        + tv1_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
-                                * (s62_t35 * cv1_cq_knuckle_m3_fby
-                                    + s62_t36 * cv1_cq_knuckle_m2_fby
-                                    + s62_t37 * cv1_cq_knuckle_m1_fby) + s62_t50)),
+                                * (s62_t35 * tv1_cq_knuckle_m3_fby
+                                    + s62_t36 * tv1_cq_knuckle_m2_fby
+                                    + s62_t37 * tv1_cq_knuckle_m1_fby) + s62_t50)),
                 0.5
-                    * (s62_t21 * cv2_cq_knuckle_m3_fbx + s62_t22 * cv2_cq_knuckle_m2_fbx
-                        + s62_t23 * cv2_cq_knuckle_m1_fbx + s62_t04 * cv2_cq_soft_ny
-                        + s62_t02 * cv2_cq_tip_nz + s62_t40 * cv2_cq_soft_nx
-                        + cv2_cq_tip_fby * s62_t41 + cv2_cq_tip_fbx * s62_t47
-                        + cv2_cq_tip_fbz * s62_t42
+                    * (s62_t21 * tv2_cq_knuckle_m3_fbx + s62_t22 * tv2_cq_knuckle_m2_fbx
+                        + s62_t23 * tv2_cq_knuckle_m1_fbx + s62_t04 * tv2_cq_soft_ny
+                        + s62_t02 * tv2_cq_tip_nz + s62_t40 * tv2_cq_soft_nx
+                        + tv2_cq_tip_fby * s62_t41 + tv2_cq_tip_fbx * s62_t47
+                        + tv2_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
-                                * (s62_t35 * cv2_cq_knuckle_m3_fby
-                                    + s62_t36 * cv2_cq_knuckle_m2_fby
-                                    + s62_t37 * cv2_cq_knuckle_m1_fby) + s62_t51)),
+                                * (s62_t35 * tv2_cq_knuckle_m3_fby
+                                    + s62_t36 * tv2_cq_knuckle_m2_fby
+                                    + s62_t37 * tv2_cq_knuckle_m1_fby) + s62_t51)),
                 0.5
-                    * (s62_t21 * cv3_cq_knuckle_m3_fbx + s62_t22 * cv3_cq_knuckle_m2_fbx
-                        + s62_t23 * cv3_cq_knuckle_m1_fbx + s62_t04 * cv3_cq_soft_ny
-                        + s62_t40 * cv3_cq_soft_nx + cv3_cq_tip_fby * s62_t41
-                        + cv3_cq_tip_fbx * s62_t47 + cv3_cq_tip_fbz * s62_t42
+                    * (s62_t21 * tv3_cq_knuckle_m3_fbx + s62_t22 * tv3_cq_knuckle_m2_fbx
+                        + s62_t23 * tv3_cq_knuckle_m1_fbx + s62_t04 * tv3_cq_soft_ny
+                        + s62_t40 * tv3_cq_soft_nx + tv3_cq_tip_fby * s62_t41
+                        + tv3_cq_tip_fbx * s62_t47 + tv3_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
-                                * (s62_t35 * cv3_cq_knuckle_m3_fby
-                                    + s62_t36 * cv3_cq_knuckle_m2_fby
-                                    + s62_t37 * cv3_cq_knuckle_m1_fby) + s62_t52)),
+                                * (s62_t35 * tv3_cq_knuckle_m3_fby
+                                    + s62_t36 * tv3_cq_knuckle_m2_fby
+                                    + s62_t37 * tv3_cq_knuckle_m1_fby) + s62_t52)),
             ],
             [
                 0.5
-                    * (s62_t03 * cv0_cq_soft_nx + s62_t27 * cv0_cq_soft_ny
-                        + s62_t00 * cv0_cq_tip_nz + cv0_cq_tip_fbx * s62_t41
-                        + cv0_cq_tip_fby * s62_t48 + cv0_cq_tip_fbz * s62_t43
+                    * (s62_t03 * tv0_cq_soft_nx + s62_t27 * tv0_cq_soft_ny
+                        + s62_t00 * tv0_cq_tip_nz + tv0_cq_tip_fbx * s62_t41
+                        + tv0_cq_tip_fby * s62_t48 + tv0_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv0_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv0_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv0_cq_knuckle_m1_fbx) + s62_t49)),
+                                * (s62_t35 * tv0_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv0_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv0_cq_knuckle_m1_fbx) + s62_t49)),
                 0.5
-                    * (s62_t24 * cv1_cq_knuckle_m3_fby + s62_t25 * cv1_cq_knuckle_m2_fby
-                        + s62_t26 * cv1_cq_knuckle_m1_fby + s62_t03 * cv1_cq_soft_nx
-                        + s62_t27 * cv1_cq_soft_ny + s62_t00 * cv1_cq_tip_nz
-                        + cv1_cq_tip_fbx * s62_t41 + cv1_cq_tip_fby * s62_t48
-                        + cv1_cq_tip_fbz * s62_t43
+                    * (s62_t24 * tv1_cq_knuckle_m3_fby + s62_t25 * tv1_cq_knuckle_m2_fby
+                        + s62_t26 * tv1_cq_knuckle_m1_fby + s62_t03 * tv1_cq_soft_nx
+                        + s62_t27 * tv1_cq_soft_ny + s62_t00 * tv1_cq_tip_nz
+                        + tv1_cq_tip_fbx * s62_t41 + tv1_cq_tip_fby * s62_t48
+                        + tv1_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv1_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv1_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv1_cq_knuckle_m1_fbx) + s62_t50)),
+                                * (s62_t35 * tv1_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv1_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv1_cq_knuckle_m1_fbx) + s62_t50)),
                 0.5
-                    * (s62_t24 * cv2_cq_knuckle_m3_fby + s62_t25 * cv2_cq_knuckle_m2_fby
-                        + s62_t26 * cv2_cq_knuckle_m1_fby + s62_t03 * cv2_cq_soft_nx
-                        + s62_t27 * cv2_cq_soft_ny + s62_t00 * cv2_cq_tip_nz
-                        + cv2_cq_tip_fbx * s62_t41 + cv2_cq_tip_fby * s62_t48
-                        + cv2_cq_tip_fbz * s62_t43
+                    * (s62_t24 * tv2_cq_knuckle_m3_fby + s62_t25 * tv2_cq_knuckle_m2_fby
+                        + s62_t26 * tv2_cq_knuckle_m1_fby + s62_t03 * tv2_cq_soft_nx
+                        + s62_t27 * tv2_cq_soft_ny + s62_t00 * tv2_cq_tip_nz
+                        + tv2_cq_tip_fbx * s62_t41 + tv2_cq_tip_fby * s62_t48
+                        + tv2_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv2_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv2_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv2_cq_knuckle_m1_fbx) + s62_t51)),
+                                * (s62_t35 * tv2_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv2_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv2_cq_knuckle_m1_fbx) + s62_t51)),
                 0.5
-                    * (s62_t24 * cv3_cq_knuckle_m3_fby + s62_t25 * cv3_cq_knuckle_m2_fby
-                        + s62_t26 * cv3_cq_knuckle_m1_fby + s62_t03 * cv3_cq_soft_nx
-                        + s62_t27 * cv3_cq_soft_ny + cv3_cq_tip_fbx * s62_t41
-                        + cv3_cq_tip_fby * s62_t48 + cv3_cq_tip_fbz * s62_t43
+                    * (s62_t24 * tv3_cq_knuckle_m3_fby + s62_t25 * tv3_cq_knuckle_m2_fby
+                        + s62_t26 * tv3_cq_knuckle_m1_fby + s62_t03 * tv3_cq_soft_nx
+                        + s62_t27 * tv3_cq_soft_ny + tv3_cq_tip_fbx * s62_t41
+                        + tv3_cq_tip_fby * s62_t48 + tv3_cq_tip_fbz * s62_t43
                         - dy * s4_t0
                             * (dx
-                                * (s62_t35 * cv3_cq_knuckle_m3_fbx
-                                    + s62_t36 * cv3_cq_knuckle_m2_fbx
-                                    + s62_t37 * cv3_cq_knuckle_m1_fbx) + s62_t52)),
+                                * (s62_t35 * tv3_cq_knuckle_m3_fbx
+                                    + s62_t36 * tv3_cq_knuckle_m2_fbx
+                                    + s62_t37 * tv3_cq_knuckle_m1_fbx) + s62_t52)),
             ],
             [
                 0.5
-                    * (s0_t04 * cv0_cq_tip_fbz + s62_t07 * cv0_cq_knuckle_m3_fbz
-                        + s62_t06 * cv0_cq_knuckle_m2_fbz
-                        + s62_t05 * cv0_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv0_cq_tip_fbz + s62_t07 * tv0_cq_knuckle_m3_fbz
+                        + s62_t06 * tv0_cq_knuckle_m2_fbz
+                        + s62_t05 * tv0_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv0_cq_knuckle_m3_fbx
-                                + s62_t09 * cv0_cq_knuckle_m2_fbx
-                                + s62_t08 * cv0_cq_knuckle_m1_fbx)
-                        + cv0_cq_tip_fbx * s62_t44 + cv0_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv0_cq_knuckle_m3_fbx
+                                + s62_t09 * tv0_cq_knuckle_m2_fbx
+                                + s62_t08 * tv0_cq_knuckle_m1_fbx)
+                        + tv0_cq_tip_fbx * s62_t44 + tv0_cq_tip_fby * s62_t45),
                 0.5
-                    * (s0_t04 * cv1_cq_tip_fbz + s62_t07 * cv1_cq_knuckle_m3_fbz
-                        + s62_t06 * cv1_cq_knuckle_m2_fbz
-                        + s62_t05 * cv1_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv1_cq_tip_fbz + s62_t07 * tv1_cq_knuckle_m3_fbz
+                        + s62_t06 * tv1_cq_knuckle_m2_fbz
+                        + s62_t05 * tv1_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv1_cq_knuckle_m3_fbx
-                                + s62_t09 * cv1_cq_knuckle_m2_fbx
-                                + s62_t08 * cv1_cq_knuckle_m1_fbx)
+                            * (s62_t10 * tv1_cq_knuckle_m3_fbx
+                                + s62_t09 * tv1_cq_knuckle_m2_fbx
+                                + s62_t08 * tv1_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * cv1_cq_knuckle_m3_fby
-                                + s62_t09 * cv1_cq_knuckle_m2_fby
-                                + s62_t08 * cv1_cq_knuckle_m1_fby)
-                        + cv1_cq_tip_fbx * s62_t44 + cv1_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv1_cq_knuckle_m3_fby
+                                + s62_t09 * tv1_cq_knuckle_m2_fby
+                                + s62_t08 * tv1_cq_knuckle_m1_fby)
+                        + tv1_cq_tip_fbx * s62_t44 + tv1_cq_tip_fby * s62_t45),
                 0.5
-                    * (s0_t04 * cv2_cq_tip_fbz + s62_t07 * cv2_cq_knuckle_m3_fbz
-                        + s62_t06 * cv2_cq_knuckle_m2_fbz
-                        + s62_t05 * cv2_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv2_cq_tip_fbz + s62_t07 * tv2_cq_knuckle_m3_fbz
+                        + s62_t06 * tv2_cq_knuckle_m2_fbz
+                        + s62_t05 * tv2_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv2_cq_knuckle_m3_fbx
-                                + s62_t09 * cv2_cq_knuckle_m2_fbx
-                                + s62_t08 * cv2_cq_knuckle_m1_fbx)
+                            * (s62_t10 * tv2_cq_knuckle_m3_fbx
+                                + s62_t09 * tv2_cq_knuckle_m2_fbx
+                                + s62_t08 * tv2_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * cv2_cq_knuckle_m3_fby
-                                + s62_t09 * cv2_cq_knuckle_m2_fby
-                                + s62_t08 * cv2_cq_knuckle_m1_fby)
-                        + cv2_cq_tip_fbx * s62_t44 + cv2_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv2_cq_knuckle_m3_fby
+                                + s62_t09 * tv2_cq_knuckle_m2_fby
+                                + s62_t08 * tv2_cq_knuckle_m1_fby)
+                        + tv2_cq_tip_fbx * s62_t44 + tv2_cq_tip_fby * s62_t45),
                 0.5
-                    * (s0_t04 * cv3_cq_tip_fbz + s62_t07 * cv3_cq_knuckle_m3_fbz
-                        + s62_t06 * cv3_cq_knuckle_m2_fbz
-                        + s62_t05 * cv3_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv3_cq_tip_fbz + s62_t07 * tv3_cq_knuckle_m3_fbz
+                        + s62_t06 * tv3_cq_knuckle_m2_fbz
+                        + s62_t05 * tv3_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * cv3_cq_knuckle_m3_fbx
-                                + s62_t09 * cv3_cq_knuckle_m2_fbx
-                                + s62_t08 * cv3_cq_knuckle_m1_fbx)
+                            * (s62_t10 * tv3_cq_knuckle_m3_fbx
+                                + s62_t09 * tv3_cq_knuckle_m2_fbx
+                                + s62_t08 * tv3_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * cv3_cq_knuckle_m3_fby
-                                + s62_t09 * cv3_cq_knuckle_m2_fby
-                                + s62_t08 * cv3_cq_knuckle_m1_fby)
-                        + cv3_cq_tip_fbx * s62_t44 + cv3_cq_tip_fby * s62_t45),
+                            * (s62_t10 * tv3_cq_knuckle_m3_fby
+                                + s62_t09 * tv3_cq_knuckle_m2_fby
+                                + s62_t08 * tv3_cq_knuckle_m1_fby)
+                        + tv3_cq_tip_fbx * s62_t44 + tv3_cq_tip_fby * s62_t45),
             ],
         ]
     }
@@ -6368,10 +6331,10 @@ pub mod f32 {
         let s0_t018 = s0_t007 * s0_t011;
         let s0_t019 = -488281.25 * s0_t018;
         let s0_t020 = -15625.0 * s0_t010;
-        let s0_t021 = dy * s0_t013;
-        let s0_t022 = s0_t001 * s0_t002;
-        let s0_t023 = s0_t008 * s0_t010;
-        let s0_t024 = dx * s0_t010;
+        let s0_t021 = dx * s0_t010;
+        let s0_t022 = dy * s0_t013;
+        let s0_t023 = s0_t001 * s0_t002;
+        let s0_t024 = s0_t008 * s0_t010;
         let s0_t025 = dx * s0_t002;
         let s0_t026 = s0_t009 * s0_t009;
         let s0_t027 = s0_t002 * s0_t013;
@@ -6436,7 +6399,7 @@ pub mod f32 {
         let s0_t085 = s0_t000 * s0_t084;
         let s0_t086 = 62.5 * s0_t008 - 125.0 * s0_t026;
         let s0_t087 = s0_t009 * s0_t010;
-        let s0_t088 = 122070310.0 * s0_t023;
+        let s0_t088 = 122070310.0 * s0_t024;
         let s0_t089 = 3.75 * s0_t009;
         let s0_t090 = s0_t033 * s0_t051;
         let s0_t091 = s0_t050 * s0_t054;
@@ -6452,7 +6415,7 @@ pub mod f32 {
         let s0_t101 = 234.375 * s0_t026 + s0_t100;
         let s0_t102 = 2983.8423 * s0_t043 * s0_t064;
         let s0_t103 = -s0_t047;
-        let s0_t104 = s0_t023 + s0_t103;
+        let s0_t104 = s0_t024 + s0_t103;
         let s0_t105 = s0_t033 * s0_t055;
         let s0_t106 = s0_t038 * s0_t061;
         let s0_t107 = s0_t043 * s0_t067;
@@ -6521,7 +6484,7 @@ pub mod f32 {
         let s0_t166 = 7629394400.0 * s0_t164;
         let s0_t167 = 114440920.0 * s0_t018 - 457763680.0 * s0_t069;
         let s0_t168 = 2384185.8 * s0_t123 + s0_t011 * 1192092.9 * (s0_t146 - s0_t045);
-        let s0_t169 = -9155.273 * s0_t115 - 18310.547 * s0_t023;
+        let s0_t169 = -9155.273 * s0_t115 - 18310.547 * s0_t024;
         let s0_t170 = 3421.062 * (-s0_t132 - s0_t156)
             + 16168795000.0 * (-s0_t134 - s0_t157)
             + 3130071700000.0 * (-s0_t136 - s0_t158);
@@ -6541,7 +6504,7 @@ pub mod f32 {
                 - 1220703.1 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007);
         let s0_t178 = 7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087;
         let s0_t179 = s0_t047 + s0_t121;
-        let s0_t180 = -15625.0 * s0_t000 * s0_t024;
+        let s0_t180 = -15625.0 * s0_t000 * s0_t021;
         let s0_t181 = s0_t000
             * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
         let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
@@ -6569,7 +6532,7 @@ pub mod f32 {
         let s0_t193 = s0_t000
             * (s0_t020 + s0_t001 * s0_t122
                 + s0_t009
-                    * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t017 + s0_t022)
+                    * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t017 + s0_t023)
                         + s0_t007
                             * (s0_t017 * s0_t159 - 61035156.0 * s0_t002 * s0_t011
                                 + s0_t001 * (s0_t002 * s0_t159 - 244140620.0 * s0_t011)))
@@ -6601,11 +6564,11 @@ pub mod f32 {
             - 16284517000.0 * s0_t064 * s0_t078)
             + ((34.475475 * s0_t133 + 8278423.0 * s0_t135)
                 + (508891170.0 * s0_t137 - 1103.2152 * s0_t051 * s0_t074));
-        let s0_t202 = s0_t022 * s0_t085 + (62.5 * s0_t012 + 1.875);
+        let s0_t202 = s0_t023 * s0_t085 + (62.5 * s0_t012 + 1.875);
         let s0_t203 = s0_t002 * s0_t098
             + s0_t000 * (s0_t001 * s0_t108 + 3814697200.0 * s0_t163) + s0_t202;
         let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t110))
-            + s0_t021 * s0_t085;
+            + s0_t022 * s0_t085;
         let s0_t205 = s0_t001 * s0_t098
             + s0_t000 * (s0_t016 * s0_t084 + s0_t002 * s0_t108) + s0_t202;
         let s0_t206 = s0_t008 * 234.375 * s0_t003
@@ -6614,11 +6577,11 @@ pub mod f32 {
             + s0_t001
                 * (s0_t120 - 1464843.8 * s0_t014
                     + s0_t011 * (s0_t166 - 488281.25 * s0_t007));
-        let s0_t208 = s0_t021 * s0_t119
+        let s0_t208 = s0_t022 * s0_t119
             + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
         let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305115000.0 * s0_t163 - 58593.75 * s0_t024
+                * (s0_t101 - 14305115000.0 * s0_t163 - 58593.75 * s0_t021
                     + s0_t001 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152));
         let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
@@ -6635,7 +6598,7 @@ pub mod f32 {
         let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
             + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486 * dx * s0_t048 + 76293.945 * s0_t025 * s0_t047)))
-            + (((s0_t027 * s0_t069 * s0_t148 - 76293.945 * s0_t023 * s0_t025)
+            + (((s0_t027 * s0_t069 * s0_t148 - 76293.945 * s0_t024 * s0_t025)
                 + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
                 + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
                     + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
@@ -6656,7 +6619,7 @@ pub mod f32 {
             * (s0_t002
                 * (152.58789 * s0_t014 - 305.17578 * s0_t069
                     + s0_t007 * s0_t011 * (152.58789 - 76.293945 * s0_t009)
-                    - 457.76367 * s0_t023) + s0_t016 * s0_t168)
+                    - 457.76367 * s0_t024) + s0_t016 * s0_t168)
             + s0_t002 * s0_t013 * s0_t168
             + s0_t052
                 * (s0_t013 * s0_t191
@@ -6669,7 +6632,7 @@ pub mod f32 {
                 * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
                     + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
         let dd1_0_2 = s0_t015
-            * (152.58789 * s0_t023 - 76.293945 * s0_t014
+            * (152.58789 * s0_t024 - 76.293945 * s0_t014
                 + s0_t001
                     * (s0_t011 * 1192092.9 * (s0_t045 - s0_t146) - 2384185.8 * s0_t123))
             + dy
@@ -6677,7 +6640,7 @@ pub mod f32 {
                     + s0_t001
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
-                            + 610.35156 * s0_t023)
+                            + 610.35156 * s0_t024)
                     + s0_t008
                         * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s0_t160)
                     + dx * s0_t000 * s0_t144
@@ -6762,7 +6725,7 @@ pub mod f32 {
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
             * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
-                + 152587.89 * (s0_t047 - s0_t023))
+                + 152587.89 * (s0_t047 - s0_t024))
             + s0_t072
                 * (s0_t130 + s0_t131 + s0_t010 * (s0_t154 - 1192092900.0 * s0_t069))
             + s0_t212
@@ -6837,7 +6800,7 @@ pub mod f32 {
         let s1_t21 = s0_t000
             * (s0_t020
                 + s0_t009
-                    * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t016 + s0_t022)
+                    * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t016 + s0_t023)
                         + s0_t007
                             * (238418580000.0 * s0_t016 * s0_t070
                                 - 244140620.0 * s0_t002 * s0_t011
@@ -6929,7 +6892,7 @@ pub mod f32 {
                 * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
                     + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
         let dd2_0_2 = s0_t013
-            * (152.58789 * s0_t023 - 76.293945 * s0_t014
+            * (152.58789 * s0_t024 - 76.293945 * s0_t014
                 + s0_t002
                     * (s0_t011 * 1192092.9 * (s0_t045 - s0_t146) - 2384185.8 * s0_t123))
             + dx
@@ -6942,14 +6905,14 @@ pub mod f32 {
                     + s0_t002
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
-                            + 610.35156 * s0_t023)
+                            + 610.35156 * s0_t024)
                     + s0_t010 * (-1192092.9 * s0_t016 * s0_t018 - 0.01953125))
             + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
                 * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
                     + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
         let dd2_0_3 = s0_t015
-            * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t115 - 18310.547 * s0_t023)
+            * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t115 - 18310.547 * s0_t024)
             + 0.005
                 * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
                     + s1_t24 * s0_t196)
@@ -6963,7 +6926,7 @@ pub mod f32 {
                             + s0_t013 * s1_t19));
         let dd2_1_1 = s0_t015
             * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
-                + 152587.89 * (s0_t047 - s0_t023))
+                + 152587.89 * (s0_t047 - s0_t024))
             + s1_t02 * (s0_t130 + s0_t131 + s0_t010 * (s1_t07 + s0_t154))
             + dy
                 * (1.2207031 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
@@ -7076,7 +7039,7 @@ pub mod f32 {
             - 0.09864594 * s0_t032 * s0_t034 * s0_t050
             - 271.26736 * s0_t037 * s0_t039 * s0_t057 + 542.5347 * s0_t038 * s0_t058
             - 2983.8423 * s0_t042 * s0_t044 * s0_t063 + 5967.6846 * s0_t043 * s0_t064;
-        let s2_t05 = 62.5 * s0_t008 + s0_t022 * s0_t084;
+        let s2_t05 = 62.5 * s0_t008 + s0_t023 * s0_t084;
         let s2_t06 = s0_t020 + s0_t151;
         let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
         let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
@@ -7086,7 +7049,7 @@ pub mod f32 {
                 + (39.0625 * s0_t029 - 53.80544 * s0_t097));
         let s2_t10 = s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
             - 82736.195 * s0_t096 - 305175.78 * s0_t125;
-        let s2_t11 = s0_t000 * s0_t022;
+        let s2_t11 = s0_t000 * s0_t023;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
         let s2_t13 = 1.8191888 * s0_t064 + s0_t143;
         let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697200.0 * s0_t163;
@@ -7234,11 +7197,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1172 ops for this part; the Lagrangian terms would take 2437).
+    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2437).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1172 (370 add, 774 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
+    /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -7254,100 +7217,94 @@ pub mod f32 {
         // id_: Newton-Euler pass, D qdd + C qd + G
         let id_knuckle_ax = -0.03 * q1_d * q1_d;
         let id_knuckle_az = -0.03 * q1_dd;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrtf(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let id_soft_r00 = s1_t08 + 1.0;
-        let id_soft_r01 = s1_t10;
-        let id_soft_r02 = 125.0 * s1_t09;
-        let id_soft_r10 = s1_t10;
-        let id_soft_r11 = s1_t07;
-        let id_soft_r12 = 125.0 * s1_t05;
-        let id_soft_r20 = -125.0 * s1_t09;
-        let id_soft_r21 = -125.0 * s1_t05;
-        let id_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let id_soft_r00 = s1_t7 + 1.0;
+        let id_soft_r01 = dx * dy * s1_t5;
+        let id_soft_r02 = dx * s1_t8;
+        let id_soft_r11 = s1_t6;
+        let id_soft_r12 = dy * s1_t8;
+        let id_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
         let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let id_soft_wx = q1_d * id_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let id_soft_wy = q1_d * id_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
+        let id_soft_wx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+            + q1_d * id_soft_r01;
+        let id_soft_wy = q1_d * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
             + dx * dy * s2_t3 * dy_d;
         let id_soft_wz = q1_d * id_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
-        let s3_t00 = sphj1(62.5 * s1_t02);
+        let s3_t00 = sphj1(62.5 * s1_t2);
         let s3_t01 = 1953125.0 * s2_t1;
         let s3_t02 = -1953125.0 * s2_t1;
-        let s3_t03 = s1_t00 * s2_t3 - 125.0;
-        let s3_t04 = s1_t03 * s3_t00;
-        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t03 = s1_t0 * s2_t3 - 125.0;
+        let s3_t04 = s1_t3 * s3_t00;
+        let s3_t05 = sphj2(125.0 * s1_t2);
         let s3_t06 = dx_d * dx_d;
         let s3_t07 = dy_d * dy_d;
         let s3_t08 = dx_d * id_soft_wz;
         let s3_t09 = dy_d * id_soft_wz;
         let s3_t10 = s3_t07 - s3_t06;
-        let s3_t11 = s1_t03 * s3_t00 * 7629394400.0 * (s3_t06 - s3_t07)
+        let s3_t11 = s1_t3 * s3_t00 * 7629394400.0 * (s3_t06 - s3_t07)
             + s3_t05 * 30517578000.0 * s3_t10;
         let s3_t12 = 7629394400.0 * s3_t04 - 30517578000.0 * s3_t05;
         let s3_t13 = 30517578000.0 * s3_t05 - 7629394400.0 * s3_t04;
         let s3_t14 = s3_t04 * dy_d;
         let s3_t15 = dx_d * id_soft_wy;
         let s3_t16 = dy_d * id_soft_wx;
-        let id_soft_dwx = q1_dd * id_soft_r10 + s3_t03 * dy_dd
-            + dx * s1_t06 * dy_d * id_soft_wy
+        let id_soft_dwx = q1_dd * id_soft_r01 + s3_t03 * dy_dd
+            + dx * s1_t5 * dy_d * id_soft_wy
             + dy
-                * (s1_t00 * s3_t11 + s3_t01 * s3_t06
+                * (s1_t0 * s3_t11 + s3_t01 * s3_t06
                     + dx
                         * (s2_t1 * 1953125.0 * (dx_dd + s3_t09)
                             + s2_t0 * 976562.5 * (-s3_t09 - dx_dd))
                     + s2_t0 * (7812.5 * s3_t15 - 976562.5 * s3_t06))
             + dx_d
                 * (dy_d
-                    * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t01 * s3_t12)
-                        + dx * dx * dx * s3_t13)
-                    + id_soft_wz * (s1_t01 * s2_t3 - 125.0));
-        let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_dd
-            + dy * s1_t06 * dx_d * id_soft_wx
+                    * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t1 * s3_t12)
+                        + dx * dx * dx * s3_t13) + id_soft_wz * (s1_t1 * s2_t3 - 125.0));
+        let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_dd
+            + dy * s1_t5 * dx_d * id_soft_wx
             + dx
-                * (s1_t01 * s3_t11 + s3_t02 * s3_t07
+                * (s1_t1 * s3_t11 + s3_t02 * s3_t07
                     + dy
                         * (s2_t1 * 1953125.0 * (s3_t08 - dy_dd)
                             + s2_t0 * 976562.5 * (dy_dd - s3_t08))
                     + s2_t0 * (976562.5 * s3_t07 + 7812.5 * s3_t16))
             + dy_d
                 * (dx_d
-                    * (dy * (s3_t01 - 976562.5 * s2_t0 + s1_t00 * s3_t13)
+                    * (dy * (s3_t01 - 976562.5 * s2_t0 + s1_t0 * s3_t13)
                         + dy * dy * dy * s3_t12) + s3_t03 * id_soft_wz);
         let id_soft_dwz = 7812.5 * dy * s2_t0 * dx_dd + q1_dd * id_soft_r12
-            + dy_d * id_soft_wy * (s1_t00 * s2_t2 + 125.0)
+            + dy_d * id_soft_wy * (s1_t0 * s2_t2 + 125.0)
             + dx
-                * (s1_t06 * dy_dd
+                * (s1_t5 * dy_dd
                     + dy
-                        * (s1_t03 * s3_t00 * 61035156.0 * s3_t10
+                        * (s1_t3 * s3_t00 * 61035156.0 * s3_t10
                             + s2_t0 * 976562.5 * (s3_t15 + s3_t16)
                             + s2_t1 * 1953125.0 * (-s3_t16 - s3_t15)))
             + dx_d
-                * (61035156.0 * s1_t00 * s3_t14 + 125.0 * id_soft_wx
-                    + s1_t01 * (s2_t2 * id_soft_wx - 61035156.0 * s3_t14));
+                * (61035156.0 * s1_t0 * s3_t14 + 125.0 * id_soft_wx
+                    + s1_t1 * (s2_t2 * id_soft_wx - 61035156.0 * s3_t14));
         let s4_t00 = dl + 0.06;
         let s4_t01 = 62.5 * s2_t0;
         let s4_t02 = -62.5 * s2_t0;
-        let s4_t03 = sphj2(62.5 * s1_t02);
+        let s4_t03 = sphj2(62.5 * s1_t2);
         let s4_t04 = s3_t00 * s3_t00;
         let s4_t05 = q1_d * q1_d;
         let s4_t06 = dy * dy_d;
-        let s4_t07 = s1_t00 * dx_d;
+        let s4_t07 = s1_t0 * dx_d;
         let s4_t08 = dx * dx_d;
-        let s4_t09 = s1_t01 * dy_d;
-        let s4_t10 = s1_t01 * s3_t07;
+        let s4_t09 = s1_t1 * dy_d;
+        let s4_t10 = s1_t1 * s3_t07;
         let s4_t11 = -s3_t06;
         let s4_t12 = 125.0 * s2_t0;
         let s4_t13 = -125.0 * s2_t0;
@@ -7359,56 +7316,56 @@ pub mod f32 {
         let s4_t19 = s4_t01 * dl_dd;
         let s4_t20 = -s3_t07 - dy * dy_dd;
         let s4_t21 = dx * dx * dx * s3_t06;
-        let s4_t22 = 1907348600.0 * (dy * s1_t00 * s3_t06 + dy * dy * dy * s3_t07)
+        let s4_t22 = 1907348600.0 * (dy * s1_t0 * s3_t06 + dy * dy * dy * s3_t07)
             + 3814697200.0 * s4_t08 * s4_t09;
         let s4_t23 = 3814697200.0 * s4_t07;
         let id_soft_ux = id_knuckle_ax + dx * s4_t19
             + dl_d
-                * (2.0 * s1_t04 * q1_d + dx_d * s4_t12
-                    + s1_t03 * s3_t00 * 976562.5 * (-s4_t07 - dx * s4_t06))
+                * (2.0 * s1_t4 * q1_d + dx_d * s4_t12
+                    + s1_t3 * s3_t00 * 976562.5 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (s1_t04 * q1_dd + s4_t15 * s4_t21 + s4_t01 * dx_dd
-                    + s1_t03
+                * (s1_t4 * q1_dd + s4_t15 * s4_t21 + s4_t01 * dx_dd
+                    + s1_t3
                         * (s3_t00
                             * (dx * (488281.25 * s4_t20 - 1464843.8 * s3_t06)
-                                - 488281.25 * s1_t00 * dx_dd - 976562.5 * dx_d * s4_t06)
+                                - 488281.25 * s1_t0 * dx_dd - 976562.5 * dx_d * s4_t06)
                             + s4_t03
                                 * (s4_t06 * s4_t23 + 1907348600.0 * (s4_t21 + dx * s4_t10)))
                     + dx * (s4_t10 * s4_t15 + s4_t02 * s4_t05 + s4_t14 * s4_t17)
                     + dy * dy_d * (q1_d * s4_t14 + s4_t04 * s4_t23));
         let id_soft_uy = dy * s4_t19
             + dl_d
-                * (dy_d * s4_t12 + s1_t03 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s4_t12 + s1_t3 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
             + s4_t00
                 * (s4_t04 * s4_t22 + s4_t01 * dy_dd
-                    + s1_t03
+                    + s1_t3
                         * (s3_t00
                             * (dy
                                 * (488281.25 * (s4_t11 - dx * dx_dd) - 1464843.8 * s3_t07)
-                                - 488281.25 * s1_t01 * dy_dd - 976562.5 * dy_d * s4_t08)
+                                - 488281.25 * s1_t1 * dy_dd - 976562.5 * dy_d * s4_t08)
                             + s4_t03 * s4_t22)) + 9.81;
-        let id_soft_uz = id_knuckle_az + s1_t04 * dl_dd
+        let id_soft_uz = id_knuckle_az + s1_t4 * dl_dd
             + dl_d * (dx * (dx_d * s4_t14 + q1_d * s4_t13) + s4_t06 * s4_t14)
             + s4_t00
-                * (s4_t10 * s4_t16 - s1_t04 * s4_t05 + s4_t13 * s4_t17
+                * (s4_t10 * s4_t16 - s1_t4 * s4_t05 + s4_t13 * s4_t17
                     + dx
                         * (s4_t02 * q1_dd - 15625.0 * s2_t1 * dx_dd
                             + dy * dy_d * (488281250.0 * dx_d * s3_t05 + q1_d * s4_t18))
-                    + s1_t00 * (s3_t06 * s4_t16 + s4_t17 * s4_t18)
+                    + s1_t0 * (s3_t06 * s4_t16 + s4_t17 * s4_t18)
                     + s2_t1 * 15625.0 * (s4_t11 + s4_t20));
-        let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r10 * id_soft_uy
-            + id_soft_r20 * id_soft_uz;
+        let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r01 * id_soft_uy
+            - id_soft_r02 * id_soft_uz;
         let id_soft_ay = id_soft_r01 * id_soft_ux + id_soft_r11 * id_soft_uy
-            + id_soft_r21 * id_soft_uz;
+            - id_soft_r12 * id_soft_uz;
         let id_soft_az = id_soft_r02 * id_soft_ux + id_soft_r12 * id_soft_uy
             + id_soft_r22 * id_soft_uz;
         let id_tip_ux = id_soft_ax + 0.015 * (id_soft_dwy + id_soft_wx * id_soft_wz);
         let id_tip_uy = id_soft_ay + 0.015 * (id_soft_wy * id_soft_wz - id_soft_dwx);
         let id_tip_uz = id_soft_az
             + 0.015 * (-id_soft_wx * id_soft_wx - id_soft_wy * id_soft_wy);
-        let s7_t00 = dy * s1_t00;
-        let s7_t01 = 14.087708 * s1_t02;
-        let s7_t02 = 7.043854 * s1_t02;
+        let s7_t00 = dy * s1_t0;
+        let s7_t01 = 14.087708 * s1_t2;
+        let s7_t02 = 7.043854 * s1_t2;
         let s7_t03 = sphj0(s7_t02);
         let s7_t04 = s7_t03 * s7_t03;
         let s7_t05 = sphj0(s7_t01);
@@ -7429,7 +7386,7 @@ pub mod f32 {
         let s7_t20 = 157.55107 * s7_t03 * s7_t06;
         let s7_t21 = 1.5877081 * s7_t04;
         let s7_t22 = dl_dd * s7_t12;
-        let s7_t23 = 7817.0356 * s1_t01 * s7_t15
+        let s7_t23 = 7817.0356 * s1_t1 * s7_t15
             + 3908.5178 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t22
             + dl_d
@@ -7438,11 +7395,11 @@ pub mod f32 {
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s7_t19 + dx_dd * s7_t12 + s7_t08 * q1_dd
                     + dx * (s4_t10 * s7_t19 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
-                    + dy * dy_d * (7817.0356 * s1_t00 * s7_t09 * dx_d + q1_d * s7_t16)
+                    + dy * dy_d * (7817.0356 * s1_t0 * s7_t09 * dx_d + q1_d * s7_t16)
                     + s7_t03
                         * (s7_t06
                             * (dx * (78.775536 * s4_t20 - 236.32661 * s3_t06)
-                                - 78.775536 * s1_t00 * dx_dd - 157.55107 * dy * s7_t13)
+                                - 78.775536 * s1_t0 * dx_dd - 157.55107 * dy * s7_t13)
                             + s7_t10
                                 * (3908.5178 * (s4_t21 + dx * s4_t10)
                                     + 7817.0356 * s7_t00 * s7_t13)));
@@ -7453,7 +7410,7 @@ pub mod f32 {
                         * (s7_t06
                             * (dy
                                 * (78.775536 * (s4_t11 - dx * dx_dd) - 236.32661 * s3_t07)
-                                - 78.775536 * s1_t01 * dy_dd - 157.55107 * s7_t15)
+                                - 78.775536 * s1_t1 * dy_dd - 157.55107 * s7_t15)
                             + s7_t10 * s7_t23))
             + dl_d
                 * (dy_d * s7_t21 + s7_t03 * s7_t06 * 157.55107 * (-s4_t09 - dy * s4_t08))
@@ -7465,10 +7422,10 @@ pub mod f32 {
                     + dx
                         * (q1_dd * s7_t14 - 22.36717 * s7_t07 * dx_dd
                             + dy * dy_d * (8878.135 * dx_d * s7_t11 + q1_d * s7_t20))
-                    + s1_t00 * (s3_t06 * s7_t18 + s4_t17 * s7_t20)
+                    + s1_t0 * (s3_t06 * s7_t18 + s4_t17 * s7_t20)
                     + s7_t07 * 22.36717 * (s4_t11 + s4_t20));
-        let s8_t00 = 62.5 * s1_t02;
-        let s8_t01 = 31.25 * s1_t02;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -7487,7 +7444,7 @@ pub mod f32 {
         let s8_t17 = 29802322.0 * s8_t08;
         let s8_t18 = 61035.156 * s8_t02 * s8_t05;
         let s8_t19 = dl_dd * s8_t11;
-        let s8_t20 = 59604644.0 * s1_t01 * s7_t15
+        let s8_t20 = 59604644.0 * s1_t1 * s7_t15
             + 29802322.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t19
             + dl_d
@@ -7496,11 +7453,11 @@ pub mod f32 {
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s8_t17 + dx_dd * s8_t11 + s8_t07 * q1_dd
                     + dx * (s4_t10 * s8_t17 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
-                    + dy * dy_d * (59604644.0 * s1_t00 * s8_t08 * dx_d + q1_d * s8_t13)
+                    + dy * dy_d * (59604644.0 * s1_t0 * s8_t08 * dx_d + q1_d * s8_t13)
                     + s8_t02
                         * (s8_t05
                             * (dx * (30517.578 * s4_t20 - 91552.734 * s3_t06)
-                                - 30517.578 * s1_t00 * dx_dd - 61035.156 * dy * s7_t13)
+                                - 30517.578 * s1_t0 * dx_dd - 61035.156 * dy * s7_t13)
                             + s8_t09
                                 * (29802322.0 * (s4_t21 + dx * s4_t10)
                                     + 59604644.0 * s7_t00 * s7_t13)));
@@ -7511,7 +7468,7 @@ pub mod f32 {
                         * (s8_t05
                             * (dy
                                 * (30517.578 * (s4_t11 - dx * dx_dd) - 91552.734 * s3_t07)
-                                - 30517.578 * s1_t01 * dy_dd - 61035.156 * s7_t15)
+                                - 30517.578 * s1_t1 * dy_dd - 61035.156 * s7_t15)
                             + s8_t09 * s8_t20))
             + dl_d
                 * (dy_d * s8_t14 + s8_t02 * s8_t05 * 61035.156 * (-s4_t09 - dy * s4_t08))
@@ -7523,10 +7480,10 @@ pub mod f32 {
                     + dx
                         * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
                             + dy * dy_d * (15258789.0 * dx_d * s8_t10 + q1_d * s8_t18))
-                    + s1_t00 * (s3_t06 * s8_t16 + s4_t17 * s8_t18)
+                    + s1_t0 * (s3_t06 * s8_t16 + s4_t17 * s8_t18)
                     + 1953.125 * s8_t06 * (s4_t11 + s4_t20));
-        let s9_t00 = 110.91229 * s1_t02;
-        let s9_t01 = 55.456146 * s1_t02;
+        let s9_t00 = 110.91229 * s1_t2;
+        let s9_t01 = 55.456146 * s1_t2;
         let s9_t02 = sphj0(s9_t01);
         let s9_t03 = s9_t02 * s9_t02;
         let s9_t04 = sphj0(s9_t00);
@@ -7545,7 +7502,7 @@ pub mod f32 {
         let s9_t17 = 605311.2 * s9_t02 * s9_t05;
         let s9_t18 = 98.41229 * s9_t03;
         let s9_t19 = dl_dd * s9_t11;
-        let s9_t20 = 1861564400.0 * s1_t01 * s7_t15
+        let s9_t20 = 1861564400.0 * s1_t1 * s7_t15
             + 930782200.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t19
             + dl_d
@@ -7554,11 +7511,11 @@ pub mod f32 {
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s9_t16 + dx_dd * s9_t11 + s9_t07 * q1_dd
                     + dx * (s4_t10 * s9_t16 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
-                    + dy * dy_d * (1861564400.0 * s1_t00 * s9_t08 * dx_d + q1_d * s9_t13)
+                    + dy * dy_d * (1861564400.0 * s1_t0 * s9_t08 * dx_d + q1_d * s9_t13)
                     + s9_t02
                         * (s9_t05
                             * (dx * (302655.6 * s4_t20 - 907966.8 * s3_t06)
-                                - 302655.6 * s1_t00 * dx_dd - 605311.2 * dy * s7_t13)
+                                - 302655.6 * s1_t0 * dx_dd - 605311.2 * dy * s7_t13)
                             + s9_t09
                                 * (930782200.0 * (s4_t21 + dx * s4_t10)
                                     + 1861564400.0 * s7_t00 * s7_t13)));
@@ -7569,7 +7526,7 @@ pub mod f32 {
                         * (s9_t05
                             * (dy
                                 * (302655.6 * (s4_t11 - dx * dx_dd) - 907966.8 * s3_t07)
-                                - 302655.6 * s1_t01 * dy_dd - 605311.2 * s7_t15)
+                                - 302655.6 * s1_t1 * dy_dd - 605311.2 * s7_t15)
                             + s9_t09 * s9_t20))
             + dl_d
                 * (dy_d * s9_t18 + s9_t02 * s9_t05 * 605311.2 * (-s4_t09 - dy * s4_t08))
@@ -7581,7 +7538,7 @@ pub mod f32 {
                     + dx
                         * (q1_dd * s9_t12 - 10915.133 * s9_t06 * dx_dd
                             + dy * dy_d * (268545820.0 * dx_d * s9_t10 + q1_d * s9_t17))
-                    + s1_t00 * (s3_t06 * s9_t15 + s4_t17 * s9_t17)
+                    + s1_t0 * (s3_t06 * s9_t15 + s4_t17 * s9_t17)
                     + s9_t06 * 10915.133 * (s4_t11 + s4_t20));
         let id_knuckle_m3_fx = 0.0055555557 * id_knuckle_m3_ux;
         let id_knuckle_m3_fy = 0.0055555557 * id_knuckle_m3_uy;
@@ -7602,14 +7559,14 @@ pub mod f32 {
         let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
         let id_soft_rfx = id_soft_r00 * id_tip_fx + id_soft_r01 * id_tip_fy
             + id_soft_r02 * id_tip_fz;
-        let id_soft_rfz = id_soft_r20 * id_tip_fx + id_soft_r21 * id_tip_fy
-            + id_soft_r22 * id_tip_fz;
+        let id_soft_rfz = id_soft_r22 * id_tip_fz - id_soft_r02 * id_tip_fx
+            - id_soft_r12 * id_tip_fy;
         let id_knuckle_fz = id_soft_rfz + id_knuckle_m3_fz + id_knuckle_m2_fz
             + id_knuckle_m1_fz - 0.00015 * q1_dd;
-        let id_knuckle_ny = id_soft_r10 * id_soft_nx + id_soft_r11 * id_soft_ny
-            + id_soft_r12 * id_tip_nz - 6e-6 * q1_dd - 0.00015 * id_knuckle_az
+        let id_knuckle_ny = id_soft_r11 * id_soft_ny + id_soft_r12 * id_tip_nz
+            - 6e-6 * q1_dd - 0.00015 * id_knuckle_az + id_soft_r01 * id_soft_nx
             + s4_t00
-                * (s1_t04 * id_soft_rfx + 0.88729835 * s9_t04 * id_knuckle_m3_fx
+                * (s1_t4 * id_soft_rfx + 0.88729835 * s9_t04 * id_knuckle_m3_fx
                     + 0.5 * s8_t04 * id_knuckle_m2_fx
                     + 0.11270166 * s7_t05 * id_knuckle_m1_fx
                     + dx
@@ -7620,22 +7577,22 @@ pub mod f32 {
         // outputs
         let s17_t00 = 7812.5 * s2_t0;
         let s17_t01 = dx * dx * dx;
-        let s17_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s17_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s17_t03 = dy * dy * dy;
         let s17_t04 = -78.775536 * s7_t03 * s7_t06;
         let s17_t05 = -30517.578 * s8_t02 * s8_t05;
         let s17_t06 = -302655.6 * s9_t02 * s9_t05;
         let s17_t07 = -488281.25 * s17_t02;
         let s17_t08 = 122070310.0 * s2_t1;
-        let s17_t09 = s1_t04 * s17_t00 - 15625.0 * s2_t1;
-        let s17_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s17_t11 = s17_t10 + 488281.25 * (-s1_t03 * s3_t00 - s17_t02);
-        let s17_t12 = -488281.25 * s1_t03;
-        let s17_t13 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
-        let s17_t14 = -61035156.0 * s1_t03 * s1_t04;
+        let s17_t09 = s1_t4 * s17_t00 - 15625.0 * s2_t1;
+        let s17_t10 = 1953125.0 * s1_t4 * s2_t1;
+        let s17_t11 = s17_t10 + 488281.25 * (-s1_t3 * s3_t00 - s17_t02);
+        let s17_t12 = -488281.25 * s1_t3;
+        let s17_t13 = 3814697200.0 * s1_t3 * s1_t3 * s1_t3;
+        let s17_t14 = -61035156.0 * s1_t3 * s1_t4;
         let s17_t15 = s2_t0 * s17_t08 + s3_t00 * s17_t14;
         let s17_t16 = s17_t07 + s17_t10;
-        let s17_t17 = s4_t01 - 125.0 * s1_t04 * s1_t04;
+        let s17_t17 = s4_t01 - 125.0 * s1_t4 * s1_t4;
         let s17_t18 = id_tip_fy * s17_t13;
         let s17_t19 = id_tip_fx * s17_t13;
         let s17_t20 = id_tip_fz * s17_t14;
@@ -7653,7 +7610,7 @@ pub mod f32 {
             + (s9_t11 * id_knuckle_m3_fy + s8_t11 * id_knuckle_m2_fy);
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
-            50.0 * dx / s4_t00 + 1e-4 * dx_d + (s1_t01 * s2_t2 + 125.0) * id_soft_ny
+            50.0 * dx / s4_t00 + 1e-4 * dx_d + (s1_t1 * s2_t2 + 125.0) * id_soft_ny
                 + dy * (dx * s2_t2 * id_soft_nx + s17_t00 * id_tip_nz)
                 + s4_t00
                     * (s3_t00
@@ -7663,10 +7620,10 @@ pub mod f32 {
                         + dx
                             * (s3_t00 * s17_t03 * s17_t18
                                 + dy * (id_tip_fy * s17_t11 + s17_t22)
-                                + id_tip_fz * (s17_t09 + s1_t01 * s17_t15) + s17_t23)
-                        + s1_t00
+                                + id_tip_fz * (s17_t09 + s1_t1 * s17_t15) + s17_t23)
+                        + s1_t0
                             * (id_tip_fx
-                                * (s3_t00 * (s17_t12 + s1_t01 * s17_t13) + s17_t16)
+                                * (s3_t00 * (s17_t12 + s1_t1 * s17_t13) + s17_t16)
                                 + s17_t24) + s17_t25),
             50.0 * dy / s4_t00 + 1e-4 * dy_d
                 + dx * (dy * s2_t3 * id_soft_ny - 7812.5 * s2_t0 * id_tip_nz)
@@ -7679,20 +7636,20 @@ pub mod f32 {
                         + dy
                             * (s3_t00 * s17_t01 * s17_t19 + s17_t23
                                 + dx * (id_tip_fx * s17_t11 + s17_t24)
-                                + id_tip_fz * (s17_t09 + s1_t00 * s17_t15))
-                        + s1_t01
+                                + id_tip_fz * (s17_t09 + s1_t0 * s17_t15))
+                        + s1_t1
                             * (s17_t22
                                 + id_tip_fy
-                                    * (s3_t00 * (s17_t12 + s1_t00 * s17_t13) + s17_t16))
+                                    * (s3_t00 * (s17_t12 + s1_t0 * s17_t13) + s17_t16))
                         + s17_t26),
-            200.0 * dl - 25.0 * (s1_t00 + s1_t01) / (s4_t00 * s4_t00)
+            200.0 * dl - 25.0 * (s1_t0 + s1_t1) / (s4_t00 * s4_t00)
                 + 0.88729835 * s9_t04 * id_knuckle_m3_fz
                 + 0.5 * s8_t04 * id_knuckle_m2_fz
-                + 0.11270166 * s7_t05 * id_knuckle_m1_fz + s1_t04 * id_tip_fz
+                + 0.11270166 * s7_t05 * id_knuckle_m1_fz + s1_t4 * id_tip_fz
                 + 1e-4 * dl_d
                 + s17_t02 * 488281.25 * (-s17_t01 * id_tip_fx - s17_t03 * id_tip_fy)
-                + dx * (s17_t25 + id_tip_fx * (s1_t01 * s17_t07 + s17_t17))
-                + dy * (s17_t26 + id_tip_fy * (s1_t00 * s17_t07 + s17_t17)),
+                + dx * (s17_t25 + id_tip_fx * (s1_t1 * s17_t07 + s17_t17))
+                + dy * (s17_t26 + id_tip_fy * (s1_t0 * s17_t07 + s17_t17)),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -7701,11 +7658,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (988 ops for this part; the Lagrangian terms would take 2115). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2115). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1545 (483 add, 1030 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
+    /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -7720,123 +7677,117 @@ pub mod f32 {
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
         let bi_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrtf(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let bi_soft_r00 = s1_t08 + 1.0;
-        let bi_soft_r01 = s1_t10;
-        let bi_soft_r02 = 125.0 * s1_t09;
-        let bi_soft_r10 = s1_t10;
-        let bi_soft_r11 = s1_t07;
-        let bi_soft_r12 = 125.0 * s1_t05;
-        let bi_soft_r20 = -125.0 * s1_t09;
-        let bi_soft_r21 = -125.0 * s1_t05;
-        let bi_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let bi_soft_r00 = s1_t7 + 1.0;
+        let bi_soft_r01 = dx * dy * s1_t5;
+        let bi_soft_r02 = dx * s1_t8;
+        let bi_soft_r11 = s1_t6;
+        let bi_soft_r12 = dy * s1_t8;
+        let bi_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let bi_soft_wx = q1_d * bi_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+        let bi_soft_wx = q1_d * bi_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
             - dx * dy * s2_t2 * dx_d;
         let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t01 * s2_t2) * dx_d;
+            + (125.0 - s1_t1 * s2_t2) * dx_d;
         let bi_soft_wz = q1_d * bi_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t02);
+        let s3_t00 = sphj1(62.5 * s1_t2);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = 125.0 - s1_t00 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t03 = s1_t3 * s3_t00;
+        let s3_t04 = 125.0 - s1_t0 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t2);
         let s3_t06 = dx_d * dx_d;
         let s3_t07 = dy_d * dy_d;
         let s3_t08 = s3_t06 - s3_t07;
         let s3_t09 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t05;
-        let s3_t10 = s1_t03 * s3_t00 * 7629394400.0 * s3_t08
+        let s3_t10 = s1_t3 * s3_t00 * 7629394400.0 * s3_t08
             - s3_t05 * 30517578000.0 * s3_t08;
         let s3_t11 = s3_t03 * 61035156.0 * dy_d;
         let s3_t12 = s2_t2 * bi_soft_wx;
         let s3_t13 = s2_t2 * bi_soft_wz;
         let bi_soft_dwx = dx_d
-            * (dy_d * (dx * (s2_t2 + s1_t01 * s3_t09) - dx * dx * dx * s3_t09)
-                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t01 * s2_t2) * bi_soft_wz)
+            * (dy_d * (dx * (s2_t2 + s1_t1 * s3_t09) - dx * dx * dx * s3_t09)
+                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t1 * s2_t2) * bi_soft_wz)
             - 7812.5 * s3_t02 * dy_d * bi_soft_wy
-            - dy * (s2_t2 * s3_t06 - s1_t00 * s3_t10 + dx * dy_d * s3_t13);
+            - dy * (s2_t2 * s3_t06 - s1_t0 * s3_t10 + dx * dy_d * s3_t13);
         let bi_soft_dwy = dy_d
             * (7812.5 * s3_t02 * bi_soft_wx
-                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t09) - dy * dy * dy * s3_t09)
+                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t09) - dy * dy * dy * s3_t09)
                 - s3_t04 * bi_soft_wz) - 7812.5 * s3_t01 * dx_d * bi_soft_wx
-            - dx * (dy * dx_d * s3_t13 - s1_t01 * s3_t10 - s2_t2 * s3_t07);
+            - dx * (dy * dx_d * s3_t13 - s1_t1 * s3_t10 - s2_t2 * s3_t07);
         let bi_soft_dwz = dy_d * (dx * dy * s3_t12 + s3_t04 * bi_soft_wy)
-            - dx * dy * s1_t03 * s3_t00 * 61035156.0 * s3_t08
+            - dx * dy * s1_t3 * s3_t00 * 61035156.0 * s3_t08
             + dx_d
-                * (s1_t00 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
-                    - s1_t01 * (s3_t11 + s3_t12));
+                * (s1_t0 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
+                    - s1_t1 * (s3_t11 + s3_t12));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t02);
+        let s4_t02 = sphj2(62.5 * s1_t2);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
         let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t00 * s3_t06;
-        let s4_t07 = s1_t01 * s3_t07;
+        let s4_t06 = s1_t0 * s3_t06;
+        let s4_t07 = s1_t1 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
         let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t03 * s4_t02;
+        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
         let s4_t11 = 1907348600.0 * s4_t02;
-        let s4_t12 = 3814697200.0 * s1_t01;
+        let s4_t12 = 3814697200.0 * s1_t1;
         let s4_t13 = -125.0 * s2_t0;
         let s4_t14 = dx_d * s4_t13
-            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
         let s4_t15 = -31250.0 * s2_t1 * q1_d;
         let s4_t16 = 31250.0 * s2_t1;
         let bi_soft_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 1907348600.0 * s3_t06 * s4_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 3814697200.0 * s4_t10 + s1_t03 * s4_t08)
+                        * (dx_d * (s1_t0 * 3814697200.0 * s4_t10 + s1_t3 * s4_t08)
                             + s4_t15)
                     + dx
                         * (1907348600.0 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
                             + dx_d * s4_t15
-                            + s1_t03
+                            + s1_t3
                                 * (s4_t07 * s4_t11
                                     - s3_t00 * (1464843.8 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
+            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
         let bi_soft_uy = s4_t00
             * (s4_t03 * (1907348600.0 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t03
+                + s1_t3
                     * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
                         + dy
                             * (s4_t06 * s4_t11
                                 - s3_t00 * (488281.25 * s3_t06 + 1464843.8 * s3_t07))))
             - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d))
-            + 9.81;
+                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d)) + 9.81;
         let bi_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
                 + s3_t05
                     * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
             - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
-        let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r10 * bi_soft_uy
-            + bi_soft_r20 * bi_soft_uz;
+        let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r01 * bi_soft_uy
+            - bi_soft_r02 * bi_soft_uz;
         let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
-            + bi_soft_r21 * bi_soft_uz;
+            - bi_soft_r12 * bi_soft_uz;
         let bi_soft_az = bi_soft_r02 * bi_soft_ux + bi_soft_r12 * bi_soft_uy
             + bi_soft_r22 * bi_soft_uz;
         let bi_tip_ux = bi_soft_ax + 0.015 * (bi_soft_dwy + bi_soft_wx * bi_soft_wz);
         let bi_tip_uy = bi_soft_ay + 0.015 * (bi_soft_wy * bi_soft_wz - bi_soft_dwx);
         let bi_tip_uz = bi_soft_az
             - 0.015 * (bi_soft_wx * bi_soft_wx + bi_soft_wy * bi_soft_wy);
-        let s7_t00 = 14.087708 * s1_t02;
-        let s7_t01 = 7.043854 * s1_t02;
+        let s7_t00 = 14.087708 * s1_t2;
+        let s7_t01 = 7.043854 * s1_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = s7_t02 * s7_t02;
         let s7_t04 = sphj0(s7_t00);
@@ -7847,20 +7798,20 @@ pub mod f32 {
         let s7_t09 = sphj2(s7_t00);
         let s7_t10 = dy * dy_d;
         let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t01 * dy_d;
+        let s7_t12 = s1_t1 * dy_d;
         let s7_t13 = -157.55107 * s7_t05;
         let s7_t14 = s7_t07 + s7_t02 * s7_t08;
         let s7_t15 = 3908.5178 * s7_t08;
         let s7_t16 = -1.5877081 * s7_t03;
         let s7_t17 = -44.73434 * s7_t06 * q1_d;
-        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s7_t16;
         let s7_t19 = 44.73434 * s7_t06;
         let bi_knuckle_m1_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 3908.5178 * s3_t06 * s7_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
+                        * (dx_d * (s1_t0 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
                             + s7_t17)
                     + dx
                         * (3908.5178 * s7_t07 * s4_t07 - 0.79385406 * s7_t03 * s4_t04
@@ -7873,10 +7824,10 @@ pub mod f32 {
             * (s7_t07
                 * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t11 * s7_t12)
                 + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t01 * s7_t08)
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t1 * s7_t08)
                         + dy * dy * dy * s3_t07 * s7_t15
                         + dy
-                            * (s1_t00 * s3_t06 * s7_t15
+                            * (s1_t0 * s3_t06 * s7_t15
                                 - s7_t05 * (78.775536 * s3_t06 + 236.32661 * s3_t07))))
             - dl_d
                 * (s7_t02 * s7_t05 * 157.55107 * (s7_t12 + s4_t01 * dx_d)
@@ -7887,8 +7838,8 @@ pub mod f32 {
                 + q1_d * s7_t18)
             - dl_d
                 * (s7_t10 * s7_t19 + dx * (1.5877081 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t02;
-        let s8_t01 = 31.25 * s1_t02;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -7902,16 +7853,16 @@ pub mod f32 {
         let s8_t12 = 29802322.0 * s8_t08;
         let s8_t13 = -31.25 * s8_t03;
         let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s8_t13;
-        let s8_t16 = 59604644.0 * s1_t01;
+        let s8_t16 = 59604644.0 * s1_t1;
         let s8_t17 = 3906.25 * s8_t06;
         let bi_knuckle_m2_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 29802322.0 * s3_t06 * s8_t11
                     + dy * dy_d
                         * (s8_t14
-                            + dx_d * (s1_t00 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
+                            + dx_d * (s1_t0 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.0 * s8_t07 * s4_t07 - 15.625 * s8_t03 * s4_t04
                             + dx_d * s8_t14
@@ -7925,7 +7876,7 @@ pub mod f32 {
                     * (dy * dy * dy * s3_t07 * s8_t12
                         + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
                         + dy
-                            * (s1_t00 * s3_t06 * s8_t12
+                            * (s1_t0 * s3_t06 * s8_t12
                                 - s8_t05 * (30517.578 * s3_t06 + 91552.734 * s3_t07))))
             - dl_d
                 * (s8_t02 * s8_t05 * 61035.156 * (s7_t12 + s4_t01 * dx_d)
@@ -7935,8 +7886,8 @@ pub mod f32 {
                 - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
                 - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
             - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229 * s1_t02;
-        let s9_t01 = 55.456146 * s1_t02;
+        let s9_t00 = 110.91229 * s1_t2;
+        let s9_t01 = 55.456146 * s1_t2;
         let s9_t02 = sphj0(s9_t01);
         let s9_t03 = s9_t02 * s9_t02;
         let s9_t04 = sphj0(s9_t00);
@@ -7948,17 +7899,17 @@ pub mod f32 {
         let s9_t10 = -605311.2 * s9_t05;
         let s9_t11 = s9_t07 + s9_t02 * s9_t08;
         let s9_t12 = 930782200.0 * s9_t08;
-        let s9_t13 = 1861564400.0 * s1_t01;
+        let s9_t13 = 1861564400.0 * s1_t1;
         let s9_t14 = -98.41229 * s9_t03;
         let s9_t15 = -21830.266 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t00 * dx_d + s4_t01 * dy_d)
+        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t0 * dx_d + s4_t01 * dy_d)
             + dx_d * s9_t14;
         let s9_t17 = 21830.266 * s9_t06;
         let bi_knuckle_m3_ux = bi_knuckle_ax
             + s4_t00
                 * (dx * dx * dx * 930782200.0 * s3_t06 * s9_t11
                     + dy * dy_d
-                        * (dx_d * (s1_t00 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
+                        * (dx_d * (s1_t0 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
                             + s9_t15)
                     + dx
                         * (930782200.0 * s9_t07 * s4_t07 - 49.206146 * s9_t03 * s4_t04
@@ -7973,7 +7924,7 @@ pub mod f32 {
                     * (dy * dy * dy * s3_t07 * s9_t12
                         + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
                         + dy
-                            * (s1_t00 * s3_t06 * s9_t12
+                            * (s1_t0 * s3_t06 * s9_t12
                                 - s9_t05 * (302655.6 * s3_t06 + 907966.8 * s3_t07))))
             - dl_d
                 * (s9_t02 * s9_t05 * 605311.2 * (s7_t12 + s4_t01 * dx_d) + dy_d * s9_t14)
@@ -8002,12 +7953,12 @@ pub mod f32 {
         let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fbx;
         let bi_soft_rfx = bi_soft_r00 * bi_tip_fbx + bi_soft_r01 * bi_tip_fby
             + bi_soft_r02 * bi_tip_fbz;
-        let bi_soft_rfz = bi_soft_r20 * bi_tip_fbx + bi_soft_r21 * bi_tip_fby
-            + bi_soft_r22 * bi_tip_fbz;
+        let bi_soft_rfz = bi_soft_r22 * bi_tip_fbz - bi_soft_r02 * bi_tip_fbx
+            - bi_soft_r12 * bi_tip_fby;
         let bi_knuckle_fz = bi_knuckle_m3_fbz + bi_knuckle_m2_fbz + bi_knuckle_m1_fbz
             + bi_soft_rfz;
-        let bi_knuckle_ny = bi_soft_r10 * bi_soft_nx + bi_soft_r11 * bi_soft_ny
-            + bi_soft_r12 * bi_tip_nz
+        let bi_knuckle_ny = bi_soft_r11 * bi_soft_ny + bi_soft_r12 * bi_tip_nz
+            + bi_soft_r01 * bi_soft_nx
             - s4_t00
                 * (dx
                     * (49.206146 * s9_t03 * bi_knuckle_m3_fbz
@@ -8016,26 +7967,25 @@ pub mod f32 {
                         + 62.5 * s2_t0 * bi_soft_rfz)
                     - 0.88729835 * s9_t04 * bi_knuckle_m3_fbx
                     - 0.5 * s8_t04 * bi_knuckle_m2_fbx
-                    - 0.11270166 * s7_t04 * bi_knuckle_m1_fbx - s1_t04 * bi_soft_rfx);
+                    - 0.11270166 * s7_t04 * bi_knuckle_m1_fbx - s1_t4 * bi_soft_rfx);
         // D and tau - C qd - G - F for the solve
-        let s18_t000 = s1_t00 + s1_t01;
+        let s18_t000 = s1_t0 + s1_t1;
         let s18_t001 = dx * dx * dx;
-        let s18_t002 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t002 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s18_t003 = dy * dy * dy;
         let s18_t004 = dy * dy * dy * dy;
         let s18_t005 = dx * dx * dx * dx;
-        let s18_t006 = s1_t00 * s1_t01;
+        let s18_t006 = s1_t0 * s1_t1;
         let s18_t007 = s2_t0 * s2_t1;
-        let s18_t008 = s1_t04 * s1_t04;
+        let s18_t008 = s1_t4 * s1_t4;
         let s18_t009 = s2_t0 * s18_t008;
-        let s18_t010 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t010 = s1_t3 * s1_t3 * s1_t3;
         let s18_t011 = s18_t001 * s18_t002;
         let s18_t012 = s2_t1 * s2_t1;
-        let s18_t013 = s1_t01 * s18_t002;
-        let s18_t014 = s1_t00 * s18_t002;
-        let s18_t015 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t016 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03
-            * s1_t03;
+        let s18_t013 = s1_t1 * s18_t002;
+        let s18_t014 = s1_t0 * s18_t002;
+        let s18_t015 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t016 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s18_t017 = s4_t00 * s4_t00;
         let s18_t018 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
         let s18_t019 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
@@ -8047,21 +7997,21 @@ pub mod f32 {
         let s18_t025 = s9_t02 * s9_t05;
         let s18_t026 = -302655.6 * s18_t025;
         let s18_t027 = -488281.25 * s18_t002;
-        let s18_t028 = -488281.25 * s1_t03;
+        let s18_t028 = -488281.25 * s1_t3;
         let s18_t029 = 3814697200.0 * s18_t010;
-        let s18_t030 = s1_t03 * s1_t04;
+        let s18_t030 = s1_t3 * s1_t4;
         let s18_t031 = dy * s18_t029;
         let s18_t032 = -0.79385406 * s7_t03;
         let s18_t033 = -15.625 * s8_t03;
         let s18_t034 = -49.206146 * s9_t03;
-        let s18_t035 = s1_t04 * s2_t1;
+        let s18_t035 = s1_t4 * s2_t1;
         let s18_t036 = -3814697200.0 * s3_t00 * s18_t010;
         let s18_t037 = 302655.6 * s18_t025;
         let s18_t038 = 30517.578 * s18_t023;
         let s18_t039 = 78.775536 * s18_t021;
         let s18_t040 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
         let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
-        let s18_t042 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
+        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
         let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
         let s18_t044 = 0.0035011352 * s18_t018;
         let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
@@ -8084,7 +8034,7 @@ pub mod f32 {
         let s18_t060 = 14648.4375 * s2_t0 - 29296.875 * s2_t1;
         let s18_t061 = s2_t0 - s18_t008;
         let s18_t062 = 38146.973 * (s18_t007 - s18_t012) - 9536.743 * s18_t002;
-        let s18_t063 = s18_t009 - s1_t04 * s1_t04 * s1_t04 * s1_t04;
+        let s18_t063 = s18_t009 - s1_t4 * s1_t4 * s1_t4 * s1_t4;
         let s18_t064 = 0.6948476 * s18_t045 - 2.7793903 * s7_t06 * s7_t06
             - 33908.42 * s8_t06 * s8_t06 - 661889.56 * s9_t06 * s9_t06
             + 8477.105 * s18_t047 + 165472.39 * s18_t049;
@@ -8110,7 +8060,7 @@ pub mod f32 {
         let s18_t080 = s18_t001 * bi_tip_fbx;
         let s18_t081 = s18_t003 * bi_tip_fby;
         let s18_t082 = -61035156.0 * bi_tip_fbz * s18_t030;
-        let s18_t083 = s1_t06 * bi_tip_nz;
+        let s18_t083 = s1_t5 * bi_tip_nz;
         let s18_t084 = 22.36717 * s7_t06 * bi_knuckle_m1_fbz
             + (10915.133 * s9_t06 * bi_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
@@ -8122,28 +8072,28 @@ pub mod f32 {
             - dx
                 * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t040)
                     + s4_t00 * s18_t003 * s18_t036);
-        let s18_t088 = s1_t04 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t01 * s2_t0
-            + s1_t00 * (915527.4 * s18_t013 - 234.375 * s18_t061) + s18_t005 * s18_t076
+        let s18_t088 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
+            + s1_t0 * (915527.4 * s18_t013 - 234.375 * s18_t061) + s18_t005 * s18_t076
             + 0.015;
         let s18_t089 = dx * s18_t003 * s18_t076
             - dy
-                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t04
+                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t4
                     - 915527.4 * s18_t011);
         let s18_t090 = 0.04932297 * s7_t04 * s18_t021 - 0.09864594 * s7_t03 * s7_t06
             - 271.26736 * s8_t03 * s8_t06 - 2983.8423 * s9_t03 * s9_t06
             + 135.63368 * s8_t04 * s18_t023 + 1491.9211 * s9_t04 * s18_t025;
-        let s18_t091 = 305175.78 * s1_t03 * s3_t00 * s18_t008
-            - 610351.56 * s1_t04 * s18_t007 + 0.3474238 * s18_t045 + 4238.5527 * s18_t047
+        let s18_t091 = 305175.78 * s1_t3 * s3_t00 * s18_t008
+            - 610351.56 * s1_t4 * s18_t007 + 0.3474238 * s18_t045 + 4238.5527 * s18_t047
             + 82736.195 * s18_t049;
-        let s18_t092 = s18_t042 + s1_t01 * s18_t075;
-        let s18_t093 = s18_t042 + s1_t00 * s18_t075;
+        let s18_t092 = s18_t042 + s1_t1 * s18_t075;
+        let s18_t093 = s18_t042 + s1_t0 * s18_t075;
         let s18_t094 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t092);
         let s18_t095 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
-        let s18_t096 = s18_t095 - s1_t01 * s18_t060
-            - s4_t00 * (s18_t005 * s18_t036 + s1_t00 * s18_t040);
+        let s18_t096 = s18_t095 - s1_t1 * s18_t060
+            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t040);
         let s18_t097 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t093);
-        let s18_t098 = s18_t095 - s1_t00 * s18_t060
-            - s4_t00 * (s18_t004 * s18_t036 + s1_t01 * s18_t040);
+        let s18_t098 = s18_t095 - s1_t0 * s18_t060
+            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t040);
         let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
             + (s18_t052 * s18_t055 + 9536.743 * s18_t002 * s18_t006))
             + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
@@ -8152,69 +8102,68 @@ pub mod f32 {
         let d0_0 = 0.61035156 * s18_t002 * s18_t004
             + dx * s4_t00
                 * (0.00026461802 * s7_t03 + 0.008333334 * s8_t03 + 0.016402049 * s9_t03)
-            + s18_t017 * (s1_t00 * s18_t058 + s18_t059)
-            + s1_t01 * (0.61035156 * s18_t014 - 0.00015625 * s18_t061)
+            + s18_t017 * (s1_t0 * s18_t058 + s18_t059)
+            + s1_t1 * (0.61035156 * s18_t014 - 0.00015625 * s18_t061)
             + 0.005 * (s18_t067 * s18_t067 + s18_t088 * s18_t088 + s18_t089 * s18_t089)
             + 2.101e-5;
         let d0_1 = dx * s18_t051
-            - s1_t01
-                * (s2_t0
-                    * (152.58789 * s1_t00 * s2_t1 - 0.009765625 * s1_t04 + 0.01953125)
+            - s1_t1
+                * (s2_t0 * (152.58789 * s1_t0 * s2_t1 - 0.009765625 * s1_t4 + 0.01953125)
                     - 0.01953125 * s2_t1 - 76.293945 * s18_t014) - s18_t004 * s18_t056
             - s18_t017
-                * (s1_t00 * s18_t090 - 0.0004970482 * s7_t03 * s7_t04
+                * (s1_t0 * s18_t090 - 0.0004970482 * s7_t03 * s7_t04
                     - 0.06944445 * s8_t03 * s8_t04 - 0.24255851 * s9_t03 * s9_t04)
             + 0.005 * (s18_t087 * s18_t089 + s18_t088 * s18_t096 + s18_t067 * s18_t094)
             + 1.25e-6;
         let d0_2 = dx * s18_t003 * s18_t056
             - dy
                 * (dx
-                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t04 - 0.01953125)
+                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t4 - 0.01953125)
                         + s18_t017 * s18_t090) - s18_t051 - s18_t001 * s18_t056)
             + 0.005 * (s18_t087 * s18_t088 + s18_t089 * s18_t098 + s18_t067 * s18_t097);
-        let d0_3 = 0.625 * dx * s4_t00 * s1_t04 * s1_t04 * s1_t04 - 1.878361e-5 * s7_t04
+        let d0_3 = 0.625 * dx * s4_t00 * s1_t4 * s1_t4 * s1_t4 - 1.878361e-5 * s7_t04
             - 0.00013333333 * s8_t04 - 0.00014788305 * s9_t04
-            + s1_t04
+            + s1_t4
                 * (s2_t0 * 1.171875 * s18_t000
                     + s4_t00
                         * (2441.4063 * s18_t011
                             + dx * (2441.4063 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
             + 0.005 * (s18_t072 * s18_t088 + s18_t077 * s18_t089);
         let d1_1 = 0.005 * (s18_t096 * s18_t096 + s18_t094 * s18_t094)
-            - s18_t004 * s18_t062 - s18_t017 * (s1_t00 * s18_t064 - s18_t005 * s18_t057)
-            - s1_t01 * s18_t069 + s18_t099;
+            - s18_t004 * s18_t062 - s18_t017 * (s1_t0 * s18_t064 - s18_t005 * s18_t057)
+            - s1_t1 * s18_t069 + s18_t099;
         let d1_2 = dy * s18_t001 * s18_t068
             + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
             + 0.005 * (s18_t094 * s18_t097 + s18_t087 * (s18_t096 + s18_t098));
         let d1_3 = 0.005 * (s18_t072 * s18_t096 + s18_t077 * s18_t087)
-            - s4_t00 * (s18_t001 * s18_t091 + dx * (s18_t073 + s1_t01 * s18_t091));
+            - s4_t00 * (s18_t001 * s18_t091 + dx * (s18_t073 + s1_t1 * s18_t091));
         let d2_2 = s18_t099 - s18_t005 * s18_t062
-            - s18_t017 * (s1_t01 * s18_t064 - s18_t004 * s18_t057) - s1_t00 * s18_t069
+            - s18_t017 * (s1_t1 * s18_t064 - s18_t004 * s18_t057) - s1_t0 * s18_t069
             + 0.005 * (s18_t098 * s18_t098 + s18_t097 * s18_t097);
         let d2_3 = 0.005 * (s18_t072 * s18_t087 + s18_t077 * s18_t098)
-            - s4_t00 * (s18_t003 * s18_t091 + dy * (s18_t073 + s1_t00 * s18_t091));
+            - s4_t00 * (s18_t003 * s18_t091 + dy * (s18_t073 + s1_t0 * s18_t091));
         let d3_3 = s18_t008 * (s18_t002 * 610351.56 * s18_t050 + 0.005)
             + s18_t016 * 1192092900.0
                 * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
             - s18_t015 * 305175.78 * s18_t050
-            + s1_t00
+            + s1_t0
                 * (3576278800.0 * s18_t004 * s18_t016 + 19.53125 * s18_t002
-                    + s1_t01 * (1220703.1 * s18_t002 * s18_t008 - 610351.56 * s18_t015)
+                    + s1_t1 * (1220703.1 * s18_t002 * s18_t008 - 610351.56 * s18_t015)
                     + s18_t058 - 78.125 * s18_t063)
-            - s1_t01
+            - s1_t1
                 * (78.125 * s18_t063 - 3576278800.0 * s18_t005 * s18_t016
                     - 19.53125 * s18_t002 + s18_t070);
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 1e-4 * dx_d - 50.0 * dx / s4_t00
-            - (125.0 - s1_t01 * s2_t2) * bi_soft_ny
+            - (125.0 - s1_t1 * s2_t2) * bi_soft_ny
             + dy * (dx * s2_t2 * bi_soft_nx + s18_t083)
             + s4_t00
                 * (s18_t085 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t079)
-                    - s1_t00
+                    - s1_t0
                         * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
                             + bi_knuckle_m1_fbx * s18_t022
                             + bi_tip_fbx
-                                * (s3_t00 * (s18_t028 + s1_t01 * s18_t029) + s18_t041))
+                                * (s3_t00 * (s18_t028 + s1_t1 * s18_t029) + s18_t041))
                     - s3_t00
                         * (s18_t005 * s18_t078
                             + s18_t001 * (s18_t082 + bi_tip_fby * s18_t031))
@@ -8229,11 +8178,11 @@ pub mod f32 {
             - dx * (dy * s2_t2 * bi_soft_ny + s18_t083)
             + s4_t00
                 * (s18_t086 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t079)
-                    - s1_t01
+                    - s1_t1
                         * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
                             + bi_knuckle_m1_fby * s18_t022
                             + bi_tip_fby
-                                * (s3_t00 * (s18_t028 + s1_t00 * s18_t029) + s18_t041))
+                                * (s3_t00 * (s18_t028 + s1_t0 * s18_t029) + s18_t041))
                     - s3_t00
                         * (s18_t003 * (dx * s18_t078 + s18_t082)
                             + s18_t004 * bi_tip_fby * s18_t029)
@@ -8244,7 +8193,7 @@ pub mod f32 {
                                     + bi_knuckle_m2_fbx * s18_t038
                                     + bi_knuckle_m1_fbx * s18_t039 + bi_tip_fbx * s18_t040)
                             + s18_t084 + bi_tip_fbz * s18_t093));
-        let b3 = dl_tau - 1e-4 * dl_d - s1_t04 * bi_tip_fbz
+        let b3 = dl_tau - 1e-4 * dl_d - s1_t4 * bi_tip_fbz
             - 0.11270166 * s7_t04 * bi_knuckle_m1_fbz - 0.5 * s8_t04 * bi_knuckle_m2_fbz
             - 0.88729835 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
             + 25.0 * s18_t000 / (s4_t00 * s4_t00)
@@ -8252,32 +8201,30 @@ pub mod f32 {
             + dx * (s18_t085 + bi_tip_fbx * s18_t065)
             + dy * (s18_t086 + bi_tip_fby * s18_t071);
         // ldl_: LDL^T factorisation and solve
-        let ldl_d0 = d0_0;
-        let ldl_r0 = 1.0 / ldl_d0;
+        let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_l2_0 = d0_2 * ldl_r0;
         let ldl_l3_0 = d0_3 * ldl_r0;
-        let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
+        let ldl_d1 = d1_1 - d0_0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_l2_1 = ldl_r1 * (d1_2 - ldl_d0 * ldl_l1_0 * ldl_l2_0);
-        let ldl_l3_1 = ldl_r1 * (d1_3 - ldl_d0 * ldl_l1_0 * ldl_l3_0);
-        let ldl_d2 = d2_2 - ldl_d0 * ldl_l2_0 * ldl_l2_0 - ldl_d1 * ldl_l2_1 * ldl_l2_1;
+        let ldl_l2_1 = ldl_r1 * (d1_2 - d0_0 * ldl_l1_0 * ldl_l2_0);
+        let ldl_l3_1 = ldl_r1 * (d1_3 - d0_0 * ldl_l1_0 * ldl_l3_0);
+        let ldl_d2 = d2_2 - ldl_d1 * ldl_l2_1 * ldl_l2_1 - d0_0 * ldl_l2_0 * ldl_l2_0;
         let ldl_r2 = 1.0 / ldl_d2;
         let ldl_l3_2 = ldl_r2
-            * (d2_3 - ldl_d0 * ldl_l2_0 * ldl_l3_0 - ldl_d1 * ldl_l2_1 * ldl_l3_1);
-        let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
-            - ldl_d2 * ldl_l3_2 * ldl_l3_2;
+            * (d2_3 - ldl_d1 * ldl_l2_1 * ldl_l3_1 - d0_0 * ldl_l2_0 * ldl_l3_0);
+        let ldl_d3 = d3_3 - ldl_d1 * ldl_l3_1 * ldl_l3_1 - ldl_d2 * ldl_l3_2 * ldl_l3_2
+            - d0_0 * ldl_l3_0 * ldl_l3_0;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_y0 = b0;
-        let ldl_y1 = b1 - ldl_l1_0 * ldl_y0;
-        let ldl_y2 = b2 - ldl_l2_0 * ldl_y0 - ldl_l2_1 * ldl_y1;
-        let ldl_y3 = b3 - ldl_l3_0 * ldl_y0 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2;
+        let ldl_y1 = b1 - b0 * ldl_l1_0;
+        let ldl_y2 = b2 - ldl_l2_1 * ldl_y1 - b0 * ldl_l2_0;
+        let ldl_y3 = b3 - ldl_l3_1 * ldl_y1 - ldl_l3_2 * ldl_y2 - b0 * ldl_l3_0;
         let ldl_x3 = ldl_r3 * ldl_y3;
         let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
         // outputs
         [
-            ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
+            b0 * ldl_r0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2 - ldl_l3_0 * ldl_x3,
             ldl_x1,
             ldl_x2,
             ldl_x3,
@@ -8285,11 +8232,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (531 ops for this part; `1/2 qd^T D qd` would take 589).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (528 ops for this part; `1/2 qd^T D qd` would take 589).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 531 (158 add, 356 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
+    /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
     ///
     /// # Arguments
     ///
@@ -8302,61 +8249,56 @@ pub mod f32 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
         let p_knuckle_az = -0.03 * q1_d;
-        let s1_t00 = dx * dx;
-        let s1_t01 = dy * dy;
-        let s1_t02 = libm::sqrtf(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(62.5 * s1_t02);
-        let s1_t04 = sphj0(125.0 * s1_t02);
-        let s1_t05 = dy * s1_t04;
-        let s1_t06 = -7812.5 * s1_t03 * s1_t03;
-        let s1_t07 = s1_t01 * s1_t06 + 1.0;
-        let s1_t08 = s1_t00 * s1_t06;
-        let s1_t09 = dx * s1_t04;
-        let s1_t10 = dx * dy * s1_t06;
-        let p_soft_r00 = s1_t08 + 1.0;
-        let p_soft_r01 = s1_t10;
-        let p_soft_r02 = 125.0 * s1_t09;
-        let p_soft_r10 = s1_t10;
-        let p_soft_r11 = s1_t07;
-        let p_soft_r12 = 125.0 * s1_t05;
-        let p_soft_r20 = -125.0 * s1_t09;
-        let p_soft_r21 = -125.0 * s1_t05;
-        let p_soft_r22 = s1_t07 + s1_t08;
-        let s2_t0 = s1_t03 * s1_t03;
-        let s2_t1 = sphj1(125.0 * s1_t02);
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = sphj0(125.0 * s1_t2);
+        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t6 = s1_t1 * s1_t5 + 1.0;
+        let s1_t7 = s1_t0 * s1_t5;
+        let s1_t8 = 125.0 * s1_t4;
+        let p_soft_r00 = s1_t7 + 1.0;
+        let p_soft_r01 = dx * dy * s1_t5;
+        let p_soft_r02 = dx * s1_t8;
+        let p_soft_r11 = s1_t6;
+        let p_soft_r12 = dy * s1_t8;
+        let p_soft_r22 = s1_t6 + s1_t7;
+        let s2_t0 = s1_t3 * s1_t3;
+        let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
         let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let p_soft_dwx = q1_d * p_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let p_soft_dwy = q1_d * p_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
+        let p_soft_dwx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+            + q1_d * p_soft_r01;
+        let p_soft_dwy = q1_d * p_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
             + dx * dy * s2_t3 * dy_d;
         let p_soft_dwz = q1_d * p_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
         let s3_t0 = dl + 0.06;
-        let s3_t1 = sphj1(62.5 * s1_t02);
+        let s3_t1 = sphj1(62.5 * s1_t2);
         let s3_t2 = dx * dy;
         let s3_t3 = 62.5 * s2_t0;
         let s3_t4 = -15625.0 * s2_t1;
         let s3_t5 = s3_t3 * dl_d;
         let p_soft_ux = dx * s3_t5
             + s3_t0
-                * (s1_t04 * q1_d + s3_t3 * dx_d
-                    + s1_t03 * s3_t1 * 488281.25 * (-s1_t00 * dx_d - s3_t2 * dy_d));
+                * (s1_t4 * q1_d + s3_t3 * dx_d
+                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t0 * dx_d - s3_t2 * dy_d));
         let p_soft_uy = dy * s3_t5
             + s3_t0
                 * (s3_t3 * dy_d
-                    + s1_t03 * s3_t1 * 488281.25 * (-s1_t01 * dy_d - s3_t2 * dx_d));
-        let p_soft_uz = s1_t04 * dl_d + p_knuckle_az
+                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t1 * dy_d - s3_t2 * dx_d));
+        let p_soft_uz = s1_t4 * dl_d + p_knuckle_az
             + s3_t0 * (dy * s3_t4 * dy_d + dx * (s3_t4 * dx_d - 62.5 * s2_t0 * q1_d));
-        let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r10 * p_soft_uy
-            + p_soft_r20 * p_soft_uz;
+        let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r01 * p_soft_uy
+            - p_soft_r02 * p_soft_uz;
         let p_soft_ay = p_soft_r01 * p_soft_ux + p_soft_r11 * p_soft_uy
-            + p_soft_r21 * p_soft_uz;
+            - p_soft_r12 * p_soft_uz;
         let p_soft_az = p_soft_r02 * p_soft_ux + p_soft_r12 * p_soft_uy
             + p_soft_r22 * p_soft_uz;
         let p_tip_ux = p_soft_ax + 0.015 * p_soft_dwy;
         let p_tip_uy = p_soft_ay - 0.015 * p_soft_dwx;
-        let s6_t00 = 14.087708 * s1_t02;
-        let s6_t01 = 7.043854 * s1_t02;
+        let s6_t00 = 14.087708 * s1_t2;
+        let s6_t01 = 7.043854 * s1_t2;
         let s6_t02 = sphj0(s6_t01);
         let s6_t03 = s6_t02 * s6_t02;
         let s6_t04 = sphj0(s6_t00);
@@ -8369,18 +8311,18 @@ pub mod f32 {
         let p_knuckle_m1_ux = dx * s6_t10
             + s3_t0
                 * (dx_d * s6_t08
-                    + s6_t02 * s6_t05 * 78.775536 * (-s1_t00 * dx_d - s3_t2 * dy_d)
+                    + s6_t02 * s6_t05 * 78.775536 * (-s1_t0 * dx_d - s3_t2 * dy_d)
                     + s6_t07 * q1_d);
         let p_knuckle_m1_uy = dy * s6_t10
             + s3_t0
                 * (dy_d * s6_t08
-                    + s6_t02 * s6_t05 * 78.775536 * (-s1_t01 * dy_d - s3_t2 * dx_d));
+                    + s6_t02 * s6_t05 * 78.775536 * (-s1_t1 * dy_d - s3_t2 * dx_d));
         let p_knuckle_m1_uz = p_knuckle_az + s6_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s6_t09
                     + dx * (dx_d * s6_t09 - 0.79385406 * s6_t03 * q1_d));
-        let s7_t00 = 62.5 * s1_t02;
-        let s7_t01 = 31.25 * s1_t02;
+        let s7_t00 = 62.5 * s1_t2;
+        let s7_t01 = 31.25 * s1_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = s7_t02 * s7_t02;
         let s7_t04 = sphj0(s7_t00);
@@ -8393,17 +8335,17 @@ pub mod f32 {
         let p_knuckle_m2_ux = dx * s7_t10
             + s3_t0
                 * (dx_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578 * (-s1_t00 * dx_d - s3_t2 * dy_d)
+                    + s7_t02 * s7_t05 * 30517.578 * (-s1_t0 * dx_d - s3_t2 * dy_d)
                     + s7_t07 * q1_d);
         let p_knuckle_m2_uy = dy * s7_t10
             + s3_t0
                 * (dy_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578 * (-s1_t01 * dy_d - s3_t2 * dx_d));
+                    + s7_t02 * s7_t05 * 30517.578 * (-s1_t1 * dy_d - s3_t2 * dx_d));
         let p_knuckle_m2_uz = p_knuckle_az + s7_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s7_t09 + dx * (dx_d * s7_t09 - 15.625 * s7_t03 * q1_d));
-        let s8_t00 = 110.91229 * s1_t02;
-        let s8_t01 = 55.456146 * s1_t02;
+        let s8_t00 = 110.91229 * s1_t2;
+        let s8_t01 = 55.456146 * s1_t2;
         let s8_t02 = sphj0(s8_t01);
         let s8_t03 = s8_t02 * s8_t02;
         let s8_t04 = sphj0(s8_t00);
@@ -8416,12 +8358,12 @@ pub mod f32 {
         let p_knuckle_m3_ux = dx * s8_t10
             + s3_t0
                 * (dx_d * s8_t08
-                    + s8_t02 * s8_t05 * 302655.6 * (-s1_t00 * dx_d - s3_t2 * dy_d)
+                    + s8_t02 * s8_t05 * 302655.6 * (-s1_t0 * dx_d - s3_t2 * dy_d)
                     + s8_t07 * q1_d);
         let p_knuckle_m3_uy = dy * s8_t10
             + s3_t0
                 * (dy_d * s8_t08
-                    + s8_t02 * s8_t05 * 302655.6 * (-s1_t01 * dy_d - s3_t2 * dx_d));
+                    + s8_t02 * s8_t05 * 302655.6 * (-s1_t1 * dy_d - s3_t2 * dx_d));
         let p_knuckle_m3_uz = p_knuckle_az + s8_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s8_t09
@@ -8445,14 +8387,14 @@ pub mod f32 {
         let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
         let p_soft_rfx = p_soft_r00 * p_tip_fx + p_soft_r01 * p_tip_fy
             + p_soft_r02 * p_tip_fz;
-        let p_soft_rfz = p_soft_r20 * p_tip_fx + p_soft_r21 * p_tip_fy
-            + p_soft_r22 * p_tip_fz;
+        let p_soft_rfz = p_soft_r22 * p_tip_fz - p_soft_r02 * p_tip_fx
+            - p_soft_r12 * p_tip_fy;
         let p_knuckle_fz = p_soft_rfz - 0.00015 * q1_d + p_knuckle_m3_fz
             + p_knuckle_m2_fz + p_knuckle_m1_fz;
-        let p_knuckle_ny = p_soft_r10 * p_soft_nx - 6e-6 * q1_d + p_soft_r11 * p_soft_ny
-            + p_soft_r12 * p_tip_nz - 0.00015 * p_knuckle_az
+        let p_knuckle_ny = p_soft_r11 * p_soft_ny - 6e-6 * q1_d + p_soft_r12 * p_tip_nz
+            - 0.00015 * p_knuckle_az + p_soft_r01 * p_soft_nx
             + s3_t0
-                * (s1_t04 * p_soft_rfx + 0.88729835 * s8_t04 * p_knuckle_m3_fx
+                * (s1_t4 * p_soft_rfx + 0.88729835 * s8_t04 * p_knuckle_m3_fx
                     + 0.5 * s7_t04 * p_knuckle_m2_fx
                     + 0.11270166 * s6_t04 * p_knuckle_m1_fx
                     + dx
@@ -8463,22 +8405,22 @@ pub mod f32 {
         // outputs
         let s16_t00 = 7812.5 * s2_t0;
         let s16_t01 = dx * dx * dx;
-        let s16_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s16_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
         let s16_t03 = dy * dy * dy;
         let s16_t04 = -78.775536 * s6_t02 * s6_t05;
         let s16_t05 = -30517.578 * s7_t02 * s7_t05;
         let s16_t06 = -302655.6 * s8_t02 * s8_t05;
         let s16_t07 = -488281.25 * s16_t02;
         let s16_t08 = 122070310.0 * s2_t1;
-        let s16_t09 = s3_t4 + s1_t04 * s16_t00;
-        let s16_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s16_t11 = s16_t10 + 488281.25 * (-s1_t03 * s3_t1 - s16_t02);
-        let s16_t12 = -488281.25 * s1_t03;
-        let s16_t13 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
-        let s16_t14 = -61035156.0 * s1_t03 * s1_t04;
+        let s16_t09 = s3_t4 + s1_t4 * s16_t00;
+        let s16_t10 = 1953125.0 * s1_t4 * s2_t1;
+        let s16_t11 = s16_t10 + 488281.25 * (-s1_t3 * s3_t1 - s16_t02);
+        let s16_t12 = -488281.25 * s1_t3;
+        let s16_t13 = 3814697200.0 * s1_t3 * s1_t3 * s1_t3;
+        let s16_t14 = -61035156.0 * s1_t3 * s1_t4;
         let s16_t15 = s2_t0 * s16_t08 + s3_t1 * s16_t14;
         let s16_t16 = s16_t07 + s16_t10;
-        let s16_t17 = s3_t3 - 125.0 * s1_t04 * s1_t04;
+        let s16_t17 = s3_t3 - 125.0 * s1_t4 * s1_t4;
         let s16_t18 = p_tip_fy * s16_t13;
         let s16_t19 = p_tip_fx * s16_t13;
         let s16_t20 = p_tip_fz * s16_t14;
@@ -8496,7 +8438,7 @@ pub mod f32 {
         0.5
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
-                    * ((s1_t01 * s2_t2 + 125.0) * p_soft_ny
+                    * ((s1_t1 * s2_t2 + 125.0) * p_soft_ny
                         + dy * (s16_t00 * p_tip_nz + dx * s2_t2 * p_soft_nx)
                         + s3_t0
                             * (s3_t1
@@ -8506,14 +8448,14 @@ pub mod f32 {
                                 + dx
                                     * (s3_t1 * s16_t03 * s16_t18
                                         + dy * (p_tip_fy * s16_t11 + s16_t22)
-                                        + p_tip_fz * (s16_t09 + s1_t01 * s16_t15) + s16_t23)
-                                + s1_t00
+                                        + p_tip_fz * (s16_t09 + s1_t1 * s16_t15) + s16_t23)
+                                + s1_t0
                                     * (p_tip_fx
-                                        * (s3_t1 * (s16_t12 + s1_t01 * s16_t13) + s16_t16)
-                                        + s16_t24) + s16_t25))
+                                        * (s3_t1 * (s16_t12 + s1_t1 * s16_t13) + s16_t16) + s16_t24)
+                                + s16_t25))
                 + dy_d
                     * (dx * (dy * s2_t3 * p_soft_ny - 7812.5 * s2_t0 * p_tip_nz)
-                        + (s1_t00 * s2_t3 - 125.0) * p_soft_nx
+                        + (s1_t0 * s2_t3 - 125.0) * p_soft_nx
                         + s3_t0
                             * (s3_t1
                                 * (dy * dy * dy * dy * s16_t18
@@ -8522,20 +8464,20 @@ pub mod f32 {
                                 + dy
                                     * (s3_t1 * s16_t01 * s16_t19 + s16_t23
                                         + dx * (p_tip_fx * s16_t11 + s16_t24)
-                                        + p_tip_fz * (s16_t09 + s1_t00 * s16_t15))
-                                + s1_t01
+                                        + p_tip_fz * (s16_t09 + s1_t0 * s16_t15))
+                                + s1_t1
                                     * (s16_t22
                                         + p_tip_fy
-                                            * (s3_t1 * (s16_t12 + s1_t00 * s16_t13) + s16_t16))
+                                            * (s3_t1 * (s16_t12 + s1_t0 * s16_t13) + s16_t16))
                                 + s16_t26))
                 + dl_d
                     * (0.88729835 * s8_t04 * p_knuckle_m3_fz
                         + 0.5 * s7_t04 * p_knuckle_m2_fz
-                        + 0.11270166 * s6_t04 * p_knuckle_m1_fz + s1_t04 * p_tip_fz
+                        + 0.11270166 * s6_t04 * p_knuckle_m1_fz + s1_t4 * p_tip_fz
                         + s16_t02 * 488281.25
                             * (-s16_t01 * p_tip_fx - s16_t03 * p_tip_fy)
-                        + dx * (s16_t25 + p_tip_fx * (s1_t01 * s16_t07 + s16_t17))
-                        + dy * (s16_t26 + p_tip_fy * (s1_t00 * s16_t07 + s16_t17))))
+                        + dx * (s16_t25 + p_tip_fx * (s1_t1 * s16_t07 + s16_t17))
+                        + dy * (s16_t26 + p_tip_fy * (s1_t0 * s16_t07 + s16_t17))))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

@@ -24,7 +24,7 @@
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `cv0_cq_sec1_wx`, `cv0_cq_sec1_wy`, `cv0_cq_sec1_wz`, `cv0_cq_sec1_dwx`, `cv0_cq_sec1_dwy`, `cv0_cq_sec1_dwz`, `cv0_cq_sec1_ux`, `cv0_cq_sec1_uy`, ...: other named intermediates.
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -460,7 +460,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -545,35 +545,35 @@ pub mod f64 {
         let t068 = t008 * t009;
         let t069 = dy1 * t000;
         let t070 = t018 + t022;
-        let t071 = 2.2036970048440567e-11 * t032 * t032 * t045 * t045;
-        let t072 = 8.293393302174516e-7 * t034 * t034 * t047 * t047;
-        let t073 = t025 * t039;
-        let t074 = t038 * t051;
-        let t075 = 5.16780141620658e-9 * t074;
-        let t076 = 2.58390070810329e-9 * t074;
-        let t077 = t049 * t037 * t037 * t037;
-        let t078 = 7.700457866681824e-8 * t038;
-        let t079 = t027 * t063;
-        let t080 = t026 * t063;
-        let t081 = 6.096318279091138e-12 * t038 * t049 * t049;
-        let t082 = t025 * t044;
-        let t083 = t043 * t056;
-        let t084 = 3.741481087472685e-6 * t083;
-        let t085 = 1.8707405437363424e-6 * t083;
-        let t086 = t054 * t042 * t042 * t042;
-        let t087 = 1.072535421333182e-6 * t043;
-        let t088 = 2.294288419533261e-7 * t043 * t054 * t054;
-        let t089 = t008 + t028 * t064;
-        let t090 = 0.01183419246269048 * t039 + t089;
-        let t091 = 0.044165807537309525 * t044 + t089;
+        let t071 = t008 + t028 * t064;
+        let t072 = 2.2036970048440567e-11 * t032 * t032 * t045 * t045;
+        let t073 = 8.293393302174516e-7 * t034 * t034 * t047 * t047;
+        let t074 = t025 * t039;
+        let t075 = t038 * t051;
+        let t076 = 5.16780141620658e-9 * t075;
+        let t077 = 2.58390070810329e-9 * t075;
+        let t078 = t049 * t037 * t037 * t037;
+        let t079 = 7.700457866681824e-8 * t038;
+        let t080 = t027 * t063;
+        let t081 = t026 * t063;
+        let t082 = 6.096318279091138e-12 * t038 * t049 * t049;
+        let t083 = t025 * t044;
+        let t084 = t043 * t056;
+        let t085 = 3.741481087472685e-6 * t084;
+        let t086 = 1.8707405437363424e-6 * t084;
+        let t087 = t054 * t042 * t042 * t042;
+        let t088 = 1.072535421333182e-6 * t043;
+        let t089 = 2.294288419533261e-7 * t043 * t054 * t054;
+        let t090 = 0.01183419246269048 * t039 + t071;
+        let t091 = 0.044165807537309525 * t044 + t071;
         let t092 = (4.419869722764113e-8 * t032 * t032 * t032 * t032
             + 8.574319427772357e-6 * t034 * t034 * t034 * t034)
-            + (t028 * t071 + t028 * t072);
+            + (t028 * t072 + t028 * t073);
         let t093 = (1.2227149432457962e-8 * t053 + 2.3720039616786544e-6 * t057)
-            + (t030 * t081 + t030 * t088);
-        let t094 = t071 + t072;
-        let t095 = t075 + t084;
-        let t096 = t081 + t088;
+            + (t030 * t082 + t030 * t089);
+        let t094 = t072 + t073;
+        let t095 = t076 + t085;
+        let t096 = t082 + t089;
         let t097 = 0.0006252147823392865 * t005 - 0.001250429564678573 * t009;
         let t098 = 0.008708118550994048 * t005 - 0.017416237101988096 * t009;
         let t099 = t005 * (6.113574716228981e-9 * t053 + 1.1860019808393272e-6 * t057);
@@ -585,7 +585,7 @@ pub mod f64 {
         let t105 = dx1 * dy2;
         let t106 = t010 * t014;
         let t107 = t009 * t106;
-        let t108 = -5.16780141620658e-9 * t074;
+        let t108 = -5.16780141620658e-9 * t075;
         let t109 = t005 * t106;
         let t110 = t014 * t063;
         let t111 = t110 * -1.7194428889394013e-9 * t058;
@@ -601,7 +601,7 @@ pub mod f64 {
         let t121 = t005 * t043;
         let t122 = -0.008708118550994048 * t121;
         let t123 = 0.008708118550994048 * t121;
-        let t124 = -3.741481087472685e-6 * t083;
+        let t124 = -3.741481087472685e-6 * t084;
         let t125 = t044 * t060;
         let t126 = 1.8707405437363424e-6 * t125;
         let t127 = t110 * -3.335630571110608e-7 * t060;
@@ -610,15 +610,15 @@ pub mod f64 {
         let t130 = -2.145070842666364e-6 * t129;
         let t131 = -1.8707405437363424e-6 * t125;
         let t132 = t005
-            * (1.291950354051645e-9 * t114 - 2.58390070810329e-9 * t074
-                - 1.8707405437363424e-6 * t083 + 9.353702718681712e-7 * t125);
+            * (1.291950354051645e-9 * t114 - 2.58390070810329e-9 * t075
+                - 1.8707405437363424e-6 * t084 + 9.353702718681712e-7 * t125);
         let t133 = -1.375554311151521e-8 * t029;
         let t134 = -2.6685044568884863e-6 * t029;
         let t135 = t037 * t049 * (3.4388857778788026e-9 * t070 + t133)
             + t042 * t054 * (6.671261142221216e-7 * t070 + t134);
         let t136 = t112 + t128;
         let t137 = (t026 * t064 + t027 * t064)
-            + (t010 * t104 + (t010 * t023 + t010 * t062));
+            + ((t010 * t023 + t010 * t062) + t010 * t104);
         let t138 = (t000 * t023 + t000 * t062) + (t021 * t064 + t000 * t104);
         let t139 = (t017 * t068 + t067 * t068)
             + ((dx1 * t024 + dx1 * t065) + (t017 * t066 + t066 * t067));
@@ -639,23 +639,23 @@ pub mod f64 {
             - t005 * t009 * t147;
         let t149 = t010 * t039;
         let t150 = t010 * t044;
-        let t151 = t005 * (t076 + t085) - t009 * t095;
-        let t152 = t005 * (1.3651061734007387e-10 * t077 + 3.688516375308083e-7 * t086);
+        let t151 = t005 * (t077 + t086) - t009 * t095;
+        let t152 = t005 * (1.3651061734007387e-10 * t078 + 3.688516375308083e-7 * t087);
         let t153 = t052 * (1.7194428889394013e-9 * t058 + 3.335630571110608e-7 * t060);
         let t154 = t017 * t153;
         let t155 = t019 * t153;
-        let t156 = 5.460424693602955e-10 * t077 - 2.1841698774411823e-9 * t051 * t051
-            - 5.901626200492934e-6 * t056 * t056 + 1.4754065501232333e-6 * t086;
+        let t156 = 5.460424693602955e-10 * t078 - 2.1841698774411823e-9 * t051 * t051
+            - 5.901626200492934e-6 * t056 * t056 + 1.4754065501232333e-6 * t087;
         let t157 = dy2 * dx2 * dx2 * dx2 * t096
             - dx2 * (dy2 * t156 - dy2 * dy2 * dy2 * t096);
         let t158 = t009 * (2.6036771555757624e-7 * t051 + 1.3534112284442431e-5 * t056)
             - t005 * t006 * t147;
         let t159 = t017 * t148 + dx1 * (t001 * t148 + t158);
         let t160 = t019 * t148 + dy1 * (t000 * t148 + t158);
-        let t161 = t137 + (t142 * t149 - 0.01183419246269048 * t073);
+        let t161 = t137 + (t142 * t149 - 0.01183419246269048 * t074);
         let t162 = t102 * t103 + t161;
         let t163 = t103 * t105 + t161;
-        let t164 = t137 + (t144 * t150 - 0.044165807537309525 * t082);
+        let t164 = t137 + (t144 * t150 - 0.044165807537309525 * t083);
         let t165 = t102 * t123 + t164;
         let t166 = t105 * t123 + t164;
         let t167 = t090 + t016 * t101 + t138 - t001 * t143;
@@ -680,11 +680,11 @@ pub mod f64 {
                     + t172 * t174);
         let t176 = t108 + t124;
         let t177 = (((t112 * t116 + t107 * t124) + (t112 * t113 + t107 * t115))
-            + ((t027 * t127 + t026 * t127) + (t085 * t109 + t107 * t126)))
+            + ((t027 * t127 + t026 * t127) + (t086 * t109 + t107 * t126)))
             + (((t113 * t128 + t116 * t128)
                 + (t058 * t106 * t133 - 1.291950354051645e-9 * t109 * t114))
                 + ((t060 * t106 * t134 - 9.353702718681712e-7 * t109 * t125)
-                    + ((t107 * t108 + t076 * t109) + (t027 * t111 + t026 * t111))));
+                    + ((t107 * t108 + t077 * t109) + (t027 * t111 + t026 * t111))));
         let t178 = dx2 * t159 - t011 * (t001 * t151 + dy1 * dy2 * t152 + t176)
             + 0.007820000000000002
                 * ((t050 + t011 * t059) * t167 + (t055 + t011 * t061) * t171) + t177;
@@ -698,12 +698,12 @@ pub mod f64 {
             + (t014 * t119 - 6.877771555757605e-9 * t058 * t120))
             + ((t022 * t130 + t028 * t127)
                 + (t014 * t131 - 1.3342522284442432e-6 * t060 * t120)))
-            + ((((t014 * t075 + t078 * t079)
-                + (t078 * t080 - 1.1571898469225607e-7 * t038 * t073))
+            + ((((t014 * t076 + t079 * t080)
+                + (t079 * t081 - 1.1571898469225607e-7 * t038 * t074))
                 + (5.7859492346128036e-8 * t100 * t149
                     + 3.0075805076538734e-6 * t121 * t150))
-                + (((t014 * t084 - 6.015161015307747e-6 * t043 * t082)
-                    + (t079 * t087 + t080 * t087))
+                + (((t014 * t085 - 6.015161015307747e-6 * t043 * t083)
+                    + (t080 * t088 + t081 * t088))
                     + ((6.160366293345459e-7 * t029 * t117 + t018 * t118)
                         + (t022 * t118 + t028 * t111))));
         let t182 = dy2 * (t159 + dx2 * (t000 * t135 - t007 * t021 * t153 + t001 * t179))
@@ -743,7 +743,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 258).
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -826,7 +826,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3512).
+    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3510).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -1016,51 +1016,51 @@ pub mod f64 {
         let s7_t23 = cq_sec1_wx * cq_sec1_wx;
         let s7_t24 = s7_t05 * s7_t09;
         let s7_t25 = -2.7920966003968674e-5 * s7_t24;
-        let s7_t26 = 3.117250121941767e-7 * s7_t14;
-        let s7_t27 = s7_t05 * s7_t15;
-        let s7_t28 = 3.117250121941767e-7 * s7_t27;
-        let s7_t29 = -8.376289801190602e-5 * s7_t24;
-        let s7_t30 = dy2 * s7_t18;
-        let s7_t31 = dy2 * dy2_d;
-        let s7_t32 = -5.584193200793735e-5 * s7_t24;
-        let s7_t33 = s7_t00 * dx2_d;
-        let s7_t34 = dx2 * dx2_d;
-        let s7_t35 = s7_t01 * dy2_d;
-        let s7_t36 = dx2 * s7_t20;
-        let s7_t37 = -0.001250429564678573 * s7_t12;
-        let s7_t38 = -0.001250429564678573 * s7_t11;
+        let s7_t26 = -0.001250429564678573 * s7_t11;
+        let s7_t27 = 3.117250121941767e-7 * s7_t14;
+        let s7_t28 = s7_t05 * s7_t15;
+        let s7_t29 = 3.117250121941767e-7 * s7_t28;
+        let s7_t30 = -8.376289801190602e-5 * s7_t24;
+        let s7_t31 = dy2 * s7_t18;
+        let s7_t32 = dy2 * dy2_d;
+        let s7_t33 = -5.584193200793735e-5 * s7_t24;
+        let s7_t34 = s7_t00 * dx2_d;
+        let s7_t35 = dx2 * dx2_d;
+        let s7_t36 = s7_t01 * dy2_d;
+        let s7_t37 = dx2 * s7_t20;
+        let s7_t38 = -0.001250429564678573 * s7_t12;
         let s7_t39 = 0.001250429564678573 * cq_sec1_wx;
         let s7_t40 = cq_sec1_wy * s7_t39;
         let s7_t41 = cq_sec1_wy * cq_sec1_wz;
         let s7_t42 = cq_sec1_wy * -0.001056987437817465 * s7_t10;
         let s7_t43 = 5.584193200793735e-5 * s7_t24;
         let s7_t44 = cq_sec1_wx * 0.001056987437817465 * s7_t10;
-        let s7_t45 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t36;
-        let s7_t46 = 6.234500243883534e-7 * s7_t14 + 6.234500243883534e-7 * s7_t27;
-        let s7_t47 = s7_t35 + dy2 * s7_t34;
-        let s7_t48 = s7_t00 * s7_t30 + dy2 * dy2 * dy2 * s7_t20;
-        let s7_t49 = s7_t33 + dx2 * s7_t31;
-        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s7_t18 * s7_t29 + s7_t25 * s7_t36
-            + cq_sec1_dwz * s7_t37 + s7_t12 * s7_t40 + s7_t34 * s7_t42
+        let s7_t45 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t37;
+        let s7_t46 = 6.234500243883534e-7 * s7_t14 + 6.234500243883534e-7 * s7_t28;
+        let s7_t47 = s7_t36 + dy2 * s7_t35;
+        let s7_t48 = s7_t00 * s7_t31 + dy2 * dy2 * dy2 * s7_t20;
+        let s7_t49 = s7_t34 + dx2 * s7_t32;
+        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s7_t18 * s7_t30 + s7_t25 * s7_t37
+            + cq_sec1_dwz * s7_t38 + s7_t12 * s7_t40 + s7_t35 * s7_t42
             - 0.002500859129357146 * s7_t19 * cq_sec1_wz
-            + s7_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz) + s7_t26 * s7_t45
-            + s7_t28 * s7_t45 + s7_t31 * (s7_t42 + dx2_d * s7_t32)
-            + s7_t31 * s7_t33 * s7_t46 + s7_t38 * (s7_t21 + s7_t22)
+            + s7_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
+            + s7_t26 * (s7_t21 + s7_t22) + s7_t27 * s7_t45 + s7_t29 * s7_t45
+            + s7_t32 * (s7_t42 + dx2_d * s7_t33) + s7_t32 * s7_t34 * s7_t46
             + cq_sec1_wz * s7_t43 * s7_t47;
-        let cq_sec1_m1_uy = cq_sec1_ay + s7_t25 * s7_t30 + dy2 * s7_t20 * s7_t29
+        let cq_sec1_m1_uy = cq_sec1_ay + s7_t25 * s7_t31 + dy2 * s7_t20 * s7_t30
             + s7_t13 * cq_sec1_dwx + s7_t08 * s7_t41
-            + 0.002500859129357146 * s7_t17 * cq_sec1_wz + s7_t31 * s7_t44
-            + s7_t11 * (s7_t40 + 0.001250429564678573 * cq_sec1_dwz) + s7_t26 * s7_t48
-            + s7_t28 * s7_t48 + s7_t34 * (s7_t44 + dy2_d * s7_t32)
-            + s7_t34 * s7_t35 * s7_t46 + s7_t37 * (s7_t22 + s7_t23)
-            + cq_sec1_wz * s7_t32 * s7_t49;
-        let cq_sec1_m1_uz = cq_sec1_az + 4.720315506217189e-5 * s7_t16 * s7_t31 * s7_t34
-            + cq_sec1_dwy * s7_t38 + s7_t11 * cq_sec1_wz * s7_t39
+            + 0.002500859129357146 * s7_t17 * cq_sec1_wz + s7_t32 * s7_t44
+            + s7_t11 * (s7_t40 + 0.001250429564678573 * cq_sec1_dwz) + s7_t27 * s7_t48
+            + s7_t29 * s7_t48 + s7_t35 * (s7_t44 + dy2_d * s7_t33)
+            + s7_t35 * s7_t36 * s7_t46 + s7_t38 * (s7_t22 + s7_t23)
+            + cq_sec1_wz * s7_t33 * s7_t49;
+        let cq_sec1_m1_uz = cq_sec1_az + 4.720315506217189e-5 * s7_t16 * s7_t32 * s7_t35
+            + cq_sec1_dwy * s7_t26 + s7_t11 * cq_sec1_wz * s7_t39
             + s7_t13 * (s7_t21 + s7_t23)
             + -0.0005284937189087325 * s7_t10 * (s7_t18 + s7_t20)
-            + 2.3601577531085946e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.001250429564678573 * s7_t12 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s7_t32 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
+            + 2.3601577531085946e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
+            + cq_sec1_wx * s7_t33 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
             - 0.002500859129357146 * (s7_t17 * cq_sec1_wy - s7_t19 * cq_sec1_wx);
         let s8_t00 = 0.788675134594813 * s7_t02;
         let s8_t01 = 0.3943375672974065 * s7_t02;
@@ -1080,39 +1080,39 @@ pub mod f64 {
         let s8_t15 = s8_t03 * dy2_d;
         let s8_t16 = s8_t02 * s8_t06;
         let s8_t17 = -0.005416523478440478 * s8_t16;
-        let s8_t18 = s8_t02 * s8_t12;
-        let s8_t19 = -0.016249570435321433 * s8_t16;
-        let s8_t20 = -0.010833046956880955 * s8_t16;
-        let s8_t21 = -0.017416237101988096 * s8_t09;
-        let s8_t22 = -0.017416237101988096 * s8_t08;
+        let s8_t18 = -0.017416237101988096 * s8_t08;
+        let s8_t19 = s8_t02 * s8_t12;
+        let s8_t20 = -0.016249570435321433 * s8_t16;
+        let s8_t21 = -0.010833046956880955 * s8_t16;
+        let s8_t22 = -0.017416237101988096 * s8_t09;
         let s8_t23 = 0.017416237101988096 * cq_sec1_wx;
         let s8_t24 = cq_sec1_wy * s8_t23;
         let s8_t25 = cq_sec1_wy * -0.05494301256218255 * s8_t07;
         let s8_t26 = 0.010833046956880955 * s8_t16;
         let s8_t27 = cq_sec1_wx * 0.05494301256218255 * s8_t07;
-        let s8_t28 = 0.0008422808675803988 * s8_t11 + 0.0008422808675803988 * s8_t18;
-        let s8_t29 = 0.0016845617351607977 * s8_t11 + 0.0016845617351607977 * s8_t18;
-        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s7_t18 * s8_t19 + s8_t17 * s7_t36
-            + cq_sec1_dwz * s8_t21 + s8_t09 * s8_t24 + s7_t34 * s8_t25
+        let s8_t28 = 0.0008422808675803988 * s8_t11 + 0.0008422808675803988 * s8_t19;
+        let s8_t29 = 0.0016845617351607977 * s8_t11 + 0.0016845617351607977 * s8_t19;
+        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s7_t18 * s8_t20 + s8_t17 * s7_t37
+            + cq_sec1_dwz * s8_t22 + s8_t09 * s8_t24 + s7_t35 * s8_t25
             - 0.03483247420397619 * s8_t15 * cq_sec1_wz
             + s8_t05 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
-            + dx2 * dx2 * dx2 * s7_t18 * s8_t28 + s7_t31 * (s8_t25 + dx2_d * s8_t20)
-            + s7_t31 * s7_t33 * s8_t29 + s7_t01 * s7_t36 * s8_t28
-            + s8_t22 * (s7_t21 + s7_t22) + cq_sec1_wz * s8_t26 * s7_t47;
-        let cq_sec1_m2_uy = cq_sec1_ay + s8_t17 * s7_t30 + dy2 * s7_t20 * s8_t19
+            + s8_t18 * (s7_t21 + s7_t22) + dx2 * dx2 * dx2 * s7_t18 * s8_t28
+            + s7_t32 * (s8_t25 + dx2_d * s8_t21) + s7_t32 * s7_t34 * s8_t29
+            + s7_t01 * s7_t37 * s8_t28 + cq_sec1_wz * s8_t26 * s7_t47;
+        let cq_sec1_m2_uy = cq_sec1_ay + s8_t17 * s7_t31 + dy2 * s7_t20 * s8_t20
             + s8_t10 * cq_sec1_dwx + s8_t05 * s7_t41
-            + 0.03483247420397619 * s8_t14 * cq_sec1_wz + s7_t31 * s8_t27
+            + 0.03483247420397619 * s8_t14 * cq_sec1_wz + s7_t32 * s8_t27
             + s8_t08 * (s8_t24 + 0.017416237101988096 * cq_sec1_dwz)
-            + s7_t00 * s7_t30 * s8_t28 + s7_t34 * (s8_t27 + dy2_d * s8_t20)
-            + s7_t34 * s7_t35 * s8_t29 + dy2 * dy2 * dy2 * s7_t20 * s8_t28
-            + s8_t21 * (s7_t22 + s7_t23) + cq_sec1_wz * s8_t20 * s7_t49;
-        let cq_sec1_m2_uz = cq_sec1_az + 0.03417501906716006 * s8_t13 * s7_t31 * s7_t34
-            + cq_sec1_dwy * s8_t22 + s8_t08 * cq_sec1_wz * s8_t23
+            + s7_t00 * s7_t31 * s8_t28 + s7_t35 * (s8_t27 + dy2_d * s8_t21)
+            + s7_t35 * s7_t36 * s8_t29 + dy2 * dy2 * dy2 * s7_t20 * s8_t28
+            + s8_t22 * (s7_t22 + s7_t23) + cq_sec1_wz * s8_t21 * s7_t49;
+        let cq_sec1_m2_uz = cq_sec1_az + 0.03417501906716006 * s8_t13 * s7_t32 * s7_t35
+            + cq_sec1_dwy * s8_t18 + s8_t08 * cq_sec1_wz * s8_t23
             + s8_t10 * (s7_t21 + s7_t23)
             + -0.027471506281091275 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.01708750953358003 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.017416237101988096 * s8_t09 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s8_t20 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
+            + 0.01708750953358003 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
+            + cq_sec1_wx * s8_t21 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
             - 0.03483247420397619 * (s8_t14 * cq_sec1_wy - s8_t15 * cq_sec1_wx);
         let cq_sec1_m2_fbx = 0.007820000000000002 * cq_sec1_m2_ux;
         let cq_sec1_m2_fby = 0.007820000000000002 * cq_sec1_m2_uy;
@@ -1202,11 +1202,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1690 ops for this part; the Lagrangian terms would take 4631).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4631).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1690 (563 add, 1097 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
+    /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1218,45 +1218,39 @@ pub mod f64 {
         let [dx1, dy1, dx2, dy2] = *q;
         let [dx1_d, dy1_d, dx2_d, dy2_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let s0_t00 = dx1 * dx1;
-        let s0_t01 = dy1 * dy1;
-        let s0_t02 = libm::sqrt(s0_t00 + s0_t01);
-        let s0_t03 = sphj0(0.5 * s0_t02);
-        let s0_t04 = sphj0(s0_t02);
-        let s0_t05 = dx1 * s0_t04;
-        let s0_t06 = dy1 * s0_t04;
-        let s0_t07 = -0.5 * s0_t03 * s0_t03;
-        let s0_t08 = s0_t00 * s0_t07 + 1.0;
-        let s0_t09 = s0_t01 * s0_t07;
-        let s0_t10 = dx1 * dy1 * s0_t07;
-        let cq_sec1_r00 = s0_t08;
-        let cq_sec1_r01 = s0_t10;
-        let cq_sec1_r02 = s0_t05;
-        let cq_sec1_r10 = s0_t10;
-        let cq_sec1_r11 = s0_t09 + 1.0;
-        let cq_sec1_r12 = s0_t06;
-        let cq_sec1_r20 = -s0_t05;
-        let cq_sec1_r21 = -s0_t06;
-        let cq_sec1_r22 = s0_t08 + s0_t09;
-        let s1_t0 = s0_t03 * s0_t03;
-        let s1_t1 = sphj1(s0_t02);
+        let s0_t0 = dx1 * dx1;
+        let s0_t1 = dy1 * dy1;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(0.5 * s0_t2);
+        let s0_t4 = sphj0(s0_t2);
+        let s0_t5 = -0.5 * s0_t3 * s0_t3;
+        let s0_t6 = s0_t0 * s0_t5 + 1.0;
+        let s0_t7 = s0_t1 * s0_t5;
+        let cq_sec1_r00 = s0_t6;
+        let cq_sec1_r01 = dx1 * dy1 * s0_t5;
+        let cq_sec1_r02 = dx1 * s0_t4;
+        let cq_sec1_r11 = s0_t7 + 1.0;
+        let cq_sec1_r12 = dy1 * s0_t4;
+        let cq_sec1_r22 = s0_t6 + s0_t7;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(s0_t2);
         let s1_t2 = 0.5 * s1_t0 - s1_t1;
         let s1_t3 = s1_t2 * dy1_d;
         let s1_t4 = s1_t2 * dx1_d;
-        let cq_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
-        let cq_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let cq_sec1_wx = s0_t0 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let cq_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t1 * s1_t4;
         let cq_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
-        // intermediates
-        let cv0_cq_sec1_wx = dx1 * dy1 * s1_t1 + s0_t10;
-        let cv0_cq_sec1_wy = s0_t01 * s1_t1 + s0_t09 + 1.0;
-        let cv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
+        // tv0_: Newton-Euler tangents along the rate of dx1
+        let tv0_cq_sec1_wx = -dx1 * dy1 * s1_t2;
+        let tv0_cq_sec1_wy = s0_t1 * s1_t1 + s0_t7 + 1.0;
+        let tv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
         let s3_t00 = 0.5 * s1_t0;
-        let s3_t01 = sphj1(0.5 * s0_t02);
+        let s3_t01 = sphj1(0.5 * s0_t2);
         let s3_t02 = -s1_t1;
-        let s3_t03 = s0_t03 * s3_t01;
-        let s3_t04 = sphj2(s0_t02);
+        let s3_t03 = s0_t3 * s3_t01;
+        let s3_t04 = sphj2(s0_t2);
         let s3_t05 = 0.25 * s3_t03;
-        let s3_t06 = s0_t00 * s1_t3;
+        let s3_t06 = s0_t0 * s1_t3;
         let s3_t07 = dx1 * dy1 * s1_t3;
         let s3_t08 = dy1 * dx1_d;
         let s3_t09 = s1_t2 * cq_sec1_wz;
@@ -1265,51 +1259,51 @@ pub mod f64 {
         let s3_t12 = dy1_d * s3_t05;
         let s3_t13 = s3_t00 * s3_t11;
         let s3_t14 = 0.5 * s3_t03 - 2.0 * s3_t04;
-        let s3_t15 = s0_t01 * s1_t4;
+        let s3_t15 = s0_t1 * s1_t4;
         let s3_t16 = dx1 * dy1 * s1_t4;
-        let cv0_cq_sec1_dwx = s0_t01 * s3_t09 - cq_sec1_wz + s3_t13
+        let tv0_cq_sec1_dwx = s0_t1 * s3_t09 - cq_sec1_wz + s3_t13
             + dy1
-                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t00 * s3_t14))
-            + cv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
-            + cv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
-            + dy1_d * (dx1 * (s3_t02 + s0_t01 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
-        let cv0_cq_sec1_dwy = dx1 * s0_t01 * dx1_d * s3_t14
+                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t0 * s3_t14))
+            + tv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
+            + tv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+            + dy1_d * (dx1 * (s3_t02 + s0_t1 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
+        let tv0_cq_sec1_dwy = dx1 * s0_t1 * dx1_d * s3_t14
             + dy1 * dy1 * dy1 * dy1_d * s3_t10
-            + cv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
-            + cv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
+            + tv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
+            + tv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
             - dy1
                 * (dx1 * s3_t09 + s3_t00 * cq_sec1_wx
-                    + dy1_d * (s3_t00 + s3_t02 + s0_t00 * s3_t10));
-        let cv0_cq_sec1_dwz = cq_sec1_wx + s0_t00 * s3_t12
-            - s0_t01 * (s1_t2 * cq_sec1_wx + s3_t12)
-            + cv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
-            + cv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
+                    + dy1_d * (s3_t00 + s3_t02 + s0_t0 * s3_t10));
+        let tv0_cq_sec1_dwz = cq_sec1_wx + s0_t0 * s3_t12
+            - s0_t1 * (s1_t2 * cq_sec1_wx + s3_t12)
+            + tv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
+            + tv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
             - dx1 * dy1
                 * (s1_t1 * cq_sec1_wy + 0.5 * (s3_t03 * dx1_d - s1_t0 * cq_sec1_wy));
         let s4_t0 = dx1 * dx1 * dx1;
-        let s4_t1 = sphj2(0.5 * s0_t02);
+        let s4_t1 = sphj2(0.5 * s0_t2);
         let s4_t2 = s3_t01 * s3_t01;
-        let s4_t3 = dy1 * s0_t00;
+        let s4_t3 = dy1 * s0_t0;
         let s4_t4 = -0.0315 * s3_t01;
         let s4_t5 = 0.007875 * s4_t1;
-        let s4_t6 = s4_t4 + s0_t00 * s4_t5;
-        let cv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
-            - s0_t03
+        let s4_t6 = s4_t4 + s0_t0 * s4_t5;
+        let tv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s0_t3
                 * (dx1_d * (0.0945 * dx1 * s3_t01 - 0.007875 * s4_t0 * s4_t1)
                     - dy1 * dy1_d * s4_t6);
-        let cv0_cq_sec1_uy = s0_t03
-            * (dx1 * dy1_d * (s4_t4 + s0_t01 * s4_t5) + dy1 * dx1_d * s4_t6)
-            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
-        let cv0_cq_sec1_uz = 0.126
-            * (dx1_d * (s3_t02 + s0_t00 * s3_t04) + dy1 * s3_t04 * s3_t11);
-        let cv0_cq_sec1_ax = cq_sec1_r00 * cv0_cq_sec1_ux + cq_sec1_r10 * cv0_cq_sec1_uy
-            + cq_sec1_r20 * cv0_cq_sec1_uz;
-        let cv0_cq_sec1_ay = cq_sec1_r01 * cv0_cq_sec1_ux + cq_sec1_r11 * cv0_cq_sec1_uy
-            + cq_sec1_r21 * cv0_cq_sec1_uz;
-        let cv0_cq_sec1_az = cq_sec1_r02 * cv0_cq_sec1_ux + cq_sec1_r12 * cv0_cq_sec1_uy
-            + cq_sec1_r22 * cv0_cq_sec1_uz;
-        let s6_t00 = 0.21132486540518713 * s0_t02;
-        let s6_t01 = 0.10566243270259357 * s0_t02;
+        let tv0_cq_sec1_uy = s0_t3
+            * (dx1 * dy1_d * (s4_t4 + s0_t1 * s4_t5) + dy1 * dx1_d * s4_t6)
+            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t1 * s3_t11);
+        let tv0_cq_sec1_uz = 0.126
+            * (dx1_d * (s3_t02 + s0_t0 * s3_t04) + dy1 * s3_t04 * s3_t11);
+        let tv0_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_ux + cq_sec1_r01 * tv0_cq_sec1_uy
+            - cq_sec1_r02 * tv0_cq_sec1_uz;
+        let tv0_cq_sec1_ay = cq_sec1_r01 * tv0_cq_sec1_ux + cq_sec1_r11 * tv0_cq_sec1_uy
+            - cq_sec1_r12 * tv0_cq_sec1_uz;
+        let tv0_cq_sec1_az = cq_sec1_r02 * tv0_cq_sec1_ux + cq_sec1_r12 * tv0_cq_sec1_uy
+            + cq_sec1_r22 * tv0_cq_sec1_uz;
+        let s6_t00 = 0.21132486540518713 * s0_t2;
+        let s6_t01 = 0.10566243270259357 * s0_t2;
         let s6_t02 = sphj0(s6_t01);
         let s6_t03 = sphj1(s6_t01);
         let s6_t04 = sphj1(s6_t00);
@@ -1319,21 +1313,20 @@ pub mod f64 {
         let s6_t08 = -6.282217350892949e-5 * s6_t03;
         let s6_t09 = 5.310354944494335e-5 * s6_t07;
         let s6_t10 = 7.013812774368971e-7 * s6_t06;
-        let s6_t11 = s6_t08 + s0_t00 * s6_t10;
-        let cv0_cq_base_m1_ux = s6_t05 * 7.013812774368971e-7
+        let s6_t11 = s6_t08 + s0_t0 * s6_t10;
+        let tv0_cq_base_m1_ux = s6_t05 * 7.013812774368971e-7
             * (s4_t0 * dx1_d + dy1_d * s4_t3)
             - s6_t02
                 * (dx1_d
                     * (0.00018846652052678848 * dx1 * s6_t03
                         - 7.013812774368971e-7 * s4_t0 * s6_t06) - dy1 * dy1_d * s6_t11);
-        let cv0_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
-            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t01 * s6_t10) + dy1 * dx1_d * s6_t11);
-        let cv0_cq_base_m1_uz = dx1_d
-            * (s0_t00 * s6_t09 - 0.0011891108675446476 * s6_t04)
+        let tv0_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
+            * (dx1_d * s4_t3 + s0_t1 * s3_t11)
+            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t1 * s6_t10) + dy1 * dx1_d * s6_t11);
+        let tv0_cq_base_m1_uz = dx1_d * (s0_t0 * s6_t09 - 0.0011891108675446476 * s6_t04)
             + dx1 * dy1 * dy1_d * s6_t09;
-        let s7_t00 = 0.7886751345948129 * s0_t02;
-        let s7_t01 = 0.39433756729740643 * s0_t02;
+        let s7_t00 = 0.7886751345948129 * s0_t2;
+        let s7_t01 = 0.39433756729740643 * s0_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = sphj1(s7_t01);
         let s7_t04 = sphj1(s7_t00);
@@ -1343,18 +1336,18 @@ pub mod f64 {
         let s7_t08 = -0.012187177826491069 * s7_t03;
         let s7_t09 = 0.03844689645055506 * s7_t07;
         let s7_t10 = 0.0018951319520558961 * s7_t06;
-        let s7_t11 = s7_t08 + s0_t00 * s7_t10;
-        let cv0_cq_base_m2_ux = s7_t05 * 0.0018951319520558961
+        let s7_t11 = s7_t08 + s0_t0 * s7_t10;
+        let tv0_cq_base_m2_ux = s7_t05 * 0.0018951319520558961
             * (s4_t0 * dx1_d + dy1_d * s4_t3)
             - s7_t02
                 * (dx1_d
                     * (0.036561533479473204 * dx1 * s7_t03
                         - 0.0018951319520558961 * s4_t0 * s7_t06)
                     - dy1 * dy1_d * s7_t11);
-        let cv0_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
-            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t01 * s7_t10) + dy1 * dx1_d * s7_t11);
-        let cv0_cq_base_m2_uz = dx1_d * (s0_t00 * s7_t09 - 0.06181088913245535 * s7_t04)
+        let tv0_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
+            * (dx1_d * s4_t3 + s0_t1 * s3_t11)
+            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t1 * s7_t10) + dy1 * dx1_d * s7_t11);
+        let tv0_cq_base_m2_uz = dx1_d * (s0_t0 * s7_t09 - 0.06181088913245535 * s7_t04)
             + dx1 * dy1 * dy1_d * s7_t09;
         let s8_t00 = dx2 * dx2;
         let s8_t01 = dy2 * dy2;
@@ -1384,26 +1377,26 @@ pub mod f64 {
         let s8_t25 = dy2 * s8_t24;
         let s8_t26 = dy2 * dx2_d * s8_t13;
         let s8_t27 = dx2 * dy2_d * s8_t13;
-        let cv0_cq_sec1_m1_ux = cv0_cq_sec1_ax + s8_t08 * cv0_cq_sec1_dwy
-            + dy2 * s8_t12 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s8_t20 + s8_t25)
-            + cv0_cq_sec1_wz
+        let tv0_cq_sec1_m1_ux = tv0_cq_sec1_ax + s8_t08 * tv0_cq_sec1_dwy
+            + dy2 * s8_t12 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s8_t20 + s8_t25)
+            + tv0_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
-            + cv0_cq_sec1_wy
+            + tv0_cq_sec1_wy
                 * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
                     - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
-        let cv0_cq_sec1_m1_uy = cv0_cq_sec1_ay
-            - 0.01183419246269048 * s8_t07 * cv0_cq_sec1_dwx
-            + cv0_cq_sec1_wy * (s8_t20 + s8_t21) + cv0_cq_sec1_dwz * s8_t19
-            + cv0_cq_sec1_wx
+        let tv0_cq_sec1_m1_uy = tv0_cq_sec1_ay
+            - 0.01183419246269048 * s8_t07 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s8_t20 + s8_t21) + tv0_cq_sec1_dwz * s8_t19
+            + tv0_cq_sec1_wx
                 * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
-            + cv0_cq_sec1_wz
+            + tv0_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let cv0_cq_sec1_m1_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s8_t21 + s8_t25)
+        let tv0_cq_sec1_m1_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s8_t21 + s8_t25)
             - s8_t06 * 0.001250429564678573
-                * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
-            + cv0_cq_sec1_wy
+                * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
+            + tv0_cq_sec1_wy
                 * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
-            + cv0_cq_sec1_wx
+            + tv0_cq_sec1_wx
                 * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
         let s9_t00 = 0.788675134594813 * s8_t02;
         let s9_t01 = 0.3943375672974065 * s8_t02;
@@ -1430,189 +1423,176 @@ pub mod f64 {
         let s9_t22 = dy2 * s9_t21;
         let s9_t23 = dy2 * dx2_d * s9_t10;
         let s9_t24 = dx2 * dy2_d * s9_t10;
-        let cv0_cq_sec1_m2_ux = cv0_cq_sec1_ax + s9_t05 * cv0_cq_sec1_dwy
-            + dy2 * s9_t09 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s9_t17 + s9_t22)
-            + cv0_cq_sec1_wz
+        let tv0_cq_sec1_m2_ux = tv0_cq_sec1_ax + s9_t05 * tv0_cq_sec1_dwy
+            + dy2 * s9_t09 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s9_t17 + s9_t22)
+            + tv0_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
-            + cv0_cq_sec1_wy
+            + tv0_cq_sec1_wy
                 * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
                     - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
-        let cv0_cq_sec1_m2_uy = cv0_cq_sec1_ay
-            - 0.044165807537309525 * s9_t04 * cv0_cq_sec1_dwx
-            + cv0_cq_sec1_wy * (s9_t17 + s9_t18) + cv0_cq_sec1_dwz * s9_t16
-            + cv0_cq_sec1_wx
+        let tv0_cq_sec1_m2_uy = tv0_cq_sec1_ay
+            - 0.044165807537309525 * s9_t04 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s9_t17 + s9_t18) + tv0_cq_sec1_dwz * s9_t16
+            + tv0_cq_sec1_wx
                 * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
-            + cv0_cq_sec1_wz
+            + tv0_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let cv0_cq_sec1_m2_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s9_t18 + s9_t22)
+        let tv0_cq_sec1_m2_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s9_t18 + s9_t22)
             - s9_t03 * 0.017416237101988096
-                * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
-            + cv0_cq_sec1_wy
+                * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
+            + tv0_cq_sec1_wy
                 * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
-            + cv0_cq_sec1_wx
+            + tv0_cq_sec1_wx
                 * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
-        let cv0_cq_sec1_m2_fbx = 0.007820000000000002 * cv0_cq_sec1_m2_ux;
-        let cv0_cq_sec1_m2_fby = 0.007820000000000002 * cv0_cq_sec1_m2_uy;
-        let cv0_cq_sec1_m2_fbz = 0.007820000000000002 * cv0_cq_sec1_m2_uz;
-        let cv0_cq_sec1_m1_fbx = 0.007820000000000002 * cv0_cq_sec1_m1_ux;
-        let cv0_cq_sec1_m1_fby = 0.007820000000000002 * cv0_cq_sec1_m1_uy;
-        let cv0_cq_sec1_m1_fbz = 0.007820000000000002 * cv0_cq_sec1_m1_uz;
-        let cv0_cq_base_m2_fbx = 0.022335000000000004 * cv0_cq_base_m2_ux;
-        let cv0_cq_base_m2_fby = 0.022335000000000004 * cv0_cq_base_m2_uy;
-        let cv0_cq_base_m2_fbz = 0.022335000000000004 * cv0_cq_base_m2_uz;
-        let cv0_cq_base_m1_fbx = 0.022335000000000004 * cv0_cq_base_m1_ux;
-        let cv0_cq_base_m1_fby = 0.022335000000000004 * cv0_cq_base_m1_uy;
-        let cv0_cq_base_m1_fbz = 0.022335000000000004 * cv0_cq_base_m1_uz;
-        let s14_t0 = s9_t07 * cv0_cq_sec1_m2_fbz + s8_t10 * cv0_cq_sec1_m1_fbz;
-        let cv0_cq_sec1_fx = cv0_cq_sec1_m2_fbx + cv0_cq_sec1_m1_fbx;
-        let cv0_cq_sec1_fy = cv0_cq_sec1_m2_fby + cv0_cq_sec1_m1_fby;
-        let cv0_cq_sec1_fz = cv0_cq_sec1_m2_fbz + cv0_cq_sec1_m1_fbz;
-        let cv0_cq_sec1_nx = dy2 * s14_t0
-            - 0.044165807537309525 * s9_t04 * cv0_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * cv0_cq_sec1_m1_fby;
-        let cv0_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv0_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * cv0_cq_sec1_m1_fbx - dx2 * s14_t0;
-        let cv0_cq_sec1_nz = dx2
-            * (s9_t07 * cv0_cq_sec1_m2_fby + s8_t10 * cv0_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv0_cq_sec1_m2_fbx + s8_t10 * cv0_cq_sec1_m1_fbx);
-        let cv1_cq_sec1_wx = s0_t00 * s1_t2 - 1.0;
-        let cv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
-        let cv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
-        let s16_t0 = s0_t07 * s3_t08;
+        let tv0_cq_sec1_m2_fbx = 0.007820000000000002 * tv0_cq_sec1_m2_ux;
+        let tv0_cq_sec1_m2_fby = 0.007820000000000002 * tv0_cq_sec1_m2_uy;
+        let tv0_cq_sec1_m2_fbz = 0.007820000000000002 * tv0_cq_sec1_m2_uz;
+        let tv0_cq_sec1_m1_fbx = 0.007820000000000002 * tv0_cq_sec1_m1_ux;
+        let tv0_cq_sec1_m1_fby = 0.007820000000000002 * tv0_cq_sec1_m1_uy;
+        let tv0_cq_sec1_m1_fbz = 0.007820000000000002 * tv0_cq_sec1_m1_uz;
+        let tv0_cq_base_m2_fbx = 0.022335000000000004 * tv0_cq_base_m2_ux;
+        let tv0_cq_base_m2_fby = 0.022335000000000004 * tv0_cq_base_m2_uy;
+        let tv0_cq_base_m2_fbz = 0.022335000000000004 * tv0_cq_base_m2_uz;
+        let tv0_cq_base_m1_fbx = 0.022335000000000004 * tv0_cq_base_m1_ux;
+        let tv0_cq_base_m1_fby = 0.022335000000000004 * tv0_cq_base_m1_uy;
+        let tv0_cq_base_m1_fbz = 0.022335000000000004 * tv0_cq_base_m1_uz;
+        let s14_t0 = s9_t07 * tv0_cq_sec1_m2_fbz + s8_t10 * tv0_cq_sec1_m1_fbz;
+        let tv0_cq_sec1_fx = tv0_cq_sec1_m2_fbx + tv0_cq_sec1_m1_fbx;
+        let tv0_cq_sec1_fy = tv0_cq_sec1_m2_fby + tv0_cq_sec1_m1_fby;
+        let tv0_cq_sec1_fz = tv0_cq_sec1_m2_fbz + tv0_cq_sec1_m1_fbz;
+        let tv0_cq_sec1_nx = dy2 * s14_t0
+            - 0.044165807537309525 * s9_t04 * tv0_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * tv0_cq_sec1_m1_fby;
+        let tv0_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv0_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * tv0_cq_sec1_m1_fbx - dx2 * s14_t0;
+        let tv0_cq_sec1_nz = dx2
+            * (s9_t07 * tv0_cq_sec1_m2_fby + s8_t10 * tv0_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv0_cq_sec1_m2_fbx + s8_t10 * tv0_cq_sec1_m1_fbx);
+        // tv1_: Newton-Euler tangents along the rate of dy1
+        let tv1_cq_sec1_wx = s0_t0 * s1_t2 - 1.0;
+        let tv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
+        let tv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
+        let s16_t0 = s0_t5 * s3_t08;
         let s16_t1 = s3_t03 * -0.25 * dx1_d;
-        let cv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * cv1_cq_sec1_wy
-            + cv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+        let tv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * tv1_cq_sec1_wy
+            + tv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
             - dx1
                 * (s3_t00 * cq_sec1_wy + dy1 * s3_t09
-                    - dx1_d * (s3_t00 + s3_t02 + s0_t01 * s3_t10))
-            - dy1 * s0_t00 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
-        let cv1_cq_sec1_dwy = s0_t00 * s3_t09 - cq_sec1_wz + s16_t0
-            + cv1_cq_sec1_wx * (s16_t0 + s3_t13)
-            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * cv1_cq_sec1_wz
-            - dx1_d * (dy1 * (s3_t02 + s0_t00 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
+                    - dx1_d * (s3_t00 + s3_t02 + s0_t1 * s3_t10))
+            - dy1 * s0_t0 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
+        let tv1_cq_sec1_dwy = s0_t0 * s3_t09 - cq_sec1_wz + s16_t0
+            + tv1_cq_sec1_wx * (s16_t0 + s3_t13)
+            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * tv1_cq_sec1_wz
+            - dx1_d * (dy1 * (s3_t02 + s0_t0 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
             - dx1
-                * (s0_t07 * cq_sec1_wx
-                    + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t01 * s3_t14));
-        let cv1_cq_sec1_dwz = cq_sec1_wy
+                * (s0_t5 * cq_sec1_wx + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t1 * s3_t14));
+        let tv1_cq_sec1_dwz = cq_sec1_wy
             + dx1 * dy1
                 * (0.5 * (s3_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
-            + (dx1_d + s3_t07 - s0_t01 * s1_t4) * cv1_cq_sec1_wx
-            + cv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t01 * s16_t1
-            - s0_t00 * (s1_t2 * cq_sec1_wy + s16_t1);
+            + (dx1_d + s3_t07 - s0_t1 * s1_t4) * tv1_cq_sec1_wx
+            + tv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t1 * s16_t1
+            - s0_t0 * (s1_t2 * cq_sec1_wy + s16_t1);
         let s17_t0 = dy1 * dy1 * dy1;
         let s17_t1 = dx1 * dx1_d;
-        let s17_t2 = s4_t4 + s0_t01 * s4_t5;
-        let cv1_cq_sec1_ux = s0_t03 * (dx1 * dy1_d * s17_t2 + dy1 * dx1_d * s4_t6)
-            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
-        let cv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
-            + s0_t03
-                * (dx1 * dx1_d * s17_t2
+        let tv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
+            + s0_t3
+                * (dx1 * dx1_d * (s4_t4 + s0_t1 * s4_t5)
                     - dy1_d * (0.0945 * dy1 * s3_t01 - 0.007875 * s17_t0 * s4_t1));
-        let cv1_cq_sec1_uz = 0.126
-            * (dy1_d * (s3_t02 + s0_t01 * s3_t04) + dy1 * s3_t04 * s17_t1);
-        let cv1_cq_sec1_ax = cq_sec1_r00 * cv1_cq_sec1_ux + cq_sec1_r10 * cv1_cq_sec1_uy
-            + cq_sec1_r20 * cv1_cq_sec1_uz;
-        let cv1_cq_sec1_ay = cq_sec1_r01 * cv1_cq_sec1_ux + cq_sec1_r11 * cv1_cq_sec1_uy
-            + cq_sec1_r21 * cv1_cq_sec1_uz;
-        let cv1_cq_sec1_az = cq_sec1_r02 * cv1_cq_sec1_ux + cq_sec1_r12 * cv1_cq_sec1_uy
-            + cq_sec1_r22 * cv1_cq_sec1_uz;
-        let s19_t0 = s6_t08 + s0_t01 * s6_t10;
-        let cv1_cq_base_m1_ux = s6_t05 * 7.013812774368971e-7
-            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s6_t02 * (dx1 * dy1_d * s19_t0 + dy1 * dx1_d * s6_t11);
-        let cv1_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
-            * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+        let tv1_cq_sec1_uz = 0.126
+            * (dy1_d * (s3_t02 + s0_t1 * s3_t04) + dy1 * s3_t04 * s17_t1);
+        let tv1_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_uy + cq_sec1_r01 * tv1_cq_sec1_uy
+            - cq_sec1_r02 * tv1_cq_sec1_uz;
+        let tv1_cq_sec1_ay = cq_sec1_r11 * tv1_cq_sec1_uy + cq_sec1_r01 * tv0_cq_sec1_uy
+            - cq_sec1_r12 * tv1_cq_sec1_uz;
+        let tv1_cq_sec1_az = cq_sec1_r12 * tv1_cq_sec1_uy + cq_sec1_r22 * tv1_cq_sec1_uz
+            + cq_sec1_r02 * tv0_cq_sec1_uy;
+        let tv1_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
+            * (s17_t0 * dy1_d + s0_t1 * s17_t1)
             + s6_t02
-                * (dx1 * dx1_d * s19_t0
+                * (dx1 * dx1_d * (s6_t08 + s0_t1 * s6_t10)
                     - dy1_d
                         * (0.00018846652052678848 * dy1 * s6_t03
                             - 7.013812774368971e-7 * s17_t0 * s6_t06));
-        let cv1_cq_base_m1_uz = dy1_d
-            * (s0_t01 * s6_t09 - 0.0011891108675446476 * s6_t04)
+        let tv1_cq_base_m1_uz = dy1_d * (s0_t1 * s6_t09 - 0.0011891108675446476 * s6_t04)
             + dx1 * dy1 * dx1_d * s6_t09;
-        let s20_t0 = s7_t08 + s0_t01 * s7_t10;
-        let cv1_cq_base_m2_ux = s7_t05 * 0.0018951319520558961
-            * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s7_t02 * (dx1 * dy1_d * s20_t0 + dy1 * dx1_d * s7_t11);
-        let cv1_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
-            * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+        let tv1_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
+            * (s17_t0 * dy1_d + s0_t1 * s17_t1)
             + s7_t02
-                * (dx1 * dx1_d * s20_t0
+                * (dx1 * dx1_d * (s7_t08 + s0_t1 * s7_t10)
                     - dy1_d
                         * (0.036561533479473204 * dy1 * s7_t03
                             - 0.0018951319520558961 * s17_t0 * s7_t06));
-        let cv1_cq_base_m2_uz = dy1_d * (s0_t01 * s7_t09 - 0.06181088913245535 * s7_t04)
+        let tv1_cq_base_m2_uz = dy1_d * (s0_t1 * s7_t09 - 0.06181088913245535 * s7_t04)
             + dx1 * dy1 * dx1_d * s7_t09;
-        let s21_t0 = s8_t06 * cv1_cq_sec1_dwz;
-        let cv1_cq_sec1_m1_ux = cv1_cq_sec1_ax
-            + 0.01183419246269048 * s8_t07 * cv1_cq_sec1_dwy
-            + cv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.001250429564678573 * dy2 * s21_t0
-            + cv1_cq_sec1_wz
+        let s21_t0 = s8_t06 * tv1_cq_sec1_dwz;
+        let tv1_cq_sec1_m1_ux = tv1_cq_sec1_ax
+            + 0.01183419246269048 * s8_t07 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.001250429564678573 * dy2 * s21_t0
+            + tv1_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
-            + cv1_cq_sec1_wy
+            + tv1_cq_sec1_wy
                 * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
                     - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
-        let cv1_cq_sec1_m1_uy = cv1_cq_sec1_ay
-            - 0.01183419246269048 * s8_t07 * cv1_cq_sec1_dwx
-            + cv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.001250429564678573 * dx2 * s21_t0
-            + cv1_cq_sec1_wx
+        let tv1_cq_sec1_m1_uy = tv1_cq_sec1_ay
+            - 0.01183419246269048 * s8_t07 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.001250429564678573 * dx2 * s21_t0
+            + tv1_cq_sec1_wx
                 * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
-            + cv1_cq_sec1_wz
+            + tv1_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let cv1_cq_sec1_m1_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s8_t21 + s8_t25)
+        let tv1_cq_sec1_m1_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s8_t21 + s8_t25)
             - s8_t06 * 0.001250429564678573
-                * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
-            + cv1_cq_sec1_wy
+                * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
+            + tv1_cq_sec1_wy
                 * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
-            + cv1_cq_sec1_wx
+            + tv1_cq_sec1_wx
                 * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
-        let s22_t0 = s9_t03 * cv1_cq_sec1_dwz;
-        let cv1_cq_sec1_m2_ux = cv1_cq_sec1_ax
-            + 0.044165807537309525 * s9_t04 * cv1_cq_sec1_dwy
-            + cv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237101988096 * dy2 * s22_t0
-            + cv1_cq_sec1_wz
+        let s22_t0 = s9_t03 * tv1_cq_sec1_dwz;
+        let tv1_cq_sec1_m2_ux = tv1_cq_sec1_ax
+            + 0.044165807537309525 * s9_t04 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237101988096 * dy2 * s22_t0
+            + tv1_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
-            + cv1_cq_sec1_wy
+            + tv1_cq_sec1_wy
                 * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
                     - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
-        let cv1_cq_sec1_m2_uy = cv1_cq_sec1_ay
-            - 0.044165807537309525 * s9_t04 * cv1_cq_sec1_dwx
-            + cv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237101988096 * dx2 * s22_t0
-            + cv1_cq_sec1_wx
+        let tv1_cq_sec1_m2_uy = tv1_cq_sec1_ay
+            - 0.044165807537309525 * s9_t04 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237101988096 * dx2 * s22_t0
+            + tv1_cq_sec1_wx
                 * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
-            + cv1_cq_sec1_wz
+            + tv1_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let cv1_cq_sec1_m2_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s9_t18 + s9_t22)
+        let tv1_cq_sec1_m2_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s9_t18 + s9_t22)
             - s9_t03 * 0.017416237101988096
-                * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
-            + cv1_cq_sec1_wy
+                * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
+            + tv1_cq_sec1_wy
                 * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
-            + cv1_cq_sec1_wx
+            + tv1_cq_sec1_wx
                 * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
-        let cv1_cq_sec1_m2_fbx = 0.007820000000000002 * cv1_cq_sec1_m2_ux;
-        let cv1_cq_sec1_m2_fby = 0.007820000000000002 * cv1_cq_sec1_m2_uy;
-        let cv1_cq_sec1_m2_fbz = 0.007820000000000002 * cv1_cq_sec1_m2_uz;
-        let cv1_cq_sec1_m1_fbx = 0.007820000000000002 * cv1_cq_sec1_m1_ux;
-        let cv1_cq_sec1_m1_fby = 0.007820000000000002 * cv1_cq_sec1_m1_uy;
-        let cv1_cq_sec1_m1_fbz = 0.007820000000000002 * cv1_cq_sec1_m1_uz;
-        let cv1_cq_base_m2_fbx = 0.022335000000000004 * cv1_cq_base_m2_ux;
-        let cv1_cq_base_m2_fby = 0.022335000000000004 * cv1_cq_base_m2_uy;
-        let cv1_cq_base_m2_fbz = 0.022335000000000004 * cv1_cq_base_m2_uz;
-        let cv1_cq_base_m1_fbx = 0.022335000000000004 * cv1_cq_base_m1_ux;
-        let cv1_cq_base_m1_fby = 0.022335000000000004 * cv1_cq_base_m1_uy;
-        let cv1_cq_base_m1_fbz = 0.022335000000000004 * cv1_cq_base_m1_uz;
-        let s27_t0 = s9_t07 * cv1_cq_sec1_m2_fbz + s8_t10 * cv1_cq_sec1_m1_fbz;
-        let cv1_cq_sec1_fx = cv1_cq_sec1_m2_fbx + cv1_cq_sec1_m1_fbx;
-        let cv1_cq_sec1_fy = cv1_cq_sec1_m2_fby + cv1_cq_sec1_m1_fby;
-        let cv1_cq_sec1_fz = cv1_cq_sec1_m2_fbz + cv1_cq_sec1_m1_fbz;
-        let cv1_cq_sec1_nx = dy2 * s27_t0
-            - 0.044165807537309525 * s9_t04 * cv1_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * cv1_cq_sec1_m1_fby;
-        let cv1_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv1_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * cv1_cq_sec1_m1_fbx - dx2 * s27_t0;
-        let cv1_cq_sec1_nz = dx2
-            * (s9_t07 * cv1_cq_sec1_m2_fby + s8_t10 * cv1_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv1_cq_sec1_m2_fbx + s8_t10 * cv1_cq_sec1_m1_fbx);
+        let tv1_cq_sec1_m2_fbx = 0.007820000000000002 * tv1_cq_sec1_m2_ux;
+        let tv1_cq_sec1_m2_fby = 0.007820000000000002 * tv1_cq_sec1_m2_uy;
+        let tv1_cq_sec1_m2_fbz = 0.007820000000000002 * tv1_cq_sec1_m2_uz;
+        let tv1_cq_sec1_m1_fbx = 0.007820000000000002 * tv1_cq_sec1_m1_ux;
+        let tv1_cq_sec1_m1_fby = 0.007820000000000002 * tv1_cq_sec1_m1_uy;
+        let tv1_cq_sec1_m1_fbz = 0.007820000000000002 * tv1_cq_sec1_m1_uz;
+        let tv1_cq_base_m2_fby = 0.022335000000000004 * tv1_cq_base_m2_uy;
+        let tv1_cq_base_m2_fbz = 0.022335000000000004 * tv1_cq_base_m2_uz;
+        let tv1_cq_base_m1_fby = 0.022335000000000004 * tv1_cq_base_m1_uy;
+        let tv1_cq_base_m1_fbz = 0.022335000000000004 * tv1_cq_base_m1_uz;
+        let s27_t0 = s9_t07 * tv1_cq_sec1_m2_fbz + s8_t10 * tv1_cq_sec1_m1_fbz;
+        let tv1_cq_sec1_fx = tv1_cq_sec1_m2_fbx + tv1_cq_sec1_m1_fbx;
+        let tv1_cq_sec1_fy = tv1_cq_sec1_m2_fby + tv1_cq_sec1_m1_fby;
+        let tv1_cq_sec1_fz = tv1_cq_sec1_m2_fbz + tv1_cq_sec1_m1_fbz;
+        let tv1_cq_sec1_nx = dy2 * s27_t0
+            - 0.044165807537309525 * s9_t04 * tv1_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * tv1_cq_sec1_m1_fby;
+        let tv1_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv1_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * tv1_cq_sec1_m1_fbx - dx2 * s27_t0;
+        let tv1_cq_sec1_nz = dx2
+            * (s9_t07 * tv1_cq_sec1_m2_fby + s8_t10 * tv1_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv1_cq_sec1_m2_fbx + s8_t10 * tv1_cq_sec1_m1_fbx);
+        // tv2_: Newton-Euler tangents along the rate of dx2
         let s28_t0 = dx2 * dx2 * dx2;
         let s28_t1 = s8_t09 * s8_t09;
         let s28_t2 = sphj2(s8_t04);
@@ -1622,7 +1602,7 @@ pub mod f64 {
         let s28_t6 = dx2 * dy2_d;
         let s28_t7 = dy2 * s8_t00;
         let s28_t8 = dx2_d * s28_t7;
-        let cv2_cq_sec1_m1_ux = s28_t1 * 6.234500243883534e-7
+        let tv2_cq_sec1_m1_ux = s28_t1 * 6.234500243883534e-7
             * (s28_t0 * dx2_d + dy2_d * s28_t7)
             + s8_t05
                 * (dy2
@@ -1632,7 +1612,7 @@ pub mod f64 {
                         * (0.00016752579602381204 * dx2 * s8_t09
                             - 6.234500243883534e-7 * s28_t0 * s28_t2))
             + dx2 * cq_sec1_wy * s28_t5;
-        let cv2_cq_sec1_m1_uy = s28_t4 * s28_t8
+        let tv2_cq_sec1_m1_uy = s28_t4 * s28_t8
             + dx2
                 * (0.001056987437817465 * s8_t11 * cq_sec1_wx + s8_t01 * dy2_d * s28_t4)
             + cq_sec1_wz * s8_t15
@@ -1640,7 +1620,7 @@ pub mod f64 {
                 * (s28_t2 * 6.234500243883534e-7 * (s28_t8 + s8_t01 * s28_t6)
                     - s8_t09 * 5.584193200793735e-5
                         * (dy2 * dx2_d + s28_t6 + s8_t00 * cq_sec1_wz));
-        let cv2_cq_sec1_m1_uz = dx2_d * s28_t5
+        let tv2_cq_sec1_m1_uz = dx2_d * s28_t5
             - 0.002500859129357146 * s8_t06 * cq_sec1_wy
             + s8_t00 * (cq_sec1_wy * s8_t13 + 4.720315506217189e-5 * dx2_d * s28_t3)
             - dx2 * dy2 * (cq_sec1_wx * s8_t13 - 4.720315506217189e-5 * dy2_d * s28_t3);
@@ -1650,7 +1630,7 @@ pub mod f64 {
         let s29_t3 = -0.05494301256218255 * s9_t08;
         let s29_t4 = dy2 * dx2_d;
         let s29_t5 = 0.0016845617351607977 * s8_t00;
-        let cv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617351607977
+        let tv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617351607977
             * (s28_t0 * dx2_d + dy2_d * s28_t7) + dx2 * cq_sec1_wy * s29_t3
             + s9_t02
                 * (dy2
@@ -1659,7 +1639,7 @@ pub mod f64 {
                     - dx2_d
                         * (0.032499140870642866 * dx2 * s9_t06
                             - 0.0016845617351607977 * s28_t0 * s29_t1));
-        let cv2_cq_sec1_m2_uy = dx2
+        let tv2_cq_sec1_m2_uy = dx2
             * (0.0016845617351607977 * s8_t01 * s29_t0 * dy2_d
                 + 0.05494301256218255 * s9_t08 * cq_sec1_wx) + s29_t0 * s29_t4 * s29_t5
             + cq_sec1_wz * s9_t12
@@ -1667,51 +1647,52 @@ pub mod f64 {
                 * (s29_t1 * 0.0016845617351607977 * (s28_t8 + s8_t01 * s28_t6)
                     - s9_t06 * 0.010833046956880955
                         * (s29_t4 + s28_t6 + s8_t00 * cq_sec1_wz));
-        let cv2_cq_sec1_m2_uz = dx2_d * s29_t3
+        let tv2_cq_sec1_m2_uz = dx2_d * s29_t3
             - 0.03483247420397619 * s9_t03 * cq_sec1_wy
             + s8_t00 * (cq_sec1_wy * s9_t10 + 0.03417501906716006 * dx2_d * s29_t2)
             - dx2 * dy2 * (cq_sec1_wx * s9_t10 - 0.03417501906716006 * dy2_d * s29_t2);
-        let cv2_cq_sec1_m2_fbx = 0.007820000000000002 * cv2_cq_sec1_m2_ux;
-        let cv2_cq_sec1_m2_fby = 0.007820000000000002 * cv2_cq_sec1_m2_uy;
-        let cv2_cq_sec1_m2_fbz = 0.007820000000000002 * cv2_cq_sec1_m2_uz;
-        let cv2_cq_sec1_m1_fbx = 0.007820000000000002 * cv2_cq_sec1_m1_ux;
-        let cv2_cq_sec1_m1_fby = 0.007820000000000002 * cv2_cq_sec1_m1_uy;
-        let cv2_cq_sec1_m1_fbz = 0.007820000000000002 * cv2_cq_sec1_m1_uz;
-        let s32_t0 = s9_t07 * cv2_cq_sec1_m2_fbz + s8_t10 * cv2_cq_sec1_m1_fbz;
-        let cv2_cq_sec1_fx = cv2_cq_sec1_m2_fbx + cv2_cq_sec1_m1_fbx;
-        let cv2_cq_sec1_fy = cv2_cq_sec1_m2_fby + cv2_cq_sec1_m1_fby;
-        let cv2_cq_sec1_fz = cv2_cq_sec1_m2_fbz + cv2_cq_sec1_m1_fbz;
-        let cv2_cq_sec1_nx = dy2 * s32_t0
-            - 0.044165807537309525 * s9_t04 * cv2_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * cv2_cq_sec1_m1_fby;
-        let cv2_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv2_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * cv2_cq_sec1_m1_fbx - dx2 * s32_t0;
-        let cv2_cq_sec1_nz = dx2
-            * (s9_t07 * cv2_cq_sec1_m2_fby + s8_t10 * cv2_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv2_cq_sec1_m2_fbx + s8_t10 * cv2_cq_sec1_m1_fbx);
+        let tv2_cq_sec1_m2_fbx = 0.007820000000000002 * tv2_cq_sec1_m2_ux;
+        let tv2_cq_sec1_m2_fby = 0.007820000000000002 * tv2_cq_sec1_m2_uy;
+        let tv2_cq_sec1_m2_fbz = 0.007820000000000002 * tv2_cq_sec1_m2_uz;
+        let tv2_cq_sec1_m1_fbx = 0.007820000000000002 * tv2_cq_sec1_m1_ux;
+        let tv2_cq_sec1_m1_fby = 0.007820000000000002 * tv2_cq_sec1_m1_uy;
+        let tv2_cq_sec1_m1_fbz = 0.007820000000000002 * tv2_cq_sec1_m1_uz;
+        let s32_t0 = s9_t07 * tv2_cq_sec1_m2_fbz + s8_t10 * tv2_cq_sec1_m1_fbz;
+        let tv2_cq_sec1_fx = tv2_cq_sec1_m2_fbx + tv2_cq_sec1_m1_fbx;
+        let tv2_cq_sec1_fy = tv2_cq_sec1_m2_fby + tv2_cq_sec1_m1_fby;
+        let tv2_cq_sec1_fz = tv2_cq_sec1_m2_fbz + tv2_cq_sec1_m1_fbz;
+        let tv2_cq_sec1_nx = dy2 * s32_t0
+            - 0.044165807537309525 * s9_t04 * tv2_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * tv2_cq_sec1_m1_fby;
+        let tv2_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv2_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * tv2_cq_sec1_m1_fbx - dx2 * s32_t0;
+        let tv2_cq_sec1_nz = dx2
+            * (s9_t07 * tv2_cq_sec1_m2_fby + s8_t10 * tv2_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv2_cq_sec1_m2_fbx + s8_t10 * tv2_cq_sec1_m1_fbx);
+        // tv3_: Newton-Euler tangents along the rate of dy2
         let s33_t0 = dy2 * dy2 * dy2;
         let s33_t1 = dx2 * s8_t01;
         let s33_t2 = -6.234500243883534e-7 * s28_t2;
-        let cv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
+        let tv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
             + dy2
                 * (s8_t00 * dx2_d * s28_t4 - 0.001056987437817465 * s8_t11 * cq_sec1_wy)
             + s8_t05
                 * (s28_t2 * 6.234500243883534e-7 * (s28_t8 + s8_t01 * s28_t6)
                     - s8_t09 * 5.584193200793735e-5
                         * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz));
-        let cv3_cq_sec1_m1_uy = 0.001056987437817465 * dy2 * s8_t11 * cq_sec1_wx
+        let tv3_cq_sec1_m1_uy = 0.001056987437817465 * dy2 * s8_t11 * cq_sec1_wx
             + s28_t1 * 6.234500243883534e-7 * (s33_t0 * dy2_d + dx2_d * s33_t1)
             - s8_t05
                 * (dx2
                     * (s8_t09 * 5.584193200793735e-5 * (dx2_d + dy2 * cq_sec1_wz)
                         + s8_t01 * dx2_d * s33_t2)
                     + dy2_d * (0.00016752579602381204 * dy2 * s8_t09 + s33_t0 * s33_t2));
-        let cv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
+        let tv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
             + dx2 * dy2 * (cq_sec1_wy * s8_t13 + 4.720315506217189e-5 * dx2_d * s28_t3)
             - s8_t01 * (cq_sec1_wx * s8_t13 - 4.720315506217189e-5 * dy2_d * s28_t3);
         let s34_t0 = 0.0016845617351607977 * s29_t0;
         let s34_t1 = -0.0016845617351607977 * s29_t1;
-        let cv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
+        let tv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
             + s9_t02
                 * (s29_t1 * 0.0016845617351607977 * (s28_t8 + s8_t01 * s28_t6)
                     - s9_t06 * 0.010833046956880955
@@ -1719,194 +1700,192 @@ pub mod f64 {
             + dx2 * s8_t01 * dy2_d * s34_t0
             + dy2
                 * (s8_t00 * dx2_d * s34_t0 - 0.05494301256218255 * s9_t08 * cq_sec1_wy);
-        let cv3_cq_sec1_m2_uy = 0.05494301256218255 * dy2 * s9_t08 * cq_sec1_wx
+        let tv3_cq_sec1_m2_uy = 0.05494301256218255 * dy2 * s9_t08 * cq_sec1_wx
             + s29_t0 * 0.0016845617351607977 * (s33_t0 * dy2_d + dx2_d * s33_t1)
             - s9_t02
                 * (dx2
                     * (s9_t06 * 0.010833046956880955 * (dx2_d + dy2 * cq_sec1_wz)
                         + s8_t01 * dx2_d * s34_t1)
                     + dy2_d * (0.032499140870642866 * dy2 * s9_t06 + s33_t0 * s34_t1));
-        let cv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
+        let tv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
             + dx2 * dy2 * (cq_sec1_wy * s9_t10 + 0.03417501906716006 * dx2_d * s29_t2)
             - s8_t01 * (cq_sec1_wx * s9_t10 - 0.03417501906716006 * dy2_d * s29_t2);
-        let cv3_cq_sec1_m2_fbx = 0.007820000000000002 * cv3_cq_sec1_m2_ux;
-        let cv3_cq_sec1_m2_fby = 0.007820000000000002 * cv3_cq_sec1_m2_uy;
-        let cv3_cq_sec1_m2_fbz = 0.007820000000000002 * cv3_cq_sec1_m2_uz;
-        let cv3_cq_sec1_m1_fbx = 0.007820000000000002 * cv3_cq_sec1_m1_ux;
-        let cv3_cq_sec1_m1_fby = 0.007820000000000002 * cv3_cq_sec1_m1_uy;
-        let cv3_cq_sec1_m1_fbz = 0.007820000000000002 * cv3_cq_sec1_m1_uz;
-        let s37_t0 = s9_t07 * cv3_cq_sec1_m2_fbz + s8_t10 * cv3_cq_sec1_m1_fbz;
-        let cv3_cq_sec1_fx = cv3_cq_sec1_m2_fbx + cv3_cq_sec1_m1_fbx;
-        let cv3_cq_sec1_fy = cv3_cq_sec1_m2_fby + cv3_cq_sec1_m1_fby;
-        let cv3_cq_sec1_fz = cv3_cq_sec1_m2_fbz + cv3_cq_sec1_m1_fbz;
-        let cv3_cq_sec1_nx = dy2 * s37_t0
-            - 0.044165807537309525 * s9_t04 * cv3_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * cv3_cq_sec1_m1_fby;
-        let cv3_cq_sec1_ny = 0.044165807537309525 * s9_t04 * cv3_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * cv3_cq_sec1_m1_fbx - dx2 * s37_t0;
-        let cv3_cq_sec1_nz = dx2
-            * (s9_t07 * cv3_cq_sec1_m2_fby + s8_t10 * cv3_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv3_cq_sec1_m2_fbx + s8_t10 * cv3_cq_sec1_m1_fbx);
+        let tv3_cq_sec1_m2_fbx = 0.007820000000000002 * tv3_cq_sec1_m2_ux;
+        let tv3_cq_sec1_m2_fby = 0.007820000000000002 * tv3_cq_sec1_m2_uy;
+        let tv3_cq_sec1_m2_fbz = 0.007820000000000002 * tv3_cq_sec1_m2_uz;
+        let tv3_cq_sec1_m1_fbx = 0.007820000000000002 * tv3_cq_sec1_m1_ux;
+        let tv3_cq_sec1_m1_fby = 0.007820000000000002 * tv3_cq_sec1_m1_uy;
+        let tv3_cq_sec1_m1_fbz = 0.007820000000000002 * tv3_cq_sec1_m1_uz;
+        let s37_t0 = s9_t07 * tv3_cq_sec1_m2_fbz + s8_t10 * tv3_cq_sec1_m1_fbz;
+        let tv3_cq_sec1_fx = tv3_cq_sec1_m2_fbx + tv3_cq_sec1_m1_fbx;
+        let tv3_cq_sec1_fy = tv3_cq_sec1_m2_fby + tv3_cq_sec1_m1_fby;
+        let tv3_cq_sec1_fz = tv3_cq_sec1_m2_fbz + tv3_cq_sec1_m1_fbz;
+        let tv3_cq_sec1_nx = dy2 * s37_t0
+            - 0.044165807537309525 * s9_t04 * tv3_cq_sec1_m2_fby
+            - 0.01183419246269048 * s8_t07 * tv3_cq_sec1_m1_fby;
+        let tv3_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv3_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s8_t07 * tv3_cq_sec1_m1_fbx - dx2 * s37_t0;
+        let tv3_cq_sec1_nz = dx2
+            * (s9_t07 * tv3_cq_sec1_m2_fby + s8_t10 * tv3_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv3_cq_sec1_m2_fbx + s8_t10 * tv3_cq_sec1_m1_fbx);
         // outputs
-        let s38_t00 = -0.0315 * s1_t0;
-        let s38_t01 = 0.0014067332602633945 * s6_t02 * s6_t02;
-        let s38_t02 = 0.019593266739736603 * s7_t02 * s7_t02;
-        let s38_t03 = dx1 * dy1 * s1_t1 + s0_t10;
-        let s38_t04 = s0_t01 * s1_t1 + s0_t09 + 1.0;
+        let s38_t00 = dx1 * dy1;
+        let s38_t01 = -0.0315 * s1_t0;
+        let s38_t02 = 0.0014067332602633945 * s6_t02 * s6_t02;
+        let s38_t03 = 0.019593266739736603 * s7_t02 * s7_t02;
+        let s38_t04 = s0_t1 * s1_t1 + s0_t7 + 1.0;
         let s38_t05 = s6_t02 * s6_t03;
         let s38_t06 = -3.1411086754464745e-5 * s38_t05;
-        let s38_t07 = s38_t01 + s0_t00 * s38_t06;
+        let s38_t07 = s38_t02 + s0_t0 * s38_t06;
         let s38_t08 = s7_t02 * s7_t03;
         let s38_t09 = -0.006093588913245534 * s38_t08;
-        let s38_t10 = s38_t02 + s0_t00 * s38_t09;
+        let s38_t10 = s38_t03 + s0_t0 * s38_t09;
         let s38_t11 = s8_t05 * s8_t09;
         let s38_t12 = -2.7920966003968674e-5 * s38_t11;
         let s38_t13 = s8_t10 + s8_t00 * s38_t12;
         let s38_t14 = s9_t02 * s9_t06;
         let s38_t15 = -0.005416523478440478 * s38_t14;
         let s38_t16 = s9_t07 + s8_t00 * s38_t15;
-        let s38_t17 = 0.007875 * s3_t01 * s0_t03 * s0_t03 * s0_t03;
-        let s38_t18 = s0_t00 * s1_t2 - 1.0;
+        let s38_t17 = 0.007875 * s3_t01 * s0_t3 * s0_t3 * s0_t3;
+        let s38_t18 = s0_t0 * s1_t2 - 1.0;
         let s38_t19 = dx1 * dy1 * s1_t2;
         let s38_t20 = 0.063 * s1_t1;
-        let s38_t21 = s0_t04 * s38_t20
-            - 0.01575 * (s0_t03 * s0_t03 * s0_t03 * s0_t03 + s3_t03);
+        let s38_t21 = s0_t4 * s38_t20
+            - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s3_t03);
         let s38_t22 = 0.027471506281091275 * s9_t08;
         let s38_t23 = 0.0005284937189087325 * s8_t11;
         let s38_t24 = 0.005416523478440478 * s38_t14;
         let s38_t25 = 2.7920966003968674e-5 * s38_t11;
-        let s38_t26 = s8_t10 + s8_t01 * s38_t12;
-        let s38_t27 = s9_t07 + s8_t01 * s38_t15;
-        let s38_t28 = s38_t20 + s0_t04 * s38_t00;
-        let s38_t29 = s38_t01 + s0_t01 * s38_t06;
-        let s38_t30 = s38_t02 + s0_t01 * s38_t09;
+        let s38_t26 = s38_t20 + s0_t4 * s38_t01;
+        let s38_t27 = s8_t10 + s8_t01 * s38_t12;
+        let s38_t28 = s9_t07 + s8_t01 * s38_t15;
+        let s38_t29 = s38_t02 + s0_t1 * s38_t06;
+        let s38_t30 = s38_t03 + s0_t1 * s38_t09;
         let s38_t31 = -0.5 * dx1 * s1_t0;
         let s38_t32 = 0.030905444566227677 * s7_t04;
         let s38_t33 = 0.0005945554337723238 * s6_t04;
         let s38_t34 = 0.006093588913245534 * s38_t08;
         let s38_t35 = 3.1411086754464745e-5 * s38_t05;
-        let s38_t36 = s1_t0 * 0.5 * dy1;
-        let s38_t37 = 0.0315 * s1_t0 + s0_t00 * s0_t01 * s38_t17;
-        let s38_t38 = 0.01575 * s0_t03 * s0_t04 * s3_t01 + s1_t1 * s38_t00;
-        let s38_t39 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
-        let s38_t40 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t37 + s0_t00 * s38_t21;
-        let s38_t41 = -s4_t0 * s38_t38 - dx1 * (s38_t28 + s0_t01 * s38_t38);
-        let s38_t42 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t37 + s0_t01 * s38_t21;
-        let s38_t43 = -s17_t0 * s38_t38 - dy1 * (s38_t28 + s0_t00 * s38_t38);
-        let s38_t44 = s38_t32 * cv0_cq_base_m2_fbz + s38_t33 * cv0_cq_base_m1_fbz;
-        let s38_t45 = s38_t22 * cv0_cq_sec1_m2_fbz + s38_t23 * cv0_cq_sec1_m1_fbz;
-        let s38_t46 = s38_t32 * cv1_cq_base_m2_fbz + s38_t33 * cv1_cq_base_m1_fbz;
-        let s38_t47 = s38_t22 * cv1_cq_sec1_m2_fbz + s38_t23 * cv1_cq_sec1_m1_fbz;
-        let s38_t48 = s38_t22 * cv2_cq_sec1_m2_fbz + s38_t23 * cv2_cq_sec1_m1_fbz;
-        let s38_t49 = s38_t22 * cv3_cq_sec1_m2_fbz + s38_t23 * cv3_cq_sec1_m1_fbz;
+        let s38_t36 = -s38_t19;
+        let s38_t37 = s1_t0 * 0.5 * dy1;
+        let s38_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s38_t17;
+        let s38_t39 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
+        let s38_t40 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
+        let s38_t41 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t21;
+        let s38_t42 = -s4_t0 * s38_t39 - dx1 * (s38_t26 + s0_t1 * s38_t39);
+        let s38_t43 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t21;
+        let s38_t44 = -s17_t0 * s38_t39 - dy1 * (s38_t26 + s0_t0 * s38_t39);
+        let s38_t45 = s38_t32 * tv0_cq_base_m2_fbz + s38_t33 * tv0_cq_base_m1_fbz;
+        let s38_t46 = s38_t22 * tv0_cq_sec1_m2_fbz + s38_t23 * tv0_cq_sec1_m1_fbz;
+        let s38_t47 = s38_t32 * tv1_cq_base_m2_fbz + s38_t33 * tv1_cq_base_m1_fbz;
+        let s38_t48 = s38_t22 * tv1_cq_sec1_m2_fbz + s38_t23 * tv1_cq_sec1_m1_fbz;
+        let s38_t49 = s38_t22 * tv2_cq_sec1_m2_fbz + s38_t23 * tv2_cq_sec1_m1_fbz;
+        let s38_t50 = s38_t22 * tv3_cq_sec1_m2_fbz + s38_t23 * tv3_cq_sec1_m1_fbz;
+        let s38_t51 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
+            + s38_t00 * s38_t06 * tv0_cq_base_m1_fby;
         [
             [
                 0.5
-                    * (s38_t03 * cv0_cq_sec1_nx + s38_t04 * cv0_cq_sec1_ny
-                        + s38_t10 * cv0_cq_base_m2_fbx + s38_t07 * cv0_cq_base_m1_fbx
-                        + cv0_cq_sec1_nz * s38_t36 + cv0_cq_sec1_fy * s38_t39
-                        + cv0_cq_sec1_fx * s38_t40 + cv0_cq_sec1_fz * s38_t41
+                    * (s38_t04 * tv0_cq_sec1_ny + s38_t10 * tv0_cq_base_m2_fbx
+                        + s38_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s38_t37
+                        + tv0_cq_sec1_fy * s38_t40 + tv0_cq_sec1_fx * s38_t41
+                        + tv0_cq_sec1_fz * s38_t42 + s38_t51 + s38_t36 * tv0_cq_sec1_nx
+                        - dx1 * s38_t45),
+                0.5
+                    * (s38_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s38_t37
+                        + tv1_cq_sec1_fy * s38_t40 + tv1_cq_sec1_fx * s38_t41
+                        + tv1_cq_sec1_fz * s38_t42
                         - dx1
                             * (dy1
-                                * (s38_t34 * cv0_cq_base_m2_fby
-                                    + s38_t35 * cv0_cq_base_m1_fby) + s38_t44)),
+                                * (s38_t34 * tv1_cq_base_m2_fby
+                                    + s38_t35 * tv1_cq_base_m1_fby) + s38_t47)
+                        + s38_t10 * tv0_cq_base_m2_fby + s38_t07 * tv0_cq_base_m1_fby
+                        + s38_t36 * tv1_cq_sec1_nx),
                 0.5
-                    * (s38_t03 * cv1_cq_sec1_nx + s38_t04 * cv1_cq_sec1_ny
-                        + s38_t10 * cv1_cq_base_m2_fbx + s38_t07 * cv1_cq_base_m1_fbx
-                        + cv1_cq_sec1_nz * s38_t36 + cv1_cq_sec1_fy * s38_t39
-                        + cv1_cq_sec1_fx * s38_t40 + cv1_cq_sec1_fz * s38_t41
-                        - dx1
-                            * (dy1
-                                * (s38_t34 * cv1_cq_base_m2_fby
-                                    + s38_t35 * cv1_cq_base_m1_fby) + s38_t46)),
+                    * (s38_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s38_t37
+                        + tv2_cq_sec1_fy * s38_t40 + tv2_cq_sec1_fx * s38_t41
+                        + tv2_cq_sec1_fz * s38_t42 + s38_t36 * tv2_cq_sec1_nx),
                 0.5
-                    * (s38_t03 * cv2_cq_sec1_nx + s38_t04 * cv2_cq_sec1_ny
-                        + cv2_cq_sec1_nz * s38_t36 + cv2_cq_sec1_fy * s38_t39
-                        + cv2_cq_sec1_fx * s38_t40 + cv2_cq_sec1_fz * s38_t41),
-                0.5
-                    * (s38_t03 * cv3_cq_sec1_nx + s38_t04 * cv3_cq_sec1_ny
-                        + cv3_cq_sec1_nz * s38_t36 + cv3_cq_sec1_fy * s38_t39
-                        + cv3_cq_sec1_fx * s38_t40 + cv3_cq_sec1_fz * s38_t41),
+                    * (s38_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s38_t37
+                        + tv3_cq_sec1_fy * s38_t40 + tv3_cq_sec1_fx * s38_t41
+                        + tv3_cq_sec1_fz * s38_t42 + s38_t36 * tv3_cq_sec1_nx),
             ],
             [
                 0.5
-                    * (s38_t30 * cv0_cq_base_m2_fby + s38_t29 * cv0_cq_base_m1_fby
-                        + s38_t31 * cv0_cq_sec1_nz + s38_t18 * cv0_cq_sec1_nx
-                        + s38_t19 * cv0_cq_sec1_ny + cv0_cq_sec1_fx * s38_t39
-                        + cv0_cq_sec1_fy * s38_t42 + cv0_cq_sec1_fz * s38_t43
+                    * (s38_t30 * tv0_cq_base_m2_fby + s38_t29 * tv0_cq_base_m1_fby
+                        + s38_t31 * tv0_cq_sec1_nz + s38_t18 * tv0_cq_sec1_nx
+                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t40
+                        + tv0_cq_sec1_fy * s38_t43 + tv0_cq_sec1_fz * s38_t44
                         - dy1
                             * (dx1
-                                * (s38_t34 * cv0_cq_base_m2_fbx
-                                    + s38_t35 * cv0_cq_base_m1_fbx) + s38_t44)),
+                                * (s38_t34 * tv0_cq_base_m2_fbx
+                                    + s38_t35 * tv0_cq_base_m1_fbx) + s38_t45)),
                 0.5
-                    * (s38_t30 * cv1_cq_base_m2_fby + s38_t29 * cv1_cq_base_m1_fby
-                        + s38_t31 * cv1_cq_sec1_nz + s38_t18 * cv1_cq_sec1_nx
-                        + s38_t19 * cv1_cq_sec1_ny + cv1_cq_sec1_fx * s38_t39
-                        + cv1_cq_sec1_fy * s38_t42 + cv1_cq_sec1_fz * s38_t43
-                        - dy1
-                            * (dx1
-                                * (s38_t34 * cv1_cq_base_m2_fbx
-                                    + s38_t35 * cv1_cq_base_m1_fbx) + s38_t46)),
+                    * (s38_t30 * tv1_cq_base_m2_fby + s38_t29 * tv1_cq_base_m1_fby
+                        + s38_t31 * tv1_cq_sec1_nz + s38_t18 * tv1_cq_sec1_nx
+                        + s38_t19 * tv1_cq_sec1_ny + tv1_cq_sec1_fx * s38_t40
+                        + tv1_cq_sec1_fy * s38_t43 + tv1_cq_sec1_fz * s38_t44 + s38_t51
+                        - dy1 * s38_t47),
                 0.5
-                    * (s38_t31 * cv2_cq_sec1_nz + s38_t18 * cv2_cq_sec1_nx
-                        + s38_t19 * cv2_cq_sec1_ny + cv2_cq_sec1_fx * s38_t39
-                        + cv2_cq_sec1_fy * s38_t42 + cv2_cq_sec1_fz * s38_t43),
+                    * (s38_t31 * tv2_cq_sec1_nz + s38_t18 * tv2_cq_sec1_nx
+                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t40
+                        + tv2_cq_sec1_fy * s38_t43 + tv2_cq_sec1_fz * s38_t44),
                 0.5
-                    * (s38_t31 * cv3_cq_sec1_nz + s38_t18 * cv3_cq_sec1_nx
-                        + s38_t19 * cv3_cq_sec1_ny + cv3_cq_sec1_fx * s38_t39
-                        + cv3_cq_sec1_fy * s38_t42 + cv3_cq_sec1_fz * s38_t43),
+                    * (s38_t31 * tv3_cq_sec1_nz + s38_t18 * tv3_cq_sec1_nx
+                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t40
+                        + tv3_cq_sec1_fy * s38_t43 + tv3_cq_sec1_fz * s38_t44),
             ],
             [
                 0.5
-                    * (s38_t16 * cv0_cq_sec1_m2_fbx + s38_t13 * cv0_cq_sec1_m1_fbx
+                    * (s38_t16 * tv0_cq_sec1_m2_fbx + s38_t13 * tv0_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv0_cq_sec1_m2_fby
-                                    + s38_t25 * cv0_cq_sec1_m1_fby) + s38_t45)),
+                                * (s38_t24 * tv0_cq_sec1_m2_fby
+                                    + s38_t25 * tv0_cq_sec1_m1_fby) + s38_t46)),
                 0.5
-                    * (s38_t16 * cv1_cq_sec1_m2_fbx + s38_t13 * cv1_cq_sec1_m1_fbx
+                    * (s38_t16 * tv1_cq_sec1_m2_fbx + s38_t13 * tv1_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv1_cq_sec1_m2_fby
-                                    + s38_t25 * cv1_cq_sec1_m1_fby) + s38_t47)),
+                                * (s38_t24 * tv1_cq_sec1_m2_fby
+                                    + s38_t25 * tv1_cq_sec1_m1_fby) + s38_t48)),
                 0.5
-                    * (s38_t16 * cv2_cq_sec1_m2_fbx + s38_t13 * cv2_cq_sec1_m1_fbx
+                    * (s38_t16 * tv2_cq_sec1_m2_fbx + s38_t13 * tv2_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv2_cq_sec1_m2_fby
-                                    + s38_t25 * cv2_cq_sec1_m1_fby) + s38_t48)),
+                                * (s38_t24 * tv2_cq_sec1_m2_fby
+                                    + s38_t25 * tv2_cq_sec1_m1_fby) + s38_t49)),
                 0.5
-                    * (s38_t16 * cv3_cq_sec1_m2_fbx + s38_t13 * cv3_cq_sec1_m1_fbx
+                    * (s38_t16 * tv3_cq_sec1_m2_fbx + s38_t13 * tv3_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv3_cq_sec1_m2_fby
-                                    + s38_t25 * cv3_cq_sec1_m1_fby) + s38_t49)),
+                                * (s38_t24 * tv3_cq_sec1_m2_fby
+                                    + s38_t25 * tv3_cq_sec1_m1_fby) + s38_t50)),
             ],
             [
                 0.5
-                    * (s38_t27 * cv0_cq_sec1_m2_fby + s38_t26 * cv0_cq_sec1_m1_fby
+                    * (s38_t28 * tv0_cq_sec1_m2_fby + s38_t27 * tv0_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv0_cq_sec1_m2_fbx
-                                    + s38_t25 * cv0_cq_sec1_m1_fbx) + s38_t45)),
+                                * (s38_t24 * tv0_cq_sec1_m2_fbx
+                                    + s38_t25 * tv0_cq_sec1_m1_fbx) + s38_t46)),
                 0.5
-                    * (s38_t27 * cv1_cq_sec1_m2_fby + s38_t26 * cv1_cq_sec1_m1_fby
+                    * (s38_t28 * tv1_cq_sec1_m2_fby + s38_t27 * tv1_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv1_cq_sec1_m2_fbx
-                                    + s38_t25 * cv1_cq_sec1_m1_fbx) + s38_t47)),
+                                * (s38_t24 * tv1_cq_sec1_m2_fbx
+                                    + s38_t25 * tv1_cq_sec1_m1_fbx) + s38_t48)),
                 0.5
-                    * (s38_t27 * cv2_cq_sec1_m2_fby + s38_t26 * cv2_cq_sec1_m1_fby
+                    * (s38_t28 * tv2_cq_sec1_m2_fby + s38_t27 * tv2_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv2_cq_sec1_m2_fbx
-                                    + s38_t25 * cv2_cq_sec1_m1_fbx) + s38_t48)),
+                                * (s38_t24 * tv2_cq_sec1_m2_fbx
+                                    + s38_t25 * tv2_cq_sec1_m1_fbx) + s38_t49)),
                 0.5
-                    * (s38_t27 * cv3_cq_sec1_m2_fby + s38_t26 * cv3_cq_sec1_m1_fby
+                    * (s38_t28 * tv3_cq_sec1_m2_fby + s38_t27 * tv3_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv3_cq_sec1_m2_fbx
-                                    + s38_t25 * cv3_cq_sec1_m1_fbx) + s38_t49)),
+                                * (s38_t24 * tv3_cq_sec1_m2_fbx
+                                    + s38_t25 * tv3_cq_sec1_m1_fbx) + s38_t50)),
             ],
         ]
     }
@@ -2021,31 +2000,31 @@ pub mod f64 {
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
         let s0_t092 = s0_t018 + s0_t022;
-        let s0_t093 = s0_t000 * s0_t022;
-        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t095 = s0_t049 * s0_t051;
-        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t097 = s0_t053 * s0_t055;
-        let s0_t098 = s0_t006 * s0_t022;
-        let s0_t099 = -0.01575 * s0_t098;
-        let s0_t100 = s0_t040 * s0_t059;
-        let s0_t101 = 2.6036771555757624e-7 * s0_t059;
-        let s0_t102 = s0_t016 * s0_t082;
-        let s0_t103 = 3.4388857778788026e-9 * s0_t102;
-        let s0_t104 = s0_t041 * s0_t102;
-        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t106 = -1.5400915733363648e-7 * s0_t040;
-        let s0_t107 = s0_t046 * s0_t067;
-        let s0_t108 = s0_t016 * s0_t084;
-        let s0_t109 = s0_t047 * s0_t108;
-        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t111 = 6.671261142221216e-7 * s0_t108;
-        let s0_t112 = -2.145070842666364e-6 * s0_t046;
-        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t114 = s0_t042 + s0_t113;
-        let s0_t115 = s0_t048 + s0_t113;
-        let s0_t116 = 5.16780141620658e-9 * s0_t100 + 3.741481087472685e-6 * s0_t107;
-        let s0_t117 = s0_t101 + 1.3534112284442431e-5 * s0_t067;
+        let s0_t093 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t094 = s0_t000 * s0_t022;
+        let s0_t095 = s0_t032 * s0_t049 * s0_t049;
+        let s0_t096 = s0_t049 * s0_t051;
+        let s0_t097 = s0_t036 * s0_t053 * s0_t053;
+        let s0_t098 = s0_t053 * s0_t055;
+        let s0_t099 = s0_t006 * s0_t022;
+        let s0_t100 = -0.01575 * s0_t099;
+        let s0_t101 = s0_t040 * s0_t059;
+        let s0_t102 = 2.6036771555757624e-7 * s0_t059;
+        let s0_t103 = s0_t016 * s0_t082;
+        let s0_t104 = 3.4388857778788026e-9 * s0_t103;
+        let s0_t105 = s0_t041 * s0_t103;
+        let s0_t106 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
+        let s0_t107 = -1.5400915733363648e-7 * s0_t040;
+        let s0_t108 = s0_t046 * s0_t067;
+        let s0_t109 = s0_t016 * s0_t084;
+        let s0_t110 = s0_t047 * s0_t109;
+        let s0_t111 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
+        let s0_t112 = 6.671261142221216e-7 * s0_t109;
+        let s0_t113 = -2.145070842666364e-6 * s0_t046;
+        let s0_t114 = s0_t042 + s0_t093;
+        let s0_t115 = s0_t048 + s0_t093;
+        let s0_t116 = 5.16780141620658e-9 * s0_t101 + 3.741481087472685e-6 * s0_t108;
+        let s0_t117 = s0_t102 + 1.3534112284442431e-5 * s0_t067;
         let s0_t118 = 0.0006252147823392865 * s0_t005 - 0.001250429564678573 * s0_t011;
         let s0_t119 = -0.0006252147823392865 * s0_t005;
         let s0_t120 = 0.008708118550994048 * s0_t005 - 0.017416237101988096 * s0_t011;
@@ -2080,12 +2059,12 @@ pub mod f64 {
         let s0_t147 = 0.00591709623134524 * s0_t041;
         let s0_t148 = s0_t022 * s0_t091;
         let s0_t149 = 0.022082903768654762 * s0_t047;
-        let s0_t150 = s0_t016 * s0_t100;
-        let s0_t151 = 1.375554311151521e-8 * s0_t102;
-        let s0_t152 = -8.597214444697006e-10 * s0_t102;
-        let s0_t153 = s0_t016 * s0_t107;
-        let s0_t154 = 2.6685044568884863e-6 * s0_t108;
-        let s0_t155 = -1.667815285555304e-7 * s0_t108;
+        let s0_t150 = s0_t016 * s0_t101;
+        let s0_t151 = 1.375554311151521e-8 * s0_t103;
+        let s0_t152 = -8.597214444697006e-10 * s0_t103;
+        let s0_t153 = s0_t016 * s0_t108;
+        let s0_t154 = 2.6685044568884863e-6 * s0_t109;
+        let s0_t155 = -1.667815285555304e-7 * s0_t109;
         let s0_t156 = -6.160366293345459e-7 * s0_t040;
         let s0_t157 = -1.925114466670456e-8 * s0_t040;
         let s0_t158 = s0_t040 * s0_t041;
@@ -2111,12 +2090,12 @@ pub mod f64 {
         let s0_t178 = 0.011041451884327381 * s0_t022 - 0.044165807537309525 * s0_t072;
         let s0_t179 = 0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072;
         let s0_t180 = 0.017416237101988096 * s0_t011 + s0_t000 * s0_t179;
-        let s0_t181 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s0_t093);
-        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059275497024 * s0_t093);
+        let s0_t181 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s0_t094);
+        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059275497024 * s0_t094);
         let s0_t183 = s0_t004 * s0_t009
-            * (1.291950354051645e-9 * s0_t100 + 9.353702718681712e-7 * s0_t107);
+            * (1.291950354051645e-9 * s0_t101 + 9.353702718681712e-7 * s0_t108);
         let s0_t184 = s0_t004 * s0_t009
-            * (6.825530867003693e-11 * s0_t105 + 1.8442581876540416e-7 * s0_t110);
+            * (6.825530867003693e-11 * s0_t106 + 1.8442581876540416e-7 * s0_t111);
         let s0_t185 = s0_t074
             * (1.2895821667045509e-9 * s0_t082 + 2.501722928332956e-7 * s0_t084);
         let s0_t186 = s0_t062 * s0_t073
@@ -2133,19 +2112,19 @@ pub mod f64 {
         let s0_t195 = 4.920656940090408e-13 * (s0_t145 + s0_t171)
             + 2.57928043090556e-7 * (s0_t146 + s0_t172);
         let s0_t196 = s0_t183 - s0_t188;
-        let s0_t197 = 6.459751770258225e-10 * s0_t122 - 1.291950354051645e-9 * s0_t100
-            - 9.353702718681712e-7 * s0_t107 + 4.676851359340856e-7 * s0_t123;
+        let s0_t197 = 6.459751770258225e-10 * s0_t122 - 1.291950354051645e-9 * s0_t101
+            - 9.353702718681712e-7 * s0_t108 + 4.676851359340856e-7 * s0_t123;
         let s0_t198 = dx1 * s0_t129;
         let s0_t199 = dx1 * s0_t012;
         let s0_t200 = s0_t008 * s0_t189;
         let s0_t201 = 0.0039375 * s0_t006;
         let s0_t202 = s0_t128 * s0_t201;
-        let s0_t203 = 1.2895821667045509e-9 * s0_t102;
-        let s0_t204 = 2.501722928332956e-7 * s0_t108;
+        let s0_t203 = 1.2895821667045509e-9 * s0_t103;
+        let s0_t204 = 2.501722928332956e-7 * s0_t109;
         let s0_t205 = s0_t131 * s0_t139;
         let s0_t206 = s0_t131 * s0_t134;
         let s0_t207 = s0_t134 * s0_t169;
-        let s0_t208 = -1.9738342047756906e-9 * s0_t095 - 5.333299290795223e-6 * s0_t097;
+        let s0_t208 = -1.9738342047756906e-9 * s0_t096 - 5.333299290795223e-6 * s0_t098;
         let s0_t209 = -0.01575 * s0_t001;
         let s0_t210 = -0.0006252147823392865 * s0_t008 * s0_t061;
         let s0_t211 = dx1 * s0_t008;
@@ -2165,8 +2144,8 @@ pub mod f64 {
         let s0_t225 = -0.063 * s0_t089;
         let s0_t226 = -4.920656940090408e-13 * s0_t134;
         let s0_t227 = -2.57928043090556e-7 * s0_t134;
-        let s0_t228 = 4.298607222348503e-10 * s0_t102;
-        let s0_t229 = 8.33907642777652e-8 * s0_t108;
+        let s0_t228 = 4.298607222348503e-10 * s0_t103;
+        let s0_t229 = 8.33907642777652e-8 * s0_t109;
         let s0_t230 = (2.2036970048440567e-11 * s0_t051 * s0_t078
             - 7.051830415500981e-10 * s0_t050 * s0_t079)
             + (8.293393302174515e-7 * s0_t055 * s0_t080
@@ -2180,15 +2159,15 @@ pub mod f64 {
         let s0_t236 = 0.008708118550994048 * s0_t008 * s0_t068 + s0_t235;
         let s0_t237 = 0.008708118550994048 * s0_t007 * s0_t069 + s0_t235;
         let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
-        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
+            + (s0_t028 * s0_t212 - 0.01575 * s0_t094);
+        let s0_t239 = (s0_t017 * s0_t100 + s0_t089 * s0_t100)
             + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
                 + (dx1 * s0_t023 + dx1 * s0_t088));
         let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
             + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
         let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
             + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
+                + (s0_t019 * s0_t100 - 0.063 * s0_t012));
         let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
             + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
             + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
@@ -2209,9 +2188,9 @@ pub mod f64 {
         let s0_t248 = dx1
             * (s0_t001 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t061 * s0_t129)
             + s0_t247;
-        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
+        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t099)
             + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
-            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
+            + (((s0_t001 * s0_t100 + s0_t189 * s0_t201)
                 + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
                 + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
                     + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
@@ -2233,33 +2212,33 @@ pub mod f64 {
             - 5.16780141620658e-9 * s0_t012 * s0_t150)
             + (2.58390070810329e-9 * s0_t008 * s0_t150
                 - 1.291950354051645e-9 * s0_t148 * s0_t150))
-            + ((-1.375554311151521e-8 * s0_t102 * s0_t140
-                - 1.7194428889394013e-9 * s0_t102 * s0_t130)
+            + ((-1.375554311151521e-8 * s0_t103 * s0_t140
+                - 1.7194428889394013e-9 * s0_t103 * s0_t130)
                 + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
-            + (((s0_t219 * s0_t228 + 2.58390070810329e-9 * s0_t012 * s0_t104)
+            + (((s0_t219 * s0_t228 + 2.58390070810329e-9 * s0_t012 * s0_t105)
                 + (3.741481087472685e-6 * s0_t142 * s0_t153
                     - 3.741481087472685e-6 * s0_t012 * s0_t153))
                 + ((1.8707405437363424e-6 * s0_t008 * s0_t153
                     - 9.353702718681712e-7 * s0_t148 * s0_t153)
-                    + (1.8707405437363424e-6 * s0_t012 * s0_t109
-                        - 2.6685044568884863e-6 * s0_t108 * s0_t140))))
-            + ((((s0_t205 * s0_t229 - 3.335630571110608e-7 * s0_t108 * s0_t130)
+                    + (1.8707405437363424e-6 * s0_t012 * s0_t110
+                        - 2.6685044568884863e-6 * s0_t109 * s0_t140))))
+            + ((((s0_t205 * s0_t229 - 3.335630571110608e-7 * s0_t109 * s0_t130)
                 + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
-                + ((-8.597214444697005e-9 * s0_t102 * s0_t137
-                    - 1.667815285555304e-6 * s0_t108 * s0_t137)
+                + ((-8.597214444697005e-9 * s0_t103 * s0_t137
+                    - 1.667815285555304e-6 * s0_t109 * s0_t137)
                     + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
-                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
+                        + (s0_t077 * s0_t104 + s0_t104 * s0_t129))))
                 + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
                     + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
                     + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
-                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
-                    + (((s0_t200 * s0_t203 - 1.291950354051645e-9 * s0_t008 * s0_t104)
-                        + (6.459751770258225e-10 * s0_t104 * s0_t148
-                            - 2.58390070810329e-9 * s0_t104 * s0_t142))
-                        + ((4.676851359340856e-7 * s0_t109 * s0_t148
-                            - 9.353702718681712e-7 * s0_t008 * s0_t109)
+                        + (s0_t077 * s0_t112 + s0_t112 * s0_t129)))
+                    + (((s0_t200 * s0_t203 - 1.291950354051645e-9 * s0_t008 * s0_t105)
+                        + (6.459751770258225e-10 * s0_t105 * s0_t148
+                            - 2.58390070810329e-9 * s0_t105 * s0_t142))
+                        + ((4.676851359340856e-7 * s0_t110 * s0_t148
+                            - 9.353702718681712e-7 * s0_t008 * s0_t110)
                             + (s0_t200 * s0_t204
-                                - 1.8707405437363424e-6 * s0_t109 * s0_t142)))));
+                                - 1.8707405437363424e-6 * s0_t110 * s0_t142)))));
         let s0_t255 = ((((6.160366293345459e-7 * s0_t040 * s0_t140
             + 7.700457866681824e-8 * s0_t040 * s0_t130)
             + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
@@ -2280,9 +2259,9 @@ pub mod f64 {
                     - 6.015161015307747e-6 * s0_t012 * s0_t160)
                     + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
                 + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
-                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
+                    + (s0_t077 * s0_t107 + s0_t107 * s0_t129))
                     + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
-                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
+                    + (((s0_t077 * s0_t113 + s0_t113 * s0_t129)
                         + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
                         + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
                             + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
@@ -2294,7 +2273,7 @@ pub mod f64 {
                     * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084))
             + dy1
                 * (s0_t005
-                    * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
+                    * (2.58390070810329e-9 * s0_t101 + 1.8707405437363424e-6 * s0_t108)
                     - s0_t011 * s0_t116
                     + s0_t000
                         * (s0_t039 * s0_t057
@@ -2325,13 +2304,13 @@ pub mod f64 {
                             + 8.33907642777652e-8 * s0_t218));
         let s0_t258 = dy1
             * (s0_t059
-                * (1.9527578666818218e-7 * s0_t098 - 2.6036771555757624e-7 * s0_t072
+                * (1.9527578666818218e-7 * s0_t099 - 2.6036771555757624e-7 * s0_t072
                     - 1.3018385777878812e-7 * s0_t025)
                 + s0_t067
-                    * (1.0150584213331824e-5 * s0_t098 - 1.3534112284442431e-5 * s0_t072
+                    * (1.0150584213331824e-5 * s0_t099 - 1.3534112284442431e-5 * s0_t072
                         - 6.767056142221216e-6 * s0_t025)) - s0_t019 * s0_t256;
-        let s0_t259 = (2.58390070810329e-9 * s0_t122 - 5.16780141620658e-9 * s0_t100)
-            + (1.8707405437363424e-6 * s0_t123 - 3.741481087472685e-6 * s0_t107);
+        let s0_t259 = (2.58390070810329e-9 * s0_t122 - 5.16780141620658e-9 * s0_t101)
+            + (1.8707405437363424e-6 * s0_t123 - 3.741481087472685e-6 * s0_t108);
         let s0_t260 = -s0_t072 * s0_t259;
         let s0_t261 = 8.597214444697006e-10 * s0_t193 - 1.375554311151521e-8 * s0_t166;
         let s0_t262 = 1.667815285555304e-7 * s0_t193 - 2.6685044568884863e-6 * s0_t166;
@@ -2348,7 +2327,7 @@ pub mod f64 {
                 * (s0_t021 * s0_t164
                     + s0_t000
                         * (s0_t001 * s0_t164
-                            - s0_t011 * (s0_t101 + 1.3534112284442433e-5 * s0_t067))
+                            - s0_t011 * (s0_t102 + 1.3534112284442433e-5 * s0_t067))
                     - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
         let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
         let s0_t265 = s0_t239
@@ -2402,12 +2381,12 @@ pub mod f64 {
                     + dy1 * dx2 * (s0_t121 + s0_t180));
         let dd0_0_0 = dx1
             * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
+                - 5.921502614327071e-9 * s0_t096 - 1.599989787238567e-5 * s0_t098
                 + s0_t001
-                    * (4.4073940096881134e-11 * s0_t094
-                        + 1.6586786604349031e-6 * s0_t096)) - s0_t075 * s0_t195
+                    * (4.4073940096881134e-11 * s0_t095
+                        + 1.6586786604349031e-6 * s0_t097)) - s0_t075 * s0_t195
             + s0_t017
-                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
+                * (1.5425879033908396e-10 * s0_t095 + 5.8053753115221605e-6 * s0_t097
                     + s0_t230) + s0_t251
             + 0.015640000000000005
                 * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
@@ -2418,14 +2397,14 @@ pub mod f64 {
                 + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
                 + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
             - s0_t019
-                * (s0_t000 * s0_t195 - 2.2036970048440567e-11 * s0_t094
-                    - 8.293393302174516e-7 * s0_t096)
+                * (s0_t000 * s0_t195 - 2.2036970048440567e-11 * s0_t095
+                    - 8.293393302174516e-7 * s0_t097)
             + dy1
                 * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
                     + s0_t208
                     + s0_t000
-                        * (1.322218202906434e-10 * s0_t094
-                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
+                        * (1.322218202906434e-10 * s0_t095
+                            + 4.9760359813047085e-6 * s0_t097 + s0_t230)
                     - s0_t021 * s0_t195);
         let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
             + 0.007820000000000002
@@ -2458,8 +2437,8 @@ pub mod f64 {
             + dx1
                 * (s0_t208
                     + s0_t001
-                        * (1.1018485024220284e-10 * s0_t094
-                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
+                        * (1.1018485024220284e-10 * s0_t095
+                            + 4.146696651087257e-6 * s0_t097 + s0_t230)
                     - s0_t020 * s0_t195);
         let dd0_1_2 = s0_t255
             - dy2
@@ -2473,8 +2452,8 @@ pub mod f64 {
                         - dy2
                             * (s0_t011
                                 * (5.16780141620658e-9 * s0_t122
-                                    - 1.033560283241316e-8 * s0_t100
-                                    - 7.48296217494537e-6 * s0_t107
+                                    - 1.033560283241316e-8 * s0_t101
+                                    - 7.48296217494537e-6 * s0_t108
                                     + 3.741481087472685e-6 * s0_t123)
                                 - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
                                 + s0_t001
@@ -2491,13 +2470,13 @@ pub mod f64 {
                 * (dx1
                     * (s0_t005 * s0_t116
                         - s0_t011
-                            * (1.033560283241316e-8 * s0_t100
-                                + 7.48296217494537e-6 * s0_t107))
+                            * (1.033560283241316e-8 * s0_t101
+                                + 7.48296217494537e-6 * s0_t108))
                     - dx2
                         * (s0_t000 * s0_t184
                             - s0_t005
-                                * (1.3651061734007387e-10 * s0_t105
-                                    + 3.688516375308083e-7 * s0_t110)) - s0_t017 * s0_t196)
+                                * (1.3651061734007387e-10 * s0_t106
+                                    + 3.688516375308083e-7 * s0_t111)) - s0_t017 * s0_t196)
             + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
             + 0.007820000000000002
                 * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
@@ -2604,18 +2583,18 @@ pub mod f64 {
                 + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
                 + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
                     + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t69 = ((((2.58390070810329e-9 * s0_t100 * s1_t21
-            - 1.291950354051645e-9 * s0_t100 * s1_t22)
+        let s1_t69 = ((((2.58390070810329e-9 * s0_t101 * s1_t21
+            - 1.291950354051645e-9 * s0_t101 * s1_t22)
             + (-1.375554311151521e-8 * s0_t028 * s1_t38
                 - 1.7194428889394013e-9 * s0_t082 * s1_t23))
             + ((s0_t018 * s1_t39 - 1.291950354051645e-9 * s1_t10 * s1_t38)
                 + (6.459751770258225e-10 * s1_t17 * s1_t46
                     + 2.58390070810329e-9 * s1_t09 * s1_t38)))
             + (((-2.58390070810329e-9 * s1_t13 * s1_t17
-                - 3.741481087472685e-6 * s0_t107 * s1_t19)
-                + (3.741481087472685e-6 * s0_t107 * s1_t20
-                    + 1.8707405437363424e-6 * s0_t107 * s1_t21))
-                + ((-9.353702718681712e-7 * s0_t107 * s1_t22
+                - 3.741481087472685e-6 * s0_t108 * s1_t19)
+                + (3.741481087472685e-6 * s0_t108 * s1_t20
+                    + 1.8707405437363424e-6 * s0_t108 * s1_t21))
+                + ((-9.353702718681712e-7 * s0_t108 * s1_t22
                     - 9.353702718681712e-7 * s1_t12 * s1_t40)
                     + (4.676851359340856e-7 * s1_t18 * s1_t47
                         + 1.8707405437363424e-6 * s1_t11 * s1_t40))))
@@ -2635,8 +2614,8 @@ pub mod f64 {
                         + (2.6685044568884863e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
                         + ((2.501722928332956e-7 * s1_t40 * s1_t44
                             - 1.667815285555304e-7 * s0_t128 * s1_t18)
-                            + (5.16780141620658e-9 * s0_t100 * s1_t20
-                                - 5.16780141620658e-9 * s0_t100 * s1_t19)))));
+                            + (5.16780141620658e-9 * s0_t101 * s1_t20
+                                - 5.16780141620658e-9 * s0_t101 * s1_t19)))));
         let s1_t70 = ((((s0_t018 * s1_t51 - 5.775343400011368e-8 * s0_t169 * s1_t50)
             + (5.7859492346128036e-8 * s1_t10 * s1_t24
                 - 2.8929746173064018e-8 * s1_t25 * s1_t46))
@@ -2671,7 +2650,7 @@ pub mod f64 {
                 + s0_t036 * s0_t053 * s0_t080 * s1_t37);
         let s1_t72 = dy1 * s0_t017 * s0_t256;
         let s1_t73 = s0_t005
-            * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
+            * (2.58390070810329e-9 * s0_t101 + 1.8707405437363424e-6 * s0_t108)
             - s0_t011 * s0_t116
             + s0_t001
                 * (s0_t039 * s0_t057
@@ -2713,7 +2692,7 @@ pub mod f64 {
                     * (s0_t020 * s0_t164
                         + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
                         - s0_t001 * s0_t011
-                            * (s0_t101 + 1.3534112284442433e-5 * s0_t067)));
+                            * (s0_t102 + 1.3534112284442433e-5 * s0_t067)));
         let s1_t75 = s0_t040
             * (dx1 * dy2 * s1_t29
                 + dx2
@@ -2746,8 +2725,8 @@ pub mod f64 {
             + dy1
                 * (s0_t208
                     + s0_t000
-                        * (1.1018485024220284e-10 * s0_t094
-                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
+                        * (1.1018485024220284e-10 * s0_t095
+                            + 4.146696651087257e-6 * s0_t097 + s0_t230)
                     - s0_t021 * s0_t195)
             + 0.015640000000000005
                 * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
@@ -2760,8 +2739,8 @@ pub mod f64 {
                 * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
                     + s0_t208
                     + s0_t001
-                        * (1.322218202906434e-10 * s0_t094
-                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
+                        * (1.322218202906434e-10 * s0_t095
+                            + 4.9760359813047085e-6 * s0_t097 + s0_t230)
                     - s0_t020 * s0_t195)
             + 0.007820000000000002
                 * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
@@ -2773,22 +2752,22 @@ pub mod f64 {
                 * (dy1
                     * (s0_t005 * s0_t116
                         - s0_t011
-                            * (1.033560283241316e-8 * s0_t100
-                                + 7.48296217494537e-6 * s0_t107))
+                            * (1.033560283241316e-8 * s0_t101
+                                + 7.48296217494537e-6 * s0_t108))
                     - dy2
                         * (s0_t001 * s0_t184
                             - s0_t005
-                                * (1.3651061734007387e-10 * s0_t105
-                                    + 3.688516375308083e-7 * s0_t110)) - s0_t019 * s0_t196)
+                                * (1.3651061734007387e-10 * s0_t106
+                                    + 3.688516375308083e-7 * s0_t111)) - s0_t019 * s0_t196)
             + dx2 * (dx1 * s0_t258 - s1_t72)
             + 0.007820000000000002
                 * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
                     + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
         let dd1_0_3 = dx2 * s0_t005
             * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071)
-            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
+            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t104 * s0_t129
             + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
-            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
+            + s0_t143 * s0_t154 + s0_t112 * s0_t129 + s0_t135 * s0_t155
             + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
             + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
             - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
@@ -2800,8 +2779,8 @@ pub mod f64 {
                         * (dy1
                             * (s0_t011
                                 * (5.16780141620658e-9 * s0_t122
-                                    - 1.033560283241316e-8 * s0_t100
-                                    - 7.48296217494537e-6 * s0_t107
+                                    - 1.033560283241316e-8 * s0_t101
+                                    - 7.48296217494537e-6 * s0_t108
                                     + 3.741481087472685e-6 * s0_t123)
                                 + s0_t000 * s0_t009 * s0_t062
                                     * (6.877771555757605e-9 * s0_t082
@@ -2809,12 +2788,12 @@ pub mod f64 {
                             + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
         let dd1_1_1 = dy1
             * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
+                - 5.921502614327071e-9 * s0_t096 - 1.599989787238567e-5 * s0_t098
                 + s0_t000
-                    * (4.4073940096881134e-11 * s0_t094
-                        + 1.6586786604349031e-6 * s0_t096)) - s1_t01 * s0_t195
+                    * (4.4073940096881134e-11 * s0_t095
+                        + 1.6586786604349031e-6 * s0_t097)) - s1_t01 * s0_t195
             + s0_t019
-                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
+                * (1.5425879033908396e-10 * s0_t095 + 5.8053753115221605e-6 * s0_t097
                     + s0_t230) + s1_t71
             + 0.015640000000000005
                 * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
@@ -2863,9 +2842,9 @@ pub mod f64 {
         let s2_t015 = dy2 * s0_t005;
         let s2_t016 = dy1 * s2_t015;
         let s2_t017 = s0_t040 * s2_t006;
-        let s2_t018 = -5.460424693602955e-10 * s0_t105;
+        let s2_t018 = -5.460424693602955e-10 * s0_t106;
         let s2_t019 = s0_t046 * s2_t009;
-        let s2_t020 = -2.58390070810329e-9 * s0_t100 - 1.8707405437363424e-6 * s0_t107;
+        let s2_t020 = -2.58390070810329e-9 * s0_t101 - 1.8707405437363424e-6 * s0_t108;
         let s2_t021 = dx1 * dy2;
         let s2_t022 = -1.7194428889394013e-9 * s0_t082;
         let s2_t023 = 3.4388857778788026e-9 * s0_t082;
@@ -2929,8 +2908,8 @@ pub mod f64 {
         let s2_t074 = 2.9068882966162018e-9 * s2_t012 + 2.1045831117033854e-6 * s2_t014;
         let s2_t075 = 1.1627553186464807e-8 * s2_t012 + 8.418332446813542e-6 * s2_t014;
         let s2_t076 = 3.839361112689578e-11 * s2_t031 + 1.0373952305553985e-7 * s2_t032;
-        let s2_t077 = 2.7302123468014774e-10 * s0_t105;
-        let s2_t078 = s2_t077 + 7.377032750616167e-7 * s0_t110;
+        let s2_t077 = 2.7302123468014774e-10 * s0_t106;
+        let s2_t078 = s2_t077 + 7.377032750616167e-7 * s0_t111;
         let s2_t079 = s0_t062
             * (dx2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
                 - s2_t002 * s2_t061);
@@ -3005,7 +2984,7 @@ pub mod f64 {
         let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
             + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
         let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
-            + (3.741481087472685e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
+            + (3.741481087472685e-6 * dy2 * s0_t108 + s2_t025 * s2_t126))
             + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
                 + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
             + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
@@ -3013,7 +2992,7 @@ pub mod f64 {
                     + (dy2 * s2_t024 + dy2 * s2_t027)))
                 + (((-6.877771555757605e-9 * s0_t082 * s2_t015
                     - 1.3342522284442432e-6 * s0_t084 * s2_t015)
-                    + (5.16780141620658e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
+                    + (5.16780141620658e-9 * dy2 * s0_t101 + s2_t022 * s2_t126))
                     + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
                         + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
         let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.001250429564678573)
@@ -3057,7 +3036,7 @@ pub mod f64 {
         let s2_t156 = 1.153923513430805e-10 * s2_t037 + 1.1636164595005097e-6 * s2_t041
             + s2_t083;
         let s2_t157 = dx2
-            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
+            * (1.033560283241316e-8 * s0_t101 + 7.48296217494537e-6 * s0_t108)
             - s2_t002 * s2_t156;
         let s2_t158 = s2_t081 - s2_t073
             - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
@@ -3072,8 +3051,8 @@ pub mod f64 {
                 + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
             + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
                 + (s2_t117 * s2_t125 - 1.375554311151521e-8 * s0_t082 * s2_t099))
-                + (((s2_t065 * s2_t096 - 5.16780141620658e-9 * s0_t100 * s2_t094)
-                    + (2.58390070810329e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
+                + (((s2_t065 * s2_t096 - 5.16780141620658e-9 * s0_t101 * s2_t094)
+                    + (2.58390070810329e-9 * s0_t101 * s2_t097 + s2_t066 * s2_t098))
                     + (-1.291950354051645e-9 * s0_t122 * s2_t097
                         - 9.353702718681712e-7 * s0_t123 * s2_t097))))
             + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
@@ -3085,8 +3064,8 @@ pub mod f64 {
                     + ((s2_t085 * s2_t114 + 2.58390070810329e-9 * s0_t122 * s2_t094)
                         + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
                 + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
-                    + (s2_t113 * s2_t117 - 3.741481087472685e-6 * s0_t107 * s2_t094))
-                    + ((s2_t067 * s2_t096 + 1.8707405437363424e-6 * s0_t107 * s2_t097)
+                    + (s2_t113 * s2_t117 - 3.741481087472685e-6 * s0_t108 * s2_t094))
+                    + ((s2_t067 * s2_t096 + 1.8707405437363424e-6 * s0_t108 * s2_t097)
                         + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
                     + (((s2_t087 * s2_t118 + 1.8707405437363424e-6 * s0_t123 * s2_t094)
                         + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
@@ -3104,7 +3083,7 @@ pub mod f64 {
         let dd2_0_2 = s0_t005
             * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
                 - dy1 * dy2
-                    * (dx2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
+                    * (dx2 * (7.377032750616166e-7 * s0_t111 + s2_t077)
                         - s2_t002 * s2_t051)
                 + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
             - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
@@ -3126,16 +3105,16 @@ pub mod f64 {
                     * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
                         + dy1
                             * (s0_t011
-                                * (s2_t024 - 5.16780141620658e-9 * s0_t100
-                                    - 3.741481087472685e-6 * s0_t107 + s2_t027
+                                * (s2_t024 - 5.16780141620658e-9 * s0_t101
+                                    - 3.741481087472685e-6 * s0_t108 + s2_t027
                                     + s0_t006
                                         * (1.375554311151521e-8 * s0_t082
                                             + 2.668504456888486e-6 * s0_t084))
                                 - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
                                 + s0_t014 * s2_t158
                                 + s0_t005
-                                    * (2.58390070810329e-9 * s0_t100
-                                        + 1.8707405437363424e-6 * s0_t107 + s2_t155)))
+                                    * (2.58390070810329e-9 * s0_t101
+                                        + 1.8707405437363424e-6 * s0_t108 + s2_t155)))
                     - s0_t017
                         * (dy2 * s2_t088
                             + s0_t009
@@ -3157,8 +3136,8 @@ pub mod f64 {
                         * (dx2
                             * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
                                 - s0_t011
-                                    * (5.16780141620658e-9 * s0_t100
-                                        + 3.741481087472685e-6 * s0_t107
+                                    * (5.16780141620658e-9 * s0_t101
+                                        + 3.741481087472685e-6 * s0_t108
                                         - 7.75170212430987e-9 * s0_t122
                                         - 5.612221631209027e-6 * s0_t123
                                         + s0_t006
@@ -3174,8 +3153,8 @@ pub mod f64 {
                         * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
                             + s0_t000 * s2_t159) - s0_t000 * s2_t163);
         let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t051 - 1.3651061734007387e-10 * s0_t105
-                - 3.688516375308083e-7 * s0_t110)
+            * (s0_t013 * s2_t051 - 1.3651061734007387e-10 * s0_t106
+                - 3.688516375308083e-7 * s0_t111)
             + 0.007820000000000002
                 * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
                     + (s0_t066 + s0_t014 * s0_t085) * s2_t153
@@ -3190,7 +3169,7 @@ pub mod f64 {
             + s2_t164;
         let dd2_2_2 = dx2
             * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
+                - 1.6381274080808864e-9 * s0_t106 - 4.4262196503697e-6 * s0_t111
                 + s0_t014
                     * (1.2192636558182276e-11 * s2_t017
                         + 4.588576839066522e-7 * s2_t019))
@@ -3200,7 +3179,7 @@ pub mod f64 {
                     + s2_t136) + s2_t141;
         let dd2_2_3 = dy2
             * (s2_t018 + 2.1841698774411823e-9 * s2_t007
-                - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
+                - 1.4754065501232333e-6 * s0_t111 + 5.901626200492934e-6 * s2_t010
                 + s0_t013
                     * (3.657790967454682e-11 * s2_t017 + 1.3765730517199565e-6 * s2_t019
                         + s2_t136) - dx2 * dx2 * dx2 * dx2 * s2_t080)
@@ -3209,7 +3188,7 @@ pub mod f64 {
                     - 2.294288419533261e-7 * s2_t019);
         let dd2_3_3 = s2_t141
             + dx2
-                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
+                * (s2_t018 - 1.4754065501232335e-6 * s0_t111
                     + s0_t014
                         * (3.0481591395455685e-11 * s2_t017
                             + 1.1471442097666302e-6 * s2_t019 + s2_t136)
@@ -3288,7 +3267,7 @@ pub mod f64 {
             + s0_t040 * s0_t057 * s2_t011 * s3_t53)
             + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
                 + s0_t046 * s0_t065 * s2_t013 * s3_t54);
-        let s3_t65 = (((s2_t029 * s3_t57 + 3.741481087472685e-6 * dx2 * s0_t107)
+        let s3_t65 = (((s2_t029 * s3_t57 + 3.741481087472685e-6 * dx2 * s0_t108)
             + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
             + ((s0_t027 * s3_t52 - 1.8707405437363424e-6 * s0_t047 * s3_t07)
                 + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
@@ -3297,17 +3276,17 @@ pub mod f64 {
                     - 1.3342522284442432e-6 * s0_t005 * s3_t07)
                     + (-2.30784702686161e-10 * s3_t06 * s2_t038
                         - 2.3272329190010194e-6 * s3_t06 * s2_t042)))
-                + (((5.16780141620658e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
+                + (((5.16780141620658e-9 * dx2 * s0_t101 + s0_t027 * s3_t28)
                     + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
                     + ((s2_t084 * s3_t56 - 2.58390070810329e-9 * s0_t041 * s3_t05)
                         + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
         let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
             + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
             + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
-                + (2.58390070810329e-9 * s0_t100 * s3_t15
-                    - 5.16780141620658e-9 * s0_t100 * s3_t22)))
-            + (((1.8707405437363424e-6 * s0_t107 * s3_t15
-                - 3.741481087472685e-6 * s0_t107 * s3_t22)
+                + (2.58390070810329e-9 * s0_t101 * s3_t15
+                    - 5.16780141620658e-9 * s0_t101 * s3_t22)))
+            + (((1.8707405437363424e-6 * s0_t108 * s3_t15
+                - 3.741481087472685e-6 * s0_t108 * s3_t22)
                 + (-2.6685044568884863e-6 * s3_t22 * s3_t55
                     - 3.335630571110608e-7 * s0_t084 * s3_t20))
                 + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
@@ -3368,7 +3347,7 @@ pub mod f64 {
                     * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
                     + s3_t04 * s2_t064);
         let s3_t78 = dy2
-            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
+            * (1.033560283241316e-8 * s0_t101 + 7.48296217494537e-6 * s0_t108)
             - s3_t01 * s2_t156;
         let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
         let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
@@ -3382,8 +3361,8 @@ pub mod f64 {
                 + s0_t268 * s3_t80 + s3_t63 * s0_t270);
         let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
             + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t051 - 1.3651061734007387e-10 * s0_t105
-                    - 3.688516375308083e-7 * s0_t110) + s3_t66
+                * (s0_t014 * s2_t051 - 1.3651061734007387e-10 * s0_t106
+                    - 3.688516375308083e-7 * s0_t111) + s3_t66
             - dy2
                 * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
                     - s0_t013
@@ -3395,10 +3374,10 @@ pub mod f64 {
                     + (s0_t066 + s0_t013 * s0_t085) * s3_t75
                     + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
                     + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
-        let dd3_0_3 = 2.58390070810329e-9 * s0_t100 * s2_t097
-            - 5.16780141620658e-9 * s0_t100 * s2_t094
-            - 3.741481087472685e-6 * s0_t107 * s2_t094
-            + 1.8707405437363424e-6 * s0_t107 * s2_t097 + s3_t65
+        let dd3_0_3 = 2.58390070810329e-9 * s0_t101 * s2_t097
+            - 5.16780141620658e-9 * s0_t101 * s2_t094
+            - 3.741481087472685e-6 * s0_t108 * s2_t094
+            + 1.8707405437363424e-6 * s0_t108 * s2_t097 + s3_t65
             - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
             - dx2
                 * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
@@ -3449,12 +3428,12 @@ pub mod f64 {
                         + dy1
                             * (s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t092
                                 - s0_t005
-                                    * (2.58390070810329e-9 * s0_t100
-                                        + 1.8707405437363424e-6 * s0_t107)
+                                    * (2.58390070810329e-9 * s0_t101
+                                        + 1.8707405437363424e-6 * s0_t108)
                                 - s0_t011
                                     * (2.668504456888486e-6 * s3_t55
-                                        - 5.16780141620658e-9 * s0_t100
-                                        - 3.741481087472685e-6 * s0_t107)))
+                                        - 5.16780141620658e-9 * s0_t101
+                                        - 3.741481087472685e-6 * s0_t108)))
                     - s0_t005
                         * (s0_t014 * s2_t078 - 6.113574716228981e-9 * s0_t064
                             - 1.1860019808393272e-6 * s0_t071))
@@ -3469,7 +3448,7 @@ pub mod f64 {
             - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
             - s0_t005
                 * (dx1 * dx2
-                    * (dy2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
+                    * (dy2 * (7.377032750616166e-7 * s0_t111 + s2_t077)
                         - s3_t01 * s2_t051) - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
                     - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
             + s3_t78
@@ -3482,7 +3461,7 @@ pub mod f64 {
                         * s0_t270);
         let dd3_2_2 = s3_t64
             + dy2
-                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
+                * (s2_t018 - 1.4754065501232335e-6 * s0_t111
                     + s0_t013
                         * (3.0481591395455685e-11 * s2_t017
                             + 1.1471442097666302e-6 * s2_t019 + s2_t136)
@@ -3493,14 +3472,14 @@ pub mod f64 {
             + s2_t069 * s2_t131 + s2_t047 * s2_t132 + s2_t070 * s2_t132
             + dx2
                 * (s2_t018 + 2.1841698774411823e-9 * s2_t007
-                    - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
+                    - 1.4754065501232333e-6 * s0_t111 + 5.901626200492934e-6 * s2_t010
                     + s0_t014
                         * (3.657790967454682e-11 * s2_t017
                             + 1.3765730517199565e-6 * s2_t019 + s2_t136)
                     - dy2 * dy2 * dy2 * dy2 * s2_t080);
         let dd3_3_3 = dy2
             * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
+                - 1.6381274080808864e-9 * s0_t106 - 4.4262196503697e-6 * s0_t111
                 + s0_t013
                     * (1.2192636558182276e-11 * s2_t017
                         + 4.588576839066522e-7 * s2_t019))
@@ -3995,8 +3974,8 @@ pub mod f64 {
         let s14_t12 = 0.005416523478440478 * s8_t02 * s8_t05;
         let s14_t13 = 2.7920966003968674e-5 * s7_t05 * s7_t08;
         let s14_t14 = s14_t09 - 0.01575 * s14_t02;
-        let s14_t15 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
-        let s14_t16 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t15 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t16 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
         let s14_t17 = s0_t01 * id_sec1_ny;
         let s14_t18 = s1_t1 * id_sec1_fz;
         let s14_t19 = s0_t00 * id_sec1_nx;
@@ -4027,7 +4006,7 @@ pub mod f64 {
                 + dx1
                     * (s2_t00 * s14_t03 * s14_t22 + s14_t24
                         + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t11)
-                        - id_sec1_fz * (s0_t01 * s14_t15 + s14_t16)),
+                        - id_sec1_fz * (s14_t15 + s0_t01 * s14_t16)),
             0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
                 + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
                 + s2_t00
@@ -4042,7 +4021,7 @@ pub mod f64 {
                 + dy1
                     * (s2_t00 * s14_t01 * s14_t23 + s14_t24
                         + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t11)
-                        - id_sec1_fz * (s0_t00 * s14_t15 + s14_t16)),
+                        - id_sec1_fz * (s14_t15 + s0_t00 * s14_t16)),
             0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
                 - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
             0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
@@ -4055,7 +4034,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3627). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -4463,273 +4442,273 @@ pub mod f64 {
         let s14_t041 = s14_t007 + s14_t011;
         let s14_t042 = 0.005416523478440478 * s8_t12;
         let s14_t043 = 2.7920966003968674e-5 * s7_t20;
-        let s14_t044 = 2.2036970048440567e-11 * s14_t020 * s5_t05;
-        let s14_t045 = 8.293393302174516e-7 * s14_t021 * s6_t05;
-        let s14_t046 = s14_t014 * s7_t07;
-        let s14_t047 = s7_t06 * s7_t10;
-        let s14_t048 = 5.16780141620658e-9 * s14_t047;
-        let s14_t049 = 2.58390070810329e-9 * s14_t047;
-        let s14_t050 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t051 = 7.700457866681824e-8 * s7_t06;
-        let s14_t052 = s14_t016 * s14_t030;
-        let s14_t053 = s14_t015 * s14_t030;
-        let s14_t054 = 6.096318279091138e-12 * s7_t06 * s7_t12;
-        let s14_t055 = s14_t014 * s8_t04;
-        let s14_t056 = s8_t03 * s8_t07;
-        let s14_t057 = 3.741481087472685e-6 * s14_t056;
-        let s14_t058 = 1.8707405437363424e-6 * s14_t056;
-        let s14_t059 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t060 = 1.072535421333182e-6 * s8_t03;
-        let s14_t061 = 2.294288419533261e-7 * s8_t03 * s8_t09;
-        let s14_t062 = s14_t000 + s14_t017 * s14_t031;
-        let s14_t063 = s7_t08 + s14_t062;
-        let s14_t064 = s8_t05 + s14_t062;
-        let s14_t065 = (4.419869722764113e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
+        let s14_t044 = s14_t000 + s14_t017 * s14_t031;
+        let s14_t045 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
+        let s14_t046 = 0.063 * s1_t1 + s0_t04 * s14_t005;
+        let s14_t047 = 2.2036970048440567e-11 * s14_t020 * s5_t05;
+        let s14_t048 = 8.293393302174516e-7 * s14_t021 * s6_t05;
+        let s14_t049 = s14_t014 * s7_t07;
+        let s14_t050 = s7_t06 * s7_t10;
+        let s14_t051 = 5.16780141620658e-9 * s14_t050;
+        let s14_t052 = 2.58390070810329e-9 * s14_t050;
+        let s14_t053 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
+        let s14_t054 = 7.700457866681824e-8 * s7_t06;
+        let s14_t055 = s14_t016 * s14_t030;
+        let s14_t056 = s14_t015 * s14_t030;
+        let s14_t057 = 6.096318279091138e-12 * s7_t06 * s7_t12;
+        let s14_t058 = s14_t014 * s8_t04;
+        let s14_t059 = s8_t03 * s8_t07;
+        let s14_t060 = 3.741481087472685e-6 * s14_t059;
+        let s14_t061 = 1.8707405437363424e-6 * s14_t059;
+        let s14_t062 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
+        let s14_t063 = 1.072535421333182e-6 * s8_t03;
+        let s14_t064 = 2.294288419533261e-7 * s8_t03 * s8_t09;
+        let s14_t065 = s7_t08 + s14_t044;
+        let s14_t066 = s8_t05 + s14_t044;
+        let s14_t067 = (4.419869722764113e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
             + 8.574319427772357e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
-            + (s14_t017 * s14_t044 + s14_t017 * s14_t045);
-        let s14_t066 = (1.2227149432457962e-8 * s14_t023
+            + (s14_t017 * s14_t047 + s14_t017 * s14_t048);
+        let s14_t068 = (1.2227149432457962e-8 * s14_t023
             + 2.3720039616786544e-6 * s14_t024)
-            + (s14_t019 * s14_t054 + s14_t019 * s14_t061);
-        let s14_t067 = s14_t044 + s14_t045;
-        let s14_t068 = s14_t048 + s14_t057;
-        let s14_t069 = s14_t054 + s14_t061;
-        let s14_t070 = 0.0006252147823392865 * s1_t0 - 0.001250429564678573 * s1_t1;
-        let s14_t071 = 0.008708118550994048 * s1_t0 - 0.017416237101988096 * s1_t1;
-        let s14_t072 = s1_t0
+            + (s14_t019 * s14_t057 + s14_t019 * s14_t064);
+        let s14_t069 = s14_t047 + s14_t048;
+        let s14_t070 = s14_t051 + s14_t060;
+        let s14_t071 = s14_t057 + s14_t064;
+        let s14_t072 = 0.0006252147823392865 * s1_t0 - 0.001250429564678573 * s1_t1;
+        let s14_t073 = 0.008708118550994048 * s1_t0 - 0.017416237101988096 * s1_t1;
+        let s14_t074 = s1_t0
             * (6.113574716228981e-9 * s14_t023 + 1.1860019808393272e-6 * s14_t024);
-        let s14_t073 = s1_t0 * s7_t06;
-        let s14_t074 = -0.0006252147823392865 * s14_t073;
-        let s14_t075 = dy1 * dx2;
-        let s14_t076 = 0.0006252147823392865 * s14_t073;
-        let s14_t077 = 0.063 * s14_t018;
-        let s14_t078 = dx1 * dy2;
-        let s14_t079 = s14_t001 * s14_t002;
-        let s14_t080 = s1_t1 * s14_t079;
-        let s14_t081 = -5.16780141620658e-9 * s14_t047;
-        let s14_t082 = s1_t0 * s14_t079;
-        let s14_t083 = s14_t002 * s14_t030;
-        let s14_t084 = s14_t083 * -1.7194428889394013e-9 * s7_t20;
-        let s14_t085 = 3.4388857778788026e-9 * s7_t20;
-        let s14_t086 = s14_t007 * s14_t079;
-        let s14_t087 = s7_t07 * s7_t20;
-        let s14_t088 = 2.58390070810329e-9 * s14_t087;
-        let s14_t089 = s14_t011 * s14_t079;
-        let s14_t090 = s14_t001 * s7_t06;
-        let s14_t091 = -1.5400915733363648e-7 * s14_t090;
-        let s14_t092 = -2.58390070810329e-9 * s14_t087;
-        let s14_t093 = s1_t0 * s14_t002;
-        let s14_t094 = s1_t0 * s8_t03;
-        let s14_t095 = -0.008708118550994048 * s14_t094;
-        let s14_t096 = 0.008708118550994048 * s14_t094;
-        let s14_t097 = -3.741481087472685e-6 * s14_t056;
-        let s14_t098 = s8_t04 * s8_t12;
-        let s14_t099 = 1.8707405437363424e-6 * s14_t098;
-        let s14_t100 = s14_t083 * -3.335630571110608e-7 * s8_t12;
-        let s14_t101 = 6.671261142221216e-7 * s8_t12;
-        let s14_t102 = s14_t001 * s8_t03;
-        let s14_t103 = -2.145070842666364e-6 * s14_t102;
-        let s14_t104 = -1.8707405437363424e-6 * s14_t098;
-        let s14_t105 = s1_t0
-            * (1.291950354051645e-9 * s14_t087 - 2.58390070810329e-9 * s14_t047
-                - 1.8707405437363424e-6 * s14_t056 + 9.353702718681712e-7 * s14_t098);
-        let s14_t106 = -1.375554311151521e-8 * s14_t018;
-        let s14_t107 = -2.6685044568884863e-6 * s14_t018;
-        let s14_t108 = s7_t05 * s7_t09 * (3.4388857778788026e-9 * s14_t041 + s14_t106)
-            + s8_t02 * s8_t06 * (6.671261142221216e-7 * s14_t041 + s14_t107);
-        let s14_t109 = s14_t085 + s14_t101;
-        let s14_t110 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
-            + (s14_t001 * s14_t077 + (s14_t001 * s14_t012 + s14_t001 * s14_t029));
-        let s14_t111 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
-            + (s14_t010 * s14_t031 + s0_t00 * s14_t077);
-        let s14_t112 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
+        let s14_t075 = s1_t0 * s7_t06;
+        let s14_t076 = -0.0006252147823392865 * s14_t075;
+        let s14_t077 = dy1 * dx2;
+        let s14_t078 = 0.0006252147823392865 * s14_t075;
+        let s14_t079 = 0.063 * s14_t018;
+        let s14_t080 = dx1 * dy2;
+        let s14_t081 = s14_t001 * s14_t002;
+        let s14_t082 = s1_t1 * s14_t081;
+        let s14_t083 = -5.16780141620658e-9 * s14_t050;
+        let s14_t084 = s1_t0 * s14_t081;
+        let s14_t085 = s14_t002 * s14_t030;
+        let s14_t086 = s14_t085 * -1.7194428889394013e-9 * s7_t20;
+        let s14_t087 = 3.4388857778788026e-9 * s7_t20;
+        let s14_t088 = s14_t007 * s14_t081;
+        let s14_t089 = s7_t07 * s7_t20;
+        let s14_t090 = 2.58390070810329e-9 * s14_t089;
+        let s14_t091 = s14_t011 * s14_t081;
+        let s14_t092 = s14_t001 * s7_t06;
+        let s14_t093 = -1.5400915733363648e-7 * s14_t092;
+        let s14_t094 = -2.58390070810329e-9 * s14_t089;
+        let s14_t095 = s1_t0 * s14_t002;
+        let s14_t096 = s1_t0 * s8_t03;
+        let s14_t097 = -0.008708118550994048 * s14_t096;
+        let s14_t098 = 0.008708118550994048 * s14_t096;
+        let s14_t099 = -3.741481087472685e-6 * s14_t059;
+        let s14_t100 = s8_t04 * s8_t12;
+        let s14_t101 = 1.8707405437363424e-6 * s14_t100;
+        let s14_t102 = s14_t085 * -3.335630571110608e-7 * s8_t12;
+        let s14_t103 = 6.671261142221216e-7 * s8_t12;
+        let s14_t104 = s14_t001 * s8_t03;
+        let s14_t105 = -2.145070842666364e-6 * s14_t104;
+        let s14_t106 = -1.8707405437363424e-6 * s14_t100;
+        let s14_t107 = s1_t0
+            * (1.291950354051645e-9 * s14_t089 - 2.58390070810329e-9 * s14_t050
+                - 1.8707405437363424e-6 * s14_t059 + 9.353702718681712e-7 * s14_t100);
+        let s14_t108 = -1.375554311151521e-8 * s14_t018;
+        let s14_t109 = -2.6685044568884863e-6 * s14_t018;
+        let s14_t110 = s7_t05 * s7_t09 * (3.4388857778788026e-9 * s14_t041 + s14_t108)
+            + s8_t02 * s8_t06 * (6.671261142221216e-7 * s14_t041 + s14_t109);
+        let s14_t111 = s14_t087 + s14_t103;
+        let s14_t112 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
+            + ((s14_t001 * s14_t012 + s14_t001 * s14_t029) + s14_t001 * s14_t079);
+        let s14_t113 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
+            + (s14_t010 * s14_t031 + s0_t00 * s14_t079);
+        let s14_t114 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
             + ((dx1 * s14_t013 + dx1 * s14_t032)
                 + (s14_t006 * s14_t033 + s14_t033 * s14_t034));
-        let s14_t113 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
-            + (s14_t009 * s14_t031 + s0_t01 * s14_t077);
-        let s14_t114 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
+        let s14_t115 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
+            + (s14_t009 * s14_t031 + s0_t01 * s14_t079);
+        let s14_t116 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
             + ((dy1 * s14_t013 + s14_t033 * s14_t036)
                 + (dy1 * s14_t032 + s14_t008 * s14_t033));
-        let s14_t115 = 0.00591709623134524 * s1_t0;
-        let s14_t116 = s7_t07 * (s14_t115 - 0.01183419246269048 * s1_t1);
-        let s14_t117 = 0.022082903768654762 * s1_t0;
-        let s14_t118 = s8_t04 * (s14_t117 - 0.044165807537309525 * s1_t1);
-        let s14_t119 = 1.9738342047756906e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
+        let s14_t117 = 0.00591709623134524 * s1_t0;
+        let s14_t118 = s7_t07 * (s14_t117 - 0.01183419246269048 * s1_t1);
+        let s14_t119 = 0.022082903768654762 * s1_t0;
+        let s14_t120 = s8_t04 * (s14_t119 - 0.044165807537309525 * s1_t1);
+        let s14_t121 = 1.9738342047756906e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
             - 7.895336819102762e-9 * s5_t04 * s5_t04
             + 5.333299290795223e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
             - 2.13331971631809e-5 * s6_t04 * s6_t04;
-        let s14_t120 = 1.3018385777878812e-7 * s7_t10 + 6.767056142221216e-6 * s8_t07;
-        let s14_t121 = s0_t03 * s0_t04 * s2_t01
+        let s14_t122 = 1.3018385777878812e-7 * s7_t10 + 6.767056142221216e-6 * s8_t07;
+        let s14_t123 = s0_t03 * s0_t04 * s2_t01
             * (6.509192888939406e-8 * s7_t10 + 3.383528071110608e-6 * s8_t07)
-            - s1_t0 * s1_t1 * s14_t120;
-        let s14_t122 = s14_t001 * s7_t07;
-        let s14_t123 = s14_t001 * s8_t04;
-        let s14_t124 = s1_t0 * (s14_t049 + s14_t058) - s1_t1 * s14_t068;
-        let s14_t125 = s1_t0
-            * (1.3651061734007387e-10 * s14_t050 + 3.688516375308083e-7 * s14_t059);
-        let s14_t126 = s14_t022
+            - s1_t0 * s1_t1 * s14_t122;
+        let s14_t124 = s14_t001 * s7_t07;
+        let s14_t125 = s14_t001 * s8_t04;
+        let s14_t126 = s1_t0 * (s14_t052 + s14_t061) - s1_t1 * s14_t070;
+        let s14_t127 = s1_t0
+            * (1.3651061734007387e-10 * s14_t053 + 3.688516375308083e-7 * s14_t062);
+        let s14_t128 = s14_t022
             * (1.7194428889394013e-9 * s7_t20 + 3.335630571110608e-7 * s8_t12);
-        let s14_t127 = s14_t006 * s14_t126;
-        let s14_t128 = s14_t008 * s14_t126;
-        let s14_t129 = 5.460424693602955e-10 * s14_t050
+        let s14_t129 = s14_t006 * s14_t128;
+        let s14_t130 = s14_t008 * s14_t128;
+        let s14_t131 = 5.460424693602955e-10 * s14_t053
             - 2.1841698774411823e-9 * s7_t10 * s7_t10
-            - 5.901626200492934e-6 * s8_t07 * s8_t07 + 1.4754065501232333e-6 * s14_t059;
-        let s14_t130 = s1_t1
+            - 5.901626200492934e-6 * s8_t07 * s8_t07 + 1.4754065501232333e-6 * s14_t062;
+        let s14_t132 = s1_t1
             * (2.6036771555757624e-7 * s7_t10 + 1.3534112284442431e-5 * s8_t07)
-            - s1_t0 * s0_t04 * s14_t120;
-        let s14_t131 = s14_t006 * s14_t121 + dx1 * (s0_t01 * s14_t121 + s14_t130);
-        let s14_t132 = s14_t008 * s14_t121 + dy1 * (s0_t00 * s14_t121 + s14_t130);
-        let s14_t133 = s14_t110 + (s14_t115 * s14_t122 - 0.01183419246269048 * s14_t046);
-        let s14_t134 = s14_t075 * s14_t076 + s14_t133;
-        let s14_t135 = s14_t076 * s14_t078 + s14_t133;
-        let s14_t136 = s14_t110
-            + (s14_t117 * s14_t123 - 0.044165807537309525 * s14_t055);
-        let s14_t137 = s14_t075 * s14_t096 + s14_t136;
-        let s14_t138 = s14_t078 * s14_t096 + s14_t136;
-        let s14_t139 = s14_t063 + s14_t004 * s14_t074 + s14_t111 - s0_t01 * s14_t116;
-        let s14_t140 = s14_t112
-            - s7_t06
-                * (dx1 * dy1 * dy2 * s14_t070
-                    - dx2 * (s0_t01 * s14_t070 - 0.001250429564678573));
-        let s14_t141 = s14_t063 + s14_t003 * s14_t074 + s14_t113 - s0_t00 * s14_t116;
+            - s1_t0 * s0_t04 * s14_t122;
+        let s14_t133 = s14_t006 * s14_t123 + dx1 * (s0_t01 * s14_t123 + s14_t132);
+        let s14_t134 = s14_t008 * s14_t123 + dy1 * (s0_t00 * s14_t123 + s14_t132);
+        let s14_t135 = s14_t112 + (s14_t117 * s14_t124 - 0.01183419246269048 * s14_t049);
+        let s14_t136 = s14_t077 * s14_t078 + s14_t135;
+        let s14_t137 = s14_t078 * s14_t080 + s14_t135;
+        let s14_t138 = s14_t112
+            + (s14_t119 * s14_t125 - 0.044165807537309525 * s14_t058);
+        let s14_t139 = s14_t077 * s14_t098 + s14_t138;
+        let s14_t140 = s14_t080 * s14_t098 + s14_t138;
+        let s14_t141 = s14_t065 + s14_t004 * s14_t076 + s14_t113 - s0_t01 * s14_t118;
         let s14_t142 = s14_t114
             - s7_t06
-                * (dx1 * dy1 * dx2 * s14_t070
-                    - dy2 * (s0_t00 * s14_t070 - 0.001250429564678573));
-        let s14_t143 = s14_t064 + s14_t004 * s14_t095 + s14_t111 - s0_t01 * s14_t118;
-        let s14_t144 = s14_t112
-            - s8_t03
-                * (dx1 * dy1 * dy2 * s14_t071
-                    - dx2 * (s0_t01 * s14_t071 - 0.017416237101988096));
-        let s14_t145 = s14_t064 + s14_t003 * s14_t095 + s14_t113 - s0_t00 * s14_t118;
+                * (dx1 * dy1 * dy2 * s14_t072
+                    - dx2 * (s0_t01 * s14_t072 - 0.001250429564678573));
+        let s14_t143 = s14_t065 + s14_t003 * s14_t076 + s14_t115 - s0_t00 * s14_t118;
+        let s14_t144 = s14_t116
+            - s7_t06
+                * (dx1 * dy1 * dx2 * s14_t072
+                    - dy2 * (s0_t00 * s14_t072 - 0.001250429564678573));
+        let s14_t145 = s14_t066 + s14_t004 * s14_t097 + s14_t113 - s0_t01 * s14_t120;
         let s14_t146 = s14_t114
             - s8_t03
-                * (dx1 * dy1 * dx2 * s14_t071
-                    - dy2 * (s0_t00 * s14_t071 - 0.017416237101988096));
-        let s14_t147 = s14_t081 + s14_t097;
-        let s14_t148 = (((s14_t085 * s14_t089 + s14_t080 * s14_t097)
-            + (s14_t085 * s14_t086 + s14_t080 * s14_t088))
-            + ((s14_t016 * s14_t100 + s14_t015 * s14_t100)
-                + (s14_t058 * s14_t082 + s14_t080 * s14_t099)))
-            + (((s14_t086 * s14_t101 + s14_t089 * s14_t101)
-                + (s7_t20 * s14_t079 * s14_t106
-                    - 1.291950354051645e-9 * s14_t082 * s14_t087))
-                + ((s8_t12 * s14_t079 * s14_t107
-                    - 9.353702718681712e-7 * s14_t082 * s14_t098)
-                    + ((s14_t080 * s14_t081 + s14_t049 * s14_t082)
-                        + (s14_t016 * s14_t084 + s14_t015 * s14_t084))));
-        let s14_t149 = s14_t105 - s1_t1 * (s14_t088 + s14_t099 + s14_t147);
-        let s14_t150 = s0_t03 * s2_t01 * s14_t109 + s14_t007 * s14_t109 - s14_t105
+                * (dx1 * dy1 * dy2 * s14_t073
+                    - dx2 * (s0_t01 * s14_t073 - 0.017416237101988096));
+        let s14_t147 = s14_t066 + s14_t003 * s14_t097 + s14_t115 - s0_t00 * s14_t120;
+        let s14_t148 = s14_t116
+            - s8_t03
+                * (dx1 * dy1 * dx2 * s14_t073
+                    - dy2 * (s0_t00 * s14_t073 - 0.017416237101988096));
+        let s14_t149 = s14_t083 + s14_t099;
+        let s14_t150 = (((s14_t087 * s14_t091 + s14_t082 * s14_t099)
+            + (s14_t087 * s14_t088 + s14_t082 * s14_t090))
+            + ((s14_t016 * s14_t102 + s14_t015 * s14_t102)
+                + (s14_t061 * s14_t084 + s14_t082 * s14_t101)))
+            + (((s14_t088 * s14_t103 + s14_t091 * s14_t103)
+                + (s7_t20 * s14_t081 * s14_t108
+                    - 1.291950354051645e-9 * s14_t084 * s14_t089))
+                + ((s8_t12 * s14_t081 * s14_t109
+                    - 9.353702718681712e-7 * s14_t084 * s14_t100)
+                    + ((s14_t082 * s14_t083 + s14_t052 * s14_t084)
+                        + (s14_t016 * s14_t086 + s14_t015 * s14_t086))));
+        let s14_t151 = s14_t107 - s1_t1 * (s14_t090 + s14_t101 + s14_t149);
+        let s14_t152 = s0_t03 * s2_t01 * s14_t111 + s14_t007 * s14_t111 - s14_t107
             - s1_t1
-                * (s14_t068 + s14_t092 + s14_t104
+                * (s14_t070 + s14_t094 + s14_t106
                     + s0_t04
                         * (1.375554311151521e-8 * s7_t20
                             + 2.6685044568884863e-6 * s8_t12));
-        let s14_t151 = (((8.580283370665456e-6 * s14_t018 * s14_t102
-            + s14_t007 * s14_t103)
-            + (s14_t002 * s14_t092 - 6.877771555757605e-9 * s7_t20 * s14_t093))
-            + ((s14_t011 * s14_t103 + s14_t017 * s14_t100)
-                + (s14_t002 * s14_t104 - 1.3342522284442432e-6 * s8_t12 * s14_t093)))
-            + ((((s14_t002 * s14_t048 + s14_t051 * s14_t052)
-                + (s14_t051 * s14_t053 - 1.1571898469225607e-7 * s7_t06 * s14_t046))
-                + (5.7859492346128036e-8 * s14_t073 * s14_t122
-                    + 3.0075805076538734e-6 * s14_t094 * s14_t123))
-                + (((s14_t002 * s14_t057 - 6.015161015307747e-6 * s8_t03 * s14_t055)
-                    + (s14_t052 * s14_t060 + s14_t053 * s14_t060))
-                    + ((6.160366293345459e-7 * s14_t018 * s14_t090 + s14_t007 * s14_t091)
-                        + (s14_t011 * s14_t091 + s14_t017 * s14_t084))));
-        let s14_t152 = 0.063 * s1_t1 + s0_t04 * s14_t005;
-        let s14_t153 = s14_t029 + s14_t077;
-        let s14_t154 = s0_t01 * bi_sec1_ny;
-        let s14_t155 = s1_t1 * bi_sec1_fz;
-        let s14_t156 = s0_t00 * bi_sec1_nx;
-        let s14_t157 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
-        let s14_t158 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t159 = bi_sec1_fy * s14_t040;
-        let s14_t160 = bi_sec1_fx * s14_t040;
-        let s14_t161 = (1.2831733142857142
+        let s14_t153 = (((8.580283370665456e-6 * s14_t018 * s14_t104
+            + s14_t007 * s14_t105)
+            + (s14_t002 * s14_t094 - 6.877771555757605e-9 * s7_t20 * s14_t095))
+            + ((s14_t011 * s14_t105 + s14_t017 * s14_t102)
+                + (s14_t002 * s14_t106 - 1.3342522284442432e-6 * s8_t12 * s14_t095)))
+            + ((((s14_t002 * s14_t051 + s14_t054 * s14_t055)
+                + (s14_t054 * s14_t056 - 1.1571898469225607e-7 * s7_t06 * s14_t049))
+                + (5.7859492346128036e-8 * s14_t075 * s14_t124
+                    + 3.0075805076538734e-6 * s14_t096 * s14_t125))
+                + (((s14_t002 * s14_t060 - 6.015161015307747e-6 * s8_t03 * s14_t058)
+                    + (s14_t055 * s14_t063 + s14_t056 * s14_t063))
+                    + ((6.160366293345459e-7 * s14_t018 * s14_t092 + s14_t007 * s14_t093)
+                        + (s14_t011 * s14_t093 + s14_t017 * s14_t086))));
+        let s14_t154 = s14_t029 + s14_t079;
+        let s14_t155 = s0_t01 * bi_sec1_ny;
+        let s14_t156 = s1_t1 * bi_sec1_fz;
+        let s14_t157 = s0_t00 * bi_sec1_nx;
+        let s14_t158 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
+        let s14_t159 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
+        let s14_t160 = bi_sec1_fy * s14_t040;
+        let s14_t161 = bi_sec1_fx * s14_t040;
+        let s14_t162 = (1.2831733142857142
             - 0.030905444566227677 * s6_t04 * bi_base_m2_fbz)
             - 0.0005945554337723238 * s5_t04 * bi_base_m1_fbz;
-        let s14_t162 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
-        let s14_t163 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
-        let s14_t164 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
+        let s14_t163 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
+        let s14_t164 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t165 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
             + (0.027471506281091275 * s8_t07 * bi_sec1_m2_fbz - 0.3088634142857143);
-        let s14_t165 = -0.0014067332602633945 * s14_t020;
-        let s14_t166 = -0.019593266739736603 * s14_t021;
-        let s14_t167 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
-        let s14_t168 = s14_t077 - 0.01575 * s14_t041;
+        let s14_t166 = -0.0014067332602633945 * s14_t020;
+        let s14_t167 = -0.019593266739736603 * s14_t021;
+        let s14_t168 = s14_t079 - 0.01575 * s14_t041;
         let s14_t169 = s0_t04 * bi_sec1_fz * s14_t037;
-        let d0_0 = s14_t065 + s14_t010 * s14_t067 - s0_t00 * s14_t119
+        let d0_0 = s14_t067 + s14_t010 * s14_t069 - s0_t00 * s14_t121
             + 0.007820000000000002
-                * (s14_t134 * s14_t134 + s14_t137 * s14_t137 + s14_t139 * s14_t139
-                    + s14_t140 * s14_t140 + s14_t143 * s14_t143 + s14_t144 * s14_t144);
-        let d0_1 = dy1 * s14_t006 * s14_t067
-            - dx1 * (dy1 * s14_t119 - s14_t008 * s14_t067)
-            + 0.007820000000000002
-                * (s14_t135 * s14_t139 + s14_t134 * s14_t141 + s14_t140 * s14_t142
-                    + s14_t138 * s14_t143 + s14_t137 * s14_t145 + s14_t144 * s14_t146);
-        let d0_2 = dx2 * s14_t131
-            - s7_t00 * (s0_t01 * s14_t124 + dy1 * dy2 * s14_t125 + s14_t147)
-            + 0.007820000000000002
-                * ((s13_t0 + s7_t00 * s14_t027) * s14_t139
-                    + (s13_t1 + s7_t00 * s14_t028) * s14_t143) + s14_t148;
-        let d0_3 = dy2
-            * (s14_t131
-                + dx2
-                    * (s0_t00 * s14_t108 - s2_t01 * s14_t010 * s14_t126
-                        + s0_t01 * s14_t149)) - dx1 * s2_t01 * s7_t01 * s14_t128
-            + dy1 * (dx2 * s14_t072 + s7_t01 * (dx1 * s14_t150 - s2_t01 * s14_t127))
-            + s14_t151;
-        let d1_1 = s14_t065 + s14_t009 * s14_t067 - s0_t01 * s14_t119
-            + 0.007820000000000002
-                * (s14_t135 * s14_t135 + s14_t138 * s14_t138 + s14_t141 * s14_t141
+                * (s14_t136 * s14_t136 + s14_t139 * s14_t139 + s14_t141 * s14_t141
                     + s14_t142 * s14_t142 + s14_t145 * s14_t145 + s14_t146 * s14_t146);
-        let d1_2 = s14_t151 - dy1 * s2_t01 * s7_t00 * s14_t127
-            + dx2
-                * (s14_t132
-                    + dy2
-                        * (s0_t01 * s14_t108 - s2_t01 * s14_t009 * s14_t126
-                            + s0_t00 * s14_t149))
-            + dx1 * (dy2 * s14_t072 + s7_t00 * (dy1 * s14_t150 - s2_t01 * s14_t128));
-        let d1_3 = dy2 * s14_t132 + s14_t148
-            - s7_t01 * (s0_t00 * s14_t124 + dx1 * dx2 * s14_t125 + s14_t147)
+        let d0_1 = dy1 * s14_t006 * s14_t069
+            - dx1 * (dy1 * s14_t121 - s14_t008 * s14_t069)
             + 0.007820000000000002
-                * ((s13_t0 + s7_t01 * s14_t027) * s14_t141
-                    + (s13_t1 + s7_t01 * s14_t028) * s14_t145);
-        let d2_2 = s14_t066 + dx2 * dx2 * dx2 * dx2 * s14_t069 - s7_t00 * s14_t129;
-        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t069
-            - dx2 * (dy2 * s14_t129 - dy2 * dy2 * dy2 * s14_t069);
-        let d3_3 = s14_t066 + dy2 * dy2 * dy2 * dy2 * s14_t069 - s7_t01 * s14_t129;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t165
-            + bi_base_m2_fbx * s14_t166 - s1_t1 * s14_t154
+                * (s14_t137 * s14_t141 + s14_t136 * s14_t143 + s14_t142 * s14_t144
+                    + s14_t140 * s14_t145 + s14_t139 * s14_t147 + s14_t146 * s14_t148);
+        let d0_2 = dx2 * s14_t133
+            - s7_t00 * (s0_t01 * s14_t126 + dy1 * dy2 * s14_t127 + s14_t149)
+            + 0.007820000000000002
+                * ((s13_t0 + s7_t00 * s14_t027) * s14_t141
+                    + (s13_t1 + s7_t00 * s14_t028) * s14_t145) + s14_t150;
+        let d0_3 = dy2
+            * (s14_t133
+                + dx2
+                    * (s0_t00 * s14_t110 - s2_t01 * s14_t010 * s14_t128
+                        + s0_t01 * s14_t151)) - dx1 * s2_t01 * s7_t01 * s14_t130
+            + dy1 * (dx2 * s14_t074 + s7_t01 * (dx1 * s14_t152 - s2_t01 * s14_t129))
+            + s14_t153;
+        let d1_1 = s14_t067 + s14_t009 * s14_t069 - s0_t01 * s14_t121
+            + 0.007820000000000002
+                * (s14_t137 * s14_t137 + s14_t140 * s14_t140 + s14_t143 * s14_t143
+                    + s14_t144 * s14_t144 + s14_t147 * s14_t147 + s14_t148 * s14_t148);
+        let d1_2 = s14_t153 - dy1 * s2_t01 * s7_t00 * s14_t129
+            + dx2
+                * (s14_t134
+                    + dy2
+                        * (s0_t01 * s14_t110 - s2_t01 * s14_t009 * s14_t128
+                            + s0_t00 * s14_t151))
+            + dx1 * (dy2 * s14_t074 + s7_t00 * (dy1 * s14_t152 - s2_t01 * s14_t130));
+        let d1_3 = dy2 * s14_t134 + s14_t150
+            - s7_t01 * (s0_t00 * s14_t126 + dx1 * dx2 * s14_t127 + s14_t149)
+            + 0.007820000000000002
+                * ((s13_t0 + s7_t01 * s14_t027) * s14_t143
+                    + (s13_t1 + s7_t01 * s14_t028) * s14_t147);
+        let d2_2 = s14_t068 + dx2 * dx2 * dx2 * dx2 * s14_t071 - s7_t00 * s14_t131;
+        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t071
+            - dx2 * (dy2 * s14_t131 - dy2 * dy2 * dy2 * s14_t071);
+        let d3_3 = s14_t068 + dy2 * dy2 * dy2 * dy2 * s14_t071 - s7_t01 * s14_t131;
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t166
+            + bi_base_m2_fbx * s14_t167 - s1_t1 * s14_t155
             - s1_t0
-                * (0.5 * (dy1 * bi_sec1_nz - s14_t154)
-                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t155))
-            - s2_t01 * (s14_t010 * s14_t160 + s14_t006 * (dy1 * s14_t159 + s14_t169))
+                * (0.5 * (dy1 * bi_sec1_nz - s14_t155)
+                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t156))
+            - s2_t01 * (s14_t010 * s14_t161 + s14_t006 * (dy1 * s14_t160 + s14_t169))
             - dx1
-                * (s14_t161 + s14_t008 * bi_sec1_fy * s14_t031
-                    + dy1 * (s14_t158 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
-                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t167))
+                * (s14_t162 + s14_t008 * bi_sec1_fy * s14_t031
+                    + dy1 * (s14_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
+                    - bi_sec1_fz * (s0_t01 * s14_t045 + s14_t046))
             - s0_t00
-                * (s14_t157
-                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t153));
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t165
-            + bi_base_m2_fby * s14_t166 + s1_t1 * s14_t156
-            + s1_t0
-                * (0.5 * (dx1 * bi_sec1_nz - s14_t156)
-                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t155))
-            - s2_t01 * (s14_t009 * s14_t159 + s14_t008 * (dx1 * s14_t160 + s14_t169))
-            - dy1
-                * (s14_t161 + s14_t006 * bi_sec1_fx * s14_t031
-                    + dx1 * (s14_t157 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
-                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t167))
-            - s0_t01
                 * (s14_t158
-                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t153));
+                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t154));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t166
+            + bi_base_m2_fby * s14_t167 + s1_t1 * s14_t157
+            + s1_t0
+                * (0.5 * (dx1 * bi_sec1_nz - s14_t157)
+                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t156))
+            - s2_t01 * (s14_t009 * s14_t160 + s14_t008 * (dx1 * s14_t161 + s14_t169))
+            - dy1
+                * (s14_t162 + s14_t006 * bi_sec1_fx * s14_t031
+                    + dx1 * (s14_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
+                    - bi_sec1_fz * (s0_t00 * s14_t045 + s14_t046))
+            - s0_t01
+                * (s14_t159
+                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t154));
         let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
-            - 0.001 * dx2_d + s7_t00 * s14_t163 + dx2 * (dy2 * s14_t162 + s14_t164);
+            - 0.001 * dx2_d + s7_t00 * s14_t164 + dx2 * (dy2 * s14_t163 + s14_t165);
         let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
-            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t162
-            + dy2 * (dx2 * s14_t163 + s14_t164);
+            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t163
+            + dy2 * (dx2 * s14_t164 + s14_t165);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -5472,7 +5451,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -5557,34 +5536,34 @@ pub mod f32 {
         let t068 = t008 * t009;
         let t069 = dy1 * t000;
         let t070 = t018 + t022;
-        let t071 = 2.203697e-11 * t032 * t032 * t045 * t045;
-        let t072 = 8.2933934e-7 * t034 * t034 * t047 * t047;
-        let t073 = t025 * t039;
-        let t074 = t038 * t051;
-        let t075 = 5.1678013e-9 * t074;
-        let t076 = 2.5839006e-9 * t074;
-        let t077 = t049 * t037 * t037 * t037;
-        let t078 = 7.700458e-8 * t038;
-        let t079 = t027 * t063;
-        let t080 = t026 * t063;
-        let t081 = 6.0963183e-12 * t038 * t049 * t049;
-        let t082 = t025 * t044;
-        let t083 = t043 * t056;
-        let t084 = 3.7414811e-6 * t083;
-        let t085 = 1.8707406e-6 * t083;
-        let t086 = t054 * t042 * t042 * t042;
-        let t087 = 1.0725354e-6 * t043;
-        let t088 = 2.2942884e-7 * t043 * t054 * t054;
-        let t089 = t008 + t028 * t064;
-        let t090 = 0.011834192 * t039 + t089;
-        let t091 = 0.04416581 * t044 + t089;
+        let t071 = t008 + t028 * t064;
+        let t072 = 2.203697e-11 * t032 * t032 * t045 * t045;
+        let t073 = 8.2933934e-7 * t034 * t034 * t047 * t047;
+        let t074 = t025 * t039;
+        let t075 = t038 * t051;
+        let t076 = 5.1678013e-9 * t075;
+        let t077 = 2.5839006e-9 * t075;
+        let t078 = t049 * t037 * t037 * t037;
+        let t079 = 7.700458e-8 * t038;
+        let t080 = t027 * t063;
+        let t081 = t026 * t063;
+        let t082 = 6.0963183e-12 * t038 * t049 * t049;
+        let t083 = t025 * t044;
+        let t084 = t043 * t056;
+        let t085 = 3.7414811e-6 * t084;
+        let t086 = 1.8707406e-6 * t084;
+        let t087 = t054 * t042 * t042 * t042;
+        let t088 = 1.0725354e-6 * t043;
+        let t089 = 2.2942884e-7 * t043 * t054 * t054;
+        let t090 = 0.011834192 * t039 + t071;
+        let t091 = 0.04416581 * t044 + t071;
         let t092 = (4.4198696e-8 * t032 * t032 * t032 * t032
-            + 8.5743195e-6 * t034 * t034 * t034 * t034) + (t028 * t071 + t028 * t072);
+            + 8.5743195e-6 * t034 * t034 * t034 * t034) + (t028 * t072 + t028 * t073);
         let t093 = (1.2227149e-8 * t053 + 2.372004e-6 * t057)
-            + (t030 * t081 + t030 * t088);
-        let t094 = t071 + t072;
-        let t095 = t075 + t084;
-        let t096 = t081 + t088;
+            + (t030 * t082 + t030 * t089);
+        let t094 = t072 + t073;
+        let t095 = t076 + t085;
+        let t096 = t082 + t089;
         let t097 = 0.0006252148 * t005 - 0.0012504295 * t009;
         let t098 = 0.008708118 * t005 - 0.017416237 * t009;
         let t099 = t005 * (6.1135745e-9 * t053 + 1.186002e-6 * t057);
@@ -5596,7 +5575,7 @@ pub mod f32 {
         let t105 = dx1 * dy2;
         let t106 = t010 * t014;
         let t107 = t009 * t106;
-        let t108 = -5.1678013e-9 * t074;
+        let t108 = -5.1678013e-9 * t075;
         let t109 = t005 * t106;
         let t110 = t014 * t063;
         let t111 = t110 * -1.7194429e-9 * t058;
@@ -5612,7 +5591,7 @@ pub mod f32 {
         let t121 = t005 * t043;
         let t122 = -0.008708118 * t121;
         let t123 = 0.008708118 * t121;
-        let t124 = -3.7414811e-6 * t083;
+        let t124 = -3.7414811e-6 * t084;
         let t125 = t044 * t060;
         let t126 = 1.8707406e-6 * t125;
         let t127 = t110 * -3.3356307e-7 * t060;
@@ -5621,7 +5600,7 @@ pub mod f32 {
         let t130 = -2.1450708e-6 * t129;
         let t131 = -1.8707406e-6 * t125;
         let t132 = t005
-            * (1.2919503e-9 * t114 - 2.5839006e-9 * t074 - 1.8707406e-6 * t083
+            * (1.2919503e-9 * t114 - 2.5839006e-9 * t075 - 1.8707406e-6 * t084
                 + 9.353703e-7 * t125);
         let t133 = -1.3755543e-8 * t029;
         let t134 = -2.6685045e-6 * t029;
@@ -5629,7 +5608,7 @@ pub mod f32 {
             + t042 * t054 * (6.6712613e-7 * t070 + t134);
         let t136 = t112 + t128;
         let t137 = (t026 * t064 + t027 * t064)
-            + (t010 * t104 + (t010 * t023 + t010 * t062));
+            + ((t010 * t023 + t010 * t062) + t010 * t104);
         let t138 = (t000 * t023 + t000 * t062) + (t021 * t064 + t000 * t104);
         let t139 = (t017 * t068 + t067 * t068)
             + ((dx1 * t024 + dx1 * t065) + (t017 * t066 + t066 * t067));
@@ -5647,23 +5626,23 @@ pub mod f32 {
             - t005 * t009 * t147;
         let t149 = t010 * t039;
         let t150 = t010 * t044;
-        let t151 = t005 * (t076 + t085) - t009 * t095;
-        let t152 = t005 * (1.3651062e-10 * t077 + 3.6885163e-7 * t086);
+        let t151 = t005 * (t077 + t086) - t009 * t095;
+        let t152 = t005 * (1.3651062e-10 * t078 + 3.6885163e-7 * t087);
         let t153 = t052 * (1.7194429e-9 * t058 + 3.3356307e-7 * t060);
         let t154 = t017 * t153;
         let t155 = t019 * t153;
-        let t156 = 5.460425e-10 * t077 - 2.18417e-9 * t051 * t051
-            - 5.901626e-6 * t056 * t056 + 1.4754065e-6 * t086;
+        let t156 = 5.460425e-10 * t078 - 2.18417e-9 * t051 * t051
+            - 5.901626e-6 * t056 * t056 + 1.4754065e-6 * t087;
         let t157 = dy2 * dx2 * dx2 * dx2 * t096
             - dx2 * (dy2 * t156 - dy2 * dy2 * dy2 * t096);
         let t158 = t009 * (2.6036773e-7 * t051 + 1.3534112e-5 * t056)
             - t005 * t006 * t147;
         let t159 = t017 * t148 + dx1 * (t001 * t148 + t158);
         let t160 = t019 * t148 + dy1 * (t000 * t148 + t158);
-        let t161 = t137 + (t142 * t149 - 0.011834192 * t073);
+        let t161 = t137 + (t142 * t149 - 0.011834192 * t074);
         let t162 = t102 * t103 + t161;
         let t163 = t103 * t105 + t161;
-        let t164 = t137 + (t144 * t150 - 0.04416581 * t082);
+        let t164 = t137 + (t144 * t150 - 0.04416581 * t083);
         let t165 = t102 * t123 + t164;
         let t166 = t105 * t123 + t164;
         let t167 = t090 + t016 * t101 + t138 - t001 * t143;
@@ -5684,11 +5663,11 @@ pub mod f32 {
                     + t172 * t174);
         let t176 = t108 + t124;
         let t177 = (((t112 * t116 + t107 * t124) + (t112 * t113 + t107 * t115))
-            + ((t027 * t127 + t026 * t127) + (t085 * t109 + t107 * t126)))
+            + ((t027 * t127 + t026 * t127) + (t086 * t109 + t107 * t126)))
             + (((t113 * t128 + t116 * t128)
                 + (t058 * t106 * t133 - 1.2919503e-9 * t109 * t114))
                 + ((t060 * t106 * t134 - 9.353703e-7 * t109 * t125)
-                    + ((t107 * t108 + t076 * t109) + (t027 * t111 + t026 * t111))));
+                    + ((t107 * t108 + t077 * t109) + (t027 * t111 + t026 * t111))));
         let t178 = dx2 * t159 - t011 * (t001 * t151 + dy1 * dy2 * t152 + t176)
             + 0.00782 * ((t050 + t011 * t059) * t167 + (t055 + t011 * t061) * t171)
             + t177;
@@ -5700,11 +5679,11 @@ pub mod f32 {
         let t181 = (((8.580283e-6 * t029 * t129 + t018 * t130)
             + (t014 * t119 - 6.8777717e-9 * t058 * t120))
             + ((t022 * t130 + t028 * t127) + (t014 * t131 - 1.3342523e-6 * t060 * t120)))
-            + ((((t014 * t075 + t078 * t079)
-                + (t078 * t080 - 1.1571898e-7 * t038 * t073))
+            + ((((t014 * t076 + t079 * t080)
+                + (t079 * t081 - 1.1571898e-7 * t038 * t074))
                 + (5.785949e-8 * t100 * t149 + 3.0075805e-6 * t121 * t150))
-                + (((t014 * t084 - 6.015161e-6 * t043 * t082)
-                    + (t079 * t087 + t080 * t087))
+                + (((t014 * t085 - 6.015161e-6 * t043 * t083)
+                    + (t080 * t088 + t081 * t088))
                     + ((6.1603663e-7 * t029 * t117 + t018 * t118)
                         + (t022 * t118 + t028 * t111))));
         let t182 = dy2 * (t159 + dx2 * (t000 * t135 - t007 * t021 * t153 + t001 * t179))
@@ -5743,7 +5722,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 258).
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -5822,7 +5801,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3512).
+    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3510).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -6012,49 +5991,49 @@ pub mod f32 {
         let s7_t23 = cq_sec1_wx * cq_sec1_wx;
         let s7_t24 = s7_t05 * s7_t09;
         let s7_t25 = -2.7920965e-5 * s7_t24;
-        let s7_t26 = 3.1172502e-7 * s7_t14;
-        let s7_t27 = s7_t05 * s7_t15;
-        let s7_t28 = 3.1172502e-7 * s7_t27;
-        let s7_t29 = -8.37629e-5 * s7_t24;
-        let s7_t30 = dy2 * s7_t18;
-        let s7_t31 = dy2 * dy2_d;
-        let s7_t32 = -5.584193e-5 * s7_t24;
-        let s7_t33 = s7_t00 * dx2_d;
-        let s7_t34 = dx2 * dx2_d;
-        let s7_t35 = s7_t01 * dy2_d;
-        let s7_t36 = dx2 * s7_t20;
-        let s7_t37 = -0.0012504295 * s7_t12;
-        let s7_t38 = -0.0012504295 * s7_t11;
+        let s7_t26 = -0.0012504295 * s7_t11;
+        let s7_t27 = 3.1172502e-7 * s7_t14;
+        let s7_t28 = s7_t05 * s7_t15;
+        let s7_t29 = 3.1172502e-7 * s7_t28;
+        let s7_t30 = -8.37629e-5 * s7_t24;
+        let s7_t31 = dy2 * s7_t18;
+        let s7_t32 = dy2 * dy2_d;
+        let s7_t33 = -5.584193e-5 * s7_t24;
+        let s7_t34 = s7_t00 * dx2_d;
+        let s7_t35 = dx2 * dx2_d;
+        let s7_t36 = s7_t01 * dy2_d;
+        let s7_t37 = dx2 * s7_t20;
+        let s7_t38 = -0.0012504295 * s7_t12;
         let s7_t39 = 0.0012504295 * cq_sec1_wx;
         let s7_t40 = cq_sec1_wy * s7_t39;
         let s7_t41 = cq_sec1_wy * cq_sec1_wz;
         let s7_t42 = cq_sec1_wy * -0.0010569874 * s7_t10;
         let s7_t43 = 5.584193e-5 * s7_t24;
         let s7_t44 = cq_sec1_wx * 0.0010569874 * s7_t10;
-        let s7_t45 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t36;
-        let s7_t46 = 6.2345003e-7 * s7_t14 + 6.2345003e-7 * s7_t27;
-        let s7_t47 = s7_t35 + dy2 * s7_t34;
-        let s7_t48 = s7_t00 * s7_t30 + dy2 * dy2 * dy2 * s7_t20;
-        let s7_t49 = s7_t33 + dx2 * s7_t31;
-        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s7_t18 * s7_t29 + s7_t25 * s7_t36
-            + cq_sec1_dwz * s7_t37 + s7_t12 * s7_t40 + s7_t34 * s7_t42
+        let s7_t45 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t37;
+        let s7_t46 = 6.2345003e-7 * s7_t14 + 6.2345003e-7 * s7_t28;
+        let s7_t47 = s7_t36 + dy2 * s7_t35;
+        let s7_t48 = s7_t00 * s7_t31 + dy2 * dy2 * dy2 * s7_t20;
+        let s7_t49 = s7_t34 + dx2 * s7_t32;
+        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s7_t18 * s7_t30 + s7_t25 * s7_t37
+            + cq_sec1_dwz * s7_t38 + s7_t12 * s7_t40 + s7_t35 * s7_t42
             - 0.002500859 * s7_t19 * cq_sec1_wz
-            + s7_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz) + s7_t26 * s7_t45
-            + s7_t28 * s7_t45 + s7_t31 * (s7_t42 + dx2_d * s7_t32)
-            + s7_t31 * s7_t33 * s7_t46 + s7_t38 * (s7_t21 + s7_t22)
+            + s7_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
+            + s7_t26 * (s7_t21 + s7_t22) + s7_t27 * s7_t45 + s7_t29 * s7_t45
+            + s7_t32 * (s7_t42 + dx2_d * s7_t33) + s7_t32 * s7_t34 * s7_t46
             + cq_sec1_wz * s7_t43 * s7_t47;
-        let cq_sec1_m1_uy = cq_sec1_ay + s7_t25 * s7_t30 + dy2 * s7_t20 * s7_t29
+        let cq_sec1_m1_uy = cq_sec1_ay + s7_t25 * s7_t31 + dy2 * s7_t20 * s7_t30
             + s7_t13 * cq_sec1_dwx + s7_t08 * s7_t41 + 0.002500859 * s7_t17 * cq_sec1_wz
-            + s7_t31 * s7_t44 + s7_t11 * (s7_t40 + 0.0012504295 * cq_sec1_dwz)
-            + s7_t26 * s7_t48 + s7_t28 * s7_t48 + s7_t34 * (s7_t44 + dy2_d * s7_t32)
-            + s7_t34 * s7_t35 * s7_t46 + s7_t37 * (s7_t22 + s7_t23)
-            + cq_sec1_wz * s7_t32 * s7_t49;
-        let cq_sec1_m1_uz = cq_sec1_az + 4.7203153e-5 * s7_t16 * s7_t31 * s7_t34
-            + cq_sec1_dwy * s7_t38 + s7_t11 * cq_sec1_wz * s7_t39
+            + s7_t32 * s7_t44 + s7_t11 * (s7_t40 + 0.0012504295 * cq_sec1_dwz)
+            + s7_t27 * s7_t48 + s7_t29 * s7_t48 + s7_t35 * (s7_t44 + dy2_d * s7_t33)
+            + s7_t35 * s7_t36 * s7_t46 + s7_t38 * (s7_t22 + s7_t23)
+            + cq_sec1_wz * s7_t33 * s7_t49;
+        let cq_sec1_m1_uz = cq_sec1_az + 4.7203153e-5 * s7_t16 * s7_t32 * s7_t35
+            + cq_sec1_dwy * s7_t26 + s7_t11 * cq_sec1_wz * s7_t39
             + s7_t13 * (s7_t21 + s7_t23) + -0.0005284937 * s7_t10 * (s7_t18 + s7_t20)
-            + 2.3601577e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.0012504295 * s7_t12 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s7_t32 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
+            + 2.3601577e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
+            + cq_sec1_wx * s7_t33 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
             - 0.002500859 * (s7_t17 * cq_sec1_wy - s7_t19 * cq_sec1_wx);
         let s8_t00 = 0.7886751 * s7_t02;
         let s8_t01 = 0.39433756 * s7_t02;
@@ -6074,37 +6053,37 @@ pub mod f32 {
         let s8_t15 = s8_t03 * dy2_d;
         let s8_t16 = s8_t02 * s8_t06;
         let s8_t17 = -0.0054165237 * s8_t16;
-        let s8_t18 = s8_t02 * s8_t12;
-        let s8_t19 = -0.016249571 * s8_t16;
-        let s8_t20 = -0.010833047 * s8_t16;
-        let s8_t21 = -0.017416237 * s8_t09;
-        let s8_t22 = -0.017416237 * s8_t08;
+        let s8_t18 = -0.017416237 * s8_t08;
+        let s8_t19 = s8_t02 * s8_t12;
+        let s8_t20 = -0.016249571 * s8_t16;
+        let s8_t21 = -0.010833047 * s8_t16;
+        let s8_t22 = -0.017416237 * s8_t09;
         let s8_t23 = 0.017416237 * cq_sec1_wx;
         let s8_t24 = cq_sec1_wy * s8_t23;
         let s8_t25 = cq_sec1_wy * -0.054943014 * s8_t07;
         let s8_t26 = 0.010833047 * s8_t16;
         let s8_t27 = cq_sec1_wx * 0.054943014 * s8_t07;
-        let s8_t28 = 0.00084228086 * s8_t11 + 0.00084228086 * s8_t18;
-        let s8_t29 = 0.0016845617 * s8_t11 + 0.0016845617 * s8_t18;
-        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s7_t18 * s8_t19 + s8_t17 * s7_t36
-            + cq_sec1_dwz * s8_t21 + s8_t09 * s8_t24 + s7_t34 * s8_t25
+        let s8_t28 = 0.00084228086 * s8_t11 + 0.00084228086 * s8_t19;
+        let s8_t29 = 0.0016845617 * s8_t11 + 0.0016845617 * s8_t19;
+        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s7_t18 * s8_t20 + s8_t17 * s7_t37
+            + cq_sec1_dwz * s8_t22 + s8_t09 * s8_t24 + s7_t35 * s8_t25
             - 0.034832474 * s8_t15 * cq_sec1_wz
             + s8_t05 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
-            + dx2 * dx2 * dx2 * s7_t18 * s8_t28 + s7_t31 * (s8_t25 + dx2_d * s8_t20)
-            + s7_t31 * s7_t33 * s8_t29 + s7_t01 * s7_t36 * s8_t28
-            + s8_t22 * (s7_t21 + s7_t22) + cq_sec1_wz * s8_t26 * s7_t47;
-        let cq_sec1_m2_uy = cq_sec1_ay + s8_t17 * s7_t30 + dy2 * s7_t20 * s8_t19
+            + s8_t18 * (s7_t21 + s7_t22) + dx2 * dx2 * dx2 * s7_t18 * s8_t28
+            + s7_t32 * (s8_t25 + dx2_d * s8_t21) + s7_t32 * s7_t34 * s8_t29
+            + s7_t01 * s7_t37 * s8_t28 + cq_sec1_wz * s8_t26 * s7_t47;
+        let cq_sec1_m2_uy = cq_sec1_ay + s8_t17 * s7_t31 + dy2 * s7_t20 * s8_t20
             + s8_t10 * cq_sec1_dwx + s8_t05 * s7_t41 + 0.034832474 * s8_t14 * cq_sec1_wz
-            + s7_t31 * s8_t27 + s8_t08 * (s8_t24 + 0.017416237 * cq_sec1_dwz)
-            + s7_t00 * s7_t30 * s8_t28 + s7_t34 * (s8_t27 + dy2_d * s8_t20)
-            + s7_t34 * s7_t35 * s8_t29 + dy2 * dy2 * dy2 * s7_t20 * s8_t28
-            + s8_t21 * (s7_t22 + s7_t23) + cq_sec1_wz * s8_t20 * s7_t49;
-        let cq_sec1_m2_uz = cq_sec1_az + 0.03417502 * s8_t13 * s7_t31 * s7_t34
-            + cq_sec1_dwy * s8_t22 + s8_t08 * cq_sec1_wz * s8_t23
+            + s7_t32 * s8_t27 + s8_t08 * (s8_t24 + 0.017416237 * cq_sec1_dwz)
+            + s7_t00 * s7_t31 * s8_t28 + s7_t35 * (s8_t27 + dy2_d * s8_t21)
+            + s7_t35 * s7_t36 * s8_t29 + dy2 * dy2 * dy2 * s7_t20 * s8_t28
+            + s8_t22 * (s7_t22 + s7_t23) + cq_sec1_wz * s8_t21 * s7_t49;
+        let cq_sec1_m2_uz = cq_sec1_az + 0.03417502 * s8_t13 * s7_t32 * s7_t35
+            + cq_sec1_dwy * s8_t18 + s8_t08 * cq_sec1_wz * s8_t23
             + s8_t10 * (s7_t21 + s7_t23) + -0.027471507 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.01708751 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.017416237 * s8_t09 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s8_t20 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
+            + 0.01708751 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
+            + cq_sec1_wx * s8_t21 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
             - 0.034832474 * (s8_t14 * cq_sec1_wy - s8_t15 * cq_sec1_wx);
         let cq_sec1_m2_fbx = 0.00782 * cq_sec1_m2_ux;
         let cq_sec1_m2_fby = 0.00782 * cq_sec1_m2_uy;
@@ -6194,11 +6173,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1690 ops for this part; the Lagrangian terms would take 4631).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4631).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1690 (563 add, 1097 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
+    /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -6210,45 +6189,39 @@ pub mod f32 {
         let [dx1, dy1, dx2, dy2] = *q;
         let [dx1_d, dy1_d, dx2_d, dy2_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let s0_t00 = dx1 * dx1;
-        let s0_t01 = dy1 * dy1;
-        let s0_t02 = libm::sqrtf(s0_t00 + s0_t01);
-        let s0_t03 = sphj0(0.5 * s0_t02);
-        let s0_t04 = sphj0(s0_t02);
-        let s0_t05 = dx1 * s0_t04;
-        let s0_t06 = dy1 * s0_t04;
-        let s0_t07 = -0.5 * s0_t03 * s0_t03;
-        let s0_t08 = s0_t00 * s0_t07 + 1.0;
-        let s0_t09 = s0_t01 * s0_t07;
-        let s0_t10 = dx1 * dy1 * s0_t07;
-        let cq_sec1_r00 = s0_t08;
-        let cq_sec1_r01 = s0_t10;
-        let cq_sec1_r02 = s0_t05;
-        let cq_sec1_r10 = s0_t10;
-        let cq_sec1_r11 = s0_t09 + 1.0;
-        let cq_sec1_r12 = s0_t06;
-        let cq_sec1_r20 = -s0_t05;
-        let cq_sec1_r21 = -s0_t06;
-        let cq_sec1_r22 = s0_t08 + s0_t09;
-        let s1_t0 = s0_t03 * s0_t03;
-        let s1_t1 = sphj1(s0_t02);
+        let s0_t0 = dx1 * dx1;
+        let s0_t1 = dy1 * dy1;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(0.5 * s0_t2);
+        let s0_t4 = sphj0(s0_t2);
+        let s0_t5 = -0.5 * s0_t3 * s0_t3;
+        let s0_t6 = s0_t0 * s0_t5 + 1.0;
+        let s0_t7 = s0_t1 * s0_t5;
+        let cq_sec1_r00 = s0_t6;
+        let cq_sec1_r01 = dx1 * dy1 * s0_t5;
+        let cq_sec1_r02 = dx1 * s0_t4;
+        let cq_sec1_r11 = s0_t7 + 1.0;
+        let cq_sec1_r12 = dy1 * s0_t4;
+        let cq_sec1_r22 = s0_t6 + s0_t7;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(s0_t2);
         let s1_t2 = 0.5 * s1_t0 - s1_t1;
         let s1_t3 = s1_t2 * dy1_d;
         let s1_t4 = s1_t2 * dx1_d;
-        let cq_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
-        let cq_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let cq_sec1_wx = s0_t0 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let cq_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t1 * s1_t4;
         let cq_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
-        // intermediates
-        let cv0_cq_sec1_wx = dx1 * dy1 * s1_t1 + s0_t10;
-        let cv0_cq_sec1_wy = s0_t01 * s1_t1 + s0_t09 + 1.0;
-        let cv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
+        // tv0_: Newton-Euler tangents along the rate of dx1
+        let tv0_cq_sec1_wx = -dx1 * dy1 * s1_t2;
+        let tv0_cq_sec1_wy = s0_t1 * s1_t1 + s0_t7 + 1.0;
+        let tv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
         let s3_t00 = 0.5 * s1_t0;
-        let s3_t01 = sphj1(0.5 * s0_t02);
+        let s3_t01 = sphj1(0.5 * s0_t2);
         let s3_t02 = -s1_t1;
-        let s3_t03 = s0_t03 * s3_t01;
-        let s3_t04 = sphj2(s0_t02);
+        let s3_t03 = s0_t3 * s3_t01;
+        let s3_t04 = sphj2(s0_t2);
         let s3_t05 = 0.25 * s3_t03;
-        let s3_t06 = s0_t00 * s1_t3;
+        let s3_t06 = s0_t0 * s1_t3;
         let s3_t07 = dx1 * dy1 * s1_t3;
         let s3_t08 = dy1 * dx1_d;
         let s3_t09 = s1_t2 * cq_sec1_wz;
@@ -6257,51 +6230,51 @@ pub mod f32 {
         let s3_t12 = dy1_d * s3_t05;
         let s3_t13 = s3_t00 * s3_t11;
         let s3_t14 = 0.5 * s3_t03 - 2.0 * s3_t04;
-        let s3_t15 = s0_t01 * s1_t4;
+        let s3_t15 = s0_t1 * s1_t4;
         let s3_t16 = dx1 * dy1 * s1_t4;
-        let cv0_cq_sec1_dwx = s0_t01 * s3_t09 - cq_sec1_wz + s3_t13
+        let tv0_cq_sec1_dwx = s0_t1 * s3_t09 - cq_sec1_wz + s3_t13
             + dy1
-                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t00 * s3_t14))
-            + cv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
-            + cv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
-            + dy1_d * (dx1 * (s3_t02 + s0_t01 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
-        let cv0_cq_sec1_dwy = dx1 * s0_t01 * dx1_d * s3_t14
+                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t0 * s3_t14))
+            + tv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
+            + tv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+            + dy1_d * (dx1 * (s3_t02 + s0_t1 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
+        let tv0_cq_sec1_dwy = dx1 * s0_t1 * dx1_d * s3_t14
             + dy1 * dy1 * dy1 * dy1_d * s3_t10
-            + cv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
-            + cv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
+            + tv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
+            + tv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
             - dy1
                 * (dx1 * s3_t09 + s3_t00 * cq_sec1_wx
-                    + dy1_d * (s3_t00 + s3_t02 + s0_t00 * s3_t10));
-        let cv0_cq_sec1_dwz = cq_sec1_wx + s0_t00 * s3_t12
-            - s0_t01 * (s1_t2 * cq_sec1_wx + s3_t12)
-            + cv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
-            + cv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
+                    + dy1_d * (s3_t00 + s3_t02 + s0_t0 * s3_t10));
+        let tv0_cq_sec1_dwz = cq_sec1_wx + s0_t0 * s3_t12
+            - s0_t1 * (s1_t2 * cq_sec1_wx + s3_t12)
+            + tv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
+            + tv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
             - dx1 * dy1
                 * (s1_t1 * cq_sec1_wy + 0.5 * (s3_t03 * dx1_d - s1_t0 * cq_sec1_wy));
         let s4_t0 = dx1 * dx1 * dx1;
-        let s4_t1 = sphj2(0.5 * s0_t02);
+        let s4_t1 = sphj2(0.5 * s0_t2);
         let s4_t2 = s3_t01 * s3_t01;
-        let s4_t3 = dy1 * s0_t00;
+        let s4_t3 = dy1 * s0_t0;
         let s4_t4 = -0.0315 * s3_t01;
         let s4_t5 = 0.007875 * s4_t1;
-        let s4_t6 = s4_t4 + s0_t00 * s4_t5;
-        let cv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
-            - s0_t03
+        let s4_t6 = s4_t4 + s0_t0 * s4_t5;
+        let tv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+            - s0_t3
                 * (dx1_d * (0.0945 * dx1 * s3_t01 - 0.007875 * s4_t0 * s4_t1)
                     - dy1 * dy1_d * s4_t6);
-        let cv0_cq_sec1_uy = s0_t03
-            * (dx1 * dy1_d * (s4_t4 + s0_t01 * s4_t5) + dy1 * dx1_d * s4_t6)
-            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
-        let cv0_cq_sec1_uz = 0.126
-            * (dx1_d * (s3_t02 + s0_t00 * s3_t04) + dy1 * s3_t04 * s3_t11);
-        let cv0_cq_sec1_ax = cq_sec1_r00 * cv0_cq_sec1_ux + cq_sec1_r10 * cv0_cq_sec1_uy
-            + cq_sec1_r20 * cv0_cq_sec1_uz;
-        let cv0_cq_sec1_ay = cq_sec1_r01 * cv0_cq_sec1_ux + cq_sec1_r11 * cv0_cq_sec1_uy
-            + cq_sec1_r21 * cv0_cq_sec1_uz;
-        let cv0_cq_sec1_az = cq_sec1_r02 * cv0_cq_sec1_ux + cq_sec1_r12 * cv0_cq_sec1_uy
-            + cq_sec1_r22 * cv0_cq_sec1_uz;
-        let s6_t00 = 0.21132487 * s0_t02;
-        let s6_t01 = 0.105662435 * s0_t02;
+        let tv0_cq_sec1_uy = s0_t3
+            * (dx1 * dy1_d * (s4_t4 + s0_t1 * s4_t5) + dy1 * dx1_d * s4_t6)
+            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t1 * s3_t11);
+        let tv0_cq_sec1_uz = 0.126
+            * (dx1_d * (s3_t02 + s0_t0 * s3_t04) + dy1 * s3_t04 * s3_t11);
+        let tv0_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_ux + cq_sec1_r01 * tv0_cq_sec1_uy
+            - cq_sec1_r02 * tv0_cq_sec1_uz;
+        let tv0_cq_sec1_ay = cq_sec1_r01 * tv0_cq_sec1_ux + cq_sec1_r11 * tv0_cq_sec1_uy
+            - cq_sec1_r12 * tv0_cq_sec1_uz;
+        let tv0_cq_sec1_az = cq_sec1_r02 * tv0_cq_sec1_ux + cq_sec1_r12 * tv0_cq_sec1_uy
+            + cq_sec1_r22 * tv0_cq_sec1_uz;
+        let s6_t00 = 0.21132487 * s0_t2;
+        let s6_t01 = 0.105662435 * s0_t2;
         let s6_t02 = sphj0(s6_t01);
         let s6_t03 = sphj1(s6_t01);
         let s6_t04 = sphj1(s6_t00);
@@ -6311,17 +6284,17 @@ pub mod f32 {
         let s6_t08 = -6.2822175e-5 * s6_t03;
         let s6_t09 = 5.310355e-5 * s6_t07;
         let s6_t10 = 7.013813e-7 * s6_t06;
-        let s6_t11 = s6_t08 + s0_t00 * s6_t10;
-        let cv0_cq_base_m1_ux = s6_t05 * 7.013813e-7 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+        let s6_t11 = s6_t08 + s0_t0 * s6_t10;
+        let tv0_cq_base_m1_ux = s6_t05 * 7.013813e-7 * (s4_t0 * dx1_d + dy1_d * s4_t3)
             - s6_t02
                 * (dx1_d * (0.00018846653 * dx1 * s6_t03 - 7.013813e-7 * s4_t0 * s6_t06)
                     - dy1 * dy1_d * s6_t11);
-        let cv0_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t01 * s6_t10) + dy1 * dx1_d * s6_t11);
-        let cv0_cq_base_m1_uz = dx1_d * (s0_t00 * s6_t09 - 0.0011891109 * s6_t04)
+        let tv0_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (dx1_d * s4_t3 + s0_t1 * s3_t11)
+            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t1 * s6_t10) + dy1 * dx1_d * s6_t11);
+        let tv0_cq_base_m1_uz = dx1_d * (s0_t0 * s6_t09 - 0.0011891109 * s6_t04)
             + dx1 * dy1 * dy1_d * s6_t09;
-        let s7_t00 = 0.7886751 * s0_t02;
-        let s7_t01 = 0.39433756 * s0_t02;
+        let s7_t00 = 0.7886751 * s0_t2;
+        let s7_t01 = 0.39433756 * s0_t2;
         let s7_t02 = sphj0(s7_t01);
         let s7_t03 = sphj1(s7_t01);
         let s7_t04 = sphj1(s7_t00);
@@ -6331,14 +6304,14 @@ pub mod f32 {
         let s7_t08 = -0.012187178 * s7_t03;
         let s7_t09 = 0.038446896 * s7_t07;
         let s7_t10 = 0.001895132 * s7_t06;
-        let s7_t11 = s7_t08 + s0_t00 * s7_t10;
-        let cv0_cq_base_m2_ux = s7_t05 * 0.001895132 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+        let s7_t11 = s7_t08 + s0_t0 * s7_t10;
+        let tv0_cq_base_m2_ux = s7_t05 * 0.001895132 * (s4_t0 * dx1_d + dy1_d * s4_t3)
             - s7_t02
                 * (dx1_d * (0.036561534 * dx1 * s7_t03 - 0.001895132 * s4_t0 * s7_t06)
                     - dy1 * dy1_d * s7_t11);
-        let cv0_cq_base_m2_uy = s7_t05 * 0.001895132 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t01 * s7_t10) + dy1 * dx1_d * s7_t11);
-        let cv0_cq_base_m2_uz = dx1_d * (s0_t00 * s7_t09 - 0.06181089 * s7_t04)
+        let tv0_cq_base_m2_uy = s7_t05 * 0.001895132 * (dx1_d * s4_t3 + s0_t1 * s3_t11)
+            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t1 * s7_t10) + dy1 * dx1_d * s7_t11);
+        let tv0_cq_base_m2_uz = dx1_d * (s0_t0 * s7_t09 - 0.06181089 * s7_t04)
             + dx1 * dy1 * dy1_d * s7_t09;
         let s8_t00 = dx2 * dx2;
         let s8_t01 = dy2 * dy2;
@@ -6368,24 +6341,24 @@ pub mod f32 {
         let s8_t25 = dy2 * s8_t24;
         let s8_t26 = dy2 * dx2_d * s8_t13;
         let s8_t27 = dx2 * dy2_d * s8_t13;
-        let cv0_cq_sec1_m1_ux = cv0_cq_sec1_ax + s8_t08 * cv0_cq_sec1_dwy
-            + dy2 * s8_t12 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s8_t20 + s8_t25)
-            + cv0_cq_sec1_wz
+        let tv0_cq_sec1_m1_ux = tv0_cq_sec1_ax + s8_t08 * tv0_cq_sec1_dwy
+            + dy2 * s8_t12 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s8_t20 + s8_t25)
+            + tv0_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
-            + cv0_cq_sec1_wy
+            + tv0_cq_sec1_wy
                 * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
                     - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
-        let cv0_cq_sec1_m1_uy = cv0_cq_sec1_ay - 0.011834192 * s8_t07 * cv0_cq_sec1_dwx
-            + cv0_cq_sec1_wy * (s8_t20 + s8_t21) + cv0_cq_sec1_dwz * s8_t19
-            + cv0_cq_sec1_wx
+        let tv0_cq_sec1_m1_uy = tv0_cq_sec1_ay - 0.011834192 * s8_t07 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s8_t20 + s8_t21) + tv0_cq_sec1_dwz * s8_t19
+            + tv0_cq_sec1_wx
                 * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
-            + cv0_cq_sec1_wz
+            + tv0_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let cv0_cq_sec1_m1_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s8_t21 + s8_t25)
-            - s8_t06 * 0.0012504295 * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
-            + cv0_cq_sec1_wy
+        let tv0_cq_sec1_m1_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s8_t21 + s8_t25)
+            - s8_t06 * 0.0012504295 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
+            + tv0_cq_sec1_wy
                 * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
-            + cv0_cq_sec1_wx
+            + tv0_cq_sec1_wx
                 * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
         let s9_t00 = 0.7886751 * s8_t02;
         let s9_t01 = 0.39433756 * s8_t02;
@@ -6412,173 +6385,163 @@ pub mod f32 {
         let s9_t22 = dy2 * s9_t21;
         let s9_t23 = dy2 * dx2_d * s9_t10;
         let s9_t24 = dx2 * dy2_d * s9_t10;
-        let cv0_cq_sec1_m2_ux = cv0_cq_sec1_ax + s9_t05 * cv0_cq_sec1_dwy
-            + dy2 * s9_t09 * cv0_cq_sec1_dwz + cv0_cq_sec1_wx * (s9_t17 + s9_t22)
-            + cv0_cq_sec1_wz
+        let tv0_cq_sec1_m2_ux = tv0_cq_sec1_ax + s9_t05 * tv0_cq_sec1_dwy
+            + dy2 * s9_t09 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s9_t17 + s9_t22)
+            + tv0_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
-            + cv0_cq_sec1_wy
+            + tv0_cq_sec1_wy
                 * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
                     - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
-        let cv0_cq_sec1_m2_uy = cv0_cq_sec1_ay - 0.04416581 * s9_t04 * cv0_cq_sec1_dwx
-            + cv0_cq_sec1_wy * (s9_t17 + s9_t18) + cv0_cq_sec1_dwz * s9_t16
-            + cv0_cq_sec1_wx
+        let tv0_cq_sec1_m2_uy = tv0_cq_sec1_ay - 0.04416581 * s9_t04 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s9_t17 + s9_t18) + tv0_cq_sec1_dwz * s9_t16
+            + tv0_cq_sec1_wx
                 * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
-            + cv0_cq_sec1_wz
+            + tv0_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let cv0_cq_sec1_m2_uz = cv0_cq_sec1_az + cv0_cq_sec1_wz * (s9_t18 + s9_t22)
-            - s9_t03 * 0.017416237 * (dx2 * cv0_cq_sec1_dwy - dy2 * cv0_cq_sec1_dwx)
-            + cv0_cq_sec1_wy
+        let tv0_cq_sec1_m2_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s9_t18 + s9_t22)
+            - s9_t03 * 0.017416237 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
+            + tv0_cq_sec1_wy
                 * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
-            + cv0_cq_sec1_wx
+            + tv0_cq_sec1_wx
                 * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
-        let cv0_cq_sec1_m2_fbx = 0.00782 * cv0_cq_sec1_m2_ux;
-        let cv0_cq_sec1_m2_fby = 0.00782 * cv0_cq_sec1_m2_uy;
-        let cv0_cq_sec1_m2_fbz = 0.00782 * cv0_cq_sec1_m2_uz;
-        let cv0_cq_sec1_m1_fbx = 0.00782 * cv0_cq_sec1_m1_ux;
-        let cv0_cq_sec1_m1_fby = 0.00782 * cv0_cq_sec1_m1_uy;
-        let cv0_cq_sec1_m1_fbz = 0.00782 * cv0_cq_sec1_m1_uz;
-        let cv0_cq_base_m2_fbx = 0.022335 * cv0_cq_base_m2_ux;
-        let cv0_cq_base_m2_fby = 0.022335 * cv0_cq_base_m2_uy;
-        let cv0_cq_base_m2_fbz = 0.022335 * cv0_cq_base_m2_uz;
-        let cv0_cq_base_m1_fbx = 0.022335 * cv0_cq_base_m1_ux;
-        let cv0_cq_base_m1_fby = 0.022335 * cv0_cq_base_m1_uy;
-        let cv0_cq_base_m1_fbz = 0.022335 * cv0_cq_base_m1_uz;
-        let s14_t0 = s9_t07 * cv0_cq_sec1_m2_fbz + s8_t10 * cv0_cq_sec1_m1_fbz;
-        let cv0_cq_sec1_fx = cv0_cq_sec1_m2_fbx + cv0_cq_sec1_m1_fbx;
-        let cv0_cq_sec1_fy = cv0_cq_sec1_m2_fby + cv0_cq_sec1_m1_fby;
-        let cv0_cq_sec1_fz = cv0_cq_sec1_m2_fbz + cv0_cq_sec1_m1_fbz;
-        let cv0_cq_sec1_nx = dy2 * s14_t0 - 0.04416581 * s9_t04 * cv0_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * cv0_cq_sec1_m1_fby;
-        let cv0_cq_sec1_ny = 0.04416581 * s9_t04 * cv0_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * cv0_cq_sec1_m1_fbx - dx2 * s14_t0;
-        let cv0_cq_sec1_nz = dx2
-            * (s9_t07 * cv0_cq_sec1_m2_fby + s8_t10 * cv0_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv0_cq_sec1_m2_fbx + s8_t10 * cv0_cq_sec1_m1_fbx);
-        let cv1_cq_sec1_wx = s0_t00 * s1_t2 - 1.0;
-        let cv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
-        let cv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
-        let s16_t0 = s0_t07 * s3_t08;
+        let tv0_cq_sec1_m2_fbx = 0.00782 * tv0_cq_sec1_m2_ux;
+        let tv0_cq_sec1_m2_fby = 0.00782 * tv0_cq_sec1_m2_uy;
+        let tv0_cq_sec1_m2_fbz = 0.00782 * tv0_cq_sec1_m2_uz;
+        let tv0_cq_sec1_m1_fbx = 0.00782 * tv0_cq_sec1_m1_ux;
+        let tv0_cq_sec1_m1_fby = 0.00782 * tv0_cq_sec1_m1_uy;
+        let tv0_cq_sec1_m1_fbz = 0.00782 * tv0_cq_sec1_m1_uz;
+        let tv0_cq_base_m2_fbx = 0.022335 * tv0_cq_base_m2_ux;
+        let tv0_cq_base_m2_fby = 0.022335 * tv0_cq_base_m2_uy;
+        let tv0_cq_base_m2_fbz = 0.022335 * tv0_cq_base_m2_uz;
+        let tv0_cq_base_m1_fbx = 0.022335 * tv0_cq_base_m1_ux;
+        let tv0_cq_base_m1_fby = 0.022335 * tv0_cq_base_m1_uy;
+        let tv0_cq_base_m1_fbz = 0.022335 * tv0_cq_base_m1_uz;
+        let s14_t0 = s9_t07 * tv0_cq_sec1_m2_fbz + s8_t10 * tv0_cq_sec1_m1_fbz;
+        let tv0_cq_sec1_fx = tv0_cq_sec1_m2_fbx + tv0_cq_sec1_m1_fbx;
+        let tv0_cq_sec1_fy = tv0_cq_sec1_m2_fby + tv0_cq_sec1_m1_fby;
+        let tv0_cq_sec1_fz = tv0_cq_sec1_m2_fbz + tv0_cq_sec1_m1_fbz;
+        let tv0_cq_sec1_nx = dy2 * s14_t0 - 0.04416581 * s9_t04 * tv0_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * tv0_cq_sec1_m1_fby;
+        let tv0_cq_sec1_ny = 0.04416581 * s9_t04 * tv0_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * tv0_cq_sec1_m1_fbx - dx2 * s14_t0;
+        let tv0_cq_sec1_nz = dx2
+            * (s9_t07 * tv0_cq_sec1_m2_fby + s8_t10 * tv0_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv0_cq_sec1_m2_fbx + s8_t10 * tv0_cq_sec1_m1_fbx);
+        // tv1_: Newton-Euler tangents along the rate of dy1
+        let tv1_cq_sec1_wx = s0_t0 * s1_t2 - 1.0;
+        let tv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
+        let tv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
+        let s16_t0 = s0_t5 * s3_t08;
         let s16_t1 = s3_t03 * -0.25 * dx1_d;
-        let cv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * cv1_cq_sec1_wy
-            + cv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+        let tv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * tv1_cq_sec1_wy
+            + tv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
             - dx1
                 * (s3_t00 * cq_sec1_wy + dy1 * s3_t09
-                    - dx1_d * (s3_t00 + s3_t02 + s0_t01 * s3_t10))
-            - dy1 * s0_t00 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
-        let cv1_cq_sec1_dwy = s0_t00 * s3_t09 - cq_sec1_wz + s16_t0
-            + cv1_cq_sec1_wx * (s16_t0 + s3_t13)
-            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * cv1_cq_sec1_wz
-            - dx1_d * (dy1 * (s3_t02 + s0_t00 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
+                    - dx1_d * (s3_t00 + s3_t02 + s0_t1 * s3_t10))
+            - dy1 * s0_t0 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
+        let tv1_cq_sec1_dwy = s0_t0 * s3_t09 - cq_sec1_wz + s16_t0
+            + tv1_cq_sec1_wx * (s16_t0 + s3_t13)
+            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * tv1_cq_sec1_wz
+            - dx1_d * (dy1 * (s3_t02 + s0_t0 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
             - dx1
-                * (s0_t07 * cq_sec1_wx
-                    + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t01 * s3_t14));
-        let cv1_cq_sec1_dwz = cq_sec1_wy
+                * (s0_t5 * cq_sec1_wx + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t1 * s3_t14));
+        let tv1_cq_sec1_dwz = cq_sec1_wy
             + dx1 * dy1
                 * (0.5 * (s3_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
-            + (dx1_d + s3_t07 - s0_t01 * s1_t4) * cv1_cq_sec1_wx
-            + cv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t01 * s16_t1
-            - s0_t00 * (s1_t2 * cq_sec1_wy + s16_t1);
+            + (dx1_d + s3_t07 - s0_t1 * s1_t4) * tv1_cq_sec1_wx
+            + tv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t1 * s16_t1
+            - s0_t0 * (s1_t2 * cq_sec1_wy + s16_t1);
         let s17_t0 = dy1 * dy1 * dy1;
         let s17_t1 = dx1 * dx1_d;
-        let s17_t2 = s4_t4 + s0_t01 * s4_t5;
-        let cv1_cq_sec1_ux = s0_t03 * (dx1 * dy1_d * s17_t2 + dy1 * dx1_d * s4_t6)
-            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t01 * s3_t11);
-        let cv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
-            + s0_t03
-                * (dx1 * dx1_d * s17_t2
+        let tv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
+            + s0_t3
+                * (dx1 * dx1_d * (s4_t4 + s0_t1 * s4_t5)
                     - dy1_d * (0.0945 * dy1 * s3_t01 - 0.007875 * s17_t0 * s4_t1));
-        let cv1_cq_sec1_uz = 0.126
-            * (dy1_d * (s3_t02 + s0_t01 * s3_t04) + dy1 * s3_t04 * s17_t1);
-        let cv1_cq_sec1_ax = cq_sec1_r00 * cv1_cq_sec1_ux + cq_sec1_r10 * cv1_cq_sec1_uy
-            + cq_sec1_r20 * cv1_cq_sec1_uz;
-        let cv1_cq_sec1_ay = cq_sec1_r01 * cv1_cq_sec1_ux + cq_sec1_r11 * cv1_cq_sec1_uy
-            + cq_sec1_r21 * cv1_cq_sec1_uz;
-        let cv1_cq_sec1_az = cq_sec1_r02 * cv1_cq_sec1_ux + cq_sec1_r12 * cv1_cq_sec1_uy
-            + cq_sec1_r22 * cv1_cq_sec1_uz;
-        let s19_t0 = s6_t08 + s0_t01 * s6_t10;
-        let cv1_cq_base_m1_ux = s6_t05 * 7.013813e-7 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s6_t02 * (dx1 * dy1_d * s19_t0 + dy1 * dx1_d * s6_t11);
-        let cv1_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+        let tv1_cq_sec1_uz = 0.126
+            * (dy1_d * (s3_t02 + s0_t1 * s3_t04) + dy1 * s3_t04 * s17_t1);
+        let tv1_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_uy + cq_sec1_r01 * tv1_cq_sec1_uy
+            - cq_sec1_r02 * tv1_cq_sec1_uz;
+        let tv1_cq_sec1_ay = cq_sec1_r11 * tv1_cq_sec1_uy + cq_sec1_r01 * tv0_cq_sec1_uy
+            - cq_sec1_r12 * tv1_cq_sec1_uz;
+        let tv1_cq_sec1_az = cq_sec1_r12 * tv1_cq_sec1_uy + cq_sec1_r22 * tv1_cq_sec1_uz
+            + cq_sec1_r02 * tv0_cq_sec1_uy;
+        let tv1_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
             + s6_t02
-                * (dx1 * dx1_d * s19_t0
+                * (dx1 * dx1_d * (s6_t08 + s0_t1 * s6_t10)
                     - dy1_d
                         * (0.00018846653 * dy1 * s6_t03
                             - 7.013813e-7 * s17_t0 * s6_t06));
-        let cv1_cq_base_m1_uz = dy1_d * (s0_t01 * s6_t09 - 0.0011891109 * s6_t04)
+        let tv1_cq_base_m1_uz = dy1_d * (s0_t1 * s6_t09 - 0.0011891109 * s6_t04)
             + dx1 * dy1 * dx1_d * s6_t09;
-        let s20_t0 = s7_t08 + s0_t01 * s7_t10;
-        let cv1_cq_base_m2_ux = s7_t05 * 0.001895132 * (dx1_d * s4_t3 + s0_t01 * s3_t11)
-            + s7_t02 * (dx1 * dy1_d * s20_t0 + dy1 * dx1_d * s7_t11);
-        let cv1_cq_base_m2_uy = s7_t05 * 0.001895132 * (s17_t0 * dy1_d + s0_t01 * s17_t1)
+        let tv1_cq_base_m2_uy = s7_t05 * 0.001895132 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
             + s7_t02
-                * (dx1 * dx1_d * s20_t0
+                * (dx1 * dx1_d * (s7_t08 + s0_t1 * s7_t10)
                     - dy1_d
                         * (0.036561534 * dy1 * s7_t03 - 0.001895132 * s17_t0 * s7_t06));
-        let cv1_cq_base_m2_uz = dy1_d * (s0_t01 * s7_t09 - 0.06181089 * s7_t04)
+        let tv1_cq_base_m2_uz = dy1_d * (s0_t1 * s7_t09 - 0.06181089 * s7_t04)
             + dx1 * dy1 * dx1_d * s7_t09;
-        let s21_t0 = s8_t06 * cv1_cq_sec1_dwz;
-        let cv1_cq_sec1_m1_ux = cv1_cq_sec1_ax + 0.011834192 * s8_t07 * cv1_cq_sec1_dwy
-            + cv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.0012504295 * dy2 * s21_t0
-            + cv1_cq_sec1_wz
+        let s21_t0 = s8_t06 * tv1_cq_sec1_dwz;
+        let tv1_cq_sec1_m1_ux = tv1_cq_sec1_ax + 0.011834192 * s8_t07 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.0012504295 * dy2 * s21_t0
+            + tv1_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
-            + cv1_cq_sec1_wy
+            + tv1_cq_sec1_wy
                 * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
                     - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
-        let cv1_cq_sec1_m1_uy = cv1_cq_sec1_ay - 0.011834192 * s8_t07 * cv1_cq_sec1_dwx
-            + cv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.0012504295 * dx2 * s21_t0
-            + cv1_cq_sec1_wx
+        let tv1_cq_sec1_m1_uy = tv1_cq_sec1_ay - 0.011834192 * s8_t07 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.0012504295 * dx2 * s21_t0
+            + tv1_cq_sec1_wx
                 * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
-            + cv1_cq_sec1_wz
+            + tv1_cq_sec1_wz
                 * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let cv1_cq_sec1_m1_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s8_t21 + s8_t25)
-            - s8_t06 * 0.0012504295 * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
-            + cv1_cq_sec1_wy
+        let tv1_cq_sec1_m1_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s8_t21 + s8_t25)
+            - s8_t06 * 0.0012504295 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
+            + tv1_cq_sec1_wy
                 * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
-            + cv1_cq_sec1_wx
+            + tv1_cq_sec1_wx
                 * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
-        let s22_t0 = s9_t03 * cv1_cq_sec1_dwz;
-        let cv1_cq_sec1_m2_ux = cv1_cq_sec1_ax + 0.04416581 * s9_t04 * cv1_cq_sec1_dwy
-            + cv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237 * dy2 * s22_t0
-            + cv1_cq_sec1_wz
+        let s22_t0 = s9_t03 * tv1_cq_sec1_dwz;
+        let tv1_cq_sec1_m2_ux = tv1_cq_sec1_ax + 0.04416581 * s9_t04 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237 * dy2 * s22_t0
+            + tv1_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
-            + cv1_cq_sec1_wy
+            + tv1_cq_sec1_wy
                 * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
                     - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
-        let cv1_cq_sec1_m2_uy = cv1_cq_sec1_ay - 0.04416581 * s9_t04 * cv1_cq_sec1_dwx
-            + cv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237 * dx2 * s22_t0
-            + cv1_cq_sec1_wx
+        let tv1_cq_sec1_m2_uy = tv1_cq_sec1_ay - 0.04416581 * s9_t04 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237 * dx2 * s22_t0
+            + tv1_cq_sec1_wx
                 * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
-            + cv1_cq_sec1_wz
+            + tv1_cq_sec1_wz
                 * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let cv1_cq_sec1_m2_uz = cv1_cq_sec1_az + cv1_cq_sec1_wz * (s9_t18 + s9_t22)
-            - s9_t03 * 0.017416237 * (dx2 * cv1_cq_sec1_dwy - dy2 * cv1_cq_sec1_dwx)
-            + cv1_cq_sec1_wy
+        let tv1_cq_sec1_m2_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s9_t18 + s9_t22)
+            - s9_t03 * 0.017416237 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
+            + tv1_cq_sec1_wy
                 * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
-            + cv1_cq_sec1_wx
+            + tv1_cq_sec1_wx
                 * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
-        let cv1_cq_sec1_m2_fbx = 0.00782 * cv1_cq_sec1_m2_ux;
-        let cv1_cq_sec1_m2_fby = 0.00782 * cv1_cq_sec1_m2_uy;
-        let cv1_cq_sec1_m2_fbz = 0.00782 * cv1_cq_sec1_m2_uz;
-        let cv1_cq_sec1_m1_fbx = 0.00782 * cv1_cq_sec1_m1_ux;
-        let cv1_cq_sec1_m1_fby = 0.00782 * cv1_cq_sec1_m1_uy;
-        let cv1_cq_sec1_m1_fbz = 0.00782 * cv1_cq_sec1_m1_uz;
-        let cv1_cq_base_m2_fbx = 0.022335 * cv1_cq_base_m2_ux;
-        let cv1_cq_base_m2_fby = 0.022335 * cv1_cq_base_m2_uy;
-        let cv1_cq_base_m2_fbz = 0.022335 * cv1_cq_base_m2_uz;
-        let cv1_cq_base_m1_fbx = 0.022335 * cv1_cq_base_m1_ux;
-        let cv1_cq_base_m1_fby = 0.022335 * cv1_cq_base_m1_uy;
-        let cv1_cq_base_m1_fbz = 0.022335 * cv1_cq_base_m1_uz;
-        let s27_t0 = s9_t07 * cv1_cq_sec1_m2_fbz + s8_t10 * cv1_cq_sec1_m1_fbz;
-        let cv1_cq_sec1_fx = cv1_cq_sec1_m2_fbx + cv1_cq_sec1_m1_fbx;
-        let cv1_cq_sec1_fy = cv1_cq_sec1_m2_fby + cv1_cq_sec1_m1_fby;
-        let cv1_cq_sec1_fz = cv1_cq_sec1_m2_fbz + cv1_cq_sec1_m1_fbz;
-        let cv1_cq_sec1_nx = dy2 * s27_t0 - 0.04416581 * s9_t04 * cv1_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * cv1_cq_sec1_m1_fby;
-        let cv1_cq_sec1_ny = 0.04416581 * s9_t04 * cv1_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * cv1_cq_sec1_m1_fbx - dx2 * s27_t0;
-        let cv1_cq_sec1_nz = dx2
-            * (s9_t07 * cv1_cq_sec1_m2_fby + s8_t10 * cv1_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv1_cq_sec1_m2_fbx + s8_t10 * cv1_cq_sec1_m1_fbx);
+        let tv1_cq_sec1_m2_fbx = 0.00782 * tv1_cq_sec1_m2_ux;
+        let tv1_cq_sec1_m2_fby = 0.00782 * tv1_cq_sec1_m2_uy;
+        let tv1_cq_sec1_m2_fbz = 0.00782 * tv1_cq_sec1_m2_uz;
+        let tv1_cq_sec1_m1_fbx = 0.00782 * tv1_cq_sec1_m1_ux;
+        let tv1_cq_sec1_m1_fby = 0.00782 * tv1_cq_sec1_m1_uy;
+        let tv1_cq_sec1_m1_fbz = 0.00782 * tv1_cq_sec1_m1_uz;
+        let tv1_cq_base_m2_fby = 0.022335 * tv1_cq_base_m2_uy;
+        let tv1_cq_base_m2_fbz = 0.022335 * tv1_cq_base_m2_uz;
+        let tv1_cq_base_m1_fby = 0.022335 * tv1_cq_base_m1_uy;
+        let tv1_cq_base_m1_fbz = 0.022335 * tv1_cq_base_m1_uz;
+        let s27_t0 = s9_t07 * tv1_cq_sec1_m2_fbz + s8_t10 * tv1_cq_sec1_m1_fbz;
+        let tv1_cq_sec1_fx = tv1_cq_sec1_m2_fbx + tv1_cq_sec1_m1_fbx;
+        let tv1_cq_sec1_fy = tv1_cq_sec1_m2_fby + tv1_cq_sec1_m1_fby;
+        let tv1_cq_sec1_fz = tv1_cq_sec1_m2_fbz + tv1_cq_sec1_m1_fbz;
+        let tv1_cq_sec1_nx = dy2 * s27_t0 - 0.04416581 * s9_t04 * tv1_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * tv1_cq_sec1_m1_fby;
+        let tv1_cq_sec1_ny = 0.04416581 * s9_t04 * tv1_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * tv1_cq_sec1_m1_fbx - dx2 * s27_t0;
+        let tv1_cq_sec1_nz = dx2
+            * (s9_t07 * tv1_cq_sec1_m2_fby + s8_t10 * tv1_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv1_cq_sec1_m2_fbx + s8_t10 * tv1_cq_sec1_m1_fbx);
+        // tv2_: Newton-Euler tangents along the rate of dx2
         let s28_t0 = dx2 * dx2 * dx2;
         let s28_t1 = s8_t09 * s8_t09;
         let s28_t2 = sphj2(s8_t04);
@@ -6588,7 +6551,7 @@ pub mod f32 {
         let s28_t6 = dx2 * dy2_d;
         let s28_t7 = dy2 * s8_t00;
         let s28_t8 = dx2_d * s28_t7;
-        let cv2_cq_sec1_m1_ux = s28_t1 * 6.2345003e-7 * (s28_t0 * dx2_d + dy2_d * s28_t7)
+        let tv2_cq_sec1_m1_ux = s28_t1 * 6.2345003e-7 * (s28_t0 * dx2_d + dy2_d * s28_t7)
             + s8_t05
                 * (dy2
                     * (6.2345003e-7 * s8_t00 * dy2_d * s28_t2
@@ -6596,14 +6559,14 @@ pub mod f32 {
                     - dx2_d
                         * (0.0001675258 * dx2 * s8_t09 - 6.2345003e-7 * s28_t0 * s28_t2))
             + dx2 * cq_sec1_wy * s28_t5;
-        let cv2_cq_sec1_m1_uy = s28_t4 * s28_t8
+        let tv2_cq_sec1_m1_uy = s28_t4 * s28_t8
             + dx2 * (0.0010569874 * s8_t11 * cq_sec1_wx + s8_t01 * dy2_d * s28_t4)
             + cq_sec1_wz * s8_t15
             + s8_t05
                 * (s28_t2 * 6.2345003e-7 * (s28_t8 + s8_t01 * s28_t6)
                     - s8_t09 * 5.584193e-5
                         * (dy2 * dx2_d + s28_t6 + s8_t00 * cq_sec1_wz));
-        let cv2_cq_sec1_m1_uz = dx2_d * s28_t5 - 0.002500859 * s8_t06 * cq_sec1_wy
+        let tv2_cq_sec1_m1_uz = dx2_d * s28_t5 - 0.002500859 * s8_t06 * cq_sec1_wy
             + s8_t00 * (cq_sec1_wy * s8_t13 + 4.7203153e-5 * dx2_d * s28_t3)
             - dx2 * dy2 * (cq_sec1_wx * s8_t13 - 4.7203153e-5 * dy2_d * s28_t3);
         let s29_t0 = s9_t06 * s9_t06;
@@ -6612,7 +6575,7 @@ pub mod f32 {
         let s29_t3 = -0.054943014 * s9_t08;
         let s29_t4 = dy2 * dx2_d;
         let s29_t5 = 0.0016845617 * s8_t00;
-        let cv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617 * (s28_t0 * dx2_d + dy2_d * s28_t7)
+        let tv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617 * (s28_t0 * dx2_d + dy2_d * s28_t7)
             + dx2 * cq_sec1_wy * s29_t3
             + s9_t02
                 * (dy2
@@ -6620,246 +6583,245 @@ pub mod f32 {
                         + dy2_d * s29_t1 * s29_t5)
                     - dx2_d
                         * (0.032499142 * dx2 * s9_t06 - 0.0016845617 * s28_t0 * s29_t1));
-        let cv2_cq_sec1_m2_uy = dx2
+        let tv2_cq_sec1_m2_uy = dx2
             * (0.0016845617 * s8_t01 * s29_t0 * dy2_d
                 + 0.054943014 * s9_t08 * cq_sec1_wx) + s29_t0 * s29_t4 * s29_t5
             + cq_sec1_wz * s9_t12
             + s9_t02
                 * (s29_t1 * 0.0016845617 * (s28_t8 + s8_t01 * s28_t6)
                     - s9_t06 * 0.010833047 * (s29_t4 + s28_t6 + s8_t00 * cq_sec1_wz));
-        let cv2_cq_sec1_m2_uz = dx2_d * s29_t3 - 0.034832474 * s9_t03 * cq_sec1_wy
+        let tv2_cq_sec1_m2_uz = dx2_d * s29_t3 - 0.034832474 * s9_t03 * cq_sec1_wy
             + s8_t00 * (cq_sec1_wy * s9_t10 + 0.03417502 * dx2_d * s29_t2)
             - dx2 * dy2 * (cq_sec1_wx * s9_t10 - 0.03417502 * dy2_d * s29_t2);
-        let cv2_cq_sec1_m2_fbx = 0.00782 * cv2_cq_sec1_m2_ux;
-        let cv2_cq_sec1_m2_fby = 0.00782 * cv2_cq_sec1_m2_uy;
-        let cv2_cq_sec1_m2_fbz = 0.00782 * cv2_cq_sec1_m2_uz;
-        let cv2_cq_sec1_m1_fbx = 0.00782 * cv2_cq_sec1_m1_ux;
-        let cv2_cq_sec1_m1_fby = 0.00782 * cv2_cq_sec1_m1_uy;
-        let cv2_cq_sec1_m1_fbz = 0.00782 * cv2_cq_sec1_m1_uz;
-        let s32_t0 = s9_t07 * cv2_cq_sec1_m2_fbz + s8_t10 * cv2_cq_sec1_m1_fbz;
-        let cv2_cq_sec1_fx = cv2_cq_sec1_m2_fbx + cv2_cq_sec1_m1_fbx;
-        let cv2_cq_sec1_fy = cv2_cq_sec1_m2_fby + cv2_cq_sec1_m1_fby;
-        let cv2_cq_sec1_fz = cv2_cq_sec1_m2_fbz + cv2_cq_sec1_m1_fbz;
-        let cv2_cq_sec1_nx = dy2 * s32_t0 - 0.04416581 * s9_t04 * cv2_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * cv2_cq_sec1_m1_fby;
-        let cv2_cq_sec1_ny = 0.04416581 * s9_t04 * cv2_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * cv2_cq_sec1_m1_fbx - dx2 * s32_t0;
-        let cv2_cq_sec1_nz = dx2
-            * (s9_t07 * cv2_cq_sec1_m2_fby + s8_t10 * cv2_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv2_cq_sec1_m2_fbx + s8_t10 * cv2_cq_sec1_m1_fbx);
+        let tv2_cq_sec1_m2_fbx = 0.00782 * tv2_cq_sec1_m2_ux;
+        let tv2_cq_sec1_m2_fby = 0.00782 * tv2_cq_sec1_m2_uy;
+        let tv2_cq_sec1_m2_fbz = 0.00782 * tv2_cq_sec1_m2_uz;
+        let tv2_cq_sec1_m1_fbx = 0.00782 * tv2_cq_sec1_m1_ux;
+        let tv2_cq_sec1_m1_fby = 0.00782 * tv2_cq_sec1_m1_uy;
+        let tv2_cq_sec1_m1_fbz = 0.00782 * tv2_cq_sec1_m1_uz;
+        let s32_t0 = s9_t07 * tv2_cq_sec1_m2_fbz + s8_t10 * tv2_cq_sec1_m1_fbz;
+        let tv2_cq_sec1_fx = tv2_cq_sec1_m2_fbx + tv2_cq_sec1_m1_fbx;
+        let tv2_cq_sec1_fy = tv2_cq_sec1_m2_fby + tv2_cq_sec1_m1_fby;
+        let tv2_cq_sec1_fz = tv2_cq_sec1_m2_fbz + tv2_cq_sec1_m1_fbz;
+        let tv2_cq_sec1_nx = dy2 * s32_t0 - 0.04416581 * s9_t04 * tv2_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * tv2_cq_sec1_m1_fby;
+        let tv2_cq_sec1_ny = 0.04416581 * s9_t04 * tv2_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * tv2_cq_sec1_m1_fbx - dx2 * s32_t0;
+        let tv2_cq_sec1_nz = dx2
+            * (s9_t07 * tv2_cq_sec1_m2_fby + s8_t10 * tv2_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv2_cq_sec1_m2_fbx + s8_t10 * tv2_cq_sec1_m1_fbx);
+        // tv3_: Newton-Euler tangents along the rate of dy2
         let s33_t0 = dy2 * dy2 * dy2;
         let s33_t1 = dx2 * s8_t01;
         let s33_t2 = -6.2345003e-7 * s28_t2;
-        let cv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
+        let tv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
             + dy2 * (s8_t00 * dx2_d * s28_t4 - 0.0010569874 * s8_t11 * cq_sec1_wy)
             + s8_t05
                 * (s28_t2 * 6.2345003e-7 * (s28_t8 + s8_t01 * s28_t6)
                     - s8_t09 * 5.584193e-5 * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz));
-        let cv3_cq_sec1_m1_uy = 0.0010569874 * dy2 * s8_t11 * cq_sec1_wx
+        let tv3_cq_sec1_m1_uy = 0.0010569874 * dy2 * s8_t11 * cq_sec1_wx
             + s28_t1 * 6.2345003e-7 * (s33_t0 * dy2_d + dx2_d * s33_t1)
             - s8_t05
                 * (dx2
                     * (s8_t09 * 5.584193e-5 * (dx2_d + dy2 * cq_sec1_wz)
                         + s8_t01 * dx2_d * s33_t2)
                     + dy2_d * (0.0001675258 * dy2 * s8_t09 + s33_t0 * s33_t2));
-        let cv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
+        let tv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
             + dx2 * dy2 * (cq_sec1_wy * s8_t13 + 4.7203153e-5 * dx2_d * s28_t3)
             - s8_t01 * (cq_sec1_wx * s8_t13 - 4.7203153e-5 * dy2_d * s28_t3);
         let s34_t0 = 0.0016845617 * s29_t0;
         let s34_t1 = -0.0016845617 * s29_t1;
-        let cv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
+        let tv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
             + s9_t02
                 * (s29_t1 * 0.0016845617 * (s28_t8 + s8_t01 * s28_t6)
                     - s9_t06 * 0.010833047 * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz))
             + dx2 * s8_t01 * dy2_d * s34_t0
             + dy2 * (s8_t00 * dx2_d * s34_t0 - 0.054943014 * s9_t08 * cq_sec1_wy);
-        let cv3_cq_sec1_m2_uy = 0.054943014 * dy2 * s9_t08 * cq_sec1_wx
+        let tv3_cq_sec1_m2_uy = 0.054943014 * dy2 * s9_t08 * cq_sec1_wx
             + s29_t0 * 0.0016845617 * (s33_t0 * dy2_d + dx2_d * s33_t1)
             - s9_t02
                 * (dx2
                     * (s9_t06 * 0.010833047 * (dx2_d + dy2 * cq_sec1_wz)
                         + s8_t01 * dx2_d * s34_t1)
                     + dy2_d * (0.032499142 * dy2 * s9_t06 + s33_t0 * s34_t1));
-        let cv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
+        let tv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
             + dx2 * dy2 * (cq_sec1_wy * s9_t10 + 0.03417502 * dx2_d * s29_t2)
             - s8_t01 * (cq_sec1_wx * s9_t10 - 0.03417502 * dy2_d * s29_t2);
-        let cv3_cq_sec1_m2_fbx = 0.00782 * cv3_cq_sec1_m2_ux;
-        let cv3_cq_sec1_m2_fby = 0.00782 * cv3_cq_sec1_m2_uy;
-        let cv3_cq_sec1_m2_fbz = 0.00782 * cv3_cq_sec1_m2_uz;
-        let cv3_cq_sec1_m1_fbx = 0.00782 * cv3_cq_sec1_m1_ux;
-        let cv3_cq_sec1_m1_fby = 0.00782 * cv3_cq_sec1_m1_uy;
-        let cv3_cq_sec1_m1_fbz = 0.00782 * cv3_cq_sec1_m1_uz;
-        let s37_t0 = s9_t07 * cv3_cq_sec1_m2_fbz + s8_t10 * cv3_cq_sec1_m1_fbz;
-        let cv3_cq_sec1_fx = cv3_cq_sec1_m2_fbx + cv3_cq_sec1_m1_fbx;
-        let cv3_cq_sec1_fy = cv3_cq_sec1_m2_fby + cv3_cq_sec1_m1_fby;
-        let cv3_cq_sec1_fz = cv3_cq_sec1_m2_fbz + cv3_cq_sec1_m1_fbz;
-        let cv3_cq_sec1_nx = dy2 * s37_t0 - 0.04416581 * s9_t04 * cv3_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * cv3_cq_sec1_m1_fby;
-        let cv3_cq_sec1_ny = 0.04416581 * s9_t04 * cv3_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * cv3_cq_sec1_m1_fbx - dx2 * s37_t0;
-        let cv3_cq_sec1_nz = dx2
-            * (s9_t07 * cv3_cq_sec1_m2_fby + s8_t10 * cv3_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * cv3_cq_sec1_m2_fbx + s8_t10 * cv3_cq_sec1_m1_fbx);
+        let tv3_cq_sec1_m2_fbx = 0.00782 * tv3_cq_sec1_m2_ux;
+        let tv3_cq_sec1_m2_fby = 0.00782 * tv3_cq_sec1_m2_uy;
+        let tv3_cq_sec1_m2_fbz = 0.00782 * tv3_cq_sec1_m2_uz;
+        let tv3_cq_sec1_m1_fbx = 0.00782 * tv3_cq_sec1_m1_ux;
+        let tv3_cq_sec1_m1_fby = 0.00782 * tv3_cq_sec1_m1_uy;
+        let tv3_cq_sec1_m1_fbz = 0.00782 * tv3_cq_sec1_m1_uz;
+        let s37_t0 = s9_t07 * tv3_cq_sec1_m2_fbz + s8_t10 * tv3_cq_sec1_m1_fbz;
+        let tv3_cq_sec1_fx = tv3_cq_sec1_m2_fbx + tv3_cq_sec1_m1_fbx;
+        let tv3_cq_sec1_fy = tv3_cq_sec1_m2_fby + tv3_cq_sec1_m1_fby;
+        let tv3_cq_sec1_fz = tv3_cq_sec1_m2_fbz + tv3_cq_sec1_m1_fbz;
+        let tv3_cq_sec1_nx = dy2 * s37_t0 - 0.04416581 * s9_t04 * tv3_cq_sec1_m2_fby
+            - 0.011834192 * s8_t07 * tv3_cq_sec1_m1_fby;
+        let tv3_cq_sec1_ny = 0.04416581 * s9_t04 * tv3_cq_sec1_m2_fbx
+            + 0.011834192 * s8_t07 * tv3_cq_sec1_m1_fbx - dx2 * s37_t0;
+        let tv3_cq_sec1_nz = dx2
+            * (s9_t07 * tv3_cq_sec1_m2_fby + s8_t10 * tv3_cq_sec1_m1_fby)
+            - dy2 * (s9_t07 * tv3_cq_sec1_m2_fbx + s8_t10 * tv3_cq_sec1_m1_fbx);
         // outputs
-        let s38_t00 = -0.0315 * s1_t0;
-        let s38_t01 = 0.0014067333 * s6_t02 * s6_t02;
-        let s38_t02 = 0.019593267 * s7_t02 * s7_t02;
-        let s38_t03 = dx1 * dy1 * s1_t1 + s0_t10;
-        let s38_t04 = s0_t01 * s1_t1 + s0_t09 + 1.0;
+        let s38_t00 = dx1 * dy1;
+        let s38_t01 = -0.0315 * s1_t0;
+        let s38_t02 = 0.0014067333 * s6_t02 * s6_t02;
+        let s38_t03 = 0.019593267 * s7_t02 * s7_t02;
+        let s38_t04 = s0_t1 * s1_t1 + s0_t7 + 1.0;
         let s38_t05 = s6_t02 * s6_t03;
         let s38_t06 = -3.1411088e-5 * s38_t05;
-        let s38_t07 = s38_t01 + s0_t00 * s38_t06;
+        let s38_t07 = s38_t02 + s0_t0 * s38_t06;
         let s38_t08 = s7_t02 * s7_t03;
         let s38_t09 = -0.006093589 * s38_t08;
-        let s38_t10 = s38_t02 + s0_t00 * s38_t09;
+        let s38_t10 = s38_t03 + s0_t0 * s38_t09;
         let s38_t11 = s8_t05 * s8_t09;
         let s38_t12 = -2.7920965e-5 * s38_t11;
         let s38_t13 = s8_t10 + s8_t00 * s38_t12;
         let s38_t14 = s9_t02 * s9_t06;
         let s38_t15 = -0.0054165237 * s38_t14;
         let s38_t16 = s9_t07 + s8_t00 * s38_t15;
-        let s38_t17 = 0.007875 * s3_t01 * s0_t03 * s0_t03 * s0_t03;
-        let s38_t18 = s0_t00 * s1_t2 - 1.0;
+        let s38_t17 = 0.007875 * s3_t01 * s0_t3 * s0_t3 * s0_t3;
+        let s38_t18 = s0_t0 * s1_t2 - 1.0;
         let s38_t19 = dx1 * dy1 * s1_t2;
         let s38_t20 = 0.063 * s1_t1;
-        let s38_t21 = s0_t04 * s38_t20
-            - 0.01575 * (s0_t03 * s0_t03 * s0_t03 * s0_t03 + s3_t03);
+        let s38_t21 = s0_t4 * s38_t20
+            - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s3_t03);
         let s38_t22 = 0.027471507 * s9_t08;
         let s38_t23 = 0.0005284937 * s8_t11;
         let s38_t24 = 0.0054165237 * s38_t14;
         let s38_t25 = 2.7920965e-5 * s38_t11;
-        let s38_t26 = s8_t10 + s8_t01 * s38_t12;
-        let s38_t27 = s9_t07 + s8_t01 * s38_t15;
-        let s38_t28 = s38_t20 + s0_t04 * s38_t00;
-        let s38_t29 = s38_t01 + s0_t01 * s38_t06;
-        let s38_t30 = s38_t02 + s0_t01 * s38_t09;
+        let s38_t26 = s38_t20 + s0_t4 * s38_t01;
+        let s38_t27 = s8_t10 + s8_t01 * s38_t12;
+        let s38_t28 = s9_t07 + s8_t01 * s38_t15;
+        let s38_t29 = s38_t02 + s0_t1 * s38_t06;
+        let s38_t30 = s38_t03 + s0_t1 * s38_t09;
         let s38_t31 = -0.5 * dx1 * s1_t0;
         let s38_t32 = 0.030905444 * s7_t04;
         let s38_t33 = 0.00059455546 * s6_t04;
         let s38_t34 = 0.006093589 * s38_t08;
         let s38_t35 = 3.1411088e-5 * s38_t05;
-        let s38_t36 = s1_t0 * 0.5 * dy1;
-        let s38_t37 = 0.0315 * s1_t0 + s0_t00 * s0_t01 * s38_t17;
-        let s38_t38 = 0.01575 * s0_t03 * s0_t04 * s3_t01 + s1_t1 * s38_t00;
-        let s38_t39 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
-        let s38_t40 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t37 + s0_t00 * s38_t21;
-        let s38_t41 = -s4_t0 * s38_t38 - dx1 * (s38_t28 + s0_t01 * s38_t38);
-        let s38_t42 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t37 + s0_t01 * s38_t21;
-        let s38_t43 = -s17_t0 * s38_t38 - dy1 * (s38_t28 + s0_t00 * s38_t38);
-        let s38_t44 = s38_t32 * cv0_cq_base_m2_fbz + s38_t33 * cv0_cq_base_m1_fbz;
-        let s38_t45 = s38_t22 * cv0_cq_sec1_m2_fbz + s38_t23 * cv0_cq_sec1_m1_fbz;
-        let s38_t46 = s38_t32 * cv1_cq_base_m2_fbz + s38_t33 * cv1_cq_base_m1_fbz;
-        let s38_t47 = s38_t22 * cv1_cq_sec1_m2_fbz + s38_t23 * cv1_cq_sec1_m1_fbz;
-        let s38_t48 = s38_t22 * cv2_cq_sec1_m2_fbz + s38_t23 * cv2_cq_sec1_m1_fbz;
-        let s38_t49 = s38_t22 * cv3_cq_sec1_m2_fbz + s38_t23 * cv3_cq_sec1_m1_fbz;
+        let s38_t36 = -s38_t19;
+        let s38_t37 = s1_t0 * 0.5 * dy1;
+        let s38_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s38_t17;
+        let s38_t39 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
+        let s38_t40 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
+        let s38_t41 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t21;
+        let s38_t42 = -s4_t0 * s38_t39 - dx1 * (s38_t26 + s0_t1 * s38_t39);
+        let s38_t43 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t21;
+        let s38_t44 = -s17_t0 * s38_t39 - dy1 * (s38_t26 + s0_t0 * s38_t39);
+        let s38_t45 = s38_t32 * tv0_cq_base_m2_fbz + s38_t33 * tv0_cq_base_m1_fbz;
+        let s38_t46 = s38_t22 * tv0_cq_sec1_m2_fbz + s38_t23 * tv0_cq_sec1_m1_fbz;
+        let s38_t47 = s38_t32 * tv1_cq_base_m2_fbz + s38_t33 * tv1_cq_base_m1_fbz;
+        let s38_t48 = s38_t22 * tv1_cq_sec1_m2_fbz + s38_t23 * tv1_cq_sec1_m1_fbz;
+        let s38_t49 = s38_t22 * tv2_cq_sec1_m2_fbz + s38_t23 * tv2_cq_sec1_m1_fbz;
+        let s38_t50 = s38_t22 * tv3_cq_sec1_m2_fbz + s38_t23 * tv3_cq_sec1_m1_fbz;
+        let s38_t51 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
+            + s38_t00 * s38_t06 * tv0_cq_base_m1_fby;
         [
             [
                 0.5
-                    * (s38_t03 * cv0_cq_sec1_nx + s38_t04 * cv0_cq_sec1_ny
-                        + s38_t10 * cv0_cq_base_m2_fbx + s38_t07 * cv0_cq_base_m1_fbx
-                        + cv0_cq_sec1_nz * s38_t36 + cv0_cq_sec1_fy * s38_t39
-                        + cv0_cq_sec1_fx * s38_t40 + cv0_cq_sec1_fz * s38_t41
+                    * (s38_t04 * tv0_cq_sec1_ny + s38_t10 * tv0_cq_base_m2_fbx
+                        + s38_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s38_t37
+                        + tv0_cq_sec1_fy * s38_t40 + tv0_cq_sec1_fx * s38_t41
+                        + tv0_cq_sec1_fz * s38_t42 + s38_t51 + s38_t36 * tv0_cq_sec1_nx
+                        - dx1 * s38_t45),
+                0.5
+                    * (s38_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s38_t37
+                        + tv1_cq_sec1_fy * s38_t40 + tv1_cq_sec1_fx * s38_t41
+                        + tv1_cq_sec1_fz * s38_t42
                         - dx1
                             * (dy1
-                                * (s38_t34 * cv0_cq_base_m2_fby
-                                    + s38_t35 * cv0_cq_base_m1_fby) + s38_t44)),
+                                * (s38_t34 * tv1_cq_base_m2_fby
+                                    + s38_t35 * tv1_cq_base_m1_fby) + s38_t47)
+                        + s38_t10 * tv0_cq_base_m2_fby + s38_t07 * tv0_cq_base_m1_fby
+                        + s38_t36 * tv1_cq_sec1_nx),
                 0.5
-                    * (s38_t03 * cv1_cq_sec1_nx + s38_t04 * cv1_cq_sec1_ny
-                        + s38_t10 * cv1_cq_base_m2_fbx + s38_t07 * cv1_cq_base_m1_fbx
-                        + cv1_cq_sec1_nz * s38_t36 + cv1_cq_sec1_fy * s38_t39
-                        + cv1_cq_sec1_fx * s38_t40 + cv1_cq_sec1_fz * s38_t41
-                        - dx1
-                            * (dy1
-                                * (s38_t34 * cv1_cq_base_m2_fby
-                                    + s38_t35 * cv1_cq_base_m1_fby) + s38_t46)),
+                    * (s38_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s38_t37
+                        + tv2_cq_sec1_fy * s38_t40 + tv2_cq_sec1_fx * s38_t41
+                        + tv2_cq_sec1_fz * s38_t42 + s38_t36 * tv2_cq_sec1_nx),
                 0.5
-                    * (s38_t03 * cv2_cq_sec1_nx + s38_t04 * cv2_cq_sec1_ny
-                        + cv2_cq_sec1_nz * s38_t36 + cv2_cq_sec1_fy * s38_t39
-                        + cv2_cq_sec1_fx * s38_t40 + cv2_cq_sec1_fz * s38_t41),
-                0.5
-                    * (s38_t03 * cv3_cq_sec1_nx + s38_t04 * cv3_cq_sec1_ny
-                        + cv3_cq_sec1_nz * s38_t36 + cv3_cq_sec1_fy * s38_t39
-                        + cv3_cq_sec1_fx * s38_t40 + cv3_cq_sec1_fz * s38_t41),
+                    * (s38_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s38_t37
+                        + tv3_cq_sec1_fy * s38_t40 + tv3_cq_sec1_fx * s38_t41
+                        + tv3_cq_sec1_fz * s38_t42 + s38_t36 * tv3_cq_sec1_nx),
             ],
             [
                 0.5
-                    * (s38_t30 * cv0_cq_base_m2_fby + s38_t29 * cv0_cq_base_m1_fby
-                        + s38_t31 * cv0_cq_sec1_nz + s38_t18 * cv0_cq_sec1_nx
-                        + s38_t19 * cv0_cq_sec1_ny + cv0_cq_sec1_fx * s38_t39
-                        + cv0_cq_sec1_fy * s38_t42 + cv0_cq_sec1_fz * s38_t43
+                    * (s38_t30 * tv0_cq_base_m2_fby + s38_t29 * tv0_cq_base_m1_fby
+                        + s38_t31 * tv0_cq_sec1_nz + s38_t18 * tv0_cq_sec1_nx
+                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t40
+                        + tv0_cq_sec1_fy * s38_t43 + tv0_cq_sec1_fz * s38_t44
                         - dy1
                             * (dx1
-                                * (s38_t34 * cv0_cq_base_m2_fbx
-                                    + s38_t35 * cv0_cq_base_m1_fbx) + s38_t44)),
+                                * (s38_t34 * tv0_cq_base_m2_fbx
+                                    + s38_t35 * tv0_cq_base_m1_fbx) + s38_t45)),
                 0.5
-                    * (s38_t30 * cv1_cq_base_m2_fby + s38_t29 * cv1_cq_base_m1_fby
-                        + s38_t31 * cv1_cq_sec1_nz + s38_t18 * cv1_cq_sec1_nx
-                        + s38_t19 * cv1_cq_sec1_ny + cv1_cq_sec1_fx * s38_t39
-                        + cv1_cq_sec1_fy * s38_t42 + cv1_cq_sec1_fz * s38_t43
-                        - dy1
-                            * (dx1
-                                * (s38_t34 * cv1_cq_base_m2_fbx
-                                    + s38_t35 * cv1_cq_base_m1_fbx) + s38_t46)),
+                    * (s38_t30 * tv1_cq_base_m2_fby + s38_t29 * tv1_cq_base_m1_fby
+                        + s38_t31 * tv1_cq_sec1_nz + s38_t18 * tv1_cq_sec1_nx
+                        + s38_t19 * tv1_cq_sec1_ny + tv1_cq_sec1_fx * s38_t40
+                        + tv1_cq_sec1_fy * s38_t43 + tv1_cq_sec1_fz * s38_t44 + s38_t51
+                        - dy1 * s38_t47),
                 0.5
-                    * (s38_t31 * cv2_cq_sec1_nz + s38_t18 * cv2_cq_sec1_nx
-                        + s38_t19 * cv2_cq_sec1_ny + cv2_cq_sec1_fx * s38_t39
-                        + cv2_cq_sec1_fy * s38_t42 + cv2_cq_sec1_fz * s38_t43),
+                    * (s38_t31 * tv2_cq_sec1_nz + s38_t18 * tv2_cq_sec1_nx
+                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t40
+                        + tv2_cq_sec1_fy * s38_t43 + tv2_cq_sec1_fz * s38_t44),
                 0.5
-                    * (s38_t31 * cv3_cq_sec1_nz + s38_t18 * cv3_cq_sec1_nx
-                        + s38_t19 * cv3_cq_sec1_ny + cv3_cq_sec1_fx * s38_t39
-                        + cv3_cq_sec1_fy * s38_t42 + cv3_cq_sec1_fz * s38_t43),
+                    * (s38_t31 * tv3_cq_sec1_nz + s38_t18 * tv3_cq_sec1_nx
+                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t40
+                        + tv3_cq_sec1_fy * s38_t43 + tv3_cq_sec1_fz * s38_t44),
             ],
             [
                 0.5
-                    * (s38_t16 * cv0_cq_sec1_m2_fbx + s38_t13 * cv0_cq_sec1_m1_fbx
+                    * (s38_t16 * tv0_cq_sec1_m2_fbx + s38_t13 * tv0_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv0_cq_sec1_m2_fby
-                                    + s38_t25 * cv0_cq_sec1_m1_fby) + s38_t45)),
+                                * (s38_t24 * tv0_cq_sec1_m2_fby
+                                    + s38_t25 * tv0_cq_sec1_m1_fby) + s38_t46)),
                 0.5
-                    * (s38_t16 * cv1_cq_sec1_m2_fbx + s38_t13 * cv1_cq_sec1_m1_fbx
+                    * (s38_t16 * tv1_cq_sec1_m2_fbx + s38_t13 * tv1_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv1_cq_sec1_m2_fby
-                                    + s38_t25 * cv1_cq_sec1_m1_fby) + s38_t47)),
+                                * (s38_t24 * tv1_cq_sec1_m2_fby
+                                    + s38_t25 * tv1_cq_sec1_m1_fby) + s38_t48)),
                 0.5
-                    * (s38_t16 * cv2_cq_sec1_m2_fbx + s38_t13 * cv2_cq_sec1_m1_fbx
+                    * (s38_t16 * tv2_cq_sec1_m2_fbx + s38_t13 * tv2_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv2_cq_sec1_m2_fby
-                                    + s38_t25 * cv2_cq_sec1_m1_fby) + s38_t48)),
+                                * (s38_t24 * tv2_cq_sec1_m2_fby
+                                    + s38_t25 * tv2_cq_sec1_m1_fby) + s38_t49)),
                 0.5
-                    * (s38_t16 * cv3_cq_sec1_m2_fbx + s38_t13 * cv3_cq_sec1_m1_fbx
+                    * (s38_t16 * tv3_cq_sec1_m2_fbx + s38_t13 * tv3_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * cv3_cq_sec1_m2_fby
-                                    + s38_t25 * cv3_cq_sec1_m1_fby) + s38_t49)),
+                                * (s38_t24 * tv3_cq_sec1_m2_fby
+                                    + s38_t25 * tv3_cq_sec1_m1_fby) + s38_t50)),
             ],
             [
                 0.5
-                    * (s38_t27 * cv0_cq_sec1_m2_fby + s38_t26 * cv0_cq_sec1_m1_fby
+                    * (s38_t28 * tv0_cq_sec1_m2_fby + s38_t27 * tv0_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv0_cq_sec1_m2_fbx
-                                    + s38_t25 * cv0_cq_sec1_m1_fbx) + s38_t45)),
+                                * (s38_t24 * tv0_cq_sec1_m2_fbx
+                                    + s38_t25 * tv0_cq_sec1_m1_fbx) + s38_t46)),
                 0.5
-                    * (s38_t27 * cv1_cq_sec1_m2_fby + s38_t26 * cv1_cq_sec1_m1_fby
+                    * (s38_t28 * tv1_cq_sec1_m2_fby + s38_t27 * tv1_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv1_cq_sec1_m2_fbx
-                                    + s38_t25 * cv1_cq_sec1_m1_fbx) + s38_t47)),
+                                * (s38_t24 * tv1_cq_sec1_m2_fbx
+                                    + s38_t25 * tv1_cq_sec1_m1_fbx) + s38_t48)),
                 0.5
-                    * (s38_t27 * cv2_cq_sec1_m2_fby + s38_t26 * cv2_cq_sec1_m1_fby
+                    * (s38_t28 * tv2_cq_sec1_m2_fby + s38_t27 * tv2_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv2_cq_sec1_m2_fbx
-                                    + s38_t25 * cv2_cq_sec1_m1_fbx) + s38_t48)),
+                                * (s38_t24 * tv2_cq_sec1_m2_fbx
+                                    + s38_t25 * tv2_cq_sec1_m1_fbx) + s38_t49)),
                 0.5
-                    * (s38_t27 * cv3_cq_sec1_m2_fby + s38_t26 * cv3_cq_sec1_m1_fby
+                    * (s38_t28 * tv3_cq_sec1_m2_fby + s38_t27 * tv3_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * cv3_cq_sec1_m2_fbx
-                                    + s38_t25 * cv3_cq_sec1_m1_fbx) + s38_t49)),
+                                * (s38_t24 * tv3_cq_sec1_m2_fbx
+                                    + s38_t25 * tv3_cq_sec1_m1_fbx) + s38_t50)),
             ],
         ]
     }
@@ -6974,31 +6936,31 @@ pub mod f32 {
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
         let s0_t092 = s0_t018 + s0_t022;
-        let s0_t093 = s0_t000 * s0_t022;
-        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t095 = s0_t049 * s0_t051;
-        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t097 = s0_t053 * s0_t055;
-        let s0_t098 = s0_t006 * s0_t022;
-        let s0_t099 = -0.01575 * s0_t098;
-        let s0_t100 = s0_t040 * s0_t059;
-        let s0_t101 = 2.6036773e-7 * s0_t059;
-        let s0_t102 = s0_t016 * s0_t082;
-        let s0_t103 = 3.4388858e-9 * s0_t102;
-        let s0_t104 = s0_t041 * s0_t102;
-        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t106 = -1.5400916e-7 * s0_t040;
-        let s0_t107 = s0_t046 * s0_t067;
-        let s0_t108 = s0_t016 * s0_t084;
-        let s0_t109 = s0_t047 * s0_t108;
-        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t111 = 6.6712613e-7 * s0_t108;
-        let s0_t112 = -2.1450708e-6 * s0_t046;
-        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t114 = s0_t042 + s0_t113;
-        let s0_t115 = s0_t048 + s0_t113;
-        let s0_t116 = 5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107;
-        let s0_t117 = s0_t101 + 1.3534112e-5 * s0_t067;
+        let s0_t093 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t094 = s0_t000 * s0_t022;
+        let s0_t095 = s0_t032 * s0_t049 * s0_t049;
+        let s0_t096 = s0_t049 * s0_t051;
+        let s0_t097 = s0_t036 * s0_t053 * s0_t053;
+        let s0_t098 = s0_t053 * s0_t055;
+        let s0_t099 = s0_t006 * s0_t022;
+        let s0_t100 = -0.01575 * s0_t099;
+        let s0_t101 = s0_t040 * s0_t059;
+        let s0_t102 = 2.6036773e-7 * s0_t059;
+        let s0_t103 = s0_t016 * s0_t082;
+        let s0_t104 = 3.4388858e-9 * s0_t103;
+        let s0_t105 = s0_t041 * s0_t103;
+        let s0_t106 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
+        let s0_t107 = -1.5400916e-7 * s0_t040;
+        let s0_t108 = s0_t046 * s0_t067;
+        let s0_t109 = s0_t016 * s0_t084;
+        let s0_t110 = s0_t047 * s0_t109;
+        let s0_t111 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
+        let s0_t112 = 6.6712613e-7 * s0_t109;
+        let s0_t113 = -2.1450708e-6 * s0_t046;
+        let s0_t114 = s0_t042 + s0_t093;
+        let s0_t115 = s0_t048 + s0_t093;
+        let s0_t116 = 5.1678013e-9 * s0_t101 + 3.7414811e-6 * s0_t108;
+        let s0_t117 = s0_t102 + 1.3534112e-5 * s0_t067;
         let s0_t118 = 0.0006252148 * s0_t005 - 0.0012504295 * s0_t011;
         let s0_t119 = -0.0006252148 * s0_t005;
         let s0_t120 = 0.008708118 * s0_t005 - 0.017416237 * s0_t011;
@@ -7031,12 +6993,12 @@ pub mod f32 {
         let s0_t147 = 0.005917096 * s0_t041;
         let s0_t148 = s0_t022 * s0_t091;
         let s0_t149 = 0.022082904 * s0_t047;
-        let s0_t150 = s0_t016 * s0_t100;
-        let s0_t151 = 1.3755543e-8 * s0_t102;
-        let s0_t152 = -8.5972146e-10 * s0_t102;
-        let s0_t153 = s0_t016 * s0_t107;
-        let s0_t154 = 2.6685045e-6 * s0_t108;
-        let s0_t155 = -1.6678153e-7 * s0_t108;
+        let s0_t150 = s0_t016 * s0_t101;
+        let s0_t151 = 1.3755543e-8 * s0_t103;
+        let s0_t152 = -8.5972146e-10 * s0_t103;
+        let s0_t153 = s0_t016 * s0_t108;
+        let s0_t154 = 2.6685045e-6 * s0_t109;
+        let s0_t155 = -1.6678153e-7 * s0_t109;
         let s0_t156 = -6.1603663e-7 * s0_t040;
         let s0_t157 = -1.9251145e-8 * s0_t040;
         let s0_t158 = s0_t040 * s0_t041;
@@ -7062,12 +7024,12 @@ pub mod f32 {
         let s0_t178 = 0.011041452 * s0_t022 - 0.04416581 * s0_t072;
         let s0_t179 = 0.004354059 * s0_t022 - 0.017416237 * s0_t072;
         let s0_t180 = 0.017416237 * s0_t011 + s0_t000 * s0_t179;
-        let s0_t181 = s0_t040 * (s0_t119 + 0.0003126074 * s0_t093);
-        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059 * s0_t093);
+        let s0_t181 = s0_t040 * (s0_t119 + 0.0003126074 * s0_t094);
+        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059 * s0_t094);
         let s0_t183 = s0_t004 * s0_t009
-            * (1.2919503e-9 * s0_t100 + 9.353703e-7 * s0_t107);
+            * (1.2919503e-9 * s0_t101 + 9.353703e-7 * s0_t108);
         let s0_t184 = s0_t004 * s0_t009
-            * (6.825531e-11 * s0_t105 + 1.8442582e-7 * s0_t110);
+            * (6.825531e-11 * s0_t106 + 1.8442582e-7 * s0_t111);
         let s0_t185 = s0_t074 * (1.2895822e-9 * s0_t082 + 2.501723e-7 * s0_t084);
         let s0_t186 = s0_t062 * s0_t073
             * (4.2986073e-10 * s0_t082 + 8.3390766e-8 * s0_t084);
@@ -7083,19 +7045,19 @@ pub mod f32 {
         let s0_t195 = 4.920657e-13 * (s0_t145 + s0_t171)
             + 2.5792804e-7 * (s0_t146 + s0_t172);
         let s0_t196 = s0_t183 - s0_t188;
-        let s0_t197 = 6.4597516e-10 * s0_t122 - 1.2919503e-9 * s0_t100
-            - 9.353703e-7 * s0_t107 + 4.6768514e-7 * s0_t123;
+        let s0_t197 = 6.4597516e-10 * s0_t122 - 1.2919503e-9 * s0_t101
+            - 9.353703e-7 * s0_t108 + 4.6768514e-7 * s0_t123;
         let s0_t198 = dx1 * s0_t129;
         let s0_t199 = dx1 * s0_t012;
         let s0_t200 = s0_t008 * s0_t189;
         let s0_t201 = 0.0039375 * s0_t006;
         let s0_t202 = s0_t128 * s0_t201;
-        let s0_t203 = 1.2895822e-9 * s0_t102;
-        let s0_t204 = 2.501723e-7 * s0_t108;
+        let s0_t203 = 1.2895822e-9 * s0_t103;
+        let s0_t204 = 2.501723e-7 * s0_t109;
         let s0_t205 = s0_t131 * s0_t139;
         let s0_t206 = s0_t131 * s0_t134;
         let s0_t207 = s0_t134 * s0_t169;
-        let s0_t208 = -1.9738342e-9 * s0_t095 - 5.333299e-6 * s0_t097;
+        let s0_t208 = -1.9738342e-9 * s0_t096 - 5.333299e-6 * s0_t098;
         let s0_t209 = -0.01575 * s0_t001;
         let s0_t210 = -0.0006252148 * s0_t008 * s0_t061;
         let s0_t211 = dx1 * s0_t008;
@@ -7115,8 +7077,8 @@ pub mod f32 {
         let s0_t225 = -0.063 * s0_t089;
         let s0_t226 = -4.920657e-13 * s0_t134;
         let s0_t227 = -2.5792804e-7 * s0_t134;
-        let s0_t228 = 4.2986073e-10 * s0_t102;
-        let s0_t229 = 8.3390766e-8 * s0_t108;
+        let s0_t228 = 4.2986073e-10 * s0_t103;
+        let s0_t229 = 8.3390766e-8 * s0_t109;
         let s0_t230 = (2.203697e-11 * s0_t051 * s0_t078
             - 7.05183e-10 * s0_t050 * s0_t079)
             + (8.2933934e-7 * s0_t055 * s0_t080 - 2.6538859e-5 * s0_t054 * s0_t081);
@@ -7129,15 +7091,15 @@ pub mod f32 {
         let s0_t236 = 0.008708118 * s0_t008 * s0_t068 + s0_t235;
         let s0_t237 = 0.008708118 * s0_t007 * s0_t069 + s0_t235;
         let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
-        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
+            + (s0_t028 * s0_t212 - 0.01575 * s0_t094);
+        let s0_t239 = (s0_t017 * s0_t100 + s0_t089 * s0_t100)
             + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
                 + (dx1 * s0_t023 + dx1 * s0_t088));
         let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
             + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
         let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
             + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
+                + (s0_t019 * s0_t100 - 0.063 * s0_t012));
         let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
             + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
             + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
@@ -7157,9 +7119,9 @@ pub mod f32 {
                     + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
         let s0_t248 = dx1
             * (s0_t001 * s0_t041 * s0_t175 + 0.0003126074 * s0_t061 * s0_t129) + s0_t247;
-        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
+        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t099)
             + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
-            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
+            + (((s0_t001 * s0_t100 + s0_t189 * s0_t201)
                 + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
                 + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
                     + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
@@ -7179,28 +7141,28 @@ pub mod f32 {
         let s0_t254 = ((((5.1678013e-9 * s0_t142 * s0_t150
             - 5.1678013e-9 * s0_t012 * s0_t150)
             + (2.5839006e-9 * s0_t008 * s0_t150 - 1.2919503e-9 * s0_t148 * s0_t150))
-            + ((-1.3755543e-8 * s0_t102 * s0_t140 - 1.7194429e-9 * s0_t102 * s0_t130)
+            + ((-1.3755543e-8 * s0_t103 * s0_t140 - 1.7194429e-9 * s0_t103 * s0_t130)
                 + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
-            + (((s0_t219 * s0_t228 + 2.5839006e-9 * s0_t012 * s0_t104)
+            + (((s0_t219 * s0_t228 + 2.5839006e-9 * s0_t012 * s0_t105)
                 + (3.7414811e-6 * s0_t142 * s0_t153 - 3.7414811e-6 * s0_t012 * s0_t153))
                 + ((1.8707406e-6 * s0_t008 * s0_t153 - 9.353703e-7 * s0_t148 * s0_t153)
-                    + (1.8707406e-6 * s0_t012 * s0_t109
-                        - 2.6685045e-6 * s0_t108 * s0_t140))))
-            + ((((s0_t205 * s0_t229 - 3.3356307e-7 * s0_t108 * s0_t130)
+                    + (1.8707406e-6 * s0_t012 * s0_t110
+                        - 2.6685045e-6 * s0_t109 * s0_t140))))
+            + ((((s0_t205 * s0_t229 - 3.3356307e-7 * s0_t109 * s0_t130)
                 + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
-                + ((-8.5972145e-9 * s0_t102 * s0_t137 - 1.6678152e-6 * s0_t108 * s0_t137)
+                + ((-8.5972145e-9 * s0_t103 * s0_t137 - 1.6678152e-6 * s0_t109 * s0_t137)
                     + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
-                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
+                        + (s0_t077 * s0_t104 + s0_t104 * s0_t129))))
                 + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
                     + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
                     + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
-                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
-                    + (((s0_t200 * s0_t203 - 1.2919503e-9 * s0_t008 * s0_t104)
-                        + (6.4597516e-10 * s0_t104 * s0_t148
-                            - 2.5839006e-9 * s0_t104 * s0_t142))
-                        + ((4.6768514e-7 * s0_t109 * s0_t148
-                            - 9.353703e-7 * s0_t008 * s0_t109)
-                            + (s0_t200 * s0_t204 - 1.8707406e-6 * s0_t109 * s0_t142)))));
+                        + (s0_t077 * s0_t112 + s0_t112 * s0_t129)))
+                    + (((s0_t200 * s0_t203 - 1.2919503e-9 * s0_t008 * s0_t105)
+                        + (6.4597516e-10 * s0_t105 * s0_t148
+                            - 2.5839006e-9 * s0_t105 * s0_t142))
+                        + ((4.6768514e-7 * s0_t110 * s0_t148
+                            - 9.353703e-7 * s0_t008 * s0_t110)
+                            + (s0_t200 * s0_t204 - 1.8707406e-6 * s0_t110 * s0_t142)))));
         let s0_t255 = ((((6.1603663e-7 * s0_t040 * s0_t140
             + 7.700458e-8 * s0_t040 * s0_t130) + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
             + ((8.580283e-6 * s0_t046 * s0_t140 + 1.0725354e-6 * s0_t046 * s0_t130)
@@ -7215,9 +7177,9 @@ pub mod f32 {
                 + ((6.015161e-6 * s0_t142 * s0_t160 - 6.015161e-6 * s0_t012 * s0_t160)
                     + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
                 + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
-                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
+                    + (s0_t077 * s0_t107 + s0_t107 * s0_t129))
                     + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
-                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
+                    + (((s0_t077 * s0_t113 + s0_t113 * s0_t129)
                         + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
                         + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
                             + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
@@ -7227,7 +7189,7 @@ pub mod f32 {
             * (s0_t000 * s0_t187
                 - s0_t009 * s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084))
             + dy1
-                * (s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+                * (s0_t005 * (2.5839006e-9 * s0_t101 + 1.8707406e-6 * s0_t108)
                     - s0_t011 * s0_t116
                     + s0_t000
                         * (s0_t039 * s0_t057
@@ -7252,13 +7214,13 @@ pub mod f32 {
                             - s0_t011 * s0_t168 + 8.3390766e-8 * s0_t218));
         let s0_t258 = dy1
             * (s0_t059
-                * (1.9527579e-7 * s0_t098 - 2.6036773e-7 * s0_t072
+                * (1.9527579e-7 * s0_t099 - 2.6036773e-7 * s0_t072
                     - 1.3018386e-7 * s0_t025)
                 + s0_t067
-                    * (1.0150584e-5 * s0_t098 - 1.3534112e-5 * s0_t072
+                    * (1.0150584e-5 * s0_t099 - 1.3534112e-5 * s0_t072
                         - 6.767056e-6 * s0_t025)) - s0_t019 * s0_t256;
-        let s0_t259 = (2.5839006e-9 * s0_t122 - 5.1678013e-9 * s0_t100)
-            + (1.8707406e-6 * s0_t123 - 3.7414811e-6 * s0_t107);
+        let s0_t259 = (2.5839006e-9 * s0_t122 - 5.1678013e-9 * s0_t101)
+            + (1.8707406e-6 * s0_t123 - 3.7414811e-6 * s0_t108);
         let s0_t260 = -s0_t072 * s0_t259;
         let s0_t261 = 8.5972146e-10 * s0_t193 - 1.3755543e-8 * s0_t166;
         let s0_t262 = 1.6678153e-7 * s0_t193 - 2.6685045e-6 * s0_t166;
@@ -7275,7 +7237,7 @@ pub mod f32 {
                 * (s0_t021 * s0_t164
                     + s0_t000
                         * (s0_t001 * s0_t164
-                            - s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067))
+                            - s0_t011 * (s0_t102 + 1.3534112e-5 * s0_t067))
                     - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
         let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
         let s0_t265 = s0_t239
@@ -7320,11 +7282,11 @@ pub mod f32 {
                     * (dx1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
                         - s0_t017 * s0_t179) + dy1 * dx2 * (s0_t121 + s0_t180));
         let dd0_0_0 = dx1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
-                - 1.5999898e-5 * s0_t097
-                + s0_t001 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
+            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t096
+                - 1.5999898e-5 * s0_t098
+                + s0_t001 * (4.407394e-11 * s0_t095 + 1.6586787e-6 * s0_t097))
             - s0_t075 * s0_t195
-            + s0_t017 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
+            + s0_t017 * (1.5425879e-10 * s0_t095 + 5.805375e-6 * s0_t097 + s0_t230)
             + s0_t251
             + 0.01564
                 * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
@@ -7335,11 +7297,11 @@ pub mod f32 {
                 + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
                 + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
             - s0_t019
-                * (s0_t000 * s0_t195 - 2.203697e-11 * s0_t094 - 8.2933934e-7 * s0_t096)
+                * (s0_t000 * s0_t195 - 2.203697e-11 * s0_t095 - 8.2933934e-7 * s0_t097)
             + dy1
                 * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
                     + s0_t000
-                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
+                        * (1.3222182e-10 * s0_t095 + 4.976036e-6 * s0_t097 + s0_t230)
                     - s0_t021 * s0_t195);
         let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
             + 0.00782
@@ -7369,7 +7331,7 @@ pub mod f32 {
             + dx1
                 * (s0_t208
                     + s0_t001
-                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
+                        * (1.1018485e-10 * s0_t095 + 4.1466965e-6 * s0_t097 + s0_t230)
                     - s0_t020 * s0_t195);
         let dd0_1_2 = s0_t255
             - dy2
@@ -7381,8 +7343,8 @@ pub mod f32 {
                     * (s0_t258
                         - dy2
                             * (s0_t011
-                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
-                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
+                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t101
+                                    - 7.4829622e-6 * s0_t108 + 3.7414811e-6 * s0_t123)
                                 - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
                                 + s0_t001
                                     * (s0_t039 * s0_t057 * (6.8777717e-9 * s0_t086 + s0_t261)
@@ -7395,11 +7357,11 @@ pub mod f32 {
             - s0_t014
                 * (dx1
                     * (s0_t005 * s0_t116
-                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
+                        - s0_t011 * (1.0335603e-8 * s0_t101 + 7.4829622e-6 * s0_t108))
                     - dx2
                         * (s0_t000 * s0_t184
                             - s0_t005
-                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
+                                * (1.3651062e-10 * s0_t106 + 3.6885163e-7 * s0_t111))
                     - s0_t017 * s0_t196)
             + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
             + 0.00782
@@ -7498,14 +7460,14 @@ pub mod f32 {
                 + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
                 + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
                     + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t69 = ((((2.5839006e-9 * s0_t100 * s1_t21
-            - 1.2919503e-9 * s0_t100 * s1_t22)
+        let s1_t69 = ((((2.5839006e-9 * s0_t101 * s1_t21
+            - 1.2919503e-9 * s0_t101 * s1_t22)
             + (-1.3755543e-8 * s0_t028 * s1_t38 - 1.7194429e-9 * s0_t082 * s1_t23))
             + ((s0_t018 * s1_t39 - 1.2919503e-9 * s1_t10 * s1_t38)
                 + (6.4597516e-10 * s1_t17 * s1_t46 + 2.5839006e-9 * s1_t09 * s1_t38)))
-            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t107 * s1_t19)
-                + (3.7414811e-6 * s0_t107 * s1_t20 + 1.8707406e-6 * s0_t107 * s1_t21))
-                + ((-9.353703e-7 * s0_t107 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t40)
+            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t108 * s1_t19)
+                + (3.7414811e-6 * s0_t108 * s1_t20 + 1.8707406e-6 * s0_t108 * s1_t21))
+                + ((-9.353703e-7 * s0_t108 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t40)
                     + (4.6768514e-7 * s1_t18 * s1_t47
                         + 1.8707406e-6 * s1_t11 * s1_t40))))
             + ((((-1.8707406e-6 * s1_t14 * s1_t18 - 2.6685045e-6 * s0_t028 * s1_t40)
@@ -7522,8 +7484,8 @@ pub mod f32 {
                         + (2.6685045e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
                         + ((2.501723e-7 * s1_t40 * s1_t44
                             - 1.6678153e-7 * s0_t128 * s1_t18)
-                            + (5.1678013e-9 * s0_t100 * s1_t20
-                                - 5.1678013e-9 * s0_t100 * s1_t19)))));
+                            + (5.1678013e-9 * s0_t101 * s1_t20
+                                - 5.1678013e-9 * s0_t101 * s1_t19)))));
         let s1_t70 = ((((s0_t018 * s1_t51 - 5.7753432e-8 * s0_t169 * s1_t50)
             + (5.785949e-8 * s1_t10 * s1_t24 - 2.8929746e-8 * s1_t25 * s1_t46))
             + ((1.1571898e-7 * s1_t13 * s1_t25 - 1.1571898e-7 * s1_t09 * s1_t24)
@@ -7550,7 +7512,7 @@ pub mod f32 {
             + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
                 + s0_t036 * s0_t053 * s0_t080 * s1_t37);
         let s1_t72 = dy1 * s0_t017 * s0_t256;
-        let s1_t73 = s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+        let s1_t73 = s0_t005 * (2.5839006e-9 * s0_t101 + 1.8707406e-6 * s0_t108)
             - s0_t011 * s0_t116
             + s0_t001
                 * (s0_t039 * s0_t057
@@ -7585,7 +7547,7 @@ pub mod f32 {
                 - s0_t005
                     * (s0_t020 * s0_t164
                         + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
-                        - s0_t001 * s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067)));
+                        - s0_t001 * s0_t011 * (s0_t102 + 1.3534112e-5 * s0_t067)));
         let s1_t75 = s0_t040
             * (dx1 * dy2 * s1_t29
                 + dx2
@@ -7614,7 +7576,7 @@ pub mod f32 {
             + dy1
                 * (s0_t208
                     + s0_t000
-                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
+                        * (1.1018485e-10 * s0_t095 + 4.1466965e-6 * s0_t097 + s0_t230)
                     - s0_t021 * s0_t195)
             + 0.01564
                 * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
@@ -7626,7 +7588,7 @@ pub mod f32 {
             + dx1
                 * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
                     + s0_t001
-                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
+                        * (1.3222182e-10 * s0_t095 + 4.976036e-6 * s0_t097 + s0_t230)
                     - s0_t020 * s0_t195)
             + 0.00782
                 * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
@@ -7637,19 +7599,19 @@ pub mod f32 {
             - s0_t013
                 * (dy1
                     * (s0_t005 * s0_t116
-                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
+                        - s0_t011 * (1.0335603e-8 * s0_t101 + 7.4829622e-6 * s0_t108))
                     - dy2
                         * (s0_t001 * s0_t184
                             - s0_t005
-                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
+                                * (1.3651062e-10 * s0_t106 + 3.6885163e-7 * s0_t111))
                     - s0_t019 * s0_t196) + dx2 * (dx1 * s0_t258 - s1_t72)
             + 0.00782
                 * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
                     + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
         let dd1_0_3 = dx2 * s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071)
-            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
+            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t104 * s0_t129
             + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
-            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
+            + s0_t143 * s0_t154 + s0_t112 * s0_t129 + s0_t135 * s0_t155
             + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
             + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
             - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
@@ -7660,18 +7622,18 @@ pub mod f32 {
                     + dx2
                         * (dy1
                             * (s0_t011
-                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
-                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
+                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t101
+                                    - 7.4829622e-6 * s0_t108 + 3.7414811e-6 * s0_t123)
                                 + s0_t000 * s0_t009 * s0_t062
                                     * (6.8777717e-9 * s0_t082 + 1.3342523e-6 * s0_t084)
                                 - s0_t005 * s0_t259)
                             + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
         let dd1_1_1 = dy1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
-                - 1.5999898e-5 * s0_t097
-                + s0_t000 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
+            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t096
+                - 1.5999898e-5 * s0_t098
+                + s0_t000 * (4.407394e-11 * s0_t095 + 1.6586787e-6 * s0_t097))
             - s1_t01 * s0_t195
-            + s0_t019 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
+            + s0_t019 * (1.5425879e-10 * s0_t095 + 5.805375e-6 * s0_t097 + s0_t230)
             + s1_t71
             + 0.01564
                 * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
@@ -7717,9 +7679,9 @@ pub mod f32 {
         let s2_t015 = dy2 * s0_t005;
         let s2_t016 = dy1 * s2_t015;
         let s2_t017 = s0_t040 * s2_t006;
-        let s2_t018 = -5.460425e-10 * s0_t105;
+        let s2_t018 = -5.460425e-10 * s0_t106;
         let s2_t019 = s0_t046 * s2_t009;
-        let s2_t020 = -2.5839006e-9 * s0_t100 - 1.8707406e-6 * s0_t107;
+        let s2_t020 = -2.5839006e-9 * s0_t101 - 1.8707406e-6 * s0_t108;
         let s2_t021 = dx1 * dy2;
         let s2_t022 = -1.7194429e-9 * s0_t082;
         let s2_t023 = 3.4388858e-9 * s0_t082;
@@ -7782,8 +7744,8 @@ pub mod f32 {
         let s2_t074 = 2.9068883e-9 * s2_t012 + 2.104583e-6 * s2_t014;
         let s2_t075 = 1.1627553e-8 * s2_t012 + 8.418332e-6 * s2_t014;
         let s2_t076 = 3.839361e-11 * s2_t031 + 1.03739524e-7 * s2_t032;
-        let s2_t077 = 2.7302124e-10 * s0_t105;
-        let s2_t078 = s2_t077 + 7.3770326e-7 * s0_t110;
+        let s2_t077 = 2.7302124e-10 * s0_t106;
+        let s2_t078 = s2_t077 + 7.3770326e-7 * s0_t111;
         let s2_t079 = s0_t062
             * (dx2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
                 - s2_t002 * s2_t061);
@@ -7854,7 +7816,7 @@ pub mod f32 {
         let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
             + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
         let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
-            + (3.7414811e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
+            + (3.7414811e-6 * dy2 * s0_t108 + s2_t025 * s2_t126))
             + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
                 + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
             + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
@@ -7862,7 +7824,7 @@ pub mod f32 {
                     + (dy2 * s2_t024 + dy2 * s2_t027)))
                 + (((-6.8777717e-9 * s0_t082 * s2_t015
                     - 1.3342523e-6 * s0_t084 * s2_t015)
-                    + (5.1678013e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
+                    + (5.1678013e-9 * dy2 * s0_t101 + s2_t022 * s2_t126))
                     + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
                         + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
         let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.0012504295)
@@ -7900,7 +7862,7 @@ pub mod f32 {
         let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
         let s2_t155 = 1.2919503e-9 * s0_t122 + 9.353703e-7 * s0_t123;
         let s2_t156 = 1.1539235e-10 * s2_t037 + 1.1636165e-6 * s2_t041 + s2_t083;
-        let s2_t157 = dx2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
+        let s2_t157 = dx2 * (1.0335603e-8 * s0_t101 + 7.4829622e-6 * s0_t108)
             - s2_t002 * s2_t156;
         let s2_t158 = s2_t081 - s2_t073
             - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
@@ -7915,8 +7877,8 @@ pub mod f32 {
                 + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
             + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
                 + (s2_t117 * s2_t125 - 1.3755543e-8 * s0_t082 * s2_t099))
-                + (((s2_t065 * s2_t096 - 5.1678013e-9 * s0_t100 * s2_t094)
-                    + (2.5839006e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
+                + (((s2_t065 * s2_t096 - 5.1678013e-9 * s0_t101 * s2_t094)
+                    + (2.5839006e-9 * s0_t101 * s2_t097 + s2_t066 * s2_t098))
                     + (-1.2919503e-9 * s0_t122 * s2_t097
                         - 9.353703e-7 * s0_t123 * s2_t097))))
             + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
@@ -7928,8 +7890,8 @@ pub mod f32 {
                     + ((s2_t085 * s2_t114 + 2.5839006e-9 * s0_t122 * s2_t094)
                         + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
                 + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
-                    + (s2_t113 * s2_t117 - 3.7414811e-6 * s0_t107 * s2_t094))
-                    + ((s2_t067 * s2_t096 + 1.8707406e-6 * s0_t107 * s2_t097)
+                    + (s2_t113 * s2_t117 - 3.7414811e-6 * s0_t108 * s2_t094))
+                    + ((s2_t067 * s2_t096 + 1.8707406e-6 * s0_t108 * s2_t097)
                         + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
                     + (((s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094)
                         + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
@@ -7946,7 +7908,7 @@ pub mod f32 {
         let dd2_0_2 = s0_t005
             * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
                 - dy1 * dy2
-                    * (dx2 * (7.3770326e-7 * s0_t110 + s2_t077) - s2_t002 * s2_t051)
+                    * (dx2 * (7.3770326e-7 * s0_t111 + s2_t077) - s2_t002 * s2_t051)
                 + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
             - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
             + 0.00782
@@ -7965,14 +7927,14 @@ pub mod f32 {
                     * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
                         + dy1
                             * (s0_t011
-                                * (s2_t024 - 5.1678013e-9 * s0_t100 - 3.7414811e-6 * s0_t107
+                                * (s2_t024 - 5.1678013e-9 * s0_t101 - 3.7414811e-6 * s0_t108
                                     + s2_t027
                                     + s0_t006
                                         * (1.3755543e-8 * s0_t082 + 2.6685045e-6 * s0_t084))
                                 - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
                                 + s0_t014 * s2_t158
                                 + s0_t005
-                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107
+                                    * (2.5839006e-9 * s0_t101 + 1.8707406e-6 * s0_t108
                                         + s2_t155)))
                     - s0_t017
                         * (dy2 * s2_t088
@@ -7995,7 +7957,7 @@ pub mod f32 {
                         * (dx2
                             * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
                                 - s0_t011
-                                    * (5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107
+                                    * (5.1678013e-9 * s0_t101 + 3.7414811e-6 * s0_t108
                                         - 7.751702e-9 * s0_t122 - 5.6122217e-6 * s0_t123
                                         + s0_t006 * (4.126663e-8 * s0_t082 + 8.005513e-6 * s0_t084))
                                 - s0_t005
@@ -8008,7 +7970,7 @@ pub mod f32 {
                         * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
                             + s0_t000 * s2_t159) - s0_t000 * s2_t163);
         let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
+            * (s0_t013 * s2_t051 - 1.3651062e-10 * s0_t106 - 3.6885163e-7 * s0_t111)
             + 0.00782
                 * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
                     + (s0_t066 + s0_t014 * s0_t085) * s2_t153
@@ -8021,14 +7983,14 @@ pub mod f32 {
                             + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
             + s2_t164;
         let dd2_2_2 = dx2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
-                - 4.4262197e-6 * s0_t110
+            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t106
+                - 4.4262197e-6 * s0_t111
                 + s0_t014 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
             - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
             + s2_t002 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
             + s2_t141;
         let dd2_2_3 = dy2
-            * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
+            * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t111
                 + 5.901626e-6 * s2_t010
                 + s0_t013 * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
                 - dx2 * dx2 * dx2 * dx2 * s2_t080)
@@ -8036,7 +7998,7 @@ pub mod f32 {
                 * (s0_t013 * s2_t080 - 6.0963183e-12 * s2_t017 - 2.2942884e-7 * s2_t019);
         let dd2_3_3 = s2_t141
             + dx2
-                * (s2_t018 - 1.4754065e-6 * s0_t110
+                * (s2_t018 - 1.4754065e-6 * s0_t111
                     + s0_t014
                         * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
                     - dy2 * dy2 * dy2 * dy2 * s2_t080);
@@ -8111,7 +8073,7 @@ pub mod f32 {
             + s0_t040 * s0_t057 * s2_t011 * s3_t53)
             + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
                 + s0_t046 * s0_t065 * s2_t013 * s3_t54);
-        let s3_t65 = (((s2_t029 * s3_t57 + 3.7414811e-6 * dx2 * s0_t107)
+        let s3_t65 = (((s2_t029 * s3_t57 + 3.7414811e-6 * dx2 * s0_t108)
             + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
             + ((s0_t027 * s3_t52 - 1.8707406e-6 * s0_t047 * s3_t07)
                 + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
@@ -8119,15 +8081,15 @@ pub mod f32 {
                 + ((-6.8777717e-9 * s0_t005 * s3_t05 - 1.3342523e-6 * s0_t005 * s3_t07)
                     + (-2.307847e-10 * s3_t06 * s2_t038
                         - 2.327233e-6 * s3_t06 * s2_t042)))
-                + (((5.1678013e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
+                + (((5.1678013e-9 * dx2 * s0_t101 + s0_t027 * s3_t28)
                     + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
                     + ((s2_t084 * s3_t56 - 2.5839006e-9 * s0_t041 * s3_t05)
                         + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
         let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
             + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
             + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
-                + (2.5839006e-9 * s0_t100 * s3_t15 - 5.1678013e-9 * s0_t100 * s3_t22)))
-            + (((1.8707406e-6 * s0_t107 * s3_t15 - 3.7414811e-6 * s0_t107 * s3_t22)
+                + (2.5839006e-9 * s0_t101 * s3_t15 - 5.1678013e-9 * s0_t101 * s3_t22)))
+            + (((1.8707406e-6 * s0_t108 * s3_t15 - 3.7414811e-6 * s0_t108 * s3_t22)
                 + (-2.6685045e-6 * s3_t22 * s3_t55 - 3.3356307e-7 * s0_t084 * s3_t20))
                 + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
                     + ((s0_t024 * s3_t29 + 2.307847e-10 * s2_t038 * s3_t18)
@@ -8180,7 +8142,7 @@ pub mod f32 {
             + dy2
                 * (s0_t000 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
                     + s3_t04 * s2_t064);
-        let s3_t78 = dy2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
+        let s3_t78 = dy2 * (1.0335603e-8 * s0_t101 + 7.4829622e-6 * s0_t108)
             - s3_t01 * s2_t156;
         let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
         let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
@@ -8194,7 +8156,7 @@ pub mod f32 {
                 + s0_t268 * s3_t80 + s3_t63 * s0_t270);
         let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
             + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
+                * (s0_t014 * s2_t051 - 1.3651062e-10 * s0_t106 - 3.6885163e-7 * s0_t111)
             + s3_t66
             - dy2
                 * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
@@ -8206,8 +8168,8 @@ pub mod f32 {
                     + (s0_t066 + s0_t013 * s0_t085) * s3_t75
                     + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
                     + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
-        let dd3_0_3 = 2.5839006e-9 * s0_t100 * s2_t097 - 5.1678013e-9 * s0_t100 * s2_t094
-            - 3.7414811e-6 * s0_t107 * s2_t094 + 1.8707406e-6 * s0_t107 * s2_t097
+        let dd3_0_3 = 2.5839006e-9 * s0_t101 * s2_t097 - 5.1678013e-9 * s0_t101 * s2_t094
+            - 3.7414811e-6 * s0_t108 * s2_t094 + 1.8707406e-6 * s0_t108 * s2_t097
             + s3_t65 - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
             - dx2
                 * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
@@ -8252,10 +8214,10 @@ pub mod f32 {
                         + dy1
                             * (s0_t045 * s0_t065 * 6.6712613e-7 * s0_t092
                                 - s0_t005
-                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+                                    * (2.5839006e-9 * s0_t101 + 1.8707406e-6 * s0_t108)
                                 - s0_t011
-                                    * (2.6685045e-6 * s3_t55 - 5.1678013e-9 * s0_t100
-                                        - 3.7414811e-6 * s0_t107)))
+                                    * (2.6685045e-6 * s3_t55 - 5.1678013e-9 * s0_t101
+                                        - 3.7414811e-6 * s0_t108)))
                     - s0_t005
                         * (s0_t014 * s2_t078 - 6.1135745e-9 * s0_t064
                             - 1.186002e-6 * s0_t071))
@@ -8270,7 +8232,7 @@ pub mod f32 {
             - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
             - s0_t005
                 * (dx1 * dx2
-                    * (dy2 * (7.3770326e-7 * s0_t110 + s2_t077) - s3_t01 * s2_t051)
+                    * (dy2 * (7.3770326e-7 * s0_t111 + s2_t077) - s3_t01 * s2_t051)
                     - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
                     - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
             + s3_t78
@@ -8282,7 +8244,7 @@ pub mod f32 {
                     + (s3_t01 * s2_t053 - 0.016249571 * dy2 * s0_t084) * s0_t270);
         let dd3_2_2 = s3_t64
             + dy2
-                * (s2_t018 - 1.4754065e-6 * s0_t110
+                * (s2_t018 - 1.4754065e-6 * s0_t111
                     + s0_t013
                         * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
                     - dx2 * dx2 * dx2 * dx2 * s2_t080);
@@ -8291,14 +8253,14 @@ pub mod f32 {
             + s2_t045 * s2_t131 + s2_t069 * s2_t131 + s2_t047 * s2_t132
             + s2_t070 * s2_t132
             + dx2
-                * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
+                * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t111
                     + 5.901626e-6 * s2_t010
                     + s0_t014
                         * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
                     - dy2 * dy2 * dy2 * dy2 * s2_t080);
         let dd3_3_3 = dy2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
-                - 4.4262197e-6 * s0_t110
+            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t106
+                - 4.4262197e-6 * s0_t111
                 + s0_t013 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
             - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
             + s3_t01 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
@@ -8761,8 +8723,8 @@ pub mod f32 {
         let s14_t12 = 0.0054165237 * s8_t02 * s8_t05;
         let s14_t13 = 2.7920965e-5 * s7_t05 * s7_t08;
         let s14_t14 = s14_t09 - 0.01575 * s14_t02;
-        let s14_t15 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
-        let s14_t16 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t15 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t16 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
         let s14_t17 = s0_t01 * id_sec1_ny;
         let s14_t18 = s1_t1 * id_sec1_fz;
         let s14_t19 = s0_t00 * id_sec1_nx;
@@ -8792,7 +8754,7 @@ pub mod f32 {
                 + dx1
                     * (s2_t00 * s14_t03 * s14_t22 + s14_t24
                         + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t11)
-                        - id_sec1_fz * (s0_t01 * s14_t15 + s14_t16)),
+                        - id_sec1_fz * (s14_t15 + s0_t01 * s14_t16)),
             0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
                 + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
                 + s2_t00
@@ -8807,7 +8769,7 @@ pub mod f32 {
                 + dy1
                     * (s2_t00 * s14_t01 * s14_t23 + s14_t24
                         + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t11)
-                        - id_sec1_fz * (s0_t00 * s14_t15 + s14_t16)),
+                        - id_sec1_fz * (s14_t15 + s0_t00 * s14_t16)),
             0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
                 - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
             0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
@@ -8820,7 +8782,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3627). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -9213,257 +9175,257 @@ pub mod f32 {
         let s14_t041 = s14_t007 + s14_t011;
         let s14_t042 = 0.0054165237 * s8_t12;
         let s14_t043 = 2.7920965e-5 * s7_t20;
-        let s14_t044 = 2.203697e-11 * s14_t020 * s5_t05;
-        let s14_t045 = 8.2933934e-7 * s14_t021 * s6_t05;
-        let s14_t046 = s14_t014 * s7_t07;
-        let s14_t047 = s7_t06 * s7_t10;
-        let s14_t048 = 5.1678013e-9 * s14_t047;
-        let s14_t049 = 2.5839006e-9 * s14_t047;
-        let s14_t050 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t051 = 7.700458e-8 * s7_t06;
-        let s14_t052 = s14_t016 * s14_t030;
-        let s14_t053 = s14_t015 * s14_t030;
-        let s14_t054 = 6.0963183e-12 * s7_t06 * s7_t12;
-        let s14_t055 = s14_t014 * s8_t04;
-        let s14_t056 = s8_t03 * s8_t07;
-        let s14_t057 = 3.7414811e-6 * s14_t056;
-        let s14_t058 = 1.8707406e-6 * s14_t056;
-        let s14_t059 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t060 = 1.0725354e-6 * s8_t03;
-        let s14_t061 = 2.2942884e-7 * s8_t03 * s8_t09;
-        let s14_t062 = s14_t000 + s14_t017 * s14_t031;
-        let s14_t063 = s7_t08 + s14_t062;
-        let s14_t064 = s8_t05 + s14_t062;
-        let s14_t065 = (4.4198696e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
+        let s14_t044 = s14_t000 + s14_t017 * s14_t031;
+        let s14_t045 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
+        let s14_t046 = 0.063 * s1_t1 + s0_t04 * s14_t005;
+        let s14_t047 = 2.203697e-11 * s14_t020 * s5_t05;
+        let s14_t048 = 8.2933934e-7 * s14_t021 * s6_t05;
+        let s14_t049 = s14_t014 * s7_t07;
+        let s14_t050 = s7_t06 * s7_t10;
+        let s14_t051 = 5.1678013e-9 * s14_t050;
+        let s14_t052 = 2.5839006e-9 * s14_t050;
+        let s14_t053 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
+        let s14_t054 = 7.700458e-8 * s7_t06;
+        let s14_t055 = s14_t016 * s14_t030;
+        let s14_t056 = s14_t015 * s14_t030;
+        let s14_t057 = 6.0963183e-12 * s7_t06 * s7_t12;
+        let s14_t058 = s14_t014 * s8_t04;
+        let s14_t059 = s8_t03 * s8_t07;
+        let s14_t060 = 3.7414811e-6 * s14_t059;
+        let s14_t061 = 1.8707406e-6 * s14_t059;
+        let s14_t062 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
+        let s14_t063 = 1.0725354e-6 * s8_t03;
+        let s14_t064 = 2.2942884e-7 * s8_t03 * s8_t09;
+        let s14_t065 = s7_t08 + s14_t044;
+        let s14_t066 = s8_t05 + s14_t044;
+        let s14_t067 = (4.4198696e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
             + 8.5743195e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
-            + (s14_t017 * s14_t044 + s14_t017 * s14_t045);
-        let s14_t066 = (1.2227149e-8 * s14_t023 + 2.372004e-6 * s14_t024)
-            + (s14_t019 * s14_t054 + s14_t019 * s14_t061);
-        let s14_t067 = s14_t044 + s14_t045;
-        let s14_t068 = s14_t048 + s14_t057;
-        let s14_t069 = s14_t054 + s14_t061;
-        let s14_t070 = 0.0006252148 * s1_t0 - 0.0012504295 * s1_t1;
-        let s14_t071 = 0.008708118 * s1_t0 - 0.017416237 * s1_t1;
-        let s14_t072 = s1_t0 * (6.1135745e-9 * s14_t023 + 1.186002e-6 * s14_t024);
-        let s14_t073 = s1_t0 * s7_t06;
-        let s14_t074 = -0.0006252148 * s14_t073;
-        let s14_t075 = dy1 * dx2;
-        let s14_t076 = 0.0006252148 * s14_t073;
-        let s14_t077 = 0.063 * s14_t018;
-        let s14_t078 = dx1 * dy2;
-        let s14_t079 = s14_t001 * s14_t002;
-        let s14_t080 = s1_t1 * s14_t079;
-        let s14_t081 = -5.1678013e-9 * s14_t047;
-        let s14_t082 = s1_t0 * s14_t079;
-        let s14_t083 = s14_t002 * s14_t030;
-        let s14_t084 = s14_t083 * -1.7194429e-9 * s7_t20;
-        let s14_t085 = 3.4388858e-9 * s7_t20;
-        let s14_t086 = s14_t007 * s14_t079;
-        let s14_t087 = s7_t07 * s7_t20;
-        let s14_t088 = 2.5839006e-9 * s14_t087;
-        let s14_t089 = s14_t011 * s14_t079;
-        let s14_t090 = s14_t001 * s7_t06;
-        let s14_t091 = -1.5400916e-7 * s14_t090;
-        let s14_t092 = -2.5839006e-9 * s14_t087;
-        let s14_t093 = s1_t0 * s14_t002;
-        let s14_t094 = s1_t0 * s8_t03;
-        let s14_t095 = -0.008708118 * s14_t094;
-        let s14_t096 = 0.008708118 * s14_t094;
-        let s14_t097 = -3.7414811e-6 * s14_t056;
-        let s14_t098 = s8_t04 * s8_t12;
-        let s14_t099 = 1.8707406e-6 * s14_t098;
-        let s14_t100 = s14_t083 * -3.3356307e-7 * s8_t12;
-        let s14_t101 = 6.6712613e-7 * s8_t12;
-        let s14_t102 = s14_t001 * s8_t03;
-        let s14_t103 = -2.1450708e-6 * s14_t102;
-        let s14_t104 = -1.8707406e-6 * s14_t098;
-        let s14_t105 = s1_t0
-            * (1.2919503e-9 * s14_t087 - 2.5839006e-9 * s14_t047
-                - 1.8707406e-6 * s14_t056 + 9.353703e-7 * s14_t098);
-        let s14_t106 = -1.3755543e-8 * s14_t018;
-        let s14_t107 = -2.6685045e-6 * s14_t018;
-        let s14_t108 = s7_t05 * s7_t09 * (3.4388858e-9 * s14_t041 + s14_t106)
-            + s8_t02 * s8_t06 * (6.6712613e-7 * s14_t041 + s14_t107);
-        let s14_t109 = s14_t085 + s14_t101;
-        let s14_t110 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
-            + (s14_t001 * s14_t077 + (s14_t001 * s14_t012 + s14_t001 * s14_t029));
-        let s14_t111 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
-            + (s14_t010 * s14_t031 + s0_t00 * s14_t077);
-        let s14_t112 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
+            + (s14_t017 * s14_t047 + s14_t017 * s14_t048);
+        let s14_t068 = (1.2227149e-8 * s14_t023 + 2.372004e-6 * s14_t024)
+            + (s14_t019 * s14_t057 + s14_t019 * s14_t064);
+        let s14_t069 = s14_t047 + s14_t048;
+        let s14_t070 = s14_t051 + s14_t060;
+        let s14_t071 = s14_t057 + s14_t064;
+        let s14_t072 = 0.0006252148 * s1_t0 - 0.0012504295 * s1_t1;
+        let s14_t073 = 0.008708118 * s1_t0 - 0.017416237 * s1_t1;
+        let s14_t074 = s1_t0 * (6.1135745e-9 * s14_t023 + 1.186002e-6 * s14_t024);
+        let s14_t075 = s1_t0 * s7_t06;
+        let s14_t076 = -0.0006252148 * s14_t075;
+        let s14_t077 = dy1 * dx2;
+        let s14_t078 = 0.0006252148 * s14_t075;
+        let s14_t079 = 0.063 * s14_t018;
+        let s14_t080 = dx1 * dy2;
+        let s14_t081 = s14_t001 * s14_t002;
+        let s14_t082 = s1_t1 * s14_t081;
+        let s14_t083 = -5.1678013e-9 * s14_t050;
+        let s14_t084 = s1_t0 * s14_t081;
+        let s14_t085 = s14_t002 * s14_t030;
+        let s14_t086 = s14_t085 * -1.7194429e-9 * s7_t20;
+        let s14_t087 = 3.4388858e-9 * s7_t20;
+        let s14_t088 = s14_t007 * s14_t081;
+        let s14_t089 = s7_t07 * s7_t20;
+        let s14_t090 = 2.5839006e-9 * s14_t089;
+        let s14_t091 = s14_t011 * s14_t081;
+        let s14_t092 = s14_t001 * s7_t06;
+        let s14_t093 = -1.5400916e-7 * s14_t092;
+        let s14_t094 = -2.5839006e-9 * s14_t089;
+        let s14_t095 = s1_t0 * s14_t002;
+        let s14_t096 = s1_t0 * s8_t03;
+        let s14_t097 = -0.008708118 * s14_t096;
+        let s14_t098 = 0.008708118 * s14_t096;
+        let s14_t099 = -3.7414811e-6 * s14_t059;
+        let s14_t100 = s8_t04 * s8_t12;
+        let s14_t101 = 1.8707406e-6 * s14_t100;
+        let s14_t102 = s14_t085 * -3.3356307e-7 * s8_t12;
+        let s14_t103 = 6.6712613e-7 * s8_t12;
+        let s14_t104 = s14_t001 * s8_t03;
+        let s14_t105 = -2.1450708e-6 * s14_t104;
+        let s14_t106 = -1.8707406e-6 * s14_t100;
+        let s14_t107 = s1_t0
+            * (1.2919503e-9 * s14_t089 - 2.5839006e-9 * s14_t050
+                - 1.8707406e-6 * s14_t059 + 9.353703e-7 * s14_t100);
+        let s14_t108 = -1.3755543e-8 * s14_t018;
+        let s14_t109 = -2.6685045e-6 * s14_t018;
+        let s14_t110 = s7_t05 * s7_t09 * (3.4388858e-9 * s14_t041 + s14_t108)
+            + s8_t02 * s8_t06 * (6.6712613e-7 * s14_t041 + s14_t109);
+        let s14_t111 = s14_t087 + s14_t103;
+        let s14_t112 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
+            + ((s14_t001 * s14_t012 + s14_t001 * s14_t029) + s14_t001 * s14_t079);
+        let s14_t113 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
+            + (s14_t010 * s14_t031 + s0_t00 * s14_t079);
+        let s14_t114 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
             + ((dx1 * s14_t013 + dx1 * s14_t032)
                 + (s14_t006 * s14_t033 + s14_t033 * s14_t034));
-        let s14_t113 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
-            + (s14_t009 * s14_t031 + s0_t01 * s14_t077);
-        let s14_t114 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
+        let s14_t115 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
+            + (s14_t009 * s14_t031 + s0_t01 * s14_t079);
+        let s14_t116 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
             + ((dy1 * s14_t013 + s14_t033 * s14_t036)
                 + (dy1 * s14_t032 + s14_t008 * s14_t033));
-        let s14_t115 = 0.005917096 * s1_t0;
-        let s14_t116 = s7_t07 * (s14_t115 - 0.011834192 * s1_t1);
-        let s14_t117 = 0.022082904 * s1_t0;
-        let s14_t118 = s8_t04 * (s14_t117 - 0.04416581 * s1_t1);
-        let s14_t119 = 1.9738342e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
+        let s14_t117 = 0.005917096 * s1_t0;
+        let s14_t118 = s7_t07 * (s14_t117 - 0.011834192 * s1_t1);
+        let s14_t119 = 0.022082904 * s1_t0;
+        let s14_t120 = s8_t04 * (s14_t119 - 0.04416581 * s1_t1);
+        let s14_t121 = 1.9738342e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
             - 7.895337e-9 * s5_t04 * s5_t04
             + 5.333299e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
             - 2.1333197e-5 * s6_t04 * s6_t04;
-        let s14_t120 = 1.3018386e-7 * s7_t10 + 6.767056e-6 * s8_t07;
-        let s14_t121 = s0_t03 * s0_t04 * s2_t01
-            * (6.509193e-8 * s7_t10 + 3.383528e-6 * s8_t07) - s1_t0 * s1_t1 * s14_t120;
-        let s14_t122 = s14_t001 * s7_t07;
-        let s14_t123 = s14_t001 * s8_t04;
-        let s14_t124 = s1_t0 * (s14_t049 + s14_t058) - s1_t1 * s14_t068;
-        let s14_t125 = s1_t0 * (1.3651062e-10 * s14_t050 + 3.6885163e-7 * s14_t059);
-        let s14_t126 = s14_t022 * (1.7194429e-9 * s7_t20 + 3.3356307e-7 * s8_t12);
-        let s14_t127 = s14_t006 * s14_t126;
-        let s14_t128 = s14_t008 * s14_t126;
-        let s14_t129 = 5.460425e-10 * s14_t050 - 2.18417e-9 * s7_t10 * s7_t10
-            - 5.901626e-6 * s8_t07 * s8_t07 + 1.4754065e-6 * s14_t059;
-        let s14_t130 = s1_t1 * (2.6036773e-7 * s7_t10 + 1.3534112e-5 * s8_t07)
-            - s1_t0 * s0_t04 * s14_t120;
-        let s14_t131 = s14_t006 * s14_t121 + dx1 * (s0_t01 * s14_t121 + s14_t130);
-        let s14_t132 = s14_t008 * s14_t121 + dy1 * (s0_t00 * s14_t121 + s14_t130);
-        let s14_t133 = s14_t110 + (s14_t115 * s14_t122 - 0.011834192 * s14_t046);
-        let s14_t134 = s14_t075 * s14_t076 + s14_t133;
-        let s14_t135 = s14_t076 * s14_t078 + s14_t133;
-        let s14_t136 = s14_t110 + (s14_t117 * s14_t123 - 0.04416581 * s14_t055);
-        let s14_t137 = s14_t075 * s14_t096 + s14_t136;
-        let s14_t138 = s14_t078 * s14_t096 + s14_t136;
-        let s14_t139 = s14_t063 + s14_t004 * s14_t074 + s14_t111 - s0_t01 * s14_t116;
-        let s14_t140 = s14_t112
-            - s7_t06
-                * (dx1 * dy1 * dy2 * s14_t070
-                    - dx2 * (s0_t01 * s14_t070 - 0.0012504295));
-        let s14_t141 = s14_t063 + s14_t003 * s14_t074 + s14_t113 - s0_t00 * s14_t116;
+        let s14_t122 = 1.3018386e-7 * s7_t10 + 6.767056e-6 * s8_t07;
+        let s14_t123 = s0_t03 * s0_t04 * s2_t01
+            * (6.509193e-8 * s7_t10 + 3.383528e-6 * s8_t07) - s1_t0 * s1_t1 * s14_t122;
+        let s14_t124 = s14_t001 * s7_t07;
+        let s14_t125 = s14_t001 * s8_t04;
+        let s14_t126 = s1_t0 * (s14_t052 + s14_t061) - s1_t1 * s14_t070;
+        let s14_t127 = s1_t0 * (1.3651062e-10 * s14_t053 + 3.6885163e-7 * s14_t062);
+        let s14_t128 = s14_t022 * (1.7194429e-9 * s7_t20 + 3.3356307e-7 * s8_t12);
+        let s14_t129 = s14_t006 * s14_t128;
+        let s14_t130 = s14_t008 * s14_t128;
+        let s14_t131 = 5.460425e-10 * s14_t053 - 2.18417e-9 * s7_t10 * s7_t10
+            - 5.901626e-6 * s8_t07 * s8_t07 + 1.4754065e-6 * s14_t062;
+        let s14_t132 = s1_t1 * (2.6036773e-7 * s7_t10 + 1.3534112e-5 * s8_t07)
+            - s1_t0 * s0_t04 * s14_t122;
+        let s14_t133 = s14_t006 * s14_t123 + dx1 * (s0_t01 * s14_t123 + s14_t132);
+        let s14_t134 = s14_t008 * s14_t123 + dy1 * (s0_t00 * s14_t123 + s14_t132);
+        let s14_t135 = s14_t112 + (s14_t117 * s14_t124 - 0.011834192 * s14_t049);
+        let s14_t136 = s14_t077 * s14_t078 + s14_t135;
+        let s14_t137 = s14_t078 * s14_t080 + s14_t135;
+        let s14_t138 = s14_t112 + (s14_t119 * s14_t125 - 0.04416581 * s14_t058);
+        let s14_t139 = s14_t077 * s14_t098 + s14_t138;
+        let s14_t140 = s14_t080 * s14_t098 + s14_t138;
+        let s14_t141 = s14_t065 + s14_t004 * s14_t076 + s14_t113 - s0_t01 * s14_t118;
         let s14_t142 = s14_t114
             - s7_t06
-                * (dx1 * dy1 * dx2 * s14_t070
-                    - dy2 * (s0_t00 * s14_t070 - 0.0012504295));
-        let s14_t143 = s14_t064 + s14_t004 * s14_t095 + s14_t111 - s0_t01 * s14_t118;
-        let s14_t144 = s14_t112
-            - s8_t03
-                * (dx1 * dy1 * dy2 * s14_t071 - dx2 * (s0_t01 * s14_t071 - 0.017416237));
-        let s14_t145 = s14_t064 + s14_t003 * s14_t095 + s14_t113 - s0_t00 * s14_t118;
+                * (dx1 * dy1 * dy2 * s14_t072
+                    - dx2 * (s0_t01 * s14_t072 - 0.0012504295));
+        let s14_t143 = s14_t065 + s14_t003 * s14_t076 + s14_t115 - s0_t00 * s14_t118;
+        let s14_t144 = s14_t116
+            - s7_t06
+                * (dx1 * dy1 * dx2 * s14_t072
+                    - dy2 * (s0_t00 * s14_t072 - 0.0012504295));
+        let s14_t145 = s14_t066 + s14_t004 * s14_t097 + s14_t113 - s0_t01 * s14_t120;
         let s14_t146 = s14_t114
             - s8_t03
-                * (dx1 * dy1 * dx2 * s14_t071 - dy2 * (s0_t00 * s14_t071 - 0.017416237));
-        let s14_t147 = s14_t081 + s14_t097;
-        let s14_t148 = (((s14_t085 * s14_t089 + s14_t080 * s14_t097)
-            + (s14_t085 * s14_t086 + s14_t080 * s14_t088))
-            + ((s14_t016 * s14_t100 + s14_t015 * s14_t100)
-                + (s14_t058 * s14_t082 + s14_t080 * s14_t099)))
-            + (((s14_t086 * s14_t101 + s14_t089 * s14_t101)
-                + (s7_t20 * s14_t079 * s14_t106 - 1.2919503e-9 * s14_t082 * s14_t087))
-                + ((s8_t12 * s14_t079 * s14_t107 - 9.353703e-7 * s14_t082 * s14_t098)
-                    + ((s14_t080 * s14_t081 + s14_t049 * s14_t082)
-                        + (s14_t016 * s14_t084 + s14_t015 * s14_t084))));
-        let s14_t149 = s14_t105 - s1_t1 * (s14_t088 + s14_t099 + s14_t147);
-        let s14_t150 = s0_t03 * s2_t01 * s14_t109 + s14_t007 * s14_t109 - s14_t105
+                * (dx1 * dy1 * dy2 * s14_t073 - dx2 * (s0_t01 * s14_t073 - 0.017416237));
+        let s14_t147 = s14_t066 + s14_t003 * s14_t097 + s14_t115 - s0_t00 * s14_t120;
+        let s14_t148 = s14_t116
+            - s8_t03
+                * (dx1 * dy1 * dx2 * s14_t073 - dy2 * (s0_t00 * s14_t073 - 0.017416237));
+        let s14_t149 = s14_t083 + s14_t099;
+        let s14_t150 = (((s14_t087 * s14_t091 + s14_t082 * s14_t099)
+            + (s14_t087 * s14_t088 + s14_t082 * s14_t090))
+            + ((s14_t016 * s14_t102 + s14_t015 * s14_t102)
+                + (s14_t061 * s14_t084 + s14_t082 * s14_t101)))
+            + (((s14_t088 * s14_t103 + s14_t091 * s14_t103)
+                + (s7_t20 * s14_t081 * s14_t108 - 1.2919503e-9 * s14_t084 * s14_t089))
+                + ((s8_t12 * s14_t081 * s14_t109 - 9.353703e-7 * s14_t084 * s14_t100)
+                    + ((s14_t082 * s14_t083 + s14_t052 * s14_t084)
+                        + (s14_t016 * s14_t086 + s14_t015 * s14_t086))));
+        let s14_t151 = s14_t107 - s1_t1 * (s14_t090 + s14_t101 + s14_t149);
+        let s14_t152 = s0_t03 * s2_t01 * s14_t111 + s14_t007 * s14_t111 - s14_t107
             - s1_t1
-                * (s14_t068 + s14_t092 + s14_t104
+                * (s14_t070 + s14_t094 + s14_t106
                     + s0_t04 * (1.3755543e-8 * s7_t20 + 2.6685045e-6 * s8_t12));
-        let s14_t151 = (((8.580283e-6 * s14_t018 * s14_t102 + s14_t007 * s14_t103)
-            + (s14_t002 * s14_t092 - 6.8777717e-9 * s7_t20 * s14_t093))
-            + ((s14_t011 * s14_t103 + s14_t017 * s14_t100)
-                + (s14_t002 * s14_t104 - 1.3342523e-6 * s8_t12 * s14_t093)))
-            + ((((s14_t002 * s14_t048 + s14_t051 * s14_t052)
-                + (s14_t051 * s14_t053 - 1.1571898e-7 * s7_t06 * s14_t046))
-                + (5.785949e-8 * s14_t073 * s14_t122
-                    + 3.0075805e-6 * s14_t094 * s14_t123))
-                + (((s14_t002 * s14_t057 - 6.015161e-6 * s8_t03 * s14_t055)
-                    + (s14_t052 * s14_t060 + s14_t053 * s14_t060))
-                    + ((6.1603663e-7 * s14_t018 * s14_t090 + s14_t007 * s14_t091)
-                        + (s14_t011 * s14_t091 + s14_t017 * s14_t084))));
-        let s14_t152 = 0.063 * s1_t1 + s0_t04 * s14_t005;
-        let s14_t153 = s14_t029 + s14_t077;
-        let s14_t154 = s0_t01 * bi_sec1_ny;
-        let s14_t155 = s1_t1 * bi_sec1_fz;
-        let s14_t156 = s0_t00 * bi_sec1_nx;
-        let s14_t157 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
-        let s14_t158 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t159 = bi_sec1_fy * s14_t040;
-        let s14_t160 = bi_sec1_fx * s14_t040;
-        let s14_t161 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
+        let s14_t153 = (((8.580283e-6 * s14_t018 * s14_t104 + s14_t007 * s14_t105)
+            + (s14_t002 * s14_t094 - 6.8777717e-9 * s7_t20 * s14_t095))
+            + ((s14_t011 * s14_t105 + s14_t017 * s14_t102)
+                + (s14_t002 * s14_t106 - 1.3342523e-6 * s8_t12 * s14_t095)))
+            + ((((s14_t002 * s14_t051 + s14_t054 * s14_t055)
+                + (s14_t054 * s14_t056 - 1.1571898e-7 * s7_t06 * s14_t049))
+                + (5.785949e-8 * s14_t075 * s14_t124
+                    + 3.0075805e-6 * s14_t096 * s14_t125))
+                + (((s14_t002 * s14_t060 - 6.015161e-6 * s8_t03 * s14_t058)
+                    + (s14_t055 * s14_t063 + s14_t056 * s14_t063))
+                    + ((6.1603663e-7 * s14_t018 * s14_t092 + s14_t007 * s14_t093)
+                        + (s14_t011 * s14_t093 + s14_t017 * s14_t086))));
+        let s14_t154 = s14_t029 + s14_t079;
+        let s14_t155 = s0_t01 * bi_sec1_ny;
+        let s14_t156 = s1_t1 * bi_sec1_fz;
+        let s14_t157 = s0_t00 * bi_sec1_nx;
+        let s14_t158 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
+        let s14_t159 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
+        let s14_t160 = bi_sec1_fy * s14_t040;
+        let s14_t161 = bi_sec1_fx * s14_t040;
+        let s14_t162 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
             - 0.00059455546 * s5_t04 * bi_base_m1_fbz;
-        let s14_t162 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
-        let s14_t163 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
-        let s14_t164 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
+        let s14_t163 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
+        let s14_t164 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t165 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
             + (0.027471507 * s8_t07 * bi_sec1_m2_fbz - 0.3088634);
-        let s14_t165 = -0.0014067333 * s14_t020;
-        let s14_t166 = -0.019593267 * s14_t021;
-        let s14_t167 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
-        let s14_t168 = s14_t077 - 0.01575 * s14_t041;
+        let s14_t166 = -0.0014067333 * s14_t020;
+        let s14_t167 = -0.019593267 * s14_t021;
+        let s14_t168 = s14_t079 - 0.01575 * s14_t041;
         let s14_t169 = s0_t04 * bi_sec1_fz * s14_t037;
-        let d0_0 = s14_t065 + s14_t010 * s14_t067 - s0_t00 * s14_t119
+        let d0_0 = s14_t067 + s14_t010 * s14_t069 - s0_t00 * s14_t121
             + 0.00782
-                * (s14_t134 * s14_t134 + s14_t137 * s14_t137 + s14_t139 * s14_t139
-                    + s14_t140 * s14_t140 + s14_t143 * s14_t143 + s14_t144 * s14_t144);
-        let d0_1 = dy1 * s14_t006 * s14_t067
-            - dx1 * (dy1 * s14_t119 - s14_t008 * s14_t067)
-            + 0.00782
-                * (s14_t135 * s14_t139 + s14_t134 * s14_t141 + s14_t140 * s14_t142
-                    + s14_t138 * s14_t143 + s14_t137 * s14_t145 + s14_t144 * s14_t146);
-        let d0_2 = dx2 * s14_t131
-            - s7_t00 * (s0_t01 * s14_t124 + dy1 * dy2 * s14_t125 + s14_t147)
-            + 0.00782
-                * ((s13_t0 + s7_t00 * s14_t027) * s14_t139
-                    + (s13_t1 + s7_t00 * s14_t028) * s14_t143) + s14_t148;
-        let d0_3 = dy2
-            * (s14_t131
-                + dx2
-                    * (s0_t00 * s14_t108 - s2_t01 * s14_t010 * s14_t126
-                        + s0_t01 * s14_t149)) - dx1 * s2_t01 * s7_t01 * s14_t128
-            + dy1 * (dx2 * s14_t072 + s7_t01 * (dx1 * s14_t150 - s2_t01 * s14_t127))
-            + s14_t151;
-        let d1_1 = s14_t065 + s14_t009 * s14_t067 - s0_t01 * s14_t119
-            + 0.00782
-                * (s14_t135 * s14_t135 + s14_t138 * s14_t138 + s14_t141 * s14_t141
+                * (s14_t136 * s14_t136 + s14_t139 * s14_t139 + s14_t141 * s14_t141
                     + s14_t142 * s14_t142 + s14_t145 * s14_t145 + s14_t146 * s14_t146);
-        let d1_2 = s14_t151 - dy1 * s2_t01 * s7_t00 * s14_t127
-            + dx2
-                * (s14_t132
-                    + dy2
-                        * (s0_t01 * s14_t108 - s2_t01 * s14_t009 * s14_t126
-                            + s0_t00 * s14_t149))
-            + dx1 * (dy2 * s14_t072 + s7_t00 * (dy1 * s14_t150 - s2_t01 * s14_t128));
-        let d1_3 = dy2 * s14_t132 + s14_t148
-            - s7_t01 * (s0_t00 * s14_t124 + dx1 * dx2 * s14_t125 + s14_t147)
+        let d0_1 = dy1 * s14_t006 * s14_t069
+            - dx1 * (dy1 * s14_t121 - s14_t008 * s14_t069)
             + 0.00782
-                * ((s13_t0 + s7_t01 * s14_t027) * s14_t141
-                    + (s13_t1 + s7_t01 * s14_t028) * s14_t145);
-        let d2_2 = s14_t066 + dx2 * dx2 * dx2 * dx2 * s14_t069 - s7_t00 * s14_t129;
-        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t069
-            - dx2 * (dy2 * s14_t129 - dy2 * dy2 * dy2 * s14_t069);
-        let d3_3 = s14_t066 + dy2 * dy2 * dy2 * dy2 * s14_t069 - s7_t01 * s14_t129;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t165
-            + bi_base_m2_fbx * s14_t166 - s1_t1 * s14_t154
+                * (s14_t137 * s14_t141 + s14_t136 * s14_t143 + s14_t142 * s14_t144
+                    + s14_t140 * s14_t145 + s14_t139 * s14_t147 + s14_t146 * s14_t148);
+        let d0_2 = dx2 * s14_t133
+            - s7_t00 * (s0_t01 * s14_t126 + dy1 * dy2 * s14_t127 + s14_t149)
+            + 0.00782
+                * ((s13_t0 + s7_t00 * s14_t027) * s14_t141
+                    + (s13_t1 + s7_t00 * s14_t028) * s14_t145) + s14_t150;
+        let d0_3 = dy2
+            * (s14_t133
+                + dx2
+                    * (s0_t00 * s14_t110 - s2_t01 * s14_t010 * s14_t128
+                        + s0_t01 * s14_t151)) - dx1 * s2_t01 * s7_t01 * s14_t130
+            + dy1 * (dx2 * s14_t074 + s7_t01 * (dx1 * s14_t152 - s2_t01 * s14_t129))
+            + s14_t153;
+        let d1_1 = s14_t067 + s14_t009 * s14_t069 - s0_t01 * s14_t121
+            + 0.00782
+                * (s14_t137 * s14_t137 + s14_t140 * s14_t140 + s14_t143 * s14_t143
+                    + s14_t144 * s14_t144 + s14_t147 * s14_t147 + s14_t148 * s14_t148);
+        let d1_2 = s14_t153 - dy1 * s2_t01 * s7_t00 * s14_t129
+            + dx2
+                * (s14_t134
+                    + dy2
+                        * (s0_t01 * s14_t110 - s2_t01 * s14_t009 * s14_t128
+                            + s0_t00 * s14_t151))
+            + dx1 * (dy2 * s14_t074 + s7_t00 * (dy1 * s14_t152 - s2_t01 * s14_t130));
+        let d1_3 = dy2 * s14_t134 + s14_t150
+            - s7_t01 * (s0_t00 * s14_t126 + dx1 * dx2 * s14_t127 + s14_t149)
+            + 0.00782
+                * ((s13_t0 + s7_t01 * s14_t027) * s14_t143
+                    + (s13_t1 + s7_t01 * s14_t028) * s14_t147);
+        let d2_2 = s14_t068 + dx2 * dx2 * dx2 * dx2 * s14_t071 - s7_t00 * s14_t131;
+        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t071
+            - dx2 * (dy2 * s14_t131 - dy2 * dy2 * dy2 * s14_t071);
+        let d3_3 = s14_t068 + dy2 * dy2 * dy2 * dy2 * s14_t071 - s7_t01 * s14_t131;
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t166
+            + bi_base_m2_fbx * s14_t167 - s1_t1 * s14_t155
             - s1_t0
-                * (0.5 * (dy1 * bi_sec1_nz - s14_t154)
-                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t155))
-            - s2_t01 * (s14_t010 * s14_t160 + s14_t006 * (dy1 * s14_t159 + s14_t169))
+                * (0.5 * (dy1 * bi_sec1_nz - s14_t155)
+                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t156))
+            - s2_t01 * (s14_t010 * s14_t161 + s14_t006 * (dy1 * s14_t160 + s14_t169))
             - dx1
-                * (s14_t161 + s14_t008 * bi_sec1_fy * s14_t031
-                    + dy1 * (s14_t158 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
-                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t167))
+                * (s14_t162 + s14_t008 * bi_sec1_fy * s14_t031
+                    + dy1 * (s14_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
+                    - bi_sec1_fz * (s0_t01 * s14_t045 + s14_t046))
             - s0_t00
-                * (s14_t157
-                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t153));
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t165
-            + bi_base_m2_fby * s14_t166 + s1_t1 * s14_t156
-            + s1_t0
-                * (0.5 * (dx1 * bi_sec1_nz - s14_t156)
-                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t155))
-            - s2_t01 * (s14_t009 * s14_t159 + s14_t008 * (dx1 * s14_t160 + s14_t169))
-            - dy1
-                * (s14_t161 + s14_t006 * bi_sec1_fx * s14_t031
-                    + dx1 * (s14_t157 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
-                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t167))
-            - s0_t01
                 * (s14_t158
-                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t153));
+                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t154));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t166
+            + bi_base_m2_fby * s14_t167 + s1_t1 * s14_t157
+            + s1_t0
+                * (0.5 * (dx1 * bi_sec1_nz - s14_t157)
+                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t156))
+            - s2_t01 * (s14_t009 * s14_t160 + s14_t008 * (dx1 * s14_t161 + s14_t169))
+            - dy1
+                * (s14_t162 + s14_t006 * bi_sec1_fx * s14_t031
+                    + dx1 * (s14_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
+                    - bi_sec1_fz * (s0_t00 * s14_t045 + s14_t046))
+            - s0_t01
+                * (s14_t159
+                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t154));
         let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
-            - 0.001 * dx2_d + s7_t00 * s14_t163 + dx2 * (dy2 * s14_t162 + s14_t164);
+            - 0.001 * dx2_d + s7_t00 * s14_t164 + dx2 * (dy2 * s14_t163 + s14_t165);
         let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
-            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t162
-            + dy2 * (dx2 * s14_t163 + s14_t164);
+            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t163
+            + dy2 * (dx2 * s14_t164 + s14_t165);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;

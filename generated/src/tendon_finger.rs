@@ -26,7 +26,7 @@
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `cv0_cq_proximal_uz`, `cv0_cq_proximal_ay`, `cv0_cq_proximal_az`, `cv0_cq_proximal_end_uz`, `cv0_cq_middle_rolling_ay`, `cv0_cq_middle_rolling_az`, `cv0_cq_middle_uz`, `cv0_cq_middle_ay`, ...: other named intermediates.
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -39,7 +39,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 17).
+    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -66,7 +66,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -109,11 +109,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 104).
+    /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -127,26 +127,24 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -187,11 +185,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 125).
+    /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -205,26 +203,24 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -267,11 +263,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -285,26 +281,24 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -354,11 +348,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -374,26 +368,24 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -794,7 +786,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 13 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -810,26 +802,24 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -900,61 +890,42 @@ pub mod f64 {
         let s9_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s9_t01;
         let s9_t23 = -s3_t1 * s3_t1 * s3_t1;
         let s9_t24 = -s3_t1 * s9_t05;
-        let s9_t25 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
         let ten_a_0_0 = -0.5 * (2.5e-5 * s9_t02 + 4.5e-5 * s9_t22) / s9_t16;
         let ten_a_1_0 = -0.5 * 3.6e-5 * (s9_t03 + s9_t07 + s9_t23 + s9_t24) / s9_t18;
         let ten_a_2_0 = -0.5
             * (s9_t12 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1 + 4.9e-5 * s6_t1 * s6_t2
                 + s9_t06 * s9_t12) / s9_t19;
-        let ten_a_0_1 = s9_t25;
+        let ten_a_0_1 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
         let ten_a_1_1 = -0.5 * (4.9e-5 * s9_t07 + 4.2e-5 * (s9_t03 + s9_t23 + s9_t24))
             / s9_t21;
-        let ten_a_2_1 = 0.0;
-        let ten_a_0_2 = s9_t25;
-        let ten_a_1_2 = 0.0;
-        let ten_a_2_2 = 0.0;
-        let ten_a_0_3 = -0.006;
-        let ten_a_1_3 = -0.006;
-        let ten_a_2_3 = -0.006;
         let ten_b_0 = (0.5 * fk_proximal_pz + s9_t08) * force_y
             + (fk_fingertip_py - 0.5 * fk_proximal_py) * force_z;
         let ten_b_1 = (s9_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * force_z;
         let ten_b_2 = (s9_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * force_z;
-        let s10_t0 = ten_a_1_2 * ten_a_2_3 - ten_a_2_2 * ten_a_1_3;
-        let s10_t1 = ten_a_1_1 * ten_a_2_3 - ten_a_2_1 * ten_a_1_3;
-        let s10_t2 = ten_a_1_1 * ten_a_2_2 - ten_a_2_1 * ten_a_1_2;
-        let s10_t3 = ten_a_1_0 * ten_a_2_3 - ten_a_2_0 * ten_a_1_3;
-        let s10_t4 = ten_a_1_0 * ten_a_2_2 - ten_a_2_0 * ten_a_1_2;
-        let s10_t5 = ten_a_1_0 * ten_a_2_1 - ten_a_2_0 * ten_a_1_1;
-        let ten_n_0 = ten_a_0_1 * s10_t0 - ten_a_0_2 * s10_t1 + ten_a_0_3 * s10_t2;
-        let ten_n_1 = -(ten_a_0_0 * s10_t0 - ten_a_0_2 * s10_t3 + ten_a_0_3 * s10_t4);
-        let ten_n_2 = ten_a_0_0 * s10_t1 - ten_a_0_1 * s10_t3 + ten_a_0_3 * s10_t5;
-        let ten_n_3 = -(ten_a_0_0 * s10_t2 - ten_a_0_1 * s10_t4 + ten_a_0_2 * s10_t5);
-        let ten_m_00 = ten_a_0_0 * ten_a_0_0 + ten_a_0_1 * ten_a_0_1
-            + ten_a_0_2 * ten_a_0_2 + ten_a_0_3 * ten_a_0_3;
-        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + ten_a_0_1 * ten_a_1_1
-            + ten_a_0_2 * ten_a_1_2 + ten_a_0_3 * ten_a_1_3;
-        let ten_m_02 = ten_a_0_0 * ten_a_2_0 + ten_a_0_1 * ten_a_2_1
-            + ten_a_0_2 * ten_a_2_2 + ten_a_0_3 * ten_a_2_3;
-        let ten_m_11 = ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1
-            + ten_a_1_2 * ten_a_1_2 + ten_a_1_3 * ten_a_1_3;
-        let ten_m_12 = ten_a_1_0 * ten_a_2_0 + ten_a_1_1 * ten_a_2_1
-            + ten_a_1_2 * ten_a_2_2 + ten_a_1_3 * ten_a_2_3;
-        let ten_m_22 = ten_a_2_0 * ten_a_2_0 + ten_a_2_1 * ten_a_2_1
-            + ten_a_2_2 * ten_a_2_2 + ten_a_2_3 * ten_a_2_3;
+        let s10_t0 = ten_a_0_1 * ten_a_1_1;
+        let s10_t1 = 0.006 * ten_a_2_0;
+        let s10_t2 = ten_a_0_1 * (s10_t1 - 0.006 * ten_a_1_0);
+        let ten_n_0 = 0.006 * s10_t0;
+        let ten_n_1 = s10_t2;
+        let ten_n_2 = ten_a_1_1 * (s10_t1 - 0.006 * ten_a_0_0) - s10_t2;
+        let ten_n_3 = ten_a_2_0 * s10_t0;
+        let ten_m_00 = ten_a_0_0 * ten_a_0_0 + 2.0 * ten_a_0_1 * ten_a_0_1 + 3.6e-5;
+        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + s10_t0 + 3.6e-5;
+        let ten_m_02 = ten_a_0_0 * ten_a_2_0 + 3.6e-5;
+        let ten_m_11 = ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1 + 3.6e-5;
+        let ten_m_12 = ten_a_1_0 * ten_a_2_0 + 3.6e-5;
+        let ten_m_22 = ten_a_2_0 * ten_a_2_0 + 3.6e-5;
         let ten_d = ten_n_0 * ten_n_0 + ten_n_1 * ten_n_1 + ten_n_2 * ten_n_2
             + ten_n_3 * ten_n_3;
-        let s12_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_0_1 * ten_a_0_1
-            + ten_a_0_2 * ten_a_0_2 + ten_a_0_3 * ten_a_0_3 + ten_a_1_0 * ten_a_1_0
-            + ten_a_1_1 * ten_a_1_1 + ten_a_1_2 * ten_a_1_2 + ten_a_1_3 * ten_a_1_3
-            + ten_a_2_0 * ten_a_2_0 + ten_a_2_1 * ten_a_2_1 + ten_a_2_2 * ten_a_2_2
-            + ten_a_2_3 * ten_a_2_3;
-        let s12_t1 = 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d;
+        let s12_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_1_0 * ten_a_1_0
+            + ten_a_1_1 * ten_a_1_1 + ten_a_2_0 * ten_a_2_0 + 2.0 * ten_a_0_1 * ten_a_0_1
+            + 0.000108;
+        let s12_t1 = ten_d - 1e-9 * s12_t0 * s12_t0 * s12_t0;
         let s12_t2 = if s12_t1 > 0.0 { 1.0 } else if s12_t1 < 0.0 { -1.0 } else { 0.0 };
-        let ten_regular = 0.5 * (1.0 - s12_t2);
-        let ten_singular = 0.5 * (s12_t2 + 1.0);
+        let ten_regular = 0.5 * (s12_t2 + 1.0);
+        let ten_singular = 0.5 * (1.0 - s12_t2);
         let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
         let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
         let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
@@ -974,10 +945,11 @@ pub mod f64 {
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
             / (ten_d + ten_singular);
         let ten_k = ten_regular * (2.0 * s13_t6 - 1.0) / (ten_singular + s13_t7);
+        let s14_t0 = ten_a_0_1 * ten_y_0;
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
-        let ten_t0_1 = ten_a_0_1 * ten_y_0 + ten_a_1_1 * ten_y_1 + ten_a_2_1 * ten_y_2;
-        let ten_t0_2 = ten_a_0_2 * ten_y_0 + ten_a_1_2 * ten_y_1 + ten_a_2_2 * ten_y_2;
-        let ten_t0_3 = ten_a_0_3 * ten_y_0 + ten_a_1_3 * ten_y_1 + ten_a_2_3 * ten_y_2;
+        let ten_t0_1 = s14_t0 + ten_a_1_1 * ten_y_1;
+        let ten_t0_2 = s14_t0;
+        let ten_t0_3 = 0.006 * (-ten_y_0 - ten_y_1 - ten_y_2);
         let ten_nu_0 = ten_n_0 * ten_k;
         let ten_nu_1 = ten_n_1 * ten_k;
         let ten_nu_2 = ten_n_2 * ten_k;
@@ -1403,157 +1375,159 @@ pub mod f64 {
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
-        // intermediates
-        let cv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
+        // tv0_: Newton-Euler tangents along the rate of th1
+        let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s7_t0 = 0.5 * th1;
         let (s7_t2, s7_t1) = libm::sincos(s7_t0);
-        let cv0_cq_proximal_ay = s7_t2 * cv0_cq_proximal_uz;
-        let cv0_cq_proximal_az = s7_t1 * cv0_cq_proximal_uz;
-        let cv0_cq_proximal_end_uz = cv0_cq_proximal_az - 0.05 * cq_proximal_wx;
+        let tv0_cq_proximal_ay = s7_t2 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s7_t1 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s9_t0 = 0.5 * th2;
         let (s9_t2, s9_t1) = libm::sincos(s9_t0);
-        let cv0_cq_middle_rolling_ay = s9_t1 * cv0_cq_proximal_ay
-            + s9_t2 * cv0_cq_proximal_end_uz;
-        let cv0_cq_middle_rolling_az = s9_t1 * cv0_cq_proximal_end_uz
-            - s9_t2 * cv0_cq_proximal_ay;
-        let cv0_cq_middle_uz = cv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let cv0_cq_middle_ay = s9_t1 * cv0_cq_middle_rolling_ay
-            + s9_t2 * cv0_cq_middle_uz;
-        let cv0_cq_middle_az = s9_t1 * cv0_cq_middle_uz
-            - s9_t2 * cv0_cq_middle_rolling_ay;
-        let cv0_cq_middle_end_uz = cv0_cq_middle_az - 0.029 * cq_middle_wx;
+        let tv0_cq_middle_rolling_ay = s9_t1 * tv0_cq_proximal_ay
+            + s9_t2 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s9_t1 * tv0_cq_proximal_end_uz
+            - s9_t2 * tv0_cq_proximal_ay;
+        let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
+        let tv0_cq_middle_ay = s9_t1 * tv0_cq_middle_rolling_ay
+            + s9_t2 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s9_t1 * tv0_cq_middle_uz
+            - s9_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s13_t0 = 0.5 * th3;
         let (s13_t2, s13_t1) = libm::sincos(s13_t0);
-        let cv0_cq_distal_rolling_ay = s13_t1 * cv0_cq_middle_ay
-            + s13_t2 * cv0_cq_middle_end_uz;
-        let cv0_cq_distal_rolling_az = s13_t1 * cv0_cq_middle_end_uz
-            - s13_t2 * cv0_cq_middle_ay;
-        let cv0_cq_distal_uz = cv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let cv0_cq_distal_ay = s13_t1 * cv0_cq_distal_rolling_ay
-            + s13_t2 * cv0_cq_distal_uz;
-        let cv0_cq_distal_az = s13_t1 * cv0_cq_distal_uz
-            - s13_t2 * cv0_cq_distal_rolling_ay;
-        let cv0_cq_distal_fby = 0.008 * cv0_cq_distal_ay;
-        let cv0_cq_distal_fbz = 0.008 * cv0_cq_distal_az - 0.000124 * cq_distal_wx;
-        let cv0_cq_distal_nx = -0.00775 * cv0_cq_distal_fby;
-        let cv0_cq_distal_rfy = s13_t1 * cv0_cq_distal_fby - s13_t2 * cv0_cq_distal_fbz;
-        let cv0_cq_distal_rfz = s13_t2 * cv0_cq_distal_fby + s13_t1 * cv0_cq_distal_fbz;
-        let cv0_cq_distal_rolling_nx = cv0_cq_distal_nx - 0.009 * cv0_cq_distal_rfy;
-        let cv0_cq_distal_rolling_rfy = s13_t1 * cv0_cq_distal_rfy
-            - s13_t2 * cv0_cq_distal_rfz;
-        let cv0_cq_distal_rolling_rfz = s13_t2 * cv0_cq_distal_rfy
-            + s13_t1 * cv0_cq_distal_rfz;
-        let cv0_cq_middle_fby = 0.012 * cv0_cq_middle_ay;
-        let cv0_cq_middle_fbz = 0.012 * cv0_cq_middle_az - 0.000174 * cq_middle_wx;
-        let cv0_cq_middle_fy = cv0_cq_distal_rolling_rfy + cv0_cq_middle_fby;
-        let cv0_cq_middle_fz = cv0_cq_distal_rolling_rfz + cv0_cq_middle_fbz;
-        let cv0_cq_middle_nx = cv0_cq_distal_rolling_nx
-            - 0.0145 * cv0_cq_distal_rolling_rfy - 0.00725 * cv0_cq_middle_fby;
-        let cv0_cq_middle_rfy = s9_t1 * cv0_cq_middle_fy - s9_t2 * cv0_cq_middle_fz;
-        let cv0_cq_middle_rfz = s9_t2 * cv0_cq_middle_fy + s9_t1 * cv0_cq_middle_fz;
-        let cv0_cq_middle_rolling_nx = cv0_cq_middle_nx - 0.012 * cv0_cq_middle_rfy;
-        let cv0_cq_middle_rolling_rfy = s9_t1 * cv0_cq_middle_rfy
-            - s9_t2 * cv0_cq_middle_rfz;
-        let cv0_cq_middle_rolling_rfz = s9_t2 * cv0_cq_middle_rfy
-            + s9_t1 * cv0_cq_middle_rfz;
-        let cv0_cq_proximal_fby = 0.02 * cv0_cq_proximal_ay;
-        let cv0_cq_proximal_fbz = 0.02 * cv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
-        let cv0_cq_proximal_fy = cv0_cq_middle_rolling_rfy + cv0_cq_proximal_fby;
-        let cv0_cq_proximal_fz = cv0_cq_middle_rolling_rfz + cv0_cq_proximal_fbz;
-        let cv0_cq_proximal_nx = cv0_cq_middle_rolling_nx
-            - 0.025 * cv0_cq_middle_rolling_rfy - 0.0125 * cv0_cq_proximal_fby;
-        let cv0_cq_proximal_rfy = s7_t1 * cv0_cq_proximal_fy
-            - s7_t2 * cv0_cq_proximal_fz;
-        let cv0_cq_proximal_rolling_nx = cv0_cq_proximal_nx
-            - 0.018 * cv0_cq_proximal_rfy;
-        let cv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let cv1_cq_middle_ay = s9_t2 * cv1_cq_middle_uz;
-        let cv1_cq_middle_az = s9_t1 * cv1_cq_middle_uz;
-        let cv1_cq_middle_end_uz = cv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let cv1_cq_distal_rolling_ay = s13_t1 * cv1_cq_middle_ay
-            + s13_t2 * cv1_cq_middle_end_uz;
-        let cv1_cq_distal_rolling_az = s13_t1 * cv1_cq_middle_end_uz
-            - s13_t2 * cv1_cq_middle_ay;
-        let cv1_cq_distal_uz = cv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let cv1_cq_distal_ay = s13_t1 * cv1_cq_distal_rolling_ay
-            + s13_t2 * cv1_cq_distal_uz;
-        let cv1_cq_distal_az = s13_t1 * cv1_cq_distal_uz
-            - s13_t2 * cv1_cq_distal_rolling_ay;
-        let cv1_cq_distal_fby = 0.008 * cv1_cq_distal_ay;
-        let cv1_cq_distal_fbz = 0.008 * cv1_cq_distal_az - 0.000124 * cq_distal_wx;
-        let cv1_cq_distal_nx = -0.00775 * cv1_cq_distal_fby;
-        let cv1_cq_distal_rfy = s13_t1 * cv1_cq_distal_fby - s13_t2 * cv1_cq_distal_fbz;
-        let cv1_cq_distal_rfz = s13_t2 * cv1_cq_distal_fby + s13_t1 * cv1_cq_distal_fbz;
-        let cv1_cq_distal_rolling_nx = cv1_cq_distal_nx - 0.009 * cv1_cq_distal_rfy;
-        let cv1_cq_distal_rolling_rfy = s13_t1 * cv1_cq_distal_rfy
-            - s13_t2 * cv1_cq_distal_rfz;
-        let cv1_cq_distal_rolling_rfz = s13_t2 * cv1_cq_distal_rfy
-            + s13_t1 * cv1_cq_distal_rfz;
-        let cv1_cq_middle_fby = 0.012 * cv1_cq_middle_ay;
-        let cv1_cq_middle_fbz = 0.012 * cv1_cq_middle_az - 0.000174 * cq_middle_wx;
-        let cv1_cq_middle_fy = cv1_cq_distal_rolling_rfy + cv1_cq_middle_fby;
-        let cv1_cq_middle_fz = cv1_cq_distal_rolling_rfz + cv1_cq_middle_fbz;
-        let cv1_cq_middle_nx = cv1_cq_distal_rolling_nx
-            - 0.0145 * cv1_cq_distal_rolling_rfy - 0.00725 * cv1_cq_middle_fby;
-        let cv1_cq_middle_rfy = s9_t1 * cv1_cq_middle_fy - s9_t2 * cv1_cq_middle_fz;
-        let cv1_cq_middle_rfz = s9_t2 * cv1_cq_middle_fy + s9_t1 * cv1_cq_middle_fz;
-        let cv1_cq_middle_rolling_nx = cv1_cq_middle_nx - 0.012 * cv1_cq_middle_rfy;
-        let cv1_cq_middle_rolling_rfy = s9_t1 * cv1_cq_middle_rfy
-            - s9_t2 * cv1_cq_middle_rfz;
-        let cv1_cq_middle_rolling_rfz = s9_t2 * cv1_cq_middle_rfy
-            + s9_t1 * cv1_cq_middle_rfz;
-        let cv1_cq_proximal_nx = cv1_cq_middle_rolling_nx
-            - 0.025 * cv1_cq_middle_rolling_rfy;
-        let cv1_cq_proximal_rfy = s7_t1 * cv1_cq_middle_rolling_rfy
-            - s7_t2 * cv1_cq_middle_rolling_rfz;
-        let cv1_cq_proximal_rolling_nx = cv1_cq_proximal_nx
-            - 0.018 * cv1_cq_proximal_rfy;
-        let cv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let cv2_cq_distal_ay = s13_t2 * cv2_cq_distal_uz;
-        let cv2_cq_distal_az = s13_t1 * cv2_cq_distal_uz;
-        let cv2_cq_distal_fby = 0.008 * cv2_cq_distal_ay;
-        let cv2_cq_distal_fbz = 0.008 * cv2_cq_distal_az - 0.000124 * cq_distal_wx;
-        let cv2_cq_distal_nx = -0.00775 * cv2_cq_distal_fby;
-        let cv2_cq_distal_rfy = s13_t1 * cv2_cq_distal_fby - s13_t2 * cv2_cq_distal_fbz;
-        let cv2_cq_distal_rfz = s13_t2 * cv2_cq_distal_fby + s13_t1 * cv2_cq_distal_fbz;
-        let cv2_cq_distal_rolling_nx = cv2_cq_distal_nx - 0.009 * cv2_cq_distal_rfy;
-        let cv2_cq_distal_rolling_rfy = s13_t1 * cv2_cq_distal_rfy
-            - s13_t2 * cv2_cq_distal_rfz;
-        let cv2_cq_distal_rolling_rfz = s13_t2 * cv2_cq_distal_rfy
-            + s13_t1 * cv2_cq_distal_rfz;
-        let cv2_cq_middle_nx = cv2_cq_distal_rolling_nx
-            - 0.0145 * cv2_cq_distal_rolling_rfy;
-        let cv2_cq_middle_rfy = s9_t1 * cv2_cq_distal_rolling_rfy
-            - s9_t2 * cv2_cq_distal_rolling_rfz;
-        let cv2_cq_middle_rfz = s9_t2 * cv2_cq_distal_rolling_rfy
-            + s9_t1 * cv2_cq_distal_rolling_rfz;
-        let cv2_cq_middle_rolling_nx = cv2_cq_middle_nx - 0.012 * cv2_cq_middle_rfy;
-        let cv2_cq_middle_rolling_rfy = s9_t1 * cv2_cq_middle_rfy
-            - s9_t2 * cv2_cq_middle_rfz;
-        let cv2_cq_middle_rolling_rfz = s9_t2 * cv2_cq_middle_rfy
-            + s9_t1 * cv2_cq_middle_rfz;
-        let cv2_cq_proximal_nx = cv2_cq_middle_rolling_nx
-            - 0.025 * cv2_cq_middle_rolling_rfy;
-        let cv2_cq_proximal_rfy = s7_t1 * cv2_cq_middle_rolling_rfy
-            - s7_t2 * cv2_cq_middle_rolling_rfz;
-        let cv2_cq_proximal_rolling_nx = cv2_cq_proximal_nx
-            - 0.018 * cv2_cq_proximal_rfy;
+        let tv0_cq_distal_rolling_ay = s13_t1 * tv0_cq_middle_ay
+            + s13_t2 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s13_t1 * tv0_cq_middle_end_uz
+            - s13_t2 * tv0_cq_middle_ay;
+        let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let tv0_cq_distal_ay = s13_t1 * tv0_cq_distal_rolling_ay
+            + s13_t2 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s13_t1 * tv0_cq_distal_uz
+            - s13_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
+        let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
+        let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
+        let tv0_cq_distal_rfy = s13_t1 * tv0_cq_distal_fby - s13_t2 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s13_t2 * tv0_cq_distal_fby + s13_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
+        let tv0_cq_distal_rolling_rfy = s13_t1 * tv0_cq_distal_rfy
+            - s13_t2 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s13_t2 * tv0_cq_distal_rfy
+            + s13_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
+        let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
+        let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
+        let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
+        let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
+            - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
+        let tv0_cq_middle_rfy = s9_t1 * tv0_cq_middle_fy - s9_t2 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s9_t2 * tv0_cq_middle_fy + s9_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
+        let tv0_cq_middle_rolling_rfy = s9_t1 * tv0_cq_middle_rfy
+            - s9_t2 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s9_t2 * tv0_cq_middle_rfy
+            + s9_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
+        let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
+        let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
+        let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
+        let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
+            - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
+        let tv0_cq_proximal_rfy = s7_t1 * tv0_cq_proximal_fy
+            - s7_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
+            - 0.018 * tv0_cq_proximal_rfy;
+        // tv1_: Newton-Euler tangents along the rate of th2
+        let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
+        let tv1_cq_middle_ay = s9_t2 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s9_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
+        let tv1_cq_distal_rolling_ay = s13_t1 * tv1_cq_middle_ay
+            + s13_t2 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s13_t1 * tv1_cq_middle_end_uz
+            - s13_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let tv1_cq_distal_ay = s13_t1 * tv1_cq_distal_rolling_ay
+            + s13_t2 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s13_t1 * tv1_cq_distal_uz
+            - s13_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
+        let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
+        let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
+        let tv1_cq_distal_rfy = s13_t1 * tv1_cq_distal_fby - s13_t2 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s13_t2 * tv1_cq_distal_fby + s13_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
+        let tv1_cq_distal_rolling_rfy = s13_t1 * tv1_cq_distal_rfy
+            - s13_t2 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s13_t2 * tv1_cq_distal_rfy
+            + s13_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
+        let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
+        let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
+        let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
+        let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
+            - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
+        let tv1_cq_middle_rfy = s9_t1 * tv1_cq_middle_fy - s9_t2 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s9_t2 * tv1_cq_middle_fy + s9_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
+        let tv1_cq_middle_rolling_rfy = s9_t1 * tv1_cq_middle_rfy
+            - s9_t2 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s9_t2 * tv1_cq_middle_rfy
+            + s9_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
+            - 0.025 * tv1_cq_middle_rolling_rfy;
+        let tv1_cq_proximal_rfy = s7_t1 * tv1_cq_middle_rolling_rfy
+            - s7_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
+            - 0.018 * tv1_cq_proximal_rfy;
+        // tv2_: Newton-Euler tangents along the rate of th3
+        let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
+        let tv2_cq_distal_ay = s13_t2 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s13_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
+        let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
+        let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
+        let tv2_cq_distal_rfy = s13_t1 * tv2_cq_distal_fby - s13_t2 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s13_t2 * tv2_cq_distal_fby + s13_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
+        let tv2_cq_distal_rolling_rfy = s13_t1 * tv2_cq_distal_rfy
+            - s13_t2 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s13_t2 * tv2_cq_distal_rfy
+            + s13_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
+            - 0.0145 * tv2_cq_distal_rolling_rfy;
+        let tv2_cq_middle_rfy = s9_t1 * tv2_cq_distal_rolling_rfy
+            - s9_t2 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s9_t2 * tv2_cq_distal_rolling_rfy
+            + s9_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
+        let tv2_cq_middle_rolling_rfy = s9_t1 * tv2_cq_middle_rfy
+            - s9_t2 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s9_t2 * tv2_cq_middle_rfy
+            + s9_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
+            - 0.025 * tv2_cq_middle_rolling_rfy;
+        let tv2_cq_proximal_rfy = s7_t1 * tv2_cq_middle_rolling_rfy
+            - s7_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
+            - 0.018 * tv2_cq_proximal_rfy;
         // outputs
         [
             [
-                0.5 * 0.5 * (cv0_cq_proximal_nx + cv0_cq_proximal_rolling_nx),
-                0.5 * 0.5 * (cv1_cq_proximal_nx + cv1_cq_proximal_rolling_nx),
-                0.5 * 0.5 * (cv2_cq_proximal_nx + cv2_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (tv0_cq_proximal_nx + tv0_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (tv1_cq_proximal_nx + tv1_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (tv2_cq_proximal_nx + tv2_cq_proximal_rolling_nx),
             ],
             [
-                0.5 * 0.5 * (cv0_cq_middle_nx + cv0_cq_middle_rolling_nx),
-                0.5 * 0.5 * (cv1_cq_middle_nx + cv1_cq_middle_rolling_nx),
-                0.5 * 0.5 * (cv2_cq_middle_nx + cv2_cq_middle_rolling_nx),
+                0.5 * 0.5 * (tv0_cq_middle_nx + tv0_cq_middle_rolling_nx),
+                0.5 * 0.5 * (tv1_cq_middle_nx + tv1_cq_middle_rolling_nx),
+                0.5 * 0.5 * (tv2_cq_middle_nx + tv2_cq_middle_rolling_nx),
             ],
             [
-                0.5 * 0.5 * (cv0_cq_distal_nx + cv0_cq_distal_rolling_nx),
-                0.5 * 0.5 * (cv1_cq_distal_nx + cv1_cq_distal_rolling_nx),
-                0.5 * 0.5 * (cv2_cq_distal_nx + cv2_cq_distal_rolling_nx),
+                0.5 * 0.5 * (tv0_cq_distal_nx + tv0_cq_distal_rolling_nx),
+                0.5 * 0.5 * (tv1_cq_distal_nx + tv1_cq_distal_rolling_nx),
+                0.5 * 0.5 * (tv2_cq_distal_nx + tv2_cq_distal_rolling_nx),
             ],
         ]
     }
@@ -1561,11 +1535,11 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (516 ops for this part; the Lagrangian terms would take 1293).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 516 (186 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1798,16 +1772,14 @@ pub mod f64 {
             * (dd1_cr_distal_rolling_0_middle_rolling_nx
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
-        let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
-            - s0_t2 * dd2_cr_distal_rolling_hz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
-        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
+            - s0_t2 * cr_distal_0_distal_rolling_fz
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
+        let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
+            + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
         let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
@@ -1861,8 +1833,8 @@ pub mod f64 {
                 * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
                     - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
-        let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
+        let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
+        let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
             - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
@@ -2445,7 +2417,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 17).
+    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2472,7 +2444,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2515,11 +2487,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 104).
+    /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2533,26 +2505,24 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -2593,11 +2563,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 125).
+    /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2611,26 +2581,24 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -2673,11 +2641,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2691,26 +2659,24 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -2760,11 +2726,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2780,26 +2746,24 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -3196,7 +3160,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 13 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -3212,26 +3176,24 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
+        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
         let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
             + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
+        let fk_proximal_r12 = s1_t0 - s1_t1;
+        let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
+        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
+        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
+        let s3_t3 = s3_t1 * fk_proximal_r11;
+        let s3_t4 = s3_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
+        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
         let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
             + s3_t2 * fk_middle_rolling_r12;
         let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
@@ -3302,61 +3264,42 @@ pub mod f32 {
         let s9_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s9_t01;
         let s9_t23 = -s3_t1 * s3_t1 * s3_t1;
         let s9_t24 = -s3_t1 * s9_t05;
-        let s9_t25 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
         let ten_a_0_0 = -0.5 * (2.5e-5 * s9_t02 + 4.5e-5 * s9_t22) / s9_t16;
         let ten_a_1_0 = -0.5 * 3.6e-5 * (s9_t03 + s9_t07 + s9_t23 + s9_t24) / s9_t18;
         let ten_a_2_0 = -0.5
             * (s9_t12 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1 + 4.9e-5 * s6_t1 * s6_t2
                 + s9_t06 * s9_t12) / s9_t19;
-        let ten_a_0_1 = s9_t25;
+        let ten_a_0_1 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
         let ten_a_1_1 = -0.5 * (4.9e-5 * s9_t07 + 4.2e-5 * (s9_t03 + s9_t23 + s9_t24))
             / s9_t21;
-        let ten_a_2_1 = 0.0;
-        let ten_a_0_2 = s9_t25;
-        let ten_a_1_2 = 0.0;
-        let ten_a_2_2 = 0.0;
-        let ten_a_0_3 = -0.006;
-        let ten_a_1_3 = -0.006;
-        let ten_a_2_3 = -0.006;
         let ten_b_0 = (0.5 * fk_proximal_pz + s9_t08) * force_y
             + (fk_fingertip_py - 0.5 * fk_proximal_py) * force_z;
         let ten_b_1 = (s9_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * force_z;
         let ten_b_2 = (s9_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * force_z;
-        let s10_t0 = ten_a_1_2 * ten_a_2_3 - ten_a_2_2 * ten_a_1_3;
-        let s10_t1 = ten_a_1_1 * ten_a_2_3 - ten_a_2_1 * ten_a_1_3;
-        let s10_t2 = ten_a_1_1 * ten_a_2_2 - ten_a_2_1 * ten_a_1_2;
-        let s10_t3 = ten_a_1_0 * ten_a_2_3 - ten_a_2_0 * ten_a_1_3;
-        let s10_t4 = ten_a_1_0 * ten_a_2_2 - ten_a_2_0 * ten_a_1_2;
-        let s10_t5 = ten_a_1_0 * ten_a_2_1 - ten_a_2_0 * ten_a_1_1;
-        let ten_n_0 = ten_a_0_1 * s10_t0 - ten_a_0_2 * s10_t1 + ten_a_0_3 * s10_t2;
-        let ten_n_1 = -(ten_a_0_0 * s10_t0 - ten_a_0_2 * s10_t3 + ten_a_0_3 * s10_t4);
-        let ten_n_2 = ten_a_0_0 * s10_t1 - ten_a_0_1 * s10_t3 + ten_a_0_3 * s10_t5;
-        let ten_n_3 = -(ten_a_0_0 * s10_t2 - ten_a_0_1 * s10_t4 + ten_a_0_2 * s10_t5);
-        let ten_m_00 = ten_a_0_0 * ten_a_0_0 + ten_a_0_1 * ten_a_0_1
-            + ten_a_0_2 * ten_a_0_2 + ten_a_0_3 * ten_a_0_3;
-        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + ten_a_0_1 * ten_a_1_1
-            + ten_a_0_2 * ten_a_1_2 + ten_a_0_3 * ten_a_1_3;
-        let ten_m_02 = ten_a_0_0 * ten_a_2_0 + ten_a_0_1 * ten_a_2_1
-            + ten_a_0_2 * ten_a_2_2 + ten_a_0_3 * ten_a_2_3;
-        let ten_m_11 = ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1
-            + ten_a_1_2 * ten_a_1_2 + ten_a_1_3 * ten_a_1_3;
-        let ten_m_12 = ten_a_1_0 * ten_a_2_0 + ten_a_1_1 * ten_a_2_1
-            + ten_a_1_2 * ten_a_2_2 + ten_a_1_3 * ten_a_2_3;
-        let ten_m_22 = ten_a_2_0 * ten_a_2_0 + ten_a_2_1 * ten_a_2_1
-            + ten_a_2_2 * ten_a_2_2 + ten_a_2_3 * ten_a_2_3;
+        let s10_t0 = ten_a_0_1 * ten_a_1_1;
+        let s10_t1 = 0.006 * ten_a_2_0;
+        let s10_t2 = ten_a_0_1 * (s10_t1 - 0.006 * ten_a_1_0);
+        let ten_n_0 = 0.006 * s10_t0;
+        let ten_n_1 = s10_t2;
+        let ten_n_2 = ten_a_1_1 * (s10_t1 - 0.006 * ten_a_0_0) - s10_t2;
+        let ten_n_3 = ten_a_2_0 * s10_t0;
+        let ten_m_00 = ten_a_0_0 * ten_a_0_0 + 2.0 * ten_a_0_1 * ten_a_0_1 + 3.6e-5;
+        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + s10_t0 + 3.6e-5;
+        let ten_m_02 = ten_a_0_0 * ten_a_2_0 + 3.6e-5;
+        let ten_m_11 = ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1 + 3.6e-5;
+        let ten_m_12 = ten_a_1_0 * ten_a_2_0 + 3.6e-5;
+        let ten_m_22 = ten_a_2_0 * ten_a_2_0 + 3.6e-5;
         let ten_d = ten_n_0 * ten_n_0 + ten_n_1 * ten_n_1 + ten_n_2 * ten_n_2
             + ten_n_3 * ten_n_3;
-        let s12_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_0_1 * ten_a_0_1
-            + ten_a_0_2 * ten_a_0_2 + ten_a_0_3 * ten_a_0_3 + ten_a_1_0 * ten_a_1_0
-            + ten_a_1_1 * ten_a_1_1 + ten_a_1_2 * ten_a_1_2 + ten_a_1_3 * ten_a_1_3
-            + ten_a_2_0 * ten_a_2_0 + ten_a_2_1 * ten_a_2_1 + ten_a_2_2 * ten_a_2_2
-            + ten_a_2_3 * ten_a_2_3;
-        let s12_t1 = 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d;
+        let s12_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_1_0 * ten_a_1_0
+            + ten_a_1_1 * ten_a_1_1 + ten_a_2_0 * ten_a_2_0 + 2.0 * ten_a_0_1 * ten_a_0_1
+            + 0.000108;
+        let s12_t1 = ten_d - 1e-9 * s12_t0 * s12_t0 * s12_t0;
         let s12_t2 = if s12_t1 > 0.0 { 1.0 } else if s12_t1 < 0.0 { -1.0 } else { 0.0 };
-        let ten_regular = 0.5 * (1.0 - s12_t2);
-        let ten_singular = 0.5 * (s12_t2 + 1.0);
+        let ten_regular = 0.5 * (s12_t2 + 1.0);
+        let ten_singular = 0.5 * (1.0 - s12_t2);
         let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
         let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
         let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
@@ -3376,10 +3319,11 @@ pub mod f32 {
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
             / (ten_d + ten_singular);
         let ten_k = ten_regular * (2.0 * s13_t6 - 1.0) / (ten_singular + s13_t7);
+        let s14_t0 = ten_a_0_1 * ten_y_0;
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
-        let ten_t0_1 = ten_a_0_1 * ten_y_0 + ten_a_1_1 * ten_y_1 + ten_a_2_1 * ten_y_2;
-        let ten_t0_2 = ten_a_0_2 * ten_y_0 + ten_a_1_2 * ten_y_1 + ten_a_2_2 * ten_y_2;
-        let ten_t0_3 = ten_a_0_3 * ten_y_0 + ten_a_1_3 * ten_y_1 + ten_a_2_3 * ten_y_2;
+        let ten_t0_1 = s14_t0 + ten_a_1_1 * ten_y_1;
+        let ten_t0_2 = s14_t0;
+        let ten_t0_3 = 0.006 * (-ten_y_0 - ten_y_1 - ten_y_2);
         let ten_nu_0 = ten_n_0 * ten_k;
         let ten_nu_1 = ten_n_1 * ten_k;
         let ten_nu_2 = ten_n_2 * ten_k;
@@ -3805,157 +3749,159 @@ pub mod f32 {
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
-        // intermediates
-        let cv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
+        // tv0_: Newton-Euler tangents along the rate of th1
+        let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s7_t0 = 0.5 * th1;
         let (s7_t2, s7_t1) = libm::sincosf(s7_t0);
-        let cv0_cq_proximal_ay = s7_t2 * cv0_cq_proximal_uz;
-        let cv0_cq_proximal_az = s7_t1 * cv0_cq_proximal_uz;
-        let cv0_cq_proximal_end_uz = cv0_cq_proximal_az - 0.05 * cq_proximal_wx;
+        let tv0_cq_proximal_ay = s7_t2 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s7_t1 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s9_t0 = 0.5 * th2;
         let (s9_t2, s9_t1) = libm::sincosf(s9_t0);
-        let cv0_cq_middle_rolling_ay = s9_t1 * cv0_cq_proximal_ay
-            + s9_t2 * cv0_cq_proximal_end_uz;
-        let cv0_cq_middle_rolling_az = s9_t1 * cv0_cq_proximal_end_uz
-            - s9_t2 * cv0_cq_proximal_ay;
-        let cv0_cq_middle_uz = cv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let cv0_cq_middle_ay = s9_t1 * cv0_cq_middle_rolling_ay
-            + s9_t2 * cv0_cq_middle_uz;
-        let cv0_cq_middle_az = s9_t1 * cv0_cq_middle_uz
-            - s9_t2 * cv0_cq_middle_rolling_ay;
-        let cv0_cq_middle_end_uz = cv0_cq_middle_az - 0.029 * cq_middle_wx;
+        let tv0_cq_middle_rolling_ay = s9_t1 * tv0_cq_proximal_ay
+            + s9_t2 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s9_t1 * tv0_cq_proximal_end_uz
+            - s9_t2 * tv0_cq_proximal_ay;
+        let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
+        let tv0_cq_middle_ay = s9_t1 * tv0_cq_middle_rolling_ay
+            + s9_t2 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s9_t1 * tv0_cq_middle_uz
+            - s9_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s13_t0 = 0.5 * th3;
         let (s13_t2, s13_t1) = libm::sincosf(s13_t0);
-        let cv0_cq_distal_rolling_ay = s13_t1 * cv0_cq_middle_ay
-            + s13_t2 * cv0_cq_middle_end_uz;
-        let cv0_cq_distal_rolling_az = s13_t1 * cv0_cq_middle_end_uz
-            - s13_t2 * cv0_cq_middle_ay;
-        let cv0_cq_distal_uz = cv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let cv0_cq_distal_ay = s13_t1 * cv0_cq_distal_rolling_ay
-            + s13_t2 * cv0_cq_distal_uz;
-        let cv0_cq_distal_az = s13_t1 * cv0_cq_distal_uz
-            - s13_t2 * cv0_cq_distal_rolling_ay;
-        let cv0_cq_distal_fby = 0.008 * cv0_cq_distal_ay;
-        let cv0_cq_distal_fbz = 0.008 * cv0_cq_distal_az - 0.000124 * cq_distal_wx;
-        let cv0_cq_distal_nx = -0.00775 * cv0_cq_distal_fby;
-        let cv0_cq_distal_rfy = s13_t1 * cv0_cq_distal_fby - s13_t2 * cv0_cq_distal_fbz;
-        let cv0_cq_distal_rfz = s13_t2 * cv0_cq_distal_fby + s13_t1 * cv0_cq_distal_fbz;
-        let cv0_cq_distal_rolling_nx = cv0_cq_distal_nx - 0.009 * cv0_cq_distal_rfy;
-        let cv0_cq_distal_rolling_rfy = s13_t1 * cv0_cq_distal_rfy
-            - s13_t2 * cv0_cq_distal_rfz;
-        let cv0_cq_distal_rolling_rfz = s13_t2 * cv0_cq_distal_rfy
-            + s13_t1 * cv0_cq_distal_rfz;
-        let cv0_cq_middle_fby = 0.012 * cv0_cq_middle_ay;
-        let cv0_cq_middle_fbz = 0.012 * cv0_cq_middle_az - 0.000174 * cq_middle_wx;
-        let cv0_cq_middle_fy = cv0_cq_distal_rolling_rfy + cv0_cq_middle_fby;
-        let cv0_cq_middle_fz = cv0_cq_distal_rolling_rfz + cv0_cq_middle_fbz;
-        let cv0_cq_middle_nx = cv0_cq_distal_rolling_nx
-            - 0.0145 * cv0_cq_distal_rolling_rfy - 0.00725 * cv0_cq_middle_fby;
-        let cv0_cq_middle_rfy = s9_t1 * cv0_cq_middle_fy - s9_t2 * cv0_cq_middle_fz;
-        let cv0_cq_middle_rfz = s9_t2 * cv0_cq_middle_fy + s9_t1 * cv0_cq_middle_fz;
-        let cv0_cq_middle_rolling_nx = cv0_cq_middle_nx - 0.012 * cv0_cq_middle_rfy;
-        let cv0_cq_middle_rolling_rfy = s9_t1 * cv0_cq_middle_rfy
-            - s9_t2 * cv0_cq_middle_rfz;
-        let cv0_cq_middle_rolling_rfz = s9_t2 * cv0_cq_middle_rfy
-            + s9_t1 * cv0_cq_middle_rfz;
-        let cv0_cq_proximal_fby = 0.02 * cv0_cq_proximal_ay;
-        let cv0_cq_proximal_fbz = 0.02 * cv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
-        let cv0_cq_proximal_fy = cv0_cq_middle_rolling_rfy + cv0_cq_proximal_fby;
-        let cv0_cq_proximal_fz = cv0_cq_middle_rolling_rfz + cv0_cq_proximal_fbz;
-        let cv0_cq_proximal_nx = cv0_cq_middle_rolling_nx
-            - 0.025 * cv0_cq_middle_rolling_rfy - 0.0125 * cv0_cq_proximal_fby;
-        let cv0_cq_proximal_rfy = s7_t1 * cv0_cq_proximal_fy
-            - s7_t2 * cv0_cq_proximal_fz;
-        let cv0_cq_proximal_rolling_nx = cv0_cq_proximal_nx
-            - 0.018 * cv0_cq_proximal_rfy;
-        let cv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let cv1_cq_middle_ay = s9_t2 * cv1_cq_middle_uz;
-        let cv1_cq_middle_az = s9_t1 * cv1_cq_middle_uz;
-        let cv1_cq_middle_end_uz = cv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let cv1_cq_distal_rolling_ay = s13_t1 * cv1_cq_middle_ay
-            + s13_t2 * cv1_cq_middle_end_uz;
-        let cv1_cq_distal_rolling_az = s13_t1 * cv1_cq_middle_end_uz
-            - s13_t2 * cv1_cq_middle_ay;
-        let cv1_cq_distal_uz = cv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let cv1_cq_distal_ay = s13_t1 * cv1_cq_distal_rolling_ay
-            + s13_t2 * cv1_cq_distal_uz;
-        let cv1_cq_distal_az = s13_t1 * cv1_cq_distal_uz
-            - s13_t2 * cv1_cq_distal_rolling_ay;
-        let cv1_cq_distal_fby = 0.008 * cv1_cq_distal_ay;
-        let cv1_cq_distal_fbz = 0.008 * cv1_cq_distal_az - 0.000124 * cq_distal_wx;
-        let cv1_cq_distal_nx = -0.00775 * cv1_cq_distal_fby;
-        let cv1_cq_distal_rfy = s13_t1 * cv1_cq_distal_fby - s13_t2 * cv1_cq_distal_fbz;
-        let cv1_cq_distal_rfz = s13_t2 * cv1_cq_distal_fby + s13_t1 * cv1_cq_distal_fbz;
-        let cv1_cq_distal_rolling_nx = cv1_cq_distal_nx - 0.009 * cv1_cq_distal_rfy;
-        let cv1_cq_distal_rolling_rfy = s13_t1 * cv1_cq_distal_rfy
-            - s13_t2 * cv1_cq_distal_rfz;
-        let cv1_cq_distal_rolling_rfz = s13_t2 * cv1_cq_distal_rfy
-            + s13_t1 * cv1_cq_distal_rfz;
-        let cv1_cq_middle_fby = 0.012 * cv1_cq_middle_ay;
-        let cv1_cq_middle_fbz = 0.012 * cv1_cq_middle_az - 0.000174 * cq_middle_wx;
-        let cv1_cq_middle_fy = cv1_cq_distal_rolling_rfy + cv1_cq_middle_fby;
-        let cv1_cq_middle_fz = cv1_cq_distal_rolling_rfz + cv1_cq_middle_fbz;
-        let cv1_cq_middle_nx = cv1_cq_distal_rolling_nx
-            - 0.0145 * cv1_cq_distal_rolling_rfy - 0.00725 * cv1_cq_middle_fby;
-        let cv1_cq_middle_rfy = s9_t1 * cv1_cq_middle_fy - s9_t2 * cv1_cq_middle_fz;
-        let cv1_cq_middle_rfz = s9_t2 * cv1_cq_middle_fy + s9_t1 * cv1_cq_middle_fz;
-        let cv1_cq_middle_rolling_nx = cv1_cq_middle_nx - 0.012 * cv1_cq_middle_rfy;
-        let cv1_cq_middle_rolling_rfy = s9_t1 * cv1_cq_middle_rfy
-            - s9_t2 * cv1_cq_middle_rfz;
-        let cv1_cq_middle_rolling_rfz = s9_t2 * cv1_cq_middle_rfy
-            + s9_t1 * cv1_cq_middle_rfz;
-        let cv1_cq_proximal_nx = cv1_cq_middle_rolling_nx
-            - 0.025 * cv1_cq_middle_rolling_rfy;
-        let cv1_cq_proximal_rfy = s7_t1 * cv1_cq_middle_rolling_rfy
-            - s7_t2 * cv1_cq_middle_rolling_rfz;
-        let cv1_cq_proximal_rolling_nx = cv1_cq_proximal_nx
-            - 0.018 * cv1_cq_proximal_rfy;
-        let cv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let cv2_cq_distal_ay = s13_t2 * cv2_cq_distal_uz;
-        let cv2_cq_distal_az = s13_t1 * cv2_cq_distal_uz;
-        let cv2_cq_distal_fby = 0.008 * cv2_cq_distal_ay;
-        let cv2_cq_distal_fbz = 0.008 * cv2_cq_distal_az - 0.000124 * cq_distal_wx;
-        let cv2_cq_distal_nx = -0.00775 * cv2_cq_distal_fby;
-        let cv2_cq_distal_rfy = s13_t1 * cv2_cq_distal_fby - s13_t2 * cv2_cq_distal_fbz;
-        let cv2_cq_distal_rfz = s13_t2 * cv2_cq_distal_fby + s13_t1 * cv2_cq_distal_fbz;
-        let cv2_cq_distal_rolling_nx = cv2_cq_distal_nx - 0.009 * cv2_cq_distal_rfy;
-        let cv2_cq_distal_rolling_rfy = s13_t1 * cv2_cq_distal_rfy
-            - s13_t2 * cv2_cq_distal_rfz;
-        let cv2_cq_distal_rolling_rfz = s13_t2 * cv2_cq_distal_rfy
-            + s13_t1 * cv2_cq_distal_rfz;
-        let cv2_cq_middle_nx = cv2_cq_distal_rolling_nx
-            - 0.0145 * cv2_cq_distal_rolling_rfy;
-        let cv2_cq_middle_rfy = s9_t1 * cv2_cq_distal_rolling_rfy
-            - s9_t2 * cv2_cq_distal_rolling_rfz;
-        let cv2_cq_middle_rfz = s9_t2 * cv2_cq_distal_rolling_rfy
-            + s9_t1 * cv2_cq_distal_rolling_rfz;
-        let cv2_cq_middle_rolling_nx = cv2_cq_middle_nx - 0.012 * cv2_cq_middle_rfy;
-        let cv2_cq_middle_rolling_rfy = s9_t1 * cv2_cq_middle_rfy
-            - s9_t2 * cv2_cq_middle_rfz;
-        let cv2_cq_middle_rolling_rfz = s9_t2 * cv2_cq_middle_rfy
-            + s9_t1 * cv2_cq_middle_rfz;
-        let cv2_cq_proximal_nx = cv2_cq_middle_rolling_nx
-            - 0.025 * cv2_cq_middle_rolling_rfy;
-        let cv2_cq_proximal_rfy = s7_t1 * cv2_cq_middle_rolling_rfy
-            - s7_t2 * cv2_cq_middle_rolling_rfz;
-        let cv2_cq_proximal_rolling_nx = cv2_cq_proximal_nx
-            - 0.018 * cv2_cq_proximal_rfy;
+        let tv0_cq_distal_rolling_ay = s13_t1 * tv0_cq_middle_ay
+            + s13_t2 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s13_t1 * tv0_cq_middle_end_uz
+            - s13_t2 * tv0_cq_middle_ay;
+        let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let tv0_cq_distal_ay = s13_t1 * tv0_cq_distal_rolling_ay
+            + s13_t2 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s13_t1 * tv0_cq_distal_uz
+            - s13_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
+        let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
+        let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
+        let tv0_cq_distal_rfy = s13_t1 * tv0_cq_distal_fby - s13_t2 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s13_t2 * tv0_cq_distal_fby + s13_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
+        let tv0_cq_distal_rolling_rfy = s13_t1 * tv0_cq_distal_rfy
+            - s13_t2 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s13_t2 * tv0_cq_distal_rfy
+            + s13_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
+        let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
+        let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
+        let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
+        let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
+            - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
+        let tv0_cq_middle_rfy = s9_t1 * tv0_cq_middle_fy - s9_t2 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s9_t2 * tv0_cq_middle_fy + s9_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
+        let tv0_cq_middle_rolling_rfy = s9_t1 * tv0_cq_middle_rfy
+            - s9_t2 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s9_t2 * tv0_cq_middle_rfy
+            + s9_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
+        let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
+        let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
+        let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
+        let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
+            - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
+        let tv0_cq_proximal_rfy = s7_t1 * tv0_cq_proximal_fy
+            - s7_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
+            - 0.018 * tv0_cq_proximal_rfy;
+        // tv1_: Newton-Euler tangents along the rate of th2
+        let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
+        let tv1_cq_middle_ay = s9_t2 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s9_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
+        let tv1_cq_distal_rolling_ay = s13_t1 * tv1_cq_middle_ay
+            + s13_t2 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s13_t1 * tv1_cq_middle_end_uz
+            - s13_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
+        let tv1_cq_distal_ay = s13_t1 * tv1_cq_distal_rolling_ay
+            + s13_t2 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s13_t1 * tv1_cq_distal_uz
+            - s13_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
+        let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
+        let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
+        let tv1_cq_distal_rfy = s13_t1 * tv1_cq_distal_fby - s13_t2 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s13_t2 * tv1_cq_distal_fby + s13_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
+        let tv1_cq_distal_rolling_rfy = s13_t1 * tv1_cq_distal_rfy
+            - s13_t2 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s13_t2 * tv1_cq_distal_rfy
+            + s13_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
+        let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
+        let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
+        let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
+        let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
+            - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
+        let tv1_cq_middle_rfy = s9_t1 * tv1_cq_middle_fy - s9_t2 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s9_t2 * tv1_cq_middle_fy + s9_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
+        let tv1_cq_middle_rolling_rfy = s9_t1 * tv1_cq_middle_rfy
+            - s9_t2 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s9_t2 * tv1_cq_middle_rfy
+            + s9_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
+            - 0.025 * tv1_cq_middle_rolling_rfy;
+        let tv1_cq_proximal_rfy = s7_t1 * tv1_cq_middle_rolling_rfy
+            - s7_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
+            - 0.018 * tv1_cq_proximal_rfy;
+        // tv2_: Newton-Euler tangents along the rate of th3
+        let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
+        let tv2_cq_distal_ay = s13_t2 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s13_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
+        let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
+        let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
+        let tv2_cq_distal_rfy = s13_t1 * tv2_cq_distal_fby - s13_t2 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s13_t2 * tv2_cq_distal_fby + s13_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
+        let tv2_cq_distal_rolling_rfy = s13_t1 * tv2_cq_distal_rfy
+            - s13_t2 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s13_t2 * tv2_cq_distal_rfy
+            + s13_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
+            - 0.0145 * tv2_cq_distal_rolling_rfy;
+        let tv2_cq_middle_rfy = s9_t1 * tv2_cq_distal_rolling_rfy
+            - s9_t2 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s9_t2 * tv2_cq_distal_rolling_rfy
+            + s9_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
+        let tv2_cq_middle_rolling_rfy = s9_t1 * tv2_cq_middle_rfy
+            - s9_t2 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s9_t2 * tv2_cq_middle_rfy
+            + s9_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
+            - 0.025 * tv2_cq_middle_rolling_rfy;
+        let tv2_cq_proximal_rfy = s7_t1 * tv2_cq_middle_rolling_rfy
+            - s7_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
+            - 0.018 * tv2_cq_proximal_rfy;
         // outputs
         [
             [
-                0.5 * 0.5 * (cv0_cq_proximal_nx + cv0_cq_proximal_rolling_nx),
-                0.5 * 0.5 * (cv1_cq_proximal_nx + cv1_cq_proximal_rolling_nx),
-                0.5 * 0.5 * (cv2_cq_proximal_nx + cv2_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (tv0_cq_proximal_nx + tv0_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (tv1_cq_proximal_nx + tv1_cq_proximal_rolling_nx),
+                0.5 * 0.5 * (tv2_cq_proximal_nx + tv2_cq_proximal_rolling_nx),
             ],
             [
-                0.5 * 0.5 * (cv0_cq_middle_nx + cv0_cq_middle_rolling_nx),
-                0.5 * 0.5 * (cv1_cq_middle_nx + cv1_cq_middle_rolling_nx),
-                0.5 * 0.5 * (cv2_cq_middle_nx + cv2_cq_middle_rolling_nx),
+                0.5 * 0.5 * (tv0_cq_middle_nx + tv0_cq_middle_rolling_nx),
+                0.5 * 0.5 * (tv1_cq_middle_nx + tv1_cq_middle_rolling_nx),
+                0.5 * 0.5 * (tv2_cq_middle_nx + tv2_cq_middle_rolling_nx),
             ],
             [
-                0.5 * 0.5 * (cv0_cq_distal_nx + cv0_cq_distal_rolling_nx),
-                0.5 * 0.5 * (cv1_cq_distal_nx + cv1_cq_distal_rolling_nx),
-                0.5 * 0.5 * (cv2_cq_distal_nx + cv2_cq_distal_rolling_nx),
+                0.5 * 0.5 * (tv0_cq_distal_nx + tv0_cq_distal_rolling_nx),
+                0.5 * 0.5 * (tv1_cq_distal_nx + tv1_cq_distal_rolling_nx),
+                0.5 * 0.5 * (tv2_cq_distal_nx + tv2_cq_distal_rolling_nx),
             ],
         ]
     }
@@ -3963,11 +3909,11 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (516 ops for this part; the Lagrangian terms would take 1293).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 516 (186 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4200,16 +4146,14 @@ pub mod f32 {
             * (dd1_cr_distal_rolling_0_middle_rolling_nx
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
-        let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
-            - s0_t2 * dd2_cr_distal_rolling_hz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
-        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
+            - s0_t2 * cr_distal_0_distal_rolling_fz
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
+        let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
+            + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
         let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
@@ -4263,8 +4207,8 @@ pub mod f32 {
                 * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
                     - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
-        let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
+        let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
+        let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
             - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);

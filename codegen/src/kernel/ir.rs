@@ -236,14 +236,17 @@ fn live_bindings(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Vec<Vec<(SymId, Id
     kept
 }
 
-/// Stages and outputs with every binding whose value (or its negation) an
-/// earlier binding holds replaced by that one ([`Staged::merged`] of the
-/// one body: global value numbering over the stages), the sines and
-/// cosines of angle sums taken from
+/// Stages and outputs with the sines and cosines of angle sums taken from
 /// those of their parts where that is cheaper ([`Ctx::split_angle_sums`]),
 /// then the factor and term pairs their products and
 /// sums share computed once ([`Ctx::share_pairs`], kept only when it
 /// lowers the count after CSE); the bindings nothing uses are dropped.
+/// This is done twice, to the body as given and to the body with every
+/// binding whose value (or its negation) an earlier binding holds replaced
+/// by that one ([`Staged::merged`] of the one body: global value numbering
+/// over the stages), and the cheaper result is kept: the numbering removes
+/// recomputed values, but the pairs then shared can differ, and a
+/// negation can stand where a factor pair was.
 pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Stage>, Vec<Id>) {
     let numbered = Staged::merged(
         cx,
@@ -252,7 +255,17 @@ pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<
             values: exprs.to_vec(),
         }],
     );
-    let (stages, exprs) = (&numbered.stages[..], &numbered.values[..]);
+    let plain = share_pairs_of(cx, stages, exprs);
+    let with = share_pairs_of(cx, &numbered.stages, &numbered.values);
+    let cost = |cx: &Ctx, r: &(Vec<Stage>, Vec<Id>)| count(cx, &r.0, &r.1).cost();
+    if cost(cx, &with) < cost(cx, &plain) {
+        with
+    } else {
+        plain
+    }
+}
+
+fn share_pairs_of(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Stage>, Vec<Id>) {
     let kept: Vec<Vec<(SymId, Id)>> = live_bindings(cx, stages, exprs)
         .into_iter()
         .filter(|s| !s.is_empty())
