@@ -255,8 +255,18 @@ pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<
             values: exprs.to_vec(),
         }],
     );
-    let plain = share_pairs_of(cx, stages, exprs);
+    let same = numbered.values == exprs
+        && numbered.stages.len() == stages.len()
+        && numbered
+            .stages
+            .iter()
+            .zip(stages)
+            .all(|(a, b)| a.bindings == b.bindings);
     let with = share_pairs_of(cx, &numbered.stages, &numbered.values);
+    if same {
+        return with;
+    }
+    let plain = share_pairs_of(cx, stages, exprs);
     let cost = |cx: &Ctx, r: &(Vec<Stage>, Vec<Id>)| count(cx, &r.0, &r.1).cost();
     if cost(cx, &with) < cost(cx, &plain) {
         with

@@ -63,25 +63,20 @@ impl DynamicsTerms {
     /// Differentiating `D` symbolically is skipped when its expressions are
     /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
     pub(crate) fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Choice {
-        let count = |cx: &mut Ctx, s: &Staged| s.shared_op_count(cx).cost();
         // the staged forms: tangents of D and p, the split over bound dD/dq,
         // and tangents of the Coriolis pass along the rates
-        let t = self.coriolis_matrix_tangent(cx, low);
-        let s = self.coriolis_matrix_staged_split(cx, low);
-        let staged = if count(cx, &s) < count(cx, &t) { s } else { t };
-        let v = self.coriolis_matrix_rate_tangent(cx, low);
-        let (staged, name) = if count(cx, &v) < count(cx, &staged) {
-            (v, RATE_TANGENT_NAME)
-        } else {
-            (staged, TANGENT_NAME)
-        };
+        let t = (self.coriolis_matrix_tangent(cx, low), TANGENT_NAME);
+        let s = (self.coriolis_matrix_staged_split(cx, low), TANGENT_NAME);
+        let v = (self.coriolis_matrix_rate_tangent(cx, low), RATE_TANGENT_NAME);
+        let ts = cheaper(cx, s, t);
+        let (staged, name) = cheaper(cx, v, ts);
         if !self.lagrangian.differentiable {
             return Choice::staged_only_because(cx, staged, self.why_not()).named(name, DYNAMICS_FORMS.1);
         }
         let plain = |m: Vec<Vec<Id>>| Staged::plain(m.into_iter().flatten().collect());
-        let a = plain(self.lagrangian.coriolis_matrix_christoffel(cx, low));
-        let b = plain(self.lagrangian.coriolis_matrix_split(cx, low));
-        let lag = if count(cx, &b) < count(cx, &a) { b } else { a };
+        let a = (plain(self.lagrangian.coriolis_matrix_christoffel(cx, low)), "");
+        let b = (plain(self.lagrangian.coriolis_matrix_split(cx, low)), "");
+        let (lag, _) = cheaper(cx, b, a);
         Choice::cheaper(cx, staged, lag).named(name, DYNAMICS_FORMS.1)
     }
 
@@ -157,3 +152,26 @@ impl DynamicsTerms {
         Staged { stages, values: c }
     }
 }
+
+/// The cheaper of equal forms, `b` on a tie: by the weighted cost after
+/// CSE, or, where the two are within [`NEAR`] of each other, by the cost as
+/// emitted (pairs shared, angle sums split, values numbered;
+/// [`Staged::shared_op_count`], several times dearer to compute, so it
+/// decides only close calls).
+fn cheaper(cx: &mut Ctx, a: (Staged, &'static str), b: (Staged, &'static str)) -> (Staged, &'static str) {
+    let (ca, cb) = (a.0.op_count(cx).cost() as f64, b.0.op_count(cx).cost() as f64);
+    let a_wins = if (ca - cb).abs() > NEAR * ca.min(cb) {
+        ca < cb
+    } else {
+        a.0.shared_op_count(cx).cost() < b.0.shared_op_count(cx).cost()
+    };
+    if a_wins {
+        a
+    } else {
+        b
+    }
+}
+
+/// How close (relative cost after CSE) two forms must be for the count as
+/// emitted to decide between them.
+const NEAR: f64 = 0.25;
