@@ -100,20 +100,20 @@ pub mod f64 {
         let s0_t05 = sphj0(0.5 * s0_t04);
         let s0_t06 = sphj0(s0_t04);
         let s0_t07 = 0.06 * s0_t06;
-        let s0_t08 = -0.06 * s0_t06;
-        let s0_t09 = -0.0018 * s0_t05 * s0_t05;
-        let s0_t10 = s0_t02 * s0_t09 + 1.0;
-        let s0_t11 = s0_t03 * s0_t09;
-        let s0_t12 = s0_t00 * s0_t01 * s0_t09;
-        let fk_ctr_r00 = s0_t10;
-        let fk_ctr_r01 = s0_t12;
+        let s0_t08 = -0.0018 * s0_t05 * s0_t05;
+        let s0_t09 = s0_t02 * s0_t08 + 1.0;
+        let s0_t10 = s0_t03 * s0_t08;
+        let s0_t11 = s0_t00 * s0_t01 * s0_t08;
+        let s0_t12 = -0.06 * s0_t06;
+        let fk_ctr_r00 = s0_t09;
+        let fk_ctr_r01 = s0_t11;
         let fk_ctr_r02 = s0_t00 * s0_t07;
-        let fk_ctr_r10 = s0_t12;
-        let fk_ctr_r11 = s0_t11 + 1.0;
+        let fk_ctr_r10 = s0_t11;
+        let fk_ctr_r11 = s0_t10 + 1.0;
         let fk_ctr_r12 = s0_t01 * s0_t07;
-        let fk_ctr_r20 = s0_t00 * s0_t08;
-        let fk_ctr_r21 = s0_t01 * s0_t08;
-        let fk_ctr_r22 = s0_t10 + s0_t11;
+        let fk_ctr_r20 = s0_t00 * s0_t12;
+        let fk_ctr_r21 = s0_t01 * s0_t12;
+        let fk_ctr_r22 = s0_t09 + s0_t10;
         // outputs
         let s1_t00 = c_th_inner * s0_t02;
         let s1_t01 = s_th_inner * s0_t03;
@@ -121,43 +121,43 @@ pub mod f64 {
         let s1_t03 = s_th_outer * s0_t03;
         let s1_t04 = s0_t05 * s0_t05;
         let s1_t05 = s0_t00 * s0_t01;
-        let s1_t06 = s_th_inner * s1_t05;
-        let s1_t07 = c_th_inner * s1_t05;
-        let s1_t08 = s_th_outer * s1_t05;
-        let s1_t09 = c_th_outer * s1_t05;
-        let s1_t10 = sphj1(0.5 * s0_t04);
-        let s1_t11 = sphj1(s0_t04);
-        let s1_t12 = -0.006626508467701044 * s1_t04;
-        let s1_t13 = s_th_inner * s1_t12;
-        let s1_t14 = -0.00045 * s0_t05 * s1_t10;
-        let s1_t15 = s0_t00 * s1_t14;
-        let s1_t16 = s0_t01 * s1_t14;
-        let s1_t17 = -0.03 * s1_t11;
-        let s1_t18 = -0.011086745766149477 * s1_t04;
-        let s1_t19 = s_th_outer * s1_t18;
-        let s1_t20 = 0.00039759050806206266 * s1_t04;
-        let s1_t21 = -0.0007951810161241253 * s1_t11;
-        let s1_t22 = 0.0006652047459689686 * s1_t04;
-        let s1_t23 = -0.0013304094919379373 * s1_t11;
-        let s1_t24 = 0.026506033870804177 * (c_th_inner * s0_t01 - s_th_inner * s0_t00);
-        let s1_t25 = 0.04434698306459791 * (c_th_outer * s0_t01 - s_th_outer * s0_t00);
-        let s1_t26 = s1_t06 * s1_t20 - 0.2208836155900348 * c_th_inner + s1_t00 * s1_t20
-            + s1_t06 * s1_t21 + s1_t00 * s1_t21;
-        let s1_t27 = s1_t07 * s1_t20 - 0.2208836155900348 * s_th_inner + s1_t01 * s1_t20
-            + s1_t07 * s1_t21 + s1_t01 * s1_t21;
-        let s1_t28 = c_th_inner * s0_t00 * s1_t12 + s0_t01 * s1_t13;
-        let s1_t29 = s1_t08 * s1_t22 - 0.3695581922049826 * c_th_outer + s1_t02 * s1_t22
-            + s1_t08 * s1_t23 + s1_t02 * s1_t23;
-        let s1_t30 = s1_t09 * s1_t22 - 0.3695581922049826 * s_th_outer + s1_t03 * s1_t22
-            + s1_t09 * s1_t23 + s1_t03 * s1_t23;
-        let s1_t31 = c_th_outer * s0_t00 * s1_t18 + s0_t01 * s1_t19;
+        let s1_t06 = sphj1(0.5 * s0_t04);
+        let s1_t07 = sphj1(s0_t04);
+        let s1_t08 = -0.00045 * s0_t05 * s1_t06;
+        let s1_t09 = s0_t00 * s1_t08;
+        let s1_t10 = s0_t01 * s1_t08;
+        let s1_t11 = -0.03 * s1_t07;
+        let s1_t12 = 0.026506033870804177 * (c_th_inner * s0_t01 - s_th_inner * s0_t00);
+        let s1_t13 = 0.04434698306459791 * (c_th_outer * s0_t01 - s_th_outer * s0_t00);
+        let s1_t14 = 0.00039759050806206266 * s1_t04;
+        let s1_t15 = -0.0007951810161241253 * s1_t07;
+        let s1_t16 = 0.0006652047459689686 * s1_t04;
+        let s1_t17 = -0.0013304094919379373 * s1_t07;
+        let s1_t18 = -0.006626508467701044 * s1_t04;
+        let s1_t19 = s_th_inner * s1_t18;
+        let s1_t20 = -0.011086745766149477 * s1_t04;
+        let s1_t21 = s_th_outer * s1_t20;
+        let s1_t22 = s_th_inner * s1_t05;
+        let s1_t23 = c_th_inner * s1_t05;
+        let s1_t24 = s_th_outer * s1_t05;
+        let s1_t25 = c_th_outer * s1_t05;
+        let s1_t26 = s1_t14 * s1_t22 - 0.2208836155900348 * c_th_inner + s1_t00 * s1_t14
+            + s1_t15 * s1_t22 + s1_t00 * s1_t15;
+        let s1_t27 = s1_t14 * s1_t23 - 0.2208836155900348 * s_th_inner + s1_t01 * s1_t14
+            + s1_t15 * s1_t23 + s1_t01 * s1_t15;
+        let s1_t28 = c_th_inner * s0_t00 * s1_t18 + s0_t01 * s1_t19;
+        let s1_t29 = s1_t16 * s1_t24 - 0.3695581922049826 * c_th_outer + s1_t02 * s1_t16
+            + s1_t17 * s1_t24 + s1_t02 * s1_t17;
+        let s1_t30 = s1_t16 * s1_t25 - 0.3695581922049826 * s_th_outer + s1_t03 * s1_t16
+            + s1_t17 * s1_t25 + s1_t03 * s1_t17;
+        let s1_t31 = c_th_outer * s0_t00 * s1_t20 + s0_t01 * s1_t21;
         [
-            [s1_t13 + s1_t15 * s1_t24, s1_t19 + s1_t15 * s1_t25],
+            [s1_t09 * s1_t12 + s1_t19, s1_t09 * s1_t13 + s1_t21],
             [
-                0.006626508467701044 * c_th_inner * s1_t04 + s1_t16 * s1_t24,
-                0.011086745766149477 * c_th_outer * s1_t04 + s1_t16 * s1_t25,
+                s1_t10 * s1_t12 + 0.006626508467701044 * c_th_inner * s1_t04,
+                s1_t10 * s1_t13 + 0.011086745766149477 * c_th_outer * s1_t04,
             ],
-            [s1_t17 * s1_t24, s1_t17 * s1_t25],
+            [s1_t11 * s1_t12, s1_t11 * s1_t13],
             [
                 fk_ctr_r00 * s1_t26 + fk_ctr_r01 * s1_t27 + fk_ctr_r02 * s1_t28,
                 fk_ctr_r00 * s1_t29 + fk_ctr_r01 * s1_t30 + fk_ctr_r02 * s1_t31,
@@ -341,20 +341,20 @@ pub mod f32 {
         let s0_t05 = sphj0(0.5 * s0_t04);
         let s0_t06 = sphj0(s0_t04);
         let s0_t07 = 0.06 * s0_t06;
-        let s0_t08 = -0.06 * s0_t06;
-        let s0_t09 = -0.0018 * s0_t05 * s0_t05;
-        let s0_t10 = s0_t02 * s0_t09 + 1.0;
-        let s0_t11 = s0_t03 * s0_t09;
-        let s0_t12 = s0_t00 * s0_t01 * s0_t09;
-        let fk_ctr_r00 = s0_t10;
-        let fk_ctr_r01 = s0_t12;
+        let s0_t08 = -0.0018 * s0_t05 * s0_t05;
+        let s0_t09 = s0_t02 * s0_t08 + 1.0;
+        let s0_t10 = s0_t03 * s0_t08;
+        let s0_t11 = s0_t00 * s0_t01 * s0_t08;
+        let s0_t12 = -0.06 * s0_t06;
+        let fk_ctr_r00 = s0_t09;
+        let fk_ctr_r01 = s0_t11;
         let fk_ctr_r02 = s0_t00 * s0_t07;
-        let fk_ctr_r10 = s0_t12;
-        let fk_ctr_r11 = s0_t11 + 1.0;
+        let fk_ctr_r10 = s0_t11;
+        let fk_ctr_r11 = s0_t10 + 1.0;
         let fk_ctr_r12 = s0_t01 * s0_t07;
-        let fk_ctr_r20 = s0_t00 * s0_t08;
-        let fk_ctr_r21 = s0_t01 * s0_t08;
-        let fk_ctr_r22 = s0_t10 + s0_t11;
+        let fk_ctr_r20 = s0_t00 * s0_t12;
+        let fk_ctr_r21 = s0_t01 * s0_t12;
+        let fk_ctr_r22 = s0_t09 + s0_t10;
         // outputs
         let s1_t00 = c_th_inner * s0_t02;
         let s1_t01 = s_th_inner * s0_t03;
@@ -362,43 +362,43 @@ pub mod f32 {
         let s1_t03 = s_th_outer * s0_t03;
         let s1_t04 = s0_t05 * s0_t05;
         let s1_t05 = s0_t00 * s0_t01;
-        let s1_t06 = s_th_inner * s1_t05;
-        let s1_t07 = c_th_inner * s1_t05;
-        let s1_t08 = s_th_outer * s1_t05;
-        let s1_t09 = c_th_outer * s1_t05;
-        let s1_t10 = sphj1(0.5 * s0_t04);
-        let s1_t11 = sphj1(s0_t04);
-        let s1_t12 = -0.0066265087 * s1_t04;
-        let s1_t13 = s_th_inner * s1_t12;
-        let s1_t14 = -0.00045 * s0_t05 * s1_t10;
-        let s1_t15 = s0_t00 * s1_t14;
-        let s1_t16 = s0_t01 * s1_t14;
-        let s1_t17 = -0.03 * s1_t11;
-        let s1_t18 = -0.011086746 * s1_t04;
-        let s1_t19 = s_th_outer * s1_t18;
-        let s1_t20 = 0.0003975905 * s1_t04;
-        let s1_t21 = -0.000795181 * s1_t11;
-        let s1_t22 = 0.0006652048 * s1_t04;
-        let s1_t23 = -0.0013304095 * s1_t11;
-        let s1_t24 = 0.026506035 * (c_th_inner * s0_t01 - s_th_inner * s0_t00);
-        let s1_t25 = 0.044346984 * (c_th_outer * s0_t01 - s_th_outer * s0_t00);
-        let s1_t26 = s1_t06 * s1_t20 - 0.22088362 * c_th_inner + s1_t00 * s1_t20
-            + s1_t06 * s1_t21 + s1_t00 * s1_t21;
-        let s1_t27 = s1_t07 * s1_t20 - 0.22088362 * s_th_inner + s1_t01 * s1_t20
-            + s1_t07 * s1_t21 + s1_t01 * s1_t21;
-        let s1_t28 = c_th_inner * s0_t00 * s1_t12 + s0_t01 * s1_t13;
-        let s1_t29 = s1_t08 * s1_t22 - 0.3695582 * c_th_outer + s1_t02 * s1_t22
-            + s1_t08 * s1_t23 + s1_t02 * s1_t23;
-        let s1_t30 = s1_t09 * s1_t22 - 0.3695582 * s_th_outer + s1_t03 * s1_t22
-            + s1_t09 * s1_t23 + s1_t03 * s1_t23;
-        let s1_t31 = c_th_outer * s0_t00 * s1_t18 + s0_t01 * s1_t19;
+        let s1_t06 = sphj1(0.5 * s0_t04);
+        let s1_t07 = sphj1(s0_t04);
+        let s1_t08 = -0.00045 * s0_t05 * s1_t06;
+        let s1_t09 = s0_t00 * s1_t08;
+        let s1_t10 = s0_t01 * s1_t08;
+        let s1_t11 = -0.03 * s1_t07;
+        let s1_t12 = 0.026506035 * (c_th_inner * s0_t01 - s_th_inner * s0_t00);
+        let s1_t13 = 0.044346984 * (c_th_outer * s0_t01 - s_th_outer * s0_t00);
+        let s1_t14 = 0.0003975905 * s1_t04;
+        let s1_t15 = -0.000795181 * s1_t07;
+        let s1_t16 = 0.0006652048 * s1_t04;
+        let s1_t17 = -0.0013304095 * s1_t07;
+        let s1_t18 = -0.0066265087 * s1_t04;
+        let s1_t19 = s_th_inner * s1_t18;
+        let s1_t20 = -0.011086746 * s1_t04;
+        let s1_t21 = s_th_outer * s1_t20;
+        let s1_t22 = s_th_inner * s1_t05;
+        let s1_t23 = c_th_inner * s1_t05;
+        let s1_t24 = s_th_outer * s1_t05;
+        let s1_t25 = c_th_outer * s1_t05;
+        let s1_t26 = s1_t14 * s1_t22 - 0.22088362 * c_th_inner + s1_t00 * s1_t14
+            + s1_t15 * s1_t22 + s1_t00 * s1_t15;
+        let s1_t27 = s1_t14 * s1_t23 - 0.22088362 * s_th_inner + s1_t01 * s1_t14
+            + s1_t15 * s1_t23 + s1_t01 * s1_t15;
+        let s1_t28 = c_th_inner * s0_t00 * s1_t18 + s0_t01 * s1_t19;
+        let s1_t29 = s1_t16 * s1_t24 - 0.3695582 * c_th_outer + s1_t02 * s1_t16
+            + s1_t17 * s1_t24 + s1_t02 * s1_t17;
+        let s1_t30 = s1_t16 * s1_t25 - 0.3695582 * s_th_outer + s1_t03 * s1_t16
+            + s1_t17 * s1_t25 + s1_t03 * s1_t17;
+        let s1_t31 = c_th_outer * s0_t00 * s1_t20 + s0_t01 * s1_t21;
         [
-            [s1_t13 + s1_t15 * s1_t24, s1_t19 + s1_t15 * s1_t25],
+            [s1_t09 * s1_t12 + s1_t19, s1_t09 * s1_t13 + s1_t21],
             [
-                0.0066265087 * c_th_inner * s1_t04 + s1_t16 * s1_t24,
-                0.011086746 * c_th_outer * s1_t04 + s1_t16 * s1_t25,
+                s1_t10 * s1_t12 + 0.0066265087 * c_th_inner * s1_t04,
+                s1_t10 * s1_t13 + 0.011086746 * c_th_outer * s1_t04,
             ],
-            [s1_t17 * s1_t24, s1_t17 * s1_t25],
+            [s1_t11 * s1_t12, s1_t11 * s1_t13],
             [
                 fk_ctr_r00 * s1_t26 + fk_ctr_r01 * s1_t27 + fk_ctr_r02 * s1_t28,
                 fk_ctr_r00 * s1_t29 + fk_ctr_r01 * s1_t30 + fk_ctr_r02 * s1_t31,

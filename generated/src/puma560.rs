@@ -8313,10 +8313,10 @@ pub mod f64 {
                     - 2.0 * s17_t02) - s17_t10;
         let dt_cr_link2_ixy = s17_t01 * dt_cr_link3_ixz
             + dt_cr_link4_hy * -0.0203 * s17_t01
+            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx)
             + q3_d
                 * (s_q3 * (0.0203 * (s2_t3 - s17_t04) - 4.0 * c_q3 * cr_link3_ixz)
-                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03)
-            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx);
+                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03);
         let dt_cr_link2_ixz = c_q3 * s17_t08 + s_q3 * s17_t09
             + q3_d * (c_q3 * s2_t6 - s_q3 * s2_t5);
         let dt_cr_link2_iyy = s17_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
@@ -8374,8 +8374,8 @@ pub mod f64 {
             + 0.0203 * dt_cr_link4_0_link3_fy;
         let dt_cr_link4_0_link2_nx = c_q3 * dt_cr_link4_0_link3_nx
             + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0) - s_q3 * s26_t0;
-        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx
-            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0) + c_q3 * s26_t0;
+        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s26_t0
+            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0);
         let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
         let dt_cr_link4_0_link2_fy = s_q3 * dt_cr_link4_0_link3_fx
             + c_q3 * q3_d * cr_link4_0_link3_fx;
@@ -8389,7 +8389,7 @@ pub mod f64 {
         let s28_t1 = s_q4 * dt_cr_link4_hy;
         let s28_t2 = c_q4 * dt_cr_link4_hy;
         let s28_t3 = q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_nx = q4_d * -c_q4 * s28_t0 + 0.4318 * s28_t1;
+        let dt_cr_link5_0_link3_nx = 0.4318 * s28_t1 + q4_d * -c_q4 * s28_t0;
         let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s28_t0 - 0.4318 * s28_t2;
         let dt_cr_link5_0_link3_fx = -s_q4 * s28_t3 - s28_t2;
         let dt_cr_link5_0_link3_fy = c_q4 * s28_t3 - s28_t1;
@@ -19279,10 +19279,10 @@ pub mod f32 {
                     - 2.0 * s17_t02) - s17_t10;
         let dt_cr_link2_ixy = s17_t01 * dt_cr_link3_ixz
             + dt_cr_link4_hy * -0.0203 * s17_t01
+            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx)
             + q3_d
                 * (s_q3 * (0.0203 * (s2_t3 - s17_t04) - 4.0 * c_q3 * cr_link3_ixz)
-                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03)
-            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx);
+                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03);
         let dt_cr_link2_ixz = c_q3 * s17_t08 + s_q3 * s17_t09
             + q3_d * (c_q3 * s2_t6 - s_q3 * s2_t5);
         let dt_cr_link2_iyy = s17_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
@@ -19340,8 +19340,8 @@ pub mod f32 {
             + 0.0203 * dt_cr_link4_0_link3_fy;
         let dt_cr_link4_0_link2_nx = c_q3 * dt_cr_link4_0_link3_nx
             + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0) - s_q3 * s26_t0;
-        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx
-            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0) + c_q3 * s26_t0;
+        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s26_t0
+            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0);
         let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
         let dt_cr_link4_0_link2_fy = s_q3 * dt_cr_link4_0_link3_fx
             + c_q3 * q3_d * cr_link4_0_link3_fx;
@@ -19355,7 +19355,7 @@ pub mod f32 {
         let s28_t1 = s_q4 * dt_cr_link4_hy;
         let s28_t2 = c_q4 * dt_cr_link4_hy;
         let s28_t3 = q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_nx = q4_d * -c_q4 * s28_t0 + 0.4318 * s28_t1;
+        let dt_cr_link5_0_link3_nx = 0.4318 * s28_t1 + q4_d * -c_q4 * s28_t0;
         let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s28_t0 - 0.4318 * s28_t2;
         let dt_cr_link5_0_link3_fx = -s_q4 * s28_t3 - s28_t2;
         let dt_cr_link5_0_link3_fy = c_q4 * s28_t3 - s28_t1;

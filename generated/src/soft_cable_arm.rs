@@ -54,14 +54,14 @@ pub mod f64 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -97,14 +97,14 @@ pub mod f64 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -117,42 +117,42 @@ pub mod f64 {
         let s1_t05 = s_phi2 * s_phi2;
         let s1_t06 = s1_t01 * kappa2 * kappa2;
         let s1_t07 = -1.8e-5 * s1_t06;
-        let s1_t08 = c_phi2 * s_phi2;
-        let s1_t09 = kappa2 * s1_t02;
-        let s1_t10 = -0.006 * s1_t09;
-        let s1_t11 = c_phi2 * s1_t10;
-        let s1_t12 = fk_seg1_r02 * s1_t11;
-        let s1_t13 = s_phi2 * s1_t10;
-        let s1_t14 = 0.006 * s1_t09;
-        let s1_t15 = fk_seg1_r12 * s1_t13;
-        let s1_t16 = kappa2 * s1_t01;
-        let s1_t17 = 1.8e-5 * s1_t16;
-        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t19 = 1.8e-5 * s1_t06;
-        let s1_t20 = fk_seg1_r00 * s1_t07;
-        let s1_t21 = fk_seg1_r01 * s1_t07;
-        let s1_t22 = s1_t08 * s1_t21;
-        let s1_t23 = fk_seg1_r11 * s1_t07;
-        let s1_t24 = fk_seg1_r02 * s1_t19;
-        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t08 = fk_seg1_r00 * s1_t07;
+        let s1_t09 = c_phi2 * s_phi2;
+        let s1_t10 = fk_seg1_r01 * s1_t07;
+        let s1_t11 = s1_t09 * s1_t10;
+        let s1_t12 = kappa2 * s1_t02;
+        let s1_t13 = -0.006 * s1_t12;
+        let s1_t14 = c_phi2 * s1_t13;
+        let s1_t15 = fk_seg1_r02 * s1_t14;
+        let s1_t16 = s_phi2 * s1_t13;
+        let s1_t17 = 0.006 * s1_t12;
+        let s1_t18 = fk_seg1_r11 * s1_t07;
+        let s1_t19 = fk_seg1_r12 * s1_t16;
+        let s1_t20 = kappa2 * s1_t01;
+        let s1_t21 = 1.8e-5 * s1_t20;
+        let s1_t22 = 1.8e-5 * s1_t06;
+        let s1_t23 = fk_seg1_r02 * s1_t22;
+        let s1_t24 = fk_seg1_r12 * s1_t22;
+        let s1_t25 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
         let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
-        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
-            + s1_t05 * s1_t21;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
-        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
-            + s1_t04 * s1_t21;
-        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
-        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
-            + s1_t08 * s1_t25;
-        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
-            + s1_t05 * s1_t25;
-        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
-        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
-        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * s1_t08 + s1_t11 + s1_t15;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t08 * s1_t09 + s1_t05 * s1_t10
+            + fk_seg1_r02 * s1_t16;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t17 * s1_t25;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t09 * s1_t18 + fk_seg1_r12 * s1_t14
+            + s1_t04 * s1_t10;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t11 + s1_t05 * s1_t18 + s1_t19;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t17 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t14 - fk_seg1_r02 + s1_t04 * s1_t23
+            + s1_t09 * s1_t24;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t16 - fk_seg1_r12 + s1_t09 * s1_t23
+            + s1_t05 * s1_t24;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t15 + s1_t19 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t21 * s1_t25;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t21 * s1_t26;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
+            + -1.8e-5 * s1_t20 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         // outputs
         [
             [fk_seg2_r00, fk_seg2_r01, fk_seg2_r02, fk_seg2_px],
@@ -185,14 +185,14 @@ pub mod f64 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -205,42 +205,42 @@ pub mod f64 {
         let s1_t05 = s_phi2 * s_phi2;
         let s1_t06 = s1_t01 * kappa2 * kappa2;
         let s1_t07 = -1.8e-5 * s1_t06;
-        let s1_t08 = c_phi2 * s_phi2;
-        let s1_t09 = kappa2 * s1_t02;
-        let s1_t10 = -0.006 * s1_t09;
-        let s1_t11 = c_phi2 * s1_t10;
-        let s1_t12 = fk_seg1_r02 * s1_t11;
-        let s1_t13 = s_phi2 * s1_t10;
-        let s1_t14 = 0.006 * s1_t09;
-        let s1_t15 = fk_seg1_r12 * s1_t13;
-        let s1_t16 = kappa2 * s1_t01;
-        let s1_t17 = 1.8e-5 * s1_t16;
-        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t19 = 1.8e-5 * s1_t06;
-        let s1_t20 = fk_seg1_r00 * s1_t07;
-        let s1_t21 = fk_seg1_r01 * s1_t07;
-        let s1_t22 = s1_t08 * s1_t21;
-        let s1_t23 = fk_seg1_r11 * s1_t07;
-        let s1_t24 = fk_seg1_r02 * s1_t19;
-        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t08 = fk_seg1_r00 * s1_t07;
+        let s1_t09 = c_phi2 * s_phi2;
+        let s1_t10 = fk_seg1_r01 * s1_t07;
+        let s1_t11 = s1_t09 * s1_t10;
+        let s1_t12 = kappa2 * s1_t02;
+        let s1_t13 = -0.006 * s1_t12;
+        let s1_t14 = c_phi2 * s1_t13;
+        let s1_t15 = fk_seg1_r02 * s1_t14;
+        let s1_t16 = s_phi2 * s1_t13;
+        let s1_t17 = 0.006 * s1_t12;
+        let s1_t18 = fk_seg1_r11 * s1_t07;
+        let s1_t19 = fk_seg1_r12 * s1_t16;
+        let s1_t20 = kappa2 * s1_t01;
+        let s1_t21 = 1.8e-5 * s1_t20;
+        let s1_t22 = 1.8e-5 * s1_t06;
+        let s1_t23 = fk_seg1_r02 * s1_t22;
+        let s1_t24 = fk_seg1_r12 * s1_t22;
+        let s1_t25 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
         let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
-        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
-            + s1_t05 * s1_t21;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
-        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
-            + s1_t04 * s1_t21;
-        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
-        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
-            + s1_t08 * s1_t25;
-        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
-            + s1_t05 * s1_t25;
-        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
-        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
-        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * s1_t08 + s1_t11 + s1_t15;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t08 * s1_t09 + s1_t05 * s1_t10
+            + fk_seg1_r02 * s1_t16;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t17 * s1_t25;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t09 * s1_t18 + fk_seg1_r12 * s1_t14
+            + s1_t04 * s1_t10;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t11 + s1_t05 * s1_t18 + s1_t19;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t17 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t14 - fk_seg1_r02 + s1_t04 * s1_t23
+            + s1_t09 * s1_t24;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t16 - fk_seg1_r12 + s1_t09 * s1_t23
+            + s1_t05 * s1_t24;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t15 + s1_t19 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t21 * s1_t25;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t21 * s1_t26;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
+            + -1.8e-5 * s1_t20 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -315,20 +315,20 @@ pub mod f64 {
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
         let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let s0_t4 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t5 = c_phi1 * s_phi1 * s0_t4;
+        let s0_t6 = kappa1 * s0_t2;
+        let s0_t7 = 0.016 * s0_t6;
+        let s0_t8 = -0.016 * s0_t6;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r01 = s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t7;
+        let fk_seg1_r10 = s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t7;
         let fk_seg1_r20 = c_phi1 * s0_t8;
         let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_r22 = s0_t4 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
@@ -338,43 +338,43 @@ pub mod f64 {
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
         let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t05 = kappa2 * s1_t02;
+        let s1_t06 = -0.006 * s1_t05;
+        let s1_t07 = c_phi2 * s1_t06;
+        let s1_t08 = s_phi2 * s1_t06;
+        let s1_t09 = 0.006 * s1_t05;
+        let s1_t10 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t11 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t12 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t13 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t14 = c_phi2 * s1_t09;
+        let s1_t15 = s_phi2 * s1_t09;
+        let s1_t16 = c_phi2 * s1_t10;
+        let s1_t17 = s_phi2 * s1_t10;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r02 * s1_t07 + fk_seg1_r00 * s1_t11
+            + fk_seg1_r01 * s1_t12;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t08 + fk_seg1_r00 * s1_t12
+            + fk_seg1_r01 * s1_t13;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t04 + fk_seg1_r00 * s1_t14
+            + fk_seg1_r01 * s1_t15;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r12 * s1_t07 + fk_seg1_r10 * s1_t11
+            + fk_seg1_r11 * s1_t12;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r12 * s1_t08 + fk_seg1_r10 * s1_t12
+            + fk_seg1_r11 * s1_t13;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t04 + fk_seg1_r10 * s1_t14
+            + fk_seg1_r11 * s1_t15;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r22 * s1_t07 + fk_seg1_r20 * s1_t11
+            + fk_seg1_r21 * s1_t12;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r22 * s1_t08 + fk_seg1_r20 * s1_t12
+            + fk_seg1_r21 * s1_t13;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t04 + fk_seg1_r20 * s1_t14
+            + fk_seg1_r21 * s1_t15;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + fk_seg1_r00 * s1_t16
+            + fk_seg1_r01 * s1_t17;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + fk_seg1_r10 * s1_t16
+            + fk_seg1_r11 * s1_t17;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22 + fk_seg1_r20 * s1_t16
+            + fk_seg1_r21 * s1_t17;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -442,136 +442,136 @@ pub mod f64 {
         let s3_t20 = -0.06 * s2_t02;
         let s3_t21 = 1.8e-5 * s1_t01;
         let s3_t22 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
-        let s3_t23 = c_phi2 * s3_t21;
-        let s3_t24 = kappa2 * s3_t23;
-        let s3_t25 = 0.0018 * s2_t01;
-        let s3_t26 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
-        let s3_t27 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
-        let s3_t28 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
-        let s3_t29 = s0_t4 * s3_t17;
-        let s3_t30 = s3_t04 * s0_t4;
-        let s3_t31 = fk_seg1_r00 * s3_t29 + fk_seg1_r01 * s3_t30 + fk_seg1_r02 * s0_t6;
-        let s3_t32 = fk_seg1_r10 * s3_t29 + fk_seg1_r11 * s3_t30 + fk_seg1_r12 * s0_t6;
-        let s3_t33 = fk_seg1_r20 * s3_t29 + fk_seg1_r21 * s3_t30 + fk_seg1_r22 * s0_t6;
-        let s3_t34 = s3_t05 * s0_t4;
-        let s3_t35 = s0_t4 * s3_t19;
-        let s3_t36 = 0.000128 * s0_t1 * s3_t00;
-        let s3_t37 = fk_seg1_r12 * s3_t36;
-        let s3_t38 = fk_seg1_r22 * s3_t36;
-        let s3_t39 = fk_seg1_r02 * s3_t36;
-        let s3_t40 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
-        let s3_t41 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
-        let s3_t42 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
-        let s3_t43 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
-        let s3_t44 = -2.16e-7 * kappa2 * s3_t08;
-        let s3_t45 = s1_t07 * s3_t18;
-        let s3_t46 = s3_t09 * s1_t07;
-        let s3_t47 = -1.8e-5 * s1_t01;
-        let s3_t48 = s3_t06 * s3_t47;
-        let s3_t49 = fk_seg2_r00 * s3_t45 + fk_seg2_r01 * s3_t46 + fk_seg2_r02 * s3_t48;
-        let s3_t50 = fk_seg2_r10 * s3_t45 + fk_seg2_r11 * s3_t46 + fk_seg2_r12 * s3_t48;
-        let s3_t51 = fk_seg2_r20 * s3_t45 + fk_seg2_r21 * s3_t46 + fk_seg2_r22 * s3_t48;
-        let s3_t52 = s3_t10 * s1_t07;
-        let s3_t53 = s1_t07 * s3_t16;
-        let s3_t54 = s3_t06 * s3_t21;
-        let s3_t55 = fk_seg2_r12 * s3_t54;
-        let s3_t56 = fk_seg2_r22 * s3_t54;
-        let s3_t57 = fk_seg2_r02 * s3_t54;
-        let s3_t58 = s3_t47 * kappa2 * s_phi2;
-        let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
-        let s3_t60 = -0.000216 * kappa3 * s3_t13;
-        let s3_t61 = kappa3 * c_phi3;
-        let s3_t62 = s3_t20 * s3_t61;
-        let s3_t63 = kappa3 * s_phi3;
-        let s3_t64 = s3_t20 * s3_t63;
-        let s3_t65 = -0.0018 * s2_t01;
-        let s3_t66 = s3_t11 * s3_t65;
-        let s3_t67 = s3_t63 * s3_t65;
-        let s3_t68 = s3_t25 * s3_t61;
-        let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
-        let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
-        let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
-        let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
-        let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
-        let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
-        let s3_t75 = s3_t23 + c_phi2 * s3_t43;
-        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t43;
-        let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
-        let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
-        let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
-        let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
-        let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
-        let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
-        let s3_t83 = c_phi3 * s3_t25 + c_phi3 * s3_t59;
-        let s3_t84 = s_phi3 * s3_t25 + s_phi3 * s3_t59;
+        let s3_t23 = 0.0018 * s2_t01;
+        let s3_t24 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t25 = 0.000128 * s0_t1 * s3_t00;
+        let s3_t26 = fk_seg1_r12 * s3_t25;
+        let s3_t27 = fk_seg1_r22 * s3_t25;
+        let s3_t28 = fk_seg1_r02 * s3_t25;
+        let s3_t29 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
+        let s3_t30 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
+        let s3_t31 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
+        let s3_t32 = -2.16e-7 * kappa2 * s3_t08;
+        let s3_t33 = s1_t05 * s3_t18;
+        let s3_t34 = s3_t09 * s1_t05;
+        let s3_t35 = s3_t10 * s1_t05;
+        let s3_t36 = s1_t05 * s3_t16;
+        let s3_t37 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
+        let s3_t38 = -0.000216 * kappa3 * s3_t13;
+        let s3_t39 = kappa3 * c_phi3;
+        let s3_t40 = s3_t20 * s3_t39;
+        let s3_t41 = kappa3 * s_phi3;
+        let s3_t42 = s3_t20 * s3_t41;
+        let s3_t43 = -0.0018 * s2_t01;
+        let s3_t44 = s3_t11 * s3_t43;
+        let s3_t45 = s3_t41 * s3_t43;
+        let s3_t46 = s3_t23 * s3_t39;
+        let s3_t47 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
+        let s3_t48 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
+        let s3_t49 = c_phi3 * s3_t23 + c_phi3 * s3_t37;
+        let s3_t50 = s_phi3 * s3_t23 + s_phi3 * s3_t37;
+        let s3_t51 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
+        let s3_t52 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
+        let s3_t53 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
+        let s3_t54 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
+        let s3_t55 = -1.8e-5 * s1_t01;
+        let s3_t56 = s3_t06 * s3_t55;
+        let s3_t57 = c_phi2 * s3_t21;
+        let s3_t58 = kappa2 * s3_t57;
+        let s3_t59 = s3_t05 * fk_seg1_r11 + s3_t04 * fk_seg1_r10;
+        let s3_t60 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
+        let s3_t61 = s0_t6 * s3_t17;
+        let s3_t62 = s3_t04 * s0_t6;
+        let s3_t63 = fk_seg1_r02 * s0_t4 + fk_seg1_r00 * s3_t61 + fk_seg1_r01 * s3_t62;
+        let s3_t64 = fk_seg1_r12 * s0_t4 + fk_seg1_r10 * s3_t61 + fk_seg1_r11 * s3_t62;
+        let s3_t65 = fk_seg1_r22 * s0_t4 + fk_seg1_r20 * s3_t61 + fk_seg1_r21 * s3_t62;
+        let s3_t66 = s3_t05 * s0_t6;
+        let s3_t67 = s0_t6 * s3_t19;
+        let s3_t68 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
+        let s3_t69 = fk_seg2_r00 * s3_t33 + fk_seg2_r01 * s3_t34 + fk_seg2_r02 * s3_t56;
+        let s3_t70 = fk_seg2_r10 * s3_t33 + fk_seg2_r11 * s3_t34 + fk_seg2_r12 * s3_t56;
+        let s3_t71 = fk_seg2_r20 * s3_t33 + fk_seg2_r21 * s3_t34 + fk_seg2_r22 * s3_t56;
+        let s3_t72 = s3_t06 * s3_t21;
+        let s3_t73 = fk_seg2_r12 * s3_t72;
+        let s3_t74 = fk_seg2_r22 * s3_t72;
+        let s3_t75 = fk_seg2_r02 * s3_t72;
+        let s3_t76 = s3_t55 * kappa2 * s_phi2;
+        let s3_t77 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
+        let s3_t78 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
+        let s3_t79 = fk_seg1_r01 * fk_seg3_pz + fk_seg1_r21 * fk_seg1_px;
+        let s3_t80 = fk_seg1_r00 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_px;
+        let s3_t81 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
+        let s3_t82 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
+        let s3_t83 = s3_t57 + c_phi2 * s3_t68;
+        let s3_t84 = s_phi2 * s3_t21 + s_phi2 * s3_t68;
         [
             [
-                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t28
-                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t27,
-                fk_seg1_pz * s3_t37 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t38
-                    + fk_seg1_py * s3_t33 + fk_seg3_pz * s3_t32 + s3_t34 * s3_t70
-                    + s3_t35 * s3_t69,
-                fk_seg1_r02 * s3_t44 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
-                    + fk_seg2_py * s3_t42 + s3_t16 * s3_t77 + s3_t18 * s3_t78
-                    + fk_seg3_pz * s3_t41,
-                fk_seg1_r01 * s3_t24 + fk_seg2_pz * s3_t55 + fk_seg3_py * s3_t56
-                    + fk_seg1_r00 * s3_t58 + fk_seg2_py * s3_t51 + fk_seg3_pz * s3_t50
-                    + s3_t52 * s3_t77 + s3_t53 * s3_t78,
-                fk_seg2_r02 * s3_t60 + fk_seg2_r00 * s3_t83 + fk_seg2_r01 * s3_t84,
-                fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
+                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t60
+                    + s3_t17 * s3_t77 + s3_t19 * s3_t78 + fk_seg3_pz * s3_t59,
+                fk_seg1_pz * s3_t26 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t27
+                    + fk_seg1_py * s3_t65 + fk_seg3_pz * s3_t64 + s3_t66 * s3_t78
+                    + s3_t67 * s3_t77,
+                fk_seg1_r02 * s3_t32 + fk_seg2_py * s3_t31 + s3_t16 * s3_t47
+                    + s3_t18 * s3_t48 + fk_seg3_pz * s3_t30 + fk_seg1_r00 * s3_t83
+                    + fk_seg1_r01 * s3_t84,
+                s3_t35 * s3_t47 + s3_t36 * s3_t48 + fk_seg1_r01 * s3_t58
+                    + fk_seg2_pz * s3_t73 + fk_seg3_py * s3_t74 + fk_seg1_r00 * s3_t76
+                    + fk_seg2_py * s3_t71 + fk_seg3_pz * s3_t70,
+                fk_seg2_r02 * s3_t38 + fk_seg2_r00 * s3_t49 + fk_seg2_r01 * s3_t50,
+                fk_seg2_r00 * s3_t45 + fk_seg2_r01 * s3_t46,
             ],
             [
-                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t26
-                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t28,
-                c_phi1 * s0_t3 + fk_seg1_px * s3_t38 + fk_seg3_pz * s3_t39
-                    + fk_seg1_pz * s3_t31 + fk_seg3_px * s3_t33 + s3_t34 * s3_t72
-                    + s3_t35 * s3_t71,
-                fk_seg1_r12 * s3_t44 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
-                    + fk_seg2_pz * s3_t40 + s3_t16 * s3_t79 + s3_t18 * s3_t80
-                    + fk_seg3_px * s3_t42,
-                fk_seg2_px * s3_t56 + fk_seg3_pz * s3_t57 + fk_seg1_r10 * s3_t58
-                    + fk_seg1_r11 * s3_t24 + fk_seg2_pz * s3_t49 + fk_seg3_px * s3_t51
-                    + s3_t52 * s3_t79 + s3_t53 * s3_t80,
-                fk_seg2_r12 * s3_t60 + fk_seg2_r10 * s3_t83 + fk_seg2_r11 * s3_t84,
-                fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
+                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t24
+                    + s3_t17 * s3_t79 + s3_t19 * s3_t80 + fk_seg3_px * s3_t60,
+                c_phi1 * s0_t3 + fk_seg1_px * s3_t27 + fk_seg3_pz * s3_t28
+                    + fk_seg1_pz * s3_t63 + fk_seg3_px * s3_t65 + s3_t66 * s3_t80
+                    + s3_t67 * s3_t79,
+                fk_seg1_r12 * s3_t32 + fk_seg2_pz * s3_t29 + s3_t16 * s3_t51
+                    + s3_t18 * s3_t52 + fk_seg3_px * s3_t31 + fk_seg1_r10 * s3_t83
+                    + fk_seg1_r11 * s3_t84,
+                s3_t35 * s3_t51 + s3_t36 * s3_t52 + fk_seg2_px * s3_t74
+                    + fk_seg3_pz * s3_t75 + fk_seg1_r10 * s3_t76 + fk_seg1_r11 * s3_t58
+                    + fk_seg2_pz * s3_t69 + fk_seg3_px * s3_t71,
+                fk_seg2_r12 * s3_t38 + fk_seg2_r10 * s3_t49 + fk_seg2_r11 * s3_t50,
+                fk_seg2_r10 * s3_t45 + fk_seg2_r11 * s3_t46,
             ],
             [
-                fk_seg1_px * s3_t27 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
-                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t26,
-                fk_seg1_py * s3_t39 + fk_seg3_px * s3_t37 + fk_seg1_px * s3_t32
-                    + fk_seg3_py * s3_t31 + s3_t34 * s3_t74 + s3_t35 * s3_t73,
-                fk_seg1_r22 * s3_t44 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
-                    + fk_seg2_px * s3_t41 + s3_t16 * s3_t81 + s3_t18 * s3_t82
-                    + fk_seg3_py * s3_t40,
-                fk_seg2_py * s3_t57 + fk_seg3_px * s3_t55 + fk_seg1_r20 * s3_t58
-                    + fk_seg1_r21 * s3_t24 + fk_seg2_px * s3_t50 + fk_seg3_py * s3_t49
-                    + s3_t52 * s3_t81 + s3_t53 * s3_t82,
-                fk_seg2_r22 * s3_t60 + fk_seg2_r20 * s3_t83 + fk_seg2_r21 * s3_t84,
-                fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
+                fk_seg1_px * s3_t59 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t81
+                    + s3_t19 * s3_t82 + fk_seg3_py * s3_t24,
+                fk_seg1_py * s3_t28 + fk_seg3_px * s3_t26 + fk_seg1_px * s3_t64
+                    + fk_seg3_py * s3_t63 + s3_t66 * s3_t82 + s3_t67 * s3_t81,
+                fk_seg1_r22 * s3_t32 + fk_seg2_px * s3_t30 + s3_t16 * s3_t53
+                    + s3_t18 * s3_t54 + fk_seg3_py * s3_t29 + fk_seg1_r20 * s3_t83
+                    + fk_seg1_r21 * s3_t84,
+                s3_t35 * s3_t53 + s3_t36 * s3_t54 + fk_seg2_py * s3_t75
+                    + fk_seg3_px * s3_t73 + fk_seg1_r20 * s3_t76 + fk_seg1_r21 * s3_t58
+                    + fk_seg2_px * s3_t70 + fk_seg3_py * s3_t69,
+                fk_seg2_r22 * s3_t38 + fk_seg2_r20 * s3_t49 + fk_seg2_r21 * s3_t50,
+                fk_seg2_r20 * s3_t45 + fk_seg2_r21 * s3_t46,
             ],
             [
-                s3_t26,
-                s3_t31,
-                s3_t40,
-                s3_t49,
+                s3_t24,
+                s3_t63,
+                s3_t29,
+                s3_t69,
                 s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
-                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
+                fk_seg3_r00 * s3_t40 + fk_seg3_r01 * s3_t42 + fk_seg3_r02 * s3_t44,
             ],
             [
-                s3_t27,
-                s3_t32,
-                s3_t41,
-                s3_t50,
+                s3_t59,
+                s3_t64,
+                s3_t30,
+                s3_t70,
                 s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
-                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
+                fk_seg3_r10 * s3_t40 + fk_seg3_r11 * s3_t42 + fk_seg3_r12 * s3_t44,
             ],
             [
-                s3_t28,
-                s3_t33,
-                s3_t42,
-                s3_t51,
+                s3_t60,
+                s3_t65,
+                s3_t31,
+                s3_t71,
                 s3_t14 * fk_seg3_r20 + s3_t15 * fk_seg3_r21,
-                fk_seg3_r20 * s3_t62 + fk_seg3_r21 * s3_t64 + fk_seg3_r22 * s3_t66,
+                fk_seg3_r20 * s3_t40 + fk_seg3_r21 * s3_t42 + fk_seg3_r22 * s3_t44,
             ],
         ]
     }
@@ -600,20 +600,20 @@ pub mod f64 {
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
         let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let s0_t4 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t5 = c_phi1 * s_phi1 * s0_t4;
+        let s0_t6 = kappa1 * s0_t2;
+        let s0_t7 = 0.016 * s0_t6;
+        let s0_t8 = -0.016 * s0_t6;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r01 = s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t7;
+        let fk_seg1_r10 = s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t7;
         let fk_seg1_r20 = c_phi1 * s0_t8;
         let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_r22 = s0_t4 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
@@ -624,42 +624,42 @@ pub mod f64 {
         let s1_t03 = 0.006 * s1_t02;
         let s1_t04 = s1_t01 * kappa2 * kappa2;
         let s1_t05 = -1.8e-5 * s1_t04;
-        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
-        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
-        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = 1.8e-5 * s1_t04;
-        let s1_t12 = s_phi2 * s1_t11;
-        let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r02 * s1_t13;
-        let s1_t15 = c_phi2 * s1_t11;
-        let s1_t16 = fk_seg1_r12 * s1_t13;
-        let s1_t17 = fk_seg1_r22 * s1_t13;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
-            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let s1_t06 = 1.8e-5 * s1_t04;
+        let s1_t07 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t08 = kappa2 * s1_t03;
+        let s1_t09 = fk_seg1_r02 * s1_t08;
+        let s1_t10 = fk_seg1_r12 * s1_t08;
+        let s1_t11 = fk_seg1_r22 * s1_t08;
+        let s1_t12 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t13 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t14 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r10;
+        let s1_t15 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t16 = c_phi2 * s1_t06;
+        let s1_t17 = s_phi2 * s1_t06;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t12
+            - c_phi2 * (s1_t09 + fk_seg1_r01 * s1_t17);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t13
+            - s_phi2 * (s1_t09 + fk_seg1_r00 * s1_t16);
         let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
-            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t07;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t12
+            - c_phi2 * (s1_t10 + fk_seg1_r11 * s1_t17);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t13
+            - s_phi2 * (s1_t10 + fk_seg1_r10 * s1_t16);
         let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
-            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t14;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t12
+            - c_phi2 * (s1_t11 + fk_seg1_r21 * s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t13
+            - s_phi2 * (s1_t11 + fk_seg1_r20 * s1_t16);
         let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t10;
+            + kappa2 * 0.006 * s1_t02 * s1_t15;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t07;
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t15;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -752,110 +752,109 @@ pub mod f64 {
         let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
         let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
         let s4_t12 = -2.16e-7 * s4_t04;
-        let s4_t13 = s1_t06 + 1.0;
-        let s4_t14 = s1_t07 + 1.0;
+        let s4_t13 = s1_t12 + 1.0;
+        let s4_t14 = s1_t13 + 1.0;
         let s4_t15 = s1_t05 + 1.0;
         let s4_t16 = s1_t00 * s4_t03;
         let s4_t17 = kappa2 * s4_t12;
         let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
-        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t19 = s4_t01 - s4_t02;
         let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
         let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
-        let s4_t22 = s4_t01 - s4_t02;
-        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
-        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+        let s4_t22 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t23 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t24 = fk_seg1_r02 * s4_t23;
+        let s4_t25 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t26 = fk_seg1_r12 * s4_t23;
+        let s4_t27 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t28 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t29 = s_phi2 * dt_fk_seg1_r11 + c_phi2 * dt_fk_seg1_r10;
+        let s4_t30 = 3.6e-5 * kappa2 * s1_t01
             - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
-        let s4_t25 = fk_seg1_r01 * s4_t24;
-        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
-        let s4_t27 = fk_seg1_r02 * s4_t26;
-        let s4_t28 = fk_seg1_r00 * s4_t24;
-        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
-        let s4_t30 = fk_seg1_r11 * s4_t24;
-        let s4_t31 = fk_seg1_r12 * s4_t26;
-        let s4_t32 = fk_seg1_r10 * s4_t24;
-        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
-        let s4_t34 = fk_seg1_r21 * s4_t24;
-        let s4_t35 = fk_seg1_r22 * s4_t26;
-        let s4_t36 = fk_seg1_r20 * s4_t24;
-        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t31 = fk_seg1_r00 * s4_t30;
+        let s4_t32 = fk_seg1_r01 * s4_t30;
+        let s4_t33 = fk_seg1_r11 * s4_t30;
+        let s4_t34 = fk_seg1_r10 * s4_t30;
+        let s4_t35 = fk_seg1_r21 * s4_t30;
+        let s4_t36 = fk_seg1_r22 * s4_t23;
+        let s4_t37 = fk_seg1_r20 * s4_t30;
         let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
+            + kappa2_d * (-s4_t01 * s4_t31 - c_phi2 * (s4_t24 + s_phi2 * s4_t32))
             + phi2_d
                 * (fk_seg1_r02 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t19))
+            - c_phi2 * (s4_t25 + s1_t17 * dt_fk_seg1_r01);
         let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
+            + kappa2_d * (-s_phi2 * (s4_t24 + c_phi2 * s4_t31) - s4_t02 * s4_t32)
             + phi2_d
                 * (fk_seg1_r02 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
-            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+                        * (fk_seg1_r01 * s4_t21 + 1.8e-5 * fk_seg1_r00 * s4_t19))
+            - s_phi2 * (s4_t25 + s1_t16 * dt_fk_seg1_r00);
         let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
             + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
-                    - fk_seg1_r02 * s4_t24);
+                * (0.006 * s1_t02 * s1_t07 - s4_t00 * s4_t04 * 2.16e-7 * s1_t07
+                    - fk_seg1_r02 * s4_t30);
         let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
+            - c_phi2 * (s4_t27 + s1_t17 * dt_fk_seg1_r11)
+            + kappa2_d * (-c_phi2 * (s4_t26 + s_phi2 * s4_t33) - s4_t01 * s4_t34)
             + phi2_d
                 * (fk_seg1_r12 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t19));
         let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
+            + kappa2_d * (-s4_t02 * s4_t33 - s_phi2 * (s4_t26 + c_phi2 * s4_t34))
             + phi2_d
                 * (fk_seg1_r12 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
-            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+                        * (1.8e-5 * fk_seg1_r10 * s4_t19 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t27 + s1_t16 * dt_fk_seg1_r10);
         let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
-            + kappa2 * 0.006 * s1_t02 * s4_t19
+            + kappa2 * 0.006 * s1_t02 * s4_t29
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
-                    - fk_seg1_r12 * s4_t24);
+                * (0.006 * s1_t02 * s1_t14 - s4_t00 * s4_t04 * 2.16e-7 * s1_t14
+                    - fk_seg1_r12 * s4_t30);
         let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
+            - c_phi2 * (s4_t28 + s1_t17 * dt_fk_seg1_r21)
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t35 + s4_t36) - s4_t01 * s4_t37)
             + phi2_d
                 * (fk_seg1_r22 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t19));
         let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
+            - s_phi2 * (s4_t28 + s1_t16 * dt_fk_seg1_r20)
+            + kappa2_d * (-s_phi2 * (s4_t36 + c_phi2 * s4_t37) - s4_t02 * s4_t35)
             + phi2_d
                 * (fk_seg1_r22 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
-            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
-        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+                        * (1.8e-5 * fk_seg1_r20 * s4_t19 + fk_seg1_r21 * s4_t21));
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15 + kappa2 * 0.006 * s1_t02 * s4_t20
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
-            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
-                    - fk_seg1_r22 * s4_t24);
+                * (0.006 * s1_t02 * s1_t15 - s4_t00 * s4_t04 * 2.16e-7 * s1_t15
+                    - fk_seg1_r22 * s4_t30);
         let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
             + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
-                    - s_phi2 * fk_seg1_r01 * s4_t23);
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t22
+                    - s_phi2 * fk_seg1_r01 * s4_t22);
         let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
-            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t29
             + kappa2_d
-                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
-                    - s_phi2 * fk_seg1_r11 * s4_t23);
+                * (fk_seg1_r12 * s4_t17 - s_phi2 * fk_seg1_r11 * s4_t22
+                    - c_phi2 * fk_seg1_r10 * s4_t22);
         let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
-            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2 * s1_t01 * 1.8e-5 * s4_t20
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2_d
-                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
-                    - s_phi2 * fk_seg1_r21 * s4_t23);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t22
+                    - s_phi2 * fk_seg1_r21 * s4_t22);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
@@ -978,68 +977,68 @@ pub mod f64 {
         let s6_t004 = -fk_seg3_px;
         let s6_t005 = -fk_seg3_py;
         let s6_t006 = -fk_seg3_pz;
-        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
-        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
-        let s6_t009 = -0.000216 * kappa3 * s5_t04;
-        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
-        let s6_t011 = 0.016 * s6_t010;
-        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t007 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t008 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t009 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t010 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t011 = -0.000216 * kappa3 * s5_t04;
+        let s6_t012 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
         let s6_t013 = 0.016 * s6_t012;
-        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
-        let s6_t015 = 0.016 * s6_t014;
-        let s6_t016 = fk_seg1_py + s6_t005;
-        let s6_t017 = fk_seg1_pz + s6_t006;
-        let s6_t018 = fk_seg1_px + s6_t004;
-        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
-        let s6_t020 = 0.006 * s6_t019;
-        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
-        let s6_t022 = 0.006 * s6_t021;
-        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
-        let s6_t024 = 0.006 * s6_t023;
-        let s6_t025 = fk_seg2_py + s6_t005;
-        let s6_t026 = fk_seg2_pz + s6_t006;
-        let s6_t027 = fk_seg2_px + s6_t004;
-        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
-        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
-        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
-        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
-        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
-        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
-        let s6_t035 = s0_t2 * s6_t034;
-        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
-        let s6_t037 = s0_t2 * s6_t036;
-        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
-        let s6_t039 = s0_t2 * s6_t038;
-        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
-        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
-        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
-        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
-        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
-        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
-        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
-        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
-        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
-        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
-        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
-        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
-        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
-        let s6_t053 = s1_t02 * s6_t052;
-        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
-        let s6_t055 = s1_t02 * s6_t054;
-        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
-        let s6_t057 = s1_t02 * s6_t056;
-        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
-        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
-        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
-        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
-        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
-        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
-        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
-        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
-        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t014 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t015 = 0.006 * s6_t014;
+        let s6_t016 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t017 = 0.006 * s6_t016;
+        let s6_t018 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t019 = 0.006 * s6_t018;
+        let s6_t020 = fk_seg2_py + s6_t005;
+        let s6_t021 = fk_seg2_pz + s6_t006;
+        let s6_t022 = fk_seg1_pz + s6_t006;
+        let s6_t023 = fk_seg1_py + s6_t005;
+        let s6_t024 = fk_seg1_px + s6_t004;
+        let s6_t025 = fk_seg2_px + s6_t004;
+        let s6_t026 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
+        let s6_t027 = s0_t2 * s6_t026;
+        let s6_t028 = fk_seg2_r11 * s6_t021 - fk_seg2_r21 * s6_t020;
+        let s6_t029 = fk_seg2_r10 * s6_t021 - fk_seg2_r20 * s6_t020;
+        let s6_t030 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t031 = s1_t02 * s6_t030;
+        let s6_t032 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t033 = s1_t02 * s6_t032;
+        let s6_t034 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t035 = s1_t02 * s6_t034;
+        let s6_t036 = c_phi2 * s6_t029 + s_phi2 * s6_t028;
+        let s6_t037 = fk_seg2_r12 * s6_t021 - fk_seg2_r22 * s6_t020;
+        let s6_t038 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t039 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t040 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t041 = fk_seg1_r01 * s6_t023 - fk_seg1_r11 * s6_t024;
+        let s6_t042 = fk_seg1_r02 * s6_t023 - fk_seg1_r12 * s6_t024;
+        let s6_t043 = fk_seg1_r12 * s6_t022 - fk_seg1_r22 * s6_t023;
+        let s6_t044 = fk_seg1_r02 * s6_t022 - fk_seg1_r22 * s6_t024;
+        let s6_t045 = fk_seg2_r01 * s6_t021 - fk_seg2_r21 * s6_t025;
+        let s6_t046 = fk_seg2_r00 * s6_t021 - fk_seg2_r20 * s6_t025;
+        let s6_t047 = fk_seg2_r01 * s6_t020 - fk_seg2_r11 * s6_t025;
+        let s6_t048 = fk_seg2_r00 * s6_t020 - fk_seg2_r10 * s6_t025;
+        let s6_t049 = c_phi2 * s6_t046 + s_phi2 * s6_t045;
+        let s6_t050 = fk_seg2_r02 * s6_t021 - fk_seg2_r22 * s6_t025;
+        let s6_t051 = c_phi2 * s6_t048 + s_phi2 * s6_t047;
+        let s6_t052 = fk_seg2_r02 * s6_t020 - fk_seg2_r12 * s6_t025;
+        let s6_t053 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t054 = 0.016 * s6_t053;
+        let s6_t055 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t056 = 0.016 * s6_t055;
+        let s6_t057 = fk_seg1_r11 * s6_t022 - fk_seg1_r21 * s6_t023;
+        let s6_t058 = fk_seg1_r10 * s6_t022 - fk_seg1_r20 * s6_t023;
+        let s6_t059 = fk_seg1_r01 * s6_t022 - fk_seg1_r21 * s6_t024;
+        let s6_t060 = fk_seg1_r00 * s6_t022 - fk_seg1_r20 * s6_t024;
+        let s6_t061 = fk_seg1_r00 * s6_t023 - fk_seg1_r10 * s6_t024;
+        let s6_t062 = s_phi1 * fk_seg1_r11 + c_phi1 * fk_seg1_r10;
+        let s6_t063 = s0_t2 * s6_t062;
+        let s6_t064 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t065 = s0_t2 * s6_t064;
+        let s6_t066 = s_phi1 * s6_t041 + c_phi1 * s6_t061;
+        let s6_t067 = c_phi1 * s6_t058 + s_phi1 * s6_t057;
+        let s6_t068 = c_phi1 * s6_t060 + s_phi1 * s6_t059;
         let s6_t069 = sphj2(0.008 * kappa1);
         let s6_t070 = sphj2(0.003 * kappa2);
         let s6_t071 = s4_t03 * s4_t03;
@@ -1050,348 +1049,344 @@ pub mod f64 {
         let s6_t076 = sphj2(0.016 * kappa1);
         let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
         let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
-        let s6_t079 = s_phi1 * s6_t017;
-        let s6_t080 = c_phi1 * s6_t016;
-        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t079 = s_phi1 * s6_t022;
+        let s6_t080 = c_phi1 * s6_t023;
+        let s6_t081 = s0_t2 * s6_t022;
         let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
         let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
-        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t085 = kappa1 * 0.016 * s6_t037;
-        let s6_t086 = kappa1 * 0.016 * s6_t039;
-        let s6_t087 = 2.916e-15 * s1_t08;
-        let s6_t088 = s_phi2 * s6_t026;
-        let s6_t089 = c_phi2 * s6_t025;
-        let s6_t090 = s1_t02 * s6_t026;
-        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
-        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
-        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t094 = kappa2 * 0.006 * s6_t055;
-        let s6_t095 = kappa2 * 0.006 * s6_t057;
-        let s6_t096 = 2.916e-9 * s2_t08;
-        let s6_t097 = c_phi1 * s6_t017;
-        let s6_t098 = s_phi1 * s6_t018;
-        let s6_t099 = s0_t2 * s6_t018;
-        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
-        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
-        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t103 = kappa1 * 0.016 * s6_t035;
-        let s6_t104 = 2.916e-15 * s1_t09;
-        let s6_t105 = c_phi2 * s6_t026;
-        let s6_t106 = s_phi2 * s6_t027;
-        let s6_t107 = s1_t02 * s6_t027;
-        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
-        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
-        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t111 = kappa2 * 0.006 * s6_t053;
-        let s6_t112 = 2.916e-9 * s2_t09;
-        let s6_t113 = s_phi1 * s6_t016;
-        let s6_t114 = c_phi1 * s6_t018;
-        let s6_t115 = s0_t2 * s6_t016;
-        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
-        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
-        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t119 = 2.916e-15 * s1_t10;
-        let s6_t120 = s_phi2 * s6_t025;
-        let s6_t121 = c_phi2 * s6_t027;
-        let s6_t122 = s1_t02 * s6_t025;
-        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
-        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
-        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t126 = 2.916e-9 * s2_t10;
-        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
-        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
-        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
-        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
-            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
-        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
-            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
-        let s6_t141 = -0.016 * s6_t012;
-        let s6_t142 = -0.016 * s6_t014;
-        let s6_t143 = -0.006 * s6_t021;
-        let s6_t144 = -0.006 * s6_t023;
-        let s6_t145 = -0.016 * s6_t010;
-        let s6_t146 = -0.006 * s6_t019;
-        let s6_t147 = -c_phi2 * s4_t23;
-        let s6_t148 = -s_phi2 * s4_t23;
-        let s6_t149 = -c_phi3 * s5_t23;
-        let s6_t150 = -s_phi3 * s5_t23;
-        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
-        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
-        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
-        let s6_t160 = -1.048576e-12 * s6_t001;
-        let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t022;
+        let s6_t085 = 2.916e-15 * s1_t07;
+        let s6_t086 = s_phi2 * s6_t021;
+        let s6_t087 = c_phi2 * s6_t020;
+        let s6_t088 = s1_t02 * s6_t021;
+        let s6_t089 = kappa2 * 0.006 * c_phi2 * s6_t088;
+        let s6_t090 = kappa2 * 0.006 * s_phi2 * s6_t088;
+        let s6_t091 = s1_t01 * 1.8e-5 * s4_t00 * s6_t021;
+        let s6_t092 = kappa2 * 0.006 * s6_t033;
+        let s6_t093 = kappa2 * 0.006 * s6_t035;
+        let s6_t094 = 2.916e-9 * s2_t08;
+        let s6_t095 = c_phi1 * s6_t022;
+        let s6_t096 = s_phi1 * s6_t024;
+        let s6_t097 = s0_t2 * s6_t024;
+        let s6_t098 = kappa1 * 0.016 * c_phi1 * s6_t097;
+        let s6_t099 = kappa1 * 0.016 * s_phi1 * s6_t097;
+        let s6_t100 = s0_t1 * 0.000128 * s3_t00 * s6_t024;
+        let s6_t101 = c_phi2 * s6_t021;
+        let s6_t102 = s_phi2 * s6_t025;
+        let s6_t103 = s1_t02 * s6_t025;
+        let s6_t104 = kappa2 * 0.006 * c_phi2 * s6_t103;
+        let s6_t105 = kappa2 * 0.006 * s_phi2 * s6_t103;
+        let s6_t106 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t107 = kappa2 * 0.006 * s6_t031;
+        let s6_t108 = 2.916e-9 * s2_t09;
+        let s6_t109 = s_phi1 * s6_t023;
+        let s6_t110 = c_phi1 * s6_t024;
+        let s6_t111 = s0_t2 * s6_t023;
+        let s6_t112 = kappa1 * 0.016 * c_phi1 * s6_t111;
+        let s6_t113 = kappa1 * 0.016 * s_phi1 * s6_t111;
+        let s6_t114 = s0_t1 * 0.000128 * s3_t00 * s6_t023;
+        let s6_t115 = s_phi2 * s6_t020;
+        let s6_t116 = c_phi2 * s6_t025;
+        let s6_t117 = s1_t02 * s6_t020;
+        let s6_t118 = kappa2 * 0.006 * c_phi2 * s6_t117;
+        let s6_t119 = kappa2 * 0.006 * s_phi2 * s6_t117;
+        let s6_t120 = s1_t01 * 1.8e-5 * s4_t00 * s6_t020;
+        let s6_t121 = 2.916e-9 * s2_t10;
+        let s6_t122 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t123 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t124 = fk_seg2_r12 * s1_t06 + s6_t092;
+        let s6_t125 = fk_seg2_r22 * s1_t06 + s6_t093;
+        let s6_t126 = fk_seg2_r02 * s1_t06 + s6_t107;
+        let s6_t127 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t122;
+        let s6_t128 = -0.006 * s6_t016;
+        let s6_t129 = -0.006 * s6_t018;
+        let s6_t130 = -0.006 * s6_t014;
+        let s6_t131 = -c_phi2 * s4_t22;
+        let s6_t132 = -s_phi2 * s4_t22;
+        let s6_t133 = -c_phi3 * s5_t23;
+        let s6_t134 = -s_phi3 * s5_t23;
+        let s6_t135 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t136 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t137 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t138 = fk_seg2_r02 * s1_t05 - s6_t107;
+        let s6_t139 = fk_seg2_r12 * s1_t05 - s6_t092;
+        let s6_t140 = fk_seg2_r22 * s1_t05 - s6_t093;
+        let s6_t141 = -1.048576e-12 * s6_t001;
+        let s6_t142 = s3_t03 * s3_t03 * s6_t141
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t141);
+        let s6_t143 = 1.6384e-8 * s_phi1 * s6_t122 - 0.000128 * s6_t000;
+        let s6_t144 = kappa1 * 0.016 * s6_t063;
+        let s6_t145 = kappa1 * 0.016 * s6_t065;
+        let s6_t146 = kappa1 * 0.016 * s6_t027;
+        let s6_t147 = 2.916e-15 * s1_t14;
+        let s6_t148 = 2.916e-15 * s1_t15;
+        let s6_t149 = s6_t009 * -3.24e-10 * c_phi2;
+        let s6_t150 = s6_t009 * 3.24e-10 * s_phi2;
+        let s6_t151 = fk_seg1_r12 * s6_t008 + s6_t144;
+        let s6_t152 = fk_seg1_r22 * s6_t008 + s6_t145;
+        let s6_t153 = fk_seg1_r02 * s6_t008 + s6_t146;
+        let s6_t154 = (fk_seg1_r01 * s6_t007 + fk_seg1_r00 * s6_t123)
+            + (fk_seg1_r01 * s6_t149 + fk_seg1_r00 * s6_t150);
+        let s6_t155 = (fk_seg1_r11 * s6_t007 + fk_seg1_r10 * s6_t123)
+            + (fk_seg1_r10 * s6_t150 + fk_seg1_r11 * s6_t149);
+        let s6_t156 = (fk_seg1_r20 * s6_t123 + fk_seg1_r21 * s6_t007)
+            + (fk_seg1_r20 * s6_t150 + fk_seg1_r21 * s6_t149);
+        let s6_t157 = -0.016 * s6_t053;
+        let s6_t158 = -0.016 * s6_t055;
+        let s6_t159 = -0.016 * s6_t012;
+        let s6_t160 = fk_seg1_r02 * s0_t4 - s6_t146;
+        let s6_t161 = fk_seg1_r12 * s0_t4 - s6_t144;
+        let s6_t162 = fk_seg1_r22 * s0_t4 - s6_t145;
         [
             [
-                dt_fk_seg1_r10 * 0.016 * s6_t079 + dt_fk_seg1_r21 * 0.016 * s6_t080
-                    + s6_t015 * dt_fk_seg1_py + s6_t013 * dt_fk_seg3_pz
-                    + dt_fk_seg1_r11 * -0.016 * s6_t097
-                    + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
-                    + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
-                    + phi1_d * (0.016 * s6_t042 + s6_t162),
-                dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
-                    + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
-                    + dt_fk_seg3_py * s6_t132
+                dt_fk_seg1_r21 * 0.016 * s6_t080 + dt_fk_seg1_r11 * -0.016 * s6_t095
+                    + dt_fk_seg1_r20 * -0.016 * s6_t109 + kappa1_d * -c_phi1 * s6_t142
+                    + dt_fk_seg1_r10 * 0.016 * s6_t079 + s6_t056 * dt_fk_seg1_py
+                    + s6_t054 * dt_fk_seg3_pz + dt_fk_seg1_pz * s6_t157
+                    + dt_fk_seg3_py * s6_t158 + phi1_d * (s6_t143 + 0.016 * s6_t067),
+                dt_fk_seg1_r11 * s6_t083 + dt_fk_seg1_r12 * s6_t084
+                    + dt_fk_seg1_r20 * -s6_t112 + dt_fk_seg1_r21 * -s6_t113
+                    + dt_fk_seg1_r22 * -s6_t114 + dt_fk_seg1_r10 * s6_t082
+                    + dt_fk_seg1_pz * s6_t151 + dt_fk_seg3_py * s6_t152
                     + phi1_d * kappa1
-                        * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
-                    + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
-                    + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
+                        * (0.016 * s0_t2 * (c_phi1 * s6_t057 - s_phi1 * s6_t058)
+                            - 0.000128 * s3_t04) + dt_fk_seg1_py * s6_t162
+                    + dt_fk_seg3_pz * s6_t161
                     + kappa1_d
-                        * (0.016 * s0_t2 * s6_t042 - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
-                            + kappa1 * s0_t1 * 0.000256 * s6_t043
-                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162),
-                dt_fk_seg2_r10 * 0.006 * s6_t088 + dt_fk_seg2_r21 * 0.006 * s6_t089
-                    + s6_t024 * dt_fk_seg2_py + s6_t022 * dt_fk_seg3_pz
+                        * (0.016 * s0_t2 * s6_t067 + kappa1 * s0_t1 * 0.000256 * s6_t043
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t143
+                            - s3_t00 * s3_t05 * 4.096e-6 * s6_t067),
+                dt_fk_seg2_r10 * 0.006 * s6_t086 + dt_fk_seg2_r21 * 0.006 * s6_t087
+                    + s6_t019 * dt_fk_seg2_py + s6_t017 * dt_fk_seg3_pz
                     + kappa2_d
-                        * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
+                        * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t085
                             - s1_t00
-                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                    - s6_t002 * s6_t070 * s6_t087))
-                    + dt_fk_seg2_r11 * -0.006 * s6_t105
-                    + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
-                    + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
-                    + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
-                    + phi2_d * (s6_t137 + 0.006 * s6_t058),
-                dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
-                    + dt_fk_seg2_r12 * s6_t093
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t07
+                                    - s6_t002 * s6_t070 * s6_t085))
+                    + dt_fk_seg2_r11 * -0.006 * s6_t101
+                    + dt_fk_seg2_r20 * -0.006 * s6_t115 + dt_fk_seg2_pz * s6_t128
+                    + dt_fk_seg3_py * s6_t129 + dt_fk_seg1_r00 * s6_t131
+                    + dt_fk_seg1_r01 * s6_t132 + s6_t010 * dt_fk_seg1_r02
+                    + phi2_d * (0.006 * s6_t036 + s6_t154),
+                dt_fk_seg2_r10 * s6_t089 + dt_fk_seg2_r11 * s6_t090
+                    + dt_fk_seg2_r12 * s6_t091
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
-                    + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                    + dt_fk_seg2_pz * s6_t124 + dt_fk_seg3_py * s6_t125
                     + phi2_d * kappa2
-                        * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
-                    + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
-                    + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t028 - s_phi2 * s6_t029)
+                            - s1_t01 * 1.8e-5 * s1_t07) + dt_fk_seg2_r20 * -s6_t118
+                    + dt_fk_seg2_r21 * -s6_t119 + dt_fk_seg2_r22 * -s6_t120
+                    + dt_fk_seg2_py * s6_t140 + dt_fk_seg3_pz * s6_t139
                     + kappa2_d
-                        * (0.006 * s1_t02 * s6_t058 + s6_t137
-                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
-                            + kappa2 * s1_t01 * 3.6e-5 * s6_t059
-                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059),
+                        * (0.006 * s1_t02 * s6_t036 - s4_t00 * s4_t04 * 2.16e-7 * s6_t036
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t037
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t037 + s6_t154),
                 kappa3_d
-                    * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
+                    * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t094
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
-                    + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
-                    + s6_t009 * dt_fk_seg2_r02,
+                                - s6_t003 * s6_t073 * s6_t094)) + phi3_d * s6_t135
+                    + dt_fk_seg2_r00 * s6_t133 + dt_fk_seg2_r01 * s6_t134
+                    + s6_t011 * dt_fk_seg2_r02,
                 kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151,
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t135,
             ],
             [
-                dt_fk_seg1_r01 * 0.016 * s6_t097 + dt_fk_seg1_r20 * 0.016 * s6_t098
-                    + s6_t011 * dt_fk_seg1_pz + s6_t015 * dt_fk_seg3_px
-                    + dt_fk_seg1_r00 * -0.016 * s6_t079
-                    + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
-                    + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
-                    + phi1_d * (s6_t138 - 0.016 * s6_t044),
-                dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
-                    + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
-                    + dt_fk_seg3_pz * s6_t135
+                dt_fk_seg1_r01 * 0.016 * s6_t095 + dt_fk_seg1_r20 * 0.016 * s6_t096
+                    + s6_t013 * dt_fk_seg1_pz + dt_fk_seg1_r00 * -0.016 * s6_t079
+                    + dt_fk_seg1_r21 * -0.016 * s6_t110 + kappa1_d * -s_phi1 * s6_t142
+                    + s6_t056 * dt_fk_seg3_px + dt_fk_seg1_px * s6_t158
+                    + dt_fk_seg3_pz * s6_t159 + phi1_d * (s6_t127 - 0.016 * s6_t068),
+                dt_fk_seg1_r20 * s6_t098 + dt_fk_seg1_r21 * s6_t099
+                    + dt_fk_seg1_r22 * s6_t100 + dt_fk_seg1_r00 * -s6_t082
+                    + dt_fk_seg1_r01 * -s6_t083 + dt_fk_seg1_r02 * -s6_t084
+                    + dt_fk_seg1_px * s6_t152 + dt_fk_seg3_pz * s6_t153
+                    + dt_fk_seg1_pz * s6_t160
                     + phi1_d * -kappa1
                         * (0.000128 * s6_t000
-                            + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                    + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
-                    + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
-                    + dt_fk_seg3_px * s6_t156
+                            + 0.016 * s0_t2 * (c_phi1 * s6_t059 - s_phi1 * s6_t060))
+                    + dt_fk_seg3_px * s6_t162
                     + kappa1_d
-                        * (s6_t138 - 0.016 * s0_t2 * s6_t044
-                            + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
-                            - kappa1 * s0_t1 * 0.000256 * s6_t045
-                            + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045),
-                dt_fk_seg2_r01 * 0.006 * s6_t105 + dt_fk_seg2_r20 * 0.006 * s6_t106
-                    + s6_t020 * dt_fk_seg2_pz + s6_t024 * dt_fk_seg3_px
+                        * (s6_t127 - kappa1 * s0_t1 * 0.000256 * s6_t044
+                            + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t044
+                            - 0.016 * s0_t2 * s6_t068
+                            + s3_t00 * s3_t05 * 4.096e-6 * s6_t068),
+                dt_fk_seg2_r01 * 0.006 * s6_t101 + dt_fk_seg2_r20 * 0.006 * s6_t102
+                    + s6_t015 * dt_fk_seg2_pz + s6_t019 * dt_fk_seg3_px
+                    + dt_fk_seg2_r00 * -0.006 * s6_t086
+                    + dt_fk_seg2_r21 * -0.006 * s6_t116 + dt_fk_seg2_px * s6_t129
+                    + dt_fk_seg3_pz * s6_t130 + dt_fk_seg1_r11 * s6_t132
+                    + s6_t010 * dt_fk_seg1_r12
                     + kappa2_d
-                        * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
+                        * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t147
                             - s1_t00
-                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                    - s6_t002 * s6_t070 * s6_t104))
-                    + dt_fk_seg2_r00 * -0.006 * s6_t088
-                    + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
-                    + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
-                    + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
-                    + phi2_d * (s6_t139 - 0.006 * s6_t060),
-                dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
-                    + dt_fk_seg2_r22 * s6_t110
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t14
+                                    - s6_t002 * s6_t070 * s6_t147)) + dt_fk_seg1_r10 * s6_t131
+                    + phi2_d * (s6_t155 - 0.006 * s6_t049),
+                dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r21 * s6_t105
+                    + dt_fk_seg2_r22 * s6_t106 + dt_fk_seg2_px * s6_t125
+                    + dt_fk_seg3_pz * s6_t126 + dt_fk_seg2_r00 * -s6_t089
+                    + dt_fk_seg2_r01 * -s6_t090 + dt_fk_seg2_r02 * -s6_t091
+                    + dt_fk_seg2_pz * s6_t138 + dt_fk_seg3_px * s6_t140
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
-                    + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                     + phi2_d * -kappa2
-                        * (s1_t01 * 1.8e-5 * s1_t09
-                            + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                    + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
-                    + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
-                    + dt_fk_seg3_px * s6_t159
+                        * (s1_t01 * 1.8e-5 * s1_t14
+                            + 0.006 * s1_t02 * (c_phi2 * s6_t045 - s_phi2 * s6_t046))
                     + kappa2_d
-                        * (s6_t139 - 0.006 * s1_t02 * s6_t060
-                            + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
-                            - kappa2 * s1_t01 * 3.6e-5 * s6_t061
-                            + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t049 - 0.006 * s1_t02 * s6_t049
+                            - kappa2 * s1_t01 * 3.6e-5 * s6_t050
+                            + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t050 + s6_t155),
                 kappa3_d
-                    * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
+                    * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t108
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
-                    + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
-                    + s6_t009 * dt_fk_seg2_r12,
+                                - s6_t003 * s6_t073 * s6_t108)) + phi3_d * s6_t136
+                    + dt_fk_seg2_r10 * s6_t133 + dt_fk_seg2_r11 * s6_t134
+                    + s6_t011 * dt_fk_seg2_r12,
                 kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152,
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t136,
             ],
             [
                 kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
-                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
-                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
-                    + dt_fk_seg3_px * s6_t141,
-                dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
-                    + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
-                    + dt_fk_seg3_px * s6_t131
+                    + dt_fk_seg1_r00 * 0.016 * s6_t109 + dt_fk_seg1_r11 * 0.016 * s6_t110
+                    + s6_t013 * dt_fk_seg3_py + dt_fk_seg1_r01 * -0.016 * s6_t080
+                    + s6_t054 * dt_fk_seg1_px + phi1_d * 0.016 * s6_t066
+                    + dt_fk_seg1_r10 * -0.016 * s6_t096 + dt_fk_seg1_py * s6_t159
+                    + dt_fk_seg3_px * s6_t157,
+                dt_fk_seg1_r00 * s6_t112 + dt_fk_seg1_r01 * s6_t113
+                    + dt_fk_seg1_r02 * s6_t114 + dt_fk_seg1_r11 * -s6_t099
+                    + dt_fk_seg1_r12 * -s6_t100 + dt_fk_seg1_py * s6_t153
+                    + dt_fk_seg3_px * s6_t151
                     + kappa1_d
-                        * (0.016 * s0_t2 * s6_t040 - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
-                            + kappa1 * s0_t1 * 0.000256 * s6_t041
-                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
+                        * (0.016 * s0_t2 * s6_t066 + kappa1 * s0_t1 * 0.000256 * s6_t042
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t042
+                            - s3_t00 * s3_t05 * 4.096e-6 * s6_t066)
                     + phi1_d * kappa1 * 0.016 * s0_t2
-                        * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                    + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
-                    + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
-                    + dt_fk_seg3_py * s6_t154,
-                dt_fk_seg2_r00 * 0.006 * s6_t120 + dt_fk_seg2_r11 * 0.006 * s6_t121
-                    + s6_t022 * dt_fk_seg2_px + s6_t020 * dt_fk_seg3_py
+                        * (c_phi1 * s6_t041 - s_phi1 * s6_t061) + dt_fk_seg3_py * s6_t160
+                    + dt_fk_seg1_r10 * -s6_t098 + dt_fk_seg1_px * s6_t161,
+                dt_fk_seg2_r00 * 0.006 * s6_t115 + dt_fk_seg2_r11 * 0.006 * s6_t116
+                    + s6_t017 * dt_fk_seg2_px + s6_t015 * dt_fk_seg3_py
+                    + dt_fk_seg2_r01 * -0.006 * s6_t087
+                    + dt_fk_seg2_r10 * -0.006 * s6_t102 + dt_fk_seg2_py * s6_t130
+                    + dt_fk_seg3_px * s6_t128 + dt_fk_seg1_r20 * s6_t131
+                    + dt_fk_seg1_r21 * s6_t132 + s6_t010 * dt_fk_seg1_r22
                     + kappa2_d
-                        * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
+                        * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t148
                             - s1_t00
-                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                    - s6_t002 * s6_t070 * s6_t119))
-                    + dt_fk_seg2_r01 * -0.006 * s6_t089
-                    + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
-                    + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
-                    + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
-                    + phi2_d * (s6_t140 + 0.006 * s6_t062),
-                dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
-                    + dt_fk_seg2_r02 * s6_t125
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t15
+                                    - s6_t002 * s6_t070 * s6_t148))
+                    + phi2_d * (0.006 * s6_t051 + s6_t156),
+                dt_fk_seg2_r00 * s6_t118 + dt_fk_seg2_r01 * s6_t119
+                    + dt_fk_seg2_r02 * s6_t120
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
-                    + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                    + dt_fk_seg2_py * s6_t126 + dt_fk_seg3_px * s6_t124
+                    + dt_fk_seg2_r10 * -s6_t104 + dt_fk_seg2_r11 * -s6_t105
+                    + dt_fk_seg2_r12 * -s6_t106 + dt_fk_seg2_px * s6_t139
+                    + dt_fk_seg3_py * s6_t138
                     + phi2_d * kappa2
-                        * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
-                    + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
-                    + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t047 - s_phi2 * s6_t048)
+                            - s1_t01 * 1.8e-5 * s1_t15)
                     + kappa2_d
-                        * (0.006 * s1_t02 * s6_t062 + s6_t140
-                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
-                            + kappa2 * s1_t01 * 3.6e-5 * s6_t063
-                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063),
+                        * (0.006 * s1_t02 * s6_t051 - s4_t00 * s4_t04 * 2.16e-7 * s6_t051
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t052
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t052 + s6_t156),
                 kappa3_d
-                    * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
+                    * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t121
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
-                    + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
-                    + s6_t009 * dt_fk_seg2_r22,
+                                - s6_t003 * s6_t073 * s6_t121)) + phi3_d * s6_t137
+                    + dt_fk_seg2_r20 * s6_t133 + dt_fk_seg2_r21 * s6_t134
+                    + s6_t011 * dt_fk_seg2_r22,
                 kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t153,
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t137,
             ],
             [
                 0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
-                    + phi1_d * -0.016 * s6_t034,
-                s0_t6 * dt_fk_seg1_r02 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
+                    + phi1_d * -0.016 * s6_t026,
+                s0_t4 * dt_fk_seg1_r02
                     - kappa1 * 0.016 * s0_t2
                         * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
                     + kappa1_d
-                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
-                            - fk_seg1_r02 * s3_t11),
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t026 - 0.016 * s6_t027
+                            - fk_seg1_r02 * s3_t11)
+                    + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012,
                 0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
-                    + phi2_d * -0.006 * s6_t052,
-                s1_t05 * dt_fk_seg2_r02 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
+                    + phi2_d * -0.006 * s6_t030,
+                s1_t05 * dt_fk_seg2_r02 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t014
                     - kappa2 * 0.006 * s1_t02
                         * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
                     + kappa2_d
-                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
-                            - fk_seg2_r02 * s4_t24),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t030 - 0.006 * s6_t031
+                            - fk_seg2_r02 * s4_t30),
                 0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
-                    + phi3_d * -0.06 * s6_t064,
+                    + phi3_d * -0.06 * s6_t038,
                 phi3_d * -kappa3 * 0.06 * s2_t02
                     * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
                     - kappa3 * 0.06 * s2_t02
                         * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                     + kappa3_d
-                        * (s5_t00 * s5_t04 * 0.000216 * s6_t064 - 0.06 * s2_t02 * s6_t064
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t038 - 0.06 * s2_t02 * s6_t038
                             - fk_seg3_r02 * s5_t24) + s2_t05 * dt_fk_seg3_r02,
             ],
             [
                 0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
-                    + phi1_d * -0.016 * s6_t036,
-                s0_t6 * dt_fk_seg1_r12 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
+                    + phi1_d * -0.016 * s6_t062,
+                s0_t4 * dt_fk_seg1_r12 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t053
                     - kappa1 * 0.016 * s0_t2
-                        * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
+                        * (s_phi1 * dt_fk_seg1_r11 + c_phi1 * dt_fk_seg1_r10)
                     + kappa1_d
-                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
-                            - fk_seg1_r12 * s3_t11),
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t062 - fk_seg1_r12 * s3_t11
+                            - 0.016 * s6_t063),
                 0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
-                    + phi2_d * -0.006 * s6_t054,
-                s1_t05 * dt_fk_seg2_r12 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
+                    + phi2_d * -0.006 * s6_t032,
+                s1_t05 * dt_fk_seg2_r12 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t016
                     - kappa2 * 0.006 * s1_t02
                         * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
                     + kappa2_d
-                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
-                            - fk_seg2_r12 * s4_t24),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t032 - 0.006 * s6_t033
+                            - fk_seg2_r12 * s4_t30),
                 0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
-                    + phi3_d * -0.06 * s6_t065,
+                    + phi3_d * -0.06 * s6_t039,
                 phi3_d * -kappa3 * 0.06 * s2_t02
                     * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
                     - kappa3 * 0.06 * s2_t02
                         * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
                     + kappa3_d
-                        * (s5_t00 * s5_t04 * 0.000216 * s6_t065 - 0.06 * s2_t02 * s6_t065
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t039 - 0.06 * s2_t02 * s6_t039
                             - fk_seg3_r12 * s5_t24) + s2_t05 * dt_fk_seg3_r12,
             ],
             [
                 0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
-                    + phi1_d * -0.016 * s6_t038,
-                s0_t6 * dt_fk_seg1_r22 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
+                    + phi1_d * -0.016 * s6_t064,
+                s0_t4 * dt_fk_seg1_r22
                     - kappa1 * 0.016 * s0_t2
                         * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
+                    + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t055
                     + kappa1_d
-                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
-                            - fk_seg1_r22 * s3_t11),
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t064 - fk_seg1_r22 * s3_t11
+                            - 0.016 * s6_t065),
                 0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
-                    + phi2_d * -0.006 * s6_t056,
-                s1_t05 * dt_fk_seg2_r22 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
+                    + phi2_d * -0.006 * s6_t034,
+                s1_t05 * dt_fk_seg2_r22 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t018
                     - kappa2 * 0.006 * s1_t02
                         * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
                     + kappa2_d
-                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
-                            - fk_seg2_r22 * s4_t24),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t034 - 0.006 * s6_t035
+                            - fk_seg2_r22 * s4_t30),
                 0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
-                    + phi3_d * -0.06 * s6_t066,
+                    + phi3_d * -0.06 * s6_t040,
                 phi3_d * -kappa3 * 0.06 * s2_t02
                     * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
                     - kappa3 * 0.06 * s2_t02
                         * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
                     + kappa3_d
-                        * (s5_t00 * s5_t04 * 0.000216 * s6_t066 - 0.06 * s2_t02 * s6_t066
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t040 - 0.06 * s2_t02 * s6_t040
                             - fk_seg3_r22 * s5_t24) + s2_t05 * dt_fk_seg3_r22,
             ],
         ]
@@ -1421,20 +1416,20 @@ pub mod f64 {
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
         let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let s0_t4 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t5 = c_phi1 * s_phi1 * s0_t4;
+        let s0_t6 = kappa1 * s0_t2;
+        let s0_t7 = 0.016 * s0_t6;
+        let s0_t8 = -0.016 * s0_t6;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r01 = s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t7;
+        let fk_seg1_r10 = s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t7;
         let fk_seg1_r20 = c_phi1 * s0_t8;
         let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_r22 = s0_t4 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
@@ -1445,42 +1440,42 @@ pub mod f64 {
         let s1_t03 = 0.006 * s1_t02;
         let s1_t04 = s1_t01 * kappa2 * kappa2;
         let s1_t05 = -1.8e-5 * s1_t04;
-        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
-        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
-        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = 1.8e-5 * s1_t04;
-        let s1_t12 = s_phi2 * s1_t11;
-        let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r02 * s1_t13;
-        let s1_t15 = c_phi2 * s1_t11;
-        let s1_t16 = fk_seg1_r12 * s1_t13;
-        let s1_t17 = fk_seg1_r22 * s1_t13;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
-            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let s1_t06 = 1.8e-5 * s1_t04;
+        let s1_t07 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t08 = kappa2 * s1_t03;
+        let s1_t09 = fk_seg1_r02 * s1_t08;
+        let s1_t10 = fk_seg1_r12 * s1_t08;
+        let s1_t11 = fk_seg1_r22 * s1_t08;
+        let s1_t12 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t13 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t14 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r10;
+        let s1_t15 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t16 = c_phi2 * s1_t06;
+        let s1_t17 = s_phi2 * s1_t06;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t12
+            - c_phi2 * (s1_t09 + fk_seg1_r01 * s1_t17);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t13
+            - s_phi2 * (s1_t09 + fk_seg1_r00 * s1_t16);
         let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
-            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t07;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t12
+            - c_phi2 * (s1_t10 + fk_seg1_r11 * s1_t17);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t13
+            - s_phi2 * (s1_t10 + fk_seg1_r10 * s1_t16);
         let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
-            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t14;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t12
+            - c_phi2 * (s1_t11 + fk_seg1_r21 * s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t13
+            - s_phi2 * (s1_t11 + fk_seg1_r20 * s1_t16);
         let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t10;
+            + kappa2 * 0.006 * s1_t02 * s1_t15;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t07;
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t15;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -1573,110 +1568,109 @@ pub mod f64 {
         let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
         let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
         let s4_t12 = -2.16e-7 * s4_t04;
-        let s4_t13 = s1_t06 + 1.0;
-        let s4_t14 = s1_t07 + 1.0;
+        let s4_t13 = s1_t12 + 1.0;
+        let s4_t14 = s1_t13 + 1.0;
         let s4_t15 = s1_t05 + 1.0;
         let s4_t16 = s1_t00 * s4_t03;
         let s4_t17 = kappa2 * s4_t12;
         let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
-        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t19 = s4_t01 - s4_t02;
         let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
         let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
-        let s4_t22 = s4_t01 - s4_t02;
-        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
-        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+        let s4_t22 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t23 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t24 = fk_seg1_r02 * s4_t23;
+        let s4_t25 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t26 = fk_seg1_r12 * s4_t23;
+        let s4_t27 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t28 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t29 = s_phi2 * dt_fk_seg1_r11 + c_phi2 * dt_fk_seg1_r10;
+        let s4_t30 = 3.6e-5 * kappa2 * s1_t01
             - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
-        let s4_t25 = fk_seg1_r01 * s4_t24;
-        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
-        let s4_t27 = fk_seg1_r02 * s4_t26;
-        let s4_t28 = fk_seg1_r00 * s4_t24;
-        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
-        let s4_t30 = fk_seg1_r11 * s4_t24;
-        let s4_t31 = fk_seg1_r12 * s4_t26;
-        let s4_t32 = fk_seg1_r10 * s4_t24;
-        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
-        let s4_t34 = fk_seg1_r21 * s4_t24;
-        let s4_t35 = fk_seg1_r22 * s4_t26;
-        let s4_t36 = fk_seg1_r20 * s4_t24;
-        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t31 = fk_seg1_r00 * s4_t30;
+        let s4_t32 = fk_seg1_r01 * s4_t30;
+        let s4_t33 = fk_seg1_r11 * s4_t30;
+        let s4_t34 = fk_seg1_r10 * s4_t30;
+        let s4_t35 = fk_seg1_r21 * s4_t30;
+        let s4_t36 = fk_seg1_r22 * s4_t23;
+        let s4_t37 = fk_seg1_r20 * s4_t30;
         let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
+            + kappa2_d * (-s4_t01 * s4_t31 - c_phi2 * (s4_t24 + s_phi2 * s4_t32))
             + phi2_d
                 * (fk_seg1_r02 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t19))
+            - c_phi2 * (s4_t25 + s1_t17 * dt_fk_seg1_r01);
         let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
+            + kappa2_d * (-s_phi2 * (s4_t24 + c_phi2 * s4_t31) - s4_t02 * s4_t32)
             + phi2_d
                 * (fk_seg1_r02 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
-            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+                        * (fk_seg1_r01 * s4_t21 + 1.8e-5 * fk_seg1_r00 * s4_t19))
+            - s_phi2 * (s4_t25 + s1_t16 * dt_fk_seg1_r00);
         let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
             + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
-                    - fk_seg1_r02 * s4_t24);
+                * (0.006 * s1_t02 * s1_t07 - s4_t00 * s4_t04 * 2.16e-7 * s1_t07
+                    - fk_seg1_r02 * s4_t30);
         let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
+            - c_phi2 * (s4_t27 + s1_t17 * dt_fk_seg1_r11)
+            + kappa2_d * (-c_phi2 * (s4_t26 + s_phi2 * s4_t33) - s4_t01 * s4_t34)
             + phi2_d
                 * (fk_seg1_r12 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t19));
         let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
+            + kappa2_d * (-s4_t02 * s4_t33 - s_phi2 * (s4_t26 + c_phi2 * s4_t34))
             + phi2_d
                 * (fk_seg1_r12 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
-            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+                        * (1.8e-5 * fk_seg1_r10 * s4_t19 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t27 + s1_t16 * dt_fk_seg1_r10);
         let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
-            + kappa2 * 0.006 * s1_t02 * s4_t19
+            + kappa2 * 0.006 * s1_t02 * s4_t29
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
-                    - fk_seg1_r12 * s4_t24);
+                * (0.006 * s1_t02 * s1_t14 - s4_t00 * s4_t04 * 2.16e-7 * s1_t14
+                    - fk_seg1_r12 * s4_t30);
         let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
+            - c_phi2 * (s4_t28 + s1_t17 * dt_fk_seg1_r21)
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t35 + s4_t36) - s4_t01 * s4_t37)
             + phi2_d
                 * (fk_seg1_r22 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t19));
         let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
+            - s_phi2 * (s4_t28 + s1_t16 * dt_fk_seg1_r20)
+            + kappa2_d * (-s_phi2 * (s4_t36 + c_phi2 * s4_t37) - s4_t02 * s4_t35)
             + phi2_d
                 * (fk_seg1_r22 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
-            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
-        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+                        * (1.8e-5 * fk_seg1_r20 * s4_t19 + fk_seg1_r21 * s4_t21));
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15 + kappa2 * 0.006 * s1_t02 * s4_t20
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
-            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
-                    - fk_seg1_r22 * s4_t24);
+                * (0.006 * s1_t02 * s1_t15 - s4_t00 * s4_t04 * 2.16e-7 * s1_t15
+                    - fk_seg1_r22 * s4_t30);
         let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
             + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
-                    - s_phi2 * fk_seg1_r01 * s4_t23);
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t22
+                    - s_phi2 * fk_seg1_r01 * s4_t22);
         let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
-            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t29
             + kappa2_d
-                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
-                    - s_phi2 * fk_seg1_r11 * s4_t23);
+                * (fk_seg1_r12 * s4_t17 - s_phi2 * fk_seg1_r11 * s4_t22
+                    - c_phi2 * fk_seg1_r10 * s4_t22);
         let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
-            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2 * s1_t01 * 1.8e-5 * s4_t20
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2_d
-                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
-                    - s_phi2 * fk_seg1_r21 * s4_t23);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t22
+                    - s_phi2 * fk_seg1_r21 * s4_t22);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
@@ -1799,68 +1793,68 @@ pub mod f64 {
         let s6_t004 = -fk_seg3_px;
         let s6_t005 = -fk_seg3_py;
         let s6_t006 = -fk_seg3_pz;
-        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
-        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
-        let s6_t009 = -0.000216 * kappa3 * s5_t04;
-        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
-        let s6_t011 = 0.016 * s6_t010;
-        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t007 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t008 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t009 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t010 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t011 = -0.000216 * kappa3 * s5_t04;
+        let s6_t012 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
         let s6_t013 = 0.016 * s6_t012;
-        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
-        let s6_t015 = 0.016 * s6_t014;
-        let s6_t016 = fk_seg1_py + s6_t005;
-        let s6_t017 = fk_seg1_pz + s6_t006;
-        let s6_t018 = fk_seg1_px + s6_t004;
-        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
-        let s6_t020 = 0.006 * s6_t019;
-        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
-        let s6_t022 = 0.006 * s6_t021;
-        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
-        let s6_t024 = 0.006 * s6_t023;
-        let s6_t025 = fk_seg2_py + s6_t005;
-        let s6_t026 = fk_seg2_pz + s6_t006;
-        let s6_t027 = fk_seg2_px + s6_t004;
-        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
-        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
-        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
-        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
-        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
-        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
-        let s6_t035 = s0_t2 * s6_t034;
-        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
-        let s6_t037 = s0_t2 * s6_t036;
-        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
-        let s6_t039 = s0_t2 * s6_t038;
-        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
-        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
-        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
-        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
-        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
-        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
-        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
-        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
-        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
-        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
-        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
-        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
-        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
-        let s6_t053 = s1_t02 * s6_t052;
-        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
-        let s6_t055 = s1_t02 * s6_t054;
-        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
-        let s6_t057 = s1_t02 * s6_t056;
-        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
-        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
-        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
-        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
-        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
-        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
-        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
-        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
-        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t014 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t015 = 0.006 * s6_t014;
+        let s6_t016 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t017 = 0.006 * s6_t016;
+        let s6_t018 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t019 = 0.006 * s6_t018;
+        let s6_t020 = fk_seg2_py + s6_t005;
+        let s6_t021 = fk_seg2_pz + s6_t006;
+        let s6_t022 = fk_seg1_pz + s6_t006;
+        let s6_t023 = fk_seg1_py + s6_t005;
+        let s6_t024 = fk_seg1_px + s6_t004;
+        let s6_t025 = fk_seg2_px + s6_t004;
+        let s6_t026 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
+        let s6_t027 = s0_t2 * s6_t026;
+        let s6_t028 = fk_seg2_r11 * s6_t021 - fk_seg2_r21 * s6_t020;
+        let s6_t029 = fk_seg2_r10 * s6_t021 - fk_seg2_r20 * s6_t020;
+        let s6_t030 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t031 = s1_t02 * s6_t030;
+        let s6_t032 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t033 = s1_t02 * s6_t032;
+        let s6_t034 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t035 = s1_t02 * s6_t034;
+        let s6_t036 = c_phi2 * s6_t029 + s_phi2 * s6_t028;
+        let s6_t037 = fk_seg2_r12 * s6_t021 - fk_seg2_r22 * s6_t020;
+        let s6_t038 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t039 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t040 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t041 = fk_seg1_r01 * s6_t023 - fk_seg1_r11 * s6_t024;
+        let s6_t042 = fk_seg1_r02 * s6_t023 - fk_seg1_r12 * s6_t024;
+        let s6_t043 = fk_seg1_r12 * s6_t022 - fk_seg1_r22 * s6_t023;
+        let s6_t044 = fk_seg1_r02 * s6_t022 - fk_seg1_r22 * s6_t024;
+        let s6_t045 = fk_seg2_r01 * s6_t021 - fk_seg2_r21 * s6_t025;
+        let s6_t046 = fk_seg2_r00 * s6_t021 - fk_seg2_r20 * s6_t025;
+        let s6_t047 = fk_seg2_r01 * s6_t020 - fk_seg2_r11 * s6_t025;
+        let s6_t048 = fk_seg2_r00 * s6_t020 - fk_seg2_r10 * s6_t025;
+        let s6_t049 = c_phi2 * s6_t046 + s_phi2 * s6_t045;
+        let s6_t050 = fk_seg2_r02 * s6_t021 - fk_seg2_r22 * s6_t025;
+        let s6_t051 = c_phi2 * s6_t048 + s_phi2 * s6_t047;
+        let s6_t052 = fk_seg2_r02 * s6_t020 - fk_seg2_r12 * s6_t025;
+        let s6_t053 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t054 = 0.016 * s6_t053;
+        let s6_t055 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t056 = 0.016 * s6_t055;
+        let s6_t057 = fk_seg1_r11 * s6_t022 - fk_seg1_r21 * s6_t023;
+        let s6_t058 = fk_seg1_r10 * s6_t022 - fk_seg1_r20 * s6_t023;
+        let s6_t059 = fk_seg1_r01 * s6_t022 - fk_seg1_r21 * s6_t024;
+        let s6_t060 = fk_seg1_r00 * s6_t022 - fk_seg1_r20 * s6_t024;
+        let s6_t061 = fk_seg1_r00 * s6_t023 - fk_seg1_r10 * s6_t024;
+        let s6_t062 = s_phi1 * fk_seg1_r11 + c_phi1 * fk_seg1_r10;
+        let s6_t063 = s0_t2 * s6_t062;
+        let s6_t064 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t065 = s0_t2 * s6_t064;
+        let s6_t066 = s_phi1 * s6_t041 + c_phi1 * s6_t061;
+        let s6_t067 = c_phi1 * s6_t058 + s_phi1 * s6_t057;
+        let s6_t068 = c_phi1 * s6_t060 + s_phi1 * s6_t059;
         let s6_t069 = sphj2(0.008 * kappa1);
         let s6_t070 = sphj2(0.003 * kappa2);
         let s6_t071 = s4_t03 * s4_t03;
@@ -1871,389 +1865,388 @@ pub mod f64 {
         let s6_t076 = sphj2(0.016 * kappa1);
         let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
         let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
-        let s6_t079 = s_phi1 * s6_t017;
-        let s6_t080 = c_phi1 * s6_t016;
-        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t079 = s_phi1 * s6_t022;
+        let s6_t080 = c_phi1 * s6_t023;
+        let s6_t081 = s0_t2 * s6_t022;
         let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
         let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
-        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t085 = kappa1 * 0.016 * s6_t037;
-        let s6_t086 = kappa1 * 0.016 * s6_t039;
-        let s6_t087 = 2.916e-15 * s1_t08;
-        let s6_t088 = s_phi2 * s6_t026;
-        let s6_t089 = c_phi2 * s6_t025;
-        let s6_t090 = s1_t02 * s6_t026;
-        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
-        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
-        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t094 = kappa2 * 0.006 * s6_t055;
-        let s6_t095 = kappa2 * 0.006 * s6_t057;
-        let s6_t096 = 2.916e-9 * s2_t08;
-        let s6_t097 = c_phi1 * s6_t017;
-        let s6_t098 = s_phi1 * s6_t018;
-        let s6_t099 = s0_t2 * s6_t018;
-        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
-        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
-        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t103 = kappa1 * 0.016 * s6_t035;
-        let s6_t104 = 2.916e-15 * s1_t09;
-        let s6_t105 = c_phi2 * s6_t026;
-        let s6_t106 = s_phi2 * s6_t027;
-        let s6_t107 = s1_t02 * s6_t027;
-        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
-        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
-        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t111 = kappa2 * 0.006 * s6_t053;
-        let s6_t112 = 2.916e-9 * s2_t09;
-        let s6_t113 = s_phi1 * s6_t016;
-        let s6_t114 = c_phi1 * s6_t018;
-        let s6_t115 = s0_t2 * s6_t016;
-        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
-        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
-        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t119 = 2.916e-15 * s1_t10;
-        let s6_t120 = s_phi2 * s6_t025;
-        let s6_t121 = c_phi2 * s6_t027;
-        let s6_t122 = s1_t02 * s6_t025;
-        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
-        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
-        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t126 = 2.916e-9 * s2_t10;
-        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
-        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
-        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
-        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
-            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
-        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
-            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
-        let s6_t141 = -0.016 * s6_t012;
-        let s6_t142 = -0.016 * s6_t014;
-        let s6_t143 = -0.006 * s6_t021;
-        let s6_t144 = -0.006 * s6_t023;
-        let s6_t145 = -0.016 * s6_t010;
-        let s6_t146 = -0.006 * s6_t019;
-        let s6_t147 = -c_phi2 * s4_t23;
-        let s6_t148 = -s_phi2 * s4_t23;
-        let s6_t149 = -c_phi3 * s5_t23;
-        let s6_t150 = -s_phi3 * s5_t23;
-        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
-        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
-        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
-        let s6_t160 = -1.048576e-12 * s6_t001;
-        let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t022;
+        let s6_t085 = 2.916e-15 * s1_t07;
+        let s6_t086 = s_phi2 * s6_t021;
+        let s6_t087 = c_phi2 * s6_t020;
+        let s6_t088 = s1_t02 * s6_t021;
+        let s6_t089 = kappa2 * 0.006 * c_phi2 * s6_t088;
+        let s6_t090 = kappa2 * 0.006 * s_phi2 * s6_t088;
+        let s6_t091 = s1_t01 * 1.8e-5 * s4_t00 * s6_t021;
+        let s6_t092 = kappa2 * 0.006 * s6_t033;
+        let s6_t093 = kappa2 * 0.006 * s6_t035;
+        let s6_t094 = 2.916e-9 * s2_t08;
+        let s6_t095 = c_phi1 * s6_t022;
+        let s6_t096 = s_phi1 * s6_t024;
+        let s6_t097 = s0_t2 * s6_t024;
+        let s6_t098 = kappa1 * 0.016 * c_phi1 * s6_t097;
+        let s6_t099 = kappa1 * 0.016 * s_phi1 * s6_t097;
+        let s6_t100 = s0_t1 * 0.000128 * s3_t00 * s6_t024;
+        let s6_t101 = c_phi2 * s6_t021;
+        let s6_t102 = s_phi2 * s6_t025;
+        let s6_t103 = s1_t02 * s6_t025;
+        let s6_t104 = kappa2 * 0.006 * c_phi2 * s6_t103;
+        let s6_t105 = kappa2 * 0.006 * s_phi2 * s6_t103;
+        let s6_t106 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t107 = kappa2 * 0.006 * s6_t031;
+        let s6_t108 = 2.916e-9 * s2_t09;
+        let s6_t109 = s_phi1 * s6_t023;
+        let s6_t110 = c_phi1 * s6_t024;
+        let s6_t111 = s0_t2 * s6_t023;
+        let s6_t112 = kappa1 * 0.016 * c_phi1 * s6_t111;
+        let s6_t113 = kappa1 * 0.016 * s_phi1 * s6_t111;
+        let s6_t114 = s0_t1 * 0.000128 * s3_t00 * s6_t023;
+        let s6_t115 = s_phi2 * s6_t020;
+        let s6_t116 = c_phi2 * s6_t025;
+        let s6_t117 = s1_t02 * s6_t020;
+        let s6_t118 = kappa2 * 0.006 * c_phi2 * s6_t117;
+        let s6_t119 = kappa2 * 0.006 * s_phi2 * s6_t117;
+        let s6_t120 = s1_t01 * 1.8e-5 * s4_t00 * s6_t020;
+        let s6_t121 = 2.916e-9 * s2_t10;
+        let s6_t122 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t123 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t124 = fk_seg2_r12 * s1_t06 + s6_t092;
+        let s6_t125 = fk_seg2_r22 * s1_t06 + s6_t093;
+        let s6_t126 = fk_seg2_r02 * s1_t06 + s6_t107;
+        let s6_t127 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t122;
+        let s6_t128 = -0.006 * s6_t016;
+        let s6_t129 = -0.006 * s6_t018;
+        let s6_t130 = -0.006 * s6_t014;
+        let s6_t131 = -c_phi2 * s4_t22;
+        let s6_t132 = -s_phi2 * s4_t22;
+        let s6_t133 = -c_phi3 * s5_t23;
+        let s6_t134 = -s_phi3 * s5_t23;
+        let s6_t135 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t136 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t137 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t138 = fk_seg2_r02 * s1_t05 - s6_t107;
+        let s6_t139 = fk_seg2_r12 * s1_t05 - s6_t092;
+        let s6_t140 = fk_seg2_r22 * s1_t05 - s6_t093;
+        let s6_t141 = -1.048576e-12 * s6_t001;
+        let s6_t142 = s3_t03 * s3_t03 * s6_t141
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t141);
+        let s6_t143 = 1.6384e-8 * s_phi1 * s6_t122 - 0.000128 * s6_t000;
+        let s6_t144 = kappa1 * 0.016 * s6_t063;
+        let s6_t145 = kappa1 * 0.016 * s6_t065;
+        let s6_t146 = kappa1 * 0.016 * s6_t027;
+        let s6_t147 = 2.916e-15 * s1_t14;
+        let s6_t148 = 2.916e-15 * s1_t15;
+        let s6_t149 = s6_t009 * -3.24e-10 * c_phi2;
+        let s6_t150 = s6_t009 * 3.24e-10 * s_phi2;
+        let s6_t151 = fk_seg1_r12 * s6_t008 + s6_t144;
+        let s6_t152 = fk_seg1_r22 * s6_t008 + s6_t145;
+        let s6_t153 = fk_seg1_r02 * s6_t008 + s6_t146;
+        let s6_t154 = (fk_seg1_r01 * s6_t007 + fk_seg1_r00 * s6_t123)
+            + (fk_seg1_r01 * s6_t149 + fk_seg1_r00 * s6_t150);
+        let s6_t155 = (fk_seg1_r11 * s6_t007 + fk_seg1_r10 * s6_t123)
+            + (fk_seg1_r10 * s6_t150 + fk_seg1_r11 * s6_t149);
+        let s6_t156 = (fk_seg1_r20 * s6_t123 + fk_seg1_r21 * s6_t007)
+            + (fk_seg1_r20 * s6_t150 + fk_seg1_r21 * s6_t149);
+        let s6_t157 = -0.016 * s6_t053;
+        let s6_t158 = -0.016 * s6_t055;
+        let s6_t159 = -0.016 * s6_t012;
+        let s6_t160 = fk_seg1_r02 * s0_t4 - s6_t146;
+        let s6_t161 = fk_seg1_r12 * s0_t4 - s6_t144;
+        let s6_t162 = fk_seg1_r22 * s0_t4 - s6_t145;
         [
             phi3_d
                 * (kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t135)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
+                        * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t094
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                    - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
-                        + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
-                        + s6_t009 * dt_fk_seg2_r02)
-                + kappa1_d
-                    * (dt_fk_seg1_r10 * 0.016 * s6_t079
-                        + dt_fk_seg1_r21 * 0.016 * s6_t080 + s6_t015 * dt_fk_seg1_py
-                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t097
-                        + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
-                        + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
-                        + phi1_d * (0.016 * s6_t042 + s6_t162))
-                + phi1_d
-                    * (dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
-                        + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
-                        + dt_fk_seg3_py * s6_t132
-                        + phi1_d * kappa1
-                            * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
-                        + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
-                        + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
-                        + kappa1_d
-                            * (0.016 * s0_t2 * s6_t042
-                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
-                                + kappa1 * s0_t1 * 0.000256 * s6_t043
-                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162))
+                                    - s6_t003 * s6_t073 * s6_t094)) + phi3_d * s6_t135
+                        + dt_fk_seg2_r00 * s6_t133 + dt_fk_seg2_r01 * s6_t134
+                        + s6_t011 * dt_fk_seg2_r02)
                 + phi2_d
-                    * (dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
-                        + dt_fk_seg2_r12 * s6_t093
+                    * (dt_fk_seg2_r10 * s6_t089 + dt_fk_seg2_r11 * s6_t090
+                        + dt_fk_seg2_r12 * s6_t091
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
-                        + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                        + dt_fk_seg2_pz * s6_t124 + dt_fk_seg3_py * s6_t125
                         + phi2_d * kappa2
-                            * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
-                        + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
-                        + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t028 - s_phi2 * s6_t029)
+                                - s1_t01 * 1.8e-5 * s1_t07) + dt_fk_seg2_r20 * -s6_t118
+                        + dt_fk_seg2_r21 * -s6_t119 + dt_fk_seg2_r22 * -s6_t120
+                        + dt_fk_seg2_py * s6_t140 + dt_fk_seg3_pz * s6_t139
                         + kappa2_d
-                            * (0.006 * s1_t02 * s6_t058 + s6_t137
-                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
-                                + kappa2 * s1_t01 * 3.6e-5 * s6_t059
-                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059))
+                            * (0.006 * s1_t02 * s6_t036
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t036
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t037
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t037 + s6_t154))
                 + kappa2_d
-                    * (dt_fk_seg2_r10 * 0.006 * s6_t088
-                        + dt_fk_seg2_r21 * 0.006 * s6_t089 + s6_t024 * dt_fk_seg2_py
-                        + s6_t022 * dt_fk_seg3_pz
+                    * (dt_fk_seg2_r10 * 0.006 * s6_t086
+                        + dt_fk_seg2_r21 * 0.006 * s6_t087 + s6_t019 * dt_fk_seg2_py
+                        + s6_t017 * dt_fk_seg3_pz
                         + kappa2_d
-                            * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
+                            * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t085
                                 - s1_t00
-                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                        - s6_t002 * s6_t070 * s6_t087))
-                        + dt_fk_seg2_r11 * -0.006 * s6_t105
-                        + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
-                        + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
-                        + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
-                        + phi2_d * (s6_t137 + 0.006 * s6_t058)),
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t07
+                                        - s6_t002 * s6_t070 * s6_t085))
+                        + dt_fk_seg2_r11 * -0.006 * s6_t101
+                        + dt_fk_seg2_r20 * -0.006 * s6_t115 + dt_fk_seg2_pz * s6_t128
+                        + dt_fk_seg3_py * s6_t129 + dt_fk_seg1_r00 * s6_t131
+                        + dt_fk_seg1_r01 * s6_t132 + s6_t010 * dt_fk_seg1_r02
+                        + phi2_d * (0.006 * s6_t036 + s6_t154))
+                + kappa1_d
+                    * (dt_fk_seg1_r21 * 0.016 * s6_t080
+                        + dt_fk_seg1_r11 * -0.016 * s6_t095
+                        + dt_fk_seg1_r20 * -0.016 * s6_t109
+                        + kappa1_d * -c_phi1 * s6_t142 + dt_fk_seg1_r10 * 0.016 * s6_t079
+                        + s6_t056 * dt_fk_seg1_py + s6_t054 * dt_fk_seg3_pz
+                        + dt_fk_seg1_pz * s6_t157 + dt_fk_seg3_py * s6_t158
+                        + phi1_d * (s6_t143 + 0.016 * s6_t067))
+                + phi1_d
+                    * (dt_fk_seg1_r11 * s6_t083 + dt_fk_seg1_r12 * s6_t084
+                        + dt_fk_seg1_r20 * -s6_t112 + dt_fk_seg1_r21 * -s6_t113
+                        + dt_fk_seg1_r22 * -s6_t114 + dt_fk_seg1_r10 * s6_t082
+                        + dt_fk_seg1_pz * s6_t151 + dt_fk_seg3_py * s6_t152
+                        + phi1_d * kappa1
+                            * (0.016 * s0_t2 * (c_phi1 * s6_t057 - s_phi1 * s6_t058)
+                                - 0.000128 * s3_t04) + dt_fk_seg1_py * s6_t162
+                        + dt_fk_seg3_pz * s6_t161
+                        + kappa1_d
+                            * (0.016 * s0_t2 * s6_t067
+                                + kappa1 * s0_t1 * 0.000256 * s6_t043
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t143
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t067)),
             phi3_d
                 * (kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t136)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
+                        * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t108
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                    - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
-                        + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
-                        + s6_t009 * dt_fk_seg2_r12)
+                                    - s6_t003 * s6_t073 * s6_t108)) + phi3_d * s6_t136
+                        + dt_fk_seg2_r10 * s6_t133 + dt_fk_seg2_r11 * s6_t134
+                        + s6_t011 * dt_fk_seg2_r12)
                 + kappa1_d
-                    * (dt_fk_seg1_r01 * 0.016 * s6_t097
-                        + dt_fk_seg1_r20 * 0.016 * s6_t098 + s6_t011 * dt_fk_seg1_pz
-                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t079
-                        + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
-                        + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
-                        + phi1_d * (s6_t138 - 0.016 * s6_t044))
+                    * (dt_fk_seg1_r01 * 0.016 * s6_t095
+                        + dt_fk_seg1_r20 * 0.016 * s6_t096 + s6_t013 * dt_fk_seg1_pz
+                        + dt_fk_seg1_r00 * -0.016 * s6_t079
+                        + dt_fk_seg1_r21 * -0.016 * s6_t110
+                        + kappa1_d * -s_phi1 * s6_t142 + s6_t056 * dt_fk_seg3_px
+                        + dt_fk_seg1_px * s6_t158 + dt_fk_seg3_pz * s6_t159
+                        + phi1_d * (s6_t127 - 0.016 * s6_t068))
                 + phi1_d
-                    * (dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
-                        + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
-                        + dt_fk_seg3_pz * s6_t135
+                    * (dt_fk_seg1_r20 * s6_t098 + dt_fk_seg1_r21 * s6_t099
+                        + dt_fk_seg1_r22 * s6_t100 + dt_fk_seg1_r00 * -s6_t082
+                        + dt_fk_seg1_r01 * -s6_t083 + dt_fk_seg1_r02 * -s6_t084
+                        + dt_fk_seg1_px * s6_t152 + dt_fk_seg3_pz * s6_t153
+                        + dt_fk_seg1_pz * s6_t160
                         + phi1_d * -kappa1
                             * (0.000128 * s6_t000
-                                + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                        + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
-                        + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
-                        + dt_fk_seg3_px * s6_t156
+                                + 0.016 * s0_t2 * (c_phi1 * s6_t059 - s_phi1 * s6_t060))
+                        + dt_fk_seg3_px * s6_t162
                         + kappa1_d
-                            * (s6_t138 - 0.016 * s0_t2 * s6_t044
-                                + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
-                                - kappa1 * s0_t1 * 0.000256 * s6_t045
-                                + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045))
+                            * (s6_t127 - kappa1 * s0_t1 * 0.000256 * s6_t044
+                                + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t044
+                                - 0.016 * s0_t2 * s6_t068
+                                + s3_t00 * s3_t05 * 4.096e-6 * s6_t068))
                 + phi2_d
-                    * (dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
-                        + dt_fk_seg2_r22 * s6_t110
+                    * (dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r21 * s6_t105
+                        + dt_fk_seg2_r22 * s6_t106 + dt_fk_seg2_px * s6_t125
+                        + dt_fk_seg3_pz * s6_t126 + dt_fk_seg2_r00 * -s6_t089
+                        + dt_fk_seg2_r01 * -s6_t090 + dt_fk_seg2_r02 * -s6_t091
+                        + dt_fk_seg2_pz * s6_t138 + dt_fk_seg3_px * s6_t140
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
-                        + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                         + phi2_d * -kappa2
-                            * (s1_t01 * 1.8e-5 * s1_t09
-                                + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                        + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
-                        + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
-                        + dt_fk_seg3_px * s6_t159
+                            * (s1_t01 * 1.8e-5 * s1_t14
+                                + 0.006 * s1_t02 * (c_phi2 * s6_t045 - s_phi2 * s6_t046))
                         + kappa2_d
-                            * (s6_t139 - 0.006 * s1_t02 * s6_t060
-                                + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
-                                - kappa2 * s1_t01 * 3.6e-5 * s6_t061
-                                + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061))
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t049
+                                - 0.006 * s1_t02 * s6_t049
+                                - kappa2 * s1_t01 * 3.6e-5 * s6_t050
+                                + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t050 + s6_t155))
                 + kappa2_d
-                    * (dt_fk_seg2_r01 * 0.006 * s6_t105
-                        + dt_fk_seg2_r20 * 0.006 * s6_t106 + s6_t020 * dt_fk_seg2_pz
-                        + s6_t024 * dt_fk_seg3_px
+                    * (dt_fk_seg2_r01 * 0.006 * s6_t101
+                        + dt_fk_seg2_r20 * 0.006 * s6_t102 + s6_t015 * dt_fk_seg2_pz
+                        + s6_t019 * dt_fk_seg3_px + dt_fk_seg2_r00 * -0.006 * s6_t086
+                        + dt_fk_seg2_r21 * -0.006 * s6_t116 + dt_fk_seg2_px * s6_t129
+                        + dt_fk_seg3_pz * s6_t130 + dt_fk_seg1_r11 * s6_t132
+                        + s6_t010 * dt_fk_seg1_r12
                         + kappa2_d
-                            * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
+                            * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t147
                                 - s1_t00
-                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                        - s6_t002 * s6_t070 * s6_t104))
-                        + dt_fk_seg2_r00 * -0.006 * s6_t088
-                        + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
-                        + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
-                        + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
-                        + phi2_d * (s6_t139 - 0.006 * s6_t060)),
-            kappa1_d
-                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
-                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
-                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
-                    + dt_fk_seg3_px * s6_t141)
-                + phi3_d
-                    * (kappa3 * s2_t01 * 0.0018
-                        * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
-                        + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10
-                        + kappa3_d * s6_t153)
-                + phi1_d
-                    * (dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
-                        + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
-                        + dt_fk_seg3_px * s6_t131
-                        + kappa1_d
-                            * (0.016 * s0_t2 * s6_t040
-                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
-                                + kappa1 * s0_t1 * 0.000256 * s6_t041
-                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
-                        + phi1_d * kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                        + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
-                        + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
-                        + dt_fk_seg3_py * s6_t154)
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t14
+                                        - s6_t002 * s6_t070 * s6_t147)) + dt_fk_seg1_r10 * s6_t131
+                        + phi2_d * (s6_t155 - 0.006 * s6_t049)),
+            phi3_d
+                * (kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t137)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
+                        * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t121
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                    - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
-                        + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
-                        + s6_t009 * dt_fk_seg2_r22)
+                                    - s6_t003 * s6_t073 * s6_t121)) + phi3_d * s6_t137
+                        + dt_fk_seg2_r20 * s6_t133 + dt_fk_seg2_r21 * s6_t134
+                        + s6_t011 * dt_fk_seg2_r22)
+                + kappa1_d
+                    * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
+                        + dt_fk_seg1_r00 * 0.016 * s6_t109
+                        + dt_fk_seg1_r11 * 0.016 * s6_t110 + s6_t013 * dt_fk_seg3_py
+                        + dt_fk_seg1_r01 * -0.016 * s6_t080 + s6_t054 * dt_fk_seg1_px
+                        + phi1_d * 0.016 * s6_t066 + dt_fk_seg1_r10 * -0.016 * s6_t096
+                        + dt_fk_seg1_py * s6_t159 + dt_fk_seg3_px * s6_t157)
+                + phi1_d
+                    * (dt_fk_seg1_r00 * s6_t112 + dt_fk_seg1_r01 * s6_t113
+                        + dt_fk_seg1_r02 * s6_t114 + dt_fk_seg1_r11 * -s6_t099
+                        + dt_fk_seg1_r12 * -s6_t100 + dt_fk_seg1_py * s6_t153
+                        + dt_fk_seg3_px * s6_t151
+                        + kappa1_d
+                            * (0.016 * s0_t2 * s6_t066
+                                + kappa1 * s0_t1 * 0.000256 * s6_t042
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t042
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t066)
+                        + phi1_d * kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * s6_t041 - s_phi1 * s6_t061)
+                        + dt_fk_seg3_py * s6_t160 + dt_fk_seg1_r10 * -s6_t098
+                        + dt_fk_seg1_px * s6_t161)
                 + phi2_d
-                    * (dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
-                        + dt_fk_seg2_r02 * s6_t125
+                    * (dt_fk_seg2_r00 * s6_t118 + dt_fk_seg2_r01 * s6_t119
+                        + dt_fk_seg2_r02 * s6_t120
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
-                        + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                        + dt_fk_seg2_py * s6_t126 + dt_fk_seg3_px * s6_t124
+                        + dt_fk_seg2_r10 * -s6_t104 + dt_fk_seg2_r11 * -s6_t105
+                        + dt_fk_seg2_r12 * -s6_t106 + dt_fk_seg2_px * s6_t139
+                        + dt_fk_seg3_py * s6_t138
                         + phi2_d * kappa2
-                            * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
-                        + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
-                        + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t047 - s_phi2 * s6_t048)
+                                - s1_t01 * 1.8e-5 * s1_t15)
                         + kappa2_d
-                            * (0.006 * s1_t02 * s6_t062 + s6_t140
-                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
-                                + kappa2 * s1_t01 * 3.6e-5 * s6_t063
-                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063))
+                            * (0.006 * s1_t02 * s6_t051
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t051
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t052
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t052 + s6_t156))
                 + kappa2_d
-                    * (dt_fk_seg2_r00 * 0.006 * s6_t120
-                        + dt_fk_seg2_r11 * 0.006 * s6_t121 + s6_t022 * dt_fk_seg2_px
-                        + s6_t020 * dt_fk_seg3_py
+                    * (dt_fk_seg2_r00 * 0.006 * s6_t115
+                        + dt_fk_seg2_r11 * 0.006 * s6_t116 + s6_t017 * dt_fk_seg2_px
+                        + s6_t015 * dt_fk_seg3_py + dt_fk_seg2_r01 * -0.006 * s6_t087
+                        + dt_fk_seg2_r10 * -0.006 * s6_t102 + dt_fk_seg2_py * s6_t130
+                        + dt_fk_seg3_px * s6_t128 + dt_fk_seg1_r20 * s6_t131
+                        + dt_fk_seg1_r21 * s6_t132 + s6_t010 * dt_fk_seg1_r22
                         + kappa2_d
-                            * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
+                            * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t148
                                 - s1_t00
-                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                        - s6_t002 * s6_t070 * s6_t119))
-                        + dt_fk_seg2_r01 * -0.006 * s6_t089
-                        + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
-                        + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
-                        + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
-                        + phi2_d * (s6_t140 + 0.006 * s6_t062)),
-            kappa1_d
-                * (0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
-                    + phi1_d * -0.016 * s6_t034)
-                + kappa2_d
-                    * (0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
-                        + phi2_d * -0.006 * s6_t052)
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t15
+                                        - s6_t002 * s6_t070 * s6_t148))
+                        + phi2_d * (0.006 * s6_t051 + s6_t156)),
+            kappa2_d
+                * (0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
+                    + phi2_d * -0.006 * s6_t030)
                 + kappa3_d
                     * (0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
-                        + phi3_d * -0.06 * s6_t064)
-                + phi1_d
-                    * (s0_t6 * dt_fk_seg1_r02
-                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
-                        - kappa1 * 0.016 * s0_t2
-                            * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
-                        + kappa1_d
-                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
-                                - fk_seg1_r02 * s3_t11))
-                + phi2_d
-                    * (s1_t05 * dt_fk_seg2_r02
-                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
-                        - kappa2 * 0.006 * s1_t02
-                            * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
-                        + kappa2_d
-                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
-                                - fk_seg2_r02 * s4_t24))
+                        + phi3_d * -0.06 * s6_t038)
                 + phi3_d
                     * (phi3_d * -kappa3 * 0.06 * s2_t02
                         * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
                         - kappa3 * 0.06 * s2_t02
                             * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                         + kappa3_d
-                            * (s5_t00 * s5_t04 * 0.000216 * s6_t064
-                                - 0.06 * s2_t02 * s6_t064 - fk_seg3_r02 * s5_t24)
-                        + s2_t05 * dt_fk_seg3_r02),
-            kappa1_d
-                * (0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
-                    + phi1_d * -0.016 * s6_t036)
-                + kappa2_d
-                    * (0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
-                        + phi2_d * -0.006 * s6_t054)
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t038
+                                - 0.06 * s2_t02 * s6_t038 - fk_seg3_r02 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r02)
+                + kappa1_d
+                    * (0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
+                        + phi1_d * -0.016 * s6_t026)
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r02
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t014
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t030 - 0.006 * s6_t031
+                                - fk_seg2_r02 * s4_t30))
+                + phi1_d
+                    * (s0_t4 * dt_fk_seg1_r02
+                        - kappa1 * 0.016 * s0_t2
+                            * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t026 - 0.016 * s6_t027
+                                - fk_seg1_r02 * s3_t11)
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012),
+            kappa2_d
+                * (0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
+                    + phi2_d * -0.006 * s6_t032)
                 + kappa3_d
                     * (0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
-                        + phi3_d * -0.06 * s6_t065)
-                + phi1_d
-                    * (s0_t6 * dt_fk_seg1_r12
-                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
-                        - kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
-                        + kappa1_d
-                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
-                                - fk_seg1_r12 * s3_t11))
-                + phi2_d
-                    * (s1_t05 * dt_fk_seg2_r12
-                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
-                        - kappa2 * 0.006 * s1_t02
-                            * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
-                        + kappa2_d
-                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
-                                - fk_seg2_r12 * s4_t24))
+                        + phi3_d * -0.06 * s6_t039)
                 + phi3_d
                     * (phi3_d * -kappa3 * 0.06 * s2_t02
                         * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
                         - kappa3 * 0.06 * s2_t02
                             * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
                         + kappa3_d
-                            * (s5_t00 * s5_t04 * 0.000216 * s6_t065
-                                - 0.06 * s2_t02 * s6_t065 - fk_seg3_r12 * s5_t24)
-                        + s2_t05 * dt_fk_seg3_r12),
-            kappa1_d
-                * (0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
-                    + phi1_d * -0.016 * s6_t038)
-                + kappa2_d
-                    * (0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
-                        + phi2_d * -0.006 * s6_t056)
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t039
+                                - 0.06 * s2_t02 * s6_t039 - fk_seg3_r12 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r12)
+                + kappa1_d
+                    * (0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
+                        + phi1_d * -0.016 * s6_t062)
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r12
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t016
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t032 - 0.006 * s6_t033
+                                - fk_seg2_r12 * s4_t30))
+                + phi1_d
+                    * (s0_t4 * dt_fk_seg1_r12
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t053
+                        - kappa1 * 0.016 * s0_t2
+                            * (s_phi1 * dt_fk_seg1_r11 + c_phi1 * dt_fk_seg1_r10)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t062
+                                - fk_seg1_r12 * s3_t11 - 0.016 * s6_t063)),
+            kappa2_d
+                * (0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
+                    + phi2_d * -0.006 * s6_t034)
                 + kappa3_d
                     * (0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
-                        + phi3_d * -0.06 * s6_t066)
-                + phi1_d
-                    * (s0_t6 * dt_fk_seg1_r22
-                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
-                        - kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
-                        + kappa1_d
-                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
-                                - fk_seg1_r22 * s3_t11))
-                + phi2_d
-                    * (s1_t05 * dt_fk_seg2_r22
-                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
-                        - kappa2 * 0.006 * s1_t02
-                            * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
-                        + kappa2_d
-                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
-                                - fk_seg2_r22 * s4_t24))
+                        + phi3_d * -0.06 * s6_t040)
                 + phi3_d
                     * (phi3_d * -kappa3 * 0.06 * s2_t02
                         * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
                         - kappa3 * 0.06 * s2_t02
                             * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
                         + kappa3_d
-                            * (s5_t00 * s5_t04 * 0.000216 * s6_t066
-                                - 0.06 * s2_t02 * s6_t066 - fk_seg3_r22 * s5_t24)
-                        + s2_t05 * dt_fk_seg3_r22),
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t040
+                                - 0.06 * s2_t02 * s6_t040 - fk_seg3_r22 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r22)
+                + kappa1_d
+                    * (0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
+                        + phi1_d * -0.016 * s6_t064)
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r22
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t018
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t034 - 0.006 * s6_t035
+                                - fk_seg2_r22 * s4_t30))
+                + phi1_d
+                    * (s0_t4 * dt_fk_seg1_r22
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t055
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t064
+                                - fk_seg1_r22 * s3_t11 - 0.016 * s6_t065)),
         ]
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
@@ -3048,14 +3041,14 @@ pub mod f64 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -3077,48 +3070,46 @@ pub mod f64 {
         let s2_t03 = sphj1(0.003 * kappa2);
         let s2_t04 = sphj1(0.006 * kappa2);
         let s2_t05 = -2.16e-7 * kappa2 * s2_t04;
-        let s2_t06 = -0.000128 * s0_t2;
-        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t1 * s2_t00 * s2_t01;
-        let s2_t08 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
-        let s2_t09 = fk_seg1_r01 * s2_t08;
-        let s2_t10 = fk_seg1_py - fk_seg2_py;
-        let s2_t11 = fk_seg1_pz - fk_seg2_pz;
-        let s2_t12 = fk_seg1_r01 * s2_t11;
-        let s2_t13 = fk_seg1_px - fk_seg2_px;
-        let s2_t14 = fk_seg1_r02 * s2_t10;
-        let s2_t15 = fk_seg1_r01 * s2_t10 - fk_seg1_r11 * s2_t13;
-        let s2_t16 = s2_t12 + s2_t14;
-        let s2_t17 = fk_seg1_r12 * s2_t13;
-        let s2_t18 = s2_t12 + s2_t17;
-        let s2_t19 = fk_seg1_r11 * s2_t11 + fk_seg1_r12 * s2_t10;
-        let s2_t20 = fk_seg1_r00 * s2_t11 + fk_seg1_r02 * s2_t13;
-        let s2_t21 = fk_seg1_r00 * s2_t10 - fk_seg1_r01 * s2_t13;
-        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t19 - s_phi1 * s2_t16);
-        let jv_0_1 = s0_t2 * 0.000128 * s2_t00
-            * (fk_seg1_r12 * s2_t11 - fk_seg1_r22 * s2_t10)
-            + kappa1
-                * (s_phi1 * s2_t06
-                    + 0.016 * s0_t3 * (c_phi1 * s2_t16 + s_phi1 * s2_t19));
-        let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t08
-            - s_phi2 * s2_t09;
+        let s2_t06 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
+        let s2_t07 = -0.000128 * s0_t2;
+        let s2_t08 = fk_seg1_r01 * s2_t06;
+        let s2_t09 = s2_t07 + 1.6384e-8 * s0_t1 * s2_t00 * s2_t01;
+        let s2_t10 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t11 = fk_seg1_r01 * s2_t10;
+        let s2_t12 = fk_seg1_py - fk_seg2_py;
+        let s2_t13 = fk_seg1_r02 * s2_t12;
+        let s2_t14 = s2_t11 + s2_t13;
+        let s2_t15 = fk_seg1_px - fk_seg2_px;
+        let s2_t16 = fk_seg1_r12 * s2_t15;
+        let s2_t17 = s2_t11 + s2_t16;
+        let s2_t18 = fk_seg1_r11 * s2_t10 + fk_seg1_r12 * s2_t12;
+        let s2_t19 = fk_seg1_r00 * s2_t10 + fk_seg1_r02 * s2_t15;
+        let s2_t20 = fk_seg1_r01 * s2_t12 - fk_seg1_r11 * s2_t15;
+        let s2_t21 = fk_seg1_r00 * s2_t12 - fk_seg1_r01 * s2_t15;
+        let jv_0_0 = -c_phi1 * s2_t09 - 0.016 * (c_phi1 * s2_t18 - s_phi1 * s2_t14);
+        let jv_0_1 = kappa1
+            * (s_phi1 * s2_t07 + 0.016 * s0_t3 * (c_phi1 * s2_t14 + s_phi1 * s2_t18))
+            + s0_t2 * 0.000128 * s2_t00 * (fk_seg1_r12 * s2_t10 - fk_seg1_r22 * s2_t12);
+        let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t06
+            - s_phi2 * s2_t08;
         let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
-        let jv_1_0 = 0.016 * (c_phi1 * s2_t18 - s_phi1 * s2_t20) - s_phi1 * s2_t07;
+        let jv_1_0 = 0.016 * (c_phi1 * s2_t17 - s_phi1 * s2_t19) - s_phi1 * s2_t09;
         let jv_1_1 = -s0_t2 * 0.000128 * s2_t00
-            * (fk_seg1_r02 * s2_t11 - fk_seg1_r22 * s2_t13)
+            * (fk_seg1_r02 * s2_t10 - fk_seg1_r22 * s2_t15)
             - kappa1
-                * (c_phi1 * s2_t06
-                    + 0.016 * s0_t3 * (c_phi1 * s2_t20 + s_phi1 * s2_t18));
-        let jv_1_2 = fk_seg1_r12 * s2_t05 - s_phi2 * fk_seg1_r11 * s2_t08
-            - c_phi2 * s2_t09;
+                * (c_phi1 * s2_t07
+                    + 0.016 * s0_t3 * (c_phi1 * s2_t19 + s_phi1 * s2_t17));
+        let jv_1_2 = fk_seg1_r12 * s2_t05 - c_phi2 * s2_t08
+            - s_phi2 * fk_seg1_r11 * s2_t06;
         let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01);
         let jv_2_0 = -4.096e-6 * kappa1 * s2_t02
-            - 0.016 * (c_phi1 * s2_t15 - s_phi1 * s2_t21);
-        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s2_t15 + c_phi1 * s2_t21)
-            + s0_t2 * 0.000128 * s2_t00 * (s2_t14 - s2_t17);
-        let jv_2_2 = fk_seg1_r22 * s2_t05 + c_phi2 * fk_seg1_r02 * s2_t08
-            + s_phi2 * fk_seg1_r12 * s2_t08;
+            - 0.016 * (c_phi1 * s2_t20 - s_phi1 * s2_t21);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (c_phi1 * s2_t21 + s_phi1 * s2_t20)
+            + s0_t2 * 0.000128 * s2_t00 * (s2_t13 - s2_t16);
+        let jv_2_2 = fk_seg1_r22 * s2_t05 + c_phi2 * fk_seg1_r02 * s2_t06
+            + s_phi2 * fk_seg1_r12 * s2_t06;
         let jv_2_3 = -kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02);
         let lq_0_0 = -0.001376 * s_phi1;
@@ -3340,7 +3331,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 6 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -3360,14 +3351,14 @@ pub mod f64 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -3380,41 +3371,41 @@ pub mod f64 {
         let s1_t05 = s_phi2 * s_phi2;
         let s1_t06 = s1_t01 * kappa2 * kappa2;
         let s1_t07 = -1.8e-5 * s1_t06;
-        let s1_t08 = -0.006 * kappa2 * s1_t02;
-        let s1_t09 = c_phi2 * fk_seg1_r00;
-        let s1_t10 = s1_t09 + s_phi2 * fk_seg1_r01;
+        let s1_t08 = fk_seg1_r01 * s1_t07;
+        let s1_t09 = -0.006 * kappa2 * s1_t02;
+        let s1_t10 = c_phi2 * fk_seg1_r00;
         let s1_t11 = s_phi2 * fk_seg1_r11;
         let s1_t12 = 1.8e-5 * s1_t06;
-        let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r22 * s1_t13;
-        let s1_t15 = fk_seg1_r01 * s1_t07;
-        let s1_t16 = s1_t11 + c_phi2 * fk_seg1_r01;
-        let s1_t17 = c_phi2 * fk_seg1_r02;
-        let s1_t18 = s_phi2 * fk_seg1_r12;
-        let s1_t19 = c_phi2 * s_phi2 * s1_t15;
-        let s1_t20 = s1_t08 * s1_t17;
-        let s1_t21 = s1_t08 * s1_t18;
-        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * fk_seg1_r00 * s1_t07 + s1_t19 + s1_t20;
-        let fk_seg2_r01 = fk_seg1_r01 + s1_t05 * s1_t15
-            - s_phi2 * (fk_seg1_r02 * s1_t13 + s1_t09 * s1_t12);
+        let s1_t13 = s1_t10 + s_phi2 * fk_seg1_r01;
+        let s1_t14 = s1_t11 + c_phi2 * fk_seg1_r01;
+        let s1_t15 = c_phi2 * fk_seg1_r02;
+        let s1_t16 = s_phi2 * fk_seg1_r12;
+        let s1_t17 = c_phi2 * s_phi2 * s1_t08;
+        let s1_t18 = s1_t09 * s1_t15;
+        let s1_t19 = s1_t09 * s1_t16;
+        let s1_t20 = kappa2 * s1_t03;
+        let s1_t21 = fk_seg1_r22 * s1_t20;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * fk_seg1_r00 * s1_t07 + s1_t17 + s1_t18;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t05 * s1_t08
+            - s_phi2 * (s1_t10 * s1_t12 + fk_seg1_r02 * s1_t20);
         let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07
-            + kappa2 * 0.006 * s1_t02 * s1_t10;
-        let fk_seg2_r10 = fk_seg1_r01 + s1_t04 * s1_t15
-            - c_phi2 * (fk_seg1_r12 * s1_t13 + s1_t11 * s1_t12);
-        let fk_seg2_r11 = fk_seg1_r11 + s1_t19 + s1_t05 * fk_seg1_r11 * s1_t07 + s1_t21;
+            + kappa2 * 0.006 * s1_t02 * s1_t13;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t04 * s1_t08
+            - c_phi2 * (s1_t11 * s1_t12 + fk_seg1_r12 * s1_t20);
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t17 + s1_t05 * fk_seg1_r11 * s1_t07 + s1_t19;
         let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07
-            + kappa2 * 0.006 * s1_t02 * s1_t16;
+            + kappa2 * 0.006 * s1_t02 * s1_t14;
         let fk_seg2_r20 = s1_t04 * fk_seg1_r02 * s1_t12 - fk_seg1_r02
-            - c_phi2 * (s1_t14 + s1_t07 * s1_t18);
+            - c_phi2 * (s1_t21 + s1_t07 * s1_t16);
         let fk_seg2_r21 = s1_t05 * fk_seg1_r12 * s1_t12 - fk_seg1_r12
-            - s_phi2 * (s1_t14 + s1_t07 * s1_t17);
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t07 + s1_t20 + s1_t21;
+            - s_phi2 * (s1_t21 + s1_t07 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t07 + s1_t18 + s1_t19;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t13;
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t16;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            - kappa2 * s1_t01 * 1.8e-5 * (s1_t17 + s1_t18);
+            - kappa2 * s1_t01 * 1.8e-5 * (s1_t15 + s1_t16);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
@@ -3440,84 +3431,81 @@ pub mod f64 {
         let s3_t10 = -fk_seg3_pz;
         let s3_t11 = -2.16e-7 * kappa2 * s3_t05;
         let s3_t12 = -0.000216 * kappa3 * s3_t07;
-        let s3_t13 = fk_seg1_py + s3_t09;
-        let s3_t14 = fk_seg1_pz + s3_t10;
-        let s3_t15 = fk_seg1_r01 * s3_t14;
-        let s3_t16 = fk_seg1_px + s3_t08;
-        let s3_t17 = fk_seg1_r02 * s3_t13;
-        let s3_t18 = fk_seg2_py + s3_t09;
-        let s3_t19 = fk_seg2_pz + s3_t10;
-        let s3_t20 = fk_seg2_px + s3_t08;
-        let s3_t21 = -0.000128 * s0_t2;
-        let s3_t22 = s3_t21 + 1.6384e-8 * s0_t1 * s3_t00 * s3_t01;
-        let s3_t23 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t16;
-        let s3_t24 = fk_seg2_r11 * s3_t19 - fk_seg2_r21 * s3_t18;
-        let s3_t25 = fk_seg2_r10 * s3_t19 - fk_seg2_r20 * s3_t18;
-        let s3_t26 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
-        let s3_t27 = fk_seg1_r01 * s3_t26;
-        let s3_t28 = fk_seg2_r01 * s3_t19 - fk_seg2_r21 * s3_t20;
-        let s3_t29 = fk_seg2_r00 * s3_t19 - fk_seg2_r20 * s3_t20;
-        let s3_t30 = fk_seg2_r01 * s3_t18 - fk_seg2_r11 * s3_t20;
-        let s3_t31 = fk_seg2_r00 * s3_t18 - fk_seg2_r10 * s3_t20;
-        let s3_t32 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
-        let s3_t33 = s3_t15 + s3_t17;
-        let s3_t34 = fk_seg1_r12 * s3_t16;
-        let s3_t35 = s3_t15 + s3_t34;
-        let s3_t36 = fk_seg1_r11 * s3_t14 + fk_seg1_r12 * s3_t13;
-        let s3_t37 = fk_seg1_r00 * s3_t14 + fk_seg1_r02 * s3_t16;
-        let s3_t38 = fk_seg1_r00 * s3_t13 - fk_seg1_r01 * s3_t16;
+        let s3_t13 = fk_seg2_py + s3_t09;
+        let s3_t14 = fk_seg2_pz + s3_t10;
+        let s3_t15 = fk_seg1_pz + s3_t10;
+        let s3_t16 = fk_seg1_r01 * s3_t15;
+        let s3_t17 = fk_seg1_py + s3_t09;
+        let s3_t18 = fk_seg1_r02 * s3_t17;
+        let s3_t19 = s3_t16 + s3_t18;
+        let s3_t20 = fk_seg1_px + s3_t08;
+        let s3_t21 = fk_seg1_r12 * s3_t20;
+        let s3_t22 = s3_t16 + s3_t21;
+        let s3_t23 = fk_seg1_r11 * s3_t15 + fk_seg1_r12 * s3_t17;
+        let s3_t24 = fk_seg2_px + s3_t08;
+        let s3_t25 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
+        let s3_t26 = -0.000128 * s0_t2;
+        let s3_t27 = fk_seg2_r11 * s3_t14 - fk_seg2_r21 * s3_t13;
+        let s3_t28 = fk_seg2_r10 * s3_t14 - fk_seg2_r20 * s3_t13;
+        let s3_t29 = fk_seg1_r01 * s3_t25;
+        let s3_t30 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
+        let s3_t31 = s3_t26 + 1.6384e-8 * s0_t1 * s3_t00 * s3_t01;
+        let s3_t32 = fk_seg1_r00 * s3_t15 + fk_seg1_r02 * s3_t20;
+        let s3_t33 = fk_seg1_r01 * s3_t17 - fk_seg1_r11 * s3_t20;
+        let s3_t34 = fk_seg1_r00 * s3_t17 - fk_seg1_r01 * s3_t20;
+        let s3_t35 = fk_seg2_r01 * s3_t14 - fk_seg2_r21 * s3_t24;
+        let s3_t36 = fk_seg2_r00 * s3_t14 - fk_seg2_r20 * s3_t24;
+        let s3_t37 = fk_seg2_r01 * s3_t13 - fk_seg2_r11 * s3_t24;
+        let s3_t38 = fk_seg2_r00 * s3_t13 - fk_seg2_r10 * s3_t24;
         let s3_t39 = 0.003 * kappa3;
         let s3_t40 = sphj0(s3_t39);
         let s3_t41 = sphj1(s3_t39);
         let s3_t42 = 0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3;
         let s3_t43 = s3_t41 * -9e-6 * kappa3;
         let s3_t44 = -0.00426 * kappa3;
-        let jv_0_0 = -c_phi1 * s3_t22 - 0.016 * (c_phi1 * s3_t36 - s_phi1 * s3_t33);
-        let jv_0_1 = s0_t2 * 0.000128 * s3_t00
-            * (fk_seg1_r12 * s3_t14 - fk_seg1_r22 * s3_t13)
-            + kappa1
-                * (s_phi1 * s3_t21
-                    + 0.016 * s0_t3 * (c_phi1 * s3_t33 + s_phi1 * s3_t36));
-        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t24 - s_phi2 * s3_t25)
-            - c_phi2 * fk_seg1_r00 * s3_t26 - s_phi2 * s3_t27;
+        let jv_0_0 = -0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t19) - c_phi1 * s3_t31;
+        let jv_0_1 = kappa1
+            * (0.016 * s0_t3 * (c_phi1 * s3_t19 + s_phi1 * s3_t23) + s_phi1 * s3_t26)
+            + s0_t2 * 0.000128 * s3_t00 * (fk_seg1_r12 * s3_t15 - fk_seg1_r22 * s3_t17);
+        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t27 - s_phi2 * s3_t28)
+            - c_phi2 * fk_seg1_r00 * s3_t25 - s_phi2 * s3_t29;
         let jv_0_3 = kappa2
             * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00)
-                + 0.006 * s1_t02 * (c_phi2 * s3_t25 + s_phi2 * s3_t24))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t19 - fk_seg2_r22 * s3_t18);
-        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t32
-            - s_phi3 * fk_seg2_r01 * s3_t32;
+                + 0.006 * s1_t02 * (c_phi2 * s3_t28 + s_phi2 * s3_t27))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t14 - fk_seg2_r22 * s3_t13);
+        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t30
+            - s_phi3 * fk_seg2_r01 * s3_t30;
         let jv_0_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
-        let jv_1_0 = 0.016 * (c_phi1 * s3_t35 - s_phi1 * s3_t37) - s_phi1 * s3_t22;
+        let jv_1_0 = 0.016 * (c_phi1 * s3_t22 - s_phi1 * s3_t32) - s_phi1 * s3_t31;
         let jv_1_1 = -s0_t2 * 0.000128 * s3_t00
-            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t16)
+            * (fk_seg1_r02 * s3_t15 - fk_seg1_r22 * s3_t20)
             - kappa1
-                * (c_phi1 * s3_t21
-                    + 0.016 * s0_t3 * (c_phi1 * s3_t37 + s_phi1 * s3_t35));
-        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t28 - s_phi2 * s3_t29)
-            - s_phi2 * fk_seg1_r11 * s3_t26 - c_phi2 * s3_t27;
-        let jv_1_3 = -s1_t01 * 1.8e-5 * s3_t03
-            * (fk_seg2_r02 * s3_t19 - fk_seg2_r22 * s3_t20)
-            - kappa2
-                * (0.006 * s1_t02 * (c_phi2 * s3_t29 + s_phi2 * s3_t28)
-                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01));
-        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t32
-            - s_phi3 * fk_seg2_r11 * s3_t32;
+                * (0.016 * s0_t3 * (c_phi1 * s3_t32 + s_phi1 * s3_t22)
+                    + c_phi1 * s3_t26);
+        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t35 - s_phi2 * s3_t36)
+            - c_phi2 * s3_t29 - s_phi2 * fk_seg1_r11 * s3_t25;
+        let jv_1_3 = -kappa2
+            * (0.006 * s1_t02 * (c_phi2 * s3_t36 + s_phi2 * s3_t35)
+                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01))
+            - s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t14 - fk_seg2_r22 * s3_t24);
+        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t30
+            - s_phi3 * fk_seg2_r11 * s3_t30;
         let jv_1_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
         let jv_2_0 = -4.096e-6 * kappa1 * s3_t02
-            - 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t38);
-        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s3_t23 + c_phi1 * s3_t38)
-            + s0_t2 * 0.000128 * s3_t00 * (s3_t17 - s3_t34);
-        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
-            + c_phi2 * fk_seg1_r02 * s3_t26 + s_phi2 * fk_seg1_r12 * s3_t26;
-        let jv_2_3 = s1_t01 * 1.8e-5 * s3_t03
-            * (fk_seg2_r02 * s3_t18 - fk_seg2_r12 * s3_t20)
-            + kappa2
-                * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
-                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02));
-        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t32
-            - s_phi3 * fk_seg2_r21 * s3_t32;
+            - 0.016 * (c_phi1 * s3_t33 - s_phi1 * s3_t34);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (c_phi1 * s3_t34 + s_phi1 * s3_t33)
+            + s0_t2 * 0.000128 * s3_t00 * (s3_t18 - s3_t21);
+        let jv_2_2 = fk_seg1_r22 * s3_t11 + c_phi2 * fk_seg1_r02 * s3_t25
+            + s_phi2 * fk_seg1_r12 * s3_t25
+            - 0.006 * (c_phi2 * s3_t37 - s_phi2 * s3_t38);
+        let jv_2_3 = kappa2
+            * (0.006 * s1_t02 * (c_phi2 * s3_t38 + s_phi2 * s3_t37)
+                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t13 - fk_seg2_r12 * s3_t24);
+        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t30
+            - s_phi3 * fk_seg2_r21 * s3_t30;
         let jv_2_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
@@ -3617,9 +3605,9 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t00 = kappa2 * s_phi2;
-        let t01 = kappa3 * c_phi3;
-        let t02 = kappa3 * s_phi3;
+        let t00 = kappa3 * c_phi3;
+        let t01 = kappa3 * s_phi3;
+        let t02 = kappa2 * s_phi2;
         let t03 = kappa1 * s_phi1;
         let t04 = kappa1 * c_phi1;
         let t05 = kappa2 * c_phi2;
@@ -3635,28 +3623,28 @@ pub mod f64 {
                 -0.001136 * t04,
                 -0.000426 * s_phi2,
                 -0.000426 * t05,
-                s_phi3 * t09 + (0.06 - 0.00426 * t02) * t10,
-                t01 * t09,
+                s_phi3 * t09 + (0.06 - 0.00426 * t01) * t10,
+                t00 * t09,
             ],
             [
                 0.000568 * s_phi1 + 0.0009838048586991222 * c_phi1,
                 0.000568 * t04 - 0.0009838048586991222 * t03,
                 0.00021300000000000005 * s_phi2 + 0.00036892682201217084 * c_phi2,
-                0.00021300000000000005 * t05 - 0.00036892682201217084 * t00,
+                0.00021300000000000005 * t05 - 0.00036892682201217084 * t02,
                 t07 * (0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3)
-                    + (0.0021300000000000004 * t02 + 0.0036892682201217076 * t01 + 0.06)
+                    + (0.0021300000000000004 * t01 + 0.0036892682201217076 * t00 + 0.06)
                         * t10,
-                t07 * (0.0021300000000000004 * t01 - 0.0036892682201217076 * t02),
+                t07 * (0.0021300000000000004 * t00 - 0.0036892682201217076 * t01),
             ],
             [
                 0.0005680000000000005 * s_phi1 - 0.0009838048586991218 * c_phi1,
                 0.0005680000000000005 * t04 + 0.0009838048586991218 * t03,
                 0.00021300000000000016 * s_phi2 - 0.0003689268220121707 * c_phi2,
-                0.00021300000000000016 * t05 + 0.0003689268220121707 * t00,
+                0.00021300000000000016 * t05 + 0.0003689268220121707 * t02,
                 t07 * (0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3)
-                    + (0.0021300000000000017 * t02 - 0.0036892682201217068 * t01 + 0.06)
+                    + (0.0021300000000000017 * t01 - 0.0036892682201217068 * t00 + 0.06)
                         * t10,
-                t07 * (0.0021300000000000017 * t01 + 0.0036892682201217068 * t02),
+                t07 * (0.0021300000000000017 * t00 + 0.0036892682201217068 * t01),
             ],
         ]
     }
@@ -3677,22 +3665,22 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t0 = kappa2 * s_phi2;
-        let t1 = kappa3 * c_phi3;
-        let t2 = kappa3 * s_phi3;
+        let t0 = kappa3 * c_phi3;
+        let t1 = kappa3 * s_phi3;
+        let t2 = kappa2 * s_phi2;
         let t3 = kappa1 * s_phi1;
         let t4 = kappa1 * c_phi1;
         let t5 = kappa2 * c_phi2;
         let t6 = sphj0(0.003 * kappa3);
         [
-            t6 * (0.06 - 0.00426 * t2) - 0.001136 * t3 - 0.000426 * t0 + 0.022,
-            0.000568 * t3 + 0.0009838048586991222 * t4 + 0.00021300000000000005 * t0
+            t6 * (0.06 - 0.00426 * t1) - 0.001136 * t3 - 0.000426 * t2 + 0.022,
+            0.000568 * t3 + 0.0009838048586991222 * t4 + 0.00021300000000000005 * t2
                 + 0.00036892682201217084 * t5
-                + t6 * (0.0021300000000000004 * t2 + 0.0036892682201217076 * t1 + 0.06)
+                + t6 * (0.0021300000000000004 * t1 + 0.0036892682201217076 * t0 + 0.06)
                 + 0.022,
             0.0005680000000000005 * t3 - 0.0009838048586991218 * t4
-                + 0.00021300000000000016 * t0 - 0.0003689268220121707 * t5
-                + t6 * (0.0021300000000000017 * t2 - 0.0036892682201217068 * t1 + 0.06)
+                + 0.00021300000000000016 * t2 - 0.0003689268220121707 * t5
+                + t6 * (0.0021300000000000017 * t1 - 0.0036892682201217068 * t0 + 0.06)
                 + 0.022,
         ]
     }
@@ -3733,14 +3721,14 @@ pub mod f32 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -3776,14 +3764,14 @@ pub mod f32 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -3796,42 +3784,42 @@ pub mod f32 {
         let s1_t05 = s_phi2 * s_phi2;
         let s1_t06 = s1_t01 * kappa2 * kappa2;
         let s1_t07 = -1.8e-5 * s1_t06;
-        let s1_t08 = c_phi2 * s_phi2;
-        let s1_t09 = kappa2 * s1_t02;
-        let s1_t10 = -0.006 * s1_t09;
-        let s1_t11 = c_phi2 * s1_t10;
-        let s1_t12 = fk_seg1_r02 * s1_t11;
-        let s1_t13 = s_phi2 * s1_t10;
-        let s1_t14 = 0.006 * s1_t09;
-        let s1_t15 = fk_seg1_r12 * s1_t13;
-        let s1_t16 = kappa2 * s1_t01;
-        let s1_t17 = 1.8e-5 * s1_t16;
-        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t19 = 1.8e-5 * s1_t06;
-        let s1_t20 = fk_seg1_r00 * s1_t07;
-        let s1_t21 = fk_seg1_r01 * s1_t07;
-        let s1_t22 = s1_t08 * s1_t21;
-        let s1_t23 = fk_seg1_r11 * s1_t07;
-        let s1_t24 = fk_seg1_r02 * s1_t19;
-        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t08 = fk_seg1_r00 * s1_t07;
+        let s1_t09 = c_phi2 * s_phi2;
+        let s1_t10 = fk_seg1_r01 * s1_t07;
+        let s1_t11 = s1_t09 * s1_t10;
+        let s1_t12 = kappa2 * s1_t02;
+        let s1_t13 = -0.006 * s1_t12;
+        let s1_t14 = c_phi2 * s1_t13;
+        let s1_t15 = fk_seg1_r02 * s1_t14;
+        let s1_t16 = s_phi2 * s1_t13;
+        let s1_t17 = 0.006 * s1_t12;
+        let s1_t18 = fk_seg1_r11 * s1_t07;
+        let s1_t19 = fk_seg1_r12 * s1_t16;
+        let s1_t20 = kappa2 * s1_t01;
+        let s1_t21 = 1.8e-5 * s1_t20;
+        let s1_t22 = 1.8e-5 * s1_t06;
+        let s1_t23 = fk_seg1_r02 * s1_t22;
+        let s1_t24 = fk_seg1_r12 * s1_t22;
+        let s1_t25 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
         let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
-        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
-            + s1_t05 * s1_t21;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
-        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
-            + s1_t04 * s1_t21;
-        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
-        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
-            + s1_t08 * s1_t25;
-        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
-            + s1_t05 * s1_t25;
-        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
-        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
-        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * s1_t08 + s1_t11 + s1_t15;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t08 * s1_t09 + s1_t05 * s1_t10
+            + fk_seg1_r02 * s1_t16;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t17 * s1_t25;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t09 * s1_t18 + fk_seg1_r12 * s1_t14
+            + s1_t04 * s1_t10;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t11 + s1_t05 * s1_t18 + s1_t19;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t17 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t14 - fk_seg1_r02 + s1_t04 * s1_t23
+            + s1_t09 * s1_t24;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t16 - fk_seg1_r12 + s1_t09 * s1_t23
+            + s1_t05 * s1_t24;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t15 + s1_t19 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t21 * s1_t25;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t21 * s1_t26;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
+            + -1.8e-5 * s1_t20 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         // outputs
         [
             [fk_seg2_r00, fk_seg2_r01, fk_seg2_r02, fk_seg2_px],
@@ -3864,14 +3852,14 @@ pub mod f32 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -3884,42 +3872,42 @@ pub mod f32 {
         let s1_t05 = s_phi2 * s_phi2;
         let s1_t06 = s1_t01 * kappa2 * kappa2;
         let s1_t07 = -1.8e-5 * s1_t06;
-        let s1_t08 = c_phi2 * s_phi2;
-        let s1_t09 = kappa2 * s1_t02;
-        let s1_t10 = -0.006 * s1_t09;
-        let s1_t11 = c_phi2 * s1_t10;
-        let s1_t12 = fk_seg1_r02 * s1_t11;
-        let s1_t13 = s_phi2 * s1_t10;
-        let s1_t14 = 0.006 * s1_t09;
-        let s1_t15 = fk_seg1_r12 * s1_t13;
-        let s1_t16 = kappa2 * s1_t01;
-        let s1_t17 = 1.8e-5 * s1_t16;
-        let s1_t18 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t19 = 1.8e-5 * s1_t06;
-        let s1_t20 = fk_seg1_r00 * s1_t07;
-        let s1_t21 = fk_seg1_r01 * s1_t07;
-        let s1_t22 = s1_t08 * s1_t21;
-        let s1_t23 = fk_seg1_r11 * s1_t07;
-        let s1_t24 = fk_seg1_r02 * s1_t19;
-        let s1_t25 = fk_seg1_r12 * s1_t19;
+        let s1_t08 = fk_seg1_r00 * s1_t07;
+        let s1_t09 = c_phi2 * s_phi2;
+        let s1_t10 = fk_seg1_r01 * s1_t07;
+        let s1_t11 = s1_t09 * s1_t10;
+        let s1_t12 = kappa2 * s1_t02;
+        let s1_t13 = -0.006 * s1_t12;
+        let s1_t14 = c_phi2 * s1_t13;
+        let s1_t15 = fk_seg1_r02 * s1_t14;
+        let s1_t16 = s_phi2 * s1_t13;
+        let s1_t17 = 0.006 * s1_t12;
+        let s1_t18 = fk_seg1_r11 * s1_t07;
+        let s1_t19 = fk_seg1_r12 * s1_t16;
+        let s1_t20 = kappa2 * s1_t01;
+        let s1_t21 = 1.8e-5 * s1_t20;
+        let s1_t22 = 1.8e-5 * s1_t06;
+        let s1_t23 = fk_seg1_r02 * s1_t22;
+        let s1_t24 = fk_seg1_r12 * s1_t22;
+        let s1_t25 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
         let s1_t26 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r01;
-        let fk_seg2_r00 = fk_seg1_r00 + s1_t12 + s1_t04 * s1_t20 + s1_t22;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t13 + s1_t08 * s1_t20
-            + s1_t05 * s1_t21;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t14 * s1_t18;
-        let fk_seg2_r10 = fk_seg1_r01 + fk_seg1_r12 * s1_t11 + s1_t08 * s1_t23
-            + s1_t04 * s1_t21;
-        let fk_seg2_r11 = fk_seg1_r11 + s1_t15 + s1_t22 + s1_t05 * s1_t23;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t14 * s1_t26;
-        let fk_seg2_r20 = fk_seg1_r22 * s1_t11 - fk_seg1_r02 + s1_t04 * s1_t24
-            + s1_t08 * s1_t25;
-        let fk_seg2_r21 = fk_seg1_r22 * s1_t13 - fk_seg1_r12 + s1_t08 * s1_t24
-            + s1_t05 * s1_t25;
-        let fk_seg2_r22 = fk_seg1_r22 + s1_t12 + s1_t15 + fk_seg1_r22 * s1_t07;
-        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t17 * s1_t18;
-        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t17 * s1_t26;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * s1_t08 + s1_t11 + s1_t15;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t08 * s1_t09 + s1_t05 * s1_t10
+            + fk_seg1_r02 * s1_t16;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07 + s1_t17 * s1_t25;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t09 * s1_t18 + fk_seg1_r12 * s1_t14
+            + s1_t04 * s1_t10;
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t11 + s1_t05 * s1_t18 + s1_t19;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07 + s1_t17 * s1_t26;
+        let fk_seg2_r20 = fk_seg1_r22 * s1_t14 - fk_seg1_r02 + s1_t04 * s1_t23
+            + s1_t09 * s1_t24;
+        let fk_seg2_r21 = fk_seg1_r22 * s1_t16 - fk_seg1_r12 + s1_t09 * s1_t23
+            + s1_t05 * s1_t24;
+        let fk_seg2_r22 = fk_seg1_r22 + s1_t15 + s1_t19 + fk_seg1_r22 * s1_t07;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + s1_t21 * s1_t25;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t21 * s1_t26;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + -1.8e-5 * s1_t16 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
+            + -1.8e-5 * s1_t20 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -3994,20 +3982,20 @@ pub mod f32 {
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
         let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let s0_t4 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t5 = c_phi1 * s_phi1 * s0_t4;
+        let s0_t6 = kappa1 * s0_t2;
+        let s0_t7 = 0.016 * s0_t6;
+        let s0_t8 = -0.016 * s0_t6;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r01 = s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t7;
+        let fk_seg1_r10 = s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t7;
         let fk_seg1_r20 = c_phi1 * s0_t8;
         let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_r22 = s0_t4 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
@@ -4017,43 +4005,43 @@ pub mod f32 {
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
         let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t05 = kappa2 * s1_t02;
+        let s1_t06 = -0.006 * s1_t05;
+        let s1_t07 = c_phi2 * s1_t06;
+        let s1_t08 = s_phi2 * s1_t06;
+        let s1_t09 = 0.006 * s1_t05;
+        let s1_t10 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t11 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t12 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t13 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t14 = c_phi2 * s1_t09;
+        let s1_t15 = s_phi2 * s1_t09;
+        let s1_t16 = c_phi2 * s1_t10;
+        let s1_t17 = s_phi2 * s1_t10;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r02 * s1_t07 + fk_seg1_r00 * s1_t11
+            + fk_seg1_r01 * s1_t12;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r02 * s1_t08 + fk_seg1_r00 * s1_t12
+            + fk_seg1_r01 * s1_t13;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t04 + fk_seg1_r00 * s1_t14
+            + fk_seg1_r01 * s1_t15;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r12 * s1_t07 + fk_seg1_r10 * s1_t11
+            + fk_seg1_r11 * s1_t12;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r12 * s1_t08 + fk_seg1_r10 * s1_t12
+            + fk_seg1_r11 * s1_t13;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t04 + fk_seg1_r10 * s1_t14
+            + fk_seg1_r11 * s1_t15;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r22 * s1_t07 + fk_seg1_r20 * s1_t11
+            + fk_seg1_r21 * s1_t12;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r22 * s1_t08 + fk_seg1_r20 * s1_t12
+            + fk_seg1_r21 * s1_t13;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t04 + fk_seg1_r20 * s1_t14
+            + fk_seg1_r21 * s1_t15;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02 + fk_seg1_r00 * s1_t16
+            + fk_seg1_r01 * s1_t17;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + fk_seg1_r10 * s1_t16
+            + fk_seg1_r11 * s1_t17;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22 + fk_seg1_r20 * s1_t16
+            + fk_seg1_r21 * s1_t17;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -4121,136 +4109,136 @@ pub mod f32 {
         let s3_t20 = -0.06 * s2_t02;
         let s3_t21 = 1.8e-5 * s1_t01;
         let s3_t22 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
-        let s3_t23 = c_phi2 * s3_t21;
-        let s3_t24 = kappa2 * s3_t23;
-        let s3_t25 = 0.0018 * s2_t01;
-        let s3_t26 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
-        let s3_t27 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
-        let s3_t28 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
-        let s3_t29 = s0_t4 * s3_t17;
-        let s3_t30 = s3_t04 * s0_t4;
-        let s3_t31 = fk_seg1_r00 * s3_t29 + fk_seg1_r01 * s3_t30 + fk_seg1_r02 * s0_t6;
-        let s3_t32 = fk_seg1_r10 * s3_t29 + fk_seg1_r11 * s3_t30 + fk_seg1_r12 * s0_t6;
-        let s3_t33 = fk_seg1_r20 * s3_t29 + fk_seg1_r21 * s3_t30 + fk_seg1_r22 * s0_t6;
-        let s3_t34 = s3_t05 * s0_t4;
-        let s3_t35 = s0_t4 * s3_t19;
-        let s3_t36 = 0.000128 * s0_t1 * s3_t00;
-        let s3_t37 = fk_seg1_r12 * s3_t36;
-        let s3_t38 = fk_seg1_r22 * s3_t36;
-        let s3_t39 = fk_seg1_r02 * s3_t36;
-        let s3_t40 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
-        let s3_t41 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
-        let s3_t42 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
-        let s3_t43 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
-        let s3_t44 = -2.16e-7 * kappa2 * s3_t08;
-        let s3_t45 = s1_t07 * s3_t18;
-        let s3_t46 = s3_t09 * s1_t07;
-        let s3_t47 = -1.8e-5 * s1_t01;
-        let s3_t48 = s3_t06 * s3_t47;
-        let s3_t49 = fk_seg2_r00 * s3_t45 + fk_seg2_r01 * s3_t46 + fk_seg2_r02 * s3_t48;
-        let s3_t50 = fk_seg2_r10 * s3_t45 + fk_seg2_r11 * s3_t46 + fk_seg2_r12 * s3_t48;
-        let s3_t51 = fk_seg2_r20 * s3_t45 + fk_seg2_r21 * s3_t46 + fk_seg2_r22 * s3_t48;
-        let s3_t52 = s3_t10 * s1_t07;
-        let s3_t53 = s1_t07 * s3_t16;
-        let s3_t54 = s3_t06 * s3_t21;
-        let s3_t55 = fk_seg2_r12 * s3_t54;
-        let s3_t56 = fk_seg2_r22 * s3_t54;
-        let s3_t57 = fk_seg2_r02 * s3_t54;
-        let s3_t58 = s3_t47 * kappa2 * s_phi2;
-        let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
-        let s3_t60 = -0.000216 * kappa3 * s3_t13;
-        let s3_t61 = kappa3 * c_phi3;
-        let s3_t62 = s3_t20 * s3_t61;
-        let s3_t63 = kappa3 * s_phi3;
-        let s3_t64 = s3_t20 * s3_t63;
-        let s3_t65 = -0.0018 * s2_t01;
-        let s3_t66 = s3_t11 * s3_t65;
-        let s3_t67 = s3_t63 * s3_t65;
-        let s3_t68 = s3_t25 * s3_t61;
-        let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
-        let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
-        let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
-        let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
-        let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
-        let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
-        let s3_t75 = s3_t23 + c_phi2 * s3_t43;
-        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t43;
-        let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
-        let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
-        let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
-        let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
-        let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
-        let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
-        let s3_t83 = c_phi3 * s3_t25 + c_phi3 * s3_t59;
-        let s3_t84 = s_phi3 * s3_t25 + s_phi3 * s3_t59;
+        let s3_t23 = 0.0018 * s2_t01;
+        let s3_t24 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t25 = 0.000128 * s0_t1 * s3_t00;
+        let s3_t26 = fk_seg1_r12 * s3_t25;
+        let s3_t27 = fk_seg1_r22 * s3_t25;
+        let s3_t28 = fk_seg1_r02 * s3_t25;
+        let s3_t29 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
+        let s3_t30 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
+        let s3_t31 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
+        let s3_t32 = -2.16e-7 * kappa2 * s3_t08;
+        let s3_t33 = s1_t05 * s3_t18;
+        let s3_t34 = s3_t09 * s1_t05;
+        let s3_t35 = s3_t10 * s1_t05;
+        let s3_t36 = s1_t05 * s3_t16;
+        let s3_t37 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
+        let s3_t38 = -0.000216 * kappa3 * s3_t13;
+        let s3_t39 = kappa3 * c_phi3;
+        let s3_t40 = s3_t20 * s3_t39;
+        let s3_t41 = kappa3 * s_phi3;
+        let s3_t42 = s3_t20 * s3_t41;
+        let s3_t43 = -0.0018 * s2_t01;
+        let s3_t44 = s3_t11 * s3_t43;
+        let s3_t45 = s3_t41 * s3_t43;
+        let s3_t46 = s3_t23 * s3_t39;
+        let s3_t47 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
+        let s3_t48 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
+        let s3_t49 = c_phi3 * s3_t23 + c_phi3 * s3_t37;
+        let s3_t50 = s_phi3 * s3_t23 + s_phi3 * s3_t37;
+        let s3_t51 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
+        let s3_t52 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
+        let s3_t53 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
+        let s3_t54 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
+        let s3_t55 = -1.8e-5 * s1_t01;
+        let s3_t56 = s3_t06 * s3_t55;
+        let s3_t57 = c_phi2 * s3_t21;
+        let s3_t58 = kappa2 * s3_t57;
+        let s3_t59 = s3_t05 * fk_seg1_r11 + s3_t04 * fk_seg1_r10;
+        let s3_t60 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
+        let s3_t61 = s0_t6 * s3_t17;
+        let s3_t62 = s3_t04 * s0_t6;
+        let s3_t63 = fk_seg1_r02 * s0_t4 + fk_seg1_r00 * s3_t61 + fk_seg1_r01 * s3_t62;
+        let s3_t64 = fk_seg1_r12 * s0_t4 + fk_seg1_r10 * s3_t61 + fk_seg1_r11 * s3_t62;
+        let s3_t65 = fk_seg1_r22 * s0_t4 + fk_seg1_r20 * s3_t61 + fk_seg1_r21 * s3_t62;
+        let s3_t66 = s3_t05 * s0_t6;
+        let s3_t67 = s0_t6 * s3_t19;
+        let s3_t68 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
+        let s3_t69 = fk_seg2_r00 * s3_t33 + fk_seg2_r01 * s3_t34 + fk_seg2_r02 * s3_t56;
+        let s3_t70 = fk_seg2_r10 * s3_t33 + fk_seg2_r11 * s3_t34 + fk_seg2_r12 * s3_t56;
+        let s3_t71 = fk_seg2_r20 * s3_t33 + fk_seg2_r21 * s3_t34 + fk_seg2_r22 * s3_t56;
+        let s3_t72 = s3_t06 * s3_t21;
+        let s3_t73 = fk_seg2_r12 * s3_t72;
+        let s3_t74 = fk_seg2_r22 * s3_t72;
+        let s3_t75 = fk_seg2_r02 * s3_t72;
+        let s3_t76 = s3_t55 * kappa2 * s_phi2;
+        let s3_t77 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
+        let s3_t78 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
+        let s3_t79 = fk_seg1_r01 * fk_seg3_pz + fk_seg1_r21 * fk_seg1_px;
+        let s3_t80 = fk_seg1_r00 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_px;
+        let s3_t81 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
+        let s3_t82 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
+        let s3_t83 = s3_t57 + c_phi2 * s3_t68;
+        let s3_t84 = s_phi2 * s3_t21 + s_phi2 * s3_t68;
         [
             [
-                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t28
-                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t27,
-                fk_seg1_pz * s3_t37 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t38
-                    + fk_seg1_py * s3_t33 + fk_seg3_pz * s3_t32 + s3_t34 * s3_t70
-                    + s3_t35 * s3_t69,
-                fk_seg1_r02 * s3_t44 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
-                    + fk_seg2_py * s3_t42 + s3_t16 * s3_t77 + s3_t18 * s3_t78
-                    + fk_seg3_pz * s3_t41,
-                fk_seg1_r01 * s3_t24 + fk_seg2_pz * s3_t55 + fk_seg3_py * s3_t56
-                    + fk_seg1_r00 * s3_t58 + fk_seg2_py * s3_t51 + fk_seg3_pz * s3_t50
-                    + s3_t52 * s3_t77 + s3_t53 * s3_t78,
-                fk_seg2_r02 * s3_t60 + fk_seg2_r00 * s3_t83 + fk_seg2_r01 * s3_t84,
-                fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
+                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t60
+                    + s3_t17 * s3_t77 + s3_t19 * s3_t78 + fk_seg3_pz * s3_t59,
+                fk_seg1_pz * s3_t26 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t27
+                    + fk_seg1_py * s3_t65 + fk_seg3_pz * s3_t64 + s3_t66 * s3_t78
+                    + s3_t67 * s3_t77,
+                fk_seg1_r02 * s3_t32 + fk_seg2_py * s3_t31 + s3_t16 * s3_t47
+                    + s3_t18 * s3_t48 + fk_seg3_pz * s3_t30 + fk_seg1_r00 * s3_t83
+                    + fk_seg1_r01 * s3_t84,
+                s3_t35 * s3_t47 + s3_t36 * s3_t48 + fk_seg1_r01 * s3_t58
+                    + fk_seg2_pz * s3_t73 + fk_seg3_py * s3_t74 + fk_seg1_r00 * s3_t76
+                    + fk_seg2_py * s3_t71 + fk_seg3_pz * s3_t70,
+                fk_seg2_r02 * s3_t38 + fk_seg2_r00 * s3_t49 + fk_seg2_r01 * s3_t50,
+                fk_seg2_r00 * s3_t45 + fk_seg2_r01 * s3_t46,
             ],
             [
-                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t26
-                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t28,
-                c_phi1 * s0_t3 + fk_seg1_px * s3_t38 + fk_seg3_pz * s3_t39
-                    + fk_seg1_pz * s3_t31 + fk_seg3_px * s3_t33 + s3_t34 * s3_t72
-                    + s3_t35 * s3_t71,
-                fk_seg1_r12 * s3_t44 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
-                    + fk_seg2_pz * s3_t40 + s3_t16 * s3_t79 + s3_t18 * s3_t80
-                    + fk_seg3_px * s3_t42,
-                fk_seg2_px * s3_t56 + fk_seg3_pz * s3_t57 + fk_seg1_r10 * s3_t58
-                    + fk_seg1_r11 * s3_t24 + fk_seg2_pz * s3_t49 + fk_seg3_px * s3_t51
-                    + s3_t52 * s3_t79 + s3_t53 * s3_t80,
-                fk_seg2_r12 * s3_t60 + fk_seg2_r10 * s3_t83 + fk_seg2_r11 * s3_t84,
-                fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
+                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t24
+                    + s3_t17 * s3_t79 + s3_t19 * s3_t80 + fk_seg3_px * s3_t60,
+                c_phi1 * s0_t3 + fk_seg1_px * s3_t27 + fk_seg3_pz * s3_t28
+                    + fk_seg1_pz * s3_t63 + fk_seg3_px * s3_t65 + s3_t66 * s3_t80
+                    + s3_t67 * s3_t79,
+                fk_seg1_r12 * s3_t32 + fk_seg2_pz * s3_t29 + s3_t16 * s3_t51
+                    + s3_t18 * s3_t52 + fk_seg3_px * s3_t31 + fk_seg1_r10 * s3_t83
+                    + fk_seg1_r11 * s3_t84,
+                s3_t35 * s3_t51 + s3_t36 * s3_t52 + fk_seg2_px * s3_t74
+                    + fk_seg3_pz * s3_t75 + fk_seg1_r10 * s3_t76 + fk_seg1_r11 * s3_t58
+                    + fk_seg2_pz * s3_t69 + fk_seg3_px * s3_t71,
+                fk_seg2_r12 * s3_t38 + fk_seg2_r10 * s3_t49 + fk_seg2_r11 * s3_t50,
+                fk_seg2_r10 * s3_t45 + fk_seg2_r11 * s3_t46,
             ],
             [
-                fk_seg1_px * s3_t27 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
-                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t26,
-                fk_seg1_py * s3_t39 + fk_seg3_px * s3_t37 + fk_seg1_px * s3_t32
-                    + fk_seg3_py * s3_t31 + s3_t34 * s3_t74 + s3_t35 * s3_t73,
-                fk_seg1_r22 * s3_t44 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
-                    + fk_seg2_px * s3_t41 + s3_t16 * s3_t81 + s3_t18 * s3_t82
-                    + fk_seg3_py * s3_t40,
-                fk_seg2_py * s3_t57 + fk_seg3_px * s3_t55 + fk_seg1_r20 * s3_t58
-                    + fk_seg1_r21 * s3_t24 + fk_seg2_px * s3_t50 + fk_seg3_py * s3_t49
-                    + s3_t52 * s3_t81 + s3_t53 * s3_t82,
-                fk_seg2_r22 * s3_t60 + fk_seg2_r20 * s3_t83 + fk_seg2_r21 * s3_t84,
-                fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
+                fk_seg1_px * s3_t59 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t81
+                    + s3_t19 * s3_t82 + fk_seg3_py * s3_t24,
+                fk_seg1_py * s3_t28 + fk_seg3_px * s3_t26 + fk_seg1_px * s3_t64
+                    + fk_seg3_py * s3_t63 + s3_t66 * s3_t82 + s3_t67 * s3_t81,
+                fk_seg1_r22 * s3_t32 + fk_seg2_px * s3_t30 + s3_t16 * s3_t53
+                    + s3_t18 * s3_t54 + fk_seg3_py * s3_t29 + fk_seg1_r20 * s3_t83
+                    + fk_seg1_r21 * s3_t84,
+                s3_t35 * s3_t53 + s3_t36 * s3_t54 + fk_seg2_py * s3_t75
+                    + fk_seg3_px * s3_t73 + fk_seg1_r20 * s3_t76 + fk_seg1_r21 * s3_t58
+                    + fk_seg2_px * s3_t70 + fk_seg3_py * s3_t69,
+                fk_seg2_r22 * s3_t38 + fk_seg2_r20 * s3_t49 + fk_seg2_r21 * s3_t50,
+                fk_seg2_r20 * s3_t45 + fk_seg2_r21 * s3_t46,
             ],
             [
-                s3_t26,
-                s3_t31,
-                s3_t40,
-                s3_t49,
+                s3_t24,
+                s3_t63,
+                s3_t29,
+                s3_t69,
                 s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
-                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
+                fk_seg3_r00 * s3_t40 + fk_seg3_r01 * s3_t42 + fk_seg3_r02 * s3_t44,
             ],
             [
-                s3_t27,
-                s3_t32,
-                s3_t41,
-                s3_t50,
+                s3_t59,
+                s3_t64,
+                s3_t30,
+                s3_t70,
                 s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
-                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
+                fk_seg3_r10 * s3_t40 + fk_seg3_r11 * s3_t42 + fk_seg3_r12 * s3_t44,
             ],
             [
-                s3_t28,
-                s3_t33,
-                s3_t42,
-                s3_t51,
+                s3_t60,
+                s3_t65,
+                s3_t31,
+                s3_t71,
                 s3_t14 * fk_seg3_r20 + s3_t15 * fk_seg3_r21,
-                fk_seg3_r20 * s3_t62 + fk_seg3_r21 * s3_t64 + fk_seg3_r22 * s3_t66,
+                fk_seg3_r20 * s3_t40 + fk_seg3_r21 * s3_t42 + fk_seg3_r22 * s3_t44,
             ],
         ]
     }
@@ -4279,20 +4267,20 @@ pub mod f32 {
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
         let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let s0_t4 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t5 = c_phi1 * s_phi1 * s0_t4;
+        let s0_t6 = kappa1 * s0_t2;
+        let s0_t7 = 0.016 * s0_t6;
+        let s0_t8 = -0.016 * s0_t6;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r01 = s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t7;
+        let fk_seg1_r10 = s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t7;
         let fk_seg1_r20 = c_phi1 * s0_t8;
         let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_r22 = s0_t4 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
@@ -4303,42 +4291,42 @@ pub mod f32 {
         let s1_t03 = 0.006 * s1_t02;
         let s1_t04 = s1_t01 * kappa2 * kappa2;
         let s1_t05 = -1.8e-5 * s1_t04;
-        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
-        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
-        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = 1.8e-5 * s1_t04;
-        let s1_t12 = s_phi2 * s1_t11;
-        let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r02 * s1_t13;
-        let s1_t15 = c_phi2 * s1_t11;
-        let s1_t16 = fk_seg1_r12 * s1_t13;
-        let s1_t17 = fk_seg1_r22 * s1_t13;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
-            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let s1_t06 = 1.8e-5 * s1_t04;
+        let s1_t07 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t08 = kappa2 * s1_t03;
+        let s1_t09 = fk_seg1_r02 * s1_t08;
+        let s1_t10 = fk_seg1_r12 * s1_t08;
+        let s1_t11 = fk_seg1_r22 * s1_t08;
+        let s1_t12 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t13 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t14 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r10;
+        let s1_t15 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t16 = c_phi2 * s1_t06;
+        let s1_t17 = s_phi2 * s1_t06;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t12
+            - c_phi2 * (s1_t09 + fk_seg1_r01 * s1_t17);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t13
+            - s_phi2 * (s1_t09 + fk_seg1_r00 * s1_t16);
         let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
-            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t07;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t12
+            - c_phi2 * (s1_t10 + fk_seg1_r11 * s1_t17);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t13
+            - s_phi2 * (s1_t10 + fk_seg1_r10 * s1_t16);
         let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
-            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t14;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t12
+            - c_phi2 * (s1_t11 + fk_seg1_r21 * s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t13
+            - s_phi2 * (s1_t11 + fk_seg1_r20 * s1_t16);
         let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t10;
+            + kappa2 * 0.006 * s1_t02 * s1_t15;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t07;
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t15;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -4431,110 +4419,109 @@ pub mod f32 {
         let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
         let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
         let s4_t12 = -2.16e-7 * s4_t04;
-        let s4_t13 = s1_t06 + 1.0;
-        let s4_t14 = s1_t07 + 1.0;
+        let s4_t13 = s1_t12 + 1.0;
+        let s4_t14 = s1_t13 + 1.0;
         let s4_t15 = s1_t05 + 1.0;
         let s4_t16 = s1_t00 * s4_t03;
         let s4_t17 = kappa2 * s4_t12;
         let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
-        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t19 = s4_t01 - s4_t02;
         let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
         let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
-        let s4_t22 = s4_t01 - s4_t02;
-        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
-        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+        let s4_t22 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t23 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t24 = fk_seg1_r02 * s4_t23;
+        let s4_t25 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t26 = fk_seg1_r12 * s4_t23;
+        let s4_t27 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t28 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t29 = s_phi2 * dt_fk_seg1_r11 + c_phi2 * dt_fk_seg1_r10;
+        let s4_t30 = 3.6e-5 * kappa2 * s1_t01
             - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
-        let s4_t25 = fk_seg1_r01 * s4_t24;
-        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
-        let s4_t27 = fk_seg1_r02 * s4_t26;
-        let s4_t28 = fk_seg1_r00 * s4_t24;
-        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
-        let s4_t30 = fk_seg1_r11 * s4_t24;
-        let s4_t31 = fk_seg1_r12 * s4_t26;
-        let s4_t32 = fk_seg1_r10 * s4_t24;
-        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
-        let s4_t34 = fk_seg1_r21 * s4_t24;
-        let s4_t35 = fk_seg1_r22 * s4_t26;
-        let s4_t36 = fk_seg1_r20 * s4_t24;
-        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t31 = fk_seg1_r00 * s4_t30;
+        let s4_t32 = fk_seg1_r01 * s4_t30;
+        let s4_t33 = fk_seg1_r11 * s4_t30;
+        let s4_t34 = fk_seg1_r10 * s4_t30;
+        let s4_t35 = fk_seg1_r21 * s4_t30;
+        let s4_t36 = fk_seg1_r22 * s4_t23;
+        let s4_t37 = fk_seg1_r20 * s4_t30;
         let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
+            + kappa2_d * (-s4_t01 * s4_t31 - c_phi2 * (s4_t24 + s_phi2 * s4_t32))
             + phi2_d
                 * (fk_seg1_r02 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t19))
+            - c_phi2 * (s4_t25 + s1_t17 * dt_fk_seg1_r01);
         let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
+            + kappa2_d * (-s_phi2 * (s4_t24 + c_phi2 * s4_t31) - s4_t02 * s4_t32)
             + phi2_d
                 * (fk_seg1_r02 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
-            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+                        * (fk_seg1_r01 * s4_t21 + 1.8e-5 * fk_seg1_r00 * s4_t19))
+            - s_phi2 * (s4_t25 + s1_t16 * dt_fk_seg1_r00);
         let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
             + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
-                    - fk_seg1_r02 * s4_t24);
+                * (0.006 * s1_t02 * s1_t07 - s4_t00 * s4_t04 * 2.16e-7 * s1_t07
+                    - fk_seg1_r02 * s4_t30);
         let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
+            - c_phi2 * (s4_t27 + s1_t17 * dt_fk_seg1_r11)
+            + kappa2_d * (-c_phi2 * (s4_t26 + s_phi2 * s4_t33) - s4_t01 * s4_t34)
             + phi2_d
                 * (fk_seg1_r12 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t19));
         let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
+            + kappa2_d * (-s4_t02 * s4_t33 - s_phi2 * (s4_t26 + c_phi2 * s4_t34))
             + phi2_d
                 * (fk_seg1_r12 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
-            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+                        * (1.8e-5 * fk_seg1_r10 * s4_t19 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t27 + s1_t16 * dt_fk_seg1_r10);
         let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
-            + kappa2 * 0.006 * s1_t02 * s4_t19
+            + kappa2 * 0.006 * s1_t02 * s4_t29
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
-                    - fk_seg1_r12 * s4_t24);
+                * (0.006 * s1_t02 * s1_t14 - s4_t00 * s4_t04 * 2.16e-7 * s1_t14
+                    - fk_seg1_r12 * s4_t30);
         let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
+            - c_phi2 * (s4_t28 + s1_t17 * dt_fk_seg1_r21)
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t35 + s4_t36) - s4_t01 * s4_t37)
             + phi2_d
                 * (fk_seg1_r22 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t19));
         let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
+            - s_phi2 * (s4_t28 + s1_t16 * dt_fk_seg1_r20)
+            + kappa2_d * (-s_phi2 * (s4_t36 + c_phi2 * s4_t37) - s4_t02 * s4_t35)
             + phi2_d
                 * (fk_seg1_r22 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
-            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
-        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+                        * (1.8e-5 * fk_seg1_r20 * s4_t19 + fk_seg1_r21 * s4_t21));
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15 + kappa2 * 0.006 * s1_t02 * s4_t20
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
-            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
-                    - fk_seg1_r22 * s4_t24);
+                * (0.006 * s1_t02 * s1_t15 - s4_t00 * s4_t04 * 2.16e-7 * s1_t15
+                    - fk_seg1_r22 * s4_t30);
         let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
             + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
-                    - s_phi2 * fk_seg1_r01 * s4_t23);
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t22
+                    - s_phi2 * fk_seg1_r01 * s4_t22);
         let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
-            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t29
             + kappa2_d
-                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
-                    - s_phi2 * fk_seg1_r11 * s4_t23);
+                * (fk_seg1_r12 * s4_t17 - s_phi2 * fk_seg1_r11 * s4_t22
+                    - c_phi2 * fk_seg1_r10 * s4_t22);
         let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
-            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2 * s1_t01 * 1.8e-5 * s4_t20
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2_d
-                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
-                    - s_phi2 * fk_seg1_r21 * s4_t23);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t22
+                    - s_phi2 * fk_seg1_r21 * s4_t22);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
@@ -4657,68 +4644,68 @@ pub mod f32 {
         let s6_t004 = -fk_seg3_px;
         let s6_t005 = -fk_seg3_py;
         let s6_t006 = -fk_seg3_pz;
-        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
-        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
-        let s6_t009 = -0.000216 * kappa3 * s5_t04;
-        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
-        let s6_t011 = 0.016 * s6_t010;
-        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t007 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t008 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t009 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t010 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t011 = -0.000216 * kappa3 * s5_t04;
+        let s6_t012 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
         let s6_t013 = 0.016 * s6_t012;
-        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
-        let s6_t015 = 0.016 * s6_t014;
-        let s6_t016 = fk_seg1_py + s6_t005;
-        let s6_t017 = fk_seg1_pz + s6_t006;
-        let s6_t018 = fk_seg1_px + s6_t004;
-        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
-        let s6_t020 = 0.006 * s6_t019;
-        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
-        let s6_t022 = 0.006 * s6_t021;
-        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
-        let s6_t024 = 0.006 * s6_t023;
-        let s6_t025 = fk_seg2_py + s6_t005;
-        let s6_t026 = fk_seg2_pz + s6_t006;
-        let s6_t027 = fk_seg2_px + s6_t004;
-        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
-        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
-        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
-        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
-        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
-        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
-        let s6_t035 = s0_t2 * s6_t034;
-        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
-        let s6_t037 = s0_t2 * s6_t036;
-        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
-        let s6_t039 = s0_t2 * s6_t038;
-        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
-        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
-        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
-        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
-        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
-        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
-        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
-        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
-        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
-        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
-        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
-        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
-        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
-        let s6_t053 = s1_t02 * s6_t052;
-        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
-        let s6_t055 = s1_t02 * s6_t054;
-        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
-        let s6_t057 = s1_t02 * s6_t056;
-        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
-        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
-        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
-        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
-        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
-        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
-        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
-        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
-        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t014 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t015 = 0.006 * s6_t014;
+        let s6_t016 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t017 = 0.006 * s6_t016;
+        let s6_t018 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t019 = 0.006 * s6_t018;
+        let s6_t020 = fk_seg2_py + s6_t005;
+        let s6_t021 = fk_seg2_pz + s6_t006;
+        let s6_t022 = fk_seg1_pz + s6_t006;
+        let s6_t023 = fk_seg1_py + s6_t005;
+        let s6_t024 = fk_seg1_px + s6_t004;
+        let s6_t025 = fk_seg2_px + s6_t004;
+        let s6_t026 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
+        let s6_t027 = s0_t2 * s6_t026;
+        let s6_t028 = fk_seg2_r11 * s6_t021 - fk_seg2_r21 * s6_t020;
+        let s6_t029 = fk_seg2_r10 * s6_t021 - fk_seg2_r20 * s6_t020;
+        let s6_t030 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t031 = s1_t02 * s6_t030;
+        let s6_t032 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t033 = s1_t02 * s6_t032;
+        let s6_t034 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t035 = s1_t02 * s6_t034;
+        let s6_t036 = c_phi2 * s6_t029 + s_phi2 * s6_t028;
+        let s6_t037 = fk_seg2_r12 * s6_t021 - fk_seg2_r22 * s6_t020;
+        let s6_t038 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t039 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t040 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t041 = fk_seg1_r01 * s6_t023 - fk_seg1_r11 * s6_t024;
+        let s6_t042 = fk_seg1_r02 * s6_t023 - fk_seg1_r12 * s6_t024;
+        let s6_t043 = fk_seg1_r12 * s6_t022 - fk_seg1_r22 * s6_t023;
+        let s6_t044 = fk_seg1_r02 * s6_t022 - fk_seg1_r22 * s6_t024;
+        let s6_t045 = fk_seg2_r01 * s6_t021 - fk_seg2_r21 * s6_t025;
+        let s6_t046 = fk_seg2_r00 * s6_t021 - fk_seg2_r20 * s6_t025;
+        let s6_t047 = fk_seg2_r01 * s6_t020 - fk_seg2_r11 * s6_t025;
+        let s6_t048 = fk_seg2_r00 * s6_t020 - fk_seg2_r10 * s6_t025;
+        let s6_t049 = c_phi2 * s6_t046 + s_phi2 * s6_t045;
+        let s6_t050 = fk_seg2_r02 * s6_t021 - fk_seg2_r22 * s6_t025;
+        let s6_t051 = c_phi2 * s6_t048 + s_phi2 * s6_t047;
+        let s6_t052 = fk_seg2_r02 * s6_t020 - fk_seg2_r12 * s6_t025;
+        let s6_t053 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t054 = 0.016 * s6_t053;
+        let s6_t055 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t056 = 0.016 * s6_t055;
+        let s6_t057 = fk_seg1_r11 * s6_t022 - fk_seg1_r21 * s6_t023;
+        let s6_t058 = fk_seg1_r10 * s6_t022 - fk_seg1_r20 * s6_t023;
+        let s6_t059 = fk_seg1_r01 * s6_t022 - fk_seg1_r21 * s6_t024;
+        let s6_t060 = fk_seg1_r00 * s6_t022 - fk_seg1_r20 * s6_t024;
+        let s6_t061 = fk_seg1_r00 * s6_t023 - fk_seg1_r10 * s6_t024;
+        let s6_t062 = s_phi1 * fk_seg1_r11 + c_phi1 * fk_seg1_r10;
+        let s6_t063 = s0_t2 * s6_t062;
+        let s6_t064 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t065 = s0_t2 * s6_t064;
+        let s6_t066 = s_phi1 * s6_t041 + c_phi1 * s6_t061;
+        let s6_t067 = c_phi1 * s6_t058 + s_phi1 * s6_t057;
+        let s6_t068 = c_phi1 * s6_t060 + s_phi1 * s6_t059;
         let s6_t069 = sphj2(0.008 * kappa1);
         let s6_t070 = sphj2(0.003 * kappa2);
         let s6_t071 = s4_t03 * s4_t03;
@@ -4729,348 +4716,344 @@ pub mod f32 {
         let s6_t076 = sphj2(0.016 * kappa1);
         let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
         let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
-        let s6_t079 = s_phi1 * s6_t017;
-        let s6_t080 = c_phi1 * s6_t016;
-        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t079 = s_phi1 * s6_t022;
+        let s6_t080 = c_phi1 * s6_t023;
+        let s6_t081 = s0_t2 * s6_t022;
         let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
         let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
-        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t085 = kappa1 * 0.016 * s6_t037;
-        let s6_t086 = kappa1 * 0.016 * s6_t039;
-        let s6_t087 = 2.916e-15 * s1_t08;
-        let s6_t088 = s_phi2 * s6_t026;
-        let s6_t089 = c_phi2 * s6_t025;
-        let s6_t090 = s1_t02 * s6_t026;
-        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
-        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
-        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t094 = kappa2 * 0.006 * s6_t055;
-        let s6_t095 = kappa2 * 0.006 * s6_t057;
-        let s6_t096 = 2.916e-9 * s2_t08;
-        let s6_t097 = c_phi1 * s6_t017;
-        let s6_t098 = s_phi1 * s6_t018;
-        let s6_t099 = s0_t2 * s6_t018;
-        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
-        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
-        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t103 = kappa1 * 0.016 * s6_t035;
-        let s6_t104 = 2.916e-15 * s1_t09;
-        let s6_t105 = c_phi2 * s6_t026;
-        let s6_t106 = s_phi2 * s6_t027;
-        let s6_t107 = s1_t02 * s6_t027;
-        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
-        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
-        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t111 = kappa2 * 0.006 * s6_t053;
-        let s6_t112 = 2.916e-9 * s2_t09;
-        let s6_t113 = s_phi1 * s6_t016;
-        let s6_t114 = c_phi1 * s6_t018;
-        let s6_t115 = s0_t2 * s6_t016;
-        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
-        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
-        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t119 = 2.916e-15 * s1_t10;
-        let s6_t120 = s_phi2 * s6_t025;
-        let s6_t121 = c_phi2 * s6_t027;
-        let s6_t122 = s1_t02 * s6_t025;
-        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
-        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
-        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t126 = 2.916e-9 * s2_t10;
-        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
-        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
-        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
-        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
-            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
-        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
-            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
-        let s6_t141 = -0.016 * s6_t012;
-        let s6_t142 = -0.016 * s6_t014;
-        let s6_t143 = -0.006 * s6_t021;
-        let s6_t144 = -0.006 * s6_t023;
-        let s6_t145 = -0.016 * s6_t010;
-        let s6_t146 = -0.006 * s6_t019;
-        let s6_t147 = -c_phi2 * s4_t23;
-        let s6_t148 = -s_phi2 * s4_t23;
-        let s6_t149 = -c_phi3 * s5_t23;
-        let s6_t150 = -s_phi3 * s5_t23;
-        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
-        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
-        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
-        let s6_t160 = -1.048576e-12 * s6_t001;
-        let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t022;
+        let s6_t085 = 2.916e-15 * s1_t07;
+        let s6_t086 = s_phi2 * s6_t021;
+        let s6_t087 = c_phi2 * s6_t020;
+        let s6_t088 = s1_t02 * s6_t021;
+        let s6_t089 = kappa2 * 0.006 * c_phi2 * s6_t088;
+        let s6_t090 = kappa2 * 0.006 * s_phi2 * s6_t088;
+        let s6_t091 = s1_t01 * 1.8e-5 * s4_t00 * s6_t021;
+        let s6_t092 = kappa2 * 0.006 * s6_t033;
+        let s6_t093 = kappa2 * 0.006 * s6_t035;
+        let s6_t094 = 2.916e-9 * s2_t08;
+        let s6_t095 = c_phi1 * s6_t022;
+        let s6_t096 = s_phi1 * s6_t024;
+        let s6_t097 = s0_t2 * s6_t024;
+        let s6_t098 = kappa1 * 0.016 * c_phi1 * s6_t097;
+        let s6_t099 = kappa1 * 0.016 * s_phi1 * s6_t097;
+        let s6_t100 = s0_t1 * 0.000128 * s3_t00 * s6_t024;
+        let s6_t101 = c_phi2 * s6_t021;
+        let s6_t102 = s_phi2 * s6_t025;
+        let s6_t103 = s1_t02 * s6_t025;
+        let s6_t104 = kappa2 * 0.006 * c_phi2 * s6_t103;
+        let s6_t105 = kappa2 * 0.006 * s_phi2 * s6_t103;
+        let s6_t106 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t107 = kappa2 * 0.006 * s6_t031;
+        let s6_t108 = 2.916e-9 * s2_t09;
+        let s6_t109 = s_phi1 * s6_t023;
+        let s6_t110 = c_phi1 * s6_t024;
+        let s6_t111 = s0_t2 * s6_t023;
+        let s6_t112 = kappa1 * 0.016 * c_phi1 * s6_t111;
+        let s6_t113 = kappa1 * 0.016 * s_phi1 * s6_t111;
+        let s6_t114 = s0_t1 * 0.000128 * s3_t00 * s6_t023;
+        let s6_t115 = s_phi2 * s6_t020;
+        let s6_t116 = c_phi2 * s6_t025;
+        let s6_t117 = s1_t02 * s6_t020;
+        let s6_t118 = kappa2 * 0.006 * c_phi2 * s6_t117;
+        let s6_t119 = kappa2 * 0.006 * s_phi2 * s6_t117;
+        let s6_t120 = s1_t01 * 1.8e-5 * s4_t00 * s6_t020;
+        let s6_t121 = 2.916e-9 * s2_t10;
+        let s6_t122 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t123 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t124 = fk_seg2_r12 * s1_t06 + s6_t092;
+        let s6_t125 = fk_seg2_r22 * s1_t06 + s6_t093;
+        let s6_t126 = fk_seg2_r02 * s1_t06 + s6_t107;
+        let s6_t127 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t122;
+        let s6_t128 = -0.006 * s6_t016;
+        let s6_t129 = -0.006 * s6_t018;
+        let s6_t130 = -0.006 * s6_t014;
+        let s6_t131 = -c_phi2 * s4_t22;
+        let s6_t132 = -s_phi2 * s4_t22;
+        let s6_t133 = -c_phi3 * s5_t23;
+        let s6_t134 = -s_phi3 * s5_t23;
+        let s6_t135 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t136 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t137 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t138 = fk_seg2_r02 * s1_t05 - s6_t107;
+        let s6_t139 = fk_seg2_r12 * s1_t05 - s6_t092;
+        let s6_t140 = fk_seg2_r22 * s1_t05 - s6_t093;
+        let s6_t141 = -1.048576e-12 * s6_t001;
+        let s6_t142 = s3_t03 * s3_t03 * s6_t141
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t141);
+        let s6_t143 = 1.6384e-8 * s_phi1 * s6_t122 - 0.000128 * s6_t000;
+        let s6_t144 = kappa1 * 0.016 * s6_t063;
+        let s6_t145 = kappa1 * 0.016 * s6_t065;
+        let s6_t146 = kappa1 * 0.016 * s6_t027;
+        let s6_t147 = 2.916e-15 * s1_t14;
+        let s6_t148 = 2.916e-15 * s1_t15;
+        let s6_t149 = s6_t009 * -3.24e-10 * c_phi2;
+        let s6_t150 = s6_t009 * 3.24e-10 * s_phi2;
+        let s6_t151 = fk_seg1_r12 * s6_t008 + s6_t144;
+        let s6_t152 = fk_seg1_r22 * s6_t008 + s6_t145;
+        let s6_t153 = fk_seg1_r02 * s6_t008 + s6_t146;
+        let s6_t154 = (fk_seg1_r01 * s6_t007 + fk_seg1_r00 * s6_t123)
+            + (fk_seg1_r01 * s6_t149 + fk_seg1_r00 * s6_t150);
+        let s6_t155 = (fk_seg1_r11 * s6_t007 + fk_seg1_r10 * s6_t123)
+            + (fk_seg1_r10 * s6_t150 + fk_seg1_r11 * s6_t149);
+        let s6_t156 = (fk_seg1_r20 * s6_t123 + fk_seg1_r21 * s6_t007)
+            + (fk_seg1_r20 * s6_t150 + fk_seg1_r21 * s6_t149);
+        let s6_t157 = -0.016 * s6_t053;
+        let s6_t158 = -0.016 * s6_t055;
+        let s6_t159 = -0.016 * s6_t012;
+        let s6_t160 = fk_seg1_r02 * s0_t4 - s6_t146;
+        let s6_t161 = fk_seg1_r12 * s0_t4 - s6_t144;
+        let s6_t162 = fk_seg1_r22 * s0_t4 - s6_t145;
         [
             [
-                dt_fk_seg1_r10 * 0.016 * s6_t079 + dt_fk_seg1_r21 * 0.016 * s6_t080
-                    + s6_t015 * dt_fk_seg1_py + s6_t013 * dt_fk_seg3_pz
-                    + dt_fk_seg1_r11 * -0.016 * s6_t097
-                    + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
-                    + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
-                    + phi1_d * (0.016 * s6_t042 + s6_t162),
-                dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
-                    + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
-                    + dt_fk_seg3_py * s6_t132
+                dt_fk_seg1_r21 * 0.016 * s6_t080 + dt_fk_seg1_r11 * -0.016 * s6_t095
+                    + dt_fk_seg1_r20 * -0.016 * s6_t109 + kappa1_d * -c_phi1 * s6_t142
+                    + dt_fk_seg1_r10 * 0.016 * s6_t079 + s6_t056 * dt_fk_seg1_py
+                    + s6_t054 * dt_fk_seg3_pz + dt_fk_seg1_pz * s6_t157
+                    + dt_fk_seg3_py * s6_t158 + phi1_d * (s6_t143 + 0.016 * s6_t067),
+                dt_fk_seg1_r11 * s6_t083 + dt_fk_seg1_r12 * s6_t084
+                    + dt_fk_seg1_r20 * -s6_t112 + dt_fk_seg1_r21 * -s6_t113
+                    + dt_fk_seg1_r22 * -s6_t114 + dt_fk_seg1_r10 * s6_t082
+                    + dt_fk_seg1_pz * s6_t151 + dt_fk_seg3_py * s6_t152
                     + phi1_d * kappa1
-                        * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
-                    + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
-                    + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
+                        * (0.016 * s0_t2 * (c_phi1 * s6_t057 - s_phi1 * s6_t058)
+                            - 0.000128 * s3_t04) + dt_fk_seg1_py * s6_t162
+                    + dt_fk_seg3_pz * s6_t161
                     + kappa1_d
-                        * (0.016 * s0_t2 * s6_t042 - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
-                            + kappa1 * s0_t1 * 0.000256 * s6_t043
-                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162),
-                dt_fk_seg2_r10 * 0.006 * s6_t088 + dt_fk_seg2_r21 * 0.006 * s6_t089
-                    + s6_t024 * dt_fk_seg2_py + s6_t022 * dt_fk_seg3_pz
+                        * (0.016 * s0_t2 * s6_t067 + kappa1 * s0_t1 * 0.000256 * s6_t043
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t143
+                            - s3_t00 * s3_t05 * 4.096e-6 * s6_t067),
+                dt_fk_seg2_r10 * 0.006 * s6_t086 + dt_fk_seg2_r21 * 0.006 * s6_t087
+                    + s6_t019 * dt_fk_seg2_py + s6_t017 * dt_fk_seg3_pz
                     + kappa2_d
-                        * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
+                        * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t085
                             - s1_t00
-                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                    - s6_t002 * s6_t070 * s6_t087))
-                    + dt_fk_seg2_r11 * -0.006 * s6_t105
-                    + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
-                    + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
-                    + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
-                    + phi2_d * (s6_t137 + 0.006 * s6_t058),
-                dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
-                    + dt_fk_seg2_r12 * s6_t093
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t07
+                                    - s6_t002 * s6_t070 * s6_t085))
+                    + dt_fk_seg2_r11 * -0.006 * s6_t101
+                    + dt_fk_seg2_r20 * -0.006 * s6_t115 + dt_fk_seg2_pz * s6_t128
+                    + dt_fk_seg3_py * s6_t129 + dt_fk_seg1_r00 * s6_t131
+                    + dt_fk_seg1_r01 * s6_t132 + s6_t010 * dt_fk_seg1_r02
+                    + phi2_d * (0.006 * s6_t036 + s6_t154),
+                dt_fk_seg2_r10 * s6_t089 + dt_fk_seg2_r11 * s6_t090
+                    + dt_fk_seg2_r12 * s6_t091
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
-                    + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                    + dt_fk_seg2_pz * s6_t124 + dt_fk_seg3_py * s6_t125
                     + phi2_d * kappa2
-                        * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
-                    + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
-                    + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t028 - s_phi2 * s6_t029)
+                            - s1_t01 * 1.8e-5 * s1_t07) + dt_fk_seg2_r20 * -s6_t118
+                    + dt_fk_seg2_r21 * -s6_t119 + dt_fk_seg2_r22 * -s6_t120
+                    + dt_fk_seg2_py * s6_t140 + dt_fk_seg3_pz * s6_t139
                     + kappa2_d
-                        * (0.006 * s1_t02 * s6_t058 + s6_t137
-                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
-                            + kappa2 * s1_t01 * 3.6e-5 * s6_t059
-                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059),
+                        * (0.006 * s1_t02 * s6_t036 - s4_t00 * s4_t04 * 2.16e-7 * s6_t036
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t037
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t037 + s6_t154),
                 kappa3_d
-                    * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
+                    * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t094
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
-                    + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
-                    + s6_t009 * dt_fk_seg2_r02,
+                                - s6_t003 * s6_t073 * s6_t094)) + phi3_d * s6_t135
+                    + dt_fk_seg2_r00 * s6_t133 + dt_fk_seg2_r01 * s6_t134
+                    + s6_t011 * dt_fk_seg2_r02,
                 kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151,
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t135,
             ],
             [
-                dt_fk_seg1_r01 * 0.016 * s6_t097 + dt_fk_seg1_r20 * 0.016 * s6_t098
-                    + s6_t011 * dt_fk_seg1_pz + s6_t015 * dt_fk_seg3_px
-                    + dt_fk_seg1_r00 * -0.016 * s6_t079
-                    + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
-                    + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
-                    + phi1_d * (s6_t138 - 0.016 * s6_t044),
-                dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
-                    + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
-                    + dt_fk_seg3_pz * s6_t135
+                dt_fk_seg1_r01 * 0.016 * s6_t095 + dt_fk_seg1_r20 * 0.016 * s6_t096
+                    + s6_t013 * dt_fk_seg1_pz + dt_fk_seg1_r00 * -0.016 * s6_t079
+                    + dt_fk_seg1_r21 * -0.016 * s6_t110 + kappa1_d * -s_phi1 * s6_t142
+                    + s6_t056 * dt_fk_seg3_px + dt_fk_seg1_px * s6_t158
+                    + dt_fk_seg3_pz * s6_t159 + phi1_d * (s6_t127 - 0.016 * s6_t068),
+                dt_fk_seg1_r20 * s6_t098 + dt_fk_seg1_r21 * s6_t099
+                    + dt_fk_seg1_r22 * s6_t100 + dt_fk_seg1_r00 * -s6_t082
+                    + dt_fk_seg1_r01 * -s6_t083 + dt_fk_seg1_r02 * -s6_t084
+                    + dt_fk_seg1_px * s6_t152 + dt_fk_seg3_pz * s6_t153
+                    + dt_fk_seg1_pz * s6_t160
                     + phi1_d * -kappa1
                         * (0.000128 * s6_t000
-                            + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                    + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
-                    + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
-                    + dt_fk_seg3_px * s6_t156
+                            + 0.016 * s0_t2 * (c_phi1 * s6_t059 - s_phi1 * s6_t060))
+                    + dt_fk_seg3_px * s6_t162
                     + kappa1_d
-                        * (s6_t138 - 0.016 * s0_t2 * s6_t044
-                            + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
-                            - kappa1 * s0_t1 * 0.000256 * s6_t045
-                            + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045),
-                dt_fk_seg2_r01 * 0.006 * s6_t105 + dt_fk_seg2_r20 * 0.006 * s6_t106
-                    + s6_t020 * dt_fk_seg2_pz + s6_t024 * dt_fk_seg3_px
+                        * (s6_t127 - kappa1 * s0_t1 * 0.000256 * s6_t044
+                            + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t044
+                            - 0.016 * s0_t2 * s6_t068
+                            + s3_t00 * s3_t05 * 4.096e-6 * s6_t068),
+                dt_fk_seg2_r01 * 0.006 * s6_t101 + dt_fk_seg2_r20 * 0.006 * s6_t102
+                    + s6_t015 * dt_fk_seg2_pz + s6_t019 * dt_fk_seg3_px
+                    + dt_fk_seg2_r00 * -0.006 * s6_t086
+                    + dt_fk_seg2_r21 * -0.006 * s6_t116 + dt_fk_seg2_px * s6_t129
+                    + dt_fk_seg3_pz * s6_t130 + dt_fk_seg1_r11 * s6_t132
+                    + s6_t010 * dt_fk_seg1_r12
                     + kappa2_d
-                        * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
+                        * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t147
                             - s1_t00
-                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                    - s6_t002 * s6_t070 * s6_t104))
-                    + dt_fk_seg2_r00 * -0.006 * s6_t088
-                    + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
-                    + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
-                    + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
-                    + phi2_d * (s6_t139 - 0.006 * s6_t060),
-                dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
-                    + dt_fk_seg2_r22 * s6_t110
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t14
+                                    - s6_t002 * s6_t070 * s6_t147)) + dt_fk_seg1_r10 * s6_t131
+                    + phi2_d * (s6_t155 - 0.006 * s6_t049),
+                dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r21 * s6_t105
+                    + dt_fk_seg2_r22 * s6_t106 + dt_fk_seg2_px * s6_t125
+                    + dt_fk_seg3_pz * s6_t126 + dt_fk_seg2_r00 * -s6_t089
+                    + dt_fk_seg2_r01 * -s6_t090 + dt_fk_seg2_r02 * -s6_t091
+                    + dt_fk_seg2_pz * s6_t138 + dt_fk_seg3_px * s6_t140
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
-                    + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                     + phi2_d * -kappa2
-                        * (s1_t01 * 1.8e-5 * s1_t09
-                            + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                    + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
-                    + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
-                    + dt_fk_seg3_px * s6_t159
+                        * (s1_t01 * 1.8e-5 * s1_t14
+                            + 0.006 * s1_t02 * (c_phi2 * s6_t045 - s_phi2 * s6_t046))
                     + kappa2_d
-                        * (s6_t139 - 0.006 * s1_t02 * s6_t060
-                            + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
-                            - kappa2 * s1_t01 * 3.6e-5 * s6_t061
-                            + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t049 - 0.006 * s1_t02 * s6_t049
+                            - kappa2 * s1_t01 * 3.6e-5 * s6_t050
+                            + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t050 + s6_t155),
                 kappa3_d
-                    * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
+                    * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t108
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
-                    + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
-                    + s6_t009 * dt_fk_seg2_r12,
+                                - s6_t003 * s6_t073 * s6_t108)) + phi3_d * s6_t136
+                    + dt_fk_seg2_r10 * s6_t133 + dt_fk_seg2_r11 * s6_t134
+                    + s6_t011 * dt_fk_seg2_r12,
                 kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152,
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t136,
             ],
             [
                 kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
-                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
-                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
-                    + dt_fk_seg3_px * s6_t141,
-                dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
-                    + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
-                    + dt_fk_seg3_px * s6_t131
+                    + dt_fk_seg1_r00 * 0.016 * s6_t109 + dt_fk_seg1_r11 * 0.016 * s6_t110
+                    + s6_t013 * dt_fk_seg3_py + dt_fk_seg1_r01 * -0.016 * s6_t080
+                    + s6_t054 * dt_fk_seg1_px + phi1_d * 0.016 * s6_t066
+                    + dt_fk_seg1_r10 * -0.016 * s6_t096 + dt_fk_seg1_py * s6_t159
+                    + dt_fk_seg3_px * s6_t157,
+                dt_fk_seg1_r00 * s6_t112 + dt_fk_seg1_r01 * s6_t113
+                    + dt_fk_seg1_r02 * s6_t114 + dt_fk_seg1_r11 * -s6_t099
+                    + dt_fk_seg1_r12 * -s6_t100 + dt_fk_seg1_py * s6_t153
+                    + dt_fk_seg3_px * s6_t151
                     + kappa1_d
-                        * (0.016 * s0_t2 * s6_t040 - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
-                            + kappa1 * s0_t1 * 0.000256 * s6_t041
-                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
+                        * (0.016 * s0_t2 * s6_t066 + kappa1 * s0_t1 * 0.000256 * s6_t042
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t042
+                            - s3_t00 * s3_t05 * 4.096e-6 * s6_t066)
                     + phi1_d * kappa1 * 0.016 * s0_t2
-                        * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                    + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
-                    + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
-                    + dt_fk_seg3_py * s6_t154,
-                dt_fk_seg2_r00 * 0.006 * s6_t120 + dt_fk_seg2_r11 * 0.006 * s6_t121
-                    + s6_t022 * dt_fk_seg2_px + s6_t020 * dt_fk_seg3_py
+                        * (c_phi1 * s6_t041 - s_phi1 * s6_t061) + dt_fk_seg3_py * s6_t160
+                    + dt_fk_seg1_r10 * -s6_t098 + dt_fk_seg1_px * s6_t161,
+                dt_fk_seg2_r00 * 0.006 * s6_t115 + dt_fk_seg2_r11 * 0.006 * s6_t116
+                    + s6_t017 * dt_fk_seg2_px + s6_t015 * dt_fk_seg3_py
+                    + dt_fk_seg2_r01 * -0.006 * s6_t087
+                    + dt_fk_seg2_r10 * -0.006 * s6_t102 + dt_fk_seg2_py * s6_t130
+                    + dt_fk_seg3_px * s6_t128 + dt_fk_seg1_r20 * s6_t131
+                    + dt_fk_seg1_r21 * s6_t132 + s6_t010 * dt_fk_seg1_r22
                     + kappa2_d
-                        * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
+                        * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t148
                             - s1_t00
-                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                    - s6_t002 * s6_t070 * s6_t119))
-                    + dt_fk_seg2_r01 * -0.006 * s6_t089
-                    + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
-                    + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
-                    + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
-                    + phi2_d * (s6_t140 + 0.006 * s6_t062),
-                dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
-                    + dt_fk_seg2_r02 * s6_t125
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t15
+                                    - s6_t002 * s6_t070 * s6_t148))
+                    + phi2_d * (0.006 * s6_t051 + s6_t156),
+                dt_fk_seg2_r00 * s6_t118 + dt_fk_seg2_r01 * s6_t119
+                    + dt_fk_seg2_r02 * s6_t120
                     + kappa2 * s1_t01 * 1.8e-5
                         * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
-                    + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                    + dt_fk_seg2_py * s6_t126 + dt_fk_seg3_px * s6_t124
+                    + dt_fk_seg2_r10 * -s6_t104 + dt_fk_seg2_r11 * -s6_t105
+                    + dt_fk_seg2_r12 * -s6_t106 + dt_fk_seg2_px * s6_t139
+                    + dt_fk_seg3_py * s6_t138
                     + phi2_d * kappa2
-                        * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
-                    + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
-                    + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t047 - s_phi2 * s6_t048)
+                            - s1_t01 * 1.8e-5 * s1_t15)
                     + kappa2_d
-                        * (0.006 * s1_t02 * s6_t062 + s6_t140
-                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
-                            + kappa2 * s1_t01 * 3.6e-5 * s6_t063
-                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063),
+                        * (0.006 * s1_t02 * s6_t051 - s4_t00 * s4_t04 * 2.16e-7 * s6_t051
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t052
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t052 + s6_t156),
                 kappa3_d
-                    * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
+                    * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t121
                         - s2_t00
                             * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
-                    + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
-                    + s6_t009 * dt_fk_seg2_r22,
+                                - s6_t003 * s6_t073 * s6_t121)) + phi3_d * s6_t137
+                    + dt_fk_seg2_r20 * s6_t133 + dt_fk_seg2_r21 * s6_t134
+                    + s6_t011 * dt_fk_seg2_r22,
                 kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t153,
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t137,
             ],
             [
                 0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
-                    + phi1_d * -0.016 * s6_t034,
-                s0_t6 * dt_fk_seg1_r02 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
+                    + phi1_d * -0.016 * s6_t026,
+                s0_t4 * dt_fk_seg1_r02
                     - kappa1 * 0.016 * s0_t2
                         * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
                     + kappa1_d
-                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
-                            - fk_seg1_r02 * s3_t11),
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t026 - 0.016 * s6_t027
+                            - fk_seg1_r02 * s3_t11)
+                    + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012,
                 0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
-                    + phi2_d * -0.006 * s6_t052,
-                s1_t05 * dt_fk_seg2_r02 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
+                    + phi2_d * -0.006 * s6_t030,
+                s1_t05 * dt_fk_seg2_r02 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t014
                     - kappa2 * 0.006 * s1_t02
                         * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
                     + kappa2_d
-                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
-                            - fk_seg2_r02 * s4_t24),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t030 - 0.006 * s6_t031
+                            - fk_seg2_r02 * s4_t30),
                 0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
-                    + phi3_d * -0.06 * s6_t064,
+                    + phi3_d * -0.06 * s6_t038,
                 phi3_d * -kappa3 * 0.06 * s2_t02
                     * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
                     - kappa3 * 0.06 * s2_t02
                         * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                     + kappa3_d
-                        * (s5_t00 * s5_t04 * 0.000216 * s6_t064 - 0.06 * s2_t02 * s6_t064
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t038 - 0.06 * s2_t02 * s6_t038
                             - fk_seg3_r02 * s5_t24) + s2_t05 * dt_fk_seg3_r02,
             ],
             [
                 0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
-                    + phi1_d * -0.016 * s6_t036,
-                s0_t6 * dt_fk_seg1_r12 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
+                    + phi1_d * -0.016 * s6_t062,
+                s0_t4 * dt_fk_seg1_r12 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t053
                     - kappa1 * 0.016 * s0_t2
-                        * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
+                        * (s_phi1 * dt_fk_seg1_r11 + c_phi1 * dt_fk_seg1_r10)
                     + kappa1_d
-                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
-                            - fk_seg1_r12 * s3_t11),
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t062 - fk_seg1_r12 * s3_t11
+                            - 0.016 * s6_t063),
                 0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
-                    + phi2_d * -0.006 * s6_t054,
-                s1_t05 * dt_fk_seg2_r12 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
+                    + phi2_d * -0.006 * s6_t032,
+                s1_t05 * dt_fk_seg2_r12 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t016
                     - kappa2 * 0.006 * s1_t02
                         * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
                     + kappa2_d
-                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
-                            - fk_seg2_r12 * s4_t24),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t032 - 0.006 * s6_t033
+                            - fk_seg2_r12 * s4_t30),
                 0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
-                    + phi3_d * -0.06 * s6_t065,
+                    + phi3_d * -0.06 * s6_t039,
                 phi3_d * -kappa3 * 0.06 * s2_t02
                     * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
                     - kappa3 * 0.06 * s2_t02
                         * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
                     + kappa3_d
-                        * (s5_t00 * s5_t04 * 0.000216 * s6_t065 - 0.06 * s2_t02 * s6_t065
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t039 - 0.06 * s2_t02 * s6_t039
                             - fk_seg3_r12 * s5_t24) + s2_t05 * dt_fk_seg3_r12,
             ],
             [
                 0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
-                    + phi1_d * -0.016 * s6_t038,
-                s0_t6 * dt_fk_seg1_r22 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
+                    + phi1_d * -0.016 * s6_t064,
+                s0_t4 * dt_fk_seg1_r22
                     - kappa1 * 0.016 * s0_t2
                         * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
+                    + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t055
                     + kappa1_d
-                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
-                            - fk_seg1_r22 * s3_t11),
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t064 - fk_seg1_r22 * s3_t11
+                            - 0.016 * s6_t065),
                 0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
-                    + phi2_d * -0.006 * s6_t056,
-                s1_t05 * dt_fk_seg2_r22 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
+                    + phi2_d * -0.006 * s6_t034,
+                s1_t05 * dt_fk_seg2_r22 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t018
                     - kappa2 * 0.006 * s1_t02
                         * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
                     + kappa2_d
-                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
-                            - fk_seg2_r22 * s4_t24),
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t034 - 0.006 * s6_t035
+                            - fk_seg2_r22 * s4_t30),
                 0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
-                    + phi3_d * -0.06 * s6_t066,
+                    + phi3_d * -0.06 * s6_t040,
                 phi3_d * -kappa3 * 0.06 * s2_t02
                     * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
                     - kappa3 * 0.06 * s2_t02
                         * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
                     + kappa3_d
-                        * (s5_t00 * s5_t04 * 0.000216 * s6_t066 - 0.06 * s2_t02 * s6_t066
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t040 - 0.06 * s2_t02 * s6_t040
                             - fk_seg3_r22 * s5_t24) + s2_t05 * dt_fk_seg3_r22,
             ],
         ]
@@ -5100,20 +5083,20 @@ pub mod f32 {
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
         let s0_t3 = 0.000128 * kappa1 * s0_t1;
-        let s0_t4 = kappa1 * s0_t2;
-        let s0_t5 = 0.016 * s0_t4;
-        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
-        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
-        let s0_t8 = -0.016 * s0_t4;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r01 = s0_t7;
-        let fk_seg1_r02 = c_phi1 * s0_t5;
-        let fk_seg1_r10 = s0_t7;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let s0_t4 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t5 = c_phi1 * s_phi1 * s0_t4;
+        let s0_t6 = kappa1 * s0_t2;
+        let s0_t7 = 0.016 * s0_t6;
+        let s0_t8 = -0.016 * s0_t6;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r01 = s0_t5;
+        let fk_seg1_r02 = c_phi1 * s0_t7;
+        let fk_seg1_r10 = s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t4 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t7;
         let fk_seg1_r20 = c_phi1 * s0_t8;
         let fk_seg1_r21 = s_phi1 * s0_t8;
-        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_r22 = s0_t4 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
@@ -5124,42 +5107,42 @@ pub mod f32 {
         let s1_t03 = 0.006 * s1_t02;
         let s1_t04 = s1_t01 * kappa2 * kappa2;
         let s1_t05 = -1.8e-5 * s1_t04;
-        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
-        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
-        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
-        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = 1.8e-5 * s1_t04;
-        let s1_t12 = s_phi2 * s1_t11;
-        let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r02 * s1_t13;
-        let s1_t15 = c_phi2 * s1_t11;
-        let s1_t16 = fk_seg1_r12 * s1_t13;
-        let s1_t17 = fk_seg1_r22 * s1_t13;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
-            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let s1_t06 = 1.8e-5 * s1_t04;
+        let s1_t07 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t08 = kappa2 * s1_t03;
+        let s1_t09 = fk_seg1_r02 * s1_t08;
+        let s1_t10 = fk_seg1_r12 * s1_t08;
+        let s1_t11 = fk_seg1_r22 * s1_t08;
+        let s1_t12 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t13 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t14 = s_phi2 * fk_seg1_r11 + c_phi2 * fk_seg1_r10;
+        let s1_t15 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t16 = c_phi2 * s1_t06;
+        let s1_t17 = s_phi2 * s1_t06;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t12
+            - c_phi2 * (s1_t09 + fk_seg1_r01 * s1_t17);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t13
+            - s_phi2 * (s1_t09 + fk_seg1_r00 * s1_t16);
         let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
-            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t07;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t12
+            - c_phi2 * (s1_t10 + fk_seg1_r11 * s1_t17);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t13
+            - s_phi2 * (s1_t10 + fk_seg1_r10 * s1_t16);
         let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
-            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+            + kappa2 * 0.006 * s1_t02 * s1_t14;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t12
+            - c_phi2 * (s1_t11 + fk_seg1_r21 * s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t13
+            - s_phi2 * (s1_t11 + fk_seg1_r20 * s1_t16);
         let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
-            + kappa2 * 0.006 * s1_t02 * s1_t10;
+            + kappa2 * 0.006 * s1_t02 * s1_t15;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t07;
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t15;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
@@ -5252,110 +5235,109 @@ pub mod f32 {
         let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
         let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
         let s4_t12 = -2.16e-7 * s4_t04;
-        let s4_t13 = s1_t06 + 1.0;
-        let s4_t14 = s1_t07 + 1.0;
+        let s4_t13 = s1_t12 + 1.0;
+        let s4_t14 = s1_t13 + 1.0;
         let s4_t15 = s1_t05 + 1.0;
         let s4_t16 = s1_t00 * s4_t03;
         let s4_t17 = kappa2 * s4_t12;
         let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
-        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t19 = s4_t01 - s4_t02;
         let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
         let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
-        let s4_t22 = s4_t01 - s4_t02;
-        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
-        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+        let s4_t22 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t23 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t24 = fk_seg1_r02 * s4_t23;
+        let s4_t25 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t26 = fk_seg1_r12 * s4_t23;
+        let s4_t27 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t28 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t29 = s_phi2 * dt_fk_seg1_r11 + c_phi2 * dt_fk_seg1_r10;
+        let s4_t30 = 3.6e-5 * kappa2 * s1_t01
             - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
-        let s4_t25 = fk_seg1_r01 * s4_t24;
-        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
-        let s4_t27 = fk_seg1_r02 * s4_t26;
-        let s4_t28 = fk_seg1_r00 * s4_t24;
-        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
-        let s4_t30 = fk_seg1_r11 * s4_t24;
-        let s4_t31 = fk_seg1_r12 * s4_t26;
-        let s4_t32 = fk_seg1_r10 * s4_t24;
-        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
-        let s4_t34 = fk_seg1_r21 * s4_t24;
-        let s4_t35 = fk_seg1_r22 * s4_t26;
-        let s4_t36 = fk_seg1_r20 * s4_t24;
-        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let s4_t31 = fk_seg1_r00 * s4_t30;
+        let s4_t32 = fk_seg1_r01 * s4_t30;
+        let s4_t33 = fk_seg1_r11 * s4_t30;
+        let s4_t34 = fk_seg1_r10 * s4_t30;
+        let s4_t35 = fk_seg1_r21 * s4_t30;
+        let s4_t36 = fk_seg1_r22 * s4_t23;
+        let s4_t37 = fk_seg1_r20 * s4_t30;
         let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
+            + kappa2_d * (-s4_t01 * s4_t31 - c_phi2 * (s4_t24 + s_phi2 * s4_t32))
             + phi2_d
                 * (fk_seg1_r02 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t19))
+            - c_phi2 * (s4_t25 + s1_t17 * dt_fk_seg1_r01);
         let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
+            + kappa2_d * (-s_phi2 * (s4_t24 + c_phi2 * s4_t31) - s4_t02 * s4_t32)
             + phi2_d
                 * (fk_seg1_r02 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
-            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+                        * (fk_seg1_r01 * s4_t21 + 1.8e-5 * fk_seg1_r00 * s4_t19))
+            - s_phi2 * (s4_t25 + s1_t16 * dt_fk_seg1_r00);
         let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
             + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
-                    - fk_seg1_r02 * s4_t24);
+                * (0.006 * s1_t02 * s1_t07 - s4_t00 * s4_t04 * 2.16e-7 * s1_t07
+                    - fk_seg1_r02 * s4_t30);
         let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
+            - c_phi2 * (s4_t27 + s1_t17 * dt_fk_seg1_r11)
+            + kappa2_d * (-c_phi2 * (s4_t26 + s_phi2 * s4_t33) - s4_t01 * s4_t34)
             + phi2_d
                 * (fk_seg1_r12 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t19));
         let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
+            + kappa2_d * (-s4_t02 * s4_t33 - s_phi2 * (s4_t26 + c_phi2 * s4_t34))
             + phi2_d
                 * (fk_seg1_r12 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
-            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+                        * (1.8e-5 * fk_seg1_r10 * s4_t19 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t27 + s1_t16 * dt_fk_seg1_r10);
         let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
-            + kappa2 * 0.006 * s1_t02 * s4_t19
+            + kappa2 * 0.006 * s1_t02 * s4_t29
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
-                    - fk_seg1_r12 * s4_t24);
+                * (0.006 * s1_t02 * s1_t14 - s4_t00 * s4_t04 * 2.16e-7 * s1_t14
+                    - fk_seg1_r12 * s4_t30);
         let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
-            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
+            - c_phi2 * (s4_t28 + s1_t17 * dt_fk_seg1_r21)
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t35 + s4_t36) - s4_t01 * s4_t37)
             + phi2_d
                 * (fk_seg1_r22 * s4_t07
                     + s1_t01 * s4_t00
-                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
-            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t19));
         let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
-            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
+            - s_phi2 * (s4_t28 + s1_t16 * dt_fk_seg1_r20)
+            + kappa2_d * (-s_phi2 * (s4_t36 + c_phi2 * s4_t37) - s4_t02 * s4_t35)
             + phi2_d
                 * (fk_seg1_r22 * s4_t08
                     - s1_t01 * s4_t00
-                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
-            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
-        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+                        * (1.8e-5 * fk_seg1_r20 * s4_t19 + fk_seg1_r21 * s4_t21));
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15 + kappa2 * 0.006 * s1_t02 * s4_t20
             + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
-            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
-                    - fk_seg1_r22 * s4_t24);
+                * (0.006 * s1_t02 * s1_t15 - s4_t00 * s4_t04 * 2.16e-7 * s1_t15
+                    - fk_seg1_r22 * s4_t30);
         let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
             + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
-                    - s_phi2 * fk_seg1_r01 * s4_t23);
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t22
+                    - s_phi2 * fk_seg1_r01 * s4_t22);
         let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
             + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
-            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t29
             + kappa2_d
-                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
-                    - s_phi2 * fk_seg1_r11 * s4_t23);
+                * (fk_seg1_r12 * s4_t17 - s_phi2 * fk_seg1_r11 * s4_t22
+                    - c_phi2 * fk_seg1_r10 * s4_t22);
         let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
-            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2 * s1_t01 * 1.8e-5 * s4_t20
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
             + kappa2_d
-                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
-                    - s_phi2 * fk_seg1_r21 * s4_t23);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t22
+                    - s_phi2 * fk_seg1_r21 * s4_t22);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
@@ -5478,68 +5460,68 @@ pub mod f32 {
         let s6_t004 = -fk_seg3_px;
         let s6_t005 = -fk_seg3_py;
         let s6_t006 = -fk_seg3_pz;
-        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
-        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
-        let s6_t009 = -0.000216 * kappa3 * s5_t04;
-        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
-        let s6_t011 = 0.016 * s6_t010;
-        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t007 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t008 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t009 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t010 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t011 = -0.000216 * kappa3 * s5_t04;
+        let s6_t012 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
         let s6_t013 = 0.016 * s6_t012;
-        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
-        let s6_t015 = 0.016 * s6_t014;
-        let s6_t016 = fk_seg1_py + s6_t005;
-        let s6_t017 = fk_seg1_pz + s6_t006;
-        let s6_t018 = fk_seg1_px + s6_t004;
-        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
-        let s6_t020 = 0.006 * s6_t019;
-        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
-        let s6_t022 = 0.006 * s6_t021;
-        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
-        let s6_t024 = 0.006 * s6_t023;
-        let s6_t025 = fk_seg2_py + s6_t005;
-        let s6_t026 = fk_seg2_pz + s6_t006;
-        let s6_t027 = fk_seg2_px + s6_t004;
-        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
-        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
-        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
-        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
-        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
-        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
-        let s6_t034 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
-        let s6_t035 = s0_t2 * s6_t034;
-        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
-        let s6_t037 = s0_t2 * s6_t036;
-        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
-        let s6_t039 = s0_t2 * s6_t038;
-        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
-        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
-        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
-        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
-        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
-        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
-        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
-        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
-        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
-        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
-        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
-        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
-        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
-        let s6_t053 = s1_t02 * s6_t052;
-        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
-        let s6_t055 = s1_t02 * s6_t054;
-        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
-        let s6_t057 = s1_t02 * s6_t056;
-        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
-        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
-        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
-        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
-        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
-        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
-        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
-        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
-        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
-        let s6_t067 = 1.8e-5 * c_phi2 * s1_t01;
-        let s6_t068 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t014 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t015 = 0.006 * s6_t014;
+        let s6_t016 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t017 = 0.006 * s6_t016;
+        let s6_t018 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t019 = 0.006 * s6_t018;
+        let s6_t020 = fk_seg2_py + s6_t005;
+        let s6_t021 = fk_seg2_pz + s6_t006;
+        let s6_t022 = fk_seg1_pz + s6_t006;
+        let s6_t023 = fk_seg1_py + s6_t005;
+        let s6_t024 = fk_seg1_px + s6_t004;
+        let s6_t025 = fk_seg2_px + s6_t004;
+        let s6_t026 = s_phi1 * fk_seg1_r01 + c_phi1 * fk_seg1_r00;
+        let s6_t027 = s0_t2 * s6_t026;
+        let s6_t028 = fk_seg2_r11 * s6_t021 - fk_seg2_r21 * s6_t020;
+        let s6_t029 = fk_seg2_r10 * s6_t021 - fk_seg2_r20 * s6_t020;
+        let s6_t030 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t031 = s1_t02 * s6_t030;
+        let s6_t032 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t033 = s1_t02 * s6_t032;
+        let s6_t034 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t035 = s1_t02 * s6_t034;
+        let s6_t036 = c_phi2 * s6_t029 + s_phi2 * s6_t028;
+        let s6_t037 = fk_seg2_r12 * s6_t021 - fk_seg2_r22 * s6_t020;
+        let s6_t038 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t039 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t040 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t041 = fk_seg1_r01 * s6_t023 - fk_seg1_r11 * s6_t024;
+        let s6_t042 = fk_seg1_r02 * s6_t023 - fk_seg1_r12 * s6_t024;
+        let s6_t043 = fk_seg1_r12 * s6_t022 - fk_seg1_r22 * s6_t023;
+        let s6_t044 = fk_seg1_r02 * s6_t022 - fk_seg1_r22 * s6_t024;
+        let s6_t045 = fk_seg2_r01 * s6_t021 - fk_seg2_r21 * s6_t025;
+        let s6_t046 = fk_seg2_r00 * s6_t021 - fk_seg2_r20 * s6_t025;
+        let s6_t047 = fk_seg2_r01 * s6_t020 - fk_seg2_r11 * s6_t025;
+        let s6_t048 = fk_seg2_r00 * s6_t020 - fk_seg2_r10 * s6_t025;
+        let s6_t049 = c_phi2 * s6_t046 + s_phi2 * s6_t045;
+        let s6_t050 = fk_seg2_r02 * s6_t021 - fk_seg2_r22 * s6_t025;
+        let s6_t051 = c_phi2 * s6_t048 + s_phi2 * s6_t047;
+        let s6_t052 = fk_seg2_r02 * s6_t020 - fk_seg2_r12 * s6_t025;
+        let s6_t053 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t054 = 0.016 * s6_t053;
+        let s6_t055 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t056 = 0.016 * s6_t055;
+        let s6_t057 = fk_seg1_r11 * s6_t022 - fk_seg1_r21 * s6_t023;
+        let s6_t058 = fk_seg1_r10 * s6_t022 - fk_seg1_r20 * s6_t023;
+        let s6_t059 = fk_seg1_r01 * s6_t022 - fk_seg1_r21 * s6_t024;
+        let s6_t060 = fk_seg1_r00 * s6_t022 - fk_seg1_r20 * s6_t024;
+        let s6_t061 = fk_seg1_r00 * s6_t023 - fk_seg1_r10 * s6_t024;
+        let s6_t062 = s_phi1 * fk_seg1_r11 + c_phi1 * fk_seg1_r10;
+        let s6_t063 = s0_t2 * s6_t062;
+        let s6_t064 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t065 = s0_t2 * s6_t064;
+        let s6_t066 = s_phi1 * s6_t041 + c_phi1 * s6_t061;
+        let s6_t067 = c_phi1 * s6_t058 + s_phi1 * s6_t057;
+        let s6_t068 = c_phi1 * s6_t060 + s_phi1 * s6_t059;
         let s6_t069 = sphj2(0.008 * kappa1);
         let s6_t070 = sphj2(0.003 * kappa2);
         let s6_t071 = s4_t03 * s4_t03;
@@ -5550,389 +5532,388 @@ pub mod f32 {
         let s6_t076 = sphj2(0.016 * kappa1);
         let s6_t077 = s4_t12 + 7.776e-12 * s4_t00 * s6_t072;
         let s6_t078 = s5_t11 + 7.776e-7 * s5_t00 * s6_t075;
-        let s6_t079 = s_phi1 * s6_t017;
-        let s6_t080 = c_phi1 * s6_t016;
-        let s6_t081 = s0_t2 * s6_t017;
+        let s6_t079 = s_phi1 * s6_t022;
+        let s6_t080 = c_phi1 * s6_t023;
+        let s6_t081 = s0_t2 * s6_t022;
         let s6_t082 = kappa1 * 0.016 * c_phi1 * s6_t081;
         let s6_t083 = kappa1 * 0.016 * s_phi1 * s6_t081;
-        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
-        let s6_t085 = kappa1 * 0.016 * s6_t037;
-        let s6_t086 = kappa1 * 0.016 * s6_t039;
-        let s6_t087 = 2.916e-15 * s1_t08;
-        let s6_t088 = s_phi2 * s6_t026;
-        let s6_t089 = c_phi2 * s6_t025;
-        let s6_t090 = s1_t02 * s6_t026;
-        let s6_t091 = kappa2 * 0.006 * c_phi2 * s6_t090;
-        let s6_t092 = kappa2 * 0.006 * s_phi2 * s6_t090;
-        let s6_t093 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
-        let s6_t094 = kappa2 * 0.006 * s6_t055;
-        let s6_t095 = kappa2 * 0.006 * s6_t057;
-        let s6_t096 = 2.916e-9 * s2_t08;
-        let s6_t097 = c_phi1 * s6_t017;
-        let s6_t098 = s_phi1 * s6_t018;
-        let s6_t099 = s0_t2 * s6_t018;
-        let s6_t100 = kappa1 * 0.016 * c_phi1 * s6_t099;
-        let s6_t101 = kappa1 * 0.016 * s_phi1 * s6_t099;
-        let s6_t102 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
-        let s6_t103 = kappa1 * 0.016 * s6_t035;
-        let s6_t104 = 2.916e-15 * s1_t09;
-        let s6_t105 = c_phi2 * s6_t026;
-        let s6_t106 = s_phi2 * s6_t027;
-        let s6_t107 = s1_t02 * s6_t027;
-        let s6_t108 = kappa2 * 0.006 * c_phi2 * s6_t107;
-        let s6_t109 = kappa2 * 0.006 * s_phi2 * s6_t107;
-        let s6_t110 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
-        let s6_t111 = kappa2 * 0.006 * s6_t053;
-        let s6_t112 = 2.916e-9 * s2_t09;
-        let s6_t113 = s_phi1 * s6_t016;
-        let s6_t114 = c_phi1 * s6_t018;
-        let s6_t115 = s0_t2 * s6_t016;
-        let s6_t116 = kappa1 * 0.016 * c_phi1 * s6_t115;
-        let s6_t117 = kappa1 * 0.016 * s_phi1 * s6_t115;
-        let s6_t118 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
-        let s6_t119 = 2.916e-15 * s1_t10;
-        let s6_t120 = s_phi2 * s6_t025;
-        let s6_t121 = c_phi2 * s6_t027;
-        let s6_t122 = s1_t02 * s6_t025;
-        let s6_t123 = kappa2 * 0.006 * c_phi2 * s6_t122;
-        let s6_t124 = kappa2 * 0.006 * s_phi2 * s6_t122;
-        let s6_t125 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
-        let s6_t126 = 2.916e-9 * s2_t10;
-        let s6_t127 = s3_t03 * s0_t0 * s3_t00;
-        let s6_t128 = s6_t068 * -3.24e-10 * c_phi2;
-        let s6_t129 = -1.8e-5 * s_phi2 * s1_t01;
-        let s6_t130 = s6_t068 * 3.24e-10 * s_phi2;
-        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t085;
-        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t086;
-        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t094;
-        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t095;
-        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t103;
-        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t111;
-        let s6_t137 = (fk_seg1_r01 * s6_t067 + fk_seg1_r01 * s6_t128)
-            + (fk_seg1_r00 * s6_t129 + fk_seg1_r00 * s6_t130);
-        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t127;
-        let s6_t139 = (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t067)
-            + (fk_seg1_r10 * s6_t130 + fk_seg1_r11 * s6_t128);
-        let s6_t140 = (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t067)
-            + (fk_seg1_r20 * s6_t130 + fk_seg1_r21 * s6_t128);
-        let s6_t141 = -0.016 * s6_t012;
-        let s6_t142 = -0.016 * s6_t014;
-        let s6_t143 = -0.006 * s6_t021;
-        let s6_t144 = -0.006 * s6_t023;
-        let s6_t145 = -0.016 * s6_t010;
-        let s6_t146 = -0.006 * s6_t019;
-        let s6_t147 = -c_phi2 * s4_t23;
-        let s6_t148 = -s_phi2 * s4_t23;
-        let s6_t149 = -c_phi3 * s5_t23;
-        let s6_t150 = -s_phi3 * s5_t23;
-        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
-        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
-        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
-        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t103;
-        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t085;
-        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t086;
-        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t111;
-        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t094;
-        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t095;
-        let s6_t160 = -1.048576e-12 * s6_t001;
-        let s6_t161 = s3_t03 * s3_t03 * s6_t160
-            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t160);
-        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t127 - 0.000128 * s6_t000;
+        let s6_t084 = s0_t1 * 0.000128 * s3_t00 * s6_t022;
+        let s6_t085 = 2.916e-15 * s1_t07;
+        let s6_t086 = s_phi2 * s6_t021;
+        let s6_t087 = c_phi2 * s6_t020;
+        let s6_t088 = s1_t02 * s6_t021;
+        let s6_t089 = kappa2 * 0.006 * c_phi2 * s6_t088;
+        let s6_t090 = kappa2 * 0.006 * s_phi2 * s6_t088;
+        let s6_t091 = s1_t01 * 1.8e-5 * s4_t00 * s6_t021;
+        let s6_t092 = kappa2 * 0.006 * s6_t033;
+        let s6_t093 = kappa2 * 0.006 * s6_t035;
+        let s6_t094 = 2.916e-9 * s2_t08;
+        let s6_t095 = c_phi1 * s6_t022;
+        let s6_t096 = s_phi1 * s6_t024;
+        let s6_t097 = s0_t2 * s6_t024;
+        let s6_t098 = kappa1 * 0.016 * c_phi1 * s6_t097;
+        let s6_t099 = kappa1 * 0.016 * s_phi1 * s6_t097;
+        let s6_t100 = s0_t1 * 0.000128 * s3_t00 * s6_t024;
+        let s6_t101 = c_phi2 * s6_t021;
+        let s6_t102 = s_phi2 * s6_t025;
+        let s6_t103 = s1_t02 * s6_t025;
+        let s6_t104 = kappa2 * 0.006 * c_phi2 * s6_t103;
+        let s6_t105 = kappa2 * 0.006 * s_phi2 * s6_t103;
+        let s6_t106 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t107 = kappa2 * 0.006 * s6_t031;
+        let s6_t108 = 2.916e-9 * s2_t09;
+        let s6_t109 = s_phi1 * s6_t023;
+        let s6_t110 = c_phi1 * s6_t024;
+        let s6_t111 = s0_t2 * s6_t023;
+        let s6_t112 = kappa1 * 0.016 * c_phi1 * s6_t111;
+        let s6_t113 = kappa1 * 0.016 * s_phi1 * s6_t111;
+        let s6_t114 = s0_t1 * 0.000128 * s3_t00 * s6_t023;
+        let s6_t115 = s_phi2 * s6_t020;
+        let s6_t116 = c_phi2 * s6_t025;
+        let s6_t117 = s1_t02 * s6_t020;
+        let s6_t118 = kappa2 * 0.006 * c_phi2 * s6_t117;
+        let s6_t119 = kappa2 * 0.006 * s_phi2 * s6_t117;
+        let s6_t120 = s1_t01 * 1.8e-5 * s4_t00 * s6_t020;
+        let s6_t121 = 2.916e-9 * s2_t10;
+        let s6_t122 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t123 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t124 = fk_seg2_r12 * s1_t06 + s6_t092;
+        let s6_t125 = fk_seg2_r22 * s1_t06 + s6_t093;
+        let s6_t126 = fk_seg2_r02 * s1_t06 + s6_t107;
+        let s6_t127 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t122;
+        let s6_t128 = -0.006 * s6_t016;
+        let s6_t129 = -0.006 * s6_t018;
+        let s6_t130 = -0.006 * s6_t014;
+        let s6_t131 = -c_phi2 * s4_t22;
+        let s6_t132 = -s_phi2 * s4_t22;
+        let s6_t133 = -c_phi3 * s5_t23;
+        let s6_t134 = -s_phi3 * s5_t23;
+        let s6_t135 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t136 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t137 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t138 = fk_seg2_r02 * s1_t05 - s6_t107;
+        let s6_t139 = fk_seg2_r12 * s1_t05 - s6_t092;
+        let s6_t140 = fk_seg2_r22 * s1_t05 - s6_t093;
+        let s6_t141 = -1.048576e-12 * s6_t001;
+        let s6_t142 = s3_t03 * s3_t03 * s6_t141
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t069 * s6_t141);
+        let s6_t143 = 1.6384e-8 * s_phi1 * s6_t122 - 0.000128 * s6_t000;
+        let s6_t144 = kappa1 * 0.016 * s6_t063;
+        let s6_t145 = kappa1 * 0.016 * s6_t065;
+        let s6_t146 = kappa1 * 0.016 * s6_t027;
+        let s6_t147 = 2.916e-15 * s1_t14;
+        let s6_t148 = 2.916e-15 * s1_t15;
+        let s6_t149 = s6_t009 * -3.24e-10 * c_phi2;
+        let s6_t150 = s6_t009 * 3.24e-10 * s_phi2;
+        let s6_t151 = fk_seg1_r12 * s6_t008 + s6_t144;
+        let s6_t152 = fk_seg1_r22 * s6_t008 + s6_t145;
+        let s6_t153 = fk_seg1_r02 * s6_t008 + s6_t146;
+        let s6_t154 = (fk_seg1_r01 * s6_t007 + fk_seg1_r00 * s6_t123)
+            + (fk_seg1_r01 * s6_t149 + fk_seg1_r00 * s6_t150);
+        let s6_t155 = (fk_seg1_r11 * s6_t007 + fk_seg1_r10 * s6_t123)
+            + (fk_seg1_r10 * s6_t150 + fk_seg1_r11 * s6_t149);
+        let s6_t156 = (fk_seg1_r20 * s6_t123 + fk_seg1_r21 * s6_t007)
+            + (fk_seg1_r20 * s6_t150 + fk_seg1_r21 * s6_t149);
+        let s6_t157 = -0.016 * s6_t053;
+        let s6_t158 = -0.016 * s6_t055;
+        let s6_t159 = -0.016 * s6_t012;
+        let s6_t160 = fk_seg1_r02 * s0_t4 - s6_t146;
+        let s6_t161 = fk_seg1_r12 * s0_t4 - s6_t144;
+        let s6_t162 = fk_seg1_r22 * s0_t4 - s6_t145;
         [
             phi3_d
                 * (kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t135)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t096
+                        * (fk_seg2_r02 * s6_t078 + s6_t003 * s6_t074 * s6_t094
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
-                                    - s6_t003 * s6_t073 * s6_t096)) + phi3_d * s6_t151
-                        + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
-                        + s6_t009 * dt_fk_seg2_r02)
-                + kappa1_d
-                    * (dt_fk_seg1_r10 * 0.016 * s6_t079
-                        + dt_fk_seg1_r21 * 0.016 * s6_t080 + s6_t015 * dt_fk_seg1_py
-                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t097
-                        + dt_fk_seg1_r20 * -0.016 * s6_t113 + dt_fk_seg1_pz * s6_t141
-                        + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
-                        + phi1_d * (0.016 * s6_t042 + s6_t162))
-                + phi1_d
-                    * (dt_fk_seg1_r10 * s6_t082 + dt_fk_seg1_r11 * s6_t083
-                        + dt_fk_seg1_r12 * s6_t084 + dt_fk_seg1_pz * s6_t131
-                        + dt_fk_seg3_py * s6_t132
-                        + phi1_d * kappa1
-                            * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
-                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t116
-                        + dt_fk_seg1_r21 * -s6_t117 + dt_fk_seg1_r22 * -s6_t118
-                        + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
-                        + kappa1_d
-                            * (0.016 * s0_t2 * s6_t042
-                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
-                                + kappa1 * s0_t1 * 0.000256 * s6_t043
-                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162))
+                                    - s6_t003 * s6_t073 * s6_t094)) + phi3_d * s6_t135
+                        + dt_fk_seg2_r00 * s6_t133 + dt_fk_seg2_r01 * s6_t134
+                        + s6_t011 * dt_fk_seg2_r02)
                 + phi2_d
-                    * (dt_fk_seg2_r10 * s6_t091 + dt_fk_seg2_r11 * s6_t092
-                        + dt_fk_seg2_r12 * s6_t093
+                    * (dt_fk_seg2_r10 * s6_t089 + dt_fk_seg2_r11 * s6_t090
+                        + dt_fk_seg2_r12 * s6_t091
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
-                        + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                        + dt_fk_seg2_pz * s6_t124 + dt_fk_seg3_py * s6_t125
                         + phi2_d * kappa2
-                            * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
-                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t123
-                        + dt_fk_seg2_r21 * -s6_t124 + dt_fk_seg2_r22 * -s6_t125
-                        + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t028 - s_phi2 * s6_t029)
+                                - s1_t01 * 1.8e-5 * s1_t07) + dt_fk_seg2_r20 * -s6_t118
+                        + dt_fk_seg2_r21 * -s6_t119 + dt_fk_seg2_r22 * -s6_t120
+                        + dt_fk_seg2_py * s6_t140 + dt_fk_seg3_pz * s6_t139
                         + kappa2_d
-                            * (0.006 * s1_t02 * s6_t058 + s6_t137
-                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
-                                + kappa2 * s1_t01 * 3.6e-5 * s6_t059
-                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059))
+                            * (0.006 * s1_t02 * s6_t036
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t036
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t037
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t037 + s6_t154))
                 + kappa2_d
-                    * (dt_fk_seg2_r10 * 0.006 * s6_t088
-                        + dt_fk_seg2_r21 * 0.006 * s6_t089 + s6_t024 * dt_fk_seg2_py
-                        + s6_t022 * dt_fk_seg3_pz
+                    * (dt_fk_seg2_r10 * 0.006 * s6_t086
+                        + dt_fk_seg2_r21 * 0.006 * s6_t087 + s6_t019 * dt_fk_seg2_py
+                        + s6_t017 * dt_fk_seg3_pz
                         + kappa2_d
-                            * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t087
+                            * (fk_seg1_r02 * s6_t077 + s6_t002 * s6_t071 * s6_t085
                                 - s1_t00
-                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
-                                        - s6_t002 * s6_t070 * s6_t087))
-                        + dt_fk_seg2_r11 * -0.006 * s6_t105
-                        + dt_fk_seg2_r20 * -0.006 * s6_t120 + dt_fk_seg2_pz * s6_t143
-                        + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
-                        + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
-                        + phi2_d * (s6_t137 + 0.006 * s6_t058)),
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t07
+                                        - s6_t002 * s6_t070 * s6_t085))
+                        + dt_fk_seg2_r11 * -0.006 * s6_t101
+                        + dt_fk_seg2_r20 * -0.006 * s6_t115 + dt_fk_seg2_pz * s6_t128
+                        + dt_fk_seg3_py * s6_t129 + dt_fk_seg1_r00 * s6_t131
+                        + dt_fk_seg1_r01 * s6_t132 + s6_t010 * dt_fk_seg1_r02
+                        + phi2_d * (0.006 * s6_t036 + s6_t154))
+                + kappa1_d
+                    * (dt_fk_seg1_r21 * 0.016 * s6_t080
+                        + dt_fk_seg1_r11 * -0.016 * s6_t095
+                        + dt_fk_seg1_r20 * -0.016 * s6_t109
+                        + kappa1_d * -c_phi1 * s6_t142 + dt_fk_seg1_r10 * 0.016 * s6_t079
+                        + s6_t056 * dt_fk_seg1_py + s6_t054 * dt_fk_seg3_pz
+                        + dt_fk_seg1_pz * s6_t157 + dt_fk_seg3_py * s6_t158
+                        + phi1_d * (s6_t143 + 0.016 * s6_t067))
+                + phi1_d
+                    * (dt_fk_seg1_r11 * s6_t083 + dt_fk_seg1_r12 * s6_t084
+                        + dt_fk_seg1_r20 * -s6_t112 + dt_fk_seg1_r21 * -s6_t113
+                        + dt_fk_seg1_r22 * -s6_t114 + dt_fk_seg1_r10 * s6_t082
+                        + dt_fk_seg1_pz * s6_t151 + dt_fk_seg3_py * s6_t152
+                        + phi1_d * kappa1
+                            * (0.016 * s0_t2 * (c_phi1 * s6_t057 - s_phi1 * s6_t058)
+                                - 0.000128 * s3_t04) + dt_fk_seg1_py * s6_t162
+                        + dt_fk_seg3_pz * s6_t161
+                        + kappa1_d
+                            * (0.016 * s0_t2 * s6_t067
+                                + kappa1 * s0_t1 * 0.000256 * s6_t043
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t143
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t067)),
             phi3_d
                 * (kappa3 * s2_t01 * 0.0018
                     * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
-                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t136)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t112
+                        * (fk_seg2_r12 * s6_t078 + s6_t003 * s6_t074 * s6_t108
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
-                                    - s6_t003 * s6_t073 * s6_t112)) + phi3_d * s6_t152
-                        + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
-                        + s6_t009 * dt_fk_seg2_r12)
+                                    - s6_t003 * s6_t073 * s6_t108)) + phi3_d * s6_t136
+                        + dt_fk_seg2_r10 * s6_t133 + dt_fk_seg2_r11 * s6_t134
+                        + s6_t011 * dt_fk_seg2_r12)
                 + kappa1_d
-                    * (dt_fk_seg1_r01 * 0.016 * s6_t097
-                        + dt_fk_seg1_r20 * 0.016 * s6_t098 + s6_t011 * dt_fk_seg1_pz
-                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t079
-                        + dt_fk_seg1_r21 * -0.016 * s6_t114 + dt_fk_seg1_px * s6_t142
-                        + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
-                        + phi1_d * (s6_t138 - 0.016 * s6_t044))
+                    * (dt_fk_seg1_r01 * 0.016 * s6_t095
+                        + dt_fk_seg1_r20 * 0.016 * s6_t096 + s6_t013 * dt_fk_seg1_pz
+                        + dt_fk_seg1_r00 * -0.016 * s6_t079
+                        + dt_fk_seg1_r21 * -0.016 * s6_t110
+                        + kappa1_d * -s_phi1 * s6_t142 + s6_t056 * dt_fk_seg3_px
+                        + dt_fk_seg1_px * s6_t158 + dt_fk_seg3_pz * s6_t159
+                        + phi1_d * (s6_t127 - 0.016 * s6_t068))
                 + phi1_d
-                    * (dt_fk_seg1_r20 * s6_t100 + dt_fk_seg1_r21 * s6_t101
-                        + dt_fk_seg1_r22 * s6_t102 + dt_fk_seg1_px * s6_t132
-                        + dt_fk_seg3_pz * s6_t135
+                    * (dt_fk_seg1_r20 * s6_t098 + dt_fk_seg1_r21 * s6_t099
+                        + dt_fk_seg1_r22 * s6_t100 + dt_fk_seg1_r00 * -s6_t082
+                        + dt_fk_seg1_r01 * -s6_t083 + dt_fk_seg1_r02 * -s6_t084
+                        + dt_fk_seg1_px * s6_t152 + dt_fk_seg3_pz * s6_t153
+                        + dt_fk_seg1_pz * s6_t160
                         + phi1_d * -kappa1
                             * (0.000128 * s6_t000
-                                + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
-                        + dt_fk_seg1_r00 * -s6_t082 + dt_fk_seg1_r01 * -s6_t083
-                        + dt_fk_seg1_r02 * -s6_t084 + dt_fk_seg1_pz * s6_t154
-                        + dt_fk_seg3_px * s6_t156
+                                + 0.016 * s0_t2 * (c_phi1 * s6_t059 - s_phi1 * s6_t060))
+                        + dt_fk_seg3_px * s6_t162
                         + kappa1_d
-                            * (s6_t138 - 0.016 * s0_t2 * s6_t044
-                                + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
-                                - kappa1 * s0_t1 * 0.000256 * s6_t045
-                                + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045))
+                            * (s6_t127 - kappa1 * s0_t1 * 0.000256 * s6_t044
+                                + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t044
+                                - 0.016 * s0_t2 * s6_t068
+                                + s3_t00 * s3_t05 * 4.096e-6 * s6_t068))
                 + phi2_d
-                    * (dt_fk_seg2_r20 * s6_t108 + dt_fk_seg2_r21 * s6_t109
-                        + dt_fk_seg2_r22 * s6_t110
+                    * (dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r21 * s6_t105
+                        + dt_fk_seg2_r22 * s6_t106 + dt_fk_seg2_px * s6_t125
+                        + dt_fk_seg3_pz * s6_t126 + dt_fk_seg2_r00 * -s6_t089
+                        + dt_fk_seg2_r01 * -s6_t090 + dt_fk_seg2_r02 * -s6_t091
+                        + dt_fk_seg2_pz * s6_t138 + dt_fk_seg3_px * s6_t140
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
-                        + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
                         + phi2_d * -kappa2
-                            * (s1_t01 * 1.8e-5 * s1_t09
-                                + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
-                        + dt_fk_seg2_r00 * -s6_t091 + dt_fk_seg2_r01 * -s6_t092
-                        + dt_fk_seg2_r02 * -s6_t093 + dt_fk_seg2_pz * s6_t157
-                        + dt_fk_seg3_px * s6_t159
+                            * (s1_t01 * 1.8e-5 * s1_t14
+                                + 0.006 * s1_t02 * (c_phi2 * s6_t045 - s_phi2 * s6_t046))
                         + kappa2_d
-                            * (s6_t139 - 0.006 * s1_t02 * s6_t060
-                                + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
-                                - kappa2 * s1_t01 * 3.6e-5 * s6_t061
-                                + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061))
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t049
+                                - 0.006 * s1_t02 * s6_t049
+                                - kappa2 * s1_t01 * 3.6e-5 * s6_t050
+                                + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t050 + s6_t155))
                 + kappa2_d
-                    * (dt_fk_seg2_r01 * 0.006 * s6_t105
-                        + dt_fk_seg2_r20 * 0.006 * s6_t106 + s6_t020 * dt_fk_seg2_pz
-                        + s6_t024 * dt_fk_seg3_px
+                    * (dt_fk_seg2_r01 * 0.006 * s6_t101
+                        + dt_fk_seg2_r20 * 0.006 * s6_t102 + s6_t015 * dt_fk_seg2_pz
+                        + s6_t019 * dt_fk_seg3_px + dt_fk_seg2_r00 * -0.006 * s6_t086
+                        + dt_fk_seg2_r21 * -0.006 * s6_t116 + dt_fk_seg2_px * s6_t129
+                        + dt_fk_seg3_pz * s6_t130 + dt_fk_seg1_r11 * s6_t132
+                        + s6_t010 * dt_fk_seg1_r12
                         + kappa2_d
-                            * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t104
+                            * (fk_seg1_r12 * s6_t077 + s6_t002 * s6_t071 * s6_t147
                                 - s1_t00
-                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
-                                        - s6_t002 * s6_t070 * s6_t104))
-                        + dt_fk_seg2_r00 * -0.006 * s6_t088
-                        + dt_fk_seg2_r21 * -0.006 * s6_t121 + dt_fk_seg2_px * s6_t144
-                        + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
-                        + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
-                        + phi2_d * (s6_t139 - 0.006 * s6_t060)),
-            kappa1_d
-                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
-                    + dt_fk_seg1_r00 * 0.016 * s6_t113 + dt_fk_seg1_r11 * 0.016 * s6_t114
-                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
-                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t080
-                    + dt_fk_seg1_r10 * -0.016 * s6_t098 + dt_fk_seg1_py * s6_t145
-                    + dt_fk_seg3_px * s6_t141)
-                + phi3_d
-                    * (kappa3 * s2_t01 * 0.0018
-                        * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
-                        + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10
-                        + kappa3_d * s6_t153)
-                + phi1_d
-                    * (dt_fk_seg1_r00 * s6_t116 + dt_fk_seg1_r01 * s6_t117
-                        + dt_fk_seg1_r02 * s6_t118 + dt_fk_seg1_py * s6_t135
-                        + dt_fk_seg3_px * s6_t131
-                        + kappa1_d
-                            * (0.016 * s0_t2 * s6_t040
-                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
-                                + kappa1 * s0_t1 * 0.000256 * s6_t041
-                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
-                        + phi1_d * kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
-                        + dt_fk_seg1_r10 * -s6_t100 + dt_fk_seg1_r11 * -s6_t101
-                        + dt_fk_seg1_r12 * -s6_t102 + dt_fk_seg1_px * s6_t155
-                        + dt_fk_seg3_py * s6_t154)
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t14
+                                        - s6_t002 * s6_t070 * s6_t147)) + dt_fk_seg1_r10 * s6_t131
+                        + phi2_d * (s6_t155 - 0.006 * s6_t049)),
+            phi3_d
+                * (kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t137)
                 + kappa3_d
                     * (kappa3_d
-                        * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t126
+                        * (fk_seg2_r22 * s6_t078 + s6_t003 * s6_t074 * s6_t121
                             - s2_t00
                                 * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
-                                    - s6_t003 * s6_t073 * s6_t126)) + phi3_d * s6_t153
-                        + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
-                        + s6_t009 * dt_fk_seg2_r22)
+                                    - s6_t003 * s6_t073 * s6_t121)) + phi3_d * s6_t137
+                        + dt_fk_seg2_r20 * s6_t133 + dt_fk_seg2_r21 * s6_t134
+                        + s6_t011 * dt_fk_seg2_r22)
+                + kappa1_d
+                    * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t076)
+                        + dt_fk_seg1_r00 * 0.016 * s6_t109
+                        + dt_fk_seg1_r11 * 0.016 * s6_t110 + s6_t013 * dt_fk_seg3_py
+                        + dt_fk_seg1_r01 * -0.016 * s6_t080 + s6_t054 * dt_fk_seg1_px
+                        + phi1_d * 0.016 * s6_t066 + dt_fk_seg1_r10 * -0.016 * s6_t096
+                        + dt_fk_seg1_py * s6_t159 + dt_fk_seg3_px * s6_t157)
+                + phi1_d
+                    * (dt_fk_seg1_r00 * s6_t112 + dt_fk_seg1_r01 * s6_t113
+                        + dt_fk_seg1_r02 * s6_t114 + dt_fk_seg1_r11 * -s6_t099
+                        + dt_fk_seg1_r12 * -s6_t100 + dt_fk_seg1_py * s6_t153
+                        + dt_fk_seg3_px * s6_t151
+                        + kappa1_d
+                            * (0.016 * s0_t2 * s6_t066
+                                + kappa1 * s0_t1 * 0.000256 * s6_t042
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t042
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t066)
+                        + phi1_d * kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * s6_t041 - s_phi1 * s6_t061)
+                        + dt_fk_seg3_py * s6_t160 + dt_fk_seg1_r10 * -s6_t098
+                        + dt_fk_seg1_px * s6_t161)
                 + phi2_d
-                    * (dt_fk_seg2_r00 * s6_t123 + dt_fk_seg2_r01 * s6_t124
-                        + dt_fk_seg2_r02 * s6_t125
+                    * (dt_fk_seg2_r00 * s6_t118 + dt_fk_seg2_r01 * s6_t119
+                        + dt_fk_seg2_r02 * s6_t120
                         + kappa2 * s1_t01 * 1.8e-5
                             * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
-                        + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                        + dt_fk_seg2_py * s6_t126 + dt_fk_seg3_px * s6_t124
+                        + dt_fk_seg2_r10 * -s6_t104 + dt_fk_seg2_r11 * -s6_t105
+                        + dt_fk_seg2_r12 * -s6_t106 + dt_fk_seg2_px * s6_t139
+                        + dt_fk_seg3_py * s6_t138
                         + phi2_d * kappa2
-                            * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
-                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t108
-                        + dt_fk_seg2_r11 * -s6_t109 + dt_fk_seg2_r12 * -s6_t110
-                        + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t047 - s_phi2 * s6_t048)
+                                - s1_t01 * 1.8e-5 * s1_t15)
                         + kappa2_d
-                            * (0.006 * s1_t02 * s6_t062 + s6_t140
-                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
-                                + kappa2 * s1_t01 * 3.6e-5 * s6_t063
-                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063))
+                            * (0.006 * s1_t02 * s6_t051
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t051
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t052
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t052 + s6_t156))
                 + kappa2_d
-                    * (dt_fk_seg2_r00 * 0.006 * s6_t120
-                        + dt_fk_seg2_r11 * 0.006 * s6_t121 + s6_t022 * dt_fk_seg2_px
-                        + s6_t020 * dt_fk_seg3_py
+                    * (dt_fk_seg2_r00 * 0.006 * s6_t115
+                        + dt_fk_seg2_r11 * 0.006 * s6_t116 + s6_t017 * dt_fk_seg2_px
+                        + s6_t015 * dt_fk_seg3_py + dt_fk_seg2_r01 * -0.006 * s6_t087
+                        + dt_fk_seg2_r10 * -0.006 * s6_t102 + dt_fk_seg2_py * s6_t130
+                        + dt_fk_seg3_px * s6_t128 + dt_fk_seg1_r20 * s6_t131
+                        + dt_fk_seg1_r21 * s6_t132 + s6_t010 * dt_fk_seg1_r22
                         + kappa2_d
-                            * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t119
+                            * (fk_seg1_r22 * s6_t077 + s6_t002 * s6_t071 * s6_t148
                                 - s1_t00
-                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
-                                        - s6_t002 * s6_t070 * s6_t119))
-                        + dt_fk_seg2_r01 * -0.006 * s6_t089
-                        + dt_fk_seg2_r10 * -0.006 * s6_t106 + dt_fk_seg2_py * s6_t146
-                        + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
-                        + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
-                        + phi2_d * (s6_t140 + 0.006 * s6_t062)),
-            kappa1_d
-                * (0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
-                    + phi1_d * -0.016 * s6_t034)
-                + kappa2_d
-                    * (0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
-                        + phi2_d * -0.006 * s6_t052)
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t15
+                                        - s6_t002 * s6_t070 * s6_t148))
+                        + phi2_d * (0.006 * s6_t051 + s6_t156)),
+            kappa2_d
+                * (0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
+                    + phi2_d * -0.006 * s6_t030)
                 + kappa3_d
                     * (0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
-                        + phi3_d * -0.06 * s6_t064)
-                + phi1_d
-                    * (s0_t6 * dt_fk_seg1_r02
-                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
-                        - kappa1 * 0.016 * s0_t2
-                            * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
-                        + kappa1_d
-                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
-                                - fk_seg1_r02 * s3_t11))
-                + phi2_d
-                    * (s1_t05 * dt_fk_seg2_r02
-                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
-                        - kappa2 * 0.006 * s1_t02
-                            * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
-                        + kappa2_d
-                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
-                                - fk_seg2_r02 * s4_t24))
+                        + phi3_d * -0.06 * s6_t038)
                 + phi3_d
                     * (phi3_d * -kappa3 * 0.06 * s2_t02
                         * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
                         - kappa3 * 0.06 * s2_t02
                             * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                         + kappa3_d
-                            * (s5_t00 * s5_t04 * 0.000216 * s6_t064
-                                - 0.06 * s2_t02 * s6_t064 - fk_seg3_r02 * s5_t24)
-                        + s2_t05 * dt_fk_seg3_r02),
-            kappa1_d
-                * (0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
-                    + phi1_d * -0.016 * s6_t036)
-                + kappa2_d
-                    * (0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
-                        + phi2_d * -0.006 * s6_t054)
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t038
+                                - 0.06 * s2_t02 * s6_t038 - fk_seg3_r02 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r02)
+                + kappa1_d
+                    * (0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
+                        + phi1_d * -0.016 * s6_t026)
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r02
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t014
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t030 - 0.006 * s6_t031
+                                - fk_seg2_r02 * s4_t30))
+                + phi1_d
+                    * (s0_t4 * dt_fk_seg1_r02
+                        - kappa1 * 0.016 * s0_t2
+                            * (s_phi1 * dt_fk_seg1_r01 + c_phi1 * dt_fk_seg1_r00)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t026 - 0.016 * s6_t027
+                                - fk_seg1_r02 * s3_t11)
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012),
+            kappa2_d
+                * (0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
+                    + phi2_d * -0.006 * s6_t032)
                 + kappa3_d
                     * (0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
-                        + phi3_d * -0.06 * s6_t065)
-                + phi1_d
-                    * (s0_t6 * dt_fk_seg1_r12
-                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
-                        - kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
-                        + kappa1_d
-                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
-                                - fk_seg1_r12 * s3_t11))
-                + phi2_d
-                    * (s1_t05 * dt_fk_seg2_r12
-                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
-                        - kappa2 * 0.006 * s1_t02
-                            * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
-                        + kappa2_d
-                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
-                                - fk_seg2_r12 * s4_t24))
+                        + phi3_d * -0.06 * s6_t039)
                 + phi3_d
                     * (phi3_d * -kappa3 * 0.06 * s2_t02
                         * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
                         - kappa3 * 0.06 * s2_t02
                             * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
                         + kappa3_d
-                            * (s5_t00 * s5_t04 * 0.000216 * s6_t065
-                                - 0.06 * s2_t02 * s6_t065 - fk_seg3_r12 * s5_t24)
-                        + s2_t05 * dt_fk_seg3_r12),
-            kappa1_d
-                * (0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
-                    + phi1_d * -0.016 * s6_t038)
-                + kappa2_d
-                    * (0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
-                        + phi2_d * -0.006 * s6_t056)
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t039
+                                - 0.06 * s2_t02 * s6_t039 - fk_seg3_r12 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r12)
+                + kappa1_d
+                    * (0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
+                        + phi1_d * -0.016 * s6_t062)
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r12
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t016
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t032 - 0.006 * s6_t033
+                                - fk_seg2_r12 * s4_t30))
+                + phi1_d
+                    * (s0_t4 * dt_fk_seg1_r12
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t053
+                        - kappa1 * 0.016 * s0_t2
+                            * (s_phi1 * dt_fk_seg1_r11 + c_phi1 * dt_fk_seg1_r10)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t062
+                                - fk_seg1_r12 * s3_t11 - 0.016 * s6_t063)),
+            kappa2_d
+                * (0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
+                    + phi2_d * -0.006 * s6_t034)
                 + kappa3_d
                     * (0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
-                        + phi3_d * -0.06 * s6_t066)
-                + phi1_d
-                    * (s0_t6 * dt_fk_seg1_r22
-                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
-                        - kappa1 * 0.016 * s0_t2
-                            * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
-                        + kappa1_d
-                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
-                                - fk_seg1_r22 * s3_t11))
-                + phi2_d
-                    * (s1_t05 * dt_fk_seg2_r22
-                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
-                        - kappa2 * 0.006 * s1_t02
-                            * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
-                        + kappa2_d
-                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
-                                - fk_seg2_r22 * s4_t24))
+                        + phi3_d * -0.06 * s6_t040)
                 + phi3_d
                     * (phi3_d * -kappa3 * 0.06 * s2_t02
                         * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
                         - kappa3 * 0.06 * s2_t02
                             * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
                         + kappa3_d
-                            * (s5_t00 * s5_t04 * 0.000216 * s6_t066
-                                - 0.06 * s2_t02 * s6_t066 - fk_seg3_r22 * s5_t24)
-                        + s2_t05 * dt_fk_seg3_r22),
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t040
+                                - 0.06 * s2_t02 * s6_t040 - fk_seg3_r22 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r22)
+                + kappa1_d
+                    * (0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
+                        + phi1_d * -0.016 * s6_t064)
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r22
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t018
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t034 - 0.006 * s6_t035
+                                - fk_seg2_r22 * s4_t30))
+                + phi1_d
+                    * (s0_t4 * dt_fk_seg1_r22
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t055
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t064
+                                - fk_seg1_r22 * s3_t11 - 0.016 * s6_t065)),
         ]
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
@@ -6686,14 +6667,14 @@ pub mod f32 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -6715,48 +6696,46 @@ pub mod f32 {
         let s2_t03 = sphj1(0.003 * kappa2);
         let s2_t04 = sphj1(0.006 * kappa2);
         let s2_t05 = -2.16e-7 * kappa2 * s2_t04;
-        let s2_t06 = -0.000128 * s0_t2;
-        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t1 * s2_t00 * s2_t01;
-        let s2_t08 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
-        let s2_t09 = fk_seg1_r01 * s2_t08;
-        let s2_t10 = fk_seg1_py - fk_seg2_py;
-        let s2_t11 = fk_seg1_pz - fk_seg2_pz;
-        let s2_t12 = fk_seg1_r01 * s2_t11;
-        let s2_t13 = fk_seg1_px - fk_seg2_px;
-        let s2_t14 = fk_seg1_r02 * s2_t10;
-        let s2_t15 = fk_seg1_r01 * s2_t10 - fk_seg1_r11 * s2_t13;
-        let s2_t16 = s2_t12 + s2_t14;
-        let s2_t17 = fk_seg1_r12 * s2_t13;
-        let s2_t18 = s2_t12 + s2_t17;
-        let s2_t19 = fk_seg1_r11 * s2_t11 + fk_seg1_r12 * s2_t10;
-        let s2_t20 = fk_seg1_r00 * s2_t11 + fk_seg1_r02 * s2_t13;
-        let s2_t21 = fk_seg1_r00 * s2_t10 - fk_seg1_r01 * s2_t13;
-        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t19 - s_phi1 * s2_t16);
-        let jv_0_1 = s0_t2 * 0.000128 * s2_t00
-            * (fk_seg1_r12 * s2_t11 - fk_seg1_r22 * s2_t10)
-            + kappa1
-                * (s_phi1 * s2_t06
-                    + 0.016 * s0_t3 * (c_phi1 * s2_t16 + s_phi1 * s2_t19));
-        let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t08
-            - s_phi2 * s2_t09;
+        let s2_t06 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
+        let s2_t07 = -0.000128 * s0_t2;
+        let s2_t08 = fk_seg1_r01 * s2_t06;
+        let s2_t09 = s2_t07 + 1.6384e-8 * s0_t1 * s2_t00 * s2_t01;
+        let s2_t10 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t11 = fk_seg1_r01 * s2_t10;
+        let s2_t12 = fk_seg1_py - fk_seg2_py;
+        let s2_t13 = fk_seg1_r02 * s2_t12;
+        let s2_t14 = s2_t11 + s2_t13;
+        let s2_t15 = fk_seg1_px - fk_seg2_px;
+        let s2_t16 = fk_seg1_r12 * s2_t15;
+        let s2_t17 = s2_t11 + s2_t16;
+        let s2_t18 = fk_seg1_r11 * s2_t10 + fk_seg1_r12 * s2_t12;
+        let s2_t19 = fk_seg1_r00 * s2_t10 + fk_seg1_r02 * s2_t15;
+        let s2_t20 = fk_seg1_r01 * s2_t12 - fk_seg1_r11 * s2_t15;
+        let s2_t21 = fk_seg1_r00 * s2_t12 - fk_seg1_r01 * s2_t15;
+        let jv_0_0 = -c_phi1 * s2_t09 - 0.016 * (c_phi1 * s2_t18 - s_phi1 * s2_t14);
+        let jv_0_1 = kappa1
+            * (s_phi1 * s2_t07 + 0.016 * s0_t3 * (c_phi1 * s2_t14 + s_phi1 * s2_t18))
+            + s0_t2 * 0.000128 * s2_t00 * (fk_seg1_r12 * s2_t10 - fk_seg1_r22 * s2_t12);
+        let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t06
+            - s_phi2 * s2_t08;
         let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
-        let jv_1_0 = 0.016 * (c_phi1 * s2_t18 - s_phi1 * s2_t20) - s_phi1 * s2_t07;
+        let jv_1_0 = 0.016 * (c_phi1 * s2_t17 - s_phi1 * s2_t19) - s_phi1 * s2_t09;
         let jv_1_1 = -s0_t2 * 0.000128 * s2_t00
-            * (fk_seg1_r02 * s2_t11 - fk_seg1_r22 * s2_t13)
+            * (fk_seg1_r02 * s2_t10 - fk_seg1_r22 * s2_t15)
             - kappa1
-                * (c_phi1 * s2_t06
-                    + 0.016 * s0_t3 * (c_phi1 * s2_t20 + s_phi1 * s2_t18));
-        let jv_1_2 = fk_seg1_r12 * s2_t05 - s_phi2 * fk_seg1_r11 * s2_t08
-            - c_phi2 * s2_t09;
+                * (c_phi1 * s2_t07
+                    + 0.016 * s0_t3 * (c_phi1 * s2_t19 + s_phi1 * s2_t17));
+        let jv_1_2 = fk_seg1_r12 * s2_t05 - c_phi2 * s2_t08
+            - s_phi2 * fk_seg1_r11 * s2_t06;
         let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01);
         let jv_2_0 = -4.096e-6 * kappa1 * s2_t02
-            - 0.016 * (c_phi1 * s2_t15 - s_phi1 * s2_t21);
-        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s2_t15 + c_phi1 * s2_t21)
-            + s0_t2 * 0.000128 * s2_t00 * (s2_t14 - s2_t17);
-        let jv_2_2 = fk_seg1_r22 * s2_t05 + c_phi2 * fk_seg1_r02 * s2_t08
-            + s_phi2 * fk_seg1_r12 * s2_t08;
+            - 0.016 * (c_phi1 * s2_t20 - s_phi1 * s2_t21);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (c_phi1 * s2_t21 + s_phi1 * s2_t20)
+            + s0_t2 * 0.000128 * s2_t00 * (s2_t13 - s2_t16);
+        let jv_2_2 = fk_seg1_r22 * s2_t05 + c_phi2 * fk_seg1_r02 * s2_t06
+            + s_phi2 * fk_seg1_r12 * s2_t06;
         let jv_2_3 = -kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02);
         let lq_0_0 = -0.001376 * s_phi1;
@@ -6973,7 +6952,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 6 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -6993,14 +6972,14 @@ pub mod f32 {
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
         let s0_t4 = 0.000128 * kappa1 * s0_t2;
-        let s0_t5 = -0.000128 * s0_t2 * kappa1 * kappa1;
-        let s0_t6 = s0_t0 * s0_t3;
-        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t5;
-        let fk_seg1_r02 = c_phi1 * s0_t6;
-        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t5 + 1.0;
-        let fk_seg1_r12 = s_phi1 * s0_t6;
-        let fk_seg1_r22 = s0_t5 + 1.0;
+        let s0_t5 = s0_t0 * s0_t3;
+        let s0_t6 = -0.000128 * s0_t2 * kappa1 * kappa1;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = c_phi1 * s_phi1 * s0_t6;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r22 = s0_t6 + 1.0;
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
@@ -7013,41 +6992,41 @@ pub mod f32 {
         let s1_t05 = s_phi2 * s_phi2;
         let s1_t06 = s1_t01 * kappa2 * kappa2;
         let s1_t07 = -1.8e-5 * s1_t06;
-        let s1_t08 = -0.006 * kappa2 * s1_t02;
-        let s1_t09 = c_phi2 * fk_seg1_r00;
-        let s1_t10 = s1_t09 + s_phi2 * fk_seg1_r01;
+        let s1_t08 = fk_seg1_r01 * s1_t07;
+        let s1_t09 = -0.006 * kappa2 * s1_t02;
+        let s1_t10 = c_phi2 * fk_seg1_r00;
         let s1_t11 = s_phi2 * fk_seg1_r11;
         let s1_t12 = 1.8e-5 * s1_t06;
-        let s1_t13 = kappa2 * s1_t03;
-        let s1_t14 = fk_seg1_r22 * s1_t13;
-        let s1_t15 = fk_seg1_r01 * s1_t07;
-        let s1_t16 = s1_t11 + c_phi2 * fk_seg1_r01;
-        let s1_t17 = c_phi2 * fk_seg1_r02;
-        let s1_t18 = s_phi2 * fk_seg1_r12;
-        let s1_t19 = c_phi2 * s_phi2 * s1_t15;
-        let s1_t20 = s1_t08 * s1_t17;
-        let s1_t21 = s1_t08 * s1_t18;
-        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * fk_seg1_r00 * s1_t07 + s1_t19 + s1_t20;
-        let fk_seg2_r01 = fk_seg1_r01 + s1_t05 * s1_t15
-            - s_phi2 * (fk_seg1_r02 * s1_t13 + s1_t09 * s1_t12);
+        let s1_t13 = s1_t10 + s_phi2 * fk_seg1_r01;
+        let s1_t14 = s1_t11 + c_phi2 * fk_seg1_r01;
+        let s1_t15 = c_phi2 * fk_seg1_r02;
+        let s1_t16 = s_phi2 * fk_seg1_r12;
+        let s1_t17 = c_phi2 * s_phi2 * s1_t08;
+        let s1_t18 = s1_t09 * s1_t15;
+        let s1_t19 = s1_t09 * s1_t16;
+        let s1_t20 = kappa2 * s1_t03;
+        let s1_t21 = fk_seg1_r22 * s1_t20;
+        let fk_seg2_r00 = fk_seg1_r00 + s1_t04 * fk_seg1_r00 * s1_t07 + s1_t17 + s1_t18;
+        let fk_seg2_r01 = fk_seg1_r01 + s1_t05 * s1_t08
+            - s_phi2 * (s1_t10 * s1_t12 + fk_seg1_r02 * s1_t20);
         let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t07
-            + kappa2 * 0.006 * s1_t02 * s1_t10;
-        let fk_seg2_r10 = fk_seg1_r01 + s1_t04 * s1_t15
-            - c_phi2 * (fk_seg1_r12 * s1_t13 + s1_t11 * s1_t12);
-        let fk_seg2_r11 = fk_seg1_r11 + s1_t19 + s1_t05 * fk_seg1_r11 * s1_t07 + s1_t21;
+            + kappa2 * 0.006 * s1_t02 * s1_t13;
+        let fk_seg2_r10 = fk_seg1_r01 + s1_t04 * s1_t08
+            - c_phi2 * (s1_t11 * s1_t12 + fk_seg1_r12 * s1_t20);
+        let fk_seg2_r11 = fk_seg1_r11 + s1_t17 + s1_t05 * fk_seg1_r11 * s1_t07 + s1_t19;
         let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t07
-            + kappa2 * 0.006 * s1_t02 * s1_t16;
+            + kappa2 * 0.006 * s1_t02 * s1_t14;
         let fk_seg2_r20 = s1_t04 * fk_seg1_r02 * s1_t12 - fk_seg1_r02
-            - c_phi2 * (s1_t14 + s1_t07 * s1_t18);
+            - c_phi2 * (s1_t21 + s1_t07 * s1_t16);
         let fk_seg2_r21 = s1_t05 * fk_seg1_r12 * s1_t12 - fk_seg1_r12
-            - s_phi2 * (s1_t14 + s1_t07 * s1_t17);
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t07 + s1_t20 + s1_t21;
+            - s_phi2 * (s1_t21 + s1_t07 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t07 + s1_t18 + s1_t19;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t13;
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
-            + kappa2 * s1_t01 * 1.8e-5 * s1_t16;
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
-            - kappa2 * s1_t01 * 1.8e-5 * (s1_t17 + s1_t18);
+            - kappa2 * s1_t01 * 1.8e-5 * (s1_t15 + s1_t16);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
@@ -7073,84 +7052,81 @@ pub mod f32 {
         let s3_t10 = -fk_seg3_pz;
         let s3_t11 = -2.16e-7 * kappa2 * s3_t05;
         let s3_t12 = -0.000216 * kappa3 * s3_t07;
-        let s3_t13 = fk_seg1_py + s3_t09;
-        let s3_t14 = fk_seg1_pz + s3_t10;
-        let s3_t15 = fk_seg1_r01 * s3_t14;
-        let s3_t16 = fk_seg1_px + s3_t08;
-        let s3_t17 = fk_seg1_r02 * s3_t13;
-        let s3_t18 = fk_seg2_py + s3_t09;
-        let s3_t19 = fk_seg2_pz + s3_t10;
-        let s3_t20 = fk_seg2_px + s3_t08;
-        let s3_t21 = -0.000128 * s0_t2;
-        let s3_t22 = s3_t21 + 1.6384e-8 * s0_t1 * s3_t00 * s3_t01;
-        let s3_t23 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t16;
-        let s3_t24 = fk_seg2_r11 * s3_t19 - fk_seg2_r21 * s3_t18;
-        let s3_t25 = fk_seg2_r10 * s3_t19 - fk_seg2_r20 * s3_t18;
-        let s3_t26 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
-        let s3_t27 = fk_seg1_r01 * s3_t26;
-        let s3_t28 = fk_seg2_r01 * s3_t19 - fk_seg2_r21 * s3_t20;
-        let s3_t29 = fk_seg2_r00 * s3_t19 - fk_seg2_r20 * s3_t20;
-        let s3_t30 = fk_seg2_r01 * s3_t18 - fk_seg2_r11 * s3_t20;
-        let s3_t31 = fk_seg2_r00 * s3_t18 - fk_seg2_r10 * s3_t20;
-        let s3_t32 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
-        let s3_t33 = s3_t15 + s3_t17;
-        let s3_t34 = fk_seg1_r12 * s3_t16;
-        let s3_t35 = s3_t15 + s3_t34;
-        let s3_t36 = fk_seg1_r11 * s3_t14 + fk_seg1_r12 * s3_t13;
-        let s3_t37 = fk_seg1_r00 * s3_t14 + fk_seg1_r02 * s3_t16;
-        let s3_t38 = fk_seg1_r00 * s3_t13 - fk_seg1_r01 * s3_t16;
+        let s3_t13 = fk_seg2_py + s3_t09;
+        let s3_t14 = fk_seg2_pz + s3_t10;
+        let s3_t15 = fk_seg1_pz + s3_t10;
+        let s3_t16 = fk_seg1_r01 * s3_t15;
+        let s3_t17 = fk_seg1_py + s3_t09;
+        let s3_t18 = fk_seg1_r02 * s3_t17;
+        let s3_t19 = s3_t16 + s3_t18;
+        let s3_t20 = fk_seg1_px + s3_t08;
+        let s3_t21 = fk_seg1_r12 * s3_t20;
+        let s3_t22 = s3_t16 + s3_t21;
+        let s3_t23 = fk_seg1_r11 * s3_t15 + fk_seg1_r12 * s3_t17;
+        let s3_t24 = fk_seg2_px + s3_t08;
+        let s3_t25 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
+        let s3_t26 = -0.000128 * s0_t2;
+        let s3_t27 = fk_seg2_r11 * s3_t14 - fk_seg2_r21 * s3_t13;
+        let s3_t28 = fk_seg2_r10 * s3_t14 - fk_seg2_r20 * s3_t13;
+        let s3_t29 = fk_seg1_r01 * s3_t25;
+        let s3_t30 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
+        let s3_t31 = s3_t26 + 1.6384e-8 * s0_t1 * s3_t00 * s3_t01;
+        let s3_t32 = fk_seg1_r00 * s3_t15 + fk_seg1_r02 * s3_t20;
+        let s3_t33 = fk_seg1_r01 * s3_t17 - fk_seg1_r11 * s3_t20;
+        let s3_t34 = fk_seg1_r00 * s3_t17 - fk_seg1_r01 * s3_t20;
+        let s3_t35 = fk_seg2_r01 * s3_t14 - fk_seg2_r21 * s3_t24;
+        let s3_t36 = fk_seg2_r00 * s3_t14 - fk_seg2_r20 * s3_t24;
+        let s3_t37 = fk_seg2_r01 * s3_t13 - fk_seg2_r11 * s3_t24;
+        let s3_t38 = fk_seg2_r00 * s3_t13 - fk_seg2_r10 * s3_t24;
         let s3_t39 = 0.003 * kappa3;
         let s3_t40 = sphj0(s3_t39);
         let s3_t41 = sphj1(s3_t39);
         let s3_t42 = 0.00213 * s_phi3 + 0.0036892681 * c_phi3;
         let s3_t43 = s3_t41 * -9e-6 * kappa3;
         let s3_t44 = -0.00426 * kappa3;
-        let jv_0_0 = -c_phi1 * s3_t22 - 0.016 * (c_phi1 * s3_t36 - s_phi1 * s3_t33);
-        let jv_0_1 = s0_t2 * 0.000128 * s3_t00
-            * (fk_seg1_r12 * s3_t14 - fk_seg1_r22 * s3_t13)
-            + kappa1
-                * (s_phi1 * s3_t21
-                    + 0.016 * s0_t3 * (c_phi1 * s3_t33 + s_phi1 * s3_t36));
-        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t24 - s_phi2 * s3_t25)
-            - c_phi2 * fk_seg1_r00 * s3_t26 - s_phi2 * s3_t27;
+        let jv_0_0 = -0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t19) - c_phi1 * s3_t31;
+        let jv_0_1 = kappa1
+            * (0.016 * s0_t3 * (c_phi1 * s3_t19 + s_phi1 * s3_t23) + s_phi1 * s3_t26)
+            + s0_t2 * 0.000128 * s3_t00 * (fk_seg1_r12 * s3_t15 - fk_seg1_r22 * s3_t17);
+        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t27 - s_phi2 * s3_t28)
+            - c_phi2 * fk_seg1_r00 * s3_t25 - s_phi2 * s3_t29;
         let jv_0_3 = kappa2
             * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00)
-                + 0.006 * s1_t02 * (c_phi2 * s3_t25 + s_phi2 * s3_t24))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t19 - fk_seg2_r22 * s3_t18);
-        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t32
-            - s_phi3 * fk_seg2_r01 * s3_t32;
+                + 0.006 * s1_t02 * (c_phi2 * s3_t28 + s_phi2 * s3_t27))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t14 - fk_seg2_r22 * s3_t13);
+        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t30
+            - s_phi3 * fk_seg2_r01 * s3_t30;
         let jv_0_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
-        let jv_1_0 = 0.016 * (c_phi1 * s3_t35 - s_phi1 * s3_t37) - s_phi1 * s3_t22;
+        let jv_1_0 = 0.016 * (c_phi1 * s3_t22 - s_phi1 * s3_t32) - s_phi1 * s3_t31;
         let jv_1_1 = -s0_t2 * 0.000128 * s3_t00
-            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t16)
+            * (fk_seg1_r02 * s3_t15 - fk_seg1_r22 * s3_t20)
             - kappa1
-                * (c_phi1 * s3_t21
-                    + 0.016 * s0_t3 * (c_phi1 * s3_t37 + s_phi1 * s3_t35));
-        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t28 - s_phi2 * s3_t29)
-            - s_phi2 * fk_seg1_r11 * s3_t26 - c_phi2 * s3_t27;
-        let jv_1_3 = -s1_t01 * 1.8e-5 * s3_t03
-            * (fk_seg2_r02 * s3_t19 - fk_seg2_r22 * s3_t20)
-            - kappa2
-                * (0.006 * s1_t02 * (c_phi2 * s3_t29 + s_phi2 * s3_t28)
-                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01));
-        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t32
-            - s_phi3 * fk_seg2_r11 * s3_t32;
+                * (0.016 * s0_t3 * (c_phi1 * s3_t32 + s_phi1 * s3_t22)
+                    + c_phi1 * s3_t26);
+        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t35 - s_phi2 * s3_t36)
+            - c_phi2 * s3_t29 - s_phi2 * fk_seg1_r11 * s3_t25;
+        let jv_1_3 = -kappa2
+            * (0.006 * s1_t02 * (c_phi2 * s3_t36 + s_phi2 * s3_t35)
+                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r01))
+            - s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t14 - fk_seg2_r22 * s3_t24);
+        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t30
+            - s_phi3 * fk_seg2_r11 * s3_t30;
         let jv_1_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
         let jv_2_0 = -4.096e-6 * kappa1 * s3_t02
-            - 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t38);
-        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (s_phi1 * s3_t23 + c_phi1 * s3_t38)
-            + s0_t2 * 0.000128 * s3_t00 * (s3_t17 - s3_t34);
-        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
-            + c_phi2 * fk_seg1_r02 * s3_t26 + s_phi2 * fk_seg1_r12 * s3_t26;
-        let jv_2_3 = s1_t01 * 1.8e-5 * s3_t03
-            * (fk_seg2_r02 * s3_t18 - fk_seg2_r12 * s3_t20)
-            + kappa2
-                * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
-                    - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02));
-        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t32
-            - s_phi3 * fk_seg2_r21 * s3_t32;
+            - 0.016 * (c_phi1 * s3_t33 - s_phi1 * s3_t34);
+        let jv_2_1 = kappa1 * 0.016 * s0_t3 * (c_phi1 * s3_t34 + s_phi1 * s3_t33)
+            + s0_t2 * 0.000128 * s3_t00 * (s3_t18 - s3_t21);
+        let jv_2_2 = fk_seg1_r22 * s3_t11 + c_phi2 * fk_seg1_r02 * s3_t25
+            + s_phi2 * fk_seg1_r12 * s3_t25
+            - 0.006 * (c_phi2 * s3_t37 - s_phi2 * s3_t38);
+        let jv_2_3 = kappa2
+            * (0.006 * s1_t02 * (c_phi2 * s3_t38 + s_phi2 * s3_t37)
+                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r12 - s_phi2 * fk_seg1_r02))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t13 - fk_seg2_r12 * s3_t24);
+        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t30
+            - s_phi3 * fk_seg2_r21 * s3_t30;
         let jv_2_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
@@ -7240,9 +7216,9 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t00 = kappa2 * s_phi2;
-        let t01 = kappa3 * c_phi3;
-        let t02 = kappa3 * s_phi3;
+        let t00 = kappa3 * c_phi3;
+        let t01 = kappa3 * s_phi3;
+        let t02 = kappa2 * s_phi2;
         let t03 = kappa1 * s_phi1;
         let t04 = kappa1 * c_phi1;
         let t05 = kappa2 * c_phi2;
@@ -7258,26 +7234,26 @@ pub mod f32 {
                 -0.001136 * t04,
                 -0.000426 * s_phi2,
                 -0.000426 * t05,
-                s_phi3 * t09 + (0.06 - 0.00426 * t02) * t10,
-                t01 * t09,
+                s_phi3 * t09 + (0.06 - 0.00426 * t01) * t10,
+                t00 * t09,
             ],
             [
                 0.000568 * s_phi1 + 0.0009838048 * c_phi1,
                 0.000568 * t04 - 0.0009838048 * t03,
                 0.000213 * s_phi2 + 0.00036892682 * c_phi2,
-                0.000213 * t05 - 0.00036892682 * t00,
+                0.000213 * t05 - 0.00036892682 * t02,
                 t07 * (0.00213 * s_phi3 + 0.0036892681 * c_phi3)
-                    + (0.00213 * t02 + 0.0036892681 * t01 + 0.06) * t10,
-                t07 * (0.00213 * t01 - 0.0036892681 * t02),
+                    + (0.00213 * t01 + 0.0036892681 * t00 + 0.06) * t10,
+                t07 * (0.00213 * t00 - 0.0036892681 * t01),
             ],
             [
                 0.000568 * s_phi1 - 0.0009838048 * c_phi1,
                 0.000568 * t04 + 0.0009838048 * t03,
                 0.000213 * s_phi2 - 0.00036892682 * c_phi2,
-                0.000213 * t05 + 0.00036892682 * t00,
+                0.000213 * t05 + 0.00036892682 * t02,
                 t07 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
-                    + (0.00213 * t02 - 0.0036892681 * t01 + 0.06) * t10,
-                t07 * (0.00213 * t01 + 0.0036892681 * t02),
+                    + (0.00213 * t01 - 0.0036892681 * t00 + 0.06) * t10,
+                t07 * (0.00213 * t00 + 0.0036892681 * t01),
             ],
         ]
     }
@@ -7298,19 +7274,19 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t0 = kappa2 * s_phi2;
-        let t1 = kappa3 * c_phi3;
-        let t2 = kappa3 * s_phi3;
+        let t0 = kappa3 * c_phi3;
+        let t1 = kappa3 * s_phi3;
+        let t2 = kappa2 * s_phi2;
         let t3 = kappa1 * s_phi1;
         let t4 = kappa1 * c_phi1;
         let t5 = kappa2 * c_phi2;
         let t6 = sphj0(0.003 * kappa3);
         [
-            t6 * (0.06 - 0.00426 * t2) - 0.001136 * t3 - 0.000426 * t0 + 0.022,
-            0.000568 * t3 + 0.0009838048 * t4 + 0.000213 * t0 + 0.00036892682 * t5
-                + t6 * (0.00213 * t2 + 0.0036892681 * t1 + 0.06) + 0.022,
-            0.000568 * t3 - 0.0009838048 * t4 + 0.000213 * t0 - 0.00036892682 * t5
-                + t6 * (0.00213 * t2 - 0.0036892681 * t1 + 0.06) + 0.022,
+            t6 * (0.06 - 0.00426 * t1) - 0.001136 * t3 - 0.000426 * t2 + 0.022,
+            0.000568 * t3 + 0.0009838048 * t4 + 0.000213 * t2 + 0.00036892682 * t5
+                + t6 * (0.00213 * t1 + 0.0036892681 * t0 + 0.06) + 0.022,
+            0.000568 * t3 - 0.0009838048 * t4 + 0.000213 * t2 - 0.00036892682 * t5
+                + t6 * (0.00213 * t1 - 0.0036892681 * t0 + 0.06) + 0.022,
         ]
     }
 }

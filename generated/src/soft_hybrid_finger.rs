@@ -118,32 +118,32 @@ pub mod f64 {
         let t05 = sphj0(62.5 * t04);
         let t06 = t05 * t05;
         let t07 = sphj0(125.0 * t04);
-        let t08 = -7812.5 * t06;
-        let t09 = -125.0 * t07;
-        let t10 = 125.0 * t07;
+        let t08 = 125.0 * t07;
+        let t09 = -7812.5 * t06;
+        let t10 = -125.0 * t07;
         let t11 = 7812.5 * t06;
         let t12 = dx * s_q1;
         let t13 = dx * c_q1;
-        let t14 = s_q1 * t08;
-        let t15 = t01 * t14 + (s_q1 + t10 * t13);
+        let t14 = s_q1 * t09;
+        let t15 = t01 * t14 + (s_q1 + t08 * t13);
         let t16 = 62.5 * t00 * t06 + 1.875 * t07;
         let t17 = dx * t16 + 0.03;
         let t18 = t00 * t07 - t06 * 117.1875 * t03 + 0.015;
         // outputs
         [
             [
-                c_q1 + c_q1 * t01 * t08 + t09 * t12,
-                -dy * (t11 * t13 + s_q1 * t10),
+                c_q1 + c_q1 * t01 * t09 + t10 * t12,
+                -dy * (t11 * t13 + s_q1 * t08),
                 t02 * t14 + t15,
                 c_q1 * t17 + s_q1 * t18,
             ],
             [
                 t15,
-                -dy * (t11 * t12 + c_q1 * t09),
-                t10 * t12 - c_q1 + c_q1 * t06 * 7812.5 * t03,
+                -dy * (t11 * t12 + c_q1 * t10),
+                t08 * t12 - c_q1 + c_q1 * t06 * 7812.5 * t03,
                 s_q1 * t17 - c_q1 * t18,
             ],
-            [dx * dy * t08, t02 * t08 + 1.0, dy * t10, dy * t16],
+            [dx * dy * t09, t02 * t09 + 1.0, dy * t08, dy * t16],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -183,23 +183,23 @@ pub mod f64 {
         let s1_t08 = dy * s1_t06;
         let s1_t09 = -7812.5 * s1_t05;
         let s1_t10 = s1_t02 * s1_t09;
-        let s1_t11 = dx * dy * s1_t09;
-        let s1_t12 = s1_t01 * s1_t09;
+        let s1_t11 = s1_t01 * s1_t09;
+        let s1_t12 = dx * dy * s1_t09;
         let s1_t13 = dx * s1_t06;
         let s1_t14 = -125.0 * fk_knuckle_r02;
         let s1_t15 = 125.0 * s1_t13;
         let s1_t16 = -125.0 * fk_knuckle_r12;
-        let s1_t17 = s1_t10 + s1_t12;
+        let s1_t17 = s1_t10 + s1_t11;
         let s1_t18 = 62.5 * s1_t05 * dx * s1_t00;
-        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t12 + s1_t13 * s1_t14;
-        let fk_soft_r01 = fk_knuckle_r00 * s1_t11 + s1_t08 * s1_t14;
+        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t11 + s1_t13 * s1_t14;
+        let fk_soft_r01 = fk_knuckle_r00 * s1_t12 + s1_t08 * s1_t14;
         let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s1_t15
             + fk_knuckle_r02 * s1_t17;
-        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t12 + s1_t13 * s1_t16;
-        let fk_soft_r11 = fk_knuckle_r10 * s1_t11 + s1_t08 * s1_t16;
+        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t11 + s1_t13 * s1_t16;
+        let fk_soft_r11 = fk_knuckle_r10 * s1_t12 + s1_t08 * s1_t16;
         let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s1_t15
             + fk_knuckle_r12 * s1_t17;
-        let fk_soft_r20 = s1_t11;
+        let fk_soft_r20 = s1_t12;
         let fk_soft_r21 = s1_t10 + 1.0;
         let fk_soft_r22 = 125.0 * s1_t08;
         let fk_soft_px = fk_knuckle_px + s1_t07 * fk_knuckle_r02
@@ -218,47 +218,47 @@ pub mod f64 {
         let s2_t08 = -976562.5 * s1_t05;
         let s2_t09 = 1953125.0 * s2_t00;
         let s2_t10 = 7812.5 * dy * s1_t05;
-        let s2_t11 = -15625.0 * s1_t00 * s2_t00;
-        let s2_t12 = dx * s2_t11;
-        let s2_t13 = 976562.5 * s1_t05;
-        let s2_t14 = -1953125.0 * s2_t00;
-        let s2_t15 = -7812.5 * dx * s1_t05;
-        let s2_t16 = dy * s2_t11;
-        let s2_t17 = s1_t02 * s2_t08 + s1_t02 * s2_t09 + 125.0;
-        let s2_t18 = s2_t02 * s2_t08 + s2_t02 * s2_t09;
-        let s2_t19 = s2_t05 + s1_t01 * s2_t06;
-        let s2_t20 = s1_t01 * s2_t13 + s1_t01 * s2_t14 - 125.0;
-        let s2_t21 = s2_t02 * s2_t13 + s2_t02 * s2_t14;
+        let s2_t11 = 976562.5 * s1_t05;
+        let s2_t12 = -1953125.0 * s2_t00;
+        let s2_t13 = -7812.5 * dx * s1_t05;
+        let s2_t14 = s1_t02 * s2_t08 + s1_t02 * s2_t09 + 125.0;
+        let s2_t15 = s2_t02 * s2_t08 + s2_t02 * s2_t09;
+        let s2_t16 = s2_t05 + s1_t01 * s2_t06;
+        let s2_t17 = s1_t01 * s2_t11 + s1_t01 * s2_t12 - 125.0;
+        let s2_t18 = s2_t02 * s2_t11 + s2_t02 * s2_t12;
+        let s2_t19 = -15625.0 * s1_t00 * s2_t00;
+        let s2_t20 = dx * s2_t19;
+        let s2_t21 = dy * s2_t19;
         [
             [
                 fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py,
-                fk_knuckle_r02 * s2_t12 + fk_knuckle_r00 * s2_t19,
-                fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t16,
+                fk_knuckle_r00 * s2_t16 + fk_knuckle_r02 * s2_t20,
+                fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t21,
                 s1_t06 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t04,
             ],
             [
                 fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px,
-                fk_knuckle_r12 * s2_t12 + fk_knuckle_r10 * s2_t19,
-                fk_knuckle_r10 * s2_t07 + fk_knuckle_r12 * s2_t16,
+                fk_knuckle_r12 * s2_t20 + fk_knuckle_r10 * s2_t16,
+                fk_knuckle_r10 * s2_t07 + fk_knuckle_r12 * s2_t21,
                 s1_t06 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t04,
             ],
             [0.0, s2_t07, s2_t05 + s1_t02 * s2_t06, dy * s2_t03],
             [
                 0.0,
-                fk_soft_r02 * s2_t10 + fk_soft_r01 * s2_t17 + fk_soft_r00 * s2_t18,
-                fk_soft_r02 * s2_t15 + fk_soft_r00 * s2_t20 + fk_soft_r01 * s2_t21,
+                fk_soft_r02 * s2_t10 + fk_soft_r01 * s2_t14 + fk_soft_r00 * s2_t15,
+                fk_soft_r02 * s2_t13 + fk_soft_r00 * s2_t17 + fk_soft_r01 * s2_t18,
                 0.0,
             ],
             [
                 0.0,
-                fk_soft_r12 * s2_t10 + fk_soft_r11 * s2_t17 + fk_soft_r10 * s2_t18,
-                fk_soft_r12 * s2_t15 + fk_soft_r10 * s2_t20 + fk_soft_r11 * s2_t21,
+                fk_soft_r12 * s2_t10 + fk_soft_r11 * s2_t14 + fk_soft_r10 * s2_t15,
+                fk_soft_r12 * s2_t13 + fk_soft_r10 * s2_t17 + fk_soft_r11 * s2_t18,
                 0.0,
             ],
             [
                 1.0,
-                fk_soft_r22 * s2_t10 + fk_soft_r21 * s2_t17 + fk_soft_r20 * s2_t18,
-                fk_soft_r22 * s2_t15 + fk_soft_r20 * s2_t20 + fk_soft_r21 * s2_t21,
+                fk_soft_r22 * s2_t10 + fk_soft_r21 * s2_t14 + fk_soft_r20 * s2_t15,
+                fk_soft_r22 * s2_t13 + fk_soft_r20 * s2_t17 + fk_soft_r21 * s2_t18,
                 0.0,
             ],
         ]
@@ -449,17 +449,17 @@ pub mod f64 {
         let s2_t04 = s1_t0 * s2_t02;
         let s2_t05 = s1_t0 * s1_t2 * -488281.25 * s2_t01;
         let s2_t06 = dx * dy * s2_t05;
-        let s2_t07 = -15625.0 * s1_t0 * s2_t00;
-        let s2_t08 = dx * s2_t07;
-        let s2_t09 = dy * s2_t07;
-        let s2_t10 = s2_t04 + dx * dx * s2_t05;
+        let s2_t07 = s2_t04 + dx * dx * s2_t05;
+        let s2_t08 = -15625.0 * s1_t0 * s2_t00;
+        let s2_t09 = dx * s2_t08;
+        let s2_t10 = dy * s2_t08;
         let jv_0_0 = fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py;
-        let jv_0_1 = fk_knuckle_r02 * s2_t08 + fk_knuckle_r00 * s2_t10;
-        let jv_0_2 = fk_knuckle_r00 * s2_t06 + fk_knuckle_r02 * s2_t09;
+        let jv_0_1 = fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t09;
+        let jv_0_2 = fk_knuckle_r00 * s2_t06 + fk_knuckle_r02 * s2_t10;
         let jv_0_3 = s1_t3 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t03;
         let jv_1_0 = fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px;
-        let jv_1_1 = fk_knuckle_r12 * s2_t08 + fk_knuckle_r10 * s2_t10;
-        let jv_1_2 = fk_knuckle_r10 * s2_t06 + fk_knuckle_r12 * s2_t09;
+        let jv_1_1 = fk_knuckle_r12 * s2_t09 + fk_knuckle_r10 * s2_t07;
+        let jv_1_2 = fk_knuckle_r10 * s2_t06 + fk_knuckle_r12 * s2_t10;
         let jv_1_3 = s1_t3 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t03;
         let jv_2_0 = 0.0;
         let jv_2_1 = s2_t06;
@@ -850,16 +850,16 @@ pub mod f64 {
         let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let cq_soft_r00 = s1_t7 + 1.0;
-        let cq_soft_r01 = dx * dy * s1_t5;
-        let cq_soft_r02 = dx * s1_t8;
-        let cq_soft_r11 = s1_t6;
-        let cq_soft_r12 = dy * s1_t8;
-        let cq_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let cq_soft_r00 = s1_t8 + 1.0;
+        let cq_soft_r01 = dx * dy * s1_t6;
+        let cq_soft_r02 = dx * s1_t5;
+        let cq_soft_r11 = s1_t7;
+        let cq_soft_r12 = dy * s1_t5;
+        let cq_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
@@ -1179,13 +1179,13 @@ pub mod f64 {
         let s18_t16 = 488281.25 * s18_t01;
         let s18_t17 = s1_t4 * s2_t1;
         let s18_t18 = -3814697265.625 * s3_t00 * s18_t03;
-        let s18_t19 = 302655.5994612272 * s18_t08;
-        let s18_t20 = 30517.578125 * s18_t06;
-        let s18_t21 = 78.77553877277789 * s18_t04;
-        let s18_t22 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
-        let s18_t23 = 61035156.25 * s3_t00 * s18_t12 - 122070312.5 * s2_t0 * s2_t1;
+        let s18_t19 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
+        let s18_t20 = 61035156.25 * s3_t00 * s18_t12 - 122070312.5 * s2_t0 * s2_t1;
+        let s18_t21 = 302655.5994612272 * s18_t08;
+        let s18_t22 = 30517.578125 * s18_t06;
+        let s18_t23 = 78.77553877277789 * s18_t04;
         let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
-        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
+        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
         let s18_t26 = 125.0 * s1_t4 * s1_t4 - 62.5 * s2_t0;
         let s18_t27 = cq_tip_fby * s18_t11;
         let s18_t28 = cq_tip_fbx * s18_t11;
@@ -1193,7 +1193,7 @@ pub mod f64 {
         let s18_t30 = s18_t00 * cq_tip_fbx;
         let s18_t31 = s18_t02 * cq_tip_fby;
         let s18_t32 = -61035156.25 * cq_tip_fbz * s18_t12;
-        let s18_t33 = s1_t5 * cq_tip_nz;
+        let s18_t33 = s1_t6 * cq_tip_nz;
         let s18_t34 = 22.36716939582 * s7_t06 * cq_knuckle_m1_fbz
             + (10915.13283060418 * s9_t06 * cq_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
@@ -1209,9 +1209,9 @@ pub mod f64 {
                     * (dx
                         * (s18_t18 * s18_t31
                             + dy
-                                * (cq_knuckle_m3_fby * s18_t19 + cq_knuckle_m2_fby * s18_t20
-                                    + cq_knuckle_m1_fby * s18_t21 + cq_tip_fby * s18_t22)
-                            + cq_tip_fbz * (s1_t1 * s18_t23 + s18_t25) + s18_t34)
+                                * (cq_knuckle_m3_fby * s18_t21 + cq_knuckle_m2_fby * s18_t22
+                                    + cq_knuckle_m1_fby * s18_t23 + cq_tip_fby * s18_t19)
+                            + cq_tip_fbz * (s1_t1 * s18_t20 + s18_t25) + s18_t34)
                         - s3_t00
                             * (dx * dx * dx * dx * s18_t28
                                 + s18_t00 * (dy * s18_t27 + s18_t32))
@@ -1227,9 +1227,9 @@ pub mod f64 {
                     * (dy
                         * (s18_t18 * s18_t30
                             + dx
-                                * (cq_knuckle_m3_fbx * s18_t19 + cq_knuckle_m2_fbx * s18_t20
-                                    + cq_knuckle_m1_fbx * s18_t21 + cq_tip_fbx * s18_t22)
-                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t23 + s18_t25))
+                                * (cq_knuckle_m3_fbx * s18_t21 + cq_knuckle_m2_fbx * s18_t22
+                                    + cq_knuckle_m1_fbx * s18_t23 + cq_tip_fbx * s18_t19)
+                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t20 + s18_t25))
                         - s3_t00
                             * (dy * dy * dy * dy * s18_t27
                                 + s18_t02 * (dx * s18_t28 + s18_t32))
@@ -1252,7 +1252,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2415).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2419).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -1273,16 +1273,16 @@ pub mod f64 {
         let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
         let s0_t3 = sphj0(62.5 * s0_t2);
         let s0_t4 = sphj0(125.0 * s0_t2);
-        let s0_t5 = -7812.5 * s0_t3 * s0_t3;
-        let s0_t6 = s0_t1 * s0_t5 + 1.0;
-        let s0_t7 = s0_t0 * s0_t5;
-        let s0_t8 = 125.0 * s0_t4;
-        let cq_soft_r00 = s0_t7 + 1.0;
-        let cq_soft_r01 = dx * dy * s0_t5;
-        let cq_soft_r02 = dx * s0_t8;
-        let cq_soft_r11 = s0_t6;
-        let cq_soft_r12 = dy * s0_t8;
-        let cq_soft_r22 = s0_t6 + s0_t7;
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let cq_soft_r00 = s0_t8 + 1.0;
+        let cq_soft_r01 = dx * dy * s0_t6;
+        let cq_soft_r02 = dx * s0_t5;
+        let cq_soft_r11 = s0_t7;
+        let cq_soft_r12 = dy * s0_t5;
+        let cq_soft_r22 = s0_t7 + s0_t8;
         let s1_t0 = s0_t3 * s0_t3;
         let s1_t1 = sphj1(125.0 * s0_t2);
         let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
@@ -1299,7 +1299,7 @@ pub mod f64 {
         let s3_t3 = dx * dy * s1_t2 * dx_d;
         let s3_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
         let tv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
-        let tv0_cq_soft_dwy = cq_soft_r12 * (-s3_t4 - s3_t3) + cq_soft_r01 * s3_t2;
+        let tv0_cq_soft_dwy = cq_soft_r01 * s3_t2 + cq_soft_r12 * (-s3_t4 - s3_t3);
         let tv0_cq_soft_dwz = cq_soft_r11 * (s3_t3 + s3_t4)
             + cq_soft_r01 * (s3_t0 + s3_t1);
         let s4_t0 = dl + 0.06;
@@ -1815,7 +1815,7 @@ pub mod f64 {
                     - 0.1127016653792583 * s7_t4 * tv3_cq_knuckle_m1_fbx
                     - s0_t4 * tv3_cq_soft_rfx);
         // outputs
-        let s62_t00 = dx * s0_t5;
+        let s62_t00 = dx * s0_t6;
         let s62_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
         let s62_t02 = 7812.5 * dy * s1_t0;
         let s62_t03 = s0_t0 * s1_t2 - 125.0;
@@ -1853,11 +1853,11 @@ pub mod f64 {
         let s62_t35 = 302655.5994612272 * s25_t04;
         let s62_t36 = 30517.578125 * s24_t04;
         let s62_t37 = 78.77553877277789 * s23_t04;
-        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t5;
+        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
         let s62_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
         let s62_t40 = -s62_t27;
         let s62_t41 = -s4_t0
-            * (dy * s20_t01 * s62_t34 + dx * (s36_t0 * s62_t34 + dy * s62_t29));
+            * (dy * s20_t01 * s62_t34 + dx * (dy * s62_t29 + s36_t0 * s62_t34));
         let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t1 * s62_t30 + s62_t38));
         let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t0 * s62_t30 + s62_t38));
         let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t1 * s62_t28 + s62_t39);
@@ -1884,13 +1884,13 @@ pub mod f64 {
                 0.5
                     * (s62_t21 * tv0_cq_knuckle_m3_fbx + s62_t22 * tv0_cq_knuckle_m2_fbx
                         + s62_t23 * tv0_cq_knuckle_m1_fbx + s62_t04 * tv0_cq_soft_ny
-                        + s62_t02 * tv0_cq_tip_nz + s62_t40 * tv0_cq_soft_nx
+                        + s62_t02 * tv0_cq_tip_nz + tv0_cq_soft_nx * s62_t40
                         + tv0_cq_tip_fby * s62_t41 + tv0_cq_tip_fbx * s62_t47
                         + tv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
                 0.5
                     * (s62_t21 * tv1_cq_knuckle_m3_fbx + s62_t22 * tv1_cq_knuckle_m2_fbx
                         + s62_t23 * tv1_cq_knuckle_m1_fbx + s62_t04 * tv1_cq_soft_ny
-                        + s62_t02 * tv1_cq_tip_nz + s62_t40 * tv1_cq_soft_nx
+                        + s62_t02 * tv1_cq_tip_nz + tv1_cq_soft_nx * s62_t40
                         + tv1_cq_tip_fby * s62_t41 + tv1_cq_tip_fbx * s62_t47
                         + tv1_cq_tip_fbz * s62_t42
                         - dx * s4_t0
@@ -1901,7 +1901,7 @@ pub mod f64 {
                 0.5
                     * (s62_t21 * tv2_cq_knuckle_m3_fbx + s62_t22 * tv2_cq_knuckle_m2_fbx
                         + s62_t23 * tv2_cq_knuckle_m1_fbx + s62_t04 * tv2_cq_soft_ny
-                        + s62_t02 * tv2_cq_tip_nz + s62_t40 * tv2_cq_soft_nx
+                        + s62_t02 * tv2_cq_tip_nz + tv2_cq_soft_nx * s62_t40
                         + tv2_cq_tip_fby * s62_t41 + tv2_cq_tip_fbx * s62_t47
                         + tv2_cq_tip_fbz * s62_t42
                         - dx * s4_t0
@@ -1912,7 +1912,7 @@ pub mod f64 {
                 0.5
                     * (s62_t21 * tv3_cq_knuckle_m3_fbx + s62_t22 * tv3_cq_knuckle_m2_fbx
                         + s62_t23 * tv3_cq_knuckle_m1_fbx + s62_t04 * tv3_cq_soft_ny
-                        + s62_t40 * tv3_cq_soft_nx + tv3_cq_tip_fby * s62_t41
+                        + tv3_cq_soft_nx * s62_t40 + tv3_cq_tip_fby * s62_t41
                         + tv3_cq_tip_fbx * s62_t47 + tv3_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
@@ -2019,7 +2019,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2350).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2354).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -2053,8 +2053,8 @@ pub mod f64 {
         let s0_t017 = dx * dx * dx * dx;
         let s0_t018 = s0_t007 * s0_t011;
         let s0_t019 = -488281.25 * s0_t018;
-        let s0_t020 = -15625.0 * s0_t010;
-        let s0_t021 = dx * s0_t010;
+        let s0_t020 = dx * s0_t010;
+        let s0_t021 = -15625.0 * s0_t010;
         let s0_t022 = dy * s0_t013;
         let s0_t023 = s0_t001 * s0_t002;
         let s0_t024 = s0_t008 * s0_t010;
@@ -2231,35 +2231,36 @@ pub mod f64 {
                     * s0_t007);
         let s0_t178 = 7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087;
         let s0_t179 = s0_t047 + s0_t121;
-        let s0_t180 = -15625.0 * s0_t000 * s0_t021;
-        let s0_t181 = s0_t000
-            * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
-        let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
+        let s0_t180 = s0_t034 * s0_t079;
+        let s0_t181 = s0_t039 * s0_t080;
+        let s0_t182 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
+        let s0_t183 = -15625.0 * s0_t000 * s0_t020;
+        let s0_t184 = s0_t000
+            * (s0_t015 * s0_t140 + dy * (s0_t021 + s0_t151 + s0_t001 * s0_t140));
+        let s0_t185 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
             + s0_t001 * (234.375 * s0_t099 + 915527.34375 * s0_t048) + s0_t017 * s0_t116
             + 0.015;
-        let s0_t183 = dx * s0_t015 * s0_t116
+        let s0_t186 = dx * s0_t015 * s0_t116
             + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t116);
-        let s0_t184 = s0_t034 * s0_t079;
-        let s0_t185 = s0_t039 * s0_t080;
-        let s0_t186 = 610351.5625 * s0_t008 * s0_t087;
-        let s0_t187 = -3421.062092749497 * s0_t155;
-        let s0_t188 = -16168794698.18539 * s0_t155;
-        let s0_t189 = -3130071689575.49 * s0_t155;
-        let s0_t190 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
-            + s0_t180;
-        let s0_t191 = s0_t067 * s0_t129 - 19.577620221974538 * s0_t033 * s0_t074
+        let s0_t187 = 610351.5625 * s0_t008 * s0_t087;
+        let s0_t188 = -3421.062092749497 * s0_t155;
+        let s0_t189 = -16168794698.18539 * s0_t155;
+        let s0_t190 = -3130071689575.49 * s0_t155;
+        let s0_t191 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
+            + s0_t183;
+        let s0_t192 = s0_t067 * s0_t129 - 19.577620221974538 * s0_t033 * s0_t074
             - 1059638.1293402778 * s0_t038 * s0_t076
             - 36705845.22272698 * s0_t043 * s0_t078
             + s0_t034 * 2.4472025277468172 * (s0_t055 + s0_t032 * s0_t073)
             + s0_t039 * 132454.76616753472 * (s0_t061 + s0_t037 * s0_t075)
             + s0_t042 * (s0_t077 * s0_t129 - 3.725290298461914e-9 * s0_t063 * s0_t064);
-        let s0_t192 = s0_t071 * s0_t138 + 17.237737524837303 * s0_t133
+        let s0_t193 = s0_t071 * s0_t138 + 17.237737524837303 * s0_t133
             + 51.71321257451191 * s0_t105 + 4139211.44273546 * s0_t135
             + 12417634.32820638 * s0_t106 + 254445588.57009646 * s0_t137
             + 763336765.7102895 * s0_t107 + s0_t008 * 9536743164.0625 * s0_t165
             + s0_t007 * (s0_t070 * s0_t138 + 4768371582.03125 * s0_t011 * s0_t087);
-        let s0_t193 = s0_t000
-            * (s0_t020 + s0_t001 * s0_t122
+        let s0_t194 = s0_t000
+            * (s0_t021 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008
                         + 238418579101.5625 * s0_t071 * (s0_t017 + s0_t023)
@@ -2271,14 +2272,13 @@ pub mod f64 {
                         + s0_t001
                             * (244140625.0 * s0_t010
                                 - 1907348632812.5 * s0_t002 * s0_t069)));
-        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
-            + s0_t180
+        let s0_t195 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
+            + s0_t183
             + dx * (468.75 * s0_t099 + s0_t002 * (1831054.6875 * s0_t014 + s0_t152))
             + s0_t013
                 * (s0_t127 + 3662109.375 * s0_t014
                     + s0_t011 * (1831054.6875 * s0_t007 - 14305114746.09375 * s0_t164));
-        let s0_t195 = s0_t013 * s0_t082 + dx * s0_t109;
-        let s0_t196 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
+        let s0_t196 = s0_t013 * s0_t082 + dx * s0_t109;
         let s0_t197 = (26.90271995210907 * s0_t065 - 107.6108798084363 * s0_t097)
             + ((0.0070022701131358086 * s0_t053 - 0.028009080452543234 * s0_t092)
                 + (4.340277777777778 * s0_t059 - 17.36111111111111 * s0_t095));
@@ -2313,7 +2313,7 @@ pub mod f64 {
             + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
         let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305114746.09375 * s0_t163 - 58593.75 * s0_t021
+                * (s0_t101 - 14305114746.09375 * s0_t163 - 58593.75 * s0_t020
                     + s0_t001 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152));
         let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
@@ -2328,27 +2328,27 @@ pub mod f64 {
                     + s0_t000
                         * (s0_t019 + s0_t016 * s0_t142
                             + s0_t002 * (15258789062.5 * s0_t083 + s0_t198)));
-        let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
+        let s0_t212 = ((s0_t158 * s0_t190 + 0.01 * s0_t204 * s0_t210)
             + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486328125 * dx * s0_t048 + 76293.9453125 * s0_t025 * s0_t047)))
             + (((s0_t027 * s0_t069 * s0_t148 - 76293.9453125 * s0_t024 * s0_t025)
-                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
-                + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
-                    + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
+                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t188))
+                + ((s0_t156 * s0_t188 + s0_t134 * s0_t189)
+                    + (s0_t157 * s0_t189 + s0_t136 * s0_t190)));
         let s0_t213 = 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078)
             + (33908.42013888889 * (s0_t062 + s0_t039 * s0_t076)
                 + 2.779390371007258 * (s0_t056 + s0_t034 * s0_t074));
-        let dd1_0_0 = s0_t000
-            * (0.00026461802873454794 * s0_t033 + 0.008333333333333333 * s0_t038
-                + 0.01640204863793211 * s0_t043
-                + s0_t001
-                    * (-0.02625851292425928 * s0_t079 - 16.276041666666668 * s0_t080
-                        - 100.88519982040901 * s0_t081))
+        let dd1_0_0 = s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
+            + s0_t000
+                * (0.00026461802873454794 * s0_t033 + 0.008333333333333333 * s0_t038
+                    + 0.01640204863793211 * s0_t043
+                    + s0_t001
+                        * (-0.02625851292425928 * s0_t079 - 16.276041666666668 * s0_t080
+                            - 100.88519982040901 * s0_t081))
             + dx
                 * (s0_t002 * (1.220703125 * (s0_t014 + s0_t018) - 4.8828125 * s0_t087)
                     + s0_t016 * s0_t128 + s0_t052 * s0_t197)
-            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
-            + 0.01 * (s0_t182 * s0_t194 + s0_t175 * s0_t206 + s0_t183 * s0_t209);
+            + 0.01 * (s0_t185 * s0_t195 + s0_t175 * s0_t206 + s0_t186 * s0_t209);
         let dd1_0_1 = dx
             * (s0_t002
                 * (152.587890625 * s0_t014 - 305.17578125 * s0_t069
@@ -2356,16 +2356,16 @@ pub mod f64 {
                     - 457.763671875 * s0_t024) + s0_t016 * s0_t168)
             + s0_t002 * s0_t013 * s0_t168
             + s0_t052
-                * (s0_t013 * s0_t191
+                * (s0_t013 * s0_t192
                     + dx
                         * (s0_t102 + 0.09864593789822665 * s0_t090
                             + 271.26736111111103 * s0_t093 - 4475.763489426483 * s0_t124
-                            - 0.14796890684733993 * s0_t184
-                            - 406.90104166666663 * s0_t185))
+                            - 0.14796890684733993 * s0_t180
+                            - 406.90104166666663 * s0_t181))
             + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t001 * s0_t144)
             + 0.005
-                * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
-                    + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
+                * (s0_t185 * s0_t199 + s0_t175 * s0_t191 + s0_t195 * s0_t203
+                    + s0_t186 * s0_t210 + s0_t204 * s0_t209 + s0_t194 * s0_t206);
         let dd1_0_2 = s0_t015
             * (152.587890625 * s0_t024 - 76.2939453125 * s0_t014
                 + s0_t001
@@ -2385,11 +2385,11 @@ pub mod f64 {
                     + s0_t052
                         * (0.09864593789822663 * s0_t090 + 271.2673611111111 * s0_t093
                             + s0_t102 - 1491.9211631421608 * s0_t124
-                            - 0.04932296894911332 * s0_t184
-                            - 135.63368055555554 * s0_t185 + s0_t001 * s0_t191))
+                            - 0.04932296894911332 * s0_t180
+                            - 135.63368055555554 * s0_t181 + s0_t001 * s0_t192))
             + 0.005
-                * (s0_t182 * s0_t210 + s0_t194 * s0_t204 + s0_t183 * s0_t211
-                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t181);
+                * (s0_t185 * s0_t210 + s0_t195 * s0_t204 + s0_t186 * s0_t211
+                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t184);
         let dd1_0_3 = s0_t013 * s0_t169
             + s0_t000
                 * (0.625 * s0_t046 - 38146972.65625 * s0_t010 * s0_t014 * s0_t017
@@ -2408,8 +2408,8 @@ pub mod f64 {
                 * (1.8191888051006952 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
                     + s0_t002 * s0_t169)
             + 0.005
-                * (s0_t182 * s0_t207 + s0_t194 * s0_t195 + s0_t183 * s0_t208
-                    + s0_t196 * s0_t209);
+                * (s0_t185 * s0_t207 + s0_t195 * s0_t196 + s0_t186 * s0_t208
+                    + s0_t182 * s0_t209);
         let dd1_1_1 = dx
             * (s0_t069
                 * (s0_t016 * (s0_t148 + 596046447.7539063 * s0_t008)
@@ -2430,7 +2430,7 @@ pub mod f64 {
                     + s0_t013
                         * (241.32832534772223 * s0_t105 + 57948960.19829644 * s0_t106
                             + 3562238239.981351 * s0_t107 + s0_t201))
-            + 0.01 * (s0_t190 * s0_t193 + s0_t199 * s0_t203) + s0_t212;
+            + 0.01 * (s0_t191 * s0_t194 + s0_t199 * s0_t203) + s0_t212;
         let dd1_1_2 = dy
             * (2.44140625 * s0_t008 - 0.6103515625 * s0_t014 - 4.8828125 * s0_t010
                 + s0_t001
@@ -2452,7 +2452,7 @@ pub mod f64 {
                             + 508891177.140193 * s0_t107)
                     + s0_t001 * (s0_t052 * s0_t170 + s0_t200))
             + 0.005
-                * (s0_t162 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
+                * (s0_t162 * s0_t191 + s0_t184 * s0_t194 + s0_t204 * (s0_t199 + s0_t211)
                     + (s0_t203 + s0_t205) * s0_t210);
         let dd1_1_3 = s0_t000
             * (0.0035011350565679043 * s0_t053 - 78.125 * s0_t087
@@ -2460,16 +2460,15 @@ pub mod f64 {
                 - 8.680555555555555 * s0_t095 + 13.451359976054535 * s0_t065
                 - 53.80543990421814 * s0_t097 + 39.0625 * s0_t029
                 + s0_t002
-                    * (s0_t186 - 0.34742379637590726 * s0_t091
+                    * (s0_t187 - 0.34742379637590726 * s0_t091
                         - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-                        - 305175.78125 * s0_t125) + s0_t017 * s0_t192
+                        - 305175.78125 * s0_t125) + s0_t017 * s0_t193
                 + s0_t001
-                    * (s0_t186 - 1.7371189818795363 * s0_t091
+                    * (1220703.125 * (s0_t179 - s0_t125) - 1.7371189818795363 * s0_t091
                         - 21192.762586805555 * s0_t094 - 413680.98857546225 * s0_t096
-                        + s0_t002 * s0_t192 + 1220703.125 * (s0_t179 - s0_t125)
-                        + s0_t213))
+                        + s0_t187 + s0_t002 * s0_t193 + s0_t213))
             + 0.005
-                * (s0_t195 * s0_t199 + s0_t203 * s0_t207 + s0_t196 * s0_t210
+                * (s0_t196 * s0_t199 + s0_t203 * s0_t207 + s0_t182 * s0_t210
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
             * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
@@ -2485,17 +2484,17 @@ pub mod f64 {
                                 * (172.37737524837303 * s0_t105
                                     + 41392114.427354604 * s0_t106 + 2544455885.700965 * s0_t107
                                     + s0_t201)))
-            + 0.01 * (s0_t162 * s0_t181 + s0_t205 * s0_t211);
+            + 0.01 * (s0_t162 * s0_t184 + s0_t205 * s0_t211);
         let dd1_2_3 = s0_t000
-            * (dy * s0_t013 * s0_t192
+            * (dy * s0_t013 * s0_t193
                 + dx
-                    * (s0_t015 * s0_t192
+                    * (s0_t015 * s0_t193
                         + dy
                             * (1220703.125 * s0_t179 - 1.389695185503629 * s0_t091
                                 - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096
                                 - 915527.34375 * s0_t125 + s0_t213)))
             + 0.005
-                * (s0_t195 * s0_t210 + s0_t204 * s0_t207 + s0_t196 * s0_t211
+                * (s0_t196 * s0_t210 + s0_t204 * s0_t207 + s0_t182 * s0_t211
                     + s0_t205 * s0_t208);
         let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t139
             + s0_t072 * (s0_t178 + s0_t011 * (s0_t172 + s0_t002 * s0_t173))
@@ -2550,7 +2549,7 @@ pub mod f64 {
                             * (488281.25 * s0_t018 - 3906250.0 * s0_t087
                                 + 976562.5 * s0_t014) - 7629394531.25 * s1_t13));
         let s1_t21 = s0_t000
-            * (s0_t020
+            * (s0_t021
                 + s0_t009
                     * (7812.5 * s0_t008
                         + 238418579101.5625 * s0_t071 * (s0_t016 + s0_t023)
@@ -2576,9 +2575,8 @@ pub mod f64 {
         let s1_t24 = s0_t089 + s0_t013 * s0_t116
             + s0_t002 * (-58593.75 * s0_t010 - 14305114746.09375 * s1_t13)
             + dx
-                * (234.375 * s0_t026 + s0_t100
-                    + s0_t002 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152)
-                    - 14305114746.09375 * s1_t09);
+                * (234.375 * s0_t026 + s0_t100 - 14305114746.09375 * s1_t09
+                    + s0_t002 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152));
         let s1_t25 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118
             + 3814697265.625 * s0_t000 * s1_t13
             + dx
@@ -2617,13 +2615,13 @@ pub mod f64 {
             * (2.44140625 * s0_t014 - 4.8828125 * s0_t087
                 + s0_t011 * (1.220703125 * s0_t007 - 9536.7431640625 * s1_t10))
             - 9536.7431640625 * s1_t02 * s0_t083
-            + 0.01 * (s0_t182 * s1_t23 + s0_t183 * s1_t24 + s1_t20 * s0_t206)
             + dy
                 * (0.0003125 * s0_t099 + 1.220703125 * s1_t01
                     + s0_t052 * (s1_t12 + s0_t001 * s0_t174)
                     + dx * s0_t000
                         * (-0.02625851292425928 * s0_t079 - 16.276041666666668 * s0_t080
-                            - 100.88519982040901 * s0_t081));
+                            - 100.88519982040901 * s0_t081))
+            + 0.01 * (s0_t185 * s1_t23 + s0_t186 * s1_t24 + s1_t20 * s0_t206);
         let dd2_0_1 = s0_t015
             * (s0_t008
                 * (2384185.791015625 * s0_t001 * s0_t069 - 762.939453125 * s0_t010)
@@ -2639,15 +2637,15 @@ pub mod f64 {
                         * (0.01953125 * s0_t009 - 305.17578125 * s1_t00 - 0.0390625)
                     + dx * s0_t000 * s0_t144
                     + s0_t052
-                        * (s0_t001 * s0_t191 - 2983.8423262843226 * s0_t043 * s0_t064
+                        * (s0_t001 * s0_t192 - 2983.8423262843226 * s0_t043 * s0_t064
                             - 0.04932296894911331 * s0_t032 * s0_t034 * s0_t050
                             - 0.09864593789822662 * s0_t033 * s0_t051
                             - 135.63368055555557 * s0_t037 * s0_t039 * s0_t057
                             - 271.26736111111114 * s0_t038 * s0_t058
                             - 1491.9211631421613 * s0_t042 * s0_t044 * s0_t063))
             + 0.005
-                * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
-                    + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
+                * (s0_t191 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
+                    + s0_t186 * s1_t25 + s1_t24 * s0_t204 + s0_t185 * s1_t28);
         let dd2_0_2 = s0_t013
             * (152.587890625 * s0_t024 - 76.2939453125 * s0_t014
                 + s0_t002
@@ -2658,26 +2656,26 @@ pub mod f64 {
                     + s0_t008
                         * (0.01953125 - 0.009765625 * s0_t009
                             - 2384185.791015625 * s1_t08)
+                    + s0_t010 * (-1192092.8955078125 * s0_t016 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864593789822663 * s0_t090 + 271.2673611111111 * s0_t093
                             + s0_t102 - 1491.9211631421608 * s0_t124
-                            - 0.04932296894911332 * s0_t184
-                            - 135.63368055555554 * s0_t185 + s0_t002 * s0_t191)
+                            - 0.04932296894911332 * s0_t180
+                            - 135.63368055555554 * s0_t181 + s0_t002 * s0_t192)
                     + s0_t002
                         * (305.17578125 * s0_t069 - 228.8818359375 * s0_t014
                             + s0_t007 * s0_t011
                                 * (76.2939453125 * s0_t009 - 152.587890625)
-                            + 610.3515625 * s0_t024)
-                    + s0_t010 * (-1192092.8955078125 * s0_t016 * s0_t018 - 0.01953125))
+                            + 610.3515625 * s0_t024))
             + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
-                * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
-                    + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
+                * (s0_t184 * s1_t20 + s0_t185 * s1_t25 + s1_t23 * s0_t204
+                    + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t186 * s1_t27);
         let dd2_0_3 = s0_t015
             * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t115 - 18310.546875 * s0_t024)
             + 0.005
-                * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
-                    + s1_t24 * s0_t196)
+                * (s0_t186 * s1_t22 + s0_t185 * s0_t208 + s1_t23 * s0_t196
+                    + s0_t182 * s1_t24)
             + dy
                 * (1.8191888051006952 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
                     + s0_t001 * s0_t169
@@ -2697,10 +2695,10 @@ pub mod f64 {
                             + s0_t001
                                 * (172.37737524837303 * s0_t105
                                     + 41392114.427354604 * s0_t106 + 2544455885.700965 * s0_t107
-                                    + s0_t201))) + 0.01 * (s0_t162 * s0_t190 + s0_t203 * s1_t28)
+                                    + s0_t201))) + 0.01 * (s0_t162 * s0_t191 + s0_t203 * s1_t28)
             + s1_t29;
-        let dd2_1_2 = s0_t132 * s0_t187 + s0_t156 * s0_t187 + s0_t134 * s0_t188
-            + s0_t157 * s0_t188 + s0_t136 * s0_t189 + s0_t158 * s0_t189
+        let dd2_1_2 = s0_t132 * s0_t188 + s0_t156 * s0_t188 + s0_t134 * s0_t189
+            + s0_t157 * s0_t189 + s0_t136 * s0_t190 + s0_t158 * s0_t190
             + s0_t013
                 * (38146.97265625 * s0_t104 - 9536.7431640625 * s0_t014
                     + s0_t052
@@ -2722,19 +2720,19 @@ pub mod f64 {
                                     + 49670537.31282552 * s0_t106 + 3053347062.841158 * s0_t107
                                     + s0_t201)))
             + 0.005
-                * (s0_t162 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
+                * (s0_t162 * s0_t184 + s0_t191 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
                     + s0_t204 * (s1_t27 + s1_t28));
         let dd2_1_3 = s0_t000
-            * (dy * s0_t013 * s0_t192
+            * (dy * s0_t013 * s0_t193
                 + dx
-                    * (s0_t015 * s0_t192
+                    * (s0_t015 * s0_t193
                         + dy
                             * (1220703.125 * s0_t179 - 1.389695185503629 * s0_t091
                                 - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096
                                 - 915527.34375 * s0_t125 + s0_t213)))
             + 0.005
-                * (s0_t203 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t204
-                    + s0_t195 * s1_t28);
+                * (s0_t203 * s0_t208 + s0_t182 * s1_t25 + s1_t22 * s0_t204
+                    + s0_t196 * s1_t28);
         let dd2_2_2 = dy
             * (s0_t069 * (s0_t017 * (s0_t148 + s1_t06) - 76293.9453125 * s0_t001)
                 + s0_t011
@@ -2753,26 +2751,27 @@ pub mod f64 {
                     + s0_t015
                         * (241.32832534772223 * s0_t105 + 57948960.19829644 * s0_t106
                             + 3562238239.981351 * s0_t107 + s0_t201)) + s1_t29
-            + 0.01 * (s0_t181 * s1_t21 + s0_t205 * s1_t27);
+            + 0.01 * (s0_t184 * s1_t21 + s0_t205 * s1_t27);
         let dd2_2_3 = s0_t000
             * (0.0035011350565679043 * s0_t053 - 78.125 * s0_t087
                 - 0.014004540226271617 * s0_t092 + 2.170138888888889 * s0_t059
                 - 8.680555555555555 * s0_t095 + 13.451359976054535 * s0_t065
                 - 53.80543990421814 * s0_t097 + 39.0625 * s0_t029
                 + s0_t001
-                    * (s0_t186 - 0.34742379637590726 * s0_t091
+                    * (s0_t187 - 0.34742379637590726 * s0_t091
                         - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-                        - 305175.78125 * s0_t125) + s0_t016 * s0_t192
+                        - 305175.78125 * s0_t125) + s0_t016 * s0_t193
                 + s0_t002
                     * (33908.42013888889 * (s0_t062 + s0_t039 * s0_t076)
                         - 1.7371189818795363 * s0_t091 - 21192.762586805555 * s0_t094
                         - 413680.98857546225 * s0_t096
                         + 2.779390371007258 * (s0_t056 + s0_t034 * s0_t074)
-                        + 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078) + s0_t186
-                        + s0_t001 * s0_t192 + 1220703.125 * (s0_t179 - s0_t125)))
+                        + 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078)
+                        + 1220703.125 * (s0_t179 - s0_t125) + s0_t187
+                        + s0_t001 * s0_t193))
             + 0.005
-                * (s0_t204 * s0_t208 + s0_t195 * s1_t25 + s1_t22 * s0_t205
-                    + s0_t196 * s1_t27);
+                * (s0_t204 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t205
+                    + s0_t182 * s1_t27);
         let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t139
             + s1_t02
                 * (7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087
@@ -2817,14 +2816,14 @@ pub mod f64 {
             - 2983.8423262843216 * s0_t042 * s0_t044 * s0_t063
             + 5967.684652568645 * s0_t043 * s0_t064;
         let s2_t05 = 62.5 * s0_t008 + s0_t023 * s0_t084;
-        let s2_t06 = s0_t020 + s0_t151;
+        let s2_t06 = s0_t021 + s0_t151;
         let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
         let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
         let s2_t09 = ((0.0035011350565679043 * s0_t053 - 78.125 * s0_t087)
             + (2.170138888888889 * s0_t059 - 0.014004540226271617 * s0_t092))
             + ((13.451359976054535 * s0_t065 - 8.680555555555555 * s0_t095)
                 + (39.0625 * s0_t029 - 53.80543990421814 * s0_t097));
-        let s2_t10 = s0_t186 - 0.34742379637590726 * s0_t091
+        let s2_t10 = s0_t187 - 0.34742379637590726 * s0_t091
             - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
             - 305175.78125 * s0_t125;
         let s2_t11 = s0_t000 * s0_t023;
@@ -2850,36 +2849,36 @@ pub mod f64 {
                     + s0_t001
                         * (0.0070022701131358086 * s0_t053 + 4.340277777777778 * s0_t059
                             + 26.90271995210907 * s0_t065))
-            + 0.01 * (s0_t009 * s0_t182 + s2_t01 * s0_t206);
+            + 0.01 * (s0_t009 * s0_t185 + s2_t01 * s0_t206);
         let dd3_0_1 = s0_t000
             * (0.0009940964175919993 * s0_t033 * s0_t034
                 + 0.1388888888888889 * s0_t038 * s0_t039
                 + 0.48511701469351887 * s0_t043 * s0_t044 + s0_t001 * s2_t04)
             + dx * s2_t13
             + 0.005
-                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t190
-                    + s0_t182 * s2_t14 + s2_t07 * s0_t206);
+                * (s0_t186 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t191
+                    + s0_t185 * s2_t14 + s2_t07 * s0_t206);
         let dd3_0_2 = dy * (dx * s0_t000 * s2_t04 + s2_t13)
             + 0.005
-                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t181
-                    + s0_t183 * s2_t15 + s2_t08 * s0_t206);
+                * (s0_t185 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t184
+                    + s0_t186 * s2_t15 + s2_t08 * s0_t206);
         let dd3_0_3 = 0.625 * dx * s0_t046
             + s0_t009
                 * (2441.40625 * s2_t00 + dx * (2441.40625 * s0_t048 - 0.3125 * s0_t008)
-                    + 0.005 * s0_t195);
+                    + 0.005 * s0_t196);
         let dd3_1_1 = s0_t000 * (s0_t001 * s2_t03 + s0_t017 * s2_t02)
-            + 0.01 * (s2_t07 * s0_t190 + s0_t203 * s2_t14) + s2_t16;
+            + 0.01 * (s2_t07 * s0_t191 + s0_t203 * s2_t14) + s2_t16;
         let dd3_1_2 = s0_t000
             * (dy * s0_t013 * s2_t02 + dx * (s0_t015 * s2_t02 + dy * s2_t03))
             + 0.005
-                * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t190 + s2_t07 * s0_t181
+                * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t191 + s2_t07 * s0_t184
                     + s0_t204 * (s2_t14 + s2_t15));
         let dd3_1_3 = s0_t013 * s2_t10 + dx * (s2_t09 + s0_t002 * s2_t10)
-            + 0.005 * (s2_t12 * s0_t196 + s0_t195 * s2_t14);
+            + 0.005 * (s0_t182 * s2_t12 + s0_t196 * s2_t14);
         let dd3_2_2 = s0_t000 * (s0_t002 * s2_t03 + s0_t016 * s2_t02) + s2_t16
-            + 0.01 * (s2_t08 * s0_t181 + s0_t205 * s2_t15);
+            + 0.01 * (s2_t08 * s0_t184 + s0_t205 * s2_t15);
         let dd3_2_3 = s0_t015 * s2_t10 + dy * (s2_t09 + s0_t001 * s2_t10)
-            + 0.005 * (s2_t12 * s0_t195 + s0_t196 * s2_t15);
+            + 0.005 * (s2_t12 * s0_t196 + s0_t182 * s2_t15);
         // outputs
         let s3_t00 = 0.5 * dd1_0_0;
         let s3_t01 = 0.5 * (dd1_0_2 - dd2_0_1);
@@ -2981,7 +2980,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2437).
+    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2438).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -3006,16 +3005,16 @@ pub mod f64 {
         let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let id_soft_r00 = s1_t7 + 1.0;
-        let id_soft_r01 = dx * dy * s1_t5;
-        let id_soft_r02 = dx * s1_t8;
-        let id_soft_r11 = s1_t6;
-        let id_soft_r12 = dy * s1_t8;
-        let id_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let id_soft_r00 = s1_t8 + 1.0;
+        let id_soft_r01 = dx * dy * s1_t6;
+        let id_soft_r02 = dx * s1_t5;
+        let id_soft_r11 = s1_t7;
+        let id_soft_r12 = dy * s1_t5;
+        let id_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
@@ -3044,7 +3043,7 @@ pub mod f64 {
         let s3_t15 = dx_d * id_soft_wy;
         let s3_t16 = dy_d * id_soft_wx;
         let id_soft_dwx = q1_dd * id_soft_r01 + s3_t03 * dy_dd
-            + dx * s1_t5 * dy_d * id_soft_wy
+            + dx * s1_t6 * dy_d * id_soft_wy
             + dy
                 * (s1_t0 * s3_t11 + s3_t01 * s3_t06
                     + dx
@@ -3056,7 +3055,7 @@ pub mod f64 {
                     * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t1 * s3_t12)
                         + dx * dx * dx * s3_t13) + id_soft_wz * (s1_t1 * s2_t3 - 125.0));
         let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_dd
-            + dy * s1_t5 * dx_d * id_soft_wx
+            + dy * s1_t6 * dx_d * id_soft_wx
             + dx
                 * (s1_t1 * s3_t11 + s3_t02 * s3_t07
                     + dy
@@ -3070,7 +3069,7 @@ pub mod f64 {
         let id_soft_dwz = 7812.5 * dy * s2_t0 * dx_dd + q1_dd * id_soft_r12
             + dy_d * id_soft_wy * (s1_t0 * s2_t2 + 125.0)
             + dx
-                * (s1_t5 * dy_dd
+                * (s1_t6 * dy_dd
                     + dy
                         * (s1_t3 * s3_t00 * 61035156.25 * s3_t10
                             + s2_t0 * 976562.5 * (s3_t15 + s3_t16)
@@ -3166,20 +3165,20 @@ pub mod f64 {
         let s7_t15 = dx * s7_t13;
         let s7_t16 = -44.73433879164 * s7_t07;
         let s7_t17 = -1.5877081724072886 * s7_t04;
-        let s7_t18 = 4439.067205420201 * s7_t11;
-        let s7_t19 = 3908.517709228959 * s7_t09;
-        let s7_t20 = 157.55107754555578 * s7_t03 * s7_t06;
-        let s7_t21 = 1.5877081724072886 * s7_t04;
-        let s7_t22 = dl_dd * s7_t12;
-        let s7_t23 = 7817.035418457918 * s1_t1 * s7_t15
+        let s7_t18 = 157.55107754555578 * s7_t03 * s7_t06;
+        let s7_t19 = 1.5877081724072886 * s7_t04;
+        let s7_t20 = dl_dd * s7_t12;
+        let s7_t21 = 7817.035418457918 * s1_t1 * s7_t15
             + 3908.517709228959 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t22
+        let s7_t22 = 4439.067205420201 * s7_t11;
+        let s7_t23 = 3908.517709228959 * s7_t09;
+        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t20
             + dl_d
-                * (0.2254033307585166 * s7_t05 * q1_d + dx_d * s7_t21
+                * (0.2254033307585166 * s7_t05 * q1_d + dx_d * s7_t19
                     + s7_t03 * s7_t06 * 157.55107754555578 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (dx * dx * dx * s3_t06 * s7_t19 + dx_dd * s7_t12 + s7_t08 * q1_dd
-                    + dx * (s4_t10 * s7_t19 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
+                * (dx * dx * dx * s3_t06 * s7_t23 + dx_dd * s7_t12 + s7_t08 * q1_dd
+                    + dx * (s4_t10 * s7_t23 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
                     + dy * dy_d
                         * (7817.035418457918 * s1_t0 * s7_t09 * dx_d + q1_d * s7_t16)
                     + s7_t03
@@ -3191,30 +3190,30 @@ pub mod f64 {
                             + s7_t10
                                 * (3908.517709228959 * (s4_t21 + dx * s4_t10)
                                     + 7817.035418457918 * s7_t00 * s7_t13)));
-        let id_knuckle_m1_uy = dy * s7_t22
+        let id_knuckle_m1_uy = dy * s7_t20
             + s4_t00
-                * (s7_t09 * s7_t23 + dy_dd * s7_t12
+                * (s7_t09 * s7_t21 + dy_dd * s7_t12
                     + s7_t03
                         * (s7_t06
                             * (dy
                                 * (78.77553877277789 * (s4_t11 - dx * dx_dd)
                                     - 236.32661631833366 * s3_t07)
                                 - 78.77553877277789 * s1_t1 * dy_dd
-                                - 157.55107754555578 * s7_t15) + s7_t10 * s7_t23))
+                                - 157.55107754555578 * s7_t15) + s7_t10 * s7_t21))
             + dl_d
-                * (dy_d * s7_t21
+                * (dy_d * s7_t19
                     + s7_t03 * s7_t06 * 157.55107754555578 * (-s4_t09 - dy * s4_t08))
             + 9.81;
         let id_knuckle_m1_uz = id_knuckle_az + s7_t08 * dl_dd
             + dl_d * (dy * dy_d * s7_t16 + dx * (dx_d * s7_t16 + q1_d * s7_t17))
             + s4_t00
-                * (s4_t10 * s7_t18 - 0.1127016653792583 * s7_t05 * s4_t05
+                * (s4_t10 * s7_t22 - 0.1127016653792583 * s7_t05 * s4_t05
                     + s7_t17 * s4_t17
                     + dx
                         * (q1_dd * s7_t14 - 22.36716939582 * s7_t07 * dx_dd
                             + dy * dy_d
-                                * (8878.134410840403 * dx_d * s7_t11 + q1_d * s7_t20))
-                    + s1_t0 * (s3_t06 * s7_t18 + s4_t17 * s7_t20)
+                                * (8878.134410840403 * dx_d * s7_t11 + q1_d * s7_t18))
+                    + s1_t0 * (s3_t06 * s7_t22 + s4_t17 * s7_t18)
                     + s7_t07 * 22.36716939582 * (s4_t11 + s4_t20));
         let s8_t00 = 62.5 * s1_t2;
         let s8_t01 = 31.25 * s1_t2;
@@ -3232,19 +3231,19 @@ pub mod f64 {
         let s8_t13 = -3906.25 * s8_t06;
         let s8_t14 = 31.25 * s8_t03;
         let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = 7629394.53125 * s8_t10;
-        let s8_t17 = 29802322.387695313 * s8_t08;
-        let s8_t18 = 61035.15625 * s8_t02 * s8_t05;
-        let s8_t19 = dl_dd * s8_t11;
-        let s8_t20 = 59604644.775390625 * s1_t1 * s7_t15
+        let s8_t16 = 61035.15625 * s8_t02 * s8_t05;
+        let s8_t17 = dl_dd * s8_t11;
+        let s8_t18 = 59604644.775390625 * s1_t1 * s7_t15
             + 29802322.387695313 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t19
+        let s8_t19 = 7629394.53125 * s8_t10;
+        let s8_t20 = 29802322.387695313 * s8_t08;
+        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t17
             + dl_d
                 * (s8_t04 * q1_d + dx_d * s8_t14
                     + s8_t02 * s8_t05 * 61035.15625 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (dx * dx * dx * s3_t06 * s8_t17 + dx_dd * s8_t11 + s8_t07 * q1_dd
-                    + dx * (s4_t10 * s8_t17 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
+                * (dx * dx * dx * s3_t06 * s8_t20 + dx_dd * s8_t11 + s8_t07 * q1_dd
+                    + dx * (s4_t10 * s8_t20 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
                     + dy * dy_d
                         * (59604644.775390625 * s1_t0 * s8_t08 * dx_d + q1_d * s8_t13)
                     + s8_t02
@@ -3254,27 +3253,27 @@ pub mod f64 {
                             + s8_t09
                                 * (29802322.387695313 * (s4_t21 + dx * s4_t10)
                                     + 59604644.775390625 * s7_t00 * s7_t13)));
-        let id_knuckle_m2_uy = dy * s8_t19
+        let id_knuckle_m2_uy = dy * s8_t17
             + s4_t00
-                * (s8_t08 * s8_t20 + dy_dd * s8_t11
+                * (s8_t08 * s8_t18 + dy_dd * s8_t11
                     + s8_t02
                         * (s8_t05
                             * (dy
                                 * (30517.578125 * (s4_t11 - dx * dx_dd)
                                     - 91552.734375 * s3_t07) - 30517.578125 * s1_t1 * dy_dd
-                                - 61035.15625 * s7_t15) + s8_t09 * s8_t20))
+                                - 61035.15625 * s7_t15) + s8_t09 * s8_t18))
             + dl_d
                 * (dy_d * s8_t14
                     + s8_t02 * s8_t05 * 61035.15625 * (-s4_t09 - dy * s4_t08)) + 9.81;
         let id_knuckle_m2_uz = id_knuckle_az + s8_t07 * dl_dd
             + dl_d * (dx * (dx_d * s8_t13 + q1_d * s8_t15) + dy * dy_d * s8_t13)
             + s4_t00
-                * (s4_t10 * s8_t16 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
+                * (s4_t10 * s8_t19 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
                     + dx
                         * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
                             + dy * dy_d
-                                * (15258789.0625 * dx_d * s8_t10 + q1_d * s8_t18))
-                    + s1_t0 * (s3_t06 * s8_t16 + s4_t17 * s8_t18)
+                                * (15258789.0625 * dx_d * s8_t10 + q1_d * s8_t16))
+                    + s1_t0 * (s3_t06 * s8_t19 + s4_t17 * s8_t16)
                     + 1953.125 * s8_t06 * (s4_t11 + s4_t20));
         let s9_t00 = 110.91229182759271 * s1_t2;
         let s9_t01 = 55.456145913796355 * s1_t2;
@@ -3291,20 +3290,20 @@ pub mod f64 {
         let s9_t12 = -49.206145913796355 * s9_t03;
         let s9_t13 = -21830.26566120836 * s9_t06;
         let s9_t14 = -98.41229182759271 * s9_t03;
-        let s9_t15 = 134272904.68279457 * s9_t10;
-        let s9_t16 = 930782224.2947906 * s9_t08;
-        let s9_t17 = 605311.1989224544 * s9_t02 * s9_t05;
-        let s9_t18 = 98.41229182759271 * s9_t03;
-        let s9_t19 = dl_dd * s9_t11;
-        let s9_t20 = 1861564448.5895813 * s1_t1 * s7_t15
+        let s9_t15 = 605311.1989224544 * s9_t02 * s9_t05;
+        let s9_t16 = 98.41229182759271 * s9_t03;
+        let s9_t17 = dl_dd * s9_t11;
+        let s9_t18 = 1861564448.5895813 * s1_t1 * s7_t15
             + 930782224.2947906 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t19
+        let s9_t19 = 134272904.68279457 * s9_t10;
+        let s9_t20 = 930782224.2947906 * s9_t08;
+        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t17
             + dl_d
-                * (1.7745966692414834 * s9_t04 * q1_d + dx_d * s9_t18
+                * (1.7745966692414834 * s9_t04 * q1_d + dx_d * s9_t16
                     + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (dx * dx * dx * s3_t06 * s9_t16 + dx_dd * s9_t11 + s9_t07 * q1_dd
-                    + dx * (s4_t10 * s9_t16 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
+                * (dx * dx * dx * s3_t06 * s9_t20 + dx_dd * s9_t11 + s9_t07 * q1_dd
+                    + dx * (s4_t10 * s9_t20 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
                     + dy * dy_d
                         * (1861564448.5895813 * s1_t0 * s9_t08 * dx_d + q1_d * s9_t13)
                     + s9_t02
@@ -3316,30 +3315,30 @@ pub mod f64 {
                             + s9_t09
                                 * (930782224.2947906 * (s4_t21 + dx * s4_t10)
                                     + 1861564448.5895813 * s7_t00 * s7_t13)));
-        let id_knuckle_m3_uy = dy * s9_t19
+        let id_knuckle_m3_uy = dy * s9_t17
             + s4_t00
-                * (s9_t08 * s9_t20 + dy_dd * s9_t11
+                * (s9_t08 * s9_t18 + dy_dd * s9_t11
                     + s9_t02
                         * (s9_t05
                             * (dy
                                 * (302655.5994612272 * (s4_t11 - dx * dx_dd)
                                     - 907966.7983836816 * s3_t07)
                                 - 302655.5994612272 * s1_t1 * dy_dd
-                                - 605311.1989224544 * s7_t15) + s9_t09 * s9_t20))
+                                - 605311.1989224544 * s7_t15) + s9_t09 * s9_t18))
             + dl_d
-                * (dy_d * s9_t18
+                * (dy_d * s9_t16
                     + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t09 - dy * s4_t08))
             + 9.81;
         let id_knuckle_m3_uz = id_knuckle_az + s9_t07 * dl_dd
             + dl_d * (dy * dy_d * s9_t13 + dx * (dx_d * s9_t13 + q1_d * s9_t14))
             + s4_t00
-                * (s4_t10 * s9_t15 - 0.8872983346207417 * s9_t04 * s4_t05
+                * (s4_t10 * s9_t19 - 0.8872983346207417 * s9_t04 * s4_t05
                     + s9_t14 * s4_t17
                     + dx
                         * (q1_dd * s9_t12 - 10915.13283060418 * s9_t06 * dx_dd
                             + dy * dy_d
-                                * (268545809.36558914 * dx_d * s9_t10 + q1_d * s9_t17))
-                    + s1_t0 * (s3_t06 * s9_t15 + s4_t17 * s9_t17)
+                                * (268545809.36558914 * dx_d * s9_t10 + q1_d * s9_t15))
+                    + s1_t0 * (s3_t06 * s9_t19 + s4_t17 * s9_t15)
                     + s9_t06 * 10915.13283060418 * (s4_t11 + s4_t20));
         let id_knuckle_m3_fx = 0.005555555555555552 * id_knuckle_m3_ux;
         let id_knuckle_m3_fy = 0.005555555555555552 * id_knuckle_m3_uy;
@@ -3483,16 +3482,16 @@ pub mod f64 {
         let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let bi_soft_r00 = s1_t7 + 1.0;
-        let bi_soft_r01 = dx * dy * s1_t5;
-        let bi_soft_r02 = dx * s1_t8;
-        let bi_soft_r11 = s1_t6;
-        let bi_soft_r12 = dy * s1_t8;
-        let bi_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let bi_soft_r00 = s1_t8 + 1.0;
+        let bi_soft_r01 = dx * dy * s1_t6;
+        let bi_soft_r02 = dx * s1_t5;
+        let bi_soft_r11 = s1_t7;
+        let bi_soft_r12 = dy * s1_t5;
+        let bi_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
@@ -3830,12 +3829,12 @@ pub mod f64 {
         let s18_t034 = -49.206145913796355 * s9_t03;
         let s18_t035 = s1_t4 * s2_t1;
         let s18_t036 = -3814697265.625 * s3_t00 * s18_t010;
-        let s18_t037 = 302655.5994612272 * s18_t025;
-        let s18_t038 = 30517.578125 * s18_t023;
-        let s18_t039 = 78.77553877277789 * s18_t021;
-        let s18_t040 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
+        let s18_t037 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
+        let s18_t038 = 302655.5994612272 * s18_t025;
+        let s18_t039 = 30517.578125 * s18_t023;
+        let s18_t040 = 78.77553877277789 * s18_t021;
         let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
-        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
+        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
         let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
         let s18_t044 = 0.0035011350565679043 * s18_t018;
         let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
@@ -3884,61 +3883,61 @@ pub mod f64 {
         let s18_t074 = s4_t00 * s3_t00;
         let s18_t075 = 61035156.25 * s3_t00 * s18_t030 - 122070312.5 * s18_t007;
         let s18_t076 = 915527.34375 * s18_t002;
-        let s18_t077 = s18_t003 * s18_t027 - dy * s18_t071;
-        let s18_t078 = bi_tip_fbx * s18_t029;
-        let s18_t079 = bi_tip_fbz * 122070312.5 * s2_t1;
-        let s18_t080 = s18_t001 * bi_tip_fbx;
-        let s18_t081 = s18_t003 * bi_tip_fby;
-        let s18_t082 = -61035156.25 * bi_tip_fbz * s18_t030;
-        let s18_t083 = s1_t5 * bi_tip_nz;
-        let s18_t084 = 22.36716939582 * s7_t06 * bi_knuckle_m1_fbz
+        let s18_t077 = bi_tip_fbx * s18_t029;
+        let s18_t078 = bi_tip_fbz * 122070312.5 * s2_t1;
+        let s18_t079 = s18_t001 * bi_tip_fbx;
+        let s18_t080 = s18_t003 * bi_tip_fby;
+        let s18_t081 = -61035156.25 * bi_tip_fbz * s18_t030;
+        let s18_t082 = s1_t6 * bi_tip_nz;
+        let s18_t083 = 22.36716939582 * s7_t06 * bi_knuckle_m1_fbz
             + (10915.13283060418 * s9_t06 * bi_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
-        let s18_t085 = bi_knuckle_m1_fbx * s18_t032
+        let s18_t084 = bi_knuckle_m1_fbx * s18_t032
             + (bi_knuckle_m3_fbx * s18_t034 + bi_knuckle_m2_fbx * s18_t033);
-        let s18_t086 = bi_knuckle_m1_fby * s18_t032
+        let s18_t085 = bi_knuckle_m1_fby * s18_t032
             + (bi_knuckle_m3_fby * s18_t034 + bi_knuckle_m2_fby * s18_t033);
-        let s18_t087 = s18_t001 * s18_t031 * s18_t074
+        let s18_t086 = s18_t001 * s18_t031 * s18_t074
             - dx
-                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t040)
+                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t037)
                     + s4_t00 * s18_t003 * s18_t036);
-        let s18_t088 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
+        let s18_t087 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
             + s1_t0 * (915527.34375 * s18_t013 - 234.375 * s18_t061)
             + s18_t005 * s18_t076 + 0.015;
-        let s18_t089 = dx * s18_t003 * s18_t076
+        let s18_t088 = dx * s18_t003 * s18_t076
             - dy
                 * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t4
                     - 915527.34375 * s18_t011);
-        let s18_t090 = 0.04932296894911332 * s7_t04 * s18_t021
+        let s18_t089 = 0.04932296894911332 * s7_t04 * s18_t021
             - 0.09864593789822663 * s7_t03 * s7_t06 - 271.2673611111111 * s8_t03 * s8_t06
             - 2983.8423262843226 * s9_t03 * s9_t06
             + 135.63368055555554 * s8_t04 * s18_t023
             + 1491.9211631421608 * s9_t04 * s18_t025;
-        let s18_t091 = 305175.78125 * s1_t3 * s3_t00 * s18_t008
+        let s18_t090 = 305175.78125 * s1_t3 * s3_t00 * s18_t008
             - 610351.5625 * s1_t4 * s18_t007 + 0.34742379637590726 * s18_t045
             + 4238.552517361111 * s18_t047 + 82736.19771509245 * s18_t049;
-        let s18_t092 = s18_t042 + s1_t1 * s18_t075;
-        let s18_t093 = s18_t042 + s1_t0 * s18_t075;
-        let s18_t094 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t092);
-        let s18_t095 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
-        let s18_t096 = s18_t095 - s1_t1 * s18_t060
-            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t040);
-        let s18_t097 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t093);
-        let s18_t098 = s18_t095 - s1_t0 * s18_t060
-            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t040);
+        let s18_t091 = s18_t042 + s1_t1 * s18_t075;
+        let s18_t092 = s18_t042 + s1_t0 * s18_t075;
+        let s18_t093 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t091);
+        let s18_t094 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
+        let s18_t095 = s18_t094 - s1_t1 * s18_t060
+            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t037);
+        let s18_t096 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t092);
+        let s18_t097 = s18_t094 - s1_t0 * s18_t060
+            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t037);
+        let s18_t098 = s18_t003 * s18_t027 - dy * s18_t071;
         let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
             + (s18_t052 * s18_t055 + 9536.7431640625 * s18_t002 * s18_t006))
             + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
                 + (38146.97265625 * s18_t006 * s18_t012
                     - 38146.97265625 * s18_t006 * s18_t007))
-                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t087 * s18_t087));
+                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t086 * s18_t086));
         let d0_0 = 0.6103515625 * s18_t002 * s18_t004
             + dx * s4_t00
                 * (0.00026461802873454794 * s7_t03 + 0.008333333333333333 * s8_t03
                     + 0.01640204863793211 * s9_t03)
             + s18_t017 * (s1_t0 * s18_t058 + s18_t059)
             + s1_t1 * (0.6103515625 * s18_t014 - 0.00015625 * s18_t061)
-            + 0.005 * (s18_t067 * s18_t067 + s18_t088 * s18_t088 + s18_t089 * s18_t089)
+            + 0.005 * (s18_t067 * s18_t067 + s18_t087 * s18_t087 + s18_t088 * s18_t088)
             + 2.1009999999999994e-5;
         let d0_1 = dx * s18_t051
             - s1_t1
@@ -3947,17 +3946,17 @@ pub mod f64 {
                     - 0.01953125 * s2_t1 - 76.2939453125 * s18_t014)
             - s18_t004 * s18_t056
             - s18_t017
-                * (s1_t0 * s18_t090 - 0.0004970482087959996 * s7_t03 * s7_t04
+                * (s1_t0 * s18_t089 - 0.0004970482087959996 * s7_t03 * s7_t04
                     - 0.06944444444444445 * s8_t03 * s8_t04
                     - 0.24255850734675943 * s9_t03 * s9_t04)
-            + 0.005 * (s18_t087 * s18_t089 + s18_t088 * s18_t096 + s18_t067 * s18_t094)
+            + 0.005 * (s18_t086 * s18_t088 + s18_t087 * s18_t095 + s18_t067 * s18_t093)
             + 1.25e-6;
         let d0_2 = dx * s18_t003 * s18_t056
             - dy
                 * (dx
                     * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t4 - 0.01953125)
-                        + s18_t017 * s18_t090) - s18_t051 - s18_t001 * s18_t056)
-            + 0.005 * (s18_t087 * s18_t088 + s18_t089 * s18_t098 + s18_t067 * s18_t097);
+                        + s18_t017 * s18_t089) - s18_t051 - s18_t001 * s18_t056)
+            + 0.005 * (s18_t086 * s18_t087 + s18_t088 * s18_t097 + s18_t067 * s18_t096);
         let d0_3 = 0.625 * dx * s4_t00 * s1_t4 * s1_t4 * s1_t4
             - 1.8783610896543038e-5 * s7_t04 - 0.00013333333333333334 * s8_t04
             - 0.0001478830557701235 * s9_t04
@@ -3966,20 +3965,20 @@ pub mod f64 {
                     + s4_t00
                         * (2441.40625 * s18_t011
                             + dx * (2441.40625 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
-            + 0.005 * (s18_t072 * s18_t088 + s18_t077 * s18_t089);
-        let d1_1 = 0.005 * (s18_t096 * s18_t096 + s18_t094 * s18_t094)
+            + 0.005 * (s18_t072 * s18_t087 + s18_t088 * s18_t098);
+        let d1_1 = 0.005 * (s18_t095 * s18_t095 + s18_t093 * s18_t093)
             - s18_t004 * s18_t062 - s18_t017 * (s1_t0 * s18_t064 - s18_t005 * s18_t057)
             - s1_t1 * s18_t069 + s18_t099;
         let d1_2 = dy * s18_t001 * s18_t068
             + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
-            + 0.005 * (s18_t094 * s18_t097 + s18_t087 * (s18_t096 + s18_t098));
-        let d1_3 = 0.005 * (s18_t072 * s18_t096 + s18_t077 * s18_t087)
-            - s4_t00 * (s18_t001 * s18_t091 + dx * (s18_t073 + s1_t1 * s18_t091));
+            + 0.005 * (s18_t093 * s18_t096 + s18_t086 * (s18_t095 + s18_t097));
+        let d1_3 = 0.005 * (s18_t072 * s18_t095 + s18_t086 * s18_t098)
+            - s4_t00 * (s18_t001 * s18_t090 + dx * (s18_t073 + s1_t1 * s18_t090));
         let d2_2 = s18_t099 - s18_t005 * s18_t062
             - s18_t017 * (s1_t1 * s18_t064 - s18_t004 * s18_t057) - s1_t0 * s18_t069
-            + 0.005 * (s18_t098 * s18_t098 + s18_t097 * s18_t097);
-        let d2_3 = 0.005 * (s18_t072 * s18_t087 + s18_t077 * s18_t098)
-            - s4_t00 * (s18_t003 * s18_t091 + dy * (s18_t073 + s1_t0 * s18_t091));
+            + 0.005 * (s18_t097 * s18_t097 + s18_t096 * s18_t096);
+        let d2_3 = 0.005 * (s18_t072 * s18_t086 + s18_t097 * s18_t098)
+            - s4_t00 * (s18_t003 * s18_t090 + dy * (s18_t073 + s1_t0 * s18_t090));
         let d3_3 = s18_t008 * (s18_t002 * 610351.5625 * s18_t050 + 0.005)
             + s18_t016 * 1192092895.5078125
                 * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
@@ -3995,51 +3994,51 @@ pub mod f64 {
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 0.0001 * dx_d - 50.0 * dx / s4_t00
             - (125.0 - s1_t1 * s2_t2) * bi_soft_ny
-            + dy * (dx * s2_t2 * bi_soft_nx + s18_t083)
+            + dy * (dx * s2_t2 * bi_soft_nx + s18_t082)
             + s4_t00
-                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t079)
+                * (s18_t084 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t078)
                     - s1_t0
                         * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
                             + bi_knuckle_m1_fbx * s18_t022
                             + bi_tip_fbx
                                 * (s3_t00 * (s18_t028 + s1_t1 * s18_t029) + s18_t041))
                     - s3_t00
-                        * (s18_t005 * s18_t078
-                            + s18_t001 * (s18_t082 + bi_tip_fby * s18_t031))
+                        * (s18_t005 * s18_t077
+                            + s18_t001 * (s18_t081 + bi_tip_fby * s18_t031))
                     + dx
-                        * (s18_t036 * s18_t081
+                        * (s18_t036 * s18_t080
                             + dy
-                                * (bi_knuckle_m3_fby * s18_t037
-                                    + bi_knuckle_m2_fby * s18_t038
-                                    + bi_knuckle_m1_fby * s18_t039 + bi_tip_fby * s18_t040)
-                            + s18_t084 + bi_tip_fbz * s18_t092));
+                                * (bi_knuckle_m3_fby * s18_t038
+                                    + bi_knuckle_m2_fby * s18_t039
+                                    + bi_knuckle_m1_fby * s18_t040 + bi_tip_fby * s18_t037)
+                            + s18_t083 + bi_tip_fbz * s18_t091));
         let b2 = dy_tau - 0.0001 * dy_d - 50.0 * dy / s4_t00 + s3_t04 * bi_soft_nx
-            - dx * (dy * s2_t2 * bi_soft_ny + s18_t083)
+            - dx * (dy * s2_t2 * bi_soft_ny + s18_t082)
             + s4_t00
-                * (s18_t086 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t079)
+                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t078)
                     - s1_t1
                         * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
                             + bi_knuckle_m1_fby * s18_t022
                             + bi_tip_fby
                                 * (s3_t00 * (s18_t028 + s1_t0 * s18_t029) + s18_t041))
                     - s3_t00
-                        * (s18_t003 * (dx * s18_t078 + s18_t082)
+                        * (s18_t003 * (dx * s18_t077 + s18_t081)
                             + s18_t004 * bi_tip_fby * s18_t029)
                     + dy
-                        * (s18_t036 * s18_t080
+                        * (s18_t036 * s18_t079
                             + dx
-                                * (bi_knuckle_m3_fbx * s18_t037
-                                    + bi_knuckle_m2_fbx * s18_t038
-                                    + bi_knuckle_m1_fbx * s18_t039 + bi_tip_fbx * s18_t040)
-                            + s18_t084 + bi_tip_fbz * s18_t093));
+                                * (bi_knuckle_m3_fbx * s18_t038
+                                    + bi_knuckle_m2_fbx * s18_t039
+                                    + bi_knuckle_m1_fbx * s18_t040 + bi_tip_fbx * s18_t037)
+                            + s18_t083 + bi_tip_fbz * s18_t092));
         let b3 = dl_tau - 0.0001 * dl_d - s1_t4 * bi_tip_fbz
             - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbz
             - 0.5 * s8_t04 * bi_knuckle_m2_fbz
             - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
             + 25.0 * s18_t000 / (s4_t00 * s4_t00)
-            + s18_t002 * 488281.25 * (s18_t080 + s18_t081)
-            + dx * (s18_t085 + bi_tip_fbx * s18_t065)
-            + dy * (s18_t086 + bi_tip_fby * s18_t071);
+            + s18_t002 * 488281.25 * (s18_t079 + s18_t080)
+            + dx * (s18_t084 + bi_tip_fbx * s18_t065)
+            + dy * (s18_t085 + bi_tip_fby * s18_t071);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -4094,16 +4093,16 @@ pub mod f64 {
         let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let p_soft_r00 = s1_t7 + 1.0;
-        let p_soft_r01 = dx * dy * s1_t5;
-        let p_soft_r02 = dx * s1_t8;
-        let p_soft_r11 = s1_t6;
-        let p_soft_r12 = dy * s1_t8;
-        let p_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let p_soft_r00 = s1_t8 + 1.0;
+        let p_soft_r01 = dx * dy * s1_t6;
+        let p_soft_r02 = dx * s1_t5;
+        let p_soft_r11 = s1_t7;
+        let p_soft_r12 = dy * s1_t5;
+        let p_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
@@ -4150,14 +4149,12 @@ pub mod f64 {
         let s6_t10 = dl_d * s6_t08;
         let p_knuckle_m1_ux = dx * s6_t10
             + s3_t0
-                * (dx_d * s6_t08
-                    + s6_t02 * s6_t05 * 78.77553877277789
-                        * (-s1_t0 * dx_d - s3_t2 * dy_d) + s6_t07 * q1_d);
+                * (s6_t02 * s6_t05 * 78.77553877277789 * (-s1_t0 * dx_d - s3_t2 * dy_d)
+                    + dx_d * s6_t08 + s6_t07 * q1_d);
         let p_knuckle_m1_uy = dy * s6_t10
             + s3_t0
-                * (dy_d * s6_t08
-                    + s6_t02 * s6_t05 * 78.77553877277789
-                        * (-s1_t1 * dy_d - s3_t2 * dx_d));
+                * (s6_t02 * s6_t05 * 78.77553877277789 * (-s1_t1 * dy_d - s3_t2 * dx_d)
+                    + dy_d * s6_t08);
         let p_knuckle_m1_uz = p_knuckle_az + s6_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s6_t09
@@ -4175,13 +4172,12 @@ pub mod f64 {
         let s7_t10 = dl_d * s7_t08;
         let p_knuckle_m2_ux = dx * s7_t10
             + s3_t0
-                * (dx_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578125 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + s7_t07 * q1_d);
+                * (s7_t02 * s7_t05 * 30517.578125 * (-s1_t0 * dx_d - s3_t2 * dy_d)
+                    + dx_d * s7_t08 + s7_t07 * q1_d);
         let p_knuckle_m2_uy = dy * s7_t10
             + s3_t0
-                * (dy_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578125 * (-s1_t1 * dy_d - s3_t2 * dx_d));
+                * (s7_t02 * s7_t05 * 30517.578125 * (-s1_t1 * dy_d - s3_t2 * dx_d)
+                    + dy_d * s7_t08);
         let p_knuckle_m2_uz = p_knuckle_az + s7_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s7_t09 + dx * (dx_d * s7_t09 - 15.625 * s7_t03 * q1_d));
@@ -4198,14 +4194,12 @@ pub mod f64 {
         let s8_t10 = dl_d * s8_t08;
         let p_knuckle_m3_ux = dx * s8_t10
             + s3_t0
-                * (dx_d * s8_t08
-                    + s8_t02 * s8_t05 * 302655.5994612272
-                        * (-s1_t0 * dx_d - s3_t2 * dy_d) + s8_t07 * q1_d);
+                * (s8_t02 * s8_t05 * 302655.5994612272 * (-s1_t0 * dx_d - s3_t2 * dy_d)
+                    + dx_d * s8_t08 + s8_t07 * q1_d);
         let p_knuckle_m3_uy = dy * s8_t10
             + s3_t0
-                * (dy_d * s8_t08
-                    + s8_t02 * s8_t05 * 302655.5994612272
-                        * (-s1_t1 * dy_d - s3_t2 * dx_d));
+                * (s8_t02 * s8_t05 * 302655.5994612272 * (-s1_t1 * dy_d - s3_t2 * dx_d)
+                    + dy_d * s8_t08);
         let p_knuckle_m3_uz = p_knuckle_az + s8_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s8_t09
@@ -4282,7 +4276,7 @@ pub mod f64 {
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
                     * ((s1_t1 * s2_t2 + 125.0) * p_soft_ny
-                        + dy * (s16_t00 * p_tip_nz + dx * s2_t2 * p_soft_nx)
+                        + dy * (dx * s2_t2 * p_soft_nx + s16_t00 * p_tip_nz)
                         + s3_t0
                             * (s3_t1
                                 * (dx * dx * dx * dx * s16_t19
@@ -4447,32 +4441,32 @@ pub mod f32 {
         let t05 = sphj0(62.5 * t04);
         let t06 = t05 * t05;
         let t07 = sphj0(125.0 * t04);
-        let t08 = -7812.5 * t06;
-        let t09 = -125.0 * t07;
-        let t10 = 125.0 * t07;
+        let t08 = 125.0 * t07;
+        let t09 = -7812.5 * t06;
+        let t10 = -125.0 * t07;
         let t11 = 7812.5 * t06;
         let t12 = dx * s_q1;
         let t13 = dx * c_q1;
-        let t14 = s_q1 * t08;
-        let t15 = t01 * t14 + (s_q1 + t10 * t13);
+        let t14 = s_q1 * t09;
+        let t15 = t01 * t14 + (s_q1 + t08 * t13);
         let t16 = 62.5 * t00 * t06 + 1.875 * t07;
         let t17 = dx * t16 + 0.03;
         let t18 = t00 * t07 - t06 * 117.1875 * t03 + 0.015;
         // outputs
         [
             [
-                c_q1 + c_q1 * t01 * t08 + t09 * t12,
-                -dy * (t11 * t13 + s_q1 * t10),
+                c_q1 + c_q1 * t01 * t09 + t10 * t12,
+                -dy * (t11 * t13 + s_q1 * t08),
                 t02 * t14 + t15,
                 c_q1 * t17 + s_q1 * t18,
             ],
             [
                 t15,
-                -dy * (t11 * t12 + c_q1 * t09),
-                t10 * t12 - c_q1 + c_q1 * t06 * 7812.5 * t03,
+                -dy * (t11 * t12 + c_q1 * t10),
+                t08 * t12 - c_q1 + c_q1 * t06 * 7812.5 * t03,
                 s_q1 * t17 - c_q1 * t18,
             ],
-            [dx * dy * t08, t02 * t08 + 1.0, dy * t10, dy * t16],
+            [dx * dy * t09, t02 * t09 + 1.0, dy * t08, dy * t16],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -4512,23 +4506,23 @@ pub mod f32 {
         let s1_t08 = dy * s1_t06;
         let s1_t09 = -7812.5 * s1_t05;
         let s1_t10 = s1_t02 * s1_t09;
-        let s1_t11 = dx * dy * s1_t09;
-        let s1_t12 = s1_t01 * s1_t09;
+        let s1_t11 = s1_t01 * s1_t09;
+        let s1_t12 = dx * dy * s1_t09;
         let s1_t13 = dx * s1_t06;
         let s1_t14 = -125.0 * fk_knuckle_r02;
         let s1_t15 = 125.0 * s1_t13;
         let s1_t16 = -125.0 * fk_knuckle_r12;
-        let s1_t17 = s1_t10 + s1_t12;
+        let s1_t17 = s1_t10 + s1_t11;
         let s1_t18 = 62.5 * s1_t05 * dx * s1_t00;
-        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t12 + s1_t13 * s1_t14;
-        let fk_soft_r01 = fk_knuckle_r00 * s1_t11 + s1_t08 * s1_t14;
+        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t11 + s1_t13 * s1_t14;
+        let fk_soft_r01 = fk_knuckle_r00 * s1_t12 + s1_t08 * s1_t14;
         let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s1_t15
             + fk_knuckle_r02 * s1_t17;
-        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t12 + s1_t13 * s1_t16;
-        let fk_soft_r11 = fk_knuckle_r10 * s1_t11 + s1_t08 * s1_t16;
+        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t11 + s1_t13 * s1_t16;
+        let fk_soft_r11 = fk_knuckle_r10 * s1_t12 + s1_t08 * s1_t16;
         let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s1_t15
             + fk_knuckle_r12 * s1_t17;
-        let fk_soft_r20 = s1_t11;
+        let fk_soft_r20 = s1_t12;
         let fk_soft_r21 = s1_t10 + 1.0;
         let fk_soft_r22 = 125.0 * s1_t08;
         let fk_soft_px = fk_knuckle_px + s1_t07 * fk_knuckle_r02
@@ -4547,47 +4541,47 @@ pub mod f32 {
         let s2_t08 = -976562.5 * s1_t05;
         let s2_t09 = 1953125.0 * s2_t00;
         let s2_t10 = 7812.5 * dy * s1_t05;
-        let s2_t11 = -15625.0 * s1_t00 * s2_t00;
-        let s2_t12 = dx * s2_t11;
-        let s2_t13 = 976562.5 * s1_t05;
-        let s2_t14 = -1953125.0 * s2_t00;
-        let s2_t15 = -7812.5 * dx * s1_t05;
-        let s2_t16 = dy * s2_t11;
-        let s2_t17 = s1_t02 * s2_t08 + s1_t02 * s2_t09 + 125.0;
-        let s2_t18 = s2_t02 * s2_t08 + s2_t02 * s2_t09;
-        let s2_t19 = s2_t05 + s1_t01 * s2_t06;
-        let s2_t20 = s1_t01 * s2_t13 + s1_t01 * s2_t14 - 125.0;
-        let s2_t21 = s2_t02 * s2_t13 + s2_t02 * s2_t14;
+        let s2_t11 = 976562.5 * s1_t05;
+        let s2_t12 = -1953125.0 * s2_t00;
+        let s2_t13 = -7812.5 * dx * s1_t05;
+        let s2_t14 = s1_t02 * s2_t08 + s1_t02 * s2_t09 + 125.0;
+        let s2_t15 = s2_t02 * s2_t08 + s2_t02 * s2_t09;
+        let s2_t16 = s2_t05 + s1_t01 * s2_t06;
+        let s2_t17 = s1_t01 * s2_t11 + s1_t01 * s2_t12 - 125.0;
+        let s2_t18 = s2_t02 * s2_t11 + s2_t02 * s2_t12;
+        let s2_t19 = -15625.0 * s1_t00 * s2_t00;
+        let s2_t20 = dx * s2_t19;
+        let s2_t21 = dy * s2_t19;
         [
             [
                 fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py,
-                fk_knuckle_r02 * s2_t12 + fk_knuckle_r00 * s2_t19,
-                fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t16,
+                fk_knuckle_r00 * s2_t16 + fk_knuckle_r02 * s2_t20,
+                fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t21,
                 s1_t06 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t04,
             ],
             [
                 fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px,
-                fk_knuckle_r12 * s2_t12 + fk_knuckle_r10 * s2_t19,
-                fk_knuckle_r10 * s2_t07 + fk_knuckle_r12 * s2_t16,
+                fk_knuckle_r12 * s2_t20 + fk_knuckle_r10 * s2_t16,
+                fk_knuckle_r10 * s2_t07 + fk_knuckle_r12 * s2_t21,
                 s1_t06 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t04,
             ],
             [0.0, s2_t07, s2_t05 + s1_t02 * s2_t06, dy * s2_t03],
             [
                 0.0,
-                fk_soft_r02 * s2_t10 + fk_soft_r01 * s2_t17 + fk_soft_r00 * s2_t18,
-                fk_soft_r02 * s2_t15 + fk_soft_r00 * s2_t20 + fk_soft_r01 * s2_t21,
+                fk_soft_r02 * s2_t10 + fk_soft_r01 * s2_t14 + fk_soft_r00 * s2_t15,
+                fk_soft_r02 * s2_t13 + fk_soft_r00 * s2_t17 + fk_soft_r01 * s2_t18,
                 0.0,
             ],
             [
                 0.0,
-                fk_soft_r12 * s2_t10 + fk_soft_r11 * s2_t17 + fk_soft_r10 * s2_t18,
-                fk_soft_r12 * s2_t15 + fk_soft_r10 * s2_t20 + fk_soft_r11 * s2_t21,
+                fk_soft_r12 * s2_t10 + fk_soft_r11 * s2_t14 + fk_soft_r10 * s2_t15,
+                fk_soft_r12 * s2_t13 + fk_soft_r10 * s2_t17 + fk_soft_r11 * s2_t18,
                 0.0,
             ],
             [
                 1.0,
-                fk_soft_r22 * s2_t10 + fk_soft_r21 * s2_t17 + fk_soft_r20 * s2_t18,
-                fk_soft_r22 * s2_t15 + fk_soft_r20 * s2_t20 + fk_soft_r21 * s2_t21,
+                fk_soft_r22 * s2_t10 + fk_soft_r21 * s2_t14 + fk_soft_r20 * s2_t15,
+                fk_soft_r22 * s2_t13 + fk_soft_r20 * s2_t17 + fk_soft_r21 * s2_t18,
                 0.0,
             ],
         ]
@@ -4777,17 +4771,17 @@ pub mod f32 {
         let s2_t04 = s1_t0 * s2_t02;
         let s2_t05 = s1_t0 * s1_t2 * -488281.25 * s2_t01;
         let s2_t06 = dx * dy * s2_t05;
-        let s2_t07 = -15625.0 * s1_t0 * s2_t00;
-        let s2_t08 = dx * s2_t07;
-        let s2_t09 = dy * s2_t07;
-        let s2_t10 = s2_t04 + dx * dx * s2_t05;
+        let s2_t07 = s2_t04 + dx * dx * s2_t05;
+        let s2_t08 = -15625.0 * s1_t0 * s2_t00;
+        let s2_t09 = dx * s2_t08;
+        let s2_t10 = dy * s2_t08;
         let jv_0_0 = fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py;
-        let jv_0_1 = fk_knuckle_r02 * s2_t08 + fk_knuckle_r00 * s2_t10;
-        let jv_0_2 = fk_knuckle_r00 * s2_t06 + fk_knuckle_r02 * s2_t09;
+        let jv_0_1 = fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t09;
+        let jv_0_2 = fk_knuckle_r00 * s2_t06 + fk_knuckle_r02 * s2_t10;
         let jv_0_3 = s1_t3 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t03;
         let jv_1_0 = fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px;
-        let jv_1_1 = fk_knuckle_r12 * s2_t08 + fk_knuckle_r10 * s2_t10;
-        let jv_1_2 = fk_knuckle_r10 * s2_t06 + fk_knuckle_r12 * s2_t09;
+        let jv_1_1 = fk_knuckle_r12 * s2_t09 + fk_knuckle_r10 * s2_t07;
+        let jv_1_2 = fk_knuckle_r10 * s2_t06 + fk_knuckle_r12 * s2_t10;
         let jv_1_3 = s1_t3 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t03;
         let jv_2_0 = 0.0;
         let jv_2_1 = s2_t06;
@@ -5160,16 +5154,16 @@ pub mod f32 {
         let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let cq_soft_r00 = s1_t7 + 1.0;
-        let cq_soft_r01 = dx * dy * s1_t5;
-        let cq_soft_r02 = dx * s1_t8;
-        let cq_soft_r11 = s1_t6;
-        let cq_soft_r12 = dy * s1_t8;
-        let cq_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let cq_soft_r00 = s1_t8 + 1.0;
+        let cq_soft_r01 = dx * dy * s1_t6;
+        let cq_soft_r02 = dx * s1_t5;
+        let cq_soft_r11 = s1_t7;
+        let cq_soft_r12 = dy * s1_t5;
+        let cq_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
@@ -5466,13 +5460,13 @@ pub mod f32 {
         let s18_t16 = 488281.25 * s18_t01;
         let s18_t17 = s1_t4 * s2_t1;
         let s18_t18 = -3814697200.0 * s3_t00 * s18_t03;
-        let s18_t19 = 302655.6 * s18_t08;
-        let s18_t20 = 30517.578 * s18_t06;
-        let s18_t21 = 78.775536 * s18_t04;
-        let s18_t22 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
-        let s18_t23 = 61035156.0 * s3_t00 * s18_t12 - 122070310.0 * s2_t0 * s2_t1;
+        let s18_t19 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
+        let s18_t20 = 61035156.0 * s3_t00 * s18_t12 - 122070310.0 * s2_t0 * s2_t1;
+        let s18_t21 = 302655.6 * s18_t08;
+        let s18_t22 = 30517.578 * s18_t06;
+        let s18_t23 = 78.775536 * s18_t04;
         let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
-        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
+        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
         let s18_t26 = 125.0 * s1_t4 * s1_t4 - 62.5 * s2_t0;
         let s18_t27 = cq_tip_fby * s18_t11;
         let s18_t28 = cq_tip_fbx * s18_t11;
@@ -5480,7 +5474,7 @@ pub mod f32 {
         let s18_t30 = s18_t00 * cq_tip_fbx;
         let s18_t31 = s18_t02 * cq_tip_fby;
         let s18_t32 = -61035156.0 * cq_tip_fbz * s18_t12;
-        let s18_t33 = s1_t5 * cq_tip_nz;
+        let s18_t33 = s1_t6 * cq_tip_nz;
         let s18_t34 = 22.36717 * s7_t06 * cq_knuckle_m1_fbz
             + (10915.133 * s9_t06 * cq_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
@@ -5496,9 +5490,9 @@ pub mod f32 {
                     * (dx
                         * (s18_t18 * s18_t31
                             + dy
-                                * (cq_knuckle_m3_fby * s18_t19 + cq_knuckle_m2_fby * s18_t20
-                                    + cq_knuckle_m1_fby * s18_t21 + cq_tip_fby * s18_t22)
-                            + cq_tip_fbz * (s1_t1 * s18_t23 + s18_t25) + s18_t34)
+                                * (cq_knuckle_m3_fby * s18_t21 + cq_knuckle_m2_fby * s18_t22
+                                    + cq_knuckle_m1_fby * s18_t23 + cq_tip_fby * s18_t19)
+                            + cq_tip_fbz * (s1_t1 * s18_t20 + s18_t25) + s18_t34)
                         - s3_t00
                             * (dx * dx * dx * dx * s18_t28
                                 + s18_t00 * (dy * s18_t27 + s18_t32))
@@ -5514,9 +5508,9 @@ pub mod f32 {
                     * (dy
                         * (s18_t18 * s18_t30
                             + dx
-                                * (cq_knuckle_m3_fbx * s18_t19 + cq_knuckle_m2_fbx * s18_t20
-                                    + cq_knuckle_m1_fbx * s18_t21 + cq_tip_fbx * s18_t22)
-                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t23 + s18_t25))
+                                * (cq_knuckle_m3_fbx * s18_t21 + cq_knuckle_m2_fbx * s18_t22
+                                    + cq_knuckle_m1_fbx * s18_t23 + cq_tip_fbx * s18_t19)
+                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t20 + s18_t25))
                         - s3_t00
                             * (dy * dy * dy * dy * s18_t27
                                 + s18_t02 * (dx * s18_t28 + s18_t32))
@@ -5538,7 +5532,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2415).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2419).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -5559,16 +5553,16 @@ pub mod f32 {
         let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
         let s0_t3 = sphj0(62.5 * s0_t2);
         let s0_t4 = sphj0(125.0 * s0_t2);
-        let s0_t5 = -7812.5 * s0_t3 * s0_t3;
-        let s0_t6 = s0_t1 * s0_t5 + 1.0;
-        let s0_t7 = s0_t0 * s0_t5;
-        let s0_t8 = 125.0 * s0_t4;
-        let cq_soft_r00 = s0_t7 + 1.0;
-        let cq_soft_r01 = dx * dy * s0_t5;
-        let cq_soft_r02 = dx * s0_t8;
-        let cq_soft_r11 = s0_t6;
-        let cq_soft_r12 = dy * s0_t8;
-        let cq_soft_r22 = s0_t6 + s0_t7;
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let cq_soft_r00 = s0_t8 + 1.0;
+        let cq_soft_r01 = dx * dy * s0_t6;
+        let cq_soft_r02 = dx * s0_t5;
+        let cq_soft_r11 = s0_t7;
+        let cq_soft_r12 = dy * s0_t5;
+        let cq_soft_r22 = s0_t7 + s0_t8;
         let s1_t0 = s0_t3 * s0_t3;
         let s1_t1 = sphj1(125.0 * s0_t2);
         let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
@@ -5585,7 +5579,7 @@ pub mod f32 {
         let s3_t3 = dx * dy * s1_t2 * dx_d;
         let s3_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
         let tv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
-        let tv0_cq_soft_dwy = cq_soft_r12 * (-s3_t4 - s3_t3) + cq_soft_r01 * s3_t2;
+        let tv0_cq_soft_dwy = cq_soft_r01 * s3_t2 + cq_soft_r12 * (-s3_t4 - s3_t3);
         let tv0_cq_soft_dwz = cq_soft_r11 * (s3_t3 + s3_t4)
             + cq_soft_r01 * (s3_t0 + s3_t1);
         let s4_t0 = dl + 0.06;
@@ -6092,7 +6086,7 @@ pub mod f32 {
                     - 0.11270166 * s7_t4 * tv3_cq_knuckle_m1_fbx
                     - s0_t4 * tv3_cq_soft_rfx);
         // outputs
-        let s62_t00 = dx * s0_t5;
+        let s62_t00 = dx * s0_t6;
         let s62_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
         let s62_t02 = 7812.5 * dy * s1_t0;
         let s62_t03 = s0_t0 * s1_t2 - 125.0;
@@ -6130,11 +6124,11 @@ pub mod f32 {
         let s62_t35 = 302655.6 * s25_t04;
         let s62_t36 = 30517.578 * s24_t04;
         let s62_t37 = 78.775536 * s23_t04;
-        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t5;
+        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
         let s62_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
         let s62_t40 = -s62_t27;
         let s62_t41 = -s4_t0
-            * (dy * s20_t01 * s62_t34 + dx * (s36_t0 * s62_t34 + dy * s62_t29));
+            * (dy * s20_t01 * s62_t34 + dx * (dy * s62_t29 + s36_t0 * s62_t34));
         let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t1 * s62_t30 + s62_t38));
         let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t0 * s62_t30 + s62_t38));
         let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t1 * s62_t28 + s62_t39);
@@ -6161,13 +6155,13 @@ pub mod f32 {
                 0.5
                     * (s62_t21 * tv0_cq_knuckle_m3_fbx + s62_t22 * tv0_cq_knuckle_m2_fbx
                         + s62_t23 * tv0_cq_knuckle_m1_fbx + s62_t04 * tv0_cq_soft_ny
-                        + s62_t02 * tv0_cq_tip_nz + s62_t40 * tv0_cq_soft_nx
+                        + s62_t02 * tv0_cq_tip_nz + tv0_cq_soft_nx * s62_t40
                         + tv0_cq_tip_fby * s62_t41 + tv0_cq_tip_fbx * s62_t47
                         + tv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
                 0.5
                     * (s62_t21 * tv1_cq_knuckle_m3_fbx + s62_t22 * tv1_cq_knuckle_m2_fbx
                         + s62_t23 * tv1_cq_knuckle_m1_fbx + s62_t04 * tv1_cq_soft_ny
-                        + s62_t02 * tv1_cq_tip_nz + s62_t40 * tv1_cq_soft_nx
+                        + s62_t02 * tv1_cq_tip_nz + tv1_cq_soft_nx * s62_t40
                         + tv1_cq_tip_fby * s62_t41 + tv1_cq_tip_fbx * s62_t47
                         + tv1_cq_tip_fbz * s62_t42
                         - dx * s4_t0
@@ -6178,7 +6172,7 @@ pub mod f32 {
                 0.5
                     * (s62_t21 * tv2_cq_knuckle_m3_fbx + s62_t22 * tv2_cq_knuckle_m2_fbx
                         + s62_t23 * tv2_cq_knuckle_m1_fbx + s62_t04 * tv2_cq_soft_ny
-                        + s62_t02 * tv2_cq_tip_nz + s62_t40 * tv2_cq_soft_nx
+                        + s62_t02 * tv2_cq_tip_nz + tv2_cq_soft_nx * s62_t40
                         + tv2_cq_tip_fby * s62_t41 + tv2_cq_tip_fbx * s62_t47
                         + tv2_cq_tip_fbz * s62_t42
                         - dx * s4_t0
@@ -6189,7 +6183,7 @@ pub mod f32 {
                 0.5
                     * (s62_t21 * tv3_cq_knuckle_m3_fbx + s62_t22 * tv3_cq_knuckle_m2_fbx
                         + s62_t23 * tv3_cq_knuckle_m1_fbx + s62_t04 * tv3_cq_soft_ny
-                        + s62_t40 * tv3_cq_soft_nx + tv3_cq_tip_fby * s62_t41
+                        + tv3_cq_soft_nx * s62_t40 + tv3_cq_tip_fby * s62_t41
                         + tv3_cq_tip_fbx * s62_t47 + tv3_cq_tip_fbz * s62_t42
                         - dx * s4_t0
                             * (dy
@@ -6296,7 +6290,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2350).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2354).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -6330,8 +6324,8 @@ pub mod f32 {
         let s0_t017 = dx * dx * dx * dx;
         let s0_t018 = s0_t007 * s0_t011;
         let s0_t019 = -488281.25 * s0_t018;
-        let s0_t020 = -15625.0 * s0_t010;
-        let s0_t021 = dx * s0_t010;
+        let s0_t020 = dx * s0_t010;
+        let s0_t021 = -15625.0 * s0_t010;
         let s0_t022 = dy * s0_t013;
         let s0_t023 = s0_t001 * s0_t002;
         let s0_t024 = s0_t008 * s0_t010;
@@ -6504,33 +6498,34 @@ pub mod f32 {
                 - 1220703.1 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007);
         let s0_t178 = 7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087;
         let s0_t179 = s0_t047 + s0_t121;
-        let s0_t180 = -15625.0 * s0_t000 * s0_t021;
-        let s0_t181 = s0_t000
-            * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
-        let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
+        let s0_t180 = s0_t034 * s0_t079;
+        let s0_t181 = s0_t039 * s0_t080;
+        let s0_t182 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
+        let s0_t183 = -15625.0 * s0_t000 * s0_t020;
+        let s0_t184 = s0_t000
+            * (s0_t015 * s0_t140 + dy * (s0_t021 + s0_t151 + s0_t001 * s0_t140));
+        let s0_t185 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
             + s0_t001 * (234.375 * s0_t099 + 915527.4 * s0_t048) + s0_t017 * s0_t116
             + 0.015;
-        let s0_t183 = dx * s0_t015 * s0_t116
+        let s0_t186 = dx * s0_t015 * s0_t116
             + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t116);
-        let s0_t184 = s0_t034 * s0_t079;
-        let s0_t185 = s0_t039 * s0_t080;
-        let s0_t186 = 610351.56 * s0_t008 * s0_t087;
-        let s0_t187 = -3421.062 * s0_t155;
-        let s0_t188 = -16168795000.0 * s0_t155;
-        let s0_t189 = -3130071700000.0 * s0_t155;
-        let s0_t190 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
-            + s0_t180;
-        let s0_t191 = s0_t067 * s0_t129 - 19.57762 * s0_t033 * s0_t074
+        let s0_t187 = 610351.56 * s0_t008 * s0_t087;
+        let s0_t188 = -3421.062 * s0_t155;
+        let s0_t189 = -16168795000.0 * s0_t155;
+        let s0_t190 = -3130071700000.0 * s0_t155;
+        let s0_t191 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
+            + s0_t183;
+        let s0_t192 = s0_t067 * s0_t129 - 19.57762 * s0_t033 * s0_t074
             - 1059638.1 * s0_t038 * s0_t076 - 36705844.0 * s0_t043 * s0_t078
             + s0_t034 * 2.4472024 * (s0_t055 + s0_t032 * s0_t073)
             + s0_t039 * 132454.77 * (s0_t061 + s0_t037 * s0_t075)
             + s0_t042 * (s0_t077 * s0_t129 - 3.7252903e-9 * s0_t063 * s0_t064);
-        let s0_t192 = s0_t071 * s0_t138 + 17.237738 * s0_t133 + 51.71321 * s0_t105
+        let s0_t193 = s0_t071 * s0_t138 + 17.237738 * s0_t133 + 51.71321 * s0_t105
             + 4139211.5 * s0_t135 + 12417634.0 * s0_t106 + 254445580.0 * s0_t137
             + 763336770.0 * s0_t107 + s0_t008 * 9536743000.0 * s0_t165
             + s0_t007 * (s0_t070 * s0_t138 + 4768371700.0 * s0_t011 * s0_t087);
-        let s0_t193 = s0_t000
-            * (s0_t020 + s0_t001 * s0_t122
+        let s0_t194 = s0_t000
+            * (s0_t021 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t017 + s0_t023)
                         + s0_t007
@@ -6541,14 +6536,13 @@ pub mod f32 {
                         + s0_t001
                             * (244140620.0 * s0_t010
                                 - 1907348600000.0 * s0_t002 * s0_t069)));
-        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
-            + s0_t180
+        let s0_t195 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
+            + s0_t183
             + dx * (468.75 * s0_t099 + s0_t002 * (1831054.8 * s0_t014 + s0_t152))
             + s0_t013
                 * (s0_t127 + 3662109.5 * s0_t014
                     + s0_t011 * (1831054.8 * s0_t007 - 14305115000.0 * s0_t164));
-        let s0_t195 = s0_t013 * s0_t082 + dx * s0_t109;
-        let s0_t196 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
+        let s0_t196 = s0_t013 * s0_t082 + dx * s0_t109;
         let s0_t197 = (26.90272 * s0_t065 - 107.61088 * s0_t097)
             + ((0.0070022703 * s0_t053 - 0.028009081 * s0_t092)
                 + (4.3402777 * s0_t059 - 17.36111 * s0_t095));
@@ -6581,7 +6575,7 @@ pub mod f32 {
             + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
         let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305115000.0 * s0_t163 - 58593.75 * s0_t021
+                * (s0_t101 - 14305115000.0 * s0_t163 - 58593.75 * s0_t020
                     + s0_t001 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152));
         let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
@@ -6595,26 +6589,27 @@ pub mod f32 {
                     + s0_t000
                         * (s0_t019 + s0_t016 * s0_t142
                             + s0_t002 * (15258789000.0 * s0_t083 + s0_t198)));
-        let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
+        let s0_t212 = ((s0_t158 * s0_t190 + 0.01 * s0_t204 * s0_t210)
             + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486 * dx * s0_t048 + 76293.945 * s0_t025 * s0_t047)))
             + (((s0_t027 * s0_t069 * s0_t148 - 76293.945 * s0_t024 * s0_t025)
-                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
-                + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
-                    + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
+                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t188))
+                + ((s0_t156 * s0_t188 + s0_t134 * s0_t189)
+                    + (s0_t157 * s0_t189 + s0_t136 * s0_t190)));
         let s0_t213 = 661889.56 * (s0_t068 + s0_t044 * s0_t078)
             + (33908.42 * (s0_t062 + s0_t039 * s0_t076)
                 + 2.7793903 * (s0_t056 + s0_t034 * s0_t074));
-        let dd1_0_0 = s0_t000
-            * (0.00026461802 * s0_t033 + 0.008333334 * s0_t038 + 0.016402049 * s0_t043
-                + s0_t001
-                    * (-0.026258513 * s0_t079 - 16.276041 * s0_t080
-                        - 100.8852 * s0_t081))
+        let dd1_0_0 = s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
+            + s0_t000
+                * (0.00026461802 * s0_t033 + 0.008333334 * s0_t038
+                    + 0.016402049 * s0_t043
+                    + s0_t001
+                        * (-0.026258513 * s0_t079 - 16.276041 * s0_t080
+                            - 100.8852 * s0_t081))
             + dx
                 * (s0_t002 * (1.2207031 * (s0_t014 + s0_t018) - 4.8828125 * s0_t087)
                     + s0_t016 * s0_t128 + s0_t052 * s0_t197)
-            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
-            + 0.01 * (s0_t182 * s0_t194 + s0_t175 * s0_t206 + s0_t183 * s0_t209);
+            + 0.01 * (s0_t185 * s0_t195 + s0_t175 * s0_t206 + s0_t186 * s0_t209);
         let dd1_0_1 = dx
             * (s0_t002
                 * (152.58789 * s0_t014 - 305.17578 * s0_t069
@@ -6622,15 +6617,15 @@ pub mod f32 {
                     - 457.76367 * s0_t024) + s0_t016 * s0_t168)
             + s0_t002 * s0_t013 * s0_t168
             + s0_t052
-                * (s0_t013 * s0_t191
+                * (s0_t013 * s0_t192
                     + dx
                         * (s0_t102 + 0.09864594 * s0_t090 + 271.26736 * s0_t093
-                            - 4475.7637 * s0_t124 - 0.1479689 * s0_t184
-                            - 406.90103 * s0_t185))
+                            - 4475.7637 * s0_t124 - 0.1479689 * s0_t180
+                            - 406.90103 * s0_t181))
             + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t001 * s0_t144)
             + 0.005
-                * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
-                    + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
+                * (s0_t185 * s0_t199 + s0_t175 * s0_t191 + s0_t195 * s0_t203
+                    + s0_t186 * s0_t210 + s0_t204 * s0_t209 + s0_t194 * s0_t206);
         let dd1_0_2 = s0_t015
             * (152.58789 * s0_t024 - 76.293945 * s0_t014
                 + s0_t001
@@ -6647,11 +6642,11 @@ pub mod f32 {
                     + s0_t010 * (-1192092.9 * s0_t017 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864594 * s0_t090 + 271.26736 * s0_t093 + s0_t102
-                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t184
-                            - 135.63368 * s0_t185 + s0_t001 * s0_t191))
+                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t180
+                            - 135.63368 * s0_t181 + s0_t001 * s0_t192))
             + 0.005
-                * (s0_t182 * s0_t210 + s0_t194 * s0_t204 + s0_t183 * s0_t211
-                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t181);
+                * (s0_t185 * s0_t210 + s0_t195 * s0_t204 + s0_t186 * s0_t211
+                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t184);
         let dd1_0_3 = s0_t013 * s0_t169
             + s0_t000
                 * (0.625 * s0_t046 - 38146972.0 * s0_t010 * s0_t014 * s0_t017
@@ -6669,8 +6664,8 @@ pub mod f32 {
                 * (1.8191888 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
                     + s0_t002 * s0_t169)
             + 0.005
-                * (s0_t182 * s0_t207 + s0_t194 * s0_t195 + s0_t183 * s0_t208
-                    + s0_t196 * s0_t209);
+                * (s0_t185 * s0_t207 + s0_t195 * s0_t196 + s0_t186 * s0_t208
+                    + s0_t182 * s0_t209);
         let dd1_1_1 = dx
             * (s0_t069
                 * (s0_t016 * (s0_t148 + 596046460.0 * s0_t008) - 76293.945 * s0_t002)
@@ -6687,7 +6682,7 @@ pub mod f32 {
                     + s0_t013
                         * (241.32832 * s0_t105 + 57948960.0 * s0_t106
                             + 3562238200.0 * s0_t107 + s0_t201))
-            + 0.01 * (s0_t190 * s0_t193 + s0_t199 * s0_t203) + s0_t212;
+            + 0.01 * (s0_t191 * s0_t194 + s0_t199 * s0_t203) + s0_t212;
         let dd1_1_2 = dy
             * (2.4414063 * s0_t008 - 0.61035156 * s0_t014 - 4.8828125 * s0_t010
                 + s0_t001
@@ -6707,21 +6702,21 @@ pub mod f32 {
                             + 508891170.0 * s0_t107)
                     + s0_t001 * (s0_t052 * s0_t170 + s0_t200))
             + 0.005
-                * (s0_t162 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
+                * (s0_t162 * s0_t191 + s0_t184 * s0_t194 + s0_t204 * (s0_t199 + s0_t211)
                     + (s0_t203 + s0_t205) * s0_t210);
         let dd1_1_3 = s0_t000
             * (0.0035011352 * s0_t053 - 78.125 * s0_t087 - 0.014004541 * s0_t092
                 + 2.1701388 * s0_t059 - 8.680555 * s0_t095 + 13.45136 * s0_t065
                 - 53.80544 * s0_t097 + 39.0625 * s0_t029
                 + s0_t002
-                    * (s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t017 * s0_t192
+                    * (s0_t187 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
+                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t017 * s0_t193
                 + s0_t001
-                    * (s0_t186 - 1.737119 * s0_t091 - 21192.762 * s0_t094
-                        - 413681.0 * s0_t096 + s0_t002 * s0_t192
-                        + 1220703.1 * (s0_t179 - s0_t125) + s0_t213))
+                    * (1220703.1 * (s0_t179 - s0_t125) - 1.737119 * s0_t091
+                        - 21192.762 * s0_t094 - 413681.0 * s0_t096 + s0_t187
+                        + s0_t002 * s0_t193 + s0_t213))
             + 0.005
-                * (s0_t195 * s0_t199 + s0_t203 * s0_t207 + s0_t196 * s0_t210
+                * (s0_t196 * s0_t199 + s0_t203 * s0_t207 + s0_t182 * s0_t210
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
             * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
@@ -6736,17 +6731,17 @@ pub mod f32 {
                             + s0_t002
                                 * (172.37738 * s0_t105 + 41392116.0 * s0_t106
                                     + 2544456000.0 * s0_t107 + s0_t201)))
-            + 0.01 * (s0_t162 * s0_t181 + s0_t205 * s0_t211);
+            + 0.01 * (s0_t162 * s0_t184 + s0_t205 * s0_t211);
         let dd1_2_3 = s0_t000
-            * (dy * s0_t013 * s0_t192
+            * (dy * s0_t013 * s0_t193
                 + dx
-                    * (s0_t015 * s0_t192
+                    * (s0_t015 * s0_t193
                         + dy
                             * (1220703.1 * s0_t179 - 1.3896952 * s0_t091
                                 - 16954.21 * s0_t094 - 330944.78 * s0_t096
                                 - 915527.4 * s0_t125 + s0_t213)))
             + 0.005
-                * (s0_t195 * s0_t210 + s0_t204 * s0_t207 + s0_t196 * s0_t211
+                * (s0_t196 * s0_t210 + s0_t204 * s0_t207 + s0_t182 * s0_t211
                     + s0_t205 * s0_t208);
         let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t139
             + s0_t072 * (s0_t178 + s0_t011 * (s0_t172 + s0_t002 * s0_t173))
@@ -6798,7 +6793,7 @@ pub mod f32 {
                             * (488281.25 * s0_t018 - 3906250.0 * s0_t087
                                 + 976562.5 * s0_t014) - 7629394400.0 * s1_t13));
         let s1_t21 = s0_t000
-            * (s0_t020
+            * (s0_t021
                 + s0_t009
                     * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t016 + s0_t023)
                         + s0_t007
@@ -6823,9 +6818,8 @@ pub mod f32 {
         let s1_t24 = s0_t089 + s0_t013 * s0_t116
             + s0_t002 * (-58593.75 * s0_t010 - 14305115000.0 * s1_t13)
             + dx
-                * (234.375 * s0_t026 + s0_t100
-                    + s0_t002 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152)
-                    - 14305115000.0 * s1_t09);
+                * (234.375 * s0_t026 + s0_t100 - 14305115000.0 * s1_t09
+                    + s0_t002 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152));
         let s1_t25 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118
             + 3814697200.0 * s0_t000 * s1_t13
             + dx
@@ -6864,13 +6858,13 @@ pub mod f32 {
             * (2.4414063 * s0_t014 - 4.8828125 * s0_t087
                 + s0_t011 * (1.2207031 * s0_t007 - 9536.743 * s1_t10))
             - 9536.743 * s1_t02 * s0_t083
-            + 0.01 * (s0_t182 * s1_t23 + s0_t183 * s1_t24 + s1_t20 * s0_t206)
             + dy
                 * (0.0003125 * s0_t099 + 1.2207031 * s1_t01
                     + s0_t052 * (s1_t12 + s0_t001 * s0_t174)
                     + dx * s0_t000
                         * (-0.026258513 * s0_t079 - 16.276041 * s0_t080
-                            - 100.8852 * s0_t081));
+                            - 100.8852 * s0_t081))
+            + 0.01 * (s0_t185 * s1_t23 + s0_t186 * s1_t24 + s1_t20 * s0_t206);
         let dd2_0_1 = s0_t015
             * (s0_t008 * (2384185.8 * s0_t001 * s0_t069 - 762.93945 * s0_t010)
                 + 305.17578 * (s0_t014 - s0_t069)
@@ -6882,15 +6876,15 @@ pub mod f32 {
                     + s0_t008 * (0.01953125 * s0_t009 - 305.17578 * s1_t00 - 0.0390625)
                     + dx * s0_t000 * s0_t144
                     + s0_t052
-                        * (s0_t001 * s0_t191 - 2983.8423 * s0_t043 * s0_t064
+                        * (s0_t001 * s0_t192 - 2983.8423 * s0_t043 * s0_t064
                             - 0.04932297 * s0_t032 * s0_t034 * s0_t050
                             - 0.09864594 * s0_t033 * s0_t051
                             - 135.63368 * s0_t037 * s0_t039 * s0_t057
                             - 271.26736 * s0_t038 * s0_t058
                             - 1491.9211 * s0_t042 * s0_t044 * s0_t063))
             + 0.005
-                * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
-                    + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
+                * (s0_t191 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
+                    + s0_t186 * s1_t25 + s1_t24 * s0_t204 + s0_t185 * s1_t28);
         let dd2_0_2 = s0_t013
             * (152.58789 * s0_t024 - 76.293945 * s0_t014
                 + s0_t002
@@ -6898,24 +6892,24 @@ pub mod f32 {
             + dx
                 * (1192092.9 * s1_t09
                     + s0_t008 * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s1_t08)
+                    + s0_t010 * (-1192092.9 * s0_t016 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864594 * s0_t090 + 271.26736 * s0_t093 + s0_t102
-                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t184
-                            - 135.63368 * s0_t185 + s0_t002 * s0_t191)
+                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t180
+                            - 135.63368 * s0_t181 + s0_t002 * s0_t192)
                     + s0_t002
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
-                            + 610.35156 * s0_t024)
-                    + s0_t010 * (-1192092.9 * s0_t016 * s0_t018 - 0.01953125))
+                            + 610.35156 * s0_t024))
             + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
-                * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
-                    + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
+                * (s0_t184 * s1_t20 + s0_t185 * s1_t25 + s1_t23 * s0_t204
+                    + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t186 * s1_t27);
         let dd2_0_3 = s0_t015
             * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t115 - 18310.547 * s0_t024)
             + 0.005
-                * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
-                    + s1_t24 * s0_t196)
+                * (s0_t186 * s1_t22 + s0_t185 * s0_t208 + s1_t23 * s0_t196
+                    + s0_t182 * s1_t24)
             + dy
                 * (1.8191888 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
                     + s0_t001 * s0_t169
@@ -6935,9 +6929,9 @@ pub mod f32 {
                             + s0_t001
                                 * (172.37738 * s0_t105 + 41392116.0 * s0_t106
                                     + 2544456000.0 * s0_t107 + s0_t201)))
-            + 0.01 * (s0_t162 * s0_t190 + s0_t203 * s1_t28) + s1_t29;
-        let dd2_1_2 = s0_t132 * s0_t187 + s0_t156 * s0_t187 + s0_t134 * s0_t188
-            + s0_t157 * s0_t188 + s0_t136 * s0_t189 + s0_t158 * s0_t189
+            + 0.01 * (s0_t162 * s0_t191 + s0_t203 * s1_t28) + s1_t29;
+        let dd2_1_2 = s0_t132 * s0_t188 + s0_t156 * s0_t188 + s0_t134 * s0_t189
+            + s0_t157 * s0_t189 + s0_t136 * s0_t190 + s0_t158 * s0_t190
             + s0_t013
                 * (38146.973 * s0_t104 - 9536.743 * s0_t014
                     + s0_t052
@@ -6956,19 +6950,19 @@ pub mod f32 {
                                 * (206.85284 * s0_t105 + 49670536.0 * s0_t106
                                     + 3053347000.0 * s0_t107 + s0_t201)))
             + 0.005
-                * (s0_t162 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
+                * (s0_t162 * s0_t184 + s0_t191 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
                     + s0_t204 * (s1_t27 + s1_t28));
         let dd2_1_3 = s0_t000
-            * (dy * s0_t013 * s0_t192
+            * (dy * s0_t013 * s0_t193
                 + dx
-                    * (s0_t015 * s0_t192
+                    * (s0_t015 * s0_t193
                         + dy
                             * (1220703.1 * s0_t179 - 1.3896952 * s0_t091
                                 - 16954.21 * s0_t094 - 330944.78 * s0_t096
                                 - 915527.4 * s0_t125 + s0_t213)))
             + 0.005
-                * (s0_t203 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t204
-                    + s0_t195 * s1_t28);
+                * (s0_t203 * s0_t208 + s0_t182 * s1_t25 + s1_t22 * s0_t204
+                    + s0_t196 * s1_t28);
         let dd2_2_2 = dy
             * (s0_t069 * (s0_t017 * (s0_t148 + s1_t06) - 76293.945 * s0_t001)
                 + s0_t011
@@ -6984,23 +6978,23 @@ pub mod f32 {
                     + s0_t015
                         * (241.32832 * s0_t105 + 57948960.0 * s0_t106
                             + 3562238200.0 * s0_t107 + s0_t201)) + s1_t29
-            + 0.01 * (s0_t181 * s1_t21 + s0_t205 * s1_t27);
+            + 0.01 * (s0_t184 * s1_t21 + s0_t205 * s1_t27);
         let dd2_2_3 = s0_t000
             * (0.0035011352 * s0_t053 - 78.125 * s0_t087 - 0.014004541 * s0_t092
                 + 2.1701388 * s0_t059 - 8.680555 * s0_t095 + 13.45136 * s0_t065
                 - 53.80544 * s0_t097 + 39.0625 * s0_t029
                 + s0_t001
-                    * (s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t016 * s0_t192
+                    * (s0_t187 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
+                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t016 * s0_t193
                 + s0_t002
                     * (33908.42 * (s0_t062 + s0_t039 * s0_t076) - 1.737119 * s0_t091
                         - 21192.762 * s0_t094 - 413681.0 * s0_t096
                         + 2.7793903 * (s0_t056 + s0_t034 * s0_t074)
-                        + 661889.56 * (s0_t068 + s0_t044 * s0_t078) + s0_t186
-                        + s0_t001 * s0_t192 + 1220703.1 * (s0_t179 - s0_t125)))
+                        + 661889.56 * (s0_t068 + s0_t044 * s0_t078)
+                        + 1220703.1 * (s0_t179 - s0_t125) + s0_t187 + s0_t001 * s0_t193))
             + 0.005
-                * (s0_t204 * s0_t208 + s0_t195 * s1_t25 + s1_t22 * s0_t205
-                    + s0_t196 * s1_t27);
+                * (s0_t204 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t205
+                    + s0_t182 * s1_t27);
         let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t139
             + s1_t02
                 * (7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087
@@ -7040,14 +7034,14 @@ pub mod f32 {
             - 271.26736 * s0_t037 * s0_t039 * s0_t057 + 542.5347 * s0_t038 * s0_t058
             - 2983.8423 * s0_t042 * s0_t044 * s0_t063 + 5967.6846 * s0_t043 * s0_t064;
         let s2_t05 = 62.5 * s0_t008 + s0_t023 * s0_t084;
-        let s2_t06 = s0_t020 + s0_t151;
+        let s2_t06 = s0_t021 + s0_t151;
         let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
         let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
         let s2_t09 = ((0.0035011352 * s0_t053 - 78.125 * s0_t087)
             + (2.1701388 * s0_t059 - 0.014004541 * s0_t092))
             + ((13.45136 * s0_t065 - 8.680555 * s0_t095)
                 + (39.0625 * s0_t029 - 53.80544 * s0_t097));
-        let s2_t10 = s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
+        let s2_t10 = s0_t187 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
             - 82736.195 * s0_t096 - 305175.78 * s0_t125;
         let s2_t11 = s0_t000 * s0_t023;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
@@ -7068,34 +7062,34 @@ pub mod f32 {
                     + s0_t001
                         * (0.0070022703 * s0_t053 + 4.3402777 * s0_t059
                             + 26.90272 * s0_t065))
-            + 0.01 * (s0_t009 * s0_t182 + s2_t01 * s0_t206);
+            + 0.01 * (s0_t009 * s0_t185 + s2_t01 * s0_t206);
         let dd3_0_1 = s0_t000
             * (0.0009940964 * s0_t033 * s0_t034 + 0.1388889 * s0_t038 * s0_t039
                 + 0.48511702 * s0_t043 * s0_t044 + s0_t001 * s2_t04) + dx * s2_t13
             + 0.005
-                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t190
-                    + s0_t182 * s2_t14 + s2_t07 * s0_t206);
+                * (s0_t186 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t191
+                    + s0_t185 * s2_t14 + s2_t07 * s0_t206);
         let dd3_0_2 = dy * (dx * s0_t000 * s2_t04 + s2_t13)
             + 0.005
-                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t181
-                    + s0_t183 * s2_t15 + s2_t08 * s0_t206);
+                * (s0_t185 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t184
+                    + s0_t186 * s2_t15 + s2_t08 * s0_t206);
         let dd3_0_3 = 0.625 * dx * s0_t046
             + s0_t009
                 * (2441.4063 * s2_t00 + dx * (2441.4063 * s0_t048 - 0.3125 * s0_t008)
-                    + 0.005 * s0_t195);
+                    + 0.005 * s0_t196);
         let dd3_1_1 = s0_t000 * (s0_t001 * s2_t03 + s0_t017 * s2_t02)
-            + 0.01 * (s2_t07 * s0_t190 + s0_t203 * s2_t14) + s2_t16;
+            + 0.01 * (s2_t07 * s0_t191 + s0_t203 * s2_t14) + s2_t16;
         let dd3_1_2 = s0_t000
             * (dy * s0_t013 * s2_t02 + dx * (s0_t015 * s2_t02 + dy * s2_t03))
             + 0.005
-                * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t190 + s2_t07 * s0_t181
+                * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t191 + s2_t07 * s0_t184
                     + s0_t204 * (s2_t14 + s2_t15));
         let dd3_1_3 = s0_t013 * s2_t10 + dx * (s2_t09 + s0_t002 * s2_t10)
-            + 0.005 * (s2_t12 * s0_t196 + s0_t195 * s2_t14);
+            + 0.005 * (s0_t182 * s2_t12 + s0_t196 * s2_t14);
         let dd3_2_2 = s0_t000 * (s0_t002 * s2_t03 + s0_t016 * s2_t02) + s2_t16
-            + 0.01 * (s2_t08 * s0_t181 + s0_t205 * s2_t15);
+            + 0.01 * (s2_t08 * s0_t184 + s0_t205 * s2_t15);
         let dd3_2_3 = s0_t015 * s2_t10 + dy * (s2_t09 + s0_t001 * s2_t10)
-            + 0.005 * (s2_t12 * s0_t195 + s0_t196 * s2_t15);
+            + 0.005 * (s2_t12 * s0_t196 + s0_t182 * s2_t15);
         // outputs
         let s3_t00 = 0.5 * dd1_0_0;
         let s3_t01 = 0.5 * (dd1_0_2 - dd2_0_1);
@@ -7197,7 +7191,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2437).
+    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2438).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -7222,16 +7216,16 @@ pub mod f32 {
         let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let id_soft_r00 = s1_t7 + 1.0;
-        let id_soft_r01 = dx * dy * s1_t5;
-        let id_soft_r02 = dx * s1_t8;
-        let id_soft_r11 = s1_t6;
-        let id_soft_r12 = dy * s1_t8;
-        let id_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let id_soft_r00 = s1_t8 + 1.0;
+        let id_soft_r01 = dx * dy * s1_t6;
+        let id_soft_r02 = dx * s1_t5;
+        let id_soft_r11 = s1_t7;
+        let id_soft_r12 = dy * s1_t5;
+        let id_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
@@ -7260,7 +7254,7 @@ pub mod f32 {
         let s3_t15 = dx_d * id_soft_wy;
         let s3_t16 = dy_d * id_soft_wx;
         let id_soft_dwx = q1_dd * id_soft_r01 + s3_t03 * dy_dd
-            + dx * s1_t5 * dy_d * id_soft_wy
+            + dx * s1_t6 * dy_d * id_soft_wy
             + dy
                 * (s1_t0 * s3_t11 + s3_t01 * s3_t06
                     + dx
@@ -7272,7 +7266,7 @@ pub mod f32 {
                     * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t1 * s3_t12)
                         + dx * dx * dx * s3_t13) + id_soft_wz * (s1_t1 * s2_t3 - 125.0));
         let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_dd
-            + dy * s1_t5 * dx_d * id_soft_wx
+            + dy * s1_t6 * dx_d * id_soft_wx
             + dx
                 * (s1_t1 * s3_t11 + s3_t02 * s3_t07
                     + dy
@@ -7286,7 +7280,7 @@ pub mod f32 {
         let id_soft_dwz = 7812.5 * dy * s2_t0 * dx_dd + q1_dd * id_soft_r12
             + dy_d * id_soft_wy * (s1_t0 * s2_t2 + 125.0)
             + dx
-                * (s1_t5 * dy_dd
+                * (s1_t6 * dy_dd
                     + dy
                         * (s1_t3 * s3_t00 * 61035156.0 * s3_t10
                             + s2_t0 * 976562.5 * (s3_t15 + s3_t16)
@@ -7381,20 +7375,20 @@ pub mod f32 {
         let s7_t15 = dx * s7_t13;
         let s7_t16 = -44.73434 * s7_t07;
         let s7_t17 = -1.5877081 * s7_t04;
-        let s7_t18 = 4439.0674 * s7_t11;
-        let s7_t19 = 3908.5178 * s7_t09;
-        let s7_t20 = 157.55107 * s7_t03 * s7_t06;
-        let s7_t21 = 1.5877081 * s7_t04;
-        let s7_t22 = dl_dd * s7_t12;
-        let s7_t23 = 7817.0356 * s1_t1 * s7_t15
+        let s7_t18 = 157.55107 * s7_t03 * s7_t06;
+        let s7_t19 = 1.5877081 * s7_t04;
+        let s7_t20 = dl_dd * s7_t12;
+        let s7_t21 = 7817.0356 * s1_t1 * s7_t15
             + 3908.5178 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t22
+        let s7_t22 = 4439.0674 * s7_t11;
+        let s7_t23 = 3908.5178 * s7_t09;
+        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t20
             + dl_d
-                * (0.22540332 * s7_t05 * q1_d + dx_d * s7_t21
+                * (0.22540332 * s7_t05 * q1_d + dx_d * s7_t19
                     + s7_t03 * s7_t06 * 157.55107 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (dx * dx * dx * s3_t06 * s7_t19 + dx_dd * s7_t12 + s7_t08 * q1_dd
-                    + dx * (s4_t10 * s7_t19 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
+                * (dx * dx * dx * s3_t06 * s7_t23 + dx_dd * s7_t12 + s7_t08 * q1_dd
+                    + dx * (s4_t10 * s7_t23 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
                     + dy * dy_d * (7817.0356 * s1_t0 * s7_t09 * dx_d + q1_d * s7_t16)
                     + s7_t03
                         * (s7_t06
@@ -7403,26 +7397,26 @@ pub mod f32 {
                             + s7_t10
                                 * (3908.5178 * (s4_t21 + dx * s4_t10)
                                     + 7817.0356 * s7_t00 * s7_t13)));
-        let id_knuckle_m1_uy = dy * s7_t22
+        let id_knuckle_m1_uy = dy * s7_t20
             + s4_t00
-                * (s7_t09 * s7_t23 + dy_dd * s7_t12
+                * (s7_t09 * s7_t21 + dy_dd * s7_t12
                     + s7_t03
                         * (s7_t06
                             * (dy
                                 * (78.775536 * (s4_t11 - dx * dx_dd) - 236.32661 * s3_t07)
                                 - 78.775536 * s1_t1 * dy_dd - 157.55107 * s7_t15)
-                            + s7_t10 * s7_t23))
+                            + s7_t10 * s7_t21))
             + dl_d
-                * (dy_d * s7_t21 + s7_t03 * s7_t06 * 157.55107 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s7_t19 + s7_t03 * s7_t06 * 157.55107 * (-s4_t09 - dy * s4_t08))
             + 9.81;
         let id_knuckle_m1_uz = id_knuckle_az + s7_t08 * dl_dd
             + dl_d * (dy * dy_d * s7_t16 + dx * (dx_d * s7_t16 + q1_d * s7_t17))
             + s4_t00
-                * (s4_t10 * s7_t18 - 0.11270166 * s7_t05 * s4_t05 + s7_t17 * s4_t17
+                * (s4_t10 * s7_t22 - 0.11270166 * s7_t05 * s4_t05 + s7_t17 * s4_t17
                     + dx
                         * (q1_dd * s7_t14 - 22.36717 * s7_t07 * dx_dd
-                            + dy * dy_d * (8878.135 * dx_d * s7_t11 + q1_d * s7_t20))
-                    + s1_t0 * (s3_t06 * s7_t18 + s4_t17 * s7_t20)
+                            + dy * dy_d * (8878.135 * dx_d * s7_t11 + q1_d * s7_t18))
+                    + s1_t0 * (s3_t06 * s7_t22 + s4_t17 * s7_t18)
                     + s7_t07 * 22.36717 * (s4_t11 + s4_t20));
         let s8_t00 = 62.5 * s1_t2;
         let s8_t01 = 31.25 * s1_t2;
@@ -7440,19 +7434,19 @@ pub mod f32 {
         let s8_t13 = -3906.25 * s8_t06;
         let s8_t14 = 31.25 * s8_t03;
         let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = 7629394.5 * s8_t10;
-        let s8_t17 = 29802322.0 * s8_t08;
-        let s8_t18 = 61035.156 * s8_t02 * s8_t05;
-        let s8_t19 = dl_dd * s8_t11;
-        let s8_t20 = 59604644.0 * s1_t1 * s7_t15
+        let s8_t16 = 61035.156 * s8_t02 * s8_t05;
+        let s8_t17 = dl_dd * s8_t11;
+        let s8_t18 = 59604644.0 * s1_t1 * s7_t15
             + 29802322.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t19
+        let s8_t19 = 7629394.5 * s8_t10;
+        let s8_t20 = 29802322.0 * s8_t08;
+        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t17
             + dl_d
                 * (s8_t04 * q1_d + dx_d * s8_t14
                     + s8_t02 * s8_t05 * 61035.156 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (dx * dx * dx * s3_t06 * s8_t17 + dx_dd * s8_t11 + s8_t07 * q1_dd
-                    + dx * (s4_t10 * s8_t17 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
+                * (dx * dx * dx * s3_t06 * s8_t20 + dx_dd * s8_t11 + s8_t07 * q1_dd
+                    + dx * (s4_t10 * s8_t20 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
                     + dy * dy_d * (59604644.0 * s1_t0 * s8_t08 * dx_d + q1_d * s8_t13)
                     + s8_t02
                         * (s8_t05
@@ -7461,26 +7455,26 @@ pub mod f32 {
                             + s8_t09
                                 * (29802322.0 * (s4_t21 + dx * s4_t10)
                                     + 59604644.0 * s7_t00 * s7_t13)));
-        let id_knuckle_m2_uy = dy * s8_t19
+        let id_knuckle_m2_uy = dy * s8_t17
             + s4_t00
-                * (s8_t08 * s8_t20 + dy_dd * s8_t11
+                * (s8_t08 * s8_t18 + dy_dd * s8_t11
                     + s8_t02
                         * (s8_t05
                             * (dy
                                 * (30517.578 * (s4_t11 - dx * dx_dd) - 91552.734 * s3_t07)
                                 - 30517.578 * s1_t1 * dy_dd - 61035.156 * s7_t15)
-                            + s8_t09 * s8_t20))
+                            + s8_t09 * s8_t18))
             + dl_d
                 * (dy_d * s8_t14 + s8_t02 * s8_t05 * 61035.156 * (-s4_t09 - dy * s4_t08))
             + 9.81;
         let id_knuckle_m2_uz = id_knuckle_az + s8_t07 * dl_dd
             + dl_d * (dx * (dx_d * s8_t13 + q1_d * s8_t15) + dy * dy_d * s8_t13)
             + s4_t00
-                * (s4_t10 * s8_t16 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
+                * (s4_t10 * s8_t19 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
                     + dx
                         * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
-                            + dy * dy_d * (15258789.0 * dx_d * s8_t10 + q1_d * s8_t18))
-                    + s1_t0 * (s3_t06 * s8_t16 + s4_t17 * s8_t18)
+                            + dy * dy_d * (15258789.0 * dx_d * s8_t10 + q1_d * s8_t16))
+                    + s1_t0 * (s3_t06 * s8_t19 + s4_t17 * s8_t16)
                     + 1953.125 * s8_t06 * (s4_t11 + s4_t20));
         let s9_t00 = 110.91229 * s1_t2;
         let s9_t01 = 55.456146 * s1_t2;
@@ -7497,20 +7491,20 @@ pub mod f32 {
         let s9_t12 = -49.206146 * s9_t03;
         let s9_t13 = -21830.266 * s9_t06;
         let s9_t14 = -98.41229 * s9_t03;
-        let s9_t15 = 134272910.0 * s9_t10;
-        let s9_t16 = 930782200.0 * s9_t08;
-        let s9_t17 = 605311.2 * s9_t02 * s9_t05;
-        let s9_t18 = 98.41229 * s9_t03;
-        let s9_t19 = dl_dd * s9_t11;
-        let s9_t20 = 1861564400.0 * s1_t1 * s7_t15
+        let s9_t15 = 605311.2 * s9_t02 * s9_t05;
+        let s9_t16 = 98.41229 * s9_t03;
+        let s9_t17 = dl_dd * s9_t11;
+        let s9_t18 = 1861564400.0 * s1_t1 * s7_t15
             + 930782200.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t19
+        let s9_t19 = 134272910.0 * s9_t10;
+        let s9_t20 = 930782200.0 * s9_t08;
+        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t17
             + dl_d
-                * (1.7745967 * s9_t04 * q1_d + dx_d * s9_t18
+                * (1.7745967 * s9_t04 * q1_d + dx_d * s9_t16
                     + s9_t02 * s9_t05 * 605311.2 * (-s4_t07 - dx * s4_t06))
             + s4_t00
-                * (dx * dx * dx * s3_t06 * s9_t16 + dx_dd * s9_t11 + s9_t07 * q1_dd
-                    + dx * (s4_t10 * s9_t16 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
+                * (dx * dx * dx * s3_t06 * s9_t20 + dx_dd * s9_t11 + s9_t07 * q1_dd
+                    + dx * (s4_t10 * s9_t20 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
                     + dy * dy_d * (1861564400.0 * s1_t0 * s9_t08 * dx_d + q1_d * s9_t13)
                     + s9_t02
                         * (s9_t05
@@ -7519,26 +7513,26 @@ pub mod f32 {
                             + s9_t09
                                 * (930782200.0 * (s4_t21 + dx * s4_t10)
                                     + 1861564400.0 * s7_t00 * s7_t13)));
-        let id_knuckle_m3_uy = dy * s9_t19
+        let id_knuckle_m3_uy = dy * s9_t17
             + s4_t00
-                * (s9_t08 * s9_t20 + dy_dd * s9_t11
+                * (s9_t08 * s9_t18 + dy_dd * s9_t11
                     + s9_t02
                         * (s9_t05
                             * (dy
                                 * (302655.6 * (s4_t11 - dx * dx_dd) - 907966.8 * s3_t07)
                                 - 302655.6 * s1_t1 * dy_dd - 605311.2 * s7_t15)
-                            + s9_t09 * s9_t20))
+                            + s9_t09 * s9_t18))
             + dl_d
-                * (dy_d * s9_t18 + s9_t02 * s9_t05 * 605311.2 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s9_t16 + s9_t02 * s9_t05 * 605311.2 * (-s4_t09 - dy * s4_t08))
             + 9.81;
         let id_knuckle_m3_uz = id_knuckle_az + s9_t07 * dl_dd
             + dl_d * (dy * dy_d * s9_t13 + dx * (dx_d * s9_t13 + q1_d * s9_t14))
             + s4_t00
-                * (s4_t10 * s9_t15 - 0.88729835 * s9_t04 * s4_t05 + s9_t14 * s4_t17
+                * (s4_t10 * s9_t19 - 0.88729835 * s9_t04 * s4_t05 + s9_t14 * s4_t17
                     + dx
                         * (q1_dd * s9_t12 - 10915.133 * s9_t06 * dx_dd
-                            + dy * dy_d * (268545820.0 * dx_d * s9_t10 + q1_d * s9_t17))
-                    + s1_t0 * (s3_t06 * s9_t15 + s4_t17 * s9_t17)
+                            + dy * dy_d * (268545820.0 * dx_d * s9_t10 + q1_d * s9_t15))
+                    + s1_t0 * (s3_t06 * s9_t19 + s4_t17 * s9_t15)
                     + s9_t06 * 10915.133 * (s4_t11 + s4_t20));
         let id_knuckle_m3_fx = 0.0055555557 * id_knuckle_m3_ux;
         let id_knuckle_m3_fy = 0.0055555557 * id_knuckle_m3_uy;
@@ -7682,16 +7676,16 @@ pub mod f32 {
         let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let bi_soft_r00 = s1_t7 + 1.0;
-        let bi_soft_r01 = dx * dy * s1_t5;
-        let bi_soft_r02 = dx * s1_t8;
-        let bi_soft_r11 = s1_t6;
-        let bi_soft_r12 = dy * s1_t8;
-        let bi_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let bi_soft_r00 = s1_t8 + 1.0;
+        let bi_soft_r01 = dx * dy * s1_t6;
+        let bi_soft_r02 = dx * s1_t5;
+        let bi_soft_r11 = s1_t7;
+        let bi_soft_r12 = dy * s1_t5;
+        let bi_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
@@ -8006,12 +8000,12 @@ pub mod f32 {
         let s18_t034 = -49.206146 * s9_t03;
         let s18_t035 = s1_t4 * s2_t1;
         let s18_t036 = -3814697200.0 * s3_t00 * s18_t010;
-        let s18_t037 = 302655.6 * s18_t025;
-        let s18_t038 = 30517.578 * s18_t023;
-        let s18_t039 = 78.775536 * s18_t021;
-        let s18_t040 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
+        let s18_t037 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
+        let s18_t038 = 302655.6 * s18_t025;
+        let s18_t039 = 30517.578 * s18_t023;
+        let s18_t040 = 78.775536 * s18_t021;
         let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
-        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t5;
+        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
         let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
         let s18_t044 = 0.0035011352 * s18_t018;
         let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
@@ -8054,73 +8048,73 @@ pub mod f32 {
         let s18_t074 = s4_t00 * s3_t00;
         let s18_t075 = 61035156.0 * s3_t00 * s18_t030 - 122070310.0 * s18_t007;
         let s18_t076 = 915527.4 * s18_t002;
-        let s18_t077 = s18_t003 * s18_t027 - dy * s18_t071;
-        let s18_t078 = bi_tip_fbx * s18_t029;
-        let s18_t079 = bi_tip_fbz * 122070310.0 * s2_t1;
-        let s18_t080 = s18_t001 * bi_tip_fbx;
-        let s18_t081 = s18_t003 * bi_tip_fby;
-        let s18_t082 = -61035156.0 * bi_tip_fbz * s18_t030;
-        let s18_t083 = s1_t5 * bi_tip_nz;
-        let s18_t084 = 22.36717 * s7_t06 * bi_knuckle_m1_fbz
+        let s18_t077 = bi_tip_fbx * s18_t029;
+        let s18_t078 = bi_tip_fbz * 122070310.0 * s2_t1;
+        let s18_t079 = s18_t001 * bi_tip_fbx;
+        let s18_t080 = s18_t003 * bi_tip_fby;
+        let s18_t081 = -61035156.0 * bi_tip_fbz * s18_t030;
+        let s18_t082 = s1_t6 * bi_tip_nz;
+        let s18_t083 = 22.36717 * s7_t06 * bi_knuckle_m1_fbz
             + (10915.133 * s9_t06 * bi_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
-        let s18_t085 = bi_knuckle_m1_fbx * s18_t032
+        let s18_t084 = bi_knuckle_m1_fbx * s18_t032
             + (bi_knuckle_m3_fbx * s18_t034 + bi_knuckle_m2_fbx * s18_t033);
-        let s18_t086 = bi_knuckle_m1_fby * s18_t032
+        let s18_t085 = bi_knuckle_m1_fby * s18_t032
             + (bi_knuckle_m3_fby * s18_t034 + bi_knuckle_m2_fby * s18_t033);
-        let s18_t087 = s18_t001 * s18_t031 * s18_t074
+        let s18_t086 = s18_t001 * s18_t031 * s18_t074
             - dx
-                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t040)
+                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t037)
                     + s4_t00 * s18_t003 * s18_t036);
-        let s18_t088 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
+        let s18_t087 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
             + s1_t0 * (915527.4 * s18_t013 - 234.375 * s18_t061) + s18_t005 * s18_t076
             + 0.015;
-        let s18_t089 = dx * s18_t003 * s18_t076
+        let s18_t088 = dx * s18_t003 * s18_t076
             - dy
                 * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t4
                     - 915527.4 * s18_t011);
-        let s18_t090 = 0.04932297 * s7_t04 * s18_t021 - 0.09864594 * s7_t03 * s7_t06
+        let s18_t089 = 0.04932297 * s7_t04 * s18_t021 - 0.09864594 * s7_t03 * s7_t06
             - 271.26736 * s8_t03 * s8_t06 - 2983.8423 * s9_t03 * s9_t06
             + 135.63368 * s8_t04 * s18_t023 + 1491.9211 * s9_t04 * s18_t025;
-        let s18_t091 = 305175.78 * s1_t3 * s3_t00 * s18_t008
+        let s18_t090 = 305175.78 * s1_t3 * s3_t00 * s18_t008
             - 610351.56 * s1_t4 * s18_t007 + 0.3474238 * s18_t045 + 4238.5527 * s18_t047
             + 82736.195 * s18_t049;
-        let s18_t092 = s18_t042 + s1_t1 * s18_t075;
-        let s18_t093 = s18_t042 + s1_t0 * s18_t075;
-        let s18_t094 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t092);
-        let s18_t095 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
-        let s18_t096 = s18_t095 - s1_t1 * s18_t060
-            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t040);
-        let s18_t097 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t093);
-        let s18_t098 = s18_t095 - s1_t0 * s18_t060
-            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t040);
+        let s18_t091 = s18_t042 + s1_t1 * s18_t075;
+        let s18_t092 = s18_t042 + s1_t0 * s18_t075;
+        let s18_t093 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t091);
+        let s18_t094 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
+        let s18_t095 = s18_t094 - s1_t1 * s18_t060
+            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t037);
+        let s18_t096 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t092);
+        let s18_t097 = s18_t094 - s1_t0 * s18_t060
+            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t037);
+        let s18_t098 = s18_t003 * s18_t027 - dy * s18_t071;
         let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
             + (s18_t052 * s18_t055 + 9536.743 * s18_t002 * s18_t006))
             + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
                 + (38146.973 * s18_t006 * s18_t012 - 38146.973 * s18_t006 * s18_t007))
-                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t087 * s18_t087));
+                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t086 * s18_t086));
         let d0_0 = 0.61035156 * s18_t002 * s18_t004
             + dx * s4_t00
                 * (0.00026461802 * s7_t03 + 0.008333334 * s8_t03 + 0.016402049 * s9_t03)
             + s18_t017 * (s1_t0 * s18_t058 + s18_t059)
             + s1_t1 * (0.61035156 * s18_t014 - 0.00015625 * s18_t061)
-            + 0.005 * (s18_t067 * s18_t067 + s18_t088 * s18_t088 + s18_t089 * s18_t089)
+            + 0.005 * (s18_t067 * s18_t067 + s18_t087 * s18_t087 + s18_t088 * s18_t088)
             + 2.101e-5;
         let d0_1 = dx * s18_t051
             - s1_t1
                 * (s2_t0 * (152.58789 * s1_t0 * s2_t1 - 0.009765625 * s1_t4 + 0.01953125)
                     - 0.01953125 * s2_t1 - 76.293945 * s18_t014) - s18_t004 * s18_t056
             - s18_t017
-                * (s1_t0 * s18_t090 - 0.0004970482 * s7_t03 * s7_t04
+                * (s1_t0 * s18_t089 - 0.0004970482 * s7_t03 * s7_t04
                     - 0.06944445 * s8_t03 * s8_t04 - 0.24255851 * s9_t03 * s9_t04)
-            + 0.005 * (s18_t087 * s18_t089 + s18_t088 * s18_t096 + s18_t067 * s18_t094)
+            + 0.005 * (s18_t086 * s18_t088 + s18_t087 * s18_t095 + s18_t067 * s18_t093)
             + 1.25e-6;
         let d0_2 = dx * s18_t003 * s18_t056
             - dy
                 * (dx
                     * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t4 - 0.01953125)
-                        + s18_t017 * s18_t090) - s18_t051 - s18_t001 * s18_t056)
-            + 0.005 * (s18_t087 * s18_t088 + s18_t089 * s18_t098 + s18_t067 * s18_t097);
+                        + s18_t017 * s18_t089) - s18_t051 - s18_t001 * s18_t056)
+            + 0.005 * (s18_t086 * s18_t087 + s18_t088 * s18_t097 + s18_t067 * s18_t096);
         let d0_3 = 0.625 * dx * s4_t00 * s1_t4 * s1_t4 * s1_t4 - 1.878361e-5 * s7_t04
             - 0.00013333333 * s8_t04 - 0.00014788305 * s9_t04
             + s1_t4
@@ -8128,20 +8122,20 @@ pub mod f32 {
                     + s4_t00
                         * (2441.4063 * s18_t011
                             + dx * (2441.4063 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
-            + 0.005 * (s18_t072 * s18_t088 + s18_t077 * s18_t089);
-        let d1_1 = 0.005 * (s18_t096 * s18_t096 + s18_t094 * s18_t094)
+            + 0.005 * (s18_t072 * s18_t087 + s18_t088 * s18_t098);
+        let d1_1 = 0.005 * (s18_t095 * s18_t095 + s18_t093 * s18_t093)
             - s18_t004 * s18_t062 - s18_t017 * (s1_t0 * s18_t064 - s18_t005 * s18_t057)
             - s1_t1 * s18_t069 + s18_t099;
         let d1_2 = dy * s18_t001 * s18_t068
             + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
-            + 0.005 * (s18_t094 * s18_t097 + s18_t087 * (s18_t096 + s18_t098));
-        let d1_3 = 0.005 * (s18_t072 * s18_t096 + s18_t077 * s18_t087)
-            - s4_t00 * (s18_t001 * s18_t091 + dx * (s18_t073 + s1_t1 * s18_t091));
+            + 0.005 * (s18_t093 * s18_t096 + s18_t086 * (s18_t095 + s18_t097));
+        let d1_3 = 0.005 * (s18_t072 * s18_t095 + s18_t086 * s18_t098)
+            - s4_t00 * (s18_t001 * s18_t090 + dx * (s18_t073 + s1_t1 * s18_t090));
         let d2_2 = s18_t099 - s18_t005 * s18_t062
             - s18_t017 * (s1_t1 * s18_t064 - s18_t004 * s18_t057) - s1_t0 * s18_t069
-            + 0.005 * (s18_t098 * s18_t098 + s18_t097 * s18_t097);
-        let d2_3 = 0.005 * (s18_t072 * s18_t087 + s18_t077 * s18_t098)
-            - s4_t00 * (s18_t003 * s18_t091 + dy * (s18_t073 + s1_t0 * s18_t091));
+            + 0.005 * (s18_t097 * s18_t097 + s18_t096 * s18_t096);
+        let d2_3 = 0.005 * (s18_t072 * s18_t086 + s18_t097 * s18_t098)
+            - s4_t00 * (s18_t003 * s18_t090 + dy * (s18_t073 + s1_t0 * s18_t090));
         let d3_3 = s18_t008 * (s18_t002 * 610351.56 * s18_t050 + 0.005)
             + s18_t016 * 1192092900.0
                 * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
@@ -8156,50 +8150,50 @@ pub mod f32 {
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 1e-4 * dx_d - 50.0 * dx / s4_t00
             - (125.0 - s1_t1 * s2_t2) * bi_soft_ny
-            + dy * (dx * s2_t2 * bi_soft_nx + s18_t083)
+            + dy * (dx * s2_t2 * bi_soft_nx + s18_t082)
             + s4_t00
-                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t079)
+                * (s18_t084 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t078)
                     - s1_t0
                         * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
                             + bi_knuckle_m1_fbx * s18_t022
                             + bi_tip_fbx
                                 * (s3_t00 * (s18_t028 + s1_t1 * s18_t029) + s18_t041))
                     - s3_t00
-                        * (s18_t005 * s18_t078
-                            + s18_t001 * (s18_t082 + bi_tip_fby * s18_t031))
+                        * (s18_t005 * s18_t077
+                            + s18_t001 * (s18_t081 + bi_tip_fby * s18_t031))
                     + dx
-                        * (s18_t036 * s18_t081
+                        * (s18_t036 * s18_t080
                             + dy
-                                * (bi_knuckle_m3_fby * s18_t037
-                                    + bi_knuckle_m2_fby * s18_t038
-                                    + bi_knuckle_m1_fby * s18_t039 + bi_tip_fby * s18_t040)
-                            + s18_t084 + bi_tip_fbz * s18_t092));
+                                * (bi_knuckle_m3_fby * s18_t038
+                                    + bi_knuckle_m2_fby * s18_t039
+                                    + bi_knuckle_m1_fby * s18_t040 + bi_tip_fby * s18_t037)
+                            + s18_t083 + bi_tip_fbz * s18_t091));
         let b2 = dy_tau - 1e-4 * dy_d - 50.0 * dy / s4_t00 + s3_t04 * bi_soft_nx
-            - dx * (dy * s2_t2 * bi_soft_ny + s18_t083)
+            - dx * (dy * s2_t2 * bi_soft_ny + s18_t082)
             + s4_t00
-                * (s18_t086 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t079)
+                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t078)
                     - s1_t1
                         * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
                             + bi_knuckle_m1_fby * s18_t022
                             + bi_tip_fby
                                 * (s3_t00 * (s18_t028 + s1_t0 * s18_t029) + s18_t041))
                     - s3_t00
-                        * (s18_t003 * (dx * s18_t078 + s18_t082)
+                        * (s18_t003 * (dx * s18_t077 + s18_t081)
                             + s18_t004 * bi_tip_fby * s18_t029)
                     + dy
-                        * (s18_t036 * s18_t080
+                        * (s18_t036 * s18_t079
                             + dx
-                                * (bi_knuckle_m3_fbx * s18_t037
-                                    + bi_knuckle_m2_fbx * s18_t038
-                                    + bi_knuckle_m1_fbx * s18_t039 + bi_tip_fbx * s18_t040)
-                            + s18_t084 + bi_tip_fbz * s18_t093));
+                                * (bi_knuckle_m3_fbx * s18_t038
+                                    + bi_knuckle_m2_fbx * s18_t039
+                                    + bi_knuckle_m1_fbx * s18_t040 + bi_tip_fbx * s18_t037)
+                            + s18_t083 + bi_tip_fbz * s18_t092));
         let b3 = dl_tau - 1e-4 * dl_d - s1_t4 * bi_tip_fbz
             - 0.11270166 * s7_t04 * bi_knuckle_m1_fbz - 0.5 * s8_t04 * bi_knuckle_m2_fbz
             - 0.88729835 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
             + 25.0 * s18_t000 / (s4_t00 * s4_t00)
-            + s18_t002 * 488281.25 * (s18_t080 + s18_t081)
-            + dx * (s18_t085 + bi_tip_fbx * s18_t065)
-            + dy * (s18_t086 + bi_tip_fby * s18_t071);
+            + s18_t002 * 488281.25 * (s18_t079 + s18_t080)
+            + dx * (s18_t084 + bi_tip_fbx * s18_t065)
+            + dy * (s18_t085 + bi_tip_fby * s18_t071);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -8254,16 +8248,16 @@ pub mod f32 {
         let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
         let s1_t3 = sphj0(62.5 * s1_t2);
         let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t6 = s1_t1 * s1_t5 + 1.0;
-        let s1_t7 = s1_t0 * s1_t5;
-        let s1_t8 = 125.0 * s1_t4;
-        let p_soft_r00 = s1_t7 + 1.0;
-        let p_soft_r01 = dx * dy * s1_t5;
-        let p_soft_r02 = dx * s1_t8;
-        let p_soft_r11 = s1_t6;
-        let p_soft_r12 = dy * s1_t8;
-        let p_soft_r22 = s1_t6 + s1_t7;
+        let s1_t5 = 125.0 * s1_t4;
+        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
+        let s1_t7 = s1_t1 * s1_t6 + 1.0;
+        let s1_t8 = s1_t0 * s1_t6;
+        let p_soft_r00 = s1_t8 + 1.0;
+        let p_soft_r01 = dx * dy * s1_t6;
+        let p_soft_r02 = dx * s1_t5;
+        let p_soft_r11 = s1_t7;
+        let p_soft_r12 = dy * s1_t5;
+        let p_soft_r22 = s1_t7 + s1_t8;
         let s2_t0 = s1_t3 * s1_t3;
         let s2_t1 = sphj1(125.0 * s1_t2);
         let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
@@ -8310,13 +8304,12 @@ pub mod f32 {
         let s6_t10 = dl_d * s6_t08;
         let p_knuckle_m1_ux = dx * s6_t10
             + s3_t0
-                * (dx_d * s6_t08
-                    + s6_t02 * s6_t05 * 78.775536 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + s6_t07 * q1_d);
+                * (s6_t02 * s6_t05 * 78.775536 * (-s1_t0 * dx_d - s3_t2 * dy_d)
+                    + dx_d * s6_t08 + s6_t07 * q1_d);
         let p_knuckle_m1_uy = dy * s6_t10
             + s3_t0
-                * (dy_d * s6_t08
-                    + s6_t02 * s6_t05 * 78.775536 * (-s1_t1 * dy_d - s3_t2 * dx_d));
+                * (s6_t02 * s6_t05 * 78.775536 * (-s1_t1 * dy_d - s3_t2 * dx_d)
+                    + dy_d * s6_t08);
         let p_knuckle_m1_uz = p_knuckle_az + s6_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s6_t09
@@ -8334,13 +8327,12 @@ pub mod f32 {
         let s7_t10 = dl_d * s7_t08;
         let p_knuckle_m2_ux = dx * s7_t10
             + s3_t0
-                * (dx_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + s7_t07 * q1_d);
+                * (s7_t02 * s7_t05 * 30517.578 * (-s1_t0 * dx_d - s3_t2 * dy_d)
+                    + dx_d * s7_t08 + s7_t07 * q1_d);
         let p_knuckle_m2_uy = dy * s7_t10
             + s3_t0
-                * (dy_d * s7_t08
-                    + s7_t02 * s7_t05 * 30517.578 * (-s1_t1 * dy_d - s3_t2 * dx_d));
+                * (s7_t02 * s7_t05 * 30517.578 * (-s1_t1 * dy_d - s3_t2 * dx_d)
+                    + dy_d * s7_t08);
         let p_knuckle_m2_uz = p_knuckle_az + s7_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s7_t09 + dx * (dx_d * s7_t09 - 15.625 * s7_t03 * q1_d));
@@ -8357,13 +8349,12 @@ pub mod f32 {
         let s8_t10 = dl_d * s8_t08;
         let p_knuckle_m3_ux = dx * s8_t10
             + s3_t0
-                * (dx_d * s8_t08
-                    + s8_t02 * s8_t05 * 302655.6 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + s8_t07 * q1_d);
+                * (s8_t02 * s8_t05 * 302655.6 * (-s1_t0 * dx_d - s3_t2 * dy_d)
+                    + dx_d * s8_t08 + s8_t07 * q1_d);
         let p_knuckle_m3_uy = dy * s8_t10
             + s3_t0
-                * (dy_d * s8_t08
-                    + s8_t02 * s8_t05 * 302655.6 * (-s1_t1 * dy_d - s3_t2 * dx_d));
+                * (s8_t02 * s8_t05 * 302655.6 * (-s1_t1 * dy_d - s3_t2 * dx_d)
+                    + dy_d * s8_t08);
         let p_knuckle_m3_uz = p_knuckle_az + s8_t07 * dl_d
             + s3_t0
                 * (dy * dy_d * s8_t09
@@ -8439,7 +8430,7 @@ pub mod f32 {
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
                     * ((s1_t1 * s2_t2 + 125.0) * p_soft_ny
-                        + dy * (s16_t00 * p_tip_nz + dx * s2_t2 * p_soft_nx)
+                        + dy * (dx * s2_t2 * p_soft_nx + s16_t00 * p_tip_nz)
                         + s3_t0
                             * (s3_t1
                                 * (dx * dx * dx * dx * s16_t19

@@ -139,24 +139,24 @@ pub mod f64 {
             - s1_t08 * fk_sec1_r02;
         let fk_sec2_r02 = fk_sec1_r02 + s1_t07 * fk_sec1_r00 + s1_t08 * fk_sec1_r01
             + fk_sec1_r02 * s1_t16;
-        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t11 + fk_sec1_r11 * s1_t12
-            - s1_t07 * fk_sec1_r12;
-        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r10 * s1_t12 + fk_sec1_r11 * s1_t13
-            - s1_t08 * fk_sec1_r12;
-        let fk_sec2_r12 = fk_sec1_r12 + s1_t07 * fk_sec1_r10 + s1_t08 * fk_sec1_r11
-            + fk_sec1_r12 * s1_t16;
-        let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t11 + fk_sec1_r21 * s1_t12
-            - s1_t07 * fk_sec1_r22;
-        let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r20 * s1_t12 + fk_sec1_r21 * s1_t13
-            - s1_t08 * fk_sec1_r22;
-        let fk_sec2_r22 = fk_sec1_r22 + s1_t07 * fk_sec1_r20 + s1_t08 * fk_sec1_r21
-            + fk_sec1_r22 * s1_t16;
+        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r11 * s1_t12 - s1_t07 * fk_sec1_r12
+            + fk_sec1_r10 * s1_t11;
+        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t13 - s1_t08 * fk_sec1_r12
+            + fk_sec1_r10 * s1_t12;
+        let fk_sec2_r12 = fk_sec1_r12 + s1_t08 * fk_sec1_r11 + fk_sec1_r12 * s1_t16
+            + s1_t07 * fk_sec1_r10;
+        let fk_sec2_r20 = fk_sec1_r20 - s1_t07 * fk_sec1_r22 + fk_sec1_r20 * s1_t11
+            + fk_sec1_r21 * s1_t12;
+        let fk_sec2_r21 = fk_sec1_r21 - s1_t08 * fk_sec1_r22 + fk_sec1_r20 * s1_t12
+            + fk_sec1_r21 * s1_t13;
+        let fk_sec2_r22 = fk_sec1_r22 + fk_sec1_r22 * s1_t16 + s1_t07 * fk_sec1_r20
+            + s1_t08 * fk_sec1_r21;
         let fk_sec2_px = fk_sec1_px + fk_sec1_r00 * s1_t14 + fk_sec1_r01 * s1_t15
             + s1_t06 * fk_sec1_r02;
-        let fk_sec2_py = fk_sec1_py + fk_sec1_r10 * s1_t14 + fk_sec1_r11 * s1_t15
-            + s1_t06 * fk_sec1_r12;
-        let fk_sec2_pz = fk_sec1_pz + fk_sec1_r20 * s1_t14 + fk_sec1_r21 * s1_t15
-            + s1_t06 * fk_sec1_r22;
+        let fk_sec2_py = fk_sec1_py + fk_sec1_r11 * s1_t15 + s1_t06 * fk_sec1_r12
+            + fk_sec1_r10 * s1_t14;
+        let fk_sec2_pz = fk_sec1_pz + s1_t06 * fk_sec1_r22 + fk_sec1_r20 * s1_t14
+            + fk_sec1_r21 * s1_t15;
         // outputs
         [
             [fk_sec2_r00, fk_sec2_r01, fk_sec2_r02, fk_sec2_px],
@@ -224,28 +224,28 @@ pub mod f64 {
         let s1_t13 = s1_t00 * s1_t12;
         let s1_t14 = s1_t01 * s1_t12;
         let s1_t15 = dx2 * fk_sec1_r00 + dy2 * fk_sec1_r01;
-        let s1_t16 = dx2 * fk_sec1_r10 + dy2 * fk_sec1_r11;
+        let s1_t16 = dy2 * fk_sec1_r11 + dx2 * fk_sec1_r10;
         let s1_t17 = dx2 * fk_sec1_r20 + dy2 * fk_sec1_r21;
-        let s1_t18 = dy2 * s1_t06;
-        let s1_t19 = dx2 * s1_t06;
+        let s1_t18 = dx2 * s1_t06;
+        let s1_t19 = dy2 * s1_t06;
         let fk_sec2_r00 = fk_sec1_r00 + fk_sec1_r00 * s1_t13
-            - dx2 * (s1_t09 + fk_sec1_r01 * s1_t18);
+            - dx2 * (s1_t09 + fk_sec1_r01 * s1_t19);
         let fk_sec2_r01 = fk_sec1_r01 + fk_sec1_r01 * s1_t14
-            - dy2 * (s1_t09 + fk_sec1_r00 * s1_t19);
+            - dy2 * (s1_t09 + fk_sec1_r00 * s1_t18);
         let fk_sec2_r02 = fk_sec1_r02 + s1_t07 * s1_t15
             - 0.5 * s1_t05 * s1_t02 * fk_sec1_r02;
         let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t13
-            - dx2 * (s1_t10 + fk_sec1_r11 * s1_t18);
+            - dx2 * (s1_t10 + fk_sec1_r11 * s1_t19);
         let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t14
-            - dy2 * (s1_t10 + fk_sec1_r10 * s1_t19);
-        let fk_sec2_r12 = fk_sec1_r12 + s1_t07 * s1_t16
-            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r12;
+            - dy2 * (s1_t10 + fk_sec1_r10 * s1_t18);
+        let fk_sec2_r12 = fk_sec1_r12 - 0.5 * s1_t05 * s1_t02 * fk_sec1_r12
+            + s1_t07 * s1_t16;
         let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t13
-            - dx2 * (s1_t11 + fk_sec1_r21 * s1_t18);
+            - dx2 * (s1_t11 + fk_sec1_r21 * s1_t19);
         let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r21 * s1_t14
-            - dy2 * (s1_t11 + fk_sec1_r20 * s1_t19);
-        let fk_sec2_r22 = fk_sec1_r22 + s1_t07 * s1_t17
-            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r22;
+            - dy2 * (s1_t11 + fk_sec1_r20 * s1_t18);
+        let fk_sec2_r22 = fk_sec1_r22 - 0.5 * s1_t05 * s1_t02 * fk_sec1_r22
+            + s1_t07 * s1_t17;
         let fk_sec2_px = fk_sec1_px + s1_t08 * fk_sec1_r02 + s1_t05 * 0.028 * s1_t15;
         let fk_sec2_py = fk_sec1_py + s1_t08 * fk_sec1_r12 + s1_t05 * 0.028 * s1_t16;
         let fk_sec2_pz = fk_sec1_pz + s1_t08 * fk_sec1_r22 + s1_t05 * 0.028 * s1_t17;
@@ -259,97 +259,97 @@ pub mod f64 {
         let s2_t06 = -0.028 * s1_t05;
         let s2_t07 = -0.01575 * s0_t03 * s2_t00;
         let s2_t08 = -0.063 * s2_t01;
-        let s2_t09 = fk_sec1_pz - fk_sec2_pz;
-        let s2_t10 = fk_sec1_py - fk_sec2_py;
-        let s2_t11 = fk_sec1_r11 * s2_t09;
-        let s2_t12 = fk_sec1_r21 * s2_t10;
-        let s2_t13 = fk_sec1_px - fk_sec2_px;
-        let s2_t14 = fk_sec1_r20 * s2_t13;
-        let s2_t15 = fk_sec1_r00 * s2_t09;
-        let s2_t16 = fk_sec1_r01 * s2_t10;
-        let s2_t17 = fk_sec1_r11 * s2_t13;
-        let s2_t18 = s2_t02 * fk_sec1_r01;
-        let s2_t19 = s2_t02 * fk_sec1_r00;
-        let s2_t20 = s2_t02 * fk_sec1_r11;
-        let s2_t21 = s2_t02 * fk_sec1_r10;
-        let s2_t22 = s2_t02 * fk_sec1_r21;
-        let s2_t23 = s2_t02 * fk_sec1_r20;
-        let s2_t24 = s2_t04 * fk_sec2_r01;
-        let s2_t25 = s2_t04 * fk_sec2_r00;
-        let s2_t26 = s2_t04 * fk_sec2_r11;
-        let s2_t27 = s2_t04 * fk_sec2_r10;
-        let s2_t28 = s2_t04 * fk_sec2_r21;
-        let s2_t29 = s2_t04 * fk_sec2_r20;
-        let s2_t30 = dx1 * dy1 * s2_t07;
-        let s2_t31 = fk_sec1_r02 * s0_t09;
-        let s2_t32 = fk_sec1_r12 * s0_t09;
-        let s2_t33 = fk_sec1_r22 * s0_t09;
-        let s2_t34 = fk_sec2_r02 * s1_t12;
-        let s2_t35 = fk_sec2_r12 * s1_t12;
-        let s2_t36 = fk_sec2_r22 * s1_t12;
-        let s2_t37 = fk_sec1_r10 * s2_t09 - fk_sec1_r20 * s2_t10;
-        let s2_t38 = 0.5 * s0_t04 * s2_t37 - s2_t01 * s2_t37;
-        let s2_t39 = -0.5 * s0_t04 * (fk_sec1_r12 * s2_t09 - fk_sec1_r22 * s2_t10);
-        let s2_t40 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t09 - fk_sec1_r22 * s2_t13);
-        let s2_t41 = fk_sec1_r01 * s2_t09 - fk_sec1_r21 * s2_t13;
-        let s2_t42 = 0.5 * s0_t04 * s2_t41 - s2_t01 * s2_t41;
-        let s2_t43 = fk_sec1_r00 * s2_t10 - fk_sec1_r10 * s2_t13;
-        let s2_t44 = 0.5 * s0_t04 * s2_t43 - s2_t01 * s2_t43;
-        let s2_t45 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t10 - fk_sec1_r12 * s2_t13);
-        let s2_t46 = s2_t11 - s2_t12;
-        let s2_t47 = 0.5 * s0_t04 * s2_t46 - s2_t01 * s2_t46;
-        let s2_t48 = s2_t15 - s2_t14;
+        let s2_t09 = 0.014 * s1_t04 * s2_t05;
+        let s2_t10 = fk_sec1_px - fk_sec2_px;
+        let s2_t11 = fk_sec1_py - fk_sec2_py;
+        let s2_t12 = s2_t02 * fk_sec1_r01;
+        let s2_t13 = s2_t02 * fk_sec1_r00;
+        let s2_t14 = s2_t04 * fk_sec2_r01;
+        let s2_t15 = s2_t04 * fk_sec2_r00;
+        let s2_t16 = s2_t04 * fk_sec2_r11;
+        let s2_t17 = s2_t04 * fk_sec2_r10;
+        let s2_t18 = s2_t04 * fk_sec2_r21;
+        let s2_t19 = s2_t04 * fk_sec2_r20;
+        let s2_t20 = fk_sec1_pz - fk_sec2_pz;
+        let s2_t21 = fk_sec1_r11 * s2_t20;
+        let s2_t22 = fk_sec1_r00 * s2_t20;
+        let s2_t23 = fk_sec1_r01 * s2_t11;
+        let s2_t24 = fk_sec1_r11 * s2_t10;
+        let s2_t25 = s2_t02 * fk_sec1_r11;
+        let s2_t26 = fk_sec1_r02 * s0_t09;
+        let s2_t27 = fk_sec2_r02 * s1_t12;
+        let s2_t28 = fk_sec2_r12 * s1_t12;
+        let s2_t29 = fk_sec2_r22 * s1_t12;
+        let s2_t30 = fk_sec1_r12 * s0_t09;
+        let s2_t31 = fk_sec1_r22 * s0_t09;
+        let s2_t32 = s2_t06 + s1_t00 * s2_t09;
+        let s2_t33 = s2_t06 + s1_t01 * s2_t09;
+        let s2_t34 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t20 - fk_sec1_r22 * s2_t10);
+        let s2_t35 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t11 - fk_sec1_r12 * s2_t10);
+        let s2_t36 = -0.5 * s0_t04 * (fk_sec1_r12 * s2_t20 - fk_sec1_r22 * s2_t11);
+        let s2_t37 = 0.056 * s2_t03;
+        let s2_t38 = fk_sec1_r02 * s2_t37;
+        let s2_t39 = s2_t23 - s2_t24;
+        let s2_t40 = 0.5 * s0_t04 * s2_t39 - s2_t01 * s2_t39;
+        let s2_t41 = fk_sec1_r12 * s2_t37;
+        let s2_t42 = fk_sec1_r21 * s2_t11;
+        let s2_t43 = fk_sec1_r20 * s2_t10;
+        let s2_t44 = s2_t02 * fk_sec1_r10;
+        let s2_t45 = s2_t02 * fk_sec1_r21;
+        let s2_t46 = s2_t02 * fk_sec1_r20;
+        let s2_t47 = dx1 * dy1 * s2_t07;
+        let s2_t48 = fk_sec1_r10 * s2_t20 - fk_sec1_r20 * s2_t11;
         let s2_t49 = 0.5 * s0_t04 * s2_t48 - s2_t01 * s2_t48;
-        let s2_t50 = s2_t16 - s2_t17;
+        let s2_t50 = fk_sec1_r01 * s2_t20 - fk_sec1_r21 * s2_t10;
         let s2_t51 = 0.5 * s0_t04 * s2_t50 - s2_t01 * s2_t50;
-        let s2_t52 = 0.014 * s1_t04 * s2_t05;
-        let s2_t53 = dy2 * s2_t52;
-        let s2_t54 = 0.056 * s2_t03;
-        let s2_t55 = fk_sec1_r02 * s2_t54;
-        let s2_t56 = s2_t06 + s1_t00 * s2_t52;
-        let s2_t57 = fk_sec1_r12 * s2_t54;
-        let s2_t58 = fk_sec1_r22 * s2_t54;
-        let s2_t59 = dx2 * s2_t52;
-        let s2_t60 = s2_t06 + s1_t01 * s2_t52;
+        let s2_t52 = fk_sec1_r00 * s2_t11 - fk_sec1_r10 * s2_t10;
+        let s2_t53 = 0.5 * s0_t04 * s2_t52 - s2_t01 * s2_t52;
+        let s2_t54 = dx2 * s2_t09;
+        let s2_t55 = dy2 * s2_t09;
+        let s2_t56 = s2_t21 - s2_t42;
+        let s2_t57 = 0.5 * s0_t04 * s2_t56 - s2_t01 * s2_t56;
+        let s2_t58 = s2_t22 - s2_t43;
+        let s2_t59 = 0.5 * s0_t04 * s2_t58 - s2_t01 * s2_t58;
+        let s2_t60 = fk_sec1_r22 * s2_t37;
         [
             [
-                s0_t08 + s0_t00 * s2_t07 + s2_t12 + dy1 * (dx1 * s2_t38 + s2_t39)
-                    + s0_t01 * s2_t47 - s2_t11,
-                s2_t30 + s2_t37 - s0_t00 * s2_t38 - dx1 * (s2_t39 + dy1 * s2_t47),
-                -dx2 * (fk_sec1_r01 * s2_t53 + s2_t55) - fk_sec1_r00 * s2_t56,
-                -dy2 * (s2_t55 + fk_sec1_r00 * s2_t59) - fk_sec1_r01 * s2_t60,
+                s0_t08 + s0_t00 * s2_t07 - s2_t21 + s2_t42
+                    + dy1 * (s2_t36 + dx1 * s2_t49) + s0_t01 * s2_t57,
+                s2_t47 + s2_t48 - s0_t00 * s2_t49 - dx1 * (s2_t36 + dy1 * s2_t57),
+                -fk_sec1_r00 * s2_t32 - dx2 * (s2_t38 + fk_sec1_r01 * s2_t55),
+                -dy2 * (s2_t38 + fk_sec1_r00 * s2_t54) - fk_sec1_r01 * s2_t33,
             ],
             [
-                s2_t30 + s2_t41 - s0_t01 * s2_t42 - dy1 * (s2_t40 + dx1 * s2_t49),
-                s0_t08 + s0_t01 * s2_t07 + s2_t14 + dx1 * (s2_t40 + dy1 * s2_t42)
-                    + s0_t00 * s2_t49 - s2_t15,
-                -dx2 * (fk_sec1_r11 * s2_t53 + s2_t57) - fk_sec1_r10 * s2_t56,
-                -dy2 * (s2_t57 + fk_sec1_r10 * s2_t59) - fk_sec1_r11 * s2_t60,
+                s2_t47 + s2_t50 - s0_t01 * s2_t51 - dy1 * (s2_t34 + dx1 * s2_t59),
+                s0_t08 + s0_t01 * s2_t07 - s2_t22 + s2_t43
+                    + dx1 * (s2_t34 + dy1 * s2_t51) + s0_t00 * s2_t59,
+                -dx2 * (s2_t41 + fk_sec1_r11 * s2_t55) - fk_sec1_r10 * s2_t32,
+                -fk_sec1_r11 * s2_t33 - dy2 * (s2_t41 + fk_sec1_r10 * s2_t54),
             ],
             [
-                dx1 * s2_t08 + s2_t17 + dy1 * (dx1 * s2_t44 + s2_t45) + s0_t01 * s2_t51
-                    - s2_t16,
-                dy1 * s2_t08 + s2_t43 - s0_t00 * s2_t44 - dx1 * (s2_t45 + dy1 * s2_t51),
-                -dx2 * (fk_sec1_r21 * s2_t53 + s2_t58) - fk_sec1_r20 * s2_t56,
-                -dy2 * (s2_t58 + fk_sec1_r20 * s2_t59) - fk_sec1_r21 * s2_t60,
+                dx1 * s2_t08 + s2_t24 + s0_t01 * s2_t40 - s2_t23
+                    + dy1 * (s2_t35 + dx1 * s2_t53),
+                dy1 * s2_t08 + s2_t52 - s0_t00 * s2_t53 - dx1 * (s2_t35 + dy1 * s2_t40),
+                -dx2 * (fk_sec1_r21 * s2_t55 + s2_t60) - fk_sec1_r20 * s2_t32,
+                -dy2 * (s2_t60 + fk_sec1_r20 * s2_t54) - fk_sec1_r21 * s2_t33,
             ],
             [
-                fk_sec1_r01 - s0_t01 * s2_t18 - dy1 * (s2_t31 + dx1 * s2_t19),
-                s0_t00 * s2_t19 - fk_sec1_r00 + dx1 * (dy1 * s2_t18 + s2_t31),
-                fk_sec2_r01 - s1_t01 * s2_t24 - dy2 * (s2_t34 + dx2 * s2_t25),
-                s1_t00 * s2_t25 - fk_sec2_r00 + dx2 * (dy2 * s2_t24 + s2_t34),
+                fk_sec1_r01 - s0_t01 * s2_t12 - dy1 * (s2_t26 + dx1 * s2_t13),
+                s0_t00 * s2_t13 - fk_sec1_r00 + dx1 * (dy1 * s2_t12 + s2_t26),
+                fk_sec2_r01 - s1_t01 * s2_t14 - dy2 * (s2_t27 + dx2 * s2_t15),
+                s1_t00 * s2_t15 - fk_sec2_r00 + dx2 * (dy2 * s2_t14 + s2_t27),
             ],
             [
-                fk_sec1_r11 - s0_t01 * s2_t20 - dy1 * (s2_t32 + dx1 * s2_t21),
-                s0_t00 * s2_t21 - fk_sec1_r10 + dx1 * (dy1 * s2_t20 + s2_t32),
-                fk_sec2_r11 - s1_t01 * s2_t26 - dy2 * (s2_t35 + dx2 * s2_t27),
-                s1_t00 * s2_t27 - fk_sec2_r10 + dx2 * (dy2 * s2_t26 + s2_t35),
+                fk_sec1_r11 - s0_t01 * s2_t25 - dy1 * (s2_t30 + dx1 * s2_t44),
+                dx1 * (dy1 * s2_t25 + s2_t30) - fk_sec1_r10 + s0_t00 * s2_t44,
+                fk_sec2_r11 - s1_t01 * s2_t16 - dy2 * (s2_t28 + dx2 * s2_t17),
+                s1_t00 * s2_t17 - fk_sec2_r10 + dx2 * (dy2 * s2_t16 + s2_t28),
             ],
             [
-                fk_sec1_r21 - s0_t01 * s2_t22 - dy1 * (s2_t33 + dx1 * s2_t23),
-                s0_t00 * s2_t23 - fk_sec1_r20 + dx1 * (dy1 * s2_t22 + s2_t33),
-                fk_sec2_r21 - s1_t01 * s2_t28 - dy2 * (s2_t36 + dx2 * s2_t29),
-                s1_t00 * s2_t29 - fk_sec2_r20 + dx2 * (dy2 * s2_t28 + s2_t36),
+                fk_sec1_r21 - s0_t01 * s2_t45 - dy1 * (s2_t31 + dx1 * s2_t46),
+                s0_t00 * s2_t46 - fk_sec1_r20 + dx1 * (s2_t31 + dy1 * s2_t45),
+                fk_sec2_r21 - s1_t01 * s2_t18 - dy2 * (s2_t29 + dx2 * s2_t19),
+                s1_t00 * s2_t19 - fk_sec2_r20 + dx2 * (dy2 * s2_t18 + s2_t29),
             ],
         ]
     }
@@ -544,8 +544,8 @@ pub mod f64 {
         let t067 = dx1 * t001;
         let t068 = t008 * t009;
         let t069 = dy1 * t000;
-        let t070 = t018 + t022;
-        let t071 = t008 + t028 * t064;
+        let t070 = t008 + t028 * t064;
+        let t071 = t018 + t022;
         let t072 = 2.2036970048440567e-11 * t032 * t032 * t045 * t045;
         let t073 = 8.293393302174516e-7 * t034 * t034 * t047 * t047;
         let t074 = t025 * t039;
@@ -564,8 +564,8 @@ pub mod f64 {
         let t087 = t054 * t042 * t042 * t042;
         let t088 = 1.072535421333182e-6 * t043;
         let t089 = 2.294288419533261e-7 * t043 * t054 * t054;
-        let t090 = 0.01183419246269048 * t039 + t071;
-        let t091 = 0.044165807537309525 * t044 + t071;
+        let t090 = 0.01183419246269048 * t039 + t070;
+        let t091 = 0.044165807537309525 * t044 + t070;
         let t092 = (4.419869722764113e-8 * t032 * t032 * t032 * t032
             + 8.574319427772357e-6 * t034 * t034 * t034 * t034)
             + (t028 * t072 + t028 * t073);
@@ -614,8 +614,8 @@ pub mod f64 {
                 - 1.8707405437363424e-6 * t084 + 9.353702718681712e-7 * t125);
         let t133 = -1.375554311151521e-8 * t029;
         let t134 = -2.6685044568884863e-6 * t029;
-        let t135 = t037 * t049 * (3.4388857778788026e-9 * t070 + t133)
-            + t042 * t054 * (6.671261142221216e-7 * t070 + t134);
+        let t135 = t037 * t049 * (3.4388857778788026e-9 * t071 + t133)
+            + t042 * t054 * (6.671261142221216e-7 * t071 + t134);
         let t136 = t112 + t128;
         let t137 = (t026 * t064 + t027 * t064)
             + ((t010 * t023 + t010 * t062) + t010 * t104);
@@ -1750,142 +1750,142 @@ pub mod f64 {
         let s38_t18 = s0_t0 * s1_t2 - 1.0;
         let s38_t19 = dx1 * dy1 * s1_t2;
         let s38_t20 = 0.063 * s1_t1;
-        let s38_t21 = s0_t4 * s38_t20
+        let s38_t21 = 0.027471506281091275 * s9_t08;
+        let s38_t22 = 0.0005284937189087325 * s8_t11;
+        let s38_t23 = 0.005416523478440478 * s38_t14;
+        let s38_t24 = 2.7920966003968674e-5 * s38_t11;
+        let s38_t25 = s38_t20 + s0_t4 * s38_t01;
+        let s38_t26 = s0_t4 * s38_t20
             - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s3_t03);
-        let s38_t22 = 0.027471506281091275 * s9_t08;
-        let s38_t23 = 0.0005284937189087325 * s8_t11;
-        let s38_t24 = 0.005416523478440478 * s38_t14;
-        let s38_t25 = 2.7920966003968674e-5 * s38_t11;
-        let s38_t26 = s38_t20 + s0_t4 * s38_t01;
         let s38_t27 = s8_t10 + s8_t01 * s38_t12;
         let s38_t28 = s9_t07 + s8_t01 * s38_t15;
         let s38_t29 = s38_t02 + s0_t1 * s38_t06;
         let s38_t30 = s38_t03 + s0_t1 * s38_t09;
         let s38_t31 = -0.5 * dx1 * s1_t0;
-        let s38_t32 = 0.030905444566227677 * s7_t04;
-        let s38_t33 = 0.0005945554337723238 * s6_t04;
-        let s38_t34 = 0.006093588913245534 * s38_t08;
-        let s38_t35 = 3.1411086754464745e-5 * s38_t05;
-        let s38_t36 = -s38_t19;
+        let s38_t32 = -s38_t19;
+        let s38_t33 = 0.030905444566227677 * s7_t04;
+        let s38_t34 = 0.0005945554337723238 * s6_t04;
+        let s38_t35 = 0.006093588913245534 * s38_t08;
+        let s38_t36 = 3.1411086754464745e-5 * s38_t05;
         let s38_t37 = s1_t0 * 0.5 * dy1;
         let s38_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s38_t17;
-        let s38_t39 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
-        let s38_t40 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
-        let s38_t41 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t21;
-        let s38_t42 = -s4_t0 * s38_t39 - dx1 * (s38_t26 + s0_t1 * s38_t39);
-        let s38_t43 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t21;
-        let s38_t44 = -s17_t0 * s38_t39 - dy1 * (s38_t26 + s0_t0 * s38_t39);
-        let s38_t45 = s38_t32 * tv0_cq_base_m2_fbz + s38_t33 * tv0_cq_base_m1_fbz;
-        let s38_t46 = s38_t22 * tv0_cq_sec1_m2_fbz + s38_t23 * tv0_cq_sec1_m1_fbz;
-        let s38_t47 = s38_t32 * tv1_cq_base_m2_fbz + s38_t33 * tv1_cq_base_m1_fbz;
-        let s38_t48 = s38_t22 * tv1_cq_sec1_m2_fbz + s38_t23 * tv1_cq_sec1_m1_fbz;
-        let s38_t49 = s38_t22 * tv2_cq_sec1_m2_fbz + s38_t23 * tv2_cq_sec1_m1_fbz;
-        let s38_t50 = s38_t22 * tv3_cq_sec1_m2_fbz + s38_t23 * tv3_cq_sec1_m1_fbz;
-        let s38_t51 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
+        let s38_t39 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
             + s38_t00 * s38_t06 * tv0_cq_base_m1_fby;
+        let s38_t40 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
+        let s38_t41 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t26);
+        let s38_t42 = tv1_cq_base_m2_fbz * s38_t33 + tv1_cq_base_m1_fbz * s38_t34;
+        let s38_t43 = tv0_cq_base_m2_fbz * s38_t33 + tv0_cq_base_m1_fbz * s38_t34;
+        let s38_t44 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t26;
+        let s38_t45 = -s4_t0 * s38_t40 - dx1 * (s38_t25 + s0_t1 * s38_t40);
+        let s38_t46 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t26;
+        let s38_t47 = -s17_t0 * s38_t40 - dy1 * (s38_t25 + s0_t0 * s38_t40);
+        let s38_t48 = s38_t21 * tv0_cq_sec1_m2_fbz + s38_t22 * tv0_cq_sec1_m1_fbz;
+        let s38_t49 = s38_t21 * tv1_cq_sec1_m2_fbz + s38_t22 * tv1_cq_sec1_m1_fbz;
+        let s38_t50 = s38_t21 * tv2_cq_sec1_m2_fbz + s38_t22 * tv2_cq_sec1_m1_fbz;
+        let s38_t51 = s38_t21 * tv3_cq_sec1_m2_fbz + s38_t22 * tv3_cq_sec1_m1_fbz;
         [
             [
                 0.5
                     * (s38_t04 * tv0_cq_sec1_ny + s38_t10 * tv0_cq_base_m2_fbx
                         + s38_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s38_t37
-                        + tv0_cq_sec1_fy * s38_t40 + tv0_cq_sec1_fx * s38_t41
-                        + tv0_cq_sec1_fz * s38_t42 + s38_t51 + s38_t36 * tv0_cq_sec1_nx
-                        - dx1 * s38_t45),
+                        + s38_t39 + tv0_cq_sec1_nx * s38_t32 + tv0_cq_sec1_fy * s38_t41
+                        - dx1 * s38_t43 + tv0_cq_sec1_fx * s38_t44
+                        + tv0_cq_sec1_fz * s38_t45),
                 0.5
                     * (s38_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s38_t37
-                        + tv1_cq_sec1_fy * s38_t40 + tv1_cq_sec1_fx * s38_t41
-                        + tv1_cq_sec1_fz * s38_t42
-                        - dx1
-                            * (dy1
-                                * (s38_t34 * tv1_cq_base_m2_fby
-                                    + s38_t35 * tv1_cq_base_m1_fby) + s38_t47)
                         + s38_t10 * tv0_cq_base_m2_fby + s38_t07 * tv0_cq_base_m1_fby
-                        + s38_t36 * tv1_cq_sec1_nx),
+                        + tv1_cq_sec1_nx * s38_t32 + tv1_cq_sec1_fy * s38_t41
+                        + tv1_cq_sec1_fx * s38_t44 + tv1_cq_sec1_fz * s38_t45
+                        - dx1
+                            * (s38_t42
+                                + dy1
+                                    * (tv1_cq_base_m2_fby * s38_t35
+                                        + tv1_cq_base_m1_fby * s38_t36))),
                 0.5
                     * (s38_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s38_t37
-                        + tv2_cq_sec1_fy * s38_t40 + tv2_cq_sec1_fx * s38_t41
-                        + tv2_cq_sec1_fz * s38_t42 + s38_t36 * tv2_cq_sec1_nx),
+                        + tv2_cq_sec1_nx * s38_t32 + tv2_cq_sec1_fy * s38_t41
+                        + tv2_cq_sec1_fx * s38_t44 + tv2_cq_sec1_fz * s38_t45),
                 0.5
                     * (s38_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s38_t37
-                        + tv3_cq_sec1_fy * s38_t40 + tv3_cq_sec1_fx * s38_t41
-                        + tv3_cq_sec1_fz * s38_t42 + s38_t36 * tv3_cq_sec1_nx),
+                        + tv3_cq_sec1_nx * s38_t32 + tv3_cq_sec1_fy * s38_t41
+                        + tv3_cq_sec1_fx * s38_t44 + tv3_cq_sec1_fz * s38_t45),
             ],
             [
                 0.5
-                    * (s38_t30 * tv0_cq_base_m2_fby + s38_t29 * tv0_cq_base_m1_fby
-                        + s38_t31 * tv0_cq_sec1_nz + s38_t18 * tv0_cq_sec1_nx
-                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t40
-                        + tv0_cq_sec1_fy * s38_t43 + tv0_cq_sec1_fz * s38_t44
+                    * (tv0_cq_base_m2_fby * s38_t30 + tv0_cq_base_m1_fby * s38_t29
+                        + tv0_cq_sec1_nz * s38_t31 + s38_t18 * tv0_cq_sec1_nx
+                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t41
+                        + tv0_cq_sec1_fy * s38_t46 + tv0_cq_sec1_fz * s38_t47
                         - dy1
                             * (dx1
-                                * (s38_t34 * tv0_cq_base_m2_fbx
-                                    + s38_t35 * tv0_cq_base_m1_fbx) + s38_t45)),
+                                * (tv0_cq_base_m2_fbx * s38_t35
+                                    + tv0_cq_base_m1_fbx * s38_t36) + s38_t43)),
                 0.5
-                    * (s38_t30 * tv1_cq_base_m2_fby + s38_t29 * tv1_cq_base_m1_fby
-                        + s38_t31 * tv1_cq_sec1_nz + s38_t18 * tv1_cq_sec1_nx
-                        + s38_t19 * tv1_cq_sec1_ny + tv1_cq_sec1_fx * s38_t40
-                        + tv1_cq_sec1_fy * s38_t43 + tv1_cq_sec1_fz * s38_t44 + s38_t51
-                        - dy1 * s38_t47),
+                    * (tv1_cq_base_m2_fby * s38_t30 + tv1_cq_base_m1_fby * s38_t29
+                        + tv1_cq_sec1_nz * s38_t31 + s38_t18 * tv1_cq_sec1_nx
+                        + s38_t19 * tv1_cq_sec1_ny + s38_t39 + tv1_cq_sec1_fx * s38_t41
+                        - dy1 * s38_t42 + tv1_cq_sec1_fy * s38_t46
+                        + tv1_cq_sec1_fz * s38_t47),
                 0.5
-                    * (s38_t31 * tv2_cq_sec1_nz + s38_t18 * tv2_cq_sec1_nx
-                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t40
-                        + tv2_cq_sec1_fy * s38_t43 + tv2_cq_sec1_fz * s38_t44),
+                    * (tv2_cq_sec1_nz * s38_t31 + s38_t18 * tv2_cq_sec1_nx
+                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t41
+                        + tv2_cq_sec1_fy * s38_t46 + tv2_cq_sec1_fz * s38_t47),
                 0.5
-                    * (s38_t31 * tv3_cq_sec1_nz + s38_t18 * tv3_cq_sec1_nx
-                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t40
-                        + tv3_cq_sec1_fy * s38_t43 + tv3_cq_sec1_fz * s38_t44),
+                    * (tv3_cq_sec1_nz * s38_t31 + s38_t18 * tv3_cq_sec1_nx
+                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t41
+                        + tv3_cq_sec1_fy * s38_t46 + tv3_cq_sec1_fz * s38_t47),
             ],
             [
                 0.5
                     * (s38_t16 * tv0_cq_sec1_m2_fbx + s38_t13 * tv0_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv0_cq_sec1_m2_fby
-                                    + s38_t25 * tv0_cq_sec1_m1_fby) + s38_t46)),
+                                * (s38_t23 * tv0_cq_sec1_m2_fby
+                                    + s38_t24 * tv0_cq_sec1_m1_fby) + s38_t48)),
                 0.5
                     * (s38_t16 * tv1_cq_sec1_m2_fbx + s38_t13 * tv1_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv1_cq_sec1_m2_fby
-                                    + s38_t25 * tv1_cq_sec1_m1_fby) + s38_t48)),
+                                * (s38_t23 * tv1_cq_sec1_m2_fby
+                                    + s38_t24 * tv1_cq_sec1_m1_fby) + s38_t49)),
                 0.5
                     * (s38_t16 * tv2_cq_sec1_m2_fbx + s38_t13 * tv2_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv2_cq_sec1_m2_fby
-                                    + s38_t25 * tv2_cq_sec1_m1_fby) + s38_t49)),
+                                * (s38_t23 * tv2_cq_sec1_m2_fby
+                                    + s38_t24 * tv2_cq_sec1_m1_fby) + s38_t50)),
                 0.5
                     * (s38_t16 * tv3_cq_sec1_m2_fbx + s38_t13 * tv3_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv3_cq_sec1_m2_fby
-                                    + s38_t25 * tv3_cq_sec1_m1_fby) + s38_t50)),
+                                * (s38_t23 * tv3_cq_sec1_m2_fby
+                                    + s38_t24 * tv3_cq_sec1_m1_fby) + s38_t51)),
             ],
             [
                 0.5
                     * (s38_t28 * tv0_cq_sec1_m2_fby + s38_t27 * tv0_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv0_cq_sec1_m2_fbx
-                                    + s38_t25 * tv0_cq_sec1_m1_fbx) + s38_t46)),
+                                * (s38_t23 * tv0_cq_sec1_m2_fbx
+                                    + s38_t24 * tv0_cq_sec1_m1_fbx) + s38_t48)),
                 0.5
                     * (s38_t28 * tv1_cq_sec1_m2_fby + s38_t27 * tv1_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv1_cq_sec1_m2_fbx
-                                    + s38_t25 * tv1_cq_sec1_m1_fbx) + s38_t48)),
+                                * (s38_t23 * tv1_cq_sec1_m2_fbx
+                                    + s38_t24 * tv1_cq_sec1_m1_fbx) + s38_t49)),
                 0.5
                     * (s38_t28 * tv2_cq_sec1_m2_fby + s38_t27 * tv2_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv2_cq_sec1_m2_fbx
-                                    + s38_t25 * tv2_cq_sec1_m1_fbx) + s38_t49)),
+                                * (s38_t23 * tv2_cq_sec1_m2_fbx
+                                    + s38_t24 * tv2_cq_sec1_m1_fbx) + s38_t50)),
                 0.5
                     * (s38_t28 * tv3_cq_sec1_m2_fby + s38_t27 * tv3_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv3_cq_sec1_m2_fbx
-                                    + s38_t25 * tv3_cq_sec1_m1_fbx) + s38_t50)),
+                                * (s38_t23 * tv3_cq_sec1_m2_fbx
+                                    + s38_t24 * tv3_cq_sec1_m1_fbx) + s38_t51)),
             ],
         ]
     }
@@ -1999,8 +1999,8 @@ pub mod f64 {
         let s0_t089 = dx1 * s0_t001;
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t018 + s0_t022;
-        let s0_t093 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t092 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t093 = s0_t018 + s0_t022;
         let s0_t094 = s0_t000 * s0_t022;
         let s0_t095 = s0_t032 * s0_t049 * s0_t049;
         let s0_t096 = s0_t049 * s0_t051;
@@ -2021,8 +2021,8 @@ pub mod f64 {
         let s0_t111 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
         let s0_t112 = 6.671261142221216e-7 * s0_t109;
         let s0_t113 = -2.145070842666364e-6 * s0_t046;
-        let s0_t114 = s0_t042 + s0_t093;
-        let s0_t115 = s0_t048 + s0_t093;
+        let s0_t114 = s0_t042 + s0_t092;
+        let s0_t115 = s0_t048 + s0_t092;
         let s0_t116 = 5.16780141620658e-9 * s0_t101 + 3.741481087472685e-6 * s0_t108;
         let s0_t117 = s0_t102 + 1.3534112284442431e-5 * s0_t067;
         let s0_t118 = 0.0006252147823392865 * s0_t005 - 0.001250429564678573 * s0_t011;
@@ -2291,13 +2291,13 @@ pub mod f64 {
                                             - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
                                     - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
                     + s0_t039 * s0_t057
-                        * (3.4388857778788026e-9 * s0_t092
+                        * (3.4388857778788026e-9 * s0_t093
                             + s0_t005
                                 * (1.2895821667045509e-9 * s0_t189
                                     - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
                             + 4.298607222348503e-10 * s0_t218)
                     + s0_t045 * s0_t065
-                        * (6.671261142221216e-7 * s0_t092
+                        * (6.671261142221216e-7 * s0_t093
                             + s0_t005
                                 * (2.501722928332956e-7 * s0_t189
                                     - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
@@ -2666,13 +2666,13 @@ pub mod f64 {
                                     - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
                             - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
             + s0_t039 * s0_t057
-                * (3.4388857778788026e-9 * s0_t092
+                * (3.4388857778788026e-9 * s0_t093
                     + s0_t005
                         * (1.2895821667045509e-9 * s1_t32
                             - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
                     + s1_t43)
             + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t092
+                * (6.671261142221216e-7 * s0_t093
                     + s0_t005
                         * (2.501722928332956e-7 * s1_t32
                             - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
@@ -2853,9 +2853,9 @@ pub mod f64 {
         let s2_t026 = 6.671261142221216e-7 * s0_t084;
         let s2_t027 = -1.8707405437363424e-6 * s0_t123;
         let s2_t028 = s0_t039 * s0_t057
-            * (3.4388857778788026e-9 * s0_t092 - 1.375554311151521e-8 * s0_t028)
+            * (3.4388857778788026e-9 * s0_t093 - 1.375554311151521e-8 * s0_t028)
             + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t092 - 2.6685044568884863e-6 * s0_t028);
+                * (6.671261142221216e-7 * s0_t093 - 2.6685044568884863e-6 * s0_t028);
         let s2_t029 = s0_t039 * s2_t011;
         let s2_t030 = s0_t045 * s2_t013;
         let s2_t031 = s2_t006 + s2_t029;
@@ -3391,13 +3391,13 @@ pub mod f64 {
                     + dy1
                         * (dy2
                             * (s0_t039 * s0_t057
-                                * (1.0316657333636407e-8 * s0_t092
+                                * (1.0316657333636407e-8 * s0_t093
                                     - 3.875851062154935e-9 * s0_t005 * s0_t041
                                     - s0_t011
                                         * (4.126662933454563e-8 * s0_t006
                                             - 7.75170212430987e-9 * s0_t041))
                                 + s0_t045 * s0_t065
-                                    * (2.0013783426663646e-6 * s0_t092
+                                    * (2.0013783426663646e-6 * s0_t093
                                         - 2.8061108156045135e-6 * s0_t005 * s0_t047
                                         - s0_t011
                                             * (8.005513370665459e-6 * s0_t006
@@ -3426,7 +3426,7 @@ pub mod f64 {
                 * (dy2
                     * (s0_t130 * s3_t23
                         + dy1
-                            * (s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t092
+                            * (s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t093
                                 - s0_t005
                                     * (2.58390070810329e-9 * s0_t101
                                         + 1.8707405437363424e-6 * s0_t108)
@@ -3968,14 +3968,14 @@ pub mod f64 {
         let s14_t06 = -0.01575 * s0_t03;
         let s14_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
         let s14_t08 = 0.063 * s1_t1;
-        let s14_t09 = s0_t04 * s14_t08;
-        let s14_t10 = s0_t03 * s0_t04;
-        let s14_t11 = s14_t09 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
-        let s14_t12 = 0.005416523478440478 * s8_t02 * s8_t05;
-        let s14_t13 = 2.7920966003968674e-5 * s7_t05 * s7_t08;
-        let s14_t14 = s14_t09 - 0.01575 * s14_t02;
-        let s14_t15 = s14_t08 + s0_t04 * s14_t00;
-        let s14_t16 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
+        let s14_t09 = 0.005416523478440478 * s8_t02 * s8_t05;
+        let s14_t10 = 2.7920966003968674e-5 * s7_t05 * s7_t08;
+        let s14_t11 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t12 = s0_t04 * s14_t08;
+        let s14_t13 = s0_t03 * s0_t04;
+        let s14_t14 = s14_t12 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
+        let s14_t15 = s14_t12 - 0.01575 * s14_t02;
+        let s14_t16 = s1_t1 * s14_t00 + 0.01575 * s2_t00 * s14_t13;
         let s14_t17 = s0_t01 * id_sec1_ny;
         let s14_t18 = s1_t1 * id_sec1_fz;
         let s14_t19 = s0_t00 * id_sec1_nx;
@@ -3986,9 +3986,9 @@ pub mod f64 {
         let s14_t24 = (1.2831733142857142
             - 0.030905444566227677 * s6_t05 * id_base_m2_fbz)
             - 0.0005945554337723238 * s5_t05 * id_base_m1_fbz;
-        let s14_t25 = -0.01575 * id_sec1_fz * s14_t10;
-        let s14_t26 = id_sec1_m2_fby * s14_t12 + id_sec1_m1_fby * s14_t13;
-        let s14_t27 = id_sec1_m2_fbx * s14_t12 + id_sec1_m1_fbx * s14_t13;
+        let s14_t25 = -0.01575 * id_sec1_fz * s14_t13;
+        let s14_t26 = id_sec1_m2_fby * s14_t09 + id_sec1_m1_fby * s14_t10;
+        let s14_t27 = id_sec1_m2_fbx * s14_t09 + id_sec1_m1_fbx * s14_t10;
         let s14_t28 = 0.0005284937189087325 * s7_t09 * id_sec1_m1_fbz
             + (0.027471506281091275 * s8_t06 * id_sec1_m2_fbz - 0.3088634142857143);
         [
@@ -4002,11 +4002,11 @@ pub mod f64 {
                         + s14_t01 * (dy1 * s14_t22 + s14_t25))
                 + s0_t00
                     * (s14_t20
-                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t14))
+                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t15))
                 + dx1
                     * (s2_t00 * s14_t03 * s14_t22 + s14_t24
-                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t11)
-                        - id_sec1_fz * (s14_t15 + s0_t01 * s14_t16)),
+                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t14)
+                        - id_sec1_fz * (s14_t11 + s0_t01 * s14_t16)),
             0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
                 + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
                 + s2_t00
@@ -4017,11 +4017,11 @@ pub mod f64 {
                         - 0.0315 * (id_sec1_fy + s14_t03 * s14_t18))
                 + s0_t01
                     * (s14_t21
-                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t14))
+                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t15))
                 + dy1
                     * (s2_t00 * s14_t01 * s14_t23 + s14_t24
-                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t11)
-                        - id_sec1_fz * (s14_t15 + s0_t00 * s14_t16)),
+                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t14)
+                        - id_sec1_fz * (s14_t11 + s0_t00 * s14_t16)),
             0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
                 - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
             0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
@@ -4435,15 +4435,15 @@ pub mod f64 {
         let s14_t034 = dx1 * s0_t01;
         let s14_t035 = s14_t000 * s1_t1;
         let s14_t036 = dy1 * s0_t00;
-        let s14_t037 = -0.01575 * s0_t03;
-        let s14_t038 = -0.017416237101988096 * s8_t03;
-        let s14_t039 = -0.001250429564678573 * s7_t06;
-        let s14_t040 = 0.007875 * s14_t022;
-        let s14_t041 = s14_t007 + s14_t011;
-        let s14_t042 = 0.005416523478440478 * s8_t12;
-        let s14_t043 = 2.7920966003968674e-5 * s7_t20;
-        let s14_t044 = s14_t000 + s14_t017 * s14_t031;
-        let s14_t045 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
+        let s14_t037 = s14_t000 + s14_t017 * s14_t031;
+        let s14_t038 = -0.01575 * s0_t03;
+        let s14_t039 = -0.017416237101988096 * s8_t03;
+        let s14_t040 = -0.001250429564678573 * s7_t06;
+        let s14_t041 = 0.007875 * s14_t022;
+        let s14_t042 = s14_t007 + s14_t011;
+        let s14_t043 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
+        let s14_t044 = 0.005416523478440478 * s8_t12;
+        let s14_t045 = 2.7920966003968674e-5 * s7_t20;
         let s14_t046 = 0.063 * s1_t1 + s0_t04 * s14_t005;
         let s14_t047 = 2.2036970048440567e-11 * s14_t020 * s5_t05;
         let s14_t048 = 8.293393302174516e-7 * s14_t021 * s6_t05;
@@ -4463,8 +4463,8 @@ pub mod f64 {
         let s14_t062 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
         let s14_t063 = 1.072535421333182e-6 * s8_t03;
         let s14_t064 = 2.294288419533261e-7 * s8_t03 * s8_t09;
-        let s14_t065 = s7_t08 + s14_t044;
-        let s14_t066 = s8_t05 + s14_t044;
+        let s14_t065 = s7_t08 + s14_t037;
+        let s14_t066 = s8_t05 + s14_t037;
         let s14_t067 = (4.419869722764113e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
             + 8.574319427772357e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
             + (s14_t017 * s14_t047 + s14_t017 * s14_t048);
@@ -4515,8 +4515,8 @@ pub mod f64 {
                 - 1.8707405437363424e-6 * s14_t059 + 9.353702718681712e-7 * s14_t100);
         let s14_t108 = -1.375554311151521e-8 * s14_t018;
         let s14_t109 = -2.6685044568884863e-6 * s14_t018;
-        let s14_t110 = s7_t05 * s7_t09 * (3.4388857778788026e-9 * s14_t041 + s14_t108)
-            + s8_t02 * s8_t06 * (6.671261142221216e-7 * s14_t041 + s14_t109);
+        let s14_t110 = s7_t05 * s7_t09 * (3.4388857778788026e-9 * s14_t042 + s14_t108)
+            + s8_t02 * s8_t06 * (6.671261142221216e-7 * s14_t042 + s14_t109);
         let s14_t111 = s14_t087 + s14_t103;
         let s14_t112 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
             + ((s14_t001 * s14_t012 + s14_t001 * s14_t029) + s14_t001 * s14_t079);
@@ -4624,19 +4624,19 @@ pub mod f64 {
         let s14_t157 = s0_t00 * bi_sec1_nx;
         let s14_t158 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
         let s14_t159 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t160 = bi_sec1_fy * s14_t040;
-        let s14_t161 = bi_sec1_fx * s14_t040;
+        let s14_t160 = bi_sec1_fy * s14_t041;
+        let s14_t161 = bi_sec1_fx * s14_t041;
         let s14_t162 = (1.2831733142857142
             - 0.030905444566227677 * s6_t04 * bi_base_m2_fbz)
             - 0.0005945554337723238 * s5_t04 * bi_base_m1_fbz;
-        let s14_t163 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
-        let s14_t164 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t163 = bi_sec1_m2_fby * s14_t044 + bi_sec1_m1_fby * s14_t045;
+        let s14_t164 = bi_sec1_m2_fbx * s14_t044 + bi_sec1_m1_fbx * s14_t045;
         let s14_t165 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
             + (0.027471506281091275 * s8_t07 * bi_sec1_m2_fbz - 0.3088634142857143);
         let s14_t166 = -0.0014067332602633945 * s14_t020;
         let s14_t167 = -0.019593266739736603 * s14_t021;
-        let s14_t168 = s14_t079 - 0.01575 * s14_t041;
-        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t037;
+        let s14_t168 = s14_t079 - 0.01575 * s14_t042;
+        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t038;
         let d0_0 = s14_t067 + s14_t010 * s14_t069 - s0_t00 * s14_t121
             + 0.007820000000000002
                 * (s14_t136 * s14_t136 + s14_t139 * s14_t139 + s14_t141 * s14_t141
@@ -4687,10 +4687,10 @@ pub mod f64 {
             - dx1
                 * (s14_t162 + s14_t008 * bi_sec1_fy * s14_t031
                     + dy1 * (s14_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
-                    - bi_sec1_fz * (s0_t01 * s14_t045 + s14_t046))
+                    - bi_sec1_fz * (s0_t01 * s14_t043 + s14_t046))
             - s0_t00
                 * (s14_t158
-                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t154));
+                    + bi_sec1_fx * (s2_t01 * (s14_t038 + s0_t01 * s14_t041) + s14_t154));
         let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t166
             + bi_base_m2_fby * s14_t167 + s1_t1 * s14_t157
             + s1_t0
@@ -4700,14 +4700,14 @@ pub mod f64 {
             - dy1
                 * (s14_t162 + s14_t006 * bi_sec1_fx * s14_t031
                     + dx1 * (s14_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
-                    - bi_sec1_fz * (s0_t00 * s14_t045 + s14_t046))
+                    - bi_sec1_fz * (s0_t00 * s14_t043 + s14_t046))
             - s0_t01
                 * (s14_t159
-                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t154));
-        let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
+                    + bi_sec1_fy * (s2_t01 * (s14_t038 + s0_t00 * s14_t041) + s14_t154));
+        let b2 = bi_sec1_m2_fbx * s14_t039 + bi_sec1_m1_fbx * s14_t040 + dx2_tau
             - 0.001 * dx2_d + s7_t00 * s14_t164 + dx2 * (dy2 * s14_t163 + s14_t165);
-        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
-            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t163
+        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t040
+            + bi_sec1_m2_fby * s14_t039 + s7_t01 * s14_t163
             + dy2 * (dx2 * s14_t164 + s14_t165);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -5130,24 +5130,24 @@ pub mod f32 {
             - s1_t08 * fk_sec1_r02;
         let fk_sec2_r02 = fk_sec1_r02 + s1_t07 * fk_sec1_r00 + s1_t08 * fk_sec1_r01
             + fk_sec1_r02 * s1_t16;
-        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t11 + fk_sec1_r11 * s1_t12
-            - s1_t07 * fk_sec1_r12;
-        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r10 * s1_t12 + fk_sec1_r11 * s1_t13
-            - s1_t08 * fk_sec1_r12;
-        let fk_sec2_r12 = fk_sec1_r12 + s1_t07 * fk_sec1_r10 + s1_t08 * fk_sec1_r11
-            + fk_sec1_r12 * s1_t16;
-        let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t11 + fk_sec1_r21 * s1_t12
-            - s1_t07 * fk_sec1_r22;
-        let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r20 * s1_t12 + fk_sec1_r21 * s1_t13
-            - s1_t08 * fk_sec1_r22;
-        let fk_sec2_r22 = fk_sec1_r22 + s1_t07 * fk_sec1_r20 + s1_t08 * fk_sec1_r21
-            + fk_sec1_r22 * s1_t16;
+        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r11 * s1_t12 - s1_t07 * fk_sec1_r12
+            + fk_sec1_r10 * s1_t11;
+        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t13 - s1_t08 * fk_sec1_r12
+            + fk_sec1_r10 * s1_t12;
+        let fk_sec2_r12 = fk_sec1_r12 + s1_t08 * fk_sec1_r11 + fk_sec1_r12 * s1_t16
+            + s1_t07 * fk_sec1_r10;
+        let fk_sec2_r20 = fk_sec1_r20 - s1_t07 * fk_sec1_r22 + fk_sec1_r20 * s1_t11
+            + fk_sec1_r21 * s1_t12;
+        let fk_sec2_r21 = fk_sec1_r21 - s1_t08 * fk_sec1_r22 + fk_sec1_r20 * s1_t12
+            + fk_sec1_r21 * s1_t13;
+        let fk_sec2_r22 = fk_sec1_r22 + fk_sec1_r22 * s1_t16 + s1_t07 * fk_sec1_r20
+            + s1_t08 * fk_sec1_r21;
         let fk_sec2_px = fk_sec1_px + fk_sec1_r00 * s1_t14 + fk_sec1_r01 * s1_t15
             + s1_t06 * fk_sec1_r02;
-        let fk_sec2_py = fk_sec1_py + fk_sec1_r10 * s1_t14 + fk_sec1_r11 * s1_t15
-            + s1_t06 * fk_sec1_r12;
-        let fk_sec2_pz = fk_sec1_pz + fk_sec1_r20 * s1_t14 + fk_sec1_r21 * s1_t15
-            + s1_t06 * fk_sec1_r22;
+        let fk_sec2_py = fk_sec1_py + fk_sec1_r11 * s1_t15 + s1_t06 * fk_sec1_r12
+            + fk_sec1_r10 * s1_t14;
+        let fk_sec2_pz = fk_sec1_pz + s1_t06 * fk_sec1_r22 + fk_sec1_r20 * s1_t14
+            + fk_sec1_r21 * s1_t15;
         // outputs
         [
             [fk_sec2_r00, fk_sec2_r01, fk_sec2_r02, fk_sec2_px],
@@ -5215,28 +5215,28 @@ pub mod f32 {
         let s1_t13 = s1_t00 * s1_t12;
         let s1_t14 = s1_t01 * s1_t12;
         let s1_t15 = dx2 * fk_sec1_r00 + dy2 * fk_sec1_r01;
-        let s1_t16 = dx2 * fk_sec1_r10 + dy2 * fk_sec1_r11;
+        let s1_t16 = dy2 * fk_sec1_r11 + dx2 * fk_sec1_r10;
         let s1_t17 = dx2 * fk_sec1_r20 + dy2 * fk_sec1_r21;
-        let s1_t18 = dy2 * s1_t06;
-        let s1_t19 = dx2 * s1_t06;
+        let s1_t18 = dx2 * s1_t06;
+        let s1_t19 = dy2 * s1_t06;
         let fk_sec2_r00 = fk_sec1_r00 + fk_sec1_r00 * s1_t13
-            - dx2 * (s1_t09 + fk_sec1_r01 * s1_t18);
+            - dx2 * (s1_t09 + fk_sec1_r01 * s1_t19);
         let fk_sec2_r01 = fk_sec1_r01 + fk_sec1_r01 * s1_t14
-            - dy2 * (s1_t09 + fk_sec1_r00 * s1_t19);
+            - dy2 * (s1_t09 + fk_sec1_r00 * s1_t18);
         let fk_sec2_r02 = fk_sec1_r02 + s1_t07 * s1_t15
             - 0.5 * s1_t05 * s1_t02 * fk_sec1_r02;
         let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t13
-            - dx2 * (s1_t10 + fk_sec1_r11 * s1_t18);
+            - dx2 * (s1_t10 + fk_sec1_r11 * s1_t19);
         let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t14
-            - dy2 * (s1_t10 + fk_sec1_r10 * s1_t19);
-        let fk_sec2_r12 = fk_sec1_r12 + s1_t07 * s1_t16
-            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r12;
+            - dy2 * (s1_t10 + fk_sec1_r10 * s1_t18);
+        let fk_sec2_r12 = fk_sec1_r12 - 0.5 * s1_t05 * s1_t02 * fk_sec1_r12
+            + s1_t07 * s1_t16;
         let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t13
-            - dx2 * (s1_t11 + fk_sec1_r21 * s1_t18);
+            - dx2 * (s1_t11 + fk_sec1_r21 * s1_t19);
         let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r21 * s1_t14
-            - dy2 * (s1_t11 + fk_sec1_r20 * s1_t19);
-        let fk_sec2_r22 = fk_sec1_r22 + s1_t07 * s1_t17
-            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r22;
+            - dy2 * (s1_t11 + fk_sec1_r20 * s1_t18);
+        let fk_sec2_r22 = fk_sec1_r22 - 0.5 * s1_t05 * s1_t02 * fk_sec1_r22
+            + s1_t07 * s1_t17;
         let fk_sec2_px = fk_sec1_px + s1_t08 * fk_sec1_r02 + s1_t05 * 0.028 * s1_t15;
         let fk_sec2_py = fk_sec1_py + s1_t08 * fk_sec1_r12 + s1_t05 * 0.028 * s1_t16;
         let fk_sec2_pz = fk_sec1_pz + s1_t08 * fk_sec1_r22 + s1_t05 * 0.028 * s1_t17;
@@ -5250,97 +5250,97 @@ pub mod f32 {
         let s2_t06 = -0.028 * s1_t05;
         let s2_t07 = -0.01575 * s0_t03 * s2_t00;
         let s2_t08 = -0.063 * s2_t01;
-        let s2_t09 = fk_sec1_pz - fk_sec2_pz;
-        let s2_t10 = fk_sec1_py - fk_sec2_py;
-        let s2_t11 = fk_sec1_r11 * s2_t09;
-        let s2_t12 = fk_sec1_r21 * s2_t10;
-        let s2_t13 = fk_sec1_px - fk_sec2_px;
-        let s2_t14 = fk_sec1_r20 * s2_t13;
-        let s2_t15 = fk_sec1_r00 * s2_t09;
-        let s2_t16 = fk_sec1_r01 * s2_t10;
-        let s2_t17 = fk_sec1_r11 * s2_t13;
-        let s2_t18 = s2_t02 * fk_sec1_r01;
-        let s2_t19 = s2_t02 * fk_sec1_r00;
-        let s2_t20 = s2_t02 * fk_sec1_r11;
-        let s2_t21 = s2_t02 * fk_sec1_r10;
-        let s2_t22 = s2_t02 * fk_sec1_r21;
-        let s2_t23 = s2_t02 * fk_sec1_r20;
-        let s2_t24 = s2_t04 * fk_sec2_r01;
-        let s2_t25 = s2_t04 * fk_sec2_r00;
-        let s2_t26 = s2_t04 * fk_sec2_r11;
-        let s2_t27 = s2_t04 * fk_sec2_r10;
-        let s2_t28 = s2_t04 * fk_sec2_r21;
-        let s2_t29 = s2_t04 * fk_sec2_r20;
-        let s2_t30 = dx1 * dy1 * s2_t07;
-        let s2_t31 = fk_sec1_r02 * s0_t09;
-        let s2_t32 = fk_sec1_r12 * s0_t09;
-        let s2_t33 = fk_sec1_r22 * s0_t09;
-        let s2_t34 = fk_sec2_r02 * s1_t12;
-        let s2_t35 = fk_sec2_r12 * s1_t12;
-        let s2_t36 = fk_sec2_r22 * s1_t12;
-        let s2_t37 = fk_sec1_r10 * s2_t09 - fk_sec1_r20 * s2_t10;
-        let s2_t38 = 0.5 * s0_t04 * s2_t37 - s2_t01 * s2_t37;
-        let s2_t39 = -0.5 * s0_t04 * (fk_sec1_r12 * s2_t09 - fk_sec1_r22 * s2_t10);
-        let s2_t40 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t09 - fk_sec1_r22 * s2_t13);
-        let s2_t41 = fk_sec1_r01 * s2_t09 - fk_sec1_r21 * s2_t13;
-        let s2_t42 = 0.5 * s0_t04 * s2_t41 - s2_t01 * s2_t41;
-        let s2_t43 = fk_sec1_r00 * s2_t10 - fk_sec1_r10 * s2_t13;
-        let s2_t44 = 0.5 * s0_t04 * s2_t43 - s2_t01 * s2_t43;
-        let s2_t45 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t10 - fk_sec1_r12 * s2_t13);
-        let s2_t46 = s2_t11 - s2_t12;
-        let s2_t47 = 0.5 * s0_t04 * s2_t46 - s2_t01 * s2_t46;
-        let s2_t48 = s2_t15 - s2_t14;
+        let s2_t09 = 0.014 * s1_t04 * s2_t05;
+        let s2_t10 = fk_sec1_px - fk_sec2_px;
+        let s2_t11 = fk_sec1_py - fk_sec2_py;
+        let s2_t12 = s2_t02 * fk_sec1_r01;
+        let s2_t13 = s2_t02 * fk_sec1_r00;
+        let s2_t14 = s2_t04 * fk_sec2_r01;
+        let s2_t15 = s2_t04 * fk_sec2_r00;
+        let s2_t16 = s2_t04 * fk_sec2_r11;
+        let s2_t17 = s2_t04 * fk_sec2_r10;
+        let s2_t18 = s2_t04 * fk_sec2_r21;
+        let s2_t19 = s2_t04 * fk_sec2_r20;
+        let s2_t20 = fk_sec1_pz - fk_sec2_pz;
+        let s2_t21 = fk_sec1_r11 * s2_t20;
+        let s2_t22 = fk_sec1_r00 * s2_t20;
+        let s2_t23 = fk_sec1_r01 * s2_t11;
+        let s2_t24 = fk_sec1_r11 * s2_t10;
+        let s2_t25 = s2_t02 * fk_sec1_r11;
+        let s2_t26 = fk_sec1_r02 * s0_t09;
+        let s2_t27 = fk_sec2_r02 * s1_t12;
+        let s2_t28 = fk_sec2_r12 * s1_t12;
+        let s2_t29 = fk_sec2_r22 * s1_t12;
+        let s2_t30 = fk_sec1_r12 * s0_t09;
+        let s2_t31 = fk_sec1_r22 * s0_t09;
+        let s2_t32 = s2_t06 + s1_t00 * s2_t09;
+        let s2_t33 = s2_t06 + s1_t01 * s2_t09;
+        let s2_t34 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t20 - fk_sec1_r22 * s2_t10);
+        let s2_t35 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t11 - fk_sec1_r12 * s2_t10);
+        let s2_t36 = -0.5 * s0_t04 * (fk_sec1_r12 * s2_t20 - fk_sec1_r22 * s2_t11);
+        let s2_t37 = 0.056 * s2_t03;
+        let s2_t38 = fk_sec1_r02 * s2_t37;
+        let s2_t39 = s2_t23 - s2_t24;
+        let s2_t40 = 0.5 * s0_t04 * s2_t39 - s2_t01 * s2_t39;
+        let s2_t41 = fk_sec1_r12 * s2_t37;
+        let s2_t42 = fk_sec1_r21 * s2_t11;
+        let s2_t43 = fk_sec1_r20 * s2_t10;
+        let s2_t44 = s2_t02 * fk_sec1_r10;
+        let s2_t45 = s2_t02 * fk_sec1_r21;
+        let s2_t46 = s2_t02 * fk_sec1_r20;
+        let s2_t47 = dx1 * dy1 * s2_t07;
+        let s2_t48 = fk_sec1_r10 * s2_t20 - fk_sec1_r20 * s2_t11;
         let s2_t49 = 0.5 * s0_t04 * s2_t48 - s2_t01 * s2_t48;
-        let s2_t50 = s2_t16 - s2_t17;
+        let s2_t50 = fk_sec1_r01 * s2_t20 - fk_sec1_r21 * s2_t10;
         let s2_t51 = 0.5 * s0_t04 * s2_t50 - s2_t01 * s2_t50;
-        let s2_t52 = 0.014 * s1_t04 * s2_t05;
-        let s2_t53 = dy2 * s2_t52;
-        let s2_t54 = 0.056 * s2_t03;
-        let s2_t55 = fk_sec1_r02 * s2_t54;
-        let s2_t56 = s2_t06 + s1_t00 * s2_t52;
-        let s2_t57 = fk_sec1_r12 * s2_t54;
-        let s2_t58 = fk_sec1_r22 * s2_t54;
-        let s2_t59 = dx2 * s2_t52;
-        let s2_t60 = s2_t06 + s1_t01 * s2_t52;
+        let s2_t52 = fk_sec1_r00 * s2_t11 - fk_sec1_r10 * s2_t10;
+        let s2_t53 = 0.5 * s0_t04 * s2_t52 - s2_t01 * s2_t52;
+        let s2_t54 = dx2 * s2_t09;
+        let s2_t55 = dy2 * s2_t09;
+        let s2_t56 = s2_t21 - s2_t42;
+        let s2_t57 = 0.5 * s0_t04 * s2_t56 - s2_t01 * s2_t56;
+        let s2_t58 = s2_t22 - s2_t43;
+        let s2_t59 = 0.5 * s0_t04 * s2_t58 - s2_t01 * s2_t58;
+        let s2_t60 = fk_sec1_r22 * s2_t37;
         [
             [
-                s0_t08 + s0_t00 * s2_t07 + s2_t12 + dy1 * (dx1 * s2_t38 + s2_t39)
-                    + s0_t01 * s2_t47 - s2_t11,
-                s2_t30 + s2_t37 - s0_t00 * s2_t38 - dx1 * (s2_t39 + dy1 * s2_t47),
-                -dx2 * (fk_sec1_r01 * s2_t53 + s2_t55) - fk_sec1_r00 * s2_t56,
-                -dy2 * (s2_t55 + fk_sec1_r00 * s2_t59) - fk_sec1_r01 * s2_t60,
+                s0_t08 + s0_t00 * s2_t07 - s2_t21 + s2_t42
+                    + dy1 * (s2_t36 + dx1 * s2_t49) + s0_t01 * s2_t57,
+                s2_t47 + s2_t48 - s0_t00 * s2_t49 - dx1 * (s2_t36 + dy1 * s2_t57),
+                -fk_sec1_r00 * s2_t32 - dx2 * (s2_t38 + fk_sec1_r01 * s2_t55),
+                -dy2 * (s2_t38 + fk_sec1_r00 * s2_t54) - fk_sec1_r01 * s2_t33,
             ],
             [
-                s2_t30 + s2_t41 - s0_t01 * s2_t42 - dy1 * (s2_t40 + dx1 * s2_t49),
-                s0_t08 + s0_t01 * s2_t07 + s2_t14 + dx1 * (s2_t40 + dy1 * s2_t42)
-                    + s0_t00 * s2_t49 - s2_t15,
-                -dx2 * (fk_sec1_r11 * s2_t53 + s2_t57) - fk_sec1_r10 * s2_t56,
-                -dy2 * (s2_t57 + fk_sec1_r10 * s2_t59) - fk_sec1_r11 * s2_t60,
+                s2_t47 + s2_t50 - s0_t01 * s2_t51 - dy1 * (s2_t34 + dx1 * s2_t59),
+                s0_t08 + s0_t01 * s2_t07 - s2_t22 + s2_t43
+                    + dx1 * (s2_t34 + dy1 * s2_t51) + s0_t00 * s2_t59,
+                -dx2 * (s2_t41 + fk_sec1_r11 * s2_t55) - fk_sec1_r10 * s2_t32,
+                -fk_sec1_r11 * s2_t33 - dy2 * (s2_t41 + fk_sec1_r10 * s2_t54),
             ],
             [
-                dx1 * s2_t08 + s2_t17 + dy1 * (dx1 * s2_t44 + s2_t45) + s0_t01 * s2_t51
-                    - s2_t16,
-                dy1 * s2_t08 + s2_t43 - s0_t00 * s2_t44 - dx1 * (s2_t45 + dy1 * s2_t51),
-                -dx2 * (fk_sec1_r21 * s2_t53 + s2_t58) - fk_sec1_r20 * s2_t56,
-                -dy2 * (s2_t58 + fk_sec1_r20 * s2_t59) - fk_sec1_r21 * s2_t60,
+                dx1 * s2_t08 + s2_t24 + s0_t01 * s2_t40 - s2_t23
+                    + dy1 * (s2_t35 + dx1 * s2_t53),
+                dy1 * s2_t08 + s2_t52 - s0_t00 * s2_t53 - dx1 * (s2_t35 + dy1 * s2_t40),
+                -dx2 * (fk_sec1_r21 * s2_t55 + s2_t60) - fk_sec1_r20 * s2_t32,
+                -dy2 * (s2_t60 + fk_sec1_r20 * s2_t54) - fk_sec1_r21 * s2_t33,
             ],
             [
-                fk_sec1_r01 - s0_t01 * s2_t18 - dy1 * (s2_t31 + dx1 * s2_t19),
-                s0_t00 * s2_t19 - fk_sec1_r00 + dx1 * (dy1 * s2_t18 + s2_t31),
-                fk_sec2_r01 - s1_t01 * s2_t24 - dy2 * (s2_t34 + dx2 * s2_t25),
-                s1_t00 * s2_t25 - fk_sec2_r00 + dx2 * (dy2 * s2_t24 + s2_t34),
+                fk_sec1_r01 - s0_t01 * s2_t12 - dy1 * (s2_t26 + dx1 * s2_t13),
+                s0_t00 * s2_t13 - fk_sec1_r00 + dx1 * (dy1 * s2_t12 + s2_t26),
+                fk_sec2_r01 - s1_t01 * s2_t14 - dy2 * (s2_t27 + dx2 * s2_t15),
+                s1_t00 * s2_t15 - fk_sec2_r00 + dx2 * (dy2 * s2_t14 + s2_t27),
             ],
             [
-                fk_sec1_r11 - s0_t01 * s2_t20 - dy1 * (s2_t32 + dx1 * s2_t21),
-                s0_t00 * s2_t21 - fk_sec1_r10 + dx1 * (dy1 * s2_t20 + s2_t32),
-                fk_sec2_r11 - s1_t01 * s2_t26 - dy2 * (s2_t35 + dx2 * s2_t27),
-                s1_t00 * s2_t27 - fk_sec2_r10 + dx2 * (dy2 * s2_t26 + s2_t35),
+                fk_sec1_r11 - s0_t01 * s2_t25 - dy1 * (s2_t30 + dx1 * s2_t44),
+                dx1 * (dy1 * s2_t25 + s2_t30) - fk_sec1_r10 + s0_t00 * s2_t44,
+                fk_sec2_r11 - s1_t01 * s2_t16 - dy2 * (s2_t28 + dx2 * s2_t17),
+                s1_t00 * s2_t17 - fk_sec2_r10 + dx2 * (dy2 * s2_t16 + s2_t28),
             ],
             [
-                fk_sec1_r21 - s0_t01 * s2_t22 - dy1 * (s2_t33 + dx1 * s2_t23),
-                s0_t00 * s2_t23 - fk_sec1_r20 + dx1 * (dy1 * s2_t22 + s2_t33),
-                fk_sec2_r21 - s1_t01 * s2_t28 - dy2 * (s2_t36 + dx2 * s2_t29),
-                s1_t00 * s2_t29 - fk_sec2_r20 + dx2 * (dy2 * s2_t28 + s2_t36),
+                fk_sec1_r21 - s0_t01 * s2_t45 - dy1 * (s2_t31 + dx1 * s2_t46),
+                s0_t00 * s2_t46 - fk_sec1_r20 + dx1 * (s2_t31 + dy1 * s2_t45),
+                fk_sec2_r21 - s1_t01 * s2_t18 - dy2 * (s2_t29 + dx2 * s2_t19),
+                s1_t00 * s2_t19 - fk_sec2_r20 + dx2 * (dy2 * s2_t18 + s2_t29),
             ],
         ]
     }
@@ -5535,8 +5535,8 @@ pub mod f32 {
         let t067 = dx1 * t001;
         let t068 = t008 * t009;
         let t069 = dy1 * t000;
-        let t070 = t018 + t022;
-        let t071 = t008 + t028 * t064;
+        let t070 = t008 + t028 * t064;
+        let t071 = t018 + t022;
         let t072 = 2.203697e-11 * t032 * t032 * t045 * t045;
         let t073 = 8.2933934e-7 * t034 * t034 * t047 * t047;
         let t074 = t025 * t039;
@@ -5555,8 +5555,8 @@ pub mod f32 {
         let t087 = t054 * t042 * t042 * t042;
         let t088 = 1.0725354e-6 * t043;
         let t089 = 2.2942884e-7 * t043 * t054 * t054;
-        let t090 = 0.011834192 * t039 + t071;
-        let t091 = 0.04416581 * t044 + t071;
+        let t090 = 0.011834192 * t039 + t070;
+        let t091 = 0.04416581 * t044 + t070;
         let t092 = (4.4198696e-8 * t032 * t032 * t032 * t032
             + 8.5743195e-6 * t034 * t034 * t034 * t034) + (t028 * t072 + t028 * t073);
         let t093 = (1.2227149e-8 * t053 + 2.372004e-6 * t057)
@@ -5604,8 +5604,8 @@ pub mod f32 {
                 + 9.353703e-7 * t125);
         let t133 = -1.3755543e-8 * t029;
         let t134 = -2.6685045e-6 * t029;
-        let t135 = t037 * t049 * (3.4388858e-9 * t070 + t133)
-            + t042 * t054 * (6.6712613e-7 * t070 + t134);
+        let t135 = t037 * t049 * (3.4388858e-9 * t071 + t133)
+            + t042 * t054 * (6.6712613e-7 * t071 + t134);
         let t136 = t112 + t128;
         let t137 = (t026 * t064 + t027 * t064)
             + ((t010 * t023 + t010 * t062) + t010 * t104);
@@ -6686,142 +6686,142 @@ pub mod f32 {
         let s38_t18 = s0_t0 * s1_t2 - 1.0;
         let s38_t19 = dx1 * dy1 * s1_t2;
         let s38_t20 = 0.063 * s1_t1;
-        let s38_t21 = s0_t4 * s38_t20
+        let s38_t21 = 0.027471507 * s9_t08;
+        let s38_t22 = 0.0005284937 * s8_t11;
+        let s38_t23 = 0.0054165237 * s38_t14;
+        let s38_t24 = 2.7920965e-5 * s38_t11;
+        let s38_t25 = s38_t20 + s0_t4 * s38_t01;
+        let s38_t26 = s0_t4 * s38_t20
             - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s3_t03);
-        let s38_t22 = 0.027471507 * s9_t08;
-        let s38_t23 = 0.0005284937 * s8_t11;
-        let s38_t24 = 0.0054165237 * s38_t14;
-        let s38_t25 = 2.7920965e-5 * s38_t11;
-        let s38_t26 = s38_t20 + s0_t4 * s38_t01;
         let s38_t27 = s8_t10 + s8_t01 * s38_t12;
         let s38_t28 = s9_t07 + s8_t01 * s38_t15;
         let s38_t29 = s38_t02 + s0_t1 * s38_t06;
         let s38_t30 = s38_t03 + s0_t1 * s38_t09;
         let s38_t31 = -0.5 * dx1 * s1_t0;
-        let s38_t32 = 0.030905444 * s7_t04;
-        let s38_t33 = 0.00059455546 * s6_t04;
-        let s38_t34 = 0.006093589 * s38_t08;
-        let s38_t35 = 3.1411088e-5 * s38_t05;
-        let s38_t36 = -s38_t19;
+        let s38_t32 = -s38_t19;
+        let s38_t33 = 0.030905444 * s7_t04;
+        let s38_t34 = 0.00059455546 * s6_t04;
+        let s38_t35 = 0.006093589 * s38_t08;
+        let s38_t36 = 3.1411088e-5 * s38_t05;
         let s38_t37 = s1_t0 * 0.5 * dy1;
         let s38_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s38_t17;
-        let s38_t39 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
-        let s38_t40 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t21);
-        let s38_t41 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t21;
-        let s38_t42 = -s4_t0 * s38_t39 - dx1 * (s38_t26 + s0_t1 * s38_t39);
-        let s38_t43 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t21;
-        let s38_t44 = -s17_t0 * s38_t39 - dy1 * (s38_t26 + s0_t0 * s38_t39);
-        let s38_t45 = s38_t32 * tv0_cq_base_m2_fbz + s38_t33 * tv0_cq_base_m1_fbz;
-        let s38_t46 = s38_t22 * tv0_cq_sec1_m2_fbz + s38_t23 * tv0_cq_sec1_m1_fbz;
-        let s38_t47 = s38_t32 * tv1_cq_base_m2_fbz + s38_t33 * tv1_cq_base_m1_fbz;
-        let s38_t48 = s38_t22 * tv1_cq_sec1_m2_fbz + s38_t23 * tv1_cq_sec1_m1_fbz;
-        let s38_t49 = s38_t22 * tv2_cq_sec1_m2_fbz + s38_t23 * tv2_cq_sec1_m1_fbz;
-        let s38_t50 = s38_t22 * tv3_cq_sec1_m2_fbz + s38_t23 * tv3_cq_sec1_m1_fbz;
-        let s38_t51 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
+        let s38_t39 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
             + s38_t00 * s38_t06 * tv0_cq_base_m1_fby;
+        let s38_t40 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
+        let s38_t41 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t26);
+        let s38_t42 = tv1_cq_base_m2_fbz * s38_t33 + tv1_cq_base_m1_fbz * s38_t34;
+        let s38_t43 = tv0_cq_base_m2_fbz * s38_t33 + tv0_cq_base_m1_fbz * s38_t34;
+        let s38_t44 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t26;
+        let s38_t45 = -s4_t0 * s38_t40 - dx1 * (s38_t25 + s0_t1 * s38_t40);
+        let s38_t46 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t26;
+        let s38_t47 = -s17_t0 * s38_t40 - dy1 * (s38_t25 + s0_t0 * s38_t40);
+        let s38_t48 = s38_t21 * tv0_cq_sec1_m2_fbz + s38_t22 * tv0_cq_sec1_m1_fbz;
+        let s38_t49 = s38_t21 * tv1_cq_sec1_m2_fbz + s38_t22 * tv1_cq_sec1_m1_fbz;
+        let s38_t50 = s38_t21 * tv2_cq_sec1_m2_fbz + s38_t22 * tv2_cq_sec1_m1_fbz;
+        let s38_t51 = s38_t21 * tv3_cq_sec1_m2_fbz + s38_t22 * tv3_cq_sec1_m1_fbz;
         [
             [
                 0.5
                     * (s38_t04 * tv0_cq_sec1_ny + s38_t10 * tv0_cq_base_m2_fbx
                         + s38_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s38_t37
-                        + tv0_cq_sec1_fy * s38_t40 + tv0_cq_sec1_fx * s38_t41
-                        + tv0_cq_sec1_fz * s38_t42 + s38_t51 + s38_t36 * tv0_cq_sec1_nx
-                        - dx1 * s38_t45),
+                        + s38_t39 + tv0_cq_sec1_nx * s38_t32 + tv0_cq_sec1_fy * s38_t41
+                        - dx1 * s38_t43 + tv0_cq_sec1_fx * s38_t44
+                        + tv0_cq_sec1_fz * s38_t45),
                 0.5
                     * (s38_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s38_t37
-                        + tv1_cq_sec1_fy * s38_t40 + tv1_cq_sec1_fx * s38_t41
-                        + tv1_cq_sec1_fz * s38_t42
-                        - dx1
-                            * (dy1
-                                * (s38_t34 * tv1_cq_base_m2_fby
-                                    + s38_t35 * tv1_cq_base_m1_fby) + s38_t47)
                         + s38_t10 * tv0_cq_base_m2_fby + s38_t07 * tv0_cq_base_m1_fby
-                        + s38_t36 * tv1_cq_sec1_nx),
+                        + tv1_cq_sec1_nx * s38_t32 + tv1_cq_sec1_fy * s38_t41
+                        + tv1_cq_sec1_fx * s38_t44 + tv1_cq_sec1_fz * s38_t45
+                        - dx1
+                            * (s38_t42
+                                + dy1
+                                    * (tv1_cq_base_m2_fby * s38_t35
+                                        + tv1_cq_base_m1_fby * s38_t36))),
                 0.5
                     * (s38_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s38_t37
-                        + tv2_cq_sec1_fy * s38_t40 + tv2_cq_sec1_fx * s38_t41
-                        + tv2_cq_sec1_fz * s38_t42 + s38_t36 * tv2_cq_sec1_nx),
+                        + tv2_cq_sec1_nx * s38_t32 + tv2_cq_sec1_fy * s38_t41
+                        + tv2_cq_sec1_fx * s38_t44 + tv2_cq_sec1_fz * s38_t45),
                 0.5
                     * (s38_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s38_t37
-                        + tv3_cq_sec1_fy * s38_t40 + tv3_cq_sec1_fx * s38_t41
-                        + tv3_cq_sec1_fz * s38_t42 + s38_t36 * tv3_cq_sec1_nx),
+                        + tv3_cq_sec1_nx * s38_t32 + tv3_cq_sec1_fy * s38_t41
+                        + tv3_cq_sec1_fx * s38_t44 + tv3_cq_sec1_fz * s38_t45),
             ],
             [
                 0.5
-                    * (s38_t30 * tv0_cq_base_m2_fby + s38_t29 * tv0_cq_base_m1_fby
-                        + s38_t31 * tv0_cq_sec1_nz + s38_t18 * tv0_cq_sec1_nx
-                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t40
-                        + tv0_cq_sec1_fy * s38_t43 + tv0_cq_sec1_fz * s38_t44
+                    * (tv0_cq_base_m2_fby * s38_t30 + tv0_cq_base_m1_fby * s38_t29
+                        + tv0_cq_sec1_nz * s38_t31 + s38_t18 * tv0_cq_sec1_nx
+                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t41
+                        + tv0_cq_sec1_fy * s38_t46 + tv0_cq_sec1_fz * s38_t47
                         - dy1
                             * (dx1
-                                * (s38_t34 * tv0_cq_base_m2_fbx
-                                    + s38_t35 * tv0_cq_base_m1_fbx) + s38_t45)),
+                                * (tv0_cq_base_m2_fbx * s38_t35
+                                    + tv0_cq_base_m1_fbx * s38_t36) + s38_t43)),
                 0.5
-                    * (s38_t30 * tv1_cq_base_m2_fby + s38_t29 * tv1_cq_base_m1_fby
-                        + s38_t31 * tv1_cq_sec1_nz + s38_t18 * tv1_cq_sec1_nx
-                        + s38_t19 * tv1_cq_sec1_ny + tv1_cq_sec1_fx * s38_t40
-                        + tv1_cq_sec1_fy * s38_t43 + tv1_cq_sec1_fz * s38_t44 + s38_t51
-                        - dy1 * s38_t47),
+                    * (tv1_cq_base_m2_fby * s38_t30 + tv1_cq_base_m1_fby * s38_t29
+                        + tv1_cq_sec1_nz * s38_t31 + s38_t18 * tv1_cq_sec1_nx
+                        + s38_t19 * tv1_cq_sec1_ny + s38_t39 + tv1_cq_sec1_fx * s38_t41
+                        - dy1 * s38_t42 + tv1_cq_sec1_fy * s38_t46
+                        + tv1_cq_sec1_fz * s38_t47),
                 0.5
-                    * (s38_t31 * tv2_cq_sec1_nz + s38_t18 * tv2_cq_sec1_nx
-                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t40
-                        + tv2_cq_sec1_fy * s38_t43 + tv2_cq_sec1_fz * s38_t44),
+                    * (tv2_cq_sec1_nz * s38_t31 + s38_t18 * tv2_cq_sec1_nx
+                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t41
+                        + tv2_cq_sec1_fy * s38_t46 + tv2_cq_sec1_fz * s38_t47),
                 0.5
-                    * (s38_t31 * tv3_cq_sec1_nz + s38_t18 * tv3_cq_sec1_nx
-                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t40
-                        + tv3_cq_sec1_fy * s38_t43 + tv3_cq_sec1_fz * s38_t44),
+                    * (tv3_cq_sec1_nz * s38_t31 + s38_t18 * tv3_cq_sec1_nx
+                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t41
+                        + tv3_cq_sec1_fy * s38_t46 + tv3_cq_sec1_fz * s38_t47),
             ],
             [
                 0.5
                     * (s38_t16 * tv0_cq_sec1_m2_fbx + s38_t13 * tv0_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv0_cq_sec1_m2_fby
-                                    + s38_t25 * tv0_cq_sec1_m1_fby) + s38_t46)),
+                                * (s38_t23 * tv0_cq_sec1_m2_fby
+                                    + s38_t24 * tv0_cq_sec1_m1_fby) + s38_t48)),
                 0.5
                     * (s38_t16 * tv1_cq_sec1_m2_fbx + s38_t13 * tv1_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv1_cq_sec1_m2_fby
-                                    + s38_t25 * tv1_cq_sec1_m1_fby) + s38_t48)),
+                                * (s38_t23 * tv1_cq_sec1_m2_fby
+                                    + s38_t24 * tv1_cq_sec1_m1_fby) + s38_t49)),
                 0.5
                     * (s38_t16 * tv2_cq_sec1_m2_fbx + s38_t13 * tv2_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv2_cq_sec1_m2_fby
-                                    + s38_t25 * tv2_cq_sec1_m1_fby) + s38_t49)),
+                                * (s38_t23 * tv2_cq_sec1_m2_fby
+                                    + s38_t24 * tv2_cq_sec1_m1_fby) + s38_t50)),
                 0.5
                     * (s38_t16 * tv3_cq_sec1_m2_fbx + s38_t13 * tv3_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t24 * tv3_cq_sec1_m2_fby
-                                    + s38_t25 * tv3_cq_sec1_m1_fby) + s38_t50)),
+                                * (s38_t23 * tv3_cq_sec1_m2_fby
+                                    + s38_t24 * tv3_cq_sec1_m1_fby) + s38_t51)),
             ],
             [
                 0.5
                     * (s38_t28 * tv0_cq_sec1_m2_fby + s38_t27 * tv0_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv0_cq_sec1_m2_fbx
-                                    + s38_t25 * tv0_cq_sec1_m1_fbx) + s38_t46)),
+                                * (s38_t23 * tv0_cq_sec1_m2_fbx
+                                    + s38_t24 * tv0_cq_sec1_m1_fbx) + s38_t48)),
                 0.5
                     * (s38_t28 * tv1_cq_sec1_m2_fby + s38_t27 * tv1_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv1_cq_sec1_m2_fbx
-                                    + s38_t25 * tv1_cq_sec1_m1_fbx) + s38_t48)),
+                                * (s38_t23 * tv1_cq_sec1_m2_fbx
+                                    + s38_t24 * tv1_cq_sec1_m1_fbx) + s38_t49)),
                 0.5
                     * (s38_t28 * tv2_cq_sec1_m2_fby + s38_t27 * tv2_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv2_cq_sec1_m2_fbx
-                                    + s38_t25 * tv2_cq_sec1_m1_fbx) + s38_t49)),
+                                * (s38_t23 * tv2_cq_sec1_m2_fbx
+                                    + s38_t24 * tv2_cq_sec1_m1_fbx) + s38_t50)),
                 0.5
                     * (s38_t28 * tv3_cq_sec1_m2_fby + s38_t27 * tv3_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t24 * tv3_cq_sec1_m2_fbx
-                                    + s38_t25 * tv3_cq_sec1_m1_fbx) + s38_t50)),
+                                * (s38_t23 * tv3_cq_sec1_m2_fbx
+                                    + s38_t24 * tv3_cq_sec1_m1_fbx) + s38_t51)),
             ],
         ]
     }
@@ -6935,8 +6935,8 @@ pub mod f32 {
         let s0_t089 = dx1 * s0_t001;
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t018 + s0_t022;
-        let s0_t093 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t092 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t093 = s0_t018 + s0_t022;
         let s0_t094 = s0_t000 * s0_t022;
         let s0_t095 = s0_t032 * s0_t049 * s0_t049;
         let s0_t096 = s0_t049 * s0_t051;
@@ -6957,8 +6957,8 @@ pub mod f32 {
         let s0_t111 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
         let s0_t112 = 6.6712613e-7 * s0_t109;
         let s0_t113 = -2.1450708e-6 * s0_t046;
-        let s0_t114 = s0_t042 + s0_t093;
-        let s0_t115 = s0_t048 + s0_t093;
+        let s0_t114 = s0_t042 + s0_t092;
+        let s0_t115 = s0_t048 + s0_t092;
         let s0_t116 = 5.1678013e-9 * s0_t101 + 3.7414811e-6 * s0_t108;
         let s0_t117 = s0_t102 + 1.3534112e-5 * s0_t067;
         let s0_t118 = 0.0006252148 * s0_t005 - 0.0012504295 * s0_t011;
@@ -7205,11 +7205,11 @@ pub mod f32 {
                                             - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
                                     - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
                     + s0_t039 * s0_t057
-                        * (3.4388858e-9 * s0_t092
+                        * (3.4388858e-9 * s0_t093
                             + s0_t005 * (1.2895822e-9 * s0_t189 - 1.2919503e-9 * s0_t041)
                             - s0_t011 * s0_t167 + 4.2986073e-10 * s0_t218)
                     + s0_t045 * s0_t065
-                        * (6.6712613e-7 * s0_t092
+                        * (6.6712613e-7 * s0_t093
                             + s0_t005 * (2.501723e-7 * s0_t189 - 9.353703e-7 * s0_t047)
                             - s0_t011 * s0_t168 + 8.3390766e-8 * s0_t218));
         let s0_t258 = dy1
@@ -7528,11 +7528,11 @@ pub mod f32 {
                                     - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
                             - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
             + s0_t039 * s0_t057
-                * (3.4388858e-9 * s0_t092
+                * (3.4388858e-9 * s0_t093
                     + s0_t005 * (1.2895822e-9 * s1_t32 - 1.2919503e-9 * s0_t041)
                     - s0_t011 * s0_t167 + s1_t43)
             + s0_t045 * s0_t065
-                * (6.6712613e-7 * s0_t092
+                * (6.6712613e-7 * s0_t093
                     + s0_t005 * (2.501723e-7 * s1_t32 - 9.353703e-7 * s0_t047)
                     - s0_t011 * s0_t168 + s1_t45);
         let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
@@ -7690,8 +7690,8 @@ pub mod f32 {
         let s2_t026 = 6.6712613e-7 * s0_t084;
         let s2_t027 = -1.8707406e-6 * s0_t123;
         let s2_t028 = s0_t039 * s0_t057
-            * (3.4388858e-9 * s0_t092 - 1.3755543e-8 * s0_t028)
-            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t092 - 2.6685045e-6 * s0_t028);
+            * (3.4388858e-9 * s0_t093 - 1.3755543e-8 * s0_t028)
+            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t093 - 2.6685045e-6 * s0_t028);
         let s2_t029 = s0_t039 * s2_t011;
         let s2_t030 = s0_t045 * s2_t013;
         let s2_t031 = s2_t006 + s2_t029;
@@ -8183,10 +8183,10 @@ pub mod f32 {
                     + dy1
                         * (dy2
                             * (s0_t039 * s0_t057
-                                * (1.0316658e-8 * s0_t092 - 3.875851e-9 * s0_t005 * s0_t041
+                                * (1.0316658e-8 * s0_t093 - 3.875851e-9 * s0_t005 * s0_t041
                                     - s0_t011 * (4.126663e-8 * s0_t006 - 7.751702e-9 * s0_t041))
                                 + s0_t045 * s0_t065
-                                    * (2.0013783e-6 * s0_t092 - 2.8061108e-6 * s0_t005 * s0_t047
+                                    * (2.0013783e-6 * s0_t093 - 2.8061108e-6 * s0_t005 * s0_t047
                                         - s0_t011
                                             * (8.005513e-6 * s0_t006 - 5.6122217e-6 * s0_t047)))
                             - s3_t01 * s2_t158));
@@ -8212,7 +8212,7 @@ pub mod f32 {
                 * (dy2
                     * (s0_t130 * s3_t23
                         + dy1
-                            * (s0_t045 * s0_t065 * 6.6712613e-7 * s0_t092
+                            * (s0_t045 * s0_t065 * 6.6712613e-7 * s0_t093
                                 - s0_t005
                                     * (2.5839006e-9 * s0_t101 + 1.8707406e-6 * s0_t108)
                                 - s0_t011
@@ -8717,14 +8717,14 @@ pub mod f32 {
         let s14_t06 = -0.01575 * s0_t03;
         let s14_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
         let s14_t08 = 0.063 * s1_t1;
-        let s14_t09 = s0_t04 * s14_t08;
-        let s14_t10 = s0_t03 * s0_t04;
-        let s14_t11 = s14_t09 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
-        let s14_t12 = 0.0054165237 * s8_t02 * s8_t05;
-        let s14_t13 = 2.7920965e-5 * s7_t05 * s7_t08;
-        let s14_t14 = s14_t09 - 0.01575 * s14_t02;
-        let s14_t15 = s14_t08 + s0_t04 * s14_t00;
-        let s14_t16 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
+        let s14_t09 = 0.0054165237 * s8_t02 * s8_t05;
+        let s14_t10 = 2.7920965e-5 * s7_t05 * s7_t08;
+        let s14_t11 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t12 = s0_t04 * s14_t08;
+        let s14_t13 = s0_t03 * s0_t04;
+        let s14_t14 = s14_t12 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
+        let s14_t15 = s14_t12 - 0.01575 * s14_t02;
+        let s14_t16 = s1_t1 * s14_t00 + 0.01575 * s2_t00 * s14_t13;
         let s14_t17 = s0_t01 * id_sec1_ny;
         let s14_t18 = s1_t1 * id_sec1_fz;
         let s14_t19 = s0_t00 * id_sec1_nx;
@@ -8734,9 +8734,9 @@ pub mod f32 {
         let s14_t23 = id_sec1_fx * s14_t07;
         let s14_t24 = (1.2831733 - 0.030905444 * s6_t05 * id_base_m2_fbz)
             - 0.00059455546 * s5_t05 * id_base_m1_fbz;
-        let s14_t25 = -0.01575 * id_sec1_fz * s14_t10;
-        let s14_t26 = id_sec1_m2_fby * s14_t12 + id_sec1_m1_fby * s14_t13;
-        let s14_t27 = id_sec1_m2_fbx * s14_t12 + id_sec1_m1_fbx * s14_t13;
+        let s14_t25 = -0.01575 * id_sec1_fz * s14_t13;
+        let s14_t26 = id_sec1_m2_fby * s14_t09 + id_sec1_m1_fby * s14_t10;
+        let s14_t27 = id_sec1_m2_fbx * s14_t09 + id_sec1_m1_fbx * s14_t10;
         let s14_t28 = 0.0005284937 * s7_t09 * id_sec1_m1_fbz
             + (0.027471507 * s8_t06 * id_sec1_m2_fbz - 0.3088634);
         [
@@ -8750,11 +8750,11 @@ pub mod f32 {
                         + s14_t01 * (dy1 * s14_t22 + s14_t25))
                 + s0_t00
                     * (s14_t20
-                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t14))
+                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t15))
                 + dx1
                     * (s2_t00 * s14_t03 * s14_t22 + s14_t24
-                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t11)
-                        - id_sec1_fz * (s14_t15 + s0_t01 * s14_t16)),
+                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t14)
+                        - id_sec1_fz * (s14_t11 + s0_t01 * s14_t16)),
             0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
                 + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
                 + s2_t00
@@ -8765,11 +8765,11 @@ pub mod f32 {
                         - 0.0315 * (id_sec1_fy + s14_t03 * s14_t18))
                 + s0_t01
                     * (s14_t21
-                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t14))
+                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t15))
                 + dy1
                     * (s2_t00 * s14_t01 * s14_t23 + s14_t24
-                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t11)
-                        - id_sec1_fz * (s14_t15 + s0_t00 * s14_t16)),
+                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t14)
+                        - id_sec1_fz * (s14_t11 + s0_t00 * s14_t16)),
             0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
                 - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
             0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
@@ -9168,15 +9168,15 @@ pub mod f32 {
         let s14_t034 = dx1 * s0_t01;
         let s14_t035 = s14_t000 * s1_t1;
         let s14_t036 = dy1 * s0_t00;
-        let s14_t037 = -0.01575 * s0_t03;
-        let s14_t038 = -0.017416237 * s8_t03;
-        let s14_t039 = -0.0012504295 * s7_t06;
-        let s14_t040 = 0.007875 * s14_t022;
-        let s14_t041 = s14_t007 + s14_t011;
-        let s14_t042 = 0.0054165237 * s8_t12;
-        let s14_t043 = 2.7920965e-5 * s7_t20;
-        let s14_t044 = s14_t000 + s14_t017 * s14_t031;
-        let s14_t045 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
+        let s14_t037 = s14_t000 + s14_t017 * s14_t031;
+        let s14_t038 = -0.01575 * s0_t03;
+        let s14_t039 = -0.017416237 * s8_t03;
+        let s14_t040 = -0.0012504295 * s7_t06;
+        let s14_t041 = 0.007875 * s14_t022;
+        let s14_t042 = s14_t007 + s14_t011;
+        let s14_t043 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
+        let s14_t044 = 0.0054165237 * s8_t12;
+        let s14_t045 = 2.7920965e-5 * s7_t20;
         let s14_t046 = 0.063 * s1_t1 + s0_t04 * s14_t005;
         let s14_t047 = 2.203697e-11 * s14_t020 * s5_t05;
         let s14_t048 = 8.2933934e-7 * s14_t021 * s6_t05;
@@ -9196,8 +9196,8 @@ pub mod f32 {
         let s14_t062 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
         let s14_t063 = 1.0725354e-6 * s8_t03;
         let s14_t064 = 2.2942884e-7 * s8_t03 * s8_t09;
-        let s14_t065 = s7_t08 + s14_t044;
-        let s14_t066 = s8_t05 + s14_t044;
+        let s14_t065 = s7_t08 + s14_t037;
+        let s14_t066 = s8_t05 + s14_t037;
         let s14_t067 = (4.4198696e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
             + 8.5743195e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
             + (s14_t017 * s14_t047 + s14_t017 * s14_t048);
@@ -9246,8 +9246,8 @@ pub mod f32 {
                 - 1.8707406e-6 * s14_t059 + 9.353703e-7 * s14_t100);
         let s14_t108 = -1.3755543e-8 * s14_t018;
         let s14_t109 = -2.6685045e-6 * s14_t018;
-        let s14_t110 = s7_t05 * s7_t09 * (3.4388858e-9 * s14_t041 + s14_t108)
-            + s8_t02 * s8_t06 * (6.6712613e-7 * s14_t041 + s14_t109);
+        let s14_t110 = s7_t05 * s7_t09 * (3.4388858e-9 * s14_t042 + s14_t108)
+            + s8_t02 * s8_t06 * (6.6712613e-7 * s14_t042 + s14_t109);
         let s14_t111 = s14_t087 + s14_t103;
         let s14_t112 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
             + ((s14_t001 * s14_t012 + s14_t001 * s14_t029) + s14_t001 * s14_t079);
@@ -9342,18 +9342,18 @@ pub mod f32 {
         let s14_t157 = s0_t00 * bi_sec1_nx;
         let s14_t158 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
         let s14_t159 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t160 = bi_sec1_fy * s14_t040;
-        let s14_t161 = bi_sec1_fx * s14_t040;
+        let s14_t160 = bi_sec1_fy * s14_t041;
+        let s14_t161 = bi_sec1_fx * s14_t041;
         let s14_t162 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
             - 0.00059455546 * s5_t04 * bi_base_m1_fbz;
-        let s14_t163 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
-        let s14_t164 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t163 = bi_sec1_m2_fby * s14_t044 + bi_sec1_m1_fby * s14_t045;
+        let s14_t164 = bi_sec1_m2_fbx * s14_t044 + bi_sec1_m1_fbx * s14_t045;
         let s14_t165 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
             + (0.027471507 * s8_t07 * bi_sec1_m2_fbz - 0.3088634);
         let s14_t166 = -0.0014067333 * s14_t020;
         let s14_t167 = -0.019593267 * s14_t021;
-        let s14_t168 = s14_t079 - 0.01575 * s14_t041;
-        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t037;
+        let s14_t168 = s14_t079 - 0.01575 * s14_t042;
+        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t038;
         let d0_0 = s14_t067 + s14_t010 * s14_t069 - s0_t00 * s14_t121
             + 0.00782
                 * (s14_t136 * s14_t136 + s14_t139 * s14_t139 + s14_t141 * s14_t141
@@ -9404,10 +9404,10 @@ pub mod f32 {
             - dx1
                 * (s14_t162 + s14_t008 * bi_sec1_fy * s14_t031
                     + dy1 * (s14_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
-                    - bi_sec1_fz * (s0_t01 * s14_t045 + s14_t046))
+                    - bi_sec1_fz * (s0_t01 * s14_t043 + s14_t046))
             - s0_t00
                 * (s14_t158
-                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t154));
+                    + bi_sec1_fx * (s2_t01 * (s14_t038 + s0_t01 * s14_t041) + s14_t154));
         let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t166
             + bi_base_m2_fby * s14_t167 + s1_t1 * s14_t157
             + s1_t0
@@ -9417,14 +9417,14 @@ pub mod f32 {
             - dy1
                 * (s14_t162 + s14_t006 * bi_sec1_fx * s14_t031
                     + dx1 * (s14_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
-                    - bi_sec1_fz * (s0_t00 * s14_t045 + s14_t046))
+                    - bi_sec1_fz * (s0_t00 * s14_t043 + s14_t046))
             - s0_t01
                 * (s14_t159
-                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t154));
-        let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
+                    + bi_sec1_fy * (s2_t01 * (s14_t038 + s0_t00 * s14_t041) + s14_t154));
+        let b2 = bi_sec1_m2_fbx * s14_t039 + bi_sec1_m1_fbx * s14_t040 + dx2_tau
             - 0.001 * dx2_d + s7_t00 * s14_t164 + dx2 * (dy2 * s14_t163 + s14_t165);
-        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
-            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t163
+        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t040
+            + bi_sec1_m2_fby * s14_t039 + s7_t01 * s14_t163
             + dy2 * (dx2 * s14_t164 + s14_t165);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
