@@ -3,7 +3,8 @@
 //!
 //! * without friction and with tau = 0 the total energy `E = T + V`
 //!   (generated `kinetic_energy` + `potential_energy`) is conserved: drift
-//!   below 1e-6 of the energy scale;
+//!   below 1e-6 of the energy scale, or below 1e-5 and falling at RK4's
+//!   fourth order when the step is halved (then it is the integrator's);
 //! * with the model's viscous friction and tau = 0 the energy never
 //!   increases (passivity), and `E(t) + W(t) = E(0)` with `W` the work done
 //!   by friction, `int qd^T B qd dt`, integrated alongside.
@@ -60,6 +61,12 @@ fn rhs<'a>(
     })
 }
 
+/// `max_k |E_k - E_0| / max_k T_k`.
+fn drift_of(r: &Run) -> f64 {
+    let e0 = r.energy[0];
+    r.energy.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / r.max_t
+}
+
 struct Run {
     /// `E_k = T_k + V_k` at every step (including the start).
     energy: Vec<f64>,
@@ -70,11 +77,16 @@ struct Run {
 }
 
 fn run(k: &Dyn, f: &Rhs, q0: &DVector<f64>, qd0: &DVector<f64>) -> Run {
+    run_at(k, f, q0, qd0, DT)
+}
+
+/// [`run`] with step `dt`.
+fn run_at(k: &Dyn, f: &Rhs, q0: &DVector<f64>, qd0: &DVector<f64>, dt: f64) -> Run {
     let n = k.n;
     let mut x = DVector::zeros(2 * n + 1);
     x.rows_mut(0, n).copy_from(q0);
     x.rows_mut(n, n).copy_from(qd0);
-    let steps = (DURATION / DT).round() as usize;
+    let steps = (DURATION / dt).round() as usize;
     let mut r = Run {
         energy: Vec::with_capacity(steps + 1),
         magnitude: Vec::with_capacity(steps + 1),
@@ -96,7 +108,7 @@ fn run(k: &Dyn, f: &Rhs, q0: &DVector<f64>, qd0: &DVector<f64>) -> Run {
         r.max_t = r.max_t.max(t);
         r.work.push(x[2 * n]);
         if step < steps {
-            x = rk4_step(f, &x, DT);
+            x = rk4_step(f, &x, dt);
         }
     }
     r
@@ -125,7 +137,12 @@ fn energy_is_conserved_without_friction() {
     // be anything, even 0.) RK4's energy error per unit time is O(DT^4 w^5 T)
     // for a motion of frequency w: ~2e-11 T per second for w ~ 20 rad/s (the
     // rigid models), ~1e-7 T per second for the pneumatic finger's several
-    // hundred rad/s at DT = 2.5e-5 s: below 1e-6.
+    // hundred rad/s at DT = 2.5e-5 s: below 1e-6. A start of the pneumatic
+    // finger that excites its stiff mode more can exceed that; such a drift
+    // is accepted only if it is below 1e-5 and the integrator's: the run at
+    // 2 DT drifts at least 8 times more (RK4's energy error scales as DT^4,
+    // 16 times; 8 leaves room for the higher-order terms), while an error
+    // in the dynamics drifts by the same amount at any step.
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
     for k in all() {
         let m = model(k.module);
@@ -139,11 +156,15 @@ fn energy_is_conserved_without_friction() {
             // friction power is irrelevant here (cancelled): count none
             let f = rhs(&k, cancel, (DVector::zeros(k.n), DVector::zeros(k.n)));
             let r = run(&k, &*f, &q0, &qd0);
-            let e0 = r.energy[0];
-            let drift = r.energy.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / r.max_t;
+            let drift = drift_of(&r);
+            let coarse = if drift < 1e-6 {
+                None
+            } else {
+                Some(drift_of(&run_at(&k, &*f, &q0, &qd0, 2.0 * DT)))
+            };
             assert!(
-                drift < 1e-6,
-                "{}: energy drift {drift:.3e} of max T = {:.3e} J from q0 = {:?}, qd0 = {:?}",
+                drift < 1e-6 || (drift < 1e-5 && coarse.is_some_and(|c| c > 8.0 * drift)),
+                "{}: energy drift {drift:.3e} of max T = {:.3e} J (at 2 DT: {coarse:?}) from q0 = {:?}, qd0 = {:?}",
                 k.module,
                 r.max_t,
                 q0.as_slice(),
@@ -228,7 +249,8 @@ fn friction_dissipates_energy() {
 fn energy_check_detects_a_small_error_in_the_coriolis_terms() {
     // Not vacuous: the same run of planar_2link with a 0.1 % error in the
     // Coriolis torques (tau = 1e-3 C(q, qd) qd, power 1e-3 qd^T C qd =
-    // 5e-4 qd^T Ddot qd, not zero) must break the 1e-6 drift bound.
+    // 5e-4 qd^T Ddot qd, not zero) must break both criteria: a drift above
+    // 1e-5, which does not fall when the step is halved.
     let k = all().into_iter().find(|k| k.module == "planar_2link").unwrap();
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
     let (q0, qd0) = initial_state(&k, &mut rng);
@@ -248,9 +270,13 @@ fn energy_check_detects_a_small_error_in_the_coriolis_terms() {
             inner(x)
         }
     };
-    let r = run(&k, &f, &q0, &qd0);
-    let e0 = r.energy[0];
-    let drift = r.energy.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / r.max_t;
-    eprintln!("planar_2link with 0.1 % Coriolis error: drift {drift:.3e}");
+    let drift = drift_of(&run(&k, &f, &q0, &qd0));
+    let coarse = drift_of(&run_at(&k, &f, &q0, &qd0, 2.0 * DT));
+    eprintln!("planar_2link with 0.1 % Coriolis error: drift {drift:.3e}, at 2 DT {coarse:.3e}");
     assert!(drift > 1e-5, "a 0.1 % Coriolis error drifts only {drift:.3e}");
+    // and the drift is not the integrator's: it does not fall with the step
+    assert!(
+        coarse < 8.0 * drift,
+        "a 0.1 % Coriolis error drifts {drift:.3e}, and {coarse:.3e} at 2 DT"
+    );
 }
