@@ -53,7 +53,7 @@ impl DynamicsTerms {
     }
 
     /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
-    /// whichever of its equal forms costs fewer operations after CSE: summed
+    /// whichever of its equal forms costs less after CSE ([`cheaper`]): summed
     /// Christoffel symbols, `1/2 (Ddot + A)` from dD/dq
     /// ([`Self::coriolis_matrix_split`]), or `1/2 (Ddot + J_p - J_p^T)`
     /// by forward-mode differentiation of the staged mass matrix and
