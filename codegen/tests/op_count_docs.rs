@@ -1,7 +1,9 @@
 //! The operation count in every generated kernel's docs is the count of
 //! the code below it: each committed function with an "Operation count
 //! after CSE" line is parsed (syn) and its arithmetic counted from the
-//! tokens, independently of the symbolic engine's counter.
+//! tokens (with the private functions of its module it calls, the tangent
+//! sections of a large kernel), independently of the symbolic engine's
+//! counter.
 //!
 //! Counted as the docs define them: binary `+`/`-` are additions, `*`
 //! multiplications, `/` divisions; `sin`, `cos`, `atan2` one trig each and
@@ -139,7 +141,44 @@ fn doc_lines(attrs: &[syn::Attribute]) -> Vec<String> {
         .collect()
 }
 
+/// The names of the functions a block calls by a bare name.
+#[derive(Default)]
+struct Calls(Vec<String>);
+
+impl<'ast> Visit<'ast> for Calls {
+    fn visit_expr_call(&mut self, e: &'ast syn::ExprCall) {
+        if let syn::Expr::Path(p) = &*e.func {
+            if let Some(id) = p.path.get_ident() {
+                self.0.push(id.to_string());
+            }
+        }
+        visit::visit_expr_call(self, e);
+    }
+}
+
+/// The count of a kernel's body plus those of the private functions of its
+/// module it calls (a large kernel's tangent sections, one function each).
+fn count_with_helpers(f: &syn::ItemFn, helpers: &[&syn::ItemFn]) -> Counted {
+    let mut got = Counted::default();
+    got.visit_block(&f.block);
+    let mut calls = Calls::default();
+    calls.visit_block(&f.block);
+    for name in calls.0 {
+        if let Some(h) = helpers.iter().find(|h| h.sig.ident == name) {
+            got.visit_block(&h.block);
+        }
+    }
+    got
+}
+
 fn check_items(items: &[syn::Item], file: &str, checked: &mut usize) {
+    let helpers: Vec<&syn::ItemFn> = items
+        .iter()
+        .filter_map(|it| match it {
+            syn::Item::Fn(f) if !matches!(f.vis, syn::Visibility::Public(_)) => Some(f),
+            _ => None,
+        })
+        .collect();
     for item in items {
         match item {
             syn::Item::Mod(m) => {
@@ -155,8 +194,7 @@ fn check_items(items: &[syn::Item], file: &str, checked: &mut usize) {
                     continue;
                 };
                 let (total, want) = documented(&line);
-                let mut got = Counted::default();
-                got.visit_block(&f.block);
+                let got = count_with_helpers(f, &helpers);
                 let name = &f.sig.ident;
                 assert_eq!(
                     got, want,

@@ -3,7 +3,9 @@
 //! (`sin`/`cos` pairs from one `libm::sincos`), the stages' bindings in
 //! order, the outputs returned as an array literal (a tuple of them for a
 //! kernel of several parts); section comments in
-//! long bodies, and docs with an `# Arguments` list.
+//! long bodies, and docs with an `# Arguments` list. Large kernels of a
+//! pass and its tangents get one function per tangent section
+//! ([`super::split`]).
 
 use super::expr::ExprEmitter;
 use super::format::{section_marker, SECTION_MIN_STATEMENTS};
@@ -30,11 +32,7 @@ pub struct Docs {
     pub units: Vec<(String, String)>,
 }
 
-/// One statement of a body, or the start of a section.
-enum Line {
-    Code(TokenStream),
-    Section(String),
-}
+use super::split::{self, Line};
 
 /// Emit one kernel as a function for one float type.
 pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<TokenStream, EmitError> {
@@ -193,6 +191,11 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<T
         .map(|&o| unparen(em.emit(o, false).0))
         .collect();
     let (ret_ty, ret) = returned(&ty, &k.shape, &outs);
+    // large pass-and-tangents kernels: one function per tangent section
+    let (helpers, lines) = match split::split(&k.name, &ty, lowered.op_count(cx).total(), &lines, &ret) {
+        Some((items, lines)) => (items, lines),
+        None => (TokenStream::new(), lines),
+    };
     if let Some(value) = bad.get() {
         return Err(EmitError {
             what: format!("kernel `{}`", k.name),
@@ -220,6 +223,7 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<T
     }
     let doc_attrs = doc_attrs(&paragraphs);
     Ok(quote! {
+        #helpers
         #doc_attrs
         #[inline]
         pub fn #name(#(#params),*) -> #ret_ty {

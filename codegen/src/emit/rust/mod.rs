@@ -54,6 +54,7 @@
 //! | `text` | the one escaping path for model text |
 //! | `format` | `prettyplease` formatting and section comments |
 //! | `special` | the `S_n` helpers of soft segments |
+//! | `split` | large pass-and-tangents kernels as one function per tangent section |
 //! | `ik`, `ik_planar` | closed-form finger inverse kinematics (three-joint, two-joint) from a fixed template |
 //! | `ik_numeric` | numeric full-pose inverse kinematics: the model's kernels and limits passed to the runtime's solver |
 
@@ -66,6 +67,7 @@ mod ik_planar;
 mod literal;
 mod names;
 mod special;
+mod split;
 mod table;
 mod text;
 
