@@ -235,7 +235,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -598,7 +598,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -939,7 +939,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1302,7 +1302,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

@@ -557,7 +557,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 21 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -574,9 +574,10 @@ pub mod f64 {
         let [_, j32] = *q;
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cos(j32 + 0.2777777777777778 * core::f64::consts::PI);
-        let d0_0 = 0.0001197 * s0_t0 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t0 + 2.964e-5;
+        let s0_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
         let d1_1 = 2.964e-5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -584,11 +585,10 @@ pub mod f64 {
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s6_t0 = libm::sin(j32 + 0.2777777777777778 * core::f64::consts::PI);
-        let ldl_yv0_0 = 0.0001197 * s6_t0 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s6_t0 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t2 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t2 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s6_t0;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t2;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -608,7 +608,7 @@ pub mod f64 {
     ///
     /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 34 = 125 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1231,7 +1231,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 21 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1248,9 +1248,10 @@ pub mod f32 {
         let [_, j32] = *q;
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cosf(j32 + 0.2777778 * core::f32::consts::PI);
-        let d0_0 = 0.0001197 * s0_t0 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t0 + 2.964e-5;
+        let s0_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
         let d1_1 = 2.964e-5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -1258,11 +1259,10 @@ pub mod f32 {
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s6_t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
-        let ldl_yv0_0 = 0.0001197 * s6_t0 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s6_t0 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t2 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t2 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s6_t0;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t2;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -1282,7 +1282,7 @@ pub mod f32 {
     ///
     /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 34 = 125 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///

@@ -377,7 +377,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -395,13 +395,12 @@ pub mod f64 {
         let [_, th_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
-        let c_th = libm::cos(th);
+        let (s_th, c_th) = libm::sincos(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 0.9090909090909091 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th = libm::sin(th);
         let ldl_y0 = u_0 + 0.05 * th_d * th_d * s_th;
         let ldl_y1 = -0.4905 * s_th - ldl_l1_0 * ldl_y0;
         let ldl_x1 = ldl_r1 * ldl_y1;
@@ -426,7 +425,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -441,12 +440,11 @@ pub mod f64 {
     ) -> [[f64; 2]; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let c_th = libm::cos(th);
+        let (s_th, c_th) = libm::sincos(th);
         let d0_1 = 0.05 * c_th;
         let ldl_l1_0 = 0.9090909090909091 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th = libm::sin(th);
         let ldl_yv1_0 = 0.1 * th_d * s_th;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
@@ -464,7 +462,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -482,13 +480,12 @@ pub mod f64 {
         let [_, th_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
-        let c_th = libm::cos(th);
+        let (s_th, c_th) = libm::sincos(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 0.9090909090909091 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th = libm::sin(th);
         let ldl_y0 = u_0 + 0.05 * th_d * th_d * s_th;
         let ldl_y1 = -0.4905 * s_th - ldl_l1_0 * ldl_y0;
         let ldl_x1 = ldl_r1 * ldl_y1;
@@ -929,7 +926,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -947,13 +944,12 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
-        let c_th = libm::cosf(th);
+        let (s_th, c_th) = libm::sincosf(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 0.90909094 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th = libm::sinf(th);
         let ldl_y0 = u_0 + 0.05 * th_d * th_d * s_th;
         let ldl_y1 = -0.4905 * s_th - ldl_l1_0 * ldl_y0;
         let ldl_x1 = ldl_r1 * ldl_y1;
@@ -978,7 +974,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -993,12 +989,11 @@ pub mod f32 {
     ) -> [[f32; 2]; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let c_th = libm::cosf(th);
+        let (s_th, c_th) = libm::sincosf(th);
         let d0_1 = 0.05 * c_th;
         let ldl_l1_0 = 0.90909094 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th = libm::sinf(th);
         let ldl_yv1_0 = 0.1 * th_d * s_th;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
@@ -1016,7 +1011,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1034,13 +1029,12 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
-        let c_th = libm::cosf(th);
+        let (s_th, c_th) = libm::sincosf(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 0.90909094 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th = libm::sinf(th);
         let ldl_y0 = u_0 + 0.05 * th_d * th_d * s_th;
         let ldl_y1 = -0.4905 * s_th - ldl_l1_0 * ldl_y0;
         let ldl_x1 = ldl_r1 * ldl_y1;

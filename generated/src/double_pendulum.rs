@@ -438,7 +438,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 21 (4 add, 14 mul, 1 div, 2 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -455,16 +455,16 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cos(th1 - th2);
-        let d0_1 = 0.14 * s0_t0;
+        let s0_t0 = th1 - th2;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let d0_1 = 0.14 * s0_t1;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 2.3529411764705883 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s4_t0 = libm::sin(th1 - th2);
-        let ldl_yv0_1 = 0.28 * th1_d * s4_t0;
+        let ldl_yv0_1 = 0.28 * th1_d * s0_t2;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = -0.28 * th2_d * s4_t0;
+        let ldl_yv1_0 = -0.28 * th2_d * s0_t2;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -953,7 +953,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 21 (4 add, 14 mul, 1 div, 2 trig, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -970,16 +970,16 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cosf(th1 - th2);
-        let d0_1 = 0.14 * s0_t0;
+        let s0_t0 = th1 - th2;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let d0_1 = 0.14 * s0_t1;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 2.3529413 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s4_t0 = libm::sinf(th1 - th2);
-        let ldl_yv0_1 = 0.28 * th1_d * s4_t0;
+        let ldl_yv0_1 = 0.28 * th1_d * s0_t2;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = -0.28 * th2_d * s4_t0;
+        let ldl_yv1_0 = -0.28 * th2_d * s0_t2;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs

@@ -1202,7 +1202,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4631).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4589).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -4062,7 +4062,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4555).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4513).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -7472,7 +7472,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4631).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4589).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -10151,7 +10151,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4555).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4513).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///

@@ -188,35 +188,33 @@ impl Kernel {
 /// are dropped (walking the stages backwards), and temporaries of earlier
 /// stages stay in scope, so later stages reuse them (cross-stage CSE).
 pub(crate) fn lower(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Lowered {
-    let kept = live_bindings(cx, stages, exprs);
-    // temporaries of earlier stages stay in scope: later stages reuse them
-    let mut known: HashSet<Id> = HashSet::new();
-    let mut programs = Vec::with_capacity(stages.len());
-    for s in &kept {
-        if s.is_empty() {
-            continue;
-        }
-        let ids: Vec<Id> = s.iter().map(|b| b.1).collect();
-        let prog = Program::build_after(cx, &ids, &known);
-        known.extend(prog.temps.iter().copied());
-        programs.push((s.iter().map(|b| b.0).collect(), prog));
-    }
+    let kept: Vec<Vec<(SymId, Id)>> = live_bindings(cx, stages, exprs)
+        .into_iter()
+        .filter(|s| !s.is_empty())
+        .collect();
+    let mut groups: Vec<Vec<Id>> = kept.iter().map(|s| s.iter().map(|b| b.1).collect()).collect();
+    groups.push(exprs.to_vec());
+    let mut programs = Program::build_chain(cx, &groups);
+    let outputs = programs.pop().expect("the outputs' program");
     Lowered {
-        stages: programs,
-        outputs: Program::build_after(cx, exprs, &known),
+        stages: kept
+            .iter()
+            .map(|s| s.iter().map(|b| b.0).collect())
+            .zip(programs)
+            .collect(),
+        outputs,
     }
 }
 
 /// The operations after CSE of [`lower`]'s programs, without building them.
 pub(crate) fn count(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> OpCount {
-    let mut known: HashSet<Id> = HashSet::new();
-    let mut total = OpCount::default();
-    for s in live_bindings(cx, stages, exprs).iter().filter(|s| !s.is_empty()) {
-        let ids: Vec<Id> = s.iter().map(|b| b.1).collect();
-        total += Program::count_after(cx, &ids, &mut known);
-    }
-    total += Program::count_after(cx, exprs, &mut known);
-    total
+    let mut groups: Vec<Vec<Id>> = live_bindings(cx, stages, exprs)
+        .iter()
+        .filter(|s| !s.is_empty())
+        .map(|s| s.iter().map(|b| b.1).collect())
+        .collect();
+    groups.push(exprs.to_vec());
+    Program::count_chain(cx, &groups)
 }
 
 /// The stages' bindings something uses, per stage (bindings nothing uses

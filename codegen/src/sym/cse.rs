@@ -9,7 +9,9 @@
 //! one: they fold into the division of the product that uses them. Temporaries are in ascending `Id`
 //! order, which is a topological order, so the program is straight-line.
 //! `sin x` and `cos x` of the same `x` are flagged as a pair so emitters
-//! can compute them with one `sincos` call.
+//! can compute them with one `sincos` call; in a chain of programs (the
+//! stages of one function) the pair is computed where the first of the
+//! two is needed.
 
 use super::arena::{Ctx, Id, Node};
 use super::count::OpCount;
@@ -49,16 +51,7 @@ impl Program {
     pub fn build_after(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>) -> Program {
         let temps = select_temps(ctx, outputs, known);
         let index: HashMap<Id, usize> = temps.iter().enumerate().map(|(i, &t)| (t, i)).collect();
-        let mut sincos = HashMap::new();
-        for (i, &t) in temps.iter().enumerate() {
-            if let Node::Sin(x) = ctx.node(t) {
-                if let Some(c) = ctx.lookup_cos(*x) {
-                    if let Some(&ci) = index.get(&c) {
-                        sincos.insert(i, ci);
-                    }
-                }
-            }
-        }
+        let sincos = pairs_of(ctx, &temps, &index);
         Program {
             temps,
             outputs: outputs.to_vec(),
@@ -68,11 +61,70 @@ impl Program {
         }
     }
 
+    /// Programs computing `groups` one after the other, each using the
+    /// temporaries of those before it (the stages of one function). A sine
+    /// or cosine whose partner of the same argument only a later program
+    /// needs is computed in the earlier program as well, so that one
+    /// `sincos` call gives both.
+    pub fn build_chain(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Program> {
+        let extra = partners_pulled_forward(ctx, groups);
+        let mut known: HashSet<Id> = HashSet::new();
+        let mut out = Vec::with_capacity(groups.len());
+        for (g, ex) in groups.iter().zip(&extra) {
+            let p = Program::build_with(ctx, g, &known, ex);
+            known.extend(p.temps.iter().copied());
+            out.push(p);
+        }
+        out
+    }
+
+    /// The operations after CSE of the programs [`Program::build_chain`]
+    /// would build, without building them.
+    pub fn count_chain(ctx: &Ctx, groups: &[Vec<Id>]) -> OpCount {
+        let extra = partners_pulled_forward(ctx, groups);
+        let mut known: HashSet<Id> = HashSet::new();
+        let mut total = OpCount::default();
+        for (g, ex) in groups.iter().zip(&extra) {
+            total += Program::count_with(ctx, g, &mut known, ex);
+        }
+        total
+    }
+
+    /// [`Program::build_after`] with the nodes `extra` (sines and cosines
+    /// of arguments this program has) computed too, for later programs.
+    fn build_with(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>, extra: &[Id]) -> Program {
+        let mut p = Program::build_after(ctx, outputs, known);
+        if extra.is_empty() {
+            return p;
+        }
+        let mut temps = p.temps;
+        temps.extend(extra.iter().copied().filter(|e| !known.contains(e)));
+        temps.sort_unstable();
+        temps.dedup();
+        p = Program {
+            index: temps.iter().enumerate().map(|(i, &t)| (t, i)).collect(),
+            temps,
+            sincos: HashMap::new(),
+            ..p
+        };
+        p.sincos = pairs_of(ctx, &p.temps, &p.index);
+        p
+    }
+
     /// The operations after CSE of the program [`Program::build_after`]
     /// would build, without building it; its temporaries are added to
     /// `known` (so successive calls count successive stages).
     pub fn count_after(ctx: &Ctx, outputs: &[Id], known: &mut HashSet<Id>) -> OpCount {
-        let temps = select_temps(ctx, outputs, known);
+        Self::count_with(ctx, outputs, known, &[])
+    }
+
+    fn count_with(ctx: &Ctx, outputs: &[Id], known: &mut HashSet<Id>, extra: &[Id]) -> OpCount {
+        let mut temps = select_temps(ctx, outputs, known);
+        if !extra.is_empty() {
+            temps.extend(extra.iter().copied().filter(|e| !known.contains(e)));
+            temps.sort_unstable();
+            temps.dedup();
+        }
         let mut total = OpCount::default();
         for &t in &temps {
             if let Node::Sin(x) = ctx.node(t) {
@@ -183,6 +235,74 @@ impl Program {
         }
         total
     }
+}
+
+/// The `sin x` temporaries (by index) whose `cos x` is a temporary too, and
+/// its index.
+fn pairs_of(ctx: &Ctx, temps: &[Id], index: &HashMap<Id, usize>) -> HashMap<usize, usize> {
+    let mut sincos = HashMap::new();
+    for (i, &t) in temps.iter().enumerate() {
+        if let Node::Sin(x) = ctx.node(t) {
+            if let Some(&ci) = ctx.lookup_cos(*x).and_then(|c| index.get(&c)) {
+                sincos.insert(i, ci);
+            }
+        }
+    }
+    sincos
+}
+
+/// Per program of a chain ([`Program::build_chain`]), the sines and cosines
+/// it is to compute for a later program: where one program computes
+/// `sin x` (or `cos x`) and a later one `cos x` (`sin x`), the earlier
+/// computes both, by one `sincos` call, instead of two calls in two
+/// programs. `x` is available there, as that program takes its sine; it
+/// gets a temporary, as when both are in one program.
+fn partners_pulled_forward(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
+    let mut extra = vec![Vec::new(); groups.len()];
+    if groups.len() < 2 {
+        return extra;
+    }
+    let mut known: HashSet<Id> = HashSet::new();
+    let mut owner: HashMap<Id, usize> = HashMap::new();
+    let mut trig: Vec<Vec<Id>> = Vec::with_capacity(groups.len());
+    for (i, g) in groups.iter().enumerate() {
+        let temps = select_temps(ctx, g, &known);
+        trig.push(
+            temps
+                .iter()
+                .copied()
+                .filter(|&t| matches!(ctx.node(t), Node::Sin(_) | Node::Cos(_)))
+                .collect(),
+        );
+        for &t in &temps {
+            owner.insert(t, i);
+        }
+        known.extend(temps);
+    }
+    for (i, ts) in trig.iter().enumerate() {
+        for &t in ts {
+            let partner = match ctx.node(t) {
+                Node::Sin(x) => ctx.lookup_cos(*x),
+                Node::Cos(x) => ctx.lookup_node(&Node::Sin(*x)),
+                _ => None,
+            };
+            let Some(p) = partner.filter(|p| owner.get(p).is_some_and(|&j| j > i)) else {
+                continue;
+            };
+            // the argument, used once by each of the two, gets a name
+            // (as in one program), unless it is a leaf or already has one
+            let (Node::Sin(x) | Node::Cos(x)) = *ctx.node(t) else {
+                continue;
+            };
+            match ctx.node(x) {
+                Node::Pow(_, e) if *e < 0 => continue, // a reciprocal is never a temporary
+                n if n.is_leaf() || known.contains(&x) => {}
+                _ => extra[i].push(x),
+            }
+            extra[i].push(p);
+        }
+    }
+    extra
 }
 
 /// The nodes that get a temporary in the program computing `outputs`

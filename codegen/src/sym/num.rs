@@ -4,6 +4,14 @@
 use std::cmp::Ordering;
 use std::hash::{Hash, Hasher};
 
+/// Relative size below which a float sum counts as cancelled: `8 eps`.
+///
+/// Each float operand carries up to half an ulp of rounding (from its
+/// decimal literal or an earlier fold), so a sum within a few ulps of the
+/// larger operand has no correct significant digit; 8 leaves room for
+/// residues accumulated over a few folds.
+pub const RESIDUE: f64 = 8.0 * f64::EPSILON;
+
 /// A constant: an exact rational `n/d` (d > 0, reduced) or a float.
 ///
 /// Floats that are exact integers of magnitude below 2^53 are normalised to
@@ -180,12 +188,27 @@ impl Num {
     }
 
     /// The sum (exact when both are rational and it fits, else a float).
+    ///
+    /// A float sum that cancels to within [`RESIDUE`] of its larger operand
+    /// is 0: such a value is the rounding error of the operands, not a
+    /// quantity of the model. Two inertias given as equal decimals but
+    /// reached by different products (`Ixx - Iyy` of a symmetric body,
+    /// `m c^2` terms regrouped) otherwise leave terms like `8.7e-19 * x` in
+    /// the generated code, which cost an operation each and mean nothing.
     pub fn add(self, o: Num) -> Num {
         match (self, o) {
             (Num::Rat(a, b), Num::Rat(c, d)) => {
                 Num::rat(a as i128 * d as i128 + c as i128 * b as i128, b as i128 * d as i128)
             }
-            _ => Num::float(self.to_f64() + o.to_f64()),
+            _ => {
+                let (x, y) = (self.to_f64(), o.to_f64());
+                let s = x + y;
+                if s != 0.0 && s.is_finite() && s.abs() <= RESIDUE * x.abs().max(y.abs()) {
+                    Num::ZERO
+                } else {
+                    Num::float(s)
+                }
+            }
         }
     }
 
@@ -359,5 +382,28 @@ mod tests {
         assert_eq!(Num::rat(2, 3).powi(-2), Num::rat(9, 4));
         assert_eq!(Num::rat(9, 4).sqrt(), Num::rat(3, 2));
         assert_eq!(Num::float(2.0), Num::Rat(2, 1));
+    }
+
+    #[test]
+    fn float_sums_that_cancel_to_rounding_error_are_zero() {
+        // 0.1 + 0.2 - 0.3 in floats is 5.6e-17, a quarter ulp of 0.3.
+        let r = Num::Float(0.1).add(Num::Float(0.2)).add(Num::Float(-0.3));
+        assert_eq!(r, Num::ZERO);
+        // Values reached by two products that overflow the rationals.
+        let a = Num::Float(1.0 / 3.0).mul(Num::Float(0.3));
+        let b = Num::Float(0.3 / 3.0);
+        assert_eq!(a.add(b.neg()), Num::ZERO);
+        // A small value is kept when nothing cancels, and a difference
+        // above the residue bound is kept.
+        assert_eq!(Num::Float(1e-20).add(Num::ZERO), Num::Float(1e-20));
+        assert_eq!(Num::Float(1e-20).add(Num::Float(1e-20)), Num::Float(2e-20));
+        let d = Num::Float(1.0 + 16.0 * f64::EPSILON).add(Num::MINUS_ONE);
+        assert_eq!(d, Num::Float(16.0 * f64::EPSILON));
+        let e = Num::Float(1.0 + 8.0 * f64::EPSILON).add(Num::MINUS_ONE);
+        assert_eq!(e, Num::ZERO);
+        // an overflow stays an overflow
+        let inf = Num::Float(f64::MAX).add(Num::Float(f64::MAX));
+        assert_eq!(inf, Num::Float(f64::INFINITY));
+        assert_eq!(inf.add(Num::ONE), Num::Float(f64::INFINITY));
     }
 }

@@ -398,10 +398,5 @@ enum Pass {
 
 /// Operations of successive programs after CSE.
 pub fn programs_count(ctx: &Ctx, groups: &[Vec<Id>]) -> OpCount {
-    let mut known: HashSet<Id> = HashSet::new();
-    let mut total = OpCount::default();
-    for g in groups {
-        total += Program::count_after(ctx, g, &mut known);
-    }
-    total
+    Program::count_chain(ctx, groups)
 }
