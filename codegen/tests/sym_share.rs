@@ -148,3 +148,28 @@ proptest! {
         }
     }
 }
+
+/// `cos(x + y) a` in one stage and `sin(x + y) b` in a later one: the later
+/// sine is computed with the cosine by one `sincos` call in the first
+/// stage, and `x + y` gets a name there (1 add, 2 mul, 2 trig in 1 call),
+/// instead of two calls and the sum twice.
+#[test]
+fn sine_and_cosine_in_different_stages_share_one_call() {
+    use codegen::sym::Program;
+    let mut cx = Ctx::new();
+    let g = vec![
+        parse_all(&mut cx, &["(* a (cos (+ x y)))"]),
+        parse_all(&mut cx, &["(* b (sin (+ x y)))"]),
+    ];
+    let c = programs_count(&cx, &g);
+    assert_eq!((c.add, c.mul, c.trig, c.sincos, c.calls()), (1, 2, 2, 1, 1), "{c:?}");
+    let progs = Program::build_chain(&cx, &g);
+    assert_eq!(progs[0].sincos.len(), 1);
+    assert_eq!(progs[1].temps.len(), 0, "the second stage computes no trigonometry");
+    let mut built = progs[0].op_count(&cx);
+    built += progs[1].op_count(&cx);
+    assert_eq!(built, c, "what is counted is what is built");
+    // one stage alone keeps its lone call
+    let one = programs_count(&cx, &g[1..]);
+    assert_eq!((one.trig, one.sincos, one.calls()), (1, 0, 1));
+}
