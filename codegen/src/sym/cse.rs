@@ -49,7 +49,10 @@ impl Program {
     /// A program that may use the nodes in `known` (computed before it, e.g.
     /// temporaries of an earlier stage) as inputs.
     pub fn build_after(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>) -> Program {
-        let temps = select_temps(ctx, outputs, known);
+        Self::with_temps(ctx, outputs, select_temps(ctx, outputs, known), known)
+    }
+
+    fn with_temps(ctx: &Ctx, outputs: &[Id], temps: Vec<Id>, known: &HashSet<Id>) -> Program {
         let index: HashMap<Id, usize> = temps.iter().enumerate().map(|(i, &t)| (t, i)).collect();
         let sincos = pairs_of(ctx, &temps, &index);
         Program {
@@ -67,11 +70,10 @@ impl Program {
     /// needs is computed in the earlier program as well, so that one
     /// `sincos` call gives both.
     pub fn build_chain(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Program> {
-        let extra = partners_pulled_forward(ctx, groups);
         let mut known: HashSet<Id> = HashSet::new();
         let mut out = Vec::with_capacity(groups.len());
-        for (g, ex) in groups.iter().zip(&extra) {
-            let p = Program::build_with(ctx, g, &known, ex);
+        for (g, temps) in groups.iter().zip(chain_temps(ctx, groups)) {
+            let p = Program::with_temps(ctx, g, temps, &known);
             known.extend(p.temps.iter().copied());
             out.push(p);
         }
@@ -81,68 +83,20 @@ impl Program {
     /// The operations after CSE of the programs [`Program::build_chain`]
     /// would build, without building them.
     pub fn count_chain(ctx: &Ctx, groups: &[Vec<Id>]) -> OpCount {
-        let extra = partners_pulled_forward(ctx, groups);
         let mut known: HashSet<Id> = HashSet::new();
         let mut total = OpCount::default();
-        for (g, ex) in groups.iter().zip(&extra) {
-            total += Program::count_with(ctx, g, &mut known, ex);
+        for (g, temps) in groups.iter().zip(chain_temps(ctx, groups)) {
+            total += count_temps(ctx, g, &temps, &mut known);
         }
         total
-    }
-
-    /// [`Program::build_after`] with the nodes `extra` (sines and cosines
-    /// of arguments this program has) computed too, for later programs.
-    fn build_with(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>, extra: &[Id]) -> Program {
-        let mut p = Program::build_after(ctx, outputs, known);
-        if extra.is_empty() {
-            return p;
-        }
-        let mut temps = p.temps;
-        temps.extend(extra.iter().copied().filter(|e| !known.contains(e)));
-        temps.sort_unstable();
-        temps.dedup();
-        p = Program {
-            index: temps.iter().enumerate().map(|(i, &t)| (t, i)).collect(),
-            temps,
-            sincos: HashMap::new(),
-            ..p
-        };
-        p.sincos = pairs_of(ctx, &p.temps, &p.index);
-        p
     }
 
     /// The operations after CSE of the program [`Program::build_after`]
     /// would build, without building it; its temporaries are added to
     /// `known` (so successive calls count successive stages).
     pub fn count_after(ctx: &Ctx, outputs: &[Id], known: &mut HashSet<Id>) -> OpCount {
-        Self::count_with(ctx, outputs, known, &[])
-    }
-
-    fn count_with(ctx: &Ctx, outputs: &[Id], known: &mut HashSet<Id>, extra: &[Id]) -> OpCount {
-        let mut temps = select_temps(ctx, outputs, known);
-        if !extra.is_empty() {
-            temps.extend(extra.iter().copied().filter(|e| !known.contains(e)));
-            temps.sort_unstable();
-            temps.dedup();
-        }
-        let mut total = OpCount::default();
-        for &t in &temps {
-            if let Node::Sin(x) = ctx.node(t) {
-                if ctx.lookup_cos(*x).is_some_and(|c| temps.binary_search(&c).is_ok()) {
-                    total.sincos += 1;
-                }
-            }
-        }
-        known.extend(temps.iter().copied());
-        for &t in &temps {
-            total += OpCount::statement(ctx, t, &|id| id != t && known.contains(&id));
-        }
-        for &o in outputs {
-            if !known.contains(&o) {
-                total += OpCount::statement(ctx, o, &|id| known.contains(&id));
-            }
-        }
-        total
+        let temps = select_temps(ctx, outputs, known);
+        count_temps(ctx, outputs, &temps, known)
     }
 
     /// Whether `id` has a name here: a temporary or an inherited node.
@@ -251,58 +205,90 @@ fn pairs_of(ctx: &Ctx, temps: &[Id], index: &HashMap<Id, usize>) -> HashMap<usiz
     sincos
 }
 
-/// Per program of a chain ([`Program::build_chain`]), the sines and cosines
-/// it is to compute for a later program: where one program computes
-/// `sin x` (or `cos x`) and a later one `cos x` (`sin x`), the earlier
-/// computes both, by one `sincos` call, instead of two calls in two
-/// programs. `x` is available there, as that program takes its sine; it
-/// gets a temporary, as when both are in one program.
-fn partners_pulled_forward(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
-    let mut extra = vec![Vec::new(); groups.len()];
-    if groups.len() < 2 {
-        return extra;
-    }
-    let mut known: HashSet<Id> = HashSet::new();
-    let mut owner: HashMap<Id, usize> = HashMap::new();
-    let mut trig: Vec<Vec<Id>> = Vec::with_capacity(groups.len());
-    for (i, g) in groups.iter().enumerate() {
-        let temps = select_temps(ctx, g, &known);
-        trig.push(
-            temps
-                .iter()
-                .copied()
-                .filter(|&t| matches!(ctx.node(t), Node::Sin(_) | Node::Cos(_)))
-                .collect(),
-        );
-        for &t in &temps {
-            owner.insert(t, i);
+/// The operations of the program computing `outputs` with the temporaries
+/// `temps` (sorted) after the nodes in `known`, to which `temps` are added.
+fn count_temps(ctx: &Ctx, outputs: &[Id], temps: &[Id], known: &mut HashSet<Id>) -> OpCount {
+    let mut total = OpCount::default();
+    for &t in temps {
+        if let Node::Sin(x) = ctx.node(t) {
+            if ctx.lookup_cos(*x).is_some_and(|c| temps.binary_search(&c).is_ok()) {
+                total.sincos += 1;
+            }
         }
-        known.extend(temps);
     }
-    for (i, ts) in trig.iter().enumerate() {
+    known.extend(temps.iter().copied());
+    for &t in temps {
+        total += OpCount::statement(ctx, t, &|id| id != t && known.contains(&id));
+    }
+    for &o in outputs {
+        if !known.contains(&o) {
+            total += OpCount::statement(ctx, o, &|id| known.contains(&id));
+        }
+    }
+    total
+}
+
+/// The temporaries of each program of a chain ([`Program::build_chain`]).
+///
+/// Where one program computes `sin x` (or `cos x`) and a later one `cos x`
+/// (`sin x`), the earlier computes both, by one `sincos` call, instead of
+/// two calls in two programs: `x` is available there, as that program
+/// takes its sine, and it gets a temporary, as when both are in one
+/// program. The later programs are then selected again, with the moved
+/// nodes known; when nothing moves (the common case) the first selection
+/// stands.
+fn chain_temps(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
+    let mut known: HashSet<Id> = HashSet::new();
+    let mut temps: Vec<Vec<Id>> = Vec::with_capacity(groups.len());
+    for g in groups {
+        let t = select_temps(ctx, g, &known);
+        known.extend(t.iter().copied());
+        temps.push(t);
+    }
+    if groups.len() < 2 {
+        return temps;
+    }
+    let owner: HashMap<Id, usize> = temps
+        .iter()
+        .enumerate()
+        .flat_map(|(i, t)| t.iter().map(move |&id| (id, i)))
+        .collect();
+    let mut extra: Vec<Vec<Id>> = vec![Vec::new(); groups.len()];
+    for (i, ts) in temps.iter().enumerate() {
         for &t in ts {
-            let partner = match ctx.node(t) {
-                Node::Sin(x) => ctx.lookup_cos(*x),
-                Node::Cos(x) => ctx.lookup_node(&Node::Sin(*x)),
-                _ => None,
+            let (partner, x) = match *ctx.node(t) {
+                Node::Sin(x) => (ctx.lookup_cos(x), x),
+                Node::Cos(x) => (ctx.lookup_node(&Node::Sin(x)), x),
+                _ => continue,
             };
             let Some(p) = partner.filter(|p| owner.get(p).is_some_and(|&j| j > i)) else {
                 continue;
             };
-            // the argument, used once by each of the two, gets a name
-            // (as in one program), unless it is a leaf or already has one
-            let (Node::Sin(x) | Node::Cos(x)) = *ctx.node(t) else {
-                continue;
-            };
             match ctx.node(x) {
                 Node::Pow(_, e) if *e < 0 => continue, // a reciprocal is never a temporary
-                n if n.is_leaf() || known.contains(&x) => {}
+                n if n.is_leaf() || owner.get(&x).is_some_and(|&o| o <= i) => {}
                 _ => extra[i].push(x),
             }
             extra[i].push(p);
         }
     }
-    extra
+    let Some(first) = extra.iter().position(|e| !e.is_empty()) else {
+        return temps;
+    };
+    let mut known: HashSet<Id> = temps[..first].iter().flatten().copied().collect();
+    for i in first..groups.len() {
+        let mut t = if i == first {
+            std::mem::take(&mut temps[i])
+        } else {
+            select_temps(ctx, &groups[i], &known)
+        };
+        t.extend(extra[i].iter().copied().filter(|e| !known.contains(e)));
+        t.sort_unstable();
+        t.dedup();
+        known.extend(t.iter().copied());
+        temps[i] = t;
+    }
+    temps
 }
 
 /// The nodes that get a temporary in the program computing `outputs`
