@@ -165,10 +165,14 @@ def main():
         lines += ["Not in this run: the `-march=native` build (`run.sh --native`).", ""]
     wall = os.environ.get("WALL_SECONDS")
     if wall:
-        lines += [f"Wall time of this run of `run.sh` up to the tables: {int(wall) // 60} min {int(wall) % 60} s, with the "
-                  "object files of the CasADi C and of the Pinocchio units cached from an earlier run (built from "
-                  "nothing on the loaded VM they took about 35 minutes: the 7-DoF CasADi Lagrangian, 78,000 "
-                  "statements in one function, and the three header-only Pinocchio units at `-O3`).", ""]
+        built = int(os.environ.get("BUILT_OBJECTS", "0"))
+        how = ("with every object file of the CasADi C and of the Pinocchio units cached from an earlier run"
+               if built == 0 else
+               f"{built} object files of the CasADi C and of the Pinocchio units compiled in it (the longest: the "
+               "7-DoF CasADi Lagrangian, 78,000 statements in one function, and the header-only Pinocchio units "
+               "at `-O3`)")
+        lines += [f"Wall time of this run of `run.sh` up to the tables: {int(wall) // 60} min {int(wall) % 60} s, "
+                  f"{how}.", ""]
     for tag in ["default", "native"]:
         f = os.path.join(build, f"table-{tag}.md")
         if os.path.exists(f):

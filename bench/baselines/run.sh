@@ -81,6 +81,7 @@ sync_fresh
 # background (at most $njobs at once) unless <out> was made by the same
 # command from inputs with the same contents.
 pids=()
+built=0
 cached() {
   local out="$1" inputs=() key
   shift
@@ -90,6 +91,7 @@ cached() {
   if [[ -f "$out" && "$(cat "$out.key" 2>/dev/null)" == "$key" ]]; then return 0; fi
   while (( $(jobs -rp | wc -l) >= njobs )); do sleep 1; done
   log "${1##*/} ... -o ${out##*/}"
+  built=$((built + 1))
   ( rm -f "$out.key"; "$@" -o "$out" && printf '%s\n' "$key" > "$out.key" ) &
   pids+=($!)
 }
@@ -139,7 +141,7 @@ run_once "" "" default
 
 # --- 3. RESULTS.md
 log "op counts and RESULTS.md"
-WALL_SECONDS="$SECONDS" python3 "$here/results_md.py" "$build" "$here/RESULTS.md" "${specs[@]}"
+WALL_SECONDS="$SECONDS" BUILT_OBJECTS="$built" python3 "$here/results_md.py" "$build" "$here/RESULTS.md" "${specs[@]}"
 log "wrote $here/RESULTS.md"
 cargo run -q -p bench --bin baselines_section
 log "refreshed section 4 of $root/BENCHMARKS.md"
