@@ -119,7 +119,7 @@ def main():
             rust = "-C opt-level=3, codegen-units=1" + (", -C target-cpu=native" if tag == "native" else "")
             lines.append(f"- Flags ({tag} run): gcc/g++ `{flags}` (harness, Pinocchio, CasADi C); rustc `{rust}` (generated kernels, static library)")
     lines += [
-        "- The VM is shared: other engineers were building on its 2 vCPUs during the run. Expect noise of tens of percent on single figures; "
+        "- The VM (2 vCPUs) is shared with other work, which may run during a run: expect noise of tens of percent on single figures; "
         "the runs are interleaved (every round runs every kernel of every competitor once, order rotated per round) so the noise hits all alike, "
         "and each figure is the median over the rounds.",
         "",
