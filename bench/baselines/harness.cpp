@@ -22,6 +22,10 @@
 // LOCAL_WORLD_ALIGNED); FK is the 4x4 pose in the base frame.
 //
 // Built by run.sh; `models.hpp` (also written by run.sh) lists the models.
+//
+// Over 600 lines because each kernel's value check and its timed calls are
+// written side by side for every competitor, so that what is checked is
+// visibly what is timed; split by competitor, they would drift apart.
 
 #include <pinocchio/multibody.hpp>
 

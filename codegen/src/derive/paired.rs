@@ -65,7 +65,7 @@ pub(super) fn pair_derivatives(cx: &mut Ctx, o: &Outputs, kernels: &mut Vec<Kern
 /// but the layout sentence first and the coordinates last).
 fn body_doc(k: &Kernel) -> String {
     let n = k.doc.len();
-    k.doc[1.min(n)..n.saturating_sub(1)].join(" ")
+    k.doc.get(1..n.saturating_sub(1)).unwrap_or_default().join(" ")
 }
 
 fn merge(cx: &mut Ctx, pair: &Pair, a: &Kernel, b: &Kernel) -> Option<Kernel> {

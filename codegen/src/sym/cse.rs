@@ -235,8 +235,9 @@ fn count_temps(ctx: &Ctx, outputs: &[Id], temps: &[Id], known: &mut HashSet<Id>)
 /// two calls in two programs: `x` is available there, as that program
 /// takes its sine, and it gets a temporary, as when both are in one
 /// program. The later programs are then selected again, with the moved
-/// nodes known; when nothing moves (the common case) the first selection
-/// stands.
+/// nodes known, and the move is kept when it lowers the weighted cost
+/// ([`OpCount::cost`]); when nothing moves (the common case) the first
+/// selection stands.
 fn chain_temps(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
     let mut known: HashSet<Id> = HashSet::new();
     let mut temps: Vec<Vec<Id>> = Vec::with_capacity(groups.len());
@@ -275,10 +276,11 @@ fn chain_temps(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
     let Some(first) = extra.iter().position(|e| !e.is_empty()) else {
         return temps;
     };
+    let mut moved = temps.clone();
     let mut known: HashSet<Id> = temps[..first].iter().flatten().copied().collect();
     for i in first..groups.len() {
         let mut t = if i == first {
-            std::mem::take(&mut temps[i])
+            std::mem::take(&mut moved[i])
         } else {
             select_temps(ctx, &groups[i], &known)
         };
@@ -286,9 +288,23 @@ fn chain_temps(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
         t.sort_unstable();
         t.dedup();
         known.extend(t.iter().copied());
-        temps[i] = t;
+        moved[i] = t;
     }
-    temps
+    // a node under `x` that a later program named may now be computed in
+    // both: keep the move only when it pays
+    let cost = |ts: &[Vec<Id>]| {
+        let mut known: HashSet<Id> = HashSet::new();
+        let mut total = OpCount::default();
+        for (g, t) in groups.iter().zip(ts) {
+            total += count_temps(ctx, g, t, &mut known);
+        }
+        total.cost()
+    };
+    if cost(&moved) < cost(&temps) {
+        moved
+    } else {
+        temps
+    }
 }
 
 /// The nodes that get a temporary in the program computing `outputs`

@@ -16,8 +16,8 @@
 //!
 //! Only kernels of at least [`SPLIT_MIN_OPS`] operations are split, each
 //! run of two or more consecutive tangent sections on its own (a kernel
-//! returning both partials has one run per partial, with the solves
-//! between them). A statement of one section that another section reads (a
+//! returning both partials of forward dynamics has one run per partial,
+//! with the solves between them; one of inverse dynamics, one run). A statement of one section that another section reads (a
 //! product pair they share) moves before the run, with what it depends on.
 
 use proc_macro2::{Ident, Span, TokenStream, TokenTree};
@@ -57,40 +57,55 @@ fn let_parts(t: &TokenStream) -> Option<(Vec<String>, HashSet<String>)> {
         |t| matches!(t, TokenTree::Punct(p) if p.as_char() == '=' && p.spacing() == proc_macro2::Spacing::Alone),
     )?;
     let mut defs = Vec::new();
-    for t in &toks[1..eq] {
-        collect(t, &mut |s| {
-            if s != "_" {
-                defs.push(s.to_string());
-            }
-        });
-    }
+    collect(&toks[1..eq], &mut |s| {
+        if s != "_" {
+            defs.push(s.to_string());
+        }
+    });
     let mut uses = HashSet::new();
-    for t in &toks[eq + 1..] {
-        collect(t, &mut |s| {
-            uses.insert(s.to_string());
-        });
-    }
+    collect(&toks[eq + 1..], &mut |s| {
+        uses.insert(s.to_string());
+    });
     Some((defs, uses))
 }
 
-fn collect(t: &TokenTree, f: &mut dyn FnMut(&str)) {
-    match t {
-        TokenTree::Ident(i) => f(&i.to_string()),
-        TokenTree::Group(g) => {
-            for t in g.stream() {
-                collect(&t, f);
+/// The identifiers of `toks` that name variables, in groups too: not the
+/// segments of a path (`libm::sincos`, `core::f64::consts::PI`), which a
+/// model's joint or parameter may share a name with.
+fn collect(toks: &[TokenTree], f: &mut dyn FnMut(&str)) {
+    let colons = |a: Option<&TokenTree>, b: Option<&TokenTree>| matches!((a, b), (Some(TokenTree::Punct(x)), Some(TokenTree::Punct(y))) if x.as_char() == ':' && y.as_char() == ':');
+    for (i, t) in toks.iter().enumerate() {
+        match t {
+            TokenTree::Ident(id) => {
+                let path_next = colons(toks.get(i + 1), toks.get(i + 2));
+                let path_prev = i >= 2 && colons(toks.get(i - 2), toks.get(i - 1));
+                if !path_next && !path_prev {
+                    f(&id.to_string());
+                }
             }
+            TokenTree::Group(g) => {
+                let inner: Vec<TokenTree> = g.stream().into_iter().collect();
+                collect(&inner, f);
+            }
+            _ => {}
         }
-        _ => {}
     }
 }
 
 fn idents(ts: &TokenStream, out: &mut HashSet<String>) {
-    for t in ts.clone() {
-        collect(&t, &mut |s| {
-            out.insert(s.to_string());
-        });
+    let toks: Vec<TokenTree> = ts.clone().into_iter().collect();
+    collect(&toks, &mut |s| {
+        out.insert(s.to_string());
+    });
+}
+
+/// `base`, or `base` with `_` appended until no name in `taken` is it.
+fn fresh(base: String, taken: &HashSet<String>) -> String {
+    let mut n = base;
+    while taken.contains(&n) {
+        n.push('_');
     }
+    n
 }
 
 /// `lines` of kernel `name` (float type `ty`, returning `ret`) with its
@@ -107,12 +122,21 @@ pub(super) fn split(
     if ops < SPLIT_MIN_OPS {
         return None;
     }
+    // every name the kernel uses: the variables and functions added here
+    // must be none of them (a joint may be called `pass`)
+    let mut taken: HashSet<String> = HashSet::new();
+    idents(ret, &mut taken);
+    for l in lines {
+        if let Line::Code(t) = l {
+            idents(t, &mut taken);
+        }
+    }
     let mut items = TokenStream::new();
     let mut lines: Vec<Line> = lines.iter().map(copy).collect();
     let mut runs = 0;
     let mut from = 0;
     while let Some((first, last)) = next_run(&lines, from) {
-        match split_run(name, ty, &lines, first, last, ret, runs) {
+        match split_run(name, ty, &lines, first, last, ret, runs, &taken) {
             Some((it, new_lines, resume)) => {
                 items.extend(it);
                 lines = new_lines;
@@ -167,6 +191,7 @@ fn split_run(
     last: usize,
     ret: &TokenStream,
     run: usize,
+    taken: &HashSet<String>,
 ) -> Option<(TokenStream, Vec<Line>, usize)> {
     // the section of each line of the run
     let mut section: Vec<Option<usize>> = vec![None; lines.len()];
@@ -225,9 +250,10 @@ fn split_run(
         r => format_ident!("{}Pass{}", camel(name), r + 1),
     };
     let pass = match run {
-        0 => format_ident!("pass"),
-        r => format_ident!("pass{}", r + 1),
+        0 => fresh("pass".into(), taken),
+        r => fresh(format!("pass{}", r + 1), taken),
     };
+    let pass = Ident::new(&pass, Span::call_site());
     let mut fields: Vec<String> = Vec::new();
     let mut field_set: HashSet<String> = HashSet::new();
     let mut items = Vec::new();
@@ -245,9 +271,6 @@ fn split_run(
                 if let Some(&j) = home.get(u) {
                     if base_before(j, &hoisted) && seen.insert(u.clone()) {
                         reads.push(u.clone());
-                        if field_set.insert(u.clone()) {
-                            fields.push(u.clone());
-                        }
                     }
                 }
             }
@@ -261,8 +284,13 @@ fn split_run(
         if returns.is_empty() {
             continue;
         }
+        for r in &reads {
+            if field_set.insert(r.clone()) {
+                fields.push(r.clone());
+            }
+        }
         let tag = label.split_once("_:").map_or(label.as_str(), |t| t.0);
-        let f = format_ident!("{}_{}", name, tag);
+        let f = Ident::new(&fresh(format!("{name}_{tag}"), taken), Span::call_site());
         let body: Vec<TokenStream> = mine
             .iter()
             .filter_map(|&i| match &lines[i] {
@@ -277,8 +305,8 @@ fn split_run(
             (quote!(_pass: &#struct_name), quote!())
         } else {
             (
-                quote!(pass: &#struct_name),
-                quote!(let #struct_name { #(#read_ids,)* .. } = *pass;),
+                quote!(#pass: &#struct_name),
+                quote!(let #struct_name { #(#read_ids,)* .. } = *#pass;),
             )
         };
         let marker = super::format::section_marker(label);
@@ -359,6 +387,45 @@ mod tests {
         assert_eq!(d, vec!["s".to_string(), "c".to_string()]);
         assert!(u.contains("x") && u.contains("y"));
         assert!(let_parts(&quote!(x += 1;)).is_none());
+        // path segments are not variables
+        let (_, u) = let_parts(&quote!(let a = core::f64::consts::PI * consts + libm::sin(sin);)).unwrap();
+        let mut u: Vec<&String> = u.iter().collect();
+        u.sort();
+        assert_eq!(u, ["consts", "sin"]);
+    }
+
+    /// A kernel with its own `pass` (a joint may be called so) and a local
+    /// of the name a section function would get: the added names differ.
+    #[test]
+    fn added_names_avoid_the_kernels_own() {
+        let ty = quote!(f64);
+        let lines = vec![
+            Line::Section("cq_: pass".into()),
+            Line::Code(quote!(let pass = q1 * 2.0;)),
+            Line::Code(quote!(let k_tv1 = pass + 1.0;)),
+            Line::Section("tv0_: tangents along the rate of q1".into()),
+            Line::Code(quote!(let a0 = pass * pass;)),
+            Line::Section("tv1_: tangents along the rate of q2".into()),
+            Line::Code(quote!(let a1 = k_tv1 * 3.0;)),
+            Line::Section("outputs".into()),
+        ];
+        let ret = quote!([a0, a1, pass, k_tv1]);
+        let (items, body) = split("k", &ty, SPLIT_MIN_OPS, &lines, &ret).unwrap();
+        let items = items.to_string();
+        assert!(items.contains("fn k_tv0 (pass_ : & KPass)"), "{items}");
+        assert!(items.contains("fn k_tv1_ (pass_ : & KPass)"), "{items}");
+        let body: Vec<String> = body
+            .iter()
+            .filter_map(|l| match l {
+                Line::Code(t) => Some(t.to_string()),
+                Line::Section(_) => None,
+            })
+            .collect();
+        assert!(body.iter().any(|l| l.starts_with("let pass_ = KPass")), "{body:?}");
+        assert!(
+            body.iter().any(|l| l.contains("let [a1] = k_tv1_ (& pass_)")),
+            "{body:?}"
+        );
     }
 
     /// Two tangent sections that share a product pair: the pair moves

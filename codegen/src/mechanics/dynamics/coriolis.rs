@@ -55,13 +55,14 @@ impl DynamicsTerms {
     /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
     /// whichever of its equal forms costs less after CSE ([`cheaper`]): summed
     /// Christoffel symbols, `1/2 (Ddot + A)` from dD/dq
-    /// ([`Self::coriolis_matrix_split`]), or `1/2 (Ddot + J_p - J_p^T)`
+    /// (`Lagrangian::coriolis_matrix_split`), or `1/2 (Ddot + J_p - J_p^T)`
     /// by forward-mode differentiation of the staged mass matrix and
     /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]), or the split
     /// form over the staged, bound `dD/dq` ([`Self::coriolis_matrix_staged_split`]),
     /// or `1/2 d(C qd)/dqd` ([`Self::coriolis_matrix_rate_tangent`]).
     /// Differentiating `D` symbolically is skipped when its expressions are
-    /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
+    /// large (more than `Limits::differentiate_mass_matrix_nodes` DAG
+    /// nodes), where it only swells.
     pub(crate) fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Choice {
         // the staged forms: tangents of D and p, the split over bound dD/dq,
         // and tangents of the Coriolis pass along the rates
