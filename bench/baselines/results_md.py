@@ -132,7 +132,7 @@ def main():
         "What is timed (ns per call; ratio = competitor / generated, > 1: the generated kernel is faster):",
         "",
         "- *generated*: the committed kernels of `generated/`, through `extern \"C\"` wrappers (`bench/baselines/ffi/`), "
-        "so every call is a real function call; `M+C+G` (with the Coriolis matrix) calls `mass_matrix`, `coriolis_matrix` and `gravity`; "
+        "so every call is a real function call; `M+C+G` (with the Coriolis matrix, what passivity-based and adaptive control need) calls `mass_coriolis_matrix_gravity`; "
         "`M+Cqd+G` (with the Coriolis forces `C qd`, what a computed-torque loop needs) calls `mass_coriolis_gravity`; "
         "`ID d/dq+d/dqd` and `FD d/dq+d/dqd` call the kernels returning both partials, `inverse_dynamics_dq_dqd` and "
         "`forward_dynamics_dq_dqd` (their values checked against the two separate derivative kernels).",

@@ -551,6 +551,10 @@ pub struct Outputs {
     /// `mass_coriolis_gravity(q, qd)`: `(D, C qd, G)` from one body that
     /// shares their trigonometry, link poses and passes.
     pub mass_coriolis_gravity: bool,
+    /// `mass_coriolis_matrix_gravity(q, qd)`: `(D, C, G)`, with the full
+    /// Coriolis matrix, from one body that shares their trigonometry, link
+    /// poses and passes.
+    pub mass_coriolis_matrix_gravity: bool,
     /// `inverse_dynamics_dq_dqd(q, qd, qdd)`: `(d tau / dq, d tau / dqd)`
     /// from one body that computes what the two share once.
     pub inverse_dynamics_dq_dqd: bool,
@@ -576,6 +580,7 @@ impl Outputs {
             || self.mass_matrix_derivative
             || self.regressor
             || self.mass_coriolis_gravity
+            || self.mass_coriolis_matrix_gravity
             || self.inverse_dynamics_dq_dqd
             || self.forward_dynamics_dq_dqd
     }

@@ -29,6 +29,7 @@ pub(crate) const DERIVATIVES: &[&str] = &[
     "mass_matrix_derivative",
     "regressor",
     "mass_coriolis_gravity",
+    "mass_coriolis_matrix_gravity",
     "inverse_dynamics_dq_dqd",
     "forward_dynamics_dq_dqd",
 ];
@@ -211,6 +212,7 @@ pub(crate) fn lower(
             "mass_matrix_derivative" => o.mass_matrix_derivative = true,
             "regressor" => o.regressor = true,
             "mass_coriolis_gravity" => o.mass_coriolis_gravity = true,
+            "mass_coriolis_matrix_gravity" => o.mass_coriolis_matrix_gravity = true,
             "inverse_dynamics_dq_dqd" => o.inverse_dynamics_dq_dqd = true,
             "forward_dynamics_dq_dqd" => o.forward_dynamics_dq_dqd = true,
             _ => o.energy = true,

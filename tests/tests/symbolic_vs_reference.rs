@@ -86,7 +86,7 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 
 /// The kinds of output the comparison knows, by kernel name (`fk_<frame>`,
 /// ..., `mass_matrix`, ...). A kernel of any other name fails the test.
-const KINDS: [&str; 13] = [
+const KINDS: [&str; 14] = [
     "fk_",
     "jacobian_",
     "static_force_",
@@ -100,6 +100,7 @@ const KINDS: [&str; 13] = [
     "kinetic_energy",
     "potential_energy",
     "mass_coriolis_gravity",
+    "mass_coriolis_matrix_gravity",
 ];
 
 fn kind_of(name: &str) -> Option<&'static str> {
@@ -305,6 +306,29 @@ fn every_output_matches_the_independent_reference() {
                         want.extend(tests::coriolis_vector(&m, &q, &qd).unwrap().iter());
                         want.extend(tests::gravity(&m, &q).unwrap().iter());
                         assert_all_close(&what, &got, &want, 1e-10, 1.0);
+                    }
+                    "mass_coriolis_matrix_gravity" => {
+                        // (D, C, G): D and G as their own kernels above, C as
+                        // `coriolis_matrix` (C qd the reference Coriolis
+                        // vector, C the contraction of the symbols)
+                        let mut want = row_major(&tests::crba(&m, &q, Drive::Included).unwrap());
+                        let (dn, cn) = (n * n, 2 * n * n);
+                        assert_all_close(&what, &got[..dn], &want, 1e-10, 1.0);
+                        want = tests::gravity(&m, &q).unwrap().as_slice().to_vec();
+                        assert_all_close(&what, &got[cn..], &want, 1e-10, 1.0);
+                        let c = DMatrix::from_row_slice(n, n, &got[dn..cn]);
+                        let cqd = tests::coriolis_vector(&m, &q, &qd).unwrap();
+                        assert_all_close(&what, (&c * &qd).as_slice(), cqd.as_slice(), 1e-10, 1.0);
+                        let ch = christoffel();
+                        let contracted =
+                            DMatrix::from_fn(n, n, |k, j| (0..n).map(|i| ch[(i, j * n + k)] * qd[i]).sum());
+                        let tol = christoffel_tolerance(&m, &q) * qd.amax() * n as f64;
+                        assert_all_within(
+                            &format!("{what}: C vs sum_i c_ijk qd_i"),
+                            &got[dn..cn],
+                            &row_major(&contracted),
+                            tol,
+                        );
                     }
                     _ => unreachable!("{kind} is in KINDS but not compared"),
                 }

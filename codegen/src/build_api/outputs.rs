@@ -30,6 +30,8 @@ pub enum Dynamics {
     Regressor,
     /// `mass_coriolis_gravity(q, qd)`: `(D, C qd, G)` from one shared body.
     MassCoriolisGravity,
+    /// `mass_coriolis_matrix_gravity(q, qd)`: `(D, C, G)`, the full Coriolis matrix, from one shared body.
+    MassCoriolisMatrixGravity,
     /// `inverse_dynamics_dq_dqd(q, qd, qdd)`: `(d tau / dq, d tau / dqd)` from one shared body.
     InverseDynamicsDqDqd,
     /// `forward_dynamics_dq_dqd(q, qd, tau)`: `(d qdd / dq, d qdd / dqd)` from one shared body.

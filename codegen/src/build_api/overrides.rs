@@ -106,6 +106,7 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
                 Dynamics::MassMatrixDerivative => outputs.mass_matrix_derivative = true,
                 Dynamics::Regressor => outputs.regressor = true,
                 Dynamics::MassCoriolisGravity => outputs.mass_coriolis_gravity = true,
+                Dynamics::MassCoriolisMatrixGravity => outputs.mass_coriolis_matrix_gravity = true,
                 Dynamics::InverseDynamicsDqDqd => outputs.inverse_dynamics_dq_dqd = true,
                 Dynamics::ForwardDynamicsDqDqd => outputs.forward_dynamics_dq_dqd = true,
             }

@@ -235,49 +235,93 @@ pub(crate) fn kernels(
     }
     if o.mass_coriolis_gravity {
         progress("mass_coriolis_gravity");
-        out.push(mass_coriolis_gravity(cx, low, &dy, set, &units));
+        out.push(mass_coriolis_gravity(cx, low, &dy, set, &units, false));
         budget.check(cx, "mass_coriolis_gravity")?;
+    }
+    if o.mass_coriolis_matrix_gravity {
+        progress("mass_coriolis_matrix_gravity");
+        out.push(mass_coriolis_gravity(cx, low, &dy, set, &units, true));
+        budget.check(cx, "mass_coriolis_matrix_gravity")?;
     }
     super::derivatives::kernels(cx, low, &dy, set, budget, progress, out)?;
     super::identification::kernels(cx, low, kin, &extra, &dy, set, budget, progress, out)
 }
 
-/// The tuple shape `(D, C qd, G)` of `n` coordinates, `D` labelled `d`.
-pub(super) fn mcg_shape(n: usize, d: &str) -> Shape {
+/// The name of the combined kernel: with `C qd` or with the Coriolis
+/// matrix `C`.
+pub(super) fn mcg_name(matrix: bool) -> &'static str {
+    if matrix {
+        "mass_coriolis_matrix_gravity"
+    } else {
+        "mass_coriolis_gravity"
+    }
+}
+
+/// The tuple shape `(D, C qd, G)` (or `(D, C, G)` with the Coriolis
+/// `matrix`) of `n` coordinates, `D` labelled `d`.
+pub(super) fn mcg_shape(n: usize, d: &str, matrix: bool) -> Shape {
     let part = |label: &str, shape| Part {
         label: label.into(),
         shape,
     };
-    Shape::Tuple(vec![
-        part(d, Shape::Matrix(n, n)),
-        part("Cqd", Shape::Vector(n)),
-        part("G", Shape::Vector(n)),
-    ])
+    let c = if matrix {
+        part("C", Shape::Matrix(n, n))
+    } else {
+        part("Cqd", Shape::Vector(n))
+    };
+    Shape::Tuple(vec![part(d, Shape::Matrix(n, n)), c, part("G", Shape::Vector(n))])
 }
 
-/// The summary of `mass_coriolis_gravity`, the mass matrix called `d`.
-pub(super) fn mcg_summary(d: &str) -> String {
-    format!("Mass matrix `{d}(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.")
+/// The summary of the combined kernel, the mass matrix called `d`.
+pub(super) fn mcg_summary(d: &str, matrix: bool) -> String {
+    let c = if matrix {
+        "the Coriolis matrix `C(q, qd)`"
+    } else {
+        "Coriolis and centrifugal forces `C(q, qd) qd`"
+    };
+    format!("Mass matrix `{d}(q)`, {c} and gravity `G(q)` together, for loops that need all three: one body computes what they share once.")
 }
 
-/// The paragraph naming the parts of `mass_coriolis_gravity`.
-pub(super) fn mcg_parts_doc(n: usize, m: &str, mass: &str, force: &str) -> String {
-    format!(
-        "Returns the tuple `({m}, cqd, g)`: `{m}` ({n} x {n}, row-major, symmetric; {mass}), `cqd = C(q, qd) qd` ({n}; {force}) and `g = G(q)` ({n}; {force}), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return."
-    )
+/// The paragraph naming the parts of the combined kernel.
+pub(super) fn mcg_parts_doc(n: usize, m: &str, mass: &str, force: &str, matrix: bool) -> String {
+    if matrix {
+        format!(
+            "Returns the tuple `({m}, c, g)`: `{m}` ({n} x {n}, row-major, symmetric; {mass}), `c = C(q, qd)` ({n} x {n}, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `{m}dot - 2 C` is skew-symmetric; {force} per unit rate) and `g = G(q)` ({n}; {force}), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return."
+        )
+    } else {
+        format!(
+            "Returns the tuple `({m}, cqd, g)`: `{m}` ({n} x {n}, row-major, symmetric; {mass}), `cqd = C(q, qd) qd` ({n}; {force}) and `g = G(q)` ({n}; {force}), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return."
+        )
+    }
 }
 
-/// `(D, C qd, G)` in one kernel: the forms chosen for `mass_matrix`,
-/// `coriolis_vector` and `gravity`, merged so that what their passes
+/// `(D, C qd, G)` (or `(D, C, G)` with the Coriolis `matrix`) in one
+/// kernel: the forms chosen for `mass_matrix`, `coriolis_vector` (or
+/// `coriolis_matrix`) and `gravity`, merged so that what their passes
 /// share is computed once.
-fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: &ArgSet, units: &str) -> Kernel {
+fn mass_coriolis_gravity(
+    cx: &mut Ctx,
+    low: &Lowering,
+    dy: &DynamicsTerms,
+    set: &ArgSet,
+    units: &str,
+    matrix: bool,
+) -> Kernel {
     let n = dy.n;
-    let chosen = [
-        (dy.mass_matrix_chosen(cx), "On its own (`mass_matrix`), `D` is computed"),
+    let coriolis = if matrix {
+        (
+            dy.coriolis_matrix(cx, low),
+            "On its own (`coriolis_matrix`), `C` is computed",
+        )
+    } else {
         (
             dy.coriolis_vector(cx, low),
             "On its own (`coriolis_vector`), `C qd` is computed",
-        ),
+        )
+    };
+    let chosen = [
+        (dy.mass_matrix_chosen(cx), "On its own (`mass_matrix`), `D` is computed"),
+        coriolis,
         (dy.gravity_chosen(cx), "On its own (`gravity`), `G` is computed"),
     ];
     let reports: Vec<Report> = chosen.iter().map(|(c, part)| c.report(part)).collect();
@@ -289,10 +333,10 @@ fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: 
         .collect();
     let how: Vec<String> = reports.iter().map(|r| r.to_string()).collect();
     Kernel {
-        name: "mass_coriolis_gravity".into(),
-        summary: mcg_summary("D"),
+        name: mcg_name(matrix).into(),
+        summary: mcg_summary("D", matrix),
         doc: vec![
-            mcg_parts_doc(n, "d", "kg m^2, kg m or kg", "N m or N"),
+            mcg_parts_doc(n, "d", "kg m^2, kg m or kg", "N m or N", matrix),
             units.to_string(),
             how.join(" "),
             format!(
@@ -305,8 +349,8 @@ fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: 
             set.q_doc(),
         ],
         args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
-        shape: mcg_shape(n, "D"),
-        label: "DCqdG".into(),
+        shape: mcg_shape(n, "D", matrix),
+        label: if matrix { "DCG" } else { "DCqdG" }.into(),
         stages,
         exprs: values,
         forms: reports,

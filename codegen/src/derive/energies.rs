@@ -16,6 +16,7 @@ use super::ArgSet;
 use crate::kernel::choice::Report;
 use crate::kernel::{Arg, Kernel, Shape, Stage};
 use crate::mechanics::energies::EnergyTerms;
+use crate::mechanics::lagrange::Lagrangian;
 use crate::mechanics::limits::{Budget, LimitHit};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id, SymId};
@@ -157,10 +158,7 @@ pub(crate) fn kernels(
             cqd,
         );
         budget.check(cx, "coriolis_vector")?;
-        let a: Vec<Id> = lg.coriolis_matrix_christoffel(cx, low).into_iter().flatten().collect();
-        let b: Vec<Id> = lg.coriolis_matrix_split(cx, low).into_iter().flatten().collect();
-        let count = |cx: &Ctx, v: &[Id]| crate::kernel::Staged::plain(v.to_vec()).op_count(cx).total();
-        let c = if count(cx, &b) < count(cx, &a) { b } else { a };
+        let c = coriolis_matrix(cx, lg, low);
         k.push(
             "coriolis_matrix",
             "Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).".into(),
@@ -315,25 +313,33 @@ pub(crate) fn kernels(
         }
         budget.check(cx, "energy")?;
     }
-    if o.mass_coriolis_gravity {
-        progress("mass_coriolis_gravity");
+    for (asked, matrix) in [(o.mass_coriolis_gravity, false), (o.mass_coriolis_matrix_gravity, true)] {
+        if !asked {
+            continue;
+        }
+        let name = super::dynamics::mcg_name(matrix);
+        progress(name);
         let mut exprs: Vec<Id> = lg.full_d().iter().flatten().copied().collect();
-        exprs.extend(lg.coriolis_vector(cx, low));
+        if matrix {
+            exprs.extend(coriolis_matrix(cx, lg, low));
+        } else {
+            exprs.extend(lg.coriolis_vector(cx, low));
+        }
         exprs.extend(lg.gravity.iter().copied());
         k.push(
-            "mass_coriolis_gravity",
-            super::dynamics::mcg_summary("M"),
+            name,
+            super::dynamics::mcg_summary("M", matrix),
             vec![
-                super::dynamics::mcg_parts_doc(n, "m", "SI units", "generalized forces"),
+                super::dynamics::mcg_parts_doc(n, "m", "SI units", "generalized forces", matrix),
                 units.clone(),
             ],
             vec![set.q.clone(), set.qd.clone()],
-            super::dynamics::mcg_shape(n, "M"),
-            "MCqdG",
+            super::dynamics::mcg_shape(n, "M", matrix),
+            if matrix { "MCG" } else { "MCqdG" },
             Vec::new(),
             exprs,
         );
-        budget.check(cx, "mass_coriolis_gravity")?;
+        budget.check(cx, name)?;
     }
     let tau = inverse_dynamics(cx, low, &et);
     let force = Force {
@@ -356,4 +362,17 @@ fn inverse_dynamics(cx: &mut Ctx, low: &Lowering, et: &EnergyTerms) -> Vec<Id> {
             cx.sum(&t)
         })
         .collect()
+}
+
+/// The Coriolis matrix from the Christoffel symbols of `M` or from the
+/// split `1/2 (Mdot + A)`, whichever has fewer operations after CSE.
+fn coriolis_matrix(cx: &mut Ctx, lg: &Lagrangian, low: &Lowering) -> Vec<Id> {
+    let a: Vec<Id> = lg.coriolis_matrix_christoffel(cx, low).into_iter().flatten().collect();
+    let b: Vec<Id> = lg.coriolis_matrix_split(cx, low).into_iter().flatten().collect();
+    let count = |cx: &Ctx, v: &[Id]| crate::kernel::Staged::plain(v.to_vec()).op_count(cx).total();
+    if count(cx, &b) < count(cx, &a) {
+        b
+    } else {
+        a
+    }
 }

@@ -134,10 +134,11 @@ struct KernelFn {
 }
 
 fn kind(name: &str) -> String {
-    const LONG: [&str; 9] = [
+    const LONG: [&str; 10] = [
         "static_force",
         "mass_matrix",
         "mass_coriolis_gravity",
+        "mass_coriolis_matrix_gravity",
         "coriolis_vector",
         "coriolis_matrix",
         "inverse_dynamics",

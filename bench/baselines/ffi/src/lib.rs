@@ -15,8 +15,8 @@
 //! `n` readable entries) and `out` the kernel's result, row-major: `n` for
 //! vectors, `n x n` for matrices, `4 x 4` for forward kinematics, `6 x n`
 //! for the Jacobian (linear rows first, base frame). `mcg` writes `M`, then
-//! `C` (the Christoffel-consistent Coriolis matrix), then `G`: `2 n^2 + n`
-//! entries; `mcqg` writes `M`, `C qd`, `G` of `mass_coriolis_gravity`
+//! `C` (the Christoffel-consistent Coriolis matrix), then `G` of
+//! `mass_coriolis_matrix_gravity`: `2 n^2 + n` entries; `mcqg` writes `M`, `C qd`, `G` of `mass_coriolis_gravity`
 //! (`n^2 + 2 n`), and `inverse_dynamics_dq_dqd`, `forward_dynamics_dq_dqd`
 //! the two partials, `d/dq` then `d/dqd` (`2 n^2`). The caller owns all
 //! memory; pointers must be valid and aligned (the references below state
@@ -82,9 +82,7 @@ macro_rules! basic {
             }
             #[export_name = concat!(stringify!($m), "_", stringify!($p), "_mcg")]
             pub extern "C" fn mcg(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut crate::Mcg<T, N>) {
-                out.m = k::mass_matrix(q);
-                out.c = k::coriolis_matrix(q, qd);
-                out.g = k::gravity(q);
+                (out.m, out.c, out.g) = k::mass_coriolis_matrix_gravity(q, qd);
             }
             #[export_name = concat!(stringify!($m), "_", stringify!($p), "_mcqg")]
             pub extern "C" fn mcqg(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut crate::Mcqg<T, N>) {
