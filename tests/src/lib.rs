@@ -30,6 +30,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod motion;
 pub mod sampling;
+pub mod shipped;
 pub mod soft;
 pub mod soft_actuation;
 pub mod spatial;

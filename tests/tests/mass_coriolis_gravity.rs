@@ -30,6 +30,7 @@ use model_dsl::Model;
 use nalgebra::{DMatrix, DVector};
 use tests::dynamics::{coriolis_vector, gravity, mass_matrix_by_rnea, Drive};
 use tests::sampling::{sample_q, Rng};
+use tests::shipped::{asking, model};
 
 const SAMPLES: usize = 100;
 const REL_F64: f64 = 1e-12;
@@ -84,11 +85,6 @@ fn all() -> Vec<Kernels> {
         kernels!(chain7),
         kernels!(puma560),
     ]
-}
-
-fn model(module: &str) -> Model {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../models/{module}.toml"));
-    model_dsl::load_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// The references at `(q, qd)`.
@@ -196,18 +192,10 @@ fn parts_equal_the_separate_kernels() {
 
 #[test]
 fn every_model_asking_for_it_is_listed() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-    let mut asking: Vec<String> = codegen::internal::model_files_in(&dir)
-        .unwrap()
-        .into_iter()
-        .map(|p| model_dsl::load_file(&p).unwrap_or_else(|e| panic!("{e}")))
-        .filter(|m| m.outputs.mass_coriolis_gravity)
-        .map(|m| m.module)
-        .collect();
-    asking.sort();
     let listed: Vec<String> = all().iter().map(|k| k.module.to_string()).collect();
     assert_eq!(
-        asking, listed,
+        asking(|o| o.mass_coriolis_gravity),
+        listed,
         "models asking for mass_coriolis_gravity vs those tested here"
     );
 }

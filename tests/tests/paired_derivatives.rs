@@ -286,18 +286,10 @@ fn f32_parts_agree_with_f64() {
 
 #[test]
 fn every_model_asking_for_them_is_listed() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-    let mut asking: Vec<String> = codegen::internal::model_files_in(&dir)
-        .unwrap()
-        .into_iter()
-        .map(|p| model_dsl::load_file(&p).unwrap_or_else(|e| panic!("{e}")))
-        .filter(|m| m.outputs.inverse_dynamics_dq_dqd || m.outputs.forward_dynamics_dq_dqd)
-        .map(|m| m.module)
-        .collect();
-    asking.sort();
     let listed: Vec<String> = all().iter().map(|k| k.module.to_string()).collect();
     assert_eq!(
-        asking, listed,
+        tests::shipped::asking(|o| o.inverse_dynamics_dq_dqd || o.forward_dynamics_dq_dqd),
+        listed,
         "models asking for the paired derivative kernels vs those tested here"
     );
 }
