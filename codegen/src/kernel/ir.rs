@@ -188,12 +188,7 @@ impl Kernel {
 /// are dropped (walking the stages backwards), and temporaries of earlier
 /// stages stay in scope, so later stages reuse them (cross-stage CSE).
 pub(crate) fn lower(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Lowered {
-    let kept: Vec<Vec<(SymId, Id)>> = live_bindings(cx, stages, exprs)
-        .into_iter()
-        .filter(|s| !s.is_empty())
-        .collect();
-    let mut groups: Vec<Vec<Id>> = kept.iter().map(|s| s.iter().map(|b| b.1).collect()).collect();
-    groups.push(exprs.to_vec());
+    let (kept, groups) = program_groups(cx, stages, exprs);
     let mut programs = Program::build_chain(cx, &groups);
     let outputs = programs.pop().expect("the outputs' program");
     Lowered {
@@ -208,13 +203,22 @@ pub(crate) fn lower(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Lowered {
 
 /// The operations after CSE of [`lower`]'s programs, without building them.
 pub(crate) fn count(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> OpCount {
-    let mut groups: Vec<Vec<Id>> = live_bindings(cx, stages, exprs)
-        .iter()
+    Program::count_chain(cx, &program_groups(cx, stages, exprs).1)
+}
+
+/// The bindings of one stage, in order.
+type Bindings = Vec<(SymId, Id)>;
+
+/// The live bindings of each stage that has any, and the expressions of
+/// the programs computing them: one per such stage, then the outputs.
+fn program_groups(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Bindings>, Vec<Vec<Id>>) {
+    let kept: Vec<Bindings> = live_bindings(cx, stages, exprs)
+        .into_iter()
         .filter(|s| !s.is_empty())
-        .map(|s| s.iter().map(|b| b.1).collect())
         .collect();
+    let mut groups: Vec<Vec<Id>> = kept.iter().map(|s| s.iter().map(|b| b.1).collect()).collect();
     groups.push(exprs.to_vec());
-    Program::count_chain(cx, &groups)
+    (kept, groups)
 }
 
 /// The stages' bindings something uses, per stage (bindings nothing uses
@@ -274,12 +278,7 @@ pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<
 }
 
 fn share_pairs_of(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Stage>, Vec<Id>) {
-    let kept: Vec<Vec<(SymId, Id)>> = live_bindings(cx, stages, exprs)
-        .into_iter()
-        .filter(|s| !s.is_empty())
-        .collect();
-    let mut groups: Vec<Vec<Id>> = kept.iter().map(|s| s.iter().map(|b| b.1).collect()).collect();
-    groups.push(exprs.to_vec());
+    let (kept, groups) = program_groups(cx, stages, exprs);
     let groups = cx.split_angle_sums(&groups);
     let mut shared = cx.share_pairs(&groups);
     let exprs = shared.pop().unwrap_or_default();

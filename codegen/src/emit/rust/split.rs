@@ -371,6 +371,17 @@ fn camel(name: &str) -> String {
 mod tests {
     use super::*;
 
+    /// The statements of `lines`, as text.
+    fn code_lines(lines: &[Line]) -> Vec<String> {
+        lines
+            .iter()
+            .filter_map(|l| match l {
+                Line::Code(t) => Some(t.to_string()),
+                Line::Section(_) => None,
+            })
+            .collect()
+    }
+
     #[test]
     fn tangent_sections_are_recognised_by_their_label() {
         assert!(tangent_section("tq3_: Newton-Euler tangents along q4"));
@@ -414,13 +425,7 @@ mod tests {
         let items = items.to_string();
         assert!(items.contains("fn k_tv0 (pass_ : & KPass)"), "{items}");
         assert!(items.contains("fn k_tv1_ (pass_ : & KPass)"), "{items}");
-        let body: Vec<String> = body
-            .iter()
-            .filter_map(|l| match l {
-                Line::Code(t) => Some(t.to_string()),
-                Line::Section(_) => None,
-            })
-            .collect();
+        let body = code_lines(&body);
         assert!(body.iter().any(|l| l.starts_with("let pass_ = KPass")), "{body:?}");
         assert!(
             body.iter().any(|l| l.contains("let [a1] = k_tv1_ (& pass_)")),
@@ -451,13 +456,7 @@ mod tests {
         assert!(items.contains("struct KPass"), "{items}");
         assert!(items.contains("fn k_tv0"), "{items}");
         assert!(items.contains("fn k_tv1"), "{items}");
-        let body: Vec<String> = body
-            .iter()
-            .filter_map(|l| match l {
-                Line::Code(t) => Some(t.to_string()),
-                Line::Section(_) => None,
-            })
-            .collect();
+        let body = code_lines(&body);
         // the shared `s1` moved before the sections and into the struct
         let s1 = body.iter().position(|l| l.starts_with("let s1")).unwrap();
         let pass = body.iter().position(|l| l.starts_with("let pass")).unwrap();
