@@ -331,6 +331,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
     // what the names in the kernel bodies mean, on the first precision module
     let names = rust::names_doc(&d.cx, &d.kernels);
     let mut modules = Vec::new();
+    let mut comments = rust::Comments::default();
     for (i, &float) in precisions.iter().enumerate() {
         let ty = rust::float_type(float);
         let modname = format_ident!("{}", rust::float_name(float));
@@ -339,7 +340,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         let fns = d
             .kernels
             .iter()
-            .map(|k| rust::function(&d.cx, k, float, &op_doc(k, &d)))
+            .map(|k| rust::function(&d.cx, k, float, &op_doc(k, &d), &mut comments))
             .collect::<Result<Vec<_>, _>>()
             .map_err(emit_err)?;
         let ik_fns = rust::ik_module_items(model, &iks, float).map_err(emit_err)?;
@@ -376,7 +377,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
     let special = rust::special_module(&d.cx, &d.kernels, &precisions);
     let tokens = quote!(#(#modules)* #special);
     let body = if opts.format {
-        rust::format_file(tokens).map_err(|e| GenError::Emit {
+        rust::format_file(tokens, &comments).map_err(|e| GenError::Emit {
             file: file.clone(),
             msg: format!("internal error, emitted code does not parse: {e}"),
         })?

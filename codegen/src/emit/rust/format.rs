@@ -2,10 +2,15 @@
 //!
 //! Bodies longer than [`SECTION_MIN_STATEMENTS`] statements get section
 //! comments (`// inputs`, one per group of stages, `// outputs`).
-//! `prettyplease` drops comments, so the function emitter writes marker
-//! statements ([`section_marker`]) and [`format_file`] turns them into
-//! comments; [`strip_sections`] removes them from output that is not
-//! formatted.
+//! `prettyplease` drops comments, so the comments are data: the function
+//! emitter keeps their texts in a [`Comments`] table and writes a marker
+//! statement holding only the text's number (`__modelc_section!(7);`,
+//! [`Comments::mark`]), which is short whatever the text, so the formatter
+//! never breaks it over lines; [`format_file`] replaces each marker line
+//! by `// <text>` from the table at the marker's indentation, and
+//! [`strip_sections`] removes the markers from output that is not
+//! formatted. Nothing here depends on line width or on what the comment
+//! says (a coordinate name of any length, quotes or backslashes).
 
 use super::text::clean_line;
 use proc_macro2::{Span, TokenStream, TokenTree};
@@ -17,11 +22,20 @@ pub const SECTION_MIN_STATEMENTS: usize = 12;
 /// The marker statement of a section comment (see [`format_file`]).
 const SECTION_MARK: &str = "__modelc_section";
 
-/// The marker statement that [`format_file`] turns into `// <text>`.
-pub(super) fn section_marker(text: &str) -> TokenStream {
-    let m = format_ident!("{}", SECTION_MARK);
-    let t: String = clean_line(text).chars().filter(|&c| c != '"' && c != '\\').collect();
-    quote!(#m!(#t);)
+/// The section comments of one file, by number: what the markers in its
+/// tokens stand for.
+#[derive(Clone, Debug, Default)]
+pub struct Comments(Vec<String>);
+
+impl Comments {
+    /// A marker statement for a comment of `text` (one line, through
+    /// [`clean_line`]), which [`format_file`] turns into `// <text>`.
+    pub(super) fn mark(&mut self, text: &str) -> TokenStream {
+        let m = format_ident!("{}", SECTION_MARK);
+        let n = proc_macro2::Literal::usize_unsuffixed(self.0.len());
+        self.0.push(clean_line(text));
+        quote!(#m!(#n);)
+    }
 }
 
 /// Remove section markers from tokens (for output that is not formatted).
@@ -53,22 +67,24 @@ pub fn strip_sections(tokens: TokenStream) -> TokenStream {
 
 /// Parse and pretty-print a whole file's tokens, turning section markers
 /// into comments: each marker statement prints as a line of its own
-/// (`__modelc_section!("inputs");`), which becomes `// inputs` at the same
-/// indentation. The result is checked: no marker left, and it still parses.
-pub fn format_file(tokens: TokenStream) -> Result<String, syn::Error> {
+/// (`__modelc_section!(0);`), which becomes `// <comments' text 0>` at the
+/// same indentation. The result is checked: no marker left, and it still
+/// parses.
+pub fn format_file(tokens: TokenStream, comments: &Comments) -> Result<String, syn::Error> {
     let file: syn::File = syn::parse2(tokens)?;
     let text = prettyplease::unparse(&file);
     if !text.contains(SECTION_MARK) {
         return Ok(text);
     }
-    let open = format!("{SECTION_MARK}!(\"");
+    let open = format!("{SECTION_MARK}!(");
     let mut out = String::with_capacity(text.len());
     for line in text.lines() {
         let t = line.trim_start();
         let comment = t
             .strip_prefix(open.as_str())
-            .and_then(|r| r.strip_suffix("\");"))
-            .filter(|c| !c.contains('"'));
+            .and_then(|r| r.strip_suffix(");"))
+            .and_then(|n| n.parse::<usize>().ok())
+            .and_then(|n| comments.0.get(n));
         match comment {
             Some(c) => {
                 out.push_str(&line[..line.len() - t.len()]);

@@ -8,7 +8,7 @@
 //! ([`super::split`]).
 
 use super::expr::ExprEmitter;
-use super::format::{section_marker, SECTION_MIN_STATEMENTS};
+use super::format::{Comments, SECTION_MIN_STATEMENTS};
 use super::literal::{float_name, float_type, libm_fn, EmitError};
 use super::names::temp_names;
 use super::table::name_group;
@@ -35,7 +35,13 @@ pub struct Docs {
 use super::split::{self, Line};
 
 /// Emit one kernel as a function for one float type.
-pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<TokenStream, EmitError> {
+pub fn function(
+    cx: &Ctx,
+    k: &Kernel,
+    float: Precision,
+    docs: &Docs,
+    comments: &mut Comments,
+) -> Result<TokenStream, EmitError> {
     let ty = float_type(float);
     let ty_name = float_name(float);
     let bad: Cell<Option<f64>> = Cell::new(None);
@@ -192,7 +198,7 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<T
         .collect();
     let (ret_ty, ret) = returned(&ty, &k.shape, &outs);
     // large pass-and-tangents kernels: one function per tangent section
-    let (helpers, lines) = match split::split(&k.name, &ty, lowered.op_count(cx).total(), &lines, &ret) {
+    let (helpers, lines) = match split::split(&k.name, &ty, lowered.op_count(cx).total(), &lines, &ret, comments) {
         Some((items, lines)) => (items, lines),
         None => (TokenStream::new(), lines),
     };
@@ -210,7 +216,7 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<T
         .into_iter()
         .filter_map(|l| match l {
             Line::Code(t) => Some(t),
-            Line::Section(s) if sections => Some(section_marker(&s)),
+            Line::Section(s) if sections => Some(comments.mark(&s)),
             Line::Section(_) => None,
         })
         .collect();

@@ -71,7 +71,7 @@ mod split;
 mod table;
 mod text;
 
-pub use format::{format_file, strip_sections, SECTION_MIN_STATEMENTS};
+pub use format::{format_file, strip_sections, Comments, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
 pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
 pub use ik_numeric::{

@@ -112,7 +112,7 @@ pub(crate) fn temp_names(cx: &Ctx, k: &Kernel, l: &Lowered) -> Vec<Vec<String>> 
 
 #[cfg(test)]
 mod tests {
-    use super::super::{format_file, function, Docs};
+    use super::super::{format_file, function, Comments, Docs};
     use super::*;
     use crate::kernel::Shape;
     use crate::sym::SymId;
@@ -167,8 +167,9 @@ mod tests {
         all.dedup();
         assert_eq!(all.len(), names[0].len(), "unique: {names:?}");
         // and the function is valid Rust in which `s_a` is only the coordinate
-        let f = function(&cx, &k, Precision::F64, &Docs::default()).unwrap();
-        let text = format_file(f).unwrap();
+        let mut comments = Comments::default();
+        let f = function(&cx, &k, Precision::F64, &Docs::default(), &mut comments).unwrap();
+        let text = format_file(f, &comments).unwrap();
         assert!(text.contains("let [a, b, a_b, s_a] = *q;"), "{text}");
         assert_eq!(
             text.matches("let s_a ").count() + text.matches("(s_a,").count(),

@@ -118,6 +118,7 @@ pub(super) fn split(
     ops: u64,
     lines: &[Line],
     ret: &TokenStream,
+    comments: &mut super::format::Comments,
 ) -> Option<(TokenStream, Vec<Line>)> {
     if ops < SPLIT_MIN_OPS {
         return None;
@@ -136,7 +137,7 @@ pub(super) fn split(
     let mut runs = 0;
     let mut from = 0;
     while let Some((first, last)) = next_run(&lines, from) {
-        match split_run(name, ty, &lines, first, last, ret, runs, &taken) {
+        match split_run(name, ty, &lines, first, last, ret, runs, &taken, comments) {
             Some((it, new_lines, resume)) => {
                 items.extend(it);
                 lines = new_lines;
@@ -192,6 +193,7 @@ fn split_run(
     ret: &TokenStream,
     run: usize,
     taken: &HashSet<String>,
+    comments: &mut super::format::Comments,
 ) -> Option<(TokenStream, Vec<Line>, usize)> {
     // the section of each line of the run
     let mut section: Vec<Option<usize>> = vec![None; lines.len()];
@@ -309,7 +311,7 @@ fn split_run(
                 quote!(let #struct_name { #(#read_ids,)* .. } = *#pass;),
             )
         };
-        let marker = super::format::section_marker(label);
+        let marker = comments.mark(label);
         items.push(quote! {
             #[doc = #doc]
             #[inline(never)]
