@@ -2,7 +2,7 @@
 //! collapses to the textbook form, and every output emits valid Rust.
 
 use codegen::internal::derive;
-use codegen::internal::rust::{format_file, function, Docs};
+use codegen::internal::rust::{format_file, function, Comments, Docs};
 use model_dsl::*;
 
 fn num(v: f64) -> Expr {
@@ -134,8 +134,10 @@ fn every_output_emits_valid_rust() {
     let d = derive(&model).unwrap();
     for k in &d.kernels {
         for f in [Precision::F64, Precision::F32] {
-            let t = function(&d.cx, k, f, &Docs::default()).unwrap_or_else(|e| panic!("{}: {e}", k.name));
-            format_file(t).unwrap_or_else(|e| panic!("{}: {e}", k.name));
+            let mut comments = Comments::default();
+            let t =
+                function(&d.cx, k, f, &Docs::default(), &mut comments).unwrap_or_else(|e| panic!("{}: {e}", k.name));
+            format_file(t, &comments).unwrap_or_else(|e| panic!("{}: {e}", k.name));
         }
     }
 }

@@ -390,6 +390,14 @@ pub(crate) fn render(file_name: &str, src: &str, mut diags: Vec<Diag>) -> Diagno
     }
 }
 
+/// Two reports as one (each keeps its own closing line).
+pub(crate) fn join(mut a: Diagnostics, b: Diagnostics) -> Diagnostics {
+    a.rendered.push_str(&b.rendered);
+    a.count += b.count;
+    a.items.extend(b.items);
+    a
+}
+
 impl Diagnostics {
     /// Move every span `by` bytes later (the text they index had a prefix
     /// cut off, such as a byte-order mark).

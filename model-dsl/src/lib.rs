@@ -45,6 +45,7 @@ mod joints;
 mod lower;
 mod numeric;
 mod outputs;
+mod overrides;
 mod params;
 mod quadratic;
 mod raw;
@@ -59,6 +60,7 @@ mod urdf;
 pub use diag::{Diagnostic, Diagnostics};
 pub use formula::{Energies, Exponent, Formula, FormulaNode, Func, Inputs};
 pub use ir::*;
+pub use overrides::Overrides;
 pub use tendon_ir::{Routing, Tendon};
 pub use urdf::import_str;
 
@@ -75,12 +77,21 @@ const MAX_FILE_BYTES: u64 = 64 << 20;
 /// diagnostics index the file's bytes. A path ending in `.urdf` is a URDF
 /// file, loaded as the model file [`import_str`] writes for it.
 pub fn load_file(path: &Path) -> Result<Model, Diagnostics> {
+    load_file_with(path, &Overrides::default())
+}
+
+/// [`load_file`] with settings that replace the file's own (see
+/// [`load_str_with`]).
+pub fn load_file_with(path: &Path, ov: &Overrides) -> Result<Model, Diagnostics> {
     let name = path.display().to_string();
     if is_urdf(path) {
-        return load_str(&name, &read_model_file(path)?);
+        return load_str_with(&name, &read_model_file(path)?, ov);
     }
     let bytes = read_bytes(path)?;
-    load_bytes(&name, &bytes)
+    match std::str::from_utf8(&bytes) {
+        Ok(src) => load_str_with(&name, src, ov),
+        Err(e) => Err(utf8_error(&name, &bytes, e)),
+    }
 }
 
 /// Read a model file's text, for callers that load it with [`load_str`]
@@ -286,13 +297,28 @@ fn utf8_error(file_name: &str, bytes: &[u8], e: std::str::Utf8Error) -> Diagnost
 /// stage runs only when the earlier ones found nothing, so one mistake is
 /// not reported twice.
 pub fn load_str(file_name: &str, src: &str) -> Result<Model, Diagnostics> {
+    load_str_with(file_name, src, &Overrides::default())
+}
+
+/// [`load_str`] with settings that replace the file's own ([`Overrides`]:
+/// a build script's `[outputs]`), validated by the same passes as the
+/// file's; errors in an override are rendered against its own text.
+pub fn load_str_with(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagnostics> {
     match src.strip_prefix(BOM) {
-        Some(text) => load_text(file_name, text).map_err(|d| d.shifted(BOM.len())),
-        None => load_text(file_name, src),
+        Some(text) => load_text(file_name, text, ov).map_err(|d| d.shifted(BOM.len())),
+        None => load_text(file_name, src, ov),
     }
 }
 
-fn load_text(file_name: &str, src: &str) -> Result<Model, Diagnostics> {
+/// Lower a parsed, schema-checked file, with an override spliced in.
+fn lower_with(file_name: &str, text: &str, mut raw: raw::RawFile, ov: &Overrides) -> Result<Model, Diagnostics> {
+    match overrides::splice(&mut raw, text, ov)? {
+        None => lower::lower(file_name, text, &raw).map_err(|d| diag::render(file_name, text, d)),
+        Some(s) => lower::lower(file_name, &s.text, &raw).map_err(|d| s.render(file_name, d)),
+    }
+}
+
+fn load_text(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagnostics> {
     if src.trim().is_empty() {
         let d = diag::Diag::new("the model file is empty")
             .at(0..0, "nothing here")
@@ -304,20 +330,20 @@ fn load_text(file_name: &str, src: &str) -> Result<Model, Diagnostics> {
         Err(e) => return Err(diag::render(file_name, src, vec![schema::toml_error(&e, src)])),
     };
     if let Some(u) = &raw.urdf {
-        return load_with_urdf(file_name, src, u);
+        return load_with_urdf(file_name, src, u, ov);
     }
     let mut errors = Vec::new();
     schema::collect(&raw, src, &mut errors);
     if !errors.is_empty() {
         return Err(diag::render(file_name, src, errors));
     }
-    lower::lower(file_name, src, &raw).map_err(|d| diag::render(file_name, src, d))
+    lower_with(file_name, src, raw, ov)
 }
 
 /// A model file with `urdf = "robot.urdf"`: the file's text followed by
 /// the URDF's frames and joints as [`import_str`] writes them, loaded as
 /// one model file. Errors in the URDF are diagnostics in the URDF.
-fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>) -> Result<Model, Diagnostics> {
+fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Overrides) -> Result<Model, Diagnostics> {
     let path = urdf_path(file_name, u.get_ref());
     let shown = path.display().to_string();
     let text = match read_text(&path) {
@@ -354,18 +380,24 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>) -> Resul
     if !errors.is_empty() {
         return Err(diag::render(file_name, &combined, errors));
     }
-    lower::lower(file_name, &combined, &raw).map_err(|d| {
-        // a position past the file's own text is in the URDF's part
+    let mut raw = raw;
+    let spliced = overrides::splice(&mut raw, &combined, ov)?;
+    let text = spliced.as_ref().map_or(combined.as_str(), |s| s.text.as_str());
+    lower::lower(file_name, text, &raw).map_err(|d| {
+        // a position past the file's own text (and before an override) is in the URDF's part
         let first = diag::line_col(&combined, src.len()).0 + 1;
         let d = d
             .into_iter()
             .map(|d| match d.labels.iter().find(|l| l.2) {
-                Some(l) if l.0.start >= src.len() => d.note(format!(
+                Some(l) if l.0.start >= src.len() && l.0.start < combined.len() => d.note(format!(
                     "lines from {first} on are the links and joints of `{shown}` as `modelc import {shown}` writes them"
                 )),
                 _ => d,
             })
             .collect();
-        diag::render(file_name, &combined, d)
+        match &spliced {
+            Some(s) => s.render(file_name, d),
+            None => diag::render(file_name, &combined, d),
+        }
     })
 }

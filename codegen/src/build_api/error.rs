@@ -28,6 +28,15 @@ pub struct Problem {
 }
 
 impl Problem {
+    /// A [`crate::Config`] setting refused with the front end's rendered
+    /// diagnostics.
+    pub(crate) fn config_text(text: &str) -> Problem {
+        Problem {
+            kind: ProblemKind::Config,
+            text: text.to_string(),
+        }
+    }
+
     /// What kind of problem it is.
     pub fn kind(&self) -> ProblemKind {
         self.kind

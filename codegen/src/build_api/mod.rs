@@ -166,6 +166,10 @@ impl Config {
     }
 
     /// Generate exactly these outputs instead of the model's `[outputs]`.
+    /// The set is read as that table by the model file's own front end
+    /// ([`OutputSet::table`], [`model_dsl::Overrides`]): what the file
+    /// would refuse is refused with the same message, placed in the set's
+    /// table under this call's `file:line:col`.
     #[track_caller]
     pub fn outputs(mut self, outputs: OutputSet) -> Self {
         self.outputs = Some(Given {
@@ -333,11 +337,11 @@ impl Config {
         if !problems.is_empty() {
             return Err(Error { problems });
         }
-        let outs = generate::generate_each(&files, |model, path| {
+        let outs = generate::generate_each(&files, |model, path, src| {
             Ok(EmitOptions {
                 format: self.format,
                 regenerate: "cargo build (build.rs calls codegen::compile_models / codegen::Config)".into(),
-                header_notes: overrides::apply(self, model, path)?,
+                header_notes: overrides::apply(self, model, path, src)?,
                 limits: self.limits.clone(),
                 progress: false,
             })

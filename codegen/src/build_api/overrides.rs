@@ -1,16 +1,24 @@
-//! Applying a [`Config`]'s overrides (precisions, outputs, runtime
+//! Applying a [`Config`]'s overrides (outputs, precisions, runtime
 //! parameters, module name) to a loaded model.
 
 use super::error::{ConfigProblem, Problem};
-use super::outputs::{Dynamics, OutputSet};
+use super::outputs::OutputSet;
 use super::Config;
 use model_dsl::names::did_you_mean;
-use model_dsl::{FrameId, Model, Precision};
+use model_dsl::{Model, Precision};
 use std::path::Path;
 
 /// Apply the overrides of `cfg` to a loaded model; returns the header lines that
-/// record them.
-pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<String>, Vec<Problem>> {
+/// record them. `src` is the model file's text: a [`Config::outputs`] set
+/// is read with it by the front end, as the file's `[outputs]` table (see
+/// [`model_dsl::Overrides`]), so it is validated exactly like one.
+pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path, src: &str) -> Result<Vec<String>, Vec<Problem>> {
+    if let Some(o) = &cfg.outputs {
+        let origin = format!("Config::outputs at {}:{}:{}", o.at.file(), o.at.line(), o.at.column());
+        let ov = model_dsl::Overrides::new().outputs(&o.value.table(), &origin);
+        *model = model_dsl::load_str_with(&path.display().to_string(), src, &ov)
+            .map_err(|d| vec![Problem::config_text(d.rendered.trim_end())])?;
+    }
     let mut problems = Vec::new();
     let mut notes = Vec::new();
     let shown = path.display().to_string();
@@ -61,64 +69,6 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
         notes.push(format!("build.rs override: runtime parameters {}", made.join(", ")));
     }
     if let Some(o) = &cfg.outputs {
-        let mut outputs = model_dsl::Outputs::default();
-        let frames: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
-        let mut lookup = |list: &[String], key: &str, into: &mut Vec<FrameId>| {
-            for name in list {
-                match model.frame_by_name(name) {
-                    Some(id) if !into.contains(&id) => into.push(id),
-                    Some(_) => {}
-                    None => {
-                        let mut notes = Vec::new();
-                        if let Some(s) = did_you_mean(name, frames.iter().copied()) {
-                            notes.push(format!("help: {s}"));
-                        }
-                        notes.push(format!("note: frames of `{shown}`: {}", frames.join(", ")));
-                        problems.push(Problem::from(ConfigProblem {
-                            message: format!("unknown frame `{name}` in `OutputSet::{key}`"),
-                            at: Some(o.at),
-                            notes,
-                        }));
-                    }
-                }
-            }
-        };
-        lookup(&o.value.fk, "fk", &mut outputs.fk);
-        lookup(&o.value.jacobian, "jacobian", &mut outputs.jacobian);
-        lookup(&o.value.static_force, "static_force", &mut outputs.static_force);
-        lookup(
-            &o.value.jacobian_derivative,
-            "jacobian_derivative",
-            &mut outputs.jacobian_derivative,
-        );
-        for d in &o.value.dynamics {
-            match d {
-                Dynamics::MassMatrix => outputs.mass_matrix = true,
-                Dynamics::Coriolis => outputs.coriolis = true,
-                Dynamics::Christoffel => outputs.christoffel = true,
-                Dynamics::Gravity => outputs.gravity = true,
-                Dynamics::InverseDynamics => outputs.inverse_dynamics = true,
-                Dynamics::ForwardDynamics => outputs.forward_dynamics = true,
-                Dynamics::Energy => outputs.energy = true,
-                Dynamics::InverseDynamicsDerivatives => outputs.inverse_dynamics_derivatives = true,
-                Dynamics::ForwardDynamicsDerivatives => outputs.forward_dynamics_derivatives = true,
-                Dynamics::MassMatrixInverse => outputs.mass_matrix_inverse = true,
-                Dynamics::MassMatrixDerivative => outputs.mass_matrix_derivative = true,
-                Dynamics::Regressor => outputs.regressor = true,
-                Dynamics::MassCoriolisGravity => outputs.mass_coriolis_gravity = true,
-                Dynamics::MassCoriolisMatrixGravity => outputs.mass_coriolis_matrix_gravity = true,
-                Dynamics::InverseDynamicsDqDqd => outputs.inverse_dynamics_dq_dqd = true,
-                Dynamics::ForwardDynamicsDqDqd => outputs.forward_dynamics_dq_dqd = true,
-            }
-        }
-        if !o.value.dynamics.is_empty() && !has_mass(model) {
-            problems.push(Problem::from(ConfigProblem {
-                message: format!("dynamics outputs need inertial data, but no frame of `{shown}` has any"),
-                at: Some(o.at),
-                notes: vec!["help: select kinematics outputs only, or add `inertia` to the model".into()],
-            }));
-        }
-        model.outputs = outputs;
         notes.push(format!("build.rs override: outputs = {}", describe(&o.value)));
     }
     if let Some(m) = &cfg.module_name {
@@ -132,27 +82,15 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
     }
 }
 
-fn has_mass(model: &Model) -> bool {
-    model
-        .frames
-        .iter()
-        .any(|f| f.inertia.is_some() || matches!(&f.transform, model_dsl::Transform::Soft(s) if s.mass.is_some()))
-}
-
 fn describe(o: &OutputSet) -> String {
     let mut parts = Vec::new();
-    for (key, list) in [
-        ("fk", &o.fk),
-        ("jacobian", &o.jacobian),
-        ("static_force", &o.static_force),
-        ("jacobian_derivative", &o.jacobian_derivative),
-    ] {
+    for (key, list) in o.frame_lists() {
         if !list.is_empty() {
             parts.push(format!("{key} [{}]", list.join(", ")));
         }
     }
     if !o.dynamics.is_empty() {
-        let d: Vec<String> = o.dynamics.iter().map(|d| format!("{d:?}")).collect();
+        let d: Vec<&str> = o.dynamics.iter().map(|d| d.name()).collect();
         parts.push(format!("dynamics [{}]", d.join(", ")));
     }
     parts.join("; ")

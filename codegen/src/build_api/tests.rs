@@ -63,9 +63,12 @@ fn outputs_override_generates_exactly_the_selection() {
         .outputs(OutputSet::new().fk(&["link2"]).dynamics(&[Dynamics::Gravity]));
     let s = one(&cfg, "planar_2link.toml");
     assert_eq!(pub_fns(&s), ["fk_link2", "gravity"]);
-    let cfg = quiet()
-        .precisions(&[Precision::F64])
-        .outputs(OutputSet::new().jacobian(&["link1", "link1"]).static_force(&["link2"]));
+    let cfg = quiet().precisions(&[Precision::F64]).outputs(
+        OutputSet::new()
+            .jacobian(&["link1"])
+            .jacobian(&["link1"])
+            .static_force(&["link2"]),
+    );
     assert_eq!(
         pub_fns(&one(&cfg, "planar_2link.toml")),
         ["jacobian_link1", "static_force_link2"]
@@ -160,11 +163,13 @@ fn config_errors_name_the_build_rs_call_and_hint() {
         .outputs(OutputSet::new().fk(&["lnik2"]))
         .generate(&[models().join("planar_2link.toml")])
         .unwrap_err();
+    // the front end's own message, placed in the set's table under the call site
+    assert!(e.to_string().contains("unknown frame `lnik2` in `fk`"), "{e}");
+    assert!(e.to_string().contains("did you mean `link2`?"), "{e}");
     assert!(
-        e.to_string().contains("unknown frame `lnik2` in `OutputSet::fk`"),
+        e.to_string().contains(&format!("Config::outputs at {}:", file!())),
         "{e}"
     );
-    assert!(e.to_string().contains("did you mean `link2`?"), "{e}");
     let e = quiet()
         .outputs(OutputSet::new())
         .generate(&[models().join("planar_2link.toml")])
@@ -251,4 +256,94 @@ fn urdf_paths_compile_like_model_files() {
         [models().join("urdf/planar_2link.urdf")]
     );
     assert!(model_dsl::model_dependencies(&models().join("puma560.toml")).is_empty());
+}
+
+/// The front end's message for the same `[outputs]` table written into the
+/// model file.
+fn file_refusal(model: &str, table: &str) -> Vec<String> {
+    let path = models().join(model);
+    let mut doc: toml::Table = std::fs::read_to_string(&path).unwrap().parse().unwrap();
+    doc.insert("outputs".into(), toml::Value::Table(table.parse().unwrap()));
+    let e = model_dsl::load_str(&path.display().to_string(), &toml::to_string(&doc).unwrap()).unwrap_err();
+    e.items.iter().map(|d| d.message.clone()).collect()
+}
+
+/// Whether a build.rs error holds exactly these messages, once each.
+fn same_messages(e: &Error, msgs: &[String]) -> bool {
+    let s = e.to_string();
+    !msgs.is_empty()
+        && msgs.iter().all(|m| s.contains(&format!("error: {m}\n")))
+        && s.lines()
+            .filter(|l| l.starts_with("error: ") && !l.starts_with("error: could not load"))
+            .count()
+            == msgs.len()
+}
+
+#[test]
+fn outputs_are_accepted_and_refused_as_the_model_file_would() {
+    // an energy model's mass matrix: `[lagrangian] kinetic` is its inertial data
+    let cfg = quiet()
+        .precisions(&[Precision::F64])
+        .outputs(OutputSet::new().dynamics(&[Dynamics::MassMatrix, Dynamics::ForwardDynamics]));
+    assert_eq!(
+        pub_fns(&one(&cfg, "planar_2link_energies.toml")),
+        ["mass_matrix", "forward_dynamics"]
+    );
+    // a soft model may not ask for a regressor: refused with the file's message
+    let set = OutputSet::new().dynamics(&[Dynamics::Regressor]);
+    let e = quiet()
+        .outputs(set.clone())
+        .generate(&[models().join("soft_needle_1.toml")])
+        .unwrap_err();
+    let msgs = file_refusal("soft_needle_1.toml", &set.table());
+    assert!(
+        msgs.iter().any(|m| m.contains("`regressor` covers rigid bodies")),
+        "{msgs:?}"
+    );
+    assert!(same_messages(&e, &msgs), "{e}\n{msgs:?}");
+    assert_eq!(e.problems()[0].kind(), ProblemKind::Config);
+    // a kinematic model's dynamics: the same refusal as the file's
+    let set = OutputSet::new().dynamics(&[Dynamics::Gravity]);
+    let e = quiet()
+        .outputs(set.clone())
+        .generate(&[models().join("finger_3r_offset.toml")])
+        .unwrap_err();
+    let msgs = file_refusal("finger_3r_offset.toml", &set.table());
+    assert!(same_messages(&e, &msgs), "{e}\n{msgs:?}");
+}
+
+#[test]
+fn ik_and_tension_outputs_are_not_dropped() {
+    let cfg = quiet()
+        .precisions(&[Precision::F64])
+        .outputs(OutputSet::new().ik_numeric(&["link6"]));
+    let fns = pub_fns(&one(&cfg, "puma560.toml"));
+    assert_eq!(fns, ["fk_link6", "jacobian_link6", "ik_link6"], "{fns:?}");
+    let cfg = quiet()
+        .precisions(&[Precision::F64])
+        .outputs(OutputSet::new().tensions(&["fingertip"]));
+    let fns = pub_fns(&one(&cfg, "tendon_finger.toml"));
+    assert!(fns.iter().any(|f| f == "tensions_fingertip"), "{fns:?}");
+    let cfg = quiet()
+        .precisions(&[Precision::F64])
+        .outputs(OutputSet::new().ik_closed_form(&["f1_tip"]));
+    let fns = pub_fns(&one(&cfg, "barrett_bh282.toml"));
+    assert!(fns.iter().any(|f| f == "ik_f1_tip"), "{fns:?}");
+}
+
+#[test]
+fn every_dynamics_output_has_the_model_format_name() {
+    for d in Dynamics::EVERY {
+        let set = OutputSet::new().dynamics(&[d]);
+        let m = model_dsl::load_str_with(
+            "puma560.toml",
+            &std::fs::read_to_string(models().join("puma560.toml")).unwrap(),
+            &model_dsl::Overrides::new().outputs(&set.table(), "test"),
+        );
+        assert!(
+            m.is_ok(),
+            "{d:?} ({}) is not a dynamics output of the model format",
+            d.name()
+        );
+    }
 }

@@ -423,7 +423,7 @@ mod tests {
             Line::Section("outputs".into()),
         ];
         let ret = quote!([a0, a1, pass, k_tv1]);
-        let (items, body) = split("k", &ty, SPLIT_MIN_OPS, &lines, &ret).unwrap();
+        let (items, body) = split("k", &ty, SPLIT_MIN_OPS, &lines, &ret, &mut Default::default()).unwrap();
         let items = items.to_string();
         assert!(items.contains("fn k_tv0 (pass_ : & KPass)"), "{items}");
         assert!(items.contains("fn k_tv1_ (pass_ : & KPass)"), "{items}");
@@ -452,8 +452,8 @@ mod tests {
             Line::Section("outputs".into()),
         ];
         let ret = quote!([a0, a1]);
-        assert!(split("k", &ty, SPLIT_MIN_OPS - 1, &lines, &ret).is_none());
-        let (items, body) = split("k", &ty, SPLIT_MIN_OPS, &lines, &ret).unwrap();
+        assert!(split("k", &ty, SPLIT_MIN_OPS - 1, &lines, &ret, &mut Default::default()).is_none());
+        let (items, body) = split("k", &ty, SPLIT_MIN_OPS, &lines, &ret, &mut Default::default()).unwrap();
         let items = items.to_string();
         assert!(items.contains("struct KPass"), "{items}");
         assert!(items.contains("fn k_tv0"), "{items}");
