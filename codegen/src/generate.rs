@@ -360,21 +360,26 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         let doc = rust::doc_attrs(&doc);
         // the S_n helpers (soft segments) live in the model's private `special` module
         let special = rust::special_use(&d.cx, &d.kernels, float);
+        let items = quote! {
+            /// Number of generalized coordinates.
+            pub const N: usize = #n;
+            #params
+            #(#fns)*
+            #ik_fns
+            #numeric_ik_fns
+        };
+        let provider = rust::trig_use(&model.trig, &items);
         modules.push(quote! {
             #doc
             #[allow(clippy::approx_constant, clippy::excessive_precision, clippy::unreadable_literal)]
             pub mod #modname {
                 #special
-                /// Number of generalized coordinates.
-                pub const N: usize = #n;
-                #params
-                #(#fns)*
-                #ik_fns
-                #numeric_ik_fns
+                #provider
+                #items
             }
         });
     }
-    let special = rust::special_module(&d.cx, &d.kernels, &precisions);
+    let special = rust::special_module(&d.cx, &d.kernels, &precisions, &model.trig);
     let tokens = quote!(#(#modules)* #special);
     let body = if opts.format {
         rust::format_file(tokens, &comments).map_err(|e| GenError::Emit {

@@ -40,4 +40,4 @@ pub mod sym;
 
 pub use build_api::{compile_models, Config, Dynamics, Error, OutputSet, Problem, ProblemKind};
 pub use derive::Limits;
-pub use model_dsl::Precision;
+pub use model_dsl::{Precision, Trig};

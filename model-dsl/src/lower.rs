@@ -2,7 +2,7 @@
 
 use crate::ctx::Ctx;
 use crate::diag::Diag;
-use crate::ir::{AngleUnit, Expr, LengthUnit, Model, Precision, Units};
+use crate::ir::{AngleUnit, Expr, LengthUnit, Model, Precision, Trig, Units};
 use crate::names::{
     control_character, describe_char, did_you_mean, ident, module_name, module_name_problem, rename_hint,
 };
@@ -40,6 +40,21 @@ fn units(cx_diags: &mut Vec<Diag>, m: &RawModel) -> Units {
         }
     }
     u
+}
+
+fn trig(cx: &mut Ctx, m: &RawModel) -> Trig {
+    let Some(t) = &m.trig else { return Trig::default() };
+    match crate::names::parse_trig(t.get_ref()) {
+        Ok(v) => v,
+        Err(why) => {
+            cx.push(
+                Diag::new(crate::names::trig_message(t.get_ref(), &why))
+                    .at(t.span(), "expected \"fast\", \"libm\" or a module path")
+                    .help(crate::names::TRIG_HELP),
+            );
+            Trig::default()
+        }
+    }
 }
 
 fn precisions(cx: &mut Ctx, m: &RawModel) -> Vec<Precision> {
@@ -272,6 +287,7 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
     cx.diags = early;
     let module = module(&mut cx, &m.name);
     let precisions = precisions(&mut cx, m);
+    let trig = trig(&mut cx, m);
     let description = m
         .description
         .as_ref()
@@ -337,6 +353,7 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         gravity,
         outputs,
         precisions,
+        trig,
         energies,
         tendons,
     })

@@ -231,6 +231,9 @@ pub(crate) struct RawModel {
     pub units: Option<RawUnits>,
     pub gravity: Option<Vec3>,
     pub precisions: Option<Spanned<Vec<Name>>>,
+    /// The f32 kernels' sine, cosine and atan2: `"fast"`, `"libm"` or a
+    /// Rust module path.
+    pub trig: Option<Name>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -120,6 +120,7 @@ pub struct Config {
     runtime: Vec<Given<String>>,
     format: bool,
     module_name: Option<Given<String>>,
+    trig: Option<Given<String>>,
     cargo_metadata: bool,
     equations: bool,
     limits: Limits,
@@ -142,6 +143,7 @@ impl Config {
             runtime: Vec::new(),
             format: true,
             module_name: None,
+            trig: None,
             cargo_metadata: true,
             equations: false,
             limits: Limits::default(),
@@ -207,6 +209,22 @@ impl Config {
     pub fn module_name(mut self, name: &str) -> Self {
         self.module_name = Some(Given {
             value: name.to_string(),
+            at: Location::caller(),
+        });
+        self
+    }
+
+    /// The `f32` kernels' trigonometry provider instead of the model's
+    /// `[model] trig`, spelled as in the model file and checked by the same
+    /// rule: `"fast"` (`modelc_runtime::trig`, f32 and integer arithmetic
+    /// only: the default), `"libm"`, or the absolute path of a module of
+    /// yours offering `sinf`, `cosf`, `sincosf` and `atan2f` with the
+    /// signatures of `modelc_runtime::trig` (a CMSIS-DSP or CORDIC
+    /// wrapper), e.g. `"crate::board::trig"`.
+    #[track_caller]
+    pub fn trig(mut self, provider: &str) -> Self {
+        self.trig = Some(Given {
+            value: provider.to_string(),
             at: Location::caller(),
         });
         self

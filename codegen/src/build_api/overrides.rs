@@ -71,6 +71,19 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path, src: &str) -> 
     if let Some(o) = &cfg.outputs {
         notes.push(format!("build.rs override: outputs = {}", describe(&o.value)));
     }
+    if let Some(t) = &cfg.trig {
+        match model_dsl::names::parse_trig(&t.value) {
+            Ok(v) => {
+                notes.push(format!("build.rs override: trig = \"{}\"", v.name()));
+                model.trig = v;
+            }
+            Err(why) => problems.push(Problem::from(ConfigProblem {
+                message: model_dsl::names::trig_message(&t.value, &why),
+                at: Some(t.at),
+                notes: vec![format!("help: {}", model_dsl::names::TRIG_HELP)],
+            })),
+        }
+    }
     if let Some(m) = &cfg.module_name {
         model.module = m.value.clone();
         notes.push(format!("build.rs override: module name `{}`", m.value));

@@ -46,13 +46,18 @@ pub fn float_literal(float: Precision, v: f64) -> Result<TokenStream, f64> {
     Ok(if v < 0.0 { quote!(-#l) } else { quote!(#l) })
 }
 
-/// The `libm` function `base` in `float`: `libm::sinf` in `f32`,
-/// `libm::sin` in `f64`.
+/// The math function `base` in `float`: `libm::sqrtf` in `f32`,
+/// `libm::sqrt` in `f64`; the f32 sine, cosine and atan2 through the
+/// module's trigonometry provider (`trig::sincosf`, see [`super::trig`]).
 pub(super) fn libm_fn(float: Precision, base: &str) -> TokenStream {
     let name = match float {
         Precision::F32 => format_ident!("{}f", base),
         Precision::F64 => format_ident!("{}", base),
     };
+    if super::trig::provided(float, base) {
+        let alias = format_ident!("{}", super::trig::ALIAS);
+        return quote!(#alias::#name);
+    }
     quote!(libm::#name)
 }
 

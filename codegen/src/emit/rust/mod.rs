@@ -3,8 +3,10 @@
 //!
 //! Every function is straight-line code: inputs destructured from fixed-size
 //! arrays (no indexing), one `let` per CSE temporary (`sin`/`cos` pairs from
-//! one `libm::sincos`), outputs returned as array literals. Maths goes
-//! through `libm` (`sin`/`sinf`, ...), so nothing needs `std`.
+//! one `sincos`), outputs returned as array literals. Maths goes
+//! through `libm` (`sqrt`/`sqrtf`, ...), and the f32 sine, cosine and
+//! atan2 through the model's trigonometry provider (`trig`), so nothing
+//! needs `std`.
 //!
 //! Statements come in CSE order. Two reorderings were measured with
 //! callgrind instruction counts on the Barrett hand, the PUMA 560 and a
@@ -54,6 +56,7 @@
 //! | `text` | the one escaping path for model text |
 //! | `format` | `prettyplease` formatting and section comments |
 //! | `special` | the `S_n` helpers of soft segments |
+//! | `trig` | the f32 trigonometry provider: one `use` per module that calls it |
 //! | `split` | large pass-and-tangents kernels as one function per tangent section |
 //! | `ik`, `ik_planar` | closed-form finger inverse kinematics (three-joint, two-joint) from a fixed template |
 //! | `ik_numeric` | numeric full-pose inverse kinematics: the model's kernels and limits passed to the runtime's solver |
@@ -70,6 +73,7 @@ mod special;
 mod split;
 mod table;
 mod text;
+mod trig;
 
 pub use format::{format_file, strip_sections, Comments, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
@@ -85,3 +89,4 @@ pub use special::{
 };
 pub use table::names_doc;
 pub use text::{clean_line, doc_attrs, text_lines};
+pub use trig::trig_use;

@@ -7,7 +7,7 @@ use super::literal::{float_literal, float_name, float_type, libm_fn};
 use super::text::doc_attrs;
 use crate::kernel::Kernel;
 use crate::sym::{Ctx, Id, Node, Special};
-use model_dsl::Precision;
+use model_dsl::{Precision, Trig};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -189,19 +189,21 @@ pub fn sphj_helper(n: u8, float: Precision) -> TokenStream {
 /// `S_n` that `kernels` use, once per precision in `floats` (`special::f64`,
 /// `special::f32`), shared by the precision modules. Empty when no kernel
 /// uses one.
-pub fn special_module(cx: &Ctx, kernels: &[Kernel], floats: &[Precision]) -> TokenStream {
+pub fn special_module(cx: &Ctx, kernels: &[Kernel], floats: &[Precision], trig: &Trig) -> TokenStream {
     let orders = special_orders(cx, kernels);
     if orders.is_empty() {
         return quote!();
     }
     let mods = floats.iter().map(|&f| {
         let m = format_ident!("{}", float_name(f));
-        let fns = orders.iter().map(|&n| sphj_helper(n, f));
+        let fns: TokenStream = orders.iter().map(|&n| sphj_helper(n, f)).collect();
+        let provider = super::trig_use(trig, &fns);
         let doc = format!(" `S_n` in `{}`.", float_name(f));
         quote! {
             #[doc = #doc]
             pub(crate) mod #m {
-                #(#fns)*
+                #provider
+                #fns
             }
         }
     });
