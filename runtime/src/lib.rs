@@ -17,6 +17,7 @@
 //! | [`ik`] | numeric inverse kinematics of any frame's origin or full pose: damped least squares on the generated `fk_<frame>` and `jacobian_<frame>` |
 //! | [`rotation`] | the rotation vector (matrix logarithm) of a rotation matrix, for orientation errors |
 //! | [`control`] | gravity compensation and computed torque from the generated `gravity`, `mass_matrix` and `coriolis_vector` |
+//! | [`trig`] | `sinf`, `cosf`, `sincosf` and `atan2f` computed in single precision only (for FPUs without double precision), the functions generated kernels call |
 //!
 //! Every profile gives position, velocity and acceleration at a time `t`
 //! ([`Sample`]). Constructors that could receive meaningless arguments (a
@@ -36,6 +37,7 @@ pub mod real;
 pub mod rotation;
 pub mod trajectory;
 pub mod trapezoid;
+pub mod trig;
 
 pub use ik::{solve_pose, solve_position, DlsOptions, DlsResult, PoseOptions, PoseResult};
 pub use pid::{AntiWindup, Pid, PidGains};
