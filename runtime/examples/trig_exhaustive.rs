@@ -6,10 +6,11 @@
 //! reference's own rounding). Then nanoseconds per call against `libm`.
 //!
 //! ```text
-//! cargo run --release -p modelc-runtime --example trig_exhaustive [MAX]
+//! cargo run --release -p modelc-runtime --example trig_exhaustive [MAX [MIN]]
 //! ```
 //!
-//! `MAX` (default `2 pi`) widens the range to every `f32` in `[-MAX, MAX]`.
+//! `MAX` (default `2 pi`) and `MIN` (default 0) change the range to every
+//! `f32` `x` with `MIN <= |x| <= MAX`.
 
 use modelc_runtime::trig::{cosf, sincosf, sinf};
 use std::hint::black_box;
@@ -93,15 +94,21 @@ fn main() {
     } else {
         max.to_bits()
     };
+    // Smallest magnitude checked (default 0).
+    let bottom: u32 = std::env::args()
+        .nth(2)
+        .map(|a| a.parse::<f32>().expect("MIN must be an f32").to_bits())
+        .unwrap_or(0);
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get()).min(2);
     let t_start = Instant::now();
-    let chunk = (top as u64 + 1).div_ceil(threads as u64);
+    let span = u64::from(top) + 1 - u64::from(bottom);
+    let chunk = span.div_ceil(threads as u64);
     let handles: Vec<_> = (0..threads as u64)
         .map(|i| {
             std::thread::spawn(move || {
                 let mut st = Stats::default();
-                let lo = i * chunk;
-                let hi = ((i + 1) * chunk).min(top as u64 + 1);
+                let lo = u64::from(bottom) + i * chunk;
+                let hi = (lo + chunk).min(u64::from(top) + 1);
                 for b in lo..hi {
                     let x = f32::from_bits(b as u32);
                     st.check(x);
@@ -117,8 +124,8 @@ fn main() {
     }
     let secs = t_start.elapsed().as_secs_f64();
     println!(
-        "every f32 in [-{}, {}]: {} values ({threads} threads, {secs:.1} s)",
-        f32::from_bits(top),
+        "every f32 x with {:e} <= |x| <= {:e}: {} values ({threads} threads, {secs:.1} s)",
+        f32::from_bits(bottom),
         f32::from_bits(top),
         all.count
     );
@@ -142,11 +149,13 @@ fn main() {
     bench();
 }
 
-/// Nanoseconds per call, ours against `libm`, interleaved rounds over the
-/// same arguments (uniform in `[-2 pi, 2 pi]`).
+/// Nanoseconds per call, ours against `libm`, in interleaved rounds over
+/// the same arguments in `[-2 pi, 2 pi]`: pseudo-random (the quadrant
+/// changes unpredictably from call to call) and a slow sweep (as joint
+/// angles in a control loop). The best of 9 rounds.
 fn bench() {
     let mut s = 0x9e37_79b9_7f4a_7c15u64;
-    let xs: Vec<f32> = (0..4096)
+    let random: Vec<f32> = (0..4096)
         .map(|_| {
             s ^= s << 13;
             s ^= s >> 7;
@@ -154,47 +163,51 @@ fn bench() {
             ((s >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0) * std::f32::consts::TAU
         })
         .collect();
-    let run = |f: &dyn Fn(f32) -> f32| -> f64 {
-        let reps = 500;
-        let t = Instant::now();
-        let mut acc = 0.0f32;
-        for _ in 0..reps {
-            for &x in &xs {
-                acc += f(black_box(x));
+    let mut sweep = random.clone();
+    sweep.sort_by(f32::total_cmp);
+    for (label, xs) in [("random", &random), ("sweep", &sweep)] {
+        let run = |f: &dyn Fn(f32) -> f32| -> f64 {
+            let reps = 300;
+            let t = Instant::now();
+            let mut acc = 0.0f32;
+            for _ in 0..reps {
+                for &x in xs {
+                    acc += f(black_box(x));
+                }
+            }
+            black_box(acc);
+            t.elapsed().as_secs_f64() * 1e9 / (reps * xs.len()) as f64
+        };
+        let names = ["sincosf", "libm::sincosf", "sinf", "libm::sinf", "cosf", "libm::cosf"];
+        let mut best = [f64::INFINITY; 6];
+        for _ in 0..9 {
+            let fs: [&dyn Fn(f32) -> f32; 6] = [
+                &|x| {
+                    let (a, b) = sincosf(x);
+                    a + b
+                },
+                &|x| {
+                    let (a, b) = libm::sincosf(x);
+                    a + b
+                },
+                &sinf,
+                &libm::sinf,
+                &cosf,
+                &libm::cosf,
+            ];
+            for (b, f) in best.iter_mut().zip(fs.iter()) {
+                *b = b.min(run(*f));
             }
         }
-        black_box(acc);
-        t.elapsed().as_secs_f64() * 1e9 / (reps * xs.len()) as f64
-    };
-    let names = ["sincosf", "libm::sincosf", "sinf", "libm::sinf", "cosf", "libm::cosf"];
-    let mut best = [f64::INFINITY; 6];
-    for _ in 0..5 {
-        let fs: [&dyn Fn(f32) -> f32; 6] = [
-            &|x| {
-                let (a, b) = sincosf(x);
-                a + b
-            },
-            &|x| {
-                let (a, b) = libm::sincosf(x);
-                a + b
-            },
-            &sinf,
-            &libm::sinf,
-            &cosf,
-            &libm::cosf,
-        ];
-        for (b, f) in best.iter_mut().zip(fs.iter()) {
-            *b = b.min(run(*f));
+        for (pair, names) in best.chunks(2).zip(names.chunks(2)) {
+            println!(
+                "{label:>6} {:>8}: {:.2} ns/call, {:>14}: {:.2} ns/call (ratio {:.2})",
+                names[0],
+                pair[0],
+                names[1],
+                pair[1],
+                pair[0] / pair[1]
+            );
         }
-    }
-    for (pair, names) in best.chunks(2).zip(names.chunks(2)) {
-        println!(
-            "{:>8}: {:.2} ns/call, {:>14}: {:.2} ns/call (ratio {:.2})",
-            names[0],
-            pair[0],
-            names[1],
-            pair[1],
-            pair[0] / pair[1]
-        );
     }
 }

@@ -75,10 +75,23 @@
 //!
 //! # Accuracy
 //!
-//! Measured on every `f32` in `[-2 pi, 2 pi]` (the `trig_exhaustive`
-//! example, against the double-precision reference of the host's `std`):
-//! see the numbers stated at [`sinf`] and [`cosf`]; the bound everywhere is
-//! below 1 ulp, and `sincosf(x) == (sinf(x), cosf(x))` bit for bit.
+//! Measured on every one of the 2,173,837,238 `f32` in `[-2 pi, 2 pi]`
+//! (the `trig_exhaustive` example, against the double-precision `sin` and
+//! `cos` of the host's `std`, errors in `f32` ulps of the reference):
+//!
+//! | function | max error | at | not correctly rounded |
+//! |---|---|---|---|
+//! | [`sinf`] | 0.775 ulp | `x = 0.826 086 34` | 0.113 % |
+//! | [`cosf`] | 0.783 ulp | `x = 2.376 818 7` | 0.125 % |
+//!
+//! The largest errors come from the last additions of the kernels (half an
+//! ulp) plus the rounding errors of the `r^3` and `r^2/2` terms near
+//! `|r| = pi/4`; the reduction adds well under 0.01 ulp. Beyond `2 pi` the
+//! same kernels run on a reduced argument of the same quality, and the
+//! tests (`tests/trig.rs`, samples up to `f32::MAX` and the hard cases of
+//! range reduction) stay within the same bound. [`sincosf`] equals
+//! `(sinf(x), cosf(x))` bit for bit, and `sin` is odd and `cos` even bit
+//! for bit.
 //!
 //! # Arc tangent
 //!
@@ -138,8 +151,7 @@ const INF: u32 = 0x7f80_0000;
 /// `sin x` (`x` in radians), within 1 ulp everywhere.
 ///
 /// Measured on every `f32` in `[-2 pi, 2 pi]`: at most 0.775 ulp, 99.89 % of
-/// the results correctly rounded (see the module documentation for the
-/// method). `sin(-0.0) = -0.0`; NaN and infinities give NaN.
+/// the results correctly rounded (see the [module documentation](self)). `sin(-0.0) = -0.0`; NaN and infinities give NaN.
 pub fn sinf(x: f32) -> f32 {
     let ix = x.to_bits() & 0x7fff_ffff;
     if ix < TINY {
@@ -152,12 +164,13 @@ pub fn sinf(x: f32) -> f32 {
         return f32::NAN;
     }
     let (q, hi, lo) = reduce(x, ix);
-    match q & 3 {
-        0 => sin_poly2(hi, lo),
-        1 => cos_poly2(hi, lo),
-        2 => -sin_poly2(hi, lo),
-        _ => -cos_poly2(hi, lo),
-    }
+    let v = if q & 1 == 0 {
+        sin_poly2(hi, lo)
+    } else {
+        cos_poly2(hi, lo)
+    };
+    // Quadrants 2 and 3 negate.
+    f32::from_bits(v.to_bits() ^ ((q & 2) << 30))
 }
 
 /// `cos x` (`x` in radians), within 1 ulp everywhere.
@@ -176,12 +189,13 @@ pub fn cosf(x: f32) -> f32 {
         return f32::NAN;
     }
     let (q, hi, lo) = reduce(x, ix);
-    match q & 3 {
-        0 => cos_poly2(hi, lo),
-        1 => -sin_poly2(hi, lo),
-        2 => -cos_poly2(hi, lo),
-        _ => sin_poly2(hi, lo),
-    }
+    let v = if q & 1 == 0 {
+        cos_poly2(hi, lo)
+    } else {
+        sin_poly2(hi, lo)
+    };
+    // Quadrants 1 and 2 negate.
+    f32::from_bits(v.to_bits() ^ ((q.wrapping_add(1) & 2) << 30))
 }
 
 /// `(sin x, cos x)` from one argument reduction, bit for bit equal to
@@ -199,12 +213,12 @@ pub fn sincosf(x: f32) -> (f32, f32) {
     }
     let (q, hi, lo) = reduce(x, ix);
     let (s, c) = (sin_poly2(hi, lo), cos_poly2(hi, lo));
-    match q & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // (s, c), (c, -s), (-s, -c), (-c, s) in quadrants 0 to 3.
+    let (a, b) = if q & 1 == 0 { (s, c) } else { (c, s) };
+    (
+        f32::from_bits(a.to_bits() ^ ((q & 2) << 30)),
+        f32::from_bits(b.to_bits() ^ ((q.wrapping_add(1) & 2) << 30)),
+    )
 }
 
 /// `atan2(y, x)`: the angle of the point `(x, y)` in `[-pi, pi]`.

@@ -194,9 +194,36 @@ fn atan2f_is_libm() {
 
 #[test]
 fn source_never_uses_double_precision() {
-    let src = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/trig.rs")).expect("read src/trig.rs");
-    // Spelled in two pieces so that this file may contain the check itself.
+    // Every file under src/ whose name starts with "trig" (a module file or
+    // a directory of submodules). The word is spelled in two pieces so that
+    // this file may hold the check itself.
     let word = ["f", "64"].concat();
-    assert!(!src.contains(&word), "src/trig.rs mentions {word}");
-    assert!(src.contains("pub fn sincosf(x: f32) -> (f32, f32)"));
+    let mut stack = vec![std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/src"))];
+    let mut all = String::new();
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("read src") {
+            let path = entry.expect("dir entry").path();
+            let top = path.parent() == Some(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src")));
+            let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if top && !name.starts_with("trig") {
+                continue;
+            }
+            if path.is_dir() {
+                stack.push(path);
+            } else {
+                let src = std::fs::read_to_string(&path).expect("read source");
+                assert!(!src.contains(&word), "{} mentions {word}", path.display());
+                all.push_str(&src);
+            }
+        }
+    }
+    assert!(!all.is_empty(), "no trig source found");
+    for sig in [
+        "pub fn sinf(x: f32) -> f32",
+        "pub fn cosf(x: f32) -> f32",
+        "pub fn sincosf(x: f32) -> (f32, f32)",
+        "pub fn atan2f(y: f32, x: f32) -> f32",
+    ] {
+        assert!(all.contains(sig), "missing {sig}");
+    }
 }
