@@ -48,26 +48,29 @@
 //!   next two subtractions are error-free transformations (Dekker's
 //!   Fast2Sum: either the larger operand comes first, or the operands'
 //!   grids make the difference exact), and `k C4` (below `2^-33`) joins the
-//!   low part. The absolute error of `hi + lo` is below `2^-56`, while
-//!   `|r| >= 2^-27.8` for every `f32` in this range (the closest is
-//!   `x = 252.898 20`, `k = 161`), so `r` has a relative error below
-//!   `2^-28`.
+//!   low part. The error of `hi + lo` is below `2^-56 + 2^-46 |r|`, while
+//!   `|r| >= 2^-27.8` for every `f32` in this range (the closest to a
+//!   multiple of `pi/2` is `x = 252.898 20`, `k = 161`), so `hi + lo` has a
+//!   relative error below `2^-28` (0.01 ulp after the kernels).
 //! * larger finite `|x|`: Payne and Hanek's reduction (Payne & Hanek,
 //!   "Radian reduction for trigonometric functions", *SIGNUM Newsletter*
 //!   18(1), 1983) in integer arithmetic: the 24-bit significand times a
 //!   96-bit window of the bits of `2/pi` chosen by the exponent gives
 //!   `x 2/pi mod 4` with 94 fraction bits (error below `2^-70`); its 64
 //!   leading fraction bits, normalised, times a 64-bit `pi/2` give `r` to
-//!   some 60 bits, split into `hi + lo`. The closest `f32` to a multiple of
-//!   `pi/2` is within `2^-29` of it relative to `x`'s size (Muller, ch. 11,
-//!   table of worst cases for range reduction), far inside that precision.
-//!   The work is three words of state on the stack and an 8-word table.
+//!   `64 - n` correct bits when the fraction has `n` leading zeros,
+//!   split into `hi + lo`. Over every `f32` from 2048 up, `n <= 29` (a
+//!   scan of all of them in the manner of Muller's search for the worst
+//!   cases of range reduction, ch. 11; the closest to a multiple of `pi/2`
+//!   is `x = 2.199 938 5e10`, bits `0x50a3e87f`), so `r` keeps at least 34
+//!   correct bits, 10 more than needed. The state is a few integer words
+//!   on the stack, and the table has 8 words.
 //! * NaN and infinities give NaN.
 //!
 //! The polynomials are minimax (Remez, relative error, on `|r| <= pi/4 +
 //! 0.001`, coefficients rounded to `f32` one at a time with the rest
 //! refitted): `sin r = r + r z (S1 + z S2 + z^2 S3 + z^3 S4)`, `z = r^2`,
-//! relative error `2^-32.5`; `cos r = 1 - z/2 + z^2 (C1 + z C2 + z^2 C3)`,
+//! relative error `2^-32.5`; `cos r = 1 - z/2 + z^2 (K1 + z K2 + z^2 K3)`,
 //! relative error `2^-33`, with the rounding error of `1 - z/2` recovered
 //! as in FreeBSD's `k_cosf.c`. Evaluation is Horner's rule with plain `*`
 //! and `+` (no fused multiply-add, which is not in `core` and is a
@@ -75,23 +78,24 @@
 //!
 //! # Accuracy
 //!
-//! Measured on every one of the 2,173,837,238 `f32` in `[-2 pi, 2 pi]`
-//! (the `trig_exhaustive` example, against the double-precision `sin` and
-//! `cos` of the host's `std`, errors in `f32` ulps of the reference):
+//! Measured on every finite `f32` (the `trig_exhaustive` example, against
+//! the double-precision `sin` and `cos` of the host's `std`, errors in
+//! `f32` ulps of the reference; "not correctly rounded" counts results that
+//! differ from the reference rounded to `f32`):
 //!
-//! | function | max error | at | not correctly rounded |
-//! |---|---|---|---|
-//! | [`sinf`] | 0.775 ulp | `x = 0.826 086 34` | 0.113 % |
-//! | [`cosf`] | 0.783 ulp | `x = 2.376 818 7` | 0.125 % |
+//! | range | values | function | max error | at | not correctly rounded |
+//! |---|---|---|---|---|---|
+//! | `[-2 pi, 2 pi]` | 2,173,837,238 | [`sinf`] | 0.775 ulp | `x = 0.826 086 34` | 0.113 % |
+//! | | | [`cosf`] | 0.783 ulp | `x = 2.376 818 7` | 0.125 % |
+//! | `2 pi <= abs(x) <= f32::MAX` | 2,104,352,842 | [`sinf`] | 0.787 ulp | `x = 6.771 979e20` | 2.93 % |
+//! | | | [`cosf`] | 0.788 ulp | `x = 1.036 761 6e15` | 2.93 % |
 //!
-//! The largest errors come from the last additions of the kernels (half an
-//! ulp) plus the rounding errors of the `r^3` and `r^2/2` terms near
-//! `|r| = pi/4`; the reduction adds well under 0.01 ulp. Beyond `2 pi` the
-//! same kernels run on a reduced argument of the same quality, and the
-//! tests (`tests/trig.rs`, samples up to `f32::MAX` and the hard cases of
-//! range reduction) stay within the same bound. [`sincosf`] equals
-//! `(sinf(x), cosf(x))` bit for bit, and `sin` is odd and `cos` even bit
-//! for bit.
+//! So both are within 0.79 ulp for every `f32`. The largest errors come
+//! from the last additions of the kernels (half an ulp) plus the rounding
+//! errors of the `r^3` and `r^2/2` terms near `|r| = pi/4`; the reduction
+//! adds about 0.01 ulp at most. [`sincosf`] equals `(sinf(x), cosf(x))` bit
+//! for bit (checked on all of them too), and `sin` is odd and `cos` even
+//! bit for bit.
 //!
 //! # Arc tangent
 //!
@@ -348,7 +352,7 @@ fn payne_hanek(x: f32, ix: u32) -> (u32, f32, f32) {
         f = f.wrapping_neg();
         neg = true;
     }
-    let lz = f.leading_zeros(); // 64 only for f = 0 (never for an f32)
+    let lz = f.leading_zeros(); // at most 29 for an f32 (module doc)
     let n = f.wrapping_shl(lz);
     // r = n 2^-(64 + lz) * pi/2 = top64(n * PIO2_63) 2^-(63 + lz).
     let t = mul_hi(n, PIO2_63);

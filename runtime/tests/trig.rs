@@ -10,9 +10,9 @@
 use modelc_runtime::trig::{atan2f, cosf, sincosf, sinf};
 use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
-/// The bound asserted everywhere (ulp); the exhaustive run on
-/// `[-2 pi, 2 pi]` measures less (see the module documentation).
-const BOUND: f64 = 1.0;
+/// The bound asserted everywhere (ulp): the exhaustive run over every
+/// finite `f32` measures at most 0.788 ulp (see the module documentation).
+const BOUND: f64 = 0.8;
 
 /// The ulp of `f32` at `v` (subnormal spacing below `2^-126`).
 fn ulp32(v: f64) -> f64 {
@@ -130,7 +130,8 @@ fn hard_and_special_values() {
         252.898_2f32, // closest f32 to a multiple of pi/2 below 2048 (k = 161)
         4.712_389,    // 3 pi/2
         105_414_350.0,
-        16_367_173.0 * 2f32.powi(72), // worst case of range reduction in f32
+        16_367_173.0 * 2f32.powi(72),
+        f32::from_bits(0x50a3_e87f), // closest f32 to a multiple of pi/2 above 2048
         1.7e38,
         f32::MAX,
         -f32::MAX,
