@@ -25,7 +25,9 @@
 //! building something that would later divide by zero.
 //!
 //! `#![no_std]`, no allocation, no `unsafe`, no indexing, no `unwrap`: the
-//! code has no panicking path. Maths through `libm`.
+//! code has no panicking path. Maths through `libm`, except the
+//! single-precision sine and cosine of [`trig`], which `libm` computes in
+//! double precision.
 
 #![no_std]
 #![forbid(unsafe_code)]

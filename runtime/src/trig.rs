@@ -104,8 +104,8 @@
 //! a bit mask, single-precision polynomial and table), so they need no
 //! replacement.
 //!
-//! No allocation, no `unsafe`, no indexing that can fail (the one table is
-//! indexed by `& 7`), no panicking path; integer arithmetic wraps.
+//! No allocation, no `unsafe`, no indexing (the one table is read with
+//! `get`), no panicking path; integer arithmetic cannot overflow or wraps.
 
 use core::f32::consts::FRAC_2_PI;
 
@@ -326,10 +326,8 @@ fn payne_hanek(x: f32, ix: u32) -> (u32, f32, f32) {
     let t0 = e.wrapping_sub(120);
     let j = (t0 >> 5) as usize;
     let sh = t0 & 31;
-    let word = |i: usize| -> u32 {
-        let pair = (u64::from(TWO_OVER_PI[(j + i) & 7]) << 32) | u64::from(TWO_OVER_PI[(j + i + 1) & 7]);
-        (pair >> (32 - sh)) as u32
-    };
+    let table = |i: usize| -> u64 { u64::from(TWO_OVER_PI.get(i).copied().unwrap_or(0)) };
+    let word = |i: usize| -> u32 { (((table(j + i) << 32) | table(j + i + 1)) >> (32 - sh)) as u32 };
     let (w0, w1, w2) = (word(0), word(1), word(2));
     // m * (w0 w1 w2) mod 2^96 = 2 integer bits and 94 fraction bits of
     // x 2/pi (mod 4).
