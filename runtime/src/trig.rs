@@ -16,7 +16,9 @@
 //!
 //! # The contract with generated code
 //!
-//! Generated kernels call exactly these four functions by path:
+//! Generated single-precision kernels that take their trigonometry from
+//! this module call exactly these four free functions, by path
+//! (`modelc_runtime::trig::sinf` and so on):
 //!
 //! ```text
 //! pub fn sinf(x: f32) -> f32
