@@ -1,0 +1,3 @@
+/* MPS2 AN500 (Cortex-M7) in QEMU: same SSRAM map as AN385/AN386. */
+MEMORY { CODE (rwx) : ORIGIN = 0x00000000, LENGTH = 4M  RAM (rwx) : ORIGIN = 0x20000000, LENGTH = 2M }
+INCLUDE common.x
