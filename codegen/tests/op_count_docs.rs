@@ -90,7 +90,7 @@ impl<'ast> Visit<'ast> for Counted {
 }
 
 /// The numbers of a doc line `Operation count after CSE: N (a add, b mul,
-/// c div, d trig[ in k `libm` calls], e sqrt[, f special])[, and g negations].`
+/// c div, d trig[ in k calls], e sqrt[, f special])[, and g negations].`
 fn documented(line: &str) -> (u64, Counted) {
     let num = |key: &str| -> u64 {
         let words: Vec<&str> = line.split(|c: char| " ,().".contains(c)).collect();
@@ -107,8 +107,8 @@ fn documented(line: &str) -> (u64, Counted) {
         .and_then(|n| n.parse().ok())
         .expect("a total");
     let trig = num("trig");
-    let calls = if line.contains("`libm` call") {
-        num("`libm`")
+    let calls = if line.contains(" trig in ") {
+        num("calls").max(num("call"))
     } else {
         trig
     };

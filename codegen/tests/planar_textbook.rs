@@ -105,6 +105,7 @@ fn planar_2link() -> Model {
             ..Outputs::default()
         },
         precisions: vec![Precision::F64, Precision::F32],
+        trig: Default::default(),
         energies: None,
         tendons: vec![],
     }

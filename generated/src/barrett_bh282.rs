@@ -37,7 +37,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -66,7 +66,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -95,7 +95,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -122,7 +122,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -162,7 +162,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -204,7 +204,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -235,7 +235,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -278,7 +278,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -323,7 +323,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -357,7 +357,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -453,7 +453,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -510,7 +510,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -598,7 +598,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1015,7 +1015,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1100,7 +1100,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1202,7 +1202,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1282,7 +1282,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1388,7 +1388,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 63 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
     ///
     /// # Arguments
     ///
@@ -2510,7 +2510,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 48 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
     ///
     /// # Arguments
     ///
@@ -3154,7 +3154,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3334,7 +3334,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3723,6 +3723,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 7;
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
@@ -3733,7 +3735,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3741,11 +3743,11 @@ pub mod f32 {
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 7]) -> [[f32; 4]; 4] {
         let [j41, j11, j12, _, _, _, _] = *q;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
             [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
@@ -3762,7 +3764,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3770,11 +3772,11 @@ pub mod f32 {
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 7]) -> [[f32; 4]; 4] {
         let [j41, _, _, j21, j22, _, _] = *q;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
             [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
@@ -3791,7 +3793,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -3800,9 +3802,9 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 7]) -> [[f32; 4]; 4] {
         let [_, _, _, _, _, j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
@@ -3818,7 +3820,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -3828,13 +3830,13 @@ pub mod f32 {
         // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
         // intermediates
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = -s_j41;
         let t01 = -c_j41;
         let t02 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t04, t03) = libm::sincosf(t02);
+        let (t04, t03) = trig::sincosf(t02);
         let t05 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
         let t09 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
         let t10 = 0.05 * t06 - 0.0095 * t07;
@@ -3858,7 +3860,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3868,12 +3870,12 @@ pub mod f32 {
         // inputs
         let [j41, _, _, j21, j22, _, _] = *q;
         // intermediates
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = -c_j41;
         let t01 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
-        let (t06, t05) = libm::sincosf(t04);
+        let (t06, t05) = trig::sincosf(t04);
         let t07 = -0.07 * t03;
         let t08 = 0.05 * t05 - 0.0095 * t06;
         let t09 = 0.07 * t02 + t08;
@@ -3900,7 +3902,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3909,9 +3911,9 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 7]) -> [[f32; 7]; 6] {
         let [_, _, _, _, _, j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.05 * t5 + 0.0095 * t4;
         let t7 = 0.05 * t4 - 0.0095 * t5;
         [
@@ -3931,7 +3933,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3943,11 +3945,11 @@ pub mod f32 {
         let [j41, j11, j12, _, _, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         // intermediates
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
         let t07 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
         let t08 = 0.05 * t04 - 0.0095 * t05;
@@ -3974,7 +3976,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -3986,11 +3988,11 @@ pub mod f32 {
         let [j41, _, _, j21, j22, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         // intermediates
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = -0.07 * t02;
         let t07 = 0.05 * t04 - 0.0095 * t05;
         let t08 = 0.07 * t01 + t07;
@@ -4019,7 +4021,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4030,9 +4032,9 @@ pub mod f32 {
         let [_, _, _, _, _, j31, j32] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.05 * t5 + 0.0095 * t4;
         let t7 = 0.05 * t4 - 0.0095 * t5;
         [
@@ -4053,7 +4055,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4065,15 +4067,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(j32 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(j32 + t04);
         let t15 = 5.985e-5 * t06 + 2.964e-5;
         let t16 = 5.985e-5 * t12 + 2.964e-5;
         let t17 = 5.985e-5 * t14 + 2.964e-5;
@@ -4121,13 +4123,13 @@ pub mod f32 {
     pub fn gravity(q: &[f32; 7]) -> [f32; 7] {
         let [_, j11, j12, j21, j22, j31, j32] = *q;
         let t00 = 0.013666667 * core::f32::consts::PI;
-        let t01 = libm::cosf(j11 + t00);
+        let t01 = trig::cosf(j11 + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
-        let t03 = libm::cosf(j11 + j12 + t02);
-        let t04 = libm::cosf(j21 + t00);
-        let t05 = libm::cosf(j21 + j22 + t02);
-        let t06 = libm::cosf(j31 + t00);
-        let t07 = libm::cosf(j31 + j32 + t02);
+        let t03 = trig::cosf(j11 + j12 + t02);
+        let t04 = trig::cosf(j21 + t00);
+        let t05 = trig::cosf(j21 + j22 + t02);
+        let t06 = trig::cosf(j31 + t00);
+        let t07 = trig::cosf(j31 + j32 + t02);
         let t08 = 0.00838755 * t03;
         let t09 = 0.00838755 * t05;
         let t10 = 0.00838755 * t07;
@@ -4149,7 +4151,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4163,15 +4165,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(j32 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(j32 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -4206,7 +4208,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -4220,15 +4222,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(j32 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(j32 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -4294,7 +4296,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4305,9 +4307,9 @@ pub mod f32 {
         let [_, j11, j12, j21, j22, _, j32] = *q;
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let s0_t3 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
         let s0_t6 = s0_t2 * s0_t4 + s0_t1 * s0_t5;
         let s0_t7 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
         let dd1_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 8.55e-5)
@@ -4319,9 +4321,9 @@ pub mod f32 {
         let dd2_1_2 = -5.985e-5 * s0_t5;
         // dd3_: derivatives along j21
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let s2_t3 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s2_t5, s2_t4) = libm::sincosf(s2_t3);
+        let (s2_t5, s2_t4) = trig::sincosf(s2_t3);
         let s2_t6 = s2_t2 * s2_t4 + s2_t1 * s2_t5;
         let s2_t7 = s2_t1 * s2_t4 - s2_t2 * s2_t5;
         let dd3_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 8.55e-5)
@@ -4332,7 +4334,7 @@ pub mod f32 {
         let dd4_3_3 = -0.0001197 * s2_t5;
         let dd4_3_4 = -5.985e-5 * s2_t5;
         // dd6_: derivatives along j32
-        let s4_t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let s4_t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         let dd6_5_5 = -0.0001197 * s4_t0;
         let dd6_5_6 = -5.985e-5 * s4_t0;
         // outputs
@@ -4711,7 +4713,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4727,18 +4729,18 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = j32 + t04;
-        let (t19, t18) = libm::sincosf(t17);
+        let (t19, t18) = trig::sincosf(t17);
         let t20 = 5.985e-5 * t06 + 2.964e-5;
         let t21 = 5.985e-5 * t12 + 2.964e-5;
         let t22 = 5.985e-5 * t18 + 2.964e-5;
@@ -4796,7 +4798,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4812,18 +4814,18 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = j11 + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincosf(s0_t01);
+        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = j12 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
+        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
         let s0_t08 = j21 + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
         let s0_t11 = j22 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
         let s0_t14 = j31 + s0_t00;
-        let (s0_t16, s0_t15) = libm::sincosf(s0_t14);
+        let (s0_t16, s0_t15) = trig::sincosf(s0_t14);
         let s0_t17 = j32 + s0_t04;
-        let (s0_t19, s0_t18) = libm::sincosf(s0_t17);
+        let (s0_t19, s0_t18) = trig::sincosf(s0_t17);
         let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
         let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
         let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
@@ -4898,7 +4900,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4912,15 +4914,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(j32 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(j32 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -4957,13 +4959,13 @@ pub mod f32 {
     pub fn potential_energy(q: &[f32; 7]) -> f32 {
         let [_, j11, j12, j21, j22, j31, j32] = *q;
         let t0 = 0.013666667 * core::f32::consts::PI;
-        let t1 = libm::sinf(j11 + t0);
+        let t1 = trig::sinf(j11 + t0);
         let t2 = 0.29144445 * core::f32::consts::PI;
-        let t3 = libm::sinf(j11 + j12 + t2);
-        let t4 = libm::sinf(j21 + t0);
-        let t5 = libm::sinf(j21 + j22 + t2);
-        let t6 = libm::sinf(j31 + t0);
-        let t7 = libm::sinf(j31 + j32 + t2);
+        let t3 = trig::sinf(j11 + j12 + t2);
+        let t4 = trig::sinf(j21 + t0);
+        let t5 = trig::sinf(j21 + j22 + t2);
+        let t6 = trig::sinf(j31 + t0);
+        let t7 = trig::sinf(j31 + j32 + t2);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
     /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
@@ -4978,7 +4980,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4995,18 +4997,18 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = j32 + t04;
-        let (t19, t18) = libm::sincosf(t17);
+        let (t19, t18) = trig::sincosf(t17);
         let t20 = 5.985e-5 * t06 + 2.964e-5;
         let t21 = 5.985e-5 * t12 + 2.964e-5;
         let t22 = 5.985e-5 * t18 + 2.964e-5;
@@ -5084,7 +5086,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 63 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
     ///
     /// # Arguments
     ///
@@ -5099,7 +5101,7 @@ pub mod f32 {
         let [j41_dd, j11_dd, j12_dd, j21_dd, j22_dd, j31_dd, j32_dd] = *qdd;
         // rg_: regressor pass
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let rg_f1_link2_wx = -s0_t2 * j41_d;
         let rg_f1_link2_wy = -s0_t1 * j41_d;
         let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t2 * j41_dd;
@@ -5109,7 +5111,7 @@ pub mod f32 {
         let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
         let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
         let s4_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
         let rg_f1_link3_wx = s4_t1 * rg_f1_link2_wx + s4_t2 * rg_f1_link2_wy;
         let rg_f1_link3_wy = s4_t1 * rg_f1_link2_wy - s4_t2 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
@@ -5127,7 +5129,7 @@ pub mod f32 {
         let rg_f1_link3_ax = s4_t1 * rg_f1_link3_ux + s4_t2 * rg_f1_link3_uy;
         let rg_f1_link3_ay = s4_t1 * rg_f1_link3_uy - s4_t2 * rg_f1_link3_ux;
         let s8_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s8_t2, s8_t1) = libm::sincosf(s8_t0);
+        let (s8_t2, s8_t1) = trig::sincosf(s8_t0);
         let rg_f2_link2_wx = s8_t2 * j41_d;
         let rg_f2_link2_wy = s8_t1 * j41_d;
         let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
@@ -5136,7 +5138,7 @@ pub mod f32 {
         let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
         let s11_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s11_t2, s11_t1) = libm::sincosf(s11_t0);
+        let (s11_t2, s11_t1) = trig::sincosf(s11_t0);
         let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
         let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
@@ -5154,7 +5156,7 @@ pub mod f32 {
         let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
         let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
         let s15_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s15_t2, s15_t1) = libm::sincosf(s15_t0);
+        let (s15_t2, s15_t1) = trig::sincosf(s15_t0);
         let rg_f3_link2_ax = 9.81 * s15_t2;
         let rg_f3_link2_ay = 9.81 * s15_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
@@ -5162,7 +5164,7 @@ pub mod f32 {
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
         let s19_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s19_t2, s19_t1) = libm::sincosf(s19_t0);
+        let (s19_t2, s19_t1) = trig::sincosf(s19_t0);
         let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
         let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
         // y10_: regressor column 10
@@ -6206,7 +6208,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 48 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
     ///
     /// # Arguments
     ///
@@ -6225,7 +6227,7 @@ pub mod f32 {
         let [j41_dd, j11_dd, j12_dd, j21_dd, j22_dd, j31_dd, j32_dd] = *qdd;
         // rg_: regressor pass
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let rg_f1_link2_wx = -s0_t2 * j41_d;
         let rg_f1_link2_wy = -s0_t1 * j41_d;
         let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t2 * j41_dd;
@@ -6235,7 +6237,7 @@ pub mod f32 {
         let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
         let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
         let s4_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
         let rg_f1_link3_wx = s4_t1 * rg_f1_link2_wx + s4_t2 * rg_f1_link2_wy;
         let rg_f1_link3_wy = s4_t1 * rg_f1_link2_wy - s4_t2 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
@@ -6253,7 +6255,7 @@ pub mod f32 {
         let rg_f1_link3_ax = s4_t1 * rg_f1_link3_ux + s4_t2 * rg_f1_link3_uy;
         let rg_f1_link3_ay = s4_t1 * rg_f1_link3_uy - s4_t2 * rg_f1_link3_ux;
         let s8_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s8_t2, s8_t1) = libm::sincosf(s8_t0);
+        let (s8_t2, s8_t1) = trig::sincosf(s8_t0);
         let rg_f2_link2_wx = s8_t2 * j41_d;
         let rg_f2_link2_wy = s8_t1 * j41_d;
         let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
@@ -6262,7 +6264,7 @@ pub mod f32 {
         let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
         let s11_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s11_t2, s11_t1) = libm::sincosf(s11_t0);
+        let (s11_t2, s11_t1) = trig::sincosf(s11_t0);
         let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
         let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
@@ -6280,7 +6282,7 @@ pub mod f32 {
         let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
         let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
         let s15_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s15_t2, s15_t1) = libm::sincosf(s15_t0);
+        let (s15_t2, s15_t1) = trig::sincosf(s15_t0);
         let rg_f3_link2_ax = 9.81 * s15_t2;
         let rg_f3_link2_ay = 9.81 * s15_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
@@ -6288,7 +6290,7 @@ pub mod f32 {
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
         let s19_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s19_t2, s19_t1) = libm::sincosf(s19_t0);
+        let (s19_t2, s19_t1) = trig::sincosf(s19_t0);
         let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
         let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
         // y11_: regressor column 11
@@ -6849,7 +6851,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -6862,12 +6864,12 @@ pub mod f32 {
         let [j41_d, j11_d, j12_d, j21_d, j22_d, j31_d, j32_d] = *qd;
         // he_: frame velocities
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let he_f1_link2_wx = -s0_t2 * j41_d;
         let he_f1_link2_wy = -s0_t1 * j41_d;
         let he_f1_link2_vz = 0.05 * j41_d;
         let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
         let s1_t3 = 0.07 * j11_d;
         let he_f1_link3_wx = s1_t1 * he_f1_link2_wx + s1_t2 * he_f1_link2_wy;
         let he_f1_link3_vx = s1_t2 * s1_t3;
@@ -6876,11 +6878,11 @@ pub mod f32 {
         let he_f1_link3_wz = j11_d + j12_d;
         let he_f1_link3_vz = he_f1_link2_vz - 0.07 * he_f1_link2_wy;
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let he_f2_link2_wx = s2_t2 * j41_d;
         let he_f2_link2_wy = s2_t1 * j41_d;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = 0.07 * j21_d;
         let he_f2_link3_wx = s3_t1 * he_f2_link2_wx + s3_t2 * he_f2_link2_wy;
         let he_f2_link3_vx = s3_t2 * s3_t3;
@@ -6889,7 +6891,7 @@ pub mod f32 {
         let he_f2_link3_wz = j21_d + j22_d;
         let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
         let s4_t3 = 0.07 * j31_d;
         let he_f3_link3_vx = s4_t2 * s4_t3;
         let he_f3_link3_vy = s4_t1 * s4_t3;
@@ -6906,7 +6908,7 @@ pub mod f32 {
         let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
         let fk_f2_link3_pz = 0.07 * fk_f2_link2_r20;
         let s9_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s9_t2, s9_t1) = libm::sincosf(s9_t0);
+        let (s9_t2, s9_t1) = trig::sincosf(s9_t0);
         let fk_f3_link2_r20 = s9_t2;
         let fk_f3_link2_r21 = s9_t1;
         let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
@@ -7029,7 +7031,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -7042,12 +7044,12 @@ pub mod f32 {
         let [j41_d, j11_d, j12_d, j21_d, j22_d, j31_d, j32_d] = *qd;
         // he_: frame velocities
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let he_f1_link2_wx = -s0_t2 * j41_d;
         let he_f1_link2_wy = -s0_t1 * j41_d;
         let he_f1_link2_vz = 0.05 * j41_d;
         let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
         let s1_t3 = 0.07 * j11_d;
         let he_f1_link3_wx = s1_t1 * he_f1_link2_wx + s1_t2 * he_f1_link2_wy;
         let he_f1_link3_vx = s1_t2 * s1_t3;
@@ -7056,11 +7058,11 @@ pub mod f32 {
         let he_f1_link3_wz = j11_d + j12_d;
         let he_f1_link3_vz = he_f1_link2_vz - 0.07 * he_f1_link2_wy;
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let he_f2_link2_wx = s2_t2 * j41_d;
         let he_f2_link2_wy = s2_t1 * j41_d;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = 0.07 * j21_d;
         let he_f2_link3_wx = s3_t1 * he_f2_link2_wx + s3_t2 * he_f2_link2_wy;
         let he_f2_link3_vx = s3_t2 * s3_t3;
@@ -7069,7 +7071,7 @@ pub mod f32 {
         let he_f2_link3_wz = j21_d + j22_d;
         let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
         let s4_t3 = 0.07 * j31_d;
         let he_f3_link3_vx = s4_t2 * s4_t3;
         let he_f3_link3_vy = s4_t1 * s4_t3;
@@ -7084,7 +7086,7 @@ pub mod f32 {
         let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
         let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
         let s9_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s9_t2, s9_t1) = libm::sincosf(s9_t0);
+        let (s9_t2, s9_t1) = trig::sincosf(s9_t0);
         let fk_f3_link2_r20 = s9_t2;
         let fk_f3_link2_r21 = s9_t1;
         let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
@@ -7198,7 +7200,7 @@ pub mod f32 {
         let reach_spread = rho2 >= -1.708945e-5 * 1.708945e-5 && wz.is_finite();
         let rho_abs = libm::sqrtf(if rho2 > 0.0 { rho2 } else { 0.0 });
         let on_axis = rho_abs <= 1.708945e-5;
-        let azimuth = libm::atan2f(wy, wx);
+        let azimuth = trig::atan2f(wy, wx);
         let y = wz;
         let solve = |branch: f32, elbow: f32| -> IkSolution {
             let rho = branch * rho_abs;
@@ -7215,13 +7217,13 @@ pub mod f32 {
             let a1 = if on_axis {
                 1.5707964
             } else {
-                azimuth - libm::atan2f(rho, 0.0) - 1.5707964
+                azimuth - trig::atan2f(rho, 0.0) - 1.5707964
             };
-            let psi = elbow * libm::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
+            let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
             let a3 = psi - 0.87266463;
-            let (sp, cp) = libm::sincosf(psi);
+            let (sp, cp) = trig::sincosf(psi);
             let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
-            let a2 = libm::atan2f(y, x) - libm::atan2f(ry, rx) + 3.0986576;
+            let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) + 3.0986576;
             let q1 = {
                 let v = a1;
                 v - 6.2831855 * libm::roundf((v - 1.5707964) / 6.2831855)
@@ -7266,7 +7268,7 @@ pub mod f32 {
         let reach_spread = rho2 >= -1.708945e-5 * 1.708945e-5 && wz.is_finite();
         let rho_abs = libm::sqrtf(if rho2 > 0.0 { rho2 } else { 0.0 });
         let on_axis = rho_abs <= 1.708945e-5;
-        let azimuth = libm::atan2f(wy, wx);
+        let azimuth = trig::atan2f(wy, wx);
         let y = wz;
         let solve = |branch: f32, elbow: f32| -> IkSolution {
             let rho = branch * rho_abs;
@@ -7283,13 +7285,13 @@ pub mod f32 {
             let a1 = if on_axis {
                 1.5707964
             } else {
-                azimuth - libm::atan2f(rho, 0.0) + 1.5707964
+                azimuth - trig::atan2f(rho, 0.0) + 1.5707964
             };
-            let psi = elbow * libm::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
+            let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
             let a3 = psi - 0.87266463;
-            let (sp, cp) = libm::sincosf(psi);
+            let (sp, cp) = trig::sincosf(psi);
             let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
-            let a2 = libm::atan2f(y, x) - libm::atan2f(ry, rx) - 0.0429351;
+            let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) - 0.0429351;
             let q1 = {
                 let v = a1;
                 v - 6.2831855 * libm::roundf((v - 1.5707964) / 6.2831855)
@@ -7344,8 +7346,8 @@ pub mod f32 {
         let d = libm::fmaxf(-1.0, libm::fminf(d, 1.0));
         let straight = 1.0 - libm::fabsf(d) <= 1e-4;
         let on_axis = r2 <= 1.461548e-10;
-        let bend = libm::atan2f(libm::sqrtf(1.0 - d * d), d);
-        let azimuth = libm::atan2f(wy, wx);
+        let bend = trig::atan2f(libm::sqrtf(1.0 - d * d), d);
+        let azimuth = trig::atan2f(wy, wx);
         let solve = |elbow: f32| -> IkSolution2 {
             if !reach {
                 return IkSolution2 {
@@ -7355,9 +7357,9 @@ pub mod f32 {
             }
             let psi = elbow * bend - 0.18776195;
             let a2 = psi - 0.87266463;
-            let (sp, cp) = libm::sincosf(psi);
+            let (sp, cp) = trig::sincosf(psi);
             let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
-            let a1 = if on_axis { 1.2217305 } else { azimuth - libm::atan2f(ry, rx) };
+            let a1 = if on_axis { 1.2217305 } else { azimuth - trig::atan2f(ry, rx) };
             let q1 = {
                 let v = a1;
                 v - 6.2831855 * libm::roundf((v - 1.2217305) / 6.2831855)

@@ -31,7 +31,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -60,7 +60,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -89,7 +89,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -116,7 +116,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -149,7 +149,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -182,7 +182,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -221,7 +221,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -256,7 +256,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -291,7 +291,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -322,7 +322,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -403,7 +403,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -449,7 +449,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -496,7 +496,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -611,7 +611,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -679,7 +679,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -750,7 +750,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -856,6 +856,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
@@ -866,7 +868,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -874,11 +876,11 @@ pub mod f32 {
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [j41, j11, _, _] = *q;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
             [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
@@ -895,7 +897,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -903,11 +905,11 @@ pub mod f32 {
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [j41, _, j21, _] = *q;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
             [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
@@ -924,7 +926,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -933,9 +935,9 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, _, _, j31] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j31;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
@@ -951,7 +953,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -959,11 +961,11 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [j41, j11, _, _] = *q;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1;
         let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         let t8 = 0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5;
@@ -984,7 +986,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -992,11 +994,11 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [j41, _, j21, _] = *q;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1;
         let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         let t8 = 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4;
@@ -1017,7 +1019,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1026,9 +1028,9 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, _, _, j31] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j31;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [0.0, 0.0, 0.0, 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4],
             [0.0, 0.0, 0.0, 0.0],
@@ -1046,7 +1048,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1056,11 +1058,11 @@ pub mod f32 {
     pub fn static_force_f1_tip(q: &[f32; 4], wrench: &[f32; 6]) -> [f32; 4] {
         let [j41, j11, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1;
         let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         let t8 = 0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5;
@@ -1080,7 +1082,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1090,11 +1092,11 @@ pub mod f32 {
     pub fn static_force_f2_tip(q: &[f32; 4], wrench: &[f32; 6]) -> [f32; 4] {
         let [j41, _, j21, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
-        let (s_j41, c_j41) = libm::sincosf(j41);
+        let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.07 * t1;
         let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         let t8 = 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4;
@@ -1115,7 +1117,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1126,9 +1128,9 @@ pub mod f32 {
         let [_, _, _, j31] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j31;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             0.0,
             0.0,
@@ -1146,7 +1148,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1158,15 +1160,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(0.33333334 * j31 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(0.33333334 * j31 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -1205,13 +1207,13 @@ pub mod f32 {
     pub fn gravity(q: &[f32; 4]) -> [f32; 4] {
         let [_, j11, j21, j31] = *q;
         let t0 = 0.013666667 * core::f32::consts::PI;
-        let t1 = libm::cosf(j11 + t0);
+        let t1 = trig::cosf(j11 + t0);
         let t2 = 0.29144445 * core::f32::consts::PI;
-        let t3 = libm::cosf(1.3333334 * j11 + t2);
-        let t4 = libm::cosf(j21 + t0);
-        let t5 = libm::cosf(t2 + 1.3333334 * j21);
-        let t6 = libm::cosf(j31 + t0);
-        let t7 = libm::cosf(t2 + 1.3333334 * j31);
+        let t3 = trig::cosf(1.3333334 * j11 + t2);
+        let t4 = trig::cosf(j21 + t0);
+        let t5 = trig::cosf(t2 + 1.3333334 * j21);
+        let t6 = trig::cosf(j31 + t0);
+        let t7 = trig::cosf(t2 + 1.3333334 * j31);
         [
             0.0,
             0.0111834 * t3 + 0.04339944 * t1,
@@ -1227,7 +1229,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1241,15 +1243,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(0.33333334 * j31 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(0.33333334 * j31 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
         let t17 = -0.5 * j41_d * j41_d;
@@ -1273,7 +1275,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1287,15 +1289,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(0.33333334 * j31 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(0.33333334 * j31 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
         let t17 = t03 * (-0.0005207601 * t02 - 0.0001197 * t15 - 0.0004424)
@@ -1320,7 +1322,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1332,15 +1334,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(0.33333334 * j31 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(0.33333334 * j31 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
         let t17 = t03 * (0.0001197 * t15 + 0.0005207601 * t02 + 0.0004424);
@@ -1435,7 +1437,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1451,18 +1453,18 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = 0.33333334 * j31 + t04;
-        let (t19, t18) = libm::sincosf(t17);
+        let (t19, t18) = trig::sincosf(t17);
         let t20 = t03 * t06 + t02 * t07;
         let t21 = t02 * t06 - t03 * t07;
         let t22 = t10 * t12 + t09 * t13;
@@ -1503,7 +1505,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1519,18 +1521,18 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = j11 + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincosf(s0_t01);
+        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = 0.33333334 * j11 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
+        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
         let s0_t08 = j21 + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
         let s0_t11 = 0.33333334 * j21 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
         let s0_t14 = j31 + s0_t00;
-        let (s0_t16, s0_t15) = libm::sincosf(s0_t14);
+        let (s0_t16, s0_t15) = trig::sincosf(s0_t14);
         let s0_t17 = 0.33333334 * j31 + s0_t04;
-        let (s0_t19, s0_t18) = libm::sincosf(s0_t17);
+        let (s0_t19, s0_t18) = trig::sincosf(s0_t17);
         let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
         let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
         let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
@@ -1574,7 +1576,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1588,15 +1590,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(0.33333334 * j31 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(0.33333334 * j31 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -1629,13 +1631,13 @@ pub mod f32 {
     pub fn potential_energy(q: &[f32; 4]) -> f32 {
         let [_, j11, j21, j31] = *q;
         let t0 = 0.013666667 * core::f32::consts::PI;
-        let t1 = libm::sinf(j11 + t0);
+        let t1 = trig::sinf(j11 + t0);
         let t2 = 0.29144445 * core::f32::consts::PI;
-        let t3 = libm::sinf(1.3333334 * j11 + t2);
-        let t4 = libm::sinf(j21 + t0);
-        let t5 = libm::sinf(t2 + 1.3333334 * j21);
-        let t6 = libm::sinf(j31 + t0);
-        let t7 = libm::sinf(t2 + 1.3333334 * j31);
+        let t3 = trig::sinf(1.3333334 * j11 + t2);
+        let t4 = trig::sinf(j21 + t0);
+        let t5 = trig::sinf(t2 + 1.3333334 * j21);
+        let t6 = trig::sinf(j31 + t0);
+        let t7 = trig::sinf(t2 + 1.3333334 * j31);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.

@@ -29,7 +29,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -60,7 +60,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -91,7 +91,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -118,7 +118,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -159,7 +159,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -200,7 +200,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -239,7 +239,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -321,7 +321,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -369,7 +369,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -419,7 +419,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -534,7 +534,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -602,7 +602,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -675,7 +675,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -749,6 +749,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
@@ -759,7 +761,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -768,11 +770,11 @@ pub mod f32 {
     pub fn fk_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
             [t01 * t07, t02, -t01 * t08, t01 * t09],
@@ -789,7 +791,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -798,11 +800,11 @@ pub mod f32 {
     pub fn fk_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
             [t01 * t07, -t02, -t01 * t08, t01 * t09],
@@ -819,7 +821,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -828,9 +830,9 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, _, m3, _] = *q;
         let t0 = 0.008 * m3 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m3;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
@@ -846,7 +848,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -855,11 +857,11 @@ pub mod f32 {
     pub fn jacobian_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [m1, _, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.00056 * t04;
         let t10 = 0.00056 * t05 + 0.00010133333 * t07 + 0.00053333334 * t08;
         let t11 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
@@ -880,7 +882,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -889,11 +891,11 @@ pub mod f32 {
     pub fn jacobian_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, m2, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.00056 * t04;
         let t10 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
         let t11 = 0.00056 * t05 + 0.00053333334 * t08 + 0.00010133333 * t07;
@@ -914,7 +916,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -923,9 +925,9 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, _, m3, _] = *q;
         let t0 = 0.008 * m3 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m3;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [0.0, 0.0, 0.00056 * t2 + 0.00053333334 * t5 + 0.00010133333 * t4, 0.0],
             [0.0, 0.0, 0.0, 0.0],
@@ -943,7 +945,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -955,15 +957,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(0.0026666666 * m3 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -1003,13 +1005,13 @@ pub mod f32 {
     pub fn gravity(q: &[f32; 4]) -> [f32; 4] {
         let [m1, m2, m3, _] = *q;
         let t0 = 0.013666667 * core::f32::consts::PI;
-        let t1 = libm::cosf(0.008 * m1 + t0);
+        let t1 = trig::cosf(0.008 * m1 + t0);
         let t2 = 0.29144445 * core::f32::consts::PI;
-        let t3 = libm::cosf(0.010666667 * m1 + t2);
-        let t4 = libm::cosf(0.008 * m2 + t0);
-        let t5 = libm::cosf(t2 + 0.010666667 * m2);
-        let t6 = libm::cosf(0.008 * m3 + t0);
-        let t7 = libm::cosf(t2 + 0.010666667 * m3);
+        let t3 = trig::cosf(0.010666667 * m1 + t2);
+        let t4 = trig::cosf(0.008 * m2 + t0);
+        let t5 = trig::cosf(t2 + 0.010666667 * m2);
+        let t6 = trig::cosf(0.008 * m3 + t0);
+        let t7 = trig::cosf(t2 + 0.010666667 * m3);
         [
             8.94672e-5 * t3 + 0.0003471955 * t1,
             8.94672e-5 * t5 + 0.0003471955 * t4,
@@ -1025,7 +1027,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1039,15 +1041,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(0.0026666666 * m3 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
         let t17 = -0.5 * m4_d * m4_d;
@@ -1073,7 +1075,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1087,15 +1089,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(0.0026666666 * m3 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
         let t17 = 0.5 * m4_d;
@@ -1123,7 +1125,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1135,15 +1137,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::sinf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::sinf(0.0026666666 * m3 + t04);
         let t15 = t02 * t06 - t03 * t07;
         let t16 = t09 * t12 - t10 * t13;
         let t17 = t03 * (2.6662916e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
@@ -1238,7 +1240,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1254,18 +1256,18 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = 0.008 * m3 + t00;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = 0.0026666666 * m3 + t04;
-        let (t19, t18) = libm::sincosf(t17);
+        let (t19, t18) = trig::sincosf(t17);
         let t20 = t03 * t06 + t02 * t07;
         let t21 = t02 * t06 - t03 * t07;
         let t22 = t10 * t12 + t09 * t13;
@@ -1306,7 +1308,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1322,18 +1324,18 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = 0.008 * m1 + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincosf(s0_t01);
+        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = 0.0026666666 * m1 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
+        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
         let s0_t08 = 0.008 * m2 + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
         let s0_t11 = 0.0026666666 * m2 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
         let s0_t14 = 0.008 * m3 + s0_t00;
-        let (s0_t16, s0_t15) = libm::sincosf(s0_t14);
+        let (s0_t16, s0_t15) = trig::sincosf(s0_t14);
         let s0_t17 = 0.0026666666 * m3 + s0_t04;
-        let (s0_t19, s0_t18) = libm::sincosf(s0_t17);
+        let (s0_t19, s0_t18) = trig::sincosf(s0_t17);
         let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
         let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
         let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
@@ -1379,7 +1381,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1393,15 +1395,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(0.0026666666 * m3 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -1433,13 +1435,13 @@ pub mod f32 {
     pub fn potential_energy(q: &[f32; 4]) -> f32 {
         let [m1, m2, m3, _] = *q;
         let t0 = 0.013666667 * core::f32::consts::PI;
-        let t1 = libm::sinf(0.008 * m1 + t0);
+        let t1 = trig::sinf(0.008 * m1 + t0);
         let t2 = 0.29144445 * core::f32::consts::PI;
-        let t3 = libm::sinf(0.010666667 * m1 + t2);
-        let t4 = libm::sinf(0.008 * m2 + t0);
-        let t5 = libm::sinf(t2 + 0.010666667 * m2);
-        let t6 = libm::sinf(0.008 * m3 + t0);
-        let t7 = libm::sinf(t2 + 0.010666667 * m3);
+        let t3 = trig::sinf(0.010666667 * m1 + t2);
+        let t4 = trig::sinf(0.008 * m2 + t0);
+        let t5 = trig::sinf(t2 + 0.010666667 * m2);
+        let t6 = trig::sinf(0.008 * m3 + t0);
+        let t7 = trig::sinf(t2 + 0.010666667 * m3);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }

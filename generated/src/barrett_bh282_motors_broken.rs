@@ -48,7 +48,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -81,7 +81,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -114,7 +114,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -144,7 +144,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -179,7 +179,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -214,7 +214,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -244,7 +244,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -319,7 +319,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -356,7 +356,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -400,7 +400,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -509,7 +509,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -571,7 +571,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -635,7 +635,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -708,6 +708,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
@@ -737,7 +739,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -748,11 +750,11 @@ pub mod f32 {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = j11_break + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
             [t01 * t07, t02, -t01 * t08, t01 * t09],
@@ -769,7 +771,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -780,11 +782,11 @@ pub mod f32 {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = j21_break + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
             [t01 * t07, -t02, -t01 * t08, t01 * t09],
@@ -801,7 +803,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -812,9 +814,9 @@ pub mod f32 {
         let [_, _, m3, _] = *q;
         let j31_break = p.j31_break;
         let t0 = j31_break + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j31_break + 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
@@ -830,7 +832,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -841,10 +843,10 @@ pub mod f32 {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
+        let (t2, t1) = trig::sincosf(t0);
+        let t3 = trig::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t6, t5) = libm::sincosf(t4);
+        let (t6, t5) = trig::sincosf(t4);
         let t7 = 2.5333333e-5 * t5 + 0.00013333333 * t6;
         let t8 = 0.0004 * t5 - 7.6e-5 * t6 + 0.00056 * t3 + 0.0004;
         [
@@ -864,7 +866,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -875,10 +877,10 @@ pub mod f32 {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
         let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
+        let (t2, t1) = trig::sincosf(t0);
+        let t3 = trig::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t6, t5) = libm::sincosf(t4);
+        let (t6, t5) = trig::sincosf(t4);
         let t7 = 0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004;
         let t8 = 0.00013333333 * t6 + 2.5333333e-5 * t5;
         [
@@ -898,7 +900,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -909,7 +911,7 @@ pub mod f32 {
         let [_, _, m3, _] = *q;
         let j31_break = p.j31_break;
         let t0 = j31_break + 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         [
             [0.0, 0.0, 0.00013333333 * t2 + 2.5333333e-5 * t1, 0.0],
             [0.0, 0.0, 0.0, 0.0],
@@ -927,7 +929,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -942,14 +944,14 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.29144445 * core::f32::consts::PI;
         let t05 = j11_break + 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j21_break + 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         // outputs
         [
             [2.0002108e-6, 0.0, 0.0, 0.0],
@@ -989,9 +991,9 @@ pub mod f32 {
         let j21_break = p.j21_break;
         let j31_break = p.j31_break;
         let t0 = 0.29144445 * core::f32::consts::PI;
-        let t1 = libm::cosf(j11_break + 0.0026666666 * m1 + t0);
-        let t2 = libm::cosf(j21_break + 0.0026666666 * m2 + t0);
-        let t3 = libm::cosf(j31_break + 0.0026666666 * m3 + t0);
+        let t1 = trig::cosf(j11_break + 0.0026666666 * m1 + t0);
+        let t2 = trig::cosf(j21_break + 0.0026666666 * m2 + t0);
+        let t3 = trig::cosf(j31_break + 0.0026666666 * m3 + t0);
         [2.23668e-5 * t1, 2.23668e-5 * t2, 2.23668e-5 * t3, 0.0]
     }
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
@@ -1002,7 +1004,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1018,13 +1020,13 @@ pub mod f32 {
         let j21_break = p.j21_break;
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
-        let t01 = libm::cosf(j11_break + t00);
+        let t01 = trig::cosf(j11_break + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = j11_break + 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
-        let t06 = libm::cosf(j21_break + t00);
+        let (t05, t04) = trig::sincosf(t03);
+        let t06 = trig::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
+        let (t09, t08) = trig::sincosf(t07);
         let t10 = -0.5 * m4_d * m4_d;
         let t11 = t05 * (-2.04288e-11 * t01 - 9.33888e-12 * t04 - 1.4592e-11);
         let t12 = t09 * (-2.04288e-11 * t06 - 9.33888e-12 * t08 - 1.4592e-11);
@@ -1039,7 +1041,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1055,13 +1057,13 @@ pub mod f32 {
         let j21_break = p.j21_break;
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
-        let t01 = libm::cosf(j11_break + t00);
+        let t01 = trig::cosf(j11_break + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = j11_break + 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
-        let t06 = libm::cosf(j21_break + t00);
+        let (t05, t04) = trig::sincosf(t03);
+        let t06 = trig::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
+        let (t09, t08) = trig::sincosf(t07);
         let t10 = 0.5 * m4_d;
         let t11 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
         let t12 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
@@ -1083,7 +1085,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1097,13 +1099,13 @@ pub mod f32 {
         let j21_break = p.j21_break;
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
-        let t01 = libm::cosf(j11_break + t00);
+        let t01 = trig::cosf(j11_break + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = j11_break + 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
-        let t06 = libm::cosf(j21_break + t00);
+        let (t05, t04) = trig::sincosf(t03);
+        let t06 = trig::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
+        let (t09, t08) = trig::sincosf(t07);
         let t10 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
         let t11 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
         let t12 = 0.5 * -t10;
@@ -1192,7 +1194,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1217,15 +1219,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.29144445 * core::f32::consts::PI;
         let t05 = j11_break + 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j21_break + 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(j31_break + 0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(j31_break + 0.0026666666 * m3 + t04);
         let t15 = -0.5 * m4_d * m4_d;
         let t16 = t07 * (-2.04288e-11 * t02 - 9.33888e-12 * t06 - 1.4592e-11);
         let t17 = t13 * (-2.04288e-11 * t09 - 9.33888e-12 * t12 - 1.4592e-11);
@@ -1254,7 +1256,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1279,15 +1281,15 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = j11_break + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincosf(s0_t01);
+        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
         let s0_t04 = 0.29144445 * core::f32::consts::PI;
         let s0_t05 = j11_break + 0.0026666666 * m1 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
+        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
         let s0_t08 = j21_break + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
         let s0_t11 = j21_break + 0.0026666666 * m2 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
-        let s0_t14 = libm::cosf(j31_break + 0.0026666666 * m3 + s0_t04);
+        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
+        let s0_t14 = trig::cosf(j31_break + 0.0026666666 * m3 + s0_t04);
         let s0_t15 = s0_t07
             * (-2.04288e-11 * s0_t02 - 9.33888e-12 * s0_t06 - 1.4592e-11);
         let s0_t16 = s0_t13
@@ -1318,7 +1320,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1335,14 +1337,14 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.29144445 * core::f32::consts::PI;
         let t05 = j11_break + 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = j21_break + 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         // outputs
         0.5
             * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
@@ -1372,13 +1374,13 @@ pub mod f32 {
         let j21_break = p.j21_break;
         let j31_break = p.j31_break;
         let t0 = 0.013666667 * core::f32::consts::PI;
-        let t1 = libm::sinf(j11_break + t0);
+        let t1 = trig::sinf(j11_break + t0);
         let t2 = 0.29144445 * core::f32::consts::PI;
-        let t3 = libm::sinf(j11_break + 0.0026666666 * m1 + t2);
-        let t4 = libm::sinf(j21_break + t0);
-        let t5 = libm::sinf(j21_break + 0.0026666666 * m2 + t2);
-        let t6 = libm::sinf(j31_break + t0);
-        let t7 = libm::sinf(j31_break + 0.0026666666 * m3 + t2);
+        let t3 = trig::sinf(j11_break + 0.0026666666 * m1 + t2);
+        let t4 = trig::sinf(j21_break + t0);
+        let t5 = trig::sinf(j21_break + 0.0026666666 * m2 + t2);
+        let t6 = trig::sinf(j31_break + t0);
+        let t7 = trig::sinf(j31_break + 0.0026666666 * m3 + t2);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }

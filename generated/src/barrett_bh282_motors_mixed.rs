@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -92,7 +92,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -127,7 +127,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -159,7 +159,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -209,7 +209,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -259,7 +259,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -306,7 +306,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -431,7 +431,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -491,7 +491,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -564,7 +564,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -687,7 +687,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -790,7 +790,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -894,7 +894,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -993,6 +993,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
@@ -1031,7 +1033,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1044,11 +1046,11 @@ pub mod f32 {
         let e1 = p.e1;
         let t00 = 0.008 * m4;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = libm::sincosf(t00);
+        let (t03, t02) = trig::sincosf(t00);
         let t04 = t01 + 0.013666667 * core::f32::consts::PI;
-        let (t06, t05) = libm::sincosf(t04);
+        let (t06, t05) = trig::sincosf(t04);
         let t07 = t01 + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t09, t08) = libm::sincosf(t07);
+        let (t09, t08) = trig::sincosf(t07);
         let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
         [
             [t02 * t08, t03, -t02 * t09, t02 * t10],
@@ -1065,7 +1067,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1078,11 +1080,11 @@ pub mod f32 {
         let e2 = p.e2;
         let t00 = 0.008 * m4;
         let t01 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let (t03, t02) = libm::sincosf(t00);
+        let (t03, t02) = trig::sincosf(t00);
         let t04 = t01 + 0.013666667 * core::f32::consts::PI;
-        let (t06, t05) = libm::sincosf(t04);
+        let (t06, t05) = trig::sincosf(t04);
         let t07 = t01 + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t09, t08) = libm::sincosf(t07);
+        let (t09, t08) = trig::sincosf(t07);
         let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
         [
             [t02 * t08, -t03, -t02 * t09, t02 * t10],
@@ -1099,7 +1101,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1112,9 +1114,9 @@ pub mod f32 {
         let e3 = p.e3;
         let t0 = 0.008 * m3 * e3 + (1.0 - e3) * j31_break;
         let t1 = t0 + 0.013666667 * core::f32::consts::PI;
-        let (t3, t2) = libm::sincosf(t1);
+        let (t3, t2) = trig::sincosf(t1);
         let t4 = t0 + 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI;
-        let (t6, t5) = libm::sincosf(t4);
+        let (t6, t5) = trig::sincosf(t4);
         [
             [-t5, 0.0, t6, 0.0095 * t6 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
@@ -1130,7 +1132,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1144,14 +1146,14 @@ pub mod f32 {
         let e1 = p.e1;
         // intermediates
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = 0.008 * e1;
         let t04 = t03 + 0.0026666666;
         let t05 = (1.0 - e1) * j11_break + m1 * t03;
         let t06 = 0.013666667 * core::f32::consts::PI + t05;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI + t05;
-        let (t11, t10) = libm::sincosf(t09);
+        let (t11, t10) = trig::sincosf(t09);
         let t12 = 2.5333333e-5 * t10 + 0.00013333333 * t11
             + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
         let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
@@ -1174,7 +1176,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -1188,14 +1190,14 @@ pub mod f32 {
         let e2 = p.e2;
         // intermediates
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = 0.008 * e2;
         let t04 = t03 + 0.0026666666;
         let t05 = (1.0 - e2) * j21_break + m2 * t03;
         let t06 = 0.013666667 * core::f32::consts::PI + t05;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI + t05;
-        let (t11, t10) = libm::sincosf(t09);
+        let (t11, t10) = trig::sincosf(t09);
         let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
         let t13 = t12 + 0.0004;
         let t14 = 0.00013333333 * t11 + 2.5333333e-5 * t10
@@ -1218,7 +1220,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1232,9 +1234,9 @@ pub mod f32 {
         let t0 = 0.008 * e3;
         let t1 = (1.0 - e3) * j31_break + m3 * t0;
         let t2 = 0.013666667 * core::f32::consts::PI + t1;
-        let (t4, t3) = libm::sincosf(t2);
+        let (t4, t3) = trig::sincosf(t2);
         let t5 = 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI + t1;
-        let (t7, t6) = libm::sincosf(t5);
+        let (t7, t6) = trig::sincosf(t5);
         [
             [
                 0.0,
@@ -1264,7 +1266,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1282,15 +1284,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(0.0026666666 * m3 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -1362,14 +1364,14 @@ pub mod f32 {
         let t03 = 0.008 * e2;
         let t04 = 0.008 * e3;
         let t05 = (1.0 - e1) * j11_break + m1 * t01;
-        let t06 = libm::cosf(t00 + t05);
-        let t07 = libm::cosf(0.0026666666 * m1 + t02 + t05);
+        let t06 = trig::cosf(t00 + t05);
+        let t07 = trig::cosf(0.0026666666 * m1 + t02 + t05);
         let t08 = (1.0 - e2) * j21_break + m2 * t03;
-        let t09 = libm::cosf(t00 + t08);
-        let t10 = libm::cosf(0.0026666666 * m2 + t02 + t08);
+        let t09 = trig::cosf(t00 + t08);
+        let t10 = trig::cosf(0.0026666666 * m2 + t02 + t08);
         let t11 = (1.0 - e3) * j31_break + m3 * t04;
-        let t12 = libm::cosf(t00 + t11);
-        let t13 = libm::cosf(0.0026666666 * m3 + t02 + t11);
+        let t12 = trig::cosf(t00 + t11);
+        let t13 = trig::cosf(0.0026666666 * m3 + t02 + t11);
         // outputs
         [
             0.00838755 * (t01 + 0.0026666666) * t07 + 0.0003471955 * e1 * t06,
@@ -1386,7 +1388,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1408,15 +1410,15 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = libm::sinf(0.0026666666 * m3 + t02);
+        let (t09, t08) = trig::sincosf(t07);
+        let t10 = trig::sinf(0.0026666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = m4_d * m4_d;
         let t18 = t04 * t12 - t05 * t13;
         let t19 = t08 * t15 - t09 * t16;
@@ -1446,7 +1448,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1468,15 +1470,15 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = libm::sinf(0.0026666666 * m3 + t02);
+        let (t09, t08) = trig::sincosf(t07);
+        let t10 = trig::sinf(0.0026666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = t04 * t12 - t05 * t13;
         let t18 = t08 * t15 - t09 * t16;
         let t19 = 0.5 * m4_d;
@@ -1519,7 +1521,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1539,15 +1541,15 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = libm::sinf(0.0026666666 * m3 + t02);
+        let (t09, t08) = trig::sincosf(t07);
+        let t10 = trig::sinf(0.0026666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = libm::sincosf(t14);
+        let (t16, t15) = trig::sincosf(t14);
         let t17 = t04 * t12 - t05 * t13;
         let t18 = t08 * t15 - t09 * t16;
         let t19 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
@@ -1642,7 +1644,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1672,21 +1674,21 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = libm::sincosf(t07);
+        let (t09, t08) = trig::sincosf(t07);
         let t10 = 0.008 * e3;
         let t11 = 0.0026666666 * m3 + t02;
-        let (t13, t12) = libm::sincosf(t11);
+        let (t13, t12) = trig::sincosf(t11);
         let t14 = t01 + 0.0026666666;
         let t15 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t17, t16) = libm::sincosf(t15);
+        let (t17, t16) = trig::sincosf(t15);
         let t18 = t06 + 0.0026666666;
         let t19 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t21, t20) = libm::sincosf(t19);
+        let (t21, t20) = trig::sincosf(t19);
         let t22 = (1.0 - e3) * j31_break + t00 + m3 * t10;
-        let (t24, t23) = libm::sincosf(t22);
+        let (t24, t23) = trig::sincosf(t22);
         let t25 = e1 * e1;
         let t26 = e2 * e2;
         let t27 = e3 * e3;
@@ -1742,7 +1744,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1772,21 +1774,21 @@ pub mod f32 {
         let s0_t01 = 0.008 * e1;
         let s0_t02 = 0.2777778 * core::f32::consts::PI;
         let s0_t03 = 0.0026666666 * m1 + s0_t02;
-        let (s0_t05, s0_t04) = libm::sincosf(s0_t03);
+        let (s0_t05, s0_t04) = trig::sincosf(s0_t03);
         let s0_t06 = 0.008 * e2;
         let s0_t07 = 0.0026666666 * m2 + s0_t02;
-        let (s0_t09, s0_t08) = libm::sincosf(s0_t07);
+        let (s0_t09, s0_t08) = trig::sincosf(s0_t07);
         let s0_t10 = 0.008 * e3;
         let s0_t11 = 0.0026666666 * m3 + s0_t02;
-        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
         let s0_t14 = s0_t01 + 0.0026666666;
         let s0_t15 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
-        let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
+        let (s0_t17, s0_t16) = trig::sincosf(s0_t15);
         let s0_t18 = s0_t06 + 0.0026666666;
         let s0_t19 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
-        let (s0_t21, s0_t20) = libm::sincosf(s0_t19);
+        let (s0_t21, s0_t20) = trig::sincosf(s0_t19);
         let s0_t22 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
-        let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
+        let (s0_t24, s0_t23) = trig::sincosf(s0_t22);
         let s0_t25 = e1 * e1;
         let s0_t26 = e2 * e2;
         let s0_t27 = e3 * e3;
@@ -1845,7 +1847,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1865,15 +1867,15 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
-        let (t03, t02) = libm::sincosf(t01);
+        let (t03, t02) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
-        let (t10, t09) = libm::sincosf(t08);
+        let (t10, t09) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = libm::sincosf(t11);
-        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let (t13, t12) = trig::sincosf(t11);
+        let t14 = trig::cosf(0.0026666666 * m3 + t04);
         let t15 = t03 * t06 + t02 * t07;
         let t16 = t02 * t06 - t03 * t07;
         let t17 = t10 * t12 + t09 * t13;
@@ -1924,12 +1926,12 @@ pub mod f32 {
         let t02 = 0.008 * m3 * e3 + (1.0 - e3) * j31_break;
         let t03 = 0.013666667 * core::f32::consts::PI;
         let t04 = 0.29144445 * core::f32::consts::PI;
-        let t05 = libm::sinf(t00 + t03);
-        let t06 = libm::sinf(t00 + 0.0026666666 * m1 + t04);
-        let t07 = libm::sinf(t01 + t03);
-        let t08 = libm::sinf(t01 + 0.0026666666 * m2 + t04);
-        let t09 = libm::sinf(t02 + t03);
-        let t10 = libm::sinf(t02 + 0.0026666666 * m3 + t04);
+        let t05 = trig::sinf(t00 + t03);
+        let t06 = trig::sinf(t00 + 0.0026666666 * m1 + t04);
+        let t07 = trig::sinf(t01 + t03);
+        let t08 = trig::sinf(t01 + 0.0026666666 * m2 + t04);
+        let t09 = trig::sinf(t02 + t03);
+        let t10 = trig::sinf(t02 + 0.0026666666 * m3 + t04);
         // outputs
         0.00838755 * (t06 + t08 + t10) + 0.04339944 * (t05 + t07 + t09)
     }

@@ -32,7 +32,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -59,7 +59,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -198,7 +198,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -242,7 +242,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -329,7 +329,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 27 (7 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 27 (7 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -369,7 +369,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 24 (7 add, 13 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 24 (7 add, 13 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -406,7 +406,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -474,7 +474,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -522,7 +522,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -596,7 +596,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -651,7 +651,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -735,6 +735,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
@@ -745,7 +747,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -754,9 +756,9 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 2]) -> [[f32; 4]; 4] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         [
             [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
@@ -772,7 +774,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -781,9 +783,9 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 2]) -> [[f32; 2]; 6] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 0.05 * t5 + 0.0095 * t4;
         let t7 = 0.05 * t4 - 0.0095 * t5;
         [
@@ -811,7 +813,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, j32] = *q;
-        let t0 = libm::cosf(j32 + 0.2777778 * core::f32::consts::PI);
+        let t0 = trig::cosf(j32 + 0.2777778 * core::f32::consts::PI);
         let t1 = 5.985e-5 * t0 + 2.964e-5;
         [[0.0001197 * t0 + 0.0002938867, t1], [t1, 2.964e-5]]
     }
@@ -831,8 +833,8 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [j31, j32] = *q;
-        let t0 = libm::cosf(j31 + 0.013666667 * core::f32::consts::PI);
-        let t1 = libm::cosf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
+        let t0 = trig::cosf(j31 + 0.013666667 * core::f32::consts::PI);
+        let t1 = trig::cosf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
         let t2 = 0.00838755 * t1;
         [t2 + 0.04339944 * t0, t2]
     }
@@ -854,7 +856,7 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 2], qd: &[f32; 2]) -> [f32; 2] {
         let [_, j32] = *q;
         let [j31_d, j32_d] = *qd;
-        let t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         [
             t0 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             5.985e-5 * t0 * j31_d * j31_d,
@@ -878,7 +880,7 @@ pub mod f32 {
     pub fn coriolis_matrix(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, j32] = *q;
         let [j31_d, j32_d] = *qd;
-        let t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         let t1 = -5.985e-5 * t0 * j32_d;
         let t2 = t0 * j31_d;
         [[t1, t1 - 5.985e-5 * t2], [5.985e-5 * t2, 0.0]]
@@ -899,7 +901,7 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 2]) -> [[f32; 4]; 2] {
         let [_, j32] = *q;
-        let t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         let t1 = -5.985e-5 * t0;
         [[0.0, 5.985e-5 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
@@ -911,7 +913,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -926,7 +928,7 @@ pub mod f32 {
         let [j31_dd, j32_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let id_f3_link2_ax = 9.81 * s0_t2;
         let id_f3_link2_ay = 9.81 * s0_t1;
         let id_f3_link3_wz = j31_d + j32_d;
@@ -934,7 +936,7 @@ pub mod f32 {
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
         let id_f3_link3_ay = s4_t1 * id_f3_link3_uy - s4_t2 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
@@ -955,7 +957,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -970,9 +972,9 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
         let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
         let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
@@ -1008,7 +1010,7 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 2], qd: &[f32; 2]) -> f32 {
         let [_, j32] = *q;
         let [j31_d, j32_d] = *qd;
-        let t0 = libm::cosf(j32 + 0.2777778 * core::f32::consts::PI);
+        let t0 = trig::cosf(j32 + 0.2777778 * core::f32::consts::PI);
         0.5 * (0.0001197 * t0 + 0.0002938867) * j31_d * j31_d
             + (5.985e-5 * t0 + 2.964e-5) * j31_d * j32_d + 1.482e-5 * j32_d * j32_d
     }
@@ -1026,8 +1028,8 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 2]) -> f32 {
         let [j31, j32] = *q;
-        let t0 = libm::sinf(j31 + 0.013666667 * core::f32::consts::PI);
-        let t1 = libm::sinf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
+        let t0 = trig::sinf(j31 + 0.013666667 * core::f32::consts::PI);
+        let t1 = trig::sinf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
         0.00838755 * t1 + 0.04339944 * t0
     }
     /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
@@ -1042,7 +1044,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 27 (7 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 27 (7 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1056,9 +1058,9 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = 5.985e-5 * t4 + 2.964e-5;
         let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
         (
@@ -1082,7 +1084,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 24 (7 add, 13 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 24 (7 add, 13 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1096,9 +1098,9 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = 5.985e-5 * t04 + 2.964e-5;
         let t07 = -5.985e-5 * t05 * j32_d;
         let t08 = t05 * j31_d;
@@ -1119,7 +1121,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1136,9 +1138,9 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
+        let (t5, t4) = trig::sincosf(t3);
         let t6 = t5 * j31_dd;
         let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
         [
@@ -1170,7 +1172,7 @@ pub mod f32 {
     pub fn inverse_dynamics_dqd(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, j32] = *q;
         let [j31_d, j32_d] = *qd;
-        let t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         let t1 = -0.0001197 * t0 * j32_d;
         let t2 = t0 * j31_d;
         [[t1, t1 - 0.0001197 * t2], [0.0001197 * t2, 0.0]]
@@ -1187,7 +1189,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1204,9 +1206,9 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
+        let (t05, t04) = trig::sincosf(t03);
         let t06 = t05 * j31_d;
         let t07 = -0.0001197 * j32_d;
         let t08 = -0.00838755 * (t01 * t05 + t02 * t04);
@@ -1235,7 +1237,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1254,9 +1256,9 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
         let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
         let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
@@ -1309,7 +1311,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1327,7 +1329,7 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
         let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
         let d1_1 = 2.964e-5;
@@ -1364,7 +1366,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1383,9 +1385,9 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
         let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
         let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;

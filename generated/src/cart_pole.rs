@@ -133,7 +133,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -162,7 +162,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -198,7 +198,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -284,7 +284,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -339,7 +339,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 13 (2 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 13 (2 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -377,7 +377,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -425,7 +425,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -462,7 +462,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -570,6 +570,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
@@ -588,7 +590,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, th] = *q;
-        let c_th = libm::cosf(th);
+        let c_th = trig::cosf(th);
         let t0 = 0.05 * c_th;
         [[1.1, t0], [t0, 0.025]]
     }
@@ -608,7 +610,7 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [_, th] = *q;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [0.0, 0.4905 * s_th]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
@@ -629,7 +631,7 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 2], qd: &[f32; 2]) -> [f32; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [-0.05 * th_d * th_d * s_th, 0.0]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
@@ -650,7 +652,7 @@ pub mod f32 {
     pub fn coriolis_matrix(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [[0.0, -0.05 * th_d * s_th], [0.0, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
@@ -669,7 +671,7 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 2]) -> [[f32; 4]; 2] {
         let [_, th] = *q;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -0.05 * s_th, 0.0]]
     }
     /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
@@ -682,7 +684,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -694,7 +696,7 @@ pub mod f32 {
         let [_, th] = *q;
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let t0 = 0.05 * c_th;
         [
             1.1 * x_dd - 0.05 * th_d * th_d * s_th + t0 * th_dd,
@@ -711,7 +713,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -730,7 +732,7 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let [u_0] = *u;
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let t0 = 0.05 * c_th;
         [
             1.1 * x_dd - 0.05 * th_d * th_d * s_th - u_0 + t0 * th_dd,
@@ -747,7 +749,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -759,7 +761,7 @@ pub mod f32 {
         let [_, th] = *q;
         let [_, th_d] = *qd;
         let [u_0] = *u;
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let d0_1 = 0.05 * c_th;
         let b0 = u_0 + 0.05 * th_d * th_d * s_th;
         let b1 = -0.4905 * s_th;
@@ -803,7 +805,7 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 2], qd: &[f32; 2]) -> f32 {
         let [_, th] = *q;
         let [x_d, th_d] = *qd;
-        let c_th = libm::cosf(th);
+        let c_th = trig::cosf(th);
         0.55 * x_d * x_d + 0.05 * x_d * th_d * c_th + 0.0125 * th_d * th_d
     }
     /// Potential energy `V(q)` (J), as written in the model file.
@@ -820,7 +822,7 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 2]) -> f32 {
         let [_, th] = *q;
-        let c_th = libm::cosf(th);
+        let c_th = trig::cosf(th);
         -0.4905 * c_th
     }
     /// `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
@@ -833,7 +835,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -849,7 +851,7 @@ pub mod f32 {
         let [_, th] = *q;
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let t0 = -0.05 * s_th;
         [[0.0, t0 * th_dd - 0.05 * c_th * th_d * th_d], [0.0, 0.4905 * c_th + t0 * x_dd]]
     }
@@ -873,7 +875,7 @@ pub mod f32 {
     pub fn inverse_dynamics_dqd(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [[0.0, -0.1 * th_d * s_th], [0.0, 0.0]]
     }
     /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
@@ -888,7 +890,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 13 (2 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 13 (2 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -904,7 +906,7 @@ pub mod f32 {
         let [_, th] = *q;
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let t0 = -0.05 * s_th;
         (
             [
@@ -926,7 +928,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -944,7 +946,7 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 0.90909094 * d0_1;
@@ -974,7 +976,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -989,7 +991,7 @@ pub mod f32 {
     ) -> [[f32; 2]; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let d0_1 = 0.05 * c_th;
         let ldl_l1_0 = 0.90909094 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
@@ -1011,7 +1013,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1029,7 +1031,7 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
-        let (s_th, c_th) = libm::sincosf(th);
+        let (s_th, c_th) = trig::sincosf(th);
         let d0_1 = 0.05 * c_th;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 0.90909094 * d0_1;
@@ -1069,7 +1071,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix_inverse(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, th] = *q;
-        let c_th = libm::cosf(th);
+        let c_th = trig::cosf(th);
         let d0_1 = 0.05 * c_th;
         let ldl_l1_0 = 0.90909094 * d0_1;
         let ldl_d1 = 0.025 - 1.1 * ldl_l1_0 * ldl_l1_0;
@@ -1096,7 +1098,7 @@ pub mod f32 {
     pub fn mass_matrix_dot(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, th] = *q;
         let [_, th_d] = *qd;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         let t0 = -0.05 * th_d * s_th;
         [[0.0, t0], [t0, 0.0]]
     }

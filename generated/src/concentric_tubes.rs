@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -80,7 +80,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -178,7 +178,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
+    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -207,7 +207,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 `libm` calls, 1 sqrt).
+    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 calls, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -231,7 +231,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -261,6 +261,8 @@ pub mod f64 {
 )]
 pub mod f32 {
     use super::special::f32::{sphj0, sphj1};
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Forward kinematics of frame `ctr`: its pose in the base frame.
@@ -271,7 +273,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -281,8 +283,8 @@ pub mod f32 {
         // inputs
         let [th_inner, th_outer] = *q;
         // fk_: frame poses, link by link
-        let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
-        let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
+        let (s_th_inner, c_th_inner) = trig::sincosf(th_inner);
+        let (s_th_outer, c_th_outer) = trig::sincosf(th_outer);
         let s0_t00 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
         let s0_t01 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let s0_t02 = s0_t00 * s0_t00;
@@ -321,7 +323,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -331,8 +333,8 @@ pub mod f32 {
         // inputs
         let [th_inner, th_outer] = *q;
         // fk_: frame poses, link by link
-        let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
-        let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
+        let (s_th_inner, c_th_inner) = trig::sincosf(th_inner);
+        let (s_th_outer, c_th_outer) = trig::sincosf(th_outer);
         let s0_t00 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
         let s0_t01 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let s0_t02 = s0_t00 * s0_t00;
@@ -419,7 +421,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
+    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -429,8 +431,8 @@ pub mod f32 {
     pub fn shape_ctr(q: &[f32; 2], arc: &[f32; 1]) -> [f32; 3] {
         let [th_inner, th_outer] = *q;
         let [s_arc] = *arc;
-        let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
-        let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
+        let (s_th_inner, c_th_inner) = trig::sincosf(th_inner);
+        let (s_th_outer, c_th_outer) = trig::sincosf(th_outer);
         let t0 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
         let t1 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let t2 = s_arc * s_arc;
@@ -448,7 +450,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 `libm` calls, 1 sqrt).
+    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 calls, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -456,12 +458,12 @@ pub mod f32 {
     #[inline]
     pub fn tube_curvature_ctr(q: &[f32; 2]) -> [f32; 4] {
         let [th_inner, th_outer] = *q;
-        let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
-        let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
+        let (s_th_inner, c_th_inner) = trig::sincosf(th_inner);
+        let (s_th_outer, c_th_outer) = trig::sincosf(th_outer);
         let t0 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
         let t1 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let t2 = libm::sqrtf(t0 * t0 + t1 * t1);
-        let t3 = libm::atan2f(t1, t0);
+        let t3 = trig::atan2f(t1, t0);
         [t0, t1, t2, t3]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -472,7 +474,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -480,8 +482,8 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [th_inner, th_outer] = *q;
-        let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
-        let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
+        let (s_th_inner, c_th_inner) = trig::sincosf(th_inner);
+        let (s_th_outer, c_th_outer) = trig::sincosf(th_outer);
         let t0 = (6.159303 * c_th_outer - 12.318606 * c_th_inner)
             - (3.6813936 * c_th_inner - 1.8406968 * c_th_outer);
         let t1 = (6.159303 * s_th_outer - 12.318606 * s_th_inner)
@@ -553,6 +555,8 @@ mod special {
     }
     /// `S_n` in `f32`.
     pub(crate) mod f32 {
+        /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+        use modelc_runtime::trig;
         /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
@@ -560,7 +564,7 @@ mod special {
             if u < 0.25 {
                 1.0 + u * (-0.16666667 + u * (0.008333334 + u * (-0.0001984127)))
             } else {
-                libm::sinf(x) / x
+                trig::sinf(x) / x
             }
         }
         /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
@@ -577,7 +581,7 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 j1 / x

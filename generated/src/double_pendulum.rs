@@ -136,7 +136,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -171,7 +171,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -211,7 +211,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -291,7 +291,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 17 (2 add, 11 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 17 (2 add, 11 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -324,7 +324,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -401,7 +401,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -471,7 +471,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -569,6 +569,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
@@ -587,7 +589,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [th1, th2] = *q;
-        let t0 = libm::cosf(th1 - th2);
+        let t0 = trig::cosf(th1 - th2);
         let t1 = 0.14 * t0;
         [[0.425, t1], [t1, 0.112]]
     }
@@ -607,8 +609,8 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [th1, th2] = *q;
-        let s_th1 = libm::sinf(th1);
-        let s_th2 = libm::sinf(th2);
+        let s_th1 = trig::sinf(th1);
+        let s_th2 = trig::sinf(th2);
         [8.3385 * s_th1, 2.7468 * s_th2]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
@@ -629,7 +631,7 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 2], qd: &[f32; 2]) -> [f32; 2] {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
-        let t0 = libm::sinf(th1 - th2);
+        let t0 = trig::sinf(th1 - th2);
         let t1 = 0.14 * t0;
         let t2 = -0.14 * t0 * (th1_d - th2_d);
         [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
@@ -652,7 +654,7 @@ pub mod f32 {
     pub fn coriolis_matrix(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
-        let t0 = libm::sinf(th1 - th2);
+        let t0 = trig::sinf(th1 - th2);
         [[0.0, 0.14 * th2_d * t0], [-0.14 * th1_d * t0, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
@@ -671,7 +673,7 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 2]) -> [[f32; 4]; 2] {
         let [th1, th2] = *q;
-        let t0 = libm::sinf(th1 - th2);
+        let t0 = trig::sinf(th1 - th2);
         [[0.0, -0.14 * t0, 0.0, 0.0], [0.0, 0.0, 0.14 * t0, 0.0]]
     }
     /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
@@ -684,7 +686,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -696,8 +698,8 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
-        let (s_th1, c_th1) = libm::sincosf(th1);
-        let (s_th2, c_th2) = libm::sincosf(th2);
+        let (s_th1, c_th1) = trig::sincosf(th1);
+        let (s_th2, c_th2) = trig::sincosf(th2);
         let t0 = 0.14 * th2_d;
         let t1 = c_th2 * s_th1 - c_th1 * s_th2;
         let t2 = th1_d * t1;
@@ -719,7 +721,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -738,8 +740,8 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let [th1_tau, th2_tau] = *tau;
-        let (s_th1, c_th1) = libm::sincosf(th1);
-        let (s_th2, c_th2) = libm::sincosf(th2);
+        let (s_th1, c_th1) = trig::sincosf(th1);
+        let (s_th2, c_th2) = trig::sincosf(th2);
         let t0 = c_th2 * s_th1 - c_th1 * s_th2;
         let t1 = c_th1 * c_th2 + s_th1 * s_th2;
         [
@@ -759,7 +761,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -773,8 +775,8 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_tau, th2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let (s_th1, c_th1) = libm::sincosf(th1);
-        let (s_th2, c_th2) = libm::sincosf(th2);
+        let (s_th1, c_th1) = trig::sincosf(th1);
+        let (s_th2, c_th2) = trig::sincosf(th2);
         let s0_t0 = 0.14 * th2_d;
         let s0_t1 = c_th2 * s_th1 - c_th1 * s_th2;
         let s0_t2 = th1_d * s0_t1;
@@ -808,7 +810,7 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 2], qd: &[f32; 2]) -> f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
-        let t0 = libm::cosf(th1 - th2);
+        let t0 = trig::cosf(th1 - th2);
         0.2125 * th1_d * th1_d + 0.14 * th1_d * t0 * th2_d + 0.056 * th2_d * th2_d
     }
     /// Potential energy `V(q)` (J), as written in the model file.
@@ -825,8 +827,8 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 2]) -> f32 {
         let [th1, th2] = *q;
-        let c_th1 = libm::cosf(th1);
-        let c_th2 = libm::cosf(th2);
+        let c_th1 = trig::cosf(th1);
+        let c_th2 = trig::cosf(th2);
         -8.3385 * c_th1 - 2.7468 * c_th2
     }
     /// Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
@@ -839,7 +841,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 17 (2 add, 11 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 17 (2 add, 11 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -852,8 +854,8 @@ pub mod f32 {
     ) -> ([[f32; 2]; 2], [[f32; 2]; 2], [f32; 2]) {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
-        let (s_th1, c_th1) = libm::sincosf(th1);
-        let (s_th2, c_th2) = libm::sincosf(th2);
+        let (s_th1, c_th1) = trig::sincosf(th1);
+        let (s_th2, c_th2) = trig::sincosf(th2);
         let t0 = c_th2 * s_th1 - c_th1 * s_th2;
         let t1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         (
@@ -872,7 +874,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -890,8 +892,8 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         // intermediates
-        let (s_th1, c_th1) = libm::sincosf(th1);
-        let (s_th2, c_th2) = libm::sincosf(th2);
+        let (s_th1, c_th1) = trig::sincosf(th1);
+        let (s_th2, c_th2) = trig::sincosf(th2);
         let t00 = c_th2 * s_th1 - c_th1 * s_th2;
         let t01 = c_th1 * c_th2 + s_th1 * s_th2;
         let t02 = 0.14 * t00;
@@ -934,7 +936,7 @@ pub mod f32 {
     pub fn inverse_dynamics_dqd(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
-        let t0 = libm::sinf(th1 - th2);
+        let t0 = trig::sinf(th1 - th2);
         [[0.0, 0.28 * th2_d * t0], [-0.28 * th1_d * t0, 0.0]]
     }
     /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
@@ -949,7 +951,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -967,8 +969,8 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_tau, th2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let (s_th1, c_th1) = libm::sincosf(th1);
-        let (s_th2, c_th2) = libm::sincosf(th2);
+        let (s_th1, c_th1) = trig::sincosf(th1);
+        let (s_th2, c_th2) = trig::sincosf(th2);
         let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 2.3529413 * d0_1;
@@ -1019,7 +1021,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 `libm` call, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1037,7 +1039,7 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = th1 - th2;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let d0_1 = 0.14 * s0_t1;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 2.3529413 * d0_1;
@@ -1070,7 +1072,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix_inverse(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [th1, th2] = *q;
-        let s0_t0 = libm::cosf(th1 - th2);
+        let s0_t0 = trig::cosf(th1 - th2);
         let d0_1 = 0.14 * s0_t0;
         let ldl_l1_0 = 2.3529413 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
@@ -1097,7 +1099,7 @@ pub mod f32 {
     pub fn mass_matrix_dot(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
-        let t0 = libm::sinf(th1 - th2);
+        let t0 = trig::sinf(th1 - th2);
         let t1 = 0.14 * t0 * (th2_d - th1_d);
         [[0.0, t1], [t1, 0.0]]
     }

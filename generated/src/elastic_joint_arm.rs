@@ -289,6 +289,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
@@ -325,7 +327,7 @@ pub mod f32 {
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [ql, qm] = *q;
         let t0 = ql - qm;
-        let s_ql = libm::sinf(ql);
+        let s_ql = trig::sinf(ql);
         [30.0 * t0 + 1.962 * s_ql, -30.0 * t0]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
@@ -404,7 +406,7 @@ pub mod f32 {
         let [ql_d, qm_d] = *qd;
         let [ql_dd, qm_dd] = *qdd;
         let t0 = ql - qm;
-        let s_ql = libm::sinf(ql);
+        let s_ql = trig::sinf(ql);
         [
             30.0 * t0 + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
             0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd,
@@ -440,7 +442,7 @@ pub mod f32 {
         let [ql_dd, qm_dd] = *qdd;
         let [u_0] = *u;
         let t0 = ql - qm;
-        let s_ql = libm::sinf(ql);
+        let s_ql = trig::sinf(ql);
         [
             30.0 * t0 + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
             0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd - u_0,
@@ -469,7 +471,7 @@ pub mod f32 {
         let [ql_d, qm_d] = *qd;
         let [u_0] = *u;
         let s0_t0 = ql - qm;
-        let s_ql = libm::sinf(ql);
+        let s_ql = trig::sinf(ql);
         let b0 = -30.0 * s0_t0 - 0.05 * (ql_d - qm_d) - 1.962 * s_ql;
         let b1 = 0.05 * ql_d + 30.0 * s0_t0 + u_0 - 0.06 * qm_d;
         let ldl_x1 = 50.0 * b1;
@@ -523,7 +525,7 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 2]) -> f32 {
         let [ql, qm] = *q;
-        let c_ql = libm::cosf(ql);
+        let c_ql = trig::cosf(ql);
         let t0 = ql - qm;
         15.0 * t0 * t0 - 1.962 * c_ql + 1.962
     }

@@ -26,7 +26,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
     ///
-    /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -191,6 +191,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 3;
     /// Forward kinematics of frame `distal`: its pose in the base frame.
@@ -201,7 +203,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
     ///
-    /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -209,13 +211,13 @@ pub mod f32 {
     #[inline]
     pub fn fk_distal(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [spread, inner, outer] = *q;
-        let (s_spread, c_spread) = libm::sincosf(spread);
+        let (s_spread, c_spread) = trig::sincosf(spread);
         let t0 = 0.9396926 * c_spread + 0.3368241 * s_spread;
         let t1 = 0.34202015 * c_spread - 0.9254166 * s_spread;
         let t2 = inner + 0.083333336 * core::f32::consts::PI;
-        let (t4, t3) = libm::sincosf(t2);
+        let (t4, t3) = trig::sincosf(t2);
         let t5 = outer + t2;
-        let (t6, t7) = libm::sincosf(t5);
+        let (t6, t7) = trig::sincosf(t5);
         [
             [
                 0.059391174 * t6 + t0 * t7,
@@ -293,7 +295,7 @@ pub mod f32 {
         let reach_spread = rho2 >= -1.53e-5 * 1.53e-5 && wz.is_finite();
         let rho_abs = libm::sqrtf(if rho2 > 0.0 { rho2 } else { 0.0 });
         let on_axis = rho_abs <= 1.53e-5;
-        let azimuth = libm::atan2f(wy, wx);
+        let azimuth = trig::atan2f(wy, wx);
         let y = wz - 0.005;
         let solve = |branch: f32, elbow: f32| -> IkSolution {
             let rho = branch * rho_abs;
@@ -310,13 +312,13 @@ pub mod f32 {
             let a1 = if on_axis {
                 0.0
             } else {
-                azimuth - libm::atan2f(rho, 0.003) + 1.5707964
+                azimuth - trig::atan2f(rho, 0.003) + 1.5707964
             };
-            let psi = elbow * libm::atan2f(libm::sqrtf(1.0 - d * d), d);
+            let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d);
             let a3 = psi;
-            let (sp, cp) = libm::sincosf(psi);
+            let (sp, cp) = trig::sincosf(psi);
             let (rx, ry) = (0.045 * cp + 0.06, 0.045 * sp);
-            let a2 = libm::atan2f(y, x) - libm::atan2f(ry, rx) - 0.2617994;
+            let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) - 0.2617994;
             let q1 = {
                 let v = -a1;
                 v - 6.2831855 * libm::roundf((v) / 6.2831855)

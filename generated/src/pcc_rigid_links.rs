@@ -31,7 +31,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -59,7 +59,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -89,7 +89,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -122,7 +122,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -141,7 +141,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -175,7 +175,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -219,7 +219,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -320,7 +320,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -369,7 +369,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -420,7 +420,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -468,7 +468,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -534,7 +534,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -578,7 +578,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -674,7 +674,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -747,7 +747,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -790,7 +790,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -828,6 +828,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Forward kinematics of frame `link4`: its pose in the base frame.
@@ -838,7 +840,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -846,10 +848,10 @@ pub mod f32 {
     #[inline]
     pub fn fk_link4(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [q1, q2, d3, q4] = *q;
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = d3 * s_q2;
         [
             [c_q1 * c_q2_q4, -s_q1, c_q1 * s_q2_q4, c_q1 * t1],
@@ -866,7 +868,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -874,9 +876,9 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_link4(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [q1, q2, d3, _] = *q;
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t0 = -s_q1;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t1 = d3 * c_q2;
         let t2 = d3 * s_q2;
         [
@@ -896,7 +898,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -904,9 +906,9 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, q2, d3, q4] = *q;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = 0.15 * d3 * d3;
         [
             [
@@ -929,7 +931,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -937,7 +939,7 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 4]) -> [f32; 4] {
         let [_, q2, d3, _] = *q;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         [0.0, -1.962 * d3 * s_q2, 1.962 * c_q2, 0.0]
     }
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
@@ -948,7 +950,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -958,9 +960,9 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 4], qd: &[f32; 4]) -> [f32; 4] {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = s_q2 * s_q2;
         let t2 = c_q2_q4 * s_q2_q4;
         let t3 = q1_d * q1_d;
@@ -982,7 +984,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -994,9 +996,9 @@ pub mod f32 {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         // intermediates
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = 0.15 * d3;
         let t2 = c_q2_q4 * s_q2_q4;
         let t3 = d3 * s_q2 * s_q2;
@@ -1026,7 +1028,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1034,9 +1036,9 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 4]) -> [[f32; 16]; 4] {
         let [_, q2, d3, q4] = *q;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = 0.15 * d3;
         let t2 = c_q2_q4 * s_q2_q4;
         let t3 = d3 * s_q2 * s_q2;
@@ -1127,7 +1129,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1141,9 +1143,9 @@ pub mod f32 {
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         let [q1_dd, q2_dd, d3_dd, q4_dd] = *qdd;
         // intermediates
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t00);
         let t01 = d3 * d3;
         let t02 = s_q2 * s_q2;
         let t03 = 0.15 * t01;
@@ -1176,7 +1178,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1190,9 +1192,9 @@ pub mod f32 {
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         let [q1_tau, q2_tau, d3_tau, q4_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(s0_t0);
         let s0_t1 = d3 * d3;
         let s0_t2 = s_q2 * s_q2;
         let s0_t3 = 0.15 * s0_t1;
@@ -1227,7 +1229,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1237,9 +1239,9 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 4], qd: &[f32; 4]) -> f32 {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = 0.15 * d3 * d3;
         1.0833e-5 * q2_d * q4_d + 0.075 * d3_d * d3_d + 5.4165e-6 * q4_d * q4_d
             + 0.5
@@ -1262,7 +1264,7 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 4]) -> f32 {
         let [_, q2, d3, _] = *q;
-        let c_q2 = libm::cosf(q2);
+        let c_q2 = trig::cosf(q2);
         1.962 * d3 * c_q2
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
@@ -1275,7 +1277,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1293,9 +1295,9 @@ pub mod f32 {
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         let [q1_dd, q2_dd, _, _] = *qdd;
         // intermediates
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t00);
         let t01 = s_q2 * s_q2;
         let t02 = s_q2_q4 * s_q2_q4;
         let t03 = c_q2_q4 * c_q2_q4;
@@ -1341,7 +1343,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1353,9 +1355,9 @@ pub mod f32 {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         // intermediates
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t00);
         let t01 = s_q2 * s_q2;
         let t02 = c_q2_q4 * s_q2_q4;
         let t03 = 0.3 * d3;
@@ -1385,7 +1387,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1403,9 +1405,9 @@ pub mod f32 {
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         let [q1_tau, q2_tau, _, q4_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(s0_t0);
         let s0_t1 = d3 * d3;
         let s0_t2 = s_q2 * s_q2;
         let s0_t3 = 0.15 * s0_t1;
@@ -1481,7 +1483,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -1498,9 +1500,9 @@ pub mod f32 {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         // D and tau - C qd - G - F for the solve
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(s0_t0);
         let s0_t1 = s_q2 * s_q2;
         let s0_t2 = 0.15 * d3 * d3;
         let d0_0 = 0.00017167 * s0_t1 + 1e-5 * c_q2 * c_q2
@@ -1554,7 +1556,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1564,9 +1566,9 @@ pub mod f32 {
         // inputs
         let [_, q2, d3, q4] = *q;
         // D and tau - C qd - G - F for the solve
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(s0_t0);
         let s0_t1 = 0.15 * d3 * d3;
         let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
             + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (s0_t1 + 0.00017167);
@@ -1597,7 +1599,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1607,9 +1609,9 @@ pub mod f32 {
     pub fn mass_matrix_dot(q: &[f32; 4], qd: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, q2, d3, q4] = *q;
         let [_, q2_d, d3_d, q4_d] = *qd;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let (s_q2_q4, c_q2_q4) = trig::sincosf(t0);
         let t1 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
         let t2 = 0.3 * d3 * d3_d;
         [

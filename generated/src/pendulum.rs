@@ -254,6 +254,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 1;
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
@@ -289,7 +291,7 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 1]) -> [f32; 1] {
         let [th] = *q;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [1.4715 * s_th]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
@@ -367,7 +369,7 @@ pub mod f32 {
         let [th] = *q;
         let [th_d] = *qd;
         let [th_dd] = *qdd;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [1.4715 * s_th + 0.02 * th_d + 0.045 * th_dd]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -399,7 +401,7 @@ pub mod f32 {
         let [th_d] = *qd;
         let [th_dd] = *qdd;
         let [th_tau] = *tau;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         [1.4715 * s_th + 0.02 * th_d + 0.045 * th_dd - th_tau]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -424,7 +426,7 @@ pub mod f32 {
         let [th] = *q;
         let [th_d] = *qd;
         let [th_tau] = *tau;
-        let s_th = libm::sinf(th);
+        let s_th = trig::sinf(th);
         let b0 = th_tau - 0.02 * th_d - 1.4715 * s_th;
         [22.222221 * b0]
     }
@@ -459,7 +461,7 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 1]) -> f32 {
         let [th] = *q;
-        let c_th = libm::cosf(th);
+        let c_th = trig::cosf(th);
         -1.4715 * c_th
     }
     /// Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.

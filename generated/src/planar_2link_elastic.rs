@@ -33,7 +33,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -79,7 +79,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -170,7 +170,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -215,7 +215,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 46 (17 add, 23 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 46 (17 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -283,7 +283,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -306,6 +306,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Forward kinematics of frame `link2`: its pose in the base frame.
@@ -316,7 +318,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -324,9 +326,9 @@ pub mod f32 {
     #[inline]
     pub fn fk_link2(q: &[f32; 2]) -> [[f32; 4]; 4] {
         let [q1, q2] = *q;
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t0 = q1 + q2;
-        let (s_q1_q2, c_q1_q2) = libm::sincosf(t0);
+        let (s_q1_q2, c_q1_q2) = trig::sincosf(t0);
         [
             [c_q1_q2, -s_q1_q2, 0.0, c_q1 + 0.8 * c_q1_q2],
             [s_q1_q2, c_q1_q2, 0.0, s_q1 + 0.8 * s_q1_q2],
@@ -350,7 +352,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, q2] = *q;
-        let c_q2 = libm::cosf(q2);
+        let c_q2 = trig::cosf(q2);
         let t0 = 0.36 * c_q2 + 0.19209;
         [[0.72 * c_q2 + 1.49221, t0], [t0, 0.19209]]
     }
@@ -362,7 +364,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -370,8 +372,8 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [q1, q2] = *q;
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let c_q1_q2 = libm::cosf(q1 + q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let c_q1_q2 = trig::cosf(q1 + q2);
         let t0 = 3.5316 * c_q1_q2;
         [4.0 * s_q1 + t0 + 14.715 * c_q1, t0 - core::f32::consts::PI + 6.0 * q2]
     }
@@ -395,7 +397,7 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let cq_link1_ax = -q1_d * q1_d;
         let cq_link2_wz = q1_d + q2_d;
-        let s_q2 = libm::sinf(q2);
+        let s_q2 = trig::sinf(q2);
         let cq_link2_ay = -s_q2 * cq_link1_ax;
         let cq_link2_fx = -0.36 * cq_link2_wz * cq_link2_wz;
         let cq_link2_nz = 0.36 * cq_link2_ay;
@@ -420,7 +422,7 @@ pub mod f32 {
     pub fn coriolis_matrix(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
-        let s_q2 = libm::sinf(q2);
+        let s_q2 = trig::sinf(q2);
         let t0 = s_q2 * q1_d;
         let t1 = -0.36 * s_q2 * q2_d;
         [[t1, t1 - 0.36 * t0], [0.36 * t0, 0.0]]
@@ -441,7 +443,7 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 2]) -> [[f32; 4]; 2] {
         let [_, q2] = *q;
-        let s_q2 = libm::sinf(q2);
+        let s_q2 = trig::sinf(q2);
         let t0 = -0.36 * s_q2;
         [[0.0, 0.36 * s_q2, t0, 0.0], [t0, 0.0, t0, 0.0]]
     }
@@ -453,7 +455,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -467,14 +469,14 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let id_link1_ax = 9.81 * s_q1;
         let id_link1_ay = 9.81 * c_q1;
         let id_link2_wz = q1_d + q2_d;
         let id_link2_dwz = q1_dd + q2_dd;
         let id_link2_ux = id_link1_ax - q1_d * q1_d;
         let id_link2_uy = q1_dd + id_link1_ay;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let id_link2_ay = c_q2 * id_link2_uy - s_q2 * id_link2_ux;
         let id_link2_fx = -0.36 * id_link2_wz * id_link2_wz;
         let id_link2_fy = 0.36 * id_link2_dwz;
@@ -498,7 +500,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 46 (17 add, 23 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 46 (17 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -512,11 +514,11 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let [q1_tau, q2_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let bi_link1_ax = 9.81 * s_q1 - q1_d * q1_d;
         let bi_link1_ay = 9.81 * c_q1;
         let bi_link2_wz = q1_d + q2_d;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let bi_link2_ay = c_q2 * bi_link1_ay - s_q2 * bi_link1_ax;
         let bi_link2_fx = -0.36 * bi_link2_wz * bi_link2_wz;
         let bi_link2_nz = 0.36 * bi_link2_ay;
@@ -556,7 +558,7 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 2], qd: &[f32; 2]) -> f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
-        let c_q2 = libm::cosf(q2);
+        let c_q2 = trig::cosf(q2);
         0.5 * q1_d * q1_d * (0.72 * c_q2 + 1.49221)
             + q1_d * q2_d * (0.36 * c_q2 + 0.19209) + 0.096045 * q2_d * q2_d
     }
@@ -566,7 +568,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -574,8 +576,8 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 2]) -> f32 {
         let [q1, q2] = *q;
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let s_q1_q2 = libm::sinf(q1 + q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let s_q1_q2 = trig::sinf(q1 + q2);
         let t0 = q2 - 0.16666667 * core::f32::consts::PI;
         3.0 * t0 * t0 - 4.0 * c_q1 + 3.5316 * s_q1_q2 + 14.715 * s_q1 + 4.0
     }

@@ -137,7 +137,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -169,7 +169,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -209,7 +209,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -292,6 +292,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
@@ -310,7 +312,7 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, q2] = *q;
-        let c_q2 = libm::cosf(q2);
+        let c_q2 = trig::cosf(q2);
         let t0 = 0.36 * c_q2 + 0.19209;
         [[0.72 * c_q2 + 1.49221, t0], [t0, 0.19209]]
     }
@@ -330,8 +332,8 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [q1, q2] = *q;
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let c_q1 = libm::cosf(q1);
+        let c_q1_q2 = trig::cosf(q1 + q2);
+        let c_q1 = trig::cosf(q1);
         let t0 = 3.5316 * c_q1_q2;
         [14.715 * c_q1 + t0, t0]
     }
@@ -353,7 +355,7 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 2], qd: &[f32; 2]) -> [f32; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
-        let s_q2 = libm::sinf(q2);
+        let s_q2 = trig::sinf(q2);
         [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * q1_d * q1_d * s_q2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
@@ -374,7 +376,7 @@ pub mod f32 {
     pub fn coriolis_matrix(q: &[f32; 2], qd: &[f32; 2]) -> [[f32; 2]; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
-        let s_q2 = libm::sinf(q2);
+        let s_q2 = trig::sinf(q2);
         let t0 = -0.36 * q2_d * s_q2;
         let t1 = q1_d * s_q2;
         [[t0, t0 - 0.36 * t1], [0.36 * t1, 0.0]]
@@ -395,7 +397,7 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 2]) -> [[f32; 4]; 2] {
         let [_, q2] = *q;
-        let s_q2 = libm::sinf(q2);
+        let s_q2 = trig::sinf(q2);
         let t0 = -0.36 * s_q2;
         [[0.0, 0.36 * s_q2, t0, 0.0], [t0, 0.0, t0, 0.0]]
     }
@@ -409,7 +411,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -421,8 +423,8 @@ pub mod f32 {
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
-        let (s_q2, c_q2) = libm::sincosf(q2);
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t0 = 0.36 * c_q2 + 0.19209;
         let t1 = 3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         [
@@ -441,7 +443,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -461,8 +463,8 @@ pub mod f32 {
         let [q1_dd, q2_dd] = *qdd;
         let [q1_tau, q2_tau] = *tau;
         let t0 = q1_d + q2_d;
-        let (s_q2, c_q2) = libm::sincosf(q2);
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t1 = 0.36 * c_q2 + 0.19209;
         let t2 = 3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         [
@@ -481,7 +483,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -495,8 +497,8 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let [q1_tau, q2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let (s_q2, c_q2) = libm::sincosf(q2);
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let s0_t0 = -3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
@@ -533,7 +535,7 @@ pub mod f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let t0 = q1_d + q2_d;
-        let c_q2 = libm::cosf(q2);
+        let c_q2 = trig::cosf(q2);
         0.36 * q1_d * t0 * c_q2 + 0.65006 * q1_d * q1_d + 0.096045 * t0 * t0
     }
     /// Potential energy `V(q)` (J), as written in the model file.
@@ -550,8 +552,8 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 2]) -> f32 {
         let [q1, q2] = *q;
-        let s_q1 = libm::sinf(q1);
-        let s_q1_q2 = libm::sinf(q1 + q2);
+        let s_q1 = trig::sinf(q1);
+        let s_q1_q2 = trig::sinf(q1 + q2);
         9.81 * (0.36 * s_q1_q2 + 1.5 * s_q1)
     }
 }

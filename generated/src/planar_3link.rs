@@ -35,7 +35,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -59,7 +59,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -85,7 +85,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -113,7 +113,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -141,7 +141,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -175,7 +175,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -208,7 +208,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -263,7 +263,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -308,7 +308,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -350,7 +350,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -391,7 +391,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -450,7 +450,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -529,7 +529,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -583,6 +583,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 3;
     /// Forward kinematics of frame `link1`: its pose in the base frame.
@@ -593,7 +595,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -601,7 +603,7 @@ pub mod f32 {
     #[inline]
     pub fn fk_link1(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [phi1, _, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         [
             [c_phi1, 0.0, s_phi1, 0.0],
             [0.0, 1.0, 0.0, 0.0],
@@ -617,7 +619,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -625,9 +627,9 @@ pub mod f32 {
     #[inline]
     pub fn fk_link2(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [phi1, phi2, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = phi1 + phi2;
-        let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
+        let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         [
             [c_phi1_phi2, 0.0, s_phi1_phi2, 0.3 * s_phi1],
             [0.0, 1.0, 0.0, 0.0],
@@ -643,7 +645,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -651,11 +653,11 @@ pub mod f32 {
     #[inline]
     pub fn fk_link3(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [phi1, phi2, phi3] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = phi1 + phi2;
-        let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
+        let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincosf(t1);
+        let (t3, t2) = trig::sincosf(t1);
         [
             [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
             [0.0, 1.0, 0.0, 0.0],
@@ -671,7 +673,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -679,11 +681,11 @@ pub mod f32 {
     #[inline]
     pub fn fk_ee(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [phi1, phi2, phi3] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = phi1 + phi2;
-        let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
+        let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincosf(t1);
+        let (t3, t2) = trig::sincosf(t1);
         [
             [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t3],
             [0.0, 1.0, 0.0, 0.0],
@@ -699,7 +701,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -707,11 +709,11 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_ee(q: &[f32; 3]) -> [[f32; 3]; 6] {
         let [phi1, phi2, phi3] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = phi1 + phi2;
-        let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
+        let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincosf(t1);
+        let (t3, t2) = trig::sincosf(t1);
         let t4 = 0.1 * t2;
         let t5 = 0.25 * c_phi1_phi2 + t4;
         let t6 = -0.1 * t3;
@@ -733,7 +735,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -743,11 +745,11 @@ pub mod f32 {
     pub fn static_force_ee(q: &[f32; 3], wrench: &[f32; 6]) -> [f32; 3] {
         let [phi1, phi2, phi3] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = phi1 + phi2;
-        let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
+        let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincosf(t1);
+        let (t3, t2) = trig::sincosf(t1);
         let t4 = 0.1 * t2;
         let t5 = 0.25 * c_phi1_phi2 + t4;
         let t6 = -0.1 * t3;
@@ -766,7 +768,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -774,8 +776,8 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 3]) -> [[f32; 3]; 3] {
         let [_, phi2, phi3] = *q;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t0 = 0.0125 * c_phi3;
         let t1 = t0 + 0.06436667;
         let t2 = 0.00625 * c_phi3 + 0.001716667;
@@ -805,10 +807,10 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 3]) -> [f32; 3] {
         let [phi1, phi2, phi3] = *q;
-        let s_phi1 = libm::sinf(phi1);
+        let s_phi1 = trig::sinf(phi1);
         let t0 = phi1 + phi2;
-        let s_phi1_phi2 = libm::sinf(t0);
-        let t1 = libm::sinf(phi3 + t0);
+        let s_phi1_phi2 = trig::sinf(t0);
+        let t1 = trig::sinf(phi3 + t0);
         let t2 = -0.24525 * t1;
         let t3 = t2 - 3.065625 * s_phi1_phi2;
         [t3 - 8.829 * s_phi1, t3, t2]
@@ -821,7 +823,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -835,12 +837,12 @@ pub mod f32 {
         // cq_: Newton-Euler pass, C qd
         let cq_link2_wy = phi1_d + phi2_d;
         let cq_link2_uz = -0.3 * phi1_d * phi1_d;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let cq_link2_ax = -s_phi2 * cq_link2_uz;
         let cq_link2_az = c_phi2 * cq_link2_uz;
         let cq_link3_wy = phi3_d + cq_link2_wy;
         let cq_link3_uz = cq_link2_az - 0.25 * cq_link2_wy * cq_link2_wy;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let cq_link3_ax = c_phi3 * cq_link2_ax - s_phi3 * cq_link3_uz;
         let cq_link3_az = s_phi3 * cq_link2_ax + c_phi3 * cq_link3_uz;
         let cq_link3_fbx = 0.5 * cq_link3_ax;
@@ -866,7 +868,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -878,8 +880,8 @@ pub mod f32 {
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         // intermediates
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t00 = 0.00625 * s_phi3;
         let t01 = -0.00625 * s_phi3;
         let t02 = c_phi2 * s_phi3 + s_phi2 * c_phi3;
@@ -908,7 +910,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -916,8 +918,8 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 3]) -> [[f32; 9]; 3] {
         let [_, phi2, phi3] = *q;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t0 = 0.00625 * s_phi3;
         let t1 = -0.00625 * s_phi3;
         let t2 = c_phi2 * s_phi3 + s_phi2 * c_phi3;
@@ -949,7 +951,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -963,21 +965,21 @@ pub mod f32 {
         let [phi1_d, phi2_d, phi3_d] = *qd;
         let [phi1_dd, phi2_dd, phi3_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let id_link1_ax = -9.81 * s_phi1;
         let id_link1_az = 9.81 * c_phi1;
         let id_link2_wy = phi1_d + phi2_d;
         let id_link2_dwy = phi1_dd + phi2_dd;
         let id_link2_ux = id_link1_ax + 0.3 * phi1_dd;
         let id_link2_uz = id_link1_az - 0.3 * phi1_d * phi1_d;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let id_link2_ax = c_phi2 * id_link2_ux - s_phi2 * id_link2_uz;
         let id_link2_az = s_phi2 * id_link2_ux + c_phi2 * id_link2_uz;
         let id_link3_wy = phi3_d + id_link2_wy;
         let id_link3_dwy = phi3_dd + id_link2_dwy;
         let id_link3_ux = id_link2_ax + 0.25 * id_link2_dwy;
         let id_link3_uz = id_link2_az - 0.25 * id_link2_wy * id_link2_wy;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let id_link3_ax = c_phi3 * id_link3_ux - s_phi3 * id_link3_uz;
         let id_link3_az = s_phi3 * id_link3_ux + c_phi3 * id_link3_uz;
         let id_link3_fbx = 0.5 * id_link3_ax + 0.025 * id_link3_dwy;
@@ -1008,7 +1010,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1022,17 +1024,17 @@ pub mod f32 {
         let [phi1_d, phi2_d, phi3_d] = *qd;
         let [phi1_tau, phi2_tau, phi3_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let bi_link1_ax = -9.81 * s_phi1;
         let bi_link1_az = 9.81 * c_phi1;
         let bi_link2_wy = phi1_d + phi2_d;
         let bi_link2_uz = bi_link1_az - 0.3 * phi1_d * phi1_d;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let bi_link2_ax = c_phi2 * bi_link1_ax - s_phi2 * bi_link2_uz;
         let bi_link2_az = s_phi2 * bi_link1_ax + c_phi2 * bi_link2_uz;
         let bi_link3_wy = phi3_d + bi_link2_wy;
         let bi_link3_uz = bi_link2_az - 0.25 * bi_link2_wy * bi_link2_wy;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let bi_link3_ax = c_phi3 * bi_link2_ax - s_phi3 * bi_link3_uz;
         let bi_link3_az = s_phi3 * bi_link2_ax + c_phi3 * bi_link3_uz;
         let bi_link3_fbx = 0.5 * bi_link3_ax;
@@ -1087,7 +1089,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1097,8 +1099,8 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 3], qd: &[f32; 3]) -> f32 {
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t0 = 0.0125 * c_phi3;
         let t1 = t0 + 0.06436667;
         let t2 = 0.00625 * c_phi3 + 0.001716667;
@@ -1124,10 +1126,10 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 3]) -> f32 {
         let [phi1, phi2, phi3] = *q;
-        let c_phi1 = libm::cosf(phi1);
+        let c_phi1 = trig::cosf(phi1);
         let t0 = phi1 + phi2;
-        let c_phi1_phi2 = libm::cosf(t0);
-        let t1 = libm::cosf(phi3 + t0);
+        let c_phi1_phi2 = trig::cosf(t0);
+        let t1 = trig::cosf(phi3 + t0);
         8.829 * c_phi1 + 3.065625 * c_phi1_phi2 + 0.24525 * t1 + 3.924
     }
 }

@@ -45,7 +45,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -106,7 +106,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -154,7 +154,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -207,7 +207,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
     /// # Arguments
     ///
@@ -316,7 +316,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
     /// # Arguments
     ///
@@ -401,7 +401,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -585,7 +585,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -620,7 +620,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -766,7 +766,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 44 negations.
+    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44 negations.
     ///
     /// # Arguments
     ///
@@ -1242,7 +1242,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 41 negations.
+    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41 negations.
     ///
     /// # Arguments
     ///
@@ -1850,7 +1850,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 11 negations.
+    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11 negations.
     ///
     /// # Arguments
     ///
@@ -2017,7 +2017,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
     /// # Arguments
     ///
@@ -2358,7 +2358,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 6 negations.
+    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -2447,7 +2447,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2475,7 +2475,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
     /// # Arguments
     ///
@@ -2812,7 +2812,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 49 negations.
+    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49 negations.
     ///
     /// # Arguments
     ///
@@ -3393,7 +3393,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 50 negations.
+    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 50 negations.
     ///
     /// # Arguments
     ///
@@ -3954,7 +3954,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 58 negations.
+    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 58 negations.
     ///
     /// # Arguments
     ///
@@ -4466,7 +4466,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 101 negations.
+    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 101 negations.
     ///
     /// # Arguments
     ///
@@ -5473,7 +5473,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 100 negations.
+    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 100 negations.
     ///
     /// # Arguments
     ///
@@ -6354,7 +6354,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 102 negations.
+    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 102 negations.
     ///
     /// # Arguments
     ///
@@ -7093,7 +7093,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 187 negations.
+    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 187 negations.
     ///
     /// # Arguments
     ///
@@ -8495,7 +8495,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 43 negations.
+    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43 negations.
     ///
     /// # Arguments
     ///
@@ -8761,7 +8761,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 29 negations.
+    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29 negations.
     ///
     /// # Arguments
     ///
@@ -9076,7 +9076,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 171 negations.
+    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 171 negations.
     ///
     /// # Arguments
     ///
@@ -10321,7 +10321,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 132 negations.
+    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 132 negations.
     ///
     /// # Arguments
     ///
@@ -11259,7 +11259,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -11430,7 +11430,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -11603,6 +11603,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 6;
     /// Forward kinematics of frame `link6`: its pose in the base frame.
@@ -11613,7 +11615,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -11623,14 +11625,14 @@ pub mod f32 {
         // inputs
         let [q1, q2, q3, q4, q5, q6] = *q;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t00);
-        let (s_q4, c_q4) = libm::sincosf(q4);
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t00);
+        let (s_q4, c_q4) = trig::sincosf(q4);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let t01 = c_q2_q3 * s_q5;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let t02 = s_q4 * s_q5;
         let t03 = s_q2_q3 * s_q5;
         let t04 = c_q4 * c_q5;
@@ -11674,7 +11676,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -11684,17 +11686,17 @@ pub mod f32 {
         // inputs
         let [q1, q2, q3, q4, q5, _] = *q;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t00 = -c_q1;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t01 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t01);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t01);
         let t02 = c_q1 * c_q2_q3;
         let t03 = c_q1 * s_q2_q3;
         let t04 = s_q1 * c_q2_q3;
         let t05 = s_q1 * s_q2_q3;
-        let (s_q4, c_q4) = libm::sincosf(q4);
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q4, c_q4) = trig::sincosf(q4);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let t06 = -0.4318 * s_q2;
         let t07 = c_q4 * s_q5;
         let t08 = s_q4 * s_q5;
@@ -11722,7 +11724,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -11734,14 +11736,14 @@ pub mod f32 {
         let [q1, q2, q3, q4, q5, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t00);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t00);
         let t01 = c_q1 * c_q2_q3;
         let t02 = s_q1 * c_q2_q3;
-        let (s_q4, c_q4) = libm::sincosf(q4);
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q4, c_q4) = trig::sincosf(q4);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let t03 = -0.4318 * s_q2;
         let t04 = c_q4 * s_q5;
         let t05 = s_q4 * s_q5;
@@ -11775,7 +11777,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
     /// # Arguments
     ///
@@ -11787,17 +11789,17 @@ pub mod f32 {
         let [q1, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, _] = *qd;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t00);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t00);
         let t01 = c_q1 * s_q2_q3;
         let t02 = s_q1 * s_q2_q3;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let t03 = s_q1 * s_q4;
         let t04 = c_q1 * s_q4;
         let t05 = s_q2_q3 * c_q4;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let t06 = s_q2_q3 * s_q5;
         let t07 = s_q2_q3 * c_q5;
         let t08 = -0.0203 * c_q2_q3;
@@ -11884,7 +11886,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
     /// # Arguments
     ///
@@ -11896,17 +11898,17 @@ pub mod f32 {
         let [q1, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = trig::sincosf(q1);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t00 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t00);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t00);
         let t01 = c_q1 * s_q2_q3;
         let t02 = s_q1 * s_q2_q3;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let t03 = s_q1 * s_q4;
         let t04 = c_q1 * s_q4;
         let t05 = s_q2_q3 * c_q4;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let t06 = s_q2_q3 * s_q5;
         let t07 = s_q2_q3 * c_q5;
         let t08 = -0.0203 * c_q2_q3;
@@ -11969,7 +11971,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -11979,7 +11981,7 @@ pub mod f32 {
         // inputs
         let [_, q2, q3, q4, q5, _] = *q;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -11987,7 +11989,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = c_q4 * c_q4;
         let s1_t1 = s_q4 * s_q4;
         let s1_t2 = 0.8636 * cr_link4_hy;
@@ -12003,7 +12005,7 @@ pub mod f32 {
             + 0.34456208;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t00 = c_q3 * c_q3;
         let s2_t01 = s_q3 * s_q3;
         let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -12027,7 +12029,7 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
         let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -12153,7 +12155,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -12161,11 +12163,11 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 6]) -> [f32; 6] {
         let [_, q2, q3, q4, q5, _] = *q;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t0);
-        let (s_q4, c_q4) = libm::sincosf(q4);
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t0);
+        let (s_q4, c_q4) = trig::sincosf(q4);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let t1 = c_q2_q3 * s_q5;
         let t2 = s_q2_q3 * c_q5;
         let t3 = -0.0282528 * c_q4;
@@ -12188,7 +12190,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -12200,12 +12202,12 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cq_link2_wx = s_q2 * q1_d;
         let cq_link2_wy = c_q2 * q1_d;
         let cq_link2_dwx = q2_d * cq_link2_wy;
         let cq_link2_dwy = -q2_d * cq_link2_wx;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let cq_link3_wx = c_q3 * cq_link2_wx + s_q3 * cq_link2_wy;
         let cq_link3_wy = c_q3 * cq_link2_wy - s_q3 * cq_link2_wx;
         let cq_link3_wz = q2_d + q3_d;
@@ -12223,7 +12225,7 @@ pub mod f32 {
             + 0.4318 * (s4_t0 - cq_link2_dwy);
         let cq_link3_ax = c_q3 * cq_link3_ux + s_q3 * cq_link3_uy;
         let cq_link3_ay = c_q3 * cq_link3_uy - s_q3 * cq_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let cq_link4_wx = c_q4 * cq_link3_wx - s_q4 * cq_link3_wz;
         let cq_link4_wy = -s_q4 * cq_link3_wx - c_q4 * cq_link3_wz;
         let cq_link4_wz = q4_d + cq_link3_wy;
@@ -12240,7 +12242,7 @@ pub mod f32 {
             + 0.0203 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
         let cq_link4_ax = c_q4 * cq_link4_ux - s_q4 * cq_link4_uz;
         let cq_link4_ay = -s_q4 * cq_link4_ux - c_q4 * cq_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let cq_link5_wx = c_q5 * cq_link4_wx + s_q5 * cq_link4_wz;
         let cq_link5_wy = c_q5 * cq_link4_wz - s_q5 * cq_link4_wx;
         let cq_link5_wz = q5_d - cq_link4_wy;
@@ -12251,7 +12253,7 @@ pub mod f32 {
         let cq_link5_dwz = -cq_link4_dwy;
         let cq_link5_ax = c_q5 * cq_link4_ax + s_q5 * cq_link4_uy;
         let cq_link5_az = -cq_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let cq_link6_wx = c_q6 * cq_link5_wx - s_q6 * cq_link5_wz;
         let cq_link6_wy = -s_q6 * cq_link5_wx - c_q6 * cq_link5_wz;
         let cq_link6_wz = q6_d + cq_link5_wy;
@@ -12333,7 +12335,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 44 negations.
+    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44 negations.
     ///
     /// # Arguments
     ///
@@ -12345,7 +12347,7 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -12353,7 +12355,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
@@ -12364,7 +12366,7 @@ pub mod f32 {
         let cr_link3_ixz = 0.0068208 - c_q4 * s1_t0;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t0;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t0 = c_q3 * c_q3;
         let s2_t1 = s_q3 * s_q3;
         let s2_t2 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -12387,7 +12389,7 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t8 - 0.0406 * s2_t3) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t5 - c_q3 * s2_t6 - 0.023751;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cr_link2_0_link1_nx = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
         let cr_link3_0_nx = 0.0203 * cr_link3_hy - cr_link3_ixy;
         let cr_link3_0_nz = -cr_link3_iyz;
@@ -12809,7 +12811,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 41 negations.
+    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41 negations.
     ///
     /// # Arguments
     ///
@@ -12819,7 +12821,7 @@ pub mod f32 {
         // inputs
         let [_, q2, q3, q4, q5, _] = *q;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -12827,7 +12829,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
@@ -12838,7 +12840,7 @@ pub mod f32 {
         let cr_link3_ixz = 0.0068208 - c_q4 * s1_t0;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t0;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t0 = c_q3 * c_q3;
         let s2_t1 = s_q3 * s_q3;
         let s2_t2 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -12861,7 +12863,7 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t8 - 0.0406 * s2_t3) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t5 - c_q3 * s2_t6 - 0.023751;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cr_link2_0_link1_nx = c_q2 * cr_link2_0_nx - s_q2 * cr_link2_iyz;
         let cr_link3_0_nx = 0.0203 * cr_link3_hy - cr_link3_ixy;
         let cr_link3_0_nz = -cr_link3_iyz;
@@ -13417,7 +13419,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 11 negations.
+    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11 negations.
     ///
     /// # Arguments
     ///
@@ -13431,14 +13433,14 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let id_link2_wx = s_q2 * q1_d;
         let id_link2_wy = c_q2 * q1_d;
         let id_link2_dwx = s_q2 * q1_dd + q2_d * id_link2_wy;
         let id_link2_dwy = c_q2 * q1_dd - q2_d * id_link2_wx;
         let id_link2_ax = 9.81 * s_q2;
         let id_link2_ay = 9.81 * c_q2;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
         let id_link3_wy = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
         let id_link3_wz = q2_d + q3_d;
@@ -13457,7 +13459,7 @@ pub mod f32 {
             + 0.4318 * (s5_t0 - id_link2_dwy);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let id_link4_wx = c_q4 * id_link3_wx - s_q4 * id_link3_wz;
         let id_link4_wy = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
         let id_link4_wz = q4_d + id_link3_wy;
@@ -13477,7 +13479,7 @@ pub mod f32 {
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
         let id_link4_ax = c_q4 * id_link4_ux - s_q4 * id_link4_uz;
         let id_link4_ay = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wz;
         let id_link5_wy = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
         let id_link5_wz = q5_d - id_link4_wy;
@@ -13488,7 +13490,7 @@ pub mod f32 {
         let id_link5_dwz = q5_dd - id_link4_dwy;
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
         let id_link5_az = -id_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
         let id_link6_wy = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
         let id_link6_wz = q6_d + id_link5_wy;
@@ -13582,7 +13584,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
     /// # Arguments
     ///
@@ -13596,14 +13598,14 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_tau, q2_tau, q3_tau, q4_tau, q5_tau, q6_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let bi_link2_wx = s_q2 * q1_d;
         let bi_link2_wy = c_q2 * q1_d;
         let bi_link2_dwx = q2_d * bi_link2_wy;
         let bi_link2_dwy = -q2_d * bi_link2_wx;
         let bi_link2_ax = 9.81 * s_q2;
         let bi_link2_ay = 9.81 * c_q2;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
         let bi_link3_wy = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
         let bi_link3_wz = q2_d + q3_d;
@@ -13621,7 +13623,7 @@ pub mod f32 {
             - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let bi_link4_wx = c_q4 * bi_link3_wx - s_q4 * bi_link3_wz;
         let bi_link4_wy = -s_q4 * bi_link3_wx - c_q4 * bi_link3_wz;
         let bi_link4_wz = q4_d + bi_link3_wy;
@@ -13638,7 +13640,7 @@ pub mod f32 {
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
         let bi_link4_ax = c_q4 * bi_link4_ux - s_q4 * bi_link4_uz;
         let bi_link4_ay = -s_q4 * bi_link4_ux - c_q4 * bi_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wz;
         let bi_link5_wy = c_q5 * bi_link4_wz - s_q5 * bi_link4_wx;
         let bi_link5_wz = q5_d - bi_link4_wy;
@@ -13649,7 +13651,7 @@ pub mod f32 {
         let bi_link5_dwz = -bi_link4_dwy;
         let bi_link5_ax = c_q5 * bi_link4_ax + s_q5 * bi_link4_uy;
         let bi_link5_az = -bi_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let bi_link6_wx = c_q6 * bi_link5_wx - s_q6 * bi_link5_wz;
         let bi_link6_wy = -s_q6 * bi_link5_wx - c_q6 * bi_link5_wz;
         let bi_link6_wz = q6_d + bi_link5_wy;
@@ -13922,7 +13924,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 6 negations.
+    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -13934,10 +13936,10 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let p_link2_dwx = s_q2 * q1_d;
         let p_link2_dwy = c_q2 * q1_d;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let p_link3_dwx = c_q3 * p_link2_dwx + s_q3 * p_link2_dwy;
         let p_link3_dwy = c_q3 * p_link2_dwy - s_q3 * p_link2_dwx;
         let p_link3_dwz = q2_d + q3_d;
@@ -13946,7 +13948,7 @@ pub mod f32 {
         let p_link3_uz = -0.4318 * p_link2_dwy;
         let p_link3_ax = c_q3 * p_link3_ux + s_q3 * p_link3_uy;
         let p_link3_ay = c_q3 * p_link3_uy - s_q3 * p_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let p_link4_dwx = c_q4 * p_link3_dwx - s_q4 * p_link3_dwz;
         let p_link4_dwy = -s_q4 * p_link3_dwx - c_q4 * p_link3_dwz;
         let p_link4_dwz = q4_d + p_link3_dwy;
@@ -13955,7 +13957,7 @@ pub mod f32 {
         let p_link4_uz = 0.4318 * p_link3_dwx - 0.0203 * p_link3_dwy + p_link3_uz;
         let p_link4_ax = c_q4 * p_link4_ux - s_q4 * p_link4_uz;
         let p_link4_ay = -s_q4 * p_link4_ux - c_q4 * p_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let p_link5_dwx = c_q5 * p_link4_dwx + s_q5 * p_link4_dwz;
         let p_link5_dwy = c_q5 * p_link4_dwz - s_q5 * p_link4_dwx;
         let p_link5_dwz = q5_d - p_link4_dwy;
@@ -14009,7 +14011,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -14017,11 +14019,11 @@ pub mod f32 {
     #[inline]
     pub fn potential_energy(q: &[f32; 6]) -> f32 {
         let [_, q2, q3, q4, q5, _] = *q;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let t0 = q2 + q3;
-        let (s_q2_q3, c_q2_q3) = libm::sincosf(t0);
-        let c_q4 = libm::cosf(q4);
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q2_q3, c_q2_q3) = trig::sincosf(t0);
+        let c_q4 = trig::cosf(q4);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         1.024164 * c_q2 + 37.234737 * s_q2 + c_q2_q3 * (0.0282528 * c_q5 + 8.743947)
             + s_q2_q3 * (0.24892876 - 0.0282528 * c_q4 * s_q5)
     }
@@ -14037,7 +14039,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
     /// # Arguments
     ///
@@ -14052,7 +14054,7 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -14060,7 +14062,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = c_q4 * c_q4;
         let s1_t1 = s_q4 * s_q4;
         let s1_t2 = 0.8636 * cr_link4_hy;
@@ -14076,7 +14078,7 @@ pub mod f32 {
             + 0.34456208;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t00 = c_q3 * c_q3;
         let s2_t01 = s_q3 * s_q3;
         let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -14100,7 +14102,7 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
         let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -14215,7 +14217,7 @@ pub mod f32 {
         let cq_link5_dwz = -cq_link4_dwy;
         let cq_link5_ax = c_q5 * cq_link4_ax + s_q5 * cq_link4_uy;
         let cq_link5_az = -cq_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let cq_link6_wx = c_q6 * cq_link5_wx - s_q6 * cq_link5_wz;
         let cq_link6_wy = -s_q6 * cq_link5_wx - c_q6 * cq_link5_wz;
         let cq_link6_wz = q6_d + cq_link5_wy;
@@ -14373,7 +14375,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 49 negations.
+    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49 negations.
     ///
     /// # Arguments
     ///
@@ -14388,7 +14390,7 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -14396,7 +14398,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = c_q4 * c_q4;
         let s1_t1 = s_q4 * s_q4;
         let s1_t2 = 0.8636 * cr_link4_hy;
@@ -14412,7 +14414,7 @@ pub mod f32 {
             + 0.34456208;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t00 = c_q3 * c_q3;
         let s2_t01 = s_q3 * s_q3;
         let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -14436,7 +14438,7 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
         let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -14954,7 +14956,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 50 negations.
+    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 50 negations.
     ///
     /// # Arguments
     ///
@@ -14972,14 +14974,14 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let id_link2_wx = s_q2 * q1_d;
         let id_link2_wy = c_q2 * q1_d;
         let id_link2_dwx = s_q2 * q1_dd + q2_d * id_link2_wy;
         let id_link2_dwy = c_q2 * q1_dd - q2_d * id_link2_wx;
         let id_link2_ax = 9.81 * s_q2;
         let id_link2_ay = 9.81 * c_q2;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
         let id_link3_wy = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
         let id_link3_wz = q2_d + q3_d;
@@ -14998,7 +15000,7 @@ pub mod f32 {
             - 0.15005 * (s5_t1 + id_link2_wx * id_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let id_link4_wx = c_q4 * id_link3_wx - s_q4 * id_link3_wz;
         let id_link4_wy = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
         let id_link4_wz = q4_d + id_link3_wy;
@@ -15018,7 +15020,7 @@ pub mod f32 {
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
         let id_link4_ax = c_q4 * id_link4_ux - s_q4 * id_link4_uz;
         let id_link4_ay = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wz;
         let id_link5_wy = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
         let id_link5_wz = q5_d - id_link4_wy;
@@ -15030,7 +15032,7 @@ pub mod f32 {
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
         let id_link5_ay = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
         let id_link5_az = -id_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
         let id_link6_wy = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
         let id_link6_wz = q6_d + id_link5_wy;
@@ -15513,7 +15515,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 58 negations.
+    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 58 negations.
     ///
     /// # Arguments
     ///
@@ -15525,22 +15527,22 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cq_link2_wx = s_q2 * q1_d;
         let cq_link2_wy = c_q2 * q1_d;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let cq_link3_wx = c_q3 * cq_link2_wx + s_q3 * cq_link2_wy;
         let cq_link3_wy = c_q3 * cq_link2_wy - s_q3 * cq_link2_wx;
         let cq_link3_wz = q2_d + q3_d;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let cq_link4_wx = c_q4 * cq_link3_wx - s_q4 * cq_link3_wz;
         let cq_link4_wy = -s_q4 * cq_link3_wx - c_q4 * cq_link3_wz;
         let cq_link4_wz = q4_d + cq_link3_wy;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let cq_link5_wx = c_q5 * cq_link4_wx + s_q5 * cq_link4_wz;
         let cq_link5_wy = c_q5 * cq_link4_wz - s_q5 * cq_link4_wx;
         let cq_link5_wz = q5_d - cq_link4_wy;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let cq_link6_wx = c_q6 * cq_link5_wx - s_q6 * cq_link5_wz;
         let cq_link6_wy = -s_q6 * cq_link5_wx - c_q6 * cq_link5_wz;
         let cq_link6_wz = q6_d + cq_link5_wy;
@@ -16024,7 +16026,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 101 negations.
+    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 101 negations.
     ///
     /// # Arguments
     ///
@@ -16042,14 +16044,14 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let id_link2_wx = s_q2 * q1_d;
         let id_link2_wy = c_q2 * q1_d;
         let id_link2_dwx = s_q2 * q1_dd + q2_d * id_link2_wy;
         let id_link2_dwy = c_q2 * q1_dd - q2_d * id_link2_wx;
         let id_link2_ax = 9.81 * s_q2;
         let id_link2_ay = 9.81 * c_q2;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
         let id_link3_wy = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
         let id_link3_wz = q2_d + q3_d;
@@ -16068,7 +16070,7 @@ pub mod f32 {
             - 0.15005 * (s5_t1 + id_link2_wx * id_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let id_link4_wx = c_q4 * id_link3_wx - s_q4 * id_link3_wz;
         let id_link4_wy = -s_q4 * id_link3_wx - c_q4 * id_link3_wz;
         let id_link4_wz = q4_d + id_link3_wy;
@@ -16088,7 +16090,7 @@ pub mod f32 {
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
         let id_link4_ax = c_q4 * id_link4_ux - s_q4 * id_link4_uz;
         let id_link4_ay = -s_q4 * id_link4_ux - c_q4 * id_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wz;
         let id_link5_wy = c_q5 * id_link4_wz - s_q5 * id_link4_wx;
         let id_link5_wz = q5_d - id_link4_wy;
@@ -16100,7 +16102,7 @@ pub mod f32 {
         let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uy;
         let id_link5_ay = c_q5 * id_link4_uy - s_q5 * id_link4_ax;
         let id_link5_az = -id_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let id_link6_wx = c_q6 * id_link5_wx - s_q6 * id_link5_wz;
         let id_link6_wy = -s_q6 * id_link5_wx - c_q6 * id_link5_wz;
         let id_link6_wz = q6_d + id_link5_wy;
@@ -17028,7 +17030,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 100 negations.
+    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 100 negations.
     ///
     /// # Arguments
     ///
@@ -17046,14 +17048,14 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_tau, q2_tau, q3_tau, q4_tau, q5_tau, q6_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let bi_link2_wx = s_q2 * q1_d;
         let bi_link2_wy = c_q2 * q1_d;
         let bi_link2_dwx = q2_d * bi_link2_wy;
         let bi_link2_dwy = -q2_d * bi_link2_wx;
         let bi_link2_ax = 9.81 * s_q2;
         let bi_link2_ay = 9.81 * c_q2;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
         let bi_link3_wy = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
         let bi_link3_wz = q2_d + q3_d;
@@ -17071,7 +17073,7 @@ pub mod f32 {
             - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let bi_link4_wx = c_q4 * bi_link3_wx - s_q4 * bi_link3_wz;
         let bi_link4_wy = -s_q4 * bi_link3_wx - c_q4 * bi_link3_wz;
         let bi_link4_wz = q4_d + bi_link3_wy;
@@ -17088,7 +17090,7 @@ pub mod f32 {
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
         let bi_link4_ax = c_q4 * bi_link4_ux - s_q4 * bi_link4_uz;
         let bi_link4_ay = -s_q4 * bi_link4_ux - c_q4 * bi_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wz;
         let bi_link5_wy = c_q5 * bi_link4_wz - s_q5 * bi_link4_wx;
         let bi_link5_wz = q5_d - bi_link4_wy;
@@ -17099,7 +17101,7 @@ pub mod f32 {
         let bi_link5_dwz = -bi_link4_dwy;
         let bi_link5_ax = c_q5 * bi_link4_ax + s_q5 * bi_link4_uy;
         let bi_link5_az = -bi_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let bi_link6_wx = c_q6 * bi_link5_wx - s_q6 * bi_link5_wz;
         let bi_link6_wy = -s_q6 * bi_link5_wx - c_q6 * bi_link5_wz;
         let bi_link6_wz = q6_d + bi_link5_wy;
@@ -17907,7 +17909,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 102 negations.
+    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 102 negations.
     ///
     /// # Arguments
     ///
@@ -17924,22 +17926,22 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // bi_: Newton-Euler pass, C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let bi_link2_wx = s_q2 * q1_d;
         let bi_link2_wy = c_q2 * q1_d;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
         let bi_link3_wy = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
         let bi_link3_wz = q2_d + q3_d;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let bi_link4_wx = c_q4 * bi_link3_wx - s_q4 * bi_link3_wz;
         let bi_link4_wy = -s_q4 * bi_link3_wx - c_q4 * bi_link3_wz;
         let bi_link4_wz = q4_d + bi_link3_wy;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wz;
         let bi_link5_wy = c_q5 * bi_link4_wz - s_q5 * bi_link4_wx;
         let bi_link5_wz = q5_d - bi_link4_wy;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let bi_link6_wx = c_q6 * bi_link5_wx - s_q6 * bi_link5_wz;
         let bi_link6_wy = -s_q6 * bi_link5_wx - c_q6 * bi_link5_wz;
         let bi_link6_wz = q6_d + bi_link5_wy;
@@ -18645,7 +18647,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 187 negations.
+    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 187 negations.
     ///
     /// # Arguments
     ///
@@ -18663,14 +18665,14 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_tau, q2_tau, q3_tau, q4_tau, q5_tau, q6_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let bi_link2_wx = s_q2 * q1_d;
         let bi_link2_wy = c_q2 * q1_d;
         let bi_link2_dwx = q2_d * bi_link2_wy;
         let bi_link2_dwy = -q2_d * bi_link2_wx;
         let bi_link2_ax = 9.81 * s_q2;
         let bi_link2_ay = 9.81 * c_q2;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
         let bi_link3_wy = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
         let bi_link3_wz = q2_d + q3_d;
@@ -18688,7 +18690,7 @@ pub mod f32 {
             - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let bi_link4_wx = c_q4 * bi_link3_wx - s_q4 * bi_link3_wz;
         let bi_link4_wy = -s_q4 * bi_link3_wx - c_q4 * bi_link3_wz;
         let bi_link4_wz = q4_d + bi_link3_wy;
@@ -18705,7 +18707,7 @@ pub mod f32 {
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
         let bi_link4_ax = c_q4 * bi_link4_ux - s_q4 * bi_link4_uz;
         let bi_link4_ay = -s_q4 * bi_link4_ux - c_q4 * bi_link4_uz;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wz;
         let bi_link5_wy = c_q5 * bi_link4_wz - s_q5 * bi_link4_wx;
         let bi_link5_wz = q5_d - bi_link4_wy;
@@ -18716,7 +18718,7 @@ pub mod f32 {
         let bi_link5_dwz = -bi_link4_dwy;
         let bi_link5_ax = c_q5 * bi_link4_ax + s_q5 * bi_link4_uy;
         let bi_link5_az = -bi_link4_ay;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let bi_link6_wx = c_q6 * bi_link5_wx - s_q6 * bi_link5_wz;
         let bi_link6_wy = -s_q6 * bi_link5_wx - c_q6 * bi_link5_wz;
         let bi_link6_wz = q6_d + bi_link5_wy;
@@ -20044,7 +20046,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 43 negations.
+    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43 negations.
     ///
     /// # Arguments
     ///
@@ -20054,7 +20056,7 @@ pub mod f32 {
         // inputs
         let [_, q2, q3, q4, q5, _] = *q;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -20062,7 +20064,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = c_q4 * c_q4;
         let s1_t1 = s_q4 * s_q4;
         let s1_t2 = 0.8636 * cr_link4_hy;
@@ -20078,7 +20080,7 @@ pub mod f32 {
             + 0.34456208;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t00 = c_q3 * c_q3;
         let s2_t01 = s_q3 * s_q3;
         let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -20102,7 +20104,7 @@ pub mod f32 {
             + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.8661654;
         let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
         let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -20310,7 +20312,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 29 negations.
+    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29 negations.
     ///
     /// # Arguments
     ///
@@ -20322,7 +20324,7 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, _] = *q;
         let [_, q2_d, q3_d, q4_d, q5_d, _] = *qd;
         // cr_: composite-rigid-body algorithm, D
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let s0_t0 = c_q5 * c_q5;
         let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
@@ -20330,7 +20332,7 @@ pub mod f32 {
         let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
         let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s1_t0 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
@@ -20341,7 +20343,7 @@ pub mod f32 {
         let cr_link3_ixz = 0.0068208 - c_q4 * s1_t0;
         let cr_link3_iyz = 0.0047376 - s_q4 * s1_t0;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s2_t0 = c_q3 * c_q3;
         let s2_t1 = s_q3 * s_q3;
         let s2_t2 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
@@ -20458,7 +20460,7 @@ pub mod f32 {
         let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s17_t08
             - c_q3 * s17_t09;
         let dt_cr_link2_izz = dt_cr_link3_iyy + s17_t06;
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s18_t0 = c_q2 * c_q2;
         let s18_t1 = s_q2 * s_q2;
         let dt_cr_link1_iyy = dt_cr_link2_hx * (0.8636 - 0.8636 * s18_t1)
@@ -20625,7 +20627,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 171 negations.
+    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 171 negations.
     ///
     /// # Arguments
     ///
@@ -20639,7 +20641,7 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
         // rg_: regressor pass
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let rg_link2_wx = s_q2 * q1_d;
         let rg_link2_wy = c_q2 * q1_d;
         let rg_link2_dwx = s_q2 * q1_dd + q2_d * rg_link2_wy;
@@ -20648,7 +20650,7 @@ pub mod f32 {
             + 0.4318 * (-q2_d * q2_d - rg_link2_wy * rg_link2_wy);
         let rg_link2_ay = 9.81 * c_q2 + 0.4318 * (q2_dd + rg_link2_wx * rg_link2_wy);
         let rg_link2_az = 0.4318 * (q2_d * rg_link2_wx - rg_link2_dwy);
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let rg_link3_wx = c_q3 * rg_link2_wx + s_q3 * rg_link2_wy;
         let rg_link3_wy = -q2_d - q3_d;
         let rg_link3_wz = c_q3 * rg_link2_wy - s_q3 * rg_link2_wx;
@@ -20667,7 +20669,7 @@ pub mod f32 {
         let rg_link3_az = c_q3 * rg_link2_ay - s_q3 * rg_link2_ax
             + 0.0203 * (rg_link3_wx * rg_link3_wz - rg_link3_dwy)
             + 0.15005 * (-rg_link3_dwx - rg_link3_wy * rg_link3_wz);
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let rg_link4_wx = c_q4 * rg_link3_wx + s_q4 * rg_link3_wy;
         let rg_link4_wy = q4_d + rg_link3_wz;
         let rg_link4_wz = s_q4 * rg_link3_wx - c_q4 * rg_link3_wy;
@@ -20684,7 +20686,7 @@ pub mod f32 {
             + 0.4318 * (-rg_link3_wy * rg_link3_wy - rg_link3_wx * rg_link3_wx);
         let rg_link4_ax = c_q4 * rg_link4_ux + s_q4 * rg_link4_uy;
         let rg_link4_az = s_q4 * rg_link4_ux - c_q4 * rg_link4_uy;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let rg_link5_wx = c_q5 * rg_link4_wx + s_q5 * rg_link4_wy;
         let rg_link5_wy = -q5_d - rg_link4_wz;
         let rg_link5_wz = c_q5 * rg_link4_wy - s_q5 * rg_link4_wx;
@@ -20696,7 +20698,7 @@ pub mod f32 {
         let rg_link5_ax = c_q5 * rg_link4_ax + s_q5 * rg_link4_uz;
         let rg_link5_ay = -rg_link4_az;
         let rg_link5_az = c_q5 * rg_link4_uz - s_q5 * rg_link4_ax;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let rg_link6_wx = c_q6 * rg_link5_wx + s_q6 * rg_link5_wy;
         let rg_link6_wy = c_q6 * rg_link5_wy - s_q6 * rg_link5_wx;
         let rg_link6_wz = q6_d + rg_link5_wz;
@@ -21870,7 +21872,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 132 negations.
+    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 132 negations.
     ///
     /// # Arguments
     ///
@@ -21888,7 +21890,7 @@ pub mod f32 {
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
         // rg_: regressor pass
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let rg_link2_wx = s_q2 * q1_d;
         let rg_link2_wy = c_q2 * q1_d;
         let rg_link2_dwx = s_q2 * q1_dd + q2_d * rg_link2_wy;
@@ -21897,7 +21899,7 @@ pub mod f32 {
             + 0.4318 * (-q2_d * q2_d - rg_link2_wy * rg_link2_wy);
         let rg_link2_ay = 9.81 * c_q2 + 0.4318 * (q2_dd + rg_link2_wx * rg_link2_wy);
         let rg_link2_az = 0.4318 * (q2_d * rg_link2_wx - rg_link2_dwy);
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let rg_link3_wx = c_q3 * rg_link2_wx + s_q3 * rg_link2_wy;
         let rg_link3_wy = -q2_d - q3_d;
         let rg_link3_wz = c_q3 * rg_link2_wy - s_q3 * rg_link2_wx;
@@ -21916,7 +21918,7 @@ pub mod f32 {
         let rg_link3_az = c_q3 * rg_link2_ay - s_q3 * rg_link2_ax
             + 0.0203 * (rg_link3_wx * rg_link3_wz - rg_link3_dwy)
             + 0.15005 * (-rg_link3_dwx - rg_link3_wy * rg_link3_wz);
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let rg_link4_wx = c_q4 * rg_link3_wx + s_q4 * rg_link3_wy;
         let rg_link4_wy = q4_d + rg_link3_wz;
         let rg_link4_wz = s_q4 * rg_link3_wx - c_q4 * rg_link3_wy;
@@ -21933,7 +21935,7 @@ pub mod f32 {
             + 0.4318 * (-rg_link3_wy * rg_link3_wy - rg_link3_wx * rg_link3_wx);
         let rg_link4_ax = c_q4 * rg_link4_ux + s_q4 * rg_link4_uy;
         let rg_link4_az = s_q4 * rg_link4_ux - c_q4 * rg_link4_uy;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let rg_link5_wx = c_q5 * rg_link4_wx + s_q5 * rg_link4_wy;
         let rg_link5_wy = -q5_d - rg_link4_wz;
         let rg_link5_wz = c_q5 * rg_link4_wy - s_q5 * rg_link4_wx;
@@ -21945,7 +21947,7 @@ pub mod f32 {
         let rg_link5_ax = c_q5 * rg_link4_ax + s_q5 * rg_link4_uz;
         let rg_link5_ay = -rg_link4_az;
         let rg_link5_az = c_q5 * rg_link4_uz - s_q5 * rg_link4_ax;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let rg_link6_wx = c_q6 * rg_link5_wx + s_q6 * rg_link5_wy;
         let rg_link6_wy = c_q6 * rg_link5_wy - s_q6 * rg_link5_wx;
         let rg_link6_wz = q6_d + rg_link5_wz;
@@ -22802,7 +22804,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -22814,13 +22816,13 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // he_: frame velocities
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s0_t0 = c_q2 * q1_d;
         let he_link2_wx = s_q2 * q1_d;
         let he_link2_wy = s0_t0;
         let he_link2_vy = 0.4318 * q2_d;
         let he_link2_vz = -0.4318 * s0_t0;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s1_t0 = c_q3 * he_link2_wx + s_q3 * he_link2_wy;
         let s1_t1 = c_q3 * he_link2_wy - s_q3 * he_link2_wx;
         let he_link3_wx = s1_t0;
@@ -22829,7 +22831,7 @@ pub mod f32 {
         let he_link3_vy = 0.0203 * s1_t1 - he_link2_vz;
         let he_link3_wz = s1_t1;
         let he_link3_vz = c_q3 * he_link2_vy + 0.0203 * (q2_d + q3_d) - 0.15005 * s1_t0;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s2_t0 = c_q4 * he_link3_wx + s_q4 * he_link3_wy;
         let s2_t1 = s_q4 * he_link3_wx;
         let s2_t2 = c_q4 * he_link3_wy;
@@ -22839,14 +22841,14 @@ pub mod f32 {
         let he_link4_wy = q4_d + he_link3_wz;
         let he_link4_wz = s2_t1 - s2_t2;
         let he_link4_vz = s_q4 * he_link3_vx - c_q4 * he_link3_vy + 0.4318 * s2_t0;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let he_link5_wx = c_q5 * he_link4_wx + s_q5 * he_link4_wy;
         let he_link5_vx = c_q5 * he_link4_vx + s_q5 * he_link3_vz;
         let he_link5_wy = -q5_d - he_link4_wz;
         let he_link5_vy = -he_link4_vz;
         let he_link5_wz = c_q5 * he_link4_wy - s_q5 * he_link4_wx;
         let he_link5_vz = c_q5 * he_link3_vz - s_q5 * he_link4_vx;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let he_link6_wx = c_q6 * he_link5_wx + s_q6 * he_link5_wy;
         let he_link6_vx = c_q6 * he_link5_vx + s_q6 * he_link5_vy;
         let he_link6_wy = c_q6 * he_link5_wy - s_q6 * he_link5_wx;
@@ -22973,7 +22975,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -22985,13 +22987,13 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         // he_: frame velocities
-        let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q2, c_q2) = trig::sincosf(q2);
         let s0_t0 = c_q2 * q1_d;
         let he_link2_wx = s_q2 * q1_d;
         let he_link2_wy = s0_t0;
         let he_link2_vy = 0.4318 * q2_d;
         let he_link2_vz = -0.4318 * s0_t0;
-        let (s_q3, c_q3) = libm::sincosf(q3);
+        let (s_q3, c_q3) = trig::sincosf(q3);
         let s1_t0 = c_q3 * he_link2_wx + s_q3 * he_link2_wy;
         let s1_t1 = c_q3 * he_link2_wy - s_q3 * he_link2_wx;
         let he_link3_wx = s1_t0;
@@ -23000,7 +23002,7 @@ pub mod f32 {
         let he_link3_vy = 0.0203 * s1_t1 - he_link2_vz;
         let he_link3_wz = s1_t1;
         let he_link3_vz = c_q3 * he_link2_vy + 0.0203 * (q2_d + q3_d) - 0.15005 * s1_t0;
-        let (s_q4, c_q4) = libm::sincosf(q4);
+        let (s_q4, c_q4) = trig::sincosf(q4);
         let s2_t0 = c_q4 * he_link3_wx + s_q4 * he_link3_wy;
         let s2_t1 = s_q4 * he_link3_wx;
         let s2_t2 = c_q4 * he_link3_wy;
@@ -23010,14 +23012,14 @@ pub mod f32 {
         let he_link4_wy = q4_d + he_link3_wz;
         let he_link4_wz = s2_t1 - s2_t2;
         let he_link4_vz = s_q4 * he_link3_vx - c_q4 * he_link3_vy + 0.4318 * s2_t0;
-        let (s_q5, c_q5) = libm::sincosf(q5);
+        let (s_q5, c_q5) = trig::sincosf(q5);
         let he_link5_wx = c_q5 * he_link4_wx + s_q5 * he_link4_wy;
         let he_link5_vx = c_q5 * he_link4_vx + s_q5 * he_link3_vz;
         let he_link5_wy = -q5_d - he_link4_wz;
         let he_link5_vy = -he_link4_vz;
         let he_link5_wz = c_q5 * he_link4_wy - s_q5 * he_link4_wx;
         let he_link5_vz = c_q5 * he_link3_vz - s_q5 * he_link4_vx;
-        let (s_q6, c_q6) = libm::sincosf(q6);
+        let (s_q6, c_q6) = trig::sincosf(q6);
         let he_link6_wx = c_q6 * he_link5_wx + s_q6 * he_link5_wy;
         let he_link6_vx = c_q6 * he_link5_vx + s_q6 * he_link5_vy;
         let he_link6_wy = c_q6 * he_link5_wy - s_q6 * he_link5_wx;

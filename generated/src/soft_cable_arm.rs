@@ -38,7 +38,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -81,7 +81,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -169,7 +169,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -300,7 +300,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12 special).
     ///
     /// # Arguments
     ///
@@ -583,7 +583,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -1399,7 +1399,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -2255,7 +2255,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -2317,7 +2317,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2564,7 +2564,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -2632,7 +2632,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2669,7 +2669,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2692,7 +2692,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -2777,7 +2777,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -3021,7 +3021,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special), and 3 negations.
+    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3171,7 +3171,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3218,7 +3218,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3246,7 +3246,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -3331,7 +3331,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 5 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -3592,7 +3592,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 2 special).
+    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -3654,7 +3654,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 1 special).
+    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 1 special).
     ///
     /// # Arguments
     ///
@@ -3695,6 +3695,8 @@ pub mod f64 {
 )]
 pub mod f32 {
     use super::special::f32::{sphj0, sphj1, sphj2};
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 6;
     /// Forward kinematics of frame `seg1`: its pose in the base frame.
@@ -3705,7 +3707,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3716,7 +3718,7 @@ pub mod f32 {
         let [kappa1, phi1, _, _, _, _] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.016 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t1 = sphj0(0.008 * kappa1);
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
@@ -3748,7 +3750,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3759,7 +3761,7 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.016 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t1 = sphj0(0.008 * kappa1);
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
@@ -3775,7 +3777,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
@@ -3836,7 +3838,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -3847,7 +3849,7 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.016 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t1 = sphj0(0.008 * kappa1);
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
@@ -3863,7 +3865,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
@@ -3908,7 +3910,7 @@ pub mod f32 {
         let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12 + s1_t21 * s1_t26;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
             + -1.8e-5 * s1_t20 * (c_phi2 * fk_seg1_r02 + s_phi2 * fk_seg1_r12);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
@@ -3967,7 +3969,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12 special).
     ///
     /// # Arguments
     ///
@@ -3977,7 +3979,7 @@ pub mod f32 {
         // inputs
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         // fk_: frame poses, link by link
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
@@ -3999,7 +4001,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
@@ -4042,7 +4044,7 @@ pub mod f32 {
             + fk_seg1_r11 * s1_t17;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22 + fk_seg1_r20 * s1_t16
             + fk_seg1_r21 * s1_t17;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
@@ -4250,7 +4252,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -4262,7 +4264,7 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         let [kappa1_d, phi1_d, kappa2_d, phi2_d, kappa3_d, phi3_d] = *qd;
         // fk_: frame poses, link by link
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
@@ -4284,7 +4286,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
@@ -4327,7 +4329,7 @@ pub mod f32 {
             + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
             + kappa2 * s1_t01 * 1.8e-5 * s1_t15;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
@@ -5066,7 +5068,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -5078,7 +5080,7 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         let [kappa1_d, phi1_d, kappa2_d, phi2_d, kappa3_d, phi3_d] = *qd;
         // fk_: frame poses, link by link
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
@@ -5100,7 +5102,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t3;
         let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
@@ -5143,7 +5145,7 @@ pub mod f32 {
             + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
             + kappa2 * s1_t01 * 1.8e-5 * s1_t15;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
@@ -5922,7 +5924,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -5932,7 +5934,7 @@ pub mod f32 {
     pub fn shape_seg1(q: &[f32; 6], arc: &[f32; 1]) -> [f32; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
         let [s_arc] = *arc;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = sphj0(kappa1 * s_arc);
         let t1 = 0.5 * kappa1;
         let t2 = sphj0(s_arc * t1);
@@ -5984,7 +5986,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -6001,7 +6003,7 @@ pub mod f32 {
         let s0_t4 = libm::sqrtf(0.5 * (s0_t0 * s0_t0 + s0_t2 * s0_t2 + s0_t3 * s0_t3));
         let s0_t5 = l2_cable + l3_cable;
         let s0_t6 = l1_cable + s0_t5;
-        let s0_t7 = libm::atan2f(1.7320508 * (s0_t5 - 2.0 * l1_cable), 3.0 * s0_t3);
+        let s0_t7 = trig::atan2f(1.7320508 * (s0_t5 - 2.0 * l1_cable), 3.0 * s0_t3);
         let kappa_seg1 = 19.801981 * s0_t4 / s0_t6;
         let phi_seg1 = s0_t7;
         let len_seg1 = 0.33333334 * s0_t6;
@@ -6010,7 +6012,7 @@ pub mod f32 {
         let s1_t01 = -l1_cable;
         let s1_t02 = -10.392304 * s0_t3;
         let s1_t03 = len_seg1 * len_seg1;
-        let (s_phi_seg1, c_phi_seg1) = libm::sincosf(phi_seg1);
+        let (s_phi_seg1, c_phi_seg1) = trig::sincosf(phi_seg1);
         let s1_t04 = kappa_seg1 * kappa_seg1;
         let s1_t05 = c_phi_seg1 * c_phi_seg1;
         let s1_t06 = s_phi_seg1 * s_phi_seg1;
@@ -6200,7 +6202,7 @@ pub mod f32 {
         let t4 = libm::sqrtf(0.5 * (t0 * t0 + t2 * t2 + t3 * t3));
         let t5 = l2_cable + l3_cable;
         let t6 = l1_cable + t5;
-        let t7 = libm::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
+        let t7 = trig::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
         [19.801981 * t4 / t6, t7, 0.33333334 * t6]
     }
     /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
@@ -6211,7 +6213,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -6225,7 +6227,7 @@ pub mod f32 {
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
         // jv_, lq_: J_v and L
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t0 = 0.008 * kappa1;
         let s0_t1 = sphj0(s0_t0);
         let s0_t2 = s0_t1 * s0_t1;
@@ -6279,7 +6281,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6287,7 +6289,7 @@ pub mod f32 {
     #[inline]
     pub fn cable_jacobian_seg1(q: &[f32; 6]) -> [[f32; 6]; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = kappa1 * s_phi1;
         let t1 = kappa1 * c_phi1;
         [
@@ -6316,7 +6318,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6324,7 +6326,7 @@ pub mod f32 {
     #[inline]
     pub fn cable_lengths_seg1(q: &[f32; 6]) -> [f32; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = kappa1 * s_phi1;
         let t1 = kappa1 * c_phi1;
         [
@@ -6339,7 +6341,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -6352,12 +6354,12 @@ pub mod f32 {
         let [s_arc] = *arc;
         // intermediates
         let t00 = 0.016 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.008 * kappa1);
         let t02 = t01 * t01;
         let t03 = sphj0(t00);
         let t04 = t02 * kappa1 * kappa1;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t05 = c_phi1 * s_phi1;
         let t06 = kappa2 * s_arc;
         let t07 = sphj0(t06);
@@ -6424,7 +6426,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -6441,7 +6443,7 @@ pub mod f32 {
         let s0_t4 = libm::sqrtf(0.5 * (s0_t0 * s0_t0 + s0_t2 * s0_t2 + s0_t3 * s0_t3));
         let s0_t5 = l2_cable + l3_cable;
         let s0_t6 = l1_cable + s0_t5;
-        let s0_t7 = libm::atan2f(1.7320508 * (s0_t5 - 2.0 * l1_cable), 3.0 * s0_t3);
+        let s0_t7 = trig::atan2f(1.7320508 * (s0_t5 - 2.0 * l1_cable), 3.0 * s0_t3);
         let kappa_seg2 = 23.255814 * s0_t4 / s0_t6;
         let phi_seg2 = s0_t7;
         let len_seg2 = 0.33333334 * s0_t6;
@@ -6450,7 +6452,7 @@ pub mod f32 {
         let s1_t01 = -l1_cable;
         let s1_t02 = -10.392304 * s0_t3;
         let s1_t03 = len_seg2 * len_seg2;
-        let (s_phi_seg2, c_phi_seg2) = libm::sincosf(phi_seg2);
+        let (s_phi_seg2, c_phi_seg2) = trig::sincosf(phi_seg2);
         let s1_t04 = kappa_seg2 * kappa_seg2;
         let s1_t05 = c_phi_seg2 * c_phi_seg2;
         let s1_t06 = s_phi_seg2 * s_phi_seg2;
@@ -6636,7 +6638,7 @@ pub mod f32 {
         let t4 = libm::sqrtf(0.5 * (t0 * t0 + t2 * t2 + t3 * t3));
         let t5 = l2_cable + l3_cable;
         let t6 = l1_cable + t5;
-        let t7 = libm::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
+        let t7 = trig::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
         [23.255814 * t4 / t6, t7, 0.33333334 * t6]
     }
     /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
@@ -6647,7 +6649,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special), and 3 negations.
+    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6662,7 +6664,7 @@ pub mod f32 {
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
         let s0_t0 = 0.016 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t1 = sphj0(0.008 * kappa1);
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
@@ -6678,7 +6680,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t0 = sphj0(0.003 * kappa2);
         let s1_t1 = s1_t0 * s1_t0;
         let s1_t2 = sphj0(0.006 * kappa2);
@@ -6793,7 +6795,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6801,8 +6803,8 @@ pub mod f32 {
     #[inline]
     pub fn cable_jacobian_seg2(q: &[f32; 6]) -> [[f32; 6]; 3] {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t0 = kappa2 * s_phi2;
         let t1 = kappa1 * s_phi1;
         let t2 = kappa1 * c_phi1;
@@ -6840,7 +6842,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6848,8 +6850,8 @@ pub mod f32 {
     #[inline]
     pub fn cable_lengths_seg2(q: &[f32; 6]) -> [f32; 3] {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t0 = kappa2 * s_phi2;
         let t1 = kappa1 * s_phi1;
         let t2 = kappa1 * c_phi1;
@@ -6867,7 +6869,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -6879,17 +6881,17 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         let [s_arc] = *arc;
         // intermediates
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t00 = sphj0(0.008 * kappa1);
         let t01 = t00 * t00;
         let t02 = sphj0(0.016 * kappa1);
         let t03 = t01 * kappa1 * kappa1;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t04 = sphj0(0.003 * kappa2);
         let t05 = t04 * t04;
         let t06 = sphj0(0.006 * kappa2);
         let t07 = t05 * kappa2 * kappa2;
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t08 = 0.000128 * kappa1 * t01;
         let t09 = kappa1 * t02;
         let t10 = c_phi2 * s_phi2;
@@ -6952,7 +6954,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 5 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14 special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -6967,7 +6969,7 @@ pub mod f32 {
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
         let s0_t0 = 0.016 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let s0_t1 = sphj0(0.008 * kappa1);
         let s0_t2 = s0_t1 * s0_t1;
         let s0_t3 = sphj0(s0_t0);
@@ -6983,7 +6985,7 @@ pub mod f32 {
         let fk_seg1_px = c_phi1 * s0_t4;
         let fk_seg1_py = s_phi1 * s0_t4;
         let fk_seg1_pz = 0.016 * s0_t3;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let s1_t00 = sphj0(0.003 * kappa2);
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
@@ -7027,7 +7029,7 @@ pub mod f32 {
             + kappa2 * s1_t01 * 1.8e-5 * s1_t14;
         let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
             - kappa2 * s1_t01 * 1.8e-5 * (s1_t15 + s1_t16);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
         let s2_t2 = sphj0(0.06 * kappa3);
@@ -7203,7 +7205,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 2 special).
+    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -7213,9 +7215,9 @@ pub mod f32 {
         // inputs
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
         // intermediates
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t00 = kappa3 * c_phi3;
         let t01 = kappa3 * s_phi3;
         let t02 = kappa2 * s_phi2;
@@ -7263,7 +7265,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 1 special).
+    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 1 special).
     ///
     /// # Arguments
     ///
@@ -7271,9 +7273,9 @@ pub mod f32 {
     #[inline]
     pub fn cable_lengths_seg3(q: &[f32; 6]) -> [f32; 3] {
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
+        let (s_phi3, c_phi3) = trig::sincosf(phi3);
         let t0 = kappa3 * c_phi3;
         let t1 = kappa3 * s_phi3;
         let t2 = kappa2 * s_phi2;
@@ -7386,6 +7388,8 @@ mod special {
     }
     /// `S_n` in `f32`.
     pub(crate) mod f32 {
+        /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+        use modelc_runtime::trig;
         /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
@@ -7393,7 +7397,7 @@ mod special {
             if u < 0.25 {
                 1.0 + u * (-0.16666667 + u * (0.008333334 + u * (-0.0001984127)))
             } else {
-                libm::sinf(x) / x
+                trig::sinf(x) / x
             }
         }
         /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
@@ -7410,7 +7414,7 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 j1 / x
@@ -7434,7 +7438,7 @@ mod special {
                                                         * (-1.2847234e-10
                                                             + u * (6.297664e-13 + u * (-2.3675428e-15)))))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 let j2 = 3.0 * j1 / x - j0;

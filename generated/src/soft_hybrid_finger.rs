@@ -43,7 +43,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
+    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -98,7 +98,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -154,7 +154,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -270,7 +270,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -379,7 +379,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
+    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -411,7 +411,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4247,6 +4247,8 @@ pub mod f64 {
 )]
 pub mod f32 {
     use super::special::f32::{sphj0, sphj1, sphj2};
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Forward kinematics of frame `soft`: its pose in the base frame.
@@ -4257,7 +4259,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
+    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -4267,7 +4269,7 @@ pub mod f32 {
         // inputs
         let [q1, dx, dy, dl] = *q;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t00 = dl + 0.06;
         let t01 = 125.0 * dx;
         let t02 = dx * dx;
@@ -4312,7 +4314,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -4322,7 +4324,7 @@ pub mod f32 {
         // inputs
         let [q1, dx, dy, dl] = *q;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t00 = dl + 0.06;
         let t01 = dx * dx;
         let t02 = dy * dy;
@@ -4368,7 +4370,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4378,7 +4380,7 @@ pub mod f32 {
         // inputs
         let [q1, dx, dy, dl] = *q;
         // fk_: frame poses, link by link
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let fk_knuckle_r00 = c_q1;
         let fk_knuckle_r02 = s_q1;
         let fk_knuckle_r10 = s_q1;
@@ -4484,7 +4486,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -4494,7 +4496,7 @@ pub mod f32 {
         // inputs
         let [q1, dx, dy, dl] = *q;
         // intermediates
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t00 = dl + 0.06;
         let t01 = dx * dx;
         let t02 = dy * dy;
@@ -4592,7 +4594,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
+    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -4602,7 +4604,7 @@ pub mod f32 {
     pub fn shape_soft(q: &[f32; 4], arc: &[f32; 1]) -> [f32; 3] {
         let [q1, dx, dy, dl] = *q;
         let [s_arc] = *arc;
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let t0 = libm::sqrtf(dx * dx + dy * dy);
         let t1 = t0 * s_arc;
         let t2 = sphj0(62.5 * t1 / (dl + 0.06));
@@ -4624,7 +4626,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4638,7 +4640,7 @@ pub mod f32 {
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
         // fk_: frame poses, link by link
-        let (s_q1, c_q1) = libm::sincosf(q1);
+        let (s_q1, c_q1) = trig::sincosf(q1);
         let fk_knuckle_r00 = c_q1;
         let fk_knuckle_r02 = s_q1;
         let fk_knuckle_r10 = s_q1;
@@ -8415,6 +8417,8 @@ mod special {
     }
     /// `S_n` in `f32`.
     pub(crate) mod f32 {
+        /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+        use modelc_runtime::trig;
         /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
@@ -8422,7 +8426,7 @@ mod special {
             if u < 0.25 {
                 1.0 + u * (-0.16666667 + u * (0.008333334 + u * (-0.0001984127)))
             } else {
-                libm::sinf(x) / x
+                trig::sinf(x) / x
             }
         }
         /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
@@ -8439,7 +8443,7 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 j1 / x
@@ -8463,7 +8467,7 @@ mod special {
                                                         * (-1.2847234e-10
                                                             + u * (6.297664e-13 + u * (-2.3675428e-15)))))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 let j2 = 3.0 * j1 / x - j0;

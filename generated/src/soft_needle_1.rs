@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -88,7 +88,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -143,6 +143,8 @@ pub mod f64 {
 )]
 pub mod f32 {
     use super::special::f32::{sphj0, sphj1};
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 2;
     /// Forward kinematics of frame `needle`: its pose in the base frame.
@@ -153,7 +155,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -162,10 +164,10 @@ pub mod f32 {
     pub fn fk_needle(q: &[f32; 2]) -> [[f32; 4]; 4] {
         let [kappa1, phi1] = *q;
         let t0 = 0.08 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = libm::sincosf(t0);
+        let (t4, t3) = trig::sincosf(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
             [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
@@ -182,7 +184,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -190,7 +192,7 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_needle(q: &[f32; 2]) -> [[f32; 2]; 6] {
         let [kappa1, phi1] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = 0.04 * kappa1;
         let t1 = sphj0(t0);
         let t2 = t1 * t1;
@@ -213,7 +215,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -223,7 +225,7 @@ pub mod f32 {
     pub fn shape_needle(q: &[f32; 2], arc: &[f32; 1]) -> [f32; 3] {
         let [kappa1, phi1] = *q;
         let [s_arc] = *arc;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = sphj0(kappa1 * s_arc);
         let t1 = 0.5 * kappa1;
         let t2 = sphj0(s_arc * t1);
@@ -319,6 +321,8 @@ mod special {
     }
     /// `S_n` in `f32`.
     pub(crate) mod f32 {
+        /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+        use modelc_runtime::trig;
         /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
@@ -326,7 +330,7 @@ mod special {
             if u < 0.25 {
                 1.0 + u * (-0.16666667 + u * (0.008333334 + u * (-0.0001984127)))
             } else {
-                libm::sinf(x) / x
+                trig::sinf(x) / x
             }
         }
         /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
@@ -343,7 +347,7 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 j1 / x

@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -119,7 +119,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -152,7 +152,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special), and 4 negations.
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -227,7 +227,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -250,7 +250,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -294,6 +294,8 @@ pub mod f64 {
 )]
 pub mod f32 {
     use super::special::f32::{sphj0, sphj1};
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 4;
     /// Forward kinematics of frame `section1`: its pose in the base frame.
@@ -304,7 +306,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -313,10 +315,10 @@ pub mod f32 {
     pub fn fk_section1(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [kappa1, phi1, _, _] = *q;
         let t0 = 0.08 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = libm::sincosf(t0);
+        let (t4, t3) = trig::sincosf(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
             [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
@@ -333,7 +335,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -344,16 +346,16 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2] = *q;
         // intermediates
         let t00 = 0.08 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = libm::sincosf(t00);
+        let (t04, t03) = trig::sincosf(t00);
         let t05 = 0.03 * kappa2;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t06 = sphj0(0.015 * kappa2);
         let t07 = sphj0(t05);
         let t08 = 0.03 * t07;
-        let (t10, t09) = libm::sincosf(t05);
+        let (t10, t09) = trig::sincosf(t05);
         let t11 = kappa2 * t06 * t06;
         let t12 = 0.00045 * t11;
         let t13 = t03 * c_phi2;
@@ -395,7 +397,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -403,7 +405,7 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_section1(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [kappa1, phi1, _, _] = *q;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = 0.04 * kappa1;
         let t1 = sphj0(t0);
         let t2 = t1 * t1;
@@ -428,7 +430,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special), and 4 negations.
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -439,15 +441,15 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2] = *q;
         // intermediates
         let t00 = 0.08 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = 0.04 * kappa1;
         let t02 = sphj0(t01);
         let t03 = t02 * t02;
-        let (t05, t04) = libm::sincosf(t00);
+        let (t05, t04) = trig::sincosf(t00);
         let t06 = sphj1(t01);
         let t07 = sphj1(t00);
         let t08 = 0.03 * kappa2;
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t09 = 0.015 * kappa2;
         let t10 = sphj0(t09);
         let t11 = t10 * t10;
@@ -503,7 +505,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -513,7 +515,7 @@ pub mod f32 {
     pub fn shape_section1(q: &[f32; 4], arc: &[f32; 1]) -> [f32; 3] {
         let [kappa1, phi1, _, _] = *q;
         let [s_arc] = *arc;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t0 = sphj0(kappa1 * s_arc);
         let t1 = 0.5 * kappa1;
         let t2 = sphj0(s_arc * t1);
@@ -526,7 +528,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -539,11 +541,11 @@ pub mod f32 {
         let [s_arc] = *arc;
         // intermediates
         let t00 = 0.08 * kappa1;
-        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = libm::sincosf(t00);
-        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (t04, t03) = trig::sincosf(t00);
+        let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t05 = kappa2 * s_arc;
         let t06 = sphj0(t05);
         let t07 = s_arc * t06;
@@ -621,6 +623,8 @@ mod special {
     }
     /// `S_n` in `f32`.
     pub(crate) mod f32 {
+        /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+        use modelc_runtime::trig;
         /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
@@ -628,7 +632,7 @@ mod special {
             if u < 0.25 {
                 1.0 + u * (-0.16666667 + u * (0.008333334 + u * (-0.0001984127)))
             } else {
-                libm::sinf(x) / x
+                trig::sinf(x) / x
             }
         }
         /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
@@ -645,7 +649,7 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 j1 / x

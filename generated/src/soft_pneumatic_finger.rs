@@ -12416,6 +12416,8 @@ mod special {
     }
     /// `S_n` in `f32`.
     pub(crate) mod f32 {
+        /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+        use modelc_runtime::trig;
         /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
@@ -12423,7 +12425,7 @@ mod special {
             if u < 0.25 {
                 1.0 + u * (-0.16666667 + u * (0.008333334 + u * (-0.0001984127)))
             } else {
-                libm::sinf(x) / x
+                trig::sinf(x) / x
             }
         }
         /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
@@ -12440,7 +12442,7 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 j1 / x
@@ -12464,7 +12466,7 @@ mod special {
                                                         * (-1.2847234e-10
                                                             + u * (6.297664e-13 + u * (-2.3675428e-15)))))))
             } else {
-                let (s, c) = libm::sincosf(x);
+                let (s, c) = trig::sincosf(x);
                 let j0 = s / x;
                 let j1 = (j0 - c) / x;
                 let j2 = 3.0 * j1 / x - j0;

@@ -43,7 +43,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -70,7 +70,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -113,7 +113,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -189,7 +189,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -267,7 +267,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -352,7 +352,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -429,7 +429,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 2 negations.
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -487,7 +487,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 4 negations.
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -551,7 +551,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -627,7 +627,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -708,7 +708,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt), and 9 negations.
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
     ///
     /// # Arguments
     ///
@@ -786,7 +786,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 12 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -1032,7 +1032,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1200,7 +1200,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1272,7 +1272,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1357,7 +1357,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1539,7 +1539,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1954,7 +1954,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2059,7 +2059,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2291,7 +2291,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2369,7 +2369,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2411,6 +2411,8 @@ pub mod f64 {
     clippy::unreadable_literal
 )]
 pub mod f32 {
+    /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
+    use modelc_runtime::trig;
     /// Number of generalized coordinates.
     pub const N: usize = 3;
     /// Forward kinematics of frame `proximal`: its pose in the base frame.
@@ -2421,7 +2423,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2430,7 +2432,7 @@ pub mod f32 {
     pub fn fk_proximal(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [th1, _, _] = *q;
         let t0 = 0.5 * th1;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t2, t1) = trig::sincosf(t0);
         let t3 = t1 * t1 - t2 * t2;
         let t4 = t1 * t2;
         [
@@ -2448,7 +2450,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2459,12 +2461,12 @@ pub mod f32 {
         let [th1, th2, _] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = t03 - t04;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = t07 * t07 - t08 * t08;
         let t10 = 0.012 * t07 + 0.025;
         let t11 = t01 * t02 * t09 + t07 * t05 * t08;
@@ -2491,7 +2493,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2502,7 +2504,7 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
         let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
@@ -2516,7 +2518,7 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = s3_t1 * fk_proximal_r11;
         let s3_t4 = s3_t2 * fk_proximal_r11;
         let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
@@ -2536,7 +2538,7 @@ pub mod f32 {
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
         let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
         let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
@@ -2567,7 +2569,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2578,7 +2580,7 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
         let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
@@ -2592,7 +2594,7 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = s3_t1 * fk_proximal_r11;
         let s3_t4 = s3_t2 * fk_proximal_r11;
         let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
@@ -2612,7 +2614,7 @@ pub mod f32 {
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
         let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
         let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
@@ -2645,7 +2647,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2656,7 +2658,7 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
         let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
@@ -2670,7 +2672,7 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = s3_t1 * fk_proximal_r11;
         let s3_t4 = s3_t2 * fk_proximal_r11;
         let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
@@ -2690,7 +2692,7 @@ pub mod f32 {
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
         let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
         let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
@@ -2730,7 +2732,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2743,7 +2745,7 @@ pub mod f32 {
         let [_, w_fy, w_fz, w_mx, _, _] = *wrench;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
         let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
@@ -2757,7 +2759,7 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = s3_t1 * fk_proximal_r11;
         let s3_t4 = s3_t2 * fk_proximal_r11;
         let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
@@ -2777,7 +2779,7 @@ pub mod f32 {
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
         let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
         let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
@@ -2807,7 +2809,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 2 negations.
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -2818,15 +2820,15 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = t06 * t06;
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincosf(t10);
+        let (t12, t11) = trig::sincosf(t10);
         let t13 = t12 * t12;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
@@ -2865,7 +2867,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 4 negations.
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2876,15 +2878,15 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = t06 * t06;
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincosf(t10);
+        let (t12, t11) = trig::sincosf(t10);
         let t13 = t12 * t12;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
@@ -2929,7 +2931,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -2940,17 +2942,17 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = t01 * t02;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = -t07;
         let t10 = t07 * t07;
         let t11 = t08 * t08;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincosf(t12);
+        let (t14, t13) = trig::sincosf(t12);
         let t15 = t14 * t14;
         let t16 = t07 * t08;
         let t17 = t03 * t04;
@@ -3005,7 +3007,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -3016,17 +3018,17 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = t01 * t02;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = -t07;
         let t10 = t07 * t07;
         let t11 = t08 * t08;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincosf(t12);
+        let (t14, t13) = trig::sincosf(t12);
         let t15 = t14 * t14;
         let t16 = t07 * t08;
         let t17 = t03 * t04;
@@ -3082,7 +3084,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt), and 9 negations.
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
     ///
     /// # Arguments
     ///
@@ -3095,17 +3097,17 @@ pub mod f32 {
         let [tension_0, tension_1, tension_2, tension_3] = *tensions;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = t01 * t02;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincosf(t06);
+        let (t08, t07) = trig::sincosf(t06);
         let t09 = -t07;
         let t10 = t07 * t07;
         let t11 = t08 * t08;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincosf(t12);
+        let (t14, t13) = trig::sincosf(t12);
         let t15 = t14 * t14;
         let t16 = t07 * t08;
         let t17 = t03 * t04;
@@ -3160,7 +3162,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 12 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -3173,7 +3175,7 @@ pub mod f32 {
         let [_, force_y, force_z] = *force;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let fk_proximal_rolling_r11 = s0_t1;
         let fk_proximal_rolling_r12 = -s0_t2;
         let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
@@ -3187,7 +3189,7 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = s3_t1 * fk_proximal_r11;
         let s3_t4 = s3_t2 * fk_proximal_r11;
         let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
@@ -3207,7 +3209,7 @@ pub mod f32 {
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
         let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
         let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
@@ -3406,7 +3408,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3417,7 +3419,7 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
         let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
         let cr_distal_rolling_ixx = 1.116e-6 * s0_t1 + 1.4166667e-6;
@@ -3428,7 +3430,7 @@ pub mod f32 {
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let s3_t3 = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz;
         let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
         let cr_middle_rolling_hz = s3_t3 + 0.00024;
@@ -3441,7 +3443,7 @@ pub mod f32 {
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
         let s6_t0 = 0.5 * th1;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
             + 0.036 * (s6_t2 * cr_proximal_end_hy + s6_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
@@ -3574,7 +3576,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3585,7 +3587,7 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // g_: Newton-Euler pass, G
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let g_proximal_rolling_ay = 9.81 * s0_t1;
         let g_proximal_rolling_az = -9.81 * s0_t2;
         let g_proximal_ay = s0_t1 * g_proximal_rolling_ay
@@ -3593,13 +3595,13 @@ pub mod f32 {
         let g_proximal_az = s0_t1 * g_proximal_rolling_az
             - s0_t2 * g_proximal_rolling_ay;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let g_middle_rolling_ay = s2_t1 * g_proximal_ay + s2_t2 * g_proximal_az;
         let g_middle_rolling_az = s2_t1 * g_proximal_az - s2_t2 * g_proximal_ay;
         let g_middle_ay = s2_t1 * g_middle_rolling_ay + s2_t2 * g_middle_rolling_az;
         let g_middle_az = s2_t1 * g_middle_rolling_az - s2_t2 * g_middle_rolling_ay;
         let s4_t0 = 0.5 * th3;
-        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
         let g_distal_rolling_ay = s4_t1 * g_middle_ay + s4_t2 * g_middle_az;
         let g_distal_rolling_az = s4_t1 * g_middle_az - s4_t2 * g_middle_ay;
         let g_distal_ay = s4_t1 * g_distal_rolling_ay + s4_t2 * g_distal_rolling_az;
@@ -3646,7 +3648,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3662,14 +3664,14 @@ pub mod f32 {
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
         let s3_t0 = 0.5 * th1;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let cq_proximal_ay = s3_t2 * cq_proximal_uz;
         let cq_proximal_az = s3_t1 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
         let s6_t0 = 0.5 * th2;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let cq_middle_rolling_ay = s6_t1 * cq_proximal_ay + s6_t2 * cq_proximal_end_uz;
         let cq_middle_rolling_az = s6_t1 * cq_proximal_end_uz - s6_t2 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
@@ -3680,7 +3682,7 @@ pub mod f32 {
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let s12_t0 = 0.5 * th3;
-        let (s12_t2, s12_t1) = libm::sincosf(s12_t0);
+        let (s12_t2, s12_t1) = trig::sincosf(s12_t0);
         let cq_distal_rolling_ay = s12_t1 * cq_middle_ay + s12_t2 * cq_middle_end_uz;
         let cq_distal_rolling_az = s12_t1 * cq_middle_end_uz - s12_t2 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
@@ -3731,7 +3733,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3752,12 +3754,12 @@ pub mod f32 {
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s7_t0 = 0.5 * th1;
-        let (s7_t2, s7_t1) = libm::sincosf(s7_t0);
+        let (s7_t2, s7_t1) = trig::sincosf(s7_t0);
         let tv0_cq_proximal_ay = s7_t2 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_az = s7_t1 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s9_t0 = 0.5 * th2;
-        let (s9_t2, s9_t1) = libm::sincosf(s9_t0);
+        let (s9_t2, s9_t1) = trig::sincosf(s9_t0);
         let tv0_cq_middle_rolling_ay = s9_t1 * tv0_cq_proximal_ay
             + s9_t2 * tv0_cq_proximal_end_uz;
         let tv0_cq_middle_rolling_az = s9_t1 * tv0_cq_proximal_end_uz
@@ -3769,7 +3771,7 @@ pub mod f32 {
             - s9_t2 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s13_t0 = 0.5 * th3;
-        let (s13_t2, s13_t1) = libm::sincosf(s13_t0);
+        let (s13_t2, s13_t1) = trig::sincosf(s13_t0);
         let tv0_cq_distal_rolling_ay = s13_t1 * tv0_cq_middle_ay
             + s13_t2 * tv0_cq_middle_end_uz;
         let tv0_cq_distal_rolling_az = s13_t1 * tv0_cq_middle_end_uz
@@ -3913,7 +3915,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3924,7 +3926,7 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
         let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
         let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
         let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
@@ -3933,7 +3935,7 @@ pub mod f32 {
             + s0_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
         let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
             + 0.00024;
@@ -3994,7 +3996,7 @@ pub mod f32 {
             + s3_t1 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
         let s20_t0 = 0.5 * th1;
-        let (s20_t2, s20_t1) = libm::sincosf(s20_t0);
+        let (s20_t2, s20_t1) = trig::sincosf(s20_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
             * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
@@ -4328,7 +4330,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4345,7 +4347,7 @@ pub mod f32 {
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let id_proximal_rolling_ay = 9.81 * s2_t1;
         let id_proximal_rolling_az = -9.81 * s2_t2;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
@@ -4361,7 +4363,7 @@ pub mod f32 {
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
         let s10_t0 = 0.5 * th2;
-        let (s10_t2, s10_t1) = libm::sincosf(s10_t0);
+        let (s10_t2, s10_t1) = trig::sincosf(s10_t0);
         let id_middle_rolling_ay = s10_t1 * id_proximal_end_uy
             + s10_t2 * id_proximal_end_uz;
         let id_middle_rolling_az = s10_t1 * id_proximal_end_uz
@@ -4378,7 +4380,7 @@ pub mod f32 {
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
         let s18_t0 = 0.5 * th3;
-        let (s18_t2, s18_t1) = libm::sincosf(s18_t0);
+        let (s18_t2, s18_t1) = trig::sincosf(s18_t0);
         let id_distal_rolling_ay = s18_t1 * id_middle_end_uy + s18_t2 * id_middle_end_uz;
         let id_distal_rolling_az = s18_t1 * id_middle_end_uz - s18_t2 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
@@ -4433,7 +4435,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4449,7 +4451,7 @@ pub mod f32 {
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
         let s1_t0 = 0.5 * th1;
-        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
         let bi_proximal_rolling_ay = 9.81 * s1_t1;
         let bi_proximal_rolling_az = -9.81 * s1_t2;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
@@ -4461,7 +4463,7 @@ pub mod f32 {
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
         let s7_t0 = 0.5 * th2;
-        let (s7_t2, s7_t1) = libm::sincosf(s7_t0);
+        let (s7_t2, s7_t1) = trig::sincosf(s7_t0);
         let bi_middle_rolling_ay = s7_t1 * bi_proximal_ay + s7_t2 * bi_proximal_end_uz;
         let bi_middle_rolling_az = s7_t1 * bi_proximal_end_uz - s7_t2 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
@@ -4472,7 +4474,7 @@ pub mod f32 {
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
         let s13_t0 = 0.5 * th3;
-        let (s13_t2, s13_t1) = libm::sincosf(s13_t0);
+        let (s13_t2, s13_t1) = trig::sincosf(s13_t0);
         let bi_distal_rolling_ay = s13_t1 * bi_middle_ay + s13_t2 * bi_middle_end_uz;
         let bi_distal_rolling_az = s13_t1 * bi_middle_end_uz - s13_t2 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
@@ -4665,7 +4667,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4681,13 +4683,13 @@ pub mod f32 {
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
         let s3_t0 = 0.5 * th1;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
         let p_proximal_ay = s3_t1 * p_proximal_uy;
         let p_proximal_az = -s3_t2 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
         let s6_t0 = 0.5 * th2;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
+        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
         let p_middle_rolling_ay = s6_t1 * p_proximal_end_uy + s6_t2 * p_proximal_az;
         let p_middle_rolling_az = s6_t1 * p_proximal_az - s6_t2 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
@@ -4697,7 +4699,7 @@ pub mod f32 {
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
         let s12_t0 = 0.5 * th3;
-        let (s12_t2, s12_t1) = libm::sincosf(s12_t0);
+        let (s12_t2, s12_t1) = trig::sincosf(s12_t0);
         let p_distal_rolling_ay = s12_t1 * p_middle_end_uy + s12_t2 * p_middle_az;
         let p_distal_rolling_az = s12_t1 * p_middle_az - s12_t2 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
@@ -4743,7 +4745,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4754,15 +4756,15 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincosf(t00);
+        let (t02, t01) = trig::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincosf(t05);
+        let (t07, t06) = trig::sincosf(t05);
         let t08 = t06 * t06;
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincosf(t10);
+        let (t12, t11) = trig::sincosf(t10);
         let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
         let t14 = 0.00121644 * t11 + 0.00070632;
         let t15 = t08 * t14 - t09 * t14;

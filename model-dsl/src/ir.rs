@@ -1,5 +1,9 @@
 //! The model IR: what the front end hands to the rest of the compiler.
 //!
+//! Over 600 lines because it is the whole IR, one plain data type after
+//! another and no logic: a back end reads it top to bottom, and splitting it
+//! would scatter what it reads.
+//!
 //! Everything here is validated and in SI units (m, rad, kg, s, N, Pa).
 //! Names are resolved to typed indices. Frames are stored in topological
 //! order (a frame's parent always comes before it), so a single forward
@@ -116,9 +120,8 @@ pub struct Model {
     pub outputs: Outputs,
     /// The float types to generate (sorted, no duplicates).
     pub precisions: Vec<Precision>,
-    /// Where the `f32` kernels' `sinf`, `cosf`, `sincosf` and `atan2f`
-    /// come from (`[model] trig`).
-    pub trig: Trig,
+    /// The `f32` kernels' trigonometry provider (`[model] trig`).
+    pub trig: crate::Trig,
     /// The energies of the `[lagrangian]` section, if any (a model without
     /// frames is described by them alone).
     pub energies: Option<crate::formula::Energies>,
@@ -598,32 +601,5 @@ impl Outputs {
     /// kernels or for `forward_dynamics_dq_dqd`.
     pub fn forward_dynamics_partials(&self) -> bool {
         self.forward_dynamics_derivatives || self.forward_dynamics_dq_dqd
-    }
-}
-
-/// The provider of the `f32` kernels' trigonometry (`[model] trig`):
-/// `sinf`, `cosf`, `sincosf` and `atan2f` with the signatures of
-/// `modelc_runtime::trig`. `f64` kernels always use `libm`.
-#[derive(Clone, Debug, PartialEq, Eq, Default)]
-pub enum Trig {
-    /// `modelc_runtime::trig`: f32 and integer arithmetic only (the
-    /// default).
-    #[default]
-    Fast,
-    /// `libm`'s routines (their sine and cosine compute in `f64`).
-    Libm,
-    /// A module of the user's, by its Rust path as seen from the generated
-    /// module (e.g. `crate::board::trig`), offering the same four functions.
-    Path(String),
-}
-
-impl Trig {
-    /// The model format's spelling: `"fast"`, `"libm"` or the path.
-    pub fn name(&self) -> &str {
-        match self {
-            Trig::Fast => "fast",
-            Trig::Libm => "libm",
-            Trig::Path(p) => p,
-        }
     }
 }

@@ -34,6 +34,7 @@ pub mod ir;
 pub mod names;
 pub mod planar_ik;
 pub mod tendon_ir;
+pub mod trig;
 
 mod ctx;
 mod diag;
@@ -62,6 +63,7 @@ pub use formula::{Energies, Exponent, Formula, FormulaNode, Func, Inputs};
 pub use ir::*;
 pub use overrides::Overrides;
 pub use tendon_ir::{Routing, Tendon};
+pub use trig::Trig;
 pub use urdf::import_str;
 
 use std::path::Path;

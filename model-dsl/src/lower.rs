@@ -2,13 +2,14 @@
 
 use crate::ctx::Ctx;
 use crate::diag::Diag;
-use crate::ir::{AngleUnit, Expr, LengthUnit, Model, Precision, Trig, Units};
+use crate::ir::{AngleUnit, Expr, LengthUnit, Model, Precision, Units};
 use crate::names::{
     control_character, describe_char, did_you_mean, ident, module_name, module_name_problem, rename_hint,
 };
 use crate::numeric::Field;
 use crate::raw::{Checked, RawFile, RawModel, Spanned};
 use crate::units::FieldKind;
+use crate::Trig;
 use std::collections::HashMap;
 
 fn units(cx_diags: &mut Vec<Diag>, m: &RawModel) -> Units {
@@ -44,13 +45,13 @@ fn units(cx_diags: &mut Vec<Diag>, m: &RawModel) -> Units {
 
 fn trig(cx: &mut Ctx, m: &RawModel) -> Trig {
     let Some(t) = &m.trig else { return Trig::default() };
-    match crate::names::parse_trig(t.get_ref()) {
+    match crate::trig::parse_trig(t.get_ref()) {
         Ok(v) => v,
         Err(why) => {
             cx.push(
-                Diag::new(crate::names::trig_message(t.get_ref(), &why))
+                Diag::new(crate::trig::trig_message(t.get_ref(), &why))
                     .at(t.span(), "expected \"fast\", \"libm\" or a module path")
-                    .help(crate::names::TRIG_HELP),
+                    .help(crate::trig::TRIG_HELP),
             );
             Trig::default()
         }

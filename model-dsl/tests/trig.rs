@@ -2,7 +2,7 @@
 //! an absolute module path that prints into generated code unchanged;
 //! anything else is refused at the value.
 
-use model_dsl::{load_str, names::parse_trig, Trig};
+use model_dsl::{load_str, trig::parse_trig, Trig};
 
 fn model(trig: &str) -> String {
     format!(

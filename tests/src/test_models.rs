@@ -107,6 +107,7 @@ impl Builder {
                 gravity: [num(0.0), num(0.0), num(-9.81)],
                 outputs: Outputs::default(),
                 precisions: vec![Precision::F64],
+                trig: Default::default(),
                 energies: None,
                 tendons: Vec::new(),
             },

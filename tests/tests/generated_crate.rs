@@ -190,3 +190,135 @@ fn generated_depends_only_on_libm_and_the_runtime_when_used() {
         .collect();
     assert_eq!(rdeps, vec!["libm.workspace = true"], "{runtime}");
 }
+
+/// The tokens of code, without doc attributes (their text may name `f64`).
+fn code_tokens(ts: proc_macro2::TokenStream, out: &mut Vec<String>) {
+    use proc_macro2::TokenTree;
+    let mut it = ts.into_iter().peekable();
+    while let Some(t) = it.next() {
+        match t {
+            TokenTree::Punct(p) if p.as_char() == '#' => {
+                if let Some(TokenTree::Group(g)) = it.peek() {
+                    if g.stream().into_iter().next().is_some_and(|f| f.to_string() == "doc") {
+                        it.next();
+                        continue;
+                    }
+                }
+                out.push("#".into());
+            }
+            TokenTree::Group(g) => code_tokens(g.stream(), out),
+            other => out.push(other.to_string()),
+        }
+    }
+}
+
+/// The f32 modules compute in f32 only: no `f64` anywhere in their source
+/// (nor in the `special` helpers' f32 module), and their sines, cosines and
+/// arc tangents go through the model's provider (`trig::`), never
+/// `libm`'s, whose f32 sine and cosine compute in f64 (software-emulated on
+/// a single-precision FPU such as the Cortex-M4F's).
+#[test]
+fn f32_modules_never_compute_in_f64() {
+    fn f32_modules<'a>(items: &'a [syn::Item], out: &mut Vec<&'a syn::ItemMod>) {
+        for it in items {
+            if let syn::Item::Mod(m) = it {
+                if m.ident == "f32" {
+                    out.push(m);
+                } else if let Some((_, inner)) = &m.content {
+                    f32_modules(inner, out);
+                }
+            }
+        }
+    }
+    let mut checked = 0;
+    for f in fresh().iter().filter(|f| f.path.extension().is_some_and(|e| e == "rs")) {
+        let ast = syn::parse_file(&f.contents).unwrap_or_else(|e| panic!("{}: {e}", f.path.display()));
+        let mut mods = Vec::new();
+        f32_modules(&ast.items, &mut mods);
+        for m in mods {
+            let mut code = Vec::new();
+            code_tokens(quote::quote!(#m), &mut code);
+            let text = code.join(" ");
+            assert!(!text.contains("f64"), "{}: `f64` in an f32 module", f.path.display());
+            for call in ["libm : : sinf", "libm : : cosf", "libm : : sincosf", "libm : : atan2f"] {
+                assert!(!text.contains(call), "{}: {call} in an f32 module", f.path.display());
+            }
+            if text.contains("trig : :") {
+                assert!(text.contains("use modelc_runtime : : trig ;"), "{}", f.path.display());
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20, "{checked} f32 modules");
+}
+
+/// The f32 kernels agree with the f64 ones to what f32 arithmetic allows
+/// (inputs rounded to f32 on both sides, so only the evaluation differs):
+/// normwise relative error of each output below the bounds measured with
+/// `libm`'s correctly rounded-ish trigonometry (3.2e-7 to 4.8e-6 at 10^4
+/// states) with a factor of 4 of margin. The fast f32 trigonometry must not
+/// make them worse.
+#[test]
+fn f32_kernels_agree_with_f64() {
+    use generated::{barrett_bh282 as bh, chain7 as c7, puma560 as pu};
+    fn err(a: &[f32], b: &[f64]) -> f64 {
+        let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-12);
+        a.iter()
+            .zip(b)
+            .fold(0.0f64, |m, (x, y)| m.max((f64::from(*x) - y).abs()))
+            / scale
+    }
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+    };
+    let mut worst = [0.0f64; 6];
+    for _ in 0..2000 {
+        let q7: [f32; 7] = std::array::from_fn(|_| next() * 3.1);
+        let qd7: [f32; 7] = std::array::from_fn(|_| next());
+        let a7: [f32; 7] = std::array::from_fn(|_| next());
+        let (q6, qd6, a6): ([f32; 6], [f32; 6], [f32; 6]) = (
+            std::array::from_fn(|i| q7[i]),
+            std::array::from_fn(|i| qd7[i]),
+            std::array::from_fn(|i| a7[i]),
+        );
+        let d6 = |v: &[f32; 6]| -> [f64; 6] { std::array::from_fn(|i| f64::from(v[i])) };
+        let d7 = |v: &[f32; 7]| -> [f64; 7] { std::array::from_fn(|i| f64::from(v[i])) };
+        let flat4 = |m: [[f32; 4]; 4]| m.concat();
+        let flat4d = |m: [[f64; 4]; 4]| m.concat();
+        let e = [
+            err(&flat4(pu::f32::fk_link6(&q6)), &flat4d(pu::f64::fk_link6(&d6(&q6)))),
+            err(
+                &pu::f32::inverse_dynamics(&q6, &qd6, &a6),
+                &pu::f64::inverse_dynamics(&d6(&q6), &d6(&qd6), &d6(&a6)),
+            ),
+            err(
+                &pu::f32::forward_dynamics(&q6, &qd6, &a6),
+                &pu::f64::forward_dynamics(&d6(&q6), &d6(&qd6), &d6(&a6)),
+            ),
+            err(
+                &bh::f32::inverse_dynamics(&q7, &qd7, &a7),
+                &bh::f64::inverse_dynamics(&d7(&q7), &d7(&qd7), &d7(&a7)),
+            ),
+            err(
+                &c7::f32::inverse_dynamics(&q7, &qd7, &a7),
+                &c7::f64::inverse_dynamics(&d7(&q7), &d7(&qd7), &d7(&a7)),
+            ),
+            err(
+                &c7::f32::forward_dynamics(&q7, &qd7, &a7),
+                &c7::f64::forward_dynamics(&d7(&q7), &d7(&qd7), &d7(&a7)),
+            ),
+        ];
+        for (w, e) in worst.iter_mut().zip(e) {
+            *w = w.max(e);
+        }
+    }
+    let bound = [1.3e-6, 4.4e-6, 2.6e-6, 1.9e-6, 1.3e-5, 1.9e-5];
+    for (i, (w, b)) in worst.iter().zip(bound).enumerate() {
+        assert!(*w < b, "kernel {i}: f32 vs f64 relative error {w:e} above {b:e}");
+        assert!(*w > 1e-9, "kernel {i}: {w:e}: the f32 kernel cannot be exact");
+    }
+}

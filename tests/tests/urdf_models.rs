@@ -324,6 +324,7 @@ fn reference_model(path: &Path) -> Model {
         gravity: [num(0.0), num(0.0), num(-9.81)],
         outputs: model_dsl::Outputs::default(),
         precisions: vec![model_dsl::Precision::F64],
+        trig: Default::default(),
         energies: None,
         tendons: Vec::new(),
     }

@@ -42,8 +42,14 @@ fn write_crate(dir: &Path, module: Option<&Path>, keep: &[String]) -> Result<(),
     std::fs::create_dir_all(dir.join("src")).map_err(io)?;
     std::fs::write(
         dir.join("Cargo.toml"),
-        "[package]\nname = \"kernels_under_test\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
-         [dependencies]\nlibm = \"0.2\"\n\n[workspace]\n",
+        format!(
+            "[package]\nname = \"kernels_under_test\"\nversion = \"0.0.0\"\nedition = \"2021\"\npublish = false\n\n\
+             [dependencies]\nlibm = \"0.2\"\nmodelc-runtime = {{ path = {:?} }}\n\n[workspace]\n",
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../runtime")
+                .display()
+                .to_string()
+        ),
     )
     .map_err(io)?;
     let mut lib = String::from("#![no_std]\n");

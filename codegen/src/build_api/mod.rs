@@ -42,11 +42,12 @@
 //!   or return it from `fn main() -> Result<(), codegen::Error>`, which
 //!   prints `Error: ` and the same text. Nothing panics.
 //!
-//! The generated code needs only `libm` at run time: add
-//! `libm = "0.2"` to `[dependencies]` and `codegen` to `[build-dependencies]`.
-//! A model that asks for `[outputs] ik_numeric` also needs `modelc-runtime`
-//! in `[dependencies]`: its `ik_<frame>` functions call that crate's
-//! `solve_pose` (`#![no_std]`, `libm` only) with the model's kernels.
+//! The generated code needs `libm` and `modelc-runtime` at run time (both
+//! `#![no_std]`): add them to `[dependencies]` and `codegen` to
+//! `[build-dependencies]`. The `f32` kernels call the runtime's `trig`
+//! (f32 sine and cosine without `f64`; [`Config::trig`] or the model's
+//! `trig = "libm"` chooses `libm` or a module of yours instead), and a
+//! model that asks for `[outputs] ik_numeric` calls its `solve_pose`.
 //!
 //! There is deliberately no helper macro for the `include!`: a macro would
 //! have to live in a crate the firmware depends on at run time, and

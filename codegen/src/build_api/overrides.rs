@@ -72,15 +72,15 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path, src: &str) -> 
         notes.push(format!("build.rs override: outputs = {}", describe(&o.value)));
     }
     if let Some(t) = &cfg.trig {
-        match model_dsl::names::parse_trig(&t.value) {
+        match model_dsl::trig::parse_trig(&t.value) {
             Ok(v) => {
                 notes.push(format!("build.rs override: trig = \"{}\"", v.name()));
                 model.trig = v;
             }
             Err(why) => problems.push(Problem::from(ConfigProblem {
-                message: model_dsl::names::trig_message(&t.value, &why),
+                message: model_dsl::trig::trig_message(&t.value, &why),
                 at: Some(t.at),
-                notes: vec![format!("help: {}", model_dsl::names::TRIG_HELP)],
+                notes: vec![format!("help: {}", model_dsl::trig::TRIG_HELP)],
             })),
         }
     }

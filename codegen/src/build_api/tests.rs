@@ -347,3 +347,38 @@ fn every_dynamics_output_has_the_model_format_name() {
         );
     }
 }
+
+#[test]
+fn trig_provider_is_chosen_and_checked_like_the_model_file() {
+    let one_f32 = |cfg: Config| one(&cfg.precisions(&[Precision::F32]), "planar_2link.toml");
+    let fast = one_f32(quiet());
+    assert!(
+        fast.contains("use modelc_runtime::trig;"),
+        "the default is the runtime's f32 trigonometry"
+    );
+    assert!(fast.contains("trig::sincosf(") && !fast.contains("libm::sincosf"));
+    let libm = one_f32(quiet().trig("libm"));
+    assert!(libm.contains("use libm as trig;") && libm.contains("build.rs override: trig = \"libm\""));
+    let mine = one_f32(quiet().trig("crate::board::cordic"));
+    assert!(mine.contains("use crate::board::cordic as trig;"));
+    // f64 kernels keep libm whatever the provider
+    let f64 = one(
+        &quiet().precisions(&[Precision::F64]).trig("crate::board::cordic"),
+        "planar_2link.toml",
+    );
+    assert!(!f64.contains("trig::") && !f64.contains("as trig;") && f64.contains("libm::sincos("));
+    // refused with the model file's message
+    let e = quiet()
+        .trig("self::trig")
+        .generate(&[models().join("planar_2link.toml")])
+        .unwrap_err();
+    let dir = std::env::temp_dir().join(format!("codegen-trig-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("m.toml");
+    let src = std::fs::read_to_string(models().join("planar_2link.toml")).unwrap();
+    std::fs::write(&file, src.replace("[model]\n", "[model]\ntrig = \"self::trig\"\n")).unwrap();
+    let f = model_dsl::load_file(&file).unwrap_err();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(e.to_string().contains(&f.items[0].message), "{e}\n{f}");
+    assert!(e.to_string().contains(&format!("--> {}:", file!())), "{e}");
+}

@@ -165,7 +165,7 @@ impl fmt::Display for Report {
             // so, the counts alone would not explain the choice
             Some(b) if b.total() < ops.total() => write!(
                 f,
-                "{what} {by} {used} ({} ops and {} `libm` call{} for this part; {other} would take {} ops and {} calls, \
+                "{what} {by} {used} ({} ops and {} sin/cos call{} for this part; {other} would take {} ops and {} calls, \
                  a call weighing {}–{} ops).",
                 ops.total(),
                 ops.calls(),

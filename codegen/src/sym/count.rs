@@ -139,7 +139,7 @@ impl OpCount {
         };
         let plural = |n: u64| if n == 1 { "" } else { "s" };
         let calls = if self.sincos > 0 {
-            format!(" in {} `libm` call{}", self.calls(), plural(self.calls()))
+            format!(" in {} call{}", self.calls(), plural(self.calls()))
         } else {
             String::new()
         };

@@ -49,7 +49,7 @@ fn code_only(src: &str) -> String {
 }
 
 #[test]
-fn normal_dependencies_are_only_libm() {
+fn normal_dependencies_are_only_libm_and_the_runtime() {
     for pkg in ["firmware", "generated"] {
         let out = cargo()
             .args(["tree", "--offline", "-p", pkg, "-e", "normal", "--prefix", "none"])
@@ -63,13 +63,9 @@ fn normal_dependencies_are_only_libm() {
             String::from_utf8_lossy(&out.stderr)
         );
         let names: BTreeSet<&str> = stdout.lines().filter_map(|l| l.split_whitespace().next()).collect();
-        // the generated crate also depends on modelc-runtime (itself libm
-        // only) when some model asks for `ik_numeric`
-        let want: BTreeSet<&str> = if pkg == "generated" {
-            [pkg, "libm", "modelc-runtime"].into_iter().collect()
-        } else {
-            [pkg, "libm"].into_iter().collect()
-        };
+        // both also depend on modelc-runtime (itself libm only): the f32
+        // kernels' trigonometry, and the generated crate's `ik_numeric`
+        let want: BTreeSet<&str> = [pkg, "libm", "modelc-runtime"].into_iter().collect();
         assert_eq!(names, want, "normal dependency tree of {pkg}:\n{stdout}");
     }
 }
@@ -202,12 +198,14 @@ fn kernels_of(file: &str, path: &str) -> Vec<KernelFn> {
             let mut todo = vec![body.to_string()];
             let mut seen = BTreeSet::new();
             while let Some(b) = todo.pop() {
-                for w in b.split("libm :: ").skip(1) {
-                    let f: String = w
-                        .chars()
-                        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                        .collect();
-                    feats.insert(format!("libm::{f}"));
+                for via in ["libm", "trig"] {
+                    for w in b.split(&format!("{via} :: ")).skip(1) {
+                        let f: String = w
+                            .chars()
+                            .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                            .collect();
+                        feats.insert(format!("{via}::{f}"));
+                    }
                 }
                 for (h, hb) in &helpers {
                     if b.contains(&format!("{h} (")) && seen.insert(h.clone()) {

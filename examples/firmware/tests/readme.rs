@@ -78,13 +78,23 @@ fn readme_build_rs_steps_work_as_written() {
             toml[0]
         );
     }
-    let deps = toml[0].replace(
-        codegen_line,
-        &format!(
-            "codegen = {{ path = {:?} }}",
-            root().join("codegen").display().to_string()
-        ),
-    );
+    let runtime_line = "modelc-runtime = { path = \"../modelc/runtime\" }";
+    assert!(toml[0].contains(runtime_line), "{}", toml[0]);
+    let deps = toml[0]
+        .replace(
+            codegen_line,
+            &format!(
+                "codegen = {{ path = {:?} }}",
+                root().join("codegen").display().to_string()
+            ),
+        )
+        .replace(
+            runtime_line,
+            &format!(
+                "modelc-runtime = {{ path = {:?} }}",
+                root().join("runtime").display().to_string()
+            ),
+        );
 
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("readme-crate");
     std::fs::create_dir_all(dir.join("src")).unwrap();
