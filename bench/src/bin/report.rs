@@ -180,6 +180,9 @@ fn shipped(stem: &str) -> Option<ShippedStats> {
     })
 }
 
+/// The heading of `BENCHMARKS.md`'s section that `bench/cortex-m/run.sh` writes.
+const MCU_SECTION: &str = "## Microcontrollers (Cortex-M, QEMU)";
+
 fn main() {
     let all = std::env::args().any(|a| a == "--all");
     let root = workspace_root();
@@ -742,6 +745,17 @@ fn main() {
          generation times of table 2. We did not run SymPy or CasADi.\n"
     );
     let out = root.join("BENCHMARKS.md");
+    // the microcontroller section is written by `bench/cortex-m/run.sh`
+    // (QEMU, outside this report): keep it as it is
+    if let Some(mcu) = std::fs::read_to_string(&out)
+        .ok()
+        .and_then(|old| old.find(MCU_SECTION).map(|at| old[at..].to_string()))
+    {
+        if !md.ends_with("\n\n") {
+            md.push('\n');
+        }
+        md.push_str(&mcu);
+    }
     match std::fs::write(&out, md) {
         Ok(()) => eprintln!("[report] wrote {}", out.display()),
         Err(e) => {
