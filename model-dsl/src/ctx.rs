@@ -4,7 +4,7 @@
 use crate::diag::Diag;
 use crate::ir::{Expr, JointId, Param, ParamId, Units};
 use crate::names::{
-    control_character, describe_char, ident, is_control_char, rename_hint, symbol_problem, RESERVED_NAMES,
+    control_character, describe_char, ident, is_control_char, is_keyword, rename_hint, symbol_problem, RESERVED_NAMES,
 };
 use crate::raw::Spanned;
 use crate::units::Dim;
@@ -92,7 +92,10 @@ impl<'a> Ctx<'a> {
             // Uses of the name stay quiet: the name is the error.
             self.syms.insert(name.to_string(), (Sym::Poisoned, span.clone()));
             let id = ident(name);
-            let label = if id != name {
+            let lower = name.to_ascii_lowercase();
+            let label = if is_keyword(&lower) && lower != name {
+                format!("`{lower}`: {problem}")
+            } else if RESERVED_NAMES.contains(&id.as_str()) && id != name && !name.chars().all(|c| c == '_') {
                 format!("`{id}` in generated code: {problem}")
             } else {
                 problem.to_string()
@@ -101,8 +104,8 @@ impl<'a> Ctx<'a> {
                 Diag::new(format!("{what} name `{name}` cannot be used in generated code"))
                     .at(span, label)
                     .note(format!(
-                        "joints and parameters become lower-case Rust identifiers, which must not be Rust keywords, `_`, \
-                         or names the generated functions use ({})",
+                        "joints and parameters become lower-case Rust identifiers (`_` at the ends and in runs dropped), \
+                         which must not be Rust keywords, `_`, or names the generated functions use ({})",
                         RESERVED_NAMES.join(", ")
                     ))
                     .help(format!("rename it, e.g. `{}`", rename_hint(name))),

@@ -8,7 +8,7 @@
 use crate::ctx::Ctx;
 use crate::diag::Diag;
 use crate::ir::{DhConvention, Expr, Frame, FrameId, Joint, Rotation, Transform};
-use crate::names::{did_you_mean, ident};
+use crate::names::{did_you_mean, frame_ident};
 use crate::numeric::{Field, Value};
 use crate::raw::{Checked, Entries, RawChain, RawFrame, RawInertia, RawRow, RawSoft, Spanned};
 use crate::units::FieldKind;
@@ -191,7 +191,7 @@ pub(crate) fn lower(
             dup[i] = true;
         } else {
             index.insert(d.name.clone(), i);
-            let id = ident(&d.name);
+            let id = frame_ident(&d.name);
             if let Some(&p) = idents.get(&id) {
                 cx.push(
                     Diag::new(format!(
@@ -201,8 +201,8 @@ pub(crate) fn lower(
                     .at(d.name_span.clone(), format!("`{id}` in function names"))
                     .also(decls[p].name_span.clone(), format!("also `{id}`"))
                     .note(format!(
-                        "generated functions are named after frames with letters lower-cased and other characters \
-                         replaced by `_` (`fk_{id}`, `jacobian_{id}`, ...)"
+                        "generated functions are named after frames with ASCII letters lower-cased, other letters and \
+                         digits as `u<hex>` and every run of other characters as one `_` (`fk_{id}`, `jacobian_{id}`, ...)"
                     ))
                     .help("rename one of the frames"),
                 );

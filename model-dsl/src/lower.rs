@@ -4,7 +4,7 @@ use crate::ctx::Ctx;
 use crate::diag::Diag;
 use crate::ir::{AngleUnit, Expr, LengthUnit, Model, Precision, Units};
 use crate::names::{
-    control_character, describe_char, did_you_mean, ident, module_name, module_name_problem, rename_hint,
+    control_character, describe_char, did_you_mean, ident, module_name, module_name_problem, rate_ident, rename_hint,
 };
 use crate::numeric::Field;
 use crate::raw::{Checked, RawFile, RawModel, Spanned};
@@ -209,7 +209,7 @@ fn symbol_clashes(cx: &mut Ctx) {
                     ))
                     .at(span.clone(), format!("`{id}` in generated code"))
                     .also(other_span.clone(), format!("also `{id}`"))
-                    .note("generated code lower-cases joint and parameter names, and they share one namespace there")
+                    .note("generated code lower-cases joint and parameter names and drops `_` at their ends and in runs (`a__b` is `a_b`), and they share one namespace there")
                     .help("rename one of them"),
                 );
             }
@@ -218,31 +218,27 @@ fn symbol_clashes(cx: &mut Ctx) {
             }
         }
     }
-    let joints: HashMap<String, usize> = names
+    // the identifiers of every joint's velocity and acceleration
+    let rates: HashMap<String, (usize, &str)> = names
         .iter()
         .enumerate()
         .filter(|(_, n)| n.2 == "joint")
-        .map(|(i, n)| (ident(&n.0), i))
+        .flat_map(|(i, n)| {
+            let id = ident(&n.0);
+            [("dd", "acceleration"), ("d", "velocity")].map(|(suffix, rate)| (rate_ident(&id, suffix), (i, rate)))
+        })
         .collect();
     for (name, span, what) in &names {
         let id = ident(name);
-        let rate = [("_dd", "acceleration"), ("_d", "velocity")]
-            .into_iter()
-            .find_map(|(suffix, rate)| {
-                id.strip_suffix(suffix)
-                    .and_then(|stem| joints.get(stem))
-                    .map(|&j| (rate, suffix, j))
-            });
-        if let Some((rate, suffix, j)) = rate {
+        if let Some(&(j, rate)) = rates.get(&id) {
             let (joint, joint_span, _) = &names[j];
-            let stem = ident(joint);
             diags.push(
                 Diag::new(format!(
                     "{what} name `{name}` is the name of the {rate} of joint `{joint}`"
                 ))
                 .at(
                     span.clone(),
-                    format!("`{stem}{suffix}` is the {rate} of `{joint}` in generated code"),
+                    format!("`{id}` is the {rate} of `{joint}` in generated code"),
                 )
                 .also(joint_span.clone(), "the joint")
                 .note("generated code names the velocity of joint `x` `x_d` and its acceleration `x_dd`")

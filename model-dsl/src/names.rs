@@ -28,47 +28,123 @@
 //!
 //! **Joints and parameters → identifiers.** A joint or parameter name is
 //! an expression name (`[A-Za-z_][A-Za-z0-9_]*`, not `pi`); in generated
-//! code it is [`ident`] of the name, i.e. lower-cased (`J11` → `j11`). The
-//! identifier must not be a Rust keyword (`type`, `fn`, `Self` → `self`,
-//! ...), `_`, or one of [`RESERVED_NAMES`], the generator's argument and
-//! item names (`q`, `qd`, `qdd`, `tau`, `wrench`, `p`, `arc`, `lengths`,
-//! `dp`, `lambda`, `pressure`, `tensions`, `force`, `libm`, `u`). Joints and parameters share one
-//! namespace: two of them must not have the same identifier (`J1`, `j1`),
-//! and none may be called like the velocity `<joint>_d` or acceleration
-//! `<joint>_dd` of a joint (by identifier: `q1_d`, `Q1_DD`). This holds for
+//! code it is [`ident`] of the name: lower-cased, runs of `_` collapsed to
+//! one and `_` at the ends dropped (`J11` → `j11`, `_x` → `x`, `a__b` →
+//! `a_b`), so every identifier is lint-clean snake_case. The name
+//! lower-cased must not be a Rust keyword (`type`, `fn`, `Self`, ...) and
+//! the name must not be only `_`; a name whose identifier would otherwise
+//! be a keyword keeps one `_` behind it (`type_` → `type_`, `Self_` →
+//! `self_`). The identifier must not be one of [`RESERVED_NAMES`], the
+//! generator's argument and item names (`q`, `qd`, `qdd`, `tau`, `wrench`,
+//! `p`, `arc`, `lengths`, `dp`, `lambda`, `pressure`, `tensions`, `force`,
+//! `libm`, `u`; also `Q`, `_q`, `q_`). Joints and parameters share one
+//! namespace: two of them must not have the same identifier (`J1`, `j1`;
+//! `a_b`, `a__b`), and none may have the identifier of the velocity
+//! `<joint>_d` or acceleration `<joint>_dd` of a joint ([`rate_ident`]:
+//! `q1_d`, `Q1_DD`; the velocity of `type_` is `type_d`). This holds for
 //! every parameter, runtime or not, since a build script may make any
-//! parameter runtime.
+//! parameter runtime. Every hint `check` prints for a rejected name
+//! ([`rename_hint`]: `type` → `type_1`) is itself accepted.
 //!
 //! **Frames → function names.** A frame name is free text (no control
 //! characters, not empty, not `base`); generated functions are named
-//! `<kernel>_<ident(frame)>` (`fk_link_2` for `link.2`). Two frames must not
-//! have the same identifier (`a-b` and `a_b`, `Link2` and `link2`).
+//! `<kernel>_<frame_ident(frame)>` ([`frame_ident`]: `fk_link_2` for
+//! `link.2`, `fk_tip` for `_tip`, `fk_glied_u3b1` for `Glied α`,
+//! `fk_u673a_u5668` for `机器`). Two frames must not have the same
+//! identifier (`a-b` and `a_b`, `Link2` and `link2`, `a  b` and `a b`).
+//!
+//! **Stability.** Names made of ASCII letters, digits and single inner
+//! `_` (all shipped models) map as they always did; only names that used
+//! to give identifiers with `__` runs, `_` at an end or non-ASCII letters
+//! map differently.
 //!
 //! A name that breaks a rule is an error located at the name, with a hint;
-//! names are never escaped or renamed silently.
+//! names are never escaped or renamed silently beyond this mapping.
 
-/// A Rust identifier for a name from a model file: ASCII letters and digits
-/// lower-cased, every other character (each char, not each byte) replaced
-/// by `_`, and `q` put in front when the result is empty or starts with a
-/// digit. `J11` → `j11`, `link.2` → `link_2`, `2nd` → `q2nd`.
+/// A Rust identifier for a name from a model file, always lint-clean
+/// snake_case (no upper-case letters, no `__`, no leading `_`):
 ///
-/// This is exactly the mangling of the code generator; generated code for
-/// existing models depends on it, so it never changes.
+/// * ASCII letters and digits are kept, letters lower-cased;
+/// * every other letter or digit (`char::is_alphanumeric`) becomes its own
+///   piece `u<hex>`, its code point in lower-case hex (`α` → `u3b1`, `机` →
+///   `u673a`), so `Glied α` and `Glied β` stay apart;
+/// * every run of anything else (`_`, `-`, `.`, `/`, spaces, other
+///   symbols) separates pieces, which are joined by one `_`; nothing is
+///   left at the ends;
+/// * `q` goes in front when the result is empty or starts with a digit;
+/// * a `_` goes behind when the result is a Rust keyword ([`KEYWORDS`]).
+///
+/// `J11` → `j11`, `link.2` → `link_2`, `_tip` → `tip`, `a  b` → `a_b`,
+/// `link (2)` → `link_2`, `2nd` → `q2nd`, `Glied α` → `glied_u3b1`,
+/// `type_` → `type_`, `Self_` → `self_`.
+///
+/// This is the mangling of the code generator. Names of ASCII letters,
+/// digits and single inner `_` map as they always did (lower-cased), so
+/// generated code for such models does not change; only names that used to
+/// give identifiers with `__` runs or `_` at an end map differently. Names
+/// that are joined to other pieces (`<joint>_d`, `<kernel>_<frame>`) are
+/// joined with [`join`], which never makes a `__`.
 pub fn ident(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
+    let mut s = String::new();
+    let mut sep = false;
+    let piece = |s: &mut String, sep: &mut bool, text: &str| {
+        if *sep && !s.is_empty() {
+            s.push('_');
+        }
+        *sep = false;
+        s.push_str(text);
+    };
+    for c in name.chars() {
+        if c.is_ascii_alphanumeric() {
+            let mut b = [0u8; 4];
+            piece(&mut s, &mut sep, c.to_ascii_lowercase().encode_utf8(&mut b));
+        } else if c.is_alphanumeric() {
+            sep = true;
+            piece(&mut s, &mut sep, &format!("u{:x}", c as u32));
+            sep = true;
+        } else {
+            sep = true;
+        }
+    }
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, 'q');
     }
+    if is_keyword(&s) {
+        s.push('_');
+    }
     s
+}
+
+/// The piece of generated function names that stands for a frame
+/// (`fk_<frame>`): [`ident`] without the `_` behind a keyword, since it
+/// always follows a kernel's name (`type` → `type`, `fk_type`). Never
+/// ends with `_`.
+pub fn frame_ident(name: &str) -> String {
+    let mut s = ident(name);
+    if s.ends_with('_') {
+        s.pop();
+    }
+    s
+}
+
+/// Join identifier pieces with `_`, never making a `__`: a piece's
+/// trailing `_` (a keyword's escape, `type_`) is the separator.
+/// `join(&["type_", "d"])` → `type_d`, `join(&["fk", "tip"])` → `fk_tip`.
+/// The last piece keeps its trailing `_`.
+pub fn join(pieces: &[&str]) -> String {
+    let n = pieces.len();
+    pieces
+        .iter()
+        .enumerate()
+        .map(|(i, p)| if i + 1 < n { p.trim_end_matches('_') } else { p })
+        .collect::<Vec<_>>()
+        .join("_")
+}
+
+/// The identifier of the velocity (`rate` = `"d"`) or acceleration
+/// (`"dd"`) of a coordinate with identifier `id`: `q1_d`, `type_dd`.
+pub fn rate_ident(id: &str, rate: &str) -> String {
+    join(&[id, rate])
 }
 
 /// Rust's strict keywords (all editions, including the 2018 `async`,
@@ -149,27 +225,36 @@ pub fn module_name_problem(name: &str) -> Option<&'static str> {
     None
 }
 
-/// Why a joint or parameter name cannot be used in generated code, judged
-/// by its [`ident`] (`None`: it can). Assumes `name` is already a valid
-/// expression name (`[A-Za-z_][A-Za-z0-9_]*`).
+/// Why a joint or parameter name cannot be used in generated code
+/// (`None`: it can). Assumes `name` is already a valid expression name
+/// (`[A-Za-z_][A-Za-z0-9_]*`). The name, lower-cased, must not be a Rust
+/// keyword (`type`, `Fn`, `Self`; `type_` is fine, its identifier is
+/// `type_`) or `_` alone, and its [`ident`] must not be one of
+/// [`RESERVED_NAMES`] (`q`, but also `Q`, `_q` and `q_`).
 pub fn symbol_problem(name: &str) -> Option<&'static str> {
-    let id = ident(name);
-    if id == "_" {
-        return Some("`_` alone is not an identifier");
+    if name.chars().all(|c| c == '_') {
+        return Some("it has no letter or digit");
     }
-    if is_keyword(&id) {
+    if is_keyword(&name.to_ascii_lowercase()) {
         return Some("it is a Rust keyword");
     }
-    if RESERVED_NAMES.contains(&id.as_str()) {
+    if RESERVED_NAMES.contains(&ident(name).as_str()) {
         return Some("the generated functions use this name (for an argument or item)");
     }
     None
 }
 
 /// A close alternative for a rejected joint or parameter name, for hints:
-/// the name with `_` appended (`type` → `type_`).
+/// its [`ident`] (without a keyword's `_`) with `_1` (`_2`, ...) appended,
+/// the first that [`symbol_problem`] accepts (`type` → `type_1`, `libm` →
+/// `libm_1`, `_` → `q_1`).
 pub fn rename_hint(name: &str) -> String {
-    format!("{name}_")
+    let id = ident(name);
+    let base = id.trim_end_matches('_');
+    (1..)
+        .map(|k| format!("{base}_{k}"))
+        .find(|n| symbol_problem(n).is_none() && identifier_problem(n).is_none())
+        .expect("some suffix works")
 }
 
 /// Derive a snake_case Rust module name from a model name:
@@ -359,8 +444,26 @@ mod tests {
         assert_eq!(ident("Joint-1"), "joint_1");
         assert_eq!(ident("2nd"), "q2nd");
         assert_eq!(ident(""), "q");
-        assert_eq!(ident("Glied α"), "glied__");
-        assert_eq!(ident("Self"), "self");
+        assert_eq!(ident("Glied α"), "glied_u3b1");
+        assert_eq!(ident("Glied β"), "glied_u3b2");
+        assert_eq!(ident("Self"), "self_");
+        assert_eq!(ident("Self_"), "self_");
+        assert_eq!(ident("type_"), "type_");
+        assert_eq!(ident("_tip"), "tip");
+        assert_eq!(ident("link (2)"), "link_2");
+        assert_eq!(ident("a  b"), "a_b");
+        assert_eq!(ident("a__b_"), "a_b");
+        assert_eq!(ident("机器人"), "u673a_u5668_u4eba");
+        assert_eq!(ident("αb"), "u3b1_b");
+        assert_eq!(ident("tip\u{200f}"), "tip");
+        assert_eq!(ident("__"), "q");
+        assert_eq!(ident("2 nd"), "q2_nd");
+        assert_eq!(frame_ident("type"), "type");
+        assert_eq!(rate_ident("type_", "d"), "type_d");
+        assert_eq!(rate_ident("q1", "dd"), "q1_dd");
+        assert_eq!(join(&["fk", "tip"]), "fk_tip");
+        assert_eq!(join(&["s", "type_", "q2"]), "s_type_q2");
+        assert_eq!(join(&["c", "q2", "type_"]), "c_q2_type_");
     }
 
     #[test]
@@ -391,9 +494,68 @@ mod tests {
             assert!(symbol_problem(bad).is_some(), "{bad}");
         }
         for good in [
-            "type_", "J1", "q1", "qd2", "p1", "_x", "union", "tau_1", "kappa", "pi_2",
+            "type_", "J1", "q1", "qd2", "p1", "_x", "union", "tau_1", "kappa", "pi_2", "Self_", "fn_", "_type",
         ] {
             assert_eq!(symbol_problem(good), None, "{good}");
+        }
+        for bad in ["q_", "_q", "Q", "libm_", "__", "p__"] {
+            assert!(symbol_problem(bad).is_some(), "{bad}");
+        }
+        assert_eq!(rename_hint("type"), "type_1");
+        assert_eq!(rename_hint("libm"), "libm_1");
+        assert_eq!(rename_hint("_"), "q_1");
+        assert_eq!(rename_hint("Self"), "self_1");
+        // every hint is accepted, and lint-clean snake_case
+        for bad in [
+            "type", "Type", "FN", "Self", "self", "_", "__", "qd", "Tau", "P", "lambda", "libm", "libm_", "gen", "q1_d",
+        ] {
+            let h = rename_hint(bad);
+            assert_eq!(symbol_problem(&h), None, "{bad} -> {h}");
+            assert!(lint_clean(&ident(&h)), "{bad} -> {h}");
+        }
+    }
+
+    /// rustc's `non_snake_case` test: no upper case, no `__` once the
+    /// ends' `_` are trimmed.
+    fn lint_clean(id: &str) -> bool {
+        let t = id.trim_matches('_');
+        !t.contains("__") && !t.chars().any(char::is_uppercase) && !id.is_empty()
+    }
+
+    #[test]
+    fn idents_are_lint_clean() {
+        let names = [
+            "_tip",
+            "type_",
+            "Glied α",
+            "link (2)",
+            "a  b",
+            "机器人手",
+            "tip\u{200f}",
+            "fn_",
+            "libm_",
+            "__",
+            "x__y__",
+            "_",
+            "-",
+            "2nd",
+            "ÄÖü",
+            "🤖 arm",
+            "a.b/c-d e",
+        ];
+        for n in names {
+            let id = ident(n);
+            assert!(lint_clean(&id), "{n} -> {id}");
+            assert!(
+                id.is_ascii() && !id.starts_with('_') && identifier_problem(&id).is_none(),
+                "{n} -> {id}"
+            );
+            for k in ["fk", "jacobian"] {
+                let f = join(&[k, &frame_ident(n)]);
+                assert!(lint_clean(&f) && !f.ends_with('_'), "{n} -> {f}");
+            }
+            let d = rate_ident(&id, "d");
+            assert!(lint_clean(&d), "{n} -> {d}");
         }
     }
 

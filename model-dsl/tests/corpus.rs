@@ -76,7 +76,7 @@ fn adversarial_but_valid_names() {
     let frames: Vec<&str> = m.frames.iter().map(|f| f.name.as_str()).collect();
     assert_eq!(frames, ["Joint-1", "link.2", "Glied α", "2nd tip"]);
     let idents: Vec<String> = frames.iter().map(|f| model_dsl::names::ident(f)).collect();
-    assert_eq!(idents, ["joint_1", "link_2", "glied__", "q2nd_tip"]);
+    assert_eq!(idents, ["joint_1", "link_2", "glied_u3b1", "q2nd_tip"]);
     assert!(m.description.contains("机器人手, 🤖"));
     assert!(m.description.contains("\n\tTabs"));
     assert!(m.params.iter().any(|p| p.name == "type_" && p.doc.contains("Länge")));

@@ -14,7 +14,7 @@ const FRICTION: &str = "Coulomb friction `coulomb sign(qd)` contributes nothing 
 fn tau_syms(cx: &mut Ctx, low: &Lowering) -> Vec<SymId> {
     low.q_names
         .iter()
-        .map(|q| cx.internal_symbol(&format!("{q}_tau")))
+        .map(|q| cx.internal_symbol(&model_dsl::names::join(&[q, "tau"])))
         .collect()
 }
 

@@ -169,7 +169,7 @@ pub(crate) fn kernels(
         let tau_syms: Vec<SymId> = low
             .q_names
             .iter()
-            .map(|q| cx.internal_symbol(&format!("{q}_tau")))
+            .map(|q| cx.internal_symbol(&model_dsl::names::join(&[q, "tau"])))
             .collect();
         let (stages, x, reports) = dy.forward_dynamics(cx, low, &tau_syms);
         let how: Vec<String> = reports.iter().map(|r| r.to_string()).collect();

@@ -100,7 +100,7 @@ pub(crate) fn kernels(
             let syms: Vec<SymId> = low
                 .q_names
                 .iter()
-                .map(|q| cx.internal_symbol(&format!("{q}_tau")))
+                .map(|q| cx.internal_symbol(&model_dsl::names::join(&[q, "tau"])))
                 .collect();
             let f = syms.iter().map(|&s| cx.sym_expr(s)).collect();
             (

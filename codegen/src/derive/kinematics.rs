@@ -8,7 +8,7 @@ use super::ArgSet;
 use crate::kernel::choice::Report;
 use crate::kernel::{Arg, Choice, Kernel, Shape, Staged};
 use crate::mechanics::kinematics::Kinematics;
-use crate::mechanics::lower::{ident, Lowering};
+use crate::mechanics::lower::{frame_ident, Lowering};
 use crate::mechanics::staged_kin;
 use crate::sym::{Ctx, Id, SymId};
 use model_dsl::FrameId;
@@ -54,7 +54,7 @@ fn jacobian_rate_kernels(
 ) {
     let n = low.n();
     let fname = &low.model.frames[f.0].name;
-    let id = ident(fname);
+    let id = frame_ident(fname);
     let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
     let staged = staged_kin::geometric_jacobian(cx, low, kin, n, f.0);
     let seeds: Vec<(SymId, Id)> = (0..n).map(|i| (low.q[i], qd[i])).collect();
@@ -155,7 +155,7 @@ fn frame_kernel(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ki
     let model = low.model;
     let n = low.n();
     let fname = &model.frames[f.0].name;
-    let id = ident(fname);
+    let id = frame_ident(fname);
     let (report, body) = match kind {
         Kind::Fk => {
             let t = kin.transform(cx, f);

@@ -7,7 +7,7 @@ use super::ArgSet;
 use crate::kernel::{Arg, Kernel, Shape, Stage, Staged};
 use crate::mechanics::kinematics::Kinematics;
 use crate::mechanics::linalg::Pose;
-use crate::mechanics::lower::{ident, Lowering};
+use crate::mechanics::lower::{frame_ident, Lowering};
 use crate::mechanics::{dls, soft_actuation, soft_kinematics};
 use crate::sym::{Ctx, Id, SymId};
 use model_dsl::Transform;
@@ -27,7 +27,7 @@ pub(crate) fn shape_and_actuation_kernels(
         let Transform::Soft(seg) = &frame.transform else {
             continue;
         };
-        let fname = ident(&frame.name);
+        let fname = frame_ident(&frame.name);
         let s_sym = cx.internal_symbol("s_arc");
         let s = cx.sym_expr(s_sym);
         let piece = soft_kinematics::arc_pose(cx, low, seg, Some(s));
@@ -168,7 +168,7 @@ fn pressure_config_kernel(
     if seg.chambers.is_empty() {
         return None;
     }
-    let fname = ident(name);
+    let fname = frame_ident(name);
     let syms: Vec<SymId> = (1..=seg.chambers.len())
         .map(|k| cx.internal_symbol(&format!("p_{fname}_{k}")))
         .collect();
@@ -241,7 +241,7 @@ fn tube_curvature_kernel(
     let b2 = cx.add(bx2, by2);
     let kappa = cx.sqrt(b2);
     let phi = cx.atan2(by, bx);
-    let fname = ident(name);
+    let fname = frame_ident(name);
     Some(Kernel {
         name: format!("tube_curvature_{fname}"),
         summary: format!("Resulting curvature of the concentric tubes of segment `{name}`."),
@@ -279,7 +279,7 @@ pub(crate) fn pressure_forces_kernel(cx: &mut Ctx, low: &Lowering, set: &ArgSet)
         let Transform::Soft(seg) = &frame.transform else {
             continue;
         };
-        let fname = ident(&frame.name);
+        let fname = frame_ident(&frame.name);
         for (k, c) in seg.chambers.iter().enumerate() {
             let s = cx.internal_symbol(&format!("p_{fname}_{}", k + 1));
             syms.push(s);
@@ -349,7 +349,7 @@ fn cable_inverse_kernel(
     let syms: Vec<SymId> = (1..=3).map(|i| cx.internal_symbol(&format!("l{i}_cable"))).collect();
     let l: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
     let [kappa, phi, mean] = soft_actuation::three_cable_inverse(cx, low, seg, &l);
-    let fname = ident(name);
+    let fname = frame_ident(name);
     Some(Kernel {
         name: format!("cable_inverse_{fname}"),
         summary: format!(
@@ -399,7 +399,7 @@ fn cable_inverse_jacobians(
         return vec![];
     };
     let syms = syms.clone();
-    let fname = ident(name);
+    let fname = frame_ident(name);
     // J_spec
     let jspec: Vec<Id> = inverse
         .exprs
@@ -495,7 +495,7 @@ fn cable_step_kernel(
     m: usize,
 ) -> Kernel {
     let n = low.n();
-    let fname = ident(name);
+    let fname = frame_ident(name);
     let (
         _,
         Staged {

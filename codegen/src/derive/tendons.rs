@@ -5,7 +5,7 @@
 use super::ArgSet;
 use crate::kernel::{Arg, Kernel, Shape, Stage};
 use crate::mechanics::kinematics::Kinematics;
-use crate::mechanics::lower::{ident, Lowering};
+use crate::mechanics::lower::{frame_ident, Lowering};
 use crate::mechanics::{tendons, tension};
 use crate::sym::{Ctx, Id, SymId};
 
@@ -137,7 +137,7 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         let jv: Vec<Id> = body.values[..3 * n].to_vec();
         let res = tension::tensions(cx, &mut stages, &rates, &jv, &pre, n, m);
         let fname = &model.frames[f.0].name;
-        let id = ident(fname);
+        let id = frame_ident(fname);
         let layout = if m == n {
             format!(
                 "Returns `[T (m = {m}), slack, regular]`: the tensions `T = A^-1 J_v^T F` (N, by the adjugate), \

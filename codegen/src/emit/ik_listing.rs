@@ -23,7 +23,7 @@ pub(crate) fn finger_iks(model: &Model, iks: &[ClosedFormIk]) -> String {
 
 fn planar_ik(s: &mut String, model: &Model, ik: &PlanarIk) {
     let frame = &model.frames[ik.frame.0].name;
-    let id = model_dsl::names::ident(frame);
+    let id = model_dsl::names::frame_ident(frame);
     let j: Vec<&str> = ik.joints.iter().map(|j| model.joints[j.0].name.as_str()).collect();
     let _ = writeln!(s, "## ik_{id}  (closed form, planar: 2 solutions)");
     comment(
@@ -65,7 +65,7 @@ fn planar_ik(s: &mut String, model: &Model, ik: &PlanarIk) {
 
 fn finger_ik(s: &mut String, model: &Model, ik: &FingerIk) {
     let frame = &model.frames[ik.frame.0].name;
-    let id = model_dsl::names::ident(frame);
+    let id = model_dsl::names::frame_ident(frame);
     let j: Vec<&str> = ik.joints.iter().map(|j| model.joints[j.0].name.as_str()).collect();
     let _ = writeln!(s, "## ik_{id}  (closed form: 4 solutions)");
     comment(

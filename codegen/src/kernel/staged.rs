@@ -82,7 +82,7 @@ impl Staged {
                         let s = if bound.insert(s) {
                             s
                         } else {
-                            let fresh = cx.internal_symbol(&format!("{}_{p}", cx.sym_name(s)));
+                            let fresh = cx.internal_symbol(&model_dsl::names::join(&[cx.sym_name(s), &p.to_string()]));
                             map.insert(s, cx.sym_expr(fresh));
                             bound.insert(fresh);
                             fresh

@@ -3,7 +3,7 @@
 //! constants for everything else.
 
 use crate::sym::{Ctx, Id, Num, SymId};
-pub(crate) use model_dsl::names::ident;
+pub(crate) use model_dsl::names::{frame_ident, ident};
 use model_dsl::{Expr, JointId, Model, Quantity};
 
 /// The symbols of a model and the value of every joint in terms of them.
@@ -26,8 +26,14 @@ impl<'m> Lowering<'m> {
         let ind = model.independent_joints();
         let q_names: Vec<String> = ind.iter().map(|j| ident(&model.joints[j.0].name)).collect();
         let q: Vec<SymId> = q_names.iter().map(|n| cx.symbol(n)).collect();
-        let qd: Vec<SymId> = q_names.iter().map(|n| cx.symbol(&format!("{n}_d"))).collect();
-        let qdd: Vec<SymId> = q_names.iter().map(|n| cx.symbol(&format!("{n}_dd"))).collect();
+        let qd: Vec<SymId> = q_names
+            .iter()
+            .map(|n| cx.symbol(&model_dsl::names::rate_ident(n, "d")))
+            .collect();
+        let qdd: Vec<SymId> = q_names
+            .iter()
+            .map(|n| cx.symbol(&model_dsl::names::rate_ident(n, "dd")))
+            .collect();
         let param_syms = model
             .params
             .iter()
@@ -109,7 +115,7 @@ impl<'m> Lowering<'m> {
 
     /// The Rust identifiers of the model's frames (for naming bound intermediates).
     pub fn frame_names(&self) -> Vec<String> {
-        self.model.frames.iter().map(|f| ident(&f.name)).collect()
+        self.model.frames.iter().map(|f| frame_ident(&f.name)).collect()
     }
 
     /// Lower three expressions.

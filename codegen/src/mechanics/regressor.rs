@@ -164,7 +164,7 @@ impl Regressor {
                     continue;
                 }
                 drives.push((params.len(), k, kind));
-                let s = cx.internal_symbol(&format!("pi_{}_{tag}", low.q_names[k]));
+                let s = cx.internal_symbol(&model_dsl::names::join(&["pi", &low.q_names[k], tag]));
                 let mut col = vec![cx.zero(); n];
                 col[k] = x;
                 cols.push(col);

@@ -149,7 +149,7 @@ fn ik_doc(model: &Model, ik: &FingerIk, float: Precision) -> Vec<String> {
 
 /// `ik_<ident>(target) -> [IkSolution; 4]`.
 fn ik_function(model: &Model, ik: &FingerIk, float: Precision) -> Result<TokenStream, EmitError> {
-    let ident = model_dsl::names::ident(&model.frames[ik.frame.0].name);
+    let ident = model_dsl::names::frame_ident(&model.frames[ik.frame.0].name);
     let ident = ident.as_str();
     let doc = doc_attrs(&ik_doc(model, ik, float));
     let lit = |what: &str, v: f64| {

@@ -34,7 +34,7 @@ pub fn numeric_ik_frames(model: &Model, cx: &Ctx, kernels: &[Kernel], n: usize) 
         .iter()
         .map(|&f| {
             let name = model.frames[f.0].name.clone();
-            let ident = model_dsl::names::ident(&name);
+            let ident = model_dsl::names::frame_ident(&name);
             let jac = format!("jacobian_{ident}");
             let moving = kernels.iter().find(|k| k.name == jac).map_or(n, |k| {
                 (0..n)

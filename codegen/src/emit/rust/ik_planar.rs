@@ -78,7 +78,7 @@ fn planar_doc(model: &Model, ik: &PlanarIk, float: Precision) -> Vec<String> {
 
 /// `ik_<ident>(target, plane_tol) -> IkPlanar`.
 pub(super) fn planar_function(model: &Model, ik: &PlanarIk, float: Precision) -> Result<TokenStream, EmitError> {
-    let ident = model_dsl::names::ident(&model.frames[ik.frame.0].name);
+    let ident = model_dsl::names::frame_ident(&model.frames[ik.frame.0].name);
     let ident = ident.as_str();
     let doc = doc_attrs(&planar_doc(model, ik, float));
     let err = |what: &str, value: f64| EmitError {

@@ -42,7 +42,7 @@ fn trig_stem(cx: &Ctx, syms: &HashMap<SymId, String>, x: Id) -> Option<String> {
                 _ => None,
             })
             .collect::<Option<Vec<&str>>>()
-            .map(|v| v.join("_")),
+            .map(|v| model_dsl::names::join(&v)),
         _ => None,
     }
 }
