@@ -336,6 +336,11 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         let modname = format_ident!("{}", rust::float_name(float));
         let params = params_struct(&d, float).map_err(emit_err)?;
         let n = proc_macro2::Literal::usize_unsuffixed(d.low.n());
+        // the coordinates' names outside the model (a URDF's joint names), as string literals
+        let joint_names = model
+            .independent_joints()
+            .into_iter()
+            .map(|j| proc_macro2::Literal::string(model.joints[j.0].external_name()));
         let fns = d
             .kernels
             .iter()
@@ -366,6 +371,9 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
                 #special
                 /// Number of generalized coordinates.
                 pub const N: usize = #n;
+                /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+                /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+                pub const JOINT_NAMES: [&str; N] = [#(#joint_names),*];
                 #params
                 #(#fns)*
                 #ik_fns

@@ -98,6 +98,12 @@ fn main() {
             same("mass_matrix", ma[r], mb[r]);
         }
     }
+    // the coordinates' names as the URDF and the model file write them
+    assert_eq!(
+        corpus::urdf_ros_names::f64::JOINT_NAMES,
+        ["joint_0.0", "joint_1.0", "arm/joint.2", "2nd wrist \"roll\" \\ 4"]
+    );
+    assert_eq!(corpus::nasty_names::f64::JOINT_NAMES, ["type_", "fn_", "x__y_", "_z"]);
     println!("ok");
 }
 "#,

@@ -28,6 +28,7 @@ fn joint(name: &str) -> Joint {
         viscous: None,
         coulomb: None,
         rotor_inertia: None,
+        urdf_name: None,
     }
 }
 

@@ -21,6 +21,9 @@
 pub mod f64 {
     /// Number of generalized coordinates.
     pub const N: usize = 4;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
     /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
@@ -995,6 +998,9 @@ pub mod f64 {
 pub mod f32 {
     /// Number of generalized coordinates.
     pub const N: usize = 4;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
     /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {

@@ -19,6 +19,9 @@
 pub mod f64 {
     /// Number of generalized coordinates.
     pub const N: usize = 1;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["th"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
     /// Returns `M` (1 x 1). Positive definite where the kinetic energy is positive for every nonzero velocity.
@@ -256,6 +259,9 @@ pub mod f64 {
 pub mod f32 {
     /// Number of generalized coordinates.
     pub const N: usize = 1;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["th"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
     /// Returns `M` (1 x 1). Positive definite where the kinetic energy is positive for every nonzero velocity.

@@ -22,6 +22,9 @@
 pub mod f64 {
     /// Number of generalized coordinates.
     pub const N: usize = 2;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["q1", "q2"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
     /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
@@ -294,6 +297,9 @@ pub mod f64 {
 pub mod f32 {
     /// Number of generalized coordinates.
     pub const N: usize = 2;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["q1", "q2"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
     /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.

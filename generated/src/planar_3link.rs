@@ -27,6 +27,9 @@
 pub mod f64 {
     /// Number of generalized coordinates.
     pub const N: usize = 3;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["phi1", "phi2", "phi3"];
     /// Forward kinematics of frame `link1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
@@ -585,6 +588,9 @@ pub mod f64 {
 pub mod f32 {
     /// Number of generalized coordinates.
     pub const N: usize = 3;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["phi1", "phi2", "phi3"];
     /// Forward kinematics of frame `link1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.

@@ -37,6 +37,9 @@
 pub mod f64 {
     /// Number of generalized coordinates.
     pub const N: usize = 6;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["q1", "q2", "q3", "q4", "q5", "q6"];
     /// Forward kinematics of frame `link6`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
@@ -11605,6 +11608,9 @@ pub mod f64 {
 pub mod f32 {
     /// Number of generalized coordinates.
     pub const N: usize = 6;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["q1", "q2", "q3", "q4", "q5", "q6"];
     /// Forward kinematics of frame `link6`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.

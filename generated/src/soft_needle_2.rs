@@ -20,6 +20,9 @@ pub mod f64 {
     use super::special::f64::{sphj0, sphj1};
     /// Number of generalized coordinates.
     pub const N: usize = 4;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1", "kappa2", "phi2"];
     /// Forward kinematics of frame `section1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
@@ -296,6 +299,9 @@ pub mod f32 {
     use super::special::f32::{sphj0, sphj1};
     /// Number of generalized coordinates.
     pub const N: usize = 4;
+    /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+    /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+    pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1", "kappa2", "phi2"];
     /// Forward kinematics of frame `section1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.

@@ -267,6 +267,19 @@ pub struct Joint {
     pub coulomb: Option<Expr>,
     /// Reflected rotor inertia added to the mass-matrix diagonal (kg m^2 or kg).
     pub rotor_inertia: Option<Expr>,
+    /// The joint's name outside the model file when it differs from
+    /// `name` (`urdf_name`): the URDF joint name it was imported from, such
+    /// as `joint_0.0` for the coordinate `joint_0_0`. Generated modules list
+    /// it in `JOINT_NAMES` ([`Joint::external_name`]).
+    pub urdf_name: Option<String>,
+}
+
+impl Joint {
+    /// The name other software knows the joint by: `urdf_name` if given,
+    /// else `name`.
+    pub fn external_name(&self) -> &str {
+        self.urdf_name.as_deref().unwrap_or(&self.name)
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -89,6 +89,7 @@ pub(crate) fn lower(cx: &mut Ctx, raw: Option<&RawJoints>) -> Vec<Joint> {
             viscous: None,
             coulomb: None,
             rotor_inertia: None,
+            urdf_name: None,
         };
         let mut coupling = None;
         if let Some(t) = table {
@@ -110,6 +111,17 @@ pub(crate) fn lower(cx: &mut Ctx, raw: Option<&RawJoints>) -> Vec<Joint> {
             j.viscous = nonneg(cx, &t.viscous, "viscous", visc, &coupled);
             j.coulomb = nonneg(cx, &t.coulomb, "coulomb", coul, &coupled);
             j.rotor_inertia = nonneg(cx, &t.rotor_inertia, "rotor_inertia", rot, &coupled);
+            if let Some(u) = &t.urdf_name {
+                if u.get_ref().is_empty() {
+                    cx.push(
+                        Diag::new("empty `urdf_name`")
+                            .at(u.span(), "no name")
+                            .help("remove it, or give the joint's URDF name"),
+                    );
+                } else if cx.name_is_clean(u.get_ref(), u.span(), "URDF joint") {
+                    j.urdf_name = Some(u.get_ref().clone());
+                }
+            }
         }
         joints.push(j);
         couplings.push(coupling);

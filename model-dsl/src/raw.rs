@@ -267,6 +267,7 @@ pub(crate) struct RawJoint {
     pub viscous: Option<Num>,
     pub coulomb: Option<Num>,
     pub rotor_inertia: Option<Num>,
+    pub urdf_name: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -248,3 +248,83 @@ fn the_urdf_part_means_the_same_in_a_file_of_mm_and_degrees() {
     assert_eq!(yaw.eval_const(&m), std::f64::consts::FRAC_PI_2);
     assert!(format!("{yaw:?}").contains("Pi"), "{yaw:?}");
 }
+
+/// Names as published URDFs write them are imported unedited: a fixed
+/// joint's name is never a coordinate, a movable joint's coordinate is its
+/// name mangled like every name of generated code (`joint_0.0` →
+/// `joint_0_0`), and the model keeps the URDF name (`urdf_name`).
+#[test]
+fn published_joint_names_become_coordinates() {
+    let src = r#"<?xml version="1.0"?>
+<robot name="names">
+  <link name="base_link"/>
+  <link name="base-plate.0"/>
+  <link name="l.1"/>
+  <link name="l-2"/>
+  <link name="l3"/>
+  <link name="l4"/>
+  <joint name="base_link-base_fixed_joint" type="fixed">
+    <parent link="base_link"/><child link="base-plate.0"/>
+  </joint>
+  <joint name="joint_0.0" type="revolute">
+    <parent link="base-plate.0"/><child link="l.1"/><axis xyz="0 0 1"/>
+  </joint>
+  <joint name="joint_1.0" type="continuous">
+    <parent link="l.1"/><child link="l-2"/><axis xyz="0 1 0"/>
+    <mimic joint="joint_0.0" multiplier="2"/>
+  </joint>
+  <joint name="arm/joint.2" type="prismatic">
+    <parent link="l-2"/><child link="l3"/><axis xyz="1 0 0"/>
+  </joint>
+  <joint name="3rd joint" type="revolute">
+    <parent link="l3"/><child link="l4"/><axis xyz="1 0 0"/>
+  </joint>
+</robot>
+"#;
+    let text = model_dsl::import_str("names.urdf", src).unwrap_or_else(|e| panic!("{e}"));
+    let m = model_dsl::load_str("names.toml", &text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let coords: Vec<(&str, &str)> = m.joints.iter().map(|j| (j.name.as_str(), j.external_name())).collect();
+    assert_eq!(
+        coords,
+        [
+            ("joint_0_0", "joint_0.0"),
+            ("joint_1_0", "joint_1.0"),
+            ("arm_joint_2", "arm/joint.2"),
+            ("q3rd_joint", "3rd joint")
+        ]
+    );
+    assert!(text.contains("coupling = \"2.0*joint_0_0\""), "{text}");
+    assert!(text.contains("urdf_name = \"arm/joint.2\""), "{text}");
+    assert!(text.contains("translation = [\"1.0*arm_joint_2\""), "{text}");
+    assert!(m.frames.iter().any(|f| f.name == "base-plate.0"));
+    let idents: Vec<String> = m.joints.iter().map(|j| model_dsl::names::ident(&j.name)).collect();
+    assert_eq!(idents, ["joint_0_0", "joint_1_0", "arm_joint_2", "q3rd_joint"]);
+    // a name that is already a coordinate name stays as it is, case and all
+    let plain = src.replace("joint_0.0", "Shoulder_1");
+    let m = model_dsl::load_str("plain.toml", &model_dsl::import_str("plain.urdf", &plain).unwrap()).unwrap();
+    assert_eq!(m.joints[0].name, "Shoulder_1");
+    assert_eq!(m.joints[0].urdf_name, None);
+}
+
+/// Two movable joints whose names mangle to one coordinate are an error
+/// at the URDF's line and column, naming both.
+#[test]
+fn joint_names_that_mangle_together_are_a_located_error() {
+    let path = "tests/corpus_urdf/joint_names_collide_after_mangling.urdf";
+    let e = load_file(Path::new(path)).unwrap_err();
+    assert_eq!(e.count, 1, "{}", e.rendered);
+    assert!(
+        e.rendered
+            .contains("joints `a.b` and `a_b` are both `a_b` in generated code"),
+        "{}",
+        e.rendered
+    );
+    assert!(e.rendered.contains(&format!("{path}:11:16")), "{}", e.rendered);
+    // a velocity's name counts too: `x` moves at `x_d`
+    let src = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("\"a.b\"", "\"x\"")
+        .replace("\"a_b\"", "\"x.d\"");
+    let e = model_dsl::import_str("v.urdf", &src).unwrap_err();
+    assert!(e.rendered.contains("are both `x_d`"), "{}", e.rendered);
+}

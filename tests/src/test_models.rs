@@ -137,6 +137,7 @@ impl Builder {
             viscous: None,
             coulomb: None,
             rotor_inertia: None,
+            urdf_name: None,
         });
         JointId(self.model.joints.len() - 1)
     }

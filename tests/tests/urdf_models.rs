@@ -289,6 +289,7 @@ fn reference_model(path: &Path) -> Model {
                     viscous: None,
                     coulomb: None,
                     rotor_inertia: None,
+                    urdf_name: None,
                 });
                 Rotation::AxisAngle {
                     axis: [a.x, a.y, a.z],

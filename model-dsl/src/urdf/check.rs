@@ -3,7 +3,7 @@
 //! joints that follow an existing joint of the same kind, names usable in
 //! the model format, and inertias that are physically valid.
 
-use super::read::{Joint, Kind, Robot};
+use super::read::{Kind, Robot};
 use crate::diag::Diag;
 use crate::inertia::sym_eigenvalues;
 use crate::names;
@@ -17,6 +17,9 @@ pub(crate) struct Tree {
     pub children: Vec<Vec<usize>>,
     /// Link name -> index.
     pub link_index: HashMap<String, usize>,
+    /// Joint index -> its coordinate name ([`coordinate_name`]; a fixed
+    /// joint's own name).
+    pub coords: Vec<String>,
 }
 
 fn duplicates<'a>(what: &str, items: impl Iterator<Item = &'a super::read::Named>, errors: &mut Vec<Diag>) {
@@ -69,8 +72,8 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
             );
         }
     }
+    let coords = joint_names(robot, errors);
     for j in &robot.joints {
-        joint_name(j, errors);
         for (what, r) in [("parent", &j.parent), ("child", &j.child)] {
             if !link_index.contains_key(&r.text) {
                 errors.push(
@@ -198,6 +201,7 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
     (errors.len() == before).then_some(Tree {
         root,
         children,
+        coords,
         link_index,
     })
 }
@@ -206,28 +210,114 @@ fn quoted(v: &[String]) -> String {
     v.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
 }
 
-/// A joint name becomes a coordinate name of the model.
-fn joint_name(j: &Joint, errors: &mut Vec<Diag>) {
-    let t = &j.name.text;
-    let expression_name = t.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && t.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    let why = if !expression_name {
-        Some("joint names become coordinate names: ASCII letters, digits and `_`, not starting with a digit")
-    } else if t == "pi" {
-        Some("`pi` is the constant")
+/// The coordinate name of a movable URDF joint: the joint's name when it
+/// is already a joint name the model format accepts (`shoulder_pan_joint`,
+/// `Actuator1`), else its [`names::ident`] (`joint_0.0` → `joint_0_0`,
+/// `arm/joint.2` → `arm_joint_2`, `2nd` → `q2nd`, `type` → `type_`).
+/// Fixed joints never become coordinates; their names are free text.
+pub(crate) fn coordinate_name(name: &str) -> String {
+    if names::identifier_problem(name).is_none() && name != "pi" && names::symbol_problem(name).is_none() {
+        name.to_string()
     } else {
-        names::symbol_problem(t)
-    };
-    if let Some(why) = why {
-        errors.push(
-            Diag::new(format!("the joint name `{t}` cannot be a coordinate name: {why}"))
-                .at(j.name.span.clone(), "this name")
-                .help(format!(
-                    "rename the joint in the URDF (e.g. `{}`)",
-                    names::rename_hint(&names::ident(t))
-                )),
-        );
+        names::ident(name)
     }
+}
+
+/// Joint names: no control characters in any (they reach comments of the
+/// written model); every movable joint's [`coordinate_name`] usable in
+/// generated code and unique there (by identifier, including the
+/// velocities `<q>_d` and accelerations `<q>_dd`). Returns the coordinate
+/// name of every joint (a fixed joint's is its name, unused).
+fn joint_names(robot: &Robot, errors: &mut Vec<Diag>) -> Vec<String> {
+    let mut coords = Vec::new();
+    // identifier -> (joint, what it is of the joint)
+    let mut taken: HashMap<String, (usize, &str)> = HashMap::new();
+    for (ji, j) in robot.joints.iter().enumerate() {
+        let t = &j.name.text;
+        if let Some((_, c)) = names::control_character(t) {
+            errors.push(
+                Diag::new(format!(
+                    "the joint name holds the control character {}",
+                    names::describe_char(c)
+                ))
+                .at(j.name.span.clone(), "this name")
+                .help("use printable characters"),
+            );
+            coords.push(t.clone());
+            continue;
+        }
+        if j.kind == Kind::Fixed {
+            coords.push(t.clone());
+            continue;
+        }
+        let c = coordinate_name(t);
+        coords.push(c.clone());
+        let why = if t.is_empty() {
+            Some("it is empty")
+        } else if c == "pi" {
+            Some("`pi` is the constant")
+        } else {
+            names::symbol_problem(&c)
+        };
+        if let Some(why) = why {
+            errors.push(
+                Diag::new(format!("the joint name `{t}` cannot be a coordinate name: {why}"))
+                    .at(
+                        j.name.span.clone(),
+                        if c != *t {
+                            format!("coordinate `{c}`")
+                        } else {
+                            "this name".into()
+                        },
+                    )
+                    .help(format!(
+                        "rename the joint in the URDF (e.g. `{}`)",
+                        names::rename_hint(&c)
+                    )),
+            );
+            continue;
+        }
+        let id = names::ident(&c);
+        let forms = [
+            (id.clone(), "coordinate"),
+            (names::rate_ident(&id, "d"), "velocity"),
+            (names::rate_ident(&id, "dd"), "acceleration"),
+        ];
+        let mut clash = None;
+        for (form, what) in &forms {
+            if let Some(&(other, other_what)) = taken.get(form) {
+                clash = Some((form.clone(), *what, other, other_what));
+                break;
+            }
+        }
+        if let Some((form, what, other, other_what)) = clash {
+            let o = &robot.joints[other];
+            if o.name.text == *t {
+                // a duplicate name, reported as such
+                continue;
+            }
+            let how = if (what, other_what) == ("coordinate", "coordinate") {
+                String::new()
+            } else {
+                format!(" (the {other_what} of the one, the {what} of the other)")
+            };
+            errors.push(
+                Diag::new(format!(
+                    "joints `{}` and `{t}` are both `{form}` in generated code{how}",
+                    o.name.text
+                ))
+                .at(j.name.span.clone(), format!("`{form}` in generated code"))
+                .also(o.name.span.clone(), format!("also `{form}`"))
+                .note("a movable joint's coordinate name is its name with ASCII letters lower-cased and every run of other characters as one `_` (`joint_0.0` is `joint_0_0`); velocities are `<q>_d`, accelerations `<q>_dd`")
+                .help("rename one of the joints in the URDF"),
+            );
+            continue;
+        }
+        for (form, what) in forms {
+            taken.insert(form, (ji, what));
+        }
+    }
+    coords
 }
 
 fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {

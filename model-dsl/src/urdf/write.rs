@@ -125,13 +125,25 @@ pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> String {
     while let Some(ji) = stack.pop() {
         let j = &robot.joints[ji];
         let c = tree.link_index[&j.child.text];
-        joint(&mut out, tree, j, &robot.links[c], root_is_base, file);
+        joint(&mut out, robot, tree, ji, &robot.links[c], root_is_base, file);
         stack.extend(tree.children[c].iter().rev().copied());
     }
     out
 }
 
-fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bool, file: &str) {
+/// The coordinate name of the joint called `name` ([`Tree::coords`]).
+fn coord<'a>(robot: &Robot, tree: &'a Tree, name: &str) -> &'a str {
+    let i = robot
+        .joints
+        .iter()
+        .position(|j| j.name.text == name)
+        .expect("a checked joint");
+    &tree.coords[i]
+}
+
+fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root_is_base: bool, file: &str) {
+    let j = &robot.joints[ji];
+    let q = tree.coords[ji].as_str();
     let parent = if root_is_base && j.parent.text == "base" {
         "base".to_string()
     } else {
@@ -147,7 +159,14 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
         j.child.text
     );
     if j.kind != Kind::Fixed {
-        let _ = writeln!(out, "[joints.{}]", j.name.text);
+        let _ = writeln!(out, "[joints.{q}]");
+        if q != j.name.text {
+            let _ = writeln!(
+                out,
+                "urdf_name = {}  # the coordinate is `{q}` in the model and in generated code",
+                toml_str(&j.name.text)
+            );
+        }
         let (kind, unit, per_s, force) = if j.kind.rotates() {
             ("revolute", "rad", "rad/s", "N m")
         } else {
@@ -165,10 +184,11 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
             }
         }
         if let Some(m) = &j.mimic {
+            let leader = coord(robot, tree, &m.joint.text);
             let mut e = if m.multiplier == 1.0 {
-                m.joint.text.clone()
+                leader.to_string()
             } else {
-                format!("{}*{}", num(m.multiplier), m.joint.text)
+                format!("{}*{leader}", num(m.multiplier))
             };
             if m.offset != 0.0 {
                 let sign = if m.offset < 0.0 { '-' } else { '+' };
@@ -255,14 +275,14 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
                 num(a[0]),
                 num(a[1]),
                 num(a[2]),
-                toml_str(&j.name.text)
+                toml_str(q)
             );
         }
         Kind::Prismatic => {
             let parts: Vec<String> = (0..3)
                 .map(|k| {
                     let (x, a) = (xyz_in_link[k], j.axis[k]);
-                    let q = format!("{}*{}", num(a), j.name.text);
+                    let q = format!("{}*{q}", num(a));
                     match (x == 0.0, a == 0.0) {
                         (_, true) => with_unit(x, "m"),
                         (true, false) => toml_str(&q),

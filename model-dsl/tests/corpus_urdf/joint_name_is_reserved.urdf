@@ -2,7 +2,7 @@
 <robot name="bad">
   <link name="base"/>
   <link name="a"/>
-  <joint name="shoulder-pan" type="revolute">
+  <joint name="Q" type="revolute">
     <parent link="base"/>
     <child link="a"/>
     <axis xyz="0 0 1"/>

@@ -2,9 +2,15 @@
 <robot name="bad">
   <link name="base"/>
   <link name="a"/>
-  <joint name="type" type="revolute">
+  <link name="b"/>
+  <joint name="a.b" type="revolute">
     <parent link="base"/>
     <child link="a"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="a_b" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
     <axis xyz="0 0 1"/>
   </joint>
 </robot>
