@@ -164,7 +164,13 @@ fn params_struct(d: &Derived, float: Precision) -> Result<proc_macro2::TokenStre
     for (p, s) in model.params.iter().zip(&d.low.param_syms) {
         if let Some(s) = s {
             let f = format_ident!("{}", d.cx.sym_name(*s));
-            let doc = rust::doc_attrs(&[format!("{} ({}). {}", p.name, p.quantity.si_unit(), p.doc)]);
+            // the model's text as inert Markdown: no doctest, HTML or link of its own
+            let doc = rust::doc_attrs(&[format!(
+                "{} ({}). {}",
+                rust::inert_markdown(&p.name),
+                p.quantity.si_unit(),
+                rust::inert_markdown(&p.doc)
+            )]);
             fields.push(quote!(#doc pub #f: #ty,));
             let v = rust::float_literal(float, p.value).map_err(|value| rust::EmitError {
                 what: format!("the default of runtime parameter `{}`", p.name),
@@ -550,7 +556,7 @@ pub fn generate_crate_with(models: &[PathBuf], opts: &EmitOptions) -> Result<Vec
         let first = if first.is_empty() {
             format!("Kernels of the model `{}`.", o.module)
         } else {
-            first.to_string()
+            rust::inert_markdown(first)
         };
         // a string literal (quotes, backslashes escaped), never text pasted into code
         let doc = proc_macro2::Literal::string(&first);

@@ -6,10 +6,13 @@
 //! shipped models, and that crate is built with warnings denied and run: a
 //! model whose joints are named like intermediates (`b0`, `d0_1`, `t1`, ...)
 //! must compute exactly what the same model with plain names computes.
+//! Model text in docs is inert: `cargo test --doc` runs no doctest of a
+//! model's text and `cargo doc` with warnings denied passes
+//! (`markdown_text.toml` holds fenced blocks, HTML, links, a bare URL).
 //!
-//! One nested `cargo build` of a small crate that depends on `libm` only
-//! (a few seconds warm; its target directory is under the workspace's
-//! `target/`).
+//! One nested `cargo run`, `cargo test --doc` and `cargo doc` of a small
+//! crate that depends on `libm` only (a few seconds each warm; its target
+//! directory is under the workspace's `target/`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -126,4 +129,71 @@ fn main() {
         String::from_utf8_lossy(&out.stderr)
     );
     assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), "ok");
+    // model text in docs is inert: no doctest runs (a fenced block in a
+    // `doc` would panic), and rustdoc with warnings denied finds no HTML,
+    // broken link or bare URL of a model's text
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let doc = Command::new(&cargo)
+        .args(["test", "--doc", "--quiet"])
+        .current_dir(&dir)
+        .env("CARGO_TARGET_DIR", &target)
+        .env("RUSTDOCFLAGS", "-D warnings")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&doc.stdout),
+        String::from_utf8_lossy(&doc.stderr)
+    );
+    assert!(doc.status.success(), "doctests of the generated crate failed:\n{text}");
+    assert!(
+        !text.contains("a doctest ran") && !text.contains("so did this one"),
+        "a doctest ran:\n{text}"
+    );
+    let doc = Command::new(&cargo)
+        .args(["doc", "--no-deps", "--lib", "--quiet"])
+        .current_dir(&dir)
+        .env("CARGO_TARGET_DIR", &target)
+        .env("RUSTDOCFLAGS", "-D warnings")
+        .env_remove("CARGO_ENCODED_RUSTFLAGS")
+        .output()
+        .unwrap();
+    assert!(
+        doc.status.success(),
+        "rustdoc with warnings denied failed on the generated crate:\n{}",
+        String::from_utf8_lossy(&doc.stderr)
+    );
+}
+
+/// Model text reaches the docs escaped: the fenced block, the HTML and the
+/// links of `markdown_text.toml` are there as literal text.
+#[test]
+fn model_text_is_escaped_markdown_in_docs() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/valid/markdown_text.toml");
+    let src = std::fs::read_to_string(&path).unwrap();
+    let out = codegen::internal::generate_model(&path, &src).unwrap_or_else(|e| panic!("{e}"));
+    for want in [
+        r#"(m). \`\`\`rust"#,
+        r#"/// \`\`\`"#,
+        r#"/// \~\~\~"#,
+        r#"\<div\>\[broken\] link\</div\> \<script\>x\</script\> \| a \| b \|"#,
+        "/// indented code",
+        r#"/// \# heading"#,
+        r#"/// \- list item"#,
+        r#"/// 1\. ordered"#,
+        r#"\<https\://example.com\> \[\`Params\`\] \*bold\*"#,
+        r#"\_mass\_ (kg). \_mass\_ of the \`link\`"#,
+    ] {
+        assert!(out.rust.contains(want), "`{want}` not in\n{}", out.rust);
+    }
+    assert!(!out.rust.contains("/// ```"), "{}", out.rust);
+    let files = codegen::internal::generate_crate(&[path]).unwrap_or_else(|e| panic!("{}", e[0]));
+    let lib = files.iter().find(|f| f.path.ends_with("lib.rs")).unwrap();
+    assert!(
+        lib.contents
+            .contains(r#"Text with \\`code\\`, \\<script\\>alert(1)\\</script\\>"#),
+        "{}",
+        lib.contents
+    );
 }

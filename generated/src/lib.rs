@@ -76,7 +76,7 @@ pub mod elastic_joint_arm;
 #[doc = "Kernels of the model `finger_3r_offset`."]
 #[rustfmt::skip]
 pub mod finger_3r_offset;
-#[doc = "4-DoF rigid-link equivalent of one PCC segment (Webster & Jones 2010 DH rows), q = [phi, kappa l/2, chord d3, q4], standard DH"]
+#[doc = "4-DoF rigid-link equivalent of one PCC segment (Webster & Jones 2010 DH rows), q = \\[phi, kappa l/2, chord d3, q4\\], standard DH"]
 #[rustfmt::skip]
 pub mod pcc_rigid_links;
 #[doc = "Simple pendulum with viscous damping, from its energies"]
@@ -106,7 +106,7 @@ pub mod soft_hybrid_finger;
 #[doc = "One-section PCC needle (L = 80 mm), arc end frame"]
 #[rustfmt::skip]
 pub mod soft_needle_1;
-#[doc = "Two-section PCC needle (L = [80, 30] mm)"]
+#[doc = "Two-section PCC needle (L = \\[80, 30\\] mm)"]
 #[rustfmt::skip]
 pub mod soft_needle_2;
 #[doc = "Two-section pneumatic soft finger (one closed chamber per section), pressure-driven PCC"]

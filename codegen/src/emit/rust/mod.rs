@@ -84,4 +84,4 @@ pub use special::{
     special_module, special_orders, special_use, sphj_condition, sphj_helper, sphj_switch, sphj_taylor, SPHJ_NOTES,
 };
 pub use table::names_doc;
-pub use text::{clean_line, doc_attrs, text_lines};
+pub use text::{clean_line, doc_attrs, inert_markdown, text_lines};

@@ -71,6 +71,52 @@ pub fn doc_attrs(paragraphs: &[String]) -> TokenStream {
     quote!(#(#attrs)*)
 }
 
+/// Model text made inert for rustdoc: Markdown reads it as the literal
+/// text the user wrote, so a ```` ``` ```` fence is no doctest, `<script>`
+/// no HTML, `[x]` no intra-doc link (`cargo doc -D warnings` stays quiet).
+/// Line by line: leading spaces and tabs are dropped (they would form an
+/// indented code block); a line that starts with `#`, `-`, `+` or `=`
+/// (heading, list, setext underline) or with digits and `.` or `)` (ordered
+/// list) has that character escaped; everywhere, `\`, `` ` ``, `*`, `[`,
+/// `]`, `<`, `>`, `|` and `~` are backslash-escaped, `&` where it would
+/// start an entity (`&amp;`), `:` in `://` (a bare URL), and `_` unless
+/// it stands between two letters or digits (where it never emphasises:
+/// `link_length` stays as it is). Text without these characters is
+/// returned unchanged.
+pub fn inert_markdown(text: &str) -> String {
+    text.split('\n').map(inert_line).collect::<Vec<_>>().join("\n")
+}
+
+fn inert_line(line: &str) -> String {
+    let line = line.trim_start_matches([' ', '\t']);
+    let chars: Vec<char> = line.chars().collect();
+    // the index of a character that would open a block at the line start
+    let digits = chars.iter().take_while(|c| c.is_ascii_digit()).count();
+    let block_at = match chars.first() {
+        Some('#' | '-' | '+' | '=') => Some(0),
+        Some(c) if c.is_ascii_digit() && matches!(chars.get(digits), Some('.' | ')')) => Some(digits),
+        _ => None,
+    };
+    let mut out = String::with_capacity(line.len());
+    for (i, &c) in chars.iter().enumerate() {
+        let word = |k: Option<usize>| k.and_then(|k| chars.get(k)).is_some_and(|c| c.is_alphanumeric());
+        let escape = match c {
+            '\\' | '`' | '*' | '[' | ']' | '<' | '>' | '|' | '~' => true,
+            // an entity (`&amp;`, `&#42;`) only
+            '&' => chars.get(i + 1).is_some_and(|c| c.is_alphanumeric() || *c == '#'),
+            // a bare URL (`https://...`), which rustdoc warns about
+            ':' => chars.get(i + 1) == Some(&'/') && chars.get(i + 2) == Some(&'/'),
+            '_' => !(word(i.checked_sub(1)) && word(Some(i + 1))),
+            _ => block_at == Some(i),
+        };
+        if escape {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,5 +128,29 @@ mod tests {
         assert_eq!(text_lines("a\r\nb\rc\nd */"), ["a", "b", "c", "d */"]);
         let t = doc_attrs(&["one\ntwo".into(), "three".into()]).to_string();
         assert_eq!(t.matches("# [doc").count(), 4, "{t}");
+    }
+
+    #[test]
+    fn model_text_is_inert_markdown() {
+        assert_eq!(
+            inert_markdown("link length of the arm, 0.3 m"),
+            "link length of the arm, 0.3 m"
+        );
+        assert_eq!(inert_markdown("upper_arm mass"), "upper_arm mass");
+        assert_eq!(inert_markdown("_private_ *b* `c`"), "\\_private\\_ \\*b\\* \\`c\\`");
+        assert_eq!(
+            inert_markdown("```rust\npanic!()\n```"),
+            "\\`\\`\\`rust\npanic!()\n\\`\\`\\`"
+        );
+        assert_eq!(
+            inert_markdown("<script>[link] a|b ~x~ &amp; & b"),
+            "\\<script\\>\\[link\\] a\\|b \\~x\\~ \\&amp; & b"
+        );
+        assert_eq!(
+            inert_markdown("# h\n- l\n    code\n12. n\n=="),
+            "\\# h\n\\- l\ncode\n12\\. n\n\\=="
+        );
+        assert_eq!(inert_markdown("a\\b"), "a\\\\b");
+        assert_eq!(inert_markdown("see https://x.org, a: b"), "see https\\://x.org, a: b");
     }
 }
