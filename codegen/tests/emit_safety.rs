@@ -142,9 +142,10 @@ fn model_text_cannot_add_items() {
     let want = [
         "mod f64::",
         "const f64::N",
+        "const f64::JOINT_NAMES",
         "struct f64::Params",
         "impl f64::",
-        "fn f64::fk_tip__pub_fn_injected_frame_____",
+        "fn f64::fk_tip_pub_fn_injected_frame",
         "fn f64::gravity",
     ];
     let mut fns: Vec<&str> = got.iter().map(String::as_str).collect();
@@ -205,5 +206,6 @@ fn model_text_cannot_add_items_to_the_crate_root() {
     else {
         panic!()
     };
-    assert_eq!(s.value(), "A \"quoted\" arm \\");
+    // the text as a string literal, its Markdown escaped (`\\` for `\`)
+    assert_eq!(s.value(), "A \"quoted\" arm \\\\");
 }

@@ -257,9 +257,8 @@ pub struct Joint {
     pub kind: JointKind,
     /// Position limits (min, max) in rad or m; min <= max.
     pub limits: Option<(f64, f64)>,
-    /// `Some(e)`: this joint is dependent, `q_this = e`, where `e` is affine
-    /// in *independent* joints (the loader resolves chains of couplings and
-    /// rejects loops).
+    /// `Some(e)`: this joint is dependent, `q_this = e`, `e` affine in
+    /// *independent* joints (the loader resolves chains, rejects loops).
     pub coupling: Option<Expr>,
     /// Viscous friction coefficient (N m s/rad or N s/m), independent joints only.
     pub viscous: Option<Expr>,
@@ -267,19 +266,8 @@ pub struct Joint {
     pub coulomb: Option<Expr>,
     /// Reflected rotor inertia added to the mass-matrix diagonal (kg m^2 or kg).
     pub rotor_inertia: Option<Expr>,
-    /// The joint's name outside the model file when it differs from
-    /// `name` (`urdf_name`): the URDF joint name it was imported from, such
-    /// as `joint_0.0` for the coordinate `joint_0_0`. Generated modules list
-    /// it in `JOINT_NAMES` ([`Joint::external_name`]).
+    /// `urdf_name`: the name outside the model (`joint_0.0` for `joint_0_0`).
     pub urdf_name: Option<String>,
-}
-
-impl Joint {
-    /// The name other software knows the joint by: `urdf_name` if given,
-    /// else `name`.
-    pub fn external_name(&self) -> &str {
-        self.urdf_name.as_deref().unwrap_or(&self.name)
-    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -130,6 +130,15 @@ pub(crate) fn lower(cx: &mut Ctx, raw: Option<&RawJoints>) -> Vec<Joint> {
     joints
 }
 
+impl Joint {
+    /// The name other software knows the joint by (a URDF's joint name, as
+    /// generated modules list it in `JOINT_NAMES`): `urdf_name` if given,
+    /// else `name`.
+    pub fn external_name(&self) -> &str {
+        self.urdf_name.as_deref().unwrap_or(&self.name)
+    }
+}
+
 fn limits(cx: &mut Ctx, t: &RawJoint, kind: JointKind) -> Option<(f64, f64)> {
     let l = t.limits.as_ref()?;
     let items = l.get_ref();
