@@ -164,7 +164,13 @@ fn params_struct(d: &Derived, float: Precision) -> Result<proc_macro2::TokenStre
     for (p, s) in model.params.iter().zip(&d.low.param_syms) {
         if let Some(s) = s {
             let f = format_ident!("{}", d.cx.sym_name(*s));
-            let doc = rust::doc_attrs(&[format!("{} ({}). {}", p.name, p.quantity.si_unit(), p.doc)]);
+            // the model's text as inert Markdown: no doctest, HTML or link of its own
+            let doc = rust::doc_attrs(&[format!(
+                "{} ({}). {}",
+                rust::inert_markdown(&p.name),
+                p.quantity.si_unit(),
+                rust::inert_markdown(&p.doc)
+            )]);
             fields.push(quote!(#doc pub #f: #ty,));
             let v = rust::float_literal(float, p.value).map_err(|value| rust::EmitError {
                 what: format!("the default of runtime parameter `{}`", p.name),
@@ -337,6 +343,11 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         let modname = format_ident!("{}", rust::float_name(float));
         let params = params_struct(&d, float).map_err(emit_err)?;
         let n = proc_macro2::Literal::usize_unsuffixed(d.low.n());
+        // the coordinates' names outside the model (a URDF's joint names), as string literals
+        let joint_names = model
+            .independent_joints()
+            .into_iter()
+            .map(|j| proc_macro2::Literal::string(model.joints[j.0].external_name()));
         let fns = d
             .kernels
             .iter()
@@ -363,6 +374,9 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         let items = quote! {
             /// Number of generalized coordinates.
             pub const N: usize = #n;
+            /// The coordinates' names in the order of `q`: the joint names of the model file, or the
+            /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
+            pub const JOINT_NAMES: [&str; N] = [#(#joint_names),*];
             #params
             #(#fns)*
             #ik_fns
@@ -554,7 +568,7 @@ pub fn generate_crate_with(models: &[PathBuf], opts: &EmitOptions) -> Result<Vec
         let first = if first.is_empty() {
             format!("Kernels of the model `{}`.", o.module)
         } else {
-            first.to_string()
+            rust::inert_markdown(first)
         };
         // a string literal (quotes, backslashes escaped), never text pasted into code
         let doc = proc_macro2::Literal::string(&first);

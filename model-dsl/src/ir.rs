@@ -263,9 +263,8 @@ pub struct Joint {
     pub kind: JointKind,
     /// Position limits (min, max) in rad or m; min <= max.
     pub limits: Option<(f64, f64)>,
-    /// `Some(e)`: this joint is dependent, `q_this = e`, where `e` is affine
-    /// in *independent* joints (the loader resolves chains of couplings and
-    /// rejects loops).
+    /// `Some(e)`: this joint is dependent, `q_this = e`, `e` affine in
+    /// *independent* joints (the loader resolves chains, rejects loops).
     pub coupling: Option<Expr>,
     /// Viscous friction coefficient (N m s/rad or N s/m), independent joints only.
     pub viscous: Option<Expr>,
@@ -273,6 +272,8 @@ pub struct Joint {
     pub coulomb: Option<Expr>,
     /// Reflected rotor inertia added to the mass-matrix diagonal (kg m^2 or kg).
     pub rotor_inertia: Option<Expr>,
+    /// `urdf_name`: the name outside the model (`joint_0.0` for `joint_0_0`).
+    pub urdf_name: Option<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

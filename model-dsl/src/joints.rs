@@ -89,6 +89,7 @@ pub(crate) fn lower(cx: &mut Ctx, raw: Option<&RawJoints>) -> Vec<Joint> {
             viscous: None,
             coulomb: None,
             rotor_inertia: None,
+            urdf_name: None,
         };
         let mut coupling = None;
         if let Some(t) = table {
@@ -110,12 +111,32 @@ pub(crate) fn lower(cx: &mut Ctx, raw: Option<&RawJoints>) -> Vec<Joint> {
             j.viscous = nonneg(cx, &t.viscous, "viscous", visc, &coupled);
             j.coulomb = nonneg(cx, &t.coulomb, "coulomb", coul, &coupled);
             j.rotor_inertia = nonneg(cx, &t.rotor_inertia, "rotor_inertia", rot, &coupled);
+            if let Some(u) = &t.urdf_name {
+                if u.get_ref().is_empty() {
+                    cx.push(
+                        Diag::new("empty `urdf_name`")
+                            .at(u.span(), "no name")
+                            .help("remove it, or give the joint's URDF name"),
+                    );
+                } else if cx.name_is_clean(u.get_ref(), u.span(), "URDF joint") {
+                    j.urdf_name = Some(u.get_ref().clone());
+                }
+            }
         }
         joints.push(j);
         couplings.push(coupling);
     }
     resolve(cx, &mut joints, couplings);
     joints
+}
+
+impl Joint {
+    /// The name other software knows the joint by (a URDF's joint name, as
+    /// generated modules list it in `JOINT_NAMES`): `urdf_name` if given,
+    /// else `name`.
+    pub fn external_name(&self) -> &str {
+        self.urdf_name.as_deref().unwrap_or(&self.name)
+    }
 }
 
 fn limits(cx: &mut Ctx, t: &RawJoint, kind: JointKind) -> Option<(f64, f64)> {
