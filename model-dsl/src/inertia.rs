@@ -11,6 +11,11 @@ use std::ops::Range;
 /// Relative tolerance (of the trace) for the PSD and triangle checks:
 /// published data are rounded, exact slender rods sit on the boundary.
 const REL_TOL: f64 = 1e-6;
+/// Absolute tolerance (kg m^2) beside it: a point mass (an all-zero
+/// tensor) is physical, and vendors' tensors carry rounding residue such as
+/// products of inertia of 1e-35 beside zero moments. A real body's moments
+/// are far above it (a 0.1 g body of 1 mm radius has about 1e-10 kg m^2).
+pub(crate) const ABS_TOL: f64 = 1e-12;
 
 /// Eigenvalues of a symmetric 3x3 matrix, ascending (closed form).
 pub(crate) fn sym_eigenvalues(a: &[[f64; 3]; 3]) -> [f64; 3] {
@@ -57,7 +62,7 @@ pub(crate) fn check_tensor(t: &[[f64; 3]; 3], triangle: bool) -> Result<(), Tens
         }
     }
     let e = sym_eigenvalues(t);
-    let tol = REL_TOL * (e[0].abs() + e[1].abs() + e[2].abs());
+    let tol = REL_TOL * (e[0].abs() + e[1].abs() + e[2].abs()) + ABS_TOL;
     if e[0] < -tol {
         return Err(TensorError::NotPsd { eigenvalues: e });
     }

@@ -328,3 +328,31 @@ fn joint_names_that_mangle_together_are_a_located_error() {
     let e = model_dsl::import_str("v.urdf", &src).unwrap_err();
     assert!(e.rendered.contains("are both `x_d`"), "{}", e.rendered);
 }
+
+/// Point masses and rounding residue, as vendors publish them, are
+/// physical: imported, with the tensor as written. A point mass of `m` at
+/// distance `r` from a joint axis adds `m r^2` to that joint's inertia,
+/// which the dynamics tests of the generated code check; here the model.
+#[test]
+fn point_masses_and_rounding_residue_are_accepted_as_published() {
+    let m = load_file(Path::new("tests/corpus_urdf/accepted/point_mass_and_residue.urdf"))
+        .unwrap_or_else(|e| panic!("refused:\n{e}"));
+    assert!(
+        m.outputs.mass_matrix && m.outputs.forward_dynamics,
+        "all dynamics asked for"
+    );
+    for (link, mass) in [("head", 0.3), ("pad", 0.05)] {
+        let i = frame(&m, link)
+            .inertia
+            .as_ref()
+            .unwrap_or_else(|| panic!("{link}: no inertia"));
+        assert_eq!(i.mass.eval_const(&m), mass, "{link}");
+    }
+    // a tensor that is really indefinite is still refused
+    let bad = std::fs::read_to_string("tests/corpus_urdf/accepted/point_mass_and_residue.urdf")
+        .unwrap()
+        .replace("ixz=\"2.40741e-35\"", "ixz=\"1e-6\"");
+    let e = model_dsl::import_str("bad.urdf", &bad).and_then(|t| model_dsl::load_str("bad.urdf", &t));
+    let e = e.unwrap_err();
+    assert!(e.rendered.contains("not positive semi-definite"), "{e}");
+}

@@ -5,7 +5,6 @@
 
 use super::read::{Kind, Robot};
 use crate::diag::Diag;
-use crate::inertia::sym_eigenvalues;
 use crate::names;
 use std::collections::HashMap;
 
@@ -440,13 +439,20 @@ fn inertia(link: &str, i: &super::read::Inertial, errors: &mut Vec<Diag>) {
         return;
     }
     let [ixx, ixy, ixz, iyy, iyz, izz] = i.tensor;
-    let e = sym_eigenvalues(&[[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]);
-    if e[0].is_nan() || e[0] <= 0.0 {
+    let t = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+    // the model format's rule: positive semi-definite within its tolerance
+    // (point masses and rounding residue are physical); the triangle
+    // inequality is left to the written model (`check_triangle = false`
+    // where the published tensor violates it)
+    if let Err(crate::inertia::TensorError::NotPsd { eigenvalues: e }) = crate::inertia::check_tensor(&t, false) {
         errors.push(
-            Diag::new(format!("the inertia tensor of link `{link}` is not positive definite"))
+            Diag::new(format!("the inertia tensor of link `{link}` is not positive semi-definite"))
                 .at(i.span.clone(), format!("principal moments {:.6e}, {:.6e}, {:.6e} kg m^2", e[0], e[1], e[2]))
-                .help("every principal moment of a body is > 0: check the signs of the products of inertia (URDF's `ixy` is -∫xy dm) and the units (kg m^2)")
-                .note("a massless link is written without `<inertial>` (or with mass and all six entries 0)"),
+                .help("no principal moment of a body is negative: check the signs of the products of inertia (URDF's `ixy` is -∫xy dm) and the units (kg m^2)")
+                .note(format!(
+                    "accepted: moments down to -(1e-6 of their sum + {:e} kg m^2), so point masses and rounding residue pass",
+                    crate::inertia::ABS_TOL
+                )),
         );
     }
 }
