@@ -356,3 +356,27 @@ fn point_masses_and_rounding_residue_are_accepted_as_published() {
     let e = e.unwrap_err();
     assert!(e.rendered.contains("not positive semi-definite"), "{e}");
 }
+
+/// Thousands of nested elements are refused at the first level too deep,
+/// before the XML parser (which recurses per level) could overflow the
+/// stack; quoted `>` and self-closing tags do not count as nesting.
+#[test]
+fn deeply_nested_elements_are_refused_before_parsing() {
+    let n = 20_000;
+    let deep = format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"deep\">\n{}{}\n</robot>\n",
+        "<a>".repeat(n),
+        "</a>".repeat(n)
+    );
+    let e = model_dsl::import_str("deep.urdf", &deep).unwrap_err();
+    assert_eq!(e.items.len(), 1, "{e}");
+    assert!(e.items[0].message.contains("nested more than 64 levels"), "{e}");
+    assert_eq!((e.items[0].line, e.items[0].column), (3, 1 + 3 * 63), "{e}");
+    // 63 levels of self-closing tags, `>` in quotes and comments: not deep
+    let flat = format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"flat\">\n<!-- <a><a> -->{}<b x=\"a>b\"/>\n<link name=\"base\"/>\n</robot>\n",
+        "<a/>".repeat(n)
+    );
+    let e = model_dsl::import_str("flat.urdf", &flat).unwrap_err();
+    assert!(!e.rendered.contains("nested more than"), "{e}");
+}

@@ -304,6 +304,20 @@ impl Config {
             Ok(f) => f,
             Err(e) => return Err(Error::one(e.into())),
         };
+        // as the CLI: nothing to compile is a mistake, not an empty success
+        if files.is_empty() {
+            return Err(Error::one(Problem::from(ConfigProblem {
+                message: if models.is_empty() {
+                    "no model files given".into()
+                } else {
+                    "the folders given hold no model files (`*.toml`)".into()
+                },
+                at: None,
+                notes: vec![
+                    "help: pass the paths of model files (`*.toml`, `*.urdf`) or of folders holding them".into(),
+                ],
+            })));
+        }
         if cargo_metadata {
             // the model files of folders given (the folders themselves are already listed)
             for f in files.iter().filter(|f| !models.contains(f)) {

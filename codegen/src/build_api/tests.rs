@@ -382,3 +382,15 @@ fn trig_provider_is_chosen_and_checked_like_the_model_file() {
     assert!(e.to_string().contains(&f.items[0].message), "{e}\n{f}");
     assert!(e.to_string().contains(&format!("--> {}:", file!())), "{e}");
 }
+
+#[test]
+fn no_models_is_an_error_as_in_the_cli() {
+    let none: [&str; 0] = [];
+    let e = quiet().out_dir(std::env::temp_dir()).compile(&none).unwrap_err();
+    assert!(e.to_string().contains("no model files given"), "{e}");
+    let dir = std::env::temp_dir().join(format!("codegen-empty-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let e = quiet().out_dir(&dir).compile(&[&dir]).unwrap_err();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(e.to_string().contains("hold no model files"), "{e}");
+}

@@ -72,8 +72,82 @@ fn xacro(doc: &roxmltree::Document) -> Option<Diag> {
     None
 }
 
+/// Deepest element nesting read: a URDF is four or five levels deep
+/// (`robot`, `link`, `inertial`, `origin`); the XML parser recurses per
+/// level, so a file of thousands of nested elements would overflow the
+/// stack. Refused before parsing.
+const MAX_DEPTH: usize = 64;
+
+/// Where the element nesting first exceeds [`MAX_DEPTH`] (byte offset of
+/// its `<`), by a scan of the tags: comments, processing instructions,
+/// CDATA sections and declarations are skipped, quoted attribute values
+/// may hold `>`, and `<x/>` does not nest. Malformed text is left to the
+/// parser, whose error is better.
+fn too_deep(src: &str) -> Option<usize> {
+    let b = src.as_bytes();
+    let (mut i, mut depth) = (0, 0usize);
+    let skip_to = |from: usize, end: &str| src[from..].find(end).map(|k| from + k + end.len());
+    while let Some(k) = src[i..].find('<') {
+        let at = i + k;
+        let rest = &src[at..];
+        let next = if rest.starts_with("<!--") {
+            skip_to(at, "-->")
+        } else if rest.starts_with("<![CDATA[") {
+            skip_to(at, "]]>")
+        } else if rest.starts_with("<?") {
+            skip_to(at, "?>")
+        } else if rest.starts_with("<!") {
+            skip_to(at, ">")
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            skip_to(at, ">")
+        } else {
+            // a start tag: find its end outside quotes
+            let mut j = at + 1;
+            let mut quote = None;
+            let mut end = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (Some(q), c) if c == q => quote = None,
+                    (Some(_), _) => {}
+                    (None, b'"') | (None, b'\'') => quote = Some(b[j]),
+                    (None, b'>') => {
+                        end = Some(j);
+                        break;
+                    }
+                    _ => {}
+                }
+                j += 1;
+            }
+            match end {
+                Some(e) => {
+                    if b[e - 1] != b'/' {
+                        depth += 1;
+                        if depth > MAX_DEPTH {
+                            return Some(at);
+                        }
+                    }
+                    Some(e + 1)
+                }
+                None => None,
+            }
+        };
+        match next {
+            Some(n) => i = n,
+            None => return None,
+        }
+    }
+    None
+}
+
 /// Parse and check a URDF; the robot and its tree, or every error found.
 fn parse(file_name: &str, src: &str) -> Result<(read::Robot, check::Tree), Diagnostics> {
+    if let Some(at) = too_deep(src) {
+        let d = Diag::new(format!("elements are nested more than {MAX_DEPTH} levels deep"))
+            .at(at..at + 1, format!("level {} starts here", MAX_DEPTH + 1))
+            .help("a URDF is a few levels deep (`<robot>`, `<link>`, `<inertial>`, `<origin>`): check that every element is closed");
+        return Err(diag::render(file_name, src, vec![d]));
+    }
     let doc = match roxmltree::Document::parse(src) {
         Ok(d) => d,
         Err(_) if xacro_text(src).is_some() => {
