@@ -380,3 +380,22 @@ fn deeply_nested_elements_are_refused_before_parsing() {
     let e = model_dsl::import_str("flat.urdf", &flat).unwrap_err();
     assert!(!e.rendered.contains("nested more than"), "{e}");
 }
+
+/// Any finite non-zero axis is a direction, however large or small its
+/// components: the norm is taken after scaling, so it neither overflows
+/// nor underflows to "zero".
+#[test]
+fn huge_and_tiny_axes_are_directions() {
+    let src = std::fs::read_to_string("tests/corpus_urdf/accepted/point_mass_and_residue.urdf").unwrap();
+    for axis in ["0 1e200 0", "0 1e-200 0", "0 4.9e-324 0", "0 1.7e308 1.7e308"] {
+        let urdf = src.replace("<axis xyz=\"0 1 0\"/>", &format!("<axis xyz=\"{axis}\"/>"));
+        assert_ne!(urdf, src);
+        let m = model_dsl::import_str("a.urdf", &urdf)
+            .and_then(|t| model_dsl::load_str("a.urdf", &t))
+            .unwrap_or_else(|e| panic!("{axis}: {e}"));
+        assert_eq!(m.joints.len(), 2, "{axis}");
+    }
+    let zero = src.replace("<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>");
+    let e = model_dsl::import_str("a.urdf", &zero).unwrap_err();
+    assert!(e.rendered.contains("the joint axis is zero"), "{e}");
+}

@@ -396,6 +396,14 @@ impl Reader<'_> {
         if kind == Some(Kind::Fixed) {
             return Some([1.0, 0.0, 0.0]);
         }
+        // scaled by the largest component first, so that no finite non-zero
+        // direction (1e200 or 1e-200 along an axis) over- or underflows
+        let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let v = if big > 0.0 && big.is_finite() {
+            v.map(|x| x / big)
+        } else {
+            v
+        };
         let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         if norm.is_nan() || norm <= 0.0 || norm.is_infinite() {
             self.errors.push(
