@@ -399,3 +399,24 @@ fn huge_and_tiny_axes_are_directions() {
     let e = model_dsl::import_str("a.urdf", &zero).unwrap_err();
     assert!(e.rendered.contains("the joint axis is zero"), "{e}");
 }
+
+/// `<x:link>` and `<x:joint>` of a foreign XML namespace are a tool's
+/// extension, not the robot's links and joints.
+#[test]
+fn elements_of_a_foreign_namespace_are_not_links() {
+    let src = std::fs::read_to_string("tests/corpus_urdf/accepted/point_mass_and_residue.urdf").unwrap();
+    let with = src
+        .replace("<robot name=\"as_published\">", "<robot name=\"as_published\" xmlns:x=\"urn:example:ext\">")
+        .replace(
+            "<link name=\"base_link\"/>",
+            "<link name=\"base_link\"/>\n  <x:link name=\"ghost\"/>\n  <x:joint name=\"g\" type=\"revolute\"><parent link=\"pad\"/><child link=\"ghost\"/></x:joint>",
+        );
+    assert_ne!(with, src);
+    let plain = model_dsl::load_str("a.urdf", &model_dsl::import_str("a.urdf", &src).unwrap()).unwrap();
+    let m = model_dsl::import_str("a.urdf", &with)
+        .and_then(|t| model_dsl::load_str("a.urdf", &t))
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(m.frames.len(), plain.frames.len());
+    assert_eq!(m.joints.len(), plain.joints.len());
+    assert!(m.frame_by_name("ghost").is_none());
+}

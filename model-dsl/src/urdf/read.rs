@@ -448,9 +448,11 @@ impl Reader<'_> {
     }
 }
 
-/// The first child element called `tag`.
+/// The first child element called `tag` in the URDF's own namespace (its
+/// parent's: `<x:origin>` of a foreign namespace is not an origin).
 pub(crate) fn child<'a, 'i>(n: &Node<'a, 'i>, tag: &str) -> Option<Node<'a, 'i>> {
-    n.children().find(|c| c.is_element() && c.tag_name().name() == tag)
+    n.children()
+        .find(|c| c.is_element() && c.tag_name().name() == tag && c.tag_name().namespace() == n.tag_name().namespace())
 }
 
 /// Read the `<robot>` of a parsed document.
@@ -472,7 +474,13 @@ pub(crate) fn robot(src: &str, doc: &roxmltree::Document, errors: &mut Vec<Diag>
     let mut links = Vec::new();
     let mut joints = Vec::new();
     let mut ok = true;
-    for n in root.children().filter(|c| c.is_element()) {
+    // elements of a foreign XML namespace (`<x:link>`, tools' extensions)
+    // are not the URDF's: skipped like other unknown elements
+    let own = root.tag_name().namespace();
+    for n in root
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().namespace() == own)
+    {
         match n.tag_name().name() {
             "link" => match r.link(src, &n) {
                 Some(l) => links.push(l),
