@@ -92,6 +92,13 @@ pub(crate) fn lower(
         let Checked::Ok(t) = t.get_ref() else { continue };
         let name = t.name.get_ref();
         cx.name_is_clean(name, t.name.span(), "tendon");
+        if name.trim().is_empty() {
+            cx.push(
+                Diag::new("a tendon's name is empty")
+                    .at(t.name.span(), "no name")
+                    .help("name the tendon, e.g. `name = \"flexor\"`: the tension maps' docs list tendons by name"),
+            );
+        }
         if let Some((_, prev)) = names.iter().find(|n| n.0 == *name) {
             cx.push(
                 Diag::new(format!("duplicate tendon name `{name}`"))
