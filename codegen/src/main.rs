@@ -113,7 +113,9 @@ enum Cmd {
     ///
     /// Every link becomes a frame, every moving joint a joint, with a comment
     /// saying where each value came from; `check` accepts the result. Errors
-    /// name the URDF's line and column (exit 1).
+    /// name the URDF's line and column (exit 2); a missing or unreadable
+    /// file, or one that is not a regular file (a FIFO, device or folder,
+    /// not opened), is exit 3, as for `check` and `generate`.
     Import { urdf: PathBuf },
     /// Print the equation listing of a model.
     Equations { model: PathBuf },
@@ -152,6 +154,24 @@ enum Cmd {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// `modelc import` of a regular file: the model file of a URDF, or why not.
+fn import(urdf: &std::path::Path) -> ExitCode {
+    match model_dsl::read_model_file(urdf) {
+        Ok(text) if urdf.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")) => {
+            print!("{text}");
+            ExitCode::SUCCESS
+        }
+        Ok(_) => {
+            eprintln!(
+                "error: `{}` is not a URDF file (`*.urdf`)\n  = help: `modelc import robot.urdf > robot.toml`",
+                urdf.display()
+            );
+            ExitCode::from(64)
+        }
+        Err(e) => fail(&[GenError::Model(e)]),
+    }
 }
 
 fn fail(errors: &[GenError]) -> ExitCode {
@@ -441,19 +461,13 @@ fn main() -> ExitCode {
                 fail(&errs)
             }
         }
-        Cmd::Import { urdf } => match model_dsl::read_model_file(&urdf) {
-            Ok(text) if urdf.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")) => {
-                print!("{text}");
-                ExitCode::SUCCESS
-            }
-            Ok(_) => {
-                eprintln!(
-                    "error: `{}` is not a URDF file (`*.urdf`)\n  = help: `modelc import robot.urdf > robot.toml`",
-                    urdf.display()
-                );
-                ExitCode::from(64)
-            }
-            Err(e) => fail(&[GenError::Model(e)]),
+        Cmd::Import { urdf } => match std::fs::metadata(&urdf) {
+            Err(e) => fail(&[GenError::Io(format!("{}: {e}", urdf.display()))]),
+            Ok(m) if !m.is_file() => fail(&[GenError::Io(format!(
+                "{}: not a regular file (a FIFO, device or folder is not read)",
+                urdf.display()
+            ))]),
+            Ok(_) => import(&urdf),
         },
         Cmd::Equations { model } => match generate::load(&model) {
             Ok((m, src)) => match generate::generate_loaded(&m, &model, &src, &opts) {

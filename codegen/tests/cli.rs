@@ -239,4 +239,23 @@ fn import_of_a_bad_urdf_exits_2_with_the_urdf_location() {
         modelc().arg("import").arg(&toml).output().unwrap().status.code(),
         Some(64)
     );
+    // a missing file and one that is not a regular file: exit 3, as for `check`
+    let missing = dir.join("missing.urdf");
+    let out = modelc().arg("import").arg(&missing).output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        modelc().arg("check").arg(&missing).output().unwrap().status.code(),
+        Some(3)
+    );
+    let out = modelc().arg("import").arg(&dir).output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+    #[cfg(unix)]
+    {
+        let fifo = dir.join("pipe.urdf");
+        if Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+            // refused without being opened: a blocking open would hang here
+            let out = modelc().arg("import").arg(&fifo).output().unwrap();
+            assert_eq!(out.status.code(), Some(3), "{}", String::from_utf8_lossy(&out.stderr));
+        }
+    }
 }
