@@ -84,9 +84,28 @@ pub struct DlsResult<T, const N: usize> {
     pub converged: bool,
 }
 
+/// The start of an iteration: `q0` clamped to the limits, a NaN entry (an
+/// uninitialised or failed measurement) replaced by the middle of its
+/// limits, or `0` clamped to them where a limit is not finite. So the
+/// iterates, and the result, are always within the limits.
+fn start<T: Real, const N: usize>(q0: &[T; N], lower: &[T; N], upper: &[T; N]) -> [T; N] {
+    let mut q = *q0;
+    for (v, (&lo, &hi)) in q.iter_mut().zip(lower.iter().zip(upper)) {
+        #[allow(clippy::eq_op)]
+        let nan = *v != *v;
+        if nan {
+            let mid = (lo + hi) * T::from_f32(0.5);
+            *v = if mid.is_finite() { mid } else { T::ZERO };
+        }
+        *v = v.clamp_to(lo, hi);
+    }
+    q
+}
+
 /// Damped-least-squares inverse kinematics of a frame origin (see the
 /// module docs). `fk` and `jacobian` are the generated kernels of one
-/// frame; `q0` the start. A non-positive or NaN damping is refused by
+/// frame; `q0` the start (clamped to the limits; a NaN entry starts from
+/// the middle of its limits). A non-positive or NaN damping is refused by
 /// returning `q0` unconverged with its residual.
 pub fn solve_position<T: Real, const N: usize>(
     fk: impl Fn(&[T; N]) -> [[T; 4]; 4],
@@ -95,10 +114,7 @@ pub fn solve_position<T: Real, const N: usize>(
     q0: &[T; N],
     opts: &DlsOptions<T, N>,
 ) -> DlsResult<T, N> {
-    let mut q = *q0;
-    for (v, (&lo, &hi)) in q.iter_mut().zip(opts.lower.iter().zip(&opts.upper)) {
-        *v = v.clamp_to(lo, hi);
-    }
+    let mut q = start(q0, &opts.lower, &opts.upper);
     let lam2 = opts.damping * opts.damping;
     let mut iterations = 0;
     loop {
@@ -216,7 +232,8 @@ pub struct PoseResult<T, const N: usize> {
 /// module docs). `fk` and `jacobian` are the generated kernels of one
 /// frame; `target` a homogeneous transform (4 x 4, row-major, base frame;
 /// only its rotation block and translation column are read); `q0` the
-/// start. A non-positive or NaN damping, a negative or NaN weight, or both
+/// start (clamped to the limits; a NaN entry starts from the middle of its
+/// limits). A non-positive or NaN damping, a negative or NaN weight, or both
 /// weights zero is refused by returning `q0` (clamped) unconverged with its
 /// residuals.
 pub fn solve_pose<T: Real, const N: usize>(
@@ -226,10 +243,7 @@ pub fn solve_pose<T: Real, const N: usize>(
     q0: &[T; N],
     opts: &PoseOptions<T, N>,
 ) -> PoseResult<T, N> {
-    let mut q = *q0;
-    for (v, (&lo, &hi)) in q.iter_mut().zip(opts.lower.iter().zip(&opts.upper)) {
-        *v = v.clamp_to(lo, hi);
-    }
+    let mut q = start(q0, &opts.lower, &opts.upper);
     let (wp, wo) = (opts.position_weight, opts.orientation_weight);
     let valid = opts.damping.is_positive() && wp >= T::ZERO && wo >= T::ZERO && (wp.is_positive() || wo.is_positive());
     let lam2 = opts.damping * opts.damping;

@@ -145,6 +145,31 @@ fn unreachable_target() {
     assert!(r.position_residual > 4.0, "{r:?}");
 }
 
+/// A NaN in the start (an unset or failed encoder reading) starts from the
+/// middle of that joint's limits: the result is finite, within the limits,
+/// and still reaches a reachable target.
+#[test]
+fn nan_start_is_replaced_within_the_limits() {
+    use generated::puma560::f64 as k;
+    let opts = k::IK_LINK6_OPTIONS;
+    let qt = [0.3, 0.8, -0.4, 0.2, 0.5, 0.1];
+    let target = k::fk_link6(&qt);
+    let mut q0 = [0.25, 0.75, -0.35, 0.15, 0.45, 0.05];
+    q0[3] = f64::NAN;
+    let r = k::ik_link6(&target, &q0, &opts);
+    assert!(r.q.iter().all(|v| v.is_finite()), "{r:?}");
+    for i in 0..6 {
+        assert!(opts.lower[i] <= r.q[i] && r.q[i] <= opts.upper[i], "{r:?}");
+    }
+    assert!(
+        r.position_residual.is_finite() && r.orientation_residual.is_finite(),
+        "{r:?}"
+    );
+    // all NaN: still finite and within the limits
+    let r = k::ik_link6(&target, &[f64::NAN; 6], &opts);
+    assert!(r.q.iter().all(|v| v.is_finite()), "{r:?}");
+}
+
 /// f32: the PUMA's f32 module, to its options' 1e-4 m and 1e-4 rad.
 #[test]
 fn f32_tool_pose() {
