@@ -453,7 +453,22 @@ fn main() -> ExitCode {
                 Ok(f) => f,
                 Err(code) => return code,
             };
-            let errs: Vec<GenError> = files.iter().filter_map(|f| generate::load(f).err()).collect();
+            let mut errs = Vec::new();
+            // as generate: two models may not give one module
+            let mut modules: Vec<(String, &PathBuf)> = Vec::new();
+            for f in &files {
+                match generate::load(f) {
+                    Ok((m, _)) => match modules.iter().find(|(name, _)| *name == m.module) {
+                        Some((_, first)) => errs.push(GenError::DuplicateModule {
+                            module: m.module.clone(),
+                            first: first.display().to_string(),
+                            second: f.display().to_string(),
+                        }),
+                        None => modules.push((m.module.clone(), f)),
+                    },
+                    Err(e) => errs.push(e),
+                }
+            }
             if errs.is_empty() {
                 println!("{} model(s) ok", files.len());
                 ExitCode::SUCCESS

@@ -713,6 +713,16 @@ fn two_models_with_one_name_are_reported_with_both_files() {
         "{e}"
     );
     assert!(!out.exists());
+    // `check` refuses them as generate does
+    let mut c = modelc();
+    c.arg("check").arg(&m);
+    let o = run_within(c, 300);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("first.toml") && e.contains("second.toml") && e.contains("twin"),
+        "{e}"
+    );
 }
 
 #[test]

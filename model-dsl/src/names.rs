@@ -23,8 +23,8 @@
 //! ones are dropped): `"BarrettHand BH-282"` gives `barrett_hand_bh_282`.
 //! The result must pass [`module_name_problem`]: not empty, not starting
 //! with a digit, not a Rust keyword ([`KEYWORDS`]), not one of
-//! [`RESERVED_MODULE_NAMES`] (`lib`, `std`, `core`, `alloc`, `f32`, `f64`,
-//! `libm`).
+//! [`RESERVED_MODULE_NAMES`] (`lib`, `main`, `std`, `core`, `alloc`, `f32`,
+//! `f64`, `libm`, `modelc_runtime`), at most [`MAX_MODULE_NAME`] bytes.
 //!
 //! **Joints and parameters → identifiers.** A joint or parameter name is
 //! an expression name (`[A-Za-z_][A-Za-z0-9_]*`, not `pi`); in generated
@@ -172,7 +172,23 @@ pub const KEYWORDS: &[&str] = &[
 
 /// Names a generated module must not take: the crate root file (`lib`),
 /// crates and primitive types the generated code refers to by path.
-pub const RESERVED_MODULE_NAMES: &[&str] = &["lib", "std", "core", "alloc", "f32", "f64", "libm"];
+pub const RESERVED_MODULE_NAMES: &[&str] = &[
+    "lib",
+    "main",
+    "std",
+    "core",
+    "alloc",
+    "f32",
+    "f64",
+    "libm",
+    "modelc_runtime",
+];
+
+/// Longest module name (bytes): the generated files are `<module>.rs` and
+/// `<module>.equations.txt`, written through temporary names a few dozen
+/// bytes longer, and a file name has at most 255 bytes on common file
+/// systems.
+pub const MAX_MODULE_NAME: usize = 128;
 
 /// Identifiers the generator uses for kernel arguments and items
 /// (`fk_x(q)`, `forward_dynamics(q, qd, tau)`, `static_force_x(q, wrench)`,
@@ -220,7 +236,12 @@ pub fn module_name_problem(name: &str) -> Option<&'static str> {
         return Some(p);
     }
     if RESERVED_MODULE_NAMES.contains(&name) {
-        return Some("it is the crate root (`lib`) or a crate or primitive type the generated code refers to (`std`, `core`, `alloc`, `f32`, `f64`, `libm`)");
+        return Some("it is the crate root (`lib`), a binary's root (`main`, which cargo would build as a program) or a crate or primitive type the generated code refers to (`std`, `core`, `alloc`, `f32`, `f64`, `libm`, `modelc_runtime`)");
+    }
+    if name.len() > MAX_MODULE_NAME {
+        return Some(
+            "it is longer than 128 bytes (the generated file names must fit the file system's 255-byte limit)",
+        );
     }
     None
 }
