@@ -1,5 +1,10 @@
 //! `modelc`: the robot-model compiler's command line.
 //!
+//! Over 600 lines because it is the whole command line: clap's definitions
+//! with their help texts (the user's documentation of every command, exit
+//! code and option) and one short function per command, which only call the
+//! library.
+//!
 //! Exit codes: 0 success; 1 `generate --check` found stale, orphaned or
 //! left-over files; 2 invalid model (diagnostics printed); 3 I/O error,
 //! including a model path that is not a regular file and an output folder

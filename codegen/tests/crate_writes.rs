@@ -655,13 +655,16 @@ fn a_write_failure_through_the_cli_changes_nothing() {
     let out = base.join("out");
     assert!(generate_into(&out, &[&m]).status.success());
     set_old_mtimes(&out);
-    // a new model whose file name is longer than NAME_MAX, and a changed one
+    // a new model whose file cannot be written (a folder is in its place),
+    // and a changed one (a name too long for the file system is refused by
+    // check before anything is written)
     model(&m, "alpha.toml", "alpha", "1.2");
-    model(&m, "long.toml", &"m".repeat(300), "1.0");
+    model(&m, "zeta.toml", "zeta", "1.0");
+    std::fs::create_dir_all(out.join("src/zeta.rs/inside")).unwrap();
     let before = snapshot(&out);
     let o = generate_into(&out, &[&m]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
-    assert!(stderr(&o).contains(&"m".repeat(300)), "{}", stderr(&o));
+    assert!(stderr(&o).contains("zeta.rs"), "{}", stderr(&o));
     assert_unchanged(&out, &before, &stderr(&o));
 }
 

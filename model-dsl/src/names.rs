@@ -1,6 +1,10 @@
 //! The naming policy: which names a model file may use, and how each
 //! becomes a Rust identifier in generated code.
 //!
+//! Over 600 lines because it is the whole policy in one place: its rules
+//! (below) and one function per rule, shared by the front end, which checks
+//! the names, and the generator, which prints them.
+//!
 //! The front end checks every name against these rules when a model is
 //! loaded, so the code generator can use the names without further
 //! checks; the generator uses [`ident`] (and the lists here) for every
