@@ -113,15 +113,18 @@ fn main() {
     )
     .unwrap();
     let target = root().join("target/nested/check-implies-compiles");
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let out = Command::new(cargo)
-        .args(["run", "--quiet"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target)
-        .env("RUSTFLAGS", "-D warnings")
-        .env_remove("CARGO_ENCODED_RUSTFLAGS")
-        .output()
-        .unwrap();
+    // one nested cargo in the corpus crate, with its own target folder
+    let cargo = |args: &[&str], flags: (&str, &str)| {
+        Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .args(args)
+            .current_dir(&dir)
+            .env("CARGO_TARGET_DIR", &target)
+            .env(flags.0, flags.1)
+            .env_remove("CARGO_ENCODED_RUSTFLAGS")
+            .output()
+            .unwrap()
+    };
+    let out = cargo(&["run", "--quiet"], ("RUSTFLAGS", "-D warnings"));
     assert!(
         out.status.success(),
         "the generated crate of accepted models failed:\n{}{}",
@@ -132,15 +135,7 @@ fn main() {
     // model text in docs is inert: no doctest runs (a fenced block in a
     // `doc` would panic), and rustdoc with warnings denied finds no HTML,
     // broken link or bare URL of a model's text
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let doc = Command::new(&cargo)
-        .args(["test", "--doc", "--quiet"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target)
-        .env("RUSTDOCFLAGS", "-D warnings")
-        .env_remove("CARGO_ENCODED_RUSTFLAGS")
-        .output()
-        .unwrap();
+    let doc = cargo(&["test", "--doc", "--quiet"], ("RUSTDOCFLAGS", "-D warnings"));
     let text = format!(
         "{}{}",
         String::from_utf8_lossy(&doc.stdout),
@@ -151,14 +146,10 @@ fn main() {
         !text.contains("a doctest ran") && !text.contains("so did this one"),
         "a doctest ran:\n{text}"
     );
-    let doc = Command::new(&cargo)
-        .args(["doc", "--no-deps", "--lib", "--quiet"])
-        .current_dir(&dir)
-        .env("CARGO_TARGET_DIR", &target)
-        .env("RUSTDOCFLAGS", "-D warnings")
-        .env_remove("CARGO_ENCODED_RUSTFLAGS")
-        .output()
-        .unwrap();
+    let doc = cargo(
+        &["doc", "--no-deps", "--lib", "--quiet"],
+        ("RUSTDOCFLAGS", "-D warnings"),
+    );
     assert!(
         doc.status.success(),
         "rustdoc with warnings denied failed on the generated crate:\n{}",

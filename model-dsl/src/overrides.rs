@@ -42,11 +42,6 @@ impl Overrides {
         self.outputs = Some((table.to_string(), origin.to_string()));
         self
     }
-
-    /// Whether nothing is replaced.
-    pub fn is_empty(&self) -> bool {
-        self.outputs.is_none()
-    }
 }
 
 /// The override's `[outputs]` table, alone in its text.

@@ -62,11 +62,7 @@ pub fn trig_use(trig: &Trig, items: &TokenStream) -> TokenStream {
     };
     let doc = format!(
         " The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = \"{}\"`).",
-        match trig {
-            Trig::Fast => "fast",
-            Trig::Libm => "libm",
-            Trig::Path(p) => p,
-        }
+        trig.name()
     );
     if path.last().is_some_and(|l| l == ALIAS) {
         quote!(#[doc = #doc] use #(#path)::*;)
