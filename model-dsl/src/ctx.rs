@@ -36,6 +36,8 @@ pub(crate) struct Ctx<'a> {
     pub declared: Vec<(String, Range<usize>, &'static str)>,
     /// The rolling contact joints lowered so far (for tendon routing).
     pub rolling: Vec<crate::rolling::RollingJoint>,
+    /// The model is generated in f32: constant values must fit its range.
+    pub f32_range: bool,
 }
 
 impl<'a> Ctx<'a> {
@@ -51,6 +53,7 @@ impl<'a> Ctx<'a> {
             joint_names: Vec::new(),
             declared: Vec::new(),
             rolling: Vec::new(),
+            f32_range: false,
         }
     }
 

@@ -398,7 +398,35 @@ pub(crate) fn join(mut a: Diagnostics, b: Diagnostics) -> Diagnostics {
     a
 }
 
+/// An error that a pass after loading (such as the code generator's
+/// folding of formulas) found at a place in a model file's text.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Finding {
+    /// What is wrong.
+    pub message: String,
+    /// Byte range of the place, in the text the model was loaded from.
+    pub span: Range<usize>,
+    /// Text under the marker.
+    pub label: String,
+    /// How to fix it.
+    pub help: String,
+}
+
 impl Diagnostics {
+    /// Render findings against the file's text (`src`, as given to the
+    /// loader), exactly like the loader's own errors. Their spans index the
+    /// text as the model's spans do (after a byte-order mark).
+    pub fn located(file_name: &str, src: &str, findings: Vec<Finding>) -> Diagnostics {
+        let diags = findings
+            .into_iter()
+            .map(|f| Diag::new(f.message).at(f.span, f.label).help(f.help))
+            .collect();
+        match src.strip_prefix(crate::BOM) {
+            Some(text) => render(file_name, text, diags).shifted(crate::BOM.len()),
+            None => render(file_name, src, diags),
+        }
+    }
+
     /// Move every span `by` bytes later (the text they index had a prefix
     /// cut off, such as a byte-order mark).
     pub(crate) fn shifted(mut self, by: usize) -> Diagnostics {

@@ -78,6 +78,19 @@ impl Node {
         }
     }
 
+    /// The same node, covering `span` (its text with enclosing parentheses).
+    fn spanning(mut self, to: Range<usize>) -> Node {
+        match &mut self {
+            Node::Num { span, .. }
+            | Node::Ident { span, .. }
+            | Node::Neg { span, .. }
+            | Node::Bin { span, .. }
+            | Node::Pow { span, .. }
+            | Node::Call { span, .. } => *span = to,
+        }
+        self
+    }
+
     /// A number without unit, possibly negated: the only form that takes
     /// the field's default unit.
     pub(crate) fn bare_literal(&self) -> Option<f64> {
@@ -461,7 +474,9 @@ impl Parser<'_> {
                 self.skip_ws();
                 if self.peek() == Some(b')') {
                     self.pos += 1;
-                    Ok(inner)
+                    // the parentheses belong to the part they enclose, so
+                    // a caret under it (and under `a/(b - c)`) covers them
+                    Ok(inner.spanning(start..self.pos))
                 } else {
                     Err(ParseError {
                         help: None,

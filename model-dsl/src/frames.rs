@@ -497,7 +497,10 @@ fn pose(cx: &mut Ctx, f: &RawFrame) -> Option<Transform> {
         })
     } else if let Some(aa) = &f.axis_angle {
         let aa_ref = aa.get_ref();
+        // a direction, normalised below: its size need not fit f32
+        let f32_range = std::mem::replace(&mut cx.f32_range, false);
         let axis = cx.const_vec3(&aa_ref.axis, Field::new("axis", FieldKind::Dimensionless));
+        cx.f32_range = f32_range;
         let angle = cx.num(&aa_ref.angle, Field::new("angle", FieldKind::Angle).with_joints());
         let ((_, axis), angle) = (axis?, angle?);
         // Scaled by the largest component first, so that neither huge nor

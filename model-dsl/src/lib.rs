@@ -58,7 +58,7 @@ mod unit_parse;
 mod units;
 mod urdf;
 
-pub use diag::{Diagnostic, Diagnostics};
+pub use diag::{Diagnostic, Diagnostics, Finding};
 pub use formula::{Energies, Exponent, Formula, FormulaNode, Func, Inputs};
 pub use ir::*;
 pub use overrides::Overrides;

@@ -284,6 +284,7 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
     cx.diags = early;
     let module = module(&mut cx, &m.name);
     let precisions = precisions(&mut cx, m);
+    cx.f32_range = precisions.contains(&Precision::F32);
     let trig = trig(&mut cx, m);
     let description = m
         .description

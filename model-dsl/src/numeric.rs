@@ -128,6 +128,10 @@ impl Ctx<'_> {
                 );
                 return None;
             }
+            if self.f32_range && x.abs() > f64::from(f32::MAX) {
+                self.push(beyond_f32(f.name, v.span.clone(), x));
+                return None;
+            }
         }
         Some(v)
     }
@@ -539,6 +543,19 @@ impl Ctx<'_> {
         }
         Some(([a.expr, b.expr, c.expr], out))
     }
+}
+
+/// A constant value the f32 kernels cannot hold.
+fn beyond_f32(name: &str, span: Range<usize>, x: f64) -> Diag {
+    Diag::new(format!("`{name}` is {x:e}, beyond the range of f32"))
+        .at(
+            span,
+            format!("larger in magnitude than f32's largest value, {:e}", f32::MAX),
+        )
+        .help(
+            "the model is generated in f32 (`precisions` in [model]); rescale the value or its units, \
+             or generate f64 only: precisions = [\"f64\"]",
+        )
 }
 
 /// An example value for help texts.

@@ -197,6 +197,39 @@ fn bad_model_gives_the_cli_diagnostics() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A formula part that folds to infinity is refused by `check` (which
+/// runs `generate::load`) and by build.rs alike, at its column, before any
+/// derivation; fixed, the same model compiles.
+#[test]
+fn formulas_that_fold_to_inf_are_refused_alike_and_located() {
+    let dir = std::env::temp_dir().join(format!("codegen-build-api-fold-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::fs::read_to_string(models().join("cart_pole.toml")).unwrap();
+    let bad = dir.join("fold.toml");
+    let potential = "potential = \"-mp*g*l*cos(th)\"";
+    assert!(src.contains(potential));
+    std::fs::write(
+        &bad,
+        src.replace(potential, "potential = \"-mp*g*l*cos(th)*tan(pi/2)\""),
+    )
+    .unwrap();
+    let e = quiet().out_dir(&dir).compile(&[&bad]).unwrap_err();
+    let cli = generate::load(&bad).unwrap_err().to_string();
+    assert_eq!(e.to_string(), cli.trim_end());
+    assert!(e.is_model_error());
+    let line = src.lines().position(|l| l.starts_with("potential")).unwrap() + 1;
+    let at = format!(
+        "{}:{line}:{}",
+        bad.display(),
+        "potential = \"-mp*g*l*cos(th)*".len() + 1
+    );
+    assert!(e.to_string().contains(&at), "{at} in {e}");
+    assert!(e.to_string().contains("folds to inf"), "{e}");
+    std::fs::write(&bad, &src).unwrap();
+    assert!(quiet().generate(std::slice::from_ref(&bad)).is_ok());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn compile_writes_only_changed_files() {
     let dir = std::env::temp_dir().join(format!("codegen-build-api-w-{}", std::process::id()));

@@ -255,3 +255,22 @@ fn owners(cx: &Ctx, low: &Lowering) -> Result<Owners, DeriveError> {
     }
     Ok(owner)
 }
+
+/// The parts of the model's formulas (energies, input map, tendon lengths)
+/// that fold to infinity or NaN, as findings located in the model file
+/// (see [`crate::mechanics::formula_check`]): no kernel can be derived
+/// from them, so loading refuses them before any derivation runs.
+pub(crate) fn formula_findings(model: &Model) -> Vec<model_dsl::Finding> {
+    crate::mechanics::formula_check::non_finite(model)
+        .into_iter()
+        .map(|p| model_dsl::Finding {
+            message: format!("a part of {} has no finite value", p.place),
+            span: p.span,
+            label: format!("folds to {}", p.value),
+            help: "a formula must have a finite value at the parameters' values: look for a division by \
+                   zero (also one that cancels, like `x - x`), the logarithm of a number <= 0, the root of a \
+                   negative number, `tan` at an odd multiple of pi/2 or an `exp` that overflows"
+                .into(),
+        })
+        .collect()
+}

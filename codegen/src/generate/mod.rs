@@ -129,8 +129,21 @@ pub fn load(path: &Path) -> Result<(Model, String), GenError> {
     // regular file, too large or not UTF-8 is a bad model (with its offset)
     std::fs::metadata(path).map_err(|e| GenError::Io(format!("{}: {e}", path.display())))?;
     let src = model_dsl::read_model_file(path)?;
-    let model = model_dsl::load_str(&path.display().to_string(), &src)?;
+    let model = load_text(&path.display().to_string(), &src)?;
     Ok((model, src))
+}
+
+/// Load a model from its text, and refuse the parts of its formulas that
+/// fold to infinity or NaN at their place in the file (what `check`, the
+/// CLI's generators and build.rs all run, so they refuse alike).
+fn load_text(file: &str, src: &str) -> Result<Model, GenError> {
+    let model = model_dsl::load_str(file, src)?;
+    let found = crate::derive::formula_findings(&model);
+    if found.is_empty() {
+        Ok(model)
+    } else {
+        Err(model_dsl::Diagnostics::located(file, src, found).into())
+    }
 }
 
 /// Derive a loaded model (for `eval`, `stats` and tests).
@@ -197,7 +210,7 @@ impl Default for EmitOptions {
 /// Generate one model's module from its source text, with the model's own
 /// settings and the CLI's header (what `generated/` holds).
 pub fn generate_model(path: &Path, src: &str) -> Result<ModelOutput, GenError> {
-    let model = model_dsl::load_str(&path.display().to_string(), src)?;
+    let model = load_text(&path.display().to_string(), src)?;
     generate_loaded(&model, path, src, &EmitOptions::default())
 }
 

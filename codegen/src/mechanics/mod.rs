@@ -23,6 +23,7 @@
 //! | [`ldlt`] | the unrolled `L D L^T` solve of forward dynamics |
 //! | [`dynamics`] | every dynamics quantity in both forms, the cheaper chosen |
 //! | [`energies`] | formulas lowered; `M`, `G`, dissipation and inputs of a model given by its energies |
+//! | [`formula_check`] | the parts of formulas that fold to infinity or NaN, located |
 //! | [`soft_kinematics`] | the PCC arc transform, its motions and the backbone |
 //! | [`soft_actuation`] | cables, pneumatic chambers, concentric tubes, the three-cable inverse |
 //! | [`soft_dynamics`] | lumped masses, elastic energy and damping of soft segments |
@@ -39,6 +40,7 @@ pub(crate) mod dynamics;
 pub(crate) mod energies;
 pub(crate) mod energy_regressor;
 pub(crate) mod factored;
+pub(crate) mod formula_check;
 pub(crate) mod grouping;
 pub(crate) mod kinematics;
 pub(crate) mod lagrange;
