@@ -230,6 +230,78 @@ fn formulas_that_fold_to_inf_are_refused_alike_and_located() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A mass matrix singular at every state: the kernels that invert it are
+/// refused at the coordinate (rigid) or the `kinetic` entry (energies),
+/// by build.rs and the CLI alike; the other dynamics kernels are generated.
+#[test]
+fn singular_mass_matrices_are_refused_located_only_where_inverted() {
+    let dir = std::env::temp_dir().join(format!("codegen-build-api-singular-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let wrist = "[model]\nname = \"wrist\"\n[joints]\nq1 = \"revolute\"\nq2 = \"revolute\"\nwrist = \"revolute\"\n\
+                 [[chain]]\nparent = \"base\"\nconvention = \"standard\"\nrows = [\n\
+                 { frame = \"link1\", a = 0.3, alpha = 0, d = 0, theta = \"q1\" },\n\
+                 { frame = \"link2\", a = 0.2, alpha = 0, d = 0, theta = \"q2\" },\n\
+                 { frame = \"hand\", a = 0, alpha = 0, d = 0, theta = \"wrist\", tool = true },\n]\n\
+                 [inertia]\nlink1 = { mass = 1, com = [-0.15, 0, 0], ixx = 0.01, iyy = 0.01, izz = 0.01 }\n\
+                 link2 = { mass = 1, com = [-0.1, 0, 0], ixx = 0.01, iyy = 0.01, izz = 0.01 }\n";
+    let cart = std::fs::read_to_string(models().join("cart_pole.toml")).unwrap();
+    let kinetic = cart.lines().find(|l| l.starts_with("kinetic")).unwrap();
+    let rank_one = cart.replace(kinetic, "kinetic = \"0.5*mc*(x_d + l*th_d)^2\"");
+    let kinetic_line = cart.lines().position(|l| l.starts_with("kinetic")).unwrap() + 1;
+    let cases = [
+        (
+            "wrist",
+            wrist.to_string(),
+            "forward_dynamics",
+            "wrist.toml:6:1",
+            "`wrist` moves no mass",
+        ),
+        (
+            "wrist_inv",
+            wrist.to_string(),
+            "mass_matrix_inverse",
+            "wrist_inv.toml:6:1",
+            "`wrist` moves no mass",
+        ),
+        (
+            "rank_one",
+            rank_one.clone(),
+            "forward_dynamics",
+            &format!("rank_one.toml:{kinetic_line}:12"),
+            "velocity `th_d`",
+        ),
+    ];
+    for (stem, src, output, at, why) in cases {
+        let file = dir.join(format!("{stem}.toml"));
+        // the model's own outputs replaced by the ones under test
+        let src = src.split("[outputs]").next().unwrap();
+        std::fs::write(
+            &file,
+            format!("{src}\n[outputs]\ndynamics = [\"mass_matrix\", \"{output}\"]\n"),
+        )
+        .unwrap();
+        let e = quiet().generate(std::slice::from_ref(&file)).unwrap_err().to_string();
+        assert!(
+            e.contains(at) && e.contains(why) && e.contains(&format!("`{output}` needs the inverse")),
+            "{e}"
+        );
+        let (m, text) = generate::load(&file).unwrap();
+        let cli = generate::generate_loaded(&m, &file, &text, &Default::default())
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(e, cli.trim_end());
+        // asked for alone, the mass matrix is generated
+        std::fs::write(
+            &file,
+            format!("{src}\n[outputs]\ndynamics = [\"mass_matrix\", \"inverse_dynamics\"]\n"),
+        )
+        .unwrap();
+        assert!(quiet().generate(std::slice::from_ref(&file)).is_ok(), "{stem}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn compile_writes_only_changed_files() {
     let dir = std::env::temp_dir().join(format!("codegen-build-api-w-{}", std::process::id()));

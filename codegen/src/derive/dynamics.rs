@@ -5,12 +5,12 @@
 //! `mass_coriolis_gravity`, the first three from one body
 //! ([`Staged::merged`]).
 
-use super::ArgSet;
+use super::{inverting_kernel, singular_coordinate, ArgSet, SingularMass, Stop};
 use crate::kernel::choice::Report;
 use crate::kernel::{Arg, Kernel, Part, Shape, Staged};
 use crate::mechanics::dynamics::DynamicsTerms;
 use crate::mechanics::kinematics::Kinematics;
-use crate::mechanics::limits::{Budget, LimitHit};
+use crate::mechanics::limits::Budget;
 use crate::mechanics::lower::Lowering;
 use crate::mechanics::soft_dynamics;
 use crate::sym::{Ctx, SymId};
@@ -24,7 +24,7 @@ pub(crate) fn kernels(
     budget: &Budget,
     progress: &mut dyn FnMut(&str),
     out: &mut Vec<Kernel>,
-) -> Result<(), LimitHit> {
+) -> Result<(), Stop> {
     let o = &low.model.outputs;
     if !o.any_dynamics() {
         return Ok(());
@@ -36,6 +36,25 @@ pub(crate) fn kernels(
     let mut extra = soft_dynamics::extra_dynamics(cx, low, kin);
     crate::mechanics::energies::add_to_bodies(cx, low, &mut extra);
     let dy = DynamicsTerms::derive(cx, low, kin, &extra, budget)?;
+    if let Some(kernel) = inverting_kernel(o) {
+        if let Some(j) = singular_coordinate(cx, low, &dy.rnea.d) {
+            let name = low.model.joints[low.model.independent_joints()[j].0].name.clone();
+            return Err(Stop::Singular(SingularMass {
+                kernel,
+                reason: format!(
+                    "the coordinate `{name}` moves no mass or inertia that the coordinates before it do not \
+                     already move (its pivot in D = L D L^T is zero)"
+                ),
+                help: format!(
+                    "give the bodies that `{name}` moves inertial data (a mass off its axis, or an inertia \
+                     about it), or ask only for kernels that do not invert `D` (`mass_matrix`, \
+                     `inverse_dynamics`, `gravity`, ...)"
+                ),
+                coordinate: name,
+                kinetic: None,
+            }));
+        }
+    }
     let n = dy.n;
     let q_doc = set.q_doc();
     let mut units = "Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.".to_string();
@@ -244,7 +263,9 @@ pub(crate) fn kernels(
         budget.check(cx, "mass_coriolis_matrix_gravity")?;
     }
     super::derivatives::kernels(cx, low, &dy, set, budget, progress, out)?;
-    super::identification::kernels(cx, low, kin, &extra, &dy, set, budget, progress, out)
+    Ok(super::identification::kernels(
+        cx, low, kin, &extra, &dy, set, budget, progress, out,
+    )?)
 }
 
 /// The name of the combined kernel: with `C qd` or with the Coriolis

@@ -12,12 +12,12 @@
 //! (else `Q = tau`, a force per coordinate).
 
 use super::energy_derivatives::Force;
-use super::ArgSet;
+use super::{inverting_kernel, singular_coordinate, ArgSet, SingularMass, Stop};
 use crate::kernel::choice::Report;
-use crate::kernel::{Arg, Kernel, Shape, Stage};
+use crate::kernel::{Arg, Kernel, Shape, Stage, Staged};
 use crate::mechanics::energies::EnergyTerms;
 use crate::mechanics::lagrange::Lagrangian;
-use crate::mechanics::limits::{Budget, LimitHit};
+use crate::mechanics::limits::Budget;
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id, SymId};
 
@@ -66,11 +66,35 @@ pub(crate) fn kernels(
     budget: &Budget,
     progress: &mut dyn FnMut(&str),
     out: &mut Vec<Kernel>,
-) -> Result<(), LimitHit> {
+) -> Result<(), Stop> {
     let o = &low.model.outputs;
     progress("energy terms");
     let et = EnergyTerms::derive(cx, low, budget.limits);
     budget.check(cx, "the terms of the energies")?;
+    if let (Some(kernel), Some(d)) = (inverting_kernel(o), &et.lagrangian.d) {
+        let d = Staged::plain(d.iter().flatten().copied().collect());
+        if let Some(j) = singular_coordinate(cx, low, &d) {
+            let name = low.model.joints[low.model.independent_joints()[j].0].name.clone();
+            let rate = model_dsl::names::rate_ident(&name, "d");
+            return Err(Stop::Singular(SingularMass {
+                kernel,
+                reason: format!(
+                    "the kinetic energy does not determine the velocity `{rate}`: some motion with `{rate}` \
+                     non-zero has no kinetic energy (its pivot in D = L D L^T, D = d^2T/dqd^2, is zero)"
+                ),
+                help: "a kinetic energy must be positive for every non-zero velocity: add the terms it lacks, \
+                       or ask only for kernels that do not invert `D` (`mass_matrix`, `inverse_dynamics`, ...)"
+                    .into(),
+                coordinate: name,
+                kinetic: low
+                    .model
+                    .energies
+                    .as_ref()
+                    .and_then(|e| e.kinetic.as_ref())
+                    .map(|k| k.span.clone()),
+            }));
+        }
+    }
     let n = low.n();
     let lg = &et.lagrangian;
     let (q, qd, qdd) = (set.q.clone(), set.qd.clone(), set.qdd.clone());
@@ -347,7 +371,9 @@ pub(crate) fn kernels(
         value: &force,
         doc: force_doc,
     };
-    super::energy_derivatives::kernels(cx, low, &et, &tau, &force, set, budget, progress, out)
+    Ok(super::energy_derivatives::kernels(
+        cx, low, &et, &tau, &force, set, budget, progress, out,
+    )?)
 }
 
 /// Inverse dynamics `Q = M qdd + C qd + G + dR/dqd`.

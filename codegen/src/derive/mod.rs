@@ -31,7 +31,7 @@ pub(crate) mod tendons;
 
 pub(crate) use crate::kernel::validate::Invalid;
 use crate::kernel::validate::{validate, Owners};
-use crate::kernel::{Arg, Kernel};
+use crate::kernel::{Arg, Kernel, Staged};
 use crate::mechanics::kinematics::Kinematics;
 pub use crate::mechanics::limits::Limits;
 use crate::mechanics::limits::{Budget, LimitHit};
@@ -69,6 +69,81 @@ pub enum DeriveError {
         /// How long the derivation had run.
         elapsed: std::time::Duration,
     },
+    /// A kernel needs the inverse of a mass matrix that is singular at
+    /// every state.
+    #[error(transparent)]
+    Singular(#[from] SingularMass),
+}
+
+/// A mass matrix singular at every state, which a requested kernel
+/// (forward dynamics, its derivatives, `D^-1`) would have to invert.
+#[derive(Clone, Debug, thiserror::Error)]
+#[error(
+    "`{kernel}` needs the inverse of the mass matrix, which is singular at every state: {reason}\n  = help: {help}"
+)]
+pub struct SingularMass {
+    /// The first requested kernel that inverts it.
+    pub kernel: &'static str,
+    /// The coordinate whose pivot of `D = L D L^T` vanishes, as written
+    /// in the model file.
+    pub coordinate: String,
+    /// The span of the `kinetic` formula, for a model given by its
+    /// energies (else the coordinate's definition locates the error).
+    pub kinetic: Option<std::ops::Range<usize>>,
+    /// Why, in words.
+    pub reason: String,
+    /// How to fix it.
+    pub help: String,
+}
+
+/// Why the dynamics kernels stopped.
+pub(crate) enum Stop {
+    /// A limit was reached.
+    Limit(LimitHit),
+    /// The mass matrix cannot be inverted.
+    Singular(SingularMass),
+}
+
+impl From<LimitHit> for Stop {
+    fn from(h: LimitHit) -> Stop {
+        Stop::Limit(h)
+    }
+}
+
+/// The first kernel the model asks for that inverts the mass matrix.
+pub(crate) fn inverting_kernel(o: &model_dsl::Outputs) -> Option<&'static str> {
+    [
+        (o.forward_dynamics, "forward_dynamics"),
+        (o.mass_matrix_inverse, "mass_matrix_inverse"),
+        (o.forward_dynamics_derivatives, "forward_dynamics_derivatives"),
+        (o.forward_dynamics_dq_dqd, "forward_dynamics_dq_dqd"),
+    ]
+    .into_iter()
+    .find_map(|(on, name)| on.then_some(name))
+}
+
+/// The coordinate at which `d` (the mass matrix, row-major `n x n`) is
+/// singular at three generic states of the coordinates (parameters at
+/// their values), if it is singular at all three
+/// ([`crate::mechanics::ldlt::vanishing_pivot`]).
+pub(crate) fn singular_coordinate(cx: &Ctx, low: &Lowering, d: &Staged) -> Option<usize> {
+    let mut first: Option<usize> = None;
+    for sample in 0..3 {
+        let env = |s: SymId| {
+            if let Some(k) = low.q.iter().position(|&q| q == s) {
+                // distinct, irrational-looking values in (-1.2, 1.2)
+                let x = (k as f64 + 1.0) * 0.618_033_988_749_895 + sample as f64 * 0.414_213_562_373_095;
+                return (x.fract() - 0.5) * 2.4;
+            }
+            match low.param_syms.iter().position(|p| *p == Some(s)) {
+                Some(p) => low.model.params[p].value,
+                None => 0.0,
+            }
+        };
+        let j = crate::mechanics::ldlt::vanishing_pivot(&d.eval(cx, &env), low.n())?;
+        first = Some(first.map_or(j, |f| f.min(j)));
+    }
+    first
 }
 
 fn coord_unit(k: JointKind) -> &'static str {
@@ -186,7 +261,10 @@ pub fn derive_with<'m>(
     budget.check(&cx, "the soft-segment kernels").map_err(hit)?;
     tendons::kernels(&mut cx, &low, &kin, &set, &mut kernels);
     budget.check(&cx, "the tendon kernels").map_err(hit)?;
-    dynamics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(hit)?;
+    dynamics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(|s| match s {
+        Stop::Limit(h) => hit(h),
+        Stop::Singular(s) => DeriveError::Singular(s),
+    })?;
     paired::pair_derivatives(&mut cx, &model.outputs, &mut kernels);
     if !kernels.is_empty() {
         if let Some(k) = soft::pressure_forces_kernel(&mut cx, &low, &set) {

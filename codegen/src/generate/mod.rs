@@ -154,11 +154,25 @@ pub fn derive_model<'m>(model: &'m Model, file: &str) -> Result<Derived<'m>, Gen
     })
 }
 
-/// `file:line:col` of the name an `Invalid::NameClash` is about (its
-/// definition as a key, `name = ...`), else `file`.
+/// `file:line:col` of what a derivation error is about: the definition
+/// (as a key, `name = ...`) of the name an `Invalid::NameClash` names or
+/// of the coordinate at which a mass matrix is singular, or the `kinetic`
+/// formula of a singular mass matrix given by energies; else `file`.
 fn locate(file: &str, src: &str, e: &DeriveError) -> String {
-    let DeriveError::Invalid(Invalid::NameClash { name, .. }) = e else {
-        return file.to_string();
+    let name = match e {
+        DeriveError::Invalid(Invalid::NameClash { name, .. }) => name,
+        DeriveError::Singular(s) => match &s.kinetic {
+            Some(span) => {
+                // spans index the text after a byte-order mark
+                let text = src.strip_prefix('\u{feff}').unwrap_or(src);
+                let before = &text[..span.start.min(text.len())];
+                let line = before.matches('\n').count() + 1;
+                let col = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+                return format!("{file}:{line}:{col}");
+            }
+            None => &s.coordinate,
+        },
+        _ => return file.to_string(),
     };
     for (i, line) in src.lines().enumerate() {
         let t = line.trim_start();

@@ -173,15 +173,20 @@ impl Kernel {
 
     /// Evaluate numerically (f64) through the staged programs.
     pub fn eval(&self, cx: &Ctx, env: &dyn Fn(SymId) -> f64) -> Vec<f64> {
-        let mut bound: Vec<(SymId, f64)> = Vec::new();
-        for s in &self.stages {
-            let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
-            let vals = cx.eval_many(&ids, &|sym| lookup(&bound, env, sym));
-            bound.extend(s.bindings.iter().map(|b| b.0).zip(vals));
-        }
-        let look = |sym: SymId| lookup(&bound, env, sym);
-        cx.eval_many(&self.exprs, &look)
+        eval_stages(cx, &self.stages, &self.exprs, env)
     }
+}
+
+/// Evaluate `exprs` numerically (f64) after binding each stage in turn.
+pub(crate) fn eval_stages(cx: &Ctx, stages: &[Stage], exprs: &[Id], env: &dyn Fn(SymId) -> f64) -> Vec<f64> {
+    let mut bound: Vec<(SymId, f64)> = Vec::new();
+    for s in stages {
+        let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
+        let vals = cx.eval_many(&ids, &|sym| lookup(&bound, env, sym));
+        bound.extend(s.bindings.iter().map(|b| b.0).zip(vals));
+    }
+    let look = |sym: SymId| lookup(&bound, env, sym);
+    cx.eval_many(exprs, &look)
 }
 
 /// Lower staged values to straight-line programs: bindings nothing uses

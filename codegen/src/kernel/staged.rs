@@ -18,6 +18,11 @@ pub(crate) struct Staged {
 }
 
 impl Staged {
+    /// Evaluate numerically (f64) through the stages.
+    pub(crate) fn eval(&self, cx: &Ctx, env: &dyn Fn(SymId) -> f64) -> Vec<f64> {
+        super::ir::eval_stages(cx, &self.stages, &self.values, env)
+    }
+
     /// Values with no intermediate stages.
     pub(crate) fn plain(values: Vec<Id>) -> Staged {
         Staged { stages: vec![], values }

@@ -138,3 +138,44 @@ pub(crate) fn bind_and_factor(cx: &mut Ctx, stages: &mut Vec<Stage>, d: &[Id], n
     stages.push(Stage { bindings });
     factor(cx, stages, &dsym)
 }
+
+/// The first coordinate at which the symmetric `D` (its values, row-major
+/// `n x n`) has no positive pivot in `L D L^T`: a pivot at most `1e-12`
+/// times the largest diagonal entry. `None` when every pivot is positive,
+/// or when `D` holds a value that is not finite (no verdict).
+pub(crate) fn vanishing_pivot(d: &[f64], n: usize) -> Option<usize> {
+    if d.len() != n * n || d.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let scale = (0..n).map(|i| d[i * n + i].abs()).fold(0.0, f64::max);
+    let mut l = vec![0.0; n * n];
+    let mut dg = vec![0.0; n];
+    for j in 0..n {
+        dg[j] = d[j * n + j] - (0..j).map(|k| l[j * n + k] * l[j * n + k] * dg[k]).sum::<f64>();
+        if dg[j] <= 1e-12 * scale || scale == 0.0 {
+            return Some(j);
+        }
+        for i in j + 1..n {
+            l[i * n + j] = (d[i * n + j] - (0..j).map(|k| l[i * n + k] * l[j * n + k] * dg[k]).sum::<f64>()) / dg[j];
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::vanishing_pivot;
+
+    #[test]
+    fn vanishing_pivots_are_found_at_their_coordinate() {
+        // positive definite
+        assert_eq!(vanishing_pivot(&[4.0, 1.0, 1.0, 3.0], 2), None);
+        // a coordinate that moves no mass
+        assert_eq!(vanishing_pivot(&[4.0, 0.0, 0.0, 0.0], 2), Some(1));
+        // rank one: m (x_d + l th_d)^2 / 2 with m = 2, l = 0.5
+        assert_eq!(vanishing_pivot(&[2.0, 1.0, 1.0, 0.5], 2), Some(1));
+        assert_eq!(vanishing_pivot(&[0.0; 4], 2), Some(0));
+        // no verdict on non-finite values
+        assert_eq!(vanishing_pivot(&[f64::NAN, 0.0, 0.0, 1.0], 2), None);
+    }
+}
