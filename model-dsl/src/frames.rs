@@ -319,6 +319,7 @@ pub(crate) fn lower(
             tool: d.tool,
         });
     }
+    cable_kernel_clashes(cx, &decls, &order, &out);
     let mut ids: HashMap<String, Option<FrameId>> = HashMap::new();
     for (i, d) in decls.iter().enumerate() {
         if !dup[i] {
@@ -326,6 +327,33 @@ pub(crate) fn lower(
         }
     }
     (out, ids)
+}
+
+/// A segment with cables has `cable_inverse_<frame>` and
+/// `cable_inverse_jacobian_<frame>` kernels, so two such frames `x` and
+/// `jacobian_x` would both give `cable_inverse_jacobian_x`. (`order[k]` is
+/// the declaration of `out[k]`.)
+fn cable_kernel_clashes(cx: &mut Ctx, decls: &[Decl], order: &[usize], out: &[Frame]) {
+    let cabled: Vec<(String, usize)> = out
+        .iter()
+        .zip(order)
+        .filter(|(f, _)| matches!(&f.transform, Transform::Soft(seg) if !seg.cables.is_empty()))
+        .map(|(f, &i)| (frame_ident(&f.name), i))
+        .collect();
+    for (id, i) in &cabled {
+        let Some((_, k)) = cabled.iter().find(|(other, _)| *other == format!("jacobian_{id}")) else {
+            continue;
+        };
+        cx.push(
+            Diag::new(format!(
+                "frames `{}` and `{}` would both give a kernel `cable_inverse_jacobian_{id}`",
+                decls[*i].name, decls[*k].name
+            ))
+            .at(decls[*k].name_span.clone(), "its `cable_inverse_` kernel is the other's `cable_inverse_jacobian_`")
+            .also(decls[*i].name_span.clone(), "a segment with cables")
+            .help(format!("rename frame `{}`", decls[*k].name)),
+        );
+    }
 }
 
 /// Attach the `[inertia]` table's entries to their frames.
