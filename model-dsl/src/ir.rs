@@ -345,6 +345,25 @@ pub enum Transform {
     Soft(SoftSegment),
 }
 
+impl Transform {
+    /// Whether a joint coordinate moves it (a soft segment always has
+    /// coordinates).
+    pub fn mentions_joint(&self) -> bool {
+        match self {
+            Transform::Dh { a, alpha, d, theta, .. } => [a, alpha, d, theta].iter().any(|e| e.mentions_joint()),
+            Transform::Pose { translation, rotation } => {
+                translation.iter().any(Expr::mentions_joint)
+                    || match rotation {
+                        Rotation::Identity | Rotation::Matrix(_) => false,
+                        Rotation::Rpy { roll, pitch, yaw } => [roll, pitch, yaw].iter().any(|e| e.mentions_joint()),
+                        Rotation::AxisAngle { angle, .. } => angle.mentions_joint(),
+                    }
+            }
+            Transform::Soft(_) => true,
+        }
+    }
+}
+
 /// Inertial data of the body rigidly attached to a frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Inertia {

@@ -327,6 +327,10 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         soft_written(raw) || raw.lagrangian.is_some(),
         dofs,
     );
+    if dofs != Some(0) {
+        // (a model without coordinates has its own error for `ik_numeric`)
+        crate::outputs::unmoved_ik_frames(&mut cx, outs, &ids, &frames);
+    }
     crate::finger_ik::check(&mut cx, outs, &ids, &frames, &joints);
     let asked = outs.and_then(|o| o.tensions.as_ref()).and_then(|t| t.first());
     let tendons = crate::tendons::lower(

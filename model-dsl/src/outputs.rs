@@ -254,3 +254,26 @@ pub(crate) fn lower(
     }
     o
 }
+
+/// Refuse `ik_numeric` of a frame that no coordinate moves: its Jacobian
+/// is zero, so the iteration could only run to its cap.
+pub(crate) fn unmoved_ik_frames(cx: &mut Ctx, raw: Option<&RawOutputs>, ids: &HashMap<String, Option<FrameId>>, frames: &[crate::ir::Frame]) {
+    let Some(r) = raw else { return };
+    for n in r.ik_numeric.iter().flatten() {
+        let Some(Some(f)) = ids.get(n.get_ref().as_str()) else { continue };
+        let mut at = Some(*f);
+        let mut moved = false;
+        while let Some(k) = at {
+            let Some(frame) = frames.get(k.0) else { break };
+            moved |= frame.transform.mentions_joint();
+            at = frame.parent;
+        }
+        if !moved {
+            cx.push(
+                Diag::new(format!("no coordinate moves frame `{}`, so it has no numeric IK", n.get_ref()))
+                    .at(n.span(), "fixed to `base`")
+                    .help("list a frame that some joint moves, or remove it from `ik_numeric` (its pose is constant: `fk` gives it)"),
+            );
+        }
+    }
+}
