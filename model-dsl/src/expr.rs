@@ -511,6 +511,30 @@ impl Parser<'_> {
         }
     }
 
+    /// `0x10`, `0b101`, `0o17`: numbers are decimal; without this check
+    /// `0x10` would read as `0` followed by an unknown unit `x10`.
+    fn radix_literal(&self) -> Option<ParseError> {
+        let b = self.s.as_bytes();
+        let (radix, name) = match (b.get(self.pos), b.get(self.pos + 1).map(u8::to_ascii_lowercase)) {
+            (Some(b'0'), Some(b'x')) => (16, "hexadecimal"),
+            (Some(b'0'), Some(b'b')) => (2, "binary"),
+            (Some(b'0'), Some(b'o')) => (8, "octal"),
+            _ => return None,
+        };
+        let digits = b[self.pos + 2..].iter().take_while(|c| c.is_ascii_alphanumeric() || **c == b'_').count();
+        let end = self.pos + 2 + digits;
+        let text = &self.s[self.pos..end];
+        let value = i64::from_str_radix(&text[2..].replace('_', ""), radix).ok()?;
+        Some(ParseError {
+            help: Some(format!("write numbers in decimal: `{value}`")),
+            ..err(
+                format!("{name} numbers are not supported: `{text}`"),
+                format!("`{value}` in decimal"),
+                self.pos..end,
+            )
+        })
+    }
+
     fn digits(&mut self) -> usize {
         let s = self.pos;
         while matches!(self.peek(), Some(c) if c.is_ascii_digit()) {
@@ -521,6 +545,9 @@ impl Parser<'_> {
 
     fn number(&mut self) -> Result<Node, ParseError> {
         let start = self.pos;
+        if let Some(e) = self.radix_literal() {
+            return Err(e);
+        }
         let mut n = self.digits();
         if self.peek() == Some(b'.') {
             self.pos += 1;

@@ -146,3 +146,28 @@ fn errors() {
     assert!(parse(&"-".repeat(10_000)).is_err());
     assert_eq!(parse(&"1+".repeat(1000)).unwrap_err().message, "expression too long");
 }
+
+#[test]
+fn radix_literals_are_refused_with_their_decimal_value() {
+    for (src, message, span, value) in [
+        ("0x10*k", "hexadecimal numbers are not supported: `0x10`", 0..4, "16"),
+        ("2 * 0B101", "binary numbers are not supported: `0B101`", 4..9, "5"),
+        ("0o17 + 1", "octal numbers are not supported: `0o17`", 0..4, "15"),
+    ] {
+        let e = parse(src).unwrap_err();
+        assert_eq!(e.message, message, "{src}");
+        assert_eq!(e.span, span, "{src}");
+        assert_eq!(e.help, Some(format!("write numbers in decimal: `{value}`")), "{src}");
+    }
+    // a zero before a name or a unit is still a number
+    assert_eq!(p("0*x"), "(0 * x)");
+    assert_eq!(p("0.5 mm"), "0.5[mm]");
+}
+
+#[test]
+fn parentheses_belong_to_the_span_of_what_they_enclose() {
+    let n = parse("a/(b - c)").unwrap();
+    assert_eq!(n.span(), 0..9);
+    let Node::Bin { rhs, .. } = n else { panic!() };
+    assert_eq!(rhs.span(), 2..9);
+}
