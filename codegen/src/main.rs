@@ -222,6 +222,49 @@ fn models_of(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, ExitCode> {
 }
 
 /// `modelc generate`: see the command's help for what it guarantees.
+/// The command that regenerates an output, for its headers: the inputs as
+/// given (a folder with a trailing `/`, `./` dropped; `models/` when none),
+/// `--out` unless it is the default, `--prune` if given; shell-quoted
+/// where a path holds other characters than letters, digits and `_-./+`.
+/// (The headers escape control characters on their own.)
+fn regenerate_command(inputs: &[PathBuf], out: &Path, prune: bool) -> String {
+    let shown = |p: &Path, folder: bool| {
+        let mut s: String = p
+            .components()
+            .filter(|c| matches!(c, std::path::Component::Normal(_) | std::path::Component::ParentDir))
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join("/");
+        if p.is_absolute() && !s.starts_with('/') {
+            s.insert(0, '/');
+        }
+        if folder && !s.ends_with('/') {
+            s.push('/');
+        }
+        if !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"_-./+".contains(&b)) {
+            s
+        } else {
+            format!("'{}'", s.replace('\'', "'\\''"))
+        }
+    };
+    let mut cmd = String::from("cargo run -p codegen --bin modelc -- generate");
+    if inputs.is_empty() {
+        cmd.push_str(" models/");
+    }
+    for i in inputs {
+        cmd.push(' ');
+        cmd.push_str(&shown(i, i.is_dir()));
+    }
+    if out != Path::new("generated") {
+        cmd.push_str(" --out ");
+        cmd.push_str(&shown(out, false));
+    }
+    if prune {
+        cmd.push_str(" --prune");
+    }
+    cmd
+}
+
 fn generate_cmd(
     inputs: Vec<PathBuf>,
     out: &Path,
@@ -232,11 +275,14 @@ fn generate_cmd(
 ) -> ExitCode {
     // all folders (or the default one): the inputs are the whole crate
     let whole = inputs.iter().all(|i| i.is_dir());
+    let inputs_shown = inputs.clone();
     let files = match models_of(inputs) {
         Ok(f) => f,
         Err(code) => return code,
     };
-    let gen = match generate::generate_crate_with(&files, opts) {
+    let mut opts = opts.clone();
+    opts.regenerate = regenerate_command(&inputs_shown, out, prune);
+    let gen = match generate::generate_crate_with(&files, &opts) {
         Ok(g) => g,
         Err(errs) => return fail(&errs),
     };
@@ -615,5 +661,39 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::regenerate_command;
+    use std::path::{Path, PathBuf};
+
+    #[test]
+    fn the_regenerate_line_names_the_inputs_and_output_given() {
+        let cmd = |inputs: &[&str], out: &str, prune: bool| {
+            let inputs: Vec<PathBuf> = inputs.iter().map(PathBuf::from).collect();
+            regenerate_command(&inputs, Path::new(out), prune)
+        };
+        let base = "cargo run -p codegen --bin modelc -- generate";
+        // the repository's own command, however the folder is spelled
+        // (run from the workspace root, where `models` is a folder)
+        std::env::set_current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).unwrap();
+        for spelled in [&[][..], &["models/"], &["models"], &["./models"]] {
+            assert_eq!(
+                cmd(spelled, "generated", false),
+                format!("{base} models/"),
+                "{spelled:?}"
+            );
+        }
+        assert_eq!(
+            cmd(&["models/pendulum.toml", "/abs/x.toml"], "out", true),
+            format!("{base} models/pendulum.toml /abs/x.toml --out out --prune")
+        );
+        // quoted where a shell would split or expand it
+        assert_eq!(
+            cmd(&["my models/it's.toml"], "a b", false),
+            format!("{base} 'my models/it'\\''s.toml' --out 'a b'")
+        );
     }
 }

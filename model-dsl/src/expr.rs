@@ -521,7 +521,10 @@ impl Parser<'_> {
             (Some(b'0'), Some(b'o')) => (8, "octal"),
             _ => return None,
         };
-        let digits = b[self.pos + 2..].iter().take_while(|c| c.is_ascii_alphanumeric() || **c == b'_').count();
+        let digits = b[self.pos + 2..]
+            .iter()
+            .take_while(|c| c.is_ascii_alphanumeric() || **c == b'_')
+            .count();
         let end = self.pos + 2 + digits;
         let text = &self.s[self.pos..end];
         let value = i64::from_str_radix(&text[2..].replace('_', ""), radix).ok()?;

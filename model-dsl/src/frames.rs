@@ -349,7 +349,10 @@ fn cable_kernel_clashes(cx: &mut Ctx, decls: &[Decl], order: &[usize], out: &[Fr
                 "frames `{}` and `{}` would both give a kernel `cable_inverse_jacobian_{id}`",
                 decls[*i].name, decls[*k].name
             ))
-            .at(decls[*k].name_span.clone(), "its `cable_inverse_` kernel is the other's `cable_inverse_jacobian_`")
+            .at(
+                decls[*k].name_span.clone(),
+                "its `cable_inverse_` kernel is the other's `cable_inverse_jacobian_`",
+            )
             .also(decls[*i].name_span.clone(), "a segment with cables")
             .help(format!("rename frame `{}`", decls[*k].name)),
         );

@@ -257,10 +257,17 @@ pub(crate) fn lower(
 
 /// Refuse `ik_numeric` of a frame that no coordinate moves: its Jacobian
 /// is zero, so the iteration could only run to its cap.
-pub(crate) fn unmoved_ik_frames(cx: &mut Ctx, raw: Option<&RawOutputs>, ids: &HashMap<String, Option<FrameId>>, frames: &[crate::ir::Frame]) {
+pub(crate) fn unmoved_ik_frames(
+    cx: &mut Ctx,
+    raw: Option<&RawOutputs>,
+    ids: &HashMap<String, Option<FrameId>>,
+    frames: &[crate::ir::Frame],
+) {
     let Some(r) = raw else { return };
     for n in r.ik_numeric.iter().flatten() {
-        let Some(Some(f)) = ids.get(n.get_ref().as_str()) else { continue };
+        let Some(Some(f)) = ids.get(n.get_ref().as_str()) else {
+            continue;
+        };
         let mut at = Some(*f);
         let mut moved = false;
         while let Some(k) = at {
