@@ -1,5 +1,7 @@
-//! Fuzz-style property test: mutated versions of every shipped model never
-//! make the loader panic, and every error it reports is well formed.
+//! Fuzz-style property test: mutated versions of every shipped model file
+//! (rigid, energy, tendon and soft models) and of every shipped URDF never
+//! make the loader or the importer panic, and every error they report is
+//! well formed.
 
 use proptest::prelude::*;
 use std::path::PathBuf;
@@ -75,6 +77,25 @@ const TOKENS: &[&str] = &[
     "Self",
     "qd",
     "[1e308, 1e308, 0]",
+    // energies, input maps and tendon lengths
+    "\"log(0)\"",
+    "\"sqrt(-1)\"",
+    "\"(th - th)^-1\"",
+    "\"0x10\"",
+    "\"x_d^2\"",
+    "\"0.5*m*(x_d + l*th_d)^2\"",
+    "\"exp(1000)\"",
+    "{ length = \"th1\" }",
+    "1e39",
+    "\"1e39 kg\"",
+    "[[tendon]]\nname = \"\"\n",
+    // URDF text
+    "<link name=\"x\"/>",
+    "<joint name=\"j\" type=\"revolute\"><parent link=\"x\"/><child link=\"x\"/></joint>",
+    "<!DOCTYPE r>",
+    "&#10;",
+    "<axis xyz=\"1e200 0 0\"/>",
+    "<mass value=\"-1\"/>",
 ];
 
 #[derive(Debug, Clone)]
@@ -194,6 +215,53 @@ proptest! {
                 s = apply(&s, m);
             }
             check(name, &s);
+        }
+    }
+}
+
+fn urdfs() -> &'static [(String, String)] {
+    static URDFS: std::sync::OnceLock<Vec<(String, String)>> = std::sync::OnceLock::new();
+    URDFS.get_or_init(|| {
+        let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models/urdf");
+        let mut v: Vec<(String, String)> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "urdf"))
+            .map(|p| (p.display().to_string(), std::fs::read_to_string(&p).unwrap()))
+            .collect();
+        v.sort();
+        v
+    })
+}
+
+/// A mutated URDF imports or is refused with well-formed, in-bounds
+/// errors; what it imports to loads as a model file or is refused alike.
+fn check_urdf(name: &str, src: &str) {
+    match model_dsl::import_str(name, src) {
+        Ok(toml) => check(name, &toml),
+        Err(e) => {
+            assert!(e.count >= 1 && e.count == e.items.len());
+            for d in &e.items {
+                if let Some(s) = &d.span {
+                    assert!(s.start <= s.end && s.end <= src.len(), "span {s:?} out of bounds");
+                }
+                assert!(d.line >= 1 && d.column >= 1);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mutated_urdfs_never_panic(muts in prop::collection::vec(mutation(), 1..4)) {
+        for (name, src) in urdfs() {
+            let mut s = src.clone();
+            for m in &muts {
+                s = apply(&s, m);
+            }
+            check_urdf(name, &s);
         }
     }
 }
