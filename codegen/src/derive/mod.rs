@@ -72,7 +72,7 @@ pub enum DeriveError {
     /// A kernel needs the inverse of a mass matrix that is singular at
     /// every state.
     #[error(transparent)]
-    Singular(#[from] SingularMass),
+    Singular(#[from] Box<SingularMass>),
 }
 
 /// A mass matrix singular at every state, which a requested kernel
@@ -263,7 +263,7 @@ pub fn derive_with<'m>(
     budget.check(&cx, "the tendon kernels").map_err(hit)?;
     dynamics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(|s| match s {
         Stop::Limit(h) => hit(h),
-        Stop::Singular(s) => DeriveError::Singular(s),
+        Stop::Singular(s) => DeriveError::Singular(Box::new(s)),
     })?;
     paired::pair_derivatives(&mut cx, &model.outputs, &mut kernels);
     if !kernels.is_empty() {
