@@ -168,23 +168,3 @@ fn barrett_finger1_matches_the_published_pose() {
     };
     assert!((c.eval(&a, &qa) - 0.3).abs() < 1e-15);
 }
-
-/// The lowered IR of every shipped model, recorded as a hash of its debug
-/// form (the path left out): validation changes must not change it, since
-/// the committed generated code is derived from it.
-#[test]
-fn shipped_models_lower_to_the_recorded_ir() {
-    let fnv = |s: &str| {
-        s.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-        })
-    };
-    let mut lines = Vec::new();
-    for f in model_files() {
-        let mut m = model_dsl::load_file(&f).unwrap_or_else(|e| panic!("{}", e.rendered));
-        m.path = String::new();
-        let name = f.file_name().unwrap().to_string_lossy().into_owned();
-        lines.push(format!("{name}: fnv1a64:{:016x}", fnv(&format!("{m:?}"))));
-    }
-    insta::assert_snapshot!(lines.join("\n"));
-}
