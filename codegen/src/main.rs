@@ -224,10 +224,11 @@ fn models_of(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, ExitCode> {
 /// `modelc generate`: see the command's help for what it guarantees.
 /// The command that regenerates an output, for its headers: the inputs as
 /// given (a folder with a trailing `/`, `./` dropped; `models/` when none),
-/// `--out` unless it is the default, `--prune` if given; shell-quoted
-/// where a path holds other characters than letters, digits and `_-./+`.
-/// (The headers escape control characters on their own.)
-fn regenerate_command(inputs: &[PathBuf], out: &Path, prune: bool) -> String {
+/// shell-quoted where a path holds other characters than letters, digits
+/// and `_-./+`. The output folder is left out, so that the same inputs give
+/// the same bytes wherever they are written. (The headers escape control
+/// characters on their own.)
+fn regenerate_command(inputs: &[PathBuf]) -> String {
     let shown = |p: &Path, folder: bool| {
         let mut s: String = p
             .components()
@@ -255,13 +256,6 @@ fn regenerate_command(inputs: &[PathBuf], out: &Path, prune: bool) -> String {
         cmd.push(' ');
         cmd.push_str(&shown(i, i.is_dir()));
     }
-    if out != Path::new("generated") {
-        cmd.push_str(" --out ");
-        cmd.push_str(&shown(out, false));
-    }
-    if prune {
-        cmd.push_str(" --prune");
-    }
     cmd
 }
 
@@ -281,7 +275,7 @@ fn generate_cmd(
         Err(code) => return code,
     };
     let mut opts = opts.clone();
-    opts.regenerate = regenerate_command(&inputs_shown, out, prune);
+    opts.regenerate = regenerate_command(&inputs_shown);
     let gen = match generate::generate_crate_with(&files, &opts) {
         Ok(g) => g,
         Err(errs) => return fail(&errs),
@@ -667,33 +661,29 @@ fn main() -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::regenerate_command;
-    use std::path::{Path, PathBuf};
+    use std::path::PathBuf;
 
     #[test]
-    fn the_regenerate_line_names_the_inputs_and_output_given() {
-        let cmd = |inputs: &[&str], out: &str, prune: bool| {
+    fn the_regenerate_line_names_the_inputs_given() {
+        let cmd = |inputs: &[&str]| {
             let inputs: Vec<PathBuf> = inputs.iter().map(PathBuf::from).collect();
-            regenerate_command(&inputs, Path::new(out), prune)
+            regenerate_command(&inputs)
         };
         let base = "cargo run -p codegen --bin modelc -- generate";
         // the repository's own command, however the folder is spelled
         // (run from the workspace root, where `models` is a folder)
         std::env::set_current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/..")).unwrap();
         for spelled in [&[][..], &["models/"], &["models"], &["./models"]] {
-            assert_eq!(
-                cmd(spelled, "generated", false),
-                format!("{base} models/"),
-                "{spelled:?}"
-            );
+            assert_eq!(cmd(spelled), format!("{base} models/"), "{spelled:?}");
         }
         assert_eq!(
-            cmd(&["models/pendulum.toml", "/abs/x.toml"], "out", true),
-            format!("{base} models/pendulum.toml /abs/x.toml --out out --prune")
+            cmd(&["models/pendulum.toml", "/abs/x.toml"]),
+            format!("{base} models/pendulum.toml /abs/x.toml")
         );
         // quoted where a shell would split or expand it
         assert_eq!(
-            cmd(&["my models/it's.toml"], "a b", false),
-            format!("{base} 'my models/it'\\''s.toml' --out 'a b'")
+            cmd(&["my models/it's.toml"]),
+            format!("{base} 'my models/it'\\''s.toml'")
         );
     }
 }

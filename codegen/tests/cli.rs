@@ -79,7 +79,16 @@ fn generate_twice_is_byte_identical_and_second_run_writes_nothing() {
         "the second run produced different bytes (nondeterminism)"
     );
     // a model's module and listing depend on that model only: the same
-    // bytes as the committed crate's (lib.rs lists these two models only)
+    // bytes as the committed crate's (lib.rs lists these two models only),
+    // but for the header's regenerate line, which names the inputs given
+    let regenerate_line_dropped = |b: &[u8]| -> Vec<u8> {
+        let text = String::from_utf8_lossy(b);
+        let kept: Vec<&str> = text
+            .split('\n')
+            .filter(|l| !l.starts_with("// Regenerate with: "))
+            .collect();
+        kept.join("\n").into_bytes()
+    };
     for m in SMALL_MODELS {
         let stem = Path::new(m).file_stem().unwrap().to_str().unwrap();
         for rel in [format!("src/{stem}.rs"), format!("equations/{stem}.txt")] {
@@ -89,7 +98,7 @@ fn generate_twice_is_byte_identical_and_second_run_writes_nothing() {
                 .find(|(p, _)| p.strip_prefix(&dir).unwrap() == Path::new(&rel))
                 .unwrap_or_else(|| panic!("{rel} not generated"));
             assert!(
-                &committed == bytes,
+                regenerate_line_dropped(&committed) == regenerate_line_dropped(bytes),
                 "{rel} differs from the committed file (regenerate with `cargo run -p codegen --bin modelc -- generate models/`)"
             );
         }

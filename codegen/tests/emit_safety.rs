@@ -67,10 +67,14 @@ fn a_default_beyond_the_range_of_f32_is_an_error() {
         "[params]\nk = { value = \"1e39 kg\", runtime = true }\n\n[joints]",
     );
     let src = src.replace("mass = 1,", "mass = \"k\",");
+    // refused by the front end (so by `check` too), at the value
     match generate_model(Path::new("big.toml"), &src) {
-        Err(e @ GenError::Emit { .. }) => {
+        Err(e @ GenError::Model(_)) => {
             let e = e.to_string();
-            assert!(e.contains("runtime parameter `k`") && e.contains("(f32)"), "{e}");
+            let line = src.lines().position(|l| l.starts_with("k = ")).unwrap() + 1;
+            assert!(e.contains("`k` is 1e39, beyond the range of f32"), "{e}");
+            assert!(e.contains(&format!("big.toml:{line}:")), "{e}");
+            assert!(e.contains("precisions = [\"f64\"]"), "{e}");
         }
         Err(e) => panic!("{e}"),
         Ok(_) => panic!("generated a default of 1e39 in f32"),

@@ -4,7 +4,36 @@
 // Model: barrett_bh282 — Barrett BH8-282 hand, 7 independent joints (modified DH, Barrett's published BH8-series kinematics)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [j41, j11, j12, j21, j22, j31, j32].
 
-/// `barrett_bh282` kernels of `barrett_bh282` in `f64`.
+/// The kernels of `barrett_bh282` in `f64`:
+///
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
+/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`ik_f1_tip`](f64::ik_f1_tip): closed-form inverse kinematics of frame `f1_tip`'s position.
+/// - [`ik_f2_tip`](f64::ik_f2_tip): closed-form inverse kinematics of frame `f2_tip`'s position.
+/// - [`ik_f3_tip`](f64::ik_f3_tip): closed-form inverse kinematics of frame `f3_tip`'s position.
 ///
 /// Names in the kernel bodies:
 ///
@@ -38,7 +67,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -67,7 +96,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -96,7 +125,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -123,7 +152,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -163,7 +192,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
@@ -205,7 +234,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -236,7 +265,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -279,7 +308,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -324,7 +353,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -358,7 +387,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -417,7 +446,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 26 (12 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -454,7 +483,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -511,7 +540,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
     ///
@@ -599,7 +628,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1016,7 +1045,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1101,7 +1130,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1203,7 +1232,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1253,7 +1282,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1283,7 +1312,7 @@ pub mod f64 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1389,7 +1418,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
     ///
@@ -2511,7 +2540,7 @@ pub mod f64 {
     ///
     /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
     ///
@@ -3155,7 +3184,7 @@ pub mod f64 {
     ///
     /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -3335,7 +3364,7 @@ pub mod f64 {
     ///
     /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -3717,7 +3746,36 @@ pub mod f64 {
         }
     }
 }
-/// `barrett_bh282` kernels of `barrett_bh282` in `f32`.
+/// The kernels of `barrett_bh282` in `f32`:
+///
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
+/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`ik_f1_tip`](f32::ik_f1_tip): closed-form inverse kinematics of frame `f1_tip`'s position.
+/// - [`ik_f2_tip`](f32::ik_f2_tip): closed-form inverse kinematics of frame `f2_tip`'s position.
+/// - [`ik_f3_tip`](f32::ik_f3_tip): closed-form inverse kinematics of frame `f3_tip`'s position.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -3739,7 +3797,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -3768,7 +3826,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -3797,7 +3855,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -3824,7 +3882,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -3864,7 +3922,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
@@ -3906,7 +3964,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3937,7 +3995,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -3980,7 +4038,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -4025,7 +4083,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -4059,7 +4117,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4118,7 +4176,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 26 (12 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -4155,7 +4213,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4212,7 +4270,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
     ///
@@ -4300,7 +4358,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4717,7 +4775,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -4802,7 +4860,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -4904,7 +4962,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4954,7 +5012,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -4984,7 +5042,7 @@ pub mod f32 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -5090,7 +5148,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
     ///
@@ -6212,7 +6270,7 @@ pub mod f32 {
     ///
     /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
     ///
@@ -6855,7 +6913,7 @@ pub mod f32 {
     ///
     /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -7035,7 +7093,7 @@ pub mod f32 {
     ///
     /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///

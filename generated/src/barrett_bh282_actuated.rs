@@ -4,7 +4,27 @@
 // Model: barrett_bh282_actuated — Barrett BH8-282 hand, 4 motor-side joints, distal joints coupled 1:3 (modified DH, Barrett's published BH8-series kinematics)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [j41, j11, j21, j31].
 
-/// `barrett_bh282_actuated` kernels of `barrett_bh282_actuated` in `f64`.
+/// The kernels of `barrett_bh282_actuated` in `f64`:
+///
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`ik_f1_tip`](f64::ik_f1_tip): numeric inverse kinematics of frame `f1_tip`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
@@ -32,7 +52,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -61,7 +81,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -90,7 +110,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -117,7 +137,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -150,7 +170,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -183,7 +203,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -222,7 +242,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -257,7 +277,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -292,7 +312,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -323,7 +343,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -373,7 +393,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 26 (9 add, 11 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -404,7 +424,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -450,7 +470,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -497,7 +517,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (62 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 66).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
@@ -612,7 +632,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -680,7 +700,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -751,7 +771,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -797,7 +817,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -850,7 +870,27 @@ pub mod f64 {
         modelc_runtime::solve_pose(fk_f1_tip, jacobian_f1_tip, target, q0, opts)
     }
 }
-/// `barrett_bh282_actuated` kernels of `barrett_bh282_actuated` in `f32`.
+/// The kernels of `barrett_bh282_actuated` in `f32`:
+///
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`ik_f1_tip`](f32::ik_f1_tip): numeric inverse kinematics of frame `f1_tip`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -872,7 +912,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -901,7 +941,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -930,7 +970,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -957,7 +997,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -990,7 +1030,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -1023,7 +1063,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1052,7 +1092,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -1086,7 +1126,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -1121,7 +1161,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1152,7 +1192,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1202,7 +1242,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 26 (9 add, 11 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1233,7 +1273,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1279,7 +1319,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1326,7 +1366,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (62 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 66).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
@@ -1441,7 +1481,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -1509,7 +1549,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
     ///
@@ -1580,7 +1620,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1626,7 +1666,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///

@@ -4,7 +4,23 @@
 // Model: barrett_bh282_motors — Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), TorqueSwitch engaged: outer joints coupled 1:3, motor reductions and rotor inertias reflected
 // Units: SI (m, rad, kg, s, N). Coordinates q = [m1, m2, m3, m4].
 
-/// `barrett_bh282_motors` kernels of `barrett_bh282_motors` in `f64`.
+/// The kernels of `barrett_bh282_motors` in `f64`:
+///
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -30,7 +46,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -61,7 +77,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -92,7 +108,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -119,7 +135,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -160,7 +176,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -201,7 +217,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -240,7 +256,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -291,7 +307,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -322,7 +338,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -370,7 +386,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
@@ -420,7 +436,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 68).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
@@ -535,7 +551,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -603,7 +619,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
@@ -676,7 +692,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -722,7 +738,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 27 (11 add, 10 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -743,7 +759,23 @@ pub mod f64 {
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }
-/// `barrett_bh282_motors` kernels of `barrett_bh282_motors` in `f32`.
+/// The kernels of `barrett_bh282_motors` in `f32`:
+///
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -765,7 +797,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -795,7 +827,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -825,7 +857,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -852,7 +884,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -886,7 +918,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -920,7 +952,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -949,7 +981,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1000,7 +1032,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1031,7 +1063,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1079,7 +1111,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
@@ -1129,7 +1161,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 68).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
     ///
@@ -1244,7 +1276,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1312,7 +1344,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
@@ -1385,7 +1417,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1430,7 +1462,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 27 (11 add, 10 mul, 0 div, 6 trig, 0 sqrt).
     ///

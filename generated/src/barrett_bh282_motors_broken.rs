@@ -4,7 +4,23 @@
 // Model: barrett_bh282_motors_broken — Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), every TorqueSwitch broken away: inner joints held at their breakaway angles, outer joints driven by the motors
 // Units: SI (m, rad, kg, s, N). Coordinates q = [m1, m2, m3, m4].
 
-/// `barrett_bh282_motors_broken` kernels of `barrett_bh282_motors_broken` in `f64`.
+/// The kernels of `barrett_bh282_motors_broken` in `f64`:
+///
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -49,7 +65,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -82,7 +98,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -115,7 +131,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -145,7 +161,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -180,7 +196,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -215,7 +231,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -245,7 +261,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -294,7 +310,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 16 (6 add, 7 mul, 0 div, 3 trig, 0 sqrt).
     ///
@@ -320,7 +336,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
@@ -357,7 +373,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (35 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
@@ -401,7 +417,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
@@ -510,7 +526,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -572,7 +588,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
@@ -636,7 +652,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -677,7 +693,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -702,7 +718,23 @@ pub mod f64 {
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }
-/// `barrett_bh282_motors_broken` kernels of `barrett_bh282_motors_broken` in `f32`.
+/// The kernels of `barrett_bh282_motors_broken` in `f32`:
+///
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -743,7 +775,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -775,7 +807,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -807,7 +839,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -836,7 +868,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -870,7 +902,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -904,7 +936,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -933,7 +965,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -982,7 +1014,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 16 (6 add, 7 mul, 0 div, 3 trig, 0 sqrt).
     ///
@@ -1008,7 +1040,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
@@ -1045,7 +1077,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (35 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
@@ -1089,7 +1121,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
     ///
@@ -1198,7 +1230,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1260,7 +1292,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
@@ -1324,7 +1356,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -1365,7 +1397,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///

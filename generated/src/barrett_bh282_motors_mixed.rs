@@ -4,7 +4,23 @@
 // Model: barrett_bh282_motors_mixed — Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), each TorqueSwitch engaged or broken away as set by a runtime parameter
 // Units: SI (m, rad, kg, s, N). Coordinates q = [m1, m2, m3, m4].
 
-/// `barrett_bh282_motors_mixed` kernels of `barrett_bh282_motors_mixed` in `f64`.
+/// The kernels of `barrett_bh282_motors_mixed` in `f64`:
+///
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -58,7 +74,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -93,7 +109,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -128,7 +144,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -160,7 +176,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
     ///
@@ -210,7 +226,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -260,7 +276,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -307,7 +323,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -385,7 +401,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 53 (21 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -432,7 +448,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -492,7 +508,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
@@ -565,7 +581,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
@@ -688,7 +704,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -791,7 +807,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
@@ -895,7 +911,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -953,7 +969,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (42 ops for this part; world poses bound link by link would take 65).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 42 (20 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -987,7 +1003,23 @@ pub mod f64 {
         0.00838755 * (t06 + t08 + t10) + 0.04339944 * (t05 + t07 + t09)
     }
 }
-/// `barrett_bh282_motors_mixed` kernels of `barrett_bh282_motors_mixed` in `f32`.
+/// The kernels of `barrett_bh282_motors_mixed` in `f32`:
+///
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -1037,7 +1069,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -1071,7 +1103,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
     ///
@@ -1105,7 +1137,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -1136,7 +1168,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
     ///
@@ -1180,7 +1212,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -1224,7 +1256,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1270,7 +1302,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1345,7 +1377,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 53 (21 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1392,7 +1424,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1452,7 +1484,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
@@ -1525,7 +1557,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
@@ -1648,7 +1680,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1748,7 +1780,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
     ///
@@ -1851,7 +1883,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1908,7 +1940,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (42 ops for this part; world poses bound link by link would take 65).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
     /// Operation count after CSE: 42 (20 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///

@@ -4,7 +4,27 @@
 // Model: barrett_finger — Finger 3 of the Barrett BH8-282 hand, 2 joints (modified DH, Barrett's published BH8-series kinematics)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [j31, j32].
 
-/// `barrett_finger` kernels of `barrett_finger` in `f64`.
+/// The kernels of `barrett_finger` in `f64`:
+///
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
 ///
 /// Names in the kernel bodies:
 ///
@@ -33,7 +53,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -60,7 +80,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -91,7 +111,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -111,7 +131,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 10 (4 add, 4 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -132,7 +152,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 12 (2 add, 9 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -156,7 +176,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -179,7 +199,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 5 (1 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -199,7 +219,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -243,7 +263,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -286,7 +306,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 16 (5 add, 10 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -306,7 +326,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (10 ops for this part; world poses bound link by link would take 17).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 10 (4 add, 4 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -330,7 +350,7 @@ pub mod f64 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (7 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -370,7 +390,7 @@ pub mod f64 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (7 add, 13 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -407,7 +427,7 @@ pub mod f64 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -448,7 +468,7 @@ pub mod f64 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -475,7 +495,7 @@ pub mod f64 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 37 (11 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -523,7 +543,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -597,7 +617,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -652,7 +672,7 @@ pub mod f64 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -729,7 +749,27 @@ pub mod f64 {
         )
     }
 }
-/// `barrett_finger` kernels of `barrett_finger` in `f32`.
+/// The kernels of `barrett_finger` in `f32`:
+///
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -751,7 +791,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -778,7 +818,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -809,7 +849,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -829,7 +869,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 10 (4 add, 4 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -850,7 +890,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 12 (2 add, 9 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -874,7 +914,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -897,7 +937,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 5 (1 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -917,7 +957,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -961,7 +1001,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1004,7 +1044,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 16 (5 add, 10 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -1024,7 +1064,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (10 ops for this part; world poses bound link by link would take 17).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 10 (4 add, 4 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -1048,7 +1088,7 @@ pub mod f32 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (7 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1088,7 +1128,7 @@ pub mod f32 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (7 add, 13 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1125,7 +1165,7 @@ pub mod f32 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1166,7 +1206,7 @@ pub mod f32 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -1193,7 +1233,7 @@ pub mod f32 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 37 (11 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1241,7 +1281,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1315,7 +1355,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -1370,7 +1410,7 @@ pub mod f32 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
     /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///

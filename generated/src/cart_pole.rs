@@ -4,7 +4,27 @@
 // Model: cart_pole — Cart-pole with a force on the cart, from its energies
 // Units: SI (m, rad, kg, s, N). Coordinates q = [x, th].
 
-/// `cart_pole` kernels of `cart_pole` in `f64`.
+/// The kernels of `cart_pole` in `f64`:
+///
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f64::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// Names in the kernel bodies:
 ///
@@ -32,7 +52,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -52,7 +72,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -71,7 +91,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 4 (0 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -92,7 +112,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -113,7 +133,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -134,7 +154,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -163,7 +183,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -199,7 +219,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -230,7 +250,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -245,7 +265,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 10 (2 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -264,7 +284,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -285,7 +305,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -315,7 +335,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -340,7 +360,7 @@ pub mod f64 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 11 + 3 = 14 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 13 (2 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -378,7 +398,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -426,7 +446,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -463,7 +483,7 @@ pub mod f64 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 34 + 15 = 49 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -519,7 +539,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 11 (2 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -547,7 +567,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -564,7 +584,27 @@ pub mod f64 {
         [[0.0, t0], [t0, 0.0]]
     }
 }
-/// `cart_pole` kernels of `cart_pole` in `f32`.
+/// The kernels of `cart_pole` in `f32`:
+///
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f32::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -586,7 +626,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -606,7 +646,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -625,7 +665,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 4 (0 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -646,7 +686,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -667,7 +707,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -688,7 +728,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -717,7 +757,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -753,7 +793,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 19 (4 add, 12 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -784,7 +824,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -799,7 +839,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 10 (2 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -818,7 +858,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -839,7 +879,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -869,7 +909,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -894,7 +934,7 @@ pub mod f32 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 11 + 3 = 14 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 13 (2 add, 9 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -932,7 +972,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 34 (8 add, 23 mul, 1 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -980,7 +1020,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -1017,7 +1057,7 @@ pub mod f32 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 34 + 15 = 49 ops.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -1067,7 +1107,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 11 (2 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -1092,7 +1132,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///

@@ -4,7 +4,13 @@
 // Model: concentric_tubes — Two-tube concentric-tube section (stiffness-weighted curvature, no torsion)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [th_inner, th_outer].
 
-/// `concentric_tubes` kernels of `concentric_tubes` in `f64`.
+/// The kernels of `concentric_tubes` in `f64`:
+///
+/// - [`fk_ctr`](f64::fk_ctr): Forward kinematics of frame `ctr`: its pose in the base frame.
+/// - [`jacobian_ctr`](f64::jacobian_ctr): Geometric Jacobian of frame `ctr`'s origin, in the base frame.
+/// - [`shape_ctr`](f64::shape_ctr): Backbone of soft segment `ctr`: the point at arc length `s` from its base.
+/// - [`tube_curvature_ctr`](f64::tube_curvature_ctr): Resulting curvature of the concentric tubes of segment `ctr`.
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 ///
 /// Names in the kernel bodies:
 ///
@@ -31,7 +37,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (33 ops for this part; the expanded products would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special), and 2 negations.
     ///
@@ -81,7 +87,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (155 ops for this part; the expanded products would take 215).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4 special).
     ///
@@ -179,7 +185,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special).
     ///
@@ -208,7 +214,7 @@ pub mod f64 {
     ///
     /// Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame), its magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad; `asin(kappa_y / kappa_x)`, as sometimes printed, loses the quadrant and is not even bounded). `phi` is undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there); `fk`, `jacobian` and `shape` use the curvature vector and are smooth there.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 calls, 1 sqrt).
     ///
@@ -232,7 +238,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -254,7 +260,13 @@ pub mod f64 {
         ]
     }
 }
-/// `concentric_tubes` kernels of `concentric_tubes` in `f32`.
+/// The kernels of `concentric_tubes` in `f32`:
+///
+/// - [`fk_ctr`](f32::fk_ctr): Forward kinematics of frame `ctr`: its pose in the base frame.
+/// - [`jacobian_ctr`](f32::jacobian_ctr): Geometric Jacobian of frame `ctr`'s origin, in the base frame.
+/// - [`shape_ctr`](f32::shape_ctr): Backbone of soft segment `ctr`: the point at arc length `s` from its base.
+/// - [`tube_curvature_ctr`](f32::tube_curvature_ctr): Resulting curvature of the concentric tubes of segment `ctr`.
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -277,7 +289,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (33 ops for this part; the expanded products would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special), and 2 negations.
     ///
@@ -327,7 +339,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (155 ops for this part; the expanded products would take 215).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4 special).
     ///
@@ -425,7 +437,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special).
     ///
@@ -454,7 +466,7 @@ pub mod f32 {
     ///
     /// Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame), its magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad; `asin(kappa_y / kappa_x)`, as sometimes printed, loses the quadrant and is not even bounded). `phi` is undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there); `fk`, `jacobian` and `shape` use the curvature vector and are smooth there.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 calls, 1 sqrt).
     ///
@@ -478,7 +490,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
     /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///

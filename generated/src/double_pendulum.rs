@@ -4,7 +4,25 @@
 // Model: double_pendulum — Double pendulum (point masses, absolute angles), from its energies
 // Units: SI (m, rad, kg, s, N). Coordinates q = [th1, th2].
 
-/// `double_pendulum` kernels of `double_pendulum` in `f64`.
+/// The kernels of `double_pendulum` in `f64`:
+///
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// Names in the kernel bodies:
 ///
@@ -32,7 +50,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 3 (1 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -52,7 +70,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 4 (0 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -72,7 +90,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 7 mul, 0 div, 1 trig, 0 sqrt), and 1 negation.
     ///
@@ -95,7 +113,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 6 (1 add, 4 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -116,7 +134,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 4 (1 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -137,7 +155,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -172,7 +190,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -212,7 +230,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -251,7 +269,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 11 (3 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -270,7 +288,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 5 (1 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -292,7 +310,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 17 (2 add, 11 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -325,7 +343,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -377,7 +395,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 6 (1 add, 4 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -402,7 +420,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -472,7 +490,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2 negations.
     ///
@@ -518,7 +536,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 12 (3 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -546,7 +564,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -563,7 +581,25 @@ pub mod f64 {
         [[0.0, t1], [t1, 0.0]]
     }
 }
-/// `double_pendulum` kernels of `double_pendulum` in `f32`.
+/// The kernels of `double_pendulum` in `f32`:
+///
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -585,7 +621,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 3 (1 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -605,7 +641,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 4 (0 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -625,7 +661,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 7 mul, 0 div, 1 trig, 0 sqrt), and 1 negation.
     ///
@@ -648,7 +684,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 6 (1 add, 4 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -669,7 +705,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 4 (1 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -690,7 +726,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -725,7 +761,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -765,7 +801,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 38 (12 add, 21 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -804,7 +840,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 11 (3 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -823,7 +859,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 5 (1 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -845,7 +881,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 17 (2 add, 11 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -878,7 +914,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -930,7 +966,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 6 (1 add, 4 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -955,7 +991,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 101 (32 add, 64 mul, 1 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1025,7 +1061,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2 negations.
     ///
@@ -1068,7 +1104,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 12 (3 add, 7 mul, 1 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -1093,7 +1129,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///

@@ -4,7 +4,20 @@
 // Model: elastic_joint_arm — Single-link arm with an elastic joint (link and motor angles), from its energies
 // Units: SI (m, rad, kg, s, N). Coordinates q = [ql, qm].
 
-/// `elastic_joint_arm` kernels of `elastic_joint_arm` in `f64`.
+/// The kernels of `elastic_joint_arm` in `f64`:
+///
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f64::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`dissipation_function`](f64::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
 ///
 /// Names in the kernel bodies:
 ///
@@ -32,7 +45,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -49,7 +62,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -69,7 +82,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -87,7 +100,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -105,7 +118,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -124,7 +137,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 16 (8 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -153,7 +166,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -189,7 +202,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 16 (7 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -216,7 +229,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -231,7 +244,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 5 (1 add, 4 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -248,7 +261,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -268,7 +281,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 4 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -283,7 +296,20 @@ pub mod f64 {
         0.005 * qm_d * qm_d + 0.025 * t0 * t0
     }
 }
-/// `elastic_joint_arm` kernels of `elastic_joint_arm` in `f32`.
+/// The kernels of `elastic_joint_arm` in `f32`:
+///
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f32::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`dissipation_function`](f32::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -305,7 +331,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -322,7 +348,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -342,7 +368,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -360,7 +386,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -378,7 +404,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -397,7 +423,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 16 (8 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -426,7 +452,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -462,7 +488,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 16 (7 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -489,7 +515,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -504,7 +530,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 5 (1 add, 4 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -521,7 +547,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -541,7 +567,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `ql` (rad), `qm` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 4 mul, 0 div, 0 trig, 0 sqrt).
     ///

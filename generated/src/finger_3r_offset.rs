@@ -4,7 +4,10 @@
 // Model: finger_3r_offset — 
 // Units: SI (m, rad, kg, s, N). Coordinates q = [spread, inner, outer].
 
-/// `finger_3r_offset` kernels of `finger_3r_offset` in `f64`.
+/// The kernels of `finger_3r_offset` in `f64`:
+///
+/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`ik_distal`](f64::ik_distal): closed-form inverse kinematics of frame `distal`'s position.
 ///
 /// Names in the kernel bodies:
 ///
@@ -27,7 +30,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
     ///
     /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -185,7 +188,10 @@ pub mod f64 {
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
 }
-/// `finger_3r_offset` kernels of `finger_3r_offset` in `f32`.
+/// The kernels of `finger_3r_offset` in `f32`:
+///
+/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`ik_distal`](f32::ik_distal): closed-form inverse kinematics of frame `distal`'s position.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -207,7 +213,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
     ///
     /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///

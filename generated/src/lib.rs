@@ -17,6 +17,16 @@
 //! Minimum Rust version: 1.63. `bench/cortex-m/run.sh` builds the `f32` modules with
 //! Debian's Rust 1.63 for Cortex-M4F, M7 and M33.
 //!
+//! # Matrices are row-major arrays
+//!
+//! A matrix result is `[[T; C]; R]`, entry `m[row][col]` (a Jacobian is `[[T; N]; 6]`).
+//! `nalgebra`'s `From<[[T; R]; C]>` reads the outer array as columns, so
+//! `SMatrix::from(jacobian)` is the *transpose* `J^T` (an `N x 6` matrix). Convert by entry:
+//!
+//! ```text
+//! let j = nalgebra::SMatrix::<f64, 6, N>::from_fn(|r, c| jacobian[r][c]);
+//! ```
+//!
 //! # Spherical Bessel helpers `S_n`
 //!
 //! Kernels of soft segments of piecewise constant curvature (Webster & Jones 2010;

@@ -4,7 +4,25 @@
 // Model: pcc_rigid_links — 4-DoF rigid-link equivalent of one PCC segment (Webster & Jones 2010 DH rows), q = [phi, kappa l/2, chord d3, q4], standard DH
 // Units: SI (m, rad, kg, s, N). Coordinates q = [q1, q2, d3, q4].
 
-/// `pcc_rigid_links` kernels of `pcc_rigid_links` in `f64`.
+/// The kernels of `pcc_rigid_links` in `f64`:
+///
+/// - [`fk_link4`](f64::fk_link4): Forward kinematics of frame `link4`: its pose in the base frame.
+/// - [`jacobian_link4`](f64::jacobian_link4): Geometric Jacobian of frame `link4`'s origin, in the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
 ///
 /// Names in the kernel bodies:
 ///
@@ -32,7 +50,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 38).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
@@ -60,7 +78,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3 negations.
     ///
@@ -90,7 +108,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -123,7 +141,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -142,7 +160,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 108).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -176,7 +194,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -220,7 +238,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (25 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -321,7 +339,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 129).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -370,7 +388,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -421,7 +439,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 71).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -448,7 +466,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (3 ops for this part; world poses bound link by link would take 9).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -469,7 +487,7 @@ pub mod f64 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -535,7 +553,7 @@ pub mod f64 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -579,7 +597,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
@@ -675,7 +693,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4 negations.
     ///
@@ -748,7 +766,7 @@ pub mod f64 {
     ///
     /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
@@ -791,7 +809,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (21 ops for this part; forward-mode tangents of the staged mass matrix would take 21).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -822,7 +840,25 @@ pub mod f64 {
         ]
     }
 }
-/// `pcc_rigid_links` kernels of `pcc_rigid_links` in `f32`.
+/// The kernels of `pcc_rigid_links` in `f32`:
+///
+/// - [`fk_link4`](f32::fk_link4): Forward kinematics of frame `link4`: its pose in the base frame.
+/// - [`jacobian_link4`](f32::jacobian_link4): Geometric Jacobian of frame `link4`'s origin, in the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -844,7 +880,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 38).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
     ///
@@ -872,7 +908,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3 negations.
     ///
@@ -902,7 +938,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -935,7 +971,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -954,7 +990,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 108).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -988,7 +1024,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1032,7 +1068,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (25 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 26).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1133,7 +1169,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 129).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1182,7 +1218,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1233,7 +1269,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 71).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1260,7 +1296,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (3 ops for this part; world poses bound link by link would take 9).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -1281,7 +1317,7 @@ pub mod f32 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1347,7 +1383,7 @@ pub mod f32 {
     ///
     /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -1391,7 +1427,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
@@ -1487,7 +1523,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4 negations.
     ///
@@ -1560,7 +1596,7 @@ pub mod f32 {
     ///
     /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
     ///
@@ -1603,7 +1639,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (21 ops for this part; forward-mode tangents of the staged mass matrix would take 21).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
     /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///

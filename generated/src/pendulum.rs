@@ -4,7 +4,19 @@
 // Model: pendulum — Simple pendulum with viscous damping, from its energies
 // Units: SI (m, rad, kg, s, N). Coordinates q = [th].
 
-/// `pendulum` kernels of `pendulum` in `f64`.
+/// The kernels of `pendulum` in `f64`:
+///
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`dissipation_function`](f64::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
 ///
 /// Names in the kernel bodies:
 ///
@@ -28,7 +40,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -45,7 +57,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -64,7 +76,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -82,7 +94,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -100,7 +112,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -119,7 +131,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -144,7 +156,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -176,7 +188,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -198,7 +210,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -215,7 +227,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -234,7 +246,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -248,7 +260,19 @@ pub mod f64 {
         0.01 * th_d * th_d
     }
 }
-/// `pendulum` kernels of `pendulum` in `f32`.
+/// The kernels of `pendulum` in `f32`:
+///
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`dissipation_function`](f32::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -270,7 +294,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -287,7 +311,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -306,7 +330,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -324,7 +348,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -342,7 +366,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -361,7 +385,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -386,7 +410,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -418,7 +442,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -440,7 +464,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -457,7 +481,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 1 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -476,7 +500,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 1), in order: `th` (th, rad).
+    /// `q`: Generalized coordinates (n = 1), in order: `th` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///

@@ -4,7 +4,21 @@
 // Model: planar_2link — Planar 2-link arm (planar elbow manipulator), standard DH
 // Units: SI (m, rad, kg, s, N). Coordinates q = [q1, q2].
 
-/// `planar_2link` kernels of `planar_2link` in `f64`.
+/// The kernels of `planar_2link` in `f64`:
+///
+/// - [`fk_link1`](f64::fk_link1): Forward kinematics of frame `link1`: its pose in the base frame.
+/// - [`fk_link2`](f64::fk_link2): Forward kinematics of frame `link2`: its pose in the base frame.
+/// - [`jacobian_link2`](f64::jacobian_link2): Geometric Jacobian of frame `link2`'s origin, in the base frame.
+/// - [`static_force_link2`](f64::static_force_link2): Joint torques that balance a wrench applied at frame `link2`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -35,7 +49,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -59,7 +73,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -85,7 +99,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -115,7 +129,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -140,7 +154,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -160,7 +174,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -181,7 +195,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -208,7 +222,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -231,7 +245,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -251,7 +265,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (28 ops for this part; the Lagrangian terms would take 33).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -293,7 +307,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (19 ops for this part; the Lagrangian terms would take 21). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -341,7 +355,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 14 (4 add, 9 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -361,7 +375,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 14).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -376,7 +390,21 @@ pub mod f64 {
         3.5316 * s_q1_q2 + 14.715 * s_q1
     }
 }
-/// `planar_2link` kernels of `planar_2link` in `f32`.
+/// The kernels of `planar_2link` in `f32`:
+///
+/// - [`fk_link1`](f32::fk_link1): Forward kinematics of frame `link1`: its pose in the base frame.
+/// - [`fk_link2`](f32::fk_link2): Forward kinematics of frame `link2`: its pose in the base frame.
+/// - [`jacobian_link2`](f32::jacobian_link2): Geometric Jacobian of frame `link2`'s origin, in the base frame.
+/// - [`static_force_link2`](f32::static_force_link2): Joint torques that balance a wrench applied at frame `link2`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -398,7 +426,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -422,7 +450,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -448,7 +476,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -478,7 +506,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -503,7 +531,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -523,7 +551,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -544,7 +572,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -571,7 +599,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -594,7 +622,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -614,7 +642,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (28 ops for this part; the Lagrangian terms would take 33).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -656,7 +684,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (19 ops for this part; the Lagrangian terms would take 21). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -704,7 +732,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 14 (4 add, 9 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -724,7 +752,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 14).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///

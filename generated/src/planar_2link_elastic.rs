@@ -4,7 +4,18 @@
 // Model: planar_2link_elastic — Planar 2-link arm (standard DH) with joint springs and dampers written as energies
 // Units: SI (m, rad, kg, s, N). Coordinates q = [q1, q2].
 
-/// `planar_2link_elastic` kernels of `planar_2link_elastic` in `f64`.
+/// The kernels of `planar_2link_elastic` in `f64`:
+///
+/// - [`fk_link2`](f64::fk_link2): Forward kinematics of frame `link2`: its pose in the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -34,7 +45,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -60,7 +71,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -80,7 +91,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
@@ -101,7 +112,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -128,7 +139,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -151,7 +162,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -171,7 +182,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (37 ops for this part; the Lagrangian terms would take 42).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -216,7 +227,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (24 ops for this part; the Lagrangian terms would take 26). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 46 (17 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -264,7 +275,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 14 (4 add, 9 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -284,7 +295,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 22).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
@@ -300,7 +311,18 @@ pub mod f64 {
         3.0 * t0 * t0 - 4.0 * c_q1 + 3.5316 * s_q1_q2 + 14.715 * s_q1 + 4.0
     }
 }
-/// `planar_2link_elastic` kernels of `planar_2link_elastic` in `f32`.
+/// The kernels of `planar_2link_elastic` in `f32`:
+///
+/// - [`fk_link2`](f32::fk_link2): Forward kinematics of frame `link2`: its pose in the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -322,7 +344,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -348,7 +370,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -368,7 +390,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///
@@ -389,7 +411,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt), and 2 negations.
     ///
@@ -416,7 +438,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -439,7 +461,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -459,7 +481,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (37 ops for this part; the Lagrangian terms would take 42).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -504,7 +526,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (24 ops for this part; the Lagrangian terms would take 26). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 46 (17 add, 23 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -552,7 +574,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 14 (4 add, 9 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -572,7 +594,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 22).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 calls, 0 sqrt).
     ///

@@ -4,7 +4,18 @@
 // Model: planar_2link_energies — Planar 2-link arm (planar elbow manipulator) from its energies
 // Units: SI (m, rad, kg, s, N). Coordinates q = [q1, q2].
 
-/// `planar_2link_energies` kernels of `planar_2link_energies` in `f64`.
+/// The kernels of `planar_2link_energies` in `f64`:
+///
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
 ///
 /// Names in the kernel bodies:
 ///
@@ -31,7 +42,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -51,7 +62,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -72,7 +83,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -93,7 +104,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -116,7 +127,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -138,7 +149,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -170,7 +181,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -210,7 +221,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -251,7 +262,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 11 (3 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -271,7 +282,7 @@ pub mod f64 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (2 add, 3 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -286,7 +297,18 @@ pub mod f64 {
         9.81 * (0.36 * s_q1_q2 + 1.5 * s_q1)
     }
 }
-/// `planar_2link_energies` kernels of `planar_2link_energies` in `f32`.
+/// The kernels of `planar_2link_energies` in `f32`:
+///
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -308,7 +330,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -328,7 +350,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 6 (2 add, 2 mul, 0 div, 2 trig, 0 sqrt).
     ///
@@ -349,7 +371,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -370,7 +392,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -393,7 +415,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -415,7 +437,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -447,7 +469,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -487,7 +509,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -528,7 +550,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 11 (3 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -548,7 +570,7 @@ pub mod f32 {
     ///
     /// Derived from the energies of the model file.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
     /// Operation count after CSE: 7 (2 add, 3 mul, 0 div, 2 trig, 0 sqrt).
     ///

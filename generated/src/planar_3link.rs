@@ -4,7 +4,23 @@
 // Model: planar_3link — Planar 3-link arm rotating about y, URDF-style pose joints
 // Units: SI (m, rad, kg, s, N). Coordinates q = [phi1, phi2, phi3].
 
-/// `planar_3link` kernels of `planar_3link` in `f64`.
+/// The kernels of `planar_3link` in `f64`:
+///
+/// - [`fk_link1`](f64::fk_link1): Forward kinematics of frame `link1`: its pose in the base frame.
+/// - [`fk_link2`](f64::fk_link2): Forward kinematics of frame `link2`: its pose in the base frame.
+/// - [`fk_link3`](f64::fk_link3): Forward kinematics of frame `link3`: its pose in the base frame.
+/// - [`fk_ee`](f64::fk_ee): Forward kinematics of frame `ee`: its pose in the base frame.
+/// - [`jacobian_ee`](f64::jacobian_ee): Geometric Jacobian of frame `ee`'s origin, in the base frame.
+/// - [`static_force_ee`](f64::static_force_ee): Joint torques that balance a wrench applied at frame `ee`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -36,7 +52,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -60,7 +76,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 14).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -86,7 +102,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 30).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -114,7 +130,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -142,7 +158,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -176,7 +192,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -209,7 +225,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -240,7 +256,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 45).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 10 (4 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
@@ -264,7 +280,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 58).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -309,7 +325,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -351,7 +367,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (23 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 31).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -392,7 +408,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 109).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -451,7 +467,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -530,7 +546,7 @@ pub mod f64 {
     ///
     /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 57).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -560,7 +576,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (11 ops for this part; world poses bound link by link would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 11 (5 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
@@ -577,7 +593,23 @@ pub mod f64 {
         8.829 * c_phi1 + 3.065625 * c_phi1_phi2 + 0.24525 * t1 + 3.924
     }
 }
-/// `planar_3link` kernels of `planar_3link` in `f32`.
+/// The kernels of `planar_3link` in `f32`:
+///
+/// - [`fk_link1`](f32::fk_link1): Forward kinematics of frame `link1`: its pose in the base frame.
+/// - [`fk_link2`](f32::fk_link2): Forward kinematics of frame `link2`: its pose in the base frame.
+/// - [`fk_link3`](f32::fk_link3): Forward kinematics of frame `link3`: its pose in the base frame.
+/// - [`fk_ee`](f32::fk_ee): Forward kinematics of frame `ee`: its pose in the base frame.
+/// - [`jacobian_ee`](f32::jacobian_ee): Geometric Jacobian of frame `ee`'s origin, in the base frame.
+/// - [`static_force_ee`](f32::static_force_ee): Joint torques that balance a wrench applied at frame `ee`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -599,7 +631,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
     ///
@@ -623,7 +655,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 14).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -649,7 +681,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 30).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -677,7 +709,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -705,7 +737,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -739,7 +771,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -772,7 +804,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -803,7 +835,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 45).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 10 (4 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
@@ -827,7 +859,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 58).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -872,7 +904,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -914,7 +946,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (23 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 31).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -955,7 +987,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 109).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1014,7 +1046,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1093,7 +1125,7 @@ pub mod f32 {
     ///
     /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 57).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1122,7 +1154,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (11 ops for this part; world poses bound link by link would take 29).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
     /// Operation count after CSE: 11 (5 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///

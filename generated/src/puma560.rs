@@ -4,7 +4,39 @@
 // Model: puma560 — PUMA 560, standard DH, dynamics of Corke's mdl_puma560 (Armstrong et al. 1986, Corke & Armstrong-Helouvry 1994)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [q1, q2, q3, q4, q5, q6].
 
-/// `puma560` kernels of `puma560` in `f64`.
+/// The kernels of `puma560` in `f64`:
+///
+/// - [`fk_link6`](f64::fk_link6): Forward kinematics of frame `link6`: its pose in the base frame.
+/// - [`jacobian_link6`](f64::jacobian_link6): Geometric Jacobian of frame `link6`'s origin, in the base frame.
+/// - [`static_force_link6`](f64::static_force_link6): Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
+/// - [`jdot_link6`](f64::jdot_link6): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
+/// - [`jdot_qd_link6`](f64::jdot_qd_link6): `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
+/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`ik_link6`](f64::ik_link6): numeric inverse kinematics of frame `link6`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
@@ -46,7 +78,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (80 ops for this part; link-by-link products of the frame transforms would take 104).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3 negations.
     ///
@@ -107,7 +139,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
@@ -155,7 +187,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
@@ -208,7 +240,7 @@ pub mod f64 {
     ///
     /// Computed from the derivatives of the expanded Jacobian (168 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 282).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
@@ -317,7 +349,7 @@ pub mod f64 {
     ///
     /// Computed from the derivatives of the expanded Jacobian (199 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 318).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
@@ -402,7 +434,7 @@ pub mod f64 {
     ///
     /// Computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13 negations.
     ///
@@ -586,7 +618,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -621,7 +653,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13 negations.
     ///
@@ -767,7 +799,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44 negations.
     ///
@@ -1243,7 +1275,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (745 ops for this part; the Lagrangian terms would take 1616).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41 negations.
     ///
@@ -1851,7 +1883,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (385 ops for this part; the Lagrangian terms would take 1573).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11 negations.
     ///
@@ -2018,7 +2050,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
@@ -2359,7 +2391,7 @@ pub mod f64 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (194 ops for this part; `1/2 qd^T D qd` would take 418).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6 negations.
     ///
@@ -2448,7 +2480,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (20 ops for this part; world poses bound link by link would take 37).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 calls, 0 sqrt).
     ///
@@ -2476,7 +2508,7 @@ pub mod f64 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
@@ -2813,7 +2845,7 @@ pub mod f64 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49 negations.
     ///
@@ -3394,7 +3426,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 50 negations.
     ///
@@ -3955,7 +3987,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 58 negations.
     ///
@@ -4467,7 +4499,7 @@ pub mod f64 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 101 negations.
     ///
@@ -5474,7 +5506,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 100 negations.
     ///
@@ -6355,7 +6387,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 102 negations.
     ///
@@ -7094,7 +7126,7 @@ pub mod f64 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 187 negations.
     ///
@@ -8496,7 +8528,7 @@ pub mod f64 {
     ///
     /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43 negations.
     ///
@@ -8762,7 +8794,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (624 ops for this part; the Lagrangian terms would take 1109).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29 negations.
     ///
@@ -9077,7 +9109,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 171 negations.
     ///
@@ -10322,7 +10354,7 @@ pub mod f64 {
     ///
     /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 132 negations.
     ///
@@ -11260,7 +11292,7 @@ pub mod f64 {
     ///
     /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
@@ -11431,7 +11463,7 @@ pub mod f64 {
     ///
     /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
@@ -11597,7 +11629,39 @@ pub mod f64 {
         modelc_runtime::solve_pose(fk_link6, jacobian_link6, target, q0, opts)
     }
 }
-/// `puma560` kernels of `puma560` in `f32`.
+/// The kernels of `puma560` in `f32`:
+///
+/// - [`fk_link6`](f32::fk_link6): Forward kinematics of frame `link6`: its pose in the base frame.
+/// - [`jacobian_link6`](f32::jacobian_link6): Geometric Jacobian of frame `link6`'s origin, in the base frame.
+/// - [`static_force_link6`](f32::static_force_link6): Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
+/// - [`jdot_link6`](f32::jdot_link6): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
+/// - [`jdot_qd_link6`](f32::jdot_qd_link6): `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
+/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`ik_link6`](f32::ik_link6): numeric inverse kinematics of frame `link6`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -11619,7 +11683,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (80 ops for this part; link-by-link products of the frame transforms would take 104).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3 negations.
     ///
@@ -11680,7 +11744,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///
@@ -11728,7 +11792,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1 negation.
     ///
@@ -11781,7 +11845,7 @@ pub mod f32 {
     ///
     /// Computed from the derivatives of the expanded Jacobian (168 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 282).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
@@ -11890,7 +11954,7 @@ pub mod f32 {
     ///
     /// Computed from the derivatives of the expanded Jacobian (199 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 318).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
     ///
@@ -11975,7 +12039,7 @@ pub mod f32 {
     ///
     /// Computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13 negations.
     ///
@@ -12159,7 +12223,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -12194,7 +12258,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13 negations.
     ///
@@ -12339,7 +12403,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44 negations.
     ///
@@ -12815,7 +12879,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (745 ops for this part; the Lagrangian terms would take 1616).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41 negations.
     ///
@@ -13423,7 +13487,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (385 ops for this part; the Lagrangian terms would take 1573).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11 negations.
     ///
@@ -13588,7 +13652,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
@@ -13928,7 +13992,7 @@ pub mod f32 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (194 ops for this part; `1/2 qd^T D qd` would take 418).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6 negations.
     ///
@@ -14015,7 +14079,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (20 ops for this part; world poses bound link by link would take 37).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 calls, 0 sqrt).
     ///
@@ -14043,7 +14107,7 @@ pub mod f32 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
     ///
@@ -14379,7 +14443,7 @@ pub mod f32 {
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49 negations.
     ///
@@ -14960,7 +15024,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 50 negations.
     ///
@@ -15519,7 +15583,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 58 negations.
     ///
@@ -16030,7 +16094,7 @@ pub mod f32 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 101 negations.
     ///
@@ -17034,7 +17098,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 100 negations.
     ///
@@ -17913,7 +17977,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 102 negations.
     ///
@@ -18651,7 +18715,7 @@ pub mod f32 {
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 187 negations.
     ///
@@ -20050,7 +20114,7 @@ pub mod f32 {
     ///
     /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43 negations.
     ///
@@ -20316,7 +20380,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (624 ops for this part; the Lagrangian terms would take 1109).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29 negations.
     ///
@@ -20631,7 +20695,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 171 negations.
     ///
@@ -21876,7 +21940,7 @@ pub mod f32 {
     ///
     /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 132 negations.
     ///
@@ -22808,7 +22872,7 @@ pub mod f32 {
     ///
     /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5 negations.
     ///
@@ -22979,7 +23043,7 @@ pub mod f32 {
     ///
     /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
     ///

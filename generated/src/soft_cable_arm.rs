@@ -4,7 +4,32 @@
 // Model: soft_cable_arm — Three-segment three-cable PCC continuum arm (parallel cable routing, n-disk distal segment)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [kappa1, phi1, kappa2, phi2, kappa3, phi3].
 
-/// `soft_cable_arm` kernels of `soft_cable_arm` in `f64`.
+/// The kernels of `soft_cable_arm` in `f64`:
+///
+/// - [`fk_seg1`](f64::fk_seg1): Forward kinematics of frame `seg1`: its pose in the base frame.
+/// - [`fk_seg2`](f64::fk_seg2): Forward kinematics of frame `seg2`: its pose in the base frame.
+/// - [`fk_seg3`](f64::fk_seg3): Forward kinematics of frame `seg3`: its pose in the base frame.
+/// - [`jacobian_seg3`](f64::jacobian_seg3): Geometric Jacobian of frame `seg3`'s origin, in the base frame.
+/// - [`jdot_seg3`](f64::jdot_seg3): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s geometric Jacobian.
+/// - [`jdot_qd_seg3`](f64::jdot_qd_seg3): `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`shape_seg1`](f64::shape_seg1): Backbone of soft segment `seg1`: the point at arc length `s` from its base.
+/// - [`cable_inverse_jacobian_seg1`](f64::cable_inverse_jacobian_seg1): The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
+/// - [`cable_task_jacobian_seg1`](f64::cable_task_jacobian_seg1): The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg1`](f64::cable_inverse_seg1): Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg1`](f64::cable_step_seg1): Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg1`](f64::cable_jacobian_seg1): Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg1`](f64::cable_lengths_seg1): Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run through.
+/// - [`shape_seg2`](f64::shape_seg2): Backbone of soft segment `seg2`: the point at arc length `s` from its base.
+/// - [`cable_inverse_jacobian_seg2`](f64::cable_inverse_jacobian_seg2): The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
+/// - [`cable_task_jacobian_seg2`](f64::cable_task_jacobian_seg2): The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg2`](f64::cable_inverse_seg2): Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg2`](f64::cable_step_seg2): Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg2`](f64::cable_jacobian_seg2): Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg2`](f64::cable_lengths_seg2): Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run through.
+/// - [`shape_seg3`](f64::shape_seg3): Backbone of soft segment `seg3`: the point at arc length `s` from its base.
+/// - [`cable_step_seg3`](f64::cable_step_seg3): Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg3`](f64::cable_jacobian_seg3): Actuator Jacobian of the 3 cables that end at soft segment `seg3`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg3`](f64::cable_lengths_seg3): Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run through.
 ///
 /// Names in the kernel bodies:
 ///
@@ -46,7 +71,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (27 ops for this part; the expanded products would take 31).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special), and 2 negations.
     ///
@@ -89,7 +114,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (123 ops for this part; the expanded products would take 157).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
@@ -177,7 +202,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (223 ops for this part; the expanded products would take 524).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
@@ -308,7 +333,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1139).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12 special).
     ///
@@ -591,7 +616,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the link-by-link Jacobian (2190 ops for this part; the derivatives of the expanded Jacobian would take 7089).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
@@ -1407,7 +1432,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the link-by-link Jacobian (2256 ops for this part; the derivatives of the expanded Jacobian would take 7151).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
@@ -2263,7 +2288,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -2572,7 +2597,7 @@ pub mod f64 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg1(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -2640,7 +2665,7 @@ pub mod f64 {
     ///
     /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg1`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -2677,7 +2702,7 @@ pub mod f64 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -2700,7 +2725,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
@@ -3029,7 +3054,7 @@ pub mod f64 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg2(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8 special), and 3 negations.
     ///
@@ -3179,7 +3204,7 @@ pub mod f64 {
     ///
     /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg2`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3226,7 +3251,7 @@ pub mod f64 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3254,7 +3279,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
@@ -3339,7 +3364,7 @@ pub mod f64 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg3(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14 special), and 5 negations.
     ///
@@ -3600,7 +3625,7 @@ pub mod f64 {
     ///
     /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg3`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 2 special).
     ///
@@ -3662,7 +3687,7 @@ pub mod f64 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2`, `seg3` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 1 special).
     ///
@@ -3695,7 +3720,32 @@ pub mod f64 {
         ]
     }
 }
-/// `soft_cable_arm` kernels of `soft_cable_arm` in `f32`.
+/// The kernels of `soft_cable_arm` in `f32`:
+///
+/// - [`fk_seg1`](f32::fk_seg1): Forward kinematics of frame `seg1`: its pose in the base frame.
+/// - [`fk_seg2`](f32::fk_seg2): Forward kinematics of frame `seg2`: its pose in the base frame.
+/// - [`fk_seg3`](f32::fk_seg3): Forward kinematics of frame `seg3`: its pose in the base frame.
+/// - [`jacobian_seg3`](f32::jacobian_seg3): Geometric Jacobian of frame `seg3`'s origin, in the base frame.
+/// - [`jdot_seg3`](f32::jdot_seg3): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s geometric Jacobian.
+/// - [`jdot_qd_seg3`](f32::jdot_qd_seg3): `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`shape_seg1`](f32::shape_seg1): Backbone of soft segment `seg1`: the point at arc length `s` from its base.
+/// - [`cable_inverse_jacobian_seg1`](f32::cable_inverse_jacobian_seg1): The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
+/// - [`cable_task_jacobian_seg1`](f32::cable_task_jacobian_seg1): The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg1`](f32::cable_inverse_seg1): Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg1`](f32::cable_step_seg1): Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg1`](f32::cable_jacobian_seg1): Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg1`](f32::cable_lengths_seg1): Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run through.
+/// - [`shape_seg2`](f32::shape_seg2): Backbone of soft segment `seg2`: the point at arc length `s` from its base.
+/// - [`cable_inverse_jacobian_seg2`](f32::cable_inverse_jacobian_seg2): The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
+/// - [`cable_task_jacobian_seg2`](f32::cable_task_jacobian_seg2): The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg2`](f32::cable_inverse_seg2): Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg2`](f32::cable_step_seg2): Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg2`](f32::cable_jacobian_seg2): Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg2`](f32::cable_lengths_seg2): Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run through.
+/// - [`shape_seg3`](f32::shape_seg3): Backbone of soft segment `seg3`: the point at arc length `s` from its base.
+/// - [`cable_step_seg3`](f32::cable_step_seg3): Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg3`](f32::cable_jacobian_seg3): Actuator Jacobian of the 3 cables that end at soft segment `seg3`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg3`](f32::cable_lengths_seg3): Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run through.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -3725,7 +3775,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (27 ops for this part; the expanded products would take 31).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special), and 2 negations.
     ///
@@ -3768,7 +3818,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (123 ops for this part; the expanded products would take 157).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
@@ -3856,7 +3906,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (223 ops for this part; the expanded products would take 524).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
@@ -3987,7 +4037,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1139).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12 special).
     ///
@@ -4270,7 +4320,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the link-by-link Jacobian (2190 ops for this part; the derivatives of the expanded Jacobian would take 7089).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
@@ -5086,7 +5136,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the link-by-link Jacobian (2256 ops for this part; the derivatives of the expanded Jacobian would take 7151).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
     ///
@@ -5942,7 +5992,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -6231,7 +6281,7 @@ pub mod f32 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg1(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -6299,7 +6349,7 @@ pub mod f32 {
     ///
     /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg1`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -6336,7 +6386,7 @@ pub mod f32 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -6359,7 +6409,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
@@ -6667,7 +6717,7 @@ pub mod f32 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg2(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8 special), and 3 negations.
     ///
@@ -6813,7 +6863,7 @@ pub mod f32 {
     ///
     /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg2`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -6860,7 +6910,7 @@ pub mod f32 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -6887,7 +6937,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
     ///
@@ -6972,7 +7022,7 @@ pub mod f32 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg3(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14 special), and 5 negations.
     ///
@@ -7223,7 +7273,7 @@ pub mod f32 {
     ///
     /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg3`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 2 special).
     ///
@@ -7283,7 +7333,7 @@ pub mod f32 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2`, `seg3` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 1 special).
     ///

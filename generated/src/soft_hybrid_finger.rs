@@ -4,7 +4,25 @@
 // Model: soft_hybrid_finger — Rigid revolute base + soft PCC segment (delta parametrisation) + rigid tip
 // Units: SI (m, rad, kg, s, N). Coordinates q = [q1, dx, dy, dl].
 
-/// `soft_hybrid_finger` kernels of `soft_hybrid_finger` in `f64`.
+/// The kernels of `soft_hybrid_finger` in `f64`:
+///
+/// - [`fk_soft`](f64::fk_soft): Forward kinematics of frame `soft`: its pose in the base frame.
+/// - [`fk_tip`](f64::fk_tip): Forward kinematics of frame `tip`: its pose in the base frame.
+/// - [`jacobian_soft`](f64::jacobian_soft): Geometric Jacobian of frame `soft`'s origin, in the base frame.
+/// - [`jacobian_tip`](f64::jacobian_tip): Geometric Jacobian of frame `tip`'s origin, in the base frame.
+/// - [`shape_soft`](f64::shape_soft): Backbone of soft segment `soft`: the point at arc length `s` from its base.
+/// - [`cable_step_soft`](f64::cable_step_soft): Damped-least-squares cable step for soft segment `soft`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_soft`](f64::cable_jacobian_soft): Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
+/// - [`cable_lengths_soft`](f64::cable_lengths_soft): Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run through.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -44,7 +62,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (59 ops for this part; link-by-link products of the frame transforms would take 62).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
@@ -99,7 +117,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (67 ops for this part; link-by-link products of the frame transforms would take 68).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special), and 2 negations.
     ///
@@ -155,7 +173,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 160).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
@@ -271,7 +289,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 307).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 2 negations.
     ///
@@ -380,7 +398,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
@@ -412,7 +430,7 @@ pub mod f64 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_soft(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
@@ -520,7 +538,7 @@ pub mod f64 {
     ///
     /// Returns `L` (3 x 4, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_soft`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -539,7 +557,7 @@ pub mod f64 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `soft` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 10 (6 add, 4 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -562,7 +580,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2 negations.
     ///
@@ -782,7 +800,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 237).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 67 (16 add, 37 mul, 3 div, 0 trig, 1 sqrt, 10 special).
     ///
@@ -832,7 +850,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (968 ops for this part; the Lagrangian terms would take 2070).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 968 (282 add, 661 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
@@ -1256,7 +1274,7 @@ pub mod f64 {
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2371).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
     ///
@@ -2023,7 +2041,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (2306 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 2320).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 2306 (944 add, 1337 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
     ///
@@ -2875,7 +2893,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2434).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
@@ -3353,7 +3371,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
     ///
@@ -3966,7 +3984,7 @@ pub mod f64 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (528 ops for this part; `1/2 qd^T D qd` would take 589).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
     ///
@@ -4214,7 +4232,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (36 ops for this part; world poses bound link by link would take 45).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 36 (8 add, 21 mul, 1 div, 0 trig, 1 sqrt, 5 special).
     ///
@@ -4240,7 +4258,25 @@ pub mod f64 {
                             + 2.6817349523018996 * t7 * t7 + 3.065625 * t3 * t3))
     }
 }
-/// `soft_hybrid_finger` kernels of `soft_hybrid_finger` in `f32`.
+/// The kernels of `soft_hybrid_finger` in `f32`:
+///
+/// - [`fk_soft`](f32::fk_soft): Forward kinematics of frame `soft`: its pose in the base frame.
+/// - [`fk_tip`](f32::fk_tip): Forward kinematics of frame `tip`: its pose in the base frame.
+/// - [`jacobian_soft`](f32::jacobian_soft): Geometric Jacobian of frame `soft`'s origin, in the base frame.
+/// - [`jacobian_tip`](f32::jacobian_tip): Geometric Jacobian of frame `tip`'s origin, in the base frame.
+/// - [`shape_soft`](f32::shape_soft): Backbone of soft segment `soft`: the point at arc length `s` from its base.
+/// - [`cable_step_soft`](f32::cable_step_soft): Damped-least-squares cable step for soft segment `soft`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_soft`](f32::cable_jacobian_soft): Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
+/// - [`cable_lengths_soft`](f32::cable_lengths_soft): Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run through.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -4263,7 +4299,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (59 ops for this part; link-by-link products of the frame transforms would take 62).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
@@ -4318,7 +4354,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (67 ops for this part; link-by-link products of the frame transforms would take 68).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special), and 2 negations.
     ///
@@ -4374,7 +4410,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 160).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
@@ -4490,7 +4526,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 307).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 2 negations.
     ///
@@ -4598,7 +4634,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 call, 1 sqrt, 2 special).
     ///
@@ -4630,7 +4666,7 @@ pub mod f32 {
     ///
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_soft(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
     ///
@@ -4738,7 +4774,7 @@ pub mod f32 {
     ///
     /// Returns `L` (3 x 4, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_soft`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -4753,7 +4789,7 @@ pub mod f32 {
     ///
     /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `soft` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 10 (6 add, 4 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -4772,7 +4808,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2 negations.
     ///
@@ -4982,7 +5018,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 237).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 67 (16 add, 37 mul, 3 div, 0 trig, 1 sqrt, 10 special).
     ///
@@ -5032,7 +5068,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (968 ops for this part; the Lagrangian terms would take 2070).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 968 (282 add, 661 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
@@ -5432,7 +5468,7 @@ pub mod f32 {
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2371).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
     ///
@@ -6190,7 +6226,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (2306 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 2320).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 2306 (944 add, 1337 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
     ///
@@ -7020,7 +7056,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2434).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
@@ -7481,7 +7517,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
     ///
@@ -8055,7 +8091,7 @@ pub mod f32 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (528 ops for this part; `1/2 qd^T D qd` would take 589).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
     ///
@@ -8301,7 +8337,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (36 ops for this part; world poses bound link by link would take 45).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
     /// Operation count after CSE: 36 (8 add, 21 mul, 1 div, 0 trig, 1 sqrt, 5 special).
     ///

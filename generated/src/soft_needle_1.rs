@@ -4,7 +4,12 @@
 // Model: soft_needle_1 — One-section PCC needle (L = 80 mm), arc end frame
 // Units: SI (m, rad, kg, s, N). Coordinates q = [kappa1, phi1].
 
-/// `soft_needle_1` kernels of `soft_needle_1` in `f64`.
+/// The kernels of `soft_needle_1` in `f64`:
+///
+/// - [`fk_needle`](f64::fk_needle): Forward kinematics of frame `needle`: its pose in the base frame.
+/// - [`jacobian_needle`](f64::jacobian_needle): Geometric Jacobian of frame `needle`'s origin, in the base frame.
+/// - [`shape_needle`](f64::shape_needle): Backbone of soft segment `needle`: the point at arc length `s` from its base.
+/// - [`ik_needle`](f64::ik_needle): numeric inverse kinematics of frame `needle`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
@@ -29,7 +34,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
     /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
@@ -58,7 +63,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -89,7 +94,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -136,7 +141,12 @@ pub mod f64 {
         modelc_runtime::solve_pose(fk_needle, jacobian_needle, target, q0, opts)
     }
 }
-/// `soft_needle_1` kernels of `soft_needle_1` in `f32`.
+/// The kernels of `soft_needle_1` in `f32`:
+///
+/// - [`fk_needle`](f32::fk_needle): Forward kinematics of frame `needle`: its pose in the base frame.
+/// - [`jacobian_needle`](f32::jacobian_needle): Geometric Jacobian of frame `needle`'s origin, in the base frame.
+/// - [`shape_needle`](f32::shape_needle): Backbone of soft segment `needle`: the point at arc length `s` from its base.
+/// - [`ik_needle`](f32::ik_needle): numeric inverse kinematics of frame `needle`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -159,7 +169,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
     /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
@@ -188,7 +198,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -219,7 +229,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
+    /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///

@@ -4,7 +4,14 @@
 // Model: soft_needle_2 — Two-section PCC needle (L = [80, 30] mm)
 // Units: SI (m, rad, kg, s, N). Coordinates q = [kappa1, phi1, kappa2, phi2].
 
-/// `soft_needle_2` kernels of `soft_needle_2` in `f64`.
+/// The kernels of `soft_needle_2` in `f64`:
+///
+/// - [`fk_section1`](f64::fk_section1): Forward kinematics of frame `section1`: its pose in the base frame.
+/// - [`fk_section2`](f64::fk_section2): Forward kinematics of frame `section2`: its pose in the base frame.
+/// - [`jacobian_section1`](f64::jacobian_section1): Geometric Jacobian of frame `section1`'s origin, in the base frame.
+/// - [`jacobian_section2`](f64::jacobian_section2): Geometric Jacobian of frame `section2`'s origin, in the base frame.
+/// - [`shape_section1`](f64::shape_section1): Backbone of soft segment `section1`: the point at arc length `s` from its base.
+/// - [`shape_section2`](f64::shape_section2): Backbone of soft segment `section2`: the point at arc length `s` from its base.
 ///
 /// Names in the kernel bodies:
 ///
@@ -29,7 +36,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
@@ -58,7 +65,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
     ///
@@ -120,7 +127,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -153,7 +160,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
     ///
@@ -228,7 +235,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -251,7 +258,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
@@ -287,7 +294,14 @@ pub mod f64 {
         ]
     }
 }
-/// `soft_needle_2` kernels of `soft_needle_2` in `f32`.
+/// The kernels of `soft_needle_2` in `f32`:
+///
+/// - [`fk_section1`](f32::fk_section1): Forward kinematics of frame `section1`: its pose in the base frame.
+/// - [`fk_section2`](f32::fk_section2): Forward kinematics of frame `section2`: its pose in the base frame.
+/// - [`jacobian_section1`](f32::jacobian_section1): Geometric Jacobian of frame `section1`'s origin, in the base frame.
+/// - [`jacobian_section2`](f32::jacobian_section2): Geometric Jacobian of frame `section2`'s origin, in the base frame.
+/// - [`shape_section1`](f32::shape_section1): Backbone of soft segment `section1`: the point at arc length `s` from its base.
+/// - [`shape_section2`](f32::shape_section2): Backbone of soft segment `section2`: the point at arc length `s` from its base.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -310,7 +324,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
     ///
@@ -339,7 +353,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
     ///
@@ -401,7 +415,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -434,7 +448,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
     ///
@@ -509,7 +523,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -532,7 +546,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///

@@ -4,7 +4,25 @@
 // Model: soft_pneumatic_finger — Two-section pneumatic soft finger (one closed chamber per section), pressure-driven PCC
 // Units: SI (m, rad, kg, s, N). Coordinates q = [dx1, dy1, dx2, dy2].
 
-/// `soft_pneumatic_finger` kernels of `soft_pneumatic_finger` in `f64`.
+/// The kernels of `soft_pneumatic_finger` in `f64`:
+///
+/// - [`fk_sec1`](f64::fk_sec1): Forward kinematics of frame `sec1`: its pose in the base frame.
+/// - [`fk_sec2`](f64::fk_sec2): Forward kinematics of frame `sec2`: its pose in the base frame.
+/// - [`jacobian_sec2`](f64::jacobian_sec2): Geometric Jacobian of frame `sec2`'s origin, in the base frame.
+/// - [`shape_sec1`](f64::shape_sec1): Backbone of soft segment `sec1`: the point at arc length `s` from its base.
+/// - [`pressure_config_sec1`](f64::pressure_config_sec1): Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`shape_sec2`](f64::shape_sec2): Backbone of soft segment `sec2`: the point at arc length `s` from its base.
+/// - [`pressure_config_sec2`](f64::pressure_config_sec2): Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`pressure_forces`](f64::pressure_forces): Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.
 ///
 /// Names in the kernel bodies:
 ///
@@ -43,7 +61,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (22 ops for this part; link-by-link products of the frame transforms would take 22).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2 negations.
     ///
@@ -82,7 +100,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (114 ops for this part; the expanded products would take 144).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2 negations.
     ///
@@ -174,7 +192,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (376 ops for this part; the expanded products would take 509).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 8 negations.
     ///
@@ -360,7 +378,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 16 (1 add, 12 mul, 0 div, 0 trig, 1 sqrt, 2 special).
     ///
@@ -399,7 +417,7 @@ pub mod f64 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1 negation.
     ///
@@ -465,7 +483,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 675 (209 add, 446 mul, 0 div, 0 trig, 2 sqrt, 18 special).
     ///
@@ -748,7 +766,7 @@ pub mod f64 {
     ///
     /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 148 (38 add, 92 mul, 0 div, 0 trig, 2 sqrt, 16 special).
     ///
@@ -831,7 +849,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3510).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
     ///
@@ -1207,7 +1225,7 @@ pub mod f64 {
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4589).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
     ///
@@ -4067,7 +4085,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4513).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
     ///
@@ -4891,7 +4909,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (989 ops for this part; the Lagrangian terms would take 3964).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
     ///
@@ -5338,7 +5356,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
     ///
@@ -6047,7 +6065,7 @@ pub mod f64 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 702).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2 negations.
     ///
@@ -6258,7 +6276,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (57 ops for this part; world poses bound link by link would take 62).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 57 (13 add, 34 mul, 0 div, 0 trig, 2 sqrt, 8 special).
     ///
@@ -6301,7 +6319,7 @@ pub mod f64 {
     ///
     /// `pressure`: gauge pressures (Pa) of `sec1` chamber 1, `sec2` chamber 1. Chamber `k` (area `A_k`, radius `r_k`, angle `beta_k`) has the volume `A_k l_k` with `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so pressure does the virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` (4 entries, N m or N per coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -6315,7 +6333,25 @@ pub mod f64 {
         [-8.381e-6 * p_sec1_1, 0.0, -3.57e-6 * p_sec2_1, 0.0]
     }
 }
-/// `soft_pneumatic_finger` kernels of `soft_pneumatic_finger` in `f32`.
+/// The kernels of `soft_pneumatic_finger` in `f32`:
+///
+/// - [`fk_sec1`](f32::fk_sec1): Forward kinematics of frame `sec1`: its pose in the base frame.
+/// - [`fk_sec2`](f32::fk_sec2): Forward kinematics of frame `sec2`: its pose in the base frame.
+/// - [`jacobian_sec2`](f32::jacobian_sec2): Geometric Jacobian of frame `sec2`'s origin, in the base frame.
+/// - [`shape_sec1`](f32::shape_sec1): Backbone of soft segment `sec1`: the point at arc length `s` from its base.
+/// - [`pressure_config_sec1`](f32::pressure_config_sec1): Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`shape_sec2`](f32::shape_sec2): Backbone of soft segment `sec2`: the point at arc length `s` from its base.
+/// - [`pressure_config_sec2`](f32::pressure_config_sec2): Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`pressure_forces`](f32::pressure_forces): Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -6336,7 +6372,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (22 ops for this part; link-by-link products of the frame transforms would take 22).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2 negations.
     ///
@@ -6375,7 +6411,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (114 ops for this part; the expanded products would take 144).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2 negations.
     ///
@@ -6467,7 +6503,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (376 ops for this part; the expanded products would take 509).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 8 negations.
     ///
@@ -6653,7 +6689,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 16 (1 add, 12 mul, 0 div, 0 trig, 1 sqrt, 2 special).
     ///
@@ -6692,7 +6728,7 @@ pub mod f32 {
     ///
     /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1 negation.
     ///
@@ -6758,7 +6794,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 675 (209 add, 446 mul, 0 div, 0 trig, 2 sqrt, 18 special).
     ///
@@ -7029,7 +7065,7 @@ pub mod f32 {
     ///
     /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 242).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 148 (38 add, 92 mul, 0 div, 0 trig, 2 sqrt, 16 special).
     ///
@@ -7108,7 +7144,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3510).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
     ///
@@ -7480,7 +7516,7 @@ pub mod f32 {
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4589).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
     ///
@@ -10159,7 +10195,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4513).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
     ///
@@ -10971,7 +11007,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (989 ops for this part; the Lagrangian terms would take 3964).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
     ///
@@ -11388,7 +11424,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
     ///
@@ -12066,7 +12102,7 @@ pub mod f32 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 702).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2 negations.
     ///
@@ -12271,7 +12307,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (57 ops for this part; world poses bound link by link would take 62).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 57 (13 add, 34 mul, 0 div, 0 trig, 2 sqrt, 8 special).
     ///
@@ -12312,7 +12348,7 @@ pub mod f32 {
     ///
     /// `pressure`: gauge pressures (Pa) of `sec1` chamber 1, `sec2` chamber 1. Chamber `k` (area `A_k`, radius `r_k`, angle `beta_k`) has the volume `A_k l_k` with `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so pressure does the virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` (4 entries, N m or N per coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///

@@ -4,7 +4,29 @@
 // Model: tendon_finger — Three-joint tendon-driven finger with rolling contact joints (2R = 18, 12, 9 mm) and four tendons.
 // Units: SI (m, rad, kg, s, N). Coordinates q = [th1, th2, th3].
 
-/// `tendon_finger` kernels of `tendon_finger` in `f64`.
+/// The kernels of `tendon_finger` in `f64`:
+///
+/// - [`fk_proximal`](f64::fk_proximal): Forward kinematics of frame `proximal`: its pose in the base frame.
+/// - [`fk_middle`](f64::fk_middle): Forward kinematics of frame `middle`: its pose in the base frame.
+/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`fk_fingertip`](f64::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the base frame.
+/// - [`jacobian_fingertip`](f64::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
+/// - [`static_force_fingertip`](f64::static_force_fingertip): Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
+/// - [`tendon_lengths`](f64::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
+/// - [`motor_positions`](f64::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
+/// - [`tendon_jacobian`](f64::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
+/// - [`motor_jacobian`](f64::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
+/// - [`tendon_torques`](f64::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
+/// - [`tensions_fingertip`](f64::tensions_fingertip): Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
@@ -44,7 +66,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -71,7 +93,7 @@ pub mod f64 {
     ///
     /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -114,7 +136,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -190,7 +212,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -268,7 +290,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -353,7 +375,7 @@ pub mod f64 {
     ///
     /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -430,7 +452,7 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
     ///
@@ -488,7 +510,7 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
     ///
@@ -552,7 +574,7 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
@@ -628,7 +650,7 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
@@ -709,7 +731,7 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with the motor torques `T_m = r_spool T`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
     ///
@@ -787,7 +809,7 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin of `fingertip`; `J_v` is its position Jacobian. Returns `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
     ///
@@ -1033,7 +1055,7 @@ pub mod f64 {
     ///
     /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1201,7 +1223,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1273,7 +1295,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1358,7 +1380,7 @@ pub mod f64 {
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1540,7 +1562,7 @@ pub mod f64 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -1955,7 +1977,7 @@ pub mod f64 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -2060,7 +2082,7 @@ pub mod f64 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -2292,7 +2314,7 @@ pub mod f64 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -2370,7 +2392,7 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -2405,7 +2427,29 @@ pub mod f64 {
             - t12 * (t03 * t15 - t04 * t15)
     }
 }
-/// `tendon_finger` kernels of `tendon_finger` in `f32`.
+/// The kernels of `tendon_finger` in `f32`:
+///
+/// - [`fk_proximal`](f32::fk_proximal): Forward kinematics of frame `proximal`: its pose in the base frame.
+/// - [`fk_middle`](f32::fk_middle): Forward kinematics of frame `middle`: its pose in the base frame.
+/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`fk_fingertip`](f32::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the base frame.
+/// - [`jacobian_fingertip`](f32::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
+/// - [`static_force_fingertip`](f32::static_force_fingertip): Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
+/// - [`tendon_lengths`](f32::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
+/// - [`motor_positions`](f32::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
+/// - [`tendon_jacobian`](f32::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
+/// - [`motor_jacobian`](f32::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
+/// - [`tendon_torques`](f32::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
+/// - [`tensions_fingertip`](f32::tensions_fingertip): Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -2427,7 +2471,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -2454,7 +2498,7 @@ pub mod f32 {
     ///
     /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
     ///
@@ -2497,7 +2541,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -2573,7 +2617,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -2651,7 +2695,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -2736,7 +2780,7 @@ pub mod f32 {
     ///
     /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
     ///
@@ -2813,7 +2857,7 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
     ///
@@ -2871,7 +2915,7 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
     ///
@@ -2935,7 +2979,7 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
@@ -3011,7 +3055,7 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
     ///
@@ -3088,7 +3132,7 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with the motor torques `T_m = r_spool T`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
     ///
@@ -3166,7 +3210,7 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin of `fingertip`; `J_v` is its position Jacobian. Returns `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
     ///
@@ -3412,7 +3456,7 @@ pub mod f32 {
     ///
     /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -3580,7 +3624,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -3652,7 +3696,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -3737,7 +3781,7 @@ pub mod f32 {
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 254 (89 add, 159 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -3919,7 +3963,7 @@ pub mod f32 {
     ///
     /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 514 (186 add, 322 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -4334,7 +4378,7 @@ pub mod f32 {
     ///
     /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -4439,7 +4483,7 @@ pub mod f32 {
     ///
     /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -4671,7 +4715,7 @@ pub mod f32 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
     ///
@@ -4749,7 +4793,7 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
     /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///

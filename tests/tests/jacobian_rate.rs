@@ -123,3 +123,22 @@ fn puma_jdot_matches_the_nalgebra_kinematics() {
         }
     }
 }
+
+/// What the generated crate's docs say about `nalgebra`: `From` reads a
+/// row-major `[[T; N]; 6]` Jacobian as columns (giving `J^T`), and
+/// `from_fn(|r, c| j[r][c])` gives `J`.
+#[test]
+fn nalgebra_from_reads_row_major_arrays_as_columns() {
+    // a 6 x 7 Jacobian, so that the two readings differ in shape too
+    use generated::barrett_bh282::f64::{jacobian_f1_tip, N};
+    let j = jacobian_f1_tip(&[0.1, -0.4, 0.7, 0.2, -0.9, 0.3, 0.5]);
+    let from = nalgebra::SMatrix::<f64, N, 6>::from(j);
+    let by_entry = nalgebra::SMatrix::<f64, 6, N>::from_fn(|r, c| j[r][c]);
+    for r in 0..6 {
+        for c in 0..N {
+            assert_eq!(by_entry[(r, c)], j[r][c]);
+            assert_eq!(from[(c, r)], j[r][c]);
+        }
+    }
+    assert_eq!(from, by_entry.transpose());
+}

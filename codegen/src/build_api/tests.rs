@@ -112,7 +112,9 @@ fn module_name_renames_the_file_and_docs() {
         .generate(&[models().join("planar_2link.toml")])
         .unwrap();
     assert_eq!(files[0].path, PathBuf::from("arm.rs"));
-    assert!(files[0].contents.contains("`arm` kernels of `planar_2link`"));
+    assert!(files[0]
+        .contents
+        .contains("The kernels of `arm` (the model `planar_2link`) in `f64`"));
     let e = quiet()
         .module_name("arm")
         .generate(&[models().join("planar_2link.toml"), models().join("planar_3link.toml")])

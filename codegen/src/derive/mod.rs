@@ -146,6 +146,21 @@ pub(crate) fn singular_coordinate(cx: &Ctx, low: &Lowering, d: &Staged) -> Optio
     first
 }
 
+/// `text` as a Markdown code span that shows it literally, whatever
+/// backticks it holds: delimited by one backtick more than its longest run
+/// of them, padded with a space where it starts or ends with one
+/// (CommonMark 0.31, 6.1).
+pub(crate) fn code_span(text: &str) -> String {
+    let longest = text.split(|c| c != '`').map(str::len).max().unwrap_or(0);
+    let fence = "`".repeat(longest + 1);
+    let pad = if text.starts_with('`') || text.ends_with('`') {
+        " "
+    } else {
+        ""
+    };
+    format!("{fence}{pad}{text}{pad}{fence}")
+}
+
 fn coord_unit(k: JointKind) -> &'static str {
     match k {
         JointKind::Revolute => "rad",
@@ -178,11 +193,14 @@ impl ArgSet {
             .iter()
             .zip(&low.q_names)
             .map(|(j, name)| {
-                format!(
-                    "`{name}` ({}, {})",
-                    model.joints[j.0].name,
-                    coord_unit(model.joints[j.0].kind)
-                )
+                // the name as written only where the identifier differs from it
+                let joint = &model.joints[j.0];
+                let unit = coord_unit(joint.kind);
+                if joint.name == *name {
+                    format!("`{name}` ({unit})")
+                } else {
+                    format!("`{name}` ({}, {unit})", code_span(&joint.name))
+                }
             })
             .collect();
         let coord_doc = format!("Generalized coordinates (n = {n}), in order: {}.", coords.join(", "));
@@ -351,4 +369,17 @@ pub(crate) fn formula_findings(model: &Model) -> Vec<model_dsl::Finding> {
                 .into(),
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::code_span;
+
+    #[test]
+    fn code_spans_show_any_text_literally() {
+        assert_eq!(code_span("q1"), "`q1`");
+        assert_eq!(code_span("Glied α"), "`Glied α`");
+        assert_eq!(code_span("a`b"), "``a`b``");
+        assert_eq!(code_span("`x``"), "``` `x`` ```");
+    }
 }

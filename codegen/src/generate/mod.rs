@@ -187,6 +187,43 @@ fn locate(file: &str, src: &str, e: &DeriveError) -> String {
     file.to_string()
 }
 
+/// The module's index: each function with its summary's first sentence
+/// (links relative to the model's module, where the outer docs of the
+/// precision module `module` resolve).
+fn kernel_index(d: &Derived, model: &Model, module: &str) -> String {
+    // the first sentence: up to the first ". " outside a code span
+    let first = |s: &str| {
+        let mut in_code = false;
+        for (i, c) in s.char_indices() {
+            match c {
+                '`' => in_code = !in_code,
+                '.' if !in_code && s[i + 1..].starts_with(' ') => return s[..=i].to_string(),
+                _ => {}
+            }
+        }
+        s.to_string()
+    };
+    let mut lines: Vec<String> = d
+        .kernels
+        .iter()
+        .map(|k| format!("- [`{0}`]({module}::{0}): {1}", k.name, first(&k.summary)))
+        .collect();
+    let frame = |f: &model_dsl::FrameId| model_dsl::names::frame_ident(&model.frames[f.0].name);
+    for f in &model.outputs.ik_closed_form {
+        let f = frame(f);
+        lines.push(format!(
+            "- [`ik_{f}`]({module}::ik_{f}): closed-form inverse kinematics of frame `{f}`'s position."
+        ));
+    }
+    for f in &model.outputs.ik_numeric {
+        let f = frame(f);
+        lines.push(format!(
+            "- [`ik_{f}`]({module}::ik_{f}): numeric inverse kinematics of frame `{f}`'s pose."
+        ));
+    }
+    lines.join("\n")
+}
+
 /// The CLI's regenerate hint, written into the headers of `generated/`.
 pub const CLI_REGENERATE: &str = "cargo run -p codegen --bin modelc -- generate models/";
 
@@ -293,7 +330,19 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         let ik_fns = rust::ik_module_items(model, &iks, float).map_err(emit_err)?;
         let numeric_ik_fns = rust::numeric_ik_items(&numeric_iks, &coordinate_limits, d.low.n(), takes_params, float)
             .map_err(emit_err)?;
-        let mut doc = vec![format!("`{}` kernels of `{}` in `{ty}`.", model.module, model.name)];
+        let of = if model.module == model.name {
+            format!("`{}`", model.module)
+        } else {
+            format!(
+                "`{}` (the model {})",
+                model.module,
+                crate::derive::code_span(&model.name)
+            )
+        };
+        let mut doc = vec![
+            format!("The kernels of {of} in `{ty}`:"),
+            kernel_index(&d, model, rust::float_name(float)),
+        ];
         if i == 0 {
             if !names.is_empty() {
                 doc.push(names.join("\n"));
@@ -483,6 +532,16 @@ pub fn generate_crate_with(models: &[PathBuf], opts: &EmitOptions) -> Result<Vec
          //!\n\
          //! Minimum Rust version: 1.63. `bench/cortex-m/run.sh` builds the `f32` modules with\n\
          //! Debian's Rust 1.63 for Cortex-M4F, M7 and M33.\n\
+         //!\n\
+         //! # Matrices are row-major arrays\n\
+         //!\n\
+         //! A matrix result is `[[T; C]; R]`, entry `m[row][col]` (a Jacobian is `[[T; N]; 6]`).\n\
+         //! `nalgebra`'s `From<[[T; R]; C]>` reads the outer array as columns, so\n\
+         //! `SMatrix::from(jacobian)` is the *transpose* `J^T` (an `N x 6` matrix). Convert by entry:\n\
+         //!\n\
+         //! ```text\n\
+         //! let j = nalgebra::SMatrix::<f64, 6, N>::from_fn(|r, c| jacobian[r][c]);\n\
+         //! ```\n\
          //!\n\
          //! # Spherical Bessel helpers `S_n`\n\
          //!\n",
