@@ -54,6 +54,7 @@ fn jacobian_rate_kernels(
 ) {
     let n = low.n();
     let fname = &low.model.frames[f.0].name;
+    let fname_doc = super::code_span(fname);
     let id = frame_ident(fname);
     let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
     let staged = staged_kin::geometric_jacobian(cx, low, kin, n, f.0);
@@ -100,7 +101,7 @@ fn jacobian_rate_kernels(
     for (name, summary, what, shape, label, staged, plain) in [
         (
             format!("jdot_{id}"),
-            format!("Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `{fname}`'s geometric Jacobian."),
+            format!("Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame {fname_doc}'s geometric Jacobian."),
             format!("Returns `Jdot` (6 x {n}, row-major; {rows}); column `k` belongs to `q[k]`."),
             Shape::Matrix(6, n),
             format!("Jdot_{id}"),
@@ -109,7 +110,7 @@ fn jacobian_rate_kernels(
         ),
         (
             format!("jdot_qd_{id}"),
-            format!("`Jdot qd` of frame `{fname}`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give."),
+            format!("`Jdot qd` of frame {fname_doc}: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give."),
             "Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).".to_string(),
             Shape::Vector(6),
             format!("Jdqd_{id}"),
@@ -155,6 +156,7 @@ fn frame_kernel(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ki
     let model = low.model;
     let n = low.n();
     let fname = &model.frames[f.0].name;
+    let fname_doc = super::code_span(fname);
     let id = frame_ident(fname);
     let (report, body) = match kind {
         Kind::Fk => {
@@ -168,7 +170,7 @@ fn frame_kernel(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ki
     let (name, summary, what, mut args, shape, label, exprs) = match kind {
         Kind::Fk => (
             format!("fk_{id}"),
-            format!("Forward kinematics of frame `{fname}`: its pose in the base frame."),
+            format!("Forward kinematics of frame {fname_doc}: its pose in the base frame."),
             "Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, \
              position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`."
                 .to_string(),
@@ -179,7 +181,7 @@ fn frame_kernel(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ki
         ),
         Kind::Jacobian => (
             format!("jacobian_{id}"),
-            format!("Geometric Jacobian of frame `{fname}`'s origin, in the base frame."),
+            format!("Geometric Jacobian of frame {fname_doc}'s origin, in the base frame."),
             format!(
                 "Returns `J` (6 x {n}, row-major): rows 0..3 map joint rates to the linear velocity of the \
                  frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame \
@@ -205,7 +207,7 @@ fn frame_kernel(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ki
                 .collect();
             (
                 format!("static_force_{id}"),
-                format!("Joint torques that balance a wrench applied at frame `{fname}`: `tau = J^T F`."),
+                format!("Joint torques that balance a wrench applied at frame {fname_doc}: `tau = J^T F`."),
                 "`wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in \
                  base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates)."
                     .to_string(),

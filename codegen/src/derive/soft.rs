@@ -39,8 +39,8 @@ pub(crate) fn shape_and_actuation_kernels(
         kernels.push(Kernel {
             name: format!("shape_{fname}"),
             summary: format!(
-                "Backbone of soft segment `{}`: the point at arc length `s` from its base.",
-                frame.name
+                "Backbone of soft segment {}: the point at arc length `s` from its base.",
+                super::code_span(&frame.name)
             ),
             doc: vec![
                 "`arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length \
@@ -110,8 +110,8 @@ pub(crate) fn shape_and_actuation_kernels(
         kernels.push(Kernel {
             name: format!("cable_jacobian_{fname}"),
             summary: format!(
-                "Actuator Jacobian of the {m} cables that end at soft segment `{}`: `dl_i/dq_k`.",
-                frame.name
+                "Actuator Jacobian of the {m} cables that end at soft segment {}: `dl_i/dq_k`.",
+                super::code_span(&frame.name)
             ),
             doc: vec![
                 format!(
@@ -131,8 +131,8 @@ pub(crate) fn shape_and_actuation_kernels(
         kernels.push(Kernel {
             name: format!("cable_lengths_{fname}"),
             summary: format!(
-                "Lengths of the {m} cables that end at soft segment `{}`, summed over the segments they run through.",
-                frame.name
+                "Lengths of the {m} cables that end at soft segment {}, summed over the segments they run through.",
+                super::code_span(&frame.name)
             ),
             doc: vec![
                 format!(
@@ -169,6 +169,7 @@ fn pressure_config_kernel(
         return None;
     }
     let fname = frame_ident(name);
+    let name_doc = super::code_span(name);
     let syms: Vec<SymId> = (1..=seg.chambers.len())
         .map(|k| cx.internal_symbol(&format!("p_{fname}_{k}")))
         .collect();
@@ -193,13 +194,16 @@ fn pressure_config_kernel(
         ),
         model_dsl::SoftParametrisation::ConcentricTubes { .. } => return None,
     };
-    let names: Vec<String> = coords.iter().map(|j| format!("`{}`", model.joints[j.0].name)).collect();
+    let names: Vec<String> = coords
+        .iter()
+        .map(|j| super::code_span(&model.joints[j.0].name))
+        .collect();
     let m = seg.chambers.len();
     let k = out.len();
     Some(Kernel {
         name: format!("pressure_config_{fname}"),
         summary: format!(
-            "Equilibrium configuration of soft segment `{name}` under the pressures of its {m} chamber(s), \
+            "Equilibrium configuration of soft segment {name_doc} under the pressures of its {m} chamber(s), \
              without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`)."
         ),
         doc: vec![
@@ -242,9 +246,10 @@ fn tube_curvature_kernel(
     let kappa = cx.sqrt(b2);
     let phi = cx.atan2(by, bx);
     let fname = frame_ident(name);
+    let name_doc = super::code_span(name);
     Some(Kernel {
         name: format!("tube_curvature_{fname}"),
-        summary: format!("Resulting curvature of the concentric tubes of segment `{name}`."),
+        summary: format!("Resulting curvature of the concentric tubes of segment {name_doc}."),
         doc: vec![
             "Tubes `i` of stiffness `k_i = E_i I_i`, precurvature `kappa_i` and angle `th_i` bent to one curvature \
              (no torsion: a tube's angle is the same all along the segment) settle at the minimiser of \
@@ -283,7 +288,7 @@ pub(crate) fn pressure_forces_kernel(cx: &mut Ctx, low: &Lowering, set: &ArgSet)
         for (k, c) in seg.chambers.iter().enumerate() {
             let s = cx.internal_symbol(&format!("p_{fname}_{}", k + 1));
             syms.push(s);
-            names.push(format!("`{}` chamber {}", frame.name, k + 1));
+            names.push(format!("{} chamber {}", super::code_span(&frame.name), k + 1));
             let p = cx.sym_expr(s);
             let a = low.expr(cx, &c.area);
             let len = soft_actuation::chamber_length(cx, low, seg, c);
@@ -350,10 +355,11 @@ fn cable_inverse_kernel(
     let l: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
     let [kappa, phi, mean] = soft_actuation::three_cable_inverse(cx, low, seg, &l);
     let fname = frame_ident(name);
+    let name_doc = super::code_span(name);
     Some(Kernel {
         name: format!("cable_inverse_{fname}"),
         summary: format!(
-            "Configuration `[kappa, phi, l]` of soft segment `{name}` from its three cable lengths (the inverse map of Jones & Walker 2006)."
+            "Configuration `[kappa, phi, l]` of soft segment {name_doc} from its three cable lengths (the inverse map of Jones & Walker 2006)."
         ),
         doc: vec![
             "`lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal \
@@ -400,6 +406,7 @@ fn cable_inverse_jacobians(
     };
     let syms = syms.clone();
     let fname = frame_ident(name);
+    let name_doc = super::code_span(name);
     // J_spec
     let jspec: Vec<Id> = inverse
         .exprs
@@ -417,7 +424,7 @@ fn cable_inverse_jacobians(
     let mut out = vec![Kernel {
         name: format!("cable_inverse_jacobian_{fname}"),
         summary: format!(
-            "The actuator-space Jacobian `J_spec` of soft segment `{name}`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of \
+            "The actuator-space Jacobian `J_spec` of soft segment {name_doc}: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of \
              `cable_inverse_{fname}`."
         ),
         doc: vec![
@@ -456,7 +463,7 @@ fn cable_inverse_jacobians(
     out.push(Kernel {
         name: format!("cable_task_jacobian_{fname}"),
         summary: format!(
-            "The task Jacobian `J = J_ind J_spec` of soft segment `{name}`: its end frame's twist per unit cable-length rate."
+            "The task Jacobian `J = J_ind J_spec` of soft segment {name_doc}: its end frame's twist per unit cable-length rate."
         ),
         doc: vec![
             "`lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 \
@@ -496,6 +503,7 @@ fn cable_step_kernel(
 ) -> Kernel {
     let n = low.n();
     let fname = frame_ident(name);
+    let name_doc = super::code_span(name);
     let (
         _,
         Staged {
@@ -511,7 +519,7 @@ fn cable_step_kernel(
     Kernel {
         name: format!("cable_step_{fname}"),
         summary: format!(
-            "Damped-least-squares cable step for soft segment `{name}`: the cable length changes that move its \
+            "Damped-least-squares cable step for soft segment {name_doc}: the cable length changes that move its \
              frame origin by `dp`."
         ),
         doc: vec![

@@ -38,7 +38,7 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
     if m == 0 || n == 0 {
         return;
     }
-    let names: Vec<String> = model.tendons.iter().map(|t| format!("`{}`", t.name)).collect();
+    let names: Vec<String> = model.tendons.iter().map(|t| super::code_span(&t.name)).collect();
     let order = format!("Tendons in file order: {}.", names.join(", "));
     let lens: Vec<Id> = model.tendons.iter().map(|t| tendons::length(cx, low, t)).collect();
     let pos: Vec<Id> = model
@@ -137,6 +137,7 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         let jv: Vec<Id> = body.values[..3 * n].to_vec();
         let res = tension::tensions(cx, &mut stages, &rates, &jv, &pre, n, m);
         let fname = &model.frames[f.0].name;
+        let fname_doc = super::code_span(fname);
         let id = frame_ident(fname);
         let layout = if m == n {
             format!(
@@ -160,12 +161,12 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         out.push(Kernel {
             name: format!("tensions_{id}"),
             summary: format!(
-                "Tendon tensions that hold the force `F` at frame `{fname}`: `A T = J_v^T F` with `A = -L^T`."
+                "Tendon tensions that hold the force `F` at frame {fname_doc}: `A T = J_v^T F` with `A = -L^T`."
             ),
             doc: vec![
                 format!(
                     "{order} `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the \
-                     origin of `{fname}`; `J_v` is its position Jacobian. {layout} Never NaN for finite input: the \
+                     origin of {fname_doc}; `J_v` is its position Jacobian. {layout} Never NaN for finite input: the \
                      solve is regular when `det(A A^T) > {:e} (sum A_ij^2)^n`.",
                     tension::SINGULAR_REL
                 ),
@@ -235,7 +236,7 @@ fn inversion_kernel(cx: &mut Ctx, low: &Lowering, set: &ArgSet, order: &str) -> 
         let inv = cx.powi(den, -1);
         let q = cx.mul(num, inv);
         exprs.push(cx.neg(q));
-        names.push(format!("`{}`", model.joints[j.0].name));
+        names.push(super::code_span(&model.joints[j.0].name));
     }
     if exprs.is_empty() {
         return None;
