@@ -348,7 +348,7 @@ fn load_text(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagno
 fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Overrides) -> Result<Model, Diagnostics> {
     let path = urdf_path(file_name, u.get_ref());
     let shown = path.display().to_string();
-    let text = match read_text(&path) {
+    let urdf_src = match read_text(&path) {
         Ok(t) => t,
         Err(e) => {
             let d = diag::Diag::new(format!("cannot read the URDF file `{shown}`"))
@@ -365,41 +365,66 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
             return Err(diag::render(file_name, src, vec![d]));
         }
     };
-    let body = urdf::body_str(&shown, &text)?;
-    let combined = format!("{src}\n\n# ---- from the URDF file `{shown}` ----\n{body}");
+    let body = urdf::body_str(&shown, &urdf_src)?;
+    let combined = format!(
+        "{src}\n\n# ---- from the URDF file `{}` ----\n{}",
+        urdf::comment_text(&shown),
+        body.text
+    );
+    let start = combined.len() - body.text.len();
+    // errors wholly in the URDF's part are rendered in the URDF, the
+    // others in the model file (with notes on where their labels in the
+    // URDF are)
+    let split = |d: Vec<diag::Diag>, render: &dyn Fn(Vec<diag::Diag>) -> Diagnostics| {
+        let (theirs, mine): (Vec<_>, Vec<_>) = d.into_iter().partition(|d| {
+            !d.labels.is_empty()
+                && d.labels
+                    .iter()
+                    .all(|l| l.0.start >= start && l.0.start < combined.len())
+        });
+        let mine: Vec<_> = mine
+            .into_iter()
+            .map(|d| urdf::in_model_file(&body, start, (&shown, &urdf_src), d))
+            .collect();
+        let theirs: Vec<_> = theirs.into_iter().map(|d| urdf::in_urdf(&body, start, d)).collect();
+        match (mine.is_empty(), theirs.is_empty()) {
+            (false, true) => render(mine),
+            (true, false) => diag::render(&shown, &urdf_src, theirs),
+            _ => diag::join(render(mine), diag::render(&shown, &urdf_src, theirs)),
+        }
+    };
     let raw: raw::RawFile = match toml::from_str(&combined) {
         Ok(r) => r,
         Err(e) => {
-            return Err(diag::render(
-                file_name,
-                &combined,
-                vec![schema::toml_error(&e, &combined)],
-            ))
+            let d = vec![schema::toml_error(&e, &combined)];
+            return Err(split(d, &|d| diag::render(file_name, &combined, d)));
         }
     };
     let mut errors = Vec::new();
     schema::collect(&raw, &combined, &mut errors);
     if !errors.is_empty() {
-        return Err(diag::render(file_name, &combined, errors));
+        return Err(split(errors, &|d| diag::render(file_name, &combined, d)));
     }
     let mut raw = raw;
     let spliced = overrides::splice(&mut raw, &combined, ov)?;
     let text = spliced.as_ref().map_or(combined.as_str(), |s| s.text.as_str());
     lower::lower(file_name, text, &raw).map_err(|d| {
-        // a position past the file's own text (and before an override) is in the URDF's part
-        let first = diag::line_col(&combined, src.len()).0 + 1;
-        let d = d
-            .into_iter()
-            .map(|d| match d.labels.iter().find(|l| l.2) {
-                Some(l) if l.0.start >= src.len() && l.0.start < combined.len() => d.note(format!(
-                    "lines from {first} on are the links and joints of `{shown}` as `modelc import {shown}` writes them"
-                )),
-                _ => d,
-            })
-            .collect();
-        match &spliced {
+        split(d, &|d| match &spliced {
             Some(s) => s.render(file_name, d),
             None => diag::render(file_name, &combined, d),
-        }
+        })
     })
+}
+
+/// Model-file text (no byte-order mark, no override) checked as
+/// [`load_str`] checks it, with the errors not rendered: the URDF
+/// importer's check of the text it writes.
+pub(crate) fn check_text(file_name: &str, src: &str) -> Result<Model, Vec<diag::Diag>> {
+    let raw: raw::RawFile = toml::from_str(src).map_err(|e| vec![schema::toml_error(&e, src)])?;
+    let mut errors = Vec::new();
+    schema::collect(&raw, src, &mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    lower::lower(file_name, src, &raw)
 }

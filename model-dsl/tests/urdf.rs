@@ -16,13 +16,26 @@ fn files(dir: &str, ext: &str) -> Vec<PathBuf> {
     v
 }
 
-/// Every error has a span and is reported at `file:line:col` of `file`.
+/// Every error has a span and is reported at `file:line:col` of `file`,
+/// a line and column that exist in the file.
 fn assert_located(file: &str, e: &Diagnostics) {
     assert!(e.count >= 1 && e.count == e.items.len(), "{}", e.rendered);
+    let text = std::fs::read_to_string(file).unwrap_or_else(|_| panic!("cannot read {file}"));
+    let lines: Vec<&str> = text.split('\n').collect();
     for d in &e.items {
         assert!(d.span.is_some(), "`{}` has no position:\n{}", d.message, e.rendered);
         let at = format!("{file}:{}:{}", d.line, d.column);
-        assert!(e.rendered.contains(&at), "`{at}` not in\n{}", e.rendered);
+        assert!(
+            e.rendered.contains(&format!("--> {at}")),
+            "`{at}` not in\n{}",
+            e.rendered
+        );
+        assert!(
+            d.line >= 1 && d.line <= lines.len() && d.column <= lines[d.line - 1].chars().count() + 1,
+            "`{at}` is not in the {} lines of {file}:\n{}",
+            lines.len(),
+            e.rendered
+        );
         assert!(!d.message.contains('\n'), "multi-line message `{}`", d.message);
         assert!(
             d.notes.iter().any(|n| n.starts_with("help: ")),
@@ -60,13 +73,17 @@ fn model_files_naming_urdfs_report_where_the_error_is() {
             .err()
             .unwrap_or_else(|| panic!("{} loaded", path.display()));
         // errors of the URDF are located in the URDF, the others in the model file
-        let urdf = e.rendered.contains(".urdf:");
-        let shown = if urdf {
-            "tests/corpus_urdf/planar_joint.urdf".to_string()
-        } else {
-            path.display().to_string()
-        };
-        assert_located(&shown, &e);
+        let shown = e
+            .rendered
+            .split("--> ")
+            .nth(1)
+            .and_then(|s| s.split(':').next())
+            .unwrap();
+        assert!(
+            shown == path.display().to_string() || shown.ends_with(".urdf"),
+            "{shown}"
+        );
+        assert_located(shown, &e);
         let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
         insta::assert_snapshot!(stem, e.rendered);
     }

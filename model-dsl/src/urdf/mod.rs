@@ -153,6 +153,13 @@ fn parse(file_name: &str, src: &str) -> Result<(read::Robot, check::Tree), Diagn
         Err(_) if xacro_text(src).is_some() => {
             return Err(diag::render(file_name, src, xacro_text(src).into_iter().collect()));
         }
+        Err(roxmltree::Error::DtdDetected) => {
+            let at = doctype(src);
+            let d = Diag::new("the file has a document type declaration (`<!DOCTYPE ...>`), which is not read")
+                .at(at..(at + "<!DOCTYPE".len()).min(src.len()), "a DTD")
+                .help("remove the `<!DOCTYPE ...>` declaration: a URDF needs none (DTDs and the entities they define are refused, so that no file expands to more text than it holds)");
+            return Err(diag::render(file_name, src, vec![d]));
+        }
         Err(e) => {
             let p = e.pos();
             let at = offset_of(src, p.row as usize, p.col as usize);
@@ -172,6 +179,30 @@ fn parse(file_name: &str, src: &str) -> Result<(read::Robot, check::Tree), Diagn
         (Some(r), Some(t)) if errors.is_empty() => Ok((r, t)),
         _ => Err(diag::render(file_name, src, errors)),
     }
+}
+
+/// Byte offset of the `<!DOCTYPE` of a document (outside comments and
+/// processing instructions; the start when there is none).
+fn doctype(src: &str) -> usize {
+    let mut i = 0;
+    while let Some(k) = src[i..].find('<') {
+        let at = i + k;
+        let rest = &src[at..];
+        let end = if rest.starts_with("<!--") {
+            "-->"
+        } else if rest.starts_with("<?") {
+            "?>"
+        } else if rest.starts_with("<!DOCTYPE") {
+            return at;
+        } else {
+            ">"
+        };
+        match rest.find(end) {
+            Some(e) => i = at + e + end.len(),
+            None => break,
+        }
+    }
+    0
 }
 
 /// Byte offset of a 1-based row and column (in characters).
@@ -194,18 +225,79 @@ fn offset_of(src: &str, row: usize, col: usize) -> usize {
 /// The model file (TOML text) of a URDF robot, as `modelc import` prints
 /// it: `[model]` named after the robot, a frame per link and joint, and
 /// `[outputs]` with FK and Jacobians of the leaf links and all dynamics
-/// when the robot has inertial data. Errors are diagnostics at the line
-/// and column of the URDF (`file_name` names it in messages).
+/// when the robot has inertial data. The text is checked as a model file
+/// before it is returned, so what is returned loads; every error, also
+/// one the model-file checks find in the written text (link names that
+/// are one name in generated code, say), is a diagnostic at the line and
+/// column of the URDF element it comes from (`file_name` names it).
 pub fn import_str(file_name: &str, src: &str) -> Result<String, Diagnostics> {
     let src = src.strip_prefix(crate::BOM).unwrap_or(src);
     let (robot, tree) = parse(file_name, src)?;
-    Ok(write::full(&robot, &tree, short_name(file_name)))
+    let out = write::full(&robot, &tree, short_name(file_name));
+    match crate::check_text(file_name, &out.text) {
+        Ok(_) => Ok(out.text),
+        Err(d) => {
+            let d = d.into_iter().map(|d| in_urdf(&out, 0, d)).collect();
+            Err(diag::render(file_name, src, d))
+        }
+    }
 }
 
 /// The frames and joints of a URDF robot as model-file text, without
-/// `[model]` and `[outputs]`: what a model file's `urdf = "..."` adds.
-pub(crate) fn body_str(file_name: &str, src: &str) -> Result<String, Diagnostics> {
+/// `[model]` and `[outputs]`: what a model file's `urdf = "..."` adds
+/// (with the map from the text to the URDF, for [`in_urdf`]).
+pub(crate) fn body_str(file_name: &str, src: &str) -> Result<write::Out, Diagnostics> {
     let src = src.strip_prefix(crate::BOM).unwrap_or(src);
     let (robot, tree) = parse(file_name, src)?;
     Ok(write::body(&robot, &tree, short_name(file_name)))
+}
+
+pub(crate) use write::{shown as comment_text, Out};
+
+/// Said of an error found in the model text written for a URDF.
+const WRITTEN: &str = "found in the model written for the URDF: every link is a `[[frame]]` of its name, every movable joint a `[joints.<name>]` table";
+
+/// A diagnostic of text holding the written model `out` from byte
+/// `offset` on (all its labels there), moved to the URDF: each label at
+/// the URDF element its text came from.
+pub(crate) fn in_urdf(out: &Out, offset: usize, mut d: Diag) -> Diag {
+    let mut labels: Vec<(std::ops::Range<usize>, String, bool)> = Vec::new();
+    for (span, text, primary) in std::mem::take(&mut d.labels) {
+        let at = out.source(span.start.saturating_sub(offset));
+        match labels.iter_mut().find(|l| l.0 == at) {
+            Some(l) if primary => *l = (at, text, true),
+            Some(_) => {}
+            None => labels.push((at, text, primary)),
+        }
+    }
+    d.labels = labels;
+    d.notes.insert(0, WRITTEN.to_string());
+    d
+}
+
+/// A diagnostic of a model file whose text is followed by a URDF's
+/// written model (from byte `offset` on): labels in the URDF's part
+/// become notes at the URDF's line and column (`urdf` = (name, text)).
+pub(crate) fn in_model_file(out: &Out, offset: usize, urdf: (&str, &str), mut d: Diag) -> Diag {
+    let (name, text) = urdf;
+    let mut kept = Vec::new();
+    let mut notes = Vec::new();
+    for (span, label, primary) in std::mem::take(&mut d.labels) {
+        if span.start >= offset && span.start < offset + out.text.len() {
+            let at = out.source(span.start - offset);
+            let (l, c) = diag::line_col(text, at.start.min(text.len()));
+            notes.push(format!("in the URDF at {name}:{l}:{c}: {label}"));
+        } else {
+            kept.push((span, label, primary));
+        }
+    }
+    if !kept.iter().any(|l| l.2) {
+        if let Some(l) = kept.first_mut() {
+            l.2 = true;
+        }
+    }
+    d.labels = kept;
+    notes.append(&mut d.notes);
+    d.notes = notes;
+    d
 }

@@ -11,11 +11,94 @@
 //! slides. Every length and angle carries its unit (`"0.1 m"`,
 //! `"1.5708 rad"`), so the text means the same in a file whose default
 //! units are mm and degrees.
+//!
+//! Text from the URDF (names, the file name) is escaped wherever it is
+//! written: TOML string escapes in values, `\u{..}` escapes of control,
+//! line-breaking and bidirectional-text characters in comments, so that
+//! no name can end a comment or start a line of its own. The written text
+//! keeps a map from its byte ranges to the URDF element each came from
+//! ([`Out::source`]), so that a problem the model-file checks find in it
+//! is reported at the URDF's line and column.
 
 use super::check::{is_empty, link_tensor, Tree};
 use super::read::{Joint, Kind, Link, Robot};
 use crate::inertia::{check_tensor, TensorError};
+use crate::names::is_control_char;
 use std::fmt::Write;
+use std::ops::Range;
+
+/// Model-file text being written, with the URDF span each part came from.
+pub(crate) struct Out {
+    pub text: String,
+    /// (start in `text`, URDF byte range) at every change of source, in
+    /// order; the first starts at 0.
+    map: Vec<(usize, Range<usize>)>,
+    at: Range<usize>,
+}
+
+impl Out {
+    fn new(at: Range<usize>) -> Out {
+        Out {
+            text: String::new(),
+            map: Vec::new(),
+            at,
+        }
+    }
+
+    /// Text written from now on comes from the URDF range `at`.
+    fn from(&mut self, at: &Range<usize>) {
+        self.at = at.clone();
+    }
+
+    fn push_str(&mut self, s: &str) {
+        let _ = self.write_str(s);
+    }
+
+    fn push(&mut self, c: char) {
+        let _ = self.write_char(c);
+    }
+
+    /// The URDF byte range the written text at byte `at` came from.
+    pub(crate) fn source(&self, at: usize) -> Range<usize> {
+        let i = self.map.partition_point(|m| m.0 <= at);
+        match self.map.get(i.saturating_sub(1)) {
+            Some(m) => m.1.clone(),
+            None => self.at.clone(),
+        }
+    }
+}
+
+impl Write for Out {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        if self.map.last().map_or(true, |m| m.1 != self.at) {
+            let start = if self.map.is_empty() { 0 } else { self.text.len() };
+            self.map.push((start, self.at.clone()));
+        }
+        self.text.push_str(s);
+        Ok(())
+    }
+}
+
+/// Text from the URDF as it is put in a comment: control, line-breaking
+/// and bidirectional-text characters (line feed, CR, U+0085, U+2028, ...)
+/// and backslashes written as escapes (`\n`, `\u{2028}`, `\\`), so the
+/// comment stays one line that shows what the URDF holds.
+pub(crate) fn shown(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if is_control_char(c) || c == '\u{feff}' => {
+                let _ = write!(out, "\\u{{{:04x}}}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out
+}
 
 /// A number as the shortest text that reads back as the same `f64`.
 fn num(v: f64) -> String {
@@ -23,8 +106,29 @@ fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
+/// A TOML basic string: `"` and `\` escaped, and every control,
+/// line-breaking or bidirectional-text character as an escape (`\n`,
+/// `\t`, `\u2028`), so the value is one line of the file.
 fn toml_str(s: &str) -> String {
-    toml::Value::String(s.to_string()).to_string()
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            '\u{8}' => out.push_str("\\b"),
+            '\u{c}' => out.push_str("\\f"),
+            c if is_control_char(c) || c == '\u{feff}' => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 fn with_unit(v: f64, unit: &str) -> String {
@@ -89,9 +193,16 @@ fn joint_frame_name(tree: &Tree, j: &Joint) -> String {
 
 /// The model text of a URDF robot's links and joints (no `[model]`, no
 /// `[outputs]`); `file` names the URDF in the comments.
-pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> String {
-    let mut out = String::new();
+pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> Out {
+    let mut out = Out::new(robot.name.span.clone());
+    body_into(&mut out, robot, tree, file);
+    out
+}
+
+fn body_into(out: &mut Out, robot: &Robot, tree: &Tree, file: &str) {
+    let file = &shown(file);
     let root = &robot.links[tree.root];
+    out.from(&root.name.span);
     let root_is_base = root.name.text == "base";
     if root_is_base {
         let _ = writeln!(
@@ -108,15 +219,17 @@ pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> String {
         let _ = writeln!(
             out,
             "# Root link `{}` ({file} line {}), fixed at the model's base frame.",
-            root.name.text, root.line
+            shown(&root.name.text),
+            root.line
         );
         let _ = writeln!(
             out,
             "[[frame]]\nname = {}\nparent = \"base\"",
             toml_str(&root.name.text)
         );
-        inertia_line(&mut out, root, file);
+        inertia_line(out, root, file);
         if tree.children[tree.root].is_empty() {
+            out.from(&root.name.span);
             out.push_str("tool = true\n");
         }
     }
@@ -125,10 +238,9 @@ pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> String {
     while let Some(ji) = stack.pop() {
         let j = &robot.joints[ji];
         let c = tree.link_index[&j.child.text];
-        joint(&mut out, robot, tree, ji, &robot.links[c], root_is_base, file);
+        joint(out, robot, tree, ji, &robot.links[c], root_is_base, file);
         stack.extend(tree.children[c].iter().rev().copied());
     }
-    out
 }
 
 /// The coordinate name of the joint called `name` ([`Tree::coords`]).
@@ -141,7 +253,7 @@ fn coord<'a>(robot: &Robot, tree: &'a Tree, name: &str) -> &'a str {
     &tree.coords[i]
 }
 
-fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root_is_base: bool, file: &str) {
+fn joint(out: &mut Out, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root_is_base: bool, file: &str) {
     let j = &robot.joints[ji];
     let q = tree.coords[ji].as_str();
     let parent = if root_is_base && j.parent.text == "base" {
@@ -149,14 +261,15 @@ fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, r
     } else {
         j.parent.text.clone()
     };
+    out.from(&j.name.span);
     let _ = writeln!(
         out,
         "\n# ---- joint `{}` ({}, {file} line {}): `{}` -> `{}` ----",
-        j.name.text,
+        shown(&j.name.text),
         j.kind.word(),
         j.line,
-        j.parent.text,
-        j.child.text
+        shown(&j.parent.text),
+        shown(&j.child.text)
     );
     if j.kind != Kind::Fixed {
         let _ = writeln!(out, "[joints.{q}]");
@@ -194,7 +307,9 @@ fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, r
                 let sign = if m.offset < 0.0 { '-' } else { '+' };
                 let _ = write!(e, " {sign} {} {unit}", num(m.offset.abs()));
             }
+            out.from(&m.joint.span);
             let _ = writeln!(out, "coupling = {}  # <mimic joint multiplier offset>", toml_str(&e));
+            out.from(&j.name.span);
         }
         if let Some(l) = &j.limit {
             let mut parts = Vec::new();
@@ -235,13 +350,15 @@ fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, r
     let mut xyz_in_link = o.xyz;
     if j.kind != Kind::Fixed && nonzero(o.rpy) {
         let name = joint_frame_name(tree, j);
-        let _ = writeln!(out, "# the frame of joint `{}` at rest: <origin xyz rpy>", j.name.text);
         let _ = writeln!(
             out,
-            "[[frame]]\nname = {}\nparent = {}",
-            toml_str(&name),
-            toml_str(&link_parent)
+            "# the frame of joint `{}` at rest: <origin xyz rpy>",
+            shown(&j.name.text)
         );
+        let _ = writeln!(out, "[[frame]]\nname = {}", toml_str(&name));
+        out.from(&j.parent.span);
+        let _ = writeln!(out, "parent = {}", toml_str(&link_parent));
+        out.from(&j.name.span);
         if nonzero(o.xyz) {
             let _ = writeln!(out, "translation = {}", vec3(o.xyz, "m"));
         }
@@ -249,12 +366,15 @@ fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, r
         link_parent = name;
         xyz_in_link = [0.0; 3];
     }
-    let _ = writeln!(
-        out,
-        "[[frame]]\nname = {}\nparent = {}",
-        toml_str(&link.name.text),
-        toml_str(&link_parent)
-    );
+    out.from(&link.name.span);
+    let _ = writeln!(out, "[[frame]]\nname = {}", toml_str(&link.name.text));
+    out.from(if link_parent == j.parent.text || link_parent == "base" {
+        &j.parent.span
+    } else {
+        &j.name.span
+    });
+    let _ = writeln!(out, "parent = {}", toml_str(&link_parent));
+    out.from(&j.name.span);
     match j.kind {
         Kind::Fixed => {
             if nonzero(o.xyz) {
@@ -302,14 +422,20 @@ fn joint(out: &mut String, robot: &Robot, tree: &Tree, ji: usize, link: &Link, r
     }
     inertia_line(out, link, file);
     if tree.children[tree.link_index[&link.name.text]].is_empty() {
+        out.from(&link.name.span);
         out.push_str("tool = true\n");
     }
 }
 
-fn inertia_line(out: &mut String, link: &Link, file: &str) {
+fn inertia_line(out: &mut Out, link: &Link, file: &str) {
     let Some(i) = &link.inertial else { return };
+    out.from(&i.span);
     if is_empty(i) {
-        let _ = writeln!(out, "# <inertial> of `{}`: mass and tensor 0, no body", link.name.text);
+        let _ = writeln!(
+            out,
+            "# <inertial> of `{}`: mass and tensor 0, no body",
+            shown(&link.name.text)
+        );
         return;
     }
     let t = link_tensor(i);
@@ -317,7 +443,7 @@ fn inertia_line(out: &mut String, link: &Link, file: &str) {
     let _ = writeln!(
         out,
         "# <inertial> of `{}` ({file} line {}): com = <origin xyz>; tensor {}",
-        link.name.text,
+        shown(&link.name.text),
         link.line,
         if rotated {
             format!(
@@ -355,28 +481,31 @@ fn inertia_line(out: &mut String, link: &Link, file: &str) {
 /// The whole model file of a URDF robot: `[model]`, the body, and
 /// `[outputs]` (FK and Jacobians of the leaf links, all dynamics when the
 /// robot has inertial data).
-pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> String {
-    let mut out = String::new();
+pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> Out {
+    let mut out = Out::new(robot.name.span.clone());
     let _ = writeln!(
         out,
-        "# Imported from the URDF file `{file}` (robot `{}`) by `modelc import`.\n\
+        "# Imported from the URDF file `{}` (robot `{}`) by `modelc import`.\n\
          # Every URDF link is a frame of the same name; the comments say where each\n\
          # value came from. Extend this file like any model (frames, tools, outputs),\n\
-         # or keep the URDF as the source of truth with `urdf = \"{file}\"`.\n",
-        robot.name.text
+         # or keep the URDF as the source of truth with `urdf = {}`.\n",
+        shown(file),
+        shown(&robot.name.text),
+        toml_str(file)
     );
     let _ = writeln!(
         out,
         "[model]\nname = {}\nunits = {{ length = \"m\", angle = \"rad\" }}\ngravity = [0, 0, -9.81]  # URDF has no gravity: -z, as in ROS (REP 103)\n",
-        toml_str(&robot.name.text)
+        toml_str(&model_name(&robot.name.text))
     );
-    out.push_str(&body(robot, tree, file));
-    let leaves: Vec<String> = robot
+    body_into(&mut out, robot, tree, file);
+    out.from(&robot.name.span);
+    let leaves: Vec<&Link> = robot
         .links
         .iter()
         .enumerate()
         .filter(|(i, l)| tree.children[*i].is_empty() && !(*i == tree.root && l.name.text == "base"))
-        .map(|(_, l)| toml_str(&l.name.text))
+        .map(|(_, l)| l)
         .collect();
     let moving = robot.joints.iter().any(|j| j.kind != Kind::Fixed && j.mimic.is_none());
     let bodies = robot
@@ -384,12 +513,37 @@ pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> String {
         .iter()
         .enumerate()
         .any(|(i, l)| i != tree.root && l.inertial.as_ref().is_some_and(|x| !is_empty(x)));
-    let _ = writeln!(out, "\n[outputs]\nfk = [{}]", leaves.join(", "));
+    out.push_str("\n[outputs]\n");
+    list(&mut out, "fk", &leaves, &robot.name.span);
     if moving {
-        let _ = writeln!(out, "jacobian = [{}]", leaves.join(", "));
+        list(&mut out, "jacobian", &leaves, &robot.name.span);
         if bodies {
             out.push_str("dynamics = \"all\"\n");
         }
     }
     out
+}
+
+/// `key = ["link", ...]`, each name mapped to its link's name in the URDF.
+fn list(out: &mut Out, key: &str, links: &[&Link], robot: &Range<usize>) {
+    let _ = write!(out, "{key} = [");
+    for (k, l) in links.iter().enumerate() {
+        if k > 0 {
+            out.push_str(", ");
+        }
+        out.from(&l.name.span);
+        out.push_str(&toml_str(&l.name.text));
+        out.from(robot);
+    }
+    out.push_str("]\n");
+}
+
+/// The model name of a robot: its name with every control, line-breaking
+/// or bidirectional-text character as a space (a model name is one line
+/// of plain text; the module name is the same either way).
+fn model_name(robot: &str) -> String {
+    robot
+        .chars()
+        .map(|c| if is_control_char(c) || c == '\u{feff}' { ' ' } else { c })
+        .collect()
 }
