@@ -372,6 +372,9 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
         body.text
     );
     let start = combined.len() - body.text.len();
+    let context = format!(
+        "the model file `{file_name}` names this URDF (`urdf = ...`): its links and joints are read after the model file's own text"
+    );
     // errors wholly in the URDF's part are rendered in the URDF, the
     // others in the model file (with notes on where their labels in the
     // URDF are)
@@ -386,7 +389,10 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
             .into_iter()
             .map(|d| urdf::in_model_file(&body, start, (&shown, &urdf_src), d))
             .collect();
-        let theirs: Vec<_> = theirs.into_iter().map(|d| urdf::in_urdf(&body, start, d)).collect();
+        let theirs: Vec<_> = theirs
+            .into_iter()
+            .map(|d| urdf::in_urdf(&body, start, Some(context.clone()), d))
+            .collect();
         match (mine.is_empty(), theirs.is_empty()) {
             (false, true) => render(mine),
             (true, false) => diag::render(&shown, &urdf_src, theirs),

@@ -72,6 +72,7 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
         }
     }
     let coords = joint_names(robot, errors);
+    frame_names(robot, errors);
     for j in &robot.joints {
         for (what, r) in [("parent", &j.parent), ("child", &j.child)] {
             if !link_index.contains_key(&r.text) {
@@ -317,6 +318,73 @@ fn joint_names(robot: &Robot, errors: &mut Vec<Diag>) -> Vec<String> {
         }
     }
     coords
+}
+
+/// The frames the written model has (every link, and the frame at rest of
+/// every moving joint whose origin rotates, named as [`rest_frame_name`]
+/// says) are distinct in generated code: no two are the same identifier
+/// (`Link` and `link`, `arm 1` and `arm_1`).
+fn frame_names(robot: &Robot, errors: &mut Vec<Diag>) {
+    let links: std::collections::HashSet<&str> = robot.links.iter().map(|l| l.name.text.as_str()).collect();
+    let mut frames: Vec<(String, &super::read::Named, bool)> = robot
+        .links
+        .iter()
+        .filter(|l| l.name.text != "base")
+        .map(|l| (l.name.text.clone(), &l.name, true))
+        .collect();
+    for j in &robot.joints {
+        if j.kind != Kind::Fixed && j.origin.rpy.iter().any(|&x| x != 0.0) {
+            frames.push((rest_frame_name(&j.name.text, |n| links.contains(n)), &j.name, false));
+        }
+    }
+    let mut taken: HashMap<String, usize> = HashMap::new();
+    for (i, (name, at, is_link)) in frames.iter().enumerate() {
+        if names::control_character(name).is_some() {
+            continue;
+        }
+        let id = names::frame_ident(name);
+        let Some(&k) = taken.get(&id) else {
+            taken.insert(id, i);
+            continue;
+        };
+        let (other, other_at, other_is_link) = &frames[k];
+        if name == other && is_link == other_is_link {
+            // two links or two joints of one name, reported as such
+            continue;
+        }
+        let what = |frame: &str, n: &super::read::Named, link: bool| match (link, frame == n.text) {
+            (true, _) => format!("link `{frame}`"),
+            (false, true) => format!("the frame at rest of joint `{frame}`"),
+            (false, false) => format!("the frame at rest of joint `{}` (`{frame}`)", n.text),
+        };
+        let (a, b) = (what(other, other_at, *other_is_link), what(name, at, *is_link));
+        errors.push(
+            Diag::new(if name == other {
+                format!("{a} and {b} are both the frame `{name}`")
+            } else {
+                format!("{a} and {b} are both `{id}` in generated code")
+            })
+            .at(at.span.clone(), format!("`{id}` in function names"))
+            .also(other_at.span.clone(), format!("also `{id}`"))
+            .note(format!(
+                "every link is a frame of the model, and so is the frame at rest of a moving joint whose origin rotates; generated functions are named after frames with ASCII letters lower-cased, other letters and digits as `u<hex>` and every run of other characters as one `_` (`fk_{id}`, `jacobian_{id}`, ...)"
+            ))
+            .help(format!(
+                "rename one of the {} in the URDF",
+                if *is_link && *other_is_link { "links" } else { "links or joints" }
+            )),
+        );
+    }
+}
+
+/// The frame name of a moving joint's frame at rest: the joint's name, or
+/// `<joint>_origin` when a link has that name.
+pub(crate) fn rest_frame_name(joint: &str, is_link: impl Fn(&str) -> bool) -> String {
+    if is_link(joint) {
+        format!("{joint}_origin")
+    } else {
+        joint.to_string()
+    }
 }
 
 fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {

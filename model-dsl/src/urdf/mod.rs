@@ -237,7 +237,7 @@ pub fn import_str(file_name: &str, src: &str) -> Result<String, Diagnostics> {
     match crate::check_text(file_name, &out.text) {
         Ok(_) => Ok(out.text),
         Err(d) => {
-            let d = d.into_iter().map(|d| in_urdf(&out, 0, d)).collect();
+            let d = d.into_iter().map(|d| in_urdf(&out, 0, None, d)).collect();
             Err(diag::render(file_name, src, d))
         }
     }
@@ -259,8 +259,9 @@ const WRITTEN: &str = "found in the model written for the URDF: every link is a 
 
 /// A diagnostic of text holding the written model `out` from byte
 /// `offset` on (all its labels there), moved to the URDF: each label at
-/// the URDF element its text came from.
-pub(crate) fn in_urdf(out: &Out, offset: usize, mut d: Diag) -> Diag {
+/// the URDF element its text came from; `context`: a note said after
+/// [`WRITTEN`].
+pub(crate) fn in_urdf(out: &Out, offset: usize, context: Option<String>, mut d: Diag) -> Diag {
     let mut labels: Vec<(std::ops::Range<usize>, String, bool)> = Vec::new();
     for (span, text, primary) in std::mem::take(&mut d.labels) {
         let at = out.source(span.start.saturating_sub(offset));
@@ -271,7 +272,10 @@ pub(crate) fn in_urdf(out: &Out, offset: usize, mut d: Diag) -> Diag {
         }
     }
     d.labels = labels;
-    d.notes.insert(0, WRITTEN.to_string());
+    let mut notes = vec![WRITTEN.to_string()];
+    notes.extend(context);
+    notes.append(&mut d.notes);
+    d.notes = notes;
     d
 }
 

@@ -20,7 +20,7 @@
 //! ([`Out::source`]), so that a problem the model-file checks find in it
 //! is reported at the URDF's line and column.
 
-use super::check::{is_empty, link_tensor, Tree};
+use super::check::{is_empty, link_tensor, rest_frame_name, Tree};
 use super::read::{Joint, Kind, Link, Robot};
 use crate::inertia::{check_tensor, TensorError};
 use crate::names::is_control_char;
@@ -184,11 +184,7 @@ fn nonzero(v: [f64; 3]) -> bool {
 /// The frame name of a moving joint's rest frame: the joint's name, or
 /// `<joint>_origin` when a link has that name.
 fn joint_frame_name(tree: &Tree, j: &Joint) -> String {
-    if tree.link_index.contains_key(&j.name.text) {
-        format!("{}_origin", j.name.text)
-    } else {
-        j.name.text.clone()
-    }
+    rest_frame_name(&j.name.text, |n| tree.link_index.contains_key(n))
 }
 
 /// The model text of a URDF robot's links and joints (no `[model]`, no
