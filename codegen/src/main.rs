@@ -171,12 +171,17 @@ fn import(urdf: &std::path::Path) -> ExitCode {
         Ok(_) => {
             eprintln!(
                 "error: `{}` is not a URDF file (`*.urdf`)\n  = help: `modelc import robot.urdf > robot.toml`",
-                urdf.display()
+                shown_path(urdf)
             );
             ExitCode::from(64)
         }
         Err(e) => fail(&[GenError::Model(e)]),
     }
+}
+
+/// A path as shown in a message: one line (control characters escaped).
+fn shown_path(p: &std::path::Path) -> String {
+    model_dsl::names::shown(&p.display().to_string(), usize::MAX)
 }
 
 fn fail(errors: &[GenError]) -> ExitCode {
@@ -482,10 +487,10 @@ fn main() -> ExitCode {
             }
         }
         Cmd::Import { urdf } => match std::fs::metadata(&urdf) {
-            Err(e) => fail(&[GenError::Io(format!("{}: {e}", urdf.display()))]),
+            Err(e) => fail(&[GenError::Io(format!("{}: {e}", shown_path(&urdf)))]),
             Ok(m) if !m.is_file() => fail(&[GenError::Io(format!(
                 "{}: not a regular file (a FIFO, device or folder is not read)",
-                urdf.display()
+                shown_path(&urdf)
             ))]),
             Ok(_) => import(&urdf),
         },

@@ -259,3 +259,54 @@ fn import_of_a_bad_urdf_exits_2_with_the_urdf_location() {
         }
     }
 }
+
+#[test]
+fn import_of_hostile_names_prints_text_that_check_accepts() {
+    let dir = tmpdir("import_hostile");
+    let robot = "<robot name=\"arm&#10;urdf = &quot;x&quot;&#x2028;[model]\">\n  <link name=\"base\"/>\n  <link name=\"l&quot;1\\\"/>\n  <joint name=\"j&quot;1\" type=\"revolute\">\n    <parent link=\"base\"/>\n    <child link=\"l&quot;1\\\"/>\n  </joint>\n</robot>\n";
+    for name in ["arm.urdf", "a\nurdf = \"x\".urdf", "a\u{2028}[model]\r.urdf"] {
+        let urdf = dir.join(name);
+        if std::fs::write(&urdf, robot).is_err() {
+            continue; // a file system that refuses the name
+        }
+        let out = modelc().arg("import").arg(&urdf).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8(out.stdout).unwrap();
+        for line in text.split(['\n', '\r', '\u{2028}', '\u{2029}', '\u{85}']) {
+            assert!(
+                !line.starts_with("urdf =") && !line.starts_with("[model]x"),
+                "{line:?} in\n{text}"
+            );
+        }
+        assert_eq!(text.matches("[model]\n").count(), 1, "{text}");
+        let toml = dir.join("imported.toml");
+        std::fs::write(&toml, &text).unwrap();
+        let check = modelc().arg("check").arg(&toml).output().unwrap();
+        assert!(
+            check.status.success(),
+            "{}\n{text}",
+            String::from_utf8_lossy(&check.stderr)
+        );
+        // an error of the file names it on one line
+        std::fs::write(&urdf, robot.replace("revolute", "floating")).unwrap();
+        let out = modelc().arg("import").arg(&urdf).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(":4:32"), "{err}");
+        assert!(err.lines().all(|l| !l.starts_with("urdf")), "{err}");
+    }
+    // a DOCTYPE is refused where it is
+    let urdf = dir.join("dtd.urdf");
+    std::fs::write(
+        &urdf,
+        "<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n<robot name=\"r\"/>\n",
+    )
+    .unwrap();
+    let out = modelc().arg("import").arg(&urdf).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("dtd.urdf:2:1") && err.contains("help: remove the `<!DOCTYPE"),
+        "{err}"
+    );
+}

@@ -324,8 +324,11 @@ impl<'f> codespan_reporting::files::Files<'f> for Excerpt<'_> {
     }
 }
 
-/// Render the errors of one file (sorted by position) into [`Diagnostics`].
+/// Render the errors of one file (sorted by position) into [`Diagnostics`]
+/// (control characters of the file name escaped).
 pub(crate) fn render(file_name: &str, src: &str, mut diags: Vec<Diag>) -> Diagnostics {
+    // a file name is shown on one line, like names quoted in messages
+    let file_name = &crate::names::shown(file_name, usize::MAX);
     diags.sort_by_key(|d| d.primary_start());
     let file = SimpleFile::new(file_name, src);
     let config = term::Config {
@@ -413,6 +416,7 @@ impl Diagnostics {
 
 /// A single error without source text (e.g. the file cannot be read).
 pub(crate) fn plain(file_name: &str, message: String, help: &str) -> Diagnostics {
+    let file_name = &crate::names::shown(file_name, usize::MAX);
     let message = tidy(&message);
     let help = format!("help: {help}");
     Diagnostics {

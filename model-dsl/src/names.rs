@@ -344,7 +344,7 @@ pub(crate) fn describe_char(c: char) -> String {
 
 /// `s` made fit for a one-line message: control characters escaped
 /// (`\n`, `\u{1b}`) and, past `max` characters, cut with `...`.
-pub(crate) fn shown(s: &str, max: usize) -> String {
+pub fn shown(s: &str, max: usize) -> String {
     let mut out = String::new();
     for (n, c) in s.chars().enumerate() {
         if n == max {

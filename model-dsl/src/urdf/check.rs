@@ -1,7 +1,8 @@
 //! The consistency of a URDF robot: unique names, joints that name
 //! existing links, one parent per link, no closed loops, one root, mimic
 //! joints that follow an existing joint of the same kind, names usable in
-//! the model format, and inertias that are physically valid.
+//! the model format (and distinct in generated code: joint coordinates
+//! and their rates, link frames), and inertias that are physically valid.
 
 use super::read::{Kind, Robot};
 use crate::diag::Diag;

@@ -8,7 +8,11 @@
 //! XML into plain structs, `check` checks the tree and the inertias, and
 //! `write` writes the robot as model-file text, which the ordinary loader
 //! then reads: a URDF and the model file imported from it give the same
-//! model, by construction.
+//! model, by construction. The written text is checked as a model file
+//! before it is returned, and an error found there is reported at the
+//! URDF element the text came from (the writer keeps the map), so every
+//! diagnostic of an import is at a line and column of the URDF. A
+//! document type declaration (`<!DOCTYPE`) is refused at its position.
 //!
 //! Xacro is out of scope: a file that still holds `xacro:` elements or
 //! `${...}` / `$(...)` substitutions in attributes is an error saying so.
@@ -304,4 +308,41 @@ pub(crate) fn in_model_file(out: &Out, offset: usize, urdf: (&str, &str), mut d:
     notes.append(&mut d.notes);
     d.notes = notes;
     d
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every part of the written text maps into the URDF, and the name of
+    /// every written frame to the URDF name it is (a link's, or the
+    /// joint's for a frame at rest).
+    #[test]
+    fn the_written_text_maps_to_the_urdf_names() {
+        for src in [
+            include_str!("../../tests/corpus_urdf/accepted/tree_with_mimic.urdf"),
+            include_str!("../../tests/corpus_urdf/accepted/point_mass_and_residue.urdf"),
+        ] {
+            let (robot, tree) = super::parse("a.urdf", src).unwrap_or_else(|e| panic!("{e}"));
+            let out = super::write::full(&robot, &tree, "a.urdf");
+            let mut names = 0;
+            let mut at = 0;
+            for line in out.text.split_inclusive('\n') {
+                for k in [0, line.len() / 2, line.len() - 1] {
+                    let r = out.source(at + k);
+                    assert!(r.start <= r.end && r.end <= src.len(), "{line}");
+                }
+                if let Some(v) = line.strip_prefix("name = \"") {
+                    let name = v.trim_end().trim_end_matches('"');
+                    let r = out.source(at + "name = \"".len());
+                    let urdf_name = &src[r.clone()];
+                    assert!(
+                        name == urdf_name || name == format!("{urdf_name}_origin"),
+                        "{name} vs {urdf_name}"
+                    );
+                    names += 1;
+                }
+                at += line.len();
+            }
+            assert!(names >= robot.links.len() - 1, "{names}");
+        }
+    }
 }
