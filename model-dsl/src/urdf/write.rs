@@ -70,7 +70,7 @@ impl Out {
 
 impl Write for Out {
     fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        if self.map.last().map_or(true, |m| m.1 != self.at) {
+        if self.map.last().is_none_or(|m| m.1 != self.at) {
             let start = if self.map.is_empty() { 0 } else { self.text.len() };
             self.map.push((start, self.at.clone()));
         }
