@@ -383,7 +383,7 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
             !d.labels.is_empty()
                 && d.labels
                     .iter()
-                    .all(|l| l.0.start >= start && l.0.start < combined.len())
+                    .all(|l| l.0.start >= start && l.0.start <= combined.len())
         });
         let mine: Vec<_> = mine
             .into_iter()

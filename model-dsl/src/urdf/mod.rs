@@ -291,10 +291,13 @@ pub(crate) fn in_model_file(out: &Out, offset: usize, urdf: (&str, &str), mut d:
     let mut kept = Vec::new();
     let mut notes = Vec::new();
     for (span, label, primary) in std::mem::take(&mut d.labels) {
-        if span.start >= offset && span.start < offset + out.text.len() {
+        if span.start >= offset && span.start <= offset + out.text.len() {
             let at = out.source(span.start - offset);
             let (l, c) = diag::line_col(text, at.start.min(text.len()));
-            notes.push(format!("in the URDF at {name}:{l}:{c}: {label}"));
+            notes.push(format!(
+                "in the URDF at {}:{l}:{c}: {label}",
+                crate::names::shown(name, usize::MAX)
+            ));
         } else {
             kept.push((span, label, primary));
         }
