@@ -839,7 +839,7 @@ pub mod f64 {
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
     pub const IK_F1_TIP_OPTIONS: modelc_runtime::PoseOptions<f64, 4> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -847,6 +847,7 @@ pub mod f64 {
         orientation_weight: 0.0,
         damping: 0.0001,
         max_iterations: 200u32,
+        restarts: 8u32,
         lower: [0.0, 0.0, 0.0, 0.0],
         upper: [
             3.141592653589793,
@@ -859,9 +860,9 @@ pub mod f64 {
     ///
     /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.
+    /// Cost (f64): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_f1_tip(
         target: &[[f64; 4]; 4],
         q0: &[f64; 4],
@@ -1688,7 +1689,7 @@ pub mod f32 {
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
     pub const IK_F1_TIP_OPTIONS: modelc_runtime::PoseOptions<f32, 4> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -1696,6 +1697,7 @@ pub mod f32 {
         orientation_weight: 0.0,
         damping: 1e-4,
         max_iterations: 200u32,
+        restarts: 8u32,
         lower: [0.0, 0.0, 0.0, 0.0],
         upper: [3.1415927, 2.443461, 2.443461, 2.443461],
     };
@@ -1703,9 +1705,9 @@ pub mod f32 {
     ///
     /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.
+    /// Cost (f32): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_f1_tip(
         target: &[[f32; 4]; 4],
         q0: &[f32; 4],

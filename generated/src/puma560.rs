@@ -11589,7 +11589,7 @@ pub mod f64 {
     }
     /// Default settings of [`ik_link6`] for frame `link6`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001 m, `max_iterations` 200; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
     pub const IK_LINK6_OPTIONS: modelc_runtime::PoseOptions<f64, 6> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -11597,6 +11597,7 @@ pub mod f64 {
         orientation_weight: 0.1,
         damping: 0.0001,
         max_iterations: 200u32,
+        restarts: 8u32,
         lower: [
             -2.792526803190927,
             -0.7853981633974483,
@@ -11618,9 +11619,9 @@ pub mod f64 {
     ///
     /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_link6` and `jacobian_link6` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_LINK6_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.
+    /// Cost (f64): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_link6(
         target: &[[f64; 4]; 4],
         q0: &[f64; 6],
@@ -23169,7 +23170,7 @@ pub mod f32 {
     }
     /// Default settings of [`ik_link6`] for frame `link6`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001 m, `max_iterations` 200; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
     pub const IK_LINK6_OPTIONS: modelc_runtime::PoseOptions<f32, 6> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -23177,6 +23178,7 @@ pub mod f32 {
         orientation_weight: 0.1,
         damping: 1e-4,
         max_iterations: 200u32,
+        restarts: 8u32,
         lower: [-2.7925267, -0.7853982, -3.9269907, -1.9198622, -1.7453293, -4.6425757],
         upper: [2.7925267, 3.9269907, 0.7853982, 2.9670596, 1.7453293, 4.6425757],
     };
@@ -23184,9 +23186,9 @@ pub mod f32 {
     ///
     /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_link6` and `jacobian_link6` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_LINK6_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.
+    /// Cost (f32): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_link6(
         target: &[[f32; 4]; 4],
         q0: &[f32; 6],

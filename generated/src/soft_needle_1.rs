@@ -115,7 +115,7 @@ pub mod f64 {
     }
     /// Default settings of [`ik_needle`] for frame `needle`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
     pub const IK_NEEDLE_OPTIONS: modelc_runtime::PoseOptions<f64, 2> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -123,6 +123,7 @@ pub mod f64 {
         orientation_weight: 0.0,
         damping: 0.0001,
         max_iterations: 200u32,
+        restarts: 8u32,
         lower: [-40.0, f64::NEG_INFINITY],
         upper: [40.0, f64::INFINITY],
     };
@@ -130,9 +131,9 @@ pub mod f64 {
     ///
     /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_needle` and `jacobian_needle` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_NEEDLE_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.
+    /// Cost (f64): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_needle(
         target: &[[f64; 4]; 4],
         q0: &[f64; 2],
@@ -250,7 +251,7 @@ pub mod f32 {
     }
     /// Default settings of [`ik_needle`] for frame `needle`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
     pub const IK_NEEDLE_OPTIONS: modelc_runtime::PoseOptions<f32, 2> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -258,6 +259,7 @@ pub mod f32 {
         orientation_weight: 0.0,
         damping: 1e-4,
         max_iterations: 200u32,
+        restarts: 8u32,
         lower: [-40.0, f32::NEG_INFINITY],
         upper: [40.0, f32::INFINITY],
     };
@@ -265,9 +267,9 @@ pub mod f32 {
     ///
     /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_needle` and `jacobian_needle` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_NEEDLE_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.
+    /// Cost (f32): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_needle(
         target: &[[f32; 4]; 4],
         q0: &[f32; 2],

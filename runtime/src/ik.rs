@@ -205,8 +205,12 @@ pub struct PoseOptions<T, const N: usize> {
     /// The damping bias `lambda` (m; > 0), added to the error-dependent
     /// damping (see the module docs).
     pub damping: T,
-    /// The iteration cap.
+    /// The iteration cap of one attempt.
     pub max_iterations: u32,
+    /// Further attempts after the one from `q0` fails to converge (runs
+    /// into the cap or stalls; see [`solve_pose`]), each from another start
+    /// spread over the limits; 0 for none.
+    pub restarts: u32,
     /// Lower joint limits (use `-inf` for none).
     pub lower: [T; N],
     /// Upper joint limits (use `+inf` for none).
@@ -222,10 +226,12 @@ pub struct PoseResult<T, const N: usize> {
     pub position_residual: T,
     /// The angle of `R* R(q)^T` at `q` (rad, in `[0, pi]`), whatever its weight.
     pub orientation_residual: T,
-    /// Steps taken.
+    /// Steps taken, over all attempts.
     pub iterations: u32,
     /// Whether every part with a positive weight is within its tolerance.
     pub converged: bool,
+    /// The attempt that gave `q`: 0 from `q0`, `k` from the `k`-th restart.
+    pub attempt: u32,
 }
 
 /// Damped-least-squares inverse kinematics of a frame's pose (see the
@@ -236,6 +242,16 @@ pub struct PoseResult<T, const N: usize> {
 /// limits). A non-positive or NaN damping, a negative or NaN weight, or both
 /// weights zero is refused by returning `q0` (clamped) unconverged with its
 /// residuals.
+///
+/// **Restarts.** A start near a branch of the solution that the joint
+/// limits cut off runs into a limit and stalls there. An attempt ends when
+/// it converges, after `max_iterations` steps, or when it stalls: its
+/// weighted squared error has not halved over the last [`STALL_STEPS`]
+/// steps. Then, up to `restarts` times, the iteration starts again from a
+/// point spread over the limits (a fixed low-discrepancy sequence, so the
+/// result is deterministic; an unlimited coordinate within pi of `q0`).
+/// The result is the first converged attempt, else the attempt with the
+/// smallest weighted error.
 pub fn solve_pose<T: Real, const N: usize>(
     fk: impl Fn(&[T; N]) -> [[T; 4]; 4],
     jacobian: impl Fn(&[T; N]) -> [[T; N]; 6],
@@ -243,27 +259,77 @@ pub fn solve_pose<T: Real, const N: usize>(
     q0: &[T; N],
     opts: &PoseOptions<T, N>,
 ) -> PoseResult<T, N> {
-    let mut q = start(q0, &opts.lower, &opts.upper);
+    let first = start(q0, &opts.lower, &opts.upper);
     let (wp, wo) = (opts.position_weight, opts.orientation_weight);
     let valid = opts.damping.is_positive() && wp >= T::ZERO && wo >= T::ZERO && (wp.is_positive() || wo.is_positive());
+    let mut best = attempt(&fk, &jacobian, target, first, opts, valid);
+    let mut iterations = best.0.iterations;
+    if !valid {
+        return best.0;
+    }
+    for k in 1..=opts.restarts {
+        if best.0.converged {
+            break;
+        }
+        let q = spread(k, &first, &opts.lower, &opts.upper);
+        let (mut r, e2) = attempt(&fk, &jacobian, target, q, opts, valid);
+        iterations += r.iterations;
+        r.attempt = k;
+        // NaN never wins: `e2 < best` is false for it
+        if r.converged || e2 < best.1 {
+            best = (r, e2);
+        }
+    }
+    best.0.iterations = iterations;
+    best.0
+}
+
+/// An attempt stalls when its weighted squared error has not halved over
+/// this many steps.
+pub const STALL_STEPS: u32 = 20;
+
+/// One damped-least-squares run from `q` (within the limits): its result
+/// and its final weighted squared error.
+fn attempt<T: Real, const N: usize>(
+    fk: &impl Fn(&[T; N]) -> [[T; 4]; 4],
+    jacobian: &impl Fn(&[T; N]) -> [[T; N]; 6],
+    target: &[[T; 4]; 4],
+    mut q: [T; N],
+    opts: &PoseOptions<T, N>,
+    valid: bool,
+) -> (PoseResult<T, N>, T) {
+    let (wp, wo) = (opts.position_weight, opts.orientation_weight);
     let lam2 = opts.damping * opts.damping;
     let mut iterations = 0;
+    // the weighted squared error STALL_STEPS steps ago
+    let mut checkpoint: Option<T> = None;
     loop {
         let (ep, eo) = pose_error(&fk(&q), target);
         let (position_residual, orientation_residual) = (norm(&ep), norm(&eo));
         let converged = valid
             && (!wp.is_positive() || position_residual <= opts.tolerance)
             && (!wo.is_positive() || orientation_residual <= opts.angle_tolerance);
-        if converged || iterations >= opts.max_iterations || !valid {
-            return PoseResult {
+        let [e0, e1, e2] = ep.map(|x| x * wp);
+        let [e3, e4, e5] = eo.map(|x| x * wo);
+        let err2 = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5;
+        let stalled = iterations > 0
+            && iterations % STALL_STEPS == 0
+            && matches!(checkpoint, Some(c) if err2 > c * T::from_f32(0.5));
+        if iterations % STALL_STEPS == 0 {
+            checkpoint = Some(err2);
+        }
+        if converged || iterations >= opts.max_iterations || !valid || stalled {
+            let r = PoseResult {
                 q,
                 position_residual,
                 orientation_residual,
                 iterations,
                 converged,
+                attempt: 0,
             };
+            return (r, err2);
         }
-        // weighted rows and error
+        // weighted rows
         let rows = jacobian(&q);
         let mut k = 0;
         let rows = rows.map(|r| {
@@ -271,9 +337,7 @@ pub fn solve_pose<T: Real, const N: usize>(
             k += 1;
             r.map(|x| x * w)
         });
-        let [e0, e1, e2] = ep.map(|x| x * wp);
-        let [e3, e4, e5] = eo.map(|x| x * wo);
-        let mu = lam2 + (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5) * T::from_f32(0.5);
+        let mu = lam2 + err2 * T::from_f32(0.5);
         // A = J J^T + mu I
         let mut a = [[T::ZERO; 6]; 6];
         for (i, (ar, ri)) in a.iter_mut().zip(&rows).enumerate() {
@@ -294,6 +358,46 @@ pub fn solve_pose<T: Real, const N: usize>(
         }
         iterations += 1;
     }
+}
+
+/// The start of restart `k` (from 1): coordinate `i` at the fraction
+/// `frac(k a_i)` of its range, an additive recurrence (Kronecker) sequence
+/// whose steps `a_i` are the fractional parts of the square roots of the
+/// first eight primes in 32-bit fixed point (offset by the golden ratio's
+/// beyond eight coordinates), so successive restarts fill the box evenly;
+/// an unlimited side: within pi of `q0`. Integer arithmetic and `f32`
+/// constants only (no `f64` in `f32` code).
+fn spread<T: Real, const N: usize>(k: u32, q0: &[T; N], lower: &[T; N], upper: &[T; N]) -> [T; N] {
+    // the fractional parts of sqrt of the first primes, in units of 2^-32
+    const STEPS: [u32; 8] = [
+        0x6a09_e667,
+        0xbb67_ae85,
+        0x3c6e_f372,
+        0xa54f_f53a,
+        0x510e_527f,
+        0x9b05_688c,
+        0x1f83_d9ab,
+        0x5be0_cd19,
+    ];
+    let pi = T::from_f32(core::f32::consts::PI);
+    let mut q = *q0;
+    for (i, v) in q.iter_mut().enumerate() {
+        let base = STEPS.get(i % STEPS.len()).copied().unwrap_or(0x9e37_79b9);
+        let step = base.wrapping_add((i / STEPS.len()) as u32 * 0x9e37_79b9);
+        let frac = k.wrapping_mul(step);
+        // 24 bits: exact in f32
+        let u = T::from_f32((frac >> 8) as f32 / 16_777_216.0);
+        let (lo, hi) = (
+            lower.get(i).copied().unwrap_or(T::ZERO),
+            upper.get(i).copied().unwrap_or(T::ZERO),
+        );
+        let (lo, hi) = (
+            if lo.is_finite() { lo } else { *v - pi },
+            if hi.is_finite() { hi } else { *v + pi },
+        );
+        *v = (lo + (hi - lo) * u).clamp_to(lower.get(i).copied().unwrap_or(lo), upper.get(i).copied().unwrap_or(hi));
+    }
+    q
 }
 
 /// `(p* - p, log(R* R^T))` of a frame `t` and a target.

@@ -92,18 +92,26 @@ fn run<const N: usize>(
 #[test]
 fn puma560_tool_pose() {
     use generated::puma560::f64 as k;
-    // measured: 168/300 (56%), mean 12.0 iterations (several of the eight
-    // arm/elbow/wrist branches are outside the limits; a start near the
-    // wrong branch stalls against a limit)
+    // measured: 297/300 (99%), mean 42.5 iterations over all attempts.
+    // Several of the eight arm/elbow/wrist branches are outside the
+    // limits, and a start near the wrong branch stalls against a limit:
+    // without restarts (`restarts: 0`) 168/300 (56%) converge, mean 12.0.
     let (rate, mean) = run::<6>("puma560 link6", k::fk_link6, k::ik_link6, &k::IK_LINK6_OPTIONS, 300);
-    assert!(rate > 0.45 && mean < 30.0);
+    assert!(rate > 0.97 && mean < 80.0);
+    let once = modelc_runtime::PoseOptions {
+        restarts: 0,
+        ..k::IK_LINK6_OPTIONS
+    };
+    let (rate, mean) = run::<6>("puma560 link6, no restarts", k::fk_link6, k::ik_link6, &once, 300);
+    assert!(rate > 0.45 && rate < 0.7 && mean < 30.0);
 }
 
 #[test]
 fn barrett_actuated_finger_tip_position() {
     use generated::barrett_bh282_actuated::f64 as k;
     assert_eq!(k::IK_F1_TIP_OPTIONS.orientation_weight, 0.0);
-    // measured: 269/300 (90%), mean 6.8 iterations
+    // measured: 300/300, mean 9.9 iterations (without restarts 269/300,
+    // 90%, mean 6.8)
     let (rate, mean) = run::<4>(
         "barrett_bh282_actuated f1_tip",
         k::fk_f1_tip,
@@ -111,7 +119,7 @@ fn barrett_actuated_finger_tip_position() {
         &k::IK_F1_TIP_OPTIONS,
         300,
     );
-    assert!(rate > 0.8 && mean < 30.0);
+    assert!(rate > 0.97 && mean < 30.0);
 }
 
 /// Two coordinates (curvature and bending plane) move the needle's tip:
@@ -139,8 +147,12 @@ fn unreachable_target() {
     use generated::puma560::f64 as k;
     let mut target = k::fk_link6(&[0.1; 6]);
     target[0][3] = 5.0;
-    let r = k::ik_link6(&target, &[0.0; 6], &k::IK_LINK6_OPTIONS);
-    assert!(!r.converged && r.iterations == k::IK_LINK6_OPTIONS.max_iterations);
+    let opts = k::IK_LINK6_OPTIONS;
+    let r = k::ik_link6(&target, &[0.0; 6], &opts);
+    assert!(
+        !r.converged && r.iterations <= (opts.restarts + 1) * opts.max_iterations,
+        "{r:?}"
+    );
     assert!(r.q.iter().all(|v| v.is_finite()) && r.position_residual.is_finite() && r.orientation_residual.is_finite());
     assert!(r.position_residual > 4.0, "{r:?}");
 }
@@ -193,6 +205,6 @@ fn f32_tool_pose() {
         }
     }
     println!("puma560 link6 f32: generated ik converged {ok}/{trials}");
-    // measured: 112/200 (56%), as in f64
-    assert!(ok * 100 > 45 * trials);
+    // measured: 199/200 (without restarts 112/200, 56%, as in f64)
+    assert!(ok * 100 > 95 * trials);
 }

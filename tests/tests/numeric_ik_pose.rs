@@ -89,11 +89,22 @@ fn unreachable_pose_is_finite() {
         orientation_weight: 0.1,
         damping: 1e-2,
         max_iterations: 100,
+        restarts: 0,
         lower: PUMA_LO,
         upper: PUMA_HI,
     };
     let r = solve_pose(k::fk_link6, k::jacobian_link6, &target, &[0.0; 6], &opts);
-    assert!(!r.converged && r.iterations == 100);
+    // it stalls (the error does not halve in 20 steps) before the cap
+    assert!(!r.converged && r.iterations < 100 && r.attempt == 0, "{r:?}");
+    // with restarts: each attempt stalls, the best is returned
+    let r = solve_pose(
+        k::fk_link6,
+        k::jacobian_link6,
+        &target,
+        &[0.0; 6],
+        &PoseOptions { restarts: 4, ..opts },
+    );
+    assert!(!r.converged && r.iterations < 5 * 100, "{r:?}");
     assert!(r.q.iter().all(|v| v.is_finite()) && r.position_residual.is_finite());
     assert!(r.position_residual > 9.0);
     // refused settings: q0 back, unconverged, no step

@@ -67,8 +67,10 @@ pub struct NumericIkDefaults {
     pub tolerance: f64,
     /// `lambda` (m), the bias of the error-dependent damping.
     pub damping: f64,
-    /// Iteration cap.
+    /// Iteration cap of one attempt.
     pub max_iterations: u32,
+    /// Attempts from spread starts after the first fails.
+    pub restarts: u32,
     /// `w_o` (m/rad) when the frame can reach every orientation locally.
     pub orientation_weight: f64,
 }
@@ -82,6 +84,7 @@ pub fn numeric_ik_defaults(float: Precision) -> NumericIkDefaults {
         },
         damping: 1e-4,
         max_iterations: 200,
+        restarts: 8,
         orientation_weight: 0.1,
     }
 }
@@ -133,6 +136,7 @@ pub fn numeric_ik_items(
             lit("1", 1.0)?,
         );
         let cap = def.max_iterations;
+        let restarts = def.restarts;
         let id = &f.ident;
         let cname = format_ident!("IK_{}_OPTIONS", id.to_uppercase());
         let fname = format_ident!("ik_{}", id);
@@ -148,16 +152,16 @@ pub fn numeric_ik_items(
         let cdoc = doc_attrs(&[
             format!("Default settings of [`{fname}`] for frame `{}`.", f.name),
             format!(
-                "`tolerance` {:e} m, `angle_tolerance` {:e} rad, `position_weight` 1, {weight_doc}, `damping` {} m, `max_iterations` {cap}; `lower` and `upper`: {limit_text} (each in its coordinate's SI unit: rad, m or 1/m).",
+                "`tolerance` {:e} m, `angle_tolerance` {:e} rad, `position_weight` 1, {weight_doc}, `damping` {} m, `max_iterations` {cap} per attempt, `restarts` {restarts}; `lower` and `upper`: {limit_text} (each in its coordinate's SI unit: rad, m or 1/m).",
                 def.tolerance, def.tolerance, def.damping
             ),
         ]);
         let fdoc = doc_attrs(&[
             format!("Numeric inverse kinematics of frame `{}`'s pose: joint coordinates `q` ({n}) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.", f.name),
             format!("Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `{fk}` and `{jac}` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`{cname}`] for the defaults (the model's joint limits) or a modified copy."),
-            "Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken and whether every weighted part met its tolerance. Never NaN for finite inputs, never panics, no allocation.".to_string(),
+            "Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.".to_string(),
             format!(
-                "Cost ({}): per iteration one `{fk}`, one `{jac}` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `max_iterations + 1` evaluations of the error.",
+                "Cost ({}): per iteration one `{fk}`, one `{jac}` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).",
                 float_name(float)
             ),
         ]);
@@ -179,6 +183,7 @@ pub fn numeric_ik_items(
                 orientation_weight: #wo_l,
                 damping: #lam,
                 max_iterations: #cap,
+                restarts: #restarts,
                 lower: [#(#lower),*],
                 upper: [#(#upper),*],
             };
