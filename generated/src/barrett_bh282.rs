@@ -3471,55 +3471,18 @@ pub mod f64 {
             ],
         ]
     }
-    /// The outcome of one closed-form inverse kinematics solution.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum IkStatus {
-        /// A solution within the joint limits, away from singularities.
-        Ok,
-        /// The target is out of reach (or not finite); the angles are zero.
-        Unreachable,
-        /// Within the tolerance of a singularity: the elbow straight or
-        /// folded (both elbow branches coincide), or the target on the
-        /// spread axis (any spread angle works; the middle of its range
-        /// is returned). The angles are a solution.
-        Singular,
-        /// A solution, but outside the joint limits.
-        OutsideLimits,
-        /// Two-joint (planar) fingers only: the target is farther from
-        /// the plane of motion than the caller's tolerance; the angles
-        /// reach its projection on the plane.
-        OffPlane,
-    }
+    pub use modelc_runtime::IkStatus;
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkSolution {
-        /// Spread, inner and outer joint angles (rad).
-        pub q: [f64; 3],
-        /// The outcome.
-        pub status: IkStatus,
-    }
+    pub type IkSolution = modelc_runtime::IkSolution<f64, 3>;
     /// One closed-form inverse kinematics solution of a two-joint
     /// (planar) finger: the angles (rad) of its first and second joints,
     /// and how it came out.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkSolution2 {
-        /// First and second joint angles (rad).
-        pub q: [f64; 2],
-        /// The outcome.
-        pub status: IkStatus,
-    }
+    pub type IkSolution2 = modelc_runtime::IkSolution<f64, 2>;
     /// The closed-form inverse kinematics of a two-joint (planar)
     /// finger: both elbow branches and the target's distance from the
     /// plane of motion.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkPlanar {
-        /// Elbow `+`, then elbow `-`.
-        pub solutions: [IkSolution2; 2],
-        /// The target's signed distance (m) from the plane of motion,
-        /// along the first joint's axis (zero for a non-finite target).
-        pub off_plane: f64,
-    }
+    pub type IkPlanar = modelc_runtime::IkPlanar<f64>;
     /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m, base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
@@ -7200,55 +7163,18 @@ pub mod f32 {
             ],
         ]
     }
-    /// The outcome of one closed-form inverse kinematics solution.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum IkStatus {
-        /// A solution within the joint limits, away from singularities.
-        Ok,
-        /// The target is out of reach (or not finite); the angles are zero.
-        Unreachable,
-        /// Within the tolerance of a singularity: the elbow straight or
-        /// folded (both elbow branches coincide), or the target on the
-        /// spread axis (any spread angle works; the middle of its range
-        /// is returned). The angles are a solution.
-        Singular,
-        /// A solution, but outside the joint limits.
-        OutsideLimits,
-        /// Two-joint (planar) fingers only: the target is farther from
-        /// the plane of motion than the caller's tolerance; the angles
-        /// reach its projection on the plane.
-        OffPlane,
-    }
+    pub use modelc_runtime::IkStatus;
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkSolution {
-        /// Spread, inner and outer joint angles (rad).
-        pub q: [f32; 3],
-        /// The outcome.
-        pub status: IkStatus,
-    }
+    pub type IkSolution = modelc_runtime::IkSolution<f32, 3>;
     /// One closed-form inverse kinematics solution of a two-joint
     /// (planar) finger: the angles (rad) of its first and second joints,
     /// and how it came out.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkSolution2 {
-        /// First and second joint angles (rad).
-        pub q: [f32; 2],
-        /// The outcome.
-        pub status: IkStatus,
-    }
+    pub type IkSolution2 = modelc_runtime::IkSolution<f32, 2>;
     /// The closed-form inverse kinematics of a two-joint (planar)
     /// finger: both elbow branches and the target's distance from the
     /// plane of motion.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkPlanar {
-        /// Elbow `+`, then elbow `-`.
-        pub solutions: [IkSolution2; 2],
-        /// The target's signed distance (m) from the plane of motion,
-        /// along the first joint's axis (zero for a non-finite target).
-        pub off_plane: f32,
-    }
+    pub type IkPlanar = modelc_runtime::IkPlanar<f32>;
     /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m, base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.

@@ -85,34 +85,10 @@ pub mod f64 {
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
-    /// The outcome of one closed-form inverse kinematics solution.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum IkStatus {
-        /// A solution within the joint limits, away from singularities.
-        Ok,
-        /// The target is out of reach (or not finite); the angles are zero.
-        Unreachable,
-        /// Within the tolerance of a singularity: the elbow straight or
-        /// folded (both elbow branches coincide), or the target on the
-        /// spread axis (any spread angle works; the middle of its range
-        /// is returned). The angles are a solution.
-        Singular,
-        /// A solution, but outside the joint limits.
-        OutsideLimits,
-        /// Two-joint (planar) fingers only: the target is farther from
-        /// the plane of motion than the caller's tolerance; the angles
-        /// reach its projection on the plane.
-        OffPlane,
-    }
+    pub use modelc_runtime::IkStatus;
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkSolution {
-        /// Spread, inner and outer joint angles (rad).
-        pub q: [f64; 3],
-        /// The outcome.
-        pub status: IkStatus,
-    }
+    pub type IkSolution = modelc_runtime::IkSolution<f64, 3>;
     /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target` (m, base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
@@ -260,34 +236,10 @@ pub mod f32 {
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
-    /// The outcome of one closed-form inverse kinematics solution.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum IkStatus {
-        /// A solution within the joint limits, away from singularities.
-        Ok,
-        /// The target is out of reach (or not finite); the angles are zero.
-        Unreachable,
-        /// Within the tolerance of a singularity: the elbow straight or
-        /// folded (both elbow branches coincide), or the target on the
-        /// spread axis (any spread angle works; the middle of its range
-        /// is returned). The angles are a solution.
-        Singular,
-        /// A solution, but outside the joint limits.
-        OutsideLimits,
-        /// Two-joint (planar) fingers only: the target is farther from
-        /// the plane of motion than the caller's tolerance; the angles
-        /// reach its projection on the plane.
-        OffPlane,
-    }
+    pub use modelc_runtime::IkStatus;
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
-    #[derive(Clone, Copy, Debug, PartialEq)]
-    pub struct IkSolution {
-        /// Spread, inner and outer joint angles (rad).
-        pub q: [f32; 3],
-        /// The outcome.
-        pub status: IkStatus,
-    }
+    pub type IkSolution = modelc_runtime::IkSolution<f32, 3>;
     /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target` (m, base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.

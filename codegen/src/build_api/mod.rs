@@ -46,8 +46,9 @@
 //! `#![no_std]`): add them to `[dependencies]` and `codegen` to
 //! `[build-dependencies]`. The `f32` kernels call the runtime's `trig`
 //! (f32 sine and cosine without `f64`; [`Config::trig`] or the model's
-//! `trig = "libm"` chooses `libm` or a module of yours instead), and a
-//! model that asks for `[outputs] ik_numeric` calls its `solve_pose`.
+//! `trig = "libm"` chooses `libm` or a module of yours instead), a model
+//! that asks for `[outputs] ik_numeric` calls its `solve_pose`, and one
+//! that asks for `ik_closed_form` returns its `IkSolution` types.
 //!
 //! There is deliberately no helper macro for the `include!`: a macro would
 //! have to live in a crate the firmware depends on at run time, and

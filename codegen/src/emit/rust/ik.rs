@@ -64,39 +64,16 @@ pub(super) fn lincomb(float: Precision, terms: &[(f64, TokenStream)], constant: 
     Ok(out)
 }
 
-/// The status enum and solution struct, once per precision module.
+/// The result types, once per precision module: `IkStatus` and
+/// `IkSolution`, defined once in `modelc_runtime` (a re-export and an alias).
 pub fn ik_items(float: Precision) -> TokenStream {
     let ty = float_type(float);
     quote! {
-        /// The outcome of one closed-form inverse kinematics solution.
-        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-        pub enum IkStatus {
-            /// A solution within the joint limits, away from singularities.
-            Ok,
-            /// The target is out of reach (or not finite); the angles are zero.
-            Unreachable,
-            /// Within the tolerance of a singularity: the elbow straight or
-            /// folded (both elbow branches coincide), or the target on the
-            /// spread axis (any spread angle works; the middle of its range
-            /// is returned). The angles are a solution.
-            Singular,
-            /// A solution, but outside the joint limits.
-            OutsideLimits,
-            /// Two-joint (planar) fingers only: the target is farther from
-            /// the plane of motion than the caller's tolerance; the angles
-            /// reach its projection on the plane.
-            OffPlane,
-        }
+        pub use modelc_runtime::IkStatus;
 
         /// One closed-form inverse kinematics solution: joint angles (rad)
         /// of the spread, inner and outer joints, and how it came out.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct IkSolution {
-            /// Spread, inner and outer joint angles (rad).
-            pub q: [#ty; 3],
-            /// The outcome.
-            pub status: IkStatus,
-        }
+        pub type IkSolution = modelc_runtime::IkSolution<#ty, 3>;
     }
 }
 

@@ -20,33 +20,21 @@ use quote::{format_ident, quote};
 pub const PLANAR_IK_CALLS: &str =
     "at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1 `fmax` calls";
 
-/// The solution and result structs of two-joint fingers, once per
-/// precision module (with [`super::ik_items`]).
+/// The solution and result types of two-joint fingers, once per
+/// precision module (with [`super::ik_items`]): aliases of the types
+/// `modelc_runtime` defines once.
 pub(super) fn planar_items(float: Precision) -> TokenStream {
     let ty = float_type(float);
     quote! {
         /// One closed-form inverse kinematics solution of a two-joint
         /// (planar) finger: the angles (rad) of its first and second joints,
         /// and how it came out.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct IkSolution2 {
-            /// First and second joint angles (rad).
-            pub q: [#ty; 2],
-            /// The outcome.
-            pub status: IkStatus,
-        }
+        pub type IkSolution2 = modelc_runtime::IkSolution<#ty, 2>;
 
         /// The closed-form inverse kinematics of a two-joint (planar)
         /// finger: both elbow branches and the target's distance from the
         /// plane of motion.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct IkPlanar {
-            /// Elbow `+`, then elbow `-`.
-            pub solutions: [IkSolution2; 2],
-            /// The target's signed distance (m) from the plane of motion,
-            /// along the first joint's axis (zero for a non-finite target).
-            pub off_plane: #ty,
-        }
+        pub type IkPlanar = modelc_runtime::IkPlanar<#ty>;
     }
 }
 
