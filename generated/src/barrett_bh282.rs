@@ -654,31 +654,31 @@ pub mod f64 {
         let dd2_1_1 = -0.0001197 * s0_t5;
         let dd2_1_2 = -5.985e-5 * s0_t5;
         // dd3_: derivatives along j21
-        let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s2_t5, s2_t4) = libm::sincos(s2_t3);
-        let s2_t6 = s2_t2 * s2_t4 + s2_t1 * s2_t5;
-        let s2_t7 = s2_t1 * s2_t4 - s2_t2 * s2_t5;
-        let dd3_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 8.55e-5)
-            - 0.0001197 * (s2_t2 * s2_t7 + s2_t1 * s2_t6)
-            + s2_t2 * (-0.00052076006 * s2_t1 - 0.0004424);
+        let s1_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let s1_t3 = j22 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincos(s1_t3);
+        let s1_t6 = s1_t2 * s1_t4 + s1_t1 * s1_t5;
+        let s1_t7 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd3_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 8.55e-5)
+            - 0.0001197 * (s1_t2 * s1_t7 + s1_t1 * s1_t6)
+            + s1_t2 * (-0.00052076006 * s1_t1 - 0.0004424);
         // dd4_: derivatives along j22
-        let dd4_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 0.0001197 * s2_t1 - 8.55e-5);
-        let dd4_3_3 = -0.0001197 * s2_t5;
-        let dd4_3_4 = -5.985e-5 * s2_t5;
+        let dd4_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 0.0001197 * s1_t1 - 8.55e-5);
+        let dd4_3_3 = -0.0001197 * s1_t5;
+        let dd4_3_4 = -5.985e-5 * s1_t5;
         // dd6_: derivatives along j32
-        let s4_t0 = libm::sin(j32 + 0.2777777777777778 * core::f64::consts::PI);
-        let dd6_5_5 = -0.0001197 * s4_t0;
-        let dd6_5_6 = -5.985e-5 * s4_t0;
+        let s2_t0 = libm::sin(j32 + 0.2777777777777778 * core::f64::consts::PI);
+        let dd6_5_5 = -0.0001197 * s2_t0;
+        let dd6_5_6 = -5.985e-5 * s2_t0;
         // outputs
-        let s5_t0 = 0.5 * dd1_0_0;
-        let s5_t1 = 0.5 * dd2_0_0;
-        let s5_t2 = 0.5 * dd3_0_0;
-        let s5_t3 = 0.5 * dd4_0_0;
-        let s5_t4 = 0.5 * dd2_1_1;
-        let s5_t5 = 0.5 * dd4_3_3;
-        let s5_t6 = 0.5 * dd6_5_5;
+        let s3_t0 = 0.5 * dd1_0_0;
+        let s3_t1 = 0.5 * dd2_0_0;
+        let s3_t2 = 0.5 * dd3_0_0;
+        let s3_t3 = 0.5 * dd4_0_0;
+        let s3_t4 = 0.5 * dd2_1_1;
+        let s3_t5 = 0.5 * dd4_3_3;
+        let s3_t6 = 0.5 * dd6_5_5;
         [
             [
                 0.0,
@@ -688,28 +688,28 @@ pub mod f64 {
                 -0.5 * dd4_0_0,
                 0.0,
                 0.0,
-                s5_t0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s5_t1,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s5_t2,
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s5_t3,
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -732,7 +732,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                s5_t0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
@@ -747,7 +747,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t4,
+                s3_t4,
                 0.0,
                 0.0,
                 0.0,
@@ -783,7 +783,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                s5_t1,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -791,7 +791,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t4,
+                s3_t4,
                 0.0,
                 0.0,
                 0.0,
@@ -834,7 +834,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                s5_t2,
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
@@ -865,7 +865,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t5,
+                s3_t5,
                 0.0,
                 0.0,
                 0.0,
@@ -885,7 +885,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                s5_t3,
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -909,7 +909,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t5,
+                s3_t5,
                 0.0,
                 0.0,
                 0.0,
@@ -983,7 +983,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t6,
+                s3_t6,
                 0.0,
             ],
             [
@@ -1027,7 +1027,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t6,
+                s3_t6,
                 0.0,
                 0.0,
                 0.0,
@@ -1444,14 +1444,14 @@ pub mod f64 {
         let rg_f1_link2_uy = 0.05 * j41_dd;
         let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
         let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
-        let s4_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
-        let rg_f1_link3_wx = s4_t1 * rg_f1_link2_wx + s4_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s4_t1 * rg_f1_link2_wy - s4_t2 * rg_f1_link2_wx;
+        let s1_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s4_t1 * rg_f1_link2_dwx + s4_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s4_t1 * rg_f1_link2_dwy - s4_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -1460,25 +1460,25 @@ pub mod f64 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s4_t1 * rg_f1_link3_ux + s4_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s4_t1 * rg_f1_link3_uy - s4_t2 * rg_f1_link3_ux;
-        let s8_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s8_t2, s8_t1) = libm::sincos(s8_t0);
-        let rg_f2_link2_wx = s8_t2 * j41_d;
-        let rg_f2_link2_wy = s8_t1 * j41_d;
-        let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let rg_f2_link2_wx = s2_t2 * j41_d;
+        let rg_f2_link2_wy = s2_t1 * j41_d;
+        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
-        let s11_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s11_t2, s11_t1) = libm::sincos(s11_t0);
-        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
+        let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -1487,20 +1487,20 @@ pub mod f64 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
-        let s15_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s15_t2, s15_t1) = libm::sincos(s15_t0);
-        let rg_f3_link2_ax = 9.81 * s15_t2;
-        let rg_f3_link2_ay = 9.81 * s15_t1;
+        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let s4_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t2;
+        let rg_f3_link2_ay = 9.81 * s4_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s19_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s19_t2, s19_t1) = libm::sincos(s19_t0);
-        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
+        let s5_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
+        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
         // y10_: regressor column 10
         let y10_rg_f1_link1_nz = 0.05 * rg_f1_link2_uy;
         // y11_: regressor column 11
@@ -1544,7 +1544,7 @@ pub mod f64 {
         // y19_: regressor column 19
         let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
         // y20_: regressor column 20
-        let y20_rg_f1_link3_rfy = s4_t2 * rg_f1_link3_ax + s4_t1 * rg_f1_link3_ay;
+        let y20_rg_f1_link3_rfy = s1_t2 * rg_f1_link3_ax + s1_t1 * rg_f1_link3_ay;
         let y20_rg_f1_link2_ny = -0.07 * rg_f1_link3_uz;
         let y20_rg_f1_link2_nz = 0.07 * y20_rg_f1_link3_rfy;
         let y20_rg_f1_link1_nz = 0.05 * rg_f1_link3_uz - s0_t1 * y20_rg_f1_link2_ny;
@@ -1554,10 +1554,10 @@ pub mod f64 {
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s4_t2 * y21_rg_f1_link3_fx
-            + s4_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s4_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s4_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
+            + s1_t1 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
         let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
             - s0_t1 * y21_rg_f1_link2_ny;
@@ -1567,10 +1567,10 @@ pub mod f64 {
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s4_t2 * y22_rg_f1_link3_fx
-            + s4_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s4_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s4_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
+            + s1_t1 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
         let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
             - s0_t1 * y22_rg_f1_link2_ny;
@@ -1580,55 +1580,55 @@ pub mod f64 {
         let y23_rg_f1_link3_fz = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y23_rg_f1_link3_nx = -rg_f1_link3_ay;
-        let y23_rg_f1_link3_rfy = s4_t2 * y23_rg_f1_link3_fx
-            + s4_t1 * y23_rg_f1_link3_fy;
-        let y23_rg_f1_link2_nx = s4_t1 * y23_rg_f1_link3_nx - s4_t2 * rg_f1_link3_ax;
-        let y23_rg_f1_link2_ny = s4_t1 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
-            + s4_t2 * y23_rg_f1_link3_nx;
+        let y23_rg_f1_link3_rfy = s1_t2 * y23_rg_f1_link3_fx
+            + s1_t1 * y23_rg_f1_link3_fy;
+        let y23_rg_f1_link2_nx = s1_t1 * y23_rg_f1_link3_nx - s1_t2 * rg_f1_link3_ax;
+        let y23_rg_f1_link2_ny = s1_t1 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
+            + s1_t2 * y23_rg_f1_link3_nx;
         let y23_rg_f1_link2_nz = 0.07 * y23_rg_f1_link3_rfy;
         let y23_rg_f1_link1_nz = 0.05 * y23_rg_f1_link3_fz - s0_t2 * y23_rg_f1_link2_nx
             - s0_t1 * y23_rg_f1_link2_ny;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s4_t1 * rg_f1_link3_dwx - s4_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s4_t2 * rg_f1_link3_dwx + s4_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
         let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
-        let y27_rg_f1_link2_nx = s4_t1 * y27_rg_f1_link3_nx - s4_t2 * rg_f1_link3_dwy;
-        let y27_rg_f1_link2_ny = s4_t2 * y27_rg_f1_link3_nx + s4_t1 * rg_f1_link3_dwy;
+        let y27_rg_f1_link2_nx = s1_t1 * y27_rg_f1_link3_nx - s1_t2 * rg_f1_link3_dwy;
+        let y27_rg_f1_link2_ny = s1_t2 * y27_rg_f1_link3_nx + s1_t1 * rg_f1_link3_dwy;
         let y27_rg_f1_link1_nz = -s0_t2 * y27_rg_f1_link2_nx
             - s0_t1 * y27_rg_f1_link2_ny;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
-            - s4_t1 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
+            - s1_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
@@ -1638,63 +1638,62 @@ pub mod f64 {
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s8_t1 * y40_rg_f2_link2_rfy;
+            + s2_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s8_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y43_: regressor column 43
         let y43_rg_f2_link2_fz = -rg_f2_link2_wy * rg_f2_link2_wy
             - rg_f2_link2_wx * rg_f2_link2_wx;
         let y43_rg_f2_link2_nx = -rg_f2_link2_ay;
         let y43_rg_f2_link2_rfy = -y43_rg_f2_link2_fz;
-        let y43_rg_f2_link1_nz = s8_t1 * rg_f2_link2_ax + s8_t2 * y43_rg_f2_link2_nx
+        let y43_rg_f2_link1_nz = s2_t1 * rg_f2_link2_ax + s2_t2 * y43_rg_f2_link2_nx
             + 0.05 * y43_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
-        let y44_rg_f2_link1_nz = s8_t2 * rg_f2_link2_dwx + s8_t1 * y44_rg_f2_link2_ny;
+        let y44_rg_f2_link1_nz = s2_t2 * rg_f2_link2_dwx + s2_t1 * y44_rg_f2_link2_ny;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
-            - s8_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
+            - s2_t1 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
-        let y50_rg_f2_link3_rfy = s11_t2 * rg_f2_link3_ax + s11_t1 * rg_f2_link3_ay;
+        let y50_rg_f2_link3_rfy = s3_t2 * rg_f2_link3_ax + s3_t1 * rg_f2_link3_ay;
         let y50_rg_f2_link2_ny = -0.07 * rg_f2_link3_uz;
         let y50_rg_f2_link2_nz = 0.07 * y50_rg_f2_link3_rfy;
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
-        let y50_rg_f2_link1_nz = s8_t1 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
+        let y50_rg_f2_link1_nz = s2_t1 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
         // y51_: regressor column 51
         let y51_rg_f2_link3_fx = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
-            + s11_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
-            - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
+            + s3_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -1702,13 +1701,13 @@ pub mod f64 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
-            + s11_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
+            + s3_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
@@ -1716,77 +1715,70 @@ pub mod f64 {
         let y53_rg_f2_link3_fz = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y53_rg_f2_link3_nx = -rg_f2_link3_ay;
-        let y53_rg_f2_link3_rfy = s11_t2 * y53_rg_f2_link3_fx
-            + s11_t1 * y53_rg_f2_link3_fy;
-        let y53_rg_f2_link2_nx = s11_t1 * y53_rg_f2_link3_nx - s11_t2 * rg_f2_link3_ax;
-        let y53_rg_f2_link2_ny = s11_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
-            + s11_t2 * y53_rg_f2_link3_nx;
+        let y53_rg_f2_link3_rfy = s3_t2 * y53_rg_f2_link3_fx
+            + s3_t1 * y53_rg_f2_link3_fy;
+        let y53_rg_f2_link2_nx = s3_t1 * y53_rg_f2_link3_nx - s3_t2 * rg_f2_link3_ax;
+        let y53_rg_f2_link2_ny = s3_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
+            + s3_t2 * y53_rg_f2_link3_nx;
         let y53_rg_f2_link2_nz = 0.07 * y53_rg_f2_link3_rfy;
         let y53_rg_f2_link2_rfy = -y53_rg_f2_link3_fz;
-        let y53_rg_f2_link1_nz = s8_t2 * y53_rg_f2_link2_nx + s8_t1 * y53_rg_f2_link2_ny
+        let y53_rg_f2_link1_nz = s2_t2 * y53_rg_f2_link2_nx + s2_t1 * y53_rg_f2_link2_ny
             + 0.05 * y53_rg_f2_link2_rfy;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
-            - s11_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
-            + s11_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
-            - s11_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
-            + s11_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
-        let y57_rg_f2_link2_nx = s11_t1 * y57_rg_f2_link3_nx - s11_t2 * rg_f2_link3_dwy;
-        let y57_rg_f2_link2_ny = s11_t2 * y57_rg_f2_link3_nx + s11_t1 * rg_f2_link3_dwy;
-        let y57_rg_f2_link1_nz = s8_t2 * y57_rg_f2_link2_nx + s8_t1 * y57_rg_f2_link2_ny;
+        let y57_rg_f2_link2_nx = s3_t1 * y57_rg_f2_link3_nx - s3_t2 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_ny = s3_t2 * y57_rg_f2_link3_nx + s3_t1 * rg_f2_link3_dwy;
+        let y57_rg_f2_link1_nz = s2_t2 * y57_rg_f2_link2_nx + s2_t1 * y57_rg_f2_link2_ny;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
-            - s11_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
-            + s11_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
-            - s11_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
-            - s11_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
+            - s3_t1 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y80_: regressor column 80
-        let y80_rg_f3_link3_rfy = s19_t2 * rg_f3_link3_ax + s19_t1 * rg_f3_link3_ay;
+        let y80_rg_f3_link3_rfy = s5_t2 * rg_f3_link3_ax + s5_t1 * rg_f3_link3_ay;
         let y80_rg_f3_link2_nz = 0.07 * y80_rg_f3_link3_rfy;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
-            + s19_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
+            + s5_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
-        let s137_t0 = -y54_rg_f2_link3_nz;
-        let s137_t1 = -y24_rg_f1_link3_nz;
+        let s6_t0 = -y54_rg_f2_link3_nz;
+        let s6_t1 = -y24_rg_f1_link3_nz;
         [
             [
                 0.0,
@@ -1908,7 +1900,7 @@ pub mod f64 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                s137_t1,
+                s6_t1,
                 y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
@@ -2000,7 +1992,7 @@ pub mod f64 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                s137_t1,
+                s6_t1,
                 y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
@@ -2122,7 +2114,7 @@ pub mod f64 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                s137_t0,
+                s6_t0,
                 y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
@@ -2214,7 +2206,7 @@ pub mod f64 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                s137_t0,
+                s6_t0,
                 y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
@@ -2570,14 +2562,14 @@ pub mod f64 {
         let rg_f1_link2_uy = 0.05 * j41_dd;
         let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
         let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
-        let s4_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
-        let rg_f1_link3_wx = s4_t1 * rg_f1_link2_wx + s4_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s4_t1 * rg_f1_link2_wy - s4_t2 * rg_f1_link2_wx;
+        let s1_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s4_t1 * rg_f1_link2_dwx + s4_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s4_t1 * rg_f1_link2_dwy - s4_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -2586,25 +2578,25 @@ pub mod f64 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s4_t1 * rg_f1_link3_ux + s4_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s4_t1 * rg_f1_link3_uy - s4_t2 * rg_f1_link3_ux;
-        let s8_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s8_t2, s8_t1) = libm::sincos(s8_t0);
-        let rg_f2_link2_wx = s8_t2 * j41_d;
-        let rg_f2_link2_wy = s8_t1 * j41_d;
-        let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let rg_f2_link2_wx = s2_t2 * j41_d;
+        let rg_f2_link2_wy = s2_t1 * j41_d;
+        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
-        let s11_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s11_t2, s11_t1) = libm::sincos(s11_t0);
-        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
+        let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -2613,20 +2605,20 @@ pub mod f64 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
-        let s15_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s15_t2, s15_t1) = libm::sincos(s15_t0);
-        let rg_f3_link2_ax = 9.81 * s15_t2;
-        let rg_f3_link2_ay = 9.81 * s15_t1;
+        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let s4_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t2;
+        let rg_f3_link2_ay = 9.81 * s4_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s19_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s19_t2, s19_t1) = libm::sincos(s19_t0);
-        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
+        let s5_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
+        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
         let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
@@ -2666,10 +2658,10 @@ pub mod f64 {
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s4_t2 * y21_rg_f1_link3_fx
-            + s4_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s4_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s4_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
+            + s1_t1 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
         let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
             - s0_t1 * y21_rg_f1_link2_ny;
@@ -2679,10 +2671,10 @@ pub mod f64 {
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s4_t2 * y22_rg_f1_link3_fx
-            + s4_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s4_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s4_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
+            + s1_t1 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
         let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
             - s0_t1 * y22_rg_f1_link2_ny;
@@ -2691,24 +2683,24 @@ pub mod f64 {
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s4_t1 * rg_f1_link3_dwx - s4_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s4_t2 * rg_f1_link3_dwx + s4_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
         let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
@@ -2717,14 +2709,14 @@ pub mod f64 {
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
-            - s4_t1 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
+            - s1_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
@@ -2733,12 +2725,12 @@ pub mod f64 {
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s8_t1 * y40_rg_f2_link2_rfy;
+            + s2_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s8_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
@@ -2746,23 +2738,23 @@ pub mod f64 {
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
-            - s8_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
+            - s2_t1 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
         // y51_: regressor column 51
@@ -2770,14 +2762,13 @@ pub mod f64 {
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
-            + s11_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
-            - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
+            + s3_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -2785,68 +2776,61 @@ pub mod f64 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
-            + s11_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
+            + s3_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
-            - s11_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
-            + s11_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
-            - s11_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
-            + s11_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
-            - s11_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
-            + s11_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
-            - s11_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
-            - s11_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
+            - s3_t1 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
-            + s19_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
+            + s5_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         [
@@ -3242,16 +3226,16 @@ pub mod f64 {
         let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
         let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
         let fk_f2_link3_pz = 0.07 * fk_f2_link2_r20;
-        let s9_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s9_t2, s9_t1) = libm::sincos(s9_t0);
-        let fk_f3_link2_r20 = s9_t2;
-        let fk_f3_link2_r21 = s9_t1;
+        let s5_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
+        let fk_f3_link2_r20 = s5_t2;
+        let fk_f3_link2_r21 = s5_t1;
         let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
         let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
         let fk_f3_link3_pz = 0.07 * fk_f3_link2_r20;
         // outputs
-        let s11_t0 = 0.5 * j41_d * j41_d;
-        let s11_t1 = 0.5 * he_f1_link2_vz * he_f1_link2_vz;
+        let s6_t0 = 0.5 * j41_d * j41_d;
+        let s6_t1 = 0.5 * he_f1_link2_vz * he_f1_link2_vz;
         [
             [
                 0.0,
@@ -3263,8 +3247,8 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s11_t0,
-                s11_t1,
+                s6_t0,
+                s6_t1,
                 9.81 * fk_f1_link2_r20 - he_f1_link2_wy * he_f1_link2_vz,
                 he_f1_link2_wx * he_f1_link2_vz + 9.81 * fk_f1_link2_r21,
                 0.0,
@@ -3297,8 +3281,8 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s11_t0,
-                s11_t1,
+                s6_t0,
+                s6_t1,
                 9.81 * fk_f2_link2_r20 + he_f1_link2_vz * he_f2_link2_wy,
                 9.81 * fk_f2_link2_r21 - he_f1_link2_vz * he_f2_link2_wx,
                 0.0,
@@ -3420,10 +3404,10 @@ pub mod f64 {
         let fk_f2_link2_r21 = s2_t1;
         let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
         let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
-        let s9_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s9_t2, s9_t1) = libm::sincos(s9_t0);
-        let fk_f3_link2_r20 = s9_t2;
-        let fk_f3_link2_r21 = s9_t1;
+        let s5_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
+        let fk_f3_link2_r20 = s5_t2;
+        let fk_f3_link2_r21 = s5_t1;
         let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
         let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
         // outputs
@@ -4347,31 +4331,31 @@ pub mod f32 {
         let dd2_1_1 = -0.0001197 * s0_t5;
         let dd2_1_2 = -5.985e-5 * s0_t5;
         // dd3_: derivatives along j21
-        let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s2_t5, s2_t4) = trig::sincosf(s2_t3);
-        let s2_t6 = s2_t2 * s2_t4 + s2_t1 * s2_t5;
-        let s2_t7 = s2_t1 * s2_t4 - s2_t2 * s2_t5;
-        let dd3_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 8.55e-5)
-            - 0.0001197 * (s2_t2 * s2_t7 + s2_t1 * s2_t6)
-            + s2_t2 * (-0.0005207601 * s2_t1 - 0.0004424);
+        let s1_t0 = j21 + 0.013666667 * core::f32::consts::PI;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let s1_t3 = j22 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t5, s1_t4) = trig::sincosf(s1_t3);
+        let s1_t6 = s1_t2 * s1_t4 + s1_t1 * s1_t5;
+        let s1_t7 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd3_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 8.55e-5)
+            - 0.0001197 * (s1_t2 * s1_t7 + s1_t1 * s1_t6)
+            + s1_t2 * (-0.0005207601 * s1_t1 - 0.0004424);
         // dd4_: derivatives along j22
-        let dd4_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 0.0001197 * s2_t1 - 8.55e-5);
-        let dd4_3_3 = -0.0001197 * s2_t5;
-        let dd4_3_4 = -5.985e-5 * s2_t5;
+        let dd4_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 0.0001197 * s1_t1 - 8.55e-5);
+        let dd4_3_3 = -0.0001197 * s1_t5;
+        let dd4_3_4 = -5.985e-5 * s1_t5;
         // dd6_: derivatives along j32
-        let s4_t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
-        let dd6_5_5 = -0.0001197 * s4_t0;
-        let dd6_5_6 = -5.985e-5 * s4_t0;
+        let s2_t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let dd6_5_5 = -0.0001197 * s2_t0;
+        let dd6_5_6 = -5.985e-5 * s2_t0;
         // outputs
-        let s5_t0 = 0.5 * dd1_0_0;
-        let s5_t1 = 0.5 * dd2_0_0;
-        let s5_t2 = 0.5 * dd3_0_0;
-        let s5_t3 = 0.5 * dd4_0_0;
-        let s5_t4 = 0.5 * dd2_1_1;
-        let s5_t5 = 0.5 * dd4_3_3;
-        let s5_t6 = 0.5 * dd6_5_5;
+        let s3_t0 = 0.5 * dd1_0_0;
+        let s3_t1 = 0.5 * dd2_0_0;
+        let s3_t2 = 0.5 * dd3_0_0;
+        let s3_t3 = 0.5 * dd4_0_0;
+        let s3_t4 = 0.5 * dd2_1_1;
+        let s3_t5 = 0.5 * dd4_3_3;
+        let s3_t6 = 0.5 * dd6_5_5;
         [
             [
                 0.0,
@@ -4381,28 +4365,28 @@ pub mod f32 {
                 -0.5 * dd4_0_0,
                 0.0,
                 0.0,
-                s5_t0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s5_t1,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s5_t2,
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s5_t3,
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -4425,7 +4409,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                s5_t0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
@@ -4440,7 +4424,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t4,
+                s3_t4,
                 0.0,
                 0.0,
                 0.0,
@@ -4476,7 +4460,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                s5_t1,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -4484,7 +4468,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t4,
+                s3_t4,
                 0.0,
                 0.0,
                 0.0,
@@ -4527,7 +4511,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                s5_t2,
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
@@ -4558,7 +4542,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t5,
+                s3_t5,
                 0.0,
                 0.0,
                 0.0,
@@ -4578,7 +4562,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                s5_t3,
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -4602,7 +4586,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t5,
+                s3_t5,
                 0.0,
                 0.0,
                 0.0,
@@ -4676,7 +4660,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t6,
+                s3_t6,
                 0.0,
             ],
             [
@@ -4720,7 +4704,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s5_t6,
+                s3_t6,
                 0.0,
                 0.0,
                 0.0,
@@ -5137,14 +5121,14 @@ pub mod f32 {
         let rg_f1_link2_uy = 0.05 * j41_dd;
         let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
         let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
-        let s4_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
-        let rg_f1_link3_wx = s4_t1 * rg_f1_link2_wx + s4_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s4_t1 * rg_f1_link2_wy - s4_t2 * rg_f1_link2_wx;
+        let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s4_t1 * rg_f1_link2_dwx + s4_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s4_t1 * rg_f1_link2_dwy - s4_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -5153,25 +5137,25 @@ pub mod f32 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s4_t1 * rg_f1_link3_ux + s4_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s4_t1 * rg_f1_link3_uy - s4_t2 * rg_f1_link3_ux;
-        let s8_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s8_t2, s8_t1) = trig::sincosf(s8_t0);
-        let rg_f2_link2_wx = s8_t2 * j41_d;
-        let rg_f2_link2_wy = s8_t1 * j41_d;
-        let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let rg_f2_link2_wx = s2_t2 * j41_d;
+        let rg_f2_link2_wy = s2_t1 * j41_d;
+        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
-        let s11_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s11_t2, s11_t1) = trig::sincosf(s11_t0);
-        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
+        let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -5180,20 +5164,20 @@ pub mod f32 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
-        let s15_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s15_t2, s15_t1) = trig::sincosf(s15_t0);
-        let rg_f3_link2_ax = 9.81 * s15_t2;
-        let rg_f3_link2_ay = 9.81 * s15_t1;
+        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let s4_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t2;
+        let rg_f3_link2_ay = 9.81 * s4_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s19_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s19_t2, s19_t1) = trig::sincosf(s19_t0);
-        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
+        let s5_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
+        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
         // y10_: regressor column 10
         let y10_rg_f1_link1_nz = 0.05 * rg_f1_link2_uy;
         // y11_: regressor column 11
@@ -5237,7 +5221,7 @@ pub mod f32 {
         // y19_: regressor column 19
         let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
         // y20_: regressor column 20
-        let y20_rg_f1_link3_rfy = s4_t2 * rg_f1_link3_ax + s4_t1 * rg_f1_link3_ay;
+        let y20_rg_f1_link3_rfy = s1_t2 * rg_f1_link3_ax + s1_t1 * rg_f1_link3_ay;
         let y20_rg_f1_link2_ny = -0.07 * rg_f1_link3_uz;
         let y20_rg_f1_link2_nz = 0.07 * y20_rg_f1_link3_rfy;
         let y20_rg_f1_link1_nz = 0.05 * rg_f1_link3_uz - s0_t1 * y20_rg_f1_link2_ny;
@@ -5247,10 +5231,10 @@ pub mod f32 {
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s4_t2 * y21_rg_f1_link3_fx
-            + s4_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s4_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s4_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
+            + s1_t1 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
         let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
             - s0_t1 * y21_rg_f1_link2_ny;
@@ -5260,10 +5244,10 @@ pub mod f32 {
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s4_t2 * y22_rg_f1_link3_fx
-            + s4_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s4_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s4_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
+            + s1_t1 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
         let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
             - s0_t1 * y22_rg_f1_link2_ny;
@@ -5273,55 +5257,55 @@ pub mod f32 {
         let y23_rg_f1_link3_fz = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y23_rg_f1_link3_nx = -rg_f1_link3_ay;
-        let y23_rg_f1_link3_rfy = s4_t2 * y23_rg_f1_link3_fx
-            + s4_t1 * y23_rg_f1_link3_fy;
-        let y23_rg_f1_link2_nx = s4_t1 * y23_rg_f1_link3_nx - s4_t2 * rg_f1_link3_ax;
-        let y23_rg_f1_link2_ny = s4_t1 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
-            + s4_t2 * y23_rg_f1_link3_nx;
+        let y23_rg_f1_link3_rfy = s1_t2 * y23_rg_f1_link3_fx
+            + s1_t1 * y23_rg_f1_link3_fy;
+        let y23_rg_f1_link2_nx = s1_t1 * y23_rg_f1_link3_nx - s1_t2 * rg_f1_link3_ax;
+        let y23_rg_f1_link2_ny = s1_t1 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
+            + s1_t2 * y23_rg_f1_link3_nx;
         let y23_rg_f1_link2_nz = 0.07 * y23_rg_f1_link3_rfy;
         let y23_rg_f1_link1_nz = 0.05 * y23_rg_f1_link3_fz - s0_t2 * y23_rg_f1_link2_nx
             - s0_t1 * y23_rg_f1_link2_ny;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s4_t1 * rg_f1_link3_dwx - s4_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s4_t2 * rg_f1_link3_dwx + s4_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
         let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
-        let y27_rg_f1_link2_nx = s4_t1 * y27_rg_f1_link3_nx - s4_t2 * rg_f1_link3_dwy;
-        let y27_rg_f1_link2_ny = s4_t2 * y27_rg_f1_link3_nx + s4_t1 * rg_f1_link3_dwy;
+        let y27_rg_f1_link2_nx = s1_t1 * y27_rg_f1_link3_nx - s1_t2 * rg_f1_link3_dwy;
+        let y27_rg_f1_link2_ny = s1_t2 * y27_rg_f1_link3_nx + s1_t1 * rg_f1_link3_dwy;
         let y27_rg_f1_link1_nz = -s0_t2 * y27_rg_f1_link2_nx
             - s0_t1 * y27_rg_f1_link2_ny;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
-            - s4_t1 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
+            - s1_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
@@ -5331,63 +5315,62 @@ pub mod f32 {
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s8_t1 * y40_rg_f2_link2_rfy;
+            + s2_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s8_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y43_: regressor column 43
         let y43_rg_f2_link2_fz = -rg_f2_link2_wy * rg_f2_link2_wy
             - rg_f2_link2_wx * rg_f2_link2_wx;
         let y43_rg_f2_link2_nx = -rg_f2_link2_ay;
         let y43_rg_f2_link2_rfy = -y43_rg_f2_link2_fz;
-        let y43_rg_f2_link1_nz = s8_t1 * rg_f2_link2_ax + s8_t2 * y43_rg_f2_link2_nx
+        let y43_rg_f2_link1_nz = s2_t1 * rg_f2_link2_ax + s2_t2 * y43_rg_f2_link2_nx
             + 0.05 * y43_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
-        let y44_rg_f2_link1_nz = s8_t2 * rg_f2_link2_dwx + s8_t1 * y44_rg_f2_link2_ny;
+        let y44_rg_f2_link1_nz = s2_t2 * rg_f2_link2_dwx + s2_t1 * y44_rg_f2_link2_ny;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
-            - s8_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
+            - s2_t1 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
-        let y50_rg_f2_link3_rfy = s11_t2 * rg_f2_link3_ax + s11_t1 * rg_f2_link3_ay;
+        let y50_rg_f2_link3_rfy = s3_t2 * rg_f2_link3_ax + s3_t1 * rg_f2_link3_ay;
         let y50_rg_f2_link2_ny = -0.07 * rg_f2_link3_uz;
         let y50_rg_f2_link2_nz = 0.07 * y50_rg_f2_link3_rfy;
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
-        let y50_rg_f2_link1_nz = s8_t1 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
+        let y50_rg_f2_link1_nz = s2_t1 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
         // y51_: regressor column 51
         let y51_rg_f2_link3_fx = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
-            + s11_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
-            - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
+            + s3_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -5395,13 +5378,13 @@ pub mod f32 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
-            + s11_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
+            + s3_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
@@ -5409,77 +5392,70 @@ pub mod f32 {
         let y53_rg_f2_link3_fz = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y53_rg_f2_link3_nx = -rg_f2_link3_ay;
-        let y53_rg_f2_link3_rfy = s11_t2 * y53_rg_f2_link3_fx
-            + s11_t1 * y53_rg_f2_link3_fy;
-        let y53_rg_f2_link2_nx = s11_t1 * y53_rg_f2_link3_nx - s11_t2 * rg_f2_link3_ax;
-        let y53_rg_f2_link2_ny = s11_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
-            + s11_t2 * y53_rg_f2_link3_nx;
+        let y53_rg_f2_link3_rfy = s3_t2 * y53_rg_f2_link3_fx
+            + s3_t1 * y53_rg_f2_link3_fy;
+        let y53_rg_f2_link2_nx = s3_t1 * y53_rg_f2_link3_nx - s3_t2 * rg_f2_link3_ax;
+        let y53_rg_f2_link2_ny = s3_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
+            + s3_t2 * y53_rg_f2_link3_nx;
         let y53_rg_f2_link2_nz = 0.07 * y53_rg_f2_link3_rfy;
         let y53_rg_f2_link2_rfy = -y53_rg_f2_link3_fz;
-        let y53_rg_f2_link1_nz = s8_t2 * y53_rg_f2_link2_nx + s8_t1 * y53_rg_f2_link2_ny
+        let y53_rg_f2_link1_nz = s2_t2 * y53_rg_f2_link2_nx + s2_t1 * y53_rg_f2_link2_ny
             + 0.05 * y53_rg_f2_link2_rfy;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
-            - s11_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
-            + s11_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
-            - s11_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
-            + s11_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
-        let y57_rg_f2_link2_nx = s11_t1 * y57_rg_f2_link3_nx - s11_t2 * rg_f2_link3_dwy;
-        let y57_rg_f2_link2_ny = s11_t2 * y57_rg_f2_link3_nx + s11_t1 * rg_f2_link3_dwy;
-        let y57_rg_f2_link1_nz = s8_t2 * y57_rg_f2_link2_nx + s8_t1 * y57_rg_f2_link2_ny;
+        let y57_rg_f2_link2_nx = s3_t1 * y57_rg_f2_link3_nx - s3_t2 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_ny = s3_t2 * y57_rg_f2_link3_nx + s3_t1 * rg_f2_link3_dwy;
+        let y57_rg_f2_link1_nz = s2_t2 * y57_rg_f2_link2_nx + s2_t1 * y57_rg_f2_link2_ny;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
-            - s11_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
-            + s11_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
-            - s11_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
-            - s11_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
+            - s3_t1 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y80_: regressor column 80
-        let y80_rg_f3_link3_rfy = s19_t2 * rg_f3_link3_ax + s19_t1 * rg_f3_link3_ay;
+        let y80_rg_f3_link3_rfy = s5_t2 * rg_f3_link3_ax + s5_t1 * rg_f3_link3_ay;
         let y80_rg_f3_link2_nz = 0.07 * y80_rg_f3_link3_rfy;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
-            + s19_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
+            + s5_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
-        let s137_t0 = -y54_rg_f2_link3_nz;
-        let s137_t1 = -y24_rg_f1_link3_nz;
+        let s6_t0 = -y54_rg_f2_link3_nz;
+        let s6_t1 = -y24_rg_f1_link3_nz;
         [
             [
                 0.0,
@@ -5601,7 +5577,7 @@ pub mod f32 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                s137_t1,
+                s6_t1,
                 y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
@@ -5693,7 +5669,7 @@ pub mod f32 {
                 y24_rg_f1_link3_nz,
                 y25_rg_f1_link3_nz,
                 y26_rg_f1_link3_nz,
-                s137_t1,
+                s6_t1,
                 y23_rg_f1_link3_fx,
                 rg_f1_link3_dwz,
                 0.0,
@@ -5815,7 +5791,7 @@ pub mod f32 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                s137_t0,
+                s6_t0,
                 y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
@@ -5907,7 +5883,7 @@ pub mod f32 {
                 y54_rg_f2_link3_nz,
                 y55_rg_f2_link3_nz,
                 y56_rg_f2_link3_nz,
-                s137_t0,
+                s6_t0,
                 y53_rg_f2_link3_fx,
                 rg_f2_link3_dwz,
                 0.0,
@@ -6263,14 +6239,14 @@ pub mod f32 {
         let rg_f1_link2_uy = 0.05 * j41_dd;
         let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
         let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
-        let s4_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
-        let rg_f1_link3_wx = s4_t1 * rg_f1_link2_wx + s4_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s4_t1 * rg_f1_link2_wy - s4_t2 * rg_f1_link2_wx;
+        let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s4_t1 * rg_f1_link2_dwx + s4_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s4_t1 * rg_f1_link2_dwy - s4_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -6279,25 +6255,25 @@ pub mod f32 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s4_t1 * rg_f1_link3_ux + s4_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s4_t1 * rg_f1_link3_uy - s4_t2 * rg_f1_link3_ux;
-        let s8_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s8_t2, s8_t1) = trig::sincosf(s8_t0);
-        let rg_f2_link2_wx = s8_t2 * j41_d;
-        let rg_f2_link2_wy = s8_t1 * j41_d;
-        let rg_f2_link2_dwx = s8_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s8_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s8_t2 + s8_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s8_t1 - s8_t2 * rg_f1_link2_ux;
+        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let rg_f2_link2_wx = s2_t2 * j41_d;
+        let rg_f2_link2_wy = s2_t1 * j41_d;
+        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
-        let s11_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s11_t2, s11_t1) = trig::sincosf(s11_t0);
-        let rg_f2_link3_wx = s11_t1 * rg_f2_link2_wx + s11_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s11_t1 * rg_f2_link2_wy - s11_t2 * rg_f2_link2_wx;
+        let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s11_t1 * rg_f2_link2_dwx + s11_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s11_t1 * rg_f2_link2_dwy - s11_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -6306,20 +6282,20 @@ pub mod f32 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s11_t1 * rg_f2_link3_ux + s11_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s11_t1 * rg_f2_link3_uy - s11_t2 * rg_f2_link3_ux;
-        let s15_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s15_t2, s15_t1) = trig::sincosf(s15_t0);
-        let rg_f3_link2_ax = 9.81 * s15_t2;
-        let rg_f3_link2_ay = 9.81 * s15_t1;
+        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let s4_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t2;
+        let rg_f3_link2_ay = 9.81 * s4_t1;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
-        let s19_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s19_t2, s19_t1) = trig::sincosf(s19_t0);
-        let rg_f3_link3_ax = s19_t1 * rg_f3_link3_ux + s19_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s19_t1 * rg_f3_link3_uy - s19_t2 * rg_f3_link3_ux;
+        let s5_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
+        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
         let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
@@ -6359,10 +6335,10 @@ pub mod f32 {
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s4_t2 * y21_rg_f1_link3_fx
-            + s4_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s4_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s4_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
+            + s1_t1 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
         let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
             - s0_t1 * y21_rg_f1_link2_ny;
@@ -6372,10 +6348,10 @@ pub mod f32 {
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s4_t2 * y22_rg_f1_link3_fx
-            + s4_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s4_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s4_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
+            + s1_t1 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
         let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
             - s0_t1 * y22_rg_f1_link2_ny;
@@ -6384,24 +6360,24 @@ pub mod f32 {
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s4_t1 * rg_f1_link3_dwx - s4_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s4_t2 * rg_f1_link3_dwx + s4_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
         let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
             - s0_t1 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s4_t1 * y25_rg_f1_link3_nx - s4_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s4_t2 * y25_rg_f1_link3_nx + s4_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
         let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
             - s0_t1 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s4_t1 * y21_rg_f1_link3_fy - s4_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s4_t2 * y21_rg_f1_link3_fy + s4_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
         let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
             - s0_t1 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
@@ -6410,14 +6386,14 @@ pub mod f32 {
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s4_t1 * y28_rg_f1_link3_nx - s4_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s4_t2 * y28_rg_f1_link3_nx + s4_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
         let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
             - s0_t1 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s4_t2 * y24_rg_f1_link3_ny - s4_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s4_t2 * y27_rg_f1_link3_nx
-            - s4_t1 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
+            - s1_t1 * y24_rg_f1_link3_ny;
         let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
             - s0_t1 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
@@ -6426,12 +6402,12 @@ pub mod f32 {
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s8_t1 * y40_rg_f2_link2_rfy;
+            + s2_t1 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s8_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
@@ -6439,23 +6415,23 @@ pub mod f32 {
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s8_t2 * y45_rg_f2_link2_nx + s8_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s8_t2 * y46_rg_f2_link2_nx + s8_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s8_t2 * y47_rg_f2_link2_nx + s8_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s8_t2 * y48_rg_f2_link2_nx + s8_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s8_t2 * y47_rg_f2_link2_nx
-            - s8_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
+            - s2_t1 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
         // y51_: regressor column 51
@@ -6463,14 +6439,13 @@ pub mod f32 {
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s11_t2 * y51_rg_f2_link3_fx
-            + s11_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s11_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s11_t1 * y50_rg_f2_link2_rfy
-            - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
+            + s3_t1 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s8_t2 * y51_rg_f2_link2_nx + s8_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -6478,68 +6453,61 @@ pub mod f32 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s11_t2 * y52_rg_f2_link3_fx
-            + s11_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s11_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s11_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
+            + s3_t1 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s8_t2 * y52_rg_f2_link2_nx + s8_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s11_t1 * rg_f2_link3_dwx - s11_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s11_t2 * rg_f2_link3_dwx + s11_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s8_t2 * y54_rg_f2_link2_nx + s8_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s11_t1 * y55_rg_f2_link3_nx
-            - s11_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s11_t2 * y55_rg_f2_link3_nx
-            + s11_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s8_t2 * y55_rg_f2_link2_nx + s8_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s11_t1 * y51_rg_f2_link3_fy
-            - s11_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s11_t2 * y51_rg_f2_link3_fy
-            + s11_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s8_t2 * y56_rg_f2_link2_nx + s8_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s11_t1 * y58_rg_f2_link3_nx
-            - s11_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s11_t2 * y58_rg_f2_link3_nx
-            + s11_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s8_t2 * y58_rg_f2_link2_nx + s8_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s11_t2 * y54_rg_f2_link3_ny
-            - s11_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s11_t2 * y57_rg_f2_link3_nx
-            - s11_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s8_t2 * y59_rg_f2_link2_nx + s8_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
+            - s3_t1 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s19_t2 * y81_rg_f3_link3_fx + s19_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s19_t1 * y81_rg_f3_link3_fx
-            + s19_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
+            + s5_t2 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         [
@@ -6934,16 +6902,16 @@ pub mod f32 {
         let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
         let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
         let fk_f2_link3_pz = 0.07 * fk_f2_link2_r20;
-        let s9_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s9_t2, s9_t1) = trig::sincosf(s9_t0);
-        let fk_f3_link2_r20 = s9_t2;
-        let fk_f3_link2_r21 = s9_t1;
+        let s5_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
+        let fk_f3_link2_r20 = s5_t2;
+        let fk_f3_link2_r21 = s5_t1;
         let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
         let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
         let fk_f3_link3_pz = 0.07 * fk_f3_link2_r20;
         // outputs
-        let s11_t0 = 0.5 * j41_d * j41_d;
-        let s11_t1 = 0.5 * he_f1_link2_vz * he_f1_link2_vz;
+        let s6_t0 = 0.5 * j41_d * j41_d;
+        let s6_t1 = 0.5 * he_f1_link2_vz * he_f1_link2_vz;
         [
             [
                 0.0,
@@ -6955,8 +6923,8 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s11_t0,
-                s11_t1,
+                s6_t0,
+                s6_t1,
                 9.81 * fk_f1_link2_r20 - he_f1_link2_wy * he_f1_link2_vz,
                 he_f1_link2_wx * he_f1_link2_vz + 9.81 * fk_f1_link2_r21,
                 0.0,
@@ -6989,8 +6957,8 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s11_t0,
-                s11_t1,
+                s6_t0,
+                s6_t1,
                 9.81 * fk_f2_link2_r20 + he_f1_link2_vz * he_f2_link2_wy,
                 9.81 * fk_f2_link2_r21 - he_f1_link2_vz * he_f2_link2_wx,
                 0.0,
@@ -7112,10 +7080,10 @@ pub mod f32 {
         let fk_f2_link2_r21 = s2_t1;
         let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
         let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
-        let s9_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s9_t2, s9_t1) = trig::sincosf(s9_t0);
-        let fk_f3_link2_r20 = s9_t2;
-        let fk_f3_link2_r21 = s9_t1;
+        let s5_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
+        let fk_f3_link2_r20 = s5_t2;
+        let fk_f3_link2_r21 = s5_t1;
         let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
         let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
         // outputs

@@ -243,13 +243,13 @@ pub mod f64 {
         let id_f3_link3_dwz = j31_dd + j32_dd;
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
-        let s4_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
-        let id_f3_link3_ay = s4_t1 * id_f3_link3_uy - s4_t2 * id_f3_link3_ux;
+        let s1_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let id_f3_link3_ay = s1_t1 * id_f3_link3_uy - s1_t2 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
         let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
-        let id_f3_link3_rfy = s4_t2 * id_f3_link3_fx + s4_t1 * id_f3_link3_fy;
+        let id_f3_link3_rfy = s1_t2 * id_f3_link3_fx + s1_t1 * id_f3_link3_fy;
         let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
             + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
         // outputs
@@ -981,13 +981,13 @@ pub mod f32 {
         let id_f3_link3_dwz = j31_dd + j32_dd;
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
-        let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
-        let id_f3_link3_ay = s4_t1 * id_f3_link3_uy - s4_t2 * id_f3_link3_ux;
+        let s1_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let id_f3_link3_ay = s1_t1 * id_f3_link3_uy - s1_t2 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
         let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
-        let id_f3_link3_rfy = s4_t2 * id_f3_link3_fx + s4_t1 * id_f3_link3_fy;
+        let id_f3_link3_rfy = s1_t2 * id_f3_link3_fx + s1_t1 * id_f3_link3_fy;
         let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
             + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
         // outputs

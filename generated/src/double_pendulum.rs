@@ -447,29 +447,29 @@ pub mod f64 {
         let ldl_l1_0 = 2.3529411764705883 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s4_t0 = c_th2 * s_th1 - c_th1 * s_th2;
-        let s4_t1 = th2_d * s4_t0;
-        let s4_t2 = -0.14 * th1_d;
-        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s4_t1 * s4_t2
-            - th2_d * (0.14 * s4_t1 + s4_t0 * s4_t2);
+        let s0_t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s0_t1 = th2_d * s0_t0;
+        let s0_t2 = -0.14 * th1_d;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s0_t1 * s0_t2
+            - th2_d * (0.14 * s0_t1 + s0_t0 * s0_t2);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (0.14 * th2_d * s4_t0 - (0.14 * s4_t1 + s4_t0 * s4_t2));
+            + th1_d * (0.14 * th2_d * s0_t0 - (0.14 * s0_t1 + s0_t0 * s0_t2));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = 2.3529411764705883 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let s8_t0 = c_th1 * c_th2 + s_th1 * s_th2;
-        let s8_t1 = th2_d * s8_t0;
-        let ldl_yq0_0 = 0.14 * ldl_x1 * s4_t0 - 8.3385 * c_th1 + s8_t1 * s4_t2
-            - th2_d * (0.14 * s8_t1 + s8_t0 * s4_t2);
-        let ldl_yq0_1 = 0.14 * fd_qdd0 * s4_t0 - ldl_l1_0 * ldl_yq0_0
-            + th1_d * (0.14 * th2_d * s8_t0 - (0.14 * s8_t1 + s8_t0 * s4_t2));
+        let s1_t0 = c_th1 * c_th2 + s_th1 * s_th2;
+        let s1_t1 = th2_d * s1_t0;
+        let ldl_yq0_0 = 0.14 * ldl_x1 * s0_t0 - 8.3385 * c_th1 + s1_t1 * s0_t2
+            - th2_d * (0.14 * s1_t1 + s1_t0 * s0_t2);
+        let ldl_yq0_1 = 0.14 * fd_qdd0 * s0_t0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (0.14 * th2_d * s1_t0 - (0.14 * s1_t1 + s1_t0 * s0_t2));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let s11_t0 = 0.14 * th1_d;
-        let ldl_yq1_0 = s8_t1 * s11_t0 - 0.14 * ldl_x1 * s4_t0
-            - th2_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
-        let ldl_yq1_1 = s8_t1 * s4_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
-            - 0.14 * fd_qdd0 * s4_t0 - th1_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
+        let s2_t0 = 0.14 * th1_d;
+        let ldl_yq1_0 = s1_t1 * s2_t0 - 0.14 * ldl_x1 * s0_t0
+            - th2_d * (s1_t0 * s2_t0 - 0.14 * s1_t1);
+        let ldl_yq1_1 = s1_t1 * s0_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
+            - 0.14 * fd_qdd0 * s0_t0 - th1_d * (s1_t0 * s2_t0 - 0.14 * s1_t1);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -1018,29 +1018,29 @@ pub mod f32 {
         let ldl_l1_0 = 2.3529413 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s4_t0 = c_th2 * s_th1 - c_th1 * s_th2;
-        let s4_t1 = th2_d * s4_t0;
-        let s4_t2 = -0.14 * th1_d;
-        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s4_t1 * s4_t2
-            - th2_d * (0.14 * s4_t1 + s4_t0 * s4_t2);
+        let s0_t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s0_t1 = th2_d * s0_t0;
+        let s0_t2 = -0.14 * th1_d;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s0_t1 * s0_t2
+            - th2_d * (0.14 * s0_t1 + s0_t0 * s0_t2);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (0.14 * th2_d * s4_t0 - (0.14 * s4_t1 + s4_t0 * s4_t2));
+            + th1_d * (0.14 * th2_d * s0_t0 - (0.14 * s0_t1 + s0_t0 * s0_t2));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = 2.3529413 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let s8_t0 = c_th1 * c_th2 + s_th1 * s_th2;
-        let s8_t1 = th2_d * s8_t0;
-        let ldl_yq0_0 = 0.14 * ldl_x1 * s4_t0 - 8.3385 * c_th1 + s8_t1 * s4_t2
-            - th2_d * (0.14 * s8_t1 + s8_t0 * s4_t2);
-        let ldl_yq0_1 = 0.14 * fd_qdd0 * s4_t0 - ldl_l1_0 * ldl_yq0_0
-            + th1_d * (0.14 * th2_d * s8_t0 - (0.14 * s8_t1 + s8_t0 * s4_t2));
+        let s1_t0 = c_th1 * c_th2 + s_th1 * s_th2;
+        let s1_t1 = th2_d * s1_t0;
+        let ldl_yq0_0 = 0.14 * ldl_x1 * s0_t0 - 8.3385 * c_th1 + s1_t1 * s0_t2
+            - th2_d * (0.14 * s1_t1 + s1_t0 * s0_t2);
+        let ldl_yq0_1 = 0.14 * fd_qdd0 * s0_t0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (0.14 * th2_d * s1_t0 - (0.14 * s1_t1 + s1_t0 * s0_t2));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let s11_t0 = 0.14 * th1_d;
-        let ldl_yq1_0 = s8_t1 * s11_t0 - 0.14 * ldl_x1 * s4_t0
-            - th2_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
-        let ldl_yq1_1 = s8_t1 * s4_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
-            - 0.14 * fd_qdd0 * s4_t0 - th1_d * (s8_t0 * s11_t0 - 0.14 * s8_t1);
+        let s2_t0 = 0.14 * th1_d;
+        let ldl_yq1_0 = s1_t1 * s2_t0 - 0.14 * ldl_x1 * s0_t0
+            - th2_d * (s1_t0 * s2_t0 - 0.14 * s1_t1);
+        let ldl_yq1_1 = s1_t1 * s0_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
+            - 0.14 * fd_qdd0 * s0_t0 - th1_d * (s1_t0 * s2_t0 - 0.14 * s1_t1);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [

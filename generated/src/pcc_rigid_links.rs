@@ -645,14 +645,14 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = b0 * ldl_r0;
         // ldl_: LDL^T factorisation and solve
-        let s10_t0 = c_q2 * c_q2 - s0_t2;
-        let s10_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
+        let s1_t0 = c_q2 * c_q2 - s0_t2;
+        let s1_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
         let ldl_yq1_0 = -q1_d
             * (0.6 * d3 * c_q2 * s_q2 * d3_d
-                + q2_d * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1)
-                + q4_d * s10_t1) - s0_t7 * fd_qdd0;
+                + q2_d * (s0_t1 * 0.3 * s1_t0 + 0.00032334 * s1_t0 + s1_t1)
+                + q4_d * s1_t1) - s0_t7 * fd_qdd0;
         let ldl_yq1_1 = 1.962 * d3 * c_q2
-            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1);
+            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s1_t0 + 0.00032334 * s1_t0 + s1_t1);
         let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962);
         let ldl_yq1_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
             - ldl_l3_1 * ldl_yq1_1;
@@ -669,8 +669,8 @@ pub mod f64 {
         let ldl_xq2_2 = 6.666666666666667 * ldl_yq2_2;
         let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l3_1 * ldl_xq2_3;
         let ldl_yq3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * fd_qdd0
-            - q1_d * (q4_d * s10_t1 + q2_d * s10_t1);
-        let ldl_yq3_1 = 0.5 * s0_t5 * s10_t1;
+            - q1_d * (q4_d * s1_t1 + q2_d * s1_t1);
+        let ldl_yq3_1 = 0.5 * s0_t5 * s1_t1;
         let ldl_yq3_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
             - ldl_l3_1 * ldl_yq3_1;
         let ldl_xq3_3 = ldl_r3 * ldl_yq3_3;
@@ -726,12 +726,12 @@ pub mod f64 {
         let ldl_l3_1 = 1.0833e-5 * ldl_r1;
         let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let s6_t0 = c_q2 * s_q2;
-        let s6_t1 = c_q2_q4 * s_q2_q4;
-        let ldl_yv0_0 = 1.8334e-5 * q4_d * s6_t1 - 0.3 * d3 * s0_t1 * d3_d
-            - q2_d * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
+        let s1_t0 = c_q2 * s_q2;
+        let s1_t1 = c_q2_q4 * s_q2_q4;
+        let ldl_yv0_0 = 1.8334e-5 * q4_d * s1_t1 - 0.3 * d3 * s0_t1 * d3_d
+            - q2_d * (0.3 * d3 * d3 * s1_t0 + 0.00032334 * s1_t0 - 1.8334e-5 * s1_t1);
         let ldl_yv0_1 = q1_d
-            * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
+            * (0.3 * d3 * d3 * s1_t0 + 0.00032334 * s1_t0 - 1.8334e-5 * s1_t1);
         let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d;
         let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_1 * ldl_yv0_1;
         let ldl_xv0_3 = ldl_r3 * ldl_yv0_3;
@@ -1475,14 +1475,14 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = b0 * ldl_r0;
         // ldl_: LDL^T factorisation and solve
-        let s10_t0 = c_q2 * c_q2 - s0_t2;
-        let s10_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
+        let s1_t0 = c_q2 * c_q2 - s0_t2;
+        let s1_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
         let ldl_yq1_0 = -q1_d
             * (0.6 * d3 * c_q2 * s_q2 * d3_d
-                + q2_d * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1)
-                + q4_d * s10_t1) - s0_t7 * fd_qdd0;
+                + q2_d * (s0_t1 * 0.3 * s1_t0 + 0.00032334 * s1_t0 + s1_t1)
+                + q4_d * s1_t1) - s0_t7 * fd_qdd0;
         let ldl_yq1_1 = 1.962 * d3 * c_q2
-            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s10_t0 + 0.00032334 * s10_t0 + s10_t1);
+            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s1_t0 + 0.00032334 * s1_t0 + s1_t1);
         let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962);
         let ldl_yq1_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
             - ldl_l3_1 * ldl_yq1_1;
@@ -1499,8 +1499,8 @@ pub mod f32 {
         let ldl_xq2_2 = 6.6666665 * ldl_yq2_2;
         let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l3_1 * ldl_xq2_3;
         let ldl_yq3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * fd_qdd0
-            - q1_d * (q4_d * s10_t1 + q2_d * s10_t1);
-        let ldl_yq3_1 = 0.5 * s0_t5 * s10_t1;
+            - q1_d * (q4_d * s1_t1 + q2_d * s1_t1);
+        let ldl_yq3_1 = 0.5 * s0_t5 * s1_t1;
         let ldl_yq3_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
             - ldl_l3_1 * ldl_yq3_1;
         let ldl_xq3_3 = ldl_r3 * ldl_yq3_3;
@@ -1556,12 +1556,12 @@ pub mod f32 {
         let ldl_l3_1 = 1.0833e-5 * ldl_r1;
         let ldl_d3 = 1.0833e-5 - d1_1 * ldl_l3_1 * ldl_l3_1;
         let ldl_r3 = 1.0 / ldl_d3;
-        let s6_t0 = c_q2 * s_q2;
-        let s6_t1 = c_q2_q4 * s_q2_q4;
-        let ldl_yv0_0 = 1.8334e-5 * q4_d * s6_t1 - 0.3 * d3 * s0_t1 * d3_d
-            - q2_d * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
+        let s1_t0 = c_q2 * s_q2;
+        let s1_t1 = c_q2_q4 * s_q2_q4;
+        let ldl_yv0_0 = 1.8334e-5 * q4_d * s1_t1 - 0.3 * d3 * s0_t1 * d3_d
+            - q2_d * (0.3 * d3 * d3 * s1_t0 + 0.00032334 * s1_t0 - 1.8334e-5 * s1_t1);
         let ldl_yv0_1 = q1_d
-            * (0.3 * d3 * d3 * s6_t0 + 0.00032334 * s6_t0 - 1.8334e-5 * s6_t1);
+            * (0.3 * d3 * d3 * s1_t0 + 0.00032334 * s1_t0 - 1.8334e-5 * s1_t1);
         let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d;
         let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_1 * ldl_yv0_1;
         let ldl_xv0_3 = ldl_r3 * ldl_yv0_3;

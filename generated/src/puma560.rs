@@ -509,44 +509,44 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -562,12 +562,12 @@ pub mod f64 {
         let cr_link6_0_link1_ny = s_q2 * cr_link6_0_link2_nx
             + c_q2 * cr_link6_0_link2_ny;
         // outputs
-        let s21_t0 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let s21_t1 = -cr_link4_0_link3_ny;
-        let s21_t2 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s21_t3 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s21_t4 = -cr_link6_0_link3_ny;
-        let s21_t5 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s8_t0 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
+        let s8_t1 = -cr_link4_0_link3_ny;
+        let s8_t2 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
+        let s8_t3 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s8_t4 = -cr_link6_0_link3_ny;
+        let s8_t5 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         [
             [
                 cr_link1_iyy + 0.784029968642,
@@ -580,32 +580,32 @@ pub mod f64 {
             [
                 cr_link2_0_link1_ny,
                 cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845,
-                s21_t0,
-                s21_t2,
-                s21_t3,
+                s8_t0,
+                s8_t2,
+                s8_t3,
                 cr_link6_0_link2_nz,
             ],
             [
                 cr_link3_0_link1_ny,
-                s21_t0,
+                s8_t0,
                 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938,
-                s21_t1,
-                s21_t5,
-                s21_t4,
+                s8_t1,
+                s8_t5,
+                s8_t4,
             ],
             [
                 cr_link4_0_link1_ny,
-                s21_t2,
-                s21_t1,
+                s8_t2,
+                s8_t1,
                 cr_link4_iyy + 0.19079062612368,
                 0.0,
                 cr_link6_0_link4_ny,
             ],
-            [cr_link5_0_link1_ny, s21_t3, s21_t5, 0.0, 0.171348451657, 0.0],
+            [cr_link5_0_link1_ny, s8_t3, s8_t5, 0.0, 0.171348451657, 0.0],
             [
                 cr_link6_0_link1_ny,
                 cr_link6_0_link2_nz,
-                s21_t4,
+                s8_t4,
                 cr_link6_0_link4_ny,
                 0.0,
                 0.194104505668,
@@ -680,14 +680,14 @@ pub mod f64 {
             + q3_d * cq_link3_wy;
         let cq_link3_dwy = c_q3 * cq_link2_dwy - s_q3 * cq_link2_dwx
             - q3_d * cq_link3_wx;
-        let s4_t0 = q2_d * cq_link2_wx;
-        let s4_t1 = -cq_link2_wy * cq_link2_wy;
-        let cq_link3_ux = 0.4318 * (s4_t1 - q2_d * q2_d)
-            + 0.15005 * (s4_t0 + cq_link2_dwy);
+        let s0_t0 = q2_d * cq_link2_wx;
+        let s0_t1 = -cq_link2_wy * cq_link2_wy;
+        let cq_link3_ux = 0.4318 * (s0_t1 - q2_d * q2_d)
+            + 0.15005 * (s0_t0 + cq_link2_dwy);
         let cq_link3_uy = 0.4318 * cq_link2_wx * cq_link2_wy
             + 0.15005 * (q2_d * cq_link2_wy - cq_link2_dwx);
-        let cq_link3_uz = 0.15005 * (s4_t1 - cq_link2_wx * cq_link2_wx)
-            + 0.4318 * (s4_t0 - cq_link2_dwy);
+        let cq_link3_uz = 0.15005 * (s0_t1 - cq_link2_wx * cq_link2_wx)
+            + 0.4318 * (s0_t0 - cq_link2_dwy);
         let cq_link3_ax = c_q3 * cq_link3_ux + s_q3 * cq_link3_uy;
         let cq_link3_ay = c_q3 * cq_link3_uy - s_q3 * cq_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -696,12 +696,12 @@ pub mod f64 {
         let cq_link4_wz = q4_d + cq_link3_wy;
         let cq_link4_dwx = c_q4 * cq_link3_dwx + q4_d * cq_link4_wy;
         let cq_link4_dwy = -s_q4 * cq_link3_dwx - q4_d * cq_link4_wx;
-        let s8_t0 = cq_link3_wx * cq_link3_wy;
-        let s8_t1 = -cq_link3_wz * cq_link3_wz;
-        let cq_link4_ux = cq_link3_ax + 0.0203 * (s8_t1 - cq_link3_wy * cq_link3_wy)
-            + 0.4318 * s8_t0;
-        let cq_link4_uy = cq_link3_ay + 0.4318 * (s8_t1 - cq_link3_wx * cq_link3_wx)
-            + 0.0203 * s8_t0;
+        let s1_t0 = cq_link3_wx * cq_link3_wy;
+        let s1_t1 = -cq_link3_wz * cq_link3_wz;
+        let cq_link4_ux = cq_link3_ax + 0.0203 * (s1_t1 - cq_link3_wy * cq_link3_wy)
+            + 0.4318 * s1_t0;
+        let cq_link4_uy = cq_link3_ay + 0.4318 * (s1_t1 - cq_link3_wx * cq_link3_wx)
+            + 0.0203 * s1_t0;
         let cq_link4_uz = cq_link3_uz
             + 0.4318 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.0203 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -755,10 +755,10 @@ pub mod f64 {
         let cq_link3_iwx = 0.3251198455 * cq_link3_wx - 0.011273199 * cq_link3_wy;
         let cq_link3_iwy = -0.011273199 * cq_link3_wx - 0.0047376 * cq_link3_wz;
         let cq_link3_iwz = 0.3586500705 * cq_link3_wz - 0.0047376 * cq_link3_wy;
-        let cq_link3_fx = cq_link4_rfx + 0.025375 * (s8_t1 - cq_link3_wy * cq_link3_wy)
-            + 0.89133 * s8_t0;
-        let cq_link3_fy = cq_link5_rfz + 0.89133 * (s8_t1 - cq_link3_wx * cq_link3_wx)
-            + 0.025375 * s8_t0;
+        let cq_link3_fx = cq_link4_rfx + 0.025375 * (s1_t1 - cq_link3_wy * cq_link3_wy)
+            + 0.89133 * s1_t0;
+        let cq_link3_fy = cq_link5_rfz + 0.89133 * (s1_t1 - cq_link3_wx * cq_link3_wx)
+            + 0.025375 * s1_t0;
         let cq_link3_fz = cq_link4_rfz
             + 0.89133 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.025375 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -861,22 +861,22 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s3_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * s6_t0;
-        let cr_link3_0_link2_fx = s6_t0;
+            + 0.15005 * s3_t0;
+        let cr_link3_0_link2_fx = s3_t0;
         let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
             - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s4_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s4_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s4_t0;
         let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
@@ -885,14 +885,14 @@ pub mod f64 {
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s5_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s5_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s5_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
-        let cr_link5_0_link2_fx = s14_t0;
-        let cr_link5_0_link2_fy = s14_t1;
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s5_t0;
+        let cr_link5_0_link2_fx = s5_t0;
+        let cr_link5_0_link2_fy = s5_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
             + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -913,40 +913,40 @@ pub mod f64 {
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
         // dd2_: derivatives along q3
-        let s21_t0 = s_q3 * s2_t2;
-        let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
-        let s21_t2 = cr_link3_izz + s2_t7;
-        let s21_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s21_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let dd2_cr_link2_hx = s21_t3 - 0.122815 * s_q3;
+        let s6_t0 = s_q3 * s2_t2;
+        let s6_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
+        let s6_t2 = cr_link3_izz + s2_t7;
+        let s6_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s6_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let dd2_cr_link2_hx = s6_t3 - 0.122815 * s_q3;
         let dd2_cr_link2_hy = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3;
-        let dd2_cr_link2_ixx = 0.0406 * s21_t0 - c_q3 * (s21_t4 + 0.0406 * s21_t3)
-            - 2.0 * s21_t1;
+        let dd2_cr_link2_ixx = 0.0406 * s6_t0 - c_q3 * (s6_t4 + 0.0406 * s6_t3)
+            - 2.0 * s6_t1;
         let dd2_cr_link2_ixy = s_q3
-            * (0.0203 * (s2_t3 - s21_t3) - 4.0 * c_q3 * cr_link3_ixz)
-            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s21_t2 - s2_t0 * s21_t2;
+            * (0.0203 * (s2_t3 - s6_t3) - 4.0 * c_q3 * cr_link3_ixz)
+            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s6_t2 - s2_t0 * s6_t2;
         let dd2_cr_link2_ixz = c_q3 * s2_t6 - s_q3 * s2_t5;
-        let dd2_cr_link2_iyy = c_q3 * (s21_t4 - 0.0406 * s2_t3) + 2.0 * s21_t1
-            - 0.0406 * s21_t0;
+        let dd2_cr_link2_iyy = c_q3 * (s6_t4 - 0.0406 * s2_t3) + 2.0 * s6_t1
+            - 0.0406 * s6_t0;
         let dd2_cr_link2_iyz = c_q3 * s2_t5 + s_q3 * s2_t6;
-        let s22_t0 = s_q2 * s_q2;
-        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
-            + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
+        let s7_t0 = s_q2 * s_q2;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd2_cr_link2_hx
+            + s7_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
         let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
         let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s6_t0;
+            - 0.15005 * s3_t0;
         let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
             + s_q2 * dd2_cr_link3_0_link2_nx;
         let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s4_t0;
         let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
             + s_q2 * dd2_cr_link4_0_link2_nx;
         let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
         let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
-            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s5_t0;
         let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
             + s_q2 * dd2_cr_link5_0_link2_nx;
         let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
@@ -955,34 +955,34 @@ pub mod f64 {
         let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
             + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s33_t0 = 0.00273818 - cr_link4_ixx;
-        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s8_t0 = 0.00273818 - cr_link4_ixx;
+        let s8_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s33_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
+        let dd3_cr_link3_ixx = -s8_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s8_t0 - c_q4 * c_q4 * s8_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s33_t1;
+        let dd3_cr_link3_iyy = s8_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s9_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s9_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s9_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s9_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s9_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s9_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
-        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
-        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
-        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
-            + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
+            - c_q3 * s_q3 * (s9_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s9_t3;
+        let dd3_cr_link2_iyy = s9_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s9_t2;
+        let dd3_cr_link2_iyz = s_q3 * s9_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s9_t1;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd3_cr_link2_hx
+            + s7_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
@@ -991,17 +991,17 @@ pub mod f64 {
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
+        let s10_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s10_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s10_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
         let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
         let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
-        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let s11_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s11_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s11_t0;
         let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
         let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
         let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
@@ -1011,9 +1011,9 @@ pub mod f64 {
             + 0.4318 * dd3_cr_link4_0_link2_fy;
         let dd3_cr_link5_0_link3_nx = -c_q4
             * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
-        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let s12_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s12_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s12_t0;
         let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
         let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
         let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
@@ -1029,33 +1029,33 @@ pub mod f64 {
         // dd4_: derivatives along q5
         let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let s50_t0 = 0.8636 * cr_link4_hx;
-        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
+        let s13_t0 = 0.8636 * cr_link4_hx;
+        let s13_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s13_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
-        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
-        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
-        let s51_t0 = s2_t0 - s2_t1;
-        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
-        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
-        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+        let dd4_cr_link3_ixz = -c_q4 * s13_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s13_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s13_t1;
+        let s14_t0 = s2_t0 - s2_t1;
+        let s14_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s14_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s14_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
             - 0.15005 * cr_link5_0_link3_fx;
-        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
-        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let s14_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s14_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
         let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
-            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
-            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
-        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
-            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
-        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s14_t1
+            - s2_t1 * dd4_cr_link4_ixx - s14_t5;
+        let dd4_cr_link2_ixy = s14_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s14_t0
+            - c_q3 * s_q3 * (s14_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s14_t3 + s_q3 * s14_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s14_t1
             + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
-            + s51_t5;
-        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
-        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + s14_t5;
+        let dd4_cr_link2_iyz = s_q3 * s14_t3 - c_q3 * s14_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s14_t2;
+        let dd4_cr_link1_iyy = s7_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s7_t0)
             + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
         let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
         let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
@@ -1064,27 +1064,27 @@ pub mod f64 {
         let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
         let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
+        let s15_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s56_t0;
+            - 0.15005 * s15_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
         let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s56_t0;
+        let dd4_cr_link3_0_link2_fy = s15_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
         let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
             + 0.4318 * dd4_cr_link3_0_link2_fy;
         let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
-        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
+        let s16_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s16_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s16_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
+        let s17_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s17_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s17_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
@@ -1094,15 +1094,15 @@ pub mod f64 {
             + 0.4318 * dd4_cr_link4_0_link2_fy;
         let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
         let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
-        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
+        let s18_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s18_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dd3_cr_link3_hx
             - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
         let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fy = s18_t0;
         let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
@@ -1118,153 +1118,153 @@ pub mod f64 {
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
         // outputs
-        let s68_t00 = q2_d + q3_d;
-        let s68_t01 = q1_d * dd1_cr_link1_iyy;
-        let s68_t02 = q1_d * dd2_cr_link1_iyy;
-        let s68_t03 = q4_d * dd2_cr_link4_0_link1_ny;
-        let s68_t04 = q5_d * dd2_cr_link5_0_link1_ny;
-        let s68_t05 = q6_d * dd2_cr_link6_0_link1_ny;
-        let s68_t06 = q1_d * dd3_cr_link1_iyy;
-        let s68_t07 = q2_d * dd3_cr_link2_0_link1_ny;
-        let s68_t08 = q3_d * dd3_cr_link3_0_link1_ny;
-        let s68_t09 = q5_d * dd3_cr_link5_0_link1_ny;
-        let s68_t10 = q6_d * dd3_cr_link6_0_link1_ny;
-        let s68_t11 = q1_d * dd4_cr_link1_iyy;
-        let s68_t12 = q2_d * dd4_cr_link2_0_link1_ny;
-        let s68_t13 = q3_d * dd4_cr_link3_0_link1_ny;
-        let s68_t14 = q4_d * dd4_cr_link4_0_link1_ny;
-        let s68_t15 = q6_d * dd4_cr_link6_0_link1_ny;
-        let s68_t16 = q6_d * dd3_cr_link6_0_link2_nz;
-        let s68_t17 = q6_d * dd4_cr_link6_0_link2_nz;
-        let s68_t18 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
-        let s68_t19 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s68_t20 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s68_t21 = q1_d * dd2_cr_link6_0_link1_ny;
-        let s68_t22 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s68_t23 = q1_d * dd3_cr_link6_0_link1_ny;
-        let s68_t24 = q1_d * dd4_cr_link6_0_link1_ny;
-        let s68_t25 = q3_d * cr_link3_0_link1_nx;
-        let s68_t26 = q4_d * cr_link4_0_link1_nx;
-        let s68_t27 = q5_d * cr_link5_0_link1_nx;
-        let s68_t28 = q6_d * cr_link6_0_link1_nx;
-        let s68_t29 = q2_d * dd2_cr_link1_iyz;
-        let s68_t30 = 0.5
+        let s19_t00 = q2_d + q3_d;
+        let s19_t01 = q1_d * dd1_cr_link1_iyy;
+        let s19_t02 = q1_d * dd2_cr_link1_iyy;
+        let s19_t03 = q4_d * dd2_cr_link4_0_link1_ny;
+        let s19_t04 = q5_d * dd2_cr_link5_0_link1_ny;
+        let s19_t05 = q6_d * dd2_cr_link6_0_link1_ny;
+        let s19_t06 = q1_d * dd3_cr_link1_iyy;
+        let s19_t07 = q2_d * dd3_cr_link2_0_link1_ny;
+        let s19_t08 = q3_d * dd3_cr_link3_0_link1_ny;
+        let s19_t09 = q5_d * dd3_cr_link5_0_link1_ny;
+        let s19_t10 = q6_d * dd3_cr_link6_0_link1_ny;
+        let s19_t11 = q1_d * dd4_cr_link1_iyy;
+        let s19_t12 = q2_d * dd4_cr_link2_0_link1_ny;
+        let s19_t13 = q3_d * dd4_cr_link3_0_link1_ny;
+        let s19_t14 = q4_d * dd4_cr_link4_0_link1_ny;
+        let s19_t15 = q6_d * dd4_cr_link6_0_link1_ny;
+        let s19_t16 = q6_d * dd3_cr_link6_0_link2_nz;
+        let s19_t17 = q6_d * dd4_cr_link6_0_link2_nz;
+        let s19_t18 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
+        let s19_t19 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s19_t20 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s19_t21 = q1_d * dd2_cr_link6_0_link1_ny;
+        let s19_t22 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s19_t23 = q1_d * dd3_cr_link6_0_link1_ny;
+        let s19_t24 = q1_d * dd4_cr_link6_0_link1_ny;
+        let s19_t25 = q3_d * cr_link3_0_link1_nx;
+        let s19_t26 = q4_d * cr_link4_0_link1_nx;
+        let s19_t27 = q5_d * cr_link5_0_link1_nx;
+        let s19_t28 = q6_d * cr_link6_0_link1_nx;
+        let s19_t29 = q2_d * dd2_cr_link1_iyz;
+        let s19_t30 = 0.5
             * (q3_d * dd2_cr_link6_0_link1_ny + q4_d * dd3_cr_link6_0_link1_ny
                 + q5_d * dd4_cr_link6_0_link1_ny + q2_d * cr_link6_0_link1_nx);
-        let s68_t31 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
-        let s68_t32 = q2_d * dd2_cr_link2_0_link1_nz;
-        let s68_t33 = q4_d * dd2_cr_link4_0_link1_nz;
-        let s68_t34 = q5_d * dd2_cr_link5_0_link1_nz;
-        let s68_t35 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
-        let s68_t36 = q2_d * dd3_cr_link2_0_link1_nz;
-        let s68_t37 = q3_d * dd3_cr_link3_0_link1_nz;
-        let s68_t38 = q5_d * dd3_cr_link5_0_link1_nz;
-        let s68_t39 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
-        let s68_t40 = q2_d * dd4_cr_link2_0_link1_nz;
-        let s68_t41 = q3_d * dd4_cr_link3_0_link1_nz;
-        let s68_t42 = q4_d * dd4_cr_link4_0_link1_nz;
-        let s68_t43 = q1_d * cr_link6_0_link1_nx;
-        let s68_t44 = q5_d * dd4_cr_link4_0_link2_nz;
-        let s68_t45 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
-        let s68_t46 = q3_d * dd3_cr_link3_0_link2_nz;
-        let s68_t47 = q5_d * dd3_cr_link5_0_link2_nz;
-        let s68_t48 = q4_d * dd3_cr_link5_0_link2_nz;
-        let s68_t49 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
-        let s68_t50 = q3_d * dd4_cr_link3_0_link2_nz;
-        let s68_t51 = q4_d * dd4_cr_link4_0_link2_nz;
-        let s68_t52 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
-        let s68_t53 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
-        let s68_t54 = q6_d * cr_link6_0_link4_nx;
-        let s68_t55 = q4_d * dd4_cr_link4_ixx;
-        let s68_t56 = q5_d * cr_link6_0_link4_nx;
-        let s68_t57 = q4_d * cr_link6_0_link4_nx;
-        let s68_t58 = 2.0 * q3_d;
-        let s68_t59 = 2.0 * q4_d;
-        let s68_t60 = 2.0 * q5_d;
-        let s68_t61 = -s68_t16;
-        let s68_t62 = -s68_t17;
-        let s68_t63 = q3_d * dd2_cr_link1_iyz
+        let s19_t31 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s19_t32 = q2_d * dd2_cr_link2_0_link1_nz;
+        let s19_t33 = q4_d * dd2_cr_link4_0_link1_nz;
+        let s19_t34 = q5_d * dd2_cr_link5_0_link1_nz;
+        let s19_t35 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s19_t36 = q2_d * dd3_cr_link2_0_link1_nz;
+        let s19_t37 = q3_d * dd3_cr_link3_0_link1_nz;
+        let s19_t38 = q5_d * dd3_cr_link5_0_link1_nz;
+        let s19_t39 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s19_t40 = q2_d * dd4_cr_link2_0_link1_nz;
+        let s19_t41 = q3_d * dd4_cr_link3_0_link1_nz;
+        let s19_t42 = q4_d * dd4_cr_link4_0_link1_nz;
+        let s19_t43 = q1_d * cr_link6_0_link1_nx;
+        let s19_t44 = q5_d * dd4_cr_link4_0_link2_nz;
+        let s19_t45 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s19_t46 = q3_d * dd3_cr_link3_0_link2_nz;
+        let s19_t47 = q5_d * dd3_cr_link5_0_link2_nz;
+        let s19_t48 = q4_d * dd3_cr_link5_0_link2_nz;
+        let s19_t49 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s19_t50 = q3_d * dd4_cr_link3_0_link2_nz;
+        let s19_t51 = q4_d * dd4_cr_link4_0_link2_nz;
+        let s19_t52 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s19_t53 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s19_t54 = q6_d * cr_link6_0_link4_nx;
+        let s19_t55 = q4_d * dd4_cr_link4_ixx;
+        let s19_t56 = q5_d * cr_link6_0_link4_nx;
+        let s19_t57 = q4_d * cr_link6_0_link4_nx;
+        let s19_t58 = 2.0 * q3_d;
+        let s19_t59 = 2.0 * q4_d;
+        let s19_t60 = 2.0 * q5_d;
+        let s19_t61 = -s19_t16;
+        let s19_t62 = -s19_t17;
+        let s19_t63 = q3_d * dd2_cr_link1_iyz
             + (q4_d * dd3_cr_link2_0_link1_ny + q5_d * dd4_cr_link2_0_link1_ny);
-        let s68_t64 = q2_d * cr_link3_0_link1_nx
+        let s19_t64 = q2_d * cr_link3_0_link1_nx
             + (q4_d * dd3_cr_link3_0_link1_ny + q5_d * dd4_cr_link3_0_link1_ny);
-        let s68_t65 = q2_d * cr_link4_0_link1_nx
+        let s19_t65 = q2_d * cr_link4_0_link1_nx
             + (q3_d * dd2_cr_link4_0_link1_ny + q5_d * dd4_cr_link4_0_link1_ny);
-        let s68_t66 = q2_d * cr_link5_0_link1_nx
+        let s19_t66 = q2_d * cr_link5_0_link1_nx
             + (q3_d * dd2_cr_link5_0_link1_ny + q4_d * dd3_cr_link5_0_link1_ny);
-        let s68_t67 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
-        let s68_t68 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
-        let s68_t69 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
-        let s68_t70 = s68_t00 * dd3_cr_link6_0_link2_nz;
-        let s68_t71 = s68_t00 * dd4_cr_link6_0_link2_nz;
+        let s19_t67 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
+        let s19_t68 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
+        let s19_t69 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
+        let s19_t70 = s19_t00 * dd3_cr_link6_0_link2_nz;
+        let s19_t71 = s19_t00 * dd4_cr_link6_0_link2_nz;
         [
             [
                 0.5
                     * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
                         + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
                 0.5
-                    * (s68_t01 + s68_t25 + s68_t26 + s68_t27 + s68_t28
-                        + 2.0 * q2_d * cr_link2_0_link1_nx + s68_t63),
+                    * (s19_t01 + s19_t25 + s19_t26 + s19_t27 + s19_t28
+                        + 2.0 * q2_d * cr_link2_0_link1_nx + s19_t63),
                 0.5
-                    * (s68_t02 + s68_t03 + s68_t04 + s68_t05 + s68_t29
-                        + dd2_cr_link3_0_link1_ny * s68_t58 + s68_t64),
+                    * (s19_t02 + s19_t03 + s19_t04 + s19_t05 + s19_t29
+                        + dd2_cr_link3_0_link1_ny * s19_t58 + s19_t64),
                 0.5
-                    * (s68_t06 + s68_t07 + s68_t08 + s68_t09 + s68_t10
-                        + dd3_cr_link4_0_link1_ny * s68_t59 + s68_t65),
+                    * (s19_t06 + s19_t07 + s19_t08 + s19_t09 + s19_t10
+                        + dd3_cr_link4_0_link1_ny * s19_t59 + s19_t65),
                 0.5
-                    * (s68_t11 + s68_t12 + s68_t13 + s68_t14 + s68_t15
-                        + dd4_cr_link5_0_link1_ny * s68_t60 + s68_t66),
-                s68_t30,
+                    * (s19_t11 + s19_t12 + s19_t13 + s19_t14 + s19_t15
+                        + dd4_cr_link5_0_link1_ny * s19_t60 + s19_t66),
+                s19_t30,
             ],
             [
-                0.5 * (s68_t63 - s68_t01 - s68_t28 - s68_t27 - s68_t26 - s68_t25),
+                0.5 * (s19_t63 - s19_t01 - s19_t28 - s19_t27 - s19_t26 - s19_t25),
                 0.5
                     * (q3_d * dd2_cr_link2_0_link1_nz + q4_d * dd3_cr_link2_0_link1_nz
                         + q5_d * dd4_cr_link2_0_link1_nz),
                 0.5
-                    * (s68_t31 + s68_t32 + s68_t33 + s68_t34
-                        + dd2_cr_link3_0_link1_nz * s68_t58 + s68_t67),
+                    * (s19_t31 + s19_t32 + s19_t33 + s19_t34
+                        + dd2_cr_link3_0_link1_nz * s19_t58 + s19_t67),
                 0.5
-                    * (s68_t16 + s68_t35 + s68_t36 + s68_t37 + s68_t38
-                        + dd3_cr_link4_0_link1_nz * s68_t59 + s68_t68),
+                    * (s19_t16 + s19_t35 + s19_t36 + s19_t37 + s19_t38
+                        + dd3_cr_link4_0_link1_nz * s19_t59 + s19_t68),
                 0.5
-                    * (s68_t17 + s68_t39 + s68_t40 + s68_t41 + s68_t42
-                        + dd4_cr_link5_0_link1_nz * s68_t60 + s68_t69),
-                0.5 * (s68_t18 - s68_t43),
+                    * (s19_t17 + s19_t39 + s19_t40 + s19_t41 + s19_t42
+                        + dd4_cr_link5_0_link1_nz * s19_t60 + s19_t69),
+                0.5 * (s19_t18 - s19_t43),
             ],
             [
-                0.5 * (s68_t64 - s68_t05 - s68_t04 - s68_t03 - s68_t02 - s68_t29),
-                0.5 * (s68_t67 - s68_t34 - s68_t33 - s68_t32 - s68_t31),
+                0.5 * (s19_t64 - s19_t05 - s19_t04 - s19_t03 - s19_t02 - s19_t29),
+                0.5 * (s19_t67 - s19_t34 - s19_t33 - s19_t32 - s19_t31),
                 0.5 * (q4_d * dd3_cr_link3_0_link2_nz + q5_d * dd4_cr_link3_0_link2_nz),
                 0.5
-                    * (s68_t16 + s68_t19 + s68_t44 + s68_t45 + s68_t46 + s68_t47
-                        + dd3_cr_link4_0_link2_nz * s68_t59),
+                    * (s19_t16 + s19_t19 + s19_t44 + s19_t45 + s19_t46 + s19_t47
+                        + dd3_cr_link4_0_link2_nz * s19_t59),
                 0.5
-                    * (s68_t17 + s68_t20 + s68_t48 + s68_t49 + s68_t50 + s68_t51
-                        + dd4_cr_link5_0_link2_nz * s68_t60),
-                0.5 * (s68_t18 - s68_t21),
+                    * (s19_t17 + s19_t20 + s19_t48 + s19_t49 + s19_t50 + s19_t51
+                        + dd4_cr_link5_0_link2_nz * s19_t60),
+                0.5 * (s19_t18 - s19_t21),
             ],
             [
-                0.5 * (s68_t65 - s68_t10 - s68_t09 - s68_t08 - s68_t07 - s68_t06),
-                0.5 * (s68_t61 - s68_t38 - s68_t37 - s68_t36 - s68_t35 + s68_t68),
-                0.5 * (s68_t44 + s68_t61 - s68_t19 - s68_t47 - s68_t46 - s68_t45),
+                0.5 * (s19_t65 - s19_t10 - s19_t09 - s19_t08 - s19_t07 - s19_t06),
+                0.5 * (s19_t61 - s19_t38 - s19_t37 - s19_t36 - s19_t35 + s19_t68),
+                0.5 * (s19_t44 + s19_t61 - s19_t19 - s19_t47 - s19_t46 - s19_t45),
                 -0.5 * q5_d * dd4_cr_link4_ixx,
-                0.5 * (s68_t22 + s68_t52 + s68_t53 + s68_t54 - s68_t55),
-                0.5 * (s68_t56 - s68_t23 - s68_t70),
+                0.5 * (s19_t22 + s19_t52 + s19_t53 + s19_t54 - s19_t55),
+                0.5 * (s19_t56 - s19_t23 - s19_t70),
             ],
             [
-                0.5 * (s68_t66 - s68_t15 - s68_t14 - s68_t13 - s68_t12 - s68_t11),
-                0.5 * (s68_t62 - s68_t42 - s68_t41 - s68_t40 - s68_t39 + s68_t69),
-                0.5 * (s68_t48 + s68_t62 - s68_t20 - s68_t51 - s68_t50 - s68_t49),
-                0.5 * (s68_t55 - s68_t22 - s68_t54 - s68_t53 - s68_t52),
+                0.5 * (s19_t66 - s19_t15 - s19_t14 - s19_t13 - s19_t12 - s19_t11),
+                0.5 * (s19_t62 - s19_t42 - s19_t41 - s19_t40 - s19_t39 + s19_t69),
+                0.5 * (s19_t48 + s19_t62 - s19_t20 - s19_t51 - s19_t50 - s19_t49),
+                0.5 * (s19_t55 - s19_t22 - s19_t54 - s19_t53 - s19_t52),
                 0.0,
-                0.5 * (-s68_t24 - s68_t57 - s68_t71),
+                0.5 * (-s19_t24 - s19_t57 - s19_t71),
             ],
             [
-                s68_t30,
-                0.5 * (s68_t18 + s68_t43),
-                0.5 * (s68_t18 + s68_t21),
-                0.5 * (s68_t23 + s68_t56 + s68_t70),
-                0.5 * (s68_t24 + s68_t57 + s68_t71),
+                s19_t30,
+                0.5 * (s19_t18 + s19_t43),
+                0.5 * (s19_t18 + s19_t21),
+                0.5 * (s19_t23 + s19_t56 + s19_t70),
+                0.5 * (s19_t24 + s19_t57 + s19_t71),
                 0.0,
             ],
         ]
@@ -1335,22 +1335,22 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s3_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * s6_t0;
-        let cr_link3_0_link2_fx = s6_t0;
+            + 0.15005 * s3_t0;
+        let cr_link3_0_link2_fx = s3_t0;
         let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
             - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s4_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s4_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s4_t0;
         let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
@@ -1359,14 +1359,14 @@ pub mod f64 {
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s5_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s5_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s5_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
-        let cr_link5_0_link2_fx = s14_t0;
-        let cr_link5_0_link2_fy = s14_t1;
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s5_t0;
+        let cr_link5_0_link2_fx = s5_t0;
+        let cr_link5_0_link2_fy = s5_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
             + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -1387,40 +1387,40 @@ pub mod f64 {
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
         // dd2_: derivatives along q3
-        let s21_t0 = s_q3 * s2_t2;
-        let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
-        let s21_t2 = cr_link3_izz + s2_t7;
-        let s21_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s21_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let dd2_cr_link2_hx = s21_t3 - 0.122815 * s_q3;
+        let s6_t0 = s_q3 * s2_t2;
+        let s6_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
+        let s6_t2 = cr_link3_izz + s2_t7;
+        let s6_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s6_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let dd2_cr_link2_hx = s6_t3 - 0.122815 * s_q3;
         let dd2_cr_link2_hy = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3;
-        let dd2_cr_link2_ixx = 0.0406 * s21_t0 - c_q3 * (s21_t4 + 0.0406 * s21_t3)
-            - 2.0 * s21_t1;
+        let dd2_cr_link2_ixx = 0.0406 * s6_t0 - c_q3 * (s6_t4 + 0.0406 * s6_t3)
+            - 2.0 * s6_t1;
         let dd2_cr_link2_ixy = s_q3
-            * (0.0203 * (s2_t3 - s21_t3) - 4.0 * c_q3 * cr_link3_ixz)
-            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s21_t2 - s2_t0 * s21_t2;
+            * (0.0203 * (s2_t3 - s6_t3) - 4.0 * c_q3 * cr_link3_ixz)
+            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s6_t2 - s2_t0 * s6_t2;
         let dd2_cr_link2_ixz = c_q3 * s2_t6 - s_q3 * s2_t5;
-        let dd2_cr_link2_iyy = c_q3 * (s21_t4 - 0.0406 * s2_t3) + 2.0 * s21_t1
-            - 0.0406 * s21_t0;
+        let dd2_cr_link2_iyy = c_q3 * (s6_t4 - 0.0406 * s2_t3) + 2.0 * s6_t1
+            - 0.0406 * s6_t0;
         let dd2_cr_link2_iyz = c_q3 * s2_t5 + s_q3 * s2_t6;
-        let s22_t0 = s_q2 * s_q2;
-        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
-            + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
+        let s7_t0 = s_q2 * s_q2;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd2_cr_link2_hx
+            + s7_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
         let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
         let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s6_t0;
+            - 0.15005 * s3_t0;
         let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
             + s_q2 * dd2_cr_link3_0_link2_nx;
         let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s4_t0;
         let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
             + s_q2 * dd2_cr_link4_0_link2_nx;
         let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
         let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
-            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s5_t0;
         let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
             + s_q2 * dd2_cr_link5_0_link2_nx;
         let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
@@ -1429,34 +1429,34 @@ pub mod f64 {
         let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
             + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s33_t0 = 0.00273818 - cr_link4_ixx;
-        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s8_t0 = 0.00273818 - cr_link4_ixx;
+        let s8_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s33_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
+        let dd3_cr_link3_ixx = -s8_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s8_t0 - c_q4 * c_q4 * s8_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s33_t1;
+        let dd3_cr_link3_iyy = s8_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s9_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s9_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s9_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s9_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s9_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s9_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
-        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
-        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
-        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
-            + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
+            - c_q3 * s_q3 * (s9_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s9_t3;
+        let dd3_cr_link2_iyy = s9_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s9_t2;
+        let dd3_cr_link2_iyz = s_q3 * s9_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s9_t1;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd3_cr_link2_hx
+            + s7_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
@@ -1465,17 +1465,17 @@ pub mod f64 {
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
+        let s10_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s10_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s10_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
         let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
         let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
-        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let s11_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s11_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s11_t0;
         let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
         let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
         let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
@@ -1485,9 +1485,9 @@ pub mod f64 {
             + 0.4318 * dd3_cr_link4_0_link2_fy;
         let dd3_cr_link5_0_link3_nx = -c_q4
             * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
-        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let s12_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s12_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s12_t0;
         let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
         let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
         let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
@@ -1503,33 +1503,33 @@ pub mod f64 {
         // dd4_: derivatives along q5
         let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let s50_t0 = 0.8636 * cr_link4_hx;
-        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
+        let s13_t0 = 0.8636 * cr_link4_hx;
+        let s13_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s13_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
-        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
-        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
-        let s51_t0 = s2_t0 - s2_t1;
-        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
-        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
-        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+        let dd4_cr_link3_ixz = -c_q4 * s13_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s13_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s13_t1;
+        let s14_t0 = s2_t0 - s2_t1;
+        let s14_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s14_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s14_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
             - 0.15005 * cr_link5_0_link3_fx;
-        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
-        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let s14_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s14_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
         let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
-            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
-            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
-        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
-            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
-        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s14_t1
+            - s2_t1 * dd4_cr_link4_ixx - s14_t5;
+        let dd4_cr_link2_ixy = s14_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s14_t0
+            - c_q3 * s_q3 * (s14_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s14_t3 + s_q3 * s14_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s14_t1
             + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
-            + s51_t5;
-        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
-        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + s14_t5;
+        let dd4_cr_link2_iyz = s_q3 * s14_t3 - c_q3 * s14_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s14_t2;
+        let dd4_cr_link1_iyy = s7_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s7_t0)
             + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
         let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
         let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
@@ -1538,27 +1538,27 @@ pub mod f64 {
         let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
         let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
+        let s15_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s56_t0;
+            - 0.15005 * s15_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
         let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s56_t0;
+        let dd4_cr_link3_0_link2_fy = s15_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
         let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
             + 0.4318 * dd4_cr_link3_0_link2_fy;
         let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
-        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
+        let s16_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s16_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s16_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
+        let s17_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s17_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s17_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
@@ -1568,15 +1568,15 @@ pub mod f64 {
             + 0.4318 * dd4_cr_link4_0_link2_fy;
         let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
         let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
-        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
+        let s18_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s18_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dd3_cr_link3_hx
             - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
         let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fy = s18_t0;
         let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
@@ -1592,60 +1592,60 @@ pub mod f64 {
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
         // outputs
-        let s68_t00 = 0.5 * dd1_cr_link1_iyy;
-        let s68_t01 = 0.5 * dd2_cr_link1_iyy;
-        let s68_t02 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
-        let s68_t03 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
-        let s68_t04 = 0.5 * dd2_cr_link6_0_link1_ny;
-        let s68_t05 = 0.5 * dd3_cr_link1_iyy;
-        let s68_t06 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s68_t07 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
-        let s68_t08 = 0.5 * dd3_cr_link6_0_link1_ny;
-        let s68_t09 = 0.5 * dd4_cr_link1_iyy;
-        let s68_t10 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s68_t11 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s68_t12 = 0.5 * dd4_cr_link6_0_link1_ny;
-        let s68_t13 = -0.5 * dd2_cr_link6_0_link1_ny;
-        let s68_t14 = -0.5 * dd3_cr_link6_0_link1_ny;
-        let s68_t15 = -0.5 * dd4_cr_link6_0_link1_ny;
-        let s68_t16 = 0.5 * dd3_cr_link6_0_link2_nz;
-        let s68_t17 = 0.5 * dd4_cr_link6_0_link2_nz;
-        let s68_t18 = -0.5 * dd3_cr_link6_0_link2_nz;
-        let s68_t19 = -0.5 * dd4_cr_link6_0_link2_nz;
-        let s68_t20 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
-        let s68_t21 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
-        let s68_t22 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
-        let s68_t23 = 0.5 * (cr_link3_0_link1_nx - dd2_cr_link1_iyz);
-        let s68_t24 = 0.5 * (cr_link4_0_link1_nx - dd3_cr_link2_0_link1_ny);
-        let s68_t25 = 0.5 * (cr_link5_0_link1_nx - dd4_cr_link2_0_link1_ny);
-        let s68_t26 = 0.5 * cr_link6_0_link1_nx;
-        let s68_t27 = 0.5 * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
-        let s68_t28 = 0.5 * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
-        let s68_t29 = 0.5 * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
-        let s68_t30 = -0.5 * cr_link6_0_link1_nx;
-        let s68_t31 = 0.5 * (cr_link3_0_link1_nx + dd2_cr_link1_iyz);
-        let s68_t32 = 0.5 * dd2_cr_link2_0_link1_nz;
-        let s68_t33 = 0.5 * (dd2_cr_link4_0_link1_nz - dd3_cr_link3_0_link1_nz);
-        let s68_t34 = 0.5 * (dd2_cr_link5_0_link1_nz - dd4_cr_link3_0_link1_nz);
-        let s68_t35 = 0.5 * (cr_link4_0_link1_nx + dd3_cr_link2_0_link1_ny);
-        let s68_t36 = 0.5 * dd3_cr_link2_0_link1_nz;
-        let s68_t37 = 0.5 * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
-        let s68_t38 = 0.5 * (dd3_cr_link5_0_link1_nz - dd4_cr_link4_0_link1_nz);
-        let s68_t39 = 0.5 * (cr_link5_0_link1_nx + dd4_cr_link2_0_link1_ny);
-        let s68_t40 = 0.5 * dd4_cr_link2_0_link1_nz;
-        let s68_t41 = 0.5 * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
-        let s68_t42 = 0.5 * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
-        let s68_t43 = 0.5 * (dd2_cr_link4_0_link1_nz + dd3_cr_link3_0_link1_nz);
-        let s68_t44 = 0.5 * dd3_cr_link3_0_link2_nz;
-        let s68_t45 = 0.5 * (dd3_cr_link5_0_link2_nz - dd4_cr_link4_0_link2_nz);
-        let s68_t46 = 0.5 * (dd2_cr_link5_0_link1_nz + dd4_cr_link3_0_link1_nz);
-        let s68_t47 = 0.5 * dd4_cr_link3_0_link2_nz;
-        let s68_t48 = 0.5 * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
-        let s68_t49 = 0.5 * (dd3_cr_link5_0_link1_nz + dd4_cr_link4_0_link1_nz);
-        let s68_t50 = 0.5 * (dd3_cr_link5_0_link2_nz + dd4_cr_link4_0_link2_nz);
-        let s68_t51 = -0.5 * dd4_cr_link4_ixx;
-        let s68_t52 = 0.5 * cr_link6_0_link4_nx;
-        let s68_t53 = -0.5 * cr_link6_0_link4_nx;
+        let s19_t00 = 0.5 * dd1_cr_link1_iyy;
+        let s19_t01 = 0.5 * dd2_cr_link1_iyy;
+        let s19_t02 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
+        let s19_t03 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
+        let s19_t04 = 0.5 * dd2_cr_link6_0_link1_ny;
+        let s19_t05 = 0.5 * dd3_cr_link1_iyy;
+        let s19_t06 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s19_t07 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
+        let s19_t08 = 0.5 * dd3_cr_link6_0_link1_ny;
+        let s19_t09 = 0.5 * dd4_cr_link1_iyy;
+        let s19_t10 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s19_t11 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s19_t12 = 0.5 * dd4_cr_link6_0_link1_ny;
+        let s19_t13 = -0.5 * dd2_cr_link6_0_link1_ny;
+        let s19_t14 = -0.5 * dd3_cr_link6_0_link1_ny;
+        let s19_t15 = -0.5 * dd4_cr_link6_0_link1_ny;
+        let s19_t16 = 0.5 * dd3_cr_link6_0_link2_nz;
+        let s19_t17 = 0.5 * dd4_cr_link6_0_link2_nz;
+        let s19_t18 = -0.5 * dd3_cr_link6_0_link2_nz;
+        let s19_t19 = -0.5 * dd4_cr_link6_0_link2_nz;
+        let s19_t20 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
+        let s19_t21 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
+        let s19_t22 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
+        let s19_t23 = 0.5 * (cr_link3_0_link1_nx - dd2_cr_link1_iyz);
+        let s19_t24 = 0.5 * (cr_link4_0_link1_nx - dd3_cr_link2_0_link1_ny);
+        let s19_t25 = 0.5 * (cr_link5_0_link1_nx - dd4_cr_link2_0_link1_ny);
+        let s19_t26 = 0.5 * cr_link6_0_link1_nx;
+        let s19_t27 = 0.5 * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s19_t28 = 0.5 * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s19_t29 = 0.5 * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s19_t30 = -0.5 * cr_link6_0_link1_nx;
+        let s19_t31 = 0.5 * (cr_link3_0_link1_nx + dd2_cr_link1_iyz);
+        let s19_t32 = 0.5 * dd2_cr_link2_0_link1_nz;
+        let s19_t33 = 0.5 * (dd2_cr_link4_0_link1_nz - dd3_cr_link3_0_link1_nz);
+        let s19_t34 = 0.5 * (dd2_cr_link5_0_link1_nz - dd4_cr_link3_0_link1_nz);
+        let s19_t35 = 0.5 * (cr_link4_0_link1_nx + dd3_cr_link2_0_link1_ny);
+        let s19_t36 = 0.5 * dd3_cr_link2_0_link1_nz;
+        let s19_t37 = 0.5 * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s19_t38 = 0.5 * (dd3_cr_link5_0_link1_nz - dd4_cr_link4_0_link1_nz);
+        let s19_t39 = 0.5 * (cr_link5_0_link1_nx + dd4_cr_link2_0_link1_ny);
+        let s19_t40 = 0.5 * dd4_cr_link2_0_link1_nz;
+        let s19_t41 = 0.5 * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s19_t42 = 0.5 * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s19_t43 = 0.5 * (dd2_cr_link4_0_link1_nz + dd3_cr_link3_0_link1_nz);
+        let s19_t44 = 0.5 * dd3_cr_link3_0_link2_nz;
+        let s19_t45 = 0.5 * (dd3_cr_link5_0_link2_nz - dd4_cr_link4_0_link2_nz);
+        let s19_t46 = 0.5 * (dd2_cr_link5_0_link1_nz + dd4_cr_link3_0_link1_nz);
+        let s19_t47 = 0.5 * dd4_cr_link3_0_link2_nz;
+        let s19_t48 = 0.5 * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s19_t49 = 0.5 * (dd3_cr_link5_0_link1_nz + dd4_cr_link4_0_link1_nz);
+        let s19_t50 = 0.5 * (dd3_cr_link5_0_link2_nz + dd4_cr_link4_0_link2_nz);
+        let s19_t51 = -0.5 * dd4_cr_link4_ixx;
+        let s19_t52 = 0.5 * cr_link6_0_link4_nx;
+        let s19_t53 = -0.5 * cr_link6_0_link4_nx;
         [
             [
                 0.0,
@@ -1654,87 +1654,87 @@ pub mod f64 {
                 -0.5 * dd3_cr_link1_iyy,
                 -0.5 * dd4_cr_link1_iyy,
                 0.0,
-                s68_t00,
+                s19_t00,
                 0.0,
-                s68_t23,
-                s68_t24,
-                s68_t25,
-                s68_t26,
-                s68_t01,
-                s68_t27,
+                s19_t23,
+                s19_t24,
+                s19_t25,
+                s19_t26,
+                s19_t01,
+                s19_t27,
                 0.0,
-                s68_t02,
-                s68_t03,
-                s68_t04,
-                s68_t05,
-                s68_t28,
-                s68_t06,
+                s19_t02,
+                s19_t03,
+                s19_t04,
+                s19_t05,
+                s19_t28,
+                s19_t06,
                 0.0,
-                s68_t07,
-                s68_t08,
-                s68_t09,
-                s68_t29,
-                s68_t10,
-                s68_t11,
+                s19_t07,
+                s19_t08,
+                s19_t09,
+                s19_t29,
+                s19_t10,
+                s19_t11,
                 0.0,
-                s68_t12,
+                s19_t12,
                 0.0,
-                s68_t30,
-                s68_t13,
-                s68_t14,
-                s68_t15,
+                s19_t30,
+                s19_t13,
+                s19_t14,
+                s19_t15,
                 0.0,
             ],
             [
-                s68_t00,
+                s19_t00,
                 0.0,
-                s68_t23,
-                s68_t24,
-                s68_t25,
-                s68_t26,
+                s19_t23,
+                s19_t24,
+                s19_t25,
+                s19_t26,
                 cr_link2_0_link1_nx,
                 0.0,
                 -0.5 * dd2_cr_link2_0_link1_nz,
                 -0.5 * dd3_cr_link2_0_link1_nz,
                 -0.5 * dd4_cr_link2_0_link1_nz,
                 0.0,
-                s68_t31,
-                s68_t32,
+                s19_t31,
+                s19_t32,
                 0.0,
-                s68_t33,
-                s68_t34,
+                s19_t33,
+                s19_t34,
                 0.0,
-                s68_t35,
-                s68_t36,
-                s68_t37,
+                s19_t35,
+                s19_t36,
+                s19_t37,
                 0.0,
-                s68_t38,
-                s68_t16,
-                s68_t39,
-                s68_t40,
-                s68_t41,
-                s68_t42,
+                s19_t38,
+                s19_t16,
+                s19_t39,
+                s19_t40,
+                s19_t41,
+                s19_t42,
                 0.0,
-                s68_t17,
-                s68_t26,
+                s19_t17,
+                s19_t26,
                 0.0,
                 0.0,
-                s68_t18,
-                s68_t19,
+                s19_t18,
+                s19_t19,
                 0.0,
             ],
             [
-                s68_t01,
-                s68_t27,
+                s19_t01,
+                s19_t27,
                 0.0,
-                s68_t02,
-                s68_t03,
-                s68_t04,
-                s68_t31,
-                s68_t32,
+                s19_t02,
+                s19_t03,
+                s19_t04,
+                s19_t31,
+                s19_t32,
                 0.0,
-                s68_t33,
-                s68_t34,
+                s19_t33,
+                s19_t34,
                 0.0,
                 dd2_cr_link3_0_link1_ny,
                 dd2_cr_link3_0_link1_nz,
@@ -1742,130 +1742,130 @@ pub mod f64 {
                 -0.5 * dd3_cr_link3_0_link2_nz,
                 -0.5 * dd4_cr_link3_0_link2_nz,
                 0.0,
-                s68_t20,
-                s68_t43,
-                s68_t44,
+                s19_t20,
+                s19_t43,
+                s19_t44,
                 0.0,
-                s68_t45,
-                s68_t16,
-                s68_t21,
-                s68_t46,
-                s68_t47,
-                s68_t48,
+                s19_t45,
+                s19_t16,
+                s19_t21,
+                s19_t46,
+                s19_t47,
+                s19_t48,
                 0.0,
-                s68_t17,
-                s68_t04,
+                s19_t17,
+                s19_t04,
                 0.0,
                 0.0,
-                s68_t18,
-                s68_t19,
+                s19_t18,
+                s19_t19,
                 0.0,
             ],
             [
-                s68_t05,
-                s68_t28,
-                s68_t06,
+                s19_t05,
+                s19_t28,
+                s19_t06,
                 0.0,
-                s68_t07,
-                s68_t08,
-                s68_t35,
-                s68_t36,
-                s68_t37,
+                s19_t07,
+                s19_t08,
+                s19_t35,
+                s19_t36,
+                s19_t37,
                 0.0,
-                s68_t38,
-                s68_t16,
-                s68_t20,
-                s68_t43,
-                s68_t44,
+                s19_t38,
+                s19_t16,
+                s19_t20,
+                s19_t43,
+                s19_t44,
                 0.0,
-                s68_t45,
-                s68_t16,
+                s19_t45,
+                s19_t16,
                 dd3_cr_link4_0_link1_ny,
                 dd3_cr_link4_0_link1_nz,
                 dd3_cr_link4_0_link2_nz,
                 0.0,
                 0.5 * dd4_cr_link4_ixx,
                 0.0,
-                s68_t22,
-                s68_t49,
-                s68_t50,
-                s68_t51,
+                s19_t22,
+                s19_t49,
+                s19_t50,
+                s19_t51,
                 0.0,
-                s68_t52,
-                s68_t08,
-                s68_t16,
-                s68_t16,
+                s19_t52,
+                s19_t08,
+                s19_t16,
+                s19_t16,
                 0.0,
-                s68_t53,
+                s19_t53,
                 0.0,
             ],
             [
-                s68_t09,
-                s68_t29,
-                s68_t10,
-                s68_t11,
+                s19_t09,
+                s19_t29,
+                s19_t10,
+                s19_t11,
                 0.0,
-                s68_t12,
-                s68_t39,
-                s68_t40,
-                s68_t41,
-                s68_t42,
+                s19_t12,
+                s19_t39,
+                s19_t40,
+                s19_t41,
+                s19_t42,
                 0.0,
-                s68_t17,
-                s68_t21,
-                s68_t46,
-                s68_t47,
-                s68_t48,
+                s19_t17,
+                s19_t21,
+                s19_t46,
+                s19_t47,
+                s19_t48,
                 0.0,
-                s68_t17,
-                s68_t22,
-                s68_t49,
-                s68_t50,
-                s68_t51,
+                s19_t17,
+                s19_t22,
+                s19_t49,
+                s19_t50,
+                s19_t51,
                 0.0,
-                s68_t52,
+                s19_t52,
                 dd4_cr_link5_0_link1_ny,
                 dd4_cr_link5_0_link1_nz,
                 dd4_cr_link5_0_link2_nz,
                 0.0,
                 0.0,
                 0.0,
-                s68_t12,
-                s68_t17,
-                s68_t17,
-                s68_t52,
+                s19_t12,
+                s19_t17,
+                s19_t17,
+                s19_t52,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                s68_t30,
-                s68_t13,
-                s68_t14,
-                s68_t15,
+                s19_t30,
+                s19_t13,
+                s19_t14,
+                s19_t15,
                 0.0,
-                s68_t26,
-                0.0,
-                0.0,
-                s68_t18,
-                s68_t19,
-                0.0,
-                s68_t04,
+                s19_t26,
                 0.0,
                 0.0,
-                s68_t18,
-                s68_t19,
+                s19_t18,
+                s19_t19,
                 0.0,
-                s68_t08,
-                s68_t16,
-                s68_t16,
+                s19_t04,
                 0.0,
-                s68_t53,
                 0.0,
-                s68_t12,
-                s68_t17,
-                s68_t17,
-                s68_t52,
+                s19_t18,
+                s19_t19,
+                0.0,
+                s19_t08,
+                s19_t16,
+                s19_t16,
+                0.0,
+                s19_t53,
+                0.0,
+                s19_t12,
+                s19_t17,
+                s19_t17,
+                s19_t52,
                 0.0,
                 0.0,
                 0.0,
@@ -1915,14 +1915,14 @@ pub mod f64 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
         let id_link3_dwz = q2_dd + q3_dd;
-        let s5_t0 = q2_d * id_link2_wx;
-        let s5_t1 = -id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.4318 * (s5_t1 - q2_d * q2_d)
-            + 0.15005 * (s5_t0 + id_link2_dwy);
+        let s0_t0 = q2_d * id_link2_wx;
+        let s0_t1 = -id_link2_wy * id_link2_wy;
+        let id_link3_ux = id_link2_ax + 0.4318 * (s0_t1 - q2_d * q2_d)
+            + 0.15005 * (s0_t0 + id_link2_dwy);
         let id_link3_uy = id_link2_ay + 0.4318 * (q2_dd + id_link2_wx * id_link2_wy)
             + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.15005 * (s5_t1 - id_link2_wx * id_link2_wx)
-            + 0.4318 * (s5_t0 - id_link2_dwy);
+        let id_link3_uz = 0.15005 * (s0_t1 - id_link2_wx * id_link2_wx)
+            + 0.4318 * (s0_t0 - id_link2_dwy);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -1934,12 +1934,12 @@ pub mod f64 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * id_link4_wx;
         let id_link4_dwz = q4_dd + id_link3_dwy;
-        let s9_t0 = id_link3_wx * id_link3_wy;
-        let s9_t1 = -id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.0203 * (s9_t1 - id_link3_wy * id_link3_wy)
-            + 0.4318 * (s9_t0 - id_link3_dwz);
-        let id_link4_uy = id_link3_ay + 0.4318 * (s9_t1 - id_link3_wx * id_link3_wx)
-            + 0.0203 * (id_link3_dwz + s9_t0);
+        let s1_t0 = id_link3_wx * id_link3_wy;
+        let s1_t1 = -id_link3_wz * id_link3_wz;
+        let id_link4_ux = id_link3_ax + 0.0203 * (s1_t1 - id_link3_wy * id_link3_wy)
+            + 0.4318 * (s1_t0 - id_link3_dwz);
+        let id_link4_uy = id_link3_ay + 0.4318 * (s1_t1 - id_link3_wx * id_link3_wx)
+            + 0.0203 * (id_link3_dwz + s1_t0);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -1994,10 +1994,10 @@ pub mod f64 {
         let id_link3_iwx = 0.3251198455 * id_link3_wx - 0.011273199 * id_link3_wy;
         let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
         let id_link3_iwz = 0.3586500705 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.025375 * (s9_t1 - id_link3_wy * id_link3_wy)
-            + 0.89133 * (s9_t0 - id_link3_dwz);
-        let id_link3_fy = id_link5_rfz + 0.89133 * (s9_t1 - id_link3_wx * id_link3_wx)
-            + 0.025375 * (id_link3_dwz + s9_t0);
+        let id_link3_fx = id_link4_rfx + 0.025375 * (s1_t1 - id_link3_wy * id_link3_wy)
+            + 0.89133 * (s1_t0 - id_link3_dwz);
+        let id_link3_fy = id_link5_rfz + 0.89133 * (s1_t1 - id_link3_wx * id_link3_wx)
+            + 0.025375 * (id_link3_dwz + s1_t0);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -2081,14 +2081,14 @@ pub mod f64 {
             + q3_d * bi_link3_wy;
         let bi_link3_dwy = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let s5_t0 = q2_d * bi_link2_wx;
-        let s5_t1 = bi_link2_wy * bi_link2_wy;
-        let bi_link3_ux = bi_link2_ax + 0.15005 * (s5_t0 + bi_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s5_t1);
+        let s0_t0 = q2_d * bi_link2_wx;
+        let s0_t1 = bi_link2_wy * bi_link2_wy;
+        let bi_link3_ux = bi_link2_ax + 0.15005 * (s0_t0 + bi_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s0_t1);
         let bi_link3_uy = 0.4318 * bi_link2_wx * bi_link2_wy + bi_link2_ay
             + 0.15005 * (q2_d * bi_link2_wy - bi_link2_dwx);
-        let bi_link3_uz = 0.4318 * (s5_t0 - bi_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let bi_link3_uz = 0.4318 * (s0_t0 - bi_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -2097,12 +2097,12 @@ pub mod f64 {
         let bi_link4_wz = q4_d + bi_link3_wy;
         let bi_link4_dwx = c_q4 * bi_link3_dwx + q4_d * bi_link4_wy;
         let bi_link4_dwy = -s_q4 * bi_link3_dwx - q4_d * bi_link4_wx;
-        let s9_t0 = bi_link3_wx * bi_link3_wy;
-        let s9_t1 = bi_link3_wz * bi_link3_wz;
-        let bi_link4_ux = bi_link3_ax + 0.4318 * s9_t0
-            - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link4_uy = bi_link3_ay + 0.0203 * s9_t0
-            - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let s1_t0 = bi_link3_wx * bi_link3_wy;
+        let s1_t1 = bi_link3_wz * bi_link3_wz;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * s1_t0
+            - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link4_uy = bi_link3_ay + 0.0203 * s1_t0
+            - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link4_uz = bi_link3_uz
             + 0.4318 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -2156,10 +2156,10 @@ pub mod f64 {
         let bi_link3_iwx = 0.3251198455 * bi_link3_wx - 0.011273199 * bi_link3_wy;
         let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
         let bi_link3_iwz = 0.3586500705 * bi_link3_wz - 0.0047376 * bi_link3_wy;
-        let bi_link3_fx = bi_link4_rfx + 0.89133 * s9_t0
-            - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link3_fy = bi_link5_rfz + 0.025375 * s9_t0
-            - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let bi_link3_fx = bi_link4_rfx + 0.89133 * s1_t0
+            - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link3_fy = bi_link5_rfz + 0.025375 * s1_t0
+            - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link3_fz = bi_link4_rfz
             + 0.89133 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.025375 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -2193,51 +2193,51 @@ pub mod f64 {
             + 0.4318 * bi_link3_rfy;
         let bi_link1_nz = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny;
         // cr_: composite-rigid-body algorithm, D
-        let s29_t0 = c_q5 * c_q5;
-        let s29_t1 = s_q5 * s_q5;
+        let s2_t0 = c_q5 * c_q5;
+        let s2_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s29_t0 + 0.00034 * s29_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s2_t0 + 0.00034 * s2_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s29_t1 + 0.00034 * s29_t0 + 0.0013;
-        let s30_t0 = c_q4 * c_q4;
-        let s30_t1 = s_q4 * s_q4;
-        let s30_t2 = 0.8636 * cr_link4_hy;
-        let s30_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s2_t1 + 0.00034 * s2_t0 + 0.0013;
+        let s3_t0 = c_q4 * c_q4;
+        let s3_t1 = s_q4 * s_q4;
+        let s3_t2 = 0.8636 * cr_link4_hy;
+        let s3_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s30_t0 * cr_link4_ixx + 0.00273818 * s30_t1 + s30_t2
+        let cr_link3_ixx = s3_t0 * cr_link4_ixx + 0.00273818 * s3_t1 + s3_t2
             + 0.323538338;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s30_t3;
-        let cr_link3_iyy = s30_t1 * cr_link4_ixx + 0.00273818 * s30_t0 + s30_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s3_t3;
+        let cr_link3_iyy = s3_t1 * cr_link4_ixx + 0.00273818 * s3_t0 + s3_t2
             + 0.344562082;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s30_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s3_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s31_t00 = c_q3 * c_q3;
-        let s31_t01 = s_q3 * s_q3;
-        let s31_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s31_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s31_t04 = 0.0406 * cr_link3_hx;
-        let s31_t05 = s31_t04 - 0.3001 * cr_link3_hy;
-        let s31_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s4_t00 = c_q3 * c_q3;
+        let s4_t01 = s_q3 * s_q3;
+        let s4_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s4_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s4_t04 = 0.0406 * cr_link3_hx;
+        let s4_t05 = s4_t04 - 0.3001 * cr_link3_hy;
+        let s4_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839075;
-        let s31_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s31_t08 = 0.0024931445 - cr_link3_ixx;
-        let s31_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s31_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s31_t03 + 0.122815 * s_q3 + 0.1044;
+        let s4_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s4_t08 = 0.0024931445 - cr_link3_ixx;
+        let s4_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s4_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s4_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s31_t01 * cr_link3_izz + s31_t05 - s31_t00 * s31_t08
-            - c_q3 * (0.0406 * s31_t02 + s_q3 * s31_t09) + 1.169894059625;
-        let cr_link2_ixy = cr_link3_ixz * (s31_t00 - s31_t01) - 0.0203 * s_q3 * s31_t02
-            - c_q3 * (0.0203 * s31_t03 + s_q3 * (cr_link3_izz + s31_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s31_t06 + s_q3 * s31_t07 + 1.4401023;
-        let cr_link2_iyy = s31_t00 * cr_link3_izz + s31_t05 - s31_t01 * s31_t08
-            + s_q3 * (c_q3 * s31_t09 - 0.0406 * s31_t03) + 3.866165315625;
-        let cr_link2_iyz = s_q3 * s31_t06 - c_q3 * s31_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s31_t04 + 2.8450172005;
+        let cr_link2_ixx = s4_t01 * cr_link3_izz + s4_t05 - s4_t00 * s4_t08
+            - c_q3 * (0.0406 * s4_t02 + s_q3 * s4_t09) + 1.169894059625;
+        let cr_link2_ixy = cr_link3_ixz * (s4_t00 - s4_t01) - 0.0203 * s_q3 * s4_t02
+            - c_q3 * (0.0203 * s4_t03 + s_q3 * (cr_link3_izz + s4_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s4_t06 + s_q3 * s4_t07 + 1.4401023;
+        let cr_link2_iyy = s4_t00 * cr_link3_izz + s4_t05 - s4_t01 * s4_t08
+            + s_q3 * (c_q3 * s4_t09 - 0.0406 * s4_t03) + 3.866165315625;
+        let cr_link2_iyz = s_q3 * s4_t06 - c_q3 * s4_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s4_t04 + 2.8450172005;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -2252,26 +2252,26 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s36_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s5_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s36_t0;
+            - 0.15005 * s5_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s36_t0;
+        let cr_link3_0_link2_fy = s5_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s39_t0;
-        let cr_link4_0_link3_ny = s_q4 * s39_t0;
+        let s6_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s6_t0;
+        let cr_link4_0_link3_ny = s_q4 * s6_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s40_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s7_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s40_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s40_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s7_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s7_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -2279,19 +2279,19 @@ pub mod f64 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s43_t0;
-        let cr_link5_0_link3_ny = c_q4 * s43_t0;
+        let s8_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s8_t0;
+        let cr_link5_0_link3_ny = c_q4 * s8_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s9_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s9_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s44_t0;
+        let cr_link5_0_link2_fy = s9_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -2588,44 +2588,44 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -2652,14 +2652,14 @@ pub mod f64 {
             + q3_d * cq_link3_wy;
         let cq_link3_dwy = c_q3 * cq_link2_dwy - s_q3 * cq_link2_dwx
             - q3_d * cq_link3_wx;
-        let s25_t0 = q2_d * cq_link2_wx;
-        let s25_t1 = cq_link2_wy * cq_link2_wy;
-        let cq_link3_ux = 0.15005 * (s25_t0 + cq_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s25_t1);
+        let s8_t0 = q2_d * cq_link2_wx;
+        let s8_t1 = cq_link2_wy * cq_link2_wy;
+        let cq_link3_ux = 0.15005 * (s8_t0 + cq_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s8_t1);
         let cq_link3_uy = 0.4318 * cq_link2_wx * cq_link2_wy
             + 0.15005 * (q2_d * cq_link2_wy - cq_link2_dwx);
-        let cq_link3_uz = 0.4318 * (s25_t0 - cq_link2_dwy)
-            - 0.15005 * (s25_t1 + cq_link2_wx * cq_link2_wx);
+        let cq_link3_uz = 0.4318 * (s8_t0 - cq_link2_dwy)
+            - 0.15005 * (s8_t1 + cq_link2_wx * cq_link2_wx);
         let cq_link3_ax = c_q3 * cq_link3_ux + s_q3 * cq_link3_uy;
         let cq_link3_ay = c_q3 * cq_link3_uy - s_q3 * cq_link3_ux;
         let cq_link4_wx = c_q4 * cq_link3_wx - s_q4 * cq_link3_wz;
@@ -2667,12 +2667,12 @@ pub mod f64 {
         let cq_link4_wz = q4_d + cq_link3_wy;
         let cq_link4_dwx = c_q4 * cq_link3_dwx + q4_d * cq_link4_wy;
         let cq_link4_dwy = -s_q4 * cq_link3_dwx - q4_d * cq_link4_wx;
-        let s29_t0 = cq_link3_wx * cq_link3_wy;
-        let s29_t1 = cq_link3_wz * cq_link3_wz;
-        let cq_link4_ux = cq_link3_ax + 0.4318 * s29_t0
-            - 0.0203 * (cq_link3_wy * cq_link3_wy + s29_t1);
-        let cq_link4_uy = cq_link3_ay + 0.0203 * s29_t0
-            - 0.4318 * (s29_t1 + cq_link3_wx * cq_link3_wx);
+        let s9_t0 = cq_link3_wx * cq_link3_wy;
+        let s9_t1 = cq_link3_wz * cq_link3_wz;
+        let cq_link4_ux = cq_link3_ax + 0.4318 * s9_t0
+            - 0.0203 * (cq_link3_wy * cq_link3_wy + s9_t1);
+        let cq_link4_uy = cq_link3_ay + 0.0203 * s9_t0
+            - 0.4318 * (s9_t1 + cq_link3_wx * cq_link3_wx);
         let cq_link4_uz = cq_link3_uz
             + 0.4318 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.0203 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -2725,10 +2725,10 @@ pub mod f64 {
         let cq_link3_iwx = 0.3251198455 * cq_link3_wx - 0.011273199 * cq_link3_wy;
         let cq_link3_iwy = -0.011273199 * cq_link3_wx - 0.0047376 * cq_link3_wz;
         let cq_link3_iwz = 0.3586500705 * cq_link3_wz - 0.0047376 * cq_link3_wy;
-        let cq_link3_fx = cq_link4_rfx + 0.89133 * s29_t0
-            - 0.025375 * (cq_link3_wy * cq_link3_wy + s29_t1);
-        let cq_link3_fy = cq_link5_rfz + 0.025375 * s29_t0
-            - 0.89133 * (s29_t1 + cq_link3_wx * cq_link3_wx);
+        let cq_link3_fx = cq_link4_rfx + 0.89133 * s9_t0
+            - 0.025375 * (cq_link3_wy * cq_link3_wy + s9_t1);
+        let cq_link3_fy = cq_link5_rfz + 0.025375 * s9_t0
+            - 0.89133 * (s9_t1 + cq_link3_wx * cq_link3_wx);
         let cq_link3_fz = cq_link4_rfz
             + 0.89133 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.025375 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -2761,18 +2761,18 @@ pub mod f64 {
             - 0.023751 * cq_link2_dwy + 0.4318 * cq_link3_rfy;
         let cq_link1_nz = s_q2 * cq_link2_nx + c_q2 * cq_link2_ny;
         // outputs
-        let s49_t00 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let s49_t01 = -cr_link4_0_link3_ny;
-        let s49_t02 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s49_t03 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s49_t04 = -cr_link6_0_link3_ny;
-        let s49_t05 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let s49_t06 = s_q2 * c_q3 + c_q2 * s_q3;
-        let s49_t07 = c_q2 * c_q3 - s_q2 * s_q3;
-        let s49_t08 = s_q5 * s49_t07;
-        let s49_t09 = c_q5 * s49_t06;
-        let s49_t10 = (0.24892875 * s49_t07 - 8.7439473 * s49_t06)
-            + (-0.0282528 * s49_t09 - 0.0282528 * c_q4 * s49_t08);
+        let s10_t00 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
+        let s10_t01 = -cr_link4_0_link3_ny;
+        let s10_t02 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
+        let s10_t03 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s10_t04 = -cr_link6_0_link3_ny;
+        let s10_t05 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s10_t06 = s_q2 * c_q3 + c_q2 * s_q3;
+        let s10_t07 = c_q2 * c_q3 - s_q2 * s_q3;
+        let s10_t08 = s_q5 * s10_t07;
+        let s10_t09 = c_q5 * s10_t06;
+        let s10_t10 = (0.24892875 * s10_t07 - 8.7439473 * s10_t06)
+            + (-0.0282528 * s10_t09 - 0.0282528 * c_q4 * s10_t08);
         (
             [
                 [
@@ -2786,32 +2786,32 @@ pub mod f64 {
                 [
                     cr_link2_0_link1_ny,
                     cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845,
-                    s49_t00,
-                    s49_t02,
-                    s49_t03,
+                    s10_t00,
+                    s10_t02,
+                    s10_t03,
                     cr_link6_0_link2_nz,
                 ],
                 [
                     cr_link3_0_link1_ny,
-                    s49_t00,
+                    s10_t00,
                     0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938,
-                    s49_t01,
-                    s49_t05,
-                    s49_t04,
+                    s10_t01,
+                    s10_t05,
+                    s10_t04,
                 ],
                 [
                     cr_link4_0_link1_ny,
-                    s49_t02,
-                    s49_t01,
+                    s10_t02,
+                    s10_t01,
                     cr_link4_iyy + 0.19079062612368,
                     0.0,
                     cr_link6_0_link4_ny,
                 ],
-                [cr_link5_0_link1_ny, s49_t03, s49_t05, 0.0, 0.171348451657, 0.0],
+                [cr_link5_0_link1_ny, s10_t03, s10_t05, 0.0, 0.171348451657, 0.0],
                 [
                     cr_link6_0_link1_ny,
                     cr_link6_0_link2_nz,
-                    s49_t04,
+                    s10_t04,
                     cr_link6_0_link4_ny,
                     0.0,
                     0.194104505668,
@@ -2827,10 +2827,10 @@ pub mod f64 {
             ],
             [
                 0.0,
-                37.2347379 * c_q2 - 1.024164 * s_q2 + s49_t10,
-                s49_t10,
-                0.0282528 * s_q4 * s_q5 * s49_t06,
-                -0.0282528 * (s49_t08 + c_q4 * s49_t09),
+                37.2347379 * c_q2 - 1.024164 * s_q2 + s10_t10,
+                s10_t10,
+                0.0282528 * s_q4 * s_q5 * s10_t06,
+                -0.0282528 * (s10_t08 + c_q4 * s10_t09),
                 0.0,
             ],
         )
@@ -2926,55 +2926,55 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
-        let s7_t1 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s3_t1 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t1;
+            - 0.15005 * s3_t1;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * s7_t0;
+            + 0.15005 * s3_t0;
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fx = s7_t0;
-        let cr_link3_0_link2_fy = s7_t1;
+        let cr_link3_0_link2_fx = s3_t0;
+        let cr_link3_0_link2_fy = s3_t1;
         let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
             - s_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
-        let s12_t0 = 0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny;
-        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx + s_q2 * s12_t0;
-        let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx - c_q2 * s12_t0;
+        let s6_t0 = 0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny;
+        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx + s_q2 * s6_t0;
+        let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx - c_q2 * s6_t0;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s7_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s7_t0;
+        let cr_link5_0_link3_ny = c_q4 * s7_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s15_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s8_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s8_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t1;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s8_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s15_t0;
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s8_t0;
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fx = s15_t0;
-        let cr_link5_0_link2_fy = s15_t1;
+        let cr_link5_0_link2_fx = s8_t0;
+        let cr_link5_0_link2_fy = s8_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
-        let s16_t0 = 0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny;
-        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx + s_q2 * s16_t0;
-        let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx - c_q2 * s16_t0;
+        let s9_t0 = 0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny;
+        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx + s_q2 * s9_t0;
+        let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx - c_q2 * s9_t0;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -2995,40 +2995,40 @@ pub mod f64 {
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
         // dd2_: derivatives along q3
-        let s22_t0 = s_q3 * s2_t02;
-        let s22_t1 = cr_link3_ixz * (s2_t00 - s2_t01);
-        let s22_t2 = cr_link3_izz + s2_t08;
-        let s22_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s22_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let dd2_cr_link2_hx = s22_t3 - 0.122815 * s_q3;
+        let s10_t0 = s_q3 * s2_t02;
+        let s10_t1 = cr_link3_ixz * (s2_t00 - s2_t01);
+        let s10_t2 = cr_link3_izz + s2_t08;
+        let s10_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s10_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let dd2_cr_link2_hx = s10_t3 - 0.122815 * s_q3;
         let dd2_cr_link2_hy = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3;
-        let dd2_cr_link2_ixx = 0.0406 * s22_t0 - c_q3 * (s22_t4 + 0.0406 * s22_t3)
-            - 2.0 * s22_t1;
+        let dd2_cr_link2_ixx = 0.0406 * s10_t0 - c_q3 * (s10_t4 + 0.0406 * s10_t3)
+            - 2.0 * s10_t1;
         let dd2_cr_link2_ixy = s_q3
-            * (0.0203 * (s2_t03 - s22_t3) - 4.0 * c_q3 * cr_link3_ixz)
-            - 0.0406 * c_q3 * s2_t02 + s2_t01 * s22_t2 - s2_t00 * s22_t2;
+            * (0.0203 * (s2_t03 - s10_t3) - 4.0 * c_q3 * cr_link3_ixz)
+            - 0.0406 * c_q3 * s2_t02 + s2_t01 * s10_t2 - s2_t00 * s10_t2;
         let dd2_cr_link2_ixz = c_q3 * s2_t07 - s_q3 * s2_t06;
-        let dd2_cr_link2_iyy = c_q3 * (s22_t4 - 0.0406 * s2_t03) + 2.0 * s22_t1
-            - 0.0406 * s22_t0;
+        let dd2_cr_link2_iyy = c_q3 * (s10_t4 - 0.0406 * s2_t03) + 2.0 * s10_t1
+            - 0.0406 * s10_t0;
         let dd2_cr_link2_iyz = c_q3 * s2_t06 + s_q3 * s2_t07;
-        let s23_t0 = s_q2 * s_q2;
-        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s23_t0) * dd2_cr_link2_hx
-            + s23_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
+        let s11_t0 = s_q2 * s_q2;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s11_t0) * dd2_cr_link2_hx
+            + s11_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
         let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
         let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
             + s_q2 * dd2_cr_link3_0_link2_nx;
         let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s11_t0;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s5_t0;
         let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
             + s_q2 * dd2_cr_link4_0_link2_nx;
         let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
         let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
-            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s15_t0;
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s8_t0;
         let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
             + s_q2 * dd2_cr_link5_0_link2_nx;
         let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
@@ -3037,34 +3037,34 @@ pub mod f64 {
         let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
             + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s34_t0 = 0.00273818 - cr_link4_ixx;
-        let s34_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s12_t0 = 0.00273818 - cr_link4_ixx;
+        let s12_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s34_t1;
-        let dd3_cr_link3_ixy = s1_t1 * s34_t0 - s1_t0 * s34_t0;
+        let dd3_cr_link3_ixx = -s12_t1;
+        let dd3_cr_link3_ixy = s1_t1 * s12_t0 - s1_t0 * s12_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t3;
-        let dd3_cr_link3_iyy = s34_t1;
+        let dd3_cr_link3_iyy = s12_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t3;
-        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s35_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s35_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s35_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s13_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s13_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s13_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s13_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t00) * dd3_cr_link3_hx + s35_t0
-            + s2_t00 * dd3_cr_link3_ixx - 2.0 * s35_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t00) * dd3_cr_link3_hx + s13_t0
+            + s2_t00 * dd3_cr_link3_ixx - 2.0 * s13_t2;
         let dd3_cr_link2_ixy = (s2_t00 - s2_t01) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s35_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s35_t3;
-        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t01) * dd3_cr_link3_hx
-            + s2_t01 * dd3_cr_link3_ixx + 2.0 * s35_t2;
-        let dd3_cr_link2_iyz = s_q3 * s35_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s35_t1;
-        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s23_t0) * dd3_cr_link2_hx
-            + s23_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
+            - c_q3 * s_q3 * (s13_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s13_t3;
+        let dd3_cr_link2_iyy = s13_t0 + (0.0406 - 0.0406 * s2_t01) * dd3_cr_link3_hx
+            + s2_t01 * dd3_cr_link3_ixx + 2.0 * s13_t2;
+        let dd3_cr_link2_iyz = s_q3 * s13_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s13_t1;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s11_t0) * dd3_cr_link2_hx
+            + s11_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
@@ -3073,17 +3073,17 @@ pub mod f64 {
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s40_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s40_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s40_t0;
+        let s14_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s14_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s14_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
         let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
-        let dd3_cr_link4_0_link3_nx = -s_q4 * s10_t0;
-        let s43_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s43_t0;
+        let dd3_cr_link4_0_link3_nx = -s_q4 * s4_t0;
+        let s15_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s15_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s15_t0;
         let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
         let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
         let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
@@ -3091,10 +3091,10 @@ pub mod f64 {
             - c_q2 * (0.4318 * dd3_cr_link4_0_link2_fz - dd3_cr_link4_0_link2_ny);
         let dd3_cr_link4_0_link1_nz = dd3_cr_link4_0_link2_nz
             + 0.4318 * dd3_cr_link4_0_link2_fy;
-        let dd3_cr_link5_0_link3_nx = -c_q4 * s14_t0;
-        let s46_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s46_t0;
+        let dd3_cr_link5_0_link3_nx = -c_q4 * s7_t0;
+        let s16_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s16_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s16_t0;
         let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
         let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
         let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
@@ -3110,33 +3110,33 @@ pub mod f64 {
         // dd4_: derivatives along q5
         let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let s51_t0 = 0.8636 * cr_link4_hx;
-        let s51_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_ixx = s1_t0 * dd4_cr_link4_ixx + s51_t0;
+        let s17_t0 = 0.8636 * cr_link4_hx;
+        let s17_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = s1_t0 * dd4_cr_link4_ixx + s17_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s51_t1;
-        let dd4_cr_link3_iyy = s1_t1 * dd4_cr_link4_ixx + s51_t0;
-        let dd4_cr_link3_iyz = -s_q4 * s51_t1;
-        let s52_t0 = s2_t00 - s2_t01;
-        let s52_t1 = -0.3001 * cr_link5_0_link3_fy;
-        let s52_t2 = 0.0406 * cr_link5_0_link3_fx;
-        let s52_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+        let dd4_cr_link3_ixz = -c_q4 * s17_t1;
+        let dd4_cr_link3_iyy = s1_t1 * dd4_cr_link4_ixx + s17_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s17_t1;
+        let s18_t0 = s2_t00 - s2_t01;
+        let s18_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s18_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s18_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
             - 0.15005 * cr_link5_0_link3_fx;
-        let s52_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
-        let s52_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let s18_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s18_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
         let dd4_cr_link2_ixx = s2_t00 * dd4_cr_link3_ixx
-            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t00) + s52_t1
-            - s2_t01 * dd4_cr_link4_ixx - s52_t5;
-        let dd4_cr_link2_ixy = s52_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s52_t0
-            - c_q3 * s_q3 * (s52_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s52_t3 + s_q3 * s52_t4;
-        let dd4_cr_link2_iyy = s2_t01 * dd4_cr_link3_ixx + s52_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t00) + s18_t1
+            - s2_t01 * dd4_cr_link4_ixx - s18_t5;
+        let dd4_cr_link2_ixy = s18_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s18_t0
+            - c_q3 * s_q3 * (s18_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s18_t3 + s_q3 * s18_t4;
+        let dd4_cr_link2_iyy = s2_t01 * dd4_cr_link3_ixx + s18_t1
             + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t01)
-            - s2_t00 * dd4_cr_link4_ixx + s52_t5;
-        let dd4_cr_link2_iyz = s_q3 * s52_t3 - c_q3 * s52_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s52_t2;
-        let dd4_cr_link1_iyy = s23_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s23_t0)
+            - s2_t00 * dd4_cr_link4_ixx + s18_t5;
+        let dd4_cr_link2_iyz = s_q3 * s18_t3 - c_q3 * s18_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s18_t2;
+        let dd4_cr_link1_iyy = s11_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s11_t0)
             + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
         let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
         let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
@@ -3145,27 +3145,27 @@ pub mod f64 {
         let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
         let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let s57_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
+        let s19_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s57_t0;
+            - 0.15005 * s19_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
         let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s57_t0;
+        let dd4_cr_link3_0_link2_fy = s19_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
         let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
             + 0.4318 * dd4_cr_link3_0_link2_fy;
         let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
-        let s60_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s60_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s60_t0;
+        let s20_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s20_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s20_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s61_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
+        let s21_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s61_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s61_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s21_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s21_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
@@ -3175,15 +3175,15 @@ pub mod f64 {
             + 0.4318 * dd4_cr_link4_0_link2_fy;
         let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
         let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
-        let s64_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
+        let s22_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s64_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s22_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dd3_cr_link3_hx
             - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
         let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s64_t0;
+        let dd4_cr_link5_0_link2_fy = s22_t0;
         let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
@@ -3199,96 +3199,96 @@ pub mod f64 {
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
         // outputs
-        let s69_t00 = q2_d + q3_d;
-        let s69_t01 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let s69_t02 = -cr_link4_0_link3_ny;
-        let s69_t03 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s69_t04 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s69_t05 = -cr_link6_0_link3_ny;
-        let s69_t06 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let s69_t07 = s_q2 * c_q3 + c_q2 * s_q3;
-        let s69_t08 = c_q2 * c_q3 - s_q2 * s_q3;
-        let s69_t09 = s_q5 * s69_t08;
-        let s69_t10 = c_q5 * s69_t07;
-        let s69_t11 = q1_d * dd1_cr_link1_iyy;
-        let s69_t12 = q1_d * dd2_cr_link1_iyy;
-        let s69_t13 = q4_d * dd2_cr_link4_0_link1_ny;
-        let s69_t14 = q5_d * dd2_cr_link5_0_link1_ny;
-        let s69_t15 = q6_d * dd2_cr_link6_0_link1_ny;
-        let s69_t16 = q1_d * dd3_cr_link1_iyy;
-        let s69_t17 = q2_d * dd3_cr_link2_0_link1_ny;
-        let s69_t18 = q3_d * dd3_cr_link3_0_link1_ny;
-        let s69_t19 = q5_d * dd3_cr_link5_0_link1_ny;
-        let s69_t20 = q6_d * dd3_cr_link6_0_link1_ny;
-        let s69_t21 = q1_d * dd4_cr_link1_iyy;
-        let s69_t22 = q2_d * dd4_cr_link2_0_link1_ny;
-        let s69_t23 = q3_d * dd4_cr_link3_0_link1_ny;
-        let s69_t24 = q4_d * dd4_cr_link4_0_link1_ny;
-        let s69_t25 = q6_d * dd4_cr_link6_0_link1_ny;
-        let s69_t26 = q6_d * dd3_cr_link6_0_link2_nz;
-        let s69_t27 = q6_d * dd4_cr_link6_0_link2_nz;
-        let s69_t28 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
-        let s69_t29 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s69_t30 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s69_t31 = q1_d * dd2_cr_link6_0_link1_ny;
-        let s69_t32 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s69_t33 = q1_d * dd3_cr_link6_0_link1_ny;
-        let s69_t34 = q1_d * dd4_cr_link6_0_link1_ny;
-        let s69_t35 = q3_d * cr_link3_0_link1_nx;
-        let s69_t36 = q4_d * cr_link4_0_link1_nx;
-        let s69_t37 = q5_d * cr_link5_0_link1_nx;
-        let s69_t38 = q6_d * cr_link6_0_link1_nx;
-        let s69_t39 = q2_d * dd2_cr_link1_iyz;
-        let s69_t40 = 0.5
+        let s23_t00 = q2_d + q3_d;
+        let s23_t01 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
+        let s23_t02 = -cr_link4_0_link3_ny;
+        let s23_t03 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
+        let s23_t04 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s23_t05 = -cr_link6_0_link3_ny;
+        let s23_t06 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s23_t07 = s_q2 * c_q3 + c_q2 * s_q3;
+        let s23_t08 = c_q2 * c_q3 - s_q2 * s_q3;
+        let s23_t09 = s_q5 * s23_t08;
+        let s23_t10 = c_q5 * s23_t07;
+        let s23_t11 = q1_d * dd1_cr_link1_iyy;
+        let s23_t12 = q1_d * dd2_cr_link1_iyy;
+        let s23_t13 = q4_d * dd2_cr_link4_0_link1_ny;
+        let s23_t14 = q5_d * dd2_cr_link5_0_link1_ny;
+        let s23_t15 = q6_d * dd2_cr_link6_0_link1_ny;
+        let s23_t16 = q1_d * dd3_cr_link1_iyy;
+        let s23_t17 = q2_d * dd3_cr_link2_0_link1_ny;
+        let s23_t18 = q3_d * dd3_cr_link3_0_link1_ny;
+        let s23_t19 = q5_d * dd3_cr_link5_0_link1_ny;
+        let s23_t20 = q6_d * dd3_cr_link6_0_link1_ny;
+        let s23_t21 = q1_d * dd4_cr_link1_iyy;
+        let s23_t22 = q2_d * dd4_cr_link2_0_link1_ny;
+        let s23_t23 = q3_d * dd4_cr_link3_0_link1_ny;
+        let s23_t24 = q4_d * dd4_cr_link4_0_link1_ny;
+        let s23_t25 = q6_d * dd4_cr_link6_0_link1_ny;
+        let s23_t26 = q6_d * dd3_cr_link6_0_link2_nz;
+        let s23_t27 = q6_d * dd4_cr_link6_0_link2_nz;
+        let s23_t28 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
+        let s23_t29 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s23_t30 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s23_t31 = q1_d * dd2_cr_link6_0_link1_ny;
+        let s23_t32 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s23_t33 = q1_d * dd3_cr_link6_0_link1_ny;
+        let s23_t34 = q1_d * dd4_cr_link6_0_link1_ny;
+        let s23_t35 = q3_d * cr_link3_0_link1_nx;
+        let s23_t36 = q4_d * cr_link4_0_link1_nx;
+        let s23_t37 = q5_d * cr_link5_0_link1_nx;
+        let s23_t38 = q6_d * cr_link6_0_link1_nx;
+        let s23_t39 = q2_d * dd2_cr_link1_iyz;
+        let s23_t40 = 0.5
             * (q3_d * dd2_cr_link6_0_link1_ny + q4_d * dd3_cr_link6_0_link1_ny
                 + q5_d * dd4_cr_link6_0_link1_ny + q2_d * cr_link6_0_link1_nx);
-        let s69_t41 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
-        let s69_t42 = q2_d * dd2_cr_link2_0_link1_nz;
-        let s69_t43 = q4_d * dd2_cr_link4_0_link1_nz;
-        let s69_t44 = q5_d * dd2_cr_link5_0_link1_nz;
-        let s69_t45 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
-        let s69_t46 = q2_d * dd3_cr_link2_0_link1_nz;
-        let s69_t47 = q3_d * dd3_cr_link3_0_link1_nz;
-        let s69_t48 = q5_d * dd3_cr_link5_0_link1_nz;
-        let s69_t49 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
-        let s69_t50 = q2_d * dd4_cr_link2_0_link1_nz;
-        let s69_t51 = q3_d * dd4_cr_link3_0_link1_nz;
-        let s69_t52 = q4_d * dd4_cr_link4_0_link1_nz;
-        let s69_t53 = q1_d * cr_link6_0_link1_nx;
-        let s69_t54 = q5_d * dd4_cr_link4_0_link2_nz;
-        let s69_t55 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
-        let s69_t56 = q3_d * dd3_cr_link3_0_link2_nz;
-        let s69_t57 = q5_d * dd3_cr_link5_0_link2_nz;
-        let s69_t58 = q4_d * dd3_cr_link5_0_link2_nz;
-        let s69_t59 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
-        let s69_t60 = q3_d * dd4_cr_link3_0_link2_nz;
-        let s69_t61 = q4_d * dd4_cr_link4_0_link2_nz;
-        let s69_t62 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
-        let s69_t63 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
-        let s69_t64 = q6_d * cr_link6_0_link4_nx;
-        let s69_t65 = q4_d * dd4_cr_link4_ixx;
-        let s69_t66 = q5_d * cr_link6_0_link4_nx;
-        let s69_t67 = q4_d * cr_link6_0_link4_nx;
-        let s69_t68 = 2.0 * q3_d;
-        let s69_t69 = 2.0 * q4_d;
-        let s69_t70 = 2.0 * q5_d;
-        let s69_t71 = -s69_t26;
-        let s69_t72 = -s69_t27;
-        let s69_t73 = q3_d * dd2_cr_link1_iyz
+        let s23_t41 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s23_t42 = q2_d * dd2_cr_link2_0_link1_nz;
+        let s23_t43 = q4_d * dd2_cr_link4_0_link1_nz;
+        let s23_t44 = q5_d * dd2_cr_link5_0_link1_nz;
+        let s23_t45 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s23_t46 = q2_d * dd3_cr_link2_0_link1_nz;
+        let s23_t47 = q3_d * dd3_cr_link3_0_link1_nz;
+        let s23_t48 = q5_d * dd3_cr_link5_0_link1_nz;
+        let s23_t49 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s23_t50 = q2_d * dd4_cr_link2_0_link1_nz;
+        let s23_t51 = q3_d * dd4_cr_link3_0_link1_nz;
+        let s23_t52 = q4_d * dd4_cr_link4_0_link1_nz;
+        let s23_t53 = q1_d * cr_link6_0_link1_nx;
+        let s23_t54 = q5_d * dd4_cr_link4_0_link2_nz;
+        let s23_t55 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s23_t56 = q3_d * dd3_cr_link3_0_link2_nz;
+        let s23_t57 = q5_d * dd3_cr_link5_0_link2_nz;
+        let s23_t58 = q4_d * dd3_cr_link5_0_link2_nz;
+        let s23_t59 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s23_t60 = q3_d * dd4_cr_link3_0_link2_nz;
+        let s23_t61 = q4_d * dd4_cr_link4_0_link2_nz;
+        let s23_t62 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s23_t63 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s23_t64 = q6_d * cr_link6_0_link4_nx;
+        let s23_t65 = q4_d * dd4_cr_link4_ixx;
+        let s23_t66 = q5_d * cr_link6_0_link4_nx;
+        let s23_t67 = q4_d * cr_link6_0_link4_nx;
+        let s23_t68 = 2.0 * q3_d;
+        let s23_t69 = 2.0 * q4_d;
+        let s23_t70 = 2.0 * q5_d;
+        let s23_t71 = -s23_t26;
+        let s23_t72 = -s23_t27;
+        let s23_t73 = q3_d * dd2_cr_link1_iyz
             + (q4_d * dd3_cr_link2_0_link1_ny + q5_d * dd4_cr_link2_0_link1_ny);
-        let s69_t74 = q2_d * cr_link3_0_link1_nx
+        let s23_t74 = q2_d * cr_link3_0_link1_nx
             + (q4_d * dd3_cr_link3_0_link1_ny + q5_d * dd4_cr_link3_0_link1_ny);
-        let s69_t75 = q2_d * cr_link4_0_link1_nx
+        let s23_t75 = q2_d * cr_link4_0_link1_nx
             + (q3_d * dd2_cr_link4_0_link1_ny + q5_d * dd4_cr_link4_0_link1_ny);
-        let s69_t76 = q2_d * cr_link5_0_link1_nx
+        let s23_t76 = q2_d * cr_link5_0_link1_nx
             + (q3_d * dd2_cr_link5_0_link1_ny + q4_d * dd3_cr_link5_0_link1_ny);
-        let s69_t77 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
-        let s69_t78 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
-        let s69_t79 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
-        let s69_t80 = s69_t00 * dd3_cr_link6_0_link2_nz;
-        let s69_t81 = s69_t00 * dd4_cr_link6_0_link2_nz;
-        let s69_t82 = (0.24892875 * s69_t08 - 8.7439473 * s69_t07)
-            + (-0.0282528 * s69_t10 - 0.0282528 * c_q4 * s69_t09);
+        let s23_t77 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
+        let s23_t78 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
+        let s23_t79 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
+        let s23_t80 = s23_t00 * dd3_cr_link6_0_link2_nz;
+        let s23_t81 = s23_t00 * dd4_cr_link6_0_link2_nz;
+        let s23_t82 = (0.24892875 * s23_t08 - 8.7439473 * s23_t07)
+            + (-0.0282528 * s23_t10 - 0.0282528 * c_q4 * s23_t09);
         (
             [
                 [
@@ -3302,32 +3302,32 @@ pub mod f64 {
                 [
                     cr_link2_0_link1_ny,
                     cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.324814845,
-                    s69_t01,
-                    s69_t03,
-                    s69_t04,
+                    s23_t01,
+                    s23_t03,
+                    s23_t04,
                     cr_link6_0_link2_nz,
                 ],
                 [
                     cr_link3_0_link1_ny,
-                    s69_t01,
+                    s23_t01,
                     0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.576873331938,
-                    s69_t02,
-                    s69_t06,
-                    s69_t05,
+                    s23_t02,
+                    s23_t06,
+                    s23_t05,
                 ],
                 [
                     cr_link4_0_link1_ny,
-                    s69_t03,
-                    s69_t02,
+                    s23_t03,
+                    s23_t02,
                     cr_link4_iyy + 0.19079062612368,
                     0.0,
                     cr_link6_0_link4_ny,
                 ],
-                [cr_link5_0_link1_ny, s69_t04, s69_t06, 0.0, 0.171348451657, 0.0],
+                [cr_link5_0_link1_ny, s23_t04, s23_t06, 0.0, 0.171348451657, 0.0],
                 [
                     cr_link6_0_link1_ny,
                     cr_link6_0_link2_nz,
-                    s69_t05,
+                    s23_t05,
                     cr_link6_0_link4_ny,
                     0.0,
                     0.194104505668,
@@ -3339,81 +3339,81 @@ pub mod f64 {
                         * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
                             + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
                     0.5
-                        * (s69_t11 + s69_t35 + s69_t36 + s69_t37 + s69_t38
-                            + 2.0 * q2_d * cr_link2_0_link1_nx + s69_t73),
+                        * (s23_t11 + s23_t35 + s23_t36 + s23_t37 + s23_t38
+                            + 2.0 * q2_d * cr_link2_0_link1_nx + s23_t73),
                     0.5
-                        * (s69_t12 + s69_t13 + s69_t14 + s69_t15 + s69_t39
-                            + dd2_cr_link3_0_link1_ny * s69_t68 + s69_t74),
+                        * (s23_t12 + s23_t13 + s23_t14 + s23_t15 + s23_t39
+                            + dd2_cr_link3_0_link1_ny * s23_t68 + s23_t74),
                     0.5
-                        * (s69_t16 + s69_t17 + s69_t18 + s69_t19 + s69_t20
-                            + dd3_cr_link4_0_link1_ny * s69_t69 + s69_t75),
+                        * (s23_t16 + s23_t17 + s23_t18 + s23_t19 + s23_t20
+                            + dd3_cr_link4_0_link1_ny * s23_t69 + s23_t75),
                     0.5
-                        * (s69_t21 + s69_t22 + s69_t23 + s69_t24 + s69_t25
-                            + dd4_cr_link5_0_link1_ny * s69_t70 + s69_t76),
-                    s69_t40,
+                        * (s23_t21 + s23_t22 + s23_t23 + s23_t24 + s23_t25
+                            + dd4_cr_link5_0_link1_ny * s23_t70 + s23_t76),
+                    s23_t40,
                 ],
                 [
-                    0.5 * (s69_t73 - s69_t11 - s69_t38 - s69_t37 - s69_t36 - s69_t35),
+                    0.5 * (s23_t73 - s23_t11 - s23_t38 - s23_t37 - s23_t36 - s23_t35),
                     0.5
                         * (q3_d * dd2_cr_link2_0_link1_nz
                             + q4_d * dd3_cr_link2_0_link1_nz
                             + q5_d * dd4_cr_link2_0_link1_nz),
                     0.5
-                        * (s69_t41 + s69_t42 + s69_t43 + s69_t44
-                            + dd2_cr_link3_0_link1_nz * s69_t68 + s69_t77),
+                        * (s23_t41 + s23_t42 + s23_t43 + s23_t44
+                            + dd2_cr_link3_0_link1_nz * s23_t68 + s23_t77),
                     0.5
-                        * (s69_t26 + s69_t45 + s69_t46 + s69_t47 + s69_t48
-                            + dd3_cr_link4_0_link1_nz * s69_t69 + s69_t78),
+                        * (s23_t26 + s23_t45 + s23_t46 + s23_t47 + s23_t48
+                            + dd3_cr_link4_0_link1_nz * s23_t69 + s23_t78),
                     0.5
-                        * (s69_t27 + s69_t49 + s69_t50 + s69_t51 + s69_t52
-                            + dd4_cr_link5_0_link1_nz * s69_t70 + s69_t79),
-                    0.5 * (s69_t28 - s69_t53),
+                        * (s23_t27 + s23_t49 + s23_t50 + s23_t51 + s23_t52
+                            + dd4_cr_link5_0_link1_nz * s23_t70 + s23_t79),
+                    0.5 * (s23_t28 - s23_t53),
                 ],
                 [
-                    0.5 * (s69_t74 - s69_t15 - s69_t14 - s69_t13 - s69_t12 - s69_t39),
-                    0.5 * (s69_t77 - s69_t44 - s69_t43 - s69_t42 - s69_t41),
+                    0.5 * (s23_t74 - s23_t15 - s23_t14 - s23_t13 - s23_t12 - s23_t39),
+                    0.5 * (s23_t77 - s23_t44 - s23_t43 - s23_t42 - s23_t41),
                     0.5
                         * (q4_d * dd3_cr_link3_0_link2_nz
                             + q5_d * dd4_cr_link3_0_link2_nz),
                     0.5
-                        * (s69_t26 + s69_t29 + s69_t54 + s69_t55 + s69_t56 + s69_t57
-                            + dd3_cr_link4_0_link2_nz * s69_t69),
+                        * (s23_t26 + s23_t29 + s23_t54 + s23_t55 + s23_t56 + s23_t57
+                            + dd3_cr_link4_0_link2_nz * s23_t69),
                     0.5
-                        * (s69_t27 + s69_t30 + s69_t58 + s69_t59 + s69_t60 + s69_t61
-                            + dd4_cr_link5_0_link2_nz * s69_t70),
-                    0.5 * (s69_t28 - s69_t31),
+                        * (s23_t27 + s23_t30 + s23_t58 + s23_t59 + s23_t60 + s23_t61
+                            + dd4_cr_link5_0_link2_nz * s23_t70),
+                    0.5 * (s23_t28 - s23_t31),
                 ],
                 [
-                    0.5 * (s69_t75 - s69_t20 - s69_t19 - s69_t18 - s69_t17 - s69_t16),
-                    0.5 * (s69_t71 - s69_t48 - s69_t47 - s69_t46 - s69_t45 + s69_t78),
-                    0.5 * (s69_t54 + s69_t71 - s69_t29 - s69_t57 - s69_t56 - s69_t55),
+                    0.5 * (s23_t75 - s23_t20 - s23_t19 - s23_t18 - s23_t17 - s23_t16),
+                    0.5 * (s23_t71 - s23_t48 - s23_t47 - s23_t46 - s23_t45 + s23_t78),
+                    0.5 * (s23_t54 + s23_t71 - s23_t29 - s23_t57 - s23_t56 - s23_t55),
                     -0.5 * q5_d * dd4_cr_link4_ixx,
-                    0.5 * (s69_t32 + s69_t62 + s69_t63 + s69_t64 - s69_t65),
-                    0.5 * (s69_t66 - s69_t33 - s69_t80),
+                    0.5 * (s23_t32 + s23_t62 + s23_t63 + s23_t64 - s23_t65),
+                    0.5 * (s23_t66 - s23_t33 - s23_t80),
                 ],
                 [
-                    0.5 * (s69_t76 - s69_t25 - s69_t24 - s69_t23 - s69_t22 - s69_t21),
-                    0.5 * (s69_t72 - s69_t52 - s69_t51 - s69_t50 - s69_t49 + s69_t79),
-                    0.5 * (s69_t58 + s69_t72 - s69_t30 - s69_t61 - s69_t60 - s69_t59),
-                    0.5 * (s69_t65 - s69_t32 - s69_t64 - s69_t63 - s69_t62),
+                    0.5 * (s23_t76 - s23_t25 - s23_t24 - s23_t23 - s23_t22 - s23_t21),
+                    0.5 * (s23_t72 - s23_t52 - s23_t51 - s23_t50 - s23_t49 + s23_t79),
+                    0.5 * (s23_t58 + s23_t72 - s23_t30 - s23_t61 - s23_t60 - s23_t59),
+                    0.5 * (s23_t65 - s23_t32 - s23_t64 - s23_t63 - s23_t62),
                     0.0,
-                    0.5 * (-s69_t34 - s69_t67 - s69_t81),
+                    0.5 * (-s23_t34 - s23_t67 - s23_t81),
                 ],
                 [
-                    s69_t40,
-                    0.5 * (s69_t28 + s69_t53),
-                    0.5 * (s69_t28 + s69_t31),
-                    0.5 * (s69_t33 + s69_t66 + s69_t80),
-                    0.5 * (s69_t34 + s69_t67 + s69_t81),
+                    s23_t40,
+                    0.5 * (s23_t28 + s23_t53),
+                    0.5 * (s23_t28 + s23_t31),
+                    0.5 * (s23_t33 + s23_t66 + s23_t80),
+                    0.5 * (s23_t34 + s23_t67 + s23_t81),
                     0.0,
                 ],
             ],
             [
                 0.0,
-                37.2347379 * c_q2 - 1.024164 * s_q2 + s69_t82,
-                s69_t82,
-                0.0282528 * s_q4 * s_q5 * s69_t07,
-                -0.0282528 * (s69_t09 + c_q4 * s69_t10),
+                37.2347379 * c_q2 - 1.024164 * s_q2 + s23_t82,
+                s23_t82,
+                0.0282528 * s_q4 * s_q5 * s23_t07,
+                -0.0282528 * (s23_t09 + c_q4 * s23_t10),
                 0.0,
             ],
         )
@@ -3462,14 +3462,14 @@ pub mod f64 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
         let id_link3_dwz = q2_dd + q3_dd;
-        let s5_t0 = q2_d * id_link2_wx;
-        let s5_t1 = id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.15005 * (s5_t0 + id_link2_dwy)
-            - 0.4318 * (s5_t1 + q2_d * q2_d);
+        let s0_t0 = q2_d * id_link2_wx;
+        let s0_t1 = id_link2_wy * id_link2_wy;
+        let id_link3_ux = id_link2_ax + 0.15005 * (s0_t0 + id_link2_dwy)
+            - 0.4318 * (s0_t1 + q2_d * q2_d);
         let id_link3_uy = id_link2_ay + 0.4318 * (q2_dd + id_link2_wx * id_link2_wy)
             + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + id_link2_wx * id_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + id_link2_wx * id_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -3481,12 +3481,12 @@ pub mod f64 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * id_link4_wx;
         let id_link4_dwz = q4_dd + id_link3_dwy;
-        let s9_t0 = id_link3_wx * id_link3_wy;
-        let s9_t1 = id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.4318 * (s9_t0 - id_link3_dwz)
-            - 0.0203 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s9_t0)
-            - 0.4318 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let s1_t0 = id_link3_wx * id_link3_wy;
+        let s1_t1 = id_link3_wz * id_link3_wz;
+        let id_link4_ux = id_link3_ax + 0.4318 * (s1_t0 - id_link3_dwz)
+            - 0.0203 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s1_t0)
+            - 0.4318 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -3542,10 +3542,10 @@ pub mod f64 {
         let id_link3_iwx = 0.3251198455 * id_link3_wx - 0.011273199 * id_link3_wy;
         let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
         let id_link3_iwz = 0.3586500705 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.89133 * (s9_t0 - id_link3_dwz)
-            - 0.025375 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s9_t0)
-            - 0.89133 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let id_link3_fx = id_link4_rfx + 0.89133 * (s1_t0 - id_link3_dwz)
+            - 0.025375 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s1_t0)
+            - 0.89133 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -3579,7 +3579,7 @@ pub mod f64 {
             - q3_d * id_link3_wy;
         let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
             + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - id_link2_ax
             - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
             - 0.15005 * id_link2_dwy;
         let tq1_id_link3_uz = id_link2_wy
@@ -3776,16 +3776,15 @@ pub mod f64 {
             + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
-        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
-        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
-        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
-            - s_q3 * s70_t0;
+        let s2_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s2_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s2_t1 - s_q3 * s2_t0;
+        let tq2_id_link3_rfy = c_q3 * s2_t0 - s_q3 * s2_t1;
+        let s3_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s3_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s3_t1 - s_q3 * s3_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s70_t0 - s_q3 * s70_t1;
+            + c_q3 * s3_t0 - s_q3 * s3_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -3842,16 +3841,16 @@ pub mod f64 {
             - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
-        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
-        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
+        let s4_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s4_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s4_t0 - s_q4 * s4_t1;
+        let tq3_id_link4_rfz = s_q4 * s4_t0 - c_q4 * s4_t1;
+        let s5_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s5_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s5_t0 - s_q4 * s5_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s87_t0 - c_q4 * s87_t1;
+            + s_q4 * s5_t0 - c_q4 * s5_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -3888,16 +3887,16 @@ pub mod f64 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
+        let s6_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s6_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s6_t1 - s_q5 * s6_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
-        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
+        let tq4_id_link5_rfz = c_q5 * s6_t0 - s_q5 * s6_t1;
+        let s7_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s7_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s7_t1 - s_q5 * s7_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
+        let tq4_id_link4_nz = c_q5 * s7_t0 - s_q5 * s7_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -3916,9 +3915,9 @@ pub mod f64 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s107_t0;
-        let tq5_id_link5_nz = s_q6 * s107_t0;
+        let s8_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s8_t0;
+        let tq5_id_link5_nz = s_q6 * s8_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -4044,14 +4043,14 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s14_t0 = cq_link2_wy * tv0_cq_link2_wy;
+        let s0_t0 = cq_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s14_t0;
+            - 0.8636 * s0_t0;
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s14_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s0_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -4241,12 +4240,12 @@ pub mod f64 {
             + 0.0016 * tv1_cq_link3_dwy;
         let tv1_cq_link4_rfx = c_q4 * tv1_cq_link5_rfx - s_q4 * tv1_cq_link5_rfy;
         let tv1_cq_link4_rfz = -s_q4 * tv1_cq_link5_rfx - c_q4 * tv1_cq_link5_rfy;
-        let s58_t0 = -tv1_cq_link3_dwy;
+        let s1_t0 = -tv1_cq_link3_dwy;
         let tv1_cq_link3_fx = tv1_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv1_cq_link3_fy = tv1_cq_link5_rfz - 1.78266 * cq_link3_wz;
         let tv1_cq_link3_fz = tv1_cq_link4_rfz
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
-            + 0.025375 * (cq_link3_wx + s58_t0);
+            + 0.025375 * (cq_link3_wx + s1_t0);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
             + 0.3251198455 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
             - s_q4 * tv1_cq_link4_ny + 0.3586500705 * cq_link3_wy
@@ -4257,7 +4256,7 @@ pub mod f64 {
             - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
-            - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s58_t0 - cq_link3_wx);
+            - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s1_t0 - cq_link3_wx);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
         let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
@@ -4316,11 +4315,11 @@ pub mod f64 {
             + 0.0016 * tv2_cq_link3_dwy;
         let tv2_cq_link4_rfx = c_q4 * tv2_cq_link5_rfx - s_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
-        let s73_t0 = -tv2_cq_link3_dwy;
+        let s2_t0 = -tv2_cq_link3_dwy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
         let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
-            + 0.025375 * (cq_link3_wx + s73_t0);
+            + 0.025375 * (cq_link3_wx + s2_t0);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
             + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
             - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
@@ -4329,7 +4328,7 @@ pub mod f64 {
             - 0.3586500705 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
             - c_q4 * tv2_cq_link4_ny - 0.4318 * tv2_cq_link4_rfx
-            + 0.0047376 * (s73_t0 - cq_link3_wx);
+            + 0.0047376 * (s2_t0 - cq_link3_wx);
         let tv2_cq_link3_rfx = c_q3 * tv2_cq_link3_fx - s_q3 * tv2_cq_link3_fy;
         let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fy;
         let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_nx - s_q3 * tv2_cq_link3_ny
@@ -4535,14 +4534,14 @@ pub mod f64 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
         let id_link3_dwz = q2_dd + q3_dd;
-        let s5_t0 = q2_d * id_link2_wx;
-        let s5_t1 = id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.15005 * (s5_t0 + id_link2_dwy)
-            - 0.4318 * (s5_t1 + q2_d * q2_d);
+        let s0_t0 = q2_d * id_link2_wx;
+        let s0_t1 = id_link2_wy * id_link2_wy;
+        let id_link3_ux = id_link2_ax + 0.15005 * (s0_t0 + id_link2_dwy)
+            - 0.4318 * (s0_t1 + q2_d * q2_d);
         let id_link3_uy = id_link2_ay + 0.4318 * (q2_dd + id_link2_wx * id_link2_wy)
             + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + id_link2_wx * id_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + id_link2_wx * id_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -4554,12 +4553,12 @@ pub mod f64 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * id_link4_wx;
         let id_link4_dwz = q4_dd + id_link3_dwy;
-        let s9_t0 = id_link3_wx * id_link3_wy;
-        let s9_t1 = id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.4318 * (s9_t0 - id_link3_dwz)
-            - 0.0203 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s9_t0)
-            - 0.4318 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let s1_t0 = id_link3_wx * id_link3_wy;
+        let s1_t1 = id_link3_wz * id_link3_wz;
+        let id_link4_ux = id_link3_ax + 0.4318 * (s1_t0 - id_link3_dwz)
+            - 0.0203 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s1_t0)
+            - 0.4318 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -4615,10 +4614,10 @@ pub mod f64 {
         let id_link3_iwx = 0.3251198455 * id_link3_wx - 0.011273199 * id_link3_wy;
         let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
         let id_link3_iwz = 0.3586500705 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.89133 * (s9_t0 - id_link3_dwz)
-            - 0.025375 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s9_t0)
-            - 0.89133 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let id_link3_fx = id_link4_rfx + 0.89133 * (s1_t0 - id_link3_dwz)
+            - 0.025375 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s1_t0)
+            - 0.89133 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -4652,7 +4651,7 @@ pub mod f64 {
             - q3_d * id_link3_wy;
         let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
             + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - id_link2_ax
             - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
             - 0.15005 * id_link2_dwy;
         let tq1_id_link3_uz = id_link2_wy
@@ -4849,16 +4848,15 @@ pub mod f64 {
             + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
-        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
-        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
-        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
-            - s_q3 * s70_t0;
+        let s2_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s2_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s2_t1 - s_q3 * s2_t0;
+        let tq2_id_link3_rfy = c_q3 * s2_t0 - s_q3 * s2_t1;
+        let s3_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s3_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s3_t1 - s_q3 * s3_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s70_t0 - s_q3 * s70_t1;
+            + c_q3 * s3_t0 - s_q3 * s3_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -4915,16 +4913,16 @@ pub mod f64 {
             - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
-        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
-        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
+        let s4_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s4_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s4_t0 - s_q4 * s4_t1;
+        let tq3_id_link4_rfz = s_q4 * s4_t0 - c_q4 * s4_t1;
+        let s5_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s5_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s5_t0 - s_q4 * s5_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s87_t0 - c_q4 * s87_t1;
+            + s_q4 * s5_t0 - c_q4 * s5_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -4961,16 +4959,16 @@ pub mod f64 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
+        let s6_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s6_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s6_t1 - s_q5 * s6_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
-        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
+        let tq4_id_link5_rfz = c_q5 * s6_t0 - s_q5 * s6_t1;
+        let s7_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s7_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s7_t1 - s_q5 * s7_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
+        let tq4_id_link4_nz = c_q5 * s7_t0 - s_q5 * s7_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -4989,9 +4987,9 @@ pub mod f64 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s107_t0;
-        let tq5_id_link5_nz = s_q6 * s107_t0;
+        let s8_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s8_t0;
+        let tq5_id_link5_nz = s_q6 * s8_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -5011,14 +5009,14 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s116_t0 = id_link2_wy * tv0_cq_link2_wy;
+        let s9_t0 = id_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s116_t0;
+            - 0.8636 * s9_t0;
         let tv0_cq_link3_uy = 0.4318 * id_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
             + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * id_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s116_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s9_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -5541,14 +5539,14 @@ pub mod f64 {
             + q3_d * bi_link3_wy;
         let bi_link3_dwy = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let s5_t0 = q2_d * bi_link2_wx;
-        let s5_t1 = bi_link2_wy * bi_link2_wy;
-        let bi_link3_ux = bi_link2_ax + 0.15005 * (s5_t0 + bi_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s5_t1);
+        let s0_t0 = q2_d * bi_link2_wx;
+        let s0_t1 = bi_link2_wy * bi_link2_wy;
+        let bi_link3_ux = bi_link2_ax + 0.15005 * (s0_t0 + bi_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s0_t1);
         let bi_link3_uy = 0.4318 * bi_link2_wx * bi_link2_wy + bi_link2_ay
             + 0.15005 * (q2_d * bi_link2_wy - bi_link2_dwx);
-        let bi_link3_uz = 0.4318 * (s5_t0 - bi_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let bi_link3_uz = 0.4318 * (s0_t0 - bi_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -5557,12 +5555,12 @@ pub mod f64 {
         let bi_link4_wz = q4_d + bi_link3_wy;
         let bi_link4_dwx = c_q4 * bi_link3_dwx + q4_d * bi_link4_wy;
         let bi_link4_dwy = -s_q4 * bi_link3_dwx - q4_d * bi_link4_wx;
-        let s9_t0 = bi_link3_wx * bi_link3_wy;
-        let s9_t1 = bi_link3_wz * bi_link3_wz;
-        let bi_link4_ux = bi_link3_ax + 0.4318 * s9_t0
-            - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link4_uy = bi_link3_ay + 0.0203 * s9_t0
-            - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let s1_t0 = bi_link3_wx * bi_link3_wy;
+        let s1_t1 = bi_link3_wz * bi_link3_wz;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * s1_t0
+            - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link4_uy = bi_link3_ay + 0.0203 * s1_t0
+            - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link4_uz = bi_link3_uz
             + 0.4318 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -5616,10 +5614,10 @@ pub mod f64 {
         let bi_link3_iwx = 0.3251198455 * bi_link3_wx - 0.011273199 * bi_link3_wy;
         let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
         let bi_link3_iwz = 0.3586500705 * bi_link3_wz - 0.0047376 * bi_link3_wy;
-        let bi_link3_fx = bi_link4_rfx + 0.89133 * s9_t0
-            - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link3_fy = bi_link5_rfz + 0.025375 * s9_t0
-            - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let bi_link3_fx = bi_link4_rfx + 0.89133 * s1_t0
+            - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link3_fy = bi_link5_rfz + 0.025375 * s1_t0
+            - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link3_fz = bi_link4_rfz
             + 0.89133 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.025375 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -5653,51 +5651,51 @@ pub mod f64 {
             + 0.4318 * bi_link3_rfy;
         let bi_link1_nz = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny;
         // cr_: composite-rigid-body algorithm, D
-        let s29_t0 = c_q5 * c_q5;
-        let s29_t1 = s_q5 * s_q5;
+        let s2_t0 = c_q5 * c_q5;
+        let s2_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s29_t0 + 0.00034 * s29_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s2_t0 + 0.00034 * s2_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s29_t1 + 0.00034 * s29_t0 + 0.0013;
-        let s30_t0 = c_q4 * c_q4;
-        let s30_t1 = s_q4 * s_q4;
-        let s30_t2 = 0.8636 * cr_link4_hy;
-        let s30_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s2_t1 + 0.00034 * s2_t0 + 0.0013;
+        let s3_t0 = c_q4 * c_q4;
+        let s3_t1 = s_q4 * s_q4;
+        let s3_t2 = 0.8636 * cr_link4_hy;
+        let s3_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s30_t0 * cr_link4_ixx + 0.00273818 * s30_t1 + s30_t2
+        let cr_link3_ixx = s3_t0 * cr_link4_ixx + 0.00273818 * s3_t1 + s3_t2
             + 0.323538338;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s30_t3;
-        let cr_link3_iyy = s30_t1 * cr_link4_ixx + 0.00273818 * s30_t0 + s30_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s3_t3;
+        let cr_link3_iyy = s3_t1 * cr_link4_ixx + 0.00273818 * s3_t0 + s3_t2
             + 0.344562082;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s30_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s3_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s31_t00 = c_q3 * c_q3;
-        let s31_t01 = s_q3 * s_q3;
-        let s31_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s31_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s31_t04 = 0.0406 * cr_link3_hx;
-        let s31_t05 = s31_t04 - 0.3001 * cr_link3_hy;
-        let s31_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s4_t00 = c_q3 * c_q3;
+        let s4_t01 = s_q3 * s_q3;
+        let s4_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s4_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s4_t04 = 0.0406 * cr_link3_hx;
+        let s4_t05 = s4_t04 - 0.3001 * cr_link3_hy;
+        let s4_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839075;
-        let s31_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s31_t08 = 0.0024931445 - cr_link3_ixx;
-        let s31_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s31_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s31_t03 + 0.122815 * s_q3 + 0.1044;
+        let s4_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s4_t08 = 0.0024931445 - cr_link3_ixx;
+        let s4_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s4_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s4_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s31_t01 * cr_link3_izz + s31_t05 - s31_t00 * s31_t08
-            - c_q3 * (0.0406 * s31_t02 + s_q3 * s31_t09) + 1.169894059625;
-        let cr_link2_ixy = cr_link3_ixz * (s31_t00 - s31_t01) - 0.0203 * s_q3 * s31_t02
-            - c_q3 * (0.0203 * s31_t03 + s_q3 * (cr_link3_izz + s31_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s31_t06 + s_q3 * s31_t07 + 1.4401023;
-        let cr_link2_iyy = s31_t00 * cr_link3_izz + s31_t05 - s31_t01 * s31_t08
-            + s_q3 * (c_q3 * s31_t09 - 0.0406 * s31_t03) + 3.866165315625;
-        let cr_link2_iyz = s_q3 * s31_t06 - c_q3 * s31_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s31_t04 + 2.8450172005;
+        let cr_link2_ixx = s4_t01 * cr_link3_izz + s4_t05 - s4_t00 * s4_t08
+            - c_q3 * (0.0406 * s4_t02 + s_q3 * s4_t09) + 1.169894059625;
+        let cr_link2_ixy = cr_link3_ixz * (s4_t00 - s4_t01) - 0.0203 * s_q3 * s4_t02
+            - c_q3 * (0.0203 * s4_t03 + s_q3 * (cr_link3_izz + s4_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s4_t06 + s_q3 * s4_t07 + 1.4401023;
+        let cr_link2_iyy = s4_t00 * cr_link3_izz + s4_t05 - s4_t01 * s4_t08
+            + s_q3 * (c_q3 * s4_t09 - 0.0406 * s4_t03) + 3.866165315625;
+        let cr_link2_iyz = s_q3 * s4_t06 - c_q3 * s4_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s4_t04 + 2.8450172005;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -5712,26 +5710,26 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s36_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s5_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s36_t0;
+            - 0.15005 * s5_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s36_t0;
+        let cr_link3_0_link2_fy = s5_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s39_t0;
-        let cr_link4_0_link3_ny = s_q4 * s39_t0;
+        let s6_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s6_t0;
+        let cr_link4_0_link3_ny = s_q4 * s6_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s40_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s7_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s40_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s40_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s7_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s7_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -5739,19 +5737,19 @@ pub mod f64 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s43_t0;
-        let cr_link5_0_link3_ny = c_q4 * s43_t0;
+        let s8_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s8_t0;
+        let cr_link5_0_link3_ny = c_q4 * s8_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s9_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s9_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s44_t0;
+        let cr_link5_0_link2_fy = s9_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -5847,12 +5845,12 @@ pub mod f64 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * bi_link3_wx;
         let id_link3_dwz = ldl_x2 + ldl_x1;
-        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s5_t1)
-            + 0.15005 * (id_link2_dwy + s5_t0);
+        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s0_t1)
+            + 0.15005 * (id_link2_dwy + s0_t0);
         let id_link3_uy = bi_link2_ay + 0.4318 * (bi_link2_wx * bi_link2_wy + ldl_x1)
             + 0.15005 * (q2_d * bi_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let id_link4_dwx = c_q4 * id_link3_dwx - s_q4 * id_link3_dwz
@@ -5860,10 +5858,10 @@ pub mod f64 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * bi_link4_wx;
         let id_link4_dwz = id_link3_dwy + ldl_x3;
-        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.4318 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link4_uy = id_link3_ay - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.0203 * (id_link3_dwz + s9_t0);
+        let id_link4_uy = id_link3_ay - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.0203 * (id_link3_dwz + s1_t0);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.0203 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -5898,10 +5896,10 @@ pub mod f64 {
             - bi_link4_wy * bi_link4_iwx;
         let id_link4_rfx = c_q4 * id_link5_rfx - s_q4 * id_link5_rfy;
         let id_link4_rfz = -s_q4 * id_link5_rfx - c_q4 * id_link5_rfy;
-        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.89133 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link3_fy = id_link5_rfz - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.025375 * (id_link3_dwz + s9_t0);
+        let id_link3_fy = id_link5_rfz - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.025375 * (id_link3_dwz + s1_t0);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.025375 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -5930,7 +5928,7 @@ pub mod f64 {
             - q3_d * bi_link3_wy;
         let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
             + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
             - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tq1_id_link3_uz = bi_link2_wy
             * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
@@ -6125,16 +6123,16 @@ pub mod f64 {
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
             + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
-        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
-        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
-        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
-            - s_q3 * s147_t0;
+        let s10_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s10_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s10_t1 - s_q3 * s10_t0;
+        let tq2_id_link3_rfy = c_q3 * s10_t0 - s_q3 * s10_t1;
+        let s11_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s11_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s11_t1
+            - s_q3 * s11_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s147_t0 - s_q3 * s147_t1;
+            + c_q3 * s11_t0 - s_q3 * s11_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -6189,17 +6187,16 @@ pub mod f64 {
             - bi_link4_wy * bi_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
             - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
-        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
-        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
-        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
-            - s_q4 * s164_t1;
+        let s12_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s12_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s12_t0 - s_q4 * s12_t1;
+        let tq3_id_link4_rfz = s_q4 * s12_t0 - c_q4 * s12_t1;
+        let s13_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s13_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s13_t0 - s_q4 * s13_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s164_t0 - c_q4 * s164_t1;
+            + s_q4 * s13_t0 - c_q4 * s13_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -6235,16 +6232,16 @@ pub mod f64 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
             - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
             - bi_link5_wy * tq4_id_link5_iwx;
-        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
+        let s14_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s14_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s14_t0 - c_q5 * s14_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
-        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
+        let tq4_id_link5_rfz = c_q5 * s14_t0 - s_q5 * s14_t1;
+        let s15_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s15_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s15_t1 - s_q5 * s15_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
+        let tq4_id_link4_nz = c_q5 * s15_t0 - s_q5 * s15_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -6263,9 +6260,9 @@ pub mod f64 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
         let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
-        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s184_t0;
-        let tq5_id_link5_nz = s_q6 * s184_t0;
+        let s16_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s16_t0;
+        let tq5_id_link5_nz = s_q6 * s16_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -6439,51 +6436,51 @@ pub mod f64 {
         let bi_link2_iwz = 1.748114002 * q2_d - 0.6903913435 * bi_link2_wx
             - 0.023751 * bi_link2_wy;
         // cr_: composite-rigid-body algorithm, D
-        let s10_t0 = c_q5 * c_q5;
-        let s10_t1 = s_q5 * s_q5;
+        let s0_t0 = c_q5 * c_q5;
+        let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s10_t0 + 0.00034 * s10_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s10_t1 + 0.00034 * s10_t0 + 0.0013;
-        let s11_t0 = c_q4 * c_q4;
-        let s11_t1 = s_q4 * s_q4;
-        let s11_t2 = 0.8636 * cr_link4_hy;
-        let s11_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
+        let s1_t0 = c_q4 * c_q4;
+        let s1_t1 = s_q4 * s_q4;
+        let s1_t2 = 0.8636 * cr_link4_hy;
+        let s1_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s11_t0 * cr_link4_ixx + 0.00273818 * s11_t1 + s11_t2
+        let cr_link3_ixx = s1_t0 * cr_link4_ixx + 0.00273818 * s1_t1 + s1_t2
             + 0.323538338;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s11_t3;
-        let cr_link3_iyy = s11_t1 * cr_link4_ixx + 0.00273818 * s11_t0 + s11_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s1_t3;
+        let cr_link3_iyy = s1_t1 * cr_link4_ixx + 0.00273818 * s1_t0 + s1_t2
             + 0.344562082;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s11_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s12_t00 = c_q3 * c_q3;
-        let s12_t01 = s_q3 * s_q3;
-        let s12_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s12_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s12_t04 = 0.0406 * cr_link3_hx;
-        let s12_t05 = s12_t04 - 0.3001 * cr_link3_hy;
-        let s12_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s2_t00 = c_q3 * c_q3;
+        let s2_t01 = s_q3 * s_q3;
+        let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s2_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s2_t04 = 0.0406 * cr_link3_hx;
+        let s2_t05 = s2_t04 - 0.3001 * cr_link3_hy;
+        let s2_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839075;
-        let s12_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s12_t08 = 0.0024931445 - cr_link3_ixx;
-        let s12_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s12_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s12_t03 + 0.122815 * s_q3 + 0.1044;
+        let s2_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s2_t08 = 0.0024931445 - cr_link3_ixx;
+        let s2_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s2_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s2_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s12_t01 * cr_link3_izz + s12_t05 - s12_t00 * s12_t08
-            - c_q3 * (0.0406 * s12_t02 + s_q3 * s12_t09) + 1.169894059625;
-        let cr_link2_ixy = cr_link3_ixz * (s12_t00 - s12_t01) - 0.0203 * s_q3 * s12_t02
-            - c_q3 * (0.0203 * s12_t03 + s_q3 * (cr_link3_izz + s12_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s12_t06 + s_q3 * s12_t07 + 1.4401023;
-        let cr_link2_iyy = s12_t00 * cr_link3_izz + s12_t05 - s12_t01 * s12_t08
-            + s_q3 * (c_q3 * s12_t09 - 0.0406 * s12_t03) + 3.866165315625;
-        let cr_link2_iyz = s_q3 * s12_t06 - c_q3 * s12_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s12_t04 + 2.8450172005;
+        let cr_link2_ixx = s2_t01 * cr_link3_izz + s2_t05 - s2_t00 * s2_t08
+            - c_q3 * (0.0406 * s2_t02 + s_q3 * s2_t09) + 1.169894059625;
+        let cr_link2_ixy = cr_link3_ixz * (s2_t00 - s2_t01) - 0.0203 * s_q3 * s2_t02
+            - c_q3 * (0.0203 * s2_t03 + s_q3 * (cr_link3_izz + s2_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s2_t06 + s_q3 * s2_t07 + 1.4401023;
+        let cr_link2_iyy = s2_t00 * cr_link3_izz + s2_t05 - s2_t01 * s2_t08
+            + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.866165315625;
+        let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172005;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -6498,26 +6495,26 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s17_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s17_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s17_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s20_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s20_t0;
-        let cr_link4_0_link3_ny = s_q4 * s20_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s21_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s21_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s21_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -6525,19 +6522,19 @@ pub mod f64 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s24_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s24_t0;
-        let cr_link5_0_link3_ny = c_q4 * s24_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s25_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s25_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s25_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -6613,14 +6610,14 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s62_t0 = bi_link2_wy * tv0_cq_link2_wy;
+        let s8_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s62_t0;
+            - 0.8636 * s8_t0;
         let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
             + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s62_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s8_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -7161,14 +7158,14 @@ pub mod f64 {
             + q3_d * bi_link3_wy;
         let bi_link3_dwy = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let s5_t0 = q2_d * bi_link2_wx;
-        let s5_t1 = bi_link2_wy * bi_link2_wy;
-        let bi_link3_ux = bi_link2_ax + 0.15005 * (s5_t0 + bi_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s5_t1);
+        let s0_t0 = q2_d * bi_link2_wx;
+        let s0_t1 = bi_link2_wy * bi_link2_wy;
+        let bi_link3_ux = bi_link2_ax + 0.15005 * (s0_t0 + bi_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s0_t1);
         let bi_link3_uy = 0.4318 * bi_link2_wx * bi_link2_wy + bi_link2_ay
             + 0.15005 * (q2_d * bi_link2_wy - bi_link2_dwx);
-        let bi_link3_uz = 0.4318 * (s5_t0 - bi_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let bi_link3_uz = 0.4318 * (s0_t0 - bi_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
         let (s_q4, c_q4) = libm::sincos(q4);
@@ -7177,12 +7174,12 @@ pub mod f64 {
         let bi_link4_wz = q4_d + bi_link3_wy;
         let bi_link4_dwx = c_q4 * bi_link3_dwx + q4_d * bi_link4_wy;
         let bi_link4_dwy = -s_q4 * bi_link3_dwx - q4_d * bi_link4_wx;
-        let s9_t0 = bi_link3_wx * bi_link3_wy;
-        let s9_t1 = bi_link3_wz * bi_link3_wz;
-        let bi_link4_ux = bi_link3_ax + 0.4318 * s9_t0
-            - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link4_uy = bi_link3_ay + 0.0203 * s9_t0
-            - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let s1_t0 = bi_link3_wx * bi_link3_wy;
+        let s1_t1 = bi_link3_wz * bi_link3_wz;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * s1_t0
+            - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link4_uy = bi_link3_ay + 0.0203 * s1_t0
+            - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link4_uz = bi_link3_uz
             + 0.4318 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -7236,10 +7233,10 @@ pub mod f64 {
         let bi_link3_iwx = 0.3251198455 * bi_link3_wx - 0.011273199 * bi_link3_wy;
         let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
         let bi_link3_iwz = 0.3586500705 * bi_link3_wz - 0.0047376 * bi_link3_wy;
-        let bi_link3_fx = bi_link4_rfx + 0.89133 * s9_t0
-            - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link3_fy = bi_link5_rfz + 0.025375 * s9_t0
-            - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let bi_link3_fx = bi_link4_rfx + 0.89133 * s1_t0
+            - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link3_fy = bi_link5_rfz + 0.025375 * s1_t0
+            - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link3_fz = bi_link4_rfz
             + 0.89133 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.025375 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -7273,51 +7270,51 @@ pub mod f64 {
             + 0.4318 * bi_link3_rfy;
         let bi_link1_nz = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny;
         // cr_: composite-rigid-body algorithm, D
-        let s29_t0 = c_q5 * c_q5;
-        let s29_t1 = s_q5 * s_q5;
+        let s2_t0 = c_q5 * c_q5;
+        let s2_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s29_t0 + 0.00034 * s29_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s2_t0 + 0.00034 * s2_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s29_t1 + 0.00034 * s29_t0 + 0.0013;
-        let s30_t0 = c_q4 * c_q4;
-        let s30_t1 = s_q4 * s_q4;
-        let s30_t2 = 0.8636 * cr_link4_hy;
-        let s30_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s2_t1 + 0.00034 * s2_t0 + 0.0013;
+        let s3_t0 = c_q4 * c_q4;
+        let s3_t1 = s_q4 * s_q4;
+        let s3_t2 = 0.8636 * cr_link4_hy;
+        let s3_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s30_t0 * cr_link4_ixx + 0.00273818 * s30_t1 + s30_t2
+        let cr_link3_ixx = s3_t0 * cr_link4_ixx + 0.00273818 * s3_t1 + s3_t2
             + 0.323538338;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s30_t3;
-        let cr_link3_iyy = s30_t1 * cr_link4_ixx + 0.00273818 * s30_t0 + s30_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s3_t3;
+        let cr_link3_iyy = s3_t1 * cr_link4_ixx + 0.00273818 * s3_t0 + s3_t2
             + 0.344562082;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s30_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s3_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s31_t00 = c_q3 * c_q3;
-        let s31_t01 = s_q3 * s_q3;
-        let s31_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s31_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s31_t04 = 0.0406 * cr_link3_hx;
-        let s31_t05 = s31_t04 - 0.3001 * cr_link3_hy;
-        let s31_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s4_t00 = c_q3 * c_q3;
+        let s4_t01 = s_q3 * s_q3;
+        let s4_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s4_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s4_t04 = 0.0406 * cr_link3_hx;
+        let s4_t05 = s4_t04 - 0.3001 * cr_link3_hy;
+        let s4_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839075;
-        let s31_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s31_t08 = 0.0024931445 - cr_link3_ixx;
-        let s31_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s31_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s31_t03 + 0.122815 * s_q3 + 0.1044;
+        let s4_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s4_t08 = 0.0024931445 - cr_link3_ixx;
+        let s4_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s4_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s4_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s31_t01 * cr_link3_izz + s31_t05 - s31_t00 * s31_t08
-            - c_q3 * (0.0406 * s31_t02 + s_q3 * s31_t09) + 1.169894059625;
-        let cr_link2_ixy = cr_link3_ixz * (s31_t00 - s31_t01) - 0.0203 * s_q3 * s31_t02
-            - c_q3 * (0.0203 * s31_t03 + s_q3 * (cr_link3_izz + s31_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s31_t06 + s_q3 * s31_t07 + 1.4401023;
-        let cr_link2_iyy = s31_t00 * cr_link3_izz + s31_t05 - s31_t01 * s31_t08
-            + s_q3 * (c_q3 * s31_t09 - 0.0406 * s31_t03) + 3.866165315625;
-        let cr_link2_iyz = s_q3 * s31_t06 - c_q3 * s31_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s31_t04 + 2.8450172005;
+        let cr_link2_ixx = s4_t01 * cr_link3_izz + s4_t05 - s4_t00 * s4_t08
+            - c_q3 * (0.0406 * s4_t02 + s_q3 * s4_t09) + 1.169894059625;
+        let cr_link2_ixy = cr_link3_ixz * (s4_t00 - s4_t01) - 0.0203 * s_q3 * s4_t02
+            - c_q3 * (0.0203 * s4_t03 + s_q3 * (cr_link3_izz + s4_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s4_t06 + s_q3 * s4_t07 + 1.4401023;
+        let cr_link2_iyy = s4_t00 * cr_link3_izz + s4_t05 - s4_t01 * s4_t08
+            + s_q3 * (c_q3 * s4_t09 - 0.0406 * s4_t03) + 3.866165315625;
+        let cr_link2_iyz = s_q3 * s4_t06 - c_q3 * s4_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s4_t04 + 2.8450172005;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -7332,26 +7329,26 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s36_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s5_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s36_t0;
+            - 0.15005 * s5_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s36_t0;
+        let cr_link3_0_link2_fy = s5_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s39_t0;
-        let cr_link4_0_link3_ny = s_q4 * s39_t0;
+        let s6_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s6_t0;
+        let cr_link4_0_link3_ny = s_q4 * s6_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s40_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s7_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s40_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s40_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s7_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s7_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -7359,19 +7356,19 @@ pub mod f64 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s43_t0;
-        let cr_link5_0_link3_ny = c_q4 * s43_t0;
+        let s8_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s8_t0;
+        let cr_link5_0_link3_ny = c_q4 * s8_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s9_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s9_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s44_t0;
+        let cr_link5_0_link2_fy = s9_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -7467,12 +7464,12 @@ pub mod f64 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * bi_link3_wx;
         let id_link3_dwz = ldl_x2 + ldl_x1;
-        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s5_t1)
-            + 0.15005 * (id_link2_dwy + s5_t0);
+        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s0_t1)
+            + 0.15005 * (id_link2_dwy + s0_t0);
         let id_link3_uy = bi_link2_ay + 0.4318 * (bi_link2_wx * bi_link2_wy + ldl_x1)
             + 0.15005 * (q2_d * bi_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let id_link4_dwx = c_q4 * id_link3_dwx - s_q4 * id_link3_dwz
@@ -7480,10 +7477,10 @@ pub mod f64 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * bi_link4_wx;
         let id_link4_dwz = id_link3_dwy + ldl_x3;
-        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.4318 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link4_uy = id_link3_ay - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.0203 * (id_link3_dwz + s9_t0);
+        let id_link4_uy = id_link3_ay - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.0203 * (id_link3_dwz + s1_t0);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.0203 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -7518,10 +7515,10 @@ pub mod f64 {
             - bi_link4_wy * bi_link4_iwx;
         let id_link4_rfx = c_q4 * id_link5_rfx - s_q4 * id_link5_rfy;
         let id_link4_rfz = -s_q4 * id_link5_rfx - c_q4 * id_link5_rfy;
-        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.89133 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link3_fy = id_link5_rfz - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.025375 * (id_link3_dwz + s9_t0);
+        let id_link3_fy = id_link5_rfz - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.025375 * (id_link3_dwz + s1_t0);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.025375 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -7550,7 +7547,7 @@ pub mod f64 {
             - q3_d * bi_link3_wy;
         let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
             + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
             - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tq1_id_link3_uz = bi_link2_wy
             * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
@@ -7745,16 +7742,16 @@ pub mod f64 {
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
             + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
-        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
-        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
-        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
-            - s_q3 * s147_t0;
+        let s10_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s10_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s10_t1 - s_q3 * s10_t0;
+        let tq2_id_link3_rfy = c_q3 * s10_t0 - s_q3 * s10_t1;
+        let s11_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s11_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s11_t1
+            - s_q3 * s11_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s147_t0 - s_q3 * s147_t1;
+            + c_q3 * s11_t0 - s_q3 * s11_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -7809,17 +7806,16 @@ pub mod f64 {
             - bi_link4_wy * bi_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
             - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
-        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
-        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
-        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
-            - s_q4 * s164_t1;
+        let s12_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s12_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s12_t0 - s_q4 * s12_t1;
+        let tq3_id_link4_rfz = s_q4 * s12_t0 - c_q4 * s12_t1;
+        let s13_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s13_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s13_t0 - s_q4 * s13_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s164_t0 - c_q4 * s164_t1;
+            + s_q4 * s13_t0 - c_q4 * s13_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -7855,16 +7851,16 @@ pub mod f64 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
             - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
             - bi_link5_wy * tq4_id_link5_iwx;
-        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
+        let s14_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s14_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s14_t0 - c_q5 * s14_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
-        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
+        let tq4_id_link5_rfz = c_q5 * s14_t0 - s_q5 * s14_t1;
+        let s15_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s15_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s15_t1 - s_q5 * s15_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
+        let tq4_id_link4_nz = c_q5 * s15_t0 - s_q5 * s15_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -7883,9 +7879,9 @@ pub mod f64 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
         let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
-        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s184_t0;
-        let tq5_id_link5_nz = s_q6 * s184_t0;
+        let s16_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s16_t0;
+        let tq5_id_link5_nz = s_q6 * s16_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -7986,14 +7982,14 @@ pub mod f64 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s248_t0 = bi_link2_wy * tv0_cq_link2_wy;
+        let s17_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s248_t0;
+            - 0.8636 * s17_t0;
         let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
             + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s248_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s17_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -8603,26 +8599,26 @@ pub mod f64 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -8630,19 +8626,19 @@ pub mod f64 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -8862,10 +8858,10 @@ pub mod f64 {
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s8_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s3_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s3_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s3_t0;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
@@ -8886,75 +8882,73 @@ pub mod f64 {
         let cr_link6_0_link2_ny = s_q3 * cr_link6_0_link3_nx
             + c_q3 * cr_link6_0_link4_ny;
         // dt_: time derivatives
-        let s15_t0 = c_q5 * q5_d;
-        let dt_cr_link4_hx = -0.00288 * s15_t0;
+        let s4_t0 = c_q5 * q5_d;
+        let dt_cr_link4_hx = -0.00288 * s4_t0;
         let dt_cr_link4_hy = -0.00288 * s_q5 * q5_d;
-        let dt_cr_link4_ixx = -0.00040432 * s_q5 * s15_t0;
+        let dt_cr_link4_ixx = -0.00040432 * s_q5 * s4_t0;
         let dt_cr_link4_ixy = q5_d * 0.00020216 * (s0_t0 - s0_t1);
-        let s16_t0 = c_q4 * c_q4;
-        let s16_t1 = s_q4 * s_q4;
-        let s16_t2 = 0.00273818 - cr_link4_ixx;
-        let s16_t3 = 0.8636 * dt_cr_link4_hy;
-        let s16_t4 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
-        let s16_t5 = q4_d * cr_link4_hx;
-        let s16_t6 = 0.4318 * dt_cr_link4_hx - dt_cr_link4_ixy;
-        let dt_cr_link3_hx = c_q4 * dt_cr_link4_hx - s_q4 * s16_t5;
-        let dt_cr_link3_hy = s_q4 * dt_cr_link4_hx + c_q4 * s16_t5;
-        let dt_cr_link3_ixx = s16_t3 + s16_t0 * dt_cr_link4_ixx + q4_d * -s16_t4;
+        let s5_t0 = c_q4 * c_q4;
+        let s5_t1 = s_q4 * s_q4;
+        let s5_t2 = 0.00273818 - cr_link4_ixx;
+        let s5_t3 = 0.8636 * dt_cr_link4_hy;
+        let s5_t4 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s5_t5 = q4_d * cr_link4_hx;
+        let s5_t6 = 0.4318 * dt_cr_link4_hx - dt_cr_link4_ixy;
+        let dt_cr_link3_hx = c_q4 * dt_cr_link4_hx - s_q4 * s5_t5;
+        let dt_cr_link3_hy = s_q4 * dt_cr_link4_hx + c_q4 * s5_t5;
+        let dt_cr_link3_ixx = s5_t3 + s5_t0 * dt_cr_link4_ixx + q4_d * -s5_t4;
         let dt_cr_link3_ixy = c_q4 * s_q4 * dt_cr_link4_ixx
-            + q4_d * (s16_t1 * s16_t2 - s16_t0 * s16_t2);
-        let dt_cr_link3_ixz = q4_d * s_q4 * s1_t0 - c_q4 * s16_t6;
-        let dt_cr_link3_iyy = s16_t3 + s16_t1 * dt_cr_link4_ixx + q4_d * s16_t4;
-        let dt_cr_link3_iyz = q4_d * -c_q4 * s1_t0 - s_q4 * s16_t6;
-        let s17_t00 = s_q3 * s2_t2;
-        let s17_t01 = s2_t0 - s2_t1;
-        let s17_t02 = cr_link3_ixz * s17_t01;
-        let s17_t03 = cr_link3_izz + s2_t7;
-        let s17_t04 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s17_t05 = -0.3001 * dt_cr_link3_hy;
-        let s17_t06 = 0.0406 * dt_cr_link3_hx;
-        let s17_t07 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let s17_t08 = 0.0203 * dt_cr_link3_hy - dt_cr_link3_ixy
+            + q4_d * (s5_t1 * s5_t2 - s5_t0 * s5_t2);
+        let dt_cr_link3_ixz = q4_d * s_q4 * s1_t0 - c_q4 * s5_t6;
+        let dt_cr_link3_iyy = s5_t3 + s5_t1 * dt_cr_link4_ixx + q4_d * s5_t4;
+        let dt_cr_link3_iyz = q4_d * -c_q4 * s1_t0 - s_q4 * s5_t6;
+        let s6_t00 = s_q3 * s2_t2;
+        let s6_t01 = s2_t0 - s2_t1;
+        let s6_t02 = cr_link3_ixz * s6_t01;
+        let s6_t03 = cr_link3_izz + s2_t7;
+        let s6_t04 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s6_t05 = -0.3001 * dt_cr_link3_hy;
+        let s6_t06 = 0.0406 * dt_cr_link3_hx;
+        let s6_t07 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let s6_t08 = 0.0203 * dt_cr_link3_hy - dt_cr_link3_ixy
             - 0.15005 * dt_cr_link3_hx;
-        let s17_t09 = dt_cr_link3_iyz + 0.15005 * dt_cr_link4_hy;
-        let s17_t10 = c_q3 * s_q3 * (2.0 * dt_cr_link3_ixz - 0.0406 * dt_cr_link4_hy);
+        let s6_t09 = dt_cr_link3_iyz + 0.15005 * dt_cr_link4_hy;
+        let s6_t10 = c_q3 * s_q3 * (2.0 * dt_cr_link3_ixz - 0.0406 * dt_cr_link4_hy);
         let dt_cr_link2_hx = c_q3 * dt_cr_link3_hx - s_q3 * dt_cr_link4_hy
-            + q3_d * (s17_t04 - 0.122815 * s_q3);
+            + q3_d * (s6_t04 - 0.122815 * s_q3);
         let dt_cr_link2_hy = q3_d
             * (c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3)
             + s_q3 * dt_cr_link3_hx + c_q3 * dt_cr_link4_hy;
         let dt_cr_link2_hz = -dt_cr_link3_hy;
-        let dt_cr_link2_ixx = dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t0) + s17_t05
+        let dt_cr_link2_ixx = dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t0) + s6_t05
             + s2_t0 * dt_cr_link3_ixx - s2_t1 * dt_cr_link4_ixx
+            + q3_d * (0.0406 * s6_t00 - c_q3 * (s6_t07 + 0.0406 * s6_t04) - 2.0 * s6_t02)
+            - s6_t10;
+        let dt_cr_link2_ixy = s6_t01 * dt_cr_link3_ixz
+            + dt_cr_link4_hy * -0.0203 * s6_t01
+            - c_q3 * s_q3 * (s6_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx)
             + q3_d
-                * (0.0406 * s17_t00 - c_q3 * (s17_t07 + 0.0406 * s17_t04)
-                    - 2.0 * s17_t02) - s17_t10;
-        let dt_cr_link2_ixy = s17_t01 * dt_cr_link3_ixz
-            + dt_cr_link4_hy * -0.0203 * s17_t01
-            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx)
-            + q3_d
-                * (s_q3 * (0.0203 * (s2_t3 - s17_t04) - 4.0 * c_q3 * cr_link3_ixz)
-                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03);
-        let dt_cr_link2_ixz = c_q3 * s17_t08 + s_q3 * s17_t09
+                * (s_q3 * (0.0203 * (s2_t3 - s6_t04) - 4.0 * c_q3 * cr_link3_ixz)
+                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s6_t03 - s2_t0 * s6_t03);
+        let dt_cr_link2_ixz = c_q3 * s6_t08 + s_q3 * s6_t09
             + q3_d * (c_q3 * s2_t6 - s_q3 * s2_t5);
-        let dt_cr_link2_iyy = s17_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
-            + s2_t1 * dt_cr_link3_ixx - s2_t0 * dt_cr_link4_ixx + s17_t10
-            + q3_d
-                * (c_q3 * (s17_t07 - 0.0406 * s2_t3) + 2.0 * s17_t02 - 0.0406 * s17_t00);
-        let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s17_t08
-            - c_q3 * s17_t09;
-        let dt_cr_link2_izz = dt_cr_link3_iyy + s17_t06;
+        let dt_cr_link2_iyy = s6_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
+            + s2_t1 * dt_cr_link3_ixx - s2_t0 * dt_cr_link4_ixx + s6_t10
+            + q3_d * (c_q3 * (s6_t07 - 0.0406 * s2_t3) + 2.0 * s6_t02 - 0.0406 * s6_t00);
+        let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s6_t08
+            - c_q3 * s6_t09;
+        let dt_cr_link2_izz = dt_cr_link3_iyy + s6_t06;
         let (s_q2, c_q2) = libm::sincos(q2);
-        let s18_t0 = c_q2 * c_q2;
-        let s18_t1 = s_q2 * s_q2;
-        let dt_cr_link1_iyy = dt_cr_link2_hx * (0.8636 - 0.8636 * s18_t1)
-            + s18_t1 * dt_cr_link2_ixx + s18_t0 * dt_cr_link2_iyy
+        let s7_t0 = c_q2 * c_q2;
+        let s7_t1 = s_q2 * s_q2;
+        let dt_cr_link1_iyy = dt_cr_link2_hx * (0.8636 - 0.8636 * s7_t1)
+            + s7_t1 * dt_cr_link2_ixx + s7_t0 * dt_cr_link2_iyy
             + q2_d
                 * (c_q2
                     * (s_q2 * (2.0 * (cr_link2_ixx - cr_link2_iyy) - 8.744563156)
                         - 0.8636 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy))
                     - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
-                    + 2.0 * cr_link2_ixy * (s18_t0 - s18_t1))
+                    + 2.0 * cr_link2_ixy * (s7_t0 - s7_t1))
             + c_q2 * s_q2 * (2.0 * dt_cr_link2_ixy - 0.8636 * dt_cr_link2_hy);
         let dt_cr_link2_0_nx = dt_cr_link2_ixz - 0.4318 * dt_cr_link2_hz;
         let dt_cr_link2_0_nz = dt_cr_link2_izz + 0.4318 * dt_cr_link2_hx;
@@ -8965,35 +8959,35 @@ pub mod f64 {
         let dt_cr_link3_0_ny = -0.0203 * dt_cr_link3_hx - dt_cr_link3_iyy;
         let dt_cr_link3_0_nz = -dt_cr_link3_iyz;
         let dt_cr_link3_0_fx = -dt_cr_link4_hy;
-        let s22_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
-        let s22_t1 = c_q3 * dt_cr_link3_hx + s_q3 * dt_cr_link3_0_fx;
+        let s8_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s8_t1 = c_q3 * dt_cr_link3_hx + s_q3 * dt_cr_link3_0_fx;
         let dt_cr_link3_0_link2_nx = c_q3 * dt_cr_link3_0_nx - s_q3 * dt_cr_link3_0_nz
-            + q3_d * (-s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz - 0.15005 * s22_t0)
-            - 0.15005 * s22_t1;
+            + q3_d * (-s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz - 0.15005 * s8_t0)
+            - 0.15005 * s8_t1;
         let dt_cr_link3_0_link2_ny = s_q3 * dt_cr_link3_0_nx + c_q3 * dt_cr_link3_0_nz
             + 0.15005 * (c_q3 * dt_cr_link3_0_fx - s_q3 * dt_cr_link3_hx)
             + q3_d
                 * (c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
                     - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz));
         let dt_cr_link3_0_link2_nz = 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny;
-        let dt_cr_link3_0_link2_fy = q3_d * s22_t0 + s22_t1;
+        let dt_cr_link3_0_link2_fy = q3_d * s8_t0 + s8_t1;
         let dt_cr_link3_0_link1_ny = q2_d
             * (c_q2 * cr_link3_0_link2_nx - s_q2 * cr_link3_0_link2_ny)
             + s_q2 * dt_cr_link3_0_link2_nx + c_q2 * dt_cr_link3_0_link2_ny;
         let dt_cr_link4_0_fz = -dt_cr_link4_hx;
-        let s25_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let s25_t1 = dt_cr_link4_ixy + 0.4318 * dt_cr_link4_0_fz;
-        let s25_t2 = q4_d * cr_link4_0_fz;
-        let dt_cr_link4_0_link3_nx = c_q4 * s25_t1 + q4_d * -s_q4 * s25_t0;
-        let dt_cr_link4_0_link3_ny = s_q4 * s25_t1 + q4_d * c_q4 * s25_t0;
-        let dt_cr_link4_0_link3_fx = s_q4 * dt_cr_link4_0_fz + c_q4 * s25_t2;
-        let dt_cr_link4_0_link3_fy = s_q4 * s25_t2 - c_q4 * dt_cr_link4_0_fz;
-        let s26_t0 = 0.15005 * dt_cr_link4_0_link3_fx - dt_cr_link4_ixx
+        let s9_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let s9_t1 = dt_cr_link4_ixy + 0.4318 * dt_cr_link4_0_fz;
+        let s9_t2 = q4_d * cr_link4_0_fz;
+        let dt_cr_link4_0_link3_nx = c_q4 * s9_t1 + q4_d * -s_q4 * s9_t0;
+        let dt_cr_link4_0_link3_ny = s_q4 * s9_t1 + q4_d * c_q4 * s9_t0;
+        let dt_cr_link4_0_link3_fx = s_q4 * dt_cr_link4_0_fz + c_q4 * s9_t2;
+        let dt_cr_link4_0_link3_fy = s_q4 * s9_t2 - c_q4 * dt_cr_link4_0_fz;
+        let s10_t0 = 0.15005 * dt_cr_link4_0_link3_fx - dt_cr_link4_ixx
             + 0.0203 * dt_cr_link4_0_link3_fy;
         let dt_cr_link4_0_link2_nx = c_q3 * dt_cr_link4_0_link3_nx
-            + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0) - s_q3 * s26_t0;
-        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s26_t0
-            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0);
+            + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s3_t0) - s_q3 * s10_t0;
+        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s10_t0
+            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s3_t0);
         let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
         let dt_cr_link4_0_link2_fy = s_q3 * dt_cr_link4_0_link3_fx
             + c_q3 * q3_d * cr_link4_0_link3_fx;
@@ -9003,43 +8997,43 @@ pub mod f64 {
                 * (c_q2 * cr_link4_0_link2_nx
                     + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link4_0_link2_fz - dt_cr_link4_0_link2_ny);
-        let s28_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let s28_t1 = s_q4 * dt_cr_link4_hy;
-        let s28_t2 = c_q4 * dt_cr_link4_hy;
-        let s28_t3 = q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_nx = 0.4318 * s28_t1 + q4_d * -c_q4 * s28_t0;
-        let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s28_t0 - 0.4318 * s28_t2;
-        let dt_cr_link5_0_link3_fx = -s_q4 * s28_t3 - s28_t2;
-        let dt_cr_link5_0_link3_fy = c_q4 * s28_t3 - s28_t1;
-        let s29_t0 = -0.0203 * s_q3;
-        let s29_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s29_t2 = s_q3 * dt_cr_link5_0_link3_fx + c_q3 * dt_cr_link4_hx;
+        let s11_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let s11_t1 = s_q4 * dt_cr_link4_hy;
+        let s11_t2 = c_q4 * dt_cr_link4_hy;
+        let s11_t3 = q4_d * cr_link5_0_link4_fx;
+        let dt_cr_link5_0_link3_nx = 0.4318 * s11_t1 + q4_d * -c_q4 * s11_t0;
+        let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s11_t0 - 0.4318 * s11_t2;
+        let dt_cr_link5_0_link3_fx = -s_q4 * s11_t3 - s11_t2;
+        let dt_cr_link5_0_link3_fy = c_q4 * s11_t3 - s11_t1;
+        let s12_t0 = -0.0203 * s_q3;
+        let s12_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s12_t2 = s_q3 * dt_cr_link5_0_link3_fx + c_q3 * dt_cr_link4_hx;
         let dt_cr_link5_0_link2_nx = c_q3 * dt_cr_link5_0_link3_nx
-            + s29_t0 * dt_cr_link5_0_link3_fy
+            + s12_t0 * dt_cr_link5_0_link3_fy
             + q3_d
                 * (-0.0203 * c_q3 * cr_link5_0_link3_fy - s_q3 * cr_link5_0_link3_nx
-                    - 0.15005 * s29_t1) - 0.15005 * s29_t2;
+                    - 0.15005 * s12_t1) - 0.15005 * s12_t2;
         let dt_cr_link5_0_link2_ny = s_q3 * dt_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dt_cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * dt_cr_link5_0_link3_fx - s_q3 * dt_cr_link4_hx)
             + q3_d
                 * (c_q3 * cr_link5_0_link3_nx
                     - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx)
-                    + s29_t0 * cr_link5_0_link3_fy);
+                    + s12_t0 * cr_link5_0_link3_fy);
         let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
-        let dt_cr_link5_0_link2_fy = q3_d * s29_t1 + s29_t2;
+        let dt_cr_link5_0_link2_fy = q3_d * s12_t1 + s12_t2;
         let dt_cr_link5_0_link2_fz = -dt_cr_link5_0_link3_fy;
         let dt_cr_link5_0_link1_ny = s_q2 * dt_cr_link5_0_link2_nx
             + q2_d
                 * (c_q2 * cr_link5_0_link2_nx
                     + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link5_0_link2_fz - dt_cr_link5_0_link2_ny);
-        let s31_t0 = -4e-5 * q5_d;
-        let dt_cr_link6_0_link4_nx = c_q5 * s31_t0;
-        let dt_cr_link6_0_link4_ny = s_q5 * s31_t0;
-        let s32_t0 = q4_d * cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s32_t0;
-        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s32_t0;
+        let s13_t0 = -4e-5 * q5_d;
+        let dt_cr_link6_0_link4_nx = c_q5 * s13_t0;
+        let dt_cr_link6_0_link4_ny = s_q5 * s13_t0;
+        let s14_t0 = q4_d * cr_link6_0_link4_nx;
+        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s14_t0;
+        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s14_t0;
         let dt_cr_link6_0_link2_nx = q3_d
             * (-s_q3 * cr_link6_0_link3_nx - c_q3 * cr_link6_0_link4_ny)
             - s_q3 * dt_cr_link6_0_link4_ny + c_q3 * dt_cr_link6_0_link3_nx;
@@ -9051,12 +9045,12 @@ pub mod f64 {
             * (c_q2 * cr_link6_0_link2_nx - s_q2 * cr_link6_0_link2_ny)
             + s_q2 * dt_cr_link6_0_link2_nx + c_q2 * dt_cr_link6_0_link2_ny;
         // outputs
-        let s35_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
-        let s35_t1 = -dt_cr_link4_0_link3_ny;
-        let s35_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
-        let s35_t3 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
-        let s35_t4 = -dt_cr_link6_0_link3_ny;
-        let s35_t5 = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
+        let s15_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
+        let s15_t1 = -dt_cr_link4_0_link3_ny;
+        let s15_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
+        let s15_t3 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
+        let s15_t4 = -dt_cr_link6_0_link3_ny;
+        let s15_t5 = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
         [
             [
                 dt_cr_link1_iyy,
@@ -9069,32 +9063,32 @@ pub mod f64 {
             [
                 dt_cr_link2_0_link1_ny,
                 0.4318 * dt_cr_link2_hx + dt_cr_link2_0_nz,
-                s35_t0,
-                s35_t2,
-                s35_t3,
+                s15_t0,
+                s15_t2,
+                s15_t3,
                 dt_cr_link6_0_link2_nz,
             ],
             [
                 dt_cr_link3_0_link1_ny,
-                s35_t0,
+                s15_t0,
                 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny,
-                s35_t1,
-                s35_t5,
-                s35_t4,
+                s15_t1,
+                s15_t5,
+                s15_t4,
             ],
             [
                 dt_cr_link4_0_link1_ny,
-                s35_t2,
-                s35_t1,
+                s15_t2,
+                s15_t1,
                 -dt_cr_link4_ixx,
                 0.0,
                 dt_cr_link6_0_link4_ny,
             ],
-            [dt_cr_link5_0_link1_ny, s35_t3, s35_t5, 0.0, 0.0, 0.0],
+            [dt_cr_link5_0_link1_ny, s15_t3, s15_t5, 0.0, 0.0, 0.0],
             [
                 dt_cr_link6_0_link1_ny,
                 dt_cr_link6_0_link2_nz,
-                s35_t4,
+                s15_t4,
                 dt_cr_link6_0_link4_ny,
                 0.0,
                 0.0,
@@ -9143,13 +9137,13 @@ pub mod f64 {
         let rg_link3_dwy = -q3_dd - q2_dd;
         let rg_link3_dwz = c_q3 * rg_link2_dwy - s_q3 * rg_link2_dwx
             - q3_d * rg_link3_wx;
-        let s5_t0 = rg_link3_wx * rg_link3_wy;
-        let s5_t1 = rg_link3_wz * rg_link3_wz;
+        let s0_t0 = rg_link3_wx * rg_link3_wy;
+        let s0_t1 = rg_link3_wz * rg_link3_wz;
         let rg_link3_ax = c_q3 * rg_link2_ax + s_q3 * rg_link2_ay
-            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s5_t1)
-            + 0.15005 * (rg_link3_dwz - s5_t0);
-        let rg_link3_ay = 0.15005 * (s5_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
-            + 0.0203 * (rg_link3_dwz + s5_t0);
+            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s0_t1)
+            + 0.15005 * (rg_link3_dwz - s0_t0);
+        let rg_link3_ay = 0.15005 * (s0_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
+            + 0.0203 * (rg_link3_dwz + s0_t0);
         let rg_link3_az = c_q3 * rg_link2_ay - s_q3 * rg_link2_ax
             + 0.0203 * (rg_link3_wx * rg_link3_wz - rg_link3_dwy)
             + 0.15005 * (-rg_link3_dwx - rg_link3_wy * rg_link3_wz);
@@ -9248,8 +9242,8 @@ pub mod f64 {
         let y20_rg_link2_my = y20_rg_link2_ny - 0.4318 * y20_rg_link3_rfz;
         let y20_rg_link1_ny = s_q2 * y20_rg_link2_nx + c_q2 * y20_rg_link2_my;
         // y21_: regressor column 21
-        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t1;
-        let y21_rg_link3_fy = rg_link3_dwz + s5_t0;
+        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s0_t1;
+        let y21_rg_link3_fy = rg_link3_dwz + s0_t0;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
         let y21_rg_link3_ny = -rg_link3_az;
         let y21_rg_link3_rfy = s_q3 * y21_rg_link3_fx + c_q3 * y21_rg_link3_fz;
@@ -9264,8 +9258,8 @@ pub mod f64 {
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
         // y22_: regressor column 22
-        let y22_rg_link3_fx = s5_t0 - rg_link3_dwz;
-        let y22_rg_link3_fy = -s5_t1 - rg_link3_wx * rg_link3_wx;
+        let y22_rg_link3_fx = s0_t0 - rg_link3_dwz;
+        let y22_rg_link3_fy = -s0_t1 - rg_link3_wx * rg_link3_wx;
         let y22_rg_link3_fz = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y22_rg_link3_nz = -rg_link3_ax;
         let y22_rg_link3_rfy = s_q3 * y22_rg_link3_fx + c_q3 * y22_rg_link3_fz;
@@ -9295,7 +9289,7 @@ pub mod f64 {
         let y23_rg_link1_ny = s_q2 * y23_rg_link2_nx + c_q2 * y23_rg_link2_my;
         // y24_: regressor column 24
         let y24_rg_link3_ny = rg_link3_wx * rg_link3_wz;
-        let y24_rg_link3_nz = -s5_t0;
+        let y24_rg_link3_nz = -s0_t0;
         let y24_rg_link2_nx = c_q3 * rg_link3_dwx - s_q3 * y24_rg_link3_nz;
         let y24_rg_link2_ny = s_q3 * rg_link3_dwx + c_q3 * y24_rg_link3_nz;
         let y24_rg_link2_nz = -y24_rg_link3_ny;
@@ -9308,7 +9302,7 @@ pub mod f64 {
         let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
+        let y26_rg_link3_ny = s0_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
         let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
         let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
@@ -9321,8 +9315,8 @@ pub mod f64 {
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
-        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
-        let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
+        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s0_t1;
+        let y28_rg_link3_ny = rg_link3_dwz - s0_t0;
         let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
         let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
@@ -10392,13 +10386,13 @@ pub mod f64 {
         let rg_link3_dwy = -q3_dd - q2_dd;
         let rg_link3_dwz = c_q3 * rg_link2_dwy - s_q3 * rg_link2_dwx
             - q3_d * rg_link3_wx;
-        let s5_t0 = rg_link3_wx * rg_link3_wy;
-        let s5_t1 = rg_link3_wz * rg_link3_wz;
+        let s0_t0 = rg_link3_wx * rg_link3_wy;
+        let s0_t1 = rg_link3_wz * rg_link3_wz;
         let rg_link3_ax = c_q3 * rg_link2_ax + s_q3 * rg_link2_ay
-            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s5_t1)
-            + 0.15005 * (rg_link3_dwz - s5_t0);
-        let rg_link3_ay = 0.15005 * (s5_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
-            + 0.0203 * (rg_link3_dwz + s5_t0);
+            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s0_t1)
+            + 0.15005 * (rg_link3_dwz - s0_t0);
+        let rg_link3_ay = 0.15005 * (s0_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
+            + 0.0203 * (rg_link3_dwz + s0_t0);
         let rg_link3_az = c_q3 * rg_link2_ay - s_q3 * rg_link2_ax
             + 0.0203 * (rg_link3_wx * rg_link3_wz - rg_link3_dwy)
             + 0.15005 * (-rg_link3_dwx - rg_link3_wy * rg_link3_wz);
@@ -10476,8 +10470,8 @@ pub mod f64 {
         // y19_: regressor column 19
         let y19_rg_link1_ny = -s_q2 * y17_rg_link2_nx - c_q2 * y14_rg_link2_ny;
         // y21_: regressor column 21
-        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t1;
-        let y21_rg_link3_fy = rg_link3_dwz + s5_t0;
+        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s0_t1;
+        let y21_rg_link3_fy = rg_link3_dwz + s0_t0;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
         let y21_rg_link3_ny = -rg_link3_az;
         let y21_rg_link3_rfy = s_q3 * y21_rg_link3_fx + c_q3 * y21_rg_link3_fz;
@@ -10496,7 +10490,7 @@ pub mod f64 {
         // y23_: regressor column 23
         let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
         // y24_: regressor column 24
-        let y24_rg_link3_nz = -s5_t0;
+        let y24_rg_link3_nz = -s0_t0;
         // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
@@ -10505,7 +10499,7 @@ pub mod f64 {
         let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
+        let y26_rg_link3_ny = s0_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
         let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
         let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
@@ -10518,8 +10512,8 @@ pub mod f64 {
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
-        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
-        let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
+        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s0_t1;
+        let y28_rg_link3_ny = rg_link3_dwz - s0_t0;
         let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
         let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
@@ -11348,10 +11342,10 @@ pub mod f64 {
         let fk_link2_r20 = s_q2;
         let fk_link2_r21 = c_q2;
         let fk_link2_pz = 0.4318 * s_q2;
-        let s6_t0 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
-        let fk_link3_r20 = s6_t0;
+        let s3_t0 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
+        let fk_link3_r20 = s3_t0;
         let fk_link3_r22 = c_q3 * fk_link2_r21 - s_q3 * fk_link2_r20;
-        let fk_link3_pz = fk_link2_pz + 0.0203 * s6_t0;
+        let fk_link3_pz = fk_link2_pz + 0.0203 * s3_t0;
         let fk_link4_r20 = c_q4 * fk_link3_r20;
         let fk_link4_r22 = s_q4 * fk_link3_r20;
         let fk_link4_pz = fk_link3_pz + 0.4318 * fk_link3_r22;
@@ -11361,13 +11355,13 @@ pub mod f64 {
         let fk_link6_r20 = c_q6 * fk_link5_r20 + s_q6 * fk_link5_r21;
         let fk_link6_r21 = c_q6 * fk_link5_r21 - s_q6 * fk_link5_r20;
         // outputs
-        let s10_t0 = 0.5 * q1_d * q1_d;
-        let s10_t1 = 0.5 * q2_d * q2_d;
-        let s10_t2 = 0.5 * he_link3_vz * he_link3_vz;
-        let s10_t3 = 9.81 * fk_link3_r22;
-        let s10_t4 = 9.81 * fk_link4_pz;
-        let s10_t5 = 9.81 * fk_link5_r22;
-        let s10_t6 = s10_t4 + 0.5 * he_link5_vz * he_link5_vz;
+        let s4_t0 = 0.5 * q1_d * q1_d;
+        let s4_t1 = 0.5 * q2_d * q2_d;
+        let s4_t2 = 0.5 * he_link3_vz * he_link3_vz;
+        let s4_t3 = 9.81 * fk_link3_r22;
+        let s4_t4 = 9.81 * fk_link4_pz;
+        let s4_t5 = 9.81 * fk_link5_r22;
+        let s4_t6 = s4_t4 + 0.5 * he_link5_vz * he_link5_vz;
         [
             [
                 0.0,
@@ -11377,7 +11371,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s10_t0,
+                s4_t0,
                 0.0,
                 0.0,
                 0.5 * (he_link2_vy * he_link2_vy + he_link2_vz * he_link2_vz)
@@ -11390,24 +11384,24 @@ pub mod f64 {
                 q2_d * he_link2_wx,
                 0.5 * he_link2_wy * he_link2_wy,
                 q2_d * he_link2_wy,
-                s10_t1,
-                9.81 * fk_link3_pz + s10_t2
+                s4_t1,
+                9.81 * fk_link3_pz + s4_t2
                     + 0.5 * (he_link3_vx * he_link3_vx + he_link3_vy * he_link3_vy),
                 he_link3_vy * he_link3_wz - he_link3_wy * he_link3_vz
                     + 9.81 * fk_link3_r20,
                 he_link3_wx * he_link3_vz - he_link3_vx * he_link3_wz,
-                he_link3_vx * he_link3_wy - he_link3_wx * he_link3_vy + s10_t3,
+                he_link3_vx * he_link3_wy - he_link3_wx * he_link3_vy + s4_t3,
                 0.5 * he_link3_wx * he_link3_wx,
                 he_link3_wx * he_link3_wy,
                 he_link3_wx * he_link3_wz,
                 0.5 * he_link3_wy * he_link3_wy,
                 he_link3_wy * he_link3_wz,
                 0.5 * he_link3_wz * he_link3_wz,
-                s10_t2 + s10_t4
+                s4_t2 + s4_t4
                     + 0.5 * (he_link4_vx * he_link4_vx + he_link4_vz * he_link4_vz),
                 he_link3_vz * he_link4_wz - he_link4_wy * he_link4_vz
                     + 9.81 * fk_link4_r20,
-                s10_t3 + he_link4_wx * he_link4_vz - he_link4_vx * he_link4_wz,
+                s4_t3 + he_link4_wx * he_link4_vz - he_link4_vx * he_link4_wz,
                 he_link4_vx * he_link4_wy - he_link3_vz * he_link4_wx
                     + 9.81 * fk_link4_r22,
                 0.5 * he_link4_wx * he_link4_wx,
@@ -11416,33 +11410,33 @@ pub mod f64 {
                 0.5 * he_link4_wy * he_link4_wy,
                 he_link4_wy * he_link4_wz,
                 0.5 * he_link4_wz * he_link4_wz,
-                s10_t6 + 0.5 * (he_link5_vx * he_link5_vx + he_link5_vy * he_link5_vy),
+                s4_t6 + 0.5 * (he_link5_vx * he_link5_vx + he_link5_vy * he_link5_vy),
                 he_link5_vy * he_link5_wz - he_link5_wy * he_link5_vz
                     + 9.81 * fk_link5_r20,
                 he_link5_wx * he_link5_vz - he_link5_vx * he_link5_wz
                     + 9.81 * fk_link5_r21,
-                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy + s10_t5,
+                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy + s4_t5,
                 0.5 * he_link5_wx * he_link5_wx,
                 he_link5_wx * he_link5_wy,
                 he_link5_wx * he_link5_wz,
                 0.5 * he_link5_wy * he_link5_wy,
                 he_link5_wy * he_link5_wz,
                 0.5 * he_link5_wz * he_link5_wz,
-                s10_t6 + 0.5 * (he_link6_vx * he_link6_vx + he_link6_vy * he_link6_vy),
+                s4_t6 + 0.5 * (he_link6_vx * he_link6_vx + he_link6_vy * he_link6_vy),
                 he_link6_vy * he_link6_wz - he_link5_vz * he_link6_wy
                     + 9.81 * fk_link6_r20,
                 he_link5_vz * he_link6_wx - he_link6_vx * he_link6_wz
                     + 9.81 * fk_link6_r21,
-                s10_t5 + he_link6_vx * he_link6_wy - he_link6_wx * he_link6_vy,
+                s4_t5 + he_link6_vx * he_link6_wy - he_link6_wx * he_link6_vy,
                 0.5 * he_link6_wx * he_link6_wx,
                 he_link6_wx * he_link6_wy,
                 he_link6_wx * he_link6_wz,
                 0.5 * he_link6_wy * he_link6_wy,
                 he_link6_wy * he_link6_wz,
                 0.5 * he_link6_wz * he_link6_wz,
-                s10_t0,
+                s4_t0,
                 0.0,
-                s10_t1,
+                s4_t1,
                 0.0,
                 0.5 * q3_d * q3_d,
                 0.0,
@@ -12115,44 +12109,44 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -12168,12 +12162,12 @@ pub mod f32 {
         let cr_link6_0_link1_ny = s_q2 * cr_link6_0_link2_nx
             + c_q2 * cr_link6_0_link2_ny;
         // outputs
-        let s21_t0 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let s21_t1 = -cr_link4_0_link3_ny;
-        let s21_t2 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s21_t3 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s21_t4 = -cr_link6_0_link3_ny;
-        let s21_t5 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s8_t0 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
+        let s8_t1 = -cr_link4_0_link3_ny;
+        let s8_t2 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
+        let s8_t3 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s8_t4 = -cr_link6_0_link3_ny;
+        let s8_t5 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
         [
             [
                 cr_link1_iyy + 0.78402996,
@@ -12186,32 +12180,32 @@ pub mod f32 {
             [
                 cr_link2_0_link1_ny,
                 cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148,
-                s21_t0,
-                s21_t2,
-                s21_t3,
+                s8_t0,
+                s8_t2,
+                s8_t3,
                 cr_link6_0_link2_nz,
             ],
             [
                 cr_link3_0_link1_ny,
-                s21_t0,
+                s8_t0,
                 0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733,
-                s21_t1,
-                s21_t5,
-                s21_t4,
+                s8_t1,
+                s8_t5,
+                s8_t4,
             ],
             [
                 cr_link4_0_link1_ny,
-                s21_t2,
-                s21_t1,
+                s8_t2,
+                s8_t1,
                 cr_link4_iyy + 0.19079062,
                 0.0,
                 cr_link6_0_link4_ny,
             ],
-            [cr_link5_0_link1_ny, s21_t3, s21_t5, 0.0, 0.17134845, 0.0],
+            [cr_link5_0_link1_ny, s8_t3, s8_t5, 0.0, 0.17134845, 0.0],
             [
                 cr_link6_0_link1_ny,
                 cr_link6_0_link2_nz,
-                s21_t4,
+                s8_t4,
                 cr_link6_0_link4_ny,
                 0.0,
                 0.19410451,
@@ -12286,14 +12280,14 @@ pub mod f32 {
             + q3_d * cq_link3_wy;
         let cq_link3_dwy = c_q3 * cq_link2_dwy - s_q3 * cq_link2_dwx
             - q3_d * cq_link3_wx;
-        let s4_t0 = q2_d * cq_link2_wx;
-        let s4_t1 = -cq_link2_wy * cq_link2_wy;
-        let cq_link3_ux = 0.4318 * (s4_t1 - q2_d * q2_d)
-            + 0.15005 * (s4_t0 + cq_link2_dwy);
+        let s0_t0 = q2_d * cq_link2_wx;
+        let s0_t1 = -cq_link2_wy * cq_link2_wy;
+        let cq_link3_ux = 0.4318 * (s0_t1 - q2_d * q2_d)
+            + 0.15005 * (s0_t0 + cq_link2_dwy);
         let cq_link3_uy = 0.4318 * cq_link2_wx * cq_link2_wy
             + 0.15005 * (q2_d * cq_link2_wy - cq_link2_dwx);
-        let cq_link3_uz = 0.15005 * (s4_t1 - cq_link2_wx * cq_link2_wx)
-            + 0.4318 * (s4_t0 - cq_link2_dwy);
+        let cq_link3_uz = 0.15005 * (s0_t1 - cq_link2_wx * cq_link2_wx)
+            + 0.4318 * (s0_t0 - cq_link2_dwy);
         let cq_link3_ax = c_q3 * cq_link3_ux + s_q3 * cq_link3_uy;
         let cq_link3_ay = c_q3 * cq_link3_uy - s_q3 * cq_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -12302,12 +12296,12 @@ pub mod f32 {
         let cq_link4_wz = q4_d + cq_link3_wy;
         let cq_link4_dwx = c_q4 * cq_link3_dwx + q4_d * cq_link4_wy;
         let cq_link4_dwy = -s_q4 * cq_link3_dwx - q4_d * cq_link4_wx;
-        let s8_t0 = cq_link3_wx * cq_link3_wy;
-        let s8_t1 = -cq_link3_wz * cq_link3_wz;
-        let cq_link4_ux = cq_link3_ax + 0.0203 * (s8_t1 - cq_link3_wy * cq_link3_wy)
-            + 0.4318 * s8_t0;
-        let cq_link4_uy = cq_link3_ay + 0.4318 * (s8_t1 - cq_link3_wx * cq_link3_wx)
-            + 0.0203 * s8_t0;
+        let s1_t0 = cq_link3_wx * cq_link3_wy;
+        let s1_t1 = -cq_link3_wz * cq_link3_wz;
+        let cq_link4_ux = cq_link3_ax + 0.0203 * (s1_t1 - cq_link3_wy * cq_link3_wy)
+            + 0.4318 * s1_t0;
+        let cq_link4_uy = cq_link3_ay + 0.4318 * (s1_t1 - cq_link3_wx * cq_link3_wx)
+            + 0.0203 * s1_t0;
         let cq_link4_uz = cq_link3_uz
             + 0.4318 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.0203 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -12361,10 +12355,10 @@ pub mod f32 {
         let cq_link3_iwx = 0.32511985 * cq_link3_wx - 0.011273199 * cq_link3_wy;
         let cq_link3_iwy = -0.011273199 * cq_link3_wx - 0.0047376 * cq_link3_wz;
         let cq_link3_iwz = 0.35865006 * cq_link3_wz - 0.0047376 * cq_link3_wy;
-        let cq_link3_fx = cq_link4_rfx + 0.025375 * (s8_t1 - cq_link3_wy * cq_link3_wy)
-            + 0.89133 * s8_t0;
-        let cq_link3_fy = cq_link5_rfz + 0.89133 * (s8_t1 - cq_link3_wx * cq_link3_wx)
-            + 0.025375 * s8_t0;
+        let cq_link3_fx = cq_link4_rfx + 0.025375 * (s1_t1 - cq_link3_wy * cq_link3_wy)
+            + 0.89133 * s1_t0;
+        let cq_link3_fy = cq_link5_rfz + 0.89133 * (s1_t1 - cq_link3_wx * cq_link3_wx)
+            + 0.025375 * s1_t0;
         let cq_link3_fz = cq_link4_rfz
             + 0.89133 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.025375 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -12466,22 +12460,22 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s3_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * s6_t0;
-        let cr_link3_0_link2_fx = s6_t0;
+            + 0.15005 * s3_t0;
+        let cr_link3_0_link2_fx = s3_t0;
         let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
             - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s4_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s4_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s4_t0;
         let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
@@ -12490,14 +12484,14 @@ pub mod f32 {
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s5_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s5_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s5_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
-        let cr_link5_0_link2_fx = s14_t0;
-        let cr_link5_0_link2_fy = s14_t1;
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s5_t0;
+        let cr_link5_0_link2_fx = s5_t0;
+        let cr_link5_0_link2_fy = s5_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
             + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -12518,40 +12512,40 @@ pub mod f32 {
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
         // dd2_: derivatives along q3
-        let s21_t0 = s_q3 * s2_t2;
-        let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
-        let s21_t2 = cr_link3_izz + s2_t7;
-        let s21_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s21_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let dd2_cr_link2_hx = s21_t3 - 0.122815 * s_q3;
+        let s6_t0 = s_q3 * s2_t2;
+        let s6_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
+        let s6_t2 = cr_link3_izz + s2_t7;
+        let s6_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s6_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let dd2_cr_link2_hx = s6_t3 - 0.122815 * s_q3;
         let dd2_cr_link2_hy = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3;
-        let dd2_cr_link2_ixx = 0.0406 * s21_t0 - c_q3 * (s21_t4 + 0.0406 * s21_t3)
-            - 2.0 * s21_t1;
+        let dd2_cr_link2_ixx = 0.0406 * s6_t0 - c_q3 * (s6_t4 + 0.0406 * s6_t3)
+            - 2.0 * s6_t1;
         let dd2_cr_link2_ixy = s_q3
-            * (0.0203 * (s2_t3 - s21_t3) - 4.0 * c_q3 * cr_link3_ixz)
-            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s21_t2 - s2_t0 * s21_t2;
+            * (0.0203 * (s2_t3 - s6_t3) - 4.0 * c_q3 * cr_link3_ixz)
+            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s6_t2 - s2_t0 * s6_t2;
         let dd2_cr_link2_ixz = c_q3 * s2_t6 - s_q3 * s2_t5;
-        let dd2_cr_link2_iyy = c_q3 * (s21_t4 - 0.0406 * s2_t3) + 2.0 * s21_t1
-            - 0.0406 * s21_t0;
+        let dd2_cr_link2_iyy = c_q3 * (s6_t4 - 0.0406 * s2_t3) + 2.0 * s6_t1
+            - 0.0406 * s6_t0;
         let dd2_cr_link2_iyz = c_q3 * s2_t5 + s_q3 * s2_t6;
-        let s22_t0 = s_q2 * s_q2;
-        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
-            + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
+        let s7_t0 = s_q2 * s_q2;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd2_cr_link2_hx
+            + s7_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
         let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
         let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s6_t0;
+            - 0.15005 * s3_t0;
         let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
             + s_q2 * dd2_cr_link3_0_link2_nx;
         let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s4_t0;
         let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
             + s_q2 * dd2_cr_link4_0_link2_nx;
         let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
         let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
-            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s5_t0;
         let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
             + s_q2 * dd2_cr_link5_0_link2_nx;
         let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
@@ -12560,34 +12554,34 @@ pub mod f32 {
         let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
             + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s33_t0 = 0.00273818 - cr_link4_ixx;
-        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s8_t0 = 0.00273818 - cr_link4_ixx;
+        let s8_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s33_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
+        let dd3_cr_link3_ixx = -s8_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s8_t0 - c_q4 * c_q4 * s8_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s33_t1;
+        let dd3_cr_link3_iyy = s8_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s9_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s9_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s9_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s9_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s9_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s9_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
-        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
-        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
-        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
-            + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
+            - c_q3 * s_q3 * (s9_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s9_t3;
+        let dd3_cr_link2_iyy = s9_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s9_t2;
+        let dd3_cr_link2_iyz = s_q3 * s9_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s9_t1;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd3_cr_link2_hx
+            + s7_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
@@ -12596,17 +12590,17 @@ pub mod f32 {
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
+        let s10_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s10_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s10_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
         let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
         let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
-        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let s11_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s11_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s11_t0;
         let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
         let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
         let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
@@ -12616,9 +12610,9 @@ pub mod f32 {
             + 0.4318 * dd3_cr_link4_0_link2_fy;
         let dd3_cr_link5_0_link3_nx = -c_q4
             * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
-        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let s12_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s12_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s12_t0;
         let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
         let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
         let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
@@ -12634,33 +12628,33 @@ pub mod f32 {
         // dd4_: derivatives along q5
         let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let s50_t0 = 0.8636 * cr_link4_hx;
-        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
+        let s13_t0 = 0.8636 * cr_link4_hx;
+        let s13_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s13_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
-        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
-        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
-        let s51_t0 = s2_t0 - s2_t1;
-        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
-        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
-        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+        let dd4_cr_link3_ixz = -c_q4 * s13_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s13_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s13_t1;
+        let s14_t0 = s2_t0 - s2_t1;
+        let s14_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s14_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s14_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
             - 0.15005 * cr_link5_0_link3_fx;
-        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
-        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let s14_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s14_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
         let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
-            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
-            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
-        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
-            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
-        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s14_t1
+            - s2_t1 * dd4_cr_link4_ixx - s14_t5;
+        let dd4_cr_link2_ixy = s14_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s14_t0
+            - c_q3 * s_q3 * (s14_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s14_t3 + s_q3 * s14_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s14_t1
             + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
-            + s51_t5;
-        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
-        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + s14_t5;
+        let dd4_cr_link2_iyz = s_q3 * s14_t3 - c_q3 * s14_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s14_t2;
+        let dd4_cr_link1_iyy = s7_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s7_t0)
             + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
         let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
         let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
@@ -12669,27 +12663,27 @@ pub mod f32 {
         let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
         let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
+        let s15_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s56_t0;
+            - 0.15005 * s15_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
         let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s56_t0;
+        let dd4_cr_link3_0_link2_fy = s15_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
         let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
             + 0.4318 * dd4_cr_link3_0_link2_fy;
         let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
-        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
+        let s16_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s16_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s16_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
+        let s17_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s17_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s17_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
@@ -12699,15 +12693,15 @@ pub mod f32 {
             + 0.4318 * dd4_cr_link4_0_link2_fy;
         let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
         let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
-        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
+        let s18_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s18_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dd3_cr_link3_hx
             - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
         let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fy = s18_t0;
         let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
@@ -12723,153 +12717,153 @@ pub mod f32 {
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
         // outputs
-        let s68_t00 = q2_d + q3_d;
-        let s68_t01 = q1_d * dd1_cr_link1_iyy;
-        let s68_t02 = q1_d * dd2_cr_link1_iyy;
-        let s68_t03 = q4_d * dd2_cr_link4_0_link1_ny;
-        let s68_t04 = q5_d * dd2_cr_link5_0_link1_ny;
-        let s68_t05 = q6_d * dd2_cr_link6_0_link1_ny;
-        let s68_t06 = q1_d * dd3_cr_link1_iyy;
-        let s68_t07 = q2_d * dd3_cr_link2_0_link1_ny;
-        let s68_t08 = q3_d * dd3_cr_link3_0_link1_ny;
-        let s68_t09 = q5_d * dd3_cr_link5_0_link1_ny;
-        let s68_t10 = q6_d * dd3_cr_link6_0_link1_ny;
-        let s68_t11 = q1_d * dd4_cr_link1_iyy;
-        let s68_t12 = q2_d * dd4_cr_link2_0_link1_ny;
-        let s68_t13 = q3_d * dd4_cr_link3_0_link1_ny;
-        let s68_t14 = q4_d * dd4_cr_link4_0_link1_ny;
-        let s68_t15 = q6_d * dd4_cr_link6_0_link1_ny;
-        let s68_t16 = q6_d * dd3_cr_link6_0_link2_nz;
-        let s68_t17 = q6_d * dd4_cr_link6_0_link2_nz;
-        let s68_t18 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
-        let s68_t19 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s68_t20 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s68_t21 = q1_d * dd2_cr_link6_0_link1_ny;
-        let s68_t22 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s68_t23 = q1_d * dd3_cr_link6_0_link1_ny;
-        let s68_t24 = q1_d * dd4_cr_link6_0_link1_ny;
-        let s68_t25 = q3_d * cr_link3_0_link1_nx;
-        let s68_t26 = q4_d * cr_link4_0_link1_nx;
-        let s68_t27 = q5_d * cr_link5_0_link1_nx;
-        let s68_t28 = q6_d * cr_link6_0_link1_nx;
-        let s68_t29 = q2_d * dd2_cr_link1_iyz;
-        let s68_t30 = 0.5
+        let s19_t00 = q2_d + q3_d;
+        let s19_t01 = q1_d * dd1_cr_link1_iyy;
+        let s19_t02 = q1_d * dd2_cr_link1_iyy;
+        let s19_t03 = q4_d * dd2_cr_link4_0_link1_ny;
+        let s19_t04 = q5_d * dd2_cr_link5_0_link1_ny;
+        let s19_t05 = q6_d * dd2_cr_link6_0_link1_ny;
+        let s19_t06 = q1_d * dd3_cr_link1_iyy;
+        let s19_t07 = q2_d * dd3_cr_link2_0_link1_ny;
+        let s19_t08 = q3_d * dd3_cr_link3_0_link1_ny;
+        let s19_t09 = q5_d * dd3_cr_link5_0_link1_ny;
+        let s19_t10 = q6_d * dd3_cr_link6_0_link1_ny;
+        let s19_t11 = q1_d * dd4_cr_link1_iyy;
+        let s19_t12 = q2_d * dd4_cr_link2_0_link1_ny;
+        let s19_t13 = q3_d * dd4_cr_link3_0_link1_ny;
+        let s19_t14 = q4_d * dd4_cr_link4_0_link1_ny;
+        let s19_t15 = q6_d * dd4_cr_link6_0_link1_ny;
+        let s19_t16 = q6_d * dd3_cr_link6_0_link2_nz;
+        let s19_t17 = q6_d * dd4_cr_link6_0_link2_nz;
+        let s19_t18 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
+        let s19_t19 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s19_t20 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s19_t21 = q1_d * dd2_cr_link6_0_link1_ny;
+        let s19_t22 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s19_t23 = q1_d * dd3_cr_link6_0_link1_ny;
+        let s19_t24 = q1_d * dd4_cr_link6_0_link1_ny;
+        let s19_t25 = q3_d * cr_link3_0_link1_nx;
+        let s19_t26 = q4_d * cr_link4_0_link1_nx;
+        let s19_t27 = q5_d * cr_link5_0_link1_nx;
+        let s19_t28 = q6_d * cr_link6_0_link1_nx;
+        let s19_t29 = q2_d * dd2_cr_link1_iyz;
+        let s19_t30 = 0.5
             * (q3_d * dd2_cr_link6_0_link1_ny + q4_d * dd3_cr_link6_0_link1_ny
                 + q5_d * dd4_cr_link6_0_link1_ny + q2_d * cr_link6_0_link1_nx);
-        let s68_t31 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
-        let s68_t32 = q2_d * dd2_cr_link2_0_link1_nz;
-        let s68_t33 = q4_d * dd2_cr_link4_0_link1_nz;
-        let s68_t34 = q5_d * dd2_cr_link5_0_link1_nz;
-        let s68_t35 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
-        let s68_t36 = q2_d * dd3_cr_link2_0_link1_nz;
-        let s68_t37 = q3_d * dd3_cr_link3_0_link1_nz;
-        let s68_t38 = q5_d * dd3_cr_link5_0_link1_nz;
-        let s68_t39 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
-        let s68_t40 = q2_d * dd4_cr_link2_0_link1_nz;
-        let s68_t41 = q3_d * dd4_cr_link3_0_link1_nz;
-        let s68_t42 = q4_d * dd4_cr_link4_0_link1_nz;
-        let s68_t43 = q1_d * cr_link6_0_link1_nx;
-        let s68_t44 = q5_d * dd4_cr_link4_0_link2_nz;
-        let s68_t45 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
-        let s68_t46 = q3_d * dd3_cr_link3_0_link2_nz;
-        let s68_t47 = q5_d * dd3_cr_link5_0_link2_nz;
-        let s68_t48 = q4_d * dd3_cr_link5_0_link2_nz;
-        let s68_t49 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
-        let s68_t50 = q3_d * dd4_cr_link3_0_link2_nz;
-        let s68_t51 = q4_d * dd4_cr_link4_0_link2_nz;
-        let s68_t52 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
-        let s68_t53 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
-        let s68_t54 = q6_d * cr_link6_0_link4_nx;
-        let s68_t55 = q4_d * dd4_cr_link4_ixx;
-        let s68_t56 = q5_d * cr_link6_0_link4_nx;
-        let s68_t57 = q4_d * cr_link6_0_link4_nx;
-        let s68_t58 = 2.0 * q3_d;
-        let s68_t59 = 2.0 * q4_d;
-        let s68_t60 = 2.0 * q5_d;
-        let s68_t61 = -s68_t16;
-        let s68_t62 = -s68_t17;
-        let s68_t63 = q3_d * dd2_cr_link1_iyz
+        let s19_t31 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s19_t32 = q2_d * dd2_cr_link2_0_link1_nz;
+        let s19_t33 = q4_d * dd2_cr_link4_0_link1_nz;
+        let s19_t34 = q5_d * dd2_cr_link5_0_link1_nz;
+        let s19_t35 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s19_t36 = q2_d * dd3_cr_link2_0_link1_nz;
+        let s19_t37 = q3_d * dd3_cr_link3_0_link1_nz;
+        let s19_t38 = q5_d * dd3_cr_link5_0_link1_nz;
+        let s19_t39 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s19_t40 = q2_d * dd4_cr_link2_0_link1_nz;
+        let s19_t41 = q3_d * dd4_cr_link3_0_link1_nz;
+        let s19_t42 = q4_d * dd4_cr_link4_0_link1_nz;
+        let s19_t43 = q1_d * cr_link6_0_link1_nx;
+        let s19_t44 = q5_d * dd4_cr_link4_0_link2_nz;
+        let s19_t45 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s19_t46 = q3_d * dd3_cr_link3_0_link2_nz;
+        let s19_t47 = q5_d * dd3_cr_link5_0_link2_nz;
+        let s19_t48 = q4_d * dd3_cr_link5_0_link2_nz;
+        let s19_t49 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s19_t50 = q3_d * dd4_cr_link3_0_link2_nz;
+        let s19_t51 = q4_d * dd4_cr_link4_0_link2_nz;
+        let s19_t52 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s19_t53 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s19_t54 = q6_d * cr_link6_0_link4_nx;
+        let s19_t55 = q4_d * dd4_cr_link4_ixx;
+        let s19_t56 = q5_d * cr_link6_0_link4_nx;
+        let s19_t57 = q4_d * cr_link6_0_link4_nx;
+        let s19_t58 = 2.0 * q3_d;
+        let s19_t59 = 2.0 * q4_d;
+        let s19_t60 = 2.0 * q5_d;
+        let s19_t61 = -s19_t16;
+        let s19_t62 = -s19_t17;
+        let s19_t63 = q3_d * dd2_cr_link1_iyz
             + (q4_d * dd3_cr_link2_0_link1_ny + q5_d * dd4_cr_link2_0_link1_ny);
-        let s68_t64 = q2_d * cr_link3_0_link1_nx
+        let s19_t64 = q2_d * cr_link3_0_link1_nx
             + (q4_d * dd3_cr_link3_0_link1_ny + q5_d * dd4_cr_link3_0_link1_ny);
-        let s68_t65 = q2_d * cr_link4_0_link1_nx
+        let s19_t65 = q2_d * cr_link4_0_link1_nx
             + (q3_d * dd2_cr_link4_0_link1_ny + q5_d * dd4_cr_link4_0_link1_ny);
-        let s68_t66 = q2_d * cr_link5_0_link1_nx
+        let s19_t66 = q2_d * cr_link5_0_link1_nx
             + (q3_d * dd2_cr_link5_0_link1_ny + q4_d * dd3_cr_link5_0_link1_ny);
-        let s68_t67 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
-        let s68_t68 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
-        let s68_t69 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
-        let s68_t70 = s68_t00 * dd3_cr_link6_0_link2_nz;
-        let s68_t71 = s68_t00 * dd4_cr_link6_0_link2_nz;
+        let s19_t67 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
+        let s19_t68 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
+        let s19_t69 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
+        let s19_t70 = s19_t00 * dd3_cr_link6_0_link2_nz;
+        let s19_t71 = s19_t00 * dd4_cr_link6_0_link2_nz;
         [
             [
                 0.5
                     * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
                         + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
                 0.5
-                    * (s68_t01 + s68_t25 + s68_t26 + s68_t27 + s68_t28
-                        + 2.0 * q2_d * cr_link2_0_link1_nx + s68_t63),
+                    * (s19_t01 + s19_t25 + s19_t26 + s19_t27 + s19_t28
+                        + 2.0 * q2_d * cr_link2_0_link1_nx + s19_t63),
                 0.5
-                    * (s68_t02 + s68_t03 + s68_t04 + s68_t05 + s68_t29
-                        + dd2_cr_link3_0_link1_ny * s68_t58 + s68_t64),
+                    * (s19_t02 + s19_t03 + s19_t04 + s19_t05 + s19_t29
+                        + dd2_cr_link3_0_link1_ny * s19_t58 + s19_t64),
                 0.5
-                    * (s68_t06 + s68_t07 + s68_t08 + s68_t09 + s68_t10
-                        + dd3_cr_link4_0_link1_ny * s68_t59 + s68_t65),
+                    * (s19_t06 + s19_t07 + s19_t08 + s19_t09 + s19_t10
+                        + dd3_cr_link4_0_link1_ny * s19_t59 + s19_t65),
                 0.5
-                    * (s68_t11 + s68_t12 + s68_t13 + s68_t14 + s68_t15
-                        + dd4_cr_link5_0_link1_ny * s68_t60 + s68_t66),
-                s68_t30,
+                    * (s19_t11 + s19_t12 + s19_t13 + s19_t14 + s19_t15
+                        + dd4_cr_link5_0_link1_ny * s19_t60 + s19_t66),
+                s19_t30,
             ],
             [
-                0.5 * (s68_t63 - s68_t01 - s68_t28 - s68_t27 - s68_t26 - s68_t25),
+                0.5 * (s19_t63 - s19_t01 - s19_t28 - s19_t27 - s19_t26 - s19_t25),
                 0.5
                     * (q3_d * dd2_cr_link2_0_link1_nz + q4_d * dd3_cr_link2_0_link1_nz
                         + q5_d * dd4_cr_link2_0_link1_nz),
                 0.5
-                    * (s68_t31 + s68_t32 + s68_t33 + s68_t34
-                        + dd2_cr_link3_0_link1_nz * s68_t58 + s68_t67),
+                    * (s19_t31 + s19_t32 + s19_t33 + s19_t34
+                        + dd2_cr_link3_0_link1_nz * s19_t58 + s19_t67),
                 0.5
-                    * (s68_t16 + s68_t35 + s68_t36 + s68_t37 + s68_t38
-                        + dd3_cr_link4_0_link1_nz * s68_t59 + s68_t68),
+                    * (s19_t16 + s19_t35 + s19_t36 + s19_t37 + s19_t38
+                        + dd3_cr_link4_0_link1_nz * s19_t59 + s19_t68),
                 0.5
-                    * (s68_t17 + s68_t39 + s68_t40 + s68_t41 + s68_t42
-                        + dd4_cr_link5_0_link1_nz * s68_t60 + s68_t69),
-                0.5 * (s68_t18 - s68_t43),
+                    * (s19_t17 + s19_t39 + s19_t40 + s19_t41 + s19_t42
+                        + dd4_cr_link5_0_link1_nz * s19_t60 + s19_t69),
+                0.5 * (s19_t18 - s19_t43),
             ],
             [
-                0.5 * (s68_t64 - s68_t05 - s68_t04 - s68_t03 - s68_t02 - s68_t29),
-                0.5 * (s68_t67 - s68_t34 - s68_t33 - s68_t32 - s68_t31),
+                0.5 * (s19_t64 - s19_t05 - s19_t04 - s19_t03 - s19_t02 - s19_t29),
+                0.5 * (s19_t67 - s19_t34 - s19_t33 - s19_t32 - s19_t31),
                 0.5 * (q4_d * dd3_cr_link3_0_link2_nz + q5_d * dd4_cr_link3_0_link2_nz),
                 0.5
-                    * (s68_t16 + s68_t19 + s68_t44 + s68_t45 + s68_t46 + s68_t47
-                        + dd3_cr_link4_0_link2_nz * s68_t59),
+                    * (s19_t16 + s19_t19 + s19_t44 + s19_t45 + s19_t46 + s19_t47
+                        + dd3_cr_link4_0_link2_nz * s19_t59),
                 0.5
-                    * (s68_t17 + s68_t20 + s68_t48 + s68_t49 + s68_t50 + s68_t51
-                        + dd4_cr_link5_0_link2_nz * s68_t60),
-                0.5 * (s68_t18 - s68_t21),
+                    * (s19_t17 + s19_t20 + s19_t48 + s19_t49 + s19_t50 + s19_t51
+                        + dd4_cr_link5_0_link2_nz * s19_t60),
+                0.5 * (s19_t18 - s19_t21),
             ],
             [
-                0.5 * (s68_t65 - s68_t10 - s68_t09 - s68_t08 - s68_t07 - s68_t06),
-                0.5 * (s68_t61 - s68_t38 - s68_t37 - s68_t36 - s68_t35 + s68_t68),
-                0.5 * (s68_t44 + s68_t61 - s68_t19 - s68_t47 - s68_t46 - s68_t45),
+                0.5 * (s19_t65 - s19_t10 - s19_t09 - s19_t08 - s19_t07 - s19_t06),
+                0.5 * (s19_t61 - s19_t38 - s19_t37 - s19_t36 - s19_t35 + s19_t68),
+                0.5 * (s19_t44 + s19_t61 - s19_t19 - s19_t47 - s19_t46 - s19_t45),
                 -0.5 * q5_d * dd4_cr_link4_ixx,
-                0.5 * (s68_t22 + s68_t52 + s68_t53 + s68_t54 - s68_t55),
-                0.5 * (s68_t56 - s68_t23 - s68_t70),
+                0.5 * (s19_t22 + s19_t52 + s19_t53 + s19_t54 - s19_t55),
+                0.5 * (s19_t56 - s19_t23 - s19_t70),
             ],
             [
-                0.5 * (s68_t66 - s68_t15 - s68_t14 - s68_t13 - s68_t12 - s68_t11),
-                0.5 * (s68_t62 - s68_t42 - s68_t41 - s68_t40 - s68_t39 + s68_t69),
-                0.5 * (s68_t48 + s68_t62 - s68_t20 - s68_t51 - s68_t50 - s68_t49),
-                0.5 * (s68_t55 - s68_t22 - s68_t54 - s68_t53 - s68_t52),
+                0.5 * (s19_t66 - s19_t15 - s19_t14 - s19_t13 - s19_t12 - s19_t11),
+                0.5 * (s19_t62 - s19_t42 - s19_t41 - s19_t40 - s19_t39 + s19_t69),
+                0.5 * (s19_t48 + s19_t62 - s19_t20 - s19_t51 - s19_t50 - s19_t49),
+                0.5 * (s19_t55 - s19_t22 - s19_t54 - s19_t53 - s19_t52),
                 0.0,
-                0.5 * (-s68_t24 - s68_t57 - s68_t71),
+                0.5 * (-s19_t24 - s19_t57 - s19_t71),
             ],
             [
-                s68_t30,
-                0.5 * (s68_t18 + s68_t43),
-                0.5 * (s68_t18 + s68_t21),
-                0.5 * (s68_t23 + s68_t56 + s68_t70),
-                0.5 * (s68_t24 + s68_t57 + s68_t71),
+                s19_t30,
+                0.5 * (s19_t18 + s19_t43),
+                0.5 * (s19_t18 + s19_t21),
+                0.5 * (s19_t23 + s19_t56 + s19_t70),
+                0.5 * (s19_t24 + s19_t57 + s19_t71),
                 0.0,
             ],
         ]
@@ -12940,22 +12934,22 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s6_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s3_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
             - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * s6_t0;
-        let cr_link3_0_link2_fx = s6_t0;
+            + 0.15005 * s3_t0;
+        let cr_link3_0_link2_fx = s3_t0;
         let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
             - s_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s10_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s4_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s10_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s10_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s4_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s4_t0;
         let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx
@@ -12964,14 +12958,14 @@ pub mod f32 {
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s14_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s14_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s5_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s5_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s14_t1;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s5_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s14_t0;
-        let cr_link5_0_link2_fx = s14_t0;
-        let cr_link5_0_link2_fy = s14_t1;
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s5_t0;
+        let cr_link5_0_link2_fx = s5_t0;
+        let cr_link5_0_link2_fy = s5_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx
             + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -12992,40 +12986,40 @@ pub mod f32 {
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
         // dd2_: derivatives along q3
-        let s21_t0 = s_q3 * s2_t2;
-        let s21_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
-        let s21_t2 = cr_link3_izz + s2_t7;
-        let s21_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s21_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let dd2_cr_link2_hx = s21_t3 - 0.122815 * s_q3;
+        let s6_t0 = s_q3 * s2_t2;
+        let s6_t1 = cr_link3_ixz * (s2_t0 - s2_t1);
+        let s6_t2 = cr_link3_izz + s2_t7;
+        let s6_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s6_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let dd2_cr_link2_hx = s6_t3 - 0.122815 * s_q3;
         let dd2_cr_link2_hy = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3;
-        let dd2_cr_link2_ixx = 0.0406 * s21_t0 - c_q3 * (s21_t4 + 0.0406 * s21_t3)
-            - 2.0 * s21_t1;
+        let dd2_cr_link2_ixx = 0.0406 * s6_t0 - c_q3 * (s6_t4 + 0.0406 * s6_t3)
+            - 2.0 * s6_t1;
         let dd2_cr_link2_ixy = s_q3
-            * (0.0203 * (s2_t3 - s21_t3) - 4.0 * c_q3 * cr_link3_ixz)
-            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s21_t2 - s2_t0 * s21_t2;
+            * (0.0203 * (s2_t3 - s6_t3) - 4.0 * c_q3 * cr_link3_ixz)
+            - 0.0406 * c_q3 * s2_t2 + s2_t1 * s6_t2 - s2_t0 * s6_t2;
         let dd2_cr_link2_ixz = c_q3 * s2_t6 - s_q3 * s2_t5;
-        let dd2_cr_link2_iyy = c_q3 * (s21_t4 - 0.0406 * s2_t3) + 2.0 * s21_t1
-            - 0.0406 * s21_t0;
+        let dd2_cr_link2_iyy = c_q3 * (s6_t4 - 0.0406 * s2_t3) + 2.0 * s6_t1
+            - 0.0406 * s6_t0;
         let dd2_cr_link2_iyz = c_q3 * s2_t5 + s_q3 * s2_t6;
-        let s22_t0 = s_q2 * s_q2;
-        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
-            + s22_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
+        let s7_t0 = s_q2 * s_q2;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd2_cr_link2_hx
+            + s7_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
         let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
         let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s6_t0;
+            - 0.15005 * s3_t0;
         let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
             + s_q2 * dd2_cr_link3_0_link2_nx;
         let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s10_t0;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s4_t0;
         let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
             + s_q2 * dd2_cr_link4_0_link2_nx;
         let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
         let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
-            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s14_t0;
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s5_t0;
         let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
             + s_q2 * dd2_cr_link5_0_link2_nx;
         let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
@@ -13034,34 +13028,34 @@ pub mod f32 {
         let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
             + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s33_t0 = 0.00273818 - cr_link4_ixx;
-        let s33_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s8_t0 = 0.00273818 - cr_link4_ixx;
+        let s8_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s33_t1;
-        let dd3_cr_link3_ixy = s_q4 * s_q4 * s33_t0 - c_q4 * c_q4 * s33_t0;
+        let dd3_cr_link3_ixx = -s8_t1;
+        let dd3_cr_link3_ixy = s_q4 * s_q4 * s8_t0 - c_q4 * c_q4 * s8_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t0;
-        let dd3_cr_link3_iyy = s33_t1;
+        let dd3_cr_link3_iyy = s8_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t0;
-        let s34_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s34_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s34_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s34_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s9_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s9_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s9_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s9_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s34_t0
-            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s34_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t0) * dd3_cr_link3_hx + s9_t0
+            + s2_t0 * dd3_cr_link3_ixx - 2.0 * s9_t2;
         let dd3_cr_link2_ixy = (s2_t0 - s2_t1) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s34_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s34_t3;
-        let dd3_cr_link2_iyy = s34_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
-            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s34_t2;
-        let dd3_cr_link2_iyz = s_q3 * s34_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s34_t1;
-        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
-            + s22_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
+            - c_q3 * s_q3 * (s9_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s9_t3;
+        let dd3_cr_link2_iyy = s9_t0 + (0.0406 - 0.0406 * s2_t1) * dd3_cr_link3_hx
+            + s2_t1 * dd3_cr_link3_ixx + 2.0 * s9_t2;
+        let dd3_cr_link2_iyz = s_q3 * s9_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s9_t1;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s7_t0) * dd3_cr_link2_hx
+            + s7_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
@@ -13070,17 +13064,17 @@ pub mod f32 {
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s39_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s39_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s39_t0;
+        let s10_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s10_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s10_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
         let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
         let dd3_cr_link4_0_link3_nx = -s_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
-        let s42_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s42_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s42_t0;
+        let s11_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s11_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s11_t0;
         let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
         let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
         let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
@@ -13090,9 +13084,9 @@ pub mod f32 {
             + 0.4318 * dd3_cr_link4_0_link2_fy;
         let dd3_cr_link5_0_link3_nx = -c_q4
             * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
-        let s45_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s45_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s45_t0;
+        let s12_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s12_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s12_t0;
         let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
         let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
         let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
@@ -13108,33 +13102,33 @@ pub mod f32 {
         // dd4_: derivatives along q5
         let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let s50_t0 = 0.8636 * cr_link4_hx;
-        let s50_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s50_t0;
+        let s13_t0 = 0.8636 * cr_link4_hx;
+        let s13_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = c_q4 * c_q4 * dd4_cr_link4_ixx + s13_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s50_t1;
-        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s50_t0;
-        let dd4_cr_link3_iyz = -s_q4 * s50_t1;
-        let s51_t0 = s2_t0 - s2_t1;
-        let s51_t1 = -0.3001 * cr_link5_0_link3_fy;
-        let s51_t2 = 0.0406 * cr_link5_0_link3_fx;
-        let s51_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+        let dd4_cr_link3_ixz = -c_q4 * s13_t1;
+        let dd4_cr_link3_iyy = s_q4 * s_q4 * dd4_cr_link4_ixx + s13_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s13_t1;
+        let s14_t0 = s2_t0 - s2_t1;
+        let s14_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s14_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s14_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
             - 0.15005 * cr_link5_0_link3_fx;
-        let s51_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
-        let s51_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let s14_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s14_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
         let dd4_cr_link2_ixx = s2_t0 * dd4_cr_link3_ixx
-            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s51_t1
-            - s2_t1 * dd4_cr_link4_ixx - s51_t5;
-        let dd4_cr_link2_ixy = s51_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s51_t0
-            - c_q3 * s_q3 * (s51_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s51_t3 + s_q3 * s51_t4;
-        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s51_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t0) + s14_t1
+            - s2_t1 * dd4_cr_link4_ixx - s14_t5;
+        let dd4_cr_link2_ixy = s14_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s14_t0
+            - c_q3 * s_q3 * (s14_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s14_t3 + s_q3 * s14_t4;
+        let dd4_cr_link2_iyy = s2_t1 * dd4_cr_link3_ixx + s14_t1
             + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t1) - s2_t0 * dd4_cr_link4_ixx
-            + s51_t5;
-        let dd4_cr_link2_iyz = s_q3 * s51_t3 - c_q3 * s51_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s51_t2;
-        let dd4_cr_link1_iyy = s22_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s22_t0)
+            + s14_t5;
+        let dd4_cr_link2_iyz = s_q3 * s14_t3 - c_q3 * s14_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s14_t2;
+        let dd4_cr_link1_iyy = s7_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s7_t0)
             + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
         let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
         let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
@@ -13143,27 +13137,27 @@ pub mod f32 {
         let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
         let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let s56_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
+        let s15_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s56_t0;
+            - 0.15005 * s15_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
         let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s56_t0;
+        let dd4_cr_link3_0_link2_fy = s15_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
         let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
             + 0.4318 * dd4_cr_link3_0_link2_fy;
         let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
-        let s59_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s59_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s59_t0;
+        let s16_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s16_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s16_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s60_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
+        let s17_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s60_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s60_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s17_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s17_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
@@ -13173,15 +13167,15 @@ pub mod f32 {
             + 0.4318 * dd4_cr_link4_0_link2_fy;
         let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
         let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
-        let s63_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
+        let s18_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s63_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s18_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dd3_cr_link3_hx
             - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
         let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s63_t0;
+        let dd4_cr_link5_0_link2_fy = s18_t0;
         let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
@@ -13197,60 +13191,60 @@ pub mod f32 {
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
         // outputs
-        let s68_t00 = 0.5 * dd1_cr_link1_iyy;
-        let s68_t01 = 0.5 * dd2_cr_link1_iyy;
-        let s68_t02 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
-        let s68_t03 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
-        let s68_t04 = 0.5 * dd2_cr_link6_0_link1_ny;
-        let s68_t05 = 0.5 * dd3_cr_link1_iyy;
-        let s68_t06 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s68_t07 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
-        let s68_t08 = 0.5 * dd3_cr_link6_0_link1_ny;
-        let s68_t09 = 0.5 * dd4_cr_link1_iyy;
-        let s68_t10 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s68_t11 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s68_t12 = 0.5 * dd4_cr_link6_0_link1_ny;
-        let s68_t13 = -0.5 * dd2_cr_link6_0_link1_ny;
-        let s68_t14 = -0.5 * dd3_cr_link6_0_link1_ny;
-        let s68_t15 = -0.5 * dd4_cr_link6_0_link1_ny;
-        let s68_t16 = 0.5 * dd3_cr_link6_0_link2_nz;
-        let s68_t17 = 0.5 * dd4_cr_link6_0_link2_nz;
-        let s68_t18 = -0.5 * dd3_cr_link6_0_link2_nz;
-        let s68_t19 = -0.5 * dd4_cr_link6_0_link2_nz;
-        let s68_t20 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
-        let s68_t21 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
-        let s68_t22 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
-        let s68_t23 = 0.5 * (cr_link3_0_link1_nx - dd2_cr_link1_iyz);
-        let s68_t24 = 0.5 * (cr_link4_0_link1_nx - dd3_cr_link2_0_link1_ny);
-        let s68_t25 = 0.5 * (cr_link5_0_link1_nx - dd4_cr_link2_0_link1_ny);
-        let s68_t26 = 0.5 * cr_link6_0_link1_nx;
-        let s68_t27 = 0.5 * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
-        let s68_t28 = 0.5 * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
-        let s68_t29 = 0.5 * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
-        let s68_t30 = -0.5 * cr_link6_0_link1_nx;
-        let s68_t31 = 0.5 * (cr_link3_0_link1_nx + dd2_cr_link1_iyz);
-        let s68_t32 = 0.5 * dd2_cr_link2_0_link1_nz;
-        let s68_t33 = 0.5 * (dd2_cr_link4_0_link1_nz - dd3_cr_link3_0_link1_nz);
-        let s68_t34 = 0.5 * (dd2_cr_link5_0_link1_nz - dd4_cr_link3_0_link1_nz);
-        let s68_t35 = 0.5 * (cr_link4_0_link1_nx + dd3_cr_link2_0_link1_ny);
-        let s68_t36 = 0.5 * dd3_cr_link2_0_link1_nz;
-        let s68_t37 = 0.5 * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
-        let s68_t38 = 0.5 * (dd3_cr_link5_0_link1_nz - dd4_cr_link4_0_link1_nz);
-        let s68_t39 = 0.5 * (cr_link5_0_link1_nx + dd4_cr_link2_0_link1_ny);
-        let s68_t40 = 0.5 * dd4_cr_link2_0_link1_nz;
-        let s68_t41 = 0.5 * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
-        let s68_t42 = 0.5 * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
-        let s68_t43 = 0.5 * (dd2_cr_link4_0_link1_nz + dd3_cr_link3_0_link1_nz);
-        let s68_t44 = 0.5 * dd3_cr_link3_0_link2_nz;
-        let s68_t45 = 0.5 * (dd3_cr_link5_0_link2_nz - dd4_cr_link4_0_link2_nz);
-        let s68_t46 = 0.5 * (dd2_cr_link5_0_link1_nz + dd4_cr_link3_0_link1_nz);
-        let s68_t47 = 0.5 * dd4_cr_link3_0_link2_nz;
-        let s68_t48 = 0.5 * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
-        let s68_t49 = 0.5 * (dd3_cr_link5_0_link1_nz + dd4_cr_link4_0_link1_nz);
-        let s68_t50 = 0.5 * (dd3_cr_link5_0_link2_nz + dd4_cr_link4_0_link2_nz);
-        let s68_t51 = -0.5 * dd4_cr_link4_ixx;
-        let s68_t52 = 0.5 * cr_link6_0_link4_nx;
-        let s68_t53 = -0.5 * cr_link6_0_link4_nx;
+        let s19_t00 = 0.5 * dd1_cr_link1_iyy;
+        let s19_t01 = 0.5 * dd2_cr_link1_iyy;
+        let s19_t02 = 0.5 * (dd2_cr_link4_0_link1_ny - dd3_cr_link3_0_link1_ny);
+        let s19_t03 = 0.5 * (dd2_cr_link5_0_link1_ny - dd4_cr_link3_0_link1_ny);
+        let s19_t04 = 0.5 * dd2_cr_link6_0_link1_ny;
+        let s19_t05 = 0.5 * dd3_cr_link1_iyy;
+        let s19_t06 = 0.5 * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s19_t07 = 0.5 * (dd3_cr_link5_0_link1_ny - dd4_cr_link4_0_link1_ny);
+        let s19_t08 = 0.5 * dd3_cr_link6_0_link1_ny;
+        let s19_t09 = 0.5 * dd4_cr_link1_iyy;
+        let s19_t10 = 0.5 * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s19_t11 = 0.5 * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s19_t12 = 0.5 * dd4_cr_link6_0_link1_ny;
+        let s19_t13 = -0.5 * dd2_cr_link6_0_link1_ny;
+        let s19_t14 = -0.5 * dd3_cr_link6_0_link1_ny;
+        let s19_t15 = -0.5 * dd4_cr_link6_0_link1_ny;
+        let s19_t16 = 0.5 * dd3_cr_link6_0_link2_nz;
+        let s19_t17 = 0.5 * dd4_cr_link6_0_link2_nz;
+        let s19_t18 = -0.5 * dd3_cr_link6_0_link2_nz;
+        let s19_t19 = -0.5 * dd4_cr_link6_0_link2_nz;
+        let s19_t20 = 0.5 * (dd2_cr_link4_0_link1_ny + dd3_cr_link3_0_link1_ny);
+        let s19_t21 = 0.5 * (dd2_cr_link5_0_link1_ny + dd4_cr_link3_0_link1_ny);
+        let s19_t22 = 0.5 * (dd3_cr_link5_0_link1_ny + dd4_cr_link4_0_link1_ny);
+        let s19_t23 = 0.5 * (cr_link3_0_link1_nx - dd2_cr_link1_iyz);
+        let s19_t24 = 0.5 * (cr_link4_0_link1_nx - dd3_cr_link2_0_link1_ny);
+        let s19_t25 = 0.5 * (cr_link5_0_link1_nx - dd4_cr_link2_0_link1_ny);
+        let s19_t26 = 0.5 * cr_link6_0_link1_nx;
+        let s19_t27 = 0.5 * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s19_t28 = 0.5 * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s19_t29 = 0.5 * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s19_t30 = -0.5 * cr_link6_0_link1_nx;
+        let s19_t31 = 0.5 * (cr_link3_0_link1_nx + dd2_cr_link1_iyz);
+        let s19_t32 = 0.5 * dd2_cr_link2_0_link1_nz;
+        let s19_t33 = 0.5 * (dd2_cr_link4_0_link1_nz - dd3_cr_link3_0_link1_nz);
+        let s19_t34 = 0.5 * (dd2_cr_link5_0_link1_nz - dd4_cr_link3_0_link1_nz);
+        let s19_t35 = 0.5 * (cr_link4_0_link1_nx + dd3_cr_link2_0_link1_ny);
+        let s19_t36 = 0.5 * dd3_cr_link2_0_link1_nz;
+        let s19_t37 = 0.5 * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s19_t38 = 0.5 * (dd3_cr_link5_0_link1_nz - dd4_cr_link4_0_link1_nz);
+        let s19_t39 = 0.5 * (cr_link5_0_link1_nx + dd4_cr_link2_0_link1_ny);
+        let s19_t40 = 0.5 * dd4_cr_link2_0_link1_nz;
+        let s19_t41 = 0.5 * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s19_t42 = 0.5 * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s19_t43 = 0.5 * (dd2_cr_link4_0_link1_nz + dd3_cr_link3_0_link1_nz);
+        let s19_t44 = 0.5 * dd3_cr_link3_0_link2_nz;
+        let s19_t45 = 0.5 * (dd3_cr_link5_0_link2_nz - dd4_cr_link4_0_link2_nz);
+        let s19_t46 = 0.5 * (dd2_cr_link5_0_link1_nz + dd4_cr_link3_0_link1_nz);
+        let s19_t47 = 0.5 * dd4_cr_link3_0_link2_nz;
+        let s19_t48 = 0.5 * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s19_t49 = 0.5 * (dd3_cr_link5_0_link1_nz + dd4_cr_link4_0_link1_nz);
+        let s19_t50 = 0.5 * (dd3_cr_link5_0_link2_nz + dd4_cr_link4_0_link2_nz);
+        let s19_t51 = -0.5 * dd4_cr_link4_ixx;
+        let s19_t52 = 0.5 * cr_link6_0_link4_nx;
+        let s19_t53 = -0.5 * cr_link6_0_link4_nx;
         [
             [
                 0.0,
@@ -13259,87 +13253,87 @@ pub mod f32 {
                 -0.5 * dd3_cr_link1_iyy,
                 -0.5 * dd4_cr_link1_iyy,
                 0.0,
-                s68_t00,
+                s19_t00,
                 0.0,
-                s68_t23,
-                s68_t24,
-                s68_t25,
-                s68_t26,
-                s68_t01,
-                s68_t27,
+                s19_t23,
+                s19_t24,
+                s19_t25,
+                s19_t26,
+                s19_t01,
+                s19_t27,
                 0.0,
-                s68_t02,
-                s68_t03,
-                s68_t04,
-                s68_t05,
-                s68_t28,
-                s68_t06,
+                s19_t02,
+                s19_t03,
+                s19_t04,
+                s19_t05,
+                s19_t28,
+                s19_t06,
                 0.0,
-                s68_t07,
-                s68_t08,
-                s68_t09,
-                s68_t29,
-                s68_t10,
-                s68_t11,
+                s19_t07,
+                s19_t08,
+                s19_t09,
+                s19_t29,
+                s19_t10,
+                s19_t11,
                 0.0,
-                s68_t12,
+                s19_t12,
                 0.0,
-                s68_t30,
-                s68_t13,
-                s68_t14,
-                s68_t15,
+                s19_t30,
+                s19_t13,
+                s19_t14,
+                s19_t15,
                 0.0,
             ],
             [
-                s68_t00,
+                s19_t00,
                 0.0,
-                s68_t23,
-                s68_t24,
-                s68_t25,
-                s68_t26,
+                s19_t23,
+                s19_t24,
+                s19_t25,
+                s19_t26,
                 cr_link2_0_link1_nx,
                 0.0,
                 -0.5 * dd2_cr_link2_0_link1_nz,
                 -0.5 * dd3_cr_link2_0_link1_nz,
                 -0.5 * dd4_cr_link2_0_link1_nz,
                 0.0,
-                s68_t31,
-                s68_t32,
+                s19_t31,
+                s19_t32,
                 0.0,
-                s68_t33,
-                s68_t34,
+                s19_t33,
+                s19_t34,
                 0.0,
-                s68_t35,
-                s68_t36,
-                s68_t37,
+                s19_t35,
+                s19_t36,
+                s19_t37,
                 0.0,
-                s68_t38,
-                s68_t16,
-                s68_t39,
-                s68_t40,
-                s68_t41,
-                s68_t42,
+                s19_t38,
+                s19_t16,
+                s19_t39,
+                s19_t40,
+                s19_t41,
+                s19_t42,
                 0.0,
-                s68_t17,
-                s68_t26,
+                s19_t17,
+                s19_t26,
                 0.0,
                 0.0,
-                s68_t18,
-                s68_t19,
+                s19_t18,
+                s19_t19,
                 0.0,
             ],
             [
-                s68_t01,
-                s68_t27,
+                s19_t01,
+                s19_t27,
                 0.0,
-                s68_t02,
-                s68_t03,
-                s68_t04,
-                s68_t31,
-                s68_t32,
+                s19_t02,
+                s19_t03,
+                s19_t04,
+                s19_t31,
+                s19_t32,
                 0.0,
-                s68_t33,
-                s68_t34,
+                s19_t33,
+                s19_t34,
                 0.0,
                 dd2_cr_link3_0_link1_ny,
                 dd2_cr_link3_0_link1_nz,
@@ -13347,130 +13341,130 @@ pub mod f32 {
                 -0.5 * dd3_cr_link3_0_link2_nz,
                 -0.5 * dd4_cr_link3_0_link2_nz,
                 0.0,
-                s68_t20,
-                s68_t43,
-                s68_t44,
+                s19_t20,
+                s19_t43,
+                s19_t44,
                 0.0,
-                s68_t45,
-                s68_t16,
-                s68_t21,
-                s68_t46,
-                s68_t47,
-                s68_t48,
+                s19_t45,
+                s19_t16,
+                s19_t21,
+                s19_t46,
+                s19_t47,
+                s19_t48,
                 0.0,
-                s68_t17,
-                s68_t04,
+                s19_t17,
+                s19_t04,
                 0.0,
                 0.0,
-                s68_t18,
-                s68_t19,
+                s19_t18,
+                s19_t19,
                 0.0,
             ],
             [
-                s68_t05,
-                s68_t28,
-                s68_t06,
+                s19_t05,
+                s19_t28,
+                s19_t06,
                 0.0,
-                s68_t07,
-                s68_t08,
-                s68_t35,
-                s68_t36,
-                s68_t37,
+                s19_t07,
+                s19_t08,
+                s19_t35,
+                s19_t36,
+                s19_t37,
                 0.0,
-                s68_t38,
-                s68_t16,
-                s68_t20,
-                s68_t43,
-                s68_t44,
+                s19_t38,
+                s19_t16,
+                s19_t20,
+                s19_t43,
+                s19_t44,
                 0.0,
-                s68_t45,
-                s68_t16,
+                s19_t45,
+                s19_t16,
                 dd3_cr_link4_0_link1_ny,
                 dd3_cr_link4_0_link1_nz,
                 dd3_cr_link4_0_link2_nz,
                 0.0,
                 0.5 * dd4_cr_link4_ixx,
                 0.0,
-                s68_t22,
-                s68_t49,
-                s68_t50,
-                s68_t51,
+                s19_t22,
+                s19_t49,
+                s19_t50,
+                s19_t51,
                 0.0,
-                s68_t52,
-                s68_t08,
-                s68_t16,
-                s68_t16,
+                s19_t52,
+                s19_t08,
+                s19_t16,
+                s19_t16,
                 0.0,
-                s68_t53,
+                s19_t53,
                 0.0,
             ],
             [
-                s68_t09,
-                s68_t29,
-                s68_t10,
-                s68_t11,
+                s19_t09,
+                s19_t29,
+                s19_t10,
+                s19_t11,
                 0.0,
-                s68_t12,
-                s68_t39,
-                s68_t40,
-                s68_t41,
-                s68_t42,
+                s19_t12,
+                s19_t39,
+                s19_t40,
+                s19_t41,
+                s19_t42,
                 0.0,
-                s68_t17,
-                s68_t21,
-                s68_t46,
-                s68_t47,
-                s68_t48,
+                s19_t17,
+                s19_t21,
+                s19_t46,
+                s19_t47,
+                s19_t48,
                 0.0,
-                s68_t17,
-                s68_t22,
-                s68_t49,
-                s68_t50,
-                s68_t51,
+                s19_t17,
+                s19_t22,
+                s19_t49,
+                s19_t50,
+                s19_t51,
                 0.0,
-                s68_t52,
+                s19_t52,
                 dd4_cr_link5_0_link1_ny,
                 dd4_cr_link5_0_link1_nz,
                 dd4_cr_link5_0_link2_nz,
                 0.0,
                 0.0,
                 0.0,
-                s68_t12,
-                s68_t17,
-                s68_t17,
-                s68_t52,
+                s19_t12,
+                s19_t17,
+                s19_t17,
+                s19_t52,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                s68_t30,
-                s68_t13,
-                s68_t14,
-                s68_t15,
+                s19_t30,
+                s19_t13,
+                s19_t14,
+                s19_t15,
                 0.0,
-                s68_t26,
-                0.0,
-                0.0,
-                s68_t18,
-                s68_t19,
-                0.0,
-                s68_t04,
+                s19_t26,
                 0.0,
                 0.0,
-                s68_t18,
-                s68_t19,
+                s19_t18,
+                s19_t19,
                 0.0,
-                s68_t08,
-                s68_t16,
-                s68_t16,
+                s19_t04,
                 0.0,
-                s68_t53,
                 0.0,
-                s68_t12,
-                s68_t17,
-                s68_t17,
-                s68_t52,
+                s19_t18,
+                s19_t19,
+                0.0,
+                s19_t08,
+                s19_t16,
+                s19_t16,
+                0.0,
+                s19_t53,
+                0.0,
+                s19_t12,
+                s19_t17,
+                s19_t17,
+                s19_t52,
                 0.0,
                 0.0,
                 0.0,
@@ -13520,14 +13514,14 @@ pub mod f32 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
         let id_link3_dwz = q2_dd + q3_dd;
-        let s5_t0 = q2_d * id_link2_wx;
-        let s5_t1 = -id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.4318 * (s5_t1 - q2_d * q2_d)
-            + 0.15005 * (s5_t0 + id_link2_dwy);
+        let s0_t0 = q2_d * id_link2_wx;
+        let s0_t1 = -id_link2_wy * id_link2_wy;
+        let id_link3_ux = id_link2_ax + 0.4318 * (s0_t1 - q2_d * q2_d)
+            + 0.15005 * (s0_t0 + id_link2_dwy);
         let id_link3_uy = id_link2_ay + 0.4318 * (q2_dd + id_link2_wx * id_link2_wy)
             + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.15005 * (s5_t1 - id_link2_wx * id_link2_wx)
-            + 0.4318 * (s5_t0 - id_link2_dwy);
+        let id_link3_uz = 0.15005 * (s0_t1 - id_link2_wx * id_link2_wx)
+            + 0.4318 * (s0_t0 - id_link2_dwy);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -13539,12 +13533,12 @@ pub mod f32 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * id_link4_wx;
         let id_link4_dwz = q4_dd + id_link3_dwy;
-        let s9_t0 = id_link3_wx * id_link3_wy;
-        let s9_t1 = -id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.0203 * (s9_t1 - id_link3_wy * id_link3_wy)
-            + 0.4318 * (s9_t0 - id_link3_dwz);
-        let id_link4_uy = id_link3_ay + 0.4318 * (s9_t1 - id_link3_wx * id_link3_wx)
-            + 0.0203 * (id_link3_dwz + s9_t0);
+        let s1_t0 = id_link3_wx * id_link3_wy;
+        let s1_t1 = -id_link3_wz * id_link3_wz;
+        let id_link4_ux = id_link3_ax + 0.0203 * (s1_t1 - id_link3_wy * id_link3_wy)
+            + 0.4318 * (s1_t0 - id_link3_dwz);
+        let id_link4_uy = id_link3_ay + 0.4318 * (s1_t1 - id_link3_wx * id_link3_wx)
+            + 0.0203 * (id_link3_dwz + s1_t0);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -13599,10 +13593,10 @@ pub mod f32 {
         let id_link3_iwx = 0.32511985 * id_link3_wx - 0.011273199 * id_link3_wy;
         let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
         let id_link3_iwz = 0.35865006 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.025375 * (s9_t1 - id_link3_wy * id_link3_wy)
-            + 0.89133 * (s9_t0 - id_link3_dwz);
-        let id_link3_fy = id_link5_rfz + 0.89133 * (s9_t1 - id_link3_wx * id_link3_wx)
-            + 0.025375 * (id_link3_dwz + s9_t0);
+        let id_link3_fx = id_link4_rfx + 0.025375 * (s1_t1 - id_link3_wy * id_link3_wy)
+            + 0.89133 * (s1_t0 - id_link3_dwz);
+        let id_link3_fy = id_link5_rfz + 0.89133 * (s1_t1 - id_link3_wx * id_link3_wx)
+            + 0.025375 * (id_link3_dwz + s1_t0);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -13684,14 +13678,14 @@ pub mod f32 {
             + q3_d * bi_link3_wy;
         let bi_link3_dwy = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let s5_t0 = q2_d * bi_link2_wx;
-        let s5_t1 = bi_link2_wy * bi_link2_wy;
-        let bi_link3_ux = bi_link2_ax + 0.15005 * (s5_t0 + bi_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s5_t1);
+        let s0_t0 = q2_d * bi_link2_wx;
+        let s0_t1 = bi_link2_wy * bi_link2_wy;
+        let bi_link3_ux = bi_link2_ax + 0.15005 * (s0_t0 + bi_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s0_t1);
         let bi_link3_uy = 0.4318 * bi_link2_wx * bi_link2_wy + bi_link2_ay
             + 0.15005 * (q2_d * bi_link2_wy - bi_link2_dwx);
-        let bi_link3_uz = 0.4318 * (s5_t0 - bi_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let bi_link3_uz = 0.4318 * (s0_t0 - bi_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -13700,12 +13694,12 @@ pub mod f32 {
         let bi_link4_wz = q4_d + bi_link3_wy;
         let bi_link4_dwx = c_q4 * bi_link3_dwx + q4_d * bi_link4_wy;
         let bi_link4_dwy = -s_q4 * bi_link3_dwx - q4_d * bi_link4_wx;
-        let s9_t0 = bi_link3_wx * bi_link3_wy;
-        let s9_t1 = bi_link3_wz * bi_link3_wz;
-        let bi_link4_ux = bi_link3_ax + 0.4318 * s9_t0
-            - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link4_uy = bi_link3_ay + 0.0203 * s9_t0
-            - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let s1_t0 = bi_link3_wx * bi_link3_wy;
+        let s1_t1 = bi_link3_wz * bi_link3_wz;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * s1_t0
+            - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link4_uy = bi_link3_ay + 0.0203 * s1_t0
+            - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link4_uz = bi_link3_uz
             + 0.4318 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -13759,10 +13753,10 @@ pub mod f32 {
         let bi_link3_iwx = 0.32511985 * bi_link3_wx - 0.011273199 * bi_link3_wy;
         let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
         let bi_link3_iwz = 0.35865006 * bi_link3_wz - 0.0047376 * bi_link3_wy;
-        let bi_link3_fx = bi_link4_rfx + 0.89133 * s9_t0
-            - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link3_fy = bi_link5_rfz + 0.025375 * s9_t0
-            - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let bi_link3_fx = bi_link4_rfx + 0.89133 * s1_t0
+            - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link3_fy = bi_link5_rfz + 0.025375 * s1_t0
+            - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link3_fz = bi_link4_rfz
             + 0.89133 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.025375 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -13795,51 +13789,51 @@ pub mod f32 {
             + 0.4318 * bi_link3_rfy;
         let bi_link1_nz = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny;
         // cr_: composite-rigid-body algorithm, D
-        let s29_t0 = c_q5 * c_q5;
-        let s29_t1 = s_q5 * s_q5;
+        let s2_t0 = c_q5 * c_q5;
+        let s2_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s29_t0 + 0.00034 * s29_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s2_t0 + 0.00034 * s2_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s29_t1 + 0.00034 * s29_t0 + 0.0013;
-        let s30_t0 = c_q4 * c_q4;
-        let s30_t1 = s_q4 * s_q4;
-        let s30_t2 = 0.8636 * cr_link4_hy;
-        let s30_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s2_t1 + 0.00034 * s2_t0 + 0.0013;
+        let s3_t0 = c_q4 * c_q4;
+        let s3_t1 = s_q4 * s_q4;
+        let s3_t2 = 0.8636 * cr_link4_hy;
+        let s3_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s30_t0 * cr_link4_ixx + 0.00273818 * s30_t1 + s30_t2
+        let cr_link3_ixx = s3_t0 * cr_link4_ixx + 0.00273818 * s3_t1 + s3_t2
             + 0.32353833;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s30_t3;
-        let cr_link3_iyy = s30_t1 * cr_link4_ixx + 0.00273818 * s30_t0 + s30_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s3_t3;
+        let cr_link3_iyy = s3_t1 * cr_link4_ixx + 0.00273818 * s3_t0 + s3_t2
             + 0.34456208;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s30_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s3_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s31_t00 = c_q3 * c_q3;
-        let s31_t01 = s_q3 * s_q3;
-        let s31_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s31_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s31_t04 = 0.0406 * cr_link3_hx;
-        let s31_t05 = s31_t04 - 0.3001 * cr_link3_hy;
-        let s31_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s4_t00 = c_q3 * c_q3;
+        let s4_t01 = s_q3 * s_q3;
+        let s4_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s4_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s4_t04 = 0.0406 * cr_link3_hx;
+        let s4_t05 = s4_t04 - 0.3001 * cr_link3_hy;
+        let s4_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839;
-        let s31_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s31_t08 = 0.0024931445 - cr_link3_ixx;
-        let s31_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s31_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s31_t03 + 0.122815 * s_q3 + 0.1044;
+        let s4_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s4_t08 = 0.0024931445 - cr_link3_ixx;
+        let s4_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s4_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s4_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s31_t01 * cr_link3_izz + s31_t05 - s31_t00 * s31_t08
-            - c_q3 * (0.0406 * s31_t02 + s_q3 * s31_t09) + 1.1698941;
-        let cr_link2_ixy = cr_link3_ixz * (s31_t00 - s31_t01) - 0.0203 * s_q3 * s31_t02
-            - c_q3 * (0.0203 * s31_t03 + s_q3 * (cr_link3_izz + s31_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s31_t06 + s_q3 * s31_t07 + 1.4401023;
-        let cr_link2_iyy = s31_t00 * cr_link3_izz + s31_t05 - s31_t01 * s31_t08
-            + s_q3 * (c_q3 * s31_t09 - 0.0406 * s31_t03) + 3.8661654;
-        let cr_link2_iyz = s_q3 * s31_t06 - c_q3 * s31_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s31_t04 + 2.8450172;
+        let cr_link2_ixx = s4_t01 * cr_link3_izz + s4_t05 - s4_t00 * s4_t08
+            - c_q3 * (0.0406 * s4_t02 + s_q3 * s4_t09) + 1.1698941;
+        let cr_link2_ixy = cr_link3_ixz * (s4_t00 - s4_t01) - 0.0203 * s_q3 * s4_t02
+            - c_q3 * (0.0203 * s4_t03 + s_q3 * (cr_link3_izz + s4_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s4_t06 + s_q3 * s4_t07 + 1.4401023;
+        let cr_link2_iyy = s4_t00 * cr_link3_izz + s4_t05 - s4_t01 * s4_t08
+            + s_q3 * (c_q3 * s4_t09 - 0.0406 * s4_t03) + 3.8661654;
+        let cr_link2_iyz = s_q3 * s4_t06 - c_q3 * s4_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s4_t04 + 2.8450172;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -13854,26 +13848,26 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s36_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s5_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s36_t0;
+            - 0.15005 * s5_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s36_t0;
+        let cr_link3_0_link2_fy = s5_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s39_t0;
-        let cr_link4_0_link3_ny = s_q4 * s39_t0;
+        let s6_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s6_t0;
+        let cr_link4_0_link3_ny = s_q4 * s6_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s40_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s7_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s40_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s40_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s7_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s7_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -13881,19 +13875,19 @@ pub mod f32 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s43_t0;
-        let cr_link5_0_link3_ny = c_q4 * s43_t0;
+        let s8_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s8_t0;
+        let cr_link5_0_link3_ny = c_q4 * s8_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s9_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s9_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s44_t0;
+        let cr_link5_0_link2_fy = s9_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -14188,44 +14182,44 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -14252,14 +14246,14 @@ pub mod f32 {
             + q3_d * cq_link3_wy;
         let cq_link3_dwy = c_q3 * cq_link2_dwy - s_q3 * cq_link2_dwx
             - q3_d * cq_link3_wx;
-        let s25_t0 = q2_d * cq_link2_wx;
-        let s25_t1 = cq_link2_wy * cq_link2_wy;
-        let cq_link3_ux = 0.15005 * (s25_t0 + cq_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s25_t1);
+        let s8_t0 = q2_d * cq_link2_wx;
+        let s8_t1 = cq_link2_wy * cq_link2_wy;
+        let cq_link3_ux = 0.15005 * (s8_t0 + cq_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s8_t1);
         let cq_link3_uy = 0.4318 * cq_link2_wx * cq_link2_wy
             + 0.15005 * (q2_d * cq_link2_wy - cq_link2_dwx);
-        let cq_link3_uz = 0.4318 * (s25_t0 - cq_link2_dwy)
-            - 0.15005 * (s25_t1 + cq_link2_wx * cq_link2_wx);
+        let cq_link3_uz = 0.4318 * (s8_t0 - cq_link2_dwy)
+            - 0.15005 * (s8_t1 + cq_link2_wx * cq_link2_wx);
         let cq_link3_ax = c_q3 * cq_link3_ux + s_q3 * cq_link3_uy;
         let cq_link3_ay = c_q3 * cq_link3_uy - s_q3 * cq_link3_ux;
         let cq_link4_wx = c_q4 * cq_link3_wx - s_q4 * cq_link3_wz;
@@ -14267,12 +14261,12 @@ pub mod f32 {
         let cq_link4_wz = q4_d + cq_link3_wy;
         let cq_link4_dwx = c_q4 * cq_link3_dwx + q4_d * cq_link4_wy;
         let cq_link4_dwy = -s_q4 * cq_link3_dwx - q4_d * cq_link4_wx;
-        let s29_t0 = cq_link3_wx * cq_link3_wy;
-        let s29_t1 = cq_link3_wz * cq_link3_wz;
-        let cq_link4_ux = cq_link3_ax + 0.4318 * s29_t0
-            - 0.0203 * (cq_link3_wy * cq_link3_wy + s29_t1);
-        let cq_link4_uy = cq_link3_ay + 0.0203 * s29_t0
-            - 0.4318 * (s29_t1 + cq_link3_wx * cq_link3_wx);
+        let s9_t0 = cq_link3_wx * cq_link3_wy;
+        let s9_t1 = cq_link3_wz * cq_link3_wz;
+        let cq_link4_ux = cq_link3_ax + 0.4318 * s9_t0
+            - 0.0203 * (cq_link3_wy * cq_link3_wy + s9_t1);
+        let cq_link4_uy = cq_link3_ay + 0.0203 * s9_t0
+            - 0.4318 * (s9_t1 + cq_link3_wx * cq_link3_wx);
         let cq_link4_uz = cq_link3_uz
             + 0.4318 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.0203 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -14325,10 +14319,10 @@ pub mod f32 {
         let cq_link3_iwx = 0.32511985 * cq_link3_wx - 0.011273199 * cq_link3_wy;
         let cq_link3_iwy = -0.011273199 * cq_link3_wx - 0.0047376 * cq_link3_wz;
         let cq_link3_iwz = 0.35865006 * cq_link3_wz - 0.0047376 * cq_link3_wy;
-        let cq_link3_fx = cq_link4_rfx + 0.89133 * s29_t0
-            - 0.025375 * (cq_link3_wy * cq_link3_wy + s29_t1);
-        let cq_link3_fy = cq_link5_rfz + 0.025375 * s29_t0
-            - 0.89133 * (s29_t1 + cq_link3_wx * cq_link3_wx);
+        let cq_link3_fx = cq_link4_rfx + 0.89133 * s9_t0
+            - 0.025375 * (cq_link3_wy * cq_link3_wy + s9_t1);
+        let cq_link3_fy = cq_link5_rfz + 0.025375 * s9_t0
+            - 0.89133 * (s9_t1 + cq_link3_wx * cq_link3_wx);
         let cq_link3_fz = cq_link4_rfz
             + 0.89133 * (cq_link3_dwx + cq_link3_wy * cq_link3_wz)
             + 0.025375 * (cq_link3_wx * cq_link3_wz - cq_link3_dwy);
@@ -14360,18 +14354,18 @@ pub mod f32 {
             - 0.023751 * cq_link2_dwy + 0.4318 * cq_link3_rfy;
         let cq_link1_nz = s_q2 * cq_link2_nx + c_q2 * cq_link2_ny;
         // outputs
-        let s49_t00 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let s49_t01 = -cr_link4_0_link3_ny;
-        let s49_t02 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s49_t03 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s49_t04 = -cr_link6_0_link3_ny;
-        let s49_t05 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let s49_t06 = s_q2 * c_q3 + c_q2 * s_q3;
-        let s49_t07 = c_q2 * c_q3 - s_q2 * s_q3;
-        let s49_t08 = s_q5 * s49_t07;
-        let s49_t09 = c_q5 * s49_t06;
-        let s49_t10 = (0.24892876 * s49_t07 - 8.743947 * s49_t06)
-            + (-0.0282528 * s49_t09 - 0.0282528 * c_q4 * s49_t08);
+        let s10_t00 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
+        let s10_t01 = -cr_link4_0_link3_ny;
+        let s10_t02 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
+        let s10_t03 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s10_t04 = -cr_link6_0_link3_ny;
+        let s10_t05 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s10_t06 = s_q2 * c_q3 + c_q2 * s_q3;
+        let s10_t07 = c_q2 * c_q3 - s_q2 * s_q3;
+        let s10_t08 = s_q5 * s10_t07;
+        let s10_t09 = c_q5 * s10_t06;
+        let s10_t10 = (0.24892876 * s10_t07 - 8.743947 * s10_t06)
+            + (-0.0282528 * s10_t09 - 0.0282528 * c_q4 * s10_t08);
         (
             [
                 [
@@ -14385,32 +14379,32 @@ pub mod f32 {
                 [
                     cr_link2_0_link1_ny,
                     cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148,
-                    s49_t00,
-                    s49_t02,
-                    s49_t03,
+                    s10_t00,
+                    s10_t02,
+                    s10_t03,
                     cr_link6_0_link2_nz,
                 ],
                 [
                     cr_link3_0_link1_ny,
-                    s49_t00,
+                    s10_t00,
                     0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733,
-                    s49_t01,
-                    s49_t05,
-                    s49_t04,
+                    s10_t01,
+                    s10_t05,
+                    s10_t04,
                 ],
                 [
                     cr_link4_0_link1_ny,
-                    s49_t02,
-                    s49_t01,
+                    s10_t02,
+                    s10_t01,
                     cr_link4_iyy + 0.19079062,
                     0.0,
                     cr_link6_0_link4_ny,
                 ],
-                [cr_link5_0_link1_ny, s49_t03, s49_t05, 0.0, 0.17134845, 0.0],
+                [cr_link5_0_link1_ny, s10_t03, s10_t05, 0.0, 0.17134845, 0.0],
                 [
                     cr_link6_0_link1_ny,
                     cr_link6_0_link2_nz,
-                    s49_t04,
+                    s10_t04,
                     cr_link6_0_link4_ny,
                     0.0,
                     0.19410451,
@@ -14426,10 +14420,10 @@ pub mod f32 {
             ],
             [
                 0.0,
-                37.234737 * c_q2 - 1.024164 * s_q2 + s49_t10,
-                s49_t10,
-                0.0282528 * s_q4 * s_q5 * s49_t06,
-                -0.0282528 * (s49_t08 + c_q4 * s49_t09),
+                37.234737 * c_q2 - 1.024164 * s_q2 + s10_t10,
+                s10_t10,
+                0.0282528 * s_q4 * s_q5 * s10_t06,
+                -0.0282528 * (s10_t08 + c_q4 * s10_t09),
                 0.0,
             ],
         )
@@ -14525,55 +14519,55 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
-        let s7_t1 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s3_t1 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t1;
+            - 0.15005 * s3_t1;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
-            + 0.15005 * s7_t0;
+            + 0.15005 * s3_t0;
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fx = s7_t0;
-        let cr_link3_0_link2_fy = s7_t1;
+        let cr_link3_0_link2_fx = s3_t0;
+        let cr_link3_0_link2_fy = s3_t1;
         let cr_link3_0_link1_nx = c_q2 * cr_link3_0_link2_nx
             - s_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fx = c_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
-        let s12_t0 = 0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny;
-        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx + s_q2 * s12_t0;
-        let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx - c_q2 * s12_t0;
+        let s6_t0 = 0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny;
+        let cr_link4_0_link1_nx = c_q2 * cr_link4_0_link2_nx + s_q2 * s6_t0;
+        let cr_link4_0_link1_ny = s_q2 * cr_link4_0_link2_nx - c_q2 * s6_t0;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s7_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s7_t0;
+        let cr_link5_0_link3_ny = c_q4 * s7_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s15_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s8_t0 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s8_t1 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t1;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s8_t1;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
-            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s15_t0;
+            + 0.0203 * c_q3 * cr_link5_0_link3_fy + 0.15005 * s8_t0;
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fx = s15_t0;
-        let cr_link5_0_link2_fy = s15_t1;
+        let cr_link5_0_link2_fx = s8_t0;
+        let cr_link5_0_link2_fy = s8_t1;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
-        let s16_t0 = 0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny;
-        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx + s_q2 * s16_t0;
-        let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx - c_q2 * s16_t0;
+        let s9_t0 = 0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny;
+        let cr_link5_0_link1_nx = c_q2 * cr_link5_0_link2_nx + s_q2 * s9_t0;
+        let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx - c_q2 * s9_t0;
         let cr_link6_0_link4_nx = -4e-5 * s_q5;
         let cr_link6_0_link4_ny = 4e-5 * c_q5;
         let cr_link6_0_link3_nx = c_q4 * cr_link6_0_link4_nx;
@@ -14594,40 +14588,40 @@ pub mod f32 {
             - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
             + 2.0 * cr_link2_ixy * (c_q2 * c_q2 - s_q2 * s_q2);
         // dd2_: derivatives along q3
-        let s22_t0 = s_q3 * s2_t02;
-        let s22_t1 = cr_link3_ixz * (s2_t00 - s2_t01);
-        let s22_t2 = cr_link3_izz + s2_t08;
-        let s22_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s22_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let dd2_cr_link2_hx = s22_t3 - 0.122815 * s_q3;
+        let s10_t0 = s_q3 * s2_t02;
+        let s10_t1 = cr_link3_ixz * (s2_t00 - s2_t01);
+        let s10_t2 = cr_link3_izz + s2_t08;
+        let s10_t3 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s10_t4 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let dd2_cr_link2_hx = s10_t3 - 0.122815 * s_q3;
         let dd2_cr_link2_hy = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3;
-        let dd2_cr_link2_ixx = 0.0406 * s22_t0 - c_q3 * (s22_t4 + 0.0406 * s22_t3)
-            - 2.0 * s22_t1;
+        let dd2_cr_link2_ixx = 0.0406 * s10_t0 - c_q3 * (s10_t4 + 0.0406 * s10_t3)
+            - 2.0 * s10_t1;
         let dd2_cr_link2_ixy = s_q3
-            * (0.0203 * (s2_t03 - s22_t3) - 4.0 * c_q3 * cr_link3_ixz)
-            - 0.0406 * c_q3 * s2_t02 + s2_t01 * s22_t2 - s2_t00 * s22_t2;
+            * (0.0203 * (s2_t03 - s10_t3) - 4.0 * c_q3 * cr_link3_ixz)
+            - 0.0406 * c_q3 * s2_t02 + s2_t01 * s10_t2 - s2_t00 * s10_t2;
         let dd2_cr_link2_ixz = c_q3 * s2_t07 - s_q3 * s2_t06;
-        let dd2_cr_link2_iyy = c_q3 * (s22_t4 - 0.0406 * s2_t03) + 2.0 * s22_t1
-            - 0.0406 * s22_t0;
+        let dd2_cr_link2_iyy = c_q3 * (s10_t4 - 0.0406 * s2_t03) + 2.0 * s10_t1
+            - 0.0406 * s10_t0;
         let dd2_cr_link2_iyz = c_q3 * s2_t06 + s_q3 * s2_t07;
-        let s23_t0 = s_q2 * s_q2;
-        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s23_t0) * dd2_cr_link2_hx
-            + s23_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
+        let s11_t0 = s_q2 * s_q2;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s11_t0) * dd2_cr_link2_hx
+            + s11_t0 * dd2_cr_link2_ixx + c_q2 * c_q2 * dd2_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd2_cr_link2_ixy - 0.8636 * dd2_cr_link2_hy);
         let dd2_cr_link1_iyz = s_q2 * dd2_cr_link2_ixz + c_q2 * dd2_cr_link2_iyz;
         let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
         let dd2_cr_link2_0_link1_nz = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
         let dd2_cr_link3_0_link2_nx = -s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let dd2_cr_link3_0_link1_ny = c_q2 * cr_link3_0_link2_nx
             + s_q2 * dd2_cr_link3_0_link2_nx;
         let dd2_cr_link3_0_link1_nz = 0.4318 * cr_link3_0_link2_fx;
-        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s11_t0;
+        let dd2_cr_link4_0_link2_nx = -s_q3 * cr_link4_0_link3_nx - c_q3 * s5_t0;
         let dd2_cr_link4_0_link1_ny = c_q2 * cr_link4_0_link2_nx
             + s_q2 * dd2_cr_link4_0_link2_nx;
         let dd2_cr_link4_0_link1_nz = 0.4318 * cr_link4_0_link2_fx;
         let dd2_cr_link5_0_link2_nx = -0.0203 * c_q3 * cr_link5_0_link3_fy
-            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s15_t0;
+            - s_q3 * cr_link5_0_link3_nx - 0.15005 * s8_t0;
         let dd2_cr_link5_0_link1_ny = c_q2 * cr_link5_0_link2_nx
             + s_q2 * dd2_cr_link5_0_link2_nx;
         let dd2_cr_link5_0_link1_nz = 0.4318 * cr_link5_0_link2_fx;
@@ -14636,34 +14630,34 @@ pub mod f32 {
         let dd2_cr_link6_0_link1_ny = c_q2 * cr_link6_0_link2_nx
             + s_q2 * dd2_cr_link6_0_link2_nx;
         // dd3_: derivatives along q4
-        let s34_t0 = 0.00273818 - cr_link4_ixx;
-        let s34_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s12_t0 = 0.00273818 - cr_link4_ixx;
+        let s12_t1 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
         let dd3_cr_link3_hx = -s_q4 * cr_link4_hx;
         let dd3_cr_link3_hy = c_q4 * cr_link4_hx;
-        let dd3_cr_link3_ixx = -s34_t1;
-        let dd3_cr_link3_ixy = s1_t1 * s34_t0 - s1_t0 * s34_t0;
+        let dd3_cr_link3_ixx = -s12_t1;
+        let dd3_cr_link3_ixy = s1_t1 * s12_t0 - s1_t0 * s12_t0;
         let dd3_cr_link3_ixz = s_q4 * s1_t3;
-        let dd3_cr_link3_iyy = s34_t1;
+        let dd3_cr_link3_iyy = s12_t1;
         let dd3_cr_link3_iyz = -c_q4 * s1_t3;
-        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
-        let s35_t1 = 0.0406 * dd3_cr_link3_hx;
-        let s35_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
-        let s35_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
+        let s13_t0 = -0.3001 * dd3_cr_link3_hy;
+        let s13_t1 = 0.0406 * dd3_cr_link3_hx;
+        let s13_t2 = c_q3 * s_q3 * dd3_cr_link3_ixz;
+        let s13_t3 = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy
             - 0.15005 * dd3_cr_link3_hx;
         let dd3_cr_link2_hx = c_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hy = s_q3 * dd3_cr_link3_hx;
         let dd3_cr_link2_hz = -dd3_cr_link3_hy;
-        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t00) * dd3_cr_link3_hx + s35_t0
-            + s2_t00 * dd3_cr_link3_ixx - 2.0 * s35_t2;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t00) * dd3_cr_link3_hx + s13_t0
+            + s2_t00 * dd3_cr_link3_ixx - 2.0 * s13_t2;
         let dd3_cr_link2_ixy = (s2_t00 - s2_t01) * dd3_cr_link3_ixz
-            - c_q3 * s_q3 * (s35_t1 - dd3_cr_link3_ixx);
-        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s35_t3;
-        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t01) * dd3_cr_link3_hx
-            + s2_t01 * dd3_cr_link3_ixx + 2.0 * s35_t2;
-        let dd3_cr_link2_iyz = s_q3 * s35_t3 - c_q3 * dd3_cr_link3_iyz;
-        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s35_t1;
-        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s23_t0) * dd3_cr_link2_hx
-            + s23_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
+            - c_q3 * s_q3 * (s13_t1 - dd3_cr_link3_ixx);
+        let dd3_cr_link2_ixz = s_q3 * dd3_cr_link3_iyz + c_q3 * s13_t3;
+        let dd3_cr_link2_iyy = s13_t0 + (0.0406 - 0.0406 * s2_t01) * dd3_cr_link3_hx
+            + s2_t01 * dd3_cr_link3_ixx + 2.0 * s13_t2;
+        let dd3_cr_link2_iyz = s_q3 * s13_t3 - c_q3 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + s13_t1;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s11_t0) * dd3_cr_link2_hx
+            + s11_t0 * dd3_cr_link2_ixx + c_q2 * c_q2 * dd3_cr_link2_iyy
             + c_q2 * s_q2 * (2.0 * dd3_cr_link2_ixy - 0.8636 * dd3_cr_link2_hy);
         let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
         let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
@@ -14672,17 +14666,17 @@ pub mod f32 {
         let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
         let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
         let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
-        let s40_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
-        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s40_t0;
-        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s40_t0;
+        let s14_t0 = 0.15005 * dd3_cr_link3_hx - dd3_cr_link3_0_nx;
+        let dd3_cr_link3_0_link2_nx = -s_q3 * dd3_cr_link3_0_nz - c_q3 * s14_t0;
+        let dd3_cr_link3_0_link2_ny = c_q3 * dd3_cr_link3_0_nz - s_q3 * s14_t0;
         let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
         let dd3_cr_link3_0_link1_ny = s_q2 * dd3_cr_link3_0_link2_nx
             + c_q2 * dd3_cr_link3_0_link2_ny;
         let dd3_cr_link3_0_link1_nz = 0.4318 * dd3_cr_link2_hx + dd3_cr_link3_0_link2_nz;
-        let dd3_cr_link4_0_link3_nx = -s_q4 * s10_t0;
-        let s43_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
-        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s43_t0;
-        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s43_t0;
+        let dd3_cr_link4_0_link3_nx = -s_q4 * s4_t0;
+        let s15_t0 = 0.0203 * cr_link4_0_link3_fx - 0.15005 * cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nx = c_q3 * dd3_cr_link4_0_link3_nx - s_q3 * s15_t0;
+        let dd3_cr_link4_0_link2_ny = s_q3 * dd3_cr_link4_0_link3_nx + c_q3 * s15_t0;
         let dd3_cr_link4_0_link2_nz = -cr_link4_0_link3_nx;
         let dd3_cr_link4_0_link2_fy = -s_q3 * cr_link4_0_link3_fy;
         let dd3_cr_link4_0_link2_fz = -cr_link4_0_link3_fx;
@@ -14690,10 +14684,10 @@ pub mod f32 {
             - c_q2 * (0.4318 * dd3_cr_link4_0_link2_fz - dd3_cr_link4_0_link2_ny);
         let dd3_cr_link4_0_link1_nz = dd3_cr_link4_0_link2_nz
             + 0.4318 * dd3_cr_link4_0_link2_fy;
-        let dd3_cr_link5_0_link3_nx = -c_q4 * s14_t0;
-        let s46_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
-        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s46_t0;
-        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s46_t0;
+        let dd3_cr_link5_0_link3_nx = -c_q4 * s7_t0;
+        let s16_t0 = 0.0203 * cr_link5_0_link3_fx - 0.15005 * cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nx = c_q3 * dd3_cr_link5_0_link3_nx - s_q3 * s16_t0;
+        let dd3_cr_link5_0_link2_ny = s_q3 * dd3_cr_link5_0_link3_nx + c_q3 * s16_t0;
         let dd3_cr_link5_0_link2_nz = -cr_link5_0_link3_nx;
         let dd3_cr_link5_0_link2_fy = -s_q3 * cr_link5_0_link3_fy;
         let dd3_cr_link5_0_link2_fz = -cr_link5_0_link3_fx;
@@ -14709,33 +14703,33 @@ pub mod f32 {
         // dd4_: derivatives along q5
         let dd4_cr_link4_ixx = -0.00040432 * c_q5 * s_q5;
         let dd4_cr_link4_ixy = 0.00020216 * (s0_t0 - s0_t1);
-        let s51_t0 = 0.8636 * cr_link4_hx;
-        let s51_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
-        let dd4_cr_link3_ixx = s1_t0 * dd4_cr_link4_ixx + s51_t0;
+        let s17_t0 = 0.8636 * cr_link4_hx;
+        let s17_t1 = 0.4318 * cr_link5_0_link4_fx - dd4_cr_link4_ixy;
+        let dd4_cr_link3_ixx = s1_t0 * dd4_cr_link4_ixx + s17_t0;
         let dd4_cr_link3_ixy = c_q4 * s_q4 * dd4_cr_link4_ixx;
-        let dd4_cr_link3_ixz = -c_q4 * s51_t1;
-        let dd4_cr_link3_iyy = s1_t1 * dd4_cr_link4_ixx + s51_t0;
-        let dd4_cr_link3_iyz = -s_q4 * s51_t1;
-        let s52_t0 = s2_t00 - s2_t01;
-        let s52_t1 = -0.3001 * cr_link5_0_link3_fy;
-        let s52_t2 = 0.0406 * cr_link5_0_link3_fx;
-        let s52_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
+        let dd4_cr_link3_ixz = -c_q4 * s17_t1;
+        let dd4_cr_link3_iyy = s1_t1 * dd4_cr_link4_ixx + s17_t0;
+        let dd4_cr_link3_iyz = -s_q4 * s17_t1;
+        let s18_t0 = s2_t00 - s2_t01;
+        let s18_t1 = -0.3001 * cr_link5_0_link3_fy;
+        let s18_t2 = 0.0406 * cr_link5_0_link3_fx;
+        let s18_t3 = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy
             - 0.15005 * cr_link5_0_link3_fx;
-        let s52_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
-        let s52_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
+        let s18_t4 = dd4_cr_link3_iyz + 0.15005 * cr_link4_hx;
+        let s18_t5 = c_q3 * s_q3 * (2.0 * dd4_cr_link3_ixz - 0.0406 * cr_link4_hx);
         let dd4_cr_link2_ixx = s2_t00 * dd4_cr_link3_ixx
-            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t00) + s52_t1
-            - s2_t01 * dd4_cr_link4_ixx - s52_t5;
-        let dd4_cr_link2_ixy = s52_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s52_t0
-            - c_q3 * s_q3 * (s52_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
-        let dd4_cr_link2_ixz = c_q3 * s52_t3 + s_q3 * s52_t4;
-        let dd4_cr_link2_iyy = s2_t01 * dd4_cr_link3_ixx + s52_t1
+            + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t00) + s18_t1
+            - s2_t01 * dd4_cr_link4_ixx - s18_t5;
+        let dd4_cr_link2_ixy = s18_t0 * dd4_cr_link3_ixz + cr_link4_hx * -0.0203 * s18_t0
+            - c_q3 * s_q3 * (s18_t2 - dd4_cr_link4_ixx - dd4_cr_link3_ixx);
+        let dd4_cr_link2_ixz = c_q3 * s18_t3 + s_q3 * s18_t4;
+        let dd4_cr_link2_iyy = s2_t01 * dd4_cr_link3_ixx + s18_t1
             + cr_link5_0_link3_fx * (0.0406 - 0.0406 * s2_t01)
-            - s2_t00 * dd4_cr_link4_ixx + s52_t5;
-        let dd4_cr_link2_iyz = s_q3 * s52_t3 - c_q3 * s52_t4;
-        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s52_t2;
-        let dd4_cr_link1_iyy = s23_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
-            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s23_t0)
+            - s2_t00 * dd4_cr_link4_ixx + s18_t5;
+        let dd4_cr_link2_iyz = s_q3 * s18_t3 - c_q3 * s18_t4;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + s18_t2;
+        let dd4_cr_link1_iyy = s11_t0 * dd4_cr_link2_ixx + c_q2 * c_q2 * dd4_cr_link2_iyy
+            + cr_link5_0_link2_fx * (0.8636 - 0.8636 * s11_t0)
             + c_q2 * s_q2 * (2.0 * dd4_cr_link2_ixy - 0.8636 * cr_link5_0_link2_fy);
         let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * cr_link5_0_link2_fz;
         let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * cr_link5_0_link2_fx;
@@ -14744,27 +14738,27 @@ pub mod f32 {
         let dd4_cr_link3_0_nx = 0.0203 * cr_link5_0_link3_fy - dd4_cr_link3_ixy;
         let dd4_cr_link3_0_ny = -dd4_cr_link3_iyy - 0.0203 * cr_link5_0_link3_fx;
         let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
-        let s57_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
+        let s19_t0 = c_q3 * cr_link5_0_link3_fx + s_q3 * cr_link4_0_fz;
         let dd4_cr_link3_0_link2_nx = c_q3 * dd4_cr_link3_0_nx - s_q3 * dd4_cr_link3_0_nz
-            - 0.15005 * s57_t0;
+            - 0.15005 * s19_t0;
         let dd4_cr_link3_0_link2_ny = s_q3 * dd4_cr_link3_0_nx + c_q3 * dd4_cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link4_0_fz - s_q3 * cr_link5_0_link3_fx);
         let dd4_cr_link3_0_link2_nz = 0.0203 * cr_link5_0_link3_fx - dd4_cr_link3_0_ny;
-        let dd4_cr_link3_0_link2_fy = s57_t0;
+        let dd4_cr_link3_0_link2_fy = s19_t0;
         let dd4_cr_link3_0_link1_ny = s_q2 * dd4_cr_link3_0_link2_nx
             + c_q2 * dd4_cr_link3_0_link2_ny;
         let dd4_cr_link3_0_link1_nz = dd4_cr_link3_0_link2_nz
             + 0.4318 * dd4_cr_link3_0_link2_fy;
         let dd4_cr_link4_0_fz = -cr_link5_0_link4_fx;
-        let s60_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
-        let dd4_cr_link4_0_link3_nx = c_q4 * s60_t0;
-        let dd4_cr_link4_0_link3_ny = s_q4 * s60_t0;
+        let s20_t0 = dd4_cr_link4_ixy + 0.4318 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_nx = c_q4 * s20_t0;
+        let dd4_cr_link4_0_link3_ny = s_q4 * s20_t0;
         let dd4_cr_link4_0_link3_fx = s_q4 * dd4_cr_link4_0_fz;
         let dd4_cr_link4_0_link3_fy = -c_q4 * dd4_cr_link4_0_fz;
-        let s61_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
+        let s21_t0 = 0.15005 * dd4_cr_link4_0_link3_fx - dd4_cr_link4_ixx
             + 0.0203 * dd4_cr_link4_0_link3_fy;
-        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s61_t0;
-        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s61_t0;
+        let dd4_cr_link4_0_link2_nx = c_q3 * dd4_cr_link4_0_link3_nx - s_q3 * s21_t0;
+        let dd4_cr_link4_0_link2_ny = s_q3 * dd4_cr_link4_0_link3_nx + c_q3 * s21_t0;
         let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
         let dd4_cr_link4_0_link2_fy = s_q3 * dd4_cr_link4_0_link3_fx;
         let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
@@ -14774,15 +14768,15 @@ pub mod f32 {
             + 0.4318 * dd4_cr_link4_0_link2_fy;
         let dd4_cr_link5_0_link3_nx = 0.4318 * s_q4 * cr_link4_hx;
         let dd4_cr_link5_0_link3_ny = -0.4318 * c_q4 * cr_link4_hx;
-        let s64_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
+        let s22_t0 = c_q3 * cr_link5_0_link4_fx - s_q3 * dd3_cr_link3_hy;
         let dd4_cr_link5_0_link2_nx = c_q3 * dd4_cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s64_t0;
+            - 0.0203 * s_q3 * dd3_cr_link3_hx - 0.15005 * s22_t0;
         let dd4_cr_link5_0_link2_ny = s_q3 * dd4_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dd3_cr_link3_hx
             - 0.15005 * (c_q3 * dd3_cr_link3_hy + s_q3 * cr_link5_0_link4_fx);
         let dd4_cr_link5_0_link2_nz = 0.0203 * cr_link5_0_link4_fx
             - dd4_cr_link5_0_link3_ny;
-        let dd4_cr_link5_0_link2_fy = s64_t0;
+        let dd4_cr_link5_0_link2_fy = s22_t0;
         let dd4_cr_link5_0_link2_fz = -dd3_cr_link3_hx;
         let dd4_cr_link5_0_link1_ny = s_q2 * dd4_cr_link5_0_link2_nx
             - c_q2 * (0.4318 * dd4_cr_link5_0_link2_fz - dd4_cr_link5_0_link2_ny);
@@ -14798,96 +14792,96 @@ pub mod f32 {
         let dd4_cr_link6_0_link1_ny = s_q2 * dd4_cr_link6_0_link2_nx
             + c_q2 * dd4_cr_link6_0_link2_ny;
         // outputs
-        let s69_t00 = q2_d + q3_d;
-        let s69_t01 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
-        let s69_t02 = -cr_link4_0_link3_ny;
-        let s69_t03 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
-        let s69_t04 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
-        let s69_t05 = -cr_link6_0_link3_ny;
-        let s69_t06 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let s69_t07 = s_q2 * c_q3 + c_q2 * s_q3;
-        let s69_t08 = c_q2 * c_q3 - s_q2 * s_q3;
-        let s69_t09 = s_q5 * s69_t08;
-        let s69_t10 = c_q5 * s69_t07;
-        let s69_t11 = q1_d * dd1_cr_link1_iyy;
-        let s69_t12 = q1_d * dd2_cr_link1_iyy;
-        let s69_t13 = q4_d * dd2_cr_link4_0_link1_ny;
-        let s69_t14 = q5_d * dd2_cr_link5_0_link1_ny;
-        let s69_t15 = q6_d * dd2_cr_link6_0_link1_ny;
-        let s69_t16 = q1_d * dd3_cr_link1_iyy;
-        let s69_t17 = q2_d * dd3_cr_link2_0_link1_ny;
-        let s69_t18 = q3_d * dd3_cr_link3_0_link1_ny;
-        let s69_t19 = q5_d * dd3_cr_link5_0_link1_ny;
-        let s69_t20 = q6_d * dd3_cr_link6_0_link1_ny;
-        let s69_t21 = q1_d * dd4_cr_link1_iyy;
-        let s69_t22 = q2_d * dd4_cr_link2_0_link1_ny;
-        let s69_t23 = q3_d * dd4_cr_link3_0_link1_ny;
-        let s69_t24 = q4_d * dd4_cr_link4_0_link1_ny;
-        let s69_t25 = q6_d * dd4_cr_link6_0_link1_ny;
-        let s69_t26 = q6_d * dd3_cr_link6_0_link2_nz;
-        let s69_t27 = q6_d * dd4_cr_link6_0_link2_nz;
-        let s69_t28 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
-        let s69_t29 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
-        let s69_t30 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
-        let s69_t31 = q1_d * dd2_cr_link6_0_link1_ny;
-        let s69_t32 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
-        let s69_t33 = q1_d * dd3_cr_link6_0_link1_ny;
-        let s69_t34 = q1_d * dd4_cr_link6_0_link1_ny;
-        let s69_t35 = q3_d * cr_link3_0_link1_nx;
-        let s69_t36 = q4_d * cr_link4_0_link1_nx;
-        let s69_t37 = q5_d * cr_link5_0_link1_nx;
-        let s69_t38 = q6_d * cr_link6_0_link1_nx;
-        let s69_t39 = q2_d * dd2_cr_link1_iyz;
-        let s69_t40 = 0.5
+        let s23_t00 = q2_d + q3_d;
+        let s23_t01 = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
+        let s23_t02 = -cr_link4_0_link3_ny;
+        let s23_t03 = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
+        let s23_t04 = cr_link5_0_link2_nz + 0.4318 * cr_link5_0_link2_fy;
+        let s23_t05 = -cr_link6_0_link3_ny;
+        let s23_t06 = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
+        let s23_t07 = s_q2 * c_q3 + c_q2 * s_q3;
+        let s23_t08 = c_q2 * c_q3 - s_q2 * s_q3;
+        let s23_t09 = s_q5 * s23_t08;
+        let s23_t10 = c_q5 * s23_t07;
+        let s23_t11 = q1_d * dd1_cr_link1_iyy;
+        let s23_t12 = q1_d * dd2_cr_link1_iyy;
+        let s23_t13 = q4_d * dd2_cr_link4_0_link1_ny;
+        let s23_t14 = q5_d * dd2_cr_link5_0_link1_ny;
+        let s23_t15 = q6_d * dd2_cr_link6_0_link1_ny;
+        let s23_t16 = q1_d * dd3_cr_link1_iyy;
+        let s23_t17 = q2_d * dd3_cr_link2_0_link1_ny;
+        let s23_t18 = q3_d * dd3_cr_link3_0_link1_ny;
+        let s23_t19 = q5_d * dd3_cr_link5_0_link1_ny;
+        let s23_t20 = q6_d * dd3_cr_link6_0_link1_ny;
+        let s23_t21 = q1_d * dd4_cr_link1_iyy;
+        let s23_t22 = q2_d * dd4_cr_link2_0_link1_ny;
+        let s23_t23 = q3_d * dd4_cr_link3_0_link1_ny;
+        let s23_t24 = q4_d * dd4_cr_link4_0_link1_ny;
+        let s23_t25 = q6_d * dd4_cr_link6_0_link1_ny;
+        let s23_t26 = q6_d * dd3_cr_link6_0_link2_nz;
+        let s23_t27 = q6_d * dd4_cr_link6_0_link2_nz;
+        let s23_t28 = q4_d * dd3_cr_link6_0_link2_nz + q5_d * dd4_cr_link6_0_link2_nz;
+        let s23_t29 = q1_d * (dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny);
+        let s23_t30 = q1_d * (dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny);
+        let s23_t31 = q1_d * dd2_cr_link6_0_link1_ny;
+        let s23_t32 = q1_d * (dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny);
+        let s23_t33 = q1_d * dd3_cr_link6_0_link1_ny;
+        let s23_t34 = q1_d * dd4_cr_link6_0_link1_ny;
+        let s23_t35 = q3_d * cr_link3_0_link1_nx;
+        let s23_t36 = q4_d * cr_link4_0_link1_nx;
+        let s23_t37 = q5_d * cr_link5_0_link1_nx;
+        let s23_t38 = q6_d * cr_link6_0_link1_nx;
+        let s23_t39 = q2_d * dd2_cr_link1_iyz;
+        let s23_t40 = 0.5
             * (q3_d * dd2_cr_link6_0_link1_ny + q4_d * dd3_cr_link6_0_link1_ny
                 + q5_d * dd4_cr_link6_0_link1_ny + q2_d * cr_link6_0_link1_nx);
-        let s69_t41 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
-        let s69_t42 = q2_d * dd2_cr_link2_0_link1_nz;
-        let s69_t43 = q4_d * dd2_cr_link4_0_link1_nz;
-        let s69_t44 = q5_d * dd2_cr_link5_0_link1_nz;
-        let s69_t45 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
-        let s69_t46 = q2_d * dd3_cr_link2_0_link1_nz;
-        let s69_t47 = q3_d * dd3_cr_link3_0_link1_nz;
-        let s69_t48 = q5_d * dd3_cr_link5_0_link1_nz;
-        let s69_t49 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
-        let s69_t50 = q2_d * dd4_cr_link2_0_link1_nz;
-        let s69_t51 = q3_d * dd4_cr_link3_0_link1_nz;
-        let s69_t52 = q4_d * dd4_cr_link4_0_link1_nz;
-        let s69_t53 = q1_d * cr_link6_0_link1_nx;
-        let s69_t54 = q5_d * dd4_cr_link4_0_link2_nz;
-        let s69_t55 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
-        let s69_t56 = q3_d * dd3_cr_link3_0_link2_nz;
-        let s69_t57 = q5_d * dd3_cr_link5_0_link2_nz;
-        let s69_t58 = q4_d * dd3_cr_link5_0_link2_nz;
-        let s69_t59 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
-        let s69_t60 = q3_d * dd4_cr_link3_0_link2_nz;
-        let s69_t61 = q4_d * dd4_cr_link4_0_link2_nz;
-        let s69_t62 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
-        let s69_t63 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
-        let s69_t64 = q6_d * cr_link6_0_link4_nx;
-        let s69_t65 = q4_d * dd4_cr_link4_ixx;
-        let s69_t66 = q5_d * cr_link6_0_link4_nx;
-        let s69_t67 = q4_d * cr_link6_0_link4_nx;
-        let s69_t68 = 2.0 * q3_d;
-        let s69_t69 = 2.0 * q4_d;
-        let s69_t70 = 2.0 * q5_d;
-        let s69_t71 = -s69_t26;
-        let s69_t72 = -s69_t27;
-        let s69_t73 = q3_d * dd2_cr_link1_iyz
+        let s23_t41 = q1_d * (dd2_cr_link1_iyz - cr_link3_0_link1_nx);
+        let s23_t42 = q2_d * dd2_cr_link2_0_link1_nz;
+        let s23_t43 = q4_d * dd2_cr_link4_0_link1_nz;
+        let s23_t44 = q5_d * dd2_cr_link5_0_link1_nz;
+        let s23_t45 = q1_d * (dd3_cr_link2_0_link1_ny - cr_link4_0_link1_nx);
+        let s23_t46 = q2_d * dd3_cr_link2_0_link1_nz;
+        let s23_t47 = q3_d * dd3_cr_link3_0_link1_nz;
+        let s23_t48 = q5_d * dd3_cr_link5_0_link1_nz;
+        let s23_t49 = q1_d * (dd4_cr_link2_0_link1_ny - cr_link5_0_link1_nx);
+        let s23_t50 = q2_d * dd4_cr_link2_0_link1_nz;
+        let s23_t51 = q3_d * dd4_cr_link3_0_link1_nz;
+        let s23_t52 = q4_d * dd4_cr_link4_0_link1_nz;
+        let s23_t53 = q1_d * cr_link6_0_link1_nx;
+        let s23_t54 = q5_d * dd4_cr_link4_0_link2_nz;
+        let s23_t55 = q2_d * (dd3_cr_link3_0_link1_nz - dd2_cr_link4_0_link1_nz);
+        let s23_t56 = q3_d * dd3_cr_link3_0_link2_nz;
+        let s23_t57 = q5_d * dd3_cr_link5_0_link2_nz;
+        let s23_t58 = q4_d * dd3_cr_link5_0_link2_nz;
+        let s23_t59 = q2_d * (dd4_cr_link3_0_link1_nz - dd2_cr_link5_0_link1_nz);
+        let s23_t60 = q3_d * dd4_cr_link3_0_link2_nz;
+        let s23_t61 = q4_d * dd4_cr_link4_0_link2_nz;
+        let s23_t62 = q2_d * (dd4_cr_link4_0_link1_nz - dd3_cr_link5_0_link1_nz);
+        let s23_t63 = q3_d * (dd4_cr_link4_0_link2_nz - dd3_cr_link5_0_link2_nz);
+        let s23_t64 = q6_d * cr_link6_0_link4_nx;
+        let s23_t65 = q4_d * dd4_cr_link4_ixx;
+        let s23_t66 = q5_d * cr_link6_0_link4_nx;
+        let s23_t67 = q4_d * cr_link6_0_link4_nx;
+        let s23_t68 = 2.0 * q3_d;
+        let s23_t69 = 2.0 * q4_d;
+        let s23_t70 = 2.0 * q5_d;
+        let s23_t71 = -s23_t26;
+        let s23_t72 = -s23_t27;
+        let s23_t73 = q3_d * dd2_cr_link1_iyz
             + (q4_d * dd3_cr_link2_0_link1_ny + q5_d * dd4_cr_link2_0_link1_ny);
-        let s69_t74 = q2_d * cr_link3_0_link1_nx
+        let s23_t74 = q2_d * cr_link3_0_link1_nx
             + (q4_d * dd3_cr_link3_0_link1_ny + q5_d * dd4_cr_link3_0_link1_ny);
-        let s69_t75 = q2_d * cr_link4_0_link1_nx
+        let s23_t75 = q2_d * cr_link4_0_link1_nx
             + (q3_d * dd2_cr_link4_0_link1_ny + q5_d * dd4_cr_link4_0_link1_ny);
-        let s69_t76 = q2_d * cr_link5_0_link1_nx
+        let s23_t76 = q2_d * cr_link5_0_link1_nx
             + (q3_d * dd2_cr_link5_0_link1_ny + q4_d * dd3_cr_link5_0_link1_ny);
-        let s69_t77 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
-        let s69_t78 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
-        let s69_t79 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
-        let s69_t80 = s69_t00 * dd3_cr_link6_0_link2_nz;
-        let s69_t81 = s69_t00 * dd4_cr_link6_0_link2_nz;
-        let s69_t82 = (0.24892876 * s69_t08 - 8.743947 * s69_t07)
-            + (-0.0282528 * s69_t10 - 0.0282528 * c_q4 * s69_t09);
+        let s23_t77 = q4_d * dd3_cr_link3_0_link1_nz + q5_d * dd4_cr_link3_0_link1_nz;
+        let s23_t78 = q3_d * dd2_cr_link4_0_link1_nz + q5_d * dd4_cr_link4_0_link1_nz;
+        let s23_t79 = q3_d * dd2_cr_link5_0_link1_nz + q4_d * dd3_cr_link5_0_link1_nz;
+        let s23_t80 = s23_t00 * dd3_cr_link6_0_link2_nz;
+        let s23_t81 = s23_t00 * dd4_cr_link6_0_link2_nz;
+        let s23_t82 = (0.24892876 * s23_t08 - 8.743947 * s23_t07)
+            + (-0.0282528 * s23_t10 - 0.0282528 * c_q4 * s23_t09);
         (
             [
                 [
@@ -14901,32 +14895,32 @@ pub mod f32 {
                 [
                     cr_link2_0_link1_ny,
                     cr_link2_0_nz + 0.4318 * cr_link2_0_fy + 2.3248148,
-                    s69_t01,
-                    s69_t03,
-                    s69_t04,
+                    s23_t01,
+                    s23_t03,
+                    s23_t04,
                     cr_link6_0_link2_nz,
                 ],
                 [
                     cr_link3_0_link1_ny,
-                    s69_t01,
+                    s23_t01,
                     0.0203 * cr_link3_0_fz - cr_link3_0_ny + 0.5768733,
-                    s69_t02,
-                    s69_t06,
-                    s69_t05,
+                    s23_t02,
+                    s23_t06,
+                    s23_t05,
                 ],
                 [
                     cr_link4_0_link1_ny,
-                    s69_t03,
-                    s69_t02,
+                    s23_t03,
+                    s23_t02,
                     cr_link4_iyy + 0.19079062,
                     0.0,
                     cr_link6_0_link4_ny,
                 ],
-                [cr_link5_0_link1_ny, s69_t04, s69_t06, 0.0, 0.17134845, 0.0],
+                [cr_link5_0_link1_ny, s23_t04, s23_t06, 0.0, 0.17134845, 0.0],
                 [
                     cr_link6_0_link1_ny,
                     cr_link6_0_link2_nz,
-                    s69_t05,
+                    s23_t05,
                     cr_link6_0_link4_ny,
                     0.0,
                     0.19410451,
@@ -14938,81 +14932,81 @@ pub mod f32 {
                         * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
                             + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
                     0.5
-                        * (s69_t11 + s69_t35 + s69_t36 + s69_t37 + s69_t38
-                            + 2.0 * q2_d * cr_link2_0_link1_nx + s69_t73),
+                        * (s23_t11 + s23_t35 + s23_t36 + s23_t37 + s23_t38
+                            + 2.0 * q2_d * cr_link2_0_link1_nx + s23_t73),
                     0.5
-                        * (s69_t12 + s69_t13 + s69_t14 + s69_t15 + s69_t39
-                            + dd2_cr_link3_0_link1_ny * s69_t68 + s69_t74),
+                        * (s23_t12 + s23_t13 + s23_t14 + s23_t15 + s23_t39
+                            + dd2_cr_link3_0_link1_ny * s23_t68 + s23_t74),
                     0.5
-                        * (s69_t16 + s69_t17 + s69_t18 + s69_t19 + s69_t20
-                            + dd3_cr_link4_0_link1_ny * s69_t69 + s69_t75),
+                        * (s23_t16 + s23_t17 + s23_t18 + s23_t19 + s23_t20
+                            + dd3_cr_link4_0_link1_ny * s23_t69 + s23_t75),
                     0.5
-                        * (s69_t21 + s69_t22 + s69_t23 + s69_t24 + s69_t25
-                            + dd4_cr_link5_0_link1_ny * s69_t70 + s69_t76),
-                    s69_t40,
+                        * (s23_t21 + s23_t22 + s23_t23 + s23_t24 + s23_t25
+                            + dd4_cr_link5_0_link1_ny * s23_t70 + s23_t76),
+                    s23_t40,
                 ],
                 [
-                    0.5 * (s69_t73 - s69_t11 - s69_t38 - s69_t37 - s69_t36 - s69_t35),
+                    0.5 * (s23_t73 - s23_t11 - s23_t38 - s23_t37 - s23_t36 - s23_t35),
                     0.5
                         * (q3_d * dd2_cr_link2_0_link1_nz
                             + q4_d * dd3_cr_link2_0_link1_nz
                             + q5_d * dd4_cr_link2_0_link1_nz),
                     0.5
-                        * (s69_t41 + s69_t42 + s69_t43 + s69_t44
-                            + dd2_cr_link3_0_link1_nz * s69_t68 + s69_t77),
+                        * (s23_t41 + s23_t42 + s23_t43 + s23_t44
+                            + dd2_cr_link3_0_link1_nz * s23_t68 + s23_t77),
                     0.5
-                        * (s69_t26 + s69_t45 + s69_t46 + s69_t47 + s69_t48
-                            + dd3_cr_link4_0_link1_nz * s69_t69 + s69_t78),
+                        * (s23_t26 + s23_t45 + s23_t46 + s23_t47 + s23_t48
+                            + dd3_cr_link4_0_link1_nz * s23_t69 + s23_t78),
                     0.5
-                        * (s69_t27 + s69_t49 + s69_t50 + s69_t51 + s69_t52
-                            + dd4_cr_link5_0_link1_nz * s69_t70 + s69_t79),
-                    0.5 * (s69_t28 - s69_t53),
+                        * (s23_t27 + s23_t49 + s23_t50 + s23_t51 + s23_t52
+                            + dd4_cr_link5_0_link1_nz * s23_t70 + s23_t79),
+                    0.5 * (s23_t28 - s23_t53),
                 ],
                 [
-                    0.5 * (s69_t74 - s69_t15 - s69_t14 - s69_t13 - s69_t12 - s69_t39),
-                    0.5 * (s69_t77 - s69_t44 - s69_t43 - s69_t42 - s69_t41),
+                    0.5 * (s23_t74 - s23_t15 - s23_t14 - s23_t13 - s23_t12 - s23_t39),
+                    0.5 * (s23_t77 - s23_t44 - s23_t43 - s23_t42 - s23_t41),
                     0.5
                         * (q4_d * dd3_cr_link3_0_link2_nz
                             + q5_d * dd4_cr_link3_0_link2_nz),
                     0.5
-                        * (s69_t26 + s69_t29 + s69_t54 + s69_t55 + s69_t56 + s69_t57
-                            + dd3_cr_link4_0_link2_nz * s69_t69),
+                        * (s23_t26 + s23_t29 + s23_t54 + s23_t55 + s23_t56 + s23_t57
+                            + dd3_cr_link4_0_link2_nz * s23_t69),
                     0.5
-                        * (s69_t27 + s69_t30 + s69_t58 + s69_t59 + s69_t60 + s69_t61
-                            + dd4_cr_link5_0_link2_nz * s69_t70),
-                    0.5 * (s69_t28 - s69_t31),
+                        * (s23_t27 + s23_t30 + s23_t58 + s23_t59 + s23_t60 + s23_t61
+                            + dd4_cr_link5_0_link2_nz * s23_t70),
+                    0.5 * (s23_t28 - s23_t31),
                 ],
                 [
-                    0.5 * (s69_t75 - s69_t20 - s69_t19 - s69_t18 - s69_t17 - s69_t16),
-                    0.5 * (s69_t71 - s69_t48 - s69_t47 - s69_t46 - s69_t45 + s69_t78),
-                    0.5 * (s69_t54 + s69_t71 - s69_t29 - s69_t57 - s69_t56 - s69_t55),
+                    0.5 * (s23_t75 - s23_t20 - s23_t19 - s23_t18 - s23_t17 - s23_t16),
+                    0.5 * (s23_t71 - s23_t48 - s23_t47 - s23_t46 - s23_t45 + s23_t78),
+                    0.5 * (s23_t54 + s23_t71 - s23_t29 - s23_t57 - s23_t56 - s23_t55),
                     -0.5 * q5_d * dd4_cr_link4_ixx,
-                    0.5 * (s69_t32 + s69_t62 + s69_t63 + s69_t64 - s69_t65),
-                    0.5 * (s69_t66 - s69_t33 - s69_t80),
+                    0.5 * (s23_t32 + s23_t62 + s23_t63 + s23_t64 - s23_t65),
+                    0.5 * (s23_t66 - s23_t33 - s23_t80),
                 ],
                 [
-                    0.5 * (s69_t76 - s69_t25 - s69_t24 - s69_t23 - s69_t22 - s69_t21),
-                    0.5 * (s69_t72 - s69_t52 - s69_t51 - s69_t50 - s69_t49 + s69_t79),
-                    0.5 * (s69_t58 + s69_t72 - s69_t30 - s69_t61 - s69_t60 - s69_t59),
-                    0.5 * (s69_t65 - s69_t32 - s69_t64 - s69_t63 - s69_t62),
+                    0.5 * (s23_t76 - s23_t25 - s23_t24 - s23_t23 - s23_t22 - s23_t21),
+                    0.5 * (s23_t72 - s23_t52 - s23_t51 - s23_t50 - s23_t49 + s23_t79),
+                    0.5 * (s23_t58 + s23_t72 - s23_t30 - s23_t61 - s23_t60 - s23_t59),
+                    0.5 * (s23_t65 - s23_t32 - s23_t64 - s23_t63 - s23_t62),
                     0.0,
-                    0.5 * (-s69_t34 - s69_t67 - s69_t81),
+                    0.5 * (-s23_t34 - s23_t67 - s23_t81),
                 ],
                 [
-                    s69_t40,
-                    0.5 * (s69_t28 + s69_t53),
-                    0.5 * (s69_t28 + s69_t31),
-                    0.5 * (s69_t33 + s69_t66 + s69_t80),
-                    0.5 * (s69_t34 + s69_t67 + s69_t81),
+                    s23_t40,
+                    0.5 * (s23_t28 + s23_t53),
+                    0.5 * (s23_t28 + s23_t31),
+                    0.5 * (s23_t33 + s23_t66 + s23_t80),
+                    0.5 * (s23_t34 + s23_t67 + s23_t81),
                     0.0,
                 ],
             ],
             [
                 0.0,
-                37.234737 * c_q2 - 1.024164 * s_q2 + s69_t82,
-                s69_t82,
-                0.0282528 * s_q4 * s_q5 * s69_t07,
-                -0.0282528 * (s69_t09 + c_q4 * s69_t10),
+                37.234737 * c_q2 - 1.024164 * s_q2 + s23_t82,
+                s23_t82,
+                0.0282528 * s_q4 * s_q5 * s23_t07,
+                -0.0282528 * (s23_t09 + c_q4 * s23_t10),
                 0.0,
             ],
         )
@@ -15061,14 +15055,14 @@ pub mod f32 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
         let id_link3_dwz = q2_dd + q3_dd;
-        let s5_t0 = q2_d * id_link2_wx;
-        let s5_t1 = id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.15005 * (s5_t0 + id_link2_dwy)
-            - 0.4318 * (s5_t1 + q2_d * q2_d);
+        let s0_t0 = q2_d * id_link2_wx;
+        let s0_t1 = id_link2_wy * id_link2_wy;
+        let id_link3_ux = id_link2_ax + 0.15005 * (s0_t0 + id_link2_dwy)
+            - 0.4318 * (s0_t1 + q2_d * q2_d);
         let id_link3_uy = id_link2_ay + 0.4318 * (q2_dd + id_link2_wx * id_link2_wy)
             + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + id_link2_wx * id_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + id_link2_wx * id_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -15080,12 +15074,12 @@ pub mod f32 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * id_link4_wx;
         let id_link4_dwz = q4_dd + id_link3_dwy;
-        let s9_t0 = id_link3_wx * id_link3_wy;
-        let s9_t1 = id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.4318 * (s9_t0 - id_link3_dwz)
-            - 0.0203 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s9_t0)
-            - 0.4318 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let s1_t0 = id_link3_wx * id_link3_wy;
+        let s1_t1 = id_link3_wz * id_link3_wz;
+        let id_link4_ux = id_link3_ax + 0.4318 * (s1_t0 - id_link3_dwz)
+            - 0.0203 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s1_t0)
+            - 0.4318 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -15141,10 +15135,10 @@ pub mod f32 {
         let id_link3_iwx = 0.32511985 * id_link3_wx - 0.011273199 * id_link3_wy;
         let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
         let id_link3_iwz = 0.35865006 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.89133 * (s9_t0 - id_link3_dwz)
-            - 0.025375 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s9_t0)
-            - 0.89133 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let id_link3_fx = id_link4_rfx + 0.89133 * (s1_t0 - id_link3_dwz)
+            - 0.025375 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s1_t0)
+            - 0.89133 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -15177,7 +15171,7 @@ pub mod f32 {
             - q3_d * id_link3_wy;
         let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
             + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - id_link2_ax
             - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
             - 0.15005 * id_link2_dwy;
         let tq1_id_link3_uz = id_link2_wy
@@ -15373,16 +15367,15 @@ pub mod f32 {
             + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
-        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
-        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
-        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
-            - s_q3 * s70_t0;
+        let s2_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s2_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s2_t1 - s_q3 * s2_t0;
+        let tq2_id_link3_rfy = c_q3 * s2_t0 - s_q3 * s2_t1;
+        let s3_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s3_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s3_t1 - s_q3 * s3_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s70_t0 - s_q3 * s70_t1;
+            + c_q3 * s3_t0 - s_q3 * s3_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -15439,16 +15432,16 @@ pub mod f32 {
             - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
-        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
-        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
+        let s4_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s4_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s4_t0 - s_q4 * s4_t1;
+        let tq3_id_link4_rfz = s_q4 * s4_t0 - c_q4 * s4_t1;
+        let s5_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s5_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s5_t0 - s_q4 * s5_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s87_t0 - c_q4 * s87_t1;
+            + s_q4 * s5_t0 - c_q4 * s5_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -15485,16 +15478,16 @@ pub mod f32 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
+        let s6_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s6_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s6_t1 - s_q5 * s6_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
-        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
+        let tq4_id_link5_rfz = c_q5 * s6_t0 - s_q5 * s6_t1;
+        let s7_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s7_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s7_t1 - s_q5 * s7_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
+        let tq4_id_link4_nz = c_q5 * s7_t0 - s_q5 * s7_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -15513,9 +15506,9 @@ pub mod f32 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s107_t0;
-        let tq5_id_link5_nz = s_q6 * s107_t0;
+        let s8_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s8_t0;
+        let tq5_id_link5_nz = s_q6 * s8_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -15641,14 +15634,14 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s14_t0 = cq_link2_wy * tv0_cq_link2_wy;
+        let s0_t0 = cq_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s14_t0;
+            - 0.8636 * s0_t0;
         let tv0_cq_link3_uy = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
             + (0.4318 * cq_link2_wx + 0.15005 * q2_d) * tv0_cq_link2_wy
             - 0.15005 * tv0_cq_link2_dwx;
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * cq_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s14_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s0_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -15838,12 +15831,12 @@ pub mod f32 {
             + 0.0016 * tv1_cq_link3_dwy;
         let tv1_cq_link4_rfx = c_q4 * tv1_cq_link5_rfx - s_q4 * tv1_cq_link5_rfy;
         let tv1_cq_link4_rfz = -s_q4 * tv1_cq_link5_rfx - c_q4 * tv1_cq_link5_rfy;
-        let s58_t0 = -tv1_cq_link3_dwy;
+        let s1_t0 = -tv1_cq_link3_dwy;
         let tv1_cq_link3_fx = tv1_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv1_cq_link3_fy = tv1_cq_link5_rfz - 1.78266 * cq_link3_wz;
         let tv1_cq_link3_fz = tv1_cq_link4_rfz
             + 0.89133 * (cq_link3_wy + tv1_cq_link3_dwx)
-            + 0.025375 * (cq_link3_wx + s58_t0);
+            + 0.025375 * (cq_link3_wx + s1_t0);
         let tv1_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
             + 0.32511985 * tv1_cq_link3_dwx + c_q4 * tv1_cq_link4_nx
             - s_q4 * tv1_cq_link4_ny + 0.35865006 * cq_link3_wy
@@ -15854,7 +15847,7 @@ pub mod f32 {
             - 0.025375 * tv1_cq_link3_uz - 0.0203 * tv1_cq_link4_rfz;
         let tv1_cq_link3_nz = 0.025375 * tv1_cq_link3_ay - 0.89133 * tv1_cq_link3_ax
             + 0.0203 * tv1_cq_link5_rfz - s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_ny
-            - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s58_t0 - cq_link3_wx);
+            - 0.4318 * tv1_cq_link4_rfx + 0.0047376 * (s1_t0 - cq_link3_wx);
         let tv1_cq_link3_rfx = c_q3 * tv1_cq_link3_fx - s_q3 * tv1_cq_link3_fy;
         let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fy;
         let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_nx - cq_link2_iwy
@@ -15912,11 +15905,11 @@ pub mod f32 {
             + 0.0016 * tv2_cq_link3_dwy;
         let tv2_cq_link4_rfx = c_q4 * tv2_cq_link5_rfx - s_q4 * tv2_cq_link5_rfy;
         let tv2_cq_link4_rfz = -s_q4 * tv2_cq_link5_rfx - c_q4 * tv2_cq_link5_rfy;
-        let s73_t0 = -tv2_cq_link3_dwy;
+        let s2_t0 = -tv2_cq_link3_dwy;
         let tv2_cq_link3_fx = tv2_cq_link4_rfx - 0.05075 * cq_link3_wz;
         let tv2_cq_link3_fy = tv2_cq_link5_rfz - 1.78266 * cq_link3_wz;
         let tv2_cq_link3_fz = tv2_cq_link4_rfz + 1.78266 * cq_link3_wy
-            + 0.025375 * (cq_link3_wx + s73_t0);
+            + 0.025375 * (cq_link3_wx + s2_t0);
         let tv2_cq_link3_nx = 0.0047376 * cq_link3_wz - cq_link3_iwy
             + c_q4 * tv2_cq_link4_nx - s_q4 * tv2_cq_link4_ny
             - 0.011273199 * tv2_cq_link3_dwy + 0.4318 * tv2_cq_link4_rfz
@@ -15925,7 +15918,7 @@ pub mod f32 {
             - 0.35865006 * cq_link3_wx + tv2_cq_link4_nz - 0.0203 * tv2_cq_link4_rfz;
         let tv2_cq_link3_nz = 0.0203 * tv2_cq_link5_rfz - s_q4 * tv2_cq_link4_nx
             - c_q4 * tv2_cq_link4_ny - 0.4318 * tv2_cq_link4_rfx
-            + 0.0047376 * (s73_t0 - cq_link3_wx);
+            + 0.0047376 * (s2_t0 - cq_link3_wx);
         let tv2_cq_link3_rfx = c_q3 * tv2_cq_link3_fx - s_q3 * tv2_cq_link3_fy;
         let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fy;
         let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_nx - s_q3 * tv2_cq_link3_ny
@@ -16131,14 +16124,14 @@ pub mod f32 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
         let id_link3_dwz = q2_dd + q3_dd;
-        let s5_t0 = q2_d * id_link2_wx;
-        let s5_t1 = id_link2_wy * id_link2_wy;
-        let id_link3_ux = id_link2_ax + 0.15005 * (s5_t0 + id_link2_dwy)
-            - 0.4318 * (s5_t1 + q2_d * q2_d);
+        let s0_t0 = q2_d * id_link2_wx;
+        let s0_t1 = id_link2_wy * id_link2_wy;
+        let id_link3_ux = id_link2_ax + 0.15005 * (s0_t0 + id_link2_dwy)
+            - 0.4318 * (s0_t1 + q2_d * q2_d);
         let id_link3_uy = id_link2_ay + 0.4318 * (q2_dd + id_link2_wx * id_link2_wy)
             + 0.15005 * (q2_d * id_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + id_link2_wx * id_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + id_link2_wx * id_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -16150,12 +16143,12 @@ pub mod f32 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * id_link4_wx;
         let id_link4_dwz = q4_dd + id_link3_dwy;
-        let s9_t0 = id_link3_wx * id_link3_wy;
-        let s9_t1 = id_link3_wz * id_link3_wz;
-        let id_link4_ux = id_link3_ax + 0.4318 * (s9_t0 - id_link3_dwz)
-            - 0.0203 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s9_t0)
-            - 0.4318 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let s1_t0 = id_link3_wx * id_link3_wy;
+        let s1_t1 = id_link3_wz * id_link3_wz;
+        let id_link4_ux = id_link3_ax + 0.4318 * (s1_t0 - id_link3_dwz)
+            - 0.0203 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link4_uy = id_link3_ay + 0.0203 * (id_link3_dwz + s1_t0)
+            - 0.4318 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.0203 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -16211,10 +16204,10 @@ pub mod f32 {
         let id_link3_iwx = 0.32511985 * id_link3_wx - 0.011273199 * id_link3_wy;
         let id_link3_iwy = -0.011273199 * id_link3_wx - 0.0047376 * id_link3_wz;
         let id_link3_iwz = 0.35865006 * id_link3_wz - 0.0047376 * id_link3_wy;
-        let id_link3_fx = id_link4_rfx + 0.89133 * (s9_t0 - id_link3_dwz)
-            - 0.025375 * (id_link3_wy * id_link3_wy + s9_t1);
-        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s9_t0)
-            - 0.89133 * (s9_t1 + id_link3_wx * id_link3_wx);
+        let id_link3_fx = id_link4_rfx + 0.89133 * (s1_t0 - id_link3_dwz)
+            - 0.025375 * (id_link3_wy * id_link3_wy + s1_t1);
+        let id_link3_fy = id_link5_rfz + 0.025375 * (id_link3_dwz + s1_t0)
+            - 0.89133 * (s1_t1 + id_link3_wx * id_link3_wx);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + id_link3_wy * id_link3_wz)
             + 0.025375 * (id_link3_wx * id_link3_wz - id_link3_dwy);
@@ -16247,7 +16240,7 @@ pub mod f32 {
             - q3_d * id_link3_wy;
         let tq1_id_link3_ux = id_link2_ay + 0.8636 * id_link2_wx * id_link2_wy
             + 0.15005 * (q2_d * id_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - id_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - id_link2_ax
             - id_link2_wx * (0.15005 * q2_d + 0.4318 * id_link2_wx)
             - 0.15005 * id_link2_dwy;
         let tq1_id_link3_uz = id_link2_wy
@@ -16443,16 +16436,15 @@ pub mod f32 {
             + 0.025375 * tq2_id_link3_ay + 0.0203 * tq2_id_link5_rfz
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             + id_link3_wy * (id_link3_iwy - tq1_id_link3_iwx);
-        let s69_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s69_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s69_t1 - s_q3 * s69_t0;
-        let tq2_id_link3_rfy = c_q3 * s69_t0 - s_q3 * s69_t1;
-        let s70_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s70_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s70_t1
-            - s_q3 * s70_t0;
+        let s2_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s2_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s2_t1 - s_q3 * s2_t0;
+        let tq2_id_link3_rfy = c_q3 * s2_t0 - s_q3 * s2_t1;
+        let s3_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s3_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s3_t1 - s_q3 * s3_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s70_t0 - s_q3 * s70_t1;
+            + c_q3 * s3_t0 - s_q3 * s3_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -16509,16 +16501,16 @@ pub mod f32 {
             - id_link4_wy * id_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx - id_link4_iwx * tq3_id_link4_wy
             + c_q5 * tq3_id_link5_ny - id_link4_wy * tq3_id_link4_iwx;
-        let s86_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s86_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s86_t0 - s_q4 * s86_t1;
-        let tq3_id_link4_rfz = s_q4 * s86_t0 - c_q4 * s86_t1;
-        let s87_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s87_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s87_t0 - s_q4 * s87_t1;
+        let s4_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s4_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s4_t0 - s_q4 * s4_t1;
+        let tq3_id_link4_rfz = s_q4 * s4_t0 - c_q4 * s4_t1;
+        let s5_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s5_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s5_t0 - s_q4 * s5_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s87_t0 - c_q4 * s87_t1;
+            + s_q4 * s5_t0 - c_q4 * s5_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -16555,16 +16547,16 @@ pub mod f32 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - id_link5_iwx * tq4_id_link5_wy
             - s_q6 * tq4_id_link6_nx - c_q6 * tq4_id_link6_ny
             - id_link5_wy * tq4_id_link5_iwx;
-        let s98_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s98_t1 = id_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -c_q5 * s98_t1 - s_q5 * s98_t0;
+        let s6_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s6_t1 = id_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -c_q5 * s6_t1 - s_q5 * s6_t0;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s98_t0 - s_q5 * s98_t1;
-        let s99_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s99_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s99_t1 - s_q5 * s99_t0;
+        let tq4_id_link5_rfz = c_q5 * s6_t0 - s_q5 * s6_t1;
+        let s7_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s7_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s7_t1 - s_q5 * s7_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s99_t0 - s_q5 * s99_t1;
+        let tq4_id_link4_nz = c_q5 * s7_t0 - s_q5 * s7_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -16583,9 +16575,9 @@ pub mod f32 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * id_link5_wz - c_q6 * id_link5_wx;
         let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy;
-        let s107_t0 = id_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s107_t0;
-        let tq5_id_link5_nz = s_q6 * s107_t0;
+        let s8_t0 = id_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s8_t0;
+        let tq5_id_link5_nz = s_q6 * s8_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -16605,14 +16597,14 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s116_t0 = id_link2_wy * tv0_cq_link2_wy;
+        let s9_t0 = id_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s116_t0;
+            - 0.8636 * s9_t0;
         let tv0_cq_link3_uy = 0.4318 * id_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
             + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * id_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * id_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s116_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s9_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -17134,14 +17126,14 @@ pub mod f32 {
             + q3_d * bi_link3_wy;
         let bi_link3_dwy = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let s5_t0 = q2_d * bi_link2_wx;
-        let s5_t1 = bi_link2_wy * bi_link2_wy;
-        let bi_link3_ux = bi_link2_ax + 0.15005 * (s5_t0 + bi_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s5_t1);
+        let s0_t0 = q2_d * bi_link2_wx;
+        let s0_t1 = bi_link2_wy * bi_link2_wy;
+        let bi_link3_ux = bi_link2_ax + 0.15005 * (s0_t0 + bi_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s0_t1);
         let bi_link3_uy = 0.4318 * bi_link2_wx * bi_link2_wy + bi_link2_ay
             + 0.15005 * (q2_d * bi_link2_wy - bi_link2_dwx);
-        let bi_link3_uz = 0.4318 * (s5_t0 - bi_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let bi_link3_uz = 0.4318 * (s0_t0 - bi_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -17150,12 +17142,12 @@ pub mod f32 {
         let bi_link4_wz = q4_d + bi_link3_wy;
         let bi_link4_dwx = c_q4 * bi_link3_dwx + q4_d * bi_link4_wy;
         let bi_link4_dwy = -s_q4 * bi_link3_dwx - q4_d * bi_link4_wx;
-        let s9_t0 = bi_link3_wx * bi_link3_wy;
-        let s9_t1 = bi_link3_wz * bi_link3_wz;
-        let bi_link4_ux = bi_link3_ax + 0.4318 * s9_t0
-            - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link4_uy = bi_link3_ay + 0.0203 * s9_t0
-            - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let s1_t0 = bi_link3_wx * bi_link3_wy;
+        let s1_t1 = bi_link3_wz * bi_link3_wz;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * s1_t0
+            - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link4_uy = bi_link3_ay + 0.0203 * s1_t0
+            - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link4_uz = bi_link3_uz
             + 0.4318 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -17209,10 +17201,10 @@ pub mod f32 {
         let bi_link3_iwx = 0.32511985 * bi_link3_wx - 0.011273199 * bi_link3_wy;
         let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
         let bi_link3_iwz = 0.35865006 * bi_link3_wz - 0.0047376 * bi_link3_wy;
-        let bi_link3_fx = bi_link4_rfx + 0.89133 * s9_t0
-            - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link3_fy = bi_link5_rfz + 0.025375 * s9_t0
-            - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let bi_link3_fx = bi_link4_rfx + 0.89133 * s1_t0
+            - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link3_fy = bi_link5_rfz + 0.025375 * s1_t0
+            - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link3_fz = bi_link4_rfz
             + 0.89133 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.025375 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -17245,51 +17237,51 @@ pub mod f32 {
             + 0.4318 * bi_link3_rfy;
         let bi_link1_nz = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny;
         // cr_: composite-rigid-body algorithm, D
-        let s29_t0 = c_q5 * c_q5;
-        let s29_t1 = s_q5 * s_q5;
+        let s2_t0 = c_q5 * c_q5;
+        let s2_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s29_t0 + 0.00034 * s29_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s2_t0 + 0.00034 * s2_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s29_t1 + 0.00034 * s29_t0 + 0.0013;
-        let s30_t0 = c_q4 * c_q4;
-        let s30_t1 = s_q4 * s_q4;
-        let s30_t2 = 0.8636 * cr_link4_hy;
-        let s30_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s2_t1 + 0.00034 * s2_t0 + 0.0013;
+        let s3_t0 = c_q4 * c_q4;
+        let s3_t1 = s_q4 * s_q4;
+        let s3_t2 = 0.8636 * cr_link4_hy;
+        let s3_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s30_t0 * cr_link4_ixx + 0.00273818 * s30_t1 + s30_t2
+        let cr_link3_ixx = s3_t0 * cr_link4_ixx + 0.00273818 * s3_t1 + s3_t2
             + 0.32353833;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s30_t3;
-        let cr_link3_iyy = s30_t1 * cr_link4_ixx + 0.00273818 * s30_t0 + s30_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s3_t3;
+        let cr_link3_iyy = s3_t1 * cr_link4_ixx + 0.00273818 * s3_t0 + s3_t2
             + 0.34456208;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s30_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s3_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s31_t00 = c_q3 * c_q3;
-        let s31_t01 = s_q3 * s_q3;
-        let s31_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s31_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s31_t04 = 0.0406 * cr_link3_hx;
-        let s31_t05 = s31_t04 - 0.3001 * cr_link3_hy;
-        let s31_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s4_t00 = c_q3 * c_q3;
+        let s4_t01 = s_q3 * s_q3;
+        let s4_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s4_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s4_t04 = 0.0406 * cr_link3_hx;
+        let s4_t05 = s4_t04 - 0.3001 * cr_link3_hy;
+        let s4_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839;
-        let s31_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s31_t08 = 0.0024931445 - cr_link3_ixx;
-        let s31_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s31_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s31_t03 + 0.122815 * s_q3 + 0.1044;
+        let s4_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s4_t08 = 0.0024931445 - cr_link3_ixx;
+        let s4_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s4_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s4_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s31_t01 * cr_link3_izz + s31_t05 - s31_t00 * s31_t08
-            - c_q3 * (0.0406 * s31_t02 + s_q3 * s31_t09) + 1.1698941;
-        let cr_link2_ixy = cr_link3_ixz * (s31_t00 - s31_t01) - 0.0203 * s_q3 * s31_t02
-            - c_q3 * (0.0203 * s31_t03 + s_q3 * (cr_link3_izz + s31_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s31_t06 + s_q3 * s31_t07 + 1.4401023;
-        let cr_link2_iyy = s31_t00 * cr_link3_izz + s31_t05 - s31_t01 * s31_t08
-            + s_q3 * (c_q3 * s31_t09 - 0.0406 * s31_t03) + 3.8661654;
-        let cr_link2_iyz = s_q3 * s31_t06 - c_q3 * s31_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s31_t04 + 2.8450172;
+        let cr_link2_ixx = s4_t01 * cr_link3_izz + s4_t05 - s4_t00 * s4_t08
+            - c_q3 * (0.0406 * s4_t02 + s_q3 * s4_t09) + 1.1698941;
+        let cr_link2_ixy = cr_link3_ixz * (s4_t00 - s4_t01) - 0.0203 * s_q3 * s4_t02
+            - c_q3 * (0.0203 * s4_t03 + s_q3 * (cr_link3_izz + s4_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s4_t06 + s_q3 * s4_t07 + 1.4401023;
+        let cr_link2_iyy = s4_t00 * cr_link3_izz + s4_t05 - s4_t01 * s4_t08
+            + s_q3 * (c_q3 * s4_t09 - 0.0406 * s4_t03) + 3.8661654;
+        let cr_link2_iyz = s_q3 * s4_t06 - c_q3 * s4_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s4_t04 + 2.8450172;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -17304,26 +17296,26 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s36_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s5_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s36_t0;
+            - 0.15005 * s5_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s36_t0;
+        let cr_link3_0_link2_fy = s5_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s39_t0;
-        let cr_link4_0_link3_ny = s_q4 * s39_t0;
+        let s6_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s6_t0;
+        let cr_link4_0_link3_ny = s_q4 * s6_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s40_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s7_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s40_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s40_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s7_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s7_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -17331,19 +17323,19 @@ pub mod f32 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s43_t0;
-        let cr_link5_0_link3_ny = c_q4 * s43_t0;
+        let s8_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s8_t0;
+        let cr_link5_0_link3_ny = c_q4 * s8_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s9_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s9_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s44_t0;
+        let cr_link5_0_link2_fy = s9_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -17439,12 +17431,12 @@ pub mod f32 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * bi_link3_wx;
         let id_link3_dwz = ldl_x2 + ldl_x1;
-        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s5_t1)
-            + 0.15005 * (id_link2_dwy + s5_t0);
+        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s0_t1)
+            + 0.15005 * (id_link2_dwy + s0_t0);
         let id_link3_uy = bi_link2_ay + 0.4318 * (bi_link2_wx * bi_link2_wy + ldl_x1)
             + 0.15005 * (q2_d * bi_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let id_link4_dwx = c_q4 * id_link3_dwx - s_q4 * id_link3_dwz
@@ -17452,10 +17444,10 @@ pub mod f32 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * bi_link4_wx;
         let id_link4_dwz = id_link3_dwy + ldl_x3;
-        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.4318 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link4_uy = id_link3_ay - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.0203 * (id_link3_dwz + s9_t0);
+        let id_link4_uy = id_link3_ay - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.0203 * (id_link3_dwz + s1_t0);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.0203 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -17490,10 +17482,10 @@ pub mod f32 {
             - bi_link4_wy * bi_link4_iwx;
         let id_link4_rfx = c_q4 * id_link5_rfx - s_q4 * id_link5_rfy;
         let id_link4_rfz = -s_q4 * id_link5_rfx - c_q4 * id_link5_rfy;
-        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.89133 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link3_fy = id_link5_rfz - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.025375 * (id_link3_dwz + s9_t0);
+        let id_link3_fy = id_link5_rfz - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.025375 * (id_link3_dwz + s1_t0);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.025375 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -17522,7 +17514,7 @@ pub mod f32 {
             - q3_d * bi_link3_wy;
         let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
             + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
             - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tq1_id_link3_uz = bi_link2_wy
             * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
@@ -17716,16 +17708,16 @@ pub mod f32 {
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
             + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
-        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
-        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
-        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
-            - s_q3 * s147_t0;
+        let s10_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s10_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s10_t1 - s_q3 * s10_t0;
+        let tq2_id_link3_rfy = c_q3 * s10_t0 - s_q3 * s10_t1;
+        let s11_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s11_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s11_t1
+            - s_q3 * s11_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s147_t0 - s_q3 * s147_t1;
+            + c_q3 * s11_t0 - s_q3 * s11_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -17780,17 +17772,16 @@ pub mod f32 {
             - bi_link4_wy * bi_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
             - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
-        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
-        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
-        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
-            - s_q4 * s164_t1;
+        let s12_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s12_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s12_t0 - s_q4 * s12_t1;
+        let tq3_id_link4_rfz = s_q4 * s12_t0 - c_q4 * s12_t1;
+        let s13_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s13_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s13_t0 - s_q4 * s13_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s164_t0 - c_q4 * s164_t1;
+            + s_q4 * s13_t0 - c_q4 * s13_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -17826,16 +17817,16 @@ pub mod f32 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
             - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
             - bi_link5_wy * tq4_id_link5_iwx;
-        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
+        let s14_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s14_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s14_t0 - c_q5 * s14_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
-        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
+        let tq4_id_link5_rfz = c_q5 * s14_t0 - s_q5 * s14_t1;
+        let s15_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s15_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s15_t1 - s_q5 * s15_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
+        let tq4_id_link4_nz = c_q5 * s15_t0 - s_q5 * s15_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -17854,9 +17845,9 @@ pub mod f32 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
         let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
-        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s184_t0;
-        let tq5_id_link5_nz = s_q6 * s184_t0;
+        let s16_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s16_t0;
+        let tq5_id_link5_nz = s_q6 * s16_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -18030,51 +18021,51 @@ pub mod f32 {
         let bi_link2_iwz = 1.748114 * q2_d - 0.69039136 * bi_link2_wx
             - 0.023751 * bi_link2_wy;
         // cr_: composite-rigid-body algorithm, D
-        let s10_t0 = c_q5 * c_q5;
-        let s10_t1 = s_q5 * s_q5;
+        let s0_t0 = c_q5 * c_q5;
+        let s0_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s10_t0 + 0.00034 * s10_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s0_t0 + 0.00034 * s0_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s10_t1 + 0.00034 * s10_t0 + 0.0013;
-        let s11_t0 = c_q4 * c_q4;
-        let s11_t1 = s_q4 * s_q4;
-        let s11_t2 = 0.8636 * cr_link4_hy;
-        let s11_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s0_t1 + 0.00034 * s0_t0 + 0.0013;
+        let s1_t0 = c_q4 * c_q4;
+        let s1_t1 = s_q4 * s_q4;
+        let s1_t2 = 0.8636 * cr_link4_hy;
+        let s1_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s11_t0 * cr_link4_ixx + 0.00273818 * s11_t1 + s11_t2
+        let cr_link3_ixx = s1_t0 * cr_link4_ixx + 0.00273818 * s1_t1 + s1_t2
             + 0.32353833;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s11_t3;
-        let cr_link3_iyy = s11_t1 * cr_link4_ixx + 0.00273818 * s11_t0 + s11_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s1_t3;
+        let cr_link3_iyy = s1_t1 * cr_link4_ixx + 0.00273818 * s1_t0 + s1_t2
             + 0.34456208;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s11_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s1_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s12_t00 = c_q3 * c_q3;
-        let s12_t01 = s_q3 * s_q3;
-        let s12_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s12_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s12_t04 = 0.0406 * cr_link3_hx;
-        let s12_t05 = s12_t04 - 0.3001 * cr_link3_hy;
-        let s12_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s2_t00 = c_q3 * c_q3;
+        let s2_t01 = s_q3 * s_q3;
+        let s2_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s2_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s2_t04 = 0.0406 * cr_link3_hx;
+        let s2_t05 = s2_t04 - 0.3001 * cr_link3_hy;
+        let s2_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839;
-        let s12_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s12_t08 = 0.0024931445 - cr_link3_ixx;
-        let s12_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s12_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s12_t03 + 0.122815 * s_q3 + 0.1044;
+        let s2_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s2_t08 = 0.0024931445 - cr_link3_ixx;
+        let s2_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s2_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s2_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s12_t01 * cr_link3_izz + s12_t05 - s12_t00 * s12_t08
-            - c_q3 * (0.0406 * s12_t02 + s_q3 * s12_t09) + 1.1698941;
-        let cr_link2_ixy = cr_link3_ixz * (s12_t00 - s12_t01) - 0.0203 * s_q3 * s12_t02
-            - c_q3 * (0.0203 * s12_t03 + s_q3 * (cr_link3_izz + s12_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s12_t06 + s_q3 * s12_t07 + 1.4401023;
-        let cr_link2_iyy = s12_t00 * cr_link3_izz + s12_t05 - s12_t01 * s12_t08
-            + s_q3 * (c_q3 * s12_t09 - 0.0406 * s12_t03) + 3.8661654;
-        let cr_link2_iyz = s_q3 * s12_t06 - c_q3 * s12_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s12_t04 + 2.8450172;
+        let cr_link2_ixx = s2_t01 * cr_link3_izz + s2_t05 - s2_t00 * s2_t08
+            - c_q3 * (0.0406 * s2_t02 + s_q3 * s2_t09) + 1.1698941;
+        let cr_link2_ixy = cr_link3_ixz * (s2_t00 - s2_t01) - 0.0203 * s_q3 * s2_t02
+            - c_q3 * (0.0203 * s2_t03 + s_q3 * (cr_link3_izz + s2_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s2_t06 + s_q3 * s2_t07 + 1.4401023;
+        let cr_link2_iyy = s2_t00 * cr_link3_izz + s2_t05 - s2_t01 * s2_t08
+            + s_q3 * (c_q3 * s2_t09 - 0.0406 * s2_t03) + 3.8661654;
+        let cr_link2_iyz = s_q3 * s2_t06 - c_q3 * s2_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s2_t04 + 2.8450172;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -18089,26 +18080,26 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s17_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s17_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s17_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s20_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s20_t0;
-        let cr_link4_0_link3_ny = s_q4 * s20_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s21_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s21_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s21_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -18116,19 +18107,19 @@ pub mod f32 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s24_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s24_t0;
-        let cr_link5_0_link3_ny = c_q4 * s24_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s25_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s25_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s25_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -18204,14 +18195,14 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s62_t0 = bi_link2_wy * tv0_cq_link2_wy;
+        let s8_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s62_t0;
+            - 0.8636 * s8_t0;
         let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
             + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s62_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s8_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -18751,14 +18742,14 @@ pub mod f32 {
             + q3_d * bi_link3_wy;
         let bi_link3_dwy = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let s5_t0 = q2_d * bi_link2_wx;
-        let s5_t1 = bi_link2_wy * bi_link2_wy;
-        let bi_link3_ux = bi_link2_ax + 0.15005 * (s5_t0 + bi_link2_dwy)
-            - 0.4318 * (q2_d * q2_d + s5_t1);
+        let s0_t0 = q2_d * bi_link2_wx;
+        let s0_t1 = bi_link2_wy * bi_link2_wy;
+        let bi_link3_ux = bi_link2_ax + 0.15005 * (s0_t0 + bi_link2_dwy)
+            - 0.4318 * (q2_d * q2_d + s0_t1);
         let bi_link3_uy = 0.4318 * bi_link2_wx * bi_link2_wy + bi_link2_ay
             + 0.15005 * (q2_d * bi_link2_wy - bi_link2_dwx);
-        let bi_link3_uz = 0.4318 * (s5_t0 - bi_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let bi_link3_uz = 0.4318 * (s0_t0 - bi_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let bi_link3_ax = c_q3 * bi_link3_ux + s_q3 * bi_link3_uy;
         let bi_link3_ay = c_q3 * bi_link3_uy - s_q3 * bi_link3_ux;
         let (s_q4, c_q4) = trig::sincosf(q4);
@@ -18767,12 +18758,12 @@ pub mod f32 {
         let bi_link4_wz = q4_d + bi_link3_wy;
         let bi_link4_dwx = c_q4 * bi_link3_dwx + q4_d * bi_link4_wy;
         let bi_link4_dwy = -s_q4 * bi_link3_dwx - q4_d * bi_link4_wx;
-        let s9_t0 = bi_link3_wx * bi_link3_wy;
-        let s9_t1 = bi_link3_wz * bi_link3_wz;
-        let bi_link4_ux = bi_link3_ax + 0.4318 * s9_t0
-            - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link4_uy = bi_link3_ay + 0.0203 * s9_t0
-            - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let s1_t0 = bi_link3_wx * bi_link3_wy;
+        let s1_t1 = bi_link3_wz * bi_link3_wz;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * s1_t0
+            - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link4_uy = bi_link3_ay + 0.0203 * s1_t0
+            - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link4_uz = bi_link3_uz
             + 0.4318 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.0203 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -18826,10 +18817,10 @@ pub mod f32 {
         let bi_link3_iwx = 0.32511985 * bi_link3_wx - 0.011273199 * bi_link3_wy;
         let bi_link3_iwy = -0.011273199 * bi_link3_wx - 0.0047376 * bi_link3_wz;
         let bi_link3_iwz = 0.35865006 * bi_link3_wz - 0.0047376 * bi_link3_wy;
-        let bi_link3_fx = bi_link4_rfx + 0.89133 * s9_t0
-            - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1);
-        let bi_link3_fy = bi_link5_rfz + 0.025375 * s9_t0
-            - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx);
+        let bi_link3_fx = bi_link4_rfx + 0.89133 * s1_t0
+            - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1);
+        let bi_link3_fy = bi_link5_rfz + 0.025375 * s1_t0
+            - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx);
         let bi_link3_fz = bi_link4_rfz
             + 0.89133 * (bi_link3_dwx + bi_link3_wy * bi_link3_wz)
             + 0.025375 * (bi_link3_wx * bi_link3_wz - bi_link3_dwy);
@@ -18862,51 +18853,51 @@ pub mod f32 {
             + 0.4318 * bi_link3_rfy;
         let bi_link1_nz = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny;
         // cr_: composite-rigid-body algorithm, D
-        let s29_t0 = c_q5 * c_q5;
-        let s29_t1 = s_q5 * s_q5;
+        let s2_t0 = c_q5 * c_q5;
+        let s2_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s29_t0 + 0.00034 * s29_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s2_t0 + 0.00034 * s2_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s29_t1 + 0.00034 * s29_t0 + 0.0013;
-        let s30_t0 = c_q4 * c_q4;
-        let s30_t1 = s_q4 * s_q4;
-        let s30_t2 = 0.8636 * cr_link4_hy;
-        let s30_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
+        let cr_link4_iyy = 0.00054216 * s2_t1 + 0.00034 * s2_t0 + 0.0013;
+        let s3_t0 = c_q4 * c_q4;
+        let s3_t1 = s_q4 * s_q4;
+        let s3_t2 = 0.8636 * cr_link4_hy;
+        let s3_t3 = 0.4318 * cr_link4_hx - cr_link4_ixy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s30_t0 * cr_link4_ixx + 0.00273818 * s30_t1 + s30_t2
+        let cr_link3_ixx = s3_t0 * cr_link4_ixx + 0.00273818 * s3_t1 + s3_t2
             + 0.32353833;
         let cr_link3_ixy = -c_q4 * s_q4 * (0.00273818 - cr_link4_ixx) - 0.001373904;
-        let cr_link3_ixz = 0.0068208 - c_q4 * s30_t3;
-        let cr_link3_iyy = s30_t1 * cr_link4_ixx + 0.00273818 * s30_t0 + s30_t2
+        let cr_link3_ixz = 0.0068208 - c_q4 * s3_t3;
+        let cr_link3_iyy = s3_t1 * cr_link4_ixx + 0.00273818 * s3_t0 + s3_t2
             + 0.34456208;
-        let cr_link3_iyz = 0.0047376 - s_q4 * s30_t3;
+        let cr_link3_iyz = 0.0047376 - s_q4 * s3_t3;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s31_t00 = c_q3 * c_q3;
-        let s31_t01 = s_q3 * s_q3;
-        let s31_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
-        let s31_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
-        let s31_t04 = 0.0406 * cr_link3_hx;
-        let s31_t05 = s31_t04 - 0.3001 * cr_link3_hy;
-        let s31_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
+        let s4_t00 = c_q3 * c_q3;
+        let s4_t01 = s_q3 * s_q3;
+        let s4_t02 = c_q3 * cr_link3_hx - s_q3 * cr_link3_hz;
+        let s4_t03 = s_q3 * cr_link3_hx + c_q3 * cr_link3_hz;
+        let s4_t04 = 0.0406 * cr_link3_hx;
+        let s4_t05 = s4_t04 - 0.3001 * cr_link3_hy;
+        let s4_t06 = 0.0203 * cr_link3_hy - cr_link3_ixy - 0.15005 * cr_link3_hx
             - 0.01842839;
-        let s31_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
-        let s31_t08 = 0.0024931445 - cr_link3_ixx;
-        let s31_t09 = 2.0 * cr_link3_ixz;
-        let cr_link2_hx = s31_t02 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s31_t03 + 0.122815 * s_q3 + 0.1044;
+        let s4_t07 = cr_link3_iyz + 0.15005 * cr_link3_hz;
+        let s4_t08 = 0.0024931445 - cr_link3_ixx;
+        let s4_t09 = 2.0 * cr_link3_ixz;
+        let cr_link2_hx = s4_t02 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s4_t03 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s31_t01 * cr_link3_izz + s31_t05 - s31_t00 * s31_t08
-            - c_q3 * (0.0406 * s31_t02 + s_q3 * s31_t09) + 1.1698941;
-        let cr_link2_ixy = cr_link3_ixz * (s31_t00 - s31_t01) - 0.0203 * s_q3 * s31_t02
-            - c_q3 * (0.0203 * s31_t03 + s_q3 * (cr_link3_izz + s31_t08)) + 0.03798072;
-        let cr_link2_ixz = c_q3 * s31_t06 + s_q3 * s31_t07 + 1.4401023;
-        let cr_link2_iyy = s31_t00 * cr_link3_izz + s31_t05 - s31_t01 * s31_t08
-            + s_q3 * (c_q3 * s31_t09 - 0.0406 * s31_t03) + 3.8661654;
-        let cr_link2_iyz = s_q3 * s31_t06 - c_q3 * s31_t07 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s31_t04 + 2.8450172;
+        let cr_link2_ixx = s4_t01 * cr_link3_izz + s4_t05 - s4_t00 * s4_t08
+            - c_q3 * (0.0406 * s4_t02 + s_q3 * s4_t09) + 1.1698941;
+        let cr_link2_ixy = cr_link3_ixz * (s4_t00 - s4_t01) - 0.0203 * s_q3 * s4_t02
+            - c_q3 * (0.0203 * s4_t03 + s_q3 * (cr_link3_izz + s4_t08)) + 0.03798072;
+        let cr_link2_ixz = c_q3 * s4_t06 + s_q3 * s4_t07 + 1.4401023;
+        let cr_link2_iyy = s4_t00 * cr_link3_izz + s4_t05 - s4_t01 * s4_t08
+            + s_q3 * (c_q3 * s4_t09 - 0.0406 * s4_t03) + 3.8661654;
+        let cr_link2_iyz = s_q3 * s4_t06 - c_q3 * s4_t07 - 0.023751;
+        let cr_link2_izz = cr_link3_iyy + s4_t04 + 2.8450172;
         let cr_link1_iyy = c_q2 * c_q2 * cr_link2_iyy + 0.8636 * cr_link2_hx
             + s_q2
                 * (2.0 * c_q2 * cr_link2_ixy
@@ -18921,26 +18912,26 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s36_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s5_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s36_t0;
+            - 0.15005 * s5_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s36_t0;
+        let cr_link3_0_link2_fy = s5_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s39_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s39_t0;
-        let cr_link4_0_link3_ny = s_q4 * s39_t0;
+        let s6_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s6_t0;
+        let cr_link4_0_link3_ny = s_q4 * s6_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s40_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s7_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s40_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s40_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s7_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s7_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -18948,19 +18939,19 @@ pub mod f32 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s43_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s43_t0;
-        let cr_link5_0_link3_ny = c_q4 * s43_t0;
+        let s8_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s8_t0;
+        let cr_link5_0_link3_ny = c_q4 * s8_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s44_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s9_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s44_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s9_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s44_t0;
+        let cr_link5_0_link2_fy = s9_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -19056,12 +19047,12 @@ pub mod f32 {
         let id_link3_dwy = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * bi_link3_wx;
         let id_link3_dwz = ldl_x2 + ldl_x1;
-        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s5_t1)
-            + 0.15005 * (id_link2_dwy + s5_t0);
+        let id_link3_ux = bi_link2_ax - 0.4318 * (q2_d * q2_d + s0_t1)
+            + 0.15005 * (id_link2_dwy + s0_t0);
         let id_link3_uy = bi_link2_ay + 0.4318 * (bi_link2_wx * bi_link2_wy + ldl_x1)
             + 0.15005 * (q2_d * bi_link2_wy - id_link2_dwx);
-        let id_link3_uz = 0.4318 * (s5_t0 - id_link2_dwy)
-            - 0.15005 * (s5_t1 + bi_link2_wx * bi_link2_wx);
+        let id_link3_uz = 0.4318 * (s0_t0 - id_link2_dwy)
+            - 0.15005 * (s0_t1 + bi_link2_wx * bi_link2_wx);
         let id_link3_ax = c_q3 * id_link3_ux + s_q3 * id_link3_uy;
         let id_link3_ay = c_q3 * id_link3_uy - s_q3 * id_link3_ux;
         let id_link4_dwx = c_q4 * id_link3_dwx - s_q4 * id_link3_dwz
@@ -19069,10 +19060,10 @@ pub mod f32 {
         let id_link4_dwy = -s_q4 * id_link3_dwx - c_q4 * id_link3_dwz
             - q4_d * bi_link4_wx;
         let id_link4_dwz = id_link3_dwy + ldl_x3;
-        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link4_ux = id_link3_ax - 0.0203 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.4318 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link4_uy = id_link3_ay - 0.4318 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.0203 * (id_link3_dwz + s9_t0);
+        let id_link4_uy = id_link3_ay - 0.4318 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.0203 * (id_link3_dwz + s1_t0);
         let id_link4_uz = id_link3_uz
             + 0.4318 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.0203 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -19107,10 +19098,10 @@ pub mod f32 {
             - bi_link4_wy * bi_link4_iwx;
         let id_link4_rfx = c_q4 * id_link5_rfx - s_q4 * id_link5_rfy;
         let id_link4_rfz = -s_q4 * id_link5_rfx - c_q4 * id_link5_rfy;
-        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s9_t1)
+        let id_link3_fx = id_link4_rfx - 0.025375 * (bi_link3_wy * bi_link3_wy + s1_t1)
             - 0.89133 * (id_link3_dwz - bi_link3_wx * bi_link3_wy);
-        let id_link3_fy = id_link5_rfz - 0.89133 * (s9_t1 + bi_link3_wx * bi_link3_wx)
-            + 0.025375 * (id_link3_dwz + s9_t0);
+        let id_link3_fy = id_link5_rfz - 0.89133 * (s1_t1 + bi_link3_wx * bi_link3_wx)
+            + 0.025375 * (id_link3_dwz + s1_t0);
         let id_link3_fz = id_link4_rfz
             + 0.89133 * (id_link3_dwx + bi_link3_wy * bi_link3_wz)
             - 0.025375 * (id_link3_dwy - bi_link3_wx * bi_link3_wz);
@@ -19139,7 +19130,7 @@ pub mod f32 {
             - q3_d * bi_link3_wy;
         let tq1_id_link3_ux = bi_link2_ay + 0.8636 * bi_link2_wx * bi_link2_wy
             + 0.15005 * (q2_d * bi_link2_wy + tq1_id_link2_dwy);
-        let tq1_id_link3_uy = 0.4318 * s5_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
+        let tq1_id_link3_uy = 0.4318 * s0_t1 - 0.15005 * id_link2_dwy - bi_link2_ax
             - bi_link2_wx * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tq1_id_link3_uz = bi_link2_wy
             * ((0.4318 * q2_d - 0.3001 * bi_link2_wx) + 0.3001 * bi_link2_wx)
@@ -19333,16 +19324,16 @@ pub mod f32 {
             - s_q4 * tq2_id_link4_nx - c_q4 * tq2_id_link4_ny - 0.4318 * tq2_id_link4_rfx
             - bi_link3_iwx * tq1_id_link3_wy + bi_link3_wx * tq1_id_link3_iwy
             + bi_link3_wy * (bi_link3_iwy - tq1_id_link3_iwx);
-        let s146_t0 = id_link3_fx + tq2_id_link3_fy;
-        let s146_t1 = id_link3_fy - tq2_id_link3_fx;
-        let tq2_id_link3_rfx = -c_q3 * s146_t1 - s_q3 * s146_t0;
-        let tq2_id_link3_rfy = c_q3 * s146_t0 - s_q3 * s146_t1;
-        let s147_t0 = id_link3_nx + tq2_id_link3_ny;
-        let s147_t1 = id_link3_ny - tq2_id_link3_nx;
-        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s147_t1
-            - s_q3 * s147_t0;
+        let s10_t0 = id_link3_fx + tq2_id_link3_fy;
+        let s10_t1 = id_link3_fy - tq2_id_link3_fx;
+        let tq2_id_link3_rfx = -c_q3 * s10_t1 - s_q3 * s10_t0;
+        let tq2_id_link3_rfy = c_q3 * s10_t0 - s_q3 * s10_t1;
+        let s11_t0 = id_link3_nx + tq2_id_link3_ny;
+        let s11_t1 = id_link3_ny - tq2_id_link3_nx;
+        let tq2_id_link2_nx = -0.15005 * tq2_id_link3_rfy - c_q3 * s11_t1
+            - s_q3 * s11_t0;
         let tq2_id_link2_ny = 0.15005 * tq2_id_link3_rfx - 0.4318 * tq2_id_link3_fz
-            + c_q3 * s147_t0 - s_q3 * s147_t1;
+            + c_q3 * s11_t0 - s_q3 * s11_t1;
         let tq2_id_link2_nz = tq2_id_link3_nz + 0.4318 * tq2_id_link3_rfy;
         let tq2_id_link1_nz = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_ny;
         // tq3_: Newton-Euler tangents along q4
@@ -19397,17 +19388,16 @@ pub mod f32 {
             - bi_link4_wy * bi_link4_iwz;
         let tq3_id_link4_nz = s_q5 * tq3_id_link5_nx + c_q5 * tq3_id_link5_ny
             - bi_link4_iwx * tq3_id_link4_wy - bi_link4_wy * tq3_id_link4_iwx;
-        let s163_t0 = id_link5_rfy - tq3_id_link5_rfx;
-        let s163_t1 = id_link5_rfx + tq3_id_link5_rfy;
-        let tq3_id_link4_rfx = -c_q4 * s163_t0 - s_q4 * s163_t1;
-        let tq3_id_link4_rfz = s_q4 * s163_t0 - c_q4 * s163_t1;
-        let s164_t0 = id_link4_ny - tq3_id_link4_nx;
-        let s164_t1 = id_link4_nx + tq3_id_link4_ny;
-        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s164_t0
-            - s_q4 * s164_t1;
+        let s12_t0 = id_link5_rfy - tq3_id_link5_rfx;
+        let s12_t1 = id_link5_rfx + tq3_id_link5_rfy;
+        let tq3_id_link4_rfx = -c_q4 * s12_t0 - s_q4 * s12_t1;
+        let tq3_id_link4_rfz = s_q4 * s12_t0 - c_q4 * s12_t1;
+        let s13_t0 = id_link4_ny - tq3_id_link4_nx;
+        let s13_t1 = id_link4_nx + tq3_id_link4_ny;
+        let tq3_id_link3_nx = 0.4318 * tq3_id_link4_rfz - c_q4 * s13_t0 - s_q4 * s13_t1;
         let tq3_id_link3_ny = tq3_id_link4_nz - 0.0203 * tq3_id_link4_rfz;
         let tq3_id_link3_nz = 0.0203 * tq3_id_link5_rfz - 0.4318 * tq3_id_link4_rfx
-            + s_q4 * s164_t0 - c_q4 * s164_t1;
+            + s_q4 * s13_t0 - c_q4 * s13_t1;
         let tq3_id_link3_rfx = c_q3 * tq3_id_link4_rfx - s_q3 * tq3_id_link5_rfz;
         let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link5_rfz;
         let tq3_id_link2_nx = c_q3 * tq3_id_link3_nx - s_q3 * tq3_id_link3_ny
@@ -19443,16 +19433,16 @@ pub mod f32 {
         let tq4_id_link5_nz = -0.00288 * id_link5_ay - s_q6 * tq4_id_link6_nx
             - c_q6 * tq4_id_link6_ny - bi_link5_iwx * tq4_id_link5_wy
             - bi_link5_wy * tq4_id_link5_iwx;
-        let s175_t0 = id_link5_fx + tq4_id_link5_fy;
-        let s175_t1 = bi_link5_fy - tq4_id_link5_fx;
-        let tq4_id_link5_rfx = -s_q5 * s175_t0 - c_q5 * s175_t1;
+        let s14_t0 = id_link5_fx + tq4_id_link5_fy;
+        let s14_t1 = bi_link5_fy - tq4_id_link5_fx;
+        let tq4_id_link5_rfx = -s_q5 * s14_t0 - c_q5 * s14_t1;
         let tq4_id_link5_rfy = -tq4_id_link5_fz;
-        let tq4_id_link5_rfz = c_q5 * s175_t0 - s_q5 * s175_t1;
-        let s176_t0 = id_link5_nx + tq4_id_link5_ny;
-        let s176_t1 = id_link5_ny - tq4_id_link5_nx;
-        let tq4_id_link4_nx = -c_q5 * s176_t1 - s_q5 * s176_t0;
+        let tq4_id_link5_rfz = c_q5 * s14_t0 - s_q5 * s14_t1;
+        let s15_t0 = id_link5_nx + tq4_id_link5_ny;
+        let s15_t1 = id_link5_ny - tq4_id_link5_nx;
+        let tq4_id_link4_nx = -c_q5 * s15_t1 - s_q5 * s15_t0;
         let tq4_id_link4_ny = -tq4_id_link5_nz;
-        let tq4_id_link4_nz = c_q5 * s176_t0 - s_q5 * s176_t1;
+        let tq4_id_link4_nz = c_q5 * s15_t0 - s_q5 * s15_t1;
         let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx - s_q4 * tq4_id_link5_rfy;
         let tq4_id_link4_rfz = -s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfy;
         let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx - s_q4 * tq4_id_link4_ny
@@ -19471,9 +19461,9 @@ pub mod f32 {
         // tq5_: Newton-Euler tangents along q6
         let tq5_id_link6_wy = s_q6 * bi_link5_wz - c_q6 * bi_link5_wx;
         let tq5_id_link6_nx = bi_link6_iwz * tq5_id_link6_wy;
-        let s184_t0 = bi_link6_ny - tq5_id_link6_nx;
-        let tq5_id_link5_nx = -c_q6 * s184_t0;
-        let tq5_id_link5_nz = s_q6 * s184_t0;
+        let s16_t0 = bi_link6_ny - tq5_id_link6_nx;
+        let tq5_id_link5_nx = -c_q6 * s16_t0;
+        let tq5_id_link5_nz = s_q6 * s16_t0;
         let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx;
         let tq5_id_link4_ny = -tq5_id_link5_nz;
         let tq5_id_link4_nz = s_q5 * tq5_id_link5_nx;
@@ -19574,14 +19564,14 @@ pub mod f32 {
             + q3_d * tv0_cq_link3_wy;
         let tv0_cq_link3_dwy = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
             - q3_d * tv0_cq_link3_wx;
-        let s248_t0 = bi_link2_wy * tv0_cq_link2_wy;
+        let s17_t0 = bi_link2_wy * tv0_cq_link2_wy;
         let tv0_cq_link3_ux = 0.15005 * (q2_d * tv0_cq_link2_wx + tv0_cq_link2_dwy)
-            - 0.8636 * s248_t0;
+            - 0.8636 * s17_t0;
         let tv0_cq_link3_uy = 0.4318 * bi_link2_wy * tv0_cq_link2_wx
             - 0.15005 * tv0_cq_link2_dwx
             + tv0_cq_link2_wy * (0.15005 * q2_d + 0.4318 * bi_link2_wx);
         let tv0_cq_link3_uz = tv0_cq_link2_wx * (0.4318 * q2_d - 0.3001 * bi_link2_wx)
-            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s248_t0;
+            - 0.4318 * tv0_cq_link2_dwy - 0.3001 * s17_t0;
         let tv0_cq_link3_ax = c_q3 * tv0_cq_link3_ux + s_q3 * tv0_cq_link3_uy;
         let tv0_cq_link3_ay = c_q3 * tv0_cq_link3_uy - s_q3 * tv0_cq_link3_ux;
         let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
@@ -20190,26 +20180,26 @@ pub mod f32 {
         let cr_link3_0_nz = -cr_link3_iyz;
         let cr_link3_0_fx = -cr_link3_hz;
         let cr_link3_0_fz = cr_link3_hx + 0.122815;
-        let s7_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
+        let s3_t0 = s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz;
         let cr_link3_0_link2_nx = c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
-            - 0.15005 * s7_t0;
+            - 0.15005 * s3_t0;
         let cr_link3_0_link2_ny = s_q3 * cr_link3_0_nx + c_q3 * cr_link3_0_nz
             + 0.15005 * (c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz);
         let cr_link3_0_link2_nz = 0.0203 * cr_link3_0_fz - cr_link3_0_ny;
-        let cr_link3_0_link2_fy = s7_t0;
+        let cr_link3_0_link2_fy = s3_t0;
         let cr_link3_0_link1_ny = s_q2 * cr_link3_0_link2_nx
             + c_q2 * cr_link3_0_link2_ny;
         let cr_link3_0_link1_nz = cr_link3_0_link2_nz + 0.4318 * cr_link3_0_link2_fy;
         let cr_link4_0_fz = -cr_link4_hx;
-        let s10_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let cr_link4_0_link3_nx = c_q4 * s10_t0;
-        let cr_link4_0_link3_ny = s_q4 * s10_t0;
+        let s4_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let cr_link4_0_link3_nx = c_q4 * s4_t0;
+        let cr_link4_0_link3_ny = s_q4 * s4_t0;
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s11_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s5_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s11_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s11_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s5_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s5_t0;
         let cr_link4_0_link2_nz = -cr_link4_0_link3_ny;
         let cr_link4_0_link2_fy = s_q3 * cr_link4_0_link3_fx;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
@@ -20217,19 +20207,19 @@ pub mod f32 {
             - c_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny);
         let cr_link4_0_link1_nz = cr_link4_0_link2_nz + 0.4318 * cr_link4_0_link2_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
-        let s14_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let cr_link5_0_link3_nx = -s_q4 * s14_t0;
-        let cr_link5_0_link3_ny = c_q4 * s14_t0;
+        let s6_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let cr_link5_0_link3_nx = -s_q4 * s6_t0;
+        let cr_link5_0_link3_ny = c_q4 * s6_t0;
         let cr_link5_0_link3_fx = c_q4 * cr_link5_0_link4_fx;
         let cr_link5_0_link3_fy = s_q4 * cr_link5_0_link4_fx;
-        let s15_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
+        let s7_t0 = s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx;
         let cr_link5_0_link2_nx = c_q3 * cr_link5_0_link3_nx
-            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s15_t0;
+            - 0.0203 * s_q3 * cr_link5_0_link3_fy - 0.15005 * s7_t0;
         let cr_link5_0_link2_ny = s_q3 * cr_link5_0_link3_nx
             + 0.0203 * c_q3 * cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx);
         let cr_link5_0_link2_nz = 0.0203 * cr_link4_hx - cr_link5_0_link3_ny;
-        let cr_link5_0_link2_fy = s15_t0;
+        let cr_link5_0_link2_fy = s7_t0;
         let cr_link5_0_link2_fz = -cr_link5_0_link3_fy;
         let cr_link5_0_link1_ny = s_q2 * cr_link5_0_link2_nx
             - c_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny);
@@ -20449,10 +20439,10 @@ pub mod f32 {
         let cr_link4_0_link3_nx = c_q4 * (cr_link4_ixy + 0.4318 * cr_link4_0_fz);
         let cr_link4_0_link3_fx = s_q4 * cr_link4_0_fz;
         let cr_link4_0_link3_fy = -c_q4 * cr_link4_0_fz;
-        let s8_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
+        let s3_t0 = cr_link4_iyy + 0.15005 * cr_link4_0_link3_fx
             + 0.0203 * cr_link4_0_link3_fy;
-        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0;
-        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s8_t0;
+        let cr_link4_0_link2_nx = c_q3 * cr_link4_0_link3_nx - s_q3 * s3_t0;
+        let cr_link4_0_link2_ny = s_q3 * cr_link4_0_link3_nx + c_q3 * s3_t0;
         let cr_link4_0_link2_fz = -cr_link4_0_link3_fy;
         let cr_link5_0_link4_fx = -0.00288 * c_q5;
         let cr_link5_0_link3_nx = -s_q4 * (0.4318 * cr_link5_0_link4_fx - 0.00064216);
@@ -20473,75 +20463,73 @@ pub mod f32 {
         let cr_link6_0_link2_ny = s_q3 * cr_link6_0_link3_nx
             + c_q3 * cr_link6_0_link4_ny;
         // dt_: time derivatives
-        let s15_t0 = c_q5 * q5_d;
-        let dt_cr_link4_hx = -0.00288 * s15_t0;
+        let s4_t0 = c_q5 * q5_d;
+        let dt_cr_link4_hx = -0.00288 * s4_t0;
         let dt_cr_link4_hy = -0.00288 * s_q5 * q5_d;
-        let dt_cr_link4_ixx = -0.00040432 * s_q5 * s15_t0;
+        let dt_cr_link4_ixx = -0.00040432 * s_q5 * s4_t0;
         let dt_cr_link4_ixy = q5_d * 0.00020216 * (s0_t0 - s0_t1);
-        let s16_t0 = c_q4 * c_q4;
-        let s16_t1 = s_q4 * s_q4;
-        let s16_t2 = 0.00273818 - cr_link4_ixx;
-        let s16_t3 = 0.8636 * dt_cr_link4_hy;
-        let s16_t4 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
-        let s16_t5 = q4_d * cr_link4_hx;
-        let s16_t6 = 0.4318 * dt_cr_link4_hx - dt_cr_link4_ixy;
-        let dt_cr_link3_hx = c_q4 * dt_cr_link4_hx - s_q4 * s16_t5;
-        let dt_cr_link3_hy = s_q4 * dt_cr_link4_hx + c_q4 * s16_t5;
-        let dt_cr_link3_ixx = s16_t3 + s16_t0 * dt_cr_link4_ixx + q4_d * -s16_t4;
+        let s5_t0 = c_q4 * c_q4;
+        let s5_t1 = s_q4 * s_q4;
+        let s5_t2 = 0.00273818 - cr_link4_ixx;
+        let s5_t3 = 0.8636 * dt_cr_link4_hy;
+        let s5_t4 = c_q4 * s_q4 * (2.0 * cr_link4_ixx - 0.00547636);
+        let s5_t5 = q4_d * cr_link4_hx;
+        let s5_t6 = 0.4318 * dt_cr_link4_hx - dt_cr_link4_ixy;
+        let dt_cr_link3_hx = c_q4 * dt_cr_link4_hx - s_q4 * s5_t5;
+        let dt_cr_link3_hy = s_q4 * dt_cr_link4_hx + c_q4 * s5_t5;
+        let dt_cr_link3_ixx = s5_t3 + s5_t0 * dt_cr_link4_ixx + q4_d * -s5_t4;
         let dt_cr_link3_ixy = c_q4 * s_q4 * dt_cr_link4_ixx
-            + q4_d * (s16_t1 * s16_t2 - s16_t0 * s16_t2);
-        let dt_cr_link3_ixz = q4_d * s_q4 * s1_t0 - c_q4 * s16_t6;
-        let dt_cr_link3_iyy = s16_t3 + s16_t1 * dt_cr_link4_ixx + q4_d * s16_t4;
-        let dt_cr_link3_iyz = q4_d * -c_q4 * s1_t0 - s_q4 * s16_t6;
-        let s17_t00 = s_q3 * s2_t2;
-        let s17_t01 = s2_t0 - s2_t1;
-        let s17_t02 = cr_link3_ixz * s17_t01;
-        let s17_t03 = cr_link3_izz + s2_t7;
-        let s17_t04 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
-        let s17_t05 = -0.3001 * dt_cr_link3_hy;
-        let s17_t06 = 0.0406 * dt_cr_link3_hx;
-        let s17_t07 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
-        let s17_t08 = 0.0203 * dt_cr_link3_hy - dt_cr_link3_ixy
+            + q4_d * (s5_t1 * s5_t2 - s5_t0 * s5_t2);
+        let dt_cr_link3_ixz = q4_d * s_q4 * s1_t0 - c_q4 * s5_t6;
+        let dt_cr_link3_iyy = s5_t3 + s5_t1 * dt_cr_link4_ixx + q4_d * s5_t4;
+        let dt_cr_link3_iyz = q4_d * -c_q4 * s1_t0 - s_q4 * s5_t6;
+        let s6_t00 = s_q3 * s2_t2;
+        let s6_t01 = s2_t0 - s2_t1;
+        let s6_t02 = cr_link3_ixz * s6_t01;
+        let s6_t03 = cr_link3_izz + s2_t7;
+        let s6_t04 = -s_q3 * cr_link3_hx - c_q3 * cr_link3_hz;
+        let s6_t05 = -0.3001 * dt_cr_link3_hy;
+        let s6_t06 = 0.0406 * dt_cr_link3_hx;
+        let s6_t07 = s_q3 * (2.0 * (cr_link3_ixx - cr_link3_izz) - 0.004986289);
+        let s6_t08 = 0.0203 * dt_cr_link3_hy - dt_cr_link3_ixy
             - 0.15005 * dt_cr_link3_hx;
-        let s17_t09 = dt_cr_link3_iyz + 0.15005 * dt_cr_link4_hy;
-        let s17_t10 = c_q3 * s_q3 * (2.0 * dt_cr_link3_ixz - 0.0406 * dt_cr_link4_hy);
+        let s6_t09 = dt_cr_link3_iyz + 0.15005 * dt_cr_link4_hy;
+        let s6_t10 = c_q3 * s_q3 * (2.0 * dt_cr_link3_ixz - 0.0406 * dt_cr_link4_hy);
         let dt_cr_link2_hx = c_q3 * dt_cr_link3_hx - s_q3 * dt_cr_link4_hy
-            + q3_d * (s17_t04 - 0.122815 * s_q3);
+            + q3_d * (s6_t04 - 0.122815 * s_q3);
         let dt_cr_link2_hy = q3_d
             * (c_q3 * cr_link3_hx - s_q3 * cr_link3_hz + 0.122815 * c_q3)
             + s_q3 * dt_cr_link3_hx + c_q3 * dt_cr_link4_hy;
         let dt_cr_link2_hz = -dt_cr_link3_hy;
-        let dt_cr_link2_ixx = dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t0) + s17_t05
+        let dt_cr_link2_ixx = dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t0) + s6_t05
             + s2_t0 * dt_cr_link3_ixx - s2_t1 * dt_cr_link4_ixx
+            + q3_d * (0.0406 * s6_t00 - c_q3 * (s6_t07 + 0.0406 * s6_t04) - 2.0 * s6_t02)
+            - s6_t10;
+        let dt_cr_link2_ixy = s6_t01 * dt_cr_link3_ixz
+            + dt_cr_link4_hy * -0.0203 * s6_t01
+            - c_q3 * s_q3 * (s6_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx)
             + q3_d
-                * (0.0406 * s17_t00 - c_q3 * (s17_t07 + 0.0406 * s17_t04)
-                    - 2.0 * s17_t02) - s17_t10;
-        let dt_cr_link2_ixy = s17_t01 * dt_cr_link3_ixz
-            + dt_cr_link4_hy * -0.0203 * s17_t01
-            - c_q3 * s_q3 * (s17_t06 - dt_cr_link4_ixx - dt_cr_link3_ixx)
-            + q3_d
-                * (s_q3 * (0.0203 * (s2_t3 - s17_t04) - 4.0 * c_q3 * cr_link3_ixz)
-                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s17_t03 - s2_t0 * s17_t03);
-        let dt_cr_link2_ixz = c_q3 * s17_t08 + s_q3 * s17_t09
+                * (s_q3 * (0.0203 * (s2_t3 - s6_t04) - 4.0 * c_q3 * cr_link3_ixz)
+                    - 0.0406 * c_q3 * s2_t2 + s2_t1 * s6_t03 - s2_t0 * s6_t03);
+        let dt_cr_link2_ixz = c_q3 * s6_t08 + s_q3 * s6_t09
             + q3_d * (c_q3 * s2_t6 - s_q3 * s2_t5);
-        let dt_cr_link2_iyy = s17_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
-            + s2_t1 * dt_cr_link3_ixx - s2_t0 * dt_cr_link4_ixx + s17_t10
-            + q3_d
-                * (c_q3 * (s17_t07 - 0.0406 * s2_t3) + 2.0 * s17_t02 - 0.0406 * s17_t00);
-        let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s17_t08
-            - c_q3 * s17_t09;
-        let dt_cr_link2_izz = dt_cr_link3_iyy + s17_t06;
+        let dt_cr_link2_iyy = s6_t05 + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t1)
+            + s2_t1 * dt_cr_link3_ixx - s2_t0 * dt_cr_link4_ixx + s6_t10
+            + q3_d * (c_q3 * (s6_t07 - 0.0406 * s2_t3) + 2.0 * s6_t02 - 0.0406 * s6_t00);
+        let dt_cr_link2_iyz = q3_d * (c_q3 * s2_t5 + s_q3 * s2_t6) + s_q3 * s6_t08
+            - c_q3 * s6_t09;
+        let dt_cr_link2_izz = dt_cr_link3_iyy + s6_t06;
         let (s_q2, c_q2) = trig::sincosf(q2);
-        let s18_t0 = c_q2 * c_q2;
-        let s18_t1 = s_q2 * s_q2;
-        let dt_cr_link1_iyy = dt_cr_link2_hx * (0.8636 - 0.8636 * s18_t1)
-            + s18_t1 * dt_cr_link2_ixx + s18_t0 * dt_cr_link2_iyy
+        let s7_t0 = c_q2 * c_q2;
+        let s7_t1 = s_q2 * s_q2;
+        let dt_cr_link1_iyy = dt_cr_link2_hx * (0.8636 - 0.8636 * s7_t1)
+            + s7_t1 * dt_cr_link2_ixx + s7_t0 * dt_cr_link2_iyy
             + q2_d
                 * (c_q2
                     * (s_q2 * (2.0 * (cr_link2_ixx - cr_link2_iyy) - 8.744563)
                         - 0.8636 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy))
                     - 0.8636 * s_q2 * (c_q2 * cr_link2_hx - s_q2 * cr_link2_hy)
-                    + 2.0 * cr_link2_ixy * (s18_t0 - s18_t1))
+                    + 2.0 * cr_link2_ixy * (s7_t0 - s7_t1))
             + c_q2 * s_q2 * (2.0 * dt_cr_link2_ixy - 0.8636 * dt_cr_link2_hy);
         let dt_cr_link2_0_nx = dt_cr_link2_ixz - 0.4318 * dt_cr_link2_hz;
         let dt_cr_link2_0_nz = dt_cr_link2_izz + 0.4318 * dt_cr_link2_hx;
@@ -20552,35 +20540,35 @@ pub mod f32 {
         let dt_cr_link3_0_ny = -0.0203 * dt_cr_link3_hx - dt_cr_link3_iyy;
         let dt_cr_link3_0_nz = -dt_cr_link3_iyz;
         let dt_cr_link3_0_fx = -dt_cr_link4_hy;
-        let s22_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
-        let s22_t1 = c_q3 * dt_cr_link3_hx + s_q3 * dt_cr_link3_0_fx;
+        let s8_t0 = c_q3 * cr_link3_0_fx - s_q3 * cr_link3_0_fz;
+        let s8_t1 = c_q3 * dt_cr_link3_hx + s_q3 * dt_cr_link3_0_fx;
         let dt_cr_link3_0_link2_nx = c_q3 * dt_cr_link3_0_nx - s_q3 * dt_cr_link3_0_nz
-            + q3_d * (-s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz - 0.15005 * s22_t0)
-            - 0.15005 * s22_t1;
+            + q3_d * (-s_q3 * cr_link3_0_nx - c_q3 * cr_link3_0_nz - 0.15005 * s8_t0)
+            - 0.15005 * s8_t1;
         let dt_cr_link3_0_link2_ny = s_q3 * dt_cr_link3_0_nx + c_q3 * dt_cr_link3_0_nz
             + 0.15005 * (c_q3 * dt_cr_link3_0_fx - s_q3 * dt_cr_link3_hx)
             + q3_d
                 * (c_q3 * cr_link3_0_nx - s_q3 * cr_link3_0_nz
                     - 0.15005 * (s_q3 * cr_link3_0_fx + c_q3 * cr_link3_0_fz));
         let dt_cr_link3_0_link2_nz = 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny;
-        let dt_cr_link3_0_link2_fy = q3_d * s22_t0 + s22_t1;
+        let dt_cr_link3_0_link2_fy = q3_d * s8_t0 + s8_t1;
         let dt_cr_link3_0_link1_ny = q2_d
             * (c_q2 * cr_link3_0_link2_nx - s_q2 * cr_link3_0_link2_ny)
             + s_q2 * dt_cr_link3_0_link2_nx + c_q2 * dt_cr_link3_0_link2_ny;
         let dt_cr_link4_0_fz = -dt_cr_link4_hx;
-        let s25_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
-        let s25_t1 = dt_cr_link4_ixy + 0.4318 * dt_cr_link4_0_fz;
-        let s25_t2 = q4_d * cr_link4_0_fz;
-        let dt_cr_link4_0_link3_nx = c_q4 * s25_t1 + q4_d * -s_q4 * s25_t0;
-        let dt_cr_link4_0_link3_ny = s_q4 * s25_t1 + q4_d * c_q4 * s25_t0;
-        let dt_cr_link4_0_link3_fx = s_q4 * dt_cr_link4_0_fz + c_q4 * s25_t2;
-        let dt_cr_link4_0_link3_fy = s_q4 * s25_t2 - c_q4 * dt_cr_link4_0_fz;
-        let s26_t0 = 0.15005 * dt_cr_link4_0_link3_fx - dt_cr_link4_ixx
+        let s9_t0 = cr_link4_ixy + 0.4318 * cr_link4_0_fz;
+        let s9_t1 = dt_cr_link4_ixy + 0.4318 * dt_cr_link4_0_fz;
+        let s9_t2 = q4_d * cr_link4_0_fz;
+        let dt_cr_link4_0_link3_nx = c_q4 * s9_t1 + q4_d * -s_q4 * s9_t0;
+        let dt_cr_link4_0_link3_ny = s_q4 * s9_t1 + q4_d * c_q4 * s9_t0;
+        let dt_cr_link4_0_link3_fx = s_q4 * dt_cr_link4_0_fz + c_q4 * s9_t2;
+        let dt_cr_link4_0_link3_fy = s_q4 * s9_t2 - c_q4 * dt_cr_link4_0_fz;
+        let s10_t0 = 0.15005 * dt_cr_link4_0_link3_fx - dt_cr_link4_ixx
             + 0.0203 * dt_cr_link4_0_link3_fy;
         let dt_cr_link4_0_link2_nx = c_q3 * dt_cr_link4_0_link3_nx
-            + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s8_t0) - s_q3 * s26_t0;
-        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s26_t0
-            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s8_t0);
+            + q3_d * (-s_q3 * cr_link4_0_link3_nx - c_q3 * s3_t0) - s_q3 * s10_t0;
+        let dt_cr_link4_0_link2_ny = s_q3 * dt_cr_link4_0_link3_nx + c_q3 * s10_t0
+            + q3_d * (c_q3 * cr_link4_0_link3_nx - s_q3 * s3_t0);
         let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
         let dt_cr_link4_0_link2_fy = s_q3 * dt_cr_link4_0_link3_fx
             + c_q3 * q3_d * cr_link4_0_link3_fx;
@@ -20590,43 +20578,43 @@ pub mod f32 {
                 * (c_q2 * cr_link4_0_link2_nx
                     + s_q2 * (0.4318 * cr_link4_0_link2_fz - cr_link4_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link4_0_link2_fz - dt_cr_link4_0_link2_ny);
-        let s28_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
-        let s28_t1 = s_q4 * dt_cr_link4_hy;
-        let s28_t2 = c_q4 * dt_cr_link4_hy;
-        let s28_t3 = q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_nx = 0.4318 * s28_t1 + q4_d * -c_q4 * s28_t0;
-        let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s28_t0 - 0.4318 * s28_t2;
-        let dt_cr_link5_0_link3_fx = -s_q4 * s28_t3 - s28_t2;
-        let dt_cr_link5_0_link3_fy = c_q4 * s28_t3 - s28_t1;
-        let s29_t0 = -0.0203 * s_q3;
-        let s29_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
-        let s29_t2 = s_q3 * dt_cr_link5_0_link3_fx + c_q3 * dt_cr_link4_hx;
+        let s11_t0 = 0.4318 * cr_link5_0_link4_fx - 0.00064216;
+        let s11_t1 = s_q4 * dt_cr_link4_hy;
+        let s11_t2 = c_q4 * dt_cr_link4_hy;
+        let s11_t3 = q4_d * cr_link5_0_link4_fx;
+        let dt_cr_link5_0_link3_nx = 0.4318 * s11_t1 + q4_d * -c_q4 * s11_t0;
+        let dt_cr_link5_0_link3_ny = q4_d * -s_q4 * s11_t0 - 0.4318 * s11_t2;
+        let dt_cr_link5_0_link3_fx = -s_q4 * s11_t3 - s11_t2;
+        let dt_cr_link5_0_link3_fy = c_q4 * s11_t3 - s11_t1;
+        let s12_t0 = -0.0203 * s_q3;
+        let s12_t1 = c_q3 * cr_link5_0_link3_fx - s_q3 * cr_link4_hx;
+        let s12_t2 = s_q3 * dt_cr_link5_0_link3_fx + c_q3 * dt_cr_link4_hx;
         let dt_cr_link5_0_link2_nx = c_q3 * dt_cr_link5_0_link3_nx
-            + s29_t0 * dt_cr_link5_0_link3_fy
+            + s12_t0 * dt_cr_link5_0_link3_fy
             + q3_d
                 * (-0.0203 * c_q3 * cr_link5_0_link3_fy - s_q3 * cr_link5_0_link3_nx
-                    - 0.15005 * s29_t1) - 0.15005 * s29_t2;
+                    - 0.15005 * s12_t1) - 0.15005 * s12_t2;
         let dt_cr_link5_0_link2_ny = s_q3 * dt_cr_link5_0_link3_nx
             + 0.0203 * c_q3 * dt_cr_link5_0_link3_fy
             + 0.15005 * (c_q3 * dt_cr_link5_0_link3_fx - s_q3 * dt_cr_link4_hx)
             + q3_d
                 * (c_q3 * cr_link5_0_link3_nx
                     - 0.15005 * (s_q3 * cr_link5_0_link3_fx + c_q3 * cr_link4_hx)
-                    + s29_t0 * cr_link5_0_link3_fy);
+                    + s12_t0 * cr_link5_0_link3_fy);
         let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
-        let dt_cr_link5_0_link2_fy = q3_d * s29_t1 + s29_t2;
+        let dt_cr_link5_0_link2_fy = q3_d * s12_t1 + s12_t2;
         let dt_cr_link5_0_link2_fz = -dt_cr_link5_0_link3_fy;
         let dt_cr_link5_0_link1_ny = s_q2 * dt_cr_link5_0_link2_nx
             + q2_d
                 * (c_q2 * cr_link5_0_link2_nx
                     + s_q2 * (0.4318 * cr_link5_0_link2_fz - cr_link5_0_link2_ny))
             - c_q2 * (0.4318 * dt_cr_link5_0_link2_fz - dt_cr_link5_0_link2_ny);
-        let s31_t0 = -4e-5 * q5_d;
-        let dt_cr_link6_0_link4_nx = c_q5 * s31_t0;
-        let dt_cr_link6_0_link4_ny = s_q5 * s31_t0;
-        let s32_t0 = q4_d * cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s32_t0;
-        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s32_t0;
+        let s13_t0 = -4e-5 * q5_d;
+        let dt_cr_link6_0_link4_nx = c_q5 * s13_t0;
+        let dt_cr_link6_0_link4_ny = s_q5 * s13_t0;
+        let s14_t0 = q4_d * cr_link6_0_link4_nx;
+        let dt_cr_link6_0_link3_nx = c_q4 * dt_cr_link6_0_link4_nx - s_q4 * s14_t0;
+        let dt_cr_link6_0_link3_ny = s_q4 * dt_cr_link6_0_link4_nx + c_q4 * s14_t0;
         let dt_cr_link6_0_link2_nx = q3_d
             * (-s_q3 * cr_link6_0_link3_nx - c_q3 * cr_link6_0_link4_ny)
             - s_q3 * dt_cr_link6_0_link4_ny + c_q3 * dt_cr_link6_0_link3_nx;
@@ -20638,12 +20626,12 @@ pub mod f32 {
             * (c_q2 * cr_link6_0_link2_nx - s_q2 * cr_link6_0_link2_ny)
             + s_q2 * dt_cr_link6_0_link2_nx + c_q2 * dt_cr_link6_0_link2_ny;
         // outputs
-        let s35_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
-        let s35_t1 = -dt_cr_link4_0_link3_ny;
-        let s35_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
-        let s35_t3 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
-        let s35_t4 = -dt_cr_link6_0_link3_ny;
-        let s35_t5 = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
+        let s15_t0 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
+        let s15_t1 = -dt_cr_link4_0_link3_ny;
+        let s15_t2 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
+        let s15_t3 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
+        let s15_t4 = -dt_cr_link6_0_link3_ny;
+        let s15_t5 = 0.0203 * dt_cr_link4_hx - dt_cr_link5_0_link3_ny;
         [
             [
                 dt_cr_link1_iyy,
@@ -20656,32 +20644,32 @@ pub mod f32 {
             [
                 dt_cr_link2_0_link1_ny,
                 0.4318 * dt_cr_link2_hx + dt_cr_link2_0_nz,
-                s35_t0,
-                s35_t2,
-                s35_t3,
+                s15_t0,
+                s15_t2,
+                s15_t3,
                 dt_cr_link6_0_link2_nz,
             ],
             [
                 dt_cr_link3_0_link1_ny,
-                s35_t0,
+                s15_t0,
                 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny,
-                s35_t1,
-                s35_t5,
-                s35_t4,
+                s15_t1,
+                s15_t5,
+                s15_t4,
             ],
             [
                 dt_cr_link4_0_link1_ny,
-                s35_t2,
-                s35_t1,
+                s15_t2,
+                s15_t1,
                 -dt_cr_link4_ixx,
                 0.0,
                 dt_cr_link6_0_link4_ny,
             ],
-            [dt_cr_link5_0_link1_ny, s35_t3, s35_t5, 0.0, 0.0, 0.0],
+            [dt_cr_link5_0_link1_ny, s15_t3, s15_t5, 0.0, 0.0, 0.0],
             [
                 dt_cr_link6_0_link1_ny,
                 dt_cr_link6_0_link2_nz,
-                s35_t4,
+                s15_t4,
                 dt_cr_link6_0_link4_ny,
                 0.0,
                 0.0,
@@ -20730,13 +20718,13 @@ pub mod f32 {
         let rg_link3_dwy = -q3_dd - q2_dd;
         let rg_link3_dwz = c_q3 * rg_link2_dwy - s_q3 * rg_link2_dwx
             - q3_d * rg_link3_wx;
-        let s5_t0 = rg_link3_wx * rg_link3_wy;
-        let s5_t1 = rg_link3_wz * rg_link3_wz;
+        let s0_t0 = rg_link3_wx * rg_link3_wy;
+        let s0_t1 = rg_link3_wz * rg_link3_wz;
         let rg_link3_ax = c_q3 * rg_link2_ax + s_q3 * rg_link2_ay
-            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s5_t1)
-            + 0.15005 * (rg_link3_dwz - s5_t0);
-        let rg_link3_ay = 0.15005 * (s5_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
-            + 0.0203 * (rg_link3_dwz + s5_t0);
+            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s0_t1)
+            + 0.15005 * (rg_link3_dwz - s0_t0);
+        let rg_link3_ay = 0.15005 * (s0_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
+            + 0.0203 * (rg_link3_dwz + s0_t0);
         let rg_link3_az = c_q3 * rg_link2_ay - s_q3 * rg_link2_ax
             + 0.0203 * (rg_link3_wx * rg_link3_wz - rg_link3_dwy)
             + 0.15005 * (-rg_link3_dwx - rg_link3_wy * rg_link3_wz);
@@ -20835,8 +20823,8 @@ pub mod f32 {
         let y20_rg_link2_my = y20_rg_link2_ny - 0.4318 * y20_rg_link3_rfz;
         let y20_rg_link1_ny = s_q2 * y20_rg_link2_nx + c_q2 * y20_rg_link2_my;
         // y21_: regressor column 21
-        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t1;
-        let y21_rg_link3_fy = rg_link3_dwz + s5_t0;
+        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s0_t1;
+        let y21_rg_link3_fy = rg_link3_dwz + s0_t0;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
         let y21_rg_link3_ny = -rg_link3_az;
         let y21_rg_link3_rfy = s_q3 * y21_rg_link3_fx + c_q3 * y21_rg_link3_fz;
@@ -20851,8 +20839,8 @@ pub mod f32 {
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
         // y22_: regressor column 22
-        let y22_rg_link3_fx = s5_t0 - rg_link3_dwz;
-        let y22_rg_link3_fy = -s5_t1 - rg_link3_wx * rg_link3_wx;
+        let y22_rg_link3_fx = s0_t0 - rg_link3_dwz;
+        let y22_rg_link3_fy = -s0_t1 - rg_link3_wx * rg_link3_wx;
         let y22_rg_link3_fz = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y22_rg_link3_nz = -rg_link3_ax;
         let y22_rg_link3_rfy = s_q3 * y22_rg_link3_fx + c_q3 * y22_rg_link3_fz;
@@ -20882,7 +20870,7 @@ pub mod f32 {
         let y23_rg_link1_ny = s_q2 * y23_rg_link2_nx + c_q2 * y23_rg_link2_my;
         // y24_: regressor column 24
         let y24_rg_link3_ny = rg_link3_wx * rg_link3_wz;
-        let y24_rg_link3_nz = -s5_t0;
+        let y24_rg_link3_nz = -s0_t0;
         let y24_rg_link2_nx = c_q3 * rg_link3_dwx - s_q3 * y24_rg_link3_nz;
         let y24_rg_link2_ny = s_q3 * rg_link3_dwx + c_q3 * y24_rg_link3_nz;
         let y24_rg_link2_nz = -y24_rg_link3_ny;
@@ -20895,7 +20883,7 @@ pub mod f32 {
         let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
+        let y26_rg_link3_ny = s0_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
         let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
         let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
@@ -20908,8 +20896,8 @@ pub mod f32 {
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
-        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
-        let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
+        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s0_t1;
+        let y28_rg_link3_ny = rg_link3_dwz - s0_t0;
         let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
         let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
@@ -21979,13 +21967,13 @@ pub mod f32 {
         let rg_link3_dwy = -q3_dd - q2_dd;
         let rg_link3_dwz = c_q3 * rg_link2_dwy - s_q3 * rg_link2_dwx
             - q3_d * rg_link3_wx;
-        let s5_t0 = rg_link3_wx * rg_link3_wy;
-        let s5_t1 = rg_link3_wz * rg_link3_wz;
+        let s0_t0 = rg_link3_wx * rg_link3_wy;
+        let s0_t1 = rg_link3_wz * rg_link3_wz;
         let rg_link3_ax = c_q3 * rg_link2_ax + s_q3 * rg_link2_ay
-            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s5_t1)
-            + 0.15005 * (rg_link3_dwz - s5_t0);
-        let rg_link3_ay = 0.15005 * (s5_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
-            + 0.0203 * (rg_link3_dwz + s5_t0);
+            + 0.0203 * (-rg_link3_wy * rg_link3_wy - s0_t1)
+            + 0.15005 * (rg_link3_dwz - s0_t0);
+        let rg_link3_ay = 0.15005 * (s0_t1 + rg_link3_wx * rg_link3_wx) - rg_link2_az
+            + 0.0203 * (rg_link3_dwz + s0_t0);
         let rg_link3_az = c_q3 * rg_link2_ay - s_q3 * rg_link2_ax
             + 0.0203 * (rg_link3_wx * rg_link3_wz - rg_link3_dwy)
             + 0.15005 * (-rg_link3_dwx - rg_link3_wy * rg_link3_wz);
@@ -22063,8 +22051,8 @@ pub mod f32 {
         // y19_: regressor column 19
         let y19_rg_link1_ny = -s_q2 * y17_rg_link2_nx - c_q2 * y14_rg_link2_ny;
         // y21_: regressor column 21
-        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t1;
-        let y21_rg_link3_fy = rg_link3_dwz + s5_t0;
+        let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s0_t1;
+        let y21_rg_link3_fy = rg_link3_dwz + s0_t0;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
         let y21_rg_link3_ny = -rg_link3_az;
         let y21_rg_link3_rfy = s_q3 * y21_rg_link3_fx + c_q3 * y21_rg_link3_fz;
@@ -22083,7 +22071,7 @@ pub mod f32 {
         // y23_: regressor column 23
         let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
         // y24_: regressor column 24
-        let y24_rg_link3_nz = -s5_t0;
+        let y24_rg_link3_nz = -s0_t0;
         // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
@@ -22092,7 +22080,7 @@ pub mod f32 {
         let y25_rg_link2_nz = -y22_rg_link3_fz;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
         // y26_: regressor column 26
-        let y26_rg_link3_ny = s5_t1 - rg_link3_wx * rg_link3_wx;
+        let y26_rg_link3_ny = s0_t1 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
         let y26_rg_link2_nx = c_q3 * y21_rg_link3_fy - s_q3 * y26_rg_link3_nz;
         let y26_rg_link2_ny = c_q3 * y26_rg_link3_nz + s_q3 * y21_rg_link3_fy;
@@ -22105,8 +22093,8 @@ pub mod f32 {
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
         // y28_: regressor column 28
-        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t1;
-        let y28_rg_link3_ny = rg_link3_dwz - s5_t0;
+        let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s0_t1;
+        let y28_rg_link3_ny = rg_link3_dwz - s0_t0;
         let y28_rg_link2_nx = c_q3 * y28_rg_link3_nx - s_q3 * y23_rg_link3_fx;
         let y28_rg_link2_ny = c_q3 * y23_rg_link3_fx + s_q3 * y28_rg_link3_nx;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
@@ -22929,10 +22917,10 @@ pub mod f32 {
         let fk_link2_r20 = s_q2;
         let fk_link2_r21 = c_q2;
         let fk_link2_pz = 0.4318 * s_q2;
-        let s6_t0 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
-        let fk_link3_r20 = s6_t0;
+        let s3_t0 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
+        let fk_link3_r20 = s3_t0;
         let fk_link3_r22 = c_q3 * fk_link2_r21 - s_q3 * fk_link2_r20;
-        let fk_link3_pz = fk_link2_pz + 0.0203 * s6_t0;
+        let fk_link3_pz = fk_link2_pz + 0.0203 * s3_t0;
         let fk_link4_r20 = c_q4 * fk_link3_r20;
         let fk_link4_r22 = s_q4 * fk_link3_r20;
         let fk_link4_pz = fk_link3_pz + 0.4318 * fk_link3_r22;
@@ -22942,13 +22930,13 @@ pub mod f32 {
         let fk_link6_r20 = c_q6 * fk_link5_r20 + s_q6 * fk_link5_r21;
         let fk_link6_r21 = c_q6 * fk_link5_r21 - s_q6 * fk_link5_r20;
         // outputs
-        let s10_t0 = 0.5 * q1_d * q1_d;
-        let s10_t1 = 0.5 * q2_d * q2_d;
-        let s10_t2 = 0.5 * he_link3_vz * he_link3_vz;
-        let s10_t3 = 9.81 * fk_link3_r22;
-        let s10_t4 = 9.81 * fk_link4_pz;
-        let s10_t5 = 9.81 * fk_link5_r22;
-        let s10_t6 = s10_t4 + 0.5 * he_link5_vz * he_link5_vz;
+        let s4_t0 = 0.5 * q1_d * q1_d;
+        let s4_t1 = 0.5 * q2_d * q2_d;
+        let s4_t2 = 0.5 * he_link3_vz * he_link3_vz;
+        let s4_t3 = 9.81 * fk_link3_r22;
+        let s4_t4 = 9.81 * fk_link4_pz;
+        let s4_t5 = 9.81 * fk_link5_r22;
+        let s4_t6 = s4_t4 + 0.5 * he_link5_vz * he_link5_vz;
         [
             [
                 0.0,
@@ -22958,7 +22946,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s10_t0,
+                s4_t0,
                 0.0,
                 0.0,
                 0.5 * (he_link2_vy * he_link2_vy + he_link2_vz * he_link2_vz)
@@ -22971,24 +22959,24 @@ pub mod f32 {
                 q2_d * he_link2_wx,
                 0.5 * he_link2_wy * he_link2_wy,
                 q2_d * he_link2_wy,
-                s10_t1,
-                9.81 * fk_link3_pz + s10_t2
+                s4_t1,
+                9.81 * fk_link3_pz + s4_t2
                     + 0.5 * (he_link3_vx * he_link3_vx + he_link3_vy * he_link3_vy),
                 he_link3_vy * he_link3_wz - he_link3_wy * he_link3_vz
                     + 9.81 * fk_link3_r20,
                 he_link3_wx * he_link3_vz - he_link3_vx * he_link3_wz,
-                he_link3_vx * he_link3_wy - he_link3_wx * he_link3_vy + s10_t3,
+                he_link3_vx * he_link3_wy - he_link3_wx * he_link3_vy + s4_t3,
                 0.5 * he_link3_wx * he_link3_wx,
                 he_link3_wx * he_link3_wy,
                 he_link3_wx * he_link3_wz,
                 0.5 * he_link3_wy * he_link3_wy,
                 he_link3_wy * he_link3_wz,
                 0.5 * he_link3_wz * he_link3_wz,
-                s10_t2 + s10_t4
+                s4_t2 + s4_t4
                     + 0.5 * (he_link4_vx * he_link4_vx + he_link4_vz * he_link4_vz),
                 he_link3_vz * he_link4_wz - he_link4_wy * he_link4_vz
                     + 9.81 * fk_link4_r20,
-                s10_t3 + he_link4_wx * he_link4_vz - he_link4_vx * he_link4_wz,
+                s4_t3 + he_link4_wx * he_link4_vz - he_link4_vx * he_link4_wz,
                 he_link4_vx * he_link4_wy - he_link3_vz * he_link4_wx
                     + 9.81 * fk_link4_r22,
                 0.5 * he_link4_wx * he_link4_wx,
@@ -22997,33 +22985,33 @@ pub mod f32 {
                 0.5 * he_link4_wy * he_link4_wy,
                 he_link4_wy * he_link4_wz,
                 0.5 * he_link4_wz * he_link4_wz,
-                s10_t6 + 0.5 * (he_link5_vx * he_link5_vx + he_link5_vy * he_link5_vy),
+                s4_t6 + 0.5 * (he_link5_vx * he_link5_vx + he_link5_vy * he_link5_vy),
                 he_link5_vy * he_link5_wz - he_link5_wy * he_link5_vz
                     + 9.81 * fk_link5_r20,
                 he_link5_wx * he_link5_vz - he_link5_vx * he_link5_wz
                     + 9.81 * fk_link5_r21,
-                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy + s10_t5,
+                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy + s4_t5,
                 0.5 * he_link5_wx * he_link5_wx,
                 he_link5_wx * he_link5_wy,
                 he_link5_wx * he_link5_wz,
                 0.5 * he_link5_wy * he_link5_wy,
                 he_link5_wy * he_link5_wz,
                 0.5 * he_link5_wz * he_link5_wz,
-                s10_t6 + 0.5 * (he_link6_vx * he_link6_vx + he_link6_vy * he_link6_vy),
+                s4_t6 + 0.5 * (he_link6_vx * he_link6_vx + he_link6_vy * he_link6_vy),
                 he_link6_vy * he_link6_wz - he_link5_vz * he_link6_wy
                     + 9.81 * fk_link6_r20,
                 he_link5_vz * he_link6_wx - he_link6_vx * he_link6_wz
                     + 9.81 * fk_link6_r21,
-                s10_t5 + he_link6_vx * he_link6_wy - he_link6_wx * he_link6_vy,
+                s4_t5 + he_link6_vx * he_link6_wy - he_link6_wx * he_link6_vy,
                 0.5 * he_link6_wx * he_link6_wx,
                 he_link6_wx * he_link6_wy,
                 he_link6_wx * he_link6_wz,
                 0.5 * he_link6_wy * he_link6_wy,
                 he_link6_wy * he_link6_wz,
                 0.5 * he_link6_wz * he_link6_wz,
-                s10_t0,
+                s4_t0,
                 0.0,
-                s10_t1,
+                s4_t1,
                 0.0,
                 0.5 * q3_d * q3_d,
                 0.0,

@@ -192,93 +192,93 @@ pub mod f64 {
         let fk_knuckle_r12 = -c_q1;
         let fk_knuckle_px = 0.03 * c_q1;
         let fk_knuckle_py = 0.03 * s_q1;
-        let s1_t00 = dl + 0.06;
-        let s1_t01 = dx * dx;
-        let s1_t02 = dy * dy;
-        let s1_t03 = libm::sqrt(s1_t01 + s1_t02);
-        let s1_t04 = sphj0(62.5 * s1_t03);
-        let s1_t05 = s1_t04 * s1_t04;
-        let s1_t06 = sphj0(125.0 * s1_t03);
-        let s1_t07 = s1_t00 * s1_t06;
-        let s1_t08 = dy * s1_t06;
-        let s1_t09 = -7812.5 * s1_t05;
-        let s1_t10 = s1_t02 * s1_t09;
-        let s1_t11 = s1_t01 * s1_t09;
-        let s1_t12 = dx * dy * s1_t09;
-        let s1_t13 = dx * s1_t06;
-        let s1_t14 = -125.0 * fk_knuckle_r02;
-        let s1_t15 = 125.0 * s1_t13;
-        let s1_t16 = -125.0 * fk_knuckle_r12;
-        let s1_t17 = s1_t10 + s1_t11;
-        let s1_t18 = 62.5 * s1_t05 * dx * s1_t00;
-        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t11 + s1_t13 * s1_t14;
-        let fk_soft_r01 = fk_knuckle_r00 * s1_t12 + s1_t08 * s1_t14;
-        let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s1_t15
-            + fk_knuckle_r02 * s1_t17;
-        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t11 + s1_t13 * s1_t16;
-        let fk_soft_r11 = fk_knuckle_r10 * s1_t12 + s1_t08 * s1_t16;
-        let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s1_t15
-            + fk_knuckle_r12 * s1_t17;
-        let fk_soft_r20 = s1_t12;
-        let fk_soft_r21 = s1_t10 + 1.0;
-        let fk_soft_r22 = 125.0 * s1_t08;
-        let fk_soft_px = fk_knuckle_px + s1_t07 * fk_knuckle_r02
-            + fk_knuckle_r00 * s1_t18;
-        let fk_soft_py = fk_knuckle_py + s1_t07 * fk_knuckle_r12
-            + fk_knuckle_r10 * s1_t18;
+        let s0_t00 = dl + 0.06;
+        let s0_t01 = dx * dx;
+        let s0_t02 = dy * dy;
+        let s0_t03 = libm::sqrt(s0_t01 + s0_t02);
+        let s0_t04 = sphj0(62.5 * s0_t03);
+        let s0_t05 = s0_t04 * s0_t04;
+        let s0_t06 = sphj0(125.0 * s0_t03);
+        let s0_t07 = s0_t00 * s0_t06;
+        let s0_t08 = dy * s0_t06;
+        let s0_t09 = -7812.5 * s0_t05;
+        let s0_t10 = s0_t02 * s0_t09;
+        let s0_t11 = s0_t01 * s0_t09;
+        let s0_t12 = dx * dy * s0_t09;
+        let s0_t13 = dx * s0_t06;
+        let s0_t14 = -125.0 * fk_knuckle_r02;
+        let s0_t15 = 125.0 * s0_t13;
+        let s0_t16 = -125.0 * fk_knuckle_r12;
+        let s0_t17 = s0_t10 + s0_t11;
+        let s0_t18 = 62.5 * s0_t05 * dx * s0_t00;
+        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s0_t11 + s0_t13 * s0_t14;
+        let fk_soft_r01 = fk_knuckle_r00 * s0_t12 + s0_t08 * s0_t14;
+        let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s0_t15
+            + fk_knuckle_r02 * s0_t17;
+        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s0_t11 + s0_t13 * s0_t16;
+        let fk_soft_r11 = fk_knuckle_r10 * s0_t12 + s0_t08 * s0_t16;
+        let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s0_t15
+            + fk_knuckle_r12 * s0_t17;
+        let fk_soft_r20 = s0_t12;
+        let fk_soft_r21 = s0_t10 + 1.0;
+        let fk_soft_r22 = 125.0 * s0_t08;
+        let fk_soft_px = fk_knuckle_px + s0_t07 * fk_knuckle_r02
+            + fk_knuckle_r00 * s0_t18;
+        let fk_soft_py = fk_knuckle_py + s0_t07 * fk_knuckle_r12
+            + fk_knuckle_r10 * s0_t18;
         // outputs
-        let s2_t00 = sphj1(125.0 * s1_t03);
-        let s2_t01 = sphj1(62.5 * s1_t03);
-        let s2_t02 = dx * dy;
-        let s2_t03 = 62.5 * s1_t05;
-        let s2_t04 = dx * s2_t03;
-        let s2_t05 = s1_t00 * s2_t03;
-        let s2_t06 = s1_t00 * s1_t04 * -488281.25 * s2_t01;
-        let s2_t07 = s2_t02 * s2_t06;
-        let s2_t08 = -976562.5 * s1_t05;
-        let s2_t09 = 1953125.0 * s2_t00;
-        let s2_t10 = 7812.5 * dy * s1_t05;
-        let s2_t11 = 976562.5 * s1_t05;
-        let s2_t12 = -1953125.0 * s2_t00;
-        let s2_t13 = -7812.5 * dx * s1_t05;
-        let s2_t14 = s1_t02 * s2_t08 + s1_t02 * s2_t09 + 125.0;
-        let s2_t15 = s2_t02 * s2_t08 + s2_t02 * s2_t09;
-        let s2_t16 = s2_t05 + s1_t01 * s2_t06;
-        let s2_t17 = s1_t01 * s2_t11 + s1_t01 * s2_t12 - 125.0;
-        let s2_t18 = s2_t02 * s2_t11 + s2_t02 * s2_t12;
-        let s2_t19 = -15625.0 * s1_t00 * s2_t00;
-        let s2_t20 = dx * s2_t19;
-        let s2_t21 = dy * s2_t19;
+        let s1_t00 = sphj1(125.0 * s0_t03);
+        let s1_t01 = sphj1(62.5 * s0_t03);
+        let s1_t02 = dx * dy;
+        let s1_t03 = 62.5 * s0_t05;
+        let s1_t04 = dx * s1_t03;
+        let s1_t05 = s0_t00 * s1_t03;
+        let s1_t06 = s0_t00 * s0_t04 * -488281.25 * s1_t01;
+        let s1_t07 = s1_t02 * s1_t06;
+        let s1_t08 = -976562.5 * s0_t05;
+        let s1_t09 = 1953125.0 * s1_t00;
+        let s1_t10 = 7812.5 * dy * s0_t05;
+        let s1_t11 = 976562.5 * s0_t05;
+        let s1_t12 = -1953125.0 * s1_t00;
+        let s1_t13 = -7812.5 * dx * s0_t05;
+        let s1_t14 = s0_t02 * s1_t08 + s0_t02 * s1_t09 + 125.0;
+        let s1_t15 = s1_t02 * s1_t08 + s1_t02 * s1_t09;
+        let s1_t16 = s1_t05 + s0_t01 * s1_t06;
+        let s1_t17 = s0_t01 * s1_t11 + s0_t01 * s1_t12 - 125.0;
+        let s1_t18 = s1_t02 * s1_t11 + s1_t02 * s1_t12;
+        let s1_t19 = -15625.0 * s0_t00 * s1_t00;
+        let s1_t20 = dx * s1_t19;
+        let s1_t21 = dy * s1_t19;
         [
             [
                 fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py,
-                fk_knuckle_r00 * s2_t16 + fk_knuckle_r02 * s2_t20,
-                fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t21,
-                s1_t06 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t04,
+                fk_knuckle_r00 * s1_t16 + fk_knuckle_r02 * s1_t20,
+                fk_knuckle_r00 * s1_t07 + fk_knuckle_r02 * s1_t21,
+                s0_t06 * fk_knuckle_r02 + fk_knuckle_r00 * s1_t04,
             ],
             [
                 fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px,
-                fk_knuckle_r12 * s2_t20 + fk_knuckle_r10 * s2_t16,
-                fk_knuckle_r10 * s2_t07 + fk_knuckle_r12 * s2_t21,
-                s1_t06 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t04,
+                fk_knuckle_r12 * s1_t20 + fk_knuckle_r10 * s1_t16,
+                fk_knuckle_r10 * s1_t07 + fk_knuckle_r12 * s1_t21,
+                s0_t06 * fk_knuckle_r12 + fk_knuckle_r10 * s1_t04,
             ],
-            [0.0, s2_t07, s2_t05 + s1_t02 * s2_t06, dy * s2_t03],
+            [0.0, s1_t07, s1_t05 + s0_t02 * s1_t06, dy * s1_t03],
             [
                 0.0,
-                fk_soft_r02 * s2_t10 + fk_soft_r01 * s2_t14 + fk_soft_r00 * s2_t15,
-                fk_soft_r02 * s2_t13 + fk_soft_r00 * s2_t17 + fk_soft_r01 * s2_t18,
+                fk_soft_r02 * s1_t10 + fk_soft_r01 * s1_t14 + fk_soft_r00 * s1_t15,
+                fk_soft_r02 * s1_t13 + fk_soft_r00 * s1_t17 + fk_soft_r01 * s1_t18,
                 0.0,
             ],
             [
                 0.0,
-                fk_soft_r12 * s2_t10 + fk_soft_r11 * s2_t14 + fk_soft_r10 * s2_t15,
-                fk_soft_r12 * s2_t13 + fk_soft_r10 * s2_t17 + fk_soft_r11 * s2_t18,
+                fk_soft_r12 * s1_t10 + fk_soft_r11 * s1_t14 + fk_soft_r10 * s1_t15,
+                fk_soft_r12 * s1_t13 + fk_soft_r10 * s1_t17 + fk_soft_r11 * s1_t18,
                 0.0,
             ],
             [
                 1.0,
-                fk_soft_r22 * s2_t10 + fk_soft_r21 * s2_t14 + fk_soft_r20 * s2_t15,
-                fk_soft_r22 * s2_t13 + fk_soft_r20 * s2_t17 + fk_soft_r21 * s2_t18,
+                fk_soft_r22 * s1_t10 + fk_soft_r21 * s1_t14 + fk_soft_r20 * s1_t15,
+                fk_soft_r22 * s1_t13 + fk_soft_r20 * s1_t17 + fk_soft_r21 * s1_t18,
                 0.0,
             ],
         ]
@@ -453,38 +453,38 @@ pub mod f64 {
         let fk_knuckle_r12 = -c_q1;
         let fk_knuckle_px = 0.03 * c_q1;
         let fk_knuckle_py = 0.03 * s_q1;
-        let s1_t0 = dl + 0.06;
-        let s1_t1 = libm::sqrt(dx * dx + dy * dy);
-        let s1_t2 = sphj0(62.5 * s1_t1);
-        let s1_t3 = sphj0(125.0 * s1_t1);
-        let s1_t4 = s1_t0 * s1_t3;
-        let s1_t5 = 62.5 * s1_t2 * s1_t2 * dx * s1_t0;
-        let fk_soft_px = fk_knuckle_px + s1_t4 * fk_knuckle_r02 + fk_knuckle_r00 * s1_t5;
-        let fk_soft_py = fk_knuckle_py + s1_t4 * fk_knuckle_r12 + fk_knuckle_r10 * s1_t5;
+        let s0_t0 = dl + 0.06;
+        let s0_t1 = libm::sqrt(dx * dx + dy * dy);
+        let s0_t2 = sphj0(62.5 * s0_t1);
+        let s0_t3 = sphj0(125.0 * s0_t1);
+        let s0_t4 = s0_t0 * s0_t3;
+        let s0_t5 = 62.5 * s0_t2 * s0_t2 * dx * s0_t0;
+        let fk_soft_px = fk_knuckle_px + s0_t4 * fk_knuckle_r02 + fk_knuckle_r00 * s0_t5;
+        let fk_soft_py = fk_knuckle_py + s0_t4 * fk_knuckle_r12 + fk_knuckle_r10 * s0_t5;
         // jv_, lq_: J_v and L
-        let s2_t00 = sphj1(125.0 * s1_t1);
-        let s2_t01 = sphj1(62.5 * s1_t1);
-        let s2_t02 = 62.5 * s1_t2 * s1_t2;
-        let s2_t03 = dx * s2_t02;
-        let s2_t04 = s1_t0 * s2_t02;
-        let s2_t05 = s1_t0 * s1_t2 * -488281.25 * s2_t01;
-        let s2_t06 = dx * dy * s2_t05;
-        let s2_t07 = s2_t04 + dx * dx * s2_t05;
-        let s2_t08 = -15625.0 * s1_t0 * s2_t00;
-        let s2_t09 = dx * s2_t08;
-        let s2_t10 = dy * s2_t08;
+        let s1_t00 = sphj1(125.0 * s0_t1);
+        let s1_t01 = sphj1(62.5 * s0_t1);
+        let s1_t02 = 62.5 * s0_t2 * s0_t2;
+        let s1_t03 = dx * s1_t02;
+        let s1_t04 = s0_t0 * s1_t02;
+        let s1_t05 = s0_t0 * s0_t2 * -488281.25 * s1_t01;
+        let s1_t06 = dx * dy * s1_t05;
+        let s1_t07 = s1_t04 + dx * dx * s1_t05;
+        let s1_t08 = -15625.0 * s0_t0 * s1_t00;
+        let s1_t09 = dx * s1_t08;
+        let s1_t10 = dy * s1_t08;
         let jv_0_0 = fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py;
-        let jv_0_1 = fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t09;
-        let jv_0_2 = fk_knuckle_r00 * s2_t06 + fk_knuckle_r02 * s2_t10;
-        let jv_0_3 = s1_t3 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t03;
+        let jv_0_1 = fk_knuckle_r00 * s1_t07 + fk_knuckle_r02 * s1_t09;
+        let jv_0_2 = fk_knuckle_r00 * s1_t06 + fk_knuckle_r02 * s1_t10;
+        let jv_0_3 = s0_t3 * fk_knuckle_r02 + fk_knuckle_r00 * s1_t03;
         let jv_1_0 = fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px;
-        let jv_1_1 = fk_knuckle_r12 * s2_t09 + fk_knuckle_r10 * s2_t07;
-        let jv_1_2 = fk_knuckle_r10 * s2_t06 + fk_knuckle_r12 * s2_t10;
-        let jv_1_3 = s1_t3 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t03;
+        let jv_1_1 = fk_knuckle_r12 * s1_t09 + fk_knuckle_r10 * s1_t07;
+        let jv_1_2 = fk_knuckle_r10 * s1_t06 + fk_knuckle_r12 * s1_t10;
+        let jv_1_3 = s0_t3 * fk_knuckle_r12 + fk_knuckle_r10 * s1_t03;
         let jv_2_0 = 0.0;
-        let jv_2_1 = s2_t06;
-        let jv_2_2 = s2_t04 + dy * dy * s2_t05;
-        let jv_2_3 = dy * s2_t02;
+        let jv_2_1 = s1_t06;
+        let jv_2_2 = s1_t04 + dy * dy * s1_t05;
+        let jv_2_3 = dy * s1_t02;
         let lq_0_0 = 0.0;
         let lq_0_1 = -1.0;
         let lq_0_2 = 0.0;
@@ -498,40 +498,40 @@ pub mod f64 {
         let lq_2_2 = 0.8660254037844384;
         let lq_2_3 = 1.0;
         // a_: J_v J_v^T + lambda^2 I
-        let s3_t0 = lambda_dls * lambda_dls;
-        let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
+        let s2_t0 = lambda_dls * lambda_dls;
+        let a_00 = s2_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3;
         let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3;
         let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3;
-        let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
+        let a_11 = s2_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
             + jv_1_3 * jv_1_3;
         let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3;
-        let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
+        let a_22 = s2_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
             + jv_2_3 * jv_2_3;
         // outputs
-        let s4_t00 = a_11 * a_22 - a_12 * a_12;
-        let s4_t01 = a_02 * a_12 - a_01 * a_22;
-        let s4_t02 = a_01 * a_12 - a_02 * a_11;
-        let s4_t03 = a_01 * a_02 - a_00 * a_12;
-        let s4_t04 = dp_x * s4_t00 + dp_y * s4_t01 + dp_z * s4_t02;
-        let s4_t05 = dp_x * s4_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s4_t03;
-        let s4_t06 = dp_x * s4_t02 + dp_y * s4_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s4_t07 = jv_0_0 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_0 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_0 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t08 = jv_0_1 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_1 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_1 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t09 = jv_0_2 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_2 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_2 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s3_t00 = a_11 * a_22 - a_12 * a_12;
+        let s3_t01 = a_02 * a_12 - a_01 * a_22;
+        let s3_t02 = a_01 * a_12 - a_02 * a_11;
+        let s3_t03 = a_01 * a_02 - a_00 * a_12;
+        let s3_t04 = dp_x * s3_t00 + dp_y * s3_t01 + dp_z * s3_t02;
+        let s3_t05 = dp_x * s3_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s3_t03;
+        let s3_t06 = dp_x * s3_t02 + dp_y * s3_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
+        let s3_t07 = jv_0_0 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_0 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_0 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
+        let s3_t08 = jv_0_1 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_1 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_1 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
+        let s3_t09 = jv_0_2 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_2 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_2 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
+        let s3_t10 = jv_0_3 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_3 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_3 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
         [
-            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10,
-            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10,
-            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10,
+            lq_0_0 * s3_t07 + lq_0_1 * s3_t08 + lq_0_2 * s3_t09 + lq_0_3 * s3_t10,
+            lq_1_0 * s3_t07 + lq_1_1 * s3_t08 + lq_1_2 * s3_t09 + lq_1_3 * s3_t10,
+            lq_2_0 * s3_t07 + lq_2_1 * s3_t08 + lq_2_2 * s3_t09 + lq_2_3 * s3_t10,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
@@ -865,105 +865,105 @@ pub mod f64 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
         let cq_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let cq_soft_r00 = s1_t8 + 1.0;
-        let cq_soft_r01 = dx * dy * s1_t6;
-        let cq_soft_r02 = dx * s1_t5;
-        let cq_soft_r11 = s1_t7;
-        let cq_soft_r12 = dy * s1_t5;
-        let cq_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
-            - dx * dy * s2_t2 * dx_d;
-        let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t1 * s2_t2) * dx_d;
-        let cq_soft_wz = q1_d * cq_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t2);
-        let s3_t01 = dy * s2_t0;
-        let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t3 * s3_t00;
-        let s3_t04 = 125.0 - s1_t0 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t2);
-        let s3_t06 = dx_d * dx_d;
-        let s3_t07 = dy_d * dy_d;
-        let s3_t08 = s3_t06 - s3_t07;
-        let s3_t09 = s2_t2 * cq_soft_wx;
-        let s3_t10 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t05;
-        let s3_t11 = s1_t3 * s3_t00 * 7629394531.25 * s3_t08
-            - s3_t05 * 30517578125.0 * s3_t08;
-        let s3_t12 = s2_t2 * cq_soft_wz;
-        let s3_t13 = s3_t03 * 61035156.25 * dy_d;
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let cq_soft_r00 = s0_t8 + 1.0;
+        let cq_soft_r01 = dx * dy * s0_t6;
+        let cq_soft_r02 = dx * s0_t5;
+        let cq_soft_r11 = s0_t7;
+        let cq_soft_r12 = dy * s0_t5;
+        let cq_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s0_t0 * s1_t2) * dy_d
+            - dx * dy * s1_t2 * dx_d;
+        let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s1_t2 * dy_d
+            + (125.0 - s0_t1 * s1_t2) * dx_d;
+        let cq_soft_wz = q1_d * cq_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
+        let s2_t00 = sphj1(62.5 * s0_t2);
+        let s2_t01 = dy * s1_t0;
+        let s2_t02 = dx * s1_t0;
+        let s2_t03 = s0_t3 * s2_t00;
+        let s2_t04 = 125.0 - s0_t0 * s1_t2;
+        let s2_t05 = sphj2(125.0 * s0_t2);
+        let s2_t06 = dx_d * dx_d;
+        let s2_t07 = dy_d * dy_d;
+        let s2_t08 = s2_t06 - s2_t07;
+        let s2_t09 = s1_t2 * cq_soft_wx;
+        let s2_t10 = 7629394531.25 * s2_t03 - 30517578125.0 * s2_t05;
+        let s2_t11 = s0_t3 * s2_t00 * 7629394531.25 * s2_t08
+            - s2_t05 * 30517578125.0 * s2_t08;
+        let s2_t12 = s1_t2 * cq_soft_wz;
+        let s2_t13 = s2_t03 * 61035156.25 * dy_d;
         let cq_soft_dwx = dx_d
-            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t1 * s2_t2) * cq_soft_wz
-                + dy_d * (dx * (s2_t2 + s1_t1 * s3_t10) - dx * dx * dx * s3_t10))
-            - 7812.5 * s3_t02 * dy_d * cq_soft_wy
-            - dy * (dx * dy_d * s3_t12 - s1_t0 * s3_t11 + s2_t2 * s3_t06);
+            * (7812.5 * s2_t01 * cq_soft_wy - (125.0 - s0_t1 * s1_t2) * cq_soft_wz
+                + dy_d * (dx * (s1_t2 + s0_t1 * s2_t10) - dx * dx * dx * s2_t10))
+            - 7812.5 * s2_t02 * dy_d * cq_soft_wy
+            - dy * (dx * dy_d * s2_t12 - s0_t0 * s2_t11 + s1_t2 * s2_t06);
         let cq_soft_dwy = dy_d
-            * (7812.5 * s3_t02 * cq_soft_wx - s3_t04 * cq_soft_wz
-                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t10) - dy * dy * dy * s3_t10))
-            - 7812.5 * s3_t01 * dx_d * cq_soft_wx
-            - dx * (dy * dx_d * s3_t12 - s1_t1 * s3_t11 - s2_t2 * s3_t07);
-        let cq_soft_dwz = dy_d * (dx * dy * s3_t09 + s3_t04 * cq_soft_wy)
-            - dx * dy * s1_t3 * s3_t00 * 61035156.25 * s3_t08
+            * (7812.5 * s2_t02 * cq_soft_wx - s2_t04 * cq_soft_wz
+                - dx_d * (dy * (s1_t2 + s0_t0 * s2_t10) - dy * dy * dy * s2_t10))
+            - 7812.5 * s2_t01 * dx_d * cq_soft_wx
+            - dx * (dy * dx_d * s2_t12 - s0_t1 * s2_t11 - s1_t2 * s2_t07);
+        let cq_soft_dwz = dy_d * (dx * dy * s2_t09 + s2_t04 * cq_soft_wy)
+            - dx * dy * s0_t3 * s2_t00 * 61035156.25 * s2_t08
             + dx_d
-                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t0 * s3_t13
-                    - s1_t1 * (s3_t09 + s3_t13));
-        let s4_t00 = dl + 0.06;
-        let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t2);
-        let s4_t03 = s3_t00 * s3_t00;
-        let s4_t04 = q1_d * q1_d;
-        let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t0 * s3_t06;
-        let s4_t07 = s1_t1 * s3_t07;
-        let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
-        let s4_t11 = 1907348632.8125 * s4_t02;
-        let s4_t12 = 3814697265.625 * s1_t1;
-        let s4_t13 = -125.0 * s2_t0;
-        let s4_t14 = dx_d * s4_t13
-            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
-        let s4_t15 = -31250.0 * s2_t1 * q1_d;
-        let s4_t16 = 31250.0 * s2_t1;
+                * (125.0 * cq_soft_wx + dx * dy * s1_t2 * cq_soft_wy + s0_t0 * s2_t13
+                    - s0_t1 * (s2_t09 + s2_t13));
+        let s3_t00 = dl + 0.06;
+        let s3_t01 = dx * dy;
+        let s3_t02 = sphj2(62.5 * s0_t2);
+        let s3_t03 = s2_t00 * s2_t00;
+        let s3_t04 = q1_d * q1_d;
+        let s3_t05 = dx_d * dy_d;
+        let s3_t06 = s0_t0 * s2_t06;
+        let s3_t07 = s0_t1 * s2_t07;
+        let s3_t08 = -976562.5 * s2_t00;
+        let s3_t09 = dy * dy * dy * s2_t07;
+        let s3_t10 = s3_t03 + s0_t3 * s3_t02;
+        let s3_t11 = 1907348632.8125 * s3_t02;
+        let s3_t12 = 3814697265.625 * s0_t1;
+        let s3_t13 = -125.0 * s1_t0;
+        let s3_t14 = dx_d * s3_t13
+            + s0_t3 * s2_t00 * 976562.5 * (s0_t0 * dx_d + s3_t01 * dy_d);
+        let s3_t15 = -31250.0 * s1_t1 * q1_d;
+        let s3_t16 = 31250.0 * s1_t1;
         let cq_soft_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 1907348632.8125 * s3_t06 * s4_t10
+            + s3_t00
+                * (dx * dx * dx * 1907348632.8125 * s2_t06 * s3_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 3814697265.625 * s4_t10 + s1_t3 * s4_t08)
-                            + s4_t15)
+                        * (dx_d * (s0_t0 * 3814697265.625 * s3_t10 + s0_t3 * s3_t08)
+                            + s3_t15)
                     + dx
-                        * (1907348632.8125 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t15
-                            + s1_t3
-                                * (s4_t07 * s4_t11
-                                    - s3_t00 * (1464843.75 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
-        let cq_soft_uy = s4_t00
-            * (s4_t03 * (1907348632.8125 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t3
-                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        * (1907348632.8125 * s3_t03 * s3_t07 - 62.5 * s1_t0 * s3_t04
+                            + dx_d * s3_t15
+                            + s0_t3
+                                * (s3_t07 * s3_t11
+                                    - s2_t00 * (1464843.75 * s2_t06 + 488281.25 * s2_t07))))
+            - dl_d * (s3_t14 - 2.0 * s0_t4 * q1_d);
+        let cq_soft_uy = s3_t00
+            * (s3_t03 * (1907348632.8125 * (s3_t09 + dy * s3_t06) + dx * s3_t05 * s3_t12)
+                + s0_t3
+                    * (s3_t09 * s3_t11 + dx * dx_d * dy_d * (s3_t08 + s3_t02 * s3_t12)
                         + dy
-                            * (s4_t06 * s4_t11
-                                - s3_t00 * (488281.25 * s3_t06 + 1464843.75 * s3_t07))))
+                            * (s3_t06 * s3_t11
+                                - s2_t00 * (488281.25 * s2_t06 + 1464843.75 * s2_t07))))
             - dl_d
-                * (dy_d * s4_t13
-                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d));
-        let cq_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
-                + s3_t05
-                    * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
-            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
+                * (dy_d * s3_t13
+                    + s0_t3 * s2_t00 * 976562.5 * (s0_t1 * dy_d + s3_t01 * dx_d));
+        let cq_soft_uz = s3_t00
+            * (q1_d * s3_t14 - s0_t4 * s3_t04 - s1_t1 * 15625.0 * (s2_t06 + s2_t07)
+                + s2_t05
+                    * (244140625.0 * (s3_t06 + s3_t07) + 488281250.0 * s3_t01 * s3_t05))
+            - dl_d * (dy * dy_d * s3_t16 + dx * (125.0 * s1_t0 * q1_d + dx_d * s3_t16));
         let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r01 * cq_soft_uy
             - cq_soft_r02 * cq_soft_uz;
         let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
@@ -974,176 +974,176 @@ pub mod f64 {
         let cq_tip_uy = cq_soft_ay + 0.015 * (cq_soft_wy * cq_soft_wz - cq_soft_dwx);
         let cq_tip_uz = cq_soft_az
             - 0.015 * (cq_soft_wx * cq_soft_wx + cq_soft_wy * cq_soft_wy);
-        let s7_t00 = 14.087708172407288 * s1_t2;
-        let s7_t01 = 7.043854086203644 * s1_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = sphj1(s7_t00);
-        let s7_t07 = s7_t05 * s7_t05;
-        let s7_t08 = sphj2(s7_t01);
-        let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = dy * dy_d;
-        let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t1 * dy_d;
-        let s7_t13 = -157.55107754555578 * s7_t05;
-        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t15 = 3908.517709228959 * s7_t08;
-        let s7_t16 = -1.5877081724072886 * s7_t03;
-        let s7_t17 = -44.73433879164 * s7_t06 * q1_d;
-        let s7_t18 = s7_t02 * s7_t05 * 157.55107754555578
-            * (s1_t0 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
-        let s7_t19 = 44.73433879164 * s7_t06;
+        let s4_t00 = 14.087708172407288 * s0_t2;
+        let s4_t01 = 7.043854086203644 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = s4_t02 * s4_t02;
+        let s4_t04 = sphj0(s4_t00);
+        let s4_t05 = sphj1(s4_t01);
+        let s4_t06 = sphj1(s4_t00);
+        let s4_t07 = s4_t05 * s4_t05;
+        let s4_t08 = sphj2(s4_t01);
+        let s4_t09 = sphj2(s4_t00);
+        let s4_t10 = dy * dy_d;
+        let s4_t11 = dx * dx_d;
+        let s4_t12 = s0_t1 * dy_d;
+        let s4_t13 = -157.55107754555578 * s4_t05;
+        let s4_t14 = s4_t07 + s4_t02 * s4_t08;
+        let s4_t15 = 3908.517709228959 * s4_t08;
+        let s4_t16 = -1.5877081724072886 * s4_t03;
+        let s4_t17 = -44.73433879164 * s4_t06 * q1_d;
+        let s4_t18 = s4_t02 * s4_t05 * 157.55107754555578
+            * (s0_t0 * dx_d + s3_t01 * dy_d) + dx_d * s4_t16;
+        let s4_t19 = 44.73433879164 * s4_t06;
         let cq_knuckle_m1_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 3908.517709228959 * s3_t06 * s7_t14
+            + s3_t00
+                * (dx * dx * dx * 3908.517709228959 * s2_t06 * s4_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
-                            + s7_t17)
+                        * (dx_d * (s0_t0 * 7817.035418457918 * s4_t14 + s4_t02 * s4_t13)
+                            + s4_t17)
                     + dx
-                        * (3908.517709228959 * s7_t07 * s4_t07
-                            - 0.7938540862036443 * s7_t03 * s4_t04 + dx_d * s7_t17
-                            + s7_t02
-                                * (s4_t07 * s7_t15
-                                    - s7_t05
-                                        * (236.32661631833366 * s3_t06
-                                            + 78.77553877277789 * s3_t07))))
-            - dl_d * (s7_t18 - 0.2254033307585166 * s7_t04 * q1_d);
-        let cq_knuckle_m1_uy = s4_t00
-            * (s7_t07
-                * (3908.517709228959 * (s4_t09 + dy * s4_t06)
-                    + 7817.035418457918 * s7_t11 * s7_t12)
-                + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t1 * s7_t08)
-                        + dy * dy * dy * s3_t07 * s7_t15
+                        * (3908.517709228959 * s4_t07 * s3_t07
+                            - 0.7938540862036443 * s4_t03 * s3_t04 + dx_d * s4_t17
+                            + s4_t02
+                                * (s3_t07 * s4_t15
+                                    - s4_t05
+                                        * (236.32661631833366 * s2_t06
+                                            + 78.77553877277789 * s2_t07))))
+            - dl_d * (s4_t18 - 0.2254033307585166 * s4_t04 * q1_d);
+        let cq_knuckle_m1_uy = s3_t00
+            * (s4_t07
+                * (3908.517709228959 * (s3_t09 + dy * s3_t06)
+                    + 7817.035418457918 * s4_t11 * s4_t12)
+                + s4_t02
+                    * (dx * dx_d * dy_d * (s4_t13 + 7817.035418457918 * s0_t1 * s4_t08)
+                        + dy * dy * dy * s2_t07 * s4_t15
                         + dy
-                            * (s1_t0 * s3_t06 * s7_t15
-                                - s7_t05
-                                    * (78.77553877277789 * s3_t06
-                                        + 236.32661631833366 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s4_t15
+                                - s4_t05
+                                    * (78.77553877277789 * s2_t06
+                                        + 236.32661631833366 * s2_t07))))
             - dl_d
-                * (s7_t02 * s7_t05 * 157.55107754555578 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s7_t16);
-        let cq_knuckle_m1_uz = s4_t00
-            * (s7_t09
-                * (4439.067205420201 * (s4_t06 + s4_t07)
-                    + 8878.134410840403 * s7_t10 * s7_t11)
-                - 0.1127016653792583 * s7_t04 * s4_t04
-                - s7_t06 * 22.36716939582 * (s3_t06 + s3_t07) + q1_d * s7_t18)
+                * (s4_t02 * s4_t05 * 157.55107754555578 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s4_t16);
+        let cq_knuckle_m1_uz = s3_t00
+            * (s4_t09
+                * (4439.067205420201 * (s3_t06 + s3_t07)
+                    + 8878.134410840403 * s4_t10 * s4_t11)
+                - 0.1127016653792583 * s4_t04 * s3_t04
+                - s4_t06 * 22.36716939582 * (s2_t06 + s2_t07) + q1_d * s4_t18)
             - dl_d
-                * (s7_t10 * s7_t19
-                    + dx * (1.5877081724072886 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t2;
-        let s8_t01 = 31.25 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = s8_t05 * s8_t05;
-        let s8_t08 = sphj2(s8_t01);
-        let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -61035.15625 * s8_t05;
-        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t12 = 29802322.387695313 * s8_t08;
-        let s8_t13 = -31.25 * s8_t03;
-        let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s8_t13;
-        let s8_t16 = 59604644.775390625 * s1_t1;
-        let s8_t17 = 3906.25 * s8_t06;
+                * (s4_t10 * s4_t19
+                    + dx * (1.5877081724072886 * s4_t03 * q1_d + dx_d * s4_t19));
+        let s5_t00 = 62.5 * s0_t2;
+        let s5_t01 = 31.25 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = s5_t05 * s5_t05;
+        let s5_t08 = sphj2(s5_t01);
+        let s5_t09 = sphj2(s5_t00);
+        let s5_t10 = -61035.15625 * s5_t05;
+        let s5_t11 = s5_t07 + s5_t02 * s5_t08;
+        let s5_t12 = 29802322.387695313 * s5_t08;
+        let s5_t13 = -31.25 * s5_t03;
+        let s5_t14 = q1_d * -3906.25 * s5_t06;
+        let s5_t15 = s5_t02 * s5_t05 * 61035.15625 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s5_t13;
+        let s5_t16 = 59604644.775390625 * s0_t1;
+        let s5_t17 = 3906.25 * s5_t06;
         let cq_knuckle_m2_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 29802322.387695313 * s3_t06 * s8_t11
+            + s3_t00
+                * (dx * dx * dx * 29802322.387695313 * s2_t06 * s5_t11
                     + dy * dy_d
-                        * (s8_t14
+                        * (s5_t14
                             + dx_d
-                                * (s1_t0 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
+                                * (s0_t0 * 59604644.775390625 * s5_t11 + s5_t02 * s5_t10))
                     + dx
-                        * (29802322.387695313 * s8_t07 * s4_t07
-                            - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t14
-                            + s8_t02
-                                * (s4_t07 * s8_t12
-                                    - s8_t05
-                                        * (91552.734375 * s3_t06 + 30517.578125 * s3_t07))))
-            - dl_d * (s8_t15 - s8_t04 * q1_d);
-        let cq_knuckle_m2_uy = s4_t00
-            * (s8_t07
-                * (29802322.387695313 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
-                + s8_t02
-                    * (dy * dy * dy * s3_t07 * s8_t12
-                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        * (29802322.387695313 * s5_t07 * s3_t07
+                            - 15.625 * s5_t03 * s3_t04 + dx_d * s5_t14
+                            + s5_t02
+                                * (s3_t07 * s5_t12
+                                    - s5_t05
+                                        * (91552.734375 * s2_t06 + 30517.578125 * s2_t07))))
+            - dl_d * (s5_t15 - s5_t04 * q1_d);
+        let cq_knuckle_m2_uy = s3_t00
+            * (s5_t07
+                * (29802322.387695313 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s5_t16)
+                + s5_t02
+                    * (dy * dy * dy * s2_t07 * s5_t12
+                        + dx * dx_d * dy_d * (s5_t10 + s5_t08 * s5_t16)
                         + dy
-                            * (s1_t0 * s3_t06 * s8_t12
-                                - s8_t05
-                                    * (30517.578125 * s3_t06 + 91552.734375 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s5_t12
+                                - s5_t05
+                                    * (30517.578125 * s2_t06 + 91552.734375 * s2_t07))))
             - dl_d
-                * (s8_t02 * s8_t05 * 61035.15625 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s8_t13);
-        let cq_knuckle_m2_uz = s4_t00
-            * (s8_t09
-                * (7629394.53125 * (s4_t06 + s4_t07) + 15258789.0625 * s7_t10 * s7_t11)
-                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
-                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
-            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229182759271 * s1_t2;
-        let s9_t01 = 55.456145913796355 * s1_t2;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = sphj1(s9_t01);
-        let s9_t06 = sphj1(s9_t00);
-        let s9_t07 = s9_t05 * s9_t05;
-        let s9_t08 = sphj2(s9_t01);
-        let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = -605311.1989224544 * s9_t05;
-        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t12 = 930782224.2947906 * s9_t08;
-        let s9_t13 = 1861564448.5895813 * s1_t1;
-        let s9_t14 = -98.41229182759271 * s9_t03;
-        let s9_t15 = -21830.26566120836 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s9_t14;
-        let s9_t17 = 21830.26566120836 * s9_t06;
+                * (s5_t02 * s5_t05 * 61035.15625 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s5_t13);
+        let cq_knuckle_m2_uz = s3_t00
+            * (s5_t09
+                * (7629394.53125 * (s3_t06 + s3_t07) + 15258789.0625 * s4_t10 * s4_t11)
+                - 0.5 * s5_t04 * s3_t04 + q1_d * s5_t15
+                - 1953.125 * s5_t06 * (s2_t06 + s2_t07))
+            - dl_d * (s4_t10 * s5_t17 + dx * (31.25 * s5_t03 * q1_d + dx_d * s5_t17));
+        let s6_t00 = 110.91229182759271 * s0_t2;
+        let s6_t01 = 55.456145913796355 * s0_t2;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = sphj1(s6_t00);
+        let s6_t07 = s6_t05 * s6_t05;
+        let s6_t08 = sphj2(s6_t01);
+        let s6_t09 = sphj2(s6_t00);
+        let s6_t10 = -605311.1989224544 * s6_t05;
+        let s6_t11 = s6_t07 + s6_t02 * s6_t08;
+        let s6_t12 = 930782224.2947906 * s6_t08;
+        let s6_t13 = 1861564448.5895813 * s0_t1;
+        let s6_t14 = -98.41229182759271 * s6_t03;
+        let s6_t15 = -21830.26566120836 * s6_t06 * q1_d;
+        let s6_t16 = s6_t02 * s6_t05 * 605311.1989224544 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s6_t14;
+        let s6_t17 = 21830.26566120836 * s6_t06;
         let cq_knuckle_m3_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 930782224.2947906 * s3_t06 * s9_t11
+            + s3_t00
+                * (dx * dx * dx * 930782224.2947906 * s2_t06 * s6_t11
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
-                            + s9_t15)
+                        * (dx_d * (s0_t0 * 1861564448.5895813 * s6_t11 + s6_t02 * s6_t10)
+                            + s6_t15)
                     + dx
-                        * (930782224.2947906 * s9_t07 * s4_t07
-                            - 49.206145913796355 * s9_t03 * s4_t04 + dx_d * s9_t15
-                            + s9_t02
-                                * (s4_t07 * s9_t12
-                                    - s9_t05
-                                        * (907966.7983836816 * s3_t06
-                                            + 302655.5994612272 * s3_t07))))
-            - dl_d * (s9_t16 - 1.7745966692414834 * s9_t04 * q1_d);
-        let cq_knuckle_m3_uy = s4_t00
-            * (s9_t07
-                * (930782224.2947906 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
-                + s9_t02
-                    * (dy * dy * dy * s3_t07 * s9_t12
-                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        * (930782224.2947906 * s6_t07 * s3_t07
+                            - 49.206145913796355 * s6_t03 * s3_t04 + dx_d * s6_t15
+                            + s6_t02
+                                * (s3_t07 * s6_t12
+                                    - s6_t05
+                                        * (907966.7983836816 * s2_t06
+                                            + 302655.5994612272 * s2_t07))))
+            - dl_d * (s6_t16 - 1.7745966692414834 * s6_t04 * q1_d);
+        let cq_knuckle_m3_uy = s3_t00
+            * (s6_t07
+                * (930782224.2947906 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s6_t13)
+                + s6_t02
+                    * (dy * dy * dy * s2_t07 * s6_t12
+                        + dx * dx_d * dy_d * (s6_t10 + s6_t08 * s6_t13)
                         + dy
-                            * (s1_t0 * s3_t06 * s9_t12
-                                - s9_t05
-                                    * (302655.5994612272 * s3_t06
-                                        + 907966.7983836816 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s6_t12
+                                - s6_t05
+                                    * (302655.5994612272 * s2_t06
+                                        + 907966.7983836816 * s2_t07))))
             - dl_d
-                * (s9_t02 * s9_t05 * 605311.1989224544 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s9_t14);
-        let cq_knuckle_m3_uz = s4_t00
-            * (s9_t09
-                * (134272904.68279457 * (s4_t06 + s4_t07)
-                    + 268545809.36558914 * s7_t10 * s7_t11)
-                - 0.8872983346207417 * s9_t04 * s4_t04
-                - s9_t06 * 10915.13283060418 * (s3_t06 + s3_t07) + q1_d * s9_t16)
+                * (s6_t02 * s6_t05 * 605311.1989224544 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s6_t14);
+        let cq_knuckle_m3_uz = s3_t00
+            * (s6_t09
+                * (134272904.68279457 * (s3_t06 + s3_t07)
+                    + 268545809.36558914 * s4_t10 * s4_t11)
+                - 0.8872983346207417 * s6_t04 * s3_t04
+                - s6_t06 * 10915.13283060418 * (s2_t06 + s2_t07) + q1_d * s6_t16)
             - dl_d
-                * (s7_t10 * s9_t17
-                    + dx * (98.41229182759271 * s9_t03 * q1_d + dx_d * s9_t17));
+                * (s4_t10 * s6_t17
+                    + dx * (98.41229182759271 * s6_t03 * q1_d + dx_d * s6_t17));
         let cq_knuckle_m3_fbx = 0.005555555555555552 * cq_knuckle_m3_ux;
         let cq_knuckle_m3_fby = 0.005555555555555552 * cq_knuckle_m3_uy;
         let cq_knuckle_m3_fbz = 0.005555555555555552 * cq_knuckle_m3_uz;
@@ -1169,103 +1169,101 @@ pub mod f64 {
             + cq_soft_rfz;
         let cq_knuckle_ny = cq_soft_r11 * cq_soft_ny + cq_soft_r12 * cq_tip_nz
             + cq_soft_r01 * cq_soft_nx
-            - s4_t00
+            - s3_t00
                 * (dx
-                    * (49.206145913796355 * s9_t03 * cq_knuckle_m3_fbz
-                        + 15.625 * s8_t03 * cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t03 * cq_knuckle_m1_fbz
-                        + 62.5 * s2_t0 * cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbx
-                    - 0.5 * s8_t04 * cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbx
-                    - s1_t4 * cq_soft_rfx);
+                    * (49.206145913796355 * s6_t03 * cq_knuckle_m3_fbz
+                        + 15.625 * s5_t03 * cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s4_t03 * cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * cq_soft_rfz)
+                    - 0.8872983346207417 * s6_t04 * cq_knuckle_m3_fbx
+                    - 0.5 * s5_t04 * cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s4_t04 * cq_knuckle_m1_fbx
+                    - s0_t4 * cq_soft_rfx);
         // outputs
-        let s18_t00 = dx * dx * dx;
-        let s18_t01 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t02 = dy * dy * dy;
-        let s18_t03 = s1_t3 * s1_t3 * s1_t3;
-        let s18_t04 = s7_t02 * s7_t05;
-        let s18_t05 = -78.77553877277789 * s18_t04;
-        let s18_t06 = s8_t02 * s8_t05;
-        let s18_t07 = -30517.578125 * s18_t06;
-        let s18_t08 = s9_t02 * s9_t05;
-        let s18_t09 = -302655.5994612272 * s18_t08;
-        let s18_t10 = -488281.25 * s1_t3;
-        let s18_t11 = 3814697265.625 * s18_t03;
-        let s18_t12 = s1_t3 * s1_t4;
-        let s18_t13 = -0.7938540862036443 * s7_t03;
-        let s18_t14 = -15.625 * s8_t03;
-        let s18_t15 = -49.206145913796355 * s9_t03;
-        let s18_t16 = 488281.25 * s18_t01;
-        let s18_t17 = s1_t4 * s2_t1;
-        let s18_t18 = -3814697265.625 * s3_t00 * s18_t03;
-        let s18_t19 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
-        let s18_t20 = 61035156.25 * s3_t00 * s18_t12 - 122070312.5 * s2_t0 * s2_t1;
-        let s18_t21 = 302655.5994612272 * s18_t08;
-        let s18_t22 = 30517.578125 * s18_t06;
-        let s18_t23 = 78.77553877277789 * s18_t04;
-        let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
-        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
-        let s18_t26 = 125.0 * s1_t4 * s1_t4 - 62.5 * s2_t0;
-        let s18_t27 = cq_tip_fby * s18_t11;
-        let s18_t28 = cq_tip_fbx * s18_t11;
-        let s18_t29 = cq_tip_fbz * 122070312.5 * s2_t1;
-        let s18_t30 = s18_t00 * cq_tip_fbx;
-        let s18_t31 = s18_t02 * cq_tip_fby;
-        let s18_t32 = -61035156.25 * cq_tip_fbz * s18_t12;
-        let s18_t33 = s1_t6 * cq_tip_nz;
-        let s18_t34 = 22.36716939582 * s7_t06 * cq_knuckle_m1_fbz
-            + (10915.13283060418 * s9_t06 * cq_knuckle_m3_fbz
-                + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
-        let s18_t35 = cq_knuckle_m1_fbx * s18_t13
-            + (cq_knuckle_m3_fbx * s18_t15 + cq_knuckle_m2_fbx * s18_t14);
-        let s18_t36 = cq_knuckle_m1_fby * s18_t13
-            + (cq_knuckle_m3_fby * s18_t15 + cq_knuckle_m2_fby * s18_t14);
+        let s7_t00 = dx * dx * dx;
+        let s7_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t02 = dy * dy * dy;
+        let s7_t03 = s0_t3 * s0_t3 * s0_t3;
+        let s7_t04 = s4_t02 * s4_t05;
+        let s7_t05 = -78.77553877277789 * s7_t04;
+        let s7_t06 = s5_t02 * s5_t05;
+        let s7_t07 = -30517.578125 * s7_t06;
+        let s7_t08 = s6_t02 * s6_t05;
+        let s7_t09 = -302655.5994612272 * s7_t08;
+        let s7_t10 = -488281.25 * s0_t3;
+        let s7_t11 = 3814697265.625 * s7_t03;
+        let s7_t12 = s0_t3 * s0_t4;
+        let s7_t13 = -0.7938540862036443 * s4_t03;
+        let s7_t14 = -15.625 * s5_t03;
+        let s7_t15 = -49.206145913796355 * s6_t03;
+        let s7_t16 = 488281.25 * s7_t01;
+        let s7_t17 = s0_t4 * s1_t1;
+        let s7_t18 = -3814697265.625 * s2_t00 * s7_t03;
+        let s7_t19 = 488281.25 * (s7_t01 + s2_t03) - 1953125.0 * s7_t17;
+        let s7_t20 = 61035156.25 * s2_t00 * s7_t12 - 122070312.5 * s1_t0 * s1_t1;
+        let s7_t21 = 302655.5994612272 * s7_t08;
+        let s7_t22 = 30517.578125 * s7_t06;
+        let s7_t23 = 78.77553877277789 * s7_t04;
+        let s7_t24 = 1953125.0 * s7_t17 - 488281.25 * s7_t01;
+        let s7_t25 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
+        let s7_t26 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
+        let s7_t27 = cq_tip_fby * s7_t11;
+        let s7_t28 = cq_tip_fbx * s7_t11;
+        let s7_t29 = cq_tip_fbz * 122070312.5 * s1_t1;
+        let s7_t30 = s7_t00 * cq_tip_fbx;
+        let s7_t31 = s7_t02 * cq_tip_fby;
+        let s7_t32 = -61035156.25 * cq_tip_fbz * s7_t12;
+        let s7_t33 = s0_t6 * cq_tip_nz;
+        let s7_t34 = 22.36716939582 * s4_t06 * cq_knuckle_m1_fbz
+            + (10915.13283060418 * s6_t06 * cq_knuckle_m3_fbz
+                + 1953.125 * s5_t06 * cq_knuckle_m2_fbz);
+        let s7_t35 = cq_knuckle_m1_fbx * s7_t13
+            + (cq_knuckle_m3_fbx * s7_t15 + cq_knuckle_m2_fbx * s7_t14);
+        let s7_t36 = cq_knuckle_m1_fby * s7_t13
+            + (cq_knuckle_m3_fby * s7_t15 + cq_knuckle_m2_fby * s7_t14);
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            (125.0 - s1_t1 * s2_t2) * cq_soft_ny
-                - dy * (dx * s2_t2 * cq_soft_nx + s18_t33)
-                - s4_t00
+            (125.0 - s0_t1 * s1_t2) * cq_soft_ny
+                - dy * (dx * s1_t2 * cq_soft_nx + s7_t33)
+                - s3_t00
                     * (dx
-                        * (s18_t18 * s18_t31
+                        * (s7_t18 * s7_t31
                             + dy
-                                * (cq_knuckle_m3_fby * s18_t21 + cq_knuckle_m2_fby * s18_t22
-                                    + cq_knuckle_m1_fby * s18_t23 + cq_tip_fby * s18_t19)
-                            + cq_tip_fbz * (s1_t1 * s18_t20 + s18_t25) + s18_t34)
-                        - s3_t00
-                            * (dx * dx * dx * dx * s18_t28
-                                + s18_t00 * (dy * s18_t27 + s18_t32))
-                        - s2_t0 * (62.5 * cq_tip_fbx + s18_t00 * s18_t29)
-                        - s1_t0
-                            * (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t07
-                                + cq_knuckle_m1_fbx * s18_t05
+                                * (cq_knuckle_m3_fby * s7_t21 + cq_knuckle_m2_fby * s7_t22
+                                    + cq_knuckle_m1_fby * s7_t23 + cq_tip_fby * s7_t19)
+                            + cq_tip_fbz * (s0_t1 * s7_t20 + s7_t25) + s7_t34)
+                        - s2_t00
+                            * (dx * dx * dx * dx * s7_t28
+                                + s7_t00 * (dy * s7_t27 + s7_t32))
+                        - s1_t0 * (62.5 * cq_tip_fbx + s7_t00 * s7_t29)
+                        - s0_t0
+                            * (cq_knuckle_m3_fbx * s7_t09 + cq_knuckle_m2_fbx * s7_t07
+                                + cq_knuckle_m1_fbx * s7_t05
                                 + cq_tip_fbx
-                                    * (s3_t00 * (s18_t10 + s1_t1 * s18_t11) + s18_t24))
-                        + s18_t35),
-            dx * (dy * s2_t2 * cq_soft_ny + s18_t33) - s3_t04 * cq_soft_nx
-                - s4_t00
+                                    * (s2_t00 * (s7_t10 + s0_t1 * s7_t11) + s7_t24)) + s7_t35),
+            dx * (dy * s1_t2 * cq_soft_ny + s7_t33) - s2_t04 * cq_soft_nx
+                - s3_t00
                     * (dy
-                        * (s18_t18 * s18_t30
+                        * (s7_t18 * s7_t30
                             + dx
-                                * (cq_knuckle_m3_fbx * s18_t21 + cq_knuckle_m2_fbx * s18_t22
-                                    + cq_knuckle_m1_fbx * s18_t23 + cq_tip_fbx * s18_t19)
-                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t20 + s18_t25))
-                        - s3_t00
-                            * (dy * dy * dy * dy * s18_t27
-                                + s18_t02 * (dx * s18_t28 + s18_t32))
-                        - s2_t0 * (62.5 * cq_tip_fby + s18_t02 * s18_t29)
-                        - s1_t1
-                            * (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t07
-                                + cq_knuckle_m1_fby * s18_t05
+                                * (cq_knuckle_m3_fbx * s7_t21 + cq_knuckle_m2_fbx * s7_t22
+                                    + cq_knuckle_m1_fbx * s7_t23 + cq_tip_fbx * s7_t19) + s7_t34
+                            + cq_tip_fbz * (s0_t0 * s7_t20 + s7_t25))
+                        - s2_t00
+                            * (dy * dy * dy * dy * s7_t27
+                                + s7_t02 * (dx * s7_t28 + s7_t32))
+                        - s1_t0 * (62.5 * cq_tip_fby + s7_t02 * s7_t29)
+                        - s0_t1
+                            * (cq_knuckle_m3_fby * s7_t09 + cq_knuckle_m2_fby * s7_t07
+                                + cq_knuckle_m1_fby * s7_t05
                                 + cq_tip_fby
-                                    * (s3_t00 * (s18_t10 + s1_t0 * s18_t11) + s18_t24))
-                        + s18_t36),
-            0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbz
-                + 0.5 * s8_t04 * cq_knuckle_m2_fbz
-                + 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbz + s1_t4 * cq_tip_fbz
-                - s18_t01 * 488281.25 * (s18_t30 + s18_t31)
-                - dx * (s18_t35 + cq_tip_fbx * (s1_t1 * s18_t16 + s18_t26))
-                - dy * (s18_t36 + cq_tip_fby * (s1_t0 * s18_t16 + s18_t26)),
+                                    * (s2_t00 * (s7_t10 + s0_t0 * s7_t11) + s7_t24)) + s7_t36),
+            0.8872983346207417 * s6_t04 * cq_knuckle_m3_fbz
+                + 0.5 * s5_t04 * cq_knuckle_m2_fbz
+                + 0.1127016653792583 * s4_t04 * cq_knuckle_m1_fbz + s0_t4 * cq_tip_fbz
+                - s7_t01 * 488281.25 * (s7_t30 + s7_t31)
+                - dx * (s7_t35 + cq_tip_fbx * (s0_t1 * s7_t16 + s7_t26))
+                - dy * (s7_t36 + cq_tip_fby * (s0_t0 * s7_t16 + s7_t26)),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -1313,26 +1311,26 @@ pub mod f64 {
         let cq_soft_wz = q1_d * cq_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         // tv0_: Newton-Euler tangents along the rate of q1
         let tv0_cq_knuckle_ax = -0.06 * q1_d;
-        let s3_t0 = dx * dy * s1_t2 * dy_d;
-        let s3_t1 = (125.0 - s0_t1 * s1_t2) * dx_d;
-        let s3_t2 = s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t3 = dx * dy * s1_t2 * dx_d;
-        let s3_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
-        let tv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
-        let tv0_cq_soft_dwy = cq_soft_r01 * s3_t2 + cq_soft_r12 * (-s3_t4 - s3_t3);
-        let tv0_cq_soft_dwz = cq_soft_r11 * (s3_t3 + s3_t4)
-            + cq_soft_r01 * (s3_t0 + s3_t1);
-        let s4_t0 = dl + 0.06;
-        let s4_t1 = sphj1(62.5 * s0_t2);
-        let s4_t2 = dy * dy_d;
-        let s4_t3 = -125.0 * s1_t0;
-        let s4_t4 = 31250.0 * s1_t1;
+        let s2_t0 = dx * dy * s1_t2 * dy_d;
+        let s2_t1 = (125.0 - s0_t1 * s1_t2) * dx_d;
+        let s2_t2 = s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
+        let s2_t3 = dx * dy * s1_t2 * dx_d;
+        let s2_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
+        let tv0_cq_soft_dwx = cq_soft_r11 * -s2_t2 + cq_soft_r12 * (-s2_t1 - s2_t0);
+        let tv0_cq_soft_dwy = cq_soft_r01 * s2_t2 + cq_soft_r12 * (-s2_t4 - s2_t3);
+        let tv0_cq_soft_dwz = cq_soft_r11 * (s2_t3 + s2_t4)
+            + cq_soft_r01 * (s2_t0 + s2_t1);
+        let s3_t0 = dl + 0.06;
+        let s3_t1 = sphj1(62.5 * s0_t2);
+        let s3_t2 = dy * dy_d;
+        let s3_t3 = -125.0 * s1_t0;
+        let s3_t4 = 31250.0 * s1_t1;
         let tv0_cq_soft_ux = tv0_cq_knuckle_ax + 2.0 * s0_t4 * dl_d
-            - s4_t0 * (dx * (125.0 * s1_t0 * q1_d + dx_d * s4_t4) + s4_t2 * s4_t4);
-        let tv0_cq_soft_uz = dx * dl_d * s4_t3
-            + s4_t0
-                * (dx_d * s4_t3 - 2.0 * s0_t4 * q1_d
-                    + s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2));
+            - s3_t0 * (dx * (125.0 * s1_t0 * q1_d + dx_d * s3_t4) + s3_t2 * s3_t4);
+        let tv0_cq_soft_uz = dx * dl_d * s3_t3
+            + s3_t0
+                * (dx_d * s3_t3 - 2.0 * s0_t4 * q1_d
+                    + s0_t3 * s3_t1 * 976562.5 * (s0_t0 * dx_d + dx * s3_t2));
         let tv0_cq_soft_ax = cq_soft_r00 * tv0_cq_soft_ux - cq_soft_r02 * tv0_cq_soft_uz;
         let tv0_cq_soft_ay = cq_soft_r01 * tv0_cq_soft_ux - cq_soft_r12 * tv0_cq_soft_uz;
         let tv0_cq_soft_az = cq_soft_r02 * tv0_cq_soft_ux + cq_soft_r22 * tv0_cq_soft_uz;
@@ -1346,55 +1344,55 @@ pub mod f64 {
                     - tv0_cq_soft_dwx);
         let tv0_cq_tip_uz = tv0_cq_soft_az
             - 0.03 * (cq_soft_r11 * cq_soft_wy + cq_soft_r01 * cq_soft_wx);
-        let s7_t0 = 14.087708172407288 * s0_t2;
-        let s7_t1 = 7.043854086203644 * s0_t2;
-        let s7_t2 = sphj0(s7_t1);
-        let s7_t3 = s7_t2 * s7_t2;
-        let s7_t4 = sphj0(s7_t0);
-        let s7_t5 = sphj1(s7_t1);
-        let s7_t6 = sphj1(s7_t0);
-        let s7_t7 = -1.5877081724072886 * s7_t3;
-        let s7_t8 = 44.73433879164 * s7_t6;
-        let tv0_cq_knuckle_m1_ux = tv0_cq_knuckle_ax + 0.2254033307585166 * s7_t4 * dl_d
-            - s4_t0
-                * (dx * (1.5877081724072886 * s7_t3 * q1_d + dx_d * s7_t8)
-                    + dy * dy_d * s7_t8);
-        let tv0_cq_knuckle_m1_uz = dx * dl_d * s7_t7
-            + s4_t0
-                * (dx_d * s7_t7 - 0.2254033307585166 * s7_t4 * q1_d
-                    + s7_t2 * s7_t5 * 157.55107754555578 * (s0_t0 * dx_d + dx * s4_t2));
-        let s8_t0 = 62.5 * s0_t2;
-        let s8_t1 = 31.25 * s0_t2;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let s8_t7 = -31.25 * s8_t3;
-        let s8_t8 = 3906.25 * s8_t6;
-        let tv0_cq_knuckle_m2_ux = s8_t4 * dl_d + tv0_cq_knuckle_ax
-            - s4_t0 * (dx * (31.25 * s8_t3 * q1_d + dx_d * s8_t8) + dy * dy_d * s8_t8);
-        let tv0_cq_knuckle_m2_uz = dx * dl_d * s8_t7
-            + s4_t0
-                * (dx_d * s8_t7 - s8_t4 * q1_d
-                    + s8_t2 * s8_t5 * 61035.15625 * (s0_t0 * dx_d + dx * s4_t2));
-        let s9_t0 = 110.91229182759271 * s0_t2;
-        let s9_t1 = 55.456145913796355 * s0_t2;
-        let s9_t2 = sphj0(s9_t1);
-        let s9_t3 = s9_t2 * s9_t2;
-        let s9_t4 = sphj0(s9_t0);
-        let s9_t5 = sphj1(s9_t1);
-        let s9_t6 = sphj1(s9_t0);
-        let s9_t7 = -98.41229182759271 * s9_t3;
-        let s9_t8 = 21830.26566120836 * s9_t6;
-        let tv0_cq_knuckle_m3_ux = tv0_cq_knuckle_ax + 1.7745966692414834 * s9_t4 * dl_d
-            - s4_t0
-                * (dx * (98.41229182759271 * s9_t3 * q1_d + dx_d * s9_t8)
-                    + dy * dy_d * s9_t8);
-        let tv0_cq_knuckle_m3_uz = dx * dl_d * s9_t7
-            + s4_t0
-                * (dx_d * s9_t7 - 1.7745966692414834 * s9_t4 * q1_d
-                    + s9_t2 * s9_t5 * 605311.1989224544 * (s0_t0 * dx_d + dx * s4_t2));
+        let s4_t0 = 14.087708172407288 * s0_t2;
+        let s4_t1 = 7.043854086203644 * s0_t2;
+        let s4_t2 = sphj0(s4_t1);
+        let s4_t3 = s4_t2 * s4_t2;
+        let s4_t4 = sphj0(s4_t0);
+        let s4_t5 = sphj1(s4_t1);
+        let s4_t6 = sphj1(s4_t0);
+        let s4_t7 = -1.5877081724072886 * s4_t3;
+        let s4_t8 = 44.73433879164 * s4_t6;
+        let tv0_cq_knuckle_m1_ux = tv0_cq_knuckle_ax + 0.2254033307585166 * s4_t4 * dl_d
+            - s3_t0
+                * (dx * (1.5877081724072886 * s4_t3 * q1_d + dx_d * s4_t8)
+                    + dy * dy_d * s4_t8);
+        let tv0_cq_knuckle_m1_uz = dx * dl_d * s4_t7
+            + s3_t0
+                * (dx_d * s4_t7 - 0.2254033307585166 * s4_t4 * q1_d
+                    + s4_t2 * s4_t5 * 157.55107754555578 * (s0_t0 * dx_d + dx * s3_t2));
+        let s5_t0 = 62.5 * s0_t2;
+        let s5_t1 = 31.25 * s0_t2;
+        let s5_t2 = sphj0(s5_t1);
+        let s5_t3 = s5_t2 * s5_t2;
+        let s5_t4 = sphj0(s5_t0);
+        let s5_t5 = sphj1(s5_t1);
+        let s5_t6 = sphj1(s5_t0);
+        let s5_t7 = -31.25 * s5_t3;
+        let s5_t8 = 3906.25 * s5_t6;
+        let tv0_cq_knuckle_m2_ux = s5_t4 * dl_d + tv0_cq_knuckle_ax
+            - s3_t0 * (dx * (31.25 * s5_t3 * q1_d + dx_d * s5_t8) + dy * dy_d * s5_t8);
+        let tv0_cq_knuckle_m2_uz = dx * dl_d * s5_t7
+            + s3_t0
+                * (dx_d * s5_t7 - s5_t4 * q1_d
+                    + s5_t2 * s5_t5 * 61035.15625 * (s0_t0 * dx_d + dx * s3_t2));
+        let s6_t0 = 110.91229182759271 * s0_t2;
+        let s6_t1 = 55.456145913796355 * s0_t2;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let s6_t7 = -98.41229182759271 * s6_t3;
+        let s6_t8 = 21830.26566120836 * s6_t6;
+        let tv0_cq_knuckle_m3_ux = tv0_cq_knuckle_ax + 1.7745966692414834 * s6_t4 * dl_d
+            - s3_t0
+                * (dx * (98.41229182759271 * s6_t3 * q1_d + dx_d * s6_t8)
+                    + dy * dy_d * s6_t8);
+        let tv0_cq_knuckle_m3_uz = dx * dl_d * s6_t7
+            + s3_t0
+                * (dx_d * s6_t7 - 1.7745966692414834 * s6_t4 * q1_d
+                    + s6_t2 * s6_t5 * 605311.1989224544 * (s0_t0 * dx_d + dx * s3_t2));
         let tv0_cq_knuckle_m3_fbx = 0.005555555555555552 * tv0_cq_knuckle_m3_ux;
         let tv0_cq_knuckle_m3_fbz = 0.005555555555555552 * tv0_cq_knuckle_m3_uz;
         let tv0_cq_knuckle_m2_fbx = 0.008888888888888889 * tv0_cq_knuckle_m2_ux;
@@ -1417,71 +1415,70 @@ pub mod f64 {
             + tv0_cq_knuckle_m1_fbz + tv0_cq_soft_rfz;
         let tv0_cq_knuckle_ny = cq_soft_r12 * tv0_cq_tip_nz
             + cq_soft_r11 * tv0_cq_soft_ny + cq_soft_r01 * tv0_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * tv0_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv0_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * tv0_cq_knuckle_m1_fbz
+                    * (49.206145913796355 * s6_t3 * tv0_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv0_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s4_t3 * tv0_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv0_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * tv0_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv0_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * tv0_cq_knuckle_m1_fbx
+                    - 0.8872983346207417 * s6_t4 * tv0_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv0_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s4_t4 * tv0_cq_knuckle_m1_fbx
                     - s0_t4 * tv0_cq_soft_rfx);
         // tv1_: Newton-Euler tangents along the rate of dx
         let tv1_cq_soft_wx = -dx * dy * s1_t2;
         let tv1_cq_soft_wy = 125.0 - s0_t1 * s1_t2;
         let tv1_cq_soft_wz = 7812.5 * dy * s1_t0;
-        let s19_t0 = 7812.5 * s1_t0;
-        let s19_t1 = s0_t3 * s4_t1;
-        let s19_t2 = sphj2(125.0 * s0_t2);
-        let s19_t3 = 7629394531.25 * s19_t1 - 30517578125.0 * s19_t2;
-        let s19_t4 = s19_t1 * 61035156.25 * dy_d;
-        let s19_t5 = 15258789062.5 * s19_t1 - 61035156250.0 * s19_t2;
+        let s7_t0 = 7812.5 * s1_t0;
+        let s7_t1 = s0_t3 * s3_t1;
+        let s7_t2 = sphj2(125.0 * s0_t2);
+        let s7_t3 = 7629394531.25 * s7_t1 - 30517578125.0 * s7_t2;
+        let s7_t4 = s7_t1 * 61035156.25 * dy_d;
+        let s7_t5 = 15258789062.5 * s7_t1 - 61035156250.0 * s7_t2;
         let tv1_cq_soft_dwx = dy_d
-            * (dx * (s1_t2 + s0_t1 * s19_t3) - dx * dx * dx * s19_t3)
+            * (dx * (s1_t2 + s0_t1 * s7_t3) - dx * dx * dx * s7_t3)
             - (125.0 - s0_t1 * s1_t2) * cq_soft_wz
             + -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv1_cq_soft_wy
-            + tv1_cq_soft_wz * (-s3_t1 - s3_t0)
+            + tv1_cq_soft_wz * (-s2_t1 - s2_t0)
             + dy
-                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t0 * s19_t5)
-                    + s19_t0 * cq_soft_wy);
-        let tv1_cq_soft_dwy = tv1_cq_soft_wx * s3_t2 + dx * s0_t1 * dx_d * s19_t5
-            + dy * dy * dy * dy_d * s19_t3 + tv1_cq_soft_wz * (-s3_t4 - s3_t3)
+                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t0 * s7_t5)
+                    + s7_t0 * cq_soft_wy);
+        let tv1_cq_soft_dwy = tv1_cq_soft_wx * s2_t2 + dx * s0_t1 * dx_d * s7_t5
+            + dy * dy * dy * dy_d * s7_t3 + tv1_cq_soft_wz * (-s2_t4 - s2_t3)
             - dy
-                * (dx * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wx
-                    + dy_d * (s1_t2 + s0_t0 * s19_t3));
-        let tv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t0 * s19_t4
-            - s0_t1 * (s1_t2 * cq_soft_wx + s19_t4) + tv1_cq_soft_wx * (s3_t0 + s3_t1)
-            + tv1_cq_soft_wy * (s3_t3 + s3_t4)
-            - dx * dy * (122070312.5 * s19_t1 * dx_d - s1_t2 * cq_soft_wy);
-        let s20_t00 = dx * dy;
-        let s20_t01 = dx * dx * dx;
-        let s20_t02 = dx * s1_t1;
-        let s20_t03 = dy * s0_t0;
-        let s20_t04 = sphj2(62.5 * s0_t2);
-        let s20_t05 = s4_t1 * s4_t1;
-        let s20_t06 = -976562.5 * s4_t1;
-        let s20_t07 = 3814697265.625 * s20_t04;
-        let s20_t08 = 488281250.0 * s19_t2;
-        let s20_t09 = -976562.5 * s19_t1;
-        let s20_t10 = s20_t06 + s0_t0 * s20_t07;
-        let tv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t0 * s20_t09)
-            - s4_t0
-                * (31250.0 * s20_t02 * q1_d
+                * (dx * s1_t2 * cq_soft_wz + s7_t0 * cq_soft_wx
+                    + dy_d * (s1_t2 + s0_t0 * s7_t3));
+        let tv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t0 * s7_t4
+            - s0_t1 * (s1_t2 * cq_soft_wx + s7_t4) + tv1_cq_soft_wx * (s2_t0 + s2_t1)
+            + tv1_cq_soft_wy * (s2_t3 + s2_t4)
+            - dx * dy * (122070312.5 * s7_t1 * dx_d - s1_t2 * cq_soft_wy);
+        let s8_t00 = dx * dy;
+        let s8_t01 = dx * dx * dx;
+        let s8_t02 = dx * s1_t1;
+        let s8_t03 = dy * s0_t0;
+        let s8_t04 = sphj2(62.5 * s0_t2);
+        let s8_t05 = s3_t1 * s3_t1;
+        let s8_t06 = -976562.5 * s3_t1;
+        let s8_t07 = 3814697265.625 * s8_t04;
+        let s8_t08 = 488281250.0 * s7_t2;
+        let s8_t09 = -976562.5 * s7_t1;
+        let s8_t10 = s8_t06 + s0_t0 * s8_t07;
+        let tv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t0 * s8_t09)
+            - s3_t0
+                * (31250.0 * s8_t02 * q1_d
                     + s0_t3
                         * (dx_d
-                            * (2929687.5 * dx * s4_t1
-                                - 3814697265.625 * s20_t01 * s20_t04) - dy * dy_d * s20_t10)
-                    - 3814697265.625 * s20_t05 * (s20_t01 * dx_d + s20_t03 * dy_d));
-        let tv1_cq_soft_uy = s20_t00 * dl_d * s20_t09
-            + s4_t0
-                * (s0_t3
-                    * (dx * dy_d * (s20_t06 + s0_t1 * s20_t07) + dy * dx_d * s20_t10)
-                    + 3814697265.625 * s20_t05 * (dx * s0_t1 * dy_d + s20_t03 * dx_d));
-        let tv1_cq_soft_uz = s4_t0
-            * (s20_t00 * dy_d * s20_t08 - 31250.0 * s1_t1 * dx_d - 125.0 * s1_t0 * q1_d
-                + s0_t0 * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d))
-            - 31250.0 * s20_t02 * dl_d;
+                            * (2929687.5 * dx * s3_t1 - 3814697265.625 * s8_t01 * s8_t04)
+                            - dy * dy_d * s8_t10)
+                    - 3814697265.625 * s8_t05 * (s8_t01 * dx_d + s8_t03 * dy_d));
+        let tv1_cq_soft_uy = s8_t00 * dl_d * s8_t09
+            + s3_t0
+                * (s0_t3 * (dx * dy_d * (s8_t06 + s0_t1 * s8_t07) + dy * dx_d * s8_t10)
+                    + 3814697265.625 * s8_t05 * (dx * s0_t1 * dy_d + s8_t03 * dx_d));
+        let tv1_cq_soft_uz = s3_t0
+            * (s8_t00 * dy_d * s8_t08 - 31250.0 * s1_t1 * dx_d - 125.0 * s1_t0 * q1_d
+                + s0_t0 * (dx_d * s8_t08 + 976562.5 * s7_t1 * q1_d))
+            - 31250.0 * s8_t02 * dl_d;
         let tv1_cq_soft_ax = cq_soft_r00 * tv1_cq_soft_ux + cq_soft_r01 * tv1_cq_soft_uy
             - cq_soft_r02 * tv1_cq_soft_uz;
         let tv1_cq_soft_ay = cq_soft_r01 * tv1_cq_soft_ux + cq_soft_r11 * tv1_cq_soft_uy
@@ -1498,91 +1495,90 @@ pub mod f64 {
                     - tv1_cq_soft_dwx);
         let tv1_cq_tip_uz = tv1_cq_soft_az
             - 0.03 * (cq_soft_wx * tv1_cq_soft_wx + cq_soft_wy * tv1_cq_soft_wy);
-        let s23_t00 = s7_t5 * s7_t5;
-        let s23_t01 = sphj2(s7_t1);
-        let s23_t02 = sphj2(s7_t0);
-        let s23_t03 = dx * s7_t6;
-        let s23_t04 = s7_t2 * s7_t5;
-        let s23_t05 = -157.55107754555578 * s7_t5;
-        let s23_t06 = 157.55107754555578 * s23_t04;
-        let s23_t07 = 8878.134410840403 * s23_t02;
-        let s23_t08 = 7817.035418457918 * s23_t01;
-        let s23_t09 = s23_t05 + s0_t0 * s23_t08;
-        let tv1_cq_knuckle_m1_ux = -dl_d * (s7_t7 + s0_t0 * s23_t06)
-            - s4_t0
-                * (44.73433879164 * q1_d * s23_t03
-                    - s23_t00 * 7817.035418457918 * (s20_t01 * dx_d + s20_t03 * dy_d)
-                    + s7_t2
+        let s9_t00 = s4_t5 * s4_t5;
+        let s9_t01 = sphj2(s4_t1);
+        let s9_t02 = sphj2(s4_t0);
+        let s9_t03 = dx * s4_t6;
+        let s9_t04 = s4_t2 * s4_t5;
+        let s9_t05 = -157.55107754555578 * s4_t5;
+        let s9_t06 = 157.55107754555578 * s9_t04;
+        let s9_t07 = 8878.134410840403 * s9_t02;
+        let s9_t08 = 7817.035418457918 * s9_t01;
+        let s9_t09 = s9_t05 + s0_t0 * s9_t08;
+        let tv1_cq_knuckle_m1_ux = -dl_d * (s4_t7 + s0_t0 * s9_t06)
+            - s3_t0
+                * (44.73433879164 * q1_d * s9_t03
+                    - s9_t00 * 7817.035418457918 * (s8_t01 * dx_d + s8_t03 * dy_d)
+                    + s4_t2
                         * (dx_d
-                            * (472.6532326366673 * dx * s7_t5
-                                - 7817.035418457918 * s20_t01 * s23_t01)
-                            - dy * dy_d * s23_t09));
-        let tv1_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.035418457918 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
-                + s7_t2
-                    * (dx * dy_d * (s23_t05 + s0_t1 * s23_t08) + dy * dx_d * s23_t09))
-            - 157.55107754555578 * s20_t00 * dl_d * s23_t04;
-        let tv1_cq_knuckle_m1_uz = s4_t0
-            * (s20_t00 * dy_d * s23_t07 - 44.73433879164 * s7_t6 * dx_d
-                - 1.5877081724072886 * s7_t3 * q1_d
-                + s0_t0 * (dx_d * s23_t07 + q1_d * s23_t06))
-            - 44.73433879164 * dl_d * s23_t03;
-        let s24_t00 = s8_t5 * s8_t5;
-        let s24_t01 = sphj2(s8_t1);
-        let s24_t02 = sphj2(s8_t0);
-        let s24_t03 = dx * s8_t6;
-        let s24_t04 = s8_t2 * s8_t5;
-        let s24_t05 = -61035.15625 * s8_t5;
-        let s24_t06 = 61035.15625 * s24_t04;
-        let s24_t07 = 15258789.0625 * s24_t02;
-        let s24_t08 = 59604644.775390625 * s24_t01;
-        let s24_t09 = s24_t05 + s0_t0 * s24_t08;
-        let tv1_cq_knuckle_m2_ux = -dl_d * (s8_t7 + s0_t0 * s24_t06)
-            - s4_t0
-                * (3906.25 * q1_d * s24_t03
-                    - s24_t00 * 59604644.775390625 * (s20_t01 * dx_d + s20_t03 * dy_d)
-                    + s8_t2
+                            * (472.6532326366673 * dx * s4_t5
+                                - 7817.035418457918 * s8_t01 * s9_t01)
+                            - dy * dy_d * s9_t09));
+        let tv1_cq_knuckle_m1_uy = s3_t0
+            * (s9_t00 * 7817.035418457918 * (dx * s0_t1 * dy_d + s8_t03 * dx_d)
+                + s4_t2 * (dx * dy_d * (s9_t05 + s0_t1 * s9_t08) + dy * dx_d * s9_t09))
+            - 157.55107754555578 * s8_t00 * dl_d * s9_t04;
+        let tv1_cq_knuckle_m1_uz = s3_t0
+            * (s8_t00 * dy_d * s9_t07 - 44.73433879164 * s4_t6 * dx_d
+                - 1.5877081724072886 * s4_t3 * q1_d
+                + s0_t0 * (dx_d * s9_t07 + q1_d * s9_t06))
+            - 44.73433879164 * dl_d * s9_t03;
+        let s10_t00 = s5_t5 * s5_t5;
+        let s10_t01 = sphj2(s5_t1);
+        let s10_t02 = sphj2(s5_t0);
+        let s10_t03 = dx * s5_t6;
+        let s10_t04 = s5_t2 * s5_t5;
+        let s10_t05 = -61035.15625 * s5_t5;
+        let s10_t06 = 61035.15625 * s10_t04;
+        let s10_t07 = 15258789.0625 * s10_t02;
+        let s10_t08 = 59604644.775390625 * s10_t01;
+        let s10_t09 = s10_t05 + s0_t0 * s10_t08;
+        let tv1_cq_knuckle_m2_ux = -dl_d * (s5_t7 + s0_t0 * s10_t06)
+            - s3_t0
+                * (3906.25 * q1_d * s10_t03
+                    - s10_t00 * 59604644.775390625 * (s8_t01 * dx_d + s8_t03 * dy_d)
+                    + s5_t2
                         * (dx_d
-                            * (183105.46875 * dx * s8_t5
-                                - 59604644.775390625 * s20_t01 * s24_t01)
-                            - dy * dy_d * s24_t09));
-        let tv1_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.775390625 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
-                + s8_t2
-                    * (dx * dy_d * (s24_t05 + s0_t1 * s24_t08) + dy * dx_d * s24_t09))
-            - 61035.15625 * s20_t00 * dl_d * s24_t04;
-        let tv1_cq_knuckle_m2_uz = s4_t0
-            * (s20_t00 * dy_d * s24_t07 - 3906.25 * s8_t6 * dx_d - 31.25 * s8_t3 * q1_d
-                + s0_t0 * (dx_d * s24_t07 + q1_d * s24_t06)) - 3906.25 * dl_d * s24_t03;
-        let s25_t00 = s9_t5 * s9_t5;
-        let s25_t01 = sphj2(s9_t1);
-        let s25_t02 = sphj2(s9_t0);
-        let s25_t03 = dx * s9_t6;
-        let s25_t04 = s9_t2 * s9_t5;
-        let s25_t05 = -605311.1989224544 * s9_t5;
-        let s25_t06 = 605311.1989224544 * s25_t04;
-        let s25_t07 = 268545809.36558914 * s25_t02;
-        let s25_t08 = 1861564448.5895813 * s25_t01;
-        let s25_t09 = s25_t05 + s0_t0 * s25_t08;
-        let tv1_cq_knuckle_m3_ux = -dl_d * (s9_t7 + s0_t0 * s25_t06)
-            - s4_t0
-                * (21830.26566120836 * q1_d * s25_t03
-                    - s25_t00 * 1861564448.5895813 * (s20_t01 * dx_d + s20_t03 * dy_d)
-                    + s9_t2
+                            * (183105.46875 * dx * s5_t5
+                                - 59604644.775390625 * s8_t01 * s10_t01)
+                            - dy * dy_d * s10_t09));
+        let tv1_cq_knuckle_m2_uy = s3_t0
+            * (s10_t00 * 59604644.775390625 * (dx * s0_t1 * dy_d + s8_t03 * dx_d)
+                + s5_t2
+                    * (dx * dy_d * (s10_t05 + s0_t1 * s10_t08) + dy * dx_d * s10_t09))
+            - 61035.15625 * s8_t00 * dl_d * s10_t04;
+        let tv1_cq_knuckle_m2_uz = s3_t0
+            * (s8_t00 * dy_d * s10_t07 - 3906.25 * s5_t6 * dx_d - 31.25 * s5_t3 * q1_d
+                + s0_t0 * (dx_d * s10_t07 + q1_d * s10_t06)) - 3906.25 * dl_d * s10_t03;
+        let s11_t00 = s6_t5 * s6_t5;
+        let s11_t01 = sphj2(s6_t1);
+        let s11_t02 = sphj2(s6_t0);
+        let s11_t03 = dx * s6_t6;
+        let s11_t04 = s6_t2 * s6_t5;
+        let s11_t05 = -605311.1989224544 * s6_t5;
+        let s11_t06 = 605311.1989224544 * s11_t04;
+        let s11_t07 = 268545809.36558914 * s11_t02;
+        let s11_t08 = 1861564448.5895813 * s11_t01;
+        let s11_t09 = s11_t05 + s0_t0 * s11_t08;
+        let tv1_cq_knuckle_m3_ux = -dl_d * (s6_t7 + s0_t0 * s11_t06)
+            - s3_t0
+                * (21830.26566120836 * q1_d * s11_t03
+                    - s11_t00 * 1861564448.5895813 * (s8_t01 * dx_d + s8_t03 * dy_d)
+                    + s6_t2
                         * (dx_d
-                            * (1815933.5967673631 * dx * s9_t5
-                                - 1861564448.5895813 * s20_t01 * s25_t01)
-                            - dy * dy_d * s25_t09));
-        let tv1_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564448.5895813 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
-                + s9_t2
-                    * (dx * dy_d * (s25_t05 + s0_t1 * s25_t08) + dy * dx_d * s25_t09))
-            - 605311.1989224544 * s20_t00 * dl_d * s25_t04;
-        let tv1_cq_knuckle_m3_uz = s4_t0
-            * (s20_t00 * dy_d * s25_t07 - 21830.26566120836 * s9_t6 * dx_d
-                - 98.41229182759271 * s9_t3 * q1_d
-                + s0_t0 * (dx_d * s25_t07 + q1_d * s25_t06))
-            - 21830.26566120836 * dl_d * s25_t03;
+                            * (1815933.5967673631 * dx * s6_t5
+                                - 1861564448.5895813 * s8_t01 * s11_t01)
+                            - dy * dy_d * s11_t09));
+        let tv1_cq_knuckle_m3_uy = s3_t0
+            * (s11_t00 * 1861564448.5895813 * (dx * s0_t1 * dy_d + s8_t03 * dx_d)
+                + s6_t2
+                    * (dx * dy_d * (s11_t05 + s0_t1 * s11_t08) + dy * dx_d * s11_t09))
+            - 605311.1989224544 * s8_t00 * dl_d * s11_t04;
+        let tv1_cq_knuckle_m3_uz = s3_t0
+            * (s8_t00 * dy_d * s11_t07 - 21830.26566120836 * s6_t6 * dx_d
+                - 98.41229182759271 * s6_t3 * q1_d
+                + s0_t0 * (dx_d * s11_t07 + q1_d * s11_t06))
+            - 21830.26566120836 * dl_d * s11_t03;
         let tv1_cq_knuckle_m3_fbx = 0.005555555555555552 * tv1_cq_knuckle_m3_ux;
         let tv1_cq_knuckle_m3_fby = 0.005555555555555552 * tv1_cq_knuckle_m3_uy;
         let tv1_cq_knuckle_m3_fbz = 0.005555555555555552 * tv1_cq_knuckle_m3_uz;
@@ -1608,57 +1604,57 @@ pub mod f64 {
             + tv1_cq_knuckle_m1_fbz + tv1_cq_soft_rfz;
         let tv1_cq_knuckle_ny = cq_soft_r12 * tv1_cq_tip_nz
             + cq_soft_r11 * tv1_cq_soft_ny + cq_soft_r01 * tv1_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * tv1_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv1_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * tv1_cq_knuckle_m1_fbz
+                    * (49.206145913796355 * s6_t3 * tv1_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv1_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s4_t3 * tv1_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv1_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * tv1_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv1_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * tv1_cq_knuckle_m1_fbx
+                    - 0.8872983346207417 * s6_t4 * tv1_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv1_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s4_t4 * tv1_cq_knuckle_m1_fbx
                     - s0_t4 * tv1_cq_soft_rfx);
         // tv2_: Newton-Euler tangents along the rate of dy
         let tv2_cq_soft_wx = s0_t0 * s1_t2 - 125.0;
         let tv2_cq_soft_wy = dx * dy * s1_t2;
         let tv2_cq_soft_wz = -7812.5 * dx * s1_t0;
-        let s35_t0 = s19_t1 * dx_d;
+        let s12_t0 = s7_t1 * dx_d;
         let tv2_cq_soft_dwx = -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv2_cq_soft_wy
-            + tv2_cq_soft_wz * (-s3_t1 - s3_t0) - dy * s0_t0 * dy_d * s19_t5
-            - s20_t01 * dx_d * s19_t3
+            + tv2_cq_soft_wz * (-s2_t1 - s2_t0) - dy * s0_t0 * dy_d * s7_t5
+            - s8_t01 * dx_d * s7_t3
             - dx
-                * (dy * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wy
-                    - dx_d * (s1_t2 + s0_t1 * s19_t3));
-        let tv2_cq_soft_dwy = tv2_cq_soft_wx * s3_t2
+                * (dy * s1_t2 * cq_soft_wz + s7_t0 * cq_soft_wy
+                    - dx_d * (s1_t2 + s0_t1 * s7_t3));
+        let tv2_cq_soft_dwy = tv2_cq_soft_wx * s2_t2
             - (125.0 - s0_t0 * s1_t2) * cq_soft_wz
-            - dx_d * (dy * (s1_t2 + s0_t0 * s19_t3) - dy * dy * dy * s19_t3)
-            + tv2_cq_soft_wz * (-s3_t4 - s3_t3)
+            - dx_d * (dy * (s1_t2 + s0_t0 * s7_t3) - dy * dy * dy * s7_t3)
+            + tv2_cq_soft_wz * (-s2_t4 - s2_t3)
             - dx
-                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t1 * s19_t5)
+                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t1 * s7_t5)
                     - 7812.5 * s1_t0 * cq_soft_wx);
-        let tv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.25 * s0_t1 * s35_t0
-            + dx * dy * (s1_t2 * cq_soft_wx + 122070312.5 * s19_t1 * dy_d)
-            + tv2_cq_soft_wx * (s3_t0 + s3_t1) + tv2_cq_soft_wy * (s3_t3 + s3_t4)
-            + s0_t0 * (61035156.25 * s35_t0 - s1_t2 * cq_soft_wy);
-        let s36_t0 = dy * dy * dy;
-        let s36_t1 = 3814697265.625 * (s20_t05 + s0_t3 * s20_t04);
-        let s36_t2 = -31250.0 * s1_t1;
-        let tv2_cq_soft_ux = s20_t00 * dl_d * s20_t09
-            + s4_t0
-                * (dy * (q1_d * s36_t2 + dx_d * (s0_t0 * s36_t1 + s20_t09))
-                    + dx * dy_d * (s20_t09 + s0_t1 * s36_t1));
-        let tv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t1 * s20_t09)
-            + s4_t0
-                * (3814697265.625 * s20_t05 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.25 * s0_t1 * s12_t0
+            + dx * dy * (s1_t2 * cq_soft_wx + 122070312.5 * s7_t1 * dy_d)
+            + tv2_cq_soft_wx * (s2_t0 + s2_t1) + tv2_cq_soft_wy * (s2_t3 + s2_t4)
+            + s0_t0 * (61035156.25 * s12_t0 - s1_t2 * cq_soft_wy);
+        let s13_t0 = dy * dy * dy;
+        let s13_t1 = 3814697265.625 * (s8_t05 + s0_t3 * s8_t04);
+        let s13_t2 = -31250.0 * s1_t1;
+        let tv2_cq_soft_ux = s8_t00 * dl_d * s8_t09
+            + s3_t0
+                * (dy * (q1_d * s13_t2 + dx_d * (s0_t0 * s13_t1 + s8_t09))
+                    + dx * dy_d * (s8_t09 + s0_t1 * s13_t1));
+        let tv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t1 * s8_t09)
+            + s3_t0
+                * (3814697265.625 * s8_t05 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
                     + s0_t3
-                        * (dx * dx_d * (s20_t06 + s0_t1 * s20_t07)
+                        * (dx * dx_d * (s8_t06 + s0_t1 * s8_t07)
                             - dy_d
-                                * (2929687.5 * dy * s4_t1
-                                    - 3814697265.625 * s36_t0 * s20_t04)));
-        let tv2_cq_soft_uz = dy * dl_d * s36_t2
-            + s4_t0
-                * (dy_d * (s36_t2 + 488281250.0 * s0_t1 * s19_t2)
-                    + dx * dy * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d));
+                                * (2929687.5 * dy * s3_t1
+                                    - 3814697265.625 * s13_t0 * s8_t04)));
+        let tv2_cq_soft_uz = dy * dl_d * s13_t2
+            + s3_t0
+                * (dy_d * (s13_t2 + 488281250.0 * s0_t1 * s7_t2)
+                    + dx * dy * (dx_d * s8_t08 + 976562.5 * s7_t1 * q1_d));
         let tv2_cq_soft_ax = cq_soft_r00 * tv2_cq_soft_ux + cq_soft_r01 * tv2_cq_soft_uy
             - cq_soft_r02 * tv2_cq_soft_uz;
         let tv2_cq_soft_ay = cq_soft_r01 * tv2_cq_soft_ux + cq_soft_r11 * tv2_cq_soft_uy
@@ -1675,63 +1671,63 @@ pub mod f64 {
                     - tv2_cq_soft_dwx);
         let tv2_cq_tip_uz = tv2_cq_soft_az
             - 0.03 * (cq_soft_wx * tv2_cq_soft_wx + cq_soft_wy * tv2_cq_soft_wy);
-        let s39_t0 = 7817.035418457918 * (s23_t00 + s7_t2 * s23_t01);
-        let s39_t1 = -44.73433879164 * s7_t6;
-        let s39_t2 = -157.55107754555578 * s23_t04;
-        let tv2_cq_knuckle_m1_ux = s4_t0
-            * (dy * (q1_d * s39_t1 + dx_d * (s0_t0 * s39_t0 + s39_t2))
-                + dx * dy_d * (s39_t2 + s0_t1 * s39_t0))
-            - 157.55107754555578 * s20_t00 * dl_d * s23_t04;
-        let tv2_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.035418457918 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
-                + s7_t2
-                    * (dx * dx_d * (s23_t05 + s0_t1 * s23_t08)
+        let s14_t0 = 7817.035418457918 * (s9_t00 + s4_t2 * s9_t01);
+        let s14_t1 = -44.73433879164 * s4_t6;
+        let s14_t2 = -157.55107754555578 * s9_t04;
+        let tv2_cq_knuckle_m1_ux = s3_t0
+            * (dy * (q1_d * s14_t1 + dx_d * (s0_t0 * s14_t0 + s14_t2))
+                + dx * dy_d * (s14_t2 + s0_t1 * s14_t0))
+            - 157.55107754555578 * s8_t00 * dl_d * s9_t04;
+        let tv2_cq_knuckle_m1_uy = s3_t0
+            * (s9_t00 * 7817.035418457918 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
+                + s4_t2
+                    * (dx * dx_d * (s9_t05 + s0_t1 * s9_t08)
                         - dy_d
-                            * (472.6532326366673 * dy * s7_t5
-                                - 7817.035418457918 * s36_t0 * s23_t01)))
-            - dl_d * (s7_t7 + 157.55107754555578 * s0_t1 * s23_t04);
-        let tv2_cq_knuckle_m1_uz = dy * dl_d * s39_t1
-            + s4_t0
-                * (dy_d * (s39_t1 + 8878.134410840403 * s0_t1 * s23_t02)
-                    + dx * dy * (dx_d * s23_t07 + q1_d * s23_t06));
-        let s40_t0 = -3906.25 * s8_t6;
-        let s40_t1 = 59604644.775390625 * (s24_t00 + s8_t2 * s24_t01);
-        let s40_t2 = -61035.15625 * s24_t04;
-        let tv2_cq_knuckle_m2_ux = s4_t0
-            * (dy * (q1_d * s40_t0 + dx_d * (s0_t0 * s40_t1 + s40_t2))
-                + dx * dy_d * (s40_t2 + s0_t1 * s40_t1))
-            - 61035.15625 * s20_t00 * dl_d * s24_t04;
-        let tv2_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.775390625 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
-                + s8_t2
-                    * (dx * dx_d * (s24_t05 + s0_t1 * s24_t08)
+                            * (472.6532326366673 * dy * s4_t5
+                                - 7817.035418457918 * s13_t0 * s9_t01)))
+            - dl_d * (s4_t7 + 157.55107754555578 * s0_t1 * s9_t04);
+        let tv2_cq_knuckle_m1_uz = dy * dl_d * s14_t1
+            + s3_t0
+                * (dy_d * (s14_t1 + 8878.134410840403 * s0_t1 * s9_t02)
+                    + dx * dy * (dx_d * s9_t07 + q1_d * s9_t06));
+        let s15_t0 = -3906.25 * s5_t6;
+        let s15_t1 = 59604644.775390625 * (s10_t00 + s5_t2 * s10_t01);
+        let s15_t2 = -61035.15625 * s10_t04;
+        let tv2_cq_knuckle_m2_ux = s3_t0
+            * (dy * (q1_d * s15_t0 + dx_d * (s0_t0 * s15_t1 + s15_t2))
+                + dx * dy_d * (s15_t2 + s0_t1 * s15_t1))
+            - 61035.15625 * s8_t00 * dl_d * s10_t04;
+        let tv2_cq_knuckle_m2_uy = s3_t0
+            * (s10_t00 * 59604644.775390625 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
+                + s5_t2
+                    * (dx * dx_d * (s10_t05 + s0_t1 * s10_t08)
                         - dy_d
-                            * (183105.46875 * dy * s8_t5
-                                - 59604644.775390625 * s36_t0 * s24_t01)))
-            - dl_d * (s8_t7 + 61035.15625 * s0_t1 * s24_t04);
-        let tv2_cq_knuckle_m2_uz = dy * dl_d * s40_t0
-            + s4_t0
-                * (dy_d * (s40_t0 + 15258789.0625 * s0_t1 * s24_t02)
-                    + dx * dy * (dx_d * s24_t07 + q1_d * s24_t06));
-        let s41_t0 = 1861564448.5895813 * (s25_t00 + s9_t2 * s25_t01);
-        let s41_t1 = -21830.26566120836 * s9_t6;
-        let s41_t2 = -605311.1989224544 * s25_t04;
-        let tv2_cq_knuckle_m3_ux = s4_t0
-            * (dy * (q1_d * s41_t1 + dx_d * (s0_t0 * s41_t0 + s41_t2))
-                + dx * dy_d * (s41_t2 + s0_t1 * s41_t0))
-            - 605311.1989224544 * s20_t00 * dl_d * s25_t04;
-        let tv2_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564448.5895813 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
-                + s9_t2
-                    * (dx * dx_d * (s25_t05 + s0_t1 * s25_t08)
+                            * (183105.46875 * dy * s5_t5
+                                - 59604644.775390625 * s13_t0 * s10_t01)))
+            - dl_d * (s5_t7 + 61035.15625 * s0_t1 * s10_t04);
+        let tv2_cq_knuckle_m2_uz = dy * dl_d * s15_t0
+            + s3_t0
+                * (dy_d * (s15_t0 + 15258789.0625 * s0_t1 * s10_t02)
+                    + dx * dy * (dx_d * s10_t07 + q1_d * s10_t06));
+        let s16_t0 = 1861564448.5895813 * (s11_t00 + s6_t2 * s11_t01);
+        let s16_t1 = -21830.26566120836 * s6_t6;
+        let s16_t2 = -605311.1989224544 * s11_t04;
+        let tv2_cq_knuckle_m3_ux = s3_t0
+            * (dy * (q1_d * s16_t1 + dx_d * (s0_t0 * s16_t0 + s16_t2))
+                + dx * dy_d * (s16_t2 + s0_t1 * s16_t0))
+            - 605311.1989224544 * s8_t00 * dl_d * s11_t04;
+        let tv2_cq_knuckle_m3_uy = s3_t0
+            * (s11_t00 * 1861564448.5895813 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
+                + s6_t2
+                    * (dx * dx_d * (s11_t05 + s0_t1 * s11_t08)
                         - dy_d
-                            * (1815933.5967673631 * dy * s9_t5
-                                - 1861564448.5895813 * s36_t0 * s25_t01)))
-            - dl_d * (s9_t7 + 605311.1989224544 * s0_t1 * s25_t04);
-        let tv2_cq_knuckle_m3_uz = dy * dl_d * s41_t1
-            + s4_t0
-                * (dy_d * (s41_t1 + 268545809.36558914 * s0_t1 * s25_t02)
-                    + dx * dy * (dx_d * s25_t07 + q1_d * s25_t06));
+                            * (1815933.5967673631 * dy * s6_t5
+                                - 1861564448.5895813 * s13_t0 * s11_t01)))
+            - dl_d * (s6_t7 + 605311.1989224544 * s0_t1 * s11_t04);
+        let tv2_cq_knuckle_m3_uz = dy * dl_d * s16_t1
+            + s3_t0
+                * (dy_d * (s16_t1 + 268545809.36558914 * s0_t1 * s11_t02)
+                    + dx * dy * (dx_d * s11_t07 + q1_d * s11_t06));
         let tv2_cq_knuckle_m3_fbx = 0.005555555555555552 * tv2_cq_knuckle_m3_ux;
         let tv2_cq_knuckle_m3_fby = 0.005555555555555552 * tv2_cq_knuckle_m3_uy;
         let tv2_cq_knuckle_m3_fbz = 0.005555555555555552 * tv2_cq_knuckle_m3_uz;
@@ -1757,51 +1753,51 @@ pub mod f64 {
             + tv2_cq_knuckle_m1_fbz + tv2_cq_soft_rfz;
         let tv2_cq_knuckle_ny = cq_soft_r12 * tv2_cq_tip_nz
             + cq_soft_r11 * tv2_cq_soft_ny + cq_soft_r01 * tv2_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * tv2_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv2_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * tv2_cq_knuckle_m1_fbz
+                    * (49.206145913796355 * s6_t3 * tv2_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv2_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s4_t3 * tv2_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv2_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * tv2_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv2_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * tv2_cq_knuckle_m1_fbx
+                    - 0.8872983346207417 * s6_t4 * tv2_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv2_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s4_t4 * tv2_cq_knuckle_m1_fbx
                     - s0_t4 * tv2_cq_soft_rfx);
         // tv3_: Newton-Euler tangents along the rate of dl
-        let s50_t0 = 125.0 * s1_t0;
-        let tv3_cq_soft_ux = 2.0 * s0_t4 * q1_d + dx_d * s50_t0
-            - s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_soft_uy = dy_d * s50_t0
-            - s0_t3 * s4_t1 * 976562.5 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let s17_t0 = 125.0 * s1_t0;
+        let tv3_cq_soft_ux = 2.0 * s0_t4 * q1_d + dx_d * s17_t0
+            - s0_t3 * s3_t1 * 976562.5 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_soft_uy = dy_d * s17_t0
+            - s0_t3 * s3_t1 * 976562.5 * (s0_t1 * dy_d + dx * dy * dx_d);
         let tv3_cq_soft_uz = -31250.0 * dy * s1_t1 * dy_d
-            - dx * (dx_d * s4_t4 + q1_d * s50_t0);
+            - dx * (dx_d * s3_t4 + q1_d * s17_t0);
         let tv3_cq_soft_ax = cq_soft_r00 * tv3_cq_soft_ux + cq_soft_r01 * tv3_cq_soft_uy
             - cq_soft_r02 * tv3_cq_soft_uz;
         let tv3_cq_soft_ay = cq_soft_r01 * tv3_cq_soft_ux + cq_soft_r11 * tv3_cq_soft_uy
             - cq_soft_r12 * tv3_cq_soft_uz;
         let tv3_cq_soft_az = cq_soft_r02 * tv3_cq_soft_ux + cq_soft_r12 * tv3_cq_soft_uy
             + cq_soft_r22 * tv3_cq_soft_uz;
-        let s52_t0 = 1.5877081724072886 * s7_t3;
-        let tv3_cq_knuckle_m1_ux = 0.2254033307585166 * s7_t4 * q1_d + dx_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107754555578 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_knuckle_m1_uy = dy_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107754555578 * (s0_t1 * dy_d + dx * dy * dx_d);
-        let tv3_cq_knuckle_m1_uz = -44.73433879164 * dy * s7_t6 * dy_d
-            - dx * (dx_d * s7_t8 + q1_d * s52_t0);
-        let s53_t0 = 31.25 * s8_t3;
-        let tv3_cq_knuckle_m2_ux = s8_t4 * q1_d + dx_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.15625 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_knuckle_m2_uy = dy_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.15625 * (s0_t1 * dy_d + dx * dy * dx_d);
-        let tv3_cq_knuckle_m2_uz = -3906.25 * dy * s8_t6 * dy_d
-            - dx * (dx_d * s8_t8 + q1_d * s53_t0);
-        let s54_t0 = 98.41229182759271 * s9_t3;
-        let tv3_cq_knuckle_m3_ux = 1.7745966692414834 * s9_t4 * q1_d + dx_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.1989224544 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_knuckle_m3_uy = dy_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.1989224544 * (s0_t1 * dy_d + dx * dy * dx_d);
-        let tv3_cq_knuckle_m3_uz = -21830.26566120836 * dy * s9_t6 * dy_d
-            - dx * (dx_d * s9_t8 + q1_d * s54_t0);
+        let s18_t0 = 1.5877081724072886 * s4_t3;
+        let tv3_cq_knuckle_m1_ux = 0.2254033307585166 * s4_t4 * q1_d + dx_d * s18_t0
+            - s4_t2 * s4_t5 * 157.55107754555578 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_knuckle_m1_uy = dy_d * s18_t0
+            - s4_t2 * s4_t5 * 157.55107754555578 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m1_uz = -44.73433879164 * dy * s4_t6 * dy_d
+            - dx * (dx_d * s4_t8 + q1_d * s18_t0);
+        let s19_t0 = 31.25 * s5_t3;
+        let tv3_cq_knuckle_m2_ux = s5_t4 * q1_d + dx_d * s19_t0
+            - s5_t2 * s5_t5 * 61035.15625 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_knuckle_m2_uy = dy_d * s19_t0
+            - s5_t2 * s5_t5 * 61035.15625 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m2_uz = -3906.25 * dy * s5_t6 * dy_d
+            - dx * (dx_d * s5_t8 + q1_d * s19_t0);
+        let s20_t0 = 98.41229182759271 * s6_t3;
+        let tv3_cq_knuckle_m3_ux = 1.7745966692414834 * s6_t4 * q1_d + dx_d * s20_t0
+            - s6_t2 * s6_t5 * 605311.1989224544 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_knuckle_m3_uy = dy_d * s20_t0
+            - s6_t2 * s6_t5 * 605311.1989224544 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m3_uz = -21830.26566120836 * dy * s6_t6 * dy_d
+            - dx * (dx_d * s6_t8 + q1_d * s20_t0);
         let tv3_cq_knuckle_m3_fbx = 0.005555555555555552 * tv3_cq_knuckle_m3_ux;
         let tv3_cq_knuckle_m3_fby = 0.005555555555555552 * tv3_cq_knuckle_m3_uy;
         let tv3_cq_knuckle_m3_fbz = 0.005555555555555552 * tv3_cq_knuckle_m3_uz;
@@ -1824,75 +1820,75 @@ pub mod f64 {
             + tv3_cq_knuckle_m1_fbz + tv3_cq_soft_rfz;
         let tv3_cq_knuckle_ny = cq_soft_r11 * tv3_cq_soft_ny
             + cq_soft_r01 * tv3_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206145913796355 * s9_t3 * tv3_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv3_cq_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t3 * tv3_cq_knuckle_m1_fbz
+                    * (49.206145913796355 * s6_t3 * tv3_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv3_cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s4_t3 * tv3_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv3_cq_soft_rfz)
-                    - 0.8872983346207417 * s9_t4 * tv3_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv3_cq_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t4 * tv3_cq_knuckle_m1_fbx
+                    - 0.8872983346207417 * s6_t4 * tv3_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv3_cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s4_t4 * tv3_cq_knuckle_m1_fbx
                     - s0_t4 * tv3_cq_soft_rfx);
         // outputs
-        let s62_t00 = dx * s0_t6;
-        let s62_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
-        let s62_t02 = 7812.5 * dy * s1_t0;
-        let s62_t03 = s0_t0 * s1_t2 - 125.0;
-        let s62_t04 = 125.0 - s0_t1 * s1_t2;
-        let s62_t05 = 0.1127016653792583 * s7_t4;
-        let s62_t06 = 0.5 * s8_t4;
-        let s62_t07 = 0.8872983346207417 * s9_t4;
-        let s62_t08 = 0.7938540862036443 * s7_t3;
-        let s62_t09 = 15.625 * s8_t3;
-        let s62_t10 = 49.206145913796355 * s9_t3;
-        let s62_t11 = -78.77553877277789 * s23_t04;
-        let s62_t12 = -30517.578125 * s24_t04;
-        let s62_t13 = -302655.5994612272 * s25_t04;
-        let s62_t14 = s4_t0 * s62_t10;
-        let s62_t15 = s4_t0 * s0_t0;
-        let s62_t16 = s4_t0 * s62_t09;
-        let s62_t17 = s4_t0 * s62_t08;
-        let s62_t18 = -488281.25 * s62_t01;
-        let s62_t19 = s4_t1 * s0_t3 * s0_t3 * s0_t3;
-        let s62_t20 = s4_t0 * s0_t1;
-        let s62_t21 = s62_t14 + s62_t13 * s62_t15;
-        let s62_t22 = s62_t16 + s62_t12 * s62_t15;
-        let s62_t23 = s62_t17 + s62_t11 * s62_t15;
-        let s62_t24 = s62_t14 + s62_t13 * s62_t20;
-        let s62_t25 = s62_t16 + s62_t12 * s62_t20;
-        let s62_t26 = s62_t17 + s62_t11 * s62_t20;
-        let s62_t27 = dx * dy * s1_t2;
-        let s62_t28 = 488281.25 * s62_t01;
-        let s62_t29 = 488281.25 * (s62_t01 + s19_t1) - 1953125.0 * s0_t4 * s1_t1;
-        let s62_t30 = 61035156.25 * s0_t3 * s0_t4 * s4_t1 - 122070312.5 * s1_t0 * s1_t1;
-        let s62_t31 = 10915.13283060418 * s9_t6;
-        let s62_t32 = 1953.125 * s8_t6;
-        let s62_t33 = 22.36716939582 * s7_t6;
-        let s62_t34 = -3814697265.625 * s62_t19;
-        let s62_t35 = 302655.5994612272 * s25_t04;
-        let s62_t36 = 30517.578125 * s24_t04;
-        let s62_t37 = 78.77553877277789 * s23_t04;
-        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
-        let s62_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
-        let s62_t40 = -s62_t27;
-        let s62_t41 = -s4_t0
-            * (dy * s20_t01 * s62_t34 + dx * (dy * s62_t29 + s36_t0 * s62_t34));
-        let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t1 * s62_t30 + s62_t38));
-        let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t0 * s62_t30 + s62_t38));
-        let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t1 * s62_t28 + s62_t39);
-        let s62_t45 = s36_t0 * s62_t18 - dy * (s0_t0 * s62_t28 + s62_t39);
-        let s62_t46 = 62.5 * s4_t0 * s1_t0 + 3814697265.625 * s0_t1 * s62_t15 * s62_t19;
-        let s62_t47 = s62_t46 - s4_t0 * (s0_t0 * s62_t29 + dx * dx * dx * dx * s62_t34);
-        let s62_t48 = s62_t46 - s4_t0 * (s0_t1 * s62_t29 + dy * dy * dy * dy * s62_t34);
-        let s62_t49 = s62_t33 * tv0_cq_knuckle_m1_fbz
-            + (s62_t31 * tv0_cq_knuckle_m3_fbz + s62_t32 * tv0_cq_knuckle_m2_fbz);
-        let s62_t50 = s62_t33 * tv1_cq_knuckle_m1_fbz
-            + (s62_t31 * tv1_cq_knuckle_m3_fbz + s62_t32 * tv1_cq_knuckle_m2_fbz);
-        let s62_t51 = s62_t33 * tv2_cq_knuckle_m1_fbz
-            + (s62_t31 * tv2_cq_knuckle_m3_fbz + s62_t32 * tv2_cq_knuckle_m2_fbz);
-        let s62_t52 = s62_t33 * tv3_cq_knuckle_m1_fbz
-            + (s62_t31 * tv3_cq_knuckle_m3_fbz + s62_t32 * tv3_cq_knuckle_m2_fbz);
+        let s21_t00 = dx * s0_t6;
+        let s21_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s21_t02 = 7812.5 * dy * s1_t0;
+        let s21_t03 = s0_t0 * s1_t2 - 125.0;
+        let s21_t04 = 125.0 - s0_t1 * s1_t2;
+        let s21_t05 = 0.1127016653792583 * s4_t4;
+        let s21_t06 = 0.5 * s5_t4;
+        let s21_t07 = 0.8872983346207417 * s6_t4;
+        let s21_t08 = 0.7938540862036443 * s4_t3;
+        let s21_t09 = 15.625 * s5_t3;
+        let s21_t10 = 49.206145913796355 * s6_t3;
+        let s21_t11 = -78.77553877277789 * s9_t04;
+        let s21_t12 = -30517.578125 * s10_t04;
+        let s21_t13 = -302655.5994612272 * s11_t04;
+        let s21_t14 = s3_t0 * s21_t10;
+        let s21_t15 = s3_t0 * s0_t0;
+        let s21_t16 = s3_t0 * s21_t09;
+        let s21_t17 = s3_t0 * s21_t08;
+        let s21_t18 = -488281.25 * s21_t01;
+        let s21_t19 = s3_t1 * s0_t3 * s0_t3 * s0_t3;
+        let s21_t20 = s3_t0 * s0_t1;
+        let s21_t21 = s21_t14 + s21_t13 * s21_t15;
+        let s21_t22 = s21_t16 + s21_t12 * s21_t15;
+        let s21_t23 = s21_t17 + s21_t11 * s21_t15;
+        let s21_t24 = s21_t14 + s21_t13 * s21_t20;
+        let s21_t25 = s21_t16 + s21_t12 * s21_t20;
+        let s21_t26 = s21_t17 + s21_t11 * s21_t20;
+        let s21_t27 = dx * dy * s1_t2;
+        let s21_t28 = 488281.25 * s21_t01;
+        let s21_t29 = 488281.25 * (s21_t01 + s7_t1) - 1953125.0 * s0_t4 * s1_t1;
+        let s21_t30 = 61035156.25 * s0_t3 * s0_t4 * s3_t1 - 122070312.5 * s1_t0 * s1_t1;
+        let s21_t31 = 10915.13283060418 * s6_t6;
+        let s21_t32 = 1953.125 * s5_t6;
+        let s21_t33 = 22.36716939582 * s4_t6;
+        let s21_t34 = -3814697265.625 * s21_t19;
+        let s21_t35 = 302655.5994612272 * s11_t04;
+        let s21_t36 = 30517.578125 * s10_t04;
+        let s21_t37 = 78.77553877277789 * s9_t04;
+        let s21_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
+        let s21_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
+        let s21_t40 = -s21_t27;
+        let s21_t41 = -s3_t0
+            * (dy * s8_t01 * s21_t34 + dx * (dy * s21_t29 + s13_t0 * s21_t34));
+        let s21_t42 = -s3_t0 * (s8_t01 * s21_t30 + dx * (s0_t1 * s21_t30 + s21_t38));
+        let s21_t43 = -s3_t0 * (s13_t0 * s21_t30 + dy * (s0_t0 * s21_t30 + s21_t38));
+        let s21_t44 = s8_t01 * s21_t18 - dx * (s0_t1 * s21_t28 + s21_t39);
+        let s21_t45 = s13_t0 * s21_t18 - dy * (s0_t0 * s21_t28 + s21_t39);
+        let s21_t46 = 62.5 * s3_t0 * s1_t0 + 3814697265.625 * s0_t1 * s21_t15 * s21_t19;
+        let s21_t47 = s21_t46 - s3_t0 * (s0_t0 * s21_t29 + dx * dx * dx * dx * s21_t34);
+        let s21_t48 = s21_t46 - s3_t0 * (s0_t1 * s21_t29 + dy * dy * dy * dy * s21_t34);
+        let s21_t49 = s21_t33 * tv0_cq_knuckle_m1_fbz
+            + (s21_t31 * tv0_cq_knuckle_m3_fbz + s21_t32 * tv0_cq_knuckle_m2_fbz);
+        let s21_t50 = s21_t33 * tv1_cq_knuckle_m1_fbz
+            + (s21_t31 * tv1_cq_knuckle_m3_fbz + s21_t32 * tv1_cq_knuckle_m2_fbz);
+        let s21_t51 = s21_t33 * tv2_cq_knuckle_m1_fbz
+            + (s21_t31 * tv2_cq_knuckle_m3_fbz + s21_t32 * tv2_cq_knuckle_m2_fbz);
+        let s21_t52 = s21_t33 * tv3_cq_knuckle_m1_fbz
+            + (s21_t31 * tv3_cq_knuckle_m3_fbz + s21_t32 * tv3_cq_knuckle_m2_fbz);
         [
             [
                 0.5 * (tv0_cq_knuckle_ny - 0.03 * tv0_cq_knuckle_fz),
@@ -1902,136 +1898,136 @@ pub mod f64 {
             ],
             [
                 0.5
-                    * (s62_t21 * tv0_cq_knuckle_m3_fbx + s62_t22 * tv0_cq_knuckle_m2_fbx
-                        + s62_t23 * tv0_cq_knuckle_m1_fbx + s62_t04 * tv0_cq_soft_ny
-                        + s62_t02 * tv0_cq_tip_nz + tv0_cq_soft_nx * s62_t40
-                        + tv0_cq_tip_fby * s62_t41 + tv0_cq_tip_fbx * s62_t47
-                        + tv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
+                    * (s21_t21 * tv0_cq_knuckle_m3_fbx + s21_t22 * tv0_cq_knuckle_m2_fbx
+                        + s21_t23 * tv0_cq_knuckle_m1_fbx + s21_t04 * tv0_cq_soft_ny
+                        + s21_t02 * tv0_cq_tip_nz + tv0_cq_soft_nx * s21_t40
+                        + tv0_cq_tip_fby * s21_t41 + tv0_cq_tip_fbx * s21_t47
+                        + tv0_cq_tip_fbz * s21_t42 - dx * s3_t0 * s21_t49),
                 0.5
-                    * (s62_t21 * tv1_cq_knuckle_m3_fbx + s62_t22 * tv1_cq_knuckle_m2_fbx
-                        + s62_t23 * tv1_cq_knuckle_m1_fbx + s62_t04 * tv1_cq_soft_ny
-                        + s62_t02 * tv1_cq_tip_nz + tv1_cq_soft_nx * s62_t40
-                        + tv1_cq_tip_fby * s62_t41 + tv1_cq_tip_fbx * s62_t47
-                        + tv1_cq_tip_fbz * s62_t42
-                        - dx * s4_t0
+                    * (s21_t21 * tv1_cq_knuckle_m3_fbx + s21_t22 * tv1_cq_knuckle_m2_fbx
+                        + s21_t23 * tv1_cq_knuckle_m1_fbx + s21_t04 * tv1_cq_soft_ny
+                        + s21_t02 * tv1_cq_tip_nz + tv1_cq_soft_nx * s21_t40
+                        + tv1_cq_tip_fby * s21_t41 + tv1_cq_tip_fbx * s21_t47
+                        + tv1_cq_tip_fbz * s21_t42
+                        - dx * s3_t0
                             * (dy
-                                * (s62_t35 * tv1_cq_knuckle_m3_fby
-                                    + s62_t36 * tv1_cq_knuckle_m2_fby
-                                    + s62_t37 * tv1_cq_knuckle_m1_fby) + s62_t50)),
+                                * (s21_t35 * tv1_cq_knuckle_m3_fby
+                                    + s21_t36 * tv1_cq_knuckle_m2_fby
+                                    + s21_t37 * tv1_cq_knuckle_m1_fby) + s21_t50)),
                 0.5
-                    * (s62_t21 * tv2_cq_knuckle_m3_fbx + s62_t22 * tv2_cq_knuckle_m2_fbx
-                        + s62_t23 * tv2_cq_knuckle_m1_fbx + s62_t04 * tv2_cq_soft_ny
-                        + s62_t02 * tv2_cq_tip_nz + tv2_cq_soft_nx * s62_t40
-                        + tv2_cq_tip_fby * s62_t41 + tv2_cq_tip_fbx * s62_t47
-                        + tv2_cq_tip_fbz * s62_t42
-                        - dx * s4_t0
+                    * (s21_t21 * tv2_cq_knuckle_m3_fbx + s21_t22 * tv2_cq_knuckle_m2_fbx
+                        + s21_t23 * tv2_cq_knuckle_m1_fbx + s21_t04 * tv2_cq_soft_ny
+                        + s21_t02 * tv2_cq_tip_nz + tv2_cq_soft_nx * s21_t40
+                        + tv2_cq_tip_fby * s21_t41 + tv2_cq_tip_fbx * s21_t47
+                        + tv2_cq_tip_fbz * s21_t42
+                        - dx * s3_t0
                             * (dy
-                                * (s62_t35 * tv2_cq_knuckle_m3_fby
-                                    + s62_t36 * tv2_cq_knuckle_m2_fby
-                                    + s62_t37 * tv2_cq_knuckle_m1_fby) + s62_t51)),
+                                * (s21_t35 * tv2_cq_knuckle_m3_fby
+                                    + s21_t36 * tv2_cq_knuckle_m2_fby
+                                    + s21_t37 * tv2_cq_knuckle_m1_fby) + s21_t51)),
                 0.5
-                    * (s62_t21 * tv3_cq_knuckle_m3_fbx + s62_t22 * tv3_cq_knuckle_m2_fbx
-                        + s62_t23 * tv3_cq_knuckle_m1_fbx + s62_t04 * tv3_cq_soft_ny
-                        + tv3_cq_soft_nx * s62_t40 + tv3_cq_tip_fby * s62_t41
-                        + tv3_cq_tip_fbx * s62_t47 + tv3_cq_tip_fbz * s62_t42
-                        - dx * s4_t0
+                    * (s21_t21 * tv3_cq_knuckle_m3_fbx + s21_t22 * tv3_cq_knuckle_m2_fbx
+                        + s21_t23 * tv3_cq_knuckle_m1_fbx + s21_t04 * tv3_cq_soft_ny
+                        + tv3_cq_soft_nx * s21_t40 + tv3_cq_tip_fby * s21_t41
+                        + tv3_cq_tip_fbx * s21_t47 + tv3_cq_tip_fbz * s21_t42
+                        - dx * s3_t0
                             * (dy
-                                * (s62_t35 * tv3_cq_knuckle_m3_fby
-                                    + s62_t36 * tv3_cq_knuckle_m2_fby
-                                    + s62_t37 * tv3_cq_knuckle_m1_fby) + s62_t52)),
+                                * (s21_t35 * tv3_cq_knuckle_m3_fby
+                                    + s21_t36 * tv3_cq_knuckle_m2_fby
+                                    + s21_t37 * tv3_cq_knuckle_m1_fby) + s21_t52)),
             ],
             [
                 0.5
-                    * (s62_t03 * tv0_cq_soft_nx + s62_t27 * tv0_cq_soft_ny
-                        + s62_t00 * tv0_cq_tip_nz + tv0_cq_tip_fbx * s62_t41
-                        + tv0_cq_tip_fby * s62_t48 + tv0_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t03 * tv0_cq_soft_nx + s21_t27 * tv0_cq_soft_ny
+                        + s21_t00 * tv0_cq_tip_nz + tv0_cq_tip_fbx * s21_t41
+                        + tv0_cq_tip_fby * s21_t48 + tv0_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv0_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv0_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv0_cq_knuckle_m1_fbx) + s62_t49)),
+                                * (s21_t35 * tv0_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv0_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv0_cq_knuckle_m1_fbx) + s21_t49)),
                 0.5
-                    * (s62_t24 * tv1_cq_knuckle_m3_fby + s62_t25 * tv1_cq_knuckle_m2_fby
-                        + s62_t26 * tv1_cq_knuckle_m1_fby + s62_t03 * tv1_cq_soft_nx
-                        + s62_t27 * tv1_cq_soft_ny + s62_t00 * tv1_cq_tip_nz
-                        + tv1_cq_tip_fbx * s62_t41 + tv1_cq_tip_fby * s62_t48
-                        + tv1_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t24 * tv1_cq_knuckle_m3_fby + s21_t25 * tv1_cq_knuckle_m2_fby
+                        + s21_t26 * tv1_cq_knuckle_m1_fby + s21_t03 * tv1_cq_soft_nx
+                        + s21_t27 * tv1_cq_soft_ny + s21_t00 * tv1_cq_tip_nz
+                        + tv1_cq_tip_fbx * s21_t41 + tv1_cq_tip_fby * s21_t48
+                        + tv1_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv1_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv1_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv1_cq_knuckle_m1_fbx) + s62_t50)),
+                                * (s21_t35 * tv1_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv1_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv1_cq_knuckle_m1_fbx) + s21_t50)),
                 0.5
-                    * (s62_t24 * tv2_cq_knuckle_m3_fby + s62_t25 * tv2_cq_knuckle_m2_fby
-                        + s62_t26 * tv2_cq_knuckle_m1_fby + s62_t03 * tv2_cq_soft_nx
-                        + s62_t27 * tv2_cq_soft_ny + s62_t00 * tv2_cq_tip_nz
-                        + tv2_cq_tip_fbx * s62_t41 + tv2_cq_tip_fby * s62_t48
-                        + tv2_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t24 * tv2_cq_knuckle_m3_fby + s21_t25 * tv2_cq_knuckle_m2_fby
+                        + s21_t26 * tv2_cq_knuckle_m1_fby + s21_t03 * tv2_cq_soft_nx
+                        + s21_t27 * tv2_cq_soft_ny + s21_t00 * tv2_cq_tip_nz
+                        + tv2_cq_tip_fbx * s21_t41 + tv2_cq_tip_fby * s21_t48
+                        + tv2_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv2_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv2_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv2_cq_knuckle_m1_fbx) + s62_t51)),
+                                * (s21_t35 * tv2_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv2_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv2_cq_knuckle_m1_fbx) + s21_t51)),
                 0.5
-                    * (s62_t24 * tv3_cq_knuckle_m3_fby + s62_t25 * tv3_cq_knuckle_m2_fby
-                        + s62_t26 * tv3_cq_knuckle_m1_fby + s62_t03 * tv3_cq_soft_nx
-                        + s62_t27 * tv3_cq_soft_ny + tv3_cq_tip_fbx * s62_t41
-                        + tv3_cq_tip_fby * s62_t48 + tv3_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t24 * tv3_cq_knuckle_m3_fby + s21_t25 * tv3_cq_knuckle_m2_fby
+                        + s21_t26 * tv3_cq_knuckle_m1_fby + s21_t03 * tv3_cq_soft_nx
+                        + s21_t27 * tv3_cq_soft_ny + tv3_cq_tip_fbx * s21_t41
+                        + tv3_cq_tip_fby * s21_t48 + tv3_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv3_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv3_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv3_cq_knuckle_m1_fbx) + s62_t52)),
+                                * (s21_t35 * tv3_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv3_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv3_cq_knuckle_m1_fbx) + s21_t52)),
             ],
             [
                 0.5
-                    * (s0_t4 * tv0_cq_tip_fbz + s62_t07 * tv0_cq_knuckle_m3_fbz
-                        + s62_t06 * tv0_cq_knuckle_m2_fbz
-                        + s62_t05 * tv0_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv0_cq_tip_fbz + s21_t07 * tv0_cq_knuckle_m3_fbz
+                        + s21_t06 * tv0_cq_knuckle_m2_fbz
+                        + s21_t05 * tv0_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv0_cq_knuckle_m3_fbx
-                                + s62_t09 * tv0_cq_knuckle_m2_fbx
-                                + s62_t08 * tv0_cq_knuckle_m1_fbx)
-                        + tv0_cq_tip_fbx * s62_t44 + tv0_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv0_cq_knuckle_m3_fbx
+                                + s21_t09 * tv0_cq_knuckle_m2_fbx
+                                + s21_t08 * tv0_cq_knuckle_m1_fbx)
+                        + tv0_cq_tip_fbx * s21_t44 + tv0_cq_tip_fby * s21_t45),
                 0.5
-                    * (s0_t4 * tv1_cq_tip_fbz + s62_t07 * tv1_cq_knuckle_m3_fbz
-                        + s62_t06 * tv1_cq_knuckle_m2_fbz
-                        + s62_t05 * tv1_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv1_cq_tip_fbz + s21_t07 * tv1_cq_knuckle_m3_fbz
+                        + s21_t06 * tv1_cq_knuckle_m2_fbz
+                        + s21_t05 * tv1_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv1_cq_knuckle_m3_fbx
-                                + s62_t09 * tv1_cq_knuckle_m2_fbx
-                                + s62_t08 * tv1_cq_knuckle_m1_fbx)
+                            * (s21_t10 * tv1_cq_knuckle_m3_fbx
+                                + s21_t09 * tv1_cq_knuckle_m2_fbx
+                                + s21_t08 * tv1_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * tv1_cq_knuckle_m3_fby
-                                + s62_t09 * tv1_cq_knuckle_m2_fby
-                                + s62_t08 * tv1_cq_knuckle_m1_fby)
-                        + tv1_cq_tip_fbx * s62_t44 + tv1_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv1_cq_knuckle_m3_fby
+                                + s21_t09 * tv1_cq_knuckle_m2_fby
+                                + s21_t08 * tv1_cq_knuckle_m1_fby)
+                        + tv1_cq_tip_fbx * s21_t44 + tv1_cq_tip_fby * s21_t45),
                 0.5
-                    * (s0_t4 * tv2_cq_tip_fbz + s62_t07 * tv2_cq_knuckle_m3_fbz
-                        + s62_t06 * tv2_cq_knuckle_m2_fbz
-                        + s62_t05 * tv2_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv2_cq_tip_fbz + s21_t07 * tv2_cq_knuckle_m3_fbz
+                        + s21_t06 * tv2_cq_knuckle_m2_fbz
+                        + s21_t05 * tv2_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv2_cq_knuckle_m3_fbx
-                                + s62_t09 * tv2_cq_knuckle_m2_fbx
-                                + s62_t08 * tv2_cq_knuckle_m1_fbx)
+                            * (s21_t10 * tv2_cq_knuckle_m3_fbx
+                                + s21_t09 * tv2_cq_knuckle_m2_fbx
+                                + s21_t08 * tv2_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * tv2_cq_knuckle_m3_fby
-                                + s62_t09 * tv2_cq_knuckle_m2_fby
-                                + s62_t08 * tv2_cq_knuckle_m1_fby)
-                        + tv2_cq_tip_fbx * s62_t44 + tv2_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv2_cq_knuckle_m3_fby
+                                + s21_t09 * tv2_cq_knuckle_m2_fby
+                                + s21_t08 * tv2_cq_knuckle_m1_fby)
+                        + tv2_cq_tip_fbx * s21_t44 + tv2_cq_tip_fby * s21_t45),
                 0.5
-                    * (s0_t4 * tv3_cq_tip_fbz + s62_t07 * tv3_cq_knuckle_m3_fbz
-                        + s62_t06 * tv3_cq_knuckle_m2_fbz
-                        + s62_t05 * tv3_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv3_cq_tip_fbz + s21_t07 * tv3_cq_knuckle_m3_fbz
+                        + s21_t06 * tv3_cq_knuckle_m2_fbz
+                        + s21_t05 * tv3_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv3_cq_knuckle_m3_fbx
-                                + s62_t09 * tv3_cq_knuckle_m2_fbx
-                                + s62_t08 * tv3_cq_knuckle_m1_fbx)
+                            * (s21_t10 * tv3_cq_knuckle_m3_fbx
+                                + s21_t09 * tv3_cq_knuckle_m2_fbx
+                                + s21_t08 * tv3_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * tv3_cq_knuckle_m3_fby
-                                + s62_t09 * tv3_cq_knuckle_m2_fby
-                                + s62_t08 * tv3_cq_knuckle_m1_fby)
-                        + tv3_cq_tip_fbx * s62_t44 + tv3_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv3_cq_knuckle_m3_fby
+                                + s21_t09 * tv3_cq_knuckle_m2_fby
+                                + s21_t08 * tv3_cq_knuckle_m1_fby)
+                        + tv3_cq_tip_fbx * s21_t44 + tv3_cq_tip_fby * s21_t45),
             ],
         ]
     }
@@ -2911,143 +2907,143 @@ pub mod f64 {
         // id_: Newton-Euler pass, D qdd + C qd + G
         let id_knuckle_ax = -0.03 * q1_d * q1_d;
         let id_knuckle_az = -0.03 * q1_dd;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let id_soft_r00 = s1_t8 + 1.0;
-        let id_soft_r01 = dx * dy * s1_t6;
-        let id_soft_r02 = dx * s1_t5;
-        let id_soft_r11 = s1_t7;
-        let id_soft_r12 = dy * s1_t5;
-        let id_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let id_soft_wx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let id_soft_r00 = s0_t8 + 1.0;
+        let id_soft_r01 = dx * dy * s0_t6;
+        let id_soft_r02 = dx * s0_t5;
+        let id_soft_r11 = s0_t7;
+        let id_soft_r12 = dy * s0_t5;
+        let id_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 1953125.0 * s1_t1 - 976562.5 * s1_t0;
+        let s1_t3 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let id_soft_wx = (s0_t0 * s1_t3 - 125.0) * dy_d + dx * dy * s1_t2 * dx_d
             + q1_d * id_soft_r01;
-        let id_soft_wy = q1_d * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let id_soft_wz = q1_d * id_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
-        let s3_t00 = sphj1(62.5 * s1_t2);
-        let s3_t01 = 1953125.0 * s2_t1;
-        let s3_t02 = -1953125.0 * s2_t1;
-        let s3_t03 = s1_t0 * s2_t3 - 125.0;
-        let s3_t04 = s1_t3 * s3_t00;
-        let s3_t05 = sphj2(125.0 * s1_t2);
-        let s3_t06 = dx_d * dx_d;
-        let s3_t07 = dy_d * dy_d;
-        let s3_t08 = dx_d * id_soft_wz;
-        let s3_t09 = dy_d * id_soft_wz;
-        let s3_t10 = s3_t07 - s3_t06;
-        let s3_t11 = s1_t3 * s3_t00 * 7629394531.25 * (s3_t06 - s3_t07)
-            + s3_t05 * 30517578125.0 * s3_t10;
-        let s3_t12 = 7629394531.25 * s3_t04 - 30517578125.0 * s3_t05;
-        let s3_t13 = 30517578125.0 * s3_t05 - 7629394531.25 * s3_t04;
-        let s3_t14 = s3_t04 * dy_d;
-        let s3_t15 = dx_d * id_soft_wy;
-        let s3_t16 = dy_d * id_soft_wx;
-        let id_soft_dwx = q1_dd * id_soft_r01 + s3_t03 * dy_dd
-            + dx * s1_t6 * dy_d * id_soft_wy
+        let id_soft_wy = q1_d * id_soft_r11 + (s0_t1 * s1_t2 + 125.0) * dx_d
+            + dx * dy * s1_t3 * dy_d;
+        let id_soft_wz = q1_d * id_soft_r12 + s1_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t00 = sphj1(62.5 * s0_t2);
+        let s2_t01 = 1953125.0 * s1_t1;
+        let s2_t02 = -1953125.0 * s1_t1;
+        let s2_t03 = s0_t0 * s1_t3 - 125.0;
+        let s2_t04 = s0_t3 * s2_t00;
+        let s2_t05 = sphj2(125.0 * s0_t2);
+        let s2_t06 = dx_d * dx_d;
+        let s2_t07 = dy_d * dy_d;
+        let s2_t08 = dx_d * id_soft_wz;
+        let s2_t09 = dy_d * id_soft_wz;
+        let s2_t10 = s2_t07 - s2_t06;
+        let s2_t11 = s0_t3 * s2_t00 * 7629394531.25 * (s2_t06 - s2_t07)
+            + s2_t05 * 30517578125.0 * s2_t10;
+        let s2_t12 = 7629394531.25 * s2_t04 - 30517578125.0 * s2_t05;
+        let s2_t13 = 30517578125.0 * s2_t05 - 7629394531.25 * s2_t04;
+        let s2_t14 = s2_t04 * dy_d;
+        let s2_t15 = dx_d * id_soft_wy;
+        let s2_t16 = dy_d * id_soft_wx;
+        let id_soft_dwx = q1_dd * id_soft_r01 + s2_t03 * dy_dd
+            + dx * s0_t6 * dy_d * id_soft_wy
             + dy
-                * (s1_t0 * s3_t11 + s3_t01 * s3_t06
+                * (s0_t0 * s2_t11 + s2_t01 * s2_t06
                     + dx
-                        * (s2_t1 * 1953125.0 * (dx_dd + s3_t09)
-                            + s2_t0 * 976562.5 * (-s3_t09 - dx_dd))
-                    + s2_t0 * (7812.5 * s3_t15 - 976562.5 * s3_t06))
+                        * (s1_t1 * 1953125.0 * (dx_dd + s2_t09)
+                            + s1_t0 * 976562.5 * (-s2_t09 - dx_dd))
+                    + s1_t0 * (7812.5 * s2_t15 - 976562.5 * s2_t06))
             + dx_d
                 * (dy_d
-                    * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t1 * s3_t12)
-                        + dx * dx * dx * s3_t13) + id_soft_wz * (s1_t1 * s2_t3 - 125.0));
-        let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_dd
-            + dy * s1_t6 * dx_d * id_soft_wx
+                    * (dx * (976562.5 * s1_t0 + s2_t02 + s0_t1 * s2_t12)
+                        + dx * dx * dx * s2_t13) + id_soft_wz * (s0_t1 * s1_t3 - 125.0));
+        let id_soft_dwy = q1_dd * id_soft_r11 + (s0_t1 * s1_t2 + 125.0) * dx_dd
+            + dy * s0_t6 * dx_d * id_soft_wx
             + dx
-                * (s1_t1 * s3_t11 + s3_t02 * s3_t07
+                * (s0_t1 * s2_t11 + s2_t02 * s2_t07
                     + dy
-                        * (s2_t1 * 1953125.0 * (s3_t08 - dy_dd)
-                            + s2_t0 * 976562.5 * (dy_dd - s3_t08))
-                    + s2_t0 * (976562.5 * s3_t07 + 7812.5 * s3_t16))
+                        * (s1_t1 * 1953125.0 * (s2_t08 - dy_dd)
+                            + s1_t0 * 976562.5 * (dy_dd - s2_t08))
+                    + s1_t0 * (976562.5 * s2_t07 + 7812.5 * s2_t16))
             + dy_d
                 * (dx_d
-                    * (dy * (s3_t01 - 976562.5 * s2_t0 + s1_t0 * s3_t13)
-                        + dy * dy * dy * s3_t12) + s3_t03 * id_soft_wz);
-        let id_soft_dwz = 7812.5 * dy * s2_t0 * dx_dd + q1_dd * id_soft_r12
-            + dy_d * id_soft_wy * (s1_t0 * s2_t2 + 125.0)
+                    * (dy * (s2_t01 - 976562.5 * s1_t0 + s0_t0 * s2_t13)
+                        + dy * dy * dy * s2_t12) + s2_t03 * id_soft_wz);
+        let id_soft_dwz = 7812.5 * dy * s1_t0 * dx_dd + q1_dd * id_soft_r12
+            + dy_d * id_soft_wy * (s0_t0 * s1_t2 + 125.0)
             + dx
-                * (s1_t6 * dy_dd
+                * (s0_t6 * dy_dd
                     + dy
-                        * (s1_t3 * s3_t00 * 61035156.25 * s3_t10
-                            + s2_t0 * 976562.5 * (s3_t15 + s3_t16)
-                            + s2_t1 * 1953125.0 * (-s3_t16 - s3_t15)))
+                        * (s0_t3 * s2_t00 * 61035156.25 * s2_t10
+                            + s1_t0 * 976562.5 * (s2_t15 + s2_t16)
+                            + s1_t1 * 1953125.0 * (-s2_t16 - s2_t15)))
             + dx_d
-                * (61035156.25 * s1_t0 * s3_t14 + 125.0 * id_soft_wx
-                    + s1_t1 * (s2_t2 * id_soft_wx - 61035156.25 * s3_t14));
-        let s4_t00 = dl + 0.06;
-        let s4_t01 = 62.5 * s2_t0;
-        let s4_t02 = -62.5 * s2_t0;
-        let s4_t03 = sphj2(62.5 * s1_t2);
-        let s4_t04 = s3_t00 * s3_t00;
-        let s4_t05 = q1_d * q1_d;
-        let s4_t06 = dy * dy_d;
-        let s4_t07 = s1_t0 * dx_d;
-        let s4_t08 = dx * dx_d;
-        let s4_t09 = s1_t1 * dy_d;
-        let s4_t10 = s1_t1 * s3_t07;
-        let s4_t11 = -s3_t06;
-        let s4_t12 = 125.0 * s2_t0;
-        let s4_t13 = -125.0 * s2_t0;
-        let s4_t14 = -31250.0 * s2_t1;
-        let s4_t15 = 1907348632.8125 * s4_t04;
-        let s4_t16 = 244140625.0 * s3_t05;
-        let s4_t17 = q1_d * dx_d;
-        let s4_t18 = 976562.5 * s3_t04;
-        let s4_t19 = s4_t01 * dl_dd;
-        let s4_t20 = -s3_t07 - dy * dy_dd;
-        let s4_t21 = dx * dx * dx * s3_t06;
-        let s4_t22 = 1907348632.8125 * (dy * s1_t0 * s3_t06 + dy * dy * dy * s3_t07)
-            + 3814697265.625 * s4_t08 * s4_t09;
-        let s4_t23 = 3814697265.625 * s4_t07;
-        let id_soft_ux = id_knuckle_ax + dx * s4_t19
+                * (61035156.25 * s0_t0 * s2_t14 + 125.0 * id_soft_wx
+                    + s0_t1 * (s1_t2 * id_soft_wx - 61035156.25 * s2_t14));
+        let s3_t00 = dl + 0.06;
+        let s3_t01 = 62.5 * s1_t0;
+        let s3_t02 = -62.5 * s1_t0;
+        let s3_t03 = sphj2(62.5 * s0_t2);
+        let s3_t04 = s2_t00 * s2_t00;
+        let s3_t05 = q1_d * q1_d;
+        let s3_t06 = dy * dy_d;
+        let s3_t07 = s0_t0 * dx_d;
+        let s3_t08 = dx * dx_d;
+        let s3_t09 = s0_t1 * dy_d;
+        let s3_t10 = s0_t1 * s2_t07;
+        let s3_t11 = -s2_t06;
+        let s3_t12 = 125.0 * s1_t0;
+        let s3_t13 = -125.0 * s1_t0;
+        let s3_t14 = -31250.0 * s1_t1;
+        let s3_t15 = 1907348632.8125 * s3_t04;
+        let s3_t16 = 244140625.0 * s2_t05;
+        let s3_t17 = q1_d * dx_d;
+        let s3_t18 = 976562.5 * s2_t04;
+        let s3_t19 = s3_t01 * dl_dd;
+        let s3_t20 = -s2_t07 - dy * dy_dd;
+        let s3_t21 = dx * dx * dx * s2_t06;
+        let s3_t22 = 1907348632.8125 * (dy * s0_t0 * s2_t06 + dy * dy * dy * s2_t07)
+            + 3814697265.625 * s3_t08 * s3_t09;
+        let s3_t23 = 3814697265.625 * s3_t07;
+        let id_soft_ux = id_knuckle_ax + dx * s3_t19
             + dl_d
-                * (2.0 * s1_t4 * q1_d + dx_d * s4_t12
-                    + s1_t3 * s3_t00 * 976562.5 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (s1_t4 * q1_dd + s4_t15 * s4_t21 + s4_t01 * dx_dd
-                    + s1_t3
-                        * (s3_t00
-                            * (dx * (488281.25 * s4_t20 - 1464843.75 * s3_t06)
-                                - 488281.25 * s1_t0 * dx_dd - 976562.5 * dx_d * s4_t06)
-                            + s4_t03
-                                * (s4_t06 * s4_t23
-                                    + 1907348632.8125 * (s4_t21 + dx * s4_t10)))
-                    + dx * (s4_t10 * s4_t15 + s4_t02 * s4_t05 + s4_t14 * s4_t17)
-                    + dy * dy_d * (q1_d * s4_t14 + s4_t04 * s4_t23));
-        let id_soft_uy = dy * s4_t19
+                * (2.0 * s0_t4 * q1_d + dx_d * s3_t12
+                    + s0_t3 * s2_t00 * 976562.5 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (s0_t4 * q1_dd + s3_t15 * s3_t21 + s3_t01 * dx_dd
+                    + s0_t3
+                        * (s2_t00
+                            * (dx * (488281.25 * s3_t20 - 1464843.75 * s2_t06)
+                                - 488281.25 * s0_t0 * dx_dd - 976562.5 * dx_d * s3_t06)
+                            + s3_t03
+                                * (s3_t06 * s3_t23
+                                    + 1907348632.8125 * (s3_t21 + dx * s3_t10)))
+                    + dx * (s3_t10 * s3_t15 + s3_t02 * s3_t05 + s3_t14 * s3_t17)
+                    + dy * dy_d * (q1_d * s3_t14 + s3_t04 * s3_t23));
+        let id_soft_uy = dy * s3_t19
             + dl_d
-                * (dy_d * s4_t12 + s1_t3 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
-            + s4_t00
-                * (s4_t04 * s4_t22 + s4_t01 * dy_dd
-                    + s1_t3
-                        * (s3_t00
+                * (dy_d * s3_t12 + s0_t3 * s2_t00 * 976562.5 * (-s3_t09 - dy * s3_t08))
+            + s3_t00
+                * (s3_t04 * s3_t22 + s3_t01 * dy_dd
+                    + s0_t3
+                        * (s2_t00
                             * (dy
-                                * (488281.25 * (s4_t11 - dx * dx_dd) - 1464843.75 * s3_t07)
-                                - 488281.25 * s1_t1 * dy_dd - 976562.5 * dy_d * s4_t08)
-                            + s4_t03 * s4_t22)) + 9.81;
-        let id_soft_uz = id_knuckle_az + s1_t4 * dl_dd
-            + dl_d * (dx * (dx_d * s4_t14 + q1_d * s4_t13) + s4_t06 * s4_t14)
-            + s4_t00
-                * (s4_t10 * s4_t16 - s1_t4 * s4_t05 + s4_t13 * s4_t17
+                                * (488281.25 * (s3_t11 - dx * dx_dd) - 1464843.75 * s2_t07)
+                                - 488281.25 * s0_t1 * dy_dd - 976562.5 * dy_d * s3_t08)
+                            + s3_t03 * s3_t22)) + 9.81;
+        let id_soft_uz = id_knuckle_az + s0_t4 * dl_dd
+            + dl_d * (dx * (dx_d * s3_t14 + q1_d * s3_t13) + s3_t06 * s3_t14)
+            + s3_t00
+                * (s3_t10 * s3_t16 - s0_t4 * s3_t05 + s3_t13 * s3_t17
                     + dx
-                        * (s4_t02 * q1_dd - 15625.0 * s2_t1 * dx_dd
-                            + dy * dy_d * (488281250.0 * dx_d * s3_t05 + q1_d * s4_t18))
-                    + s1_t0 * (s3_t06 * s4_t16 + s4_t17 * s4_t18)
-                    + s2_t1 * 15625.0 * (s4_t11 + s4_t20));
+                        * (s3_t02 * q1_dd - 15625.0 * s1_t1 * dx_dd
+                            + dy * dy_d * (488281250.0 * dx_d * s2_t05 + q1_d * s3_t18))
+                    + s0_t0 * (s2_t06 * s3_t16 + s3_t17 * s3_t18)
+                    + s1_t1 * 15625.0 * (s3_t11 + s3_t20));
         let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r01 * id_soft_uy
             - id_soft_r02 * id_soft_uz;
         let id_soft_ay = id_soft_r01 * id_soft_ux + id_soft_r11 * id_soft_uy
@@ -3058,199 +3054,199 @@ pub mod f64 {
         let id_tip_uy = id_soft_ay + 0.015 * (id_soft_wy * id_soft_wz - id_soft_dwx);
         let id_tip_uz = id_soft_az
             + 0.015 * (-id_soft_wx * id_soft_wx - id_soft_wy * id_soft_wy);
-        let s7_t00 = dy * s1_t0;
-        let s7_t01 = 14.087708172407288 * s1_t2;
-        let s7_t02 = 7.043854086203644 * s1_t2;
-        let s7_t03 = sphj0(s7_t02);
-        let s7_t04 = s7_t03 * s7_t03;
-        let s7_t05 = sphj0(s7_t01);
-        let s7_t06 = sphj1(s7_t02);
-        let s7_t07 = sphj1(s7_t01);
-        let s7_t08 = 0.1127016653792583 * s7_t05;
-        let s7_t09 = s7_t06 * s7_t06;
-        let s7_t10 = sphj2(s7_t02);
-        let s7_t11 = sphj2(s7_t01);
-        let s7_t12 = 0.7938540862036443 * s7_t04;
-        let s7_t13 = dx_d * dy_d;
-        let s7_t14 = -0.7938540862036443 * s7_t04;
-        let s7_t15 = dx * s7_t13;
-        let s7_t16 = -44.73433879164 * s7_t07;
-        let s7_t17 = -1.5877081724072886 * s7_t04;
-        let s7_t18 = 157.55107754555578 * s7_t03 * s7_t06;
-        let s7_t19 = 1.5877081724072886 * s7_t04;
-        let s7_t20 = dl_dd * s7_t12;
-        let s7_t21 = 7817.035418457918 * s1_t1 * s7_t15
-            + 3908.517709228959 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s7_t22 = 4439.067205420201 * s7_t11;
-        let s7_t23 = 3908.517709228959 * s7_t09;
-        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t20
+        let s4_t00 = dy * s0_t0;
+        let s4_t01 = 14.087708172407288 * s0_t2;
+        let s4_t02 = 7.043854086203644 * s0_t2;
+        let s4_t03 = sphj0(s4_t02);
+        let s4_t04 = s4_t03 * s4_t03;
+        let s4_t05 = sphj0(s4_t01);
+        let s4_t06 = sphj1(s4_t02);
+        let s4_t07 = sphj1(s4_t01);
+        let s4_t08 = 0.1127016653792583 * s4_t05;
+        let s4_t09 = s4_t06 * s4_t06;
+        let s4_t10 = sphj2(s4_t02);
+        let s4_t11 = sphj2(s4_t01);
+        let s4_t12 = 0.7938540862036443 * s4_t04;
+        let s4_t13 = dx_d * dy_d;
+        let s4_t14 = -0.7938540862036443 * s4_t04;
+        let s4_t15 = dx * s4_t13;
+        let s4_t16 = -44.73433879164 * s4_t07;
+        let s4_t17 = -1.5877081724072886 * s4_t04;
+        let s4_t18 = 157.55107754555578 * s4_t03 * s4_t06;
+        let s4_t19 = 1.5877081724072886 * s4_t04;
+        let s4_t20 = dl_dd * s4_t12;
+        let s4_t21 = 7817.035418457918 * s0_t1 * s4_t15
+            + 3908.517709228959 * (dy * dy * dy * s2_t07 + s4_t00 * s2_t06);
+        let s4_t22 = 4439.067205420201 * s4_t11;
+        let s4_t23 = 3908.517709228959 * s4_t09;
+        let id_knuckle_m1_ux = id_knuckle_ax + dx * s4_t20
             + dl_d
-                * (0.2254033307585166 * s7_t05 * q1_d + dx_d * s7_t19
-                    + s7_t03 * s7_t06 * 157.55107754555578 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (dx * dx * dx * s3_t06 * s7_t23 + dx_dd * s7_t12 + s7_t08 * q1_dd
-                    + dx * (s4_t10 * s7_t23 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
+                * (0.2254033307585166 * s4_t05 * q1_d + dx_d * s4_t19
+                    + s4_t03 * s4_t06 * 157.55107754555578 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (dx * dx * dx * s2_t06 * s4_t23 + dx_dd * s4_t12 + s4_t08 * q1_dd
+                    + dx * (s3_t10 * s4_t23 + s3_t05 * s4_t14 + s4_t16 * s3_t17)
                     + dy * dy_d
-                        * (7817.035418457918 * s1_t0 * s7_t09 * dx_d + q1_d * s7_t16)
-                    + s7_t03
-                        * (s7_t06
+                        * (7817.035418457918 * s0_t0 * s4_t09 * dx_d + q1_d * s4_t16)
+                    + s4_t03
+                        * (s4_t06
                             * (dx
-                                * (78.77553877277789 * s4_t20 - 236.32661631833366 * s3_t06)
-                                - 78.77553877277789 * s1_t0 * dx_dd
-                                - 157.55107754555578 * dy * s7_t13)
-                            + s7_t10
-                                * (3908.517709228959 * (s4_t21 + dx * s4_t10)
-                                    + 7817.035418457918 * s7_t00 * s7_t13)));
-        let id_knuckle_m1_uy = dy * s7_t20
-            + s4_t00
-                * (s7_t09 * s7_t21 + dy_dd * s7_t12
-                    + s7_t03
-                        * (s7_t06
+                                * (78.77553877277789 * s3_t20 - 236.32661631833366 * s2_t06)
+                                - 78.77553877277789 * s0_t0 * dx_dd
+                                - 157.55107754555578 * dy * s4_t13)
+                            + s4_t10
+                                * (3908.517709228959 * (s3_t21 + dx * s3_t10)
+                                    + 7817.035418457918 * s4_t00 * s4_t13)));
+        let id_knuckle_m1_uy = dy * s4_t20
+            + s3_t00
+                * (s4_t09 * s4_t21 + dy_dd * s4_t12
+                    + s4_t03
+                        * (s4_t06
                             * (dy
-                                * (78.77553877277789 * (s4_t11 - dx * dx_dd)
-                                    - 236.32661631833366 * s3_t07)
-                                - 78.77553877277789 * s1_t1 * dy_dd
-                                - 157.55107754555578 * s7_t15) + s7_t10 * s7_t21))
+                                * (78.77553877277789 * (s3_t11 - dx * dx_dd)
+                                    - 236.32661631833366 * s2_t07)
+                                - 78.77553877277789 * s0_t1 * dy_dd
+                                - 157.55107754555578 * s4_t15) + s4_t10 * s4_t21))
             + dl_d
-                * (dy_d * s7_t19
-                    + s7_t03 * s7_t06 * 157.55107754555578 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s4_t19
+                    + s4_t03 * s4_t06 * 157.55107754555578 * (-s3_t09 - dy * s3_t08))
             + 9.81;
-        let id_knuckle_m1_uz = id_knuckle_az + s7_t08 * dl_dd
-            + dl_d * (dy * dy_d * s7_t16 + dx * (dx_d * s7_t16 + q1_d * s7_t17))
-            + s4_t00
-                * (s4_t10 * s7_t22 - 0.1127016653792583 * s7_t05 * s4_t05
-                    + s7_t17 * s4_t17
+        let id_knuckle_m1_uz = id_knuckle_az + s4_t08 * dl_dd
+            + dl_d * (dy * dy_d * s4_t16 + dx * (dx_d * s4_t16 + q1_d * s4_t17))
+            + s3_t00
+                * (s3_t10 * s4_t22 - 0.1127016653792583 * s4_t05 * s3_t05
+                    + s4_t17 * s3_t17
                     + dx
-                        * (q1_dd * s7_t14 - 22.36716939582 * s7_t07 * dx_dd
+                        * (q1_dd * s4_t14 - 22.36716939582 * s4_t07 * dx_dd
                             + dy * dy_d
-                                * (8878.134410840403 * dx_d * s7_t11 + q1_d * s7_t18))
-                    + s1_t0 * (s3_t06 * s7_t22 + s4_t17 * s7_t18)
-                    + s7_t07 * 22.36716939582 * (s4_t11 + s4_t20));
-        let s8_t00 = 62.5 * s1_t2;
-        let s8_t01 = 31.25 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = 0.5 * s8_t04;
-        let s8_t08 = s8_t05 * s8_t05;
-        let s8_t09 = sphj2(s8_t01);
-        let s8_t10 = sphj2(s8_t00);
-        let s8_t11 = 15.625 * s8_t03;
-        let s8_t12 = -15.625 * s8_t03;
-        let s8_t13 = -3906.25 * s8_t06;
-        let s8_t14 = 31.25 * s8_t03;
-        let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = 61035.15625 * s8_t02 * s8_t05;
-        let s8_t17 = dl_dd * s8_t11;
-        let s8_t18 = 59604644.775390625 * s1_t1 * s7_t15
-            + 29802322.387695313 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s8_t19 = 7629394.53125 * s8_t10;
-        let s8_t20 = 29802322.387695313 * s8_t08;
-        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t17
+                                * (8878.134410840403 * dx_d * s4_t11 + q1_d * s4_t18))
+                    + s0_t0 * (s2_t06 * s4_t22 + s3_t17 * s4_t18)
+                    + s4_t07 * 22.36716939582 * (s3_t11 + s3_t20));
+        let s5_t00 = 62.5 * s0_t2;
+        let s5_t01 = 31.25 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = 0.5 * s5_t04;
+        let s5_t08 = s5_t05 * s5_t05;
+        let s5_t09 = sphj2(s5_t01);
+        let s5_t10 = sphj2(s5_t00);
+        let s5_t11 = 15.625 * s5_t03;
+        let s5_t12 = -15.625 * s5_t03;
+        let s5_t13 = -3906.25 * s5_t06;
+        let s5_t14 = 31.25 * s5_t03;
+        let s5_t15 = -31.25 * s5_t03;
+        let s5_t16 = 61035.15625 * s5_t02 * s5_t05;
+        let s5_t17 = dl_dd * s5_t11;
+        let s5_t18 = 59604644.775390625 * s0_t1 * s4_t15
+            + 29802322.387695313 * (dy * dy * dy * s2_t07 + s4_t00 * s2_t06);
+        let s5_t19 = 7629394.53125 * s5_t10;
+        let s5_t20 = 29802322.387695313 * s5_t08;
+        let id_knuckle_m2_ux = id_knuckle_ax + dx * s5_t17
             + dl_d
-                * (s8_t04 * q1_d + dx_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.15625 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (dx * dx * dx * s3_t06 * s8_t20 + dx_dd * s8_t11 + s8_t07 * q1_dd
-                    + dx * (s4_t10 * s8_t20 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
+                * (s5_t04 * q1_d + dx_d * s5_t14
+                    + s5_t02 * s5_t05 * 61035.15625 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (dx * dx * dx * s2_t06 * s5_t20 + dx_dd * s5_t11 + s5_t07 * q1_dd
+                    + dx * (s3_t10 * s5_t20 + s3_t05 * s5_t12 + s5_t13 * s3_t17)
                     + dy * dy_d
-                        * (59604644.775390625 * s1_t0 * s8_t08 * dx_d + q1_d * s8_t13)
-                    + s8_t02
-                        * (s8_t05
-                            * (dx * (30517.578125 * s4_t20 - 91552.734375 * s3_t06)
-                                - 30517.578125 * s1_t0 * dx_dd - 61035.15625 * dy * s7_t13)
-                            + s8_t09
-                                * (29802322.387695313 * (s4_t21 + dx * s4_t10)
-                                    + 59604644.775390625 * s7_t00 * s7_t13)));
-        let id_knuckle_m2_uy = dy * s8_t17
-            + s4_t00
-                * (s8_t08 * s8_t18 + dy_dd * s8_t11
-                    + s8_t02
-                        * (s8_t05
+                        * (59604644.775390625 * s0_t0 * s5_t08 * dx_d + q1_d * s5_t13)
+                    + s5_t02
+                        * (s5_t05
+                            * (dx * (30517.578125 * s3_t20 - 91552.734375 * s2_t06)
+                                - 30517.578125 * s0_t0 * dx_dd - 61035.15625 * dy * s4_t13)
+                            + s5_t09
+                                * (29802322.387695313 * (s3_t21 + dx * s3_t10)
+                                    + 59604644.775390625 * s4_t00 * s4_t13)));
+        let id_knuckle_m2_uy = dy * s5_t17
+            + s3_t00
+                * (s5_t08 * s5_t18 + dy_dd * s5_t11
+                    + s5_t02
+                        * (s5_t05
                             * (dy
-                                * (30517.578125 * (s4_t11 - dx * dx_dd)
-                                    - 91552.734375 * s3_t07) - 30517.578125 * s1_t1 * dy_dd
-                                - 61035.15625 * s7_t15) + s8_t09 * s8_t18))
+                                * (30517.578125 * (s3_t11 - dx * dx_dd)
+                                    - 91552.734375 * s2_t07) - 30517.578125 * s0_t1 * dy_dd
+                                - 61035.15625 * s4_t15) + s5_t09 * s5_t18))
             + dl_d
-                * (dy_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.15625 * (-s4_t09 - dy * s4_t08)) + 9.81;
-        let id_knuckle_m2_uz = id_knuckle_az + s8_t07 * dl_dd
-            + dl_d * (dx * (dx_d * s8_t13 + q1_d * s8_t15) + dy * dy_d * s8_t13)
-            + s4_t00
-                * (s4_t10 * s8_t19 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
+                * (dy_d * s5_t14
+                    + s5_t02 * s5_t05 * 61035.15625 * (-s3_t09 - dy * s3_t08)) + 9.81;
+        let id_knuckle_m2_uz = id_knuckle_az + s5_t07 * dl_dd
+            + dl_d * (dx * (dx_d * s5_t13 + q1_d * s5_t15) + dy * dy_d * s5_t13)
+            + s3_t00
+                * (s3_t10 * s5_t19 - 0.5 * s5_t04 * s3_t05 + s5_t15 * s3_t17
                     + dx
-                        * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
+                        * (q1_dd * s5_t12 - 1953.125 * s5_t06 * dx_dd
                             + dy * dy_d
-                                * (15258789.0625 * dx_d * s8_t10 + q1_d * s8_t16))
-                    + s1_t0 * (s3_t06 * s8_t19 + s4_t17 * s8_t16)
-                    + 1953.125 * s8_t06 * (s4_t11 + s4_t20));
-        let s9_t00 = 110.91229182759271 * s1_t2;
-        let s9_t01 = 55.456145913796355 * s1_t2;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = sphj1(s9_t01);
-        let s9_t06 = sphj1(s9_t00);
-        let s9_t07 = 0.8872983346207417 * s9_t04;
-        let s9_t08 = s9_t05 * s9_t05;
-        let s9_t09 = sphj2(s9_t01);
-        let s9_t10 = sphj2(s9_t00);
-        let s9_t11 = 49.206145913796355 * s9_t03;
-        let s9_t12 = -49.206145913796355 * s9_t03;
-        let s9_t13 = -21830.26566120836 * s9_t06;
-        let s9_t14 = -98.41229182759271 * s9_t03;
-        let s9_t15 = 605311.1989224544 * s9_t02 * s9_t05;
-        let s9_t16 = 98.41229182759271 * s9_t03;
-        let s9_t17 = dl_dd * s9_t11;
-        let s9_t18 = 1861564448.5895813 * s1_t1 * s7_t15
-            + 930782224.2947906 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s9_t19 = 134272904.68279457 * s9_t10;
-        let s9_t20 = 930782224.2947906 * s9_t08;
-        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t17
+                                * (15258789.0625 * dx_d * s5_t10 + q1_d * s5_t16))
+                    + s0_t0 * (s2_t06 * s5_t19 + s3_t17 * s5_t16)
+                    + 1953.125 * s5_t06 * (s3_t11 + s3_t20));
+        let s6_t00 = 110.91229182759271 * s0_t2;
+        let s6_t01 = 55.456145913796355 * s0_t2;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = sphj1(s6_t00);
+        let s6_t07 = 0.8872983346207417 * s6_t04;
+        let s6_t08 = s6_t05 * s6_t05;
+        let s6_t09 = sphj2(s6_t01);
+        let s6_t10 = sphj2(s6_t00);
+        let s6_t11 = 49.206145913796355 * s6_t03;
+        let s6_t12 = -49.206145913796355 * s6_t03;
+        let s6_t13 = -21830.26566120836 * s6_t06;
+        let s6_t14 = -98.41229182759271 * s6_t03;
+        let s6_t15 = 605311.1989224544 * s6_t02 * s6_t05;
+        let s6_t16 = 98.41229182759271 * s6_t03;
+        let s6_t17 = dl_dd * s6_t11;
+        let s6_t18 = 1861564448.5895813 * s0_t1 * s4_t15
+            + 930782224.2947906 * (dy * dy * dy * s2_t07 + s4_t00 * s2_t06);
+        let s6_t19 = 134272904.68279457 * s6_t10;
+        let s6_t20 = 930782224.2947906 * s6_t08;
+        let id_knuckle_m3_ux = id_knuckle_ax + dx * s6_t17
             + dl_d
-                * (1.7745966692414834 * s9_t04 * q1_d + dx_d * s9_t16
-                    + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (dx * dx * dx * s3_t06 * s9_t20 + dx_dd * s9_t11 + s9_t07 * q1_dd
-                    + dx * (s4_t10 * s9_t20 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
+                * (1.7745966692414834 * s6_t04 * q1_d + dx_d * s6_t16
+                    + s6_t02 * s6_t05 * 605311.1989224544 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (dx * dx * dx * s2_t06 * s6_t20 + dx_dd * s6_t11 + s6_t07 * q1_dd
+                    + dx * (s3_t10 * s6_t20 + s3_t05 * s6_t12 + s6_t13 * s3_t17)
                     + dy * dy_d
-                        * (1861564448.5895813 * s1_t0 * s9_t08 * dx_d + q1_d * s9_t13)
-                    + s9_t02
-                        * (s9_t05
+                        * (1861564448.5895813 * s0_t0 * s6_t08 * dx_d + q1_d * s6_t13)
+                    + s6_t02
+                        * (s6_t05
                             * (dx
-                                * (302655.5994612272 * s4_t20 - 907966.7983836816 * s3_t06)
-                                - 302655.5994612272 * s1_t0 * dx_dd
-                                - 605311.1989224544 * dy * s7_t13)
-                            + s9_t09
-                                * (930782224.2947906 * (s4_t21 + dx * s4_t10)
-                                    + 1861564448.5895813 * s7_t00 * s7_t13)));
-        let id_knuckle_m3_uy = dy * s9_t17
-            + s4_t00
-                * (s9_t08 * s9_t18 + dy_dd * s9_t11
-                    + s9_t02
-                        * (s9_t05
+                                * (302655.5994612272 * s3_t20 - 907966.7983836816 * s2_t06)
+                                - 302655.5994612272 * s0_t0 * dx_dd
+                                - 605311.1989224544 * dy * s4_t13)
+                            + s6_t09
+                                * (930782224.2947906 * (s3_t21 + dx * s3_t10)
+                                    + 1861564448.5895813 * s4_t00 * s4_t13)));
+        let id_knuckle_m3_uy = dy * s6_t17
+            + s3_t00
+                * (s6_t08 * s6_t18 + dy_dd * s6_t11
+                    + s6_t02
+                        * (s6_t05
                             * (dy
-                                * (302655.5994612272 * (s4_t11 - dx * dx_dd)
-                                    - 907966.7983836816 * s3_t07)
-                                - 302655.5994612272 * s1_t1 * dy_dd
-                                - 605311.1989224544 * s7_t15) + s9_t09 * s9_t18))
+                                * (302655.5994612272 * (s3_t11 - dx * dx_dd)
+                                    - 907966.7983836816 * s2_t07)
+                                - 302655.5994612272 * s0_t1 * dy_dd
+                                - 605311.1989224544 * s4_t15) + s6_t09 * s6_t18))
             + dl_d
-                * (dy_d * s9_t16
-                    + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s6_t16
+                    + s6_t02 * s6_t05 * 605311.1989224544 * (-s3_t09 - dy * s3_t08))
             + 9.81;
-        let id_knuckle_m3_uz = id_knuckle_az + s9_t07 * dl_dd
-            + dl_d * (dy * dy_d * s9_t13 + dx * (dx_d * s9_t13 + q1_d * s9_t14))
-            + s4_t00
-                * (s4_t10 * s9_t19 - 0.8872983346207417 * s9_t04 * s4_t05
-                    + s9_t14 * s4_t17
+        let id_knuckle_m3_uz = id_knuckle_az + s6_t07 * dl_dd
+            + dl_d * (dy * dy_d * s6_t13 + dx * (dx_d * s6_t13 + q1_d * s6_t14))
+            + s3_t00
+                * (s3_t10 * s6_t19 - 0.8872983346207417 * s6_t04 * s3_t05
+                    + s6_t14 * s3_t17
                     + dx
-                        * (q1_dd * s9_t12 - 10915.13283060418 * s9_t06 * dx_dd
+                        * (q1_dd * s6_t12 - 10915.13283060418 * s6_t06 * dx_dd
                             + dy * dy_d
-                                * (268545809.36558914 * dx_d * s9_t10 + q1_d * s9_t15))
-                    + s1_t0 * (s3_t06 * s9_t19 + s4_t17 * s9_t15)
-                    + s9_t06 * 10915.13283060418 * (s4_t11 + s4_t20));
+                                * (268545809.36558914 * dx_d * s6_t10 + q1_d * s6_t15))
+                    + s0_t0 * (s2_t06 * s6_t19 + s3_t17 * s6_t15)
+                    + s6_t06 * 10915.13283060418 * (s3_t11 + s3_t20));
         let id_knuckle_m3_fx = 0.005555555555555552 * id_knuckle_m3_ux;
         let id_knuckle_m3_fy = 0.005555555555555552 * id_knuckle_m3_uy;
         let id_knuckle_m3_fz = 0.005555555555555552 * id_knuckle_m3_uz;
@@ -3276,91 +3272,87 @@ pub mod f64 {
             + id_knuckle_m1_fz - 0.00015 * q1_dd;
         let id_knuckle_ny = id_soft_r11 * id_soft_ny + id_soft_r12 * id_tip_nz
             - 6e-6 * q1_dd - 0.00015 * id_knuckle_az + id_soft_r01 * id_soft_nx
-            + s4_t00
-                * (s1_t4 * id_soft_rfx + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fx
-                    + 0.5 * s8_t04 * id_knuckle_m2_fx
-                    + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fx
+            + s3_t00
+                * (s0_t4 * id_soft_rfx + 0.8872983346207417 * s6_t04 * id_knuckle_m3_fx
+                    + 0.5 * s5_t04 * id_knuckle_m2_fx
+                    + 0.1127016653792583 * s4_t05 * id_knuckle_m1_fx
                     + dx
-                        * (-62.5 * s2_t0 * id_soft_rfz
-                            - 49.206145913796355 * s9_t03 * id_knuckle_m3_fz
-                            - 15.625 * s8_t03 * id_knuckle_m2_fz
-                            - 0.7938540862036443 * s7_t04 * id_knuckle_m1_fz));
+                        * (-62.5 * s1_t0 * id_soft_rfz
+                            - 49.206145913796355 * s6_t03 * id_knuckle_m3_fz
+                            - 15.625 * s5_t03 * id_knuckle_m2_fz
+                            - 0.7938540862036443 * s4_t04 * id_knuckle_m1_fz));
         // outputs
-        let s17_t00 = 7812.5 * s2_t0;
-        let s17_t01 = dx * dx * dx;
-        let s17_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s17_t03 = dy * dy * dy;
-        let s17_t04 = -78.77553877277789 * s7_t03 * s7_t06;
-        let s17_t05 = -30517.578125 * s8_t02 * s8_t05;
-        let s17_t06 = -302655.5994612272 * s9_t02 * s9_t05;
-        let s17_t07 = -488281.25 * s17_t02;
-        let s17_t08 = 122070312.5 * s2_t1;
-        let s17_t09 = s1_t4 * s17_t00 - 15625.0 * s2_t1;
-        let s17_t10 = 1953125.0 * s1_t4 * s2_t1;
-        let s17_t11 = s17_t10 + 488281.25 * (-s1_t3 * s3_t00 - s17_t02);
-        let s17_t12 = -488281.25 * s1_t3;
-        let s17_t13 = 3814697265.625 * s1_t3 * s1_t3 * s1_t3;
-        let s17_t14 = -61035156.25 * s1_t3 * s1_t4;
-        let s17_t15 = s2_t0 * s17_t08 + s3_t00 * s17_t14;
-        let s17_t16 = s17_t07 + s17_t10;
-        let s17_t17 = s4_t01 - 125.0 * s1_t4 * s1_t4;
-        let s17_t18 = id_tip_fy * s17_t13;
-        let s17_t19 = id_tip_fx * s17_t13;
-        let s17_t20 = id_tip_fz * s17_t14;
-        let s17_t21 = id_tip_fz * s17_t08;
-        let s17_t22 = id_knuckle_m1_fy * s17_t04
-            + (id_knuckle_m3_fy * s17_t06 + id_knuckle_m2_fy * s17_t05);
-        let s17_t23 = (-10915.13283060418 * s9_t06 * id_knuckle_m3_fz
-            - 1953.125 * s8_t06 * id_knuckle_m2_fz)
-            - 22.36716939582 * s7_t07 * id_knuckle_m1_fz;
-        let s17_t24 = id_knuckle_m1_fx * s17_t04
-            + (id_knuckle_m3_fx * s17_t06 + id_knuckle_m2_fx * s17_t05);
-        let s17_t25 = s7_t12 * id_knuckle_m1_fx
-            + (s9_t11 * id_knuckle_m3_fx + s8_t11 * id_knuckle_m2_fx);
-        let s17_t26 = s7_t12 * id_knuckle_m1_fy
-            + (s9_t11 * id_knuckle_m3_fy + s8_t11 * id_knuckle_m2_fy);
+        let s7_t00 = 7812.5 * s1_t0;
+        let s7_t01 = dx * dx * dx;
+        let s7_t02 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t03 = dy * dy * dy;
+        let s7_t04 = -78.77553877277789 * s4_t03 * s4_t06;
+        let s7_t05 = -30517.578125 * s5_t02 * s5_t05;
+        let s7_t06 = -302655.5994612272 * s6_t02 * s6_t05;
+        let s7_t07 = -488281.25 * s7_t02;
+        let s7_t08 = 122070312.5 * s1_t1;
+        let s7_t09 = s0_t4 * s7_t00 - 15625.0 * s1_t1;
+        let s7_t10 = 1953125.0 * s0_t4 * s1_t1;
+        let s7_t11 = s7_t10 + 488281.25 * (-s0_t3 * s2_t00 - s7_t02);
+        let s7_t12 = -488281.25 * s0_t3;
+        let s7_t13 = 3814697265.625 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t14 = -61035156.25 * s0_t3 * s0_t4;
+        let s7_t15 = s1_t0 * s7_t08 + s2_t00 * s7_t14;
+        let s7_t16 = s7_t07 + s7_t10;
+        let s7_t17 = s3_t01 - 125.0 * s0_t4 * s0_t4;
+        let s7_t18 = id_tip_fy * s7_t13;
+        let s7_t19 = id_tip_fx * s7_t13;
+        let s7_t20 = id_tip_fz * s7_t14;
+        let s7_t21 = id_tip_fz * s7_t08;
+        let s7_t22 = id_knuckle_m1_fy * s7_t04
+            + (id_knuckle_m3_fy * s7_t06 + id_knuckle_m2_fy * s7_t05);
+        let s7_t23 = (-10915.13283060418 * s6_t06 * id_knuckle_m3_fz
+            - 1953.125 * s5_t06 * id_knuckle_m2_fz)
+            - 22.36716939582 * s4_t07 * id_knuckle_m1_fz;
+        let s7_t24 = id_knuckle_m1_fx * s7_t04
+            + (id_knuckle_m3_fx * s7_t06 + id_knuckle_m2_fx * s7_t05);
+        let s7_t25 = s4_t12 * id_knuckle_m1_fx
+            + (s6_t11 * id_knuckle_m3_fx + s5_t11 * id_knuckle_m2_fx);
+        let s7_t26 = s4_t12 * id_knuckle_m1_fy
+            + (s6_t11 * id_knuckle_m3_fy + s5_t11 * id_knuckle_m2_fy);
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
-            50.0 * dx / s4_t00 + 0.0001 * dx_d + (s1_t1 * s2_t2 + 125.0) * id_soft_ny
-                + dy * (dx * s2_t2 * id_soft_nx + s17_t00 * id_tip_nz)
-                + s4_t00
-                    * (s3_t00
-                        * (dx * dx * dx * dx * s17_t19
-                            + s17_t01 * (dy * s17_t18 + s17_t20))
-                        + s2_t0 * (62.5 * id_tip_fx + s17_t01 * s17_t21)
+            50.0 * dx / s3_t00 + 0.0001 * dx_d + (s0_t1 * s1_t2 + 125.0) * id_soft_ny
+                + dy * (dx * s1_t2 * id_soft_nx + s7_t00 * id_tip_nz)
+                + s3_t00
+                    * (s2_t00
+                        * (dx * dx * dx * dx * s7_t19 + s7_t01 * (dy * s7_t18 + s7_t20))
+                        + s1_t0 * (62.5 * id_tip_fx + s7_t01 * s7_t21)
                         + dx
-                            * (s3_t00 * s17_t03 * s17_t18
-                                + dy * (id_tip_fy * s17_t11 + s17_t22)
-                                + id_tip_fz * (s17_t09 + s1_t1 * s17_t15) + s17_t23)
-                        + s1_t0
-                            * (id_tip_fx
-                                * (s3_t00 * (s17_t12 + s1_t1 * s17_t13) + s17_t16)
-                                + s17_t24) + s17_t25),
-            50.0 * dy / s4_t00 + 0.0001 * dy_d
-                + dx * (dy * s2_t3 * id_soft_ny - 7812.5 * s2_t0 * id_tip_nz)
-                + s3_t03 * id_soft_nx
-                + s4_t00
-                    * (s3_t00
-                        * (dy * dy * dy * dy * s17_t18
-                            + s17_t03 * (s17_t20 + dx * s17_t19))
-                        + s2_t0 * (62.5 * id_tip_fy + s17_t03 * s17_t21)
+                            * (s2_t00 * s7_t03 * s7_t18
+                                + dy * (id_tip_fy * s7_t11 + s7_t22)
+                                + id_tip_fz * (s7_t09 + s0_t1 * s7_t15) + s7_t23)
+                        + s0_t0
+                            * (id_tip_fx * (s2_t00 * (s7_t12 + s0_t1 * s7_t13) + s7_t16)
+                                + s7_t24) + s7_t25),
+            50.0 * dy / s3_t00 + 0.0001 * dy_d
+                + dx * (dy * s1_t3 * id_soft_ny - 7812.5 * s1_t0 * id_tip_nz)
+                + s2_t03 * id_soft_nx
+                + s3_t00
+                    * (s2_t00
+                        * (dy * dy * dy * dy * s7_t18 + s7_t03 * (s7_t20 + dx * s7_t19))
+                        + s1_t0 * (62.5 * id_tip_fy + s7_t03 * s7_t21)
                         + dy
-                            * (s3_t00 * s17_t01 * s17_t19 + s17_t23
-                                + dx * (id_tip_fx * s17_t11 + s17_t24)
-                                + id_tip_fz * (s17_t09 + s1_t0 * s17_t15))
-                        + s1_t1
-                            * (s17_t22
-                                + id_tip_fy
-                                    * (s3_t00 * (s17_t12 + s1_t0 * s17_t13) + s17_t16))
-                        + s17_t26),
-            200.0 * dl - 25.0 * (s1_t0 + s1_t1) / (s4_t00 * s4_t00)
-                + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fz
-                + 0.5 * s8_t04 * id_knuckle_m2_fz
-                + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fz + s1_t4 * id_tip_fz
+                            * (s2_t00 * s7_t01 * s7_t19 + s7_t23
+                                + dx * (id_tip_fx * s7_t11 + s7_t24)
+                                + id_tip_fz * (s7_t09 + s0_t0 * s7_t15))
+                        + s0_t1
+                            * (s7_t22
+                                + id_tip_fy * (s2_t00 * (s7_t12 + s0_t0 * s7_t13) + s7_t16))
+                        + s7_t26),
+            200.0 * dl - 25.0 * (s0_t0 + s0_t1) / (s3_t00 * s3_t00)
+                + 0.8872983346207417 * s6_t04 * id_knuckle_m3_fz
+                + 0.5 * s5_t04 * id_knuckle_m2_fz
+                + 0.1127016653792583 * s4_t05 * id_knuckle_m1_fz + s0_t4 * id_tip_fz
                 + 0.0001 * dl_d
-                + s17_t02 * 488281.25 * (-s17_t01 * id_tip_fx - s17_t03 * id_tip_fy)
-                + dx * (s17_t25 + id_tip_fx * (s1_t1 * s17_t07 + s17_t17))
-                + dy * (s17_t26 + id_tip_fy * (s1_t0 * s17_t07 + s17_t17)),
+                + s7_t02 * 488281.25 * (-s7_t01 * id_tip_fx - s7_t03 * id_tip_fy)
+                + dx * (s7_t25 + id_tip_fx * (s0_t1 * s7_t07 + s7_t17))
+                + dy * (s7_t26 + id_tip_fy * (s0_t0 * s7_t07 + s7_t17)),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -3388,105 +3380,105 @@ pub mod f64 {
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
         let bi_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let bi_soft_r00 = s1_t8 + 1.0;
-        let bi_soft_r01 = dx * dy * s1_t6;
-        let bi_soft_r02 = dx * s1_t5;
-        let bi_soft_r11 = s1_t7;
-        let bi_soft_r12 = dy * s1_t5;
-        let bi_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let bi_soft_wx = q1_d * bi_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
-            - dx * dy * s2_t2 * dx_d;
-        let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t1 * s2_t2) * dx_d;
-        let bi_soft_wz = q1_d * bi_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t2);
-        let s3_t01 = dy * s2_t0;
-        let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t3 * s3_t00;
-        let s3_t04 = 125.0 - s1_t0 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t2);
-        let s3_t06 = dx_d * dx_d;
-        let s3_t07 = dy_d * dy_d;
-        let s3_t08 = s3_t06 - s3_t07;
-        let s3_t09 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t05;
-        let s3_t10 = s1_t3 * s3_t00 * 7629394531.25 * s3_t08
-            - s3_t05 * 30517578125.0 * s3_t08;
-        let s3_t11 = s3_t03 * 61035156.25 * dy_d;
-        let s3_t12 = s2_t2 * bi_soft_wx;
-        let s3_t13 = s2_t2 * bi_soft_wz;
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let bi_soft_r00 = s0_t8 + 1.0;
+        let bi_soft_r01 = dx * dy * s0_t6;
+        let bi_soft_r02 = dx * s0_t5;
+        let bi_soft_r11 = s0_t7;
+        let bi_soft_r12 = dy * s0_t5;
+        let bi_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let bi_soft_wx = q1_d * bi_soft_r01 - (125.0 - s0_t0 * s1_t2) * dy_d
+            - dx * dy * s1_t2 * dx_d;
+        let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s1_t2 * dy_d
+            + (125.0 - s0_t1 * s1_t2) * dx_d;
+        let bi_soft_wz = q1_d * bi_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
+        let s2_t00 = sphj1(62.5 * s0_t2);
+        let s2_t01 = dy * s1_t0;
+        let s2_t02 = dx * s1_t0;
+        let s2_t03 = s0_t3 * s2_t00;
+        let s2_t04 = 125.0 - s0_t0 * s1_t2;
+        let s2_t05 = sphj2(125.0 * s0_t2);
+        let s2_t06 = dx_d * dx_d;
+        let s2_t07 = dy_d * dy_d;
+        let s2_t08 = s2_t06 - s2_t07;
+        let s2_t09 = 7629394531.25 * s2_t03 - 30517578125.0 * s2_t05;
+        let s2_t10 = s0_t3 * s2_t00 * 7629394531.25 * s2_t08
+            - s2_t05 * 30517578125.0 * s2_t08;
+        let s2_t11 = s2_t03 * 61035156.25 * dy_d;
+        let s2_t12 = s1_t2 * bi_soft_wx;
+        let s2_t13 = s1_t2 * bi_soft_wz;
         let bi_soft_dwx = dx_d
-            * (dy_d * (dx * (s2_t2 + s1_t1 * s3_t09) - dx * dx * dx * s3_t09)
-                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t1 * s2_t2) * bi_soft_wz)
-            - 7812.5 * s3_t02 * dy_d * bi_soft_wy
-            - dy * (s2_t2 * s3_t06 - s1_t0 * s3_t10 + dx * dy_d * s3_t13);
+            * (dy_d * (dx * (s1_t2 + s0_t1 * s2_t09) - dx * dx * dx * s2_t09)
+                + 7812.5 * s2_t01 * bi_soft_wy - (125.0 - s0_t1 * s1_t2) * bi_soft_wz)
+            - 7812.5 * s2_t02 * dy_d * bi_soft_wy
+            - dy * (s1_t2 * s2_t06 - s0_t0 * s2_t10 + dx * dy_d * s2_t13);
         let bi_soft_dwy = dy_d
-            * (7812.5 * s3_t02 * bi_soft_wx
-                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t09) - dy * dy * dy * s3_t09)
-                - s3_t04 * bi_soft_wz) - 7812.5 * s3_t01 * dx_d * bi_soft_wx
-            - dx * (dy * dx_d * s3_t13 - s1_t1 * s3_t10 - s2_t2 * s3_t07);
-        let bi_soft_dwz = dy_d * (dx * dy * s3_t12 + s3_t04 * bi_soft_wy)
-            - dx * dy * s1_t3 * s3_t00 * 61035156.25 * s3_t08
+            * (7812.5 * s2_t02 * bi_soft_wx
+                - dx_d * (dy * (s1_t2 + s0_t0 * s2_t09) - dy * dy * dy * s2_t09)
+                - s2_t04 * bi_soft_wz) - 7812.5 * s2_t01 * dx_d * bi_soft_wx
+            - dx * (dy * dx_d * s2_t13 - s0_t1 * s2_t10 - s1_t2 * s2_t07);
+        let bi_soft_dwz = dy_d * (dx * dy * s2_t12 + s2_t04 * bi_soft_wy)
+            - dx * dy * s0_t3 * s2_t00 * 61035156.25 * s2_t08
             + dx_d
-                * (s1_t0 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
-                    - s1_t1 * (s3_t11 + s3_t12));
-        let s4_t00 = dl + 0.06;
-        let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t2);
-        let s4_t03 = s3_t00 * s3_t00;
-        let s4_t04 = q1_d * q1_d;
-        let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t0 * s3_t06;
-        let s4_t07 = s1_t1 * s3_t07;
-        let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
-        let s4_t11 = 1907348632.8125 * s4_t02;
-        let s4_t12 = 3814697265.625 * s1_t1;
-        let s4_t13 = -125.0 * s2_t0;
-        let s4_t14 = dx_d * s4_t13
-            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
-        let s4_t15 = -31250.0 * s2_t1 * q1_d;
-        let s4_t16 = 31250.0 * s2_t1;
+                * (s0_t0 * s2_t11 + 125.0 * bi_soft_wx + dx * dy * s1_t2 * bi_soft_wy
+                    - s0_t1 * (s2_t11 + s2_t12));
+        let s3_t00 = dl + 0.06;
+        let s3_t01 = dx * dy;
+        let s3_t02 = sphj2(62.5 * s0_t2);
+        let s3_t03 = s2_t00 * s2_t00;
+        let s3_t04 = q1_d * q1_d;
+        let s3_t05 = dx_d * dy_d;
+        let s3_t06 = s0_t0 * s2_t06;
+        let s3_t07 = s0_t1 * s2_t07;
+        let s3_t08 = -976562.5 * s2_t00;
+        let s3_t09 = dy * dy * dy * s2_t07;
+        let s3_t10 = s3_t03 + s0_t3 * s3_t02;
+        let s3_t11 = 1907348632.8125 * s3_t02;
+        let s3_t12 = 3814697265.625 * s0_t1;
+        let s3_t13 = -125.0 * s1_t0;
+        let s3_t14 = dx_d * s3_t13
+            + s0_t3 * s2_t00 * 976562.5 * (s0_t0 * dx_d + s3_t01 * dy_d);
+        let s3_t15 = -31250.0 * s1_t1 * q1_d;
+        let s3_t16 = 31250.0 * s1_t1;
         let bi_soft_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 1907348632.8125 * s3_t06 * s4_t10
+            + s3_t00
+                * (dx * dx * dx * 1907348632.8125 * s2_t06 * s3_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 3814697265.625 * s4_t10 + s1_t3 * s4_t08)
-                            + s4_t15)
+                        * (dx_d * (s0_t0 * 3814697265.625 * s3_t10 + s0_t3 * s3_t08)
+                            + s3_t15)
                     + dx
-                        * (1907348632.8125 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t15
-                            + s1_t3
-                                * (s4_t07 * s4_t11
-                                    - s3_t00 * (1464843.75 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
-        let bi_soft_uy = s4_t00
-            * (s4_t03 * (1907348632.8125 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t3
-                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        * (1907348632.8125 * s3_t03 * s3_t07 - 62.5 * s1_t0 * s3_t04
+                            + dx_d * s3_t15
+                            + s0_t3
+                                * (s3_t07 * s3_t11
+                                    - s2_t00 * (1464843.75 * s2_t06 + 488281.25 * s2_t07))))
+            - dl_d * (s3_t14 - 2.0 * s0_t4 * q1_d);
+        let bi_soft_uy = s3_t00
+            * (s3_t03 * (1907348632.8125 * (s3_t09 + dy * s3_t06) + dx * s3_t05 * s3_t12)
+                + s0_t3
+                    * (s3_t09 * s3_t11 + dx * dx_d * dy_d * (s3_t08 + s3_t02 * s3_t12)
                         + dy
-                            * (s4_t06 * s4_t11
-                                - s3_t00 * (488281.25 * s3_t06 + 1464843.75 * s3_t07))))
+                            * (s3_t06 * s3_t11
+                                - s2_t00 * (488281.25 * s2_t06 + 1464843.75 * s2_t07))))
             - dl_d
-                * (dy_d * s4_t13
-                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d)) + 9.81;
-        let bi_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
-                + s3_t05
-                    * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
-            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
+                * (dy_d * s3_t13
+                    + s0_t3 * s2_t00 * 976562.5 * (s0_t1 * dy_d + s3_t01 * dx_d)) + 9.81;
+        let bi_soft_uz = s3_t00
+            * (q1_d * s3_t14 - s0_t4 * s3_t04 - s1_t1 * 15625.0 * (s2_t06 + s2_t07)
+                + s2_t05
+                    * (244140625.0 * (s3_t06 + s3_t07) + 488281250.0 * s3_t01 * s3_t05))
+            - dl_d * (dy * dy_d * s3_t16 + dx * (125.0 * s1_t0 * q1_d + dx_d * s3_t16));
         let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r01 * bi_soft_uy
             - bi_soft_r02 * bi_soft_uz;
         let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
@@ -3497,176 +3489,176 @@ pub mod f64 {
         let bi_tip_uy = bi_soft_ay + 0.015 * (bi_soft_wy * bi_soft_wz - bi_soft_dwx);
         let bi_tip_uz = bi_soft_az
             - 0.015 * (bi_soft_wx * bi_soft_wx + bi_soft_wy * bi_soft_wy);
-        let s7_t00 = 14.087708172407288 * s1_t2;
-        let s7_t01 = 7.043854086203644 * s1_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = sphj1(s7_t00);
-        let s7_t07 = s7_t05 * s7_t05;
-        let s7_t08 = sphj2(s7_t01);
-        let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = dy * dy_d;
-        let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t1 * dy_d;
-        let s7_t13 = -157.55107754555578 * s7_t05;
-        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t15 = 3908.517709228959 * s7_t08;
-        let s7_t16 = -1.5877081724072886 * s7_t03;
-        let s7_t17 = -44.73433879164 * s7_t06 * q1_d;
-        let s7_t18 = s7_t02 * s7_t05 * 157.55107754555578
-            * (s1_t0 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
-        let s7_t19 = 44.73433879164 * s7_t06;
+        let s4_t00 = 14.087708172407288 * s0_t2;
+        let s4_t01 = 7.043854086203644 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = s4_t02 * s4_t02;
+        let s4_t04 = sphj0(s4_t00);
+        let s4_t05 = sphj1(s4_t01);
+        let s4_t06 = sphj1(s4_t00);
+        let s4_t07 = s4_t05 * s4_t05;
+        let s4_t08 = sphj2(s4_t01);
+        let s4_t09 = sphj2(s4_t00);
+        let s4_t10 = dy * dy_d;
+        let s4_t11 = dx * dx_d;
+        let s4_t12 = s0_t1 * dy_d;
+        let s4_t13 = -157.55107754555578 * s4_t05;
+        let s4_t14 = s4_t07 + s4_t02 * s4_t08;
+        let s4_t15 = 3908.517709228959 * s4_t08;
+        let s4_t16 = -1.5877081724072886 * s4_t03;
+        let s4_t17 = -44.73433879164 * s4_t06 * q1_d;
+        let s4_t18 = s4_t02 * s4_t05 * 157.55107754555578
+            * (s0_t0 * dx_d + s3_t01 * dy_d) + dx_d * s4_t16;
+        let s4_t19 = 44.73433879164 * s4_t06;
         let bi_knuckle_m1_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 3908.517709228959 * s3_t06 * s7_t14
+            + s3_t00
+                * (dx * dx * dx * 3908.517709228959 * s2_t06 * s4_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
-                            + s7_t17)
+                        * (dx_d * (s0_t0 * 7817.035418457918 * s4_t14 + s4_t02 * s4_t13)
+                            + s4_t17)
                     + dx
-                        * (3908.517709228959 * s7_t07 * s4_t07
-                            - 0.7938540862036443 * s7_t03 * s4_t04 + dx_d * s7_t17
-                            + s7_t02
-                                * (s4_t07 * s7_t15
-                                    - s7_t05
-                                        * (236.32661631833366 * s3_t06
-                                            + 78.77553877277789 * s3_t07))))
-            - dl_d * (s7_t18 - 0.2254033307585166 * s7_t04 * q1_d);
-        let bi_knuckle_m1_uy = s4_t00
-            * (s7_t07
-                * (3908.517709228959 * (s4_t09 + dy * s4_t06)
-                    + 7817.035418457918 * s7_t11 * s7_t12)
-                + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t1 * s7_t08)
-                        + dy * dy * dy * s3_t07 * s7_t15
+                        * (3908.517709228959 * s4_t07 * s3_t07
+                            - 0.7938540862036443 * s4_t03 * s3_t04 + dx_d * s4_t17
+                            + s4_t02
+                                * (s3_t07 * s4_t15
+                                    - s4_t05
+                                        * (236.32661631833366 * s2_t06
+                                            + 78.77553877277789 * s2_t07))))
+            - dl_d * (s4_t18 - 0.2254033307585166 * s4_t04 * q1_d);
+        let bi_knuckle_m1_uy = s3_t00
+            * (s4_t07
+                * (3908.517709228959 * (s3_t09 + dy * s3_t06)
+                    + 7817.035418457918 * s4_t11 * s4_t12)
+                + s4_t02
+                    * (dx * dx_d * dy_d * (s4_t13 + 7817.035418457918 * s0_t1 * s4_t08)
+                        + dy * dy * dy * s2_t07 * s4_t15
                         + dy
-                            * (s1_t0 * s3_t06 * s7_t15
-                                - s7_t05
-                                    * (78.77553877277789 * s3_t06
-                                        + 236.32661631833366 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s4_t15
+                                - s4_t05
+                                    * (78.77553877277789 * s2_t06
+                                        + 236.32661631833366 * s2_t07))))
             - dl_d
-                * (s7_t02 * s7_t05 * 157.55107754555578 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s7_t16) + 9.81;
-        let bi_knuckle_m1_uz = s4_t00
-            * (s7_t09
-                * (4439.067205420201 * (s4_t06 + s4_t07)
-                    + 8878.134410840403 * s7_t10 * s7_t11)
-                - 0.1127016653792583 * s7_t04 * s4_t04
-                - s7_t06 * 22.36716939582 * (s3_t06 + s3_t07) + q1_d * s7_t18)
+                * (s4_t02 * s4_t05 * 157.55107754555578 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s4_t16) + 9.81;
+        let bi_knuckle_m1_uz = s3_t00
+            * (s4_t09
+                * (4439.067205420201 * (s3_t06 + s3_t07)
+                    + 8878.134410840403 * s4_t10 * s4_t11)
+                - 0.1127016653792583 * s4_t04 * s3_t04
+                - s4_t06 * 22.36716939582 * (s2_t06 + s2_t07) + q1_d * s4_t18)
             - dl_d
-                * (s7_t10 * s7_t19
-                    + dx * (1.5877081724072886 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t2;
-        let s8_t01 = 31.25 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = s8_t05 * s8_t05;
-        let s8_t08 = sphj2(s8_t01);
-        let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -61035.15625 * s8_t05;
-        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t12 = 29802322.387695313 * s8_t08;
-        let s8_t13 = -31.25 * s8_t03;
-        let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s8_t13;
-        let s8_t16 = 59604644.775390625 * s1_t1;
-        let s8_t17 = 3906.25 * s8_t06;
+                * (s4_t10 * s4_t19
+                    + dx * (1.5877081724072886 * s4_t03 * q1_d + dx_d * s4_t19));
+        let s5_t00 = 62.5 * s0_t2;
+        let s5_t01 = 31.25 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = s5_t05 * s5_t05;
+        let s5_t08 = sphj2(s5_t01);
+        let s5_t09 = sphj2(s5_t00);
+        let s5_t10 = -61035.15625 * s5_t05;
+        let s5_t11 = s5_t07 + s5_t02 * s5_t08;
+        let s5_t12 = 29802322.387695313 * s5_t08;
+        let s5_t13 = -31.25 * s5_t03;
+        let s5_t14 = q1_d * -3906.25 * s5_t06;
+        let s5_t15 = s5_t02 * s5_t05 * 61035.15625 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s5_t13;
+        let s5_t16 = 59604644.775390625 * s0_t1;
+        let s5_t17 = 3906.25 * s5_t06;
         let bi_knuckle_m2_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 29802322.387695313 * s3_t06 * s8_t11
+            + s3_t00
+                * (dx * dx * dx * 29802322.387695313 * s2_t06 * s5_t11
                     + dy * dy_d
-                        * (s8_t14
+                        * (s5_t14
                             + dx_d
-                                * (s1_t0 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
+                                * (s0_t0 * 59604644.775390625 * s5_t11 + s5_t02 * s5_t10))
                     + dx
-                        * (29802322.387695313 * s8_t07 * s4_t07
-                            - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t14
-                            + s8_t02
-                                * (s4_t07 * s8_t12
-                                    - s8_t05
-                                        * (91552.734375 * s3_t06 + 30517.578125 * s3_t07))))
-            - dl_d * (s8_t15 - s8_t04 * q1_d);
-        let bi_knuckle_m2_uy = s4_t00
-            * (s8_t07
-                * (29802322.387695313 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
-                + s8_t02
-                    * (dy * dy * dy * s3_t07 * s8_t12
-                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        * (29802322.387695313 * s5_t07 * s3_t07
+                            - 15.625 * s5_t03 * s3_t04 + dx_d * s5_t14
+                            + s5_t02
+                                * (s3_t07 * s5_t12
+                                    - s5_t05
+                                        * (91552.734375 * s2_t06 + 30517.578125 * s2_t07))))
+            - dl_d * (s5_t15 - s5_t04 * q1_d);
+        let bi_knuckle_m2_uy = s3_t00
+            * (s5_t07
+                * (29802322.387695313 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s5_t16)
+                + s5_t02
+                    * (dy * dy * dy * s2_t07 * s5_t12
+                        + dx * dx_d * dy_d * (s5_t10 + s5_t08 * s5_t16)
                         + dy
-                            * (s1_t0 * s3_t06 * s8_t12
-                                - s8_t05
-                                    * (30517.578125 * s3_t06 + 91552.734375 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s5_t12
+                                - s5_t05
+                                    * (30517.578125 * s2_t06 + 91552.734375 * s2_t07))))
             - dl_d
-                * (s8_t02 * s8_t05 * 61035.15625 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s8_t13) + 9.81;
-        let bi_knuckle_m2_uz = s4_t00
-            * (s8_t09
-                * (7629394.53125 * (s4_t06 + s4_t07) + 15258789.0625 * s7_t10 * s7_t11)
-                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
-                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
-            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229182759271 * s1_t2;
-        let s9_t01 = 55.456145913796355 * s1_t2;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = sphj1(s9_t01);
-        let s9_t06 = sphj1(s9_t00);
-        let s9_t07 = s9_t05 * s9_t05;
-        let s9_t08 = sphj2(s9_t01);
-        let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = -605311.1989224544 * s9_t05;
-        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t12 = 930782224.2947906 * s9_t08;
-        let s9_t13 = 1861564448.5895813 * s1_t1;
-        let s9_t14 = -98.41229182759271 * s9_t03;
-        let s9_t15 = -21830.26566120836 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s9_t14;
-        let s9_t17 = 21830.26566120836 * s9_t06;
+                * (s5_t02 * s5_t05 * 61035.15625 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s5_t13) + 9.81;
+        let bi_knuckle_m2_uz = s3_t00
+            * (s5_t09
+                * (7629394.53125 * (s3_t06 + s3_t07) + 15258789.0625 * s4_t10 * s4_t11)
+                - 0.5 * s5_t04 * s3_t04 + q1_d * s5_t15
+                - 1953.125 * s5_t06 * (s2_t06 + s2_t07))
+            - dl_d * (s4_t10 * s5_t17 + dx * (31.25 * s5_t03 * q1_d + dx_d * s5_t17));
+        let s6_t00 = 110.91229182759271 * s0_t2;
+        let s6_t01 = 55.456145913796355 * s0_t2;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = sphj1(s6_t00);
+        let s6_t07 = s6_t05 * s6_t05;
+        let s6_t08 = sphj2(s6_t01);
+        let s6_t09 = sphj2(s6_t00);
+        let s6_t10 = -605311.1989224544 * s6_t05;
+        let s6_t11 = s6_t07 + s6_t02 * s6_t08;
+        let s6_t12 = 930782224.2947906 * s6_t08;
+        let s6_t13 = 1861564448.5895813 * s0_t1;
+        let s6_t14 = -98.41229182759271 * s6_t03;
+        let s6_t15 = -21830.26566120836 * s6_t06 * q1_d;
+        let s6_t16 = s6_t02 * s6_t05 * 605311.1989224544 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s6_t14;
+        let s6_t17 = 21830.26566120836 * s6_t06;
         let bi_knuckle_m3_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 930782224.2947906 * s3_t06 * s9_t11
+            + s3_t00
+                * (dx * dx * dx * 930782224.2947906 * s2_t06 * s6_t11
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
-                            + s9_t15)
+                        * (dx_d * (s0_t0 * 1861564448.5895813 * s6_t11 + s6_t02 * s6_t10)
+                            + s6_t15)
                     + dx
-                        * (930782224.2947906 * s9_t07 * s4_t07
-                            - 49.206145913796355 * s9_t03 * s4_t04 + dx_d * s9_t15
-                            + s9_t02
-                                * (s4_t07 * s9_t12
-                                    - s9_t05
-                                        * (907966.7983836816 * s3_t06
-                                            + 302655.5994612272 * s3_t07))))
-            - dl_d * (s9_t16 - 1.7745966692414834 * s9_t04 * q1_d);
-        let bi_knuckle_m3_uy = s4_t00
-            * (s9_t07
-                * (930782224.2947906 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
-                + s9_t02
-                    * (dy * dy * dy * s3_t07 * s9_t12
-                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        * (930782224.2947906 * s6_t07 * s3_t07
+                            - 49.206145913796355 * s6_t03 * s3_t04 + dx_d * s6_t15
+                            + s6_t02
+                                * (s3_t07 * s6_t12
+                                    - s6_t05
+                                        * (907966.7983836816 * s2_t06
+                                            + 302655.5994612272 * s2_t07))))
+            - dl_d * (s6_t16 - 1.7745966692414834 * s6_t04 * q1_d);
+        let bi_knuckle_m3_uy = s3_t00
+            * (s6_t07
+                * (930782224.2947906 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s6_t13)
+                + s6_t02
+                    * (dy * dy * dy * s2_t07 * s6_t12
+                        + dx * dx_d * dy_d * (s6_t10 + s6_t08 * s6_t13)
                         + dy
-                            * (s1_t0 * s3_t06 * s9_t12
-                                - s9_t05
-                                    * (302655.5994612272 * s3_t06
-                                        + 907966.7983836816 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s6_t12
+                                - s6_t05
+                                    * (302655.5994612272 * s2_t06
+                                        + 907966.7983836816 * s2_t07))))
             - dl_d
-                * (s9_t02 * s9_t05 * 605311.1989224544 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s9_t14) + 9.81;
-        let bi_knuckle_m3_uz = s4_t00
-            * (s9_t09
-                * (134272904.68279457 * (s4_t06 + s4_t07)
-                    + 268545809.36558914 * s7_t10 * s7_t11)
-                - 0.8872983346207417 * s9_t04 * s4_t04
-                - s9_t06 * 10915.13283060418 * (s3_t06 + s3_t07) + q1_d * s9_t16)
+                * (s6_t02 * s6_t05 * 605311.1989224544 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s6_t14) + 9.81;
+        let bi_knuckle_m3_uz = s3_t00
+            * (s6_t09
+                * (134272904.68279457 * (s3_t06 + s3_t07)
+                    + 268545809.36558914 * s4_t10 * s4_t11)
+                - 0.8872983346207417 * s6_t04 * s3_t04
+                - s6_t06 * 10915.13283060418 * (s2_t06 + s2_t07) + q1_d * s6_t16)
             - dl_d
-                * (s7_t10 * s9_t17
-                    + dx * (98.41229182759271 * s9_t03 * q1_d + dx_d * s9_t17));
+                * (s4_t10 * s6_t17
+                    + dx * (98.41229182759271 * s6_t03 * q1_d + dx_d * s6_t17));
         let bi_knuckle_m3_fbx = 0.005555555555555552 * bi_knuckle_m3_ux;
         let bi_knuckle_m3_fby = 0.005555555555555552 * bi_knuckle_m3_uy;
         let bi_knuckle_m3_fbz = 0.005555555555555552 * bi_knuckle_m3_uz;
@@ -3692,264 +3684,257 @@ pub mod f64 {
             + bi_soft_rfz;
         let bi_knuckle_ny = bi_soft_r11 * bi_soft_ny + bi_soft_r12 * bi_tip_nz
             + bi_soft_r01 * bi_soft_nx
-            - s4_t00
+            - s3_t00
                 * (dx
-                    * (49.206145913796355 * s9_t03 * bi_knuckle_m3_fbz
-                        + 15.625 * s8_t03 * bi_knuckle_m2_fbz
-                        + 0.7938540862036443 * s7_t03 * bi_knuckle_m1_fbz
-                        + 62.5 * s2_t0 * bi_soft_rfz)
-                    - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbx
-                    - 0.5 * s8_t04 * bi_knuckle_m2_fbx
-                    - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbx
-                    - s1_t4 * bi_soft_rfx);
+                    * (49.206145913796355 * s6_t03 * bi_knuckle_m3_fbz
+                        + 15.625 * s5_t03 * bi_knuckle_m2_fbz
+                        + 0.7938540862036443 * s4_t03 * bi_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * bi_soft_rfz)
+                    - 0.8872983346207417 * s6_t04 * bi_knuckle_m3_fbx
+                    - 0.5 * s5_t04 * bi_knuckle_m2_fbx
+                    - 0.1127016653792583 * s4_t04 * bi_knuckle_m1_fbx
+                    - s0_t4 * bi_soft_rfx);
         // D and tau - C qd - G - F for the solve
-        let s18_t000 = s1_t0 + s1_t1;
-        let s18_t001 = dx * dx * dx;
-        let s18_t002 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t003 = dy * dy * dy;
-        let s18_t004 = dy * dy * dy * dy;
-        let s18_t005 = dx * dx * dx * dx;
-        let s18_t006 = s1_t0 * s1_t1;
-        let s18_t007 = s2_t0 * s2_t1;
-        let s18_t008 = s1_t4 * s1_t4;
-        let s18_t009 = s2_t0 * s18_t008;
-        let s18_t010 = s1_t3 * s1_t3 * s1_t3;
-        let s18_t011 = s18_t001 * s18_t002;
-        let s18_t012 = s2_t1 * s2_t1;
-        let s18_t013 = s1_t1 * s18_t002;
-        let s18_t014 = s1_t0 * s18_t002;
-        let s18_t015 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t016 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t017 = s4_t00 * s4_t00;
-        let s18_t018 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t019 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t020 = s9_t02 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t021 = s7_t02 * s7_t05;
-        let s18_t022 = -78.77553877277789 * s18_t021;
-        let s18_t023 = s8_t02 * s8_t05;
-        let s18_t024 = -30517.578125 * s18_t023;
-        let s18_t025 = s9_t02 * s9_t05;
-        let s18_t026 = -302655.5994612272 * s18_t025;
-        let s18_t027 = -488281.25 * s18_t002;
-        let s18_t028 = -488281.25 * s1_t3;
-        let s18_t029 = 3814697265.625 * s18_t010;
-        let s18_t030 = s1_t3 * s1_t4;
-        let s18_t031 = dy * s18_t029;
-        let s18_t032 = -0.7938540862036443 * s7_t03;
-        let s18_t033 = -15.625 * s8_t03;
-        let s18_t034 = -49.206145913796355 * s9_t03;
-        let s18_t035 = s1_t4 * s2_t1;
-        let s18_t036 = -3814697265.625 * s3_t00 * s18_t010;
-        let s18_t037 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
-        let s18_t038 = 302655.5994612272 * s18_t025;
-        let s18_t039 = 30517.578125 * s18_t023;
-        let s18_t040 = 78.77553877277789 * s18_t021;
-        let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
-        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
-        let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
-        let s18_t044 = 0.0035011350565679043 * s18_t018;
-        let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t046 = 2.170138888888889 * s18_t019;
-        let s18_t047 = s8_t05 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t048 = 13.451359976054535 * s18_t020;
-        let s18_t049 = s9_t05 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t050 = s18_t004 + s18_t005;
-        let s18_t051 = s4_t00
-            * (0.0037278615659699973 * s7_t06 + 0.5208333333333334 * s8_t06
-                + 1.8191888051006957 * s9_t06);
-        let s18_t052 = s18_t006 * s18_t017;
-        let s18_t053 = 34.47547504967461 * s7_t03 * s7_t07;
-        let s18_t054 = 8278422.88547092 * s8_t03 * s8_t07;
-        let s18_t055 = 508891177.140193 * s9_t03 * s9_t07;
-        let s18_t056 = 152.587890625 * s18_t007 - 76.2939453125 * s18_t002;
-        let s18_t057 = s18_t053 + s18_t054 + s18_t055;
-        let s18_t058 = s18_t048 + (s18_t044 + s18_t046);
-        let s18_t059 = 0.004373879636781896 * s9_t04 * s9_t04
-            + (7.056480766254612e-5 * s7_t04 * s7_t04
-                + 0.0022222222222222222 * s8_t04 * s8_t04);
-        let s18_t060 = 14648.4375 * s2_t0 - 29296.875 * s2_t1;
-        let s18_t061 = s2_t0 - s18_t008;
-        let s18_t062 = 38146.97265625 * (s18_t007 - s18_t012)
-            - 9536.7431640625 * s18_t002;
-        let s18_t063 = s18_t009 - s1_t4 * s1_t4 * s1_t4 * s1_t4;
-        let s18_t064 = 0.6948475927518145 * s18_t045
-            - 2.7793903710072585 * s7_t06 * s7_t06 - 33908.42013888889 * s8_t06 * s8_t06
-            - 661889.5817207396 * s9_t06 * s9_t06 + 8477.105034722223 * s18_t047
-            + 165472.3954301849 * s18_t049;
-        let s18_t065 = s18_t043 + 488281.25 * s18_t013;
-        let s18_t066 = dx * s18_t065;
-        let s18_t067 = s2_t0 * 234.375 * s18_t000
-            + s4_t00 * (488281.25 * s18_t011 + s18_t066) - 0.03;
-        let s18_t068 = s18_t017 * s18_t057 + s18_t062;
-        let s18_t069 = (2.44140625 * s2_t0 - 0.6103515625 * s18_t002)
-            - 4.8828125 * s2_t1;
-        let s18_t070 = (-0.0035011350565679043 * s18_t018 - 2.170138888888889 * s18_t019)
-            - 13.451359976054535 * s18_t020;
-        let s18_t071 = s18_t043 + 488281.25 * s18_t014;
-        let s18_t072 = -488281.25 * s18_t011 - s18_t066;
-        let s18_t073 = (s18_t070 - 39.0625 * s18_t009)
-            + ((0.014004540226271617 * s7_t04 * s7_t06
-                + 8.680555555555555 * s8_t04 * s8_t06)
-                + (53.80543990421814 * s9_t04 * s9_t06 + 78.125 * s18_t035));
-        let s18_t074 = s4_t00 * s3_t00;
-        let s18_t075 = 61035156.25 * s3_t00 * s18_t030 - 122070312.5 * s18_t007;
-        let s18_t076 = 915527.34375 * s18_t002;
-        let s18_t077 = bi_tip_fbx * s18_t029;
-        let s18_t078 = bi_tip_fbz * 122070312.5 * s2_t1;
-        let s18_t079 = s18_t001 * bi_tip_fbx;
-        let s18_t080 = s18_t003 * bi_tip_fby;
-        let s18_t081 = -61035156.25 * bi_tip_fbz * s18_t030;
-        let s18_t082 = s1_t6 * bi_tip_nz;
-        let s18_t083 = 22.36716939582 * s7_t06 * bi_knuckle_m1_fbz
-            + (10915.13283060418 * s9_t06 * bi_knuckle_m3_fbz
-                + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
-        let s18_t084 = bi_knuckle_m1_fbx * s18_t032
-            + (bi_knuckle_m3_fbx * s18_t034 + bi_knuckle_m2_fbx * s18_t033);
-        let s18_t085 = bi_knuckle_m1_fby * s18_t032
-            + (bi_knuckle_m3_fby * s18_t034 + bi_knuckle_m2_fby * s18_t033);
-        let s18_t086 = s18_t001 * s18_t031 * s18_t074
+        let s7_t000 = s0_t0 + s0_t1;
+        let s7_t001 = dx * dx * dx;
+        let s7_t002 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t003 = dy * dy * dy;
+        let s7_t004 = dy * dy * dy * dy;
+        let s7_t005 = dx * dx * dx * dx;
+        let s7_t006 = s0_t0 * s0_t1;
+        let s7_t007 = s1_t0 * s1_t1;
+        let s7_t008 = s0_t4 * s0_t4;
+        let s7_t009 = s1_t0 * s7_t008;
+        let s7_t010 = s0_t3 * s0_t3 * s0_t3;
+        let s7_t011 = s7_t001 * s7_t002;
+        let s7_t012 = s1_t1 * s1_t1;
+        let s7_t013 = s0_t1 * s7_t002;
+        let s7_t014 = s0_t0 * s7_t002;
+        let s7_t015 = s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t016 = s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t017 = s3_t00 * s3_t00;
+        let s7_t018 = s4_t02 * s4_t02 * s4_t02 * s4_t02;
+        let s7_t019 = s5_t02 * s5_t02 * s5_t02 * s5_t02;
+        let s7_t020 = s6_t02 * s6_t02 * s6_t02 * s6_t02;
+        let s7_t021 = s4_t02 * s4_t05;
+        let s7_t022 = -78.77553877277789 * s7_t021;
+        let s7_t023 = s5_t02 * s5_t05;
+        let s7_t024 = -30517.578125 * s7_t023;
+        let s7_t025 = s6_t02 * s6_t05;
+        let s7_t026 = -302655.5994612272 * s7_t025;
+        let s7_t027 = -488281.25 * s7_t002;
+        let s7_t028 = -488281.25 * s0_t3;
+        let s7_t029 = 3814697265.625 * s7_t010;
+        let s7_t030 = s0_t3 * s0_t4;
+        let s7_t031 = dy * s7_t029;
+        let s7_t032 = -0.7938540862036443 * s4_t03;
+        let s7_t033 = -15.625 * s5_t03;
+        let s7_t034 = -49.206145913796355 * s6_t03;
+        let s7_t035 = s0_t4 * s1_t1;
+        let s7_t036 = -3814697265.625 * s2_t00 * s7_t010;
+        let s7_t037 = 488281.25 * (s7_t002 + s2_t03) - 1953125.0 * s7_t035;
+        let s7_t038 = 302655.5994612272 * s7_t025;
+        let s7_t039 = 30517.578125 * s7_t023;
+        let s7_t040 = 78.77553877277789 * s7_t021;
+        let s7_t041 = s7_t027 + 1953125.0 * s7_t035;
+        let s7_t042 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
+        let s7_t043 = 125.0 * s7_t008 - 62.5 * s1_t0;
+        let s7_t044 = 0.0035011350565679043 * s7_t018;
+        let s7_t045 = s4_t05 * s4_t02 * s4_t02 * s4_t02;
+        let s7_t046 = 2.170138888888889 * s7_t019;
+        let s7_t047 = s5_t05 * s5_t02 * s5_t02 * s5_t02;
+        let s7_t048 = 13.451359976054535 * s7_t020;
+        let s7_t049 = s6_t05 * s6_t02 * s6_t02 * s6_t02;
+        let s7_t050 = s7_t004 + s7_t005;
+        let s7_t051 = s3_t00
+            * (0.0037278615659699973 * s4_t06 + 0.5208333333333334 * s5_t06
+                + 1.8191888051006957 * s6_t06);
+        let s7_t052 = s7_t006 * s7_t017;
+        let s7_t053 = 34.47547504967461 * s4_t03 * s4_t07;
+        let s7_t054 = 8278422.88547092 * s5_t03 * s5_t07;
+        let s7_t055 = 508891177.140193 * s6_t03 * s6_t07;
+        let s7_t056 = 152.587890625 * s7_t007 - 76.2939453125 * s7_t002;
+        let s7_t057 = s7_t053 + s7_t054 + s7_t055;
+        let s7_t058 = s7_t048 + (s7_t044 + s7_t046);
+        let s7_t059 = 0.004373879636781896 * s6_t04 * s6_t04
+            + (7.056480766254612e-5 * s4_t04 * s4_t04
+                + 0.0022222222222222222 * s5_t04 * s5_t04);
+        let s7_t060 = 14648.4375 * s1_t0 - 29296.875 * s1_t1;
+        let s7_t061 = s1_t0 - s7_t008;
+        let s7_t062 = 38146.97265625 * (s7_t007 - s7_t012) - 9536.7431640625 * s7_t002;
+        let s7_t063 = s7_t009 - s0_t4 * s0_t4 * s0_t4 * s0_t4;
+        let s7_t064 = 0.6948475927518145 * s7_t045 - 2.7793903710072585 * s4_t06 * s4_t06
+            - 33908.42013888889 * s5_t06 * s5_t06 - 661889.5817207396 * s6_t06 * s6_t06
+            + 8477.105034722223 * s7_t047 + 165472.3954301849 * s7_t049;
+        let s7_t065 = s7_t043 + 488281.25 * s7_t013;
+        let s7_t066 = dx * s7_t065;
+        let s7_t067 = s1_t0 * 234.375 * s7_t000
+            + s3_t00 * (488281.25 * s7_t011 + s7_t066) - 0.03;
+        let s7_t068 = s7_t017 * s7_t057 + s7_t062;
+        let s7_t069 = (2.44140625 * s1_t0 - 0.6103515625 * s7_t002) - 4.8828125 * s1_t1;
+        let s7_t070 = (-0.0035011350565679043 * s7_t018 - 2.170138888888889 * s7_t019)
+            - 13.451359976054535 * s7_t020;
+        let s7_t071 = s7_t043 + 488281.25 * s7_t014;
+        let s7_t072 = -488281.25 * s7_t011 - s7_t066;
+        let s7_t073 = (s7_t070 - 39.0625 * s7_t009)
+            + ((0.014004540226271617 * s4_t04 * s4_t06
+                + 8.680555555555555 * s5_t04 * s5_t06)
+                + (53.80543990421814 * s6_t04 * s6_t06 + 78.125 * s7_t035));
+        let s7_t074 = s3_t00 * s2_t00;
+        let s7_t075 = 61035156.25 * s2_t00 * s7_t030 - 122070312.5 * s7_t007;
+        let s7_t076 = 915527.34375 * s7_t002;
+        let s7_t077 = bi_tip_fbx * s7_t029;
+        let s7_t078 = bi_tip_fbz * 122070312.5 * s1_t1;
+        let s7_t079 = s7_t001 * bi_tip_fbx;
+        let s7_t080 = s7_t003 * bi_tip_fby;
+        let s7_t081 = -61035156.25 * bi_tip_fbz * s7_t030;
+        let s7_t082 = s0_t6 * bi_tip_nz;
+        let s7_t083 = 22.36716939582 * s4_t06 * bi_knuckle_m1_fbz
+            + (10915.13283060418 * s6_t06 * bi_knuckle_m3_fbz
+                + 1953.125 * s5_t06 * bi_knuckle_m2_fbz);
+        let s7_t084 = bi_knuckle_m1_fbx * s7_t032
+            + (bi_knuckle_m3_fbx * s7_t034 + bi_knuckle_m2_fbx * s7_t033);
+        let s7_t085 = bi_knuckle_m1_fby * s7_t032
+            + (bi_knuckle_m3_fby * s7_t034 + bi_knuckle_m2_fby * s7_t033);
+        let s7_t086 = s7_t001 * s7_t031 * s7_t074
             - dx
-                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t037)
-                    + s4_t00 * s18_t003 * s18_t036);
-        let s18_t087 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
-            + s1_t0 * (915527.34375 * s18_t013 - 234.375 * s18_t061)
-            + s18_t005 * s18_t076 + 0.015;
-        let s18_t088 = dx * s18_t003 * s18_t076
+                * (dy * (29296.875 * s1_t1 - 14648.4375 * s1_t0 + s3_t00 * s7_t037)
+                    + s3_t00 * s7_t003 * s7_t036);
+        let s7_t087 = s0_t4 * (s3_t00 + 3.75 * dx) - 117.1875 * s0_t1 * s1_t0
+            + s0_t0 * (915527.34375 * s7_t013 - 234.375 * s7_t061) + s7_t005 * s7_t076
+            + 0.015;
+        let s7_t088 = dx * s7_t003 * s7_t076
             - dy
-                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t4
-                    - 915527.34375 * s18_t011);
-        let s18_t089 = 0.04932296894911332 * s7_t04 * s18_t021
-            - 0.09864593789822663 * s7_t03 * s7_t06 - 271.2673611111111 * s8_t03 * s8_t06
-            - 2983.8423262843226 * s9_t03 * s9_t06
-            + 135.63368055555554 * s8_t04 * s18_t023
-            + 1491.9211631421608 * s9_t04 * s18_t025;
-        let s18_t090 = 305175.78125 * s1_t3 * s3_t00 * s18_t008
-            - 610351.5625 * s1_t4 * s18_t007 + 0.34742379637590726 * s18_t045
-            + 4238.552517361111 * s18_t047 + 82736.19771509245 * s18_t049;
-        let s18_t091 = s18_t042 + s1_t1 * s18_t075;
-        let s18_t092 = s18_t042 + s1_t0 * s18_t075;
-        let s18_t093 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t091);
-        let s18_t094 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
-        let s18_t095 = s18_t094 - s1_t1 * s18_t060
-            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t037);
-        let s18_t096 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t092);
-        let s18_t097 = s18_t094 - s1_t0 * s18_t060
-            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t037);
-        let s18_t098 = s18_t003 * s18_t027 - dy * s18_t071;
-        let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
-            + (s18_t052 * s18_t055 + 9536.7431640625 * s18_t002 * s18_t006))
-            + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
-                + (38146.97265625 * s18_t006 * s18_t012
-                    - 38146.97265625 * s18_t006 * s18_t007))
-                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t086 * s18_t086));
-        let d0_0 = 0.6103515625 * s18_t002 * s18_t004
-            + dx * s4_t00
-                * (0.00026461802873454794 * s7_t03 + 0.008333333333333333 * s8_t03
-                    + 0.01640204863793211 * s9_t03)
-            + s18_t017 * (s1_t0 * s18_t058 + s18_t059)
-            + s1_t1 * (0.6103515625 * s18_t014 - 0.00015625 * s18_t061)
-            + 0.005 * (s18_t067 * s18_t067 + s18_t087 * s18_t087 + s18_t088 * s18_t088)
+                * (dx * (117.1875 * s1_t0 - 234.375 * s7_t008) - 3.75 * s0_t4
+                    - 915527.34375 * s7_t011);
+        let s7_t089 = 0.04932296894911332 * s4_t04 * s7_t021
+            - 0.09864593789822663 * s4_t03 * s4_t06 - 271.2673611111111 * s5_t03 * s5_t06
+            - 2983.8423262843226 * s6_t03 * s6_t06
+            + 135.63368055555554 * s5_t04 * s7_t023
+            + 1491.9211631421608 * s6_t04 * s7_t025;
+        let s7_t090 = 305175.78125 * s0_t3 * s2_t00 * s7_t008
+            - 610351.5625 * s0_t4 * s7_t007 + 0.34742379637590726 * s7_t045
+            + 4238.552517361111 * s7_t047 + 82736.19771509245 * s7_t049;
+        let s7_t091 = s7_t042 + s0_t1 * s7_t075;
+        let s7_t092 = s7_t042 + s0_t0 * s7_t075;
+        let s7_t093 = -s3_t00 * (s7_t001 * s7_t075 + dx * s7_t091);
+        let s7_t094 = (62.5 * s3_t00 * s1_t0 + 1.875) + s7_t006 * s7_t029 * s7_t074;
+        let s7_t095 = s7_t094 - s0_t1 * s7_t060
+            - s3_t00 * (s7_t005 * s7_t036 + s0_t0 * s7_t037);
+        let s7_t096 = -s3_t00 * (s7_t003 * s7_t075 + dy * s7_t092);
+        let s7_t097 = s7_t094 - s0_t0 * s7_t060
+            - s3_t00 * (s7_t004 * s7_t036 + s0_t1 * s7_t037);
+        let s7_t098 = s7_t003 * s7_t027 - dy * s7_t071;
+        let s7_t099 = ((s7_t052 * s7_t053 + s7_t052 * s7_t054)
+            + (s7_t052 * s7_t055 + 9536.7431640625 * s7_t002 * s7_t006))
+            + (((s7_t017 * s7_t046 + s7_t017 * s7_t048)
+                + (38146.97265625 * s7_t006 * s7_t012
+                    - 38146.97265625 * s7_t006 * s7_t007))
+                + ((s7_t017 * s7_t044 + 0.00015625) + 0.005 * s7_t086 * s7_t086));
+        let d0_0 = 0.6103515625 * s7_t002 * s7_t004
+            + dx * s3_t00
+                * (0.00026461802873454794 * s4_t03 + 0.008333333333333333 * s5_t03
+                    + 0.01640204863793211 * s6_t03)
+            + s7_t017 * (s0_t0 * s7_t058 + s7_t059)
+            + s0_t1 * (0.6103515625 * s7_t014 - 0.00015625 * s7_t061)
+            + 0.005 * (s7_t067 * s7_t067 + s7_t087 * s7_t087 + s7_t088 * s7_t088)
             + 2.1009999999999994e-5;
-        let d0_1 = dx * s18_t051
-            - s1_t1
-                * (s2_t0
-                    * (152.587890625 * s1_t0 * s2_t1 - 0.009765625 * s1_t4 + 0.01953125)
-                    - 0.01953125 * s2_t1 - 76.2939453125 * s18_t014)
-            - s18_t004 * s18_t056
-            - s18_t017
-                * (s1_t0 * s18_t089 - 0.0004970482087959996 * s7_t03 * s7_t04
-                    - 0.06944444444444445 * s8_t03 * s8_t04
-                    - 0.24255850734675943 * s9_t03 * s9_t04)
-            + 0.005 * (s18_t086 * s18_t088 + s18_t087 * s18_t095 + s18_t067 * s18_t093)
+        let d0_1 = dx * s7_t051
+            - s0_t1
+                * (s1_t0
+                    * (152.587890625 * s0_t0 * s1_t1 - 0.009765625 * s0_t4 + 0.01953125)
+                    - 0.01953125 * s1_t1 - 76.2939453125 * s7_t014) - s7_t004 * s7_t056
+            - s7_t017
+                * (s0_t0 * s7_t089 - 0.0004970482087959996 * s4_t03 * s4_t04
+                    - 0.06944444444444445 * s5_t03 * s5_t04
+                    - 0.24255850734675943 * s6_t03 * s6_t04)
+            + 0.005 * (s7_t086 * s7_t088 + s7_t087 * s7_t095 + s7_t067 * s7_t093)
             + 1.25e-6;
-        let d0_2 = dx * s18_t003 * s18_t056
+        let d0_2 = dx * s7_t003 * s7_t056
             - dy
                 * (dx
-                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t4 - 0.01953125)
-                        + s18_t017 * s18_t089) - s18_t051 - s18_t001 * s18_t056)
-            + 0.005 * (s18_t086 * s18_t087 + s18_t088 * s18_t097 + s18_t067 * s18_t096);
-        let d0_3 = 0.625 * dx * s4_t00 * s1_t4 * s1_t4 * s1_t4
-            - 1.8783610896543038e-5 * s7_t04 - 0.00013333333333333334 * s8_t04
-            - 0.0001478830557701235 * s9_t04
-            + s1_t4
-                * (s2_t0 * 1.171875 * s18_t000
-                    + s4_t00
-                        * (2441.40625 * s18_t011
-                            + dx * (2441.40625 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
-            + 0.005 * (s18_t072 * s18_t087 + s18_t088 * s18_t098);
-        let d1_1 = 0.005 * (s18_t095 * s18_t095 + s18_t093 * s18_t093)
-            - s18_t004 * s18_t062 - s18_t017 * (s1_t0 * s18_t064 - s18_t005 * s18_t057)
-            - s1_t1 * s18_t069 + s18_t099;
-        let d1_2 = dy * s18_t001 * s18_t068
-            + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
-            + 0.005 * (s18_t093 * s18_t096 + s18_t086 * (s18_t095 + s18_t097));
-        let d1_3 = 0.005 * (s18_t072 * s18_t095 + s18_t086 * s18_t098)
-            - s4_t00 * (s18_t001 * s18_t090 + dx * (s18_t073 + s1_t1 * s18_t090));
-        let d2_2 = s18_t099 - s18_t005 * s18_t062
-            - s18_t017 * (s1_t1 * s18_t064 - s18_t004 * s18_t057) - s1_t0 * s18_t069
-            + 0.005 * (s18_t097 * s18_t097 + s18_t096 * s18_t096);
-        let d2_3 = 0.005 * (s18_t072 * s18_t086 + s18_t097 * s18_t098)
-            - s4_t00 * (s18_t003 * s18_t090 + dy * (s18_t073 + s1_t0 * s18_t090));
-        let d3_3 = s18_t008 * (s18_t002 * 610351.5625 * s18_t050 + 0.005)
-            + s18_t016 * 1192092895.5078125
-                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
-            - s18_t015 * 305175.78125 * s18_t050
-            + s1_t0
-                * (3576278686.5234375 * s18_t004 * s18_t016 + 19.53125 * s18_t002
-                    + s1_t1
-                        * (1220703.125 * s18_t002 * s18_t008 - 610351.5625 * s18_t015)
-                    + s18_t058 - 78.125 * s18_t063)
-            - s1_t1
-                * (78.125 * s18_t063 - 3576278686.5234375 * s18_t005 * s18_t016
-                    - 19.53125 * s18_t002 + s18_t070);
+                    * (0.01953125 * s1_t1 + s1_t0 * (0.009765625 * s0_t4 - 0.01953125)
+                        + s7_t017 * s7_t089) - s7_t051 - s7_t001 * s7_t056)
+            + 0.005 * (s7_t086 * s7_t087 + s7_t088 * s7_t097 + s7_t067 * s7_t096);
+        let d0_3 = 0.625 * dx * s3_t00 * s0_t4 * s0_t4 * s0_t4
+            - 1.8783610896543038e-5 * s4_t04 - 0.00013333333333333334 * s5_t04
+            - 0.0001478830557701235 * s6_t04
+            + s0_t4
+                * (s1_t0 * 1.171875 * s7_t000
+                    + s3_t00
+                        * (2441.40625 * s7_t011
+                            + dx * (2441.40625 * s7_t013 - 0.3125 * s1_t0)) - 0.00015)
+            + 0.005 * (s7_t072 * s7_t087 + s7_t088 * s7_t098);
+        let d1_1 = 0.005 * (s7_t095 * s7_t095 + s7_t093 * s7_t093) - s7_t004 * s7_t062
+            - s7_t017 * (s0_t0 * s7_t064 - s7_t005 * s7_t057) - s0_t1 * s7_t069
+            + s7_t099;
+        let d1_2 = dy * s7_t001 * s7_t068
+            + dx * (s7_t003 * s7_t068 + dy * (s7_t069 - s7_t017 * s7_t064))
+            + 0.005 * (s7_t093 * s7_t096 + s7_t086 * (s7_t095 + s7_t097));
+        let d1_3 = 0.005 * (s7_t072 * s7_t095 + s7_t086 * s7_t098)
+            - s3_t00 * (s7_t001 * s7_t090 + dx * (s7_t073 + s0_t1 * s7_t090));
+        let d2_2 = s7_t099 - s7_t005 * s7_t062
+            - s7_t017 * (s0_t1 * s7_t064 - s7_t004 * s7_t057) - s0_t0 * s7_t069
+            + 0.005 * (s7_t097 * s7_t097 + s7_t096 * s7_t096);
+        let d2_3 = 0.005 * (s7_t072 * s7_t086 + s7_t097 * s7_t098)
+            - s3_t00 * (s7_t003 * s7_t090 + dy * (s7_t073 + s0_t0 * s7_t090));
+        let d3_3 = s7_t008 * (s7_t002 * 610351.5625 * s7_t050 + 0.005)
+            + s7_t016 * 1192092895.5078125
+                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s7_t059
+            - s7_t015 * 305175.78125 * s7_t050
+            + s0_t0
+                * (3576278686.5234375 * s7_t004 * s7_t016 + 19.53125 * s7_t002
+                    + s0_t1 * (1220703.125 * s7_t002 * s7_t008 - 610351.5625 * s7_t015)
+                    + s7_t058 - 78.125 * s7_t063)
+            - s0_t1
+                * (78.125 * s7_t063 - 3576278686.5234375 * s7_t005 * s7_t016
+                    - 19.53125 * s7_t002 + s7_t070);
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
-        let b1 = dx_tau - 0.0001 * dx_d - 50.0 * dx / s4_t00
-            - (125.0 - s1_t1 * s2_t2) * bi_soft_ny
-            + dy * (dx * s2_t2 * bi_soft_nx + s18_t082)
-            + s4_t00
-                * (s18_t084 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t078)
-                    - s1_t0
-                        * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
-                            + bi_knuckle_m1_fbx * s18_t022
+        let b1 = dx_tau - 0.0001 * dx_d - 50.0 * dx / s3_t00
+            - (125.0 - s0_t1 * s1_t2) * bi_soft_ny
+            + dy * (dx * s1_t2 * bi_soft_nx + s7_t082)
+            + s3_t00
+                * (s7_t084 - s1_t0 * (62.5 * bi_tip_fbx + s7_t001 * s7_t078)
+                    - s0_t0
+                        * (bi_knuckle_m3_fbx * s7_t026 + bi_knuckle_m2_fbx * s7_t024
+                            + bi_knuckle_m1_fbx * s7_t022
                             + bi_tip_fbx
-                                * (s3_t00 * (s18_t028 + s1_t1 * s18_t029) + s18_t041))
-                    - s3_t00
-                        * (s18_t005 * s18_t077
-                            + s18_t001 * (s18_t081 + bi_tip_fby * s18_t031))
+                                * (s2_t00 * (s7_t028 + s0_t1 * s7_t029) + s7_t041))
+                    - s2_t00
+                        * (s7_t005 * s7_t077
+                            + s7_t001 * (s7_t081 + bi_tip_fby * s7_t031))
                     + dx
-                        * (s18_t036 * s18_t080
+                        * (s7_t036 * s7_t080
                             + dy
-                                * (bi_knuckle_m3_fby * s18_t038
-                                    + bi_knuckle_m2_fby * s18_t039
-                                    + bi_knuckle_m1_fby * s18_t040 + bi_tip_fby * s18_t037)
-                            + s18_t083 + bi_tip_fbz * s18_t091));
-        let b2 = dy_tau - 0.0001 * dy_d - 50.0 * dy / s4_t00 + s3_t04 * bi_soft_nx
-            - dx * (dy * s2_t2 * bi_soft_ny + s18_t082)
-            + s4_t00
-                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t078)
-                    - s1_t1
-                        * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
-                            + bi_knuckle_m1_fby * s18_t022
+                                * (bi_knuckle_m3_fby * s7_t038 + bi_knuckle_m2_fby * s7_t039
+                                    + bi_knuckle_m1_fby * s7_t040 + bi_tip_fby * s7_t037)
+                            + s7_t083 + bi_tip_fbz * s7_t091));
+        let b2 = dy_tau - 0.0001 * dy_d - 50.0 * dy / s3_t00 + s2_t04 * bi_soft_nx
+            - dx * (dy * s1_t2 * bi_soft_ny + s7_t082)
+            + s3_t00
+                * (s7_t085 - s1_t0 * (62.5 * bi_tip_fby + s7_t003 * s7_t078)
+                    - s0_t1
+                        * (bi_knuckle_m3_fby * s7_t026 + bi_knuckle_m2_fby * s7_t024
+                            + bi_knuckle_m1_fby * s7_t022
                             + bi_tip_fby
-                                * (s3_t00 * (s18_t028 + s1_t0 * s18_t029) + s18_t041))
-                    - s3_t00
-                        * (s18_t003 * (dx * s18_t077 + s18_t081)
-                            + s18_t004 * bi_tip_fby * s18_t029)
+                                * (s2_t00 * (s7_t028 + s0_t0 * s7_t029) + s7_t041))
+                    - s2_t00
+                        * (s7_t003 * (dx * s7_t077 + s7_t081)
+                            + s7_t004 * bi_tip_fby * s7_t029)
                     + dy
-                        * (s18_t036 * s18_t079
+                        * (s7_t036 * s7_t079
                             + dx
-                                * (bi_knuckle_m3_fbx * s18_t038
-                                    + bi_knuckle_m2_fbx * s18_t039
-                                    + bi_knuckle_m1_fbx * s18_t040 + bi_tip_fbx * s18_t037)
-                            + s18_t083 + bi_tip_fbz * s18_t092));
-        let b3 = dl_tau - 0.0001 * dl_d - s1_t4 * bi_tip_fbz
-            - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbz
-            - 0.5 * s8_t04 * bi_knuckle_m2_fbz
-            - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
-            + 25.0 * s18_t000 / (s4_t00 * s4_t00)
-            + s18_t002 * 488281.25 * (s18_t079 + s18_t080)
-            + dx * (s18_t084 + bi_tip_fbx * s18_t065)
-            + dy * (s18_t085 + bi_tip_fby * s18_t071);
+                                * (bi_knuckle_m3_fbx * s7_t038 + bi_knuckle_m2_fbx * s7_t039
+                                    + bi_knuckle_m1_fbx * s7_t040 + bi_tip_fbx * s7_t037)
+                            + s7_t083 + bi_tip_fbz * s7_t092));
+        let b3 = dl_tau - 0.0001 * dl_d - s0_t4 * bi_tip_fbz
+            - 0.1127016653792583 * s4_t04 * bi_knuckle_m1_fbz
+            - 0.5 * s5_t04 * bi_knuckle_m2_fbz
+            - 0.8872983346207417 * s6_t04 * bi_knuckle_m3_fbz - 200.0 * dl
+            + 25.0 * s7_t000 / (s3_t00 * s3_t00)
+            + s7_t002 * 488281.25 * (s7_t079 + s7_t080)
+            + dx * (s7_t084 + bi_tip_fbx * s7_t065)
+            + dy * (s7_t085 + bi_tip_fby * s7_t071);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -3999,46 +3984,46 @@ pub mod f64 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
         let p_knuckle_az = -0.03 * q1_d;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let p_soft_r00 = s1_t8 + 1.0;
-        let p_soft_r01 = dx * dy * s1_t6;
-        let p_soft_r02 = dx * s1_t5;
-        let p_soft_r11 = s1_t7;
-        let p_soft_r12 = dy * s1_t5;
-        let p_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let p_soft_dwx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let p_soft_r00 = s0_t8 + 1.0;
+        let p_soft_r01 = dx * dy * s0_t6;
+        let p_soft_r02 = dx * s0_t5;
+        let p_soft_r11 = s0_t7;
+        let p_soft_r12 = dy * s0_t5;
+        let p_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 1953125.0 * s1_t1 - 976562.5 * s1_t0;
+        let s1_t3 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let p_soft_dwx = (s0_t0 * s1_t3 - 125.0) * dy_d + dx * dy * s1_t2 * dx_d
             + q1_d * p_soft_r01;
-        let p_soft_dwy = q1_d * p_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let p_soft_dwz = q1_d * p_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
-        let s3_t0 = dl + 0.06;
-        let s3_t1 = sphj1(62.5 * s1_t2);
-        let s3_t2 = dx * dy;
-        let s3_t3 = 62.5 * s2_t0;
-        let s3_t4 = -15625.0 * s2_t1;
-        let s3_t5 = s3_t3 * dl_d;
-        let p_soft_ux = dx * s3_t5
-            + s3_t0
-                * (s1_t4 * q1_d + s3_t3 * dx_d
-                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t0 * dx_d - s3_t2 * dy_d));
-        let p_soft_uy = dy * s3_t5
-            + s3_t0
-                * (s3_t3 * dy_d
-                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t1 * dy_d - s3_t2 * dx_d));
-        let p_soft_uz = s1_t4 * dl_d + p_knuckle_az
-            + s3_t0 * (dy * s3_t4 * dy_d + dx * (s3_t4 * dx_d - 62.5 * s2_t0 * q1_d));
+        let p_soft_dwy = q1_d * p_soft_r11 + (s0_t1 * s1_t2 + 125.0) * dx_d
+            + dx * dy * s1_t3 * dy_d;
+        let p_soft_dwz = q1_d * p_soft_r12 + s1_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t0 = dl + 0.06;
+        let s2_t1 = sphj1(62.5 * s0_t2);
+        let s2_t2 = dx * dy;
+        let s2_t3 = 62.5 * s1_t0;
+        let s2_t4 = -15625.0 * s1_t1;
+        let s2_t5 = s2_t3 * dl_d;
+        let p_soft_ux = dx * s2_t5
+            + s2_t0
+                * (s0_t4 * q1_d + s2_t3 * dx_d
+                    + s0_t3 * s2_t1 * 488281.25 * (-s0_t0 * dx_d - s2_t2 * dy_d));
+        let p_soft_uy = dy * s2_t5
+            + s2_t0
+                * (s2_t3 * dy_d
+                    + s0_t3 * s2_t1 * 488281.25 * (-s0_t1 * dy_d - s2_t2 * dx_d));
+        let p_soft_uz = s0_t4 * dl_d + p_knuckle_az
+            + s2_t0 * (dy * s2_t4 * dy_d + dx * (s2_t4 * dx_d - 62.5 * s1_t0 * q1_d));
         let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r01 * p_soft_uy
             - p_soft_r02 * p_soft_uz;
         let p_soft_ay = p_soft_r01 * p_soft_ux + p_soft_r11 * p_soft_uy
@@ -4047,74 +4032,74 @@ pub mod f64 {
             + p_soft_r22 * p_soft_uz;
         let p_tip_ux = p_soft_ax + 0.015 * p_soft_dwy;
         let p_tip_uy = p_soft_ay - 0.015 * p_soft_dwx;
-        let s6_t00 = 14.087708172407288 * s1_t2;
-        let s6_t01 = 7.043854086203644 * s1_t2;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = s6_t02 * s6_t02;
-        let s6_t04 = sphj0(s6_t00);
-        let s6_t05 = sphj1(s6_t01);
-        let s6_t06 = sphj1(s6_t00);
-        let s6_t07 = 0.1127016653792583 * s6_t04;
-        let s6_t08 = 0.7938540862036443 * s6_t03;
-        let s6_t09 = -22.36716939582 * s6_t06;
-        let s6_t10 = dl_d * s6_t08;
-        let p_knuckle_m1_ux = dx * s6_t10
-            + s3_t0
-                * (s6_t02 * s6_t05 * 78.77553877277789 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + dx_d * s6_t08 + s6_t07 * q1_d);
-        let p_knuckle_m1_uy = dy * s6_t10
-            + s3_t0
-                * (s6_t02 * s6_t05 * 78.77553877277789 * (-s1_t1 * dy_d - s3_t2 * dx_d)
-                    + dy_d * s6_t08);
-        let p_knuckle_m1_uz = p_knuckle_az + s6_t07 * dl_d
-            + s3_t0
-                * (dy * dy_d * s6_t09
-                    + dx * (dx_d * s6_t09 - 0.7938540862036443 * s6_t03 * q1_d));
-        let s7_t00 = 62.5 * s1_t2;
-        let s7_t01 = 31.25 * s1_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = sphj1(s7_t00);
-        let s7_t07 = 0.5 * s7_t04;
-        let s7_t08 = 15.625 * s7_t03;
-        let s7_t09 = -1953.125 * s7_t06;
-        let s7_t10 = dl_d * s7_t08;
-        let p_knuckle_m2_ux = dx * s7_t10
-            + s3_t0
-                * (s7_t02 * s7_t05 * 30517.578125 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + dx_d * s7_t08 + s7_t07 * q1_d);
-        let p_knuckle_m2_uy = dy * s7_t10
-            + s3_t0
-                * (s7_t02 * s7_t05 * 30517.578125 * (-s1_t1 * dy_d - s3_t2 * dx_d)
-                    + dy_d * s7_t08);
-        let p_knuckle_m2_uz = p_knuckle_az + s7_t07 * dl_d
-            + s3_t0
-                * (dy * dy_d * s7_t09 + dx * (dx_d * s7_t09 - 15.625 * s7_t03 * q1_d));
-        let s8_t00 = 110.91229182759271 * s1_t2;
-        let s8_t01 = 55.456145913796355 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = 0.8872983346207417 * s8_t04;
-        let s8_t08 = 49.206145913796355 * s8_t03;
-        let s8_t09 = -10915.13283060418 * s8_t06;
-        let s8_t10 = dl_d * s8_t08;
-        let p_knuckle_m3_ux = dx * s8_t10
-            + s3_t0
-                * (s8_t02 * s8_t05 * 302655.5994612272 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + dx_d * s8_t08 + s8_t07 * q1_d);
-        let p_knuckle_m3_uy = dy * s8_t10
-            + s3_t0
-                * (s8_t02 * s8_t05 * 302655.5994612272 * (-s1_t1 * dy_d - s3_t2 * dx_d)
-                    + dy_d * s8_t08);
-        let p_knuckle_m3_uz = p_knuckle_az + s8_t07 * dl_d
-            + s3_t0
-                * (dy * dy_d * s8_t09
-                    + dx * (dx_d * s8_t09 - 49.206145913796355 * s8_t03 * q1_d));
+        let s3_t00 = 14.087708172407288 * s0_t2;
+        let s3_t01 = 7.043854086203644 * s0_t2;
+        let s3_t02 = sphj0(s3_t01);
+        let s3_t03 = s3_t02 * s3_t02;
+        let s3_t04 = sphj0(s3_t00);
+        let s3_t05 = sphj1(s3_t01);
+        let s3_t06 = sphj1(s3_t00);
+        let s3_t07 = 0.1127016653792583 * s3_t04;
+        let s3_t08 = 0.7938540862036443 * s3_t03;
+        let s3_t09 = -22.36716939582 * s3_t06;
+        let s3_t10 = dl_d * s3_t08;
+        let p_knuckle_m1_ux = dx * s3_t10
+            + s2_t0
+                * (s3_t02 * s3_t05 * 78.77553877277789 * (-s0_t0 * dx_d - s2_t2 * dy_d)
+                    + dx_d * s3_t08 + s3_t07 * q1_d);
+        let p_knuckle_m1_uy = dy * s3_t10
+            + s2_t0
+                * (s3_t02 * s3_t05 * 78.77553877277789 * (-s0_t1 * dy_d - s2_t2 * dx_d)
+                    + dy_d * s3_t08);
+        let p_knuckle_m1_uz = p_knuckle_az + s3_t07 * dl_d
+            + s2_t0
+                * (dy * dy_d * s3_t09
+                    + dx * (dx_d * s3_t09 - 0.7938540862036443 * s3_t03 * q1_d));
+        let s4_t00 = 62.5 * s0_t2;
+        let s4_t01 = 31.25 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = s4_t02 * s4_t02;
+        let s4_t04 = sphj0(s4_t00);
+        let s4_t05 = sphj1(s4_t01);
+        let s4_t06 = sphj1(s4_t00);
+        let s4_t07 = 0.5 * s4_t04;
+        let s4_t08 = 15.625 * s4_t03;
+        let s4_t09 = -1953.125 * s4_t06;
+        let s4_t10 = dl_d * s4_t08;
+        let p_knuckle_m2_ux = dx * s4_t10
+            + s2_t0
+                * (s4_t02 * s4_t05 * 30517.578125 * (-s0_t0 * dx_d - s2_t2 * dy_d)
+                    + dx_d * s4_t08 + s4_t07 * q1_d);
+        let p_knuckle_m2_uy = dy * s4_t10
+            + s2_t0
+                * (s4_t02 * s4_t05 * 30517.578125 * (-s0_t1 * dy_d - s2_t2 * dx_d)
+                    + dy_d * s4_t08);
+        let p_knuckle_m2_uz = p_knuckle_az + s4_t07 * dl_d
+            + s2_t0
+                * (dy * dy_d * s4_t09 + dx * (dx_d * s4_t09 - 15.625 * s4_t03 * q1_d));
+        let s5_t00 = 110.91229182759271 * s0_t2;
+        let s5_t01 = 55.456145913796355 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = 0.8872983346207417 * s5_t04;
+        let s5_t08 = 49.206145913796355 * s5_t03;
+        let s5_t09 = -10915.13283060418 * s5_t06;
+        let s5_t10 = dl_d * s5_t08;
+        let p_knuckle_m3_ux = dx * s5_t10
+            + s2_t0
+                * (s5_t02 * s5_t05 * 302655.5994612272 * (-s0_t0 * dx_d - s2_t2 * dy_d)
+                    + dx_d * s5_t08 + s5_t07 * q1_d);
+        let p_knuckle_m3_uy = dy * s5_t10
+            + s2_t0
+                * (s5_t02 * s5_t05 * 302655.5994612272 * (-s0_t1 * dy_d - s2_t2 * dx_d)
+                    + dy_d * s5_t08);
+        let p_knuckle_m3_uz = p_knuckle_az + s5_t07 * dl_d
+            + s2_t0
+                * (dy * dy_d * s5_t09
+                    + dx * (dx_d * s5_t09 - 49.206145913796355 * s5_t03 * q1_d));
         let p_knuckle_m3_fx = 0.005555555555555552 * p_knuckle_m3_ux;
         let p_knuckle_m3_fy = 0.005555555555555552 * p_knuckle_m3_uy;
         let p_knuckle_m3_fz = 0.005555555555555552 * p_knuckle_m3_uz;
@@ -4140,93 +4125,90 @@ pub mod f64 {
             + p_knuckle_m2_fz + p_knuckle_m1_fz;
         let p_knuckle_ny = p_soft_r11 * p_soft_ny - 6e-6 * q1_d + p_soft_r12 * p_tip_nz
             - 0.00015 * p_knuckle_az + p_soft_r01 * p_soft_nx
-            + s3_t0
-                * (s1_t4 * p_soft_rfx + 0.8872983346207417 * s8_t04 * p_knuckle_m3_fx
-                    + 0.5 * s7_t04 * p_knuckle_m2_fx
-                    + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fx
+            + s2_t0
+                * (s0_t4 * p_soft_rfx + 0.8872983346207417 * s5_t04 * p_knuckle_m3_fx
+                    + 0.5 * s4_t04 * p_knuckle_m2_fx
+                    + 0.1127016653792583 * s3_t04 * p_knuckle_m1_fx
                     + dx
-                        * (-62.5 * s2_t0 * p_soft_rfz
-                            - 49.206145913796355 * s8_t03 * p_knuckle_m3_fz
-                            - 15.625 * s7_t03 * p_knuckle_m2_fz
-                            - 0.7938540862036443 * s6_t03 * p_knuckle_m1_fz));
+                        * (-62.5 * s1_t0 * p_soft_rfz
+                            - 49.206145913796355 * s5_t03 * p_knuckle_m3_fz
+                            - 15.625 * s4_t03 * p_knuckle_m2_fz
+                            - 0.7938540862036443 * s3_t03 * p_knuckle_m1_fz));
         // outputs
-        let s16_t00 = 7812.5 * s2_t0;
-        let s16_t01 = dx * dx * dx;
-        let s16_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s16_t03 = dy * dy * dy;
-        let s16_t04 = -78.77553877277789 * s6_t02 * s6_t05;
-        let s16_t05 = -30517.578125 * s7_t02 * s7_t05;
-        let s16_t06 = -302655.5994612272 * s8_t02 * s8_t05;
-        let s16_t07 = -488281.25 * s16_t02;
-        let s16_t08 = 122070312.5 * s2_t1;
-        let s16_t09 = s3_t4 + s1_t4 * s16_t00;
-        let s16_t10 = 1953125.0 * s1_t4 * s2_t1;
-        let s16_t11 = s16_t10 + 488281.25 * (-s1_t3 * s3_t1 - s16_t02);
-        let s16_t12 = -488281.25 * s1_t3;
-        let s16_t13 = 3814697265.625 * s1_t3 * s1_t3 * s1_t3;
-        let s16_t14 = -61035156.25 * s1_t3 * s1_t4;
-        let s16_t15 = s2_t0 * s16_t08 + s3_t1 * s16_t14;
-        let s16_t16 = s16_t07 + s16_t10;
-        let s16_t17 = s3_t3 - 125.0 * s1_t4 * s1_t4;
-        let s16_t18 = p_tip_fy * s16_t13;
-        let s16_t19 = p_tip_fx * s16_t13;
-        let s16_t20 = p_tip_fz * s16_t14;
-        let s16_t21 = p_tip_fz * s16_t08;
-        let s16_t22 = p_knuckle_m1_fy * s16_t04
-            + (p_knuckle_m3_fy * s16_t06 + p_knuckle_m2_fy * s16_t05);
-        let s16_t23 = (-10915.13283060418 * s8_t06 * p_knuckle_m3_fz
-            - 1953.125 * s7_t06 * p_knuckle_m2_fz)
-            - 22.36716939582 * s6_t06 * p_knuckle_m1_fz;
-        let s16_t24 = p_knuckle_m1_fx * s16_t04
-            + (p_knuckle_m3_fx * s16_t06 + p_knuckle_m2_fx * s16_t05);
-        let s16_t25 = s6_t08 * p_knuckle_m1_fx
-            + (s8_t08 * p_knuckle_m3_fx + s7_t08 * p_knuckle_m2_fx);
-        let s16_t26 = s6_t08 * p_knuckle_m1_fy
-            + (s8_t08 * p_knuckle_m3_fy + s7_t08 * p_knuckle_m2_fy);
+        let s6_t00 = 7812.5 * s1_t0;
+        let s6_t01 = dx * dx * dx;
+        let s6_t02 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s6_t03 = dy * dy * dy;
+        let s6_t04 = -78.77553877277789 * s3_t02 * s3_t05;
+        let s6_t05 = -30517.578125 * s4_t02 * s4_t05;
+        let s6_t06 = -302655.5994612272 * s5_t02 * s5_t05;
+        let s6_t07 = -488281.25 * s6_t02;
+        let s6_t08 = 122070312.5 * s1_t1;
+        let s6_t09 = s2_t4 + s0_t4 * s6_t00;
+        let s6_t10 = 1953125.0 * s0_t4 * s1_t1;
+        let s6_t11 = s6_t10 + 488281.25 * (-s0_t3 * s2_t1 - s6_t02);
+        let s6_t12 = -488281.25 * s0_t3;
+        let s6_t13 = 3814697265.625 * s0_t3 * s0_t3 * s0_t3;
+        let s6_t14 = -61035156.25 * s0_t3 * s0_t4;
+        let s6_t15 = s1_t0 * s6_t08 + s2_t1 * s6_t14;
+        let s6_t16 = s6_t07 + s6_t10;
+        let s6_t17 = s2_t3 - 125.0 * s0_t4 * s0_t4;
+        let s6_t18 = p_tip_fy * s6_t13;
+        let s6_t19 = p_tip_fx * s6_t13;
+        let s6_t20 = p_tip_fz * s6_t14;
+        let s6_t21 = p_tip_fz * s6_t08;
+        let s6_t22 = p_knuckle_m1_fy * s6_t04
+            + (p_knuckle_m3_fy * s6_t06 + p_knuckle_m2_fy * s6_t05);
+        let s6_t23 = (-10915.13283060418 * s5_t06 * p_knuckle_m3_fz
+            - 1953.125 * s4_t06 * p_knuckle_m2_fz)
+            - 22.36716939582 * s3_t06 * p_knuckle_m1_fz;
+        let s6_t24 = p_knuckle_m1_fx * s6_t04
+            + (p_knuckle_m3_fx * s6_t06 + p_knuckle_m2_fx * s6_t05);
+        let s6_t25 = s3_t08 * p_knuckle_m1_fx
+            + (s5_t08 * p_knuckle_m3_fx + s4_t08 * p_knuckle_m2_fx);
+        let s6_t26 = s3_t08 * p_knuckle_m1_fy
+            + (s5_t08 * p_knuckle_m3_fy + s4_t08 * p_knuckle_m2_fy);
         0.5
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
-                    * ((s1_t1 * s2_t2 + 125.0) * p_soft_ny
-                        + dy * (dx * s2_t2 * p_soft_nx + s16_t00 * p_tip_nz)
-                        + s3_t0
-                            * (s3_t1
-                                * (dx * dx * dx * dx * s16_t19
-                                    + s16_t01 * (dy * s16_t18 + s16_t20))
-                                + s2_t0 * (62.5 * p_tip_fx + s16_t01 * s16_t21)
+                    * ((s0_t1 * s1_t2 + 125.0) * p_soft_ny
+                        + dy * (dx * s1_t2 * p_soft_nx + s6_t00 * p_tip_nz)
+                        + s2_t0
+                            * (s2_t1
+                                * (dx * dx * dx * dx * s6_t19
+                                    + s6_t01 * (dy * s6_t18 + s6_t20))
+                                + s1_t0 * (62.5 * p_tip_fx + s6_t01 * s6_t21)
                                 + dx
-                                    * (s3_t1 * s16_t03 * s16_t18
-                                        + dy * (p_tip_fy * s16_t11 + s16_t22)
-                                        + p_tip_fz * (s16_t09 + s1_t1 * s16_t15) + s16_t23)
-                                + s1_t0
-                                    * (p_tip_fx
-                                        * (s3_t1 * (s16_t12 + s1_t1 * s16_t13) + s16_t16) + s16_t24)
-                                + s16_t25))
+                                    * (s2_t1 * s6_t03 * s6_t18
+                                        + dy * (p_tip_fy * s6_t11 + s6_t22)
+                                        + p_tip_fz * (s6_t09 + s0_t1 * s6_t15) + s6_t23)
+                                + s0_t0
+                                    * (p_tip_fx * (s2_t1 * (s6_t12 + s0_t1 * s6_t13) + s6_t16)
+                                        + s6_t24) + s6_t25))
                 + dy_d
-                    * (dx * (dy * s2_t3 * p_soft_ny - 7812.5 * s2_t0 * p_tip_nz)
-                        + (s1_t0 * s2_t3 - 125.0) * p_soft_nx
-                        + s3_t0
-                            * (s3_t1
-                                * (dy * dy * dy * dy * s16_t18
-                                    + s16_t03 * (s16_t20 + dx * s16_t19))
-                                + s2_t0 * (62.5 * p_tip_fy + s16_t03 * s16_t21)
+                    * (dx * (dy * s1_t3 * p_soft_ny - 7812.5 * s1_t0 * p_tip_nz)
+                        + (s0_t0 * s1_t3 - 125.0) * p_soft_nx
+                        + s2_t0
+                            * (s2_t1
+                                * (dy * dy * dy * dy * s6_t18
+                                    + s6_t03 * (s6_t20 + dx * s6_t19))
+                                + s1_t0 * (62.5 * p_tip_fy + s6_t03 * s6_t21)
                                 + dy
-                                    * (s3_t1 * s16_t01 * s16_t19 + s16_t23
-                                        + dx * (p_tip_fx * s16_t11 + s16_t24)
-                                        + p_tip_fz * (s16_t09 + s1_t0 * s16_t15))
-                                + s1_t1
-                                    * (s16_t22
-                                        + p_tip_fy
-                                            * (s3_t1 * (s16_t12 + s1_t0 * s16_t13) + s16_t16))
-                                + s16_t26))
+                                    * (s2_t1 * s6_t01 * s6_t19 + s6_t23
+                                        + dx * (p_tip_fx * s6_t11 + s6_t24)
+                                        + p_tip_fz * (s6_t09 + s0_t0 * s6_t15))
+                                + s0_t1
+                                    * (s6_t22
+                                        + p_tip_fy * (s2_t1 * (s6_t12 + s0_t0 * s6_t13) + s6_t16))
+                                + s6_t26))
                 + dl_d
-                    * (0.8872983346207417 * s8_t04 * p_knuckle_m3_fz
-                        + 0.5 * s7_t04 * p_knuckle_m2_fz
-                        + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fz
-                        + s1_t4 * p_tip_fz
-                        + s16_t02 * 488281.25
-                            * (-s16_t01 * p_tip_fx - s16_t03 * p_tip_fy)
-                        + dx * (s16_t25 + p_tip_fx * (s1_t1 * s16_t07 + s16_t17))
-                        + dy * (s16_t26 + p_tip_fy * (s1_t0 * s16_t07 + s16_t17))))
+                    * (0.8872983346207417 * s5_t04 * p_knuckle_m3_fz
+                        + 0.5 * s4_t04 * p_knuckle_m2_fz
+                        + 0.1127016653792583 * s3_t04 * p_knuckle_m1_fz
+                        + s0_t4 * p_tip_fz
+                        + s6_t02 * 488281.25 * (-s6_t01 * p_tip_fx - s6_t03 * p_tip_fy)
+                        + dx * (s6_t25 + p_tip_fx * (s0_t1 * s6_t07 + s6_t17))
+                        + dy * (s6_t26 + p_tip_fy * (s0_t0 * s6_t07 + s6_t17))))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -4429,93 +4411,93 @@ pub mod f32 {
         let fk_knuckle_r12 = -c_q1;
         let fk_knuckle_px = 0.03 * c_q1;
         let fk_knuckle_py = 0.03 * s_q1;
-        let s1_t00 = dl + 0.06;
-        let s1_t01 = dx * dx;
-        let s1_t02 = dy * dy;
-        let s1_t03 = libm::sqrtf(s1_t01 + s1_t02);
-        let s1_t04 = sphj0(62.5 * s1_t03);
-        let s1_t05 = s1_t04 * s1_t04;
-        let s1_t06 = sphj0(125.0 * s1_t03);
-        let s1_t07 = s1_t00 * s1_t06;
-        let s1_t08 = dy * s1_t06;
-        let s1_t09 = -7812.5 * s1_t05;
-        let s1_t10 = s1_t02 * s1_t09;
-        let s1_t11 = s1_t01 * s1_t09;
-        let s1_t12 = dx * dy * s1_t09;
-        let s1_t13 = dx * s1_t06;
-        let s1_t14 = -125.0 * fk_knuckle_r02;
-        let s1_t15 = 125.0 * s1_t13;
-        let s1_t16 = -125.0 * fk_knuckle_r12;
-        let s1_t17 = s1_t10 + s1_t11;
-        let s1_t18 = 62.5 * s1_t05 * dx * s1_t00;
-        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t11 + s1_t13 * s1_t14;
-        let fk_soft_r01 = fk_knuckle_r00 * s1_t12 + s1_t08 * s1_t14;
-        let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s1_t15
-            + fk_knuckle_r02 * s1_t17;
-        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t11 + s1_t13 * s1_t16;
-        let fk_soft_r11 = fk_knuckle_r10 * s1_t12 + s1_t08 * s1_t16;
-        let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s1_t15
-            + fk_knuckle_r12 * s1_t17;
-        let fk_soft_r20 = s1_t12;
-        let fk_soft_r21 = s1_t10 + 1.0;
-        let fk_soft_r22 = 125.0 * s1_t08;
-        let fk_soft_px = fk_knuckle_px + s1_t07 * fk_knuckle_r02
-            + fk_knuckle_r00 * s1_t18;
-        let fk_soft_py = fk_knuckle_py + s1_t07 * fk_knuckle_r12
-            + fk_knuckle_r10 * s1_t18;
+        let s0_t00 = dl + 0.06;
+        let s0_t01 = dx * dx;
+        let s0_t02 = dy * dy;
+        let s0_t03 = libm::sqrtf(s0_t01 + s0_t02);
+        let s0_t04 = sphj0(62.5 * s0_t03);
+        let s0_t05 = s0_t04 * s0_t04;
+        let s0_t06 = sphj0(125.0 * s0_t03);
+        let s0_t07 = s0_t00 * s0_t06;
+        let s0_t08 = dy * s0_t06;
+        let s0_t09 = -7812.5 * s0_t05;
+        let s0_t10 = s0_t02 * s0_t09;
+        let s0_t11 = s0_t01 * s0_t09;
+        let s0_t12 = dx * dy * s0_t09;
+        let s0_t13 = dx * s0_t06;
+        let s0_t14 = -125.0 * fk_knuckle_r02;
+        let s0_t15 = 125.0 * s0_t13;
+        let s0_t16 = -125.0 * fk_knuckle_r12;
+        let s0_t17 = s0_t10 + s0_t11;
+        let s0_t18 = 62.5 * s0_t05 * dx * s0_t00;
+        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s0_t11 + s0_t13 * s0_t14;
+        let fk_soft_r01 = fk_knuckle_r00 * s0_t12 + s0_t08 * s0_t14;
+        let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s0_t15
+            + fk_knuckle_r02 * s0_t17;
+        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s0_t11 + s0_t13 * s0_t16;
+        let fk_soft_r11 = fk_knuckle_r10 * s0_t12 + s0_t08 * s0_t16;
+        let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s0_t15
+            + fk_knuckle_r12 * s0_t17;
+        let fk_soft_r20 = s0_t12;
+        let fk_soft_r21 = s0_t10 + 1.0;
+        let fk_soft_r22 = 125.0 * s0_t08;
+        let fk_soft_px = fk_knuckle_px + s0_t07 * fk_knuckle_r02
+            + fk_knuckle_r00 * s0_t18;
+        let fk_soft_py = fk_knuckle_py + s0_t07 * fk_knuckle_r12
+            + fk_knuckle_r10 * s0_t18;
         // outputs
-        let s2_t00 = sphj1(125.0 * s1_t03);
-        let s2_t01 = sphj1(62.5 * s1_t03);
-        let s2_t02 = dx * dy;
-        let s2_t03 = 62.5 * s1_t05;
-        let s2_t04 = dx * s2_t03;
-        let s2_t05 = s1_t00 * s2_t03;
-        let s2_t06 = s1_t00 * s1_t04 * -488281.25 * s2_t01;
-        let s2_t07 = s2_t02 * s2_t06;
-        let s2_t08 = -976562.5 * s1_t05;
-        let s2_t09 = 1953125.0 * s2_t00;
-        let s2_t10 = 7812.5 * dy * s1_t05;
-        let s2_t11 = 976562.5 * s1_t05;
-        let s2_t12 = -1953125.0 * s2_t00;
-        let s2_t13 = -7812.5 * dx * s1_t05;
-        let s2_t14 = s1_t02 * s2_t08 + s1_t02 * s2_t09 + 125.0;
-        let s2_t15 = s2_t02 * s2_t08 + s2_t02 * s2_t09;
-        let s2_t16 = s2_t05 + s1_t01 * s2_t06;
-        let s2_t17 = s1_t01 * s2_t11 + s1_t01 * s2_t12 - 125.0;
-        let s2_t18 = s2_t02 * s2_t11 + s2_t02 * s2_t12;
-        let s2_t19 = -15625.0 * s1_t00 * s2_t00;
-        let s2_t20 = dx * s2_t19;
-        let s2_t21 = dy * s2_t19;
+        let s1_t00 = sphj1(125.0 * s0_t03);
+        let s1_t01 = sphj1(62.5 * s0_t03);
+        let s1_t02 = dx * dy;
+        let s1_t03 = 62.5 * s0_t05;
+        let s1_t04 = dx * s1_t03;
+        let s1_t05 = s0_t00 * s1_t03;
+        let s1_t06 = s0_t00 * s0_t04 * -488281.25 * s1_t01;
+        let s1_t07 = s1_t02 * s1_t06;
+        let s1_t08 = -976562.5 * s0_t05;
+        let s1_t09 = 1953125.0 * s1_t00;
+        let s1_t10 = 7812.5 * dy * s0_t05;
+        let s1_t11 = 976562.5 * s0_t05;
+        let s1_t12 = -1953125.0 * s1_t00;
+        let s1_t13 = -7812.5 * dx * s0_t05;
+        let s1_t14 = s0_t02 * s1_t08 + s0_t02 * s1_t09 + 125.0;
+        let s1_t15 = s1_t02 * s1_t08 + s1_t02 * s1_t09;
+        let s1_t16 = s1_t05 + s0_t01 * s1_t06;
+        let s1_t17 = s0_t01 * s1_t11 + s0_t01 * s1_t12 - 125.0;
+        let s1_t18 = s1_t02 * s1_t11 + s1_t02 * s1_t12;
+        let s1_t19 = -15625.0 * s0_t00 * s1_t00;
+        let s1_t20 = dx * s1_t19;
+        let s1_t21 = dy * s1_t19;
         [
             [
                 fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py,
-                fk_knuckle_r00 * s2_t16 + fk_knuckle_r02 * s2_t20,
-                fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t21,
-                s1_t06 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t04,
+                fk_knuckle_r00 * s1_t16 + fk_knuckle_r02 * s1_t20,
+                fk_knuckle_r00 * s1_t07 + fk_knuckle_r02 * s1_t21,
+                s0_t06 * fk_knuckle_r02 + fk_knuckle_r00 * s1_t04,
             ],
             [
                 fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px,
-                fk_knuckle_r12 * s2_t20 + fk_knuckle_r10 * s2_t16,
-                fk_knuckle_r10 * s2_t07 + fk_knuckle_r12 * s2_t21,
-                s1_t06 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t04,
+                fk_knuckle_r12 * s1_t20 + fk_knuckle_r10 * s1_t16,
+                fk_knuckle_r10 * s1_t07 + fk_knuckle_r12 * s1_t21,
+                s0_t06 * fk_knuckle_r12 + fk_knuckle_r10 * s1_t04,
             ],
-            [0.0, s2_t07, s2_t05 + s1_t02 * s2_t06, dy * s2_t03],
+            [0.0, s1_t07, s1_t05 + s0_t02 * s1_t06, dy * s1_t03],
             [
                 0.0,
-                fk_soft_r02 * s2_t10 + fk_soft_r01 * s2_t14 + fk_soft_r00 * s2_t15,
-                fk_soft_r02 * s2_t13 + fk_soft_r00 * s2_t17 + fk_soft_r01 * s2_t18,
+                fk_soft_r02 * s1_t10 + fk_soft_r01 * s1_t14 + fk_soft_r00 * s1_t15,
+                fk_soft_r02 * s1_t13 + fk_soft_r00 * s1_t17 + fk_soft_r01 * s1_t18,
                 0.0,
             ],
             [
                 0.0,
-                fk_soft_r12 * s2_t10 + fk_soft_r11 * s2_t14 + fk_soft_r10 * s2_t15,
-                fk_soft_r12 * s2_t13 + fk_soft_r10 * s2_t17 + fk_soft_r11 * s2_t18,
+                fk_soft_r12 * s1_t10 + fk_soft_r11 * s1_t14 + fk_soft_r10 * s1_t15,
+                fk_soft_r12 * s1_t13 + fk_soft_r10 * s1_t17 + fk_soft_r11 * s1_t18,
                 0.0,
             ],
             [
                 1.0,
-                fk_soft_r22 * s2_t10 + fk_soft_r21 * s2_t14 + fk_soft_r20 * s2_t15,
-                fk_soft_r22 * s2_t13 + fk_soft_r20 * s2_t17 + fk_soft_r21 * s2_t18,
+                fk_soft_r22 * s1_t10 + fk_soft_r21 * s1_t14 + fk_soft_r20 * s1_t15,
+                fk_soft_r22 * s1_t13 + fk_soft_r20 * s1_t17 + fk_soft_r21 * s1_t18,
                 0.0,
             ],
         ]
@@ -4689,38 +4671,38 @@ pub mod f32 {
         let fk_knuckle_r12 = -c_q1;
         let fk_knuckle_px = 0.03 * c_q1;
         let fk_knuckle_py = 0.03 * s_q1;
-        let s1_t0 = dl + 0.06;
-        let s1_t1 = libm::sqrtf(dx * dx + dy * dy);
-        let s1_t2 = sphj0(62.5 * s1_t1);
-        let s1_t3 = sphj0(125.0 * s1_t1);
-        let s1_t4 = s1_t0 * s1_t3;
-        let s1_t5 = 62.5 * s1_t2 * s1_t2 * dx * s1_t0;
-        let fk_soft_px = fk_knuckle_px + s1_t4 * fk_knuckle_r02 + fk_knuckle_r00 * s1_t5;
-        let fk_soft_py = fk_knuckle_py + s1_t4 * fk_knuckle_r12 + fk_knuckle_r10 * s1_t5;
+        let s0_t0 = dl + 0.06;
+        let s0_t1 = libm::sqrtf(dx * dx + dy * dy);
+        let s0_t2 = sphj0(62.5 * s0_t1);
+        let s0_t3 = sphj0(125.0 * s0_t1);
+        let s0_t4 = s0_t0 * s0_t3;
+        let s0_t5 = 62.5 * s0_t2 * s0_t2 * dx * s0_t0;
+        let fk_soft_px = fk_knuckle_px + s0_t4 * fk_knuckle_r02 + fk_knuckle_r00 * s0_t5;
+        let fk_soft_py = fk_knuckle_py + s0_t4 * fk_knuckle_r12 + fk_knuckle_r10 * s0_t5;
         // jv_, lq_: J_v and L
-        let s2_t00 = sphj1(125.0 * s1_t1);
-        let s2_t01 = sphj1(62.5 * s1_t1);
-        let s2_t02 = 62.5 * s1_t2 * s1_t2;
-        let s2_t03 = dx * s2_t02;
-        let s2_t04 = s1_t0 * s2_t02;
-        let s2_t05 = s1_t0 * s1_t2 * -488281.25 * s2_t01;
-        let s2_t06 = dx * dy * s2_t05;
-        let s2_t07 = s2_t04 + dx * dx * s2_t05;
-        let s2_t08 = -15625.0 * s1_t0 * s2_t00;
-        let s2_t09 = dx * s2_t08;
-        let s2_t10 = dy * s2_t08;
+        let s1_t00 = sphj1(125.0 * s0_t1);
+        let s1_t01 = sphj1(62.5 * s0_t1);
+        let s1_t02 = 62.5 * s0_t2 * s0_t2;
+        let s1_t03 = dx * s1_t02;
+        let s1_t04 = s0_t0 * s1_t02;
+        let s1_t05 = s0_t0 * s0_t2 * -488281.25 * s1_t01;
+        let s1_t06 = dx * dy * s1_t05;
+        let s1_t07 = s1_t04 + dx * dx * s1_t05;
+        let s1_t08 = -15625.0 * s0_t0 * s1_t00;
+        let s1_t09 = dx * s1_t08;
+        let s1_t10 = dy * s1_t08;
         let jv_0_0 = fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py;
-        let jv_0_1 = fk_knuckle_r00 * s2_t07 + fk_knuckle_r02 * s2_t09;
-        let jv_0_2 = fk_knuckle_r00 * s2_t06 + fk_knuckle_r02 * s2_t10;
-        let jv_0_3 = s1_t3 * fk_knuckle_r02 + fk_knuckle_r00 * s2_t03;
+        let jv_0_1 = fk_knuckle_r00 * s1_t07 + fk_knuckle_r02 * s1_t09;
+        let jv_0_2 = fk_knuckle_r00 * s1_t06 + fk_knuckle_r02 * s1_t10;
+        let jv_0_3 = s0_t3 * fk_knuckle_r02 + fk_knuckle_r00 * s1_t03;
         let jv_1_0 = fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px;
-        let jv_1_1 = fk_knuckle_r12 * s2_t09 + fk_knuckle_r10 * s2_t07;
-        let jv_1_2 = fk_knuckle_r10 * s2_t06 + fk_knuckle_r12 * s2_t10;
-        let jv_1_3 = s1_t3 * fk_knuckle_r12 + fk_knuckle_r10 * s2_t03;
+        let jv_1_1 = fk_knuckle_r12 * s1_t09 + fk_knuckle_r10 * s1_t07;
+        let jv_1_2 = fk_knuckle_r10 * s1_t06 + fk_knuckle_r12 * s1_t10;
+        let jv_1_3 = s0_t3 * fk_knuckle_r12 + fk_knuckle_r10 * s1_t03;
         let jv_2_0 = 0.0;
-        let jv_2_1 = s2_t06;
-        let jv_2_2 = s2_t04 + dy * dy * s2_t05;
-        let jv_2_3 = dy * s2_t02;
+        let jv_2_1 = s1_t06;
+        let jv_2_2 = s1_t04 + dy * dy * s1_t05;
+        let jv_2_3 = dy * s1_t02;
         let lq_0_0 = 0.0;
         let lq_0_1 = -1.0;
         let lq_0_2 = 0.0;
@@ -4734,40 +4716,40 @@ pub mod f32 {
         let lq_2_2 = 0.8660254;
         let lq_2_3 = 1.0;
         // a_: J_v J_v^T + lambda^2 I
-        let s3_t0 = lambda_dls * lambda_dls;
-        let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
+        let s2_t0 = lambda_dls * lambda_dls;
+        let a_00 = s2_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3;
         let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3;
         let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3;
-        let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
+        let a_11 = s2_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
             + jv_1_3 * jv_1_3;
         let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3;
-        let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
+        let a_22 = s2_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
             + jv_2_3 * jv_2_3;
         // outputs
-        let s4_t00 = a_11 * a_22 - a_12 * a_12;
-        let s4_t01 = a_02 * a_12 - a_01 * a_22;
-        let s4_t02 = a_01 * a_12 - a_02 * a_11;
-        let s4_t03 = a_01 * a_02 - a_00 * a_12;
-        let s4_t04 = dp_x * s4_t00 + dp_y * s4_t01 + dp_z * s4_t02;
-        let s4_t05 = dp_x * s4_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s4_t03;
-        let s4_t06 = dp_x * s4_t02 + dp_y * s4_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s4_t07 = jv_0_0 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_0 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_0 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t08 = jv_0_1 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_1 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_1 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t09 = jv_0_2 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_2 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_2 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
-        let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
-            + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s3_t00 = a_11 * a_22 - a_12 * a_12;
+        let s3_t01 = a_02 * a_12 - a_01 * a_22;
+        let s3_t02 = a_01 * a_12 - a_02 * a_11;
+        let s3_t03 = a_01 * a_02 - a_00 * a_12;
+        let s3_t04 = dp_x * s3_t00 + dp_y * s3_t01 + dp_z * s3_t02;
+        let s3_t05 = dp_x * s3_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s3_t03;
+        let s3_t06 = dp_x * s3_t02 + dp_y * s3_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
+        let s3_t07 = jv_0_0 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_0 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_0 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
+        let s3_t08 = jv_0_1 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_1 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_1 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
+        let s3_t09 = jv_0_2 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_2 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_2 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
+        let s3_t10 = jv_0_3 * s3_t04 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_1_3 * s3_t05 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02)
+            + jv_2_3 * s3_t06 / (a_00 * s3_t00 + a_01 * s3_t01 + a_02 * s3_t02);
         [
-            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10,
-            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10,
-            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10,
+            lq_0_0 * s3_t07 + lq_0_1 * s3_t08 + lq_0_2 * s3_t09 + lq_0_3 * s3_t10,
+            lq_1_0 * s3_t07 + lq_1_1 * s3_t08 + lq_1_2 * s3_t09 + lq_1_3 * s3_t10,
+            lq_2_0 * s3_t07 + lq_2_1 * s3_t08 + lq_2_2 * s3_t09 + lq_2_3 * s3_t10,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
@@ -5083,105 +5065,105 @@ pub mod f32 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
         let cq_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let cq_soft_r00 = s1_t8 + 1.0;
-        let cq_soft_r01 = dx * dy * s1_t6;
-        let cq_soft_r02 = dx * s1_t5;
-        let cq_soft_r11 = s1_t7;
-        let cq_soft_r12 = dy * s1_t5;
-        let cq_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
-            - dx * dy * s2_t2 * dx_d;
-        let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t1 * s2_t2) * dx_d;
-        let cq_soft_wz = q1_d * cq_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t2);
-        let s3_t01 = dy * s2_t0;
-        let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t3 * s3_t00;
-        let s3_t04 = 125.0 - s1_t0 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t2);
-        let s3_t06 = dx_d * dx_d;
-        let s3_t07 = dy_d * dy_d;
-        let s3_t08 = s3_t06 - s3_t07;
-        let s3_t09 = s2_t2 * cq_soft_wx;
-        let s3_t10 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t05;
-        let s3_t11 = s1_t3 * s3_t00 * 7629394400.0 * s3_t08
-            - s3_t05 * 30517578000.0 * s3_t08;
-        let s3_t12 = s2_t2 * cq_soft_wz;
-        let s3_t13 = s3_t03 * 61035156.0 * dy_d;
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let cq_soft_r00 = s0_t8 + 1.0;
+        let cq_soft_r01 = dx * dy * s0_t6;
+        let cq_soft_r02 = dx * s0_t5;
+        let cq_soft_r11 = s0_t7;
+        let cq_soft_r12 = dy * s0_t5;
+        let cq_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let cq_soft_wx = q1_d * cq_soft_r01 - (125.0 - s0_t0 * s1_t2) * dy_d
+            - dx * dy * s1_t2 * dx_d;
+        let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s1_t2 * dy_d
+            + (125.0 - s0_t1 * s1_t2) * dx_d;
+        let cq_soft_wz = q1_d * cq_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
+        let s2_t00 = sphj1(62.5 * s0_t2);
+        let s2_t01 = dy * s1_t0;
+        let s2_t02 = dx * s1_t0;
+        let s2_t03 = s0_t3 * s2_t00;
+        let s2_t04 = 125.0 - s0_t0 * s1_t2;
+        let s2_t05 = sphj2(125.0 * s0_t2);
+        let s2_t06 = dx_d * dx_d;
+        let s2_t07 = dy_d * dy_d;
+        let s2_t08 = s2_t06 - s2_t07;
+        let s2_t09 = s1_t2 * cq_soft_wx;
+        let s2_t10 = 7629394400.0 * s2_t03 - 30517578000.0 * s2_t05;
+        let s2_t11 = s0_t3 * s2_t00 * 7629394400.0 * s2_t08
+            - s2_t05 * 30517578000.0 * s2_t08;
+        let s2_t12 = s1_t2 * cq_soft_wz;
+        let s2_t13 = s2_t03 * 61035156.0 * dy_d;
         let cq_soft_dwx = dx_d
-            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t1 * s2_t2) * cq_soft_wz
-                + dy_d * (dx * (s2_t2 + s1_t1 * s3_t10) - dx * dx * dx * s3_t10))
-            - 7812.5 * s3_t02 * dy_d * cq_soft_wy
-            - dy * (dx * dy_d * s3_t12 - s1_t0 * s3_t11 + s2_t2 * s3_t06);
+            * (7812.5 * s2_t01 * cq_soft_wy - (125.0 - s0_t1 * s1_t2) * cq_soft_wz
+                + dy_d * (dx * (s1_t2 + s0_t1 * s2_t10) - dx * dx * dx * s2_t10))
+            - 7812.5 * s2_t02 * dy_d * cq_soft_wy
+            - dy * (dx * dy_d * s2_t12 - s0_t0 * s2_t11 + s1_t2 * s2_t06);
         let cq_soft_dwy = dy_d
-            * (7812.5 * s3_t02 * cq_soft_wx - s3_t04 * cq_soft_wz
-                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t10) - dy * dy * dy * s3_t10))
-            - 7812.5 * s3_t01 * dx_d * cq_soft_wx
-            - dx * (dy * dx_d * s3_t12 - s1_t1 * s3_t11 - s2_t2 * s3_t07);
-        let cq_soft_dwz = dy_d * (dx * dy * s3_t09 + s3_t04 * cq_soft_wy)
-            - dx * dy * s1_t3 * s3_t00 * 61035156.0 * s3_t08
+            * (7812.5 * s2_t02 * cq_soft_wx - s2_t04 * cq_soft_wz
+                - dx_d * (dy * (s1_t2 + s0_t0 * s2_t10) - dy * dy * dy * s2_t10))
+            - 7812.5 * s2_t01 * dx_d * cq_soft_wx
+            - dx * (dy * dx_d * s2_t12 - s0_t1 * s2_t11 - s1_t2 * s2_t07);
+        let cq_soft_dwz = dy_d * (dx * dy * s2_t09 + s2_t04 * cq_soft_wy)
+            - dx * dy * s0_t3 * s2_t00 * 61035156.0 * s2_t08
             + dx_d
-                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t0 * s3_t13
-                    - s1_t1 * (s3_t09 + s3_t13));
-        let s4_t00 = dl + 0.06;
-        let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t2);
-        let s4_t03 = s3_t00 * s3_t00;
-        let s4_t04 = q1_d * q1_d;
-        let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t0 * s3_t06;
-        let s4_t07 = s1_t1 * s3_t07;
-        let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
-        let s4_t11 = 1907348600.0 * s4_t02;
-        let s4_t12 = 3814697200.0 * s1_t1;
-        let s4_t13 = -125.0 * s2_t0;
-        let s4_t14 = dx_d * s4_t13
-            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
-        let s4_t15 = -31250.0 * s2_t1 * q1_d;
-        let s4_t16 = 31250.0 * s2_t1;
+                * (125.0 * cq_soft_wx + dx * dy * s1_t2 * cq_soft_wy + s0_t0 * s2_t13
+                    - s0_t1 * (s2_t09 + s2_t13));
+        let s3_t00 = dl + 0.06;
+        let s3_t01 = dx * dy;
+        let s3_t02 = sphj2(62.5 * s0_t2);
+        let s3_t03 = s2_t00 * s2_t00;
+        let s3_t04 = q1_d * q1_d;
+        let s3_t05 = dx_d * dy_d;
+        let s3_t06 = s0_t0 * s2_t06;
+        let s3_t07 = s0_t1 * s2_t07;
+        let s3_t08 = -976562.5 * s2_t00;
+        let s3_t09 = dy * dy * dy * s2_t07;
+        let s3_t10 = s3_t03 + s0_t3 * s3_t02;
+        let s3_t11 = 1907348600.0 * s3_t02;
+        let s3_t12 = 3814697200.0 * s0_t1;
+        let s3_t13 = -125.0 * s1_t0;
+        let s3_t14 = dx_d * s3_t13
+            + s0_t3 * s2_t00 * 976562.5 * (s0_t0 * dx_d + s3_t01 * dy_d);
+        let s3_t15 = -31250.0 * s1_t1 * q1_d;
+        let s3_t16 = 31250.0 * s1_t1;
         let cq_soft_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 1907348600.0 * s3_t06 * s4_t10
+            + s3_t00
+                * (dx * dx * dx * 1907348600.0 * s2_t06 * s3_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 3814697200.0 * s4_t10 + s1_t3 * s4_t08)
-                            + s4_t15)
+                        * (dx_d * (s0_t0 * 3814697200.0 * s3_t10 + s0_t3 * s3_t08)
+                            + s3_t15)
                     + dx
-                        * (1907348600.0 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t15
-                            + s1_t3
-                                * (s4_t07 * s4_t11
-                                    - s3_t00 * (1464843.8 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
-        let cq_soft_uy = s4_t00
-            * (s4_t03 * (1907348600.0 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t3
-                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        * (1907348600.0 * s3_t03 * s3_t07 - 62.5 * s1_t0 * s3_t04
+                            + dx_d * s3_t15
+                            + s0_t3
+                                * (s3_t07 * s3_t11
+                                    - s2_t00 * (1464843.8 * s2_t06 + 488281.25 * s2_t07))))
+            - dl_d * (s3_t14 - 2.0 * s0_t4 * q1_d);
+        let cq_soft_uy = s3_t00
+            * (s3_t03 * (1907348600.0 * (s3_t09 + dy * s3_t06) + dx * s3_t05 * s3_t12)
+                + s0_t3
+                    * (s3_t09 * s3_t11 + dx * dx_d * dy_d * (s3_t08 + s3_t02 * s3_t12)
                         + dy
-                            * (s4_t06 * s4_t11
-                                - s3_t00 * (488281.25 * s3_t06 + 1464843.8 * s3_t07))))
+                            * (s3_t06 * s3_t11
+                                - s2_t00 * (488281.25 * s2_t06 + 1464843.8 * s2_t07))))
             - dl_d
-                * (dy_d * s4_t13
-                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d));
-        let cq_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
-                + s3_t05
-                    * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
-            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
+                * (dy_d * s3_t13
+                    + s0_t3 * s2_t00 * 976562.5 * (s0_t1 * dy_d + s3_t01 * dx_d));
+        let cq_soft_uz = s3_t00
+            * (q1_d * s3_t14 - s0_t4 * s3_t04 - s1_t1 * 15625.0 * (s2_t06 + s2_t07)
+                + s2_t05
+                    * (244140620.0 * (s3_t06 + s3_t07) + 488281250.0 * s3_t01 * s3_t05))
+            - dl_d * (dy * dy_d * s3_t16 + dx * (125.0 * s1_t0 * q1_d + dx_d * s3_t16));
         let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r01 * cq_soft_uy
             - cq_soft_r02 * cq_soft_uz;
         let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
@@ -5192,154 +5174,154 @@ pub mod f32 {
         let cq_tip_uy = cq_soft_ay + 0.015 * (cq_soft_wy * cq_soft_wz - cq_soft_dwx);
         let cq_tip_uz = cq_soft_az
             - 0.015 * (cq_soft_wx * cq_soft_wx + cq_soft_wy * cq_soft_wy);
-        let s7_t00 = 14.087708 * s1_t2;
-        let s7_t01 = 7.043854 * s1_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = sphj1(s7_t00);
-        let s7_t07 = s7_t05 * s7_t05;
-        let s7_t08 = sphj2(s7_t01);
-        let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = dy * dy_d;
-        let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t1 * dy_d;
-        let s7_t13 = -157.55107 * s7_t05;
-        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t15 = 3908.5178 * s7_t08;
-        let s7_t16 = -1.5877081 * s7_t03;
-        let s7_t17 = -44.73434 * s7_t06 * q1_d;
-        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s7_t16;
-        let s7_t19 = 44.73434 * s7_t06;
+        let s4_t00 = 14.087708 * s0_t2;
+        let s4_t01 = 7.043854 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = s4_t02 * s4_t02;
+        let s4_t04 = sphj0(s4_t00);
+        let s4_t05 = sphj1(s4_t01);
+        let s4_t06 = sphj1(s4_t00);
+        let s4_t07 = s4_t05 * s4_t05;
+        let s4_t08 = sphj2(s4_t01);
+        let s4_t09 = sphj2(s4_t00);
+        let s4_t10 = dy * dy_d;
+        let s4_t11 = dx * dx_d;
+        let s4_t12 = s0_t1 * dy_d;
+        let s4_t13 = -157.55107 * s4_t05;
+        let s4_t14 = s4_t07 + s4_t02 * s4_t08;
+        let s4_t15 = 3908.5178 * s4_t08;
+        let s4_t16 = -1.5877081 * s4_t03;
+        let s4_t17 = -44.73434 * s4_t06 * q1_d;
+        let s4_t18 = s4_t02 * s4_t05 * 157.55107 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s4_t16;
+        let s4_t19 = 44.73434 * s4_t06;
         let cq_knuckle_m1_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 3908.5178 * s3_t06 * s7_t14
+            + s3_t00
+                * (dx * dx * dx * 3908.5178 * s2_t06 * s4_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
-                            + s7_t17)
+                        * (dx_d * (s0_t0 * 7817.0356 * s4_t14 + s4_t02 * s4_t13)
+                            + s4_t17)
                     + dx
-                        * (3908.5178 * s7_t07 * s4_t07 - 0.79385406 * s7_t03 * s4_t04
-                            + dx_d * s7_t17
-                            + s7_t02
-                                * (s4_t07 * s7_t15
-                                    - s7_t05 * (236.32661 * s3_t06 + 78.775536 * s3_t07))))
-            - dl_d * (s7_t18 - 0.22540332 * s7_t04 * q1_d);
-        let cq_knuckle_m1_uy = s4_t00
-            * (s7_t07
-                * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t11 * s7_t12)
-                + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t1 * s7_t08)
-                        + dy * dy * dy * s3_t07 * s7_t15
+                        * (3908.5178 * s4_t07 * s3_t07 - 0.79385406 * s4_t03 * s3_t04
+                            + dx_d * s4_t17
+                            + s4_t02
+                                * (s3_t07 * s4_t15
+                                    - s4_t05 * (236.32661 * s2_t06 + 78.775536 * s2_t07))))
+            - dl_d * (s4_t18 - 0.22540332 * s4_t04 * q1_d);
+        let cq_knuckle_m1_uy = s3_t00
+            * (s4_t07
+                * (3908.5178 * (s3_t09 + dy * s3_t06) + 7817.0356 * s4_t11 * s4_t12)
+                + s4_t02
+                    * (dx * dx_d * dy_d * (s4_t13 + 7817.0356 * s0_t1 * s4_t08)
+                        + dy * dy * dy * s2_t07 * s4_t15
                         + dy
-                            * (s1_t0 * s3_t06 * s7_t15
-                                - s7_t05 * (78.775536 * s3_t06 + 236.32661 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s4_t15
+                                - s4_t05 * (78.775536 * s2_t06 + 236.32661 * s2_t07))))
             - dl_d
-                * (s7_t02 * s7_t05 * 157.55107 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s7_t16);
-        let cq_knuckle_m1_uz = s4_t00
-            * (s7_t09 * (4439.0674 * (s4_t06 + s4_t07) + 8878.135 * s7_t10 * s7_t11)
-                - 0.11270166 * s7_t04 * s4_t04 - s7_t06 * 22.36717 * (s3_t06 + s3_t07)
-                + q1_d * s7_t18)
+                * (s4_t02 * s4_t05 * 157.55107 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s4_t16);
+        let cq_knuckle_m1_uz = s3_t00
+            * (s4_t09 * (4439.0674 * (s3_t06 + s3_t07) + 8878.135 * s4_t10 * s4_t11)
+                - 0.11270166 * s4_t04 * s3_t04 - s4_t06 * 22.36717 * (s2_t06 + s2_t07)
+                + q1_d * s4_t18)
             - dl_d
-                * (s7_t10 * s7_t19 + dx * (1.5877081 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t2;
-        let s8_t01 = 31.25 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = s8_t05 * s8_t05;
-        let s8_t08 = sphj2(s8_t01);
-        let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -61035.156 * s8_t05;
-        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t12 = 29802322.0 * s8_t08;
-        let s8_t13 = -31.25 * s8_t03;
-        let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s8_t13;
-        let s8_t16 = 59604644.0 * s1_t1;
-        let s8_t17 = 3906.25 * s8_t06;
+                * (s4_t10 * s4_t19 + dx * (1.5877081 * s4_t03 * q1_d + dx_d * s4_t19));
+        let s5_t00 = 62.5 * s0_t2;
+        let s5_t01 = 31.25 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = s5_t05 * s5_t05;
+        let s5_t08 = sphj2(s5_t01);
+        let s5_t09 = sphj2(s5_t00);
+        let s5_t10 = -61035.156 * s5_t05;
+        let s5_t11 = s5_t07 + s5_t02 * s5_t08;
+        let s5_t12 = 29802322.0 * s5_t08;
+        let s5_t13 = -31.25 * s5_t03;
+        let s5_t14 = q1_d * -3906.25 * s5_t06;
+        let s5_t15 = s5_t02 * s5_t05 * 61035.156 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s5_t13;
+        let s5_t16 = 59604644.0 * s0_t1;
+        let s5_t17 = 3906.25 * s5_t06;
         let cq_knuckle_m2_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 29802322.0 * s3_t06 * s8_t11
+            + s3_t00
+                * (dx * dx * dx * 29802322.0 * s2_t06 * s5_t11
                     + dy * dy_d
-                        * (s8_t14
-                            + dx_d * (s1_t0 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
+                        * (s5_t14
+                            + dx_d * (s0_t0 * 59604644.0 * s5_t11 + s5_t02 * s5_t10))
                     + dx
-                        * (29802322.0 * s8_t07 * s4_t07 - 15.625 * s8_t03 * s4_t04
-                            + dx_d * s8_t14
-                            + s8_t02
-                                * (s4_t07 * s8_t12
-                                    - s8_t05 * (91552.734 * s3_t06 + 30517.578 * s3_t07))))
-            - dl_d * (s8_t15 - s8_t04 * q1_d);
-        let cq_knuckle_m2_uy = s4_t00
-            * (s8_t07 * (29802322.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
-                + s8_t02
-                    * (dy * dy * dy * s3_t07 * s8_t12
-                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        * (29802322.0 * s5_t07 * s3_t07 - 15.625 * s5_t03 * s3_t04
+                            + dx_d * s5_t14
+                            + s5_t02
+                                * (s3_t07 * s5_t12
+                                    - s5_t05 * (91552.734 * s2_t06 + 30517.578 * s2_t07))))
+            - dl_d * (s5_t15 - s5_t04 * q1_d);
+        let cq_knuckle_m2_uy = s3_t00
+            * (s5_t07 * (29802322.0 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s5_t16)
+                + s5_t02
+                    * (dy * dy * dy * s2_t07 * s5_t12
+                        + dx * dx_d * dy_d * (s5_t10 + s5_t08 * s5_t16)
                         + dy
-                            * (s1_t0 * s3_t06 * s8_t12
-                                - s8_t05 * (30517.578 * s3_t06 + 91552.734 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s5_t12
+                                - s5_t05 * (30517.578 * s2_t06 + 91552.734 * s2_t07))))
             - dl_d
-                * (s8_t02 * s8_t05 * 61035.156 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s8_t13);
-        let cq_knuckle_m2_uz = s4_t00
-            * (s8_t09 * (7629394.5 * (s4_t06 + s4_t07) + 15258789.0 * s7_t10 * s7_t11)
-                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
-                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
-            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229 * s1_t2;
-        let s9_t01 = 55.456146 * s1_t2;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = sphj1(s9_t01);
-        let s9_t06 = sphj1(s9_t00);
-        let s9_t07 = s9_t05 * s9_t05;
-        let s9_t08 = sphj2(s9_t01);
-        let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = -605311.2 * s9_t05;
-        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t12 = 930782200.0 * s9_t08;
-        let s9_t13 = 1861564400.0 * s1_t1;
-        let s9_t14 = -98.41229 * s9_t03;
-        let s9_t15 = -21830.266 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s9_t14;
-        let s9_t17 = 21830.266 * s9_t06;
+                * (s5_t02 * s5_t05 * 61035.156 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s5_t13);
+        let cq_knuckle_m2_uz = s3_t00
+            * (s5_t09 * (7629394.5 * (s3_t06 + s3_t07) + 15258789.0 * s4_t10 * s4_t11)
+                - 0.5 * s5_t04 * s3_t04 + q1_d * s5_t15
+                - 1953.125 * s5_t06 * (s2_t06 + s2_t07))
+            - dl_d * (s4_t10 * s5_t17 + dx * (31.25 * s5_t03 * q1_d + dx_d * s5_t17));
+        let s6_t00 = 110.91229 * s0_t2;
+        let s6_t01 = 55.456146 * s0_t2;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = sphj1(s6_t00);
+        let s6_t07 = s6_t05 * s6_t05;
+        let s6_t08 = sphj2(s6_t01);
+        let s6_t09 = sphj2(s6_t00);
+        let s6_t10 = -605311.2 * s6_t05;
+        let s6_t11 = s6_t07 + s6_t02 * s6_t08;
+        let s6_t12 = 930782200.0 * s6_t08;
+        let s6_t13 = 1861564400.0 * s0_t1;
+        let s6_t14 = -98.41229 * s6_t03;
+        let s6_t15 = -21830.266 * s6_t06 * q1_d;
+        let s6_t16 = s6_t02 * s6_t05 * 605311.2 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s6_t14;
+        let s6_t17 = 21830.266 * s6_t06;
         let cq_knuckle_m3_ux = cq_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 930782200.0 * s3_t06 * s9_t11
+            + s3_t00
+                * (dx * dx * dx * 930782200.0 * s2_t06 * s6_t11
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
-                            + s9_t15)
+                        * (dx_d * (s0_t0 * 1861564400.0 * s6_t11 + s6_t02 * s6_t10)
+                            + s6_t15)
                     + dx
-                        * (930782200.0 * s9_t07 * s4_t07 - 49.206146 * s9_t03 * s4_t04
-                            + dx_d * s9_t15
-                            + s9_t02
-                                * (s4_t07 * s9_t12
-                                    - s9_t05 * (907966.8 * s3_t06 + 302655.6 * s3_t07))))
-            - dl_d * (s9_t16 - 1.7745967 * s9_t04 * q1_d);
-        let cq_knuckle_m3_uy = s4_t00
-            * (s9_t07 * (930782200.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
-                + s9_t02
-                    * (dy * dy * dy * s3_t07 * s9_t12
-                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        * (930782200.0 * s6_t07 * s3_t07 - 49.206146 * s6_t03 * s3_t04
+                            + dx_d * s6_t15
+                            + s6_t02
+                                * (s3_t07 * s6_t12
+                                    - s6_t05 * (907966.8 * s2_t06 + 302655.6 * s2_t07))))
+            - dl_d * (s6_t16 - 1.7745967 * s6_t04 * q1_d);
+        let cq_knuckle_m3_uy = s3_t00
+            * (s6_t07 * (930782200.0 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s6_t13)
+                + s6_t02
+                    * (dy * dy * dy * s2_t07 * s6_t12
+                        + dx * dx_d * dy_d * (s6_t10 + s6_t08 * s6_t13)
                         + dy
-                            * (s1_t0 * s3_t06 * s9_t12
-                                - s9_t05 * (302655.6 * s3_t06 + 907966.8 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s6_t12
+                                - s6_t05 * (302655.6 * s2_t06 + 907966.8 * s2_t07))))
             - dl_d
-                * (s9_t02 * s9_t05 * 605311.2 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s9_t14);
-        let cq_knuckle_m3_uz = s4_t00
-            * (s9_t09 * (134272910.0 * (s4_t06 + s4_t07) + 268545820.0 * s7_t10 * s7_t11)
-                - 0.88729835 * s9_t04 * s4_t04 - s9_t06 * 10915.133 * (s3_t06 + s3_t07)
-                + q1_d * s9_t16)
-            - dl_d * (s7_t10 * s9_t17 + dx * (98.41229 * s9_t03 * q1_d + dx_d * s9_t17));
+                * (s6_t02 * s6_t05 * 605311.2 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s6_t14);
+        let cq_knuckle_m3_uz = s3_t00
+            * (s6_t09 * (134272910.0 * (s3_t06 + s3_t07) + 268545820.0 * s4_t10 * s4_t11)
+                - 0.88729835 * s6_t04 * s3_t04 - s6_t06 * 10915.133 * (s2_t06 + s2_t07)
+                + q1_d * s6_t16)
+            - dl_d * (s4_t10 * s6_t17 + dx * (98.41229 * s6_t03 * q1_d + dx_d * s6_t17));
         let cq_knuckle_m3_fbx = 0.0055555557 * cq_knuckle_m3_ux;
         let cq_knuckle_m3_fby = 0.0055555557 * cq_knuckle_m3_uy;
         let cq_knuckle_m3_fbz = 0.0055555557 * cq_knuckle_m3_uz;
@@ -5365,101 +5347,99 @@ pub mod f32 {
             + cq_soft_rfz;
         let cq_knuckle_ny = cq_soft_r11 * cq_soft_ny + cq_soft_r12 * cq_tip_nz
             + cq_soft_r01 * cq_soft_nx
-            - s4_t00
+            - s3_t00
                 * (dx
-                    * (49.206146 * s9_t03 * cq_knuckle_m3_fbz
-                        + 15.625 * s8_t03 * cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t03 * cq_knuckle_m1_fbz
-                        + 62.5 * s2_t0 * cq_soft_rfz)
-                    - 0.88729835 * s9_t04 * cq_knuckle_m3_fbx
-                    - 0.5 * s8_t04 * cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t04 * cq_knuckle_m1_fbx - s1_t4 * cq_soft_rfx);
+                    * (49.206146 * s6_t03 * cq_knuckle_m3_fbz
+                        + 15.625 * s5_t03 * cq_knuckle_m2_fbz
+                        + 0.79385406 * s4_t03 * cq_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * cq_soft_rfz)
+                    - 0.88729835 * s6_t04 * cq_knuckle_m3_fbx
+                    - 0.5 * s5_t04 * cq_knuckle_m2_fbx
+                    - 0.11270166 * s4_t04 * cq_knuckle_m1_fbx - s0_t4 * cq_soft_rfx);
         // outputs
-        let s18_t00 = dx * dx * dx;
-        let s18_t01 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t02 = dy * dy * dy;
-        let s18_t03 = s1_t3 * s1_t3 * s1_t3;
-        let s18_t04 = s7_t02 * s7_t05;
-        let s18_t05 = -78.775536 * s18_t04;
-        let s18_t06 = s8_t02 * s8_t05;
-        let s18_t07 = -30517.578 * s18_t06;
-        let s18_t08 = s9_t02 * s9_t05;
-        let s18_t09 = -302655.6 * s18_t08;
-        let s18_t10 = -488281.25 * s1_t3;
-        let s18_t11 = 3814697200.0 * s18_t03;
-        let s18_t12 = s1_t3 * s1_t4;
-        let s18_t13 = -0.79385406 * s7_t03;
-        let s18_t14 = -15.625 * s8_t03;
-        let s18_t15 = -49.206146 * s9_t03;
-        let s18_t16 = 488281.25 * s18_t01;
-        let s18_t17 = s1_t4 * s2_t1;
-        let s18_t18 = -3814697200.0 * s3_t00 * s18_t03;
-        let s18_t19 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
-        let s18_t20 = 61035156.0 * s3_t00 * s18_t12 - 122070310.0 * s2_t0 * s2_t1;
-        let s18_t21 = 302655.6 * s18_t08;
-        let s18_t22 = 30517.578 * s18_t06;
-        let s18_t23 = 78.775536 * s18_t04;
-        let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
-        let s18_t25 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
-        let s18_t26 = 125.0 * s1_t4 * s1_t4 - 62.5 * s2_t0;
-        let s18_t27 = cq_tip_fby * s18_t11;
-        let s18_t28 = cq_tip_fbx * s18_t11;
-        let s18_t29 = cq_tip_fbz * 122070310.0 * s2_t1;
-        let s18_t30 = s18_t00 * cq_tip_fbx;
-        let s18_t31 = s18_t02 * cq_tip_fby;
-        let s18_t32 = -61035156.0 * cq_tip_fbz * s18_t12;
-        let s18_t33 = s1_t6 * cq_tip_nz;
-        let s18_t34 = 22.36717 * s7_t06 * cq_knuckle_m1_fbz
-            + (10915.133 * s9_t06 * cq_knuckle_m3_fbz
-                + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
-        let s18_t35 = cq_knuckle_m1_fbx * s18_t13
-            + (cq_knuckle_m3_fbx * s18_t15 + cq_knuckle_m2_fbx * s18_t14);
-        let s18_t36 = cq_knuckle_m1_fby * s18_t13
-            + (cq_knuckle_m3_fby * s18_t15 + cq_knuckle_m2_fby * s18_t14);
+        let s7_t00 = dx * dx * dx;
+        let s7_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t02 = dy * dy * dy;
+        let s7_t03 = s0_t3 * s0_t3 * s0_t3;
+        let s7_t04 = s4_t02 * s4_t05;
+        let s7_t05 = -78.775536 * s7_t04;
+        let s7_t06 = s5_t02 * s5_t05;
+        let s7_t07 = -30517.578 * s7_t06;
+        let s7_t08 = s6_t02 * s6_t05;
+        let s7_t09 = -302655.6 * s7_t08;
+        let s7_t10 = -488281.25 * s0_t3;
+        let s7_t11 = 3814697200.0 * s7_t03;
+        let s7_t12 = s0_t3 * s0_t4;
+        let s7_t13 = -0.79385406 * s4_t03;
+        let s7_t14 = -15.625 * s5_t03;
+        let s7_t15 = -49.206146 * s6_t03;
+        let s7_t16 = 488281.25 * s7_t01;
+        let s7_t17 = s0_t4 * s1_t1;
+        let s7_t18 = -3814697200.0 * s2_t00 * s7_t03;
+        let s7_t19 = 488281.25 * (s7_t01 + s2_t03) - 1953125.0 * s7_t17;
+        let s7_t20 = 61035156.0 * s2_t00 * s7_t12 - 122070310.0 * s1_t0 * s1_t1;
+        let s7_t21 = 302655.6 * s7_t08;
+        let s7_t22 = 30517.578 * s7_t06;
+        let s7_t23 = 78.775536 * s7_t04;
+        let s7_t24 = 1953125.0 * s7_t17 - 488281.25 * s7_t01;
+        let s7_t25 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
+        let s7_t26 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
+        let s7_t27 = cq_tip_fby * s7_t11;
+        let s7_t28 = cq_tip_fbx * s7_t11;
+        let s7_t29 = cq_tip_fbz * 122070310.0 * s1_t1;
+        let s7_t30 = s7_t00 * cq_tip_fbx;
+        let s7_t31 = s7_t02 * cq_tip_fby;
+        let s7_t32 = -61035156.0 * cq_tip_fbz * s7_t12;
+        let s7_t33 = s0_t6 * cq_tip_nz;
+        let s7_t34 = 22.36717 * s4_t06 * cq_knuckle_m1_fbz
+            + (10915.133 * s6_t06 * cq_knuckle_m3_fbz
+                + 1953.125 * s5_t06 * cq_knuckle_m2_fbz);
+        let s7_t35 = cq_knuckle_m1_fbx * s7_t13
+            + (cq_knuckle_m3_fbx * s7_t15 + cq_knuckle_m2_fbx * s7_t14);
+        let s7_t36 = cq_knuckle_m1_fby * s7_t13
+            + (cq_knuckle_m3_fby * s7_t15 + cq_knuckle_m2_fby * s7_t14);
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            (125.0 - s1_t1 * s2_t2) * cq_soft_ny
-                - dy * (dx * s2_t2 * cq_soft_nx + s18_t33)
-                - s4_t00
+            (125.0 - s0_t1 * s1_t2) * cq_soft_ny
+                - dy * (dx * s1_t2 * cq_soft_nx + s7_t33)
+                - s3_t00
                     * (dx
-                        * (s18_t18 * s18_t31
+                        * (s7_t18 * s7_t31
                             + dy
-                                * (cq_knuckle_m3_fby * s18_t21 + cq_knuckle_m2_fby * s18_t22
-                                    + cq_knuckle_m1_fby * s18_t23 + cq_tip_fby * s18_t19)
-                            + cq_tip_fbz * (s1_t1 * s18_t20 + s18_t25) + s18_t34)
-                        - s3_t00
-                            * (dx * dx * dx * dx * s18_t28
-                                + s18_t00 * (dy * s18_t27 + s18_t32))
-                        - s2_t0 * (62.5 * cq_tip_fbx + s18_t00 * s18_t29)
-                        - s1_t0
-                            * (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t07
-                                + cq_knuckle_m1_fbx * s18_t05
+                                * (cq_knuckle_m3_fby * s7_t21 + cq_knuckle_m2_fby * s7_t22
+                                    + cq_knuckle_m1_fby * s7_t23 + cq_tip_fby * s7_t19)
+                            + cq_tip_fbz * (s0_t1 * s7_t20 + s7_t25) + s7_t34)
+                        - s2_t00
+                            * (dx * dx * dx * dx * s7_t28
+                                + s7_t00 * (dy * s7_t27 + s7_t32))
+                        - s1_t0 * (62.5 * cq_tip_fbx + s7_t00 * s7_t29)
+                        - s0_t0
+                            * (cq_knuckle_m3_fbx * s7_t09 + cq_knuckle_m2_fbx * s7_t07
+                                + cq_knuckle_m1_fbx * s7_t05
                                 + cq_tip_fbx
-                                    * (s3_t00 * (s18_t10 + s1_t1 * s18_t11) + s18_t24))
-                        + s18_t35),
-            dx * (dy * s2_t2 * cq_soft_ny + s18_t33) - s3_t04 * cq_soft_nx
-                - s4_t00
+                                    * (s2_t00 * (s7_t10 + s0_t1 * s7_t11) + s7_t24)) + s7_t35),
+            dx * (dy * s1_t2 * cq_soft_ny + s7_t33) - s2_t04 * cq_soft_nx
+                - s3_t00
                     * (dy
-                        * (s18_t18 * s18_t30
+                        * (s7_t18 * s7_t30
                             + dx
-                                * (cq_knuckle_m3_fbx * s18_t21 + cq_knuckle_m2_fbx * s18_t22
-                                    + cq_knuckle_m1_fbx * s18_t23 + cq_tip_fbx * s18_t19)
-                            + s18_t34 + cq_tip_fbz * (s1_t0 * s18_t20 + s18_t25))
-                        - s3_t00
-                            * (dy * dy * dy * dy * s18_t27
-                                + s18_t02 * (dx * s18_t28 + s18_t32))
-                        - s2_t0 * (62.5 * cq_tip_fby + s18_t02 * s18_t29)
-                        - s1_t1
-                            * (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t07
-                                + cq_knuckle_m1_fby * s18_t05
+                                * (cq_knuckle_m3_fbx * s7_t21 + cq_knuckle_m2_fbx * s7_t22
+                                    + cq_knuckle_m1_fbx * s7_t23 + cq_tip_fbx * s7_t19) + s7_t34
+                            + cq_tip_fbz * (s0_t0 * s7_t20 + s7_t25))
+                        - s2_t00
+                            * (dy * dy * dy * dy * s7_t27
+                                + s7_t02 * (dx * s7_t28 + s7_t32))
+                        - s1_t0 * (62.5 * cq_tip_fby + s7_t02 * s7_t29)
+                        - s0_t1
+                            * (cq_knuckle_m3_fby * s7_t09 + cq_knuckle_m2_fby * s7_t07
+                                + cq_knuckle_m1_fby * s7_t05
                                 + cq_tip_fby
-                                    * (s3_t00 * (s18_t10 + s1_t0 * s18_t11) + s18_t24))
-                        + s18_t36),
-            0.88729835 * s9_t04 * cq_knuckle_m3_fbz + 0.5 * s8_t04 * cq_knuckle_m2_fbz
-                + 0.11270166 * s7_t04 * cq_knuckle_m1_fbz + s1_t4 * cq_tip_fbz
-                - s18_t01 * 488281.25 * (s18_t30 + s18_t31)
-                - dx * (s18_t35 + cq_tip_fbx * (s1_t1 * s18_t16 + s18_t26))
-                - dy * (s18_t36 + cq_tip_fby * (s1_t0 * s18_t16 + s18_t26)),
+                                    * (s2_t00 * (s7_t10 + s0_t0 * s7_t11) + s7_t24)) + s7_t36),
+            0.88729835 * s6_t04 * cq_knuckle_m3_fbz + 0.5 * s5_t04 * cq_knuckle_m2_fbz
+                + 0.11270166 * s4_t04 * cq_knuckle_m1_fbz + s0_t4 * cq_tip_fbz
+                - s7_t01 * 488281.25 * (s7_t30 + s7_t31)
+                - dx * (s7_t35 + cq_tip_fbx * (s0_t1 * s7_t16 + s7_t26))
+                - dy * (s7_t36 + cq_tip_fby * (s0_t0 * s7_t16 + s7_t26)),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -5507,26 +5487,26 @@ pub mod f32 {
         let cq_soft_wz = q1_d * cq_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         // tv0_: Newton-Euler tangents along the rate of q1
         let tv0_cq_knuckle_ax = -0.06 * q1_d;
-        let s3_t0 = dx * dy * s1_t2 * dy_d;
-        let s3_t1 = (125.0 - s0_t1 * s1_t2) * dx_d;
-        let s3_t2 = s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t3 = dx * dy * s1_t2 * dx_d;
-        let s3_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
-        let tv0_cq_soft_dwx = cq_soft_r11 * -s3_t2 + cq_soft_r12 * (-s3_t1 - s3_t0);
-        let tv0_cq_soft_dwy = cq_soft_r01 * s3_t2 + cq_soft_r12 * (-s3_t4 - s3_t3);
-        let tv0_cq_soft_dwz = cq_soft_r11 * (s3_t3 + s3_t4)
-            + cq_soft_r01 * (s3_t0 + s3_t1);
-        let s4_t0 = dl + 0.06;
-        let s4_t1 = sphj1(62.5 * s0_t2);
-        let s4_t2 = dy * dy_d;
-        let s4_t3 = -125.0 * s1_t0;
-        let s4_t4 = 31250.0 * s1_t1;
+        let s2_t0 = dx * dy * s1_t2 * dy_d;
+        let s2_t1 = (125.0 - s0_t1 * s1_t2) * dx_d;
+        let s2_t2 = s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
+        let s2_t3 = dx * dy * s1_t2 * dx_d;
+        let s2_t4 = (125.0 - s0_t0 * s1_t2) * dy_d;
+        let tv0_cq_soft_dwx = cq_soft_r11 * -s2_t2 + cq_soft_r12 * (-s2_t1 - s2_t0);
+        let tv0_cq_soft_dwy = cq_soft_r01 * s2_t2 + cq_soft_r12 * (-s2_t4 - s2_t3);
+        let tv0_cq_soft_dwz = cq_soft_r11 * (s2_t3 + s2_t4)
+            + cq_soft_r01 * (s2_t0 + s2_t1);
+        let s3_t0 = dl + 0.06;
+        let s3_t1 = sphj1(62.5 * s0_t2);
+        let s3_t2 = dy * dy_d;
+        let s3_t3 = -125.0 * s1_t0;
+        let s3_t4 = 31250.0 * s1_t1;
         let tv0_cq_soft_ux = tv0_cq_knuckle_ax + 2.0 * s0_t4 * dl_d
-            - s4_t0 * (dx * (125.0 * s1_t0 * q1_d + dx_d * s4_t4) + s4_t2 * s4_t4);
-        let tv0_cq_soft_uz = dx * dl_d * s4_t3
-            + s4_t0
-                * (dx_d * s4_t3 - 2.0 * s0_t4 * q1_d
-                    + s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2));
+            - s3_t0 * (dx * (125.0 * s1_t0 * q1_d + dx_d * s3_t4) + s3_t2 * s3_t4);
+        let tv0_cq_soft_uz = dx * dl_d * s3_t3
+            + s3_t0
+                * (dx_d * s3_t3 - 2.0 * s0_t4 * q1_d
+                    + s0_t3 * s3_t1 * 976562.5 * (s0_t0 * dx_d + dx * s3_t2));
         let tv0_cq_soft_ax = cq_soft_r00 * tv0_cq_soft_ux - cq_soft_r02 * tv0_cq_soft_uz;
         let tv0_cq_soft_ay = cq_soft_r01 * tv0_cq_soft_ux - cq_soft_r12 * tv0_cq_soft_uz;
         let tv0_cq_soft_az = cq_soft_r02 * tv0_cq_soft_ux + cq_soft_r22 * tv0_cq_soft_uz;
@@ -5540,53 +5520,53 @@ pub mod f32 {
                     - tv0_cq_soft_dwx);
         let tv0_cq_tip_uz = tv0_cq_soft_az
             - 0.03 * (cq_soft_r11 * cq_soft_wy + cq_soft_r01 * cq_soft_wx);
-        let s7_t0 = 14.087708 * s0_t2;
-        let s7_t1 = 7.043854 * s0_t2;
-        let s7_t2 = sphj0(s7_t1);
-        let s7_t3 = s7_t2 * s7_t2;
-        let s7_t4 = sphj0(s7_t0);
-        let s7_t5 = sphj1(s7_t1);
-        let s7_t6 = sphj1(s7_t0);
-        let s7_t7 = -1.5877081 * s7_t3;
-        let s7_t8 = 44.73434 * s7_t6;
-        let tv0_cq_knuckle_m1_ux = tv0_cq_knuckle_ax + 0.22540332 * s7_t4 * dl_d
-            - s4_t0
-                * (dx * (1.5877081 * s7_t3 * q1_d + dx_d * s7_t8) + dy * dy_d * s7_t8);
-        let tv0_cq_knuckle_m1_uz = dx * dl_d * s7_t7
-            + s4_t0
-                * (dx_d * s7_t7 - 0.22540332 * s7_t4 * q1_d
-                    + s7_t2 * s7_t5 * 157.55107 * (s0_t0 * dx_d + dx * s4_t2));
-        let s8_t0 = 62.5 * s0_t2;
-        let s8_t1 = 31.25 * s0_t2;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let s8_t7 = -31.25 * s8_t3;
-        let s8_t8 = 3906.25 * s8_t6;
-        let tv0_cq_knuckle_m2_ux = s8_t4 * dl_d + tv0_cq_knuckle_ax
-            - s4_t0 * (dx * (31.25 * s8_t3 * q1_d + dx_d * s8_t8) + dy * dy_d * s8_t8);
-        let tv0_cq_knuckle_m2_uz = dx * dl_d * s8_t7
-            + s4_t0
-                * (dx_d * s8_t7 - s8_t4 * q1_d
-                    + s8_t2 * s8_t5 * 61035.156 * (s0_t0 * dx_d + dx * s4_t2));
-        let s9_t0 = 110.91229 * s0_t2;
-        let s9_t1 = 55.456146 * s0_t2;
-        let s9_t2 = sphj0(s9_t1);
-        let s9_t3 = s9_t2 * s9_t2;
-        let s9_t4 = sphj0(s9_t0);
-        let s9_t5 = sphj1(s9_t1);
-        let s9_t6 = sphj1(s9_t0);
-        let s9_t7 = -98.41229 * s9_t3;
-        let s9_t8 = 21830.266 * s9_t6;
-        let tv0_cq_knuckle_m3_ux = tv0_cq_knuckle_ax + 1.7745967 * s9_t4 * dl_d
-            - s4_t0
-                * (dx * (98.41229 * s9_t3 * q1_d + dx_d * s9_t8) + dy * dy_d * s9_t8);
-        let tv0_cq_knuckle_m3_uz = dx * dl_d * s9_t7
-            + s4_t0
-                * (dx_d * s9_t7 - 1.7745967 * s9_t4 * q1_d
-                    + s9_t2 * s9_t5 * 605311.2 * (s0_t0 * dx_d + dx * s4_t2));
+        let s4_t0 = 14.087708 * s0_t2;
+        let s4_t1 = 7.043854 * s0_t2;
+        let s4_t2 = sphj0(s4_t1);
+        let s4_t3 = s4_t2 * s4_t2;
+        let s4_t4 = sphj0(s4_t0);
+        let s4_t5 = sphj1(s4_t1);
+        let s4_t6 = sphj1(s4_t0);
+        let s4_t7 = -1.5877081 * s4_t3;
+        let s4_t8 = 44.73434 * s4_t6;
+        let tv0_cq_knuckle_m1_ux = tv0_cq_knuckle_ax + 0.22540332 * s4_t4 * dl_d
+            - s3_t0
+                * (dx * (1.5877081 * s4_t3 * q1_d + dx_d * s4_t8) + dy * dy_d * s4_t8);
+        let tv0_cq_knuckle_m1_uz = dx * dl_d * s4_t7
+            + s3_t0
+                * (dx_d * s4_t7 - 0.22540332 * s4_t4 * q1_d
+                    + s4_t2 * s4_t5 * 157.55107 * (s0_t0 * dx_d + dx * s3_t2));
+        let s5_t0 = 62.5 * s0_t2;
+        let s5_t1 = 31.25 * s0_t2;
+        let s5_t2 = sphj0(s5_t1);
+        let s5_t3 = s5_t2 * s5_t2;
+        let s5_t4 = sphj0(s5_t0);
+        let s5_t5 = sphj1(s5_t1);
+        let s5_t6 = sphj1(s5_t0);
+        let s5_t7 = -31.25 * s5_t3;
+        let s5_t8 = 3906.25 * s5_t6;
+        let tv0_cq_knuckle_m2_ux = s5_t4 * dl_d + tv0_cq_knuckle_ax
+            - s3_t0 * (dx * (31.25 * s5_t3 * q1_d + dx_d * s5_t8) + dy * dy_d * s5_t8);
+        let tv0_cq_knuckle_m2_uz = dx * dl_d * s5_t7
+            + s3_t0
+                * (dx_d * s5_t7 - s5_t4 * q1_d
+                    + s5_t2 * s5_t5 * 61035.156 * (s0_t0 * dx_d + dx * s3_t2));
+        let s6_t0 = 110.91229 * s0_t2;
+        let s6_t1 = 55.456146 * s0_t2;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let s6_t7 = -98.41229 * s6_t3;
+        let s6_t8 = 21830.266 * s6_t6;
+        let tv0_cq_knuckle_m3_ux = tv0_cq_knuckle_ax + 1.7745967 * s6_t4 * dl_d
+            - s3_t0
+                * (dx * (98.41229 * s6_t3 * q1_d + dx_d * s6_t8) + dy * dy_d * s6_t8);
+        let tv0_cq_knuckle_m3_uz = dx * dl_d * s6_t7
+            + s3_t0
+                * (dx_d * s6_t7 - 1.7745967 * s6_t4 * q1_d
+                    + s6_t2 * s6_t5 * 605311.2 * (s0_t0 * dx_d + dx * s3_t2));
         let tv0_cq_knuckle_m3_fbx = 0.0055555557 * tv0_cq_knuckle_m3_ux;
         let tv0_cq_knuckle_m3_fbz = 0.0055555557 * tv0_cq_knuckle_m3_uz;
         let tv0_cq_knuckle_m2_fbx = 0.008888889 * tv0_cq_knuckle_m2_ux;
@@ -5609,71 +5589,70 @@ pub mod f32 {
             + tv0_cq_knuckle_m1_fbz + tv0_cq_soft_rfz;
         let tv0_cq_knuckle_ny = cq_soft_r12 * tv0_cq_tip_nz
             + cq_soft_r11 * tv0_cq_soft_ny + cq_soft_r01 * tv0_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206146 * s9_t3 * tv0_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv0_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * tv0_cq_knuckle_m1_fbz
+                    * (49.206146 * s6_t3 * tv0_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv0_cq_knuckle_m2_fbz
+                        + 0.79385406 * s4_t3 * tv0_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv0_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * tv0_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv0_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * tv0_cq_knuckle_m1_fbx
+                    - 0.88729835 * s6_t4 * tv0_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv0_cq_knuckle_m2_fbx
+                    - 0.11270166 * s4_t4 * tv0_cq_knuckle_m1_fbx
                     - s0_t4 * tv0_cq_soft_rfx);
         // tv1_: Newton-Euler tangents along the rate of dx
         let tv1_cq_soft_wx = -dx * dy * s1_t2;
         let tv1_cq_soft_wy = 125.0 - s0_t1 * s1_t2;
         let tv1_cq_soft_wz = 7812.5 * dy * s1_t0;
-        let s19_t0 = 7812.5 * s1_t0;
-        let s19_t1 = s0_t3 * s4_t1;
-        let s19_t2 = sphj2(125.0 * s0_t2);
-        let s19_t3 = 7629394400.0 * s19_t1 - 30517578000.0 * s19_t2;
-        let s19_t4 = s19_t1 * 61035156.0 * dy_d;
-        let s19_t5 = 15258789000.0 * s19_t1 - 61035155000.0 * s19_t2;
+        let s7_t0 = 7812.5 * s1_t0;
+        let s7_t1 = s0_t3 * s3_t1;
+        let s7_t2 = sphj2(125.0 * s0_t2);
+        let s7_t3 = 7629394400.0 * s7_t1 - 30517578000.0 * s7_t2;
+        let s7_t4 = s7_t1 * 61035156.0 * dy_d;
+        let s7_t5 = 15258789000.0 * s7_t1 - 61035155000.0 * s7_t2;
         let tv1_cq_soft_dwx = dy_d
-            * (dx * (s1_t2 + s0_t1 * s19_t3) - dx * dx * dx * s19_t3)
+            * (dx * (s1_t2 + s0_t1 * s7_t3) - dx * dx * dx * s7_t3)
             - (125.0 - s0_t1 * s1_t2) * cq_soft_wz
             + -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv1_cq_soft_wy
-            + tv1_cq_soft_wz * (-s3_t1 - s3_t0)
+            + tv1_cq_soft_wz * (-s2_t1 - s2_t0)
             + dy
-                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t0 * s19_t5)
-                    + s19_t0 * cq_soft_wy);
-        let tv1_cq_soft_dwy = tv1_cq_soft_wx * s3_t2 + dx * s0_t1 * dx_d * s19_t5
-            + dy * dy * dy * dy_d * s19_t3 + tv1_cq_soft_wz * (-s3_t4 - s3_t3)
+                * (dx_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t0 * s7_t5)
+                    + s7_t0 * cq_soft_wy);
+        let tv1_cq_soft_dwy = tv1_cq_soft_wx * s2_t2 + dx * s0_t1 * dx_d * s7_t5
+            + dy * dy * dy * dy_d * s7_t3 + tv1_cq_soft_wz * (-s2_t4 - s2_t3)
             - dy
-                * (dx * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wx
-                    + dy_d * (s1_t2 + s0_t0 * s19_t3));
-        let tv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t0 * s19_t4
-            - s0_t1 * (s1_t2 * cq_soft_wx + s19_t4) + tv1_cq_soft_wx * (s3_t0 + s3_t1)
-            + tv1_cq_soft_wy * (s3_t3 + s3_t4)
-            - dx * dy * (122070310.0 * s19_t1 * dx_d - s1_t2 * cq_soft_wy);
-        let s20_t00 = dx * dy;
-        let s20_t01 = dx * dx * dx;
-        let s20_t02 = dx * s1_t1;
-        let s20_t03 = dy * s0_t0;
-        let s20_t04 = sphj2(62.5 * s0_t2);
-        let s20_t05 = s4_t1 * s4_t1;
-        let s20_t06 = -976562.5 * s4_t1;
-        let s20_t07 = 3814697200.0 * s20_t04;
-        let s20_t08 = 488281250.0 * s19_t2;
-        let s20_t09 = -976562.5 * s19_t1;
-        let s20_t10 = s20_t06 + s0_t0 * s20_t07;
-        let tv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t0 * s20_t09)
-            - s4_t0
-                * (31250.0 * s20_t02 * q1_d
+                * (dx * s1_t2 * cq_soft_wz + s7_t0 * cq_soft_wx
+                    + dy_d * (s1_t2 + s0_t0 * s7_t3));
+        let tv1_cq_soft_dwz = 125.0 * cq_soft_wx + s0_t0 * s7_t4
+            - s0_t1 * (s1_t2 * cq_soft_wx + s7_t4) + tv1_cq_soft_wx * (s2_t0 + s2_t1)
+            + tv1_cq_soft_wy * (s2_t3 + s2_t4)
+            - dx * dy * (122070310.0 * s7_t1 * dx_d - s1_t2 * cq_soft_wy);
+        let s8_t00 = dx * dy;
+        let s8_t01 = dx * dx * dx;
+        let s8_t02 = dx * s1_t1;
+        let s8_t03 = dy * s0_t0;
+        let s8_t04 = sphj2(62.5 * s0_t2);
+        let s8_t05 = s3_t1 * s3_t1;
+        let s8_t06 = -976562.5 * s3_t1;
+        let s8_t07 = 3814697200.0 * s8_t04;
+        let s8_t08 = 488281250.0 * s7_t2;
+        let s8_t09 = -976562.5 * s7_t1;
+        let s8_t10 = s8_t06 + s0_t0 * s8_t07;
+        let tv1_cq_soft_ux = dl_d * (125.0 * s1_t0 + s0_t0 * s8_t09)
+            - s3_t0
+                * (31250.0 * s8_t02 * q1_d
                     + s0_t3
                         * (dx_d
-                            * (2929687.5 * dx * s4_t1 - 3814697200.0 * s20_t01 * s20_t04)
-                            - dy * dy_d * s20_t10)
-                    - 3814697200.0 * s20_t05 * (s20_t01 * dx_d + s20_t03 * dy_d));
-        let tv1_cq_soft_uy = s20_t00 * dl_d * s20_t09
-            + s4_t0
-                * (s0_t3
-                    * (dx * dy_d * (s20_t06 + s0_t1 * s20_t07) + dy * dx_d * s20_t10)
-                    + 3814697200.0 * s20_t05 * (dx * s0_t1 * dy_d + s20_t03 * dx_d));
-        let tv1_cq_soft_uz = s4_t0
-            * (s20_t00 * dy_d * s20_t08 - 31250.0 * s1_t1 * dx_d - 125.0 * s1_t0 * q1_d
-                + s0_t0 * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d))
-            - 31250.0 * s20_t02 * dl_d;
+                            * (2929687.5 * dx * s3_t1 - 3814697200.0 * s8_t01 * s8_t04)
+                            - dy * dy_d * s8_t10)
+                    - 3814697200.0 * s8_t05 * (s8_t01 * dx_d + s8_t03 * dy_d));
+        let tv1_cq_soft_uy = s8_t00 * dl_d * s8_t09
+            + s3_t0
+                * (s0_t3 * (dx * dy_d * (s8_t06 + s0_t1 * s8_t07) + dy * dx_d * s8_t10)
+                    + 3814697200.0 * s8_t05 * (dx * s0_t1 * dy_d + s8_t03 * dx_d));
+        let tv1_cq_soft_uz = s3_t0
+            * (s8_t00 * dy_d * s8_t08 - 31250.0 * s1_t1 * dx_d - 125.0 * s1_t0 * q1_d
+                + s0_t0 * (dx_d * s8_t08 + 976562.5 * s7_t1 * q1_d))
+            - 31250.0 * s8_t02 * dl_d;
         let tv1_cq_soft_ax = cq_soft_r00 * tv1_cq_soft_ux + cq_soft_r01 * tv1_cq_soft_uy
             - cq_soft_r02 * tv1_cq_soft_uz;
         let tv1_cq_soft_ay = cq_soft_r01 * tv1_cq_soft_ux + cq_soft_r11 * tv1_cq_soft_uy
@@ -5690,86 +5669,84 @@ pub mod f32 {
                     - tv1_cq_soft_dwx);
         let tv1_cq_tip_uz = tv1_cq_soft_az
             - 0.03 * (cq_soft_wx * tv1_cq_soft_wx + cq_soft_wy * tv1_cq_soft_wy);
-        let s23_t00 = s7_t5 * s7_t5;
-        let s23_t01 = sphj2(s7_t1);
-        let s23_t02 = sphj2(s7_t0);
-        let s23_t03 = dx * s7_t6;
-        let s23_t04 = s7_t2 * s7_t5;
-        let s23_t05 = -157.55107 * s7_t5;
-        let s23_t06 = 157.55107 * s23_t04;
-        let s23_t07 = 8878.135 * s23_t02;
-        let s23_t08 = 7817.0356 * s23_t01;
-        let s23_t09 = s23_t05 + s0_t0 * s23_t08;
-        let tv1_cq_knuckle_m1_ux = -dl_d * (s7_t7 + s0_t0 * s23_t06)
-            - s4_t0
-                * (44.73434 * q1_d * s23_t03
-                    - s23_t00 * 7817.0356 * (s20_t01 * dx_d + s20_t03 * dy_d)
-                    + s7_t2
+        let s9_t00 = s4_t5 * s4_t5;
+        let s9_t01 = sphj2(s4_t1);
+        let s9_t02 = sphj2(s4_t0);
+        let s9_t03 = dx * s4_t6;
+        let s9_t04 = s4_t2 * s4_t5;
+        let s9_t05 = -157.55107 * s4_t5;
+        let s9_t06 = 157.55107 * s9_t04;
+        let s9_t07 = 8878.135 * s9_t02;
+        let s9_t08 = 7817.0356 * s9_t01;
+        let s9_t09 = s9_t05 + s0_t0 * s9_t08;
+        let tv1_cq_knuckle_m1_ux = -dl_d * (s4_t7 + s0_t0 * s9_t06)
+            - s3_t0
+                * (44.73434 * q1_d * s9_t03
+                    - s9_t00 * 7817.0356 * (s8_t01 * dx_d + s8_t03 * dy_d)
+                    + s4_t2
+                        * (dx_d * (472.65323 * dx * s4_t5 - 7817.0356 * s8_t01 * s9_t01)
+                            - dy * dy_d * s9_t09));
+        let tv1_cq_knuckle_m1_uy = s3_t0
+            * (s9_t00 * 7817.0356 * (dx * s0_t1 * dy_d + s8_t03 * dx_d)
+                + s4_t2 * (dx * dy_d * (s9_t05 + s0_t1 * s9_t08) + dy * dx_d * s9_t09))
+            - 157.55107 * s8_t00 * dl_d * s9_t04;
+        let tv1_cq_knuckle_m1_uz = s3_t0
+            * (s8_t00 * dy_d * s9_t07 - 44.73434 * s4_t6 * dx_d
+                - 1.5877081 * s4_t3 * q1_d + s0_t0 * (dx_d * s9_t07 + q1_d * s9_t06))
+            - 44.73434 * dl_d * s9_t03;
+        let s10_t00 = s5_t5 * s5_t5;
+        let s10_t01 = sphj2(s5_t1);
+        let s10_t02 = sphj2(s5_t0);
+        let s10_t03 = dx * s5_t6;
+        let s10_t04 = s5_t2 * s5_t5;
+        let s10_t05 = -61035.156 * s5_t5;
+        let s10_t06 = 61035.156 * s10_t04;
+        let s10_t07 = 15258789.0 * s10_t02;
+        let s10_t08 = 59604644.0 * s10_t01;
+        let s10_t09 = s10_t05 + s0_t0 * s10_t08;
+        let tv1_cq_knuckle_m2_ux = -dl_d * (s5_t7 + s0_t0 * s10_t06)
+            - s3_t0
+                * (3906.25 * q1_d * s10_t03
+                    - s10_t00 * 59604644.0 * (s8_t01 * dx_d + s8_t03 * dy_d)
+                    + s5_t2
                         * (dx_d
-                            * (472.65323 * dx * s7_t5 - 7817.0356 * s20_t01 * s23_t01)
-                            - dy * dy_d * s23_t09));
-        let tv1_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.0356 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
-                + s7_t2
-                    * (dx * dy_d * (s23_t05 + s0_t1 * s23_t08) + dy * dx_d * s23_t09))
-            - 157.55107 * s20_t00 * dl_d * s23_t04;
-        let tv1_cq_knuckle_m1_uz = s4_t0
-            * (s20_t00 * dy_d * s23_t07 - 44.73434 * s7_t6 * dx_d
-                - 1.5877081 * s7_t3 * q1_d + s0_t0 * (dx_d * s23_t07 + q1_d * s23_t06))
-            - 44.73434 * dl_d * s23_t03;
-        let s24_t00 = s8_t5 * s8_t5;
-        let s24_t01 = sphj2(s8_t1);
-        let s24_t02 = sphj2(s8_t0);
-        let s24_t03 = dx * s8_t6;
-        let s24_t04 = s8_t2 * s8_t5;
-        let s24_t05 = -61035.156 * s8_t5;
-        let s24_t06 = 61035.156 * s24_t04;
-        let s24_t07 = 15258789.0 * s24_t02;
-        let s24_t08 = 59604644.0 * s24_t01;
-        let s24_t09 = s24_t05 + s0_t0 * s24_t08;
-        let tv1_cq_knuckle_m2_ux = -dl_d * (s8_t7 + s0_t0 * s24_t06)
-            - s4_t0
-                * (3906.25 * q1_d * s24_t03
-                    - s24_t00 * 59604644.0 * (s20_t01 * dx_d + s20_t03 * dy_d)
-                    + s8_t2
+                            * (183105.47 * dx * s5_t5 - 59604644.0 * s8_t01 * s10_t01)
+                            - dy * dy_d * s10_t09));
+        let tv1_cq_knuckle_m2_uy = s3_t0
+            * (s10_t00 * 59604644.0 * (dx * s0_t1 * dy_d + s8_t03 * dx_d)
+                + s5_t2
+                    * (dx * dy_d * (s10_t05 + s0_t1 * s10_t08) + dy * dx_d * s10_t09))
+            - 61035.156 * s8_t00 * dl_d * s10_t04;
+        let tv1_cq_knuckle_m2_uz = s3_t0
+            * (s8_t00 * dy_d * s10_t07 - 3906.25 * s5_t6 * dx_d - 31.25 * s5_t3 * q1_d
+                + s0_t0 * (dx_d * s10_t07 + q1_d * s10_t06)) - 3906.25 * dl_d * s10_t03;
+        let s11_t00 = s6_t5 * s6_t5;
+        let s11_t01 = sphj2(s6_t1);
+        let s11_t02 = sphj2(s6_t0);
+        let s11_t03 = dx * s6_t6;
+        let s11_t04 = s6_t2 * s6_t5;
+        let s11_t05 = -605311.2 * s6_t5;
+        let s11_t06 = 605311.2 * s11_t04;
+        let s11_t07 = 268545820.0 * s11_t02;
+        let s11_t08 = 1861564400.0 * s11_t01;
+        let s11_t09 = s11_t05 + s0_t0 * s11_t08;
+        let tv1_cq_knuckle_m3_ux = -dl_d * (s6_t7 + s0_t0 * s11_t06)
+            - s3_t0
+                * (21830.266 * q1_d * s11_t03
+                    - s11_t00 * 1861564400.0 * (s8_t01 * dx_d + s8_t03 * dy_d)
+                    + s6_t2
                         * (dx_d
-                            * (183105.47 * dx * s8_t5 - 59604644.0 * s20_t01 * s24_t01)
-                            - dy * dy_d * s24_t09));
-        let tv1_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.0 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
-                + s8_t2
-                    * (dx * dy_d * (s24_t05 + s0_t1 * s24_t08) + dy * dx_d * s24_t09))
-            - 61035.156 * s20_t00 * dl_d * s24_t04;
-        let tv1_cq_knuckle_m2_uz = s4_t0
-            * (s20_t00 * dy_d * s24_t07 - 3906.25 * s8_t6 * dx_d - 31.25 * s8_t3 * q1_d
-                + s0_t0 * (dx_d * s24_t07 + q1_d * s24_t06)) - 3906.25 * dl_d * s24_t03;
-        let s25_t00 = s9_t5 * s9_t5;
-        let s25_t01 = sphj2(s9_t1);
-        let s25_t02 = sphj2(s9_t0);
-        let s25_t03 = dx * s9_t6;
-        let s25_t04 = s9_t2 * s9_t5;
-        let s25_t05 = -605311.2 * s9_t5;
-        let s25_t06 = 605311.2 * s25_t04;
-        let s25_t07 = 268545820.0 * s25_t02;
-        let s25_t08 = 1861564400.0 * s25_t01;
-        let s25_t09 = s25_t05 + s0_t0 * s25_t08;
-        let tv1_cq_knuckle_m3_ux = -dl_d * (s9_t7 + s0_t0 * s25_t06)
-            - s4_t0
-                * (21830.266 * q1_d * s25_t03
-                    - s25_t00 * 1861564400.0 * (s20_t01 * dx_d + s20_t03 * dy_d)
-                    + s9_t2
-                        * (dx_d
-                            * (1815933.6 * dx * s9_t5 - 1861564400.0 * s20_t01 * s25_t01)
-                            - dy * dy_d * s25_t09));
-        let tv1_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564400.0 * (dx * s0_t1 * dy_d + s20_t03 * dx_d)
-                + s9_t2
-                    * (dx * dy_d * (s25_t05 + s0_t1 * s25_t08) + dy * dx_d * s25_t09))
-            - 605311.2 * s20_t00 * dl_d * s25_t04;
-        let tv1_cq_knuckle_m3_uz = s4_t0
-            * (s20_t00 * dy_d * s25_t07 - 21830.266 * s9_t6 * dx_d
-                - 98.41229 * s9_t3 * q1_d + s0_t0 * (dx_d * s25_t07 + q1_d * s25_t06))
-            - 21830.266 * dl_d * s25_t03;
+                            * (1815933.6 * dx * s6_t5 - 1861564400.0 * s8_t01 * s11_t01)
+                            - dy * dy_d * s11_t09));
+        let tv1_cq_knuckle_m3_uy = s3_t0
+            * (s11_t00 * 1861564400.0 * (dx * s0_t1 * dy_d + s8_t03 * dx_d)
+                + s6_t2
+                    * (dx * dy_d * (s11_t05 + s0_t1 * s11_t08) + dy * dx_d * s11_t09))
+            - 605311.2 * s8_t00 * dl_d * s11_t04;
+        let tv1_cq_knuckle_m3_uz = s3_t0
+            * (s8_t00 * dy_d * s11_t07 - 21830.266 * s6_t6 * dx_d
+                - 98.41229 * s6_t3 * q1_d + s0_t0 * (dx_d * s11_t07 + q1_d * s11_t06))
+            - 21830.266 * dl_d * s11_t03;
         let tv1_cq_knuckle_m3_fbx = 0.0055555557 * tv1_cq_knuckle_m3_ux;
         let tv1_cq_knuckle_m3_fby = 0.0055555557 * tv1_cq_knuckle_m3_uy;
         let tv1_cq_knuckle_m3_fbz = 0.0055555557 * tv1_cq_knuckle_m3_uz;
@@ -5795,57 +5772,57 @@ pub mod f32 {
             + tv1_cq_knuckle_m1_fbz + tv1_cq_soft_rfz;
         let tv1_cq_knuckle_ny = cq_soft_r12 * tv1_cq_tip_nz
             + cq_soft_r11 * tv1_cq_soft_ny + cq_soft_r01 * tv1_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206146 * s9_t3 * tv1_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv1_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * tv1_cq_knuckle_m1_fbz
+                    * (49.206146 * s6_t3 * tv1_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv1_cq_knuckle_m2_fbz
+                        + 0.79385406 * s4_t3 * tv1_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv1_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * tv1_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv1_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * tv1_cq_knuckle_m1_fbx
+                    - 0.88729835 * s6_t4 * tv1_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv1_cq_knuckle_m2_fbx
+                    - 0.11270166 * s4_t4 * tv1_cq_knuckle_m1_fbx
                     - s0_t4 * tv1_cq_soft_rfx);
         // tv2_: Newton-Euler tangents along the rate of dy
         let tv2_cq_soft_wx = s0_t0 * s1_t2 - 125.0;
         let tv2_cq_soft_wy = dx * dy * s1_t2;
         let tv2_cq_soft_wz = -7812.5 * dx * s1_t0;
-        let s35_t0 = s19_t1 * dx_d;
+        let s12_t0 = s7_t1 * dx_d;
         let tv2_cq_soft_dwx = -s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d) * tv2_cq_soft_wy
-            + tv2_cq_soft_wz * (-s3_t1 - s3_t0) - dy * s0_t0 * dy_d * s19_t5
-            - s20_t01 * dx_d * s19_t3
+            + tv2_cq_soft_wz * (-s2_t1 - s2_t0) - dy * s0_t0 * dy_d * s7_t5
+            - s8_t01 * dx_d * s7_t3
             - dx
-                * (dy * s1_t2 * cq_soft_wz + s19_t0 * cq_soft_wy
-                    - dx_d * (s1_t2 + s0_t1 * s19_t3));
-        let tv2_cq_soft_dwy = tv2_cq_soft_wx * s3_t2
+                * (dy * s1_t2 * cq_soft_wz + s7_t0 * cq_soft_wy
+                    - dx_d * (s1_t2 + s0_t1 * s7_t3));
+        let tv2_cq_soft_dwy = tv2_cq_soft_wx * s2_t2
             - (125.0 - s0_t0 * s1_t2) * cq_soft_wz
-            - dx_d * (dy * (s1_t2 + s0_t0 * s19_t3) - dy * dy * dy * s19_t3)
-            + tv2_cq_soft_wz * (-s3_t4 - s3_t3)
+            - dx_d * (dy * (s1_t2 + s0_t0 * s7_t3) - dy * dy * dy * s7_t3)
+            + tv2_cq_soft_wz * (-s2_t4 - s2_t3)
             - dx
-                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t1 * s19_t5)
+                * (dy_d * (3906250.0 * s1_t1 - 1953125.0 * s1_t0 + s0_t1 * s7_t5)
                     - 7812.5 * s1_t0 * cq_soft_wx);
-        let tv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.0 * s0_t1 * s35_t0
-            + dx * dy * (s1_t2 * cq_soft_wx + 122070310.0 * s19_t1 * dy_d)
-            + tv2_cq_soft_wx * (s3_t0 + s3_t1) + tv2_cq_soft_wy * (s3_t3 + s3_t4)
-            + s0_t0 * (61035156.0 * s35_t0 - s1_t2 * cq_soft_wy);
-        let s36_t0 = dy * dy * dy;
-        let s36_t1 = 3814697200.0 * (s20_t05 + s0_t3 * s20_t04);
-        let s36_t2 = -31250.0 * s1_t1;
-        let tv2_cq_soft_ux = s20_t00 * dl_d * s20_t09
-            + s4_t0
-                * (dy * (q1_d * s36_t2 + dx_d * (s0_t0 * s36_t1 + s20_t09))
-                    + dx * dy_d * (s20_t09 + s0_t1 * s36_t1));
-        let tv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t1 * s20_t09)
-            + s4_t0
-                * (3814697200.0 * s20_t05 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
+        let tv2_cq_soft_dwz = 125.0 * cq_soft_wy - 61035156.0 * s0_t1 * s12_t0
+            + dx * dy * (s1_t2 * cq_soft_wx + 122070310.0 * s7_t1 * dy_d)
+            + tv2_cq_soft_wx * (s2_t0 + s2_t1) + tv2_cq_soft_wy * (s2_t3 + s2_t4)
+            + s0_t0 * (61035156.0 * s12_t0 - s1_t2 * cq_soft_wy);
+        let s13_t0 = dy * dy * dy;
+        let s13_t1 = 3814697200.0 * (s8_t05 + s0_t3 * s8_t04);
+        let s13_t2 = -31250.0 * s1_t1;
+        let tv2_cq_soft_ux = s8_t00 * dl_d * s8_t09
+            + s3_t0
+                * (dy * (q1_d * s13_t2 + dx_d * (s0_t0 * s13_t1 + s8_t09))
+                    + dx * dy_d * (s8_t09 + s0_t1 * s13_t1));
+        let tv2_cq_soft_uy = dl_d * (125.0 * s1_t0 + s0_t1 * s8_t09)
+            + s3_t0
+                * (3814697200.0 * s8_t05 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
                     + s0_t3
-                        * (dx * dx_d * (s20_t06 + s0_t1 * s20_t07)
+                        * (dx * dx_d * (s8_t06 + s0_t1 * s8_t07)
                             - dy_d
-                                * (2929687.5 * dy * s4_t1
-                                    - 3814697200.0 * s36_t0 * s20_t04)));
-        let tv2_cq_soft_uz = dy * dl_d * s36_t2
-            + s4_t0
-                * (dy_d * (s36_t2 + 488281250.0 * s0_t1 * s19_t2)
-                    + dx * dy * (dx_d * s20_t08 + 976562.5 * s19_t1 * q1_d));
+                                * (2929687.5 * dy * s3_t1
+                                    - 3814697200.0 * s13_t0 * s8_t04)));
+        let tv2_cq_soft_uz = dy * dl_d * s13_t2
+            + s3_t0
+                * (dy_d * (s13_t2 + 488281250.0 * s0_t1 * s7_t2)
+                    + dx * dy * (dx_d * s8_t08 + 976562.5 * s7_t1 * q1_d));
         let tv2_cq_soft_ax = cq_soft_r00 * tv2_cq_soft_ux + cq_soft_r01 * tv2_cq_soft_uy
             - cq_soft_r02 * tv2_cq_soft_uz;
         let tv2_cq_soft_ay = cq_soft_r01 * tv2_cq_soft_ux + cq_soft_r11 * tv2_cq_soft_uy
@@ -5862,61 +5839,60 @@ pub mod f32 {
                     - tv2_cq_soft_dwx);
         let tv2_cq_tip_uz = tv2_cq_soft_az
             - 0.03 * (cq_soft_wx * tv2_cq_soft_wx + cq_soft_wy * tv2_cq_soft_wy);
-        let s39_t0 = 7817.0356 * (s23_t00 + s7_t2 * s23_t01);
-        let s39_t1 = -44.73434 * s7_t6;
-        let s39_t2 = -157.55107 * s23_t04;
-        let tv2_cq_knuckle_m1_ux = s4_t0
-            * (dy * (q1_d * s39_t1 + dx_d * (s0_t0 * s39_t0 + s39_t2))
-                + dx * dy_d * (s39_t2 + s0_t1 * s39_t0))
-            - 157.55107 * s20_t00 * dl_d * s23_t04;
-        let tv2_cq_knuckle_m1_uy = s4_t0
-            * (s23_t00 * 7817.0356 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
-                + s7_t2
-                    * (dx * dx_d * (s23_t05 + s0_t1 * s23_t08)
+        let s14_t0 = 7817.0356 * (s9_t00 + s4_t2 * s9_t01);
+        let s14_t1 = -44.73434 * s4_t6;
+        let s14_t2 = -157.55107 * s9_t04;
+        let tv2_cq_knuckle_m1_ux = s3_t0
+            * (dy * (q1_d * s14_t1 + dx_d * (s0_t0 * s14_t0 + s14_t2))
+                + dx * dy_d * (s14_t2 + s0_t1 * s14_t0))
+            - 157.55107 * s8_t00 * dl_d * s9_t04;
+        let tv2_cq_knuckle_m1_uy = s3_t0
+            * (s9_t00 * 7817.0356 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
+                + s4_t2
+                    * (dx * dx_d * (s9_t05 + s0_t1 * s9_t08)
+                        - dy_d * (472.65323 * dy * s4_t5 - 7817.0356 * s13_t0 * s9_t01)))
+            - dl_d * (s4_t7 + 157.55107 * s0_t1 * s9_t04);
+        let tv2_cq_knuckle_m1_uz = dy * dl_d * s14_t1
+            + s3_t0
+                * (dy_d * (s14_t1 + 8878.135 * s0_t1 * s9_t02)
+                    + dx * dy * (dx_d * s9_t07 + q1_d * s9_t06));
+        let s15_t0 = -3906.25 * s5_t6;
+        let s15_t1 = 59604644.0 * (s10_t00 + s5_t2 * s10_t01);
+        let s15_t2 = -61035.156 * s10_t04;
+        let tv2_cq_knuckle_m2_ux = s3_t0
+            * (dy * (q1_d * s15_t0 + dx_d * (s0_t0 * s15_t1 + s15_t2))
+                + dx * dy_d * (s15_t2 + s0_t1 * s15_t1))
+            - 61035.156 * s8_t00 * dl_d * s10_t04;
+        let tv2_cq_knuckle_m2_uy = s3_t0
+            * (s10_t00 * 59604644.0 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
+                + s5_t2
+                    * (dx * dx_d * (s10_t05 + s0_t1 * s10_t08)
                         - dy_d
-                            * (472.65323 * dy * s7_t5 - 7817.0356 * s36_t0 * s23_t01)))
-            - dl_d * (s7_t7 + 157.55107 * s0_t1 * s23_t04);
-        let tv2_cq_knuckle_m1_uz = dy * dl_d * s39_t1
-            + s4_t0
-                * (dy_d * (s39_t1 + 8878.135 * s0_t1 * s23_t02)
-                    + dx * dy * (dx_d * s23_t07 + q1_d * s23_t06));
-        let s40_t0 = -3906.25 * s8_t6;
-        let s40_t1 = 59604644.0 * (s24_t00 + s8_t2 * s24_t01);
-        let s40_t2 = -61035.156 * s24_t04;
-        let tv2_cq_knuckle_m2_ux = s4_t0
-            * (dy * (q1_d * s40_t0 + dx_d * (s0_t0 * s40_t1 + s40_t2))
-                + dx * dy_d * (s40_t2 + s0_t1 * s40_t1))
-            - 61035.156 * s20_t00 * dl_d * s24_t04;
-        let tv2_cq_knuckle_m2_uy = s4_t0
-            * (s24_t00 * 59604644.0 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
-                + s8_t2
-                    * (dx * dx_d * (s24_t05 + s0_t1 * s24_t08)
+                            * (183105.47 * dy * s5_t5 - 59604644.0 * s13_t0 * s10_t01)))
+            - dl_d * (s5_t7 + 61035.156 * s0_t1 * s10_t04);
+        let tv2_cq_knuckle_m2_uz = dy * dl_d * s15_t0
+            + s3_t0
+                * (dy_d * (s15_t0 + 15258789.0 * s0_t1 * s10_t02)
+                    + dx * dy * (dx_d * s10_t07 + q1_d * s10_t06));
+        let s16_t0 = 1861564400.0 * (s11_t00 + s6_t2 * s11_t01);
+        let s16_t1 = -21830.266 * s6_t6;
+        let s16_t2 = -605311.2 * s11_t04;
+        let tv2_cq_knuckle_m3_ux = s3_t0
+            * (dy * (q1_d * s16_t1 + dx_d * (s0_t0 * s16_t0 + s16_t2))
+                + dx * dy_d * (s16_t2 + s0_t1 * s16_t0))
+            - 605311.2 * s8_t00 * dl_d * s11_t04;
+        let tv2_cq_knuckle_m3_uy = s3_t0
+            * (s11_t00 * 1861564400.0 * (dx * s0_t1 * dx_d + s13_t0 * dy_d)
+                + s6_t2
+                    * (dx * dx_d * (s11_t05 + s0_t1 * s11_t08)
                         - dy_d
-                            * (183105.47 * dy * s8_t5 - 59604644.0 * s36_t0 * s24_t01)))
-            - dl_d * (s8_t7 + 61035.156 * s0_t1 * s24_t04);
-        let tv2_cq_knuckle_m2_uz = dy * dl_d * s40_t0
-            + s4_t0
-                * (dy_d * (s40_t0 + 15258789.0 * s0_t1 * s24_t02)
-                    + dx * dy * (dx_d * s24_t07 + q1_d * s24_t06));
-        let s41_t0 = 1861564400.0 * (s25_t00 + s9_t2 * s25_t01);
-        let s41_t1 = -21830.266 * s9_t6;
-        let s41_t2 = -605311.2 * s25_t04;
-        let tv2_cq_knuckle_m3_ux = s4_t0
-            * (dy * (q1_d * s41_t1 + dx_d * (s0_t0 * s41_t0 + s41_t2))
-                + dx * dy_d * (s41_t2 + s0_t1 * s41_t0))
-            - 605311.2 * s20_t00 * dl_d * s25_t04;
-        let tv2_cq_knuckle_m3_uy = s4_t0
-            * (s25_t00 * 1861564400.0 * (dx * s0_t1 * dx_d + s36_t0 * dy_d)
-                + s9_t2
-                    * (dx * dx_d * (s25_t05 + s0_t1 * s25_t08)
-                        - dy_d
-                            * (1815933.6 * dy * s9_t5
-                                - 1861564400.0 * s36_t0 * s25_t01)))
-            - dl_d * (s9_t7 + 605311.2 * s0_t1 * s25_t04);
-        let tv2_cq_knuckle_m3_uz = dy * dl_d * s41_t1
-            + s4_t0
-                * (dy_d * (s41_t1 + 268545820.0 * s0_t1 * s25_t02)
-                    + dx * dy * (dx_d * s25_t07 + q1_d * s25_t06));
+                            * (1815933.6 * dy * s6_t5
+                                - 1861564400.0 * s13_t0 * s11_t01)))
+            - dl_d * (s6_t7 + 605311.2 * s0_t1 * s11_t04);
+        let tv2_cq_knuckle_m3_uz = dy * dl_d * s16_t1
+            + s3_t0
+                * (dy_d * (s16_t1 + 268545820.0 * s0_t1 * s11_t02)
+                    + dx * dy * (dx_d * s11_t07 + q1_d * s11_t06));
         let tv2_cq_knuckle_m3_fbx = 0.0055555557 * tv2_cq_knuckle_m3_ux;
         let tv2_cq_knuckle_m3_fby = 0.0055555557 * tv2_cq_knuckle_m3_uy;
         let tv2_cq_knuckle_m3_fbz = 0.0055555557 * tv2_cq_knuckle_m3_uz;
@@ -5942,51 +5918,51 @@ pub mod f32 {
             + tv2_cq_knuckle_m1_fbz + tv2_cq_soft_rfz;
         let tv2_cq_knuckle_ny = cq_soft_r12 * tv2_cq_tip_nz
             + cq_soft_r11 * tv2_cq_soft_ny + cq_soft_r01 * tv2_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206146 * s9_t3 * tv2_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv2_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * tv2_cq_knuckle_m1_fbz
+                    * (49.206146 * s6_t3 * tv2_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv2_cq_knuckle_m2_fbz
+                        + 0.79385406 * s4_t3 * tv2_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv2_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * tv2_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv2_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * tv2_cq_knuckle_m1_fbx
+                    - 0.88729835 * s6_t4 * tv2_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv2_cq_knuckle_m2_fbx
+                    - 0.11270166 * s4_t4 * tv2_cq_knuckle_m1_fbx
                     - s0_t4 * tv2_cq_soft_rfx);
         // tv3_: Newton-Euler tangents along the rate of dl
-        let s50_t0 = 125.0 * s1_t0;
-        let tv3_cq_soft_ux = 2.0 * s0_t4 * q1_d + dx_d * s50_t0
-            - s0_t3 * s4_t1 * 976562.5 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_soft_uy = dy_d * s50_t0
-            - s0_t3 * s4_t1 * 976562.5 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let s17_t0 = 125.0 * s1_t0;
+        let tv3_cq_soft_ux = 2.0 * s0_t4 * q1_d + dx_d * s17_t0
+            - s0_t3 * s3_t1 * 976562.5 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_soft_uy = dy_d * s17_t0
+            - s0_t3 * s3_t1 * 976562.5 * (s0_t1 * dy_d + dx * dy * dx_d);
         let tv3_cq_soft_uz = -31250.0 * dy * s1_t1 * dy_d
-            - dx * (dx_d * s4_t4 + q1_d * s50_t0);
+            - dx * (dx_d * s3_t4 + q1_d * s17_t0);
         let tv3_cq_soft_ax = cq_soft_r00 * tv3_cq_soft_ux + cq_soft_r01 * tv3_cq_soft_uy
             - cq_soft_r02 * tv3_cq_soft_uz;
         let tv3_cq_soft_ay = cq_soft_r01 * tv3_cq_soft_ux + cq_soft_r11 * tv3_cq_soft_uy
             - cq_soft_r12 * tv3_cq_soft_uz;
         let tv3_cq_soft_az = cq_soft_r02 * tv3_cq_soft_ux + cq_soft_r12 * tv3_cq_soft_uy
             + cq_soft_r22 * tv3_cq_soft_uz;
-        let s52_t0 = 1.5877081 * s7_t3;
-        let tv3_cq_knuckle_m1_ux = 0.22540332 * s7_t4 * q1_d + dx_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_knuckle_m1_uy = dy_d * s52_t0
-            - s7_t2 * s7_t5 * 157.55107 * (s0_t1 * dy_d + dx * dy * dx_d);
-        let tv3_cq_knuckle_m1_uz = -44.73434 * dy * s7_t6 * dy_d
-            - dx * (dx_d * s7_t8 + q1_d * s52_t0);
-        let s53_t0 = 31.25 * s8_t3;
-        let tv3_cq_knuckle_m2_ux = s8_t4 * q1_d + dx_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.156 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_knuckle_m2_uy = dy_d * s53_t0
-            - s8_t2 * s8_t5 * 61035.156 * (s0_t1 * dy_d + dx * dy * dx_d);
-        let tv3_cq_knuckle_m2_uz = -3906.25 * dy * s8_t6 * dy_d
-            - dx * (dx_d * s8_t8 + q1_d * s53_t0);
-        let s54_t0 = 98.41229 * s9_t3;
-        let tv3_cq_knuckle_m3_ux = 1.7745967 * s9_t4 * q1_d + dx_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.2 * (s0_t0 * dx_d + dx * s4_t2);
-        let tv3_cq_knuckle_m3_uy = dy_d * s54_t0
-            - s9_t2 * s9_t5 * 605311.2 * (s0_t1 * dy_d + dx * dy * dx_d);
-        let tv3_cq_knuckle_m3_uz = -21830.266 * dy * s9_t6 * dy_d
-            - dx * (dx_d * s9_t8 + q1_d * s54_t0);
+        let s18_t0 = 1.5877081 * s4_t3;
+        let tv3_cq_knuckle_m1_ux = 0.22540332 * s4_t4 * q1_d + dx_d * s18_t0
+            - s4_t2 * s4_t5 * 157.55107 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_knuckle_m1_uy = dy_d * s18_t0
+            - s4_t2 * s4_t5 * 157.55107 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m1_uz = -44.73434 * dy * s4_t6 * dy_d
+            - dx * (dx_d * s4_t8 + q1_d * s18_t0);
+        let s19_t0 = 31.25 * s5_t3;
+        let tv3_cq_knuckle_m2_ux = s5_t4 * q1_d + dx_d * s19_t0
+            - s5_t2 * s5_t5 * 61035.156 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_knuckle_m2_uy = dy_d * s19_t0
+            - s5_t2 * s5_t5 * 61035.156 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m2_uz = -3906.25 * dy * s5_t6 * dy_d
+            - dx * (dx_d * s5_t8 + q1_d * s19_t0);
+        let s20_t0 = 98.41229 * s6_t3;
+        let tv3_cq_knuckle_m3_ux = 1.7745967 * s6_t4 * q1_d + dx_d * s20_t0
+            - s6_t2 * s6_t5 * 605311.2 * (s0_t0 * dx_d + dx * s3_t2);
+        let tv3_cq_knuckle_m3_uy = dy_d * s20_t0
+            - s6_t2 * s6_t5 * 605311.2 * (s0_t1 * dy_d + dx * dy * dx_d);
+        let tv3_cq_knuckle_m3_uz = -21830.266 * dy * s6_t6 * dy_d
+            - dx * (dx_d * s6_t8 + q1_d * s20_t0);
         let tv3_cq_knuckle_m3_fbx = 0.0055555557 * tv3_cq_knuckle_m3_ux;
         let tv3_cq_knuckle_m3_fby = 0.0055555557 * tv3_cq_knuckle_m3_uy;
         let tv3_cq_knuckle_m3_fbz = 0.0055555557 * tv3_cq_knuckle_m3_uz;
@@ -6009,75 +5985,75 @@ pub mod f32 {
             + tv3_cq_knuckle_m1_fbz + tv3_cq_soft_rfz;
         let tv3_cq_knuckle_ny = cq_soft_r11 * tv3_cq_soft_ny
             + cq_soft_r01 * tv3_cq_soft_nx
-            - s4_t0
+            - s3_t0
                 * (dx
-                    * (49.206146 * s9_t3 * tv3_cq_knuckle_m3_fbz
-                        + 15.625 * s8_t3 * tv3_cq_knuckle_m2_fbz
-                        + 0.79385406 * s7_t3 * tv3_cq_knuckle_m1_fbz
+                    * (49.206146 * s6_t3 * tv3_cq_knuckle_m3_fbz
+                        + 15.625 * s5_t3 * tv3_cq_knuckle_m2_fbz
+                        + 0.79385406 * s4_t3 * tv3_cq_knuckle_m1_fbz
                         + 62.5 * s1_t0 * tv3_cq_soft_rfz)
-                    - 0.88729835 * s9_t4 * tv3_cq_knuckle_m3_fbx
-                    - 0.5 * s8_t4 * tv3_cq_knuckle_m2_fbx
-                    - 0.11270166 * s7_t4 * tv3_cq_knuckle_m1_fbx
+                    - 0.88729835 * s6_t4 * tv3_cq_knuckle_m3_fbx
+                    - 0.5 * s5_t4 * tv3_cq_knuckle_m2_fbx
+                    - 0.11270166 * s4_t4 * tv3_cq_knuckle_m1_fbx
                     - s0_t4 * tv3_cq_soft_rfx);
         // outputs
-        let s62_t00 = dx * s0_t6;
-        let s62_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
-        let s62_t02 = 7812.5 * dy * s1_t0;
-        let s62_t03 = s0_t0 * s1_t2 - 125.0;
-        let s62_t04 = 125.0 - s0_t1 * s1_t2;
-        let s62_t05 = 0.11270166 * s7_t4;
-        let s62_t06 = 0.5 * s8_t4;
-        let s62_t07 = 0.88729835 * s9_t4;
-        let s62_t08 = 0.79385406 * s7_t3;
-        let s62_t09 = 15.625 * s8_t3;
-        let s62_t10 = 49.206146 * s9_t3;
-        let s62_t11 = -78.775536 * s23_t04;
-        let s62_t12 = -30517.578 * s24_t04;
-        let s62_t13 = -302655.6 * s25_t04;
-        let s62_t14 = s4_t0 * s62_t10;
-        let s62_t15 = s4_t0 * s0_t0;
-        let s62_t16 = s4_t0 * s62_t09;
-        let s62_t17 = s4_t0 * s62_t08;
-        let s62_t18 = -488281.25 * s62_t01;
-        let s62_t19 = s4_t1 * s0_t3 * s0_t3 * s0_t3;
-        let s62_t20 = s4_t0 * s0_t1;
-        let s62_t21 = s62_t14 + s62_t13 * s62_t15;
-        let s62_t22 = s62_t16 + s62_t12 * s62_t15;
-        let s62_t23 = s62_t17 + s62_t11 * s62_t15;
-        let s62_t24 = s62_t14 + s62_t13 * s62_t20;
-        let s62_t25 = s62_t16 + s62_t12 * s62_t20;
-        let s62_t26 = s62_t17 + s62_t11 * s62_t20;
-        let s62_t27 = dx * dy * s1_t2;
-        let s62_t28 = 488281.25 * s62_t01;
-        let s62_t29 = 488281.25 * (s62_t01 + s19_t1) - 1953125.0 * s0_t4 * s1_t1;
-        let s62_t30 = 61035156.0 * s0_t3 * s0_t4 * s4_t1 - 122070310.0 * s1_t0 * s1_t1;
-        let s62_t31 = 10915.133 * s9_t6;
-        let s62_t32 = 1953.125 * s8_t6;
-        let s62_t33 = 22.36717 * s7_t6;
-        let s62_t34 = -3814697200.0 * s62_t19;
-        let s62_t35 = 302655.6 * s25_t04;
-        let s62_t36 = 30517.578 * s24_t04;
-        let s62_t37 = 78.775536 * s23_t04;
-        let s62_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
-        let s62_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
-        let s62_t40 = -s62_t27;
-        let s62_t41 = -s4_t0
-            * (dy * s20_t01 * s62_t34 + dx * (dy * s62_t29 + s36_t0 * s62_t34));
-        let s62_t42 = -s4_t0 * (s20_t01 * s62_t30 + dx * (s0_t1 * s62_t30 + s62_t38));
-        let s62_t43 = -s4_t0 * (s36_t0 * s62_t30 + dy * (s0_t0 * s62_t30 + s62_t38));
-        let s62_t44 = s20_t01 * s62_t18 - dx * (s0_t1 * s62_t28 + s62_t39);
-        let s62_t45 = s36_t0 * s62_t18 - dy * (s0_t0 * s62_t28 + s62_t39);
-        let s62_t46 = 62.5 * s4_t0 * s1_t0 + 3814697200.0 * s0_t1 * s62_t15 * s62_t19;
-        let s62_t47 = s62_t46 - s4_t0 * (s0_t0 * s62_t29 + dx * dx * dx * dx * s62_t34);
-        let s62_t48 = s62_t46 - s4_t0 * (s0_t1 * s62_t29 + dy * dy * dy * dy * s62_t34);
-        let s62_t49 = s62_t33 * tv0_cq_knuckle_m1_fbz
-            + (s62_t31 * tv0_cq_knuckle_m3_fbz + s62_t32 * tv0_cq_knuckle_m2_fbz);
-        let s62_t50 = s62_t33 * tv1_cq_knuckle_m1_fbz
-            + (s62_t31 * tv1_cq_knuckle_m3_fbz + s62_t32 * tv1_cq_knuckle_m2_fbz);
-        let s62_t51 = s62_t33 * tv2_cq_knuckle_m1_fbz
-            + (s62_t31 * tv2_cq_knuckle_m3_fbz + s62_t32 * tv2_cq_knuckle_m2_fbz);
-        let s62_t52 = s62_t33 * tv3_cq_knuckle_m1_fbz
-            + (s62_t31 * tv3_cq_knuckle_m3_fbz + s62_t32 * tv3_cq_knuckle_m2_fbz);
+        let s21_t00 = dx * s0_t6;
+        let s21_t01 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s21_t02 = 7812.5 * dy * s1_t0;
+        let s21_t03 = s0_t0 * s1_t2 - 125.0;
+        let s21_t04 = 125.0 - s0_t1 * s1_t2;
+        let s21_t05 = 0.11270166 * s4_t4;
+        let s21_t06 = 0.5 * s5_t4;
+        let s21_t07 = 0.88729835 * s6_t4;
+        let s21_t08 = 0.79385406 * s4_t3;
+        let s21_t09 = 15.625 * s5_t3;
+        let s21_t10 = 49.206146 * s6_t3;
+        let s21_t11 = -78.775536 * s9_t04;
+        let s21_t12 = -30517.578 * s10_t04;
+        let s21_t13 = -302655.6 * s11_t04;
+        let s21_t14 = s3_t0 * s21_t10;
+        let s21_t15 = s3_t0 * s0_t0;
+        let s21_t16 = s3_t0 * s21_t09;
+        let s21_t17 = s3_t0 * s21_t08;
+        let s21_t18 = -488281.25 * s21_t01;
+        let s21_t19 = s3_t1 * s0_t3 * s0_t3 * s0_t3;
+        let s21_t20 = s3_t0 * s0_t1;
+        let s21_t21 = s21_t14 + s21_t13 * s21_t15;
+        let s21_t22 = s21_t16 + s21_t12 * s21_t15;
+        let s21_t23 = s21_t17 + s21_t11 * s21_t15;
+        let s21_t24 = s21_t14 + s21_t13 * s21_t20;
+        let s21_t25 = s21_t16 + s21_t12 * s21_t20;
+        let s21_t26 = s21_t17 + s21_t11 * s21_t20;
+        let s21_t27 = dx * dy * s1_t2;
+        let s21_t28 = 488281.25 * s21_t01;
+        let s21_t29 = 488281.25 * (s21_t01 + s7_t1) - 1953125.0 * s0_t4 * s1_t1;
+        let s21_t30 = 61035156.0 * s0_t3 * s0_t4 * s3_t1 - 122070310.0 * s1_t0 * s1_t1;
+        let s21_t31 = 10915.133 * s6_t6;
+        let s21_t32 = 1953.125 * s5_t6;
+        let s21_t33 = 22.36717 * s4_t6;
+        let s21_t34 = -3814697200.0 * s21_t19;
+        let s21_t35 = 302655.6 * s11_t04;
+        let s21_t36 = 30517.578 * s10_t04;
+        let s21_t37 = 78.775536 * s9_t04;
+        let s21_t38 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
+        let s21_t39 = 125.0 * s0_t4 * s0_t4 - 62.5 * s1_t0;
+        let s21_t40 = -s21_t27;
+        let s21_t41 = -s3_t0
+            * (dy * s8_t01 * s21_t34 + dx * (dy * s21_t29 + s13_t0 * s21_t34));
+        let s21_t42 = -s3_t0 * (s8_t01 * s21_t30 + dx * (s0_t1 * s21_t30 + s21_t38));
+        let s21_t43 = -s3_t0 * (s13_t0 * s21_t30 + dy * (s0_t0 * s21_t30 + s21_t38));
+        let s21_t44 = s8_t01 * s21_t18 - dx * (s0_t1 * s21_t28 + s21_t39);
+        let s21_t45 = s13_t0 * s21_t18 - dy * (s0_t0 * s21_t28 + s21_t39);
+        let s21_t46 = 62.5 * s3_t0 * s1_t0 + 3814697200.0 * s0_t1 * s21_t15 * s21_t19;
+        let s21_t47 = s21_t46 - s3_t0 * (s0_t0 * s21_t29 + dx * dx * dx * dx * s21_t34);
+        let s21_t48 = s21_t46 - s3_t0 * (s0_t1 * s21_t29 + dy * dy * dy * dy * s21_t34);
+        let s21_t49 = s21_t33 * tv0_cq_knuckle_m1_fbz
+            + (s21_t31 * tv0_cq_knuckle_m3_fbz + s21_t32 * tv0_cq_knuckle_m2_fbz);
+        let s21_t50 = s21_t33 * tv1_cq_knuckle_m1_fbz
+            + (s21_t31 * tv1_cq_knuckle_m3_fbz + s21_t32 * tv1_cq_knuckle_m2_fbz);
+        let s21_t51 = s21_t33 * tv2_cq_knuckle_m1_fbz
+            + (s21_t31 * tv2_cq_knuckle_m3_fbz + s21_t32 * tv2_cq_knuckle_m2_fbz);
+        let s21_t52 = s21_t33 * tv3_cq_knuckle_m1_fbz
+            + (s21_t31 * tv3_cq_knuckle_m3_fbz + s21_t32 * tv3_cq_knuckle_m2_fbz);
         [
             [
                 0.5 * (tv0_cq_knuckle_ny - 0.03 * tv0_cq_knuckle_fz),
@@ -6087,136 +6063,136 @@ pub mod f32 {
             ],
             [
                 0.5
-                    * (s62_t21 * tv0_cq_knuckle_m3_fbx + s62_t22 * tv0_cq_knuckle_m2_fbx
-                        + s62_t23 * tv0_cq_knuckle_m1_fbx + s62_t04 * tv0_cq_soft_ny
-                        + s62_t02 * tv0_cq_tip_nz + tv0_cq_soft_nx * s62_t40
-                        + tv0_cq_tip_fby * s62_t41 + tv0_cq_tip_fbx * s62_t47
-                        + tv0_cq_tip_fbz * s62_t42 - dx * s4_t0 * s62_t49),
+                    * (s21_t21 * tv0_cq_knuckle_m3_fbx + s21_t22 * tv0_cq_knuckle_m2_fbx
+                        + s21_t23 * tv0_cq_knuckle_m1_fbx + s21_t04 * tv0_cq_soft_ny
+                        + s21_t02 * tv0_cq_tip_nz + tv0_cq_soft_nx * s21_t40
+                        + tv0_cq_tip_fby * s21_t41 + tv0_cq_tip_fbx * s21_t47
+                        + tv0_cq_tip_fbz * s21_t42 - dx * s3_t0 * s21_t49),
                 0.5
-                    * (s62_t21 * tv1_cq_knuckle_m3_fbx + s62_t22 * tv1_cq_knuckle_m2_fbx
-                        + s62_t23 * tv1_cq_knuckle_m1_fbx + s62_t04 * tv1_cq_soft_ny
-                        + s62_t02 * tv1_cq_tip_nz + tv1_cq_soft_nx * s62_t40
-                        + tv1_cq_tip_fby * s62_t41 + tv1_cq_tip_fbx * s62_t47
-                        + tv1_cq_tip_fbz * s62_t42
-                        - dx * s4_t0
+                    * (s21_t21 * tv1_cq_knuckle_m3_fbx + s21_t22 * tv1_cq_knuckle_m2_fbx
+                        + s21_t23 * tv1_cq_knuckle_m1_fbx + s21_t04 * tv1_cq_soft_ny
+                        + s21_t02 * tv1_cq_tip_nz + tv1_cq_soft_nx * s21_t40
+                        + tv1_cq_tip_fby * s21_t41 + tv1_cq_tip_fbx * s21_t47
+                        + tv1_cq_tip_fbz * s21_t42
+                        - dx * s3_t0
                             * (dy
-                                * (s62_t35 * tv1_cq_knuckle_m3_fby
-                                    + s62_t36 * tv1_cq_knuckle_m2_fby
-                                    + s62_t37 * tv1_cq_knuckle_m1_fby) + s62_t50)),
+                                * (s21_t35 * tv1_cq_knuckle_m3_fby
+                                    + s21_t36 * tv1_cq_knuckle_m2_fby
+                                    + s21_t37 * tv1_cq_knuckle_m1_fby) + s21_t50)),
                 0.5
-                    * (s62_t21 * tv2_cq_knuckle_m3_fbx + s62_t22 * tv2_cq_knuckle_m2_fbx
-                        + s62_t23 * tv2_cq_knuckle_m1_fbx + s62_t04 * tv2_cq_soft_ny
-                        + s62_t02 * tv2_cq_tip_nz + tv2_cq_soft_nx * s62_t40
-                        + tv2_cq_tip_fby * s62_t41 + tv2_cq_tip_fbx * s62_t47
-                        + tv2_cq_tip_fbz * s62_t42
-                        - dx * s4_t0
+                    * (s21_t21 * tv2_cq_knuckle_m3_fbx + s21_t22 * tv2_cq_knuckle_m2_fbx
+                        + s21_t23 * tv2_cq_knuckle_m1_fbx + s21_t04 * tv2_cq_soft_ny
+                        + s21_t02 * tv2_cq_tip_nz + tv2_cq_soft_nx * s21_t40
+                        + tv2_cq_tip_fby * s21_t41 + tv2_cq_tip_fbx * s21_t47
+                        + tv2_cq_tip_fbz * s21_t42
+                        - dx * s3_t0
                             * (dy
-                                * (s62_t35 * tv2_cq_knuckle_m3_fby
-                                    + s62_t36 * tv2_cq_knuckle_m2_fby
-                                    + s62_t37 * tv2_cq_knuckle_m1_fby) + s62_t51)),
+                                * (s21_t35 * tv2_cq_knuckle_m3_fby
+                                    + s21_t36 * tv2_cq_knuckle_m2_fby
+                                    + s21_t37 * tv2_cq_knuckle_m1_fby) + s21_t51)),
                 0.5
-                    * (s62_t21 * tv3_cq_knuckle_m3_fbx + s62_t22 * tv3_cq_knuckle_m2_fbx
-                        + s62_t23 * tv3_cq_knuckle_m1_fbx + s62_t04 * tv3_cq_soft_ny
-                        + tv3_cq_soft_nx * s62_t40 + tv3_cq_tip_fby * s62_t41
-                        + tv3_cq_tip_fbx * s62_t47 + tv3_cq_tip_fbz * s62_t42
-                        - dx * s4_t0
+                    * (s21_t21 * tv3_cq_knuckle_m3_fbx + s21_t22 * tv3_cq_knuckle_m2_fbx
+                        + s21_t23 * tv3_cq_knuckle_m1_fbx + s21_t04 * tv3_cq_soft_ny
+                        + tv3_cq_soft_nx * s21_t40 + tv3_cq_tip_fby * s21_t41
+                        + tv3_cq_tip_fbx * s21_t47 + tv3_cq_tip_fbz * s21_t42
+                        - dx * s3_t0
                             * (dy
-                                * (s62_t35 * tv3_cq_knuckle_m3_fby
-                                    + s62_t36 * tv3_cq_knuckle_m2_fby
-                                    + s62_t37 * tv3_cq_knuckle_m1_fby) + s62_t52)),
+                                * (s21_t35 * tv3_cq_knuckle_m3_fby
+                                    + s21_t36 * tv3_cq_knuckle_m2_fby
+                                    + s21_t37 * tv3_cq_knuckle_m1_fby) + s21_t52)),
             ],
             [
                 0.5
-                    * (s62_t03 * tv0_cq_soft_nx + s62_t27 * tv0_cq_soft_ny
-                        + s62_t00 * tv0_cq_tip_nz + tv0_cq_tip_fbx * s62_t41
-                        + tv0_cq_tip_fby * s62_t48 + tv0_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t03 * tv0_cq_soft_nx + s21_t27 * tv0_cq_soft_ny
+                        + s21_t00 * tv0_cq_tip_nz + tv0_cq_tip_fbx * s21_t41
+                        + tv0_cq_tip_fby * s21_t48 + tv0_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv0_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv0_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv0_cq_knuckle_m1_fbx) + s62_t49)),
+                                * (s21_t35 * tv0_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv0_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv0_cq_knuckle_m1_fbx) + s21_t49)),
                 0.5
-                    * (s62_t24 * tv1_cq_knuckle_m3_fby + s62_t25 * tv1_cq_knuckle_m2_fby
-                        + s62_t26 * tv1_cq_knuckle_m1_fby + s62_t03 * tv1_cq_soft_nx
-                        + s62_t27 * tv1_cq_soft_ny + s62_t00 * tv1_cq_tip_nz
-                        + tv1_cq_tip_fbx * s62_t41 + tv1_cq_tip_fby * s62_t48
-                        + tv1_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t24 * tv1_cq_knuckle_m3_fby + s21_t25 * tv1_cq_knuckle_m2_fby
+                        + s21_t26 * tv1_cq_knuckle_m1_fby + s21_t03 * tv1_cq_soft_nx
+                        + s21_t27 * tv1_cq_soft_ny + s21_t00 * tv1_cq_tip_nz
+                        + tv1_cq_tip_fbx * s21_t41 + tv1_cq_tip_fby * s21_t48
+                        + tv1_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv1_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv1_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv1_cq_knuckle_m1_fbx) + s62_t50)),
+                                * (s21_t35 * tv1_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv1_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv1_cq_knuckle_m1_fbx) + s21_t50)),
                 0.5
-                    * (s62_t24 * tv2_cq_knuckle_m3_fby + s62_t25 * tv2_cq_knuckle_m2_fby
-                        + s62_t26 * tv2_cq_knuckle_m1_fby + s62_t03 * tv2_cq_soft_nx
-                        + s62_t27 * tv2_cq_soft_ny + s62_t00 * tv2_cq_tip_nz
-                        + tv2_cq_tip_fbx * s62_t41 + tv2_cq_tip_fby * s62_t48
-                        + tv2_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t24 * tv2_cq_knuckle_m3_fby + s21_t25 * tv2_cq_knuckle_m2_fby
+                        + s21_t26 * tv2_cq_knuckle_m1_fby + s21_t03 * tv2_cq_soft_nx
+                        + s21_t27 * tv2_cq_soft_ny + s21_t00 * tv2_cq_tip_nz
+                        + tv2_cq_tip_fbx * s21_t41 + tv2_cq_tip_fby * s21_t48
+                        + tv2_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv2_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv2_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv2_cq_knuckle_m1_fbx) + s62_t51)),
+                                * (s21_t35 * tv2_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv2_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv2_cq_knuckle_m1_fbx) + s21_t51)),
                 0.5
-                    * (s62_t24 * tv3_cq_knuckle_m3_fby + s62_t25 * tv3_cq_knuckle_m2_fby
-                        + s62_t26 * tv3_cq_knuckle_m1_fby + s62_t03 * tv3_cq_soft_nx
-                        + s62_t27 * tv3_cq_soft_ny + tv3_cq_tip_fbx * s62_t41
-                        + tv3_cq_tip_fby * s62_t48 + tv3_cq_tip_fbz * s62_t43
-                        - dy * s4_t0
+                    * (s21_t24 * tv3_cq_knuckle_m3_fby + s21_t25 * tv3_cq_knuckle_m2_fby
+                        + s21_t26 * tv3_cq_knuckle_m1_fby + s21_t03 * tv3_cq_soft_nx
+                        + s21_t27 * tv3_cq_soft_ny + tv3_cq_tip_fbx * s21_t41
+                        + tv3_cq_tip_fby * s21_t48 + tv3_cq_tip_fbz * s21_t43
+                        - dy * s3_t0
                             * (dx
-                                * (s62_t35 * tv3_cq_knuckle_m3_fbx
-                                    + s62_t36 * tv3_cq_knuckle_m2_fbx
-                                    + s62_t37 * tv3_cq_knuckle_m1_fbx) + s62_t52)),
+                                * (s21_t35 * tv3_cq_knuckle_m3_fbx
+                                    + s21_t36 * tv3_cq_knuckle_m2_fbx
+                                    + s21_t37 * tv3_cq_knuckle_m1_fbx) + s21_t52)),
             ],
             [
                 0.5
-                    * (s0_t4 * tv0_cq_tip_fbz + s62_t07 * tv0_cq_knuckle_m3_fbz
-                        + s62_t06 * tv0_cq_knuckle_m2_fbz
-                        + s62_t05 * tv0_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv0_cq_tip_fbz + s21_t07 * tv0_cq_knuckle_m3_fbz
+                        + s21_t06 * tv0_cq_knuckle_m2_fbz
+                        + s21_t05 * tv0_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv0_cq_knuckle_m3_fbx
-                                + s62_t09 * tv0_cq_knuckle_m2_fbx
-                                + s62_t08 * tv0_cq_knuckle_m1_fbx)
-                        + tv0_cq_tip_fbx * s62_t44 + tv0_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv0_cq_knuckle_m3_fbx
+                                + s21_t09 * tv0_cq_knuckle_m2_fbx
+                                + s21_t08 * tv0_cq_knuckle_m1_fbx)
+                        + tv0_cq_tip_fbx * s21_t44 + tv0_cq_tip_fby * s21_t45),
                 0.5
-                    * (s0_t4 * tv1_cq_tip_fbz + s62_t07 * tv1_cq_knuckle_m3_fbz
-                        + s62_t06 * tv1_cq_knuckle_m2_fbz
-                        + s62_t05 * tv1_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv1_cq_tip_fbz + s21_t07 * tv1_cq_knuckle_m3_fbz
+                        + s21_t06 * tv1_cq_knuckle_m2_fbz
+                        + s21_t05 * tv1_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv1_cq_knuckle_m3_fbx
-                                + s62_t09 * tv1_cq_knuckle_m2_fbx
-                                + s62_t08 * tv1_cq_knuckle_m1_fbx)
+                            * (s21_t10 * tv1_cq_knuckle_m3_fbx
+                                + s21_t09 * tv1_cq_knuckle_m2_fbx
+                                + s21_t08 * tv1_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * tv1_cq_knuckle_m3_fby
-                                + s62_t09 * tv1_cq_knuckle_m2_fby
-                                + s62_t08 * tv1_cq_knuckle_m1_fby)
-                        + tv1_cq_tip_fbx * s62_t44 + tv1_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv1_cq_knuckle_m3_fby
+                                + s21_t09 * tv1_cq_knuckle_m2_fby
+                                + s21_t08 * tv1_cq_knuckle_m1_fby)
+                        + tv1_cq_tip_fbx * s21_t44 + tv1_cq_tip_fby * s21_t45),
                 0.5
-                    * (s0_t4 * tv2_cq_tip_fbz + s62_t07 * tv2_cq_knuckle_m3_fbz
-                        + s62_t06 * tv2_cq_knuckle_m2_fbz
-                        + s62_t05 * tv2_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv2_cq_tip_fbz + s21_t07 * tv2_cq_knuckle_m3_fbz
+                        + s21_t06 * tv2_cq_knuckle_m2_fbz
+                        + s21_t05 * tv2_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv2_cq_knuckle_m3_fbx
-                                + s62_t09 * tv2_cq_knuckle_m2_fbx
-                                + s62_t08 * tv2_cq_knuckle_m1_fbx)
+                            * (s21_t10 * tv2_cq_knuckle_m3_fbx
+                                + s21_t09 * tv2_cq_knuckle_m2_fbx
+                                + s21_t08 * tv2_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * tv2_cq_knuckle_m3_fby
-                                + s62_t09 * tv2_cq_knuckle_m2_fby
-                                + s62_t08 * tv2_cq_knuckle_m1_fby)
-                        + tv2_cq_tip_fbx * s62_t44 + tv2_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv2_cq_knuckle_m3_fby
+                                + s21_t09 * tv2_cq_knuckle_m2_fby
+                                + s21_t08 * tv2_cq_knuckle_m1_fby)
+                        + tv2_cq_tip_fbx * s21_t44 + tv2_cq_tip_fby * s21_t45),
                 0.5
-                    * (s0_t4 * tv3_cq_tip_fbz + s62_t07 * tv3_cq_knuckle_m3_fbz
-                        + s62_t06 * tv3_cq_knuckle_m2_fbz
-                        + s62_t05 * tv3_cq_knuckle_m1_fbz
+                    * (s0_t4 * tv3_cq_tip_fbz + s21_t07 * tv3_cq_knuckle_m3_fbz
+                        + s21_t06 * tv3_cq_knuckle_m2_fbz
+                        + s21_t05 * tv3_cq_knuckle_m1_fbz
                         + dx
-                            * (s62_t10 * tv3_cq_knuckle_m3_fbx
-                                + s62_t09 * tv3_cq_knuckle_m2_fbx
-                                + s62_t08 * tv3_cq_knuckle_m1_fbx)
+                            * (s21_t10 * tv3_cq_knuckle_m3_fbx
+                                + s21_t09 * tv3_cq_knuckle_m2_fbx
+                                + s21_t08 * tv3_cq_knuckle_m1_fbx)
                         + dy
-                            * (s62_t10 * tv3_cq_knuckle_m3_fby
-                                + s62_t09 * tv3_cq_knuckle_m2_fby
-                                + s62_t08 * tv3_cq_knuckle_m1_fby)
-                        + tv3_cq_tip_fbx * s62_t44 + tv3_cq_tip_fby * s62_t45),
+                            * (s21_t10 * tv3_cq_knuckle_m3_fby
+                                + s21_t09 * tv3_cq_knuckle_m2_fby
+                                + s21_t08 * tv3_cq_knuckle_m1_fby)
+                        + tv3_cq_tip_fbx * s21_t44 + tv3_cq_tip_fby * s21_t45),
             ],
         ]
     }
@@ -7074,142 +7050,142 @@ pub mod f32 {
         // id_: Newton-Euler pass, D qdd + C qd + G
         let id_knuckle_ax = -0.03 * q1_d * q1_d;
         let id_knuckle_az = -0.03 * q1_dd;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let id_soft_r00 = s1_t8 + 1.0;
-        let id_soft_r01 = dx * dy * s1_t6;
-        let id_soft_r02 = dx * s1_t5;
-        let id_soft_r11 = s1_t7;
-        let id_soft_r12 = dy * s1_t5;
-        let id_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let id_soft_wx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let id_soft_r00 = s0_t8 + 1.0;
+        let id_soft_r01 = dx * dy * s0_t6;
+        let id_soft_r02 = dx * s0_t5;
+        let id_soft_r11 = s0_t7;
+        let id_soft_r12 = dy * s0_t5;
+        let id_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 1953125.0 * s1_t1 - 976562.5 * s1_t0;
+        let s1_t3 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let id_soft_wx = (s0_t0 * s1_t3 - 125.0) * dy_d + dx * dy * s1_t2 * dx_d
             + q1_d * id_soft_r01;
-        let id_soft_wy = q1_d * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let id_soft_wz = q1_d * id_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
-        let s3_t00 = sphj1(62.5 * s1_t2);
-        let s3_t01 = 1953125.0 * s2_t1;
-        let s3_t02 = -1953125.0 * s2_t1;
-        let s3_t03 = s1_t0 * s2_t3 - 125.0;
-        let s3_t04 = s1_t3 * s3_t00;
-        let s3_t05 = sphj2(125.0 * s1_t2);
-        let s3_t06 = dx_d * dx_d;
-        let s3_t07 = dy_d * dy_d;
-        let s3_t08 = dx_d * id_soft_wz;
-        let s3_t09 = dy_d * id_soft_wz;
-        let s3_t10 = s3_t07 - s3_t06;
-        let s3_t11 = s1_t3 * s3_t00 * 7629394400.0 * (s3_t06 - s3_t07)
-            + s3_t05 * 30517578000.0 * s3_t10;
-        let s3_t12 = 7629394400.0 * s3_t04 - 30517578000.0 * s3_t05;
-        let s3_t13 = 30517578000.0 * s3_t05 - 7629394400.0 * s3_t04;
-        let s3_t14 = s3_t04 * dy_d;
-        let s3_t15 = dx_d * id_soft_wy;
-        let s3_t16 = dy_d * id_soft_wx;
-        let id_soft_dwx = q1_dd * id_soft_r01 + s3_t03 * dy_dd
-            + dx * s1_t6 * dy_d * id_soft_wy
+        let id_soft_wy = q1_d * id_soft_r11 + (s0_t1 * s1_t2 + 125.0) * dx_d
+            + dx * dy * s1_t3 * dy_d;
+        let id_soft_wz = q1_d * id_soft_r12 + s1_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t00 = sphj1(62.5 * s0_t2);
+        let s2_t01 = 1953125.0 * s1_t1;
+        let s2_t02 = -1953125.0 * s1_t1;
+        let s2_t03 = s0_t0 * s1_t3 - 125.0;
+        let s2_t04 = s0_t3 * s2_t00;
+        let s2_t05 = sphj2(125.0 * s0_t2);
+        let s2_t06 = dx_d * dx_d;
+        let s2_t07 = dy_d * dy_d;
+        let s2_t08 = dx_d * id_soft_wz;
+        let s2_t09 = dy_d * id_soft_wz;
+        let s2_t10 = s2_t07 - s2_t06;
+        let s2_t11 = s0_t3 * s2_t00 * 7629394400.0 * (s2_t06 - s2_t07)
+            + s2_t05 * 30517578000.0 * s2_t10;
+        let s2_t12 = 7629394400.0 * s2_t04 - 30517578000.0 * s2_t05;
+        let s2_t13 = 30517578000.0 * s2_t05 - 7629394400.0 * s2_t04;
+        let s2_t14 = s2_t04 * dy_d;
+        let s2_t15 = dx_d * id_soft_wy;
+        let s2_t16 = dy_d * id_soft_wx;
+        let id_soft_dwx = q1_dd * id_soft_r01 + s2_t03 * dy_dd
+            + dx * s0_t6 * dy_d * id_soft_wy
             + dy
-                * (s1_t0 * s3_t11 + s3_t01 * s3_t06
+                * (s0_t0 * s2_t11 + s2_t01 * s2_t06
                     + dx
-                        * (s2_t1 * 1953125.0 * (dx_dd + s3_t09)
-                            + s2_t0 * 976562.5 * (-s3_t09 - dx_dd))
-                    + s2_t0 * (7812.5 * s3_t15 - 976562.5 * s3_t06))
+                        * (s1_t1 * 1953125.0 * (dx_dd + s2_t09)
+                            + s1_t0 * 976562.5 * (-s2_t09 - dx_dd))
+                    + s1_t0 * (7812.5 * s2_t15 - 976562.5 * s2_t06))
             + dx_d
                 * (dy_d
-                    * (dx * (976562.5 * s2_t0 + s3_t02 + s1_t1 * s3_t12)
-                        + dx * dx * dx * s3_t13) + id_soft_wz * (s1_t1 * s2_t3 - 125.0));
-        let id_soft_dwy = q1_dd * id_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_dd
-            + dy * s1_t6 * dx_d * id_soft_wx
+                    * (dx * (976562.5 * s1_t0 + s2_t02 + s0_t1 * s2_t12)
+                        + dx * dx * dx * s2_t13) + id_soft_wz * (s0_t1 * s1_t3 - 125.0));
+        let id_soft_dwy = q1_dd * id_soft_r11 + (s0_t1 * s1_t2 + 125.0) * dx_dd
+            + dy * s0_t6 * dx_d * id_soft_wx
             + dx
-                * (s1_t1 * s3_t11 + s3_t02 * s3_t07
+                * (s0_t1 * s2_t11 + s2_t02 * s2_t07
                     + dy
-                        * (s2_t1 * 1953125.0 * (s3_t08 - dy_dd)
-                            + s2_t0 * 976562.5 * (dy_dd - s3_t08))
-                    + s2_t0 * (976562.5 * s3_t07 + 7812.5 * s3_t16))
+                        * (s1_t1 * 1953125.0 * (s2_t08 - dy_dd)
+                            + s1_t0 * 976562.5 * (dy_dd - s2_t08))
+                    + s1_t0 * (976562.5 * s2_t07 + 7812.5 * s2_t16))
             + dy_d
                 * (dx_d
-                    * (dy * (s3_t01 - 976562.5 * s2_t0 + s1_t0 * s3_t13)
-                        + dy * dy * dy * s3_t12) + s3_t03 * id_soft_wz);
-        let id_soft_dwz = 7812.5 * dy * s2_t0 * dx_dd + q1_dd * id_soft_r12
-            + dy_d * id_soft_wy * (s1_t0 * s2_t2 + 125.0)
+                    * (dy * (s2_t01 - 976562.5 * s1_t0 + s0_t0 * s2_t13)
+                        + dy * dy * dy * s2_t12) + s2_t03 * id_soft_wz);
+        let id_soft_dwz = 7812.5 * dy * s1_t0 * dx_dd + q1_dd * id_soft_r12
+            + dy_d * id_soft_wy * (s0_t0 * s1_t2 + 125.0)
             + dx
-                * (s1_t6 * dy_dd
+                * (s0_t6 * dy_dd
                     + dy
-                        * (s1_t3 * s3_t00 * 61035156.0 * s3_t10
-                            + s2_t0 * 976562.5 * (s3_t15 + s3_t16)
-                            + s2_t1 * 1953125.0 * (-s3_t16 - s3_t15)))
+                        * (s0_t3 * s2_t00 * 61035156.0 * s2_t10
+                            + s1_t0 * 976562.5 * (s2_t15 + s2_t16)
+                            + s1_t1 * 1953125.0 * (-s2_t16 - s2_t15)))
             + dx_d
-                * (61035156.0 * s1_t0 * s3_t14 + 125.0 * id_soft_wx
-                    + s1_t1 * (s2_t2 * id_soft_wx - 61035156.0 * s3_t14));
-        let s4_t00 = dl + 0.06;
-        let s4_t01 = 62.5 * s2_t0;
-        let s4_t02 = -62.5 * s2_t0;
-        let s4_t03 = sphj2(62.5 * s1_t2);
-        let s4_t04 = s3_t00 * s3_t00;
-        let s4_t05 = q1_d * q1_d;
-        let s4_t06 = dy * dy_d;
-        let s4_t07 = s1_t0 * dx_d;
-        let s4_t08 = dx * dx_d;
-        let s4_t09 = s1_t1 * dy_d;
-        let s4_t10 = s1_t1 * s3_t07;
-        let s4_t11 = -s3_t06;
-        let s4_t12 = 125.0 * s2_t0;
-        let s4_t13 = -125.0 * s2_t0;
-        let s4_t14 = -31250.0 * s2_t1;
-        let s4_t15 = 1907348600.0 * s4_t04;
-        let s4_t16 = 244140620.0 * s3_t05;
-        let s4_t17 = q1_d * dx_d;
-        let s4_t18 = 976562.5 * s3_t04;
-        let s4_t19 = s4_t01 * dl_dd;
-        let s4_t20 = -s3_t07 - dy * dy_dd;
-        let s4_t21 = dx * dx * dx * s3_t06;
-        let s4_t22 = 1907348600.0 * (dy * s1_t0 * s3_t06 + dy * dy * dy * s3_t07)
-            + 3814697200.0 * s4_t08 * s4_t09;
-        let s4_t23 = 3814697200.0 * s4_t07;
-        let id_soft_ux = id_knuckle_ax + dx * s4_t19
+                * (61035156.0 * s0_t0 * s2_t14 + 125.0 * id_soft_wx
+                    + s0_t1 * (s1_t2 * id_soft_wx - 61035156.0 * s2_t14));
+        let s3_t00 = dl + 0.06;
+        let s3_t01 = 62.5 * s1_t0;
+        let s3_t02 = -62.5 * s1_t0;
+        let s3_t03 = sphj2(62.5 * s0_t2);
+        let s3_t04 = s2_t00 * s2_t00;
+        let s3_t05 = q1_d * q1_d;
+        let s3_t06 = dy * dy_d;
+        let s3_t07 = s0_t0 * dx_d;
+        let s3_t08 = dx * dx_d;
+        let s3_t09 = s0_t1 * dy_d;
+        let s3_t10 = s0_t1 * s2_t07;
+        let s3_t11 = -s2_t06;
+        let s3_t12 = 125.0 * s1_t0;
+        let s3_t13 = -125.0 * s1_t0;
+        let s3_t14 = -31250.0 * s1_t1;
+        let s3_t15 = 1907348600.0 * s3_t04;
+        let s3_t16 = 244140620.0 * s2_t05;
+        let s3_t17 = q1_d * dx_d;
+        let s3_t18 = 976562.5 * s2_t04;
+        let s3_t19 = s3_t01 * dl_dd;
+        let s3_t20 = -s2_t07 - dy * dy_dd;
+        let s3_t21 = dx * dx * dx * s2_t06;
+        let s3_t22 = 1907348600.0 * (dy * s0_t0 * s2_t06 + dy * dy * dy * s2_t07)
+            + 3814697200.0 * s3_t08 * s3_t09;
+        let s3_t23 = 3814697200.0 * s3_t07;
+        let id_soft_ux = id_knuckle_ax + dx * s3_t19
             + dl_d
-                * (2.0 * s1_t4 * q1_d + dx_d * s4_t12
-                    + s1_t3 * s3_t00 * 976562.5 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (s1_t4 * q1_dd + s4_t15 * s4_t21 + s4_t01 * dx_dd
-                    + s1_t3
-                        * (s3_t00
-                            * (dx * (488281.25 * s4_t20 - 1464843.8 * s3_t06)
-                                - 488281.25 * s1_t0 * dx_dd - 976562.5 * dx_d * s4_t06)
-                            + s4_t03
-                                * (s4_t06 * s4_t23 + 1907348600.0 * (s4_t21 + dx * s4_t10)))
-                    + dx * (s4_t10 * s4_t15 + s4_t02 * s4_t05 + s4_t14 * s4_t17)
-                    + dy * dy_d * (q1_d * s4_t14 + s4_t04 * s4_t23));
-        let id_soft_uy = dy * s4_t19
+                * (2.0 * s0_t4 * q1_d + dx_d * s3_t12
+                    + s0_t3 * s2_t00 * 976562.5 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (s0_t4 * q1_dd + s3_t15 * s3_t21 + s3_t01 * dx_dd
+                    + s0_t3
+                        * (s2_t00
+                            * (dx * (488281.25 * s3_t20 - 1464843.8 * s2_t06)
+                                - 488281.25 * s0_t0 * dx_dd - 976562.5 * dx_d * s3_t06)
+                            + s3_t03
+                                * (s3_t06 * s3_t23 + 1907348600.0 * (s3_t21 + dx * s3_t10)))
+                    + dx * (s3_t10 * s3_t15 + s3_t02 * s3_t05 + s3_t14 * s3_t17)
+                    + dy * dy_d * (q1_d * s3_t14 + s3_t04 * s3_t23));
+        let id_soft_uy = dy * s3_t19
             + dl_d
-                * (dy_d * s4_t12 + s1_t3 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
-            + s4_t00
-                * (s4_t04 * s4_t22 + s4_t01 * dy_dd
-                    + s1_t3
-                        * (s3_t00
+                * (dy_d * s3_t12 + s0_t3 * s2_t00 * 976562.5 * (-s3_t09 - dy * s3_t08))
+            + s3_t00
+                * (s3_t04 * s3_t22 + s3_t01 * dy_dd
+                    + s0_t3
+                        * (s2_t00
                             * (dy
-                                * (488281.25 * (s4_t11 - dx * dx_dd) - 1464843.8 * s3_t07)
-                                - 488281.25 * s1_t1 * dy_dd - 976562.5 * dy_d * s4_t08)
-                            + s4_t03 * s4_t22)) + 9.81;
-        let id_soft_uz = id_knuckle_az + s1_t4 * dl_dd
-            + dl_d * (dx * (dx_d * s4_t14 + q1_d * s4_t13) + s4_t06 * s4_t14)
-            + s4_t00
-                * (s4_t10 * s4_t16 - s1_t4 * s4_t05 + s4_t13 * s4_t17
+                                * (488281.25 * (s3_t11 - dx * dx_dd) - 1464843.8 * s2_t07)
+                                - 488281.25 * s0_t1 * dy_dd - 976562.5 * dy_d * s3_t08)
+                            + s3_t03 * s3_t22)) + 9.81;
+        let id_soft_uz = id_knuckle_az + s0_t4 * dl_dd
+            + dl_d * (dx * (dx_d * s3_t14 + q1_d * s3_t13) + s3_t06 * s3_t14)
+            + s3_t00
+                * (s3_t10 * s3_t16 - s0_t4 * s3_t05 + s3_t13 * s3_t17
                     + dx
-                        * (s4_t02 * q1_dd - 15625.0 * s2_t1 * dx_dd
-                            + dy * dy_d * (488281250.0 * dx_d * s3_t05 + q1_d * s4_t18))
-                    + s1_t0 * (s3_t06 * s4_t16 + s4_t17 * s4_t18)
-                    + s2_t1 * 15625.0 * (s4_t11 + s4_t20));
+                        * (s3_t02 * q1_dd - 15625.0 * s1_t1 * dx_dd
+                            + dy * dy_d * (488281250.0 * dx_d * s2_t05 + q1_d * s3_t18))
+                    + s0_t0 * (s2_t06 * s3_t16 + s3_t17 * s3_t18)
+                    + s1_t1 * 15625.0 * (s3_t11 + s3_t20));
         let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r01 * id_soft_uy
             - id_soft_r02 * id_soft_uz;
         let id_soft_ay = id_soft_r01 * id_soft_ux + id_soft_r11 * id_soft_uy
@@ -7220,183 +7196,183 @@ pub mod f32 {
         let id_tip_uy = id_soft_ay + 0.015 * (id_soft_wy * id_soft_wz - id_soft_dwx);
         let id_tip_uz = id_soft_az
             + 0.015 * (-id_soft_wx * id_soft_wx - id_soft_wy * id_soft_wy);
-        let s7_t00 = dy * s1_t0;
-        let s7_t01 = 14.087708 * s1_t2;
-        let s7_t02 = 7.043854 * s1_t2;
-        let s7_t03 = sphj0(s7_t02);
-        let s7_t04 = s7_t03 * s7_t03;
-        let s7_t05 = sphj0(s7_t01);
-        let s7_t06 = sphj1(s7_t02);
-        let s7_t07 = sphj1(s7_t01);
-        let s7_t08 = 0.11270166 * s7_t05;
-        let s7_t09 = s7_t06 * s7_t06;
-        let s7_t10 = sphj2(s7_t02);
-        let s7_t11 = sphj2(s7_t01);
-        let s7_t12 = 0.79385406 * s7_t04;
-        let s7_t13 = dx_d * dy_d;
-        let s7_t14 = -0.79385406 * s7_t04;
-        let s7_t15 = dx * s7_t13;
-        let s7_t16 = -44.73434 * s7_t07;
-        let s7_t17 = -1.5877081 * s7_t04;
-        let s7_t18 = 157.55107 * s7_t03 * s7_t06;
-        let s7_t19 = 1.5877081 * s7_t04;
-        let s7_t20 = dl_dd * s7_t12;
-        let s7_t21 = 7817.0356 * s1_t1 * s7_t15
-            + 3908.5178 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s7_t22 = 4439.0674 * s7_t11;
-        let s7_t23 = 3908.5178 * s7_t09;
-        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t20
+        let s4_t00 = dy * s0_t0;
+        let s4_t01 = 14.087708 * s0_t2;
+        let s4_t02 = 7.043854 * s0_t2;
+        let s4_t03 = sphj0(s4_t02);
+        let s4_t04 = s4_t03 * s4_t03;
+        let s4_t05 = sphj0(s4_t01);
+        let s4_t06 = sphj1(s4_t02);
+        let s4_t07 = sphj1(s4_t01);
+        let s4_t08 = 0.11270166 * s4_t05;
+        let s4_t09 = s4_t06 * s4_t06;
+        let s4_t10 = sphj2(s4_t02);
+        let s4_t11 = sphj2(s4_t01);
+        let s4_t12 = 0.79385406 * s4_t04;
+        let s4_t13 = dx_d * dy_d;
+        let s4_t14 = -0.79385406 * s4_t04;
+        let s4_t15 = dx * s4_t13;
+        let s4_t16 = -44.73434 * s4_t07;
+        let s4_t17 = -1.5877081 * s4_t04;
+        let s4_t18 = 157.55107 * s4_t03 * s4_t06;
+        let s4_t19 = 1.5877081 * s4_t04;
+        let s4_t20 = dl_dd * s4_t12;
+        let s4_t21 = 7817.0356 * s0_t1 * s4_t15
+            + 3908.5178 * (dy * dy * dy * s2_t07 + s4_t00 * s2_t06);
+        let s4_t22 = 4439.0674 * s4_t11;
+        let s4_t23 = 3908.5178 * s4_t09;
+        let id_knuckle_m1_ux = id_knuckle_ax + dx * s4_t20
             + dl_d
-                * (0.22540332 * s7_t05 * q1_d + dx_d * s7_t19
-                    + s7_t03 * s7_t06 * 157.55107 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (dx * dx * dx * s3_t06 * s7_t23 + dx_dd * s7_t12 + s7_t08 * q1_dd
-                    + dx * (s4_t10 * s7_t23 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
-                    + dy * dy_d * (7817.0356 * s1_t0 * s7_t09 * dx_d + q1_d * s7_t16)
-                    + s7_t03
-                        * (s7_t06
-                            * (dx * (78.775536 * s4_t20 - 236.32661 * s3_t06)
-                                - 78.775536 * s1_t0 * dx_dd - 157.55107 * dy * s7_t13)
-                            + s7_t10
-                                * (3908.5178 * (s4_t21 + dx * s4_t10)
-                                    + 7817.0356 * s7_t00 * s7_t13)));
-        let id_knuckle_m1_uy = dy * s7_t20
-            + s4_t00
-                * (s7_t09 * s7_t21 + dy_dd * s7_t12
-                    + s7_t03
-                        * (s7_t06
+                * (0.22540332 * s4_t05 * q1_d + dx_d * s4_t19
+                    + s4_t03 * s4_t06 * 157.55107 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (dx * dx * dx * s2_t06 * s4_t23 + dx_dd * s4_t12 + s4_t08 * q1_dd
+                    + dx * (s3_t10 * s4_t23 + s3_t05 * s4_t14 + s4_t16 * s3_t17)
+                    + dy * dy_d * (7817.0356 * s0_t0 * s4_t09 * dx_d + q1_d * s4_t16)
+                    + s4_t03
+                        * (s4_t06
+                            * (dx * (78.775536 * s3_t20 - 236.32661 * s2_t06)
+                                - 78.775536 * s0_t0 * dx_dd - 157.55107 * dy * s4_t13)
+                            + s4_t10
+                                * (3908.5178 * (s3_t21 + dx * s3_t10)
+                                    + 7817.0356 * s4_t00 * s4_t13)));
+        let id_knuckle_m1_uy = dy * s4_t20
+            + s3_t00
+                * (s4_t09 * s4_t21 + dy_dd * s4_t12
+                    + s4_t03
+                        * (s4_t06
                             * (dy
-                                * (78.775536 * (s4_t11 - dx * dx_dd) - 236.32661 * s3_t07)
-                                - 78.775536 * s1_t1 * dy_dd - 157.55107 * s7_t15)
-                            + s7_t10 * s7_t21))
+                                * (78.775536 * (s3_t11 - dx * dx_dd) - 236.32661 * s2_t07)
+                                - 78.775536 * s0_t1 * dy_dd - 157.55107 * s4_t15)
+                            + s4_t10 * s4_t21))
             + dl_d
-                * (dy_d * s7_t19 + s7_t03 * s7_t06 * 157.55107 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s4_t19 + s4_t03 * s4_t06 * 157.55107 * (-s3_t09 - dy * s3_t08))
             + 9.81;
-        let id_knuckle_m1_uz = id_knuckle_az + s7_t08 * dl_dd
-            + dl_d * (dy * dy_d * s7_t16 + dx * (dx_d * s7_t16 + q1_d * s7_t17))
-            + s4_t00
-                * (s4_t10 * s7_t22 - 0.11270166 * s7_t05 * s4_t05 + s7_t17 * s4_t17
+        let id_knuckle_m1_uz = id_knuckle_az + s4_t08 * dl_dd
+            + dl_d * (dy * dy_d * s4_t16 + dx * (dx_d * s4_t16 + q1_d * s4_t17))
+            + s3_t00
+                * (s3_t10 * s4_t22 - 0.11270166 * s4_t05 * s3_t05 + s4_t17 * s3_t17
                     + dx
-                        * (q1_dd * s7_t14 - 22.36717 * s7_t07 * dx_dd
-                            + dy * dy_d * (8878.135 * dx_d * s7_t11 + q1_d * s7_t18))
-                    + s1_t0 * (s3_t06 * s7_t22 + s4_t17 * s7_t18)
-                    + s7_t07 * 22.36717 * (s4_t11 + s4_t20));
-        let s8_t00 = 62.5 * s1_t2;
-        let s8_t01 = 31.25 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = 0.5 * s8_t04;
-        let s8_t08 = s8_t05 * s8_t05;
-        let s8_t09 = sphj2(s8_t01);
-        let s8_t10 = sphj2(s8_t00);
-        let s8_t11 = 15.625 * s8_t03;
-        let s8_t12 = -15.625 * s8_t03;
-        let s8_t13 = -3906.25 * s8_t06;
-        let s8_t14 = 31.25 * s8_t03;
-        let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = 61035.156 * s8_t02 * s8_t05;
-        let s8_t17 = dl_dd * s8_t11;
-        let s8_t18 = 59604644.0 * s1_t1 * s7_t15
-            + 29802322.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s8_t19 = 7629394.5 * s8_t10;
-        let s8_t20 = 29802322.0 * s8_t08;
-        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t17
+                        * (q1_dd * s4_t14 - 22.36717 * s4_t07 * dx_dd
+                            + dy * dy_d * (8878.135 * dx_d * s4_t11 + q1_d * s4_t18))
+                    + s0_t0 * (s2_t06 * s4_t22 + s3_t17 * s4_t18)
+                    + s4_t07 * 22.36717 * (s3_t11 + s3_t20));
+        let s5_t00 = 62.5 * s0_t2;
+        let s5_t01 = 31.25 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = 0.5 * s5_t04;
+        let s5_t08 = s5_t05 * s5_t05;
+        let s5_t09 = sphj2(s5_t01);
+        let s5_t10 = sphj2(s5_t00);
+        let s5_t11 = 15.625 * s5_t03;
+        let s5_t12 = -15.625 * s5_t03;
+        let s5_t13 = -3906.25 * s5_t06;
+        let s5_t14 = 31.25 * s5_t03;
+        let s5_t15 = -31.25 * s5_t03;
+        let s5_t16 = 61035.156 * s5_t02 * s5_t05;
+        let s5_t17 = dl_dd * s5_t11;
+        let s5_t18 = 59604644.0 * s0_t1 * s4_t15
+            + 29802322.0 * (dy * dy * dy * s2_t07 + s4_t00 * s2_t06);
+        let s5_t19 = 7629394.5 * s5_t10;
+        let s5_t20 = 29802322.0 * s5_t08;
+        let id_knuckle_m2_ux = id_knuckle_ax + dx * s5_t17
             + dl_d
-                * (s8_t04 * q1_d + dx_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.156 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (dx * dx * dx * s3_t06 * s8_t20 + dx_dd * s8_t11 + s8_t07 * q1_dd
-                    + dx * (s4_t10 * s8_t20 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
-                    + dy * dy_d * (59604644.0 * s1_t0 * s8_t08 * dx_d + q1_d * s8_t13)
-                    + s8_t02
-                        * (s8_t05
-                            * (dx * (30517.578 * s4_t20 - 91552.734 * s3_t06)
-                                - 30517.578 * s1_t0 * dx_dd - 61035.156 * dy * s7_t13)
-                            + s8_t09
-                                * (29802322.0 * (s4_t21 + dx * s4_t10)
-                                    + 59604644.0 * s7_t00 * s7_t13)));
-        let id_knuckle_m2_uy = dy * s8_t17
-            + s4_t00
-                * (s8_t08 * s8_t18 + dy_dd * s8_t11
-                    + s8_t02
-                        * (s8_t05
+                * (s5_t04 * q1_d + dx_d * s5_t14
+                    + s5_t02 * s5_t05 * 61035.156 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (dx * dx * dx * s2_t06 * s5_t20 + dx_dd * s5_t11 + s5_t07 * q1_dd
+                    + dx * (s3_t10 * s5_t20 + s3_t05 * s5_t12 + s5_t13 * s3_t17)
+                    + dy * dy_d * (59604644.0 * s0_t0 * s5_t08 * dx_d + q1_d * s5_t13)
+                    + s5_t02
+                        * (s5_t05
+                            * (dx * (30517.578 * s3_t20 - 91552.734 * s2_t06)
+                                - 30517.578 * s0_t0 * dx_dd - 61035.156 * dy * s4_t13)
+                            + s5_t09
+                                * (29802322.0 * (s3_t21 + dx * s3_t10)
+                                    + 59604644.0 * s4_t00 * s4_t13)));
+        let id_knuckle_m2_uy = dy * s5_t17
+            + s3_t00
+                * (s5_t08 * s5_t18 + dy_dd * s5_t11
+                    + s5_t02
+                        * (s5_t05
                             * (dy
-                                * (30517.578 * (s4_t11 - dx * dx_dd) - 91552.734 * s3_t07)
-                                - 30517.578 * s1_t1 * dy_dd - 61035.156 * s7_t15)
-                            + s8_t09 * s8_t18))
+                                * (30517.578 * (s3_t11 - dx * dx_dd) - 91552.734 * s2_t07)
+                                - 30517.578 * s0_t1 * dy_dd - 61035.156 * s4_t15)
+                            + s5_t09 * s5_t18))
             + dl_d
-                * (dy_d * s8_t14 + s8_t02 * s8_t05 * 61035.156 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s5_t14 + s5_t02 * s5_t05 * 61035.156 * (-s3_t09 - dy * s3_t08))
             + 9.81;
-        let id_knuckle_m2_uz = id_knuckle_az + s8_t07 * dl_dd
-            + dl_d * (dx * (dx_d * s8_t13 + q1_d * s8_t15) + dy * dy_d * s8_t13)
-            + s4_t00
-                * (s4_t10 * s8_t19 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
+        let id_knuckle_m2_uz = id_knuckle_az + s5_t07 * dl_dd
+            + dl_d * (dx * (dx_d * s5_t13 + q1_d * s5_t15) + dy * dy_d * s5_t13)
+            + s3_t00
+                * (s3_t10 * s5_t19 - 0.5 * s5_t04 * s3_t05 + s5_t15 * s3_t17
                     + dx
-                        * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
-                            + dy * dy_d * (15258789.0 * dx_d * s8_t10 + q1_d * s8_t16))
-                    + s1_t0 * (s3_t06 * s8_t19 + s4_t17 * s8_t16)
-                    + 1953.125 * s8_t06 * (s4_t11 + s4_t20));
-        let s9_t00 = 110.91229 * s1_t2;
-        let s9_t01 = 55.456146 * s1_t2;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = sphj1(s9_t01);
-        let s9_t06 = sphj1(s9_t00);
-        let s9_t07 = 0.88729835 * s9_t04;
-        let s9_t08 = s9_t05 * s9_t05;
-        let s9_t09 = sphj2(s9_t01);
-        let s9_t10 = sphj2(s9_t00);
-        let s9_t11 = 49.206146 * s9_t03;
-        let s9_t12 = -49.206146 * s9_t03;
-        let s9_t13 = -21830.266 * s9_t06;
-        let s9_t14 = -98.41229 * s9_t03;
-        let s9_t15 = 605311.2 * s9_t02 * s9_t05;
-        let s9_t16 = 98.41229 * s9_t03;
-        let s9_t17 = dl_dd * s9_t11;
-        let s9_t18 = 1861564400.0 * s1_t1 * s7_t15
-            + 930782200.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s9_t19 = 134272910.0 * s9_t10;
-        let s9_t20 = 930782200.0 * s9_t08;
-        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t17
+                        * (q1_dd * s5_t12 - 1953.125 * s5_t06 * dx_dd
+                            + dy * dy_d * (15258789.0 * dx_d * s5_t10 + q1_d * s5_t16))
+                    + s0_t0 * (s2_t06 * s5_t19 + s3_t17 * s5_t16)
+                    + 1953.125 * s5_t06 * (s3_t11 + s3_t20));
+        let s6_t00 = 110.91229 * s0_t2;
+        let s6_t01 = 55.456146 * s0_t2;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = sphj1(s6_t00);
+        let s6_t07 = 0.88729835 * s6_t04;
+        let s6_t08 = s6_t05 * s6_t05;
+        let s6_t09 = sphj2(s6_t01);
+        let s6_t10 = sphj2(s6_t00);
+        let s6_t11 = 49.206146 * s6_t03;
+        let s6_t12 = -49.206146 * s6_t03;
+        let s6_t13 = -21830.266 * s6_t06;
+        let s6_t14 = -98.41229 * s6_t03;
+        let s6_t15 = 605311.2 * s6_t02 * s6_t05;
+        let s6_t16 = 98.41229 * s6_t03;
+        let s6_t17 = dl_dd * s6_t11;
+        let s6_t18 = 1861564400.0 * s0_t1 * s4_t15
+            + 930782200.0 * (dy * dy * dy * s2_t07 + s4_t00 * s2_t06);
+        let s6_t19 = 134272910.0 * s6_t10;
+        let s6_t20 = 930782200.0 * s6_t08;
+        let id_knuckle_m3_ux = id_knuckle_ax + dx * s6_t17
             + dl_d
-                * (1.7745967 * s9_t04 * q1_d + dx_d * s9_t16
-                    + s9_t02 * s9_t05 * 605311.2 * (-s4_t07 - dx * s4_t06))
-            + s4_t00
-                * (dx * dx * dx * s3_t06 * s9_t20 + dx_dd * s9_t11 + s9_t07 * q1_dd
-                    + dx * (s4_t10 * s9_t20 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
-                    + dy * dy_d * (1861564400.0 * s1_t0 * s9_t08 * dx_d + q1_d * s9_t13)
-                    + s9_t02
-                        * (s9_t05
-                            * (dx * (302655.6 * s4_t20 - 907966.8 * s3_t06)
-                                - 302655.6 * s1_t0 * dx_dd - 605311.2 * dy * s7_t13)
-                            + s9_t09
-                                * (930782200.0 * (s4_t21 + dx * s4_t10)
-                                    + 1861564400.0 * s7_t00 * s7_t13)));
-        let id_knuckle_m3_uy = dy * s9_t17
-            + s4_t00
-                * (s9_t08 * s9_t18 + dy_dd * s9_t11
-                    + s9_t02
-                        * (s9_t05
+                * (1.7745967 * s6_t04 * q1_d + dx_d * s6_t16
+                    + s6_t02 * s6_t05 * 605311.2 * (-s3_t07 - dx * s3_t06))
+            + s3_t00
+                * (dx * dx * dx * s2_t06 * s6_t20 + dx_dd * s6_t11 + s6_t07 * q1_dd
+                    + dx * (s3_t10 * s6_t20 + s3_t05 * s6_t12 + s6_t13 * s3_t17)
+                    + dy * dy_d * (1861564400.0 * s0_t0 * s6_t08 * dx_d + q1_d * s6_t13)
+                    + s6_t02
+                        * (s6_t05
+                            * (dx * (302655.6 * s3_t20 - 907966.8 * s2_t06)
+                                - 302655.6 * s0_t0 * dx_dd - 605311.2 * dy * s4_t13)
+                            + s6_t09
+                                * (930782200.0 * (s3_t21 + dx * s3_t10)
+                                    + 1861564400.0 * s4_t00 * s4_t13)));
+        let id_knuckle_m3_uy = dy * s6_t17
+            + s3_t00
+                * (s6_t08 * s6_t18 + dy_dd * s6_t11
+                    + s6_t02
+                        * (s6_t05
                             * (dy
-                                * (302655.6 * (s4_t11 - dx * dx_dd) - 907966.8 * s3_t07)
-                                - 302655.6 * s1_t1 * dy_dd - 605311.2 * s7_t15)
-                            + s9_t09 * s9_t18))
+                                * (302655.6 * (s3_t11 - dx * dx_dd) - 907966.8 * s2_t07)
+                                - 302655.6 * s0_t1 * dy_dd - 605311.2 * s4_t15)
+                            + s6_t09 * s6_t18))
             + dl_d
-                * (dy_d * s9_t16 + s9_t02 * s9_t05 * 605311.2 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s6_t16 + s6_t02 * s6_t05 * 605311.2 * (-s3_t09 - dy * s3_t08))
             + 9.81;
-        let id_knuckle_m3_uz = id_knuckle_az + s9_t07 * dl_dd
-            + dl_d * (dy * dy_d * s9_t13 + dx * (dx_d * s9_t13 + q1_d * s9_t14))
-            + s4_t00
-                * (s4_t10 * s9_t19 - 0.88729835 * s9_t04 * s4_t05 + s9_t14 * s4_t17
+        let id_knuckle_m3_uz = id_knuckle_az + s6_t07 * dl_dd
+            + dl_d * (dy * dy_d * s6_t13 + dx * (dx_d * s6_t13 + q1_d * s6_t14))
+            + s3_t00
+                * (s3_t10 * s6_t19 - 0.88729835 * s6_t04 * s3_t05 + s6_t14 * s3_t17
                     + dx
-                        * (q1_dd * s9_t12 - 10915.133 * s9_t06 * dx_dd
-                            + dy * dy_d * (268545820.0 * dx_d * s9_t10 + q1_d * s9_t15))
-                    + s1_t0 * (s3_t06 * s9_t19 + s4_t17 * s9_t15)
-                    + s9_t06 * 10915.133 * (s4_t11 + s4_t20));
+                        * (q1_dd * s6_t12 - 10915.133 * s6_t06 * dx_dd
+                            + dy * dy_d * (268545820.0 * dx_d * s6_t10 + q1_d * s6_t15))
+                    + s0_t0 * (s2_t06 * s6_t19 + s3_t17 * s6_t15)
+                    + s6_t06 * 10915.133 * (s3_t11 + s3_t20));
         let id_knuckle_m3_fx = 0.0055555557 * id_knuckle_m3_ux;
         let id_knuckle_m3_fy = 0.0055555557 * id_knuckle_m3_uy;
         let id_knuckle_m3_fz = 0.0055555557 * id_knuckle_m3_uz;
@@ -7422,91 +7398,87 @@ pub mod f32 {
             + id_knuckle_m1_fz - 0.00015 * q1_dd;
         let id_knuckle_ny = id_soft_r11 * id_soft_ny + id_soft_r12 * id_tip_nz
             - 6e-6 * q1_dd - 0.00015 * id_knuckle_az + id_soft_r01 * id_soft_nx
-            + s4_t00
-                * (s1_t4 * id_soft_rfx + 0.88729835 * s9_t04 * id_knuckle_m3_fx
-                    + 0.5 * s8_t04 * id_knuckle_m2_fx
-                    + 0.11270166 * s7_t05 * id_knuckle_m1_fx
+            + s3_t00
+                * (s0_t4 * id_soft_rfx + 0.88729835 * s6_t04 * id_knuckle_m3_fx
+                    + 0.5 * s5_t04 * id_knuckle_m2_fx
+                    + 0.11270166 * s4_t05 * id_knuckle_m1_fx
                     + dx
-                        * (-62.5 * s2_t0 * id_soft_rfz
-                            - 49.206146 * s9_t03 * id_knuckle_m3_fz
-                            - 15.625 * s8_t03 * id_knuckle_m2_fz
-                            - 0.79385406 * s7_t04 * id_knuckle_m1_fz));
+                        * (-62.5 * s1_t0 * id_soft_rfz
+                            - 49.206146 * s6_t03 * id_knuckle_m3_fz
+                            - 15.625 * s5_t03 * id_knuckle_m2_fz
+                            - 0.79385406 * s4_t04 * id_knuckle_m1_fz));
         // outputs
-        let s17_t00 = 7812.5 * s2_t0;
-        let s17_t01 = dx * dx * dx;
-        let s17_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s17_t03 = dy * dy * dy;
-        let s17_t04 = -78.775536 * s7_t03 * s7_t06;
-        let s17_t05 = -30517.578 * s8_t02 * s8_t05;
-        let s17_t06 = -302655.6 * s9_t02 * s9_t05;
-        let s17_t07 = -488281.25 * s17_t02;
-        let s17_t08 = 122070310.0 * s2_t1;
-        let s17_t09 = s1_t4 * s17_t00 - 15625.0 * s2_t1;
-        let s17_t10 = 1953125.0 * s1_t4 * s2_t1;
-        let s17_t11 = s17_t10 + 488281.25 * (-s1_t3 * s3_t00 - s17_t02);
-        let s17_t12 = -488281.25 * s1_t3;
-        let s17_t13 = 3814697200.0 * s1_t3 * s1_t3 * s1_t3;
-        let s17_t14 = -61035156.0 * s1_t3 * s1_t4;
-        let s17_t15 = s2_t0 * s17_t08 + s3_t00 * s17_t14;
-        let s17_t16 = s17_t07 + s17_t10;
-        let s17_t17 = s4_t01 - 125.0 * s1_t4 * s1_t4;
-        let s17_t18 = id_tip_fy * s17_t13;
-        let s17_t19 = id_tip_fx * s17_t13;
-        let s17_t20 = id_tip_fz * s17_t14;
-        let s17_t21 = id_tip_fz * s17_t08;
-        let s17_t22 = id_knuckle_m1_fy * s17_t04
-            + (id_knuckle_m3_fy * s17_t06 + id_knuckle_m2_fy * s17_t05);
-        let s17_t23 = (-10915.133 * s9_t06 * id_knuckle_m3_fz
-            - 1953.125 * s8_t06 * id_knuckle_m2_fz)
-            - 22.36717 * s7_t07 * id_knuckle_m1_fz;
-        let s17_t24 = id_knuckle_m1_fx * s17_t04
-            + (id_knuckle_m3_fx * s17_t06 + id_knuckle_m2_fx * s17_t05);
-        let s17_t25 = s7_t12 * id_knuckle_m1_fx
-            + (s9_t11 * id_knuckle_m3_fx + s8_t11 * id_knuckle_m2_fx);
-        let s17_t26 = s7_t12 * id_knuckle_m1_fy
-            + (s9_t11 * id_knuckle_m3_fy + s8_t11 * id_knuckle_m2_fy);
+        let s7_t00 = 7812.5 * s1_t0;
+        let s7_t01 = dx * dx * dx;
+        let s7_t02 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t03 = dy * dy * dy;
+        let s7_t04 = -78.775536 * s4_t03 * s4_t06;
+        let s7_t05 = -30517.578 * s5_t02 * s5_t05;
+        let s7_t06 = -302655.6 * s6_t02 * s6_t05;
+        let s7_t07 = -488281.25 * s7_t02;
+        let s7_t08 = 122070310.0 * s1_t1;
+        let s7_t09 = s0_t4 * s7_t00 - 15625.0 * s1_t1;
+        let s7_t10 = 1953125.0 * s0_t4 * s1_t1;
+        let s7_t11 = s7_t10 + 488281.25 * (-s0_t3 * s2_t00 - s7_t02);
+        let s7_t12 = -488281.25 * s0_t3;
+        let s7_t13 = 3814697200.0 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t14 = -61035156.0 * s0_t3 * s0_t4;
+        let s7_t15 = s1_t0 * s7_t08 + s2_t00 * s7_t14;
+        let s7_t16 = s7_t07 + s7_t10;
+        let s7_t17 = s3_t01 - 125.0 * s0_t4 * s0_t4;
+        let s7_t18 = id_tip_fy * s7_t13;
+        let s7_t19 = id_tip_fx * s7_t13;
+        let s7_t20 = id_tip_fz * s7_t14;
+        let s7_t21 = id_tip_fz * s7_t08;
+        let s7_t22 = id_knuckle_m1_fy * s7_t04
+            + (id_knuckle_m3_fy * s7_t06 + id_knuckle_m2_fy * s7_t05);
+        let s7_t23 = (-10915.133 * s6_t06 * id_knuckle_m3_fz
+            - 1953.125 * s5_t06 * id_knuckle_m2_fz)
+            - 22.36717 * s4_t07 * id_knuckle_m1_fz;
+        let s7_t24 = id_knuckle_m1_fx * s7_t04
+            + (id_knuckle_m3_fx * s7_t06 + id_knuckle_m2_fx * s7_t05);
+        let s7_t25 = s4_t12 * id_knuckle_m1_fx
+            + (s6_t11 * id_knuckle_m3_fx + s5_t11 * id_knuckle_m2_fx);
+        let s7_t26 = s4_t12 * id_knuckle_m1_fy
+            + (s6_t11 * id_knuckle_m3_fy + s5_t11 * id_knuckle_m2_fy);
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
-            50.0 * dx / s4_t00 + 1e-4 * dx_d + (s1_t1 * s2_t2 + 125.0) * id_soft_ny
-                + dy * (dx * s2_t2 * id_soft_nx + s17_t00 * id_tip_nz)
-                + s4_t00
-                    * (s3_t00
-                        * (dx * dx * dx * dx * s17_t19
-                            + s17_t01 * (dy * s17_t18 + s17_t20))
-                        + s2_t0 * (62.5 * id_tip_fx + s17_t01 * s17_t21)
+            50.0 * dx / s3_t00 + 1e-4 * dx_d + (s0_t1 * s1_t2 + 125.0) * id_soft_ny
+                + dy * (dx * s1_t2 * id_soft_nx + s7_t00 * id_tip_nz)
+                + s3_t00
+                    * (s2_t00
+                        * (dx * dx * dx * dx * s7_t19 + s7_t01 * (dy * s7_t18 + s7_t20))
+                        + s1_t0 * (62.5 * id_tip_fx + s7_t01 * s7_t21)
                         + dx
-                            * (s3_t00 * s17_t03 * s17_t18
-                                + dy * (id_tip_fy * s17_t11 + s17_t22)
-                                + id_tip_fz * (s17_t09 + s1_t1 * s17_t15) + s17_t23)
-                        + s1_t0
-                            * (id_tip_fx
-                                * (s3_t00 * (s17_t12 + s1_t1 * s17_t13) + s17_t16)
-                                + s17_t24) + s17_t25),
-            50.0 * dy / s4_t00 + 1e-4 * dy_d
-                + dx * (dy * s2_t3 * id_soft_ny - 7812.5 * s2_t0 * id_tip_nz)
-                + s3_t03 * id_soft_nx
-                + s4_t00
-                    * (s3_t00
-                        * (dy * dy * dy * dy * s17_t18
-                            + s17_t03 * (s17_t20 + dx * s17_t19))
-                        + s2_t0 * (62.5 * id_tip_fy + s17_t03 * s17_t21)
+                            * (s2_t00 * s7_t03 * s7_t18
+                                + dy * (id_tip_fy * s7_t11 + s7_t22)
+                                + id_tip_fz * (s7_t09 + s0_t1 * s7_t15) + s7_t23)
+                        + s0_t0
+                            * (id_tip_fx * (s2_t00 * (s7_t12 + s0_t1 * s7_t13) + s7_t16)
+                                + s7_t24) + s7_t25),
+            50.0 * dy / s3_t00 + 1e-4 * dy_d
+                + dx * (dy * s1_t3 * id_soft_ny - 7812.5 * s1_t0 * id_tip_nz)
+                + s2_t03 * id_soft_nx
+                + s3_t00
+                    * (s2_t00
+                        * (dy * dy * dy * dy * s7_t18 + s7_t03 * (s7_t20 + dx * s7_t19))
+                        + s1_t0 * (62.5 * id_tip_fy + s7_t03 * s7_t21)
                         + dy
-                            * (s3_t00 * s17_t01 * s17_t19 + s17_t23
-                                + dx * (id_tip_fx * s17_t11 + s17_t24)
-                                + id_tip_fz * (s17_t09 + s1_t0 * s17_t15))
-                        + s1_t1
-                            * (s17_t22
-                                + id_tip_fy
-                                    * (s3_t00 * (s17_t12 + s1_t0 * s17_t13) + s17_t16))
-                        + s17_t26),
-            200.0 * dl - 25.0 * (s1_t0 + s1_t1) / (s4_t00 * s4_t00)
-                + 0.88729835 * s9_t04 * id_knuckle_m3_fz
-                + 0.5 * s8_t04 * id_knuckle_m2_fz
-                + 0.11270166 * s7_t05 * id_knuckle_m1_fz + s1_t4 * id_tip_fz
+                            * (s2_t00 * s7_t01 * s7_t19 + s7_t23
+                                + dx * (id_tip_fx * s7_t11 + s7_t24)
+                                + id_tip_fz * (s7_t09 + s0_t0 * s7_t15))
+                        + s0_t1
+                            * (s7_t22
+                                + id_tip_fy * (s2_t00 * (s7_t12 + s0_t0 * s7_t13) + s7_t16))
+                        + s7_t26),
+            200.0 * dl - 25.0 * (s0_t0 + s0_t1) / (s3_t00 * s3_t00)
+                + 0.88729835 * s6_t04 * id_knuckle_m3_fz
+                + 0.5 * s5_t04 * id_knuckle_m2_fz
+                + 0.11270166 * s4_t05 * id_knuckle_m1_fz + s0_t4 * id_tip_fz
                 + 1e-4 * dl_d
-                + s17_t02 * 488281.25 * (-s17_t01 * id_tip_fx - s17_t03 * id_tip_fy)
-                + dx * (s17_t25 + id_tip_fx * (s1_t1 * s17_t07 + s17_t17))
-                + dy * (s17_t26 + id_tip_fy * (s1_t0 * s17_t07 + s17_t17)),
+                + s7_t02 * 488281.25 * (-s7_t01 * id_tip_fx - s7_t03 * id_tip_fy)
+                + dx * (s7_t25 + id_tip_fx * (s0_t1 * s7_t07 + s7_t17))
+                + dy * (s7_t26 + id_tip_fy * (s0_t0 * s7_t07 + s7_t17)),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -7534,105 +7506,105 @@ pub mod f32 {
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
         let bi_knuckle_ax = -0.03 * q1_d * q1_d;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let bi_soft_r00 = s1_t8 + 1.0;
-        let bi_soft_r01 = dx * dy * s1_t6;
-        let bi_soft_r02 = dx * s1_t5;
-        let bi_soft_r11 = s1_t7;
-        let bi_soft_r12 = dy * s1_t5;
-        let bi_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let bi_soft_wx = q1_d * bi_soft_r01 - (125.0 - s1_t0 * s2_t2) * dy_d
-            - dx * dy * s2_t2 * dx_d;
-        let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s2_t2 * dy_d
-            + (125.0 - s1_t1 * s2_t2) * dx_d;
-        let bi_soft_wz = q1_d * bi_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
-        let s3_t00 = sphj1(62.5 * s1_t2);
-        let s3_t01 = dy * s2_t0;
-        let s3_t02 = dx * s2_t0;
-        let s3_t03 = s1_t3 * s3_t00;
-        let s3_t04 = 125.0 - s1_t0 * s2_t2;
-        let s3_t05 = sphj2(125.0 * s1_t2);
-        let s3_t06 = dx_d * dx_d;
-        let s3_t07 = dy_d * dy_d;
-        let s3_t08 = s3_t06 - s3_t07;
-        let s3_t09 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t05;
-        let s3_t10 = s1_t3 * s3_t00 * 7629394400.0 * s3_t08
-            - s3_t05 * 30517578000.0 * s3_t08;
-        let s3_t11 = s3_t03 * 61035156.0 * dy_d;
-        let s3_t12 = s2_t2 * bi_soft_wx;
-        let s3_t13 = s2_t2 * bi_soft_wz;
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let bi_soft_r00 = s0_t8 + 1.0;
+        let bi_soft_r01 = dx * dy * s0_t6;
+        let bi_soft_r02 = dx * s0_t5;
+        let bi_soft_r11 = s0_t7;
+        let bi_soft_r12 = dy * s0_t5;
+        let bi_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let bi_soft_wx = q1_d * bi_soft_r01 - (125.0 - s0_t0 * s1_t2) * dy_d
+            - dx * dy * s1_t2 * dx_d;
+        let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s1_t2 * dy_d
+            + (125.0 - s0_t1 * s1_t2) * dx_d;
+        let bi_soft_wz = q1_d * bi_soft_r12 - s1_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
+        let s2_t00 = sphj1(62.5 * s0_t2);
+        let s2_t01 = dy * s1_t0;
+        let s2_t02 = dx * s1_t0;
+        let s2_t03 = s0_t3 * s2_t00;
+        let s2_t04 = 125.0 - s0_t0 * s1_t2;
+        let s2_t05 = sphj2(125.0 * s0_t2);
+        let s2_t06 = dx_d * dx_d;
+        let s2_t07 = dy_d * dy_d;
+        let s2_t08 = s2_t06 - s2_t07;
+        let s2_t09 = 7629394400.0 * s2_t03 - 30517578000.0 * s2_t05;
+        let s2_t10 = s0_t3 * s2_t00 * 7629394400.0 * s2_t08
+            - s2_t05 * 30517578000.0 * s2_t08;
+        let s2_t11 = s2_t03 * 61035156.0 * dy_d;
+        let s2_t12 = s1_t2 * bi_soft_wx;
+        let s2_t13 = s1_t2 * bi_soft_wz;
         let bi_soft_dwx = dx_d
-            * (dy_d * (dx * (s2_t2 + s1_t1 * s3_t09) - dx * dx * dx * s3_t09)
-                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t1 * s2_t2) * bi_soft_wz)
-            - 7812.5 * s3_t02 * dy_d * bi_soft_wy
-            - dy * (s2_t2 * s3_t06 - s1_t0 * s3_t10 + dx * dy_d * s3_t13);
+            * (dy_d * (dx * (s1_t2 + s0_t1 * s2_t09) - dx * dx * dx * s2_t09)
+                + 7812.5 * s2_t01 * bi_soft_wy - (125.0 - s0_t1 * s1_t2) * bi_soft_wz)
+            - 7812.5 * s2_t02 * dy_d * bi_soft_wy
+            - dy * (s1_t2 * s2_t06 - s0_t0 * s2_t10 + dx * dy_d * s2_t13);
         let bi_soft_dwy = dy_d
-            * (7812.5 * s3_t02 * bi_soft_wx
-                - dx_d * (dy * (s2_t2 + s1_t0 * s3_t09) - dy * dy * dy * s3_t09)
-                - s3_t04 * bi_soft_wz) - 7812.5 * s3_t01 * dx_d * bi_soft_wx
-            - dx * (dy * dx_d * s3_t13 - s1_t1 * s3_t10 - s2_t2 * s3_t07);
-        let bi_soft_dwz = dy_d * (dx * dy * s3_t12 + s3_t04 * bi_soft_wy)
-            - dx * dy * s1_t3 * s3_t00 * 61035156.0 * s3_t08
+            * (7812.5 * s2_t02 * bi_soft_wx
+                - dx_d * (dy * (s1_t2 + s0_t0 * s2_t09) - dy * dy * dy * s2_t09)
+                - s2_t04 * bi_soft_wz) - 7812.5 * s2_t01 * dx_d * bi_soft_wx
+            - dx * (dy * dx_d * s2_t13 - s0_t1 * s2_t10 - s1_t2 * s2_t07);
+        let bi_soft_dwz = dy_d * (dx * dy * s2_t12 + s2_t04 * bi_soft_wy)
+            - dx * dy * s0_t3 * s2_t00 * 61035156.0 * s2_t08
             + dx_d
-                * (s1_t0 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
-                    - s1_t1 * (s3_t11 + s3_t12));
-        let s4_t00 = dl + 0.06;
-        let s4_t01 = dx * dy;
-        let s4_t02 = sphj2(62.5 * s1_t2);
-        let s4_t03 = s3_t00 * s3_t00;
-        let s4_t04 = q1_d * q1_d;
-        let s4_t05 = dx_d * dy_d;
-        let s4_t06 = s1_t0 * s3_t06;
-        let s4_t07 = s1_t1 * s3_t07;
-        let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t07;
-        let s4_t10 = s4_t03 + s1_t3 * s4_t02;
-        let s4_t11 = 1907348600.0 * s4_t02;
-        let s4_t12 = 3814697200.0 * s1_t1;
-        let s4_t13 = -125.0 * s2_t0;
-        let s4_t14 = dx_d * s4_t13
-            + s1_t3 * s3_t00 * 976562.5 * (s1_t0 * dx_d + s4_t01 * dy_d);
-        let s4_t15 = -31250.0 * s2_t1 * q1_d;
-        let s4_t16 = 31250.0 * s2_t1;
+                * (s0_t0 * s2_t11 + 125.0 * bi_soft_wx + dx * dy * s1_t2 * bi_soft_wy
+                    - s0_t1 * (s2_t11 + s2_t12));
+        let s3_t00 = dl + 0.06;
+        let s3_t01 = dx * dy;
+        let s3_t02 = sphj2(62.5 * s0_t2);
+        let s3_t03 = s2_t00 * s2_t00;
+        let s3_t04 = q1_d * q1_d;
+        let s3_t05 = dx_d * dy_d;
+        let s3_t06 = s0_t0 * s2_t06;
+        let s3_t07 = s0_t1 * s2_t07;
+        let s3_t08 = -976562.5 * s2_t00;
+        let s3_t09 = dy * dy * dy * s2_t07;
+        let s3_t10 = s3_t03 + s0_t3 * s3_t02;
+        let s3_t11 = 1907348600.0 * s3_t02;
+        let s3_t12 = 3814697200.0 * s0_t1;
+        let s3_t13 = -125.0 * s1_t0;
+        let s3_t14 = dx_d * s3_t13
+            + s0_t3 * s2_t00 * 976562.5 * (s0_t0 * dx_d + s3_t01 * dy_d);
+        let s3_t15 = -31250.0 * s1_t1 * q1_d;
+        let s3_t16 = 31250.0 * s1_t1;
         let bi_soft_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 1907348600.0 * s3_t06 * s4_t10
+            + s3_t00
+                * (dx * dx * dx * 1907348600.0 * s2_t06 * s3_t10
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 3814697200.0 * s4_t10 + s1_t3 * s4_t08)
-                            + s4_t15)
+                        * (dx_d * (s0_t0 * 3814697200.0 * s3_t10 + s0_t3 * s3_t08)
+                            + s3_t15)
                     + dx
-                        * (1907348600.0 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t15
-                            + s1_t3
-                                * (s4_t07 * s4_t11
-                                    - s3_t00 * (1464843.8 * s3_t06 + 488281.25 * s3_t07))))
-            - dl_d * (s4_t14 - 2.0 * s1_t4 * q1_d);
-        let bi_soft_uy = s4_t00
-            * (s4_t03 * (1907348600.0 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
-                + s1_t3
-                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        * (1907348600.0 * s3_t03 * s3_t07 - 62.5 * s1_t0 * s3_t04
+                            + dx_d * s3_t15
+                            + s0_t3
+                                * (s3_t07 * s3_t11
+                                    - s2_t00 * (1464843.8 * s2_t06 + 488281.25 * s2_t07))))
+            - dl_d * (s3_t14 - 2.0 * s0_t4 * q1_d);
+        let bi_soft_uy = s3_t00
+            * (s3_t03 * (1907348600.0 * (s3_t09 + dy * s3_t06) + dx * s3_t05 * s3_t12)
+                + s0_t3
+                    * (s3_t09 * s3_t11 + dx * dx_d * dy_d * (s3_t08 + s3_t02 * s3_t12)
                         + dy
-                            * (s4_t06 * s4_t11
-                                - s3_t00 * (488281.25 * s3_t06 + 1464843.8 * s3_t07))))
+                            * (s3_t06 * s3_t11
+                                - s2_t00 * (488281.25 * s2_t06 + 1464843.8 * s2_t07))))
             - dl_d
-                * (dy_d * s4_t13
-                    + s1_t3 * s3_t00 * 976562.5 * (s1_t1 * dy_d + s4_t01 * dx_d)) + 9.81;
-        let bi_soft_uz = s4_t00
-            * (q1_d * s4_t14 - s1_t4 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
-                + s3_t05
-                    * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
-            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
+                * (dy_d * s3_t13
+                    + s0_t3 * s2_t00 * 976562.5 * (s0_t1 * dy_d + s3_t01 * dx_d)) + 9.81;
+        let bi_soft_uz = s3_t00
+            * (q1_d * s3_t14 - s0_t4 * s3_t04 - s1_t1 * 15625.0 * (s2_t06 + s2_t07)
+                + s2_t05
+                    * (244140620.0 * (s3_t06 + s3_t07) + 488281250.0 * s3_t01 * s3_t05))
+            - dl_d * (dy * dy_d * s3_t16 + dx * (125.0 * s1_t0 * q1_d + dx_d * s3_t16));
         let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r01 * bi_soft_uy
             - bi_soft_r02 * bi_soft_uz;
         let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
@@ -7643,154 +7615,154 @@ pub mod f32 {
         let bi_tip_uy = bi_soft_ay + 0.015 * (bi_soft_wy * bi_soft_wz - bi_soft_dwx);
         let bi_tip_uz = bi_soft_az
             - 0.015 * (bi_soft_wx * bi_soft_wx + bi_soft_wy * bi_soft_wy);
-        let s7_t00 = 14.087708 * s1_t2;
-        let s7_t01 = 7.043854 * s1_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = sphj1(s7_t00);
-        let s7_t07 = s7_t05 * s7_t05;
-        let s7_t08 = sphj2(s7_t01);
-        let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = dy * dy_d;
-        let s7_t11 = dx * dx_d;
-        let s7_t12 = s1_t1 * dy_d;
-        let s7_t13 = -157.55107 * s7_t05;
-        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t15 = 3908.5178 * s7_t08;
-        let s7_t16 = -1.5877081 * s7_t03;
-        let s7_t17 = -44.73434 * s7_t06 * q1_d;
-        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s7_t16;
-        let s7_t19 = 44.73434 * s7_t06;
+        let s4_t00 = 14.087708 * s0_t2;
+        let s4_t01 = 7.043854 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = s4_t02 * s4_t02;
+        let s4_t04 = sphj0(s4_t00);
+        let s4_t05 = sphj1(s4_t01);
+        let s4_t06 = sphj1(s4_t00);
+        let s4_t07 = s4_t05 * s4_t05;
+        let s4_t08 = sphj2(s4_t01);
+        let s4_t09 = sphj2(s4_t00);
+        let s4_t10 = dy * dy_d;
+        let s4_t11 = dx * dx_d;
+        let s4_t12 = s0_t1 * dy_d;
+        let s4_t13 = -157.55107 * s4_t05;
+        let s4_t14 = s4_t07 + s4_t02 * s4_t08;
+        let s4_t15 = 3908.5178 * s4_t08;
+        let s4_t16 = -1.5877081 * s4_t03;
+        let s4_t17 = -44.73434 * s4_t06 * q1_d;
+        let s4_t18 = s4_t02 * s4_t05 * 157.55107 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s4_t16;
+        let s4_t19 = 44.73434 * s4_t06;
         let bi_knuckle_m1_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 3908.5178 * s3_t06 * s7_t14
+            + s3_t00
+                * (dx * dx * dx * 3908.5178 * s2_t06 * s4_t14
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
-                            + s7_t17)
+                        * (dx_d * (s0_t0 * 7817.0356 * s4_t14 + s4_t02 * s4_t13)
+                            + s4_t17)
                     + dx
-                        * (3908.5178 * s7_t07 * s4_t07 - 0.79385406 * s7_t03 * s4_t04
-                            + dx_d * s7_t17
-                            + s7_t02
-                                * (s4_t07 * s7_t15
-                                    - s7_t05 * (236.32661 * s3_t06 + 78.775536 * s3_t07))))
-            - dl_d * (s7_t18 - 0.22540332 * s7_t04 * q1_d);
-        let bi_knuckle_m1_uy = s4_t00
-            * (s7_t07
-                * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t11 * s7_t12)
-                + s7_t02
-                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t1 * s7_t08)
-                        + dy * dy * dy * s3_t07 * s7_t15
+                        * (3908.5178 * s4_t07 * s3_t07 - 0.79385406 * s4_t03 * s3_t04
+                            + dx_d * s4_t17
+                            + s4_t02
+                                * (s3_t07 * s4_t15
+                                    - s4_t05 * (236.32661 * s2_t06 + 78.775536 * s2_t07))))
+            - dl_d * (s4_t18 - 0.22540332 * s4_t04 * q1_d);
+        let bi_knuckle_m1_uy = s3_t00
+            * (s4_t07
+                * (3908.5178 * (s3_t09 + dy * s3_t06) + 7817.0356 * s4_t11 * s4_t12)
+                + s4_t02
+                    * (dx * dx_d * dy_d * (s4_t13 + 7817.0356 * s0_t1 * s4_t08)
+                        + dy * dy * dy * s2_t07 * s4_t15
                         + dy
-                            * (s1_t0 * s3_t06 * s7_t15
-                                - s7_t05 * (78.775536 * s3_t06 + 236.32661 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s4_t15
+                                - s4_t05 * (78.775536 * s2_t06 + 236.32661 * s2_t07))))
             - dl_d
-                * (s7_t02 * s7_t05 * 157.55107 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s7_t16) + 9.81;
-        let bi_knuckle_m1_uz = s4_t00
-            * (s7_t09 * (4439.0674 * (s4_t06 + s4_t07) + 8878.135 * s7_t10 * s7_t11)
-                - 0.11270166 * s7_t04 * s4_t04 - s7_t06 * 22.36717 * (s3_t06 + s3_t07)
-                + q1_d * s7_t18)
+                * (s4_t02 * s4_t05 * 157.55107 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s4_t16) + 9.81;
+        let bi_knuckle_m1_uz = s3_t00
+            * (s4_t09 * (4439.0674 * (s3_t06 + s3_t07) + 8878.135 * s4_t10 * s4_t11)
+                - 0.11270166 * s4_t04 * s3_t04 - s4_t06 * 22.36717 * (s2_t06 + s2_t07)
+                + q1_d * s4_t18)
             - dl_d
-                * (s7_t10 * s7_t19 + dx * (1.5877081 * s7_t03 * q1_d + dx_d * s7_t19));
-        let s8_t00 = 62.5 * s1_t2;
-        let s8_t01 = 31.25 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = s8_t05 * s8_t05;
-        let s8_t08 = sphj2(s8_t01);
-        let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -61035.156 * s8_t05;
-        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t12 = 29802322.0 * s8_t08;
-        let s8_t13 = -31.25 * s8_t03;
-        let s8_t14 = q1_d * -3906.25 * s8_t06;
-        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s8_t13;
-        let s8_t16 = 59604644.0 * s1_t1;
-        let s8_t17 = 3906.25 * s8_t06;
+                * (s4_t10 * s4_t19 + dx * (1.5877081 * s4_t03 * q1_d + dx_d * s4_t19));
+        let s5_t00 = 62.5 * s0_t2;
+        let s5_t01 = 31.25 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = s5_t05 * s5_t05;
+        let s5_t08 = sphj2(s5_t01);
+        let s5_t09 = sphj2(s5_t00);
+        let s5_t10 = -61035.156 * s5_t05;
+        let s5_t11 = s5_t07 + s5_t02 * s5_t08;
+        let s5_t12 = 29802322.0 * s5_t08;
+        let s5_t13 = -31.25 * s5_t03;
+        let s5_t14 = q1_d * -3906.25 * s5_t06;
+        let s5_t15 = s5_t02 * s5_t05 * 61035.156 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s5_t13;
+        let s5_t16 = 59604644.0 * s0_t1;
+        let s5_t17 = 3906.25 * s5_t06;
         let bi_knuckle_m2_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 29802322.0 * s3_t06 * s8_t11
+            + s3_t00
+                * (dx * dx * dx * 29802322.0 * s2_t06 * s5_t11
                     + dy * dy_d
-                        * (s8_t14
-                            + dx_d * (s1_t0 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
+                        * (s5_t14
+                            + dx_d * (s0_t0 * 59604644.0 * s5_t11 + s5_t02 * s5_t10))
                     + dx
-                        * (29802322.0 * s8_t07 * s4_t07 - 15.625 * s8_t03 * s4_t04
-                            + dx_d * s8_t14
-                            + s8_t02
-                                * (s4_t07 * s8_t12
-                                    - s8_t05 * (91552.734 * s3_t06 + 30517.578 * s3_t07))))
-            - dl_d * (s8_t15 - s8_t04 * q1_d);
-        let bi_knuckle_m2_uy = s4_t00
-            * (s8_t07 * (29802322.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
-                + s8_t02
-                    * (dy * dy * dy * s3_t07 * s8_t12
-                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        * (29802322.0 * s5_t07 * s3_t07 - 15.625 * s5_t03 * s3_t04
+                            + dx_d * s5_t14
+                            + s5_t02
+                                * (s3_t07 * s5_t12
+                                    - s5_t05 * (91552.734 * s2_t06 + 30517.578 * s2_t07))))
+            - dl_d * (s5_t15 - s5_t04 * q1_d);
+        let bi_knuckle_m2_uy = s3_t00
+            * (s5_t07 * (29802322.0 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s5_t16)
+                + s5_t02
+                    * (dy * dy * dy * s2_t07 * s5_t12
+                        + dx * dx_d * dy_d * (s5_t10 + s5_t08 * s5_t16)
                         + dy
-                            * (s1_t0 * s3_t06 * s8_t12
-                                - s8_t05 * (30517.578 * s3_t06 + 91552.734 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s5_t12
+                                - s5_t05 * (30517.578 * s2_t06 + 91552.734 * s2_t07))))
             - dl_d
-                * (s8_t02 * s8_t05 * 61035.156 * (s7_t12 + s4_t01 * dx_d)
-                    + dy_d * s8_t13) + 9.81;
-        let bi_knuckle_m2_uz = s4_t00
-            * (s8_t09 * (7629394.5 * (s4_t06 + s4_t07) + 15258789.0 * s7_t10 * s7_t11)
-                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
-                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
-            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
-        let s9_t00 = 110.91229 * s1_t2;
-        let s9_t01 = 55.456146 * s1_t2;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = sphj1(s9_t01);
-        let s9_t06 = sphj1(s9_t00);
-        let s9_t07 = s9_t05 * s9_t05;
-        let s9_t08 = sphj2(s9_t01);
-        let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = -605311.2 * s9_t05;
-        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t12 = 930782200.0 * s9_t08;
-        let s9_t13 = 1861564400.0 * s1_t1;
-        let s9_t14 = -98.41229 * s9_t03;
-        let s9_t15 = -21830.266 * s9_t06 * q1_d;
-        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t0 * dx_d + s4_t01 * dy_d)
-            + dx_d * s9_t14;
-        let s9_t17 = 21830.266 * s9_t06;
+                * (s5_t02 * s5_t05 * 61035.156 * (s4_t12 + s3_t01 * dx_d)
+                    + dy_d * s5_t13) + 9.81;
+        let bi_knuckle_m2_uz = s3_t00
+            * (s5_t09 * (7629394.5 * (s3_t06 + s3_t07) + 15258789.0 * s4_t10 * s4_t11)
+                - 0.5 * s5_t04 * s3_t04 + q1_d * s5_t15
+                - 1953.125 * s5_t06 * (s2_t06 + s2_t07))
+            - dl_d * (s4_t10 * s5_t17 + dx * (31.25 * s5_t03 * q1_d + dx_d * s5_t17));
+        let s6_t00 = 110.91229 * s0_t2;
+        let s6_t01 = 55.456146 * s0_t2;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = sphj1(s6_t00);
+        let s6_t07 = s6_t05 * s6_t05;
+        let s6_t08 = sphj2(s6_t01);
+        let s6_t09 = sphj2(s6_t00);
+        let s6_t10 = -605311.2 * s6_t05;
+        let s6_t11 = s6_t07 + s6_t02 * s6_t08;
+        let s6_t12 = 930782200.0 * s6_t08;
+        let s6_t13 = 1861564400.0 * s0_t1;
+        let s6_t14 = -98.41229 * s6_t03;
+        let s6_t15 = -21830.266 * s6_t06 * q1_d;
+        let s6_t16 = s6_t02 * s6_t05 * 605311.2 * (s0_t0 * dx_d + s3_t01 * dy_d)
+            + dx_d * s6_t14;
+        let s6_t17 = 21830.266 * s6_t06;
         let bi_knuckle_m3_ux = bi_knuckle_ax
-            + s4_t00
-                * (dx * dx * dx * 930782200.0 * s3_t06 * s9_t11
+            + s3_t00
+                * (dx * dx * dx * 930782200.0 * s2_t06 * s6_t11
                     + dy * dy_d
-                        * (dx_d * (s1_t0 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
-                            + s9_t15)
+                        * (dx_d * (s0_t0 * 1861564400.0 * s6_t11 + s6_t02 * s6_t10)
+                            + s6_t15)
                     + dx
-                        * (930782200.0 * s9_t07 * s4_t07 - 49.206146 * s9_t03 * s4_t04
-                            + dx_d * s9_t15
-                            + s9_t02
-                                * (s4_t07 * s9_t12
-                                    - s9_t05 * (907966.8 * s3_t06 + 302655.6 * s3_t07))))
-            - dl_d * (s9_t16 - 1.7745967 * s9_t04 * q1_d);
-        let bi_knuckle_m3_uy = s4_t00
-            * (s9_t07 * (930782200.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
-                + s9_t02
-                    * (dy * dy * dy * s3_t07 * s9_t12
-                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        * (930782200.0 * s6_t07 * s3_t07 - 49.206146 * s6_t03 * s3_t04
+                            + dx_d * s6_t15
+                            + s6_t02
+                                * (s3_t07 * s6_t12
+                                    - s6_t05 * (907966.8 * s2_t06 + 302655.6 * s2_t07))))
+            - dl_d * (s6_t16 - 1.7745967 * s6_t04 * q1_d);
+        let bi_knuckle_m3_uy = s3_t00
+            * (s6_t07 * (930782200.0 * (s3_t09 + dy * s3_t06) + dy_d * s4_t11 * s6_t13)
+                + s6_t02
+                    * (dy * dy * dy * s2_t07 * s6_t12
+                        + dx * dx_d * dy_d * (s6_t10 + s6_t08 * s6_t13)
                         + dy
-                            * (s1_t0 * s3_t06 * s9_t12
-                                - s9_t05 * (302655.6 * s3_t06 + 907966.8 * s3_t07))))
+                            * (s0_t0 * s2_t06 * s6_t12
+                                - s6_t05 * (302655.6 * s2_t06 + 907966.8 * s2_t07))))
             - dl_d
-                * (s9_t02 * s9_t05 * 605311.2 * (s7_t12 + s4_t01 * dx_d) + dy_d * s9_t14)
+                * (s6_t02 * s6_t05 * 605311.2 * (s4_t12 + s3_t01 * dx_d) + dy_d * s6_t14)
             + 9.81;
-        let bi_knuckle_m3_uz = s4_t00
-            * (s9_t09 * (134272910.0 * (s4_t06 + s4_t07) + 268545820.0 * s7_t10 * s7_t11)
-                - 0.88729835 * s9_t04 * s4_t04 - s9_t06 * 10915.133 * (s3_t06 + s3_t07)
-                + q1_d * s9_t16)
-            - dl_d * (s7_t10 * s9_t17 + dx * (98.41229 * s9_t03 * q1_d + dx_d * s9_t17));
+        let bi_knuckle_m3_uz = s3_t00
+            * (s6_t09 * (134272910.0 * (s3_t06 + s3_t07) + 268545820.0 * s4_t10 * s4_t11)
+                - 0.88729835 * s6_t04 * s3_t04 - s6_t06 * 10915.133 * (s2_t06 + s2_t07)
+                + q1_d * s6_t16)
+            - dl_d * (s4_t10 * s6_t17 + dx * (98.41229 * s6_t03 * q1_d + dx_d * s6_t17));
         let bi_knuckle_m3_fbx = 0.0055555557 * bi_knuckle_m3_ux;
         let bi_knuckle_m3_fby = 0.0055555557 * bi_knuckle_m3_uy;
         let bi_knuckle_m3_fbz = 0.0055555557 * bi_knuckle_m3_uz;
@@ -7816,247 +7788,244 @@ pub mod f32 {
             + bi_soft_rfz;
         let bi_knuckle_ny = bi_soft_r11 * bi_soft_ny + bi_soft_r12 * bi_tip_nz
             + bi_soft_r01 * bi_soft_nx
-            - s4_t00
+            - s3_t00
                 * (dx
-                    * (49.206146 * s9_t03 * bi_knuckle_m3_fbz
-                        + 15.625 * s8_t03 * bi_knuckle_m2_fbz
-                        + 0.79385406 * s7_t03 * bi_knuckle_m1_fbz
-                        + 62.5 * s2_t0 * bi_soft_rfz)
-                    - 0.88729835 * s9_t04 * bi_knuckle_m3_fbx
-                    - 0.5 * s8_t04 * bi_knuckle_m2_fbx
-                    - 0.11270166 * s7_t04 * bi_knuckle_m1_fbx - s1_t4 * bi_soft_rfx);
+                    * (49.206146 * s6_t03 * bi_knuckle_m3_fbz
+                        + 15.625 * s5_t03 * bi_knuckle_m2_fbz
+                        + 0.79385406 * s4_t03 * bi_knuckle_m1_fbz
+                        + 62.5 * s1_t0 * bi_soft_rfz)
+                    - 0.88729835 * s6_t04 * bi_knuckle_m3_fbx
+                    - 0.5 * s5_t04 * bi_knuckle_m2_fbx
+                    - 0.11270166 * s4_t04 * bi_knuckle_m1_fbx - s0_t4 * bi_soft_rfx);
         // D and tau - C qd - G - F for the solve
-        let s18_t000 = s1_t0 + s1_t1;
-        let s18_t001 = dx * dx * dx;
-        let s18_t002 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t003 = dy * dy * dy;
-        let s18_t004 = dy * dy * dy * dy;
-        let s18_t005 = dx * dx * dx * dx;
-        let s18_t006 = s1_t0 * s1_t1;
-        let s18_t007 = s2_t0 * s2_t1;
-        let s18_t008 = s1_t4 * s1_t4;
-        let s18_t009 = s2_t0 * s18_t008;
-        let s18_t010 = s1_t3 * s1_t3 * s1_t3;
-        let s18_t011 = s18_t001 * s18_t002;
-        let s18_t012 = s2_t1 * s2_t1;
-        let s18_t013 = s1_t1 * s18_t002;
-        let s18_t014 = s1_t0 * s18_t002;
-        let s18_t015 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t016 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s18_t017 = s4_t00 * s4_t00;
-        let s18_t018 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t019 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t020 = s9_t02 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t021 = s7_t02 * s7_t05;
-        let s18_t022 = -78.775536 * s18_t021;
-        let s18_t023 = s8_t02 * s8_t05;
-        let s18_t024 = -30517.578 * s18_t023;
-        let s18_t025 = s9_t02 * s9_t05;
-        let s18_t026 = -302655.6 * s18_t025;
-        let s18_t027 = -488281.25 * s18_t002;
-        let s18_t028 = -488281.25 * s1_t3;
-        let s18_t029 = 3814697200.0 * s18_t010;
-        let s18_t030 = s1_t3 * s1_t4;
-        let s18_t031 = dy * s18_t029;
-        let s18_t032 = -0.79385406 * s7_t03;
-        let s18_t033 = -15.625 * s8_t03;
-        let s18_t034 = -49.206146 * s9_t03;
-        let s18_t035 = s1_t4 * s2_t1;
-        let s18_t036 = -3814697200.0 * s3_t00 * s18_t010;
-        let s18_t037 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
-        let s18_t038 = 302655.6 * s18_t025;
-        let s18_t039 = 30517.578 * s18_t023;
-        let s18_t040 = 78.775536 * s18_t021;
-        let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
-        let s18_t042 = 15625.0 * s2_t1 + s1_t4 * s1_t6;
-        let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
-        let s18_t044 = 0.0035011352 * s18_t018;
-        let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t046 = 2.1701388 * s18_t019;
-        let s18_t047 = s8_t05 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t048 = 13.45136 * s18_t020;
-        let s18_t049 = s9_t05 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t050 = s18_t004 + s18_t005;
-        let s18_t051 = s4_t00
-            * (0.0037278617 * s7_t06 + 0.5208333 * s8_t06 + 1.8191888 * s9_t06);
-        let s18_t052 = s18_t006 * s18_t017;
-        let s18_t053 = 34.475475 * s7_t03 * s7_t07;
-        let s18_t054 = 8278423.0 * s8_t03 * s8_t07;
-        let s18_t055 = 508891170.0 * s9_t03 * s9_t07;
-        let s18_t056 = 152.58789 * s18_t007 - 76.293945 * s18_t002;
-        let s18_t057 = s18_t053 + s18_t054 + s18_t055;
-        let s18_t058 = s18_t048 + (s18_t044 + s18_t046);
-        let s18_t059 = 0.0043738796 * s9_t04 * s9_t04
-            + (7.0564805e-5 * s7_t04 * s7_t04 + 0.0022222223 * s8_t04 * s8_t04);
-        let s18_t060 = 14648.4375 * s2_t0 - 29296.875 * s2_t1;
-        let s18_t061 = s2_t0 - s18_t008;
-        let s18_t062 = 38146.973 * (s18_t007 - s18_t012) - 9536.743 * s18_t002;
-        let s18_t063 = s18_t009 - s1_t4 * s1_t4 * s1_t4 * s1_t4;
-        let s18_t064 = 0.6948476 * s18_t045 - 2.7793903 * s7_t06 * s7_t06
-            - 33908.42 * s8_t06 * s8_t06 - 661889.56 * s9_t06 * s9_t06
-            + 8477.105 * s18_t047 + 165472.39 * s18_t049;
-        let s18_t065 = s18_t043 + 488281.25 * s18_t013;
-        let s18_t066 = dx * s18_t065;
-        let s18_t067 = s2_t0 * 234.375 * s18_t000
-            + s4_t00 * (488281.25 * s18_t011 + s18_t066) - 0.03;
-        let s18_t068 = s18_t017 * s18_t057 + s18_t062;
-        let s18_t069 = (2.4414063 * s2_t0 - 0.61035156 * s18_t002) - 4.8828125 * s2_t1;
-        let s18_t070 = (-0.0035011352 * s18_t018 - 2.1701388 * s18_t019)
-            - 13.45136 * s18_t020;
-        let s18_t071 = s18_t043 + 488281.25 * s18_t014;
-        let s18_t072 = -488281.25 * s18_t011 - s18_t066;
-        let s18_t073 = (s18_t070 - 39.0625 * s18_t009)
-            + ((0.014004541 * s7_t04 * s7_t06 + 8.680555 * s8_t04 * s8_t06)
-                + (53.80544 * s9_t04 * s9_t06 + 78.125 * s18_t035));
-        let s18_t074 = s4_t00 * s3_t00;
-        let s18_t075 = 61035156.0 * s3_t00 * s18_t030 - 122070310.0 * s18_t007;
-        let s18_t076 = 915527.4 * s18_t002;
-        let s18_t077 = bi_tip_fbx * s18_t029;
-        let s18_t078 = bi_tip_fbz * 122070310.0 * s2_t1;
-        let s18_t079 = s18_t001 * bi_tip_fbx;
-        let s18_t080 = s18_t003 * bi_tip_fby;
-        let s18_t081 = -61035156.0 * bi_tip_fbz * s18_t030;
-        let s18_t082 = s1_t6 * bi_tip_nz;
-        let s18_t083 = 22.36717 * s7_t06 * bi_knuckle_m1_fbz
-            + (10915.133 * s9_t06 * bi_knuckle_m3_fbz
-                + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
-        let s18_t084 = bi_knuckle_m1_fbx * s18_t032
-            + (bi_knuckle_m3_fbx * s18_t034 + bi_knuckle_m2_fbx * s18_t033);
-        let s18_t085 = bi_knuckle_m1_fby * s18_t032
-            + (bi_knuckle_m3_fby * s18_t034 + bi_knuckle_m2_fby * s18_t033);
-        let s18_t086 = s18_t001 * s18_t031 * s18_t074
+        let s7_t000 = s0_t0 + s0_t1;
+        let s7_t001 = dx * dx * dx;
+        let s7_t002 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t003 = dy * dy * dy;
+        let s7_t004 = dy * dy * dy * dy;
+        let s7_t005 = dx * dx * dx * dx;
+        let s7_t006 = s0_t0 * s0_t1;
+        let s7_t007 = s1_t0 * s1_t1;
+        let s7_t008 = s0_t4 * s0_t4;
+        let s7_t009 = s1_t0 * s7_t008;
+        let s7_t010 = s0_t3 * s0_t3 * s0_t3;
+        let s7_t011 = s7_t001 * s7_t002;
+        let s7_t012 = s1_t1 * s1_t1;
+        let s7_t013 = s0_t1 * s7_t002;
+        let s7_t014 = s0_t0 * s7_t002;
+        let s7_t015 = s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t016 = s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s7_t017 = s3_t00 * s3_t00;
+        let s7_t018 = s4_t02 * s4_t02 * s4_t02 * s4_t02;
+        let s7_t019 = s5_t02 * s5_t02 * s5_t02 * s5_t02;
+        let s7_t020 = s6_t02 * s6_t02 * s6_t02 * s6_t02;
+        let s7_t021 = s4_t02 * s4_t05;
+        let s7_t022 = -78.775536 * s7_t021;
+        let s7_t023 = s5_t02 * s5_t05;
+        let s7_t024 = -30517.578 * s7_t023;
+        let s7_t025 = s6_t02 * s6_t05;
+        let s7_t026 = -302655.6 * s7_t025;
+        let s7_t027 = -488281.25 * s7_t002;
+        let s7_t028 = -488281.25 * s0_t3;
+        let s7_t029 = 3814697200.0 * s7_t010;
+        let s7_t030 = s0_t3 * s0_t4;
+        let s7_t031 = dy * s7_t029;
+        let s7_t032 = -0.79385406 * s4_t03;
+        let s7_t033 = -15.625 * s5_t03;
+        let s7_t034 = -49.206146 * s6_t03;
+        let s7_t035 = s0_t4 * s1_t1;
+        let s7_t036 = -3814697200.0 * s2_t00 * s7_t010;
+        let s7_t037 = 488281.25 * (s7_t002 + s2_t03) - 1953125.0 * s7_t035;
+        let s7_t038 = 302655.6 * s7_t025;
+        let s7_t039 = 30517.578 * s7_t023;
+        let s7_t040 = 78.775536 * s7_t021;
+        let s7_t041 = s7_t027 + 1953125.0 * s7_t035;
+        let s7_t042 = 15625.0 * s1_t1 + s0_t4 * s0_t6;
+        let s7_t043 = 125.0 * s7_t008 - 62.5 * s1_t0;
+        let s7_t044 = 0.0035011352 * s7_t018;
+        let s7_t045 = s4_t05 * s4_t02 * s4_t02 * s4_t02;
+        let s7_t046 = 2.1701388 * s7_t019;
+        let s7_t047 = s5_t05 * s5_t02 * s5_t02 * s5_t02;
+        let s7_t048 = 13.45136 * s7_t020;
+        let s7_t049 = s6_t05 * s6_t02 * s6_t02 * s6_t02;
+        let s7_t050 = s7_t004 + s7_t005;
+        let s7_t051 = s3_t00
+            * (0.0037278617 * s4_t06 + 0.5208333 * s5_t06 + 1.8191888 * s6_t06);
+        let s7_t052 = s7_t006 * s7_t017;
+        let s7_t053 = 34.475475 * s4_t03 * s4_t07;
+        let s7_t054 = 8278423.0 * s5_t03 * s5_t07;
+        let s7_t055 = 508891170.0 * s6_t03 * s6_t07;
+        let s7_t056 = 152.58789 * s7_t007 - 76.293945 * s7_t002;
+        let s7_t057 = s7_t053 + s7_t054 + s7_t055;
+        let s7_t058 = s7_t048 + (s7_t044 + s7_t046);
+        let s7_t059 = 0.0043738796 * s6_t04 * s6_t04
+            + (7.0564805e-5 * s4_t04 * s4_t04 + 0.0022222223 * s5_t04 * s5_t04);
+        let s7_t060 = 14648.4375 * s1_t0 - 29296.875 * s1_t1;
+        let s7_t061 = s1_t0 - s7_t008;
+        let s7_t062 = 38146.973 * (s7_t007 - s7_t012) - 9536.743 * s7_t002;
+        let s7_t063 = s7_t009 - s0_t4 * s0_t4 * s0_t4 * s0_t4;
+        let s7_t064 = 0.6948476 * s7_t045 - 2.7793903 * s4_t06 * s4_t06
+            - 33908.42 * s5_t06 * s5_t06 - 661889.56 * s6_t06 * s6_t06
+            + 8477.105 * s7_t047 + 165472.39 * s7_t049;
+        let s7_t065 = s7_t043 + 488281.25 * s7_t013;
+        let s7_t066 = dx * s7_t065;
+        let s7_t067 = s1_t0 * 234.375 * s7_t000
+            + s3_t00 * (488281.25 * s7_t011 + s7_t066) - 0.03;
+        let s7_t068 = s7_t017 * s7_t057 + s7_t062;
+        let s7_t069 = (2.4414063 * s1_t0 - 0.61035156 * s7_t002) - 4.8828125 * s1_t1;
+        let s7_t070 = (-0.0035011352 * s7_t018 - 2.1701388 * s7_t019)
+            - 13.45136 * s7_t020;
+        let s7_t071 = s7_t043 + 488281.25 * s7_t014;
+        let s7_t072 = -488281.25 * s7_t011 - s7_t066;
+        let s7_t073 = (s7_t070 - 39.0625 * s7_t009)
+            + ((0.014004541 * s4_t04 * s4_t06 + 8.680555 * s5_t04 * s5_t06)
+                + (53.80544 * s6_t04 * s6_t06 + 78.125 * s7_t035));
+        let s7_t074 = s3_t00 * s2_t00;
+        let s7_t075 = 61035156.0 * s2_t00 * s7_t030 - 122070310.0 * s7_t007;
+        let s7_t076 = 915527.4 * s7_t002;
+        let s7_t077 = bi_tip_fbx * s7_t029;
+        let s7_t078 = bi_tip_fbz * 122070310.0 * s1_t1;
+        let s7_t079 = s7_t001 * bi_tip_fbx;
+        let s7_t080 = s7_t003 * bi_tip_fby;
+        let s7_t081 = -61035156.0 * bi_tip_fbz * s7_t030;
+        let s7_t082 = s0_t6 * bi_tip_nz;
+        let s7_t083 = 22.36717 * s4_t06 * bi_knuckle_m1_fbz
+            + (10915.133 * s6_t06 * bi_knuckle_m3_fbz
+                + 1953.125 * s5_t06 * bi_knuckle_m2_fbz);
+        let s7_t084 = bi_knuckle_m1_fbx * s7_t032
+            + (bi_knuckle_m3_fbx * s7_t034 + bi_knuckle_m2_fbx * s7_t033);
+        let s7_t085 = bi_knuckle_m1_fby * s7_t032
+            + (bi_knuckle_m3_fby * s7_t034 + bi_knuckle_m2_fby * s7_t033);
+        let s7_t086 = s7_t001 * s7_t031 * s7_t074
             - dx
-                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t037)
-                    + s4_t00 * s18_t003 * s18_t036);
-        let s18_t087 = s1_t4 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t1 * s2_t0
-            + s1_t0 * (915527.4 * s18_t013 - 234.375 * s18_t061) + s18_t005 * s18_t076
+                * (dy * (29296.875 * s1_t1 - 14648.4375 * s1_t0 + s3_t00 * s7_t037)
+                    + s3_t00 * s7_t003 * s7_t036);
+        let s7_t087 = s0_t4 * (s3_t00 + 3.75 * dx) - 117.1875 * s0_t1 * s1_t0
+            + s0_t0 * (915527.4 * s7_t013 - 234.375 * s7_t061) + s7_t005 * s7_t076
             + 0.015;
-        let s18_t088 = dx * s18_t003 * s18_t076
+        let s7_t088 = dx * s7_t003 * s7_t076
             - dy
-                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t4
-                    - 915527.4 * s18_t011);
-        let s18_t089 = 0.04932297 * s7_t04 * s18_t021 - 0.09864594 * s7_t03 * s7_t06
-            - 271.26736 * s8_t03 * s8_t06 - 2983.8423 * s9_t03 * s9_t06
-            + 135.63368 * s8_t04 * s18_t023 + 1491.9211 * s9_t04 * s18_t025;
-        let s18_t090 = 305175.78 * s1_t3 * s3_t00 * s18_t008
-            - 610351.56 * s1_t4 * s18_t007 + 0.3474238 * s18_t045 + 4238.5527 * s18_t047
-            + 82736.195 * s18_t049;
-        let s18_t091 = s18_t042 + s1_t1 * s18_t075;
-        let s18_t092 = s18_t042 + s1_t0 * s18_t075;
-        let s18_t093 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t091);
-        let s18_t094 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
-        let s18_t095 = s18_t094 - s1_t1 * s18_t060
-            - s4_t00 * (s18_t005 * s18_t036 + s1_t0 * s18_t037);
-        let s18_t096 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t092);
-        let s18_t097 = s18_t094 - s1_t0 * s18_t060
-            - s4_t00 * (s18_t004 * s18_t036 + s1_t1 * s18_t037);
-        let s18_t098 = s18_t003 * s18_t027 - dy * s18_t071;
-        let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
-            + (s18_t052 * s18_t055 + 9536.743 * s18_t002 * s18_t006))
-            + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
-                + (38146.973 * s18_t006 * s18_t012 - 38146.973 * s18_t006 * s18_t007))
-                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t086 * s18_t086));
-        let d0_0 = 0.61035156 * s18_t002 * s18_t004
-            + dx * s4_t00
-                * (0.00026461802 * s7_t03 + 0.008333334 * s8_t03 + 0.016402049 * s9_t03)
-            + s18_t017 * (s1_t0 * s18_t058 + s18_t059)
-            + s1_t1 * (0.61035156 * s18_t014 - 0.00015625 * s18_t061)
-            + 0.005 * (s18_t067 * s18_t067 + s18_t087 * s18_t087 + s18_t088 * s18_t088)
+                * (dx * (117.1875 * s1_t0 - 234.375 * s7_t008) - 3.75 * s0_t4
+                    - 915527.4 * s7_t011);
+        let s7_t089 = 0.04932297 * s4_t04 * s7_t021 - 0.09864594 * s4_t03 * s4_t06
+            - 271.26736 * s5_t03 * s5_t06 - 2983.8423 * s6_t03 * s6_t06
+            + 135.63368 * s5_t04 * s7_t023 + 1491.9211 * s6_t04 * s7_t025;
+        let s7_t090 = 305175.78 * s0_t3 * s2_t00 * s7_t008 - 610351.56 * s0_t4 * s7_t007
+            + 0.3474238 * s7_t045 + 4238.5527 * s7_t047 + 82736.195 * s7_t049;
+        let s7_t091 = s7_t042 + s0_t1 * s7_t075;
+        let s7_t092 = s7_t042 + s0_t0 * s7_t075;
+        let s7_t093 = -s3_t00 * (s7_t001 * s7_t075 + dx * s7_t091);
+        let s7_t094 = (62.5 * s3_t00 * s1_t0 + 1.875) + s7_t006 * s7_t029 * s7_t074;
+        let s7_t095 = s7_t094 - s0_t1 * s7_t060
+            - s3_t00 * (s7_t005 * s7_t036 + s0_t0 * s7_t037);
+        let s7_t096 = -s3_t00 * (s7_t003 * s7_t075 + dy * s7_t092);
+        let s7_t097 = s7_t094 - s0_t0 * s7_t060
+            - s3_t00 * (s7_t004 * s7_t036 + s0_t1 * s7_t037);
+        let s7_t098 = s7_t003 * s7_t027 - dy * s7_t071;
+        let s7_t099 = ((s7_t052 * s7_t053 + s7_t052 * s7_t054)
+            + (s7_t052 * s7_t055 + 9536.743 * s7_t002 * s7_t006))
+            + (((s7_t017 * s7_t046 + s7_t017 * s7_t048)
+                + (38146.973 * s7_t006 * s7_t012 - 38146.973 * s7_t006 * s7_t007))
+                + ((s7_t017 * s7_t044 + 0.00015625) + 0.005 * s7_t086 * s7_t086));
+        let d0_0 = 0.61035156 * s7_t002 * s7_t004
+            + dx * s3_t00
+                * (0.00026461802 * s4_t03 + 0.008333334 * s5_t03 + 0.016402049 * s6_t03)
+            + s7_t017 * (s0_t0 * s7_t058 + s7_t059)
+            + s0_t1 * (0.61035156 * s7_t014 - 0.00015625 * s7_t061)
+            + 0.005 * (s7_t067 * s7_t067 + s7_t087 * s7_t087 + s7_t088 * s7_t088)
             + 2.101e-5;
-        let d0_1 = dx * s18_t051
-            - s1_t1
-                * (s2_t0 * (152.58789 * s1_t0 * s2_t1 - 0.009765625 * s1_t4 + 0.01953125)
-                    - 0.01953125 * s2_t1 - 76.293945 * s18_t014) - s18_t004 * s18_t056
-            - s18_t017
-                * (s1_t0 * s18_t089 - 0.0004970482 * s7_t03 * s7_t04
-                    - 0.06944445 * s8_t03 * s8_t04 - 0.24255851 * s9_t03 * s9_t04)
-            + 0.005 * (s18_t086 * s18_t088 + s18_t087 * s18_t095 + s18_t067 * s18_t093)
+        let d0_1 = dx * s7_t051
+            - s0_t1
+                * (s1_t0 * (152.58789 * s0_t0 * s1_t1 - 0.009765625 * s0_t4 + 0.01953125)
+                    - 0.01953125 * s1_t1 - 76.293945 * s7_t014) - s7_t004 * s7_t056
+            - s7_t017
+                * (s0_t0 * s7_t089 - 0.0004970482 * s4_t03 * s4_t04
+                    - 0.06944445 * s5_t03 * s5_t04 - 0.24255851 * s6_t03 * s6_t04)
+            + 0.005 * (s7_t086 * s7_t088 + s7_t087 * s7_t095 + s7_t067 * s7_t093)
             + 1.25e-6;
-        let d0_2 = dx * s18_t003 * s18_t056
+        let d0_2 = dx * s7_t003 * s7_t056
             - dy
                 * (dx
-                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t4 - 0.01953125)
-                        + s18_t017 * s18_t089) - s18_t051 - s18_t001 * s18_t056)
-            + 0.005 * (s18_t086 * s18_t087 + s18_t088 * s18_t097 + s18_t067 * s18_t096);
-        let d0_3 = 0.625 * dx * s4_t00 * s1_t4 * s1_t4 * s1_t4 - 1.878361e-5 * s7_t04
-            - 0.00013333333 * s8_t04 - 0.00014788305 * s9_t04
-            + s1_t4
-                * (s2_t0 * 1.171875 * s18_t000
-                    + s4_t00
-                        * (2441.4063 * s18_t011
-                            + dx * (2441.4063 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
-            + 0.005 * (s18_t072 * s18_t087 + s18_t088 * s18_t098);
-        let d1_1 = 0.005 * (s18_t095 * s18_t095 + s18_t093 * s18_t093)
-            - s18_t004 * s18_t062 - s18_t017 * (s1_t0 * s18_t064 - s18_t005 * s18_t057)
-            - s1_t1 * s18_t069 + s18_t099;
-        let d1_2 = dy * s18_t001 * s18_t068
-            + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
-            + 0.005 * (s18_t093 * s18_t096 + s18_t086 * (s18_t095 + s18_t097));
-        let d1_3 = 0.005 * (s18_t072 * s18_t095 + s18_t086 * s18_t098)
-            - s4_t00 * (s18_t001 * s18_t090 + dx * (s18_t073 + s1_t1 * s18_t090));
-        let d2_2 = s18_t099 - s18_t005 * s18_t062
-            - s18_t017 * (s1_t1 * s18_t064 - s18_t004 * s18_t057) - s1_t0 * s18_t069
-            + 0.005 * (s18_t097 * s18_t097 + s18_t096 * s18_t096);
-        let d2_3 = 0.005 * (s18_t072 * s18_t086 + s18_t097 * s18_t098)
-            - s4_t00 * (s18_t003 * s18_t090 + dy * (s18_t073 + s1_t0 * s18_t090));
-        let d3_3 = s18_t008 * (s18_t002 * 610351.56 * s18_t050 + 0.005)
-            + s18_t016 * 1192092900.0
-                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
-            - s18_t015 * 305175.78 * s18_t050
-            + s1_t0
-                * (3576278800.0 * s18_t004 * s18_t016 + 19.53125 * s18_t002
-                    + s1_t1 * (1220703.1 * s18_t002 * s18_t008 - 610351.56 * s18_t015)
-                    + s18_t058 - 78.125 * s18_t063)
-            - s1_t1
-                * (78.125 * s18_t063 - 3576278800.0 * s18_t005 * s18_t016
-                    - 19.53125 * s18_t002 + s18_t070);
+                    * (0.01953125 * s1_t1 + s1_t0 * (0.009765625 * s0_t4 - 0.01953125)
+                        + s7_t017 * s7_t089) - s7_t051 - s7_t001 * s7_t056)
+            + 0.005 * (s7_t086 * s7_t087 + s7_t088 * s7_t097 + s7_t067 * s7_t096);
+        let d0_3 = 0.625 * dx * s3_t00 * s0_t4 * s0_t4 * s0_t4 - 1.878361e-5 * s4_t04
+            - 0.00013333333 * s5_t04 - 0.00014788305 * s6_t04
+            + s0_t4
+                * (s1_t0 * 1.171875 * s7_t000
+                    + s3_t00
+                        * (2441.4063 * s7_t011
+                            + dx * (2441.4063 * s7_t013 - 0.3125 * s1_t0)) - 0.00015)
+            + 0.005 * (s7_t072 * s7_t087 + s7_t088 * s7_t098);
+        let d1_1 = 0.005 * (s7_t095 * s7_t095 + s7_t093 * s7_t093) - s7_t004 * s7_t062
+            - s7_t017 * (s0_t0 * s7_t064 - s7_t005 * s7_t057) - s0_t1 * s7_t069
+            + s7_t099;
+        let d1_2 = dy * s7_t001 * s7_t068
+            + dx * (s7_t003 * s7_t068 + dy * (s7_t069 - s7_t017 * s7_t064))
+            + 0.005 * (s7_t093 * s7_t096 + s7_t086 * (s7_t095 + s7_t097));
+        let d1_3 = 0.005 * (s7_t072 * s7_t095 + s7_t086 * s7_t098)
+            - s3_t00 * (s7_t001 * s7_t090 + dx * (s7_t073 + s0_t1 * s7_t090));
+        let d2_2 = s7_t099 - s7_t005 * s7_t062
+            - s7_t017 * (s0_t1 * s7_t064 - s7_t004 * s7_t057) - s0_t0 * s7_t069
+            + 0.005 * (s7_t097 * s7_t097 + s7_t096 * s7_t096);
+        let d2_3 = 0.005 * (s7_t072 * s7_t086 + s7_t097 * s7_t098)
+            - s3_t00 * (s7_t003 * s7_t090 + dy * (s7_t073 + s0_t0 * s7_t090));
+        let d3_3 = s7_t008 * (s7_t002 * 610351.56 * s7_t050 + 0.005)
+            + s7_t016 * 1192092900.0
+                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s7_t059
+            - s7_t015 * 305175.78 * s7_t050
+            + s0_t0
+                * (3576278800.0 * s7_t004 * s7_t016 + 19.53125 * s7_t002
+                    + s0_t1 * (1220703.1 * s7_t002 * s7_t008 - 610351.56 * s7_t015)
+                    + s7_t058 - 78.125 * s7_t063)
+            - s0_t1
+                * (78.125 * s7_t063 - 3576278800.0 * s7_t005 * s7_t016
+                    - 19.53125 * s7_t002 + s7_t070);
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
-        let b1 = dx_tau - 1e-4 * dx_d - 50.0 * dx / s4_t00
-            - (125.0 - s1_t1 * s2_t2) * bi_soft_ny
-            + dy * (dx * s2_t2 * bi_soft_nx + s18_t082)
-            + s4_t00
-                * (s18_t084 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t078)
-                    - s1_t0
-                        * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
-                            + bi_knuckle_m1_fbx * s18_t022
+        let b1 = dx_tau - 1e-4 * dx_d - 50.0 * dx / s3_t00
+            - (125.0 - s0_t1 * s1_t2) * bi_soft_ny
+            + dy * (dx * s1_t2 * bi_soft_nx + s7_t082)
+            + s3_t00
+                * (s7_t084 - s1_t0 * (62.5 * bi_tip_fbx + s7_t001 * s7_t078)
+                    - s0_t0
+                        * (bi_knuckle_m3_fbx * s7_t026 + bi_knuckle_m2_fbx * s7_t024
+                            + bi_knuckle_m1_fbx * s7_t022
                             + bi_tip_fbx
-                                * (s3_t00 * (s18_t028 + s1_t1 * s18_t029) + s18_t041))
-                    - s3_t00
-                        * (s18_t005 * s18_t077
-                            + s18_t001 * (s18_t081 + bi_tip_fby * s18_t031))
+                                * (s2_t00 * (s7_t028 + s0_t1 * s7_t029) + s7_t041))
+                    - s2_t00
+                        * (s7_t005 * s7_t077
+                            + s7_t001 * (s7_t081 + bi_tip_fby * s7_t031))
                     + dx
-                        * (s18_t036 * s18_t080
+                        * (s7_t036 * s7_t080
                             + dy
-                                * (bi_knuckle_m3_fby * s18_t038
-                                    + bi_knuckle_m2_fby * s18_t039
-                                    + bi_knuckle_m1_fby * s18_t040 + bi_tip_fby * s18_t037)
-                            + s18_t083 + bi_tip_fbz * s18_t091));
-        let b2 = dy_tau - 1e-4 * dy_d - 50.0 * dy / s4_t00 + s3_t04 * bi_soft_nx
-            - dx * (dy * s2_t2 * bi_soft_ny + s18_t082)
-            + s4_t00
-                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t078)
-                    - s1_t1
-                        * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
-                            + bi_knuckle_m1_fby * s18_t022
+                                * (bi_knuckle_m3_fby * s7_t038 + bi_knuckle_m2_fby * s7_t039
+                                    + bi_knuckle_m1_fby * s7_t040 + bi_tip_fby * s7_t037)
+                            + s7_t083 + bi_tip_fbz * s7_t091));
+        let b2 = dy_tau - 1e-4 * dy_d - 50.0 * dy / s3_t00 + s2_t04 * bi_soft_nx
+            - dx * (dy * s1_t2 * bi_soft_ny + s7_t082)
+            + s3_t00
+                * (s7_t085 - s1_t0 * (62.5 * bi_tip_fby + s7_t003 * s7_t078)
+                    - s0_t1
+                        * (bi_knuckle_m3_fby * s7_t026 + bi_knuckle_m2_fby * s7_t024
+                            + bi_knuckle_m1_fby * s7_t022
                             + bi_tip_fby
-                                * (s3_t00 * (s18_t028 + s1_t0 * s18_t029) + s18_t041))
-                    - s3_t00
-                        * (s18_t003 * (dx * s18_t077 + s18_t081)
-                            + s18_t004 * bi_tip_fby * s18_t029)
+                                * (s2_t00 * (s7_t028 + s0_t0 * s7_t029) + s7_t041))
+                    - s2_t00
+                        * (s7_t003 * (dx * s7_t077 + s7_t081)
+                            + s7_t004 * bi_tip_fby * s7_t029)
                     + dy
-                        * (s18_t036 * s18_t079
+                        * (s7_t036 * s7_t079
                             + dx
-                                * (bi_knuckle_m3_fbx * s18_t038
-                                    + bi_knuckle_m2_fbx * s18_t039
-                                    + bi_knuckle_m1_fbx * s18_t040 + bi_tip_fbx * s18_t037)
-                            + s18_t083 + bi_tip_fbz * s18_t092));
-        let b3 = dl_tau - 1e-4 * dl_d - s1_t4 * bi_tip_fbz
-            - 0.11270166 * s7_t04 * bi_knuckle_m1_fbz - 0.5 * s8_t04 * bi_knuckle_m2_fbz
-            - 0.88729835 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
-            + 25.0 * s18_t000 / (s4_t00 * s4_t00)
-            + s18_t002 * 488281.25 * (s18_t079 + s18_t080)
-            + dx * (s18_t084 + bi_tip_fbx * s18_t065)
-            + dy * (s18_t085 + bi_tip_fby * s18_t071);
+                                * (bi_knuckle_m3_fbx * s7_t038 + bi_knuckle_m2_fbx * s7_t039
+                                    + bi_knuckle_m1_fbx * s7_t040 + bi_tip_fbx * s7_t037)
+                            + s7_t083 + bi_tip_fbz * s7_t092));
+        let b3 = dl_tau - 1e-4 * dl_d - s0_t4 * bi_tip_fbz
+            - 0.11270166 * s4_t04 * bi_knuckle_m1_fbz - 0.5 * s5_t04 * bi_knuckle_m2_fbz
+            - 0.88729835 * s6_t04 * bi_knuckle_m3_fbz - 200.0 * dl
+            + 25.0 * s7_t000 / (s3_t00 * s3_t00)
+            + s7_t002 * 488281.25 * (s7_t079 + s7_t080)
+            + dx * (s7_t084 + bi_tip_fbx * s7_t065)
+            + dy * (s7_t085 + bi_tip_fby * s7_t071);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -8106,46 +8075,46 @@ pub mod f32 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
         let p_knuckle_az = -0.03 * q1_d;
-        let s1_t0 = dx * dx;
-        let s1_t1 = dy * dy;
-        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
-        let s1_t3 = sphj0(62.5 * s1_t2);
-        let s1_t4 = sphj0(125.0 * s1_t2);
-        let s1_t5 = 125.0 * s1_t4;
-        let s1_t6 = -7812.5 * s1_t3 * s1_t3;
-        let s1_t7 = s1_t1 * s1_t6 + 1.0;
-        let s1_t8 = s1_t0 * s1_t6;
-        let p_soft_r00 = s1_t8 + 1.0;
-        let p_soft_r01 = dx * dy * s1_t6;
-        let p_soft_r02 = dx * s1_t5;
-        let p_soft_r11 = s1_t7;
-        let p_soft_r12 = dy * s1_t5;
-        let p_soft_r22 = s1_t7 + s1_t8;
-        let s2_t0 = s1_t3 * s1_t3;
-        let s2_t1 = sphj1(125.0 * s1_t2);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let p_soft_dwx = (s1_t0 * s2_t3 - 125.0) * dy_d + dx * dy * s2_t2 * dx_d
+        let s0_t0 = dx * dx;
+        let s0_t1 = dy * dy;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(62.5 * s0_t2);
+        let s0_t4 = sphj0(125.0 * s0_t2);
+        let s0_t5 = 125.0 * s0_t4;
+        let s0_t6 = -7812.5 * s0_t3 * s0_t3;
+        let s0_t7 = s0_t1 * s0_t6 + 1.0;
+        let s0_t8 = s0_t0 * s0_t6;
+        let p_soft_r00 = s0_t8 + 1.0;
+        let p_soft_r01 = dx * dy * s0_t6;
+        let p_soft_r02 = dx * s0_t5;
+        let p_soft_r11 = s0_t7;
+        let p_soft_r12 = dy * s0_t5;
+        let p_soft_r22 = s0_t7 + s0_t8;
+        let s1_t0 = s0_t3 * s0_t3;
+        let s1_t1 = sphj1(125.0 * s0_t2);
+        let s1_t2 = 1953125.0 * s1_t1 - 976562.5 * s1_t0;
+        let s1_t3 = 976562.5 * s1_t0 - 1953125.0 * s1_t1;
+        let p_soft_dwx = (s0_t0 * s1_t3 - 125.0) * dy_d + dx * dy * s1_t2 * dx_d
             + q1_d * p_soft_r01;
-        let p_soft_dwy = q1_d * p_soft_r11 + (s1_t1 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let p_soft_dwz = q1_d * p_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
-        let s3_t0 = dl + 0.06;
-        let s3_t1 = sphj1(62.5 * s1_t2);
-        let s3_t2 = dx * dy;
-        let s3_t3 = 62.5 * s2_t0;
-        let s3_t4 = -15625.0 * s2_t1;
-        let s3_t5 = s3_t3 * dl_d;
-        let p_soft_ux = dx * s3_t5
-            + s3_t0
-                * (s1_t4 * q1_d + s3_t3 * dx_d
-                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t0 * dx_d - s3_t2 * dy_d));
-        let p_soft_uy = dy * s3_t5
-            + s3_t0
-                * (s3_t3 * dy_d
-                    + s1_t3 * s3_t1 * 488281.25 * (-s1_t1 * dy_d - s3_t2 * dx_d));
-        let p_soft_uz = s1_t4 * dl_d + p_knuckle_az
-            + s3_t0 * (dy * s3_t4 * dy_d + dx * (s3_t4 * dx_d - 62.5 * s2_t0 * q1_d));
+        let p_soft_dwy = q1_d * p_soft_r11 + (s0_t1 * s1_t2 + 125.0) * dx_d
+            + dx * dy * s1_t3 * dy_d;
+        let p_soft_dwz = q1_d * p_soft_r12 + s1_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t0 = dl + 0.06;
+        let s2_t1 = sphj1(62.5 * s0_t2);
+        let s2_t2 = dx * dy;
+        let s2_t3 = 62.5 * s1_t0;
+        let s2_t4 = -15625.0 * s1_t1;
+        let s2_t5 = s2_t3 * dl_d;
+        let p_soft_ux = dx * s2_t5
+            + s2_t0
+                * (s0_t4 * q1_d + s2_t3 * dx_d
+                    + s0_t3 * s2_t1 * 488281.25 * (-s0_t0 * dx_d - s2_t2 * dy_d));
+        let p_soft_uy = dy * s2_t5
+            + s2_t0
+                * (s2_t3 * dy_d
+                    + s0_t3 * s2_t1 * 488281.25 * (-s0_t1 * dy_d - s2_t2 * dx_d));
+        let p_soft_uz = s0_t4 * dl_d + p_knuckle_az
+            + s2_t0 * (dy * s2_t4 * dy_d + dx * (s2_t4 * dx_d - 62.5 * s1_t0 * q1_d));
         let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r01 * p_soft_uy
             - p_soft_r02 * p_soft_uz;
         let p_soft_ay = p_soft_r01 * p_soft_ux + p_soft_r11 * p_soft_uy
@@ -8154,74 +8123,74 @@ pub mod f32 {
             + p_soft_r22 * p_soft_uz;
         let p_tip_ux = p_soft_ax + 0.015 * p_soft_dwy;
         let p_tip_uy = p_soft_ay - 0.015 * p_soft_dwx;
-        let s6_t00 = 14.087708 * s1_t2;
-        let s6_t01 = 7.043854 * s1_t2;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = s6_t02 * s6_t02;
-        let s6_t04 = sphj0(s6_t00);
-        let s6_t05 = sphj1(s6_t01);
-        let s6_t06 = sphj1(s6_t00);
-        let s6_t07 = 0.11270166 * s6_t04;
-        let s6_t08 = 0.79385406 * s6_t03;
-        let s6_t09 = -22.36717 * s6_t06;
-        let s6_t10 = dl_d * s6_t08;
-        let p_knuckle_m1_ux = dx * s6_t10
-            + s3_t0
-                * (s6_t02 * s6_t05 * 78.775536 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + dx_d * s6_t08 + s6_t07 * q1_d);
-        let p_knuckle_m1_uy = dy * s6_t10
-            + s3_t0
-                * (s6_t02 * s6_t05 * 78.775536 * (-s1_t1 * dy_d - s3_t2 * dx_d)
-                    + dy_d * s6_t08);
-        let p_knuckle_m1_uz = p_knuckle_az + s6_t07 * dl_d
-            + s3_t0
-                * (dy * dy_d * s6_t09
-                    + dx * (dx_d * s6_t09 - 0.79385406 * s6_t03 * q1_d));
-        let s7_t00 = 62.5 * s1_t2;
-        let s7_t01 = 31.25 * s1_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = sphj1(s7_t00);
-        let s7_t07 = 0.5 * s7_t04;
-        let s7_t08 = 15.625 * s7_t03;
-        let s7_t09 = -1953.125 * s7_t06;
-        let s7_t10 = dl_d * s7_t08;
-        let p_knuckle_m2_ux = dx * s7_t10
-            + s3_t0
-                * (s7_t02 * s7_t05 * 30517.578 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + dx_d * s7_t08 + s7_t07 * q1_d);
-        let p_knuckle_m2_uy = dy * s7_t10
-            + s3_t0
-                * (s7_t02 * s7_t05 * 30517.578 * (-s1_t1 * dy_d - s3_t2 * dx_d)
-                    + dy_d * s7_t08);
-        let p_knuckle_m2_uz = p_knuckle_az + s7_t07 * dl_d
-            + s3_t0
-                * (dy * dy_d * s7_t09 + dx * (dx_d * s7_t09 - 15.625 * s7_t03 * q1_d));
-        let s8_t00 = 110.91229 * s1_t2;
-        let s8_t01 = 55.456146 * s1_t2;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = 0.88729835 * s8_t04;
-        let s8_t08 = 49.206146 * s8_t03;
-        let s8_t09 = -10915.133 * s8_t06;
-        let s8_t10 = dl_d * s8_t08;
-        let p_knuckle_m3_ux = dx * s8_t10
-            + s3_t0
-                * (s8_t02 * s8_t05 * 302655.6 * (-s1_t0 * dx_d - s3_t2 * dy_d)
-                    + dx_d * s8_t08 + s8_t07 * q1_d);
-        let p_knuckle_m3_uy = dy * s8_t10
-            + s3_t0
-                * (s8_t02 * s8_t05 * 302655.6 * (-s1_t1 * dy_d - s3_t2 * dx_d)
-                    + dy_d * s8_t08);
-        let p_knuckle_m3_uz = p_knuckle_az + s8_t07 * dl_d
-            + s3_t0
-                * (dy * dy_d * s8_t09
-                    + dx * (dx_d * s8_t09 - 49.206146 * s8_t03 * q1_d));
+        let s3_t00 = 14.087708 * s0_t2;
+        let s3_t01 = 7.043854 * s0_t2;
+        let s3_t02 = sphj0(s3_t01);
+        let s3_t03 = s3_t02 * s3_t02;
+        let s3_t04 = sphj0(s3_t00);
+        let s3_t05 = sphj1(s3_t01);
+        let s3_t06 = sphj1(s3_t00);
+        let s3_t07 = 0.11270166 * s3_t04;
+        let s3_t08 = 0.79385406 * s3_t03;
+        let s3_t09 = -22.36717 * s3_t06;
+        let s3_t10 = dl_d * s3_t08;
+        let p_knuckle_m1_ux = dx * s3_t10
+            + s2_t0
+                * (s3_t02 * s3_t05 * 78.775536 * (-s0_t0 * dx_d - s2_t2 * dy_d)
+                    + dx_d * s3_t08 + s3_t07 * q1_d);
+        let p_knuckle_m1_uy = dy * s3_t10
+            + s2_t0
+                * (s3_t02 * s3_t05 * 78.775536 * (-s0_t1 * dy_d - s2_t2 * dx_d)
+                    + dy_d * s3_t08);
+        let p_knuckle_m1_uz = p_knuckle_az + s3_t07 * dl_d
+            + s2_t0
+                * (dy * dy_d * s3_t09
+                    + dx * (dx_d * s3_t09 - 0.79385406 * s3_t03 * q1_d));
+        let s4_t00 = 62.5 * s0_t2;
+        let s4_t01 = 31.25 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = s4_t02 * s4_t02;
+        let s4_t04 = sphj0(s4_t00);
+        let s4_t05 = sphj1(s4_t01);
+        let s4_t06 = sphj1(s4_t00);
+        let s4_t07 = 0.5 * s4_t04;
+        let s4_t08 = 15.625 * s4_t03;
+        let s4_t09 = -1953.125 * s4_t06;
+        let s4_t10 = dl_d * s4_t08;
+        let p_knuckle_m2_ux = dx * s4_t10
+            + s2_t0
+                * (s4_t02 * s4_t05 * 30517.578 * (-s0_t0 * dx_d - s2_t2 * dy_d)
+                    + dx_d * s4_t08 + s4_t07 * q1_d);
+        let p_knuckle_m2_uy = dy * s4_t10
+            + s2_t0
+                * (s4_t02 * s4_t05 * 30517.578 * (-s0_t1 * dy_d - s2_t2 * dx_d)
+                    + dy_d * s4_t08);
+        let p_knuckle_m2_uz = p_knuckle_az + s4_t07 * dl_d
+            + s2_t0
+                * (dy * dy_d * s4_t09 + dx * (dx_d * s4_t09 - 15.625 * s4_t03 * q1_d));
+        let s5_t00 = 110.91229 * s0_t2;
+        let s5_t01 = 55.456146 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = s5_t02 * s5_t02;
+        let s5_t04 = sphj0(s5_t00);
+        let s5_t05 = sphj1(s5_t01);
+        let s5_t06 = sphj1(s5_t00);
+        let s5_t07 = 0.88729835 * s5_t04;
+        let s5_t08 = 49.206146 * s5_t03;
+        let s5_t09 = -10915.133 * s5_t06;
+        let s5_t10 = dl_d * s5_t08;
+        let p_knuckle_m3_ux = dx * s5_t10
+            + s2_t0
+                * (s5_t02 * s5_t05 * 302655.6 * (-s0_t0 * dx_d - s2_t2 * dy_d)
+                    + dx_d * s5_t08 + s5_t07 * q1_d);
+        let p_knuckle_m3_uy = dy * s5_t10
+            + s2_t0
+                * (s5_t02 * s5_t05 * 302655.6 * (-s0_t1 * dy_d - s2_t2 * dx_d)
+                    + dy_d * s5_t08);
+        let p_knuckle_m3_uz = p_knuckle_az + s5_t07 * dl_d
+            + s2_t0
+                * (dy * dy_d * s5_t09
+                    + dx * (dx_d * s5_t09 - 49.206146 * s5_t03 * q1_d));
         let p_knuckle_m3_fx = 0.0055555557 * p_knuckle_m3_ux;
         let p_knuckle_m3_fy = 0.0055555557 * p_knuckle_m3_uy;
         let p_knuckle_m3_fz = 0.0055555557 * p_knuckle_m3_uz;
@@ -8247,91 +8216,88 @@ pub mod f32 {
             + p_knuckle_m2_fz + p_knuckle_m1_fz;
         let p_knuckle_ny = p_soft_r11 * p_soft_ny - 6e-6 * q1_d + p_soft_r12 * p_tip_nz
             - 0.00015 * p_knuckle_az + p_soft_r01 * p_soft_nx
-            + s3_t0
-                * (s1_t4 * p_soft_rfx + 0.88729835 * s8_t04 * p_knuckle_m3_fx
-                    + 0.5 * s7_t04 * p_knuckle_m2_fx
-                    + 0.11270166 * s6_t04 * p_knuckle_m1_fx
+            + s2_t0
+                * (s0_t4 * p_soft_rfx + 0.88729835 * s5_t04 * p_knuckle_m3_fx
+                    + 0.5 * s4_t04 * p_knuckle_m2_fx
+                    + 0.11270166 * s3_t04 * p_knuckle_m1_fx
                     + dx
-                        * (-62.5 * s2_t0 * p_soft_rfz
-                            - 49.206146 * s8_t03 * p_knuckle_m3_fz
-                            - 15.625 * s7_t03 * p_knuckle_m2_fz
-                            - 0.79385406 * s6_t03 * p_knuckle_m1_fz));
+                        * (-62.5 * s1_t0 * p_soft_rfz
+                            - 49.206146 * s5_t03 * p_knuckle_m3_fz
+                            - 15.625 * s4_t03 * p_knuckle_m2_fz
+                            - 0.79385406 * s3_t03 * p_knuckle_m1_fz));
         // outputs
-        let s16_t00 = 7812.5 * s2_t0;
-        let s16_t01 = dx * dx * dx;
-        let s16_t02 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
-        let s16_t03 = dy * dy * dy;
-        let s16_t04 = -78.775536 * s6_t02 * s6_t05;
-        let s16_t05 = -30517.578 * s7_t02 * s7_t05;
-        let s16_t06 = -302655.6 * s8_t02 * s8_t05;
-        let s16_t07 = -488281.25 * s16_t02;
-        let s16_t08 = 122070310.0 * s2_t1;
-        let s16_t09 = s3_t4 + s1_t4 * s16_t00;
-        let s16_t10 = 1953125.0 * s1_t4 * s2_t1;
-        let s16_t11 = s16_t10 + 488281.25 * (-s1_t3 * s3_t1 - s16_t02);
-        let s16_t12 = -488281.25 * s1_t3;
-        let s16_t13 = 3814697200.0 * s1_t3 * s1_t3 * s1_t3;
-        let s16_t14 = -61035156.0 * s1_t3 * s1_t4;
-        let s16_t15 = s2_t0 * s16_t08 + s3_t1 * s16_t14;
-        let s16_t16 = s16_t07 + s16_t10;
-        let s16_t17 = s3_t3 - 125.0 * s1_t4 * s1_t4;
-        let s16_t18 = p_tip_fy * s16_t13;
-        let s16_t19 = p_tip_fx * s16_t13;
-        let s16_t20 = p_tip_fz * s16_t14;
-        let s16_t21 = p_tip_fz * s16_t08;
-        let s16_t22 = p_knuckle_m1_fy * s16_t04
-            + (p_knuckle_m3_fy * s16_t06 + p_knuckle_m2_fy * s16_t05);
-        let s16_t23 = (-10915.133 * s8_t06 * p_knuckle_m3_fz
-            - 1953.125 * s7_t06 * p_knuckle_m2_fz) - 22.36717 * s6_t06 * p_knuckle_m1_fz;
-        let s16_t24 = p_knuckle_m1_fx * s16_t04
-            + (p_knuckle_m3_fx * s16_t06 + p_knuckle_m2_fx * s16_t05);
-        let s16_t25 = s6_t08 * p_knuckle_m1_fx
-            + (s8_t08 * p_knuckle_m3_fx + s7_t08 * p_knuckle_m2_fx);
-        let s16_t26 = s6_t08 * p_knuckle_m1_fy
-            + (s8_t08 * p_knuckle_m3_fy + s7_t08 * p_knuckle_m2_fy);
+        let s6_t00 = 7812.5 * s1_t0;
+        let s6_t01 = dx * dx * dx;
+        let s6_t02 = s0_t3 * s0_t3 * s0_t3 * s0_t3;
+        let s6_t03 = dy * dy * dy;
+        let s6_t04 = -78.775536 * s3_t02 * s3_t05;
+        let s6_t05 = -30517.578 * s4_t02 * s4_t05;
+        let s6_t06 = -302655.6 * s5_t02 * s5_t05;
+        let s6_t07 = -488281.25 * s6_t02;
+        let s6_t08 = 122070310.0 * s1_t1;
+        let s6_t09 = s2_t4 + s0_t4 * s6_t00;
+        let s6_t10 = 1953125.0 * s0_t4 * s1_t1;
+        let s6_t11 = s6_t10 + 488281.25 * (-s0_t3 * s2_t1 - s6_t02);
+        let s6_t12 = -488281.25 * s0_t3;
+        let s6_t13 = 3814697200.0 * s0_t3 * s0_t3 * s0_t3;
+        let s6_t14 = -61035156.0 * s0_t3 * s0_t4;
+        let s6_t15 = s1_t0 * s6_t08 + s2_t1 * s6_t14;
+        let s6_t16 = s6_t07 + s6_t10;
+        let s6_t17 = s2_t3 - 125.0 * s0_t4 * s0_t4;
+        let s6_t18 = p_tip_fy * s6_t13;
+        let s6_t19 = p_tip_fx * s6_t13;
+        let s6_t20 = p_tip_fz * s6_t14;
+        let s6_t21 = p_tip_fz * s6_t08;
+        let s6_t22 = p_knuckle_m1_fy * s6_t04
+            + (p_knuckle_m3_fy * s6_t06 + p_knuckle_m2_fy * s6_t05);
+        let s6_t23 = (-10915.133 * s5_t06 * p_knuckle_m3_fz
+            - 1953.125 * s4_t06 * p_knuckle_m2_fz) - 22.36717 * s3_t06 * p_knuckle_m1_fz;
+        let s6_t24 = p_knuckle_m1_fx * s6_t04
+            + (p_knuckle_m3_fx * s6_t06 + p_knuckle_m2_fx * s6_t05);
+        let s6_t25 = s3_t08 * p_knuckle_m1_fx
+            + (s5_t08 * p_knuckle_m3_fx + s4_t08 * p_knuckle_m2_fx);
+        let s6_t26 = s3_t08 * p_knuckle_m1_fy
+            + (s5_t08 * p_knuckle_m3_fy + s4_t08 * p_knuckle_m2_fy);
         0.5
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
-                    * ((s1_t1 * s2_t2 + 125.0) * p_soft_ny
-                        + dy * (dx * s2_t2 * p_soft_nx + s16_t00 * p_tip_nz)
-                        + s3_t0
-                            * (s3_t1
-                                * (dx * dx * dx * dx * s16_t19
-                                    + s16_t01 * (dy * s16_t18 + s16_t20))
-                                + s2_t0 * (62.5 * p_tip_fx + s16_t01 * s16_t21)
+                    * ((s0_t1 * s1_t2 + 125.0) * p_soft_ny
+                        + dy * (dx * s1_t2 * p_soft_nx + s6_t00 * p_tip_nz)
+                        + s2_t0
+                            * (s2_t1
+                                * (dx * dx * dx * dx * s6_t19
+                                    + s6_t01 * (dy * s6_t18 + s6_t20))
+                                + s1_t0 * (62.5 * p_tip_fx + s6_t01 * s6_t21)
                                 + dx
-                                    * (s3_t1 * s16_t03 * s16_t18
-                                        + dy * (p_tip_fy * s16_t11 + s16_t22)
-                                        + p_tip_fz * (s16_t09 + s1_t1 * s16_t15) + s16_t23)
-                                + s1_t0
-                                    * (p_tip_fx
-                                        * (s3_t1 * (s16_t12 + s1_t1 * s16_t13) + s16_t16) + s16_t24)
-                                + s16_t25))
+                                    * (s2_t1 * s6_t03 * s6_t18
+                                        + dy * (p_tip_fy * s6_t11 + s6_t22)
+                                        + p_tip_fz * (s6_t09 + s0_t1 * s6_t15) + s6_t23)
+                                + s0_t0
+                                    * (p_tip_fx * (s2_t1 * (s6_t12 + s0_t1 * s6_t13) + s6_t16)
+                                        + s6_t24) + s6_t25))
                 + dy_d
-                    * (dx * (dy * s2_t3 * p_soft_ny - 7812.5 * s2_t0 * p_tip_nz)
-                        + (s1_t0 * s2_t3 - 125.0) * p_soft_nx
-                        + s3_t0
-                            * (s3_t1
-                                * (dy * dy * dy * dy * s16_t18
-                                    + s16_t03 * (s16_t20 + dx * s16_t19))
-                                + s2_t0 * (62.5 * p_tip_fy + s16_t03 * s16_t21)
+                    * (dx * (dy * s1_t3 * p_soft_ny - 7812.5 * s1_t0 * p_tip_nz)
+                        + (s0_t0 * s1_t3 - 125.0) * p_soft_nx
+                        + s2_t0
+                            * (s2_t1
+                                * (dy * dy * dy * dy * s6_t18
+                                    + s6_t03 * (s6_t20 + dx * s6_t19))
+                                + s1_t0 * (62.5 * p_tip_fy + s6_t03 * s6_t21)
                                 + dy
-                                    * (s3_t1 * s16_t01 * s16_t19 + s16_t23
-                                        + dx * (p_tip_fx * s16_t11 + s16_t24)
-                                        + p_tip_fz * (s16_t09 + s1_t0 * s16_t15))
-                                + s1_t1
-                                    * (s16_t22
-                                        + p_tip_fy
-                                            * (s3_t1 * (s16_t12 + s1_t0 * s16_t13) + s16_t16))
-                                + s16_t26))
+                                    * (s2_t1 * s6_t01 * s6_t19 + s6_t23
+                                        + dx * (p_tip_fx * s6_t11 + s6_t24)
+                                        + p_tip_fz * (s6_t09 + s0_t0 * s6_t15))
+                                + s0_t1
+                                    * (s6_t22
+                                        + p_tip_fy * (s2_t1 * (s6_t12 + s0_t0 * s6_t13) + s6_t16))
+                                + s6_t26))
                 + dl_d
-                    * (0.88729835 * s8_t04 * p_knuckle_m3_fz
-                        + 0.5 * s7_t04 * p_knuckle_m2_fz
-                        + 0.11270166 * s6_t04 * p_knuckle_m1_fz + s1_t4 * p_tip_fz
-                        + s16_t02 * 488281.25
-                            * (-s16_t01 * p_tip_fx - s16_t03 * p_tip_fy)
-                        + dx * (s16_t25 + p_tip_fx * (s1_t1 * s16_t07 + s16_t17))
-                        + dy * (s16_t26 + p_tip_fy * (s1_t0 * s16_t07 + s16_t17))))
+                    * (0.88729835 * s5_t04 * p_knuckle_m3_fz
+                        + 0.5 * s4_t04 * p_knuckle_m2_fz
+                        + 0.11270166 * s3_t04 * p_knuckle_m1_fz + s0_t4 * p_tip_fz
+                        + s6_t02 * 488281.25 * (-s6_t01 * p_tip_fx - s6_t03 * p_tip_fy)
+                        + dx * (s6_t25 + p_tip_fx * (s0_t1 * s6_t07 + s6_t17))
+                        + dy * (s6_t26 + p_tip_fy * (s0_t0 * s6_t07 + s6_t17))))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

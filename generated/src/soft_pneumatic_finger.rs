@@ -961,8 +961,33 @@ pub mod f64 {
             + cq_sec1_r21 * cq_sec1_uz;
         let cq_sec1_az = cq_sec1_r02 * cq_sec1_ux + cq_sec1_r12 * cq_sec1_uy
             + cq_sec1_r22 * cq_sec1_uz;
-        let s5_t00 = 0.21132486540518713 * s0_t02;
-        let s5_t01 = 0.10566243270259357 * s0_t02;
+        let s4_t00 = 0.21132486540518713 * s0_t02;
+        let s4_t01 = 0.10566243270259357 * s0_t02;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = sphj1(s4_t00);
+        let s4_t05 = s4_t03 * s4_t03;
+        let s4_t06 = sphj2(s4_t01);
+        let s4_t07 = sphj2(s4_t00);
+        let s4_t08 = s4_t02 * s4_t03;
+        let s4_t09 = s4_t02 * s4_t06;
+        let s4_t10 = dx1 * s4_t08;
+        let s4_t11 = dy1 * s4_t08;
+        let s4_t12 = -6.282217350892949e-5 * s2_t12;
+        let s4_t13 = 7.013812774368971e-7 * s2_t12;
+        let s4_t14 = s4_t05 * s4_t13 + s4_t09 * s4_t13;
+        let s4_t15 = 3.5069063871844854e-7 * s4_t05 + 3.5069063871844854e-7 * s4_t09;
+        let cq_base_m1_ux = s4_t11 * s4_t12 + s2_t18 * s4_t14
+            + dx1 * dx1 * dx1 * s2_t10 * s4_t15 + s2_t11 * s2_t17 * s4_t15
+            - s4_t10 * (9.423326026339424e-5 * s2_t10 + 3.1411086754464745e-5 * s2_t11);
+        let cq_base_m1_uy = s4_t10 * s4_t12 + s2_t17 * s4_t14 + s2_t10 * s2_t18 * s4_t15
+            + dy1 * dy1 * dy1 * s2_t11 * s4_t15
+            - s4_t11 * (3.1411086754464745e-5 * s2_t10 + 9.423326026339424e-5 * s2_t11);
+        let cq_base_m1_uz = 5.310354944494335e-5 * dx1 * dy1 * s4_t07 * s2_t12
+            + -0.0005945554337723238 * s4_t04 * (s2_t10 + s2_t11)
+            + 2.6551774722471675e-5 * s4_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s5_t00 = 0.7886751345948129 * s0_t02;
+        let s5_t01 = 0.39433756729740643 * s0_t02;
         let s5_t02 = sphj0(s5_t01);
         let s5_t03 = sphj1(s5_t01);
         let s5_t04 = sphj1(s5_t00);
@@ -973,168 +998,143 @@ pub mod f64 {
         let s5_t09 = s5_t02 * s5_t06;
         let s5_t10 = dx1 * s5_t08;
         let s5_t11 = dy1 * s5_t08;
-        let s5_t12 = -6.282217350892949e-5 * s2_t12;
-        let s5_t13 = 7.013812774368971e-7 * s2_t12;
+        let s5_t12 = -0.012187177826491069 * s2_t12;
+        let s5_t13 = 0.0018951319520558961 * s2_t12;
         let s5_t14 = s5_t05 * s5_t13 + s5_t09 * s5_t13;
-        let s5_t15 = 3.5069063871844854e-7 * s5_t05 + 3.5069063871844854e-7 * s5_t09;
-        let cq_base_m1_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
+        let s5_t15 = 0.0009475659760279481 * s5_t05 + 0.0009475659760279481 * s5_t09;
+        let cq_base_m2_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
             + dx1 * dx1 * dx1 * s2_t10 * s5_t15 + s2_t11 * s2_t17 * s5_t15
-            - s5_t10 * (9.423326026339424e-5 * s2_t10 + 3.1411086754464745e-5 * s2_t11);
-        let cq_base_m1_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
+            - s5_t10 * (0.018280766739736602 * s2_t10 + 0.006093588913245534 * s2_t11);
+        let cq_base_m2_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
             + dy1 * dy1 * dy1 * s2_t11 * s5_t15
-            - s5_t11 * (3.1411086754464745e-5 * s2_t10 + 9.423326026339424e-5 * s2_t11);
-        let cq_base_m1_uz = 5.310354944494335e-5 * dx1 * dy1 * s5_t07 * s2_t12
-            + -0.0005945554337723238 * s5_t04 * (s2_t10 + s2_t11)
-            + 2.6551774722471675e-5 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
-        let s6_t00 = 0.7886751345948129 * s0_t02;
-        let s6_t01 = 0.39433756729740643 * s0_t02;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = sphj1(s6_t00);
-        let s6_t05 = s6_t03 * s6_t03;
-        let s6_t06 = sphj2(s6_t01);
-        let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = s6_t02 * s6_t03;
-        let s6_t09 = s6_t02 * s6_t06;
-        let s6_t10 = dx1 * s6_t08;
-        let s6_t11 = dy1 * s6_t08;
-        let s6_t12 = -0.012187177826491069 * s2_t12;
-        let s6_t13 = 0.0018951319520558961 * s2_t12;
-        let s6_t14 = s6_t05 * s6_t13 + s6_t09 * s6_t13;
-        let s6_t15 = 0.0009475659760279481 * s6_t05 + 0.0009475659760279481 * s6_t09;
-        let cq_base_m2_ux = s6_t11 * s6_t12 + s2_t18 * s6_t14
-            + dx1 * dx1 * dx1 * s2_t10 * s6_t15 + s2_t11 * s2_t17 * s6_t15
-            - s6_t10 * (0.018280766739736602 * s2_t10 + 0.006093588913245534 * s2_t11);
-        let cq_base_m2_uy = s6_t10 * s6_t12 + s2_t17 * s6_t14 + s2_t10 * s2_t18 * s6_t15
-            + dy1 * dy1 * dy1 * s2_t11 * s6_t15
-            - s6_t11 * (0.006093588913245534 * s2_t10 + 0.018280766739736602 * s2_t11);
-        let cq_base_m2_uz = 0.03844689645055506 * dx1 * dy1 * s6_t07 * s2_t12
-            + -0.030905444566227677 * s6_t04 * (s2_t10 + s2_t11)
-            + 0.01922344822527753 * s6_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
-        let s7_t00 = dx2 * dx2;
-        let s7_t01 = dy2 * dy2;
-        let s7_t02 = libm::sqrt(s7_t00 + s7_t01);
-        let s7_t03 = 0.21132486540518716 * s7_t02;
-        let s7_t04 = 0.10566243270259358 * s7_t02;
-        let s7_t05 = sphj0(s7_t04);
-        let s7_t06 = s7_t05 * s7_t05;
-        let s7_t07 = sphj0(s7_t03);
-        let s7_t08 = 0.01183419246269048 * s7_t07;
-        let s7_t09 = sphj1(s7_t04);
-        let s7_t10 = sphj1(s7_t03);
-        let s7_t11 = dx2 * s7_t06;
-        let s7_t12 = dy2 * s7_t06;
-        let s7_t13 = -0.01183419246269048 * s7_t07;
-        let s7_t14 = s7_t09 * s7_t09;
-        let s7_t15 = sphj2(s7_t04);
-        let s7_t16 = sphj2(s7_t03);
-        let s7_t17 = s7_t06 * dx2_d;
-        let s7_t18 = dx2_d * dx2_d;
-        let s7_t19 = s7_t06 * dy2_d;
-        let s7_t20 = dy2_d * dy2_d;
-        let s7_t21 = cq_sec1_wy * cq_sec1_wy;
-        let s7_t22 = cq_sec1_wz * cq_sec1_wz;
-        let s7_t23 = cq_sec1_wx * cq_sec1_wx;
-        let s7_t24 = s7_t05 * s7_t09;
-        let s7_t25 = -2.7920966003968674e-5 * s7_t24;
-        let s7_t26 = -0.001250429564678573 * s7_t11;
-        let s7_t27 = 3.117250121941767e-7 * s7_t14;
-        let s7_t28 = s7_t05 * s7_t15;
-        let s7_t29 = 3.117250121941767e-7 * s7_t28;
-        let s7_t30 = -8.376289801190602e-5 * s7_t24;
-        let s7_t31 = dy2 * s7_t18;
-        let s7_t32 = dy2 * dy2_d;
-        let s7_t33 = -5.584193200793735e-5 * s7_t24;
-        let s7_t34 = s7_t00 * dx2_d;
-        let s7_t35 = dx2 * dx2_d;
-        let s7_t36 = s7_t01 * dy2_d;
-        let s7_t37 = dx2 * s7_t20;
-        let s7_t38 = -0.001250429564678573 * s7_t12;
-        let s7_t39 = 0.001250429564678573 * cq_sec1_wx;
-        let s7_t40 = cq_sec1_wy * s7_t39;
-        let s7_t41 = cq_sec1_wy * cq_sec1_wz;
-        let s7_t42 = cq_sec1_wy * -0.001056987437817465 * s7_t10;
-        let s7_t43 = 5.584193200793735e-5 * s7_t24;
-        let s7_t44 = cq_sec1_wx * 0.001056987437817465 * s7_t10;
-        let s7_t45 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t37;
-        let s7_t46 = 6.234500243883534e-7 * s7_t14 + 6.234500243883534e-7 * s7_t28;
-        let s7_t47 = s7_t36 + dy2 * s7_t35;
-        let s7_t48 = s7_t00 * s7_t31 + dy2 * dy2 * dy2 * s7_t20;
-        let s7_t49 = s7_t34 + dx2 * s7_t32;
-        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s7_t18 * s7_t30 + s7_t25 * s7_t37
-            + cq_sec1_dwz * s7_t38 + s7_t12 * s7_t40 + s7_t35 * s7_t42
-            - 0.002500859129357146 * s7_t19 * cq_sec1_wz
-            + s7_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
-            + s7_t26 * (s7_t21 + s7_t22) + s7_t27 * s7_t45 + s7_t29 * s7_t45
-            + s7_t32 * (s7_t42 + dx2_d * s7_t33) + s7_t32 * s7_t34 * s7_t46
-            + cq_sec1_wz * s7_t43 * s7_t47;
-        let cq_sec1_m1_uy = cq_sec1_ay + s7_t25 * s7_t31 + dy2 * s7_t20 * s7_t30
-            + s7_t13 * cq_sec1_dwx + s7_t08 * s7_t41
-            + 0.002500859129357146 * s7_t17 * cq_sec1_wz + s7_t32 * s7_t44
-            + s7_t11 * (s7_t40 + 0.001250429564678573 * cq_sec1_dwz) + s7_t27 * s7_t48
-            + s7_t29 * s7_t48 + s7_t35 * (s7_t44 + dy2_d * s7_t33)
-            + s7_t35 * s7_t36 * s7_t46 + s7_t38 * (s7_t22 + s7_t23)
-            + cq_sec1_wz * s7_t33 * s7_t49;
-        let cq_sec1_m1_uz = cq_sec1_az + 4.720315506217189e-5 * s7_t16 * s7_t32 * s7_t35
-            + cq_sec1_dwy * s7_t26 + s7_t11 * cq_sec1_wz * s7_t39
-            + s7_t13 * (s7_t21 + s7_t23)
-            + -0.0005284937189087325 * s7_t10 * (s7_t18 + s7_t20)
-            + 0.001250429564678573 * s7_t12 * (cq_sec1_dwx + s7_t41)
-            + 2.3601577531085946e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + cq_sec1_wx * s7_t33 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
-            - 0.002500859129357146 * (s7_t17 * cq_sec1_wy - s7_t19 * cq_sec1_wx);
-        let s8_t00 = 0.788675134594813 * s7_t02;
-        let s8_t01 = 0.3943375672974065 * s7_t02;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = 0.044165807537309525 * s8_t04;
-        let s8_t06 = sphj1(s8_t01);
-        let s8_t07 = sphj1(s8_t00);
-        let s8_t08 = dx2 * s8_t03;
-        let s8_t09 = dy2 * s8_t03;
-        let s8_t10 = -0.044165807537309525 * s8_t04;
-        let s8_t11 = s8_t06 * s8_t06;
-        let s8_t12 = sphj2(s8_t01);
-        let s8_t13 = sphj2(s8_t00);
-        let s8_t14 = s8_t03 * dx2_d;
-        let s8_t15 = s8_t03 * dy2_d;
-        let s8_t16 = s8_t02 * s8_t06;
-        let s8_t17 = -0.005416523478440478 * s8_t16;
-        let s8_t18 = -0.017416237101988096 * s8_t08;
-        let s8_t19 = s8_t02 * s8_t12;
-        let s8_t20 = -0.016249570435321433 * s8_t16;
-        let s8_t21 = -0.010833046956880955 * s8_t16;
-        let s8_t22 = -0.017416237101988096 * s8_t09;
-        let s8_t23 = 0.017416237101988096 * cq_sec1_wx;
-        let s8_t24 = cq_sec1_wy * s8_t23;
-        let s8_t25 = cq_sec1_wy * -0.05494301256218255 * s8_t07;
-        let s8_t26 = 0.010833046956880955 * s8_t16;
-        let s8_t27 = cq_sec1_wx * 0.05494301256218255 * s8_t07;
-        let s8_t28 = 0.0008422808675803988 * s8_t11 + 0.0008422808675803988 * s8_t19;
-        let s8_t29 = 0.0016845617351607977 * s8_t11 + 0.0016845617351607977 * s8_t19;
-        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s7_t18 * s8_t20 + s8_t17 * s7_t37
-            + cq_sec1_dwz * s8_t22 + s8_t09 * s8_t24 + s7_t35 * s8_t25
-            - 0.03483247420397619 * s8_t15 * cq_sec1_wz
-            + s8_t05 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
-            + s8_t18 * (s7_t21 + s7_t22) + dx2 * dx2 * dx2 * s7_t18 * s8_t28
-            + s7_t32 * (s8_t25 + dx2_d * s8_t21) + s7_t32 * s7_t34 * s8_t29
-            + s7_t01 * s7_t37 * s8_t28 + cq_sec1_wz * s8_t26 * s7_t47;
-        let cq_sec1_m2_uy = cq_sec1_ay + s8_t17 * s7_t31 + dy2 * s7_t20 * s8_t20
-            + s8_t10 * cq_sec1_dwx + s8_t05 * s7_t41
-            + 0.03483247420397619 * s8_t14 * cq_sec1_wz + s7_t32 * s8_t27
-            + s8_t08 * (s8_t24 + 0.017416237101988096 * cq_sec1_dwz)
-            + s7_t00 * s7_t31 * s8_t28 + s7_t35 * (s8_t27 + dy2_d * s8_t21)
-            + s7_t35 * s7_t36 * s8_t29 + dy2 * dy2 * dy2 * s7_t20 * s8_t28
-            + s8_t22 * (s7_t22 + s7_t23) + cq_sec1_wz * s8_t21 * s7_t49;
-        let cq_sec1_m2_uz = cq_sec1_az + 0.03417501906716006 * s8_t13 * s7_t32 * s7_t35
-            + cq_sec1_dwy * s8_t18 + s8_t08 * cq_sec1_wz * s8_t23
-            + s8_t10 * (s7_t21 + s7_t23)
-            + -0.027471506281091275 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.017416237101988096 * s8_t09 * (cq_sec1_dwx + s7_t41)
-            + 0.01708750953358003 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + cq_sec1_wx * s8_t21 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
-            - 0.03483247420397619 * (s8_t14 * cq_sec1_wy - s8_t15 * cq_sec1_wx);
+            - s5_t11 * (0.006093588913245534 * s2_t10 + 0.018280766739736602 * s2_t11);
+        let cq_base_m2_uz = 0.03844689645055506 * dx1 * dy1 * s5_t07 * s2_t12
+            + -0.030905444566227677 * s5_t04 * (s2_t10 + s2_t11)
+            + 0.01922344822527753 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrt(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132486540518716 * s6_t02;
+        let s6_t04 = 0.10566243270259358 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = 0.01183419246269048 * s6_t07;
+        let s6_t09 = sphj1(s6_t04);
+        let s6_t10 = sphj1(s6_t03);
+        let s6_t11 = dx2 * s6_t06;
+        let s6_t12 = dy2 * s6_t06;
+        let s6_t13 = -0.01183419246269048 * s6_t07;
+        let s6_t14 = s6_t09 * s6_t09;
+        let s6_t15 = sphj2(s6_t04);
+        let s6_t16 = sphj2(s6_t03);
+        let s6_t17 = s6_t06 * dx2_d;
+        let s6_t18 = dx2_d * dx2_d;
+        let s6_t19 = s6_t06 * dy2_d;
+        let s6_t20 = dy2_d * dy2_d;
+        let s6_t21 = cq_sec1_wy * cq_sec1_wy;
+        let s6_t22 = cq_sec1_wz * cq_sec1_wz;
+        let s6_t23 = cq_sec1_wx * cq_sec1_wx;
+        let s6_t24 = s6_t05 * s6_t09;
+        let s6_t25 = -2.7920966003968674e-5 * s6_t24;
+        let s6_t26 = -0.001250429564678573 * s6_t11;
+        let s6_t27 = 3.117250121941767e-7 * s6_t14;
+        let s6_t28 = s6_t05 * s6_t15;
+        let s6_t29 = 3.117250121941767e-7 * s6_t28;
+        let s6_t30 = -8.376289801190602e-5 * s6_t24;
+        let s6_t31 = dy2 * s6_t18;
+        let s6_t32 = dy2 * dy2_d;
+        let s6_t33 = -5.584193200793735e-5 * s6_t24;
+        let s6_t34 = s6_t00 * dx2_d;
+        let s6_t35 = dx2 * dx2_d;
+        let s6_t36 = s6_t01 * dy2_d;
+        let s6_t37 = dx2 * s6_t20;
+        let s6_t38 = -0.001250429564678573 * s6_t12;
+        let s6_t39 = 0.001250429564678573 * cq_sec1_wx;
+        let s6_t40 = cq_sec1_wy * s6_t39;
+        let s6_t41 = cq_sec1_wy * cq_sec1_wz;
+        let s6_t42 = cq_sec1_wy * -0.001056987437817465 * s6_t10;
+        let s6_t43 = 5.584193200793735e-5 * s6_t24;
+        let s6_t44 = cq_sec1_wx * 0.001056987437817465 * s6_t10;
+        let s6_t45 = dx2 * dx2 * dx2 * s6_t18 + s6_t01 * s6_t37;
+        let s6_t46 = 6.234500243883534e-7 * s6_t14 + 6.234500243883534e-7 * s6_t28;
+        let s6_t47 = s6_t36 + dy2 * s6_t35;
+        let s6_t48 = s6_t00 * s6_t31 + dy2 * dy2 * dy2 * s6_t20;
+        let s6_t49 = s6_t34 + dx2 * s6_t32;
+        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s6_t18 * s6_t30 + s6_t25 * s6_t37
+            + cq_sec1_dwz * s6_t38 + s6_t12 * s6_t40 + s6_t35 * s6_t42
+            - 0.002500859129357146 * s6_t19 * cq_sec1_wz
+            + s6_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
+            + s6_t26 * (s6_t21 + s6_t22) + s6_t27 * s6_t45 + s6_t29 * s6_t45
+            + s6_t32 * (s6_t42 + dx2_d * s6_t33) + s6_t32 * s6_t34 * s6_t46
+            + cq_sec1_wz * s6_t43 * s6_t47;
+        let cq_sec1_m1_uy = cq_sec1_ay + s6_t25 * s6_t31 + dy2 * s6_t20 * s6_t30
+            + s6_t13 * cq_sec1_dwx + s6_t08 * s6_t41
+            + 0.002500859129357146 * s6_t17 * cq_sec1_wz + s6_t32 * s6_t44
+            + s6_t11 * (s6_t40 + 0.001250429564678573 * cq_sec1_dwz) + s6_t27 * s6_t48
+            + s6_t29 * s6_t48 + s6_t35 * (s6_t44 + dy2_d * s6_t33)
+            + s6_t35 * s6_t36 * s6_t46 + s6_t38 * (s6_t22 + s6_t23)
+            + cq_sec1_wz * s6_t33 * s6_t49;
+        let cq_sec1_m1_uz = cq_sec1_az + 4.720315506217189e-5 * s6_t16 * s6_t32 * s6_t35
+            + cq_sec1_dwy * s6_t26 + s6_t11 * cq_sec1_wz * s6_t39
+            + s6_t13 * (s6_t21 + s6_t23)
+            + -0.0005284937189087325 * s6_t10 * (s6_t18 + s6_t20)
+            + 0.001250429564678573 * s6_t12 * (cq_sec1_dwx + s6_t41)
+            + 2.3601577531085946e-5 * s6_t16 * (s6_t00 * s6_t18 + s6_t01 * s6_t20)
+            + cq_sec1_wx * s6_t33 * s6_t47 + cq_sec1_wy * s6_t43 * s6_t49
+            - 0.002500859129357146 * (s6_t17 * cq_sec1_wy - s6_t19 * cq_sec1_wx);
+        let s7_t00 = 0.788675134594813 * s6_t02;
+        let s7_t01 = 0.3943375672974065 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = 0.044165807537309525 * s7_t04;
+        let s7_t06 = sphj1(s7_t01);
+        let s7_t07 = sphj1(s7_t00);
+        let s7_t08 = dx2 * s7_t03;
+        let s7_t09 = dy2 * s7_t03;
+        let s7_t10 = -0.044165807537309525 * s7_t04;
+        let s7_t11 = s7_t06 * s7_t06;
+        let s7_t12 = sphj2(s7_t01);
+        let s7_t13 = sphj2(s7_t00);
+        let s7_t14 = s7_t03 * dx2_d;
+        let s7_t15 = s7_t03 * dy2_d;
+        let s7_t16 = s7_t02 * s7_t06;
+        let s7_t17 = -0.005416523478440478 * s7_t16;
+        let s7_t18 = -0.017416237101988096 * s7_t08;
+        let s7_t19 = s7_t02 * s7_t12;
+        let s7_t20 = -0.016249570435321433 * s7_t16;
+        let s7_t21 = -0.010833046956880955 * s7_t16;
+        let s7_t22 = -0.017416237101988096 * s7_t09;
+        let s7_t23 = 0.017416237101988096 * cq_sec1_wx;
+        let s7_t24 = cq_sec1_wy * s7_t23;
+        let s7_t25 = cq_sec1_wy * -0.05494301256218255 * s7_t07;
+        let s7_t26 = 0.010833046956880955 * s7_t16;
+        let s7_t27 = cq_sec1_wx * 0.05494301256218255 * s7_t07;
+        let s7_t28 = 0.0008422808675803988 * s7_t11 + 0.0008422808675803988 * s7_t19;
+        let s7_t29 = 0.0016845617351607977 * s7_t11 + 0.0016845617351607977 * s7_t19;
+        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s6_t18 * s7_t20 + s7_t17 * s6_t37
+            + cq_sec1_dwz * s7_t22 + s7_t09 * s7_t24 + s6_t35 * s7_t25
+            - 0.03483247420397619 * s7_t15 * cq_sec1_wz
+            + s7_t05 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
+            + s7_t18 * (s6_t21 + s6_t22) + dx2 * dx2 * dx2 * s6_t18 * s7_t28
+            + s6_t32 * (s7_t25 + dx2_d * s7_t21) + s6_t32 * s6_t34 * s7_t29
+            + s6_t01 * s6_t37 * s7_t28 + cq_sec1_wz * s7_t26 * s6_t47;
+        let cq_sec1_m2_uy = cq_sec1_ay + s7_t17 * s6_t31 + dy2 * s6_t20 * s7_t20
+            + s7_t10 * cq_sec1_dwx + s7_t05 * s6_t41
+            + 0.03483247420397619 * s7_t14 * cq_sec1_wz + s6_t32 * s7_t27
+            + s7_t08 * (s7_t24 + 0.017416237101988096 * cq_sec1_dwz)
+            + s6_t00 * s6_t31 * s7_t28 + s6_t35 * (s7_t27 + dy2_d * s7_t21)
+            + s6_t35 * s6_t36 * s7_t29 + dy2 * dy2 * dy2 * s6_t20 * s7_t28
+            + s7_t22 * (s6_t22 + s6_t23) + cq_sec1_wz * s7_t21 * s6_t49;
+        let cq_sec1_m2_uz = cq_sec1_az + 0.03417501906716006 * s7_t13 * s6_t32 * s6_t35
+            + cq_sec1_dwy * s7_t18 + s7_t08 * cq_sec1_wz * s7_t23
+            + s7_t10 * (s6_t21 + s6_t23)
+            + -0.027471506281091275 * s7_t07 * (s6_t18 + s6_t20)
+            + 0.017416237101988096 * s7_t09 * (cq_sec1_dwx + s6_t41)
+            + 0.01708750953358003 * s7_t13 * (s6_t00 * s6_t18 + s6_t01 * s6_t20)
+            + cq_sec1_wx * s7_t21 * s6_t47 + cq_sec1_wy * s7_t26 * s6_t49
+            - 0.03483247420397619 * (s7_t14 * cq_sec1_wy - s7_t15 * cq_sec1_wx);
         let cq_sec1_m2_fbx = 0.007820000000000002 * cq_sec1_m2_ux;
         let cq_sec1_m2_fby = 0.007820000000000002 * cq_sec1_m2_uy;
         let cq_sec1_m2_fbz = 0.007820000000000002 * cq_sec1_m2_uz;
@@ -1150,73 +1150,73 @@ pub mod f64 {
         let cq_sec1_fx = cq_sec1_m2_fbx + cq_sec1_m1_fbx;
         let cq_sec1_fy = cq_sec1_m2_fby + cq_sec1_m1_fby;
         let cq_sec1_fz = cq_sec1_m2_fbz + cq_sec1_m1_fbz;
-        let cq_sec1_nx = 0.017416237101988096 * s8_t09 * cq_sec1_m2_fbz
-            - 0.044165807537309525 * s8_t04 * cq_sec1_m2_fby
-            - 0.01183419246269048 * s7_t07 * cq_sec1_m1_fby
-            + 0.001250429564678573 * s7_t12 * cq_sec1_m1_fbz;
-        let cq_sec1_ny = 0.044165807537309525 * s8_t04 * cq_sec1_m2_fbx
-            + 0.01183419246269048 * s7_t07 * cq_sec1_m1_fbx
-            - 0.017416237101988096 * s8_t08 * cq_sec1_m2_fbz
-            - 0.001250429564678573 * s7_t11 * cq_sec1_m1_fbz;
+        let cq_sec1_nx = 0.017416237101988096 * s7_t09 * cq_sec1_m2_fbz
+            - 0.044165807537309525 * s7_t04 * cq_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * cq_sec1_m1_fby
+            + 0.001250429564678573 * s6_t12 * cq_sec1_m1_fbz;
+        let cq_sec1_ny = 0.044165807537309525 * s7_t04 * cq_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * cq_sec1_m1_fbx
+            - 0.017416237101988096 * s7_t08 * cq_sec1_m2_fbz
+            - 0.001250429564678573 * s6_t11 * cq_sec1_m1_fbz;
         let cq_sec1_nz = 0.001250429564678573
-            * (s7_t11 * cq_sec1_m1_fby - s7_t12 * cq_sec1_m1_fbx)
-            + 0.017416237101988096 * (s8_t08 * cq_sec1_m2_fby - s8_t09 * cq_sec1_m2_fbx);
+            * (s6_t11 * cq_sec1_m1_fby - s6_t12 * cq_sec1_m1_fbx)
+            + 0.017416237101988096 * (s7_t08 * cq_sec1_m2_fby - s7_t09 * cq_sec1_m2_fbx);
         // outputs
-        let s14_t00 = 0.063 * s0_t04;
-        let s14_t01 = 0.0315 * s0_t03 * s0_t03;
-        let s14_t02 = dx2 * dy2;
-        let s14_t03 = dx1 * dx1 * dx1;
-        let s14_t04 = dy1 * dy1 * dy1;
-        let s14_t05 = -0.01575 * s2_t05;
-        let s14_t06 = dy1 * s14_t03 + dx1 * s14_t04;
-        let s14_t07 = 0.0014067332602633945 * s5_t02 * s5_t02;
-        let s14_t08 = 0.019593266739736603 * s6_t02 * s6_t02;
-        let s14_t09 = 0.001250429564678573 * s7_t06;
-        let s14_t10 = 0.017416237101988096 * s8_t03;
-        let s14_t11 = -3.1411086754464745e-5 * s5_t08;
-        let s14_t12 = -0.006093588913245534 * s6_t08;
-        let s14_t13 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t14 = 0.007875 * s2_t00 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t15 = s14_t00 * s1_t3;
-        let s14_t16 = s14_t00 * s1_t1;
-        let s14_t17 = s14_t05 + s14_t13;
-        let s14_t18 = cq_base_m2_fbx * s14_t12;
-        let s14_t19 = cq_base_m2_fby * s14_t12;
-        let s14_t20 = cq_base_m1_fbx * s14_t11;
-        let s14_t21 = cq_base_m1_fby * s14_t11;
-        let s14_t22 = cq_sec1_fx * s14_t14;
-        let s14_t23 = cq_sec1_fy * s14_t14;
-        let s14_t24 = s1_t1 * cq_sec1_fz;
-        let s14_t25 = s0_t04 * cq_sec1_fz;
-        let s14_t26 = -0.027471506281091275 * s8_t07 * cq_sec1_m2_fbz
-            + -0.0005284937189087325 * s7_t10 * cq_sec1_m1_fbz;
-        let s14_t27 = cq_sec1_m2_fbx * s8_t17 + cq_sec1_m1_fbx * s7_t25;
-        let s14_t28 = cq_sec1_m2_fby * s8_t17 + cq_sec1_m1_fby * s7_t25;
-        let s14_t29 = -0.030905444566227677 * s6_t04 * cq_base_m2_fbz
-            + -0.0005945554337723238 * s5_t04 * cq_base_m1_fbz - 0.063 * s14_t24
-            + s14_t01 * s14_t25;
-        let s14_t30 = s14_t05 * s14_t25 + s14_t01 * s14_t24;
+        let s8_t00 = 0.063 * s0_t04;
+        let s8_t01 = 0.0315 * s0_t03 * s0_t03;
+        let s8_t02 = dx2 * dy2;
+        let s8_t03 = dx1 * dx1 * dx1;
+        let s8_t04 = dy1 * dy1 * dy1;
+        let s8_t05 = -0.01575 * s2_t05;
+        let s8_t06 = dy1 * s8_t03 + dx1 * s8_t04;
+        let s8_t07 = 0.0014067332602633945 * s4_t02 * s4_t02;
+        let s8_t08 = 0.019593266739736603 * s5_t02 * s5_t02;
+        let s8_t09 = 0.001250429564678573 * s6_t06;
+        let s8_t10 = 0.017416237101988096 * s7_t03;
+        let s8_t11 = -3.1411086754464745e-5 * s4_t08;
+        let s8_t12 = -0.006093588913245534 * s5_t08;
+        let s8_t13 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t14 = 0.007875 * s2_t00 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t15 = s8_t00 * s1_t3;
+        let s8_t16 = s8_t00 * s1_t1;
+        let s8_t17 = s8_t05 + s8_t13;
+        let s8_t18 = cq_base_m2_fbx * s8_t12;
+        let s8_t19 = cq_base_m2_fby * s8_t12;
+        let s8_t20 = cq_base_m1_fbx * s8_t11;
+        let s8_t21 = cq_base_m1_fby * s8_t11;
+        let s8_t22 = cq_sec1_fx * s8_t14;
+        let s8_t23 = cq_sec1_fy * s8_t14;
+        let s8_t24 = s1_t1 * cq_sec1_fz;
+        let s8_t25 = s0_t04 * cq_sec1_fz;
+        let s8_t26 = -0.027471506281091275 * s7_t07 * cq_sec1_m2_fbz
+            + -0.0005284937189087325 * s6_t10 * cq_sec1_m1_fbz;
+        let s8_t27 = cq_sec1_m2_fbx * s7_t17 + cq_sec1_m1_fbx * s6_t25;
+        let s8_t28 = cq_sec1_m2_fby * s7_t17 + cq_sec1_m1_fby * s6_t25;
+        let s8_t29 = -0.030905444566227677 * s5_t04 * cq_base_m2_fbz
+            + -0.0005945554337723238 * s4_t04 * cq_base_m1_fbz - 0.063 * s8_t24
+            + s8_t01 * s8_t25;
+        let s8_t30 = s8_t05 * s8_t25 + s8_t01 * s8_t24;
         [
-            cq_sec1_ny + s14_t08 * cq_base_m2_fbx + s14_t07 * cq_base_m1_fbx
-                + s1_t3 * cq_sec1_nx + dy1 * s1_t0 * cq_sec1_nz + s14_t01 * cq_sec1_fx
-                + dx1 * dx1 * dx1 * dx1 * s14_t22 + cq_sec1_fy * s14_t15 + dx1 * s14_t29
-                + (s14_t05 + s14_t13 + s14_t16 + s0_t01 * s14_t14) * s0_t00 * cq_sec1_fx
-                + s1_t2 * (s14_t19 + s14_t21 + s0_t07 * cq_sec1_nx)
-                + s0_t00 * (s14_t18 + s14_t20) + s14_t03 * s14_t30 + s2_t17 * s14_t30
-                + (s1_t1 + s0_t07) * s0_t01 * cq_sec1_ny + s14_t17 * s1_t2 * cq_sec1_fy
-                + s14_t06 * s14_t23,
-            s14_t08 * cq_base_m2_fby - cq_sec1_nx + s14_t07 * cq_base_m1_fby
-                - s1_t3 * cq_sec1_ny + dx1 * s0_t07 * cq_sec1_nz + cq_sec1_fx * s14_t15
-                + s14_t01 * cq_sec1_fy + dy1 * dy1 * dy1 * dy1 * s14_t23 + dy1 * s14_t29
-                + (s14_t05 + s14_t13 + s14_t16 + s0_t00 * s14_t14) * s0_t01 * cq_sec1_fy
-                + s1_t2 * (s14_t18 + s14_t20 + s1_t0 * cq_sec1_ny)
-                + s0_t01 * (s14_t19 + s14_t21) + s14_t04 * s14_t30 + s2_t18 * s14_t30
-                + s14_t06 * s14_t22 + (s1_t0 - s1_t1) * s0_t00 * cq_sec1_nx
-                + s14_t17 * s1_t2 * cq_sec1_fx,
-            s14_t10 * cq_sec1_m2_fbx + s14_t09 * cq_sec1_m1_fbx + dx2 * s14_t26
-                + s7_t00 * s14_t27 + s14_t02 * s14_t28,
-            s14_t10 * cq_sec1_m2_fby + s14_t09 * cq_sec1_m1_fby + dy2 * s14_t26
-                + s7_t01 * s14_t28 + s14_t02 * s14_t27,
+            cq_sec1_ny + s8_t08 * cq_base_m2_fbx + s8_t07 * cq_base_m1_fbx
+                + s1_t3 * cq_sec1_nx + dy1 * s1_t0 * cq_sec1_nz + s8_t01 * cq_sec1_fx
+                + dx1 * dx1 * dx1 * dx1 * s8_t22 + cq_sec1_fy * s8_t15 + dx1 * s8_t29
+                + (s8_t05 + s8_t13 + s8_t16 + s0_t01 * s8_t14) * s0_t00 * cq_sec1_fx
+                + s1_t2 * (s8_t19 + s8_t21 + s0_t07 * cq_sec1_nx)
+                + s0_t00 * (s8_t18 + s8_t20) + s8_t03 * s8_t30 + s2_t17 * s8_t30
+                + (s1_t1 + s0_t07) * s0_t01 * cq_sec1_ny + s8_t17 * s1_t2 * cq_sec1_fy
+                + s8_t06 * s8_t23,
+            s8_t08 * cq_base_m2_fby - cq_sec1_nx + s8_t07 * cq_base_m1_fby
+                - s1_t3 * cq_sec1_ny + dx1 * s0_t07 * cq_sec1_nz + cq_sec1_fx * s8_t15
+                + s8_t01 * cq_sec1_fy + dy1 * dy1 * dy1 * dy1 * s8_t23 + dy1 * s8_t29
+                + (s8_t05 + s8_t13 + s8_t16 + s0_t00 * s8_t14) * s0_t01 * cq_sec1_fy
+                + s1_t2 * (s8_t18 + s8_t20 + s1_t0 * cq_sec1_ny)
+                + s0_t01 * (s8_t19 + s8_t21) + s8_t04 * s8_t30 + s2_t18 * s8_t30
+                + s8_t06 * s8_t22 + (s1_t0 - s1_t1) * s0_t00 * cq_sec1_nx
+                + s8_t17 * s1_t2 * cq_sec1_fx,
+            s8_t10 * cq_sec1_m2_fbx + s8_t09 * cq_sec1_m1_fbx + dx2 * s8_t26
+                + s6_t00 * s8_t27 + s8_t02 * s8_t28,
+            s8_t10 * cq_sec1_m2_fby + s8_t09 * cq_sec1_m1_fby + dy2 * s8_t26
+                + s6_t01 * s8_t28 + s8_t02 * s8_t27,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -1265,206 +1265,206 @@ pub mod f64 {
         let tv0_cq_sec1_wx = -dx1 * dy1 * s1_t2;
         let tv0_cq_sec1_wy = s0_t1 * s1_t1 + s0_t7 + 1.0;
         let tv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
-        let s3_t00 = 0.5 * s1_t0;
-        let s3_t01 = sphj1(0.5 * s0_t2);
-        let s3_t02 = -s1_t1;
-        let s3_t03 = s0_t3 * s3_t01;
-        let s3_t04 = sphj2(s0_t2);
-        let s3_t05 = 0.25 * s3_t03;
-        let s3_t06 = s0_t0 * s1_t3;
-        let s3_t07 = dx1 * dy1 * s1_t3;
-        let s3_t08 = dy1 * dx1_d;
-        let s3_t09 = s1_t2 * cq_sec1_wz;
-        let s3_t10 = s3_t05 - s3_t04;
-        let s3_t11 = dx1 * dy1_d;
-        let s3_t12 = dy1_d * s3_t05;
-        let s3_t13 = s3_t00 * s3_t11;
-        let s3_t14 = 0.5 * s3_t03 - 2.0 * s3_t04;
-        let s3_t15 = s0_t1 * s1_t4;
-        let s3_t16 = dx1 * dy1 * s1_t4;
-        let tv0_cq_sec1_dwx = s0_t1 * s3_t09 - cq_sec1_wz + s3_t13
+        let s2_t00 = 0.5 * s1_t0;
+        let s2_t01 = sphj1(0.5 * s0_t2);
+        let s2_t02 = -s1_t1;
+        let s2_t03 = s0_t3 * s2_t01;
+        let s2_t04 = sphj2(s0_t2);
+        let s2_t05 = 0.25 * s2_t03;
+        let s2_t06 = s0_t0 * s1_t3;
+        let s2_t07 = dx1 * dy1 * s1_t3;
+        let s2_t08 = dy1 * dx1_d;
+        let s2_t09 = s1_t2 * cq_sec1_wz;
+        let s2_t10 = s2_t05 - s2_t04;
+        let s2_t11 = dx1 * dy1_d;
+        let s2_t12 = dy1_d * s2_t05;
+        let s2_t13 = s2_t00 * s2_t11;
+        let s2_t14 = 0.5 * s2_t03 - 2.0 * s2_t04;
+        let s2_t15 = s0_t1 * s1_t4;
+        let s2_t16 = dx1 * dy1 * s1_t4;
+        let tv0_cq_sec1_dwx = s0_t1 * s2_t09 - cq_sec1_wz + s2_t13
             + dy1
-                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t0 * s3_t14))
-            + tv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
-            + tv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
-            + dy1_d * (dx1 * (s3_t02 + s0_t1 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
-        let tv0_cq_sec1_dwy = dx1 * s0_t1 * dx1_d * s3_t14
-            + dy1 * dy1 * dy1 * dy1_d * s3_t10
-            + tv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
-            + tv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
+                * (s2_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t0 * s2_t14))
+            + tv0_cq_sec1_wy * -0.5 * s1_t0 * (s2_t11 - s2_t08)
+            + tv0_cq_sec1_wz * (s2_t15 - dx1_d - s2_t07)
+            + dy1_d * (dx1 * (s2_t02 + s0_t1 * s2_t10) - dx1 * dx1 * dx1 * s2_t10);
+        let tv0_cq_sec1_dwy = dx1 * s0_t1 * dx1_d * s2_t14
+            + dy1 * dy1 * dy1 * dy1_d * s2_t10
+            + tv0_cq_sec1_wx * (s2_t13 - 0.5 * s1_t0 * s2_t08)
+            + tv0_cq_sec1_wz * (s2_t06 - dy1_d - s2_t16)
             - dy1
-                * (dx1 * s3_t09 + s3_t00 * cq_sec1_wx
-                    + dy1_d * (s3_t00 + s3_t02 + s0_t0 * s3_t10));
-        let tv0_cq_sec1_dwz = cq_sec1_wx + s0_t0 * s3_t12
-            - s0_t1 * (s1_t2 * cq_sec1_wx + s3_t12)
-            + tv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
-            + tv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
+                * (dx1 * s2_t09 + s2_t00 * cq_sec1_wx
+                    + dy1_d * (s2_t00 + s2_t02 + s0_t0 * s2_t10));
+        let tv0_cq_sec1_dwz = cq_sec1_wx + s0_t0 * s2_t12
+            - s0_t1 * (s1_t2 * cq_sec1_wx + s2_t12)
+            + tv0_cq_sec1_wx * (dx1_d + s2_t07 - s2_t15)
+            + tv0_cq_sec1_wy * (dy1_d + s2_t16 - s2_t06)
             - dx1 * dy1
-                * (s1_t1 * cq_sec1_wy + 0.5 * (s3_t03 * dx1_d - s1_t0 * cq_sec1_wy));
-        let s4_t0 = dx1 * dx1 * dx1;
-        let s4_t1 = sphj2(0.5 * s0_t2);
-        let s4_t2 = s3_t01 * s3_t01;
-        let s4_t3 = dy1 * s0_t0;
-        let s4_t4 = -0.0315 * s3_t01;
-        let s4_t5 = 0.007875 * s4_t1;
-        let s4_t6 = s4_t4 + s0_t0 * s4_t5;
-        let tv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+                * (s1_t1 * cq_sec1_wy + 0.5 * (s2_t03 * dx1_d - s1_t0 * cq_sec1_wy));
+        let s3_t0 = dx1 * dx1 * dx1;
+        let s3_t1 = sphj2(0.5 * s0_t2);
+        let s3_t2 = s2_t01 * s2_t01;
+        let s3_t3 = dy1 * s0_t0;
+        let s3_t4 = -0.0315 * s2_t01;
+        let s3_t5 = 0.007875 * s3_t1;
+        let s3_t6 = s3_t4 + s0_t0 * s3_t5;
+        let tv0_cq_sec1_ux = 0.007875 * s3_t2 * (s3_t0 * dx1_d + dy1_d * s3_t3)
             - s0_t3
-                * (dx1_d * (0.0945 * dx1 * s3_t01 - 0.007875 * s4_t0 * s4_t1)
-                    - dy1 * dy1_d * s4_t6);
+                * (dx1_d * (0.0945 * dx1 * s2_t01 - 0.007875 * s3_t0 * s3_t1)
+                    - dy1 * dy1_d * s3_t6);
         let tv0_cq_sec1_uy = s0_t3
-            * (dx1 * dy1_d * (s4_t4 + s0_t1 * s4_t5) + dy1 * dx1_d * s4_t6)
-            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t1 * s3_t11);
+            * (dx1 * dy1_d * (s3_t4 + s0_t1 * s3_t5) + dy1 * dx1_d * s3_t6)
+            + 0.007875 * s3_t2 * (dx1_d * s3_t3 + s0_t1 * s2_t11);
         let tv0_cq_sec1_uz = 0.126
-            * (dx1_d * (s3_t02 + s0_t0 * s3_t04) + dy1 * s3_t04 * s3_t11);
+            * (dx1_d * (s2_t02 + s0_t0 * s2_t04) + dy1 * s2_t04 * s2_t11);
         let tv0_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_ux + cq_sec1_r01 * tv0_cq_sec1_uy
             - cq_sec1_r02 * tv0_cq_sec1_uz;
         let tv0_cq_sec1_ay = cq_sec1_r01 * tv0_cq_sec1_ux + cq_sec1_r11 * tv0_cq_sec1_uy
             - cq_sec1_r12 * tv0_cq_sec1_uz;
         let tv0_cq_sec1_az = cq_sec1_r02 * tv0_cq_sec1_ux + cq_sec1_r12 * tv0_cq_sec1_uy
             + cq_sec1_r22 * tv0_cq_sec1_uz;
-        let s6_t00 = 0.21132486540518713 * s0_t2;
-        let s6_t01 = 0.10566243270259357 * s0_t2;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = sphj1(s6_t00);
-        let s6_t05 = s6_t03 * s6_t03;
-        let s6_t06 = sphj2(s6_t01);
-        let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = -6.282217350892949e-5 * s6_t03;
-        let s6_t09 = 5.310354944494335e-5 * s6_t07;
-        let s6_t10 = 7.013812774368971e-7 * s6_t06;
-        let s6_t11 = s6_t08 + s0_t0 * s6_t10;
-        let tv0_cq_base_m1_ux = s6_t05 * 7.013812774368971e-7
-            * (s4_t0 * dx1_d + dy1_d * s4_t3)
-            - s6_t02
+        let s4_t00 = 0.21132486540518713 * s0_t2;
+        let s4_t01 = 0.10566243270259357 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = sphj1(s4_t00);
+        let s4_t05 = s4_t03 * s4_t03;
+        let s4_t06 = sphj2(s4_t01);
+        let s4_t07 = sphj2(s4_t00);
+        let s4_t08 = -6.282217350892949e-5 * s4_t03;
+        let s4_t09 = 5.310354944494335e-5 * s4_t07;
+        let s4_t10 = 7.013812774368971e-7 * s4_t06;
+        let s4_t11 = s4_t08 + s0_t0 * s4_t10;
+        let tv0_cq_base_m1_ux = s4_t05 * 7.013812774368971e-7
+            * (s3_t0 * dx1_d + dy1_d * s3_t3)
+            - s4_t02
                 * (dx1_d
-                    * (0.00018846652052678848 * dx1 * s6_t03
-                        - 7.013812774368971e-7 * s4_t0 * s6_t06) - dy1 * dy1_d * s6_t11);
-        let tv0_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
-            * (dx1_d * s4_t3 + s0_t1 * s3_t11)
-            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t1 * s6_t10) + dy1 * dx1_d * s6_t11);
-        let tv0_cq_base_m1_uz = dx1_d * (s0_t0 * s6_t09 - 0.0011891108675446476 * s6_t04)
-            + dx1 * dy1 * dy1_d * s6_t09;
-        let s7_t00 = 0.7886751345948129 * s0_t2;
-        let s7_t01 = 0.39433756729740643 * s0_t2;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = sphj1(s7_t01);
-        let s7_t04 = sphj1(s7_t00);
-        let s7_t05 = s7_t03 * s7_t03;
-        let s7_t06 = sphj2(s7_t01);
-        let s7_t07 = sphj2(s7_t00);
-        let s7_t08 = -0.012187177826491069 * s7_t03;
-        let s7_t09 = 0.03844689645055506 * s7_t07;
-        let s7_t10 = 0.0018951319520558961 * s7_t06;
-        let s7_t11 = s7_t08 + s0_t0 * s7_t10;
-        let tv0_cq_base_m2_ux = s7_t05 * 0.0018951319520558961
-            * (s4_t0 * dx1_d + dy1_d * s4_t3)
-            - s7_t02
+                    * (0.00018846652052678848 * dx1 * s4_t03
+                        - 7.013812774368971e-7 * s3_t0 * s4_t06) - dy1 * dy1_d * s4_t11);
+        let tv0_cq_base_m1_uy = s4_t05 * 7.013812774368971e-7
+            * (dx1_d * s3_t3 + s0_t1 * s2_t11)
+            + s4_t02 * (dx1 * dy1_d * (s4_t08 + s0_t1 * s4_t10) + dy1 * dx1_d * s4_t11);
+        let tv0_cq_base_m1_uz = dx1_d * (s0_t0 * s4_t09 - 0.0011891108675446476 * s4_t04)
+            + dx1 * dy1 * dy1_d * s4_t09;
+        let s5_t00 = 0.7886751345948129 * s0_t2;
+        let s5_t01 = 0.39433756729740643 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = sphj1(s5_t01);
+        let s5_t04 = sphj1(s5_t00);
+        let s5_t05 = s5_t03 * s5_t03;
+        let s5_t06 = sphj2(s5_t01);
+        let s5_t07 = sphj2(s5_t00);
+        let s5_t08 = -0.012187177826491069 * s5_t03;
+        let s5_t09 = 0.03844689645055506 * s5_t07;
+        let s5_t10 = 0.0018951319520558961 * s5_t06;
+        let s5_t11 = s5_t08 + s0_t0 * s5_t10;
+        let tv0_cq_base_m2_ux = s5_t05 * 0.0018951319520558961
+            * (s3_t0 * dx1_d + dy1_d * s3_t3)
+            - s5_t02
                 * (dx1_d
-                    * (0.036561533479473204 * dx1 * s7_t03
-                        - 0.0018951319520558961 * s4_t0 * s7_t06)
-                    - dy1 * dy1_d * s7_t11);
-        let tv0_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
-            * (dx1_d * s4_t3 + s0_t1 * s3_t11)
-            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t1 * s7_t10) + dy1 * dx1_d * s7_t11);
-        let tv0_cq_base_m2_uz = dx1_d * (s0_t0 * s7_t09 - 0.06181088913245535 * s7_t04)
-            + dx1 * dy1 * dy1_d * s7_t09;
-        let s8_t00 = dx2 * dx2;
-        let s8_t01 = dy2 * dy2;
-        let s8_t02 = libm::sqrt(s8_t00 + s8_t01);
-        let s8_t03 = 0.21132486540518716 * s8_t02;
-        let s8_t04 = 0.10566243270259358 * s8_t02;
-        let s8_t05 = sphj0(s8_t04);
-        let s8_t06 = s8_t05 * s8_t05;
-        let s8_t07 = sphj0(s8_t03);
-        let s8_t08 = 0.01183419246269048 * s8_t07;
-        let s8_t09 = sphj1(s8_t04);
-        let s8_t10 = 0.001250429564678573 * s8_t06;
-        let s8_t11 = sphj1(s8_t03);
-        let s8_t12 = -0.001250429564678573 * s8_t06;
-        let s8_t13 = 5.584193200793735e-5 * s8_t05 * s8_t09;
-        let s8_t14 = -0.002500859129357146 * s8_t06;
-        let s8_t15 = 0.002500859129357146 * s8_t06;
-        let s8_t16 = dy2_d * (s8_t14 + s8_t01 * s8_t13);
-        let s8_t17 = dx2_d * (s8_t14 + s8_t00 * s8_t13);
-        let s8_t18 = -0.001056987437817465 * s8_t11 * dy2_d;
-        let s8_t19 = dx2 * s8_t10;
-        let s8_t20 = s8_t08 * cq_sec1_wz;
-        let s8_t21 = cq_sec1_wx * s8_t19;
-        let s8_t22 = -0.02366838492538096 * s8_t07;
-        let s8_t23 = 0.001056987437817465 * s8_t11 * dx2_d;
-        let s8_t24 = s8_t10 * cq_sec1_wy;
-        let s8_t25 = dy2 * s8_t24;
-        let s8_t26 = dy2 * dx2_d * s8_t13;
-        let s8_t27 = dx2 * dy2_d * s8_t13;
-        let tv0_cq_sec1_m1_ux = tv0_cq_sec1_ax + s8_t08 * tv0_cq_sec1_dwy
-            + dy2 * s8_t12 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s8_t20 + s8_t25)
+                    * (0.036561533479473204 * dx1 * s5_t03
+                        - 0.0018951319520558961 * s3_t0 * s5_t06)
+                    - dy1 * dy1_d * s5_t11);
+        let tv0_cq_base_m2_uy = s5_t05 * 0.0018951319520558961
+            * (dx1_d * s3_t3 + s0_t1 * s2_t11)
+            + s5_t02 * (dx1 * dy1_d * (s5_t08 + s0_t1 * s5_t10) + dy1 * dx1_d * s5_t11);
+        let tv0_cq_base_m2_uz = dx1_d * (s0_t0 * s5_t09 - 0.06181088913245535 * s5_t04)
+            + dx1 * dy1 * dy1_d * s5_t09;
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrt(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132486540518716 * s6_t02;
+        let s6_t04 = 0.10566243270259358 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = 0.01183419246269048 * s6_t07;
+        let s6_t09 = sphj1(s6_t04);
+        let s6_t10 = 0.001250429564678573 * s6_t06;
+        let s6_t11 = sphj1(s6_t03);
+        let s6_t12 = -0.001250429564678573 * s6_t06;
+        let s6_t13 = 5.584193200793735e-5 * s6_t05 * s6_t09;
+        let s6_t14 = -0.002500859129357146 * s6_t06;
+        let s6_t15 = 0.002500859129357146 * s6_t06;
+        let s6_t16 = dy2_d * (s6_t14 + s6_t01 * s6_t13);
+        let s6_t17 = dx2_d * (s6_t14 + s6_t00 * s6_t13);
+        let s6_t18 = -0.001056987437817465 * s6_t11 * dy2_d;
+        let s6_t19 = dx2 * s6_t10;
+        let s6_t20 = s6_t08 * cq_sec1_wz;
+        let s6_t21 = cq_sec1_wx * s6_t19;
+        let s6_t22 = -0.02366838492538096 * s6_t07;
+        let s6_t23 = 0.001056987437817465 * s6_t11 * dx2_d;
+        let s6_t24 = s6_t10 * cq_sec1_wy;
+        let s6_t25 = dy2 * s6_t24;
+        let s6_t26 = dy2 * dx2_d * s6_t13;
+        let s6_t27 = dx2 * dy2_d * s6_t13;
+        let tv0_cq_sec1_m1_ux = tv0_cq_sec1_ax + s6_t08 * tv0_cq_sec1_dwy
+            + dy2 * s6_t12 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s6_t20 + s6_t25)
             + tv0_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+                * (s6_t08 * cq_sec1_wx + s6_t16 + dx2 * (cq_sec1_wz * s6_t14 + s6_t26))
             + tv0_cq_sec1_wy
-                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
-                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
+                * (dy2 * (s6_t18 + s6_t10 * cq_sec1_wx)
+                    - dx2 * (s6_t23 + cq_sec1_wy * s6_t15));
         let tv0_cq_sec1_m1_uy = tv0_cq_sec1_ay
-            - 0.01183419246269048 * s8_t07 * tv0_cq_sec1_dwx
-            + tv0_cq_sec1_wy * (s8_t20 + s8_t21) + tv0_cq_sec1_dwz * s8_t19
+            - 0.01183419246269048 * s6_t07 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s6_t20 + s6_t21) + tv0_cq_sec1_dwz * s6_t19
             + tv0_cq_sec1_wx
-                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+                * (dx2 * (s6_t23 + s6_t24) - dy2 * (s6_t18 + cq_sec1_wx * s6_t15))
             + tv0_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let tv0_cq_sec1_m1_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s8_t21 + s8_t25)
-            - s8_t06 * 0.001250429564678573
+                * (s6_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s6_t15 + s6_t27) - s6_t17);
+        let tv0_cq_sec1_m1_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s6_t21 + s6_t25)
+            - s6_t06 * 0.001250429564678573
                 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
             + tv0_cq_sec1_wy
-                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+                * (s6_t17 + cq_sec1_wy * s6_t22 + dy2 * (s6_t10 * cq_sec1_wz + s6_t27))
             + tv0_cq_sec1_wx
-                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
-        let s9_t00 = 0.788675134594813 * s8_t02;
-        let s9_t01 = 0.3943375672974065 * s8_t02;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = 0.044165807537309525 * s9_t04;
-        let s9_t06 = sphj1(s9_t01);
-        let s9_t07 = 0.017416237101988096 * s9_t03;
-        let s9_t08 = sphj1(s9_t00);
-        let s9_t09 = -0.017416237101988096 * s9_t03;
-        let s9_t10 = 0.010833046956880955 * s9_t02 * s9_t06;
-        let s9_t11 = -0.03483247420397619 * s9_t03;
-        let s9_t12 = 0.03483247420397619 * s9_t03;
-        let s9_t13 = dy2_d * (s9_t11 + s8_t01 * s9_t10);
-        let s9_t14 = dx2_d * (s9_t11 + s8_t00 * s9_t10);
-        let s9_t15 = -0.05494301256218255 * s9_t08 * dy2_d;
-        let s9_t16 = dx2 * s9_t07;
-        let s9_t17 = s9_t05 * cq_sec1_wz;
-        let s9_t18 = cq_sec1_wx * s9_t16;
-        let s9_t19 = -0.08833161507461905 * s9_t04;
-        let s9_t20 = 0.05494301256218255 * s9_t08 * dx2_d;
-        let s9_t21 = s9_t07 * cq_sec1_wy;
-        let s9_t22 = dy2 * s9_t21;
-        let s9_t23 = dy2 * dx2_d * s9_t10;
-        let s9_t24 = dx2 * dy2_d * s9_t10;
-        let tv0_cq_sec1_m2_ux = tv0_cq_sec1_ax + s9_t05 * tv0_cq_sec1_dwy
-            + dy2 * s9_t09 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s9_t17 + s9_t22)
+                * (cq_sec1_wx * s6_t22 - dx2 * (s6_t26 + cq_sec1_wz * s6_t12) - s6_t16);
+        let s7_t00 = 0.788675134594813 * s6_t02;
+        let s7_t01 = 0.3943375672974065 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = 0.044165807537309525 * s7_t04;
+        let s7_t06 = sphj1(s7_t01);
+        let s7_t07 = 0.017416237101988096 * s7_t03;
+        let s7_t08 = sphj1(s7_t00);
+        let s7_t09 = -0.017416237101988096 * s7_t03;
+        let s7_t10 = 0.010833046956880955 * s7_t02 * s7_t06;
+        let s7_t11 = -0.03483247420397619 * s7_t03;
+        let s7_t12 = 0.03483247420397619 * s7_t03;
+        let s7_t13 = dy2_d * (s7_t11 + s6_t01 * s7_t10);
+        let s7_t14 = dx2_d * (s7_t11 + s6_t00 * s7_t10);
+        let s7_t15 = -0.05494301256218255 * s7_t08 * dy2_d;
+        let s7_t16 = dx2 * s7_t07;
+        let s7_t17 = s7_t05 * cq_sec1_wz;
+        let s7_t18 = cq_sec1_wx * s7_t16;
+        let s7_t19 = -0.08833161507461905 * s7_t04;
+        let s7_t20 = 0.05494301256218255 * s7_t08 * dx2_d;
+        let s7_t21 = s7_t07 * cq_sec1_wy;
+        let s7_t22 = dy2 * s7_t21;
+        let s7_t23 = dy2 * dx2_d * s7_t10;
+        let s7_t24 = dx2 * dy2_d * s7_t10;
+        let tv0_cq_sec1_m2_ux = tv0_cq_sec1_ax + s7_t05 * tv0_cq_sec1_dwy
+            + dy2 * s7_t09 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s7_t17 + s7_t22)
             + tv0_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+                * (s7_t05 * cq_sec1_wx + s7_t13 + dx2 * (cq_sec1_wz * s7_t11 + s7_t23))
             + tv0_cq_sec1_wy
-                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
-                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
+                * (dy2 * (s7_t15 + s7_t07 * cq_sec1_wx)
+                    - dx2 * (s7_t20 + cq_sec1_wy * s7_t12));
         let tv0_cq_sec1_m2_uy = tv0_cq_sec1_ay
-            - 0.044165807537309525 * s9_t04 * tv0_cq_sec1_dwx
-            + tv0_cq_sec1_wy * (s9_t17 + s9_t18) + tv0_cq_sec1_dwz * s9_t16
+            - 0.044165807537309525 * s7_t04 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s7_t17 + s7_t18) + tv0_cq_sec1_dwz * s7_t16
             + tv0_cq_sec1_wx
-                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+                * (dx2 * (s7_t20 + s7_t21) - dy2 * (s7_t15 + cq_sec1_wx * s7_t12))
             + tv0_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let tv0_cq_sec1_m2_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s9_t18 + s9_t22)
-            - s9_t03 * 0.017416237101988096
+                * (s7_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s7_t12 + s7_t24) - s7_t14);
+        let tv0_cq_sec1_m2_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s7_t18 + s7_t22)
+            - s7_t03 * 0.017416237101988096
                 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
             + tv0_cq_sec1_wy
-                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+                * (s7_t14 + cq_sec1_wy * s7_t19 + dy2 * (s7_t07 * cq_sec1_wz + s7_t24))
             + tv0_cq_sec1_wx
-                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+                * (cq_sec1_wx * s7_t19 - dx2 * (s7_t23 + cq_sec1_wz * s7_t09) - s7_t13);
         let tv0_cq_sec1_m2_fbx = 0.007820000000000002 * tv0_cq_sec1_m2_ux;
         let tv0_cq_sec1_m2_fby = 0.007820000000000002 * tv0_cq_sec1_m2_uy;
         let tv0_cq_sec1_m2_fbz = 0.007820000000000002 * tv0_cq_sec1_m2_uz;
@@ -1477,120 +1477,120 @@ pub mod f64 {
         let tv0_cq_base_m1_fbx = 0.022335000000000004 * tv0_cq_base_m1_ux;
         let tv0_cq_base_m1_fby = 0.022335000000000004 * tv0_cq_base_m1_uy;
         let tv0_cq_base_m1_fbz = 0.022335000000000004 * tv0_cq_base_m1_uz;
-        let s14_t0 = s9_t07 * tv0_cq_sec1_m2_fbz + s8_t10 * tv0_cq_sec1_m1_fbz;
+        let s8_t0 = s7_t07 * tv0_cq_sec1_m2_fbz + s6_t10 * tv0_cq_sec1_m1_fbz;
         let tv0_cq_sec1_fx = tv0_cq_sec1_m2_fbx + tv0_cq_sec1_m1_fbx;
         let tv0_cq_sec1_fy = tv0_cq_sec1_m2_fby + tv0_cq_sec1_m1_fby;
         let tv0_cq_sec1_fz = tv0_cq_sec1_m2_fbz + tv0_cq_sec1_m1_fbz;
-        let tv0_cq_sec1_nx = dy2 * s14_t0
-            - 0.044165807537309525 * s9_t04 * tv0_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * tv0_cq_sec1_m1_fby;
-        let tv0_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv0_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * tv0_cq_sec1_m1_fbx - dx2 * s14_t0;
+        let tv0_cq_sec1_nx = dy2 * s8_t0
+            - 0.044165807537309525 * s7_t04 * tv0_cq_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * tv0_cq_sec1_m1_fby;
+        let tv0_cq_sec1_ny = 0.044165807537309525 * s7_t04 * tv0_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * tv0_cq_sec1_m1_fbx - dx2 * s8_t0;
         let tv0_cq_sec1_nz = dx2
-            * (s9_t07 * tv0_cq_sec1_m2_fby + s8_t10 * tv0_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv0_cq_sec1_m2_fbx + s8_t10 * tv0_cq_sec1_m1_fbx);
+            * (s7_t07 * tv0_cq_sec1_m2_fby + s6_t10 * tv0_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv0_cq_sec1_m2_fbx + s6_t10 * tv0_cq_sec1_m1_fbx);
         // tv1_: Newton-Euler tangents along the rate of dy1
         let tv1_cq_sec1_wx = s0_t0 * s1_t2 - 1.0;
         let tv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
         let tv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
-        let s16_t0 = s0_t5 * s3_t08;
-        let s16_t1 = s3_t03 * -0.25 * dx1_d;
-        let tv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * tv1_cq_sec1_wy
-            + tv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+        let s9_t0 = s0_t5 * s2_t08;
+        let s9_t1 = s2_t03 * -0.25 * dx1_d;
+        let tv1_cq_sec1_dwx = -0.5 * s1_t0 * (s2_t11 - dy1 * dx1_d) * tv1_cq_sec1_wy
+            + tv1_cq_sec1_wz * (s2_t15 - dx1_d - s2_t07)
             - dx1
-                * (s3_t00 * cq_sec1_wy + dy1 * s3_t09
-                    - dx1_d * (s3_t00 + s3_t02 + s0_t1 * s3_t10))
-            - dy1 * s0_t0 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
-        let tv1_cq_sec1_dwy = s0_t0 * s3_t09 - cq_sec1_wz + s16_t0
-            + tv1_cq_sec1_wx * (s16_t0 + s3_t13)
-            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * tv1_cq_sec1_wz
-            - dx1_d * (dy1 * (s3_t02 + s0_t0 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
+                * (s2_t00 * cq_sec1_wy + dy1 * s2_t09
+                    - dx1_d * (s2_t00 + s2_t02 + s0_t1 * s2_t10))
+            - dy1 * s0_t0 * dy1_d * s2_t14 - s3_t0 * dx1_d * s2_t10;
+        let tv1_cq_sec1_dwy = s0_t0 * s2_t09 - cq_sec1_wz + s9_t0
+            + tv1_cq_sec1_wx * (s9_t0 + s2_t13)
+            + (s2_t06 - dy1_d - dx1 * dy1 * s1_t4) * tv1_cq_sec1_wz
+            - dx1_d * (dy1 * (s2_t02 + s0_t0 * s2_t10) - dy1 * dy1 * dy1 * s2_t10)
             - dx1
-                * (s0_t5 * cq_sec1_wx + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t1 * s3_t14));
+                * (s0_t5 * cq_sec1_wx + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t1 * s2_t14));
         let tv1_cq_sec1_dwz = cq_sec1_wy
             + dx1 * dy1
-                * (0.5 * (s3_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
-            + (dx1_d + s3_t07 - s0_t1 * s1_t4) * tv1_cq_sec1_wx
-            + tv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t1 * s16_t1
-            - s0_t0 * (s1_t2 * cq_sec1_wy + s16_t1);
-        let s17_t0 = dy1 * dy1 * dy1;
-        let s17_t1 = dx1 * dx1_d;
-        let tv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
+                * (0.5 * (s2_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
+            + (dx1_d + s2_t07 - s0_t1 * s1_t4) * tv1_cq_sec1_wx
+            + tv1_cq_sec1_wy * (dy1_d + s2_t16 - s2_t06) + s0_t1 * s9_t1
+            - s0_t0 * (s1_t2 * cq_sec1_wy + s9_t1);
+        let s10_t0 = dy1 * dy1 * dy1;
+        let s10_t1 = dx1 * dx1_d;
+        let tv1_cq_sec1_uy = 0.007875 * s3_t2 * (s10_t0 * dy1_d + s0_t1 * s10_t1)
             + s0_t3
-                * (dx1 * dx1_d * (s4_t4 + s0_t1 * s4_t5)
-                    - dy1_d * (0.0945 * dy1 * s3_t01 - 0.007875 * s17_t0 * s4_t1));
+                * (dx1 * dx1_d * (s3_t4 + s0_t1 * s3_t5)
+                    - dy1_d * (0.0945 * dy1 * s2_t01 - 0.007875 * s10_t0 * s3_t1));
         let tv1_cq_sec1_uz = 0.126
-            * (dy1_d * (s3_t02 + s0_t1 * s3_t04) + dy1 * s3_t04 * s17_t1);
+            * (dy1_d * (s2_t02 + s0_t1 * s2_t04) + dy1 * s2_t04 * s10_t1);
         let tv1_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_uy + cq_sec1_r01 * tv1_cq_sec1_uy
             - cq_sec1_r02 * tv1_cq_sec1_uz;
         let tv1_cq_sec1_ay = cq_sec1_r11 * tv1_cq_sec1_uy + cq_sec1_r01 * tv0_cq_sec1_uy
             - cq_sec1_r12 * tv1_cq_sec1_uz;
         let tv1_cq_sec1_az = cq_sec1_r12 * tv1_cq_sec1_uy + cq_sec1_r22 * tv1_cq_sec1_uz
             + cq_sec1_r02 * tv0_cq_sec1_uy;
-        let tv1_cq_base_m1_uy = s6_t05 * 7.013812774368971e-7
-            * (s17_t0 * dy1_d + s0_t1 * s17_t1)
-            + s6_t02
-                * (dx1 * dx1_d * (s6_t08 + s0_t1 * s6_t10)
+        let tv1_cq_base_m1_uy = s4_t05 * 7.013812774368971e-7
+            * (s10_t0 * dy1_d + s0_t1 * s10_t1)
+            + s4_t02
+                * (dx1 * dx1_d * (s4_t08 + s0_t1 * s4_t10)
                     - dy1_d
-                        * (0.00018846652052678848 * dy1 * s6_t03
-                            - 7.013812774368971e-7 * s17_t0 * s6_t06));
-        let tv1_cq_base_m1_uz = dy1_d * (s0_t1 * s6_t09 - 0.0011891108675446476 * s6_t04)
-            + dx1 * dy1 * dx1_d * s6_t09;
-        let tv1_cq_base_m2_uy = s7_t05 * 0.0018951319520558961
-            * (s17_t0 * dy1_d + s0_t1 * s17_t1)
-            + s7_t02
-                * (dx1 * dx1_d * (s7_t08 + s0_t1 * s7_t10)
+                        * (0.00018846652052678848 * dy1 * s4_t03
+                            - 7.013812774368971e-7 * s10_t0 * s4_t06));
+        let tv1_cq_base_m1_uz = dy1_d * (s0_t1 * s4_t09 - 0.0011891108675446476 * s4_t04)
+            + dx1 * dy1 * dx1_d * s4_t09;
+        let tv1_cq_base_m2_uy = s5_t05 * 0.0018951319520558961
+            * (s10_t0 * dy1_d + s0_t1 * s10_t1)
+            + s5_t02
+                * (dx1 * dx1_d * (s5_t08 + s0_t1 * s5_t10)
                     - dy1_d
-                        * (0.036561533479473204 * dy1 * s7_t03
-                            - 0.0018951319520558961 * s17_t0 * s7_t06));
-        let tv1_cq_base_m2_uz = dy1_d * (s0_t1 * s7_t09 - 0.06181088913245535 * s7_t04)
-            + dx1 * dy1 * dx1_d * s7_t09;
-        let s21_t0 = s8_t06 * tv1_cq_sec1_dwz;
+                        * (0.036561533479473204 * dy1 * s5_t03
+                            - 0.0018951319520558961 * s10_t0 * s5_t06));
+        let tv1_cq_base_m2_uz = dy1_d * (s0_t1 * s5_t09 - 0.06181088913245535 * s5_t04)
+            + dx1 * dy1 * dx1_d * s5_t09;
+        let s11_t0 = s6_t06 * tv1_cq_sec1_dwz;
         let tv1_cq_sec1_m1_ux = tv1_cq_sec1_ax
-            + 0.01183419246269048 * s8_t07 * tv1_cq_sec1_dwy
-            + tv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.001250429564678573 * dy2 * s21_t0
+            + 0.01183419246269048 * s6_t07 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s6_t20 + s6_t25) - 0.001250429564678573 * dy2 * s11_t0
             + tv1_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+                * (s6_t08 * cq_sec1_wx + s6_t16 + dx2 * (cq_sec1_wz * s6_t14 + s6_t26))
             + tv1_cq_sec1_wy
-                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
-                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
+                * (dy2 * (s6_t18 + s6_t10 * cq_sec1_wx)
+                    - dx2 * (s6_t23 + cq_sec1_wy * s6_t15));
         let tv1_cq_sec1_m1_uy = tv1_cq_sec1_ay
-            - 0.01183419246269048 * s8_t07 * tv1_cq_sec1_dwx
-            + tv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.001250429564678573 * dx2 * s21_t0
+            - 0.01183419246269048 * s6_t07 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s6_t20 + s6_t21) + 0.001250429564678573 * dx2 * s11_t0
             + tv1_cq_sec1_wx
-                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+                * (dx2 * (s6_t23 + s6_t24) - dy2 * (s6_t18 + cq_sec1_wx * s6_t15))
             + tv1_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let tv1_cq_sec1_m1_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s8_t21 + s8_t25)
-            - s8_t06 * 0.001250429564678573
+                * (s6_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s6_t15 + s6_t27) - s6_t17);
+        let tv1_cq_sec1_m1_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s6_t21 + s6_t25)
+            - s6_t06 * 0.001250429564678573
                 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
             + tv1_cq_sec1_wy
-                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+                * (s6_t17 + cq_sec1_wy * s6_t22 + dy2 * (s6_t10 * cq_sec1_wz + s6_t27))
             + tv1_cq_sec1_wx
-                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
-        let s22_t0 = s9_t03 * tv1_cq_sec1_dwz;
+                * (cq_sec1_wx * s6_t22 - dx2 * (s6_t26 + cq_sec1_wz * s6_t12) - s6_t16);
+        let s12_t0 = s7_t03 * tv1_cq_sec1_dwz;
         let tv1_cq_sec1_m2_ux = tv1_cq_sec1_ax
-            + 0.044165807537309525 * s9_t04 * tv1_cq_sec1_dwy
-            + tv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237101988096 * dy2 * s22_t0
+            + 0.044165807537309525 * s7_t04 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s7_t17 + s7_t22) - 0.017416237101988096 * dy2 * s12_t0
             + tv1_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+                * (s7_t05 * cq_sec1_wx + s7_t13 + dx2 * (cq_sec1_wz * s7_t11 + s7_t23))
             + tv1_cq_sec1_wy
-                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
-                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
+                * (dy2 * (s7_t15 + s7_t07 * cq_sec1_wx)
+                    - dx2 * (s7_t20 + cq_sec1_wy * s7_t12));
         let tv1_cq_sec1_m2_uy = tv1_cq_sec1_ay
-            - 0.044165807537309525 * s9_t04 * tv1_cq_sec1_dwx
-            + tv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237101988096 * dx2 * s22_t0
+            - 0.044165807537309525 * s7_t04 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s7_t17 + s7_t18) + 0.017416237101988096 * dx2 * s12_t0
             + tv1_cq_sec1_wx
-                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+                * (dx2 * (s7_t20 + s7_t21) - dy2 * (s7_t15 + cq_sec1_wx * s7_t12))
             + tv1_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let tv1_cq_sec1_m2_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s9_t18 + s9_t22)
-            - s9_t03 * 0.017416237101988096
+                * (s7_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s7_t12 + s7_t24) - s7_t14);
+        let tv1_cq_sec1_m2_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s7_t18 + s7_t22)
+            - s7_t03 * 0.017416237101988096
                 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
             + tv1_cq_sec1_wy
-                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+                * (s7_t14 + cq_sec1_wy * s7_t19 + dy2 * (s7_t07 * cq_sec1_wz + s7_t24))
             + tv1_cq_sec1_wx
-                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+                * (cq_sec1_wx * s7_t19 - dx2 * (s7_t23 + cq_sec1_wz * s7_t09) - s7_t13);
         let tv1_cq_sec1_m2_fbx = 0.007820000000000002 * tv1_cq_sec1_m2_ux;
         let tv1_cq_sec1_m2_fby = 0.007820000000000002 * tv1_cq_sec1_m2_uy;
         let tv1_cq_sec1_m2_fbz = 0.007820000000000002 * tv1_cq_sec1_m2_uz;
@@ -1601,312 +1601,312 @@ pub mod f64 {
         let tv1_cq_base_m2_fbz = 0.022335000000000004 * tv1_cq_base_m2_uz;
         let tv1_cq_base_m1_fby = 0.022335000000000004 * tv1_cq_base_m1_uy;
         let tv1_cq_base_m1_fbz = 0.022335000000000004 * tv1_cq_base_m1_uz;
-        let s27_t0 = s9_t07 * tv1_cq_sec1_m2_fbz + s8_t10 * tv1_cq_sec1_m1_fbz;
+        let s13_t0 = s7_t07 * tv1_cq_sec1_m2_fbz + s6_t10 * tv1_cq_sec1_m1_fbz;
         let tv1_cq_sec1_fx = tv1_cq_sec1_m2_fbx + tv1_cq_sec1_m1_fbx;
         let tv1_cq_sec1_fy = tv1_cq_sec1_m2_fby + tv1_cq_sec1_m1_fby;
         let tv1_cq_sec1_fz = tv1_cq_sec1_m2_fbz + tv1_cq_sec1_m1_fbz;
-        let tv1_cq_sec1_nx = dy2 * s27_t0
-            - 0.044165807537309525 * s9_t04 * tv1_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * tv1_cq_sec1_m1_fby;
-        let tv1_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv1_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * tv1_cq_sec1_m1_fbx - dx2 * s27_t0;
+        let tv1_cq_sec1_nx = dy2 * s13_t0
+            - 0.044165807537309525 * s7_t04 * tv1_cq_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * tv1_cq_sec1_m1_fby;
+        let tv1_cq_sec1_ny = 0.044165807537309525 * s7_t04 * tv1_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * tv1_cq_sec1_m1_fbx - dx2 * s13_t0;
         let tv1_cq_sec1_nz = dx2
-            * (s9_t07 * tv1_cq_sec1_m2_fby + s8_t10 * tv1_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv1_cq_sec1_m2_fbx + s8_t10 * tv1_cq_sec1_m1_fbx);
+            * (s7_t07 * tv1_cq_sec1_m2_fby + s6_t10 * tv1_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv1_cq_sec1_m2_fbx + s6_t10 * tv1_cq_sec1_m1_fbx);
         // tv2_: Newton-Euler tangents along the rate of dx2
-        let s28_t0 = dx2 * dx2 * dx2;
-        let s28_t1 = s8_t09 * s8_t09;
-        let s28_t2 = sphj2(s8_t04);
-        let s28_t3 = sphj2(s8_t03);
-        let s28_t4 = 6.234500243883534e-7 * s28_t1;
-        let s28_t5 = -0.001056987437817465 * s8_t11;
-        let s28_t6 = dx2 * dy2_d;
-        let s28_t7 = dy2 * s8_t00;
-        let s28_t8 = dx2_d * s28_t7;
-        let tv2_cq_sec1_m1_ux = s28_t1 * 6.234500243883534e-7
-            * (s28_t0 * dx2_d + dy2_d * s28_t7)
-            + s8_t05
+        let s14_t0 = dx2 * dx2 * dx2;
+        let s14_t1 = s6_t09 * s6_t09;
+        let s14_t2 = sphj2(s6_t04);
+        let s14_t3 = sphj2(s6_t03);
+        let s14_t4 = 6.234500243883534e-7 * s14_t1;
+        let s14_t5 = -0.001056987437817465 * s6_t11;
+        let s14_t6 = dx2 * dy2_d;
+        let s14_t7 = dy2 * s6_t00;
+        let s14_t8 = dx2_d * s14_t7;
+        let tv2_cq_sec1_m1_ux = s14_t1 * 6.234500243883534e-7
+            * (s14_t0 * dx2_d + dy2_d * s14_t7)
+            + s6_t05
                 * (dy2
-                    * (6.234500243883534e-7 * s8_t00 * dy2_d * s28_t2
-                        + s8_t09 * 5.584193200793735e-5 * (dx2 * cq_sec1_wz - dy2_d))
+                    * (6.234500243883534e-7 * s6_t00 * dy2_d * s14_t2
+                        + s6_t09 * 5.584193200793735e-5 * (dx2 * cq_sec1_wz - dy2_d))
                     - dx2_d
-                        * (0.00016752579602381204 * dx2 * s8_t09
-                            - 6.234500243883534e-7 * s28_t0 * s28_t2))
-            + dx2 * cq_sec1_wy * s28_t5;
-        let tv2_cq_sec1_m1_uy = s28_t4 * s28_t8
+                        * (0.00016752579602381204 * dx2 * s6_t09
+                            - 6.234500243883534e-7 * s14_t0 * s14_t2))
+            + dx2 * cq_sec1_wy * s14_t5;
+        let tv2_cq_sec1_m1_uy = s14_t4 * s14_t8
             + dx2
-                * (0.001056987437817465 * s8_t11 * cq_sec1_wx + s8_t01 * dy2_d * s28_t4)
-            + cq_sec1_wz * s8_t15
-            + s8_t05
-                * (s28_t2 * 6.234500243883534e-7 * (s28_t8 + s8_t01 * s28_t6)
-                    - s8_t09 * 5.584193200793735e-5
-                        * (dy2 * dx2_d + s28_t6 + s8_t00 * cq_sec1_wz));
-        let tv2_cq_sec1_m1_uz = dx2_d * s28_t5
-            - 0.002500859129357146 * s8_t06 * cq_sec1_wy
-            + s8_t00 * (cq_sec1_wy * s8_t13 + 4.720315506217189e-5 * dx2_d * s28_t3)
-            - dx2 * dy2 * (cq_sec1_wx * s8_t13 - 4.720315506217189e-5 * dy2_d * s28_t3);
-        let s29_t0 = s9_t06 * s9_t06;
-        let s29_t1 = sphj2(s9_t01);
-        let s29_t2 = sphj2(s9_t00);
-        let s29_t3 = -0.05494301256218255 * s9_t08;
-        let s29_t4 = dy2 * dx2_d;
-        let s29_t5 = 0.0016845617351607977 * s8_t00;
-        let tv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617351607977
-            * (s28_t0 * dx2_d + dy2_d * s28_t7) + dx2 * cq_sec1_wy * s29_t3
-            + s9_t02
+                * (0.001056987437817465 * s6_t11 * cq_sec1_wx + s6_t01 * dy2_d * s14_t4)
+            + cq_sec1_wz * s6_t15
+            + s6_t05
+                * (s14_t2 * 6.234500243883534e-7 * (s14_t8 + s6_t01 * s14_t6)
+                    - s6_t09 * 5.584193200793735e-5
+                        * (dy2 * dx2_d + s14_t6 + s6_t00 * cq_sec1_wz));
+        let tv2_cq_sec1_m1_uz = dx2_d * s14_t5
+            - 0.002500859129357146 * s6_t06 * cq_sec1_wy
+            + s6_t00 * (cq_sec1_wy * s6_t13 + 4.720315506217189e-5 * dx2_d * s14_t3)
+            - dx2 * dy2 * (cq_sec1_wx * s6_t13 - 4.720315506217189e-5 * dy2_d * s14_t3);
+        let s15_t0 = s7_t06 * s7_t06;
+        let s15_t1 = sphj2(s7_t01);
+        let s15_t2 = sphj2(s7_t00);
+        let s15_t3 = -0.05494301256218255 * s7_t08;
+        let s15_t4 = dy2 * dx2_d;
+        let s15_t5 = 0.0016845617351607977 * s6_t00;
+        let tv2_cq_sec1_m2_ux = s15_t0 * 0.0016845617351607977
+            * (s14_t0 * dx2_d + dy2_d * s14_t7) + dx2 * cq_sec1_wy * s15_t3
+            + s7_t02
                 * (dy2
-                    * (s9_t06 * 0.010833046956880955 * (dx2 * cq_sec1_wz - dy2_d)
-                        + dy2_d * s29_t1 * s29_t5)
+                    * (s7_t06 * 0.010833046956880955 * (dx2 * cq_sec1_wz - dy2_d)
+                        + dy2_d * s15_t1 * s15_t5)
                     - dx2_d
-                        * (0.032499140870642866 * dx2 * s9_t06
-                            - 0.0016845617351607977 * s28_t0 * s29_t1));
+                        * (0.032499140870642866 * dx2 * s7_t06
+                            - 0.0016845617351607977 * s14_t0 * s15_t1));
         let tv2_cq_sec1_m2_uy = dx2
-            * (0.0016845617351607977 * s8_t01 * s29_t0 * dy2_d
-                + 0.05494301256218255 * s9_t08 * cq_sec1_wx) + s29_t0 * s29_t4 * s29_t5
-            + cq_sec1_wz * s9_t12
-            + s9_t02
-                * (s29_t1 * 0.0016845617351607977 * (s28_t8 + s8_t01 * s28_t6)
-                    - s9_t06 * 0.010833046956880955
-                        * (s29_t4 + s28_t6 + s8_t00 * cq_sec1_wz));
-        let tv2_cq_sec1_m2_uz = dx2_d * s29_t3
-            - 0.03483247420397619 * s9_t03 * cq_sec1_wy
-            + s8_t00 * (cq_sec1_wy * s9_t10 + 0.03417501906716006 * dx2_d * s29_t2)
-            - dx2 * dy2 * (cq_sec1_wx * s9_t10 - 0.03417501906716006 * dy2_d * s29_t2);
+            * (0.0016845617351607977 * s6_t01 * s15_t0 * dy2_d
+                + 0.05494301256218255 * s7_t08 * cq_sec1_wx) + s15_t0 * s15_t4 * s15_t5
+            + cq_sec1_wz * s7_t12
+            + s7_t02
+                * (s15_t1 * 0.0016845617351607977 * (s14_t8 + s6_t01 * s14_t6)
+                    - s7_t06 * 0.010833046956880955
+                        * (s15_t4 + s14_t6 + s6_t00 * cq_sec1_wz));
+        let tv2_cq_sec1_m2_uz = dx2_d * s15_t3
+            - 0.03483247420397619 * s7_t03 * cq_sec1_wy
+            + s6_t00 * (cq_sec1_wy * s7_t10 + 0.03417501906716006 * dx2_d * s15_t2)
+            - dx2 * dy2 * (cq_sec1_wx * s7_t10 - 0.03417501906716006 * dy2_d * s15_t2);
         let tv2_cq_sec1_m2_fbx = 0.007820000000000002 * tv2_cq_sec1_m2_ux;
         let tv2_cq_sec1_m2_fby = 0.007820000000000002 * tv2_cq_sec1_m2_uy;
         let tv2_cq_sec1_m2_fbz = 0.007820000000000002 * tv2_cq_sec1_m2_uz;
         let tv2_cq_sec1_m1_fbx = 0.007820000000000002 * tv2_cq_sec1_m1_ux;
         let tv2_cq_sec1_m1_fby = 0.007820000000000002 * tv2_cq_sec1_m1_uy;
         let tv2_cq_sec1_m1_fbz = 0.007820000000000002 * tv2_cq_sec1_m1_uz;
-        let s32_t0 = s9_t07 * tv2_cq_sec1_m2_fbz + s8_t10 * tv2_cq_sec1_m1_fbz;
+        let s16_t0 = s7_t07 * tv2_cq_sec1_m2_fbz + s6_t10 * tv2_cq_sec1_m1_fbz;
         let tv2_cq_sec1_fx = tv2_cq_sec1_m2_fbx + tv2_cq_sec1_m1_fbx;
         let tv2_cq_sec1_fy = tv2_cq_sec1_m2_fby + tv2_cq_sec1_m1_fby;
         let tv2_cq_sec1_fz = tv2_cq_sec1_m2_fbz + tv2_cq_sec1_m1_fbz;
-        let tv2_cq_sec1_nx = dy2 * s32_t0
-            - 0.044165807537309525 * s9_t04 * tv2_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * tv2_cq_sec1_m1_fby;
-        let tv2_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv2_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * tv2_cq_sec1_m1_fbx - dx2 * s32_t0;
+        let tv2_cq_sec1_nx = dy2 * s16_t0
+            - 0.044165807537309525 * s7_t04 * tv2_cq_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * tv2_cq_sec1_m1_fby;
+        let tv2_cq_sec1_ny = 0.044165807537309525 * s7_t04 * tv2_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * tv2_cq_sec1_m1_fbx - dx2 * s16_t0;
         let tv2_cq_sec1_nz = dx2
-            * (s9_t07 * tv2_cq_sec1_m2_fby + s8_t10 * tv2_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv2_cq_sec1_m2_fbx + s8_t10 * tv2_cq_sec1_m1_fbx);
+            * (s7_t07 * tv2_cq_sec1_m2_fby + s6_t10 * tv2_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv2_cq_sec1_m2_fbx + s6_t10 * tv2_cq_sec1_m1_fbx);
         // tv3_: Newton-Euler tangents along the rate of dy2
-        let s33_t0 = dy2 * dy2 * dy2;
-        let s33_t1 = dx2 * s8_t01;
-        let s33_t2 = -6.234500243883534e-7 * s28_t2;
-        let tv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
+        let s17_t0 = dy2 * dy2 * dy2;
+        let s17_t1 = dx2 * s6_t01;
+        let s17_t2 = -6.234500243883534e-7 * s14_t2;
+        let tv3_cq_sec1_m1_ux = cq_sec1_wz * s6_t14 + dy2_d * s14_t4 * s17_t1
             + dy2
-                * (s8_t00 * dx2_d * s28_t4 - 0.001056987437817465 * s8_t11 * cq_sec1_wy)
-            + s8_t05
-                * (s28_t2 * 6.234500243883534e-7 * (s28_t8 + s8_t01 * s28_t6)
-                    - s8_t09 * 5.584193200793735e-5
-                        * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz));
-        let tv3_cq_sec1_m1_uy = 0.001056987437817465 * dy2 * s8_t11 * cq_sec1_wx
-            + s28_t1 * 6.234500243883534e-7 * (s33_t0 * dy2_d + dx2_d * s33_t1)
-            - s8_t05
+                * (s6_t00 * dx2_d * s14_t4 - 0.001056987437817465 * s6_t11 * cq_sec1_wy)
+            + s6_t05
+                * (s14_t2 * 6.234500243883534e-7 * (s14_t8 + s6_t01 * s14_t6)
+                    - s6_t09 * 5.584193200793735e-5
+                        * (s15_t4 + s14_t6 - s6_t01 * cq_sec1_wz));
+        let tv3_cq_sec1_m1_uy = 0.001056987437817465 * dy2 * s6_t11 * cq_sec1_wx
+            + s14_t1 * 6.234500243883534e-7 * (s17_t0 * dy2_d + dx2_d * s17_t1)
+            - s6_t05
                 * (dx2
-                    * (s8_t09 * 5.584193200793735e-5 * (dx2_d + dy2 * cq_sec1_wz)
-                        + s8_t01 * dx2_d * s33_t2)
-                    + dy2_d * (0.00016752579602381204 * dy2 * s8_t09 + s33_t0 * s33_t2));
-        let tv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
-            + dx2 * dy2 * (cq_sec1_wy * s8_t13 + 4.720315506217189e-5 * dx2_d * s28_t3)
-            - s8_t01 * (cq_sec1_wx * s8_t13 - 4.720315506217189e-5 * dy2_d * s28_t3);
-        let s34_t0 = 0.0016845617351607977 * s29_t0;
-        let s34_t1 = -0.0016845617351607977 * s29_t1;
-        let tv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
-            + s9_t02
-                * (s29_t1 * 0.0016845617351607977 * (s28_t8 + s8_t01 * s28_t6)
-                    - s9_t06 * 0.010833046956880955
-                        * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz))
-            + dx2 * s8_t01 * dy2_d * s34_t0
+                    * (s6_t09 * 5.584193200793735e-5 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s6_t01 * dx2_d * s17_t2)
+                    + dy2_d * (0.00016752579602381204 * dy2 * s6_t09 + s17_t0 * s17_t2));
+        let tv3_cq_sec1_m1_uz = s6_t18 + cq_sec1_wx * s6_t15
+            + dx2 * dy2 * (cq_sec1_wy * s6_t13 + 4.720315506217189e-5 * dx2_d * s14_t3)
+            - s6_t01 * (cq_sec1_wx * s6_t13 - 4.720315506217189e-5 * dy2_d * s14_t3);
+        let s18_t0 = 0.0016845617351607977 * s15_t0;
+        let s18_t1 = -0.0016845617351607977 * s15_t1;
+        let tv3_cq_sec1_m2_ux = cq_sec1_wz * s7_t11
+            + s7_t02
+                * (s15_t1 * 0.0016845617351607977 * (s14_t8 + s6_t01 * s14_t6)
+                    - s7_t06 * 0.010833046956880955
+                        * (s15_t4 + s14_t6 - s6_t01 * cq_sec1_wz))
+            + dx2 * s6_t01 * dy2_d * s18_t0
             + dy2
-                * (s8_t00 * dx2_d * s34_t0 - 0.05494301256218255 * s9_t08 * cq_sec1_wy);
-        let tv3_cq_sec1_m2_uy = 0.05494301256218255 * dy2 * s9_t08 * cq_sec1_wx
-            + s29_t0 * 0.0016845617351607977 * (s33_t0 * dy2_d + dx2_d * s33_t1)
-            - s9_t02
+                * (s6_t00 * dx2_d * s18_t0 - 0.05494301256218255 * s7_t08 * cq_sec1_wy);
+        let tv3_cq_sec1_m2_uy = 0.05494301256218255 * dy2 * s7_t08 * cq_sec1_wx
+            + s15_t0 * 0.0016845617351607977 * (s17_t0 * dy2_d + dx2_d * s17_t1)
+            - s7_t02
                 * (dx2
-                    * (s9_t06 * 0.010833046956880955 * (dx2_d + dy2 * cq_sec1_wz)
-                        + s8_t01 * dx2_d * s34_t1)
-                    + dy2_d * (0.032499140870642866 * dy2 * s9_t06 + s33_t0 * s34_t1));
-        let tv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
-            + dx2 * dy2 * (cq_sec1_wy * s9_t10 + 0.03417501906716006 * dx2_d * s29_t2)
-            - s8_t01 * (cq_sec1_wx * s9_t10 - 0.03417501906716006 * dy2_d * s29_t2);
+                    * (s7_t06 * 0.010833046956880955 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s6_t01 * dx2_d * s18_t1)
+                    + dy2_d * (0.032499140870642866 * dy2 * s7_t06 + s17_t0 * s18_t1));
+        let tv3_cq_sec1_m2_uz = s7_t15 + cq_sec1_wx * s7_t12
+            + dx2 * dy2 * (cq_sec1_wy * s7_t10 + 0.03417501906716006 * dx2_d * s15_t2)
+            - s6_t01 * (cq_sec1_wx * s7_t10 - 0.03417501906716006 * dy2_d * s15_t2);
         let tv3_cq_sec1_m2_fbx = 0.007820000000000002 * tv3_cq_sec1_m2_ux;
         let tv3_cq_sec1_m2_fby = 0.007820000000000002 * tv3_cq_sec1_m2_uy;
         let tv3_cq_sec1_m2_fbz = 0.007820000000000002 * tv3_cq_sec1_m2_uz;
         let tv3_cq_sec1_m1_fbx = 0.007820000000000002 * tv3_cq_sec1_m1_ux;
         let tv3_cq_sec1_m1_fby = 0.007820000000000002 * tv3_cq_sec1_m1_uy;
         let tv3_cq_sec1_m1_fbz = 0.007820000000000002 * tv3_cq_sec1_m1_uz;
-        let s37_t0 = s9_t07 * tv3_cq_sec1_m2_fbz + s8_t10 * tv3_cq_sec1_m1_fbz;
+        let s19_t0 = s7_t07 * tv3_cq_sec1_m2_fbz + s6_t10 * tv3_cq_sec1_m1_fbz;
         let tv3_cq_sec1_fx = tv3_cq_sec1_m2_fbx + tv3_cq_sec1_m1_fbx;
         let tv3_cq_sec1_fy = tv3_cq_sec1_m2_fby + tv3_cq_sec1_m1_fby;
         let tv3_cq_sec1_fz = tv3_cq_sec1_m2_fbz + tv3_cq_sec1_m1_fbz;
-        let tv3_cq_sec1_nx = dy2 * s37_t0
-            - 0.044165807537309525 * s9_t04 * tv3_cq_sec1_m2_fby
-            - 0.01183419246269048 * s8_t07 * tv3_cq_sec1_m1_fby;
-        let tv3_cq_sec1_ny = 0.044165807537309525 * s9_t04 * tv3_cq_sec1_m2_fbx
-            + 0.01183419246269048 * s8_t07 * tv3_cq_sec1_m1_fbx - dx2 * s37_t0;
+        let tv3_cq_sec1_nx = dy2 * s19_t0
+            - 0.044165807537309525 * s7_t04 * tv3_cq_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * tv3_cq_sec1_m1_fby;
+        let tv3_cq_sec1_ny = 0.044165807537309525 * s7_t04 * tv3_cq_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * tv3_cq_sec1_m1_fbx - dx2 * s19_t0;
         let tv3_cq_sec1_nz = dx2
-            * (s9_t07 * tv3_cq_sec1_m2_fby + s8_t10 * tv3_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv3_cq_sec1_m2_fbx + s8_t10 * tv3_cq_sec1_m1_fbx);
+            * (s7_t07 * tv3_cq_sec1_m2_fby + s6_t10 * tv3_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv3_cq_sec1_m2_fbx + s6_t10 * tv3_cq_sec1_m1_fbx);
         // outputs
-        let s38_t00 = dx1 * dy1;
-        let s38_t01 = -0.0315 * s1_t0;
-        let s38_t02 = 0.0014067332602633945 * s6_t02 * s6_t02;
-        let s38_t03 = 0.019593266739736603 * s7_t02 * s7_t02;
-        let s38_t04 = s0_t1 * s1_t1 + s0_t7 + 1.0;
-        let s38_t05 = s6_t02 * s6_t03;
-        let s38_t06 = -3.1411086754464745e-5 * s38_t05;
-        let s38_t07 = s38_t02 + s0_t0 * s38_t06;
-        let s38_t08 = s7_t02 * s7_t03;
-        let s38_t09 = -0.006093588913245534 * s38_t08;
-        let s38_t10 = s38_t03 + s0_t0 * s38_t09;
-        let s38_t11 = s8_t05 * s8_t09;
-        let s38_t12 = -2.7920966003968674e-5 * s38_t11;
-        let s38_t13 = s8_t10 + s8_t00 * s38_t12;
-        let s38_t14 = s9_t02 * s9_t06;
-        let s38_t15 = -0.005416523478440478 * s38_t14;
-        let s38_t16 = s9_t07 + s8_t00 * s38_t15;
-        let s38_t17 = 0.007875 * s3_t01 * s0_t3 * s0_t3 * s0_t3;
-        let s38_t18 = s0_t0 * s1_t2 - 1.0;
-        let s38_t19 = dx1 * dy1 * s1_t2;
-        let s38_t20 = 0.063 * s1_t1;
-        let s38_t21 = 0.027471506281091275 * s9_t08;
-        let s38_t22 = 0.0005284937189087325 * s8_t11;
-        let s38_t23 = 0.005416523478440478 * s38_t14;
-        let s38_t24 = 2.7920966003968674e-5 * s38_t11;
-        let s38_t25 = s38_t20 + s0_t4 * s38_t01;
-        let s38_t26 = s0_t4 * s38_t20
-            - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s3_t03);
-        let s38_t27 = s8_t10 + s8_t01 * s38_t12;
-        let s38_t28 = s9_t07 + s8_t01 * s38_t15;
-        let s38_t29 = s38_t02 + s0_t1 * s38_t06;
-        let s38_t30 = s38_t03 + s0_t1 * s38_t09;
-        let s38_t31 = -0.5 * dx1 * s1_t0;
-        let s38_t32 = -s38_t19;
-        let s38_t33 = 0.030905444566227677 * s7_t04;
-        let s38_t34 = 0.0005945554337723238 * s6_t04;
-        let s38_t35 = 0.006093588913245534 * s38_t08;
-        let s38_t36 = 3.1411086754464745e-5 * s38_t05;
-        let s38_t37 = s1_t0 * 0.5 * dy1;
-        let s38_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s38_t17;
-        let s38_t39 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
-            + s38_t00 * s38_t06 * tv0_cq_base_m1_fby;
-        let s38_t40 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
-        let s38_t41 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t26);
-        let s38_t42 = tv1_cq_base_m2_fbz * s38_t33 + tv1_cq_base_m1_fbz * s38_t34;
-        let s38_t43 = tv0_cq_base_m2_fbz * s38_t33 + tv0_cq_base_m1_fbz * s38_t34;
-        let s38_t44 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t26;
-        let s38_t45 = -s4_t0 * s38_t40 - dx1 * (s38_t25 + s0_t1 * s38_t40);
-        let s38_t46 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t26;
-        let s38_t47 = -s17_t0 * s38_t40 - dy1 * (s38_t25 + s0_t0 * s38_t40);
-        let s38_t48 = s38_t21 * tv0_cq_sec1_m2_fbz + s38_t22 * tv0_cq_sec1_m1_fbz;
-        let s38_t49 = s38_t21 * tv1_cq_sec1_m2_fbz + s38_t22 * tv1_cq_sec1_m1_fbz;
-        let s38_t50 = s38_t21 * tv2_cq_sec1_m2_fbz + s38_t22 * tv2_cq_sec1_m1_fbz;
-        let s38_t51 = s38_t21 * tv3_cq_sec1_m2_fbz + s38_t22 * tv3_cq_sec1_m1_fbz;
+        let s20_t00 = dx1 * dy1;
+        let s20_t01 = -0.0315 * s1_t0;
+        let s20_t02 = 0.0014067332602633945 * s4_t02 * s4_t02;
+        let s20_t03 = 0.019593266739736603 * s5_t02 * s5_t02;
+        let s20_t04 = s0_t1 * s1_t1 + s0_t7 + 1.0;
+        let s20_t05 = s4_t02 * s4_t03;
+        let s20_t06 = -3.1411086754464745e-5 * s20_t05;
+        let s20_t07 = s20_t02 + s0_t0 * s20_t06;
+        let s20_t08 = s5_t02 * s5_t03;
+        let s20_t09 = -0.006093588913245534 * s20_t08;
+        let s20_t10 = s20_t03 + s0_t0 * s20_t09;
+        let s20_t11 = s6_t05 * s6_t09;
+        let s20_t12 = -2.7920966003968674e-5 * s20_t11;
+        let s20_t13 = s6_t10 + s6_t00 * s20_t12;
+        let s20_t14 = s7_t02 * s7_t06;
+        let s20_t15 = -0.005416523478440478 * s20_t14;
+        let s20_t16 = s7_t07 + s6_t00 * s20_t15;
+        let s20_t17 = 0.007875 * s2_t01 * s0_t3 * s0_t3 * s0_t3;
+        let s20_t18 = s0_t0 * s1_t2 - 1.0;
+        let s20_t19 = dx1 * dy1 * s1_t2;
+        let s20_t20 = 0.063 * s1_t1;
+        let s20_t21 = 0.027471506281091275 * s7_t08;
+        let s20_t22 = 0.0005284937189087325 * s6_t11;
+        let s20_t23 = 0.005416523478440478 * s20_t14;
+        let s20_t24 = 2.7920966003968674e-5 * s20_t11;
+        let s20_t25 = s20_t20 + s0_t4 * s20_t01;
+        let s20_t26 = s0_t4 * s20_t20
+            - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s2_t03);
+        let s20_t27 = s6_t10 + s6_t01 * s20_t12;
+        let s20_t28 = s7_t07 + s6_t01 * s20_t15;
+        let s20_t29 = s20_t02 + s0_t1 * s20_t06;
+        let s20_t30 = s20_t03 + s0_t1 * s20_t09;
+        let s20_t31 = -0.5 * dx1 * s1_t0;
+        let s20_t32 = -s20_t19;
+        let s20_t33 = 0.030905444566227677 * s5_t04;
+        let s20_t34 = 0.0005945554337723238 * s4_t04;
+        let s20_t35 = 0.006093588913245534 * s20_t08;
+        let s20_t36 = 3.1411086754464745e-5 * s20_t05;
+        let s20_t37 = s1_t0 * 0.5 * dy1;
+        let s20_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s20_t17;
+        let s20_t39 = s20_t00 * s20_t09 * tv0_cq_base_m2_fby
+            + s20_t00 * s20_t06 * tv0_cq_base_m1_fby;
+        let s20_t40 = 0.01575 * s0_t3 * s0_t4 * s2_t01 + s1_t1 * s20_t01;
+        let s20_t41 = dy1 * s3_t0 * s20_t17 + dx1 * (s10_t0 * s20_t17 + dy1 * s20_t26);
+        let s20_t42 = tv1_cq_base_m2_fbz * s20_t33 + tv1_cq_base_m1_fbz * s20_t34;
+        let s20_t43 = tv0_cq_base_m2_fbz * s20_t33 + tv0_cq_base_m1_fbz * s20_t34;
+        let s20_t44 = dx1 * dx1 * dx1 * dx1 * s20_t17 + s20_t38 + s0_t0 * s20_t26;
+        let s20_t45 = -s3_t0 * s20_t40 - dx1 * (s20_t25 + s0_t1 * s20_t40);
+        let s20_t46 = dy1 * dy1 * dy1 * dy1 * s20_t17 + s20_t38 + s0_t1 * s20_t26;
+        let s20_t47 = -s10_t0 * s20_t40 - dy1 * (s20_t25 + s0_t0 * s20_t40);
+        let s20_t48 = s20_t21 * tv0_cq_sec1_m2_fbz + s20_t22 * tv0_cq_sec1_m1_fbz;
+        let s20_t49 = s20_t21 * tv1_cq_sec1_m2_fbz + s20_t22 * tv1_cq_sec1_m1_fbz;
+        let s20_t50 = s20_t21 * tv2_cq_sec1_m2_fbz + s20_t22 * tv2_cq_sec1_m1_fbz;
+        let s20_t51 = s20_t21 * tv3_cq_sec1_m2_fbz + s20_t22 * tv3_cq_sec1_m1_fbz;
         [
             [
                 0.5
-                    * (s38_t04 * tv0_cq_sec1_ny + s38_t10 * tv0_cq_base_m2_fbx
-                        + s38_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s38_t37
-                        + s38_t39 + tv0_cq_sec1_nx * s38_t32 + tv0_cq_sec1_fy * s38_t41
-                        - dx1 * s38_t43 + tv0_cq_sec1_fx * s38_t44
-                        + tv0_cq_sec1_fz * s38_t45),
+                    * (s20_t04 * tv0_cq_sec1_ny + s20_t10 * tv0_cq_base_m2_fbx
+                        + s20_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s20_t37
+                        + s20_t39 + tv0_cq_sec1_nx * s20_t32 + tv0_cq_sec1_fy * s20_t41
+                        - dx1 * s20_t43 + tv0_cq_sec1_fx * s20_t44
+                        + tv0_cq_sec1_fz * s20_t45),
                 0.5
-                    * (s38_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s38_t37
-                        + s38_t10 * tv0_cq_base_m2_fby + s38_t07 * tv0_cq_base_m1_fby
-                        + tv1_cq_sec1_nx * s38_t32 + tv1_cq_sec1_fy * s38_t41
-                        + tv1_cq_sec1_fx * s38_t44 + tv1_cq_sec1_fz * s38_t45
+                    * (s20_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s20_t37
+                        + s20_t10 * tv0_cq_base_m2_fby + s20_t07 * tv0_cq_base_m1_fby
+                        + tv1_cq_sec1_nx * s20_t32 + tv1_cq_sec1_fy * s20_t41
+                        + tv1_cq_sec1_fx * s20_t44 + tv1_cq_sec1_fz * s20_t45
                         - dx1
-                            * (s38_t42
+                            * (s20_t42
                                 + dy1
-                                    * (tv1_cq_base_m2_fby * s38_t35
-                                        + tv1_cq_base_m1_fby * s38_t36))),
+                                    * (tv1_cq_base_m2_fby * s20_t35
+                                        + tv1_cq_base_m1_fby * s20_t36))),
                 0.5
-                    * (s38_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s38_t37
-                        + tv2_cq_sec1_nx * s38_t32 + tv2_cq_sec1_fy * s38_t41
-                        + tv2_cq_sec1_fx * s38_t44 + tv2_cq_sec1_fz * s38_t45),
+                    * (s20_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s20_t37
+                        + tv2_cq_sec1_nx * s20_t32 + tv2_cq_sec1_fy * s20_t41
+                        + tv2_cq_sec1_fx * s20_t44 + tv2_cq_sec1_fz * s20_t45),
                 0.5
-                    * (s38_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s38_t37
-                        + tv3_cq_sec1_nx * s38_t32 + tv3_cq_sec1_fy * s38_t41
-                        + tv3_cq_sec1_fx * s38_t44 + tv3_cq_sec1_fz * s38_t45),
+                    * (s20_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s20_t37
+                        + tv3_cq_sec1_nx * s20_t32 + tv3_cq_sec1_fy * s20_t41
+                        + tv3_cq_sec1_fx * s20_t44 + tv3_cq_sec1_fz * s20_t45),
             ],
             [
                 0.5
-                    * (tv0_cq_base_m2_fby * s38_t30 + tv0_cq_base_m1_fby * s38_t29
-                        + tv0_cq_sec1_nz * s38_t31 + s38_t18 * tv0_cq_sec1_nx
-                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t41
-                        + tv0_cq_sec1_fy * s38_t46 + tv0_cq_sec1_fz * s38_t47
+                    * (tv0_cq_base_m2_fby * s20_t30 + tv0_cq_base_m1_fby * s20_t29
+                        + tv0_cq_sec1_nz * s20_t31 + s20_t18 * tv0_cq_sec1_nx
+                        + s20_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s20_t41
+                        + tv0_cq_sec1_fy * s20_t46 + tv0_cq_sec1_fz * s20_t47
                         - dy1
                             * (dx1
-                                * (tv0_cq_base_m2_fbx * s38_t35
-                                    + tv0_cq_base_m1_fbx * s38_t36) + s38_t43)),
+                                * (tv0_cq_base_m2_fbx * s20_t35
+                                    + tv0_cq_base_m1_fbx * s20_t36) + s20_t43)),
                 0.5
-                    * (tv1_cq_base_m2_fby * s38_t30 + tv1_cq_base_m1_fby * s38_t29
-                        + tv1_cq_sec1_nz * s38_t31 + s38_t18 * tv1_cq_sec1_nx
-                        + s38_t19 * tv1_cq_sec1_ny + s38_t39 + tv1_cq_sec1_fx * s38_t41
-                        - dy1 * s38_t42 + tv1_cq_sec1_fy * s38_t46
-                        + tv1_cq_sec1_fz * s38_t47),
+                    * (tv1_cq_base_m2_fby * s20_t30 + tv1_cq_base_m1_fby * s20_t29
+                        + tv1_cq_sec1_nz * s20_t31 + s20_t18 * tv1_cq_sec1_nx
+                        + s20_t19 * tv1_cq_sec1_ny + s20_t39 + tv1_cq_sec1_fx * s20_t41
+                        - dy1 * s20_t42 + tv1_cq_sec1_fy * s20_t46
+                        + tv1_cq_sec1_fz * s20_t47),
                 0.5
-                    * (tv2_cq_sec1_nz * s38_t31 + s38_t18 * tv2_cq_sec1_nx
-                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t41
-                        + tv2_cq_sec1_fy * s38_t46 + tv2_cq_sec1_fz * s38_t47),
+                    * (tv2_cq_sec1_nz * s20_t31 + s20_t18 * tv2_cq_sec1_nx
+                        + s20_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s20_t41
+                        + tv2_cq_sec1_fy * s20_t46 + tv2_cq_sec1_fz * s20_t47),
                 0.5
-                    * (tv3_cq_sec1_nz * s38_t31 + s38_t18 * tv3_cq_sec1_nx
-                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t41
-                        + tv3_cq_sec1_fy * s38_t46 + tv3_cq_sec1_fz * s38_t47),
+                    * (tv3_cq_sec1_nz * s20_t31 + s20_t18 * tv3_cq_sec1_nx
+                        + s20_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s20_t41
+                        + tv3_cq_sec1_fy * s20_t46 + tv3_cq_sec1_fz * s20_t47),
             ],
             [
                 0.5
-                    * (s38_t16 * tv0_cq_sec1_m2_fbx + s38_t13 * tv0_cq_sec1_m1_fbx
+                    * (s20_t16 * tv0_cq_sec1_m2_fbx + s20_t13 * tv0_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv0_cq_sec1_m2_fby
-                                    + s38_t24 * tv0_cq_sec1_m1_fby) + s38_t48)),
+                                * (s20_t23 * tv0_cq_sec1_m2_fby
+                                    + s20_t24 * tv0_cq_sec1_m1_fby) + s20_t48)),
                 0.5
-                    * (s38_t16 * tv1_cq_sec1_m2_fbx + s38_t13 * tv1_cq_sec1_m1_fbx
+                    * (s20_t16 * tv1_cq_sec1_m2_fbx + s20_t13 * tv1_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv1_cq_sec1_m2_fby
-                                    + s38_t24 * tv1_cq_sec1_m1_fby) + s38_t49)),
+                                * (s20_t23 * tv1_cq_sec1_m2_fby
+                                    + s20_t24 * tv1_cq_sec1_m1_fby) + s20_t49)),
                 0.5
-                    * (s38_t16 * tv2_cq_sec1_m2_fbx + s38_t13 * tv2_cq_sec1_m1_fbx
+                    * (s20_t16 * tv2_cq_sec1_m2_fbx + s20_t13 * tv2_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv2_cq_sec1_m2_fby
-                                    + s38_t24 * tv2_cq_sec1_m1_fby) + s38_t50)),
+                                * (s20_t23 * tv2_cq_sec1_m2_fby
+                                    + s20_t24 * tv2_cq_sec1_m1_fby) + s20_t50)),
                 0.5
-                    * (s38_t16 * tv3_cq_sec1_m2_fbx + s38_t13 * tv3_cq_sec1_m1_fbx
+                    * (s20_t16 * tv3_cq_sec1_m2_fbx + s20_t13 * tv3_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv3_cq_sec1_m2_fby
-                                    + s38_t24 * tv3_cq_sec1_m1_fby) + s38_t51)),
+                                * (s20_t23 * tv3_cq_sec1_m2_fby
+                                    + s20_t24 * tv3_cq_sec1_m1_fby) + s20_t51)),
             ],
             [
                 0.5
-                    * (s38_t28 * tv0_cq_sec1_m2_fby + s38_t27 * tv0_cq_sec1_m1_fby
+                    * (s20_t28 * tv0_cq_sec1_m2_fby + s20_t27 * tv0_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv0_cq_sec1_m2_fbx
-                                    + s38_t24 * tv0_cq_sec1_m1_fbx) + s38_t48)),
+                                * (s20_t23 * tv0_cq_sec1_m2_fbx
+                                    + s20_t24 * tv0_cq_sec1_m1_fbx) + s20_t48)),
                 0.5
-                    * (s38_t28 * tv1_cq_sec1_m2_fby + s38_t27 * tv1_cq_sec1_m1_fby
+                    * (s20_t28 * tv1_cq_sec1_m2_fby + s20_t27 * tv1_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv1_cq_sec1_m2_fbx
-                                    + s38_t24 * tv1_cq_sec1_m1_fbx) + s38_t49)),
+                                * (s20_t23 * tv1_cq_sec1_m2_fbx
+                                    + s20_t24 * tv1_cq_sec1_m1_fbx) + s20_t49)),
                 0.5
-                    * (s38_t28 * tv2_cq_sec1_m2_fby + s38_t27 * tv2_cq_sec1_m1_fby
+                    * (s20_t28 * tv2_cq_sec1_m2_fby + s20_t27 * tv2_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv2_cq_sec1_m2_fbx
-                                    + s38_t24 * tv2_cq_sec1_m1_fbx) + s38_t50)),
+                                * (s20_t23 * tv2_cq_sec1_m2_fbx
+                                    + s20_t24 * tv2_cq_sec1_m1_fbx) + s20_t50)),
                 0.5
-                    * (s38_t28 * tv3_cq_sec1_m2_fby + s38_t27 * tv3_cq_sec1_m1_fby
+                    * (s20_t28 * tv3_cq_sec1_m2_fby + s20_t27 * tv3_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv3_cq_sec1_m2_fbx
-                                    + s38_t24 * tv3_cq_sec1_m1_fbx) + s38_t51)),
+                                * (s20_t23 * tv3_cq_sec1_m2_fbx
+                                    + s20_t24 * tv3_cq_sec1_m1_fbx) + s20_t51)),
             ],
         ]
     }
@@ -5028,232 +5028,232 @@ pub mod f64 {
             + id_sec1_r21 * id_sec1_uz;
         let id_sec1_az = id_sec1_r02 * id_sec1_ux + id_sec1_r12 * id_sec1_uy
             + id_sec1_r22 * id_sec1_uz;
-        let s5_t00 = 0.21132486540518713 * s0_t02;
-        let s5_t01 = 0.10566243270259357 * s0_t02;
-        let s5_t02 = sphj0(s5_t01);
-        let s5_t03 = sphj1(s5_t01);
-        let s5_t04 = 0.0014067332602633945 * s5_t02 * s5_t02;
-        let s5_t05 = sphj1(s5_t00);
-        let s5_t06 = s5_t03 * s5_t03;
-        let s5_t07 = sphj2(s5_t01);
-        let s5_t08 = sphj2(s5_t00);
-        let s5_t09 = dy1 * s3_t03;
-        let s5_t10 = 3.5069063871844854e-7 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
-            + 7.013812774368971e-7 * s0_t00 * s5_t09;
-        let s5_t11 = 3.5069063871844854e-7 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
+        let s4_t00 = 0.21132486540518713 * s0_t02;
+        let s4_t01 = 0.10566243270259357 * s0_t02;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = 0.0014067332602633945 * s4_t02 * s4_t02;
+        let s4_t05 = sphj1(s4_t00);
+        let s4_t06 = s4_t03 * s4_t03;
+        let s4_t07 = sphj2(s4_t01);
+        let s4_t08 = sphj2(s4_t00);
+        let s4_t09 = dy1 * s3_t03;
+        let s4_t10 = 3.5069063871844854e-7 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
+            + 7.013812774368971e-7 * s0_t00 * s4_t09;
+        let s4_t11 = 3.5069063871844854e-7 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 7.013812774368971e-7 * s0_t01 * s3_t06;
-        let id_base_m1_ux = s5_t04 * dx1_dd + s5_t06 * s5_t10
-            - s5_t02
-                * (s5_t03
+        let id_base_m1_ux = s4_t04 * dx1_dd + s4_t06 * s4_t10
+            - s4_t02
+                * (s4_t03
                     * (3.1411086754464745e-5 * s0_t00 * dx1_dd
                         + dx1
                             * (9.423326026339424e-5 * s2_t02
                                 + 3.1411086754464745e-5 * s3_t10)
-                        + 6.282217350892949e-5 * s5_t09) - s5_t07 * s5_t10) + 9.81;
-        let id_base_m1_uy = s5_t04 * dy1_dd + s5_t06 * s5_t11
-            - s5_t02
-                * (s5_t03
+                        + 6.282217350892949e-5 * s4_t09) - s4_t07 * s4_t10) + 9.81;
+        let id_base_m1_uy = s4_t04 * dy1_dd + s4_t06 * s4_t11
+            - s4_t02
+                * (s4_t03
                     * (3.1411086754464745e-5 * s0_t01 * dy1_dd
                         + dy1
                             * (9.423326026339424e-5 * s2_t04
                                 + 3.1411086754464745e-5 * s3_t09)
-                        + 6.282217350892949e-5 * s3_t06) - s5_t07 * s5_t11);
-        let id_base_m1_uz = s5_t08
+                        + 6.282217350892949e-5 * s3_t06) - s4_t07 * s4_t11);
+        let id_base_m1_uz = s4_t08
             * (2.6551774722471675e-5 * (s0_t00 * s2_t02 + s3_t05)
                 + 5.310354944494335e-5 * dy1 * s3_t06)
-            - s5_t05 * 0.0005945554337723238 * (s3_t09 + s3_t10);
-        let s6_t00 = 0.7886751345948129 * s0_t02;
-        let s6_t01 = 0.39433756729740643 * s0_t02;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = 0.019593266739736603 * s6_t02 * s6_t02;
-        let s6_t05 = sphj1(s6_t00);
-        let s6_t06 = s6_t03 * s6_t03;
-        let s6_t07 = sphj2(s6_t01);
-        let s6_t08 = sphj2(s6_t00);
-        let s6_t09 = 0.0009475659760279481 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
-            + 0.0018951319520558961 * s0_t00 * s5_t09;
-        let s6_t10 = 0.0009475659760279481 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
+            - s4_t05 * 0.0005945554337723238 * (s3_t09 + s3_t10);
+        let s5_t00 = 0.7886751345948129 * s0_t02;
+        let s5_t01 = 0.39433756729740643 * s0_t02;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = sphj1(s5_t01);
+        let s5_t04 = 0.019593266739736603 * s5_t02 * s5_t02;
+        let s5_t05 = sphj1(s5_t00);
+        let s5_t06 = s5_t03 * s5_t03;
+        let s5_t07 = sphj2(s5_t01);
+        let s5_t08 = sphj2(s5_t00);
+        let s5_t09 = 0.0009475659760279481 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
+            + 0.0018951319520558961 * s0_t00 * s4_t09;
+        let s5_t10 = 0.0009475659760279481 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 0.0018951319520558961 * s0_t01 * s3_t06;
-        let id_base_m2_ux = s6_t04 * dx1_dd + s6_t06 * s6_t09
-            - s6_t02
-                * (s6_t03
+        let id_base_m2_ux = s5_t04 * dx1_dd + s5_t06 * s5_t09
+            - s5_t02
+                * (s5_t03
                     * (0.006093588913245534 * s0_t00 * dx1_dd
                         + dx1
                             * (0.018280766739736602 * s2_t02
                                 + 0.006093588913245534 * s3_t10)
-                        + 0.012187177826491069 * s5_t09) - s6_t07 * s6_t09) + 9.81;
-        let id_base_m2_uy = s6_t04 * dy1_dd + s6_t06 * s6_t10
-            - s6_t02
-                * (s6_t03
+                        + 0.012187177826491069 * s4_t09) - s5_t07 * s5_t09) + 9.81;
+        let id_base_m2_uy = s5_t04 * dy1_dd + s5_t06 * s5_t10
+            - s5_t02
+                * (s5_t03
                     * (0.006093588913245534 * s0_t01 * dy1_dd
                         + dy1
                             * (0.018280766739736602 * s2_t04
                                 + 0.006093588913245534 * s3_t09)
-                        + 0.012187177826491069 * s3_t06) - s6_t07 * s6_t10);
-        let id_base_m2_uz = s6_t08
+                        + 0.012187177826491069 * s3_t06) - s5_t07 * s5_t10);
+        let id_base_m2_uz = s5_t08
             * (0.01922344822527753 * (s0_t00 * s2_t02 + s3_t05)
                 + 0.03844689645055506 * dy1 * s3_t06)
-            - s6_t05 * 0.030905444566227677 * (s3_t09 + s3_t10);
-        let s7_t00 = dx2 * dx2;
-        let s7_t01 = dy2 * dy2;
-        let s7_t02 = libm::sqrt(s7_t00 + s7_t01);
-        let s7_t03 = 0.21132486540518716 * s7_t02;
-        let s7_t04 = 0.10566243270259358 * s7_t02;
-        let s7_t05 = sphj0(s7_t04);
-        let s7_t06 = s7_t05 * s7_t05;
-        let s7_t07 = sphj0(s7_t03);
-        let s7_t08 = sphj1(s7_t04);
-        let s7_t09 = sphj1(s7_t03);
-        let s7_t10 = s7_t08 * s7_t08;
-        let s7_t11 = sphj2(s7_t04);
-        let s7_t12 = sphj2(s7_t03);
-        let s7_t13 = dx2_d * dx2_d;
-        let s7_t14 = dx2_d * dy2_d;
-        let s7_t15 = dy2_d * dy2_d;
-        let s7_t16 = id_sec1_wy * id_sec1_wy;
-        let s7_t17 = id_sec1_wz * id_sec1_wz;
-        let s7_t18 = id_sec1_wx * id_sec1_wx;
-        let s7_t19 = 5.584193200793735e-5 * s7_t05 * s7_t08;
-        let s7_t20 = dy2 * s7_t00;
-        let s7_t21 = dx2 * s7_t01;
-        let s7_t22 = id_sec1_wx * id_sec1_wy;
-        let s7_t23 = id_sec1_wx * id_sec1_wz;
-        let s7_t24 = id_sec1_wy * id_sec1_wz;
-        let s7_t25 = 0.001056987437817465 * (dy2 * dy2_d + dx2 * dx2_d);
-        let s7_t26 = dy2_d * id_sec1_wx;
-        let s7_t27 = dx2_d * id_sec1_wz;
-        let s7_t28 = dx2_d * id_sec1_wy;
-        let s7_t29 = 6.234500243883534e-7 * s7_t14;
-        let s7_t30 = s7_t20 * s7_t29
-            + 3.117250121941767e-7 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21);
-        let s7_t31 = s7_t21 * s7_t29
-            + 3.117250121941767e-7 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20);
-        let s7_t32 = dy2_d * id_sec1_wz;
+            - s5_t05 * 0.030905444566227677 * (s3_t09 + s3_t10);
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrt(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132486540518716 * s6_t02;
+        let s6_t04 = 0.10566243270259358 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = sphj1(s6_t04);
+        let s6_t09 = sphj1(s6_t03);
+        let s6_t10 = s6_t08 * s6_t08;
+        let s6_t11 = sphj2(s6_t04);
+        let s6_t12 = sphj2(s6_t03);
+        let s6_t13 = dx2_d * dx2_d;
+        let s6_t14 = dx2_d * dy2_d;
+        let s6_t15 = dy2_d * dy2_d;
+        let s6_t16 = id_sec1_wy * id_sec1_wy;
+        let s6_t17 = id_sec1_wz * id_sec1_wz;
+        let s6_t18 = id_sec1_wx * id_sec1_wx;
+        let s6_t19 = 5.584193200793735e-5 * s6_t05 * s6_t08;
+        let s6_t20 = dy2 * s6_t00;
+        let s6_t21 = dx2 * s6_t01;
+        let s6_t22 = id_sec1_wx * id_sec1_wy;
+        let s6_t23 = id_sec1_wx * id_sec1_wz;
+        let s6_t24 = id_sec1_wy * id_sec1_wz;
+        let s6_t25 = 0.001056987437817465 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s6_t26 = dy2_d * id_sec1_wx;
+        let s6_t27 = dx2_d * id_sec1_wz;
+        let s6_t28 = dx2_d * id_sec1_wy;
+        let s6_t29 = 6.234500243883534e-7 * s6_t14;
+        let s6_t30 = s6_t20 * s6_t29
+            + 3.117250121941767e-7 * (dx2 * dx2 * dx2 * s6_t13 + s6_t15 * s6_t21);
+        let s6_t31 = s6_t21 * s6_t29
+            + 3.117250121941767e-7 * (dy2 * dy2 * dy2 * s6_t15 + s6_t13 * s6_t20);
+        let s6_t32 = dy2_d * id_sec1_wz;
         let id_sec1_m1_ux = id_sec1_ax
-            + 0.01183419246269048 * s7_t07 * (id_sec1_dwy + s7_t23)
-            - s7_t09 * id_sec1_wy * s7_t25 + s7_t10 * s7_t30
-            + s7_t05
-                * (s7_t11 * s7_t30
-                    + s7_t08
+            + 0.01183419246269048 * s6_t07 * (id_sec1_dwy + s6_t23)
+            - s6_t09 * id_sec1_wy * s6_t25 + s6_t10 * s6_t30
+            + s6_t05
+                * (s6_t11 * s6_t30
+                    + s6_t08
                         * (dx2
                             * (dy2
-                                * (5.584193200793735e-5 * s7_t27
+                                * (5.584193200793735e-5 * s6_t27
                                     - 2.7920966003968674e-5 * dy2_dd)
-                                - 8.376289801190602e-5 * s7_t13
-                                - 2.7920966003968674e-5 * s7_t15)
-                            - 2.7920966003968674e-5 * s7_t00 * dx2_dd
+                                - 8.376289801190602e-5 * s6_t13
+                                - 2.7920966003968674e-5 * s6_t15)
+                            - 2.7920966003968674e-5 * s6_t00 * dx2_dd
                             - dy2_d * 5.584193200793735e-5
-                                * (dy2 * dx2_d - s7_t01 * id_sec1_wz)))
-            - s7_t06
+                                * (dy2 * dx2_d - s6_t01 * id_sec1_wz)))
+            - s6_t06
                 * (0.001250429564678573
-                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
-                    + 0.002500859129357146 * s7_t32);
+                    * (dx2 * (s6_t16 + s6_t17) - dx2_dd - dy2 * (s6_t22 - id_sec1_dwz))
+                    + 0.002500859129357146 * s6_t32);
         let id_sec1_m1_uy = id_sec1_ay
-            + 0.01183419246269048 * s7_t07 * (s7_t24 - id_sec1_dwx)
-            + s7_t09 * id_sec1_wx * s7_t25 + s7_t10 * s7_t31
-            - s7_t05
-                * (s7_t08
-                    * (2.7920966003968674e-5 * s7_t01 * dy2_dd
+            + 0.01183419246269048 * s6_t07 * (s6_t24 - id_sec1_dwx)
+            + s6_t09 * id_sec1_wx * s6_t25 + s6_t10 * s6_t31
+            - s6_t05
+                * (s6_t08
+                    * (2.7920966003968674e-5 * s6_t01 * dy2_dd
                         + dx2_d * 5.584193200793735e-5
-                            * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
+                            * (dx2 * dy2_d + s6_t00 * id_sec1_wz)
                         + dy2
-                            * (2.7920966003968674e-5 * s7_t13
-                                + 8.376289801190602e-5 * s7_t15
+                            * (2.7920966003968674e-5 * s6_t13
+                                + 8.376289801190602e-5 * s6_t15
                                 + dx2
                                     * (2.7920966003968674e-5 * dx2_dd
-                                        + 5.584193200793735e-5 * s7_t32))) - s7_t11 * s7_t31)
-            + s7_t06
-                * (0.002500859129357146 * s7_t27
+                                        + 5.584193200793735e-5 * s6_t32))) - s6_t11 * s6_t31)
+            + s6_t06
+                * (0.002500859129357146 * s6_t27
                     + 0.001250429564678573
-                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
-                            - dy2 * (s7_t17 + s7_t18)));
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s6_t22)
+                            - dy2 * (s6_t17 + s6_t18)));
         let id_sec1_m1_uz = id_sec1_az
-            - s7_t09 * 0.0005284937189087325 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
-            - 0.01183419246269048 * s7_t07 * (s7_t16 + s7_t18)
-            + s7_t00 * (2.3601577531085946e-5 * s7_t12 * s7_t13 + s7_t19 * s7_t28)
+            - s6_t09 * 0.0005284937189087325 * (s6_t13 + s6_t15 + dy2 * dy2_dd)
+            - 0.01183419246269048 * s6_t07 * (s6_t16 + s6_t18)
+            + s6_t00 * (2.3601577531085946e-5 * s6_t12 * s6_t13 + s6_t19 * s6_t28)
             - dx2
-                * (0.0005284937189087325 * s7_t09 * dx2_dd
-                    - s7_t06 * 0.001250429564678573 * (s7_t23 - id_sec1_dwy)
+                * (0.0005284937189087325 * s6_t09 * dx2_dd
+                    - s6_t06 * 0.001250429564678573 * (s6_t23 - id_sec1_dwy)
                     + dy2
-                        * (s7_t05 * s7_t08 * 5.584193200793735e-5
+                        * (s6_t05 * s6_t08 * 5.584193200793735e-5
                             * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
-                            - 4.720315506217189e-5 * s7_t12 * s7_t14))
-            + s7_t06
-                * (dy2 * 0.001250429564678573 * (id_sec1_dwx + s7_t24)
-                    - 0.002500859129357146 * (s7_t28 - s7_t26))
-            - s7_t01 * (s7_t19 * s7_t26 - 2.3601577531085946e-5 * s7_t12 * s7_t15);
-        let s8_t00 = 0.788675134594813 * s7_t02;
-        let s8_t01 = 0.3943375672974065 * s7_t02;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = s8_t05 * s8_t05;
-        let s8_t08 = sphj2(s8_t01);
-        let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = 0.010833046956880955 * s8_t02 * s8_t05;
-        let s8_t11 = 0.05494301256218255 * (dy2 * dy2_d + dx2 * dx2_d);
-        let s8_t12 = 0.0016845617351607977 * s7_t14;
-        let s8_t13 = 0.0008422808675803988 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21)
-            + dy2 * s7_t00 * s8_t12;
-        let s8_t14 = 0.0008422808675803988 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20)
-            + dx2 * s7_t01 * s8_t12;
+                            - 4.720315506217189e-5 * s6_t12 * s6_t14))
+            + s6_t06
+                * (dy2 * 0.001250429564678573 * (id_sec1_dwx + s6_t24)
+                    - 0.002500859129357146 * (s6_t28 - s6_t26))
+            - s6_t01 * (s6_t19 * s6_t26 - 2.3601577531085946e-5 * s6_t12 * s6_t15);
+        let s7_t00 = 0.788675134594813 * s6_t02;
+        let s7_t01 = 0.3943375672974065 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let s7_t10 = 0.010833046956880955 * s7_t02 * s7_t05;
+        let s7_t11 = 0.05494301256218255 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s7_t12 = 0.0016845617351607977 * s6_t14;
+        let s7_t13 = 0.0008422808675803988 * (dx2 * dx2 * dx2 * s6_t13 + s6_t15 * s6_t21)
+            + dy2 * s6_t00 * s7_t12;
+        let s7_t14 = 0.0008422808675803988 * (dy2 * dy2 * dy2 * s6_t15 + s6_t13 * s6_t20)
+            + dx2 * s6_t01 * s7_t12;
         let id_sec1_m2_ux = id_sec1_ax
-            + 0.044165807537309525 * s8_t04 * (id_sec1_dwy + s7_t23)
-            - s8_t06 * id_sec1_wy * s8_t11
-            - s8_t03
+            + 0.044165807537309525 * s7_t04 * (id_sec1_dwy + s6_t23)
+            - s7_t06 * id_sec1_wy * s7_t11
+            - s7_t03
                 * (0.017416237101988096
-                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
-                    + 0.03483247420397619 * s7_t32) + s8_t07 * s8_t13
-            + s8_t02
-                * (s8_t05
+                    * (dx2 * (s6_t16 + s6_t17) - dx2_dd - dy2 * (s6_t22 - id_sec1_dwz))
+                    + 0.03483247420397619 * s6_t32) + s7_t07 * s7_t13
+            + s7_t02
+                * (s7_t05
                     * (dx2
                         * (dy2
-                            * (0.010833046956880955 * s7_t27
+                            * (0.010833046956880955 * s6_t27
                                 - 0.005416523478440478 * dy2_dd)
-                            - 0.016249570435321433 * s7_t13
-                            - 0.005416523478440478 * s7_t15)
-                        - 0.005416523478440478 * s7_t00 * dx2_dd
+                            - 0.016249570435321433 * s6_t13
+                            - 0.005416523478440478 * s6_t15)
+                        - 0.005416523478440478 * s6_t00 * dx2_dd
                         - dy2_d * 0.010833046956880955
-                            * (dy2 * dx2_d - s7_t01 * id_sec1_wz)) + s8_t08 * s8_t13);
+                            * (dy2 * dx2_d - s6_t01 * id_sec1_wz)) + s7_t08 * s7_t13);
         let id_sec1_m2_uy = id_sec1_ay
-            + 0.044165807537309525 * s8_t04 * (s7_t24 - id_sec1_dwx)
-            + s8_t06 * id_sec1_wx * s8_t11
-            + s8_t03
-                * (0.03483247420397619 * s7_t27
+            + 0.044165807537309525 * s7_t04 * (s6_t24 - id_sec1_dwx)
+            + s7_t06 * id_sec1_wx * s7_t11
+            + s7_t03
+                * (0.03483247420397619 * s6_t27
                     + 0.017416237101988096
-                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
-                            - dy2 * (s7_t17 + s7_t18))) + s8_t07 * s8_t14
-            - s8_t02
-                * (s8_t05
-                    * (0.005416523478440478 * s7_t01 * dy2_dd
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s6_t22)
+                            - dy2 * (s6_t17 + s6_t18))) + s7_t07 * s7_t14
+            - s7_t02
+                * (s7_t05
+                    * (0.005416523478440478 * s6_t01 * dy2_dd
                         + dx2_d * 0.010833046956880955
-                            * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
+                            * (dx2 * dy2_d + s6_t00 * id_sec1_wz)
                         + dy2
-                            * (0.005416523478440478 * s7_t13
-                                + 0.016249570435321433 * s7_t15
+                            * (0.005416523478440478 * s6_t13
+                                + 0.016249570435321433 * s6_t15
                                 + dx2
                                     * (0.005416523478440478 * dx2_dd
-                                        + 0.010833046956880955 * s7_t32))) - s8_t08 * s8_t14);
+                                        + 0.010833046956880955 * s6_t32))) - s7_t08 * s7_t14);
         let id_sec1_m2_uz = id_sec1_az
-            - s8_t06 * 0.027471506281091275 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
-            - 0.044165807537309525 * s8_t04 * (s7_t16 + s7_t18)
-            + s8_t03
-                * (dy2 * 0.017416237101988096 * (id_sec1_dwx + s7_t24)
-                    - 0.03483247420397619 * (s7_t28 - s7_t26))
-            + s7_t00
-                * (0.01708750953358003 * s8_t09 * s7_t13 + dx2_d * id_sec1_wy * s8_t10)
+            - s7_t06 * 0.027471506281091275 * (s6_t13 + s6_t15 + dy2 * dy2_dd)
+            - 0.044165807537309525 * s7_t04 * (s6_t16 + s6_t18)
+            + s7_t03
+                * (dy2 * 0.017416237101988096 * (id_sec1_dwx + s6_t24)
+                    - 0.03483247420397619 * (s6_t28 - s6_t26))
+            + s6_t00
+                * (0.01708750953358003 * s7_t09 * s6_t13 + dx2_d * id_sec1_wy * s7_t10)
             - dx2
-                * (0.027471506281091275 * s8_t06 * dx2_dd
-                    - s8_t03 * 0.017416237101988096 * (s7_t23 - id_sec1_dwy)
+                * (0.027471506281091275 * s7_t06 * dx2_dd
+                    - s7_t03 * 0.017416237101988096 * (s6_t23 - id_sec1_dwy)
                     + dy2
-                        * (s8_t02 * s8_t05 * 0.010833046956880955
+                        * (s7_t02 * s7_t05 * 0.010833046956880955
                             * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
-                            - 0.03417501906716006 * s8_t09 * s7_t14))
-            - s7_t01
-                * (dy2_d * id_sec1_wx * s8_t10 - 0.01708750953358003 * s8_t09 * s7_t15);
+                            - 0.03417501906716006 * s7_t09 * s6_t14))
+            - s6_t01
+                * (dy2_d * id_sec1_wx * s7_t10 - 0.01708750953358003 * s7_t09 * s6_t15);
         let id_sec1_m2_fbx = 0.007820000000000002 * id_sec1_m2_ux;
         let id_sec1_m2_fby = 0.007820000000000002 * id_sec1_m2_uy;
         let id_sec1_m2_fbz = 0.007820000000000002 * id_sec1_m2_uz;
@@ -5266,86 +5266,84 @@ pub mod f64 {
         let id_base_m1_fbx = 0.022335000000000004 * id_base_m1_ux;
         let id_base_m1_fby = 0.022335000000000004 * id_base_m1_uy;
         let id_base_m1_fbz = 0.022335000000000004 * id_base_m1_uz;
-        let s13_t0 = 0.001250429564678573 * s7_t06;
-        let s13_t1 = 0.017416237101988096 * s8_t03;
-        let s13_t2 = s13_t1 * id_sec1_m2_fbz + s13_t0 * id_sec1_m1_fbz;
+        let s8_t0 = 0.001250429564678573 * s6_t06;
+        let s8_t1 = 0.017416237101988096 * s7_t03;
+        let s8_t2 = s8_t1 * id_sec1_m2_fbz + s8_t0 * id_sec1_m1_fbz;
         let id_sec1_fx = id_sec1_m2_fbx + id_sec1_m1_fbx;
         let id_sec1_fy = id_sec1_m2_fby + id_sec1_m1_fby;
         let id_sec1_fz = id_sec1_m2_fbz + id_sec1_m1_fbz;
-        let id_sec1_nx = dy2 * s13_t2 - 0.044165807537309525 * s8_t04 * id_sec1_m2_fby
-            - 0.01183419246269048 * s7_t07 * id_sec1_m1_fby;
-        let id_sec1_ny = 0.044165807537309525 * s8_t04 * id_sec1_m2_fbx
-            + 0.01183419246269048 * s7_t07 * id_sec1_m1_fbx - dx2 * s13_t2;
-        let id_sec1_nz = dx2 * (s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby)
-            - dy2 * (s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx);
+        let id_sec1_nx = dy2 * s8_t2 - 0.044165807537309525 * s7_t04 * id_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * id_sec1_m1_fby;
+        let id_sec1_ny = 0.044165807537309525 * s7_t04 * id_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * id_sec1_m1_fbx - dx2 * s8_t2;
+        let id_sec1_nz = dx2 * (s8_t1 * id_sec1_m2_fby + s8_t0 * id_sec1_m1_fby)
+            - dy2 * (s8_t1 * id_sec1_m2_fbx + s8_t0 * id_sec1_m1_fbx);
         // outputs
-        let s14_t00 = -0.0315 * s1_t0;
-        let s14_t01 = dx1 * dx1 * dx1;
-        let s14_t02 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t03 = dy1 * dy1 * dy1;
-        let s14_t04 = -3.1411086754464745e-5 * s5_t02 * s5_t03;
-        let s14_t05 = -0.006093588913245534 * s6_t02 * s6_t03;
-        let s14_t06 = -0.01575 * s0_t03;
-        let s14_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t08 = 0.063 * s1_t1;
-        let s14_t09 = 0.005416523478440478 * s8_t02 * s8_t05;
-        let s14_t10 = 2.7920966003968674e-5 * s7_t05 * s7_t08;
-        let s14_t11 = s14_t08 + s0_t04 * s14_t00;
-        let s14_t12 = s0_t04 * s14_t08;
-        let s14_t13 = s0_t03 * s0_t04;
-        let s14_t14 = s14_t12 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
-        let s14_t15 = s14_t12 - 0.01575 * s14_t02;
-        let s14_t16 = s1_t1 * s14_t00 + 0.01575 * s2_t00 * s14_t13;
-        let s14_t17 = s0_t01 * id_sec1_ny;
-        let s14_t18 = s1_t1 * id_sec1_fz;
-        let s14_t19 = s0_t00 * id_sec1_nx;
-        let s14_t20 = id_base_m2_fbx * s14_t05 + id_base_m1_fbx * s14_t04;
-        let s14_t21 = id_base_m2_fby * s14_t05 + id_base_m1_fby * s14_t04;
-        let s14_t22 = id_sec1_fy * s14_t07;
-        let s14_t23 = id_sec1_fx * s14_t07;
-        let s14_t24 = (1.2831733142857142
-            - 0.030905444566227677 * s6_t05 * id_base_m2_fbz)
-            - 0.0005945554337723238 * s5_t05 * id_base_m1_fbz;
-        let s14_t25 = -0.01575 * id_sec1_fz * s14_t13;
-        let s14_t26 = id_sec1_m2_fby * s14_t09 + id_sec1_m1_fby * s14_t10;
-        let s14_t27 = id_sec1_m2_fbx * s14_t09 + id_sec1_m1_fbx * s14_t10;
-        let s14_t28 = 0.0005284937189087325 * s7_t09 * id_sec1_m1_fbz
-            + (0.027471506281091275 * s8_t06 * id_sec1_m2_fbz - 0.3088634142857143);
+        let s9_t00 = -0.0315 * s1_t0;
+        let s9_t01 = dx1 * dx1 * dx1;
+        let s9_t02 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s9_t03 = dy1 * dy1 * dy1;
+        let s9_t04 = -3.1411086754464745e-5 * s4_t02 * s4_t03;
+        let s9_t05 = -0.006093588913245534 * s5_t02 * s5_t03;
+        let s9_t06 = -0.01575 * s0_t03;
+        let s9_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
+        let s9_t08 = 0.063 * s1_t1;
+        let s9_t09 = 0.005416523478440478 * s7_t02 * s7_t05;
+        let s9_t10 = 2.7920966003968674e-5 * s6_t05 * s6_t08;
+        let s9_t11 = s9_t08 + s0_t04 * s9_t00;
+        let s9_t12 = s0_t04 * s9_t08;
+        let s9_t13 = s0_t03 * s0_t04;
+        let s9_t14 = s9_t12 - 0.01575 * (s9_t02 + s0_t03 * s2_t00);
+        let s9_t15 = s9_t12 - 0.01575 * s9_t02;
+        let s9_t16 = s1_t1 * s9_t00 + 0.01575 * s2_t00 * s9_t13;
+        let s9_t17 = s0_t01 * id_sec1_ny;
+        let s9_t18 = s1_t1 * id_sec1_fz;
+        let s9_t19 = s0_t00 * id_sec1_nx;
+        let s9_t20 = id_base_m2_fbx * s9_t05 + id_base_m1_fbx * s9_t04;
+        let s9_t21 = id_base_m2_fby * s9_t05 + id_base_m1_fby * s9_t04;
+        let s9_t22 = id_sec1_fy * s9_t07;
+        let s9_t23 = id_sec1_fx * s9_t07;
+        let s9_t24 = (1.2831733142857142
+            - 0.030905444566227677 * s5_t05 * id_base_m2_fbz)
+            - 0.0005945554337723238 * s4_t05 * id_base_m1_fbz;
+        let s9_t25 = -0.01575 * id_sec1_fz * s9_t13;
+        let s9_t26 = id_sec1_m2_fby * s9_t09 + id_sec1_m1_fby * s9_t10;
+        let s9_t27 = id_sec1_m2_fbx * s9_t09 + id_sec1_m1_fbx * s9_t10;
+        let s9_t28 = 0.0005284937189087325 * s6_t09 * id_sec1_m1_fbz
+            + (0.027471506281091275 * s7_t06 * id_sec1_m2_fbz - 0.3088634142857143);
         [
-            id_sec1_ny + 0.001 * dx1_d + s6_t04 * id_base_m2_fbx
-                + s5_t04 * id_base_m1_fbx + s1_t1 * s14_t17
+            id_sec1_ny + 0.001 * dx1_d + s5_t04 * id_base_m2_fbx
+                + s4_t04 * id_base_m1_fbx + s1_t1 * s9_t17
                 + s1_t0
-                    * (0.5 * (dy1 * id_sec1_nz - s14_t17)
-                        + 0.0315 * (id_sec1_fx + s14_t01 * s14_t18))
+                    * (0.5 * (dy1 * id_sec1_nz - s9_t17)
+                        + 0.0315 * (id_sec1_fx + s9_t01 * s9_t18))
                 + s2_t00
-                    * (dx1 * dx1 * dx1 * dx1 * s14_t23
-                        + s14_t01 * (dy1 * s14_t22 + s14_t25))
+                    * (dx1 * dx1 * dx1 * dx1 * s9_t23 + s9_t01 * (dy1 * s9_t22 + s9_t25))
                 + s0_t00
-                    * (s14_t20
-                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t15))
+                    * (s9_t20
+                        + id_sec1_fx * (s2_t00 * (s9_t06 + s0_t01 * s9_t07) + s9_t15))
                 + dx1
-                    * (s2_t00 * s14_t03 * s14_t22 + s14_t24
-                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t14)
-                        - id_sec1_fz * (s14_t11 + s0_t01 * s14_t16)),
-            0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
-                + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
+                    * (s2_t00 * s9_t03 * s9_t22 + s9_t24
+                        + dy1 * (s9_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s9_t14)
+                        - id_sec1_fz * (s9_t11 + s0_t01 * s9_t16)),
+            0.001 * dy1_d - id_sec1_nx + s5_t04 * id_base_m2_fby
+                + s4_t04 * id_base_m1_fby - s1_t1 * s9_t19
                 + s2_t00
-                    * (dy1 * dy1 * dy1 * dy1 * s14_t22
-                        + s14_t03 * (dx1 * s14_t23 + s14_t25))
+                    * (dy1 * dy1 * dy1 * dy1 * s9_t22 + s9_t03 * (dx1 * s9_t23 + s9_t25))
                 - s1_t0
-                    * (0.5 * (dx1 * id_sec1_nz - s14_t19)
-                        - 0.0315 * (id_sec1_fy + s14_t03 * s14_t18))
+                    * (0.5 * (dx1 * id_sec1_nz - s9_t19)
+                        - 0.0315 * (id_sec1_fy + s9_t03 * s9_t18))
                 + s0_t01
-                    * (s14_t21
-                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t15))
+                    * (s9_t21
+                        + id_sec1_fy * (s2_t00 * (s9_t06 + s0_t00 * s9_t07) + s9_t15))
                 + dy1
-                    * (s2_t00 * s14_t01 * s14_t23 + s14_t24
-                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t14)
-                        - id_sec1_fz * (s14_t11 + s0_t00 * s14_t16)),
-            0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
-                - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
-            0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
-                - s7_t01 * s14_t26 - dy2 * (dx2 * s14_t27 + s14_t28),
+                    * (s2_t00 * s9_t01 * s9_t23 + s9_t24
+                        + dx1 * (s9_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s9_t14)
+                        - id_sec1_fz * (s9_t11 + s0_t00 * s9_t16)),
+            0.001 * dx2_d + s8_t1 * id_sec1_m2_fbx + s8_t0 * id_sec1_m1_fbx
+                - s6_t00 * s9_t27 - dx2 * (dy2 * s9_t26 + s9_t28),
+            0.001 * dy2_d + s8_t1 * id_sec1_m2_fby + s8_t0 * id_sec1_m1_fby
+                - s6_t01 * s9_t26 - dy2 * (dx2 * s9_t27 + s9_t28),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -5465,234 +5463,234 @@ pub mod f64 {
             + bi_sec1_r21 * bi_sec1_uz;
         let bi_sec1_az = bi_sec1_r02 * bi_sec1_ux + bi_sec1_r12 * bi_sec1_uy
             + bi_sec1_r22 * bi_sec1_uz;
-        let s5_t00 = 0.21132486540518713 * s0_t02;
-        let s5_t01 = 0.10566243270259357 * s0_t02;
+        let s4_t00 = 0.21132486540518713 * s0_t02;
+        let s4_t01 = 0.10566243270259357 * s0_t02;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = sphj1(s4_t00);
+        let s4_t05 = s4_t03 * s4_t03;
+        let s4_t06 = sphj2(s4_t01);
+        let s4_t07 = sphj2(s4_t00);
+        let s4_t08 = -6.282217350892949e-5 * s4_t03;
+        let s4_t09 = 3.5069063871844854e-7 * s4_t06;
+        let s4_t10 = s2_t03 * s4_t09;
+        let s4_t11 = s2_t04 * s4_t09;
+        let s4_t12 = 7.013812774368971e-7 * s0_t00;
+        let s4_t13 = 7.013812774368971e-7 * s0_t01;
+        let bi_base_m1_ux = s4_t05
+            * (3.5069063871844854e-7 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s4_t12)
+            + s4_t02
+                * (dx1 * dx1 * dx1 * s4_t10
+                    + dy1 * dx1_d * dy1_d * (s4_t08 + s4_t06 * s4_t12)
+                    + dx1
+                        * (s0_t01 * s4_t11
+                            - s4_t03
+                                * (9.423326026339424e-5 * s2_t03
+                                    + 3.1411086754464745e-5 * s2_t04))) + 9.81;
+        let bi_base_m1_uy = s4_t05
+            * (3.5069063871844854e-7 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s4_t13)
+            + s4_t02
+                * (dy1 * dy1 * dy1 * s4_t11
+                    + dx1 * dx1_d * dy1_d * (s4_t08 + s4_t06 * s4_t13)
+                    + dy1
+                        * (s0_t00 * s4_t10
+                            - s4_t03
+                                * (3.1411086754464745e-5 * s2_t03
+                                    + 9.423326026339424e-5 * s2_t04)));
+        let bi_base_m1_uz = s4_t07
+            * (2.6551774722471675e-5 * (s3_t05 + s3_t06)
+                + 5.310354944494335e-5 * dy1 * s3_t08)
+            - s4_t04 * 0.0005945554337723238 * (s2_t03 + s2_t04);
+        let s5_t00 = 0.7886751345948129 * s0_t02;
+        let s5_t01 = 0.39433756729740643 * s0_t02;
         let s5_t02 = sphj0(s5_t01);
         let s5_t03 = sphj1(s5_t01);
         let s5_t04 = sphj1(s5_t00);
         let s5_t05 = s5_t03 * s5_t03;
         let s5_t06 = sphj2(s5_t01);
         let s5_t07 = sphj2(s5_t00);
-        let s5_t08 = -6.282217350892949e-5 * s5_t03;
-        let s5_t09 = 3.5069063871844854e-7 * s5_t06;
+        let s5_t08 = -0.012187177826491069 * s5_t03;
+        let s5_t09 = 0.0009475659760279481 * s5_t06;
         let s5_t10 = s2_t03 * s5_t09;
         let s5_t11 = s2_t04 * s5_t09;
-        let s5_t12 = 7.013812774368971e-7 * s0_t00;
-        let s5_t13 = 7.013812774368971e-7 * s0_t01;
-        let bi_base_m1_ux = s5_t05
-            * (3.5069063871844854e-7 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s5_t12)
+        let s5_t12 = 0.0018951319520558961 * s0_t00;
+        let s5_t13 = 0.0018951319520558961 * s0_t01;
+        let bi_base_m2_ux = s5_t05
+            * (0.0009475659760279481 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s5_t12)
             + s5_t02
                 * (dx1 * dx1 * dx1 * s5_t10
                     + dy1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t12)
                     + dx1
                         * (s0_t01 * s5_t11
                             - s5_t03
-                                * (9.423326026339424e-5 * s2_t03
-                                    + 3.1411086754464745e-5 * s2_t04))) + 9.81;
-        let bi_base_m1_uy = s5_t05
-            * (3.5069063871844854e-7 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s5_t13)
+                                * (0.018280766739736602 * s2_t03
+                                    + 0.006093588913245534 * s2_t04))) + 9.81;
+        let bi_base_m2_uy = s5_t05
+            * (0.0009475659760279481 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s5_t13)
             + s5_t02
                 * (dy1 * dy1 * dy1 * s5_t11
                     + dx1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t13)
                     + dy1
                         * (s0_t00 * s5_t10
                             - s5_t03
-                                * (3.1411086754464745e-5 * s2_t03
-                                    + 9.423326026339424e-5 * s2_t04)));
-        let bi_base_m1_uz = s5_t07
-            * (2.6551774722471675e-5 * (s3_t05 + s3_t06)
-                + 5.310354944494335e-5 * dy1 * s3_t08)
-            - s5_t04 * 0.0005945554337723238 * (s2_t03 + s2_t04);
-        let s6_t00 = 0.7886751345948129 * s0_t02;
-        let s6_t01 = 0.39433756729740643 * s0_t02;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = sphj1(s6_t00);
-        let s6_t05 = s6_t03 * s6_t03;
-        let s6_t06 = sphj2(s6_t01);
-        let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = -0.012187177826491069 * s6_t03;
-        let s6_t09 = 0.0009475659760279481 * s6_t06;
-        let s6_t10 = s2_t03 * s6_t09;
-        let s6_t11 = s2_t04 * s6_t09;
-        let s6_t12 = 0.0018951319520558961 * s0_t00;
-        let s6_t13 = 0.0018951319520558961 * s0_t01;
-        let bi_base_m2_ux = s6_t05
-            * (0.0009475659760279481 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s6_t12)
-            + s6_t02
-                * (dx1 * dx1 * dx1 * s6_t10
-                    + dy1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t12)
-                    + dx1
-                        * (s0_t01 * s6_t11
-                            - s6_t03
-                                * (0.018280766739736602 * s2_t03
-                                    + 0.006093588913245534 * s2_t04))) + 9.81;
-        let bi_base_m2_uy = s6_t05
-            * (0.0009475659760279481 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s6_t13)
-            + s6_t02
-                * (dy1 * dy1 * dy1 * s6_t11
-                    + dx1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t13)
-                    + dy1
-                        * (s0_t00 * s6_t10
-                            - s6_t03
                                 * (0.006093588913245534 * s2_t03
                                     + 0.018280766739736602 * s2_t04)));
-        let bi_base_m2_uz = s6_t07
+        let bi_base_m2_uz = s5_t07
             * (0.01922344822527753 * (s3_t05 + s3_t06)
                 + 0.03844689645055506 * dy1 * s3_t08)
-            - s6_t04 * 0.030905444566227677 * (s2_t03 + s2_t04);
-        let s7_t00 = dx2 * dx2;
-        let s7_t01 = dy2 * dy2;
-        let s7_t02 = libm::sqrt(s7_t00 + s7_t01);
-        let s7_t03 = 0.21132486540518716 * s7_t02;
-        let s7_t04 = 0.10566243270259358 * s7_t02;
-        let s7_t05 = sphj0(s7_t04);
-        let s7_t06 = s7_t05 * s7_t05;
-        let s7_t07 = sphj0(s7_t03);
-        let s7_t08 = 0.01183419246269048 * s7_t07;
-        let s7_t09 = sphj1(s7_t04);
-        let s7_t10 = sphj1(s7_t03);
-        let s7_t11 = -0.01183419246269048 * s7_t07;
-        let s7_t12 = s7_t09 * s7_t09;
-        let s7_t13 = sphj2(s7_t04);
-        let s7_t14 = sphj2(s7_t03);
-        let s7_t15 = dx2_d * dx2_d;
-        let s7_t16 = dy2_d * dy2_d;
-        let s7_t17 = bi_sec1_wy * bi_sec1_wy;
-        let s7_t18 = bi_sec1_wz * bi_sec1_wz;
-        let s7_t19 = bi_sec1_wx * bi_sec1_wx;
-        let s7_t20 = s7_t05 * s7_t09;
-        let s7_t21 = -5.584193200793735e-5 * s7_t20;
-        let s7_t22 = -0.001056987437817465 * s7_t10;
-        let s7_t23 = 5.584193200793735e-5 * s7_t20;
-        let s7_t24 = s7_t00 * s7_t15;
-        let s7_t25 = s7_t01 * s7_t16;
-        let s7_t26 = s7_t12 + s7_t05 * s7_t13;
-        let s7_t27 = 6.234500243883534e-7 * s7_t26;
-        let s7_t28 = -0.002500859129357146 * s7_t06;
-        let s7_t29 = dy2 * dx2_d;
-        let s7_t30 = dx2 * dy2_d;
-        let s7_t31 = 3.117250121941767e-7 * s7_t25;
-        let s7_t32 = -3.117250121941767e-7 * s7_t24;
-        let s7_t33 = bi_sec1_wx * bi_sec1_wy;
-        let s7_t34 = dy2_d * bi_sec1_wx;
-        let s7_t35 = dx2_d * bi_sec1_wy;
-        let s7_t36 = 5.584193200793735e-5 * bi_sec1_wz;
+            - s5_t04 * 0.030905444566227677 * (s2_t03 + s2_t04);
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrt(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132486540518716 * s6_t02;
+        let s6_t04 = 0.10566243270259358 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = 0.01183419246269048 * s6_t07;
+        let s6_t09 = sphj1(s6_t04);
+        let s6_t10 = sphj1(s6_t03);
+        let s6_t11 = -0.01183419246269048 * s6_t07;
+        let s6_t12 = s6_t09 * s6_t09;
+        let s6_t13 = sphj2(s6_t04);
+        let s6_t14 = sphj2(s6_t03);
+        let s6_t15 = dx2_d * dx2_d;
+        let s6_t16 = dy2_d * dy2_d;
+        let s6_t17 = bi_sec1_wy * bi_sec1_wy;
+        let s6_t18 = bi_sec1_wz * bi_sec1_wz;
+        let s6_t19 = bi_sec1_wx * bi_sec1_wx;
+        let s6_t20 = s6_t05 * s6_t09;
+        let s6_t21 = -5.584193200793735e-5 * s6_t20;
+        let s6_t22 = -0.001056987437817465 * s6_t10;
+        let s6_t23 = 5.584193200793735e-5 * s6_t20;
+        let s6_t24 = s6_t00 * s6_t15;
+        let s6_t25 = s6_t01 * s6_t16;
+        let s6_t26 = s6_t12 + s6_t05 * s6_t13;
+        let s6_t27 = 6.234500243883534e-7 * s6_t26;
+        let s6_t28 = -0.002500859129357146 * s6_t06;
+        let s6_t29 = dy2 * dx2_d;
+        let s6_t30 = dx2 * dy2_d;
+        let s6_t31 = 3.117250121941767e-7 * s6_t25;
+        let s6_t32 = -3.117250121941767e-7 * s6_t24;
+        let s6_t33 = bi_sec1_wx * bi_sec1_wy;
+        let s6_t34 = dy2_d * bi_sec1_wx;
+        let s6_t35 = dx2_d * bi_sec1_wy;
+        let s6_t36 = 5.584193200793735e-5 * bi_sec1_wz;
         let bi_sec1_m1_ux = bi_sec1_ax
-            + dx2 * dx2 * dx2 * 3.117250121941767e-7 * s7_t15 * s7_t26
-            + s7_t08 * bi_sec1_dwy
+            + dx2 * dx2 * dx2 * 3.117250121941767e-7 * s6_t15 * s6_t26
+            + s6_t08 * bi_sec1_dwy
             + dy2
-                * (s7_t06 * 0.001250429564678573 * (s7_t33 - bi_sec1_dwz)
-                    + dy2_d * (dx2_d * (s7_t21 + s7_t00 * s7_t27) + bi_sec1_wy * s7_t22))
-            + bi_sec1_wz * (dy2_d * (s7_t28 + s7_t01 * s7_t23) + s7_t08 * bi_sec1_wx)
+                * (s6_t06 * 0.001250429564678573 * (s6_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s6_t21 + s6_t00 * s6_t27) + bi_sec1_wy * s6_t22))
+            + bi_sec1_wz * (dy2_d * (s6_t28 + s6_t01 * s6_t23) + s6_t08 * bi_sec1_wx)
             + dx2
-                * (s7_t12 * s7_t31 + s7_t22 * s7_t35
-                    - s7_t06 * 0.001250429564678573 * (s7_t17 + s7_t18)
-                    + s7_t05
-                        * (s7_t13 * s7_t31
-                            + s7_t09
-                                * (s7_t29 * s7_t36 - 8.376289801190602e-5 * s7_t15
-                                    - 2.7920966003968674e-5 * s7_t16)));
+                * (s6_t12 * s6_t31 + s6_t22 * s6_t35
+                    - s6_t06 * 0.001250429564678573 * (s6_t17 + s6_t18)
+                    + s6_t05
+                        * (s6_t13 * s6_t31
+                            + s6_t09
+                                * (s6_t29 * s6_t36 - 8.376289801190602e-5 * s6_t15
+                                    - 2.7920966003968674e-5 * s6_t16)));
         let bi_sec1_m1_uy = bi_sec1_ay
-            + dy2 * dy2 * dy2 * 3.117250121941767e-7 * s7_t16 * s7_t26
-            + s7_t11 * bi_sec1_dwx
+            + dy2 * dy2 * dy2 * 3.117250121941767e-7 * s6_t16 * s6_t26
+            + s6_t11 * bi_sec1_dwx
             + dx2
-                * (s7_t06 * 0.001250429564678573 * (bi_sec1_dwz + s7_t33)
+                * (s6_t06 * 0.001250429564678573 * (bi_sec1_dwz + s6_t33)
                     + dx2_d
-                        * (dy2_d * (s7_t21 + s7_t01 * s7_t27)
-                            + 0.001056987437817465 * s7_t10 * bi_sec1_wx))
+                        * (dy2_d * (s6_t21 + s6_t01 * s6_t27)
+                            + 0.001056987437817465 * s6_t10 * bi_sec1_wx))
             - dy2
-                * (s7_t12 * s7_t32 + s7_t06 * 0.001250429564678573 * (s7_t18 + s7_t19)
-                    + s7_t22 * s7_t34
-                    + s7_t05
-                        * (s7_t13 * s7_t32
-                            + s7_t09
-                                * (2.7920966003968674e-5 * s7_t15
-                                    + 8.376289801190602e-5 * s7_t16 + s7_t30 * s7_t36)))
-            - bi_sec1_wz * (dx2_d * (s7_t28 + s7_t00 * s7_t23) + s7_t11 * bi_sec1_wy);
+                * (s6_t12 * s6_t32 + s6_t06 * 0.001250429564678573 * (s6_t18 + s6_t19)
+                    + s6_t22 * s6_t34
+                    + s6_t05
+                        * (s6_t13 * s6_t32
+                            + s6_t09
+                                * (2.7920966003968674e-5 * s6_t15
+                                    + 8.376289801190602e-5 * s6_t16 + s6_t30 * s6_t36)))
+            - bi_sec1_wz * (dx2_d * (s6_t28 + s6_t00 * s6_t23) + s6_t11 * bi_sec1_wy);
         let bi_sec1_m1_uz = bi_sec1_az
-            + s7_t14
-                * (2.3601577531085946e-5 * (s7_t24 + s7_t25)
-                    + 4.720315506217189e-5 * s7_t29 * s7_t30)
-            - s7_t10 * 0.0005284937189087325 * (s7_t15 + s7_t16)
-            - 0.01183419246269048 * s7_t07 * (s7_t17 + s7_t19)
-            + s7_t06
+            + s6_t14
+                * (2.3601577531085946e-5 * (s6_t24 + s6_t25)
+                    + 4.720315506217189e-5 * s6_t29 * s6_t30)
+            - s6_t10 * 0.0005284937189087325 * (s6_t15 + s6_t16)
+            - 0.01183419246269048 * s6_t07 * (s6_t17 + s6_t19)
+            + s6_t06
                 * (0.001250429564678573
                     * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
                         + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
-                    - 0.002500859129357146 * (s7_t35 - s7_t34))
-            - s7_t05 * s7_t09 * 5.584193200793735e-5
+                    - 0.002500859129357146 * (s6_t35 - s6_t34))
+            - s6_t05 * s6_t09 * 5.584193200793735e-5
                 * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
-                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
-        let s8_t00 = 0.788675134594813 * s7_t02;
-        let s8_t01 = 0.3943375672974065 * s7_t02;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = 0.044165807537309525 * s8_t04;
-        let s8_t06 = sphj1(s8_t01);
-        let s8_t07 = sphj1(s8_t00);
-        let s8_t08 = -0.044165807537309525 * s8_t04;
-        let s8_t09 = s8_t06 * s8_t06;
-        let s8_t10 = sphj2(s8_t01);
-        let s8_t11 = sphj2(s8_t00);
-        let s8_t12 = s8_t02 * s8_t06;
-        let s8_t13 = -0.010833046956880955 * s8_t12;
-        let s8_t14 = -0.05494301256218255 * s8_t07;
-        let s8_t15 = 0.010833046956880955 * s8_t12;
-        let s8_t16 = s8_t09 + s8_t02 * s8_t10;
-        let s8_t17 = 0.0016845617351607977 * s8_t16;
-        let s8_t18 = -0.03483247420397619 * s8_t03;
-        let s8_t19 = s7_t16 * 0.0008422808675803988 * s7_t01;
-        let s8_t20 = -0.0008422808675803988 * s7_t24;
-        let s8_t21 = bi_sec1_wy * s8_t14;
-        let s8_t22 = 0.010833046956880955 * bi_sec1_wz;
+                    + s6_t01 * s6_t34 - s6_t00 * s6_t35);
+        let s7_t00 = 0.788675134594813 * s6_t02;
+        let s7_t01 = 0.3943375672974065 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = 0.044165807537309525 * s7_t04;
+        let s7_t06 = sphj1(s7_t01);
+        let s7_t07 = sphj1(s7_t00);
+        let s7_t08 = -0.044165807537309525 * s7_t04;
+        let s7_t09 = s7_t06 * s7_t06;
+        let s7_t10 = sphj2(s7_t01);
+        let s7_t11 = sphj2(s7_t00);
+        let s7_t12 = s7_t02 * s7_t06;
+        let s7_t13 = -0.010833046956880955 * s7_t12;
+        let s7_t14 = -0.05494301256218255 * s7_t07;
+        let s7_t15 = 0.010833046956880955 * s7_t12;
+        let s7_t16 = s7_t09 + s7_t02 * s7_t10;
+        let s7_t17 = 0.0016845617351607977 * s7_t16;
+        let s7_t18 = -0.03483247420397619 * s7_t03;
+        let s7_t19 = s6_t16 * 0.0008422808675803988 * s6_t01;
+        let s7_t20 = -0.0008422808675803988 * s6_t24;
+        let s7_t21 = bi_sec1_wy * s7_t14;
+        let s7_t22 = 0.010833046956880955 * bi_sec1_wz;
         let bi_sec1_m2_ux = bi_sec1_ax
-            + dx2 * dx2 * dx2 * 0.0008422808675803988 * s7_t15 * s8_t16
-            + s8_t05 * bi_sec1_dwy
+            + dx2 * dx2 * dx2 * 0.0008422808675803988 * s6_t15 * s7_t16
+            + s7_t05 * bi_sec1_dwy
             + dy2
-                * (s8_t03 * 0.017416237101988096 * (s7_t33 - bi_sec1_dwz)
-                    + dy2_d * (dx2_d * (s8_t13 + s7_t00 * s8_t17) + s8_t21))
-            + bi_sec1_wz * (dy2_d * (s8_t18 + s7_t01 * s8_t15) + s8_t05 * bi_sec1_wx)
+                * (s7_t03 * 0.017416237101988096 * (s6_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s7_t13 + s6_t00 * s7_t17) + s7_t21))
+            + bi_sec1_wz * (dy2_d * (s7_t18 + s6_t01 * s7_t15) + s7_t05 * bi_sec1_wx)
             + dx2
-                * (s8_t09 * s8_t19 + dx2_d * s8_t21
-                    - s8_t03 * 0.017416237101988096 * (s7_t17 + s7_t18)
-                    + s8_t02
-                        * (s8_t10 * s8_t19
-                            + s8_t06
-                                * (s7_t29 * s8_t22 - 0.016249570435321433 * s7_t15
-                                    - 0.005416523478440478 * s7_t16)));
+                * (s7_t09 * s7_t19 + dx2_d * s7_t21
+                    - s7_t03 * 0.017416237101988096 * (s6_t17 + s6_t18)
+                    + s7_t02
+                        * (s7_t10 * s7_t19
+                            + s7_t06
+                                * (s6_t29 * s7_t22 - 0.016249570435321433 * s6_t15
+                                    - 0.005416523478440478 * s6_t16)));
         let bi_sec1_m2_uy = bi_sec1_ay
-            + dy2 * dy2 * dy2 * 0.0008422808675803988 * s7_t16 * s8_t16
-            + s8_t08 * bi_sec1_dwx
+            + dy2 * dy2 * dy2 * 0.0008422808675803988 * s6_t16 * s7_t16
+            + s7_t08 * bi_sec1_dwx
             + dx2
-                * (s8_t03 * 0.017416237101988096 * (bi_sec1_dwz + s7_t33)
+                * (s7_t03 * 0.017416237101988096 * (bi_sec1_dwz + s6_t33)
                     + dx2_d
-                        * (dy2_d * (s8_t13 + s7_t01 * s8_t17)
-                            + 0.05494301256218255 * s8_t07 * bi_sec1_wx))
+                        * (dy2_d * (s7_t13 + s6_t01 * s7_t17)
+                            + 0.05494301256218255 * s7_t07 * bi_sec1_wx))
             - dy2
-                * (s8_t09 * s8_t20 + s8_t03 * 0.017416237101988096 * (s7_t18 + s7_t19)
-                    + dy2_d * bi_sec1_wx * s8_t14
-                    + s8_t02
-                        * (s8_t10 * s8_t20
-                            + s8_t06
-                                * (0.005416523478440478 * s7_t15
-                                    + 0.016249570435321433 * s7_t16 + s7_t30 * s8_t22)))
-            - bi_sec1_wz * (dx2_d * (s8_t18 + s7_t00 * s8_t15) + s8_t08 * bi_sec1_wy);
+                * (s7_t09 * s7_t20 + s7_t03 * 0.017416237101988096 * (s6_t18 + s6_t19)
+                    + dy2_d * bi_sec1_wx * s7_t14
+                    + s7_t02
+                        * (s7_t10 * s7_t20
+                            + s7_t06
+                                * (0.005416523478440478 * s6_t15
+                                    + 0.016249570435321433 * s6_t16 + s6_t30 * s7_t22)))
+            - bi_sec1_wz * (dx2_d * (s7_t18 + s6_t00 * s7_t15) + s7_t08 * bi_sec1_wy);
         let bi_sec1_m2_uz = bi_sec1_az
-            + s8_t11
-                * (0.01708750953358003 * (s7_t24 + s7_t25)
-                    + 0.03417501906716006 * s7_t29 * s7_t30)
-            - s8_t07 * 0.027471506281091275 * (s7_t15 + s7_t16)
-            - 0.044165807537309525 * s8_t04 * (s7_t17 + s7_t19)
-            + s8_t03
+            + s7_t11
+                * (0.01708750953358003 * (s6_t24 + s6_t25)
+                    + 0.03417501906716006 * s6_t29 * s6_t30)
+            - s7_t07 * 0.027471506281091275 * (s6_t15 + s6_t16)
+            - 0.044165807537309525 * s7_t04 * (s6_t17 + s6_t19)
+            + s7_t03
                 * (0.017416237101988096
                     * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
                         + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
-                    - 0.03483247420397619 * (s7_t35 - s7_t34))
-            - s8_t02 * s8_t06 * 0.010833046956880955
+                    - 0.03483247420397619 * (s6_t35 - s6_t34))
+            - s7_t02 * s7_t06 * 0.010833046956880955
                 * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
-                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
+                    + s6_t01 * s6_t34 - s6_t00 * s6_t35);
         let bi_sec1_m2_fbx = 0.007820000000000002 * bi_sec1_m2_ux;
         let bi_sec1_m2_fby = 0.007820000000000002 * bi_sec1_m2_uy;
         let bi_sec1_m2_fbz = 0.007820000000000002 * bi_sec1_m2_uz;
@@ -5705,330 +5703,326 @@ pub mod f64 {
         let bi_base_m1_fbx = 0.022335000000000004 * bi_base_m1_ux;
         let bi_base_m1_fby = 0.022335000000000004 * bi_base_m1_uy;
         let bi_base_m1_fbz = 0.022335000000000004 * bi_base_m1_uz;
-        let s13_t0 = 0.001250429564678573 * s7_t06;
-        let s13_t1 = 0.017416237101988096 * s8_t03;
-        let s13_t2 = s13_t1 * bi_sec1_m2_fbz + s13_t0 * bi_sec1_m1_fbz;
+        let s8_t0 = 0.001250429564678573 * s6_t06;
+        let s8_t1 = 0.017416237101988096 * s7_t03;
+        let s8_t2 = s8_t1 * bi_sec1_m2_fbz + s8_t0 * bi_sec1_m1_fbz;
         let bi_sec1_fx = bi_sec1_m2_fbx + bi_sec1_m1_fbx;
         let bi_sec1_fy = bi_sec1_m2_fby + bi_sec1_m1_fby;
         let bi_sec1_fz = bi_sec1_m2_fbz + bi_sec1_m1_fbz;
-        let bi_sec1_nx = dy2 * s13_t2 - 0.044165807537309525 * s8_t04 * bi_sec1_m2_fby
-            - 0.01183419246269048 * s7_t07 * bi_sec1_m1_fby;
-        let bi_sec1_ny = 0.044165807537309525 * s8_t04 * bi_sec1_m2_fbx
-            + 0.01183419246269048 * s7_t07 * bi_sec1_m1_fbx - dx2 * s13_t2;
-        let bi_sec1_nz = dx2 * (s13_t1 * bi_sec1_m2_fby + s13_t0 * bi_sec1_m1_fby)
-            - dy2 * (s13_t1 * bi_sec1_m2_fbx + s13_t0 * bi_sec1_m1_fbx);
+        let bi_sec1_nx = dy2 * s8_t2 - 0.044165807537309525 * s7_t04 * bi_sec1_m2_fby
+            - 0.01183419246269048 * s6_t07 * bi_sec1_m1_fby;
+        let bi_sec1_ny = 0.044165807537309525 * s7_t04 * bi_sec1_m2_fbx
+            + 0.01183419246269048 * s6_t07 * bi_sec1_m1_fbx - dx2 * s8_t2;
+        let bi_sec1_nz = dx2 * (s8_t1 * bi_sec1_m2_fby + s8_t0 * bi_sec1_m1_fby)
+            - dy2 * (s8_t1 * bi_sec1_m2_fbx + s8_t0 * bi_sec1_m1_fbx);
         // D and tau - C qd - G - F for the solve
-        let s14_t000 = 0.0315 * s1_t0;
-        let s14_t001 = dx1 * dy1;
-        let s14_t002 = dx2 * dy2;
-        let s14_t003 = dx1 * dx2;
-        let s14_t004 = dy1 * dy2;
-        let s14_t005 = -0.0315 * s1_t0;
-        let s14_t006 = dx1 * dx1 * dx1;
-        let s14_t007 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t008 = dy1 * dy1 * dy1;
-        let s14_t009 = dy1 * dy1 * dy1 * dy1;
-        let s14_t010 = dx1 * dx1 * dx1 * dx1;
-        let s14_t011 = s0_t03 * s2_t01;
-        let s14_t012 = -0.01575 * s14_t011;
-        let s14_t013 = -0.063 * s1_t1;
-        let s14_t014 = s1_t1 * s14_t001;
-        let s14_t015 = dy1 * s14_t006;
-        let s14_t016 = dx1 * s14_t008;
-        let s14_t017 = s0_t00 * s0_t01;
-        let s14_t018 = s0_t04 * s1_t1;
-        let s14_t019 = s7_t00 * s7_t01;
-        let s14_t020 = s5_t02 * s5_t02;
-        let s14_t021 = s6_t02 * s6_t02;
-        let s14_t022 = s0_t03 * s0_t03 * s0_t03;
-        let s14_t023 = s7_t05 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t024 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t025 = -3.1411086754464745e-5 * s5_t02 * s5_t03;
-        let s14_t026 = -0.006093588913245534 * s6_t02 * s6_t03;
-        let s14_t027 = -2.7920966003968674e-5 * s7_t20;
-        let s14_t028 = -0.005416523478440478 * s8_t12;
-        let s14_t029 = -0.01575 * s14_t007;
-        let s14_t030 = s2_t01 * s14_t022;
-        let s14_t031 = 0.007875 * s14_t030;
-        let s14_t032 = s0_t04 * s14_t000;
-        let s14_t033 = s0_t04 * s14_t012;
-        let s14_t034 = dx1 * s0_t01;
-        let s14_t035 = s14_t000 * s1_t1;
-        let s14_t036 = dy1 * s0_t00;
-        let s14_t037 = s14_t000 + s14_t017 * s14_t031;
-        let s14_t038 = -0.01575 * s0_t03;
-        let s14_t039 = -0.017416237101988096 * s8_t03;
-        let s14_t040 = -0.001250429564678573 * s7_t06;
-        let s14_t041 = 0.007875 * s14_t022;
-        let s14_t042 = s14_t007 + s14_t011;
-        let s14_t043 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
-        let s14_t044 = 0.005416523478440478 * s8_t12;
-        let s14_t045 = 2.7920966003968674e-5 * s7_t20;
-        let s14_t046 = 0.063 * s1_t1 + s0_t04 * s14_t005;
-        let s14_t047 = 2.2036970048440567e-11 * s14_t020 * s5_t05;
-        let s14_t048 = 8.293393302174516e-7 * s14_t021 * s6_t05;
-        let s14_t049 = s14_t014 * s7_t07;
-        let s14_t050 = s7_t06 * s7_t10;
-        let s14_t051 = 5.16780141620658e-9 * s14_t050;
-        let s14_t052 = 2.58390070810329e-9 * s14_t050;
-        let s14_t053 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t054 = 7.700457866681824e-8 * s7_t06;
-        let s14_t055 = s14_t016 * s14_t030;
-        let s14_t056 = s14_t015 * s14_t030;
-        let s14_t057 = 6.096318279091138e-12 * s7_t06 * s7_t12;
-        let s14_t058 = s14_t014 * s8_t04;
-        let s14_t059 = s8_t03 * s8_t07;
-        let s14_t060 = 3.741481087472685e-6 * s14_t059;
-        let s14_t061 = 1.8707405437363424e-6 * s14_t059;
-        let s14_t062 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t063 = 1.072535421333182e-6 * s8_t03;
-        let s14_t064 = 2.294288419533261e-7 * s8_t03 * s8_t09;
-        let s14_t065 = s7_t08 + s14_t037;
-        let s14_t066 = s8_t05 + s14_t037;
-        let s14_t067 = (4.419869722764113e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
-            + 8.574319427772357e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
-            + (s14_t017 * s14_t047 + s14_t017 * s14_t048);
-        let s14_t068 = (1.2227149432457962e-8 * s14_t023
-            + 2.3720039616786544e-6 * s14_t024)
-            + (s14_t019 * s14_t057 + s14_t019 * s14_t064);
-        let s14_t069 = s14_t047 + s14_t048;
-        let s14_t070 = s14_t051 + s14_t060;
-        let s14_t071 = s14_t057 + s14_t064;
-        let s14_t072 = 0.0006252147823392865 * s1_t0 - 0.001250429564678573 * s1_t1;
-        let s14_t073 = 0.008708118550994048 * s1_t0 - 0.017416237101988096 * s1_t1;
-        let s14_t074 = s1_t0
-            * (6.113574716228981e-9 * s14_t023 + 1.1860019808393272e-6 * s14_t024);
-        let s14_t075 = s1_t0 * s7_t06;
-        let s14_t076 = -0.0006252147823392865 * s14_t075;
-        let s14_t077 = dy1 * dx2;
-        let s14_t078 = 0.0006252147823392865 * s14_t075;
-        let s14_t079 = 0.063 * s14_t018;
-        let s14_t080 = dx1 * dy2;
-        let s14_t081 = s14_t001 * s14_t002;
-        let s14_t082 = s1_t1 * s14_t081;
-        let s14_t083 = -5.16780141620658e-9 * s14_t050;
-        let s14_t084 = s1_t0 * s14_t081;
-        let s14_t085 = s14_t002 * s14_t030;
-        let s14_t086 = s14_t085 * -1.7194428889394013e-9 * s7_t20;
-        let s14_t087 = 3.4388857778788026e-9 * s7_t20;
-        let s14_t088 = s14_t007 * s14_t081;
-        let s14_t089 = s7_t07 * s7_t20;
-        let s14_t090 = 2.58390070810329e-9 * s14_t089;
-        let s14_t091 = s14_t011 * s14_t081;
-        let s14_t092 = s14_t001 * s7_t06;
-        let s14_t093 = -1.5400915733363648e-7 * s14_t092;
-        let s14_t094 = -2.58390070810329e-9 * s14_t089;
-        let s14_t095 = s1_t0 * s14_t002;
-        let s14_t096 = s1_t0 * s8_t03;
-        let s14_t097 = -0.008708118550994048 * s14_t096;
-        let s14_t098 = 0.008708118550994048 * s14_t096;
-        let s14_t099 = -3.741481087472685e-6 * s14_t059;
-        let s14_t100 = s8_t04 * s8_t12;
-        let s14_t101 = 1.8707405437363424e-6 * s14_t100;
-        let s14_t102 = s14_t085 * -3.335630571110608e-7 * s8_t12;
-        let s14_t103 = 6.671261142221216e-7 * s8_t12;
-        let s14_t104 = s14_t001 * s8_t03;
-        let s14_t105 = -2.145070842666364e-6 * s14_t104;
-        let s14_t106 = -1.8707405437363424e-6 * s14_t100;
-        let s14_t107 = s1_t0
-            * (1.291950354051645e-9 * s14_t089 - 2.58390070810329e-9 * s14_t050
-                - 1.8707405437363424e-6 * s14_t059 + 9.353702718681712e-7 * s14_t100);
-        let s14_t108 = -1.375554311151521e-8 * s14_t018;
-        let s14_t109 = -2.6685044568884863e-6 * s14_t018;
-        let s14_t110 = s7_t05 * s7_t09 * (3.4388857778788026e-9 * s14_t042 + s14_t108)
-            + s8_t02 * s8_t06 * (6.671261142221216e-7 * s14_t042 + s14_t109);
-        let s14_t111 = s14_t087 + s14_t103;
-        let s14_t112 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
-            + ((s14_t001 * s14_t012 + s14_t001 * s14_t029) + s14_t001 * s14_t079);
-        let s14_t113 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
-            + (s14_t010 * s14_t031 + s0_t00 * s14_t079);
-        let s14_t114 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
-            + ((dx1 * s14_t013 + dx1 * s14_t032)
-                + (s14_t006 * s14_t033 + s14_t033 * s14_t034));
-        let s14_t115 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
-            + (s14_t009 * s14_t031 + s0_t01 * s14_t079);
-        let s14_t116 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
-            + ((dy1 * s14_t013 + s14_t033 * s14_t036)
-                + (dy1 * s14_t032 + s14_t008 * s14_t033));
-        let s14_t117 = 0.00591709623134524 * s1_t0;
-        let s14_t118 = s7_t07 * (s14_t117 - 0.01183419246269048 * s1_t1);
-        let s14_t119 = 0.022082903768654762 * s1_t0;
-        let s14_t120 = s8_t04 * (s14_t119 - 0.044165807537309525 * s1_t1);
-        let s14_t121 = 1.9738342047756906e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
-            - 7.895336819102762e-9 * s5_t04 * s5_t04
-            + 5.333299290795223e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
-            - 2.13331971631809e-5 * s6_t04 * s6_t04;
-        let s14_t122 = 1.3018385777878812e-7 * s7_t10 + 6.767056142221216e-6 * s8_t07;
-        let s14_t123 = s0_t03 * s0_t04 * s2_t01
-            * (6.509192888939406e-8 * s7_t10 + 3.383528071110608e-6 * s8_t07)
-            - s1_t0 * s1_t1 * s14_t122;
-        let s14_t124 = s14_t001 * s7_t07;
-        let s14_t125 = s14_t001 * s8_t04;
-        let s14_t126 = s1_t0 * (s14_t052 + s14_t061) - s1_t1 * s14_t070;
-        let s14_t127 = s1_t0
-            * (1.3651061734007387e-10 * s14_t053 + 3.688516375308083e-7 * s14_t062);
-        let s14_t128 = s14_t022
-            * (1.7194428889394013e-9 * s7_t20 + 3.335630571110608e-7 * s8_t12);
-        let s14_t129 = s14_t006 * s14_t128;
-        let s14_t130 = s14_t008 * s14_t128;
-        let s14_t131 = 5.460424693602955e-10 * s14_t053
-            - 2.1841698774411823e-9 * s7_t10 * s7_t10
-            - 5.901626200492934e-6 * s8_t07 * s8_t07 + 1.4754065501232333e-6 * s14_t062;
-        let s14_t132 = s1_t1
-            * (2.6036771555757624e-7 * s7_t10 + 1.3534112284442431e-5 * s8_t07)
-            - s1_t0 * s0_t04 * s14_t122;
-        let s14_t133 = s14_t006 * s14_t123 + dx1 * (s0_t01 * s14_t123 + s14_t132);
-        let s14_t134 = s14_t008 * s14_t123 + dy1 * (s0_t00 * s14_t123 + s14_t132);
-        let s14_t135 = s14_t112 + (s14_t117 * s14_t124 - 0.01183419246269048 * s14_t049);
-        let s14_t136 = s14_t077 * s14_t078 + s14_t135;
-        let s14_t137 = s14_t078 * s14_t080 + s14_t135;
-        let s14_t138 = s14_t112
-            + (s14_t119 * s14_t125 - 0.044165807537309525 * s14_t058);
-        let s14_t139 = s14_t077 * s14_t098 + s14_t138;
-        let s14_t140 = s14_t080 * s14_t098 + s14_t138;
-        let s14_t141 = s14_t065 + s14_t004 * s14_t076 + s14_t113 - s0_t01 * s14_t118;
-        let s14_t142 = s14_t114
-            - s7_t06
-                * (dx1 * dy1 * dy2 * s14_t072
-                    - dx2 * (s0_t01 * s14_t072 - 0.001250429564678573));
-        let s14_t143 = s14_t065 + s14_t003 * s14_t076 + s14_t115 - s0_t00 * s14_t118;
-        let s14_t144 = s14_t116
-            - s7_t06
-                * (dx1 * dy1 * dx2 * s14_t072
-                    - dy2 * (s0_t00 * s14_t072 - 0.001250429564678573));
-        let s14_t145 = s14_t066 + s14_t004 * s14_t097 + s14_t113 - s0_t01 * s14_t120;
-        let s14_t146 = s14_t114
-            - s8_t03
-                * (dx1 * dy1 * dy2 * s14_t073
-                    - dx2 * (s0_t01 * s14_t073 - 0.017416237101988096));
-        let s14_t147 = s14_t066 + s14_t003 * s14_t097 + s14_t115 - s0_t00 * s14_t120;
-        let s14_t148 = s14_t116
-            - s8_t03
-                * (dx1 * dy1 * dx2 * s14_t073
-                    - dy2 * (s0_t00 * s14_t073 - 0.017416237101988096));
-        let s14_t149 = s14_t083 + s14_t099;
-        let s14_t150 = (((s14_t087 * s14_t091 + s14_t082 * s14_t099)
-            + (s14_t087 * s14_t088 + s14_t082 * s14_t090))
-            + ((s14_t016 * s14_t102 + s14_t015 * s14_t102)
-                + (s14_t061 * s14_t084 + s14_t082 * s14_t101)))
-            + (((s14_t088 * s14_t103 + s14_t091 * s14_t103)
-                + (s7_t20 * s14_t081 * s14_t108
-                    - 1.291950354051645e-9 * s14_t084 * s14_t089))
-                + ((s8_t12 * s14_t081 * s14_t109
-                    - 9.353702718681712e-7 * s14_t084 * s14_t100)
-                    + ((s14_t082 * s14_t083 + s14_t052 * s14_t084)
-                        + (s14_t016 * s14_t086 + s14_t015 * s14_t086))));
-        let s14_t151 = s14_t107 - s1_t1 * (s14_t090 + s14_t101 + s14_t149);
-        let s14_t152 = s0_t03 * s2_t01 * s14_t111 + s14_t007 * s14_t111 - s14_t107
+        let s9_t000 = 0.0315 * s1_t0;
+        let s9_t001 = dx1 * dy1;
+        let s9_t002 = dx2 * dy2;
+        let s9_t003 = dx1 * dx2;
+        let s9_t004 = dy1 * dy2;
+        let s9_t005 = -0.0315 * s1_t0;
+        let s9_t006 = dx1 * dx1 * dx1;
+        let s9_t007 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s9_t008 = dy1 * dy1 * dy1;
+        let s9_t009 = dy1 * dy1 * dy1 * dy1;
+        let s9_t010 = dx1 * dx1 * dx1 * dx1;
+        let s9_t011 = s0_t03 * s2_t01;
+        let s9_t012 = -0.01575 * s9_t011;
+        let s9_t013 = -0.063 * s1_t1;
+        let s9_t014 = s1_t1 * s9_t001;
+        let s9_t015 = dy1 * s9_t006;
+        let s9_t016 = dx1 * s9_t008;
+        let s9_t017 = s0_t00 * s0_t01;
+        let s9_t018 = s0_t04 * s1_t1;
+        let s9_t019 = s6_t00 * s6_t01;
+        let s9_t020 = s4_t02 * s4_t02;
+        let s9_t021 = s5_t02 * s5_t02;
+        let s9_t022 = s0_t03 * s0_t03 * s0_t03;
+        let s9_t023 = s6_t05 * s6_t05 * s6_t05 * s6_t05;
+        let s9_t024 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
+        let s9_t025 = -3.1411086754464745e-5 * s4_t02 * s4_t03;
+        let s9_t026 = -0.006093588913245534 * s5_t02 * s5_t03;
+        let s9_t027 = -2.7920966003968674e-5 * s6_t20;
+        let s9_t028 = -0.005416523478440478 * s7_t12;
+        let s9_t029 = -0.01575 * s9_t007;
+        let s9_t030 = s2_t01 * s9_t022;
+        let s9_t031 = 0.007875 * s9_t030;
+        let s9_t032 = s0_t04 * s9_t000;
+        let s9_t033 = s0_t04 * s9_t012;
+        let s9_t034 = dx1 * s0_t01;
+        let s9_t035 = s9_t000 * s1_t1;
+        let s9_t036 = dy1 * s0_t00;
+        let s9_t037 = s9_t000 + s9_t017 * s9_t031;
+        let s9_t038 = -0.01575 * s0_t03;
+        let s9_t039 = -0.017416237101988096 * s7_t03;
+        let s9_t040 = -0.001250429564678573 * s6_t06;
+        let s9_t041 = 0.007875 * s9_t022;
+        let s9_t042 = s9_t007 + s9_t011;
+        let s9_t043 = 0.01575 * s0_t04 * s9_t011 + s1_t1 * s9_t005;
+        let s9_t044 = 0.005416523478440478 * s7_t12;
+        let s9_t045 = 2.7920966003968674e-5 * s6_t20;
+        let s9_t046 = 0.063 * s1_t1 + s0_t04 * s9_t005;
+        let s9_t047 = 2.2036970048440567e-11 * s9_t020 * s4_t05;
+        let s9_t048 = 8.293393302174516e-7 * s9_t021 * s5_t05;
+        let s9_t049 = s9_t014 * s6_t07;
+        let s9_t050 = s6_t06 * s6_t10;
+        let s9_t051 = 5.16780141620658e-9 * s9_t050;
+        let s9_t052 = 2.58390070810329e-9 * s9_t050;
+        let s9_t053 = s6_t09 * s6_t05 * s6_t05 * s6_t05;
+        let s9_t054 = 7.700457866681824e-8 * s6_t06;
+        let s9_t055 = s9_t016 * s9_t030;
+        let s9_t056 = s9_t015 * s9_t030;
+        let s9_t057 = 6.096318279091138e-12 * s6_t06 * s6_t12;
+        let s9_t058 = s9_t014 * s7_t04;
+        let s9_t059 = s7_t03 * s7_t07;
+        let s9_t060 = 3.741481087472685e-6 * s9_t059;
+        let s9_t061 = 1.8707405437363424e-6 * s9_t059;
+        let s9_t062 = s7_t06 * s7_t02 * s7_t02 * s7_t02;
+        let s9_t063 = 1.072535421333182e-6 * s7_t03;
+        let s9_t064 = 2.294288419533261e-7 * s7_t03 * s7_t09;
+        let s9_t065 = s6_t08 + s9_t037;
+        let s9_t066 = s7_t05 + s9_t037;
+        let s9_t067 = (4.419869722764113e-8 * s4_t02 * s4_t02 * s4_t02 * s4_t02
+            + 8.574319427772357e-6 * s5_t02 * s5_t02 * s5_t02 * s5_t02)
+            + (s9_t017 * s9_t047 + s9_t017 * s9_t048);
+        let s9_t068 = (1.2227149432457962e-8 * s9_t023 + 2.3720039616786544e-6 * s9_t024)
+            + (s9_t019 * s9_t057 + s9_t019 * s9_t064);
+        let s9_t069 = s9_t047 + s9_t048;
+        let s9_t070 = s9_t051 + s9_t060;
+        let s9_t071 = s9_t057 + s9_t064;
+        let s9_t072 = 0.0006252147823392865 * s1_t0 - 0.001250429564678573 * s1_t1;
+        let s9_t073 = 0.008708118550994048 * s1_t0 - 0.017416237101988096 * s1_t1;
+        let s9_t074 = s1_t0
+            * (6.113574716228981e-9 * s9_t023 + 1.1860019808393272e-6 * s9_t024);
+        let s9_t075 = s1_t0 * s6_t06;
+        let s9_t076 = -0.0006252147823392865 * s9_t075;
+        let s9_t077 = dy1 * dx2;
+        let s9_t078 = 0.0006252147823392865 * s9_t075;
+        let s9_t079 = 0.063 * s9_t018;
+        let s9_t080 = dx1 * dy2;
+        let s9_t081 = s9_t001 * s9_t002;
+        let s9_t082 = s1_t1 * s9_t081;
+        let s9_t083 = -5.16780141620658e-9 * s9_t050;
+        let s9_t084 = s1_t0 * s9_t081;
+        let s9_t085 = s9_t002 * s9_t030;
+        let s9_t086 = s9_t085 * -1.7194428889394013e-9 * s6_t20;
+        let s9_t087 = 3.4388857778788026e-9 * s6_t20;
+        let s9_t088 = s9_t007 * s9_t081;
+        let s9_t089 = s6_t07 * s6_t20;
+        let s9_t090 = 2.58390070810329e-9 * s9_t089;
+        let s9_t091 = s9_t011 * s9_t081;
+        let s9_t092 = s9_t001 * s6_t06;
+        let s9_t093 = -1.5400915733363648e-7 * s9_t092;
+        let s9_t094 = -2.58390070810329e-9 * s9_t089;
+        let s9_t095 = s1_t0 * s9_t002;
+        let s9_t096 = s1_t0 * s7_t03;
+        let s9_t097 = -0.008708118550994048 * s9_t096;
+        let s9_t098 = 0.008708118550994048 * s9_t096;
+        let s9_t099 = -3.741481087472685e-6 * s9_t059;
+        let s9_t100 = s7_t04 * s7_t12;
+        let s9_t101 = 1.8707405437363424e-6 * s9_t100;
+        let s9_t102 = s9_t085 * -3.335630571110608e-7 * s7_t12;
+        let s9_t103 = 6.671261142221216e-7 * s7_t12;
+        let s9_t104 = s9_t001 * s7_t03;
+        let s9_t105 = -2.145070842666364e-6 * s9_t104;
+        let s9_t106 = -1.8707405437363424e-6 * s9_t100;
+        let s9_t107 = s1_t0
+            * (1.291950354051645e-9 * s9_t089 - 2.58390070810329e-9 * s9_t050
+                - 1.8707405437363424e-6 * s9_t059 + 9.353702718681712e-7 * s9_t100);
+        let s9_t108 = -1.375554311151521e-8 * s9_t018;
+        let s9_t109 = -2.6685044568884863e-6 * s9_t018;
+        let s9_t110 = s6_t05 * s6_t09 * (3.4388857778788026e-9 * s9_t042 + s9_t108)
+            + s7_t02 * s7_t06 * (6.671261142221216e-7 * s9_t042 + s9_t109);
+        let s9_t111 = s9_t087 + s9_t103;
+        let s9_t112 = (s9_t015 * s9_t031 + s9_t016 * s9_t031)
+            + ((s9_t001 * s9_t012 + s9_t001 * s9_t029) + s9_t001 * s9_t079);
+        let s9_t113 = (s0_t00 * s9_t012 + s0_t00 * s9_t029)
+            + (s9_t010 * s9_t031 + s0_t00 * s9_t079);
+        let s9_t114 = (s9_t006 * s9_t035 + s9_t034 * s9_t035)
+            + ((dx1 * s9_t013 + dx1 * s9_t032)
+                + (s9_t006 * s9_t033 + s9_t033 * s9_t034));
+        let s9_t115 = (s0_t01 * s9_t012 + s0_t01 * s9_t029)
+            + (s9_t009 * s9_t031 + s0_t01 * s9_t079);
+        let s9_t116 = (s9_t035 * s9_t036 + s9_t008 * s9_t035)
+            + ((dy1 * s9_t013 + s9_t033 * s9_t036)
+                + (dy1 * s9_t032 + s9_t008 * s9_t033));
+        let s9_t117 = 0.00591709623134524 * s1_t0;
+        let s9_t118 = s6_t07 * (s9_t117 - 0.01183419246269048 * s1_t1);
+        let s9_t119 = 0.022082903768654762 * s1_t0;
+        let s9_t120 = s7_t04 * (s9_t119 - 0.044165807537309525 * s1_t1);
+        let s9_t121 = 1.9738342047756906e-9 * s4_t03 * s4_t02 * s4_t02 * s4_t02
+            - 7.895336819102762e-9 * s4_t04 * s4_t04
+            + 5.333299290795223e-6 * s5_t03 * s5_t02 * s5_t02 * s5_t02
+            - 2.13331971631809e-5 * s5_t04 * s5_t04;
+        let s9_t122 = 1.3018385777878812e-7 * s6_t10 + 6.767056142221216e-6 * s7_t07;
+        let s9_t123 = s0_t03 * s0_t04 * s2_t01
+            * (6.509192888939406e-8 * s6_t10 + 3.383528071110608e-6 * s7_t07)
+            - s1_t0 * s1_t1 * s9_t122;
+        let s9_t124 = s9_t001 * s6_t07;
+        let s9_t125 = s9_t001 * s7_t04;
+        let s9_t126 = s1_t0 * (s9_t052 + s9_t061) - s1_t1 * s9_t070;
+        let s9_t127 = s1_t0
+            * (1.3651061734007387e-10 * s9_t053 + 3.688516375308083e-7 * s9_t062);
+        let s9_t128 = s9_t022
+            * (1.7194428889394013e-9 * s6_t20 + 3.335630571110608e-7 * s7_t12);
+        let s9_t129 = s9_t006 * s9_t128;
+        let s9_t130 = s9_t008 * s9_t128;
+        let s9_t131 = 5.460424693602955e-10 * s9_t053
+            - 2.1841698774411823e-9 * s6_t10 * s6_t10
+            - 5.901626200492934e-6 * s7_t07 * s7_t07 + 1.4754065501232333e-6 * s9_t062;
+        let s9_t132 = s1_t1
+            * (2.6036771555757624e-7 * s6_t10 + 1.3534112284442431e-5 * s7_t07)
+            - s1_t0 * s0_t04 * s9_t122;
+        let s9_t133 = s9_t006 * s9_t123 + dx1 * (s0_t01 * s9_t123 + s9_t132);
+        let s9_t134 = s9_t008 * s9_t123 + dy1 * (s0_t00 * s9_t123 + s9_t132);
+        let s9_t135 = s9_t112 + (s9_t117 * s9_t124 - 0.01183419246269048 * s9_t049);
+        let s9_t136 = s9_t077 * s9_t078 + s9_t135;
+        let s9_t137 = s9_t078 * s9_t080 + s9_t135;
+        let s9_t138 = s9_t112 + (s9_t119 * s9_t125 - 0.044165807537309525 * s9_t058);
+        let s9_t139 = s9_t077 * s9_t098 + s9_t138;
+        let s9_t140 = s9_t080 * s9_t098 + s9_t138;
+        let s9_t141 = s9_t065 + s9_t004 * s9_t076 + s9_t113 - s0_t01 * s9_t118;
+        let s9_t142 = s9_t114
+            - s6_t06
+                * (dx1 * dy1 * dy2 * s9_t072
+                    - dx2 * (s0_t01 * s9_t072 - 0.001250429564678573));
+        let s9_t143 = s9_t065 + s9_t003 * s9_t076 + s9_t115 - s0_t00 * s9_t118;
+        let s9_t144 = s9_t116
+            - s6_t06
+                * (dx1 * dy1 * dx2 * s9_t072
+                    - dy2 * (s0_t00 * s9_t072 - 0.001250429564678573));
+        let s9_t145 = s9_t066 + s9_t004 * s9_t097 + s9_t113 - s0_t01 * s9_t120;
+        let s9_t146 = s9_t114
+            - s7_t03
+                * (dx1 * dy1 * dy2 * s9_t073
+                    - dx2 * (s0_t01 * s9_t073 - 0.017416237101988096));
+        let s9_t147 = s9_t066 + s9_t003 * s9_t097 + s9_t115 - s0_t00 * s9_t120;
+        let s9_t148 = s9_t116
+            - s7_t03
+                * (dx1 * dy1 * dx2 * s9_t073
+                    - dy2 * (s0_t00 * s9_t073 - 0.017416237101988096));
+        let s9_t149 = s9_t083 + s9_t099;
+        let s9_t150 = (((s9_t087 * s9_t091 + s9_t082 * s9_t099)
+            + (s9_t087 * s9_t088 + s9_t082 * s9_t090))
+            + ((s9_t016 * s9_t102 + s9_t015 * s9_t102)
+                + (s9_t061 * s9_t084 + s9_t082 * s9_t101)))
+            + (((s9_t088 * s9_t103 + s9_t091 * s9_t103)
+                + (s6_t20 * s9_t081 * s9_t108
+                    - 1.291950354051645e-9 * s9_t084 * s9_t089))
+                + ((s7_t12 * s9_t081 * s9_t109
+                    - 9.353702718681712e-7 * s9_t084 * s9_t100)
+                    + ((s9_t082 * s9_t083 + s9_t052 * s9_t084)
+                        + (s9_t016 * s9_t086 + s9_t015 * s9_t086))));
+        let s9_t151 = s9_t107 - s1_t1 * (s9_t090 + s9_t101 + s9_t149);
+        let s9_t152 = s0_t03 * s2_t01 * s9_t111 + s9_t007 * s9_t111 - s9_t107
             - s1_t1
-                * (s14_t070 + s14_t094 + s14_t106
+                * (s9_t070 + s9_t094 + s9_t106
                     + s0_t04
-                        * (1.375554311151521e-8 * s7_t20
-                            + 2.6685044568884863e-6 * s8_t12));
-        let s14_t153 = (((8.580283370665456e-6 * s14_t018 * s14_t104
-            + s14_t007 * s14_t105)
-            + (s14_t002 * s14_t094 - 6.877771555757605e-9 * s7_t20 * s14_t095))
-            + ((s14_t011 * s14_t105 + s14_t017 * s14_t102)
-                + (s14_t002 * s14_t106 - 1.3342522284442432e-6 * s8_t12 * s14_t095)))
-            + ((((s14_t002 * s14_t051 + s14_t054 * s14_t055)
-                + (s14_t054 * s14_t056 - 1.1571898469225607e-7 * s7_t06 * s14_t049))
-                + (5.7859492346128036e-8 * s14_t075 * s14_t124
-                    + 3.0075805076538734e-6 * s14_t096 * s14_t125))
-                + (((s14_t002 * s14_t060 - 6.015161015307747e-6 * s8_t03 * s14_t058)
-                    + (s14_t055 * s14_t063 + s14_t056 * s14_t063))
-                    + ((6.160366293345459e-7 * s14_t018 * s14_t092 + s14_t007 * s14_t093)
-                        + (s14_t011 * s14_t093 + s14_t017 * s14_t086))));
-        let s14_t154 = s14_t029 + s14_t079;
-        let s14_t155 = s0_t01 * bi_sec1_ny;
-        let s14_t156 = s1_t1 * bi_sec1_fz;
-        let s14_t157 = s0_t00 * bi_sec1_nx;
-        let s14_t158 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
-        let s14_t159 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t160 = bi_sec1_fy * s14_t041;
-        let s14_t161 = bi_sec1_fx * s14_t041;
-        let s14_t162 = (1.2831733142857142
-            - 0.030905444566227677 * s6_t04 * bi_base_m2_fbz)
-            - 0.0005945554337723238 * s5_t04 * bi_base_m1_fbz;
-        let s14_t163 = bi_sec1_m2_fby * s14_t044 + bi_sec1_m1_fby * s14_t045;
-        let s14_t164 = bi_sec1_m2_fbx * s14_t044 + bi_sec1_m1_fbx * s14_t045;
-        let s14_t165 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
-            + (0.027471506281091275 * s8_t07 * bi_sec1_m2_fbz - 0.3088634142857143);
-        let s14_t166 = -0.0014067332602633945 * s14_t020;
-        let s14_t167 = -0.019593266739736603 * s14_t021;
-        let s14_t168 = s14_t079 - 0.01575 * s14_t042;
-        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t038;
-        let d0_0 = s14_t067 + s14_t010 * s14_t069 - s0_t00 * s14_t121
+                        * (1.375554311151521e-8 * s6_t20
+                            + 2.6685044568884863e-6 * s7_t12));
+        let s9_t153 = (((8.580283370665456e-6 * s9_t018 * s9_t104 + s9_t007 * s9_t105)
+            + (s9_t002 * s9_t094 - 6.877771555757605e-9 * s6_t20 * s9_t095))
+            + ((s9_t011 * s9_t105 + s9_t017 * s9_t102)
+                + (s9_t002 * s9_t106 - 1.3342522284442432e-6 * s7_t12 * s9_t095)))
+            + ((((s9_t002 * s9_t051 + s9_t054 * s9_t055)
+                + (s9_t054 * s9_t056 - 1.1571898469225607e-7 * s6_t06 * s9_t049))
+                + (5.7859492346128036e-8 * s9_t075 * s9_t124
+                    + 3.0075805076538734e-6 * s9_t096 * s9_t125))
+                + (((s9_t002 * s9_t060 - 6.015161015307747e-6 * s7_t03 * s9_t058)
+                    + (s9_t055 * s9_t063 + s9_t056 * s9_t063))
+                    + ((6.160366293345459e-7 * s9_t018 * s9_t092 + s9_t007 * s9_t093)
+                        + (s9_t011 * s9_t093 + s9_t017 * s9_t086))));
+        let s9_t154 = s9_t029 + s9_t079;
+        let s9_t155 = s0_t01 * bi_sec1_ny;
+        let s9_t156 = s1_t1 * bi_sec1_fz;
+        let s9_t157 = s0_t00 * bi_sec1_nx;
+        let s9_t158 = bi_base_m2_fbx * s9_t026 + bi_base_m1_fbx * s9_t025;
+        let s9_t159 = bi_base_m2_fby * s9_t026 + bi_base_m1_fby * s9_t025;
+        let s9_t160 = bi_sec1_fy * s9_t041;
+        let s9_t161 = bi_sec1_fx * s9_t041;
+        let s9_t162 = (1.2831733142857142
+            - 0.030905444566227677 * s5_t04 * bi_base_m2_fbz)
+            - 0.0005945554337723238 * s4_t04 * bi_base_m1_fbz;
+        let s9_t163 = bi_sec1_m2_fby * s9_t044 + bi_sec1_m1_fby * s9_t045;
+        let s9_t164 = bi_sec1_m2_fbx * s9_t044 + bi_sec1_m1_fbx * s9_t045;
+        let s9_t165 = 0.0005284937189087325 * s6_t10 * bi_sec1_m1_fbz
+            + (0.027471506281091275 * s7_t07 * bi_sec1_m2_fbz - 0.3088634142857143);
+        let s9_t166 = -0.0014067332602633945 * s9_t020;
+        let s9_t167 = -0.019593266739736603 * s9_t021;
+        let s9_t168 = s9_t079 - 0.01575 * s9_t042;
+        let s9_t169 = s0_t04 * bi_sec1_fz * s9_t038;
+        let d0_0 = s9_t067 + s9_t010 * s9_t069 - s0_t00 * s9_t121
             + 0.007820000000000002
-                * (s14_t136 * s14_t136 + s14_t139 * s14_t139 + s14_t141 * s14_t141
-                    + s14_t142 * s14_t142 + s14_t145 * s14_t145 + s14_t146 * s14_t146);
-        let d0_1 = dy1 * s14_t006 * s14_t069
-            - dx1 * (dy1 * s14_t121 - s14_t008 * s14_t069)
+                * (s9_t136 * s9_t136 + s9_t139 * s9_t139 + s9_t141 * s9_t141
+                    + s9_t142 * s9_t142 + s9_t145 * s9_t145 + s9_t146 * s9_t146);
+        let d0_1 = dy1 * s9_t006 * s9_t069 - dx1 * (dy1 * s9_t121 - s9_t008 * s9_t069)
             + 0.007820000000000002
-                * (s14_t137 * s14_t141 + s14_t136 * s14_t143 + s14_t142 * s14_t144
-                    + s14_t140 * s14_t145 + s14_t139 * s14_t147 + s14_t146 * s14_t148);
-        let d0_2 = dx2 * s14_t133
-            - s7_t00 * (s0_t01 * s14_t126 + dy1 * dy2 * s14_t127 + s14_t149)
+                * (s9_t137 * s9_t141 + s9_t136 * s9_t143 + s9_t142 * s9_t144
+                    + s9_t140 * s9_t145 + s9_t139 * s9_t147 + s9_t146 * s9_t148);
+        let d0_2 = dx2 * s9_t133
+            - s6_t00 * (s0_t01 * s9_t126 + dy1 * dy2 * s9_t127 + s9_t149)
             + 0.007820000000000002
-                * ((s13_t0 + s7_t00 * s14_t027) * s14_t141
-                    + (s13_t1 + s7_t00 * s14_t028) * s14_t145) + s14_t150;
+                * ((s8_t0 + s6_t00 * s9_t027) * s9_t141
+                    + (s8_t1 + s6_t00 * s9_t028) * s9_t145) + s9_t150;
         let d0_3 = dy2
-            * (s14_t133
+            * (s9_t133
                 + dx2
-                    * (s0_t00 * s14_t110 - s2_t01 * s14_t010 * s14_t128
-                        + s0_t01 * s14_t151)) - dx1 * s2_t01 * s7_t01 * s14_t130
-            + dy1 * (dx2 * s14_t074 + s7_t01 * (dx1 * s14_t152 - s2_t01 * s14_t129))
-            + s14_t153;
-        let d1_1 = s14_t067 + s14_t009 * s14_t069 - s0_t01 * s14_t121
+                    * (s0_t00 * s9_t110 - s2_t01 * s9_t010 * s9_t128 + s0_t01 * s9_t151))
+            - dx1 * s2_t01 * s6_t01 * s9_t130
+            + dy1 * (dx2 * s9_t074 + s6_t01 * (dx1 * s9_t152 - s2_t01 * s9_t129))
+            + s9_t153;
+        let d1_1 = s9_t067 + s9_t009 * s9_t069 - s0_t01 * s9_t121
             + 0.007820000000000002
-                * (s14_t137 * s14_t137 + s14_t140 * s14_t140 + s14_t143 * s14_t143
-                    + s14_t144 * s14_t144 + s14_t147 * s14_t147 + s14_t148 * s14_t148);
-        let d1_2 = s14_t153 - dy1 * s2_t01 * s7_t00 * s14_t129
+                * (s9_t137 * s9_t137 + s9_t140 * s9_t140 + s9_t143 * s9_t143
+                    + s9_t144 * s9_t144 + s9_t147 * s9_t147 + s9_t148 * s9_t148);
+        let d1_2 = s9_t153 - dy1 * s2_t01 * s6_t00 * s9_t129
             + dx2
-                * (s14_t134
+                * (s9_t134
                     + dy2
-                        * (s0_t01 * s14_t110 - s2_t01 * s14_t009 * s14_t128
-                            + s0_t00 * s14_t151))
-            + dx1 * (dy2 * s14_t074 + s7_t00 * (dy1 * s14_t152 - s2_t01 * s14_t130));
-        let d1_3 = dy2 * s14_t134 + s14_t150
-            - s7_t01 * (s0_t00 * s14_t126 + dx1 * dx2 * s14_t127 + s14_t149)
+                        * (s0_t01 * s9_t110 - s2_t01 * s9_t009 * s9_t128
+                            + s0_t00 * s9_t151))
+            + dx1 * (dy2 * s9_t074 + s6_t00 * (dy1 * s9_t152 - s2_t01 * s9_t130));
+        let d1_3 = dy2 * s9_t134 + s9_t150
+            - s6_t01 * (s0_t00 * s9_t126 + dx1 * dx2 * s9_t127 + s9_t149)
             + 0.007820000000000002
-                * ((s13_t0 + s7_t01 * s14_t027) * s14_t143
-                    + (s13_t1 + s7_t01 * s14_t028) * s14_t147);
-        let d2_2 = s14_t068 + dx2 * dx2 * dx2 * dx2 * s14_t071 - s7_t00 * s14_t131;
-        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t071
-            - dx2 * (dy2 * s14_t131 - dy2 * dy2 * dy2 * s14_t071);
-        let d3_3 = s14_t068 + dy2 * dy2 * dy2 * dy2 * s14_t071 - s7_t01 * s14_t131;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t166
-            + bi_base_m2_fbx * s14_t167 - s1_t1 * s14_t155
+                * ((s8_t0 + s6_t01 * s9_t027) * s9_t143
+                    + (s8_t1 + s6_t01 * s9_t028) * s9_t147);
+        let d2_2 = s9_t068 + dx2 * dx2 * dx2 * dx2 * s9_t071 - s6_t00 * s9_t131;
+        let d2_3 = dy2 * dx2 * dx2 * dx2 * s9_t071
+            - dx2 * (dy2 * s9_t131 - dy2 * dy2 * dy2 * s9_t071);
+        let d3_3 = s9_t068 + dy2 * dy2 * dy2 * dy2 * s9_t071 - s6_t01 * s9_t131;
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s9_t166
+            + bi_base_m2_fbx * s9_t167 - s1_t1 * s9_t155
             - s1_t0
-                * (0.5 * (dy1 * bi_sec1_nz - s14_t155)
-                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t156))
-            - s2_t01 * (s14_t010 * s14_t161 + s14_t006 * (dy1 * s14_t160 + s14_t169))
+                * (0.5 * (dy1 * bi_sec1_nz - s9_t155)
+                    + 0.0315 * (bi_sec1_fx + s9_t006 * s9_t156))
+            - s2_t01 * (s9_t010 * s9_t161 + s9_t006 * (dy1 * s9_t160 + s9_t169))
             - dx1
-                * (s14_t162 + s14_t008 * bi_sec1_fy * s14_t031
-                    + dy1 * (s14_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
-                    - bi_sec1_fz * (s0_t01 * s14_t043 + s14_t046))
+                * (s9_t162 + s9_t008 * bi_sec1_fy * s9_t031
+                    + dy1 * (s9_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s9_t168)
+                    - bi_sec1_fz * (s0_t01 * s9_t043 + s9_t046))
             - s0_t00
-                * (s14_t158
-                    + bi_sec1_fx * (s2_t01 * (s14_t038 + s0_t01 * s14_t041) + s14_t154));
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t166
-            + bi_base_m2_fby * s14_t167 + s1_t1 * s14_t157
+                * (s9_t158
+                    + bi_sec1_fx * (s2_t01 * (s9_t038 + s0_t01 * s9_t041) + s9_t154));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s9_t166
+            + bi_base_m2_fby * s9_t167 + s1_t1 * s9_t157
             + s1_t0
-                * (0.5 * (dx1 * bi_sec1_nz - s14_t157)
-                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t156))
-            - s2_t01 * (s14_t009 * s14_t160 + s14_t008 * (dx1 * s14_t161 + s14_t169))
+                * (0.5 * (dx1 * bi_sec1_nz - s9_t157)
+                    - 0.0315 * (bi_sec1_fy + s9_t008 * s9_t156))
+            - s2_t01 * (s9_t009 * s9_t160 + s9_t008 * (dx1 * s9_t161 + s9_t169))
             - dy1
-                * (s14_t162 + s14_t006 * bi_sec1_fx * s14_t031
-                    + dx1 * (s14_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
-                    - bi_sec1_fz * (s0_t00 * s14_t043 + s14_t046))
+                * (s9_t162 + s9_t006 * bi_sec1_fx * s9_t031
+                    + dx1 * (s9_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s9_t168)
+                    - bi_sec1_fz * (s0_t00 * s9_t043 + s9_t046))
             - s0_t01
-                * (s14_t159
-                    + bi_sec1_fy * (s2_t01 * (s14_t038 + s0_t00 * s14_t041) + s14_t154));
-        let b2 = bi_sec1_m2_fbx * s14_t039 + bi_sec1_m1_fbx * s14_t040 + dx2_tau
-            - 0.001 * dx2_d + s7_t00 * s14_t164 + dx2 * (dy2 * s14_t163 + s14_t165);
-        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t040
-            + bi_sec1_m2_fby * s14_t039 + s7_t01 * s14_t163
-            + dy2 * (dx2 * s14_t164 + s14_t165);
+                * (s9_t159
+                    + bi_sec1_fy * (s2_t01 * (s9_t038 + s0_t00 * s9_t041) + s9_t154));
+        let b2 = bi_sec1_m2_fbx * s9_t039 + bi_sec1_m1_fbx * s9_t040 + dx2_tau
+            - 0.001 * dx2_d + s6_t00 * s9_t164 + dx2 * (dy2 * s9_t163 + s9_t165);
+        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s9_t040
+            + bi_sec1_m2_fby * s9_t039 + s6_t01 * s9_t163
+            + dy2 * (dx2 * s9_t164 + s9_t165);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -6122,72 +6116,72 @@ pub mod f64 {
             + p_sec1_r21 * p_sec1_uz;
         let p_sec1_az = p_sec1_r02 * p_sec1_ux + p_sec1_r12 * p_sec1_uy
             + p_sec1_r22 * p_sec1_uz;
-        let s4_t0 = 0.10566243270259357 * s0_t02;
+        let s3_t0 = 0.10566243270259357 * s0_t02;
+        let s3_t1 = sphj0(s3_t0);
+        let s3_t2 = sphj1(s3_t0);
+        let s3_t3 = 0.0014067332602633945 * s3_t1 * s3_t1;
+        let s3_t4 = sphj1(0.21132486540518713 * s0_t02);
+        let s3_t5 = -3.1411086754464745e-5 * s3_t1 * s3_t2;
+        let s3_t6 = dx1_d * s3_t5;
+        let s3_t7 = dy1_d * s3_t5;
+        let p_base_m1_ux = s3_t3 * dx1_d + s0_t00 * s3_t6 + s1_t2 * s3_t7;
+        let p_base_m1_uy = s1_t2 * s3_t6 + s3_t3 * dy1_d + s0_t01 * s3_t7;
+        let p_base_m1_uz = -0.0005945554337723238 * s3_t4 * (dy1 * dy1_d + dx1 * dx1_d);
+        let s4_t0 = 0.39433756729740643 * s0_t02;
         let s4_t1 = sphj0(s4_t0);
         let s4_t2 = sphj1(s4_t0);
-        let s4_t3 = 0.0014067332602633945 * s4_t1 * s4_t1;
-        let s4_t4 = sphj1(0.21132486540518713 * s0_t02);
-        let s4_t5 = -3.1411086754464745e-5 * s4_t1 * s4_t2;
+        let s4_t3 = 0.019593266739736603 * s4_t1 * s4_t1;
+        let s4_t4 = sphj1(0.7886751345948129 * s0_t02);
+        let s4_t5 = -0.006093588913245534 * s4_t1 * s4_t2;
         let s4_t6 = dx1_d * s4_t5;
         let s4_t7 = dy1_d * s4_t5;
-        let p_base_m1_ux = s4_t3 * dx1_d + s0_t00 * s4_t6 + s1_t2 * s4_t7;
-        let p_base_m1_uy = s1_t2 * s4_t6 + s4_t3 * dy1_d + s0_t01 * s4_t7;
-        let p_base_m1_uz = -0.0005945554337723238 * s4_t4 * (dy1 * dy1_d + dx1 * dx1_d);
-        let s5_t0 = 0.39433756729740643 * s0_t02;
-        let s5_t1 = sphj0(s5_t0);
-        let s5_t2 = sphj1(s5_t0);
-        let s5_t3 = 0.019593266739736603 * s5_t1 * s5_t1;
-        let s5_t4 = sphj1(0.7886751345948129 * s0_t02);
-        let s5_t5 = -0.006093588913245534 * s5_t1 * s5_t2;
-        let s5_t6 = dx1_d * s5_t5;
-        let s5_t7 = dy1_d * s5_t5;
-        let p_base_m2_ux = s5_t3 * dx1_d + s0_t00 * s5_t6 + s1_t2 * s5_t7;
-        let p_base_m2_uy = s1_t2 * s5_t6 + s5_t3 * dy1_d + s0_t01 * s5_t7;
-        let p_base_m2_uz = -0.030905444566227677 * s5_t4 * (dy1 * dy1_d + dx1 * dx1_d);
-        let s6_t00 = dx2 * dx2;
-        let s6_t01 = dy2 * dy2;
-        let s6_t02 = libm::sqrt(s6_t00 + s6_t01);
-        let s6_t03 = dx2 * dy2;
-        let s6_t04 = 0.21132486540518716 * s6_t02;
-        let s6_t05 = 0.10566243270259358 * s6_t02;
-        let s6_t06 = sphj0(s6_t05);
-        let s6_t07 = s6_t06 * s6_t06;
-        let s6_t08 = sphj0(s6_t04);
-        let s6_t09 = sphj1(s6_t05);
-        let s6_t10 = 0.001250429564678573 * s6_t07;
-        let s6_t11 = sphj1(s6_t04);
-        let s6_t12 = -0.0005284937189087325 * s6_t11;
-        let s6_t13 = -2.7920966003968674e-5 * s6_t06 * s6_t09;
-        let s6_t14 = -0.001250429564678573 * s6_t07;
-        let s6_t15 = dx2_d * s6_t13;
-        let s6_t16 = dy2_d * s6_t13;
-        let p_sec1_m1_ux = p_sec1_ax + 0.01183419246269048 * s6_t08 * p_sec1_dwy
-            + s6_t10 * dx2_d + s6_t00 * s6_t15 + s6_t03 * s6_t16
-            + dy2 * p_sec1_dwz * s6_t14;
-        let p_sec1_m1_uy = p_sec1_ay - 0.01183419246269048 * s6_t08 * p_sec1_dwx
-            + s6_t03 * s6_t15 + s6_t01 * s6_t16 + s6_t10 * (dy2_d + dx2 * p_sec1_dwz);
-        let p_sec1_m1_uz = p_sec1_az + dx2 * (dx2_d * s6_t12 + p_sec1_dwy * s6_t14)
-            + dy2 * (dy2_d * s6_t12 + s6_t10 * p_sec1_dwx);
-        let s7_t00 = 0.788675134594813 * s6_t02;
-        let s7_t01 = 0.3943375672974065 * s6_t02;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = 0.017416237101988096 * s7_t03;
-        let s7_t07 = sphj1(s7_t00);
-        let s7_t08 = -0.027471506281091275 * s7_t07;
-        let s7_t09 = -0.005416523478440478 * s7_t02 * s7_t05;
-        let s7_t10 = -0.017416237101988096 * s7_t03;
-        let s7_t11 = dx2_d * s7_t09;
-        let s7_t12 = dy2_d * s7_t09;
-        let p_sec1_m2_ux = p_sec1_ax + 0.044165807537309525 * s7_t04 * p_sec1_dwy
-            + s7_t06 * dx2_d + s6_t00 * s7_t11 + s6_t03 * s7_t12
-            + dy2 * p_sec1_dwz * s7_t10;
-        let p_sec1_m2_uy = p_sec1_ay - 0.044165807537309525 * s7_t04 * p_sec1_dwx
-            + s6_t03 * s7_t11 + s6_t01 * s7_t12 + s7_t06 * (dy2_d + dx2 * p_sec1_dwz);
-        let p_sec1_m2_uz = p_sec1_az + dx2 * (dx2_d * s7_t08 + p_sec1_dwy * s7_t10)
-            + dy2 * (dy2_d * s7_t08 + s7_t06 * p_sec1_dwx);
+        let p_base_m2_ux = s4_t3 * dx1_d + s0_t00 * s4_t6 + s1_t2 * s4_t7;
+        let p_base_m2_uy = s1_t2 * s4_t6 + s4_t3 * dy1_d + s0_t01 * s4_t7;
+        let p_base_m2_uz = -0.030905444566227677 * s4_t4 * (dy1 * dy1_d + dx1 * dx1_d);
+        let s5_t00 = dx2 * dx2;
+        let s5_t01 = dy2 * dy2;
+        let s5_t02 = libm::sqrt(s5_t00 + s5_t01);
+        let s5_t03 = dx2 * dy2;
+        let s5_t04 = 0.21132486540518716 * s5_t02;
+        let s5_t05 = 0.10566243270259358 * s5_t02;
+        let s5_t06 = sphj0(s5_t05);
+        let s5_t07 = s5_t06 * s5_t06;
+        let s5_t08 = sphj0(s5_t04);
+        let s5_t09 = sphj1(s5_t05);
+        let s5_t10 = 0.001250429564678573 * s5_t07;
+        let s5_t11 = sphj1(s5_t04);
+        let s5_t12 = -0.0005284937189087325 * s5_t11;
+        let s5_t13 = -2.7920966003968674e-5 * s5_t06 * s5_t09;
+        let s5_t14 = -0.001250429564678573 * s5_t07;
+        let s5_t15 = dx2_d * s5_t13;
+        let s5_t16 = dy2_d * s5_t13;
+        let p_sec1_m1_ux = p_sec1_ax + 0.01183419246269048 * s5_t08 * p_sec1_dwy
+            + s5_t10 * dx2_d + s5_t00 * s5_t15 + s5_t03 * s5_t16
+            + dy2 * p_sec1_dwz * s5_t14;
+        let p_sec1_m1_uy = p_sec1_ay - 0.01183419246269048 * s5_t08 * p_sec1_dwx
+            + s5_t03 * s5_t15 + s5_t01 * s5_t16 + s5_t10 * (dy2_d + dx2 * p_sec1_dwz);
+        let p_sec1_m1_uz = p_sec1_az + dx2 * (dx2_d * s5_t12 + p_sec1_dwy * s5_t14)
+            + dy2 * (dy2_d * s5_t12 + s5_t10 * p_sec1_dwx);
+        let s6_t00 = 0.788675134594813 * s5_t02;
+        let s6_t01 = 0.3943375672974065 * s5_t02;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = 0.017416237101988096 * s6_t03;
+        let s6_t07 = sphj1(s6_t00);
+        let s6_t08 = -0.027471506281091275 * s6_t07;
+        let s6_t09 = -0.005416523478440478 * s6_t02 * s6_t05;
+        let s6_t10 = -0.017416237101988096 * s6_t03;
+        let s6_t11 = dx2_d * s6_t09;
+        let s6_t12 = dy2_d * s6_t09;
+        let p_sec1_m2_ux = p_sec1_ax + 0.044165807537309525 * s6_t04 * p_sec1_dwy
+            + s6_t06 * dx2_d + s5_t00 * s6_t11 + s5_t03 * s6_t12
+            + dy2 * p_sec1_dwz * s6_t10;
+        let p_sec1_m2_uy = p_sec1_ay - 0.044165807537309525 * s6_t04 * p_sec1_dwx
+            + s5_t03 * s6_t11 + s5_t01 * s6_t12 + s6_t06 * (dy2_d + dx2 * p_sec1_dwz);
+        let p_sec1_m2_uz = p_sec1_az + dx2 * (dx2_d * s6_t08 + p_sec1_dwy * s6_t10)
+            + dy2 * (dy2_d * s6_t08 + s6_t06 * p_sec1_dwx);
         let p_sec1_m2_fbx = 0.007820000000000002 * p_sec1_m2_ux;
         let p_sec1_m2_fby = 0.007820000000000002 * p_sec1_m2_uy;
         let p_sec1_m2_fbz = 0.007820000000000002 * p_sec1_m2_uz;
@@ -6200,77 +6194,76 @@ pub mod f64 {
         let p_base_m1_fbx = 0.022335000000000004 * p_base_m1_ux;
         let p_base_m1_fby = 0.022335000000000004 * p_base_m1_uy;
         let p_base_m1_fbz = 0.022335000000000004 * p_base_m1_uz;
-        let s12_t0 = dx2 * s6_t07;
-        let s12_t1 = dy2 * s6_t07;
-        let s12_t2 = dx2 * s7_t03;
-        let s12_t3 = dy2 * s7_t03;
+        let s7_t0 = dx2 * s5_t07;
+        let s7_t1 = dy2 * s5_t07;
+        let s7_t2 = dx2 * s6_t03;
+        let s7_t3 = dy2 * s6_t03;
         let p_sec1_fx = p_sec1_m2_fbx + p_sec1_m1_fbx;
         let p_sec1_fy = p_sec1_m2_fby + p_sec1_m1_fby;
         let p_sec1_fz = p_sec1_m2_fbz + p_sec1_m1_fbz;
-        let p_sec1_nx = 0.017416237101988096 * s12_t3 * p_sec1_m2_fbz
-            - 0.044165807537309525 * s7_t04 * p_sec1_m2_fby
-            - 0.01183419246269048 * s6_t08 * p_sec1_m1_fby
-            + 0.001250429564678573 * s12_t1 * p_sec1_m1_fbz;
-        let p_sec1_ny = 0.044165807537309525 * s7_t04 * p_sec1_m2_fbx
-            + 0.01183419246269048 * s6_t08 * p_sec1_m1_fbx
-            - 0.017416237101988096 * s12_t2 * p_sec1_m2_fbz
-            - 0.001250429564678573 * s12_t0 * p_sec1_m1_fbz;
+        let p_sec1_nx = 0.017416237101988096 * s7_t3 * p_sec1_m2_fbz
+            - 0.044165807537309525 * s6_t04 * p_sec1_m2_fby
+            - 0.01183419246269048 * s5_t08 * p_sec1_m1_fby
+            + 0.001250429564678573 * s7_t1 * p_sec1_m1_fbz;
+        let p_sec1_ny = 0.044165807537309525 * s6_t04 * p_sec1_m2_fbx
+            + 0.01183419246269048 * s5_t08 * p_sec1_m1_fbx
+            - 0.017416237101988096 * s7_t2 * p_sec1_m2_fbz
+            - 0.001250429564678573 * s7_t0 * p_sec1_m1_fbz;
         let p_sec1_nz = 0.001250429564678573
-            * (s12_t0 * p_sec1_m1_fby - s12_t1 * p_sec1_m1_fbx)
-            + 0.017416237101988096 * (s12_t2 * p_sec1_m2_fby - s12_t3 * p_sec1_m2_fbx);
+            * (s7_t0 * p_sec1_m1_fby - s7_t1 * p_sec1_m1_fbx)
+            + 0.017416237101988096 * (s7_t2 * p_sec1_m2_fby - s7_t3 * p_sec1_m2_fbx);
         // outputs
-        let s13_t00 = 0.063 * s0_t04;
-        let s13_t01 = dx1 * dx1 * dx1;
-        let s13_t02 = dy1 * dy1 * dy1;
-        let s13_t03 = dy1 * s13_t01 + dx1 * s13_t02;
-        let s13_t04 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s13_t05 = 0.007875 * s2_t0 * s0_t03 * s0_t03 * s0_t03;
-        let s13_t06 = s13_t00 * s1_t3;
-        let s13_t07 = s13_t00 * s1_t1;
-        let s13_t08 = s2_t2 + s13_t04;
-        let s13_t09 = s1_t1 * p_sec1_fz;
-        let s13_t10 = p_sec1_m2_fby * s7_t09 + p_sec1_m1_fby * s6_t13;
-        let s13_t11 = p_base_m2_fbx * s5_t5;
-        let s13_t12 = p_base_m2_fby * s5_t5;
-        let s13_t13 = p_base_m1_fbx * s4_t5;
-        let s13_t14 = p_base_m1_fby * s4_t5;
-        let s13_t15 = p_sec1_fx * s13_t05;
-        let s13_t16 = p_sec1_fy * s13_t05;
-        let s13_t17 = s0_t04 * p_sec1_fz;
-        let s13_t18 = s7_t08 * p_sec1_m2_fbz + s6_t12 * p_sec1_m1_fbz;
-        let s13_t19 = p_sec1_m2_fbx * s7_t09 + p_sec1_m1_fbx * s6_t13;
-        let s13_t20 = -0.030905444566227677 * s5_t4 * p_base_m2_fbz
-            + -0.0005945554337723238 * s4_t4 * p_base_m1_fbz - 0.063 * s13_t09
-            + s2_t1 * s13_t17;
-        let s13_t21 = s2_t2 * s13_t17 + s2_t1 * s13_t09;
+        let s8_t00 = 0.063 * s0_t04;
+        let s8_t01 = dx1 * dx1 * dx1;
+        let s8_t02 = dy1 * dy1 * dy1;
+        let s8_t03 = dy1 * s8_t01 + dx1 * s8_t02;
+        let s8_t04 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t05 = 0.007875 * s2_t0 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t06 = s8_t00 * s1_t3;
+        let s8_t07 = s8_t00 * s1_t1;
+        let s8_t08 = s2_t2 + s8_t04;
+        let s8_t09 = s1_t1 * p_sec1_fz;
+        let s8_t10 = p_sec1_m2_fby * s6_t09 + p_sec1_m1_fby * s5_t13;
+        let s8_t11 = p_base_m2_fbx * s4_t5;
+        let s8_t12 = p_base_m2_fby * s4_t5;
+        let s8_t13 = p_base_m1_fbx * s3_t5;
+        let s8_t14 = p_base_m1_fby * s3_t5;
+        let s8_t15 = p_sec1_fx * s8_t05;
+        let s8_t16 = p_sec1_fy * s8_t05;
+        let s8_t17 = s0_t04 * p_sec1_fz;
+        let s8_t18 = s6_t08 * p_sec1_m2_fbz + s5_t12 * p_sec1_m1_fbz;
+        let s8_t19 = p_sec1_m2_fbx * s6_t09 + p_sec1_m1_fbx * s5_t13;
+        let s8_t20 = -0.030905444566227677 * s4_t4 * p_base_m2_fbz
+            + -0.0005945554337723238 * s3_t4 * p_base_m1_fbz - 0.063 * s8_t09
+            + s2_t1 * s8_t17;
+        let s8_t21 = s2_t2 * s8_t17 + s2_t1 * s8_t09;
         0.5
             * (dx1_d
-                * (p_sec1_ny + s5_t3 * p_base_m2_fbx + s4_t3 * p_base_m1_fbx
+                * (p_sec1_ny + s4_t3 * p_base_m2_fbx + s3_t3 * p_base_m1_fbx
                     + s1_t3 * p_sec1_nx + dy1 * s1_t0 * p_sec1_nz + s2_t1 * p_sec1_fx
-                    + dx1 * dx1 * dx1 * dx1 * s13_t15 + p_sec1_fy * s13_t06
-                    + dx1 * s13_t20
-                    + (s2_t2 + s13_t04 + s13_t07 + s0_t01 * s13_t05) * s0_t00 * p_sec1_fx
-                    + s1_t2 * (s13_t12 + s13_t14 + s0_t07 * p_sec1_nx)
-                    + s0_t00 * (s13_t11 + s13_t13) + s13_t01 * s13_t21
-                    + dx1 * s0_t01 * s13_t21 + (s1_t1 + s0_t07) * s0_t01 * p_sec1_ny
-                    + s13_t08 * s1_t2 * p_sec1_fy + s13_t03 * s13_t16)
+                    + dx1 * dx1 * dx1 * dx1 * s8_t15 + p_sec1_fy * s8_t06 + dx1 * s8_t20
+                    + (s2_t2 + s8_t04 + s8_t07 + s0_t01 * s8_t05) * s0_t00 * p_sec1_fx
+                    + s1_t2 * (s8_t12 + s8_t14 + s0_t07 * p_sec1_nx)
+                    + s0_t00 * (s8_t11 + s8_t13) + s8_t01 * s8_t21
+                    + dx1 * s0_t01 * s8_t21 + (s1_t1 + s0_t07) * s0_t01 * p_sec1_ny
+                    + s8_t08 * s1_t2 * p_sec1_fy + s8_t03 * s8_t16)
                 + dy1_d
-                    * (s5_t3 * p_base_m2_fby - p_sec1_nx + s4_t3 * p_base_m1_fby
+                    * (s4_t3 * p_base_m2_fby - p_sec1_nx + s3_t3 * p_base_m1_fby
                         - s1_t3 * p_sec1_ny + dx1 * s0_t07 * p_sec1_nz
-                        + p_sec1_fx * s13_t06 + s2_t1 * p_sec1_fy
-                        + dy1 * dy1 * dy1 * dy1 * s13_t16 + dy1 * s13_t20
-                        + (s2_t2 + s13_t04 + s13_t07 + s0_t00 * s13_t05) * s0_t01
-                            * p_sec1_fy + s1_t2 * (s13_t11 + s13_t13 + s1_t0 * p_sec1_ny)
-                        + s0_t01 * (s13_t12 + s13_t14) + s13_t02 * s13_t21
-                        + dy1 * s0_t00 * s13_t21 + s13_t03 * s13_t15
+                        + p_sec1_fx * s8_t06 + s2_t1 * p_sec1_fy
+                        + dy1 * dy1 * dy1 * dy1 * s8_t16 + dy1 * s8_t20
+                        + (s2_t2 + s8_t04 + s8_t07 + s0_t00 * s8_t05) * s0_t01
+                            * p_sec1_fy + s1_t2 * (s8_t11 + s8_t13 + s1_t0 * p_sec1_ny)
+                        + s0_t01 * (s8_t12 + s8_t14) + s8_t02 * s8_t21
+                        + dy1 * s0_t00 * s8_t21 + s8_t03 * s8_t15
                         + (s1_t0 - s1_t1) * s0_t00 * p_sec1_nx
-                        + s13_t08 * s1_t2 * p_sec1_fx)
+                        + s8_t08 * s1_t2 * p_sec1_fx)
                 + dx2_d
-                    * (s7_t06 * p_sec1_m2_fbx + s6_t10 * p_sec1_m1_fbx + dx2 * s13_t18
-                        + s6_t00 * s13_t19 + s6_t03 * s13_t10)
+                    * (s6_t06 * p_sec1_m2_fbx + s5_t10 * p_sec1_m1_fbx + dx2 * s8_t18
+                        + s5_t00 * s8_t19 + s5_t03 * s8_t10)
                 + dy2_d
-                    * (s7_t06 * p_sec1_m2_fby + s6_t10 * p_sec1_m1_fby + dy2 * s13_t18
-                        + s6_t01 * s13_t10 + s6_t03 * s13_t19))
+                    * (s6_t06 * p_sec1_m2_fby + s5_t10 * p_sec1_m1_fby + dy2 * s8_t18
+                        + s5_t01 * s8_t10 + s5_t03 * s8_t19))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -7256,8 +7249,33 @@ pub mod f32 {
             + cq_sec1_r21 * cq_sec1_uz;
         let cq_sec1_az = cq_sec1_r02 * cq_sec1_ux + cq_sec1_r12 * cq_sec1_uy
             + cq_sec1_r22 * cq_sec1_uz;
-        let s5_t00 = 0.21132487 * s0_t02;
-        let s5_t01 = 0.105662435 * s0_t02;
+        let s4_t00 = 0.21132487 * s0_t02;
+        let s4_t01 = 0.105662435 * s0_t02;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = sphj1(s4_t00);
+        let s4_t05 = s4_t03 * s4_t03;
+        let s4_t06 = sphj2(s4_t01);
+        let s4_t07 = sphj2(s4_t00);
+        let s4_t08 = s4_t02 * s4_t03;
+        let s4_t09 = s4_t02 * s4_t06;
+        let s4_t10 = dx1 * s4_t08;
+        let s4_t11 = dy1 * s4_t08;
+        let s4_t12 = -6.2822175e-5 * s2_t12;
+        let s4_t13 = 7.013813e-7 * s2_t12;
+        let s4_t14 = s4_t05 * s4_t13 + s4_t09 * s4_t13;
+        let s4_t15 = 3.5069064e-7 * s4_t05 + 3.5069064e-7 * s4_t09;
+        let cq_base_m1_ux = s4_t11 * s4_t12 + s2_t18 * s4_t14
+            + dx1 * dx1 * dx1 * s2_t10 * s4_t15 + s2_t11 * s2_t17 * s4_t15
+            - s4_t10 * (9.423326e-5 * s2_t10 + 3.1411088e-5 * s2_t11);
+        let cq_base_m1_uy = s4_t10 * s4_t12 + s2_t17 * s4_t14 + s2_t10 * s2_t18 * s4_t15
+            + dy1 * dy1 * dy1 * s2_t11 * s4_t15
+            - s4_t11 * (3.1411088e-5 * s2_t10 + 9.423326e-5 * s2_t11);
+        let cq_base_m1_uz = 5.310355e-5 * dx1 * dy1 * s4_t07 * s2_t12
+            + -0.00059455546 * s4_t04 * (s2_t10 + s2_t11)
+            + 2.6551776e-5 * s4_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s5_t00 = 0.7886751 * s0_t02;
+        let s5_t01 = 0.39433756 * s0_t02;
         let s5_t02 = sphj0(s5_t01);
         let s5_t03 = sphj1(s5_t01);
         let s5_t04 = sphj1(s5_t00);
@@ -7268,164 +7286,139 @@ pub mod f32 {
         let s5_t09 = s5_t02 * s5_t06;
         let s5_t10 = dx1 * s5_t08;
         let s5_t11 = dy1 * s5_t08;
-        let s5_t12 = -6.2822175e-5 * s2_t12;
-        let s5_t13 = 7.013813e-7 * s2_t12;
+        let s5_t12 = -0.012187178 * s2_t12;
+        let s5_t13 = 0.001895132 * s2_t12;
         let s5_t14 = s5_t05 * s5_t13 + s5_t09 * s5_t13;
-        let s5_t15 = 3.5069064e-7 * s5_t05 + 3.5069064e-7 * s5_t09;
-        let cq_base_m1_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
+        let s5_t15 = 0.000947566 * s5_t05 + 0.000947566 * s5_t09;
+        let cq_base_m2_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
             + dx1 * dx1 * dx1 * s2_t10 * s5_t15 + s2_t11 * s2_t17 * s5_t15
-            - s5_t10 * (9.423326e-5 * s2_t10 + 3.1411088e-5 * s2_t11);
-        let cq_base_m1_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
+            - s5_t10 * (0.018280767 * s2_t10 + 0.006093589 * s2_t11);
+        let cq_base_m2_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
             + dy1 * dy1 * dy1 * s2_t11 * s5_t15
-            - s5_t11 * (3.1411088e-5 * s2_t10 + 9.423326e-5 * s2_t11);
-        let cq_base_m1_uz = 5.310355e-5 * dx1 * dy1 * s5_t07 * s2_t12
-            + -0.00059455546 * s5_t04 * (s2_t10 + s2_t11)
-            + 2.6551776e-5 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
-        let s6_t00 = 0.7886751 * s0_t02;
-        let s6_t01 = 0.39433756 * s0_t02;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = sphj1(s6_t00);
-        let s6_t05 = s6_t03 * s6_t03;
-        let s6_t06 = sphj2(s6_t01);
-        let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = s6_t02 * s6_t03;
-        let s6_t09 = s6_t02 * s6_t06;
-        let s6_t10 = dx1 * s6_t08;
-        let s6_t11 = dy1 * s6_t08;
-        let s6_t12 = -0.012187178 * s2_t12;
-        let s6_t13 = 0.001895132 * s2_t12;
-        let s6_t14 = s6_t05 * s6_t13 + s6_t09 * s6_t13;
-        let s6_t15 = 0.000947566 * s6_t05 + 0.000947566 * s6_t09;
-        let cq_base_m2_ux = s6_t11 * s6_t12 + s2_t18 * s6_t14
-            + dx1 * dx1 * dx1 * s2_t10 * s6_t15 + s2_t11 * s2_t17 * s6_t15
-            - s6_t10 * (0.018280767 * s2_t10 + 0.006093589 * s2_t11);
-        let cq_base_m2_uy = s6_t10 * s6_t12 + s2_t17 * s6_t14 + s2_t10 * s2_t18 * s6_t15
-            + dy1 * dy1 * dy1 * s2_t11 * s6_t15
-            - s6_t11 * (0.006093589 * s2_t10 + 0.018280767 * s2_t11);
-        let cq_base_m2_uz = 0.038446896 * dx1 * dy1 * s6_t07 * s2_t12
-            + -0.030905444 * s6_t04 * (s2_t10 + s2_t11)
-            + 0.019223448 * s6_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
-        let s7_t00 = dx2 * dx2;
-        let s7_t01 = dy2 * dy2;
-        let s7_t02 = libm::sqrtf(s7_t00 + s7_t01);
-        let s7_t03 = 0.21132487 * s7_t02;
-        let s7_t04 = 0.105662435 * s7_t02;
-        let s7_t05 = sphj0(s7_t04);
-        let s7_t06 = s7_t05 * s7_t05;
-        let s7_t07 = sphj0(s7_t03);
-        let s7_t08 = 0.011834192 * s7_t07;
-        let s7_t09 = sphj1(s7_t04);
-        let s7_t10 = sphj1(s7_t03);
-        let s7_t11 = dx2 * s7_t06;
-        let s7_t12 = dy2 * s7_t06;
-        let s7_t13 = -0.011834192 * s7_t07;
-        let s7_t14 = s7_t09 * s7_t09;
-        let s7_t15 = sphj2(s7_t04);
-        let s7_t16 = sphj2(s7_t03);
-        let s7_t17 = s7_t06 * dx2_d;
-        let s7_t18 = dx2_d * dx2_d;
-        let s7_t19 = s7_t06 * dy2_d;
-        let s7_t20 = dy2_d * dy2_d;
-        let s7_t21 = cq_sec1_wy * cq_sec1_wy;
-        let s7_t22 = cq_sec1_wz * cq_sec1_wz;
-        let s7_t23 = cq_sec1_wx * cq_sec1_wx;
-        let s7_t24 = s7_t05 * s7_t09;
-        let s7_t25 = -2.7920965e-5 * s7_t24;
-        let s7_t26 = -0.0012504295 * s7_t11;
-        let s7_t27 = 3.1172502e-7 * s7_t14;
-        let s7_t28 = s7_t05 * s7_t15;
-        let s7_t29 = 3.1172502e-7 * s7_t28;
-        let s7_t30 = -8.37629e-5 * s7_t24;
-        let s7_t31 = dy2 * s7_t18;
-        let s7_t32 = dy2 * dy2_d;
-        let s7_t33 = -5.584193e-5 * s7_t24;
-        let s7_t34 = s7_t00 * dx2_d;
-        let s7_t35 = dx2 * dx2_d;
-        let s7_t36 = s7_t01 * dy2_d;
-        let s7_t37 = dx2 * s7_t20;
-        let s7_t38 = -0.0012504295 * s7_t12;
-        let s7_t39 = 0.0012504295 * cq_sec1_wx;
-        let s7_t40 = cq_sec1_wy * s7_t39;
-        let s7_t41 = cq_sec1_wy * cq_sec1_wz;
-        let s7_t42 = cq_sec1_wy * -0.0010569874 * s7_t10;
-        let s7_t43 = 5.584193e-5 * s7_t24;
-        let s7_t44 = cq_sec1_wx * 0.0010569874 * s7_t10;
-        let s7_t45 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t37;
-        let s7_t46 = 6.2345003e-7 * s7_t14 + 6.2345003e-7 * s7_t28;
-        let s7_t47 = s7_t36 + dy2 * s7_t35;
-        let s7_t48 = s7_t00 * s7_t31 + dy2 * dy2 * dy2 * s7_t20;
-        let s7_t49 = s7_t34 + dx2 * s7_t32;
-        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s7_t18 * s7_t30 + s7_t25 * s7_t37
-            + cq_sec1_dwz * s7_t38 + s7_t12 * s7_t40 + s7_t35 * s7_t42
-            - 0.002500859 * s7_t19 * cq_sec1_wz
-            + s7_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
-            + s7_t26 * (s7_t21 + s7_t22) + s7_t27 * s7_t45 + s7_t29 * s7_t45
-            + s7_t32 * (s7_t42 + dx2_d * s7_t33) + s7_t32 * s7_t34 * s7_t46
-            + cq_sec1_wz * s7_t43 * s7_t47;
-        let cq_sec1_m1_uy = cq_sec1_ay + s7_t25 * s7_t31 + dy2 * s7_t20 * s7_t30
-            + s7_t13 * cq_sec1_dwx + s7_t08 * s7_t41 + 0.002500859 * s7_t17 * cq_sec1_wz
-            + s7_t32 * s7_t44 + s7_t11 * (s7_t40 + 0.0012504295 * cq_sec1_dwz)
-            + s7_t27 * s7_t48 + s7_t29 * s7_t48 + s7_t35 * (s7_t44 + dy2_d * s7_t33)
-            + s7_t35 * s7_t36 * s7_t46 + s7_t38 * (s7_t22 + s7_t23)
-            + cq_sec1_wz * s7_t33 * s7_t49;
-        let cq_sec1_m1_uz = cq_sec1_az + 4.7203153e-5 * s7_t16 * s7_t32 * s7_t35
-            + cq_sec1_dwy * s7_t26 + s7_t11 * cq_sec1_wz * s7_t39
-            + s7_t13 * (s7_t21 + s7_t23) + -0.0005284937 * s7_t10 * (s7_t18 + s7_t20)
-            + 0.0012504295 * s7_t12 * (cq_sec1_dwx + s7_t41)
-            + 2.3601577e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + cq_sec1_wx * s7_t33 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
-            - 0.002500859 * (s7_t17 * cq_sec1_wy - s7_t19 * cq_sec1_wx);
-        let s8_t00 = 0.7886751 * s7_t02;
-        let s8_t01 = 0.39433756 * s7_t02;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = 0.04416581 * s8_t04;
-        let s8_t06 = sphj1(s8_t01);
-        let s8_t07 = sphj1(s8_t00);
-        let s8_t08 = dx2 * s8_t03;
-        let s8_t09 = dy2 * s8_t03;
-        let s8_t10 = -0.04416581 * s8_t04;
-        let s8_t11 = s8_t06 * s8_t06;
-        let s8_t12 = sphj2(s8_t01);
-        let s8_t13 = sphj2(s8_t00);
-        let s8_t14 = s8_t03 * dx2_d;
-        let s8_t15 = s8_t03 * dy2_d;
-        let s8_t16 = s8_t02 * s8_t06;
-        let s8_t17 = -0.0054165237 * s8_t16;
-        let s8_t18 = -0.017416237 * s8_t08;
-        let s8_t19 = s8_t02 * s8_t12;
-        let s8_t20 = -0.016249571 * s8_t16;
-        let s8_t21 = -0.010833047 * s8_t16;
-        let s8_t22 = -0.017416237 * s8_t09;
-        let s8_t23 = 0.017416237 * cq_sec1_wx;
-        let s8_t24 = cq_sec1_wy * s8_t23;
-        let s8_t25 = cq_sec1_wy * -0.054943014 * s8_t07;
-        let s8_t26 = 0.010833047 * s8_t16;
-        let s8_t27 = cq_sec1_wx * 0.054943014 * s8_t07;
-        let s8_t28 = 0.00084228086 * s8_t11 + 0.00084228086 * s8_t19;
-        let s8_t29 = 0.0016845617 * s8_t11 + 0.0016845617 * s8_t19;
-        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s7_t18 * s8_t20 + s8_t17 * s7_t37
-            + cq_sec1_dwz * s8_t22 + s8_t09 * s8_t24 + s7_t35 * s8_t25
-            - 0.034832474 * s8_t15 * cq_sec1_wz
-            + s8_t05 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
-            + s8_t18 * (s7_t21 + s7_t22) + dx2 * dx2 * dx2 * s7_t18 * s8_t28
-            + s7_t32 * (s8_t25 + dx2_d * s8_t21) + s7_t32 * s7_t34 * s8_t29
-            + s7_t01 * s7_t37 * s8_t28 + cq_sec1_wz * s8_t26 * s7_t47;
-        let cq_sec1_m2_uy = cq_sec1_ay + s8_t17 * s7_t31 + dy2 * s7_t20 * s8_t20
-            + s8_t10 * cq_sec1_dwx + s8_t05 * s7_t41 + 0.034832474 * s8_t14 * cq_sec1_wz
-            + s7_t32 * s8_t27 + s8_t08 * (s8_t24 + 0.017416237 * cq_sec1_dwz)
-            + s7_t00 * s7_t31 * s8_t28 + s7_t35 * (s8_t27 + dy2_d * s8_t21)
-            + s7_t35 * s7_t36 * s8_t29 + dy2 * dy2 * dy2 * s7_t20 * s8_t28
-            + s8_t22 * (s7_t22 + s7_t23) + cq_sec1_wz * s8_t21 * s7_t49;
-        let cq_sec1_m2_uz = cq_sec1_az + 0.03417502 * s8_t13 * s7_t32 * s7_t35
-            + cq_sec1_dwy * s8_t18 + s8_t08 * cq_sec1_wz * s8_t23
-            + s8_t10 * (s7_t21 + s7_t23) + -0.027471507 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.017416237 * s8_t09 * (cq_sec1_dwx + s7_t41)
-            + 0.01708751 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + cq_sec1_wx * s8_t21 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
-            - 0.034832474 * (s8_t14 * cq_sec1_wy - s8_t15 * cq_sec1_wx);
+            - s5_t11 * (0.006093589 * s2_t10 + 0.018280767 * s2_t11);
+        let cq_base_m2_uz = 0.038446896 * dx1 * dy1 * s5_t07 * s2_t12
+            + -0.030905444 * s5_t04 * (s2_t10 + s2_t11)
+            + 0.019223448 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrtf(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132487 * s6_t02;
+        let s6_t04 = 0.105662435 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = 0.011834192 * s6_t07;
+        let s6_t09 = sphj1(s6_t04);
+        let s6_t10 = sphj1(s6_t03);
+        let s6_t11 = dx2 * s6_t06;
+        let s6_t12 = dy2 * s6_t06;
+        let s6_t13 = -0.011834192 * s6_t07;
+        let s6_t14 = s6_t09 * s6_t09;
+        let s6_t15 = sphj2(s6_t04);
+        let s6_t16 = sphj2(s6_t03);
+        let s6_t17 = s6_t06 * dx2_d;
+        let s6_t18 = dx2_d * dx2_d;
+        let s6_t19 = s6_t06 * dy2_d;
+        let s6_t20 = dy2_d * dy2_d;
+        let s6_t21 = cq_sec1_wy * cq_sec1_wy;
+        let s6_t22 = cq_sec1_wz * cq_sec1_wz;
+        let s6_t23 = cq_sec1_wx * cq_sec1_wx;
+        let s6_t24 = s6_t05 * s6_t09;
+        let s6_t25 = -2.7920965e-5 * s6_t24;
+        let s6_t26 = -0.0012504295 * s6_t11;
+        let s6_t27 = 3.1172502e-7 * s6_t14;
+        let s6_t28 = s6_t05 * s6_t15;
+        let s6_t29 = 3.1172502e-7 * s6_t28;
+        let s6_t30 = -8.37629e-5 * s6_t24;
+        let s6_t31 = dy2 * s6_t18;
+        let s6_t32 = dy2 * dy2_d;
+        let s6_t33 = -5.584193e-5 * s6_t24;
+        let s6_t34 = s6_t00 * dx2_d;
+        let s6_t35 = dx2 * dx2_d;
+        let s6_t36 = s6_t01 * dy2_d;
+        let s6_t37 = dx2 * s6_t20;
+        let s6_t38 = -0.0012504295 * s6_t12;
+        let s6_t39 = 0.0012504295 * cq_sec1_wx;
+        let s6_t40 = cq_sec1_wy * s6_t39;
+        let s6_t41 = cq_sec1_wy * cq_sec1_wz;
+        let s6_t42 = cq_sec1_wy * -0.0010569874 * s6_t10;
+        let s6_t43 = 5.584193e-5 * s6_t24;
+        let s6_t44 = cq_sec1_wx * 0.0010569874 * s6_t10;
+        let s6_t45 = dx2 * dx2 * dx2 * s6_t18 + s6_t01 * s6_t37;
+        let s6_t46 = 6.2345003e-7 * s6_t14 + 6.2345003e-7 * s6_t28;
+        let s6_t47 = s6_t36 + dy2 * s6_t35;
+        let s6_t48 = s6_t00 * s6_t31 + dy2 * dy2 * dy2 * s6_t20;
+        let s6_t49 = s6_t34 + dx2 * s6_t32;
+        let cq_sec1_m1_ux = cq_sec1_ax + dx2 * s6_t18 * s6_t30 + s6_t25 * s6_t37
+            + cq_sec1_dwz * s6_t38 + s6_t12 * s6_t40 + s6_t35 * s6_t42
+            - 0.002500859 * s6_t19 * cq_sec1_wz
+            + s6_t08 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
+            + s6_t26 * (s6_t21 + s6_t22) + s6_t27 * s6_t45 + s6_t29 * s6_t45
+            + s6_t32 * (s6_t42 + dx2_d * s6_t33) + s6_t32 * s6_t34 * s6_t46
+            + cq_sec1_wz * s6_t43 * s6_t47;
+        let cq_sec1_m1_uy = cq_sec1_ay + s6_t25 * s6_t31 + dy2 * s6_t20 * s6_t30
+            + s6_t13 * cq_sec1_dwx + s6_t08 * s6_t41 + 0.002500859 * s6_t17 * cq_sec1_wz
+            + s6_t32 * s6_t44 + s6_t11 * (s6_t40 + 0.0012504295 * cq_sec1_dwz)
+            + s6_t27 * s6_t48 + s6_t29 * s6_t48 + s6_t35 * (s6_t44 + dy2_d * s6_t33)
+            + s6_t35 * s6_t36 * s6_t46 + s6_t38 * (s6_t22 + s6_t23)
+            + cq_sec1_wz * s6_t33 * s6_t49;
+        let cq_sec1_m1_uz = cq_sec1_az + 4.7203153e-5 * s6_t16 * s6_t32 * s6_t35
+            + cq_sec1_dwy * s6_t26 + s6_t11 * cq_sec1_wz * s6_t39
+            + s6_t13 * (s6_t21 + s6_t23) + -0.0005284937 * s6_t10 * (s6_t18 + s6_t20)
+            + 0.0012504295 * s6_t12 * (cq_sec1_dwx + s6_t41)
+            + 2.3601577e-5 * s6_t16 * (s6_t00 * s6_t18 + s6_t01 * s6_t20)
+            + cq_sec1_wx * s6_t33 * s6_t47 + cq_sec1_wy * s6_t43 * s6_t49
+            - 0.002500859 * (s6_t17 * cq_sec1_wy - s6_t19 * cq_sec1_wx);
+        let s7_t00 = 0.7886751 * s6_t02;
+        let s7_t01 = 0.39433756 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = 0.04416581 * s7_t04;
+        let s7_t06 = sphj1(s7_t01);
+        let s7_t07 = sphj1(s7_t00);
+        let s7_t08 = dx2 * s7_t03;
+        let s7_t09 = dy2 * s7_t03;
+        let s7_t10 = -0.04416581 * s7_t04;
+        let s7_t11 = s7_t06 * s7_t06;
+        let s7_t12 = sphj2(s7_t01);
+        let s7_t13 = sphj2(s7_t00);
+        let s7_t14 = s7_t03 * dx2_d;
+        let s7_t15 = s7_t03 * dy2_d;
+        let s7_t16 = s7_t02 * s7_t06;
+        let s7_t17 = -0.0054165237 * s7_t16;
+        let s7_t18 = -0.017416237 * s7_t08;
+        let s7_t19 = s7_t02 * s7_t12;
+        let s7_t20 = -0.016249571 * s7_t16;
+        let s7_t21 = -0.010833047 * s7_t16;
+        let s7_t22 = -0.017416237 * s7_t09;
+        let s7_t23 = 0.017416237 * cq_sec1_wx;
+        let s7_t24 = cq_sec1_wy * s7_t23;
+        let s7_t25 = cq_sec1_wy * -0.054943014 * s7_t07;
+        let s7_t26 = 0.010833047 * s7_t16;
+        let s7_t27 = cq_sec1_wx * 0.054943014 * s7_t07;
+        let s7_t28 = 0.00084228086 * s7_t11 + 0.00084228086 * s7_t19;
+        let s7_t29 = 0.0016845617 * s7_t11 + 0.0016845617 * s7_t19;
+        let cq_sec1_m2_ux = cq_sec1_ax + dx2 * s6_t18 * s7_t20 + s7_t17 * s6_t37
+            + cq_sec1_dwz * s7_t22 + s7_t09 * s7_t24 + s6_t35 * s7_t25
+            - 0.034832474 * s7_t15 * cq_sec1_wz
+            + s7_t05 * (cq_sec1_dwy + cq_sec1_wx * cq_sec1_wz)
+            + s7_t18 * (s6_t21 + s6_t22) + dx2 * dx2 * dx2 * s6_t18 * s7_t28
+            + s6_t32 * (s7_t25 + dx2_d * s7_t21) + s6_t32 * s6_t34 * s7_t29
+            + s6_t01 * s6_t37 * s7_t28 + cq_sec1_wz * s7_t26 * s6_t47;
+        let cq_sec1_m2_uy = cq_sec1_ay + s7_t17 * s6_t31 + dy2 * s6_t20 * s7_t20
+            + s7_t10 * cq_sec1_dwx + s7_t05 * s6_t41 + 0.034832474 * s7_t14 * cq_sec1_wz
+            + s6_t32 * s7_t27 + s7_t08 * (s7_t24 + 0.017416237 * cq_sec1_dwz)
+            + s6_t00 * s6_t31 * s7_t28 + s6_t35 * (s7_t27 + dy2_d * s7_t21)
+            + s6_t35 * s6_t36 * s7_t29 + dy2 * dy2 * dy2 * s6_t20 * s7_t28
+            + s7_t22 * (s6_t22 + s6_t23) + cq_sec1_wz * s7_t21 * s6_t49;
+        let cq_sec1_m2_uz = cq_sec1_az + 0.03417502 * s7_t13 * s6_t32 * s6_t35
+            + cq_sec1_dwy * s7_t18 + s7_t08 * cq_sec1_wz * s7_t23
+            + s7_t10 * (s6_t21 + s6_t23) + -0.027471507 * s7_t07 * (s6_t18 + s6_t20)
+            + 0.017416237 * s7_t09 * (cq_sec1_dwx + s6_t41)
+            + 0.01708751 * s7_t13 * (s6_t00 * s6_t18 + s6_t01 * s6_t20)
+            + cq_sec1_wx * s7_t21 * s6_t47 + cq_sec1_wy * s7_t26 * s6_t49
+            - 0.034832474 * (s7_t14 * cq_sec1_wy - s7_t15 * cq_sec1_wx);
         let cq_sec1_m2_fbx = 0.00782 * cq_sec1_m2_ux;
         let cq_sec1_m2_fby = 0.00782 * cq_sec1_m2_uy;
         let cq_sec1_m2_fbz = 0.00782 * cq_sec1_m2_uz;
@@ -7441,73 +7434,73 @@ pub mod f32 {
         let cq_sec1_fx = cq_sec1_m2_fbx + cq_sec1_m1_fbx;
         let cq_sec1_fy = cq_sec1_m2_fby + cq_sec1_m1_fby;
         let cq_sec1_fz = cq_sec1_m2_fbz + cq_sec1_m1_fbz;
-        let cq_sec1_nx = 0.017416237 * s8_t09 * cq_sec1_m2_fbz
-            - 0.04416581 * s8_t04 * cq_sec1_m2_fby
-            - 0.011834192 * s7_t07 * cq_sec1_m1_fby
-            + 0.0012504295 * s7_t12 * cq_sec1_m1_fbz;
-        let cq_sec1_ny = 0.04416581 * s8_t04 * cq_sec1_m2_fbx
-            + 0.011834192 * s7_t07 * cq_sec1_m1_fbx
-            - 0.017416237 * s8_t08 * cq_sec1_m2_fbz
-            - 0.0012504295 * s7_t11 * cq_sec1_m1_fbz;
+        let cq_sec1_nx = 0.017416237 * s7_t09 * cq_sec1_m2_fbz
+            - 0.04416581 * s7_t04 * cq_sec1_m2_fby
+            - 0.011834192 * s6_t07 * cq_sec1_m1_fby
+            + 0.0012504295 * s6_t12 * cq_sec1_m1_fbz;
+        let cq_sec1_ny = 0.04416581 * s7_t04 * cq_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * cq_sec1_m1_fbx
+            - 0.017416237 * s7_t08 * cq_sec1_m2_fbz
+            - 0.0012504295 * s6_t11 * cq_sec1_m1_fbz;
         let cq_sec1_nz = 0.0012504295
-            * (s7_t11 * cq_sec1_m1_fby - s7_t12 * cq_sec1_m1_fbx)
-            + 0.017416237 * (s8_t08 * cq_sec1_m2_fby - s8_t09 * cq_sec1_m2_fbx);
+            * (s6_t11 * cq_sec1_m1_fby - s6_t12 * cq_sec1_m1_fbx)
+            + 0.017416237 * (s7_t08 * cq_sec1_m2_fby - s7_t09 * cq_sec1_m2_fbx);
         // outputs
-        let s14_t00 = 0.063 * s0_t04;
-        let s14_t01 = 0.0315 * s0_t03 * s0_t03;
-        let s14_t02 = dx2 * dy2;
-        let s14_t03 = dx1 * dx1 * dx1;
-        let s14_t04 = dy1 * dy1 * dy1;
-        let s14_t05 = -0.01575 * s2_t05;
-        let s14_t06 = dy1 * s14_t03 + dx1 * s14_t04;
-        let s14_t07 = 0.0014067333 * s5_t02 * s5_t02;
-        let s14_t08 = 0.019593267 * s6_t02 * s6_t02;
-        let s14_t09 = 0.0012504295 * s7_t06;
-        let s14_t10 = 0.017416237 * s8_t03;
-        let s14_t11 = -3.1411088e-5 * s5_t08;
-        let s14_t12 = -0.006093589 * s6_t08;
-        let s14_t13 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t14 = 0.007875 * s2_t00 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t15 = s14_t00 * s1_t3;
-        let s14_t16 = s14_t00 * s1_t1;
-        let s14_t17 = s14_t05 + s14_t13;
-        let s14_t18 = cq_base_m2_fbx * s14_t12;
-        let s14_t19 = cq_base_m2_fby * s14_t12;
-        let s14_t20 = cq_base_m1_fbx * s14_t11;
-        let s14_t21 = cq_base_m1_fby * s14_t11;
-        let s14_t22 = cq_sec1_fx * s14_t14;
-        let s14_t23 = cq_sec1_fy * s14_t14;
-        let s14_t24 = s1_t1 * cq_sec1_fz;
-        let s14_t25 = s0_t04 * cq_sec1_fz;
-        let s14_t26 = -0.027471507 * s8_t07 * cq_sec1_m2_fbz
-            + -0.0005284937 * s7_t10 * cq_sec1_m1_fbz;
-        let s14_t27 = cq_sec1_m2_fbx * s8_t17 + cq_sec1_m1_fbx * s7_t25;
-        let s14_t28 = cq_sec1_m2_fby * s8_t17 + cq_sec1_m1_fby * s7_t25;
-        let s14_t29 = -0.030905444 * s6_t04 * cq_base_m2_fbz
-            + -0.00059455546 * s5_t04 * cq_base_m1_fbz - 0.063 * s14_t24
-            + s14_t01 * s14_t25;
-        let s14_t30 = s14_t05 * s14_t25 + s14_t01 * s14_t24;
+        let s8_t00 = 0.063 * s0_t04;
+        let s8_t01 = 0.0315 * s0_t03 * s0_t03;
+        let s8_t02 = dx2 * dy2;
+        let s8_t03 = dx1 * dx1 * dx1;
+        let s8_t04 = dy1 * dy1 * dy1;
+        let s8_t05 = -0.01575 * s2_t05;
+        let s8_t06 = dy1 * s8_t03 + dx1 * s8_t04;
+        let s8_t07 = 0.0014067333 * s4_t02 * s4_t02;
+        let s8_t08 = 0.019593267 * s5_t02 * s5_t02;
+        let s8_t09 = 0.0012504295 * s6_t06;
+        let s8_t10 = 0.017416237 * s7_t03;
+        let s8_t11 = -3.1411088e-5 * s4_t08;
+        let s8_t12 = -0.006093589 * s5_t08;
+        let s8_t13 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t14 = 0.007875 * s2_t00 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t15 = s8_t00 * s1_t3;
+        let s8_t16 = s8_t00 * s1_t1;
+        let s8_t17 = s8_t05 + s8_t13;
+        let s8_t18 = cq_base_m2_fbx * s8_t12;
+        let s8_t19 = cq_base_m2_fby * s8_t12;
+        let s8_t20 = cq_base_m1_fbx * s8_t11;
+        let s8_t21 = cq_base_m1_fby * s8_t11;
+        let s8_t22 = cq_sec1_fx * s8_t14;
+        let s8_t23 = cq_sec1_fy * s8_t14;
+        let s8_t24 = s1_t1 * cq_sec1_fz;
+        let s8_t25 = s0_t04 * cq_sec1_fz;
+        let s8_t26 = -0.027471507 * s7_t07 * cq_sec1_m2_fbz
+            + -0.0005284937 * s6_t10 * cq_sec1_m1_fbz;
+        let s8_t27 = cq_sec1_m2_fbx * s7_t17 + cq_sec1_m1_fbx * s6_t25;
+        let s8_t28 = cq_sec1_m2_fby * s7_t17 + cq_sec1_m1_fby * s6_t25;
+        let s8_t29 = -0.030905444 * s5_t04 * cq_base_m2_fbz
+            + -0.00059455546 * s4_t04 * cq_base_m1_fbz - 0.063 * s8_t24
+            + s8_t01 * s8_t25;
+        let s8_t30 = s8_t05 * s8_t25 + s8_t01 * s8_t24;
         [
-            cq_sec1_ny + s14_t08 * cq_base_m2_fbx + s14_t07 * cq_base_m1_fbx
-                + s1_t3 * cq_sec1_nx + dy1 * s1_t0 * cq_sec1_nz + s14_t01 * cq_sec1_fx
-                + dx1 * dx1 * dx1 * dx1 * s14_t22 + cq_sec1_fy * s14_t15 + dx1 * s14_t29
-                + (s14_t05 + s14_t13 + s14_t16 + s0_t01 * s14_t14) * s0_t00 * cq_sec1_fx
-                + s1_t2 * (s14_t19 + s14_t21 + s0_t07 * cq_sec1_nx)
-                + s0_t00 * (s14_t18 + s14_t20) + s14_t03 * s14_t30 + s2_t17 * s14_t30
-                + (s1_t1 + s0_t07) * s0_t01 * cq_sec1_ny + s14_t17 * s1_t2 * cq_sec1_fy
-                + s14_t06 * s14_t23,
-            s14_t08 * cq_base_m2_fby - cq_sec1_nx + s14_t07 * cq_base_m1_fby
-                - s1_t3 * cq_sec1_ny + dx1 * s0_t07 * cq_sec1_nz + cq_sec1_fx * s14_t15
-                + s14_t01 * cq_sec1_fy + dy1 * dy1 * dy1 * dy1 * s14_t23 + dy1 * s14_t29
-                + (s14_t05 + s14_t13 + s14_t16 + s0_t00 * s14_t14) * s0_t01 * cq_sec1_fy
-                + s1_t2 * (s14_t18 + s14_t20 + s1_t0 * cq_sec1_ny)
-                + s0_t01 * (s14_t19 + s14_t21) + s14_t04 * s14_t30 + s2_t18 * s14_t30
-                + s14_t06 * s14_t22 + (s1_t0 - s1_t1) * s0_t00 * cq_sec1_nx
-                + s14_t17 * s1_t2 * cq_sec1_fx,
-            s14_t10 * cq_sec1_m2_fbx + s14_t09 * cq_sec1_m1_fbx + dx2 * s14_t26
-                + s7_t00 * s14_t27 + s14_t02 * s14_t28,
-            s14_t10 * cq_sec1_m2_fby + s14_t09 * cq_sec1_m1_fby + dy2 * s14_t26
-                + s7_t01 * s14_t28 + s14_t02 * s14_t27,
+            cq_sec1_ny + s8_t08 * cq_base_m2_fbx + s8_t07 * cq_base_m1_fbx
+                + s1_t3 * cq_sec1_nx + dy1 * s1_t0 * cq_sec1_nz + s8_t01 * cq_sec1_fx
+                + dx1 * dx1 * dx1 * dx1 * s8_t22 + cq_sec1_fy * s8_t15 + dx1 * s8_t29
+                + (s8_t05 + s8_t13 + s8_t16 + s0_t01 * s8_t14) * s0_t00 * cq_sec1_fx
+                + s1_t2 * (s8_t19 + s8_t21 + s0_t07 * cq_sec1_nx)
+                + s0_t00 * (s8_t18 + s8_t20) + s8_t03 * s8_t30 + s2_t17 * s8_t30
+                + (s1_t1 + s0_t07) * s0_t01 * cq_sec1_ny + s8_t17 * s1_t2 * cq_sec1_fy
+                + s8_t06 * s8_t23,
+            s8_t08 * cq_base_m2_fby - cq_sec1_nx + s8_t07 * cq_base_m1_fby
+                - s1_t3 * cq_sec1_ny + dx1 * s0_t07 * cq_sec1_nz + cq_sec1_fx * s8_t15
+                + s8_t01 * cq_sec1_fy + dy1 * dy1 * dy1 * dy1 * s8_t23 + dy1 * s8_t29
+                + (s8_t05 + s8_t13 + s8_t16 + s0_t00 * s8_t14) * s0_t01 * cq_sec1_fy
+                + s1_t2 * (s8_t18 + s8_t20 + s1_t0 * cq_sec1_ny)
+                + s0_t01 * (s8_t19 + s8_t21) + s8_t04 * s8_t30 + s2_t18 * s8_t30
+                + s8_t06 * s8_t22 + (s1_t0 - s1_t1) * s0_t00 * cq_sec1_nx
+                + s8_t17 * s1_t2 * cq_sec1_fx,
+            s8_t10 * cq_sec1_m2_fbx + s8_t09 * cq_sec1_m1_fbx + dx2 * s8_t26
+                + s6_t00 * s8_t27 + s8_t02 * s8_t28,
+            s8_t10 * cq_sec1_m2_fby + s8_t09 * cq_sec1_m1_fby + dy2 * s8_t26
+                + s6_t01 * s8_t28 + s8_t02 * s8_t27,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -7556,195 +7549,195 @@ pub mod f32 {
         let tv0_cq_sec1_wx = -dx1 * dy1 * s1_t2;
         let tv0_cq_sec1_wy = s0_t1 * s1_t1 + s0_t7 + 1.0;
         let tv0_cq_sec1_wz = 0.5 * dy1 * s1_t0;
-        let s3_t00 = 0.5 * s1_t0;
-        let s3_t01 = sphj1(0.5 * s0_t2);
-        let s3_t02 = -s1_t1;
-        let s3_t03 = s0_t3 * s3_t01;
-        let s3_t04 = sphj2(s0_t2);
-        let s3_t05 = 0.25 * s3_t03;
-        let s3_t06 = s0_t0 * s1_t3;
-        let s3_t07 = dx1 * dy1 * s1_t3;
-        let s3_t08 = dy1 * dx1_d;
-        let s3_t09 = s1_t2 * cq_sec1_wz;
-        let s3_t10 = s3_t05 - s3_t04;
-        let s3_t11 = dx1 * dy1_d;
-        let s3_t12 = dy1_d * s3_t05;
-        let s3_t13 = s3_t00 * s3_t11;
-        let s3_t14 = 0.5 * s3_t03 - 2.0 * s3_t04;
-        let s3_t15 = s0_t1 * s1_t4;
-        let s3_t16 = dx1 * dy1 * s1_t4;
-        let tv0_cq_sec1_dwx = s0_t1 * s3_t09 - cq_sec1_wz + s3_t13
+        let s2_t00 = 0.5 * s1_t0;
+        let s2_t01 = sphj1(0.5 * s0_t2);
+        let s2_t02 = -s1_t1;
+        let s2_t03 = s0_t3 * s2_t01;
+        let s2_t04 = sphj2(s0_t2);
+        let s2_t05 = 0.25 * s2_t03;
+        let s2_t06 = s0_t0 * s1_t3;
+        let s2_t07 = dx1 * dy1 * s1_t3;
+        let s2_t08 = dy1 * dx1_d;
+        let s2_t09 = s1_t2 * cq_sec1_wz;
+        let s2_t10 = s2_t05 - s2_t04;
+        let s2_t11 = dx1 * dy1_d;
+        let s2_t12 = dy1_d * s2_t05;
+        let s2_t13 = s2_t00 * s2_t11;
+        let s2_t14 = 0.5 * s2_t03 - 2.0 * s2_t04;
+        let s2_t15 = s0_t1 * s1_t4;
+        let s2_t16 = dx1 * dy1 * s1_t4;
+        let tv0_cq_sec1_dwx = s0_t1 * s2_t09 - cq_sec1_wz + s2_t13
             + dy1
-                * (s3_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t0 * s3_t14))
-            + tv0_cq_sec1_wy * -0.5 * s1_t0 * (s3_t11 - s3_t08)
-            + tv0_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
-            + dy1_d * (dx1 * (s3_t02 + s0_t1 * s3_t10) - dx1 * dx1 * dx1 * s3_t10);
-        let tv0_cq_sec1_dwy = dx1 * s0_t1 * dx1_d * s3_t14
-            + dy1 * dy1 * dy1 * dy1_d * s3_t10
-            + tv0_cq_sec1_wx * (s3_t13 - 0.5 * s1_t0 * s3_t08)
-            + tv0_cq_sec1_wz * (s3_t06 - dy1_d - s3_t16)
+                * (s2_t00 * cq_sec1_wy + dx1_d * (2.0 * s1_t1 - s1_t0 + s0_t0 * s2_t14))
+            + tv0_cq_sec1_wy * -0.5 * s1_t0 * (s2_t11 - s2_t08)
+            + tv0_cq_sec1_wz * (s2_t15 - dx1_d - s2_t07)
+            + dy1_d * (dx1 * (s2_t02 + s0_t1 * s2_t10) - dx1 * dx1 * dx1 * s2_t10);
+        let tv0_cq_sec1_dwy = dx1 * s0_t1 * dx1_d * s2_t14
+            + dy1 * dy1 * dy1 * dy1_d * s2_t10
+            + tv0_cq_sec1_wx * (s2_t13 - 0.5 * s1_t0 * s2_t08)
+            + tv0_cq_sec1_wz * (s2_t06 - dy1_d - s2_t16)
             - dy1
-                * (dx1 * s3_t09 + s3_t00 * cq_sec1_wx
-                    + dy1_d * (s3_t00 + s3_t02 + s0_t0 * s3_t10));
-        let tv0_cq_sec1_dwz = cq_sec1_wx + s0_t0 * s3_t12
-            - s0_t1 * (s1_t2 * cq_sec1_wx + s3_t12)
-            + tv0_cq_sec1_wx * (dx1_d + s3_t07 - s3_t15)
-            + tv0_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06)
+                * (dx1 * s2_t09 + s2_t00 * cq_sec1_wx
+                    + dy1_d * (s2_t00 + s2_t02 + s0_t0 * s2_t10));
+        let tv0_cq_sec1_dwz = cq_sec1_wx + s0_t0 * s2_t12
+            - s0_t1 * (s1_t2 * cq_sec1_wx + s2_t12)
+            + tv0_cq_sec1_wx * (dx1_d + s2_t07 - s2_t15)
+            + tv0_cq_sec1_wy * (dy1_d + s2_t16 - s2_t06)
             - dx1 * dy1
-                * (s1_t1 * cq_sec1_wy + 0.5 * (s3_t03 * dx1_d - s1_t0 * cq_sec1_wy));
-        let s4_t0 = dx1 * dx1 * dx1;
-        let s4_t1 = sphj2(0.5 * s0_t2);
-        let s4_t2 = s3_t01 * s3_t01;
-        let s4_t3 = dy1 * s0_t0;
-        let s4_t4 = -0.0315 * s3_t01;
-        let s4_t5 = 0.007875 * s4_t1;
-        let s4_t6 = s4_t4 + s0_t0 * s4_t5;
-        let tv0_cq_sec1_ux = 0.007875 * s4_t2 * (s4_t0 * dx1_d + dy1_d * s4_t3)
+                * (s1_t1 * cq_sec1_wy + 0.5 * (s2_t03 * dx1_d - s1_t0 * cq_sec1_wy));
+        let s3_t0 = dx1 * dx1 * dx1;
+        let s3_t1 = sphj2(0.5 * s0_t2);
+        let s3_t2 = s2_t01 * s2_t01;
+        let s3_t3 = dy1 * s0_t0;
+        let s3_t4 = -0.0315 * s2_t01;
+        let s3_t5 = 0.007875 * s3_t1;
+        let s3_t6 = s3_t4 + s0_t0 * s3_t5;
+        let tv0_cq_sec1_ux = 0.007875 * s3_t2 * (s3_t0 * dx1_d + dy1_d * s3_t3)
             - s0_t3
-                * (dx1_d * (0.0945 * dx1 * s3_t01 - 0.007875 * s4_t0 * s4_t1)
-                    - dy1 * dy1_d * s4_t6);
+                * (dx1_d * (0.0945 * dx1 * s2_t01 - 0.007875 * s3_t0 * s3_t1)
+                    - dy1 * dy1_d * s3_t6);
         let tv0_cq_sec1_uy = s0_t3
-            * (dx1 * dy1_d * (s4_t4 + s0_t1 * s4_t5) + dy1 * dx1_d * s4_t6)
-            + 0.007875 * s4_t2 * (dx1_d * s4_t3 + s0_t1 * s3_t11);
+            * (dx1 * dy1_d * (s3_t4 + s0_t1 * s3_t5) + dy1 * dx1_d * s3_t6)
+            + 0.007875 * s3_t2 * (dx1_d * s3_t3 + s0_t1 * s2_t11);
         let tv0_cq_sec1_uz = 0.126
-            * (dx1_d * (s3_t02 + s0_t0 * s3_t04) + dy1 * s3_t04 * s3_t11);
+            * (dx1_d * (s2_t02 + s0_t0 * s2_t04) + dy1 * s2_t04 * s2_t11);
         let tv0_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_ux + cq_sec1_r01 * tv0_cq_sec1_uy
             - cq_sec1_r02 * tv0_cq_sec1_uz;
         let tv0_cq_sec1_ay = cq_sec1_r01 * tv0_cq_sec1_ux + cq_sec1_r11 * tv0_cq_sec1_uy
             - cq_sec1_r12 * tv0_cq_sec1_uz;
         let tv0_cq_sec1_az = cq_sec1_r02 * tv0_cq_sec1_ux + cq_sec1_r12 * tv0_cq_sec1_uy
             + cq_sec1_r22 * tv0_cq_sec1_uz;
-        let s6_t00 = 0.21132487 * s0_t2;
-        let s6_t01 = 0.105662435 * s0_t2;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = sphj1(s6_t00);
-        let s6_t05 = s6_t03 * s6_t03;
-        let s6_t06 = sphj2(s6_t01);
-        let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = -6.2822175e-5 * s6_t03;
-        let s6_t09 = 5.310355e-5 * s6_t07;
-        let s6_t10 = 7.013813e-7 * s6_t06;
-        let s6_t11 = s6_t08 + s0_t0 * s6_t10;
-        let tv0_cq_base_m1_ux = s6_t05 * 7.013813e-7 * (s4_t0 * dx1_d + dy1_d * s4_t3)
-            - s6_t02
-                * (dx1_d * (0.00018846653 * dx1 * s6_t03 - 7.013813e-7 * s4_t0 * s6_t06)
-                    - dy1 * dy1_d * s6_t11);
-        let tv0_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (dx1_d * s4_t3 + s0_t1 * s3_t11)
-            + s6_t02 * (dx1 * dy1_d * (s6_t08 + s0_t1 * s6_t10) + dy1 * dx1_d * s6_t11);
-        let tv0_cq_base_m1_uz = dx1_d * (s0_t0 * s6_t09 - 0.0011891109 * s6_t04)
-            + dx1 * dy1 * dy1_d * s6_t09;
-        let s7_t00 = 0.7886751 * s0_t2;
-        let s7_t01 = 0.39433756 * s0_t2;
+        let s4_t00 = 0.21132487 * s0_t2;
+        let s4_t01 = 0.105662435 * s0_t2;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = sphj1(s4_t00);
+        let s4_t05 = s4_t03 * s4_t03;
+        let s4_t06 = sphj2(s4_t01);
+        let s4_t07 = sphj2(s4_t00);
+        let s4_t08 = -6.2822175e-5 * s4_t03;
+        let s4_t09 = 5.310355e-5 * s4_t07;
+        let s4_t10 = 7.013813e-7 * s4_t06;
+        let s4_t11 = s4_t08 + s0_t0 * s4_t10;
+        let tv0_cq_base_m1_ux = s4_t05 * 7.013813e-7 * (s3_t0 * dx1_d + dy1_d * s3_t3)
+            - s4_t02
+                * (dx1_d * (0.00018846653 * dx1 * s4_t03 - 7.013813e-7 * s3_t0 * s4_t06)
+                    - dy1 * dy1_d * s4_t11);
+        let tv0_cq_base_m1_uy = s4_t05 * 7.013813e-7 * (dx1_d * s3_t3 + s0_t1 * s2_t11)
+            + s4_t02 * (dx1 * dy1_d * (s4_t08 + s0_t1 * s4_t10) + dy1 * dx1_d * s4_t11);
+        let tv0_cq_base_m1_uz = dx1_d * (s0_t0 * s4_t09 - 0.0011891109 * s4_t04)
+            + dx1 * dy1 * dy1_d * s4_t09;
+        let s5_t00 = 0.7886751 * s0_t2;
+        let s5_t01 = 0.39433756 * s0_t2;
+        let s5_t02 = sphj0(s5_t01);
+        let s5_t03 = sphj1(s5_t01);
+        let s5_t04 = sphj1(s5_t00);
+        let s5_t05 = s5_t03 * s5_t03;
+        let s5_t06 = sphj2(s5_t01);
+        let s5_t07 = sphj2(s5_t00);
+        let s5_t08 = -0.012187178 * s5_t03;
+        let s5_t09 = 0.038446896 * s5_t07;
+        let s5_t10 = 0.001895132 * s5_t06;
+        let s5_t11 = s5_t08 + s0_t0 * s5_t10;
+        let tv0_cq_base_m2_ux = s5_t05 * 0.001895132 * (s3_t0 * dx1_d + dy1_d * s3_t3)
+            - s5_t02
+                * (dx1_d * (0.036561534 * dx1 * s5_t03 - 0.001895132 * s3_t0 * s5_t06)
+                    - dy1 * dy1_d * s5_t11);
+        let tv0_cq_base_m2_uy = s5_t05 * 0.001895132 * (dx1_d * s3_t3 + s0_t1 * s2_t11)
+            + s5_t02 * (dx1 * dy1_d * (s5_t08 + s0_t1 * s5_t10) + dy1 * dx1_d * s5_t11);
+        let tv0_cq_base_m2_uz = dx1_d * (s0_t0 * s5_t09 - 0.06181089 * s5_t04)
+            + dx1 * dy1 * dy1_d * s5_t09;
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrtf(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132487 * s6_t02;
+        let s6_t04 = 0.105662435 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = 0.011834192 * s6_t07;
+        let s6_t09 = sphj1(s6_t04);
+        let s6_t10 = 0.0012504295 * s6_t06;
+        let s6_t11 = sphj1(s6_t03);
+        let s6_t12 = -0.0012504295 * s6_t06;
+        let s6_t13 = 5.584193e-5 * s6_t05 * s6_t09;
+        let s6_t14 = -0.002500859 * s6_t06;
+        let s6_t15 = 0.002500859 * s6_t06;
+        let s6_t16 = dy2_d * (s6_t14 + s6_t01 * s6_t13);
+        let s6_t17 = dx2_d * (s6_t14 + s6_t00 * s6_t13);
+        let s6_t18 = -0.0010569874 * s6_t11 * dy2_d;
+        let s6_t19 = dx2 * s6_t10;
+        let s6_t20 = s6_t08 * cq_sec1_wz;
+        let s6_t21 = cq_sec1_wx * s6_t19;
+        let s6_t22 = -0.023668384 * s6_t07;
+        let s6_t23 = 0.0010569874 * s6_t11 * dx2_d;
+        let s6_t24 = s6_t10 * cq_sec1_wy;
+        let s6_t25 = dy2 * s6_t24;
+        let s6_t26 = dy2 * dx2_d * s6_t13;
+        let s6_t27 = dx2 * dy2_d * s6_t13;
+        let tv0_cq_sec1_m1_ux = tv0_cq_sec1_ax + s6_t08 * tv0_cq_sec1_dwy
+            + dy2 * s6_t12 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s6_t20 + s6_t25)
+            + tv0_cq_sec1_wz
+                * (s6_t08 * cq_sec1_wx + s6_t16 + dx2 * (cq_sec1_wz * s6_t14 + s6_t26))
+            + tv0_cq_sec1_wy
+                * (dy2 * (s6_t18 + s6_t10 * cq_sec1_wx)
+                    - dx2 * (s6_t23 + cq_sec1_wy * s6_t15));
+        let tv0_cq_sec1_m1_uy = tv0_cq_sec1_ay - 0.011834192 * s6_t07 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s6_t20 + s6_t21) + tv0_cq_sec1_dwz * s6_t19
+            + tv0_cq_sec1_wx
+                * (dx2 * (s6_t23 + s6_t24) - dy2 * (s6_t18 + cq_sec1_wx * s6_t15))
+            + tv0_cq_sec1_wz
+                * (s6_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s6_t15 + s6_t27) - s6_t17);
+        let tv0_cq_sec1_m1_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s6_t21 + s6_t25)
+            - s6_t06 * 0.0012504295 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
+            + tv0_cq_sec1_wy
+                * (s6_t17 + cq_sec1_wy * s6_t22 + dy2 * (s6_t10 * cq_sec1_wz + s6_t27))
+            + tv0_cq_sec1_wx
+                * (cq_sec1_wx * s6_t22 - dx2 * (s6_t26 + cq_sec1_wz * s6_t12) - s6_t16);
+        let s7_t00 = 0.7886751 * s6_t02;
+        let s7_t01 = 0.39433756 * s6_t02;
         let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = sphj1(s7_t01);
-        let s7_t04 = sphj1(s7_t00);
-        let s7_t05 = s7_t03 * s7_t03;
-        let s7_t06 = sphj2(s7_t01);
-        let s7_t07 = sphj2(s7_t00);
-        let s7_t08 = -0.012187178 * s7_t03;
-        let s7_t09 = 0.038446896 * s7_t07;
-        let s7_t10 = 0.001895132 * s7_t06;
-        let s7_t11 = s7_t08 + s0_t0 * s7_t10;
-        let tv0_cq_base_m2_ux = s7_t05 * 0.001895132 * (s4_t0 * dx1_d + dy1_d * s4_t3)
-            - s7_t02
-                * (dx1_d * (0.036561534 * dx1 * s7_t03 - 0.001895132 * s4_t0 * s7_t06)
-                    - dy1 * dy1_d * s7_t11);
-        let tv0_cq_base_m2_uy = s7_t05 * 0.001895132 * (dx1_d * s4_t3 + s0_t1 * s3_t11)
-            + s7_t02 * (dx1 * dy1_d * (s7_t08 + s0_t1 * s7_t10) + dy1 * dx1_d * s7_t11);
-        let tv0_cq_base_m2_uz = dx1_d * (s0_t0 * s7_t09 - 0.06181089 * s7_t04)
-            + dx1 * dy1 * dy1_d * s7_t09;
-        let s8_t00 = dx2 * dx2;
-        let s8_t01 = dy2 * dy2;
-        let s8_t02 = libm::sqrtf(s8_t00 + s8_t01);
-        let s8_t03 = 0.21132487 * s8_t02;
-        let s8_t04 = 0.105662435 * s8_t02;
-        let s8_t05 = sphj0(s8_t04);
-        let s8_t06 = s8_t05 * s8_t05;
-        let s8_t07 = sphj0(s8_t03);
-        let s8_t08 = 0.011834192 * s8_t07;
-        let s8_t09 = sphj1(s8_t04);
-        let s8_t10 = 0.0012504295 * s8_t06;
-        let s8_t11 = sphj1(s8_t03);
-        let s8_t12 = -0.0012504295 * s8_t06;
-        let s8_t13 = 5.584193e-5 * s8_t05 * s8_t09;
-        let s8_t14 = -0.002500859 * s8_t06;
-        let s8_t15 = 0.002500859 * s8_t06;
-        let s8_t16 = dy2_d * (s8_t14 + s8_t01 * s8_t13);
-        let s8_t17 = dx2_d * (s8_t14 + s8_t00 * s8_t13);
-        let s8_t18 = -0.0010569874 * s8_t11 * dy2_d;
-        let s8_t19 = dx2 * s8_t10;
-        let s8_t20 = s8_t08 * cq_sec1_wz;
-        let s8_t21 = cq_sec1_wx * s8_t19;
-        let s8_t22 = -0.023668384 * s8_t07;
-        let s8_t23 = 0.0010569874 * s8_t11 * dx2_d;
-        let s8_t24 = s8_t10 * cq_sec1_wy;
-        let s8_t25 = dy2 * s8_t24;
-        let s8_t26 = dy2 * dx2_d * s8_t13;
-        let s8_t27 = dx2 * dy2_d * s8_t13;
-        let tv0_cq_sec1_m1_ux = tv0_cq_sec1_ax + s8_t08 * tv0_cq_sec1_dwy
-            + dy2 * s8_t12 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s8_t20 + s8_t25)
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = 0.04416581 * s7_t04;
+        let s7_t06 = sphj1(s7_t01);
+        let s7_t07 = 0.017416237 * s7_t03;
+        let s7_t08 = sphj1(s7_t00);
+        let s7_t09 = -0.017416237 * s7_t03;
+        let s7_t10 = 0.010833047 * s7_t02 * s7_t06;
+        let s7_t11 = -0.034832474 * s7_t03;
+        let s7_t12 = 0.034832474 * s7_t03;
+        let s7_t13 = dy2_d * (s7_t11 + s6_t01 * s7_t10);
+        let s7_t14 = dx2_d * (s7_t11 + s6_t00 * s7_t10);
+        let s7_t15 = -0.054943014 * s7_t08 * dy2_d;
+        let s7_t16 = dx2 * s7_t07;
+        let s7_t17 = s7_t05 * cq_sec1_wz;
+        let s7_t18 = cq_sec1_wx * s7_t16;
+        let s7_t19 = -0.08833162 * s7_t04;
+        let s7_t20 = 0.054943014 * s7_t08 * dx2_d;
+        let s7_t21 = s7_t07 * cq_sec1_wy;
+        let s7_t22 = dy2 * s7_t21;
+        let s7_t23 = dy2 * dx2_d * s7_t10;
+        let s7_t24 = dx2 * dy2_d * s7_t10;
+        let tv0_cq_sec1_m2_ux = tv0_cq_sec1_ax + s7_t05 * tv0_cq_sec1_dwy
+            + dy2 * s7_t09 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s7_t17 + s7_t22)
             + tv0_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+                * (s7_t05 * cq_sec1_wx + s7_t13 + dx2 * (cq_sec1_wz * s7_t11 + s7_t23))
             + tv0_cq_sec1_wy
-                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
-                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
-        let tv0_cq_sec1_m1_uy = tv0_cq_sec1_ay - 0.011834192 * s8_t07 * tv0_cq_sec1_dwx
-            + tv0_cq_sec1_wy * (s8_t20 + s8_t21) + tv0_cq_sec1_dwz * s8_t19
+                * (dy2 * (s7_t15 + s7_t07 * cq_sec1_wx)
+                    - dx2 * (s7_t20 + cq_sec1_wy * s7_t12));
+        let tv0_cq_sec1_m2_uy = tv0_cq_sec1_ay - 0.04416581 * s7_t04 * tv0_cq_sec1_dwx
+            + tv0_cq_sec1_wy * (s7_t17 + s7_t18) + tv0_cq_sec1_dwz * s7_t16
             + tv0_cq_sec1_wx
-                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+                * (dx2 * (s7_t20 + s7_t21) - dy2 * (s7_t15 + cq_sec1_wx * s7_t12))
             + tv0_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let tv0_cq_sec1_m1_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s8_t21 + s8_t25)
-            - s8_t06 * 0.0012504295 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
+                * (s7_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s7_t12 + s7_t24) - s7_t14);
+        let tv0_cq_sec1_m2_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s7_t18 + s7_t22)
+            - s7_t03 * 0.017416237 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
             + tv0_cq_sec1_wy
-                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+                * (s7_t14 + cq_sec1_wy * s7_t19 + dy2 * (s7_t07 * cq_sec1_wz + s7_t24))
             + tv0_cq_sec1_wx
-                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
-        let s9_t00 = 0.7886751 * s8_t02;
-        let s9_t01 = 0.39433756 * s8_t02;
-        let s9_t02 = sphj0(s9_t01);
-        let s9_t03 = s9_t02 * s9_t02;
-        let s9_t04 = sphj0(s9_t00);
-        let s9_t05 = 0.04416581 * s9_t04;
-        let s9_t06 = sphj1(s9_t01);
-        let s9_t07 = 0.017416237 * s9_t03;
-        let s9_t08 = sphj1(s9_t00);
-        let s9_t09 = -0.017416237 * s9_t03;
-        let s9_t10 = 0.010833047 * s9_t02 * s9_t06;
-        let s9_t11 = -0.034832474 * s9_t03;
-        let s9_t12 = 0.034832474 * s9_t03;
-        let s9_t13 = dy2_d * (s9_t11 + s8_t01 * s9_t10);
-        let s9_t14 = dx2_d * (s9_t11 + s8_t00 * s9_t10);
-        let s9_t15 = -0.054943014 * s9_t08 * dy2_d;
-        let s9_t16 = dx2 * s9_t07;
-        let s9_t17 = s9_t05 * cq_sec1_wz;
-        let s9_t18 = cq_sec1_wx * s9_t16;
-        let s9_t19 = -0.08833162 * s9_t04;
-        let s9_t20 = 0.054943014 * s9_t08 * dx2_d;
-        let s9_t21 = s9_t07 * cq_sec1_wy;
-        let s9_t22 = dy2 * s9_t21;
-        let s9_t23 = dy2 * dx2_d * s9_t10;
-        let s9_t24 = dx2 * dy2_d * s9_t10;
-        let tv0_cq_sec1_m2_ux = tv0_cq_sec1_ax + s9_t05 * tv0_cq_sec1_dwy
-            + dy2 * s9_t09 * tv0_cq_sec1_dwz + tv0_cq_sec1_wx * (s9_t17 + s9_t22)
-            + tv0_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
-            + tv0_cq_sec1_wy
-                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
-                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
-        let tv0_cq_sec1_m2_uy = tv0_cq_sec1_ay - 0.04416581 * s9_t04 * tv0_cq_sec1_dwx
-            + tv0_cq_sec1_wy * (s9_t17 + s9_t18) + tv0_cq_sec1_dwz * s9_t16
-            + tv0_cq_sec1_wx
-                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
-            + tv0_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let tv0_cq_sec1_m2_uz = tv0_cq_sec1_az + tv0_cq_sec1_wz * (s9_t18 + s9_t22)
-            - s9_t03 * 0.017416237 * (dx2 * tv0_cq_sec1_dwy - dy2 * tv0_cq_sec1_dwx)
-            + tv0_cq_sec1_wy
-                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
-            + tv0_cq_sec1_wx
-                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+                * (cq_sec1_wx * s7_t19 - dx2 * (s7_t23 + cq_sec1_wz * s7_t09) - s7_t13);
         let tv0_cq_sec1_m2_fbx = 0.00782 * tv0_cq_sec1_m2_ux;
         let tv0_cq_sec1_m2_fby = 0.00782 * tv0_cq_sec1_m2_uy;
         let tv0_cq_sec1_m2_fbz = 0.00782 * tv0_cq_sec1_m2_uz;
@@ -7757,110 +7750,110 @@ pub mod f32 {
         let tv0_cq_base_m1_fbx = 0.022335 * tv0_cq_base_m1_ux;
         let tv0_cq_base_m1_fby = 0.022335 * tv0_cq_base_m1_uy;
         let tv0_cq_base_m1_fbz = 0.022335 * tv0_cq_base_m1_uz;
-        let s14_t0 = s9_t07 * tv0_cq_sec1_m2_fbz + s8_t10 * tv0_cq_sec1_m1_fbz;
+        let s8_t0 = s7_t07 * tv0_cq_sec1_m2_fbz + s6_t10 * tv0_cq_sec1_m1_fbz;
         let tv0_cq_sec1_fx = tv0_cq_sec1_m2_fbx + tv0_cq_sec1_m1_fbx;
         let tv0_cq_sec1_fy = tv0_cq_sec1_m2_fby + tv0_cq_sec1_m1_fby;
         let tv0_cq_sec1_fz = tv0_cq_sec1_m2_fbz + tv0_cq_sec1_m1_fbz;
-        let tv0_cq_sec1_nx = dy2 * s14_t0 - 0.04416581 * s9_t04 * tv0_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * tv0_cq_sec1_m1_fby;
-        let tv0_cq_sec1_ny = 0.04416581 * s9_t04 * tv0_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * tv0_cq_sec1_m1_fbx - dx2 * s14_t0;
+        let tv0_cq_sec1_nx = dy2 * s8_t0 - 0.04416581 * s7_t04 * tv0_cq_sec1_m2_fby
+            - 0.011834192 * s6_t07 * tv0_cq_sec1_m1_fby;
+        let tv0_cq_sec1_ny = 0.04416581 * s7_t04 * tv0_cq_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * tv0_cq_sec1_m1_fbx - dx2 * s8_t0;
         let tv0_cq_sec1_nz = dx2
-            * (s9_t07 * tv0_cq_sec1_m2_fby + s8_t10 * tv0_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv0_cq_sec1_m2_fbx + s8_t10 * tv0_cq_sec1_m1_fbx);
+            * (s7_t07 * tv0_cq_sec1_m2_fby + s6_t10 * tv0_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv0_cq_sec1_m2_fbx + s6_t10 * tv0_cq_sec1_m1_fbx);
         // tv1_: Newton-Euler tangents along the rate of dy1
         let tv1_cq_sec1_wx = s0_t0 * s1_t2 - 1.0;
         let tv1_cq_sec1_wy = dx1 * dy1 * s1_t2;
         let tv1_cq_sec1_wz = -0.5 * dx1 * s1_t0;
-        let s16_t0 = s0_t5 * s3_t08;
-        let s16_t1 = s3_t03 * -0.25 * dx1_d;
-        let tv1_cq_sec1_dwx = -0.5 * s1_t0 * (s3_t11 - dy1 * dx1_d) * tv1_cq_sec1_wy
-            + tv1_cq_sec1_wz * (s3_t15 - dx1_d - s3_t07)
+        let s9_t0 = s0_t5 * s2_t08;
+        let s9_t1 = s2_t03 * -0.25 * dx1_d;
+        let tv1_cq_sec1_dwx = -0.5 * s1_t0 * (s2_t11 - dy1 * dx1_d) * tv1_cq_sec1_wy
+            + tv1_cq_sec1_wz * (s2_t15 - dx1_d - s2_t07)
             - dx1
-                * (s3_t00 * cq_sec1_wy + dy1 * s3_t09
-                    - dx1_d * (s3_t00 + s3_t02 + s0_t1 * s3_t10))
-            - dy1 * s0_t0 * dy1_d * s3_t14 - s4_t0 * dx1_d * s3_t10;
-        let tv1_cq_sec1_dwy = s0_t0 * s3_t09 - cq_sec1_wz + s16_t0
-            + tv1_cq_sec1_wx * (s16_t0 + s3_t13)
-            + (s3_t06 - dy1_d - dx1 * dy1 * s1_t4) * tv1_cq_sec1_wz
-            - dx1_d * (dy1 * (s3_t02 + s0_t0 * s3_t10) - dy1 * dy1 * dy1 * s3_t10)
+                * (s2_t00 * cq_sec1_wy + dy1 * s2_t09
+                    - dx1_d * (s2_t00 + s2_t02 + s0_t1 * s2_t10))
+            - dy1 * s0_t0 * dy1_d * s2_t14 - s3_t0 * dx1_d * s2_t10;
+        let tv1_cq_sec1_dwy = s0_t0 * s2_t09 - cq_sec1_wz + s9_t0
+            + tv1_cq_sec1_wx * (s9_t0 + s2_t13)
+            + (s2_t06 - dy1_d - dx1 * dy1 * s1_t4) * tv1_cq_sec1_wz
+            - dx1_d * (dy1 * (s2_t02 + s0_t0 * s2_t10) - dy1 * dy1 * dy1 * s2_t10)
             - dx1
-                * (s0_t5 * cq_sec1_wx + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t1 * s3_t14));
+                * (s0_t5 * cq_sec1_wx + dy1_d * (2.0 * s1_t1 - s1_t0 + s0_t1 * s2_t14));
         let tv1_cq_sec1_dwz = cq_sec1_wy
             + dx1 * dy1
-                * (0.5 * (s3_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
-            + (dx1_d + s3_t07 - s0_t1 * s1_t4) * tv1_cq_sec1_wx
-            + tv1_cq_sec1_wy * (dy1_d + s3_t16 - s3_t06) + s0_t1 * s16_t1
-            - s0_t0 * (s1_t2 * cq_sec1_wy + s16_t1);
-        let s17_t0 = dy1 * dy1 * dy1;
-        let s17_t1 = dx1 * dx1_d;
-        let tv1_cq_sec1_uy = 0.007875 * s4_t2 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
+                * (0.5 * (s2_t03 * dy1_d + s1_t0 * cq_sec1_wx) - s1_t1 * cq_sec1_wx)
+            + (dx1_d + s2_t07 - s0_t1 * s1_t4) * tv1_cq_sec1_wx
+            + tv1_cq_sec1_wy * (dy1_d + s2_t16 - s2_t06) + s0_t1 * s9_t1
+            - s0_t0 * (s1_t2 * cq_sec1_wy + s9_t1);
+        let s10_t0 = dy1 * dy1 * dy1;
+        let s10_t1 = dx1 * dx1_d;
+        let tv1_cq_sec1_uy = 0.007875 * s3_t2 * (s10_t0 * dy1_d + s0_t1 * s10_t1)
             + s0_t3
-                * (dx1 * dx1_d * (s4_t4 + s0_t1 * s4_t5)
-                    - dy1_d * (0.0945 * dy1 * s3_t01 - 0.007875 * s17_t0 * s4_t1));
+                * (dx1 * dx1_d * (s3_t4 + s0_t1 * s3_t5)
+                    - dy1_d * (0.0945 * dy1 * s2_t01 - 0.007875 * s10_t0 * s3_t1));
         let tv1_cq_sec1_uz = 0.126
-            * (dy1_d * (s3_t02 + s0_t1 * s3_t04) + dy1 * s3_t04 * s17_t1);
+            * (dy1_d * (s2_t02 + s0_t1 * s2_t04) + dy1 * s2_t04 * s10_t1);
         let tv1_cq_sec1_ax = cq_sec1_r00 * tv0_cq_sec1_uy + cq_sec1_r01 * tv1_cq_sec1_uy
             - cq_sec1_r02 * tv1_cq_sec1_uz;
         let tv1_cq_sec1_ay = cq_sec1_r11 * tv1_cq_sec1_uy + cq_sec1_r01 * tv0_cq_sec1_uy
             - cq_sec1_r12 * tv1_cq_sec1_uz;
         let tv1_cq_sec1_az = cq_sec1_r12 * tv1_cq_sec1_uy + cq_sec1_r22 * tv1_cq_sec1_uz
             + cq_sec1_r02 * tv0_cq_sec1_uy;
-        let tv1_cq_base_m1_uy = s6_t05 * 7.013813e-7 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
-            + s6_t02
-                * (dx1 * dx1_d * (s6_t08 + s0_t1 * s6_t10)
+        let tv1_cq_base_m1_uy = s4_t05 * 7.013813e-7 * (s10_t0 * dy1_d + s0_t1 * s10_t1)
+            + s4_t02
+                * (dx1 * dx1_d * (s4_t08 + s0_t1 * s4_t10)
                     - dy1_d
-                        * (0.00018846653 * dy1 * s6_t03
-                            - 7.013813e-7 * s17_t0 * s6_t06));
-        let tv1_cq_base_m1_uz = dy1_d * (s0_t1 * s6_t09 - 0.0011891109 * s6_t04)
-            + dx1 * dy1 * dx1_d * s6_t09;
-        let tv1_cq_base_m2_uy = s7_t05 * 0.001895132 * (s17_t0 * dy1_d + s0_t1 * s17_t1)
-            + s7_t02
-                * (dx1 * dx1_d * (s7_t08 + s0_t1 * s7_t10)
+                        * (0.00018846653 * dy1 * s4_t03
+                            - 7.013813e-7 * s10_t0 * s4_t06));
+        let tv1_cq_base_m1_uz = dy1_d * (s0_t1 * s4_t09 - 0.0011891109 * s4_t04)
+            + dx1 * dy1 * dx1_d * s4_t09;
+        let tv1_cq_base_m2_uy = s5_t05 * 0.001895132 * (s10_t0 * dy1_d + s0_t1 * s10_t1)
+            + s5_t02
+                * (dx1 * dx1_d * (s5_t08 + s0_t1 * s5_t10)
                     - dy1_d
-                        * (0.036561534 * dy1 * s7_t03 - 0.001895132 * s17_t0 * s7_t06));
-        let tv1_cq_base_m2_uz = dy1_d * (s0_t1 * s7_t09 - 0.06181089 * s7_t04)
-            + dx1 * dy1 * dx1_d * s7_t09;
-        let s21_t0 = s8_t06 * tv1_cq_sec1_dwz;
-        let tv1_cq_sec1_m1_ux = tv1_cq_sec1_ax + 0.011834192 * s8_t07 * tv1_cq_sec1_dwy
-            + tv1_cq_sec1_wx * (s8_t20 + s8_t25) - 0.0012504295 * dy2 * s21_t0
+                        * (0.036561534 * dy1 * s5_t03 - 0.001895132 * s10_t0 * s5_t06));
+        let tv1_cq_base_m2_uz = dy1_d * (s0_t1 * s5_t09 - 0.06181089 * s5_t04)
+            + dx1 * dy1 * dx1_d * s5_t09;
+        let s11_t0 = s6_t06 * tv1_cq_sec1_dwz;
+        let tv1_cq_sec1_m1_ux = tv1_cq_sec1_ax + 0.011834192 * s6_t07 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s6_t20 + s6_t25) - 0.0012504295 * dy2 * s11_t0
             + tv1_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wx + s8_t16 + dx2 * (cq_sec1_wz * s8_t14 + s8_t26))
+                * (s6_t08 * cq_sec1_wx + s6_t16 + dx2 * (cq_sec1_wz * s6_t14 + s6_t26))
             + tv1_cq_sec1_wy
-                * (dy2 * (s8_t18 + s8_t10 * cq_sec1_wx)
-                    - dx2 * (s8_t23 + cq_sec1_wy * s8_t15));
-        let tv1_cq_sec1_m1_uy = tv1_cq_sec1_ay - 0.011834192 * s8_t07 * tv1_cq_sec1_dwx
-            + tv1_cq_sec1_wy * (s8_t20 + s8_t21) + 0.0012504295 * dx2 * s21_t0
+                * (dy2 * (s6_t18 + s6_t10 * cq_sec1_wx)
+                    - dx2 * (s6_t23 + cq_sec1_wy * s6_t15));
+        let tv1_cq_sec1_m1_uy = tv1_cq_sec1_ay - 0.011834192 * s6_t07 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s6_t20 + s6_t21) + 0.0012504295 * dx2 * s11_t0
             + tv1_cq_sec1_wx
-                * (dx2 * (s8_t23 + s8_t24) - dy2 * (s8_t18 + cq_sec1_wx * s8_t15))
+                * (dx2 * (s6_t23 + s6_t24) - dy2 * (s6_t18 + cq_sec1_wx * s6_t15))
             + tv1_cq_sec1_wz
-                * (s8_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s8_t15 + s8_t27) - s8_t17);
-        let tv1_cq_sec1_m1_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s8_t21 + s8_t25)
-            - s8_t06 * 0.0012504295 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
+                * (s6_t08 * cq_sec1_wy - dy2 * (cq_sec1_wz * s6_t15 + s6_t27) - s6_t17);
+        let tv1_cq_sec1_m1_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s6_t21 + s6_t25)
+            - s6_t06 * 0.0012504295 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
             + tv1_cq_sec1_wy
-                * (s8_t17 + cq_sec1_wy * s8_t22 + dy2 * (s8_t10 * cq_sec1_wz + s8_t27))
+                * (s6_t17 + cq_sec1_wy * s6_t22 + dy2 * (s6_t10 * cq_sec1_wz + s6_t27))
             + tv1_cq_sec1_wx
-                * (cq_sec1_wx * s8_t22 - dx2 * (s8_t26 + cq_sec1_wz * s8_t12) - s8_t16);
-        let s22_t0 = s9_t03 * tv1_cq_sec1_dwz;
-        let tv1_cq_sec1_m2_ux = tv1_cq_sec1_ax + 0.04416581 * s9_t04 * tv1_cq_sec1_dwy
-            + tv1_cq_sec1_wx * (s9_t17 + s9_t22) - 0.017416237 * dy2 * s22_t0
+                * (cq_sec1_wx * s6_t22 - dx2 * (s6_t26 + cq_sec1_wz * s6_t12) - s6_t16);
+        let s12_t0 = s7_t03 * tv1_cq_sec1_dwz;
+        let tv1_cq_sec1_m2_ux = tv1_cq_sec1_ax + 0.04416581 * s7_t04 * tv1_cq_sec1_dwy
+            + tv1_cq_sec1_wx * (s7_t17 + s7_t22) - 0.017416237 * dy2 * s12_t0
             + tv1_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wx + s9_t13 + dx2 * (cq_sec1_wz * s9_t11 + s9_t23))
+                * (s7_t05 * cq_sec1_wx + s7_t13 + dx2 * (cq_sec1_wz * s7_t11 + s7_t23))
             + tv1_cq_sec1_wy
-                * (dy2 * (s9_t15 + s9_t07 * cq_sec1_wx)
-                    - dx2 * (s9_t20 + cq_sec1_wy * s9_t12));
-        let tv1_cq_sec1_m2_uy = tv1_cq_sec1_ay - 0.04416581 * s9_t04 * tv1_cq_sec1_dwx
-            + tv1_cq_sec1_wy * (s9_t17 + s9_t18) + 0.017416237 * dx2 * s22_t0
+                * (dy2 * (s7_t15 + s7_t07 * cq_sec1_wx)
+                    - dx2 * (s7_t20 + cq_sec1_wy * s7_t12));
+        let tv1_cq_sec1_m2_uy = tv1_cq_sec1_ay - 0.04416581 * s7_t04 * tv1_cq_sec1_dwx
+            + tv1_cq_sec1_wy * (s7_t17 + s7_t18) + 0.017416237 * dx2 * s12_t0
             + tv1_cq_sec1_wx
-                * (dx2 * (s9_t20 + s9_t21) - dy2 * (s9_t15 + cq_sec1_wx * s9_t12))
+                * (dx2 * (s7_t20 + s7_t21) - dy2 * (s7_t15 + cq_sec1_wx * s7_t12))
             + tv1_cq_sec1_wz
-                * (s9_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s9_t12 + s9_t24) - s9_t14);
-        let tv1_cq_sec1_m2_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s9_t18 + s9_t22)
-            - s9_t03 * 0.017416237 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
+                * (s7_t05 * cq_sec1_wy - dy2 * (cq_sec1_wz * s7_t12 + s7_t24) - s7_t14);
+        let tv1_cq_sec1_m2_uz = tv1_cq_sec1_az + tv1_cq_sec1_wz * (s7_t18 + s7_t22)
+            - s7_t03 * 0.017416237 * (dx2 * tv1_cq_sec1_dwy - dy2 * tv1_cq_sec1_dwx)
             + tv1_cq_sec1_wy
-                * (s9_t14 + cq_sec1_wy * s9_t19 + dy2 * (s9_t07 * cq_sec1_wz + s9_t24))
+                * (s7_t14 + cq_sec1_wy * s7_t19 + dy2 * (s7_t07 * cq_sec1_wz + s7_t24))
             + tv1_cq_sec1_wx
-                * (cq_sec1_wx * s9_t19 - dx2 * (s9_t23 + cq_sec1_wz * s9_t09) - s9_t13);
+                * (cq_sec1_wx * s7_t19 - dx2 * (s7_t23 + cq_sec1_wz * s7_t09) - s7_t13);
         let tv1_cq_sec1_m2_fbx = 0.00782 * tv1_cq_sec1_m2_ux;
         let tv1_cq_sec1_m2_fby = 0.00782 * tv1_cq_sec1_m2_uy;
         let tv1_cq_sec1_m2_fbz = 0.00782 * tv1_cq_sec1_m2_uz;
@@ -7871,298 +7864,298 @@ pub mod f32 {
         let tv1_cq_base_m2_fbz = 0.022335 * tv1_cq_base_m2_uz;
         let tv1_cq_base_m1_fby = 0.022335 * tv1_cq_base_m1_uy;
         let tv1_cq_base_m1_fbz = 0.022335 * tv1_cq_base_m1_uz;
-        let s27_t0 = s9_t07 * tv1_cq_sec1_m2_fbz + s8_t10 * tv1_cq_sec1_m1_fbz;
+        let s13_t0 = s7_t07 * tv1_cq_sec1_m2_fbz + s6_t10 * tv1_cq_sec1_m1_fbz;
         let tv1_cq_sec1_fx = tv1_cq_sec1_m2_fbx + tv1_cq_sec1_m1_fbx;
         let tv1_cq_sec1_fy = tv1_cq_sec1_m2_fby + tv1_cq_sec1_m1_fby;
         let tv1_cq_sec1_fz = tv1_cq_sec1_m2_fbz + tv1_cq_sec1_m1_fbz;
-        let tv1_cq_sec1_nx = dy2 * s27_t0 - 0.04416581 * s9_t04 * tv1_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * tv1_cq_sec1_m1_fby;
-        let tv1_cq_sec1_ny = 0.04416581 * s9_t04 * tv1_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * tv1_cq_sec1_m1_fbx - dx2 * s27_t0;
+        let tv1_cq_sec1_nx = dy2 * s13_t0 - 0.04416581 * s7_t04 * tv1_cq_sec1_m2_fby
+            - 0.011834192 * s6_t07 * tv1_cq_sec1_m1_fby;
+        let tv1_cq_sec1_ny = 0.04416581 * s7_t04 * tv1_cq_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * tv1_cq_sec1_m1_fbx - dx2 * s13_t0;
         let tv1_cq_sec1_nz = dx2
-            * (s9_t07 * tv1_cq_sec1_m2_fby + s8_t10 * tv1_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv1_cq_sec1_m2_fbx + s8_t10 * tv1_cq_sec1_m1_fbx);
+            * (s7_t07 * tv1_cq_sec1_m2_fby + s6_t10 * tv1_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv1_cq_sec1_m2_fbx + s6_t10 * tv1_cq_sec1_m1_fbx);
         // tv2_: Newton-Euler tangents along the rate of dx2
-        let s28_t0 = dx2 * dx2 * dx2;
-        let s28_t1 = s8_t09 * s8_t09;
-        let s28_t2 = sphj2(s8_t04);
-        let s28_t3 = sphj2(s8_t03);
-        let s28_t4 = 6.2345003e-7 * s28_t1;
-        let s28_t5 = -0.0010569874 * s8_t11;
-        let s28_t6 = dx2 * dy2_d;
-        let s28_t7 = dy2 * s8_t00;
-        let s28_t8 = dx2_d * s28_t7;
-        let tv2_cq_sec1_m1_ux = s28_t1 * 6.2345003e-7 * (s28_t0 * dx2_d + dy2_d * s28_t7)
-            + s8_t05
+        let s14_t0 = dx2 * dx2 * dx2;
+        let s14_t1 = s6_t09 * s6_t09;
+        let s14_t2 = sphj2(s6_t04);
+        let s14_t3 = sphj2(s6_t03);
+        let s14_t4 = 6.2345003e-7 * s14_t1;
+        let s14_t5 = -0.0010569874 * s6_t11;
+        let s14_t6 = dx2 * dy2_d;
+        let s14_t7 = dy2 * s6_t00;
+        let s14_t8 = dx2_d * s14_t7;
+        let tv2_cq_sec1_m1_ux = s14_t1 * 6.2345003e-7 * (s14_t0 * dx2_d + dy2_d * s14_t7)
+            + s6_t05
                 * (dy2
-                    * (6.2345003e-7 * s8_t00 * dy2_d * s28_t2
-                        + s8_t09 * 5.584193e-5 * (dx2 * cq_sec1_wz - dy2_d))
+                    * (6.2345003e-7 * s6_t00 * dy2_d * s14_t2
+                        + s6_t09 * 5.584193e-5 * (dx2 * cq_sec1_wz - dy2_d))
                     - dx2_d
-                        * (0.0001675258 * dx2 * s8_t09 - 6.2345003e-7 * s28_t0 * s28_t2))
-            + dx2 * cq_sec1_wy * s28_t5;
-        let tv2_cq_sec1_m1_uy = s28_t4 * s28_t8
-            + dx2 * (0.0010569874 * s8_t11 * cq_sec1_wx + s8_t01 * dy2_d * s28_t4)
-            + cq_sec1_wz * s8_t15
-            + s8_t05
-                * (s28_t2 * 6.2345003e-7 * (s28_t8 + s8_t01 * s28_t6)
-                    - s8_t09 * 5.584193e-5
-                        * (dy2 * dx2_d + s28_t6 + s8_t00 * cq_sec1_wz));
-        let tv2_cq_sec1_m1_uz = dx2_d * s28_t5 - 0.002500859 * s8_t06 * cq_sec1_wy
-            + s8_t00 * (cq_sec1_wy * s8_t13 + 4.7203153e-5 * dx2_d * s28_t3)
-            - dx2 * dy2 * (cq_sec1_wx * s8_t13 - 4.7203153e-5 * dy2_d * s28_t3);
-        let s29_t0 = s9_t06 * s9_t06;
-        let s29_t1 = sphj2(s9_t01);
-        let s29_t2 = sphj2(s9_t00);
-        let s29_t3 = -0.054943014 * s9_t08;
-        let s29_t4 = dy2 * dx2_d;
-        let s29_t5 = 0.0016845617 * s8_t00;
-        let tv2_cq_sec1_m2_ux = s29_t0 * 0.0016845617 * (s28_t0 * dx2_d + dy2_d * s28_t7)
-            + dx2 * cq_sec1_wy * s29_t3
-            + s9_t02
+                        * (0.0001675258 * dx2 * s6_t09 - 6.2345003e-7 * s14_t0 * s14_t2))
+            + dx2 * cq_sec1_wy * s14_t5;
+        let tv2_cq_sec1_m1_uy = s14_t4 * s14_t8
+            + dx2 * (0.0010569874 * s6_t11 * cq_sec1_wx + s6_t01 * dy2_d * s14_t4)
+            + cq_sec1_wz * s6_t15
+            + s6_t05
+                * (s14_t2 * 6.2345003e-7 * (s14_t8 + s6_t01 * s14_t6)
+                    - s6_t09 * 5.584193e-5
+                        * (dy2 * dx2_d + s14_t6 + s6_t00 * cq_sec1_wz));
+        let tv2_cq_sec1_m1_uz = dx2_d * s14_t5 - 0.002500859 * s6_t06 * cq_sec1_wy
+            + s6_t00 * (cq_sec1_wy * s6_t13 + 4.7203153e-5 * dx2_d * s14_t3)
+            - dx2 * dy2 * (cq_sec1_wx * s6_t13 - 4.7203153e-5 * dy2_d * s14_t3);
+        let s15_t0 = s7_t06 * s7_t06;
+        let s15_t1 = sphj2(s7_t01);
+        let s15_t2 = sphj2(s7_t00);
+        let s15_t3 = -0.054943014 * s7_t08;
+        let s15_t4 = dy2 * dx2_d;
+        let s15_t5 = 0.0016845617 * s6_t00;
+        let tv2_cq_sec1_m2_ux = s15_t0 * 0.0016845617 * (s14_t0 * dx2_d + dy2_d * s14_t7)
+            + dx2 * cq_sec1_wy * s15_t3
+            + s7_t02
                 * (dy2
-                    * (s9_t06 * 0.010833047 * (dx2 * cq_sec1_wz - dy2_d)
-                        + dy2_d * s29_t1 * s29_t5)
+                    * (s7_t06 * 0.010833047 * (dx2 * cq_sec1_wz - dy2_d)
+                        + dy2_d * s15_t1 * s15_t5)
                     - dx2_d
-                        * (0.032499142 * dx2 * s9_t06 - 0.0016845617 * s28_t0 * s29_t1));
+                        * (0.032499142 * dx2 * s7_t06 - 0.0016845617 * s14_t0 * s15_t1));
         let tv2_cq_sec1_m2_uy = dx2
-            * (0.0016845617 * s8_t01 * s29_t0 * dy2_d
-                + 0.054943014 * s9_t08 * cq_sec1_wx) + s29_t0 * s29_t4 * s29_t5
-            + cq_sec1_wz * s9_t12
-            + s9_t02
-                * (s29_t1 * 0.0016845617 * (s28_t8 + s8_t01 * s28_t6)
-                    - s9_t06 * 0.010833047 * (s29_t4 + s28_t6 + s8_t00 * cq_sec1_wz));
-        let tv2_cq_sec1_m2_uz = dx2_d * s29_t3 - 0.034832474 * s9_t03 * cq_sec1_wy
-            + s8_t00 * (cq_sec1_wy * s9_t10 + 0.03417502 * dx2_d * s29_t2)
-            - dx2 * dy2 * (cq_sec1_wx * s9_t10 - 0.03417502 * dy2_d * s29_t2);
+            * (0.0016845617 * s6_t01 * s15_t0 * dy2_d
+                + 0.054943014 * s7_t08 * cq_sec1_wx) + s15_t0 * s15_t4 * s15_t5
+            + cq_sec1_wz * s7_t12
+            + s7_t02
+                * (s15_t1 * 0.0016845617 * (s14_t8 + s6_t01 * s14_t6)
+                    - s7_t06 * 0.010833047 * (s15_t4 + s14_t6 + s6_t00 * cq_sec1_wz));
+        let tv2_cq_sec1_m2_uz = dx2_d * s15_t3 - 0.034832474 * s7_t03 * cq_sec1_wy
+            + s6_t00 * (cq_sec1_wy * s7_t10 + 0.03417502 * dx2_d * s15_t2)
+            - dx2 * dy2 * (cq_sec1_wx * s7_t10 - 0.03417502 * dy2_d * s15_t2);
         let tv2_cq_sec1_m2_fbx = 0.00782 * tv2_cq_sec1_m2_ux;
         let tv2_cq_sec1_m2_fby = 0.00782 * tv2_cq_sec1_m2_uy;
         let tv2_cq_sec1_m2_fbz = 0.00782 * tv2_cq_sec1_m2_uz;
         let tv2_cq_sec1_m1_fbx = 0.00782 * tv2_cq_sec1_m1_ux;
         let tv2_cq_sec1_m1_fby = 0.00782 * tv2_cq_sec1_m1_uy;
         let tv2_cq_sec1_m1_fbz = 0.00782 * tv2_cq_sec1_m1_uz;
-        let s32_t0 = s9_t07 * tv2_cq_sec1_m2_fbz + s8_t10 * tv2_cq_sec1_m1_fbz;
+        let s16_t0 = s7_t07 * tv2_cq_sec1_m2_fbz + s6_t10 * tv2_cq_sec1_m1_fbz;
         let tv2_cq_sec1_fx = tv2_cq_sec1_m2_fbx + tv2_cq_sec1_m1_fbx;
         let tv2_cq_sec1_fy = tv2_cq_sec1_m2_fby + tv2_cq_sec1_m1_fby;
         let tv2_cq_sec1_fz = tv2_cq_sec1_m2_fbz + tv2_cq_sec1_m1_fbz;
-        let tv2_cq_sec1_nx = dy2 * s32_t0 - 0.04416581 * s9_t04 * tv2_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * tv2_cq_sec1_m1_fby;
-        let tv2_cq_sec1_ny = 0.04416581 * s9_t04 * tv2_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * tv2_cq_sec1_m1_fbx - dx2 * s32_t0;
+        let tv2_cq_sec1_nx = dy2 * s16_t0 - 0.04416581 * s7_t04 * tv2_cq_sec1_m2_fby
+            - 0.011834192 * s6_t07 * tv2_cq_sec1_m1_fby;
+        let tv2_cq_sec1_ny = 0.04416581 * s7_t04 * tv2_cq_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * tv2_cq_sec1_m1_fbx - dx2 * s16_t0;
         let tv2_cq_sec1_nz = dx2
-            * (s9_t07 * tv2_cq_sec1_m2_fby + s8_t10 * tv2_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv2_cq_sec1_m2_fbx + s8_t10 * tv2_cq_sec1_m1_fbx);
+            * (s7_t07 * tv2_cq_sec1_m2_fby + s6_t10 * tv2_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv2_cq_sec1_m2_fbx + s6_t10 * tv2_cq_sec1_m1_fbx);
         // tv3_: Newton-Euler tangents along the rate of dy2
-        let s33_t0 = dy2 * dy2 * dy2;
-        let s33_t1 = dx2 * s8_t01;
-        let s33_t2 = -6.2345003e-7 * s28_t2;
-        let tv3_cq_sec1_m1_ux = cq_sec1_wz * s8_t14 + dy2_d * s28_t4 * s33_t1
-            + dy2 * (s8_t00 * dx2_d * s28_t4 - 0.0010569874 * s8_t11 * cq_sec1_wy)
-            + s8_t05
-                * (s28_t2 * 6.2345003e-7 * (s28_t8 + s8_t01 * s28_t6)
-                    - s8_t09 * 5.584193e-5 * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz));
-        let tv3_cq_sec1_m1_uy = 0.0010569874 * dy2 * s8_t11 * cq_sec1_wx
-            + s28_t1 * 6.2345003e-7 * (s33_t0 * dy2_d + dx2_d * s33_t1)
-            - s8_t05
+        let s17_t0 = dy2 * dy2 * dy2;
+        let s17_t1 = dx2 * s6_t01;
+        let s17_t2 = -6.2345003e-7 * s14_t2;
+        let tv3_cq_sec1_m1_ux = cq_sec1_wz * s6_t14 + dy2_d * s14_t4 * s17_t1
+            + dy2 * (s6_t00 * dx2_d * s14_t4 - 0.0010569874 * s6_t11 * cq_sec1_wy)
+            + s6_t05
+                * (s14_t2 * 6.2345003e-7 * (s14_t8 + s6_t01 * s14_t6)
+                    - s6_t09 * 5.584193e-5 * (s15_t4 + s14_t6 - s6_t01 * cq_sec1_wz));
+        let tv3_cq_sec1_m1_uy = 0.0010569874 * dy2 * s6_t11 * cq_sec1_wx
+            + s14_t1 * 6.2345003e-7 * (s17_t0 * dy2_d + dx2_d * s17_t1)
+            - s6_t05
                 * (dx2
-                    * (s8_t09 * 5.584193e-5 * (dx2_d + dy2 * cq_sec1_wz)
-                        + s8_t01 * dx2_d * s33_t2)
-                    + dy2_d * (0.0001675258 * dy2 * s8_t09 + s33_t0 * s33_t2));
-        let tv3_cq_sec1_m1_uz = s8_t18 + cq_sec1_wx * s8_t15
-            + dx2 * dy2 * (cq_sec1_wy * s8_t13 + 4.7203153e-5 * dx2_d * s28_t3)
-            - s8_t01 * (cq_sec1_wx * s8_t13 - 4.7203153e-5 * dy2_d * s28_t3);
-        let s34_t0 = 0.0016845617 * s29_t0;
-        let s34_t1 = -0.0016845617 * s29_t1;
-        let tv3_cq_sec1_m2_ux = cq_sec1_wz * s9_t11
-            + s9_t02
-                * (s29_t1 * 0.0016845617 * (s28_t8 + s8_t01 * s28_t6)
-                    - s9_t06 * 0.010833047 * (s29_t4 + s28_t6 - s8_t01 * cq_sec1_wz))
-            + dx2 * s8_t01 * dy2_d * s34_t0
-            + dy2 * (s8_t00 * dx2_d * s34_t0 - 0.054943014 * s9_t08 * cq_sec1_wy);
-        let tv3_cq_sec1_m2_uy = 0.054943014 * dy2 * s9_t08 * cq_sec1_wx
-            + s29_t0 * 0.0016845617 * (s33_t0 * dy2_d + dx2_d * s33_t1)
-            - s9_t02
+                    * (s6_t09 * 5.584193e-5 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s6_t01 * dx2_d * s17_t2)
+                    + dy2_d * (0.0001675258 * dy2 * s6_t09 + s17_t0 * s17_t2));
+        let tv3_cq_sec1_m1_uz = s6_t18 + cq_sec1_wx * s6_t15
+            + dx2 * dy2 * (cq_sec1_wy * s6_t13 + 4.7203153e-5 * dx2_d * s14_t3)
+            - s6_t01 * (cq_sec1_wx * s6_t13 - 4.7203153e-5 * dy2_d * s14_t3);
+        let s18_t0 = 0.0016845617 * s15_t0;
+        let s18_t1 = -0.0016845617 * s15_t1;
+        let tv3_cq_sec1_m2_ux = cq_sec1_wz * s7_t11
+            + s7_t02
+                * (s15_t1 * 0.0016845617 * (s14_t8 + s6_t01 * s14_t6)
+                    - s7_t06 * 0.010833047 * (s15_t4 + s14_t6 - s6_t01 * cq_sec1_wz))
+            + dx2 * s6_t01 * dy2_d * s18_t0
+            + dy2 * (s6_t00 * dx2_d * s18_t0 - 0.054943014 * s7_t08 * cq_sec1_wy);
+        let tv3_cq_sec1_m2_uy = 0.054943014 * dy2 * s7_t08 * cq_sec1_wx
+            + s15_t0 * 0.0016845617 * (s17_t0 * dy2_d + dx2_d * s17_t1)
+            - s7_t02
                 * (dx2
-                    * (s9_t06 * 0.010833047 * (dx2_d + dy2 * cq_sec1_wz)
-                        + s8_t01 * dx2_d * s34_t1)
-                    + dy2_d * (0.032499142 * dy2 * s9_t06 + s33_t0 * s34_t1));
-        let tv3_cq_sec1_m2_uz = s9_t15 + cq_sec1_wx * s9_t12
-            + dx2 * dy2 * (cq_sec1_wy * s9_t10 + 0.03417502 * dx2_d * s29_t2)
-            - s8_t01 * (cq_sec1_wx * s9_t10 - 0.03417502 * dy2_d * s29_t2);
+                    * (s7_t06 * 0.010833047 * (dx2_d + dy2 * cq_sec1_wz)
+                        + s6_t01 * dx2_d * s18_t1)
+                    + dy2_d * (0.032499142 * dy2 * s7_t06 + s17_t0 * s18_t1));
+        let tv3_cq_sec1_m2_uz = s7_t15 + cq_sec1_wx * s7_t12
+            + dx2 * dy2 * (cq_sec1_wy * s7_t10 + 0.03417502 * dx2_d * s15_t2)
+            - s6_t01 * (cq_sec1_wx * s7_t10 - 0.03417502 * dy2_d * s15_t2);
         let tv3_cq_sec1_m2_fbx = 0.00782 * tv3_cq_sec1_m2_ux;
         let tv3_cq_sec1_m2_fby = 0.00782 * tv3_cq_sec1_m2_uy;
         let tv3_cq_sec1_m2_fbz = 0.00782 * tv3_cq_sec1_m2_uz;
         let tv3_cq_sec1_m1_fbx = 0.00782 * tv3_cq_sec1_m1_ux;
         let tv3_cq_sec1_m1_fby = 0.00782 * tv3_cq_sec1_m1_uy;
         let tv3_cq_sec1_m1_fbz = 0.00782 * tv3_cq_sec1_m1_uz;
-        let s37_t0 = s9_t07 * tv3_cq_sec1_m2_fbz + s8_t10 * tv3_cq_sec1_m1_fbz;
+        let s19_t0 = s7_t07 * tv3_cq_sec1_m2_fbz + s6_t10 * tv3_cq_sec1_m1_fbz;
         let tv3_cq_sec1_fx = tv3_cq_sec1_m2_fbx + tv3_cq_sec1_m1_fbx;
         let tv3_cq_sec1_fy = tv3_cq_sec1_m2_fby + tv3_cq_sec1_m1_fby;
         let tv3_cq_sec1_fz = tv3_cq_sec1_m2_fbz + tv3_cq_sec1_m1_fbz;
-        let tv3_cq_sec1_nx = dy2 * s37_t0 - 0.04416581 * s9_t04 * tv3_cq_sec1_m2_fby
-            - 0.011834192 * s8_t07 * tv3_cq_sec1_m1_fby;
-        let tv3_cq_sec1_ny = 0.04416581 * s9_t04 * tv3_cq_sec1_m2_fbx
-            + 0.011834192 * s8_t07 * tv3_cq_sec1_m1_fbx - dx2 * s37_t0;
+        let tv3_cq_sec1_nx = dy2 * s19_t0 - 0.04416581 * s7_t04 * tv3_cq_sec1_m2_fby
+            - 0.011834192 * s6_t07 * tv3_cq_sec1_m1_fby;
+        let tv3_cq_sec1_ny = 0.04416581 * s7_t04 * tv3_cq_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * tv3_cq_sec1_m1_fbx - dx2 * s19_t0;
         let tv3_cq_sec1_nz = dx2
-            * (s9_t07 * tv3_cq_sec1_m2_fby + s8_t10 * tv3_cq_sec1_m1_fby)
-            - dy2 * (s9_t07 * tv3_cq_sec1_m2_fbx + s8_t10 * tv3_cq_sec1_m1_fbx);
+            * (s7_t07 * tv3_cq_sec1_m2_fby + s6_t10 * tv3_cq_sec1_m1_fby)
+            - dy2 * (s7_t07 * tv3_cq_sec1_m2_fbx + s6_t10 * tv3_cq_sec1_m1_fbx);
         // outputs
-        let s38_t00 = dx1 * dy1;
-        let s38_t01 = -0.0315 * s1_t0;
-        let s38_t02 = 0.0014067333 * s6_t02 * s6_t02;
-        let s38_t03 = 0.019593267 * s7_t02 * s7_t02;
-        let s38_t04 = s0_t1 * s1_t1 + s0_t7 + 1.0;
-        let s38_t05 = s6_t02 * s6_t03;
-        let s38_t06 = -3.1411088e-5 * s38_t05;
-        let s38_t07 = s38_t02 + s0_t0 * s38_t06;
-        let s38_t08 = s7_t02 * s7_t03;
-        let s38_t09 = -0.006093589 * s38_t08;
-        let s38_t10 = s38_t03 + s0_t0 * s38_t09;
-        let s38_t11 = s8_t05 * s8_t09;
-        let s38_t12 = -2.7920965e-5 * s38_t11;
-        let s38_t13 = s8_t10 + s8_t00 * s38_t12;
-        let s38_t14 = s9_t02 * s9_t06;
-        let s38_t15 = -0.0054165237 * s38_t14;
-        let s38_t16 = s9_t07 + s8_t00 * s38_t15;
-        let s38_t17 = 0.007875 * s3_t01 * s0_t3 * s0_t3 * s0_t3;
-        let s38_t18 = s0_t0 * s1_t2 - 1.0;
-        let s38_t19 = dx1 * dy1 * s1_t2;
-        let s38_t20 = 0.063 * s1_t1;
-        let s38_t21 = 0.027471507 * s9_t08;
-        let s38_t22 = 0.0005284937 * s8_t11;
-        let s38_t23 = 0.0054165237 * s38_t14;
-        let s38_t24 = 2.7920965e-5 * s38_t11;
-        let s38_t25 = s38_t20 + s0_t4 * s38_t01;
-        let s38_t26 = s0_t4 * s38_t20
-            - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s3_t03);
-        let s38_t27 = s8_t10 + s8_t01 * s38_t12;
-        let s38_t28 = s9_t07 + s8_t01 * s38_t15;
-        let s38_t29 = s38_t02 + s0_t1 * s38_t06;
-        let s38_t30 = s38_t03 + s0_t1 * s38_t09;
-        let s38_t31 = -0.5 * dx1 * s1_t0;
-        let s38_t32 = -s38_t19;
-        let s38_t33 = 0.030905444 * s7_t04;
-        let s38_t34 = 0.00059455546 * s6_t04;
-        let s38_t35 = 0.006093589 * s38_t08;
-        let s38_t36 = 3.1411088e-5 * s38_t05;
-        let s38_t37 = s1_t0 * 0.5 * dy1;
-        let s38_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s38_t17;
-        let s38_t39 = s38_t00 * s38_t09 * tv0_cq_base_m2_fby
-            + s38_t00 * s38_t06 * tv0_cq_base_m1_fby;
-        let s38_t40 = 0.01575 * s0_t3 * s0_t4 * s3_t01 + s1_t1 * s38_t01;
-        let s38_t41 = dy1 * s4_t0 * s38_t17 + dx1 * (s17_t0 * s38_t17 + dy1 * s38_t26);
-        let s38_t42 = tv1_cq_base_m2_fbz * s38_t33 + tv1_cq_base_m1_fbz * s38_t34;
-        let s38_t43 = tv0_cq_base_m2_fbz * s38_t33 + tv0_cq_base_m1_fbz * s38_t34;
-        let s38_t44 = dx1 * dx1 * dx1 * dx1 * s38_t17 + s38_t38 + s0_t0 * s38_t26;
-        let s38_t45 = -s4_t0 * s38_t40 - dx1 * (s38_t25 + s0_t1 * s38_t40);
-        let s38_t46 = dy1 * dy1 * dy1 * dy1 * s38_t17 + s38_t38 + s0_t1 * s38_t26;
-        let s38_t47 = -s17_t0 * s38_t40 - dy1 * (s38_t25 + s0_t0 * s38_t40);
-        let s38_t48 = s38_t21 * tv0_cq_sec1_m2_fbz + s38_t22 * tv0_cq_sec1_m1_fbz;
-        let s38_t49 = s38_t21 * tv1_cq_sec1_m2_fbz + s38_t22 * tv1_cq_sec1_m1_fbz;
-        let s38_t50 = s38_t21 * tv2_cq_sec1_m2_fbz + s38_t22 * tv2_cq_sec1_m1_fbz;
-        let s38_t51 = s38_t21 * tv3_cq_sec1_m2_fbz + s38_t22 * tv3_cq_sec1_m1_fbz;
+        let s20_t00 = dx1 * dy1;
+        let s20_t01 = -0.0315 * s1_t0;
+        let s20_t02 = 0.0014067333 * s4_t02 * s4_t02;
+        let s20_t03 = 0.019593267 * s5_t02 * s5_t02;
+        let s20_t04 = s0_t1 * s1_t1 + s0_t7 + 1.0;
+        let s20_t05 = s4_t02 * s4_t03;
+        let s20_t06 = -3.1411088e-5 * s20_t05;
+        let s20_t07 = s20_t02 + s0_t0 * s20_t06;
+        let s20_t08 = s5_t02 * s5_t03;
+        let s20_t09 = -0.006093589 * s20_t08;
+        let s20_t10 = s20_t03 + s0_t0 * s20_t09;
+        let s20_t11 = s6_t05 * s6_t09;
+        let s20_t12 = -2.7920965e-5 * s20_t11;
+        let s20_t13 = s6_t10 + s6_t00 * s20_t12;
+        let s20_t14 = s7_t02 * s7_t06;
+        let s20_t15 = -0.0054165237 * s20_t14;
+        let s20_t16 = s7_t07 + s6_t00 * s20_t15;
+        let s20_t17 = 0.007875 * s2_t01 * s0_t3 * s0_t3 * s0_t3;
+        let s20_t18 = s0_t0 * s1_t2 - 1.0;
+        let s20_t19 = dx1 * dy1 * s1_t2;
+        let s20_t20 = 0.063 * s1_t1;
+        let s20_t21 = 0.027471507 * s7_t08;
+        let s20_t22 = 0.0005284937 * s6_t11;
+        let s20_t23 = 0.0054165237 * s20_t14;
+        let s20_t24 = 2.7920965e-5 * s20_t11;
+        let s20_t25 = s20_t20 + s0_t4 * s20_t01;
+        let s20_t26 = s0_t4 * s20_t20
+            - 0.01575 * (s0_t3 * s0_t3 * s0_t3 * s0_t3 + s2_t03);
+        let s20_t27 = s6_t10 + s6_t01 * s20_t12;
+        let s20_t28 = s7_t07 + s6_t01 * s20_t15;
+        let s20_t29 = s20_t02 + s0_t1 * s20_t06;
+        let s20_t30 = s20_t03 + s0_t1 * s20_t09;
+        let s20_t31 = -0.5 * dx1 * s1_t0;
+        let s20_t32 = -s20_t19;
+        let s20_t33 = 0.030905444 * s5_t04;
+        let s20_t34 = 0.00059455546 * s4_t04;
+        let s20_t35 = 0.006093589 * s20_t08;
+        let s20_t36 = 3.1411088e-5 * s20_t05;
+        let s20_t37 = s1_t0 * 0.5 * dy1;
+        let s20_t38 = 0.0315 * s1_t0 + s0_t0 * s0_t1 * s20_t17;
+        let s20_t39 = s20_t00 * s20_t09 * tv0_cq_base_m2_fby
+            + s20_t00 * s20_t06 * tv0_cq_base_m1_fby;
+        let s20_t40 = 0.01575 * s0_t3 * s0_t4 * s2_t01 + s1_t1 * s20_t01;
+        let s20_t41 = dy1 * s3_t0 * s20_t17 + dx1 * (s10_t0 * s20_t17 + dy1 * s20_t26);
+        let s20_t42 = tv1_cq_base_m2_fbz * s20_t33 + tv1_cq_base_m1_fbz * s20_t34;
+        let s20_t43 = tv0_cq_base_m2_fbz * s20_t33 + tv0_cq_base_m1_fbz * s20_t34;
+        let s20_t44 = dx1 * dx1 * dx1 * dx1 * s20_t17 + s20_t38 + s0_t0 * s20_t26;
+        let s20_t45 = -s3_t0 * s20_t40 - dx1 * (s20_t25 + s0_t1 * s20_t40);
+        let s20_t46 = dy1 * dy1 * dy1 * dy1 * s20_t17 + s20_t38 + s0_t1 * s20_t26;
+        let s20_t47 = -s10_t0 * s20_t40 - dy1 * (s20_t25 + s0_t0 * s20_t40);
+        let s20_t48 = s20_t21 * tv0_cq_sec1_m2_fbz + s20_t22 * tv0_cq_sec1_m1_fbz;
+        let s20_t49 = s20_t21 * tv1_cq_sec1_m2_fbz + s20_t22 * tv1_cq_sec1_m1_fbz;
+        let s20_t50 = s20_t21 * tv2_cq_sec1_m2_fbz + s20_t22 * tv2_cq_sec1_m1_fbz;
+        let s20_t51 = s20_t21 * tv3_cq_sec1_m2_fbz + s20_t22 * tv3_cq_sec1_m1_fbz;
         [
             [
                 0.5
-                    * (s38_t04 * tv0_cq_sec1_ny + s38_t10 * tv0_cq_base_m2_fbx
-                        + s38_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s38_t37
-                        + s38_t39 + tv0_cq_sec1_nx * s38_t32 + tv0_cq_sec1_fy * s38_t41
-                        - dx1 * s38_t43 + tv0_cq_sec1_fx * s38_t44
-                        + tv0_cq_sec1_fz * s38_t45),
+                    * (s20_t04 * tv0_cq_sec1_ny + s20_t10 * tv0_cq_base_m2_fbx
+                        + s20_t07 * tv0_cq_base_m1_fbx + tv0_cq_sec1_nz * s20_t37
+                        + s20_t39 + tv0_cq_sec1_nx * s20_t32 + tv0_cq_sec1_fy * s20_t41
+                        - dx1 * s20_t43 + tv0_cq_sec1_fx * s20_t44
+                        + tv0_cq_sec1_fz * s20_t45),
                 0.5
-                    * (s38_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s38_t37
-                        + s38_t10 * tv0_cq_base_m2_fby + s38_t07 * tv0_cq_base_m1_fby
-                        + tv1_cq_sec1_nx * s38_t32 + tv1_cq_sec1_fy * s38_t41
-                        + tv1_cq_sec1_fx * s38_t44 + tv1_cq_sec1_fz * s38_t45
+                    * (s20_t04 * tv1_cq_sec1_ny + tv1_cq_sec1_nz * s20_t37
+                        + s20_t10 * tv0_cq_base_m2_fby + s20_t07 * tv0_cq_base_m1_fby
+                        + tv1_cq_sec1_nx * s20_t32 + tv1_cq_sec1_fy * s20_t41
+                        + tv1_cq_sec1_fx * s20_t44 + tv1_cq_sec1_fz * s20_t45
                         - dx1
-                            * (s38_t42
+                            * (s20_t42
                                 + dy1
-                                    * (tv1_cq_base_m2_fby * s38_t35
-                                        + tv1_cq_base_m1_fby * s38_t36))),
+                                    * (tv1_cq_base_m2_fby * s20_t35
+                                        + tv1_cq_base_m1_fby * s20_t36))),
                 0.5
-                    * (s38_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s38_t37
-                        + tv2_cq_sec1_nx * s38_t32 + tv2_cq_sec1_fy * s38_t41
-                        + tv2_cq_sec1_fx * s38_t44 + tv2_cq_sec1_fz * s38_t45),
+                    * (s20_t04 * tv2_cq_sec1_ny + tv2_cq_sec1_nz * s20_t37
+                        + tv2_cq_sec1_nx * s20_t32 + tv2_cq_sec1_fy * s20_t41
+                        + tv2_cq_sec1_fx * s20_t44 + tv2_cq_sec1_fz * s20_t45),
                 0.5
-                    * (s38_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s38_t37
-                        + tv3_cq_sec1_nx * s38_t32 + tv3_cq_sec1_fy * s38_t41
-                        + tv3_cq_sec1_fx * s38_t44 + tv3_cq_sec1_fz * s38_t45),
+                    * (s20_t04 * tv3_cq_sec1_ny + tv3_cq_sec1_nz * s20_t37
+                        + tv3_cq_sec1_nx * s20_t32 + tv3_cq_sec1_fy * s20_t41
+                        + tv3_cq_sec1_fx * s20_t44 + tv3_cq_sec1_fz * s20_t45),
             ],
             [
                 0.5
-                    * (tv0_cq_base_m2_fby * s38_t30 + tv0_cq_base_m1_fby * s38_t29
-                        + tv0_cq_sec1_nz * s38_t31 + s38_t18 * tv0_cq_sec1_nx
-                        + s38_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s38_t41
-                        + tv0_cq_sec1_fy * s38_t46 + tv0_cq_sec1_fz * s38_t47
+                    * (tv0_cq_base_m2_fby * s20_t30 + tv0_cq_base_m1_fby * s20_t29
+                        + tv0_cq_sec1_nz * s20_t31 + s20_t18 * tv0_cq_sec1_nx
+                        + s20_t19 * tv0_cq_sec1_ny + tv0_cq_sec1_fx * s20_t41
+                        + tv0_cq_sec1_fy * s20_t46 + tv0_cq_sec1_fz * s20_t47
                         - dy1
                             * (dx1
-                                * (tv0_cq_base_m2_fbx * s38_t35
-                                    + tv0_cq_base_m1_fbx * s38_t36) + s38_t43)),
+                                * (tv0_cq_base_m2_fbx * s20_t35
+                                    + tv0_cq_base_m1_fbx * s20_t36) + s20_t43)),
                 0.5
-                    * (tv1_cq_base_m2_fby * s38_t30 + tv1_cq_base_m1_fby * s38_t29
-                        + tv1_cq_sec1_nz * s38_t31 + s38_t18 * tv1_cq_sec1_nx
-                        + s38_t19 * tv1_cq_sec1_ny + s38_t39 + tv1_cq_sec1_fx * s38_t41
-                        - dy1 * s38_t42 + tv1_cq_sec1_fy * s38_t46
-                        + tv1_cq_sec1_fz * s38_t47),
+                    * (tv1_cq_base_m2_fby * s20_t30 + tv1_cq_base_m1_fby * s20_t29
+                        + tv1_cq_sec1_nz * s20_t31 + s20_t18 * tv1_cq_sec1_nx
+                        + s20_t19 * tv1_cq_sec1_ny + s20_t39 + tv1_cq_sec1_fx * s20_t41
+                        - dy1 * s20_t42 + tv1_cq_sec1_fy * s20_t46
+                        + tv1_cq_sec1_fz * s20_t47),
                 0.5
-                    * (tv2_cq_sec1_nz * s38_t31 + s38_t18 * tv2_cq_sec1_nx
-                        + s38_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s38_t41
-                        + tv2_cq_sec1_fy * s38_t46 + tv2_cq_sec1_fz * s38_t47),
+                    * (tv2_cq_sec1_nz * s20_t31 + s20_t18 * tv2_cq_sec1_nx
+                        + s20_t19 * tv2_cq_sec1_ny + tv2_cq_sec1_fx * s20_t41
+                        + tv2_cq_sec1_fy * s20_t46 + tv2_cq_sec1_fz * s20_t47),
                 0.5
-                    * (tv3_cq_sec1_nz * s38_t31 + s38_t18 * tv3_cq_sec1_nx
-                        + s38_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s38_t41
-                        + tv3_cq_sec1_fy * s38_t46 + tv3_cq_sec1_fz * s38_t47),
+                    * (tv3_cq_sec1_nz * s20_t31 + s20_t18 * tv3_cq_sec1_nx
+                        + s20_t19 * tv3_cq_sec1_ny + tv3_cq_sec1_fx * s20_t41
+                        + tv3_cq_sec1_fy * s20_t46 + tv3_cq_sec1_fz * s20_t47),
             ],
             [
                 0.5
-                    * (s38_t16 * tv0_cq_sec1_m2_fbx + s38_t13 * tv0_cq_sec1_m1_fbx
+                    * (s20_t16 * tv0_cq_sec1_m2_fbx + s20_t13 * tv0_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv0_cq_sec1_m2_fby
-                                    + s38_t24 * tv0_cq_sec1_m1_fby) + s38_t48)),
+                                * (s20_t23 * tv0_cq_sec1_m2_fby
+                                    + s20_t24 * tv0_cq_sec1_m1_fby) + s20_t48)),
                 0.5
-                    * (s38_t16 * tv1_cq_sec1_m2_fbx + s38_t13 * tv1_cq_sec1_m1_fbx
+                    * (s20_t16 * tv1_cq_sec1_m2_fbx + s20_t13 * tv1_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv1_cq_sec1_m2_fby
-                                    + s38_t24 * tv1_cq_sec1_m1_fby) + s38_t49)),
+                                * (s20_t23 * tv1_cq_sec1_m2_fby
+                                    + s20_t24 * tv1_cq_sec1_m1_fby) + s20_t49)),
                 0.5
-                    * (s38_t16 * tv2_cq_sec1_m2_fbx + s38_t13 * tv2_cq_sec1_m1_fbx
+                    * (s20_t16 * tv2_cq_sec1_m2_fbx + s20_t13 * tv2_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv2_cq_sec1_m2_fby
-                                    + s38_t24 * tv2_cq_sec1_m1_fby) + s38_t50)),
+                                * (s20_t23 * tv2_cq_sec1_m2_fby
+                                    + s20_t24 * tv2_cq_sec1_m1_fby) + s20_t50)),
                 0.5
-                    * (s38_t16 * tv3_cq_sec1_m2_fbx + s38_t13 * tv3_cq_sec1_m1_fbx
+                    * (s20_t16 * tv3_cq_sec1_m2_fbx + s20_t13 * tv3_cq_sec1_m1_fbx
                         - dx2
                             * (dy2
-                                * (s38_t23 * tv3_cq_sec1_m2_fby
-                                    + s38_t24 * tv3_cq_sec1_m1_fby) + s38_t51)),
+                                * (s20_t23 * tv3_cq_sec1_m2_fby
+                                    + s20_t24 * tv3_cq_sec1_m1_fby) + s20_t51)),
             ],
             [
                 0.5
-                    * (s38_t28 * tv0_cq_sec1_m2_fby + s38_t27 * tv0_cq_sec1_m1_fby
+                    * (s20_t28 * tv0_cq_sec1_m2_fby + s20_t27 * tv0_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv0_cq_sec1_m2_fbx
-                                    + s38_t24 * tv0_cq_sec1_m1_fbx) + s38_t48)),
+                                * (s20_t23 * tv0_cq_sec1_m2_fbx
+                                    + s20_t24 * tv0_cq_sec1_m1_fbx) + s20_t48)),
                 0.5
-                    * (s38_t28 * tv1_cq_sec1_m2_fby + s38_t27 * tv1_cq_sec1_m1_fby
+                    * (s20_t28 * tv1_cq_sec1_m2_fby + s20_t27 * tv1_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv1_cq_sec1_m2_fbx
-                                    + s38_t24 * tv1_cq_sec1_m1_fbx) + s38_t49)),
+                                * (s20_t23 * tv1_cq_sec1_m2_fbx
+                                    + s20_t24 * tv1_cq_sec1_m1_fbx) + s20_t49)),
                 0.5
-                    * (s38_t28 * tv2_cq_sec1_m2_fby + s38_t27 * tv2_cq_sec1_m1_fby
+                    * (s20_t28 * tv2_cq_sec1_m2_fby + s20_t27 * tv2_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv2_cq_sec1_m2_fbx
-                                    + s38_t24 * tv2_cq_sec1_m1_fbx) + s38_t50)),
+                                * (s20_t23 * tv2_cq_sec1_m2_fbx
+                                    + s20_t24 * tv2_cq_sec1_m1_fbx) + s20_t50)),
                 0.5
-                    * (s38_t28 * tv3_cq_sec1_m2_fby + s38_t27 * tv3_cq_sec1_m1_fby
+                    * (s20_t28 * tv3_cq_sec1_m2_fby + s20_t27 * tv3_cq_sec1_m1_fby
                         - dy2
                             * (dx2
-                                * (s38_t23 * tv3_cq_sec1_m2_fbx
-                                    + s38_t24 * tv3_cq_sec1_m1_fbx) + s38_t51)),
+                                * (s20_t23 * tv3_cq_sec1_m2_fbx
+                                    + s20_t24 * tv3_cq_sec1_m1_fbx) + s20_t51)),
             ],
         ]
     }
@@ -11126,203 +11119,203 @@ pub mod f32 {
             + id_sec1_r21 * id_sec1_uz;
         let id_sec1_az = id_sec1_r02 * id_sec1_ux + id_sec1_r12 * id_sec1_uy
             + id_sec1_r22 * id_sec1_uz;
-        let s5_t00 = 0.21132487 * s0_t02;
-        let s5_t01 = 0.105662435 * s0_t02;
+        let s4_t00 = 0.21132487 * s0_t02;
+        let s4_t01 = 0.105662435 * s0_t02;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = 0.0014067333 * s4_t02 * s4_t02;
+        let s4_t05 = sphj1(s4_t00);
+        let s4_t06 = s4_t03 * s4_t03;
+        let s4_t07 = sphj2(s4_t01);
+        let s4_t08 = sphj2(s4_t00);
+        let s4_t09 = dy1 * s3_t03;
+        let s4_t10 = 3.5069064e-7 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
+            + 7.013813e-7 * s0_t00 * s4_t09;
+        let s4_t11 = 3.5069064e-7 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
+            + 7.013813e-7 * s0_t01 * s3_t06;
+        let id_base_m1_ux = s4_t04 * dx1_dd + s4_t06 * s4_t10
+            - s4_t02
+                * (s4_t03
+                    * (3.1411088e-5 * s0_t00 * dx1_dd
+                        + dx1 * (9.423326e-5 * s2_t02 + 3.1411088e-5 * s3_t10)
+                        + 6.2822175e-5 * s4_t09) - s4_t07 * s4_t10) + 9.81;
+        let id_base_m1_uy = s4_t04 * dy1_dd + s4_t06 * s4_t11
+            - s4_t02
+                * (s4_t03
+                    * (3.1411088e-5 * s0_t01 * dy1_dd
+                        + dy1 * (9.423326e-5 * s2_t04 + 3.1411088e-5 * s3_t09)
+                        + 6.2822175e-5 * s3_t06) - s4_t07 * s4_t11);
+        let id_base_m1_uz = s4_t08
+            * (2.6551776e-5 * (s0_t00 * s2_t02 + s3_t05) + 5.310355e-5 * dy1 * s3_t06)
+            - s4_t05 * 0.00059455546 * (s3_t09 + s3_t10);
+        let s5_t00 = 0.7886751 * s0_t02;
+        let s5_t01 = 0.39433756 * s0_t02;
         let s5_t02 = sphj0(s5_t01);
         let s5_t03 = sphj1(s5_t01);
-        let s5_t04 = 0.0014067333 * s5_t02 * s5_t02;
+        let s5_t04 = 0.019593267 * s5_t02 * s5_t02;
         let s5_t05 = sphj1(s5_t00);
         let s5_t06 = s5_t03 * s5_t03;
         let s5_t07 = sphj2(s5_t01);
         let s5_t08 = sphj2(s5_t00);
-        let s5_t09 = dy1 * s3_t03;
-        let s5_t10 = 3.5069064e-7 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
-            + 7.013813e-7 * s0_t00 * s5_t09;
-        let s5_t11 = 3.5069064e-7 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
-            + 7.013813e-7 * s0_t01 * s3_t06;
-        let id_base_m1_ux = s5_t04 * dx1_dd + s5_t06 * s5_t10
-            - s5_t02
-                * (s5_t03
-                    * (3.1411088e-5 * s0_t00 * dx1_dd
-                        + dx1 * (9.423326e-5 * s2_t02 + 3.1411088e-5 * s3_t10)
-                        + 6.2822175e-5 * s5_t09) - s5_t07 * s5_t10) + 9.81;
-        let id_base_m1_uy = s5_t04 * dy1_dd + s5_t06 * s5_t11
-            - s5_t02
-                * (s5_t03
-                    * (3.1411088e-5 * s0_t01 * dy1_dd
-                        + dy1 * (9.423326e-5 * s2_t04 + 3.1411088e-5 * s3_t09)
-                        + 6.2822175e-5 * s3_t06) - s5_t07 * s5_t11);
-        let id_base_m1_uz = s5_t08
-            * (2.6551776e-5 * (s0_t00 * s2_t02 + s3_t05) + 5.310355e-5 * dy1 * s3_t06)
-            - s5_t05 * 0.00059455546 * (s3_t09 + s3_t10);
-        let s6_t00 = 0.7886751 * s0_t02;
-        let s6_t01 = 0.39433756 * s0_t02;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = 0.019593267 * s6_t02 * s6_t02;
-        let s6_t05 = sphj1(s6_t00);
-        let s6_t06 = s6_t03 * s6_t03;
-        let s6_t07 = sphj2(s6_t01);
-        let s6_t08 = sphj2(s6_t00);
-        let s6_t09 = 0.000947566 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
-            + 0.001895132 * s0_t00 * s5_t09;
-        let s6_t10 = 0.000947566 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
+        let s5_t09 = 0.000947566 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
+            + 0.001895132 * s0_t00 * s4_t09;
+        let s5_t10 = 0.000947566 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 0.001895132 * s0_t01 * s3_t06;
-        let id_base_m2_ux = s6_t04 * dx1_dd + s6_t06 * s6_t09
-            - s6_t02
-                * (s6_t03
+        let id_base_m2_ux = s5_t04 * dx1_dd + s5_t06 * s5_t09
+            - s5_t02
+                * (s5_t03
                     * (0.006093589 * s0_t00 * dx1_dd
                         + dx1 * (0.018280767 * s2_t02 + 0.006093589 * s3_t10)
-                        + 0.012187178 * s5_t09) - s6_t07 * s6_t09) + 9.81;
-        let id_base_m2_uy = s6_t04 * dy1_dd + s6_t06 * s6_t10
-            - s6_t02
-                * (s6_t03
+                        + 0.012187178 * s4_t09) - s5_t07 * s5_t09) + 9.81;
+        let id_base_m2_uy = s5_t04 * dy1_dd + s5_t06 * s5_t10
+            - s5_t02
+                * (s5_t03
                     * (0.006093589 * s0_t01 * dy1_dd
                         + dy1 * (0.018280767 * s2_t04 + 0.006093589 * s3_t09)
-                        + 0.012187178 * s3_t06) - s6_t07 * s6_t10);
-        let id_base_m2_uz = s6_t08
+                        + 0.012187178 * s3_t06) - s5_t07 * s5_t10);
+        let id_base_m2_uz = s5_t08
             * (0.019223448 * (s0_t00 * s2_t02 + s3_t05) + 0.038446896 * dy1 * s3_t06)
-            - s6_t05 * 0.030905444 * (s3_t09 + s3_t10);
-        let s7_t00 = dx2 * dx2;
-        let s7_t01 = dy2 * dy2;
-        let s7_t02 = libm::sqrtf(s7_t00 + s7_t01);
-        let s7_t03 = 0.21132487 * s7_t02;
-        let s7_t04 = 0.105662435 * s7_t02;
-        let s7_t05 = sphj0(s7_t04);
-        let s7_t06 = s7_t05 * s7_t05;
-        let s7_t07 = sphj0(s7_t03);
-        let s7_t08 = sphj1(s7_t04);
-        let s7_t09 = sphj1(s7_t03);
-        let s7_t10 = s7_t08 * s7_t08;
-        let s7_t11 = sphj2(s7_t04);
-        let s7_t12 = sphj2(s7_t03);
-        let s7_t13 = dx2_d * dx2_d;
-        let s7_t14 = dx2_d * dy2_d;
-        let s7_t15 = dy2_d * dy2_d;
-        let s7_t16 = id_sec1_wy * id_sec1_wy;
-        let s7_t17 = id_sec1_wz * id_sec1_wz;
-        let s7_t18 = id_sec1_wx * id_sec1_wx;
-        let s7_t19 = 5.584193e-5 * s7_t05 * s7_t08;
-        let s7_t20 = dy2 * s7_t00;
-        let s7_t21 = dx2 * s7_t01;
-        let s7_t22 = id_sec1_wx * id_sec1_wy;
-        let s7_t23 = id_sec1_wx * id_sec1_wz;
-        let s7_t24 = id_sec1_wy * id_sec1_wz;
-        let s7_t25 = 0.0010569874 * (dy2 * dy2_d + dx2 * dx2_d);
-        let s7_t26 = dy2_d * id_sec1_wx;
-        let s7_t27 = dx2_d * id_sec1_wz;
-        let s7_t28 = dx2_d * id_sec1_wy;
-        let s7_t29 = 6.2345003e-7 * s7_t14;
-        let s7_t30 = s7_t20 * s7_t29
-            + 3.1172502e-7 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21);
-        let s7_t31 = s7_t21 * s7_t29
-            + 3.1172502e-7 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20);
-        let s7_t32 = dy2_d * id_sec1_wz;
-        let id_sec1_m1_ux = id_sec1_ax + 0.011834192 * s7_t07 * (id_sec1_dwy + s7_t23)
-            - s7_t09 * id_sec1_wy * s7_t25 + s7_t10 * s7_t30
-            + s7_t05
-                * (s7_t11 * s7_t30
-                    + s7_t08
+            - s5_t05 * 0.030905444 * (s3_t09 + s3_t10);
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrtf(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132487 * s6_t02;
+        let s6_t04 = 0.105662435 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = sphj1(s6_t04);
+        let s6_t09 = sphj1(s6_t03);
+        let s6_t10 = s6_t08 * s6_t08;
+        let s6_t11 = sphj2(s6_t04);
+        let s6_t12 = sphj2(s6_t03);
+        let s6_t13 = dx2_d * dx2_d;
+        let s6_t14 = dx2_d * dy2_d;
+        let s6_t15 = dy2_d * dy2_d;
+        let s6_t16 = id_sec1_wy * id_sec1_wy;
+        let s6_t17 = id_sec1_wz * id_sec1_wz;
+        let s6_t18 = id_sec1_wx * id_sec1_wx;
+        let s6_t19 = 5.584193e-5 * s6_t05 * s6_t08;
+        let s6_t20 = dy2 * s6_t00;
+        let s6_t21 = dx2 * s6_t01;
+        let s6_t22 = id_sec1_wx * id_sec1_wy;
+        let s6_t23 = id_sec1_wx * id_sec1_wz;
+        let s6_t24 = id_sec1_wy * id_sec1_wz;
+        let s6_t25 = 0.0010569874 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s6_t26 = dy2_d * id_sec1_wx;
+        let s6_t27 = dx2_d * id_sec1_wz;
+        let s6_t28 = dx2_d * id_sec1_wy;
+        let s6_t29 = 6.2345003e-7 * s6_t14;
+        let s6_t30 = s6_t20 * s6_t29
+            + 3.1172502e-7 * (dx2 * dx2 * dx2 * s6_t13 + s6_t15 * s6_t21);
+        let s6_t31 = s6_t21 * s6_t29
+            + 3.1172502e-7 * (dy2 * dy2 * dy2 * s6_t15 + s6_t13 * s6_t20);
+        let s6_t32 = dy2_d * id_sec1_wz;
+        let id_sec1_m1_ux = id_sec1_ax + 0.011834192 * s6_t07 * (id_sec1_dwy + s6_t23)
+            - s6_t09 * id_sec1_wy * s6_t25 + s6_t10 * s6_t30
+            + s6_t05
+                * (s6_t11 * s6_t30
+                    + s6_t08
                         * (dx2
-                            * (dy2 * (5.584193e-5 * s7_t27 - 2.7920965e-5 * dy2_dd)
-                                - 8.37629e-5 * s7_t13 - 2.7920965e-5 * s7_t15)
-                            - 2.7920965e-5 * s7_t00 * dx2_dd
-                            - dy2_d * 5.584193e-5 * (dy2 * dx2_d - s7_t01 * id_sec1_wz)))
-            - s7_t06
+                            * (dy2 * (5.584193e-5 * s6_t27 - 2.7920965e-5 * dy2_dd)
+                                - 8.37629e-5 * s6_t13 - 2.7920965e-5 * s6_t15)
+                            - 2.7920965e-5 * s6_t00 * dx2_dd
+                            - dy2_d * 5.584193e-5 * (dy2 * dx2_d - s6_t01 * id_sec1_wz)))
+            - s6_t06
                 * (0.0012504295
-                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
-                    + 0.002500859 * s7_t32);
-        let id_sec1_m1_uy = id_sec1_ay + 0.011834192 * s7_t07 * (s7_t24 - id_sec1_dwx)
-            + s7_t09 * id_sec1_wx * s7_t25 + s7_t10 * s7_t31
-            - s7_t05
-                * (s7_t08
-                    * (2.7920965e-5 * s7_t01 * dy2_dd
-                        + dx2_d * 5.584193e-5 * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
+                    * (dx2 * (s6_t16 + s6_t17) - dx2_dd - dy2 * (s6_t22 - id_sec1_dwz))
+                    + 0.002500859 * s6_t32);
+        let id_sec1_m1_uy = id_sec1_ay + 0.011834192 * s6_t07 * (s6_t24 - id_sec1_dwx)
+            + s6_t09 * id_sec1_wx * s6_t25 + s6_t10 * s6_t31
+            - s6_t05
+                * (s6_t08
+                    * (2.7920965e-5 * s6_t01 * dy2_dd
+                        + dx2_d * 5.584193e-5 * (dx2 * dy2_d + s6_t00 * id_sec1_wz)
                         + dy2
-                            * (2.7920965e-5 * s7_t13 + 8.37629e-5 * s7_t15
-                                + dx2 * (2.7920965e-5 * dx2_dd + 5.584193e-5 * s7_t32)))
-                    - s7_t11 * s7_t31)
-            + s7_t06
-                * (0.002500859 * s7_t27
+                            * (2.7920965e-5 * s6_t13 + 8.37629e-5 * s6_t15
+                                + dx2 * (2.7920965e-5 * dx2_dd + 5.584193e-5 * s6_t32)))
+                    - s6_t11 * s6_t31)
+            + s6_t06
+                * (0.002500859 * s6_t27
                     + 0.0012504295
-                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
-                            - dy2 * (s7_t17 + s7_t18)));
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s6_t22)
+                            - dy2 * (s6_t17 + s6_t18)));
         let id_sec1_m1_uz = id_sec1_az
-            - s7_t09 * 0.0005284937 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
-            - 0.011834192 * s7_t07 * (s7_t16 + s7_t18)
-            + s7_t00 * (2.3601577e-5 * s7_t12 * s7_t13 + s7_t19 * s7_t28)
+            - s6_t09 * 0.0005284937 * (s6_t13 + s6_t15 + dy2 * dy2_dd)
+            - 0.011834192 * s6_t07 * (s6_t16 + s6_t18)
+            + s6_t00 * (2.3601577e-5 * s6_t12 * s6_t13 + s6_t19 * s6_t28)
             - dx2
-                * (0.0005284937 * s7_t09 * dx2_dd
-                    - s7_t06 * 0.0012504295 * (s7_t23 - id_sec1_dwy)
+                * (0.0005284937 * s6_t09 * dx2_dd
+                    - s6_t06 * 0.0012504295 * (s6_t23 - id_sec1_dwy)
                     + dy2
-                        * (s7_t05 * s7_t08 * 5.584193e-5
+                        * (s6_t05 * s6_t08 * 5.584193e-5
                             * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
-                            - 4.7203153e-5 * s7_t12 * s7_t14))
-            + s7_t06
-                * (dy2 * 0.0012504295 * (id_sec1_dwx + s7_t24)
-                    - 0.002500859 * (s7_t28 - s7_t26))
-            - s7_t01 * (s7_t19 * s7_t26 - 2.3601577e-5 * s7_t12 * s7_t15);
-        let s8_t00 = 0.7886751 * s7_t02;
-        let s8_t01 = 0.39433756 * s7_t02;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = sphj1(s8_t01);
-        let s8_t06 = sphj1(s8_t00);
-        let s8_t07 = s8_t05 * s8_t05;
-        let s8_t08 = sphj2(s8_t01);
-        let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = 0.010833047 * s8_t02 * s8_t05;
-        let s8_t11 = 0.054943014 * (dy2 * dy2_d + dx2 * dx2_d);
-        let s8_t12 = 0.0016845617 * s7_t14;
-        let s8_t13 = 0.00084228086 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21)
-            + dy2 * s7_t00 * s8_t12;
-        let s8_t14 = 0.00084228086 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20)
-            + dx2 * s7_t01 * s8_t12;
-        let id_sec1_m2_ux = id_sec1_ax + 0.04416581 * s8_t04 * (id_sec1_dwy + s7_t23)
-            - s8_t06 * id_sec1_wy * s8_t11
-            - s8_t03
+                            - 4.7203153e-5 * s6_t12 * s6_t14))
+            + s6_t06
+                * (dy2 * 0.0012504295 * (id_sec1_dwx + s6_t24)
+                    - 0.002500859 * (s6_t28 - s6_t26))
+            - s6_t01 * (s6_t19 * s6_t26 - 2.3601577e-5 * s6_t12 * s6_t15);
+        let s7_t00 = 0.7886751 * s6_t02;
+        let s7_t01 = 0.39433756 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let s7_t10 = 0.010833047 * s7_t02 * s7_t05;
+        let s7_t11 = 0.054943014 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s7_t12 = 0.0016845617 * s6_t14;
+        let s7_t13 = 0.00084228086 * (dx2 * dx2 * dx2 * s6_t13 + s6_t15 * s6_t21)
+            + dy2 * s6_t00 * s7_t12;
+        let s7_t14 = 0.00084228086 * (dy2 * dy2 * dy2 * s6_t15 + s6_t13 * s6_t20)
+            + dx2 * s6_t01 * s7_t12;
+        let id_sec1_m2_ux = id_sec1_ax + 0.04416581 * s7_t04 * (id_sec1_dwy + s6_t23)
+            - s7_t06 * id_sec1_wy * s7_t11
+            - s7_t03
                 * (0.017416237
-                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
-                    + 0.034832474 * s7_t32) + s8_t07 * s8_t13
-            + s8_t02
-                * (s8_t05
+                    * (dx2 * (s6_t16 + s6_t17) - dx2_dd - dy2 * (s6_t22 - id_sec1_dwz))
+                    + 0.034832474 * s6_t32) + s7_t07 * s7_t13
+            + s7_t02
+                * (s7_t05
                     * (dx2
-                        * (dy2 * (0.010833047 * s7_t27 - 0.0054165237 * dy2_dd)
-                            - 0.016249571 * s7_t13 - 0.0054165237 * s7_t15)
-                        - 0.0054165237 * s7_t00 * dx2_dd
-                        - dy2_d * 0.010833047 * (dy2 * dx2_d - s7_t01 * id_sec1_wz))
-                    + s8_t08 * s8_t13);
-        let id_sec1_m2_uy = id_sec1_ay + 0.04416581 * s8_t04 * (s7_t24 - id_sec1_dwx)
-            + s8_t06 * id_sec1_wx * s8_t11
-            + s8_t03
-                * (0.034832474 * s7_t27
+                        * (dy2 * (0.010833047 * s6_t27 - 0.0054165237 * dy2_dd)
+                            - 0.016249571 * s6_t13 - 0.0054165237 * s6_t15)
+                        - 0.0054165237 * s6_t00 * dx2_dd
+                        - dy2_d * 0.010833047 * (dy2 * dx2_d - s6_t01 * id_sec1_wz))
+                    + s7_t08 * s7_t13);
+        let id_sec1_m2_uy = id_sec1_ay + 0.04416581 * s7_t04 * (s6_t24 - id_sec1_dwx)
+            + s7_t06 * id_sec1_wx * s7_t11
+            + s7_t03
+                * (0.034832474 * s6_t27
                     + 0.017416237
-                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
-                            - dy2 * (s7_t17 + s7_t18))) + s8_t07 * s8_t14
-            - s8_t02
-                * (s8_t05
-                    * (0.0054165237 * s7_t01 * dy2_dd
-                        + dx2_d * 0.010833047 * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s6_t22)
+                            - dy2 * (s6_t17 + s6_t18))) + s7_t07 * s7_t14
+            - s7_t02
+                * (s7_t05
+                    * (0.0054165237 * s6_t01 * dy2_dd
+                        + dx2_d * 0.010833047 * (dx2 * dy2_d + s6_t00 * id_sec1_wz)
                         + dy2
-                            * (0.0054165237 * s7_t13 + 0.016249571 * s7_t15
-                                + dx2 * (0.0054165237 * dx2_dd + 0.010833047 * s7_t32)))
-                    - s8_t08 * s8_t14);
+                            * (0.0054165237 * s6_t13 + 0.016249571 * s6_t15
+                                + dx2 * (0.0054165237 * dx2_dd + 0.010833047 * s6_t32)))
+                    - s7_t08 * s7_t14);
         let id_sec1_m2_uz = id_sec1_az
-            - s8_t06 * 0.027471507 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
-            - 0.04416581 * s8_t04 * (s7_t16 + s7_t18)
-            + s8_t03
-                * (dy2 * 0.017416237 * (id_sec1_dwx + s7_t24)
-                    - 0.034832474 * (s7_t28 - s7_t26))
-            + s7_t00 * (0.01708751 * s8_t09 * s7_t13 + dx2_d * id_sec1_wy * s8_t10)
+            - s7_t06 * 0.027471507 * (s6_t13 + s6_t15 + dy2 * dy2_dd)
+            - 0.04416581 * s7_t04 * (s6_t16 + s6_t18)
+            + s7_t03
+                * (dy2 * 0.017416237 * (id_sec1_dwx + s6_t24)
+                    - 0.034832474 * (s6_t28 - s6_t26))
+            + s6_t00 * (0.01708751 * s7_t09 * s6_t13 + dx2_d * id_sec1_wy * s7_t10)
             - dx2
-                * (0.027471507 * s8_t06 * dx2_dd
-                    - s8_t03 * 0.017416237 * (s7_t23 - id_sec1_dwy)
+                * (0.027471507 * s7_t06 * dx2_dd
+                    - s7_t03 * 0.017416237 * (s6_t23 - id_sec1_dwy)
                     + dy2
-                        * (s8_t02 * s8_t05 * 0.010833047
+                        * (s7_t02 * s7_t05 * 0.010833047
                             * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
-                            - 0.03417502 * s8_t09 * s7_t14))
-            - s7_t01 * (dy2_d * id_sec1_wx * s8_t10 - 0.01708751 * s8_t09 * s7_t15);
+                            - 0.03417502 * s7_t09 * s6_t14))
+            - s6_t01 * (dy2_d * id_sec1_wx * s7_t10 - 0.01708751 * s7_t09 * s6_t15);
         let id_sec1_m2_fbx = 0.00782 * id_sec1_m2_ux;
         let id_sec1_m2_fby = 0.00782 * id_sec1_m2_uy;
         let id_sec1_m2_fbz = 0.00782 * id_sec1_m2_uz;
@@ -11335,85 +11328,83 @@ pub mod f32 {
         let id_base_m1_fbx = 0.022335 * id_base_m1_ux;
         let id_base_m1_fby = 0.022335 * id_base_m1_uy;
         let id_base_m1_fbz = 0.022335 * id_base_m1_uz;
-        let s13_t0 = 0.0012504295 * s7_t06;
-        let s13_t1 = 0.017416237 * s8_t03;
-        let s13_t2 = s13_t1 * id_sec1_m2_fbz + s13_t0 * id_sec1_m1_fbz;
+        let s8_t0 = 0.0012504295 * s6_t06;
+        let s8_t1 = 0.017416237 * s7_t03;
+        let s8_t2 = s8_t1 * id_sec1_m2_fbz + s8_t0 * id_sec1_m1_fbz;
         let id_sec1_fx = id_sec1_m2_fbx + id_sec1_m1_fbx;
         let id_sec1_fy = id_sec1_m2_fby + id_sec1_m1_fby;
         let id_sec1_fz = id_sec1_m2_fbz + id_sec1_m1_fbz;
-        let id_sec1_nx = dy2 * s13_t2 - 0.04416581 * s8_t04 * id_sec1_m2_fby
-            - 0.011834192 * s7_t07 * id_sec1_m1_fby;
-        let id_sec1_ny = 0.04416581 * s8_t04 * id_sec1_m2_fbx
-            + 0.011834192 * s7_t07 * id_sec1_m1_fbx - dx2 * s13_t2;
-        let id_sec1_nz = dx2 * (s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby)
-            - dy2 * (s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx);
+        let id_sec1_nx = dy2 * s8_t2 - 0.04416581 * s7_t04 * id_sec1_m2_fby
+            - 0.011834192 * s6_t07 * id_sec1_m1_fby;
+        let id_sec1_ny = 0.04416581 * s7_t04 * id_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * id_sec1_m1_fbx - dx2 * s8_t2;
+        let id_sec1_nz = dx2 * (s8_t1 * id_sec1_m2_fby + s8_t0 * id_sec1_m1_fby)
+            - dy2 * (s8_t1 * id_sec1_m2_fbx + s8_t0 * id_sec1_m1_fbx);
         // outputs
-        let s14_t00 = -0.0315 * s1_t0;
-        let s14_t01 = dx1 * dx1 * dx1;
-        let s14_t02 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t03 = dy1 * dy1 * dy1;
-        let s14_t04 = -3.1411088e-5 * s5_t02 * s5_t03;
-        let s14_t05 = -0.006093589 * s6_t02 * s6_t03;
-        let s14_t06 = -0.01575 * s0_t03;
-        let s14_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t08 = 0.063 * s1_t1;
-        let s14_t09 = 0.0054165237 * s8_t02 * s8_t05;
-        let s14_t10 = 2.7920965e-5 * s7_t05 * s7_t08;
-        let s14_t11 = s14_t08 + s0_t04 * s14_t00;
-        let s14_t12 = s0_t04 * s14_t08;
-        let s14_t13 = s0_t03 * s0_t04;
-        let s14_t14 = s14_t12 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
-        let s14_t15 = s14_t12 - 0.01575 * s14_t02;
-        let s14_t16 = s1_t1 * s14_t00 + 0.01575 * s2_t00 * s14_t13;
-        let s14_t17 = s0_t01 * id_sec1_ny;
-        let s14_t18 = s1_t1 * id_sec1_fz;
-        let s14_t19 = s0_t00 * id_sec1_nx;
-        let s14_t20 = id_base_m2_fbx * s14_t05 + id_base_m1_fbx * s14_t04;
-        let s14_t21 = id_base_m2_fby * s14_t05 + id_base_m1_fby * s14_t04;
-        let s14_t22 = id_sec1_fy * s14_t07;
-        let s14_t23 = id_sec1_fx * s14_t07;
-        let s14_t24 = (1.2831733 - 0.030905444 * s6_t05 * id_base_m2_fbz)
-            - 0.00059455546 * s5_t05 * id_base_m1_fbz;
-        let s14_t25 = -0.01575 * id_sec1_fz * s14_t13;
-        let s14_t26 = id_sec1_m2_fby * s14_t09 + id_sec1_m1_fby * s14_t10;
-        let s14_t27 = id_sec1_m2_fbx * s14_t09 + id_sec1_m1_fbx * s14_t10;
-        let s14_t28 = 0.0005284937 * s7_t09 * id_sec1_m1_fbz
-            + (0.027471507 * s8_t06 * id_sec1_m2_fbz - 0.3088634);
+        let s9_t00 = -0.0315 * s1_t0;
+        let s9_t01 = dx1 * dx1 * dx1;
+        let s9_t02 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s9_t03 = dy1 * dy1 * dy1;
+        let s9_t04 = -3.1411088e-5 * s4_t02 * s4_t03;
+        let s9_t05 = -0.006093589 * s5_t02 * s5_t03;
+        let s9_t06 = -0.01575 * s0_t03;
+        let s9_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
+        let s9_t08 = 0.063 * s1_t1;
+        let s9_t09 = 0.0054165237 * s7_t02 * s7_t05;
+        let s9_t10 = 2.7920965e-5 * s6_t05 * s6_t08;
+        let s9_t11 = s9_t08 + s0_t04 * s9_t00;
+        let s9_t12 = s0_t04 * s9_t08;
+        let s9_t13 = s0_t03 * s0_t04;
+        let s9_t14 = s9_t12 - 0.01575 * (s9_t02 + s0_t03 * s2_t00);
+        let s9_t15 = s9_t12 - 0.01575 * s9_t02;
+        let s9_t16 = s1_t1 * s9_t00 + 0.01575 * s2_t00 * s9_t13;
+        let s9_t17 = s0_t01 * id_sec1_ny;
+        let s9_t18 = s1_t1 * id_sec1_fz;
+        let s9_t19 = s0_t00 * id_sec1_nx;
+        let s9_t20 = id_base_m2_fbx * s9_t05 + id_base_m1_fbx * s9_t04;
+        let s9_t21 = id_base_m2_fby * s9_t05 + id_base_m1_fby * s9_t04;
+        let s9_t22 = id_sec1_fy * s9_t07;
+        let s9_t23 = id_sec1_fx * s9_t07;
+        let s9_t24 = (1.2831733 - 0.030905444 * s5_t05 * id_base_m2_fbz)
+            - 0.00059455546 * s4_t05 * id_base_m1_fbz;
+        let s9_t25 = -0.01575 * id_sec1_fz * s9_t13;
+        let s9_t26 = id_sec1_m2_fby * s9_t09 + id_sec1_m1_fby * s9_t10;
+        let s9_t27 = id_sec1_m2_fbx * s9_t09 + id_sec1_m1_fbx * s9_t10;
+        let s9_t28 = 0.0005284937 * s6_t09 * id_sec1_m1_fbz
+            + (0.027471507 * s7_t06 * id_sec1_m2_fbz - 0.3088634);
         [
-            id_sec1_ny + 0.001 * dx1_d + s6_t04 * id_base_m2_fbx
-                + s5_t04 * id_base_m1_fbx + s1_t1 * s14_t17
+            id_sec1_ny + 0.001 * dx1_d + s5_t04 * id_base_m2_fbx
+                + s4_t04 * id_base_m1_fbx + s1_t1 * s9_t17
                 + s1_t0
-                    * (0.5 * (dy1 * id_sec1_nz - s14_t17)
-                        + 0.0315 * (id_sec1_fx + s14_t01 * s14_t18))
+                    * (0.5 * (dy1 * id_sec1_nz - s9_t17)
+                        + 0.0315 * (id_sec1_fx + s9_t01 * s9_t18))
                 + s2_t00
-                    * (dx1 * dx1 * dx1 * dx1 * s14_t23
-                        + s14_t01 * (dy1 * s14_t22 + s14_t25))
+                    * (dx1 * dx1 * dx1 * dx1 * s9_t23 + s9_t01 * (dy1 * s9_t22 + s9_t25))
                 + s0_t00
-                    * (s14_t20
-                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t15))
+                    * (s9_t20
+                        + id_sec1_fx * (s2_t00 * (s9_t06 + s0_t01 * s9_t07) + s9_t15))
                 + dx1
-                    * (s2_t00 * s14_t03 * s14_t22 + s14_t24
-                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t14)
-                        - id_sec1_fz * (s14_t11 + s0_t01 * s14_t16)),
-            0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
-                + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
+                    * (s2_t00 * s9_t03 * s9_t22 + s9_t24
+                        + dy1 * (s9_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s9_t14)
+                        - id_sec1_fz * (s9_t11 + s0_t01 * s9_t16)),
+            0.001 * dy1_d - id_sec1_nx + s5_t04 * id_base_m2_fby
+                + s4_t04 * id_base_m1_fby - s1_t1 * s9_t19
                 + s2_t00
-                    * (dy1 * dy1 * dy1 * dy1 * s14_t22
-                        + s14_t03 * (dx1 * s14_t23 + s14_t25))
+                    * (dy1 * dy1 * dy1 * dy1 * s9_t22 + s9_t03 * (dx1 * s9_t23 + s9_t25))
                 - s1_t0
-                    * (0.5 * (dx1 * id_sec1_nz - s14_t19)
-                        - 0.0315 * (id_sec1_fy + s14_t03 * s14_t18))
+                    * (0.5 * (dx1 * id_sec1_nz - s9_t19)
+                        - 0.0315 * (id_sec1_fy + s9_t03 * s9_t18))
                 + s0_t01
-                    * (s14_t21
-                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t15))
+                    * (s9_t21
+                        + id_sec1_fy * (s2_t00 * (s9_t06 + s0_t00 * s9_t07) + s9_t15))
                 + dy1
-                    * (s2_t00 * s14_t01 * s14_t23 + s14_t24
-                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t14)
-                        - id_sec1_fz * (s14_t11 + s0_t00 * s14_t16)),
-            0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
-                - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
-            0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
-                - s7_t01 * s14_t26 - dy2 * (dx2 * s14_t27 + s14_t28),
+                    * (s2_t00 * s9_t01 * s9_t23 + s9_t24
+                        + dx1 * (s9_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s9_t14)
+                        - id_sec1_fz * (s9_t11 + s0_t00 * s9_t16)),
+            0.001 * dx2_d + s8_t1 * id_sec1_m2_fbx + s8_t0 * id_sec1_m1_fbx
+                - s6_t00 * s9_t27 - dx2 * (dy2 * s9_t26 + s9_t28),
+            0.001 * dy2_d + s8_t1 * id_sec1_m2_fby + s8_t0 * id_sec1_m1_fby
+                - s6_t01 * s9_t26 - dy2 * (dx2 * s9_t27 + s9_t28),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -11533,219 +11524,219 @@ pub mod f32 {
             + bi_sec1_r21 * bi_sec1_uz;
         let bi_sec1_az = bi_sec1_r02 * bi_sec1_ux + bi_sec1_r12 * bi_sec1_uy
             + bi_sec1_r22 * bi_sec1_uz;
-        let s5_t00 = 0.21132487 * s0_t02;
-        let s5_t01 = 0.105662435 * s0_t02;
+        let s4_t00 = 0.21132487 * s0_t02;
+        let s4_t01 = 0.105662435 * s0_t02;
+        let s4_t02 = sphj0(s4_t01);
+        let s4_t03 = sphj1(s4_t01);
+        let s4_t04 = sphj1(s4_t00);
+        let s4_t05 = s4_t03 * s4_t03;
+        let s4_t06 = sphj2(s4_t01);
+        let s4_t07 = sphj2(s4_t00);
+        let s4_t08 = -6.2822175e-5 * s4_t03;
+        let s4_t09 = 3.5069064e-7 * s4_t06;
+        let s4_t10 = s2_t03 * s4_t09;
+        let s4_t11 = s2_t04 * s4_t09;
+        let s4_t12 = 7.013813e-7 * s0_t00;
+        let s4_t13 = 7.013813e-7 * s0_t01;
+        let bi_base_m1_ux = s4_t05
+            * (3.5069064e-7 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s4_t12)
+            + s4_t02
+                * (dx1 * dx1 * dx1 * s4_t10
+                    + dy1 * dx1_d * dy1_d * (s4_t08 + s4_t06 * s4_t12)
+                    + dx1
+                        * (s0_t01 * s4_t11
+                            - s4_t03 * (9.423326e-5 * s2_t03 + 3.1411088e-5 * s2_t04)))
+            + 9.81;
+        let bi_base_m1_uy = s4_t05
+            * (3.5069064e-7 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s4_t13)
+            + s4_t02
+                * (dy1 * dy1 * dy1 * s4_t11
+                    + dx1 * dx1_d * dy1_d * (s4_t08 + s4_t06 * s4_t13)
+                    + dy1
+                        * (s0_t00 * s4_t10
+                            - s4_t03 * (3.1411088e-5 * s2_t03 + 9.423326e-5 * s2_t04)));
+        let bi_base_m1_uz = s4_t07
+            * (2.6551776e-5 * (s3_t05 + s3_t06) + 5.310355e-5 * dy1 * s3_t08)
+            - s4_t04 * 0.00059455546 * (s2_t03 + s2_t04);
+        let s5_t00 = 0.7886751 * s0_t02;
+        let s5_t01 = 0.39433756 * s0_t02;
         let s5_t02 = sphj0(s5_t01);
         let s5_t03 = sphj1(s5_t01);
         let s5_t04 = sphj1(s5_t00);
         let s5_t05 = s5_t03 * s5_t03;
         let s5_t06 = sphj2(s5_t01);
         let s5_t07 = sphj2(s5_t00);
-        let s5_t08 = -6.2822175e-5 * s5_t03;
-        let s5_t09 = 3.5069064e-7 * s5_t06;
+        let s5_t08 = -0.012187178 * s5_t03;
+        let s5_t09 = 0.000947566 * s5_t06;
         let s5_t10 = s2_t03 * s5_t09;
         let s5_t11 = s2_t04 * s5_t09;
-        let s5_t12 = 7.013813e-7 * s0_t00;
-        let s5_t13 = 7.013813e-7 * s0_t01;
-        let bi_base_m1_ux = s5_t05
-            * (3.5069064e-7 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s5_t12)
+        let s5_t12 = 0.001895132 * s0_t00;
+        let s5_t13 = 0.001895132 * s0_t01;
+        let bi_base_m2_ux = s5_t05
+            * (0.000947566 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s5_t12)
             + s5_t02
                 * (dx1 * dx1 * dx1 * s5_t10
                     + dy1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t12)
                     + dx1
                         * (s0_t01 * s5_t11
-                            - s5_t03 * (9.423326e-5 * s2_t03 + 3.1411088e-5 * s2_t04)))
+                            - s5_t03 * (0.018280767 * s2_t03 + 0.006093589 * s2_t04)))
             + 9.81;
-        let bi_base_m1_uy = s5_t05
-            * (3.5069064e-7 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s5_t13)
+        let bi_base_m2_uy = s5_t05
+            * (0.000947566 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s5_t13)
             + s5_t02
                 * (dy1 * dy1 * dy1 * s5_t11
                     + dx1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t13)
                     + dy1
                         * (s0_t00 * s5_t10
-                            - s5_t03 * (3.1411088e-5 * s2_t03 + 9.423326e-5 * s2_t04)));
-        let bi_base_m1_uz = s5_t07
-            * (2.6551776e-5 * (s3_t05 + s3_t06) + 5.310355e-5 * dy1 * s3_t08)
-            - s5_t04 * 0.00059455546 * (s2_t03 + s2_t04);
-        let s6_t00 = 0.7886751 * s0_t02;
-        let s6_t01 = 0.39433756 * s0_t02;
-        let s6_t02 = sphj0(s6_t01);
-        let s6_t03 = sphj1(s6_t01);
-        let s6_t04 = sphj1(s6_t00);
-        let s6_t05 = s6_t03 * s6_t03;
-        let s6_t06 = sphj2(s6_t01);
-        let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = -0.012187178 * s6_t03;
-        let s6_t09 = 0.000947566 * s6_t06;
-        let s6_t10 = s2_t03 * s6_t09;
-        let s6_t11 = s2_t04 * s6_t09;
-        let s6_t12 = 0.001895132 * s0_t00;
-        let s6_t13 = 0.001895132 * s0_t01;
-        let bi_base_m2_ux = s6_t05
-            * (0.000947566 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s6_t12)
-            + s6_t02
-                * (dx1 * dx1 * dx1 * s6_t10
-                    + dy1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t12)
-                    + dx1
-                        * (s0_t01 * s6_t11
-                            - s6_t03 * (0.018280767 * s2_t03 + 0.006093589 * s2_t04)))
-            + 9.81;
-        let bi_base_m2_uy = s6_t05
-            * (0.000947566 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s6_t13)
-            + s6_t02
-                * (dy1 * dy1 * dy1 * s6_t11
-                    + dx1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t13)
-                    + dy1
-                        * (s0_t00 * s6_t10
-                            - s6_t03 * (0.006093589 * s2_t03 + 0.018280767 * s2_t04)));
-        let bi_base_m2_uz = s6_t07
+                            - s5_t03 * (0.006093589 * s2_t03 + 0.018280767 * s2_t04)));
+        let bi_base_m2_uz = s5_t07
             * (0.019223448 * (s3_t05 + s3_t06) + 0.038446896 * dy1 * s3_t08)
-            - s6_t04 * 0.030905444 * (s2_t03 + s2_t04);
-        let s7_t00 = dx2 * dx2;
-        let s7_t01 = dy2 * dy2;
-        let s7_t02 = libm::sqrtf(s7_t00 + s7_t01);
-        let s7_t03 = 0.21132487 * s7_t02;
-        let s7_t04 = 0.105662435 * s7_t02;
-        let s7_t05 = sphj0(s7_t04);
-        let s7_t06 = s7_t05 * s7_t05;
-        let s7_t07 = sphj0(s7_t03);
-        let s7_t08 = 0.011834192 * s7_t07;
-        let s7_t09 = sphj1(s7_t04);
-        let s7_t10 = sphj1(s7_t03);
-        let s7_t11 = -0.011834192 * s7_t07;
-        let s7_t12 = s7_t09 * s7_t09;
-        let s7_t13 = sphj2(s7_t04);
-        let s7_t14 = sphj2(s7_t03);
-        let s7_t15 = dx2_d * dx2_d;
-        let s7_t16 = dy2_d * dy2_d;
-        let s7_t17 = bi_sec1_wy * bi_sec1_wy;
-        let s7_t18 = bi_sec1_wz * bi_sec1_wz;
-        let s7_t19 = bi_sec1_wx * bi_sec1_wx;
-        let s7_t20 = s7_t05 * s7_t09;
-        let s7_t21 = -5.584193e-5 * s7_t20;
-        let s7_t22 = -0.0010569874 * s7_t10;
-        let s7_t23 = 5.584193e-5 * s7_t20;
-        let s7_t24 = s7_t00 * s7_t15;
-        let s7_t25 = s7_t01 * s7_t16;
-        let s7_t26 = s7_t12 + s7_t05 * s7_t13;
-        let s7_t27 = 6.2345003e-7 * s7_t26;
-        let s7_t28 = -0.002500859 * s7_t06;
-        let s7_t29 = dy2 * dx2_d;
-        let s7_t30 = dx2 * dy2_d;
-        let s7_t31 = 3.1172502e-7 * s7_t25;
-        let s7_t32 = -3.1172502e-7 * s7_t24;
-        let s7_t33 = bi_sec1_wx * bi_sec1_wy;
-        let s7_t34 = dy2_d * bi_sec1_wx;
-        let s7_t35 = dx2_d * bi_sec1_wy;
-        let s7_t36 = 5.584193e-5 * bi_sec1_wz;
-        let bi_sec1_m1_ux = bi_sec1_ax + dx2 * dx2 * dx2 * 3.1172502e-7 * s7_t15 * s7_t26
-            + s7_t08 * bi_sec1_dwy
+            - s5_t04 * 0.030905444 * (s2_t03 + s2_t04);
+        let s6_t00 = dx2 * dx2;
+        let s6_t01 = dy2 * dy2;
+        let s6_t02 = libm::sqrtf(s6_t00 + s6_t01);
+        let s6_t03 = 0.21132487 * s6_t02;
+        let s6_t04 = 0.105662435 * s6_t02;
+        let s6_t05 = sphj0(s6_t04);
+        let s6_t06 = s6_t05 * s6_t05;
+        let s6_t07 = sphj0(s6_t03);
+        let s6_t08 = 0.011834192 * s6_t07;
+        let s6_t09 = sphj1(s6_t04);
+        let s6_t10 = sphj1(s6_t03);
+        let s6_t11 = -0.011834192 * s6_t07;
+        let s6_t12 = s6_t09 * s6_t09;
+        let s6_t13 = sphj2(s6_t04);
+        let s6_t14 = sphj2(s6_t03);
+        let s6_t15 = dx2_d * dx2_d;
+        let s6_t16 = dy2_d * dy2_d;
+        let s6_t17 = bi_sec1_wy * bi_sec1_wy;
+        let s6_t18 = bi_sec1_wz * bi_sec1_wz;
+        let s6_t19 = bi_sec1_wx * bi_sec1_wx;
+        let s6_t20 = s6_t05 * s6_t09;
+        let s6_t21 = -5.584193e-5 * s6_t20;
+        let s6_t22 = -0.0010569874 * s6_t10;
+        let s6_t23 = 5.584193e-5 * s6_t20;
+        let s6_t24 = s6_t00 * s6_t15;
+        let s6_t25 = s6_t01 * s6_t16;
+        let s6_t26 = s6_t12 + s6_t05 * s6_t13;
+        let s6_t27 = 6.2345003e-7 * s6_t26;
+        let s6_t28 = -0.002500859 * s6_t06;
+        let s6_t29 = dy2 * dx2_d;
+        let s6_t30 = dx2 * dy2_d;
+        let s6_t31 = 3.1172502e-7 * s6_t25;
+        let s6_t32 = -3.1172502e-7 * s6_t24;
+        let s6_t33 = bi_sec1_wx * bi_sec1_wy;
+        let s6_t34 = dy2_d * bi_sec1_wx;
+        let s6_t35 = dx2_d * bi_sec1_wy;
+        let s6_t36 = 5.584193e-5 * bi_sec1_wz;
+        let bi_sec1_m1_ux = bi_sec1_ax + dx2 * dx2 * dx2 * 3.1172502e-7 * s6_t15 * s6_t26
+            + s6_t08 * bi_sec1_dwy
             + dy2
-                * (s7_t06 * 0.0012504295 * (s7_t33 - bi_sec1_dwz)
-                    + dy2_d * (dx2_d * (s7_t21 + s7_t00 * s7_t27) + bi_sec1_wy * s7_t22))
-            + bi_sec1_wz * (dy2_d * (s7_t28 + s7_t01 * s7_t23) + s7_t08 * bi_sec1_wx)
+                * (s6_t06 * 0.0012504295 * (s6_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s6_t21 + s6_t00 * s6_t27) + bi_sec1_wy * s6_t22))
+            + bi_sec1_wz * (dy2_d * (s6_t28 + s6_t01 * s6_t23) + s6_t08 * bi_sec1_wx)
             + dx2
-                * (s7_t12 * s7_t31 + s7_t22 * s7_t35
-                    - s7_t06 * 0.0012504295 * (s7_t17 + s7_t18)
-                    + s7_t05
-                        * (s7_t13 * s7_t31
-                            + s7_t09
-                                * (s7_t29 * s7_t36 - 8.37629e-5 * s7_t15
-                                    - 2.7920965e-5 * s7_t16)));
-        let bi_sec1_m1_uy = bi_sec1_ay + dy2 * dy2 * dy2 * 3.1172502e-7 * s7_t16 * s7_t26
-            + s7_t11 * bi_sec1_dwx
+                * (s6_t12 * s6_t31 + s6_t22 * s6_t35
+                    - s6_t06 * 0.0012504295 * (s6_t17 + s6_t18)
+                    + s6_t05
+                        * (s6_t13 * s6_t31
+                            + s6_t09
+                                * (s6_t29 * s6_t36 - 8.37629e-5 * s6_t15
+                                    - 2.7920965e-5 * s6_t16)));
+        let bi_sec1_m1_uy = bi_sec1_ay + dy2 * dy2 * dy2 * 3.1172502e-7 * s6_t16 * s6_t26
+            + s6_t11 * bi_sec1_dwx
             + dx2
-                * (s7_t06 * 0.0012504295 * (bi_sec1_dwz + s7_t33)
+                * (s6_t06 * 0.0012504295 * (bi_sec1_dwz + s6_t33)
                     + dx2_d
-                        * (dy2_d * (s7_t21 + s7_t01 * s7_t27)
-                            + 0.0010569874 * s7_t10 * bi_sec1_wx))
+                        * (dy2_d * (s6_t21 + s6_t01 * s6_t27)
+                            + 0.0010569874 * s6_t10 * bi_sec1_wx))
             - dy2
-                * (s7_t12 * s7_t32 + s7_t06 * 0.0012504295 * (s7_t18 + s7_t19)
-                    + s7_t22 * s7_t34
-                    + s7_t05
-                        * (s7_t13 * s7_t32
-                            + s7_t09
-                                * (2.7920965e-5 * s7_t15 + 8.37629e-5 * s7_t16
-                                    + s7_t30 * s7_t36)))
-            - bi_sec1_wz * (dx2_d * (s7_t28 + s7_t00 * s7_t23) + s7_t11 * bi_sec1_wy);
+                * (s6_t12 * s6_t32 + s6_t06 * 0.0012504295 * (s6_t18 + s6_t19)
+                    + s6_t22 * s6_t34
+                    + s6_t05
+                        * (s6_t13 * s6_t32
+                            + s6_t09
+                                * (2.7920965e-5 * s6_t15 + 8.37629e-5 * s6_t16
+                                    + s6_t30 * s6_t36)))
+            - bi_sec1_wz * (dx2_d * (s6_t28 + s6_t00 * s6_t23) + s6_t11 * bi_sec1_wy);
         let bi_sec1_m1_uz = bi_sec1_az
-            + s7_t14
-                * (2.3601577e-5 * (s7_t24 + s7_t25) + 4.7203153e-5 * s7_t29 * s7_t30)
-            - s7_t10 * 0.0005284937 * (s7_t15 + s7_t16)
-            - 0.011834192 * s7_t07 * (s7_t17 + s7_t19)
-            + s7_t06
+            + s6_t14
+                * (2.3601577e-5 * (s6_t24 + s6_t25) + 4.7203153e-5 * s6_t29 * s6_t30)
+            - s6_t10 * 0.0005284937 * (s6_t15 + s6_t16)
+            - 0.011834192 * s6_t07 * (s6_t17 + s6_t19)
+            + s6_t06
                 * (0.0012504295
                     * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
                         + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
-                    - 0.002500859 * (s7_t35 - s7_t34))
-            - s7_t05 * s7_t09 * 5.584193e-5
+                    - 0.002500859 * (s6_t35 - s6_t34))
+            - s6_t05 * s6_t09 * 5.584193e-5
                 * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
-                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
-        let s8_t00 = 0.7886751 * s7_t02;
-        let s8_t01 = 0.39433756 * s7_t02;
-        let s8_t02 = sphj0(s8_t01);
-        let s8_t03 = s8_t02 * s8_t02;
-        let s8_t04 = sphj0(s8_t00);
-        let s8_t05 = 0.04416581 * s8_t04;
-        let s8_t06 = sphj1(s8_t01);
-        let s8_t07 = sphj1(s8_t00);
-        let s8_t08 = -0.04416581 * s8_t04;
-        let s8_t09 = s8_t06 * s8_t06;
-        let s8_t10 = sphj2(s8_t01);
-        let s8_t11 = sphj2(s8_t00);
-        let s8_t12 = s8_t02 * s8_t06;
-        let s8_t13 = -0.010833047 * s8_t12;
-        let s8_t14 = -0.054943014 * s8_t07;
-        let s8_t15 = 0.010833047 * s8_t12;
-        let s8_t16 = s8_t09 + s8_t02 * s8_t10;
-        let s8_t17 = 0.0016845617 * s8_t16;
-        let s8_t18 = -0.034832474 * s8_t03;
-        let s8_t19 = s7_t16 * 0.00084228086 * s7_t01;
-        let s8_t20 = -0.00084228086 * s7_t24;
-        let s8_t21 = bi_sec1_wy * s8_t14;
-        let s8_t22 = 0.010833047 * bi_sec1_wz;
+                    + s6_t01 * s6_t34 - s6_t00 * s6_t35);
+        let s7_t00 = 0.7886751 * s6_t02;
+        let s7_t01 = 0.39433756 * s6_t02;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = 0.04416581 * s7_t04;
+        let s7_t06 = sphj1(s7_t01);
+        let s7_t07 = sphj1(s7_t00);
+        let s7_t08 = -0.04416581 * s7_t04;
+        let s7_t09 = s7_t06 * s7_t06;
+        let s7_t10 = sphj2(s7_t01);
+        let s7_t11 = sphj2(s7_t00);
+        let s7_t12 = s7_t02 * s7_t06;
+        let s7_t13 = -0.010833047 * s7_t12;
+        let s7_t14 = -0.054943014 * s7_t07;
+        let s7_t15 = 0.010833047 * s7_t12;
+        let s7_t16 = s7_t09 + s7_t02 * s7_t10;
+        let s7_t17 = 0.0016845617 * s7_t16;
+        let s7_t18 = -0.034832474 * s7_t03;
+        let s7_t19 = s6_t16 * 0.00084228086 * s6_t01;
+        let s7_t20 = -0.00084228086 * s6_t24;
+        let s7_t21 = bi_sec1_wy * s7_t14;
+        let s7_t22 = 0.010833047 * bi_sec1_wz;
         let bi_sec1_m2_ux = bi_sec1_ax
-            + dx2 * dx2 * dx2 * 0.00084228086 * s7_t15 * s8_t16 + s8_t05 * bi_sec1_dwy
+            + dx2 * dx2 * dx2 * 0.00084228086 * s6_t15 * s7_t16 + s7_t05 * bi_sec1_dwy
             + dy2
-                * (s8_t03 * 0.017416237 * (s7_t33 - bi_sec1_dwz)
-                    + dy2_d * (dx2_d * (s8_t13 + s7_t00 * s8_t17) + s8_t21))
-            + bi_sec1_wz * (dy2_d * (s8_t18 + s7_t01 * s8_t15) + s8_t05 * bi_sec1_wx)
+                * (s7_t03 * 0.017416237 * (s6_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s7_t13 + s6_t00 * s7_t17) + s7_t21))
+            + bi_sec1_wz * (dy2_d * (s7_t18 + s6_t01 * s7_t15) + s7_t05 * bi_sec1_wx)
             + dx2
-                * (s8_t09 * s8_t19 + dx2_d * s8_t21
-                    - s8_t03 * 0.017416237 * (s7_t17 + s7_t18)
-                    + s8_t02
-                        * (s8_t10 * s8_t19
-                            + s8_t06
-                                * (s7_t29 * s8_t22 - 0.016249571 * s7_t15
-                                    - 0.0054165237 * s7_t16)));
+                * (s7_t09 * s7_t19 + dx2_d * s7_t21
+                    - s7_t03 * 0.017416237 * (s6_t17 + s6_t18)
+                    + s7_t02
+                        * (s7_t10 * s7_t19
+                            + s7_t06
+                                * (s6_t29 * s7_t22 - 0.016249571 * s6_t15
+                                    - 0.0054165237 * s6_t16)));
         let bi_sec1_m2_uy = bi_sec1_ay
-            + dy2 * dy2 * dy2 * 0.00084228086 * s7_t16 * s8_t16 + s8_t08 * bi_sec1_dwx
+            + dy2 * dy2 * dy2 * 0.00084228086 * s6_t16 * s7_t16 + s7_t08 * bi_sec1_dwx
             + dx2
-                * (s8_t03 * 0.017416237 * (bi_sec1_dwz + s7_t33)
+                * (s7_t03 * 0.017416237 * (bi_sec1_dwz + s6_t33)
                     + dx2_d
-                        * (dy2_d * (s8_t13 + s7_t01 * s8_t17)
-                            + 0.054943014 * s8_t07 * bi_sec1_wx))
+                        * (dy2_d * (s7_t13 + s6_t01 * s7_t17)
+                            + 0.054943014 * s7_t07 * bi_sec1_wx))
             - dy2
-                * (s8_t09 * s8_t20 + s8_t03 * 0.017416237 * (s7_t18 + s7_t19)
-                    + dy2_d * bi_sec1_wx * s8_t14
-                    + s8_t02
-                        * (s8_t10 * s8_t20
-                            + s8_t06
-                                * (0.0054165237 * s7_t15 + 0.016249571 * s7_t16
-                                    + s7_t30 * s8_t22)))
-            - bi_sec1_wz * (dx2_d * (s8_t18 + s7_t00 * s8_t15) + s8_t08 * bi_sec1_wy);
+                * (s7_t09 * s7_t20 + s7_t03 * 0.017416237 * (s6_t18 + s6_t19)
+                    + dy2_d * bi_sec1_wx * s7_t14
+                    + s7_t02
+                        * (s7_t10 * s7_t20
+                            + s7_t06
+                                * (0.0054165237 * s6_t15 + 0.016249571 * s6_t16
+                                    + s6_t30 * s7_t22)))
+            - bi_sec1_wz * (dx2_d * (s7_t18 + s6_t00 * s7_t15) + s7_t08 * bi_sec1_wy);
         let bi_sec1_m2_uz = bi_sec1_az
-            + s8_t11 * (0.01708751 * (s7_t24 + s7_t25) + 0.03417502 * s7_t29 * s7_t30)
-            - s8_t07 * 0.027471507 * (s7_t15 + s7_t16)
-            - 0.04416581 * s8_t04 * (s7_t17 + s7_t19)
-            + s8_t03
+            + s7_t11 * (0.01708751 * (s6_t24 + s6_t25) + 0.03417502 * s6_t29 * s6_t30)
+            - s7_t07 * 0.027471507 * (s6_t15 + s6_t16)
+            - 0.04416581 * s7_t04 * (s6_t17 + s6_t19)
+            + s7_t03
                 * (0.017416237
                     * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
                         + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
-                    - 0.034832474 * (s7_t35 - s7_t34))
-            - s8_t02 * s8_t06 * 0.010833047
+                    - 0.034832474 * (s6_t35 - s6_t34))
+            - s7_t02 * s7_t06 * 0.010833047
                 * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
-                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
+                    + s6_t01 * s6_t34 - s6_t00 * s6_t35);
         let bi_sec1_m2_fbx = 0.00782 * bi_sec1_m2_ux;
         let bi_sec1_m2_fby = 0.00782 * bi_sec1_m2_uy;
         let bi_sec1_m2_fbz = 0.00782 * bi_sec1_m2_uz;
@@ -11758,314 +11749,310 @@ pub mod f32 {
         let bi_base_m1_fbx = 0.022335 * bi_base_m1_ux;
         let bi_base_m1_fby = 0.022335 * bi_base_m1_uy;
         let bi_base_m1_fbz = 0.022335 * bi_base_m1_uz;
-        let s13_t0 = 0.0012504295 * s7_t06;
-        let s13_t1 = 0.017416237 * s8_t03;
-        let s13_t2 = s13_t1 * bi_sec1_m2_fbz + s13_t0 * bi_sec1_m1_fbz;
+        let s8_t0 = 0.0012504295 * s6_t06;
+        let s8_t1 = 0.017416237 * s7_t03;
+        let s8_t2 = s8_t1 * bi_sec1_m2_fbz + s8_t0 * bi_sec1_m1_fbz;
         let bi_sec1_fx = bi_sec1_m2_fbx + bi_sec1_m1_fbx;
         let bi_sec1_fy = bi_sec1_m2_fby + bi_sec1_m1_fby;
         let bi_sec1_fz = bi_sec1_m2_fbz + bi_sec1_m1_fbz;
-        let bi_sec1_nx = dy2 * s13_t2 - 0.04416581 * s8_t04 * bi_sec1_m2_fby
-            - 0.011834192 * s7_t07 * bi_sec1_m1_fby;
-        let bi_sec1_ny = 0.04416581 * s8_t04 * bi_sec1_m2_fbx
-            + 0.011834192 * s7_t07 * bi_sec1_m1_fbx - dx2 * s13_t2;
-        let bi_sec1_nz = dx2 * (s13_t1 * bi_sec1_m2_fby + s13_t0 * bi_sec1_m1_fby)
-            - dy2 * (s13_t1 * bi_sec1_m2_fbx + s13_t0 * bi_sec1_m1_fbx);
+        let bi_sec1_nx = dy2 * s8_t2 - 0.04416581 * s7_t04 * bi_sec1_m2_fby
+            - 0.011834192 * s6_t07 * bi_sec1_m1_fby;
+        let bi_sec1_ny = 0.04416581 * s7_t04 * bi_sec1_m2_fbx
+            + 0.011834192 * s6_t07 * bi_sec1_m1_fbx - dx2 * s8_t2;
+        let bi_sec1_nz = dx2 * (s8_t1 * bi_sec1_m2_fby + s8_t0 * bi_sec1_m1_fby)
+            - dy2 * (s8_t1 * bi_sec1_m2_fbx + s8_t0 * bi_sec1_m1_fbx);
         // D and tau - C qd - G - F for the solve
-        let s14_t000 = 0.0315 * s1_t0;
-        let s14_t001 = dx1 * dy1;
-        let s14_t002 = dx2 * dy2;
-        let s14_t003 = dx1 * dx2;
-        let s14_t004 = dy1 * dy2;
-        let s14_t005 = -0.0315 * s1_t0;
-        let s14_t006 = dx1 * dx1 * dx1;
-        let s14_t007 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t008 = dy1 * dy1 * dy1;
-        let s14_t009 = dy1 * dy1 * dy1 * dy1;
-        let s14_t010 = dx1 * dx1 * dx1 * dx1;
-        let s14_t011 = s0_t03 * s2_t01;
-        let s14_t012 = -0.01575 * s14_t011;
-        let s14_t013 = -0.063 * s1_t1;
-        let s14_t014 = s1_t1 * s14_t001;
-        let s14_t015 = dy1 * s14_t006;
-        let s14_t016 = dx1 * s14_t008;
-        let s14_t017 = s0_t00 * s0_t01;
-        let s14_t018 = s0_t04 * s1_t1;
-        let s14_t019 = s7_t00 * s7_t01;
-        let s14_t020 = s5_t02 * s5_t02;
-        let s14_t021 = s6_t02 * s6_t02;
-        let s14_t022 = s0_t03 * s0_t03 * s0_t03;
-        let s14_t023 = s7_t05 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t024 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t025 = -3.1411088e-5 * s5_t02 * s5_t03;
-        let s14_t026 = -0.006093589 * s6_t02 * s6_t03;
-        let s14_t027 = -2.7920965e-5 * s7_t20;
-        let s14_t028 = -0.0054165237 * s8_t12;
-        let s14_t029 = -0.01575 * s14_t007;
-        let s14_t030 = s2_t01 * s14_t022;
-        let s14_t031 = 0.007875 * s14_t030;
-        let s14_t032 = s0_t04 * s14_t000;
-        let s14_t033 = s0_t04 * s14_t012;
-        let s14_t034 = dx1 * s0_t01;
-        let s14_t035 = s14_t000 * s1_t1;
-        let s14_t036 = dy1 * s0_t00;
-        let s14_t037 = s14_t000 + s14_t017 * s14_t031;
-        let s14_t038 = -0.01575 * s0_t03;
-        let s14_t039 = -0.017416237 * s8_t03;
-        let s14_t040 = -0.0012504295 * s7_t06;
-        let s14_t041 = 0.007875 * s14_t022;
-        let s14_t042 = s14_t007 + s14_t011;
-        let s14_t043 = 0.01575 * s0_t04 * s14_t011 + s1_t1 * s14_t005;
-        let s14_t044 = 0.0054165237 * s8_t12;
-        let s14_t045 = 2.7920965e-5 * s7_t20;
-        let s14_t046 = 0.063 * s1_t1 + s0_t04 * s14_t005;
-        let s14_t047 = 2.203697e-11 * s14_t020 * s5_t05;
-        let s14_t048 = 8.2933934e-7 * s14_t021 * s6_t05;
-        let s14_t049 = s14_t014 * s7_t07;
-        let s14_t050 = s7_t06 * s7_t10;
-        let s14_t051 = 5.1678013e-9 * s14_t050;
-        let s14_t052 = 2.5839006e-9 * s14_t050;
-        let s14_t053 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t054 = 7.700458e-8 * s7_t06;
-        let s14_t055 = s14_t016 * s14_t030;
-        let s14_t056 = s14_t015 * s14_t030;
-        let s14_t057 = 6.0963183e-12 * s7_t06 * s7_t12;
-        let s14_t058 = s14_t014 * s8_t04;
-        let s14_t059 = s8_t03 * s8_t07;
-        let s14_t060 = 3.7414811e-6 * s14_t059;
-        let s14_t061 = 1.8707406e-6 * s14_t059;
-        let s14_t062 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t063 = 1.0725354e-6 * s8_t03;
-        let s14_t064 = 2.2942884e-7 * s8_t03 * s8_t09;
-        let s14_t065 = s7_t08 + s14_t037;
-        let s14_t066 = s8_t05 + s14_t037;
-        let s14_t067 = (4.4198696e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
-            + 8.5743195e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
-            + (s14_t017 * s14_t047 + s14_t017 * s14_t048);
-        let s14_t068 = (1.2227149e-8 * s14_t023 + 2.372004e-6 * s14_t024)
-            + (s14_t019 * s14_t057 + s14_t019 * s14_t064);
-        let s14_t069 = s14_t047 + s14_t048;
-        let s14_t070 = s14_t051 + s14_t060;
-        let s14_t071 = s14_t057 + s14_t064;
-        let s14_t072 = 0.0006252148 * s1_t0 - 0.0012504295 * s1_t1;
-        let s14_t073 = 0.008708118 * s1_t0 - 0.017416237 * s1_t1;
-        let s14_t074 = s1_t0 * (6.1135745e-9 * s14_t023 + 1.186002e-6 * s14_t024);
-        let s14_t075 = s1_t0 * s7_t06;
-        let s14_t076 = -0.0006252148 * s14_t075;
-        let s14_t077 = dy1 * dx2;
-        let s14_t078 = 0.0006252148 * s14_t075;
-        let s14_t079 = 0.063 * s14_t018;
-        let s14_t080 = dx1 * dy2;
-        let s14_t081 = s14_t001 * s14_t002;
-        let s14_t082 = s1_t1 * s14_t081;
-        let s14_t083 = -5.1678013e-9 * s14_t050;
-        let s14_t084 = s1_t0 * s14_t081;
-        let s14_t085 = s14_t002 * s14_t030;
-        let s14_t086 = s14_t085 * -1.7194429e-9 * s7_t20;
-        let s14_t087 = 3.4388858e-9 * s7_t20;
-        let s14_t088 = s14_t007 * s14_t081;
-        let s14_t089 = s7_t07 * s7_t20;
-        let s14_t090 = 2.5839006e-9 * s14_t089;
-        let s14_t091 = s14_t011 * s14_t081;
-        let s14_t092 = s14_t001 * s7_t06;
-        let s14_t093 = -1.5400916e-7 * s14_t092;
-        let s14_t094 = -2.5839006e-9 * s14_t089;
-        let s14_t095 = s1_t0 * s14_t002;
-        let s14_t096 = s1_t0 * s8_t03;
-        let s14_t097 = -0.008708118 * s14_t096;
-        let s14_t098 = 0.008708118 * s14_t096;
-        let s14_t099 = -3.7414811e-6 * s14_t059;
-        let s14_t100 = s8_t04 * s8_t12;
-        let s14_t101 = 1.8707406e-6 * s14_t100;
-        let s14_t102 = s14_t085 * -3.3356307e-7 * s8_t12;
-        let s14_t103 = 6.6712613e-7 * s8_t12;
-        let s14_t104 = s14_t001 * s8_t03;
-        let s14_t105 = -2.1450708e-6 * s14_t104;
-        let s14_t106 = -1.8707406e-6 * s14_t100;
-        let s14_t107 = s1_t0
-            * (1.2919503e-9 * s14_t089 - 2.5839006e-9 * s14_t050
-                - 1.8707406e-6 * s14_t059 + 9.353703e-7 * s14_t100);
-        let s14_t108 = -1.3755543e-8 * s14_t018;
-        let s14_t109 = -2.6685045e-6 * s14_t018;
-        let s14_t110 = s7_t05 * s7_t09 * (3.4388858e-9 * s14_t042 + s14_t108)
-            + s8_t02 * s8_t06 * (6.6712613e-7 * s14_t042 + s14_t109);
-        let s14_t111 = s14_t087 + s14_t103;
-        let s14_t112 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
-            + ((s14_t001 * s14_t012 + s14_t001 * s14_t029) + s14_t001 * s14_t079);
-        let s14_t113 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
-            + (s14_t010 * s14_t031 + s0_t00 * s14_t079);
-        let s14_t114 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
-            + ((dx1 * s14_t013 + dx1 * s14_t032)
-                + (s14_t006 * s14_t033 + s14_t033 * s14_t034));
-        let s14_t115 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
-            + (s14_t009 * s14_t031 + s0_t01 * s14_t079);
-        let s14_t116 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
-            + ((dy1 * s14_t013 + s14_t033 * s14_t036)
-                + (dy1 * s14_t032 + s14_t008 * s14_t033));
-        let s14_t117 = 0.005917096 * s1_t0;
-        let s14_t118 = s7_t07 * (s14_t117 - 0.011834192 * s1_t1);
-        let s14_t119 = 0.022082904 * s1_t0;
-        let s14_t120 = s8_t04 * (s14_t119 - 0.04416581 * s1_t1);
-        let s14_t121 = 1.9738342e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
-            - 7.895337e-9 * s5_t04 * s5_t04
-            + 5.333299e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
-            - 2.1333197e-5 * s6_t04 * s6_t04;
-        let s14_t122 = 1.3018386e-7 * s7_t10 + 6.767056e-6 * s8_t07;
-        let s14_t123 = s0_t03 * s0_t04 * s2_t01
-            * (6.509193e-8 * s7_t10 + 3.383528e-6 * s8_t07) - s1_t0 * s1_t1 * s14_t122;
-        let s14_t124 = s14_t001 * s7_t07;
-        let s14_t125 = s14_t001 * s8_t04;
-        let s14_t126 = s1_t0 * (s14_t052 + s14_t061) - s1_t1 * s14_t070;
-        let s14_t127 = s1_t0 * (1.3651062e-10 * s14_t053 + 3.6885163e-7 * s14_t062);
-        let s14_t128 = s14_t022 * (1.7194429e-9 * s7_t20 + 3.3356307e-7 * s8_t12);
-        let s14_t129 = s14_t006 * s14_t128;
-        let s14_t130 = s14_t008 * s14_t128;
-        let s14_t131 = 5.460425e-10 * s14_t053 - 2.18417e-9 * s7_t10 * s7_t10
-            - 5.901626e-6 * s8_t07 * s8_t07 + 1.4754065e-6 * s14_t062;
-        let s14_t132 = s1_t1 * (2.6036773e-7 * s7_t10 + 1.3534112e-5 * s8_t07)
-            - s1_t0 * s0_t04 * s14_t122;
-        let s14_t133 = s14_t006 * s14_t123 + dx1 * (s0_t01 * s14_t123 + s14_t132);
-        let s14_t134 = s14_t008 * s14_t123 + dy1 * (s0_t00 * s14_t123 + s14_t132);
-        let s14_t135 = s14_t112 + (s14_t117 * s14_t124 - 0.011834192 * s14_t049);
-        let s14_t136 = s14_t077 * s14_t078 + s14_t135;
-        let s14_t137 = s14_t078 * s14_t080 + s14_t135;
-        let s14_t138 = s14_t112 + (s14_t119 * s14_t125 - 0.04416581 * s14_t058);
-        let s14_t139 = s14_t077 * s14_t098 + s14_t138;
-        let s14_t140 = s14_t080 * s14_t098 + s14_t138;
-        let s14_t141 = s14_t065 + s14_t004 * s14_t076 + s14_t113 - s0_t01 * s14_t118;
-        let s14_t142 = s14_t114
-            - s7_t06
-                * (dx1 * dy1 * dy2 * s14_t072
-                    - dx2 * (s0_t01 * s14_t072 - 0.0012504295));
-        let s14_t143 = s14_t065 + s14_t003 * s14_t076 + s14_t115 - s0_t00 * s14_t118;
-        let s14_t144 = s14_t116
-            - s7_t06
-                * (dx1 * dy1 * dx2 * s14_t072
-                    - dy2 * (s0_t00 * s14_t072 - 0.0012504295));
-        let s14_t145 = s14_t066 + s14_t004 * s14_t097 + s14_t113 - s0_t01 * s14_t120;
-        let s14_t146 = s14_t114
-            - s8_t03
-                * (dx1 * dy1 * dy2 * s14_t073 - dx2 * (s0_t01 * s14_t073 - 0.017416237));
-        let s14_t147 = s14_t066 + s14_t003 * s14_t097 + s14_t115 - s0_t00 * s14_t120;
-        let s14_t148 = s14_t116
-            - s8_t03
-                * (dx1 * dy1 * dx2 * s14_t073 - dy2 * (s0_t00 * s14_t073 - 0.017416237));
-        let s14_t149 = s14_t083 + s14_t099;
-        let s14_t150 = (((s14_t087 * s14_t091 + s14_t082 * s14_t099)
-            + (s14_t087 * s14_t088 + s14_t082 * s14_t090))
-            + ((s14_t016 * s14_t102 + s14_t015 * s14_t102)
-                + (s14_t061 * s14_t084 + s14_t082 * s14_t101)))
-            + (((s14_t088 * s14_t103 + s14_t091 * s14_t103)
-                + (s7_t20 * s14_t081 * s14_t108 - 1.2919503e-9 * s14_t084 * s14_t089))
-                + ((s8_t12 * s14_t081 * s14_t109 - 9.353703e-7 * s14_t084 * s14_t100)
-                    + ((s14_t082 * s14_t083 + s14_t052 * s14_t084)
-                        + (s14_t016 * s14_t086 + s14_t015 * s14_t086))));
-        let s14_t151 = s14_t107 - s1_t1 * (s14_t090 + s14_t101 + s14_t149);
-        let s14_t152 = s0_t03 * s2_t01 * s14_t111 + s14_t007 * s14_t111 - s14_t107
+        let s9_t000 = 0.0315 * s1_t0;
+        let s9_t001 = dx1 * dy1;
+        let s9_t002 = dx2 * dy2;
+        let s9_t003 = dx1 * dx2;
+        let s9_t004 = dy1 * dy2;
+        let s9_t005 = -0.0315 * s1_t0;
+        let s9_t006 = dx1 * dx1 * dx1;
+        let s9_t007 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s9_t008 = dy1 * dy1 * dy1;
+        let s9_t009 = dy1 * dy1 * dy1 * dy1;
+        let s9_t010 = dx1 * dx1 * dx1 * dx1;
+        let s9_t011 = s0_t03 * s2_t01;
+        let s9_t012 = -0.01575 * s9_t011;
+        let s9_t013 = -0.063 * s1_t1;
+        let s9_t014 = s1_t1 * s9_t001;
+        let s9_t015 = dy1 * s9_t006;
+        let s9_t016 = dx1 * s9_t008;
+        let s9_t017 = s0_t00 * s0_t01;
+        let s9_t018 = s0_t04 * s1_t1;
+        let s9_t019 = s6_t00 * s6_t01;
+        let s9_t020 = s4_t02 * s4_t02;
+        let s9_t021 = s5_t02 * s5_t02;
+        let s9_t022 = s0_t03 * s0_t03 * s0_t03;
+        let s9_t023 = s6_t05 * s6_t05 * s6_t05 * s6_t05;
+        let s9_t024 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
+        let s9_t025 = -3.1411088e-5 * s4_t02 * s4_t03;
+        let s9_t026 = -0.006093589 * s5_t02 * s5_t03;
+        let s9_t027 = -2.7920965e-5 * s6_t20;
+        let s9_t028 = -0.0054165237 * s7_t12;
+        let s9_t029 = -0.01575 * s9_t007;
+        let s9_t030 = s2_t01 * s9_t022;
+        let s9_t031 = 0.007875 * s9_t030;
+        let s9_t032 = s0_t04 * s9_t000;
+        let s9_t033 = s0_t04 * s9_t012;
+        let s9_t034 = dx1 * s0_t01;
+        let s9_t035 = s9_t000 * s1_t1;
+        let s9_t036 = dy1 * s0_t00;
+        let s9_t037 = s9_t000 + s9_t017 * s9_t031;
+        let s9_t038 = -0.01575 * s0_t03;
+        let s9_t039 = -0.017416237 * s7_t03;
+        let s9_t040 = -0.0012504295 * s6_t06;
+        let s9_t041 = 0.007875 * s9_t022;
+        let s9_t042 = s9_t007 + s9_t011;
+        let s9_t043 = 0.01575 * s0_t04 * s9_t011 + s1_t1 * s9_t005;
+        let s9_t044 = 0.0054165237 * s7_t12;
+        let s9_t045 = 2.7920965e-5 * s6_t20;
+        let s9_t046 = 0.063 * s1_t1 + s0_t04 * s9_t005;
+        let s9_t047 = 2.203697e-11 * s9_t020 * s4_t05;
+        let s9_t048 = 8.2933934e-7 * s9_t021 * s5_t05;
+        let s9_t049 = s9_t014 * s6_t07;
+        let s9_t050 = s6_t06 * s6_t10;
+        let s9_t051 = 5.1678013e-9 * s9_t050;
+        let s9_t052 = 2.5839006e-9 * s9_t050;
+        let s9_t053 = s6_t09 * s6_t05 * s6_t05 * s6_t05;
+        let s9_t054 = 7.700458e-8 * s6_t06;
+        let s9_t055 = s9_t016 * s9_t030;
+        let s9_t056 = s9_t015 * s9_t030;
+        let s9_t057 = 6.0963183e-12 * s6_t06 * s6_t12;
+        let s9_t058 = s9_t014 * s7_t04;
+        let s9_t059 = s7_t03 * s7_t07;
+        let s9_t060 = 3.7414811e-6 * s9_t059;
+        let s9_t061 = 1.8707406e-6 * s9_t059;
+        let s9_t062 = s7_t06 * s7_t02 * s7_t02 * s7_t02;
+        let s9_t063 = 1.0725354e-6 * s7_t03;
+        let s9_t064 = 2.2942884e-7 * s7_t03 * s7_t09;
+        let s9_t065 = s6_t08 + s9_t037;
+        let s9_t066 = s7_t05 + s9_t037;
+        let s9_t067 = (4.4198696e-8 * s4_t02 * s4_t02 * s4_t02 * s4_t02
+            + 8.5743195e-6 * s5_t02 * s5_t02 * s5_t02 * s5_t02)
+            + (s9_t017 * s9_t047 + s9_t017 * s9_t048);
+        let s9_t068 = (1.2227149e-8 * s9_t023 + 2.372004e-6 * s9_t024)
+            + (s9_t019 * s9_t057 + s9_t019 * s9_t064);
+        let s9_t069 = s9_t047 + s9_t048;
+        let s9_t070 = s9_t051 + s9_t060;
+        let s9_t071 = s9_t057 + s9_t064;
+        let s9_t072 = 0.0006252148 * s1_t0 - 0.0012504295 * s1_t1;
+        let s9_t073 = 0.008708118 * s1_t0 - 0.017416237 * s1_t1;
+        let s9_t074 = s1_t0 * (6.1135745e-9 * s9_t023 + 1.186002e-6 * s9_t024);
+        let s9_t075 = s1_t0 * s6_t06;
+        let s9_t076 = -0.0006252148 * s9_t075;
+        let s9_t077 = dy1 * dx2;
+        let s9_t078 = 0.0006252148 * s9_t075;
+        let s9_t079 = 0.063 * s9_t018;
+        let s9_t080 = dx1 * dy2;
+        let s9_t081 = s9_t001 * s9_t002;
+        let s9_t082 = s1_t1 * s9_t081;
+        let s9_t083 = -5.1678013e-9 * s9_t050;
+        let s9_t084 = s1_t0 * s9_t081;
+        let s9_t085 = s9_t002 * s9_t030;
+        let s9_t086 = s9_t085 * -1.7194429e-9 * s6_t20;
+        let s9_t087 = 3.4388858e-9 * s6_t20;
+        let s9_t088 = s9_t007 * s9_t081;
+        let s9_t089 = s6_t07 * s6_t20;
+        let s9_t090 = 2.5839006e-9 * s9_t089;
+        let s9_t091 = s9_t011 * s9_t081;
+        let s9_t092 = s9_t001 * s6_t06;
+        let s9_t093 = -1.5400916e-7 * s9_t092;
+        let s9_t094 = -2.5839006e-9 * s9_t089;
+        let s9_t095 = s1_t0 * s9_t002;
+        let s9_t096 = s1_t0 * s7_t03;
+        let s9_t097 = -0.008708118 * s9_t096;
+        let s9_t098 = 0.008708118 * s9_t096;
+        let s9_t099 = -3.7414811e-6 * s9_t059;
+        let s9_t100 = s7_t04 * s7_t12;
+        let s9_t101 = 1.8707406e-6 * s9_t100;
+        let s9_t102 = s9_t085 * -3.3356307e-7 * s7_t12;
+        let s9_t103 = 6.6712613e-7 * s7_t12;
+        let s9_t104 = s9_t001 * s7_t03;
+        let s9_t105 = -2.1450708e-6 * s9_t104;
+        let s9_t106 = -1.8707406e-6 * s9_t100;
+        let s9_t107 = s1_t0
+            * (1.2919503e-9 * s9_t089 - 2.5839006e-9 * s9_t050 - 1.8707406e-6 * s9_t059
+                + 9.353703e-7 * s9_t100);
+        let s9_t108 = -1.3755543e-8 * s9_t018;
+        let s9_t109 = -2.6685045e-6 * s9_t018;
+        let s9_t110 = s6_t05 * s6_t09 * (3.4388858e-9 * s9_t042 + s9_t108)
+            + s7_t02 * s7_t06 * (6.6712613e-7 * s9_t042 + s9_t109);
+        let s9_t111 = s9_t087 + s9_t103;
+        let s9_t112 = (s9_t015 * s9_t031 + s9_t016 * s9_t031)
+            + ((s9_t001 * s9_t012 + s9_t001 * s9_t029) + s9_t001 * s9_t079);
+        let s9_t113 = (s0_t00 * s9_t012 + s0_t00 * s9_t029)
+            + (s9_t010 * s9_t031 + s0_t00 * s9_t079);
+        let s9_t114 = (s9_t006 * s9_t035 + s9_t034 * s9_t035)
+            + ((dx1 * s9_t013 + dx1 * s9_t032)
+                + (s9_t006 * s9_t033 + s9_t033 * s9_t034));
+        let s9_t115 = (s0_t01 * s9_t012 + s0_t01 * s9_t029)
+            + (s9_t009 * s9_t031 + s0_t01 * s9_t079);
+        let s9_t116 = (s9_t035 * s9_t036 + s9_t008 * s9_t035)
+            + ((dy1 * s9_t013 + s9_t033 * s9_t036)
+                + (dy1 * s9_t032 + s9_t008 * s9_t033));
+        let s9_t117 = 0.005917096 * s1_t0;
+        let s9_t118 = s6_t07 * (s9_t117 - 0.011834192 * s1_t1);
+        let s9_t119 = 0.022082904 * s1_t0;
+        let s9_t120 = s7_t04 * (s9_t119 - 0.04416581 * s1_t1);
+        let s9_t121 = 1.9738342e-9 * s4_t03 * s4_t02 * s4_t02 * s4_t02
+            - 7.895337e-9 * s4_t04 * s4_t04
+            + 5.333299e-6 * s5_t03 * s5_t02 * s5_t02 * s5_t02
+            - 2.1333197e-5 * s5_t04 * s5_t04;
+        let s9_t122 = 1.3018386e-7 * s6_t10 + 6.767056e-6 * s7_t07;
+        let s9_t123 = s0_t03 * s0_t04 * s2_t01
+            * (6.509193e-8 * s6_t10 + 3.383528e-6 * s7_t07) - s1_t0 * s1_t1 * s9_t122;
+        let s9_t124 = s9_t001 * s6_t07;
+        let s9_t125 = s9_t001 * s7_t04;
+        let s9_t126 = s1_t0 * (s9_t052 + s9_t061) - s1_t1 * s9_t070;
+        let s9_t127 = s1_t0 * (1.3651062e-10 * s9_t053 + 3.6885163e-7 * s9_t062);
+        let s9_t128 = s9_t022 * (1.7194429e-9 * s6_t20 + 3.3356307e-7 * s7_t12);
+        let s9_t129 = s9_t006 * s9_t128;
+        let s9_t130 = s9_t008 * s9_t128;
+        let s9_t131 = 5.460425e-10 * s9_t053 - 2.18417e-9 * s6_t10 * s6_t10
+            - 5.901626e-6 * s7_t07 * s7_t07 + 1.4754065e-6 * s9_t062;
+        let s9_t132 = s1_t1 * (2.6036773e-7 * s6_t10 + 1.3534112e-5 * s7_t07)
+            - s1_t0 * s0_t04 * s9_t122;
+        let s9_t133 = s9_t006 * s9_t123 + dx1 * (s0_t01 * s9_t123 + s9_t132);
+        let s9_t134 = s9_t008 * s9_t123 + dy1 * (s0_t00 * s9_t123 + s9_t132);
+        let s9_t135 = s9_t112 + (s9_t117 * s9_t124 - 0.011834192 * s9_t049);
+        let s9_t136 = s9_t077 * s9_t078 + s9_t135;
+        let s9_t137 = s9_t078 * s9_t080 + s9_t135;
+        let s9_t138 = s9_t112 + (s9_t119 * s9_t125 - 0.04416581 * s9_t058);
+        let s9_t139 = s9_t077 * s9_t098 + s9_t138;
+        let s9_t140 = s9_t080 * s9_t098 + s9_t138;
+        let s9_t141 = s9_t065 + s9_t004 * s9_t076 + s9_t113 - s0_t01 * s9_t118;
+        let s9_t142 = s9_t114
+            - s6_t06
+                * (dx1 * dy1 * dy2 * s9_t072 - dx2 * (s0_t01 * s9_t072 - 0.0012504295));
+        let s9_t143 = s9_t065 + s9_t003 * s9_t076 + s9_t115 - s0_t00 * s9_t118;
+        let s9_t144 = s9_t116
+            - s6_t06
+                * (dx1 * dy1 * dx2 * s9_t072 - dy2 * (s0_t00 * s9_t072 - 0.0012504295));
+        let s9_t145 = s9_t066 + s9_t004 * s9_t097 + s9_t113 - s0_t01 * s9_t120;
+        let s9_t146 = s9_t114
+            - s7_t03
+                * (dx1 * dy1 * dy2 * s9_t073 - dx2 * (s0_t01 * s9_t073 - 0.017416237));
+        let s9_t147 = s9_t066 + s9_t003 * s9_t097 + s9_t115 - s0_t00 * s9_t120;
+        let s9_t148 = s9_t116
+            - s7_t03
+                * (dx1 * dy1 * dx2 * s9_t073 - dy2 * (s0_t00 * s9_t073 - 0.017416237));
+        let s9_t149 = s9_t083 + s9_t099;
+        let s9_t150 = (((s9_t087 * s9_t091 + s9_t082 * s9_t099)
+            + (s9_t087 * s9_t088 + s9_t082 * s9_t090))
+            + ((s9_t016 * s9_t102 + s9_t015 * s9_t102)
+                + (s9_t061 * s9_t084 + s9_t082 * s9_t101)))
+            + (((s9_t088 * s9_t103 + s9_t091 * s9_t103)
+                + (s6_t20 * s9_t081 * s9_t108 - 1.2919503e-9 * s9_t084 * s9_t089))
+                + ((s7_t12 * s9_t081 * s9_t109 - 9.353703e-7 * s9_t084 * s9_t100)
+                    + ((s9_t082 * s9_t083 + s9_t052 * s9_t084)
+                        + (s9_t016 * s9_t086 + s9_t015 * s9_t086))));
+        let s9_t151 = s9_t107 - s1_t1 * (s9_t090 + s9_t101 + s9_t149);
+        let s9_t152 = s0_t03 * s2_t01 * s9_t111 + s9_t007 * s9_t111 - s9_t107
             - s1_t1
-                * (s14_t070 + s14_t094 + s14_t106
-                    + s0_t04 * (1.3755543e-8 * s7_t20 + 2.6685045e-6 * s8_t12));
-        let s14_t153 = (((8.580283e-6 * s14_t018 * s14_t104 + s14_t007 * s14_t105)
-            + (s14_t002 * s14_t094 - 6.8777717e-9 * s7_t20 * s14_t095))
-            + ((s14_t011 * s14_t105 + s14_t017 * s14_t102)
-                + (s14_t002 * s14_t106 - 1.3342523e-6 * s8_t12 * s14_t095)))
-            + ((((s14_t002 * s14_t051 + s14_t054 * s14_t055)
-                + (s14_t054 * s14_t056 - 1.1571898e-7 * s7_t06 * s14_t049))
-                + (5.785949e-8 * s14_t075 * s14_t124
-                    + 3.0075805e-6 * s14_t096 * s14_t125))
-                + (((s14_t002 * s14_t060 - 6.015161e-6 * s8_t03 * s14_t058)
-                    + (s14_t055 * s14_t063 + s14_t056 * s14_t063))
-                    + ((6.1603663e-7 * s14_t018 * s14_t092 + s14_t007 * s14_t093)
-                        + (s14_t011 * s14_t093 + s14_t017 * s14_t086))));
-        let s14_t154 = s14_t029 + s14_t079;
-        let s14_t155 = s0_t01 * bi_sec1_ny;
-        let s14_t156 = s1_t1 * bi_sec1_fz;
-        let s14_t157 = s0_t00 * bi_sec1_nx;
-        let s14_t158 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
-        let s14_t159 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
-        let s14_t160 = bi_sec1_fy * s14_t041;
-        let s14_t161 = bi_sec1_fx * s14_t041;
-        let s14_t162 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
-            - 0.00059455546 * s5_t04 * bi_base_m1_fbz;
-        let s14_t163 = bi_sec1_m2_fby * s14_t044 + bi_sec1_m1_fby * s14_t045;
-        let s14_t164 = bi_sec1_m2_fbx * s14_t044 + bi_sec1_m1_fbx * s14_t045;
-        let s14_t165 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
-            + (0.027471507 * s8_t07 * bi_sec1_m2_fbz - 0.3088634);
-        let s14_t166 = -0.0014067333 * s14_t020;
-        let s14_t167 = -0.019593267 * s14_t021;
-        let s14_t168 = s14_t079 - 0.01575 * s14_t042;
-        let s14_t169 = s0_t04 * bi_sec1_fz * s14_t038;
-        let d0_0 = s14_t067 + s14_t010 * s14_t069 - s0_t00 * s14_t121
+                * (s9_t070 + s9_t094 + s9_t106
+                    + s0_t04 * (1.3755543e-8 * s6_t20 + 2.6685045e-6 * s7_t12));
+        let s9_t153 = (((8.580283e-6 * s9_t018 * s9_t104 + s9_t007 * s9_t105)
+            + (s9_t002 * s9_t094 - 6.8777717e-9 * s6_t20 * s9_t095))
+            + ((s9_t011 * s9_t105 + s9_t017 * s9_t102)
+                + (s9_t002 * s9_t106 - 1.3342523e-6 * s7_t12 * s9_t095)))
+            + ((((s9_t002 * s9_t051 + s9_t054 * s9_t055)
+                + (s9_t054 * s9_t056 - 1.1571898e-7 * s6_t06 * s9_t049))
+                + (5.785949e-8 * s9_t075 * s9_t124 + 3.0075805e-6 * s9_t096 * s9_t125))
+                + (((s9_t002 * s9_t060 - 6.015161e-6 * s7_t03 * s9_t058)
+                    + (s9_t055 * s9_t063 + s9_t056 * s9_t063))
+                    + ((6.1603663e-7 * s9_t018 * s9_t092 + s9_t007 * s9_t093)
+                        + (s9_t011 * s9_t093 + s9_t017 * s9_t086))));
+        let s9_t154 = s9_t029 + s9_t079;
+        let s9_t155 = s0_t01 * bi_sec1_ny;
+        let s9_t156 = s1_t1 * bi_sec1_fz;
+        let s9_t157 = s0_t00 * bi_sec1_nx;
+        let s9_t158 = bi_base_m2_fbx * s9_t026 + bi_base_m1_fbx * s9_t025;
+        let s9_t159 = bi_base_m2_fby * s9_t026 + bi_base_m1_fby * s9_t025;
+        let s9_t160 = bi_sec1_fy * s9_t041;
+        let s9_t161 = bi_sec1_fx * s9_t041;
+        let s9_t162 = (1.2831733 - 0.030905444 * s5_t04 * bi_base_m2_fbz)
+            - 0.00059455546 * s4_t04 * bi_base_m1_fbz;
+        let s9_t163 = bi_sec1_m2_fby * s9_t044 + bi_sec1_m1_fby * s9_t045;
+        let s9_t164 = bi_sec1_m2_fbx * s9_t044 + bi_sec1_m1_fbx * s9_t045;
+        let s9_t165 = 0.0005284937 * s6_t10 * bi_sec1_m1_fbz
+            + (0.027471507 * s7_t07 * bi_sec1_m2_fbz - 0.3088634);
+        let s9_t166 = -0.0014067333 * s9_t020;
+        let s9_t167 = -0.019593267 * s9_t021;
+        let s9_t168 = s9_t079 - 0.01575 * s9_t042;
+        let s9_t169 = s0_t04 * bi_sec1_fz * s9_t038;
+        let d0_0 = s9_t067 + s9_t010 * s9_t069 - s0_t00 * s9_t121
             + 0.00782
-                * (s14_t136 * s14_t136 + s14_t139 * s14_t139 + s14_t141 * s14_t141
-                    + s14_t142 * s14_t142 + s14_t145 * s14_t145 + s14_t146 * s14_t146);
-        let d0_1 = dy1 * s14_t006 * s14_t069
-            - dx1 * (dy1 * s14_t121 - s14_t008 * s14_t069)
+                * (s9_t136 * s9_t136 + s9_t139 * s9_t139 + s9_t141 * s9_t141
+                    + s9_t142 * s9_t142 + s9_t145 * s9_t145 + s9_t146 * s9_t146);
+        let d0_1 = dy1 * s9_t006 * s9_t069 - dx1 * (dy1 * s9_t121 - s9_t008 * s9_t069)
             + 0.00782
-                * (s14_t137 * s14_t141 + s14_t136 * s14_t143 + s14_t142 * s14_t144
-                    + s14_t140 * s14_t145 + s14_t139 * s14_t147 + s14_t146 * s14_t148);
-        let d0_2 = dx2 * s14_t133
-            - s7_t00 * (s0_t01 * s14_t126 + dy1 * dy2 * s14_t127 + s14_t149)
+                * (s9_t137 * s9_t141 + s9_t136 * s9_t143 + s9_t142 * s9_t144
+                    + s9_t140 * s9_t145 + s9_t139 * s9_t147 + s9_t146 * s9_t148);
+        let d0_2 = dx2 * s9_t133
+            - s6_t00 * (s0_t01 * s9_t126 + dy1 * dy2 * s9_t127 + s9_t149)
             + 0.00782
-                * ((s13_t0 + s7_t00 * s14_t027) * s14_t141
-                    + (s13_t1 + s7_t00 * s14_t028) * s14_t145) + s14_t150;
+                * ((s8_t0 + s6_t00 * s9_t027) * s9_t141
+                    + (s8_t1 + s6_t00 * s9_t028) * s9_t145) + s9_t150;
         let d0_3 = dy2
-            * (s14_t133
+            * (s9_t133
                 + dx2
-                    * (s0_t00 * s14_t110 - s2_t01 * s14_t010 * s14_t128
-                        + s0_t01 * s14_t151)) - dx1 * s2_t01 * s7_t01 * s14_t130
-            + dy1 * (dx2 * s14_t074 + s7_t01 * (dx1 * s14_t152 - s2_t01 * s14_t129))
-            + s14_t153;
-        let d1_1 = s14_t067 + s14_t009 * s14_t069 - s0_t01 * s14_t121
+                    * (s0_t00 * s9_t110 - s2_t01 * s9_t010 * s9_t128 + s0_t01 * s9_t151))
+            - dx1 * s2_t01 * s6_t01 * s9_t130
+            + dy1 * (dx2 * s9_t074 + s6_t01 * (dx1 * s9_t152 - s2_t01 * s9_t129))
+            + s9_t153;
+        let d1_1 = s9_t067 + s9_t009 * s9_t069 - s0_t01 * s9_t121
             + 0.00782
-                * (s14_t137 * s14_t137 + s14_t140 * s14_t140 + s14_t143 * s14_t143
-                    + s14_t144 * s14_t144 + s14_t147 * s14_t147 + s14_t148 * s14_t148);
-        let d1_2 = s14_t153 - dy1 * s2_t01 * s7_t00 * s14_t129
+                * (s9_t137 * s9_t137 + s9_t140 * s9_t140 + s9_t143 * s9_t143
+                    + s9_t144 * s9_t144 + s9_t147 * s9_t147 + s9_t148 * s9_t148);
+        let d1_2 = s9_t153 - dy1 * s2_t01 * s6_t00 * s9_t129
             + dx2
-                * (s14_t134
+                * (s9_t134
                     + dy2
-                        * (s0_t01 * s14_t110 - s2_t01 * s14_t009 * s14_t128
-                            + s0_t00 * s14_t151))
-            + dx1 * (dy2 * s14_t074 + s7_t00 * (dy1 * s14_t152 - s2_t01 * s14_t130));
-        let d1_3 = dy2 * s14_t134 + s14_t150
-            - s7_t01 * (s0_t00 * s14_t126 + dx1 * dx2 * s14_t127 + s14_t149)
+                        * (s0_t01 * s9_t110 - s2_t01 * s9_t009 * s9_t128
+                            + s0_t00 * s9_t151))
+            + dx1 * (dy2 * s9_t074 + s6_t00 * (dy1 * s9_t152 - s2_t01 * s9_t130));
+        let d1_3 = dy2 * s9_t134 + s9_t150
+            - s6_t01 * (s0_t00 * s9_t126 + dx1 * dx2 * s9_t127 + s9_t149)
             + 0.00782
-                * ((s13_t0 + s7_t01 * s14_t027) * s14_t143
-                    + (s13_t1 + s7_t01 * s14_t028) * s14_t147);
-        let d2_2 = s14_t068 + dx2 * dx2 * dx2 * dx2 * s14_t071 - s7_t00 * s14_t131;
-        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t071
-            - dx2 * (dy2 * s14_t131 - dy2 * dy2 * dy2 * s14_t071);
-        let d3_3 = s14_t068 + dy2 * dy2 * dy2 * dy2 * s14_t071 - s7_t01 * s14_t131;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t166
-            + bi_base_m2_fbx * s14_t167 - s1_t1 * s14_t155
+                * ((s8_t0 + s6_t01 * s9_t027) * s9_t143
+                    + (s8_t1 + s6_t01 * s9_t028) * s9_t147);
+        let d2_2 = s9_t068 + dx2 * dx2 * dx2 * dx2 * s9_t071 - s6_t00 * s9_t131;
+        let d2_3 = dy2 * dx2 * dx2 * dx2 * s9_t071
+            - dx2 * (dy2 * s9_t131 - dy2 * dy2 * dy2 * s9_t071);
+        let d3_3 = s9_t068 + dy2 * dy2 * dy2 * dy2 * s9_t071 - s6_t01 * s9_t131;
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s9_t166
+            + bi_base_m2_fbx * s9_t167 - s1_t1 * s9_t155
             - s1_t0
-                * (0.5 * (dy1 * bi_sec1_nz - s14_t155)
-                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t156))
-            - s2_t01 * (s14_t010 * s14_t161 + s14_t006 * (dy1 * s14_t160 + s14_t169))
+                * (0.5 * (dy1 * bi_sec1_nz - s9_t155)
+                    + 0.0315 * (bi_sec1_fx + s9_t006 * s9_t156))
+            - s2_t01 * (s9_t010 * s9_t161 + s9_t006 * (dy1 * s9_t160 + s9_t169))
             - dx1
-                * (s14_t162 + s14_t008 * bi_sec1_fy * s14_t031
-                    + dy1 * (s14_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t168)
-                    - bi_sec1_fz * (s0_t01 * s14_t043 + s14_t046))
+                * (s9_t162 + s9_t008 * bi_sec1_fy * s9_t031
+                    + dy1 * (s9_t159 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s9_t168)
+                    - bi_sec1_fz * (s0_t01 * s9_t043 + s9_t046))
             - s0_t00
-                * (s14_t158
-                    + bi_sec1_fx * (s2_t01 * (s14_t038 + s0_t01 * s14_t041) + s14_t154));
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t166
-            + bi_base_m2_fby * s14_t167 + s1_t1 * s14_t157
+                * (s9_t158
+                    + bi_sec1_fx * (s2_t01 * (s9_t038 + s0_t01 * s9_t041) + s9_t154));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s9_t166
+            + bi_base_m2_fby * s9_t167 + s1_t1 * s9_t157
             + s1_t0
-                * (0.5 * (dx1 * bi_sec1_nz - s14_t157)
-                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t156))
-            - s2_t01 * (s14_t009 * s14_t160 + s14_t008 * (dx1 * s14_t161 + s14_t169))
+                * (0.5 * (dx1 * bi_sec1_nz - s9_t157)
+                    - 0.0315 * (bi_sec1_fy + s9_t008 * s9_t156))
+            - s2_t01 * (s9_t009 * s9_t160 + s9_t008 * (dx1 * s9_t161 + s9_t169))
             - dy1
-                * (s14_t162 + s14_t006 * bi_sec1_fx * s14_t031
-                    + dx1 * (s14_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t168)
-                    - bi_sec1_fz * (s0_t00 * s14_t043 + s14_t046))
+                * (s9_t162 + s9_t006 * bi_sec1_fx * s9_t031
+                    + dx1 * (s9_t158 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s9_t168)
+                    - bi_sec1_fz * (s0_t00 * s9_t043 + s9_t046))
             - s0_t01
-                * (s14_t159
-                    + bi_sec1_fy * (s2_t01 * (s14_t038 + s0_t00 * s14_t041) + s14_t154));
-        let b2 = bi_sec1_m2_fbx * s14_t039 + bi_sec1_m1_fbx * s14_t040 + dx2_tau
-            - 0.001 * dx2_d + s7_t00 * s14_t164 + dx2 * (dy2 * s14_t163 + s14_t165);
-        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t040
-            + bi_sec1_m2_fby * s14_t039 + s7_t01 * s14_t163
-            + dy2 * (dx2 * s14_t164 + s14_t165);
+                * (s9_t159
+                    + bi_sec1_fy * (s2_t01 * (s9_t038 + s0_t00 * s9_t041) + s9_t154));
+        let b2 = bi_sec1_m2_fbx * s9_t039 + bi_sec1_m1_fbx * s9_t040 + dx2_tau
+            - 0.001 * dx2_d + s6_t00 * s9_t164 + dx2 * (dy2 * s9_t163 + s9_t165);
+        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s9_t040
+            + bi_sec1_m2_fby * s9_t039 + s6_t01 * s9_t163
+            + dy2 * (dx2 * s9_t164 + s9_t165);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -12159,70 +12146,70 @@ pub mod f32 {
             + p_sec1_r21 * p_sec1_uz;
         let p_sec1_az = p_sec1_r02 * p_sec1_ux + p_sec1_r12 * p_sec1_uy
             + p_sec1_r22 * p_sec1_uz;
-        let s4_t0 = 0.105662435 * s0_t02;
+        let s3_t0 = 0.105662435 * s0_t02;
+        let s3_t1 = sphj0(s3_t0);
+        let s3_t2 = sphj1(s3_t0);
+        let s3_t3 = 0.0014067333 * s3_t1 * s3_t1;
+        let s3_t4 = sphj1(0.21132487 * s0_t02);
+        let s3_t5 = -3.1411088e-5 * s3_t1 * s3_t2;
+        let s3_t6 = dx1_d * s3_t5;
+        let s3_t7 = dy1_d * s3_t5;
+        let p_base_m1_ux = s3_t3 * dx1_d + s0_t00 * s3_t6 + s1_t2 * s3_t7;
+        let p_base_m1_uy = s1_t2 * s3_t6 + s3_t3 * dy1_d + s0_t01 * s3_t7;
+        let p_base_m1_uz = -0.00059455546 * s3_t4 * (dy1 * dy1_d + dx1 * dx1_d);
+        let s4_t0 = 0.39433756 * s0_t02;
         let s4_t1 = sphj0(s4_t0);
         let s4_t2 = sphj1(s4_t0);
-        let s4_t3 = 0.0014067333 * s4_t1 * s4_t1;
-        let s4_t4 = sphj1(0.21132487 * s0_t02);
-        let s4_t5 = -3.1411088e-5 * s4_t1 * s4_t2;
+        let s4_t3 = 0.019593267 * s4_t1 * s4_t1;
+        let s4_t4 = sphj1(0.7886751 * s0_t02);
+        let s4_t5 = -0.006093589 * s4_t1 * s4_t2;
         let s4_t6 = dx1_d * s4_t5;
         let s4_t7 = dy1_d * s4_t5;
-        let p_base_m1_ux = s4_t3 * dx1_d + s0_t00 * s4_t6 + s1_t2 * s4_t7;
-        let p_base_m1_uy = s1_t2 * s4_t6 + s4_t3 * dy1_d + s0_t01 * s4_t7;
-        let p_base_m1_uz = -0.00059455546 * s4_t4 * (dy1 * dy1_d + dx1 * dx1_d);
-        let s5_t0 = 0.39433756 * s0_t02;
-        let s5_t1 = sphj0(s5_t0);
-        let s5_t2 = sphj1(s5_t0);
-        let s5_t3 = 0.019593267 * s5_t1 * s5_t1;
-        let s5_t4 = sphj1(0.7886751 * s0_t02);
-        let s5_t5 = -0.006093589 * s5_t1 * s5_t2;
-        let s5_t6 = dx1_d * s5_t5;
-        let s5_t7 = dy1_d * s5_t5;
-        let p_base_m2_ux = s5_t3 * dx1_d + s0_t00 * s5_t6 + s1_t2 * s5_t7;
-        let p_base_m2_uy = s1_t2 * s5_t6 + s5_t3 * dy1_d + s0_t01 * s5_t7;
-        let p_base_m2_uz = -0.030905444 * s5_t4 * (dy1 * dy1_d + dx1 * dx1_d);
-        let s6_t00 = dx2 * dx2;
-        let s6_t01 = dy2 * dy2;
-        let s6_t02 = libm::sqrtf(s6_t00 + s6_t01);
-        let s6_t03 = dx2 * dy2;
-        let s6_t04 = 0.21132487 * s6_t02;
-        let s6_t05 = 0.105662435 * s6_t02;
-        let s6_t06 = sphj0(s6_t05);
-        let s6_t07 = s6_t06 * s6_t06;
-        let s6_t08 = sphj0(s6_t04);
-        let s6_t09 = sphj1(s6_t05);
-        let s6_t10 = 0.0012504295 * s6_t07;
-        let s6_t11 = sphj1(s6_t04);
-        let s6_t12 = -0.0005284937 * s6_t11;
-        let s6_t13 = -2.7920965e-5 * s6_t06 * s6_t09;
-        let s6_t14 = -0.0012504295 * s6_t07;
-        let s6_t15 = dx2_d * s6_t13;
-        let s6_t16 = dy2_d * s6_t13;
-        let p_sec1_m1_ux = p_sec1_ax + 0.011834192 * s6_t08 * p_sec1_dwy + s6_t10 * dx2_d
-            + s6_t00 * s6_t15 + s6_t03 * s6_t16 + dy2 * p_sec1_dwz * s6_t14;
-        let p_sec1_m1_uy = p_sec1_ay - 0.011834192 * s6_t08 * p_sec1_dwx
-            + s6_t03 * s6_t15 + s6_t01 * s6_t16 + s6_t10 * (dy2_d + dx2 * p_sec1_dwz);
-        let p_sec1_m1_uz = p_sec1_az + dx2 * (dx2_d * s6_t12 + p_sec1_dwy * s6_t14)
-            + dy2 * (dy2_d * s6_t12 + s6_t10 * p_sec1_dwx);
-        let s7_t00 = 0.7886751 * s6_t02;
-        let s7_t01 = 0.39433756 * s6_t02;
-        let s7_t02 = sphj0(s7_t01);
-        let s7_t03 = s7_t02 * s7_t02;
-        let s7_t04 = sphj0(s7_t00);
-        let s7_t05 = sphj1(s7_t01);
-        let s7_t06 = 0.017416237 * s7_t03;
-        let s7_t07 = sphj1(s7_t00);
-        let s7_t08 = -0.027471507 * s7_t07;
-        let s7_t09 = -0.0054165237 * s7_t02 * s7_t05;
-        let s7_t10 = -0.017416237 * s7_t03;
-        let s7_t11 = dx2_d * s7_t09;
-        let s7_t12 = dy2_d * s7_t09;
-        let p_sec1_m2_ux = p_sec1_ax + 0.04416581 * s7_t04 * p_sec1_dwy + s7_t06 * dx2_d
-            + s6_t00 * s7_t11 + s6_t03 * s7_t12 + dy2 * p_sec1_dwz * s7_t10;
-        let p_sec1_m2_uy = p_sec1_ay - 0.04416581 * s7_t04 * p_sec1_dwx + s6_t03 * s7_t11
-            + s6_t01 * s7_t12 + s7_t06 * (dy2_d + dx2 * p_sec1_dwz);
-        let p_sec1_m2_uz = p_sec1_az + dx2 * (dx2_d * s7_t08 + p_sec1_dwy * s7_t10)
-            + dy2 * (dy2_d * s7_t08 + s7_t06 * p_sec1_dwx);
+        let p_base_m2_ux = s4_t3 * dx1_d + s0_t00 * s4_t6 + s1_t2 * s4_t7;
+        let p_base_m2_uy = s1_t2 * s4_t6 + s4_t3 * dy1_d + s0_t01 * s4_t7;
+        let p_base_m2_uz = -0.030905444 * s4_t4 * (dy1 * dy1_d + dx1 * dx1_d);
+        let s5_t00 = dx2 * dx2;
+        let s5_t01 = dy2 * dy2;
+        let s5_t02 = libm::sqrtf(s5_t00 + s5_t01);
+        let s5_t03 = dx2 * dy2;
+        let s5_t04 = 0.21132487 * s5_t02;
+        let s5_t05 = 0.105662435 * s5_t02;
+        let s5_t06 = sphj0(s5_t05);
+        let s5_t07 = s5_t06 * s5_t06;
+        let s5_t08 = sphj0(s5_t04);
+        let s5_t09 = sphj1(s5_t05);
+        let s5_t10 = 0.0012504295 * s5_t07;
+        let s5_t11 = sphj1(s5_t04);
+        let s5_t12 = -0.0005284937 * s5_t11;
+        let s5_t13 = -2.7920965e-5 * s5_t06 * s5_t09;
+        let s5_t14 = -0.0012504295 * s5_t07;
+        let s5_t15 = dx2_d * s5_t13;
+        let s5_t16 = dy2_d * s5_t13;
+        let p_sec1_m1_ux = p_sec1_ax + 0.011834192 * s5_t08 * p_sec1_dwy + s5_t10 * dx2_d
+            + s5_t00 * s5_t15 + s5_t03 * s5_t16 + dy2 * p_sec1_dwz * s5_t14;
+        let p_sec1_m1_uy = p_sec1_ay - 0.011834192 * s5_t08 * p_sec1_dwx
+            + s5_t03 * s5_t15 + s5_t01 * s5_t16 + s5_t10 * (dy2_d + dx2 * p_sec1_dwz);
+        let p_sec1_m1_uz = p_sec1_az + dx2 * (dx2_d * s5_t12 + p_sec1_dwy * s5_t14)
+            + dy2 * (dy2_d * s5_t12 + s5_t10 * p_sec1_dwx);
+        let s6_t00 = 0.7886751 * s5_t02;
+        let s6_t01 = 0.39433756 * s5_t02;
+        let s6_t02 = sphj0(s6_t01);
+        let s6_t03 = s6_t02 * s6_t02;
+        let s6_t04 = sphj0(s6_t00);
+        let s6_t05 = sphj1(s6_t01);
+        let s6_t06 = 0.017416237 * s6_t03;
+        let s6_t07 = sphj1(s6_t00);
+        let s6_t08 = -0.027471507 * s6_t07;
+        let s6_t09 = -0.0054165237 * s6_t02 * s6_t05;
+        let s6_t10 = -0.017416237 * s6_t03;
+        let s6_t11 = dx2_d * s6_t09;
+        let s6_t12 = dy2_d * s6_t09;
+        let p_sec1_m2_ux = p_sec1_ax + 0.04416581 * s6_t04 * p_sec1_dwy + s6_t06 * dx2_d
+            + s5_t00 * s6_t11 + s5_t03 * s6_t12 + dy2 * p_sec1_dwz * s6_t10;
+        let p_sec1_m2_uy = p_sec1_ay - 0.04416581 * s6_t04 * p_sec1_dwx + s5_t03 * s6_t11
+            + s5_t01 * s6_t12 + s6_t06 * (dy2_d + dx2 * p_sec1_dwz);
+        let p_sec1_m2_uz = p_sec1_az + dx2 * (dx2_d * s6_t08 + p_sec1_dwy * s6_t10)
+            + dy2 * (dy2_d * s6_t08 + s6_t06 * p_sec1_dwx);
         let p_sec1_m2_fbx = 0.00782 * p_sec1_m2_ux;
         let p_sec1_m2_fby = 0.00782 * p_sec1_m2_uy;
         let p_sec1_m2_fbz = 0.00782 * p_sec1_m2_uz;
@@ -12235,73 +12222,72 @@ pub mod f32 {
         let p_base_m1_fbx = 0.022335 * p_base_m1_ux;
         let p_base_m1_fby = 0.022335 * p_base_m1_uy;
         let p_base_m1_fbz = 0.022335 * p_base_m1_uz;
-        let s12_t0 = dx2 * s6_t07;
-        let s12_t1 = dy2 * s6_t07;
-        let s12_t2 = dx2 * s7_t03;
-        let s12_t3 = dy2 * s7_t03;
+        let s7_t0 = dx2 * s5_t07;
+        let s7_t1 = dy2 * s5_t07;
+        let s7_t2 = dx2 * s6_t03;
+        let s7_t3 = dy2 * s6_t03;
         let p_sec1_fx = p_sec1_m2_fbx + p_sec1_m1_fbx;
         let p_sec1_fy = p_sec1_m2_fby + p_sec1_m1_fby;
         let p_sec1_fz = p_sec1_m2_fbz + p_sec1_m1_fbz;
-        let p_sec1_nx = 0.017416237 * s12_t3 * p_sec1_m2_fbz
-            - 0.04416581 * s7_t04 * p_sec1_m2_fby - 0.011834192 * s6_t08 * p_sec1_m1_fby
-            + 0.0012504295 * s12_t1 * p_sec1_m1_fbz;
-        let p_sec1_ny = 0.04416581 * s7_t04 * p_sec1_m2_fbx
-            + 0.011834192 * s6_t08 * p_sec1_m1_fbx - 0.017416237 * s12_t2 * p_sec1_m2_fbz
-            - 0.0012504295 * s12_t0 * p_sec1_m1_fbz;
-        let p_sec1_nz = 0.0012504295 * (s12_t0 * p_sec1_m1_fby - s12_t1 * p_sec1_m1_fbx)
-            + 0.017416237 * (s12_t2 * p_sec1_m2_fby - s12_t3 * p_sec1_m2_fbx);
+        let p_sec1_nx = 0.017416237 * s7_t3 * p_sec1_m2_fbz
+            - 0.04416581 * s6_t04 * p_sec1_m2_fby - 0.011834192 * s5_t08 * p_sec1_m1_fby
+            + 0.0012504295 * s7_t1 * p_sec1_m1_fbz;
+        let p_sec1_ny = 0.04416581 * s6_t04 * p_sec1_m2_fbx
+            + 0.011834192 * s5_t08 * p_sec1_m1_fbx - 0.017416237 * s7_t2 * p_sec1_m2_fbz
+            - 0.0012504295 * s7_t0 * p_sec1_m1_fbz;
+        let p_sec1_nz = 0.0012504295 * (s7_t0 * p_sec1_m1_fby - s7_t1 * p_sec1_m1_fbx)
+            + 0.017416237 * (s7_t2 * p_sec1_m2_fby - s7_t3 * p_sec1_m2_fbx);
         // outputs
-        let s13_t00 = 0.063 * s0_t04;
-        let s13_t01 = dx1 * dx1 * dx1;
-        let s13_t02 = dy1 * dy1 * dy1;
-        let s13_t03 = dy1 * s13_t01 + dx1 * s13_t02;
-        let s13_t04 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s13_t05 = 0.007875 * s2_t0 * s0_t03 * s0_t03 * s0_t03;
-        let s13_t06 = s13_t00 * s1_t3;
-        let s13_t07 = s13_t00 * s1_t1;
-        let s13_t08 = s2_t2 + s13_t04;
-        let s13_t09 = s1_t1 * p_sec1_fz;
-        let s13_t10 = p_sec1_m2_fby * s7_t09 + p_sec1_m1_fby * s6_t13;
-        let s13_t11 = p_base_m2_fbx * s5_t5;
-        let s13_t12 = p_base_m2_fby * s5_t5;
-        let s13_t13 = p_base_m1_fbx * s4_t5;
-        let s13_t14 = p_base_m1_fby * s4_t5;
-        let s13_t15 = p_sec1_fx * s13_t05;
-        let s13_t16 = p_sec1_fy * s13_t05;
-        let s13_t17 = s0_t04 * p_sec1_fz;
-        let s13_t18 = s7_t08 * p_sec1_m2_fbz + s6_t12 * p_sec1_m1_fbz;
-        let s13_t19 = p_sec1_m2_fbx * s7_t09 + p_sec1_m1_fbx * s6_t13;
-        let s13_t20 = -0.030905444 * s5_t4 * p_base_m2_fbz
-            + -0.00059455546 * s4_t4 * p_base_m1_fbz - 0.063 * s13_t09 + s2_t1 * s13_t17;
-        let s13_t21 = s2_t2 * s13_t17 + s2_t1 * s13_t09;
+        let s8_t00 = 0.063 * s0_t04;
+        let s8_t01 = dx1 * dx1 * dx1;
+        let s8_t02 = dy1 * dy1 * dy1;
+        let s8_t03 = dy1 * s8_t01 + dx1 * s8_t02;
+        let s8_t04 = -0.01575 * s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t05 = 0.007875 * s2_t0 * s0_t03 * s0_t03 * s0_t03;
+        let s8_t06 = s8_t00 * s1_t3;
+        let s8_t07 = s8_t00 * s1_t1;
+        let s8_t08 = s2_t2 + s8_t04;
+        let s8_t09 = s1_t1 * p_sec1_fz;
+        let s8_t10 = p_sec1_m2_fby * s6_t09 + p_sec1_m1_fby * s5_t13;
+        let s8_t11 = p_base_m2_fbx * s4_t5;
+        let s8_t12 = p_base_m2_fby * s4_t5;
+        let s8_t13 = p_base_m1_fbx * s3_t5;
+        let s8_t14 = p_base_m1_fby * s3_t5;
+        let s8_t15 = p_sec1_fx * s8_t05;
+        let s8_t16 = p_sec1_fy * s8_t05;
+        let s8_t17 = s0_t04 * p_sec1_fz;
+        let s8_t18 = s6_t08 * p_sec1_m2_fbz + s5_t12 * p_sec1_m1_fbz;
+        let s8_t19 = p_sec1_m2_fbx * s6_t09 + p_sec1_m1_fbx * s5_t13;
+        let s8_t20 = -0.030905444 * s4_t4 * p_base_m2_fbz
+            + -0.00059455546 * s3_t4 * p_base_m1_fbz - 0.063 * s8_t09 + s2_t1 * s8_t17;
+        let s8_t21 = s2_t2 * s8_t17 + s2_t1 * s8_t09;
         0.5
             * (dx1_d
-                * (p_sec1_ny + s5_t3 * p_base_m2_fbx + s4_t3 * p_base_m1_fbx
+                * (p_sec1_ny + s4_t3 * p_base_m2_fbx + s3_t3 * p_base_m1_fbx
                     + s1_t3 * p_sec1_nx + dy1 * s1_t0 * p_sec1_nz + s2_t1 * p_sec1_fx
-                    + dx1 * dx1 * dx1 * dx1 * s13_t15 + p_sec1_fy * s13_t06
-                    + dx1 * s13_t20
-                    + (s2_t2 + s13_t04 + s13_t07 + s0_t01 * s13_t05) * s0_t00 * p_sec1_fx
-                    + s1_t2 * (s13_t12 + s13_t14 + s0_t07 * p_sec1_nx)
-                    + s0_t00 * (s13_t11 + s13_t13) + s13_t01 * s13_t21
-                    + dx1 * s0_t01 * s13_t21 + (s1_t1 + s0_t07) * s0_t01 * p_sec1_ny
-                    + s13_t08 * s1_t2 * p_sec1_fy + s13_t03 * s13_t16)
+                    + dx1 * dx1 * dx1 * dx1 * s8_t15 + p_sec1_fy * s8_t06 + dx1 * s8_t20
+                    + (s2_t2 + s8_t04 + s8_t07 + s0_t01 * s8_t05) * s0_t00 * p_sec1_fx
+                    + s1_t2 * (s8_t12 + s8_t14 + s0_t07 * p_sec1_nx)
+                    + s0_t00 * (s8_t11 + s8_t13) + s8_t01 * s8_t21
+                    + dx1 * s0_t01 * s8_t21 + (s1_t1 + s0_t07) * s0_t01 * p_sec1_ny
+                    + s8_t08 * s1_t2 * p_sec1_fy + s8_t03 * s8_t16)
                 + dy1_d
-                    * (s5_t3 * p_base_m2_fby - p_sec1_nx + s4_t3 * p_base_m1_fby
+                    * (s4_t3 * p_base_m2_fby - p_sec1_nx + s3_t3 * p_base_m1_fby
                         - s1_t3 * p_sec1_ny + dx1 * s0_t07 * p_sec1_nz
-                        + p_sec1_fx * s13_t06 + s2_t1 * p_sec1_fy
-                        + dy1 * dy1 * dy1 * dy1 * s13_t16 + dy1 * s13_t20
-                        + (s2_t2 + s13_t04 + s13_t07 + s0_t00 * s13_t05) * s0_t01
-                            * p_sec1_fy + s1_t2 * (s13_t11 + s13_t13 + s1_t0 * p_sec1_ny)
-                        + s0_t01 * (s13_t12 + s13_t14) + s13_t02 * s13_t21
-                        + dy1 * s0_t00 * s13_t21 + s13_t03 * s13_t15
+                        + p_sec1_fx * s8_t06 + s2_t1 * p_sec1_fy
+                        + dy1 * dy1 * dy1 * dy1 * s8_t16 + dy1 * s8_t20
+                        + (s2_t2 + s8_t04 + s8_t07 + s0_t00 * s8_t05) * s0_t01
+                            * p_sec1_fy + s1_t2 * (s8_t11 + s8_t13 + s1_t0 * p_sec1_ny)
+                        + s0_t01 * (s8_t12 + s8_t14) + s8_t02 * s8_t21
+                        + dy1 * s0_t00 * s8_t21 + s8_t03 * s8_t15
                         + (s1_t0 - s1_t1) * s0_t00 * p_sec1_nx
-                        + s13_t08 * s1_t2 * p_sec1_fx)
+                        + s8_t08 * s1_t2 * p_sec1_fx)
                 + dx2_d
-                    * (s7_t06 * p_sec1_m2_fbx + s6_t10 * p_sec1_m1_fbx + dx2 * s13_t18
-                        + s6_t00 * s13_t19 + s6_t03 * s13_t10)
+                    * (s6_t06 * p_sec1_m2_fbx + s5_t10 * p_sec1_m1_fbx + dx2 * s8_t18
+                        + s5_t00 * s8_t19 + s5_t03 * s8_t10)
                 + dy2_d
-                    * (s7_t06 * p_sec1_m2_fby + s6_t10 * p_sec1_m1_fby + dy2 * s13_t18
-                        + s6_t01 * s13_t10 + s6_t03 * s13_t19))
+                    * (s6_t06 * p_sec1_m2_fby + s5_t10 * p_sec1_m1_fby + dy2 * s8_t18
+                        + s5_t01 * s8_t10 + s5_t03 * s8_t19))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

@@ -162,40 +162,40 @@ pub mod f64 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r11 = s6_t1 * fk_distal_rolling_r11
-            + s6_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s6_t1 * fk_distal_rolling_r21
-            + s6_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
+            + s3_t2 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
+            + s3_t2 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         // outputs
@@ -238,40 +238,40 @@ pub mod f64 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r11 = s6_t1 * fk_distal_rolling_r11
-            + s6_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s6_t1 * fk_distal_rolling_r21
-            + s6_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
+            + s3_t2 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
+            + s3_t2 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -316,48 +316,48 @@ pub mod f64 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // outputs
-        let s9_t0 = -fk_fingertip_pz;
+        let s4_t0 = -fk_fingertip_pz;
         [
             [0.0, 0.0, 0.0],
             [
-                0.5 * fk_proximal_pz + s9_t0,
-                s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz),
-                s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz),
+                0.5 * fk_proximal_pz + s4_t0,
+                s4_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz),
+                s4_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz),
             ],
             [
                 fk_fingertip_py - 0.5 * fk_proximal_py,
@@ -403,48 +403,48 @@ pub mod f64 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // outputs
-        let s9_t0 = -fk_fingertip_pz;
+        let s4_t0 = -fk_fingertip_pz;
         [
-            w_mx + (0.5 * fk_proximal_pz + s9_t0) * w_fy
+            w_mx + (0.5 * fk_proximal_pz + s4_t0) * w_fy
                 + (fk_fingertip_py - 0.5 * fk_proximal_py) * w_fz,
-            w_mx + (s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * w_fy
+            w_mx + (s4_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * w_fy
                 + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * w_fz,
-            w_mx + (s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * w_fy
+            w_mx + (s4_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * w_fy
                 + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * w_fz,
         ]
     }
@@ -837,206 +837,205 @@ pub mod f64 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // ten_: tension map
-        let s9_t00 = s0_t1 * s0_t1;
-        let s9_t01 = s0_t2 * s0_t2;
-        let s9_t02 = s0_t1 * s0_t2;
-        let s9_t03 = -s3_t1;
-        let s9_t04 = s3_t1 * s3_t1;
-        let s9_t05 = s3_t2 * s3_t2;
-        let s9_t06 = s6_t2 * s6_t2;
-        let s9_t07 = s3_t1 * s3_t2;
-        let s9_t08 = -fk_fingertip_pz;
-        let s9_t09 = s9_t00 * s9_t01;
-        let s9_t10 = s9_t04 * s9_t05;
-        let s9_t11 = -6.3e-5 * s6_t2;
-        let s9_t12 = -3.15e-5 * s6_t1;
-        let s9_t13 = s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2;
-        let s9_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s9_t00;
-        let s9_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s9_t16 = libm::sqrt(
-            0.0003365 * s9_t01 + 0.0003115 * s9_t00 + 1.25e-5 * s9_t09 + 9e-5 * s9_t14
-                + 6.25e-6 * s9_t15 + 6.25e-6,
+        let s4_t00 = s0_t1 * s0_t1;
+        let s4_t01 = s0_t2 * s0_t2;
+        let s4_t02 = s0_t1 * s0_t2;
+        let s4_t03 = -s2_t1;
+        let s4_t04 = s2_t1 * s2_t1;
+        let s4_t05 = s2_t2 * s2_t2;
+        let s4_t06 = s3_t2 * s3_t2;
+        let s4_t07 = s2_t1 * s2_t2;
+        let s4_t08 = -fk_fingertip_pz;
+        let s4_t09 = s4_t00 * s4_t01;
+        let s4_t10 = s4_t04 * s4_t05;
+        let s4_t11 = -6.3e-5 * s3_t2;
+        let s4_t12 = -3.15e-5 * s3_t1;
+        let s4_t13 = s2_t1 * s2_t1 * s2_t1 * s2_t1 + s2_t2 * s2_t2 * s2_t2 * s2_t2;
+        let s4_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t00;
+        let s4_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s4_t16 = libm::sqrt(
+            0.0003365 * s4_t01 + 0.0003115 * s4_t00 + 1.25e-5 * s4_t09 + 9e-5 * s4_t14
+                + 6.25e-6 * s4_t15 + 6.25e-6,
         );
-        let s9_t17 = -s3_t2 - s3_t2 * s3_t2 * s3_t2 - s3_t2 * s9_t04;
-        let s9_t18 = libm::sqrt(
-            0.000162 * s9_t05 + 0.000126 * s9_t04 + 1.8e-5 * s9_t10 + 7.2e-5 * s9_t17
-                + 9e-6 * s9_t13 + 9e-6,
+        let s4_t17 = -s2_t2 - s2_t2 * s2_t2 * s2_t2 - s2_t2 * s4_t04;
+        let s4_t18 = libm::sqrt(
+            0.000162 * s4_t05 + 0.000126 * s4_t04 + 1.8e-5 * s4_t10 + 7.2e-5 * s4_t17
+                + 9e-6 * s4_t13 + 9e-6,
         );
-        let s9_t19 = libm::sqrt(
-            s9_t11 + 0.0001055 * s9_t06 - 6.3e-5 * s6_t2 * s6_t2 * s6_t2
-                + s6_t1 * s6_t1 * (s9_t11 + 2.45e-5 * s9_t06 + 5.65e-5)
+        let s4_t19 = libm::sqrt(
+            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t2 * s3_t2 * s3_t2
+                + s3_t1 * s3_t1 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
                 + 1.225e-5
-                    * (s6_t1 * s6_t1 * s6_t1 * s6_t1 + s6_t2 * s6_t2 * s6_t2 * s6_t2)
+                    * (s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2)
                 + 1.225e-5,
         );
-        let s9_t20 = libm::sqrt(
-            0.000342 * s9_t01 + 0.000306 * s9_t00 + 1.8e-5 * s9_t09 + 0.000108 * s9_t14
-                + 9e-6 * s9_t15 + 9e-6,
+        let s4_t20 = libm::sqrt(
+            0.000342 * s4_t01 + 0.000306 * s4_t00 + 1.8e-5 * s4_t09 + 0.000108 * s4_t14
+                + 9e-6 * s4_t15 + 9e-6,
         );
-        let s9_t21 = libm::sqrt(
-            0.0001685 * s9_t05 + 0.0001195 * s9_t04 + 2.45e-5 * s9_t10 + 8.4e-5 * s9_t17
-                + 1.225e-5 * s9_t13 + 1.225e-5,
+        let s4_t21 = libm::sqrt(
+            0.0001685 * s4_t05 + 0.0001195 * s4_t04 + 2.45e-5 * s4_t10 + 8.4e-5 * s4_t17
+                + 1.225e-5 * s4_t13 + 1.225e-5,
         );
-        let s9_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s9_t01;
-        let s9_t23 = -s3_t1 * s3_t1 * s3_t1;
-        let s9_t24 = -s3_t1 * s9_t05;
-        let ten_a_0_0 = -0.5 * (2.5e-5 * s9_t02 + 4.5e-5 * s9_t22) / s9_t16;
-        let ten_a_1_0 = -0.5 * 3.6e-5 * (s9_t03 + s9_t07 + s9_t23 + s9_t24) / s9_t18;
+        let s4_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t01;
+        let s4_t23 = -s2_t1 * s2_t1 * s2_t1;
+        let s4_t24 = -s2_t1 * s4_t05;
+        let ten_a_0_0 = -0.5 * (2.5e-5 * s4_t02 + 4.5e-5 * s4_t22) / s4_t16;
+        let ten_a_1_0 = -0.5 * 3.6e-5 * (s4_t03 + s4_t07 + s4_t23 + s4_t24) / s4_t18;
         let ten_a_2_0 = -0.5
-            * (s9_t12 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1 + 4.9e-5 * s6_t1 * s6_t2
-                + s9_t06 * s9_t12) / s9_t19;
-        let ten_a_0_1 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
-        let ten_a_1_1 = -0.5 * (4.9e-5 * s9_t07 + 4.2e-5 * (s9_t03 + s9_t23 + s9_t24))
-            / s9_t21;
-        let ten_b_0 = (0.5 * fk_proximal_pz + s9_t08) * force_y
+            * (s4_t12 - 3.15e-5 * s3_t1 * s3_t1 * s3_t1 + 4.9e-5 * s3_t1 * s3_t2
+                + s4_t06 * s4_t12) / s4_t19;
+        let ten_a_0_1 = -0.5 * (3.6e-5 * s4_t02 + 5.4e-5 * s4_t22) / s4_t20;
+        let ten_a_1_1 = -0.5 * (4.9e-5 * s4_t07 + 4.2e-5 * (s4_t03 + s4_t23 + s4_t24))
+            / s4_t21;
+        let ten_b_0 = (0.5 * fk_proximal_pz + s4_t08) * force_y
             + (fk_fingertip_py - 0.5 * fk_proximal_py) * force_z;
-        let ten_b_1 = (s9_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
+        let ten_b_1 = (s4_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * force_z;
-        let ten_b_2 = (s9_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
+        let ten_b_2 = (s4_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * force_z;
-        let s10_t0 = ten_a_0_1 * ten_a_1_1;
-        let s10_t1 = 0.006 * ten_a_2_0;
-        let s10_t2 = ten_a_0_1 * (s10_t1 - 0.006 * ten_a_1_0);
-        let ten_n_0 = 0.006 * s10_t0;
-        let ten_n_1 = s10_t2;
-        let ten_n_2 = ten_a_1_1 * (s10_t1 - 0.006 * ten_a_0_0) - s10_t2;
-        let ten_n_3 = ten_a_2_0 * s10_t0;
+        let s5_t0 = ten_a_0_1 * ten_a_1_1;
+        let s5_t1 = 0.006 * ten_a_2_0;
+        let s5_t2 = ten_a_0_1 * (s5_t1 - 0.006 * ten_a_1_0);
+        let ten_n_0 = 0.006 * s5_t0;
+        let ten_n_1 = s5_t2;
+        let ten_n_2 = ten_a_1_1 * (s5_t1 - 0.006 * ten_a_0_0) - s5_t2;
+        let ten_n_3 = ten_a_2_0 * s5_t0;
         let ten_m_00 = ten_a_0_0 * ten_a_0_0 + 2.0 * ten_a_0_1 * ten_a_0_1 + 3.6e-5;
-        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + s10_t0 + 3.6e-5;
+        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + s5_t0 + 3.6e-5;
         let ten_m_02 = ten_a_0_0 * ten_a_2_0 + 3.6e-5;
         let ten_m_11 = ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1 + 3.6e-5;
         let ten_m_12 = ten_a_1_0 * ten_a_2_0 + 3.6e-5;
         let ten_m_22 = ten_a_2_0 * ten_a_2_0 + 3.6e-5;
         let ten_d = ten_n_0 * ten_n_0 + ten_n_1 * ten_n_1 + ten_n_2 * ten_n_2
             + ten_n_3 * ten_n_3;
-        let s12_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_1_0 * ten_a_1_0
-            + ten_a_1_1 * ten_a_1_1 + ten_a_2_0 * ten_a_2_0 + 2.0 * ten_a_0_1 * ten_a_0_1
-            + 0.000108;
-        let s12_t1 = ten_d - 1e-9 * s12_t0 * s12_t0 * s12_t0;
-        let s12_t2 = if s12_t1 > 0.0 { 1.0 } else if s12_t1 < 0.0 { -1.0 } else { 0.0 };
-        let ten_regular = 0.5 * (s12_t2 + 1.0);
-        let ten_singular = 0.5 * (1.0 - s12_t2);
-        let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
-        let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
-        let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
-        let s13_t3 = ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3;
-        let s13_t4 = if s13_t3 > 0.0 { 1.0 } else if s13_t3 < 0.0 { -1.0 } else { 0.0 };
-        let s13_t5 = s13_t4 + 1.0;
-        let s13_t6 = if s13_t5 > 0.0 { 1.0 } else if s13_t5 < 0.0 { -1.0 } else { 0.0 };
-        let s13_t7 = libm::sqrt(ten_d);
+        let s6_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1
+            + ten_a_2_0 * ten_a_2_0 + 2.0 * ten_a_0_1 * ten_a_0_1 + 0.000108;
+        let s6_t1 = ten_d - 1e-9 * s6_t0 * s6_t0 * s6_t0;
+        let s6_t2 = if s6_t1 > 0.0 { 1.0 } else if s6_t1 < 0.0 { -1.0 } else { 0.0 };
+        let ten_regular = 0.5 * (s6_t2 + 1.0);
+        let ten_singular = 0.5 * (1.0 - s6_t2);
+        let s7_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
+        let s7_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
+        let s7_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
+        let s7_t3 = ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3;
+        let s7_t4 = if s7_t3 > 0.0 { 1.0 } else if s7_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s7_t5 = s7_t4 + 1.0;
+        let s7_t6 = if s7_t5 > 0.0 { 1.0 } else if s7_t5 < 0.0 { -1.0 } else { 0.0 };
+        let s7_t7 = libm::sqrt(ten_d);
         let ten_y_0 = ten_regular
-            * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s13_t0
-                + ten_b_2 * s13_t1) / (ten_d + ten_singular);
+            * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s7_t0
+                + ten_b_2 * s7_t1) / (ten_d + ten_singular);
         let ten_y_1 = ten_regular
-            * (ten_b_1 * (ten_m_00 * ten_m_22 - ten_m_02 * ten_m_02) - ten_b_0 * s13_t0
-                - ten_b_2 * s13_t2) / (ten_d + ten_singular);
+            * (ten_b_1 * (ten_m_00 * ten_m_22 - ten_m_02 * ten_m_02) - ten_b_0 * s7_t0
+                - ten_b_2 * s7_t2) / (ten_d + ten_singular);
         let ten_y_2 = ten_regular
-            * (ten_b_0 * s13_t1 - ten_b_1 * s13_t2
+            * (ten_b_0 * s7_t1 - ten_b_1 * s7_t2
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
             / (ten_d + ten_singular);
-        let ten_k = ten_regular * (2.0 * s13_t6 - 1.0) / (ten_singular + s13_t7);
-        let s14_t0 = ten_a_0_1 * ten_y_0;
+        let ten_k = ten_regular * (2.0 * s7_t6 - 1.0) / (ten_singular + s7_t7);
+        let s8_t0 = ten_a_0_1 * ten_y_0;
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
-        let ten_t0_1 = s14_t0 + ten_a_1_1 * ten_y_1;
-        let ten_t0_2 = s14_t0;
+        let ten_t0_1 = s8_t0 + ten_a_1_1 * ten_y_1;
+        let ten_t0_2 = s8_t0;
         let ten_t0_3 = 0.006 * (-ten_y_0 - ten_y_1 - ten_y_2);
         let ten_nu_0 = ten_n_0 * ten_k;
         let ten_nu_1 = ten_n_1 * ten_k;
         let ten_nu_2 = ten_n_2 * ten_k;
         let ten_nu_3 = ten_n_3 * ten_k;
-        let s15_t0 = ten_nu_0 - ten_nu_1;
-        let s15_t1 = if s15_t0 > 0.0 { 1.0 } else if s15_t0 < 0.0 { -1.0 } else { 0.0 };
-        let s15_t2 = -s15_t0 * s15_t1;
-        let s15_t3 = 0.5 * (ten_nu_0 + ten_nu_1 + s15_t2) - ten_nu_2;
-        let s15_t4 = if s15_t3 > 0.0 { 1.0 } else if s15_t3 < 0.0 { -1.0 } else { 0.0 };
-        let s15_t5 = 0.5 * (ten_nu_2 - s15_t3 * s15_t4)
-            + 0.25 * ((ten_nu_0 + ten_nu_1) + s15_t2);
-        let s15_t6 = s15_t5 - ten_nu_3;
-        let s15_t7 = if s15_t6 > 0.0 { 1.0 } else if s15_t6 < 0.0 { -1.0 } else { 0.0 };
-        let ten_margin = 0.5 * (ten_nu_3 + s15_t5 - s15_t6 * s15_t7);
-        let s16_t0 = ten_margin - 1e-6;
-        let s16_t1 = if s16_t0 > 0.0 { 1.0 } else if s16_t0 < 0.0 { -1.0 } else { 0.0 };
-        let ten_closed = 0.5 * (s16_t1 + 1.0);
-        let ten_open2 = 1.0 - s16_t1;
+        let s9_t0 = ten_nu_0 - ten_nu_1;
+        let s9_t1 = if s9_t0 > 0.0 { 1.0 } else if s9_t0 < 0.0 { -1.0 } else { 0.0 };
+        let s9_t2 = -s9_t0 * s9_t1;
+        let s9_t3 = 0.5 * (ten_nu_0 + ten_nu_1 + s9_t2) - ten_nu_2;
+        let s9_t4 = if s9_t3 > 0.0 { 1.0 } else if s9_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s9_t5 = 0.5 * (ten_nu_2 - s9_t3 * s9_t4)
+            + 0.25 * ((ten_nu_0 + ten_nu_1) + s9_t2);
+        let s9_t6 = s9_t5 - ten_nu_3;
+        let s9_t7 = if s9_t6 > 0.0 { 1.0 } else if s9_t6 < 0.0 { -1.0 } else { 0.0 };
+        let ten_margin = 0.5 * (ten_nu_3 + s9_t5 - s9_t6 * s9_t7);
+        let s10_t0 = ten_margin - 1e-6;
+        let s10_t1 = if s10_t0 > 0.0 { 1.0 } else if s10_t0 < 0.0 { -1.0 } else { 0.0 };
+        let ten_closed = 0.5 * (s10_t1 + 1.0);
+        let ten_open2 = 1.0 - s10_t1;
         // outputs
-        let s17_t00 = 1.0 - ten_t0_0;
-        let s17_t01 = 1.0 - ten_t0_1;
-        let s17_t02 = s17_t00 / (ten_nu_0 + ten_open2)
-            - s17_t01 / (ten_nu_1 + ten_open2);
-        let s17_t03 = if s17_t02 > 0.0 {
+        let s11_t00 = 1.0 - ten_t0_0;
+        let s11_t01 = 1.0 - ten_t0_1;
+        let s11_t02 = s11_t00 / (ten_nu_0 + ten_open2)
+            - s11_t01 / (ten_nu_1 + ten_open2);
+        let s11_t03 = if s11_t02 > 0.0 {
             1.0
-        } else if s17_t02 < 0.0 {
+        } else if s11_t02 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t04 = s17_t02 * s17_t03;
-        let s17_t05 = 1.0 - ten_t0_2;
-        let s17_t06 = 1.0 - ten_t0_3;
-        let s17_t07 = 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
-            - s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t00 / (ten_nu_0 + ten_open2)
-            + 0.5 * s17_t04;
-        let s17_t08 = if s17_t07 > 0.0 {
+        let s11_t04 = s11_t02 * s11_t03;
+        let s11_t05 = 1.0 - ten_t0_2;
+        let s11_t06 = 1.0 - ten_t0_3;
+        let s11_t07 = 0.5 * s11_t01 / (ten_nu_1 + ten_open2)
+            - s11_t05 / (ten_nu_2 + ten_open2) + 0.5 * s11_t00 / (ten_nu_0 + ten_open2)
+            + 0.5 * s11_t04;
+        let s11_t08 = if s11_t07 > 0.0 {
             1.0
-        } else if s17_t07 < 0.0 {
+        } else if s11_t07 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t09 = (0.5 * s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t07 * s17_t08)
-            + (0.25 * s17_t04
-                + (0.25 * s17_t00 / (ten_nu_0 + ten_open2)
-                    + 0.25 * s17_t01 / (ten_nu_1 + ten_open2)));
-        let s17_t10 = s17_t09 - s17_t06 / (ten_nu_3 + ten_open2);
-        let s17_t11 = if s17_t10 > 0.0 {
+        let s11_t09 = (0.5 * s11_t05 / (ten_nu_2 + ten_open2) + 0.5 * s11_t07 * s11_t08)
+            + (0.25 * s11_t04
+                + (0.25 * s11_t00 / (ten_nu_0 + ten_open2)
+                    + 0.25 * s11_t01 / (ten_nu_1 + ten_open2)));
+        let s11_t10 = s11_t09 - s11_t06 / (ten_nu_3 + ten_open2);
+        let s11_t11 = if s11_t10 > 0.0 {
             1.0
-        } else if s17_t10 < 0.0 {
+        } else if s11_t10 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t12 = 0.5 * ten_closed
-            * (s17_t06 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10 * s17_t11);
+        let s11_t12 = 0.5 * ten_closed
+            * (s11_t06 / (ten_nu_3 + ten_open2) + s11_t09 + s11_t10 * s11_t11);
         [
-            ten_t0_0 + ten_nu_0 * s17_t12,
-            ten_t0_1 + ten_nu_1 * s17_t12,
-            ten_t0_2 + ten_nu_2 * s17_t12,
-            ten_t0_3 + ten_nu_3 * s17_t12,
+            ten_t0_0 + ten_nu_0 * s11_t12,
+            ten_t0_1 + ten_nu_1 * s11_t12,
+            ten_t0_2 + ten_nu_2 * s11_t12,
+            ten_t0_3 + ten_nu_3 * s11_t12,
             ten_t0_0,
             ten_t0_1,
             ten_t0_2,
@@ -1078,60 +1077,60 @@ pub mod f64 {
             + s0_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let s3_t3 = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t3 + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t3 + 2.88e-6;
-        let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
-            - s3_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
-            + s3_t1 * cr_middle_rolling_hz;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let s1_t3 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t3 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s1_t3 + 2.88e-6;
+        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
+            - s1_t2 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
+            + s1_t1 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
-        let s6_t0 = 0.5 * th1;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
+        let s2_t0 = 0.5 * th1;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s6_t2 * cr_proximal_end_hy + s6_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s2_t2 * cr_proximal_end_hy + s2_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s6_t1 * cr_proximal_0_fy - s6_t2 * cr_proximal_0_fz);
+            - 0.018 * (s2_t1 * cr_proximal_0_fy - s2_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s3_t1 * cr_middle_rolling_0_fy
-            - s3_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s3_t2 * cr_middle_rolling_0_fy
-            + s3_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
+            - s1_t2 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
+            + s1_t1 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s6_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s2_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s15_t0 = s3_t1 * cr_middle_0_fy - s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s15_t0;
-        let cr_middle_0_middle_rolling_fy = s15_t0;
-        let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
-            + s3_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s3_t2 * cr_middle_0_middle_rolling_fy
-            + s3_t1 * cr_middle_0_middle_rolling_fz;
+        let s3_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s3_t0;
+        let cr_middle_0_middle_rolling_fy = s3_t0;
+        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
+            + s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
+            + s1_t1 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_middle_0_proximal_end_fy
-                    - s6_t2 * cr_middle_0_proximal_end_fz);
+                * (s2_t1 * cr_middle_0_proximal_end_fy
+                    - s2_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -1141,26 +1140,26 @@ pub mod f64 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s4_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
+            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            - 0.012 * s22_t0;
-        let cr_distal_rolling_0_middle_rolling_fy = s22_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s3_t2
+            - 0.012 * s4_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s4_t0;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s3_t1
+            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s3_t2
+            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s6_t2 * cr_distal_rolling_0_proximal_end_fz);
+                * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s2_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -1170,48 +1169,48 @@ pub mod f64 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s29_t0;
-        let cr_distal_0_middle_rolling_fy = s29_t0;
-        let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
-            + s3_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s3_t2 * cr_distal_0_middle_rolling_fy
-            + s3_t1 * cr_distal_0_middle_rolling_fz;
+        let s5_t0 = s1_t1 * cr_distal_0_middle_end_fy
+            - s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s5_t0;
+        let cr_distal_0_middle_rolling_fy = s5_t0;
+        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
+            + s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
+            + s1_t1 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_distal_0_proximal_end_fy
-                    - s6_t2 * cr_distal_0_proximal_end_fz);
+                * (s2_t1 * cr_distal_0_proximal_end_fy
+                    - s2_t2 * cr_distal_0_proximal_end_fz);
         // outputs
-        let s33_t0 = 0.5
+        let s6_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
                 + cr_middle_0_proximal_nx + cr_middle_0_proximal_rolling_nx);
-        let s33_t1 = 0.5
+        let s6_t1 = 0.5
             * (cr_distal_rolling_0_proximal_nx + cr_distal_rolling_0_proximal_rolling_nx
                 + cr_distal_0_proximal_nx + cr_distal_0_proximal_rolling_nx);
-        let s33_t2 = 0.5
+        let s6_t2 = 0.5
             * (cr_distal_rolling_0_middle_nx + cr_distal_rolling_0_middle_rolling_nx
                 + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         [
             [
                 cr_proximal_0_proximal_rolling_nx
                     + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx),
-                s33_t0,
-                s33_t1,
+                s6_t0,
+                s6_t1,
             ],
             [
-                s33_t0,
+                s6_t0,
                 cr_middle_0_middle_rolling_nx
                     + 0.5 * (cr_middle_rolling_0_nx + cr_middle_0_nx),
-                s33_t2,
+                s6_t2,
             ],
             [
-                s33_t1,
-                s33_t2,
+                s6_t1,
+                s6_t2,
                 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
                     + 1.921666675e-7,
             ],
@@ -1243,37 +1242,37 @@ pub mod f64 {
             + s0_t2 * g_proximal_rolling_az;
         let g_proximal_az = s0_t1 * g_proximal_rolling_az
             - s0_t2 * g_proximal_rolling_ay;
-        let s2_t0 = 0.5 * th2;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let g_middle_rolling_ay = s1_t1 * g_proximal_ay + s1_t2 * g_proximal_az;
+        let g_middle_rolling_az = s1_t1 * g_proximal_az - s1_t2 * g_proximal_ay;
+        let g_middle_ay = s1_t1 * g_middle_rolling_ay + s1_t2 * g_middle_rolling_az;
+        let g_middle_az = s1_t1 * g_middle_rolling_az - s1_t2 * g_middle_rolling_ay;
+        let s2_t0 = 0.5 * th3;
         let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let g_middle_rolling_ay = s2_t1 * g_proximal_ay + s2_t2 * g_proximal_az;
-        let g_middle_rolling_az = s2_t1 * g_proximal_az - s2_t2 * g_proximal_ay;
-        let g_middle_ay = s2_t1 * g_middle_rolling_ay + s2_t2 * g_middle_rolling_az;
-        let g_middle_az = s2_t1 * g_middle_rolling_az - s2_t2 * g_middle_rolling_ay;
-        let s4_t0 = 0.5 * th3;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
-        let g_distal_rolling_ay = s4_t1 * g_middle_ay + s4_t2 * g_middle_az;
-        let g_distal_rolling_az = s4_t1 * g_middle_az - s4_t2 * g_middle_ay;
-        let g_distal_ay = s4_t1 * g_distal_rolling_ay + s4_t2 * g_distal_rolling_az;
-        let g_distal_az = s4_t1 * g_distal_rolling_az - s4_t2 * g_distal_rolling_ay;
+        let g_distal_rolling_ay = s2_t1 * g_middle_ay + s2_t2 * g_middle_az;
+        let g_distal_rolling_az = s2_t1 * g_middle_az - s2_t2 * g_middle_ay;
+        let g_distal_ay = s2_t1 * g_distal_rolling_ay + s2_t2 * g_distal_rolling_az;
+        let g_distal_az = s2_t1 * g_distal_rolling_az - s2_t2 * g_distal_rolling_ay;
         let g_distal_fby = 0.008 * g_distal_ay;
         let g_distal_fbz = 0.008 * g_distal_az;
         let g_distal_nx = -0.00775 * g_distal_fby;
-        let g_distal_rfy = s4_t1 * g_distal_fby - s4_t2 * g_distal_fbz;
-        let g_distal_rfz = s4_t2 * g_distal_fby + s4_t1 * g_distal_fbz;
+        let g_distal_rfy = s2_t1 * g_distal_fby - s2_t2 * g_distal_fbz;
+        let g_distal_rfz = s2_t2 * g_distal_fby + s2_t1 * g_distal_fbz;
         let g_distal_rolling_nx = g_distal_nx - 0.009 * g_distal_rfy;
-        let g_distal_rolling_rfy = s4_t1 * g_distal_rfy - s4_t2 * g_distal_rfz;
-        let g_distal_rolling_rfz = s4_t2 * g_distal_rfy + s4_t1 * g_distal_rfz;
+        let g_distal_rolling_rfy = s2_t1 * g_distal_rfy - s2_t2 * g_distal_rfz;
+        let g_distal_rolling_rfz = s2_t2 * g_distal_rfy + s2_t1 * g_distal_rfz;
         let g_middle_fby = 0.012 * g_middle_ay;
         let g_middle_fbz = 0.012 * g_middle_az;
         let g_middle_fy = g_distal_rolling_rfy + g_middle_fby;
         let g_middle_fz = g_distal_rolling_rfz + g_middle_fbz;
         let g_middle_nx = g_distal_rolling_nx - 0.0145 * g_distal_rolling_rfy
             - 0.00725 * g_middle_fby;
-        let g_middle_rfy = s2_t1 * g_middle_fy - s2_t2 * g_middle_fz;
-        let g_middle_rfz = s2_t2 * g_middle_fy + s2_t1 * g_middle_fz;
+        let g_middle_rfy = s1_t1 * g_middle_fy - s1_t2 * g_middle_fz;
+        let g_middle_rfz = s1_t2 * g_middle_fy + s1_t1 * g_middle_fz;
         let g_middle_rolling_nx = g_middle_nx - 0.012 * g_middle_rfy;
-        let g_middle_rolling_rfy = s2_t1 * g_middle_rfy - s2_t2 * g_middle_rfz;
-        let g_middle_rolling_rfz = s2_t2 * g_middle_rfy + s2_t1 * g_middle_rfz;
+        let g_middle_rolling_rfy = s1_t1 * g_middle_rfy - s1_t2 * g_middle_rfz;
+        let g_middle_rolling_rfz = s1_t2 * g_middle_rfy + s1_t1 * g_middle_rfz;
         let g_proximal_fby = 0.02 * g_proximal_ay;
         let g_proximal_fbz = 0.02 * g_proximal_az;
         let g_proximal_fy = g_middle_rolling_rfy + g_proximal_fby;
@@ -1312,52 +1311,52 @@ pub mod f64 {
         let cq_proximal_rolling_wx = 0.5 * th1_d;
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
-        let s3_t0 = 0.5 * th1;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let cq_proximal_ay = s3_t2 * cq_proximal_uz;
-        let cq_proximal_az = s3_t1 * cq_proximal_uz;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let cq_proximal_ay = s0_t2 * cq_proximal_uz;
+        let cq_proximal_az = s0_t1 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
-        let s6_t0 = 0.5 * th2;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let cq_middle_rolling_ay = s6_t1 * cq_proximal_ay + s6_t2 * cq_proximal_end_uz;
-        let cq_middle_rolling_az = s6_t1 * cq_proximal_end_uz - s6_t2 * cq_proximal_ay;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let cq_middle_rolling_ay = s1_t1 * cq_proximal_ay + s1_t2 * cq_proximal_end_uz;
+        let cq_middle_rolling_az = s1_t1 * cq_proximal_end_uz - s1_t2 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_middle_uz = cq_middle_rolling_az
             - 0.012 * cq_middle_rolling_wx * cq_middle_rolling_wx;
-        let cq_middle_ay = s6_t1 * cq_middle_rolling_ay + s6_t2 * cq_middle_uz;
-        let cq_middle_az = s6_t1 * cq_middle_uz - s6_t2 * cq_middle_rolling_ay;
+        let cq_middle_ay = s1_t1 * cq_middle_rolling_ay + s1_t2 * cq_middle_uz;
+        let cq_middle_az = s1_t1 * cq_middle_uz - s1_t2 * cq_middle_rolling_ay;
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
-        let s12_t0 = 0.5 * th3;
-        let (s12_t2, s12_t1) = libm::sincos(s12_t0);
-        let cq_distal_rolling_ay = s12_t1 * cq_middle_ay + s12_t2 * cq_middle_end_uz;
-        let cq_distal_rolling_az = s12_t1 * cq_middle_end_uz - s12_t2 * cq_middle_ay;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let cq_distal_rolling_ay = s2_t1 * cq_middle_ay + s2_t2 * cq_middle_end_uz;
+        let cq_distal_rolling_az = s2_t1 * cq_middle_end_uz - s2_t2 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         let cq_distal_uz = cq_distal_rolling_az
             - 0.009 * cq_distal_rolling_wx * cq_distal_rolling_wx;
-        let cq_distal_ay = s12_t1 * cq_distal_rolling_ay + s12_t2 * cq_distal_uz;
-        let cq_distal_az = s12_t1 * cq_distal_uz - s12_t2 * cq_distal_rolling_ay;
+        let cq_distal_ay = s2_t1 * cq_distal_rolling_ay + s2_t2 * cq_distal_uz;
+        let cq_distal_az = s2_t1 * cq_distal_uz - s2_t2 * cq_distal_rolling_ay;
         let cq_distal_fby = 0.008 * cq_distal_ay;
         let cq_distal_fbz = 0.008 * cq_distal_az - 6.2e-5 * cq_distal_wx * cq_distal_wx;
         let cq_distal_nx = -0.00775 * cq_distal_fby;
-        let cq_distal_rfy = s12_t1 * cq_distal_fby - s12_t2 * cq_distal_fbz;
-        let cq_distal_rfz = s12_t2 * cq_distal_fby + s12_t1 * cq_distal_fbz;
+        let cq_distal_rfy = s2_t1 * cq_distal_fby - s2_t2 * cq_distal_fbz;
+        let cq_distal_rfz = s2_t2 * cq_distal_fby + s2_t1 * cq_distal_fbz;
         let cq_distal_rolling_nx = cq_distal_nx - 0.009 * cq_distal_rfy;
-        let cq_distal_rolling_rfy = s12_t1 * cq_distal_rfy - s12_t2 * cq_distal_rfz;
-        let cq_distal_rolling_rfz = s12_t2 * cq_distal_rfy + s12_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfy = s2_t1 * cq_distal_rfy - s2_t2 * cq_distal_rfz;
+        let cq_distal_rolling_rfz = s2_t2 * cq_distal_rfy + s2_t1 * cq_distal_rfz;
         let cq_middle_fby = 0.012 * cq_middle_ay;
         let cq_middle_fbz = 0.012 * cq_middle_az - 8.7e-5 * cq_middle_wx * cq_middle_wx;
         let cq_middle_fy = cq_distal_rolling_rfy + cq_middle_fby;
         let cq_middle_fz = cq_distal_rolling_rfz + cq_middle_fbz;
         let cq_middle_nx = cq_distal_rolling_nx - 0.0145 * cq_distal_rolling_rfy
             - 0.00725 * cq_middle_fby;
-        let cq_middle_rfy = s6_t1 * cq_middle_fy - s6_t2 * cq_middle_fz;
-        let cq_middle_rfz = s6_t2 * cq_middle_fy + s6_t1 * cq_middle_fz;
+        let cq_middle_rfy = s1_t1 * cq_middle_fy - s1_t2 * cq_middle_fz;
+        let cq_middle_rfz = s1_t2 * cq_middle_fy + s1_t1 * cq_middle_fz;
         let cq_middle_rolling_nx = cq_middle_nx - 0.012 * cq_middle_rfy;
-        let cq_middle_rolling_rfy = s6_t1 * cq_middle_rfy - s6_t2 * cq_middle_rfz;
-        let cq_middle_rolling_rfz = s6_t2 * cq_middle_rfy + s6_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfy = s1_t1 * cq_middle_rfy - s1_t2 * cq_middle_rfz;
+        let cq_middle_rolling_rfz = s1_t2 * cq_middle_rfy + s1_t1 * cq_middle_rfz;
         let cq_proximal_fby = 0.02 * cq_proximal_ay;
         let cq_proximal_fbz = 0.02 * cq_proximal_az
             - 0.00025 * cq_proximal_wx * cq_proximal_wx;
@@ -1365,7 +1364,7 @@ pub mod f64 {
         let cq_proximal_fz = cq_middle_rolling_rfz + cq_proximal_fbz;
         let cq_proximal_nx = cq_middle_rolling_nx - 0.025 * cq_middle_rolling_rfy
             - 0.0125 * cq_proximal_fby;
-        let cq_proximal_rfy = s3_t1 * cq_proximal_fy - s3_t2 * cq_proximal_fz;
+        let cq_proximal_rfy = s0_t1 * cq_proximal_fy - s0_t2 * cq_proximal_fz;
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
@@ -1402,139 +1401,139 @@ pub mod f64 {
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
-        let s7_t0 = 0.5 * th1;
-        let (s7_t2, s7_t1) = libm::sincos(s7_t0);
-        let tv0_cq_proximal_ay = s7_t2 * tv0_cq_proximal_uz;
-        let tv0_cq_proximal_az = s7_t1 * tv0_cq_proximal_uz;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let tv0_cq_proximal_ay = s0_t2 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s0_t1 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
-        let s9_t0 = 0.5 * th2;
-        let (s9_t2, s9_t1) = libm::sincos(s9_t0);
-        let tv0_cq_middle_rolling_ay = s9_t1 * tv0_cq_proximal_ay
-            + s9_t2 * tv0_cq_proximal_end_uz;
-        let tv0_cq_middle_rolling_az = s9_t1 * tv0_cq_proximal_end_uz
-            - s9_t2 * tv0_cq_proximal_ay;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let tv0_cq_middle_rolling_ay = s1_t1 * tv0_cq_proximal_ay
+            + s1_t2 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s1_t1 * tv0_cq_proximal_end_uz
+            - s1_t2 * tv0_cq_proximal_ay;
         let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let tv0_cq_middle_ay = s9_t1 * tv0_cq_middle_rolling_ay
-            + s9_t2 * tv0_cq_middle_uz;
-        let tv0_cq_middle_az = s9_t1 * tv0_cq_middle_uz
-            - s9_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_ay = s1_t1 * tv0_cq_middle_rolling_ay
+            + s1_t2 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s1_t1 * tv0_cq_middle_uz
+            - s1_t2 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
-        let s13_t0 = 0.5 * th3;
-        let (s13_t2, s13_t1) = libm::sincos(s13_t0);
-        let tv0_cq_distal_rolling_ay = s13_t1 * tv0_cq_middle_ay
-            + s13_t2 * tv0_cq_middle_end_uz;
-        let tv0_cq_distal_rolling_az = s13_t1 * tv0_cq_middle_end_uz
-            - s13_t2 * tv0_cq_middle_ay;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let tv0_cq_distal_rolling_ay = s2_t1 * tv0_cq_middle_ay
+            + s2_t2 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s2_t1 * tv0_cq_middle_end_uz
+            - s2_t2 * tv0_cq_middle_ay;
         let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv0_cq_distal_ay = s13_t1 * tv0_cq_distal_rolling_ay
-            + s13_t2 * tv0_cq_distal_uz;
-        let tv0_cq_distal_az = s13_t1 * tv0_cq_distal_uz
-            - s13_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_ay = s2_t1 * tv0_cq_distal_rolling_ay
+            + s2_t2 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s2_t1 * tv0_cq_distal_uz
+            - s2_t2 * tv0_cq_distal_rolling_ay;
         let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
         let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
-        let tv0_cq_distal_rfy = s13_t1 * tv0_cq_distal_fby - s13_t2 * tv0_cq_distal_fbz;
-        let tv0_cq_distal_rfz = s13_t2 * tv0_cq_distal_fby + s13_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfy = s2_t1 * tv0_cq_distal_fby - s2_t2 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s2_t2 * tv0_cq_distal_fby + s2_t1 * tv0_cq_distal_fbz;
         let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
-        let tv0_cq_distal_rolling_rfy = s13_t1 * tv0_cq_distal_rfy
-            - s13_t2 * tv0_cq_distal_rfz;
-        let tv0_cq_distal_rolling_rfz = s13_t2 * tv0_cq_distal_rfy
-            + s13_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfy = s2_t1 * tv0_cq_distal_rfy
+            - s2_t2 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s2_t2 * tv0_cq_distal_rfy
+            + s2_t1 * tv0_cq_distal_rfz;
         let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
         let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
         let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
         let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
             - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
-        let tv0_cq_middle_rfy = s9_t1 * tv0_cq_middle_fy - s9_t2 * tv0_cq_middle_fz;
-        let tv0_cq_middle_rfz = s9_t2 * tv0_cq_middle_fy + s9_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfy = s1_t1 * tv0_cq_middle_fy - s1_t2 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s1_t2 * tv0_cq_middle_fy + s1_t1 * tv0_cq_middle_fz;
         let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
-        let tv0_cq_middle_rolling_rfy = s9_t1 * tv0_cq_middle_rfy
-            - s9_t2 * tv0_cq_middle_rfz;
-        let tv0_cq_middle_rolling_rfz = s9_t2 * tv0_cq_middle_rfy
-            + s9_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfy = s1_t1 * tv0_cq_middle_rfy
+            - s1_t2 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s1_t2 * tv0_cq_middle_rfy
+            + s1_t1 * tv0_cq_middle_rfz;
         let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
         let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
         let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
         let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
         let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
             - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
-        let tv0_cq_proximal_rfy = s7_t1 * tv0_cq_proximal_fy
-            - s7_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rfy = s0_t1 * tv0_cq_proximal_fy
+            - s0_t2 * tv0_cq_proximal_fz;
         let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
             - 0.018 * tv0_cq_proximal_rfy;
         // tv1_: Newton-Euler tangents along the rate of th2
         let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let tv1_cq_middle_ay = s9_t2 * tv1_cq_middle_uz;
-        let tv1_cq_middle_az = s9_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_ay = s1_t2 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s1_t1 * tv1_cq_middle_uz;
         let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let tv1_cq_distal_rolling_ay = s13_t1 * tv1_cq_middle_ay
-            + s13_t2 * tv1_cq_middle_end_uz;
-        let tv1_cq_distal_rolling_az = s13_t1 * tv1_cq_middle_end_uz
-            - s13_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_rolling_ay = s2_t1 * tv1_cq_middle_ay
+            + s2_t2 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s2_t1 * tv1_cq_middle_end_uz
+            - s2_t2 * tv1_cq_middle_ay;
         let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv1_cq_distal_ay = s13_t1 * tv1_cq_distal_rolling_ay
-            + s13_t2 * tv1_cq_distal_uz;
-        let tv1_cq_distal_az = s13_t1 * tv1_cq_distal_uz
-            - s13_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_ay = s2_t1 * tv1_cq_distal_rolling_ay
+            + s2_t2 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s2_t1 * tv1_cq_distal_uz
+            - s2_t2 * tv1_cq_distal_rolling_ay;
         let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
         let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
-        let tv1_cq_distal_rfy = s13_t1 * tv1_cq_distal_fby - s13_t2 * tv1_cq_distal_fbz;
-        let tv1_cq_distal_rfz = s13_t2 * tv1_cq_distal_fby + s13_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfy = s2_t1 * tv1_cq_distal_fby - s2_t2 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s2_t2 * tv1_cq_distal_fby + s2_t1 * tv1_cq_distal_fbz;
         let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
-        let tv1_cq_distal_rolling_rfy = s13_t1 * tv1_cq_distal_rfy
-            - s13_t2 * tv1_cq_distal_rfz;
-        let tv1_cq_distal_rolling_rfz = s13_t2 * tv1_cq_distal_rfy
-            + s13_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfy = s2_t1 * tv1_cq_distal_rfy
+            - s2_t2 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s2_t2 * tv1_cq_distal_rfy
+            + s2_t1 * tv1_cq_distal_rfz;
         let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
         let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
         let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
         let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
             - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
-        let tv1_cq_middle_rfy = s9_t1 * tv1_cq_middle_fy - s9_t2 * tv1_cq_middle_fz;
-        let tv1_cq_middle_rfz = s9_t2 * tv1_cq_middle_fy + s9_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfy = s1_t1 * tv1_cq_middle_fy - s1_t2 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s1_t2 * tv1_cq_middle_fy + s1_t1 * tv1_cq_middle_fz;
         let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
-        let tv1_cq_middle_rolling_rfy = s9_t1 * tv1_cq_middle_rfy
-            - s9_t2 * tv1_cq_middle_rfz;
-        let tv1_cq_middle_rolling_rfz = s9_t2 * tv1_cq_middle_rfy
-            + s9_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfy = s1_t1 * tv1_cq_middle_rfy
+            - s1_t2 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s1_t2 * tv1_cq_middle_rfy
+            + s1_t1 * tv1_cq_middle_rfz;
         let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
             - 0.025 * tv1_cq_middle_rolling_rfy;
-        let tv1_cq_proximal_rfy = s7_t1 * tv1_cq_middle_rolling_rfy
-            - s7_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rfy = s0_t1 * tv1_cq_middle_rolling_rfy
+            - s0_t2 * tv1_cq_middle_rolling_rfz;
         let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
             - 0.018 * tv1_cq_proximal_rfy;
         // tv2_: Newton-Euler tangents along the rate of th3
         let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let tv2_cq_distal_ay = s13_t2 * tv2_cq_distal_uz;
-        let tv2_cq_distal_az = s13_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_ay = s2_t2 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s2_t1 * tv2_cq_distal_uz;
         let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
         let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
-        let tv2_cq_distal_rfy = s13_t1 * tv2_cq_distal_fby - s13_t2 * tv2_cq_distal_fbz;
-        let tv2_cq_distal_rfz = s13_t2 * tv2_cq_distal_fby + s13_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfy = s2_t1 * tv2_cq_distal_fby - s2_t2 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s2_t2 * tv2_cq_distal_fby + s2_t1 * tv2_cq_distal_fbz;
         let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
-        let tv2_cq_distal_rolling_rfy = s13_t1 * tv2_cq_distal_rfy
-            - s13_t2 * tv2_cq_distal_rfz;
-        let tv2_cq_distal_rolling_rfz = s13_t2 * tv2_cq_distal_rfy
-            + s13_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfy = s2_t1 * tv2_cq_distal_rfy
+            - s2_t2 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s2_t2 * tv2_cq_distal_rfy
+            + s2_t1 * tv2_cq_distal_rfz;
         let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
             - 0.0145 * tv2_cq_distal_rolling_rfy;
-        let tv2_cq_middle_rfy = s9_t1 * tv2_cq_distal_rolling_rfy
-            - s9_t2 * tv2_cq_distal_rolling_rfz;
-        let tv2_cq_middle_rfz = s9_t2 * tv2_cq_distal_rolling_rfy
-            + s9_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfy = s1_t1 * tv2_cq_distal_rolling_rfy
+            - s1_t2 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s1_t2 * tv2_cq_distal_rolling_rfy
+            + s1_t1 * tv2_cq_distal_rolling_rfz;
         let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
-        let tv2_cq_middle_rolling_rfy = s9_t1 * tv2_cq_middle_rfy
-            - s9_t2 * tv2_cq_middle_rfz;
-        let tv2_cq_middle_rolling_rfz = s9_t2 * tv2_cq_middle_rfy
-            + s9_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfy = s1_t1 * tv2_cq_middle_rfy
+            - s1_t2 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s1_t2 * tv2_cq_middle_rfy
+            + s1_t1 * tv2_cq_middle_rfz;
         let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
             - 0.025 * tv2_cq_middle_rolling_rfy;
-        let tv2_cq_proximal_rfy = s7_t1 * tv2_cq_middle_rolling_rfy
-            - s7_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rfy = s0_t1 * tv2_cq_middle_rolling_rfy
+            - s0_t2 * tv2_cq_middle_rolling_rfz;
         let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
             - 0.018 * tv2_cq_proximal_rfy;
         // outputs
@@ -1583,86 +1582,86 @@ pub mod f64 {
         let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
             + s0_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz
             + 0.00024;
-        let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
-            - s3_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
-            + s3_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
+            - s1_t2 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
+            + s1_t1 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s3_t1 * cr_middle_rolling_0_fy
-            - s3_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s3_t2 * cr_middle_rolling_0_fy
-            + s3_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
+            - s1_t2 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
+            + s1_t1 * cr_middle_rolling_0_fz;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s3_t1 * cr_middle_0_fy
-            - s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
-            + s3_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s3_t2 * cr_middle_0_middle_rolling_fy
-            + s3_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fy = s1_t1 * cr_middle_0_fy
+            - s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
+            + s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
+            + s1_t1 * cr_middle_0_middle_rolling_fz;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
         let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
             - s0_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
             + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s3_t1
+        let cr_distal_rolling_0_middle_rolling_fy = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s3_t2
+            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s3_t1
+            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s3_t2
+            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
         let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
             - s0_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
             + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
-            + s3_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s3_t2 * cr_distal_0_middle_rolling_fy
-            + s3_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fy = s1_t1 * cr_distal_0_middle_end_fy
+            - s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
+            + s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
+            + s1_t1 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
-        let s20_t0 = 0.5 * th1;
-        let (s20_t2, s20_t1) = libm::sincos(s20_t0);
+        let s2_t0 = 0.5 * th1;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
+            * (s2_t1 * cr_proximal_end_hy - s2_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
         let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
+            * (s2_t2 * cr_proximal_0_fy + s2_t1 * cr_proximal_0_fz);
         let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
+            * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
+                + s2_t1 * cr_middle_rolling_0_proximal_end_fz);
         let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_0_proximal_end_fy
-                + s20_t1 * cr_middle_0_proximal_end_fz);
+            * (s2_t2 * cr_middle_0_proximal_end_fy
+                + s2_t1 * cr_middle_0_proximal_end_fz);
         let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
+            * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
+                + s2_t1 * cr_distal_rolling_0_proximal_end_fz);
         let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_0_proximal_end_fy
-                + s20_t1 * cr_distal_0_proximal_end_fz);
+            * (s2_t2 * cr_distal_0_proximal_end_fy
+                + s2_t1 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
         let dd0_0_1 = 0.5
@@ -1672,115 +1671,113 @@ pub mod f64 {
             * (dd0_cr_distal_rolling_0_proximal_rolling_nx
                 + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let s28_t0 = -0.5 * s3_t2;
-        let s28_t1 = s3_t1 * cr_middle_end_hy;
-        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
-            - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
-        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
-            - s3_t2 * dd1_cr_middle_rolling_hz
-            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
-            + s28_t0 * cr_middle_rolling_hz
-            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
+        let s3_t0 = -0.5 * s1_t2;
+        let s3_t1 = s1_t1 * cr_middle_end_hy;
+        let dd1_cr_middle_rolling_hy = s3_t0 * cr_middle_end_hy
+            - 0.5 * s1_t1 * cr_middle_hz;
+        let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 + s3_t0 * cr_middle_hz;
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t2 * cr_middle_hz - s3_t1);
+        let dd1_cr_proximal_end_hy = s3_t0 * cr_middle_rolling_hy
+            - s1_t2 * dd1_cr_middle_rolling_hz
+            - s1_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
+        let dd1_cr_proximal_end_hz = s1_t2 * dd1_cr_middle_rolling_hy
+            + s3_t0 * cr_middle_rolling_hz
+            + s1_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
+            + 0.036 * (s2_t2 * dd1_cr_proximal_end_hy + s2_t1 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
+            - 0.018 * (s2_t1 * dd1_cr_proximal_0_fy - s2_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
-            - s3_t2 * dd1_cr_middle_rolling_0_fz
-            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
-            + s28_t0 * cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t0 * cr_middle_rolling_0_fy
+            - s1_t2 * dd1_cr_middle_rolling_0_fz
+            - s1_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd1_cr_middle_rolling_0_fy
+            + s3_t0 * cr_middle_rolling_0_fz
+            + s1_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s39_t0 = s3_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_middle_0_fy + s39_t0);
-        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            + s28_t0 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s3_t1
+                * (s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
+        let s4_t0 = s1_t1 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t2 * cr_middle_0_fy + s4_t0);
+        let dd1_cr_middle_0_middle_rolling_fy = s3_t0 * cr_middle_0_fy - 0.5 * s4_t0;
+        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t1 * cr_middle_0_fy
+            + s3_t0 * cr_middle_0_fz;
+        let dd1_cr_middle_0_proximal_end_fy = s3_t0 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * dd1_cr_middle_0_middle_rolling_fz
+            - s1_t1
                 * (0.5 * cr_middle_0_middle_rolling_fz
                     - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s28_t0 * cr_middle_0_middle_rolling_fz
-            + s3_t1
+        let dd1_cr_middle_0_proximal_end_fz = s1_t2 * dd1_cr_middle_0_middle_rolling_fy
+            + s3_t0 * cr_middle_0_middle_rolling_fz
+            + s1_t1
                 * (dd1_cr_middle_0_middle_rolling_fz
                     + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
+                * (s2_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_middle_0_proximal_end_fz);
+        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
-            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
+            * (s1_t2 * cr_distal_rolling_0_middle_end_fy + s5_t0);
+        let dd1_cr_distal_rolling_0_middle_rolling_fy = s3_t0
+            * cr_distal_rolling_0_middle_end_fy - 0.5 * s5_t0;
+        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
+            + s3_t0 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s3_t1
+            - s1_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            - s1_t1
                 * (0.5 * cr_distal_rolling_0_middle_rolling_fz
                     - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
+            + s3_t0 * cr_distal_rolling_0_middle_rolling_fz
+            + s1_t1
                 * (dd1_cr_distal_rolling_0_middle_rolling_fz
                     + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
+                * (s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
+        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
-        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
-            - 0.5 * s47_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            + s28_t0 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s3_t1
+            * (s1_t2 * cr_distal_0_middle_end_fy + s6_t0);
+        let dd1_cr_distal_0_middle_rolling_fy = s3_t0 * cr_distal_0_middle_end_fy
+            - 0.5 * s6_t0;
+        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t1 * cr_distal_0_middle_end_fy
+            + s3_t0 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_proximal_end_fy = s3_t0 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * dd1_cr_distal_0_middle_rolling_fz
+            - s1_t1
                 * (0.5 * cr_distal_0_middle_rolling_fz
                     - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s28_t0 * cr_distal_0_middle_rolling_fz
-            + s3_t1
+        let dd1_cr_distal_0_proximal_end_fz = s1_t2 * dd1_cr_distal_0_middle_rolling_fy
+            + s3_t0 * cr_distal_0_middle_rolling_fz
+            + s1_t1
                 * (dd1_cr_distal_0_middle_rolling_fz
                     + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
+                * (s2_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -1798,128 +1795,127 @@ pub mod f64 {
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s53_t0 = -0.5 * s0_t2;
-        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
+        let s7_t0 = -0.5 * s0_t2;
+        let dd2_cr_middle_end_hy = s7_t0 * cr_distal_rolling_hy
             - s0_t2 * cr_distal_0_distal_rolling_fz
             - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
         let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s53_t0 * cr_distal_rolling_hz
+            + s7_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
-            - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s55_t0;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
-        let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
-            - s3_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
-            + s3_t1 * dd2_cr_middle_rolling_hz;
+        let s8_t0 = s1_t2 * dd2_cr_middle_end_hy + s1_t1 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hy = s1_t1 * dd2_cr_middle_end_hy
+            - s1_t2 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hz = s8_t0;
+        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s8_t0;
+        let dd2_cr_proximal_end_hy = s1_t1 * dd2_cr_middle_rolling_hy
+            - s1_t2 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hz = s1_t2 * dd2_cr_middle_rolling_hy
+            + s1_t1 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
+            + 0.036 * (s2_t2 * dd2_cr_proximal_end_hy + s2_t1 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
+            - 0.018 * (s2_t1 * dd2_cr_proximal_0_fy - s2_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd2_cr_middle_rolling_0_fy
-            - s3_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd2_cr_middle_rolling_0_fy
-            + s3_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t1 * dd2_cr_middle_rolling_0_fy
+            - s1_t2 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd2_cr_middle_rolling_0_fy
+            + s1_t1 * dd2_cr_middle_rolling_0_fz;
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
-            + s3_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s3_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let s9_t0 = s1_t1 * dd2_cr_middle_0_fy - s1_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s9_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s9_t0;
+        let dd2_cr_middle_0_middle_rolling_fz = s1_t2 * dd2_cr_middle_0_fy
+            + s1_t1 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_proximal_end_fy = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
+            - s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_proximal_end_fz = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
+            + s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
+        let dd2_cr_distal_rolling_0_middle_end_fy = s7_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
             - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s53_t0 * cr_distal_rolling_0_fz
+            + s7_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s10_t0 = s1_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
+            - 0.012 * s10_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s10_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s3_t1
+            + s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t1
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s3_t2
+            - s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t2
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
+        let dd2_cr_distal_0_middle_end_fy = s7_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
             - s0_t1
                 * (0.5 * cr_distal_0_distal_rolling_fz
                     - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s53_t0 * cr_distal_0_distal_rolling_fz
+            + s7_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
                 * (dd2_cr_distal_0_distal_rolling_fz
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s11_t0 = s1_t1 * dd2_cr_distal_0_middle_end_fy
+            - s1_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s3_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_0_middle_rolling_fz;
+            - 0.012 * s11_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s11_t0;
+        let dd2_cr_distal_0_middle_rolling_fz = s1_t2 * dd2_cr_distal_0_middle_end_fy
+            + s1_t1 * dd2_cr_distal_0_middle_end_fz;
+        let dd2_cr_distal_0_proximal_end_fy = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
+            - s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_proximal_end_fz = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
+            + s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -1939,36 +1935,36 @@ pub mod f64 {
         let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
             + 0.5 * dd2_cr_distal_rolling_0_nx;
         // outputs
-        let s86_t0 = 0.5 * dd1_0_0;
-        let s86_t1 = 0.5 * (dd1_0_2 - dd2_0_1);
-        let s86_t2 = 0.5 * dd2_0_0;
-        let s86_t3 = 0.5 * (dd2_0_1 - dd1_0_2);
-        let s86_t4 = 0.5 * (dd1_0_2 + dd2_0_1);
-        let s86_t5 = 0.5 * dd2_1_1;
+        let s12_t0 = 0.5 * dd1_0_0;
+        let s12_t1 = 0.5 * (dd1_0_2 - dd2_0_1);
+        let s12_t2 = 0.5 * dd2_0_0;
+        let s12_t3 = 0.5 * (dd2_0_1 - dd1_0_2);
+        let s12_t4 = 0.5 * (dd1_0_2 + dd2_0_1);
+        let s12_t5 = 0.5 * dd2_1_1;
         [
             [
                 0.5 * dd0_0_0,
                 0.5 * (2.0 * dd0_0_1 - dd1_0_0),
                 0.5 * (2.0 * dd0_0_2 - dd2_0_0),
-                s86_t0,
+                s12_t0,
                 0.0,
-                s86_t1,
-                s86_t2,
-                s86_t3,
+                s12_t1,
+                s12_t2,
+                s12_t3,
                 0.0,
             ],
             [
-                s86_t0,
+                s12_t0,
                 0.0,
-                s86_t1,
+                s12_t1,
                 dd1_0_1,
                 0.5 * dd1_1_1,
                 0.5 * (2.0 * dd1_1_2 - dd2_1_1),
-                s86_t4,
-                s86_t5,
+                s12_t4,
+                s12_t5,
                 0.0,
             ],
-            [s86_t2, s86_t3, 0.0, s86_t4, s86_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
+            [s12_t2, s12_t3, 0.0, s12_t4, s12_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
         ]
     }
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
@@ -1995,69 +1991,69 @@ pub mod f64 {
         // id_: Newton-Euler pass, D qdd + C qd + G
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
-        let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let id_proximal_rolling_ay = 9.81 * s2_t1;
-        let id_proximal_rolling_az = -9.81 * s2_t2;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let id_proximal_rolling_ay = 9.81 * s0_t1;
+        let id_proximal_rolling_az = -9.81 * s0_t2;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
         let id_proximal_dwx = 0.5 * th1_dd + id_proximal_rolling_dwx;
         let id_proximal_uy = id_proximal_rolling_ay - 0.018 * id_proximal_rolling_dwx;
         let id_proximal_uz = id_proximal_rolling_az
             - 0.018 * id_proximal_rolling_wx * id_proximal_rolling_wx;
-        let id_proximal_ay = s2_t1 * id_proximal_uy + s2_t2 * id_proximal_uz;
-        let id_proximal_az = s2_t1 * id_proximal_uz - s2_t2 * id_proximal_uy;
+        let id_proximal_ay = s0_t1 * id_proximal_uy + s0_t2 * id_proximal_uz;
+        let id_proximal_az = s0_t1 * id_proximal_uz - s0_t2 * id_proximal_uy;
         let id_proximal_end_uy = id_proximal_ay - 0.025 * id_proximal_dwx;
         let id_proximal_end_uz = id_proximal_az
             - 0.025 * id_proximal_wx * id_proximal_wx;
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
-        let s10_t0 = 0.5 * th2;
-        let (s10_t2, s10_t1) = libm::sincos(s10_t0);
-        let id_middle_rolling_ay = s10_t1 * id_proximal_end_uy
-            + s10_t2 * id_proximal_end_uz;
-        let id_middle_rolling_az = s10_t1 * id_proximal_end_uz
-            - s10_t2 * id_proximal_end_uy;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let id_middle_rolling_ay = s1_t1 * id_proximal_end_uy
+            + s1_t2 * id_proximal_end_uz;
+        let id_middle_rolling_az = s1_t1 * id_proximal_end_uz
+            - s1_t2 * id_proximal_end_uy;
         let id_middle_wx = 0.5 * th2_d + id_middle_rolling_wx;
         let id_middle_dwx = 0.5 * th2_dd + id_middle_rolling_dwx;
         let id_middle_uy = id_middle_rolling_ay - 0.012 * id_middle_rolling_dwx;
         let id_middle_uz = id_middle_rolling_az
             - 0.012 * id_middle_rolling_wx * id_middle_rolling_wx;
-        let id_middle_ay = s10_t1 * id_middle_uy + s10_t2 * id_middle_uz;
-        let id_middle_az = s10_t1 * id_middle_uz - s10_t2 * id_middle_uy;
+        let id_middle_ay = s1_t1 * id_middle_uy + s1_t2 * id_middle_uz;
+        let id_middle_az = s1_t1 * id_middle_uz - s1_t2 * id_middle_uy;
         let id_middle_end_uy = id_middle_ay - 0.0145 * id_middle_dwx;
         let id_middle_end_uz = id_middle_az - 0.0145 * id_middle_wx * id_middle_wx;
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
-        let s18_t0 = 0.5 * th3;
-        let (s18_t2, s18_t1) = libm::sincos(s18_t0);
-        let id_distal_rolling_ay = s18_t1 * id_middle_end_uy + s18_t2 * id_middle_end_uz;
-        let id_distal_rolling_az = s18_t1 * id_middle_end_uz - s18_t2 * id_middle_end_uy;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let id_distal_rolling_ay = s2_t1 * id_middle_end_uy + s2_t2 * id_middle_end_uz;
+        let id_distal_rolling_az = s2_t1 * id_middle_end_uz - s2_t2 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
         let id_distal_dwx = 0.5 * th3_dd + id_distal_rolling_dwx;
         let id_distal_uy = id_distal_rolling_ay - 0.009 * id_distal_rolling_dwx;
         let id_distal_uz = id_distal_rolling_az
             - 0.009 * id_distal_rolling_wx * id_distal_rolling_wx;
-        let id_distal_ay = s18_t1 * id_distal_uy + s18_t2 * id_distal_uz;
-        let id_distal_az = s18_t1 * id_distal_uz - s18_t2 * id_distal_uy;
+        let id_distal_ay = s2_t1 * id_distal_uy + s2_t2 * id_distal_uz;
+        let id_distal_az = s2_t1 * id_distal_uz - s2_t2 * id_distal_uy;
         let id_distal_fby = 0.008 * id_distal_ay - 6.2e-5 * id_distal_dwx;
         let id_distal_fbz = 0.008 * id_distal_az - 6.2e-5 * id_distal_wx * id_distal_wx;
         let id_distal_nx = 2.8816667e-7 * id_distal_dwx - 0.00775 * id_distal_fby;
-        let id_distal_rfy = s18_t1 * id_distal_fby - s18_t2 * id_distal_fbz;
-        let id_distal_rfz = s18_t2 * id_distal_fby + s18_t1 * id_distal_fbz;
+        let id_distal_rfy = s2_t1 * id_distal_fby - s2_t2 * id_distal_fbz;
+        let id_distal_rfz = s2_t2 * id_distal_fby + s2_t1 * id_distal_fbz;
         let id_distal_rolling_nx = id_distal_nx - 0.009 * id_distal_rfy;
-        let id_distal_rolling_rfy = s18_t1 * id_distal_rfy - s18_t2 * id_distal_rfz;
-        let id_distal_rolling_rfz = s18_t2 * id_distal_rfy + s18_t1 * id_distal_rfz;
+        let id_distal_rolling_rfy = s2_t1 * id_distal_rfy - s2_t2 * id_distal_rfz;
+        let id_distal_rolling_rfz = s2_t2 * id_distal_rfy + s2_t1 * id_distal_rfz;
         let id_middle_fby = 0.012 * id_middle_ay - 8.7e-5 * id_middle_dwx;
         let id_middle_fbz = 0.012 * id_middle_az - 8.7e-5 * id_middle_wx * id_middle_wx;
         let id_middle_fy = id_distal_rolling_rfy + id_middle_fby;
         let id_middle_fz = id_distal_rolling_rfz + id_middle_fbz;
         let id_middle_nx = id_distal_rolling_nx - 0.0145 * id_distal_rolling_rfy
             + 4.0225e-7 * id_middle_dwx - 0.00725 * id_middle_fby;
-        let id_middle_rfy = s10_t1 * id_middle_fy - s10_t2 * id_middle_fz;
-        let id_middle_rfz = s10_t2 * id_middle_fy + s10_t1 * id_middle_fz;
+        let id_middle_rfy = s1_t1 * id_middle_fy - s1_t2 * id_middle_fz;
+        let id_middle_rfz = s1_t2 * id_middle_fy + s1_t1 * id_middle_fz;
         let id_middle_rolling_nx = id_middle_nx - 0.012 * id_middle_rfy;
-        let id_middle_rolling_rfy = s10_t1 * id_middle_rfy - s10_t2 * id_middle_rfz;
-        let id_middle_rolling_rfz = s10_t2 * id_middle_rfy + s10_t1 * id_middle_rfz;
+        let id_middle_rolling_rfy = s1_t1 * id_middle_rfy - s1_t2 * id_middle_rfz;
+        let id_middle_rolling_rfz = s1_t2 * id_middle_rfy + s1_t1 * id_middle_rfz;
         let id_proximal_fby = 0.02 * id_proximal_ay - 0.00025 * id_proximal_dwx;
         let id_proximal_fbz = 0.02 * id_proximal_az
             - 0.00025 * id_proximal_wx * id_proximal_wx;
@@ -2065,7 +2061,7 @@ pub mod f64 {
         let id_proximal_fz = id_middle_rolling_rfz + id_proximal_fbz;
         let id_proximal_nx = id_middle_rolling_nx - 0.025 * id_middle_rolling_rfy
             + 1.3616667e-6 * id_proximal_dwx - 0.0125 * id_proximal_fby;
-        let id_proximal_rfy = s2_t1 * id_proximal_fy - s2_t2 * id_proximal_fz;
+        let id_proximal_rfy = s0_t1 * id_proximal_fy - s0_t2 * id_proximal_fz;
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
@@ -2099,57 +2095,57 @@ pub mod f64 {
         let [th1_tau, th2_tau, th3_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
-        let s1_t0 = 0.5 * th1;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let bi_proximal_rolling_ay = 9.81 * s1_t1;
-        let bi_proximal_rolling_az = -9.81 * s1_t2;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let bi_proximal_rolling_ay = 9.81 * s0_t1;
+        let bi_proximal_rolling_az = -9.81 * s0_t2;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
         let bi_proximal_uz = bi_proximal_rolling_az
             - 0.018 * bi_proximal_rolling_wx * bi_proximal_rolling_wx;
-        let bi_proximal_ay = s1_t1 * bi_proximal_rolling_ay + s1_t2 * bi_proximal_uz;
-        let bi_proximal_az = s1_t1 * bi_proximal_uz - s1_t2 * bi_proximal_rolling_ay;
+        let bi_proximal_ay = s0_t1 * bi_proximal_rolling_ay + s0_t2 * bi_proximal_uz;
+        let bi_proximal_az = s0_t1 * bi_proximal_uz - s0_t2 * bi_proximal_rolling_ay;
         let bi_proximal_end_uz = bi_proximal_az
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
-        let s7_t0 = 0.5 * th2;
-        let (s7_t2, s7_t1) = libm::sincos(s7_t0);
-        let bi_middle_rolling_ay = s7_t1 * bi_proximal_ay + s7_t2 * bi_proximal_end_uz;
-        let bi_middle_rolling_az = s7_t1 * bi_proximal_end_uz - s7_t2 * bi_proximal_ay;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let bi_middle_rolling_ay = s1_t1 * bi_proximal_ay + s1_t2 * bi_proximal_end_uz;
+        let bi_middle_rolling_az = s1_t1 * bi_proximal_end_uz - s1_t2 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
         let bi_middle_uz = bi_middle_rolling_az
             - 0.012 * bi_middle_rolling_wx * bi_middle_rolling_wx;
-        let bi_middle_ay = s7_t1 * bi_middle_rolling_ay + s7_t2 * bi_middle_uz;
-        let bi_middle_az = s7_t1 * bi_middle_uz - s7_t2 * bi_middle_rolling_ay;
+        let bi_middle_ay = s1_t1 * bi_middle_rolling_ay + s1_t2 * bi_middle_uz;
+        let bi_middle_az = s1_t1 * bi_middle_uz - s1_t2 * bi_middle_rolling_ay;
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
-        let s13_t0 = 0.5 * th3;
-        let (s13_t2, s13_t1) = libm::sincos(s13_t0);
-        let bi_distal_rolling_ay = s13_t1 * bi_middle_ay + s13_t2 * bi_middle_end_uz;
-        let bi_distal_rolling_az = s13_t1 * bi_middle_end_uz - s13_t2 * bi_middle_ay;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let bi_distal_rolling_ay = s2_t1 * bi_middle_ay + s2_t2 * bi_middle_end_uz;
+        let bi_distal_rolling_az = s2_t1 * bi_middle_end_uz - s2_t2 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
         let bi_distal_uz = bi_distal_rolling_az
             - 0.009 * bi_distal_rolling_wx * bi_distal_rolling_wx;
-        let bi_distal_ay = s13_t1 * bi_distal_rolling_ay + s13_t2 * bi_distal_uz;
-        let bi_distal_az = s13_t1 * bi_distal_uz - s13_t2 * bi_distal_rolling_ay;
+        let bi_distal_ay = s2_t1 * bi_distal_rolling_ay + s2_t2 * bi_distal_uz;
+        let bi_distal_az = s2_t1 * bi_distal_uz - s2_t2 * bi_distal_rolling_ay;
         let bi_distal_fby = 0.008 * bi_distal_ay;
         let bi_distal_fbz = 0.008 * bi_distal_az - 6.2e-5 * bi_distal_wx * bi_distal_wx;
         let bi_distal_nx = -0.00775 * bi_distal_fby;
-        let bi_distal_rfy = s13_t1 * bi_distal_fby - s13_t2 * bi_distal_fbz;
-        let bi_distal_rfz = s13_t2 * bi_distal_fby + s13_t1 * bi_distal_fbz;
+        let bi_distal_rfy = s2_t1 * bi_distal_fby - s2_t2 * bi_distal_fbz;
+        let bi_distal_rfz = s2_t2 * bi_distal_fby + s2_t1 * bi_distal_fbz;
         let bi_distal_rolling_nx = bi_distal_nx - 0.009 * bi_distal_rfy;
-        let bi_distal_rolling_rfy = s13_t1 * bi_distal_rfy - s13_t2 * bi_distal_rfz;
-        let bi_distal_rolling_rfz = s13_t2 * bi_distal_rfy + s13_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfy = s2_t1 * bi_distal_rfy - s2_t2 * bi_distal_rfz;
+        let bi_distal_rolling_rfz = s2_t2 * bi_distal_rfy + s2_t1 * bi_distal_rfz;
         let bi_middle_fby = 0.012 * bi_middle_ay;
         let bi_middle_fbz = 0.012 * bi_middle_az - 8.7e-5 * bi_middle_wx * bi_middle_wx;
         let bi_middle_fy = bi_distal_rolling_rfy + bi_middle_fby;
         let bi_middle_fz = bi_distal_rolling_rfz + bi_middle_fbz;
         let bi_middle_nx = bi_distal_rolling_nx - 0.0145 * bi_distal_rolling_rfy
             - 0.00725 * bi_middle_fby;
-        let bi_middle_rfy = s7_t1 * bi_middle_fy - s7_t2 * bi_middle_fz;
-        let bi_middle_rfz = s7_t2 * bi_middle_fy + s7_t1 * bi_middle_fz;
+        let bi_middle_rfy = s1_t1 * bi_middle_fy - s1_t2 * bi_middle_fz;
+        let bi_middle_rfz = s1_t2 * bi_middle_fy + s1_t1 * bi_middle_fz;
         let bi_middle_rolling_nx = bi_middle_nx - 0.012 * bi_middle_rfy;
-        let bi_middle_rolling_rfy = s7_t1 * bi_middle_rfy - s7_t2 * bi_middle_rfz;
-        let bi_middle_rolling_rfz = s7_t2 * bi_middle_rfy + s7_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfy = s1_t1 * bi_middle_rfy - s1_t2 * bi_middle_rfz;
+        let bi_middle_rolling_rfz = s1_t2 * bi_middle_rfy + s1_t1 * bi_middle_rfz;
         let bi_proximal_fby = 0.02 * bi_proximal_ay;
         let bi_proximal_fbz = 0.02 * bi_proximal_az
             - 0.00025 * bi_proximal_wx * bi_proximal_wx;
@@ -2157,122 +2153,122 @@ pub mod f64 {
         let bi_proximal_fz = bi_middle_rolling_rfz + bi_proximal_fbz;
         let bi_proximal_nx = bi_middle_rolling_nx - 0.025 * bi_middle_rolling_rfy
             - 0.0125 * bi_proximal_fby;
-        let bi_proximal_rfy = s1_t1 * bi_proximal_fy - s1_t2 * bi_proximal_fz;
+        let bi_proximal_rfy = s0_t1 * bi_proximal_fy - s0_t2 * bi_proximal_fz;
         let bi_proximal_rolling_nx = bi_proximal_nx - 0.018 * bi_proximal_rfy;
         // cr_: composite-rigid-body algorithm, D
-        let cr_distal_rolling_hy = -6.2e-5 * s13_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s13_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s13_t1 + 1.41666667e-6;
-        let cr_middle_end_hy = s13_t1 * cr_distal_rolling_hy
-            - s13_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s13_t2 * cr_distal_rolling_hy
-            + s13_t1 * cr_distal_rolling_hz;
+        let cr_distal_rolling_hy = -6.2e-5 * s2_t2;
+        let cr_distal_rolling_hz = 6.2e-5 * s2_t1 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s2_t1 + 1.41666667e-6;
+        let cr_middle_end_hy = s2_t1 * cr_distal_rolling_hy
+            - s2_t2 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s2_t2 * cr_distal_rolling_hy
+            + s2_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s34_t0 = s7_t2 * cr_middle_end_hy + s7_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s7_t1 * cr_middle_end_hy - s7_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s34_t0 + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s34_t0 + 2.88e-6;
-        let cr_proximal_end_hy = s7_t1 * cr_middle_rolling_hy
-            - s7_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s7_t2 * cr_middle_rolling_hy
-            + s7_t1 * cr_middle_rolling_hz;
+        let s3_t0 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hz = s3_t0 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t0 + 2.88e-6;
+        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
+            - s1_t2 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
+            + s1_t1 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s1_t2 * cr_proximal_end_hy + s1_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s0_t2 * cr_proximal_end_hy + s0_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s1_t1 * cr_proximal_0_fy - s1_t2 * cr_proximal_0_fz);
+            - 0.018 * (s0_t1 * cr_proximal_0_fy - s0_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s7_t1 * cr_middle_rolling_0_fy
-            - s7_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s7_t2 * cr_middle_rolling_0_fy
-            + s7_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
+            - s1_t2 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
+            + s1_t1 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s1_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s0_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s0_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s46_t0 = s7_t1 * cr_middle_0_fy - s7_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s46_t0;
-        let cr_middle_0_middle_rolling_fy = s46_t0;
-        let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
-            + s7_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
-            - s7_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s7_t2 * cr_middle_0_middle_rolling_fy
-            + s7_t1 * cr_middle_0_middle_rolling_fz;
+        let s4_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s4_t0;
+        let cr_middle_0_middle_rolling_fy = s4_t0;
+        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
+            + s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
+            + s1_t1 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_middle_0_proximal_end_fy
-                    - s1_t2 * cr_middle_0_proximal_end_fz);
+                * (s0_t1 * cr_middle_0_proximal_end_fy
+                    - s0_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s13_t1 * cr_distal_rolling_0_fy
-            - s13_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s13_t2 * cr_distal_rolling_0_fy
-            + s13_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s2_t1 * cr_distal_rolling_0_fy
+            - s2_t2 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s2_t2 * cr_distal_rolling_0_fy
+            + s2_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy
-            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
+            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            - 0.012 * s53_t0;
-        let cr_distal_rolling_0_middle_rolling_fy = s53_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s7_t2
+            - 0.012 * s5_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s5_t0;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            + s7_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s7_t1
+            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            - s7_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s7_t2
+            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            + s7_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s1_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.84333335e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
-        let cr_distal_0_middle_end_fy = s13_t1 * cr_distal_0_distal_rolling_fy
-            - s13_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s13_t2 * cr_distal_0_distal_rolling_fy
-            + s13_t1 * cr_distal_0_distal_rolling_fz;
+                * (s0_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s0_t2 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t1 + 3.84333335e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t1;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t2;
+        let cr_distal_0_middle_end_fy = s2_t1 * cr_distal_0_distal_rolling_fy
+            - s2_t2 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s2_t2 * cr_distal_0_distal_rolling_fy
+            + s2_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy
-            - s7_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s60_t0;
-        let cr_distal_0_middle_rolling_fy = s60_t0;
-        let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
-            + s7_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
-            - s7_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s7_t2 * cr_distal_0_middle_rolling_fy
-            + s7_t1 * cr_distal_0_middle_rolling_fz;
+        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fy
+            - s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s6_t0;
+        let cr_distal_0_middle_rolling_fy = s6_t0;
+        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
+            + s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
+            + s1_t1 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_distal_0_proximal_end_fy
-                    - s1_t2 * cr_distal_0_proximal_end_fz);
+                * (s0_t1 * cr_distal_0_proximal_end_fy
+                    - s0_t2 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -2331,56 +2327,56 @@ pub mod f64 {
         let p_proximal_rolling_dwx = 0.5 * th1_d;
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
-        let s3_t0 = 0.5 * th1;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let p_proximal_ay = s3_t1 * p_proximal_uy;
-        let p_proximal_az = -s3_t2 * p_proximal_uy;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let p_proximal_ay = s0_t1 * p_proximal_uy;
+        let p_proximal_az = -s0_t2 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
-        let s6_t0 = 0.5 * th2;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let p_middle_rolling_ay = s6_t1 * p_proximal_end_uy + s6_t2 * p_proximal_az;
-        let p_middle_rolling_az = s6_t1 * p_proximal_az - s6_t2 * p_proximal_end_uy;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let p_middle_rolling_ay = s1_t1 * p_proximal_end_uy + s1_t2 * p_proximal_az;
+        let p_middle_rolling_az = s1_t1 * p_proximal_az - s1_t2 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
         let p_middle_uy = p_middle_rolling_ay - 0.012 * p_middle_rolling_dwx;
-        let p_middle_ay = s6_t1 * p_middle_uy + s6_t2 * p_middle_rolling_az;
-        let p_middle_az = s6_t1 * p_middle_rolling_az - s6_t2 * p_middle_uy;
+        let p_middle_ay = s1_t1 * p_middle_uy + s1_t2 * p_middle_rolling_az;
+        let p_middle_az = s1_t1 * p_middle_rolling_az - s1_t2 * p_middle_uy;
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
-        let s12_t0 = 0.5 * th3;
-        let (s12_t2, s12_t1) = libm::sincos(s12_t0);
-        let p_distal_rolling_ay = s12_t1 * p_middle_end_uy + s12_t2 * p_middle_az;
-        let p_distal_rolling_az = s12_t1 * p_middle_az - s12_t2 * p_middle_end_uy;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let p_distal_rolling_ay = s2_t1 * p_middle_end_uy + s2_t2 * p_middle_az;
+        let p_distal_rolling_az = s2_t1 * p_middle_az - s2_t2 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
         let p_distal_uy = p_distal_rolling_ay - 0.009 * p_distal_rolling_dwx;
-        let p_distal_ay = s12_t1 * p_distal_uy + s12_t2 * p_distal_rolling_az;
-        let p_distal_az = s12_t1 * p_distal_rolling_az - s12_t2 * p_distal_uy;
+        let p_distal_ay = s2_t1 * p_distal_uy + s2_t2 * p_distal_rolling_az;
+        let p_distal_az = s2_t1 * p_distal_rolling_az - s2_t2 * p_distal_uy;
         let p_distal_fby = 0.008 * p_distal_ay - 6.2e-5 * p_distal_dwx;
         let p_distal_fbz = 0.008 * p_distal_az;
         let p_distal_nx = 2.8816667e-7 * p_distal_dwx - 0.00775 * p_distal_fby;
-        let p_distal_rfy = s12_t1 * p_distal_fby - s12_t2 * p_distal_fbz;
-        let p_distal_rfz = s12_t2 * p_distal_fby + s12_t1 * p_distal_fbz;
+        let p_distal_rfy = s2_t1 * p_distal_fby - s2_t2 * p_distal_fbz;
+        let p_distal_rfz = s2_t2 * p_distal_fby + s2_t1 * p_distal_fbz;
         let p_distal_rolling_nx = p_distal_nx - 0.009 * p_distal_rfy;
-        let p_distal_rolling_rfy = s12_t1 * p_distal_rfy - s12_t2 * p_distal_rfz;
-        let p_distal_rolling_rfz = s12_t2 * p_distal_rfy + s12_t1 * p_distal_rfz;
+        let p_distal_rolling_rfy = s2_t1 * p_distal_rfy - s2_t2 * p_distal_rfz;
+        let p_distal_rolling_rfz = s2_t2 * p_distal_rfy + s2_t1 * p_distal_rfz;
         let p_middle_fby = 0.012 * p_middle_ay - 8.7e-5 * p_middle_dwx;
         let p_middle_fbz = 0.012 * p_middle_az;
         let p_middle_fy = p_distal_rolling_rfy + p_middle_fby;
         let p_middle_fz = p_distal_rolling_rfz + p_middle_fbz;
         let p_middle_nx = p_distal_rolling_nx - 0.0145 * p_distal_rolling_rfy
             + 4.0225e-7 * p_middle_dwx - 0.00725 * p_middle_fby;
-        let p_middle_rfy = s6_t1 * p_middle_fy - s6_t2 * p_middle_fz;
-        let p_middle_rfz = s6_t2 * p_middle_fy + s6_t1 * p_middle_fz;
+        let p_middle_rfy = s1_t1 * p_middle_fy - s1_t2 * p_middle_fz;
+        let p_middle_rfz = s1_t2 * p_middle_fy + s1_t1 * p_middle_fz;
         let p_middle_rolling_nx = p_middle_nx - 0.012 * p_middle_rfy;
-        let p_middle_rolling_rfy = s6_t1 * p_middle_rfy - s6_t2 * p_middle_rfz;
-        let p_middle_rolling_rfz = s6_t2 * p_middle_rfy + s6_t1 * p_middle_rfz;
+        let p_middle_rolling_rfy = s1_t1 * p_middle_rfy - s1_t2 * p_middle_rfz;
+        let p_middle_rolling_rfz = s1_t2 * p_middle_rfy + s1_t1 * p_middle_rfz;
         let p_proximal_fby = 0.02 * p_proximal_ay - 0.00025 * p_proximal_dwx;
         let p_proximal_fbz = 0.02 * p_proximal_az;
         let p_proximal_fy = p_middle_rolling_rfy + p_proximal_fby;
         let p_proximal_fz = p_middle_rolling_rfz + p_proximal_fbz;
         let p_proximal_nx = p_middle_rolling_nx - 0.025 * p_middle_rolling_rfy
             + 1.3616667e-6 * p_proximal_dwx - 0.0125 * p_proximal_fby;
-        let p_proximal_rfy = s3_t1 * p_proximal_fy - s3_t2 * p_proximal_fz;
+        let p_proximal_rfy = s0_t1 * p_proximal_fy - s0_t2 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
         0.5
@@ -2567,40 +2563,40 @@ pub mod f32 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r11 = s6_t1 * fk_distal_rolling_r11
-            + s6_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s6_t1 * fk_distal_rolling_r21
-            + s6_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
+            + s3_t2 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
+            + s3_t2 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         // outputs
@@ -2643,40 +2639,40 @@ pub mod f32 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r11 = s6_t1 * fk_distal_rolling_r11
-            + s6_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s6_t1 * fk_distal_rolling_r21
-            + s6_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
+            + s3_t2 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
+            + s3_t2 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2721,48 +2717,48 @@ pub mod f32 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // outputs
-        let s9_t0 = -fk_fingertip_pz;
+        let s4_t0 = -fk_fingertip_pz;
         [
             [0.0, 0.0, 0.0],
             [
-                0.5 * fk_proximal_pz + s9_t0,
-                s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz),
-                s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz),
+                0.5 * fk_proximal_pz + s4_t0,
+                s4_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz),
+                s4_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz),
             ],
             [
                 fk_fingertip_py - 0.5 * fk_proximal_py,
@@ -2808,48 +2804,48 @@ pub mod f32 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // outputs
-        let s9_t0 = -fk_fingertip_pz;
+        let s4_t0 = -fk_fingertip_pz;
         [
-            w_mx + (0.5 * fk_proximal_pz + s9_t0) * w_fy
+            w_mx + (0.5 * fk_proximal_pz + s4_t0) * w_fy
                 + (fk_fingertip_py - 0.5 * fk_proximal_py) * w_fz,
-            w_mx + (s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * w_fy
+            w_mx + (s4_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * w_fy
                 + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * w_fz,
-            w_mx + (s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * w_fy
+            w_mx + (s4_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * w_fy
                 + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * w_fz,
         ]
     }
@@ -3238,206 +3234,205 @@ pub mod f32 {
         let fk_proximal_pz = 0.018 * fk_proximal_rolling_r11;
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let s3_t3 = s3_t1 * fk_proximal_r11;
-        let s3_t4 = s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s3_t3 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t4;
-        let fk_middle_rolling_r21 = s3_t4 + s3_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s3_t3 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
+        let s2_t0 = 0.5 * th2;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t1 * fk_proximal_r11;
+        let s2_t4 = s2_t2 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
+            + s2_t2 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
+            - s2_t2 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
+            + s2_t2 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
+            - s2_t2 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s6_t1 * fk_middle_r21 + s6_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s6_t1 * fk_middle_r22 - s6_t2 * fk_middle_r21;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s6_t1 * fk_distal_rolling_r22
-            - s6_t2 * fk_distal_rolling_r21;
+        let s3_t0 = 0.5 * th3;
+        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
+        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
+            - s3_t2 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
+            - s3_t2 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // ten_: tension map
-        let s9_t00 = s0_t1 * s0_t1;
-        let s9_t01 = s0_t2 * s0_t2;
-        let s9_t02 = s0_t1 * s0_t2;
-        let s9_t03 = -s3_t1;
-        let s9_t04 = s3_t1 * s3_t1;
-        let s9_t05 = s3_t2 * s3_t2;
-        let s9_t06 = s6_t2 * s6_t2;
-        let s9_t07 = s3_t1 * s3_t2;
-        let s9_t08 = -fk_fingertip_pz;
-        let s9_t09 = s9_t00 * s9_t01;
-        let s9_t10 = s9_t04 * s9_t05;
-        let s9_t11 = -6.3e-5 * s6_t2;
-        let s9_t12 = -3.15e-5 * s6_t1;
-        let s9_t13 = s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2;
-        let s9_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s9_t00;
-        let s9_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s9_t16 = libm::sqrtf(
-            0.0003365 * s9_t01 + 0.0003115 * s9_t00 + 1.25e-5 * s9_t09 + 9e-5 * s9_t14
-                + 6.25e-6 * s9_t15 + 6.25e-6,
+        let s4_t00 = s0_t1 * s0_t1;
+        let s4_t01 = s0_t2 * s0_t2;
+        let s4_t02 = s0_t1 * s0_t2;
+        let s4_t03 = -s2_t1;
+        let s4_t04 = s2_t1 * s2_t1;
+        let s4_t05 = s2_t2 * s2_t2;
+        let s4_t06 = s3_t2 * s3_t2;
+        let s4_t07 = s2_t1 * s2_t2;
+        let s4_t08 = -fk_fingertip_pz;
+        let s4_t09 = s4_t00 * s4_t01;
+        let s4_t10 = s4_t04 * s4_t05;
+        let s4_t11 = -6.3e-5 * s3_t2;
+        let s4_t12 = -3.15e-5 * s3_t1;
+        let s4_t13 = s2_t1 * s2_t1 * s2_t1 * s2_t1 + s2_t2 * s2_t2 * s2_t2 * s2_t2;
+        let s4_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t00;
+        let s4_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s4_t16 = libm::sqrtf(
+            0.0003365 * s4_t01 + 0.0003115 * s4_t00 + 1.25e-5 * s4_t09 + 9e-5 * s4_t14
+                + 6.25e-6 * s4_t15 + 6.25e-6,
         );
-        let s9_t17 = -s3_t2 - s3_t2 * s3_t2 * s3_t2 - s3_t2 * s9_t04;
-        let s9_t18 = libm::sqrtf(
-            0.000162 * s9_t05 + 0.000126 * s9_t04 + 1.8e-5 * s9_t10 + 7.2e-5 * s9_t17
-                + 9e-6 * s9_t13 + 9e-6,
+        let s4_t17 = -s2_t2 - s2_t2 * s2_t2 * s2_t2 - s2_t2 * s4_t04;
+        let s4_t18 = libm::sqrtf(
+            0.000162 * s4_t05 + 0.000126 * s4_t04 + 1.8e-5 * s4_t10 + 7.2e-5 * s4_t17
+                + 9e-6 * s4_t13 + 9e-6,
         );
-        let s9_t19 = libm::sqrtf(
-            s9_t11 + 0.0001055 * s9_t06 - 6.3e-5 * s6_t2 * s6_t2 * s6_t2
-                + s6_t1 * s6_t1 * (s9_t11 + 2.45e-5 * s9_t06 + 5.65e-5)
+        let s4_t19 = libm::sqrtf(
+            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t2 * s3_t2 * s3_t2
+                + s3_t1 * s3_t1 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
                 + 1.225e-5
-                    * (s6_t1 * s6_t1 * s6_t1 * s6_t1 + s6_t2 * s6_t2 * s6_t2 * s6_t2)
+                    * (s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2)
                 + 1.225e-5,
         );
-        let s9_t20 = libm::sqrtf(
-            0.000342 * s9_t01 + 0.000306 * s9_t00 + 1.8e-5 * s9_t09 + 0.000108 * s9_t14
-                + 9e-6 * s9_t15 + 9e-6,
+        let s4_t20 = libm::sqrtf(
+            0.000342 * s4_t01 + 0.000306 * s4_t00 + 1.8e-5 * s4_t09 + 0.000108 * s4_t14
+                + 9e-6 * s4_t15 + 9e-6,
         );
-        let s9_t21 = libm::sqrtf(
-            0.0001685 * s9_t05 + 0.0001195 * s9_t04 + 2.45e-5 * s9_t10 + 8.4e-5 * s9_t17
-                + 1.225e-5 * s9_t13 + 1.225e-5,
+        let s4_t21 = libm::sqrtf(
+            0.0001685 * s4_t05 + 0.0001195 * s4_t04 + 2.45e-5 * s4_t10 + 8.4e-5 * s4_t17
+                + 1.225e-5 * s4_t13 + 1.225e-5,
         );
-        let s9_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s9_t01;
-        let s9_t23 = -s3_t1 * s3_t1 * s3_t1;
-        let s9_t24 = -s3_t1 * s9_t05;
-        let ten_a_0_0 = -0.5 * (2.5e-5 * s9_t02 + 4.5e-5 * s9_t22) / s9_t16;
-        let ten_a_1_0 = -0.5 * 3.6e-5 * (s9_t03 + s9_t07 + s9_t23 + s9_t24) / s9_t18;
+        let s4_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t01;
+        let s4_t23 = -s2_t1 * s2_t1 * s2_t1;
+        let s4_t24 = -s2_t1 * s4_t05;
+        let ten_a_0_0 = -0.5 * (2.5e-5 * s4_t02 + 4.5e-5 * s4_t22) / s4_t16;
+        let ten_a_1_0 = -0.5 * 3.6e-5 * (s4_t03 + s4_t07 + s4_t23 + s4_t24) / s4_t18;
         let ten_a_2_0 = -0.5
-            * (s9_t12 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1 + 4.9e-5 * s6_t1 * s6_t2
-                + s9_t06 * s9_t12) / s9_t19;
-        let ten_a_0_1 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
-        let ten_a_1_1 = -0.5 * (4.9e-5 * s9_t07 + 4.2e-5 * (s9_t03 + s9_t23 + s9_t24))
-            / s9_t21;
-        let ten_b_0 = (0.5 * fk_proximal_pz + s9_t08) * force_y
+            * (s4_t12 - 3.15e-5 * s3_t1 * s3_t1 * s3_t1 + 4.9e-5 * s3_t1 * s3_t2
+                + s4_t06 * s4_t12) / s4_t19;
+        let ten_a_0_1 = -0.5 * (3.6e-5 * s4_t02 + 5.4e-5 * s4_t22) / s4_t20;
+        let ten_a_1_1 = -0.5 * (4.9e-5 * s4_t07 + 4.2e-5 * (s4_t03 + s4_t23 + s4_t24))
+            / s4_t21;
+        let ten_b_0 = (0.5 * fk_proximal_pz + s4_t08) * force_y
             + (fk_fingertip_py - 0.5 * fk_proximal_py) * force_z;
-        let ten_b_1 = (s9_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
+        let ten_b_1 = (s4_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * force_z;
-        let ten_b_2 = (s9_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
+        let ten_b_2 = (s4_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
             + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * force_z;
-        let s10_t0 = ten_a_0_1 * ten_a_1_1;
-        let s10_t1 = 0.006 * ten_a_2_0;
-        let s10_t2 = ten_a_0_1 * (s10_t1 - 0.006 * ten_a_1_0);
-        let ten_n_0 = 0.006 * s10_t0;
-        let ten_n_1 = s10_t2;
-        let ten_n_2 = ten_a_1_1 * (s10_t1 - 0.006 * ten_a_0_0) - s10_t2;
-        let ten_n_3 = ten_a_2_0 * s10_t0;
+        let s5_t0 = ten_a_0_1 * ten_a_1_1;
+        let s5_t1 = 0.006 * ten_a_2_0;
+        let s5_t2 = ten_a_0_1 * (s5_t1 - 0.006 * ten_a_1_0);
+        let ten_n_0 = 0.006 * s5_t0;
+        let ten_n_1 = s5_t2;
+        let ten_n_2 = ten_a_1_1 * (s5_t1 - 0.006 * ten_a_0_0) - s5_t2;
+        let ten_n_3 = ten_a_2_0 * s5_t0;
         let ten_m_00 = ten_a_0_0 * ten_a_0_0 + 2.0 * ten_a_0_1 * ten_a_0_1 + 3.6e-5;
-        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + s10_t0 + 3.6e-5;
+        let ten_m_01 = ten_a_0_0 * ten_a_1_0 + s5_t0 + 3.6e-5;
         let ten_m_02 = ten_a_0_0 * ten_a_2_0 + 3.6e-5;
         let ten_m_11 = ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1 + 3.6e-5;
         let ten_m_12 = ten_a_1_0 * ten_a_2_0 + 3.6e-5;
         let ten_m_22 = ten_a_2_0 * ten_a_2_0 + 3.6e-5;
         let ten_d = ten_n_0 * ten_n_0 + ten_n_1 * ten_n_1 + ten_n_2 * ten_n_2
             + ten_n_3 * ten_n_3;
-        let s12_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_1_0 * ten_a_1_0
-            + ten_a_1_1 * ten_a_1_1 + ten_a_2_0 * ten_a_2_0 + 2.0 * ten_a_0_1 * ten_a_0_1
-            + 0.000108;
-        let s12_t1 = ten_d - 1e-9 * s12_t0 * s12_t0 * s12_t0;
-        let s12_t2 = if s12_t1 > 0.0 { 1.0 } else if s12_t1 < 0.0 { -1.0 } else { 0.0 };
-        let ten_regular = 0.5 * (s12_t2 + 1.0);
-        let ten_singular = 0.5 * (1.0 - s12_t2);
-        let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
-        let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
-        let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
-        let s13_t3 = ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3;
-        let s13_t4 = if s13_t3 > 0.0 { 1.0 } else if s13_t3 < 0.0 { -1.0 } else { 0.0 };
-        let s13_t5 = s13_t4 + 1.0;
-        let s13_t6 = if s13_t5 > 0.0 { 1.0 } else if s13_t5 < 0.0 { -1.0 } else { 0.0 };
-        let s13_t7 = libm::sqrtf(ten_d);
+        let s6_t0 = ten_a_0_0 * ten_a_0_0 + ten_a_1_0 * ten_a_1_0 + ten_a_1_1 * ten_a_1_1
+            + ten_a_2_0 * ten_a_2_0 + 2.0 * ten_a_0_1 * ten_a_0_1 + 0.000108;
+        let s6_t1 = ten_d - 1e-9 * s6_t0 * s6_t0 * s6_t0;
+        let s6_t2 = if s6_t1 > 0.0 { 1.0 } else if s6_t1 < 0.0 { -1.0 } else { 0.0 };
+        let ten_regular = 0.5 * (s6_t2 + 1.0);
+        let ten_singular = 0.5 * (1.0 - s6_t2);
+        let s7_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
+        let s7_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
+        let s7_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
+        let s7_t3 = ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3;
+        let s7_t4 = if s7_t3 > 0.0 { 1.0 } else if s7_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s7_t5 = s7_t4 + 1.0;
+        let s7_t6 = if s7_t5 > 0.0 { 1.0 } else if s7_t5 < 0.0 { -1.0 } else { 0.0 };
+        let s7_t7 = libm::sqrtf(ten_d);
         let ten_y_0 = ten_regular
-            * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s13_t0
-                + ten_b_2 * s13_t1) / (ten_d + ten_singular);
+            * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s7_t0
+                + ten_b_2 * s7_t1) / (ten_d + ten_singular);
         let ten_y_1 = ten_regular
-            * (ten_b_1 * (ten_m_00 * ten_m_22 - ten_m_02 * ten_m_02) - ten_b_0 * s13_t0
-                - ten_b_2 * s13_t2) / (ten_d + ten_singular);
+            * (ten_b_1 * (ten_m_00 * ten_m_22 - ten_m_02 * ten_m_02) - ten_b_0 * s7_t0
+                - ten_b_2 * s7_t2) / (ten_d + ten_singular);
         let ten_y_2 = ten_regular
-            * (ten_b_0 * s13_t1 - ten_b_1 * s13_t2
+            * (ten_b_0 * s7_t1 - ten_b_1 * s7_t2
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
             / (ten_d + ten_singular);
-        let ten_k = ten_regular * (2.0 * s13_t6 - 1.0) / (ten_singular + s13_t7);
-        let s14_t0 = ten_a_0_1 * ten_y_0;
+        let ten_k = ten_regular * (2.0 * s7_t6 - 1.0) / (ten_singular + s7_t7);
+        let s8_t0 = ten_a_0_1 * ten_y_0;
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
-        let ten_t0_1 = s14_t0 + ten_a_1_1 * ten_y_1;
-        let ten_t0_2 = s14_t0;
+        let ten_t0_1 = s8_t0 + ten_a_1_1 * ten_y_1;
+        let ten_t0_2 = s8_t0;
         let ten_t0_3 = 0.006 * (-ten_y_0 - ten_y_1 - ten_y_2);
         let ten_nu_0 = ten_n_0 * ten_k;
         let ten_nu_1 = ten_n_1 * ten_k;
         let ten_nu_2 = ten_n_2 * ten_k;
         let ten_nu_3 = ten_n_3 * ten_k;
-        let s15_t0 = ten_nu_0 - ten_nu_1;
-        let s15_t1 = if s15_t0 > 0.0 { 1.0 } else if s15_t0 < 0.0 { -1.0 } else { 0.0 };
-        let s15_t2 = -s15_t0 * s15_t1;
-        let s15_t3 = 0.5 * (ten_nu_0 + ten_nu_1 + s15_t2) - ten_nu_2;
-        let s15_t4 = if s15_t3 > 0.0 { 1.0 } else if s15_t3 < 0.0 { -1.0 } else { 0.0 };
-        let s15_t5 = 0.5 * (ten_nu_2 - s15_t3 * s15_t4)
-            + 0.25 * ((ten_nu_0 + ten_nu_1) + s15_t2);
-        let s15_t6 = s15_t5 - ten_nu_3;
-        let s15_t7 = if s15_t6 > 0.0 { 1.0 } else if s15_t6 < 0.0 { -1.0 } else { 0.0 };
-        let ten_margin = 0.5 * (ten_nu_3 + s15_t5 - s15_t6 * s15_t7);
-        let s16_t0 = ten_margin - 1e-6;
-        let s16_t1 = if s16_t0 > 0.0 { 1.0 } else if s16_t0 < 0.0 { -1.0 } else { 0.0 };
-        let ten_closed = 0.5 * (s16_t1 + 1.0);
-        let ten_open2 = 1.0 - s16_t1;
+        let s9_t0 = ten_nu_0 - ten_nu_1;
+        let s9_t1 = if s9_t0 > 0.0 { 1.0 } else if s9_t0 < 0.0 { -1.0 } else { 0.0 };
+        let s9_t2 = -s9_t0 * s9_t1;
+        let s9_t3 = 0.5 * (ten_nu_0 + ten_nu_1 + s9_t2) - ten_nu_2;
+        let s9_t4 = if s9_t3 > 0.0 { 1.0 } else if s9_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s9_t5 = 0.5 * (ten_nu_2 - s9_t3 * s9_t4)
+            + 0.25 * ((ten_nu_0 + ten_nu_1) + s9_t2);
+        let s9_t6 = s9_t5 - ten_nu_3;
+        let s9_t7 = if s9_t6 > 0.0 { 1.0 } else if s9_t6 < 0.0 { -1.0 } else { 0.0 };
+        let ten_margin = 0.5 * (ten_nu_3 + s9_t5 - s9_t6 * s9_t7);
+        let s10_t0 = ten_margin - 1e-6;
+        let s10_t1 = if s10_t0 > 0.0 { 1.0 } else if s10_t0 < 0.0 { -1.0 } else { 0.0 };
+        let ten_closed = 0.5 * (s10_t1 + 1.0);
+        let ten_open2 = 1.0 - s10_t1;
         // outputs
-        let s17_t00 = 1.0 - ten_t0_0;
-        let s17_t01 = 1.0 - ten_t0_1;
-        let s17_t02 = s17_t00 / (ten_nu_0 + ten_open2)
-            - s17_t01 / (ten_nu_1 + ten_open2);
-        let s17_t03 = if s17_t02 > 0.0 {
+        let s11_t00 = 1.0 - ten_t0_0;
+        let s11_t01 = 1.0 - ten_t0_1;
+        let s11_t02 = s11_t00 / (ten_nu_0 + ten_open2)
+            - s11_t01 / (ten_nu_1 + ten_open2);
+        let s11_t03 = if s11_t02 > 0.0 {
             1.0
-        } else if s17_t02 < 0.0 {
+        } else if s11_t02 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t04 = s17_t02 * s17_t03;
-        let s17_t05 = 1.0 - ten_t0_2;
-        let s17_t06 = 1.0 - ten_t0_3;
-        let s17_t07 = 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
-            - s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t00 / (ten_nu_0 + ten_open2)
-            + 0.5 * s17_t04;
-        let s17_t08 = if s17_t07 > 0.0 {
+        let s11_t04 = s11_t02 * s11_t03;
+        let s11_t05 = 1.0 - ten_t0_2;
+        let s11_t06 = 1.0 - ten_t0_3;
+        let s11_t07 = 0.5 * s11_t01 / (ten_nu_1 + ten_open2)
+            - s11_t05 / (ten_nu_2 + ten_open2) + 0.5 * s11_t00 / (ten_nu_0 + ten_open2)
+            + 0.5 * s11_t04;
+        let s11_t08 = if s11_t07 > 0.0 {
             1.0
-        } else if s17_t07 < 0.0 {
+        } else if s11_t07 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t09 = (0.5 * s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t07 * s17_t08)
-            + (0.25 * s17_t04
-                + (0.25 * s17_t00 / (ten_nu_0 + ten_open2)
-                    + 0.25 * s17_t01 / (ten_nu_1 + ten_open2)));
-        let s17_t10 = s17_t09 - s17_t06 / (ten_nu_3 + ten_open2);
-        let s17_t11 = if s17_t10 > 0.0 {
+        let s11_t09 = (0.5 * s11_t05 / (ten_nu_2 + ten_open2) + 0.5 * s11_t07 * s11_t08)
+            + (0.25 * s11_t04
+                + (0.25 * s11_t00 / (ten_nu_0 + ten_open2)
+                    + 0.25 * s11_t01 / (ten_nu_1 + ten_open2)));
+        let s11_t10 = s11_t09 - s11_t06 / (ten_nu_3 + ten_open2);
+        let s11_t11 = if s11_t10 > 0.0 {
             1.0
-        } else if s17_t10 < 0.0 {
+        } else if s11_t10 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t12 = 0.5 * ten_closed
-            * (s17_t06 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10 * s17_t11);
+        let s11_t12 = 0.5 * ten_closed
+            * (s11_t06 / (ten_nu_3 + ten_open2) + s11_t09 + s11_t10 * s11_t11);
         [
-            ten_t0_0 + ten_nu_0 * s17_t12,
-            ten_t0_1 + ten_nu_1 * s17_t12,
-            ten_t0_2 + ten_nu_2 * s17_t12,
-            ten_t0_3 + ten_nu_3 * s17_t12,
+            ten_t0_0 + ten_nu_0 * s11_t12,
+            ten_t0_1 + ten_nu_1 * s11_t12,
+            ten_t0_2 + ten_nu_2 * s11_t12,
+            ten_t0_3 + ten_nu_3 * s11_t12,
             ten_t0_0,
             ten_t0_1,
             ten_t0_2,
@@ -3479,60 +3474,60 @@ pub mod f32 {
             + s0_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let s3_t3 = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t3 + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t3 + 2.88e-6;
-        let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
-            - s3_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
-            + s3_t1 * cr_middle_rolling_hz;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let s1_t3 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t3 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s1_t3 + 2.88e-6;
+        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
+            - s1_t2 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
+            + s1_t1 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
-        let s6_t0 = 0.5 * th1;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
+        let s2_t0 = 0.5 * th1;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s6_t2 * cr_proximal_end_hy + s6_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s2_t2 * cr_proximal_end_hy + s2_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s6_t1 * cr_proximal_0_fy - s6_t2 * cr_proximal_0_fz);
+            - 0.018 * (s2_t1 * cr_proximal_0_fy - s2_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s3_t1 * cr_middle_rolling_0_fy
-            - s3_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s3_t2 * cr_middle_rolling_0_fy
-            + s3_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
+            - s1_t2 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
+            + s1_t1 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s6_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s2_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s15_t0 = s3_t1 * cr_middle_0_fy - s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s15_t0;
-        let cr_middle_0_middle_rolling_fy = s15_t0;
-        let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
-            + s3_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s3_t2 * cr_middle_0_middle_rolling_fy
-            + s3_t1 * cr_middle_0_middle_rolling_fz;
+        let s3_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s3_t0;
+        let cr_middle_0_middle_rolling_fy = s3_t0;
+        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
+            + s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
+            + s1_t1 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_middle_0_proximal_end_fy
-                    - s6_t2 * cr_middle_0_proximal_end_fz);
+                * (s2_t1 * cr_middle_0_proximal_end_fy
+                    - s2_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -3542,26 +3537,26 @@ pub mod f32 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s4_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
+            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            - 0.012 * s22_t0;
-        let cr_distal_rolling_0_middle_rolling_fy = s22_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s3_t2
+            - 0.012 * s4_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s4_t0;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s3_t1
+            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s3_t2
+            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s6_t2 * cr_distal_rolling_0_proximal_end_fz);
+                * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s2_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -3571,48 +3566,48 @@ pub mod f32 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s29_t0;
-        let cr_distal_0_middle_rolling_fy = s29_t0;
-        let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
-            + s3_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s3_t2 * cr_distal_0_middle_rolling_fy
-            + s3_t1 * cr_distal_0_middle_rolling_fz;
+        let s5_t0 = s1_t1 * cr_distal_0_middle_end_fy
+            - s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s5_t0;
+        let cr_distal_0_middle_rolling_fy = s5_t0;
+        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
+            + s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
+            + s1_t1 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s6_t1 * cr_distal_0_proximal_end_fy
-                    - s6_t2 * cr_distal_0_proximal_end_fz);
+                * (s2_t1 * cr_distal_0_proximal_end_fy
+                    - s2_t2 * cr_distal_0_proximal_end_fz);
         // outputs
-        let s33_t0 = 0.5
+        let s6_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
                 + cr_middle_0_proximal_nx + cr_middle_0_proximal_rolling_nx);
-        let s33_t1 = 0.5
+        let s6_t1 = 0.5
             * (cr_distal_rolling_0_proximal_nx + cr_distal_rolling_0_proximal_rolling_nx
                 + cr_distal_0_proximal_nx + cr_distal_0_proximal_rolling_nx);
-        let s33_t2 = 0.5
+        let s6_t2 = 0.5
             * (cr_distal_rolling_0_middle_nx + cr_distal_rolling_0_middle_rolling_nx
                 + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         [
             [
                 cr_proximal_0_proximal_rolling_nx
                     + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx),
-                s33_t0,
-                s33_t1,
+                s6_t0,
+                s6_t1,
             ],
             [
-                s33_t0,
+                s6_t0,
                 cr_middle_0_middle_rolling_nx
                     + 0.5 * (cr_middle_rolling_0_nx + cr_middle_0_nx),
-                s33_t2,
+                s6_t2,
             ],
             [
-                s33_t1,
-                s33_t2,
+                s6_t1,
+                s6_t2,
                 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
                     + 1.9216667e-7,
             ],
@@ -3644,37 +3639,37 @@ pub mod f32 {
             + s0_t2 * g_proximal_rolling_az;
         let g_proximal_az = s0_t1 * g_proximal_rolling_az
             - s0_t2 * g_proximal_rolling_ay;
-        let s2_t0 = 0.5 * th2;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let g_middle_rolling_ay = s1_t1 * g_proximal_ay + s1_t2 * g_proximal_az;
+        let g_middle_rolling_az = s1_t1 * g_proximal_az - s1_t2 * g_proximal_ay;
+        let g_middle_ay = s1_t1 * g_middle_rolling_ay + s1_t2 * g_middle_rolling_az;
+        let g_middle_az = s1_t1 * g_middle_rolling_az - s1_t2 * g_middle_rolling_ay;
+        let s2_t0 = 0.5 * th3;
         let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let g_middle_rolling_ay = s2_t1 * g_proximal_ay + s2_t2 * g_proximal_az;
-        let g_middle_rolling_az = s2_t1 * g_proximal_az - s2_t2 * g_proximal_ay;
-        let g_middle_ay = s2_t1 * g_middle_rolling_ay + s2_t2 * g_middle_rolling_az;
-        let g_middle_az = s2_t1 * g_middle_rolling_az - s2_t2 * g_middle_rolling_ay;
-        let s4_t0 = 0.5 * th3;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
-        let g_distal_rolling_ay = s4_t1 * g_middle_ay + s4_t2 * g_middle_az;
-        let g_distal_rolling_az = s4_t1 * g_middle_az - s4_t2 * g_middle_ay;
-        let g_distal_ay = s4_t1 * g_distal_rolling_ay + s4_t2 * g_distal_rolling_az;
-        let g_distal_az = s4_t1 * g_distal_rolling_az - s4_t2 * g_distal_rolling_ay;
+        let g_distal_rolling_ay = s2_t1 * g_middle_ay + s2_t2 * g_middle_az;
+        let g_distal_rolling_az = s2_t1 * g_middle_az - s2_t2 * g_middle_ay;
+        let g_distal_ay = s2_t1 * g_distal_rolling_ay + s2_t2 * g_distal_rolling_az;
+        let g_distal_az = s2_t1 * g_distal_rolling_az - s2_t2 * g_distal_rolling_ay;
         let g_distal_fby = 0.008 * g_distal_ay;
         let g_distal_fbz = 0.008 * g_distal_az;
         let g_distal_nx = -0.00775 * g_distal_fby;
-        let g_distal_rfy = s4_t1 * g_distal_fby - s4_t2 * g_distal_fbz;
-        let g_distal_rfz = s4_t2 * g_distal_fby + s4_t1 * g_distal_fbz;
+        let g_distal_rfy = s2_t1 * g_distal_fby - s2_t2 * g_distal_fbz;
+        let g_distal_rfz = s2_t2 * g_distal_fby + s2_t1 * g_distal_fbz;
         let g_distal_rolling_nx = g_distal_nx - 0.009 * g_distal_rfy;
-        let g_distal_rolling_rfy = s4_t1 * g_distal_rfy - s4_t2 * g_distal_rfz;
-        let g_distal_rolling_rfz = s4_t2 * g_distal_rfy + s4_t1 * g_distal_rfz;
+        let g_distal_rolling_rfy = s2_t1 * g_distal_rfy - s2_t2 * g_distal_rfz;
+        let g_distal_rolling_rfz = s2_t2 * g_distal_rfy + s2_t1 * g_distal_rfz;
         let g_middle_fby = 0.012 * g_middle_ay;
         let g_middle_fbz = 0.012 * g_middle_az;
         let g_middle_fy = g_distal_rolling_rfy + g_middle_fby;
         let g_middle_fz = g_distal_rolling_rfz + g_middle_fbz;
         let g_middle_nx = g_distal_rolling_nx - 0.0145 * g_distal_rolling_rfy
             - 0.00725 * g_middle_fby;
-        let g_middle_rfy = s2_t1 * g_middle_fy - s2_t2 * g_middle_fz;
-        let g_middle_rfz = s2_t2 * g_middle_fy + s2_t1 * g_middle_fz;
+        let g_middle_rfy = s1_t1 * g_middle_fy - s1_t2 * g_middle_fz;
+        let g_middle_rfz = s1_t2 * g_middle_fy + s1_t1 * g_middle_fz;
         let g_middle_rolling_nx = g_middle_nx - 0.012 * g_middle_rfy;
-        let g_middle_rolling_rfy = s2_t1 * g_middle_rfy - s2_t2 * g_middle_rfz;
-        let g_middle_rolling_rfz = s2_t2 * g_middle_rfy + s2_t1 * g_middle_rfz;
+        let g_middle_rolling_rfy = s1_t1 * g_middle_rfy - s1_t2 * g_middle_rfz;
+        let g_middle_rolling_rfz = s1_t2 * g_middle_rfy + s1_t1 * g_middle_rfz;
         let g_proximal_fby = 0.02 * g_proximal_ay;
         let g_proximal_fbz = 0.02 * g_proximal_az;
         let g_proximal_fy = g_middle_rolling_rfy + g_proximal_fby;
@@ -3713,52 +3708,52 @@ pub mod f32 {
         let cq_proximal_rolling_wx = 0.5 * th1_d;
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
-        let s3_t0 = 0.5 * th1;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let cq_proximal_ay = s3_t2 * cq_proximal_uz;
-        let cq_proximal_az = s3_t1 * cq_proximal_uz;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let cq_proximal_ay = s0_t2 * cq_proximal_uz;
+        let cq_proximal_az = s0_t1 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
-        let s6_t0 = 0.5 * th2;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let cq_middle_rolling_ay = s6_t1 * cq_proximal_ay + s6_t2 * cq_proximal_end_uz;
-        let cq_middle_rolling_az = s6_t1 * cq_proximal_end_uz - s6_t2 * cq_proximal_ay;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let cq_middle_rolling_ay = s1_t1 * cq_proximal_ay + s1_t2 * cq_proximal_end_uz;
+        let cq_middle_rolling_az = s1_t1 * cq_proximal_end_uz - s1_t2 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_middle_uz = cq_middle_rolling_az
             - 0.012 * cq_middle_rolling_wx * cq_middle_rolling_wx;
-        let cq_middle_ay = s6_t1 * cq_middle_rolling_ay + s6_t2 * cq_middle_uz;
-        let cq_middle_az = s6_t1 * cq_middle_uz - s6_t2 * cq_middle_rolling_ay;
+        let cq_middle_ay = s1_t1 * cq_middle_rolling_ay + s1_t2 * cq_middle_uz;
+        let cq_middle_az = s1_t1 * cq_middle_uz - s1_t2 * cq_middle_rolling_ay;
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
-        let s12_t0 = 0.5 * th3;
-        let (s12_t2, s12_t1) = trig::sincosf(s12_t0);
-        let cq_distal_rolling_ay = s12_t1 * cq_middle_ay + s12_t2 * cq_middle_end_uz;
-        let cq_distal_rolling_az = s12_t1 * cq_middle_end_uz - s12_t2 * cq_middle_ay;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let cq_distal_rolling_ay = s2_t1 * cq_middle_ay + s2_t2 * cq_middle_end_uz;
+        let cq_distal_rolling_az = s2_t1 * cq_middle_end_uz - s2_t2 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         let cq_distal_uz = cq_distal_rolling_az
             - 0.009 * cq_distal_rolling_wx * cq_distal_rolling_wx;
-        let cq_distal_ay = s12_t1 * cq_distal_rolling_ay + s12_t2 * cq_distal_uz;
-        let cq_distal_az = s12_t1 * cq_distal_uz - s12_t2 * cq_distal_rolling_ay;
+        let cq_distal_ay = s2_t1 * cq_distal_rolling_ay + s2_t2 * cq_distal_uz;
+        let cq_distal_az = s2_t1 * cq_distal_uz - s2_t2 * cq_distal_rolling_ay;
         let cq_distal_fby = 0.008 * cq_distal_ay;
         let cq_distal_fbz = 0.008 * cq_distal_az - 6.2e-5 * cq_distal_wx * cq_distal_wx;
         let cq_distal_nx = -0.00775 * cq_distal_fby;
-        let cq_distal_rfy = s12_t1 * cq_distal_fby - s12_t2 * cq_distal_fbz;
-        let cq_distal_rfz = s12_t2 * cq_distal_fby + s12_t1 * cq_distal_fbz;
+        let cq_distal_rfy = s2_t1 * cq_distal_fby - s2_t2 * cq_distal_fbz;
+        let cq_distal_rfz = s2_t2 * cq_distal_fby + s2_t1 * cq_distal_fbz;
         let cq_distal_rolling_nx = cq_distal_nx - 0.009 * cq_distal_rfy;
-        let cq_distal_rolling_rfy = s12_t1 * cq_distal_rfy - s12_t2 * cq_distal_rfz;
-        let cq_distal_rolling_rfz = s12_t2 * cq_distal_rfy + s12_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfy = s2_t1 * cq_distal_rfy - s2_t2 * cq_distal_rfz;
+        let cq_distal_rolling_rfz = s2_t2 * cq_distal_rfy + s2_t1 * cq_distal_rfz;
         let cq_middle_fby = 0.012 * cq_middle_ay;
         let cq_middle_fbz = 0.012 * cq_middle_az - 8.7e-5 * cq_middle_wx * cq_middle_wx;
         let cq_middle_fy = cq_distal_rolling_rfy + cq_middle_fby;
         let cq_middle_fz = cq_distal_rolling_rfz + cq_middle_fbz;
         let cq_middle_nx = cq_distal_rolling_nx - 0.0145 * cq_distal_rolling_rfy
             - 0.00725 * cq_middle_fby;
-        let cq_middle_rfy = s6_t1 * cq_middle_fy - s6_t2 * cq_middle_fz;
-        let cq_middle_rfz = s6_t2 * cq_middle_fy + s6_t1 * cq_middle_fz;
+        let cq_middle_rfy = s1_t1 * cq_middle_fy - s1_t2 * cq_middle_fz;
+        let cq_middle_rfz = s1_t2 * cq_middle_fy + s1_t1 * cq_middle_fz;
         let cq_middle_rolling_nx = cq_middle_nx - 0.012 * cq_middle_rfy;
-        let cq_middle_rolling_rfy = s6_t1 * cq_middle_rfy - s6_t2 * cq_middle_rfz;
-        let cq_middle_rolling_rfz = s6_t2 * cq_middle_rfy + s6_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfy = s1_t1 * cq_middle_rfy - s1_t2 * cq_middle_rfz;
+        let cq_middle_rolling_rfz = s1_t2 * cq_middle_rfy + s1_t1 * cq_middle_rfz;
         let cq_proximal_fby = 0.02 * cq_proximal_ay;
         let cq_proximal_fbz = 0.02 * cq_proximal_az
             - 0.00025 * cq_proximal_wx * cq_proximal_wx;
@@ -3766,7 +3761,7 @@ pub mod f32 {
         let cq_proximal_fz = cq_middle_rolling_rfz + cq_proximal_fbz;
         let cq_proximal_nx = cq_middle_rolling_nx - 0.025 * cq_middle_rolling_rfy
             - 0.0125 * cq_proximal_fby;
-        let cq_proximal_rfy = s3_t1 * cq_proximal_fy - s3_t2 * cq_proximal_fz;
+        let cq_proximal_rfy = s0_t1 * cq_proximal_fy - s0_t2 * cq_proximal_fz;
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
@@ -3803,139 +3798,139 @@ pub mod f32 {
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
-        let s7_t0 = 0.5 * th1;
-        let (s7_t2, s7_t1) = trig::sincosf(s7_t0);
-        let tv0_cq_proximal_ay = s7_t2 * tv0_cq_proximal_uz;
-        let tv0_cq_proximal_az = s7_t1 * tv0_cq_proximal_uz;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let tv0_cq_proximal_ay = s0_t2 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s0_t1 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
-        let s9_t0 = 0.5 * th2;
-        let (s9_t2, s9_t1) = trig::sincosf(s9_t0);
-        let tv0_cq_middle_rolling_ay = s9_t1 * tv0_cq_proximal_ay
-            + s9_t2 * tv0_cq_proximal_end_uz;
-        let tv0_cq_middle_rolling_az = s9_t1 * tv0_cq_proximal_end_uz
-            - s9_t2 * tv0_cq_proximal_ay;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let tv0_cq_middle_rolling_ay = s1_t1 * tv0_cq_proximal_ay
+            + s1_t2 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s1_t1 * tv0_cq_proximal_end_uz
+            - s1_t2 * tv0_cq_proximal_ay;
         let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let tv0_cq_middle_ay = s9_t1 * tv0_cq_middle_rolling_ay
-            + s9_t2 * tv0_cq_middle_uz;
-        let tv0_cq_middle_az = s9_t1 * tv0_cq_middle_uz
-            - s9_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_ay = s1_t1 * tv0_cq_middle_rolling_ay
+            + s1_t2 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s1_t1 * tv0_cq_middle_uz
+            - s1_t2 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
-        let s13_t0 = 0.5 * th3;
-        let (s13_t2, s13_t1) = trig::sincosf(s13_t0);
-        let tv0_cq_distal_rolling_ay = s13_t1 * tv0_cq_middle_ay
-            + s13_t2 * tv0_cq_middle_end_uz;
-        let tv0_cq_distal_rolling_az = s13_t1 * tv0_cq_middle_end_uz
-            - s13_t2 * tv0_cq_middle_ay;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let tv0_cq_distal_rolling_ay = s2_t1 * tv0_cq_middle_ay
+            + s2_t2 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s2_t1 * tv0_cq_middle_end_uz
+            - s2_t2 * tv0_cq_middle_ay;
         let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv0_cq_distal_ay = s13_t1 * tv0_cq_distal_rolling_ay
-            + s13_t2 * tv0_cq_distal_uz;
-        let tv0_cq_distal_az = s13_t1 * tv0_cq_distal_uz
-            - s13_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_ay = s2_t1 * tv0_cq_distal_rolling_ay
+            + s2_t2 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s2_t1 * tv0_cq_distal_uz
+            - s2_t2 * tv0_cq_distal_rolling_ay;
         let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
         let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
-        let tv0_cq_distal_rfy = s13_t1 * tv0_cq_distal_fby - s13_t2 * tv0_cq_distal_fbz;
-        let tv0_cq_distal_rfz = s13_t2 * tv0_cq_distal_fby + s13_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfy = s2_t1 * tv0_cq_distal_fby - s2_t2 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s2_t2 * tv0_cq_distal_fby + s2_t1 * tv0_cq_distal_fbz;
         let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
-        let tv0_cq_distal_rolling_rfy = s13_t1 * tv0_cq_distal_rfy
-            - s13_t2 * tv0_cq_distal_rfz;
-        let tv0_cq_distal_rolling_rfz = s13_t2 * tv0_cq_distal_rfy
-            + s13_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfy = s2_t1 * tv0_cq_distal_rfy
+            - s2_t2 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s2_t2 * tv0_cq_distal_rfy
+            + s2_t1 * tv0_cq_distal_rfz;
         let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
         let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
         let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
         let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
             - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
-        let tv0_cq_middle_rfy = s9_t1 * tv0_cq_middle_fy - s9_t2 * tv0_cq_middle_fz;
-        let tv0_cq_middle_rfz = s9_t2 * tv0_cq_middle_fy + s9_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfy = s1_t1 * tv0_cq_middle_fy - s1_t2 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s1_t2 * tv0_cq_middle_fy + s1_t1 * tv0_cq_middle_fz;
         let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
-        let tv0_cq_middle_rolling_rfy = s9_t1 * tv0_cq_middle_rfy
-            - s9_t2 * tv0_cq_middle_rfz;
-        let tv0_cq_middle_rolling_rfz = s9_t2 * tv0_cq_middle_rfy
-            + s9_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfy = s1_t1 * tv0_cq_middle_rfy
+            - s1_t2 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s1_t2 * tv0_cq_middle_rfy
+            + s1_t1 * tv0_cq_middle_rfz;
         let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
         let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
         let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
         let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
         let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
             - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
-        let tv0_cq_proximal_rfy = s7_t1 * tv0_cq_proximal_fy
-            - s7_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rfy = s0_t1 * tv0_cq_proximal_fy
+            - s0_t2 * tv0_cq_proximal_fz;
         let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
             - 0.018 * tv0_cq_proximal_rfy;
         // tv1_: Newton-Euler tangents along the rate of th2
         let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let tv1_cq_middle_ay = s9_t2 * tv1_cq_middle_uz;
-        let tv1_cq_middle_az = s9_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_ay = s1_t2 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s1_t1 * tv1_cq_middle_uz;
         let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let tv1_cq_distal_rolling_ay = s13_t1 * tv1_cq_middle_ay
-            + s13_t2 * tv1_cq_middle_end_uz;
-        let tv1_cq_distal_rolling_az = s13_t1 * tv1_cq_middle_end_uz
-            - s13_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_rolling_ay = s2_t1 * tv1_cq_middle_ay
+            + s2_t2 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s2_t1 * tv1_cq_middle_end_uz
+            - s2_t2 * tv1_cq_middle_ay;
         let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv1_cq_distal_ay = s13_t1 * tv1_cq_distal_rolling_ay
-            + s13_t2 * tv1_cq_distal_uz;
-        let tv1_cq_distal_az = s13_t1 * tv1_cq_distal_uz
-            - s13_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_ay = s2_t1 * tv1_cq_distal_rolling_ay
+            + s2_t2 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s2_t1 * tv1_cq_distal_uz
+            - s2_t2 * tv1_cq_distal_rolling_ay;
         let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
         let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
-        let tv1_cq_distal_rfy = s13_t1 * tv1_cq_distal_fby - s13_t2 * tv1_cq_distal_fbz;
-        let tv1_cq_distal_rfz = s13_t2 * tv1_cq_distal_fby + s13_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfy = s2_t1 * tv1_cq_distal_fby - s2_t2 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s2_t2 * tv1_cq_distal_fby + s2_t1 * tv1_cq_distal_fbz;
         let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
-        let tv1_cq_distal_rolling_rfy = s13_t1 * tv1_cq_distal_rfy
-            - s13_t2 * tv1_cq_distal_rfz;
-        let tv1_cq_distal_rolling_rfz = s13_t2 * tv1_cq_distal_rfy
-            + s13_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfy = s2_t1 * tv1_cq_distal_rfy
+            - s2_t2 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s2_t2 * tv1_cq_distal_rfy
+            + s2_t1 * tv1_cq_distal_rfz;
         let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
         let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
         let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
         let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
             - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
-        let tv1_cq_middle_rfy = s9_t1 * tv1_cq_middle_fy - s9_t2 * tv1_cq_middle_fz;
-        let tv1_cq_middle_rfz = s9_t2 * tv1_cq_middle_fy + s9_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfy = s1_t1 * tv1_cq_middle_fy - s1_t2 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s1_t2 * tv1_cq_middle_fy + s1_t1 * tv1_cq_middle_fz;
         let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
-        let tv1_cq_middle_rolling_rfy = s9_t1 * tv1_cq_middle_rfy
-            - s9_t2 * tv1_cq_middle_rfz;
-        let tv1_cq_middle_rolling_rfz = s9_t2 * tv1_cq_middle_rfy
-            + s9_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfy = s1_t1 * tv1_cq_middle_rfy
+            - s1_t2 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s1_t2 * tv1_cq_middle_rfy
+            + s1_t1 * tv1_cq_middle_rfz;
         let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
             - 0.025 * tv1_cq_middle_rolling_rfy;
-        let tv1_cq_proximal_rfy = s7_t1 * tv1_cq_middle_rolling_rfy
-            - s7_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rfy = s0_t1 * tv1_cq_middle_rolling_rfy
+            - s0_t2 * tv1_cq_middle_rolling_rfz;
         let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
             - 0.018 * tv1_cq_proximal_rfy;
         // tv2_: Newton-Euler tangents along the rate of th3
         let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let tv2_cq_distal_ay = s13_t2 * tv2_cq_distal_uz;
-        let tv2_cq_distal_az = s13_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_ay = s2_t2 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s2_t1 * tv2_cq_distal_uz;
         let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
         let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
-        let tv2_cq_distal_rfy = s13_t1 * tv2_cq_distal_fby - s13_t2 * tv2_cq_distal_fbz;
-        let tv2_cq_distal_rfz = s13_t2 * tv2_cq_distal_fby + s13_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfy = s2_t1 * tv2_cq_distal_fby - s2_t2 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s2_t2 * tv2_cq_distal_fby + s2_t1 * tv2_cq_distal_fbz;
         let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
-        let tv2_cq_distal_rolling_rfy = s13_t1 * tv2_cq_distal_rfy
-            - s13_t2 * tv2_cq_distal_rfz;
-        let tv2_cq_distal_rolling_rfz = s13_t2 * tv2_cq_distal_rfy
-            + s13_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfy = s2_t1 * tv2_cq_distal_rfy
+            - s2_t2 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s2_t2 * tv2_cq_distal_rfy
+            + s2_t1 * tv2_cq_distal_rfz;
         let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
             - 0.0145 * tv2_cq_distal_rolling_rfy;
-        let tv2_cq_middle_rfy = s9_t1 * tv2_cq_distal_rolling_rfy
-            - s9_t2 * tv2_cq_distal_rolling_rfz;
-        let tv2_cq_middle_rfz = s9_t2 * tv2_cq_distal_rolling_rfy
-            + s9_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfy = s1_t1 * tv2_cq_distal_rolling_rfy
+            - s1_t2 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s1_t2 * tv2_cq_distal_rolling_rfy
+            + s1_t1 * tv2_cq_distal_rolling_rfz;
         let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
-        let tv2_cq_middle_rolling_rfy = s9_t1 * tv2_cq_middle_rfy
-            - s9_t2 * tv2_cq_middle_rfz;
-        let tv2_cq_middle_rolling_rfz = s9_t2 * tv2_cq_middle_rfy
-            + s9_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfy = s1_t1 * tv2_cq_middle_rfy
+            - s1_t2 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s1_t2 * tv2_cq_middle_rfy
+            + s1_t1 * tv2_cq_middle_rfz;
         let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
             - 0.025 * tv2_cq_middle_rolling_rfy;
-        let tv2_cq_proximal_rfy = s7_t1 * tv2_cq_middle_rolling_rfy
-            - s7_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rfy = s0_t1 * tv2_cq_middle_rolling_rfy
+            - s0_t2 * tv2_cq_middle_rolling_rfz;
         let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
             - 0.018 * tv2_cq_proximal_rfy;
         // outputs
@@ -3984,86 +3979,86 @@ pub mod f32 {
         let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
             + s0_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz
             + 0.00024;
-        let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
-            - s3_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
-            + s3_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
+            - s1_t2 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
+            + s1_t1 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s3_t1 * cr_middle_rolling_0_fy
-            - s3_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s3_t2 * cr_middle_rolling_0_fy
-            + s3_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
+            - s1_t2 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
+            + s1_t1 * cr_middle_rolling_0_fz;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s3_t1 * cr_middle_0_fy
-            - s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
-            + s3_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s3_t2 * cr_middle_0_middle_rolling_fy
-            + s3_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fy = s1_t1 * cr_middle_0_fy
+            - s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
+            + s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
+            + s1_t1 * cr_middle_0_middle_rolling_fz;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
         let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
             - s0_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
             + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s3_t1
+        let cr_distal_rolling_0_middle_rolling_fy = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s3_t2
+            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s3_t1
+            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s3_t2
+            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
         let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
             - s0_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
             + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
-            + s3_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s3_t2 * cr_distal_0_middle_rolling_fy
-            + s3_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fy = s1_t1 * cr_distal_0_middle_end_fy
+            - s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
+            + s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
+            + s1_t1 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
-        let s20_t0 = 0.5 * th1;
-        let (s20_t2, s20_t1) = trig::sincosf(s20_t0);
+        let s2_t0 = 0.5 * th1;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
+            * (s2_t1 * cr_proximal_end_hy - s2_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
         let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
+            * (s2_t2 * cr_proximal_0_fy + s2_t1 * cr_proximal_0_fz);
         let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
+            * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
+                + s2_t1 * cr_middle_rolling_0_proximal_end_fz);
         let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_middle_0_proximal_end_fy
-                + s20_t1 * cr_middle_0_proximal_end_fz);
+            * (s2_t2 * cr_middle_0_proximal_end_fy
+                + s2_t1 * cr_middle_0_proximal_end_fz);
         let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
+            * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
+                + s2_t1 * cr_distal_rolling_0_proximal_end_fz);
         let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s20_t2 * cr_distal_0_proximal_end_fy
-                + s20_t1 * cr_distal_0_proximal_end_fz);
+            * (s2_t2 * cr_distal_0_proximal_end_fy
+                + s2_t1 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
         let dd0_0_1 = 0.5
@@ -4073,115 +4068,113 @@ pub mod f32 {
             * (dd0_cr_distal_rolling_0_proximal_rolling_nx
                 + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let s28_t0 = -0.5 * s3_t2;
-        let s28_t1 = s3_t1 * cr_middle_end_hy;
-        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
-            - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
-        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
-            - s3_t2 * dd1_cr_middle_rolling_hz
-            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
-            + s28_t0 * cr_middle_rolling_hz
-            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
+        let s3_t0 = -0.5 * s1_t2;
+        let s3_t1 = s1_t1 * cr_middle_end_hy;
+        let dd1_cr_middle_rolling_hy = s3_t0 * cr_middle_end_hy
+            - 0.5 * s1_t1 * cr_middle_hz;
+        let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 + s3_t0 * cr_middle_hz;
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t2 * cr_middle_hz - s3_t1);
+        let dd1_cr_proximal_end_hy = s3_t0 * cr_middle_rolling_hy
+            - s1_t2 * dd1_cr_middle_rolling_hz
+            - s1_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
+        let dd1_cr_proximal_end_hz = s1_t2 * dd1_cr_middle_rolling_hy
+            + s3_t0 * cr_middle_rolling_hz
+            + s1_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
+            + 0.036 * (s2_t2 * dd1_cr_proximal_end_hy + s2_t1 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
+            - 0.018 * (s2_t1 * dd1_cr_proximal_0_fy - s2_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
-            - s3_t2 * dd1_cr_middle_rolling_0_fz
-            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
-            + s28_t0 * cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t0 * cr_middle_rolling_0_fy
+            - s1_t2 * dd1_cr_middle_rolling_0_fz
+            - s1_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd1_cr_middle_rolling_0_fy
+            + s3_t0 * cr_middle_rolling_0_fz
+            + s1_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s39_t0 = s3_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_middle_0_fy + s39_t0);
-        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            + s28_t0 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s3_t1
+                * (s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
+        let s4_t0 = s1_t1 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t2 * cr_middle_0_fy + s4_t0);
+        let dd1_cr_middle_0_middle_rolling_fy = s3_t0 * cr_middle_0_fy - 0.5 * s4_t0;
+        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t1 * cr_middle_0_fy
+            + s3_t0 * cr_middle_0_fz;
+        let dd1_cr_middle_0_proximal_end_fy = s3_t0 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * dd1_cr_middle_0_middle_rolling_fz
+            - s1_t1
                 * (0.5 * cr_middle_0_middle_rolling_fz
                     - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s28_t0 * cr_middle_0_middle_rolling_fz
-            + s3_t1
+        let dd1_cr_middle_0_proximal_end_fz = s1_t2 * dd1_cr_middle_0_middle_rolling_fy
+            + s3_t0 * cr_middle_0_middle_rolling_fz
+            + s1_t1
                 * (dd1_cr_middle_0_middle_rolling_fz
                     + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
+                * (s2_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_middle_0_proximal_end_fz);
+        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
-            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
+            * (s1_t2 * cr_distal_rolling_0_middle_end_fy + s5_t0);
+        let dd1_cr_distal_rolling_0_middle_rolling_fy = s3_t0
+            * cr_distal_rolling_0_middle_end_fy - 0.5 * s5_t0;
+        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
+            + s3_t0 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s3_t1
+            - s1_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            - s1_t1
                 * (0.5 * cr_distal_rolling_0_middle_rolling_fz
                     - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
+            + s3_t0 * cr_distal_rolling_0_middle_rolling_fz
+            + s1_t1
                 * (dd1_cr_distal_rolling_0_middle_rolling_fz
                     + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
+                * (s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
+        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
-        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
-            - 0.5 * s47_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            + s28_t0 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s3_t1
+            * (s1_t2 * cr_distal_0_middle_end_fy + s6_t0);
+        let dd1_cr_distal_0_middle_rolling_fy = s3_t0 * cr_distal_0_middle_end_fy
+            - 0.5 * s6_t0;
+        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t1 * cr_distal_0_middle_end_fy
+            + s3_t0 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_proximal_end_fy = s3_t0 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * dd1_cr_distal_0_middle_rolling_fz
+            - s1_t1
                 * (0.5 * cr_distal_0_middle_rolling_fz
                     - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s28_t0 * cr_distal_0_middle_rolling_fz
-            + s3_t1
+        let dd1_cr_distal_0_proximal_end_fz = s1_t2 * dd1_cr_distal_0_middle_rolling_fy
+            + s3_t0 * cr_distal_0_middle_rolling_fz
+            + s1_t1
                 * (dd1_cr_distal_0_middle_rolling_fz
                     + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
+                * (s2_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s2_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4199,128 +4192,127 @@ pub mod f32 {
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s53_t0 = -0.5 * s0_t2;
-        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
+        let s7_t0 = -0.5 * s0_t2;
+        let dd2_cr_middle_end_hy = s7_t0 * cr_distal_rolling_hy
             - s0_t2 * cr_distal_0_distal_rolling_fz
             - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
         let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s53_t0 * cr_distal_rolling_hz
+            + s7_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
-            - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s55_t0;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
-        let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
-            - s3_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
-            + s3_t1 * dd2_cr_middle_rolling_hz;
+        let s8_t0 = s1_t2 * dd2_cr_middle_end_hy + s1_t1 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hy = s1_t1 * dd2_cr_middle_end_hy
+            - s1_t2 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hz = s8_t0;
+        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s8_t0;
+        let dd2_cr_proximal_end_hy = s1_t1 * dd2_cr_middle_rolling_hy
+            - s1_t2 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hz = s1_t2 * dd2_cr_middle_rolling_hy
+            + s1_t1 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036
-                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
+            + 0.036 * (s2_t2 * dd2_cr_proximal_end_hy + s2_t1 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
+            - 0.018 * (s2_t1 * dd2_cr_proximal_0_fy - s2_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd2_cr_middle_rolling_0_fy
-            - s3_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd2_cr_middle_rolling_0_fy
-            + s3_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t1 * dd2_cr_middle_rolling_0_fy
+            - s1_t2 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd2_cr_middle_rolling_0_fy
+            + s1_t1 * dd2_cr_middle_rolling_0_fz;
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
-            + s3_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s3_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let s9_t0 = s1_t1 * dd2_cr_middle_0_fy - s1_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s9_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s9_t0;
+        let dd2_cr_middle_0_middle_rolling_fz = s1_t2 * dd2_cr_middle_0_fy
+            + s1_t1 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_proximal_end_fy = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
+            - s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_proximal_end_fz = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
+            + s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
+        let dd2_cr_distal_rolling_0_middle_end_fy = s7_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
             - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s53_t0 * cr_distal_rolling_0_fz
+            + s7_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s10_t0 = s1_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
+            - 0.012 * s10_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s10_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s3_t1
+            + s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t1
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s3_t2
+            - s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t2
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
+        let dd2_cr_distal_0_middle_end_fy = s7_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
             - s0_t1
                 * (0.5 * cr_distal_0_distal_rolling_fz
                     - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s53_t0 * cr_distal_0_distal_rolling_fz
+            + s7_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
                 * (dd2_cr_distal_0_distal_rolling_fz
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s11_t0 = s1_t1 * dd2_cr_distal_0_middle_end_fy
+            - s1_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
-            + s3_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s3_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s3_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd2_cr_distal_0_middle_rolling_fz;
+            - 0.012 * s11_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s11_t0;
+        let dd2_cr_distal_0_middle_rolling_fz = s1_t2 * dd2_cr_distal_0_middle_end_fy
+            + s1_t1 * dd2_cr_distal_0_middle_end_fz;
+        let dd2_cr_distal_0_proximal_end_fy = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
+            - s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_proximal_end_fz = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
+            + s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
             - 0.018
-                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
+                * (s2_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s2_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4340,36 +4332,36 @@ pub mod f32 {
         let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
             + 0.5 * dd2_cr_distal_rolling_0_nx;
         // outputs
-        let s86_t0 = 0.5 * dd1_0_0;
-        let s86_t1 = 0.5 * (dd1_0_2 - dd2_0_1);
-        let s86_t2 = 0.5 * dd2_0_0;
-        let s86_t3 = 0.5 * (dd2_0_1 - dd1_0_2);
-        let s86_t4 = 0.5 * (dd1_0_2 + dd2_0_1);
-        let s86_t5 = 0.5 * dd2_1_1;
+        let s12_t0 = 0.5 * dd1_0_0;
+        let s12_t1 = 0.5 * (dd1_0_2 - dd2_0_1);
+        let s12_t2 = 0.5 * dd2_0_0;
+        let s12_t3 = 0.5 * (dd2_0_1 - dd1_0_2);
+        let s12_t4 = 0.5 * (dd1_0_2 + dd2_0_1);
+        let s12_t5 = 0.5 * dd2_1_1;
         [
             [
                 0.5 * dd0_0_0,
                 0.5 * (2.0 * dd0_0_1 - dd1_0_0),
                 0.5 * (2.0 * dd0_0_2 - dd2_0_0),
-                s86_t0,
+                s12_t0,
                 0.0,
-                s86_t1,
-                s86_t2,
-                s86_t3,
+                s12_t1,
+                s12_t2,
+                s12_t3,
                 0.0,
             ],
             [
-                s86_t0,
+                s12_t0,
                 0.0,
-                s86_t1,
+                s12_t1,
                 dd1_0_1,
                 0.5 * dd1_1_1,
                 0.5 * (2.0 * dd1_1_2 - dd2_1_1),
-                s86_t4,
-                s86_t5,
+                s12_t4,
+                s12_t5,
                 0.0,
             ],
-            [s86_t2, s86_t3, 0.0, s86_t4, s86_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
+            [s12_t2, s12_t3, 0.0, s12_t4, s12_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
         ]
     }
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
@@ -4396,69 +4388,69 @@ pub mod f32 {
         // id_: Newton-Euler pass, D qdd + C qd + G
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
-        let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let id_proximal_rolling_ay = 9.81 * s2_t1;
-        let id_proximal_rolling_az = -9.81 * s2_t2;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let id_proximal_rolling_ay = 9.81 * s0_t1;
+        let id_proximal_rolling_az = -9.81 * s0_t2;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
         let id_proximal_dwx = 0.5 * th1_dd + id_proximal_rolling_dwx;
         let id_proximal_uy = id_proximal_rolling_ay - 0.018 * id_proximal_rolling_dwx;
         let id_proximal_uz = id_proximal_rolling_az
             - 0.018 * id_proximal_rolling_wx * id_proximal_rolling_wx;
-        let id_proximal_ay = s2_t1 * id_proximal_uy + s2_t2 * id_proximal_uz;
-        let id_proximal_az = s2_t1 * id_proximal_uz - s2_t2 * id_proximal_uy;
+        let id_proximal_ay = s0_t1 * id_proximal_uy + s0_t2 * id_proximal_uz;
+        let id_proximal_az = s0_t1 * id_proximal_uz - s0_t2 * id_proximal_uy;
         let id_proximal_end_uy = id_proximal_ay - 0.025 * id_proximal_dwx;
         let id_proximal_end_uz = id_proximal_az
             - 0.025 * id_proximal_wx * id_proximal_wx;
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
-        let s10_t0 = 0.5 * th2;
-        let (s10_t2, s10_t1) = trig::sincosf(s10_t0);
-        let id_middle_rolling_ay = s10_t1 * id_proximal_end_uy
-            + s10_t2 * id_proximal_end_uz;
-        let id_middle_rolling_az = s10_t1 * id_proximal_end_uz
-            - s10_t2 * id_proximal_end_uy;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let id_middle_rolling_ay = s1_t1 * id_proximal_end_uy
+            + s1_t2 * id_proximal_end_uz;
+        let id_middle_rolling_az = s1_t1 * id_proximal_end_uz
+            - s1_t2 * id_proximal_end_uy;
         let id_middle_wx = 0.5 * th2_d + id_middle_rolling_wx;
         let id_middle_dwx = 0.5 * th2_dd + id_middle_rolling_dwx;
         let id_middle_uy = id_middle_rolling_ay - 0.012 * id_middle_rolling_dwx;
         let id_middle_uz = id_middle_rolling_az
             - 0.012 * id_middle_rolling_wx * id_middle_rolling_wx;
-        let id_middle_ay = s10_t1 * id_middle_uy + s10_t2 * id_middle_uz;
-        let id_middle_az = s10_t1 * id_middle_uz - s10_t2 * id_middle_uy;
+        let id_middle_ay = s1_t1 * id_middle_uy + s1_t2 * id_middle_uz;
+        let id_middle_az = s1_t1 * id_middle_uz - s1_t2 * id_middle_uy;
         let id_middle_end_uy = id_middle_ay - 0.0145 * id_middle_dwx;
         let id_middle_end_uz = id_middle_az - 0.0145 * id_middle_wx * id_middle_wx;
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
-        let s18_t0 = 0.5 * th3;
-        let (s18_t2, s18_t1) = trig::sincosf(s18_t0);
-        let id_distal_rolling_ay = s18_t1 * id_middle_end_uy + s18_t2 * id_middle_end_uz;
-        let id_distal_rolling_az = s18_t1 * id_middle_end_uz - s18_t2 * id_middle_end_uy;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let id_distal_rolling_ay = s2_t1 * id_middle_end_uy + s2_t2 * id_middle_end_uz;
+        let id_distal_rolling_az = s2_t1 * id_middle_end_uz - s2_t2 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
         let id_distal_dwx = 0.5 * th3_dd + id_distal_rolling_dwx;
         let id_distal_uy = id_distal_rolling_ay - 0.009 * id_distal_rolling_dwx;
         let id_distal_uz = id_distal_rolling_az
             - 0.009 * id_distal_rolling_wx * id_distal_rolling_wx;
-        let id_distal_ay = s18_t1 * id_distal_uy + s18_t2 * id_distal_uz;
-        let id_distal_az = s18_t1 * id_distal_uz - s18_t2 * id_distal_uy;
+        let id_distal_ay = s2_t1 * id_distal_uy + s2_t2 * id_distal_uz;
+        let id_distal_az = s2_t1 * id_distal_uz - s2_t2 * id_distal_uy;
         let id_distal_fby = 0.008 * id_distal_ay - 6.2e-5 * id_distal_dwx;
         let id_distal_fbz = 0.008 * id_distal_az - 6.2e-5 * id_distal_wx * id_distal_wx;
         let id_distal_nx = 2.8816666e-7 * id_distal_dwx - 0.00775 * id_distal_fby;
-        let id_distal_rfy = s18_t1 * id_distal_fby - s18_t2 * id_distal_fbz;
-        let id_distal_rfz = s18_t2 * id_distal_fby + s18_t1 * id_distal_fbz;
+        let id_distal_rfy = s2_t1 * id_distal_fby - s2_t2 * id_distal_fbz;
+        let id_distal_rfz = s2_t2 * id_distal_fby + s2_t1 * id_distal_fbz;
         let id_distal_rolling_nx = id_distal_nx - 0.009 * id_distal_rfy;
-        let id_distal_rolling_rfy = s18_t1 * id_distal_rfy - s18_t2 * id_distal_rfz;
-        let id_distal_rolling_rfz = s18_t2 * id_distal_rfy + s18_t1 * id_distal_rfz;
+        let id_distal_rolling_rfy = s2_t1 * id_distal_rfy - s2_t2 * id_distal_rfz;
+        let id_distal_rolling_rfz = s2_t2 * id_distal_rfy + s2_t1 * id_distal_rfz;
         let id_middle_fby = 0.012 * id_middle_ay - 8.7e-5 * id_middle_dwx;
         let id_middle_fbz = 0.012 * id_middle_az - 8.7e-5 * id_middle_wx * id_middle_wx;
         let id_middle_fy = id_distal_rolling_rfy + id_middle_fby;
         let id_middle_fz = id_distal_rolling_rfz + id_middle_fbz;
         let id_middle_nx = id_distal_rolling_nx - 0.0145 * id_distal_rolling_rfy
             + 4.0225e-7 * id_middle_dwx - 0.00725 * id_middle_fby;
-        let id_middle_rfy = s10_t1 * id_middle_fy - s10_t2 * id_middle_fz;
-        let id_middle_rfz = s10_t2 * id_middle_fy + s10_t1 * id_middle_fz;
+        let id_middle_rfy = s1_t1 * id_middle_fy - s1_t2 * id_middle_fz;
+        let id_middle_rfz = s1_t2 * id_middle_fy + s1_t1 * id_middle_fz;
         let id_middle_rolling_nx = id_middle_nx - 0.012 * id_middle_rfy;
-        let id_middle_rolling_rfy = s10_t1 * id_middle_rfy - s10_t2 * id_middle_rfz;
-        let id_middle_rolling_rfz = s10_t2 * id_middle_rfy + s10_t1 * id_middle_rfz;
+        let id_middle_rolling_rfy = s1_t1 * id_middle_rfy - s1_t2 * id_middle_rfz;
+        let id_middle_rolling_rfz = s1_t2 * id_middle_rfy + s1_t1 * id_middle_rfz;
         let id_proximal_fby = 0.02 * id_proximal_ay - 0.00025 * id_proximal_dwx;
         let id_proximal_fbz = 0.02 * id_proximal_az
             - 0.00025 * id_proximal_wx * id_proximal_wx;
@@ -4466,7 +4458,7 @@ pub mod f32 {
         let id_proximal_fz = id_middle_rolling_rfz + id_proximal_fbz;
         let id_proximal_nx = id_middle_rolling_nx - 0.025 * id_middle_rolling_rfy
             + 1.3616667e-6 * id_proximal_dwx - 0.0125 * id_proximal_fby;
-        let id_proximal_rfy = s2_t1 * id_proximal_fy - s2_t2 * id_proximal_fz;
+        let id_proximal_rfy = s0_t1 * id_proximal_fy - s0_t2 * id_proximal_fz;
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
@@ -4500,57 +4492,57 @@ pub mod f32 {
         let [th1_tau, th2_tau, th3_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
-        let s1_t0 = 0.5 * th1;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let bi_proximal_rolling_ay = 9.81 * s1_t1;
-        let bi_proximal_rolling_az = -9.81 * s1_t2;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let bi_proximal_rolling_ay = 9.81 * s0_t1;
+        let bi_proximal_rolling_az = -9.81 * s0_t2;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
         let bi_proximal_uz = bi_proximal_rolling_az
             - 0.018 * bi_proximal_rolling_wx * bi_proximal_rolling_wx;
-        let bi_proximal_ay = s1_t1 * bi_proximal_rolling_ay + s1_t2 * bi_proximal_uz;
-        let bi_proximal_az = s1_t1 * bi_proximal_uz - s1_t2 * bi_proximal_rolling_ay;
+        let bi_proximal_ay = s0_t1 * bi_proximal_rolling_ay + s0_t2 * bi_proximal_uz;
+        let bi_proximal_az = s0_t1 * bi_proximal_uz - s0_t2 * bi_proximal_rolling_ay;
         let bi_proximal_end_uz = bi_proximal_az
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
-        let s7_t0 = 0.5 * th2;
-        let (s7_t2, s7_t1) = trig::sincosf(s7_t0);
-        let bi_middle_rolling_ay = s7_t1 * bi_proximal_ay + s7_t2 * bi_proximal_end_uz;
-        let bi_middle_rolling_az = s7_t1 * bi_proximal_end_uz - s7_t2 * bi_proximal_ay;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let bi_middle_rolling_ay = s1_t1 * bi_proximal_ay + s1_t2 * bi_proximal_end_uz;
+        let bi_middle_rolling_az = s1_t1 * bi_proximal_end_uz - s1_t2 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
         let bi_middle_uz = bi_middle_rolling_az
             - 0.012 * bi_middle_rolling_wx * bi_middle_rolling_wx;
-        let bi_middle_ay = s7_t1 * bi_middle_rolling_ay + s7_t2 * bi_middle_uz;
-        let bi_middle_az = s7_t1 * bi_middle_uz - s7_t2 * bi_middle_rolling_ay;
+        let bi_middle_ay = s1_t1 * bi_middle_rolling_ay + s1_t2 * bi_middle_uz;
+        let bi_middle_az = s1_t1 * bi_middle_uz - s1_t2 * bi_middle_rolling_ay;
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
-        let s13_t0 = 0.5 * th3;
-        let (s13_t2, s13_t1) = trig::sincosf(s13_t0);
-        let bi_distal_rolling_ay = s13_t1 * bi_middle_ay + s13_t2 * bi_middle_end_uz;
-        let bi_distal_rolling_az = s13_t1 * bi_middle_end_uz - s13_t2 * bi_middle_ay;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let bi_distal_rolling_ay = s2_t1 * bi_middle_ay + s2_t2 * bi_middle_end_uz;
+        let bi_distal_rolling_az = s2_t1 * bi_middle_end_uz - s2_t2 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
         let bi_distal_uz = bi_distal_rolling_az
             - 0.009 * bi_distal_rolling_wx * bi_distal_rolling_wx;
-        let bi_distal_ay = s13_t1 * bi_distal_rolling_ay + s13_t2 * bi_distal_uz;
-        let bi_distal_az = s13_t1 * bi_distal_uz - s13_t2 * bi_distal_rolling_ay;
+        let bi_distal_ay = s2_t1 * bi_distal_rolling_ay + s2_t2 * bi_distal_uz;
+        let bi_distal_az = s2_t1 * bi_distal_uz - s2_t2 * bi_distal_rolling_ay;
         let bi_distal_fby = 0.008 * bi_distal_ay;
         let bi_distal_fbz = 0.008 * bi_distal_az - 6.2e-5 * bi_distal_wx * bi_distal_wx;
         let bi_distal_nx = -0.00775 * bi_distal_fby;
-        let bi_distal_rfy = s13_t1 * bi_distal_fby - s13_t2 * bi_distal_fbz;
-        let bi_distal_rfz = s13_t2 * bi_distal_fby + s13_t1 * bi_distal_fbz;
+        let bi_distal_rfy = s2_t1 * bi_distal_fby - s2_t2 * bi_distal_fbz;
+        let bi_distal_rfz = s2_t2 * bi_distal_fby + s2_t1 * bi_distal_fbz;
         let bi_distal_rolling_nx = bi_distal_nx - 0.009 * bi_distal_rfy;
-        let bi_distal_rolling_rfy = s13_t1 * bi_distal_rfy - s13_t2 * bi_distal_rfz;
-        let bi_distal_rolling_rfz = s13_t2 * bi_distal_rfy + s13_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfy = s2_t1 * bi_distal_rfy - s2_t2 * bi_distal_rfz;
+        let bi_distal_rolling_rfz = s2_t2 * bi_distal_rfy + s2_t1 * bi_distal_rfz;
         let bi_middle_fby = 0.012 * bi_middle_ay;
         let bi_middle_fbz = 0.012 * bi_middle_az - 8.7e-5 * bi_middle_wx * bi_middle_wx;
         let bi_middle_fy = bi_distal_rolling_rfy + bi_middle_fby;
         let bi_middle_fz = bi_distal_rolling_rfz + bi_middle_fbz;
         let bi_middle_nx = bi_distal_rolling_nx - 0.0145 * bi_distal_rolling_rfy
             - 0.00725 * bi_middle_fby;
-        let bi_middle_rfy = s7_t1 * bi_middle_fy - s7_t2 * bi_middle_fz;
-        let bi_middle_rfz = s7_t2 * bi_middle_fy + s7_t1 * bi_middle_fz;
+        let bi_middle_rfy = s1_t1 * bi_middle_fy - s1_t2 * bi_middle_fz;
+        let bi_middle_rfz = s1_t2 * bi_middle_fy + s1_t1 * bi_middle_fz;
         let bi_middle_rolling_nx = bi_middle_nx - 0.012 * bi_middle_rfy;
-        let bi_middle_rolling_rfy = s7_t1 * bi_middle_rfy - s7_t2 * bi_middle_rfz;
-        let bi_middle_rolling_rfz = s7_t2 * bi_middle_rfy + s7_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfy = s1_t1 * bi_middle_rfy - s1_t2 * bi_middle_rfz;
+        let bi_middle_rolling_rfz = s1_t2 * bi_middle_rfy + s1_t1 * bi_middle_rfz;
         let bi_proximal_fby = 0.02 * bi_proximal_ay;
         let bi_proximal_fbz = 0.02 * bi_proximal_az
             - 0.00025 * bi_proximal_wx * bi_proximal_wx;
@@ -4558,122 +4550,122 @@ pub mod f32 {
         let bi_proximal_fz = bi_middle_rolling_rfz + bi_proximal_fbz;
         let bi_proximal_nx = bi_middle_rolling_nx - 0.025 * bi_middle_rolling_rfy
             - 0.0125 * bi_proximal_fby;
-        let bi_proximal_rfy = s1_t1 * bi_proximal_fy - s1_t2 * bi_proximal_fz;
+        let bi_proximal_rfy = s0_t1 * bi_proximal_fy - s0_t2 * bi_proximal_fz;
         let bi_proximal_rolling_nx = bi_proximal_nx - 0.018 * bi_proximal_rfy;
         // cr_: composite-rigid-body algorithm, D
-        let cr_distal_rolling_hy = -6.2e-5 * s13_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s13_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s13_t1 + 1.4166667e-6;
-        let cr_middle_end_hy = s13_t1 * cr_distal_rolling_hy
-            - s13_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s13_t2 * cr_distal_rolling_hy
-            + s13_t1 * cr_distal_rolling_hz;
+        let cr_distal_rolling_hy = -6.2e-5 * s2_t2;
+        let cr_distal_rolling_hz = 6.2e-5 * s2_t1 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s2_t1 + 1.4166667e-6;
+        let cr_middle_end_hy = s2_t1 * cr_distal_rolling_hy
+            - s2_t2 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s2_t2 * cr_distal_rolling_hy
+            + s2_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s34_t0 = s7_t2 * cr_middle_end_hy + s7_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s7_t1 * cr_middle_end_hy - s7_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s34_t0 + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s34_t0 + 2.88e-6;
-        let cr_proximal_end_hy = s7_t1 * cr_middle_rolling_hy
-            - s7_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s7_t2 * cr_middle_rolling_hy
-            + s7_t1 * cr_middle_rolling_hz;
+        let s3_t0 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hz = s3_t0 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t0 + 2.88e-6;
+        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
+            - s1_t2 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
+            + s1_t1 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s1_t2 * cr_proximal_end_hy + s1_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s0_t2 * cr_proximal_end_hy + s0_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s1_t1 * cr_proximal_0_fy - s1_t2 * cr_proximal_0_fz);
+            - 0.018 * (s0_t1 * cr_proximal_0_fy - s0_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s7_t1 * cr_middle_rolling_0_fy
-            - s7_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s7_t2 * cr_middle_rolling_0_fy
-            + s7_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
+            - s1_t2 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
+            + s1_t1 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s1_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s0_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s0_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s46_t0 = s7_t1 * cr_middle_0_fy - s7_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s46_t0;
-        let cr_middle_0_middle_rolling_fy = s46_t0;
-        let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
-            + s7_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
-            - s7_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s7_t2 * cr_middle_0_middle_rolling_fy
-            + s7_t1 * cr_middle_0_middle_rolling_fz;
+        let s4_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s4_t0;
+        let cr_middle_0_middle_rolling_fy = s4_t0;
+        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
+            + s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
+            - s1_t2 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
+            + s1_t1 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_middle_0_proximal_end_fy
-                    - s1_t2 * cr_middle_0_proximal_end_fz);
+                * (s0_t1 * cr_middle_0_proximal_end_fy
+                    - s0_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s13_t1 * cr_distal_rolling_0_fy
-            - s13_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s13_t2 * cr_distal_rolling_0_fy
-            + s13_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s2_t1 * cr_distal_rolling_0_fy
+            - s2_t2 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s2_t2 * cr_distal_rolling_0_fy
+            + s2_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy
-            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
+            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            - 0.012 * s53_t0;
-        let cr_distal_rolling_0_middle_rolling_fy = s53_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s7_t2
+            - 0.012 * s5_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s5_t0;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            + s7_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s7_t1
+            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            - s7_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s7_t2
+            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            + s7_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s1_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.8433333e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
-        let cr_distal_0_middle_end_fy = s13_t1 * cr_distal_0_distal_rolling_fy
-            - s13_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s13_t2 * cr_distal_0_distal_rolling_fy
-            + s13_t1 * cr_distal_0_distal_rolling_fz;
+                * (s0_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s0_t2 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t1 + 3.8433333e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t1;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t2;
+        let cr_distal_0_middle_end_fy = s2_t1 * cr_distal_0_distal_rolling_fy
+            - s2_t2 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s2_t2 * cr_distal_0_distal_rolling_fy
+            + s2_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy
-            - s7_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s60_t0;
-        let cr_distal_0_middle_rolling_fy = s60_t0;
-        let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
-            + s7_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
-            - s7_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s7_t2 * cr_distal_0_middle_rolling_fy
-            + s7_t1 * cr_distal_0_middle_rolling_fz;
+        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fy
+            - s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s6_t0;
+        let cr_distal_0_middle_rolling_fy = s6_t0;
+        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
+            + s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
+            - s1_t2 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
+            + s1_t1 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s1_t1 * cr_distal_0_proximal_end_fy
-                    - s1_t2 * cr_distal_0_proximal_end_fz);
+                * (s0_t1 * cr_distal_0_proximal_end_fy
+                    - s0_t2 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -4732,56 +4724,56 @@ pub mod f32 {
         let p_proximal_rolling_dwx = 0.5 * th1_d;
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
-        let s3_t0 = 0.5 * th1;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let p_proximal_ay = s3_t1 * p_proximal_uy;
-        let p_proximal_az = -s3_t2 * p_proximal_uy;
+        let s0_t0 = 0.5 * th1;
+        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let p_proximal_ay = s0_t1 * p_proximal_uy;
+        let p_proximal_az = -s0_t2 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
-        let s6_t0 = 0.5 * th2;
-        let (s6_t2, s6_t1) = trig::sincosf(s6_t0);
-        let p_middle_rolling_ay = s6_t1 * p_proximal_end_uy + s6_t2 * p_proximal_az;
-        let p_middle_rolling_az = s6_t1 * p_proximal_az - s6_t2 * p_proximal_end_uy;
+        let s1_t0 = 0.5 * th2;
+        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let p_middle_rolling_ay = s1_t1 * p_proximal_end_uy + s1_t2 * p_proximal_az;
+        let p_middle_rolling_az = s1_t1 * p_proximal_az - s1_t2 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
         let p_middle_uy = p_middle_rolling_ay - 0.012 * p_middle_rolling_dwx;
-        let p_middle_ay = s6_t1 * p_middle_uy + s6_t2 * p_middle_rolling_az;
-        let p_middle_az = s6_t1 * p_middle_rolling_az - s6_t2 * p_middle_uy;
+        let p_middle_ay = s1_t1 * p_middle_uy + s1_t2 * p_middle_rolling_az;
+        let p_middle_az = s1_t1 * p_middle_rolling_az - s1_t2 * p_middle_uy;
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
-        let s12_t0 = 0.5 * th3;
-        let (s12_t2, s12_t1) = trig::sincosf(s12_t0);
-        let p_distal_rolling_ay = s12_t1 * p_middle_end_uy + s12_t2 * p_middle_az;
-        let p_distal_rolling_az = s12_t1 * p_middle_az - s12_t2 * p_middle_end_uy;
+        let s2_t0 = 0.5 * th3;
+        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let p_distal_rolling_ay = s2_t1 * p_middle_end_uy + s2_t2 * p_middle_az;
+        let p_distal_rolling_az = s2_t1 * p_middle_az - s2_t2 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
         let p_distal_uy = p_distal_rolling_ay - 0.009 * p_distal_rolling_dwx;
-        let p_distal_ay = s12_t1 * p_distal_uy + s12_t2 * p_distal_rolling_az;
-        let p_distal_az = s12_t1 * p_distal_rolling_az - s12_t2 * p_distal_uy;
+        let p_distal_ay = s2_t1 * p_distal_uy + s2_t2 * p_distal_rolling_az;
+        let p_distal_az = s2_t1 * p_distal_rolling_az - s2_t2 * p_distal_uy;
         let p_distal_fby = 0.008 * p_distal_ay - 6.2e-5 * p_distal_dwx;
         let p_distal_fbz = 0.008 * p_distal_az;
         let p_distal_nx = 2.8816666e-7 * p_distal_dwx - 0.00775 * p_distal_fby;
-        let p_distal_rfy = s12_t1 * p_distal_fby - s12_t2 * p_distal_fbz;
-        let p_distal_rfz = s12_t2 * p_distal_fby + s12_t1 * p_distal_fbz;
+        let p_distal_rfy = s2_t1 * p_distal_fby - s2_t2 * p_distal_fbz;
+        let p_distal_rfz = s2_t2 * p_distal_fby + s2_t1 * p_distal_fbz;
         let p_distal_rolling_nx = p_distal_nx - 0.009 * p_distal_rfy;
-        let p_distal_rolling_rfy = s12_t1 * p_distal_rfy - s12_t2 * p_distal_rfz;
-        let p_distal_rolling_rfz = s12_t2 * p_distal_rfy + s12_t1 * p_distal_rfz;
+        let p_distal_rolling_rfy = s2_t1 * p_distal_rfy - s2_t2 * p_distal_rfz;
+        let p_distal_rolling_rfz = s2_t2 * p_distal_rfy + s2_t1 * p_distal_rfz;
         let p_middle_fby = 0.012 * p_middle_ay - 8.7e-5 * p_middle_dwx;
         let p_middle_fbz = 0.012 * p_middle_az;
         let p_middle_fy = p_distal_rolling_rfy + p_middle_fby;
         let p_middle_fz = p_distal_rolling_rfz + p_middle_fbz;
         let p_middle_nx = p_distal_rolling_nx - 0.0145 * p_distal_rolling_rfy
             + 4.0225e-7 * p_middle_dwx - 0.00725 * p_middle_fby;
-        let p_middle_rfy = s6_t1 * p_middle_fy - s6_t2 * p_middle_fz;
-        let p_middle_rfz = s6_t2 * p_middle_fy + s6_t1 * p_middle_fz;
+        let p_middle_rfy = s1_t1 * p_middle_fy - s1_t2 * p_middle_fz;
+        let p_middle_rfz = s1_t2 * p_middle_fy + s1_t1 * p_middle_fz;
         let p_middle_rolling_nx = p_middle_nx - 0.012 * p_middle_rfy;
-        let p_middle_rolling_rfy = s6_t1 * p_middle_rfy - s6_t2 * p_middle_rfz;
-        let p_middle_rolling_rfz = s6_t2 * p_middle_rfy + s6_t1 * p_middle_rfz;
+        let p_middle_rolling_rfy = s1_t1 * p_middle_rfy - s1_t2 * p_middle_rfz;
+        let p_middle_rolling_rfz = s1_t2 * p_middle_rfy + s1_t1 * p_middle_rfz;
         let p_proximal_fby = 0.02 * p_proximal_ay - 0.00025 * p_proximal_dwx;
         let p_proximal_fbz = 0.02 * p_proximal_az;
         let p_proximal_fy = p_middle_rolling_rfy + p_proximal_fby;
         let p_proximal_fz = p_middle_rolling_rfz + p_proximal_fbz;
         let p_proximal_nx = p_middle_rolling_nx - 0.025 * p_middle_rolling_rfy
             + 1.3616667e-6 * p_proximal_dwx - 0.0125 * p_proximal_fby;
-        let p_proximal_rfy = s3_t1 * p_proximal_fy - s3_t2 * p_proximal_fz;
+        let p_proximal_rfy = s0_t1 * p_proximal_fy - s0_t2 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
         0.5

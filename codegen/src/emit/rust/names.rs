@@ -55,7 +55,8 @@ fn trig_stem(cx: &Ctx, syms: &HashMap<SymId, String>, x: Id) -> Option<String> {
 /// no other argument of `sin`/`cos` in the kernel has the same stem (`a_b +
 /// c` and `a + b_c` would) and no symbol or argument of the kernel is
 /// called either name; the rest are numbered in order, `<base><k>` or
-/// `s<stage>_<base><k>` with the clash-free base of [`temp_base`]. The
+/// `s<stage>_<base><k>` with the clash-free base of [`temp_base`] (stages
+/// without numbered temporaries take no number). The
 /// trigonometric names cannot have a temporary's form (no digits follow the
 /// `s`), so the two kinds never meet.
 pub(crate) fn temp_names(cx: &Ctx, k: &Kernel, l: &Lowered) -> Vec<Vec<String>> {
@@ -88,13 +89,18 @@ pub(crate) fn temp_names(cx: &Ctx, k: &Kernel, l: &Lowered) -> Vec<Vec<String>> 
         })
     };
     let n = l.stages.len();
+    // stages are numbered densely: only those with numbered temporaries
+    // count, so a kernel of five such stages has `s0_` to `s4_`
+    let mut dense = 0;
     progs
         .iter()
-        .enumerate()
-        .map(|(pi, p)| {
-            let prefix = stage_prefix(base, pi, n);
+        .map(|p| {
             let fixed: Vec<Option<String>> = p.temps.iter().map(|&t| trig_name(t)).collect();
             let plain = fixed.iter().filter(|f| f.is_none()).count();
+            let prefix = stage_prefix(base, dense, n);
+            if plain > 0 {
+                dense += 1;
+            }
             let width = plain.max(1).to_string().len();
             let mut j = 0;
             fixed

@@ -4,7 +4,7 @@
 //! section comment each group of stages gets.
 
 use super::names::temp_names;
-use crate::kernel::names::{stage_prefix, temp_base};
+use crate::kernel::names::{is_temporary_name, temp_base};
 use crate::kernel::{Arg, Kernel};
 use crate::sym::Ctx;
 
@@ -169,10 +169,9 @@ pub fn names_doc(cx: &Ctx, kernels: &[Kernel]) -> Vec<String> {
         let base = temp_base(cx, k);
         let names = temp_names(cx, k, &l);
         let n = l.stages.len();
-        for (pi, prog) in names.iter().enumerate() {
-            let pre = stage_prefix(base, pi, n);
+        for prog in &names {
             for t in prog {
-                if t.starts_with(&pre) && t[pre.len()..].bytes().all(|b| b.is_ascii_digit()) {
+                if is_temporary_name(t, base) {
                     if n == 0 {
                         plain = true;
                     } else {
