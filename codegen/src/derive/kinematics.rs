@@ -8,6 +8,7 @@ use super::ArgSet;
 use crate::kernel::choice::Report;
 use crate::kernel::{Arg, Choice, Kernel, Shape, Staged};
 use crate::mechanics::kinematics::Kinematics;
+use crate::mechanics::limits::{Budget, LimitHit};
 use crate::mechanics::lower::{frame_ident, Lowering};
 use crate::mechanics::staged_kin;
 use crate::sym::{Ctx, Id, SymId};
@@ -23,7 +24,17 @@ enum Kind {
 
 /// Append the kinematics kernels the model asks for: every `fk` frame,
 /// then every `jacobian` frame, then every `static_force` frame.
-pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, out: &mut Vec<Kernel>) {
+/// Each kernel is reported to `progress` as it starts and checked against
+/// the limits when it is done.
+pub(crate) fn kernels(
+    cx: &mut Ctx,
+    low: &Lowering,
+    kin: &Kinematics,
+    set: &ArgSet,
+    budget: &Budget,
+    progress: &mut dyn FnMut(&str),
+    out: &mut Vec<Kernel>,
+) -> Result<(), LimitHit> {
     let outs = &low.model.outputs;
     for (kind, frames) in [
         (Kind::Fk, &outs.fk),
@@ -31,11 +42,29 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         (Kind::StaticForce, &outs.static_force),
     ] {
         for &f in frames {
+            let name = format!("{}_{}", kind.prefix(), frame_ident(&low.model.frames[f.0].name));
+            progress(&name);
             out.push(frame_kernel(cx, low, kin, set, kind, f));
+            budget.check(cx, &name)?;
         }
     }
     for &f in &outs.jacobian_derivative {
+        let name = format!("jdot_{}", frame_ident(&low.model.frames[f.0].name));
+        progress(&name);
         jacobian_rate_kernels(cx, low, kin, set, f, out);
+        budget.check(cx, &name)?;
+    }
+    Ok(())
+}
+
+impl Kind {
+    /// The start of the kernel's name.
+    fn prefix(self) -> &'static str {
+        match self {
+            Kind::Fk => "fk",
+            Kind::Jacobian => "jacobian",
+            Kind::StaticForce => "static_force",
+        }
     }
 }
 

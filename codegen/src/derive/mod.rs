@@ -175,19 +175,23 @@ pub fn derive_with<'m>(
     };
     let mut cx = Ctx::new();
     cx.set_expand_max_terms(limits.expand_max_terms);
+    // the rewriting passes stop early past the limits; every part is
+    // checked after it, and the whole derivation at the end
+    cx.set_stop(budget.deadline(), Some(limits.max_nodes));
     let low = Lowering::new(&mut cx, model);
     progress("kinematics");
     let kin = Kinematics::derive(&mut cx, &low);
+    budget.check(&cx, "the kinematics").map_err(hit)?;
     let set = ArgSet::new(&cx, &low);
     let mut kernels = Vec::new();
-    kinematics::kernels(&mut cx, &low, &kin, &set, &mut kernels);
-    budget.check(&cx, "the kinematics").map_err(hit)?;
+    kinematics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(hit)?;
     soft::shape_and_actuation_kernels(&mut cx, &low, &kin, &set, &mut kernels);
     budget.check(&cx, "the soft-segment kernels").map_err(hit)?;
     tendons::kernels(&mut cx, &low, &kin, &set, &mut kernels);
     budget.check(&cx, "the tendon kernels").map_err(hit)?;
     dynamics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(hit)?;
     paired::pair_derivatives(&mut cx, &model.outputs, &mut kernels);
+    budget.check(&cx, "the merged derivative kernels").map_err(hit)?;
     if !kernels.is_empty() {
         if let Some(k) = soft::pressure_forces_kernel(&mut cx, &low, &set) {
             kernels.push(k);
@@ -207,8 +211,15 @@ pub fn derive_with<'m>(
     }
     // the factor and term pairs a kernel's products and sums share, once
     for k in &mut kernels {
+        progress(&format!("{}: shared pairs", k.name));
         k.share_pairs(&mut cx);
+        budget
+            .check(&cx, &format!("the shared pairs of `{}`", k.name))
+            .map_err(hit)?;
     }
+    // a rewriting pass stopped early by the limits shares less: never emitted
+    budget.check(&cx, "the kernels").map_err(hit)?;
+    cx.set_stop(None, None);
     let owners = owners(&cx, &low)?;
     validate(&cx, &kernels, &owners)?;
     Ok(Derived { cx, low, kernels })

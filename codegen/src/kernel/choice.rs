@@ -10,7 +10,13 @@
 //!
 //! Both forms are counted as they are emitted, after CSE and with the
 //! factor and term pairs their products and sums share computed once
-//! ([`crate::sym::pairs`]).
+//! ([`crate::sym::pairs`]) — except a symbolic form whose count after CSE
+//! alone is over [`UNSHARED_RATIO`] times the staged form's shared count:
+//! pair sharing cannot bring it down that far, and sharing the pairs of its
+//! long sums costs time that grows with the cube of the chain's length (the
+//! expanded Jacobian of an n-link chain with general twists: sums of about
+//! 25 n terms), so it is compared, and reported, by its count before pair
+//! sharing.
 //!
 //! A [`Choice`] holds the winner and both counts; its [`Report`] is the
 //! structured record kernels carry (and `modelc stats` prints), whose
@@ -34,6 +40,14 @@ pub(crate) const NOT_FORMED: &str = "the symbolic mass matrix being too large to
 /// itself was over its node budget.
 pub(crate) const D_NOT_FORMED: &str = "the symbolic mass matrix being over its node budget";
 
+/// A symbolic form whose weighted cost after CSE is more than this many
+/// times the staged form's (after pair sharing) is not pair-shared to be
+/// compared: it loses either way. Pair sharing lowered the cost of a form
+/// by at most 3.6 times in the shipped models and about 2.9 times in the
+/// expanded Jacobians of long chains, and the largest ratio at which a
+/// symbolic form of a shipped model is pair-shared is 28.
+pub(crate) const UNSHARED_RATIO: u64 = 32;
+
 /// A quantity computed in whichever of its two forms costs less.
 #[derive(Clone, Debug)]
 pub(crate) struct Choice {
@@ -47,6 +61,9 @@ pub(crate) struct Choice {
     pub names: FormNames,
     /// Why the symbolic form was not formed (when it was not).
     pub why_not: &'static str,
+    /// Whether `symbolic_ops` is the count before pair sharing (see
+    /// [`UNSHARED_RATIO`]).
+    pub symbolic_unshared: bool,
 }
 
 impl Choice {
@@ -58,21 +75,28 @@ impl Choice {
             value: staged,
             names: DYNAMICS_FORMS,
             why_not: why,
+            symbolic_unshared: false,
         }
     }
 
     /// The cheaper of the two forms by weighted cost (the symbolic one on a
     /// tie), each counted as it is emitted: after CSE with the angle sums
     /// split and the shared factor and term pairs computed once
-    /// ([`Staged::shared_op_count`]).
+    /// ([`Staged::shared_op_count`]); a symbolic form over
+    /// [`UNSHARED_RATIO`] times the staged one by its count after CSE alone
+    /// is compared by that count.
     pub(crate) fn cheaper(cx: &mut Ctx, staged: Staged, symbolic: Staged) -> Choice {
-        let (a, b) = (staged.shared_op_count(cx), symbolic.shared_op_count(cx));
+        let a = staged.shared_op_count(cx);
+        let unshared = symbolic.op_count(cx);
+        let far = unshared.cost() > UNSHARED_RATIO.saturating_mul(a.cost());
+        let b = if far { unshared } else { symbolic.shared_op_count(cx) };
         Choice {
             value: if a.cost() < b.cost() { staged } else { symbolic },
             staged_ops: a,
             symbolic_ops: Some(b),
             names: DYNAMICS_FORMS,
             why_not: NOT_FORMED,
+            symbolic_unshared: far,
         }
     }
 
@@ -120,6 +144,7 @@ impl Choice {
             used,
             other,
             why_not: self.why_not,
+            other_unshared: self.symbolic_unshared && self.staged_won(),
         }
     }
 }
@@ -147,6 +172,9 @@ pub struct Report {
     pub other: Form,
     /// Why the other form was not formed (when it was not).
     pub why_not: &'static str,
+    /// Whether the other form's count is before pair sharing (see
+    /// [`UNSHARED_RATIO`]).
+    pub other_unshared: bool,
 }
 
 impl fmt::Display for Report {
@@ -177,9 +205,14 @@ impl fmt::Display for Report {
             ),
             Some(b) => write!(
                 f,
-                "{what} {by} {used} ({} ops for this part; {other} would take {}).",
+                "{what} {by} {used} ({} ops for this part; {other} would take {}{}).",
                 ops.total(),
-                b.total()
+                b.total(),
+                if self.other_unshared {
+                    " before their shared pairs are computed once"
+                } else {
+                    ""
+                }
             ),
         }
     }

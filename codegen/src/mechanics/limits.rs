@@ -74,6 +74,11 @@ impl<'l> Budget<'l> {
         self.start.elapsed()
     }
 
+    /// When the time limit runs out, if there is one.
+    pub(crate) fn deadline(&self) -> Option<Instant> {
+        self.limits.time.map(|t| self.start + t)
+    }
+
     /// `Err` when the arena or the clock is past its limit, naming `what`.
     pub(crate) fn check(&self, cx: &Ctx, what: &str) -> Result<(), LimitHit> {
         if cx.len() > self.limits.max_nodes {

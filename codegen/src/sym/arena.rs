@@ -107,6 +107,8 @@ pub struct Ctx {
     pub(super) expand_limit: Option<usize>,
     /// [`Ctx::share_pairs`] results by their input programs.
     pub(super) share_memo: HashMap<Vec<Vec<Id>>, Vec<Vec<Id>>>,
+    /// Where the long rewriting passes stop early ([`Ctx::set_stop`]).
+    stop: (Option<std::time::Instant>, Option<usize>),
 }
 
 impl Ctx {
@@ -120,6 +122,22 @@ impl Ctx {
     /// [`EXPAND_MAX_TERMS`](super::build::EXPAND_MAX_TERMS)).
     pub fn set_expand_max_terms(&mut self, n: usize) {
         self.expand_limit = Some(n);
+    }
+
+    /// Let the long rewriting passes (pair sharing, common factors) stop
+    /// early, leaving their input as it was, once the clock is past
+    /// `deadline` or the arena holds more than `max_nodes` nodes. A
+    /// derivation sets these to its limits and checks them itself after
+    /// every part ([`crate::mechanics::limits`]), so a stopped pass never
+    /// reaches the output: the result is the same as without them unless
+    /// the derivation fails.
+    pub fn set_stop(&mut self, deadline: Option<std::time::Instant>, max_nodes: Option<usize>) {
+        self.stop = (deadline, max_nodes);
+    }
+
+    /// Whether the clock or the arena is past what [`Ctx::set_stop`] set.
+    pub fn past_stop(&self) -> bool {
+        self.stop.1.is_some_and(|m| self.len() > m) || self.stop.0.is_some_and(|d| std::time::Instant::now() > d)
     }
 
     /// The unique handle of `node` (inserted if new). Constructors call

@@ -66,7 +66,11 @@ impl Ctx {
             *uses.entry(e).or_insert(0) += 1;
         }
         let mut map: FastMap<Id, Id> = FastMap::default();
-        for &id in &order {
+        for (i, &id) in order.iter().enumerate() {
+            if i % 1024 == 1023 && self.past_stop() {
+                // the rest as it was (see [`Ctx::set_stop`])
+                return (exprs.to_vec(), FastMap::default());
+            }
             let new = match self.node(id).clone() {
                 Node::Add(ch) => self.factored_sum(&ch, &uses, known, &map, one_sign),
                 _ => self.remapped(id, &map),

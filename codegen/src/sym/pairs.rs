@@ -75,7 +75,15 @@ fn key(a: u64, b: u64) -> Pair {
 /// least two lists, the most frequent pair (ties: the smallest tokens)
 /// becomes a new token in every list holding both. Returns the rewritten
 /// lists and the pairs, in creation order (a pair's tokens are earlier).
-fn greedy(mut lists: Vec<Vec<u64>>) -> (Vec<Vec<u64>>, Vec<Pair>) {
+///
+/// The queue holds, for every pair occurring twice or more, an entry whose
+/// count is at least the pair's (counts that fall are corrected only when
+/// their entry comes first, then pushed again): an entry that comes first
+/// with its pair's true count is the most frequent pair, as with exact
+/// entries, at a fraction of the queue's traffic. When `stop` holds (it is
+/// asked every few thousand pairs) the pairing ends where it is: the lists
+/// and pairs so far are consistent, only less is shared.
+fn greedy(mut lists: Vec<Vec<u64>>, stop: &dyn Fn() -> bool) -> (Vec<Vec<u64>>, Vec<Pair>) {
     let mut count: FastMap<Pair, u32> = FastMap::default();
     let mut occ: FastMap<u64, Vec<usize>> = FastMap::default();
     let mut heap: BinaryHeap<(u32, Reverse<Pair>)> = BinaryHeap::new();
@@ -86,6 +94,9 @@ fn greedy(mut lists: Vec<Vec<u64>>) -> (Vec<Vec<u64>>, Vec<Pair>) {
                 *count.entry(key(x, y)).or_insert(0) += 1;
             }
         }
+        if i % 1024 == 1023 && stop() {
+            return (lists, Vec::new());
+        }
     }
     // the heap's order is total (distinct pairs), so filling it from the
     // map's iteration order does not change what is popped
@@ -95,9 +106,19 @@ fn greedy(mut lists: Vec<Vec<u64>>) -> (Vec<Vec<u64>>, Vec<Pair>) {
         }
     }
     let mut pairs: Vec<Pair> = Vec::new();
+    let mut popped: usize = 0;
     while let Some((c, Reverse(p))) = heap.pop() {
-        if count.get(&p) != Some(&c) {
-            continue; // stale entry
+        popped += 1;
+        if popped % 4096 == 0 && stop() {
+            break;
+        }
+        let now = count.get(&p).copied().unwrap_or(0);
+        if now != c {
+            // fallen since it was pushed (counts of existing pairs only fall)
+            if now >= 2 {
+                heap.push((now, Reverse(p)));
+            }
+            continue;
         }
         let t = PAIR | pairs.len() as u64;
         pairs.push(p);
@@ -110,19 +131,21 @@ fn greedy(mut lists: Vec<Vec<u64>>) -> (Vec<Vec<u64>>, Vec<Pair>) {
                     .collect()
             })
             .unwrap_or_default();
-        let mut touched: Vec<Pair> = Vec::new();
+        let mut new_pairs: Vec<Pair> = Vec::new();
         for &i in &users {
             let others: Vec<u64> = lists[i].iter().copied().filter(|&x| x != p.0 && x != p.1).collect();
             for &o in &others {
                 for k in [key(p.0, o), key(p.1, o)] {
                     if let Some(n) = count.get_mut(&k) {
                         *n -= 1;
-                        touched.push(k);
                     }
                 }
                 let k = key(t, o);
-                *count.entry(k).or_insert(0) += 1;
-                touched.push(k);
+                let n = count.entry(k).or_insert(0);
+                if *n == 0 {
+                    new_pairs.push(k);
+                }
+                *n += 1;
             }
             if let Some(n) = count.get_mut(&p) {
                 *n -= 1;
@@ -132,7 +155,7 @@ fn greedy(mut lists: Vec<Vec<u64>>) -> (Vec<Vec<u64>>, Vec<Pair>) {
             lists[i] = l;
             occ.entry(t).or_default().push(i);
         }
-        for k in touched {
+        for k in new_pairs {
             let n = count[&k];
             if n >= 2 {
                 heap.push((n, Reverse(k)));
@@ -252,7 +275,7 @@ impl Ctx {
             .iter()
             .map(|l| l.iter().copied().filter(|t| occurs[t] < 2).collect())
             .collect();
-        let (mut lists, pairs) = greedy(shared);
+        let (mut lists, pairs) = greedy(shared, &|| self.past_stop());
         for (l, a) in lists.iter_mut().zip(alone) {
             l.extend(a);
         }
@@ -316,6 +339,9 @@ impl Ctx {
         let mut known: HashSet<Id> = HashSet::new();
         let mut out = Vec::with_capacity(groups.len());
         for g in groups {
+            if self.past_stop() {
+                return groups.to_vec(); // see [`Ctx::set_stop`]
+            }
             // earlier programs' rewrites first, so their temporaries stay known
             let order = walk(self, g, &|id| memo.contains_key(&id) || known.contains(&id));
             for &id in &order {
@@ -360,6 +386,9 @@ impl Ctx {
     }
 
     fn share_pairs_uncached(&mut self, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
+        if self.past_stop() {
+            return groups.to_vec(); // see [`Ctx::set_stop`]
+        }
         let before = programs_count(self, groups).cost();
         let mut best = (before, groups.to_vec());
         let mut consider = |cx: &Ctx, g: Vec<Vec<Id>>| {
