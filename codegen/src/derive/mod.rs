@@ -180,8 +180,7 @@ pub fn derive_with<'m>(
     cx.set_stop(budget.deadline(), Some(limits.max_nodes));
     let low = Lowering::new(&mut cx, model);
     progress("kinematics");
-    let kin = Kinematics::derive(&mut cx, &low);
-    budget.check(&cx, "the kinematics").map_err(hit)?;
+    let kin = Kinematics::derive_within(&mut cx, &low, &|cx, what| budget.check(cx, what)).map_err(hit)?;
     let set = ArgSet::new(&cx, &low);
     let mut kernels = Vec::new();
     kinematics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(hit)?;

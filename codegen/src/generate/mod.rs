@@ -257,12 +257,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             .independent_joints()
             .into_iter()
             .map(|j| proc_macro2::Literal::string(model.joints[j.0].external_name()));
-        let fns = d
-            .kernels
-            .iter()
-            .map(|k| rust::function(&d.cx, k, float, &op_doc(k, &d), &mut comments))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(emit_err)?;
+        let mut fns = proc_macro2::TokenStream::new();
+        for k in &d.kernels {
+            fns.extend(rust::function(&d.cx, k, float, &op_doc(k, &d), &mut comments).map_err(emit_err)?);
+        }
         let ik_fns = rust::ik_module_items(model, &iks, float).map_err(emit_err)?;
         let numeric_ik_fns = rust::numeric_ik_items(&numeric_iks, &coordinate_limits, d.low.n(), takes_params, float)
             .map_err(emit_err)?;
@@ -287,7 +285,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
             pub const JOINT_NAMES: [&str; N] = [#(#joint_names),*];
             #params
-            #(#fns)*
+            #fns
             #ik_fns
             #numeric_ik_fns
         };
@@ -303,7 +301,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         });
     }
     let special = rust::special_module(&d.cx, &d.kernels, &precisions, &model.trig);
-    let tokens = quote!(#(#modules)* #special);
+    // moved, not copied: a large model's tokens take hundreds of megabytes
+    let mut tokens = proc_macro2::TokenStream::new();
+    tokens.extend(modules);
+    tokens.extend(special);
     let body = if opts.format {
         rust::format_file(tokens, &comments).map_err(|e| GenError::Emit {
             file: file.clone(),

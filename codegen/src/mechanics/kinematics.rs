@@ -9,6 +9,7 @@
 //! by the z-axis/cross-product construction; the dynamics uses the same
 //! motions in body-local coordinates.
 
+use super::limits::LimitHit;
 use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
 use crate::sym::{Ctx, Id};
@@ -103,7 +104,22 @@ fn axis_angle(cx: &mut Ctx, axis: &[f64; 3], th: Id) -> Mat3 {
 }
 
 impl Kinematics {
+    #[cfg(test)]
     pub(crate) fn derive(cx: &mut Ctx, low: &Lowering) -> Kinematics {
+        match Kinematics::derive_within(cx, low, &|_, _| Ok(())) {
+            Ok(kin) => kin,
+            Err(never) => unreachable!("{never:?}"),
+        }
+    }
+
+    /// [`Kinematics::derive`], asking `check` after every frame (with what
+    /// was derived) whether to go on: the expanded transforms of a long
+    /// chain with general twists grow with every link.
+    pub(crate) fn derive_within(
+        cx: &mut Ctx,
+        low: &Lowering,
+        check: &dyn Fn(&Ctx, &str) -> Result<(), LimitHit>,
+    ) -> Result<Kinematics, LimitHit> {
         let model = low.model;
         let nf = model.frames.len();
         let mut kin = Kinematics {
@@ -253,8 +269,9 @@ impl Kinematics {
             kin.world.push(world);
             kin.motions.push(motions);
             kin.factors.push(factors);
+            check(cx, &format!("the kinematics of frame `{}`", frame.name))?;
         }
-        kin
+        Ok(kin)
     }
 
     /// The frames from the root to `f`, `f` last.

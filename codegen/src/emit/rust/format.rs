@@ -73,6 +73,9 @@ pub fn strip_sections(tokens: TokenStream) -> TokenStream {
 pub fn format_file(tokens: TokenStream, comments: &Comments) -> Result<String, syn::Error> {
     let file: syn::File = syn::parse2(tokens)?;
     let text = prettyplease::unparse(&file);
+    // a large model's syntax tree takes as much memory as the rest: gone
+    // before the second parse
+    drop(file);
     if !text.contains(SECTION_MARK) {
         return Ok(text);
     }
@@ -95,6 +98,7 @@ pub fn format_file(tokens: TokenStream, comments: &Comments) -> Result<String, s
         }
         out.push('\n');
     }
+    drop(text);
     let fail = |msg: &str| syn::Error::new(Span::call_site(), msg);
     if out.contains(SECTION_MARK) {
         return Err(fail("a section marker was not turned into a comment"));
