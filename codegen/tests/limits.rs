@@ -7,10 +7,15 @@ use codegen::internal::{generate_loaded, EmitOptions, GenError, Kernel};
 use codegen::Limits;
 use model_dsl::Model;
 use std::path::Path;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A serial chain of `n` revolute joints with general twists and inertias.
 fn chain(n: usize, dynamics: &str) -> String {
+    chain_asking(n, &format!("dynamics = {dynamics}"))
+}
+
+/// [`chain`] with `outputs` as the `[outputs]` table.
+fn chain_asking(n: usize, outputs: &str) -> String {
     let mut s = format!("[model]\nname = \"chain_{n}\"\ngravity = [0, 0, -9.81]\n\n[joints]\n");
     for i in 1..=n {
         s.push_str(&format!("q{i} = \"revolute\"\n"));
@@ -34,7 +39,7 @@ fn chain(n: usize, dynamics: &str) -> String {
             0.5 + 0.1 * i as f64
         ));
     }
-    s.push_str(&format!("\n[outputs]\ndynamics = {dynamics}\n"));
+    s.push_str(&format!("\n[outputs]\n{outputs}\n"));
     s
 }
 
@@ -134,4 +139,50 @@ fn over_the_symbolic_budget_the_staged_forms_give_the_same_values() {
         compared += 1;
     }
     assert_eq!(compared, 5, "mass matrix, inverse dynamics, gravity and two energies");
+}
+
+/// The Jacobian of a long chain and its numeric IK stop at a time limit of
+/// one second, with the limit error, within a bounded time: every pass
+/// (the expanded kinematics, the comparison of the two forms, the sharing
+/// of factor and term pairs) is under the limit.
+#[test]
+fn a_long_chain_stops_at_its_time_limit() {
+    for outputs in ["jacobian = [\"link60\"]", "ik_numeric = [\"link60\"]"] {
+        let m = load(&chain_asking(60, outputs));
+        let limits = Limits {
+            time: Some(Duration::from_secs(1)),
+            ..Limits::default()
+        };
+        let start = Instant::now();
+        let e = match generate_loaded(&m, Path::new("chain.toml"), "", &with(limits)) {
+            Err(e @ GenError::Derive { .. }) => e.to_string(),
+            Err(e) => panic!("expected a derive error, got {e}"),
+            // a fast machine may finish within the second: then nothing to test
+            Ok(_) => continue,
+        };
+        assert!(e.contains("the time limit of 1s"), "{e}");
+        assert!(start.elapsed() < Duration::from_secs(20), "{outputs}: stopped after {:?}", start.elapsed());
+    }
+}
+
+/// The emitted Jacobian (the link-by-link form) grows linearly with the
+/// chain (in ops; the time is not tested), and past 32 times its count the expanded form is compared by
+/// its count before pair sharing, which the kernel's docs say.
+#[test]
+fn jacobian_ops_grow_linearly() {
+    let ops = |n: usize| {
+        let m = load(&chain_asking(n, &format!("jacobian = [\"link{n}\"]")));
+        let d = codegen::internal::derive(&m).unwrap();
+        let k = d.kernels.iter().find(|k| k.name == format!("jacobian_link{n}")).unwrap();
+        (k.op_count(&d.cx).total(), k.doc.join(" "))
+    };
+    let (a, _) = ops(8);
+    let (b, _) = ops(16);
+    let (c, doc) = ops(24);
+    // equal steps: a + b n (the first links are cheaper: their rotations
+    // are partly fixed)
+    let (d1, d2) = (b - a, c - b);
+    assert!(d1.abs_diff(d2) <= d1 / 10, "8, 16, 24 links: {a}, {b}, {c} ops");
+    assert!(doc.contains("by link-by-link products"), "{doc}");
+    assert!(doc.contains("before their shared pairs are computed once"), "{doc}");
 }

@@ -173,3 +173,21 @@ fn sine_and_cosine_in_different_stages_share_one_call() {
     let one = programs_count(&cx, &g[1..]);
     assert_eq!((one.trig, one.sincos, one.calls()), (1, 0, 1));
 }
+
+/// Past the deadline [`Ctx::set_stop`] sets, sharing stops and leaves the
+/// programs as they were (the derivation setting it then fails); without
+/// one, the same programs are shared.
+#[test]
+fn sharing_past_the_deadline_leaves_the_programs() {
+    let mut cx = Ctx::new();
+    let g = vec![parse_all(&mut cx, &["(* a b c)", "(* a b d)"])];
+    cx.set_stop(Some(std::time::Instant::now()), None);
+    std::thread::sleep(std::time::Duration::from_millis(2));
+    assert!(cx.past_stop());
+    assert_eq!(cx.share_pairs(&g), g);
+    let mut fresh = Ctx::new();
+    let g = vec![parse_all(&mut fresh, &["(* a b c)", "(* a b d)"])];
+    fresh.set_stop(None, Some(1_000_000));
+    assert!(!fresh.past_stop());
+    assert_eq!(programs_count(&fresh, &fresh.share_pairs(&g)).mul, 3);
+}

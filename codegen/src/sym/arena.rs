@@ -94,14 +94,16 @@ impl Node {
 #[derive(Default)]
 pub struct Ctx {
     nodes: Vec<Node>,
-    table: HashMap<Node, Id>,
+    /// (with the fast integer hasher of [`super::pairs`]: nodes are
+    /// handles and numbers, and SipHash was a tenth of a long chain's time)
+    table: HashMap<Node, Id, super::pairs::Fast>,
     sym_names: Vec<String>,
     sym_table: HashMap<String, SymId>,
     /// Symbols the derivations introduce (intermediates, their own
     /// arguments), interned apart from `sym_table`: a model's joint called
     /// `b0` and the `b0` a derivation binds are different symbols.
     internal_table: HashMap<String, SymId>,
-    pub(super) diff_memo: HashMap<(Id, SymId), Id>,
+    pub(super) diff_memo: HashMap<(Id, SymId), Id, super::pairs::Fast>,
     /// `mul_expand` distributes only while the result has at most this many
     /// terms (`None`: [`super::build::EXPAND_MAX_TERMS`]).
     pub(super) expand_limit: Option<usize>,
