@@ -302,15 +302,15 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
     }
     let special = rust::special_module(&d.cx, &d.kernels, &precisions, &model.trig);
     // moved, not copied: a large model's tokens take hundreds of megabytes
-    let mut tokens = proc_macro2::TokenStream::new();
-    tokens.extend(modules);
-    tokens.extend(special);
+    modules.push(special);
     let body = if opts.format {
-        rust::format_file(tokens, &comments).map_err(|e| GenError::Emit {
+        rust::format_items(modules, &comments).map_err(|e| GenError::Emit {
             file: file.clone(),
             msg: format!("internal error, emitted code does not parse: {e}"),
         })?
     } else {
+        let mut tokens = proc_macro2::TokenStream::new();
+        tokens.extend(modules);
         format!("{}\n", rust::strip_sections(tokens))
     };
     let coords: Vec<String> = d.low.q_names.clone();

@@ -65,6 +65,19 @@ pub fn strip_sections(tokens: TokenStream) -> TokenStream {
     out
 }
 
+/// [`format_file`] of each of a file's top-level `items` in turn, joined:
+/// the same text as the whole file's, with the memory of the largest item
+/// (a syntax tree takes about 40 bytes per byte of the code it holds, and
+/// the `f64` and `f32` modules of a 40-coordinate model's derivatives are
+/// each about 60 MB of code).
+pub fn format_items(items: Vec<TokenStream>, comments: &Comments) -> Result<String, syn::Error> {
+    let mut out = String::new();
+    for item in items {
+        out.push_str(&format_file(item, comments)?);
+    }
+    Ok(out)
+}
+
 /// Parse and pretty-print a whole file's tokens, turning section markers
 /// into comments: each marker statement prints as a line of its own
 /// (`__modelc_section!(0);`), which becomes `// <comments' text 0>` at the

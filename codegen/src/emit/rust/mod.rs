@@ -75,7 +75,7 @@ mod table;
 mod text;
 mod trig;
 
-pub use format::{format_file, strip_sections, Comments, SECTION_MIN_STATEMENTS};
+pub use format::{format_file, format_items, strip_sections, Comments, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
 pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
 pub use ik_numeric::{
