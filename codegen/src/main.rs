@@ -28,7 +28,7 @@ struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
     /// Stop a model's derivation above this many expression nodes (about
-    /// 100 bytes each; default 20000000).
+    /// 170 bytes each; default 20000000).
     #[arg(long, global = true, value_name = "N")]
     max_nodes: Option<usize>,
     /// Stop a model's derivation after this many seconds (default: no limit).

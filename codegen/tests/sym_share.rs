@@ -189,5 +189,6 @@ fn sharing_past_the_deadline_leaves_the_programs() {
     let g = vec![parse_all(&mut fresh, &["(* a b c)", "(* a b d)"])];
     fresh.set_stop(None, Some(1_000_000));
     assert!(!fresh.past_stop());
-    assert_eq!(programs_count(&fresh, &fresh.share_pairs(&g)).mul, 3);
+    let s = fresh.share_pairs(&g);
+    assert_eq!(programs_count(&fresh, &s).mul, 3);
 }

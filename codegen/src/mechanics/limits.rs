@@ -25,8 +25,10 @@ pub struct Limits {
     pub differentiate_mass_matrix_nodes: usize,
     /// Terms an expanded product may have (`mul_expand`), default 16.
     pub expand_max_terms: usize,
-    /// Expression nodes in all (a proxy for memory: roughly 100 bytes a
-    /// node); a derivation that needs more stops with an error. Default
+    /// Expression nodes in all (a proxy for the derivation's memory:
+    /// about 170 bytes a node with the memo tables, measured on 1.5 M
+    /// nodes; writing the code takes more, see the README's "Large
+    /// models"); a derivation that needs more stops with an error. Default
     /// 20,000,000.
     pub max_nodes: usize,
     /// Wall-clock time for one model's derivation; `None` (the default):
