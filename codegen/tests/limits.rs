@@ -161,7 +161,11 @@ fn a_long_chain_stops_at_its_time_limit() {
             Ok(_) => continue,
         };
         assert!(e.contains("the time limit of 1s"), "{e}");
-        assert!(start.elapsed() < Duration::from_secs(20), "{outputs}: stopped after {:?}", start.elapsed());
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "{outputs}: stopped after {:?}",
+            start.elapsed()
+        );
     }
 }
 
@@ -173,7 +177,11 @@ fn jacobian_ops_grow_linearly() {
     let ops = |n: usize| {
         let m = load(&chain_asking(n, &format!("jacobian = [\"link{n}\"]")));
         let d = codegen::internal::derive(&m).unwrap();
-        let k = d.kernels.iter().find(|k| k.name == format!("jacobian_link{n}")).unwrap();
+        let k = d
+            .kernels
+            .iter()
+            .find(|k| k.name == format!("jacobian_link{n}"))
+            .unwrap();
         (k.op_count(&d.cx).total(), k.doc.join(" "))
     };
     let (a, _) = ops(8);

@@ -130,7 +130,7 @@ impl Ctx {
     /// early, leaving their input as it was, once the clock is past
     /// `deadline` or the arena holds more than `max_nodes` nodes. A
     /// derivation sets these to its limits and checks them itself after
-    /// every part ([`crate::mechanics::limits`]), so a stopped pass never
+    /// every part (its `Limits`), so a stopped pass never
     /// reaches the output: the result is the same as without them unless
     /// the derivation fails.
     pub fn set_stop(&mut self, deadline: Option<std::time::Instant>, max_nodes: Option<usize>) {
