@@ -172,8 +172,8 @@ pub struct Report {
     pub other: Form,
     /// Why the other form was not formed (when it was not).
     pub why_not: &'static str,
-    /// Whether the other form's count is before pair sharing (see
-    /// [`UNSHARED_RATIO`]).
+    /// Whether the other form's count is before pair sharing (it was over
+    /// 32 times the emitted form's, so its pairs were not shared).
     pub other_unshared: bool,
 }
 
