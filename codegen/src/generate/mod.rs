@@ -187,43 +187,6 @@ fn locate(file: &str, src: &str, e: &DeriveError) -> String {
     file.to_string()
 }
 
-/// The module's index: each function with its summary's first sentence
-/// (links relative to the model's module, where the outer docs of the
-/// precision module `module` resolve).
-fn kernel_index(d: &Derived, model: &Model, module: &str) -> String {
-    // the first sentence: up to the first ". " outside a code span
-    let first = |s: &str| {
-        let mut in_code = false;
-        for (i, c) in s.char_indices() {
-            match c {
-                '`' => in_code = !in_code,
-                '.' if !in_code && s[i + 1..].starts_with(' ') => return s[..=i].to_string(),
-                _ => {}
-            }
-        }
-        s.to_string()
-    };
-    let mut lines: Vec<String> = d
-        .kernels
-        .iter()
-        .map(|k| format!("- [`{0}`]({module}::{0}): {1}", k.name, first(&k.summary)))
-        .collect();
-    let frame = |f: &model_dsl::FrameId| model_dsl::names::frame_ident(&model.frames[f.0].name);
-    for f in &model.outputs.ik_closed_form {
-        let f = frame(f);
-        lines.push(format!(
-            "- [`ik_{f}`]({module}::ik_{f}): closed-form inverse kinematics of frame `{f}`'s position."
-        ));
-    }
-    for f in &model.outputs.ik_numeric {
-        let f = frame(f);
-        lines.push(format!(
-            "- [`ik_{f}`]({module}::ik_{f}): numeric inverse kinematics of frame `{f}`'s pose."
-        ));
-    }
-    lines.join("\n")
-}
-
 /// The CLI's regenerate hint, written into the headers of `generated/`.
 pub const CLI_REGENERATE: &str = "cargo run -p codegen --bin modelc -- generate models/";
 
@@ -339,7 +302,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         };
         let mut doc = vec![
             format!("The kernels of {of} in `{ty}`:"),
-            kernel_index(&d, model, rust::float_name(float)),
+            module_items::kernel_index(&d, model, rust::float_name(float)),
         ];
         if i == 0 {
             if !names.is_empty() {

@@ -1,11 +1,12 @@
-//! Two items of every model module that are not kernels: the `Params`
-//! struct of runtime parameters and each kernel's docs (its op-count
-//! sentence, the formulation choice and the units of its arguments).
+//! The items of every model module that are not kernels: the `Params`
+//! struct of runtime parameters, each kernel's docs (its op-count
+//! sentence, the formulation choice and the units of its arguments) and
+//! the index of the kernels at the top of each precision module.
 
 use crate::derive::Derived;
 use crate::emit::rust;
 use crate::kernel::Kernel;
-use model_dsl::Precision;
+use model_dsl::{Model, Precision};
 use quote::{format_ident, quote};
 
 pub(super) fn params_struct(d: &Derived, float: Precision) -> Result<proc_macro2::TokenStream, rust::EmitError> {
@@ -101,4 +102,41 @@ pub(super) fn op_doc(k: &Kernel, d: &Derived) -> rust::Docs {
         units.push((a.to_string(), u.to_string()));
     }
     rust::Docs { extra, units }
+}
+
+/// The module's index: each function with its summary's first sentence
+/// (links relative to the model's module, where the outer docs of the
+/// precision module `module` resolve).
+pub(super) fn kernel_index(d: &Derived, model: &Model, module: &str) -> String {
+    // the first sentence: up to the first ". " outside a code span
+    let first = |s: &str| {
+        let mut in_code = false;
+        for (i, c) in s.char_indices() {
+            match c {
+                '`' => in_code = !in_code,
+                '.' if !in_code && s[i + 1..].starts_with(' ') => return s[..=i].to_string(),
+                _ => {}
+            }
+        }
+        s.to_string()
+    };
+    let mut lines: Vec<String> = d
+        .kernels
+        .iter()
+        .map(|k| format!("- [`{0}`]({module}::{0}): {1}", k.name, first(&k.summary)))
+        .collect();
+    let frame = |f: &model_dsl::FrameId| model_dsl::names::frame_ident(&model.frames[f.0].name);
+    for f in &model.outputs.ik_closed_form {
+        let f = frame(f);
+        lines.push(format!(
+            "- [`ik_{f}`]({module}::ik_{f}): closed-form inverse kinematics of frame `{f}`'s position."
+        ));
+    }
+    for f in &model.outputs.ik_numeric {
+        let f = frame(f);
+        lines.push(format!(
+            "- [`ik_{f}`]({module}::ik_{f}): numeric inverse kinematics of frame `{f}`'s pose."
+        ));
+    }
+    lines.join("\n")
 }
