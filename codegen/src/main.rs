@@ -226,7 +226,6 @@ fn models_of(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, ExitCode> {
     }
 }
 
-/// `modelc generate`: see the command's help for what it guarantees.
 /// The command that regenerates an output, for its headers: the inputs as
 /// given (a folder with a trailing `/`, `./` dropped; `models/` when none),
 /// shell-quoted where a path holds other characters than letters, digits
@@ -243,6 +242,10 @@ fn regenerate_command(inputs: &[PathBuf]) -> String {
             .join("/");
         if p.is_absolute() && !s.starts_with('/') {
             s.insert(0, '/');
+        }
+        if s.is_empty() {
+            // `.` or `./`: the current folder
+            s.push('.');
         }
         if folder && !s.ends_with('/') {
             s.push('/');
@@ -264,6 +267,7 @@ fn regenerate_command(inputs: &[PathBuf]) -> String {
     cmd
 }
 
+/// `modelc generate`: see the command's help for what it guarantees.
 fn generate_cmd(
     inputs: Vec<PathBuf>,
     out: &Path,
@@ -681,6 +685,8 @@ mod tests {
         for spelled in [&[][..], &["models/"], &["models"], &["./models"]] {
             assert_eq!(cmd(spelled), format!("{base} models/"), "{spelled:?}");
         }
+        assert_eq!(cmd(&["."]), format!("{base} ./"));
+        assert_eq!(cmd(&["./"]), format!("{base} ./"));
         assert_eq!(
             cmd(&["models/pendulum.toml", "/abs/x.toml"]),
             format!("{base} models/pendulum.toml /abs/x.toml")

@@ -157,8 +157,8 @@ fn a_long_chain_stops_at_its_time_limit() {
         let e = match generate_loaded(&m, Path::new("chain.toml"), "", &with(limits)) {
             Err(e @ GenError::Derive { .. }) => e.to_string(),
             Err(e) => panic!("expected a derive error, got {e}"),
-            // a fast machine may finish within the second: then nothing to test
-            Ok(_) => continue,
+            // (a 60-DoF Jacobian takes seconds even in a release build)
+            Ok(_) => panic!("{outputs}: finished within the 1 s limit"),
         };
         assert!(e.contains("the time limit of 1s"), "{e}");
         assert!(

@@ -15,7 +15,7 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `s_arc`: the entry of `arc`.
 /// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.

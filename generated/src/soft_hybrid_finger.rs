@@ -27,7 +27,7 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `s_arc`: the entry of `arc`.

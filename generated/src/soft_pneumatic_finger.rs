@@ -27,7 +27,7 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `s_arc`: the entry of `arc`.
 /// - `p_sec1_1`: the entry of `pressure`.

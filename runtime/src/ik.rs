@@ -45,7 +45,9 @@
 //! a finger with fewer than six joints, cannot reach every orientation:
 //! `w_o = 0` solves the position alone and still reports the orientation
 //! residual). The iteration stops when every weighted part is within its
-//! tolerance or after `max_iterations` steps.
+//! tolerance or after `max_iterations` steps; an attempt that stalls
+//! against the joint limits is restarted elsewhere in them, up to
+//! `restarts` times (see [`solve_pose`]).
 //!
 //! The solvers are generic: the model enters only through the two kernels
 //! they are given (`fk_<frame>` and `jacobian_<frame>` of the generated
@@ -245,9 +247,9 @@ pub struct PoseResult<T, const N: usize> {
 ///
 /// **Restarts.** A start near a branch of the solution that the joint
 /// limits cut off runs into a limit and stalls there. An attempt ends when
-/// it converges, after `max_iterations` steps, or when it stalls: its
-/// weighted squared error has not halved over the last [`STALL_STEPS`]
-/// steps. Then, up to `restarts` times, the iteration starts again from a
+/// it converges, after `max_iterations` steps, or, when another attempt
+/// follows, when it stalls: its weighted squared error has not halved over
+/// the last [`STALL_STEPS`] steps. Then, up to `restarts` times, the iteration starts again from a
 /// point spread over the limits (a fixed low-discrepancy sequence, so the
 /// result is deterministic; an unlimited coordinate within pi of `q0`).
 /// The result is the first converged attempt, else the attempt with the
@@ -262,7 +264,7 @@ pub fn solve_pose<T: Real, const N: usize>(
     let first = start(q0, &opts.lower, &opts.upper);
     let (wp, wo) = (opts.position_weight, opts.orientation_weight);
     let valid = opts.damping.is_positive() && wp >= T::ZERO && wo >= T::ZERO && (wp.is_positive() || wo.is_positive());
-    let mut best = attempt(&fk, &jacobian, target, first, opts, valid);
+    let mut best = attempt(&fk, &jacobian, target, first, opts, valid, opts.restarts > 0);
     let mut iterations = best.0.iterations;
     if !valid {
         return best.0;
@@ -272,11 +274,13 @@ pub fn solve_pose<T: Real, const N: usize>(
             break;
         }
         let q = spread(k, &first, &opts.lower, &opts.upper);
-        let (mut r, e2) = attempt(&fk, &jacobian, target, q, opts, valid);
-        iterations += r.iterations;
+        let (mut r, e2) = attempt(&fk, &jacobian, target, q, opts, valid, k < opts.restarts);
+        iterations = iterations.saturating_add(r.iterations);
         r.attempt = k;
-        // NaN never wins: `e2 < best` is false for it
-        if r.converged || e2 < best.1 {
+        // a NaN error never wins, and is replaced by any other
+        #[allow(clippy::eq_op)]
+        let best_nan = best.1 != best.1;
+        if r.converged || e2 < best.1 || best_nan {
             best = (r, e2);
         }
     }
@@ -289,7 +293,8 @@ pub fn solve_pose<T: Real, const N: usize>(
 pub const STALL_STEPS: u32 = 20;
 
 /// One damped-least-squares run from `q` (within the limits): its result
-/// and its final weighted squared error.
+/// and its final weighted squared error. It ends at a stall only when
+/// `may_stall` (another attempt follows); else it runs to the cap.
 fn attempt<T: Real, const N: usize>(
     fk: &impl Fn(&[T; N]) -> [[T; 4]; 4],
     jacobian: &impl Fn(&[T; N]) -> [[T; N]; 6],
@@ -297,6 +302,7 @@ fn attempt<T: Real, const N: usize>(
     mut q: [T; N],
     opts: &PoseOptions<T, N>,
     valid: bool,
+    may_stall: bool,
 ) -> (PoseResult<T, N>, T) {
     let (wp, wo) = (opts.position_weight, opts.orientation_weight);
     let lam2 = opts.damping * opts.damping;
@@ -312,7 +318,8 @@ fn attempt<T: Real, const N: usize>(
         let [e0, e1, e2] = ep.map(|x| x * wp);
         let [e3, e4, e5] = eo.map(|x| x * wo);
         let err2 = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5;
-        let stalled = iterations > 0
+        let stalled = may_stall
+            && iterations > 0
             && iterations % STALL_STEPS == 0
             && matches!(checkpoint, Some(c) if err2 > c * T::from_f32(0.5));
         if iterations % STALL_STEPS == 0 {
@@ -383,7 +390,7 @@ fn spread<T: Real, const N: usize>(k: u32, q0: &[T; N], lower: &[T; N], upper: &
     let mut q = *q0;
     for (i, v) in q.iter_mut().enumerate() {
         let base = STEPS.get(i % STEPS.len()).copied().unwrap_or(0x9e37_79b9);
-        let step = base.wrapping_add((i / STEPS.len()) as u32 * 0x9e37_79b9);
+        let step = base.wrapping_add(((i / STEPS.len()) as u32).wrapping_mul(0x9e37_79b9));
         let frac = k.wrapping_mul(step);
         // 24 bits: exact in f32
         let u = T::from_f32((frac >> 8) as f32 / 16_777_216.0);
@@ -455,4 +462,62 @@ fn cholesky_solve<T: Real, const M: usize>(a: &[[T; M]; M], b: &[T; M]) -> [T; M
         }
     }
     y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{solve_pose, spread, PoseOptions};
+
+    /// Restart starts lie within the limits for any number of coordinates
+    /// (the steps beyond eight wrap, never overflow), and unlimited sides
+    /// stay within pi of the start.
+    #[test]
+    fn restart_starts_are_within_the_limits() {
+        let lower = [-1.0f64; 40];
+        let mut upper = [2.0f64; 40];
+        upper[39] = f64::INFINITY;
+        let q0 = [0.5f64; 40];
+        for k in 1..50 {
+            let q = spread(k, &q0, &lower, &upper);
+            for (i, v) in q.iter().enumerate() {
+                assert!(*v >= lower[i] && *v <= upper[i], "restart {k}, coordinate {i}: {v}");
+            }
+            assert!(q[39] <= 0.5 + core::f64::consts::PI);
+        }
+        // distinct starts for distinct restarts
+        assert_ne!(spread(1, &q0, &lower, &upper), spread(2, &q0, &lower, &upper));
+    }
+
+    /// A frame nothing moves (constant FK, zero Jacobian) with 20
+    /// coordinates: every restart runs, the result stays finite.
+    #[test]
+    fn restarts_of_a_long_chain_stay_finite() {
+        let fk = |_: &[f64; 20]| {
+            [
+                [1.0, 0.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0, 0.0],
+                [0.0, 0.0, 1.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0],
+            ]
+        };
+        let jacobian = |_: &[f64; 20]| [[0.0; 20]; 6];
+        let mut target = fk(&[0.0; 20]);
+        target[0][3] = 1.0;
+        let opts = PoseOptions {
+            tolerance: 1e-9,
+            angle_tolerance: 1e-9,
+            position_weight: 1.0,
+            orientation_weight: 0.1,
+            damping: 1e-4,
+            max_iterations: 50,
+            restarts: 3,
+            lower: [-1.0; 20],
+            upper: [1.0; 20],
+        };
+        let r = solve_pose(fk, jacobian, &target, &[0.0; 20], &opts);
+        assert!(
+            !r.converged && r.iterations >= 50 + 3 * 20 && r.q.iter().all(|v| v.is_finite()),
+            "{r:?}"
+        );
+    }
 }

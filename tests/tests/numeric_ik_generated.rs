@@ -149,10 +149,11 @@ fn unreachable_target() {
     target[0][3] = 5.0;
     let opts = k::IK_LINK6_OPTIONS;
     let r = k::ik_link6(&target, &[0.0; 6], &opts);
-    assert!(
-        !r.converged && r.iterations <= (opts.restarts + 1) * opts.max_iterations,
-        "{r:?}"
-    );
+    // every restart ran: the first ones stalled, the last ran to the cap
+    let cap = opts.max_iterations;
+    assert!(opts.restarts > 0, "{opts:?}");
+    assert!(!r.converged && r.iterations >= cap + opts.restarts * 20, "{r:?}");
+    assert!(r.iterations <= (opts.restarts + 1) * cap, "{r:?}");
     assert!(r.q.iter().all(|v| v.is_finite()) && r.position_residual.is_finite() && r.orientation_residual.is_finite());
     assert!(r.position_residual > 4.0, "{r:?}");
 }

@@ -94,9 +94,10 @@ fn unreachable_pose_is_finite() {
         upper: PUMA_HI,
     };
     let r = solve_pose(k::fk_link6, k::jacobian_link6, &target, &[0.0; 6], &opts);
-    // it stalls (the error does not halve in 20 steps) before the cap
-    assert!(!r.converged && r.iterations < 100 && r.attempt == 0, "{r:?}");
-    // with restarts: each attempt stalls, the best is returned
+    // without restarts it runs to the cap
+    assert!(!r.converged && r.iterations == 100 && r.attempt == 0, "{r:?}");
+    // with restarts: the attempts before the last end where they stall
+    // (the error not halving in 20 steps), the last runs to the cap
     let r = solve_pose(
         k::fk_link6,
         k::jacobian_link6,
@@ -104,7 +105,10 @@ fn unreachable_pose_is_finite() {
         &[0.0; 6],
         &PoseOptions { restarts: 4, ..opts },
     );
-    assert!(!r.converged && r.iterations < 5 * 100, "{r:?}");
+    assert!(
+        !r.converged && r.iterations >= 100 + 4 * 20 && r.iterations < 5 * 100,
+        "{r:?}"
+    );
     assert!(r.q.iter().all(|v| v.is_finite()) && r.position_residual.is_finite());
     assert!(r.position_residual > 9.0);
     // refused settings: q0 back, unconverged, no step

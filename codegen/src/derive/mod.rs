@@ -124,11 +124,16 @@ pub(crate) fn inverting_kernel(o: &model_dsl::Outputs) -> Option<&'static str> {
 
 /// The coordinate at which `d` (the mass matrix, row-major `n x n`) is
 /// singular at three generic states of the coordinates (parameters at
-/// their values), if it is singular at all three
+/// their values; runtime parameters also at their values plus one), if it
+/// is singular at all of them
 /// ([`crate::mechanics::ldlt::vanishing_pivot`]).
 pub(crate) fn singular_coordinate(cx: &Ctx, low: &Lowering, d: &Staged) -> Option<usize> {
     let mut first: Option<usize> = None;
-    for sample in 0..3 {
+    // runtime parameters (a payload mass whose default is 0) also at
+    // their values plus one: singular only if singular at both
+    let runtime = low.param_syms.iter().any(Option::is_some);
+    for sample in 0..if runtime { 6 } else { 3 } {
+        let shift = if sample >= 3 { 1.0 } else { 0.0 };
         let env = |s: SymId| {
             if let Some(k) = low.q.iter().position(|&q| q == s) {
                 // distinct, irrational-looking values in (-1.2, 1.2)
@@ -136,7 +141,7 @@ pub(crate) fn singular_coordinate(cx: &Ctx, low: &Lowering, d: &Staged) -> Optio
                 return (x.fract() - 0.5) * 2.4;
             }
             match low.param_syms.iter().position(|p| *p == Some(s)) {
-                Some(p) => low.model.params[p].value,
+                Some(p) => low.model.params[p].value + shift,
                 None => 0.0,
             }
         };

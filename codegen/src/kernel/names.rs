@@ -6,9 +6,10 @@ use super::ir::{Arg, Kernel};
 use crate::sym::{Ctx, SymId};
 use std::collections::{HashMap, HashSet};
 
-/// Prefix of the temporaries of stage `si` of `n_stages` (the outputs are
-/// stage `n_stages`): `<base>` without stages, `s<k>_<base>` with them
-/// (`base` from [`temp_base`], normally `t`).
+/// Prefix of the temporaries numbered `si` among a kernel's `n_stages`
+/// stages (the emitter numbers only the stages, outputs included, that
+/// have numbered temporaries): `<base>` without stages, `s<si>_<base>`
+/// with them (`base` from [`temp_base`], normally `t`).
 pub(crate) fn stage_prefix(base: &str, si: usize, n_stages: usize) -> String {
     if n_stages == 0 {
         base.into()

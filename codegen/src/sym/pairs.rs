@@ -381,7 +381,10 @@ impl Ctx {
             return done.clone();
         }
         let out = self.share_pairs_uncached(groups);
-        self.share_memo.insert(groups.to_vec(), out.clone());
+        // a result cut short at the stop is not the answer: not kept
+        if !self.past_stop() {
+            self.share_memo.insert(groups.to_vec(), out.clone());
+        }
         out
     }
 

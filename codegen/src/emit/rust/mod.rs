@@ -37,7 +37,7 @@
 //! - `sin`/`cos` of a coordinate `q1` are named `s_q1`/`c_q1` (of a sum of
 //!   coordinates `q2 + q3`: `s_q2_q3`) when that name is unambiguous and
 //!   no symbol of the kernel has it (`temp_names`); other temporaries are
-//!   `t<k>` (`s<k>_t<j>` in stage `k`).
+//!   `t<k>` (`s<k>_t<j>` in the `k`-th stage that has such temporaries).
 //! - Bodies longer than [`SECTION_MIN_STATEMENTS`] statements get section
 //!   comments (`// inputs`, one per group of stages, `// outputs`):
 //!   `prettyplease` drops comments, so they are emitted as marker

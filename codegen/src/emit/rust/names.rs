@@ -2,7 +2,7 @@
 //! the equation listing: `sin`/`cos` of a coordinate `q1` are `s_q1`/`c_q1`
 //! (of a sum of coordinates `q2 + q3`: `s_q2_q3`) when that name is
 //! unambiguous and no symbol of the kernel has it; other temporaries are
-//! `t<k>` (`s<k>_t<j>` in stage `k`).
+//! `t<k>` (`s<k>_t<j>` in the `k`-th stage that has such temporaries).
 
 use crate::kernel::names::{stage_prefix, symbol_names, temp_base};
 use crate::kernel::{Arg, Kernel, Lowered};

@@ -10,8 +10,10 @@ use crate::sym::Ctx;
 
 /// Entries of the names table ([`names_doc`]), one per kind of name.
 const DOC_TEMP: &str = "common subexpressions (CSE temporaries), in evaluation order";
-const DOC_STAGE_TEMP: &str = "common subexpressions of stage `k` of a staged kernel: it computes its named \
-     intermediates stage by stage, each from the inputs and earlier stages, and the outputs last";
+const DOC_STAGE_TEMP: &str =
+    "common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, \
+     counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, \
+     and the outputs last";
 const DOC_TRIG: &str = "`sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of \
      symbols (`c_q2_q3 = cos(q2 + q3)`)";
 const DOC_NE: &str = "Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` \
