@@ -173,17 +173,30 @@ impl Formula {
         }
     }
 
+    /// Its direct parts (operands, arguments), in order.
+    pub fn children(&self) -> Vec<&Formula> {
+        match &self.node {
+            FormulaNode::Num(_)
+            | FormulaNode::Pi
+            | FormulaNode::Param(_)
+            | FormulaNode::Coord(_)
+            | FormulaNode::Rate(_) => Vec::new(),
+            FormulaNode::Neg(a) | FormulaNode::Pow(a, _) => vec![a],
+            FormulaNode::Add(a, b) | FormulaNode::Sub(a, b) | FormulaNode::Mul(a, b) | FormulaNode::Div(a, b) => {
+                vec![a, b]
+            }
+            FormulaNode::Call(_, args) => args.iter().collect(),
+        }
+    }
+
+    /// Whether `hit` holds for its node or the node of one of its parts.
+    pub fn any(&self, hit: &dyn Fn(&FormulaNode) -> bool) -> bool {
+        hit(&self.node) || self.children().into_iter().any(|c| c.any(hit))
+    }
+
     /// Whether a velocity occurs in it.
     pub fn mentions_rate(&self) -> bool {
-        match &self.node {
-            FormulaNode::Rate(_) => true,
-            FormulaNode::Num(_) | FormulaNode::Pi | FormulaNode::Param(_) | FormulaNode::Coord(_) => false,
-            FormulaNode::Neg(a) | FormulaNode::Pow(a, _) => a.mentions_rate(),
-            FormulaNode::Add(a, b) | FormulaNode::Sub(a, b) | FormulaNode::Mul(a, b) | FormulaNode::Div(a, b) => {
-                a.mentions_rate() || b.mentions_rate()
-            }
-            FormulaNode::Call(_, args) => args.iter().any(Formula::mentions_rate),
-        }
+        self.any(&|n| matches!(n, FormulaNode::Rate(_)))
     }
 }
 

@@ -342,8 +342,10 @@ pub(crate) fn describe_char(c: char) -> String {
     format!("U+{:04X}{what}", c as u32)
 }
 
-/// `s` made fit for a one-line message: control characters escaped
-/// (`\n`, `\u{1b}`) and, past `max` characters, cut with `...`.
+/// `s` made fit for a one-line message: control, line-breaking and
+/// bidirectional-text characters ([`is_control_char`]) and a byte-order
+/// mark escaped (`\n`, `\u{1b}`, `\u{2028}`) and, past `max` characters,
+/// cut with `...`.
 pub fn shown(s: &str, max: usize) -> String {
     let mut out = String::new();
     for (n, c) in s.chars().enumerate() {
@@ -356,7 +358,7 @@ pub fn shown(s: &str, max: usize) -> String {
             '\r' => out.push_str("\\r"),
             '\t' => out.push_str("\\t"),
             '\0' => out.push_str("\\0"),
-            c if is_control_char(c) => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c if is_control_char(c) || c == '\u{feff}' => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
             c => out.push(c),
         }
     }

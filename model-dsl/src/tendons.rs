@@ -274,14 +274,7 @@ fn range(joints: &[Joint], j: JointId) -> (f64, f64) {
 
 /// Whether a coordinate occurs in `f`.
 fn mentions_coord(f: &crate::formula::Formula) -> bool {
-    use crate::formula::FormulaNode as N;
-    match &f.node {
-        N::Coord(_) => true,
-        N::Num(_) | N::Pi | N::Param(_) | N::Rate(_) => false,
-        N::Neg(a) | N::Pow(a, _) => mentions_coord(a),
-        N::Add(a, b) | N::Sub(a, b) | N::Mul(a, b) | N::Div(a, b) => mentions_coord(a) || mentions_coord(b),
-        N::Call(_, args) => args.iter().any(mentions_coord),
-    }
+    f.any(&|n| matches!(n, crate::formula::FormulaNode::Coord(_)))
 }
 
 /// `{ length = "..." }`: a routing element given by its length `l(q)`.

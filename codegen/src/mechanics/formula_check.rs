@@ -18,7 +18,7 @@
 use super::energies::formula;
 use super::lower::Lowering;
 use crate::sym::{Ctx, Id};
-use model_dsl::{Formula, FormulaNode, Model};
+use model_dsl::{Formula, Model};
 use std::ops::Range;
 
 /// A part of a formula that folds to a non-finite constant.
@@ -77,19 +77,8 @@ pub(crate) fn non_finite(model: &Model) -> Vec<NonFinite> {
 /// Check `f`'s parts bottom-up; whether one of them (or `f`) is reported.
 fn innermost(cx: &mut Ctx, low: &Lowering, f: &Formula, place: &str, out: &mut Vec<NonFinite>) -> bool {
     let mut inner = false;
-    let mut visit = |g: &Formula| inner |= innermost(cx, low, g, place, out);
-    match &f.node {
-        FormulaNode::Num(_)
-        | FormulaNode::Pi
-        | FormulaNode::Param(_)
-        | FormulaNode::Coord(_)
-        | FormulaNode::Rate(_) => {}
-        FormulaNode::Neg(a) | FormulaNode::Pow(a, _) => visit(a),
-        FormulaNode::Add(a, b) | FormulaNode::Sub(a, b) | FormulaNode::Mul(a, b) | FormulaNode::Div(a, b) => {
-            visit(a);
-            visit(b);
-        }
-        FormulaNode::Call(_, args) => args.iter().for_each(visit),
+    for g in f.children() {
+        inner |= innermost(cx, low, g, place, out);
     }
     if inner {
         return true;

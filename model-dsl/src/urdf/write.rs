@@ -84,20 +84,8 @@ impl Write for Out {
 /// and backslashes written as escapes (`\n`, `\u{2028}`, `\\`), so the
 /// comment stays one line that shows what the URDF holds.
 pub(crate) fn shown(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\r' => out.push_str("\\r"),
-            '\t' => out.push_str("\\t"),
-            c if is_control_char(c) || c == '\u{feff}' => {
-                let _ = write!(out, "\\u{{{:04x}}}", c as u32);
-            }
-            c => out.push(c),
-        }
-    }
-    out
+    // backslashes first, so that an escape in the comment is always one
+    crate::names::shown(&s.replace('\\', "\\\\"), usize::MAX)
 }
 
 /// A number as the shortest text that reads back as the same `f64`.
