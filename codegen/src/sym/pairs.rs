@@ -48,7 +48,11 @@ impl std::hash::Hasher for IntHasher {
         self.write_u64(x as u64);
     }
     fn finish(&self) -> u64 {
-        self.0
+        // the product's low bits depend only on the inputs' low bits, and
+        // the table indexes by low bits: keys differing in their high bits
+        // (floats) would share buckets and make lookups linear; rotating
+        // brings the well-mixed high bits down (as rustc-hash does)
+        self.0.rotate_left(26)
     }
 }
 
