@@ -122,7 +122,9 @@ mod tests {
             let src = super::random_chain(n, 1, super::DYNAMICS);
             let m = model_dsl::load_str("random.toml", &src).unwrap_or_else(|d| panic!("{d}\n{src}"));
             assert_eq!(m.independent_joints().len(), n);
-            assert!(m.outputs.mass_matrix && m.outputs.forward_dynamics);
+            assert!(
+                m.outputs.asks(model_dsl::Dynamics::MassMatrix) && m.outputs.asks(model_dsl::Dynamics::ForwardDynamics)
+            );
         }
         for n in [1, 3] {
             let src = super::soft_arm(n, r#"["mass_matrix", "gravity"]"#);

@@ -38,6 +38,6 @@ mod kernel;
 mod mechanics;
 pub mod sym;
 
-pub use build_api::{compile_models, Config, Dynamics, Error, OutputSet, Problem, ProblemKind};
+pub use build_api::{compile_models, Config, Dynamics, Error, FrameOutput, OutputSet, Problem, ProblemKind};
 pub use derive::Limits;
 pub use model_dsl::{Precision, Trig};

@@ -124,6 +124,10 @@ enum Cmd {
     Import { urdf: PathBuf },
     /// Print the equation listing of a model.
     Equations { model: PathBuf },
+    /// List every output a model file can ask for in `[outputs]`: the key
+    /// (with frames) or the `dynamics` name, the functions it generates,
+    /// what they compute and what it needs of the model.
+    Outputs,
     /// Print operation counts (before and after CSE) and generation time per output.
     Stats { model: PathBuf },
     /// Evaluate one output numerically at a configuration.
@@ -476,6 +480,58 @@ fn eval_args(
     Ok(given)
 }
 
+/// The catalogue of outputs as text, for `modelc outputs`.
+fn outputs_table() -> String {
+    use model_dsl::catalogue::{Dynamics, FrameOutput, Need, Row};
+    let needs = |r: &Row| {
+        let v: Vec<&str> = r
+            .needs
+            .iter()
+            .map(|n| match n {
+                Need::Coordinate => "a coordinate",
+                Need::Inertia => "inertial data",
+                Need::InertiaOrElastic => "inertial data or elastic energy",
+                Need::RigidOnly => "rigid bodies only",
+                Need::Tendons => "tendons",
+                Need::ClosedForm => "a recognised closed form",
+                Need::MovedFrame => "a moving frame",
+                Need::InvertibleMass => "a non-singular mass matrix",
+            })
+            .collect();
+        if v.is_empty() {
+            "-".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let mut out = String::from("Per frame: `key = [\"frame\", ...]` in [outputs]\n");
+    for k in FrameOutput::EVERY {
+        let r = k.row();
+        out.push_str(&format!(
+            "  {:<30} {}\n  {:<30} {}; needs: {}\n",
+            r.name,
+            r.kernels,
+            "",
+            r.what,
+            needs(r)
+        ));
+    }
+    out.push_str("\nWhole model: `dynamics = [\"name\", ...]` in [outputs] (* = part of \"all\")\n");
+    for d in Dynamics::EVERY {
+        let r = d.row();
+        let name = format!("{}{}", r.name, if r.in_all { " *" } else { "" });
+        out.push_str(&format!("  {:<30} {}\n", name, r.kernels));
+        if !r.with_energies.is_empty() {
+            out.push_str(&format!(
+                "  {:<30} and for [lagrangian] models: {}\n",
+                "", r.with_energies
+            ));
+        }
+        out.push_str(&format!("  {:<30} {}; needs: {}\n", "", r.what, needs(r)));
+    }
+    out
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
@@ -538,6 +594,10 @@ fn main() -> ExitCode {
             ))]),
             Ok(_) => import(&urdf),
         },
+        Cmd::Outputs => {
+            print!("{}", outputs_table());
+            ExitCode::SUCCESS
+        }
         Cmd::Equations { model } => match generate::load(&model) {
             Ok((m, src)) => match generate::generate_loaded(&m, &model, &src, &opts) {
                 Ok(o) => {

@@ -319,3 +319,43 @@ fn import_of_hostile_names_prints_text_that_check_accepts() {
         "{err}"
     );
 }
+
+/// `modelc outputs` lists every `[outputs]` key and `dynamics` name, and
+/// every name it lists is one a model file accepts.
+#[test]
+fn outputs_lists_the_catalogue_a_model_file_accepts() {
+    let out = modelc().arg("outputs").output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let listed: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("  "))
+        .filter(|l| !l.starts_with(' '))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    let src = std::fs::read_to_string(root().join("models/planar_2link.toml")).unwrap();
+    let base = &src[..src.find("[outputs]").unwrap()];
+    let (mut keys, mut dynamics) = (0, 0);
+    for name in &listed {
+        let frame_key = ["fk", "jacobian", "static_force", "jacobian_derivative"].contains(name);
+        let table = if frame_key {
+            keys += 1;
+            format!("[outputs]\n{name} = [\"link2\"]\n")
+        } else if text.contains(&format!("  {name} ")) && !name.starts_with("ik_") && *name != "tensions" {
+            dynamics += 1;
+            format!("[outputs]\ndynamics = [\"{name}\"]\n")
+        } else {
+            continue;
+        };
+        let m = model_dsl::load_str("planar_2link.toml", &format!("{base}{table}"));
+        assert!(
+            m.is_ok(),
+            "`{name}`, listed by `modelc outputs`, is refused:\n{}",
+            m.unwrap_err().rendered
+        );
+    }
+    assert_eq!((keys, dynamics), (4, 16), "{text}");
+    for key in ["ik_closed_form", "ik_numeric", "tensions"] {
+        assert!(listed.contains(&key), "{text}");
+    }
+}

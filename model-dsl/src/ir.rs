@@ -14,6 +14,8 @@
 //! degrees or `pi/2` written in the file) and joint coordinates survive
 //! into the symbolic engine without rounding.
 
+pub use crate::catalogue::{Dynamics, DynamicsSet, FrameOutput};
+
 /// Index of a parameter in [`Model::params`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ParamId(pub usize);
@@ -546,80 +548,44 @@ pub struct Outputs {
     pub ik_numeric: Vec<FrameId>,
     /// Tendon tensions that balance a force at each listed frame.
     pub tensions: Vec<FrameId>,
-    /// `mass_matrix(q)`.
-    pub mass_matrix: bool,
-    /// `coriolis_vector(q, qd)` and `coriolis_matrix(q, qd)`.
-    pub coriolis: bool,
-    /// `christoffel(q)`.
-    pub christoffel: bool,
-    /// `gravity(q)`.
-    pub gravity: bool,
-    /// `inverse_dynamics(q, qd, qdd)`.
-    pub inverse_dynamics: bool,
-    /// `forward_dynamics(q, qd, tau)`.
-    pub forward_dynamics: bool,
-    /// `kinetic_energy(q, qd)` and `potential_energy(q)`.
-    pub energy: bool,
-    /// `inverse_dynamics_dq(q, qd, qdd)` and `inverse_dynamics_dqd(q, qd)`:
-    /// `d tau / dq` and `d tau / dqd` (`d tau / dqdd` is `mass_matrix`).
-    pub inverse_dynamics_derivatives: bool,
-    /// `forward_dynamics_dq(q, qd, tau)` and `forward_dynamics_dqd(q, qd, tau)`:
-    /// `d qdd / dq` and `d qdd / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-    pub forward_dynamics_derivatives: bool,
-    /// `mass_matrix_inverse(q)`: `D^-1`.
-    pub mass_matrix_inverse: bool,
-    /// `mass_matrix_dot(q, qd)`: the time derivative of `D` along `qd`.
-    pub mass_matrix_derivative: bool,
-    /// `regressor(q, qd, qdd)` (`tau = Y pi`), `standard_parameters()`,
-    /// `base_regressor(q, qd, qdd)`, `base_parameters(pi)`,
-    /// `energy_regressor(q, qd)` and `energy_base_regressor(q, qd)`.
-    pub regressor: bool,
-    /// `mass_coriolis_gravity(q, qd)`: `(D, C qd, G)` from one body that
-    /// shares their trigonometry, link poses and passes.
-    pub mass_coriolis_gravity: bool,
-    /// `mass_coriolis_matrix_gravity(q, qd)`: `(D, C, G)`, with the full
-    /// Coriolis matrix, from one body that shares their trigonometry, link
-    /// poses and passes.
-    pub mass_coriolis_matrix_gravity: bool,
-    /// `inverse_dynamics_dq_dqd(q, qd, qdd)`: `(d tau / dq, d tau / dqd)`
-    /// from one body that computes what the two share once.
-    pub inverse_dynamics_dq_dqd: bool,
-    /// `forward_dynamics_dq_dqd(q, qd, tau)`: `(d qdd / dq, d qdd / dqd)`
-    /// from one body that computes what the two share once (the forward
-    /// dynamics and the factorisation of `D` among them).
-    pub forward_dynamics_dq_dqd: bool,
+    /// The dynamics outputs asked for (see [`Dynamics`] for what each
+    /// generates).
+    pub dynamics: DynamicsSet,
 }
 
 impl Outputs {
     /// Whether any dynamics output is asked for.
     pub fn any_dynamics(&self) -> bool {
-        self.mass_matrix
-            || self.coriolis
-            || self.christoffel
-            || self.gravity
-            || self.inverse_dynamics
-            || self.forward_dynamics
-            || self.energy
-            || self.inverse_dynamics_derivatives
-            || self.forward_dynamics_derivatives
-            || self.mass_matrix_inverse
-            || self.mass_matrix_derivative
-            || self.regressor
-            || self.mass_coriolis_gravity
-            || self.mass_coriolis_matrix_gravity
-            || self.inverse_dynamics_dq_dqd
-            || self.forward_dynamics_dq_dqd
+        !self.dynamics.is_empty()
+    }
+
+    /// Whether the dynamics output `d` is asked for.
+    pub fn asks(&self, d: Dynamics) -> bool {
+        self.dynamics.contains(d)
+    }
+
+    /// The frames listed for a per-frame output.
+    pub fn frames(&self, kind: FrameOutput) -> &[FrameId] {
+        match kind {
+            FrameOutput::Fk => &self.fk,
+            FrameOutput::Jacobian => &self.jacobian,
+            FrameOutput::StaticForce => &self.static_force,
+            FrameOutput::JacobianDerivative => &self.jacobian_derivative,
+            FrameOutput::IkClosedForm => &self.ik_closed_form,
+            FrameOutput::IkNumeric => &self.ik_numeric,
+            FrameOutput::Tensions => &self.tensions,
+        }
     }
 
     /// Whether `d tau / dq` and `d tau / dqd` are derived: for their own
     /// kernels or for `inverse_dynamics_dq_dqd`.
     pub fn inverse_dynamics_partials(&self) -> bool {
-        self.inverse_dynamics_derivatives || self.inverse_dynamics_dq_dqd
+        self.asks(Dynamics::InverseDynamicsDerivatives) || self.asks(Dynamics::InverseDynamicsDqDqd)
     }
 
     /// Whether `d qdd / dq` and `d qdd / dqd` are derived: for their own
     /// kernels or for `forward_dynamics_dq_dqd`.
     pub fn forward_dynamics_partials(&self) -> bool {
-        self.forward_dynamics_derivatives || self.forward_dynamics_dq_dqd
+        self.asks(Dynamics::ForwardDynamicsDerivatives) || self.asks(Dynamics::ForwardDynamicsDqDqd)
     }
 }

@@ -3,6 +3,8 @@
 //! # Crate layout
 //!
 //! - [`ir`]: the validated model IR the rest of the compiler consumes.
+//! - [`catalogue`]: every output a model can ask for, in one table (name,
+//!   kind, needs, kernels, doc), read by `outputs`, the IR and the compiler.
 //! - [`names`]: the naming policy (which names a file may use, how they
 //!   become Rust identifiers), shared with the code generator.
 //! - [`finger_ik`]: recognising a finger-like chain (spread joint, two
@@ -28,6 +30,7 @@
 //! May depend on: serde, toml, thiserror, codespan-reporting, roxmltree. Must not
 //! depend on `codegen` (data flows one way: model-dsl -> sym -> mechanics -> emit).
 
+pub mod catalogue;
 pub mod finger_ik;
 pub mod formula;
 pub mod ir;

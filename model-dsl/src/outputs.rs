@@ -1,5 +1,6 @@
 //! `[outputs]`: which functions to generate.
 
+use crate::catalogue::{Dynamics, FrameOutput, Need};
 use crate::ctx::Ctx;
 use crate::diag::Diag;
 use crate::ir::{FrameId, Outputs};
@@ -7,42 +8,27 @@ use crate::names::did_you_mean;
 use crate::raw::{AllOrList, Name, RawOutputs};
 use std::collections::HashMap;
 
-pub(crate) const DYNAMICS: &[&str] = &[
-    "mass_matrix",
-    "coriolis",
-    "christoffel",
-    "gravity",
-    "inverse_dynamics",
-    "forward_dynamics",
-    "energy",
-];
+/// The names of the basic dynamics outputs (what `"all"` means).
+fn basic_names() -> Vec<&'static str> {
+    Dynamics::all().map(Dynamics::name).collect()
+}
 
-/// Outputs asked for by name in `dynamics`, not part of `"all"`: the
-/// derivatives (each about `n` times the size of the kernel it
-/// differentiates) and the kernels returning both partials at once, the
-/// identification regressor, and the combined `M`, `C qd`, `G` kernel
-/// (which repeats three kernels of `"all"`).
-pub(crate) const DERIVATIVES: &[&str] = &[
-    "inverse_dynamics_derivatives",
-    "forward_dynamics_derivatives",
-    "mass_matrix_inverse",
-    "mass_matrix_derivative",
-    "regressor",
-    "mass_coriolis_gravity",
-    "mass_coriolis_matrix_gravity",
-    "inverse_dynamics_dq_dqd",
-    "forward_dynamics_dq_dqd",
-];
-
-fn known(name: &str) -> bool {
-    DYNAMICS.contains(&name) || DERIVATIVES.contains(&name)
+/// The names of the outputs asked for by name only.
+fn by_name_only() -> Vec<&'static str> {
+    Dynamics::EVERY
+        .iter()
+        .filter(|d| !d.in_all())
+        .map(|d| d.name())
+        .collect()
 }
 
 fn all_names() -> impl Iterator<Item = &'static str> {
-    DYNAMICS.iter().chain(DERIVATIVES).copied()
+    Dynamics::EVERY.iter().map(|d| d.name())
 }
 
-fn frames(cx: &mut Ctx, key: &str, list: &Option<Vec<Name>>, ids: &HashMap<String, Option<FrameId>>) -> Vec<FrameId> {
+fn frames(cx: &mut Ctx, kind: FrameOutput, r: &RawOutputs, ids: &HashMap<String, Option<FrameId>>) -> Vec<FrameId> {
+    let key = kind.name();
+    let list = r.frame_list(kind);
     let mut out = Vec::new();
     let mut seen: HashMap<&str, std::ops::Range<usize>> = HashMap::new();
     for n in list.iter().flatten() {
@@ -93,10 +79,10 @@ pub(crate) fn lower(
 ) -> Outputs {
     let mut o = Outputs::default();
     let Some(r) = raw else { return o };
-    o.fk = frames(cx, "fk", &r.fk, ids);
-    o.jacobian = frames(cx, "jacobian", &r.jacobian, ids);
-    o.static_force = frames(cx, "static_force", &r.static_force, ids);
-    o.jacobian_derivative = frames(cx, "jacobian_derivative", &r.jacobian_derivative, ids);
+    o.fk = frames(cx, FrameOutput::Fk, r, ids);
+    o.jacobian = frames(cx, FrameOutput::Jacobian, r, ids);
+    o.static_force = frames(cx, FrameOutput::StaticForce, r, ids);
+    o.jacobian_derivative = frames(cx, FrameOutput::JacobianDerivative, r, ids);
     // `jdot_<qd_x>` would be `jdot_qd_<x>`
     let listed: Vec<&Name> = r.jacobian_derivative.iter().flatten().collect();
     for n in &listed {
@@ -112,8 +98,8 @@ pub(crate) fn lower(
             );
         }
     }
-    o.ik_closed_form = frames(cx, "ik_closed_form", &r.ik_closed_form, ids);
-    o.ik_numeric = frames(cx, "ik_numeric", &r.ik_numeric, ids);
+    o.ik_closed_form = frames(cx, FrameOutput::IkClosedForm, r, ids);
+    o.ik_numeric = frames(cx, FrameOutput::IkNumeric, r, ids);
     // both would be `ik_<frame>`
     for n in r.ik_numeric.iter().flatten() {
         let name = n.get_ref().as_str();
@@ -137,17 +123,14 @@ pub(crate) fn lower(
             o.jacobian.push(f);
         }
     }
-    o.tensions = frames(cx, "tensions", &r.tensions, ids);
+    o.tensions = frames(cx, FrameOutput::Tensions, r, ids);
     if dofs == Some(0) {
-        for (key, list) in [
-            ("jacobian", &r.jacobian),
-            ("static_force", &r.static_force),
-            ("jacobian_derivative", &r.jacobian_derivative),
-            ("ik_numeric", &r.ik_numeric),
-            ("tensions", &r.tensions),
-        ] {
-            if let Some(first) = list.as_ref().and_then(|l| l.first()) {
-                cx.push(no_dofs(key, first.span()));
+        for kind in FrameOutput::EVERY {
+            if !kind.row().needs.contains(&Need::Coordinate) {
+                continue;
+            }
+            if let Some(first) = r.frame_list(*kind).as_ref().and_then(|l| l.first()) {
+                cx.push(no_dofs(kind.name(), first.span()));
             }
         }
         if let Some(dy) = &r.dynamics {
@@ -156,32 +139,36 @@ pub(crate) fn lower(
         return o;
     }
     let Some(dy) = &r.dynamics else { return o };
-    let chosen: Vec<&str> = match dy.get_ref() {
-        AllOrList::All(s) if s == "all" => DYNAMICS.to_vec(),
+    let chosen: Vec<Dynamics> = match dy.get_ref() {
+        AllOrList::All(s) if s == "all" => Dynamics::all().collect(),
         AllOrList::All(s) => {
             cx.push(
                 Diag::new(format!("`dynamics` must be \"all\" or a list, found `{s}`"))
                     .at(dy.span(), "expected \"all\" or [..]")
-                    .help_opt(did_you_mean(s, DYNAMICS.iter().copied().chain(["all"])))
-                    .note(format!("dynamics outputs: {}", DYNAMICS.join(", "))),
+                    .help_opt(did_you_mean(s, Dynamics::all().map(Dynamics::name).chain(["all"])))
+                    .note(format!("dynamics outputs: {}", basic_names().join(", "))),
             );
             return o;
         }
         AllOrList::List(items) => {
-            let mut v = Vec::new();
+            let mut v: Vec<Dynamics> = Vec::new();
             for it in items {
                 let name = it.get_ref().as_str();
-                if v.contains(&name) {
-                    cx.push(Diag::new(format!("`{name}` is listed twice in `dynamics`")).at(it.span(), "listed again"));
-                } else if name == "all" {
+                if name == "all" {
                     // the basic outputs, beside derivatives named in the list
-                    for d in DYNAMICS {
-                        if !v.contains(d) {
+                    for d in Dynamics::all() {
+                        if !v.contains(&d) {
                             v.push(d);
                         }
                     }
-                } else if known(name) {
-                    v.push(name);
+                } else if let Some(d) = Dynamics::from_name(name) {
+                    if v.contains(&d) {
+                        cx.push(
+                            Diag::new(format!("`{name}` is listed twice in `dynamics`")).at(it.span(), "listed again"),
+                        );
+                    } else {
+                        v.push(d);
+                    }
                 } else {
                     cx.push(
                         Diag::new(format!("unknown dynamics output `{name}`"))
@@ -189,8 +176,8 @@ pub(crate) fn lower(
                             .help_opt(did_you_mean(name, all_names()))
                             .note(format!(
                                 "dynamics outputs: {}; by name only, not in \"all\": {}",
-                                DYNAMICS.join(", "),
-                                DERIVATIVES.join(", ")
+                                basic_names().join(", "),
+                                by_name_only().join(", ")
                             )),
                     );
                 }
@@ -198,45 +185,42 @@ pub(crate) fn lower(
             v
         }
     };
-    for c in &chosen {
-        match *c {
-            "mass_matrix" => o.mass_matrix = true,
-            "coriolis" => o.coriolis = true,
-            "christoffel" => o.christoffel = true,
-            "gravity" => o.gravity = true,
-            "inverse_dynamics" => o.inverse_dynamics = true,
-            "forward_dynamics" => o.forward_dynamics = true,
-            "inverse_dynamics_derivatives" => o.inverse_dynamics_derivatives = true,
-            "forward_dynamics_derivatives" => o.forward_dynamics_derivatives = true,
-            "mass_matrix_inverse" => o.mass_matrix_inverse = true,
-            "mass_matrix_derivative" => o.mass_matrix_derivative = true,
-            "regressor" => o.regressor = true,
-            "mass_coriolis_gravity" => o.mass_coriolis_gravity = true,
-            "mass_coriolis_matrix_gravity" => o.mass_coriolis_matrix_gravity = true,
-            "inverse_dynamics_dq_dqd" => o.inverse_dynamics_dq_dqd = true,
-            "forward_dynamics_dq_dqd" => o.forward_dynamics_dq_dqd = true,
-            _ => o.energy = true,
+    o.dynamics = chosen.iter().copied().collect();
+    // what each asks of the model, by the catalogue's rows
+    let mut needs_inertia = Vec::new();
+    for d in &chosen {
+        for need in d.row().needs {
+            match need {
+                // checked above, for the whole `dynamics` key
+                Need::Coordinate => {}
+                Need::Inertia => needs_inertia.push(d.name()),
+                Need::InertiaOrElastic => {}
+                Need::RigidOnly => {
+                    if not_rigid {
+                        cx.push(
+                            Diag::new(format!(
+                                "`{}` covers rigid bodies and joint drives, but this model has soft segments or energy terms",
+                                d.name()
+                            ))
+                            .at(dy.span(), "requested here")
+                            .note("a soft segment's lumped masses move within it, and elastic forces and `[lagrangian]` energies are not inertial parameters, so `tau = Y pi` would not hold")
+                            .help(format!("remove `{}` from `dynamics`", d.name())),
+                        );
+                    }
+                }
+                // per-frame needs, checked by their own passes
+                Need::Tendons | Need::ClosedForm | Need::MovedFrame => {}
+                // checked where the mass matrix is derived
+                Need::InvertibleMass => {}
+            }
         }
     }
-    if o.regressor && not_rigid {
-        cx.push(
-            Diag::new("`regressor` covers rigid bodies and joint drives, but this model has soft segments or energy terms")
-                .at(dy.span(), "requested here")
-                .note("a soft segment's lumped masses move within it, and elastic forces and `[lagrangian]` energies are not inertial parameters, so `tau = Y pi` would not hold")
-                .help("remove `regressor` from `dynamics`"),
-        );
-    }
-    let needs_mass: Vec<&str> = chosen
-        .iter()
-        .copied()
-        .filter(|c| !matches!(*c, "gravity" | "energy"))
-        .collect();
-    if !mass_written && elastic_written && !needs_mass.is_empty() {
+    if !mass_written && elastic_written && !needs_inertia.is_empty() {
         cx.push(
             Diag::new(format!(
                 "{} need inertial data; without mass only `gravity` and `energy` (the elastic forces and energy) \
                  have a meaning",
-                needs_mass
+                needs_inertia
                     .iter()
                     .map(|c| format!("`{c}`"))
                     .collect::<Vec<_>>()

@@ -428,3 +428,19 @@ pub(crate) struct RawOutputs {
     pub tensions: Option<Vec<Name>>,
     pub dynamics: Option<Spanned<AllOrList>>,
 }
+
+impl RawOutputs {
+    /// The frames written for a per-frame output (the catalogue's keys).
+    pub(crate) fn frame_list(&self, kind: crate::catalogue::FrameOutput) -> &Option<Vec<Name>> {
+        use crate::catalogue::FrameOutput as F;
+        match kind {
+            F::Fk => &self.fk,
+            F::Jacobian => &self.jacobian,
+            F::StaticForce => &self.static_force,
+            F::JacobianDerivative => &self.jacobian_derivative,
+            F::IkClosedForm => &self.ik_closed_form,
+            F::IkNumeric => &self.ik_numeric,
+            F::Tensions => &self.tensions,
+        }
+    }
+}

@@ -169,5 +169,15 @@ fn an_override_with_a_wrong_key_or_syntax_is_refused_at_its_own_text() {
     // the model's own table is replaced, not merged
     let m = load_str_with(&name, &src, &Overrides::new().outputs("fk = [\"link1\"]", "here:1:1")).unwrap();
     assert_eq!(m.outputs.fk.len(), 1);
-    assert!(!m.outputs.gravity && m.outputs.jacobian.is_empty());
+    assert!(!m.outputs.asks(model_dsl::Dynamics::Gravity) && m.outputs.jacobian.is_empty());
+}
+
+/// The lists above cover the whole catalogue of outputs, so a new output is
+/// also checked here.
+#[test]
+fn the_lists_cover_the_catalogue() {
+    let frames: Vec<&str> = model_dsl::FrameOutput::EVERY.iter().map(|k| k.name()).collect();
+    assert_eq!(frames, FRAME_KEYS);
+    let dynamics: Vec<&str> = model_dsl::Dynamics::EVERY.iter().map(|d| d.name()).collect();
+    assert_eq!(dynamics, DYNAMICS[1..]);
 }

@@ -21,3 +21,25 @@ fn readme_examples_load() {
     }
     assert!(n >= 10, "found only {n} examples");
 }
+
+/// The format reference documents every output of the catalogue: each
+/// per-frame key in an example table, each basic dynamics output in the
+/// list of what `"all"` means, each by-name one in the table of them.
+#[test]
+fn the_format_reference_documents_every_output() {
+    let text = include_str!("../README.md");
+    for k in model_dsl::FrameOutput::EVERY {
+        let written = text
+            .lines()
+            .any(|l| l.trim_start_matches("# ").starts_with(&format!("{} = [", k.name())));
+        assert!(written, "no example of `{} = [...]`", k.name());
+    }
+    for d in model_dsl::Dynamics::EVERY {
+        let shown = if d.in_all() {
+            format!("`\"{}\"`", d.name())
+        } else {
+            format!("| `{}` |", d.name())
+        };
+        assert!(text.contains(&shown), "the format reference lacks {shown}");
+    }
+}

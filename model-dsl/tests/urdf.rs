@@ -113,7 +113,7 @@ fn a_root_that_is_not_base_is_a_frame_on_the_base() {
     let tools: Vec<&str> = m.frames.iter().filter(|f| f.tool).map(|f| f.name.as_str()).collect();
     assert_eq!(tools, ["left_tip", "right"]);
     assert_eq!(m.outputs.fk.len(), 2);
-    assert!(m.outputs.mass_matrix);
+    assert!(m.outputs.asks(model_dsl::Dynamics::MassMatrix));
 }
 
 #[test]
@@ -355,7 +355,7 @@ fn point_masses_and_rounding_residue_are_accepted_as_published() {
     let m = load_file(Path::new("tests/corpus_urdf/accepted/point_mass_and_residue.urdf"))
         .unwrap_or_else(|e| panic!("refused:\n{e}"));
     assert!(
-        m.outputs.mass_matrix && m.outputs.forward_dynamics,
+        m.outputs.asks(model_dsl::Dynamics::MassMatrix) && m.outputs.asks(model_dsl::Dynamics::ForwardDynamics),
         "all dynamics asked for"
     );
     for (link, mass) in [("head", 0.3), ("pad", 0.05)] {

@@ -194,7 +194,7 @@ fn parts_equal_the_separate_kernels() {
 fn every_model_asking_for_it_is_listed() {
     let listed: Vec<String> = all().iter().map(|k| k.module.to_string()).collect();
     assert_eq!(
-        asking(|o| o.mass_coriolis_gravity),
+        asking(|o| o.asks(model_dsl::Dynamics::MassCoriolisGravity)),
         listed,
         "models asking for mass_coriolis_gravity vs those tested here"
     );
@@ -208,7 +208,7 @@ fn every_model_asking_for_it_is_listed() {
 fn an_energy_model_gets_it_from_its_terms() {
     use codegen::internal::{Arg, Kernel};
     let mut m = model("planar_2link_energies");
-    m.outputs.mass_coriolis_gravity = true;
+    m.outputs.dynamics.insert(model_dsl::Dynamics::MassCoriolisGravity);
     let d = codegen::internal::derive(&m).unwrap();
     let rigid = model("planar_2link");
     let eval = |k: &Kernel, q: &DVector<f64>, qd: &DVector<f64>| {

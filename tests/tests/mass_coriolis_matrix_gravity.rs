@@ -146,7 +146,7 @@ fn parts_equal_the_separate_kernels_and_c_qd_the_reference() {
 fn every_model_asking_for_it_is_listed() {
     let listed: Vec<String> = all().iter().map(|k| k.module.to_string()).collect();
     assert_eq!(
-        asking(|o| o.mass_coriolis_matrix_gravity),
+        asking(|o| o.asks(model_dsl::Dynamics::MassCoriolisMatrixGravity)),
         listed,
         "models asking for mass_coriolis_matrix_gravity vs those tested here"
     );

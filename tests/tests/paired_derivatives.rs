@@ -288,7 +288,9 @@ fn f32_parts_agree_with_f64() {
 fn every_model_asking_for_them_is_listed() {
     let listed: Vec<String> = all().iter().map(|k| k.module.to_string()).collect();
     assert_eq!(
-        tests::shipped::asking(|o| o.inverse_dynamics_dq_dqd || o.forward_dynamics_dq_dqd),
+        tests::shipped::asking(
+            |o| o.asks(model_dsl::Dynamics::InverseDynamicsDqDqd) || o.asks(model_dsl::Dynamics::ForwardDynamicsDqDqd)
+        ),
         listed,
         "models asking for the paired derivative kernels vs those tested here"
     );

@@ -101,13 +101,13 @@ fn export<const N: usize, const B: usize>(model: &Model) -> Result<Value, Unsupp
         "joints": joints_json,
         "frames": frames,
         "kernels": {
-            "mass_matrix": o.mass_matrix,
-            "coriolis": o.coriolis,
-            "gravity": o.gravity,
-            "inverse_dynamics": o.inverse_dynamics,
-            "forward_dynamics": o.forward_dynamics,
-            "inverse_dynamics_derivatives": o.inverse_dynamics_derivatives,
-            "forward_dynamics_derivatives": o.forward_dynamics_derivatives,
+            "mass_matrix": o.asks(model_dsl::Dynamics::MassMatrix),
+            "coriolis": o.asks(model_dsl::Dynamics::Coriolis),
+            "gravity": o.asks(model_dsl::Dynamics::Gravity),
+            "inverse_dynamics": o.asks(model_dsl::Dynamics::InverseDynamics),
+            "forward_dynamics": o.asks(model_dsl::Dynamics::ForwardDynamics),
+            "inverse_dynamics_derivatives": o.asks(model_dsl::Dynamics::InverseDynamicsDerivatives),
+            "forward_dynamics_derivatives": o.asks(model_dsl::Dynamics::ForwardDynamicsDerivatives),
         },
     }))
 }

@@ -69,7 +69,7 @@ mod tests;
 
 use error::ConfigProblem;
 pub use error::{Error, Problem, ProblemKind};
-pub use outputs::{Dynamics, OutputSet};
+pub use outputs::{Dynamics, FrameOutput, OutputSet};
 
 use crate::files;
 use crate::generate::{self, EmitOptions, GeneratedFile};

@@ -8,6 +8,7 @@ use crate::mechanics::dynamics::{DynamicsTerms, Wrt};
 use crate::mechanics::limits::{Budget, LimitHit};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, SymId};
+use model_dsl::Dynamics;
 
 const FRICTION: &str = "Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).";
 
@@ -113,7 +114,7 @@ pub(crate) fn kernels(
             budget.check(cx, name)?;
         }
     }
-    if o.mass_matrix_inverse {
+    if o.asks(Dynamics::MassMatrixInverse) {
         progress("mass_matrix_inverse");
         let (stages, values, report) = dy.mass_matrix_inverse(cx);
         out.push(Kernel {
@@ -133,7 +134,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "mass_matrix_inverse")?;
     }
-    if o.mass_matrix_derivative {
+    if o.asks(Dynamics::MassMatrixDerivative) {
         progress("mass_matrix_dot");
         let chosen = dy.mass_matrix_dot(cx, low);
         let report = chosen.report("Computed");

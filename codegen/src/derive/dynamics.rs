@@ -14,6 +14,7 @@ use crate::mechanics::limits::Budget;
 use crate::mechanics::lower::Lowering;
 use crate::mechanics::soft_dynamics;
 use crate::sym::{Ctx, SymId};
+use model_dsl::Dynamics;
 
 /// Append the dynamics kernels the model asks for.
 pub(crate) fn kernels(
@@ -66,7 +67,7 @@ pub(crate) fn kernels(
             units.push_str(" `F` includes `dR/dqd` of the Rayleigh dissipation function written there.");
         }
     }
-    if o.mass_matrix {
+    if o.asks(Dynamics::MassMatrix) {
         progress("mass_matrix");
         let chosen = dy.mass_matrix_chosen(cx);
         let report = chosen.report("Computed");
@@ -88,7 +89,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "mass_matrix")?;
     }
-    if o.gravity {
+    if o.asks(Dynamics::Gravity) {
         progress("gravity");
         let chosen = dy.gravity_chosen(cx);
         let report = chosen.report("Computed");
@@ -106,7 +107,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "gravity")?;
     }
-    if o.coriolis {
+    if o.asks(Dynamics::Coriolis) {
         progress("coriolis");
         let chosen = dy.coriolis_vector(cx, low);
         let report = chosen.report("Computed");
@@ -143,7 +144,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "coriolis_matrix")?;
     }
-    if o.christoffel {
+    if o.asks(Dynamics::Christoffel) {
         progress("christoffel");
         let chosen = dy.christoffel_chosen(cx, low);
         let report = chosen.report("Computed");
@@ -165,7 +166,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "christoffel")?;
     }
-    if o.inverse_dynamics {
+    if o.asks(Dynamics::InverseDynamics) {
         progress("inverse_dynamics");
         let chosen = dy.inverse_dynamics(cx, low);
         let report = chosen.report("Computed");
@@ -183,7 +184,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "inverse_dynamics")?;
     }
-    if o.forward_dynamics {
+    if o.asks(Dynamics::ForwardDynamics) {
         progress("forward_dynamics");
         let tau_syms: Vec<SymId> = low
             .q_names
@@ -219,7 +220,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "forward_dynamics")?;
     }
-    if o.energy {
+    if o.asks(Dynamics::Energy) {
         progress("energy");
         let chosen = dy.kinetic_energy(cx, low);
         let report = chosen.report("Computed");
@@ -252,12 +253,12 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "potential_energy")?;
     }
-    if o.mass_coriolis_gravity {
+    if o.asks(Dynamics::MassCoriolisGravity) {
         progress("mass_coriolis_gravity");
         out.push(mass_coriolis_gravity(cx, low, &dy, set, &units, false));
         budget.check(cx, "mass_coriolis_gravity")?;
     }
-    if o.mass_coriolis_matrix_gravity {
+    if o.asks(Dynamics::MassCoriolisMatrixGravity) {
         progress("mass_coriolis_matrix_gravity");
         out.push(mass_coriolis_gravity(cx, low, &dy, set, &units, true));
         budget.check(cx, "mass_coriolis_matrix_gravity")?;

@@ -20,6 +20,7 @@ use crate::mechanics::lagrange::Lagrangian;
 use crate::mechanics::limits::Budget;
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id, SymId};
+use model_dsl::Dynamics;
 
 const FROM: &str = "Derived from the energies of the model file.";
 
@@ -140,7 +141,7 @@ pub(crate) fn kernels(
     let force_doc = if inputs.is_some() { "`Q = B(q) u`" } else { "`Q = tau`" };
     let units = "Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.".to_string();
     let mut k = Out { set, out };
-    if o.mass_matrix {
+    if o.asks(Dynamics::MassMatrix) {
         progress("mass_matrix");
         k.push(
             "mass_matrix",
@@ -154,7 +155,7 @@ pub(crate) fn kernels(
         );
         budget.check(cx, "mass_matrix")?;
     }
-    if o.gravity {
+    if o.asks(Dynamics::Gravity) {
         progress("gravity");
         k.push(
             "gravity",
@@ -168,7 +169,7 @@ pub(crate) fn kernels(
         );
         budget.check(cx, "gravity")?;
     }
-    if o.coriolis {
+    if o.asks(Dynamics::Coriolis) {
         progress("coriolis");
         let cqd = lg.coriolis_vector(cx, low);
         k.push(
@@ -195,7 +196,7 @@ pub(crate) fn kernels(
         );
         budget.check(cx, "coriolis_matrix")?;
     }
-    if o.christoffel {
+    if o.asks(Dynamics::Christoffel) {
         progress("christoffel");
         let ch = lg.christoffel(cx, low);
         k.push(
@@ -213,7 +214,7 @@ pub(crate) fn kernels(
         );
         budget.check(cx, "christoffel")?;
     }
-    if o.inverse_dynamics {
+    if o.asks(Dynamics::InverseDynamics) {
         progress("inverse_dynamics");
         let tau = inverse_dynamics(cx, low, &et);
         k.push(
@@ -247,7 +248,7 @@ pub(crate) fn kernels(
         );
         budget.check(cx, "euler_lagrange_residual")?;
     }
-    if o.forward_dynamics {
+    if o.asks(Dynamics::ForwardDynamics) {
         progress("forward_dynamics");
         let cqd = lg.coriolis_vector(cx, low);
         let mut first = Vec::new();
@@ -301,7 +302,7 @@ pub(crate) fn kernels(
             b.iter().flatten().copied().collect(),
         );
     }
-    if o.energy {
+    if o.asks(Dynamics::Energy) {
         progress("energy");
         k.push(
             "kinetic_energy",
@@ -337,7 +338,10 @@ pub(crate) fn kernels(
         }
         budget.check(cx, "energy")?;
     }
-    for (asked, matrix) in [(o.mass_coriolis_gravity, false), (o.mass_coriolis_matrix_gravity, true)] {
+    for (asked, matrix) in [
+        (o.asks(Dynamics::MassCoriolisGravity), false),
+        (o.asks(Dynamics::MassCoriolisMatrixGravity), true),
+    ] {
         if !asked {
             continue;
         }

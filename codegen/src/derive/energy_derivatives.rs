@@ -24,6 +24,7 @@ use crate::mechanics::ldlt;
 use crate::mechanics::limits::{Budget, LimitHit};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id, SymId};
+use model_dsl::Dynamics;
 use std::collections::HashMap;
 
 /// The generalized force of the forward dynamics: its argument and `F`.
@@ -175,7 +176,7 @@ pub(super) fn kernels(
             budget.check(cx, name)?;
         }
     }
-    if o.mass_matrix_inverse {
+    if o.asks(Dynamics::MassMatrixInverse) {
         progress("mass_matrix_inverse");
         let (mut stages, factor) = factored(cx);
         let values = factor.inverse(cx, &mut stages);
@@ -190,7 +191,7 @@ pub(super) fn kernels(
         );
         budget.check(cx, "mass_matrix_inverse")?;
     }
-    if o.mass_matrix_derivative {
+    if o.asks(Dynamics::MassMatrixDerivative) {
         progress("mass_matrix_dot");
         let qd = symbols(cx, &low.qd);
         let mut values = vec![cx.zero(); n * n];

@@ -14,6 +14,7 @@ use crate::mechanics::lower::Lowering;
 use crate::mechanics::regressor::Regressor;
 use crate::mechanics::tree::Tree;
 use crate::sym::{Ctx, Id};
+use model_dsl::Dynamics;
 
 /// Append the identification kernels, if the model asks for them.
 #[allow(clippy::too_many_arguments)]
@@ -28,7 +29,7 @@ pub(crate) fn kernels(
     progress: &mut dyn FnMut(&str),
     out: &mut Vec<Kernel>,
 ) -> Result<(), LimitHit> {
-    if !low.model.outputs.regressor {
+    if !low.model.outputs.asks(Dynamics::Regressor) {
         return Ok(());
     }
     progress("regressor");

@@ -37,6 +37,7 @@ pub use crate::mechanics::limits::Limits;
 use crate::mechanics::limits::{Budget, LimitHit};
 use crate::mechanics::lower::{ident, Lowering};
 use crate::sym::{Ctx, SymId};
+use model_dsl::Dynamics;
 use model_dsl::{JointKind, Model};
 
 /// Everything derived for one model.
@@ -112,14 +113,10 @@ impl From<LimitHit> for Stop {
 
 /// The first kernel the model asks for that inverts the mass matrix.
 pub(crate) fn inverting_kernel(o: &model_dsl::Outputs) -> Option<&'static str> {
-    [
-        (o.forward_dynamics, "forward_dynamics"),
-        (o.mass_matrix_inverse, "mass_matrix_inverse"),
-        (o.forward_dynamics_derivatives, "forward_dynamics_derivatives"),
-        (o.forward_dynamics_dq_dqd, "forward_dynamics_dq_dqd"),
-    ]
-    .into_iter()
-    .find_map(|(on, name)| on.then_some(name))
+    o.dynamics
+        .iter()
+        .find(|d| d.row().needs.contains(&model_dsl::catalogue::Need::InvertibleMass))
+        .map(Dynamics::name)
 }
 
 /// The coordinate at which `d` (the mass matrix, row-major `n x n`) is
@@ -385,6 +382,9 @@ pub(crate) fn formula_findings(model: &Model) -> Vec<model_dsl::Finding> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod catalogue_tests;
 
 #[cfg(test)]
 mod tests {

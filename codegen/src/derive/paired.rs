@@ -10,6 +10,7 @@
 
 use crate::kernel::{Kernel, Part, Shape, Staged};
 use crate::sym::Ctx;
+use model_dsl::Dynamics;
 use model_dsl::Outputs;
 
 /// One pair: the merged kernel's name, the two separate kernels and the
@@ -37,8 +38,14 @@ const PAIRS: [Pair; 2] = [
 /// ones `o` asks for (keeping the separate ones it asks for too).
 pub(super) fn pair_derivatives(cx: &mut Ctx, o: &Outputs, kernels: &mut Vec<Kernel>) {
     let wanted = [
-        (o.inverse_dynamics_dq_dqd, o.inverse_dynamics_derivatives),
-        (o.forward_dynamics_dq_dqd, o.forward_dynamics_derivatives),
+        (
+            o.asks(Dynamics::InverseDynamicsDqDqd),
+            o.asks(Dynamics::InverseDynamicsDerivatives),
+        ),
+        (
+            o.asks(Dynamics::ForwardDynamicsDqDqd),
+            o.asks(Dynamics::ForwardDynamicsDerivatives),
+        ),
     ];
     for (pair, (merged, separate)) in PAIRS.iter().zip(wanted) {
         if !merged {

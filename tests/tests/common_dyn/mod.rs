@@ -128,7 +128,17 @@ pub fn model(module: &str) -> Model {
 /// Whether a model asks for the whole set of dynamics kernels used here.
 pub fn has_dynamics(m: &Model) -> bool {
     let o = &m.outputs;
-    o.mass_matrix && o.coriolis && o.gravity && o.inverse_dynamics && o.forward_dynamics && o.energy
+    use model_dsl::Dynamics as D;
+    [
+        D::MassMatrix,
+        D::Coriolis,
+        D::Gravity,
+        D::InverseDynamics,
+        D::ForwardDynamics,
+        D::Energy,
+    ]
+    .into_iter()
+    .all(|d| o.asks(d))
 }
 
 /// The modules of `models/*.toml` with dynamics outputs, sorted.
