@@ -306,7 +306,7 @@ pub fn load_str(file_name: &str, src: &str) -> Result<Model, Diagnostics> {
 }
 
 /// [`load_str`] with settings that replace the file's own ([`Overrides`]:
-/// a build script's `[outputs]`), validated by the same passes as the
+/// a build script's `[outputs]` and precisions), validated by the same passes as the
 /// file's; errors in an override are rendered against its own text.
 pub fn load_str_with(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagnostics> {
     match src.strip_prefix(BOM) {
@@ -317,6 +317,7 @@ pub fn load_str_with(file_name: &str, src: &str, ov: &Overrides) -> Result<Model
 
 /// Lower a parsed, schema-checked file, with an override spliced in.
 fn lower_with(file_name: &str, text: &str, mut raw: raw::RawFile, ov: &Overrides) -> Result<Model, Diagnostics> {
+    overrides::apply_precisions(&mut raw, ov);
     match overrides::splice(&mut raw, text, ov)? {
         None => lower::lower(file_name, text, &raw).map_err(|d| diag::render(file_name, text, d)),
         Some(s) => lower::lower(file_name, &s.text, &raw).map_err(|d| s.render(file_name, d)),
@@ -415,6 +416,7 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
         return Err(split(errors, &|d| diag::render(file_name, &combined, d)));
     }
     let mut raw = raw;
+    overrides::apply_precisions(&mut raw, ov);
     let spliced = overrides::splice(&mut raw, &combined, ov)?;
     let text = spliced.as_ref().map_or(combined.as_str(), |s| s.text.as_str());
     lower::lower(file_name, text, &raw).map_err(|d| {

@@ -553,7 +553,7 @@ fn beyond_f32(name: &str, span: Range<usize>, x: f64) -> Diag {
             format!("larger in magnitude than f32's largest value, {:e}", f32::MAX),
         )
         .help(
-            "the model is generated in f32 (`precisions` in [model]); rescale the value or its units, \
+            "the model is generated in f32 (`precisions` in [model], or a build script's `Config::precisions`); rescale the value or its units, \
              or generate f64 only: precisions = [\"f64\"]",
         )
 }

@@ -27,6 +27,7 @@ use std::ops::Range;
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Overrides {
     outputs: Option<(String, String)>,
+    precisions: Option<Vec<crate::ir::Precision>>,
 }
 
 impl Overrides {
@@ -41,6 +42,37 @@ impl Overrides {
     pub fn outputs(mut self, table: &str, origin: &str) -> Self {
         self.outputs = Some((table.to_string(), origin.to_string()));
         self
+    }
+
+    /// Replace the model's `precisions` by `precisions` (non-empty), before
+    /// validation: the checks that depend on them (constants within f32's
+    /// range) see these.
+    pub fn precisions(mut self, precisions: &[crate::ir::Precision]) -> Self {
+        self.precisions = Some(precisions.to_vec());
+        self
+    }
+}
+
+/// Put the override's precisions in `raw` in place of the file's (an
+/// override's list is never empty, so no error can point into it; they take
+/// the place of the file's key, or of the `[model]` table without one).
+pub(crate) fn apply_precisions(raw: &mut RawFile, ov: &Overrides) {
+    let Some(list) = &ov.precisions else { return };
+    let Some(model) = raw.model.as_mut() else { return };
+    let at = model.span();
+    if let Checked::Ok(m) = model.get_mut() {
+        let at = m.precisions.as_ref().map_or(at.start..at.start, |p| p.span());
+        let names = list
+            .iter()
+            .map(|p| {
+                let name = match p {
+                    crate::ir::Precision::F32 => "f32",
+                    crate::ir::Precision::F64 => "f64",
+                };
+                Spanned::new(at.clone(), name.to_string())
+            })
+            .collect();
+        m.precisions = Some(Spanned::new(at, names));
     }
 }
 

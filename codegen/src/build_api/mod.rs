@@ -371,11 +371,20 @@ impl Config {
         if !problems.is_empty() {
             return Err(Error { problems });
         }
-        let outs = generate::generate_each(&files, |model, path, src| {
+        let ov = overrides::front_end(self);
+        // a refusal the file alone does not give is the override's
+        let load = |p: &Path| match generate::load_with(p, &ov) {
+            Ok(x) => Ok(x),
+            Err(e) if ov != model_dsl::Overrides::new() && generate::load(p).is_ok() => {
+                Err(vec![Problem::config_text(e.to_string().trim_end())])
+            }
+            Err(e) => Err(vec![Problem::from(e)]),
+        };
+        let outs = generate::generate_each_loading(&files, load, |model, path, _| {
             Ok(EmitOptions {
                 format: self.format,
                 regenerate: "cargo build (build.rs calls codegen::compile_models / codegen::Config)".into(),
-                header_notes: overrides::apply(self, model, path, src)?,
+                header_notes: overrides::apply(self, model, path)?,
                 limits: self.limits.clone(),
                 progress: false,
             })

@@ -8,17 +8,28 @@ use model_dsl::names::did_you_mean;
 use model_dsl::{Model, Precision};
 use std::path::Path;
 
-/// Apply the overrides of `cfg` to a loaded model; returns the header lines that
-/// record them. `src` is the model file's text: a [`Config::outputs`] set
-/// is read with it by the front end, as the file's `[outputs]` table (see
-/// [`model_dsl::Overrides`]), so it is validated exactly like one.
-pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path, src: &str) -> Result<Vec<String>, Vec<Problem>> {
+/// The overrides of `cfg` that the front end validates, as the file's own
+/// keys: the outputs (written as an `[outputs]` table, see
+/// [`model_dsl::Overrides`]) and the precisions (which decide, for one,
+/// whether constants must fit in f32).
+pub(super) fn front_end(cfg: &Config) -> model_dsl::Overrides {
+    let mut ov = model_dsl::Overrides::new();
     if let Some(o) = &cfg.outputs {
         let origin = format!("Config::outputs at {}:{}:{}", o.at.file(), o.at.line(), o.at.column());
-        let ov = model_dsl::Overrides::new().outputs(&o.value.table(), &origin);
-        *model = model_dsl::load_str_with(&path.display().to_string(), src, &ov)
-            .map_err(|d| vec![Problem::config_text(d.rendered.trim_end())])?;
+        ov = ov.outputs(&o.value.table(), &origin);
     }
+    if let Some(p) = &cfg.precisions {
+        let mut v = p.value.clone();
+        v.sort();
+        v.dedup();
+        ov = ov.precisions(&v);
+    }
+    ov
+}
+
+/// Apply the other overrides of `cfg` to a model loaded with
+/// [`front_end`]'s; returns the header lines that record them all.
+pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<String>, Vec<Problem>> {
     let mut problems = Vec::new();
     let mut notes = Vec::new();
     let shown = path.display().to_string();

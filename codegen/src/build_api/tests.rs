@@ -501,3 +501,55 @@ fn no_models_is_an_error_as_in_the_cli() {
     std::fs::remove_dir_all(&dir).unwrap();
     assert!(e.to_string().contains("hold no model files"), "{e}");
 }
+
+/// `Config::precisions` is validated by the front end like the file's own
+/// `precisions`: a constant beyond f32's range is accepted for f64 only and
+/// refused, located at the constant, when f32 is asked for either way.
+#[test]
+fn precisions_are_accepted_and_refused_as_the_model_file_would() {
+    let dir = std::env::temp_dir().join(format!("codegen-build-api-precisions-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = std::fs::read_to_string(models().join("planar_2link.toml")).unwrap();
+    let g = src
+        .lines()
+        .find(|l| l.starts_with("gravity = "))
+        .expect("gravity")
+        .to_string();
+    let huge = src
+        .replace(&g, "gravity = [0, -1e39, 0]")
+        .replace("[model]", "[model]\nprecisions = [\"f64\"]");
+    let f64_only = dir.join("huge.toml");
+    std::fs::write(&f64_only, &huge).unwrap();
+    // as written (f64 only): accepted by the file and by build.rs
+    if let Err(e) = generate::load(&f64_only) {
+        panic!("{e}");
+    }
+    if let Err(e) = quiet().generate(std::slice::from_ref(&f64_only)) {
+        panic!("{e}");
+    }
+    // asked for in f32 by build.rs: refused with the file's own message
+    let e = quiet()
+        .precisions(&[Precision::F32, Precision::F64])
+        .generate(std::slice::from_ref(&f64_only))
+        .unwrap_err();
+    let both = dir.join("both.toml");
+    std::fs::write(
+        &both,
+        huge.replace("precisions = [\"f64\"]", "precisions = [\"f32\", \"f64\"]"),
+    )
+    .unwrap();
+    let file = model_dsl::load_file(&both).unwrap_err();
+    assert!(
+        file.items.iter().any(|d| d.message.contains("beyond the range of f32")),
+        "{}",
+        file.rendered
+    );
+    let msgs: Vec<String> = file.items.iter().map(|d| d.message.clone()).collect();
+    assert!(same_messages(&e, &msgs), "{e}\n{msgs:?}");
+    let line = huge.lines().position(|l| l == "gravity = [0, -1e39, 0]").unwrap() + 1;
+    assert!(e.to_string().contains(&format!("huge.toml:{line}:15")), "{e}");
+    // and the other way: a file asking for f32 is accepted when build.rs asks for f64 only
+    assert!(model_dsl::load_file(&both).is_err());
+    assert!(quiet().precisions(&[Precision::F64]).generate(&[both]).is_ok());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -125,19 +125,25 @@ pub fn display_path(p: &Path) -> String {
 
 /// Load a model file, with diagnostics naming `display_path`.
 pub fn load(path: &Path) -> Result<(Model, String), GenError> {
+    load_with(path, &model_dsl::Overrides::default())
+}
+
+/// [`load`] with settings that replace the file's own (a build script's
+/// outputs and precisions), validated by the same passes.
+pub fn load_with(path: &Path, ov: &model_dsl::Overrides) -> Result<(Model, String), GenError> {
     // a missing or unreadable file is an I/O error; a file that is not a
     // regular file, too large or not UTF-8 is a bad model (with its offset)
     std::fs::metadata(path).map_err(|e| GenError::Io(format!("{}: {e}", path.display())))?;
     let src = model_dsl::read_model_file(path)?;
-    let model = load_text(&path.display().to_string(), &src)?;
+    let model = load_text(&path.display().to_string(), &src, ov)?;
     Ok((model, src))
 }
 
 /// Load a model from its text, and refuse the parts of its formulas that
 /// fold to infinity or NaN at their place in the file (what `check`, the
 /// CLI's generators and build.rs all run, so they refuse alike).
-fn load_text(file: &str, src: &str) -> Result<Model, GenError> {
-    let model = model_dsl::load_str(file, src)?;
+fn load_text(file: &str, src: &str, ov: &model_dsl::Overrides) -> Result<Model, GenError> {
+    let model = model_dsl::load_str_with(file, src, ov)?;
     let found = crate::derive::formula_findings(&model);
     if found.is_empty() {
         Ok(model)
@@ -224,7 +230,7 @@ impl Default for EmitOptions {
 /// Generate one model's module from its source text, with the model's own
 /// settings and the CLI's header (what `generated/` holds).
 pub fn generate_model(path: &Path, src: &str) -> Result<ModelOutput, GenError> {
-    let model = load_text(&path.display().to_string(), src)?;
+    let model = load_text(&path.display().to_string(), src, &model_dsl::Overrides::default())?;
     generate_loaded(&model, path, src, &EmitOptions::default())
 }
 
@@ -420,6 +426,16 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
 /// caller's error type (problems of `adjust` are already of it).
 pub fn generate_each<E: From<GenError>>(
     paths: &[PathBuf],
+    adjust: impl FnMut(&mut Model, &Path, &str) -> Result<EmitOptions, Vec<E>>,
+) -> Result<Vec<ModelOutput>, Vec<E>> {
+    generate_each_loading(paths, |p| load(p).map_err(|e| vec![e.into()]), adjust)
+}
+
+/// [`generate_each`] with the caller's `load` (the build.rs API loads with
+/// its overrides, and says whose problem a refusal is).
+pub fn generate_each_loading<E: From<GenError>>(
+    paths: &[PathBuf],
+    mut load: impl FnMut(&Path) -> Result<(Model, String), Vec<E>>,
     mut adjust: impl FnMut(&mut Model, &Path, &str) -> Result<EmitOptions, Vec<E>>,
 ) -> Result<Vec<ModelOutput>, Vec<E>> {
     let mut outs = Vec::new();
@@ -428,8 +444,8 @@ pub fn generate_each<E: From<GenError>>(
     for path in paths {
         let (mut model, src) = match load(path) {
             Ok(x) => x,
-            Err(e) => {
-                errors.push(e.into());
+            Err(mut e) => {
+                errors.append(&mut e);
                 continue;
             }
         };
