@@ -9,11 +9,16 @@
 //! and Control*, 2006, sec. 7.3) are symmetric in their two rate indices,
 //! so `C qd` is a quadratic form in `qd` whose Jacobian is `2 C`.
 
-use super::{DynamicsTerms, TANGENT_NAME};
+use super::DynamicsTerms;
 use crate::kernel::choice::DYNAMICS_FORMS;
 use crate::kernel::{bind_named, jvp, Choice, Stage, Staged};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id};
+
+const SPLIT_NAME: &str = "`1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix";
+
+const MOMENTUM_NAME: &str =
+    "`1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents of the staged mass matrix and momentum `p = D qd`";
 
 const RATE_TANGENT_NAME: &str =
     "`1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate";
@@ -66,8 +71,8 @@ impl DynamicsTerms {
     pub(crate) fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Choice {
         // the staged forms: tangents of D and p, the split over bound dD/dq,
         // and tangents of the Coriolis pass along the rates
-        let t = (self.coriolis_matrix_tangent(cx, low), TANGENT_NAME);
-        let s = (self.coriolis_matrix_staged_split(cx, low), TANGENT_NAME);
+        let t = (self.coriolis_matrix_tangent(cx, low), MOMENTUM_NAME);
+        let s = (self.coriolis_matrix_staged_split(cx, low), SPLIT_NAME);
         let v = (self.coriolis_matrix_rate_tangent(cx, low), RATE_TANGENT_NAME);
         let ts = cheaper(cx, s, t);
         let (staged, name) = cheaper(cx, v, ts);
@@ -176,3 +181,43 @@ fn cheaper(cx: &mut Ctx, a: (Staged, &'static str), b: (Staged, &'static str)) -
 /// How close (relative cost after CSE) two forms must be for the count as
 /// emitted to decide between them.
 const NEAR: f64 = 0.25;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::kinematics::Kinematics;
+    use crate::mechanics::limits::{Budget, Limits};
+
+    /// The form the docs name is the form whose count they state, for each
+    /// shipped arm (the three staged forms have distinct names).
+    #[test]
+    fn the_named_staged_form_is_the_counted_one() {
+        for file in ["puma560.toml", "chain7.toml", "planar_2link.toml"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../models")
+                .join(file);
+            let model = model_dsl::load_file(&path).unwrap();
+            let mut cx = Ctx::new();
+            let low = Lowering::new(&mut cx, &model);
+            let kin = Kinematics::derive(&mut cx, &low);
+            let extra = crate::mechanics::soft_dynamics::extra_dynamics(&mut cx, &low, &kin);
+            let dy = DynamicsTerms::derive(&mut cx, &low, &kin, &extra, &Budget::new(&Limits::default())).unwrap();
+            let choice = dy.coriolis_matrix(&mut cx, &low);
+            let forms = [
+                (dy.coriolis_matrix_tangent(&mut cx, &low), MOMENTUM_NAME),
+                (dy.coriolis_matrix_staged_split(&mut cx, &low), SPLIT_NAME),
+                (dy.coriolis_matrix_rate_tangent(&mut cx, &low), RATE_TANGENT_NAME),
+            ];
+            let named = forms
+                .iter()
+                .find(|(_, name)| *name == choice.names.0)
+                .expect("a staged form's name");
+            assert_eq!(
+                named.0.shared_op_count(&mut cx),
+                choice.staged_ops,
+                "{file}: {}",
+                choice.names.0
+            );
+        }
+    }
+}
