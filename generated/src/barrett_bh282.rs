@@ -538,7 +538,7 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
+    /// Computed from the Lagrangian terms (95 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 113).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4215,7 +4215,7 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
+    /// Computed from the Lagrangian terms (95 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 113).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///

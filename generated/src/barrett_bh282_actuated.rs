@@ -468,7 +468,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
+    /// Computed from the Lagrangian terms (69 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1318,7 +1318,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
+    /// Computed from the Lagrangian terms (69 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///

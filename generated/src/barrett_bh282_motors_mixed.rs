@@ -506,7 +506,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
+    /// Computed from the Lagrangian terms (101 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 103).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1482,7 +1482,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
+    /// Computed from the Lagrangian terms (101 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 103).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///

@@ -174,7 +174,7 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13).
+    /// Computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -386,7 +386,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
     ///
@@ -912,7 +912,7 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13).
+    /// Computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1124,7 +1124,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
     ///

@@ -192,7 +192,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
+    /// Computed from the Lagrangian terms (36 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 37).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1022,7 +1022,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
+    /// Computed from the Lagrangian terms (36 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 37).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///

@@ -220,7 +220,7 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
+    /// Computed from the Lagrangian terms (7 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 11).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -597,7 +597,7 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
+    /// Computed from the Lagrangian terms (7 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 11).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///

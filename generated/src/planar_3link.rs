@@ -323,7 +323,7 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
+    /// Computed from the Lagrangian terms (41 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -902,7 +902,7 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
+    /// Computed from the Lagrangian terms (41 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///

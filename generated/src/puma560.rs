@@ -797,7 +797,7 @@ pub mod f64 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
+    /// Computed by `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -2841,7 +2841,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
@@ -12396,7 +12396,7 @@ pub mod f32 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
+    /// Computed by `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -14434,7 +14434,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
