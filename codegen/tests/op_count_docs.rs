@@ -1,9 +1,12 @@
 //! The operation count in every generated kernel's docs is the count of
-//! the code below it: each committed function with an "Operation count
-//! after CSE" line is parsed (syn) and its arithmetic counted from the
-//! tokens (with the private functions of its module it calls, the tangent
-//! sections of a large kernel), independently of the symbolic engine's
-//! counter.
+//! the code below it. Each committed function with an "Operation count
+//! after CSE" sentence (one paragraph of its docs, which the emitter may
+//! wrap over several lines) states its count there and nowhere else: no
+//! second such sentence, no formulation sentence of the whole kernel
+//! ("Computed by ...") with a count "for this part". The function is
+//! parsed (syn) and its arithmetic counted from the tokens (with the
+//! private functions of its module it calls, the tangent sections of a
+//! large kernel), independently of the symbolic engine's counter.
 //!
 //! Counted as the docs define them: binary `+`/`-` are additions, `*`
 //! multiplications, `/` divisions; `sin`, `cos`, `atan2` one trig each and
@@ -126,6 +129,40 @@ fn documented(line: &str) -> (u64, Counted) {
     (total, c)
 }
 
+/// The paragraphs of a doc comment: its lines between empty lines, each
+/// paragraph's lines joined by a space (the emitter wraps long lines).
+fn doc_paragraphs(attrs: &[syn::Attribute]) -> Vec<String> {
+    let mut paragraphs: Vec<String> = Vec::new();
+    let mut open = false;
+    for line in doc_lines(attrs) {
+        let line = line.trim();
+        if line.is_empty() {
+            open = false;
+        } else if open {
+            let p = paragraphs.last_mut().expect("an open paragraph");
+            p.push(' ');
+            p.push_str(line);
+        } else {
+            paragraphs.push(line.to_string());
+            open = true;
+        }
+    }
+    paragraphs
+}
+
+/// The sentences of `text` that state a count "for this part" and whose
+/// part is the whole kernel ("Computed by ...", "Computed from ..."): such
+/// a sentence would state the kernel's count a second time.
+fn whole_kernel_part_counts(text: &str) -> Vec<String> {
+    text.match_indices(" for this part")
+        .map(|(at, _)| {
+            let start = text[..at].rfind(". ").map_or(0, |i| i + 2);
+            text[start..at].to_string()
+        })
+        .filter(|s| s.starts_with("Computed "))
+        .collect()
+}
+
 fn doc_lines(attrs: &[syn::Attribute]) -> Vec<String> {
     attrs
         .iter()
@@ -187,15 +224,29 @@ fn check_items(items: &[syn::Item], file: &str, checked: &mut usize) {
                 }
             }
             syn::Item::Fn(f) => {
-                let Some(line) = doc_lines(&f.attrs)
-                    .into_iter()
+                let paragraphs = doc_paragraphs(&f.attrs);
+                let Some(line) = paragraphs
+                    .iter()
                     .find(|l| l.contains("Operation count after CSE"))
+                    .cloned()
                 else {
                     continue;
                 };
+                let name = &f.sig.ident;
+                // the count is stated once: one sentence, nowhere else
+                let all = paragraphs.join(" ");
+                assert_eq!(
+                    all.matches("Operation count").count(),
+                    1,
+                    "{file}: `{name}`: the operation count is stated more than once"
+                );
+                assert_eq!(
+                    whole_kernel_part_counts(&all),
+                    Vec::<String>::new(),
+                    "{file}: `{name}`: a formulation sentence restates the kernel's count"
+                );
                 let (total, want) = documented(&line);
                 let got = count_with_helpers(f, &helpers);
-                let name = &f.sig.ident;
                 assert_eq!(
                     got, want,
                     "{file}: `{name}`: the code does not have the documented count `{line}`"

@@ -65,7 +65,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -94,7 +94,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -123,7 +123,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -150,7 +150,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -190,7 +190,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -232,7 +232,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -263,7 +263,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -306,7 +306,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -351,7 +351,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -385,7 +385,7 @@ pub mod f64 {
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -444,7 +444,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -481,7 +481,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -538,7 +538,7 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 113 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -626,7 +626,7 @@ pub mod f64 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 88 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1043,7 +1043,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1128,7 +1128,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1230,7 +1230,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1280,7 +1280,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
+    /// Computed from expanded world positions (world poses bound link by link would take 47 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1308,7 +1308,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
     ///
@@ -3742,7 +3742,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3771,7 +3771,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3800,7 +3800,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3827,7 +3827,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3867,7 +3867,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3909,7 +3909,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3940,7 +3940,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -3983,7 +3983,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4028,7 +4028,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4062,7 +4062,7 @@ pub mod f32 {
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4121,7 +4121,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4158,7 +4158,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4215,7 +4215,7 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 113 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4303,7 +4303,7 @@ pub mod f32 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 88 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4720,7 +4720,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4805,7 +4805,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4907,7 +4907,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4957,7 +4957,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
+    /// Computed from expanded world positions (world poses bound link by link would take 47 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -4985,7 +4985,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
     ///

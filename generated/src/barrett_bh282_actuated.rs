@@ -50,7 +50,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -79,7 +79,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -108,7 +108,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -135,7 +135,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -168,7 +168,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -201,7 +201,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 34 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -240,7 +240,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -275,7 +275,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -310,7 +310,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -341,7 +341,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -391,7 +391,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -422,7 +422,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -468,7 +468,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 75 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -515,7 +515,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 66).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 66 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -630,7 +630,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -698,7 +698,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -769,7 +769,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -815,7 +815,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -911,7 +911,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -940,7 +940,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -969,7 +969,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -996,7 +996,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1029,7 +1029,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1062,7 +1062,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 34 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1091,7 +1091,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1125,7 +1125,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1160,7 +1160,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1191,7 +1191,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1241,7 +1241,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1272,7 +1272,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1318,7 +1318,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 75 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1365,7 +1365,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 66).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 66 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1480,7 +1480,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1548,7 +1548,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1619,7 +1619,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
@@ -1665,7 +1665,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///

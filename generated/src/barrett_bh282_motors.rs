@@ -44,7 +44,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 55 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -75,7 +75,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 55 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -106,7 +106,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 28 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -133,7 +133,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -174,7 +174,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -215,7 +215,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -254,7 +254,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 124 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -305,7 +305,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 63 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -336,7 +336,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -384,7 +384,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 77 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -434,7 +434,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 68).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 68 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -549,7 +549,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 329 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -617,7 +617,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263 ops). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -690,7 +690,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 163 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -736,7 +736,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
+    /// Computed from expanded world positions (world poses bound link by link would take 53 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -795,7 +795,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 55 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -825,7 +825,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 55 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -855,7 +855,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 28 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -882,7 +882,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -916,7 +916,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -950,7 +950,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -979,7 +979,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 124 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1030,7 +1030,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 63 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1061,7 +1061,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1109,7 +1109,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 77).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 77 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1159,7 +1159,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 68).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 68 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1274,7 +1274,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 329 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1342,7 +1342,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263 ops). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1415,7 +1415,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 163 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1460,7 +1460,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
+    /// Computed from expanded world positions (world poses bound link by link would take 53 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///

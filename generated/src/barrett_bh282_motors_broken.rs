@@ -63,7 +63,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -96,7 +96,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -129,7 +129,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -159,7 +159,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -194,7 +194,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -229,7 +229,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -259,7 +259,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -308,7 +308,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -334,7 +334,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -371,7 +371,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (35 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 38 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -415,7 +415,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 32 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -524,7 +524,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -586,7 +586,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -650,7 +650,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -691,7 +691,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -773,7 +773,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -805,7 +805,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -837,7 +837,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -866,7 +866,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -900,7 +900,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -934,7 +934,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -963,7 +963,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1012,7 +1012,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1038,7 +1038,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1075,7 +1075,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (35 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 38 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1119,7 +1119,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 32 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1228,7 +1228,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1290,7 +1290,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1354,7 +1354,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1395,7 +1395,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///

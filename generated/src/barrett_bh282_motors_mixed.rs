@@ -72,7 +72,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -107,7 +107,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -142,7 +142,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 32 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -174,7 +174,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -224,7 +224,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -274,7 +274,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 44 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -321,7 +321,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -399,7 +399,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -446,7 +446,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -506,7 +506,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -579,7 +579,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 94 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -702,7 +702,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -805,7 +805,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -909,7 +909,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -967,7 +967,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (42 ops for this part; world poses bound link by link would take 65).
+    /// Computed from expanded world positions (world poses bound link by link would take 65 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1067,7 +1067,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1101,7 +1101,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1135,7 +1135,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 32 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1166,7 +1166,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1210,7 +1210,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1254,7 +1254,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 44 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1300,7 +1300,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1375,7 +1375,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1422,7 +1422,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1482,7 +1482,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1555,7 +1555,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 94 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1678,7 +1678,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1778,7 +1778,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1881,7 +1881,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///
@@ -1938,7 +1938,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (42 ops for this part; world poses bound link by link would take 65).
+    /// Computed from expanded world positions (world poses bound link by link would take 65 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
     ///

@@ -51,7 +51,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -78,7 +78,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -109,7 +109,7 @@ pub mod f64 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -129,7 +129,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -150,7 +150,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -174,7 +174,7 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -197,7 +197,7 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 7).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -217,7 +217,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -261,7 +261,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -304,7 +304,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -324,7 +324,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (10 ops for this part; world poses bound link by link would take 17).
+    /// Computed from expanded world positions (world poses bound link by link would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -346,7 +346,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
     ///
@@ -386,7 +386,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
     ///
@@ -425,7 +425,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -466,7 +466,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -489,9 +489,9 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
     ///
@@ -541,7 +541,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -615,7 +615,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -666,9 +666,9 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
     ///
@@ -789,7 +789,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -816,7 +816,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -847,7 +847,7 @@ pub mod f32 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -867,7 +867,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -888,7 +888,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -912,7 +912,7 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -935,7 +935,7 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 7).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -955,7 +955,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -999,7 +999,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1042,7 +1042,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1062,7 +1062,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (10 ops for this part; world poses bound link by link would take 17).
+    /// Computed from expanded world positions (world poses bound link by link would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1084,7 +1084,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
     ///
@@ -1124,7 +1124,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
     ///
@@ -1163,7 +1163,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1204,7 +1204,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1227,9 +1227,9 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
     ///
@@ -1279,7 +1279,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1353,7 +1353,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1404,9 +1404,9 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
     ///

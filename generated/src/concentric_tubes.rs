@@ -35,7 +35,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (33 ops for this part; the expanded products would take 36).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -85,7 +85,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (155 ops for this part; the expanded products would take 215).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 215 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -236,7 +236,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 26).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -287,7 +287,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (33 ops for this part; the expanded products would take 36).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -337,7 +337,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (155 ops for this part; the expanded products would take 215).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 215 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -488,7 +488,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 26).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///

@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 93 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
     ///
@@ -187,7 +187,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 93 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
     ///

@@ -48,7 +48,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 38).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 38 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -76,7 +76,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -106,7 +106,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -139,7 +139,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 17).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -158,7 +158,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 108).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 108 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -192,7 +192,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -236,7 +236,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (25 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 26).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -337,7 +337,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 129).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 129 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -386,7 +386,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -437,7 +437,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 71).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 71 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -464,7 +464,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (3 ops for this part; world poses bound link by link would take 9).
+    /// Computed from expanded world positions (world poses bound link by link would take 9 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -485,7 +485,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -551,7 +551,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -595,7 +595,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -691,7 +691,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -764,7 +764,7 @@ pub mod f64 {
     ///
     /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -807,7 +807,7 @@ pub mod f64 {
     ///
     /// Returns `dD/dt` (4 x 4, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed from the Lagrangian terms (21 ops for this part; forward-mode tangents of the staged mass matrix would take 21).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix would take 21 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -878,7 +878,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 38).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 38 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -906,7 +906,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -936,7 +936,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -969,7 +969,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 17).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -988,7 +988,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 108).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 108 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1022,7 +1022,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1066,7 +1066,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (25 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 26).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1167,7 +1167,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 129).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 129 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1216,7 +1216,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1267,7 +1267,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 71).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 71 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1294,7 +1294,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (3 ops for this part; world poses bound link by link would take 9).
+    /// Computed from expanded world positions (world poses bound link by link would take 9 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1315,7 +1315,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1381,7 +1381,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1425,7 +1425,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1521,7 +1521,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1594,7 +1594,7 @@ pub mod f32 {
     ///
     /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///
@@ -1637,7 +1637,7 @@ pub mod f32 {
     ///
     /// Returns `dD/dt` (4 x 4, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed from the Lagrangian terms (21 ops for this part; forward-mode tangents of the staged mass matrix would take 21).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix would take 21 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
     ///

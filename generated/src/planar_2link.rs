@@ -47,7 +47,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 2 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -71,7 +71,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -97,7 +97,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 16 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -127,7 +127,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
+    /// Its Jacobian `J` is computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -152,7 +152,7 @@ pub mod f64 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -172,7 +172,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 12).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -193,7 +193,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 10 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -220,7 +220,7 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 11 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -243,7 +243,7 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 5 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -263,7 +263,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (28 ops for this part; the Lagrangian terms would take 33).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 33 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -305,7 +305,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (19 ops for this part; the Lagrangian terms would take 21). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (19 ops for this part; the Lagrangian terms would take 21 ops). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -353,7 +353,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -373,7 +373,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 14).
+    /// Computed from expanded world positions (world poses bound link by link would take 14 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -424,7 +424,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 2 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -448,7 +448,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -474,7 +474,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 16 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -504,7 +504,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16).
+    /// Its Jacobian `J` is computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 16 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -529,7 +529,7 @@ pub mod f32 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -549,7 +549,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 12).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -570,7 +570,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 10 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -597,7 +597,7 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 11 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -620,7 +620,7 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 5 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -640,7 +640,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (28 ops for this part; the Lagrangian terms would take 33).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 33 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -682,7 +682,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (19 ops for this part; the Lagrangian terms would take 21). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (19 ops for this part; the Lagrangian terms would take 21 ops). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -730,7 +730,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -750,7 +750,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 14).
+    /// Computed from expanded world positions (world poses bound link by link would take 14 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///

@@ -43,7 +43,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -69,7 +69,7 @@ pub mod f64 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -89,7 +89,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 17).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -110,7 +110,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 10 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -137,7 +137,7 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 11 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -160,7 +160,7 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 5 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -180,7 +180,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (37 ops for this part; the Lagrangian terms would take 42).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 42 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -225,7 +225,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (24 ops for this part; the Lagrangian terms would take 26). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (24 ops for this part; the Lagrangian terms would take 26 ops). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -273,7 +273,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -293,7 +293,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 22).
+    /// Computed from expanded world positions (world poses bound link by link would take 22 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -342,7 +342,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 15).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -368,7 +368,7 @@ pub mod f32 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -388,7 +388,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 17).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -409,7 +409,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 10 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -436,7 +436,7 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 11 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -459,7 +459,7 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 5 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -479,7 +479,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (37 ops for this part; the Lagrangian terms would take 42).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 42 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -524,7 +524,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (24 ops for this part; the Lagrangian terms would take 26). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (24 ops for this part; the Lagrangian terms would take 26 ops). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -572,7 +572,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -592,7 +592,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 22).
+    /// Computed from expanded world positions (world poses bound link by link would take 22 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///

@@ -50,7 +50,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 2 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -74,7 +74,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 14).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 14 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -100,7 +100,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 30).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 30 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -128,7 +128,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 34 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -156,7 +156,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -190,7 +190,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Its Jacobian `J` is computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -223,7 +223,7 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 28 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -254,7 +254,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 45).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -278,7 +278,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 58).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 58 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -323,7 +323,7 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 58 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -365,7 +365,7 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (23 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 31).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -406,7 +406,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 109).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 109 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -465,7 +465,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77 ops). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -544,7 +544,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 57).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 57 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -574,7 +574,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (11 ops for this part; world poses bound link by link would take 29).
+    /// Computed from expanded world positions (world poses bound link by link would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -629,7 +629,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 2 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -653,7 +653,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 14).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 14 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -679,7 +679,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 30).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 30 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -707,7 +707,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 34 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -735,7 +735,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -769,7 +769,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Its Jacobian `J` is computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -802,7 +802,7 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 28 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -833,7 +833,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 45).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -857,7 +857,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 58).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 58 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -902,7 +902,7 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 58 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -944,7 +944,7 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (23 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 31).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -985,7 +985,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 109).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 109 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -1044,7 +1044,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77 ops). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 28 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -1123,7 +1123,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 57).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 57 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -1152,7 +1152,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (11 ops for this part; world poses bound link by link would take 29).
+    /// Computed from expanded world positions (world poses bound link by link would take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///

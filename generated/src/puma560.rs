@@ -76,7 +76,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (80 ops for this part; link-by-link products of the frame transforms would take 104).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -137,7 +137,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -185,7 +185,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
+    /// Its Jacobian `J` is computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -238,7 +238,7 @@ pub mod f64 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed from the derivatives of the expanded Jacobian (168 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 282).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 282 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -347,7 +347,7 @@ pub mod f64 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed from the derivatives of the expanded Jacobian (199 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 318).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 318 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -432,7 +432,7 @@ pub mod f64 {
     ///
     /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 372 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -616,7 +616,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -651,7 +651,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1270 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -797,7 +797,7 @@ pub mod f64 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1469 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -1273,7 +1273,7 @@ pub mod f64 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (745 ops for this part; the Lagrangian terms would take 1616).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1616 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -1881,7 +1881,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (385 ops for this part; the Lagrangian terms would take 1573).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1573 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -2048,7 +2048,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -2389,7 +2389,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (194 ops for this part; `1/2 qd^T D qd` would take 418).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 418 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -2478,7 +2478,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (20 ops for this part; world poses bound link by link would take 37).
+    /// Computed from expanded world positions (world poses bound link by link would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -2504,7 +2504,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
     ///
@@ -2841,7 +2841,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
@@ -3424,7 +3424,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -3984,7 +3984,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -4492,9 +4492,9 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
     ///
@@ -5502,7 +5502,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -6382,7 +6382,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -7117,9 +7117,9 @@ pub mod f64 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
     ///
@@ -8522,7 +8522,7 @@ pub mod f64 {
     ///
     /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -8788,7 +8788,7 @@ pub mod f64 {
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (624 ops for this part; the Lagrangian terms would take 1109).
+    /// Computed by forward-mode tangents of the staged mass matrix (the Lagrangian terms would take 1109 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -11676,7 +11676,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (80 ops for this part; link-by-link products of the frame transforms would take 104).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -11737,7 +11737,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -11785,7 +11785,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103).
+    /// Its Jacobian `J` is computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -11838,7 +11838,7 @@ pub mod f32 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed from the derivatives of the expanded Jacobian (168 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 282).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 282 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -11947,7 +11947,7 @@ pub mod f32 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed from the derivatives of the expanded Jacobian (199 ops for this part; forward-mode tangents of the link-by-link Jacobian would take 318).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 318 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -12032,7 +12032,7 @@ pub mod f32 {
     ///
     /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 372 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -12216,7 +12216,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -12251,7 +12251,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1270 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -12396,7 +12396,7 @@ pub mod f32 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1469 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -12872,7 +12872,7 @@ pub mod f32 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (745 ops for this part; the Lagrangian terms would take 1616).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1616 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -13480,7 +13480,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (385 ops for this part; the Lagrangian terms would take 1573).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1573 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -13645,7 +13645,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -13985,7 +13985,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (194 ops for this part; `1/2 qd^T D qd` would take 418).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 418 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -14072,7 +14072,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (20 ops for this part; world poses bound link by link would take 37).
+    /// Computed from expanded world positions (world poses bound link by link would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -14098,7 +14098,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
     ///
@@ -14434,7 +14434,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
@@ -15017,7 +15017,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -15575,7 +15575,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -16082,9 +16082,9 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
     ///
@@ -17089,7 +17089,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -17967,7 +17967,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -18701,9 +18701,9 @@ pub mod f32 {
     ///
     /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
     ///
     /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
     ///
@@ -20103,7 +20103,7 @@ pub mod f32 {
     ///
     /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///
@@ -20369,7 +20369,7 @@ pub mod f32 {
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (624 ops for this part; the Lagrangian terms would take 1109).
+    /// Computed by forward-mode tangents of the staged mass matrix (the Lagrangian terms would take 1109 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
     ///

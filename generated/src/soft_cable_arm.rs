@@ -69,7 +69,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (27 ops for this part; the expanded products would take 31).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -112,7 +112,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (123 ops for this part; the expanded products would take 157).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 157 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -200,7 +200,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (223 ops for this part; the expanded products would take 524).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 524 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -331,7 +331,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1139).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 1139 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -614,7 +614,7 @@ pub mod f64 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2190 ops for this part; the derivatives of the expanded Jacobian would take 7089).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7089 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -1430,7 +1430,7 @@ pub mod f64 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2256 ops for this part; the derivatives of the expanded Jacobian would take 7151).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7151 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -3773,7 +3773,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (27 ops for this part; the expanded products would take 31).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -3816,7 +3816,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (123 ops for this part; the expanded products would take 157).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 157 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -3904,7 +3904,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (223 ops for this part; the expanded products would take 524).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 524 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -4035,7 +4035,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1139).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 1139 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -4318,7 +4318,7 @@ pub mod f32 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2190 ops for this part; the derivatives of the expanded Jacobian would take 7089).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7089 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
@@ -5134,7 +5134,7 @@ pub mod f32 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2256 ops for this part; the derivatives of the expanded Jacobian would take 7151).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7151 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///

@@ -60,7 +60,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (59 ops for this part; link-by-link products of the frame transforms would take 62).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 62 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -115,7 +115,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (67 ops for this part; link-by-link products of the frame transforms would take 68).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 68 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -171,7 +171,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 160).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 160 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -287,7 +287,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 307).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 307 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -578,7 +578,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 856 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -798,7 +798,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 237).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 237 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -848,7 +848,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (968 ops for this part; the Lagrangian terms would take 2070).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2070 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -1270,7 +1270,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2371).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 2371 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -2035,7 +2035,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (2306 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 2320).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 2320 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -2887,7 +2887,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2434).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2434 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -3361,7 +3361,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111 ops). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -3967,7 +3967,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (528 ops for this part; `1/2 qd^T D qd` would take 589).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 589 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4212,7 +4212,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (36 ops for this part; world poses bound link by link would take 45).
+    /// Computed from expanded world positions (world poses bound link by link would take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4279,7 +4279,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (59 ops for this part; link-by-link products of the frame transforms would take 62).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 62 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4334,7 +4334,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (67 ops for this part; link-by-link products of the frame transforms would take 68).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 68 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4390,7 +4390,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 160).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 160 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4506,7 +4506,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 307).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 307 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4788,7 +4788,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 856 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4998,7 +4998,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 237).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 237 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -5048,7 +5048,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (968 ops for this part; the Lagrangian terms would take 2070).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2070 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -5446,7 +5446,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1847 ops for this part; the Lagrangian terms would take 2371).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 2371 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -6200,7 +6200,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (2306 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 2320).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 2320 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -7030,7 +7030,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1169 ops for this part; the Lagrangian terms would take 2434).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2434 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -7487,7 +7487,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111 ops). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -8058,7 +8058,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (528 ops for this part; `1/2 qd^T D qd` would take 589).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 589 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -8301,7 +8301,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (36 ops for this part; world poses bound link by link would take 45).
+    /// Computed from expanded world positions (world poses bound link by link would take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///

@@ -32,7 +32,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -61,7 +61,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -168,7 +168,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -197,7 +197,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///

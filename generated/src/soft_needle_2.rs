@@ -34,7 +34,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -63,7 +63,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -125,7 +125,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -158,7 +158,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 205 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -322,7 +322,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -351,7 +351,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -413,7 +413,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///
@@ -446,7 +446,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 205 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
     ///

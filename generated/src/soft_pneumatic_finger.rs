@@ -59,7 +59,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (22 ops for this part; link-by-link products of the frame transforms would take 22).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 22 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -98,7 +98,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (114 ops for this part; the expanded products would take 144).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 144 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -190,7 +190,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (376 ops for this part; the expanded products would take 509).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 509 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -481,7 +481,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 717 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -764,7 +764,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 242).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -847,7 +847,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3510).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3510 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -1223,7 +1223,7 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4589).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 4589 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -4083,7 +4083,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4513).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 4513 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -4907,7 +4907,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (989 ops for this part; the Lagrangian terms would take 3964).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3964 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -5352,7 +5352,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625 ops). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -6057,7 +6057,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 702).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 702 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -6267,7 +6267,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (57 ops for this part; world poses bound link by link would take 62).
+    /// Computed from expanded world positions (world poses bound link by link would take 62 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -6363,7 +6363,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (22 ops for this part; link-by-link products of the frame transforms would take 22).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 22 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -6402,7 +6402,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (114 ops for this part; the expanded products would take 144).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 144 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -6494,7 +6494,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (376 ops for this part; the expanded products would take 509).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 509 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -6785,7 +6785,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 717 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -7056,7 +7056,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 242).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -7135,7 +7135,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3510).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3510 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -7507,7 +7507,7 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (1646 ops for this part; the Lagrangian terms would take 4589).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 4589 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -10186,7 +10186,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4513).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 4513 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -10998,7 +10998,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (989 ops for this part; the Lagrangian terms would take 3964).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3964 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -11413,7 +11413,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625 ops). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -12087,7 +12087,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 702).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 702 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///
@@ -12291,7 +12291,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (57 ops for this part; world poses bound link by link would take 62).
+    /// Computed from expanded world positions (world poses bound link by link would take 62 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
     ///

@@ -64,7 +64,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -91,7 +91,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -134,7 +134,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -210,7 +210,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 125 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -288,7 +288,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -373,7 +373,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1052,7 +1052,7 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1220,7 +1220,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1292,7 +1292,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1377,7 +1377,7 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 1250 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1559,7 +1559,7 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1971,7 +1971,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2076,7 +2076,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2308,7 +2308,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 414 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2386,7 +2386,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (world poses bound link by link would take 56 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2465,7 +2465,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2492,7 +2492,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2535,7 +2535,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2611,7 +2611,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 125 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2689,7 +2689,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2774,7 +2774,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3449,7 +3449,7 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3617,7 +3617,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3689,7 +3689,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3774,7 +3774,7 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 1250 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3956,7 +3956,7 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4368,7 +4368,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4473,7 +4473,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4705,7 +4705,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 414 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4783,7 +4783,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (world poses bound link by link would take 56 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///

@@ -3,6 +3,7 @@
 //! `mass_matrix_inverse` and `mass_matrix_dot`, with their docs.
 
 use super::ArgSet;
+use crate::kernel::choice::WHOLE;
 use crate::kernel::{Arg, Kernel, Shape, Staged};
 use crate::mechanics::dynamics::{DynamicsTerms, Wrt};
 use crate::mechanics::limits::{Budget, LimitHit};
@@ -50,7 +51,7 @@ pub(crate) fn kernels(
         ] {
             progress(name);
             let chosen = dy.inverse_dynamics_partials(cx, low, wrt);
-            let report = chosen.report("Computed");
+            let report = chosen.report(WHOLE);
             let Staged { stages, values } = chosen.value;
             out.push(Kernel {
                 name: name.into(),
@@ -136,7 +137,7 @@ pub(crate) fn kernels(
     if o.mass_matrix_derivative {
         progress("mass_matrix_dot");
         let chosen = dy.mass_matrix_dot(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values } = chosen.value;
         out.push(Kernel {
             name: "mass_matrix_dot".into(),

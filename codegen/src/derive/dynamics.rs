@@ -6,7 +6,7 @@
 //! ([`Staged::merged`]).
 
 use super::{inverting_kernel, singular_coordinate, ArgSet, SingularMass, Stop};
-use crate::kernel::choice::Report;
+use crate::kernel::choice::{Report, WHOLE};
 use crate::kernel::{Arg, Kernel, Part, Shape, Staged};
 use crate::mechanics::dynamics::DynamicsTerms;
 use crate::mechanics::kinematics::Kinematics;
@@ -69,7 +69,7 @@ pub(crate) fn kernels(
     if o.mass_matrix {
         progress("mass_matrix");
         let chosen = dy.mass_matrix_chosen(cx);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: dm } = chosen.value;
         out.push(Kernel {
             name: "mass_matrix".into(),
@@ -91,7 +91,7 @@ pub(crate) fn kernels(
     if o.gravity {
         progress("gravity");
         let chosen = dy.gravity_chosen(cx);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: gv } = chosen.value;
         out.push(Kernel {
             name: "gravity".into(),
@@ -109,7 +109,7 @@ pub(crate) fn kernels(
     if o.coriolis {
         progress("coriolis");
         let chosen = dy.coriolis_vector(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: cqd } = chosen.value;
         out.push(Kernel {
             name: "coriolis_vector".into(),
@@ -124,7 +124,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "coriolis_vector")?;
         let chosen = dy.coriolis_matrix(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: c } = chosen.value;
         out.push(Kernel {
             name: "coriolis_matrix".into(),
@@ -146,7 +146,7 @@ pub(crate) fn kernels(
     if o.christoffel {
         progress("christoffel");
         let chosen = dy.christoffel_chosen(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: tau } = chosen.value;
         out.push(Kernel {
             name: "christoffel".into(),
@@ -168,7 +168,7 @@ pub(crate) fn kernels(
     if o.inverse_dynamics {
         progress("inverse_dynamics");
         let chosen = dy.inverse_dynamics(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: tau } = chosen.value;
         out.push(Kernel {
             name: "inverse_dynamics".into(),
@@ -222,7 +222,7 @@ pub(crate) fn kernels(
     if o.energy {
         progress("energy");
         let chosen = dy.kinetic_energy(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values } = chosen.value;
         out.push(Kernel {
             name: "kinetic_energy".into(),
@@ -237,7 +237,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "kinetic_energy")?;
         let chosen = dy.potential_energy(cx);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values } = chosen.value;
         out.push(Kernel {
             name: "potential_energy".into(),

@@ -5,7 +5,7 @@
 //! `jdot_<frame>`, `jdot_qd_<frame>`.
 
 use super::ArgSet;
-use crate::kernel::choice::Report;
+use crate::kernel::choice::{Report, WHOLE};
 use crate::kernel::{Arg, Choice, Kernel, Shape, Staged};
 use crate::mechanics::kinematics::Kinematics;
 use crate::mechanics::limits::{Budget, LimitHit};
@@ -148,7 +148,7 @@ fn jacobian_rate_kernels(
         ),
     ] {
         let c = Choice::cheaper(cx, staged, Staged::plain(plain)).named(names.0, names.1);
-        let report = c.report("Computed");
+        let report = c.report(WHOLE);
         let Staged { stages, values } = c.value;
         out.push(Kernel {
             name,
@@ -170,7 +170,7 @@ fn jacobian_rate_kernels(
 fn cheaper(cx: &mut Ctx, exprs: Vec<Id>, staged: Staged) -> (Report, Staged) {
     let c = Choice::cheaper(cx, staged, Staged::plain(exprs))
         .named("link-by-link products of the frame transforms", "the expanded products");
-    (c.report("Computed"), c.value)
+    (c.report(WHOLE), c.value)
 }
 
 /// The geometric Jacobian of frame `f` (6 x n, row-major), in the cheaper form.
@@ -193,7 +193,14 @@ fn frame_kernel(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ki
             let staged = staged_kin::transform(cx, low, kin, f.0);
             cheaper(cx, t.iter().flatten().copied().collect(), staged)
         }
-        Kind::Jacobian | Kind::StaticForce => jacobian(cx, low, kin, f),
+        Kind::Jacobian => jacobian(cx, low, kin, f),
+        // the choice is the Jacobian's, a part of `tau = J^T F`: the
+        // report names it and gives its own count
+        Kind::StaticForce => {
+            let (mut report, body) = jacobian(cx, low, kin, f);
+            report.part = "Its Jacobian `J` is computed".into();
+            (report, body)
+        }
     };
     let Staged { stages, values } = body;
     let (name, summary, what, mut args, shape, label, exprs) = match kind {

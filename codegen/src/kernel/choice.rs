@@ -177,27 +177,48 @@ pub struct Report {
     pub other_unshared: bool,
 }
 
+/// The part of a report that covers its whole kernel: the kernel's docs
+/// state its operation count once, in their own sentence, so the report's
+/// sentence names only the other form's count.
+pub(crate) const WHOLE: &str = "Computed";
+
 impl fmt::Display for Report {
+    /// The sentence in the kernel's docs: the emitted form, the other's
+    /// count and, for a part of a kernel (not [`WHOLE`]), the part's count.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (what, used, other) = (&self.part, self.used.name, self.other.name);
         let ops = self.used.ops.unwrap_or_default();
         let by = if self.staged_won { "by" } else { "from" };
+        let whole = what == WHOLE;
+        // the part's own count, `"N ops for this part; "`, for a part only
+        let own = |calls: bool| -> String {
+            match (whole, calls) {
+                (true, _) => String::new(),
+                (false, false) => format!("{} ops for this part; ", ops.total()),
+                (false, true) => format!(
+                    "{} ops and {} sin/cos call{} for this part; ",
+                    ops.total(),
+                    ops.calls(),
+                    if ops.calls() == 1 { "" } else { "s" }
+                ),
+            }
+        };
         match self.other.ops {
-            None => write!(
-                f,
-                "{what} {by} {used} ({} ops for this part; {other} were not formed, {}).",
-                ops.total(),
-                self.why_not
-            ),
+            None => write!(f, "{what} {by} {used} ({}{other} were not formed, {}).", own(false), self.why_not),
             // the emitted form has more operations but fewer calls: say
             // so, the counts alone would not explain the choice
+            Some(b) if b.total() < ops.total() && whole => write!(
+                f,
+                "{what} {by} {used} ({other} would take fewer ops, {}, but {} sin/cos calls, a call weighing {}–{} ops).",
+                b.total(),
+                b.calls(),
+                CostModel::default().call,
+                CostModel::default().sincos
+            ),
             Some(b) if b.total() < ops.total() => write!(
                 f,
-                "{what} {by} {used} ({} ops and {} sin/cos call{} for this part; {other} would take {} ops and {} calls, \
-                 a call weighing {}–{} ops).",
-                ops.total(),
-                ops.calls(),
-                if ops.calls() == 1 { "" } else { "s" },
+                "{what} {by} {used} ({}{other} would take {} ops and {} calls, a call weighing {}–{} ops).",
+                own(true),
                 b.total(),
                 b.calls(),
                 CostModel::default().call,
@@ -205,8 +226,8 @@ impl fmt::Display for Report {
             ),
             Some(b) => write!(
                 f,
-                "{what} {by} {used} ({} ops for this part; {other} would take {}{}).",
-                ops.total(),
+                "{what} {by} {used} ({}{other} would take {} ops{}).",
+                own(false),
                 b.total(),
                 if self.other_unshared {
                     " before their shared pairs are computed once"
