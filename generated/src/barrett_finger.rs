@@ -64,13 +64,13 @@ pub mod f64 {
     pub fn fk_f3_tip(q: &[f64; 2]) -> [[f64; 4]; 4] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -91,15 +91,15 @@ pub mod f64 {
     pub fn jacobian_f3_tip(q: &[f64; 2]) -> [[f64; 2]; 6] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
-            [0.07 * t2 + t6, t6],
+            [0.07 * t1 + t6, t6],
             [0.0, 0.0],
-            [0.07 * t1 + t7, t7],
+            [0.07 * t2 + t7, t7],
             [0.0, 0.0],
             [1.0, 1.0],
             [0.0, 0.0],
@@ -236,20 +236,20 @@ pub mod f64 {
         let [j31_dd, j32_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let id_f3_link2_ax = 9.81 * s0_t2;
-        let id_f3_link2_ay = 9.81 * s0_t1;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let id_f3_link2_ax = 9.81 * s0_t1;
+        let id_f3_link2_ay = 9.81 * s0_t2;
         let id_f3_link3_wz = j31_d + j32_d;
         let id_f3_link3_dwz = j31_dd + j32_dd;
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
         let s1_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let id_f3_link3_ay = s1_t1 * id_f3_link3_uy - s1_t2 * id_f3_link3_ux;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let id_f3_link3_ay = s1_t2 * id_f3_link3_uy - s1_t1 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
         let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
-        let id_f3_link3_rfy = s1_t2 * id_f3_link3_fx + s1_t1 * id_f3_link3_fy;
+        let id_f3_link3_rfy = s1_t1 * id_f3_link3_fx + s1_t2 * id_f3_link3_fy;
         let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
             + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
         // outputs
@@ -280,16 +280,16 @@ pub mod f64 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -366,18 +366,18 @@ pub mod f64 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 5.985e-5 * t4 + 2.964e-5;
-        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 5.985e-5 * t5 + 2.964e-5;
+        let t7 = 0.00838755 * (t2 * t5 - t1 * t4);
         (
-            [[0.0001197 * t4 + 0.0002938867, t6], [t6, 2.964e-5]],
+            [[0.0001197 * t5 + 0.0002938867, t6], [t6, 2.964e-5]],
             [
-                t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-                5.985e-5 * t5 * j31_d * j31_d,
+                t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                5.985e-5 * t4 * j31_d * j31_d,
             ],
-            [0.04339944 * t1 + t7, t7],
+            [0.04339944 * t2 + t7, t7],
         )
     }
     /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
@@ -406,17 +406,17 @@ pub mod f64 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t00 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = 5.985e-5 * t04 + 2.964e-5;
-        let t07 = -5.985e-5 * t05 * j32_d;
-        let t08 = t05 * j31_d;
-        let t09 = 0.00838755 * (t01 * t04 - t02 * t05);
+        let (t04, t05) = libm::sincos(t03);
+        let t06 = 5.985e-5 * t05 + 2.964e-5;
+        let t07 = -5.985e-5 * t04 * j32_d;
+        let t08 = t04 * j31_d;
+        let t09 = 0.00838755 * (t02 * t05 - t01 * t04);
         (
-            [[0.0001197 * t04 + 0.0002938867, t06], [t06, 2.964e-5]],
+            [[0.0001197 * t05 + 0.0002938867, t06], [t06, 2.964e-5]],
             [[t07, t07 - 5.985e-5 * t08], [5.985e-5 * t08, 0.0]],
-            [0.04339944 * t01 + t09, t09],
+            [0.04339944 * t02 + t09, t09],
         )
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
@@ -446,18 +446,18 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = t5 * j31_dd;
-        let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = t4 * j31_dd;
+        let t7 = -0.00838755 * (t2 * t4 + t1 * t5);
         [
             [
-                t7 - 0.04339944 * t2,
-                t7 - 5.985e-5 * t5 * j32_dd - 0.0001197 * t6
-                    + t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                t7 - 0.04339944 * t1,
+                t7 - 5.985e-5 * t4 * j32_dd - 0.0001197 * t6
+                    + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             ],
-            [t7, t7 + 5.985e-5 * (t4 * j31_d * j31_d - t6)],
+            [t7, t7 + 5.985e-5 * (t5 * j31_d * j31_d - t6)],
         ]
     }
     /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
@@ -514,21 +514,21 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t00 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = t05 * j31_d;
+        let (t04, t05) = libm::sincos(t03);
+        let t06 = t04 * j31_d;
         let t07 = -0.0001197 * j32_d;
-        let t08 = -0.00838755 * (t01 * t05 + t02 * t04);
-        let t09 = t05 * t07;
+        let t08 = -0.00838755 * (t02 * t04 + t01 * t05);
+        let t09 = t04 * t07;
         (
             [
                 [
-                    t08 - 0.04339944 * t02,
-                    t08 + t05 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
-                        + t04 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
+                    t08 - 0.04339944 * t01,
+                    t08 + t04 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
+                        + t05 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
                 ],
-                [t08, t08 + 5.985e-5 * (t04 * j31_d * j31_d - t05 * j31_dd)],
+                [t08, t08 + 5.985e-5 * (t05 * j31_d * j31_d - t04 * j31_dd)],
             ],
             [[t09, t09 - 0.0001197 * t06], [0.0001197 * t06, 0.0]],
         )
@@ -564,16 +564,16 @@ pub mod f64 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -586,17 +586,17 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -637,9 +637,9 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
         let d1_1 = 2.964e-5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -647,10 +647,10 @@ pub mod f64 {
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_yv0_0 = 0.0001197 * s0_t2 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t2 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t1 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t1 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t2;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t1;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -693,15 +693,15 @@ pub mod f64 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -712,22 +712,22 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = b0 * ldl_r0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
-        let ldl_yv0_0 = 0.0001197 * s0_t5 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t5 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t4 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t4 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t5;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t4;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -802,13 +802,13 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 2]) -> [[f32; 4]; 4] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -829,15 +829,15 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 2]) -> [[f32; 2]; 6] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
-            [0.07 * t2 + t6, t6],
+            [0.07 * t1 + t6, t6],
             [0.0, 0.0],
-            [0.07 * t1 + t7, t7],
+            [0.07 * t2 + t7, t7],
             [0.0, 0.0],
             [1.0, 1.0],
             [0.0, 0.0],
@@ -974,20 +974,20 @@ pub mod f32 {
         let [j31_dd, j32_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let id_f3_link2_ax = 9.81 * s0_t2;
-        let id_f3_link2_ay = 9.81 * s0_t1;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let id_f3_link2_ax = 9.81 * s0_t1;
+        let id_f3_link2_ay = 9.81 * s0_t2;
         let id_f3_link3_wz = j31_d + j32_d;
         let id_f3_link3_dwz = j31_dd + j32_dd;
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
         let s1_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let id_f3_link3_ay = s1_t1 * id_f3_link3_uy - s1_t2 * id_f3_link3_ux;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let id_f3_link3_ay = s1_t2 * id_f3_link3_uy - s1_t1 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
         let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
-        let id_f3_link3_rfy = s1_t2 * id_f3_link3_fx + s1_t1 * id_f3_link3_fy;
+        let id_f3_link3_rfy = s1_t1 * id_f3_link3_fx + s1_t2 * id_f3_link3_fy;
         let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
             + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
         // outputs
@@ -1018,16 +1018,16 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1104,18 +1104,18 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 5.985e-5 * t4 + 2.964e-5;
-        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 5.985e-5 * t5 + 2.964e-5;
+        let t7 = 0.00838755 * (t2 * t5 - t1 * t4);
         (
-            [[0.0001197 * t4 + 0.0002938867, t6], [t6, 2.964e-5]],
+            [[0.0001197 * t5 + 0.0002938867, t6], [t6, 2.964e-5]],
             [
-                t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-                5.985e-5 * t5 * j31_d * j31_d,
+                t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                5.985e-5 * t4 * j31_d * j31_d,
             ],
-            [0.04339944 * t1 + t7, t7],
+            [0.04339944 * t2 + t7, t7],
         )
     }
     /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
@@ -1144,17 +1144,17 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
-        let t06 = 5.985e-5 * t04 + 2.964e-5;
-        let t07 = -5.985e-5 * t05 * j32_d;
-        let t08 = t05 * j31_d;
-        let t09 = 0.00838755 * (t01 * t04 - t02 * t05);
+        let (t04, t05) = trig::sincosf(t03);
+        let t06 = 5.985e-5 * t05 + 2.964e-5;
+        let t07 = -5.985e-5 * t04 * j32_d;
+        let t08 = t04 * j31_d;
+        let t09 = 0.00838755 * (t02 * t05 - t01 * t04);
         (
-            [[0.0001197 * t04 + 0.0002938867, t06], [t06, 2.964e-5]],
+            [[0.0001197 * t05 + 0.0002938867, t06], [t06, 2.964e-5]],
             [[t07, t07 - 5.985e-5 * t08], [5.985e-5 * t08, 0.0]],
-            [0.04339944 * t01 + t09, t09],
+            [0.04339944 * t02 + t09, t09],
         )
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
@@ -1184,18 +1184,18 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = t5 * j31_dd;
-        let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = t4 * j31_dd;
+        let t7 = -0.00838755 * (t2 * t4 + t1 * t5);
         [
             [
-                t7 - 0.04339944 * t2,
-                t7 - 5.985e-5 * t5 * j32_dd - 0.0001197 * t6
-                    + t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                t7 - 0.04339944 * t1,
+                t7 - 5.985e-5 * t4 * j32_dd - 0.0001197 * t6
+                    + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             ],
-            [t7, t7 + 5.985e-5 * (t4 * j31_d * j31_d - t6)],
+            [t7, t7 + 5.985e-5 * (t5 * j31_d * j31_d - t6)],
         ]
     }
     /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
@@ -1252,21 +1252,21 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
-        let t06 = t05 * j31_d;
+        let (t04, t05) = trig::sincosf(t03);
+        let t06 = t04 * j31_d;
         let t07 = -0.0001197 * j32_d;
-        let t08 = -0.00838755 * (t01 * t05 + t02 * t04);
-        let t09 = t05 * t07;
+        let t08 = -0.00838755 * (t02 * t04 + t01 * t05);
+        let t09 = t04 * t07;
         (
             [
                 [
-                    t08 - 0.04339944 * t02,
-                    t08 + t05 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
-                        + t04 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
+                    t08 - 0.04339944 * t01,
+                    t08 + t04 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
+                        + t05 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
                 ],
-                [t08, t08 + 5.985e-5 * (t04 * j31_d * j31_d - t05 * j31_dd)],
+                [t08, t08 + 5.985e-5 * (t05 * j31_d * j31_d - t04 * j31_dd)],
             ],
             [[t09, t09 - 0.0001197 * t06], [0.0001197 * t06, 0.0]],
         )
@@ -1302,16 +1302,16 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1324,17 +1324,17 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -1375,9 +1375,9 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
         let d1_1 = 2.964e-5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -1385,10 +1385,10 @@ pub mod f32 {
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_yv0_0 = 0.0001197 * s0_t2 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t2 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t1 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t1 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t2;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t1;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -1431,15 +1431,15 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -1450,22 +1450,22 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = b0 * ldl_r0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
-        let ldl_yv0_0 = 0.0001197 * s0_t5 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t5 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t4 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t4 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t5;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t4;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs

@@ -510,15 +510,15 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = th1 - th2;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let d0_1 = 0.14 * s0_t1;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let d0_1 = 0.14 * s0_t2;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 2.3529411764705883 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_yv0_1 = 0.28 * th1_d * s0_t2;
+        let ldl_yv0_1 = 0.28 * th1_d * s0_t1;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = -0.28 * th2_d * s0_t2;
+        let ldl_yv1_0 = -0.28 * th2_d * s0_t1;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -1081,15 +1081,15 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = th1 - th2;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let d0_1 = 0.14 * s0_t1;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let d0_1 = 0.14 * s0_t2;
         // ldl_: LDL^T factorisation and solve
         let ldl_l1_0 = 2.3529413 * d0_1;
         let ldl_d1 = 0.112 - 0.425 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_yv0_1 = 0.28 * th1_d * s0_t2;
+        let ldl_yv0_1 = 0.28 * th1_d * s0_t1;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = -0.28 * th2_d * s0_t2;
+        let ldl_yv1_0 = -0.28 * th2_d * s0_t1;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs

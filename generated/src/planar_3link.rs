@@ -116,11 +116,11 @@ pub mod f64 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincos(t1);
+        let (t2, t3) = libm::sincos(t1);
         [
-            [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
+            [t3, 0.0, t2, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
             [0.0, 1.0, 0.0, 0.0],
-            [-t3, 0.0, t2, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1],
+            [-t2, 0.0, t3, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -144,11 +144,11 @@ pub mod f64 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincos(t1);
+        let (t2, t3) = libm::sincos(t1);
         [
-            [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t3],
+            [t3, 0.0, t2, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t2],
             [0.0, 1.0, 0.0, 0.0],
-            [-t3, 0.0, t2, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1 * t2 + 0.1],
+            [-t2, 0.0, t3, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1 * t3 + 0.1],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -172,10 +172,10 @@ pub mod f64 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincos(t1);
-        let t4 = 0.1 * t2;
+        let (t2, t3) = libm::sincos(t1);
+        let t4 = 0.1 * t3;
         let t5 = 0.25 * c_phi1_phi2 + t4;
-        let t6 = -0.1 * t3;
+        let t6 = -0.1 * t2;
         let t7 = t6 - 0.25 * s_phi1_phi2;
         [
             [0.3 * c_phi1 + t5, t5, t4],
@@ -208,10 +208,10 @@ pub mod f64 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = libm::sincos(t1);
-        let t4 = 0.1 * t2;
+        let (t2, t3) = libm::sincos(t1);
+        let t4 = 0.1 * t3;
         let t5 = 0.25 * c_phi1_phi2 + t4;
-        let t6 = -0.1 * t3;
+        let t6 = -0.1 * t2;
         let t7 = t6 - 0.25 * s_phi1_phi2;
         [
             w_my + (0.3 * c_phi1 + t5) * w_fx + (t7 - 0.3 * s_phi1) * w_fz,
@@ -695,11 +695,11 @@ pub mod f32 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = trig::sincosf(t1);
+        let (t2, t3) = trig::sincosf(t1);
         [
-            [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
+            [t3, 0.0, t2, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
             [0.0, 1.0, 0.0, 0.0],
-            [-t3, 0.0, t2, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1],
+            [-t2, 0.0, t3, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -723,11 +723,11 @@ pub mod f32 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = trig::sincosf(t1);
+        let (t2, t3) = trig::sincosf(t1);
         [
-            [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t3],
+            [t3, 0.0, t2, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t2],
             [0.0, 1.0, 0.0, 0.0],
-            [-t3, 0.0, t2, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1 * t2 + 0.1],
+            [-t2, 0.0, t3, 0.3 * c_phi1 + 0.25 * c_phi1_phi2 + 0.1 * t3 + 0.1],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -751,10 +751,10 @@ pub mod f32 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = trig::sincosf(t1);
-        let t4 = 0.1 * t2;
+        let (t2, t3) = trig::sincosf(t1);
+        let t4 = 0.1 * t3;
         let t5 = 0.25 * c_phi1_phi2 + t4;
-        let t6 = -0.1 * t3;
+        let t6 = -0.1 * t2;
         let t7 = t6 - 0.25 * s_phi1_phi2;
         [
             [0.3 * c_phi1 + t5, t5, t4],
@@ -787,10 +787,10 @@ pub mod f32 {
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = trig::sincosf(t0);
         let t1 = phi3 + t0;
-        let (t3, t2) = trig::sincosf(t1);
-        let t4 = 0.1 * t2;
+        let (t2, t3) = trig::sincosf(t1);
+        let t4 = 0.1 * t3;
         let t5 = 0.25 * c_phi1_phi2 + t4;
-        let t6 = -0.1 * t3;
+        let t6 = -0.1 * t2;
         let t7 = t6 - 0.25 * s_phi1_phi2;
         [
             w_my + (0.3 * c_phi1 + t5) * w_fx + (t7 - 0.3 * s_phi1) * w_fz,

@@ -48,12 +48,12 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = libm::sincos(t0);
+        let (t3, t4) = libm::sincos(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
-            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
-            [-t4, 0.0, t3, 0.08 * t2],
+            [c_phi1 * t4, -s_phi1, c_phi1 * t3, c_phi1 * t5],
+            [s_phi1 * t4, c_phi1, s_phi1 * t3, s_phi1 * t5],
+            [-t3, 0.0, t4, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -184,12 +184,12 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = trig::sincosf(t0);
+        let (t3, t4) = trig::sincosf(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
-            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
-            [-t4, 0.0, t3, 0.08 * t2],
+            [c_phi1 * t4, -s_phi1, c_phi1 * t3, c_phi1 * t5],
+            [s_phi1 * t4, c_phi1, s_phi1 * t3, s_phi1 * t5],
+            [-t3, 0.0, t4, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }

@@ -50,12 +50,12 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = libm::sincos(t0);
+        let (t3, t4) = libm::sincos(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
-            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
-            [-t4, 0.0, t3, 0.08 * t2],
+            [c_phi1 * t4, -s_phi1, c_phi1 * t3, c_phi1 * t5],
+            [s_phi1 * t4, c_phi1, s_phi1 * t3, s_phi1 * t5],
+            [-t3, 0.0, t4, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -81,42 +81,42 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = libm::sincos(t00);
+        let (t03, t04) = libm::sincos(t00);
         let t05 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let t06 = sphj0(0.015 * kappa2);
         let t07 = sphj0(t05);
         let t08 = 0.03 * t07;
-        let (t10, t09) = libm::sincos(t05);
+        let (t09, t10) = libm::sincos(t05);
         let t11 = kappa2 * t06 * t06;
         let t12 = 0.00045 * t11;
-        let t13 = t03 * c_phi2;
+        let t13 = t04 * c_phi2;
         let t14 = s_phi1 * s_phi2;
         let t15 = c_phi1 * s_phi2;
-        let t16 = t04 * c_phi2;
+        let t16 = t03 * c_phi2;
         let t17 = -0.00045 * t11;
-        let t18 = t09 * t13 - t04 * t10;
-        let t19 = t04 * t09 + t10 * t13;
-        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t04 * t08;
+        let t18 = t10 * t13 - t03 * t09;
+        let t19 = t03 * t10 + t09 * t13;
+        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t03 * t08;
         // outputs
         [
             [
-                c_phi1 * t18 - t09 * t14,
-                -s_phi1 * c_phi2 - t03 * t15,
-                c_phi1 * t19 - t10 * t14,
+                c_phi1 * t18 - t10 * t14,
+                -s_phi1 * c_phi2 - t04 * t15,
+                c_phi1 * t19 - t09 * t14,
                 t14 * t17 + c_phi1 * t20,
             ],
             [
-                t09 * t15 + s_phi1 * t18,
-                c_phi1 * c_phi2 - t03 * t14,
-                t10 * t15 + s_phi1 * t19,
+                t10 * t15 + s_phi1 * t18,
+                c_phi1 * c_phi2 - t04 * t14,
+                t09 * t15 + s_phi1 * t19,
                 t12 * t15 + s_phi1 * t20,
             ],
             [
-                -t03 * t10 - t09 * t16,
-                t04 * s_phi2,
-                t03 * t09 - t10 * t16,
-                0.08 * t02 + t16 * t17 + t03 * t08,
+                -t04 * t09 - t10 * t16,
+                t03 * s_phi2,
+                t04 * t10 - t09 * t16,
+                0.08 * t02 + t16 * t17 + t04 * t08,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -177,7 +177,7 @@ pub mod f64 {
         let t01 = 0.04 * kappa1;
         let t02 = sphj0(t01);
         let t03 = t02 * t02;
-        let (t05, t04) = libm::sincos(t00);
+        let (t04, t05) = libm::sincos(t00);
         let t06 = sphj1(t01);
         let t07 = sphj1(t00);
         let t08 = 0.03 * kappa2;
@@ -194,18 +194,18 @@ pub mod f64 {
         let t18 = c_phi2 * t16;
         let t19 = s_phi2 * t17;
         let t20 = c_phi2 * t17;
-        let t21 = t04 * s_phi2;
+        let t21 = t05 * s_phi2;
         let t22 = c_phi1 * c_phi2 - s_phi1 * t21;
         let t23 = s_phi2 * t16;
         let t24 = -0.00045 * t23;
-        let t25 = t04 * t18;
-        let t26 = 0.03 * t05;
+        let t25 = t05 * t18;
+        let t26 = 0.03 * t04;
         let t27 = 0.0032 * kappa1 * t03 + 0.00045 * t25 + t12 * t26;
         let t28 = -0.0024 * t12;
         let t29 = 1.024e-5 * t02 * t06 * kappa1 * kappa1 - 0.0032 * t03
-            + 3.6e-5 * t05 * t18 + t04 * t28;
+            + 3.6e-5 * t04 * t18 + t05 * t28;
         let t30 = s_phi1 * c_phi2 + c_phi1 * t21;
-        let t31 = t04 * t20 + 2.7e-5 * t05 * t15;
+        let t31 = t05 * t20 + 2.7e-5 * t04 * t15;
         // outputs
         [
             [
@@ -221,14 +221,14 @@ pub mod f64 {
                 kappa2 * t11 * 0.00045 * t22,
             ],
             [
-                t05 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
+                t04 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
                 0.0,
-                t05 * t20 - 2.7e-5 * t04 * t15,
-                0.00045 * t05 * t23,
+                t04 * t20 - 2.7e-5 * t05 * t15,
+                0.00045 * t04 * t23,
             ],
-            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t05],
-            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t05],
-            [0.0, 1.0, s_phi2 * t26, t04],
+            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t04],
+            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t04],
+            [0.0, 1.0, s_phi2 * t26, t05],
         ]
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
@@ -276,7 +276,7 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = libm::sincos(t00);
+        let (t03, t04) = libm::sincos(t00);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let t05 = kappa2 * s_arc;
         let t06 = sphj0(t05);
@@ -285,12 +285,12 @@ pub mod f64 {
         let t09 = t08 * t08 * kappa2 * s_arc * s_arc;
         let t10 = 0.5 * t09;
         let t11 = -0.5 * t09;
-        let t12 = 0.0032 * kappa1 * t01 * t01 + t04 * t07 + t03 * c_phi2 * t10;
+        let t12 = 0.0032 * kappa1 * t01 * t01 + t03 * t07 + t04 * c_phi2 * t10;
         // outputs
         [
             s_phi1 * s_phi2 * t11 + c_phi1 * t12,
             c_phi1 * s_phi2 * t10 + s_phi1 * t12,
-            0.08 * t02 + t04 * c_phi2 * t11 + t03 * t07,
+            0.08 * t02 + t03 * c_phi2 * t11 + t04 * t07,
         ]
     }
 }
@@ -338,12 +338,12 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = trig::sincosf(t0);
+        let (t3, t4) = trig::sincosf(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
-            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
-            [-t4, 0.0, t3, 0.08 * t2],
+            [c_phi1 * t4, -s_phi1, c_phi1 * t3, c_phi1 * t5],
+            [s_phi1 * t4, c_phi1, s_phi1 * t3, s_phi1 * t5],
+            [-t3, 0.0, t4, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -369,42 +369,42 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = trig::sincosf(t00);
+        let (t03, t04) = trig::sincosf(t00);
         let t05 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t06 = sphj0(0.015 * kappa2);
         let t07 = sphj0(t05);
         let t08 = 0.03 * t07;
-        let (t10, t09) = trig::sincosf(t05);
+        let (t09, t10) = trig::sincosf(t05);
         let t11 = kappa2 * t06 * t06;
         let t12 = 0.00045 * t11;
-        let t13 = t03 * c_phi2;
+        let t13 = t04 * c_phi2;
         let t14 = s_phi1 * s_phi2;
         let t15 = c_phi1 * s_phi2;
-        let t16 = t04 * c_phi2;
+        let t16 = t03 * c_phi2;
         let t17 = -0.00045 * t11;
-        let t18 = t09 * t13 - t04 * t10;
-        let t19 = t04 * t09 + t10 * t13;
-        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t04 * t08;
+        let t18 = t10 * t13 - t03 * t09;
+        let t19 = t03 * t10 + t09 * t13;
+        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t03 * t08;
         // outputs
         [
             [
-                c_phi1 * t18 - t09 * t14,
-                -s_phi1 * c_phi2 - t03 * t15,
-                c_phi1 * t19 - t10 * t14,
+                c_phi1 * t18 - t10 * t14,
+                -s_phi1 * c_phi2 - t04 * t15,
+                c_phi1 * t19 - t09 * t14,
                 t14 * t17 + c_phi1 * t20,
             ],
             [
-                t09 * t15 + s_phi1 * t18,
-                c_phi1 * c_phi2 - t03 * t14,
-                t10 * t15 + s_phi1 * t19,
+                t10 * t15 + s_phi1 * t18,
+                c_phi1 * c_phi2 - t04 * t14,
+                t09 * t15 + s_phi1 * t19,
                 t12 * t15 + s_phi1 * t20,
             ],
             [
-                -t03 * t10 - t09 * t16,
-                t04 * s_phi2,
-                t03 * t09 - t10 * t16,
-                0.08 * t02 + t16 * t17 + t03 * t08,
+                -t04 * t09 - t10 * t16,
+                t03 * s_phi2,
+                t04 * t10 - t09 * t16,
+                0.08 * t02 + t16 * t17 + t04 * t08,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -465,7 +465,7 @@ pub mod f32 {
         let t01 = 0.04 * kappa1;
         let t02 = sphj0(t01);
         let t03 = t02 * t02;
-        let (t05, t04) = trig::sincosf(t00);
+        let (t04, t05) = trig::sincosf(t00);
         let t06 = sphj1(t01);
         let t07 = sphj1(t00);
         let t08 = 0.03 * kappa2;
@@ -482,18 +482,18 @@ pub mod f32 {
         let t18 = c_phi2 * t16;
         let t19 = s_phi2 * t17;
         let t20 = c_phi2 * t17;
-        let t21 = t04 * s_phi2;
+        let t21 = t05 * s_phi2;
         let t22 = c_phi1 * c_phi2 - s_phi1 * t21;
         let t23 = s_phi2 * t16;
         let t24 = -0.00045 * t23;
-        let t25 = t04 * t18;
-        let t26 = 0.03 * t05;
+        let t25 = t05 * t18;
+        let t26 = 0.03 * t04;
         let t27 = 0.0032 * kappa1 * t03 + 0.00045 * t25 + t12 * t26;
         let t28 = -0.0024 * t12;
         let t29 = 1.024e-5 * t02 * t06 * kappa1 * kappa1 - 0.0032 * t03
-            + 3.6e-5 * t05 * t18 + t04 * t28;
+            + 3.6e-5 * t04 * t18 + t05 * t28;
         let t30 = s_phi1 * c_phi2 + c_phi1 * t21;
-        let t31 = t04 * t20 + 2.7e-5 * t05 * t15;
+        let t31 = t05 * t20 + 2.7e-5 * t04 * t15;
         // outputs
         [
             [
@@ -509,14 +509,14 @@ pub mod f32 {
                 kappa2 * t11 * 0.00045 * t22,
             ],
             [
-                t05 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
+                t04 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
                 0.0,
-                t05 * t20 - 2.7e-5 * t04 * t15,
-                0.00045 * t05 * t23,
+                t04 * t20 - 2.7e-5 * t05 * t15,
+                0.00045 * t04 * t23,
             ],
-            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t05],
-            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t05],
-            [0.0, 1.0, s_phi2 * t26, t04],
+            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t04],
+            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t04],
+            [0.0, 1.0, s_phi2 * t26, t05],
         ]
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
@@ -564,7 +564,7 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = trig::sincosf(t00);
+        let (t03, t04) = trig::sincosf(t00);
         let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t05 = kappa2 * s_arc;
         let t06 = sphj0(t05);
@@ -573,12 +573,12 @@ pub mod f32 {
         let t09 = t08 * t08 * kappa2 * s_arc * s_arc;
         let t10 = 0.5 * t09;
         let t11 = -0.5 * t09;
-        let t12 = 0.0032 * kappa1 * t01 * t01 + t04 * t07 + t03 * c_phi2 * t10;
+        let t12 = 0.0032 * kappa1 * t01 * t01 + t03 * t07 + t04 * c_phi2 * t10;
         // outputs
         [
             s_phi1 * s_phi2 * t11 + c_phi1 * t12,
             c_phi1 * s_phi2 * t10 + s_phi1 * t12,
-            0.08 * t02 + t04 * c_phi2 * t11 + t03 * t07,
+            0.08 * t02 + t03 * c_phi2 * t11 + t04 * t07,
         ]
     }
 }

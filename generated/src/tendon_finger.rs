@@ -77,13 +77,13 @@ pub mod f64 {
     pub fn fk_proximal(q: &[f64; 3]) -> [[f64; 4]; 4] {
         let [th1, _, _] = *q;
         let t0 = 0.5 * th1;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = t1 * t1 - t2 * t2;
-        let t4 = t1 * t2;
+        let (t1, t2) = libm::sincos(t0);
+        let t3 = t2 * t2 - t1 * t1;
+        let t4 = t2 * t1;
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, t3, -2.0 * t4, -0.018 * t2],
-            [0.0, 2.0 * t4, t3, 0.018 * t1],
+            [0.0, t3, -2.0 * t4, -0.018 * t1],
+            [0.0, 2.0 * t4, t3, 0.018 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -106,17 +106,17 @@ pub mod f64 {
         let [th1, th2, _] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = t03 - t04;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = t07 * t07 - t08 * t08;
-        let t10 = 0.012 * t07 + 0.025;
-        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
-        let t12 = t02 * t08;
-        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = t08 * t08 - t07 * t07;
+        let t10 = 0.012 * t08 + 0.025;
+        let t11 = t02 * t01 * t09 + t08 * t05 * t07;
+        let t12 = t01 * t07;
+        let t13 = t03 * t09 - 4.0 * t02 * t08 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
@@ -124,9 +124,9 @@ pub mod f64 {
                 0.0,
                 t13,
                 -2.0 * t11,
-                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+                -t07 * 0.012 * t05 - t01 * (t02 * (0.024 * t08 + 0.05) + 0.018),
             ],
-            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t02 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -149,13 +149,13 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -163,39 +163,39 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         // outputs
@@ -225,13 +225,13 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -239,39 +239,39 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -303,13 +303,13 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -317,35 +317,35 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -390,13 +390,13 @@ pub mod f64 {
         let [_, w_fy, w_fz, w_mx, _, _] = *wrench;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -404,35 +404,35 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -465,35 +465,35 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = libm::sincos(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrt(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrt(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -523,35 +523,35 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = libm::sincos(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrt(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrt(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -587,39 +587,39 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = libm::sincos(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrt(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrt(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -629,16 +629,16 @@ pub mod f64 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
                 0.5 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 0.5 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
-                0.5 * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                0.5 * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [t33, 0.5 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
@@ -663,39 +663,39 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = libm::sincos(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrt(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrt(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -705,9 +705,9 @@ pub mod f64 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = -83.33333333333333 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
@@ -715,7 +715,7 @@ pub mod f64 {
                 -83.33333333333333 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 -83.33333333333333 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
                 -83.33333333333333
-                    * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [
@@ -746,40 +746,40 @@ pub mod f64 {
         let [tension_0, tension_1, tension_2, tension_3] = *tensions;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = libm::sincos(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
         let t21 = 0.006 * tension_3;
-        let t22 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t23 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t24 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t22 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t23 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t24 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t25 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t23
                 + 6.25e-6 * t24 + 6.25e-6,
         );
-        let t26 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t27 = libm::sqrt(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t26 + 9e-6 * t22
                 + 9e-6,
         );
         let t28 = libm::sqrt(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t29 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t23 + 9e-6 * t24
@@ -789,9 +789,9 @@ pub mod f64 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t26
                 + 1.225e-5 * t22 + 1.225e-5,
         );
-        let t31 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t32 = -t07 * t07 * t07;
-        let t33 = -t07 * t11;
+        let t31 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t32 = -t08 * t08 * t08;
+        let t33 = -t08 * t11;
         let t34 = 0.5 * tension_0;
         let t35 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t31);
         // outputs
@@ -801,7 +801,7 @@ pub mod f64 {
             -(t21 + 3.6e-5 * (t09 + t16 + t32 + t33) * t34 / t27
                 + 0.5 * tension_1 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t32 + t33)) / t30),
             -(t21
-                + (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                + (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     * t34 / t28),
         ]
     }
@@ -824,13 +824,13 @@ pub mod f64 {
         let [_, force_y, force_z] = *force;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -838,70 +838,70 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // ten_: tension map
-        let s4_t00 = s0_t1 * s0_t1;
-        let s4_t01 = s0_t2 * s0_t2;
-        let s4_t02 = s0_t1 * s0_t2;
-        let s4_t03 = -s2_t1;
-        let s4_t04 = s2_t1 * s2_t1;
-        let s4_t05 = s2_t2 * s2_t2;
-        let s4_t06 = s3_t2 * s3_t2;
-        let s4_t07 = s2_t1 * s2_t2;
+        let s4_t00 = s0_t2 * s0_t2;
+        let s4_t01 = s0_t1 * s0_t1;
+        let s4_t02 = s0_t2 * s0_t1;
+        let s4_t03 = -s2_t2;
+        let s4_t04 = s2_t2 * s2_t2;
+        let s4_t05 = s2_t1 * s2_t1;
+        let s4_t06 = s3_t1 * s3_t1;
+        let s4_t07 = s2_t2 * s2_t1;
         let s4_t08 = -fk_fingertip_pz;
         let s4_t09 = s4_t00 * s4_t01;
         let s4_t10 = s4_t04 * s4_t05;
-        let s4_t11 = -6.3e-5 * s3_t2;
-        let s4_t12 = -3.15e-5 * s3_t1;
-        let s4_t13 = s2_t1 * s2_t1 * s2_t1 * s2_t1 + s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s4_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t00;
-        let s4_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s4_t11 = -6.3e-5 * s3_t1;
+        let s4_t12 = -3.15e-5 * s3_t2;
+        let s4_t13 = s2_t2 * s2_t2 * s2_t2 * s2_t2 + s2_t1 * s2_t1 * s2_t1 * s2_t1;
+        let s4_t14 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t00;
+        let s4_t15 = s0_t2 * s0_t2 * s0_t2 * s0_t2 + s0_t1 * s0_t1 * s0_t1 * s0_t1;
         let s4_t16 = libm::sqrt(
             0.0003365 * s4_t01 + 0.0003115 * s4_t00 + 1.25e-5 * s4_t09 + 9e-5 * s4_t14
                 + 6.25e-6 * s4_t15 + 6.25e-6,
         );
-        let s4_t17 = -s2_t2 - s2_t2 * s2_t2 * s2_t2 - s2_t2 * s4_t04;
+        let s4_t17 = -s2_t1 - s2_t1 * s2_t1 * s2_t1 - s2_t1 * s4_t04;
         let s4_t18 = libm::sqrt(
             0.000162 * s4_t05 + 0.000126 * s4_t04 + 1.8e-5 * s4_t10 + 7.2e-5 * s4_t17
                 + 9e-6 * s4_t13 + 9e-6,
         );
         let s4_t19 = libm::sqrt(
-            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t2 * s3_t2 * s3_t2
-                + s3_t1 * s3_t1 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
+            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t1 * s3_t1 * s3_t1
+                + s3_t2 * s3_t2 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
                 + 1.225e-5
-                    * (s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2)
+                    * (s3_t2 * s3_t2 * s3_t2 * s3_t2 + s3_t1 * s3_t1 * s3_t1 * s3_t1)
                 + 1.225e-5,
         );
         let s4_t20 = libm::sqrt(
@@ -912,13 +912,13 @@ pub mod f64 {
             0.0001685 * s4_t05 + 0.0001195 * s4_t04 + 2.45e-5 * s4_t10 + 8.4e-5 * s4_t17
                 + 1.225e-5 * s4_t13 + 1.225e-5,
         );
-        let s4_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t01;
-        let s4_t23 = -s2_t1 * s2_t1 * s2_t1;
-        let s4_t24 = -s2_t1 * s4_t05;
+        let s4_t22 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t01;
+        let s4_t23 = -s2_t2 * s2_t2 * s2_t2;
+        let s4_t24 = -s2_t2 * s4_t05;
         let ten_a_0_0 = -0.5 * (2.5e-5 * s4_t02 + 4.5e-5 * s4_t22) / s4_t16;
         let ten_a_1_0 = -0.5 * 3.6e-5 * (s4_t03 + s4_t07 + s4_t23 + s4_t24) / s4_t18;
         let ten_a_2_0 = -0.5
-            * (s4_t12 - 3.15e-5 * s3_t1 * s3_t1 * s3_t1 + 4.9e-5 * s3_t1 * s3_t2
+            * (s4_t12 - 3.15e-5 * s3_t2 * s3_t2 * s3_t2 + 4.9e-5 * s3_t2 * s3_t1
                 + s4_t06 * s4_t12) / s4_t19;
         let ten_a_0_1 = -0.5 * (3.6e-5 * s4_t02 + 5.4e-5 * s4_t22) / s4_t20;
         let ten_a_1_1 = -0.5 * (4.9e-5 * s4_t07 + 4.2e-5 * (s4_t03 + s4_t23 + s4_t24))
@@ -1067,124 +1067,124 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s0_t1 + 1.41666667e-6;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s0_t2 + 1.41666667e-6;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let s1_t3 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s1_t3 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s1_t3 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s2_t2 * cr_proximal_end_hy + s2_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s2_t1 * cr_proximal_end_hy + s2_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s2_t1 * cr_proximal_0_fy - s2_t2 * cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * cr_proximal_0_fy - s2_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s3_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s3_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s3_t0;
         let cr_middle_0_middle_rolling_fy = s3_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_0_proximal_end_fy
-                    - s2_t2 * cr_middle_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_0_proximal_end_fy
+                    - s2_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s4_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s4_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s4_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s4_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.84333335e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
+                * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t2 + 3.84333335e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s5_t0;
         let cr_distal_0_middle_rolling_fy = s5_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_0_proximal_end_fy
-                    - s2_t2 * cr_distal_0_proximal_end_fz);
+                * (s2_t2 * cr_distal_0_proximal_end_fy
+                    - s2_t1 * cr_distal_0_proximal_end_fz);
         // outputs
         let s6_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -1235,51 +1235,51 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // g_: Newton-Euler pass, G
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let g_proximal_rolling_ay = 9.81 * s0_t1;
-        let g_proximal_rolling_az = -9.81 * s0_t2;
-        let g_proximal_ay = s0_t1 * g_proximal_rolling_ay
-            + s0_t2 * g_proximal_rolling_az;
-        let g_proximal_az = s0_t1 * g_proximal_rolling_az
-            - s0_t2 * g_proximal_rolling_ay;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let g_proximal_rolling_ay = 9.81 * s0_t2;
+        let g_proximal_rolling_az = -9.81 * s0_t1;
+        let g_proximal_ay = s0_t2 * g_proximal_rolling_ay
+            + s0_t1 * g_proximal_rolling_az;
+        let g_proximal_az = s0_t2 * g_proximal_rolling_az
+            - s0_t1 * g_proximal_rolling_ay;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let g_middle_rolling_ay = s1_t1 * g_proximal_ay + s1_t2 * g_proximal_az;
-        let g_middle_rolling_az = s1_t1 * g_proximal_az - s1_t2 * g_proximal_ay;
-        let g_middle_ay = s1_t1 * g_middle_rolling_ay + s1_t2 * g_middle_rolling_az;
-        let g_middle_az = s1_t1 * g_middle_rolling_az - s1_t2 * g_middle_rolling_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let g_middle_rolling_ay = s1_t2 * g_proximal_ay + s1_t1 * g_proximal_az;
+        let g_middle_rolling_az = s1_t2 * g_proximal_az - s1_t1 * g_proximal_ay;
+        let g_middle_ay = s1_t2 * g_middle_rolling_ay + s1_t1 * g_middle_rolling_az;
+        let g_middle_az = s1_t2 * g_middle_rolling_az - s1_t1 * g_middle_rolling_ay;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let g_distal_rolling_ay = s2_t1 * g_middle_ay + s2_t2 * g_middle_az;
-        let g_distal_rolling_az = s2_t1 * g_middle_az - s2_t2 * g_middle_ay;
-        let g_distal_ay = s2_t1 * g_distal_rolling_ay + s2_t2 * g_distal_rolling_az;
-        let g_distal_az = s2_t1 * g_distal_rolling_az - s2_t2 * g_distal_rolling_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let g_distal_rolling_ay = s2_t2 * g_middle_ay + s2_t1 * g_middle_az;
+        let g_distal_rolling_az = s2_t2 * g_middle_az - s2_t1 * g_middle_ay;
+        let g_distal_ay = s2_t2 * g_distal_rolling_ay + s2_t1 * g_distal_rolling_az;
+        let g_distal_az = s2_t2 * g_distal_rolling_az - s2_t1 * g_distal_rolling_ay;
         let g_distal_fby = 0.008 * g_distal_ay;
         let g_distal_fbz = 0.008 * g_distal_az;
         let g_distal_nx = -0.00775 * g_distal_fby;
-        let g_distal_rfy = s2_t1 * g_distal_fby - s2_t2 * g_distal_fbz;
-        let g_distal_rfz = s2_t2 * g_distal_fby + s2_t1 * g_distal_fbz;
+        let g_distal_rfy = s2_t2 * g_distal_fby - s2_t1 * g_distal_fbz;
+        let g_distal_rfz = s2_t1 * g_distal_fby + s2_t2 * g_distal_fbz;
         let g_distal_rolling_nx = g_distal_nx - 0.009 * g_distal_rfy;
-        let g_distal_rolling_rfy = s2_t1 * g_distal_rfy - s2_t2 * g_distal_rfz;
-        let g_distal_rolling_rfz = s2_t2 * g_distal_rfy + s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfy = s2_t2 * g_distal_rfy - s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfz = s2_t1 * g_distal_rfy + s2_t2 * g_distal_rfz;
         let g_middle_fby = 0.012 * g_middle_ay;
         let g_middle_fbz = 0.012 * g_middle_az;
         let g_middle_fy = g_distal_rolling_rfy + g_middle_fby;
         let g_middle_fz = g_distal_rolling_rfz + g_middle_fbz;
         let g_middle_nx = g_distal_rolling_nx - 0.0145 * g_distal_rolling_rfy
             - 0.00725 * g_middle_fby;
-        let g_middle_rfy = s1_t1 * g_middle_fy - s1_t2 * g_middle_fz;
-        let g_middle_rfz = s1_t2 * g_middle_fy + s1_t1 * g_middle_fz;
+        let g_middle_rfy = s1_t2 * g_middle_fy - s1_t1 * g_middle_fz;
+        let g_middle_rfz = s1_t1 * g_middle_fy + s1_t2 * g_middle_fz;
         let g_middle_rolling_nx = g_middle_nx - 0.012 * g_middle_rfy;
-        let g_middle_rolling_rfy = s1_t1 * g_middle_rfy - s1_t2 * g_middle_rfz;
-        let g_middle_rolling_rfz = s1_t2 * g_middle_rfy + s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfy = s1_t2 * g_middle_rfy - s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfz = s1_t1 * g_middle_rfy + s1_t2 * g_middle_rfz;
         let g_proximal_fby = 0.02 * g_proximal_ay;
         let g_proximal_fbz = 0.02 * g_proximal_az;
         let g_proximal_fy = g_middle_rolling_rfy + g_proximal_fby;
         let g_proximal_fz = g_middle_rolling_rfz + g_proximal_fbz;
         let g_proximal_nx = g_middle_rolling_nx - 0.025 * g_middle_rolling_rfy
             - 0.0125 * g_proximal_fby;
-        let g_proximal_rfy = s0_t1 * g_proximal_fy - s0_t2 * g_proximal_fz;
+        let g_proximal_rfy = s0_t2 * g_proximal_fy - s0_t1 * g_proximal_fz;
         let g_proximal_rolling_nx = g_proximal_nx - 0.018 * g_proximal_rfy;
         // outputs
         [
@@ -1312,51 +1312,51 @@ pub mod f64 {
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cq_proximal_ay = s0_t2 * cq_proximal_uz;
-        let cq_proximal_az = s0_t1 * cq_proximal_uz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let cq_proximal_ay = s0_t1 * cq_proximal_uz;
+        let cq_proximal_az = s0_t2 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let cq_middle_rolling_ay = s1_t1 * cq_proximal_ay + s1_t2 * cq_proximal_end_uz;
-        let cq_middle_rolling_az = s1_t1 * cq_proximal_end_uz - s1_t2 * cq_proximal_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let cq_middle_rolling_ay = s1_t2 * cq_proximal_ay + s1_t1 * cq_proximal_end_uz;
+        let cq_middle_rolling_az = s1_t2 * cq_proximal_end_uz - s1_t1 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_middle_uz = cq_middle_rolling_az
             - 0.012 * cq_middle_rolling_wx * cq_middle_rolling_wx;
-        let cq_middle_ay = s1_t1 * cq_middle_rolling_ay + s1_t2 * cq_middle_uz;
-        let cq_middle_az = s1_t1 * cq_middle_uz - s1_t2 * cq_middle_rolling_ay;
+        let cq_middle_ay = s1_t2 * cq_middle_rolling_ay + s1_t1 * cq_middle_uz;
+        let cq_middle_az = s1_t2 * cq_middle_uz - s1_t1 * cq_middle_rolling_ay;
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let cq_distal_rolling_ay = s2_t1 * cq_middle_ay + s2_t2 * cq_middle_end_uz;
-        let cq_distal_rolling_az = s2_t1 * cq_middle_end_uz - s2_t2 * cq_middle_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let cq_distal_rolling_ay = s2_t2 * cq_middle_ay + s2_t1 * cq_middle_end_uz;
+        let cq_distal_rolling_az = s2_t2 * cq_middle_end_uz - s2_t1 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         let cq_distal_uz = cq_distal_rolling_az
             - 0.009 * cq_distal_rolling_wx * cq_distal_rolling_wx;
-        let cq_distal_ay = s2_t1 * cq_distal_rolling_ay + s2_t2 * cq_distal_uz;
-        let cq_distal_az = s2_t1 * cq_distal_uz - s2_t2 * cq_distal_rolling_ay;
+        let cq_distal_ay = s2_t2 * cq_distal_rolling_ay + s2_t1 * cq_distal_uz;
+        let cq_distal_az = s2_t2 * cq_distal_uz - s2_t1 * cq_distal_rolling_ay;
         let cq_distal_fby = 0.008 * cq_distal_ay;
         let cq_distal_fbz = 0.008 * cq_distal_az - 6.2e-5 * cq_distal_wx * cq_distal_wx;
         let cq_distal_nx = -0.00775 * cq_distal_fby;
-        let cq_distal_rfy = s2_t1 * cq_distal_fby - s2_t2 * cq_distal_fbz;
-        let cq_distal_rfz = s2_t2 * cq_distal_fby + s2_t1 * cq_distal_fbz;
+        let cq_distal_rfy = s2_t2 * cq_distal_fby - s2_t1 * cq_distal_fbz;
+        let cq_distal_rfz = s2_t1 * cq_distal_fby + s2_t2 * cq_distal_fbz;
         let cq_distal_rolling_nx = cq_distal_nx - 0.009 * cq_distal_rfy;
-        let cq_distal_rolling_rfy = s2_t1 * cq_distal_rfy - s2_t2 * cq_distal_rfz;
-        let cq_distal_rolling_rfz = s2_t2 * cq_distal_rfy + s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfy = s2_t2 * cq_distal_rfy - s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfz = s2_t1 * cq_distal_rfy + s2_t2 * cq_distal_rfz;
         let cq_middle_fby = 0.012 * cq_middle_ay;
         let cq_middle_fbz = 0.012 * cq_middle_az - 8.7e-5 * cq_middle_wx * cq_middle_wx;
         let cq_middle_fy = cq_distal_rolling_rfy + cq_middle_fby;
         let cq_middle_fz = cq_distal_rolling_rfz + cq_middle_fbz;
         let cq_middle_nx = cq_distal_rolling_nx - 0.0145 * cq_distal_rolling_rfy
             - 0.00725 * cq_middle_fby;
-        let cq_middle_rfy = s1_t1 * cq_middle_fy - s1_t2 * cq_middle_fz;
-        let cq_middle_rfz = s1_t2 * cq_middle_fy + s1_t1 * cq_middle_fz;
+        let cq_middle_rfy = s1_t2 * cq_middle_fy - s1_t1 * cq_middle_fz;
+        let cq_middle_rfz = s1_t1 * cq_middle_fy + s1_t2 * cq_middle_fz;
         let cq_middle_rolling_nx = cq_middle_nx - 0.012 * cq_middle_rfy;
-        let cq_middle_rolling_rfy = s1_t1 * cq_middle_rfy - s1_t2 * cq_middle_rfz;
-        let cq_middle_rolling_rfz = s1_t2 * cq_middle_rfy + s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfy = s1_t2 * cq_middle_rfy - s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfz = s1_t1 * cq_middle_rfy + s1_t2 * cq_middle_rfz;
         let cq_proximal_fby = 0.02 * cq_proximal_ay;
         let cq_proximal_fbz = 0.02 * cq_proximal_az
             - 0.00025 * cq_proximal_wx * cq_proximal_wx;
@@ -1364,7 +1364,7 @@ pub mod f64 {
         let cq_proximal_fz = cq_middle_rolling_rfz + cq_proximal_fbz;
         let cq_proximal_nx = cq_middle_rolling_nx - 0.025 * cq_middle_rolling_rfy
             - 0.0125 * cq_proximal_fby;
-        let cq_proximal_rfy = s0_t1 * cq_proximal_fy - s0_t2 * cq_proximal_fz;
+        let cq_proximal_rfy = s0_t2 * cq_proximal_fy - s0_t1 * cq_proximal_fz;
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
@@ -1402,138 +1402,138 @@ pub mod f64 {
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let tv0_cq_proximal_ay = s0_t2 * tv0_cq_proximal_uz;
-        let tv0_cq_proximal_az = s0_t1 * tv0_cq_proximal_uz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let tv0_cq_proximal_ay = s0_t1 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s0_t2 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let tv0_cq_middle_rolling_ay = s1_t1 * tv0_cq_proximal_ay
-            + s1_t2 * tv0_cq_proximal_end_uz;
-        let tv0_cq_middle_rolling_az = s1_t1 * tv0_cq_proximal_end_uz
-            - s1_t2 * tv0_cq_proximal_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let tv0_cq_middle_rolling_ay = s1_t2 * tv0_cq_proximal_ay
+            + s1_t1 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s1_t2 * tv0_cq_proximal_end_uz
+            - s1_t1 * tv0_cq_proximal_ay;
         let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let tv0_cq_middle_ay = s1_t1 * tv0_cq_middle_rolling_ay
-            + s1_t2 * tv0_cq_middle_uz;
-        let tv0_cq_middle_az = s1_t1 * tv0_cq_middle_uz
-            - s1_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_ay = s1_t2 * tv0_cq_middle_rolling_ay
+            + s1_t1 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s1_t2 * tv0_cq_middle_uz
+            - s1_t1 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let tv0_cq_distal_rolling_ay = s2_t1 * tv0_cq_middle_ay
-            + s2_t2 * tv0_cq_middle_end_uz;
-        let tv0_cq_distal_rolling_az = s2_t1 * tv0_cq_middle_end_uz
-            - s2_t2 * tv0_cq_middle_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let tv0_cq_distal_rolling_ay = s2_t2 * tv0_cq_middle_ay
+            + s2_t1 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s2_t2 * tv0_cq_middle_end_uz
+            - s2_t1 * tv0_cq_middle_ay;
         let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv0_cq_distal_ay = s2_t1 * tv0_cq_distal_rolling_ay
-            + s2_t2 * tv0_cq_distal_uz;
-        let tv0_cq_distal_az = s2_t1 * tv0_cq_distal_uz
-            - s2_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_ay = s2_t2 * tv0_cq_distal_rolling_ay
+            + s2_t1 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s2_t2 * tv0_cq_distal_uz
+            - s2_t1 * tv0_cq_distal_rolling_ay;
         let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
         let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
-        let tv0_cq_distal_rfy = s2_t1 * tv0_cq_distal_fby - s2_t2 * tv0_cq_distal_fbz;
-        let tv0_cq_distal_rfz = s2_t2 * tv0_cq_distal_fby + s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfy = s2_t2 * tv0_cq_distal_fby - s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s2_t1 * tv0_cq_distal_fby + s2_t2 * tv0_cq_distal_fbz;
         let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
-        let tv0_cq_distal_rolling_rfy = s2_t1 * tv0_cq_distal_rfy
-            - s2_t2 * tv0_cq_distal_rfz;
-        let tv0_cq_distal_rolling_rfz = s2_t2 * tv0_cq_distal_rfy
-            + s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfy = s2_t2 * tv0_cq_distal_rfy
+            - s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s2_t1 * tv0_cq_distal_rfy
+            + s2_t2 * tv0_cq_distal_rfz;
         let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
         let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
         let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
         let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
             - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
-        let tv0_cq_middle_rfy = s1_t1 * tv0_cq_middle_fy - s1_t2 * tv0_cq_middle_fz;
-        let tv0_cq_middle_rfz = s1_t2 * tv0_cq_middle_fy + s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfy = s1_t2 * tv0_cq_middle_fy - s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s1_t1 * tv0_cq_middle_fy + s1_t2 * tv0_cq_middle_fz;
         let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
-        let tv0_cq_middle_rolling_rfy = s1_t1 * tv0_cq_middle_rfy
-            - s1_t2 * tv0_cq_middle_rfz;
-        let tv0_cq_middle_rolling_rfz = s1_t2 * tv0_cq_middle_rfy
-            + s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfy = s1_t2 * tv0_cq_middle_rfy
+            - s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s1_t1 * tv0_cq_middle_rfy
+            + s1_t2 * tv0_cq_middle_rfz;
         let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
         let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
         let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
         let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
         let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
             - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
-        let tv0_cq_proximal_rfy = s0_t1 * tv0_cq_proximal_fy
-            - s0_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rfy = s0_t2 * tv0_cq_proximal_fy
+            - s0_t1 * tv0_cq_proximal_fz;
         let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
             - 0.018 * tv0_cq_proximal_rfy;
         // tv1_: Newton-Euler tangents along the rate of th2
         let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let tv1_cq_middle_ay = s1_t2 * tv1_cq_middle_uz;
-        let tv1_cq_middle_az = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_ay = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s1_t2 * tv1_cq_middle_uz;
         let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let tv1_cq_distal_rolling_ay = s2_t1 * tv1_cq_middle_ay
-            + s2_t2 * tv1_cq_middle_end_uz;
-        let tv1_cq_distal_rolling_az = s2_t1 * tv1_cq_middle_end_uz
-            - s2_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_rolling_ay = s2_t2 * tv1_cq_middle_ay
+            + s2_t1 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s2_t2 * tv1_cq_middle_end_uz
+            - s2_t1 * tv1_cq_middle_ay;
         let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv1_cq_distal_ay = s2_t1 * tv1_cq_distal_rolling_ay
-            + s2_t2 * tv1_cq_distal_uz;
-        let tv1_cq_distal_az = s2_t1 * tv1_cq_distal_uz
-            - s2_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_ay = s2_t2 * tv1_cq_distal_rolling_ay
+            + s2_t1 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s2_t2 * tv1_cq_distal_uz
+            - s2_t1 * tv1_cq_distal_rolling_ay;
         let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
         let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
-        let tv1_cq_distal_rfy = s2_t1 * tv1_cq_distal_fby - s2_t2 * tv1_cq_distal_fbz;
-        let tv1_cq_distal_rfz = s2_t2 * tv1_cq_distal_fby + s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfy = s2_t2 * tv1_cq_distal_fby - s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s2_t1 * tv1_cq_distal_fby + s2_t2 * tv1_cq_distal_fbz;
         let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
-        let tv1_cq_distal_rolling_rfy = s2_t1 * tv1_cq_distal_rfy
-            - s2_t2 * tv1_cq_distal_rfz;
-        let tv1_cq_distal_rolling_rfz = s2_t2 * tv1_cq_distal_rfy
-            + s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfy = s2_t2 * tv1_cq_distal_rfy
+            - s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s2_t1 * tv1_cq_distal_rfy
+            + s2_t2 * tv1_cq_distal_rfz;
         let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
         let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
         let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
         let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
             - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
-        let tv1_cq_middle_rfy = s1_t1 * tv1_cq_middle_fy - s1_t2 * tv1_cq_middle_fz;
-        let tv1_cq_middle_rfz = s1_t2 * tv1_cq_middle_fy + s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfy = s1_t2 * tv1_cq_middle_fy - s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s1_t1 * tv1_cq_middle_fy + s1_t2 * tv1_cq_middle_fz;
         let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
-        let tv1_cq_middle_rolling_rfy = s1_t1 * tv1_cq_middle_rfy
-            - s1_t2 * tv1_cq_middle_rfz;
-        let tv1_cq_middle_rolling_rfz = s1_t2 * tv1_cq_middle_rfy
-            + s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfy = s1_t2 * tv1_cq_middle_rfy
+            - s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s1_t1 * tv1_cq_middle_rfy
+            + s1_t2 * tv1_cq_middle_rfz;
         let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
             - 0.025 * tv1_cq_middle_rolling_rfy;
-        let tv1_cq_proximal_rfy = s0_t1 * tv1_cq_middle_rolling_rfy
-            - s0_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rfy = s0_t2 * tv1_cq_middle_rolling_rfy
+            - s0_t1 * tv1_cq_middle_rolling_rfz;
         let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
             - 0.018 * tv1_cq_proximal_rfy;
         // tv2_: Newton-Euler tangents along the rate of th3
         let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let tv2_cq_distal_ay = s2_t2 * tv2_cq_distal_uz;
-        let tv2_cq_distal_az = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_ay = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s2_t2 * tv2_cq_distal_uz;
         let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
         let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
-        let tv2_cq_distal_rfy = s2_t1 * tv2_cq_distal_fby - s2_t2 * tv2_cq_distal_fbz;
-        let tv2_cq_distal_rfz = s2_t2 * tv2_cq_distal_fby + s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfy = s2_t2 * tv2_cq_distal_fby - s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s2_t1 * tv2_cq_distal_fby + s2_t2 * tv2_cq_distal_fbz;
         let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
-        let tv2_cq_distal_rolling_rfy = s2_t1 * tv2_cq_distal_rfy
-            - s2_t2 * tv2_cq_distal_rfz;
-        let tv2_cq_distal_rolling_rfz = s2_t2 * tv2_cq_distal_rfy
-            + s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfy = s2_t2 * tv2_cq_distal_rfy
+            - s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s2_t1 * tv2_cq_distal_rfy
+            + s2_t2 * tv2_cq_distal_rfz;
         let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
             - 0.0145 * tv2_cq_distal_rolling_rfy;
-        let tv2_cq_middle_rfy = s1_t1 * tv2_cq_distal_rolling_rfy
-            - s1_t2 * tv2_cq_distal_rolling_rfz;
-        let tv2_cq_middle_rfz = s1_t2 * tv2_cq_distal_rolling_rfy
-            + s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfy = s1_t2 * tv2_cq_distal_rolling_rfy
+            - s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s1_t1 * tv2_cq_distal_rolling_rfy
+            + s1_t2 * tv2_cq_distal_rolling_rfz;
         let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
-        let tv2_cq_middle_rolling_rfy = s1_t1 * tv2_cq_middle_rfy
-            - s1_t2 * tv2_cq_middle_rfz;
-        let tv2_cq_middle_rolling_rfz = s1_t2 * tv2_cq_middle_rfy
-            + s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfy = s1_t2 * tv2_cq_middle_rfy
+            - s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s1_t1 * tv2_cq_middle_rfy
+            + s1_t2 * tv2_cq_middle_rfz;
         let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
             - 0.025 * tv2_cq_middle_rolling_rfy;
-        let tv2_cq_proximal_rfy = s0_t1 * tv2_cq_middle_rolling_rfy
-            - s0_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rfy = s0_t2 * tv2_cq_middle_rolling_rfy
+            - s0_t1 * tv2_cq_middle_rolling_rfz;
         let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
             - 0.018 * tv2_cq_proximal_rfy;
         // outputs
@@ -1574,94 +1574,94 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz
             + 0.00024;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s1_t1 * cr_middle_0_fy
-            - s1_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fy = s1_t2 * cr_middle_0_fy
+            - s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s1_t1
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_rolling_fy = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_rolling_fy = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s2_t1 * cr_proximal_end_hy - s2_t2 * cr_proximal_hz);
+            * (s2_t2 * cr_proximal_end_hy - s2_t1 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
         let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_proximal_0_fy + s2_t1 * cr_proximal_0_fz);
+            * (s2_t1 * cr_proximal_0_fy + s2_t2 * cr_proximal_0_fz);
         let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s2_t1 * cr_middle_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
+                + s2_t2 * cr_middle_rolling_0_proximal_end_fz);
         let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_0_proximal_end_fy
-                + s2_t1 * cr_middle_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_0_proximal_end_fy
+                + s2_t2 * cr_middle_0_proximal_end_fz);
         let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
+                + s2_t2 * cr_distal_rolling_0_proximal_end_fz);
         let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_0_proximal_end_fy
-                + s2_t1 * cr_distal_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_0_proximal_end_fy
+                + s2_t2 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
         let dd0_0_1 = 0.5
@@ -1671,113 +1671,113 @@ pub mod f64 {
             * (dd0_cr_distal_rolling_0_proximal_rolling_nx
                 + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let s3_t0 = -0.5 * s1_t2;
-        let s3_t1 = s1_t1 * cr_middle_end_hy;
+        let s3_t0 = -0.5 * s1_t1;
+        let s3_t1 = s1_t2 * cr_middle_end_hy;
         let dd1_cr_middle_rolling_hy = s3_t0 * cr_middle_end_hy
-            - 0.5 * s1_t1 * cr_middle_hz;
+            - 0.5 * s1_t2 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 + s3_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t2 * cr_middle_hz - s3_t1);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t1 * cr_middle_hz - s3_t1);
         let dd1_cr_proximal_end_hy = s3_t0 * cr_middle_rolling_hy
-            - s1_t2 * dd1_cr_middle_rolling_hz
-            - s1_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s1_t2 * dd1_cr_middle_rolling_hy
+            - s1_t1 * dd1_cr_middle_rolling_hz
+            - s1_t2 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
+        let dd1_cr_proximal_end_hz = s1_t1 * dd1_cr_middle_rolling_hy
             + s3_t0 * cr_middle_rolling_hz
-            + s1_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
+            + s1_t2 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd1_cr_proximal_end_hy + s2_t1 * dd1_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd1_cr_proximal_end_hy + s2_t2 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd1_cr_proximal_0_fy - s2_t2 * dd1_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd1_cr_proximal_0_fy - s2_t1 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t0 * cr_middle_rolling_0_fy
-            - s1_t2 * dd1_cr_middle_rolling_0_fz
-            - s1_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd1_cr_middle_rolling_0_fy
+            - s1_t1 * dd1_cr_middle_rolling_0_fz
+            - s1_t2 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd1_cr_middle_rolling_0_fy
             + s3_t0 * cr_middle_rolling_0_fz
-            + s1_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
+            + s1_t2 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s4_t0 = s1_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t2 * cr_middle_0_fy + s4_t0);
+                * (s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fz);
+        let s4_t0 = s1_t2 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t1 * cr_middle_0_fy + s4_t0);
         let dd1_cr_middle_0_middle_rolling_fy = s3_t0 * cr_middle_0_fy - 0.5 * s4_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t1 * cr_middle_0_fy
+        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t2 * cr_middle_0_fy
             + s3_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s3_t0 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_middle_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_middle_0_middle_rolling_fz
                     - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s1_t2 * dd1_cr_middle_0_middle_rolling_fy
+        let dd1_cr_middle_0_proximal_end_fz = s1_t1 * dd1_cr_middle_0_middle_rolling_fy
             + s3_t0 * cr_middle_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_middle_0_middle_rolling_fz
                     + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_0_proximal_end_fz);
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_rolling_0_middle_end_fy + s5_t0);
+            * (s1_t1 * cr_distal_rolling_0_middle_end_fy + s5_t0);
         let dd1_cr_distal_rolling_0_middle_rolling_fy = s3_t0
             * cr_distal_rolling_0_middle_end_fy - 0.5 * s5_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t1
+        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t0 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_rolling_0_middle_rolling_fz
                     - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t2
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s3_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_rolling_0_middle_rolling_fz
                     + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fz);
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_0_middle_end_fy + s6_t0);
+            * (s1_t1 * cr_distal_0_middle_end_fy + s6_t0);
         let dd1_cr_distal_0_middle_rolling_fy = s3_t0 * cr_distal_0_middle_end_fy
             - 0.5 * s6_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t1 * cr_distal_0_middle_end_fy
+        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t2 * cr_distal_0_middle_end_fy
             + s3_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s3_t0 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_0_middle_rolling_fz
                     - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s1_t2 * dd1_cr_distal_0_middle_rolling_fy
+        let dd1_cr_distal_0_proximal_end_fz = s1_t1 * dd1_cr_distal_0_middle_rolling_fy
             + s3_t0 * cr_distal_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_0_middle_rolling_fz
                     + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd1_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -1794,128 +1794,128 @@ pub mod f64 {
             * (dd1_cr_distal_rolling_0_middle_rolling_nx
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s7_t0 = -0.5 * s0_t2;
+        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t1;
+        let s7_t0 = -0.5 * s0_t1;
         let dd2_cr_middle_end_hy = s7_t0 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_0_distal_rolling_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
-        let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
+        let dd2_cr_middle_end_hz = s0_t1 * cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
+            + s0_t2 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s8_t0 = s1_t2 * dd2_cr_middle_end_hy + s1_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s1_t1 * dd2_cr_middle_end_hy
-            - s1_t2 * dd2_cr_middle_end_hz;
+        let s8_t0 = s1_t1 * dd2_cr_middle_end_hy + s1_t2 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hy = s1_t2 * dd2_cr_middle_end_hy
+            - s1_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hz = s8_t0;
         let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s8_t0;
-        let dd2_cr_proximal_end_hy = s1_t1 * dd2_cr_middle_rolling_hy
-            - s1_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s1_t2 * dd2_cr_middle_rolling_hy
-            + s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hy = s1_t2 * dd2_cr_middle_rolling_hy
+            - s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hz = s1_t1 * dd2_cr_middle_rolling_hy
+            + s1_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd2_cr_proximal_end_hy + s2_t1 * dd2_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd2_cr_proximal_end_hy + s2_t2 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd2_cr_proximal_0_fy - s2_t2 * dd2_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd2_cr_proximal_0_fy - s2_t1 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t1 * dd2_cr_middle_rolling_0_fy
-            - s1_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd2_cr_middle_rolling_0_fy
-            + s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t2 * dd2_cr_middle_rolling_0_fy
+            - s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd2_cr_middle_rolling_0_fy
+            + s1_t2 * dd2_cr_middle_rolling_0_fz;
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s9_t0 = s1_t1 * dd2_cr_middle_0_fy - s1_t2 * dd2_cr_middle_0_fz;
+        let s9_t0 = s1_t2 * dd2_cr_middle_0_fy - s1_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s9_t0;
         let dd2_cr_middle_0_middle_rolling_fy = s9_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s1_t2 * dd2_cr_middle_0_fy
-            + s1_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_middle_rolling_fz = s1_t1 * dd2_cr_middle_0_fy
+            + s1_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_proximal_end_fy = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_proximal_end_fz = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s7_t0 * cr_distal_rolling_0_fy
-            - s0_t2 * dd2_cr_distal_rolling_0_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            - s0_t1 * dd2_cr_distal_rolling_0_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t1 * dd2_cr_distal_rolling_0_fy
             + s7_t0 * cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
+            + s0_t2 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s10_t0 = s1_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s10_t0 = s1_t2 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
             - 0.012 * s10_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fy = s10_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t2
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
-        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
+                * (s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fz);
+        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t2;
         let dd2_cr_distal_0_middle_end_fy = s7_t0 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            - s0_t1
+            - s0_t1 * dd2_cr_distal_0_distal_rolling_fz
+            - s0_t2
                 * (0.5 * cr_distal_0_distal_rolling_fz
                     - dd2_cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+        let dd2_cr_distal_0_middle_end_fz = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_0_distal_rolling_fz
-            + s0_t1
+            + s0_t2
                 * (dd2_cr_distal_0_distal_rolling_fz
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s11_t0 = s1_t1 * dd2_cr_distal_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s11_t0 = s1_t2 * dd2_cr_distal_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
             - 0.012 * s11_t0;
         let dd2_cr_distal_0_middle_rolling_fy = s11_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s1_t2 * dd2_cr_distal_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_middle_rolling_fz = s1_t1 * dd2_cr_distal_0_middle_end_fy
+            + s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let dd2_cr_distal_0_proximal_end_fy = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_proximal_end_fz = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -1992,68 +1992,68 @@ pub mod f64 {
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let id_proximal_rolling_ay = 9.81 * s0_t1;
-        let id_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let id_proximal_rolling_ay = 9.81 * s0_t2;
+        let id_proximal_rolling_az = -9.81 * s0_t1;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
         let id_proximal_dwx = 0.5 * th1_dd + id_proximal_rolling_dwx;
         let id_proximal_uy = id_proximal_rolling_ay - 0.018 * id_proximal_rolling_dwx;
         let id_proximal_uz = id_proximal_rolling_az
             - 0.018 * id_proximal_rolling_wx * id_proximal_rolling_wx;
-        let id_proximal_ay = s0_t1 * id_proximal_uy + s0_t2 * id_proximal_uz;
-        let id_proximal_az = s0_t1 * id_proximal_uz - s0_t2 * id_proximal_uy;
+        let id_proximal_ay = s0_t2 * id_proximal_uy + s0_t1 * id_proximal_uz;
+        let id_proximal_az = s0_t2 * id_proximal_uz - s0_t1 * id_proximal_uy;
         let id_proximal_end_uy = id_proximal_ay - 0.025 * id_proximal_dwx;
         let id_proximal_end_uz = id_proximal_az
             - 0.025 * id_proximal_wx * id_proximal_wx;
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let id_middle_rolling_ay = s1_t1 * id_proximal_end_uy
-            + s1_t2 * id_proximal_end_uz;
-        let id_middle_rolling_az = s1_t1 * id_proximal_end_uz
-            - s1_t2 * id_proximal_end_uy;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let id_middle_rolling_ay = s1_t2 * id_proximal_end_uy
+            + s1_t1 * id_proximal_end_uz;
+        let id_middle_rolling_az = s1_t2 * id_proximal_end_uz
+            - s1_t1 * id_proximal_end_uy;
         let id_middle_wx = 0.5 * th2_d + id_middle_rolling_wx;
         let id_middle_dwx = 0.5 * th2_dd + id_middle_rolling_dwx;
         let id_middle_uy = id_middle_rolling_ay - 0.012 * id_middle_rolling_dwx;
         let id_middle_uz = id_middle_rolling_az
             - 0.012 * id_middle_rolling_wx * id_middle_rolling_wx;
-        let id_middle_ay = s1_t1 * id_middle_uy + s1_t2 * id_middle_uz;
-        let id_middle_az = s1_t1 * id_middle_uz - s1_t2 * id_middle_uy;
+        let id_middle_ay = s1_t2 * id_middle_uy + s1_t1 * id_middle_uz;
+        let id_middle_az = s1_t2 * id_middle_uz - s1_t1 * id_middle_uy;
         let id_middle_end_uy = id_middle_ay - 0.0145 * id_middle_dwx;
         let id_middle_end_uz = id_middle_az - 0.0145 * id_middle_wx * id_middle_wx;
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let id_distal_rolling_ay = s2_t1 * id_middle_end_uy + s2_t2 * id_middle_end_uz;
-        let id_distal_rolling_az = s2_t1 * id_middle_end_uz - s2_t2 * id_middle_end_uy;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let id_distal_rolling_ay = s2_t2 * id_middle_end_uy + s2_t1 * id_middle_end_uz;
+        let id_distal_rolling_az = s2_t2 * id_middle_end_uz - s2_t1 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
         let id_distal_dwx = 0.5 * th3_dd + id_distal_rolling_dwx;
         let id_distal_uy = id_distal_rolling_ay - 0.009 * id_distal_rolling_dwx;
         let id_distal_uz = id_distal_rolling_az
             - 0.009 * id_distal_rolling_wx * id_distal_rolling_wx;
-        let id_distal_ay = s2_t1 * id_distal_uy + s2_t2 * id_distal_uz;
-        let id_distal_az = s2_t1 * id_distal_uz - s2_t2 * id_distal_uy;
+        let id_distal_ay = s2_t2 * id_distal_uy + s2_t1 * id_distal_uz;
+        let id_distal_az = s2_t2 * id_distal_uz - s2_t1 * id_distal_uy;
         let id_distal_fby = 0.008 * id_distal_ay - 6.2e-5 * id_distal_dwx;
         let id_distal_fbz = 0.008 * id_distal_az - 6.2e-5 * id_distal_wx * id_distal_wx;
         let id_distal_nx = 2.8816667e-7 * id_distal_dwx - 0.00775 * id_distal_fby;
-        let id_distal_rfy = s2_t1 * id_distal_fby - s2_t2 * id_distal_fbz;
-        let id_distal_rfz = s2_t2 * id_distal_fby + s2_t1 * id_distal_fbz;
+        let id_distal_rfy = s2_t2 * id_distal_fby - s2_t1 * id_distal_fbz;
+        let id_distal_rfz = s2_t1 * id_distal_fby + s2_t2 * id_distal_fbz;
         let id_distal_rolling_nx = id_distal_nx - 0.009 * id_distal_rfy;
-        let id_distal_rolling_rfy = s2_t1 * id_distal_rfy - s2_t2 * id_distal_rfz;
-        let id_distal_rolling_rfz = s2_t2 * id_distal_rfy + s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfy = s2_t2 * id_distal_rfy - s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfz = s2_t1 * id_distal_rfy + s2_t2 * id_distal_rfz;
         let id_middle_fby = 0.012 * id_middle_ay - 8.7e-5 * id_middle_dwx;
         let id_middle_fbz = 0.012 * id_middle_az - 8.7e-5 * id_middle_wx * id_middle_wx;
         let id_middle_fy = id_distal_rolling_rfy + id_middle_fby;
         let id_middle_fz = id_distal_rolling_rfz + id_middle_fbz;
         let id_middle_nx = id_distal_rolling_nx - 0.0145 * id_distal_rolling_rfy
             + 4.0225e-7 * id_middle_dwx - 0.00725 * id_middle_fby;
-        let id_middle_rfy = s1_t1 * id_middle_fy - s1_t2 * id_middle_fz;
-        let id_middle_rfz = s1_t2 * id_middle_fy + s1_t1 * id_middle_fz;
+        let id_middle_rfy = s1_t2 * id_middle_fy - s1_t1 * id_middle_fz;
+        let id_middle_rfz = s1_t1 * id_middle_fy + s1_t2 * id_middle_fz;
         let id_middle_rolling_nx = id_middle_nx - 0.012 * id_middle_rfy;
-        let id_middle_rolling_rfy = s1_t1 * id_middle_rfy - s1_t2 * id_middle_rfz;
-        let id_middle_rolling_rfz = s1_t2 * id_middle_rfy + s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfy = s1_t2 * id_middle_rfy - s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfz = s1_t1 * id_middle_rfy + s1_t2 * id_middle_rfz;
         let id_proximal_fby = 0.02 * id_proximal_ay - 0.00025 * id_proximal_dwx;
         let id_proximal_fbz = 0.02 * id_proximal_az
             - 0.00025 * id_proximal_wx * id_proximal_wx;
@@ -2061,7 +2061,7 @@ pub mod f64 {
         let id_proximal_fz = id_middle_rolling_rfz + id_proximal_fbz;
         let id_proximal_nx = id_middle_rolling_nx - 0.025 * id_middle_rolling_rfy
             + 1.3616667e-6 * id_proximal_dwx - 0.0125 * id_proximal_fby;
-        let id_proximal_rfy = s0_t1 * id_proximal_fy - s0_t2 * id_proximal_fz;
+        let id_proximal_rfy = s0_t2 * id_proximal_fy - s0_t1 * id_proximal_fz;
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
@@ -2096,56 +2096,56 @@ pub mod f64 {
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let bi_proximal_rolling_ay = 9.81 * s0_t1;
-        let bi_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let bi_proximal_rolling_ay = 9.81 * s0_t2;
+        let bi_proximal_rolling_az = -9.81 * s0_t1;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
         let bi_proximal_uz = bi_proximal_rolling_az
             - 0.018 * bi_proximal_rolling_wx * bi_proximal_rolling_wx;
-        let bi_proximal_ay = s0_t1 * bi_proximal_rolling_ay + s0_t2 * bi_proximal_uz;
-        let bi_proximal_az = s0_t1 * bi_proximal_uz - s0_t2 * bi_proximal_rolling_ay;
+        let bi_proximal_ay = s0_t2 * bi_proximal_rolling_ay + s0_t1 * bi_proximal_uz;
+        let bi_proximal_az = s0_t2 * bi_proximal_uz - s0_t1 * bi_proximal_rolling_ay;
         let bi_proximal_end_uz = bi_proximal_az
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let bi_middle_rolling_ay = s1_t1 * bi_proximal_ay + s1_t2 * bi_proximal_end_uz;
-        let bi_middle_rolling_az = s1_t1 * bi_proximal_end_uz - s1_t2 * bi_proximal_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let bi_middle_rolling_ay = s1_t2 * bi_proximal_ay + s1_t1 * bi_proximal_end_uz;
+        let bi_middle_rolling_az = s1_t2 * bi_proximal_end_uz - s1_t1 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
         let bi_middle_uz = bi_middle_rolling_az
             - 0.012 * bi_middle_rolling_wx * bi_middle_rolling_wx;
-        let bi_middle_ay = s1_t1 * bi_middle_rolling_ay + s1_t2 * bi_middle_uz;
-        let bi_middle_az = s1_t1 * bi_middle_uz - s1_t2 * bi_middle_rolling_ay;
+        let bi_middle_ay = s1_t2 * bi_middle_rolling_ay + s1_t1 * bi_middle_uz;
+        let bi_middle_az = s1_t2 * bi_middle_uz - s1_t1 * bi_middle_rolling_ay;
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let bi_distal_rolling_ay = s2_t1 * bi_middle_ay + s2_t2 * bi_middle_end_uz;
-        let bi_distal_rolling_az = s2_t1 * bi_middle_end_uz - s2_t2 * bi_middle_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let bi_distal_rolling_ay = s2_t2 * bi_middle_ay + s2_t1 * bi_middle_end_uz;
+        let bi_distal_rolling_az = s2_t2 * bi_middle_end_uz - s2_t1 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
         let bi_distal_uz = bi_distal_rolling_az
             - 0.009 * bi_distal_rolling_wx * bi_distal_rolling_wx;
-        let bi_distal_ay = s2_t1 * bi_distal_rolling_ay + s2_t2 * bi_distal_uz;
-        let bi_distal_az = s2_t1 * bi_distal_uz - s2_t2 * bi_distal_rolling_ay;
+        let bi_distal_ay = s2_t2 * bi_distal_rolling_ay + s2_t1 * bi_distal_uz;
+        let bi_distal_az = s2_t2 * bi_distal_uz - s2_t1 * bi_distal_rolling_ay;
         let bi_distal_fby = 0.008 * bi_distal_ay;
         let bi_distal_fbz = 0.008 * bi_distal_az - 6.2e-5 * bi_distal_wx * bi_distal_wx;
         let bi_distal_nx = -0.00775 * bi_distal_fby;
-        let bi_distal_rfy = s2_t1 * bi_distal_fby - s2_t2 * bi_distal_fbz;
-        let bi_distal_rfz = s2_t2 * bi_distal_fby + s2_t1 * bi_distal_fbz;
+        let bi_distal_rfy = s2_t2 * bi_distal_fby - s2_t1 * bi_distal_fbz;
+        let bi_distal_rfz = s2_t1 * bi_distal_fby + s2_t2 * bi_distal_fbz;
         let bi_distal_rolling_nx = bi_distal_nx - 0.009 * bi_distal_rfy;
-        let bi_distal_rolling_rfy = s2_t1 * bi_distal_rfy - s2_t2 * bi_distal_rfz;
-        let bi_distal_rolling_rfz = s2_t2 * bi_distal_rfy + s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfy = s2_t2 * bi_distal_rfy - s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfz = s2_t1 * bi_distal_rfy + s2_t2 * bi_distal_rfz;
         let bi_middle_fby = 0.012 * bi_middle_ay;
         let bi_middle_fbz = 0.012 * bi_middle_az - 8.7e-5 * bi_middle_wx * bi_middle_wx;
         let bi_middle_fy = bi_distal_rolling_rfy + bi_middle_fby;
         let bi_middle_fz = bi_distal_rolling_rfz + bi_middle_fbz;
         let bi_middle_nx = bi_distal_rolling_nx - 0.0145 * bi_distal_rolling_rfy
             - 0.00725 * bi_middle_fby;
-        let bi_middle_rfy = s1_t1 * bi_middle_fy - s1_t2 * bi_middle_fz;
-        let bi_middle_rfz = s1_t2 * bi_middle_fy + s1_t1 * bi_middle_fz;
+        let bi_middle_rfy = s1_t2 * bi_middle_fy - s1_t1 * bi_middle_fz;
+        let bi_middle_rfz = s1_t1 * bi_middle_fy + s1_t2 * bi_middle_fz;
         let bi_middle_rolling_nx = bi_middle_nx - 0.012 * bi_middle_rfy;
-        let bi_middle_rolling_rfy = s1_t1 * bi_middle_rfy - s1_t2 * bi_middle_rfz;
-        let bi_middle_rolling_rfz = s1_t2 * bi_middle_rfy + s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfy = s1_t2 * bi_middle_rfy - s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfz = s1_t1 * bi_middle_rfy + s1_t2 * bi_middle_rfz;
         let bi_proximal_fby = 0.02 * bi_proximal_ay;
         let bi_proximal_fbz = 0.02 * bi_proximal_az
             - 0.00025 * bi_proximal_wx * bi_proximal_wx;
@@ -2153,122 +2153,122 @@ pub mod f64 {
         let bi_proximal_fz = bi_middle_rolling_rfz + bi_proximal_fbz;
         let bi_proximal_nx = bi_middle_rolling_nx - 0.025 * bi_middle_rolling_rfy
             - 0.0125 * bi_proximal_fby;
-        let bi_proximal_rfy = s0_t1 * bi_proximal_fy - s0_t2 * bi_proximal_fz;
+        let bi_proximal_rfy = s0_t2 * bi_proximal_fy - s0_t1 * bi_proximal_fz;
         let bi_proximal_rolling_nx = bi_proximal_nx - 0.018 * bi_proximal_rfy;
         // cr_: composite-rigid-body algorithm, D
-        let cr_distal_rolling_hy = -6.2e-5 * s2_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s2_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s2_t1 + 1.41666667e-6;
-        let cr_middle_end_hy = s2_t1 * cr_distal_rolling_hy
-            - s2_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s2_t2 * cr_distal_rolling_hy
-            + s2_t1 * cr_distal_rolling_hz;
+        let cr_distal_rolling_hy = -6.2e-5 * s2_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s2_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s2_t2 + 1.41666667e-6;
+        let cr_middle_end_hy = s2_t2 * cr_distal_rolling_hy
+            - s2_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s2_t1 * cr_distal_rolling_hy
+            + s2_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s3_t0 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let s3_t0 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s3_t0 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t0 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s0_t2 * cr_proximal_end_hy + s0_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s0_t1 * cr_proximal_end_hy + s0_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s0_t1 * cr_proximal_0_fy - s0_t2 * cr_proximal_0_fz);
+            - 0.018 * (s0_t2 * cr_proximal_0_fy - s0_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s4_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s4_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s4_t0;
         let cr_middle_0_middle_rolling_fy = s4_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_0_proximal_end_fy
-                    - s0_t2 * cr_middle_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_0_proximal_end_fy
+                    - s0_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s2_t1 * cr_distal_rolling_0_fy
-            - s2_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s2_t2 * cr_distal_rolling_0_fy
-            + s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s2_t2 * cr_distal_rolling_0_fy
+            - s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s2_t1 * cr_distal_rolling_0_fy
+            + s2_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s5_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s5_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t1 + 3.84333335e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t2;
-        let cr_distal_0_middle_end_fy = s2_t1 * cr_distal_0_distal_rolling_fy
-            - s2_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s2_t2 * cr_distal_0_distal_rolling_fy
-            + s2_t1 * cr_distal_0_distal_rolling_fz;
+                * (s0_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t2 + 3.84333335e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t1;
+        let cr_distal_0_middle_end_fy = s2_t2 * cr_distal_0_distal_rolling_fy
+            - s2_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s2_t1 * cr_distal_0_distal_rolling_fy
+            + s2_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s6_t0;
         let cr_distal_0_middle_rolling_fy = s6_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_0_proximal_end_fy
-                    - s0_t2 * cr_distal_0_proximal_end_fz);
+                * (s0_t2 * cr_distal_0_proximal_end_fy
+                    - s0_t1 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -2328,55 +2328,55 @@ pub mod f64 {
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let p_proximal_ay = s0_t1 * p_proximal_uy;
-        let p_proximal_az = -s0_t2 * p_proximal_uy;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let p_proximal_ay = s0_t2 * p_proximal_uy;
+        let p_proximal_az = -s0_t1 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let p_middle_rolling_ay = s1_t1 * p_proximal_end_uy + s1_t2 * p_proximal_az;
-        let p_middle_rolling_az = s1_t1 * p_proximal_az - s1_t2 * p_proximal_end_uy;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let p_middle_rolling_ay = s1_t2 * p_proximal_end_uy + s1_t1 * p_proximal_az;
+        let p_middle_rolling_az = s1_t2 * p_proximal_az - s1_t1 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
         let p_middle_uy = p_middle_rolling_ay - 0.012 * p_middle_rolling_dwx;
-        let p_middle_ay = s1_t1 * p_middle_uy + s1_t2 * p_middle_rolling_az;
-        let p_middle_az = s1_t1 * p_middle_rolling_az - s1_t2 * p_middle_uy;
+        let p_middle_ay = s1_t2 * p_middle_uy + s1_t1 * p_middle_rolling_az;
+        let p_middle_az = s1_t2 * p_middle_rolling_az - s1_t1 * p_middle_uy;
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let p_distal_rolling_ay = s2_t1 * p_middle_end_uy + s2_t2 * p_middle_az;
-        let p_distal_rolling_az = s2_t1 * p_middle_az - s2_t2 * p_middle_end_uy;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let p_distal_rolling_ay = s2_t2 * p_middle_end_uy + s2_t1 * p_middle_az;
+        let p_distal_rolling_az = s2_t2 * p_middle_az - s2_t1 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
         let p_distal_uy = p_distal_rolling_ay - 0.009 * p_distal_rolling_dwx;
-        let p_distal_ay = s2_t1 * p_distal_uy + s2_t2 * p_distal_rolling_az;
-        let p_distal_az = s2_t1 * p_distal_rolling_az - s2_t2 * p_distal_uy;
+        let p_distal_ay = s2_t2 * p_distal_uy + s2_t1 * p_distal_rolling_az;
+        let p_distal_az = s2_t2 * p_distal_rolling_az - s2_t1 * p_distal_uy;
         let p_distal_fby = 0.008 * p_distal_ay - 6.2e-5 * p_distal_dwx;
         let p_distal_fbz = 0.008 * p_distal_az;
         let p_distal_nx = 2.8816667e-7 * p_distal_dwx - 0.00775 * p_distal_fby;
-        let p_distal_rfy = s2_t1 * p_distal_fby - s2_t2 * p_distal_fbz;
-        let p_distal_rfz = s2_t2 * p_distal_fby + s2_t1 * p_distal_fbz;
+        let p_distal_rfy = s2_t2 * p_distal_fby - s2_t1 * p_distal_fbz;
+        let p_distal_rfz = s2_t1 * p_distal_fby + s2_t2 * p_distal_fbz;
         let p_distal_rolling_nx = p_distal_nx - 0.009 * p_distal_rfy;
-        let p_distal_rolling_rfy = s2_t1 * p_distal_rfy - s2_t2 * p_distal_rfz;
-        let p_distal_rolling_rfz = s2_t2 * p_distal_rfy + s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfy = s2_t2 * p_distal_rfy - s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfz = s2_t1 * p_distal_rfy + s2_t2 * p_distal_rfz;
         let p_middle_fby = 0.012 * p_middle_ay - 8.7e-5 * p_middle_dwx;
         let p_middle_fbz = 0.012 * p_middle_az;
         let p_middle_fy = p_distal_rolling_rfy + p_middle_fby;
         let p_middle_fz = p_distal_rolling_rfz + p_middle_fbz;
         let p_middle_nx = p_distal_rolling_nx - 0.0145 * p_distal_rolling_rfy
             + 4.0225e-7 * p_middle_dwx - 0.00725 * p_middle_fby;
-        let p_middle_rfy = s1_t1 * p_middle_fy - s1_t2 * p_middle_fz;
-        let p_middle_rfz = s1_t2 * p_middle_fy + s1_t1 * p_middle_fz;
+        let p_middle_rfy = s1_t2 * p_middle_fy - s1_t1 * p_middle_fz;
+        let p_middle_rfz = s1_t1 * p_middle_fy + s1_t2 * p_middle_fz;
         let p_middle_rolling_nx = p_middle_nx - 0.012 * p_middle_rfy;
-        let p_middle_rolling_rfy = s1_t1 * p_middle_rfy - s1_t2 * p_middle_rfz;
-        let p_middle_rolling_rfz = s1_t2 * p_middle_rfy + s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfy = s1_t2 * p_middle_rfy - s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfz = s1_t1 * p_middle_rfy + s1_t2 * p_middle_rfz;
         let p_proximal_fby = 0.02 * p_proximal_ay - 0.00025 * p_proximal_dwx;
         let p_proximal_fbz = 0.02 * p_proximal_az;
         let p_proximal_fy = p_middle_rolling_rfy + p_proximal_fby;
         let p_proximal_fz = p_middle_rolling_rfz + p_proximal_fbz;
         let p_proximal_nx = p_middle_rolling_nx - 0.025 * p_middle_rolling_rfy
             + 1.3616667e-6 * p_proximal_dwx - 0.0125 * p_proximal_fby;
-        let p_proximal_rfy = s0_t1 * p_proximal_fy - s0_t2 * p_proximal_fz;
+        let p_proximal_rfy = s0_t2 * p_proximal_fy - s0_t1 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
         0.5
@@ -2401,26 +2401,26 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
-        let t14 = 0.00121644 * t11 + 0.00070632;
+        let (t11, t12) = libm::sincos(t10);
+        let t13 = 0.00141264 * t12 + 0.00121644 * (t12 * t12 - t11 * t11) + 0.00398286;
+        let t14 = 0.00121644 * t12 + 0.00070632;
         let t15 = t08 * t14 - t09 * t14;
         // outputs
-        t02
-            * (t01
+        t01
+            * (t02
                 * (t09 * t13
-                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    + t07 * (t06 * t11 * (0.00486576 * t12 + 0.00282528) - 0.0047088)
                     - t08 * t13 - 0.014715) - 0.0070632)
-            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
-            - t12 * (t03 * t15 - t04 * t15)
+            - t06 * (0.0023544 * (t03 - t04) + t07 * (t03 * t13 - t04 * t13))
+            - t11 * (t03 * t15 - t04 * t15)
     }
 }
 /// The kernels of `tendon_finger` in `f32`:
@@ -2478,13 +2478,13 @@ pub mod f32 {
     pub fn fk_proximal(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [th1, _, _] = *q;
         let t0 = 0.5 * th1;
-        let (t2, t1) = trig::sincosf(t0);
-        let t3 = t1 * t1 - t2 * t2;
-        let t4 = t1 * t2;
+        let (t1, t2) = trig::sincosf(t0);
+        let t3 = t2 * t2 - t1 * t1;
+        let t4 = t2 * t1;
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, t3, -2.0 * t4, -0.018 * t2],
-            [0.0, 2.0 * t4, t3, 0.018 * t1],
+            [0.0, t3, -2.0 * t4, -0.018 * t1],
+            [0.0, 2.0 * t4, t3, 0.018 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -2507,17 +2507,17 @@ pub mod f32 {
         let [th1, th2, _] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = t03 - t04;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = t07 * t07 - t08 * t08;
-        let t10 = 0.012 * t07 + 0.025;
-        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
-        let t12 = t02 * t08;
-        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = t08 * t08 - t07 * t07;
+        let t10 = 0.012 * t08 + 0.025;
+        let t11 = t02 * t01 * t09 + t08 * t05 * t07;
+        let t12 = t01 * t07;
+        let t13 = t03 * t09 - 4.0 * t02 * t08 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
@@ -2525,9 +2525,9 @@ pub mod f32 {
                 0.0,
                 t13,
                 -2.0 * t11,
-                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+                -t07 * 0.012 * t05 - t01 * (t02 * (0.024 * t08 + 0.05) + 0.018),
             ],
-            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t02 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -2550,13 +2550,13 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2564,39 +2564,39 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         // outputs
@@ -2626,13 +2626,13 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2640,39 +2640,39 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2704,13 +2704,13 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2718,35 +2718,35 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2791,13 +2791,13 @@ pub mod f32 {
         let [_, w_fy, w_fz, w_mx, _, _] = *wrench;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2805,35 +2805,35 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2866,35 +2866,35 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = trig::sincosf(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = trig::sincosf(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrtf(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrtf(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -2924,35 +2924,35 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = trig::sincosf(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = trig::sincosf(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrtf(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrtf(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -2988,39 +2988,39 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = trig::sincosf(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = trig::sincosf(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrtf(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrtf(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -3030,16 +3030,16 @@ pub mod f32 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
                 0.5 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 0.5 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
-                0.5 * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                0.5 * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [t33, 0.5 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
@@ -3064,39 +3064,39 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = trig::sincosf(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = trig::sincosf(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrtf(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrtf(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -3106,9 +3106,9 @@ pub mod f32 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = -83.333336 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
@@ -3116,7 +3116,7 @@ pub mod f32 {
                 -83.333336 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 -83.333336 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
                 -83.333336
-                    * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [t33, -83.333336 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
@@ -3143,40 +3143,40 @@ pub mod f32 {
         let [tension_0, tension_1, tension_2, tension_3] = *tensions;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = trig::sincosf(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = trig::sincosf(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
         let t21 = 0.006 * tension_3;
-        let t22 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t23 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t24 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t22 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t23 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t24 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t25 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t23
                 + 6.25e-6 * t24 + 6.25e-6,
         );
-        let t26 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t27 = libm::sqrtf(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t26 + 9e-6 * t22
                 + 9e-6,
         );
         let t28 = libm::sqrtf(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t29 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t23 + 9e-6 * t24
@@ -3186,9 +3186,9 @@ pub mod f32 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t26
                 + 1.225e-5 * t22 + 1.225e-5,
         );
-        let t31 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t32 = -t07 * t07 * t07;
-        let t33 = -t07 * t11;
+        let t31 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t32 = -t08 * t08 * t08;
+        let t33 = -t08 * t11;
         let t34 = 0.5 * tension_0;
         let t35 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t31);
         // outputs
@@ -3198,7 +3198,7 @@ pub mod f32 {
             -(t21 + 3.6e-5 * (t09 + t16 + t32 + t33) * t34 / t27
                 + 0.5 * tension_1 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t32 + t33)) / t30),
             -(t21
-                + (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                + (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     * t34 / t28),
         ]
     }
@@ -3221,13 +3221,13 @@ pub mod f32 {
         let [_, force_y, force_z] = *force;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -3235,70 +3235,70 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // ten_: tension map
-        let s4_t00 = s0_t1 * s0_t1;
-        let s4_t01 = s0_t2 * s0_t2;
-        let s4_t02 = s0_t1 * s0_t2;
-        let s4_t03 = -s2_t1;
-        let s4_t04 = s2_t1 * s2_t1;
-        let s4_t05 = s2_t2 * s2_t2;
-        let s4_t06 = s3_t2 * s3_t2;
-        let s4_t07 = s2_t1 * s2_t2;
+        let s4_t00 = s0_t2 * s0_t2;
+        let s4_t01 = s0_t1 * s0_t1;
+        let s4_t02 = s0_t2 * s0_t1;
+        let s4_t03 = -s2_t2;
+        let s4_t04 = s2_t2 * s2_t2;
+        let s4_t05 = s2_t1 * s2_t1;
+        let s4_t06 = s3_t1 * s3_t1;
+        let s4_t07 = s2_t2 * s2_t1;
         let s4_t08 = -fk_fingertip_pz;
         let s4_t09 = s4_t00 * s4_t01;
         let s4_t10 = s4_t04 * s4_t05;
-        let s4_t11 = -6.3e-5 * s3_t2;
-        let s4_t12 = -3.15e-5 * s3_t1;
-        let s4_t13 = s2_t1 * s2_t1 * s2_t1 * s2_t1 + s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s4_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t00;
-        let s4_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s4_t11 = -6.3e-5 * s3_t1;
+        let s4_t12 = -3.15e-5 * s3_t2;
+        let s4_t13 = s2_t2 * s2_t2 * s2_t2 * s2_t2 + s2_t1 * s2_t1 * s2_t1 * s2_t1;
+        let s4_t14 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t00;
+        let s4_t15 = s0_t2 * s0_t2 * s0_t2 * s0_t2 + s0_t1 * s0_t1 * s0_t1 * s0_t1;
         let s4_t16 = libm::sqrtf(
             0.0003365 * s4_t01 + 0.0003115 * s4_t00 + 1.25e-5 * s4_t09 + 9e-5 * s4_t14
                 + 6.25e-6 * s4_t15 + 6.25e-6,
         );
-        let s4_t17 = -s2_t2 - s2_t2 * s2_t2 * s2_t2 - s2_t2 * s4_t04;
+        let s4_t17 = -s2_t1 - s2_t1 * s2_t1 * s2_t1 - s2_t1 * s4_t04;
         let s4_t18 = libm::sqrtf(
             0.000162 * s4_t05 + 0.000126 * s4_t04 + 1.8e-5 * s4_t10 + 7.2e-5 * s4_t17
                 + 9e-6 * s4_t13 + 9e-6,
         );
         let s4_t19 = libm::sqrtf(
-            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t2 * s3_t2 * s3_t2
-                + s3_t1 * s3_t1 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
+            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t1 * s3_t1 * s3_t1
+                + s3_t2 * s3_t2 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
                 + 1.225e-5
-                    * (s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2)
+                    * (s3_t2 * s3_t2 * s3_t2 * s3_t2 + s3_t1 * s3_t1 * s3_t1 * s3_t1)
                 + 1.225e-5,
         );
         let s4_t20 = libm::sqrtf(
@@ -3309,13 +3309,13 @@ pub mod f32 {
             0.0001685 * s4_t05 + 0.0001195 * s4_t04 + 2.45e-5 * s4_t10 + 8.4e-5 * s4_t17
                 + 1.225e-5 * s4_t13 + 1.225e-5,
         );
-        let s4_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t01;
-        let s4_t23 = -s2_t1 * s2_t1 * s2_t1;
-        let s4_t24 = -s2_t1 * s4_t05;
+        let s4_t22 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t01;
+        let s4_t23 = -s2_t2 * s2_t2 * s2_t2;
+        let s4_t24 = -s2_t2 * s4_t05;
         let ten_a_0_0 = -0.5 * (2.5e-5 * s4_t02 + 4.5e-5 * s4_t22) / s4_t16;
         let ten_a_1_0 = -0.5 * 3.6e-5 * (s4_t03 + s4_t07 + s4_t23 + s4_t24) / s4_t18;
         let ten_a_2_0 = -0.5
-            * (s4_t12 - 3.15e-5 * s3_t1 * s3_t1 * s3_t1 + 4.9e-5 * s3_t1 * s3_t2
+            * (s4_t12 - 3.15e-5 * s3_t2 * s3_t2 * s3_t2 + 4.9e-5 * s3_t2 * s3_t1
                 + s4_t06 * s4_t12) / s4_t19;
         let ten_a_0_1 = -0.5 * (3.6e-5 * s4_t02 + 5.4e-5 * s4_t22) / s4_t20;
         let ten_a_1_1 = -0.5 * (4.9e-5 * s4_t07 + 4.2e-5 * (s4_t03 + s4_t23 + s4_t24))
@@ -3464,124 +3464,124 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s0_t1 + 1.4166667e-6;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s0_t2 + 1.4166667e-6;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let s1_t3 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let s1_t3 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s1_t3 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s1_t3 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s2_t2 * cr_proximal_end_hy + s2_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s2_t1 * cr_proximal_end_hy + s2_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s2_t1 * cr_proximal_0_fy - s2_t2 * cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * cr_proximal_0_fy - s2_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s3_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s3_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s3_t0;
         let cr_middle_0_middle_rolling_fy = s3_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_0_proximal_end_fy
-                    - s2_t2 * cr_middle_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_0_proximal_end_fy
+                    - s2_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s4_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s4_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s4_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s4_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.8433333e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
+                * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t2 + 3.8433333e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s5_t0;
         let cr_distal_0_middle_rolling_fy = s5_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_0_proximal_end_fy
-                    - s2_t2 * cr_distal_0_proximal_end_fz);
+                * (s2_t2 * cr_distal_0_proximal_end_fy
+                    - s2_t1 * cr_distal_0_proximal_end_fz);
         // outputs
         let s6_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -3632,51 +3632,51 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // g_: Newton-Euler pass, G
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let g_proximal_rolling_ay = 9.81 * s0_t1;
-        let g_proximal_rolling_az = -9.81 * s0_t2;
-        let g_proximal_ay = s0_t1 * g_proximal_rolling_ay
-            + s0_t2 * g_proximal_rolling_az;
-        let g_proximal_az = s0_t1 * g_proximal_rolling_az
-            - s0_t2 * g_proximal_rolling_ay;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let g_proximal_rolling_ay = 9.81 * s0_t2;
+        let g_proximal_rolling_az = -9.81 * s0_t1;
+        let g_proximal_ay = s0_t2 * g_proximal_rolling_ay
+            + s0_t1 * g_proximal_rolling_az;
+        let g_proximal_az = s0_t2 * g_proximal_rolling_az
+            - s0_t1 * g_proximal_rolling_ay;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let g_middle_rolling_ay = s1_t1 * g_proximal_ay + s1_t2 * g_proximal_az;
-        let g_middle_rolling_az = s1_t1 * g_proximal_az - s1_t2 * g_proximal_ay;
-        let g_middle_ay = s1_t1 * g_middle_rolling_ay + s1_t2 * g_middle_rolling_az;
-        let g_middle_az = s1_t1 * g_middle_rolling_az - s1_t2 * g_middle_rolling_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let g_middle_rolling_ay = s1_t2 * g_proximal_ay + s1_t1 * g_proximal_az;
+        let g_middle_rolling_az = s1_t2 * g_proximal_az - s1_t1 * g_proximal_ay;
+        let g_middle_ay = s1_t2 * g_middle_rolling_ay + s1_t1 * g_middle_rolling_az;
+        let g_middle_az = s1_t2 * g_middle_rolling_az - s1_t1 * g_middle_rolling_ay;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let g_distal_rolling_ay = s2_t1 * g_middle_ay + s2_t2 * g_middle_az;
-        let g_distal_rolling_az = s2_t1 * g_middle_az - s2_t2 * g_middle_ay;
-        let g_distal_ay = s2_t1 * g_distal_rolling_ay + s2_t2 * g_distal_rolling_az;
-        let g_distal_az = s2_t1 * g_distal_rolling_az - s2_t2 * g_distal_rolling_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let g_distal_rolling_ay = s2_t2 * g_middle_ay + s2_t1 * g_middle_az;
+        let g_distal_rolling_az = s2_t2 * g_middle_az - s2_t1 * g_middle_ay;
+        let g_distal_ay = s2_t2 * g_distal_rolling_ay + s2_t1 * g_distal_rolling_az;
+        let g_distal_az = s2_t2 * g_distal_rolling_az - s2_t1 * g_distal_rolling_ay;
         let g_distal_fby = 0.008 * g_distal_ay;
         let g_distal_fbz = 0.008 * g_distal_az;
         let g_distal_nx = -0.00775 * g_distal_fby;
-        let g_distal_rfy = s2_t1 * g_distal_fby - s2_t2 * g_distal_fbz;
-        let g_distal_rfz = s2_t2 * g_distal_fby + s2_t1 * g_distal_fbz;
+        let g_distal_rfy = s2_t2 * g_distal_fby - s2_t1 * g_distal_fbz;
+        let g_distal_rfz = s2_t1 * g_distal_fby + s2_t2 * g_distal_fbz;
         let g_distal_rolling_nx = g_distal_nx - 0.009 * g_distal_rfy;
-        let g_distal_rolling_rfy = s2_t1 * g_distal_rfy - s2_t2 * g_distal_rfz;
-        let g_distal_rolling_rfz = s2_t2 * g_distal_rfy + s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfy = s2_t2 * g_distal_rfy - s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfz = s2_t1 * g_distal_rfy + s2_t2 * g_distal_rfz;
         let g_middle_fby = 0.012 * g_middle_ay;
         let g_middle_fbz = 0.012 * g_middle_az;
         let g_middle_fy = g_distal_rolling_rfy + g_middle_fby;
         let g_middle_fz = g_distal_rolling_rfz + g_middle_fbz;
         let g_middle_nx = g_distal_rolling_nx - 0.0145 * g_distal_rolling_rfy
             - 0.00725 * g_middle_fby;
-        let g_middle_rfy = s1_t1 * g_middle_fy - s1_t2 * g_middle_fz;
-        let g_middle_rfz = s1_t2 * g_middle_fy + s1_t1 * g_middle_fz;
+        let g_middle_rfy = s1_t2 * g_middle_fy - s1_t1 * g_middle_fz;
+        let g_middle_rfz = s1_t1 * g_middle_fy + s1_t2 * g_middle_fz;
         let g_middle_rolling_nx = g_middle_nx - 0.012 * g_middle_rfy;
-        let g_middle_rolling_rfy = s1_t1 * g_middle_rfy - s1_t2 * g_middle_rfz;
-        let g_middle_rolling_rfz = s1_t2 * g_middle_rfy + s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfy = s1_t2 * g_middle_rfy - s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfz = s1_t1 * g_middle_rfy + s1_t2 * g_middle_rfz;
         let g_proximal_fby = 0.02 * g_proximal_ay;
         let g_proximal_fbz = 0.02 * g_proximal_az;
         let g_proximal_fy = g_middle_rolling_rfy + g_proximal_fby;
         let g_proximal_fz = g_middle_rolling_rfz + g_proximal_fbz;
         let g_proximal_nx = g_middle_rolling_nx - 0.025 * g_middle_rolling_rfy
             - 0.0125 * g_proximal_fby;
-        let g_proximal_rfy = s0_t1 * g_proximal_fy - s0_t2 * g_proximal_fz;
+        let g_proximal_rfy = s0_t2 * g_proximal_fy - s0_t1 * g_proximal_fz;
         let g_proximal_rolling_nx = g_proximal_nx - 0.018 * g_proximal_rfy;
         // outputs
         [
@@ -3709,51 +3709,51 @@ pub mod f32 {
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let cq_proximal_ay = s0_t2 * cq_proximal_uz;
-        let cq_proximal_az = s0_t1 * cq_proximal_uz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let cq_proximal_ay = s0_t1 * cq_proximal_uz;
+        let cq_proximal_az = s0_t2 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let cq_middle_rolling_ay = s1_t1 * cq_proximal_ay + s1_t2 * cq_proximal_end_uz;
-        let cq_middle_rolling_az = s1_t1 * cq_proximal_end_uz - s1_t2 * cq_proximal_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let cq_middle_rolling_ay = s1_t2 * cq_proximal_ay + s1_t1 * cq_proximal_end_uz;
+        let cq_middle_rolling_az = s1_t2 * cq_proximal_end_uz - s1_t1 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_middle_uz = cq_middle_rolling_az
             - 0.012 * cq_middle_rolling_wx * cq_middle_rolling_wx;
-        let cq_middle_ay = s1_t1 * cq_middle_rolling_ay + s1_t2 * cq_middle_uz;
-        let cq_middle_az = s1_t1 * cq_middle_uz - s1_t2 * cq_middle_rolling_ay;
+        let cq_middle_ay = s1_t2 * cq_middle_rolling_ay + s1_t1 * cq_middle_uz;
+        let cq_middle_az = s1_t2 * cq_middle_uz - s1_t1 * cq_middle_rolling_ay;
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let cq_distal_rolling_ay = s2_t1 * cq_middle_ay + s2_t2 * cq_middle_end_uz;
-        let cq_distal_rolling_az = s2_t1 * cq_middle_end_uz - s2_t2 * cq_middle_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let cq_distal_rolling_ay = s2_t2 * cq_middle_ay + s2_t1 * cq_middle_end_uz;
+        let cq_distal_rolling_az = s2_t2 * cq_middle_end_uz - s2_t1 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         let cq_distal_uz = cq_distal_rolling_az
             - 0.009 * cq_distal_rolling_wx * cq_distal_rolling_wx;
-        let cq_distal_ay = s2_t1 * cq_distal_rolling_ay + s2_t2 * cq_distal_uz;
-        let cq_distal_az = s2_t1 * cq_distal_uz - s2_t2 * cq_distal_rolling_ay;
+        let cq_distal_ay = s2_t2 * cq_distal_rolling_ay + s2_t1 * cq_distal_uz;
+        let cq_distal_az = s2_t2 * cq_distal_uz - s2_t1 * cq_distal_rolling_ay;
         let cq_distal_fby = 0.008 * cq_distal_ay;
         let cq_distal_fbz = 0.008 * cq_distal_az - 6.2e-5 * cq_distal_wx * cq_distal_wx;
         let cq_distal_nx = -0.00775 * cq_distal_fby;
-        let cq_distal_rfy = s2_t1 * cq_distal_fby - s2_t2 * cq_distal_fbz;
-        let cq_distal_rfz = s2_t2 * cq_distal_fby + s2_t1 * cq_distal_fbz;
+        let cq_distal_rfy = s2_t2 * cq_distal_fby - s2_t1 * cq_distal_fbz;
+        let cq_distal_rfz = s2_t1 * cq_distal_fby + s2_t2 * cq_distal_fbz;
         let cq_distal_rolling_nx = cq_distal_nx - 0.009 * cq_distal_rfy;
-        let cq_distal_rolling_rfy = s2_t1 * cq_distal_rfy - s2_t2 * cq_distal_rfz;
-        let cq_distal_rolling_rfz = s2_t2 * cq_distal_rfy + s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfy = s2_t2 * cq_distal_rfy - s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfz = s2_t1 * cq_distal_rfy + s2_t2 * cq_distal_rfz;
         let cq_middle_fby = 0.012 * cq_middle_ay;
         let cq_middle_fbz = 0.012 * cq_middle_az - 8.7e-5 * cq_middle_wx * cq_middle_wx;
         let cq_middle_fy = cq_distal_rolling_rfy + cq_middle_fby;
         let cq_middle_fz = cq_distal_rolling_rfz + cq_middle_fbz;
         let cq_middle_nx = cq_distal_rolling_nx - 0.0145 * cq_distal_rolling_rfy
             - 0.00725 * cq_middle_fby;
-        let cq_middle_rfy = s1_t1 * cq_middle_fy - s1_t2 * cq_middle_fz;
-        let cq_middle_rfz = s1_t2 * cq_middle_fy + s1_t1 * cq_middle_fz;
+        let cq_middle_rfy = s1_t2 * cq_middle_fy - s1_t1 * cq_middle_fz;
+        let cq_middle_rfz = s1_t1 * cq_middle_fy + s1_t2 * cq_middle_fz;
         let cq_middle_rolling_nx = cq_middle_nx - 0.012 * cq_middle_rfy;
-        let cq_middle_rolling_rfy = s1_t1 * cq_middle_rfy - s1_t2 * cq_middle_rfz;
-        let cq_middle_rolling_rfz = s1_t2 * cq_middle_rfy + s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfy = s1_t2 * cq_middle_rfy - s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfz = s1_t1 * cq_middle_rfy + s1_t2 * cq_middle_rfz;
         let cq_proximal_fby = 0.02 * cq_proximal_ay;
         let cq_proximal_fbz = 0.02 * cq_proximal_az
             - 0.00025 * cq_proximal_wx * cq_proximal_wx;
@@ -3761,7 +3761,7 @@ pub mod f32 {
         let cq_proximal_fz = cq_middle_rolling_rfz + cq_proximal_fbz;
         let cq_proximal_nx = cq_middle_rolling_nx - 0.025 * cq_middle_rolling_rfy
             - 0.0125 * cq_proximal_fby;
-        let cq_proximal_rfy = s0_t1 * cq_proximal_fy - s0_t2 * cq_proximal_fz;
+        let cq_proximal_rfy = s0_t2 * cq_proximal_fy - s0_t1 * cq_proximal_fz;
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
@@ -3799,138 +3799,138 @@ pub mod f32 {
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let tv0_cq_proximal_ay = s0_t2 * tv0_cq_proximal_uz;
-        let tv0_cq_proximal_az = s0_t1 * tv0_cq_proximal_uz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let tv0_cq_proximal_ay = s0_t1 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s0_t2 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let tv0_cq_middle_rolling_ay = s1_t1 * tv0_cq_proximal_ay
-            + s1_t2 * tv0_cq_proximal_end_uz;
-        let tv0_cq_middle_rolling_az = s1_t1 * tv0_cq_proximal_end_uz
-            - s1_t2 * tv0_cq_proximal_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let tv0_cq_middle_rolling_ay = s1_t2 * tv0_cq_proximal_ay
+            + s1_t1 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s1_t2 * tv0_cq_proximal_end_uz
+            - s1_t1 * tv0_cq_proximal_ay;
         let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let tv0_cq_middle_ay = s1_t1 * tv0_cq_middle_rolling_ay
-            + s1_t2 * tv0_cq_middle_uz;
-        let tv0_cq_middle_az = s1_t1 * tv0_cq_middle_uz
-            - s1_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_ay = s1_t2 * tv0_cq_middle_rolling_ay
+            + s1_t1 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s1_t2 * tv0_cq_middle_uz
+            - s1_t1 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let tv0_cq_distal_rolling_ay = s2_t1 * tv0_cq_middle_ay
-            + s2_t2 * tv0_cq_middle_end_uz;
-        let tv0_cq_distal_rolling_az = s2_t1 * tv0_cq_middle_end_uz
-            - s2_t2 * tv0_cq_middle_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let tv0_cq_distal_rolling_ay = s2_t2 * tv0_cq_middle_ay
+            + s2_t1 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s2_t2 * tv0_cq_middle_end_uz
+            - s2_t1 * tv0_cq_middle_ay;
         let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv0_cq_distal_ay = s2_t1 * tv0_cq_distal_rolling_ay
-            + s2_t2 * tv0_cq_distal_uz;
-        let tv0_cq_distal_az = s2_t1 * tv0_cq_distal_uz
-            - s2_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_ay = s2_t2 * tv0_cq_distal_rolling_ay
+            + s2_t1 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s2_t2 * tv0_cq_distal_uz
+            - s2_t1 * tv0_cq_distal_rolling_ay;
         let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
         let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
-        let tv0_cq_distal_rfy = s2_t1 * tv0_cq_distal_fby - s2_t2 * tv0_cq_distal_fbz;
-        let tv0_cq_distal_rfz = s2_t2 * tv0_cq_distal_fby + s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfy = s2_t2 * tv0_cq_distal_fby - s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s2_t1 * tv0_cq_distal_fby + s2_t2 * tv0_cq_distal_fbz;
         let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
-        let tv0_cq_distal_rolling_rfy = s2_t1 * tv0_cq_distal_rfy
-            - s2_t2 * tv0_cq_distal_rfz;
-        let tv0_cq_distal_rolling_rfz = s2_t2 * tv0_cq_distal_rfy
-            + s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfy = s2_t2 * tv0_cq_distal_rfy
+            - s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s2_t1 * tv0_cq_distal_rfy
+            + s2_t2 * tv0_cq_distal_rfz;
         let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
         let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
         let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
         let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
             - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
-        let tv0_cq_middle_rfy = s1_t1 * tv0_cq_middle_fy - s1_t2 * tv0_cq_middle_fz;
-        let tv0_cq_middle_rfz = s1_t2 * tv0_cq_middle_fy + s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfy = s1_t2 * tv0_cq_middle_fy - s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s1_t1 * tv0_cq_middle_fy + s1_t2 * tv0_cq_middle_fz;
         let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
-        let tv0_cq_middle_rolling_rfy = s1_t1 * tv0_cq_middle_rfy
-            - s1_t2 * tv0_cq_middle_rfz;
-        let tv0_cq_middle_rolling_rfz = s1_t2 * tv0_cq_middle_rfy
-            + s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfy = s1_t2 * tv0_cq_middle_rfy
+            - s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s1_t1 * tv0_cq_middle_rfy
+            + s1_t2 * tv0_cq_middle_rfz;
         let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
         let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
         let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
         let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
         let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
             - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
-        let tv0_cq_proximal_rfy = s0_t1 * tv0_cq_proximal_fy
-            - s0_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rfy = s0_t2 * tv0_cq_proximal_fy
+            - s0_t1 * tv0_cq_proximal_fz;
         let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
             - 0.018 * tv0_cq_proximal_rfy;
         // tv1_: Newton-Euler tangents along the rate of th2
         let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let tv1_cq_middle_ay = s1_t2 * tv1_cq_middle_uz;
-        let tv1_cq_middle_az = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_ay = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s1_t2 * tv1_cq_middle_uz;
         let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let tv1_cq_distal_rolling_ay = s2_t1 * tv1_cq_middle_ay
-            + s2_t2 * tv1_cq_middle_end_uz;
-        let tv1_cq_distal_rolling_az = s2_t1 * tv1_cq_middle_end_uz
-            - s2_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_rolling_ay = s2_t2 * tv1_cq_middle_ay
+            + s2_t1 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s2_t2 * tv1_cq_middle_end_uz
+            - s2_t1 * tv1_cq_middle_ay;
         let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv1_cq_distal_ay = s2_t1 * tv1_cq_distal_rolling_ay
-            + s2_t2 * tv1_cq_distal_uz;
-        let tv1_cq_distal_az = s2_t1 * tv1_cq_distal_uz
-            - s2_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_ay = s2_t2 * tv1_cq_distal_rolling_ay
+            + s2_t1 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s2_t2 * tv1_cq_distal_uz
+            - s2_t1 * tv1_cq_distal_rolling_ay;
         let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
         let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
-        let tv1_cq_distal_rfy = s2_t1 * tv1_cq_distal_fby - s2_t2 * tv1_cq_distal_fbz;
-        let tv1_cq_distal_rfz = s2_t2 * tv1_cq_distal_fby + s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfy = s2_t2 * tv1_cq_distal_fby - s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s2_t1 * tv1_cq_distal_fby + s2_t2 * tv1_cq_distal_fbz;
         let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
-        let tv1_cq_distal_rolling_rfy = s2_t1 * tv1_cq_distal_rfy
-            - s2_t2 * tv1_cq_distal_rfz;
-        let tv1_cq_distal_rolling_rfz = s2_t2 * tv1_cq_distal_rfy
-            + s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfy = s2_t2 * tv1_cq_distal_rfy
+            - s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s2_t1 * tv1_cq_distal_rfy
+            + s2_t2 * tv1_cq_distal_rfz;
         let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
         let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
         let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
         let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
             - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
-        let tv1_cq_middle_rfy = s1_t1 * tv1_cq_middle_fy - s1_t2 * tv1_cq_middle_fz;
-        let tv1_cq_middle_rfz = s1_t2 * tv1_cq_middle_fy + s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfy = s1_t2 * tv1_cq_middle_fy - s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s1_t1 * tv1_cq_middle_fy + s1_t2 * tv1_cq_middle_fz;
         let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
-        let tv1_cq_middle_rolling_rfy = s1_t1 * tv1_cq_middle_rfy
-            - s1_t2 * tv1_cq_middle_rfz;
-        let tv1_cq_middle_rolling_rfz = s1_t2 * tv1_cq_middle_rfy
-            + s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfy = s1_t2 * tv1_cq_middle_rfy
+            - s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s1_t1 * tv1_cq_middle_rfy
+            + s1_t2 * tv1_cq_middle_rfz;
         let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
             - 0.025 * tv1_cq_middle_rolling_rfy;
-        let tv1_cq_proximal_rfy = s0_t1 * tv1_cq_middle_rolling_rfy
-            - s0_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rfy = s0_t2 * tv1_cq_middle_rolling_rfy
+            - s0_t1 * tv1_cq_middle_rolling_rfz;
         let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
             - 0.018 * tv1_cq_proximal_rfy;
         // tv2_: Newton-Euler tangents along the rate of th3
         let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let tv2_cq_distal_ay = s2_t2 * tv2_cq_distal_uz;
-        let tv2_cq_distal_az = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_ay = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s2_t2 * tv2_cq_distal_uz;
         let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
         let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
-        let tv2_cq_distal_rfy = s2_t1 * tv2_cq_distal_fby - s2_t2 * tv2_cq_distal_fbz;
-        let tv2_cq_distal_rfz = s2_t2 * tv2_cq_distal_fby + s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfy = s2_t2 * tv2_cq_distal_fby - s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s2_t1 * tv2_cq_distal_fby + s2_t2 * tv2_cq_distal_fbz;
         let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
-        let tv2_cq_distal_rolling_rfy = s2_t1 * tv2_cq_distal_rfy
-            - s2_t2 * tv2_cq_distal_rfz;
-        let tv2_cq_distal_rolling_rfz = s2_t2 * tv2_cq_distal_rfy
-            + s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfy = s2_t2 * tv2_cq_distal_rfy
+            - s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s2_t1 * tv2_cq_distal_rfy
+            + s2_t2 * tv2_cq_distal_rfz;
         let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
             - 0.0145 * tv2_cq_distal_rolling_rfy;
-        let tv2_cq_middle_rfy = s1_t1 * tv2_cq_distal_rolling_rfy
-            - s1_t2 * tv2_cq_distal_rolling_rfz;
-        let tv2_cq_middle_rfz = s1_t2 * tv2_cq_distal_rolling_rfy
-            + s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfy = s1_t2 * tv2_cq_distal_rolling_rfy
+            - s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s1_t1 * tv2_cq_distal_rolling_rfy
+            + s1_t2 * tv2_cq_distal_rolling_rfz;
         let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
-        let tv2_cq_middle_rolling_rfy = s1_t1 * tv2_cq_middle_rfy
-            - s1_t2 * tv2_cq_middle_rfz;
-        let tv2_cq_middle_rolling_rfz = s1_t2 * tv2_cq_middle_rfy
-            + s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfy = s1_t2 * tv2_cq_middle_rfy
+            - s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s1_t1 * tv2_cq_middle_rfy
+            + s1_t2 * tv2_cq_middle_rfz;
         let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
             - 0.025 * tv2_cq_middle_rolling_rfy;
-        let tv2_cq_proximal_rfy = s0_t1 * tv2_cq_middle_rolling_rfy
-            - s0_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rfy = s0_t2 * tv2_cq_middle_rolling_rfy
+            - s0_t1 * tv2_cq_middle_rolling_rfz;
         let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
             - 0.018 * tv2_cq_proximal_rfy;
         // outputs
@@ -3971,94 +3971,94 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz
             + 0.00024;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s1_t1 * cr_middle_0_fy
-            - s1_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fy = s1_t2 * cr_middle_0_fy
+            - s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s1_t1
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_rolling_fy = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_rolling_fy = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s2_t1 * cr_proximal_end_hy - s2_t2 * cr_proximal_hz);
+            * (s2_t2 * cr_proximal_end_hy - s2_t1 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
         let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_proximal_0_fy + s2_t1 * cr_proximal_0_fz);
+            * (s2_t1 * cr_proximal_0_fy + s2_t2 * cr_proximal_0_fz);
         let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s2_t1 * cr_middle_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
+                + s2_t2 * cr_middle_rolling_0_proximal_end_fz);
         let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_0_proximal_end_fy
-                + s2_t1 * cr_middle_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_0_proximal_end_fy
+                + s2_t2 * cr_middle_0_proximal_end_fz);
         let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
+                + s2_t2 * cr_distal_rolling_0_proximal_end_fz);
         let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_0_proximal_end_fy
-                + s2_t1 * cr_distal_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_0_proximal_end_fy
+                + s2_t2 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
         let dd0_0_1 = 0.5
@@ -4068,113 +4068,113 @@ pub mod f32 {
             * (dd0_cr_distal_rolling_0_proximal_rolling_nx
                 + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let s3_t0 = -0.5 * s1_t2;
-        let s3_t1 = s1_t1 * cr_middle_end_hy;
+        let s3_t0 = -0.5 * s1_t1;
+        let s3_t1 = s1_t2 * cr_middle_end_hy;
         let dd1_cr_middle_rolling_hy = s3_t0 * cr_middle_end_hy
-            - 0.5 * s1_t1 * cr_middle_hz;
+            - 0.5 * s1_t2 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 + s3_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t2 * cr_middle_hz - s3_t1);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t1 * cr_middle_hz - s3_t1);
         let dd1_cr_proximal_end_hy = s3_t0 * cr_middle_rolling_hy
-            - s1_t2 * dd1_cr_middle_rolling_hz
-            - s1_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s1_t2 * dd1_cr_middle_rolling_hy
+            - s1_t1 * dd1_cr_middle_rolling_hz
+            - s1_t2 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
+        let dd1_cr_proximal_end_hz = s1_t1 * dd1_cr_middle_rolling_hy
             + s3_t0 * cr_middle_rolling_hz
-            + s1_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
+            + s1_t2 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd1_cr_proximal_end_hy + s2_t1 * dd1_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd1_cr_proximal_end_hy + s2_t2 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd1_cr_proximal_0_fy - s2_t2 * dd1_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd1_cr_proximal_0_fy - s2_t1 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t0 * cr_middle_rolling_0_fy
-            - s1_t2 * dd1_cr_middle_rolling_0_fz
-            - s1_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd1_cr_middle_rolling_0_fy
+            - s1_t1 * dd1_cr_middle_rolling_0_fz
+            - s1_t2 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd1_cr_middle_rolling_0_fy
             + s3_t0 * cr_middle_rolling_0_fz
-            + s1_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
+            + s1_t2 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s4_t0 = s1_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t2 * cr_middle_0_fy + s4_t0);
+                * (s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fz);
+        let s4_t0 = s1_t2 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t1 * cr_middle_0_fy + s4_t0);
         let dd1_cr_middle_0_middle_rolling_fy = s3_t0 * cr_middle_0_fy - 0.5 * s4_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t1 * cr_middle_0_fy
+        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t2 * cr_middle_0_fy
             + s3_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s3_t0 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_middle_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_middle_0_middle_rolling_fz
                     - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s1_t2 * dd1_cr_middle_0_middle_rolling_fy
+        let dd1_cr_middle_0_proximal_end_fz = s1_t1 * dd1_cr_middle_0_middle_rolling_fy
             + s3_t0 * cr_middle_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_middle_0_middle_rolling_fz
                     + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_0_proximal_end_fz);
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_rolling_0_middle_end_fy + s5_t0);
+            * (s1_t1 * cr_distal_rolling_0_middle_end_fy + s5_t0);
         let dd1_cr_distal_rolling_0_middle_rolling_fy = s3_t0
             * cr_distal_rolling_0_middle_end_fy - 0.5 * s5_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t1
+        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t0 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_rolling_0_middle_rolling_fz
                     - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t2
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s3_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_rolling_0_middle_rolling_fz
                     + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fz);
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_0_middle_end_fy + s6_t0);
+            * (s1_t1 * cr_distal_0_middle_end_fy + s6_t0);
         let dd1_cr_distal_0_middle_rolling_fy = s3_t0 * cr_distal_0_middle_end_fy
             - 0.5 * s6_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t1 * cr_distal_0_middle_end_fy
+        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t2 * cr_distal_0_middle_end_fy
             + s3_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s3_t0 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_0_middle_rolling_fz
                     - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s1_t2 * dd1_cr_distal_0_middle_rolling_fy
+        let dd1_cr_distal_0_proximal_end_fz = s1_t1 * dd1_cr_distal_0_middle_rolling_fy
             + s3_t0 * cr_distal_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_0_middle_rolling_fz
                     + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd1_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4191,128 +4191,128 @@ pub mod f32 {
             * (dd1_cr_distal_rolling_0_middle_rolling_nx
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s7_t0 = -0.5 * s0_t2;
+        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t1;
+        let s7_t0 = -0.5 * s0_t1;
         let dd2_cr_middle_end_hy = s7_t0 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_0_distal_rolling_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
-        let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
+        let dd2_cr_middle_end_hz = s0_t1 * cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
+            + s0_t2 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s8_t0 = s1_t2 * dd2_cr_middle_end_hy + s1_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s1_t1 * dd2_cr_middle_end_hy
-            - s1_t2 * dd2_cr_middle_end_hz;
+        let s8_t0 = s1_t1 * dd2_cr_middle_end_hy + s1_t2 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hy = s1_t2 * dd2_cr_middle_end_hy
+            - s1_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hz = s8_t0;
         let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s8_t0;
-        let dd2_cr_proximal_end_hy = s1_t1 * dd2_cr_middle_rolling_hy
-            - s1_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s1_t2 * dd2_cr_middle_rolling_hy
-            + s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hy = s1_t2 * dd2_cr_middle_rolling_hy
+            - s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hz = s1_t1 * dd2_cr_middle_rolling_hy
+            + s1_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd2_cr_proximal_end_hy + s2_t1 * dd2_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd2_cr_proximal_end_hy + s2_t2 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd2_cr_proximal_0_fy - s2_t2 * dd2_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd2_cr_proximal_0_fy - s2_t1 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t1 * dd2_cr_middle_rolling_0_fy
-            - s1_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd2_cr_middle_rolling_0_fy
-            + s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t2 * dd2_cr_middle_rolling_0_fy
+            - s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd2_cr_middle_rolling_0_fy
+            + s1_t2 * dd2_cr_middle_rolling_0_fz;
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s9_t0 = s1_t1 * dd2_cr_middle_0_fy - s1_t2 * dd2_cr_middle_0_fz;
+        let s9_t0 = s1_t2 * dd2_cr_middle_0_fy - s1_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s9_t0;
         let dd2_cr_middle_0_middle_rolling_fy = s9_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s1_t2 * dd2_cr_middle_0_fy
-            + s1_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_middle_rolling_fz = s1_t1 * dd2_cr_middle_0_fy
+            + s1_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_proximal_end_fy = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_proximal_end_fz = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s7_t0 * cr_distal_rolling_0_fy
-            - s0_t2 * dd2_cr_distal_rolling_0_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            - s0_t1 * dd2_cr_distal_rolling_0_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t1 * dd2_cr_distal_rolling_0_fy
             + s7_t0 * cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
+            + s0_t2 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s10_t0 = s1_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s10_t0 = s1_t2 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
             - 0.012 * s10_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fy = s10_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t2
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
-        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
+                * (s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fz);
+        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t2;
         let dd2_cr_distal_0_middle_end_fy = s7_t0 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            - s0_t1
+            - s0_t1 * dd2_cr_distal_0_distal_rolling_fz
+            - s0_t2
                 * (0.5 * cr_distal_0_distal_rolling_fz
                     - dd2_cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+        let dd2_cr_distal_0_middle_end_fz = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_0_distal_rolling_fz
-            + s0_t1
+            + s0_t2
                 * (dd2_cr_distal_0_distal_rolling_fz
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s11_t0 = s1_t1 * dd2_cr_distal_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s11_t0 = s1_t2 * dd2_cr_distal_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
             - 0.012 * s11_t0;
         let dd2_cr_distal_0_middle_rolling_fy = s11_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s1_t2 * dd2_cr_distal_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_middle_rolling_fz = s1_t1 * dd2_cr_distal_0_middle_end_fy
+            + s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let dd2_cr_distal_0_proximal_end_fy = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_proximal_end_fz = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4389,68 +4389,68 @@ pub mod f32 {
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let id_proximal_rolling_ay = 9.81 * s0_t1;
-        let id_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let id_proximal_rolling_ay = 9.81 * s0_t2;
+        let id_proximal_rolling_az = -9.81 * s0_t1;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
         let id_proximal_dwx = 0.5 * th1_dd + id_proximal_rolling_dwx;
         let id_proximal_uy = id_proximal_rolling_ay - 0.018 * id_proximal_rolling_dwx;
         let id_proximal_uz = id_proximal_rolling_az
             - 0.018 * id_proximal_rolling_wx * id_proximal_rolling_wx;
-        let id_proximal_ay = s0_t1 * id_proximal_uy + s0_t2 * id_proximal_uz;
-        let id_proximal_az = s0_t1 * id_proximal_uz - s0_t2 * id_proximal_uy;
+        let id_proximal_ay = s0_t2 * id_proximal_uy + s0_t1 * id_proximal_uz;
+        let id_proximal_az = s0_t2 * id_proximal_uz - s0_t1 * id_proximal_uy;
         let id_proximal_end_uy = id_proximal_ay - 0.025 * id_proximal_dwx;
         let id_proximal_end_uz = id_proximal_az
             - 0.025 * id_proximal_wx * id_proximal_wx;
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let id_middle_rolling_ay = s1_t1 * id_proximal_end_uy
-            + s1_t2 * id_proximal_end_uz;
-        let id_middle_rolling_az = s1_t1 * id_proximal_end_uz
-            - s1_t2 * id_proximal_end_uy;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let id_middle_rolling_ay = s1_t2 * id_proximal_end_uy
+            + s1_t1 * id_proximal_end_uz;
+        let id_middle_rolling_az = s1_t2 * id_proximal_end_uz
+            - s1_t1 * id_proximal_end_uy;
         let id_middle_wx = 0.5 * th2_d + id_middle_rolling_wx;
         let id_middle_dwx = 0.5 * th2_dd + id_middle_rolling_dwx;
         let id_middle_uy = id_middle_rolling_ay - 0.012 * id_middle_rolling_dwx;
         let id_middle_uz = id_middle_rolling_az
             - 0.012 * id_middle_rolling_wx * id_middle_rolling_wx;
-        let id_middle_ay = s1_t1 * id_middle_uy + s1_t2 * id_middle_uz;
-        let id_middle_az = s1_t1 * id_middle_uz - s1_t2 * id_middle_uy;
+        let id_middle_ay = s1_t2 * id_middle_uy + s1_t1 * id_middle_uz;
+        let id_middle_az = s1_t2 * id_middle_uz - s1_t1 * id_middle_uy;
         let id_middle_end_uy = id_middle_ay - 0.0145 * id_middle_dwx;
         let id_middle_end_uz = id_middle_az - 0.0145 * id_middle_wx * id_middle_wx;
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let id_distal_rolling_ay = s2_t1 * id_middle_end_uy + s2_t2 * id_middle_end_uz;
-        let id_distal_rolling_az = s2_t1 * id_middle_end_uz - s2_t2 * id_middle_end_uy;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let id_distal_rolling_ay = s2_t2 * id_middle_end_uy + s2_t1 * id_middle_end_uz;
+        let id_distal_rolling_az = s2_t2 * id_middle_end_uz - s2_t1 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
         let id_distal_dwx = 0.5 * th3_dd + id_distal_rolling_dwx;
         let id_distal_uy = id_distal_rolling_ay - 0.009 * id_distal_rolling_dwx;
         let id_distal_uz = id_distal_rolling_az
             - 0.009 * id_distal_rolling_wx * id_distal_rolling_wx;
-        let id_distal_ay = s2_t1 * id_distal_uy + s2_t2 * id_distal_uz;
-        let id_distal_az = s2_t1 * id_distal_uz - s2_t2 * id_distal_uy;
+        let id_distal_ay = s2_t2 * id_distal_uy + s2_t1 * id_distal_uz;
+        let id_distal_az = s2_t2 * id_distal_uz - s2_t1 * id_distal_uy;
         let id_distal_fby = 0.008 * id_distal_ay - 6.2e-5 * id_distal_dwx;
         let id_distal_fbz = 0.008 * id_distal_az - 6.2e-5 * id_distal_wx * id_distal_wx;
         let id_distal_nx = 2.8816666e-7 * id_distal_dwx - 0.00775 * id_distal_fby;
-        let id_distal_rfy = s2_t1 * id_distal_fby - s2_t2 * id_distal_fbz;
-        let id_distal_rfz = s2_t2 * id_distal_fby + s2_t1 * id_distal_fbz;
+        let id_distal_rfy = s2_t2 * id_distal_fby - s2_t1 * id_distal_fbz;
+        let id_distal_rfz = s2_t1 * id_distal_fby + s2_t2 * id_distal_fbz;
         let id_distal_rolling_nx = id_distal_nx - 0.009 * id_distal_rfy;
-        let id_distal_rolling_rfy = s2_t1 * id_distal_rfy - s2_t2 * id_distal_rfz;
-        let id_distal_rolling_rfz = s2_t2 * id_distal_rfy + s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfy = s2_t2 * id_distal_rfy - s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfz = s2_t1 * id_distal_rfy + s2_t2 * id_distal_rfz;
         let id_middle_fby = 0.012 * id_middle_ay - 8.7e-5 * id_middle_dwx;
         let id_middle_fbz = 0.012 * id_middle_az - 8.7e-5 * id_middle_wx * id_middle_wx;
         let id_middle_fy = id_distal_rolling_rfy + id_middle_fby;
         let id_middle_fz = id_distal_rolling_rfz + id_middle_fbz;
         let id_middle_nx = id_distal_rolling_nx - 0.0145 * id_distal_rolling_rfy
             + 4.0225e-7 * id_middle_dwx - 0.00725 * id_middle_fby;
-        let id_middle_rfy = s1_t1 * id_middle_fy - s1_t2 * id_middle_fz;
-        let id_middle_rfz = s1_t2 * id_middle_fy + s1_t1 * id_middle_fz;
+        let id_middle_rfy = s1_t2 * id_middle_fy - s1_t1 * id_middle_fz;
+        let id_middle_rfz = s1_t1 * id_middle_fy + s1_t2 * id_middle_fz;
         let id_middle_rolling_nx = id_middle_nx - 0.012 * id_middle_rfy;
-        let id_middle_rolling_rfy = s1_t1 * id_middle_rfy - s1_t2 * id_middle_rfz;
-        let id_middle_rolling_rfz = s1_t2 * id_middle_rfy + s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfy = s1_t2 * id_middle_rfy - s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfz = s1_t1 * id_middle_rfy + s1_t2 * id_middle_rfz;
         let id_proximal_fby = 0.02 * id_proximal_ay - 0.00025 * id_proximal_dwx;
         let id_proximal_fbz = 0.02 * id_proximal_az
             - 0.00025 * id_proximal_wx * id_proximal_wx;
@@ -4458,7 +4458,7 @@ pub mod f32 {
         let id_proximal_fz = id_middle_rolling_rfz + id_proximal_fbz;
         let id_proximal_nx = id_middle_rolling_nx - 0.025 * id_middle_rolling_rfy
             + 1.3616667e-6 * id_proximal_dwx - 0.0125 * id_proximal_fby;
-        let id_proximal_rfy = s0_t1 * id_proximal_fy - s0_t2 * id_proximal_fz;
+        let id_proximal_rfy = s0_t2 * id_proximal_fy - s0_t1 * id_proximal_fz;
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
@@ -4493,56 +4493,56 @@ pub mod f32 {
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let bi_proximal_rolling_ay = 9.81 * s0_t1;
-        let bi_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let bi_proximal_rolling_ay = 9.81 * s0_t2;
+        let bi_proximal_rolling_az = -9.81 * s0_t1;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
         let bi_proximal_uz = bi_proximal_rolling_az
             - 0.018 * bi_proximal_rolling_wx * bi_proximal_rolling_wx;
-        let bi_proximal_ay = s0_t1 * bi_proximal_rolling_ay + s0_t2 * bi_proximal_uz;
-        let bi_proximal_az = s0_t1 * bi_proximal_uz - s0_t2 * bi_proximal_rolling_ay;
+        let bi_proximal_ay = s0_t2 * bi_proximal_rolling_ay + s0_t1 * bi_proximal_uz;
+        let bi_proximal_az = s0_t2 * bi_proximal_uz - s0_t1 * bi_proximal_rolling_ay;
         let bi_proximal_end_uz = bi_proximal_az
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let bi_middle_rolling_ay = s1_t1 * bi_proximal_ay + s1_t2 * bi_proximal_end_uz;
-        let bi_middle_rolling_az = s1_t1 * bi_proximal_end_uz - s1_t2 * bi_proximal_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let bi_middle_rolling_ay = s1_t2 * bi_proximal_ay + s1_t1 * bi_proximal_end_uz;
+        let bi_middle_rolling_az = s1_t2 * bi_proximal_end_uz - s1_t1 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
         let bi_middle_uz = bi_middle_rolling_az
             - 0.012 * bi_middle_rolling_wx * bi_middle_rolling_wx;
-        let bi_middle_ay = s1_t1 * bi_middle_rolling_ay + s1_t2 * bi_middle_uz;
-        let bi_middle_az = s1_t1 * bi_middle_uz - s1_t2 * bi_middle_rolling_ay;
+        let bi_middle_ay = s1_t2 * bi_middle_rolling_ay + s1_t1 * bi_middle_uz;
+        let bi_middle_az = s1_t2 * bi_middle_uz - s1_t1 * bi_middle_rolling_ay;
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let bi_distal_rolling_ay = s2_t1 * bi_middle_ay + s2_t2 * bi_middle_end_uz;
-        let bi_distal_rolling_az = s2_t1 * bi_middle_end_uz - s2_t2 * bi_middle_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let bi_distal_rolling_ay = s2_t2 * bi_middle_ay + s2_t1 * bi_middle_end_uz;
+        let bi_distal_rolling_az = s2_t2 * bi_middle_end_uz - s2_t1 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
         let bi_distal_uz = bi_distal_rolling_az
             - 0.009 * bi_distal_rolling_wx * bi_distal_rolling_wx;
-        let bi_distal_ay = s2_t1 * bi_distal_rolling_ay + s2_t2 * bi_distal_uz;
-        let bi_distal_az = s2_t1 * bi_distal_uz - s2_t2 * bi_distal_rolling_ay;
+        let bi_distal_ay = s2_t2 * bi_distal_rolling_ay + s2_t1 * bi_distal_uz;
+        let bi_distal_az = s2_t2 * bi_distal_uz - s2_t1 * bi_distal_rolling_ay;
         let bi_distal_fby = 0.008 * bi_distal_ay;
         let bi_distal_fbz = 0.008 * bi_distal_az - 6.2e-5 * bi_distal_wx * bi_distal_wx;
         let bi_distal_nx = -0.00775 * bi_distal_fby;
-        let bi_distal_rfy = s2_t1 * bi_distal_fby - s2_t2 * bi_distal_fbz;
-        let bi_distal_rfz = s2_t2 * bi_distal_fby + s2_t1 * bi_distal_fbz;
+        let bi_distal_rfy = s2_t2 * bi_distal_fby - s2_t1 * bi_distal_fbz;
+        let bi_distal_rfz = s2_t1 * bi_distal_fby + s2_t2 * bi_distal_fbz;
         let bi_distal_rolling_nx = bi_distal_nx - 0.009 * bi_distal_rfy;
-        let bi_distal_rolling_rfy = s2_t1 * bi_distal_rfy - s2_t2 * bi_distal_rfz;
-        let bi_distal_rolling_rfz = s2_t2 * bi_distal_rfy + s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfy = s2_t2 * bi_distal_rfy - s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfz = s2_t1 * bi_distal_rfy + s2_t2 * bi_distal_rfz;
         let bi_middle_fby = 0.012 * bi_middle_ay;
         let bi_middle_fbz = 0.012 * bi_middle_az - 8.7e-5 * bi_middle_wx * bi_middle_wx;
         let bi_middle_fy = bi_distal_rolling_rfy + bi_middle_fby;
         let bi_middle_fz = bi_distal_rolling_rfz + bi_middle_fbz;
         let bi_middle_nx = bi_distal_rolling_nx - 0.0145 * bi_distal_rolling_rfy
             - 0.00725 * bi_middle_fby;
-        let bi_middle_rfy = s1_t1 * bi_middle_fy - s1_t2 * bi_middle_fz;
-        let bi_middle_rfz = s1_t2 * bi_middle_fy + s1_t1 * bi_middle_fz;
+        let bi_middle_rfy = s1_t2 * bi_middle_fy - s1_t1 * bi_middle_fz;
+        let bi_middle_rfz = s1_t1 * bi_middle_fy + s1_t2 * bi_middle_fz;
         let bi_middle_rolling_nx = bi_middle_nx - 0.012 * bi_middle_rfy;
-        let bi_middle_rolling_rfy = s1_t1 * bi_middle_rfy - s1_t2 * bi_middle_rfz;
-        let bi_middle_rolling_rfz = s1_t2 * bi_middle_rfy + s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfy = s1_t2 * bi_middle_rfy - s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfz = s1_t1 * bi_middle_rfy + s1_t2 * bi_middle_rfz;
         let bi_proximal_fby = 0.02 * bi_proximal_ay;
         let bi_proximal_fbz = 0.02 * bi_proximal_az
             - 0.00025 * bi_proximal_wx * bi_proximal_wx;
@@ -4550,122 +4550,122 @@ pub mod f32 {
         let bi_proximal_fz = bi_middle_rolling_rfz + bi_proximal_fbz;
         let bi_proximal_nx = bi_middle_rolling_nx - 0.025 * bi_middle_rolling_rfy
             - 0.0125 * bi_proximal_fby;
-        let bi_proximal_rfy = s0_t1 * bi_proximal_fy - s0_t2 * bi_proximal_fz;
+        let bi_proximal_rfy = s0_t2 * bi_proximal_fy - s0_t1 * bi_proximal_fz;
         let bi_proximal_rolling_nx = bi_proximal_nx - 0.018 * bi_proximal_rfy;
         // cr_: composite-rigid-body algorithm, D
-        let cr_distal_rolling_hy = -6.2e-5 * s2_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s2_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s2_t1 + 1.4166667e-6;
-        let cr_middle_end_hy = s2_t1 * cr_distal_rolling_hy
-            - s2_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s2_t2 * cr_distal_rolling_hy
-            + s2_t1 * cr_distal_rolling_hz;
+        let cr_distal_rolling_hy = -6.2e-5 * s2_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s2_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s2_t2 + 1.4166667e-6;
+        let cr_middle_end_hy = s2_t2 * cr_distal_rolling_hy
+            - s2_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s2_t1 * cr_distal_rolling_hy
+            + s2_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s3_t0 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let s3_t0 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s3_t0 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t0 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s0_t2 * cr_proximal_end_hy + s0_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s0_t1 * cr_proximal_end_hy + s0_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s0_t1 * cr_proximal_0_fy - s0_t2 * cr_proximal_0_fz);
+            - 0.018 * (s0_t2 * cr_proximal_0_fy - s0_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s4_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s4_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s4_t0;
         let cr_middle_0_middle_rolling_fy = s4_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_0_proximal_end_fy
-                    - s0_t2 * cr_middle_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_0_proximal_end_fy
+                    - s0_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s2_t1 * cr_distal_rolling_0_fy
-            - s2_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s2_t2 * cr_distal_rolling_0_fy
-            + s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s2_t2 * cr_distal_rolling_0_fy
+            - s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s2_t1 * cr_distal_rolling_0_fy
+            + s2_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s5_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s5_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t1 + 3.8433333e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t2;
-        let cr_distal_0_middle_end_fy = s2_t1 * cr_distal_0_distal_rolling_fy
-            - s2_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s2_t2 * cr_distal_0_distal_rolling_fy
-            + s2_t1 * cr_distal_0_distal_rolling_fz;
+                * (s0_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t2 + 3.8433333e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t1;
+        let cr_distal_0_middle_end_fy = s2_t2 * cr_distal_0_distal_rolling_fy
+            - s2_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s2_t1 * cr_distal_0_distal_rolling_fy
+            + s2_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s6_t0;
         let cr_distal_0_middle_rolling_fy = s6_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_0_proximal_end_fy
-                    - s0_t2 * cr_distal_0_proximal_end_fz);
+                * (s0_t2 * cr_distal_0_proximal_end_fy
+                    - s0_t1 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -4725,55 +4725,55 @@ pub mod f32 {
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let p_proximal_ay = s0_t1 * p_proximal_uy;
-        let p_proximal_az = -s0_t2 * p_proximal_uy;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let p_proximal_ay = s0_t2 * p_proximal_uy;
+        let p_proximal_az = -s0_t1 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let p_middle_rolling_ay = s1_t1 * p_proximal_end_uy + s1_t2 * p_proximal_az;
-        let p_middle_rolling_az = s1_t1 * p_proximal_az - s1_t2 * p_proximal_end_uy;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let p_middle_rolling_ay = s1_t2 * p_proximal_end_uy + s1_t1 * p_proximal_az;
+        let p_middle_rolling_az = s1_t2 * p_proximal_az - s1_t1 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
         let p_middle_uy = p_middle_rolling_ay - 0.012 * p_middle_rolling_dwx;
-        let p_middle_ay = s1_t1 * p_middle_uy + s1_t2 * p_middle_rolling_az;
-        let p_middle_az = s1_t1 * p_middle_rolling_az - s1_t2 * p_middle_uy;
+        let p_middle_ay = s1_t2 * p_middle_uy + s1_t1 * p_middle_rolling_az;
+        let p_middle_az = s1_t2 * p_middle_rolling_az - s1_t1 * p_middle_uy;
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let p_distal_rolling_ay = s2_t1 * p_middle_end_uy + s2_t2 * p_middle_az;
-        let p_distal_rolling_az = s2_t1 * p_middle_az - s2_t2 * p_middle_end_uy;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let p_distal_rolling_ay = s2_t2 * p_middle_end_uy + s2_t1 * p_middle_az;
+        let p_distal_rolling_az = s2_t2 * p_middle_az - s2_t1 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
         let p_distal_uy = p_distal_rolling_ay - 0.009 * p_distal_rolling_dwx;
-        let p_distal_ay = s2_t1 * p_distal_uy + s2_t2 * p_distal_rolling_az;
-        let p_distal_az = s2_t1 * p_distal_rolling_az - s2_t2 * p_distal_uy;
+        let p_distal_ay = s2_t2 * p_distal_uy + s2_t1 * p_distal_rolling_az;
+        let p_distal_az = s2_t2 * p_distal_rolling_az - s2_t1 * p_distal_uy;
         let p_distal_fby = 0.008 * p_distal_ay - 6.2e-5 * p_distal_dwx;
         let p_distal_fbz = 0.008 * p_distal_az;
         let p_distal_nx = 2.8816666e-7 * p_distal_dwx - 0.00775 * p_distal_fby;
-        let p_distal_rfy = s2_t1 * p_distal_fby - s2_t2 * p_distal_fbz;
-        let p_distal_rfz = s2_t2 * p_distal_fby + s2_t1 * p_distal_fbz;
+        let p_distal_rfy = s2_t2 * p_distal_fby - s2_t1 * p_distal_fbz;
+        let p_distal_rfz = s2_t1 * p_distal_fby + s2_t2 * p_distal_fbz;
         let p_distal_rolling_nx = p_distal_nx - 0.009 * p_distal_rfy;
-        let p_distal_rolling_rfy = s2_t1 * p_distal_rfy - s2_t2 * p_distal_rfz;
-        let p_distal_rolling_rfz = s2_t2 * p_distal_rfy + s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfy = s2_t2 * p_distal_rfy - s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfz = s2_t1 * p_distal_rfy + s2_t2 * p_distal_rfz;
         let p_middle_fby = 0.012 * p_middle_ay - 8.7e-5 * p_middle_dwx;
         let p_middle_fbz = 0.012 * p_middle_az;
         let p_middle_fy = p_distal_rolling_rfy + p_middle_fby;
         let p_middle_fz = p_distal_rolling_rfz + p_middle_fbz;
         let p_middle_nx = p_distal_rolling_nx - 0.0145 * p_distal_rolling_rfy
             + 4.0225e-7 * p_middle_dwx - 0.00725 * p_middle_fby;
-        let p_middle_rfy = s1_t1 * p_middle_fy - s1_t2 * p_middle_fz;
-        let p_middle_rfz = s1_t2 * p_middle_fy + s1_t1 * p_middle_fz;
+        let p_middle_rfy = s1_t2 * p_middle_fy - s1_t1 * p_middle_fz;
+        let p_middle_rfz = s1_t1 * p_middle_fy + s1_t2 * p_middle_fz;
         let p_middle_rolling_nx = p_middle_nx - 0.012 * p_middle_rfy;
-        let p_middle_rolling_rfy = s1_t1 * p_middle_rfy - s1_t2 * p_middle_rfz;
-        let p_middle_rolling_rfz = s1_t2 * p_middle_rfy + s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfy = s1_t2 * p_middle_rfy - s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfz = s1_t1 * p_middle_rfy + s1_t2 * p_middle_rfz;
         let p_proximal_fby = 0.02 * p_proximal_ay - 0.00025 * p_proximal_dwx;
         let p_proximal_fbz = 0.02 * p_proximal_az;
         let p_proximal_fy = p_middle_rolling_rfy + p_proximal_fby;
         let p_proximal_fz = p_middle_rolling_rfz + p_proximal_fbz;
         let p_proximal_nx = p_middle_rolling_nx - 0.025 * p_middle_rolling_rfy
             + 1.3616667e-6 * p_proximal_dwx - 0.0125 * p_proximal_fby;
-        let p_proximal_rfy = s0_t1 * p_proximal_fy - s0_t2 * p_proximal_fz;
+        let p_proximal_rfy = s0_t2 * p_proximal_fy - s0_t1 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
         0.5
@@ -4798,25 +4798,25 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = trig::sincosf(t10);
-        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
-        let t14 = 0.00121644 * t11 + 0.00070632;
+        let (t11, t12) = trig::sincosf(t10);
+        let t13 = 0.00141264 * t12 + 0.00121644 * (t12 * t12 - t11 * t11) + 0.00398286;
+        let t14 = 0.00121644 * t12 + 0.00070632;
         let t15 = t08 * t14 - t09 * t14;
         // outputs
-        t02
-            * (t01
+        t01
+            * (t02
                 * (t09 * t13
-                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    + t07 * (t06 * t11 * (0.00486576 * t12 + 0.00282528) - 0.0047088)
                     - t08 * t13 - 0.014715) - 0.0070632)
-            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
-            - t12 * (t03 * t15 - t04 * t15)
+            - t06 * (0.0023544 * (t03 - t04) + t07 * (t03 * t13 - t04 * t13))
+            - t11 * (t03 * t15 - t04 * t15)
     }
 }

@@ -3,7 +3,7 @@
 //! the Rust code gives them (`rust::temp_names`) and constants are
 //! printed as the code writes them (see [`crate::sym::print`]).
 
-use super::rust::{clean_line, temp_names, text_lines};
+use super::rust::{clean_line, temp_names, text_lines, written_order};
 use crate::kernel::names::symbol_names;
 use crate::kernel::{Kernel, Shape};
 use crate::sym::{Ctx, Id, Node, Program, SymId};
@@ -39,7 +39,8 @@ fn temps(
     for (&me, n) in prog.temps.iter().zip(local) {
         names.insert(me, n.clone());
     }
-    for &me in &prog.temps {
+    // in the order the Rust code computes them: a sin/cos pair together
+    for me in written_order(prog).into_iter().map(|i| prog.temps[i]) {
         let inner = |id| {
             if id == me {
                 None

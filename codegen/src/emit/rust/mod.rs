@@ -34,10 +34,13 @@
 //!   target type ([`crate::sym::num::decimal`]), in exponent form below
 //!   `1e-4` and from `1e16` on. A constant that is not finite in the target
 //!   type is an [`EmitError`], not a panic.
-//! - `sin`/`cos` of a coordinate `q1` are named `s_q1`/`c_q1` (of a sum of
-//!   coordinates `q2 + q3`: `s_q2_q3`) when that name is unambiguous and
-//!   no symbol of the kernel has it (`temp_names`); other temporaries are
-//!   `t<k>` (`s<k>_t<j>` in the `k`-th stage that has such temporaries).
+//! - `sin`/`cos` of a coordinate `q1` are named `s_q1`/`c_q1` (`_`
+//!   appended to both while a symbol of the kernel has either name; of a
+//!   sum of coordinates `q2 + q3`: `s_q2_q3` when that name is unambiguous
+//!   and free), computed by one `sincos` call as `let (s_q1, c_q1) = ...`;
+//!   other temporaries are `t<k>` (`s<k>_t<j>` in the `k`-th stage that has
+//!   such temporaries), numbered in the order they are written, the sine of
+//!   a pair before its cosine (`temp_names`).
 //! - Bodies longer than [`SECTION_MIN_STATEMENTS`] statements get section
 //!   comments (`// inputs`, one per group of stages, `// outputs`):
 //!   `prettyplease` drops comments, so they are emitted as marker
@@ -83,7 +86,7 @@ pub use ik_numeric::{
 };
 pub use ik_planar::PLANAR_IK_CALLS;
 pub use literal::{float_literal, float_name, float_type, EmitError};
-pub(crate) use names::temp_names;
+pub(crate) use names::{temp_names, written_order};
 pub use special::{
     special_module, special_orders, special_use, sphj_condition, sphj_helper, sphj_switch, sphj_taylor, SPHJ_NOTES,
 };

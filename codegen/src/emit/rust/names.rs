@@ -47,45 +47,125 @@ fn trig_stem(cx: &Ctx, syms: &HashMap<SymId, String>, x: Id) -> Option<String> {
     }
 }
 
+/// The order in which a program's temporaries are written: their own,
+/// except that a `sin x`/`cos x` pair is written together, the sine then
+/// the cosine, where the first of the two stands (both depend only on `x`,
+/// which is computed before either). The Rust code computes such a pair
+/// with one `sincos` call there; the listing writes the two lines there.
+pub(crate) fn written_order(prog: &Program) -> Vec<usize> {
+    let sin_of: HashMap<usize, usize> = prog.sincos.iter().map(|(&s, &c)| (c, s)).collect();
+    let mut order = Vec::with_capacity(prog.temps.len());
+    let mut done: HashSet<usize> = HashSet::new();
+    for i in 0..prog.temps.len() {
+        if done.contains(&i) {
+            continue;
+        }
+        let pair = match (prog.sincos.get(&i), sin_of.get(&i)) {
+            (Some(&ci), _) => Some((i, ci)),
+            (None, Some(&si)) => Some((si, i)),
+            (None, None) => None,
+        };
+        match pair {
+            Some((si, ci)) => {
+                order.extend([si, ci]);
+                done.extend([si, ci]);
+            }
+            None => {
+                order.push(i);
+                done.insert(i);
+            }
+        }
+    }
+    order
+}
+
+/// The first of `s_<stem>`, `s_<stem>_`, `s_<stem>__`, ... (and the same
+/// `c_` name) of which neither name is in `taken`.
+fn free_trig_pair(stem: &str, taken: &HashSet<String>) -> (String, String) {
+    let mut stem = stem.to_string();
+    loop {
+        let (s, c) = (format!("s_{stem}"), format!("c_{stem}"));
+        if !taken.contains(&s) && !taken.contains(&c) {
+            return (s, c);
+        }
+        stem.push('_');
+    }
+}
+
 /// The local names of the temporaries of a lowered kernel: `names[p][i]`
 /// names temporary `i` of program `p` (the stages in order, then the
 /// outputs). Shared by the Rust code and the equation listing.
 ///
-/// `sin x` and `cos x` are `s_<stem>` and `c_<stem>` ([`trig_stem`]) when
-/// no other argument of `sin`/`cos` in the kernel has the same stem (`a_b +
-/// c` and `a + b_c` would) and no symbol or argument of the kernel is
-/// called either name; the rest are numbered in order, `<base><k>` or
+/// `sin x` and `cos x` of a symbol `x` (a coordinate, a parameter, a bound
+/// intermediate) are `s_<x>` and `c_<x>`, `<x>` its identifier in the
+/// function; where a symbol or argument of the kernel (or the names of an
+/// earlier symbol's pair) already has one of the two names, `_` is
+/// appended to both until neither is taken (`s_q1_`, `c_q1_` beside a
+/// coordinate called `s_q1`). The symbols are taken in the order their
+/// `sin`/`cos` first occurs, so the names are deterministic. `sin x` and
+/// `cos x` of a sum of two symbols are `s_<stem>` and `c_<stem>`
+/// ([`trig_stem`]: `s_q2_q3`) when no other argument of `sin`/`cos` in the
+/// kernel has the same stem (`a_b + c` and `a + b_c` would) and neither
+/// name is taken. The rest are numbered in the order they are written
+/// ([`written_order`]: a `sin`/`cos` pair of one argument takes two
+/// consecutive numbers, the sine's first), `<base><k>` or
 /// `s<stage>_<base><k>` with the clash-free base of [`temp_base`] (stages
-/// without numbered temporaries take no number). The
-/// trigonometric names cannot have a temporary's form (no digits follow the
-/// `s`), so the two kinds never meet.
+/// without numbered temporaries take no number). The trigonometric names
+/// cannot have a temporary's form (no digits follow the `s`), so the two
+/// kinds never meet.
 pub(crate) fn temp_names(cx: &Ctx, k: &Kernel, l: &Lowered) -> Vec<Vec<String>> {
     let base = temp_base(cx, k);
-    let taken = kernel_names(cx, k);
+    let mut taken = kernel_names(cx, k);
     let syms = symbol_names(cx, k);
     let progs: Vec<&Program> = l.stages.iter().map(|s| &s.1).chain([&l.outputs]).collect();
     let trig_arg = |t: Id| match cx.node(t) {
         Node::Sin(x) | Node::Cos(x) => Some(*x),
         _ => None,
     };
-    let mut users: HashMap<String, HashSet<Id>> = HashMap::new();
+    // the arguments of sin/cos in the order they first occur
+    let mut args: Vec<Id> = Vec::new();
+    let mut seen: HashSet<Id> = HashSet::new();
     for p in &progs {
         for x in p.temps.iter().filter_map(|&t| trig_arg(t)) {
-            if let Some(stem) = trig_stem(cx, &syms, x) {
-                users.entry(stem).or_default().insert(x);
+            if seen.insert(x) {
+                args.push(x);
             }
         }
     }
-    let stem = |x: Id| {
-        trig_stem(cx, &syms, x)
-            .filter(|s| users[s].len() == 1 && !taken.contains(&format!("s_{s}")) && !taken.contains(&format!("c_{s}")))
-    };
+    let mut pairs: HashMap<Id, (String, String)> = HashMap::new();
+    // symbols first: they always get their pair of names
+    for &x in &args {
+        if let Node::Sym(s) = cx.node(x) {
+            let id = syms.get(s).map(String::as_str).unwrap_or_else(|| cx.sym_name(*s));
+            let (sn, cn) = free_trig_pair(id, &taken);
+            taken.insert(sn.clone());
+            taken.insert(cn.clone());
+            pairs.insert(x, (sn, cn));
+        }
+    }
+    // then sums of two symbols, where their stem is unambiguous and free
+    let mut users: HashMap<String, usize> = HashMap::new();
+    let sums: Vec<(Id, String)> = args
+        .iter()
+        .filter(|x| !pairs.contains_key(x))
+        .filter_map(|&x| trig_stem(cx, &syms, x).map(|st| (x, st)))
+        .collect();
+    for (_, st) in &sums {
+        *users.entry(st.clone()).or_default() += 1;
+    }
+    for (x, st) in sums {
+        let (sn, cn) = (format!("s_{st}"), format!("c_{st}"));
+        if users[&st] == 1 && !taken.contains(&sn) && !taken.contains(&cn) {
+            taken.insert(sn.clone());
+            taken.insert(cn.clone());
+            pairs.insert(x, (sn, cn));
+        }
+    }
     let trig_name = |t: Id| {
-        let x = trig_arg(t)?;
-        let s = stem(x)?;
+        let (sn, cn) = pairs.get(&trig_arg(t)?)?;
         Some(match cx.node(t) {
-            Node::Sin(_) => format!("s_{s}"),
-            _ => format!("c_{s}"),
+            Node::Sin(_) => sn.clone(),
+            _ => cn.clone(),
         })
     };
     let n = l.stages.len();
@@ -95,23 +175,21 @@ pub(crate) fn temp_names(cx: &Ctx, k: &Kernel, l: &Lowered) -> Vec<Vec<String>> 
     progs
         .iter()
         .map(|p| {
-            let fixed: Vec<Option<String>> = p.temps.iter().map(|&t| trig_name(t)).collect();
-            let plain = fixed.iter().filter(|f| f.is_none()).count();
+            let mut names: Vec<Option<String>> = p.temps.iter().map(|&t| trig_name(t)).collect();
+            let plain = names.iter().filter(|f| f.is_none()).count();
             let prefix = stage_prefix(base, dense, n);
             if plain > 0 {
                 dense += 1;
             }
             let width = plain.max(1).to_string().len();
             let mut j = 0;
-            fixed
-                .into_iter()
-                .map(|f| {
-                    f.unwrap_or_else(|| {
-                        j += 1;
-                        format!("{prefix}{:0width$}", j - 1)
-                    })
-                })
-                .collect()
+            for i in written_order(p) {
+                if names[i].is_none() {
+                    names[i] = Some(format!("{prefix}{j:0width$}"));
+                    j += 1;
+                }
+            }
+            names.into_iter().map(|f| f.unwrap_or_default()).collect()
         })
         .collect()
 }
@@ -161,11 +239,12 @@ mod tests {
             .zip(&names[0])
             .map(|(&t, n)| (cx.infix(t), n.clone()))
             .collect();
-        // `a + b` and `a_b` would both be `s_a_b`: neither is
+        // the symbol `a_b` has its names; the sum `a + b`, whose stem they
+        // would be too, is numbered
+        assert_eq!(by_node["sin(a_b)"], "s_a_b", "{by_node:?}");
         assert!(!by_node["sin(a + b)"].starts_with("s_"), "{by_node:?}");
-        assert!(!by_node["sin(a_b)"].starts_with("s_"), "{by_node:?}");
-        // `s_a` is a coordinate: sin(a) is not called so (nor is its cos)
-        assert!(!by_node["sin(a)"].starts_with("s_"), "{by_node:?}");
+        // `s_a` is a coordinate: sin(a) takes the next free pair of names
+        assert_eq!(by_node["sin(a)"], "s_a_", "{by_node:?}");
         assert_eq!(by_node["cos(s_a)"], "c_s_a");
         assert_eq!(by_node["cos(b)"], "c_b");
         let mut all: Vec<&String> = names[0].iter().collect();
@@ -180,6 +259,55 @@ mod tests {
         assert_eq!(
             text.matches("let s_a ").count() + text.matches("(s_a,").count(),
             0,
+            "{text}"
+        );
+    }
+
+    /// A sin/cos pair is bound sine first: `(s_x, c_x)` for a symbol `x`
+    /// (with `_` appended while a coordinate has either name), ascending
+    /// numbers for any other argument.
+    #[test]
+    fn sincos_pairs_bind_the_sine_first() {
+        let mut cx = Ctx::new();
+        let syms: Vec<SymId> = ["q1", "s_q1", "q2"].iter().map(|n| cx.symbol(n)).collect();
+        let v: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
+        let two = cx.int(2);
+        let x = cx.mul(two, v[2]);
+        // each argument's cos is created before its sin
+        let exprs = vec![
+            cx.cos(v[0]),
+            cx.sin(v[0]),
+            cx.cos(x),
+            cx.sin(x),
+            cx.cos(v[1]),
+            cx.sin(v[1]),
+        ];
+        let k = Kernel {
+            name: "k".into(),
+            summary: "A kernel.".into(),
+            doc: vec![],
+            args: vec![Arg::Array {
+                name: "q".into(),
+                doc: "coordinates".into(),
+                syms,
+            }],
+            shape: Shape::Vector(exprs.len()),
+            label: "y".into(),
+            stages: vec![],
+            exprs,
+            forms: vec![],
+        };
+        let mut comments = Comments::default();
+        let f = function(&cx, &k, Precision::F64, &Docs::default(), &mut comments).unwrap();
+        let text = format_file(f, &comments).unwrap();
+        let binds: Vec<&str> = text.lines().map(str::trim).filter(|l| l.contains("sincos(")).collect();
+        assert_eq!(
+            binds,
+            [
+                "let (s_q1_, c_q1_) = libm::sincos(q1);",
+                "let (t1, t2) = libm::sincos(t0);",
+                "let (s_s_q1, c_s_q1) = libm::sincos(s_q1);",
+            ],
             "{text}"
         );
     }
