@@ -3505,8 +3505,11 @@ pub mod f64 {
             let psi = elbow * libm::atan2(libm::sqrt(1.0 - d * d), d)
                 - 0.1877619465135934;
             let a3 = psi - 0.8726646259971648;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = libm::atan2(y, x) - libm::atan2(ry, rx) + 3.0986575539907326;
             let q1 = {
                 let v = a1;
@@ -3581,8 +3584,11 @@ pub mod f64 {
             let psi = elbow * libm::atan2(libm::sqrt(1.0 - d * d), d)
                 - 0.1877619465135934;
             let a3 = psi - 0.8726646259971648;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = libm::atan2(y, x) - libm::atan2(ry, rx) - 0.04293509959906051;
             let q1 = {
                 let v = a1;
@@ -3655,8 +3661,11 @@ pub mod f64 {
             }
             let psi = elbow * bend - 0.1877619465135934;
             let a2 = psi - 0.8726646259971648;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a1 = if on_axis {
                 1.2217304763960306
             } else {
@@ -7179,8 +7188,11 @@ pub mod f32 {
             };
             let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
             let a3 = psi - 0.87266463;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) + 3.0986576;
             let q1 = {
                 let v = a1;
@@ -7247,8 +7259,11 @@ pub mod f32 {
             };
             let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
             let a3 = psi - 0.87266463;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) - 0.0429351;
             let q1 = {
                 let v = a1;
@@ -7315,8 +7330,11 @@ pub mod f32 {
             }
             let psi = elbow * bend - 0.18776195;
             let a2 = psi - 0.87266463;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a1 = if on_axis { 1.2217305 } else { azimuth - trig::atan2f(ry, rx) };
             let q1 = {
                 let v = a1;

@@ -131,8 +131,8 @@ pub mod f64 {
             };
             let psi = elbow * libm::atan2(libm::sqrt(1.0 - d * d), d);
             let a3 = psi;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.045 * cp + 0.06, 0.045 * sp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (0.045 * c_psi + 0.06, 0.045 * s_psi);
             let a2 = libm::atan2(y, x) - libm::atan2(ry, rx) - 0.2617993877991494;
             let q1 = {
                 let v = -a1;
@@ -280,8 +280,8 @@ pub mod f32 {
             };
             let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d);
             let a3 = psi;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.045 * cp + 0.06, 0.045 * sp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (0.045 * c_psi + 0.06, 0.045 * s_psi);
             let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) - 0.2617994;
             let q1 = {
                 let v = -a1;

@@ -7414,9 +7414,9 @@ mod special {
                                                                                 * (1.479714344392379e-16
                                                                                     + u * (-3.9145882126782513e-19)))))))))
             } else {
-                let (s, c) = libm::sincos(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = libm::sincos(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 j1 / x
             }
         }
@@ -7448,9 +7448,9 @@ mod special {
                                                                                                 * (3.403989750155002e-23
                                                                                                     + u * (-5.730622475008421e-26)))))))))))
             } else {
-                let (s, c) = libm::sincos(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = libm::sincos(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 let j2 = 3.0 * j1 / x - j0;
                 j2 / x / x
             }
@@ -7484,9 +7484,9 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = trig::sincosf(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = trig::sincosf(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 j1 / x
             }
         }
@@ -7508,9 +7508,9 @@ mod special {
                                                         * (-1.2847234e-10
                                                             + u * (6.297664e-13 + u * (-2.3675428e-15)))))))
             } else {
-                let (s, c) = trig::sincosf(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = trig::sincosf(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 let j2 = 3.0 * j1 / x - j0;
                 j2 / x / x
             }

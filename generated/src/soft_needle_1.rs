@@ -330,9 +330,9 @@ mod special {
                                                                                 * (1.479714344392379e-16
                                                                                     + u * (-3.9145882126782513e-19)))))))))
             } else {
-                let (s, c) = libm::sincos(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = libm::sincos(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 j1 / x
             }
         }
@@ -365,9 +365,9 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = trig::sincosf(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = trig::sincosf(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 j1 / x
             }
         }

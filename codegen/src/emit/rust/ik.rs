@@ -203,7 +203,7 @@ fn ik_function(model: &Model, ik: &FingerIk, float: Precision) -> Result<TokenSt
         ik.t2[1].atan2(ik.t2[0]) - ik.m3[1].atan2(ik.m3[0]),
     )?;
     let a3_e = lin("s", &[(ik.s, quote!(psi))], -ik.s * ik.beta)?;
-    let (cp, sp) = (quote!(cp), quote!(sp));
+    let (cp, sp) = (quote!(c_psi), quote!(s_psi));
     let rx_e = lin("t2, m3", &[(ik.m3[0], cp.clone()), (-ik.m3[1], sp.clone())], ik.t2[0])?;
     let ry_e = lin("t2, m3", &[(ik.m3[0], sp), (ik.m3[1], cp)], ik.t2[1])?;
     let a2_e = lin(
@@ -239,7 +239,7 @@ fn ik_function(model: &Model, ik: &FingerIk, float: Precision) -> Result<TokenSt
                 let a1 = if on_axis { #a1_mid } else { #a1_e };
                 let psi = #psi_e;
                 let a3 = #a3_e;
-                let (sp, cp) = #sincos(psi);
+                let (s_psi, c_psi) = #sincos(psi);
                 let (rx, ry) = (#rx_e, #ry_e);
                 let a2 = #a2_e;
                 #(#wraps)*

@@ -120,8 +120,16 @@ pub(super) fn planar_function(model: &Model, ik: &PlanarIk, float: Precision) ->
         ik.t1[1].atan2(ik.t1[0]) - ik.m2[1].atan2(ik.m2[0]),
     )?;
     let a2_e = lin("s", &[(ik.s, quote!(psi))], -ik.s * ik.beta)?;
-    let rx_e = lin("t1, m", &[(ik.m2[0], quote!(cp)), (-ik.m2[1], quote!(sp))], ik.t1[0])?;
-    let ry_e = lin("t1, m", &[(ik.m2[0], quote!(sp)), (ik.m2[1], quote!(cp))], ik.t1[1])?;
+    let rx_e = lin(
+        "t1, m",
+        &[(ik.m2[0], quote!(c_psi)), (-ik.m2[1], quote!(s_psi))],
+        ik.t1[0],
+    )?;
+    let ry_e = lin(
+        "t1, m",
+        &[(ik.m2[0], quote!(s_psi)), (ik.m2[1], quote!(c_psi))],
+        ik.t1[1],
+    )?;
     Ok(quote! {
         #doc
         pub fn #name(target: &[#ty; 3], plane_tol: #ty) -> IkPlanar {
@@ -150,7 +158,7 @@ pub(super) fn planar_function(model: &Model, ik: &PlanarIk, float: Precision) ->
                 }
                 let psi = #psi_e;
                 let a2 = #a2_e;
-                let (sp, cp) = #sincos(psi);
+                let (s_psi, c_psi) = #sincos(psi);
                 let (rx, ry) = (#rx_e, #ry_e);
                 let a1 = if on_axis { #a1_mid } else { azimuth - #atan2(ry, rx) };
                 #(#wraps)*

@@ -129,9 +129,9 @@ pub fn sphj_helper(n: u8, float: Precision) -> TokenStream {
     }
     let sincos = libm_fn(float, "sincos");
     let sin = libm_fn(float, "sin");
-    let mut rec = vec![quote!(let j0 = s / x;)];
+    let mut rec = vec![quote!(let j0 = s_x / x;)];
     if n >= 1 {
-        rec.push(quote!(let j1 = (j0 - c) / x;));
+        rec.push(quote!(let j1 = (j0 - c_x) / x;));
     }
     for m in 1..n as u32 {
         let (jm1, jm, jn) = (
@@ -151,7 +151,7 @@ pub fn sphj_helper(n: u8, float: Precision) -> TokenStream {
         quote!(#sin(x) / x)
     } else {
         quote! {
-            let (s, c) = #sincos(x);
+            let (s_x, c_x) = #sincos(x);
             #(#rec)*
             #result
         }
