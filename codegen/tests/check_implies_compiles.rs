@@ -164,6 +164,9 @@ fn model_text_is_escaped_markdown_in_docs() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/corpus/valid/markdown_text.toml");
     let src = std::fs::read_to_string(&path).unwrap();
     let out = codegen::internal::generate_model(&path, &src).unwrap_or_else(|e| panic!("{e}"));
+    // the docs are wrapped: a phrase is on one line of them or of their
+    // paragraphs joined back (a line of model text stays a line of its own)
+    let docs = codegen::internal::rust::unwrap_docs(&out.rust);
     for want in [
         r#"(m). \`\`\`rust"#,
         r#"/// \`\`\`"#,
@@ -176,7 +179,11 @@ fn model_text_is_escaped_markdown_in_docs() {
         r#"\<https\://example.com\> \[\`Params\`\] \*bold\*"#,
         r#"\_mass\_ (kg). \_mass\_ of the \`link\`"#,
     ] {
-        assert!(out.rust.contains(want), "`{want}` not in\n{}", out.rust);
+        assert!(
+            out.rust.contains(want) || docs.contains(want),
+            "`{want}` not in\n{}",
+            out.rust
+        );
     }
     assert!(!out.rust.contains("/// ```"), "{}", out.rust);
     let files = codegen::internal::generate_crate(&[path]).unwrap_or_else(|e| panic!("{}", e[0]));

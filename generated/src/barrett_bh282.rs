@@ -6,31 +6,55 @@
 
 /// The kernels of `barrett_bh282` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
-/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
-/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
-/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
-/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
-/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is
+///   `tau = Y pi`.
+/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so
+///   that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`:
+///   `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of
+///   standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy
+///   is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base
+///   parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
 /// - [`ik_f1_tip`](f64::ik_f1_tip): closed-form inverse kinematics of frame `f1_tip`'s position.
 /// - [`ik_f2_tip`](f64::ik_f2_tip): closed-form inverse kinematics of frame `f2_tip`'s position.
 /// - [`ik_f3_tip`](f64::ik_f3_tip): closed-form inverse kinematics of frame `f3_tip`'s position.
@@ -38,18 +62,55 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - `pi_f1_link1_m`, `pi_f1_link1_hx`, `pi_f1_link1_hy`, `pi_f1_link1_hz`, `pi_f1_link1_ixx`, `pi_f1_link1_ixy`, `pi_f1_link1_ixz`, `pi_f1_link1_iyy`, `pi_f1_link1_iyz`, `pi_f1_link1_izz`, `pi_f1_link2_m`, `pi_f1_link2_hx`, `pi_f1_link2_hy`, `pi_f1_link2_hz`, `pi_f1_link2_ixx`, `pi_f1_link2_ixy`, `pi_f1_link2_ixz`, `pi_f1_link2_iyy`, `pi_f1_link2_iyz`, `pi_f1_link2_izz`, `pi_f1_link3_m`, `pi_f1_link3_hx`, `pi_f1_link3_hy`, `pi_f1_link3_hz`, `pi_f1_link3_ixx`, `pi_f1_link3_ixy`, `pi_f1_link3_ixz`, `pi_f1_link3_iyy`, `pi_f1_link3_iyz`, `pi_f1_link3_izz`, `pi_f2_link1_m`, `pi_f2_link1_hx`, `pi_f2_link1_hy`, `pi_f2_link1_hz`, `pi_f2_link1_ixx`, `pi_f2_link1_ixy`, `pi_f2_link1_ixz`, `pi_f2_link1_iyy`, `pi_f2_link1_iyz`, `pi_f2_link1_izz`, `pi_f2_link2_m`, `pi_f2_link2_hx`, `pi_f2_link2_hy`, `pi_f2_link2_hz`, `pi_f2_link2_ixx`, `pi_f2_link2_ixy`, `pi_f2_link2_ixz`, `pi_f2_link2_iyy`, `pi_f2_link2_iyz`, `pi_f2_link2_izz`, `pi_f2_link3_m`, `pi_f2_link3_hx`, `pi_f2_link3_hy`, `pi_f2_link3_hz`, `pi_f2_link3_ixx`, `pi_f2_link3_ixy`, `pi_f2_link3_ixz`, `pi_f2_link3_iyy`, `pi_f2_link3_iyz`, `pi_f2_link3_izz`, `pi_f3_link1_m`, `pi_f3_link1_hx`, `pi_f3_link1_hy`, `pi_f3_link1_hz`, `pi_f3_link1_ixx`, `pi_f3_link1_ixy`, `pi_f3_link1_ixz`, `pi_f3_link1_iyy`, `pi_f3_link1_iyz`, `pi_f3_link1_izz`, `pi_f3_link2_m`, `pi_f3_link2_hx`, `pi_f3_link2_hy`, `pi_f3_link2_hz`, `pi_f3_link2_ixx`, `pi_f3_link2_ixy`, `pi_f3_link2_ixz`, `pi_f3_link2_iyy`, `pi_f3_link2_iyz`, `pi_f3_link2_izz`, `pi_f3_link3_m`, `pi_f3_link3_hx`, `pi_f3_link3_hy`, `pi_f3_link3_hz`, `pi_f3_link3_ixx`, `pi_f3_link3_ixy`, `pi_f3_link3_ixz`, `pi_f3_link3_iyy`, `pi_f3_link3_iyz`, `pi_f3_link3_izz`: the entries of `pi`.
-/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its own axes (the velocity pass of the energy regressor).
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its intermediate `<x>` per unit of standard parameter `j` (forward mode).
+/// - `pi_f1_link1_m`, `pi_f1_link1_hx`, `pi_f1_link1_hy`, `pi_f1_link1_hz`, `pi_f1_link1_ixx`,
+///   `pi_f1_link1_ixy`, `pi_f1_link1_ixz`, `pi_f1_link1_iyy`, `pi_f1_link1_iyz`, `pi_f1_link1_izz`,
+///   `pi_f1_link2_m`, `pi_f1_link2_hx`, `pi_f1_link2_hy`, `pi_f1_link2_hz`, `pi_f1_link2_ixx`,
+///   `pi_f1_link2_ixy`, `pi_f1_link2_ixz`, `pi_f1_link2_iyy`, `pi_f1_link2_iyz`, `pi_f1_link2_izz`,
+///   `pi_f1_link3_m`, `pi_f1_link3_hx`, `pi_f1_link3_hy`, `pi_f1_link3_hz`, `pi_f1_link3_ixx`,
+///   `pi_f1_link3_ixy`, `pi_f1_link3_ixz`, `pi_f1_link3_iyy`, `pi_f1_link3_iyz`, `pi_f1_link3_izz`,
+///   `pi_f2_link1_m`, `pi_f2_link1_hx`, `pi_f2_link1_hy`, `pi_f2_link1_hz`, `pi_f2_link1_ixx`,
+///   `pi_f2_link1_ixy`, `pi_f2_link1_ixz`, `pi_f2_link1_iyy`, `pi_f2_link1_iyz`, `pi_f2_link1_izz`,
+///   `pi_f2_link2_m`, `pi_f2_link2_hx`, `pi_f2_link2_hy`, `pi_f2_link2_hz`, `pi_f2_link2_ixx`,
+///   `pi_f2_link2_ixy`, `pi_f2_link2_ixz`, `pi_f2_link2_iyy`, `pi_f2_link2_iyz`, `pi_f2_link2_izz`,
+///   `pi_f2_link3_m`, `pi_f2_link3_hx`, `pi_f2_link3_hy`, `pi_f2_link3_hz`, `pi_f2_link3_ixx`,
+///   `pi_f2_link3_ixy`, `pi_f2_link3_ixz`, `pi_f2_link3_iyy`, `pi_f2_link3_iyz`, `pi_f2_link3_izz`,
+///   `pi_f3_link1_m`, `pi_f3_link1_hx`, `pi_f3_link1_hy`, `pi_f3_link1_hz`, `pi_f3_link1_ixx`,
+///   `pi_f3_link1_ixy`, `pi_f3_link1_ixz`, `pi_f3_link1_iyy`, `pi_f3_link1_iyz`, `pi_f3_link1_izz`,
+///   `pi_f3_link2_m`, `pi_f3_link2_hx`, `pi_f3_link2_hy`, `pi_f3_link2_hz`, `pi_f3_link2_ixx`,
+///   `pi_f3_link2_ixy`, `pi_f3_link2_ixz`, `pi_f3_link2_iyy`, `pi_f3_link2_iyz`, `pi_f3_link2_izz`,
+///   `pi_f3_link3_m`, `pi_f3_link3_hx`, `pi_f3_link3_hy`, `pi_f3_link3_hz`, `pi_f3_link3_ixx`,
+///   `pi_f3_link3_ixy`, `pi_f3_link3_ixz`, `pi_f3_link3_iyy`, `pi_f3_link3_iyz`, `pi_f3_link3_izz`:
+///   the entries of `pi`.
+/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its
+///   own axes (the velocity pass of the energy regressor).
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
+/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is
+///   `dD[k][j] / dq[i]`.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
+/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its
+///   intermediate `<x>` per unit of standard parameter `j` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -63,13 +124,18 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J12", "J21", "J22", "J31", "J32"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -92,13 +158,18 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -121,13 +192,18 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -148,13 +224,19 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -188,13 +270,19 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -230,11 +318,16 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -261,13 +354,18 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70 ops).
+    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -304,13 +402,18 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70 ops).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -349,11 +452,15 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29 ops).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -381,13 +488,21 @@ pub mod f64 {
             w_my + t6 * w_fx + t7 * w_fz,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 96 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -444,9 +559,12 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 26 (12 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -481,9 +599,12 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -538,11 +659,15 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 113 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 113 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -626,9 +751,12 @@ pub mod f64 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 88 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 88 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1039,13 +1167,17 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1122,15 +1254,22 @@ pub mod f64 {
             5.985e-5 * t18 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms
+    /// (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1230,9 +1369,12 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1282,7 +1424,9 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 47 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1302,17 +1446,28 @@ pub mod f64 {
         let t7 = libm::sin(j31 + j32 + t2);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 96 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 71 + 101 + 26 = 198 ops.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1412,15 +1567,40 @@ pub mod f64 {
     }
     /// Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
     ///
-    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb friction's column is `sign(qd_k)` (`sign(0) = 0`).
+    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb
+    /// friction's column is `sign(qd_k)` (`sign(0) = 0`).
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
-    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
+    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the
+    /// bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2426,9 +2606,30 @@ pub mod f64 {
             ],
         ]
     }
-    /// The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+    /// The model's standard parameters `pi`, so that
+    /// `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     #[inline]
@@ -2526,15 +2727,30 @@ pub mod f64 {
             2.964e-5,
         ]
     }
-    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full
+    /// column rank.
     ///
-    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base parameters.
+    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base
+    /// parameters.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3095,9 +3311,20 @@ pub mod f64 {
             ],
         ]
     }
-    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping
+    /// `tau = Y pi = Y_b pi_b`).
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
     /// Operation count after CSE: 36 (23 add, 13 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -3160,17 +3387,27 @@ pub mod f64 {
             pi_f3_link3_izz,
         ]
     }
-    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard
+    /// parameters of `regressor`.
     ///
-    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order
+    /// of `regressor`.
     ///
-    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose
+    /// `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and
+    /// `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`;
+    /// friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass
+    /// over the frames (Gautier and Khalil 1988).
     ///
-    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the
+    /// friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3340,17 +3577,35 @@ pub mod f64 {
             ],
         ]
     }
-    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a
+    /// constant.
     ///
-    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base parameters.
+    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base
+    /// parameters.
     ///
-    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    /// The constant `H_0` does not depend on the state, so energy differences between states are
+    /// `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base
+    /// parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose
+    /// Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3467,13 +3722,26 @@ pub mod f64 {
     /// finger: both elbow branches and the target's distance from the
     /// plane of motion.
     pub type IkPlanar = modelc_runtime::IkPlanar<f64>;
-    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461] rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461]
+    /// rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f1_tip(target: &[f64; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py + 0.025, pz);
@@ -3546,13 +3814,26 @@ pub mod f64 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461] rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461]
+    /// rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f2_tip(target: &[f64; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py - 0.025, pz);
@@ -3625,13 +3906,29 @@ pub mod f64 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31` and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the target's projection on the plane of motion.
+    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31`
+    /// and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the
+    /// target's projection on the plane of motion.
     ///
-    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <= 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r` the projected target's distance from that axis, the law of cosines gives the cosine of the elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig, Introduction to Robotics, section 4.6; the derivation is in the docs of `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane along the first axis. Each angle is the representative nearest the middle of its joint's range.
+    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <=
+    /// 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r`
+    /// the projected target's distance from that axis, the law of cosines gives the cosine of the
+    /// elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig,
+    /// Introduction to Robotics, section 4.6; the derivation is in the docs of
+    /// `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
+    /// `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane
+    /// along the first axis. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad, `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target
+    /// is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the
+    /// angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad,
+    /// `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow
+    /// (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f64): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1 `fmax` calls.
+    /// Cost (f64): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1
+    /// `fmax` calls.
     pub fn ik_f3_tip(target: &[f64; 3], plane_tol: f64) -> IkPlanar {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px + 0.05, py, pz);
@@ -3704,31 +4001,55 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
-/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
-/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
-/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
-/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
-/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is
+///   `tau = Y pi`.
+/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so
+///   that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`:
+///   `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of
+///   standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy
+///   is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base
+///   parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
 /// - [`ik_f1_tip`](f32::ik_f1_tip): closed-form inverse kinematics of frame `f1_tip`'s position.
 /// - [`ik_f2_tip`](f32::ik_f2_tip): closed-form inverse kinematics of frame `f2_tip`'s position.
 /// - [`ik_f3_tip`](f32::ik_f3_tip): closed-form inverse kinematics of frame `f3_tip`'s position.
@@ -3749,13 +4070,18 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J12", "J21", "J22", "J31", "J32"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3778,13 +4104,18 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 52 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3807,13 +4138,18 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -3834,13 +4170,19 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3874,13 +4216,19 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3916,11 +4264,16 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3947,13 +4300,18 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70 ops).
+    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3990,13 +4348,18 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70 ops).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -4035,11 +4398,15 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29 ops).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -4067,13 +4434,21 @@ pub mod f32 {
             w_my + t6 * w_fx + t7 * w_fz,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 96 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4130,9 +4505,12 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 26 (12 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -4167,9 +4545,12 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4224,11 +4605,15 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 113 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 113 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -4312,9 +4697,12 @@ pub mod f32 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 88 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 88 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4725,13 +5113,17 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -4808,15 +5200,22 @@ pub mod f32 {
             5.985e-5 * t18 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms
+    /// (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -4916,9 +5315,12 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4968,7 +5370,9 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 47 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -4988,17 +5392,28 @@ pub mod f32 {
         let t7 = trig::sinf(j31 + j32 + t2);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 96 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 71 + 101 + 26 = 198 ops.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -5098,15 +5513,40 @@ pub mod f32 {
     }
     /// Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
     ///
-    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb friction's column is `sign(qd_k)` (`sign(0) = 0`).
+    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb
+    /// friction's column is `sign(qd_k)` (`sign(0) = 0`).
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
-    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
+    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the
+    /// bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6112,9 +6552,30 @@ pub mod f32 {
             ],
         ]
     }
-    /// The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+    /// The model's standard parameters `pi`, so that
+    /// `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     #[inline]
@@ -6212,15 +6673,30 @@ pub mod f32 {
             2.964e-5,
         ]
     }
-    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full
+    /// column rank.
     ///
-    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base parameters.
+    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base
+    /// parameters.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6781,9 +7257,20 @@ pub mod f32 {
             ],
         ]
     }
-    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping
+    /// `tau = Y pi = Y_b pi_b`).
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
     /// Operation count after CSE: 36 (23 add, 13 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -6845,17 +7332,27 @@ pub mod f32 {
             pi_f3_link3_izz,
         ]
     }
-    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard
+    /// parameters of `regressor`.
     ///
-    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order
+    /// of `regressor`.
     ///
-    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose
+    /// `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and
+    /// `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`;
+    /// friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass
+    /// over the frames (Gautier and Khalil 1988).
     ///
-    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the
+    /// friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -7025,17 +7522,35 @@ pub mod f32 {
             ],
         ]
     }
-    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a
+    /// constant.
     ///
-    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base parameters.
+    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base
+    /// parameters.
     ///
-    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    /// The constant `H_0` does not depend on the state, so energy differences between states are
+    /// `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base
+    /// parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose
+    /// Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -7152,13 +7667,26 @@ pub mod f32 {
     /// finger: both elbow branches and the target's distance from the
     /// plane of motion.
     pub type IkPlanar = modelc_runtime::IkPlanar<f32>;
-    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461] rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461]
+    /// rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f1_tip(target: &[f32; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py + 0.025, pz);
@@ -7223,13 +7751,26 @@ pub mod f32 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461] rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461]
+    /// rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f2_tip(target: &[f32; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py - 0.025, pz);
@@ -7294,13 +7835,29 @@ pub mod f32 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31` and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the target's projection on the plane of motion.
+    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31`
+    /// and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the
+    /// target's projection on the plane of motion.
     ///
-    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <= 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r` the projected target's distance from that axis, the law of cosines gives the cosine of the elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig, Introduction to Robotics, section 4.6; the derivation is in the docs of `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane along the first axis. Each angle is the representative nearest the middle of its joint's range.
+    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <=
+    /// 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r`
+    /// the projected target's distance from that axis, the law of cosines gives the cosine of the
+    /// elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig,
+    /// Introduction to Robotics, section 4.6; the derivation is in the docs of
+    /// `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
+    /// `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane
+    /// along the first axis. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad, `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target
+    /// is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the
+    /// angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad,
+    /// `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow
+    /// (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f32): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1 `fmax` calls.
+    /// Cost (f32): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1
+    /// `fmax` calls.
     pub fn ik_f3_tip(target: &[f32; 3], plane_tol: f32) -> IkPlanar {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px + 0.05, py, pz);

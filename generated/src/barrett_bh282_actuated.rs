@@ -6,35 +6,60 @@
 
 /// The kernels of `barrett_bh282_actuated` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 /// - [`ik_f1_tip`](f64::ik_f1_tip): numeric inverse kinematics of frame `f1_tip`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -48,13 +73,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J21", "J31"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -77,13 +106,17 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -106,13 +139,17 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -133,13 +170,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -166,13 +208,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -199,11 +246,15 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 34 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -238,13 +289,17 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -273,13 +328,17 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -308,11 +367,14 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34 ops).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -337,13 +399,20 @@ pub mod f64 {
                     * w_fz + 1.3333333333333333 * w_my,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -391,9 +460,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 26 (9 add, 11 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -422,9 +493,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -468,9 +541,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 75 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 75 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -515,11 +590,14 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 66 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 66 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -626,15 +704,19 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -692,17 +774,24 @@ pub mod f64 {
                 + 0.0111834 * (t16 * t19 - t15 * t18),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms
+    /// (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -769,9 +858,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -817,7 +908,8 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -839,7 +931,12 @@ pub mod f64 {
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0
+    /// (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is
+    /// left free and reported in `orientation_residual`; set a weight to trade position for
+    /// orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower`
+    /// and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in
+    /// its coordinate's SI unit: rad, m or 1/m).
     pub const IK_F1_TIP_OPTIONS: modelc_runtime::PoseOptions<f64, 4> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -856,13 +953,23 @@ pub mod f64 {
             2.443460952792061,
         ],
     };
-    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f64): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve
+    /// (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_f1_tip(
         target: &[[f64; 4]; 4],
         q0: &[f64; 4],
@@ -873,24 +980,40 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_actuated` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 /// - [`ik_f1_tip`](f32::ik_f1_tip): numeric inverse kinematics of frame `f1_tip`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -909,13 +1032,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J21", "J31"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -938,13 +1065,17 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 53 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -967,13 +1098,17 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -994,13 +1129,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1027,13 +1167,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 72 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1060,11 +1205,15 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 34 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1089,13 +1238,17 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1123,13 +1276,17 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72 ops).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1158,11 +1315,14 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34 ops).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1187,13 +1347,20 @@ pub mod f32 {
                 + 1.3333334 * w_my,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1241,9 +1408,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 26 (9 add, 11 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1272,9 +1441,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1318,9 +1489,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 75 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 75 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1365,11 +1538,14 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 66 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 66 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1476,15 +1652,19 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1542,17 +1722,24 @@ pub mod f32 {
                 + 0.0111834 * (t16 * t19 - t15 * t18),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms
+    /// (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1619,9 +1806,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1667,7 +1856,8 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1689,7 +1879,12 @@ pub mod f32 {
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0
+    /// (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is
+    /// left free and reported in `orientation_residual`; set a weight to trade position for
+    /// orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower`
+    /// and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in
+    /// its coordinate's SI unit: rad, m or 1/m).
     pub const IK_F1_TIP_OPTIONS: modelc_runtime::PoseOptions<f32, 4> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -1701,13 +1896,23 @@ pub mod f32 {
         lower: [0.0, 0.0, 0.0, 0.0],
         upper: [3.1415927, 2.443461, 2.443461, 2.443461],
     };
-    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f32): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve
+    /// (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_f1_tip(
         target: &[[f32; 4]; 4],
         q0: &[f32; 4],

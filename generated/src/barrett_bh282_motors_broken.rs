@@ -6,29 +6,50 @@
 
 /// The kernels of `barrett_bh282_motors_broken` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -40,7 +61,8 @@ pub mod f64 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -61,18 +83,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
@@ -94,18 +121,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
@@ -127,18 +159,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, _, m3, _] = *q;
@@ -157,18 +194,24 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [m1, _, _, m4] = *q;
@@ -192,18 +235,24 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [_, m2, _, m4] = *q;
@@ -227,18 +276,23 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 31 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 31 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [_, _, m3, _] = *q;
@@ -255,20 +309,28 @@ pub mod f64 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -308,16 +370,19 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 16 (6 add, 7 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f64; 4], p: &Params) -> [f64; 4] {
         let [m1, m2, m3, _] = *q;
@@ -334,9 +399,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
@@ -344,7 +411,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [f64; 4] {
         // inputs
@@ -371,17 +439,21 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 38 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 38 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -415,16 +487,20 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 32 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f64; 4], p: &Params) -> [[f64; 16]; 4] {
         // inputs
@@ -520,13 +596,16 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -535,7 +614,8 @@ pub mod f64 {
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f64; 4],
@@ -580,24 +660,32 @@ pub mod f64 {
                 + m4_d * ((m1_d * t16 + m2_d * t17) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms
+    /// (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `tau: &[f64; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f64; 4],
@@ -650,9 +738,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -660,7 +750,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> f64 {
         // inputs
@@ -693,14 +784,16 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f64; 4], p: &Params) -> f64 {
         let [m1, m2, m3, _] = *q;
@@ -720,21 +813,34 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_motors_broken` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -750,7 +856,8 @@ pub mod f32 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -771,18 +878,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
@@ -803,18 +915,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 54 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
@@ -835,18 +952,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, _, m3, _] = *q;
@@ -864,18 +986,24 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [m1, _, _, m4] = *q;
@@ -898,18 +1026,24 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 70 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [_, m2, _, m4] = *q;
@@ -932,18 +1066,23 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 31 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 31 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [_, _, m3, _] = *q;
@@ -959,20 +1098,28 @@ pub mod f32 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1012,16 +1159,19 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 16 (6 add, 7 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f32; 4], p: &Params) -> [f32; 4] {
         let [m1, m2, m3, _] = *q;
@@ -1038,9 +1188,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
@@ -1048,7 +1200,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [f32; 4] {
         // inputs
@@ -1075,17 +1228,21 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 38 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 38 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1119,16 +1276,20 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 32 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f32; 4], p: &Params) -> [[f32; 16]; 4] {
         // inputs
@@ -1224,13 +1385,16 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1239,7 +1403,8 @@ pub mod f32 {
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f32; 4],
@@ -1284,24 +1449,32 @@ pub mod f32 {
                 + m4_d * ((m1_d * t16 + m2_d * t17) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms
+    /// (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `tau: &[f32; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f32; 4],
@@ -1354,9 +1527,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -1364,7 +1539,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> f32 {
         // inputs
@@ -1397,14 +1573,16 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f32; 4], p: &Params) -> f32 {
         let [m1, m2, m3, _] = *q;

@@ -6,29 +6,50 @@
 
 /// The kernels of `barrett_bh282_motors_mixed` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -40,7 +61,8 @@ pub mod f64 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -70,18 +92,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
@@ -105,18 +132,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
@@ -140,18 +172,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 32 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, _, m3, _] = *q;
@@ -172,18 +209,24 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         // inputs
@@ -222,18 +265,24 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         // inputs
@@ -272,18 +321,23 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 44 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 44 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [_, _, m3, _] = *q;
@@ -317,20 +371,28 @@ pub mod f64 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 134 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -399,16 +461,19 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 53 (21 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f64; 4], p: &Params) -> [f64; 4] {
         // inputs
@@ -446,9 +511,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -456,7 +523,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [f64; 4] {
         // inputs
@@ -506,17 +574,21 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 103 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -579,16 +651,20 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 94 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 94 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f64; 4], p: &Params) -> [[f64; 16]; 4] {
         // inputs
@@ -698,13 +774,16 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -713,7 +792,8 @@ pub mod f64 {
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f64; 4],
@@ -799,24 +879,32 @@ pub mod f64 {
                 + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms
+    /// (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `tau: &[f64; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f64; 4],
@@ -909,9 +997,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -919,7 +1009,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> f64 {
         // inputs
@@ -969,14 +1060,16 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 65 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 42 (20 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f64; 4], p: &Params) -> f64 {
         // inputs
@@ -1005,21 +1098,34 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_motors_mixed` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -1035,7 +1141,8 @@ pub mod f32 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -1065,18 +1172,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
@@ -1099,18 +1211,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 59 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
@@ -1133,18 +1250,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 32 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, _, m3, _] = *q;
@@ -1164,18 +1286,24 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         // inputs
@@ -1208,18 +1336,24 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 86 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         // inputs
@@ -1252,18 +1386,23 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 44 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 44 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [_, _, m3, _] = *q;
@@ -1296,20 +1435,28 @@ pub mod f32 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 134 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1375,16 +1522,19 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 53 (21 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f32; 4], p: &Params) -> [f32; 4] {
         // inputs
@@ -1422,9 +1572,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1432,7 +1584,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [f32; 4] {
         // inputs
@@ -1482,17 +1635,21 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 103 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1555,16 +1712,20 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 94 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 94 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f32; 4], p: &Params) -> [[f32; 16]; 4] {
         // inputs
@@ -1674,13 +1835,16 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1689,7 +1853,8 @@ pub mod f32 {
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f32; 4],
@@ -1772,24 +1937,32 @@ pub mod f32 {
                 + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms
+    /// (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `tau: &[f32; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f32; 4],
@@ -1881,9 +2054,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1891,7 +2066,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> f32 {
         // inputs
@@ -1940,14 +2116,16 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 65 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 42 (20 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f32; 4], p: &Params) -> f32 {
         // inputs

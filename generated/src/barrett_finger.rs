@@ -6,35 +6,70 @@
 
 /// The kernels of `barrett_finger` in `f64`:
 ///
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 #[allow(
     clippy::approx_constant,
@@ -49,13 +84,16 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["J31", "J32"];
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -76,9 +114,12 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -105,11 +146,17 @@ pub mod f64 {
             [0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -129,7 +176,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -150,7 +198,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -174,7 +223,8 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -197,7 +247,8 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 7 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -213,7 +264,8 @@ pub mod f64 {
         let t1 = -5.985e-5 * t0;
         [[0.0, 5.985e-5 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
@@ -255,13 +307,18 @@ pub mod f64 {
         // outputs
         [id_f3_link2_nz, id_f3_link3_nz]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -304,7 +361,8 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -340,15 +398,24 @@ pub mod f64 {
         let t1 = libm::sin(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
         0.00838755 * t1 + 0.04339944 * t0
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 12 + 10 = 29 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -380,15 +447,25 @@ pub mod f64 {
             [0.04339944 * t2 + t7, t7],
         )
     }
-    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols,
+    /// so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or
+    /// N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
+    /// forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops). On its
+    /// own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 9 + 10 = 26 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -421,11 +498,15 @@ pub mod f64 {
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -460,13 +541,18 @@ pub mod f64 {
             [t7, t7 + 5.985e-5 * (t5 * j31_d * j31_d - t6)],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -485,15 +571,25 @@ pub mod f64 {
         let t2 = t0 * j31_d;
         [[t1, t1 - 0.0001197 * t2], [0.0001197 * t2, 0.0]]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 32 + 9 = 41 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -533,15 +629,24 @@ pub mod f64 {
             [[t09, t09 - 0.0001197 * t06], [0.0001197 * t06, 0.0]],
         )
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -607,19 +712,29 @@ pub mod f64 {
             [ldl_xq0_1, ldl_xq1_1],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -662,19 +777,40 @@ pub mod f64 {
             [ldl_xv0_1, ldl_xv1_1],
         ]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or
+    /// m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away
+    /// from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite,
+    /// as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G`
+    /// is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from
+    /// the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the
+    /// staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s
+    /// (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero
+    /// away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive
+    /// definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias
+    /// `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive
+    /// Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for
+    /// this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is
+    /// computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode
+    /// tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 91 + 32 = 123 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -751,25 +887,46 @@ pub mod f64 {
 }
 /// The kernels of `barrett_finger` in `f32`:
 ///
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -787,13 +944,16 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["J31", "J32"];
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 26 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -814,9 +974,12 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 29 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -843,11 +1006,17 @@ pub mod f32 {
             [0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -867,7 +1036,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -888,7 +1058,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -912,7 +1083,8 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -935,7 +1107,8 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 7 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -951,7 +1124,8 @@ pub mod f32 {
         let t1 = -5.985e-5 * t0;
         [[0.0, 5.985e-5 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
@@ -993,13 +1167,18 @@ pub mod f32 {
         // outputs
         [id_f3_link2_nz, id_f3_link3_nz]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1042,7 +1221,8 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1078,15 +1258,24 @@ pub mod f32 {
         let t1 = trig::sinf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
         0.00838755 * t1 + 0.04339944 * t0
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 12 + 10 = 29 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1118,15 +1307,25 @@ pub mod f32 {
             [0.04339944 * t2 + t7, t7],
         )
     }
-    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols,
+    /// so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or
+    /// N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16 ops).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
+    /// forward-mode tangents of the staged mass matrix (and momentum) would take 13 ops). On its
+    /// own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 9 + 10 = 26 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1159,11 +1358,15 @@ pub mod f32 {
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1198,13 +1401,18 @@ pub mod f32 {
             [t7, t7 + 5.985e-5 * (t5 * j31_d * j31_d - t6)],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1223,15 +1431,25 @@ pub mod f32 {
         let t2 = t0 * j31_d;
         [[t1, t1 - 0.0001197 * t2], [0.0001197 * t2, 0.0]]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 32 + 9 = 41 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1271,15 +1489,24 @@ pub mod f32 {
             [[t09, t09 - 0.0001197 * t06], [0.0001197 * t06, 0.0]],
         )
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1345,19 +1572,29 @@ pub mod f32 {
             [ldl_xq0_1, ldl_xq1_1],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1400,19 +1637,40 @@ pub mod f32 {
             [ldl_xv0_1, ldl_xv1_1],
         ]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or
+    /// m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away
+    /// from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite,
+    /// as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G`
+    /// is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from
+    /// the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the
+    /// staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s
+    /// (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero
+    /// away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive
+    /// definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias
+    /// `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive
+    /// Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for
+    /// this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is
+    /// computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode
+    /// tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 91 + 32 = 123 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///

@@ -6,34 +6,61 @@
 
 /// The kernels of `cart_pole` in `f64`:
 ///
-/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
-/// - [`input_map`](f64::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
-/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
-/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
-/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
-/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
-/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f64::input_map): Input map `B(q)`: the generalized force of the inputs is
+///   `B(q) u`.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d Q / dq` of inverse dynamics
+///   `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does
+///   not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as
+///   `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF`
+///   of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix
+///   `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`: the entries of `qd`, `qdd` for coordinate `<q>`.
 /// - `u_0`: the entry of `u`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 #[allow(
     clippy::approx_constant,
@@ -48,7 +75,8 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["x", "th"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -106,7 +134,8 @@ pub mod f64 {
         let s_th = libm::sin(th);
         [-0.05 * th_d * th_d * s_th, 0.0]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -146,11 +175,13 @@ pub mod f64 {
         let s_th = libm::sin(th);
         [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -0.05 * s_th, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -162,7 +193,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f64; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
         let [_, th] = *q;
@@ -175,9 +207,11 @@ pub mod f64 {
             0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -191,7 +225,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f64; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     /// * `u: &[f64; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`)
     #[inline]
     pub fn euler_lagrange_residual(
@@ -211,11 +246,13 @@ pub mod f64 {
             0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled
+    /// LDL^T solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -256,7 +293,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `_q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates); unused (the result does not depend on it)
+    /// * `_q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates); unused
+    ///   (the result does not depend on it)
     #[inline]
     pub fn input_map(_q: &[f64; 2]) -> [[f64; 1]; 2] {
         [[1.0], [0.0]]
@@ -299,7 +337,8 @@ pub mod f64 {
     }
     /// `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the coordinate.
     ///
@@ -313,7 +352,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f64; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics_dq(
         q: &[f64; 2],
@@ -327,9 +367,11 @@ pub mod f64 {
         let t0 = -0.05 * s_th;
         [[0.0, t0 * th_dd - 0.05 * c_th * th_d * th_d], [0.0, 0.4905 * c_th + t0 * x_dd]]
     }
-    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the rate.
     ///
@@ -350,15 +392,21 @@ pub mod f64 {
         let s_th = libm::sin(th);
         [[0.0, -0.1 * th_d * s_th], [0.0, 0.0]]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate. Derived from the energies of the model file.
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate. Derived
+    /// from the energies of the model file.
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the rate. Derived from the energies of the model file.
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the rate. Derived from
+    /// the energies of the model file.
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 11 + 3 = 14 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 11 + 3 = 14 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
@@ -368,7 +416,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f64; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f64; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics_dq_dqd(
         q: &[f64; 2],
@@ -388,13 +437,16 @@ pub mod f64 {
             [[0.0, -0.1 * th_d * s_th], [0.0, 0.0]],
         )
     }
-    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
+    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`,
+    /// with `Q = B(q) u`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s^2 per rad (or per m).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -436,25 +488,30 @@ pub mod f64 {
         // outputs
         [[0.0, 0.9090909090909091 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1], [0.0, ldl_xq1_1]]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
+    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is
+    /// `mass_matrix_inverse`), with `Q = B(q) u`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s per rad/s (or per m/s).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f64; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `_u: &[f64; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`); unused (the result does not depend on it)
+    /// * `_u: &[f64; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`);
+    ///   unused (the result does not depend on it)
     #[inline]
     pub fn forward_dynamics_dqd(
         q: &[f64; 2],
@@ -473,19 +530,28 @@ pub mod f64 {
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         [[0.0, 0.9090909090909091 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1], [0.0, ldl_xv1_1]]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m). Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). Derived from the energies of the model file.
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m). Defined where `M(q)`
+    /// is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Derived from the energies of the model file.
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s per rad/s (or per m/s). Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). Derived from the energies of the model file.
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s per rad/s (or per m/s). Defined where
+    /// `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no
+    /// panic). Derived from the energies of the model file.
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 34 + 15 = 49 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 34 + 15 = 49 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
-    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -535,7 +601,9 @@ pub mod f64 {
     }
     /// Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
     ///
-    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -561,7 +629,8 @@ pub mod f64 {
             [ldl_xe0_1, ldl_r1],
         ]
     }
-    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dM/dt` (2 x 2, symmetric).
     ///
@@ -586,25 +655,45 @@ pub mod f64 {
 }
 /// The kernels of `cart_pole` in `f32`:
 ///
-/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
-/// - [`input_map`](f32::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
-/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
-/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
-/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
-/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
-/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f32::input_map): Input map `B(q)`: the generalized force of the inputs is
+///   `B(q) u`.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d Q / dq` of inverse dynamics
+///   `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does
+///   not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as
+///   `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF`
+///   of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix
+///   `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -622,7 +711,8 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["x", "th"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -680,7 +770,8 @@ pub mod f32 {
         let s_th = trig::sinf(th);
         [-0.05 * th_d * th_d * s_th, 0.0]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -720,11 +811,13 @@ pub mod f32 {
         let s_th = trig::sinf(th);
         [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, -0.05 * s_th, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -736,7 +829,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f32; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 2], qd: &[f32; 2], qdd: &[f32; 2]) -> [f32; 2] {
         let [_, th] = *q;
@@ -749,9 +843,11 @@ pub mod f32 {
             0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -765,7 +861,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f32; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     /// * `u: &[f32; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`)
     #[inline]
     pub fn euler_lagrange_residual(
@@ -785,11 +882,13 @@ pub mod f32 {
             0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled
+    /// LDL^T solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -830,7 +929,8 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `_q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates); unused (the result does not depend on it)
+    /// * `_q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates); unused
+    ///   (the result does not depend on it)
     #[inline]
     pub fn input_map(_q: &[f32; 2]) -> [[f32; 1]; 2] {
         [[1.0], [0.0]]
@@ -873,7 +973,8 @@ pub mod f32 {
     }
     /// `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the coordinate.
     ///
@@ -887,7 +988,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f32; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics_dq(
         q: &[f32; 2],
@@ -901,9 +1003,11 @@ pub mod f32 {
         let t0 = -0.05 * s_th;
         [[0.0, t0 * th_dd - 0.05 * c_th * th_d * th_d], [0.0, 0.4905 * c_th + t0 * x_dd]]
     }
-    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the rate.
     ///
@@ -924,15 +1028,21 @@ pub mod f32 {
         let s_th = trig::sinf(th);
         [[0.0, -0.1 * th_d * s_th], [0.0, 0.0]]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate. Derived from the energies of the model file.
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate. Derived
+    /// from the energies of the model file.
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the rate. Derived from the energies of the model file.
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the rate. Derived from
+    /// the energies of the model file.
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 11 + 3 = 14 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 11 + 3 = 14 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
@@ -942,7 +1052,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f32; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute coordinates)
+    /// * `qdd: &[f32; 2]`: joint accelerations (m/s^2 for prismatic, rad/s^2 for revolute
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics_dq_dqd(
         q: &[f32; 2],
@@ -962,13 +1073,16 @@ pub mod f32 {
             [[0.0, -0.1 * th_d * s_th], [0.0, 0.0]],
         )
     }
-    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = B(q) u`.
+    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`,
+    /// with `Q = B(q) u`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s^2 per rad (or per m).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -1010,25 +1124,30 @@ pub mod f32 {
         // outputs
         [[0.0, 0.90909094 * ldl_yq1_0 - ldl_l1_0 * ldl_xq1_1], [0.0, ldl_xq1_1]]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = B(q) u`.
+    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is
+    /// `mass_matrix_inverse`), with `Q = B(q) u`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s per rad/s (or per m/s).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 15 (2 add, 10 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 2]`: joint positions (m for prismatic, rad for revolute coordinates)
     /// * `qd: &[f32; 2]`: joint velocities (m/s for prismatic, rad/s for revolute coordinates)
-    /// * `_u: &[f32; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`); unused (the result does not depend on it)
+    /// * `_u: &[f32; 1]`: inputs, in order: `F` (generalized force `B(q) u`, see `input_map`);
+    ///   unused (the result does not depend on it)
     #[inline]
     pub fn forward_dynamics_dqd(
         q: &[f32; 2],
@@ -1047,19 +1166,28 @@ pub mod f32 {
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         [[0.0, 0.90909094 * ldl_yv1_0 - ldl_l1_0 * ldl_xv1_1], [0.0, ldl_xv1_1]]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m). Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). Derived from the energies of the model file.
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m). Defined where `M(q)`
+    /// is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Derived from the energies of the model file.
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s per rad/s (or per m/s). Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). Derived from the energies of the model file.
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s per rad/s (or per m/s). Defined where
+    /// `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no
+    /// panic). Derived from the energies of the model file.
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 34 + 15 = 49 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 34 + 15 = 49 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (m), `th` (rad).
     ///
-    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 41 (9 add, 29 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1103,7 +1231,9 @@ pub mod f32 {
     }
     /// Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
     ///
-    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -1126,7 +1256,8 @@ pub mod f32 {
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1;
         [[0.90909094 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_r1], [ldl_xe0_1, ldl_r1]]
     }
-    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dM/dt` (2 x 2, symmetric).
     ///

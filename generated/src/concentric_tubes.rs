@@ -7,18 +7,25 @@
 /// The kernels of `concentric_tubes` in `f64`:
 ///
 /// - [`fk_ctr`](f64::fk_ctr): Forward kinematics of frame `ctr`: its pose in the base frame.
-/// - [`jacobian_ctr`](f64::jacobian_ctr): Geometric Jacobian of frame `ctr`'s origin, in the base frame.
-/// - [`shape_ctr`](f64::shape_ctr): Backbone of soft segment `ctr`: the point at arc length `s` from its base.
-/// - [`tube_curvature_ctr`](f64::tube_curvature_ctr): Resulting curvature of the concentric tubes of segment `ctr`.
+/// - [`jacobian_ctr`](f64::jacobian_ctr): Geometric Jacobian of frame `ctr`'s origin, in the base
+///   frame.
+/// - [`shape_ctr`](f64::shape_ctr): Backbone of soft segment `ctr`: the point at arc length `s`
+///   from its base.
+/// - [`tube_curvature_ctr`](f64::tube_curvature_ctr): Resulting curvature of the concentric tubes
+///   of segment `ctr`.
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `s_arc`: the entry of `arc`.
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -33,13 +40,16 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["th_inner", "th_outer"];
     /// Forward kinematics of frame `ctr`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 36 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
-    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -83,13 +93,17 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `ctr`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 215 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 215 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
-    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4
+    /// special).
     ///
     /// # Arguments
     ///
@@ -183,7 +197,11 @@ pub mod f64 {
     }
     /// Backbone of soft segment `ctr`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -210,9 +228,17 @@ pub mod f64 {
     }
     /// Resulting curvature of the concentric tubes of segment `ctr`.
     ///
-    /// Tubes `i` of stiffness `k_i = E_i I_i`, precurvature `kappa_i` and angle `th_i` bent to one curvature (no torsion: a tube's angle is the same all along the segment) settle at the minimiser of `1/2 sum k_i |kappa - kappa_i u(th_i)|^2`: `kappa_x = sum k_i kappa_i cos th_i / sum k_i`, `kappa_y = sum k_i kappa_i sin th_i / sum k_i`.
+    /// Tubes `i` of stiffness `k_i = E_i I_i`, precurvature `kappa_i` and angle `th_i` bent to one
+    /// curvature (no torsion: a tube's angle is the same all along the segment) settle at the
+    /// minimiser of `1/2 sum k_i |kappa - kappa_i u(th_i)|^2`:
+    /// `kappa_x = sum k_i kappa_i cos th_i / sum k_i`,
+    /// `kappa_y = sum k_i kappa_i sin th_i / sum k_i`.
     ///
-    /// Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame), its magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad; `asin(kappa_y / kappa_x)`, as sometimes printed, loses the quadrant and is not even bounded). `phi` is undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there); `fk`, `jacobian` and `shape` use the curvature vector and are smooth there.
+    /// Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame),
+    /// its magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad;
+    /// `asin(kappa_y / kappa_x)`, as sometimes printed, loses the quadrant and is not even
+    /// bounded). `phi` is undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there);
+    /// `fk`, `jacobian` and `shape` use the curvature vector and are smooth there.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -236,7 +262,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 26 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 26
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -263,9 +290,12 @@ pub mod f64 {
 /// The kernels of `concentric_tubes` in `f32`:
 ///
 /// - [`fk_ctr`](f32::fk_ctr): Forward kinematics of frame `ctr`: its pose in the base frame.
-/// - [`jacobian_ctr`](f32::jacobian_ctr): Geometric Jacobian of frame `ctr`'s origin, in the base frame.
-/// - [`shape_ctr`](f32::shape_ctr): Backbone of soft segment `ctr`: the point at arc length `s` from its base.
-/// - [`tube_curvature_ctr`](f32::tube_curvature_ctr): Resulting curvature of the concentric tubes of segment `ctr`.
+/// - [`jacobian_ctr`](f32::jacobian_ctr): Geometric Jacobian of frame `ctr`'s origin, in the base
+///   frame.
+/// - [`shape_ctr`](f32::shape_ctr): Backbone of soft segment `ctr`: the point at arc length `s`
+///   from its base.
+/// - [`tube_curvature_ctr`](f32::tube_curvature_ctr): Resulting curvature of the concentric tubes
+///   of segment `ctr`.
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -285,13 +315,16 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["th_inner", "th_outer"];
     /// Forward kinematics of frame `ctr`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 36 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 36 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
-    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 33 (6 add, 20 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -335,13 +368,17 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `ctr`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 215 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 215 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
-    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 calls, 1 sqrt, 4
+    /// special).
     ///
     /// # Arguments
     ///
@@ -435,7 +472,11 @@ pub mod f32 {
     }
     /// Backbone of soft segment `ctr`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -462,9 +503,17 @@ pub mod f32 {
     }
     /// Resulting curvature of the concentric tubes of segment `ctr`.
     ///
-    /// Tubes `i` of stiffness `k_i = E_i I_i`, precurvature `kappa_i` and angle `th_i` bent to one curvature (no torsion: a tube's angle is the same all along the segment) settle at the minimiser of `1/2 sum k_i |kappa - kappa_i u(th_i)|^2`: `kappa_x = sum k_i kappa_i cos th_i / sum k_i`, `kappa_y = sum k_i kappa_i sin th_i / sum k_i`.
+    /// Tubes `i` of stiffness `k_i = E_i I_i`, precurvature `kappa_i` and angle `th_i` bent to one
+    /// curvature (no torsion: a tube's angle is the same all along the segment) settle at the
+    /// minimiser of `1/2 sum k_i |kappa - kappa_i u(th_i)|^2`:
+    /// `kappa_x = sum k_i kappa_i cos th_i / sum k_i`,
+    /// `kappa_y = sum k_i kappa_i sin th_i / sum k_i`.
     ///
-    /// Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame), its magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad; `asin(kappa_y / kappa_x)`, as sometimes printed, loses the quadrant and is not even bounded). `phi` is undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there); `fk`, `jacobian` and `shape` use the curvature vector and are smooth there.
+    /// Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame),
+    /// its magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad;
+    /// `asin(kappa_y / kappa_x)`, as sometimes printed, loses the quadrant and is not even
+    /// bounded). `phi` is undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there);
+    /// `fk`, `jacobian` and `shape` use the curvature vector and are smooth there.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -488,7 +537,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 26 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 26
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (rad), `th_outer` (rad).
     ///
@@ -512,12 +562,17 @@ pub mod f32 {
         ]
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -540,7 +595,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -575,7 +631,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -585,7 +642,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;

@@ -6,32 +6,58 @@
 
 /// The kernels of `double_pendulum` in `f64`:
 ///
-/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
-/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
-/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
-/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
-/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
-/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
-/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `M(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d Q / dq` of inverse dynamics
+///   `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does
+///   not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as
+///   `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF`
+///   of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix
+///   `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 #[allow(
     clippy::approx_constant,
@@ -46,7 +72,8 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["th1", "th2"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -107,7 +134,8 @@ pub mod f64 {
         let t2 = -0.14 * t0 * (th1_d - th2_d);
         [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -147,11 +175,13 @@ pub mod f64 {
         let t0 = libm::sin(th1 - th2);
         [[0.0, -0.14 * t0, 0.0, 0.0], [0.0, 0.0, 0.14 * t0, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -182,9 +212,11 @@ pub mod f64 {
             2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t4 + th2_d * t3 + th1_dd * t5,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -222,11 +254,13 @@ pub mod f64 {
                 + 0.14 * (th1_dd * t1 - th1_d * th1_d * t0),
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T
+    /// solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -302,9 +336,13 @@ pub mod f64 {
         let c_th2 = libm::cos(th2);
         -8.3385 * c_th1 - 2.7468 * c_th2
     }
-    /// Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(m, c, g)`: `m` (2 x 2, row-major, symmetric; SI units), `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `mdot - 2 C` is skew-symmetric; generalized forces per unit rate) and `g = G(q)` (2; generalized forces), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(m, c, g)`: `m` (2 x 2, row-major, symmetric; SI units), `c = C(q, qd)`
+    /// (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that
+    /// `mdot - 2 C` is skew-symmetric; generalized forces per unit rate) and `g = G(q)` (2;
+    /// generalized forces), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -337,7 +375,8 @@ pub mod f64 {
     }
     /// `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the coordinate.
     ///
@@ -387,9 +426,11 @@ pub mod f64 {
             ],
         ]
     }
-    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the rate.
     ///
@@ -410,13 +451,16 @@ pub mod f64 {
         let t0 = libm::sin(th1 - th2);
         [[0.0, 0.28 * th2_d * t0], [-0.28 * th1_d * t0, 0.0]]
     }
-    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
+    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`,
+    /// with `Q = tau`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s^2 per rad (or per m).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -480,19 +524,23 @@ pub mod f64 {
             [ldl_xq0_1, ldl_xq1_1],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
+    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is
+    /// `mass_matrix_inverse`), with `Q = tau`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s per rad/s (or per m/s).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
-    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -532,7 +580,9 @@ pub mod f64 {
     }
     /// Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
     ///
-    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -558,7 +608,8 @@ pub mod f64 {
             [ldl_xe0_1, ldl_r1],
         ]
     }
-    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dM/dt` (2 x 2, symmetric).
     ///
@@ -583,23 +634,40 @@ pub mod f64 {
 }
 /// The kernels of `double_pendulum` in `f32`:
 ///
-/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
-/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
-/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
-/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
-/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
-/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
-/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `M(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d Q / dq` of inverse dynamics
+///   `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d Q / dqd` of inverse dynamics (it does
+///   not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics, as
+///   `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `M(q)^-1` (`d qdd / dF`
+///   of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix
+///   `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -617,7 +685,8 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["th1", "th2"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -678,7 +747,8 @@ pub mod f32 {
         let t2 = -0.14 * t0 * (th1_d - th2_d);
         [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -718,11 +788,13 @@ pub mod f32 {
         let t0 = trig::sinf(th1 - th2);
         [[0.0, -0.14 * t0, 0.0, 0.0], [0.0, 0.0, 0.14 * t0, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -753,9 +825,11 @@ pub mod f32 {
             2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t4 + th2_d * t3 + th1_dd * t5,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -793,11 +867,13 @@ pub mod f32 {
                 + 0.14 * (th1_dd * t1 - th1_d * th1_d * t0),
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T
+    /// solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -873,9 +949,13 @@ pub mod f32 {
         let c_th2 = trig::cosf(th2);
         -8.3385 * c_th1 - 2.7468 * c_th2
     }
-    /// Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `M(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(m, c, g)`: `m` (2 x 2, row-major, symmetric; SI units), `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `mdot - 2 C` is skew-symmetric; generalized forces per unit rate) and `g = G(q)` (2; generalized forces), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(m, c, g)`: `m` (2 x 2, row-major, symmetric; SI units), `c = C(q, qd)`
+    /// (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that
+    /// `mdot - 2 C` is skew-symmetric; generalized forces per unit rate) and `g = G(q)` (2;
+    /// generalized forces), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -908,7 +988,8 @@ pub mod f32 {
     }
     /// `d Q / dq` of inverse dynamics `Q(q, qd, qdd) = M qdd + C qd + G + dR/dqd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the coordinate.
     ///
@@ -958,9 +1039,11 @@ pub mod f32 {
             ],
         ]
     }
-    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
+    /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: N m (or N) per unit of the rate.
     ///
@@ -981,13 +1064,16 @@ pub mod f32 {
         let t0 = trig::sinf(th1 - th2);
         [[0.0, 0.28 * th2_d * t0], [-0.28 * th1_d * t0, 0.0]]
     }
-    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`, with `Q = tau`.
+    /// `d qdd / dq` of forward dynamics, as `M^-1 (dF/dq - dQ/dq)` at the forward dynamics' `qdd`,
+    /// with `Q = tau`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s^2 per rad (or per m).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -1051,19 +1137,23 @@ pub mod f32 {
             [ldl_xq0_1, ldl_xq1_1],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is `mass_matrix_inverse`), with `Q = tau`.
+    /// `d qdd / dqd` of forward dynamics, as `-M^-1 dQ/dqd` (`d qdd / dF` is
+    /// `mass_matrix_inverse`), with `Q = tau`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
     /// Units: 1/s per rad/s (or per m/s).
     ///
-    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `M(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
     /// Derived from the energies of the model file.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (rad), `th2` (rad).
     ///
-    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 20 (3 add, 14 mul, 1 div, 2 trig in 1 call, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1100,7 +1190,9 @@ pub mod f32 {
     }
     /// Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).
     ///
-    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `M^-1` (2 x 2) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `M` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -1123,7 +1215,8 @@ pub mod f32 {
         let ldl_xe0_1 = ldl_r1 * ldl_ye0_1;
         [[2.3529413 - ldl_l1_0 * ldl_xe0_1, -ldl_l1_0 * ldl_r1], [ldl_xe0_1, ldl_r1]]
     }
-    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dM/dt = sum_k dM/dq_k qd_k` (`dM/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dM/dt` (2 x 2, symmetric).
     ///

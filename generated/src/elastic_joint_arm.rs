@@ -6,28 +6,48 @@
 
 /// The kernels of `elastic_joint_arm` in `f64`:
 ///
-/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
-/// - [`input_map`](f64::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
-/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`dissipation_function`](f64::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f64::input_map): Input map `B(q)`: the generalized force of the inputs is
+///   `B(q) u`.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`dissipation_function`](f64::dissipation_function): Rayleigh dissipation function `R(q, qd)`
+///   (W), as written in the model file.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`: the entries of `qd`, `qdd` for coordinate `<q>`.
 /// - `u_0`: the entry of `u`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -41,7 +61,8 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["ql", "qm"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -94,7 +115,8 @@ pub mod f64 {
     pub fn coriolis_vector(_q: &[f64; 2], _qd: &[f64; 2]) -> [f64; 2] {
         [0.0, 0.0]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -129,11 +151,13 @@ pub mod f64 {
     pub fn christoffel(_q: &[f64; 2]) -> [[f64; 4]; 2] {
         [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -158,9 +182,11 @@ pub mod f64 {
             0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -175,7 +201,8 @@ pub mod f64 {
     /// * `q: &[f64; 2]`: joint positions (rad)
     /// * `qd: &[f64; 2]`: joint velocities (rad/s)
     /// * `qdd: &[f64; 2]`: joint accelerations (rad/s^2)
-    /// * `u: &[f64; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see `input_map`)
+    /// * `u: &[f64; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see
+    ///   `input_map`)
     #[inline]
     pub fn euler_lagrange_residual(
         q: &[f64; 2],
@@ -194,11 +221,13 @@ pub mod f64 {
             0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd - u_0,
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled
+    /// LDL^T solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -210,7 +239,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 2]`: joint positions (rad)
     /// * `qd: &[f64; 2]`: joint velocities (rad/s)
-    /// * `u: &[f64; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see `input_map`)
+    /// * `u: &[f64; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see
+    ///   `input_map`)
     #[inline]
     pub fn forward_dynamics(q: &[f64; 2], qd: &[f64; 2], u: &[f64; 1]) -> [f64; 2] {
         let [ql, qm] = *q;
@@ -298,18 +328,29 @@ pub mod f64 {
 }
 /// The kernels of `elastic_joint_arm` in `f32`:
 ///
-/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
-/// - [`input_map`](f32::input_map): Input map `B(q)`: the generalized force of the inputs is `B(q) u`.
-/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`dissipation_function`](f32::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+/// - [`input_map`](f32::input_map): Input map `B(q)`: the generalized force of the inputs is
+///   `B(q) u`.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`dissipation_function`](f32::dissipation_function): Rayleigh dissipation function `R(q, qd)`
+///   (W), as written in the model file.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -327,7 +368,8 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["ql", "qm"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -380,7 +422,8 @@ pub mod f32 {
     pub fn coriolis_vector(_q: &[f32; 2], _qd: &[f32; 2]) -> [f32; 2] {
         [0.0, 0.0]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -415,11 +458,13 @@ pub mod f32 {
     pub fn christoffel(_q: &[f32; 2]) -> [[f32; 4]; 2] {
         [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -444,9 +489,11 @@ pub mod f32 {
             0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -461,7 +508,8 @@ pub mod f32 {
     /// * `q: &[f32; 2]`: joint positions (rad)
     /// * `qd: &[f32; 2]`: joint velocities (rad/s)
     /// * `qdd: &[f32; 2]`: joint accelerations (rad/s^2)
-    /// * `u: &[f32; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see `input_map`)
+    /// * `u: &[f32; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see
+    ///   `input_map`)
     #[inline]
     pub fn euler_lagrange_residual(
         q: &[f32; 2],
@@ -480,11 +528,13 @@ pub mod f32 {
             0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd - u_0,
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled
+    /// LDL^T solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -496,7 +546,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 2]`: joint positions (rad)
     /// * `qd: &[f32; 2]`: joint velocities (rad/s)
-    /// * `u: &[f32; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see `input_map`)
+    /// * `u: &[f32; 1]`: inputs, in order: `motor_torque` (generalized force `B(q) u`, see
+    ///   `input_map`)
     #[inline]
     pub fn forward_dynamics(q: &[f32; 2], qd: &[f32; 2], u: &[f32; 1]) -> [f32; 2] {
         let [ql, qm] = *q;

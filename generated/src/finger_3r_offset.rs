@@ -6,13 +6,15 @@
 
 /// The kernels of `finger_3r_offset` in `f64`:
 ///
-/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
 /// - [`ik_distal`](f64::ik_distal): closed-form inverse kinematics of frame `distal`'s position.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -26,11 +28,14 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["spread", "inner", "outer"];
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 93 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 93 ops).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer`
+    /// (rad).
     ///
     /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -89,13 +94,25 @@ pub mod f64 {
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
     pub type IkSolution = modelc_runtime::IkSolution<f64, 3>;
-    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint
+    /// `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target`
+    /// (m, base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-9 of a
+    /// straight or folded elbow (cosine) or of the spread axis (relative to the link lengths);
+    /// otherwise `Ok`. Never NaN, never panics.
     ///
-    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_distal(target: &[f64; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px - 0.01, py - 0.02, pz - 0.03);
@@ -166,7 +183,8 @@ pub mod f64 {
 }
 /// The kernels of `finger_3r_offset` in `f32`:
 ///
-/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
 /// - [`ik_distal`](f32::ik_distal): closed-form inverse kinematics of frame `distal`'s position.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -185,11 +203,14 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["spread", "inner", "outer"];
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 93 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 93 ops).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer`
+    /// (rad).
     ///
     /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -240,13 +261,25 @@ pub mod f32 {
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
     pub type IkSolution = modelc_runtime::IkSolution<f32, 3>;
-    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint
+    /// `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target`
+    /// (m, base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-4 of a
+    /// straight or folded elbow (cosine) or of the spread axis (relative to the link lengths);
+    /// otherwise `Ok`. Never NaN, never panics.
     ///
-    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_distal(target: &[f32; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px - 0.01, py - 0.02, pz - 0.03);

@@ -7,31 +7,54 @@
 /// The kernels of `pcc_rigid_links` in `f64`:
 ///
 /// - [`fk_link4`](f64::fk_link4): Forward kinematics of frame `link4`: its pose in the base frame.
-/// - [`jacobian_link4`](f64::jacobian_link4): Geometric Jacobian of frame `link4`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_link4`](f64::jacobian_link4): Geometric Jacobian of frame `link4`'s origin, in the
+///   base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
-/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `D(q)^-1`
+///   (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix
+///   `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 #[allow(
     clippy::approx_constant,
@@ -46,13 +69,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "q2", "d3", "q4"];
     /// Forward kinematics of frame `link4`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 38 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 38 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -74,13 +101,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `link4`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -102,13 +134,20 @@ pub mod f64 {
             [1.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 36 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -139,9 +178,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -158,11 +199,14 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 108 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 108
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -192,9 +236,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 37 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 37 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -236,9 +282,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 26 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 26 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -333,13 +381,16 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 129 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 129
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -347,7 +398,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
-    /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic coordinates)
+    /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
         // inputs
@@ -380,15 +432,21 @@ pub mod f64 {
             9.167e-6 * t04 * t06 + t10 + 1.0833e-5 * q2_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms
+    /// (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -437,9 +495,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 71 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 71
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -466,7 +526,8 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 9 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -481,13 +542,18 @@ pub mod f64 {
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 279 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -495,7 +561,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
-    /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic coordinates)
+    /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics_dq(
         q: &[f64; 4],
@@ -545,17 +612,24 @@ pub mod f64 {
             [0.0, t16, 0.0, t16],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 206 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -587,19 +661,30 @@ pub mod f64 {
             [1.8334e-5 * q1_d * t02, 0.0, 0.0, 0.0],
         ]
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms
+    /// (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -683,25 +768,37 @@ pub mod f64 {
             [0.0, ldl_xq1_3, ldl_xq2_3, ldl_xq3_3],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms
+    /// (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this
+    /// part; forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
-    /// * `_tau: &[f64; 4]`: joint torques (N m for revolute, N for prismatic coordinates); unused (the result does not depend on it)
+    /// * `_tau: &[f64; 4]`: joint torques (N m for revolute, N for prismatic coordinates); unused
+    ///   (the result does not depend on it)
     #[inline]
     pub fn forward_dynamics_dqd(
         q: &[f64; 4],
@@ -762,13 +859,18 @@ pub mod f64 {
     }
     /// Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
     ///
-    /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
-    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic
+    /// composite-rigid-body algorithm would take 36 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -803,13 +905,16 @@ pub mod f64 {
             [0.0, ldl_xe1_3, 0.0, ldl_r3],
         ]
     }
-    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dD/dt` (4 x 4, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix would take 21 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix would
+    /// take 21 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -843,22 +948,36 @@ pub mod f64 {
 /// The kernels of `pcc_rigid_links` in `f32`:
 ///
 /// - [`fk_link4`](f32::fk_link4): Forward kinematics of frame `link4`: its pose in the base frame.
-/// - [`jacobian_link4`](f32::jacobian_link4): Geometric Jacobian of frame `link4`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_link4`](f32::jacobian_link4): Geometric Jacobian of frame `link4`'s origin, in the
+///   base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
-/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `D(q)^-1`
+///   (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix
+///   `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -876,13 +995,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "q2", "d3", "q4"];
     /// Forward kinematics of frame `link4`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 38 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 38 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -904,13 +1027,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `link4`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 27 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -932,13 +1060,20 @@ pub mod f32 {
             [1.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 36 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -969,9 +1104,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 17
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -988,11 +1125,14 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 108 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 108
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1022,9 +1162,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 37 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 37 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1066,9 +1208,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 26 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 26 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1163,13 +1307,16 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 129 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 129
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1177,7 +1324,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
-    /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic coordinates)
+    /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 4], qd: &[f32; 4], qdd: &[f32; 4]) -> [f32; 4] {
         // inputs
@@ -1210,15 +1358,21 @@ pub mod f32 {
             9.167e-6 * t04 * t06 + t10 + 1.0833e-5 * q2_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms
+    /// (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 72 (21 add, 44 mul, 3 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1267,9 +1421,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 71 ops).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 71
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1296,7 +1452,8 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 9 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 3 (0 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
@@ -1311,13 +1468,18 @@ pub mod f32 {
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 279 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1325,7 +1487,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
-    /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic coordinates)
+    /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic
+    ///   coordinates)
     #[inline]
     pub fn inverse_dynamics_dq(
         q: &[f32; 4],
@@ -1375,17 +1538,24 @@ pub mod f32 {
             [0.0, t16, 0.0, t16],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 206 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1417,19 +1587,30 @@ pub mod f32 {
             [1.8334e-5 * q1_d * t02, 0.0, 0.0, 0.0],
         ]
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms
+    /// (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 279 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 167 (44 add, 116 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1513,25 +1694,37 @@ pub mod f32 {
             [0.0, ldl_xq1_3, ldl_xq2_3, ldl_xq3_3],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 4 x 4 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 112 ops). `D` is computed from the Lagrangian terms
+    /// (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this
+    /// part; forward-mode tangents of the staged Newton-Euler pass would take 206 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 88 (17 add, 64 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
-    /// * `_tau: &[f32; 4]`: joint torques (N m for revolute, N for prismatic coordinates); unused (the result does not depend on it)
+    /// * `_tau: &[f32; 4]`: joint torques (N m for revolute, N for prismatic coordinates); unused
+    ///   (the result does not depend on it)
     #[inline]
     pub fn forward_dynamics_dqd(
         q: &[f32; 4],
@@ -1592,13 +1785,18 @@ pub mod f32 {
     }
     /// Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
     ///
-    /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
-    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36 ops).
+    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic
+    /// composite-rigid-body algorithm would take 36 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 31 (8 add, 16 mul, 3 div, 4 trig in 2 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1633,13 +1831,16 @@ pub mod f32 {
             [0.0, ldl_xe1_3, 0.0, ldl_r3],
         ]
     }
-    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dD/dt` (4 x 4, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix would take 21 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix would
+    /// take 21 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `q2` (rad), `d3` (m), `q4`
+    /// (rad).
     ///
     /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///

@@ -6,23 +6,35 @@
 
 /// The kernels of `pendulum` in `f64`:
 ///
-/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
-/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`dissipation_function`](f64::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`dissipation_function`](f64::dissipation_function): Rayleigh dissipation function `R(q, qd)`
+///   (W), as written in the model file.
 ///
 /// Names in the kernel bodies:
 ///
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -36,7 +48,8 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["th"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (1 x 1). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (1 x 1). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -88,7 +101,8 @@ pub mod f64 {
     pub fn coriolis_vector(_q: &[f64; 1], _qd: &[f64; 1]) -> [f64; 1] {
         [0.0]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (1 x 1), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -123,11 +137,13 @@ pub mod f64 {
     pub fn christoffel(_q: &[f64; 1]) -> [[f64; 1]; 1] {
         [[0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -148,9 +164,11 @@ pub mod f64 {
         let s_th = libm::sin(th);
         [1.4715 * s_th + 0.02 * th_d + 0.045 * th_dd]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -180,11 +198,13 @@ pub mod f64 {
         let s_th = libm::sin(th);
         [1.4715 * s_th + 0.02 * th_d + 0.045 * th_dd - th_tau]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T
+    /// solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -262,17 +282,27 @@ pub mod f64 {
 }
 /// The kernels of `pendulum` in `f32`:
 ///
-/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
-/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
-/// - [`dissipation_function`](f32::dissipation_function): Rayleigh dissipation function `R(q, qd)` (W), as written in the model file.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
+/// - [`dissipation_function`](f32::dissipation_function): Rayleigh dissipation function `R(q, qd)`
+///   (W), as written in the model file.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -290,7 +320,8 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["th"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (1 x 1). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (1 x 1). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -342,7 +373,8 @@ pub mod f32 {
     pub fn coriolis_vector(_q: &[f32; 1], _qd: &[f32; 1]) -> [f32; 1] {
         [0.0]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (1 x 1), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -377,11 +409,13 @@ pub mod f32 {
     pub fn christoffel(_q: &[f32; 1]) -> [[f32; 1]; 1] {
         [[0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -402,9 +436,11 @@ pub mod f32 {
         let s_th = trig::sinf(th);
         [1.4715 * s_th + 0.02 * th_d + 0.045 * th_dd]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -434,11 +470,13 @@ pub mod f32 {
         let s_th = trig::sinf(th);
         [1.4715 * s_th + 0.02 * th_d + 0.045 * th_dd - th_tau]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T
+    /// solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///

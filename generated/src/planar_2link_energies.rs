@@ -6,25 +6,43 @@
 
 /// The kernels of `planar_2link_energies` in `f64`:
 ///
-/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f64::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f64::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
-/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f64::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -38,7 +56,8 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "q2"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -98,7 +117,8 @@ pub mod f64 {
         let s_q2 = libm::sin(q2);
         [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * q1_d * q1_d * s_q2]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -141,11 +161,13 @@ pub mod f64 {
         let t0 = -0.36 * s_q2;
         [[0.0, 0.36 * s_q2, t0, 0.0], [t0, 0.0, t0, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -173,9 +195,11 @@ pub mod f64 {
             0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -183,7 +207,8 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
-    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -213,11 +238,13 @@ pub mod f64 {
             t1 * q1_dd + 0.19209 * q2_dd - q2_tau + t2 + q1_d * 0.36 * s_q2 * (t0 - q2_d),
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T
+    /// solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -299,16 +326,25 @@ pub mod f64 {
 }
 /// The kernels of `planar_2link_energies` in `f32`:
 ///
-/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
+/// - [`mass_matrix`](f32::mass_matrix): Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy
+///   (symmetric).
 /// - [`gravity`](f32::gravity): Potential force `G(q) = dV/dq`.
-/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
-/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
-/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
-/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the model file.
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the model file.
+/// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal forces
+///   `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols of `M` (`Mdot - 2C` is skew-symmetric).
+/// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind
+///   `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics: the generalized force
+///   `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+/// - [`euler_lagrange_residual`](f32::euler_lagrange_residual): Euler-Lagrange residual
+///   `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+/// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T(q, qd)` (J), as written in the
+///   model file.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V(q)` (J), as written in the
+///   model file.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -326,7 +362,8 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "q2"];
     /// Mass matrix `M(q) = d^2T/dqd dqd^T` of the kinetic energy (symmetric).
     ///
-    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every nonzero velocity.
+    /// Returns `M` (2 x 2). Positive definite where the kinetic energy is positive for every
+    /// nonzero velocity.
     ///
     /// Derived from the energies of the model file.
     ///
@@ -386,7 +423,8 @@ pub mod f32 {
         let s_q2 = trig::sinf(q2);
         [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * q1_d * q1_d * s_q2]
     }
-    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
+    /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is
+    /// skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
@@ -429,11 +467,13 @@ pub mod f32 {
         let t0 = -0.36 * s_q2;
         [[0.0, 0.36 * s_q2, t0, 0.0], [t0, 0.0, t0, 0.0]]
     }
-    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.
+    /// Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that
+    /// produces `qdd`.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of the Rayleigh function `R` (zero without one).
+    /// With inputs, this is the force `B(q) u` must supply. `dR/dqd` is the dissipative force of
+    /// the Rayleigh function `R` (zero without one).
     ///
     /// Derived from the energies of the model file.
     ///
@@ -461,9 +501,11 @@ pub mod f32 {
             0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
-    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
+    /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed
+    /// from `T` directly.
     ///
-    /// Zero along every motion of the system: a check of the other kernels, which are formed from `M` and its Christoffel symbols.
+    /// Zero along every motion of the system: a check of the other kernels, which are formed from
+    /// `M` and its Christoffel symbols.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
@@ -471,7 +513,8 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
-    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -501,11 +544,13 @@ pub mod f32 {
             t1 * q1_dd + 0.19209 * q2_dd - q2_tau + t2 + q1_d * 0.36 * s_q2 * (t0 - q2_d),
         ]
     }
-    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T
+    /// solve.
     ///
     /// Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.
     ///
-    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the result is not finite (no panic: IEEE infinities and NaN propagate).
+    /// Defined where `M(q)` is positive definite; where it is singular a pivot is zero and the
+    /// result is not finite (no panic: IEEE infinities and NaN propagate).
     ///
     /// Derived from the energies of the model file.
     ///

@@ -7,60 +7,127 @@
 /// The kernels of `puma560` in `f64`:
 ///
 /// - [`fk_link6`](f64::fk_link6): Forward kinematics of frame `link6`: its pose in the base frame.
-/// - [`jacobian_link6`](f64::jacobian_link6): Geometric Jacobian of frame `link6`'s origin, in the base frame.
-/// - [`static_force_link6`](f64::static_force_link6): Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
-/// - [`jdot_link6`](f64::jdot_link6): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
-/// - [`jdot_qd_link6`](f64::jdot_qd_link6): `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_link6`](f64::jacobian_link6): Geometric Jacobian of frame `link6`'s origin, in the
+///   base frame.
+/// - [`static_force_link6`](f64::static_force_link6): Joint torques that balance a wrench applied
+///   at frame `link6`: `tau = J^T F`.
+/// - [`jdot_link6`](f64::jdot_link6): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame
+///   `link6`'s geometric Jacobian.
+/// - [`jdot_qd_link6`](f64::jdot_qd_link6): `Jdot qd` of frame `link6`: the part of its
+///   acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
-/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
-/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
-/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
-/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
-/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
-/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
-/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f64::mass_matrix_inverse): Inverse mass matrix `D(q)^-1`
+///   (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f64::mass_matrix_dot): Time derivative of the mass matrix
+///   `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is
+///   `tau = Y pi`.
+/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so
+///   that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`:
+///   `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of
+///   standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy
+///   is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base
+///   parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
 /// - [`ik_link6`](f64::ik_link6): numeric inverse kinematics of frame `link6`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - `pi_link1_m`, `pi_link1_hx`, `pi_link1_hy`, `pi_link1_hz`, `pi_link1_ixx`, `pi_link1_ixy`, `pi_link1_ixz`, `pi_link1_iyy`, `pi_link1_iyz`, `pi_link1_izz`, `pi_link2_m`, `pi_link2_hx`, `pi_link2_hy`, `pi_link2_hz`, `pi_link2_ixx`, `pi_link2_ixy`, `pi_link2_ixz`, `pi_link2_iyy`, `pi_link2_iyz`, `pi_link2_izz`, `pi_link3_m`, `pi_link3_hx`, `pi_link3_hy`, `pi_link3_hz`, `pi_link3_ixx`, `pi_link3_ixy`, `pi_link3_ixz`, `pi_link3_iyy`, `pi_link3_iyz`, `pi_link3_izz`, `pi_link4_m`, `pi_link4_hx`, `pi_link4_hy`, `pi_link4_hz`, `pi_link4_ixx`, `pi_link4_ixy`, `pi_link4_ixz`, `pi_link4_iyy`, `pi_link4_iyz`, `pi_link4_izz`, `pi_link5_m`, `pi_link5_hx`, `pi_link5_hy`, `pi_link5_hz`, `pi_link5_ixx`, `pi_link5_ixy`, `pi_link5_ixz`, `pi_link5_iyy`, `pi_link5_iyz`, `pi_link5_izz`, `pi_link6_m`, `pi_link6_hx`, `pi_link6_hy`, `pi_link6_hz`, `pi_link6_ixx`, `pi_link6_ixy`, `pi_link6_ixz`, `pi_link6_iyy`, `pi_link6_iyz`, `pi_link6_izz`, `pi_q1_rotor`, `pi_q1_viscous`, `pi_q2_rotor`, `pi_q2_viscous`, `pi_q3_rotor`, `pi_q3_viscous`, `pi_q4_rotor`, `pi_q4_viscous`, `pi_q5_rotor`, `pi_q5_viscous`, `pi_q6_rotor`, `pi_q6_viscous`: the entries of `pi`.
-/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its own axes (the velocity pass of the energy regressor).
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `pi_link1_m`, `pi_link1_hx`, `pi_link1_hy`, `pi_link1_hz`, `pi_link1_ixx`, `pi_link1_ixy`,
+///   `pi_link1_ixz`, `pi_link1_iyy`, `pi_link1_iyz`, `pi_link1_izz`, `pi_link2_m`, `pi_link2_hx`,
+///   `pi_link2_hy`, `pi_link2_hz`, `pi_link2_ixx`, `pi_link2_ixy`, `pi_link2_ixz`, `pi_link2_iyy`,
+///   `pi_link2_iyz`, `pi_link2_izz`, `pi_link3_m`, `pi_link3_hx`, `pi_link3_hy`, `pi_link3_hz`,
+///   `pi_link3_ixx`, `pi_link3_ixy`, `pi_link3_ixz`, `pi_link3_iyy`, `pi_link3_iyz`,
+///   `pi_link3_izz`, `pi_link4_m`, `pi_link4_hx`, `pi_link4_hy`, `pi_link4_hz`, `pi_link4_ixx`,
+///   `pi_link4_ixy`, `pi_link4_ixz`, `pi_link4_iyy`, `pi_link4_iyz`, `pi_link4_izz`, `pi_link5_m`,
+///   `pi_link5_hx`, `pi_link5_hy`, `pi_link5_hz`, `pi_link5_ixx`, `pi_link5_ixy`, `pi_link5_ixz`,
+///   `pi_link5_iyy`, `pi_link5_iyz`, `pi_link5_izz`, `pi_link6_m`, `pi_link6_hx`, `pi_link6_hy`,
+///   `pi_link6_hz`, `pi_link6_ixx`, `pi_link6_ixy`, `pi_link6_ixz`, `pi_link6_iyy`, `pi_link6_iyz`,
+///   `pi_link6_izz`, `pi_q1_rotor`, `pi_q1_viscous`, `pi_q2_rotor`, `pi_q2_viscous`, `pi_q3_rotor`,
+///   `pi_q3_viscous`, `pi_q4_rotor`, `pi_q4_viscous`, `pi_q5_rotor`, `pi_q5_viscous`,
+///   `pi_q6_rotor`, `pi_q6_viscous`: the entries of `pi`.
+/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its
+///   own axes (the velocity pass of the energy regressor).
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `p_`: Newton-Euler pass for the momentum `D qd` (zero velocity, `qdd = qd`, no gravity).
-/// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`, `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`, `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*` that force carried to an ancestor.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
+/// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`,
+///   `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the
+///   composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`,
+///   `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*`
+///   that force carried to an ancestor.
+/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is
+///   `dD[k][j] / dq[i]`.
 /// - `dt_<x>`: time derivative of intermediate `<x>` (along `qd`).
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
-/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
-/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its intermediate `<x>` per unit of standard parameter `j` (forward mode).
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along
+///   `qd[k]` (forward mode).
+/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its
+///   intermediate `<x>` per unit of standard parameter `j` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -74,13 +141,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "q2", "q3", "q4", "q5", "q6"];
     /// Forward kinematics of frame `link6`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 104 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 104 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -135,13 +206,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `link6`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 103 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -183,13 +259,17 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103 ops).
+    /// Its Jacobian `J` is computed from the expanded products (61 ops for this part; link-by-link
+    /// products of the frame transforms would take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -236,13 +316,17 @@ pub mod f64 {
     }
     /// Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
     ///
-    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
+    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6
+    /// angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 282 ops).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the
+    /// link-by-link Jacobian would take 282 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -343,15 +427,20 @@ pub mod f64 {
             ],
         ]
     }
-    /// `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+    /// `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that
+    /// joint accelerations do not give.
     ///
-    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
+    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular
+    /// acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 318 ops).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the
+    /// link-by-link Jacobian would take 318 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -428,15 +517,23 @@ pub mod f64 {
                         + t12 * (-t15 - t07)) + q4_d * -s_q2_q3 * t12,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 372 ops).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 372
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -616,9 +713,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -651,11 +750,14 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1270 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1270
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -797,11 +899,14 @@ pub mod f64 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1469 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1469 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44 negations.
+    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1273,11 +1378,14 @@ pub mod f64 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1616 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1616 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41 negations.
+    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1877,15 +1985,19 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1573 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1573
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11 negations.
+    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2042,17 +2154,25 @@ pub mod f64 {
             id_link6_nz + 0.194064505668 * q6_dd + 0.2158232532732 * q6_d,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this
+    /// part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2391,9 +2511,11 @@ pub mod f64 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 418 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6 negations.
+    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2480,7 +2602,8 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 37 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 calls, 0 sqrt).
     ///
@@ -2498,19 +2621,30 @@ pub mod f64 {
         1.024164 * c_q2 + 37.2347379 * s_q2 + c_q2_q3 * (0.0282528 * c_q5 + 8.7439473)
             + s_q2_q3 * (0.24892875 - 0.0282528 * c_q4 * s_q5)
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (6; N m or N) and `g = G(q)` (6; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (6; N m or N) and `g = G(q)` (6; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm
+    /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops
+    /// for this part; the Lagrangian terms would take 1270 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 256 + 324 + 29 = 609 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2835,19 +2969,31 @@ pub mod f64 {
             ],
         )
     }
-    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, c, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg), `c = C(q, qd)` (6 x 6, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (6; N m or N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(d, c, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg),
+    /// `c = C(q, qd)` (6 x 6, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols,
+    /// so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (6; N m or
+    /// N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm
+    /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
+    /// (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and
+    /// momentum) (937 ops for this part; the Lagrangian terms would take 1469 ops). On its own
+    /// (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49 negations.
+    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3420,15 +3566,21 @@ pub mod f64 {
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the
+    /// Lagrangian terms would take 3811 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 50 negations.
+    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 50 negations.
     ///
     /// # Arguments
     ///
@@ -3978,17 +4130,24 @@ pub mod f64 {
             ],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the
+    /// Lagrangian terms would take 1325 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 58 negations.
+    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 58 negations.
     ///
     /// # Arguments
     ///
@@ -4488,19 +4647,31 @@ pub mod f64 {
             ],
         ]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged
+    /// Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged
+    /// Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 1198 + 1012 = 2210 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 101 negations.
+    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 101 negations.
     ///
     /// # Arguments
     ///
@@ -5494,19 +5665,30 @@ pub mod f64 {
             ],
         )
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this
+    /// part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372
+    /// ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass
+    /// (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 100 negations.
+    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 100 negations.
     ///
     /// # Arguments
     ///
@@ -6374,19 +6556,30 @@ pub mod f64 {
             [0.0, ldl_xq1_5, ldl_xq2_5, ldl_xq3_5, ldl_xq4_5, ldl_xq5_5],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this
+    /// part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372
+    /// ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass
+    /// (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 102 negations.
+    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 102 negations.
     ///
     /// # Arguments
     ///
@@ -7113,19 +7306,41 @@ pub mod f64 {
             [ldl_xv0_5, ldl_xv1_5, ldl_xv2_5, ldl_xv3_5, ldl_xv4_5, ldl_xv5_5],
         ]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or
+    /// m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away
+    /// from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite,
+    /// as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G`
+    /// is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian
+    /// terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm
+    /// (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed
+    /// by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the
+    /// derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s
+    /// (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero
+    /// away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive
+    /// definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias
+    /// `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the
+    /// Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body
+    /// algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is
+    /// computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part;
+    /// the derivatives of the Lagrangian terms would take 1325 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 2236 + 1778 = 4014 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 187 negations.
+    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 187 negations.
     ///
     /// # Arguments
     ///
@@ -8520,13 +8735,18 @@ pub mod f64 {
     }
     /// Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
     ///
-    /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the
+    /// Lagrangian terms would take 372 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43 negations.
+    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -8784,15 +9004,19 @@ pub mod f64 {
             [ldl_xe0_5, ldl_xe1_5, ldl_xe2_5, ldl_xe3_5, ldl_xe4_5, ldl_r5],
         ]
     }
-    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (the Lagrangian terms would take 1109 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (the Lagrangian terms would take
+    /// 1109 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29 negations.
+    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -9097,15 +9321,34 @@ pub mod f64 {
     }
     /// Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
     ///
-    /// Returns `Y` (6 x 72, row-major; column `j` is the torque per unit of parameter `j`). Coulomb friction's column is `sign(qd_k)` (`sign(0) = 0`).
+    /// Returns `Y` (6 x 72, row-major; column `j` is the torque per unit of parameter `j`). Coulomb
+    /// friction's column is `sign(qd_k)` (`sign(0) = 0`).
     ///
-    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1 I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14: link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz; 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3 I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4 m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37: link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y; 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5 I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54: link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz; 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4 viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71: q6 viscous friction.
+    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m
+    /// c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1
+    /// I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14:
+    /// link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz;
+    /// 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3
+    /// I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4
+    /// m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37:
+    /// link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y;
+    /// 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5
+    /// I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54:
+    /// link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz;
+    /// 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous
+    /// friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4
+    /// viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71:
+    /// q6 viscous friction.
     ///
-    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
+    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the
+    /// bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 171 negations.
+    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 171 negations.
     ///
     /// # Arguments
     ///
@@ -10260,9 +10503,25 @@ pub mod f64 {
             ],
         ]
     }
-    /// The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+    /// The model's standard parameters `pi`, so that
+    /// `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
     ///
-    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1 I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14: link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz; 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3 I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4 m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37: link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y; 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5 I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54: link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz; 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4 viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71: q6 viscous friction.
+    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m
+    /// c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1
+    /// I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14:
+    /// link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz;
+    /// 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3
+    /// I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4
+    /// m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37:
+    /// link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y;
+    /// 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5
+    /// I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54:
+    /// link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz;
+    /// 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous
+    /// friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4
+    /// viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71:
+    /// q6 viscous friction.
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     #[inline]
@@ -10342,15 +10601,31 @@ pub mod f64 {
             0.2158232532732,
         ]
     }
-    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full
+    /// column rank.
     ///
-    /// Returns `Y_b` (6 x 46, row-major): the columns of `regressor` that belong to the base parameters.
+    /// Returns `Y_b` (6 x 46, row-major): the columns of `regressor` that belong to the base
+    /// parameters.
     ///
-    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12
+    /// (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2
+    /// I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz),
+    /// 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38
+    /// (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44
+    /// (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5
+    /// I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6
+    /// I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction),
+    /// 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous
+    /// friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6
+    /// viscous friction) each plus the combination of the others that the regressor cannot tell
+    /// apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of
+    /// the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 132 negations.
+    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 132 negations.
     ///
     /// # Arguments
     ///
@@ -11181,9 +11456,22 @@ pub mod f64 {
             ],
         ]
     }
-    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping
+    /// `tau = Y pi = Y_b pi_b`).
     ///
-    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12
+    /// (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2
+    /// I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz),
+    /// 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38
+    /// (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44
+    /// (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5
+    /// I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6
+    /// I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction),
+    /// 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous
+    /// friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6
+    /// viscous friction) each plus the combination of the others that the regressor cannot tell
+    /// apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of
+    /// the regressor stacked at random states (Gautier 1991).
     ///
     /// Operation count after CSE: 118 (74 add, 44 mul, 0 div, 0 trig, 0 sqrt), and 1 negation.
     ///
@@ -11278,17 +11566,26 @@ pub mod f64 {
             pi_q6_viscous,
         ]
     }
-    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard
+    /// parameters of `regressor`.
     ///
-    /// Returns `Y_e` (1 x 72): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    /// Returns `Y_e` (1 x 72): column `j` is the energy (J) per unit of parameter `j`, in the order
+    /// of `regressor`.
     ///
-    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose
+    /// `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and
+    /// `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`;
+    /// friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass
+    /// over the frames (Gautier and Khalil 1988).
     ///
-    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the
+    /// friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -11449,17 +11746,36 @@ pub mod f64 {
             ],
         ]
     }
-    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a
+    /// constant.
     ///
-    /// Returns `Y_eb` (1 x 46): the columns of `energy_regressor` that belong to the base parameters.
+    /// Returns `Y_eb` (1 x 46): the columns of `energy_regressor` that belong to the base
+    /// parameters.
     ///
-    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    /// The constant `H_0` does not depend on the state, so energy differences between states are
+    /// `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base
+    /// parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose
+    /// Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
     ///
-    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12
+    /// (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2
+    /// I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz),
+    /// 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38
+    /// (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44
+    /// (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5
+    /// I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6
+    /// I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction),
+    /// 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous
+    /// friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6
+    /// viscous friction) each plus the combination of the others that the regressor cannot tell
+    /// apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of
+    /// the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -11583,7 +11899,11 @@ pub mod f64 {
     }
     /// Default settings of [`ik_link6`] for frame `link6`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight`
+    /// 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001
+    /// m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's
+    /// joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad,
+    /// m or 1/m).
     pub const IK_LINK6_OPTIONS: modelc_runtime::PoseOptions<f64, 6> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -11609,13 +11929,23 @@ pub mod f64 {
             4.642575810304916,
         ],
     };
-    /// Numeric inverse kinematics of frame `link6`'s pose: joint coordinates `q` (6) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `link6`'s pose: joint coordinates `q` (6) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_link6` and `jacobian_link6` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_LINK6_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_link6` and `jacobian_link6`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_LINK6_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f64): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6
+    /// `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_link6(
         target: &[[f64; 4]; 4],
         q0: &[f64; 6],
@@ -11627,35 +11957,66 @@ pub mod f64 {
 /// The kernels of `puma560` in `f32`:
 ///
 /// - [`fk_link6`](f32::fk_link6): Forward kinematics of frame `link6`: its pose in the base frame.
-/// - [`jacobian_link6`](f32::jacobian_link6): Geometric Jacobian of frame `link6`'s origin, in the base frame.
-/// - [`static_force_link6`](f32::static_force_link6): Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
-/// - [`jdot_link6`](f32::jdot_link6): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
-/// - [`jdot_qd_link6`](f32::jdot_qd_link6): `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_link6`](f32::jacobian_link6): Geometric Jacobian of frame `link6`'s origin, in the
+///   base frame.
+/// - [`static_force_link6`](f32::static_force_link6): Joint torques that balance a wrench applied
+///   at frame `link6`: `tau = J^T F`.
+/// - [`jdot_link6`](f32::jdot_link6): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame
+///   `link6`'s geometric Jacobian.
+/// - [`jdot_qd_link6`](f32::jdot_qd_link6): `Jdot qd` of frame `link6`: the part of its
+///   acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
-/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
-/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
-/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
-/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
-/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
-/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
-/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`mass_matrix_inverse`](f32::mass_matrix_inverse): Inverse mass matrix `D(q)^-1`
+///   (`d qdd / dtau` of forward dynamics).
+/// - [`mass_matrix_dot`](f32::mass_matrix_dot): Time derivative of the mass matrix
+///   `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is
+///   `tau = Y pi`.
+/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so
+///   that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`:
+///   `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of
+///   standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy
+///   is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base
+///   parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
 /// - [`ik_link6`](f32::ik_link6): numeric inverse kinematics of frame `link6`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -11674,13 +12035,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "q2", "q3", "q4", "q5", "q6"];
     /// Forward kinematics of frame `link6`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 104 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 104 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 80 (23 add, 45 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -11735,13 +12100,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `link6`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 103 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 61 (17 add, 34 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -11783,13 +12153,17 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `link6`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed from the expanded products (61 ops for this part; link-by-link products of the frame transforms would take 103 ops).
+    /// Its Jacobian `J` is computed from the expanded products (61 ops for this part; link-by-link
+    /// products of the frame transforms would take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 95 (32 add, 53 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -11836,13 +12210,17 @@ pub mod f32 {
     }
     /// Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `link6`'s geometric Jacobian.
     ///
-    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
+    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6
+    /// angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 282 ops).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the
+    /// link-by-link Jacobian would take 282 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 168 (56 add, 102 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -11943,15 +12321,20 @@ pub mod f32 {
             ],
         ]
     }
-    /// `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+    /// `Jdot qd` of frame `link6`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that
+    /// joint accelerations do not give.
     ///
-    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
+    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular
+    /// acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the link-by-link Jacobian would take 318 ops).
+    /// Computed from the derivatives of the expanded Jacobian (forward-mode tangents of the
+    /// link-by-link Jacobian would take 318 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8 negations.
+    /// Operation count after CSE: 199 (69 add, 120 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 8
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -12028,15 +12411,23 @@ pub mod f32 {
                         + t12 * (-t15 - t07)) + q4_d * -s_q2_q3 * t12,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 372 ops).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 372
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 256 (107 add, 141 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 13
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -12216,9 +12607,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -12251,11 +12644,14 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1270 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1270
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13 negations.
+    /// Operation count after CSE: 324 (128 add, 186 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 13
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -12396,11 +12792,14 @@ pub mod f32 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1469 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1469 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44 negations.
+    /// Operation count after CSE: 937 (393 add, 536 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 44
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -12872,11 +13271,14 @@ pub mod f32 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1616 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1616 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41 negations.
+    /// Operation count after CSE: 745 (274 add, 463 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 41
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -13476,15 +13878,19 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1573 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1573
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11 negations.
+    /// Operation count after CSE: 385 (163 add, 212 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 11
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -13639,17 +14045,25 @@ pub mod f32 {
             id_link6_nz + 0.19406451 * q6_dd + 0.21582325 * q6_d,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this
+    /// part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 786 (313 add, 457 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 23
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -13987,9 +14401,11 @@ pub mod f32 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 418 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6 negations.
+    /// Operation count after CSE: 194 (77 add, 109 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -14074,7 +14490,8 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 37 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 calls, 0 sqrt).
     ///
@@ -14092,19 +14509,30 @@ pub mod f32 {
         1.024164 * c_q2 + 37.234737 * s_q2 + c_q2_q3 * (0.0282528 * c_q5 + 8.743947)
             + s_q2_q3 * (0.24892876 - 0.0282528 * c_q4 * s_q5)
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (6; N m or N) and `g = G(q)` (6; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (6; N m or N) and `g = G(q)` (6; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops for this part; the Lagrangian terms would take 1270 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm
+    /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (324 ops
+    /// for this part; the Lagrangian terms would take 1270 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 324 + 29 = 609 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 256 + 324 + 29 = 609 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23 negations.
+    /// Operation count after CSE: 598 (243 add, 345 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 23
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -14428,19 +14856,31 @@ pub mod f32 {
             ],
         )
     }
-    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, c, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg), `c = C(q, qd)` (6 x 6, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (6; N m or N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(d, c, g)`: `d` (6 x 6, row-major, symmetric; kg m^2, kg m or kg),
+    /// `c = C(q, qd)` (6 x 6, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols,
+    /// so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (6; N m or
+    /// N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). On its own (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and momentum) (937 ops for this part; the Lagrangian terms would take 1469 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm
+    /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
+    /// (`coriolis_matrix`), `C` is computed by forward-mode tangents of the staged mass matrix (and
+    /// momentum) (937 ops for this part; the Lagrangian terms would take 1469 ops). On its own
+    /// (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 256 + 937 + 29 = 1222 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 256 + 937 + 29 = 1222 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49 negations.
+    /// Operation count after CSE: 1023 (431 add, 584 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 49
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -15013,15 +15453,21 @@ pub mod f32 {
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the
+    /// Lagrangian terms would take 3811 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 50 negations.
+    /// Operation count after CSE: 1198 (490 add, 698 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 50 negations.
     ///
     /// # Arguments
     ///
@@ -15569,17 +16015,24 @@ pub mod f32 {
             ],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the
+    /// Lagrangian terms would take 1325 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 58 negations.
+    /// Operation count after CSE: 1012 (405 add, 597 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 58 negations.
     ///
     /// # Arguments
     ///
@@ -16078,19 +16531,31 @@ pub mod f32 {
             ],
         ]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 6 x 6, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged
+    /// Newton-Euler pass (the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed by forward-mode tangents of the staged
+    /// Newton-Euler pass (the derivatives of the Lagrangian terms would take 1325 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 1198 + 1012 = 2210 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 1198 + 1012 = 2210 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 101 negations.
+    /// Operation count after CSE: 2143 (875 add, 1258 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 101 negations.
     ///
     /// # Arguments
     ///
@@ -17081,19 +17546,30 @@ pub mod f32 {
             ],
         )
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this
+    /// part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372
+    /// ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass
+    /// (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 100 negations.
+    /// Operation count after CSE: 2236 (931 add, 1289 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 100 negations.
     ///
     /// # Arguments
     ///
@@ -17959,19 +18435,30 @@ pub mod f32 {
             [0.0, ldl_xq1_5, ldl_xq2_5, ldl_xq3_5, ldl_xq4_5, ldl_xq5_5],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 6 x 6 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this
+    /// part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372
+    /// ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass
+    /// (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 102 negations.
+    /// Operation count after CSE: 1778 (724 add, 1038 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 102 negations.
     ///
     /// # Arguments
     ///
@@ -18697,19 +19184,41 @@ pub mod f32 {
             [ldl_xv0_5, ldl_xv1_5, ldl_xv2_5, ldl_xv3_5, ldl_xv4_5, ldl_xv5_5],
         ]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 6 x 6, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the derivatives of the Lagrangian terms would take 3811 ops).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or
+    /// m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away
+    /// from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite,
+    /// as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G`
+    /// is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian
+    /// terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm
+    /// (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dq` is computed
+    /// by forward-mode tangents of the staged Newton-Euler pass (1198 ops for this part; the
+    /// derivatives of the Lagrangian terms would take 3811 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part; the derivatives of the Lagrangian terms would take 1325 ops).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s
+    /// (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero
+    /// away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive
+    /// definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias
+    /// `C qd + G` is computed by symbolic recursive Newton-Euler passes (332 ops for this part; the
+    /// Lagrangian terms would take 1290 ops). `D` is computed by the symbolic composite-rigid-body
+    /// algorithm (256 ops for this part; the Lagrangian terms would take 372 ops). `d tau / dqd` is
+    /// computed by forward-mode tangents of the staged Newton-Euler pass (1012 ops for this part;
+    /// the derivatives of the Lagrangian terms would take 1325 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 2236 + 1778 = 4014 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 2236 + 1778 = 4014 ops.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and 187 negations.
+    /// Operation count after CSE: 3577 (1496 add, 2065 mul, 6 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 187 negations.
     ///
     /// # Arguments
     ///
@@ -20101,13 +20610,18 @@ pub mod f32 {
     }
     /// Inverse mass matrix `D(q)^-1` (`d qdd / dtau` of forward dynamics).
     ///
-    /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
+    /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of
+    /// the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no
+    /// panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the Lagrangian terms would take 372 ops).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (256 ops for this part; the
+    /// Lagrangian terms would take 372 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43 negations.
+    /// Operation count after CSE: 598 (234 add, 350 mul, 6 div, 8 trig in 4 calls, 0 sqrt), and 43
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -20365,15 +20879,19 @@ pub mod f32 {
             [ldl_xe0_5, ldl_xe1_5, ldl_xe2_5, ldl_xe3_5, ldl_xe4_5, ldl_r5],
         ]
     }
-    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is skew-symmetric).
+    /// Time derivative of the mass matrix `dD/dt = sum_i dD/dq_i qd_i` (`dD/dt - 2 C` is
+    /// skew-symmetric).
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (the Lagrangian terms would take 1109 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (the Lagrangian terms would take
+    /// 1109 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29 negations.
+    /// Operation count after CSE: 624 (241 add, 375 mul, 0 div, 8 trig in 4 calls, 0 sqrt), and 29
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -20678,15 +21196,34 @@ pub mod f32 {
     }
     /// Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
     ///
-    /// Returns `Y` (6 x 72, row-major; column `j` is the torque per unit of parameter `j`). Coulomb friction's column is `sign(qd_k)` (`sign(0) = 0`).
+    /// Returns `Y` (6 x 72, row-major; column `j` is the torque per unit of parameter `j`). Coulomb
+    /// friction's column is `sign(qd_k)` (`sign(0) = 0`).
     ///
-    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1 I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14: link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz; 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3 I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4 m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37: link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y; 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5 I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54: link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz; 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4 viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71: q6 viscous friction.
+    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m
+    /// c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1
+    /// I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14:
+    /// link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz;
+    /// 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3
+    /// I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4
+    /// m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37:
+    /// link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y;
+    /// 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5
+    /// I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54:
+    /// link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz;
+    /// 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous
+    /// friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4
+    /// viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71:
+    /// q6 viscous friction.
     ///
-    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
+    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the
+    /// bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 171 negations.
+    /// Operation count after CSE: 1483 (544 add, 929 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 171 negations.
     ///
     /// # Arguments
     ///
@@ -21841,9 +22378,25 @@ pub mod f32 {
             ],
         ]
     }
-    /// The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+    /// The model's standard parameters `pi`, so that
+    /// `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
     ///
-    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1 I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14: link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz; 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3 I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4 m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37: link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y; 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5 I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54: link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz; 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4 viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71: q6 viscous friction.
+    /// The 72 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: link1 m; 1: link1 m c_x; 2: link1 m
+    /// c_y; 3: link1 m c_z; 4: link1 I_xx; 5: link1 I_xy; 6: link1 I_xz; 7: link1 I_yy; 8: link1
+    /// I_yz; 9: link1 I_zz; 10: link2 m; 11: link2 m c_x; 12: link2 m c_y; 13: link2 m c_z; 14:
+    /// link2 I_xx; 15: link2 I_xy; 16: link2 I_xz; 17: link2 I_yy; 18: link2 I_yz; 19: link2 I_zz;
+    /// 20: link3 m; 21: link3 m c_x; 22: link3 m c_y; 23: link3 m c_z; 24: link3 I_xx; 25: link3
+    /// I_xy; 26: link3 I_xz; 27: link3 I_yy; 28: link3 I_yz; 29: link3 I_zz; 30: link4 m; 31: link4
+    /// m c_x; 32: link4 m c_y; 33: link4 m c_z; 34: link4 I_xx; 35: link4 I_xy; 36: link4 I_xz; 37:
+    /// link4 I_yy; 38: link4 I_yz; 39: link4 I_zz; 40: link5 m; 41: link5 m c_x; 42: link5 m c_y;
+    /// 43: link5 m c_z; 44: link5 I_xx; 45: link5 I_xy; 46: link5 I_xz; 47: link5 I_yy; 48: link5
+    /// I_yz; 49: link5 I_zz; 50: link6 m; 51: link6 m c_x; 52: link6 m c_y; 53: link6 m c_z; 54:
+    /// link6 I_xx; 55: link6 I_xy; 56: link6 I_xz; 57: link6 I_yy; 58: link6 I_yz; 59: link6 I_zz;
+    /// 60: q1 rotor inertia; 61: q1 viscous friction; 62: q2 rotor inertia; 63: q2 viscous
+    /// friction; 64: q3 rotor inertia; 65: q3 viscous friction; 66: q4 rotor inertia; 67: q4
+    /// viscous friction; 68: q5 rotor inertia; 69: q5 viscous friction; 70: q6 rotor inertia; 71:
+    /// q6 viscous friction.
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     #[inline]
@@ -21923,15 +22476,31 @@ pub mod f32 {
             0.21582325,
         ]
     }
-    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full
+    /// column rank.
     ///
-    /// Returns `Y_b` (6 x 46, row-major): the columns of `regressor` that belong to the base parameters.
+    /// Returns `Y_b` (6 x 46, row-major): the columns of `regressor` that belong to the base
+    /// parameters.
     ///
-    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12
+    /// (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2
+    /// I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz),
+    /// 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38
+    /// (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44
+    /// (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5
+    /// I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6
+    /// I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction),
+    /// 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous
+    /// friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6
+    /// viscous friction) each plus the combination of the others that the regressor cannot tell
+    /// apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of
+    /// the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 132 negations.
+    /// Operation count after CSE: 1099 (405 add, 684 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and
+    /// 132 negations.
     ///
     /// # Arguments
     ///
@@ -22762,9 +23331,22 @@ pub mod f32 {
             ],
         ]
     }
-    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping
+    /// `tau = Y pi = Y_b pi_b`).
     ///
-    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12
+    /// (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2
+    /// I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz),
+    /// 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38
+    /// (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44
+    /// (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5
+    /// I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6
+    /// I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction),
+    /// 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous
+    /// friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6
+    /// viscous friction) each plus the combination of the others that the regressor cannot tell
+    /// apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of
+    /// the regressor stacked at random states (Gautier 1991).
     ///
     /// Operation count after CSE: 118 (74 add, 44 mul, 0 div, 0 trig, 0 sqrt), and 1 negation.
     ///
@@ -22853,17 +23435,26 @@ pub mod f32 {
             pi_q6_viscous,
         ]
     }
-    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard
+    /// parameters of `regressor`.
     ///
-    /// Returns `Y_e` (1 x 72): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    /// Returns `Y_e` (1 x 72): column `j` is the energy (J) per unit of parameter `j`, in the order
+    /// of `regressor`.
     ///
-    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose
+    /// `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and
+    /// `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`;
+    /// friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass
+    /// over the frames (Gautier and Khalil 1988).
     ///
-    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the
+    /// friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 256 (73 add, 173 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -23024,17 +23615,36 @@ pub mod f32 {
             ],
         ]
     }
-    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a
+    /// constant.
     ///
-    /// Returns `Y_eb` (1 x 46): the columns of `energy_regressor` that belong to the base parameters.
+    /// Returns `Y_eb` (1 x 46): the columns of `energy_regressor` that belong to the base
+    /// parameters.
     ///
-    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    /// The constant `H_0` does not depend on the state, so energy differences between states are
+    /// `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base
+    /// parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose
+    /// Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
     ///
-    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12
+    /// (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2
+    /// I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz),
+    /// 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38
+    /// (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44
+    /// (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5
+    /// I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6
+    /// I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction),
+    /// 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous
+    /// friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6
+    /// viscous friction) each plus the combination of the others that the regressor cannot tell
+    /// apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of
+    /// the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4` (rad), `q5` (rad), `q6` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
+    /// (rad), `q5` (rad), `q6` (rad).
     ///
-    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 189 (51 add, 128 mul, 0 div, 10 trig in 5 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -23158,7 +23768,11 @@ pub mod f32 {
     }
     /// Default settings of [`ik_link6`] for frame `link6`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight`
+    /// 0.1 m/rad (6 of the 6 coordinates move the frame: the full pose is solved), `damping` 0.0001
+    /// m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's
+    /// joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad,
+    /// m or 1/m).
     pub const IK_LINK6_OPTIONS: modelc_runtime::PoseOptions<f32, 6> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -23170,13 +23784,23 @@ pub mod f32 {
         lower: [-2.7925267, -0.7853982, -3.9269907, -1.9198622, -1.7453293, -4.6425757],
         upper: [2.7925267, 3.9269907, 0.7853982, 2.9670596, 1.7453293, 4.6425757],
     };
-    /// Numeric inverse kinematics of frame `link6`'s pose: joint coordinates `q` (6) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `link6`'s pose: joint coordinates `q` (6) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_link6` and `jacobian_link6` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_LINK6_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_link6` and `jacobian_link6`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_LINK6_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f32): per iteration one `fk_link6`, one `jacobian_link6` and a 6 x 6 Cholesky solve (6
+    /// `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_link6(
         target: &[[f32; 4]; 4],
         q0: &[f32; 6],

@@ -9,43 +9,72 @@
 /// - [`fk_seg1`](f64::fk_seg1): Forward kinematics of frame `seg1`: its pose in the base frame.
 /// - [`fk_seg2`](f64::fk_seg2): Forward kinematics of frame `seg2`: its pose in the base frame.
 /// - [`fk_seg3`](f64::fk_seg3): Forward kinematics of frame `seg3`: its pose in the base frame.
-/// - [`jacobian_seg3`](f64::jacobian_seg3): Geometric Jacobian of frame `seg3`'s origin, in the base frame.
-/// - [`jdot_seg3`](f64::jdot_seg3): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s geometric Jacobian.
-/// - [`jdot_qd_seg3`](f64::jdot_qd_seg3): `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
-/// - [`shape_seg1`](f64::shape_seg1): Backbone of soft segment `seg1`: the point at arc length `s` from its base.
-/// - [`cable_inverse_jacobian_seg1`](f64::cable_inverse_jacobian_seg1): The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
-/// - [`cable_task_jacobian_seg1`](f64::cable_task_jacobian_seg1): The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
-/// - [`cable_inverse_seg1`](f64::cable_inverse_seg1): Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
-/// - [`cable_step_seg1`](f64::cable_step_seg1): Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_seg1`](f64::cable_jacobian_seg1): Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
-/// - [`cable_lengths_seg1`](f64::cable_lengths_seg1): Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run through.
-/// - [`shape_seg2`](f64::shape_seg2): Backbone of soft segment `seg2`: the point at arc length `s` from its base.
-/// - [`cable_inverse_jacobian_seg2`](f64::cable_inverse_jacobian_seg2): The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
-/// - [`cable_task_jacobian_seg2`](f64::cable_task_jacobian_seg2): The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
-/// - [`cable_inverse_seg2`](f64::cable_inverse_seg2): Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
-/// - [`cable_step_seg2`](f64::cable_step_seg2): Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_seg2`](f64::cable_jacobian_seg2): Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
-/// - [`cable_lengths_seg2`](f64::cable_lengths_seg2): Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run through.
-/// - [`shape_seg3`](f64::shape_seg3): Backbone of soft segment `seg3`: the point at arc length `s` from its base.
-/// - [`cable_step_seg3`](f64::cable_step_seg3): Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_seg3`](f64::cable_jacobian_seg3): Actuator Jacobian of the 3 cables that end at soft segment `seg3`: `dl_i/dq_k`.
-/// - [`cable_lengths_seg3`](f64::cable_lengths_seg3): Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run through.
+/// - [`jacobian_seg3`](f64::jacobian_seg3): Geometric Jacobian of frame `seg3`'s origin, in the
+///   base frame.
+/// - [`jdot_seg3`](f64::jdot_seg3): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s
+///   geometric Jacobian.
+/// - [`jdot_qd_seg3`](f64::jdot_qd_seg3): `Jdot qd` of frame `seg3`: the part of its acceleration
+///   `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`shape_seg1`](f64::shape_seg1): Backbone of soft segment `seg1`: the point at arc length `s`
+///   from its base.
+/// - [`cable_inverse_jacobian_seg1`](f64::cable_inverse_jacobian_seg1): The actuator-space Jacobian
+///   `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of
+///   `cable_inverse_seg1`.
+/// - [`cable_task_jacobian_seg1`](f64::cable_task_jacobian_seg1): The task Jacobian
+///   `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg1`](f64::cable_inverse_seg1): Configuration `[kappa, phi, l]` of soft
+///   segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg1`](f64::cable_step_seg1): Damped-least-squares cable step for soft segment
+///   `seg1`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg1`](f64::cable_jacobian_seg1): Actuator Jacobian of the 3 cables that end
+///   at soft segment `seg1`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg1`](f64::cable_lengths_seg1): Lengths of the 3 cables that end at soft
+///   segment `seg1`, summed over the segments they run through.
+/// - [`shape_seg2`](f64::shape_seg2): Backbone of soft segment `seg2`: the point at arc length `s`
+///   from its base.
+/// - [`cable_inverse_jacobian_seg2`](f64::cable_inverse_jacobian_seg2): The actuator-space Jacobian
+///   `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of
+///   `cable_inverse_seg2`.
+/// - [`cable_task_jacobian_seg2`](f64::cable_task_jacobian_seg2): The task Jacobian
+///   `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg2`](f64::cable_inverse_seg2): Configuration `[kappa, phi, l]` of soft
+///   segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg2`](f64::cable_step_seg2): Damped-least-squares cable step for soft segment
+///   `seg2`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg2`](f64::cable_jacobian_seg2): Actuator Jacobian of the 3 cables that end
+///   at soft segment `seg2`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg2`](f64::cable_lengths_seg2): Lengths of the 3 cables that end at soft
+///   segment `seg2`, summed over the segments they run through.
+/// - [`shape_seg3`](f64::shape_seg3): Backbone of soft segment `seg3`: the point at arc length `s`
+///   from its base.
+/// - [`cable_step_seg3`](f64::cable_step_seg3): Damped-least-squares cable step for soft segment
+///   `seg3`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg3`](f64::cable_jacobian_seg3): Actuator Jacobian of the 3 cables that end
+///   at soft segment `seg3`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg3`](f64::cable_lengths_seg3): Lengths of the 3 cables that end at soft
+///   segment `seg3`, summed over the segments they run through.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`: the entry of `qd` for coordinate `<q>`.
 /// - `s_arc`: the entry of `arc`.
 /// - `l1_cable`, `l2_cable`, `l3_cable`: the entries of `lengths`.
 /// - `dp_x`, `dp_y`, `dp_z`: the entries of `dp`.
 /// - `lambda_dls`: the entry of `lambda`.
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
 /// - `dt_<x>`: time derivative of intermediate `<x>` (along `qd`).
-/// - `jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame origin and of the actuator Jacobian `L = dl/dq`.
+/// - `jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame origin and
+///   of the actuator Jacobian `L = dl/dq`.
 /// - `a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`.
-/// - `kappa_<segment>`, `phi_<segment>`, `len_<segment>`: the segment's curvature, bending plane and length from the inverse map.
+/// - `kappa_<segment>`, `phi_<segment>`, `len_<segment>`: the segment's curvature, bending plane
+///   and length from the inverse map.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -67,13 +96,17 @@ pub mod f64 {
     ];
     /// Forward kinematics of frame `seg1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 31 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 31 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -110,13 +143,17 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `seg2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 157 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 157 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4
+    /// special).
     ///
     /// # Arguments
     ///
@@ -198,13 +235,17 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `seg3`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 524 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 524 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6
+    /// special).
     ///
     /// # Arguments
     ///
@@ -329,13 +370,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `seg3`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 1139 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 1139 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12
+    /// special).
     ///
     /// # Arguments
     ///
@@ -612,13 +658,17 @@ pub mod f64 {
     }
     /// Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s geometric Jacobian.
     ///
-    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
+    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6
+    /// angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7089 ops).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the
+    /// expanded Jacobian would take 7089 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18
+    /// special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -1426,15 +1476,20 @@ pub mod f64 {
             ],
         ]
     }
-    /// `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+    /// `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that
+    /// joint accelerations do not give.
     ///
-    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
+    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular
+    /// acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7151 ops).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the
+    /// expanded Jacobian would take 7151 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18
+    /// special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -2286,9 +2341,14 @@ pub mod f64 {
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -2307,9 +2367,14 @@ pub mod f64 {
         let t3 = t1 * s_arc * s_arc * t2 * t2;
         [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
-    /// The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
+    /// The actuator-space Jacobian `J_spec` of soft segment `seg1`:
+    /// `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables)
+    /// with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the
+    /// inverse map has a branch point there, `kappa = |...|`); near it the entries grow like
+    /// `1/kappa`, as the map's do.
     ///
     /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
@@ -2348,11 +2413,18 @@ pub mod f64 {
             [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
         ]
     }
-    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit
+    /// cable-length rate.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in
+    /// the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's
+    /// Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`.
+    /// Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use
+    /// `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -2567,11 +2639,18 @@ pub mod f64 {
             ],
         ]
     }
-    /// Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
+    /// Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the
+    /// inverse map of Jones & Walker 2006).
     ///
-    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
+    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a
+    /// distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at
+    /// `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`,
+    /// `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`,
+    /// `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
     ///
-    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
+    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as
+    /// `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`,
+    /// `phi = beta_1 - 90 deg`.
     ///
     /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
@@ -2591,13 +2670,20 @@ pub mod f64 {
         let t7 = libm::atan2(1.7320508075688772 * (t5 - 2.0 * l1_cable), 3.0 * t3);
         [19.801980198019802 * t4 / t6, t7, 0.3333333333333333 * t6]
     }
-    /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg1(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_seg1(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -2663,9 +2749,12 @@ pub mod f64 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg1`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_seg1`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -2698,11 +2787,18 @@ pub mod f64 {
             ],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `seg1` at the same `beta`, `r` (measured in each
+    /// segment's base frame: cables routed parallel to the backbone, no twist). Per segment,
+    /// continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -2723,9 +2819,14 @@ pub mod f64 {
     }
     /// Backbone of soft segment `seg2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
@@ -2767,9 +2868,14 @@ pub mod f64 {
                         - 0.008 * kappa1 * (c_phi1 * c_phi2 + s_phi1 * s_phi2) * t10),
         ]
     }
-    /// The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
+    /// The actuator-space Jacobian `J_spec` of soft segment `seg2`:
+    /// `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables)
+    /// with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the
+    /// inverse map has a branch point there, `kappa = |...|`); near it the entries grow like
+    /// `1/kappa`, as the map's do.
     ///
     /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
@@ -2808,11 +2914,18 @@ pub mod f64 {
             [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
         ]
     }
-    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit
+    /// cable-length rate.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in
+    /// the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's
+    /// Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`.
+    /// Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use
+    /// `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -3024,11 +3137,18 @@ pub mod f64 {
             ],
         ]
     }
-    /// Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
+    /// Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the
+    /// inverse map of Jones & Walker 2006).
     ///
-    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
+    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a
+    /// distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at
+    /// `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`,
+    /// `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`,
+    /// `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
     ///
-    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
+    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as
+    /// `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`,
+    /// `phi = beta_1 - 90 deg`.
     ///
     /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
@@ -3048,15 +3168,23 @@ pub mod f64 {
         let t7 = libm::atan2(1.7320508075688772 * (t5 - 2.0 * l1_cable), 3.0 * t3);
         [23.25581395348837 * t4 / t6, t7, 0.3333333333333333 * t6]
     }
-    /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg2(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_seg2(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8 special), and 3 negations.
+    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8
+    /// special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3202,9 +3330,12 @@ pub mod f64 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg2`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_seg2`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3247,11 +3378,18 @@ pub mod f64 {
             ],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `seg1`, `seg2` at the same `beta`, `r` (measured in each
+    /// segment's base frame: cables routed parallel to the backbone, no twist). Per segment,
+    /// continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3277,11 +3415,17 @@ pub mod f64 {
     }
     /// Backbone of soft segment `seg3`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6
+    /// special).
     ///
     /// # Arguments
     ///
@@ -3358,15 +3502,23 @@ pub mod f64 {
                     * (-2.88e-7 * t12 - 9.6e-5 * t38),
         ]
     }
-    /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg3(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_seg3(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14 special), and 5 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14
+    /// special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -3623,9 +3775,12 @@ pub mod f64 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg3`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg3`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_seg3`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 2 special).
     ///
@@ -3683,11 +3838,18 @@ pub mod f64 {
             ],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2`, `seg3` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `seg1`, `seg2`, `seg3` at the same `beta`, `r` (measured
+    /// in each segment's base frame: cables routed parallel to the backbone, no twist). Per
+    /// segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 1 special).
     ///
@@ -3725,27 +3887,50 @@ pub mod f64 {
 /// - [`fk_seg1`](f32::fk_seg1): Forward kinematics of frame `seg1`: its pose in the base frame.
 /// - [`fk_seg2`](f32::fk_seg2): Forward kinematics of frame `seg2`: its pose in the base frame.
 /// - [`fk_seg3`](f32::fk_seg3): Forward kinematics of frame `seg3`: its pose in the base frame.
-/// - [`jacobian_seg3`](f32::jacobian_seg3): Geometric Jacobian of frame `seg3`'s origin, in the base frame.
-/// - [`jdot_seg3`](f32::jdot_seg3): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s geometric Jacobian.
-/// - [`jdot_qd_seg3`](f32::jdot_qd_seg3): `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
-/// - [`shape_seg1`](f32::shape_seg1): Backbone of soft segment `seg1`: the point at arc length `s` from its base.
-/// - [`cable_inverse_jacobian_seg1`](f32::cable_inverse_jacobian_seg1): The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
-/// - [`cable_task_jacobian_seg1`](f32::cable_task_jacobian_seg1): The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
-/// - [`cable_inverse_seg1`](f32::cable_inverse_seg1): Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
-/// - [`cable_step_seg1`](f32::cable_step_seg1): Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_seg1`](f32::cable_jacobian_seg1): Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
-/// - [`cable_lengths_seg1`](f32::cable_lengths_seg1): Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run through.
-/// - [`shape_seg2`](f32::shape_seg2): Backbone of soft segment `seg2`: the point at arc length `s` from its base.
-/// - [`cable_inverse_jacobian_seg2`](f32::cable_inverse_jacobian_seg2): The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
-/// - [`cable_task_jacobian_seg2`](f32::cable_task_jacobian_seg2): The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
-/// - [`cable_inverse_seg2`](f32::cable_inverse_seg2): Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
-/// - [`cable_step_seg2`](f32::cable_step_seg2): Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_seg2`](f32::cable_jacobian_seg2): Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
-/// - [`cable_lengths_seg2`](f32::cable_lengths_seg2): Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run through.
-/// - [`shape_seg3`](f32::shape_seg3): Backbone of soft segment `seg3`: the point at arc length `s` from its base.
-/// - [`cable_step_seg3`](f32::cable_step_seg3): Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_seg3`](f32::cable_jacobian_seg3): Actuator Jacobian of the 3 cables that end at soft segment `seg3`: `dl_i/dq_k`.
-/// - [`cable_lengths_seg3`](f32::cable_lengths_seg3): Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run through.
+/// - [`jacobian_seg3`](f32::jacobian_seg3): Geometric Jacobian of frame `seg3`'s origin, in the
+///   base frame.
+/// - [`jdot_seg3`](f32::jdot_seg3): Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s
+///   geometric Jacobian.
+/// - [`jdot_qd_seg3`](f32::jdot_qd_seg3): `Jdot qd` of frame `seg3`: the part of its acceleration
+///   `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+/// - [`shape_seg1`](f32::shape_seg1): Backbone of soft segment `seg1`: the point at arc length `s`
+///   from its base.
+/// - [`cable_inverse_jacobian_seg1`](f32::cable_inverse_jacobian_seg1): The actuator-space Jacobian
+///   `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of
+///   `cable_inverse_seg1`.
+/// - [`cable_task_jacobian_seg1`](f32::cable_task_jacobian_seg1): The task Jacobian
+///   `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg1`](f32::cable_inverse_seg1): Configuration `[kappa, phi, l]` of soft
+///   segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg1`](f32::cable_step_seg1): Damped-least-squares cable step for soft segment
+///   `seg1`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg1`](f32::cable_jacobian_seg1): Actuator Jacobian of the 3 cables that end
+///   at soft segment `seg1`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg1`](f32::cable_lengths_seg1): Lengths of the 3 cables that end at soft
+///   segment `seg1`, summed over the segments they run through.
+/// - [`shape_seg2`](f32::shape_seg2): Backbone of soft segment `seg2`: the point at arc length `s`
+///   from its base.
+/// - [`cable_inverse_jacobian_seg2`](f32::cable_inverse_jacobian_seg2): The actuator-space Jacobian
+///   `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of
+///   `cable_inverse_seg2`.
+/// - [`cable_task_jacobian_seg2`](f32::cable_task_jacobian_seg2): The task Jacobian
+///   `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+/// - [`cable_inverse_seg2`](f32::cable_inverse_seg2): Configuration `[kappa, phi, l]` of soft
+///   segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
+/// - [`cable_step_seg2`](f32::cable_step_seg2): Damped-least-squares cable step for soft segment
+///   `seg2`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg2`](f32::cable_jacobian_seg2): Actuator Jacobian of the 3 cables that end
+///   at soft segment `seg2`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg2`](f32::cable_lengths_seg2): Lengths of the 3 cables that end at soft
+///   segment `seg2`, summed over the segments they run through.
+/// - [`shape_seg3`](f32::shape_seg3): Backbone of soft segment `seg3`: the point at arc length `s`
+///   from its base.
+/// - [`cable_step_seg3`](f32::cable_step_seg3): Damped-least-squares cable step for soft segment
+///   `seg3`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_seg3`](f32::cable_jacobian_seg3): Actuator Jacobian of the 3 cables that end
+///   at soft segment `seg3`: `dl_i/dq_k`.
+/// - [`cable_lengths_seg3`](f32::cable_lengths_seg3): Lengths of the 3 cables that end at soft
+///   segment `seg3`, summed over the segments they run through.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -3771,13 +3956,17 @@ pub mod f32 {
     ];
     /// Forward kinematics of frame `seg1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 31 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 31 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 27 (3 add, 20 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3814,13 +4003,17 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `seg2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 157 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 157 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 123 (37 add, 78 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4
+    /// special).
     ///
     /// # Arguments
     ///
@@ -3902,13 +4095,17 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `seg3`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 524 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 524 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 223 (73 add, 138 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6
+    /// special).
     ///
     /// # Arguments
     ///
@@ -4033,13 +4230,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `seg3`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 1139 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 1139 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 12
+    /// special).
     ///
     /// # Arguments
     ///
@@ -4316,13 +4518,17 @@ pub mod f32 {
     }
     /// Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `seg3`'s geometric Jacobian.
     ///
-    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
+    /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6
+    /// angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7089 ops).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the
+    /// expanded Jacobian would take 7089 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18
+    /// special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -5130,15 +5336,20 @@ pub mod f32 {
             ],
         ]
     }
-    /// `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give.
+    /// `Jdot qd` of frame `seg3`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that
+    /// joint accelerations do not give.
     ///
-    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
+    /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular
+    /// acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the expanded Jacobian would take 7151 ops).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (the derivatives of the
+    /// expanded Jacobian would take 7151 ops).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18 special), and 61 negations.
+    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 18
+    /// special), and 61 negations.
     ///
     /// # Arguments
     ///
@@ -5990,9 +6201,14 @@ pub mod f32 {
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -6011,9 +6227,14 @@ pub mod f32 {
         let t3 = t1 * s_arc * s_arc * t2 * t2;
         [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
-    /// The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
+    /// The actuator-space Jacobian `J_spec` of soft segment `seg1`:
+    /// `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables)
+    /// with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the
+    /// inverse map has a branch point there, `kappa = |...|`); near it the entries grow like
+    /// `1/kappa`, as the map's do.
     ///
     /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
@@ -6052,11 +6273,18 @@ pub mod f32 {
             [0.33333334, 0.33333334, 0.33333334],
         ]
     }
-    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit
+    /// cable-length rate.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in
+    /// the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's
+    /// Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`.
+    /// Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use
+    /// `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -6251,11 +6479,18 @@ pub mod f32 {
             ],
         ]
     }
-    /// Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the inverse map of Jones & Walker 2006).
+    /// Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (the
+    /// inverse map of Jones & Walker 2006).
     ///
-    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
+    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a
+    /// distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at
+    /// `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`,
+    /// `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`,
+    /// `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
     ///
-    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
+    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as
+    /// `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`,
+    /// `phi = beta_1 - 90 deg`.
     ///
     /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
@@ -6275,13 +6510,20 @@ pub mod f32 {
         let t7 = trig::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
         [19.801981 * t4 / t6, t7, 0.33333334 * t6]
     }
-    /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg1(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_seg1(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 133 (39 add, 84 mul, 5 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -6347,9 +6589,12 @@ pub mod f32 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg1`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg1`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_seg1`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -6382,11 +6627,18 @@ pub mod f32 {
             ],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `seg1`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `seg1` at the same `beta`, `r` (measured in each
+    /// segment's base frame: cables routed parallel to the backbone, no twist). Per segment,
+    /// continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
@@ -6407,9 +6659,14 @@ pub mod f32 {
     }
     /// Backbone of soft segment `seg2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 4 special).
     ///
@@ -6451,9 +6708,14 @@ pub mod f32 {
                         - 0.008 * kappa1 * (c_phi1 * c_phi2 + s_phi1 * s_phi2) * t10),
         ]
     }
-    /// The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
+    /// The actuator-space Jacobian `J_spec` of soft segment `seg2`:
+    /// `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables)
+    /// with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the
+    /// inverse map has a branch point there, `kappa = |...|`); near it the entries grow like
+    /// `1/kappa`, as the map's do.
     ///
     /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
@@ -6492,11 +6754,18 @@ pub mod f32 {
             [0.33333334, 0.33333334, 0.33333334],
         ]
     }
-    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+    /// The task Jacobian `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit
+    /// cable-length rate.
     ///
-    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns
+    /// the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in
+    /// the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's
+    /// Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`.
+    /// Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use
+    /// `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4 special), and 4 negations.
+    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig in 2 calls, 1 sqrt, 4
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -6687,11 +6956,18 @@ pub mod f32 {
             ],
         ]
     }
-    /// Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the inverse map of Jones & Walker 2006).
+    /// Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (the
+    /// inverse map of Jones & Walker 2006).
     ///
-    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
+    /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a
+    /// distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at
+    /// `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`,
+    /// `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`,
+    /// `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
     ///
-    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
+    /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as
+    /// `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`,
+    /// `phi = beta_1 - 90 deg`.
     ///
     /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
@@ -6711,15 +6987,23 @@ pub mod f32 {
         let t7 = trig::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
         [23.255814 * t4 / t6, t7, 0.33333334 * t6]
     }
-    /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg2(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_seg2(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8 special), and 3 negations.
+    /// Operation count after CSE: 427 (131 add, 272 mul, 12 div, 4 trig in 2 calls, 0 sqrt, 8
+    /// special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6861,9 +7145,12 @@ pub mod f32 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg2`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_seg2`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -6906,11 +7193,18 @@ pub mod f32 {
             ],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `seg2`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `seg1`, `seg2` at the same `beta`, `r` (measured in each
+    /// segment's base frame: cables routed parallel to the backbone, no twist). Per segment,
+    /// continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -6935,11 +7229,17 @@ pub mod f32 {
     }
     /// Backbone of soft segment `seg3`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6 special).
+    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 6
+    /// special).
     ///
     /// # Arguments
     ///
@@ -7016,15 +7316,23 @@ pub mod f32 {
                     * (-2.88e-7 * t12 - 9.6e-5 * t38),
         ]
     }
-    /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg3(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_seg3(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
-    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14 special), and 5 negations.
+    /// Operation count after CSE: 782 (247 add, 497 mul, 18 div, 6 trig in 3 calls, 0 sqrt, 14
+    /// special), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -7271,9 +7579,12 @@ pub mod f32 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg3`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_seg3`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 6, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_seg3`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 2 special).
     ///
@@ -7329,11 +7640,18 @@ pub mod f32 {
             ],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `seg3`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `seg1`, `seg2`, `seg3` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `seg1`, `seg2`, `seg3` at the same `beta`, `r` (measured
+    /// in each segment's base frame: cables routed parallel to the backbone, no twist). Per
+    /// segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
-    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
+    /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad), `kappa3` (1/m), `phi3` (rad).
     ///
     /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 1 special).
     ///
@@ -7362,12 +7680,17 @@ pub mod f32 {
         ]
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -7390,7 +7713,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -7420,7 +7744,8 @@ mod special {
                 j1 / x
             }
         }
-        /// `S_2(x) = j_2(x) / x^2` in `f64`: 12 Taylor terms for `|x| < 2.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
+        /// `S_2(x) = j_2(x) / x^2` in `f64`: 12 Taylor terms for `|x| < 2.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
         #[inline]
         pub(crate) fn sphj2(x: f64) -> f64 {
             let u = x * x;
@@ -7460,7 +7785,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -7470,7 +7796,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;
@@ -7490,7 +7817,8 @@ mod special {
                 j1 / x
             }
         }
-        /// `S_2(x) = j_2(x) / x^2` in `f32`: 8 Taylor terms for `|x| < 2.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
+        /// `S_2(x) = j_2(x) / x^2` in `f32`: 8 Taylor terms for `|x| < 2.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
         #[inline]
         pub(crate) fn sphj2(x: f32) -> f32 {
             let u = x * x;

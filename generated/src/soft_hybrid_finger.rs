@@ -8,41 +8,72 @@
 ///
 /// - [`fk_soft`](f64::fk_soft): Forward kinematics of frame `soft`: its pose in the base frame.
 /// - [`fk_tip`](f64::fk_tip): Forward kinematics of frame `tip`: its pose in the base frame.
-/// - [`jacobian_soft`](f64::jacobian_soft): Geometric Jacobian of frame `soft`'s origin, in the base frame.
-/// - [`jacobian_tip`](f64::jacobian_tip): Geometric Jacobian of frame `tip`'s origin, in the base frame.
-/// - [`shape_soft`](f64::shape_soft): Backbone of soft segment `soft`: the point at arc length `s` from its base.
-/// - [`cable_step_soft`](f64::cable_step_soft): Damped-least-squares cable step for soft segment `soft`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_soft`](f64::cable_jacobian_soft): Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
-/// - [`cable_lengths_soft`](f64::cable_lengths_soft): Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run through.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_soft`](f64::jacobian_soft): Geometric Jacobian of frame `soft`'s origin, in the
+///   base frame.
+/// - [`jacobian_tip`](f64::jacobian_tip): Geometric Jacobian of frame `tip`'s origin, in the base
+///   frame.
+/// - [`shape_soft`](f64::shape_soft): Backbone of soft segment `soft`: the point at arc length `s`
+///   from its base.
+/// - [`cable_step_soft`](f64::cable_step_soft): Damped-least-squares cable step for soft segment
+///   `soft`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_soft`](f64::cable_jacobian_soft): Actuator Jacobian of the 3 cables that end
+///   at soft segment `soft`: `dl_i/dq_k`.
+/// - [`cable_lengths_soft`](f64::cable_lengths_soft): Lengths of the 3 cables that end at soft
+///   segment `soft`, summed over the segments they run through.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `s_arc`: the entry of `arc`.
 /// - `dp_x`, `dp_y`, `dp_z`: the entries of `dp`.
 /// - `lambda_dls`: the entry of `lambda`.
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `p_`: Newton-Euler pass for the momentum `D qd` (zero velocity, `qdd = qd`, no gravity).
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
-/// - `jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame origin and of the actuator Jacobian `L = dl/dq`.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along
+///   `qd[k]` (forward mode).
+/// - `jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame origin and
+///   of the actuator Jacobian `L = dl/dq`.
 /// - `a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`.
 #[allow(
     clippy::approx_constant,
@@ -58,9 +89,11 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "dx", "dy", "dl"];
     /// Forward kinematics of frame `soft`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 62 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 62 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -68,7 +101,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn fk_soft(q: &[f64; 4]) -> [[f64; 4]; 4] {
         // inputs
@@ -113,17 +147,21 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 68 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 68 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn fk_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         // inputs
@@ -169,17 +207,22 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `soft`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 160 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 160 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4
+    /// special), and 1 negation.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn jacobian_soft(q: &[f64; 4]) -> [[f64; 4]; 6] {
         // inputs
@@ -285,17 +328,22 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 307 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 307 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4
+    /// special), and 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn jacobian_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         // inputs
@@ -396,7 +444,11 @@ pub mod f64 {
     }
     /// Backbone of soft segment `soft`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -404,7 +456,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     /// * `arc: &[f64; 1]`: arc length (m)
     #[inline]
     pub fn shape_soft(q: &[f64; 4], arc: &[f64; 1]) -> [f64; 3] {
@@ -424,19 +477,27 @@ pub mod f64 {
             dy * t4 / (dl + 0.06),
         ]
     }
-    /// Damped-least-squares cable step for soft segment `soft`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `soft`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_soft(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_soft(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4
+    /// special), and 1 negation.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     /// * `dp: &[f64; 3]`: displacement (m)
     /// * `lambda: &[f64; 1]`: damping (m)
     #[inline]
@@ -536,7 +597,9 @@ pub mod f64 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 4, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_soft`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 4, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_soft`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -544,7 +607,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `_q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates); unused (the result does not depend on it)
+    /// * `_q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates); unused (the result does not depend on it)
     #[inline]
     pub fn cable_jacobian_soft(_q: &[f64; 4]) -> [[f64; 4]; 3] {
         [
@@ -553,9 +617,15 @@ pub mod f64 {
             [0.0, 0.5000000000000004, 0.8660254037844384, 1.0],
         ]
     }
-    /// Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `soft` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `soft` at the same `beta`, `r` (measured in each
+    /// segment's base frame: cables routed parallel to the backbone, no twist). Per segment,
+    /// continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -563,7 +633,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn cable_lengths_soft(q: &[f64; 4]) -> [f64; 3] {
         let [_, dx, dy, dl] = *q;
@@ -574,19 +645,27 @@ pub mod f64 {
             t0 + 0.8660254037844384 * dy + 0.5000000000000004 * dx,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 856 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 856
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2 negations.
+    /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn mass_matrix(q: &[f64; 4]) -> [[f64; 4]; 4] {
         // inputs
@@ -798,7 +877,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 237 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 237
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -806,7 +886,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn gravity(q: &[f64; 4]) -> [f64; 4] {
         // inputs
@@ -848,7 +929,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2070 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2070
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -856,8 +938,10 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
     #[inline]
     pub fn coriolis_vector(q: &[f64; 4], qd: &[f64; 4]) -> [f64; 4] {
         // inputs
@@ -1270,16 +1354,20 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 2371 ops).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 2371 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
+    /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and
+    /// 17 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> [[f64; 4]; 4] {
         // inputs
@@ -2035,15 +2123,18 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 2320 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 2320 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 2306 (944 add, 1337 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
+    /// Operation count after CSE: 2306 (944 add, 1337 mul, 0 div, 0 trig, 1 sqrt, 24 special), and
+    /// 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn christoffel(q: &[f64; 4]) -> [[f64; 16]; 4] {
         // inputs
@@ -2883,21 +2974,27 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2434 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2434
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
+    /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and
+    /// 15 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
-    /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, SI for other, m/s^2 for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
+    /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, SI for other, m/s^2 for
+    ///   prismatic coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
         // inputs
@@ -3355,23 +3452,32 @@ pub mod f64 {
                 + dy * (s7_t26 + id_tip_fy * (s0_t0 * s7_t07 + s7_t17)),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111 ops). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this
+    /// part; the Lagrangian terms would take 2111 ops). `D` is computed from the Lagrangian terms
+    /// (562 ops for this part; symbolic recursive Newton-Euler passes would take 856 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
+    /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and
+    /// 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
-    /// * `tau: &[f64; 4]`: joint torques (N m for revolute, SI for other, N for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
+    /// * `tau: &[f64; 4]`: joint torques (N m for revolute, SI for other, N for prismatic
+    ///   coordinates)
     #[inline]
     pub fn forward_dynamics(q: &[f64; 4], qd: &[f64; 4], tau: &[f64; 4]) -> [f64; 4] {
         // inputs
@@ -3971,12 +4077,15 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
+    /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10
+    /// negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
     #[inline]
     pub fn kinetic_energy(q: &[f64; 4], qd: &[f64; 4]) -> f64 {
         // inputs
@@ -4220,7 +4329,8 @@ pub mod f64 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f64; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn potential_energy(q: &[f64; 4]) -> f64 {
         let [_, dx, dy, dl] = *q;
@@ -4244,21 +4354,34 @@ pub mod f64 {
 ///
 /// - [`fk_soft`](f32::fk_soft): Forward kinematics of frame `soft`: its pose in the base frame.
 /// - [`fk_tip`](f32::fk_tip): Forward kinematics of frame `tip`: its pose in the base frame.
-/// - [`jacobian_soft`](f32::jacobian_soft): Geometric Jacobian of frame `soft`'s origin, in the base frame.
-/// - [`jacobian_tip`](f32::jacobian_tip): Geometric Jacobian of frame `tip`'s origin, in the base frame.
-/// - [`shape_soft`](f32::shape_soft): Backbone of soft segment `soft`: the point at arc length `s` from its base.
-/// - [`cable_step_soft`](f32::cable_step_soft): Damped-least-squares cable step for soft segment `soft`: the cable length changes that move its frame origin by `dp`.
-/// - [`cable_jacobian_soft`](f32::cable_jacobian_soft): Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
-/// - [`cable_lengths_soft`](f32::cable_lengths_soft): Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run through.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_soft`](f32::jacobian_soft): Geometric Jacobian of frame `soft`'s origin, in the
+///   base frame.
+/// - [`jacobian_tip`](f32::jacobian_tip): Geometric Jacobian of frame `tip`'s origin, in the base
+///   frame.
+/// - [`shape_soft`](f32::shape_soft): Backbone of soft segment `soft`: the point at arc length `s`
+///   from its base.
+/// - [`cable_step_soft`](f32::cable_step_soft): Damped-least-squares cable step for soft segment
+///   `soft`: the cable length changes that move its frame origin by `dp`.
+/// - [`cable_jacobian_soft`](f32::cable_jacobian_soft): Actuator Jacobian of the 3 cables that end
+///   at soft segment `soft`: `dl_i/dq_k`.
+/// - [`cable_lengths_soft`](f32::cable_lengths_soft): Lengths of the 3 cables that end at soft
+///   segment `soft`, summed over the segments they run through.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -4277,9 +4400,11 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["q1", "dx", "dy", "dl"];
     /// Forward kinematics of frame `soft`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 62 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 62 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4287,7 +4412,8 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn fk_soft(q: &[f32; 4]) -> [[f32; 4]; 4] {
         // inputs
@@ -4332,17 +4458,21 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 68 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 68 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig in 1 call, 1 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn fk_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         // inputs
@@ -4388,17 +4518,22 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `soft`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 160 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 160 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4
+    /// special), and 1 negation.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn jacobian_soft(q: &[f32; 4]) -> [[f32; 4]; 6] {
         // inputs
@@ -4504,17 +4639,22 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 307 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 307 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig in 1 call, 1 sqrt, 4
+    /// special), and 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn jacobian_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         // inputs
@@ -4614,7 +4754,11 @@ pub mod f32 {
     }
     /// Backbone of soft segment `soft`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4622,7 +4766,8 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     /// * `arc: &[f32; 1]`: arc length (m)
     #[inline]
     pub fn shape_soft(q: &[f32; 4], arc: &[f32; 1]) -> [f32; 3] {
@@ -4642,19 +4787,27 @@ pub mod f32 {
             dy * t4 / (dl + 0.06),
         ]
     }
-    /// Damped-least-squares cable step for soft segment `soft`: the cable length changes that move its frame origin by `dp`.
+    /// Damped-least-squares cable step for soft segment `soft`: the cable length changes that move
+    /// its frame origin by `dp`.
     ///
-    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
+    /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping
+    /// (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the
+    /// plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     ///
-    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_soft(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the coordinates).
+    /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp`
+    /// with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with
+    /// `L = cable_jacobian_soft(q)` (the pseudo-inverse step `Delta l = J^+ Delta p`, taken in the
+    /// coordinates).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 call, 1 sqrt, 4
+    /// special), and 1 negation.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     /// * `dp: &[f32; 3]`: displacement (m)
     /// * `lambda: &[f32; 1]`: damping (m)
     #[inline]
@@ -4754,7 +4907,9 @@ pub mod f32 {
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
     ///
-    /// Returns `L` (3 x 4, row-major): row `i` is the gradient of cable `i`'s length (as in `cable_lengths_soft`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
+    /// Returns `L` (3 x 4, row-major): row `i` is the gradient of cable `i`'s length (as in
+    /// `cable_lengths_soft`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero
+    /// curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4762,14 +4917,21 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `_q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates); unused (the result does not depend on it)
+    /// * `_q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates); unused (the result does not depend on it)
     #[inline]
     pub fn cable_jacobian_soft(_q: &[f32; 4]) -> [[f32; 4]; 3] {
         [[0.0, -1.0, 0.0, 1.0], [0.0, 0.5, -0.8660254, 1.0], [0.0, 0.5, 0.8660254, 1.0]]
     }
-    /// Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run through.
+    /// Lengths of the 3 cables that end at soft segment `soft`, summed over the segments they run
+    /// through.
     ///
-    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle `beta` and radius `r` runs through `soft` at the same `beta`, `r` (measured in each segment's base frame: cables routed parallel to the backbone, no twist). Per segment, continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at zero curvature.
+    /// Returns the cable lengths (m), in the order the model file lists them. Each cable at angle
+    /// `beta` and radius `r` runs through `soft` at the same `beta`, `r` (measured in each
+    /// segment's base frame: cables routed parallel to the backbone, no twist). Per segment,
+    /// continuous model `l_c = l - theta r cos(beta - phi)`; with `n` disks
+    /// `l_c = 2 n (1/kappa - r cos(beta - phi)) sin(theta / 2n)` (chords between disks). Finite at
+    /// zero curvature.
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -4777,26 +4939,35 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn cable_lengths_soft(q: &[f32; 4]) -> [f32; 3] {
         let [_, dx, dy, dl] = *q;
         let t0 = dl + 0.06;
         [t0 - dx, t0 - 0.8660254 * dy + 0.5 * dx, t0 + 0.8660254 * dy + 0.5 * dx]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 856 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 856
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2 negations.
+    /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn mass_matrix(q: &[f32; 4]) -> [[f32; 4]; 4] {
         // inputs
@@ -4998,7 +5169,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 237 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 237
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -5006,7 +5178,8 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn gravity(q: &[f32; 4]) -> [f32; 4] {
         // inputs
@@ -5048,7 +5221,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2070 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2070
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -5056,8 +5230,10 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
     #[inline]
     pub fn coriolis_vector(q: &[f32; 4], qd: &[f32; 4]) -> [f32; 4] {
         // inputs
@@ -5446,16 +5622,20 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 2371 ops).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 2371 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 17 negations.
+    /// Operation count after CSE: 1847 (573 add, 1249 mul, 0 div, 0 trig, 1 sqrt, 24 special), and
+    /// 17 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4]) -> [[f32; 4]; 4] {
         // inputs
@@ -6200,15 +6380,18 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and momentum) would take 2320 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 2320 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 2306 (944 add, 1337 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
+    /// Operation count after CSE: 2306 (944 add, 1337 mul, 0 div, 0 trig, 1 sqrt, 24 special), and
+    /// 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn christoffel(q: &[f32; 4]) -> [[f32; 16]; 4] {
         // inputs
@@ -7026,21 +7209,27 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2434 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 2434
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
+    /// Operation count after CSE: 1169 (370 add, 771 mul, 3 div, 0 trig, 1 sqrt, 24 special), and
+    /// 15 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
-    /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, SI for other, m/s^2 for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
+    /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, SI for other, m/s^2 for
+    ///   prismatic coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 4], qd: &[f32; 4], qdd: &[f32; 4]) -> [f32; 4] {
         // inputs
@@ -7481,23 +7670,32 @@ pub mod f32 {
                 + dy * (s7_t26 + id_tip_fy * (s0_t0 * s7_t07 + s7_t17)),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this part; the Lagrangian terms would take 2111 ops). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 856 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (985 ops for this
+    /// part; the Lagrangian terms would take 2111 ops). `D` is computed from the Lagrangian terms
+    /// (562 ops for this part; symbolic recursive Newton-Euler passes would take 856 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 2 negations.
+    /// Operation count after CSE: 1542 (483 add, 1027 mul, 7 div, 0 trig, 1 sqrt, 24 special), and
+    /// 2 negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
-    /// * `tau: &[f32; 4]`: joint torques (N m for revolute, SI for other, N for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
+    /// * `tau: &[f32; 4]`: joint torques (N m for revolute, SI for other, N for prismatic
+    ///   coordinates)
     #[inline]
     pub fn forward_dynamics(q: &[f32; 4], qd: &[f32; 4], tau: &[f32; 4]) -> [f32; 4] {
         // inputs
@@ -8062,12 +8260,15 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
-    /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
+    /// Operation count after CSE: 528 (158 add, 353 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10
+    /// negations.
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
-    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
+    /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, SI for other, m/s for prismatic
+    ///   coordinates)
     #[inline]
     pub fn kinetic_energy(q: &[f32; 4], qd: &[f32; 4]) -> f32 {
         // inputs
@@ -8309,7 +8510,8 @@ pub mod f32 {
     ///
     /// # Arguments
     ///
-    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic coordinates)
+    /// * `q: &[f32; 4]`: joint positions (rad for revolute, SI for other, m for prismatic
+    ///   coordinates)
     #[inline]
     pub fn potential_energy(q: &[f32; 4]) -> f32 {
         let [_, dx, dy, dl] = *q;
@@ -8329,12 +8531,17 @@ pub mod f32 {
                             + 3.065625 * t3 * t3))
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -8357,7 +8564,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -8387,7 +8595,8 @@ mod special {
                 j1 / x
             }
         }
-        /// `S_2(x) = j_2(x) / x^2` in `f64`: 12 Taylor terms for `|x| < 2.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
+        /// `S_2(x) = j_2(x) / x^2` in `f64`: 12 Taylor terms for `|x| < 2.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
         #[inline]
         pub(crate) fn sphj2(x: f64) -> f64 {
             let u = x * x;
@@ -8427,7 +8636,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -8437,7 +8647,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;
@@ -8457,7 +8668,8 @@ mod special {
                 j1 / x
             }
         }
-        /// `S_2(x) = j_2(x) / x^2` in `f32`: 8 Taylor terms for `|x| < 2.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
+        /// `S_2(x) = j_2(x) / x^2` in `f32`: 8 Taylor terms for `|x| < 2.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
         #[inline]
         pub(crate) fn sphj2(x: f32) -> f32 {
             let u = x * x;

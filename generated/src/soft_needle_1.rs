@@ -6,15 +6,19 @@
 
 /// The kernels of `soft_needle_1` in `f64`:
 ///
-/// - [`fk_needle`](f64::fk_needle): Forward kinematics of frame `needle`: its pose in the base frame.
-/// - [`jacobian_needle`](f64::jacobian_needle): Geometric Jacobian of frame `needle`'s origin, in the base frame.
-/// - [`shape_needle`](f64::shape_needle): Backbone of soft segment `needle`: the point at arc length `s` from its base.
+/// - [`fk_needle`](f64::fk_needle): Forward kinematics of frame `needle`: its pose in the base
+///   frame.
+/// - [`jacobian_needle`](f64::jacobian_needle): Geometric Jacobian of frame `needle`'s origin, in
+///   the base frame.
+/// - [`shape_needle`](f64::shape_needle): Backbone of soft segment `needle`: the point at arc
+///   length `s` from its base.
 /// - [`ik_needle`](f64::ik_needle): numeric inverse kinematics of frame `needle`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `s_arc`: the entry of `arc`.
 #[allow(
     clippy::approx_constant,
@@ -30,13 +34,16 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1"];
     /// Forward kinematics of frame `needle`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 18 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -59,9 +66,12 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `needle`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 40 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -92,7 +102,11 @@ pub mod f64 {
     }
     /// Backbone of soft segment `needle`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -115,7 +129,12 @@ pub mod f64 {
     }
     /// Default settings of [`ik_needle`] for frame `needle`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0
+    /// (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is
+    /// left free and reported in `orientation_residual`; set a weight to trade position for
+    /// orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower`
+    /// and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in
+    /// its coordinate's SI unit: rad, m or 1/m).
     pub const IK_NEEDLE_OPTIONS: modelc_runtime::PoseOptions<f64, 2> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -127,13 +146,23 @@ pub mod f64 {
         lower: [-40.0, f64::NEG_INFINITY],
         upper: [40.0, f64::INFINITY],
     };
-    /// Numeric inverse kinematics of frame `needle`'s pose: joint coordinates `q` (2) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `needle`'s pose: joint coordinates `q` (2) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_needle` and `jacobian_needle` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_NEEDLE_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_needle` and `jacobian_needle`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_NEEDLE_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f64): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve
+    /// (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_needle(
         target: &[[f64; 4]; 4],
         q0: &[f64; 2],
@@ -144,9 +173,12 @@ pub mod f64 {
 }
 /// The kernels of `soft_needle_1` in `f32`:
 ///
-/// - [`fk_needle`](f32::fk_needle): Forward kinematics of frame `needle`: its pose in the base frame.
-/// - [`jacobian_needle`](f32::jacobian_needle): Geometric Jacobian of frame `needle`'s origin, in the base frame.
-/// - [`shape_needle`](f32::shape_needle): Backbone of soft segment `needle`: the point at arc length `s` from its base.
+/// - [`fk_needle`](f32::fk_needle): Forward kinematics of frame `needle`: its pose in the base
+///   frame.
+/// - [`jacobian_needle`](f32::jacobian_needle): Geometric Jacobian of frame `needle`'s origin, in
+///   the base frame.
+/// - [`shape_needle`](f32::shape_needle): Backbone of soft segment `needle`: the point at arc
+///   length `s` from its base.
 /// - [`ik_needle`](f32::ik_needle): numeric inverse kinematics of frame `needle`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -166,13 +198,16 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1"];
     /// Forward kinematics of frame `needle`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 18 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -195,9 +230,12 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `needle`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 40 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -228,7 +266,11 @@ pub mod f32 {
     }
     /// Backbone of soft segment `needle`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (1/m), `phi1` (rad).
     ///
@@ -251,7 +293,12 @@ pub mod f32 {
     }
     /// Default settings of [`ik_needle`] for frame `needle`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0
+    /// (only 2 of the 2 coordinates move the frame, fewer than the 6 of a pose: the orientation is
+    /// left free and reported in `orientation_residual`; set a weight to trade position for
+    /// orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower`
+    /// and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in
+    /// its coordinate's SI unit: rad, m or 1/m).
     pub const IK_NEEDLE_OPTIONS: modelc_runtime::PoseOptions<f32, 2> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -263,13 +310,23 @@ pub mod f32 {
         lower: [-40.0, f32::NEG_INFINITY],
         upper: [40.0, f32::INFINITY],
     };
-    /// Numeric inverse kinematics of frame `needle`'s pose: joint coordinates `q` (2) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `needle`'s pose: joint coordinates `q` (2) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_needle` and `jacobian_needle` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_NEEDLE_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_needle` and `jacobian_needle`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_NEEDLE_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f32): per iteration one `fk_needle`, one `jacobian_needle` and a 6 x 6 Cholesky solve
+    /// (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_needle(
         target: &[[f32; 4]; 4],
         q0: &[f32; 2],
@@ -278,12 +335,17 @@ pub mod f32 {
         modelc_runtime::solve_pose(fk_needle, jacobian_needle, target, q0, opts)
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -306,7 +368,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -341,7 +404,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -351,7 +415,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;

@@ -6,17 +6,24 @@
 
 /// The kernels of `soft_needle_2` in `f64`:
 ///
-/// - [`fk_section1`](f64::fk_section1): Forward kinematics of frame `section1`: its pose in the base frame.
-/// - [`fk_section2`](f64::fk_section2): Forward kinematics of frame `section2`: its pose in the base frame.
-/// - [`jacobian_section1`](f64::jacobian_section1): Geometric Jacobian of frame `section1`'s origin, in the base frame.
-/// - [`jacobian_section2`](f64::jacobian_section2): Geometric Jacobian of frame `section2`'s origin, in the base frame.
-/// - [`shape_section1`](f64::shape_section1): Backbone of soft segment `section1`: the point at arc length `s` from its base.
-/// - [`shape_section2`](f64::shape_section2): Backbone of soft segment `section2`: the point at arc length `s` from its base.
+/// - [`fk_section1`](f64::fk_section1): Forward kinematics of frame `section1`: its pose in the
+///   base frame.
+/// - [`fk_section2`](f64::fk_section2): Forward kinematics of frame `section2`: its pose in the
+///   base frame.
+/// - [`jacobian_section1`](f64::jacobian_section1): Geometric Jacobian of frame `section1`'s
+///   origin, in the base frame.
+/// - [`jacobian_section2`](f64::jacobian_section2): Geometric Jacobian of frame `section2`'s
+///   origin, in the base frame.
+/// - [`shape_section1`](f64::shape_section1): Backbone of soft segment `section1`: the point at arc
+///   length `s` from its base.
+/// - [`shape_section2`](f64::shape_section2): Backbone of soft segment `section2`: the point at arc
+///   length `s` from its base.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `s_arc`: the entry of `arc`.
 #[allow(
     clippy::approx_constant,
@@ -32,13 +39,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1", "kappa2", "phi2"];
     /// Forward kinematics of frame `section1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 18 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -61,13 +72,17 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `section2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -123,11 +138,15 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `section1`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 40 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -156,13 +175,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `section2`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 205 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 205 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -233,9 +257,14 @@ pub mod f64 {
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -256,9 +285,14 @@ pub mod f64 {
     }
     /// Backbone of soft segment `section2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
@@ -296,12 +330,18 @@ pub mod f64 {
 }
 /// The kernels of `soft_needle_2` in `f32`:
 ///
-/// - [`fk_section1`](f32::fk_section1): Forward kinematics of frame `section1`: its pose in the base frame.
-/// - [`fk_section2`](f32::fk_section2): Forward kinematics of frame `section2`: its pose in the base frame.
-/// - [`jacobian_section1`](f32::jacobian_section1): Geometric Jacobian of frame `section1`'s origin, in the base frame.
-/// - [`jacobian_section2`](f32::jacobian_section2): Geometric Jacobian of frame `section2`'s origin, in the base frame.
-/// - [`shape_section1`](f32::shape_section1): Backbone of soft segment `section1`: the point at arc length `s` from its base.
-/// - [`shape_section2`](f32::shape_section2): Backbone of soft segment `section2`: the point at arc length `s` from its base.
+/// - [`fk_section1`](f32::fk_section1): Forward kinematics of frame `section1`: its pose in the
+///   base frame.
+/// - [`fk_section2`](f32::fk_section2): Forward kinematics of frame `section2`: its pose in the
+///   base frame.
+/// - [`jacobian_section1`](f32::jacobian_section1): Geometric Jacobian of frame `section1`'s
+///   origin, in the base frame.
+/// - [`jacobian_section2`](f32::jacobian_section2): Geometric Jacobian of frame `section2`'s
+///   origin, in the base frame.
+/// - [`shape_section1`](f32::shape_section1): Backbone of soft segment `section1`: the point at arc
+///   length `s` from its base.
+/// - [`shape_section2`](f32::shape_section2): Backbone of soft segment `section2`: the point at arc
+///   length `s` from its base.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -320,13 +360,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1", "kappa2", "phi2"];
     /// Forward kinematics of frame `section1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 18 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 18 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -349,13 +393,17 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `section2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 78 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -411,11 +459,15 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `section1`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 40 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 40 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -444,13 +496,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `section2`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 205 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 205 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -521,9 +578,14 @@ pub mod f32 {
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -544,9 +606,14 @@ pub mod f32 {
     }
     /// Backbone of soft segment `section2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
@@ -582,12 +649,17 @@ pub mod f32 {
         ]
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -610,7 +682,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -645,7 +718,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -655,7 +729,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;

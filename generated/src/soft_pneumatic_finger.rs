@@ -8,41 +8,73 @@
 ///
 /// - [`fk_sec1`](f64::fk_sec1): Forward kinematics of frame `sec1`: its pose in the base frame.
 /// - [`fk_sec2`](f64::fk_sec2): Forward kinematics of frame `sec2`: its pose in the base frame.
-/// - [`jacobian_sec2`](f64::jacobian_sec2): Geometric Jacobian of frame `sec2`'s origin, in the base frame.
-/// - [`shape_sec1`](f64::shape_sec1): Backbone of soft segment `sec1`: the point at arc length `s` from its base.
-/// - [`pressure_config_sec1`](f64::pressure_config_sec1): Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
-/// - [`shape_sec2`](f64::shape_sec2): Backbone of soft segment `sec2`: the point at arc length `s` from its base.
-/// - [`pressure_config_sec2`](f64::pressure_config_sec2): Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_sec2`](f64::jacobian_sec2): Geometric Jacobian of frame `sec2`'s origin, in the
+///   base frame.
+/// - [`shape_sec1`](f64::shape_sec1): Backbone of soft segment `sec1`: the point at arc length `s`
+///   from its base.
+/// - [`pressure_config_sec1`](f64::pressure_config_sec1): Equilibrium configuration of soft segment
+///   `sec1` under the pressures of its 1 chamber(s), without gravity or external load
+///   (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`shape_sec2`](f64::shape_sec2): Backbone of soft segment `sec2`: the point at arc length `s`
+///   from its base.
+/// - [`pressure_config_sec2`](f64::pressure_config_sec2): Equilibrium configuration of soft segment
+///   `sec2` under the pressures of its 1 chamber(s), without gravity or external load
+///   (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`pressure_forces`](f64::pressure_forces): Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`pressure_forces`](f64::pressure_forces): Generalized forces of the pneumatic chambers:
+///   `tau = d/dq sum_k P_k A_k l_k(q)`.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `s_arc`: the entry of `arc`.
 /// - `p_sec1_1`: the entry of `pressure`.
 /// - `p_sec2_1`: the entry of `pressure`.
 /// - `p_sec1_1`, `p_sec2_1`: the entries of `pressure`.
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `p_`: Newton-Euler pass for the momentum `D qd` (zero velocity, `qdd = qd`, no gravity).
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
+/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is
+///   `dD[k][j] / dq[i]`.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along
+///   `qd[k]` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -57,13 +89,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["dx1", "dy1", "dx2", "dy2"];
     /// Forward kinematics of frame `sec1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 22 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 22 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -96,13 +132,17 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `sec2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 144 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 144 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -188,13 +228,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `sec2`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 509 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 509 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 8 negations.
+    /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 8
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -376,9 +421,14 @@ pub mod f64 {
     }
     /// Backbone of soft segment `sec1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 16 (1 add, 12 mul, 0 div, 0 trig, 1 sqrt, 2 special).
     ///
@@ -397,9 +447,18 @@ pub mod f64 {
         let t4 = s_arc * s_arc * 7.936507936507937 * t2 * t2;
         [dx1 * t4, dy1 * t4, s_arc * t3]
     }
-    /// Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+    /// Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s),
+    /// without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
     ///
-    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`, radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate, `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting point.
+    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`,
+    /// radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work
+    /// `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy
+    /// `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector
+    /// `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised
+    /// chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate,
+    /// `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own
+    /// segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting
+    /// point.
     ///
     /// Returns `dx1`, `dy1` (`[dx, dy] = d L b` (analytic, exactly 0 at zero pressure)).
     ///
@@ -415,11 +474,17 @@ pub mod f64 {
     }
     /// Backbone of soft segment `sec2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -461,9 +526,18 @@ pub mod f64 {
                 + t02 * -0.5 * t05 * t18,
         ]
     }
-    /// Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+    /// Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s),
+    /// without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
     ///
-    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`, radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate, `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting point.
+    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`,
+    /// radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work
+    /// `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy
+    /// `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector
+    /// `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised
+    /// chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate,
+    /// `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own
+    /// segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting
+    /// point.
     ///
     /// Returns `dx2`, `dy2` (`[dx, dy] = d L b` (analytic, exactly 0 at zero pressure)).
     ///
@@ -477,13 +551,20 @@ pub mod f64 {
         let [p_sec2_1] = *pressure;
         [-1.1558507206999821e-5 * p_sec2_1, 0.0]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 717 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 717
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 675 (209 add, 446 mul, 0 div, 0 trig, 2 sqrt, 18 special).
     ///
@@ -764,9 +845,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 148 (38 add, 92 mul, 0 div, 0 trig, 2 sqrt, 16 special).
     ///
@@ -847,11 +930,14 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3510 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3510
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
+    /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1223,11 +1309,14 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 4589 ops).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 4589 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
+    /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and
+    /// 5 negations.
     ///
     /// # Arguments
     ///
@@ -4083,11 +4172,14 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 4513 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 4513 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
+    /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special), and
+    /// 2 negations.
     ///
     /// # Arguments
     ///
@@ -4903,15 +4995,19 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3964 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3964
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
+    /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -5346,17 +5442,24 @@ pub mod f64 {
                 - s6_t01 * s9_t26 - dy2 * (dx2 * s9_t27 + s9_t28),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625 ops). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this
+    /// part; the Lagrangian terms would take 3625 ops). `D` is computed from the Lagrangian terms
+    /// (675 ops for this part; symbolic recursive Newton-Euler passes would take 717 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
+    /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special), and
+    /// 3 negations.
     ///
     /// # Arguments
     ///
@@ -6059,9 +6162,11 @@ pub mod f64 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 702 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2 negations.
+    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6269,7 +6374,8 @@ pub mod f64 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 62 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 57 (13 add, 34 mul, 0 div, 0 trig, 2 sqrt, 8 special).
     ///
@@ -6310,9 +6416,15 @@ pub mod f64 {
     }
     /// Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.
     ///
-    /// `pressure`: gauge pressures (Pa) of `sec1` chamber 1, `sec2` chamber 1. Chamber `k` (area `A_k`, radius `r_k`, angle `beta_k`) has the volume `A_k l_k` with `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so pressure does the virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` (4 entries, N m or N per coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.
+    /// `pressure`: gauge pressures (Pa) of `sec1` chamber 1, `sec2` chamber 1. Chamber `k` (area
+    /// `A_k`, radius `r_k`, angle `beta_k`) has the volume `A_k l_k` with
+    /// `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so pressure does the
+    /// virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` (4 entries, N m or N per
+    /// coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is
+    /// `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -6330,21 +6442,36 @@ pub mod f64 {
 ///
 /// - [`fk_sec1`](f32::fk_sec1): Forward kinematics of frame `sec1`: its pose in the base frame.
 /// - [`fk_sec2`](f32::fk_sec2): Forward kinematics of frame `sec2`: its pose in the base frame.
-/// - [`jacobian_sec2`](f32::jacobian_sec2): Geometric Jacobian of frame `sec2`'s origin, in the base frame.
-/// - [`shape_sec1`](f32::shape_sec1): Backbone of soft segment `sec1`: the point at arc length `s` from its base.
-/// - [`pressure_config_sec1`](f32::pressure_config_sec1): Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
-/// - [`shape_sec2`](f32::shape_sec2): Backbone of soft segment `sec2`: the point at arc length `s` from its base.
-/// - [`pressure_config_sec2`](f32::pressure_config_sec2): Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`jacobian_sec2`](f32::jacobian_sec2): Geometric Jacobian of frame `sec2`'s origin, in the
+///   base frame.
+/// - [`shape_sec1`](f32::shape_sec1): Backbone of soft segment `sec1`: the point at arc length `s`
+///   from its base.
+/// - [`pressure_config_sec1`](f32::pressure_config_sec1): Equilibrium configuration of soft segment
+///   `sec1` under the pressures of its 1 chamber(s), without gravity or external load
+///   (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`shape_sec2`](f32::shape_sec2): Backbone of soft segment `sec2`: the point at arc length `s`
+///   from its base.
+/// - [`pressure_config_sec2`](f32::pressure_config_sec2): Equilibrium configuration of soft segment
+///   `sec2` under the pressures of its 1 chamber(s), without gravity or external load
+///   (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`pressure_forces`](f32::pressure_forces): Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`pressure_forces`](f32::pressure_forces): Generalized forces of the pneumatic chambers:
+///   `tau = d/dq sum_k P_k A_k l_k(q)`.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -6361,13 +6488,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["dx1", "dy1", "dx2", "dy2"];
     /// Forward kinematics of frame `sec1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 22 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 22 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6400,13 +6531,17 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `sec2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 144 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 144 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6492,13 +6627,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `sec2`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 509 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 509 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 8 negations.
+    /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 8
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6680,9 +6820,14 @@ pub mod f32 {
     }
     /// Backbone of soft segment `sec1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 16 (1 add, 12 mul, 0 div, 0 trig, 1 sqrt, 2 special).
     ///
@@ -6701,9 +6846,18 @@ pub mod f32 {
         let t4 = s_arc * s_arc * 7.9365077 * t2 * t2;
         [dx1 * t4, dy1 * t4, s_arc * t3]
     }
-    /// Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+    /// Equilibrium configuration of soft segment `sec1` under the pressures of its 1 chamber(s),
+    /// without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
     ///
-    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`, radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate, `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting point.
+    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`,
+    /// radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work
+    /// `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy
+    /// `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector
+    /// `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised
+    /// chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate,
+    /// `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own
+    /// segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting
+    /// point.
     ///
     /// Returns `dx1`, `dy1` (`[dx, dy] = d L b` (analytic, exactly 0 at zero pressure)).
     ///
@@ -6719,11 +6873,17 @@ pub mod f32 {
     }
     /// Backbone of soft segment `sec2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1 negation.
+    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -6765,9 +6925,18 @@ pub mod f32 {
                 + t02 * -0.5 * t05 * t18,
         ]
     }
-    /// Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s), without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
+    /// Equilibrium configuration of soft segment `sec2` under the pressures of its 1 chamber(s),
+    /// without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`).
     ///
-    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`, radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate, `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting point.
+    /// `pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`,
+    /// radius `r` (its pressure centroid's distance from the backbone) and area `A` does the work
+    /// `P A l_c` (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy
+    /// `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector
+    /// `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised
+    /// chamber with `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate,
+    /// `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own
+    /// segment; with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting
+    /// point.
     ///
     /// Returns `dx2`, `dy2` (`[dx, dy] = d L b` (analytic, exactly 0 at zero pressure)).
     ///
@@ -6781,13 +6950,20 @@ pub mod f32 {
         let [p_sec2_1] = *pressure;
         [-1.1558507e-5 * p_sec2_1, 0.0]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 717 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 717
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 675 (209 add, 446 mul, 0 div, 0 trig, 2 sqrt, 18 special).
     ///
@@ -7056,9 +7232,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242 ops).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 148 (38 add, 92 mul, 0 div, 0 trig, 2 sqrt, 16 special).
     ///
@@ -7135,11 +7313,14 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3510 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3510
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
+    /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -7507,11 +7688,14 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 4589 ops).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 4589 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 5 negations.
+    /// Operation count after CSE: 1646 (551 add, 1065 mul, 0 div, 0 trig, 2 sqrt, 28 special), and
+    /// 5 negations.
     ///
     /// # Arguments
     ///
@@ -10186,11 +10370,14 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 4513 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 4513 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 2 negations.
+    /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special), and
+    /// 2 negations.
     ///
     /// # Arguments
     ///
@@ -10994,15 +11181,19 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3964 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 3964
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
+    /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -11407,17 +11598,24 @@ pub mod f32 {
                 - s6_t01 * s9_t26 - dy2 * (dx2 * s9_t27 + s9_t28),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3625 ops). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 717 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this
+    /// part; the Lagrangian terms would take 3625 ops). `D` is computed from the Lagrangian terms
+    /// (675 ops for this part; symbolic recursive Newton-Euler passes would take 717 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
+    /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special), and
+    /// 3 negations.
     ///
     /// # Arguments
     ///
@@ -12089,9 +12287,11 @@ pub mod f32 {
     ///
     /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 702 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
-    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2 negations.
+    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -12293,7 +12493,8 @@ pub mod f32 {
     ///
     /// Computed from expanded world positions (world poses bound link by link would take 62 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 57 (13 add, 34 mul, 0 div, 0 trig, 2 sqrt, 8 special).
     ///
@@ -12332,9 +12533,15 @@ pub mod f32 {
     }
     /// Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.
     ///
-    /// `pressure`: gauge pressures (Pa) of `sec1` chamber 1, `sec2` chamber 1. Chamber `k` (area `A_k`, radius `r_k`, angle `beta_k`) has the volume `A_k l_k` with `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so pressure does the virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` (4 entries, N m or N per coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.
+    /// `pressure`: gauge pressures (Pa) of `sec1` chamber 1, `sec2` chamber 1. Chamber `k` (area
+    /// `A_k`, radius `r_k`, angle `beta_k`) has the volume `A_k l_k` with
+    /// `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so pressure does the
+    /// virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` (4 entries, N m or N per
+    /// coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is
+    /// `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2` (SI).
+    /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
+    /// (SI).
     ///
     /// Operation count after CSE: 2 (0 add, 2 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -12348,12 +12555,17 @@ pub mod f32 {
         [-8.381e-6 * p_sec1_1, 0.0, -3.57e-6 * p_sec2_1, 0.0]
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -12376,7 +12588,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -12406,7 +12619,8 @@ mod special {
                 j1 / x
             }
         }
-        /// `S_2(x) = j_2(x) / x^2` in `f64`: 12 Taylor terms for `|x| < 2.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
+        /// `S_2(x) = j_2(x) / x^2` in `f64`: 12 Taylor terms for `|x| < 2.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
         #[inline]
         pub(crate) fn sphj2(x: f64) -> f64 {
             let u = x * x;
@@ -12446,7 +12660,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -12456,7 +12671,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;
@@ -12476,7 +12692,8 @@ mod special {
                 j1 / x
             }
         }
-        /// `S_2(x) = j_2(x) / x^2` in `f32`: 8 Taylor terms for `|x| < 2.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
+        /// `S_2(x) = j_2(x) / x^2` in `f32`: 8 Taylor terms for `|x| < 2.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^2` otherwise.
         #[inline]
         pub(crate) fn sphj2(x: f32) -> f32 {
             let u = x * x;

@@ -6,49 +6,94 @@
 
 /// The kernels of `tendon_finger` in `f64`:
 ///
-/// - [`fk_proximal`](f64::fk_proximal): Forward kinematics of frame `proximal`: its pose in the base frame.
-/// - [`fk_middle`](f64::fk_middle): Forward kinematics of frame `middle`: its pose in the base frame.
-/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
-/// - [`fk_fingertip`](f64::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the base frame.
-/// - [`jacobian_fingertip`](f64::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
-/// - [`static_force_fingertip`](f64::static_force_fingertip): Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
-/// - [`tendon_lengths`](f64::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
-/// - [`motor_positions`](f64::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
-/// - [`tendon_jacobian`](f64::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
-/// - [`motor_jacobian`](f64::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
-/// - [`tendon_torques`](f64::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
-/// - [`tensions_fingertip`](f64::tensions_fingertip): Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_proximal`](f64::fk_proximal): Forward kinematics of frame `proximal`: its pose in the
+///   base frame.
+/// - [`fk_middle`](f64::fk_middle): Forward kinematics of frame `middle`: its pose in the base
+///   frame.
+/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
+/// - [`fk_fingertip`](f64::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the
+///   base frame.
+/// - [`jacobian_fingertip`](f64::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s
+///   origin, in the base frame.
+/// - [`static_force_fingertip`](f64::static_force_fingertip): Joint torques that balance a wrench
+///   applied at frame `fingertip`: `tau = J^T F`.
+/// - [`tendon_lengths`](f64::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each
+///   tendon's routing elements.
+/// - [`motor_positions`](f64::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad
+///   (winding in is positive).
+/// - [`tendon_jacobian`](f64::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major),
+///   m/rad: `l_dot = L q_dot`.
+/// - [`motor_jacobian`](f64::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major),
+///   rad/rad: `p_dot = J_m q_dot`.
+/// - [`tendon_torques`](f64::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T`
+///   (N), N m.
+/// - [`tensions_fingertip`](f64::tensions_fingertip): Tendon tensions that hold the force `F` at
+///   frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
 /// - `tension_0`, `tension_1`, `tension_2`, `tension_3`: the entries of `tensions`.
 /// - `force_x`, `force_y`, `force_z`: the entries of `force`.
-/// - `ten_`: the tension map: `ten_a_<k>_<i>` the entries of `A = -L^T`, `ten_b_<k>` of `J_v^T F`, `ten_n_<i>` the null vector of `A` (signed maximal minors), `ten_m_<r><c>` of `A A^T`, `ten_d` its determinant `|n|^2`, `ten_regular` and `ten_singular` the rank guard and its complement, `ten_y_<r>` `(A A^T)^-1 J_v^T F`, `ten_k` the null vector's scale, `ten_t0_<i>` the minimum-norm tensions, `ten_nu_<i>` the unit null vector, `ten_margin`, `ten_closed`, `ten_open2` the force-closure test; `ten_det` is `det A` (square case).
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `ten_`: the tension map: `ten_a_<k>_<i>` the entries of `A = -L^T`, `ten_b_<k>` of `J_v^T F`,
+///   `ten_n_<i>` the null vector of `A` (signed maximal minors), `ten_m_<r><c>` of `A A^T`, `ten_d`
+///   its determinant `|n|^2`, `ten_regular` and `ten_singular` the rank guard and its complement,
+///   `ten_y_<r>` `(A A^T)^-1 J_v^T F`, `ten_k` the null vector's scale, `ten_t0_<i>` the
+///   minimum-norm tensions, `ten_nu_<i>` the unit null vector, `ten_margin`, `ten_closed`,
+///   `ten_open2` the force-closure test; `ten_det` is `det A` (square case).
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `g_`: Newton-Euler pass for `G` (`qd = qdd = 0`).
 /// - `p_`: Newton-Euler pass for the momentum `D qd` (zero velocity, `qdd = qd`, no gravity).
-/// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`, `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`, `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*` that force carried to an ancestor.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
+/// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`,
+///   `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the
+///   composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`,
+///   `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*`
+///   that force carried to an ancestor.
+/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is
+///   `dD[k][j] / dq[i]`.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along
+///   `qd[k]` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -62,9 +107,11 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["th1", "th2", "th3"];
     /// Forward kinematics of frame `proximal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 12 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -89,13 +136,16 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `middle`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 45 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -132,13 +182,16 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 104 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -208,13 +261,16 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `fingertip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 125 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 125 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -286,13 +342,17 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 211 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -371,13 +431,16 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211 ops).
+    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for
+    /// this part; the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -450,11 +513,16 @@ pub mod f64 {
     }
     /// Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame).
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of
+    /// cosines); rolling contact joint
+    /// `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|`
+    /// between the holes `u` (proximal frame) and `v` (distal frame).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -508,11 +576,13 @@ pub mod f64 {
     }
     /// Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -572,11 +642,13 @@ pub mod f64 {
     }
     /// Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row
+    /// `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -648,11 +720,14 @@ pub mod f64 {
     }
     /// Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the
+    /// joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -729,11 +804,14 @@ pub mod f64 {
     }
     /// Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with the motor torques `T_m = r_spool T`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with
+    /// the motor torques `T_m = r_spool T`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -805,13 +883,26 @@ pub mod f64 {
                     * t34 / t28),
         ]
     }
-    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with
+    /// `A = -L^T`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin of `fingertip`; `J_v` is its position Jacobian. Returns `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin
+    /// of `fingertip`; `J_v` is its position Jacobian. Returns
+    /// `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the
+    /// minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing
+    /// to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with
+    /// `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the
+    /// pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with
+    /// positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular
+    /// configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when
+    /// `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when
+    /// `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10
+    /// special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -1048,11 +1139,17 @@ pub mod f64 {
             ten_regular,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397 ops).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1220,7 +1317,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1292,7 +1390,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1377,7 +1476,8 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 1250 ops).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 1250 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1559,7 +1659,8 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1293 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1967,11 +2068,13 @@ pub mod f64 {
             [s12_t2, s12_t3, 0.0, s12_t4, s12_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2070,13 +2173,19 @@ pub mod f64 {
             0.5 * (id_distal_nx + id_distal_rolling_nx),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this
+    /// part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2312,7 +2421,8 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2425,27 +2535,46 @@ pub mod f64 {
 }
 /// The kernels of `tendon_finger` in `f32`:
 ///
-/// - [`fk_proximal`](f32::fk_proximal): Forward kinematics of frame `proximal`: its pose in the base frame.
-/// - [`fk_middle`](f32::fk_middle): Forward kinematics of frame `middle`: its pose in the base frame.
-/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
-/// - [`fk_fingertip`](f32::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the base frame.
-/// - [`jacobian_fingertip`](f32::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
-/// - [`static_force_fingertip`](f32::static_force_fingertip): Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
-/// - [`tendon_lengths`](f32::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
-/// - [`motor_positions`](f32::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
-/// - [`tendon_jacobian`](f32::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
-/// - [`motor_jacobian`](f32::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
-/// - [`tendon_torques`](f32::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
-/// - [`tensions_fingertip`](f32::tensions_fingertip): Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_proximal`](f32::fk_proximal): Forward kinematics of frame `proximal`: its pose in the
+///   base frame.
+/// - [`fk_middle`](f32::fk_middle): Forward kinematics of frame `middle`: its pose in the base
+///   frame.
+/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
+/// - [`fk_fingertip`](f32::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the
+///   base frame.
+/// - [`jacobian_fingertip`](f32::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s
+///   origin, in the base frame.
+/// - [`static_force_fingertip`](f32::static_force_fingertip): Joint torques that balance a wrench
+///   applied at frame `fingertip`: `tau = J^T F`.
+/// - [`tendon_lengths`](f32::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each
+///   tendon's routing elements.
+/// - [`motor_positions`](f32::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad
+///   (winding in is positive).
+/// - [`tendon_jacobian`](f32::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major),
+///   m/rad: `l_dot = L q_dot`.
+/// - [`motor_jacobian`](f32::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major),
+///   rad/rad: `p_dot = J_m q_dot`.
+/// - [`tendon_torques`](f32::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T`
+///   (N), N m.
+/// - [`tensions_fingertip`](f32::tensions_fingertip): Tendon tensions that hold the force `F` at
+///   frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -2463,9 +2592,11 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["th1", "th2", "th3"];
     /// Forward kinematics of frame `proximal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 12 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2490,13 +2621,16 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `middle`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (link-by-link products of the frame transforms would take 45 ops).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2533,13 +2667,16 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 104 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2609,13 +2746,16 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `fingertip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 125 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 125 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2687,13 +2827,17 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (the expanded products would take 211 ops).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2772,13 +2916,16 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211 ops).
+    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for
+    /// this part; the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2851,11 +2998,16 @@ pub mod f32 {
     }
     /// Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame).
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of
+    /// cosines); rolling contact joint
+    /// `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|`
+    /// between the holes `u` (proximal frame) and `v` (distal frame).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2909,11 +3061,13 @@ pub mod f32 {
     }
     /// Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2973,11 +3127,13 @@ pub mod f32 {
     }
     /// Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row
+    /// `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3049,11 +3205,14 @@ pub mod f32 {
     }
     /// Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the
+    /// joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3126,11 +3285,14 @@ pub mod f32 {
     }
     /// Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with the motor torques `T_m = r_spool T`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with
+    /// the motor torques `T_m = r_spool T`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3202,13 +3364,26 @@ pub mod f32 {
                     * t34 / t28),
         ]
     }
-    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with
+    /// `A = -L^T`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin of `fingertip`; `J_v` is its position Jacobian. Returns `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin
+    /// of `fingertip`; `J_v` is its position Jacobian. Returns
+    /// `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the
+    /// minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing
+    /// to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with
+    /// `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the
+    /// pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with
+    /// positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular
+    /// configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when
+    /// `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when
+    /// `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10
+    /// special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -3445,11 +3620,17 @@ pub mod f32 {
             ten_regular,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397 ops).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3617,7 +3798,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3689,7 +3871,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3774,7 +3957,8 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (the Lagrangian terms would take 1250 ops).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 1250 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3956,7 +4140,8 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian terms would take 1293 ops).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4364,11 +4549,13 @@ pub mod f32 {
             [s12_t2, s12_t3, 0.0, s12_t4, s12_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389 ops).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4467,13 +4654,19 @@ pub mod f32 {
             0.5 * (id_distal_nx + id_distal_rolling_nx),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397 ops).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this
+    /// part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4709,7 +4902,8 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///

@@ -132,6 +132,26 @@ fn module_name_renames_the_file_and_docs() {
     assert!(e.to_string().contains("starts with a digit"), "{e}");
 }
 
+/// `text` with each run of non-empty `///` lines joined into one line,
+/// their texts trimmed and separated by one space.
+fn paragraphs(text: &str) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut open = false;
+    for line in text.lines() {
+        let doc = line.trim_start().strip_prefix("///").map(str::trim);
+        match doc {
+            Some(d) if !d.is_empty() && open => {
+                let last = out.last_mut().expect("an open paragraph");
+                last.push(' ');
+                last.push_str(d);
+            }
+            _ => out.push(line.to_string()),
+        }
+        open = doc.is_some_and(|d| !d.is_empty());
+    }
+    out.join("\n")
+}
+
 #[test]
 fn raw_tokens_are_the_same_program() {
     let path = models().join("planar_2link.toml");
@@ -141,8 +161,12 @@ fn raw_tokens_are_the_same_program() {
     let a: syn::File = syn::parse_file(&pretty).unwrap();
     let b: syn::File = syn::parse_file(&raw).unwrap();
     // the same syntax tree (compared in one printing, which also
-    // normalises `///` and `#[doc = r"..."]`)
-    assert!(prettyplease::unparse(&a) == prettyplease::unparse(&b));
+    // normalises `///` and `#[doc = r"..."]`), the docs a paragraph per
+    // line: the formatted file's are wrapped
+    assert_eq!(
+        paragraphs(&prettyplease::unparse(&a)),
+        paragraphs(&prettyplease::unparse(&b))
+    );
     assert!(!raw.contains("#!"));
 }
 

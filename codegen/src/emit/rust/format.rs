@@ -9,10 +9,12 @@
 //! never breaks it over lines; [`format_file`] replaces each marker line
 //! by `// <text>` from the table at the marker's indentation, and
 //! [`strip_sections`] removes the markers from output that is not
-//! formatted. Nothing here depends on line width or on what the comment
-//! says (a coordinate name of any length, quotes or backslashes).
+//! formatted. No section comment depends on line width or on what it
+//! says (a coordinate name of any length, quotes or backslashes). The doc
+//! comments of the formatted file are wrapped ([`super::wrap`]).
 
 use super::text::clean_line;
+use super::wrap::wrap_docs;
 use proc_macro2::{Span, TokenStream, TokenTree};
 use quote::{format_ident, quote};
 
@@ -78,8 +80,8 @@ pub fn format_items(items: Vec<TokenStream>, comments: &Comments) -> Result<Stri
     Ok(out)
 }
 
-/// Parse and pretty-print a whole file's tokens, turning section markers
-/// into comments: each marker statement prints as a line of its own
+/// Parse and pretty-print a whole file's tokens, wrapping its doc comments
+/// ([`wrap_docs`]) and turning section markers into comments: each marker statement prints as a line of its own
 /// (`__modelc_section!(0);`), which becomes `// <comments' text 0>` at the
 /// same indentation. The result is checked: no marker left, and it still
 /// parses.
@@ -89,6 +91,9 @@ pub fn format_file(tokens: TokenStream, comments: &Comments) -> Result<String, s
     // a large model's syntax tree takes as much memory as the rest: gone
     // before the second parse
     drop(file);
+    // doc comments wrapped at the doc width: comments only, the code and
+    // its parse are unchanged
+    let text = wrap_docs(&text);
     if !text.contains(SECTION_MARK) {
         return Ok(text);
     }

@@ -48,6 +48,9 @@
 //! - All text that comes from a model file goes through one path
 //!   ([`text_lines`], [`clean_line`], [`doc_attrs`]) before it reaches a
 //!   doc attribute, a comment or a listing.
+//! - Doc comments are written a paragraph per line and wrapped at
+//!   [`DOC_WIDTH`] columns by [`format_file`] ([`wrap_docs`]): prose breaks
+//!   at spaces; code spans, links, headings, tables and code blocks do not.
 //!
 //! | module | job |
 //! |---|---|
@@ -58,6 +61,7 @@
 //! | `literal` | the target type ([`model_dsl::Precision`]): its name, `libm` functions, literals, [`EmitError`] |
 //! | `text` | the one escaping path for model text |
 //! | `format` | `prettyplease` formatting and section comments |
+//! | `wrap` | doc comments wrapped at a fixed width |
 //! | `special` | the `S_n` helpers of soft segments |
 //! | `trig` | the f32 trigonometry provider: one `use` per module that calls it |
 //! | `split` | large pass-and-tangents kernels as one function per tangent section |
@@ -77,6 +81,7 @@ mod split;
 mod table;
 mod text;
 mod trig;
+mod wrap;
 
 pub use format::{format_file, format_items, strip_sections, Comments, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
@@ -93,3 +98,4 @@ pub use special::{
 pub use table::names_doc;
 pub use text::{clean_line, doc_attrs, inert_markdown, text_lines};
 pub use trig::trig_use;
+pub use wrap::{unwrap_docs, wrap_docs, DOC_WIDTH};

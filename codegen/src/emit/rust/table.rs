@@ -320,7 +320,8 @@ mod tests {
         let mut tables = 0;
         for e in std::fs::read_dir(&dir).unwrap() {
             let path = e.unwrap().path();
-            let text = std::fs::read_to_string(&path).unwrap();
+            // each entry of the table on one line, as emitted (the docs are wrapped)
+            let text = super::super::unwrap_docs(&std::fs::read_to_string(&path).unwrap());
             tables += text.matches("/// Names in the kernel bodies:").count();
             let other = text.lines().find(|l| l.ends_with(": other named intermediates."));
             assert!(
