@@ -6,31 +6,55 @@
 
 /// The kernels of `barrett_bh282` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
-/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
-/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
-/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
-/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
-/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`regressor`](f64::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is
+///   `tau = Y pi`.
+/// - [`standard_parameters`](f64::standard_parameters): The model's standard parameters `pi`, so
+///   that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f64::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`:
+///   `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f64::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of
+///   standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f64::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy
+///   is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f64::energy_base_regressor): Energy regressor in the base
+///   parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
 /// - [`ik_f1_tip`](f64::ik_f1_tip): closed-form inverse kinematics of frame `f1_tip`'s position.
 /// - [`ik_f2_tip`](f64::ik_f2_tip): closed-form inverse kinematics of frame `f2_tip`'s position.
 /// - [`ik_f3_tip`](f64::ik_f3_tip): closed-form inverse kinematics of frame `f3_tip`'s position.
@@ -38,18 +62,55 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - `pi_f1_link1_m`, `pi_f1_link1_hx`, `pi_f1_link1_hy`, `pi_f1_link1_hz`, `pi_f1_link1_ixx`, `pi_f1_link1_ixy`, `pi_f1_link1_ixz`, `pi_f1_link1_iyy`, `pi_f1_link1_iyz`, `pi_f1_link1_izz`, `pi_f1_link2_m`, `pi_f1_link2_hx`, `pi_f1_link2_hy`, `pi_f1_link2_hz`, `pi_f1_link2_ixx`, `pi_f1_link2_ixy`, `pi_f1_link2_ixz`, `pi_f1_link2_iyy`, `pi_f1_link2_iyz`, `pi_f1_link2_izz`, `pi_f1_link3_m`, `pi_f1_link3_hx`, `pi_f1_link3_hy`, `pi_f1_link3_hz`, `pi_f1_link3_ixx`, `pi_f1_link3_ixy`, `pi_f1_link3_ixz`, `pi_f1_link3_iyy`, `pi_f1_link3_iyz`, `pi_f1_link3_izz`, `pi_f2_link1_m`, `pi_f2_link1_hx`, `pi_f2_link1_hy`, `pi_f2_link1_hz`, `pi_f2_link1_ixx`, `pi_f2_link1_ixy`, `pi_f2_link1_ixz`, `pi_f2_link1_iyy`, `pi_f2_link1_iyz`, `pi_f2_link1_izz`, `pi_f2_link2_m`, `pi_f2_link2_hx`, `pi_f2_link2_hy`, `pi_f2_link2_hz`, `pi_f2_link2_ixx`, `pi_f2_link2_ixy`, `pi_f2_link2_ixz`, `pi_f2_link2_iyy`, `pi_f2_link2_iyz`, `pi_f2_link2_izz`, `pi_f2_link3_m`, `pi_f2_link3_hx`, `pi_f2_link3_hy`, `pi_f2_link3_hz`, `pi_f2_link3_ixx`, `pi_f2_link3_ixy`, `pi_f2_link3_ixz`, `pi_f2_link3_iyy`, `pi_f2_link3_iyz`, `pi_f2_link3_izz`, `pi_f3_link1_m`, `pi_f3_link1_hx`, `pi_f3_link1_hy`, `pi_f3_link1_hz`, `pi_f3_link1_ixx`, `pi_f3_link1_ixy`, `pi_f3_link1_ixz`, `pi_f3_link1_iyy`, `pi_f3_link1_iyz`, `pi_f3_link1_izz`, `pi_f3_link2_m`, `pi_f3_link2_hx`, `pi_f3_link2_hy`, `pi_f3_link2_hz`, `pi_f3_link2_ixx`, `pi_f3_link2_ixy`, `pi_f3_link2_ixz`, `pi_f3_link2_iyy`, `pi_f3_link2_iyz`, `pi_f3_link2_izz`, `pi_f3_link3_m`, `pi_f3_link3_hx`, `pi_f3_link3_hy`, `pi_f3_link3_hz`, `pi_f3_link3_ixx`, `pi_f3_link3_ixy`, `pi_f3_link3_ixz`, `pi_f3_link3_iyy`, `pi_f3_link3_iyz`, `pi_f3_link3_izz`: the entries of `pi`.
-/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its own axes (the velocity pass of the energy regressor).
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its intermediate `<x>` per unit of standard parameter `j` (forward mode).
+/// - `pi_f1_link1_m`, `pi_f1_link1_hx`, `pi_f1_link1_hy`, `pi_f1_link1_hz`, `pi_f1_link1_ixx`,
+///   `pi_f1_link1_ixy`, `pi_f1_link1_ixz`, `pi_f1_link1_iyy`, `pi_f1_link1_iyz`, `pi_f1_link1_izz`,
+///   `pi_f1_link2_m`, `pi_f1_link2_hx`, `pi_f1_link2_hy`, `pi_f1_link2_hz`, `pi_f1_link2_ixx`,
+///   `pi_f1_link2_ixy`, `pi_f1_link2_ixz`, `pi_f1_link2_iyy`, `pi_f1_link2_iyz`, `pi_f1_link2_izz`,
+///   `pi_f1_link3_m`, `pi_f1_link3_hx`, `pi_f1_link3_hy`, `pi_f1_link3_hz`, `pi_f1_link3_ixx`,
+///   `pi_f1_link3_ixy`, `pi_f1_link3_ixz`, `pi_f1_link3_iyy`, `pi_f1_link3_iyz`, `pi_f1_link3_izz`,
+///   `pi_f2_link1_m`, `pi_f2_link1_hx`, `pi_f2_link1_hy`, `pi_f2_link1_hz`, `pi_f2_link1_ixx`,
+///   `pi_f2_link1_ixy`, `pi_f2_link1_ixz`, `pi_f2_link1_iyy`, `pi_f2_link1_iyz`, `pi_f2_link1_izz`,
+///   `pi_f2_link2_m`, `pi_f2_link2_hx`, `pi_f2_link2_hy`, `pi_f2_link2_hz`, `pi_f2_link2_ixx`,
+///   `pi_f2_link2_ixy`, `pi_f2_link2_ixz`, `pi_f2_link2_iyy`, `pi_f2_link2_iyz`, `pi_f2_link2_izz`,
+///   `pi_f2_link3_m`, `pi_f2_link3_hx`, `pi_f2_link3_hy`, `pi_f2_link3_hz`, `pi_f2_link3_ixx`,
+///   `pi_f2_link3_ixy`, `pi_f2_link3_ixz`, `pi_f2_link3_iyy`, `pi_f2_link3_iyz`, `pi_f2_link3_izz`,
+///   `pi_f3_link1_m`, `pi_f3_link1_hx`, `pi_f3_link1_hy`, `pi_f3_link1_hz`, `pi_f3_link1_ixx`,
+///   `pi_f3_link1_ixy`, `pi_f3_link1_ixz`, `pi_f3_link1_iyy`, `pi_f3_link1_iyz`, `pi_f3_link1_izz`,
+///   `pi_f3_link2_m`, `pi_f3_link2_hx`, `pi_f3_link2_hy`, `pi_f3_link2_hz`, `pi_f3_link2_ixx`,
+///   `pi_f3_link2_ixy`, `pi_f3_link2_ixz`, `pi_f3_link2_iyy`, `pi_f3_link2_iyz`, `pi_f3_link2_izz`,
+///   `pi_f3_link3_m`, `pi_f3_link3_hx`, `pi_f3_link3_hy`, `pi_f3_link3_hz`, `pi_f3_link3_ixx`,
+///   `pi_f3_link3_ixy`, `pi_f3_link3_ixz`, `pi_f3_link3_iyy`, `pi_f3_link3_iyz`, `pi_f3_link3_izz`:
+///   the entries of `pi`.
+/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its
+///   own axes (the velocity pass of the energy regressor).
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
+/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is
+///   `dD[k][j] / dq[i]`.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
+/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its
+///   intermediate `<x>` per unit of standard parameter `j` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -63,13 +124,18 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J12", "J21", "J22", "J31", "J32"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -79,26 +145,31 @@ pub mod f64 {
         let [j41, j11, j12, _, _, _, _] = *q;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
-            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, s_j41, -c_j41 * t4, c_j41 * t6],
+            [-s_j41 * t5, c_j41, s_j41 * t4, -s_j41 * t6 - 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -108,26 +179,31 @@ pub mod f64 {
         let [j41, _, _, j21, j22, _, _] = *q;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
-            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, -s_j41, -c_j41 * t4, c_j41 * t6],
+            [s_j41 * t5, c_j41, -s_j41 * t4, s_j41 * t6 + 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -136,25 +212,31 @@ pub mod f64 {
     pub fn fk_f3_tip(q: &[f64; 7]) -> [[f64; 4]; 4] {
         let [_, _, _, _, _, j31, j32] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -168,18 +250,18 @@ pub mod f64 {
         let t00 = -s_j41;
         let t01 = -c_j41;
         let t02 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t04, t03) = libm::sincos(t02);
+        let (t03, t04) = libm::sincos(t02);
         let t05 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
-        let t09 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
-        let t10 = 0.05 * t06 - 0.0095 * t07;
-        let t11 = 0.07 * t03 + t10;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = -0.05 * c_j41 * t06 - 0.0095 * c_j41 * t07;
+        let t09 = 0.0095 * s_j41 * t07 + 0.05 * s_j41 * t06;
+        let t10 = 0.05 * t07 - 0.0095 * t06;
+        let t11 = 0.07 * t04 + t10;
         let t12 = t11 + 0.05;
         // outputs
         [
-            [-s_j41 * t12, t08 - 0.07 * c_j41 * t04, t08, 0.0, 0.0, 0.0, 0.0],
-            [-c_j41 * t12, 0.07 * s_j41 * t04 + t09, t09, 0.0, 0.0, 0.0, 0.0],
+            [-s_j41 * t12, t08 - 0.07 * c_j41 * t03, t08, 0.0, 0.0, 0.0, 0.0],
+            [-c_j41 * t12, 0.07 * s_j41 * t03 + t09, t09, 0.0, 0.0, 0.0, 0.0],
             [0.0, t11, t10, 0.0, 0.0, 0.0, 0.0],
             [0.0, t00, t00, 0.0, 0.0, 0.0, 0.0],
             [0.0, t01, t01, 0.0, 0.0, 0.0, 0.0],
@@ -188,13 +270,19 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -207,14 +295,14 @@ pub mod f64 {
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = -c_j41;
         let t01 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t06, t05) = libm::sincos(t04);
-        let t07 = -0.07 * t03;
-        let t08 = 0.05 * t05 - 0.0095 * t06;
-        let t09 = 0.07 * t02 + t08;
-        let t10 = -0.05 * t06;
-        let t11 = -0.0095 * t05;
+        let (t05, t06) = libm::sincos(t04);
+        let t07 = -0.07 * t02;
+        let t08 = 0.05 * t06 - 0.0095 * t05;
+        let t09 = 0.07 * t03 + t08;
+        let t10 = -0.05 * t05;
+        let t11 = -0.0095 * t06;
         let t12 = c_j41 * t10 + c_j41 * t11;
         let t13 = s_j41 * t11 + s_j41 * t10;
         let t14 = t09 + 0.05;
@@ -230,11 +318,16 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -245,15 +338,15 @@ pub mod f64 {
     pub fn jacobian_f3_tip(q: &[f64; 7]) -> [[f64; 7]; 6] {
         let [_, _, _, _, _, j31, j32] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t2 + t6, t6],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t1 + t6, t6],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t1 + t7, t7],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t2 + t7, t7],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -261,13 +354,18 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -281,20 +379,20 @@ pub mod f64 {
         // intermediates
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
-        let t07 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
-        let t08 = 0.05 * t04 - 0.0095 * t05;
-        let t09 = 0.07 * t01 + t08;
+        let (t04, t05) = libm::sincos(t03);
+        let t06 = -0.05 * c_j41 * t04 - 0.0095 * c_j41 * t05;
+        let t07 = 0.0095 * s_j41 * t05 + 0.05 * s_j41 * t04;
+        let t08 = 0.05 * t05 - 0.0095 * t04;
+        let t09 = 0.07 * t02 + t08;
         let t10 = t09 + 0.05;
         let t11 = -s_j41 * w_mx - c_j41 * w_my;
         // outputs
         [
             -s_j41 * t10 * w_fx - w_mz + -c_j41 * t10 * w_fy,
-            t09 * w_fz + t11 + (t06 - 0.07 * c_j41 * t02) * w_fx
-                + (0.07 * s_j41 * t02 + t07) * w_fy,
+            t09 * w_fz + t11 + (t06 - 0.07 * c_j41 * t01) * w_fx
+                + (0.07 * s_j41 * t01 + t07) * w_fy,
             t06 * w_fx + t07 * w_fy + t08 * w_fz + t11,
             0.0,
             0.0,
@@ -304,13 +402,18 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -324,14 +427,14 @@ pub mod f64 {
         // intermediates
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = -0.07 * t02;
-        let t07 = 0.05 * t04 - 0.0095 * t05;
-        let t08 = 0.07 * t01 + t07;
-        let t09 = -0.05 * t05;
-        let t10 = -0.0095 * t04;
+        let (t04, t05) = libm::sincos(t03);
+        let t06 = -0.07 * t01;
+        let t07 = 0.05 * t05 - 0.0095 * t04;
+        let t08 = 0.07 * t02 + t07;
+        let t09 = -0.05 * t04;
+        let t10 = -0.0095 * t05;
         let t11 = c_j41 * t09 + c_j41 * t10;
         let t12 = s_j41 * t10 + s_j41 * t09;
         let t13 = t08 + 0.05;
@@ -349,11 +452,15 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -366,28 +473,36 @@ pub mod f64 {
         let [_, _, _, _, _, j31, j32] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            w_my + (0.07 * t2 + t6) * w_fx + (0.07 * t1 + t7) * w_fz,
+            w_my + (0.07 * t1 + t6) * w_fx + (0.07 * t2 + t7) * w_fz,
             w_my + t6 * w_fx + t7 * w_fz,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -401,29 +516,29 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(j32 + t04);
-        let t15 = 5.985e-5 * t06 + 2.964e-5;
-        let t16 = 5.985e-5 * t12 + 2.964e-5;
+        let t15 = 5.985e-5 * t07 + 2.964e-5;
+        let t16 = 5.985e-5 * t13 + 2.964e-5;
         let t17 = 5.985e-5 * t14 + 2.964e-5;
-        let t18 = t03 * t06 + t02 * t07;
-        let t19 = t02 * t06 - t03 * t07;
-        let t20 = t10 * t12 + t09 * t13;
-        let t21 = t09 * t12 - t10 * t13;
+        let t18 = t02 * t07 + t03 * t06;
+        let t19 = t03 * t07 - t02 * t06;
+        let t20 = t09 * t13 + t10 * t12;
+        let t21 = t10 * t13 - t09 * t12;
         // outputs
         [
             [
-                t02 * (0.0001197 * t19 + 0.0004424) + t09 * (0.0001197 * t21 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                t03 * (0.0001197 * t19 + 0.0004424) + t10 * (0.0001197 * t21 + 0.0004424)
+                    + 3.86667e-6 * (t02 * t02 + t09 * t09)
                     + 2.28e-6 * (t18 * t18 + t20 * t20) + 8.55e-5 * (t19 + t21)
-                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 0.0002642467 * (t03 * t03 + t10 * t10)
                     + 2.964e-5 * (t19 * t19 + t21 * t21) + 0.0007426666,
                 0.0,
                 0.0,
@@ -432,9 +547,9 @@ pub mod f64 {
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001197 * t06 + 0.0002938867, t15, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0001197 * t07 + 0.0002938867, t15, 0.0, 0.0, 0.0, 0.0],
             [0.0, t15, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0001197 * t12 + 0.0002938867, t16, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0001197 * t13 + 0.0002938867, t16, 0.0, 0.0],
             [0.0, 0.0, 0.0, t16, 2.964e-5, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t14 + 0.0002938867, t17],
             [0.0, 0.0, 0.0, 0.0, 0.0, t17, 2.964e-5],
@@ -444,9 +559,12 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 26 (12 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -481,9 +599,12 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -499,37 +620,37 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(j32 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
-        let t19 = t02 * t15;
-        let t20 = t09 * t17;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
+        let t19 = t03 * t15;
+        let t20 = t10 * t17;
         let t21 = -0.5 * j41_d * j41_d;
         let t22 = t15 * (-5.472e-5 * t16 - 8.55e-5);
-        let t23 = t22 - 0.0001197 * (t03 * t16 + t19)
-            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t23 = t22 - 0.0001197 * (t02 * t16 + t19)
+            + t02 * (-0.00052076006 * t03 - 0.0004424);
         let t24 = t17 * (-5.472e-5 * t18 - 8.55e-5);
-        let t25 = t24 - 0.0001197 * (t10 * t18 + t20)
-            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t25 = t24 - 0.0001197 * (t09 * t18 + t20)
+            + t09 * (-0.00052076006 * t10 - 0.0004424);
         let t26 = t22 - 0.0001197 * t19;
         let t27 = t24 - 0.0001197 * t20;
         // outputs
         [
             j41_d * (j11_d * t23 + j21_d * t25 + j12_d * t26 + j22_d * t27),
-            t21 * t23 + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
-            5.985e-5 * t07 * j11_d * j11_d + t21 * t26,
-            t21 * t25 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
-            5.985e-5 * t13 * j21_d * j21_d + t21 * t27,
+            t21 * t23 + t06 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+            5.985e-5 * t06 * j11_d * j11_d + t21 * t26,
+            t21 * t25 + t12 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+            5.985e-5 * t12 * j21_d * j21_d + t21 * t27,
             t14 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             5.985e-5 * t14 * j31_d * j31_d,
         ]
@@ -538,11 +659,15 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (95 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 113).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 113 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -556,34 +681,34 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(j32 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
-        let t19 = t07 * j12_d;
-        let t20 = t13 * j22_d;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
+        let t19 = t06 * j12_d;
+        let t20 = t12 * j22_d;
         let t21 = t14 * j32_d;
-        let t22 = t02 * t15;
-        let t23 = t09 * t17;
+        let t22 = t03 * t15;
+        let t23 = t10 * t17;
         let t24 = t15 * (-5.472e-5 * t16 - 8.55e-5);
-        let t25 = t24 - 0.0001197 * (t03 * t16 + t22)
-            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t25 = t24 - 0.0001197 * (t02 * t16 + t22)
+            + t02 * (-0.00052076006 * t03 - 0.0004424);
         let t26 = t17 * (-5.472e-5 * t18 - 8.55e-5);
-        let t27 = t26 - 0.0001197 * (t10 * t18 + t23)
-            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t27 = t26 - 0.0001197 * (t09 * t18 + t23)
+            + t09 * (-0.00052076006 * t10 - 0.0004424);
         let t28 = t24 - 0.0001197 * t22;
         let t29 = t26 - 0.0001197 * t23;
-        let t30 = t07 * j11_d;
-        let t31 = t13 * j21_d;
+        let t30 = t06 * j11_d;
+        let t31 = t12 * j21_d;
         let t32 = t14 * j31_d;
         let t33 = 0.5 * j41_d;
         let t34 = -0.5 * j41_d;
@@ -626,9 +751,12 @@ pub mod f64 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 88 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -641,32 +769,32 @@ pub mod f64 {
         let [_, j11, j12, j21, j22, _, j32] = *q;
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = s0_t2 * s0_t4 + s0_t1 * s0_t5;
-        let s0_t7 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = s0_t1 * s0_t5 + s0_t2 * s0_t4;
+        let s0_t7 = s0_t2 * s0_t5 - s0_t1 * s0_t4;
         let dd1_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 8.55e-5)
-            - 0.0001197 * (s0_t2 * s0_t7 + s0_t1 * s0_t6)
-            + s0_t2 * (-0.00052076006 * s0_t1 - 0.0004424);
+            - 0.0001197 * (s0_t1 * s0_t7 + s0_t2 * s0_t6)
+            + s0_t1 * (-0.00052076006 * s0_t2 - 0.0004424);
         // dd2_: derivatives along j12
-        let dd2_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 0.0001197 * s0_t1 - 8.55e-5);
-        let dd2_1_1 = -0.0001197 * s0_t5;
-        let dd2_1_2 = -5.985e-5 * s0_t5;
+        let dd2_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 0.0001197 * s0_t2 - 8.55e-5);
+        let dd2_1_1 = -0.0001197 * s0_t4;
+        let dd2_1_2 = -5.985e-5 * s0_t4;
         // dd3_: derivatives along j21
         let s1_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
         let s1_t3 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t5, s1_t4) = libm::sincos(s1_t3);
-        let s1_t6 = s1_t2 * s1_t4 + s1_t1 * s1_t5;
-        let s1_t7 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let (s1_t4, s1_t5) = libm::sincos(s1_t3);
+        let s1_t6 = s1_t1 * s1_t5 + s1_t2 * s1_t4;
+        let s1_t7 = s1_t2 * s1_t5 - s1_t1 * s1_t4;
         let dd3_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 8.55e-5)
-            - 0.0001197 * (s1_t2 * s1_t7 + s1_t1 * s1_t6)
-            + s1_t2 * (-0.00052076006 * s1_t1 - 0.0004424);
+            - 0.0001197 * (s1_t1 * s1_t7 + s1_t2 * s1_t6)
+            + s1_t1 * (-0.00052076006 * s1_t2 - 0.0004424);
         // dd4_: derivatives along j22
-        let dd4_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 0.0001197 * s1_t1 - 8.55e-5);
-        let dd4_3_3 = -0.0001197 * s1_t5;
-        let dd4_3_4 = -5.985e-5 * s1_t5;
+        let dd4_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 0.0001197 * s1_t2 - 8.55e-5);
+        let dd4_3_3 = -0.0001197 * s1_t4;
+        let dd4_3_4 = -5.985e-5 * s1_t4;
         // dd6_: derivatives along j32
         let s2_t0 = libm::sin(j32 + 0.2777777777777778 * core::f64::consts::PI);
         let dd6_5_5 = -0.0001197 * s2_t0;
@@ -1039,13 +1167,17 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1063,74 +1195,81 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = libm::sincos(t14);
+        let (t15, t16) = libm::sincos(t14);
         let t17 = j32 + t04;
-        let (t19, t18) = libm::sincos(t17);
-        let t20 = 5.985e-5 * t06 + 2.964e-5;
-        let t21 = 5.985e-5 * t12 + 2.964e-5;
-        let t22 = 5.985e-5 * t18 + 2.964e-5;
-        let t23 = t03 * t06 + t02 * t07;
-        let t24 = t02 * t06 - t03 * t07;
-        let t25 = t10 * t12 + t09 * t13;
-        let t26 = t09 * t12 - t10 * t13;
-        let t27 = t02 * t23;
-        let t28 = t09 * t25;
+        let (t18, t19) = libm::sincos(t17);
+        let t20 = 5.985e-5 * t07 + 2.964e-5;
+        let t21 = 5.985e-5 * t13 + 2.964e-5;
+        let t22 = 5.985e-5 * t19 + 2.964e-5;
+        let t23 = t02 * t07 + t03 * t06;
+        let t24 = t03 * t07 - t02 * t06;
+        let t25 = t09 * t13 + t10 * t12;
+        let t26 = t10 * t13 - t09 * t12;
+        let t27 = t03 * t23;
+        let t28 = t10 * t25;
         let t29 = -0.5 * j41_d * j41_d;
         let t30 = t23 * (-5.472e-5 * t24 - 8.55e-5);
-        let t31 = t30 - 0.0001197 * (t03 * t24 + t27)
-            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t31 = t30 - 0.0001197 * (t02 * t24 + t27)
+            + t02 * (-0.00052076006 * t03 - 0.0004424);
         let t32 = t25 * (-5.472e-5 * t26 - 8.55e-5);
-        let t33 = t32 - 0.0001197 * (t10 * t26 + t28)
-            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t33 = t32 - 0.0001197 * (t09 * t26 + t28)
+            + t09 * (-0.00052076006 * t10 - 0.0004424);
         let t34 = t30 - 0.0001197 * t27;
         let t35 = t32 - 0.0001197 * t28;
         let t36 = 0.00838755 * t24;
         let t37 = 0.00838755 * t26;
-        let t38 = 0.00838755 * (t15 * t18 - t16 * t19);
+        let t38 = 0.00838755 * (t16 * t19 - t15 * t18);
         // outputs
         [
             j41_d * (j11_d * t31 + j21_d * t33 + j12_d * t34 + j22_d * t35)
                 + j41_dd
-                    * (t02 * (0.0001197 * t24 + 0.0004424)
-                        + t09 * (0.0001197 * t26 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    * (t03 * (0.0001197 * t24 + 0.0004424)
+                        + t10 * (0.0001197 * t26 + 0.0004424)
+                        + 3.86667e-6 * (t02 * t02 + t09 * t09)
                         + 2.28e-6 * (t23 * t23 + t25 * t25) + 8.55e-5 * (t24 + t26)
-                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 0.0002642467 * (t03 * t03 + t10 * t10)
                         + 2.964e-5 * (t24 * t24 + t26 * t26) + 0.0007426666),
-            0.04339944 * t02 + t29 * t31
-                + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
-                + (0.0001197 * t06 + 0.0002938867) * j11_dd + t20 * j12_dd + t36,
-            5.985e-5 * t07 * j11_d * j11_d + t29 * t34 + t20 * j11_dd + 2.964e-5 * j12_dd
+            0.04339944 * t03 + t29 * t31
+                + t06 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
+                + (0.0001197 * t07 + 0.0002938867) * j11_dd + t20 * j12_dd + t36,
+            5.985e-5 * t06 * j11_d * j11_d + t29 * t34 + t20 * j11_dd + 2.964e-5 * j12_dd
                 + t36,
-            0.04339944 * t09 + t29 * t33
-                + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
-                + (0.0001197 * t12 + 0.0002938867) * j21_dd + t21 * j22_dd + t37,
-            5.985e-5 * t13 * j21_d * j21_d + t29 * t35 + t21 * j21_dd + 2.964e-5 * j22_dd
+            0.04339944 * t10 + t29 * t33
+                + t12 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
+                + (0.0001197 * t13 + 0.0002938867) * j21_dd + t21 * j22_dd + t37,
+            5.985e-5 * t12 * j21_d * j21_d + t29 * t35 + t21 * j21_dd + 2.964e-5 * j22_dd
                 + t37,
-            0.04339944 * t15
-                + t19 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t18 + 0.0002938867) * j31_dd + t22 * j32_dd + t38,
-            5.985e-5 * t19 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
+            0.04339944 * t16
+                + t18 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
+                + (0.0001197 * t19 + 0.0002938867) * j31_dd + t22 * j32_dd + t38,
+            5.985e-5 * t18 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms
+    /// (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1148,60 +1287,60 @@ pub mod f64 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666666666666667 * core::f64::consts::PI;
         let s0_t01 = j11 + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincos(s0_t01);
+        let (s0_t02, s0_t03) = libm::sincos(s0_t01);
         let s0_t04 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t05 = j12 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincos(s0_t05);
+        let (s0_t06, s0_t07) = libm::sincos(s0_t05);
         let s0_t08 = j21 + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let (s0_t09, s0_t10) = libm::sincos(s0_t08);
         let s0_t11 = j22 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let (s0_t12, s0_t13) = libm::sincos(s0_t11);
         let s0_t14 = j31 + s0_t00;
-        let (s0_t16, s0_t15) = libm::sincos(s0_t14);
+        let (s0_t15, s0_t16) = libm::sincos(s0_t14);
         let s0_t17 = j32 + s0_t04;
-        let (s0_t19, s0_t18) = libm::sincos(s0_t17);
-        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
-        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
-        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
-        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
-        let s0_t24 = s0_t02 * s0_t20;
-        let s0_t25 = s0_t09 * s0_t22;
+        let (s0_t18, s0_t19) = libm::sincos(s0_t17);
+        let s0_t20 = s0_t02 * s0_t07 + s0_t03 * s0_t06;
+        let s0_t21 = s0_t03 * s0_t07 - s0_t02 * s0_t06;
+        let s0_t22 = s0_t09 * s0_t13 + s0_t10 * s0_t12;
+        let s0_t23 = s0_t10 * s0_t13 - s0_t09 * s0_t12;
+        let s0_t24 = s0_t03 * s0_t20;
+        let s0_t25 = s0_t10 * s0_t22;
         let s0_t26 = s0_t20 * (-5.472e-5 * s0_t21 - 8.55e-5);
-        let s0_t27 = s0_t26 - 0.0001197 * (s0_t03 * s0_t21 + s0_t24)
-            + s0_t03 * (-0.00052076006 * s0_t02 - 0.0004424);
+        let s0_t27 = s0_t26 - 0.0001197 * (s0_t02 * s0_t21 + s0_t24)
+            + s0_t02 * (-0.00052076006 * s0_t03 - 0.0004424);
         let s0_t28 = s0_t22 * (-5.472e-5 * s0_t23 - 8.55e-5);
-        let s0_t29 = s0_t28 - 0.0001197 * (s0_t10 * s0_t23 + s0_t25)
-            + s0_t10 * (-0.00052076006 * s0_t09 - 0.0004424);
+        let s0_t29 = s0_t28 - 0.0001197 * (s0_t09 * s0_t23 + s0_t25)
+            + s0_t09 * (-0.00052076006 * s0_t10 - 0.0004424);
         let s0_t30 = s0_t26 - 0.0001197 * s0_t24;
         let s0_t31 = s0_t28 - 0.0001197 * s0_t25;
         let s0_t32 = 0.5 * j41_d * j41_d;
         let s0_t33 = -0.00838755 * s0_t21;
         let s0_t34 = -0.00838755 * s0_t23;
-        let s0_t35 = -0.00838755 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
-        let d0_0 = s0_t02 * (0.0001197 * s0_t21 + 0.0004424)
-            + s0_t09 * (0.0001197 * s0_t23 + 0.0004424)
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+        let s0_t35 = -0.00838755 * (s0_t16 * s0_t19 - s0_t15 * s0_t18);
+        let d0_0 = s0_t03 * (0.0001197 * s0_t21 + 0.0004424)
+            + s0_t10 * (0.0001197 * s0_t23 + 0.0004424)
+            + 3.86667e-6 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 0.0002642467 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d1_1 = 0.0001197 * s0_t06 + 0.0002938867;
-        let d1_2 = 5.985e-5 * s0_t06 + 2.964e-5;
-        let d3_3 = 0.0001197 * s0_t12 + 0.0002938867;
-        let d3_4 = 5.985e-5 * s0_t12 + 2.964e-5;
-        let d5_5 = 0.0001197 * s0_t18 + 0.0002938867;
-        let d5_6 = 5.985e-5 * s0_t18 + 2.964e-5;
+        let d1_1 = 0.0001197 * s0_t07 + 0.0002938867;
+        let d1_2 = 5.985e-5 * s0_t07 + 2.964e-5;
+        let d3_3 = 0.0001197 * s0_t13 + 0.0002938867;
+        let d3_4 = 5.985e-5 * s0_t13 + 2.964e-5;
+        let d5_5 = 0.0001197 * s0_t19 + 0.0002938867;
+        let d5_6 = 5.985e-5 * s0_t19 + 2.964e-5;
         let b0 = j41_tau
             - j41_d
                 * (j11_d * s0_t27 + j21_d * s0_t29 + j12_d * s0_t30 + j22_d * s0_t31);
-        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t33 + s0_t27 * s0_t32
-            + s0_t07 * (0.0001197 * j11_d * j12_d + 5.985e-5 * j12_d * j12_d);
-        let b2 = j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t33 + s0_t30 * s0_t32;
-        let b3 = j21_tau - 0.04339944 * s0_t09 + s0_t34 + s0_t29 * s0_t32
-            + s0_t13 * (0.0001197 * j21_d * j22_d + 5.985e-5 * j22_d * j22_d);
-        let b4 = j22_tau - 5.985e-5 * s0_t13 * j21_d * j21_d + s0_t34 + s0_t31 * s0_t32;
-        let b5 = j31_tau - 0.04339944 * s0_t15 + s0_t35
-            + s0_t19 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b6 = j32_tau - 5.985e-5 * s0_t19 * j31_d * j31_d + s0_t35;
+        let b1 = j11_tau - 0.04339944 * s0_t03 + s0_t33 + s0_t27 * s0_t32
+            + s0_t06 * (0.0001197 * j11_d * j12_d + 5.985e-5 * j12_d * j12_d);
+        let b2 = j12_tau - 5.985e-5 * s0_t06 * j11_d * j11_d + s0_t33 + s0_t30 * s0_t32;
+        let b3 = j21_tau - 0.04339944 * s0_t10 + s0_t34 + s0_t29 * s0_t32
+            + s0_t12 * (0.0001197 * j21_d * j22_d + 5.985e-5 * j22_d * j22_d);
+        let b4 = j22_tau - 5.985e-5 * s0_t12 * j21_d * j21_d + s0_t34 + s0_t31 * s0_t32;
+        let b5 = j31_tau - 0.04339944 * s0_t16 + s0_t35
+            + s0_t18 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b6 = j32_tau - 5.985e-5 * s0_t18 * j31_d * j31_d + s0_t35;
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_r1 = 1.0 / d1_1;
@@ -1230,9 +1369,12 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1248,41 +1390,43 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(j32 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
-        (5.985e-5 * t06 + 2.964e-5) * j11_d * j12_d
-            + (5.985e-5 * t12 + 2.964e-5) * j21_d * j22_d
+        (5.985e-5 * t07 + 2.964e-5) * j11_d * j12_d
+            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d
             + (5.985e-5 * t14 + 2.964e-5) * j31_d * j32_d
             + 0.5
-                * ((0.0001197 * t06 + 0.0002938867) * j11_d * j11_d
-                    + (0.0001197 * t12 + 0.0002938867) * j21_d * j21_d
+                * ((0.0001197 * t07 + 0.0002938867) * j11_d * j11_d
+                    + (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
                     + (0.0001197 * t14 + 0.0002938867) * j31_d * j31_d
                     + j41_d * j41_d
-                        * (t02 * (0.0001197 * t16 + 0.0004424)
-                            + t09 * (0.0001197 * t18 + 0.0004424)
-                            + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        * (t03 * (0.0001197 * t16 + 0.0004424)
+                            + t10 * (0.0001197 * t18 + 0.0004424)
+                            + 3.86667e-6 * (t02 * t02 + t09 * t09)
                             + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
-                            + 0.0002642467 * (t02 * t02 + t09 * t09)
+                            + 0.0002642467 * (t03 * t03 + t10 * t10)
                             + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
             + 1.482e-5 * (j12_d * j12_d + j22_d * j22_d + j32_d * j32_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
+    /// Computed from expanded world positions (world poses bound link by link would take 47 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1302,17 +1446,28 @@ pub mod f64 {
         let t7 = libm::sin(j31 + j32 + t2);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 96 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 71 + 101 + 26 = 198 ops.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1331,48 +1486,48 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = libm::sincos(t14);
+        let (t15, t16) = libm::sincos(t14);
         let t17 = j32 + t04;
-        let (t19, t18) = libm::sincos(t17);
-        let t20 = 5.985e-5 * t06 + 2.964e-5;
-        let t21 = 5.985e-5 * t12 + 2.964e-5;
-        let t22 = 5.985e-5 * t18 + 2.964e-5;
-        let t23 = t03 * t06 + t02 * t07;
-        let t24 = t02 * t06 - t03 * t07;
-        let t25 = t10 * t12 + t09 * t13;
-        let t26 = t09 * t12 - t10 * t13;
-        let t27 = t02 * t23;
-        let t28 = t09 * t25;
+        let (t18, t19) = libm::sincos(t17);
+        let t20 = 5.985e-5 * t07 + 2.964e-5;
+        let t21 = 5.985e-5 * t13 + 2.964e-5;
+        let t22 = 5.985e-5 * t19 + 2.964e-5;
+        let t23 = t02 * t07 + t03 * t06;
+        let t24 = t03 * t07 - t02 * t06;
+        let t25 = t09 * t13 + t10 * t12;
+        let t26 = t10 * t13 - t09 * t12;
+        let t27 = t03 * t23;
+        let t28 = t10 * t25;
         let t29 = -0.5 * j41_d * j41_d;
         let t30 = t23 * (-5.472e-5 * t24 - 8.55e-5);
-        let t31 = t30 - 0.0001197 * (t03 * t24 + t27)
-            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t31 = t30 - 0.0001197 * (t02 * t24 + t27)
+            + t02 * (-0.00052076006 * t03 - 0.0004424);
         let t32 = t25 * (-5.472e-5 * t26 - 8.55e-5);
-        let t33 = t32 - 0.0001197 * (t10 * t26 + t28)
-            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t33 = t32 - 0.0001197 * (t09 * t26 + t28)
+            + t09 * (-0.00052076006 * t10 - 0.0004424);
         let t34 = t30 - 0.0001197 * t27;
         let t35 = t32 - 0.0001197 * t28;
         let t36 = 0.00838755 * t24;
         let t37 = 0.00838755 * t26;
-        let t38 = 0.00838755 * (t15 * t18 - t16 * t19);
+        let t38 = 0.00838755 * (t16 * t19 - t15 * t18);
         // outputs
         (
             [
                 [
-                    t02 * (0.0001197 * t24 + 0.0004424)
-                        + t09 * (0.0001197 * t26 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    t03 * (0.0001197 * t24 + 0.0004424)
+                        + t10 * (0.0001197 * t26 + 0.0004424)
+                        + 3.86667e-6 * (t02 * t02 + t09 * t09)
                         + 2.28e-6 * (t23 * t23 + t25 * t25) + 8.55e-5 * (t24 + t26)
-                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 0.0002642467 * (t03 * t03 + t10 * t10)
                         + 2.964e-5 * (t24 * t24 + t26 * t26) + 0.0007426666,
                     0.0,
                     0.0,
@@ -1381,46 +1536,71 @@ pub mod f64 {
                     0.0,
                     0.0,
                 ],
-                [0.0, 0.0001197 * t06 + 0.0002938867, t20, 0.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0001197 * t07 + 0.0002938867, t20, 0.0, 0.0, 0.0, 0.0],
                 [0.0, t20, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
-                [0.0, 0.0, 0.0, 0.0001197 * t12 + 0.0002938867, t21, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0001197 * t13 + 0.0002938867, t21, 0.0, 0.0],
                 [0.0, 0.0, 0.0, t21, 2.964e-5, 0.0, 0.0],
-                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t18 + 0.0002938867, t22],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t19 + 0.0002938867, t22],
                 [0.0, 0.0, 0.0, 0.0, 0.0, t22, 2.964e-5],
             ],
             [
                 j41_d * (j11_d * t31 + j21_d * t33 + j12_d * t34 + j22_d * t35),
                 t29 * t31
-                    + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
-                5.985e-5 * t07 * j11_d * j11_d + t29 * t34,
+                    + t06 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+                5.985e-5 * t06 * j11_d * j11_d + t29 * t34,
                 t29 * t33
-                    + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
-                5.985e-5 * t13 * j21_d * j21_d + t29 * t35,
-                t19 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-                5.985e-5 * t19 * j31_d * j31_d,
+                    + t12 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+                5.985e-5 * t12 * j21_d * j21_d + t29 * t35,
+                t18 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                5.985e-5 * t18 * j31_d * j31_d,
             ],
             [
                 0.0,
-                0.04339944 * t02 + t36,
+                0.04339944 * t03 + t36,
                 t36,
-                0.04339944 * t09 + t37,
+                0.04339944 * t10 + t37,
                 t37,
-                0.04339944 * t15 + t38,
+                0.04339944 * t16 + t38,
                 t38,
             ],
         )
     }
     /// Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
     ///
-    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb friction's column is `sign(qd_k)` (`sign(0) = 0`).
+    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb
+    /// friction's column is `sign(qd_k)` (`sign(0) = 0`).
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
-    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
+    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the
+    /// bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1435,23 +1615,23 @@ pub mod f64 {
         let [j41_dd, j11_dd, j12_dd, j21_dd, j22_dd, j31_dd, j32_dd] = *qdd;
         // rg_: regressor pass
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let rg_f1_link2_wx = -s0_t2 * j41_d;
-        let rg_f1_link2_wy = -s0_t1 * j41_d;
-        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t2 * j41_dd;
-        let rg_f1_link2_dwy = -s0_t1 * j41_dd - j11_d * rg_f1_link2_wx;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let rg_f1_link2_wx = -s0_t1 * j41_d;
+        let rg_f1_link2_wy = -s0_t2 * j41_d;
+        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t1 * j41_dd;
+        let rg_f1_link2_dwy = -s0_t2 * j41_dd - j11_d * rg_f1_link2_wx;
         let rg_f1_link2_ux = -0.05 * j41_d * j41_d;
         let rg_f1_link2_uy = 0.05 * j41_dd;
-        let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
-        let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ax = 9.81 * s0_t1 + s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ay = 9.81 * s0_t2 - s0_t1 * rg_f1_link2_ux;
         let s1_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let rg_f1_link3_wx = s1_t2 * rg_f1_link2_wx + s1_t1 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t2 * rg_f1_link2_wy - s1_t1 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t2 * rg_f1_link2_dwx + s1_t1 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t2 * rg_f1_link2_dwy - s1_t1 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -1460,25 +1640,25 @@ pub mod f64 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let rg_f1_link3_ax = s1_t2 * rg_f1_link3_ux + s1_t1 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t2 * rg_f1_link3_uy - s1_t1 * rg_f1_link3_ux;
         let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let rg_f2_link2_wx = s2_t2 * j41_d;
-        let rg_f2_link2_wy = s2_t1 * j41_d;
-        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let rg_f2_link2_wx = s2_t1 * j41_d;
+        let rg_f2_link2_wy = s2_t2 * j41_d;
+        let rg_f2_link2_dwx = s2_t1 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t2 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t1 + s2_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t2 - s2_t1 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
         let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let rg_f2_link3_wx = s3_t2 * rg_f2_link2_wx + s3_t1 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t2 * rg_f2_link2_wy - s3_t1 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t2 * rg_f2_link2_dwx + s3_t1 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t2 * rg_f2_link2_dwy - s3_t1 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -1487,150 +1667,150 @@ pub mod f64 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let rg_f2_link3_ax = s3_t2 * rg_f2_link3_ux + s3_t1 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t2 * rg_f2_link3_uy - s3_t1 * rg_f2_link3_ux;
         let s4_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
-        let rg_f3_link2_ax = 9.81 * s4_t2;
-        let rg_f3_link2_ay = 9.81 * s4_t1;
+        let (s4_t1, s4_t2) = libm::sincos(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t1;
+        let rg_f3_link2_ay = 9.81 * s4_t2;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
         let s5_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
-        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
+        let (s5_t1, s5_t2) = libm::sincos(s5_t0);
+        let rg_f3_link3_ax = s5_t2 * rg_f3_link3_ux + s5_t1 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t2 * rg_f3_link3_uy - s5_t1 * rg_f3_link3_ux;
         // y10_: regressor column 10
         let y10_rg_f1_link1_nz = 0.05 * rg_f1_link2_uy;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t2 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
-        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t2 * rg_f1_link2_uy;
+        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t1 * rg_f1_link2_uy;
         // y13_: regressor column 13
         let y13_rg_f1_link2_fz = -rg_f1_link2_wy * rg_f1_link2_wy
             - rg_f1_link2_wx * rg_f1_link2_wx;
         let y13_rg_f1_link2_nx = -rg_f1_link2_ay;
-        let y13_rg_f1_link1_nz = 0.05 * y13_rg_f1_link2_fz - s0_t2 * y13_rg_f1_link2_nx
-            - s0_t1 * rg_f1_link2_ax;
+        let y13_rg_f1_link1_nz = 0.05 * y13_rg_f1_link2_fz - s0_t1 * y13_rg_f1_link2_nx
+            - s0_t2 * rg_f1_link2_ax;
         // y14_: regressor column 14
         let y14_rg_f1_link2_ny = j11_d * rg_f1_link2_wx;
         let y14_rg_f1_link2_nz = -rg_f1_link2_wx * rg_f1_link2_wy;
-        let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
+        let y14_rg_f1_link1_nz = -s0_t1 * rg_f1_link2_dwx - s0_t2 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
-        let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y12_rg_f1_link2_fz;
+        let y15_rg_f1_link1_nz = -s0_t1 * y15_rg_f1_link2_nx
+            - s0_t2 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
         let y16_rg_f1_link2_nz = rg_f1_link2_dwx - j11_d * rg_f1_link2_wy;
-        let y16_rg_f1_link1_nz = -s0_t2 * y16_rg_f1_link2_nx
-            - s0_t1 * y16_rg_f1_link2_ny;
+        let y16_rg_f1_link1_nz = -s0_t1 * y16_rg_f1_link2_nx
+            - s0_t2 * y16_rg_f1_link2_ny;
         // y17_: regressor column 17
         let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
-        let y17_rg_f1_link1_nz = -s0_t2 * y17_rg_f1_link2_nx - s0_t1 * rg_f1_link2_dwy;
+        let y17_rg_f1_link1_nz = -s0_t1 * y17_rg_f1_link2_nx - s0_t2 * rg_f1_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
         let y18_rg_f1_link2_ny = j11_dd - rg_f1_link2_wx * rg_f1_link2_wy;
         let y18_rg_f1_link2_nz = j11_d * rg_f1_link2_wx + rg_f1_link2_dwy;
-        let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
-            - s0_t1 * y18_rg_f1_link2_ny;
+        let y18_rg_f1_link1_nz = -s0_t1 * y18_rg_f1_link2_nx
+            - s0_t2 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
+        let y19_rg_f1_link1_nz = s0_t2 * y14_rg_f1_link2_ny + s0_t1 * y17_rg_f1_link2_nx;
         // y20_: regressor column 20
-        let y20_rg_f1_link3_rfy = s1_t2 * rg_f1_link3_ax + s1_t1 * rg_f1_link3_ay;
+        let y20_rg_f1_link3_rfy = s1_t1 * rg_f1_link3_ax + s1_t2 * rg_f1_link3_ay;
         let y20_rg_f1_link2_ny = -0.07 * rg_f1_link3_uz;
         let y20_rg_f1_link2_nz = 0.07 * y20_rg_f1_link3_rfy;
-        let y20_rg_f1_link1_nz = 0.05 * rg_f1_link3_uz - s0_t1 * y20_rg_f1_link2_ny;
+        let y20_rg_f1_link1_nz = 0.05 * rg_f1_link3_uz - s0_t2 * y20_rg_f1_link2_ny;
         // y21_: regressor column 21
         let y21_rg_f1_link3_fx = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
-            + s1_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t1 * y21_rg_f1_link3_fx
+            + s1_t2 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t1 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
-        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
-            - s0_t1 * y21_rg_f1_link2_ny;
+        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t1 * y21_rg_f1_link2_nx
+            - s0_t2 * y21_rg_f1_link2_ny;
         // y22_: regressor column 22
         let y22_rg_f1_link3_fx = rg_f1_link3_wx * rg_f1_link3_wy - rg_f1_link3_dwz;
         let y22_rg_f1_link3_fy = -rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
-            + s1_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t1 * y22_rg_f1_link3_fx
+            + s1_t2 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t2 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t1 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
-        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
-            - s0_t1 * y22_rg_f1_link2_ny;
+        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t1 * y22_rg_f1_link2_nx
+            - s0_t2 * y22_rg_f1_link2_ny;
         // y23_: regressor column 23
         let y23_rg_f1_link3_fx = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         let y23_rg_f1_link3_fy = rg_f1_link3_wy * rg_f1_link3_wz - rg_f1_link3_dwx;
         let y23_rg_f1_link3_fz = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y23_rg_f1_link3_nx = -rg_f1_link3_ay;
-        let y23_rg_f1_link3_rfy = s1_t2 * y23_rg_f1_link3_fx
-            + s1_t1 * y23_rg_f1_link3_fy;
-        let y23_rg_f1_link2_nx = s1_t1 * y23_rg_f1_link3_nx - s1_t2 * rg_f1_link3_ax;
-        let y23_rg_f1_link2_ny = s1_t1 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
-            + s1_t2 * y23_rg_f1_link3_nx;
+        let y23_rg_f1_link3_rfy = s1_t1 * y23_rg_f1_link3_fx
+            + s1_t2 * y23_rg_f1_link3_fy;
+        let y23_rg_f1_link2_nx = s1_t2 * y23_rg_f1_link3_nx - s1_t1 * rg_f1_link3_ax;
+        let y23_rg_f1_link2_ny = s1_t2 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
+            + s1_t1 * y23_rg_f1_link3_nx;
         let y23_rg_f1_link2_nz = 0.07 * y23_rg_f1_link3_rfy;
-        let y23_rg_f1_link1_nz = 0.05 * y23_rg_f1_link3_fz - s0_t2 * y23_rg_f1_link2_nx
-            - s0_t1 * y23_rg_f1_link2_ny;
+        let y23_rg_f1_link1_nz = 0.05 * y23_rg_f1_link3_fz - s0_t1 * y23_rg_f1_link2_nx
+            - s0_t2 * y23_rg_f1_link2_ny;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
-            - s0_t1 * y24_rg_f1_link2_ny;
+        let y24_rg_f1_link2_nx = s1_t2 * rg_f1_link3_dwx - s1_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t1 * rg_f1_link3_dwx + s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link1_nz = -s0_t1 * y24_rg_f1_link2_nx
+            - s0_t2 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
-            - s0_t1 * y25_rg_f1_link2_ny;
+        let y25_rg_f1_link2_nx = s1_t2 * y25_rg_f1_link3_nx - s1_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t1 * y25_rg_f1_link3_nx + s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link1_nz = -s0_t1 * y25_rg_f1_link2_nx
+            - s0_t2 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
-            - s0_t1 * y26_rg_f1_link2_ny;
+        let y26_rg_f1_link2_nx = s1_t2 * y21_rg_f1_link3_fy - s1_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_fy + s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link1_nz = -s0_t1 * y26_rg_f1_link2_nx
+            - s0_t2 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
-        let y27_rg_f1_link2_nx = s1_t1 * y27_rg_f1_link3_nx - s1_t2 * rg_f1_link3_dwy;
-        let y27_rg_f1_link2_ny = s1_t2 * y27_rg_f1_link3_nx + s1_t1 * rg_f1_link3_dwy;
-        let y27_rg_f1_link1_nz = -s0_t2 * y27_rg_f1_link2_nx
-            - s0_t1 * y27_rg_f1_link2_ny;
+        let y27_rg_f1_link2_nx = s1_t2 * y27_rg_f1_link3_nx - s1_t1 * rg_f1_link3_dwy;
+        let y27_rg_f1_link2_ny = s1_t1 * y27_rg_f1_link3_nx + s1_t2 * rg_f1_link3_dwy;
+        let y27_rg_f1_link1_nz = -s0_t1 * y27_rg_f1_link2_nx
+            - s0_t2 * y27_rg_f1_link2_ny;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
-            - s0_t1 * y28_rg_f1_link2_ny;
+        let y28_rg_f1_link2_nx = s1_t2 * y28_rg_f1_link3_nx - s1_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t1 * y28_rg_f1_link3_nx + s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link1_nz = -s0_t1 * y28_rg_f1_link2_nx
+            - s0_t2 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
-            - s1_t1 * y24_rg_f1_link3_ny;
-        let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
-            - s0_t1 * y29_rg_f1_link2_ny;
+        let y29_rg_f1_link2_nx = s1_t1 * y24_rg_f1_link3_ny - s1_t2 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t1 * y27_rg_f1_link3_nx
+            - s1_t2 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link1_nz = -s0_t1 * y29_rg_f1_link2_nx
+            - s0_t2 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
         let y40_rg_f2_link2_rfy = -rg_f2_link2_az;
         let y40_rg_f2_link1_nz = 0.05 * y40_rg_f2_link2_rfy;
@@ -1638,62 +1818,62 @@ pub mod f64 {
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s2_t1 * y40_rg_f2_link2_rfy;
+            + s2_t2 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t1 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y43_: regressor column 43
         let y43_rg_f2_link2_fz = -rg_f2_link2_wy * rg_f2_link2_wy
             - rg_f2_link2_wx * rg_f2_link2_wx;
         let y43_rg_f2_link2_nx = -rg_f2_link2_ay;
         let y43_rg_f2_link2_rfy = -y43_rg_f2_link2_fz;
-        let y43_rg_f2_link1_nz = s2_t1 * rg_f2_link2_ax + s2_t2 * y43_rg_f2_link2_nx
+        let y43_rg_f2_link1_nz = s2_t2 * rg_f2_link2_ax + s2_t1 * y43_rg_f2_link2_nx
             + 0.05 * y43_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
-        let y44_rg_f2_link1_nz = s2_t2 * rg_f2_link2_dwx + s2_t1 * y44_rg_f2_link2_ny;
+        let y44_rg_f2_link1_nz = s2_t1 * rg_f2_link2_dwx + s2_t2 * y44_rg_f2_link2_ny;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t1 * y45_rg_f2_link2_nx + s2_t2 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t1 * y46_rg_f2_link2_nx + s2_t2 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t1 * y47_rg_f2_link2_nx + s2_t2 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t1 * y48_rg_f2_link2_nx + s2_t2 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
-            - s2_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t1 * y47_rg_f2_link2_nx
+            - s2_t2 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
-        let y50_rg_f2_link3_rfy = s3_t2 * rg_f2_link3_ax + s3_t1 * rg_f2_link3_ay;
+        let y50_rg_f2_link3_rfy = s3_t1 * rg_f2_link3_ax + s3_t2 * rg_f2_link3_ay;
         let y50_rg_f2_link2_ny = -0.07 * rg_f2_link3_uz;
         let y50_rg_f2_link2_nz = 0.07 * y50_rg_f2_link3_rfy;
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
-        let y50_rg_f2_link1_nz = s2_t1 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
+        let y50_rg_f2_link1_nz = s2_t2 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
         // y51_: regressor column 51
         let y51_rg_f2_link3_fx = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
-            + s3_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t1 * y51_rg_f2_link3_fx
+            + s3_t2 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t1 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t2 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t1 * y51_rg_f2_link2_nx + s2_t2 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -1701,13 +1881,13 @@ pub mod f64 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
-            + s3_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t1 * y52_rg_f2_link3_fx
+            + s3_t2 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t2 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t1 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t1 * y52_rg_f2_link2_nx + s2_t2 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
@@ -1715,66 +1895,66 @@ pub mod f64 {
         let y53_rg_f2_link3_fz = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y53_rg_f2_link3_nx = -rg_f2_link3_ay;
-        let y53_rg_f2_link3_rfy = s3_t2 * y53_rg_f2_link3_fx
-            + s3_t1 * y53_rg_f2_link3_fy;
-        let y53_rg_f2_link2_nx = s3_t1 * y53_rg_f2_link3_nx - s3_t2 * rg_f2_link3_ax;
-        let y53_rg_f2_link2_ny = s3_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
-            + s3_t2 * y53_rg_f2_link3_nx;
+        let y53_rg_f2_link3_rfy = s3_t1 * y53_rg_f2_link3_fx
+            + s3_t2 * y53_rg_f2_link3_fy;
+        let y53_rg_f2_link2_nx = s3_t2 * y53_rg_f2_link3_nx - s3_t1 * rg_f2_link3_ax;
+        let y53_rg_f2_link2_ny = s3_t2 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
+            + s3_t1 * y53_rg_f2_link3_nx;
         let y53_rg_f2_link2_nz = 0.07 * y53_rg_f2_link3_rfy;
         let y53_rg_f2_link2_rfy = -y53_rg_f2_link3_fz;
-        let y53_rg_f2_link1_nz = s2_t2 * y53_rg_f2_link2_nx + s2_t1 * y53_rg_f2_link2_ny
+        let y53_rg_f2_link1_nz = s2_t1 * y53_rg_f2_link2_nx + s2_t2 * y53_rg_f2_link2_ny
             + 0.05 * y53_rg_f2_link2_rfy;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t2 * rg_f2_link3_dwx - s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t1 * rg_f2_link3_dwx + s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t1 * y54_rg_f2_link2_nx + s2_t2 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t2 * y55_rg_f2_link3_nx - s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t1 * y55_rg_f2_link3_nx + s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t1 * y55_rg_f2_link2_nx + s2_t2 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t2 * y51_rg_f2_link3_fy - s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t1 * y51_rg_f2_link3_fy + s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t1 * y56_rg_f2_link2_nx + s2_t2 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
-        let y57_rg_f2_link2_nx = s3_t1 * y57_rg_f2_link3_nx - s3_t2 * rg_f2_link3_dwy;
-        let y57_rg_f2_link2_ny = s3_t2 * y57_rg_f2_link3_nx + s3_t1 * rg_f2_link3_dwy;
-        let y57_rg_f2_link1_nz = s2_t2 * y57_rg_f2_link2_nx + s2_t1 * y57_rg_f2_link2_ny;
+        let y57_rg_f2_link2_nx = s3_t2 * y57_rg_f2_link3_nx - s3_t1 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_ny = s3_t1 * y57_rg_f2_link3_nx + s3_t2 * rg_f2_link3_dwy;
+        let y57_rg_f2_link1_nz = s2_t1 * y57_rg_f2_link2_nx + s2_t2 * y57_rg_f2_link2_ny;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t2 * y58_rg_f2_link3_nx - s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t1 * y58_rg_f2_link3_nx + s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t1 * y58_rg_f2_link2_nx + s2_t2 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
-            - s3_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t1 * y54_rg_f2_link3_ny - s3_t2 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t1 * y57_rg_f2_link3_nx
+            - s3_t2 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t1 * y59_rg_f2_link2_nx + s2_t2 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y80_: regressor column 80
-        let y80_rg_f3_link3_rfy = s5_t2 * rg_f3_link3_ax + s5_t1 * rg_f3_link3_ay;
+        let y80_rg_f3_link3_rfy = s5_t1 * rg_f3_link3_ax + s5_t2 * rg_f3_link3_ay;
         let y80_rg_f3_link2_nz = 0.07 * y80_rg_f3_link3_rfy;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx + s5_t2 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
-            + s5_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx
+            + s5_t1 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         let s6_t0 = -y54_rg_f2_link3_nz;
@@ -2426,9 +2606,30 @@ pub mod f64 {
             ],
         ]
     }
-    /// The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+    /// The model's standard parameters `pi`, so that
+    /// `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     #[inline]
@@ -2526,15 +2727,30 @@ pub mod f64 {
             2.964e-5,
         ]
     }
-    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full
+    /// column rank.
     ///
-    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base parameters.
+    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base
+    /// parameters.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2553,23 +2769,23 @@ pub mod f64 {
         let [j41_dd, j11_dd, j12_dd, j21_dd, j22_dd, j31_dd, j32_dd] = *qdd;
         // rg_: regressor pass
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let rg_f1_link2_wx = -s0_t2 * j41_d;
-        let rg_f1_link2_wy = -s0_t1 * j41_d;
-        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t2 * j41_dd;
-        let rg_f1_link2_dwy = -s0_t1 * j41_dd - j11_d * rg_f1_link2_wx;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let rg_f1_link2_wx = -s0_t1 * j41_d;
+        let rg_f1_link2_wy = -s0_t2 * j41_d;
+        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t1 * j41_dd;
+        let rg_f1_link2_dwy = -s0_t2 * j41_dd - j11_d * rg_f1_link2_wx;
         let rg_f1_link2_ux = -0.05 * j41_d * j41_d;
         let rg_f1_link2_uy = 0.05 * j41_dd;
-        let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
-        let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ax = 9.81 * s0_t1 + s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ay = 9.81 * s0_t2 - s0_t1 * rg_f1_link2_ux;
         let s1_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let rg_f1_link3_wx = s1_t2 * rg_f1_link2_wx + s1_t1 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t2 * rg_f1_link2_wy - s1_t1 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t2 * rg_f1_link2_dwx + s1_t1 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t2 * rg_f1_link2_dwy - s1_t1 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -2578,25 +2794,25 @@ pub mod f64 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let rg_f1_link3_ax = s1_t2 * rg_f1_link3_ux + s1_t1 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t2 * rg_f1_link3_uy - s1_t1 * rg_f1_link3_ux;
         let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let rg_f2_link2_wx = s2_t2 * j41_d;
-        let rg_f2_link2_wy = s2_t1 * j41_d;
-        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let rg_f2_link2_wx = s2_t1 * j41_d;
+        let rg_f2_link2_wy = s2_t2 * j41_d;
+        let rg_f2_link2_dwx = s2_t1 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t2 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t1 + s2_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t2 - s2_t1 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
         let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let rg_f2_link3_wx = s3_t2 * rg_f2_link2_wx + s3_t1 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t2 * rg_f2_link2_wy - s3_t1 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t2 * rg_f2_link2_dwx + s3_t1 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t2 * rg_f2_link2_dwy - s3_t1 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -2605,132 +2821,132 @@ pub mod f64 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let rg_f2_link3_ax = s3_t2 * rg_f2_link3_ux + s3_t1 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t2 * rg_f2_link3_uy - s3_t1 * rg_f2_link3_ux;
         let s4_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
-        let rg_f3_link2_ax = 9.81 * s4_t2;
-        let rg_f3_link2_ay = 9.81 * s4_t1;
+        let (s4_t1, s4_t2) = libm::sincos(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t1;
+        let rg_f3_link2_ay = 9.81 * s4_t2;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
         let s5_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
-        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
+        let (s5_t1, s5_t2) = libm::sincos(s5_t0);
+        let rg_f3_link3_ax = s5_t2 * rg_f3_link3_ux + s5_t1 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t2 * rg_f3_link3_uy - s5_t1 * rg_f3_link3_ux;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t2 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
-        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t2 * rg_f1_link2_uy;
+        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t1 * rg_f1_link2_uy;
         // y14_: regressor column 14
         let y14_rg_f1_link2_ny = j11_d * rg_f1_link2_wx;
         let y14_rg_f1_link2_nz = -rg_f1_link2_wx * rg_f1_link2_wy;
-        let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
+        let y14_rg_f1_link1_nz = -s0_t1 * rg_f1_link2_dwx - s0_t2 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
-        let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y12_rg_f1_link2_fz;
+        let y15_rg_f1_link1_nz = -s0_t1 * y15_rg_f1_link2_nx
+            - s0_t2 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
         let y16_rg_f1_link2_nz = rg_f1_link2_dwx - j11_d * rg_f1_link2_wy;
-        let y16_rg_f1_link1_nz = -s0_t2 * y16_rg_f1_link2_nx
-            - s0_t1 * y16_rg_f1_link2_ny;
+        let y16_rg_f1_link1_nz = -s0_t1 * y16_rg_f1_link2_nx
+            - s0_t2 * y16_rg_f1_link2_ny;
         // y17_: regressor column 17
         let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
         let y18_rg_f1_link2_ny = j11_dd - rg_f1_link2_wx * rg_f1_link2_wy;
         let y18_rg_f1_link2_nz = j11_d * rg_f1_link2_wx + rg_f1_link2_dwy;
-        let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
-            - s0_t1 * y18_rg_f1_link2_ny;
+        let y18_rg_f1_link1_nz = -s0_t1 * y18_rg_f1_link2_nx
+            - s0_t2 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
+        let y19_rg_f1_link1_nz = s0_t2 * y14_rg_f1_link2_ny + s0_t1 * y17_rg_f1_link2_nx;
         // y21_: regressor column 21
         let y21_rg_f1_link3_fx = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
-            + s1_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t1 * y21_rg_f1_link3_fx
+            + s1_t2 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t1 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
-        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
-            - s0_t1 * y21_rg_f1_link2_ny;
+        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t1 * y21_rg_f1_link2_nx
+            - s0_t2 * y21_rg_f1_link2_ny;
         // y22_: regressor column 22
         let y22_rg_f1_link3_fx = rg_f1_link3_wx * rg_f1_link3_wy - rg_f1_link3_dwz;
         let y22_rg_f1_link3_fy = -rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
-            + s1_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t1 * y22_rg_f1_link3_fx
+            + s1_t2 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t2 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t1 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
-        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
-            - s0_t1 * y22_rg_f1_link2_ny;
+        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t1 * y22_rg_f1_link2_nx
+            - s0_t2 * y22_rg_f1_link2_ny;
         // y23_: regressor column 23
         let y23_rg_f1_link3_fx = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
-            - s0_t1 * y24_rg_f1_link2_ny;
+        let y24_rg_f1_link2_nx = s1_t2 * rg_f1_link3_dwx - s1_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t1 * rg_f1_link3_dwx + s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link1_nz = -s0_t1 * y24_rg_f1_link2_nx
+            - s0_t2 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
-            - s0_t1 * y25_rg_f1_link2_ny;
+        let y25_rg_f1_link2_nx = s1_t2 * y25_rg_f1_link3_nx - s1_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t1 * y25_rg_f1_link3_nx + s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link1_nz = -s0_t1 * y25_rg_f1_link2_nx
+            - s0_t2 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
-            - s0_t1 * y26_rg_f1_link2_ny;
+        let y26_rg_f1_link2_nx = s1_t2 * y21_rg_f1_link3_fy - s1_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_fy + s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link1_nz = -s0_t1 * y26_rg_f1_link2_nx
+            - s0_t2 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
-            - s0_t1 * y28_rg_f1_link2_ny;
+        let y28_rg_f1_link2_nx = s1_t2 * y28_rg_f1_link3_nx - s1_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t1 * y28_rg_f1_link3_nx + s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link1_nz = -s0_t1 * y28_rg_f1_link2_nx
+            - s0_t2 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
-            - s1_t1 * y24_rg_f1_link3_ny;
-        let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
-            - s0_t1 * y29_rg_f1_link2_ny;
+        let y29_rg_f1_link2_nx = s1_t1 * y24_rg_f1_link3_ny - s1_t2 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t1 * y27_rg_f1_link3_nx
+            - s1_t2 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link1_nz = -s0_t1 * y29_rg_f1_link2_nx
+            - s0_t2 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
         let y40_rg_f2_link2_rfy = -rg_f2_link2_az;
         // y41_: regressor column 41
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s2_t1 * y40_rg_f2_link2_rfy;
+            + s2_t2 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t1 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
@@ -2738,23 +2954,23 @@ pub mod f64 {
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t1 * y45_rg_f2_link2_nx + s2_t2 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t1 * y46_rg_f2_link2_nx + s2_t2 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t1 * y47_rg_f2_link2_nx + s2_t2 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t1 * y48_rg_f2_link2_nx + s2_t2 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
-            - s2_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t1 * y47_rg_f2_link2_nx
+            - s2_t2 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
         // y51_: regressor column 51
@@ -2762,13 +2978,13 @@ pub mod f64 {
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
-            + s3_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t1 * y51_rg_f2_link3_fx
+            + s3_t2 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t1 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t2 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t1 * y51_rg_f2_link2_nx + s2_t2 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -2776,61 +2992,61 @@ pub mod f64 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
-            + s3_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t1 * y52_rg_f2_link3_fx
+            + s3_t2 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t2 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t1 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t1 * y52_rg_f2_link2_nx + s2_t2 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t2 * rg_f2_link3_dwx - s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t1 * rg_f2_link3_dwx + s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t1 * y54_rg_f2_link2_nx + s2_t2 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t2 * y55_rg_f2_link3_nx - s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t1 * y55_rg_f2_link3_nx + s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t1 * y55_rg_f2_link2_nx + s2_t2 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t2 * y51_rg_f2_link3_fy - s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t1 * y51_rg_f2_link3_fy + s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t1 * y56_rg_f2_link2_nx + s2_t2 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t2 * y58_rg_f2_link3_nx - s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t1 * y58_rg_f2_link3_nx + s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t1 * y58_rg_f2_link2_nx + s2_t2 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
-            - s3_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t1 * y54_rg_f2_link3_ny - s3_t2 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t1 * y57_rg_f2_link3_nx
+            - s3_t2 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t1 * y59_rg_f2_link2_nx + s2_t2 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx + s5_t2 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
-            + s5_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx
+            + s5_t1 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         [
@@ -3095,9 +3311,20 @@ pub mod f64 {
             ],
         ]
     }
-    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping
+    /// `tau = Y pi = Y_b pi_b`).
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
     /// Operation count after CSE: 36 (23 add, 13 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -3160,17 +3387,27 @@ pub mod f64 {
             pi_f3_link3_izz,
         ]
     }
-    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard
+    /// parameters of `regressor`.
     ///
-    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order
+    /// of `regressor`.
     ///
-    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose
+    /// `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and
+    /// `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`;
+    /// friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass
+    /// over the frames (Gautier and Khalil 1988).
     ///
-    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the
+    /// friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3183,55 +3420,55 @@ pub mod f64 {
         let [j41_d, j11_d, j12_d, j21_d, j22_d, j31_d, j32_d] = *qd;
         // he_: frame velocities
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let he_f1_link2_wx = -s0_t2 * j41_d;
-        let he_f1_link2_wy = -s0_t1 * j41_d;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let he_f1_link2_wx = -s0_t1 * j41_d;
+        let he_f1_link2_wy = -s0_t2 * j41_d;
         let he_f1_link2_vz = 0.05 * j41_d;
         let s1_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
         let s1_t3 = 0.07 * j11_d;
-        let he_f1_link3_wx = s1_t1 * he_f1_link2_wx + s1_t2 * he_f1_link2_wy;
-        let he_f1_link3_vx = s1_t2 * s1_t3;
-        let he_f1_link3_wy = s1_t1 * he_f1_link2_wy - s1_t2 * he_f1_link2_wx;
-        let he_f1_link3_vy = s1_t1 * s1_t3;
+        let he_f1_link3_wx = s1_t2 * he_f1_link2_wx + s1_t1 * he_f1_link2_wy;
+        let he_f1_link3_vx = s1_t1 * s1_t3;
+        let he_f1_link3_wy = s1_t2 * he_f1_link2_wy - s1_t1 * he_f1_link2_wx;
+        let he_f1_link3_vy = s1_t2 * s1_t3;
         let he_f1_link3_wz = j11_d + j12_d;
         let he_f1_link3_vz = he_f1_link2_vz - 0.07 * he_f1_link2_wy;
         let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let he_f2_link2_wx = s2_t2 * j41_d;
-        let he_f2_link2_wy = s2_t1 * j41_d;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let he_f2_link2_wx = s2_t1 * j41_d;
+        let he_f2_link2_wy = s2_t2 * j41_d;
         let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
         let s3_t3 = 0.07 * j21_d;
-        let he_f2_link3_wx = s3_t1 * he_f2_link2_wx + s3_t2 * he_f2_link2_wy;
-        let he_f2_link3_vx = s3_t2 * s3_t3;
-        let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
-        let he_f2_link3_vy = s3_t1 * s3_t3;
+        let he_f2_link3_wx = s3_t2 * he_f2_link2_wx + s3_t1 * he_f2_link2_wy;
+        let he_f2_link3_vx = s3_t1 * s3_t3;
+        let he_f2_link3_wy = s3_t2 * he_f2_link2_wy - s3_t1 * he_f2_link2_wx;
+        let he_f2_link3_vy = s3_t2 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
         let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
+        let (s4_t1, s4_t2) = libm::sincos(s4_t0);
         let s4_t3 = 0.07 * j31_d;
-        let he_f3_link3_vx = s4_t2 * s4_t3;
-        let he_f3_link3_vy = s4_t1 * s4_t3;
+        let he_f3_link3_vx = s4_t1 * s4_t3;
+        let he_f3_link3_vy = s4_t2 * s4_t3;
         let he_f3_link3_wz = j31_d + j32_d;
         // fk_: frame poses, link by link
-        let fk_f1_link2_r20 = s0_t2;
-        let fk_f1_link2_r21 = s0_t1;
-        let fk_f1_link3_r20 = s1_t1 * fk_f1_link2_r20 + s1_t2 * fk_f1_link2_r21;
-        let fk_f1_link3_r21 = s1_t1 * fk_f1_link2_r21 - s1_t2 * fk_f1_link2_r20;
+        let fk_f1_link2_r20 = s0_t1;
+        let fk_f1_link2_r21 = s0_t2;
+        let fk_f1_link3_r20 = s1_t2 * fk_f1_link2_r20 + s1_t1 * fk_f1_link2_r21;
+        let fk_f1_link3_r21 = s1_t2 * fk_f1_link2_r21 - s1_t1 * fk_f1_link2_r20;
         let fk_f1_link3_pz = 0.07 * fk_f1_link2_r20;
-        let fk_f2_link2_r20 = s2_t2;
-        let fk_f2_link2_r21 = s2_t1;
-        let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
-        let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
+        let fk_f2_link2_r20 = s2_t1;
+        let fk_f2_link2_r21 = s2_t2;
+        let fk_f2_link3_r20 = s3_t2 * fk_f2_link2_r20 + s3_t1 * fk_f2_link2_r21;
+        let fk_f2_link3_r21 = s3_t2 * fk_f2_link2_r21 - s3_t1 * fk_f2_link2_r20;
         let fk_f2_link3_pz = 0.07 * fk_f2_link2_r20;
         let s5_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
-        let fk_f3_link2_r20 = s5_t2;
-        let fk_f3_link2_r21 = s5_t1;
-        let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
-        let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
+        let (s5_t1, s5_t2) = libm::sincos(s5_t0);
+        let fk_f3_link2_r20 = s5_t1;
+        let fk_f3_link2_r21 = s5_t2;
+        let fk_f3_link3_r20 = s4_t2 * fk_f3_link2_r20 + s4_t1 * fk_f3_link2_r21;
+        let fk_f3_link3_r21 = s4_t2 * fk_f3_link2_r21 - s4_t1 * fk_f3_link2_r20;
         let fk_f3_link3_pz = 0.07 * fk_f3_link2_r20;
         // outputs
         let s6_t0 = 0.5 * j41_d * j41_d;
@@ -3340,17 +3577,35 @@ pub mod f64 {
             ],
         ]
     }
-    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a
+    /// constant.
     ///
-    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base parameters.
+    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base
+    /// parameters.
     ///
-    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    /// The constant `H_0` does not depend on the state, so energy differences between states are
+    /// `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base
+    /// parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose
+    /// Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3363,53 +3618,53 @@ pub mod f64 {
         let [j41_d, j11_d, j12_d, j21_d, j22_d, j31_d, j32_d] = *qd;
         // he_: frame velocities
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let he_f1_link2_wx = -s0_t2 * j41_d;
-        let he_f1_link2_wy = -s0_t1 * j41_d;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let he_f1_link2_wx = -s0_t1 * j41_d;
+        let he_f1_link2_wy = -s0_t2 * j41_d;
         let he_f1_link2_vz = 0.05 * j41_d;
         let s1_t0 = j12 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
         let s1_t3 = 0.07 * j11_d;
-        let he_f1_link3_wx = s1_t1 * he_f1_link2_wx + s1_t2 * he_f1_link2_wy;
-        let he_f1_link3_vx = s1_t2 * s1_t3;
-        let he_f1_link3_wy = s1_t1 * he_f1_link2_wy - s1_t2 * he_f1_link2_wx;
-        let he_f1_link3_vy = s1_t1 * s1_t3;
+        let he_f1_link3_wx = s1_t2 * he_f1_link2_wx + s1_t1 * he_f1_link2_wy;
+        let he_f1_link3_vx = s1_t1 * s1_t3;
+        let he_f1_link3_wy = s1_t2 * he_f1_link2_wy - s1_t1 * he_f1_link2_wx;
+        let he_f1_link3_vy = s1_t2 * s1_t3;
         let he_f1_link3_wz = j11_d + j12_d;
         let he_f1_link3_vz = he_f1_link2_vz - 0.07 * he_f1_link2_wy;
         let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let he_f2_link2_wx = s2_t2 * j41_d;
-        let he_f2_link2_wy = s2_t1 * j41_d;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let he_f2_link2_wx = s2_t1 * j41_d;
+        let he_f2_link2_wy = s2_t2 * j41_d;
         let s3_t0 = j22 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
         let s3_t3 = 0.07 * j21_d;
-        let he_f2_link3_wx = s3_t1 * he_f2_link2_wx + s3_t2 * he_f2_link2_wy;
-        let he_f2_link3_vx = s3_t2 * s3_t3;
-        let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
-        let he_f2_link3_vy = s3_t1 * s3_t3;
+        let he_f2_link3_wx = s3_t2 * he_f2_link2_wx + s3_t1 * he_f2_link2_wy;
+        let he_f2_link3_vx = s3_t1 * s3_t3;
+        let he_f2_link3_wy = s3_t2 * he_f2_link2_wy - s3_t1 * he_f2_link2_wx;
+        let he_f2_link3_vy = s3_t2 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
         let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
+        let (s4_t1, s4_t2) = libm::sincos(s4_t0);
         let s4_t3 = 0.07 * j31_d;
-        let he_f3_link3_vx = s4_t2 * s4_t3;
-        let he_f3_link3_vy = s4_t1 * s4_t3;
+        let he_f3_link3_vx = s4_t1 * s4_t3;
+        let he_f3_link3_vy = s4_t2 * s4_t3;
         let he_f3_link3_wz = j31_d + j32_d;
         // fk_: frame poses, link by link
-        let fk_f1_link2_r20 = s0_t2;
-        let fk_f1_link2_r21 = s0_t1;
-        let fk_f1_link3_r20 = s1_t1 * fk_f1_link2_r20 + s1_t2 * fk_f1_link2_r21;
-        let fk_f1_link3_r21 = s1_t1 * fk_f1_link2_r21 - s1_t2 * fk_f1_link2_r20;
-        let fk_f2_link2_r20 = s2_t2;
-        let fk_f2_link2_r21 = s2_t1;
-        let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
-        let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
+        let fk_f1_link2_r20 = s0_t1;
+        let fk_f1_link2_r21 = s0_t2;
+        let fk_f1_link3_r20 = s1_t2 * fk_f1_link2_r20 + s1_t1 * fk_f1_link2_r21;
+        let fk_f1_link3_r21 = s1_t2 * fk_f1_link2_r21 - s1_t1 * fk_f1_link2_r20;
+        let fk_f2_link2_r20 = s2_t1;
+        let fk_f2_link2_r21 = s2_t2;
+        let fk_f2_link3_r20 = s3_t2 * fk_f2_link2_r20 + s3_t1 * fk_f2_link2_r21;
+        let fk_f2_link3_r21 = s3_t2 * fk_f2_link2_r21 - s3_t1 * fk_f2_link2_r20;
         let s5_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s5_t2, s5_t1) = libm::sincos(s5_t0);
-        let fk_f3_link2_r20 = s5_t2;
-        let fk_f3_link2_r21 = s5_t1;
-        let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
-        let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
+        let (s5_t1, s5_t2) = libm::sincos(s5_t0);
+        let fk_f3_link2_r20 = s5_t1;
+        let fk_f3_link2_r21 = s5_t2;
+        let fk_f3_link3_r20 = s4_t2 * fk_f3_link2_r20 + s4_t1 * fk_f3_link2_r21;
+        let fk_f3_link3_r21 = s4_t2 * fk_f3_link2_r21 - s4_t1 * fk_f3_link2_r20;
         // outputs
         [
             [
@@ -3467,13 +3722,26 @@ pub mod f64 {
     /// finger: both elbow branches and the target's distance from the
     /// plane of motion.
     pub type IkPlanar = modelc_runtime::IkPlanar<f64>;
-    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461] rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461]
+    /// rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f1_tip(target: &[f64; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py + 0.025, pz);
@@ -3505,8 +3773,11 @@ pub mod f64 {
             let psi = elbow * libm::atan2(libm::sqrt(1.0 - d * d), d)
                 - 0.1877619465135934;
             let a3 = psi - 0.8726646259971648;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = libm::atan2(y, x) - libm::atan2(ry, rx) + 3.0986575539907326;
             let q1 = {
                 let v = a1;
@@ -3543,13 +3814,26 @@ pub mod f64 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461] rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461]
+    /// rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f2_tip(target: &[f64; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py - 0.025, pz);
@@ -3581,8 +3865,11 @@ pub mod f64 {
             let psi = elbow * libm::atan2(libm::sqrt(1.0 - d * d), d)
                 - 0.1877619465135934;
             let a3 = psi - 0.8726646259971648;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = libm::atan2(y, x) - libm::atan2(ry, rx) - 0.04293509959906051;
             let q1 = {
                 let v = a1;
@@ -3619,13 +3906,29 @@ pub mod f64 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31` and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the target's projection on the plane of motion.
+    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31`
+    /// and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the
+    /// target's projection on the plane of motion.
     ///
-    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <= 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r` the projected target's distance from that axis, the law of cosines gives the cosine of the elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig, Introduction to Robotics, section 4.6; the derivation is in the docs of `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane along the first axis. Each angle is the representative nearest the middle of its joint's range.
+    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <=
+    /// 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r`
+    /// the projected target's distance from that axis, the law of cosines gives the cosine of the
+    /// elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig,
+    /// Introduction to Robotics, section 4.6; the derivation is in the docs of
+    /// `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
+    /// `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane
+    /// along the first axis. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad, `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target
+    /// is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the
+    /// angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad,
+    /// `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-9 of a straight or folded elbow
+    /// (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f64): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1 `fmax` calls.
+    /// Cost (f64): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1
+    /// `fmax` calls.
     pub fn ik_f3_tip(target: &[f64; 3], plane_tol: f64) -> IkPlanar {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px + 0.05, py, pz);
@@ -3655,8 +3958,11 @@ pub mod f64 {
             }
             let psi = elbow * bend - 0.1877619465135934;
             let a2 = psi - 0.8726646259971648;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a1 = if on_axis {
                 1.2217304763960306
             } else {
@@ -3695,31 +4001,55 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
-/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
-/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
-/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
-/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
-/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`regressor`](f32::regressor): Identification regressor `Y(q, qd, qdd)`: inverse dynamics is
+///   `tau = Y pi`.
+/// - [`standard_parameters`](f32::standard_parameters): The model's standard parameters `pi`, so
+///   that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+/// - [`base_regressor`](f32::base_regressor): Base-parameter regressor `Y_b(q, qd, qdd)`:
+///   `tau = Y_b base_parameters(pi)`, with full column rank.
+/// - [`base_parameters`](f32::base_parameters): The base parameters `pi_b = pi_1 + K pi_2` of
+///   standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+/// - [`energy_regressor`](f32::energy_regressor): Energy regressor `Y_e(q, qd)`: the total energy
+///   is `T + V = Y_e pi` in the standard parameters of `regressor`.
+/// - [`energy_base_regressor`](f32::energy_base_regressor): Energy regressor in the base
+///   parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
 /// - [`ik_f1_tip`](f32::ik_f1_tip): closed-form inverse kinematics of frame `f1_tip`'s position.
 /// - [`ik_f2_tip`](f32::ik_f2_tip): closed-form inverse kinematics of frame `f2_tip`'s position.
 /// - [`ik_f3_tip`](f32::ik_f3_tip): closed-form inverse kinematics of frame `f3_tip`'s position.
@@ -3740,13 +4070,18 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J12", "J21", "J22", "J31", "J32"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3756,26 +4091,31 @@ pub mod f32 {
         let [j41, j11, j12, _, _, _, _] = *q;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
-            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, s_j41, -c_j41 * t4, c_j41 * t6],
+            [-s_j41 * t5, c_j41, s_j41 * t4, -s_j41 * t6 - 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 52 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3785,26 +4125,31 @@ pub mod f32 {
         let [j41, _, _, j21, j22, _, _] = *q;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
-            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, -s_j41, -c_j41 * t4, c_j41 * t6],
+            [s_j41 * t5, c_j41, -s_j41 * t4, s_j41 * t6 + 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -3813,25 +4158,31 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 7]) -> [[f32; 4]; 4] {
         let [_, _, _, _, _, j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3845,18 +4196,18 @@ pub mod f32 {
         let t00 = -s_j41;
         let t01 = -c_j41;
         let t02 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t04, t03) = trig::sincosf(t02);
+        let (t03, t04) = trig::sincosf(t02);
         let t05 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
-        let t09 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
-        let t10 = 0.05 * t06 - 0.0095 * t07;
-        let t11 = 0.07 * t03 + t10;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = -0.05 * c_j41 * t06 - 0.0095 * c_j41 * t07;
+        let t09 = 0.0095 * s_j41 * t07 + 0.05 * s_j41 * t06;
+        let t10 = 0.05 * t07 - 0.0095 * t06;
+        let t11 = 0.07 * t04 + t10;
         let t12 = t11 + 0.05;
         // outputs
         [
-            [-s_j41 * t12, t08 - 0.07 * c_j41 * t04, t08, 0.0, 0.0, 0.0, 0.0],
-            [-c_j41 * t12, 0.07 * s_j41 * t04 + t09, t09, 0.0, 0.0, 0.0, 0.0],
+            [-s_j41 * t12, t08 - 0.07 * c_j41 * t03, t08, 0.0, 0.0, 0.0, 0.0],
+            [-c_j41 * t12, 0.07 * s_j41 * t03 + t09, t09, 0.0, 0.0, 0.0, 0.0],
             [0.0, t11, t10, 0.0, 0.0, 0.0, 0.0],
             [0.0, t00, t00, 0.0, 0.0, 0.0, 0.0],
             [0.0, t01, t01, 0.0, 0.0, 0.0, 0.0],
@@ -3865,13 +4216,19 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3884,14 +4241,14 @@ pub mod f32 {
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = -c_j41;
         let t01 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
-        let (t06, t05) = trig::sincosf(t04);
-        let t07 = -0.07 * t03;
-        let t08 = 0.05 * t05 - 0.0095 * t06;
-        let t09 = 0.07 * t02 + t08;
-        let t10 = -0.05 * t06;
-        let t11 = -0.0095 * t05;
+        let (t05, t06) = trig::sincosf(t04);
+        let t07 = -0.07 * t02;
+        let t08 = 0.05 * t06 - 0.0095 * t05;
+        let t09 = 0.07 * t03 + t08;
+        let t10 = -0.05 * t05;
+        let t11 = -0.0095 * t06;
         let t12 = c_j41 * t10 + c_j41 * t11;
         let t13 = s_j41 * t11 + s_j41 * t10;
         let t14 = t09 + 0.05;
@@ -3907,11 +4264,16 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -3922,15 +4284,15 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 7]) -> [[f32; 7]; 6] {
         let [_, _, _, _, _, j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t2 + t6, t6],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t1 + t6, t6],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t1 + t7, t7],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t2 + t7, t7],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -3938,13 +4300,18 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (35 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3958,20 +4325,20 @@ pub mod f32 {
         // intermediates
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
-        let t06 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
-        let t07 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
-        let t08 = 0.05 * t04 - 0.0095 * t05;
-        let t09 = 0.07 * t01 + t08;
+        let (t04, t05) = trig::sincosf(t03);
+        let t06 = -0.05 * c_j41 * t04 - 0.0095 * c_j41 * t05;
+        let t07 = 0.0095 * s_j41 * t05 + 0.05 * s_j41 * t04;
+        let t08 = 0.05 * t05 - 0.0095 * t04;
+        let t09 = 0.07 * t02 + t08;
         let t10 = t09 + 0.05;
         let t11 = -s_j41 * w_mx - c_j41 * w_my;
         // outputs
         [
             -s_j41 * t10 * w_fx - w_mz + -c_j41 * t10 * w_fy,
-            t09 * w_fz + t11 + (t06 - 0.07 * c_j41 * t02) * w_fx
-                + (0.07 * s_j41 * t02 + t07) * w_fy,
+            t09 * w_fz + t11 + (t06 - 0.07 * c_j41 * t01) * w_fx
+                + (0.07 * s_j41 * t01 + t07) * w_fy,
             t06 * w_fx + t07 * w_fy + t08 * w_fz + t11,
             0.0,
             0.0,
@@ -3981,13 +4348,18 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -4001,14 +4373,14 @@ pub mod f32 {
         // intermediates
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t00 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
-        let t06 = -0.07 * t02;
-        let t07 = 0.05 * t04 - 0.0095 * t05;
-        let t08 = 0.07 * t01 + t07;
-        let t09 = -0.05 * t05;
-        let t10 = -0.0095 * t04;
+        let (t04, t05) = trig::sincosf(t03);
+        let t06 = -0.07 * t01;
+        let t07 = 0.05 * t05 - 0.0095 * t04;
+        let t08 = 0.07 * t02 + t07;
+        let t09 = -0.05 * t04;
+        let t10 = -0.0095 * t05;
         let t11 = c_j41 * t09 + c_j41 * t10;
         let t12 = s_j41 * t10 + s_j41 * t09;
         let t13 = t08 + 0.05;
@@ -4026,11 +4398,15 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 29 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -4043,28 +4419,36 @@ pub mod f32 {
         let [_, _, _, _, _, j31, j32] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            w_my + (0.07 * t2 + t6) * w_fx + (0.07 * t1 + t7) * w_fz,
+            w_my + (0.07 * t1 + t6) * w_fx + (0.07 * t2 + t7) * w_fz,
             w_my + t6 * w_fx + t7 * w_fz,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4078,29 +4462,29 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(j32 + t04);
-        let t15 = 5.985e-5 * t06 + 2.964e-5;
-        let t16 = 5.985e-5 * t12 + 2.964e-5;
+        let t15 = 5.985e-5 * t07 + 2.964e-5;
+        let t16 = 5.985e-5 * t13 + 2.964e-5;
         let t17 = 5.985e-5 * t14 + 2.964e-5;
-        let t18 = t03 * t06 + t02 * t07;
-        let t19 = t02 * t06 - t03 * t07;
-        let t20 = t10 * t12 + t09 * t13;
-        let t21 = t09 * t12 - t10 * t13;
+        let t18 = t02 * t07 + t03 * t06;
+        let t19 = t03 * t07 - t02 * t06;
+        let t20 = t09 * t13 + t10 * t12;
+        let t21 = t10 * t13 - t09 * t12;
         // outputs
         [
             [
-                t02 * (0.0001197 * t19 + 0.0004424) + t09 * (0.0001197 * t21 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                t03 * (0.0001197 * t19 + 0.0004424) + t10 * (0.0001197 * t21 + 0.0004424)
+                    + 3.86667e-6 * (t02 * t02 + t09 * t09)
                     + 2.28e-6 * (t18 * t18 + t20 * t20) + 8.55e-5 * (t19 + t21)
-                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 0.0002642467 * (t03 * t03 + t10 * t10)
                     + 2.964e-5 * (t19 * t19 + t21 * t21) + 0.0007426666,
                 0.0,
                 0.0,
@@ -4109,9 +4493,9 @@ pub mod f32 {
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001197 * t06 + 0.0002938867, t15, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0001197 * t07 + 0.0002938867, t15, 0.0, 0.0, 0.0, 0.0],
             [0.0, t15, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0001197 * t12 + 0.0002938867, t16, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0001197 * t13 + 0.0002938867, t16, 0.0, 0.0],
             [0.0, 0.0, 0.0, t16, 2.964e-5, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t14 + 0.0002938867, t17],
             [0.0, 0.0, 0.0, 0.0, 0.0, t17, 2.964e-5],
@@ -4121,9 +4505,12 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 26 (12 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -4158,9 +4545,12 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 212
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4176,37 +4566,37 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(j32 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
-        let t19 = t02 * t15;
-        let t20 = t09 * t17;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
+        let t19 = t03 * t15;
+        let t20 = t10 * t17;
         let t21 = -0.5 * j41_d * j41_d;
         let t22 = t15 * (-5.472e-5 * t16 - 8.55e-5);
-        let t23 = t22 - 0.0001197 * (t03 * t16 + t19)
-            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t23 = t22 - 0.0001197 * (t02 * t16 + t19)
+            + t02 * (-0.0005207601 * t03 - 0.0004424);
         let t24 = t17 * (-5.472e-5 * t18 - 8.55e-5);
-        let t25 = t24 - 0.0001197 * (t10 * t18 + t20)
-            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t25 = t24 - 0.0001197 * (t09 * t18 + t20)
+            + t09 * (-0.0005207601 * t10 - 0.0004424);
         let t26 = t22 - 0.0001197 * t19;
         let t27 = t24 - 0.0001197 * t20;
         // outputs
         [
             j41_d * (j11_d * t23 + j21_d * t25 + j12_d * t26 + j22_d * t27),
-            t21 * t23 + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
-            5.985e-5 * t07 * j11_d * j11_d + t21 * t26,
-            t21 * t25 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
-            5.985e-5 * t13 * j21_d * j21_d + t21 * t27,
+            t21 * t23 + t06 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+            5.985e-5 * t06 * j11_d * j11_d + t21 * t26,
+            t21 * t25 + t12 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+            5.985e-5 * t12 * j21_d * j21_d + t21 * t27,
             t14 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             5.985e-5 * t14 * j31_d * j31_d,
         ]
@@ -4215,11 +4605,15 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (95 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 113).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 113 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -4233,34 +4627,34 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(j32 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
-        let t19 = t07 * j12_d;
-        let t20 = t13 * j22_d;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
+        let t19 = t06 * j12_d;
+        let t20 = t12 * j22_d;
         let t21 = t14 * j32_d;
-        let t22 = t02 * t15;
-        let t23 = t09 * t17;
+        let t22 = t03 * t15;
+        let t23 = t10 * t17;
         let t24 = t15 * (-5.472e-5 * t16 - 8.55e-5);
-        let t25 = t24 - 0.0001197 * (t03 * t16 + t22)
-            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t25 = t24 - 0.0001197 * (t02 * t16 + t22)
+            + t02 * (-0.0005207601 * t03 - 0.0004424);
         let t26 = t17 * (-5.472e-5 * t18 - 8.55e-5);
-        let t27 = t26 - 0.0001197 * (t10 * t18 + t23)
-            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t27 = t26 - 0.0001197 * (t09 * t18 + t23)
+            + t09 * (-0.0005207601 * t10 - 0.0004424);
         let t28 = t24 - 0.0001197 * t22;
         let t29 = t26 - 0.0001197 * t23;
-        let t30 = t07 * j11_d;
-        let t31 = t13 * j21_d;
+        let t30 = t06 * j11_d;
+        let t31 = t12 * j21_d;
         let t32 = t14 * j31_d;
         let t33 = 0.5 * j41_d;
         let t34 = -0.5 * j41_d;
@@ -4303,9 +4697,12 @@ pub mod f32 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 88 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4318,32 +4715,32 @@ pub mod f32 {
         let [_, j11, j12, j21, j22, _, j32] = *q;
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = s0_t2 * s0_t4 + s0_t1 * s0_t5;
-        let s0_t7 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = s0_t1 * s0_t5 + s0_t2 * s0_t4;
+        let s0_t7 = s0_t2 * s0_t5 - s0_t1 * s0_t4;
         let dd1_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 8.55e-5)
-            - 0.0001197 * (s0_t2 * s0_t7 + s0_t1 * s0_t6)
-            + s0_t2 * (-0.0005207601 * s0_t1 - 0.0004424);
+            - 0.0001197 * (s0_t1 * s0_t7 + s0_t2 * s0_t6)
+            + s0_t1 * (-0.0005207601 * s0_t2 - 0.0004424);
         // dd2_: derivatives along j12
-        let dd2_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 0.0001197 * s0_t1 - 8.55e-5);
-        let dd2_1_1 = -0.0001197 * s0_t5;
-        let dd2_1_2 = -5.985e-5 * s0_t5;
+        let dd2_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 0.0001197 * s0_t2 - 8.55e-5);
+        let dd2_1_1 = -0.0001197 * s0_t4;
+        let dd2_1_2 = -5.985e-5 * s0_t4;
         // dd3_: derivatives along j21
         let s1_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
         let s1_t3 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t5, s1_t4) = trig::sincosf(s1_t3);
-        let s1_t6 = s1_t2 * s1_t4 + s1_t1 * s1_t5;
-        let s1_t7 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let (s1_t4, s1_t5) = trig::sincosf(s1_t3);
+        let s1_t6 = s1_t1 * s1_t5 + s1_t2 * s1_t4;
+        let s1_t7 = s1_t2 * s1_t5 - s1_t1 * s1_t4;
         let dd3_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 8.55e-5)
-            - 0.0001197 * (s1_t2 * s1_t7 + s1_t1 * s1_t6)
-            + s1_t2 * (-0.0005207601 * s1_t1 - 0.0004424);
+            - 0.0001197 * (s1_t1 * s1_t7 + s1_t2 * s1_t6)
+            + s1_t1 * (-0.0005207601 * s1_t2 - 0.0004424);
         // dd4_: derivatives along j22
-        let dd4_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 0.0001197 * s1_t1 - 8.55e-5);
-        let dd4_3_3 = -0.0001197 * s1_t5;
-        let dd4_3_4 = -5.985e-5 * s1_t5;
+        let dd4_0_0 = s1_t6 * (-5.472e-5 * s1_t7 - 0.0001197 * s1_t2 - 8.55e-5);
+        let dd4_3_3 = -0.0001197 * s1_t4;
+        let dd4_3_4 = -5.985e-5 * s1_t4;
         // dd6_: derivatives along j32
         let s2_t0 = trig::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         let dd6_5_5 = -0.0001197 * s2_t0;
@@ -4716,13 +5113,17 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 275).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 275
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -4740,74 +5141,81 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = trig::sincosf(t14);
+        let (t15, t16) = trig::sincosf(t14);
         let t17 = j32 + t04;
-        let (t19, t18) = trig::sincosf(t17);
-        let t20 = 5.985e-5 * t06 + 2.964e-5;
-        let t21 = 5.985e-5 * t12 + 2.964e-5;
-        let t22 = 5.985e-5 * t18 + 2.964e-5;
-        let t23 = t03 * t06 + t02 * t07;
-        let t24 = t02 * t06 - t03 * t07;
-        let t25 = t10 * t12 + t09 * t13;
-        let t26 = t09 * t12 - t10 * t13;
-        let t27 = t02 * t23;
-        let t28 = t09 * t25;
+        let (t18, t19) = trig::sincosf(t17);
+        let t20 = 5.985e-5 * t07 + 2.964e-5;
+        let t21 = 5.985e-5 * t13 + 2.964e-5;
+        let t22 = 5.985e-5 * t19 + 2.964e-5;
+        let t23 = t02 * t07 + t03 * t06;
+        let t24 = t03 * t07 - t02 * t06;
+        let t25 = t09 * t13 + t10 * t12;
+        let t26 = t10 * t13 - t09 * t12;
+        let t27 = t03 * t23;
+        let t28 = t10 * t25;
         let t29 = -0.5 * j41_d * j41_d;
         let t30 = t23 * (-5.472e-5 * t24 - 8.55e-5);
-        let t31 = t30 - 0.0001197 * (t03 * t24 + t27)
-            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t31 = t30 - 0.0001197 * (t02 * t24 + t27)
+            + t02 * (-0.0005207601 * t03 - 0.0004424);
         let t32 = t25 * (-5.472e-5 * t26 - 8.55e-5);
-        let t33 = t32 - 0.0001197 * (t10 * t26 + t28)
-            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t33 = t32 - 0.0001197 * (t09 * t26 + t28)
+            + t09 * (-0.0005207601 * t10 - 0.0004424);
         let t34 = t30 - 0.0001197 * t27;
         let t35 = t32 - 0.0001197 * t28;
         let t36 = 0.00838755 * t24;
         let t37 = 0.00838755 * t26;
-        let t38 = 0.00838755 * (t15 * t18 - t16 * t19);
+        let t38 = 0.00838755 * (t16 * t19 - t15 * t18);
         // outputs
         [
             j41_d * (j11_d * t31 + j21_d * t33 + j12_d * t34 + j22_d * t35)
                 + j41_dd
-                    * (t02 * (0.0001197 * t24 + 0.0004424)
-                        + t09 * (0.0001197 * t26 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    * (t03 * (0.0001197 * t24 + 0.0004424)
+                        + t10 * (0.0001197 * t26 + 0.0004424)
+                        + 3.86667e-6 * (t02 * t02 + t09 * t09)
                         + 2.28e-6 * (t23 * t23 + t25 * t25) + 8.55e-5 * (t24 + t26)
-                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 0.0002642467 * (t03 * t03 + t10 * t10)
                         + 2.964e-5 * (t24 * t24 + t26 * t26) + 0.0007426666),
-            0.04339944 * t02 + t29 * t31
-                + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
-                + (0.0001197 * t06 + 0.0002938867) * j11_dd + t20 * j12_dd + t36,
-            5.985e-5 * t07 * j11_d * j11_d + t29 * t34 + t20 * j11_dd + 2.964e-5 * j12_dd
+            0.04339944 * t03 + t29 * t31
+                + t06 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
+                + (0.0001197 * t07 + 0.0002938867) * j11_dd + t20 * j12_dd + t36,
+            5.985e-5 * t06 * j11_d * j11_d + t29 * t34 + t20 * j11_dd + 2.964e-5 * j12_dd
                 + t36,
-            0.04339944 * t09 + t29 * t33
-                + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
-                + (0.0001197 * t12 + 0.0002938867) * j21_dd + t21 * j22_dd + t37,
-            5.985e-5 * t13 * j21_d * j21_d + t29 * t35 + t21 * j21_dd + 2.964e-5 * j22_dd
+            0.04339944 * t10 + t29 * t33
+                + t12 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
+                + (0.0001197 * t13 + 0.0002938867) * j21_dd + t21 * j22_dd + t37,
+            5.985e-5 * t12 * j21_d * j21_d + t29 * t35 + t21 * j21_dd + 2.964e-5 * j22_dd
                 + t37,
-            0.04339944 * t15
-                + t19 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t18 + 0.0002938867) * j31_dd + t22 * j32_dd + t38,
-            5.985e-5 * t19 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
+            0.04339944 * t16
+                + t18 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
+                + (0.0001197 * t19 + 0.0002938867) * j31_dd + t22 * j32_dd + t38,
+            5.985e-5 * t18 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 232). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 232 ops). `D` is computed from the Lagrangian terms
+    /// (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 211 (78 add, 114 mul, 7 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -4825,60 +5233,60 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = j11 + s0_t00;
-        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
+        let (s0_t02, s0_t03) = trig::sincosf(s0_t01);
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = j12 + s0_t04;
-        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
+        let (s0_t06, s0_t07) = trig::sincosf(s0_t05);
         let s0_t08 = j21 + s0_t00;
-        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
+        let (s0_t09, s0_t10) = trig::sincosf(s0_t08);
         let s0_t11 = j22 + s0_t04;
-        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
+        let (s0_t12, s0_t13) = trig::sincosf(s0_t11);
         let s0_t14 = j31 + s0_t00;
-        let (s0_t16, s0_t15) = trig::sincosf(s0_t14);
+        let (s0_t15, s0_t16) = trig::sincosf(s0_t14);
         let s0_t17 = j32 + s0_t04;
-        let (s0_t19, s0_t18) = trig::sincosf(s0_t17);
-        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
-        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
-        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
-        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
-        let s0_t24 = s0_t02 * s0_t20;
-        let s0_t25 = s0_t09 * s0_t22;
+        let (s0_t18, s0_t19) = trig::sincosf(s0_t17);
+        let s0_t20 = s0_t02 * s0_t07 + s0_t03 * s0_t06;
+        let s0_t21 = s0_t03 * s0_t07 - s0_t02 * s0_t06;
+        let s0_t22 = s0_t09 * s0_t13 + s0_t10 * s0_t12;
+        let s0_t23 = s0_t10 * s0_t13 - s0_t09 * s0_t12;
+        let s0_t24 = s0_t03 * s0_t20;
+        let s0_t25 = s0_t10 * s0_t22;
         let s0_t26 = s0_t20 * (-5.472e-5 * s0_t21 - 8.55e-5);
-        let s0_t27 = s0_t26 - 0.0001197 * (s0_t03 * s0_t21 + s0_t24)
-            + s0_t03 * (-0.0005207601 * s0_t02 - 0.0004424);
+        let s0_t27 = s0_t26 - 0.0001197 * (s0_t02 * s0_t21 + s0_t24)
+            + s0_t02 * (-0.0005207601 * s0_t03 - 0.0004424);
         let s0_t28 = s0_t22 * (-5.472e-5 * s0_t23 - 8.55e-5);
-        let s0_t29 = s0_t28 - 0.0001197 * (s0_t10 * s0_t23 + s0_t25)
-            + s0_t10 * (-0.0005207601 * s0_t09 - 0.0004424);
+        let s0_t29 = s0_t28 - 0.0001197 * (s0_t09 * s0_t23 + s0_t25)
+            + s0_t09 * (-0.0005207601 * s0_t10 - 0.0004424);
         let s0_t30 = s0_t26 - 0.0001197 * s0_t24;
         let s0_t31 = s0_t28 - 0.0001197 * s0_t25;
         let s0_t32 = 0.5 * j41_d * j41_d;
         let s0_t33 = -0.00838755 * s0_t21;
         let s0_t34 = -0.00838755 * s0_t23;
-        let s0_t35 = -0.00838755 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
-        let d0_0 = s0_t02 * (0.0001197 * s0_t21 + 0.0004424)
-            + s0_t09 * (0.0001197 * s0_t23 + 0.0004424)
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+        let s0_t35 = -0.00838755 * (s0_t16 * s0_t19 - s0_t15 * s0_t18);
+        let d0_0 = s0_t03 * (0.0001197 * s0_t21 + 0.0004424)
+            + s0_t10 * (0.0001197 * s0_t23 + 0.0004424)
+            + 3.86667e-6 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 0.0002642467 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d1_1 = 0.0001197 * s0_t06 + 0.0002938867;
-        let d1_2 = 5.985e-5 * s0_t06 + 2.964e-5;
-        let d3_3 = 0.0001197 * s0_t12 + 0.0002938867;
-        let d3_4 = 5.985e-5 * s0_t12 + 2.964e-5;
-        let d5_5 = 0.0001197 * s0_t18 + 0.0002938867;
-        let d5_6 = 5.985e-5 * s0_t18 + 2.964e-5;
+        let d1_1 = 0.0001197 * s0_t07 + 0.0002938867;
+        let d1_2 = 5.985e-5 * s0_t07 + 2.964e-5;
+        let d3_3 = 0.0001197 * s0_t13 + 0.0002938867;
+        let d3_4 = 5.985e-5 * s0_t13 + 2.964e-5;
+        let d5_5 = 0.0001197 * s0_t19 + 0.0002938867;
+        let d5_6 = 5.985e-5 * s0_t19 + 2.964e-5;
         let b0 = j41_tau
             - j41_d
                 * (j11_d * s0_t27 + j21_d * s0_t29 + j12_d * s0_t30 + j22_d * s0_t31);
-        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t33 + s0_t27 * s0_t32
-            + s0_t07 * (0.0001197 * j11_d * j12_d + 5.985e-5 * j12_d * j12_d);
-        let b2 = j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t33 + s0_t30 * s0_t32;
-        let b3 = j21_tau - 0.04339944 * s0_t09 + s0_t34 + s0_t29 * s0_t32
-            + s0_t13 * (0.0001197 * j21_d * j22_d + 5.985e-5 * j22_d * j22_d);
-        let b4 = j22_tau - 5.985e-5 * s0_t13 * j21_d * j21_d + s0_t34 + s0_t31 * s0_t32;
-        let b5 = j31_tau - 0.04339944 * s0_t15 + s0_t35
-            + s0_t19 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b6 = j32_tau - 5.985e-5 * s0_t19 * j31_d * j31_d + s0_t35;
+        let b1 = j11_tau - 0.04339944 * s0_t03 + s0_t33 + s0_t27 * s0_t32
+            + s0_t06 * (0.0001197 * j11_d * j12_d + 5.985e-5 * j12_d * j12_d);
+        let b2 = j12_tau - 5.985e-5 * s0_t06 * j11_d * j11_d + s0_t33 + s0_t30 * s0_t32;
+        let b3 = j21_tau - 0.04339944 * s0_t10 + s0_t34 + s0_t29 * s0_t32
+            + s0_t12 * (0.0001197 * j21_d * j22_d + 5.985e-5 * j22_d * j22_d);
+        let b4 = j22_tau - 5.985e-5 * s0_t12 * j21_d * j21_d + s0_t34 + s0_t31 * s0_t32;
+        let b5 = j31_tau - 0.04339944 * s0_t16 + s0_t35
+            + s0_t18 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b6 = j32_tau - 5.985e-5 * s0_t18 * j31_d * j31_d + s0_t35;
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_r1 = 1.0 / d1_1;
@@ -4907,9 +5315,12 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 139).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 139
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -4925,41 +5336,43 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(j32 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
-        (5.985e-5 * t06 + 2.964e-5) * j11_d * j12_d
-            + (5.985e-5 * t12 + 2.964e-5) * j21_d * j22_d
+        (5.985e-5 * t07 + 2.964e-5) * j11_d * j12_d
+            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d
             + (5.985e-5 * t14 + 2.964e-5) * j31_d * j32_d
             + 0.5
-                * ((0.0001197 * t06 + 0.0002938867) * j11_d * j11_d
-                    + (0.0001197 * t12 + 0.0002938867) * j21_d * j21_d
+                * ((0.0001197 * t07 + 0.0002938867) * j11_d * j11_d
+                    + (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
                     + (0.0001197 * t14 + 0.0002938867) * j31_d * j31_d
                     + j41_d * j41_d
-                        * (t02 * (0.0001197 * t16 + 0.0004424)
-                            + t09 * (0.0001197 * t18 + 0.0004424)
-                            + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        * (t03 * (0.0001197 * t16 + 0.0004424)
+                            + t10 * (0.0001197 * t18 + 0.0004424)
+                            + 3.86667e-6 * (t02 * t02 + t09 * t09)
                             + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
-                            + 0.0002642467 * (t02 * t02 + t09 * t09)
+                            + 0.0002642467 * (t03 * t03 + t10 * t10)
                             + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
             + 1.482e-5 * (j12_d * j12_d + j22_d * j22_d + j32_d * j32_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
+    /// Computed from expanded world positions (world poses bound link by link would take 47 ops).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -4979,17 +5392,28 @@ pub mod f32 {
         let t7 = trig::sinf(j31 + j32 + t2);
         0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (7 x 7, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (7; N m or N) and `g = G(q)` (7; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 212). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (71 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 96 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 212 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 48 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 71 + 101 + 26 = 198 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 71 + 101 + 26 = 198 ops.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
     /// Operation count after CSE: 160 (56 add, 92 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -5008,48 +5432,48 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j22 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = trig::sincosf(t14);
+        let (t15, t16) = trig::sincosf(t14);
         let t17 = j32 + t04;
-        let (t19, t18) = trig::sincosf(t17);
-        let t20 = 5.985e-5 * t06 + 2.964e-5;
-        let t21 = 5.985e-5 * t12 + 2.964e-5;
-        let t22 = 5.985e-5 * t18 + 2.964e-5;
-        let t23 = t03 * t06 + t02 * t07;
-        let t24 = t02 * t06 - t03 * t07;
-        let t25 = t10 * t12 + t09 * t13;
-        let t26 = t09 * t12 - t10 * t13;
-        let t27 = t02 * t23;
-        let t28 = t09 * t25;
+        let (t18, t19) = trig::sincosf(t17);
+        let t20 = 5.985e-5 * t07 + 2.964e-5;
+        let t21 = 5.985e-5 * t13 + 2.964e-5;
+        let t22 = 5.985e-5 * t19 + 2.964e-5;
+        let t23 = t02 * t07 + t03 * t06;
+        let t24 = t03 * t07 - t02 * t06;
+        let t25 = t09 * t13 + t10 * t12;
+        let t26 = t10 * t13 - t09 * t12;
+        let t27 = t03 * t23;
+        let t28 = t10 * t25;
         let t29 = -0.5 * j41_d * j41_d;
         let t30 = t23 * (-5.472e-5 * t24 - 8.55e-5);
-        let t31 = t30 - 0.0001197 * (t03 * t24 + t27)
-            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t31 = t30 - 0.0001197 * (t02 * t24 + t27)
+            + t02 * (-0.0005207601 * t03 - 0.0004424);
         let t32 = t25 * (-5.472e-5 * t26 - 8.55e-5);
-        let t33 = t32 - 0.0001197 * (t10 * t26 + t28)
-            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t33 = t32 - 0.0001197 * (t09 * t26 + t28)
+            + t09 * (-0.0005207601 * t10 - 0.0004424);
         let t34 = t30 - 0.0001197 * t27;
         let t35 = t32 - 0.0001197 * t28;
         let t36 = 0.00838755 * t24;
         let t37 = 0.00838755 * t26;
-        let t38 = 0.00838755 * (t15 * t18 - t16 * t19);
+        let t38 = 0.00838755 * (t16 * t19 - t15 * t18);
         // outputs
         (
             [
                 [
-                    t02 * (0.0001197 * t24 + 0.0004424)
-                        + t09 * (0.0001197 * t26 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    t03 * (0.0001197 * t24 + 0.0004424)
+                        + t10 * (0.0001197 * t26 + 0.0004424)
+                        + 3.86667e-6 * (t02 * t02 + t09 * t09)
                         + 2.28e-6 * (t23 * t23 + t25 * t25) + 8.55e-5 * (t24 + t26)
-                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 0.0002642467 * (t03 * t03 + t10 * t10)
                         + 2.964e-5 * (t24 * t24 + t26 * t26) + 0.0007426666,
                     0.0,
                     0.0,
@@ -5058,46 +5482,71 @@ pub mod f32 {
                     0.0,
                     0.0,
                 ],
-                [0.0, 0.0001197 * t06 + 0.0002938867, t20, 0.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0001197 * t07 + 0.0002938867, t20, 0.0, 0.0, 0.0, 0.0],
                 [0.0, t20, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
-                [0.0, 0.0, 0.0, 0.0001197 * t12 + 0.0002938867, t21, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 0.0001197 * t13 + 0.0002938867, t21, 0.0, 0.0],
                 [0.0, 0.0, 0.0, t21, 2.964e-5, 0.0, 0.0],
-                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t18 + 0.0002938867, t22],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t19 + 0.0002938867, t22],
                 [0.0, 0.0, 0.0, 0.0, 0.0, t22, 2.964e-5],
             ],
             [
                 j41_d * (j11_d * t31 + j21_d * t33 + j12_d * t34 + j22_d * t35),
                 t29 * t31
-                    + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
-                5.985e-5 * t07 * j11_d * j11_d + t29 * t34,
+                    + t06 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+                5.985e-5 * t06 * j11_d * j11_d + t29 * t34,
                 t29 * t33
-                    + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
-                5.985e-5 * t13 * j21_d * j21_d + t29 * t35,
-                t19 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-                5.985e-5 * t19 * j31_d * j31_d,
+                    + t12 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+                5.985e-5 * t12 * j21_d * j21_d + t29 * t35,
+                t18 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                5.985e-5 * t18 * j31_d * j31_d,
             ],
             [
                 0.0,
-                0.04339944 * t02 + t36,
+                0.04339944 * t03 + t36,
                 t36,
-                0.04339944 * t09 + t37,
+                0.04339944 * t10 + t37,
                 t37,
-                0.04339944 * t15 + t38,
+                0.04339944 * t16 + t38,
                 t38,
             ],
         )
     }
     /// Identification regressor `Y(q, qd, qdd)`: inverse dynamics is `tau = Y pi`.
     ///
-    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb friction's column is `sign(qd_k)` (`sign(0) = 0`).
+    /// Returns `Y` (7 x 90, row-major; column `j` is the torque per unit of parameter `j`). Coulomb
+    /// friction's column is `sign(qd_k)` (`sign(0) = 0`).
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
-    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the bodies' parameters are symbols.
+    /// Computed by forward-mode tangents, one per parameter, of a Newton-Euler pass in which the
+    /// bodies' parameters are symbols.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63 negations.
+    /// Operation count after CSE: 569 (201 add, 356 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 63
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -5112,23 +5561,23 @@ pub mod f32 {
         let [j41_dd, j11_dd, j12_dd, j21_dd, j22_dd, j31_dd, j32_dd] = *qdd;
         // rg_: regressor pass
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let rg_f1_link2_wx = -s0_t2 * j41_d;
-        let rg_f1_link2_wy = -s0_t1 * j41_d;
-        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t2 * j41_dd;
-        let rg_f1_link2_dwy = -s0_t1 * j41_dd - j11_d * rg_f1_link2_wx;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let rg_f1_link2_wx = -s0_t1 * j41_d;
+        let rg_f1_link2_wy = -s0_t2 * j41_d;
+        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t1 * j41_dd;
+        let rg_f1_link2_dwy = -s0_t2 * j41_dd - j11_d * rg_f1_link2_wx;
         let rg_f1_link2_ux = -0.05 * j41_d * j41_d;
         let rg_f1_link2_uy = 0.05 * j41_dd;
-        let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
-        let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ax = 9.81 * s0_t1 + s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ay = 9.81 * s0_t2 - s0_t1 * rg_f1_link2_ux;
         let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let rg_f1_link3_wx = s1_t2 * rg_f1_link2_wx + s1_t1 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t2 * rg_f1_link2_wy - s1_t1 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t2 * rg_f1_link2_dwx + s1_t1 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t2 * rg_f1_link2_dwy - s1_t1 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -5137,25 +5586,25 @@ pub mod f32 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let rg_f1_link3_ax = s1_t2 * rg_f1_link3_ux + s1_t1 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t2 * rg_f1_link3_uy - s1_t1 * rg_f1_link3_ux;
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let rg_f2_link2_wx = s2_t2 * j41_d;
-        let rg_f2_link2_wy = s2_t1 * j41_d;
-        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let rg_f2_link2_wx = s2_t1 * j41_d;
+        let rg_f2_link2_wy = s2_t2 * j41_d;
+        let rg_f2_link2_dwx = s2_t1 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t2 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t1 + s2_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t2 - s2_t1 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let rg_f2_link3_wx = s3_t2 * rg_f2_link2_wx + s3_t1 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t2 * rg_f2_link2_wy - s3_t1 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t2 * rg_f2_link2_dwx + s3_t1 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t2 * rg_f2_link2_dwy - s3_t1 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -5164,150 +5613,150 @@ pub mod f32 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let rg_f2_link3_ax = s3_t2 * rg_f2_link3_ux + s3_t1 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t2 * rg_f2_link3_uy - s3_t1 * rg_f2_link3_ux;
         let s4_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
-        let rg_f3_link2_ax = 9.81 * s4_t2;
-        let rg_f3_link2_ay = 9.81 * s4_t1;
+        let (s4_t1, s4_t2) = trig::sincosf(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t1;
+        let rg_f3_link2_ay = 9.81 * s4_t2;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
         let s5_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
-        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
+        let (s5_t1, s5_t2) = trig::sincosf(s5_t0);
+        let rg_f3_link3_ax = s5_t2 * rg_f3_link3_ux + s5_t1 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t2 * rg_f3_link3_uy - s5_t1 * rg_f3_link3_ux;
         // y10_: regressor column 10
         let y10_rg_f1_link1_nz = 0.05 * rg_f1_link2_uy;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t2 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
-        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t2 * rg_f1_link2_uy;
+        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t1 * rg_f1_link2_uy;
         // y13_: regressor column 13
         let y13_rg_f1_link2_fz = -rg_f1_link2_wy * rg_f1_link2_wy
             - rg_f1_link2_wx * rg_f1_link2_wx;
         let y13_rg_f1_link2_nx = -rg_f1_link2_ay;
-        let y13_rg_f1_link1_nz = 0.05 * y13_rg_f1_link2_fz - s0_t2 * y13_rg_f1_link2_nx
-            - s0_t1 * rg_f1_link2_ax;
+        let y13_rg_f1_link1_nz = 0.05 * y13_rg_f1_link2_fz - s0_t1 * y13_rg_f1_link2_nx
+            - s0_t2 * rg_f1_link2_ax;
         // y14_: regressor column 14
         let y14_rg_f1_link2_ny = j11_d * rg_f1_link2_wx;
         let y14_rg_f1_link2_nz = -rg_f1_link2_wx * rg_f1_link2_wy;
-        let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
+        let y14_rg_f1_link1_nz = -s0_t1 * rg_f1_link2_dwx - s0_t2 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
-        let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y12_rg_f1_link2_fz;
+        let y15_rg_f1_link1_nz = -s0_t1 * y15_rg_f1_link2_nx
+            - s0_t2 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
         let y16_rg_f1_link2_nz = rg_f1_link2_dwx - j11_d * rg_f1_link2_wy;
-        let y16_rg_f1_link1_nz = -s0_t2 * y16_rg_f1_link2_nx
-            - s0_t1 * y16_rg_f1_link2_ny;
+        let y16_rg_f1_link1_nz = -s0_t1 * y16_rg_f1_link2_nx
+            - s0_t2 * y16_rg_f1_link2_ny;
         // y17_: regressor column 17
         let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
-        let y17_rg_f1_link1_nz = -s0_t2 * y17_rg_f1_link2_nx - s0_t1 * rg_f1_link2_dwy;
+        let y17_rg_f1_link1_nz = -s0_t1 * y17_rg_f1_link2_nx - s0_t2 * rg_f1_link2_dwy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
         let y18_rg_f1_link2_ny = j11_dd - rg_f1_link2_wx * rg_f1_link2_wy;
         let y18_rg_f1_link2_nz = j11_d * rg_f1_link2_wx + rg_f1_link2_dwy;
-        let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
-            - s0_t1 * y18_rg_f1_link2_ny;
+        let y18_rg_f1_link1_nz = -s0_t1 * y18_rg_f1_link2_nx
+            - s0_t2 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
+        let y19_rg_f1_link1_nz = s0_t2 * y14_rg_f1_link2_ny + s0_t1 * y17_rg_f1_link2_nx;
         // y20_: regressor column 20
-        let y20_rg_f1_link3_rfy = s1_t2 * rg_f1_link3_ax + s1_t1 * rg_f1_link3_ay;
+        let y20_rg_f1_link3_rfy = s1_t1 * rg_f1_link3_ax + s1_t2 * rg_f1_link3_ay;
         let y20_rg_f1_link2_ny = -0.07 * rg_f1_link3_uz;
         let y20_rg_f1_link2_nz = 0.07 * y20_rg_f1_link3_rfy;
-        let y20_rg_f1_link1_nz = 0.05 * rg_f1_link3_uz - s0_t1 * y20_rg_f1_link2_ny;
+        let y20_rg_f1_link1_nz = 0.05 * rg_f1_link3_uz - s0_t2 * y20_rg_f1_link2_ny;
         // y21_: regressor column 21
         let y21_rg_f1_link3_fx = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
-            + s1_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t1 * y21_rg_f1_link3_fx
+            + s1_t2 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t1 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
-        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
-            - s0_t1 * y21_rg_f1_link2_ny;
+        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t1 * y21_rg_f1_link2_nx
+            - s0_t2 * y21_rg_f1_link2_ny;
         // y22_: regressor column 22
         let y22_rg_f1_link3_fx = rg_f1_link3_wx * rg_f1_link3_wy - rg_f1_link3_dwz;
         let y22_rg_f1_link3_fy = -rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
-            + s1_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t1 * y22_rg_f1_link3_fx
+            + s1_t2 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t2 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t1 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
-        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
-            - s0_t1 * y22_rg_f1_link2_ny;
+        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t1 * y22_rg_f1_link2_nx
+            - s0_t2 * y22_rg_f1_link2_ny;
         // y23_: regressor column 23
         let y23_rg_f1_link3_fx = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         let y23_rg_f1_link3_fy = rg_f1_link3_wy * rg_f1_link3_wz - rg_f1_link3_dwx;
         let y23_rg_f1_link3_fz = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y23_rg_f1_link3_nx = -rg_f1_link3_ay;
-        let y23_rg_f1_link3_rfy = s1_t2 * y23_rg_f1_link3_fx
-            + s1_t1 * y23_rg_f1_link3_fy;
-        let y23_rg_f1_link2_nx = s1_t1 * y23_rg_f1_link3_nx - s1_t2 * rg_f1_link3_ax;
-        let y23_rg_f1_link2_ny = s1_t1 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
-            + s1_t2 * y23_rg_f1_link3_nx;
+        let y23_rg_f1_link3_rfy = s1_t1 * y23_rg_f1_link3_fx
+            + s1_t2 * y23_rg_f1_link3_fy;
+        let y23_rg_f1_link2_nx = s1_t2 * y23_rg_f1_link3_nx - s1_t1 * rg_f1_link3_ax;
+        let y23_rg_f1_link2_ny = s1_t2 * rg_f1_link3_ax - 0.07 * y23_rg_f1_link3_fz
+            + s1_t1 * y23_rg_f1_link3_nx;
         let y23_rg_f1_link2_nz = 0.07 * y23_rg_f1_link3_rfy;
-        let y23_rg_f1_link1_nz = 0.05 * y23_rg_f1_link3_fz - s0_t2 * y23_rg_f1_link2_nx
-            - s0_t1 * y23_rg_f1_link2_ny;
+        let y23_rg_f1_link1_nz = 0.05 * y23_rg_f1_link3_fz - s0_t1 * y23_rg_f1_link2_nx
+            - s0_t2 * y23_rg_f1_link2_ny;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
-            - s0_t1 * y24_rg_f1_link2_ny;
+        let y24_rg_f1_link2_nx = s1_t2 * rg_f1_link3_dwx - s1_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t1 * rg_f1_link3_dwx + s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link1_nz = -s0_t1 * y24_rg_f1_link2_nx
+            - s0_t2 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
-            - s0_t1 * y25_rg_f1_link2_ny;
+        let y25_rg_f1_link2_nx = s1_t2 * y25_rg_f1_link3_nx - s1_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t1 * y25_rg_f1_link3_nx + s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link1_nz = -s0_t1 * y25_rg_f1_link2_nx
+            - s0_t2 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
-            - s0_t1 * y26_rg_f1_link2_ny;
+        let y26_rg_f1_link2_nx = s1_t2 * y21_rg_f1_link3_fy - s1_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_fy + s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link1_nz = -s0_t1 * y26_rg_f1_link2_nx
+            - s0_t2 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
-        let y27_rg_f1_link2_nx = s1_t1 * y27_rg_f1_link3_nx - s1_t2 * rg_f1_link3_dwy;
-        let y27_rg_f1_link2_ny = s1_t2 * y27_rg_f1_link3_nx + s1_t1 * rg_f1_link3_dwy;
-        let y27_rg_f1_link1_nz = -s0_t2 * y27_rg_f1_link2_nx
-            - s0_t1 * y27_rg_f1_link2_ny;
+        let y27_rg_f1_link2_nx = s1_t2 * y27_rg_f1_link3_nx - s1_t1 * rg_f1_link3_dwy;
+        let y27_rg_f1_link2_ny = s1_t1 * y27_rg_f1_link3_nx + s1_t2 * rg_f1_link3_dwy;
+        let y27_rg_f1_link1_nz = -s0_t1 * y27_rg_f1_link2_nx
+            - s0_t2 * y27_rg_f1_link2_ny;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
-            - s0_t1 * y28_rg_f1_link2_ny;
+        let y28_rg_f1_link2_nx = s1_t2 * y28_rg_f1_link3_nx - s1_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t1 * y28_rg_f1_link3_nx + s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link1_nz = -s0_t1 * y28_rg_f1_link2_nx
+            - s0_t2 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
-            - s1_t1 * y24_rg_f1_link3_ny;
-        let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
-            - s0_t1 * y29_rg_f1_link2_ny;
+        let y29_rg_f1_link2_nx = s1_t1 * y24_rg_f1_link3_ny - s1_t2 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t1 * y27_rg_f1_link3_nx
+            - s1_t2 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link1_nz = -s0_t1 * y29_rg_f1_link2_nx
+            - s0_t2 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
         let y40_rg_f2_link2_rfy = -rg_f2_link2_az;
         let y40_rg_f2_link1_nz = 0.05 * y40_rg_f2_link2_rfy;
@@ -5315,62 +5764,62 @@ pub mod f32 {
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s2_t1 * y40_rg_f2_link2_rfy;
+            + s2_t2 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t1 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y43_: regressor column 43
         let y43_rg_f2_link2_fz = -rg_f2_link2_wy * rg_f2_link2_wy
             - rg_f2_link2_wx * rg_f2_link2_wx;
         let y43_rg_f2_link2_nx = -rg_f2_link2_ay;
         let y43_rg_f2_link2_rfy = -y43_rg_f2_link2_fz;
-        let y43_rg_f2_link1_nz = s2_t1 * rg_f2_link2_ax + s2_t2 * y43_rg_f2_link2_nx
+        let y43_rg_f2_link1_nz = s2_t2 * rg_f2_link2_ax + s2_t1 * y43_rg_f2_link2_nx
             + 0.05 * y43_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
-        let y44_rg_f2_link1_nz = s2_t2 * rg_f2_link2_dwx + s2_t1 * y44_rg_f2_link2_ny;
+        let y44_rg_f2_link1_nz = s2_t1 * rg_f2_link2_dwx + s2_t2 * y44_rg_f2_link2_ny;
         // y45_: regressor column 45
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t1 * y45_rg_f2_link2_nx + s2_t2 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t1 * y46_rg_f2_link2_nx + s2_t2 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t1 * y47_rg_f2_link2_nx + s2_t2 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t1 * y48_rg_f2_link2_nx + s2_t2 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
-            - s2_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t1 * y47_rg_f2_link2_nx
+            - s2_t2 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
-        let y50_rg_f2_link3_rfy = s3_t2 * rg_f2_link3_ax + s3_t1 * rg_f2_link3_ay;
+        let y50_rg_f2_link3_rfy = s3_t1 * rg_f2_link3_ax + s3_t2 * rg_f2_link3_ay;
         let y50_rg_f2_link2_ny = -0.07 * rg_f2_link3_uz;
         let y50_rg_f2_link2_nz = 0.07 * y50_rg_f2_link3_rfy;
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
-        let y50_rg_f2_link1_nz = s2_t1 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
+        let y50_rg_f2_link1_nz = s2_t2 * y50_rg_f2_link2_ny + 0.05 * y50_rg_f2_link2_rfy;
         // y51_: regressor column 51
         let y51_rg_f2_link3_fx = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
-            + s3_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t1 * y51_rg_f2_link3_fx
+            + s3_t2 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t1 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t2 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t1 * y51_rg_f2_link2_nx + s2_t2 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -5378,13 +5827,13 @@ pub mod f32 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
-            + s3_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t1 * y52_rg_f2_link3_fx
+            + s3_t2 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t2 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t1 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t1 * y52_rg_f2_link2_nx + s2_t2 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
@@ -5392,66 +5841,66 @@ pub mod f32 {
         let y53_rg_f2_link3_fz = -rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y53_rg_f2_link3_nx = -rg_f2_link3_ay;
-        let y53_rg_f2_link3_rfy = s3_t2 * y53_rg_f2_link3_fx
-            + s3_t1 * y53_rg_f2_link3_fy;
-        let y53_rg_f2_link2_nx = s3_t1 * y53_rg_f2_link3_nx - s3_t2 * rg_f2_link3_ax;
-        let y53_rg_f2_link2_ny = s3_t1 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
-            + s3_t2 * y53_rg_f2_link3_nx;
+        let y53_rg_f2_link3_rfy = s3_t1 * y53_rg_f2_link3_fx
+            + s3_t2 * y53_rg_f2_link3_fy;
+        let y53_rg_f2_link2_nx = s3_t2 * y53_rg_f2_link3_nx - s3_t1 * rg_f2_link3_ax;
+        let y53_rg_f2_link2_ny = s3_t2 * rg_f2_link3_ax - 0.07 * y53_rg_f2_link3_fz
+            + s3_t1 * y53_rg_f2_link3_nx;
         let y53_rg_f2_link2_nz = 0.07 * y53_rg_f2_link3_rfy;
         let y53_rg_f2_link2_rfy = -y53_rg_f2_link3_fz;
-        let y53_rg_f2_link1_nz = s2_t2 * y53_rg_f2_link2_nx + s2_t1 * y53_rg_f2_link2_ny
+        let y53_rg_f2_link1_nz = s2_t1 * y53_rg_f2_link2_nx + s2_t2 * y53_rg_f2_link2_ny
             + 0.05 * y53_rg_f2_link2_rfy;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t2 * rg_f2_link3_dwx - s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t1 * rg_f2_link3_dwx + s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t1 * y54_rg_f2_link2_nx + s2_t2 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t2 * y55_rg_f2_link3_nx - s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t1 * y55_rg_f2_link3_nx + s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t1 * y55_rg_f2_link2_nx + s2_t2 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t2 * y51_rg_f2_link3_fy - s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t1 * y51_rg_f2_link3_fy + s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t1 * y56_rg_f2_link2_nx + s2_t2 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
-        let y57_rg_f2_link2_nx = s3_t1 * y57_rg_f2_link3_nx - s3_t2 * rg_f2_link3_dwy;
-        let y57_rg_f2_link2_ny = s3_t2 * y57_rg_f2_link3_nx + s3_t1 * rg_f2_link3_dwy;
-        let y57_rg_f2_link1_nz = s2_t2 * y57_rg_f2_link2_nx + s2_t1 * y57_rg_f2_link2_ny;
+        let y57_rg_f2_link2_nx = s3_t2 * y57_rg_f2_link3_nx - s3_t1 * rg_f2_link3_dwy;
+        let y57_rg_f2_link2_ny = s3_t1 * y57_rg_f2_link3_nx + s3_t2 * rg_f2_link3_dwy;
+        let y57_rg_f2_link1_nz = s2_t1 * y57_rg_f2_link2_nx + s2_t2 * y57_rg_f2_link2_ny;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t2 * y58_rg_f2_link3_nx - s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t1 * y58_rg_f2_link3_nx + s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t1 * y58_rg_f2_link2_nx + s2_t2 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
-            - s3_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t1 * y54_rg_f2_link3_ny - s3_t2 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t1 * y57_rg_f2_link3_nx
+            - s3_t2 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t1 * y59_rg_f2_link2_nx + s2_t2 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y80_: regressor column 80
-        let y80_rg_f3_link3_rfy = s5_t2 * rg_f3_link3_ax + s5_t1 * rg_f3_link3_ay;
+        let y80_rg_f3_link3_rfy = s5_t1 * rg_f3_link3_ax + s5_t2 * rg_f3_link3_ay;
         let y80_rg_f3_link2_nz = 0.07 * y80_rg_f3_link3_rfy;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx + s5_t2 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
-            + s5_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx
+            + s5_t1 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         let s6_t0 = -y54_rg_f2_link3_nz;
@@ -6103,9 +6552,30 @@ pub mod f32 {
             ],
         ]
     }
-    /// The model's standard parameters `pi`, so that `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
+    /// The model's standard parameters `pi`, so that
+    /// `regressor(q, qd, qdd) pi = inverse_dynamics(q, qd, qdd)`.
     ///
-    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes; kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2: f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7: f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12: f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz; 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x; 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3 I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1 m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36: f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41: f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2 I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50: f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx; 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3 I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64: f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz; 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78: f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y; 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3 I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
+    /// The 90 standard parameters, in order (inertia about the frame origin, in the frame's axes;
+    /// kg, kg m, kg m^2, and the drive coefficients' units): 0: f1_link1 m; 1: f1_link1 m c_x; 2:
+    /// f1_link1 m c_y; 3: f1_link1 m c_z; 4: f1_link1 I_xx; 5: f1_link1 I_xy; 6: f1_link1 I_xz; 7:
+    /// f1_link1 I_yy; 8: f1_link1 I_yz; 9: f1_link1 I_zz; 10: f1_link2 m; 11: f1_link2 m c_x; 12:
+    /// f1_link2 m c_y; 13: f1_link2 m c_z; 14: f1_link2 I_xx; 15: f1_link2 I_xy; 16: f1_link2 I_xz;
+    /// 17: f1_link2 I_yy; 18: f1_link2 I_yz; 19: f1_link2 I_zz; 20: f1_link3 m; 21: f1_link3 m c_x;
+    /// 22: f1_link3 m c_y; 23: f1_link3 m c_z; 24: f1_link3 I_xx; 25: f1_link3 I_xy; 26: f1_link3
+    /// I_xz; 27: f1_link3 I_yy; 28: f1_link3 I_yz; 29: f1_link3 I_zz; 30: f2_link1 m; 31: f2_link1
+    /// m c_x; 32: f2_link1 m c_y; 33: f2_link1 m c_z; 34: f2_link1 I_xx; 35: f2_link1 I_xy; 36:
+    /// f2_link1 I_xz; 37: f2_link1 I_yy; 38: f2_link1 I_yz; 39: f2_link1 I_zz; 40: f2_link2 m; 41:
+    /// f2_link2 m c_x; 42: f2_link2 m c_y; 43: f2_link2 m c_z; 44: f2_link2 I_xx; 45: f2_link2
+    /// I_xy; 46: f2_link2 I_xz; 47: f2_link2 I_yy; 48: f2_link2 I_yz; 49: f2_link2 I_zz; 50:
+    /// f2_link3 m; 51: f2_link3 m c_x; 52: f2_link3 m c_y; 53: f2_link3 m c_z; 54: f2_link3 I_xx;
+    /// 55: f2_link3 I_xy; 56: f2_link3 I_xz; 57: f2_link3 I_yy; 58: f2_link3 I_yz; 59: f2_link3
+    /// I_zz; 60: f3_link1 m; 61: f3_link1 m c_x; 62: f3_link1 m c_y; 63: f3_link1 m c_z; 64:
+    /// f3_link1 I_xx; 65: f3_link1 I_xy; 66: f3_link1 I_xz; 67: f3_link1 I_yy; 68: f3_link1 I_yz;
+    /// 69: f3_link1 I_zz; 70: f3_link2 m; 71: f3_link2 m c_x; 72: f3_link2 m c_y; 73: f3_link2 m
+    /// c_z; 74: f3_link2 I_xx; 75: f3_link2 I_xy; 76: f3_link2 I_xz; 77: f3_link2 I_yy; 78:
+    /// f3_link2 I_yz; 79: f3_link2 I_zz; 80: f3_link3 m; 81: f3_link3 m c_x; 82: f3_link3 m c_y;
+    /// 83: f3_link3 m c_z; 84: f3_link3 I_xx; 85: f3_link3 I_xy; 86: f3_link3 I_xz; 87: f3_link3
+    /// I_yy; 88: f3_link3 I_yz; 89: f3_link3 I_zz.
     ///
     /// Operation count after CSE: 0 (0 add, 0 mul, 0 div, 0 trig, 0 sqrt).
     #[inline]
@@ -6203,15 +6673,30 @@ pub mod f32 {
             2.964e-5,
         ]
     }
-    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full column rank.
+    /// Base-parameter regressor `Y_b(q, qd, qdd)`: `tau = Y_b base_parameters(pi)`, with full
+    /// column rank.
     ///
-    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base parameters.
+    /// Returns `Y_b` (7 x 35, row-major): the columns of `regressor` that belong to the base
+    /// parameters.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48 negations.
+    /// Operation count after CSE: 463 (166 add, 285 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 48
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6230,23 +6715,23 @@ pub mod f32 {
         let [j41_dd, j11_dd, j12_dd, j21_dd, j22_dd, j31_dd, j32_dd] = *qdd;
         // rg_: regressor pass
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let rg_f1_link2_wx = -s0_t2 * j41_d;
-        let rg_f1_link2_wy = -s0_t1 * j41_d;
-        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t2 * j41_dd;
-        let rg_f1_link2_dwy = -s0_t1 * j41_dd - j11_d * rg_f1_link2_wx;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let rg_f1_link2_wx = -s0_t1 * j41_d;
+        let rg_f1_link2_wy = -s0_t2 * j41_d;
+        let rg_f1_link2_dwx = j11_d * rg_f1_link2_wy - s0_t1 * j41_dd;
+        let rg_f1_link2_dwy = -s0_t2 * j41_dd - j11_d * rg_f1_link2_wx;
         let rg_f1_link2_ux = -0.05 * j41_d * j41_d;
         let rg_f1_link2_uy = 0.05 * j41_dd;
-        let rg_f1_link2_ax = 9.81 * s0_t2 + s0_t1 * rg_f1_link2_ux;
-        let rg_f1_link2_ay = 9.81 * s0_t1 - s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ax = 9.81 * s0_t1 + s0_t2 * rg_f1_link2_ux;
+        let rg_f1_link2_ay = 9.81 * s0_t2 - s0_t1 * rg_f1_link2_ux;
         let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let rg_f1_link3_wx = s1_t1 * rg_f1_link2_wx + s1_t2 * rg_f1_link2_wy;
-        let rg_f1_link3_wy = s1_t1 * rg_f1_link2_wy - s1_t2 * rg_f1_link2_wx;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let rg_f1_link3_wx = s1_t2 * rg_f1_link2_wx + s1_t1 * rg_f1_link2_wy;
+        let rg_f1_link3_wy = s1_t2 * rg_f1_link2_wy - s1_t1 * rg_f1_link2_wx;
         let rg_f1_link3_wz = j11_d + j12_d;
-        let rg_f1_link3_dwx = s1_t1 * rg_f1_link2_dwx + s1_t2 * rg_f1_link2_dwy
+        let rg_f1_link3_dwx = s1_t2 * rg_f1_link2_dwx + s1_t1 * rg_f1_link2_dwy
             + j12_d * rg_f1_link3_wy;
-        let rg_f1_link3_dwy = s1_t1 * rg_f1_link2_dwy - s1_t2 * rg_f1_link2_dwx
+        let rg_f1_link3_dwy = s1_t2 * rg_f1_link2_dwy - s1_t1 * rg_f1_link2_dwx
             - j12_d * rg_f1_link3_wx;
         let rg_f1_link3_dwz = j11_dd + j12_dd;
         let rg_f1_link3_ux = rg_f1_link2_ax
@@ -6255,25 +6740,25 @@ pub mod f32 {
             + 0.07 * (j11_dd + rg_f1_link2_wx * rg_f1_link2_wy);
         let rg_f1_link3_uz = rg_f1_link2_uy
             + 0.07 * (j11_d * rg_f1_link2_wx - rg_f1_link2_dwy);
-        let rg_f1_link3_ax = s1_t1 * rg_f1_link3_ux + s1_t2 * rg_f1_link3_uy;
-        let rg_f1_link3_ay = s1_t1 * rg_f1_link3_uy - s1_t2 * rg_f1_link3_ux;
+        let rg_f1_link3_ax = s1_t2 * rg_f1_link3_ux + s1_t1 * rg_f1_link3_uy;
+        let rg_f1_link3_ay = s1_t2 * rg_f1_link3_uy - s1_t1 * rg_f1_link3_ux;
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let rg_f2_link2_wx = s2_t2 * j41_d;
-        let rg_f2_link2_wy = s2_t1 * j41_d;
-        let rg_f2_link2_dwx = s2_t2 * j41_dd + j21_d * rg_f2_link2_wy;
-        let rg_f2_link2_dwy = s2_t1 * j41_dd - j21_d * rg_f2_link2_wx;
-        let rg_f2_link2_ax = 9.81 * s2_t2 + s2_t1 * rg_f1_link2_ux;
-        let rg_f2_link2_ay = 9.81 * s2_t1 - s2_t2 * rg_f1_link2_ux;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let rg_f2_link2_wx = s2_t1 * j41_d;
+        let rg_f2_link2_wy = s2_t2 * j41_d;
+        let rg_f2_link2_dwx = s2_t1 * j41_dd + j21_d * rg_f2_link2_wy;
+        let rg_f2_link2_dwy = s2_t2 * j41_dd - j21_d * rg_f2_link2_wx;
+        let rg_f2_link2_ax = 9.81 * s2_t1 + s2_t2 * rg_f1_link2_ux;
+        let rg_f2_link2_ay = 9.81 * s2_t2 - s2_t1 * rg_f1_link2_ux;
         let rg_f2_link2_az = -rg_f1_link2_uy;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let rg_f2_link3_wx = s3_t1 * rg_f2_link2_wx + s3_t2 * rg_f2_link2_wy;
-        let rg_f2_link3_wy = s3_t1 * rg_f2_link2_wy - s3_t2 * rg_f2_link2_wx;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let rg_f2_link3_wx = s3_t2 * rg_f2_link2_wx + s3_t1 * rg_f2_link2_wy;
+        let rg_f2_link3_wy = s3_t2 * rg_f2_link2_wy - s3_t1 * rg_f2_link2_wx;
         let rg_f2_link3_wz = j21_d + j22_d;
-        let rg_f2_link3_dwx = s3_t1 * rg_f2_link2_dwx + s3_t2 * rg_f2_link2_dwy
+        let rg_f2_link3_dwx = s3_t2 * rg_f2_link2_dwx + s3_t1 * rg_f2_link2_dwy
             + j22_d * rg_f2_link3_wy;
-        let rg_f2_link3_dwy = s3_t1 * rg_f2_link2_dwy - s3_t2 * rg_f2_link2_dwx
+        let rg_f2_link3_dwy = s3_t2 * rg_f2_link2_dwy - s3_t1 * rg_f2_link2_dwx
             - j22_d * rg_f2_link3_wx;
         let rg_f2_link3_dwz = j21_dd + j22_dd;
         let rg_f2_link3_ux = rg_f2_link2_ax
@@ -6282,132 +6767,132 @@ pub mod f32 {
             + 0.07 * (j21_dd + rg_f2_link2_wx * rg_f2_link2_wy);
         let rg_f2_link3_uz = rg_f2_link2_az
             + 0.07 * (j21_d * rg_f2_link2_wx - rg_f2_link2_dwy);
-        let rg_f2_link3_ax = s3_t1 * rg_f2_link3_ux + s3_t2 * rg_f2_link3_uy;
-        let rg_f2_link3_ay = s3_t1 * rg_f2_link3_uy - s3_t2 * rg_f2_link3_ux;
+        let rg_f2_link3_ax = s3_t2 * rg_f2_link3_ux + s3_t1 * rg_f2_link3_uy;
+        let rg_f2_link3_ay = s3_t2 * rg_f2_link3_uy - s3_t1 * rg_f2_link3_ux;
         let s4_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
-        let rg_f3_link2_ax = 9.81 * s4_t2;
-        let rg_f3_link2_ay = 9.81 * s4_t1;
+        let (s4_t1, s4_t2) = trig::sincosf(s4_t0);
+        let rg_f3_link2_ax = 9.81 * s4_t1;
+        let rg_f3_link2_ay = 9.81 * s4_t2;
         let rg_f3_link3_wz = j31_d + j32_d;
         let rg_f3_link3_dwz = j31_dd + j32_dd;
         let rg_f3_link3_ux = rg_f3_link2_ax - 0.07 * j31_d * j31_d;
         let rg_f3_link3_uy = 0.07 * j31_dd + rg_f3_link2_ay;
         let s5_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
-        let rg_f3_link3_ax = s5_t1 * rg_f3_link3_ux + s5_t2 * rg_f3_link3_uy;
-        let rg_f3_link3_ay = s5_t1 * rg_f3_link3_uy - s5_t2 * rg_f3_link3_ux;
+        let (s5_t1, s5_t2) = trig::sincosf(s5_t0);
+        let rg_f3_link3_ax = s5_t2 * rg_f3_link3_ux + s5_t1 * rg_f3_link3_uy;
+        let rg_f3_link3_ay = s5_t2 * rg_f3_link3_uy - s5_t1 * rg_f3_link3_ux;
         // y11_: regressor column 11
         let y11_rg_f1_link2_fz = j11_d * rg_f1_link2_wx - rg_f1_link2_dwy;
-        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t1 * rg_f2_link2_az;
+        let y11_rg_f1_link1_nz = 0.05 * y11_rg_f1_link2_fz - s0_t2 * rg_f2_link2_az;
         // y12_: regressor column 12
         let y12_rg_f1_link2_fz = j11_d * rg_f1_link2_wy + rg_f1_link2_dwx;
         let y12_rg_f1_link2_nz = -rg_f1_link2_ax;
-        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t2 * rg_f1_link2_uy;
+        let y12_rg_f1_link1_nz = 0.05 * y12_rg_f1_link2_fz - s0_t1 * rg_f1_link2_uy;
         // y14_: regressor column 14
         let y14_rg_f1_link2_ny = j11_d * rg_f1_link2_wx;
         let y14_rg_f1_link2_nz = -rg_f1_link2_wx * rg_f1_link2_wy;
-        let y14_rg_f1_link1_nz = -s0_t2 * rg_f1_link2_dwx - s0_t1 * y14_rg_f1_link2_ny;
+        let y14_rg_f1_link1_nz = -s0_t1 * rg_f1_link2_dwx - s0_t2 * y14_rg_f1_link2_ny;
         // y15_: regressor column 15
         let y15_rg_f1_link2_nx = rg_f1_link2_dwy - j11_d * rg_f1_link2_wx;
         let y15_rg_f1_link2_nz = rg_f1_link2_wx * rg_f1_link2_wx
             - rg_f1_link2_wy * rg_f1_link2_wy;
-        let y15_rg_f1_link1_nz = -s0_t2 * y15_rg_f1_link2_nx
-            - s0_t1 * y12_rg_f1_link2_fz;
+        let y15_rg_f1_link1_nz = -s0_t1 * y15_rg_f1_link2_nx
+            - s0_t2 * y12_rg_f1_link2_fz;
         // y16_: regressor column 16
         let y16_rg_f1_link2_nx = j11_dd + rg_f1_link2_wx * rg_f1_link2_wy;
         let y16_rg_f1_link2_ny = j11_d * j11_d - rg_f1_link2_wx * rg_f1_link2_wx;
         let y16_rg_f1_link2_nz = rg_f1_link2_dwx - j11_d * rg_f1_link2_wy;
-        let y16_rg_f1_link1_nz = -s0_t2 * y16_rg_f1_link2_nx
-            - s0_t1 * y16_rg_f1_link2_ny;
+        let y16_rg_f1_link1_nz = -s0_t1 * y16_rg_f1_link2_nx
+            - s0_t2 * y16_rg_f1_link2_ny;
         // y17_: regressor column 17
         let y17_rg_f1_link2_nx = -j11_d * rg_f1_link2_wy;
         // y18_: regressor column 18
         let y18_rg_f1_link2_nx = rg_f1_link2_wy * rg_f1_link2_wy - j11_d * j11_d;
         let y18_rg_f1_link2_ny = j11_dd - rg_f1_link2_wx * rg_f1_link2_wy;
         let y18_rg_f1_link2_nz = j11_d * rg_f1_link2_wx + rg_f1_link2_dwy;
-        let y18_rg_f1_link1_nz = -s0_t2 * y18_rg_f1_link2_nx
-            - s0_t1 * y18_rg_f1_link2_ny;
+        let y18_rg_f1_link1_nz = -s0_t1 * y18_rg_f1_link2_nx
+            - s0_t2 * y18_rg_f1_link2_ny;
         // y19_: regressor column 19
-        let y19_rg_f1_link1_nz = s0_t1 * y14_rg_f1_link2_ny + s0_t2 * y17_rg_f1_link2_nx;
+        let y19_rg_f1_link1_nz = s0_t2 * y14_rg_f1_link2_ny + s0_t1 * y17_rg_f1_link2_nx;
         // y21_: regressor column 21
         let y21_rg_f1_link3_fx = -rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y21_rg_f1_link3_fy = rg_f1_link3_dwz + rg_f1_link3_wx * rg_f1_link3_wy;
         let y21_rg_f1_link3_fz = rg_f1_link3_wx * rg_f1_link3_wz - rg_f1_link3_dwy;
         let y21_rg_f1_link3_ny = -rg_f1_link3_uz;
-        let y21_rg_f1_link3_rfy = s1_t2 * y21_rg_f1_link3_fx
-            + s1_t1 * y21_rg_f1_link3_fy;
-        let y21_rg_f1_link2_nx = -s1_t2 * y21_rg_f1_link3_ny;
-        let y21_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
+        let y21_rg_f1_link3_rfy = s1_t1 * y21_rg_f1_link3_fx
+            + s1_t2 * y21_rg_f1_link3_fy;
+        let y21_rg_f1_link2_nx = -s1_t1 * y21_rg_f1_link3_ny;
+        let y21_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_ny - 0.07 * y21_rg_f1_link3_fz;
         let y21_rg_f1_link2_nz = rg_f1_link3_ay + 0.07 * y21_rg_f1_link3_rfy;
-        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t2 * y21_rg_f1_link2_nx
-            - s0_t1 * y21_rg_f1_link2_ny;
+        let y21_rg_f1_link1_nz = 0.05 * y21_rg_f1_link3_fz - s0_t1 * y21_rg_f1_link2_nx
+            - s0_t2 * y21_rg_f1_link2_ny;
         // y22_: regressor column 22
         let y22_rg_f1_link3_fx = rg_f1_link3_wx * rg_f1_link3_wy - rg_f1_link3_dwz;
         let y22_rg_f1_link3_fy = -rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y22_rg_f1_link3_fz = rg_f1_link3_dwx + rg_f1_link3_wy * rg_f1_link3_wz;
         let y22_rg_f1_link3_nz = -rg_f1_link3_ax;
-        let y22_rg_f1_link3_rfy = s1_t2 * y22_rg_f1_link3_fx
-            + s1_t1 * y22_rg_f1_link3_fy;
-        let y22_rg_f1_link2_nx = s1_t1 * rg_f1_link3_uz;
-        let y22_rg_f1_link2_ny = s1_t2 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
+        let y22_rg_f1_link3_rfy = s1_t1 * y22_rg_f1_link3_fx
+            + s1_t2 * y22_rg_f1_link3_fy;
+        let y22_rg_f1_link2_nx = s1_t2 * rg_f1_link3_uz;
+        let y22_rg_f1_link2_ny = s1_t1 * rg_f1_link3_uz - 0.07 * y22_rg_f1_link3_fz;
         let y22_rg_f1_link2_nz = y22_rg_f1_link3_nz + 0.07 * y22_rg_f1_link3_rfy;
-        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t2 * y22_rg_f1_link2_nx
-            - s0_t1 * y22_rg_f1_link2_ny;
+        let y22_rg_f1_link1_nz = 0.05 * y22_rg_f1_link3_fz - s0_t1 * y22_rg_f1_link2_nx
+            - s0_t2 * y22_rg_f1_link2_ny;
         // y23_: regressor column 23
         let y23_rg_f1_link3_fx = rg_f1_link3_dwy + rg_f1_link3_wx * rg_f1_link3_wz;
         // y24_: regressor column 24
         let y24_rg_f1_link3_ny = rg_f1_link3_wx * rg_f1_link3_wz;
         let y24_rg_f1_link3_nz = -rg_f1_link3_wx * rg_f1_link3_wy;
-        let y24_rg_f1_link2_nx = s1_t1 * rg_f1_link3_dwx - s1_t2 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link2_ny = s1_t2 * rg_f1_link3_dwx + s1_t1 * y24_rg_f1_link3_ny;
-        let y24_rg_f1_link1_nz = -s0_t2 * y24_rg_f1_link2_nx
-            - s0_t1 * y24_rg_f1_link2_ny;
+        let y24_rg_f1_link2_nx = s1_t2 * rg_f1_link3_dwx - s1_t1 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link2_ny = s1_t1 * rg_f1_link3_dwx + s1_t2 * y24_rg_f1_link3_ny;
+        let y24_rg_f1_link1_nz = -s0_t1 * y24_rg_f1_link2_nx
+            - s0_t2 * y24_rg_f1_link2_ny;
         // y25_: regressor column 25
         let y25_rg_f1_link3_nx = rg_f1_link3_dwy - rg_f1_link3_wx * rg_f1_link3_wz;
         let y25_rg_f1_link3_nz = rg_f1_link3_wx * rg_f1_link3_wx
             - rg_f1_link3_wy * rg_f1_link3_wy;
-        let y25_rg_f1_link2_nx = s1_t1 * y25_rg_f1_link3_nx - s1_t2 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link2_ny = s1_t2 * y25_rg_f1_link3_nx + s1_t1 * y22_rg_f1_link3_fz;
-        let y25_rg_f1_link1_nz = -s0_t2 * y25_rg_f1_link2_nx
-            - s0_t1 * y25_rg_f1_link2_ny;
+        let y25_rg_f1_link2_nx = s1_t2 * y25_rg_f1_link3_nx - s1_t1 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link2_ny = s1_t1 * y25_rg_f1_link3_nx + s1_t2 * y22_rg_f1_link3_fz;
+        let y25_rg_f1_link1_nz = -s0_t1 * y25_rg_f1_link2_nx
+            - s0_t2 * y25_rg_f1_link2_ny;
         // y26_: regressor column 26
         let y26_rg_f1_link3_ny = rg_f1_link3_wz * rg_f1_link3_wz
             - rg_f1_link3_wx * rg_f1_link3_wx;
         let y26_rg_f1_link3_nz = rg_f1_link3_dwx - rg_f1_link3_wy * rg_f1_link3_wz;
-        let y26_rg_f1_link2_nx = s1_t1 * y21_rg_f1_link3_fy - s1_t2 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link2_ny = s1_t2 * y21_rg_f1_link3_fy + s1_t1 * y26_rg_f1_link3_ny;
-        let y26_rg_f1_link1_nz = -s0_t2 * y26_rg_f1_link2_nx
-            - s0_t1 * y26_rg_f1_link2_ny;
+        let y26_rg_f1_link2_nx = s1_t2 * y21_rg_f1_link3_fy - s1_t1 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link2_ny = s1_t1 * y21_rg_f1_link3_fy + s1_t2 * y26_rg_f1_link3_ny;
+        let y26_rg_f1_link1_nz = -s0_t1 * y26_rg_f1_link2_nx
+            - s0_t2 * y26_rg_f1_link2_ny;
         // y27_: regressor column 27
         let y27_rg_f1_link3_nx = -rg_f1_link3_wy * rg_f1_link3_wz;
         // y28_: regressor column 28
         let y28_rg_f1_link3_nx = rg_f1_link3_wy * rg_f1_link3_wy
             - rg_f1_link3_wz * rg_f1_link3_wz;
         let y28_rg_f1_link3_ny = rg_f1_link3_dwz - rg_f1_link3_wx * rg_f1_link3_wy;
-        let y28_rg_f1_link2_nx = s1_t1 * y28_rg_f1_link3_nx - s1_t2 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link2_ny = s1_t2 * y28_rg_f1_link3_nx + s1_t1 * y28_rg_f1_link3_ny;
-        let y28_rg_f1_link1_nz = -s0_t2 * y28_rg_f1_link2_nx
-            - s0_t1 * y28_rg_f1_link2_ny;
+        let y28_rg_f1_link2_nx = s1_t2 * y28_rg_f1_link3_nx - s1_t1 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link2_ny = s1_t1 * y28_rg_f1_link3_nx + s1_t2 * y28_rg_f1_link3_ny;
+        let y28_rg_f1_link1_nz = -s0_t1 * y28_rg_f1_link2_nx
+            - s0_t2 * y28_rg_f1_link2_ny;
         // y29_: regressor column 29
-        let y29_rg_f1_link2_nx = s1_t2 * y24_rg_f1_link3_ny - s1_t1 * y27_rg_f1_link3_nx;
-        let y29_rg_f1_link2_ny = -s1_t2 * y27_rg_f1_link3_nx
-            - s1_t1 * y24_rg_f1_link3_ny;
-        let y29_rg_f1_link1_nz = -s0_t2 * y29_rg_f1_link2_nx
-            - s0_t1 * y29_rg_f1_link2_ny;
+        let y29_rg_f1_link2_nx = s1_t1 * y24_rg_f1_link3_ny - s1_t2 * y27_rg_f1_link3_nx;
+        let y29_rg_f1_link2_ny = -s1_t1 * y27_rg_f1_link3_nx
+            - s1_t2 * y24_rg_f1_link3_ny;
+        let y29_rg_f1_link1_nz = -s0_t1 * y29_rg_f1_link2_nx
+            - s0_t2 * y29_rg_f1_link2_ny;
         // y40_: regressor column 40
         let y40_rg_f2_link2_rfy = -rg_f2_link2_az;
         // y41_: regressor column 41
         let y41_rg_f2_link2_fz = j21_d * rg_f2_link2_wx - rg_f2_link2_dwy;
         let y41_rg_f2_link2_rfy = -y41_rg_f2_link2_fz;
         let y41_rg_f2_link1_nz = 0.05 * y41_rg_f2_link2_rfy
-            + s2_t1 * y40_rg_f2_link2_rfy;
+            + s2_t2 * y40_rg_f2_link2_rfy;
         // y42_: regressor column 42
         let y42_rg_f2_link2_fz = j21_d * rg_f2_link2_wy + rg_f2_link2_dwx;
         let y42_rg_f2_link2_nz = -rg_f2_link2_ax;
         let y42_rg_f2_link2_rfy = -y42_rg_f2_link2_fz;
-        let y42_rg_f2_link1_nz = s2_t2 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
+        let y42_rg_f2_link1_nz = s2_t1 * rg_f2_link2_az + 0.05 * y42_rg_f2_link2_rfy;
         // y44_: regressor column 44
         let y44_rg_f2_link2_ny = j21_d * rg_f2_link2_wx;
         let y44_rg_f2_link2_nz = -rg_f2_link2_wx * rg_f2_link2_wy;
@@ -6415,23 +6900,23 @@ pub mod f32 {
         let y45_rg_f2_link2_nx = rg_f2_link2_dwy - j21_d * rg_f2_link2_wx;
         let y45_rg_f2_link2_nz = rg_f2_link2_wx * rg_f2_link2_wx
             - rg_f2_link2_wy * rg_f2_link2_wy;
-        let y45_rg_f2_link1_nz = s2_t2 * y45_rg_f2_link2_nx + s2_t1 * y42_rg_f2_link2_fz;
+        let y45_rg_f2_link1_nz = s2_t1 * y45_rg_f2_link2_nx + s2_t2 * y42_rg_f2_link2_fz;
         // y46_: regressor column 46
         let y46_rg_f2_link2_nx = j21_dd + rg_f2_link2_wx * rg_f2_link2_wy;
         let y46_rg_f2_link2_ny = j21_d * j21_d - rg_f2_link2_wx * rg_f2_link2_wx;
         let y46_rg_f2_link2_nz = rg_f2_link2_dwx - j21_d * rg_f2_link2_wy;
-        let y46_rg_f2_link1_nz = s2_t2 * y46_rg_f2_link2_nx + s2_t1 * y46_rg_f2_link2_ny;
+        let y46_rg_f2_link1_nz = s2_t1 * y46_rg_f2_link2_nx + s2_t2 * y46_rg_f2_link2_ny;
         // y47_: regressor column 47
         let y47_rg_f2_link2_nx = -j21_d * rg_f2_link2_wy;
-        let y47_rg_f2_link1_nz = s2_t2 * y47_rg_f2_link2_nx + s2_t1 * rg_f2_link2_dwy;
+        let y47_rg_f2_link1_nz = s2_t1 * y47_rg_f2_link2_nx + s2_t2 * rg_f2_link2_dwy;
         // y48_: regressor column 48
         let y48_rg_f2_link2_nx = rg_f2_link2_wy * rg_f2_link2_wy - j21_d * j21_d;
         let y48_rg_f2_link2_ny = j21_dd - rg_f2_link2_wx * rg_f2_link2_wy;
         let y48_rg_f2_link2_nz = j21_d * rg_f2_link2_wx + rg_f2_link2_dwy;
-        let y48_rg_f2_link1_nz = s2_t2 * y48_rg_f2_link2_nx + s2_t1 * y48_rg_f2_link2_ny;
+        let y48_rg_f2_link1_nz = s2_t1 * y48_rg_f2_link2_nx + s2_t2 * y48_rg_f2_link2_ny;
         // y49_: regressor column 49
-        let y49_rg_f2_link1_nz = -s2_t2 * y47_rg_f2_link2_nx
-            - s2_t1 * y44_rg_f2_link2_ny;
+        let y49_rg_f2_link1_nz = -s2_t1 * y47_rg_f2_link2_nx
+            - s2_t2 * y44_rg_f2_link2_ny;
         // y50_: regressor column 50
         let y50_rg_f2_link2_rfy = -rg_f2_link3_uz;
         // y51_: regressor column 51
@@ -6439,13 +6924,13 @@ pub mod f32 {
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y51_rg_f2_link3_fy = rg_f2_link3_dwz + rg_f2_link3_wx * rg_f2_link3_wy;
         let y51_rg_f2_link3_fz = rg_f2_link3_wx * rg_f2_link3_wz - rg_f2_link3_dwy;
-        let y51_rg_f2_link3_rfy = s3_t2 * y51_rg_f2_link3_fx
-            + s3_t1 * y51_rg_f2_link3_fy;
-        let y51_rg_f2_link2_nx = -s3_t2 * y50_rg_f2_link2_rfy;
-        let y51_rg_f2_link2_ny = s3_t1 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
+        let y51_rg_f2_link3_rfy = s3_t1 * y51_rg_f2_link3_fx
+            + s3_t2 * y51_rg_f2_link3_fy;
+        let y51_rg_f2_link2_nx = -s3_t1 * y50_rg_f2_link2_rfy;
+        let y51_rg_f2_link2_ny = s3_t2 * y50_rg_f2_link2_rfy - 0.07 * y51_rg_f2_link3_fz;
         let y51_rg_f2_link2_nz = rg_f2_link3_ay + 0.07 * y51_rg_f2_link3_rfy;
         let y51_rg_f2_link2_rfy = -y51_rg_f2_link3_fz;
-        let y51_rg_f2_link1_nz = s2_t2 * y51_rg_f2_link2_nx + s2_t1 * y51_rg_f2_link2_ny
+        let y51_rg_f2_link1_nz = s2_t1 * y51_rg_f2_link2_nx + s2_t2 * y51_rg_f2_link2_ny
             + 0.05 * y51_rg_f2_link2_rfy;
         // y52_: regressor column 52
         let y52_rg_f2_link3_fx = rg_f2_link3_wx * rg_f2_link3_wy - rg_f2_link3_dwz;
@@ -6453,61 +6938,61 @@ pub mod f32 {
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y52_rg_f2_link3_fz = rg_f2_link3_dwx + rg_f2_link3_wy * rg_f2_link3_wz;
         let y52_rg_f2_link3_nz = -rg_f2_link3_ax;
-        let y52_rg_f2_link3_rfy = s3_t2 * y52_rg_f2_link3_fx
-            + s3_t1 * y52_rg_f2_link3_fy;
-        let y52_rg_f2_link2_nx = s3_t1 * rg_f2_link3_uz;
-        let y52_rg_f2_link2_ny = s3_t2 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
+        let y52_rg_f2_link3_rfy = s3_t1 * y52_rg_f2_link3_fx
+            + s3_t2 * y52_rg_f2_link3_fy;
+        let y52_rg_f2_link2_nx = s3_t2 * rg_f2_link3_uz;
+        let y52_rg_f2_link2_ny = s3_t1 * rg_f2_link3_uz - 0.07 * y52_rg_f2_link3_fz;
         let y52_rg_f2_link2_nz = y52_rg_f2_link3_nz + 0.07 * y52_rg_f2_link3_rfy;
         let y52_rg_f2_link2_rfy = -y52_rg_f2_link3_fz;
-        let y52_rg_f2_link1_nz = s2_t2 * y52_rg_f2_link2_nx + s2_t1 * y52_rg_f2_link2_ny
+        let y52_rg_f2_link1_nz = s2_t1 * y52_rg_f2_link2_nx + s2_t2 * y52_rg_f2_link2_ny
             + 0.05 * y52_rg_f2_link2_rfy;
         // y53_: regressor column 53
         let y53_rg_f2_link3_fx = rg_f2_link3_dwy + rg_f2_link3_wx * rg_f2_link3_wz;
         // y54_: regressor column 54
         let y54_rg_f2_link3_ny = rg_f2_link3_wx * rg_f2_link3_wz;
         let y54_rg_f2_link3_nz = -rg_f2_link3_wx * rg_f2_link3_wy;
-        let y54_rg_f2_link2_nx = s3_t1 * rg_f2_link3_dwx - s3_t2 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link2_ny = s3_t2 * rg_f2_link3_dwx + s3_t1 * y54_rg_f2_link3_ny;
-        let y54_rg_f2_link1_nz = s2_t2 * y54_rg_f2_link2_nx + s2_t1 * y54_rg_f2_link2_ny;
+        let y54_rg_f2_link2_nx = s3_t2 * rg_f2_link3_dwx - s3_t1 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link2_ny = s3_t1 * rg_f2_link3_dwx + s3_t2 * y54_rg_f2_link3_ny;
+        let y54_rg_f2_link1_nz = s2_t1 * y54_rg_f2_link2_nx + s2_t2 * y54_rg_f2_link2_ny;
         // y55_: regressor column 55
         let y55_rg_f2_link3_nx = rg_f2_link3_dwy - rg_f2_link3_wx * rg_f2_link3_wz;
         let y55_rg_f2_link3_nz = rg_f2_link3_wx * rg_f2_link3_wx
             - rg_f2_link3_wy * rg_f2_link3_wy;
-        let y55_rg_f2_link2_nx = s3_t1 * y55_rg_f2_link3_nx - s3_t2 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link2_ny = s3_t2 * y55_rg_f2_link3_nx + s3_t1 * y52_rg_f2_link3_fz;
-        let y55_rg_f2_link1_nz = s2_t2 * y55_rg_f2_link2_nx + s2_t1 * y55_rg_f2_link2_ny;
+        let y55_rg_f2_link2_nx = s3_t2 * y55_rg_f2_link3_nx - s3_t1 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link2_ny = s3_t1 * y55_rg_f2_link3_nx + s3_t2 * y52_rg_f2_link3_fz;
+        let y55_rg_f2_link1_nz = s2_t1 * y55_rg_f2_link2_nx + s2_t2 * y55_rg_f2_link2_ny;
         // y56_: regressor column 56
         let y56_rg_f2_link3_ny = rg_f2_link3_wz * rg_f2_link3_wz
             - rg_f2_link3_wx * rg_f2_link3_wx;
         let y56_rg_f2_link3_nz = rg_f2_link3_dwx - rg_f2_link3_wy * rg_f2_link3_wz;
-        let y56_rg_f2_link2_nx = s3_t1 * y51_rg_f2_link3_fy - s3_t2 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link2_ny = s3_t2 * y51_rg_f2_link3_fy + s3_t1 * y56_rg_f2_link3_ny;
-        let y56_rg_f2_link1_nz = s2_t2 * y56_rg_f2_link2_nx + s2_t1 * y56_rg_f2_link2_ny;
+        let y56_rg_f2_link2_nx = s3_t2 * y51_rg_f2_link3_fy - s3_t1 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link2_ny = s3_t1 * y51_rg_f2_link3_fy + s3_t2 * y56_rg_f2_link3_ny;
+        let y56_rg_f2_link1_nz = s2_t1 * y56_rg_f2_link2_nx + s2_t2 * y56_rg_f2_link2_ny;
         // y57_: regressor column 57
         let y57_rg_f2_link3_nx = -rg_f2_link3_wy * rg_f2_link3_wz;
         // y58_: regressor column 58
         let y58_rg_f2_link3_nx = rg_f2_link3_wy * rg_f2_link3_wy
             - rg_f2_link3_wz * rg_f2_link3_wz;
         let y58_rg_f2_link3_ny = rg_f2_link3_dwz - rg_f2_link3_wx * rg_f2_link3_wy;
-        let y58_rg_f2_link2_nx = s3_t1 * y58_rg_f2_link3_nx - s3_t2 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link2_ny = s3_t2 * y58_rg_f2_link3_nx + s3_t1 * y58_rg_f2_link3_ny;
-        let y58_rg_f2_link1_nz = s2_t2 * y58_rg_f2_link2_nx + s2_t1 * y58_rg_f2_link2_ny;
+        let y58_rg_f2_link2_nx = s3_t2 * y58_rg_f2_link3_nx - s3_t1 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link2_ny = s3_t1 * y58_rg_f2_link3_nx + s3_t2 * y58_rg_f2_link3_ny;
+        let y58_rg_f2_link1_nz = s2_t1 * y58_rg_f2_link2_nx + s2_t2 * y58_rg_f2_link2_ny;
         // y59_: regressor column 59
-        let y59_rg_f2_link2_nx = s3_t2 * y54_rg_f2_link3_ny - s3_t1 * y57_rg_f2_link3_nx;
-        let y59_rg_f2_link2_ny = -s3_t2 * y57_rg_f2_link3_nx
-            - s3_t1 * y54_rg_f2_link3_ny;
-        let y59_rg_f2_link1_nz = s2_t2 * y59_rg_f2_link2_nx + s2_t1 * y59_rg_f2_link2_ny;
+        let y59_rg_f2_link2_nx = s3_t1 * y54_rg_f2_link3_ny - s3_t2 * y57_rg_f2_link3_nx;
+        let y59_rg_f2_link2_ny = -s3_t1 * y57_rg_f2_link3_nx
+            - s3_t2 * y54_rg_f2_link3_ny;
+        let y59_rg_f2_link1_nz = s2_t1 * y59_rg_f2_link2_nx + s2_t2 * y59_rg_f2_link2_ny;
         // y72_: regressor column 72
         let y72_rg_f3_link2_nz = -rg_f3_link2_ax;
         // y81_: regressor column 81
         let y81_rg_f3_link3_fx = -rg_f3_link3_wz * rg_f3_link3_wz;
-        let y81_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx + s5_t1 * rg_f3_link3_dwz;
+        let y81_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx + s5_t2 * rg_f3_link3_dwz;
         let y81_rg_f3_link2_nz = rg_f3_link3_ay + 0.07 * y81_rg_f3_link3_rfy;
         // y82_: regressor column 82
         let y82_rg_f3_link3_fx = -rg_f3_link3_dwz;
         let y82_rg_f3_link3_nz = -rg_f3_link3_ax;
-        let y82_rg_f3_link3_rfy = s5_t1 * y81_rg_f3_link3_fx
-            + s5_t2 * y82_rg_f3_link3_fx;
+        let y82_rg_f3_link3_rfy = s5_t2 * y81_rg_f3_link3_fx
+            + s5_t1 * y82_rg_f3_link3_fx;
         let y82_rg_f3_link2_nz = y82_rg_f3_link3_nz + 0.07 * y82_rg_f3_link3_rfy;
         // outputs
         [
@@ -6772,9 +7257,20 @@ pub mod f32 {
             ],
         ]
     }
-    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping `tau = Y pi = Y_b pi_b`).
+    /// The base parameters `pi_b = pi_1 + K pi_2` of standard parameters `pi` (the regrouping
+    /// `tau = Y pi = Y_b pi_b`).
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
     /// Operation count after CSE: 36 (23 add, 13 mul, 0 div, 0 trig, 0 sqrt).
     ///
@@ -6836,17 +7332,27 @@ pub mod f32 {
             pi_f3_link3_izz,
         ]
     }
-    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard
+    /// parameters of `regressor`.
     ///
-    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    /// Returns `Y_e` (1 x 90): column `j` is the energy (J) per unit of parameter `j`, in the order
+    /// of `regressor`.
     ///
-    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose
+    /// `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and
+    /// `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`;
+    /// friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass
+    /// over the frames (Gautier and Khalil 1988).
     ///
-    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the
+    /// friction losses), which needs no accelerations.
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 190 (45 add, 133 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -6859,55 +7365,55 @@ pub mod f32 {
         let [j41_d, j11_d, j12_d, j21_d, j22_d, j31_d, j32_d] = *qd;
         // he_: frame velocities
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let he_f1_link2_wx = -s0_t2 * j41_d;
-        let he_f1_link2_wy = -s0_t1 * j41_d;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let he_f1_link2_wx = -s0_t1 * j41_d;
+        let he_f1_link2_wy = -s0_t2 * j41_d;
         let he_f1_link2_vz = 0.05 * j41_d;
         let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
         let s1_t3 = 0.07 * j11_d;
-        let he_f1_link3_wx = s1_t1 * he_f1_link2_wx + s1_t2 * he_f1_link2_wy;
-        let he_f1_link3_vx = s1_t2 * s1_t3;
-        let he_f1_link3_wy = s1_t1 * he_f1_link2_wy - s1_t2 * he_f1_link2_wx;
-        let he_f1_link3_vy = s1_t1 * s1_t3;
+        let he_f1_link3_wx = s1_t2 * he_f1_link2_wx + s1_t1 * he_f1_link2_wy;
+        let he_f1_link3_vx = s1_t1 * s1_t3;
+        let he_f1_link3_wy = s1_t2 * he_f1_link2_wy - s1_t1 * he_f1_link2_wx;
+        let he_f1_link3_vy = s1_t2 * s1_t3;
         let he_f1_link3_wz = j11_d + j12_d;
         let he_f1_link3_vz = he_f1_link2_vz - 0.07 * he_f1_link2_wy;
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let he_f2_link2_wx = s2_t2 * j41_d;
-        let he_f2_link2_wy = s2_t1 * j41_d;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let he_f2_link2_wx = s2_t1 * j41_d;
+        let he_f2_link2_wy = s2_t2 * j41_d;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
         let s3_t3 = 0.07 * j21_d;
-        let he_f2_link3_wx = s3_t1 * he_f2_link2_wx + s3_t2 * he_f2_link2_wy;
-        let he_f2_link3_vx = s3_t2 * s3_t3;
-        let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
-        let he_f2_link3_vy = s3_t1 * s3_t3;
+        let he_f2_link3_wx = s3_t2 * he_f2_link2_wx + s3_t1 * he_f2_link2_wy;
+        let he_f2_link3_vx = s3_t1 * s3_t3;
+        let he_f2_link3_wy = s3_t2 * he_f2_link2_wy - s3_t1 * he_f2_link2_wx;
+        let he_f2_link3_vy = s3_t2 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
         let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
+        let (s4_t1, s4_t2) = trig::sincosf(s4_t0);
         let s4_t3 = 0.07 * j31_d;
-        let he_f3_link3_vx = s4_t2 * s4_t3;
-        let he_f3_link3_vy = s4_t1 * s4_t3;
+        let he_f3_link3_vx = s4_t1 * s4_t3;
+        let he_f3_link3_vy = s4_t2 * s4_t3;
         let he_f3_link3_wz = j31_d + j32_d;
         // fk_: frame poses, link by link
-        let fk_f1_link2_r20 = s0_t2;
-        let fk_f1_link2_r21 = s0_t1;
-        let fk_f1_link3_r20 = s1_t1 * fk_f1_link2_r20 + s1_t2 * fk_f1_link2_r21;
-        let fk_f1_link3_r21 = s1_t1 * fk_f1_link2_r21 - s1_t2 * fk_f1_link2_r20;
+        let fk_f1_link2_r20 = s0_t1;
+        let fk_f1_link2_r21 = s0_t2;
+        let fk_f1_link3_r20 = s1_t2 * fk_f1_link2_r20 + s1_t1 * fk_f1_link2_r21;
+        let fk_f1_link3_r21 = s1_t2 * fk_f1_link2_r21 - s1_t1 * fk_f1_link2_r20;
         let fk_f1_link3_pz = 0.07 * fk_f1_link2_r20;
-        let fk_f2_link2_r20 = s2_t2;
-        let fk_f2_link2_r21 = s2_t1;
-        let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
-        let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
+        let fk_f2_link2_r20 = s2_t1;
+        let fk_f2_link2_r21 = s2_t2;
+        let fk_f2_link3_r20 = s3_t2 * fk_f2_link2_r20 + s3_t1 * fk_f2_link2_r21;
+        let fk_f2_link3_r21 = s3_t2 * fk_f2_link2_r21 - s3_t1 * fk_f2_link2_r20;
         let fk_f2_link3_pz = 0.07 * fk_f2_link2_r20;
         let s5_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
-        let fk_f3_link2_r20 = s5_t2;
-        let fk_f3_link2_r21 = s5_t1;
-        let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
-        let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
+        let (s5_t1, s5_t2) = trig::sincosf(s5_t0);
+        let fk_f3_link2_r20 = s5_t1;
+        let fk_f3_link2_r21 = s5_t2;
+        let fk_f3_link3_r20 = s4_t2 * fk_f3_link2_r20 + s4_t1 * fk_f3_link2_r21;
+        let fk_f3_link3_r21 = s4_t2 * fk_f3_link2_r21 - s4_t1 * fk_f3_link2_r20;
         let fk_f3_link3_pz = 0.07 * fk_f3_link2_r20;
         // outputs
         let s6_t0 = 0.5 * j41_d * j41_d;
@@ -7016,17 +7522,35 @@ pub mod f32 {
             ],
         ]
     }
-    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a
+    /// constant.
     ///
-    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base parameters.
+    /// Returns `Y_eb` (1 x 35): the columns of `energy_regressor` that belong to the base
+    /// parameters.
     ///
-    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    /// The constant `H_0` does not depend on the state, so energy differences between states are
+    /// `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base
+    /// parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose
+    /// Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
     ///
-    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y), 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2 I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26 (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48 (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3 I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71 (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3 m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    /// The 35 base parameters are the standard parameters 11 (f1_link2 m c_x), 12 (f1_link2 m c_y),
+    /// 14 (f1_link2 I_xx), 15 (f1_link2 I_xy), 16 (f1_link2 I_xz), 18 (f1_link2 I_yz), 19 (f1_link2
+    /// I_zz), 21 (f1_link3 m c_x), 22 (f1_link3 m c_y), 24 (f1_link3 I_xx), 25 (f1_link3 I_xy), 26
+    /// (f1_link3 I_xz), 28 (f1_link3 I_yz), 29 (f1_link3 I_zz), 39 (f2_link1 I_zz), 41 (f2_link2 m
+    /// c_x), 42 (f2_link2 m c_y), 45 (f2_link2 I_xy), 46 (f2_link2 I_xz), 47 (f2_link2 I_yy), 48
+    /// (f2_link2 I_yz), 49 (f2_link2 I_zz), 51 (f2_link3 m c_x), 52 (f2_link3 m c_y), 54 (f2_link3
+    /// I_xx), 55 (f2_link3 I_xy), 56 (f2_link3 I_xz), 58 (f2_link3 I_yz), 59 (f2_link3 I_zz), 71
+    /// (f3_link2 m c_x), 72 (f3_link2 m c_y), 79 (f3_link2 I_zz), 81 (f3_link3 m c_x), 82 (f3_link3
+    /// m c_y), 89 (f3_link3 I_zz) each plus the combination of the others that the regressor cannot
+    /// tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting
+    /// of the regressor stacked at random states (Gautier 1991).
     ///
-    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32` (`J32`, rad).
+    /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
+    /// (`J32`, rad).
     ///
-    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 149 (35 add, 102 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -7039,53 +7563,53 @@ pub mod f32 {
         let [j41_d, j11_d, j12_d, j21_d, j22_d, j31_d, j32_d] = *qd;
         // he_: frame velocities
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let he_f1_link2_wx = -s0_t2 * j41_d;
-        let he_f1_link2_wy = -s0_t1 * j41_d;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let he_f1_link2_wx = -s0_t1 * j41_d;
+        let he_f1_link2_wy = -s0_t2 * j41_d;
         let he_f1_link2_vz = 0.05 * j41_d;
         let s1_t0 = j12 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
         let s1_t3 = 0.07 * j11_d;
-        let he_f1_link3_wx = s1_t1 * he_f1_link2_wx + s1_t2 * he_f1_link2_wy;
-        let he_f1_link3_vx = s1_t2 * s1_t3;
-        let he_f1_link3_wy = s1_t1 * he_f1_link2_wy - s1_t2 * he_f1_link2_wx;
-        let he_f1_link3_vy = s1_t1 * s1_t3;
+        let he_f1_link3_wx = s1_t2 * he_f1_link2_wx + s1_t1 * he_f1_link2_wy;
+        let he_f1_link3_vx = s1_t1 * s1_t3;
+        let he_f1_link3_wy = s1_t2 * he_f1_link2_wy - s1_t1 * he_f1_link2_wx;
+        let he_f1_link3_vy = s1_t2 * s1_t3;
         let he_f1_link3_wz = j11_d + j12_d;
         let he_f1_link3_vz = he_f1_link2_vz - 0.07 * he_f1_link2_wy;
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let he_f2_link2_wx = s2_t2 * j41_d;
-        let he_f2_link2_wy = s2_t1 * j41_d;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let he_f2_link2_wx = s2_t1 * j41_d;
+        let he_f2_link2_wy = s2_t2 * j41_d;
         let s3_t0 = j22 + 0.2777778 * core::f32::consts::PI;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
         let s3_t3 = 0.07 * j21_d;
-        let he_f2_link3_wx = s3_t1 * he_f2_link2_wx + s3_t2 * he_f2_link2_wy;
-        let he_f2_link3_vx = s3_t2 * s3_t3;
-        let he_f2_link3_wy = s3_t1 * he_f2_link2_wy - s3_t2 * he_f2_link2_wx;
-        let he_f2_link3_vy = s3_t1 * s3_t3;
+        let he_f2_link3_wx = s3_t2 * he_f2_link2_wx + s3_t1 * he_f2_link2_wy;
+        let he_f2_link3_vx = s3_t1 * s3_t3;
+        let he_f2_link3_wy = s3_t2 * he_f2_link2_wy - s3_t1 * he_f2_link2_wx;
+        let he_f2_link3_vy = s3_t2 * s3_t3;
         let he_f2_link3_wz = j21_d + j22_d;
         let he_f2_link3_vz = -0.07 * he_f2_link2_wy - he_f1_link2_vz;
         let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s4_t2, s4_t1) = trig::sincosf(s4_t0);
+        let (s4_t1, s4_t2) = trig::sincosf(s4_t0);
         let s4_t3 = 0.07 * j31_d;
-        let he_f3_link3_vx = s4_t2 * s4_t3;
-        let he_f3_link3_vy = s4_t1 * s4_t3;
+        let he_f3_link3_vx = s4_t1 * s4_t3;
+        let he_f3_link3_vy = s4_t2 * s4_t3;
         let he_f3_link3_wz = j31_d + j32_d;
         // fk_: frame poses, link by link
-        let fk_f1_link2_r20 = s0_t2;
-        let fk_f1_link2_r21 = s0_t1;
-        let fk_f1_link3_r20 = s1_t1 * fk_f1_link2_r20 + s1_t2 * fk_f1_link2_r21;
-        let fk_f1_link3_r21 = s1_t1 * fk_f1_link2_r21 - s1_t2 * fk_f1_link2_r20;
-        let fk_f2_link2_r20 = s2_t2;
-        let fk_f2_link2_r21 = s2_t1;
-        let fk_f2_link3_r20 = s3_t1 * fk_f2_link2_r20 + s3_t2 * fk_f2_link2_r21;
-        let fk_f2_link3_r21 = s3_t1 * fk_f2_link2_r21 - s3_t2 * fk_f2_link2_r20;
+        let fk_f1_link2_r20 = s0_t1;
+        let fk_f1_link2_r21 = s0_t2;
+        let fk_f1_link3_r20 = s1_t2 * fk_f1_link2_r20 + s1_t1 * fk_f1_link2_r21;
+        let fk_f1_link3_r21 = s1_t2 * fk_f1_link2_r21 - s1_t1 * fk_f1_link2_r20;
+        let fk_f2_link2_r20 = s2_t1;
+        let fk_f2_link2_r21 = s2_t2;
+        let fk_f2_link3_r20 = s3_t2 * fk_f2_link2_r20 + s3_t1 * fk_f2_link2_r21;
+        let fk_f2_link3_r21 = s3_t2 * fk_f2_link2_r21 - s3_t1 * fk_f2_link2_r20;
         let s5_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s5_t2, s5_t1) = trig::sincosf(s5_t0);
-        let fk_f3_link2_r20 = s5_t2;
-        let fk_f3_link2_r21 = s5_t1;
-        let fk_f3_link3_r20 = s4_t1 * fk_f3_link2_r20 + s4_t2 * fk_f3_link2_r21;
-        let fk_f3_link3_r21 = s4_t1 * fk_f3_link2_r21 - s4_t2 * fk_f3_link2_r20;
+        let (s5_t1, s5_t2) = trig::sincosf(s5_t0);
+        let fk_f3_link2_r20 = s5_t1;
+        let fk_f3_link2_r21 = s5_t2;
+        let fk_f3_link3_r20 = s4_t2 * fk_f3_link2_r20 + s4_t1 * fk_f3_link2_r21;
+        let fk_f3_link3_r21 = s4_t2 * fk_f3_link2_r21 - s4_t1 * fk_f3_link2_r20;
         // outputs
         [
             [
@@ -7143,13 +7667,26 @@ pub mod f32 {
     /// finger: both elbow branches and the target's distance from the
     /// plane of motion.
     pub type IkPlanar = modelc_runtime::IkPlanar<f32>;
-    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f1_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J11` and the outer joint `J12` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461] rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461]
+    /// rad, `J12` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f1_tip(target: &[f32; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py + 0.025, pz);
@@ -7179,8 +7716,11 @@ pub mod f32 {
             };
             let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
             let a3 = psi - 0.87266463;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) + 3.0986576;
             let q1 = {
                 let v = a1;
@@ -7211,13 +7751,26 @@ pub mod f32 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `f2_tip`'s origin: the angles of the spread joint
+    /// `J41`, the inner joint `J21` and the outer joint `J22` (rad) that put it at `target` (m,
+    /// base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461] rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461]
+    /// rad, `J22` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow
+    /// (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_f2_tip(target: &[f32; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px, py - 0.025, pz);
@@ -7247,8 +7800,11 @@ pub mod f32 {
             };
             let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d) - 0.18776195;
             let a3 = psi - 0.87266463;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) - 0.0429351;
             let q1 = {
                 let v = a1;
@@ -7279,13 +7835,29 @@ pub mod f32 {
         };
         [solve(1.0, 1.0), solve(1.0, -1.0), solve(-1.0, 1.0), solve(-1.0, -1.0)]
     }
-    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31` and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the target's projection on the plane of motion.
+    /// Closed-form inverse kinematics of frame `f3_tip`'s origin: the angles of the joints `J31`
+    /// and `J32` (rad, two parallel axes) that put it at `target` (m, base frame), or at the
+    /// target's projection on the plane of motion.
     ///
-    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <= 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r` the projected target's distance from that axis, the law of cosines gives the cosine of the elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig, Introduction to Robotics, section 4.6; the derivation is in the docs of `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane along the first axis. Each angle is the representative nearest the middle of its joint's range.
+    /// The origin moves in a plane normal to the joints' axes, on the annulus 0.019106 m <= r <=
+    /// 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r`
+    /// the projected target's distance from that axis, the law of cosines gives the cosine of the
+    /// elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig,
+    /// Introduction to Robotics, section 4.6; the derivation is in the docs of
+    /// `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
+    /// `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane
+    /// along the first axis. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad, `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target
+    /// is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the
+    /// angles reach the projection); `OutsideLimits` outside `J31` in [0.000000, 2.443461] rad,
+    /// `J32` in [0.000000, 0.785398] rad; `Singular` within 1e-4 of a straight or folded elbow
+    /// (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN,
+    /// never panics.
     ///
-    /// Cost (f32): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1 `fmax` calls.
+    /// Cost (f32): at most 4 `atan2`, 1 `sqrt`, 2 `sincos`, 4 `round`, 3 `fabs`, 1 `fmin` and 1
+    /// `fmax` calls.
     pub fn ik_f3_tip(target: &[f32; 3], plane_tol: f32) -> IkPlanar {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px + 0.05, py, pz);
@@ -7315,8 +7887,11 @@ pub mod f32 {
             }
             let psi = elbow * bend - 0.18776195;
             let a2 = psi - 0.87266463;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.05 * cp - 0.0095 * sp + 0.07, 0.05 * sp + 0.0095 * cp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (
+                0.05 * c_psi - 0.0095 * s_psi + 0.07,
+                0.05 * s_psi + 0.0095 * c_psi,
+            );
             let a1 = if on_axis { 1.2217305 } else { azimuth - trig::atan2f(ry, rx) };
             let q1 = {
                 let v = a1;

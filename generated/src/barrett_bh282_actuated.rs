@@ -6,35 +6,60 @@
 
 /// The kernels of `barrett_bh282_actuated` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f64::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f64::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f64::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 /// - [`ik_f1_tip`](f64::ik_f1_tip): numeric inverse kinematics of frame `f1_tip`'s pose.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -48,13 +73,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J21", "J31"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -64,26 +93,30 @@ pub mod f64 {
         let [j41, j11, _, _] = *q;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
-            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, s_j41, -c_j41 * t4, c_j41 * t6],
+            [-s_j41 * t5, c_j41, s_j41 * t4, -s_j41 * t6 - 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -93,26 +126,30 @@ pub mod f64 {
         let [j41, _, j21, _] = *q;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
-            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, -s_j41, -c_j41 * t4, c_j41 * t6],
+            [s_j41 * t5, c_j41, -s_j41 * t4, s_j41 * t6 + 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -121,25 +158,30 @@ pub mod f64 {
     pub fn fk_f3_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         let [_, _, _, j31] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j31;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -149,16 +191,16 @@ pub mod f64 {
         let [j41, j11, _, _] = *q;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.012666666666666666 * t5 + 0.06666666666666667 * t4;
         [
             [-s_j41 * t7, -c_j41 * t8, 0.0, 0.0],
             [-c_j41 * t7, s_j41 * t8, 0.0, 0.0],
-            [0.0, t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5, 0.0, 0.0],
+            [0.0, t6 + 0.06666666666666667 * t5 - 0.012666666666666666 * t4, 0.0, 0.0],
             [0.0, -1.3333333333333333 * s_j41, 0.0, 0.0],
             [0.0, -1.3333333333333333 * c_j41, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0],
@@ -166,13 +208,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -182,16 +229,16 @@ pub mod f64 {
         let [j41, _, j21, _] = *q;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.06666666666666667 * t5 + 0.012666666666666666 * t4;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.06666666666666667 * t4 + 0.012666666666666666 * t5;
         [
             [-s_j41 * t7, 0.0, -c_j41 * t8, 0.0],
             [c_j41 * t7, 0.0, -s_j41 * t8, 0.0],
-            [0.0, 0.0, t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5, 0.0],
+            [0.0, 0.0, t6 + 0.06666666666666667 * t5 - 0.012666666666666666 * t4, 0.0],
             [0.0, 0.0, 1.3333333333333333 * s_j41, 0.0],
             [0.0, 0.0, -1.3333333333333333 * c_j41, 0.0],
             [1.0, 0.0, 0.0, 0.0],
@@ -199,11 +246,15 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -214,22 +265,22 @@ pub mod f64 {
     pub fn jacobian_f3_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         let [_, _, _, j31] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j31;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
             [
                 0.0,
                 0.0,
                 0.0,
-                0.07 * t2 + 0.06666666666666667 * t5 + 0.012666666666666666 * t4,
+                0.07 * t1 + 0.06666666666666667 * t4 + 0.012666666666666666 * t5,
             ],
             [0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
-                0.07 * t1 - 0.012666666666666666 * t5 + 0.06666666666666667 * t4,
+                0.07 * t2 - 0.012666666666666666 * t4 + 0.06666666666666667 * t5,
             ],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 1.3333333333333333],
@@ -238,13 +289,17 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -256,15 +311,15 @@ pub mod f64 {
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.012666666666666666 * t5 + 0.06666666666666667 * t4;
         [
             -s_j41 * t7 * w_fx - w_mz + -c_j41 * t7 * w_fy,
-            (t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
+            (t6 + 0.06666666666666667 * t5 - 0.012666666666666666 * t4) * w_fz
                 + s_j41 * t8 * w_fy - 1.3333333333333333 * (s_j41 * w_mx + c_j41 * w_my)
                 + -c_j41 * t8 * w_fx,
             0.0,
@@ -273,13 +328,17 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -291,16 +350,16 @@ pub mod f64 {
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         let (s_j41, c_j41) = libm::sincos(j41);
         let t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.06666666666666667 * t5 + 0.012666666666666666 * t4;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.06666666666666667 * t4 + 0.012666666666666666 * t5;
         [
             w_mz + c_j41 * t7 * w_fy + -s_j41 * t7 * w_fx,
             0.0,
-            (t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
+            (t6 + 0.06666666666666667 * t5 - 0.012666666666666666 * t4) * w_fz
                 - 1.3333333333333333 * (c_j41 * w_my - s_j41 * w_mx) + -c_j41 * t8 * w_fx
                 + -s_j41 * t8 * w_fy,
             0.0,
@@ -308,11 +367,14 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -325,25 +387,32 @@ pub mod f64 {
         let [_, _, _, j31] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j31;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
             0.0,
             0.0,
             0.0,
-            (0.07 * t2 + 0.06666666666666667 * t5 + 0.012666666666666666 * t4) * w_fx
-                + (0.07 * t1 - 0.012666666666666666 * t5 + 0.06666666666666667 * t4)
+            (0.07 * t1 + 0.06666666666666667 * t4 + 0.012666666666666666 * t5) * w_fx
+                + (0.07 * t2 - 0.012666666666666666 * t4 + 0.06666666666666667 * t5)
                     * w_fz + 1.3333333333333333 * w_my,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -357,33 +426,33 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.3333333333333333 * j21 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(0.3333333333333333 * j31 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         [
             [
-                t02 * (0.0001197 * t16 + 0.0004424) + t09 * (0.0001197 * t18 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                t03 * (0.0001197 * t16 + 0.0004424) + t10 * (0.0001197 * t18 + 0.0004424)
+                    + 3.86667e-6 * (t02 * t02 + t09 * t09)
                     + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
-                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 0.0002642467 * (t03 * t03 + t10 * t10)
                     + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001596 * t06 + 0.0003169400333333333, 0.0, 0.0],
-            [0.0, 0.0, 0.0001596 * t12 + 0.0003169400333333333, 0.0],
+            [0.0, 0.0001596 * t07 + 0.0003169400333333333, 0.0, 0.0],
+            [0.0, 0.0, 0.0001596 * t13 + 0.0003169400333333333, 0.0],
             [0.0, 0.0, 0.0, 0.0001596 * t14 + 0.0003169400333333333],
         ]
     }
@@ -391,9 +460,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 26 (9 add, 11 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -422,9 +493,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -440,27 +513,27 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.3333333333333333 * j21 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
         let t17 = -0.5 * j41_d * j41_d;
-        let t18 = t03 * (-0.00052076006 * t02 - 0.0001197 * t15 - 0.0004424)
-            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
-        let t19 = t10 * (-0.00052076006 * t09 - 0.0001197 * t16 - 0.0004424)
-            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
+        let t18 = t02 * (-0.00052076006 * t03 - 0.0001197 * t15 - 0.0004424)
+            + (t02 * t07 + t03 * t06) * (-0.0001596 * t03 - 7.296e-5 * t15 - 0.000114);
+        let t19 = t09 * (-0.00052076006 * t10 - 0.0001197 * t16 - 0.0004424)
+            + (t09 * t13 + t10 * t12) * (-0.0001596 * t10 - 7.296e-5 * t16 - 0.000114);
         // outputs
         [
             j41_d * (j11_d * t18 + j21_d * t19),
-            t17 * t18 - 2.66e-5 * t07 * j11_d * j11_d,
-            t17 * t19 - 2.66e-5 * t13 * j21_d * j21_d,
+            t17 * t18 - 2.66e-5 * t06 * j11_d * j11_d,
+            t17 * t19 - 2.66e-5 * t12 * j21_d * j21_d,
             -2.66e-5 * t14 * j31_d * j31_d,
         ]
     }
@@ -468,9 +541,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 75).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 75 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -486,28 +561,28 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.3333333333333333 * j21 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
-        let t17 = t03 * (-0.00052076006 * t02 - 0.0001197 * t15 - 0.0004424)
-            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
-        let t18 = t10 * (-0.00052076006 * t09 - 0.0001197 * t16 - 0.0004424)
-            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
+        let t17 = t02 * (-0.00052076006 * t03 - 0.0001197 * t15 - 0.0004424)
+            + (t02 * t07 + t03 * t06) * (-0.0001596 * t03 - 7.296e-5 * t15 - 0.000114);
+        let t18 = t09 * (-0.00052076006 * t10 - 0.0001197 * t16 - 0.0004424)
+            + (t09 * t13 + t10 * t12) * (-0.0001596 * t10 - 7.296e-5 * t16 - 0.000114);
         let t19 = 0.5 * j41_d;
         let t20 = -0.5 * j41_d;
         // outputs
         [
             [0.5 * (j11_d * t17 + j21_d * t18), t17 * t19, t18 * t19, 0.0],
-            [t17 * t20, -2.66e-5 * t07 * j11_d, 0.0, 0.0],
-            [t18 * t20, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
+            [t17 * t20, -2.66e-5 * t06 * j11_d, 0.0, 0.0],
+            [t18 * t20, 0.0, -2.66e-5 * t12 * j21_d, 0.0],
             [0.0, 0.0, 0.0, -2.66e-5 * t14 * j31_d],
         ]
     }
@@ -515,11 +590,14 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 66).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 66 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -531,23 +609,23 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.3333333333333333 * j21 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
-        let t17 = t03 * (0.0001197 * t15 + 0.00052076006 * t02 + 0.0004424);
-        let t18 = (t03 * t06 + t02 * t07)
-            * (0.0001596 * t02 + 7.296e-5 * t15 + 0.000114);
-        let t19 = t10 * (0.0001197 * t16 + 0.00052076006 * t09 + 0.0004424);
-        let t20 = (t10 * t12 + t09 * t13)
-            * (0.0001596 * t09 + 7.296e-5 * t16 + 0.000114);
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
+        let t17 = t02 * (0.0001197 * t15 + 0.00052076006 * t03 + 0.0004424);
+        let t18 = (t02 * t07 + t03 * t06)
+            * (0.0001596 * t03 + 7.296e-5 * t15 + 0.000114);
+        let t19 = t09 * (0.0001197 * t16 + 0.00052076006 * t10 + 0.0004424);
+        let t20 = (t09 * t13 + t10 * t12)
+            * (0.0001596 * t10 + 7.296e-5 * t16 + 0.000114);
         let t21 = 0.5 * (-t17 - t18);
         let t22 = 0.5 * (-t19 - t20);
         // outputs
@@ -576,7 +654,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                -2.66e-5 * t07,
+                -2.66e-5 * t06,
                 0.0,
                 0.0,
                 0.0,
@@ -599,7 +677,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                -2.66e-5 * t13,
+                -2.66e-5 * t12,
                 0.0,
                 0.0,
                 0.0,
@@ -626,15 +704,19 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -650,59 +732,66 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.3333333333333333 * j21 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = libm::sincos(t14);
+        let (t15, t16) = libm::sincos(t14);
         let t17 = 0.3333333333333333 * j31 + t04;
-        let (t19, t18) = libm::sincos(t17);
-        let t20 = t03 * t06 + t02 * t07;
-        let t21 = t02 * t06 - t03 * t07;
-        let t22 = t10 * t12 + t09 * t13;
-        let t23 = t09 * t12 - t10 * t13;
+        let (t18, t19) = libm::sincos(t17);
+        let t20 = t02 * t07 + t03 * t06;
+        let t21 = t03 * t07 - t02 * t06;
+        let t22 = t09 * t13 + t10 * t12;
+        let t23 = t10 * t13 - t09 * t12;
         let t24 = 0.0001197 * t21 + 0.0004424;
         let t25 = 0.0001197 * t23 + 0.0004424;
         let t26 = -0.5 * j41_d * j41_d;
-        let t27 = -t20 * (0.0001596 * t02 + 7.296e-5 * t21 + 0.000114)
-            - t03 * (t24 + 0.00052076006 * t02);
-        let t28 = -t22 * (0.0001596 * t09 + 7.296e-5 * t23 + 0.000114)
-            - t10 * (t25 + 0.00052076006 * t09);
+        let t27 = -t20 * (0.0001596 * t03 + 7.296e-5 * t21 + 0.000114)
+            - t02 * (t24 + 0.00052076006 * t03);
+        let t28 = -t22 * (0.0001596 * t10 + 7.296e-5 * t23 + 0.000114)
+            - t09 * (t25 + 0.00052076006 * t10);
         // outputs
         [
             j41_dd
-                * (t02 * t24 + t09 * t25 + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                * (t03 * t24 + t10 * t25 + 3.86667e-6 * (t02 * t02 + t09 * t09)
                     + 2.28e-6 * (t20 * t20 + t22 * t22) + 8.55e-5 * (t21 + t23)
-                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 0.0002642467 * (t03 * t03 + t10 * t10)
                     + 2.964e-5 * (t21 * t21 + t23 * t23) + 0.0007426666)
                 + j41_d * (j11_d * t27 + j21_d * t28),
-            0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
-                + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd + 0.0111834 * t21
+            0.04339944 * t03 - 2.66e-5 * t06 * j11_d * j11_d
+                + (0.0001596 * t07 + 0.0003169400333333333) * j11_dd + 0.0111834 * t21
                 + t26 * t27,
-            0.04339944 * t09 - 2.66e-5 * t13 * j21_d * j21_d
-                + (0.0001596 * t12 + 0.0003169400333333333) * j21_dd + 0.0111834 * t23
+            0.04339944 * t10 - 2.66e-5 * t12 * j21_d * j21_d
+                + (0.0001596 * t13 + 0.0003169400333333333) * j21_dd + 0.0111834 * t23
                 + t26 * t28,
-            0.04339944 * t15 - 2.66e-5 * t19 * j31_d * j31_d
-                + (0.0001596 * t18 + 0.0003169400333333333) * j31_dd
-                + 0.0111834 * (t15 * t18 - t16 * t19),
+            0.04339944 * t16 - 2.66e-5 * t18 * j31_d * j31_d
+                + (0.0001596 * t19 + 0.0003169400333333333) * j31_dd
+                + 0.0111834 * (t16 * t19 - t15 * t18),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms
+    /// (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -718,44 +807,44 @@ pub mod f64 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666666666666667 * core::f64::consts::PI;
         let s0_t01 = j11 + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincos(s0_t01);
+        let (s0_t02, s0_t03) = libm::sincos(s0_t01);
         let s0_t04 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t05 = 0.3333333333333333 * j11 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincos(s0_t05);
+        let (s0_t06, s0_t07) = libm::sincos(s0_t05);
         let s0_t08 = j21 + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let (s0_t09, s0_t10) = libm::sincos(s0_t08);
         let s0_t11 = 0.3333333333333333 * j21 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let (s0_t12, s0_t13) = libm::sincos(s0_t11);
         let s0_t14 = j31 + s0_t00;
-        let (s0_t16, s0_t15) = libm::sincos(s0_t14);
+        let (s0_t15, s0_t16) = libm::sincos(s0_t14);
         let s0_t17 = 0.3333333333333333 * j31 + s0_t04;
-        let (s0_t19, s0_t18) = libm::sincos(s0_t17);
-        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
-        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
-        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
-        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let (s0_t18, s0_t19) = libm::sincos(s0_t17);
+        let s0_t20 = s0_t02 * s0_t07 + s0_t03 * s0_t06;
+        let s0_t21 = s0_t03 * s0_t07 - s0_t02 * s0_t06;
+        let s0_t22 = s0_t09 * s0_t13 + s0_t10 * s0_t12;
+        let s0_t23 = s0_t10 * s0_t13 - s0_t09 * s0_t12;
         let s0_t24 = 0.0001197 * s0_t21 + 0.0004424;
         let s0_t25 = 0.0001197 * s0_t23 + 0.0004424;
-        let s0_t26 = -s0_t20 * (0.0001596 * s0_t02 + 7.296e-5 * s0_t21 + 0.000114)
-            - s0_t03 * (s0_t24 + 0.00052076006 * s0_t02);
-        let s0_t27 = -s0_t22 * (0.0001596 * s0_t09 + 7.296e-5 * s0_t23 + 0.000114)
-            - s0_t10 * (s0_t25 + 0.00052076006 * s0_t09);
+        let s0_t26 = -s0_t20 * (0.0001596 * s0_t03 + 7.296e-5 * s0_t21 + 0.000114)
+            - s0_t02 * (s0_t24 + 0.00052076006 * s0_t03);
+        let s0_t27 = -s0_t22 * (0.0001596 * s0_t10 + 7.296e-5 * s0_t23 + 0.000114)
+            - s0_t09 * (s0_t25 + 0.00052076006 * s0_t10);
         let s0_t28 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * s0_t24 + s0_t09 * s0_t25
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+        let d0_0 = s0_t03 * s0_t24 + s0_t10 * s0_t25
+            + 3.86667e-6 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 0.0002642467 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d1_1 = 0.0001596 * s0_t06 + 0.0003169400333333333;
-        let d2_2 = 0.0001596 * s0_t12 + 0.0003169400333333333;
-        let d3_3 = 0.0001596 * s0_t18 + 0.0003169400333333333;
+        let d1_1 = 0.0001596 * s0_t07 + 0.0003169400333333333;
+        let d2_2 = 0.0001596 * s0_t13 + 0.0003169400333333333;
+        let d3_3 = 0.0001596 * s0_t19 + 0.0003169400333333333;
         let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
-        let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
+        let b1 = 2.66e-5 * s0_t06 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t03
             - 0.0111834 * s0_t21 + s0_t26 * s0_t28;
-        let b2 = 2.66e-5 * s0_t13 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t09
+        let b2 = 2.66e-5 * s0_t12 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t10
             - 0.0111834 * s0_t23 + s0_t27 * s0_t28;
-        let b3 = 2.66e-5 * s0_t19 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t15
-            - 0.0111834 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let b3 = 2.66e-5 * s0_t18 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t16
+            - 0.0111834 * (s0_t16 * s0_t19 - s0_t15 * s0_t18);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_r1 = 1.0 / d1_1;
@@ -769,9 +858,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -787,37 +878,38 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.3333333333333333 * j21 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(0.3333333333333333 * j31 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         0.5
-            * ((0.0001596 * t06 + 0.0003169400333333333) * j11_d * j11_d
-                + (0.0001596 * t12 + 0.0003169400333333333) * j21_d * j21_d
+            * ((0.0001596 * t07 + 0.0003169400333333333) * j11_d * j11_d
+                + (0.0001596 * t13 + 0.0003169400333333333) * j21_d * j21_d
                 + (0.0001596 * t14 + 0.0003169400333333333) * j31_d * j31_d
                 + j41_d * j41_d
-                    * (t02 * (0.0001197 * t16 + 0.0004424)
-                        + t09 * (0.0001197 * t18 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    * (t03 * (0.0001197 * t16 + 0.0004424)
+                        + t10 * (0.0001197 * t18 + 0.0004424)
+                        + 3.86667e-6 * (t02 * t02 + t09 * t09)
                         + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
-                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 0.0002642467 * (t03 * t03 + t10 * t10)
                         + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -839,7 +931,12 @@ pub mod f64 {
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.
     ///
-    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-9 m, `angle_tolerance` 1e-9 rad, `position_weight` 1, `orientation_weight` 0
+    /// (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is
+    /// left free and reported in `orientation_residual`; set a weight to trade position for
+    /// orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower`
+    /// and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in
+    /// its coordinate's SI unit: rad, m or 1/m).
     pub const IK_F1_TIP_OPTIONS: modelc_runtime::PoseOptions<f64, 4> = modelc_runtime::PoseOptions {
         tolerance: 1e-9,
         angle_tolerance: 1e-9,
@@ -856,13 +953,23 @@ pub mod f64 {
             2.443460952792061,
         ],
     };
-    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f64): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f64): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve
+    /// (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_f1_tip(
         target: &[[f64; 4]; 4],
         q0: &[f64; 4],
@@ -873,24 +980,40 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_actuated` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
-/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
-/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`static_force_f1_tip`](f32::static_force_f1_tip): Joint torques that balance a wrench applied
+///   at frame `f1_tip`: `tau = J^T F`.
+/// - [`static_force_f2_tip`](f32::static_force_f2_tip): Joint torques that balance a wrench applied
+///   at frame `f2_tip`: `tau = J^T F`.
+/// - [`static_force_f3_tip`](f32::static_force_f3_tip): Joint torques that balance a wrench applied
+///   at frame `f3_tip`: `tau = J^T F`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 /// - [`ik_f1_tip`](f32::ik_f1_tip): numeric inverse kinematics of frame `f1_tip`'s pose.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -909,13 +1032,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["J41", "J11", "J21", "J31"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -925,26 +1052,30 @@ pub mod f32 {
         let [j41, j11, _, _] = *q;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
-            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, s_j41, -c_j41 * t4, c_j41 * t6],
+            [-s_j41 * t5, c_j41, s_j41 * t4, -s_j41 * t6 - 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -954,26 +1085,30 @@ pub mod f32 {
         let [j41, _, j21, _] = *q;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2 + 0.05 * t5 - 0.0095 * t4 + 0.05;
         [
-            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
-            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [c_j41 * t5, -s_j41, -c_j41 * t4, c_j41 * t6],
+            [s_j41 * t5, c_j41, -s_j41 * t4, s_j41 * t6 + 0.025],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -982,25 +1117,30 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, _, _, j31] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j31;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1010,16 +1150,16 @@ pub mod f32 {
         let [j41, j11, _, _] = *q;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.012666667 * t5 + 0.06666667 * t4;
         [
             [-s_j41 * t7, -c_j41 * t8, 0.0, 0.0],
             [-c_j41 * t7, s_j41 * t8, 0.0, 0.0],
-            [0.0, t6 + 0.06666667 * t4 - 0.012666667 * t5, 0.0, 0.0],
+            [0.0, t6 + 0.06666667 * t5 - 0.012666667 * t4, 0.0, 0.0],
             [0.0, -1.3333334 * s_j41, 0.0, 0.0],
             [0.0, -1.3333334 * c_j41, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0],
@@ -1027,13 +1167,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1043,16 +1188,16 @@ pub mod f32 {
         let [j41, _, j21, _] = *q;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.06666667 * t4 + 0.012666667 * t5;
         [
             [-s_j41 * t7, 0.0, -c_j41 * t8, 0.0],
             [c_j41 * t7, 0.0, -s_j41 * t8, 0.0],
-            [0.0, 0.0, t6 + 0.06666667 * t4 - 0.012666667 * t5, 0.0],
+            [0.0, 0.0, t6 + 0.06666667 * t5 - 0.012666667 * t4, 0.0],
             [0.0, 0.0, 1.3333334 * s_j41, 0.0],
             [0.0, 0.0, -1.3333334 * c_j41, 0.0],
             [1.0, 0.0, 0.0, 0.0],
@@ -1060,11 +1205,15 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1075,13 +1224,13 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, _, _, j31] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j31;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [0.0, 0.0, 0.0, 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4],
+            [0.0, 0.0, 0.0, 0.07 * t1 + 0.06666667 * t4 + 0.012666667 * t5],
             [0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.07 * t1 - 0.012666667 * t5 + 0.06666667 * t4],
+            [0.0, 0.0, 0.0, 0.07 * t2 - 0.012666667 * t4 + 0.06666667 * t5],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 1.3333334],
             [0.0, 0.0, 0.0, 0.0],
@@ -1089,13 +1238,17 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1107,15 +1260,15 @@ pub mod f32 {
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.012666667 * t5 + 0.06666667 * t4;
         [
             -s_j41 * t7 * w_fx - w_mz + -c_j41 * t7 * w_fy,
-            (t6 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz + s_j41 * t8 * w_fy
+            (t6 + 0.06666667 * t5 - 0.012666667 * t4) * w_fz + s_j41 * t8 * w_fy
                 - 1.3333334 * (s_j41 * w_mx + c_j41 * w_my) + -c_j41 * t8 * w_fx,
             0.0,
             0.0,
@@ -1123,13 +1276,17 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
+    /// Its Jacobian `J` is computed from the expanded products (32 ops for this part; link-by-link
+    /// products of the frame transforms would take 72 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1141,16 +1298,16 @@ pub mod f32 {
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
         let (s_j41, c_j41) = trig::sincosf(j41);
         let t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.07 * t1;
-        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
-        let t8 = 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.07 * t2;
+        let t7 = t6 + 0.05 * t5 - 0.0095 * t4 + 0.05;
+        let t8 = 0.07 * t1 + 0.06666667 * t4 + 0.012666667 * t5;
         [
             w_mz + c_j41 * t7 * w_fy + -s_j41 * t7 * w_fx,
             0.0,
-            (t6 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
+            (t6 + 0.06666667 * t5 - 0.012666667 * t4) * w_fz
                 - 1.3333334 * (c_j41 * w_my - s_j41 * w_mx) + -c_j41 * t8 * w_fx
                 + -s_j41 * t8 * w_fy,
             0.0,
@@ -1158,11 +1315,14 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Its Jacobian `J` is computed from the expanded products (19 ops for this part; link-by-link
+    /// products of the frame transforms would take 34 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -1175,25 +1335,32 @@ pub mod f32 {
         let [_, _, _, j31] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j31;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
             0.0,
             0.0,
             0.0,
-            (0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4) * w_fx
-                + (0.07 * t1 - 0.012666667 * t5 + 0.06666667 * t4) * w_fz
+            (0.07 * t1 + 0.06666667 * t4 + 0.012666667 * t5) * w_fx
+                + (0.07 * t2 - 0.012666667 * t4 + 0.06666667 * t5) * w_fz
                 + 1.3333334 * w_my,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 110
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1207,33 +1374,33 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(0.33333334 * j31 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         [
             [
-                t02 * (0.0001197 * t16 + 0.0004424) + t09 * (0.0001197 * t18 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                t03 * (0.0001197 * t16 + 0.0004424) + t10 * (0.0001197 * t18 + 0.0004424)
+                    + 3.86667e-6 * (t02 * t02 + t09 * t09)
                     + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
-                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 0.0002642467 * (t03 * t03 + t10 * t10)
                     + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001596 * t06 + 0.00031694004, 0.0, 0.0],
-            [0.0, 0.0, 0.0001596 * t12 + 0.00031694004, 0.0],
+            [0.0, 0.0001596 * t07 + 0.00031694004, 0.0, 0.0],
+            [0.0, 0.0, 0.0001596 * t13 + 0.00031694004, 0.0],
             [0.0, 0.0, 0.0, 0.0001596 * t14 + 0.00031694004],
         ]
     }
@@ -1241,9 +1408,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 57
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 26 (9 add, 11 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1272,9 +1441,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 225).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 225
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1290,27 +1461,27 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(0.33333334 * j31 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
         let t17 = -0.5 * j41_d * j41_d;
-        let t18 = t03 * (-0.0005207601 * t02 - 0.0001197 * t15 - 0.0004424)
-            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
-        let t19 = t10 * (-0.0005207601 * t09 - 0.0001197 * t16 - 0.0004424)
-            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
+        let t18 = t02 * (-0.0005207601 * t03 - 0.0001197 * t15 - 0.0004424)
+            + (t02 * t07 + t03 * t06) * (-0.0001596 * t03 - 7.296e-5 * t15 - 0.000114);
+        let t19 = t09 * (-0.0005207601 * t10 - 0.0001197 * t16 - 0.0004424)
+            + (t09 * t13 + t10 * t12) * (-0.0001596 * t10 - 7.296e-5 * t16 - 0.000114);
         // outputs
         [
             j41_d * (j11_d * t18 + j21_d * t19),
-            t17 * t18 - 2.66e-5 * t07 * j11_d * j11_d,
-            t17 * t19 - 2.66e-5 * t13 * j21_d * j21_d,
+            t17 * t18 - 2.66e-5 * t06 * j11_d * j11_d,
+            t17 * t19 - 2.66e-5 * t12 * j21_d * j21_d,
             -2.66e-5 * t14 * j31_d * j31_d,
         ]
     }
@@ -1318,9 +1489,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 75).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 75 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1336,28 +1509,28 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(0.33333334 * j31 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
-        let t17 = t03 * (-0.0005207601 * t02 - 0.0001197 * t15 - 0.0004424)
-            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
-        let t18 = t10 * (-0.0005207601 * t09 - 0.0001197 * t16 - 0.0004424)
-            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
+        let t17 = t02 * (-0.0005207601 * t03 - 0.0001197 * t15 - 0.0004424)
+            + (t02 * t07 + t03 * t06) * (-0.0001596 * t03 - 7.296e-5 * t15 - 0.000114);
+        let t18 = t09 * (-0.0005207601 * t10 - 0.0001197 * t16 - 0.0004424)
+            + (t09 * t13 + t10 * t12) * (-0.0001596 * t10 - 7.296e-5 * t16 - 0.000114);
         let t19 = 0.5 * j41_d;
         let t20 = -0.5 * j41_d;
         // outputs
         [
             [0.5 * (j11_d * t17 + j21_d * t18), t17 * t19, t18 * t19, 0.0],
-            [t17 * t20, -2.66e-5 * t07 * j11_d, 0.0, 0.0],
-            [t18 * t20, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
+            [t17 * t20, -2.66e-5 * t06 * j11_d, 0.0, 0.0],
+            [t18 * t20, 0.0, -2.66e-5 * t12 * j21_d, 0.0],
             [0.0, 0.0, 0.0, -2.66e-5 * t14 * j31_d],
         ]
     }
@@ -1365,11 +1538,14 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 66).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 66 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 62 (21 add, 32 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1381,23 +1557,23 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(0.33333334 * j31 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
-        let t17 = t03 * (0.0001197 * t15 + 0.0005207601 * t02 + 0.0004424);
-        let t18 = (t03 * t06 + t02 * t07)
-            * (0.0001596 * t02 + 7.296e-5 * t15 + 0.000114);
-        let t19 = t10 * (0.0001197 * t16 + 0.0005207601 * t09 + 0.0004424);
-        let t20 = (t10 * t12 + t09 * t13)
-            * (0.0001596 * t09 + 7.296e-5 * t16 + 0.000114);
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
+        let t17 = t02 * (0.0001197 * t15 + 0.0005207601 * t03 + 0.0004424);
+        let t18 = (t02 * t07 + t03 * t06)
+            * (0.0001596 * t03 + 7.296e-5 * t15 + 0.000114);
+        let t19 = t09 * (0.0001197 * t16 + 0.0005207601 * t10 + 0.0004424);
+        let t20 = (t09 * t13 + t10 * t12)
+            * (0.0001596 * t10 + 7.296e-5 * t16 + 0.000114);
         let t21 = 0.5 * (-t17 - t18);
         let t22 = 0.5 * (-t19 - t20);
         // outputs
@@ -1426,7 +1602,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                -2.66e-5 * t07,
+                -2.66e-5 * t06,
                 0.0,
                 0.0,
                 0.0,
@@ -1449,7 +1625,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                -2.66e-5 * t13,
+                -2.66e-5 * t12,
                 0.0,
                 0.0,
                 0.0,
@@ -1476,15 +1652,19 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 288).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 288
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 132 (49 add, 71 mul, 0 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1500,59 +1680,66 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = j31 + t00;
-        let (t16, t15) = trig::sincosf(t14);
+        let (t15, t16) = trig::sincosf(t14);
         let t17 = 0.33333334 * j31 + t04;
-        let (t19, t18) = trig::sincosf(t17);
-        let t20 = t03 * t06 + t02 * t07;
-        let t21 = t02 * t06 - t03 * t07;
-        let t22 = t10 * t12 + t09 * t13;
-        let t23 = t09 * t12 - t10 * t13;
+        let (t18, t19) = trig::sincosf(t17);
+        let t20 = t02 * t07 + t03 * t06;
+        let t21 = t03 * t07 - t02 * t06;
+        let t22 = t09 * t13 + t10 * t12;
+        let t23 = t10 * t13 - t09 * t12;
         let t24 = 0.0001197 * t21 + 0.0004424;
         let t25 = 0.0001197 * t23 + 0.0004424;
         let t26 = -0.5 * j41_d * j41_d;
-        let t27 = -t20 * (0.0001596 * t02 + 7.296e-5 * t21 + 0.000114)
-            - t03 * (t24 + 0.0005207601 * t02);
-        let t28 = -t22 * (0.0001596 * t09 + 7.296e-5 * t23 + 0.000114)
-            - t10 * (t25 + 0.0005207601 * t09);
+        let t27 = -t20 * (0.0001596 * t03 + 7.296e-5 * t21 + 0.000114)
+            - t02 * (t24 + 0.0005207601 * t03);
+        let t28 = -t22 * (0.0001596 * t10 + 7.296e-5 * t23 + 0.000114)
+            - t09 * (t25 + 0.0005207601 * t10);
         // outputs
         [
             j41_dd
-                * (t02 * t24 + t09 * t25 + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                * (t03 * t24 + t10 * t25 + 3.86667e-6 * (t02 * t02 + t09 * t09)
                     + 2.28e-6 * (t20 * t20 + t22 * t22) + 8.55e-5 * (t21 + t23)
-                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 0.0002642467 * (t03 * t03 + t10 * t10)
                     + 2.964e-5 * (t21 * t21 + t23 * t23) + 0.0007426666)
                 + j41_d * (j11_d * t27 + j21_d * t28),
-            0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
-                + (0.0001596 * t06 + 0.00031694004) * j11_dd + 0.0111834 * t21
+            0.04339944 * t03 - 2.66e-5 * t06 * j11_d * j11_d
+                + (0.0001596 * t07 + 0.00031694004) * j11_dd + 0.0111834 * t21
                 + t26 * t27,
-            0.04339944 * t09 - 2.66e-5 * t13 * j21_d * j21_d
-                + (0.0001596 * t12 + 0.00031694004) * j21_dd + 0.0111834 * t23
+            0.04339944 * t10 - 2.66e-5 * t12 * j21_d * j21_d
+                + (0.0001596 * t13 + 0.00031694004) * j21_dd + 0.0111834 * t23
                 + t26 * t28,
-            0.04339944 * t15 - 2.66e-5 * t19 * j31_d * j31_d
-                + (0.0001596 * t18 + 0.00031694004) * j31_dd
-                + 0.0111834 * (t15 * t18 - t16 * t19),
+            0.04339944 * t16 - 2.66e-5 * t18 * j31_d * j31_d
+                + (0.0001596 * t19 + 0.00031694004) * j31_dd
+                + 0.0111834 * (t16 * t19 - t15 * t18),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 245). `D` is computed from the Lagrangian terms (68 ops for this part; symbolic recursive Newton-Euler passes would take 110).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 245 ops). `D` is computed from the Lagrangian terms
+    /// (68 ops for this part; symbolic recursive Newton-Euler passes would take 110 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
-    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 136 (49 add, 71 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1568,44 +1755,44 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = j11 + s0_t00;
-        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
+        let (s0_t02, s0_t03) = trig::sincosf(s0_t01);
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = 0.33333334 * j11 + s0_t04;
-        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
+        let (s0_t06, s0_t07) = trig::sincosf(s0_t05);
         let s0_t08 = j21 + s0_t00;
-        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
+        let (s0_t09, s0_t10) = trig::sincosf(s0_t08);
         let s0_t11 = 0.33333334 * j21 + s0_t04;
-        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
+        let (s0_t12, s0_t13) = trig::sincosf(s0_t11);
         let s0_t14 = j31 + s0_t00;
-        let (s0_t16, s0_t15) = trig::sincosf(s0_t14);
+        let (s0_t15, s0_t16) = trig::sincosf(s0_t14);
         let s0_t17 = 0.33333334 * j31 + s0_t04;
-        let (s0_t19, s0_t18) = trig::sincosf(s0_t17);
-        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
-        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
-        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
-        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let (s0_t18, s0_t19) = trig::sincosf(s0_t17);
+        let s0_t20 = s0_t02 * s0_t07 + s0_t03 * s0_t06;
+        let s0_t21 = s0_t03 * s0_t07 - s0_t02 * s0_t06;
+        let s0_t22 = s0_t09 * s0_t13 + s0_t10 * s0_t12;
+        let s0_t23 = s0_t10 * s0_t13 - s0_t09 * s0_t12;
         let s0_t24 = 0.0001197 * s0_t21 + 0.0004424;
         let s0_t25 = 0.0001197 * s0_t23 + 0.0004424;
-        let s0_t26 = -s0_t20 * (0.0001596 * s0_t02 + 7.296e-5 * s0_t21 + 0.000114)
-            - s0_t03 * (s0_t24 + 0.0005207601 * s0_t02);
-        let s0_t27 = -s0_t22 * (0.0001596 * s0_t09 + 7.296e-5 * s0_t23 + 0.000114)
-            - s0_t10 * (s0_t25 + 0.0005207601 * s0_t09);
+        let s0_t26 = -s0_t20 * (0.0001596 * s0_t03 + 7.296e-5 * s0_t21 + 0.000114)
+            - s0_t02 * (s0_t24 + 0.0005207601 * s0_t03);
+        let s0_t27 = -s0_t22 * (0.0001596 * s0_t10 + 7.296e-5 * s0_t23 + 0.000114)
+            - s0_t09 * (s0_t25 + 0.0005207601 * s0_t10);
         let s0_t28 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * s0_t24 + s0_t09 * s0_t25
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+        let d0_0 = s0_t03 * s0_t24 + s0_t10 * s0_t25
+            + 3.86667e-6 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 0.0002642467 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
             + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
-        let d1_1 = 0.0001596 * s0_t06 + 0.00031694004;
-        let d2_2 = 0.0001596 * s0_t12 + 0.00031694004;
-        let d3_3 = 0.0001596 * s0_t18 + 0.00031694004;
+        let d1_1 = 0.0001596 * s0_t07 + 0.00031694004;
+        let d2_2 = 0.0001596 * s0_t13 + 0.00031694004;
+        let d3_3 = 0.0001596 * s0_t19 + 0.00031694004;
         let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
-        let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
+        let b1 = 2.66e-5 * s0_t06 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t03
             - 0.0111834 * s0_t21 + s0_t26 * s0_t28;
-        let b2 = 2.66e-5 * s0_t13 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t09
+        let b2 = 2.66e-5 * s0_t12 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t10
             - 0.0111834 * s0_t23 + s0_t27 * s0_t28;
-        let b3 = 2.66e-5 * s0_t19 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t15
-            - 0.0111834 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let b3 = 2.66e-5 * s0_t18 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t16
+            - 0.0111834 * (s0_t16 * s0_t19 - s0_t15 * s0_t18);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_r1 = 1.0 / d1_1;
@@ -1619,9 +1806,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 142).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 142
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1637,37 +1826,38 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.33333334 * j21 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(0.33333334 * j31 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         0.5
-            * ((0.0001596 * t06 + 0.00031694004) * j11_d * j11_d
-                + (0.0001596 * t12 + 0.00031694004) * j21_d * j21_d
+            * ((0.0001596 * t07 + 0.00031694004) * j11_d * j11_d
+                + (0.0001596 * t13 + 0.00031694004) * j21_d * j21_d
                 + (0.0001596 * t14 + 0.00031694004) * j31_d * j31_d
                 + j41_d * j41_d
-                    * (t02 * (0.0001197 * t16 + 0.0004424)
-                        + t09 * (0.0001197 * t18 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    * (t03 * (0.0001197 * t16 + 0.0004424)
+                        + t10 * (0.0001197 * t18 + 0.0004424)
+                        + 3.86667e-6 * (t02 * t02 + t09 * t09)
                         + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
-                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 0.0002642467 * (t03 * t03 + t10 * t10)
                         + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad), `j21` (`J21`, rad), `j31` (`J31`, rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
+    /// `j21` (`J21`, rad), `j31` (`J31`, rad).
     ///
     /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1689,7 +1879,12 @@ pub mod f32 {
     }
     /// Default settings of [`ik_f1_tip`] for frame `f1_tip`.
     ///
-    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0 (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is left free and reported in `orientation_residual`; set a weight to trade position for orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower` and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in its coordinate's SI unit: rad, m or 1/m).
+    /// `tolerance` 1e-4 m, `angle_tolerance` 1e-4 rad, `position_weight` 1, `orientation_weight` 0
+    /// (only 2 of the 4 coordinates move the frame, fewer than the 6 of a pose: the orientation is
+    /// left free and reported in `orientation_residual`; set a weight to trade position for
+    /// orientation), `damping` 0.0001 m, `max_iterations` 200 per attempt, `restarts` 8; `lower`
+    /// and `upper`: the model file's joint limits (coordinates without limits unlimited) (each in
+    /// its coordinate's SI unit: rad, m or 1/m).
     pub const IK_F1_TIP_OPTIONS: modelc_runtime::PoseOptions<f32, 4> = modelc_runtime::PoseOptions {
         tolerance: 1e-4,
         angle_tolerance: 1e-4,
@@ -1701,13 +1896,23 @@ pub mod f32 {
         lower: [0.0, 0.0, 0.0, 0.0],
         upper: [3.1415927, 2.443461, 2.443461, 2.443461],
     };
-    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start `q0`.
+    /// Numeric inverse kinematics of frame `f1_tip`'s pose: joint coordinates `q` (4) that put the
+    /// frame at `target` (4 x 4 homogeneous transform, row-major, base frame, m), from the start
+    /// `q0`.
     ///
-    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip` (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
+    /// Damped least squares on the 6-D pose error (position `p* - p(q)`, orientation the rotation
+    /// vector of `R* R(q)^T`), with this module's `fk_f1_tip` and `jacobian_f1_tip`
+    /// (`modelc_runtime::solve_pose`; Siciliano et al., Robotics, section 3.7). Pass
+    /// [`IK_F1_TIP_OPTIONS`] for the defaults (the model's joint limits) or a modified copy.
     ///
-    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals, the iterations taken, whether every weighted part met its tolerance and the attempt that gave it. Never NaN for finite inputs, never panics, no allocation.
+    /// Returns the solution (within the limits), the position (m) and orientation (rad) residuals,
+    /// the iterations taken, whether every weighted part met its tolerance and the attempt that
+    /// gave it. Never NaN for finite inputs, never panics, no allocation.
     ///
-    /// Cost (f32): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
+    /// Cost (f32): per iteration one `fk_f1_tip`, one `jacobian_f1_tip` and a 6 x 6 Cholesky solve
+    /// (6 `sqrt`) plus an `atan2` and a `sqrt` for the orientation error; at most
+    /// `(restarts + 1) (max_iterations + 1)` evaluations of the error (an attempt that stalls, its
+    /// error not halving in 20 steps, ends early and the next starts elsewhere in the limits).
     pub fn ik_f1_tip(
         target: &[[f32; 4]; 4],
         q0: &[f32; 4],

@@ -6,29 +6,50 @@
 
 /// The kernels of `barrett_bh282_motors` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -42,13 +63,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 55 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -57,29 +82,33 @@ pub mod f64 {
     pub fn fk_f1_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.010666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, t02, -t01 * t08, t01 * t09],
-            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, t01, -t02 * t07, t02 * t09],
+            [-t01 * t08, t02, t01 * t07, -t01 * t09 - 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 55 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -88,29 +117,33 @@ pub mod f64 {
     pub fn fk_f2_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.29144444444444445 * core::f64::consts::PI
             + 0.010666666666666666 * m2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, -t02, -t01 * t08, t01 * t09],
-            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, -t01, -t02 * t07, t02 * t09],
+            [t01 * t08, t02, -t01 * t07, t01 * t09 + 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 28 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -119,25 +152,30 @@ pub mod f64 {
     pub fn fk_f3_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         let [_, _, m3, _] = *q;
         let t0 = 0.008 * m3 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 0.010666666666666666 * m3;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -146,39 +184,44 @@ pub mod f64 {
     pub fn jacobian_f1_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         let [m1, _, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.010666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.00056 * t04;
-        let t10 = 0.00056 * t05 + 0.00010133333333333333 * t07
-            + 0.0005333333333333334 * t08;
-        let t11 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = 0.00056 * t05;
+        let t10 = 0.00056 * t04 + 0.00010133333333333333 * t08
+            + 0.0005333333333333334 * t07;
+        let t11 = t09 + 0.0004 * t08 - 7.6e-5 * t07 + 0.0004;
         [
-            [-t01 * t10, 0.0, 0.0, -t02 * t11],
-            [t02 * t10, 0.0, 0.0, -t01 * t11],
+            [-t02 * t10, 0.0, 0.0, -t01 * t11],
+            [t01 * t10, 0.0, 0.0, -t02 * t11],
             [
-                t09 + 0.0005333333333333334 * t07 - 0.00010133333333333333 * t08,
+                t09 + 0.0005333333333333334 * t08 - 0.00010133333333333333 * t07,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [-0.010666666666666666 * t02, 0.0, 0.0, 0.0],
             [-0.010666666666666666 * t01, 0.0, 0.0, 0.0],
+            [-0.010666666666666666 * t02, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -187,37 +230,41 @@ pub mod f64 {
     pub fn jacobian_f2_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         let [_, m2, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.29144444444444445 * core::f64::consts::PI
             + 0.010666666666666666 * m2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.00056 * t04;
-        let t10 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
-        let t11 = 0.00056 * t05 + 0.0005333333333333334 * t08
-            + 0.00010133333333333333 * t07;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = 0.00056 * t05;
+        let t10 = t09 + 0.0004 * t08 - 7.6e-5 * t07 + 0.0004;
+        let t11 = 0.00056 * t04 + 0.0005333333333333334 * t07
+            + 0.00010133333333333333 * t08;
         [
-            [0.0, -t01 * t11, 0.0, -t02 * t10],
-            [0.0, -t02 * t11, 0.0, t01 * t10],
+            [0.0, -t02 * t11, 0.0, -t01 * t10],
+            [0.0, -t01 * t11, 0.0, t02 * t10],
             [
                 0.0,
-                t09 + 0.0005333333333333334 * t07 - 0.00010133333333333333 * t08,
+                t09 + 0.0005333333333333334 * t08 - 0.00010133333333333333 * t07,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.010666666666666666 * t02, 0.0, 0.0],
-            [0.0, -0.010666666666666666 * t01, 0.0, 0.0],
+            [0.0, 0.010666666666666666 * t01, 0.0, 0.0],
+            [0.0, -0.010666666666666666 * t02, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 35 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -228,21 +275,21 @@ pub mod f64 {
     pub fn jacobian_f3_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         let [_, _, m3, _] = *q;
         let t0 = 0.008 * m3 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 0.010666666666666666 * m3;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
             [
                 0.0,
                 0.0,
-                0.00056 * t2 + 0.0005333333333333334 * t5 + 0.00010133333333333333 * t4,
+                0.00056 * t1 + 0.0005333333333333334 * t4 + 0.00010133333333333333 * t5,
                 0.0,
             ],
             [0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
                 0.0,
-                0.00056 * t1 - 0.00010133333333333333 * t5 + 0.0005333333333333334 * t4,
+                0.00056 * t2 - 0.00010133333333333333 * t4 + 0.0005333333333333334 * t5,
                 0.0,
             ],
             [0.0, 0.0, 0.0, 0.0],
@@ -250,13 +297,20 @@ pub mod f64 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 124
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -270,33 +324,33 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         [
-            [1.02144e-8 * t06 + 2.0202841621333335e-6, 0.0, 0.0, 0.0],
-            [0.0, 1.02144e-8 * t12 + 2.0202841621333335e-6, 0.0, 0.0],
+            [1.02144e-8 * t07 + 2.0202841621333335e-6, 0.0, 0.0, 0.0],
+            [0.0, 1.02144e-8 * t13 + 2.0202841621333335e-6, 0.0, 0.0],
             [0.0, 0.0, 1.02144e-8 * t14 + 2.0202841621333335e-6, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6,
             ],
         ]
@@ -305,9 +359,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 63
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -336,9 +392,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -354,28 +412,28 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
         let t17 = -0.5 * m4_d * m4_d;
-        let t18 = t03 * (-2.6662915072e-10 * t02 - 6.12864e-11 * t15 - 2.265088e-10)
-            + (t03 * t06 + t02 * t07)
-                * (-8.17152e-11 * t02 - 3.735552e-11 * t15 - 5.8368e-11);
-        let t19 = t10 * (-2.6662915072e-10 * t09 - 6.12864e-11 * t16 - 2.265088e-10)
-            + (t10 * t12 + t09 * t13)
-                * (-8.17152e-11 * t09 - 3.735552e-11 * t16 - 5.8368e-11);
+        let t18 = t02 * (-2.6662915072e-10 * t03 - 6.12864e-11 * t15 - 2.265088e-10)
+            + (t02 * t07 + t03 * t06)
+                * (-8.17152e-11 * t03 - 3.735552e-11 * t15 - 5.8368e-11);
+        let t19 = t09 * (-2.6662915072e-10 * t10 - 6.12864e-11 * t16 - 2.265088e-10)
+            + (t09 * t13 + t10 * t12)
+                * (-8.17152e-11 * t10 - 3.735552e-11 * t16 - 5.8368e-11);
         // outputs
         [
-            t17 * t18 - 1.36192e-11 * t07 * m1_d * m1_d,
-            t17 * t19 - 1.36192e-11 * t13 * m2_d * m2_d,
+            t17 * t18 - 1.36192e-11 * t06 * m1_d * m1_d,
+            t17 * t19 - 1.36192e-11 * t12 * m2_d * m2_d,
             -1.36192e-11 * t14 * m3_d * m3_d,
             m4_d * (m1_d * t18 + m2_d * t19),
         ]
@@ -384,11 +442,14 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 77).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 77 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -402,30 +463,30 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
         let t17 = 0.5 * m4_d;
-        let t18 = t03 * (2.6662915072e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
-        let t19 = (t03 * t06 + t02 * t07)
-            * (8.17152e-11 * t02 + 3.735552e-11 * t15 + 5.8368e-11);
-        let t20 = t10 * (2.6662915072e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
-        let t21 = (t10 * t12 + t09 * t13)
-            * (8.17152e-11 * t09 + 3.735552e-11 * t16 + 5.8368e-11);
+        let t18 = t02 * (2.6662915072e-10 * t03 + 6.12864e-11 * t15 + 2.265088e-10);
+        let t19 = (t02 * t07 + t03 * t06)
+            * (8.17152e-11 * t03 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t20 = t09 * (2.6662915072e-10 * t10 + 6.12864e-11 * t16 + 2.265088e-10);
+        let t21 = (t09 * t13 + t10 * t12)
+            * (8.17152e-11 * t10 + 3.735552e-11 * t16 + 5.8368e-11);
         let t22 = -t18 - t19;
         let t23 = -t20 - t21;
         // outputs
         [
-            [-1.36192e-11 * t07 * m1_d, 0.0, 0.0, t17 * (t18 + t19)],
-            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t17 * (t20 + t21)],
+            [-1.36192e-11 * t06 * m1_d, 0.0, 0.0, t17 * (t18 + t19)],
+            [0.0, -1.36192e-11 * t12 * m2_d, 0.0, t17 * (t20 + t21)],
             [0.0, 0.0, -1.36192e-11 * t14 * m3_d, 0.0],
             [t17 * t22, t17 * t23, 0.0, 0.5 * (m1_d * t22 + m2_d * t23)],
         ]
@@ -434,11 +495,14 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 68).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 68 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -450,29 +514,29 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
-        let t17 = t03 * (2.6662915072e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
-        let t18 = (t03 * t06 + t02 * t07)
-            * (8.17152e-11 * t02 + 3.735552e-11 * t15 + 5.8368e-11);
-        let t19 = t10 * (2.6662915072e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
-        let t20 = (t10 * t12 + t09 * t13)
-            * (8.17152e-11 * t09 + 3.735552e-11 * t16 + 5.8368e-11);
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
+        let t17 = t02 * (2.6662915072e-10 * t03 + 6.12864e-11 * t15 + 2.265088e-10);
+        let t18 = (t02 * t07 + t03 * t06)
+            * (8.17152e-11 * t03 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t19 = t09 * (2.6662915072e-10 * t10 + 6.12864e-11 * t16 + 2.265088e-10);
+        let t20 = (t09 * t13 + t10 * t12)
+            * (8.17152e-11 * t10 + 3.735552e-11 * t16 + 5.8368e-11);
         let t21 = 0.5 * (-t17 - t18);
         let t22 = 0.5 * (-t19 - t20);
         // outputs
         [
             [
-                -1.36192e-11 * t07,
+                -1.36192e-11 * t06,
                 0.0,
                 0.0,
                 0.0,
@@ -495,7 +559,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                -1.36192e-11 * t13,
+                -1.36192e-11 * t12,
                 0.0,
                 0.0,
                 0.0,
@@ -545,13 +609,16 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 329
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -569,59 +636,66 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = 0.008 * m3 + t00;
-        let (t16, t15) = libm::sincos(t14);
+        let (t15, t16) = libm::sincos(t14);
         let t17 = 0.0026666666666666666 * m3 + t04;
-        let (t19, t18) = libm::sincos(t17);
-        let t20 = t03 * t06 + t02 * t07;
-        let t21 = t02 * t06 - t03 * t07;
-        let t22 = t10 * t12 + t09 * t13;
-        let t23 = t09 * t12 - t10 * t13;
+        let (t18, t19) = libm::sincos(t17);
+        let t20 = t02 * t07 + t03 * t06;
+        let t21 = t03 * t07 - t02 * t06;
+        let t22 = t09 * t13 + t10 * t12;
+        let t23 = t10 * t13 - t09 * t12;
         let t24 = -0.5 * m4_d * m4_d;
-        let t25 = t03 * (-2.6662915072e-10 * t02 - 6.12864e-11 * t21 - 2.265088e-10)
-            + t20 * (-8.17152e-11 * t02 - 3.735552e-11 * t21 - 5.8368e-11);
-        let t26 = t10 * (-2.6662915072e-10 * t09 - 6.12864e-11 * t23 - 2.265088e-10)
-            + t22 * (-8.17152e-11 * t09 - 3.735552e-11 * t23 - 5.8368e-11);
+        let t25 = t02 * (-2.6662915072e-10 * t03 - 6.12864e-11 * t21 - 2.265088e-10)
+            + t20 * (-8.17152e-11 * t03 - 3.735552e-11 * t21 - 5.8368e-11);
+        let t26 = t09 * (-2.6662915072e-10 * t10 - 6.12864e-11 * t23 - 2.265088e-10)
+            + t22 * (-8.17152e-11 * t10 - 3.735552e-11 * t23 - 5.8368e-11);
         // outputs
         [
-            0.00034719552 * t02 - 1.36192e-11 * t07 * m1_d * m1_d + t24 * t25
-                + 1e-5 * m1_d + (1.02144e-8 * t06 + 2.0202841621333335e-6) * m1_dd
+            0.00034719552 * t03 - 1.36192e-11 * t06 * m1_d * m1_d + t24 * t25
+                + 1e-5 * m1_d + (1.02144e-8 * t07 + 2.0202841621333335e-6) * m1_dd
                 + 8.94672e-5 * t21,
-            0.00034719552 * t09 - 1.36192e-11 * t13 * m2_d * m2_d + t24 * t26
-                + 1e-5 * m2_d + (1.02144e-8 * t12 + 2.0202841621333335e-6) * m2_dd
+            0.00034719552 * t10 - 1.36192e-11 * t12 * m2_d * m2_d + t24 * t26
+                + 1e-5 * m2_d + (1.02144e-8 * t13 + 2.0202841621333335e-6) * m2_dd
                 + 8.94672e-5 * t23,
-            0.00034719552 * t15 - 1.36192e-11 * t19 * m3_d * m3_d + 1e-5 * m3_d
-                + (1.02144e-8 * t18 + 2.0202841621333335e-6) * m3_dd
-                + 8.94672e-5 * (t15 * t18 - t16 * t19),
+            0.00034719552 * t16 - 1.36192e-11 * t18 * m3_d * m3_d + 1e-5 * m3_d
+                + (1.02144e-8 * t19 + 2.0202841621333335e-6) * m3_dd
+                + 8.94672e-5 * (t16 * t19 - t15 * t18),
             m4_dd
-                * (t02 * (7.6608e-9 * t21 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t23 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t21 + t23)
+                * (t03 * (7.6608e-9 * t21 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t23 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t21 + t23)
                     + 1.4592e-10 * (t20 * t20 + t22 * t22)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t21 * t21 + t23 * t23) + 2.0475306624e-6)
                 + m4_d * ((m1_d * t25 + m2_d * t26) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 263 ops). `D` is computed from the Lagrangian terms
+    /// (70 ops for this part; symbolic recursive Newton-Euler passes would take 124 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -637,45 +711,45 @@ pub mod f64 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666666666666667 * core::f64::consts::PI;
         let s0_t01 = 0.008 * m1 + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincos(s0_t01);
+        let (s0_t02, s0_t03) = libm::sincos(s0_t01);
         let s0_t04 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t05 = 0.0026666666666666666 * m1 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincos(s0_t05);
+        let (s0_t06, s0_t07) = libm::sincos(s0_t05);
         let s0_t08 = 0.008 * m2 + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let (s0_t09, s0_t10) = libm::sincos(s0_t08);
         let s0_t11 = 0.0026666666666666666 * m2 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let (s0_t12, s0_t13) = libm::sincos(s0_t11);
         let s0_t14 = 0.008 * m3 + s0_t00;
-        let (s0_t16, s0_t15) = libm::sincos(s0_t14);
+        let (s0_t15, s0_t16) = libm::sincos(s0_t14);
         let s0_t17 = 0.0026666666666666666 * m3 + s0_t04;
-        let (s0_t19, s0_t18) = libm::sincos(s0_t17);
-        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
-        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
-        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
-        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
-        let s0_t24 = s0_t03
-            * (-2.6662915072e-10 * s0_t02 - 6.12864e-11 * s0_t21 - 2.265088e-10)
-            + s0_t20 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t21 - 5.8368e-11);
-        let s0_t25 = s0_t10
-            * (-2.6662915072e-10 * s0_t09 - 6.12864e-11 * s0_t23 - 2.265088e-10)
-            + s0_t22 * (-8.17152e-11 * s0_t09 - 3.735552e-11 * s0_t23 - 5.8368e-11);
+        let (s0_t18, s0_t19) = libm::sincos(s0_t17);
+        let s0_t20 = s0_t02 * s0_t07 + s0_t03 * s0_t06;
+        let s0_t21 = s0_t03 * s0_t07 - s0_t02 * s0_t06;
+        let s0_t22 = s0_t09 * s0_t13 + s0_t10 * s0_t12;
+        let s0_t23 = s0_t10 * s0_t13 - s0_t09 * s0_t12;
+        let s0_t24 = s0_t02
+            * (-2.6662915072e-10 * s0_t03 - 6.12864e-11 * s0_t21 - 2.265088e-10)
+            + s0_t20 * (-8.17152e-11 * s0_t03 - 3.735552e-11 * s0_t21 - 5.8368e-11);
+        let s0_t25 = s0_t09
+            * (-2.6662915072e-10 * s0_t10 - 6.12864e-11 * s0_t23 - 2.265088e-10)
+            + s0_t22 * (-8.17152e-11 * s0_t10 - 3.735552e-11 * s0_t23 - 5.8368e-11);
         let s0_t26 = 0.5 * m4_d * m4_d;
-        let d0_0 = 1.02144e-8 * s0_t06 + 2.0202841621333335e-6;
-        let d1_1 = 1.02144e-8 * s0_t12 + 2.0202841621333335e-6;
-        let d2_2 = 1.02144e-8 * s0_t18 + 2.0202841621333335e-6;
-        let d3_3 = s0_t02 * (7.6608e-9 * s0_t21 + 2.83136e-8)
-            + s0_t09 * (7.6608e-9 * s0_t23 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+        let d0_0 = 1.02144e-8 * s0_t07 + 2.0202841621333335e-6;
+        let d1_1 = 1.02144e-8 * s0_t13 + 2.0202841621333335e-6;
+        let d2_2 = 1.02144e-8 * s0_t19 + 2.0202841621333335e-6;
+        let d3_3 = s0_t03 * (7.6608e-9 * s0_t21 + 2.83136e-8)
+            + s0_t10 * (7.6608e-9 * s0_t23 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 5.472e-9 * (s0_t21 + s0_t23)
             + 1.4592e-10 * (s0_t20 * s0_t20 + s0_t22 * s0_t22)
-            + 1.69117888e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 1.69117888e-8 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
             + 1.89696e-9 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 2.0475306624e-6;
-        let b0 = 1.36192e-11 * s0_t07 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
-            - 0.00034719552 * s0_t02 - 8.94672e-5 * s0_t21 + s0_t24 * s0_t26;
-        let b1 = 1.36192e-11 * s0_t13 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
-            - 0.00034719552 * s0_t09 - 8.94672e-5 * s0_t23 + s0_t25 * s0_t26;
-        let b2 = 1.36192e-11 * s0_t19 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
-            - 0.00034719552 * s0_t15 - 8.94672e-5 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let b0 = 1.36192e-11 * s0_t06 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
+            - 0.00034719552 * s0_t03 - 8.94672e-5 * s0_t21 + s0_t24 * s0_t26;
+        let b1 = 1.36192e-11 * s0_t12 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
+            - 0.00034719552 * s0_t10 - 8.94672e-5 * s0_t23 + s0_t25 * s0_t26;
+        let b2 = 1.36192e-11 * s0_t18 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
+            - 0.00034719552 * s0_t16 - 8.94672e-5 * (s0_t16 * s0_t19 - s0_t15 * s0_t18);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t24 + m2_d * s0_t25) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
@@ -690,9 +764,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 163
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -708,37 +784,38 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         0.5
-            * ((1.02144e-8 * t06 + 2.0202841621333335e-6) * m1_d * m1_d
-                + (1.02144e-8 * t12 + 2.0202841621333335e-6) * m2_d * m2_d
+            * ((1.02144e-8 * t07 + 2.0202841621333335e-6) * m1_d * m1_d
+                + (1.02144e-8 * t13 + 2.0202841621333335e-6) * m2_d * m2_d
                 + (1.02144e-8 * t14 + 2.0202841621333335e-6) * m3_d * m3_d
-                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                + (t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6) * m4_d
                     * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
+    /// Computed from expanded world positions (world poses bound link by link would take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 27 (11 add, 10 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -761,21 +838,34 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_motors` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -793,13 +883,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 55 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -808,28 +902,32 @@ pub mod f32 {
     pub fn fk_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, t02, -t01 * t08, t01 * t09],
-            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, t01, -t02 * t07, t02 * t09],
+            [-t01 * t08, t02, t01 * t07, -t01 * t09 - 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 55 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -838,28 +936,32 @@ pub mod f32 {
     pub fn fk_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, -t02, -t01 * t08, t01 * t09],
-            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, -t01, -t02 * t07, t02 * t09],
+            [t01 * t08, t02, -t01 * t07, t01 * t09 + 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 28 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -868,25 +970,30 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, _, m3, _] = *q;
         let t0 = 0.008 * m3 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m3;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -895,32 +1002,37 @@ pub mod f32 {
     pub fn jacobian_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [m1, _, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = 0.00056 * t04;
-        let t10 = 0.00056 * t05 + 0.00010133333 * t07 + 0.00053333334 * t08;
-        let t11 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = 0.00056 * t05;
+        let t10 = 0.00056 * t04 + 0.00010133333 * t08 + 0.00053333334 * t07;
+        let t11 = t09 + 0.0004 * t08 - 7.6e-5 * t07 + 0.0004;
         [
-            [-t01 * t10, 0.0, 0.0, -t02 * t11],
-            [t02 * t10, 0.0, 0.0, -t01 * t11],
-            [t09 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0, 0.0],
-            [-0.010666667 * t02, 0.0, 0.0, 0.0],
+            [-t02 * t10, 0.0, 0.0, -t01 * t11],
+            [t01 * t10, 0.0, 0.0, -t02 * t11],
+            [t09 + 0.00053333334 * t08 - 0.00010133333 * t07, 0.0, 0.0, 0.0],
             [-0.010666667 * t01, 0.0, 0.0, 0.0],
+            [-0.010666667 * t02, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -929,30 +1041,34 @@ pub mod f32 {
     pub fn jacobian_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, m2, _, m4] = *q;
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = 0.00056 * t04;
-        let t10 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
-        let t11 = 0.00056 * t05 + 0.00053333334 * t08 + 0.00010133333 * t07;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = 0.00056 * t05;
+        let t10 = t09 + 0.0004 * t08 - 7.6e-5 * t07 + 0.0004;
+        let t11 = 0.00056 * t04 + 0.00053333334 * t07 + 0.00010133333 * t08;
         [
-            [0.0, -t01 * t11, 0.0, -t02 * t10],
-            [0.0, -t02 * t11, 0.0, t01 * t10],
-            [0.0, t09 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0],
-            [0.0, 0.010666667 * t02, 0.0, 0.0],
-            [0.0, -0.010666667 * t01, 0.0, 0.0],
+            [0.0, -t02 * t11, 0.0, -t01 * t10],
+            [0.0, -t01 * t11, 0.0, t02 * t10],
+            [0.0, t09 + 0.00053333334 * t08 - 0.00010133333 * t07, 0.0, 0.0],
+            [0.0, 0.010666667 * t01, 0.0, 0.0],
+            [0.0, -0.010666667 * t02, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 35 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
@@ -963,25 +1079,32 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, _, m3, _] = *q;
         let t0 = 0.008 * m3 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m3;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [0.0, 0.0, 0.00056 * t2 + 0.00053333334 * t5 + 0.00010133333 * t4, 0.0],
+            [0.0, 0.0, 0.00056 * t1 + 0.00053333334 * t4 + 0.00010133333 * t5, 0.0],
             [0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.00056 * t1 - 0.00010133333 * t5 + 0.00053333334 * t4, 0.0],
+            [0.0, 0.0, 0.00056 * t2 - 0.00010133333 * t4 + 0.00053333334 * t5, 0.0],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.010666667, 0.0],
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 124
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -995,33 +1118,33 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(0.0026666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         [
-            [1.02144e-8 * t06 + 2.0202842e-6, 0.0, 0.0, 0.0],
-            [0.0, 1.02144e-8 * t12 + 2.0202842e-6, 0.0, 0.0],
+            [1.02144e-8 * t07 + 2.0202842e-6, 0.0, 0.0, 0.0],
+            [0.0, 1.02144e-8 * t13 + 2.0202842e-6, 0.0, 0.0],
             [0.0, 0.0, 1.02144e-8 * t14 + 2.0202842e-6, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6,
             ],
         ]
@@ -1030,9 +1153,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 63
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
@@ -1061,9 +1186,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 242).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 242
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1079,28 +1206,28 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(0.0026666666 * m3 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
         let t17 = -0.5 * m4_d * m4_d;
-        let t18 = t03 * (-2.6662916e-10 * t02 - 6.12864e-11 * t15 - 2.265088e-10)
-            + (t03 * t06 + t02 * t07)
-                * (-8.17152e-11 * t02 - 3.735552e-11 * t15 - 5.8368e-11);
-        let t19 = t10 * (-2.6662916e-10 * t09 - 6.12864e-11 * t16 - 2.265088e-10)
-            + (t10 * t12 + t09 * t13)
-                * (-8.17152e-11 * t09 - 3.735552e-11 * t16 - 5.8368e-11);
+        let t18 = t02 * (-2.6662916e-10 * t03 - 6.12864e-11 * t15 - 2.265088e-10)
+            + (t02 * t07 + t03 * t06)
+                * (-8.17152e-11 * t03 - 3.735552e-11 * t15 - 5.8368e-11);
+        let t19 = t09 * (-2.6662916e-10 * t10 - 6.12864e-11 * t16 - 2.265088e-10)
+            + (t09 * t13 + t10 * t12)
+                * (-8.17152e-11 * t10 - 3.735552e-11 * t16 - 5.8368e-11);
         // outputs
         [
-            t17 * t18 - 1.36192e-11 * t07 * m1_d * m1_d,
-            t17 * t19 - 1.36192e-11 * t13 * m2_d * m2_d,
+            t17 * t18 - 1.36192e-11 * t06 * m1_d * m1_d,
+            t17 * t19 - 1.36192e-11 * t12 * m2_d * m2_d,
             -1.36192e-11 * t14 * m3_d * m3_d,
             m4_d * (m1_d * t18 + m2_d * t19),
         ]
@@ -1109,11 +1236,14 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 77).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 77 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1127,30 +1257,30 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(0.0026666666 * m3 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
         let t17 = 0.5 * m4_d;
-        let t18 = t03 * (2.6662916e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
-        let t19 = (t03 * t06 + t02 * t07)
-            * (8.17152e-11 * t02 + 3.735552e-11 * t15 + 5.8368e-11);
-        let t20 = t10 * (2.6662916e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
-        let t21 = (t10 * t12 + t09 * t13)
-            * (8.17152e-11 * t09 + 3.735552e-11 * t16 + 5.8368e-11);
+        let t18 = t02 * (2.6662916e-10 * t03 + 6.12864e-11 * t15 + 2.265088e-10);
+        let t19 = (t02 * t07 + t03 * t06)
+            * (8.17152e-11 * t03 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t20 = t09 * (2.6662916e-10 * t10 + 6.12864e-11 * t16 + 2.265088e-10);
+        let t21 = (t09 * t13 + t10 * t12)
+            * (8.17152e-11 * t10 + 3.735552e-11 * t16 + 5.8368e-11);
         let t22 = -t18 - t19;
         let t23 = -t20 - t21;
         // outputs
         [
-            [-1.36192e-11 * t07 * m1_d, 0.0, 0.0, t17 * (t18 + t19)],
-            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t17 * (t20 + t21)],
+            [-1.36192e-11 * t06 * m1_d, 0.0, 0.0, t17 * (t18 + t19)],
+            [0.0, -1.36192e-11 * t12 * m2_d, 0.0, t17 * (t20 + t21)],
             [0.0, 0.0, -1.36192e-11 * t14 * m3_d, 0.0],
             [t17 * t22, t17 * t23, 0.0, 0.5 * (m1_d * t22 + m2_d * t23)],
         ]
@@ -1159,11 +1289,14 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 68).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 68 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 64 (21 add, 34 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -1175,29 +1308,29 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::sinf(0.0026666666 * m3 + t04);
-        let t15 = t02 * t06 - t03 * t07;
-        let t16 = t09 * t12 - t10 * t13;
-        let t17 = t03 * (2.6662916e-10 * t02 + 6.12864e-11 * t15 + 2.265088e-10);
-        let t18 = (t03 * t06 + t02 * t07)
-            * (8.17152e-11 * t02 + 3.735552e-11 * t15 + 5.8368e-11);
-        let t19 = t10 * (2.6662916e-10 * t09 + 6.12864e-11 * t16 + 2.265088e-10);
-        let t20 = (t10 * t12 + t09 * t13)
-            * (8.17152e-11 * t09 + 3.735552e-11 * t16 + 5.8368e-11);
+        let t15 = t03 * t07 - t02 * t06;
+        let t16 = t10 * t13 - t09 * t12;
+        let t17 = t02 * (2.6662916e-10 * t03 + 6.12864e-11 * t15 + 2.265088e-10);
+        let t18 = (t02 * t07 + t03 * t06)
+            * (8.17152e-11 * t03 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t19 = t09 * (2.6662916e-10 * t10 + 6.12864e-11 * t16 + 2.265088e-10);
+        let t20 = (t09 * t13 + t10 * t12)
+            * (8.17152e-11 * t10 + 3.735552e-11 * t16 + 5.8368e-11);
         let t21 = 0.5 * (-t17 - t18);
         let t22 = 0.5 * (-t19 - t20);
         // outputs
         [
             [
-                -1.36192e-11 * t07,
+                -1.36192e-11 * t06,
                 0.0,
                 0.0,
                 0.0,
@@ -1220,7 +1353,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                -1.36192e-11 * t13,
+                -1.36192e-11 * t12,
                 0.0,
                 0.0,
                 0.0,
@@ -1270,13 +1403,16 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 329).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 329
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1294,59 +1430,66 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = 0.008 * m3 + t00;
-        let (t16, t15) = trig::sincosf(t14);
+        let (t15, t16) = trig::sincosf(t14);
         let t17 = 0.0026666666 * m3 + t04;
-        let (t19, t18) = trig::sincosf(t17);
-        let t20 = t03 * t06 + t02 * t07;
-        let t21 = t02 * t06 - t03 * t07;
-        let t22 = t10 * t12 + t09 * t13;
-        let t23 = t09 * t12 - t10 * t13;
+        let (t18, t19) = trig::sincosf(t17);
+        let t20 = t02 * t07 + t03 * t06;
+        let t21 = t03 * t07 - t02 * t06;
+        let t22 = t09 * t13 + t10 * t12;
+        let t23 = t10 * t13 - t09 * t12;
         let t24 = -0.5 * m4_d * m4_d;
-        let t25 = t03 * (-2.6662916e-10 * t02 - 6.12864e-11 * t21 - 2.265088e-10)
-            + t20 * (-8.17152e-11 * t02 - 3.735552e-11 * t21 - 5.8368e-11);
-        let t26 = t10 * (-2.6662916e-10 * t09 - 6.12864e-11 * t23 - 2.265088e-10)
-            + t22 * (-8.17152e-11 * t09 - 3.735552e-11 * t23 - 5.8368e-11);
+        let t25 = t02 * (-2.6662916e-10 * t03 - 6.12864e-11 * t21 - 2.265088e-10)
+            + t20 * (-8.17152e-11 * t03 - 3.735552e-11 * t21 - 5.8368e-11);
+        let t26 = t09 * (-2.6662916e-10 * t10 - 6.12864e-11 * t23 - 2.265088e-10)
+            + t22 * (-8.17152e-11 * t10 - 3.735552e-11 * t23 - 5.8368e-11);
         // outputs
         [
-            0.0003471955 * t02 - 1.36192e-11 * t07 * m1_d * m1_d + t24 * t25
-                + 1e-5 * m1_d + (1.02144e-8 * t06 + 2.0202842e-6) * m1_dd
+            0.0003471955 * t03 - 1.36192e-11 * t06 * m1_d * m1_d + t24 * t25
+                + 1e-5 * m1_d + (1.02144e-8 * t07 + 2.0202842e-6) * m1_dd
                 + 8.94672e-5 * t21,
-            0.0003471955 * t09 - 1.36192e-11 * t13 * m2_d * m2_d + t24 * t26
-                + 1e-5 * m2_d + (1.02144e-8 * t12 + 2.0202842e-6) * m2_dd
+            0.0003471955 * t10 - 1.36192e-11 * t12 * m2_d * m2_d + t24 * t26
+                + 1e-5 * m2_d + (1.02144e-8 * t13 + 2.0202842e-6) * m2_dd
                 + 8.94672e-5 * t23,
-            0.0003471955 * t15 - 1.36192e-11 * t19 * m3_d * m3_d + 1e-5 * m3_d
-                + (1.02144e-8 * t18 + 2.0202842e-6) * m3_dd
-                + 8.94672e-5 * (t15 * t18 - t16 * t19),
+            0.0003471955 * t16 - 1.36192e-11 * t18 * m3_d * m3_d + 1e-5 * m3_d
+                + (1.02144e-8 * t19 + 2.0202842e-6) * m3_dd
+                + 8.94672e-5 * (t16 * t19 - t15 * t18),
             m4_dd
-                * (t02 * (7.6608e-9 * t21 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t23 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t21 + t23)
+                * (t03 * (7.6608e-9 * t21 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t23 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t21 + t23)
                     + 1.4592e-10 * (t20 * t20 + t22 * t22)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t21 * t21 + t23 * t23) + 2.0475306e-6)
                 + m4_d * ((m1_d * t25 + m2_d * t26) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 263). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 124).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 263 ops). `D` is computed from the Lagrangian terms
+    /// (70 ops for this part; symbolic recursive Newton-Euler passes would take 124 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 150 (55 add, 79 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1362,45 +1505,45 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = 0.008 * m1 + s0_t00;
-        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
+        let (s0_t02, s0_t03) = trig::sincosf(s0_t01);
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = 0.0026666666 * m1 + s0_t04;
-        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
+        let (s0_t06, s0_t07) = trig::sincosf(s0_t05);
         let s0_t08 = 0.008 * m2 + s0_t00;
-        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
+        let (s0_t09, s0_t10) = trig::sincosf(s0_t08);
         let s0_t11 = 0.0026666666 * m2 + s0_t04;
-        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
+        let (s0_t12, s0_t13) = trig::sincosf(s0_t11);
         let s0_t14 = 0.008 * m3 + s0_t00;
-        let (s0_t16, s0_t15) = trig::sincosf(s0_t14);
+        let (s0_t15, s0_t16) = trig::sincosf(s0_t14);
         let s0_t17 = 0.0026666666 * m3 + s0_t04;
-        let (s0_t19, s0_t18) = trig::sincosf(s0_t17);
-        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
-        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
-        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
-        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
-        let s0_t24 = s0_t03
-            * (-2.6662916e-10 * s0_t02 - 6.12864e-11 * s0_t21 - 2.265088e-10)
-            + s0_t20 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t21 - 5.8368e-11);
-        let s0_t25 = s0_t10
-            * (-2.6662916e-10 * s0_t09 - 6.12864e-11 * s0_t23 - 2.265088e-10)
-            + s0_t22 * (-8.17152e-11 * s0_t09 - 3.735552e-11 * s0_t23 - 5.8368e-11);
+        let (s0_t18, s0_t19) = trig::sincosf(s0_t17);
+        let s0_t20 = s0_t02 * s0_t07 + s0_t03 * s0_t06;
+        let s0_t21 = s0_t03 * s0_t07 - s0_t02 * s0_t06;
+        let s0_t22 = s0_t09 * s0_t13 + s0_t10 * s0_t12;
+        let s0_t23 = s0_t10 * s0_t13 - s0_t09 * s0_t12;
+        let s0_t24 = s0_t02
+            * (-2.6662916e-10 * s0_t03 - 6.12864e-11 * s0_t21 - 2.265088e-10)
+            + s0_t20 * (-8.17152e-11 * s0_t03 - 3.735552e-11 * s0_t21 - 5.8368e-11);
+        let s0_t25 = s0_t09
+            * (-2.6662916e-10 * s0_t10 - 6.12864e-11 * s0_t23 - 2.265088e-10)
+            + s0_t22 * (-8.17152e-11 * s0_t10 - 3.735552e-11 * s0_t23 - 5.8368e-11);
         let s0_t26 = 0.5 * m4_d * m4_d;
-        let d0_0 = 1.02144e-8 * s0_t06 + 2.0202842e-6;
-        let d1_1 = 1.02144e-8 * s0_t12 + 2.0202842e-6;
-        let d2_2 = 1.02144e-8 * s0_t18 + 2.0202842e-6;
-        let d3_3 = s0_t02 * (7.6608e-9 * s0_t21 + 2.83136e-8)
-            + s0_t09 * (7.6608e-9 * s0_t23 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+        let d0_0 = 1.02144e-8 * s0_t07 + 2.0202842e-6;
+        let d1_1 = 1.02144e-8 * s0_t13 + 2.0202842e-6;
+        let d2_2 = 1.02144e-8 * s0_t19 + 2.0202842e-6;
+        let d3_3 = s0_t03 * (7.6608e-9 * s0_t21 + 2.83136e-8)
+            + s0_t10 * (7.6608e-9 * s0_t23 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
             + 5.472e-9 * (s0_t21 + s0_t23)
             + 1.4592e-10 * (s0_t20 * s0_t20 + s0_t22 * s0_t22)
-            + 1.691179e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 1.691179e-8 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
             + 1.89696e-9 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 2.0475306e-6;
-        let b0 = 1.36192e-11 * s0_t07 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
-            - 0.0003471955 * s0_t02 - 8.94672e-5 * s0_t21 + s0_t24 * s0_t26;
-        let b1 = 1.36192e-11 * s0_t13 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
-            - 0.0003471955 * s0_t09 - 8.94672e-5 * s0_t23 + s0_t25 * s0_t26;
-        let b2 = 1.36192e-11 * s0_t19 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
-            - 0.0003471955 * s0_t15 - 8.94672e-5 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let b0 = 1.36192e-11 * s0_t06 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
+            - 0.0003471955 * s0_t03 - 8.94672e-5 * s0_t21 + s0_t24 * s0_t26;
+        let b1 = 1.36192e-11 * s0_t12 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
+            - 0.0003471955 * s0_t10 - 8.94672e-5 * s0_t23 + s0_t25 * s0_t26;
+        let b2 = 1.36192e-11 * s0_t18 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
+            - 0.0003471955 * s0_t16 - 8.94672e-5 * (s0_t16 * s0_t19 - s0_t15 * s0_t18);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t24 + m2_d * s0_t25) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
@@ -1415,9 +1558,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 163).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 163
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1433,36 +1578,37 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(0.0026666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         0.5
-            * ((1.02144e-8 * t06 + 2.0202842e-6) * m1_d * m1_d
-                + (1.02144e-8 * t12 + 2.0202842e-6) * m2_d * m2_d
+            * ((1.02144e-8 * t07 + 2.0202842e-6) * m1_d * m1_d
+                + (1.02144e-8 * t13 + 2.0202842e-6) * m2_d * m2_d
                 + (1.02144e-8 * t14 + 2.0202842e-6) * m3_d * m3_d
-                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                + (t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6) * m4_d * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
+    /// Computed from expanded world positions (world poses bound link by link would take 53 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 27 (11 add, 10 mul, 0 div, 6 trig, 0 sqrt).
     ///

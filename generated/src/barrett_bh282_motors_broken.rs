@@ -6,29 +6,50 @@
 
 /// The kernels of `barrett_bh282_motors_broken` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -40,7 +61,8 @@ pub mod f64 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -61,214 +83,254 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j11_break + 0.013666666666666667 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, t02, -t01 * t08, t01 * t09],
-            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, t01, -t02 * t07, t02 * t09],
+            [-t01 * t08, t02, t01 * t07, -t01 * t09 - 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j21_break + 0.013666666666666667 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, -t02, -t01 * t08, t01 * t09],
-            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, -t01, -t02 * t07, t02 * t09],
+            [t01 * t08, t02, -t01 * t07, t01 * t09 + 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, _, m3, _] = *q;
         let j31_break = p.j31_break;
         let t0 = j31_break + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31_break + 0.0026666666666666666 * m3
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = libm::cos(j11_break + 0.013666666666666667 * core::f64::consts::PI);
         let t4 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t6, t5) = libm::sincos(t4);
-        let t7 = 2.5333333333333334e-5 * t5 + 0.00013333333333333334 * t6;
-        let t8 = 0.0004 * t5 - 7.6e-5 * t6 + 0.00056 * t3 + 0.0004;
+        let (t5, t6) = libm::sincos(t4);
+        let t7 = 2.5333333333333334e-5 * t6 + 0.00013333333333333334 * t5;
+        let t8 = 0.0004 * t6 - 7.6e-5 * t5 + 0.00056 * t3 + 0.0004;
         [
-            [-t1 * t7, 0.0, 0.0, -t2 * t8],
-            [t2 * t7, 0.0, 0.0, -t1 * t8],
-            [0.00013333333333333334 * t5 - 2.5333333333333334e-5 * t6, 0.0, 0.0, 0.0],
-            [-0.0026666666666666666 * t2, 0.0, 0.0, 0.0],
+            [-t2 * t7, 0.0, 0.0, -t1 * t8],
+            [t1 * t7, 0.0, 0.0, -t2 * t8],
+            [0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t5, 0.0, 0.0, 0.0],
             [-0.0026666666666666666 * t1, 0.0, 0.0, 0.0],
+            [-0.0026666666666666666 * t2, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
         let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = libm::cos(j21_break + 0.013666666666666667 * core::f64::consts::PI);
         let t4 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t6, t5) = libm::sincos(t4);
-        let t7 = 0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004;
-        let t8 = 0.00013333333333333334 * t6 + 2.5333333333333334e-5 * t5;
+        let (t5, t6) = libm::sincos(t4);
+        let t7 = 0.00056 * t3 + 0.0004 * t6 - 7.6e-5 * t5 + 0.0004;
+        let t8 = 0.00013333333333333334 * t5 + 2.5333333333333334e-5 * t6;
         [
-            [0.0, -t1 * t8, 0.0, -t2 * t7],
-            [0.0, -t2 * t8, 0.0, t1 * t7],
-            [0.0, 0.00013333333333333334 * t5 - 2.5333333333333334e-5 * t6, 0.0, 0.0],
-            [0.0, 0.0026666666666666666 * t2, 0.0, 0.0],
-            [0.0, -0.0026666666666666666 * t1, 0.0, 0.0],
+            [0.0, -t2 * t8, 0.0, -t1 * t7],
+            [0.0, -t1 * t8, 0.0, t2 * t7],
+            [0.0, 0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t5, 0.0, 0.0],
+            [0.0, 0.0026666666666666666 * t1, 0.0, 0.0],
+            [0.0, -0.0026666666666666666 * t2, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 31 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [_, _, m3, _] = *q;
         let j31_break = p.j31_break;
         let t0 = j31_break + 0.0026666666666666666 * m3
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         [
-            [0.0, 0.0, 0.00013333333333333334 * t2 + 2.5333333333333334e-5 * t1, 0.0],
+            [0.0, 0.0, 0.00013333333333333334 * t1 + 2.5333333333333334e-5 * t2, 0.0],
             [0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.00013333333333333334 * t1 - 2.5333333333333334e-5 * t2, 0.0],
+            [0.0, 0.0, 0.00013333333333333334 * t2 - 2.5333333333333334e-5 * t1, 0.0],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0026666666666666666, 0.0],
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -278,14 +340,14 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.29144444444444445 * core::f64::consts::PI;
         let t05 = j11_break + 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j21_break + 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         // outputs
         [
             [2.0002107733333332e-6, 0.0, 0.0, 0.0],
@@ -295,12 +357,12 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t06 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
-                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
-                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306624e-6,
+                t03 * (7.6608e-9 * t07 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t13 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t07 + t13)
+                    + 1.4592e-10 * (t06 * t06 + t12 * t12)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
+                    + 1.89696e-9 * (t07 * t07 + t13 * t13) + 2.0475306624e-6,
             ],
         ]
     }
@@ -308,16 +370,19 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 16 (6 add, 7 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f64; 4], p: &Params) -> [f64; 4] {
         let [m1, m2, m3, _] = *q;
@@ -334,9 +399,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
@@ -344,7 +411,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [f64; 4] {
         // inputs
@@ -357,13 +425,13 @@ pub mod f64 {
         let t01 = libm::cos(j11_break + t00);
         let t02 = 0.29144444444444445 * core::f64::consts::PI;
         let t03 = j11_break + 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = libm::cos(j21_break + t00);
         let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
+        let (t08, t09) = libm::sincos(t07);
         let t10 = -0.5 * m4_d * m4_d;
-        let t11 = t05 * (-2.04288e-11 * t01 - 9.33888e-12 * t04 - 1.4592e-11);
-        let t12 = t09 * (-2.04288e-11 * t06 - 9.33888e-12 * t08 - 1.4592e-11);
+        let t11 = t04 * (-2.04288e-11 * t01 - 9.33888e-12 * t05 - 1.4592e-11);
+        let t12 = t08 * (-2.04288e-11 * t06 - 9.33888e-12 * t09 - 1.4592e-11);
         // outputs
         [t10 * t11, t10 * t12, 0.0, m4_d * (m1_d * t11 + m2_d * t12)]
     }
@@ -371,17 +439,21 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (35 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 38).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 38 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -394,13 +466,13 @@ pub mod f64 {
         let t01 = libm::cos(j11_break + t00);
         let t02 = 0.29144444444444445 * core::f64::consts::PI;
         let t03 = j11_break + 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = libm::cos(j21_break + t00);
         let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
+        let (t08, t09) = libm::sincos(t07);
         let t10 = 0.5 * m4_d;
-        let t11 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
-        let t12 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t11 = t04 * (2.04288e-11 * t01 + 9.33888e-12 * t05 + 1.4592e-11);
+        let t12 = t08 * (2.04288e-11 * t06 + 9.33888e-12 * t09 + 1.4592e-11);
         let t13 = -t11;
         let t14 = -t12;
         // outputs
@@ -415,16 +487,20 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f64; 4], p: &Params) -> [[f64; 16]; 4] {
         // inputs
@@ -436,12 +512,12 @@ pub mod f64 {
         let t01 = libm::cos(j11_break + t00);
         let t02 = 0.29144444444444445 * core::f64::consts::PI;
         let t03 = j11_break + 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = libm::cos(j21_break + t00);
         let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
-        let t11 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let (t08, t09) = libm::sincos(t07);
+        let t10 = t04 * (2.04288e-11 * t01 + 9.33888e-12 * t05 + 1.4592e-11);
+        let t11 = t08 * (2.04288e-11 * t06 + 9.33888e-12 * t09 + 1.4592e-11);
         let t12 = 0.5 * -t10;
         let t13 = 0.5 * -t11;
         // outputs
@@ -520,13 +596,16 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -535,7 +614,8 @@ pub mod f64 {
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f64; 4],
@@ -553,51 +633,59 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.29144444444444445 * core::f64::consts::PI;
         let t05 = j11_break + 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j21_break + 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(j31_break + 0.0026666666666666666 * m3 + t04);
         let t15 = -0.5 * m4_d * m4_d;
-        let t16 = t07 * (-2.04288e-11 * t02 - 9.33888e-12 * t06 - 1.4592e-11);
-        let t17 = t13 * (-2.04288e-11 * t09 - 9.33888e-12 * t12 - 1.4592e-11);
+        let t16 = t06 * (-2.04288e-11 * t03 - 9.33888e-12 * t07 - 1.4592e-11);
+        let t17 = t12 * (-2.04288e-11 * t10 - 9.33888e-12 * t13 - 1.4592e-11);
         // outputs
         [
-            2.23668e-5 * t06 + t15 * t16 + 1e-5 * m1_d + 2.0002107733333332e-6 * m1_dd,
-            2.23668e-5 * t12 + t15 * t17 + 1e-5 * m2_d + 2.0002107733333332e-6 * m2_dd,
+            2.23668e-5 * t07 + t15 * t16 + 1e-5 * m1_d + 2.0002107733333332e-6 * m1_dd,
+            2.23668e-5 * t13 + t15 * t17 + 1e-5 * m2_d + 2.0002107733333332e-6 * m2_dd,
             2.23668e-5 * t14 + 1e-5 * m3_d + 2.0002107733333332e-6 * m3_dd,
             m4_dd
-                * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
-                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
-                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306624e-6)
+                * (t03 * (7.6608e-9 * t07 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t13 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t07 + t13)
+                    + 1.4592e-10 * (t06 * t06 + t12 * t12)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
+                    + 1.89696e-9 * (t07 * t07 + t13 * t13) + 2.0475306624e-6)
                 + m4_d * ((m1_d * t16 + m2_d * t17) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms
+    /// (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `tau: &[f64; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f64; 4],
@@ -615,29 +703,29 @@ pub mod f64 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666666666666667 * core::f64::consts::PI;
         let s0_t01 = j11_break + s0_t00;
-        let (s0_t03, s0_t02) = libm::sincos(s0_t01);
+        let (s0_t02, s0_t03) = libm::sincos(s0_t01);
         let s0_t04 = 0.29144444444444445 * core::f64::consts::PI;
         let s0_t05 = j11_break + 0.0026666666666666666 * m1 + s0_t04;
-        let (s0_t07, s0_t06) = libm::sincos(s0_t05);
+        let (s0_t06, s0_t07) = libm::sincos(s0_t05);
         let s0_t08 = j21_break + s0_t00;
-        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let (s0_t09, s0_t10) = libm::sincos(s0_t08);
         let s0_t11 = j21_break + 0.0026666666666666666 * m2 + s0_t04;
-        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let (s0_t12, s0_t13) = libm::sincos(s0_t11);
         let s0_t14 = libm::cos(j31_break + 0.0026666666666666666 * m3 + s0_t04);
-        let s0_t15 = s0_t07
-            * (-2.04288e-11 * s0_t02 - 9.33888e-12 * s0_t06 - 1.4592e-11);
-        let s0_t16 = s0_t13
-            * (-2.04288e-11 * s0_t09 - 9.33888e-12 * s0_t12 - 1.4592e-11);
+        let s0_t15 = s0_t06
+            * (-2.04288e-11 * s0_t03 - 9.33888e-12 * s0_t07 - 1.4592e-11);
+        let s0_t16 = s0_t12
+            * (-2.04288e-11 * s0_t10 - 9.33888e-12 * s0_t13 - 1.4592e-11);
         let s0_t17 = 0.5 * m4_d * m4_d;
-        let d3_3 = s0_t02 * (7.6608e-9 * s0_t06 + 2.83136e-8)
-            + s0_t09 * (7.6608e-9 * s0_t12 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
-            + 5.472e-9 * (s0_t06 + s0_t12)
-            + 1.4592e-10 * (s0_t07 * s0_t07 + s0_t13 * s0_t13)
-            + 1.69117888e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
-            + 1.89696e-9 * (s0_t06 * s0_t06 + s0_t12 * s0_t12) + 2.0475306624e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 2.23668e-5 * s0_t06 + s0_t15 * s0_t17;
-        let b1 = m2_tau - 1e-5 * m2_d - 2.23668e-5 * s0_t12 + s0_t16 * s0_t17;
+        let d3_3 = s0_t03 * (7.6608e-9 * s0_t07 + 2.83136e-8)
+            + s0_t10 * (7.6608e-9 * s0_t13 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 5.472e-9 * (s0_t07 + s0_t13)
+            + 1.4592e-10 * (s0_t06 * s0_t06 + s0_t12 * s0_t12)
+            + 1.69117888e-8 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 1.89696e-9 * (s0_t07 * s0_t07 + s0_t13 * s0_t13) + 2.0475306624e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 2.23668e-5 * s0_t07 + s0_t15 * s0_t17;
+        let b1 = m2_tau - 1e-5 * m2_d - 2.23668e-5 * s0_t13 + s0_t16 * s0_t17;
         let b2 = m3_tau - 1e-5 * m3_d - 2.23668e-5 * s0_t14;
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t15 + m2_d * s0_t16) - 1e-5);
         // ldl_: LDL^T factorisation and solve
@@ -650,9 +738,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -660,7 +750,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> f64 {
         // inputs
@@ -671,36 +762,38 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.29144444444444445 * core::f64::consts::PI;
         let t05 = j11_break + 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = j21_break + 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         // outputs
         0.5
-            * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
-                + t09 * (7.6608e-9 * t12 + 2.83136e-8)
-                + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
-                + 1.4592e-10 * (t07 * t07 + t13 * t13)
-                + 1.69117888e-8 * (t02 * t02 + t09 * t09)
-                + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306624e-6) * m4_d * m4_d
+            * (t03 * (7.6608e-9 * t07 + 2.83136e-8)
+                + t10 * (7.6608e-9 * t13 + 2.83136e-8)
+                + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t07 + t13)
+                + 1.4592e-10 * (t06 * t06 + t12 * t12)
+                + 1.69117888e-8 * (t03 * t03 + t10 * t10)
+                + 1.89696e-9 * (t07 * t07 + t13 * t13) + 2.0475306624e-6) * m4_d * m4_d
             + 1.0001053866666666e-6 * (m1_d * m1_d + m2_d * m2_d + m3_d * m3_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f64; 4], p: &Params) -> f64 {
         let [m1, m2, m3, _] = *q;
@@ -720,21 +813,34 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_motors_broken` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -750,7 +856,8 @@ pub mod f32 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -771,208 +878,248 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j11_break + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, t02, -t01 * t08, t01 * t09],
-            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, t01, -t02 * t07, t02 * t09],
+            [-t01 * t08, t02, t01 * t07, -t01 * t09 - 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 54 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j21_break + 0.013666667 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t07 + 0.05;
         [
-            [t01 * t07, -t02, -t01 * t08, t01 * t09],
-            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
-            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
+            [t02 * t08, -t01, -t02 * t07, t02 * t09],
+            [t01 * t08, t02, -t01 * t07, t01 * t09 + 0.025],
+            [t07, 0.0, t08, 0.07 * t04 + 0.05 * t07 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 27).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 27 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, _, m3, _] = *q;
         let j31_break = p.j31_break;
         let t0 = j31_break + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31_break + 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let t0 = 0.008 * m4;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = trig::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t6, t5) = trig::sincosf(t4);
-        let t7 = 2.5333333e-5 * t5 + 0.00013333333 * t6;
-        let t8 = 0.0004 * t5 - 7.6e-5 * t6 + 0.00056 * t3 + 0.0004;
+        let (t5, t6) = trig::sincosf(t4);
+        let t7 = 2.5333333e-5 * t6 + 0.00013333333 * t5;
+        let t8 = 0.0004 * t6 - 7.6e-5 * t5 + 0.00056 * t3 + 0.0004;
         [
-            [-t1 * t7, 0.0, 0.0, -t2 * t8],
-            [t2 * t7, 0.0, 0.0, -t1 * t8],
-            [0.00013333333 * t5 - 2.5333333e-5 * t6, 0.0, 0.0, 0.0],
-            [-0.0026666666 * t2, 0.0, 0.0, 0.0],
+            [-t2 * t7, 0.0, 0.0, -t1 * t8],
+            [t1 * t7, 0.0, 0.0, -t2 * t8],
+            [0.00013333333 * t6 - 2.5333333e-5 * t5, 0.0, 0.0, 0.0],
             [-0.0026666666 * t1, 0.0, 0.0, 0.0],
+            [-0.0026666666 * t2, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 70 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
         let t0 = 0.008 * m4;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = trig::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t6, t5) = trig::sincosf(t4);
-        let t7 = 0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004;
-        let t8 = 0.00013333333 * t6 + 2.5333333e-5 * t5;
+        let (t5, t6) = trig::sincosf(t4);
+        let t7 = 0.00056 * t3 + 0.0004 * t6 - 7.6e-5 * t5 + 0.0004;
+        let t8 = 0.00013333333 * t5 + 2.5333333e-5 * t6;
         [
-            [0.0, -t1 * t8, 0.0, -t2 * t7],
-            [0.0, -t2 * t8, 0.0, t1 * t7],
-            [0.0, 0.00013333333 * t5 - 2.5333333e-5 * t6, 0.0, 0.0],
-            [0.0, 0.0026666666 * t2, 0.0, 0.0],
-            [0.0, -0.0026666666 * t1, 0.0, 0.0],
+            [0.0, -t2 * t8, 0.0, -t1 * t7],
+            [0.0, -t1 * t8, 0.0, t2 * t7],
+            [0.0, 0.00013333333 * t6 - 2.5333333e-5 * t5, 0.0, 0.0],
+            [0.0, 0.0026666666 * t1, 0.0, 0.0],
+            [0.0, -0.0026666666 * t2, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 31).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 31 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 call, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [_, _, m3, _] = *q;
         let j31_break = p.j31_break;
         let t0 = j31_break + 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         [
-            [0.0, 0.0, 0.00013333333 * t2 + 2.5333333e-5 * t1, 0.0],
+            [0.0, 0.0, 0.00013333333 * t1 + 2.5333333e-5 * t2, 0.0],
             [0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.00013333333 * t1 - 2.5333333e-5 * t2, 0.0],
+            [0.0, 0.0, 0.00013333333 * t2 - 2.5333333e-5 * t1, 0.0],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0026666666, 0.0],
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 91
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -982,14 +1129,14 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.29144445 * core::f32::consts::PI;
         let t05 = j11_break + 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j21_break + 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         // outputs
         [
             [2.0002108e-6, 0.0, 0.0, 0.0],
@@ -999,12 +1146,12 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t06 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
-                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
-                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306e-6,
+                t03 * (7.6608e-9 * t07 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t13 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t07 + t13)
+                    + 1.4592e-10 * (t06 * t06 + t12 * t12)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
+                    + 1.89696e-9 * (t07 * t07 + t13 * t13) + 2.0475306e-6,
             ],
         ]
     }
@@ -1012,16 +1159,19 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 48
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 16 (6 add, 7 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f32; 4], p: &Params) -> [f32; 4] {
         let [m1, m2, m3, _] = *q;
@@ -1038,9 +1188,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 123).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 calls, 0 sqrt).
     ///
@@ -1048,7 +1200,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [f32; 4] {
         // inputs
@@ -1061,13 +1214,13 @@ pub mod f32 {
         let t01 = trig::cosf(j11_break + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = j11_break + 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = trig::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
+        let (t08, t09) = trig::sincosf(t07);
         let t10 = -0.5 * m4_d * m4_d;
-        let t11 = t05 * (-2.04288e-11 * t01 - 9.33888e-12 * t04 - 1.4592e-11);
-        let t12 = t09 * (-2.04288e-11 * t06 - 9.33888e-12 * t08 - 1.4592e-11);
+        let t11 = t04 * (-2.04288e-11 * t01 - 9.33888e-12 * t05 - 1.4592e-11);
+        let t12 = t08 * (-2.04288e-11 * t06 - 9.33888e-12 * t09 - 1.4592e-11);
         // outputs
         [t10 * t11, t10 * t12, 0.0, m4_d * (m1_d * t11 + m2_d * t12)]
     }
@@ -1075,17 +1228,21 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (35 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 38).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 38 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1098,13 +1255,13 @@ pub mod f32 {
         let t01 = trig::cosf(j11_break + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = j11_break + 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = trig::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
+        let (t08, t09) = trig::sincosf(t07);
         let t10 = 0.5 * m4_d;
-        let t11 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
-        let t12 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t11 = t04 * (2.04288e-11 * t01 + 9.33888e-12 * t05 + 1.4592e-11);
+        let t12 = t08 * (2.04288e-11 * t06 + 9.33888e-12 * t09 + 1.4592e-11);
         let t13 = -t11;
         let t14 = -t12;
         // outputs
@@ -1119,16 +1276,20 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig in 4 calls, 0 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f32; 4], p: &Params) -> [[f32; 16]; 4] {
         // inputs
@@ -1140,12 +1301,12 @@ pub mod f32 {
         let t01 = trig::cosf(j11_break + t00);
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = j11_break + 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = trig::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
-        let t10 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
-        let t11 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let (t08, t09) = trig::sincosf(t07);
+        let t10 = t04 * (2.04288e-11 * t01 + 9.33888e-12 * t05 + 1.4592e-11);
+        let t11 = t08 * (2.04288e-11 * t06 + 9.33888e-12 * t09 + 1.4592e-11);
         let t12 = 0.5 * -t10;
         let t13 = 0.5 * -t11;
         // outputs
@@ -1224,13 +1385,16 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 226).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 226
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1239,7 +1403,8 @@ pub mod f32 {
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f32; 4],
@@ -1257,51 +1422,59 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.29144445 * core::f32::consts::PI;
         let t05 = j11_break + 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j21_break + 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(j31_break + 0.0026666666 * m3 + t04);
         let t15 = -0.5 * m4_d * m4_d;
-        let t16 = t07 * (-2.04288e-11 * t02 - 9.33888e-12 * t06 - 1.4592e-11);
-        let t17 = t13 * (-2.04288e-11 * t09 - 9.33888e-12 * t12 - 1.4592e-11);
+        let t16 = t06 * (-2.04288e-11 * t03 - 9.33888e-12 * t07 - 1.4592e-11);
+        let t17 = t12 * (-2.04288e-11 * t10 - 9.33888e-12 * t13 - 1.4592e-11);
         // outputs
         [
-            2.23668e-5 * t06 + t15 * t16 + 1e-5 * m1_d + 2.0002108e-6 * m1_dd,
-            2.23668e-5 * t12 + t15 * t17 + 1e-5 * m2_d + 2.0002108e-6 * m2_dd,
+            2.23668e-5 * t07 + t15 * t16 + 1e-5 * m1_d + 2.0002108e-6 * m1_dd,
+            2.23668e-5 * t13 + t15 * t17 + 1e-5 * m2_d + 2.0002108e-6 * m2_dd,
             2.23668e-5 * t14 + 1e-5 * m3_d + 2.0002108e-6 * m3_dd,
             m4_dd
-                * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
-                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
-                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306e-6)
+                * (t03 * (7.6608e-9 * t07 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t13 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t07 + t13)
+                    + 1.4592e-10 * (t06 * t06 + t12 * t12)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
+                    + 1.89696e-9 * (t07 * t07 + t13 * t13) + 2.0475306e-6)
                 + m4_d * ((m1_d * t16 + m2_d * t17) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 147). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 147 ops). `D` is computed from the Lagrangian terms
+    /// (49 ops for this part; symbolic recursive Newton-Euler passes would take 91 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 92 (37 add, 45 mul, 1 div, 9 trig in 5 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `tau: &[f32; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f32; 4],
@@ -1319,29 +1492,29 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let s0_t00 = 0.013666667 * core::f32::consts::PI;
         let s0_t01 = j11_break + s0_t00;
-        let (s0_t03, s0_t02) = trig::sincosf(s0_t01);
+        let (s0_t02, s0_t03) = trig::sincosf(s0_t01);
         let s0_t04 = 0.29144445 * core::f32::consts::PI;
         let s0_t05 = j11_break + 0.0026666666 * m1 + s0_t04;
-        let (s0_t07, s0_t06) = trig::sincosf(s0_t05);
+        let (s0_t06, s0_t07) = trig::sincosf(s0_t05);
         let s0_t08 = j21_break + s0_t00;
-        let (s0_t10, s0_t09) = trig::sincosf(s0_t08);
+        let (s0_t09, s0_t10) = trig::sincosf(s0_t08);
         let s0_t11 = j21_break + 0.0026666666 * m2 + s0_t04;
-        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
+        let (s0_t12, s0_t13) = trig::sincosf(s0_t11);
         let s0_t14 = trig::cosf(j31_break + 0.0026666666 * m3 + s0_t04);
-        let s0_t15 = s0_t07
-            * (-2.04288e-11 * s0_t02 - 9.33888e-12 * s0_t06 - 1.4592e-11);
-        let s0_t16 = s0_t13
-            * (-2.04288e-11 * s0_t09 - 9.33888e-12 * s0_t12 - 1.4592e-11);
+        let s0_t15 = s0_t06
+            * (-2.04288e-11 * s0_t03 - 9.33888e-12 * s0_t07 - 1.4592e-11);
+        let s0_t16 = s0_t12
+            * (-2.04288e-11 * s0_t10 - 9.33888e-12 * s0_t13 - 1.4592e-11);
         let s0_t17 = 0.5 * m4_d * m4_d;
-        let d3_3 = s0_t02 * (7.6608e-9 * s0_t06 + 2.83136e-8)
-            + s0_t09 * (7.6608e-9 * s0_t12 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
-            + 5.472e-9 * (s0_t06 + s0_t12)
-            + 1.4592e-10 * (s0_t07 * s0_t07 + s0_t13 * s0_t13)
-            + 1.691179e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
-            + 1.89696e-9 * (s0_t06 * s0_t06 + s0_t12 * s0_t12) + 2.0475306e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 2.23668e-5 * s0_t06 + s0_t15 * s0_t17;
-        let b1 = m2_tau - 1e-5 * m2_d - 2.23668e-5 * s0_t12 + s0_t16 * s0_t17;
+        let d3_3 = s0_t03 * (7.6608e-9 * s0_t07 + 2.83136e-8)
+            + s0_t10 * (7.6608e-9 * s0_t13 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 5.472e-9 * (s0_t07 + s0_t13)
+            + 1.4592e-10 * (s0_t06 * s0_t06 + s0_t12 * s0_t12)
+            + 1.691179e-8 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 1.89696e-9 * (s0_t07 * s0_t07 + s0_t13 * s0_t13) + 2.0475306e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 2.23668e-5 * s0_t07 + s0_t15 * s0_t17;
+        let b1 = m2_tau - 1e-5 * m2_d - 2.23668e-5 * s0_t13 + s0_t16 * s0_t17;
         let b2 = m3_tau - 1e-5 * m3_d - 2.23668e-5 * s0_t14;
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t15 + m2_d * s0_t16) - 1e-5);
         // ldl_: LDL^T factorisation and solve
@@ -1354,9 +1527,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 123).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 123
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 calls, 0 sqrt).
     ///
@@ -1364,7 +1539,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> f32 {
         // inputs
@@ -1375,36 +1551,38 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = j11_break + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.29144445 * core::f32::consts::PI;
         let t05 = j11_break + 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = j21_break + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = j21_break + 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         // outputs
         0.5
-            * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
-                + t09 * (7.6608e-9 * t12 + 2.83136e-8)
-                + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
-                + 1.4592e-10 * (t07 * t07 + t13 * t13)
-                + 1.691179e-8 * (t02 * t02 + t09 * t09)
-                + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306e-6) * m4_d * m4_d
+            * (t03 * (7.6608e-9 * t07 + 2.83136e-8)
+                + t10 * (7.6608e-9 * t13 + 2.83136e-8)
+                + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t07 + t13)
+                + 1.4592e-10 * (t06 * t06 + t12 * t12)
+                + 1.691179e-8 * (t03 * t03 + t10 * t10)
+                + 1.89696e-9 * (t07 * t07 + t13 * t13) + 2.0475306e-6) * m4_d * m4_d
             + 1.0001054e-6 * (m1_d * m1_d + m2_d * m2_d + m3_d * m3_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
+    /// Computed from expanded world positions (world poses bound link by link would take 50 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f32; 4], p: &Params) -> f32 {
         let [m1, m2, m3, _] = *q;

@@ -6,29 +6,50 @@
 
 /// The kernels of `barrett_bh282_motors_mixed` in `f64`:
 ///
-/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f64::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f64::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f64::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f64::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -40,7 +61,8 @@ pub mod f64 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -70,18 +92,23 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
@@ -89,34 +116,39 @@ pub mod f64 {
         let e1 = p.e1;
         let t00 = 0.008 * m4;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = libm::sincos(t00);
+        let (t02, t03) = libm::sincos(t00);
         let t04 = t01 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t06, t05) = libm::sincos(t04);
+        let (t05, t06) = libm::sincos(t04);
         let t07 = t01 + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
+        let (t08, t09) = libm::sincos(t07);
+        let t10 = 0.07 * t06 + 0.05 * t09 - 0.0095 * t08 + 0.05;
         [
-            [t02 * t08, t03, -t02 * t09, t02 * t10],
-            [-t03 * t08, t02, t03 * t09, -t03 * t10 - 0.025],
-            [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
+            [t03 * t09, t02, -t03 * t08, t03 * t10],
+            [-t02 * t09, t03, t02 * t08, -t02 * t10 - 0.025],
+            [t08, 0.0, t09, 0.07 * t05 + 0.05 * t08 + 0.0095 * t09],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
@@ -124,34 +156,39 @@ pub mod f64 {
         let e2 = p.e2;
         let t00 = 0.008 * m4;
         let t01 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let (t03, t02) = libm::sincos(t00);
+        let (t02, t03) = libm::sincos(t00);
         let t04 = t01 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t06, t05) = libm::sincos(t04);
+        let (t05, t06) = libm::sincos(t04);
         let t07 = t01 + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
+        let (t08, t09) = libm::sincos(t07);
+        let t10 = 0.07 * t06 + 0.05 * t09 - 0.0095 * t08 + 0.05;
         [
-            [t02 * t08, -t03, -t02 * t09, t02 * t10],
-            [t03 * t08, t02, -t03 * t09, t03 * t10 + 0.025],
-            [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
+            [t03 * t09, -t02, -t03 * t08, t03 * t10],
+            [t02 * t09, t03, -t02 * t08, t02 * t10 + 0.025],
+            [t08, 0.0, t09, 0.07 * t05 + 0.05 * t08 + 0.0095 * t09],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, _, m3, _] = *q;
@@ -159,31 +196,37 @@ pub mod f64 {
         let e3 = p.e3;
         let t0 = 0.008 * m3 * e3 + (1.0 - e3) * j31_break;
         let t1 = t0 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t3, t2) = libm::sincos(t1);
+        let (t2, t3) = libm::sincos(t1);
         let t4 = t0 + 0.0026666666666666666 * m3
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t6, t5) = libm::sincos(t4);
+        let (t5, t6) = libm::sincos(t4);
         [
-            [-t5, 0.0, t6, 0.0095 * t6 - 0.07 * t2 - 0.05 * t5 - 0.05],
+            [-t6, 0.0, t5, 0.0095 * t5 - 0.07 * t3 - 0.05 * t6 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t6, 0.0, t5, 0.07 * t3 + 0.05 * t6 + 0.0095 * t5],
+            [t5, 0.0, t6, 0.07 * t2 + 0.05 * t5 + 0.0095 * t6],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         // inputs
@@ -192,48 +235,54 @@ pub mod f64 {
         let e1 = p.e1;
         // intermediates
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = 0.008 * e1;
         let t04 = t03 + 0.0026666666666666666;
         let t05 = (1.0 - e1) * j11_break + m1 * t03;
         let t06 = 0.013666666666666667 * core::f64::consts::PI + t05;
-        let (t08, t07) = libm::sincos(t06);
+        let (t07, t08) = libm::sincos(t06);
         let t09 = 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI + t05;
-        let (t11, t10) = libm::sincos(t09);
-        let t12 = 2.5333333333333334e-5 * t10 + 0.00013333333333333334 * t11
-            + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
-        let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let (t10, t11) = libm::sincos(t09);
+        let t12 = 2.5333333333333334e-5 * t11 + 0.00013333333333333334 * t10
+            + e1 * (7.6e-5 * t11 + 0.0004 * t10 + 0.00056 * t07);
+        let t13 = (0.00056 * t08 + 0.0004 * t11) - 7.6e-5 * t10;
         let t14 = t13 + 0.0004;
         // outputs
         [
-            [-t01 * t12, 0.0, 0.0, -t02 * t14],
-            [t02 * t12, 0.0, 0.0, -t01 * t14],
+            [-t02 * t12, 0.0, 0.0, -t01 * t14],
+            [t01 * t12, 0.0, 0.0, -t02 * t14],
             [
-                0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t11 + e1 * t13,
+                0.00013333333333333334 * t11 - 2.5333333333333334e-5 * t10 + e1 * t13,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [-t02 * t04, 0.0, 0.0, 0.0],
             [-t01 * t04, 0.0, 0.0, 0.0],
+            [-t02 * t04, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         // inputs
@@ -242,48 +291,53 @@ pub mod f64 {
         let e2 = p.e2;
         // intermediates
         let t00 = 0.008 * m4;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = 0.008 * e2;
         let t04 = t03 + 0.0026666666666666666;
         let t05 = (1.0 - e2) * j21_break + m2 * t03;
         let t06 = 0.013666666666666667 * core::f64::consts::PI + t05;
-        let (t08, t07) = libm::sincos(t06);
+        let (t07, t08) = libm::sincos(t06);
         let t09 = 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI + t05;
-        let (t11, t10) = libm::sincos(t09);
-        let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let (t10, t11) = libm::sincos(t09);
+        let t12 = (0.00056 * t08 + 0.0004 * t11) - 7.6e-5 * t10;
         let t13 = t12 + 0.0004;
-        let t14 = 0.00013333333333333334 * t11 + 2.5333333333333334e-5 * t10
-            + e2 * (0.00056 * t08 + 0.0004 * t11 + 7.6e-5 * t10);
+        let t14 = 0.00013333333333333334 * t10 + 2.5333333333333334e-5 * t11
+            + e2 * (0.00056 * t07 + 0.0004 * t10 + 7.6e-5 * t11);
         // outputs
         [
-            [0.0, -t01 * t14, 0.0, -t02 * t13],
-            [0.0, -t02 * t14, 0.0, t01 * t13],
+            [0.0, -t02 * t14, 0.0, -t01 * t13],
+            [0.0, -t01 * t14, 0.0, t02 * t13],
             [
                 0.0,
-                0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t11 + e2 * t12,
+                0.00013333333333333334 * t11 - 2.5333333333333334e-5 * t10 + e2 * t12,
                 0.0,
                 0.0,
             ],
-            [0.0, t02 * t04, 0.0, 0.0],
-            [0.0, -t01 * t04, 0.0, 0.0],
+            [0.0, t01 * t04, 0.0, 0.0],
+            [0.0, -t02 * t04, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 44 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
         let [_, _, m3, _] = *q;
@@ -292,24 +346,24 @@ pub mod f64 {
         let t0 = 0.008 * e3;
         let t1 = (1.0 - e3) * j31_break + m3 * t0;
         let t2 = 0.013666666666666667 * core::f64::consts::PI + t1;
-        let (t4, t3) = libm::sincos(t2);
+        let (t3, t4) = libm::sincos(t2);
         let t5 = 0.0026666666666666666 * m3 + 0.29144444444444445 * core::f64::consts::PI
             + t1;
-        let (t7, t6) = libm::sincos(t5);
+        let (t6, t7) = libm::sincos(t5);
         [
             [
                 0.0,
                 0.0,
-                0.00013333333333333334 * t7 + 2.5333333333333334e-5 * t6
-                    + e3 * (0.00056 * t4 + 0.0004 * t7 + 7.6e-5 * t6),
+                0.00013333333333333334 * t6 + 2.5333333333333334e-5 * t7
+                    + e3 * (0.00056 * t3 + 0.0004 * t6 + 7.6e-5 * t7),
                 0.0,
             ],
             [0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
                 0.0,
-                0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t7
-                    + e3 * (0.0004 * t6 - 7.6e-5 * t7 + 0.00056 * t3),
+                0.00013333333333333334 * t7 - 2.5333333333333334e-5 * t6
+                    + e3 * (0.0004 * t7 - 7.6e-5 * t6 + 0.00056 * t4),
                 0.0,
             ],
             [0.0, 0.0, 0.0, 0.0],
@@ -317,20 +371,28 @@ pub mod f64 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -343,24 +405,24 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         [
             [
-                e1 * (2.5536e-9 * t06 + 1.26464e-9)
-                    + e1 * e1 * (7.6608e-9 * t06 + 1.88087488e-8)
+                e1 * (2.5536e-9 * t07 + 1.26464e-9)
+                    + e1 * e1 * (7.6608e-9 * t07 + 1.88087488e-8)
                     + 2.0002107733333332e-6,
                 0.0,
                 0.0,
@@ -368,8 +430,8 @@ pub mod f64 {
             ],
             [
                 0.0,
-                e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t12 + 1.88087488e-8)
+                e2 * (2.5536e-9 * t13 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t13 + 1.88087488e-8)
                     + 2.0002107733333332e-6,
                 0.0,
                 0.0,
@@ -386,11 +448,11 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6,
             ],
         ]
@@ -399,16 +461,19 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 53 (21 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f64; 4], p: &Params) -> [f64; 4] {
         // inputs
@@ -446,9 +511,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -456,7 +523,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [f64; 4] {
         // inputs
@@ -472,31 +540,31 @@ pub mod f64 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777777777777778 * core::f64::consts::PI;
         let t03 = 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
+        let (t08, t09) = libm::sincos(t07);
         let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = libm::sincos(t14);
+        let (t15, t16) = libm::sincos(t14);
         let t17 = m4_d * m4_d;
-        let t18 = t04 * t12 - t05 * t13;
-        let t19 = t08 * t15 - t09 * t16;
-        let t20 = e1 * t13 * (-2.6662915072e-10 * t12 - 6.12864e-11 * t18 - 2.265088e-10)
-            + (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
-                * (-7.6608e-9 * t12 - 3.50208e-9 * t18 - 5.472e-9);
-        let t21 = e2 * t16 * (-2.6662915072e-10 * t15 - 6.12864e-11 * t19 - 2.265088e-10)
-            + (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
-                * (-7.6608e-9 * t15 - 3.50208e-9 * t19 - 5.472e-9);
+        let t18 = t05 * t13 - t04 * t12;
+        let t19 = t09 * t16 - t08 * t15;
+        let t20 = e1 * t12 * (-2.6662915072e-10 * t13 - 6.12864e-11 * t18 - 2.265088e-10)
+            + (t01 + 0.0026666666666666666) * (t05 * t12 + t04 * t13)
+                * (-7.6608e-9 * t13 - 3.50208e-9 * t18 - 5.472e-9);
+        let t21 = e2 * t15 * (-2.6662915072e-10 * t16 - 6.12864e-11 * t19 - 2.265088e-10)
+            + (t06 + 0.0026666666666666666) * (t09 * t15 + t08 * t16)
+                * (-7.6608e-9 * t16 - 3.50208e-9 * t19 - 5.472e-9);
         // outputs
         [
             0.5
-                * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
+                * (m1_d * m1_d * t04 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
                     - t17 * t20),
             0.5
-                * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
+                * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
                     - t17 * t21),
             0.5 * m3_d * m3_d * t10 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
             m4_d * (m1_d * t20 + m2_d * t21),
@@ -506,17 +574,21 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 103).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         // inputs
@@ -532,37 +604,37 @@ pub mod f64 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777777777777778 * core::f64::consts::PI;
         let t03 = 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
+        let (t08, t09) = libm::sincos(t07);
         let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = t04 * t12 - t05 * t13;
-        let t18 = t08 * t15 - t09 * t16;
+        let (t15, t16) = libm::sincos(t14);
+        let t17 = t05 * t13 - t04 * t12;
+        let t18 = t09 * t16 - t08 * t15;
         let t19 = 0.5 * m4_d;
-        let t20 = e1 * t13 * (2.6662915072e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
-        let t21 = (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
-            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
-        let t22 = e2 * t16 * (2.6662915072e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
-        let t23 = (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
-            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let t20 = e1 * t12 * (2.6662915072e-10 * t13 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t21 = (t01 + 0.0026666666666666666) * (t05 * t12 + t04 * t13)
+            * (7.6608e-9 * t13 + 3.50208e-9 * t17 + 5.472e-9);
+        let t22 = e2 * t15 * (2.6662915072e-10 * t16 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t23 = (t06 + 0.0026666666666666666) * (t09 * t15 + t08 * t16)
+            * (7.6608e-9 * t16 + 3.50208e-9 * t18 + 5.472e-9);
         let t24 = -t20 - t21;
         let t25 = -t22 - t23;
         // outputs
         [
             [
-                0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
+                0.5 * m1_d * -t04 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 t19 * (t20 + t21),
             ],
             [
                 0.0,
-                0.5 * m2_d * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.5 * m2_d * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 t19 * (t22 + t23),
             ],
@@ -579,16 +651,20 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 94 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f64; 4], p: &Params) -> [[f64; 16]; 4] {
         // inputs
@@ -603,29 +679,29 @@ pub mod f64 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777777777777778 * core::f64::consts::PI;
         let t03 = 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
+        let (t08, t09) = libm::sincos(t07);
         let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = t04 * t12 - t05 * t13;
-        let t18 = t08 * t15 - t09 * t16;
-        let t19 = e1 * t13 * (2.6662915072e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
-        let t20 = (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
-            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
-        let t21 = e2 * t16 * (2.6662915072e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
-        let t22 = (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
-            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let (t15, t16) = libm::sincos(t14);
+        let t17 = t05 * t13 - t04 * t12;
+        let t18 = t09 * t16 - t08 * t15;
+        let t19 = e1 * t12 * (2.6662915072e-10 * t13 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t20 = (t01 + 0.0026666666666666666) * (t05 * t12 + t04 * t13)
+            * (7.6608e-9 * t13 + 3.50208e-9 * t17 + 5.472e-9);
+        let t21 = e2 * t15 * (2.6662915072e-10 * t16 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t22 = (t06 + 0.0026666666666666666) * (t09 * t15 + t08 * t16)
+            * (7.6608e-9 * t16 + 3.50208e-9 * t18 + 5.472e-9);
         let t23 = 0.5 * (-t19 - t20);
         let t24 = 0.5 * (-t21 - t22);
         // outputs
         [
             [
-                0.5 * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
+                0.5 * -t04 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 0.0,
@@ -648,7 +724,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.5 * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 0.0,
                 0.0,
@@ -698,13 +774,16 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -713,7 +792,8 @@ pub mod f64 {
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f64; 4],
@@ -736,87 +816,95 @@ pub mod f64 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777777777777778 * core::f64::consts::PI;
         let t03 = 0.0026666666666666666 * m1 + t02;
-        let (t05, t04) = libm::sincos(t03);
+        let (t04, t05) = libm::sincos(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666666666666 * m2 + t02;
-        let (t09, t08) = libm::sincos(t07);
+        let (t08, t09) = libm::sincos(t07);
         let t10 = 0.008 * e3;
         let t11 = 0.0026666666666666666 * m3 + t02;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = t01 + 0.0026666666666666666;
         let t15 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t17, t16) = libm::sincos(t15);
+        let (t16, t17) = libm::sincos(t15);
         let t18 = t06 + 0.0026666666666666666;
         let t19 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t21, t20) = libm::sincos(t19);
+        let (t20, t21) = libm::sincos(t19);
         let t22 = (1.0 - e3) * j31_break + t00 + m3 * t10;
-        let (t24, t23) = libm::sincos(t22);
+        let (t23, t24) = libm::sincos(t22);
         let t25 = e1 * e1;
         let t26 = e2 * e2;
         let t27 = e3 * e3;
         let t28 = m4_d * m4_d;
-        let t29 = t04 * t17 + t05 * t16;
-        let t30 = t04 * t16 - t05 * t17;
-        let t31 = t08 * t21 + t09 * t20;
-        let t32 = t08 * t20 - t09 * t21;
-        let t33 = e1 * t17 * (-2.6662915072e-10 * t16 - 6.12864e-11 * t30 - 2.265088e-10)
-            + t14 * t29 * (-7.6608e-9 * t16 - 3.50208e-9 * t30 - 5.472e-9);
-        let t34 = e2 * t21 * (-2.6662915072e-10 * t20 - 6.12864e-11 * t32 - 2.265088e-10)
-            + t18 * t31 * (-7.6608e-9 * t20 - 3.50208e-9 * t32 - 5.472e-9);
+        let t29 = t05 * t16 + t04 * t17;
+        let t30 = t05 * t17 - t04 * t16;
+        let t31 = t09 * t20 + t08 * t21;
+        let t32 = t09 * t21 - t08 * t20;
+        let t33 = e1 * t16 * (-2.6662915072e-10 * t17 - 6.12864e-11 * t30 - 2.265088e-10)
+            + t14 * t29 * (-7.6608e-9 * t17 - 3.50208e-9 * t30 - 5.472e-9);
+        let t34 = e2 * t20 * (-2.6662915072e-10 * t21 - 6.12864e-11 * t32 - 2.265088e-10)
+            + t18 * t31 * (-7.6608e-9 * t21 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.00034719552 * e1 * t16
+            0.00034719552 * e1 * t17
                 + 0.5
-                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t25)
+                    * (m1_d * m1_d * t04 * (-6.8096e-12 * e1 - 2.04288e-11 * t25)
                         - t28 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
                 + m1_dd
-                    * (e1 * (2.5536e-9 * t04 + 1.26464e-9)
-                        + t25 * (7.6608e-9 * t04 + 1.88087488e-8)
+                    * (e1 * (2.5536e-9 * t05 + 1.26464e-9)
+                        + t25 * (7.6608e-9 * t05 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00034719552 * e2 * t20
+            0.00034719552 * e2 * t21
                 + 0.5
-                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t26)
+                    * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * t26)
                         - t28 * t34) + 1e-5 * m2_d + 0.00838755 * t18 * t32
                 + m2_dd
-                    * (e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                        + t26 * (7.6608e-9 * t08 + 1.88087488e-8)
+                    * (e2 * (2.5536e-9 * t09 + 1.26464e-9)
+                        + t26 * (7.6608e-9 * t09 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00034719552 * e3 * t23
-                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t27)
+            0.00034719552 * e3 * t24
+                + 0.5 * m3_d * m3_d * t12 * (-6.8096e-12 * e3 - 2.04288e-11 * t27)
                 + 1e-5 * m3_d
-                + 0.00838755 * (t10 + 0.0026666666666666666) * (t12 * t23 - t13 * t24)
+                + 0.00838755 * (t10 + 0.0026666666666666666) * (t13 * t24 - t12 * t23)
                 + m3_dd
-                    * (e3 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t27 * (7.6608e-9 * t12 + 1.88087488e-8)
+                    * (e3 * (2.5536e-9 * t13 + 1.26464e-9)
+                        + t27 * (7.6608e-9 * t13 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
             m4_dd
-                * (t16 * (7.6608e-9 * t30 + 2.83136e-8)
-                    + t20 * (7.6608e-9 * t32 + 2.83136e-8)
-                    + 2.4746688e-10 * (t17 * t17 + t21 * t21) + 5.472e-9 * (t30 + t32)
+                * (t17 * (7.6608e-9 * t30 + 2.83136e-8)
+                    + t21 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t16 * t16 + t20 * t20) + 5.472e-9 * (t30 + t32)
                     + 1.4592e-10 * (t29 * t29 + t31 * t31)
-                    + 1.69117888e-8 * (t16 * t16 + t20 * t20)
+                    + 1.69117888e-8 * (t17 * t17 + t21 * t21)
                     + 1.89696e-9 * (t30 * t30 + t32 * t32) + 2.0475306624e-6)
                 + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms
+    /// (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
     /// * `tau: &[f64; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f64; 4],
@@ -839,62 +927,62 @@ pub mod f64 {
         let s0_t01 = 0.008 * e1;
         let s0_t02 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t03 = 0.0026666666666666666 * m1 + s0_t02;
-        let (s0_t05, s0_t04) = libm::sincos(s0_t03);
+        let (s0_t04, s0_t05) = libm::sincos(s0_t03);
         let s0_t06 = 0.008 * e2;
         let s0_t07 = 0.0026666666666666666 * m2 + s0_t02;
-        let (s0_t09, s0_t08) = libm::sincos(s0_t07);
+        let (s0_t08, s0_t09) = libm::sincos(s0_t07);
         let s0_t10 = 0.008 * e3;
         let s0_t11 = 0.0026666666666666666 * m3 + s0_t02;
-        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let (s0_t12, s0_t13) = libm::sincos(s0_t11);
         let s0_t14 = s0_t01 + 0.0026666666666666666;
         let s0_t15 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
-        let (s0_t17, s0_t16) = libm::sincos(s0_t15);
+        let (s0_t16, s0_t17) = libm::sincos(s0_t15);
         let s0_t18 = s0_t06 + 0.0026666666666666666;
         let s0_t19 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
-        let (s0_t21, s0_t20) = libm::sincos(s0_t19);
+        let (s0_t20, s0_t21) = libm::sincos(s0_t19);
         let s0_t22 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
-        let (s0_t24, s0_t23) = libm::sincos(s0_t22);
+        let (s0_t23, s0_t24) = libm::sincos(s0_t22);
         let s0_t25 = e1 * e1;
         let s0_t26 = e2 * e2;
         let s0_t27 = e3 * e3;
         let s0_t28 = m4_d * m4_d;
-        let s0_t29 = s0_t04 * s0_t17 + s0_t05 * s0_t16;
-        let s0_t30 = s0_t04 * s0_t16 - s0_t05 * s0_t17;
-        let s0_t31 = s0_t08 * s0_t21 + s0_t09 * s0_t20;
-        let s0_t32 = s0_t08 * s0_t20 - s0_t09 * s0_t21;
-        let s0_t33 = e1 * s0_t17
-            * (-2.6662915072e-10 * s0_t16 - 6.12864e-11 * s0_t30 - 2.265088e-10)
-            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t16 - 3.50208e-9 * s0_t30 - 5.472e-9);
-        let s0_t34 = e2 * s0_t21
-            * (-2.6662915072e-10 * s0_t20 - 6.12864e-11 * s0_t32 - 2.265088e-10)
-            + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t20 - 3.50208e-9 * s0_t32 - 5.472e-9);
-        let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
-            + s0_t25 * (7.6608e-9 * s0_t04 + 1.88087488e-8) + 2.0002107733333332e-6;
-        let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
-            + s0_t26 * (7.6608e-9 * s0_t08 + 1.88087488e-8) + 2.0002107733333332e-6;
-        let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t27 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
-        let d3_3 = s0_t16 * (7.6608e-9 * s0_t30 + 2.83136e-8)
-            + s0_t20 * (7.6608e-9 * s0_t32 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
+        let s0_t29 = s0_t05 * s0_t16 + s0_t04 * s0_t17;
+        let s0_t30 = s0_t05 * s0_t17 - s0_t04 * s0_t16;
+        let s0_t31 = s0_t09 * s0_t20 + s0_t08 * s0_t21;
+        let s0_t32 = s0_t09 * s0_t21 - s0_t08 * s0_t20;
+        let s0_t33 = e1 * s0_t16
+            * (-2.6662915072e-10 * s0_t17 - 6.12864e-11 * s0_t30 - 2.265088e-10)
+            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t17 - 3.50208e-9 * s0_t30 - 5.472e-9);
+        let s0_t34 = e2 * s0_t20
+            * (-2.6662915072e-10 * s0_t21 - 6.12864e-11 * s0_t32 - 2.265088e-10)
+            + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t21 - 3.50208e-9 * s0_t32 - 5.472e-9);
+        let d0_0 = e1 * (2.5536e-9 * s0_t05 + 1.26464e-9)
+            + s0_t25 * (7.6608e-9 * s0_t05 + 1.88087488e-8) + 2.0002107733333332e-6;
+        let d1_1 = e2 * (2.5536e-9 * s0_t09 + 1.26464e-9)
+            + s0_t26 * (7.6608e-9 * s0_t09 + 1.88087488e-8) + 2.0002107733333332e-6;
+        let d2_2 = e3 * (2.5536e-9 * s0_t13 + 1.26464e-9)
+            + s0_t27 * (7.6608e-9 * s0_t13 + 1.88087488e-8) + 2.0002107733333332e-6;
+        let d3_3 = s0_t17 * (7.6608e-9 * s0_t30 + 2.83136e-8)
+            + s0_t21 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t16 * s0_t16 + s0_t20 * s0_t20)
             + 5.472e-9 * (s0_t30 + s0_t32)
             + 1.4592e-10 * (s0_t29 * s0_t29 + s0_t31 * s0_t31)
-            + 1.69117888e-8 * (s0_t16 * s0_t16 + s0_t20 * s0_t20)
+            + 1.69117888e-8 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
             + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32) + 2.0475306624e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t16
+        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t17
             - 0.00838755 * s0_t14 * s0_t30
             + 0.5
                 * (s0_t28 * s0_t33
-                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t25));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t20
+                    - m1_d * m1_d * s0_t04 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t25));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t21
             - 0.00838755 * s0_t18 * s0_t32
             + 0.5
                 * (s0_t28 * s0_t34
-                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t26));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t23
+                    - m2_d * m2_d * s0_t08 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t26));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t24
             - 0.00838755 * (s0_t10 + 0.0026666666666666666)
-                * (s0_t12 * s0_t23 - s0_t13 * s0_t24)
-            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
+                * (s0_t13 * s0_t24 - s0_t12 * s0_t23)
+            - 0.5 * m3_d * m3_d * s0_t12 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
@@ -909,9 +997,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -919,7 +1009,8 @@ pub mod f64 {
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
     /// * `qd: &[f64; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> f64 {
         // inputs
@@ -933,50 +1024,52 @@ pub mod f64 {
         // intermediates
         let t00 = 0.013666666666666667 * core::f64::consts::PI;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
-        let (t03, t02) = libm::sincos(t01);
+        let (t02, t03) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
-        let (t07, t06) = libm::sincos(t05);
+        let (t06, t07) = libm::sincos(t05);
         let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
-        let (t10, t09) = libm::sincos(t08);
+        let (t09, t10) = libm::sincos(t08);
         let t11 = 0.0026666666666666666 * m2 + t04;
-        let (t13, t12) = libm::sincos(t11);
+        let (t12, t13) = libm::sincos(t11);
         let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         0.5
-            * ((e1 * (2.5536e-9 * t06 + 1.26464e-9)
-                + e1 * e1 * (7.6608e-9 * t06 + 1.88087488e-8) + 2.0002107733333332e-6)
+            * ((e1 * (2.5536e-9 * t07 + 1.26464e-9)
+                + e1 * e1 * (7.6608e-9 * t07 + 1.88087488e-8) + 2.0002107733333332e-6)
                 * m1_d * m1_d
-                + (e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t12 + 1.88087488e-8)
+                + (e2 * (2.5536e-9 * t13 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t13 + 1.88087488e-8)
                     + 2.0002107733333332e-6) * m2_d * m2_d
                 + (e3 * (2.5536e-9 * t14 + 1.26464e-9)
                     + e3 * e3 * (7.6608e-9 * t14 + 1.88087488e-8)
                     + 2.0002107733333332e-6) * m3_d * m3_d
-                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                + (t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.69117888e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6) * m4_d
                     * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (42 ops for this part; world poses bound link by link would take 65).
+    /// Computed from expanded world positions (world poses bound link by link would take 65 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 42 (20 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f64; 4], p: &Params) -> f64 {
         // inputs
@@ -1005,21 +1098,34 @@ pub mod f64 {
 }
 /// The kernels of `barrett_bh282_motors_mixed` in `f32`:
 ///
-/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base frame.
-/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base frame.
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
-/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f1_tip`](f32::fk_f1_tip): Forward kinematics of frame `f1_tip`: its pose in the base
+///   frame.
+/// - [`fk_f2_tip`](f32::fk_f2_tip): Forward kinematics of frame `f2_tip`: its pose in the base
+///   frame.
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f1_tip`](f32::jacobian_f1_tip): Geometric Jacobian of frame `f1_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f2_tip`](f32::jacobian_f2_tip): Geometric Jacobian of frame `f2_tip`'s origin, in
+///   the base frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -1035,7 +1141,8 @@ pub mod f32 {
     /// The coordinates' names in the order of `q`: the joint names of the model file, or the
     /// names a joint's `urdf_name` gives (a URDF's joint names, as in a ROS `joint_states`).
     pub const JOINT_NAMES: [&str; N] = ["m1", "m2", "m3", "m4"];
-    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+    /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI
+    /// units).
     #[derive(Clone, Copy, Debug, PartialEq)]
     pub struct Params {
         /// j11_break (rad). finger 1 inner joint angle at breakaway
@@ -1065,18 +1172,23 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
@@ -1084,33 +1196,38 @@ pub mod f32 {
         let e1 = p.e1;
         let t00 = 0.008 * m4;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = trig::sincosf(t00);
+        let (t02, t03) = trig::sincosf(t00);
         let t04 = t01 + 0.013666667 * core::f32::consts::PI;
-        let (t06, t05) = trig::sincosf(t04);
+        let (t05, t06) = trig::sincosf(t04);
         let t07 = t01 + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t09, t08) = trig::sincosf(t07);
-        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
+        let (t08, t09) = trig::sincosf(t07);
+        let t10 = 0.07 * t06 + 0.05 * t09 - 0.0095 * t08 + 0.05;
         [
-            [t02 * t08, t03, -t02 * t09, t02 * t10],
-            [-t03 * t08, t02, t03 * t09, -t03 * t10 - 0.025],
-            [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
+            [t03 * t09, t02, -t03 * t08, t03 * t10],
+            [-t02 * t09, t03, t02 * t08, -t02 * t10 - 0.025],
+            [t08, 0.0, t09, 0.07 * t05 + 0.05 * t08 + 0.0095 * t09],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 59 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 3
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
@@ -1118,33 +1235,38 @@ pub mod f32 {
         let e2 = p.e2;
         let t00 = 0.008 * m4;
         let t01 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let (t03, t02) = trig::sincosf(t00);
+        let (t02, t03) = trig::sincosf(t00);
         let t04 = t01 + 0.013666667 * core::f32::consts::PI;
-        let (t06, t05) = trig::sincosf(t04);
+        let (t05, t06) = trig::sincosf(t04);
         let t07 = t01 + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t09, t08) = trig::sincosf(t07);
-        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
+        let (t08, t09) = trig::sincosf(t07);
+        let t10 = 0.07 * t06 + 0.05 * t09 - 0.0095 * t08 + 0.05;
         [
-            [t02 * t08, -t03, -t02 * t09, t02 * t10],
-            [t03 * t08, t02, -t03 * t09, t03 * t10 + 0.025],
-            [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
+            [t03 * t09, -t02, -t03 * t08, t03 * t10],
+            [t02 * t09, t03, -t02 * t08, t02 * t10 + 0.025],
+            [t08, 0.0, t09, 0.07 * t05 + 0.05 * t08 + 0.0095 * t09],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (26 ops for this part; link-by-link products of the frame transforms would take 32).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 32 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn fk_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, _, m3, _] = *q;
@@ -1152,30 +1274,36 @@ pub mod f32 {
         let e3 = p.e3;
         let t0 = 0.008 * m3 * e3 + (1.0 - e3) * j31_break;
         let t1 = t0 + 0.013666667 * core::f32::consts::PI;
-        let (t3, t2) = trig::sincosf(t1);
+        let (t2, t3) = trig::sincosf(t1);
         let t4 = t0 + 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI;
-        let (t6, t5) = trig::sincosf(t4);
+        let (t5, t6) = trig::sincosf(t4);
         [
-            [-t5, 0.0, t6, 0.0095 * t6 - 0.07 * t2 - 0.05 * t5 - 0.05],
+            [-t6, 0.0, t5, 0.0095 * t5 - 0.07 * t3 - 0.05 * t6 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t6, 0.0, t5, 0.07 * t3 + 0.05 * t6 + 0.0095 * t5],
+            [t5, 0.0, t6, 0.07 * t2 + 0.05 * t5 + 0.0095 * t6],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         // inputs
@@ -1184,42 +1312,48 @@ pub mod f32 {
         let e1 = p.e1;
         // intermediates
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = 0.008 * e1;
         let t04 = t03 + 0.0026666666;
         let t05 = (1.0 - e1) * j11_break + m1 * t03;
         let t06 = 0.013666667 * core::f32::consts::PI + t05;
-        let (t08, t07) = trig::sincosf(t06);
+        let (t07, t08) = trig::sincosf(t06);
         let t09 = 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI + t05;
-        let (t11, t10) = trig::sincosf(t09);
-        let t12 = 2.5333333e-5 * t10 + 0.00013333333 * t11
-            + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
-        let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let (t10, t11) = trig::sincosf(t09);
+        let t12 = 2.5333333e-5 * t11 + 0.00013333333 * t10
+            + e1 * (7.6e-5 * t11 + 0.0004 * t10 + 0.00056 * t07);
+        let t13 = (0.00056 * t08 + 0.0004 * t11) - 7.6e-5 * t10;
         let t14 = t13 + 0.0004;
         // outputs
         [
-            [-t01 * t12, 0.0, 0.0, -t02 * t14],
-            [t02 * t12, 0.0, 0.0, -t01 * t14],
-            [0.00013333333 * t10 - 2.5333333e-5 * t11 + e1 * t13, 0.0, 0.0, 0.0],
-            [-t02 * t04, 0.0, 0.0, 0.0],
+            [-t02 * t12, 0.0, 0.0, -t01 * t14],
+            [t01 * t12, 0.0, 0.0, -t02 * t14],
+            [0.00013333333 * t11 - 2.5333333e-5 * t10 + e1 * t13, 0.0, 0.0, 0.0],
             [-t01 * t04, 0.0, 0.0, 0.0],
+            [-t02 * t04, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 86 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         // inputs
@@ -1228,42 +1362,47 @@ pub mod f32 {
         let e2 = p.e2;
         // intermediates
         let t00 = 0.008 * m4;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = 0.008 * e2;
         let t04 = t03 + 0.0026666666;
         let t05 = (1.0 - e2) * j21_break + m2 * t03;
         let t06 = 0.013666667 * core::f32::consts::PI + t05;
-        let (t08, t07) = trig::sincosf(t06);
+        let (t07, t08) = trig::sincosf(t06);
         let t09 = 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI + t05;
-        let (t11, t10) = trig::sincosf(t09);
-        let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let (t10, t11) = trig::sincosf(t09);
+        let t12 = (0.00056 * t08 + 0.0004 * t11) - 7.6e-5 * t10;
         let t13 = t12 + 0.0004;
-        let t14 = 0.00013333333 * t11 + 2.5333333e-5 * t10
-            + e2 * (0.00056 * t08 + 0.0004 * t11 + 7.6e-5 * t10);
+        let t14 = 0.00013333333 * t10 + 2.5333333e-5 * t11
+            + e2 * (0.00056 * t07 + 0.0004 * t10 + 7.6e-5 * t11);
         // outputs
         [
-            [0.0, -t01 * t14, 0.0, -t02 * t13],
-            [0.0, -t02 * t14, 0.0, t01 * t13],
-            [0.0, 0.00013333333 * t10 - 2.5333333e-5 * t11 + e2 * t12, 0.0, 0.0],
-            [0.0, t02 * t04, 0.0, 0.0],
-            [0.0, -t01 * t04, 0.0, 0.0],
+            [0.0, -t02 * t14, 0.0, -t01 * t13],
+            [0.0, -t01 * t14, 0.0, t02 * t13],
+            [0.0, 0.00013333333 * t11 - 2.5333333e-5 * t10 + e2 * t12, 0.0, 0.0],
+            [0.0, t01 * t04, 0.0, 0.0],
+            [0.0, -t02 * t04, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 44 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn jacobian_f3_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
         let [_, _, m3, _] = *q;
@@ -1272,23 +1411,23 @@ pub mod f32 {
         let t0 = 0.008 * e3;
         let t1 = (1.0 - e3) * j31_break + m3 * t0;
         let t2 = 0.013666667 * core::f32::consts::PI + t1;
-        let (t4, t3) = trig::sincosf(t2);
+        let (t3, t4) = trig::sincosf(t2);
         let t5 = 0.0026666666 * m3 + 0.29144445 * core::f32::consts::PI + t1;
-        let (t7, t6) = trig::sincosf(t5);
+        let (t6, t7) = trig::sincosf(t5);
         [
             [
                 0.0,
                 0.0,
-                0.00013333333 * t7 + 2.5333333e-5 * t6
-                    + e3 * (0.00056 * t4 + 0.0004 * t7 + 7.6e-5 * t6),
+                0.00013333333 * t6 + 2.5333333e-5 * t7
+                    + e3 * (0.00056 * t3 + 0.0004 * t6 + 7.6e-5 * t7),
                 0.0,
             ],
             [0.0, 0.0, 0.0, 0.0],
             [
                 0.0,
                 0.0,
-                0.00013333333 * t6 - 2.5333333e-5 * t7
-                    + e3 * (0.0004 * t6 - 7.6e-5 * t7 + 0.00056 * t3),
+                0.00013333333 * t7 - 2.5333333e-5 * t6
+                    + e3 * (0.0004 * t7 - 7.6e-5 * t6 + 0.00056 * t4),
                 0.0,
             ],
             [0.0, 0.0, 0.0, 0.0],
@@ -1296,20 +1435,28 @@ pub mod f32 {
             [0.0, 0.0, 0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take
+    /// 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn mass_matrix(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1322,32 +1469,32 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(0.0026666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         [
             [
-                e1 * (2.5536e-9 * t06 + 1.26464e-9)
-                    + e1 * e1 * (7.6608e-9 * t06 + 1.8808748e-8) + 2.0002108e-6,
+                e1 * (2.5536e-9 * t07 + 1.26464e-9)
+                    + e1 * e1 * (7.6608e-9 * t07 + 1.8808748e-8) + 2.0002108e-6,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
-                e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6,
+                e2 * (2.5536e-9 * t13 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t13 + 1.8808748e-8) + 2.0002108e-6,
                 0.0,
                 0.0,
             ],
@@ -1362,11 +1509,11 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6,
             ],
         ]
@@ -1375,16 +1522,19 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 78
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 53 (21 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn gravity(q: &[f32; 4], p: &Params) -> [f32; 4] {
         // inputs
@@ -1422,9 +1572,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 256).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 256
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1432,7 +1584,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_vector(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [f32; 4] {
         // inputs
@@ -1448,31 +1601,31 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
+        let (t08, t09) = trig::sincosf(t07);
         let t10 = trig::sinf(0.0026666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = trig::sincosf(t14);
+        let (t15, t16) = trig::sincosf(t14);
         let t17 = m4_d * m4_d;
-        let t18 = t04 * t12 - t05 * t13;
-        let t19 = t08 * t15 - t09 * t16;
-        let t20 = e1 * t13 * (-2.6662916e-10 * t12 - 6.12864e-11 * t18 - 2.265088e-10)
-            + (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
-                * (-7.6608e-9 * t12 - 3.50208e-9 * t18 - 5.472e-9);
-        let t21 = e2 * t16 * (-2.6662916e-10 * t15 - 6.12864e-11 * t19 - 2.265088e-10)
-            + (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
-                * (-7.6608e-9 * t15 - 3.50208e-9 * t19 - 5.472e-9);
+        let t18 = t05 * t13 - t04 * t12;
+        let t19 = t09 * t16 - t08 * t15;
+        let t20 = e1 * t12 * (-2.6662916e-10 * t13 - 6.12864e-11 * t18 - 2.265088e-10)
+            + (t01 + 0.0026666666) * (t05 * t12 + t04 * t13)
+                * (-7.6608e-9 * t13 - 3.50208e-9 * t18 - 5.472e-9);
+        let t21 = e2 * t15 * (-2.6662916e-10 * t16 - 6.12864e-11 * t19 - 2.265088e-10)
+            + (t06 + 0.0026666666) * (t09 * t15 + t08 * t16)
+                * (-7.6608e-9 * t16 - 3.50208e-9 * t19 - 5.472e-9);
         // outputs
         [
             0.5
-                * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
+                * (m1_d * m1_d * t04 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
                     - t17 * t20),
             0.5
-                * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
+                * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
                     - t17 * t21),
             0.5 * m3_d * m3_d * t10 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
             m4_d * (m1_d * t20 + m2_d * t21),
@@ -1482,17 +1635,21 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 103).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 103 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         // inputs
@@ -1508,37 +1665,37 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
+        let (t08, t09) = trig::sincosf(t07);
         let t10 = trig::sinf(0.0026666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = trig::sincosf(t14);
-        let t17 = t04 * t12 - t05 * t13;
-        let t18 = t08 * t15 - t09 * t16;
+        let (t15, t16) = trig::sincosf(t14);
+        let t17 = t05 * t13 - t04 * t12;
+        let t18 = t09 * t16 - t08 * t15;
         let t19 = 0.5 * m4_d;
-        let t20 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
-        let t21 = (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
-            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
-        let t22 = e2 * t16 * (2.6662916e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
-        let t23 = (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
-            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let t20 = e1 * t12 * (2.6662916e-10 * t13 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t21 = (t01 + 0.0026666666) * (t05 * t12 + t04 * t13)
+            * (7.6608e-9 * t13 + 3.50208e-9 * t17 + 5.472e-9);
+        let t22 = e2 * t15 * (2.6662916e-10 * t16 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t23 = (t06 + 0.0026666666) * (t09 * t15 + t08 * t16)
+            * (7.6608e-9 * t16 + 3.50208e-9 * t18 + 5.472e-9);
         let t24 = -t20 - t21;
         let t25 = -t22 - t23;
         // outputs
         [
             [
-                0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
+                0.5 * m1_d * -t04 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 t19 * (t20 + t21),
             ],
             [
                 0.0,
-                0.5 * m2_d * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.5 * m2_d * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 t19 * (t22 + t23),
             ],
@@ -1555,16 +1712,20 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 94 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5 negations.
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 calls, 0 sqrt), and 5
+    /// negations.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn christoffel(q: &[f32; 4], p: &Params) -> [[f32; 16]; 4] {
         // inputs
@@ -1579,29 +1740,29 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
+        let (t08, t09) = trig::sincosf(t07);
         let t10 = trig::sinf(0.0026666666 * m3 + t02);
         let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t16, t15) = trig::sincosf(t14);
-        let t17 = t04 * t12 - t05 * t13;
-        let t18 = t08 * t15 - t09 * t16;
-        let t19 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
-        let t20 = (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
-            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
-        let t21 = e2 * t16 * (2.6662916e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
-        let t22 = (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
-            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let (t15, t16) = trig::sincosf(t14);
+        let t17 = t05 * t13 - t04 * t12;
+        let t18 = t09 * t16 - t08 * t15;
+        let t19 = e1 * t12 * (2.6662916e-10 * t13 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t20 = (t01 + 0.0026666666) * (t05 * t12 + t04 * t13)
+            * (7.6608e-9 * t13 + 3.50208e-9 * t17 + 5.472e-9);
+        let t21 = e2 * t15 * (2.6662916e-10 * t16 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t22 = (t06 + 0.0026666666) * (t09 * t15 + t08 * t16)
+            * (7.6608e-9 * t16 + 3.50208e-9 * t18 + 5.472e-9);
         let t23 = 0.5 * (-t19 - t20);
         let t24 = 0.5 * (-t21 - t22);
         // outputs
         [
             [
-                0.5 * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
+                0.5 * -t04 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 0.0,
@@ -1624,7 +1785,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.5 * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 0.0,
                 0.0,
@@ -1674,13 +1835,16 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 348).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 348
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 calls, 0 sqrt).
     ///
@@ -1689,7 +1853,8 @@ pub mod f32 {
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn inverse_dynamics(
         q: &[f32; 4],
@@ -1712,84 +1877,92 @@ pub mod f32 {
         let t01 = 0.008 * e1;
         let t02 = 0.2777778 * core::f32::consts::PI;
         let t03 = 0.0026666666 * m1 + t02;
-        let (t05, t04) = trig::sincosf(t03);
+        let (t04, t05) = trig::sincosf(t03);
         let t06 = 0.008 * e2;
         let t07 = 0.0026666666 * m2 + t02;
-        let (t09, t08) = trig::sincosf(t07);
+        let (t08, t09) = trig::sincosf(t07);
         let t10 = 0.008 * e3;
         let t11 = 0.0026666666 * m3 + t02;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = t01 + 0.0026666666;
         let t15 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t17, t16) = trig::sincosf(t15);
+        let (t16, t17) = trig::sincosf(t15);
         let t18 = t06 + 0.0026666666;
         let t19 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t21, t20) = trig::sincosf(t19);
+        let (t20, t21) = trig::sincosf(t19);
         let t22 = (1.0 - e3) * j31_break + t00 + m3 * t10;
-        let (t24, t23) = trig::sincosf(t22);
+        let (t23, t24) = trig::sincosf(t22);
         let t25 = e1 * e1;
         let t26 = e2 * e2;
         let t27 = e3 * e3;
         let t28 = m4_d * m4_d;
-        let t29 = t04 * t17 + t05 * t16;
-        let t30 = t04 * t16 - t05 * t17;
-        let t31 = t08 * t21 + t09 * t20;
-        let t32 = t08 * t20 - t09 * t21;
-        let t33 = e1 * t17 * (-2.6662916e-10 * t16 - 6.12864e-11 * t30 - 2.265088e-10)
-            + t14 * t29 * (-7.6608e-9 * t16 - 3.50208e-9 * t30 - 5.472e-9);
-        let t34 = e2 * t21 * (-2.6662916e-10 * t20 - 6.12864e-11 * t32 - 2.265088e-10)
-            + t18 * t31 * (-7.6608e-9 * t20 - 3.50208e-9 * t32 - 5.472e-9);
+        let t29 = t05 * t16 + t04 * t17;
+        let t30 = t05 * t17 - t04 * t16;
+        let t31 = t09 * t20 + t08 * t21;
+        let t32 = t09 * t21 - t08 * t20;
+        let t33 = e1 * t16 * (-2.6662916e-10 * t17 - 6.12864e-11 * t30 - 2.265088e-10)
+            + t14 * t29 * (-7.6608e-9 * t17 - 3.50208e-9 * t30 - 5.472e-9);
+        let t34 = e2 * t20 * (-2.6662916e-10 * t21 - 6.12864e-11 * t32 - 2.265088e-10)
+            + t18 * t31 * (-7.6608e-9 * t21 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.0003471955 * e1 * t16
+            0.0003471955 * e1 * t17
                 + 0.5
-                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t25)
+                    * (m1_d * m1_d * t04 * (-6.8096e-12 * e1 - 2.04288e-11 * t25)
                         - t28 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
                 + m1_dd
-                    * (e1 * (2.5536e-9 * t04 + 1.26464e-9)
-                        + t25 * (7.6608e-9 * t04 + 1.8808748e-8) + 2.0002108e-6),
-            0.0003471955 * e2 * t20
+                    * (e1 * (2.5536e-9 * t05 + 1.26464e-9)
+                        + t25 * (7.6608e-9 * t05 + 1.8808748e-8) + 2.0002108e-6),
+            0.0003471955 * e2 * t21
                 + 0.5
-                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t26)
+                    * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * t26)
                         - t28 * t34) + 1e-5 * m2_d + 0.00838755 * t18 * t32
                 + m2_dd
-                    * (e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                        + t26 * (7.6608e-9 * t08 + 1.8808748e-8) + 2.0002108e-6),
-            0.0003471955 * e3 * t23
-                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t27)
+                    * (e2 * (2.5536e-9 * t09 + 1.26464e-9)
+                        + t26 * (7.6608e-9 * t09 + 1.8808748e-8) + 2.0002108e-6),
+            0.0003471955 * e3 * t24
+                + 0.5 * m3_d * m3_d * t12 * (-6.8096e-12 * e3 - 2.04288e-11 * t27)
                 + 1e-5 * m3_d
-                + 0.00838755 * (t10 + 0.0026666666) * (t12 * t23 - t13 * t24)
+                + 0.00838755 * (t10 + 0.0026666666) * (t13 * t24 - t12 * t23)
                 + m3_dd
-                    * (e3 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t27 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
+                    * (e3 * (2.5536e-9 * t13 + 1.26464e-9)
+                        + t27 * (7.6608e-9 * t13 + 1.8808748e-8) + 2.0002108e-6),
             m4_dd
-                * (t16 * (7.6608e-9 * t30 + 2.83136e-8)
-                    + t20 * (7.6608e-9 * t32 + 2.83136e-8)
-                    + 2.4746688e-10 * (t17 * t17 + t21 * t21) + 5.472e-9 * (t30 + t32)
+                * (t17 * (7.6608e-9 * t30 + 2.83136e-8)
+                    + t21 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t16 * t16 + t20 * t20) + 5.472e-9 * (t30 + t32)
                     + 1.4592e-10 * (t29 * t29 + t31 * t31)
-                    + 1.691179e-8 * (t16 * t16 + t20 * t20)
+                    + 1.691179e-8 * (t17 * t17 + t21 * t21)
                     + 1.89696e-9 * (t30 * t30 + t32 * t32) + 2.0475306e-6)
                 + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 281). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 281 ops). `D` is computed from the Lagrangian terms
+    /// (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
-    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 207 (76 add, 115 mul, 4 div, 12 trig in 6 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
     /// * `tau: &[f32; 4]`: joint torques (N m)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn forward_dynamics(
         q: &[f32; 4],
@@ -1812,61 +1985,61 @@ pub mod f32 {
         let s0_t01 = 0.008 * e1;
         let s0_t02 = 0.2777778 * core::f32::consts::PI;
         let s0_t03 = 0.0026666666 * m1 + s0_t02;
-        let (s0_t05, s0_t04) = trig::sincosf(s0_t03);
+        let (s0_t04, s0_t05) = trig::sincosf(s0_t03);
         let s0_t06 = 0.008 * e2;
         let s0_t07 = 0.0026666666 * m2 + s0_t02;
-        let (s0_t09, s0_t08) = trig::sincosf(s0_t07);
+        let (s0_t08, s0_t09) = trig::sincosf(s0_t07);
         let s0_t10 = 0.008 * e3;
         let s0_t11 = 0.0026666666 * m3 + s0_t02;
-        let (s0_t13, s0_t12) = trig::sincosf(s0_t11);
+        let (s0_t12, s0_t13) = trig::sincosf(s0_t11);
         let s0_t14 = s0_t01 + 0.0026666666;
         let s0_t15 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
-        let (s0_t17, s0_t16) = trig::sincosf(s0_t15);
+        let (s0_t16, s0_t17) = trig::sincosf(s0_t15);
         let s0_t18 = s0_t06 + 0.0026666666;
         let s0_t19 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
-        let (s0_t21, s0_t20) = trig::sincosf(s0_t19);
+        let (s0_t20, s0_t21) = trig::sincosf(s0_t19);
         let s0_t22 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
-        let (s0_t24, s0_t23) = trig::sincosf(s0_t22);
+        let (s0_t23, s0_t24) = trig::sincosf(s0_t22);
         let s0_t25 = e1 * e1;
         let s0_t26 = e2 * e2;
         let s0_t27 = e3 * e3;
         let s0_t28 = m4_d * m4_d;
-        let s0_t29 = s0_t04 * s0_t17 + s0_t05 * s0_t16;
-        let s0_t30 = s0_t04 * s0_t16 - s0_t05 * s0_t17;
-        let s0_t31 = s0_t08 * s0_t21 + s0_t09 * s0_t20;
-        let s0_t32 = s0_t08 * s0_t20 - s0_t09 * s0_t21;
-        let s0_t33 = e1 * s0_t17
-            * (-2.6662916e-10 * s0_t16 - 6.12864e-11 * s0_t30 - 2.265088e-10)
-            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t16 - 3.50208e-9 * s0_t30 - 5.472e-9);
-        let s0_t34 = e2 * s0_t21
-            * (-2.6662916e-10 * s0_t20 - 6.12864e-11 * s0_t32 - 2.265088e-10)
-            + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t20 - 3.50208e-9 * s0_t32 - 5.472e-9);
-        let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
-            + s0_t25 * (7.6608e-9 * s0_t04 + 1.8808748e-8) + 2.0002108e-6;
-        let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
-            + s0_t26 * (7.6608e-9 * s0_t08 + 1.8808748e-8) + 2.0002108e-6;
-        let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t27 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
-        let d3_3 = s0_t16 * (7.6608e-9 * s0_t30 + 2.83136e-8)
-            + s0_t20 * (7.6608e-9 * s0_t32 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
+        let s0_t29 = s0_t05 * s0_t16 + s0_t04 * s0_t17;
+        let s0_t30 = s0_t05 * s0_t17 - s0_t04 * s0_t16;
+        let s0_t31 = s0_t09 * s0_t20 + s0_t08 * s0_t21;
+        let s0_t32 = s0_t09 * s0_t21 - s0_t08 * s0_t20;
+        let s0_t33 = e1 * s0_t16
+            * (-2.6662916e-10 * s0_t17 - 6.12864e-11 * s0_t30 - 2.265088e-10)
+            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t17 - 3.50208e-9 * s0_t30 - 5.472e-9);
+        let s0_t34 = e2 * s0_t20
+            * (-2.6662916e-10 * s0_t21 - 6.12864e-11 * s0_t32 - 2.265088e-10)
+            + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t21 - 3.50208e-9 * s0_t32 - 5.472e-9);
+        let d0_0 = e1 * (2.5536e-9 * s0_t05 + 1.26464e-9)
+            + s0_t25 * (7.6608e-9 * s0_t05 + 1.8808748e-8) + 2.0002108e-6;
+        let d1_1 = e2 * (2.5536e-9 * s0_t09 + 1.26464e-9)
+            + s0_t26 * (7.6608e-9 * s0_t09 + 1.8808748e-8) + 2.0002108e-6;
+        let d2_2 = e3 * (2.5536e-9 * s0_t13 + 1.26464e-9)
+            + s0_t27 * (7.6608e-9 * s0_t13 + 1.8808748e-8) + 2.0002108e-6;
+        let d3_3 = s0_t17 * (7.6608e-9 * s0_t30 + 2.83136e-8)
+            + s0_t21 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t16 * s0_t16 + s0_t20 * s0_t20)
             + 5.472e-9 * (s0_t30 + s0_t32)
             + 1.4592e-10 * (s0_t29 * s0_t29 + s0_t31 * s0_t31)
-            + 1.691179e-8 * (s0_t16 * s0_t16 + s0_t20 * s0_t20)
+            + 1.691179e-8 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
             + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32) + 2.0475306e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t16
+        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t17
             - 0.00838755 * s0_t14 * s0_t30
             + 0.5
                 * (s0_t28 * s0_t33
-                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t25));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t20
+                    - m1_d * m1_d * s0_t04 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t25));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t21
             - 0.00838755 * s0_t18 * s0_t32
             + 0.5
                 * (s0_t28 * s0_t34
-                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t26));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t23
-            - 0.00838755 * (s0_t10 + 0.0026666666) * (s0_t12 * s0_t23 - s0_t13 * s0_t24)
-            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
+                    - m2_d * m2_d * s0_t08 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t26));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t24
+            - 0.00838755 * (s0_t10 + 0.0026666666) * (s0_t13 * s0_t24 - s0_t12 * s0_t23)
+            - 0.5 * m3_d * m3_d * s0_t12 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
@@ -1881,9 +2054,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 175).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 175
+    /// ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 calls, 0 sqrt).
     ///
@@ -1891,7 +2066,8 @@ pub mod f32 {
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
     /// * `qd: &[f32; 4]`: joint velocities (rad/s)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn kinetic_energy(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> f32 {
         // inputs
@@ -1905,49 +2081,51 @@ pub mod f32 {
         // intermediates
         let t00 = 0.013666667 * core::f32::consts::PI;
         let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
-        let (t03, t02) = trig::sincosf(t01);
+        let (t02, t03) = trig::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
-        let (t07, t06) = trig::sincosf(t05);
+        let (t06, t07) = trig::sincosf(t05);
         let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
-        let (t10, t09) = trig::sincosf(t08);
+        let (t09, t10) = trig::sincosf(t08);
         let t11 = 0.0026666666 * m2 + t04;
-        let (t13, t12) = trig::sincosf(t11);
+        let (t12, t13) = trig::sincosf(t11);
         let t14 = trig::cosf(0.0026666666 * m3 + t04);
-        let t15 = t03 * t06 + t02 * t07;
-        let t16 = t02 * t06 - t03 * t07;
-        let t17 = t10 * t12 + t09 * t13;
-        let t18 = t09 * t12 - t10 * t13;
+        let t15 = t02 * t07 + t03 * t06;
+        let t16 = t03 * t07 - t02 * t06;
+        let t17 = t09 * t13 + t10 * t12;
+        let t18 = t10 * t13 - t09 * t12;
         // outputs
         0.5
-            * ((e1 * (2.5536e-9 * t06 + 1.26464e-9)
-                + e1 * e1 * (7.6608e-9 * t06 + 1.8808748e-8) + 2.0002108e-6) * m1_d
+            * ((e1 * (2.5536e-9 * t07 + 1.26464e-9)
+                + e1 * e1 * (7.6608e-9 * t07 + 1.8808748e-8) + 2.0002108e-6) * m1_d
                 * m1_d
-                + (e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6) * m2_d
+                + (e2 * (2.5536e-9 * t13 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t13 + 1.8808748e-8) + 2.0002108e-6) * m2_d
                     * m2_d
                 + (e3 * (2.5536e-9 * t14 + 1.26464e-9)
                     + e3 * e3 * (7.6608e-9 * t14 + 1.8808748e-8) + 2.0002108e-6) * m3_d
                     * m3_d
-                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
-                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                + (t03 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t10 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t02 * t02 + t09 * t09) + 5.472e-9 * (t16 + t18)
                     + 1.4592e-10 * (t15 * t15 + t17 * t17)
-                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.691179e-8 * (t03 * t03 + t10 * t10)
                     + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6) * m4_d * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (42 ops for this part; world poses bound link by link would take 65).
+    /// Computed from expanded world positions (world poses bound link by link would take 65 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
+    /// (rad).
     ///
     /// Operation count after CSE: 42 (20 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad)
-    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
+    /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's
+    ///   values)
     #[inline]
     pub fn potential_energy(q: &[f32; 4], p: &Params) -> f32 {
         // inputs

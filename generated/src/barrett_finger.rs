@@ -6,35 +6,70 @@
 
 /// The kernels of `barrett_finger` in `f64`:
 ///
-/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f3_tip`](f64::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f3_tip`](f64::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f64::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f64::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f64::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f64::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f64::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f64::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f64::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f64::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 #[allow(
     clippy::approx_constant,
@@ -49,13 +84,16 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["J31", "J32"];
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -64,21 +102,24 @@ pub mod f64 {
     pub fn fk_f3_tip(q: &[f64; 2]) -> [[f64; 4]; 4] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
+        let (t4, t5) = libm::sincos(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -91,25 +132,31 @@ pub mod f64 {
     pub fn jacobian_f3_tip(q: &[f64; 2]) -> [[f64; 2]; 6] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
-            [0.07 * t2 + t6, t6],
+            [0.07 * t1 + t6, t6],
             [0.0, 0.0],
-            [0.07 * t1 + t7, t7],
+            [0.07 * t2 + t7, t7],
             [0.0, 0.0],
             [1.0, 1.0],
             [0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -129,7 +176,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -150,7 +198,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -174,7 +223,8 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -197,7 +247,8 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 7).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -213,11 +264,12 @@ pub mod f64 {
         let t1 = -5.985e-5 * t0;
         [[0.0, 5.985e-5 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -236,32 +288,37 @@ pub mod f64 {
         let [j31_dd, j32_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let id_f3_link2_ax = 9.81 * s0_t2;
-        let id_f3_link2_ay = 9.81 * s0_t1;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let id_f3_link2_ax = 9.81 * s0_t1;
+        let id_f3_link2_ay = 9.81 * s0_t2;
         let id_f3_link3_wz = j31_d + j32_d;
         let id_f3_link3_dwz = j31_dd + j32_dd;
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
         let s1_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let id_f3_link3_ay = s1_t1 * id_f3_link3_uy - s1_t2 * id_f3_link3_ux;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let id_f3_link3_ay = s1_t2 * id_f3_link3_uy - s1_t1 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
         let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
-        let id_f3_link3_rfy = s1_t2 * id_f3_link3_fx + s1_t1 * id_f3_link3_fy;
+        let id_f3_link3_rfy = s1_t1 * id_f3_link3_fx + s1_t2 * id_f3_link3_fy;
         let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
             + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
         // outputs
         [id_f3_link2_nz, id_f3_link3_nz]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -280,16 +337,16 @@ pub mod f64 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -304,7 +361,8 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -324,7 +382,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (10 ops for this part; world poses bound link by link would take 17).
+    /// Computed from expanded world positions (world poses bound link by link would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -340,15 +398,24 @@ pub mod f64 {
         let t1 = libm::sin(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
         0.00838755 * t1 + 0.04339944 * t0
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 12 + 10 = 29 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -366,29 +433,39 @@ pub mod f64 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 5.985e-5 * t4 + 2.964e-5;
-        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = 5.985e-5 * t5 + 2.964e-5;
+        let t7 = 0.00838755 * (t2 * t5 - t1 * t4);
         (
-            [[0.0001197 * t4 + 0.0002938867, t6], [t6, 2.964e-5]],
+            [[0.0001197 * t5 + 0.0002938867, t6], [t6, 2.964e-5]],
             [
-                t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-                5.985e-5 * t5 * j31_d * j31_d,
+                t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                5.985e-5 * t4 * j31_d * j31_d,
             ],
-            [0.04339944 * t1 + t7, t7],
+            [0.04339944 * t2 + t7, t7],
         )
     }
-    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols,
+    /// so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or
+    /// N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
+    /// `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would
+    /// take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for
+    /// this part; symbolic recursive Newton-Euler passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 9 + 10 = 26 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -406,26 +483,30 @@ pub mod f64 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t00 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = 5.985e-5 * t04 + 2.964e-5;
-        let t07 = -5.985e-5 * t05 * j32_d;
-        let t08 = t05 * j31_d;
-        let t09 = 0.00838755 * (t01 * t04 - t02 * t05);
+        let (t04, t05) = libm::sincos(t03);
+        let t06 = 5.985e-5 * t05 + 2.964e-5;
+        let t07 = -5.985e-5 * t04 * j32_d;
+        let t08 = t04 * j31_d;
+        let t09 = 0.00838755 * (t02 * t05 - t01 * t04);
         (
-            [[0.0001197 * t04 + 0.0002938867, t06], [t06, 2.964e-5]],
+            [[0.0001197 * t05 + 0.0002938867, t06], [t06, 2.964e-5]],
             [[t07, t07 - 5.985e-5 * t08], [5.985e-5 * t08, 0.0]],
-            [0.04339944 * t01 + t09, t09],
+            [0.04339944 * t02 + t09, t09],
         )
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -446,27 +527,32 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
+        let (t1, t2) = libm::sincos(t0);
         let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = t5 * j31_dd;
-        let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
+        let (t4, t5) = libm::sincos(t3);
+        let t6 = t4 * j31_dd;
+        let t7 = -0.00838755 * (t2 * t4 + t1 * t5);
         [
             [
-                t7 - 0.04339944 * t2,
-                t7 - 5.985e-5 * t5 * j32_dd - 0.0001197 * t6
-                    + t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                t7 - 0.04339944 * t1,
+                t7 - 5.985e-5 * t4 * j32_dd - 0.0001197 * t6
+                    + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             ],
-            [t7, t7 + 5.985e-5 * (t4 * j31_d * j31_d - t6)],
+            [t7, t7 + 5.985e-5 * (t5 * j31_d * j31_d - t6)],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -485,15 +571,25 @@ pub mod f64 {
         let t2 = t0 * j31_d;
         [[t1, t1 - 0.0001197 * t2], [0.0001197 * t2, 0.0]]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 32 + 9 = 41 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -514,34 +610,43 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t00 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
+        let (t01, t02) = libm::sincos(t00);
         let t03 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = t05 * j31_d;
+        let (t04, t05) = libm::sincos(t03);
+        let t06 = t04 * j31_d;
         let t07 = -0.0001197 * j32_d;
-        let t08 = -0.00838755 * (t01 * t05 + t02 * t04);
-        let t09 = t05 * t07;
+        let t08 = -0.00838755 * (t02 * t04 + t01 * t05);
+        let t09 = t04 * t07;
         (
             [
                 [
-                    t08 - 0.04339944 * t02,
-                    t08 + t05 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
-                        + t04 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
+                    t08 - 0.04339944 * t01,
+                    t08 + t04 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
+                        + t05 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
                 ],
-                [t08, t08 + 5.985e-5 * (t04 * j31_d * j31_d - t05 * j31_dd)],
+                [t08, t08 + 5.985e-5 * (t05 * j31_d * j31_d - t04 * j31_dd)],
             ],
             [[t09, t09 - 0.0001197 * t06], [0.0001197 * t06, 0.0]],
         )
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -564,16 +669,16 @@ pub mod f64 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -586,17 +691,17 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -607,19 +712,29 @@ pub mod f64 {
             [ldl_xq0_1, ldl_xq1_1],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -637,9 +752,9 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
         let d1_1 = 2.964e-5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -647,10 +762,10 @@ pub mod f64 {
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_yv0_0 = 0.0001197 * s0_t2 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t2 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t1 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t1 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t2;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t1;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -662,19 +777,40 @@ pub mod f64 {
             [ldl_xv0_1, ldl_xv1_1],
         ]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or
+    /// m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away
+    /// from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite,
+    /// as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G`
+    /// is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from
+    /// the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the
+    /// staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s
+    /// (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero
+    /// away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive
+    /// definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias
+    /// `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive
+    /// Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for
+    /// this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is
+    /// computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode
+    /// tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 91 + 32 = 123 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -693,15 +829,15 @@ pub mod f64 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
         let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let (s0_t4, s0_t5) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -712,22 +848,22 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = b0 * ldl_r0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
-        let ldl_yv0_0 = 0.0001197 * s0_t5 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t5 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t4 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t4 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t5;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t4;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -751,25 +887,46 @@ pub mod f64 {
 }
 /// The kernels of `barrett_finger` in `f32`:
 ///
-/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base frame.
-/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_f3_tip`](f32::fk_f3_tip): Forward kinematics of frame `f3_tip`: its pose in the base
+///   frame.
+/// - [`jacobian_f3_tip`](f32::jacobian_f3_tip): Geometric Jacobian of frame `f3_tip`'s origin, in
+///   the base frame.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
-/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
-/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
-/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
-/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
-/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
-/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
-/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
+/// - [`mass_coriolis_gravity`](f32::mass_coriolis_gravity): Mass matrix `D(q)`, Coriolis and
+///   centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three:
+///   one body computes what they share once.
+/// - [`mass_coriolis_matrix_gravity`](f32::mass_coriolis_matrix_gravity): Mass matrix `D(q)`, the
+///   Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one
+///   body computes what they share once.
+/// - [`inverse_dynamics_dq`](f32::inverse_dynamics_dq): `d tau / dq` of inverse dynamics
+///   `tau(q, qd, qdd)`.
+/// - [`inverse_dynamics_dqd`](f32::inverse_dynamics_dqd): `d tau / dqd` of inverse dynamics (it
+///   does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+/// - [`inverse_dynamics_dq_dqd`](f32::inverse_dynamics_dq_dqd): Both partial derivatives of inverse
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
+/// - [`forward_dynamics_dq`](f32::forward_dynamics_dq): `d qdd / dq` of forward dynamics
+///   `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+/// - [`forward_dynamics_dqd`](f32::forward_dynamics_dqd): `d qdd / dqd` of forward dynamics, as
+///   `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+/// - [`forward_dynamics_dq_dqd`](f32::forward_dynamics_dq_dqd): Both partial derivatives of forward
+///   dynamics by `q` and by `qd` together, for loops that need both (model-predictive control,
+///   DDP): one body computes what they share once.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -787,13 +944,16 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["J31", "J32"];
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 26).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 26 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -802,21 +962,24 @@ pub mod f32 {
     pub fn fk_f3_tip(q: &[f32; 2]) -> [[f32; 4]; 4] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
+        let (t4, t5) = trig::sincosf(t3);
         [
-            [-t4, 0.0, t5, 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05],
+            [-t5, 0.0, t4, 0.0095 * t4 - 0.07 * t2 - 0.05 * t5 - 0.05],
             [0.0, -1.0, 0.0, 0.0],
-            [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
+            [t4, 0.0, t5, 0.07 * t1 + 0.05 * t4 + 0.0095 * t5],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 29).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 29 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -829,25 +992,31 @@ pub mod f32 {
     pub fn jacobian_f3_tip(q: &[f32; 2]) -> [[f32; 2]; 6] {
         let [j31, j32] = *q;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 0.05 * t5 + 0.0095 * t4;
-        let t7 = 0.05 * t4 - 0.0095 * t5;
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 0.05 * t4 + 0.0095 * t5;
+        let t7 = 0.05 * t5 - 0.0095 * t4;
         [
-            [0.07 * t2 + t6, t6],
+            [0.07 * t1 + t6, t6],
             [0.0, 0.0],
-            [0.07 * t1 + t7, t7],
+            [0.07 * t2 + t7, t7],
             [0.0, 0.0],
             [1.0, 1.0],
             [0.0, 0.0],
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// Computed from the Lagrangian terms (the symbolic composite-rigid-body algorithm would take 7
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -867,7 +1036,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 16
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -888,7 +1058,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
+    /// Computed from the Lagrangian terms (symbolic recursive Newton-Euler passes would take 13
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -912,7 +1083,8 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
+    /// `dD/dq_i` of the staged mass matrix would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -935,7 +1107,8 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 7).
+    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
+    /// momentum) would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -951,11 +1124,12 @@ pub mod f32 {
         let t1 = -5.985e-5 * t0;
         [[0.0, 5.985e-5 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 37 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -974,32 +1148,37 @@ pub mod f32 {
         let [j31_dd, j32_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let id_f3_link2_ax = 9.81 * s0_t2;
-        let id_f3_link2_ay = 9.81 * s0_t1;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let id_f3_link2_ax = 9.81 * s0_t1;
+        let id_f3_link2_ay = 9.81 * s0_t2;
         let id_f3_link3_wz = j31_d + j32_d;
         let id_f3_link3_dwz = j31_dd + j32_dd;
         let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
         let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
         let s1_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let id_f3_link3_ay = s1_t1 * id_f3_link3_uy - s1_t2 * id_f3_link3_ux;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let id_f3_link3_ay = s1_t2 * id_f3_link3_uy - s1_t1 * id_f3_link3_ux;
         let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
         let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
         let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
-        let id_f3_link3_rfy = s1_t2 * id_f3_link3_fx + s1_t1 * id_f3_link3_fy;
+        let id_f3_link3_rfy = s1_t1 * id_f3_link3_fx + s1_t2 * id_f3_link3_fy;
         let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
             + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
         // outputs
         [id_f3_link2_nz, id_f3_link3_nz]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1018,16 +1197,16 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1042,7 +1221,8 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
+    /// Computed from `1/2 qd^T D qd` (a Newton-Euler momentum pass, `1/2 qd . p` would take 19
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1062,7 +1242,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (10 ops for this part; world poses bound link by link would take 17).
+    /// Computed from expanded world positions (world poses bound link by link would take 17 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1078,15 +1258,24 @@ pub mod f32 {
         let t1 = trig::sinf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
         0.00838755 * t1 + 0.04339944 * t0
     }
-    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)`
+    /// together, for loops that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return.
+    /// Returns the tuple `(d, cqd, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `cqd = C(q, qd) qd` (2; N m or N) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`,
+    /// `coriolis_vector` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (12 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 13 ops). On its own (`gravity`), `G` is
+    /// computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 12 + 10 = 29 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 12 + 10 = 29 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1104,29 +1293,39 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = 5.985e-5 * t4 + 2.964e-5;
-        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = 5.985e-5 * t5 + 2.964e-5;
+        let t7 = 0.00838755 * (t2 * t5 - t1 * t4);
         (
-            [[0.0001197 * t4 + 0.0002938867, t6], [t6, 2.964e-5]],
+            [[0.0001197 * t5 + 0.0002938867, t6], [t6, 2.964e-5]],
             [
-                t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-                5.985e-5 * t5 * j31_d * j31_d,
+                t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                5.985e-5 * t4 * j31_d * j31_d,
             ],
-            [0.04339944 * t1 + t7, t7],
+            [0.04339944 * t2 + t7, t7],
         )
     }
-    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.
+    /// Mass matrix `D(q)`, the Coriolis matrix `C(q, qd)` and gravity `G(q)` together, for loops
+    /// that need all three: one body computes what they share once.
     ///
-    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg), `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols, so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
+    /// Returns the tuple `(d, c, g)`: `d` (2 x 2, row-major, symmetric; kg m^2, kg m or kg),
+    /// `c = C(q, qd)` (2 x 2, row-major, `C[k][j] = sum_i c_ijk qd_i` from the Christoffel symbols,
+    /// so that `ddot - 2 C` is skew-symmetric; N m or N per unit rate) and `g = G(q)` (2; N m or
+    /// N), equal to what `mass_matrix`, `coriolis_matrix` and `gravity` return.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). On its own (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part; `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would take 13). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
+    /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
+    /// `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would
+    /// take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for
+    /// this part; symbolic recursive Newton-Euler passes would take 16 ops).
     ///
-    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 7 + 9 + 10 = 26 ops.
+    /// Here the three share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 7 + 9 + 10 = 26 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1144,26 +1343,30 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
-        let t06 = 5.985e-5 * t04 + 2.964e-5;
-        let t07 = -5.985e-5 * t05 * j32_d;
-        let t08 = t05 * j31_d;
-        let t09 = 0.00838755 * (t01 * t04 - t02 * t05);
+        let (t04, t05) = trig::sincosf(t03);
+        let t06 = 5.985e-5 * t05 + 2.964e-5;
+        let t07 = -5.985e-5 * t04 * j32_d;
+        let t08 = t04 * j31_d;
+        let t09 = 0.00838755 * (t02 * t05 - t01 * t04);
         (
-            [[0.0001197 * t04 + 0.0002938867, t06], [t06, 2.964e-5]],
+            [[0.0001197 * t05 + 0.0002938867, t06], [t06, 2.964e-5]],
             [[t07, t07 - 5.985e-5 * t08], [5.985e-5 * t08, 0.0]],
-            [0.04339944 * t01 + t09, t09],
+            [0.04339944 * t02 + t09, t09],
         )
     }
     /// `d tau / dq` of inverse dynamics `tau(q, qd, qdd)`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1184,27 +1387,32 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = trig::sincosf(t0);
+        let (t1, t2) = trig::sincosf(t0);
         let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = trig::sincosf(t3);
-        let t6 = t5 * j31_dd;
-        let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
+        let (t4, t5) = trig::sincosf(t3);
+        let t6 = t4 * j31_dd;
+        let t7 = -0.00838755 * (t2 * t4 + t1 * t5);
         [
             [
-                t7 - 0.04339944 * t2,
-                t7 - 5.985e-5 * t5 * j32_dd - 0.0001197 * t6
-                    + t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                t7 - 0.04339944 * t1,
+                t7 - 5.985e-5 * t4 * j32_dd - 0.0001197 * t6
+                    + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             ],
-            [t7, t7 + 5.985e-5 * (t4 * j31_d * j31_d - t6)],
+            [t7, t7 + 5.985e-5 * (t5 * j31_d * j31_d - t6)],
         ]
     }
-    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
+    /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is
+    /// `mass_matrix`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)`
+    /// contributes nothing (its derivative is zero away from `qd = 0`, where it is not
+    /// differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// Computed from the derivatives of the Lagrangian terms (forward-mode tangents of the staged
+    /// Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1223,15 +1431,25 @@ pub mod f32 {
         let t2 = t0 * j31_d;
         [[t1, t1 - 0.0001197 * t2], [0.0001197 * t2, 0.0]]
     }
-    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of inverse dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
+    /// Returns the tuple `(dtau_dq, dtau_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dtau_dq`) or by rate `k` (`dtau_dqd`): what
+    /// `inverse_dynamics_dq` and `inverse_dynamics_dqd` return.
     ///
-    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dtau_dq`, as `inverse_dynamics_dq`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dtau_dqd`, as `inverse_dynamics_dqd`: Units: N m (or N) per unit of the coordinate or rate.
+    /// Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from
+    /// `qd = 0`, where it is not differentiable). Computed from the derivatives of the Lagrangian
+    /// terms (forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 32 + 9 = 41 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 32 + 9 = 41 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1252,34 +1470,43 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
         let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = trig::sincosf(t00);
+        let (t01, t02) = trig::sincosf(t00);
         let t03 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t05, t04) = trig::sincosf(t03);
-        let t06 = t05 * j31_d;
+        let (t04, t05) = trig::sincosf(t03);
+        let t06 = t04 * j31_d;
         let t07 = -0.0001197 * j32_d;
-        let t08 = -0.00838755 * (t01 * t05 + t02 * t04);
-        let t09 = t05 * t07;
+        let t08 = -0.00838755 * (t02 * t04 + t01 * t05);
+        let t09 = t04 * t07;
         (
             [
                 [
-                    t08 - 0.04339944 * t02,
-                    t08 + t05 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
-                        + t04 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
+                    t08 - 0.04339944 * t01,
+                    t08 + t04 * (-0.0001197 * j31_dd - 5.985e-5 * j32_dd)
+                        + t05 * (j31_d * t07 - 5.985e-5 * j32_d * j32_d),
                 ],
-                [t08, t08 + 5.985e-5 * (t04 * j31_d * j31_d - t05 * j31_dd)],
+                [t08, t08 + 5.985e-5 * (t05 * j31_d * j31_d - t04 * j31_dd)],
             ],
             [[t09, t09 - 0.0001197 * t06], [0.0001197 * t06, 0.0]],
         )
     }
-    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
+    /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward
+    /// dynamics' `qdd`.
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 35 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1302,16 +1529,16 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1324,17 +1551,17 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -1345,19 +1572,29 @@ pub mod f32 {
             [ldl_xq0_1, ldl_xq1_1],
         ]
     }
-    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    /// `d qdd / dqd` of forward dynamics, as `-D^-1 d tau / dqd` (`d qdd / dtau` is
+    /// `mass_matrix_inverse`).
     ///
-    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by coordinate or rate `k`.
+    /// Returns an 2 x 2 matrix, row-major: entry `[i][k]` is the derivative of component `i` by
+    /// coordinate or rate `k`.
     ///
-    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
+    /// Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction
+    /// `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it
+    /// is not differentiable).
     ///
-    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
+    /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a
+    /// pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms
+    /// (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7 ops).
+    /// `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part;
+    /// forward-mode tangents of the staged Newton-Euler pass would take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 32 (8 add, 20 mul, 2 div, 2 trig in 1 call, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1375,9 +1612,9 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let d0_0 = 0.0001197 * s0_t1 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t1 + 2.964e-5;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
         let d1_1 = 2.964e-5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -1385,10 +1622,10 @@ pub mod f32 {
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = d1_1 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let ldl_yv0_0 = 0.0001197 * s0_t2 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t2 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t1 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t1 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t2;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t1;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs
@@ -1400,19 +1637,40 @@ pub mod f32 {
             [ldl_xv0_1, ldl_xv1_1],
         ]
     }
-    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that need both (model-predictive control, DDP): one body computes what they share once.
+    /// Both partial derivatives of forward dynamics by `q` and by `qd` together, for loops that
+    /// need both (model-predictive control, DDP): one body computes what they share once.
     ///
-    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what `forward_dynamics_dq` and `forward_dynamics_dqd` return.
+    /// Returns the tuple `(dqdd_dq, dqdd_dqd)`, each 2 x 2, row-major, entry `[i][k]` the
+    /// derivative of component `i` by coordinate `k` (`dqdd_dq`) or by rate `k` (`dqdd_dqd`): what
+    /// `forward_dynamics_dq` and `forward_dynamics_dqd` return.
     ///
-    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 35).
+    /// `dqdd_dq`, as `forward_dynamics_dq`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or
+    /// m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away
+    /// from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite,
+    /// as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G`
+    /// is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for this part;
+    /// the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dq` is computed from
+    /// the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the
+    /// staged Newton-Euler pass would take 35 ops).
     ///
-    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 12).
+    /// `dqdd_dqd`, as `forward_dynamics_dqd`: Units: 1/s^2 per rad (or per m), and 1/s per rad/s
+    /// (or m/s). Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero
+    /// away from `qd = 0`, where it is not differentiable). Defined where `D(q)` is positive
+    /// definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic). The bias
+    /// `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive
+    /// Newton-Euler passes would take 25 ops). `D` is computed from the Lagrangian terms (7 ops for
+    /// this part; the symbolic composite-rigid-body algorithm would take 7 ops). `d tau / dqd` is
+    /// computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode
+    /// tangents of the staged Newton-Euler pass would take 12 ops).
     ///
-    /// Here the two share one body, whose intermediates common to them are computed once; the separate kernels take 91 + 32 = 123 ops.
+    /// Here the two share one body, whose intermediates common to them are computed once; the
+    /// separate kernels take 91 + 32 = 123 ops.
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
-    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 109 (33 add, 70 mul, 2 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -1431,15 +1689,15 @@ pub mod f32 {
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
         let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t5, s0_t4) = trig::sincosf(s0_t3);
-        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
-        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
-        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
+        let (s0_t4, s0_t5) = trig::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t2 * s0_t5 - s0_t1 * s0_t4);
+        let d0_0 = 0.0001197 * s0_t5 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t5 + 2.964e-5;
+        let b0 = j31_tau - 0.04339944 * s0_t2 + s0_t6
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t4 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_r0 = 1.0 / d0_0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -1450,22 +1708,22 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = b0 * ldl_r0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq0_0 = 0.04339944 * s0_t2
-            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
-        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq0_0 = 0.04339944 * s0_t1
+            + 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5);
+        let ldl_yq0_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
-            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+        let ldl_yq1_0 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
+            + s0_t4 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t2 * s0_t4 + s0_t1 * s0_t5)
             - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
+            + 5.985e-5 * (s0_t4 * fd_qdd0 - s0_t5 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
-        let ldl_yv0_0 = 0.0001197 * s0_t5 * j32_d;
-        let ldl_yv0_1 = -0.0001197 * s0_t5 * j31_d - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_0 = 0.0001197 * s0_t4 * j32_d;
+        let ldl_yv0_1 = -0.0001197 * s0_t4 * j31_d - ldl_l1_0 * ldl_yv0_0;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1;
-        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t5;
+        let ldl_yv1_0 = (j31_d + j32_d) * 0.0001197 * s0_t4;
         let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1;
         // outputs

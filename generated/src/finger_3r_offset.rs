@@ -6,13 +6,15 @@
 
 /// The kernels of `finger_3r_offset` in `f64`:
 ///
-/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
 /// - [`ik_distal`](f64::ik_distal): closed-form inverse kinematics of frame `distal`'s position.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -26,11 +28,14 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["spread", "inner", "outer"];
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 93 ops).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer`
+    /// (rad).
     ///
     /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -44,7 +49,7 @@ pub mod f64 {
         let t0 = 0.9396926207859084 * c_spread + 0.33682408883346515 * s_spread;
         let t1 = 0.3420201433256687 * c_spread - 0.9254165783983234 * s_spread;
         let t2 = inner + 0.08333333333333333 * core::f64::consts::PI;
-        let (t4, t3) = libm::sincos(t2);
+        let (t3, t4) = libm::sincos(t2);
         let t5 = outer + t2;
         let (t6, t7) = libm::sincos(t5);
         [
@@ -52,12 +57,12 @@ pub mod f64 {
                 0.0593911746138847 * t6 + t0 * t7,
                 0.0593911746138847 * t7 - t0 * t6,
                 0.33682408883346515 * c_spread - 0.9396926207859084 * s_spread,
-                0.0035634704768330817 * t4 + 0.0026726028576248115 * t6
+                0.0035634704768330817 * t3 + 0.0026726028576248115 * t6
                     + c_spread
-                        * (0.056381557247154504 * t3 + 0.042286167935365875 * t7
+                        * (0.056381557247154504 * t4 + 0.042286167935365875 * t7
                             + 0.03859817709793673)
                     + s_spread
-                        * (0.02020944533000791 * t3 + 0.015157083997505932 * t7
+                        * (0.02020944533000791 * t4 + 0.015157083997505932 * t7
                             + 0.010653885690980882) + 0.010296955873069424,
             ],
             [
@@ -65,21 +70,21 @@ pub mod f64 {
                 -0.16317591116653482 * t7 - t1 * t6,
                 -0.3420201433256687 * s_spread - 0.9254165783983234 * c_spread,
                 c_spread
-                    * (0.02052120859954012 * t3 + 0.015390906449655092 * t7
-                        + 0.010904555997831779) - 0.00979055466999209 * t4
+                    * (0.02052120859954012 * t4 + 0.015390906449655092 * t7
+                        + 0.010904555997831779) - 0.00979055466999209 * t3
                     - 0.007342916002494066 * t6
                     - s_spread
-                        * (0.0555249947038994 * t3 + 0.04164374602792455 * t7
+                        * (0.0555249947038994 * t4 + 0.04164374602792455 * t7
                             + 0.038042723565909944) + 0.019184120444167327,
             ],
             [
                 0.984807753012208 * t6 - 0.17364817766693033 * s_spread * t7,
                 0.984807753012208 * t7 + 0.17364817766693033 * s_spread * t6,
                 -0.17364817766693033 * c_spread,
-                0.05908846518073248 * t4 - 0.000520944533000791 * c_spread
+                0.05908846518073248 * t3 - 0.000520944533000791 * c_spread
                     + 0.04431634888554936 * t6
                     - s_spread
-                        * (0.01041889066001582 * t3 + 0.007814167995011865 * t7
+                        * (0.01041889066001582 * t4 + 0.007814167995011865 * t7
                             + 0.006945927106677213) + 0.03492403876506104,
             ],
             [0.0, 0.0, 0.0, 1.0],
@@ -89,13 +94,25 @@ pub mod f64 {
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
     pub type IkSolution = modelc_runtime::IkSolution<f64, 3>;
-    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint
+    /// `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target`
+    /// (m, base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-9 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-9 of a
+    /// straight or folded elbow (cosine) or of the spread axis (relative to the link lengths);
+    /// otherwise `Ok`. Never NaN, never panics.
     ///
-    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f64): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_distal(target: &[f64; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px - 0.01, py - 0.02, pz - 0.03);
@@ -131,8 +148,8 @@ pub mod f64 {
             };
             let psi = elbow * libm::atan2(libm::sqrt(1.0 - d * d), d);
             let a3 = psi;
-            let (sp, cp) = libm::sincos(psi);
-            let (rx, ry) = (0.045 * cp + 0.06, 0.045 * sp);
+            let (s_psi, c_psi) = libm::sincos(psi);
+            let (rx, ry) = (0.045 * c_psi + 0.06, 0.045 * s_psi);
             let a2 = libm::atan2(y, x) - libm::atan2(ry, rx) - 0.2617993877991494;
             let q1 = {
                 let v = -a1;
@@ -166,7 +183,8 @@ pub mod f64 {
 }
 /// The kernels of `finger_3r_offset` in `f32`:
 ///
-/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
+/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
 /// - [`ik_distal`](f32::ik_distal): closed-form inverse kinematics of frame `distal`'s position.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
@@ -185,11 +203,14 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["spread", "inner", "outer"];
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 93 ops).
     ///
-    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer` (rad).
+    /// `q`: Generalized coordinates (n = 3), in order: `spread` (rad), `inner` (rad), `outer`
+    /// (rad).
     ///
     /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig in 3 calls, 0 sqrt).
     ///
@@ -203,7 +224,7 @@ pub mod f32 {
         let t0 = 0.9396926 * c_spread + 0.3368241 * s_spread;
         let t1 = 0.34202015 * c_spread - 0.9254166 * s_spread;
         let t2 = inner + 0.083333336 * core::f32::consts::PI;
-        let (t4, t3) = trig::sincosf(t2);
+        let (t3, t4) = trig::sincosf(t2);
         let t5 = outer + t2;
         let (t6, t7) = trig::sincosf(t5);
         [
@@ -211,26 +232,26 @@ pub mod f32 {
                 0.059391174 * t6 + t0 * t7,
                 0.059391174 * t7 - t0 * t6,
                 0.3368241 * c_spread - 0.9396926 * s_spread,
-                0.0035634704 * t4 + 0.002672603 * t6
-                    + c_spread * (0.056381557 * t3 + 0.04228617 * t7 + 0.038598176)
-                    + s_spread * (0.020209445 * t3 + 0.015157084 * t7 + 0.010653886)
+                0.0035634704 * t3 + 0.002672603 * t6
+                    + c_spread * (0.056381557 * t4 + 0.04228617 * t7 + 0.038598176)
+                    + s_spread * (0.020209445 * t4 + 0.015157084 * t7 + 0.010653886)
                     + 0.010296956,
             ],
             [
                 t1 * t7 - 0.16317591 * t6,
                 -0.16317591 * t7 - t1 * t6,
                 -0.34202015 * s_spread - 0.9254166 * c_spread,
-                c_spread * (0.020521209 * t3 + 0.0153909065 * t7 + 0.010904556)
-                    - 0.009790555 * t4 - 0.007342916 * t6
-                    - s_spread * (0.055524994 * t3 + 0.041643746 * t7 + 0.038042724)
+                c_spread * (0.020521209 * t4 + 0.0153909065 * t7 + 0.010904556)
+                    - 0.009790555 * t3 - 0.007342916 * t6
+                    - s_spread * (0.055524994 * t4 + 0.041643746 * t7 + 0.038042724)
                     + 0.01918412,
             ],
             [
                 0.9848077 * t6 - 0.17364818 * s_spread * t7,
                 0.9848077 * t7 + 0.17364818 * s_spread * t6,
                 -0.17364818 * c_spread,
-                0.059088465 * t4 - 0.00052094454 * c_spread + 0.044316348 * t6
-                    - s_spread * (0.010418891 * t3 + 0.007814168 * t7 + 0.006945927)
+                0.059088465 * t3 - 0.00052094454 * c_spread + 0.044316348 * t6
+                    - s_spread * (0.010418891 * t4 + 0.007814168 * t7 + 0.006945927)
                     + 0.034924038,
             ],
             [0.0, 0.0, 0.0, 1.0],
@@ -240,13 +261,25 @@ pub mod f32 {
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
     pub type IkSolution = modelc_runtime::IkSolution<f32, 3>;
-    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target` (m, base frame).
+    /// Closed-form inverse kinematics of frame `distal`'s origin: the angles of the spread joint
+    /// `spread`, the inner joint `inner` and the outer joint `outer` (rad) that put it at `target`
+    /// (m, base frame).
     ///
-    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.
+    /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
+    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
+    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
+    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
+    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
+    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
+    /// range.
     ///
-    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-4 of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.
+    /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
+    /// `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-4 of a
+    /// straight or folded elbow (cosine) or of the spread axis (relative to the link lengths);
+    /// otherwise `Ok`. Never NaN, never panics.
     ///
-    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls.
+    /// Cost (f32): at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4
+    /// `fmax` calls.
     pub fn ik_distal(target: &[f32; 3]) -> [IkSolution; 4] {
         let [px, py, pz] = *target;
         let (dx, dy, dz) = (px - 0.01, py - 0.02, pz - 0.03);
@@ -280,8 +313,8 @@ pub mod f32 {
             };
             let psi = elbow * trig::atan2f(libm::sqrtf(1.0 - d * d), d);
             let a3 = psi;
-            let (sp, cp) = trig::sincosf(psi);
-            let (rx, ry) = (0.045 * cp + 0.06, 0.045 * sp);
+            let (s_psi, c_psi) = trig::sincosf(psi);
+            let (rx, ry) = (0.045 * c_psi + 0.06, 0.045 * s_psi);
             let a2 = trig::atan2f(y, x) - trig::atan2f(ry, rx) - 0.2617994;
             let q1 = {
                 let v = -a1;

@@ -6,17 +6,24 @@
 
 /// The kernels of `soft_needle_2` in `f64`:
 ///
-/// - [`fk_section1`](f64::fk_section1): Forward kinematics of frame `section1`: its pose in the base frame.
-/// - [`fk_section2`](f64::fk_section2): Forward kinematics of frame `section2`: its pose in the base frame.
-/// - [`jacobian_section1`](f64::jacobian_section1): Geometric Jacobian of frame `section1`'s origin, in the base frame.
-/// - [`jacobian_section2`](f64::jacobian_section2): Geometric Jacobian of frame `section2`'s origin, in the base frame.
-/// - [`shape_section1`](f64::shape_section1): Backbone of soft segment `section1`: the point at arc length `s` from its base.
-/// - [`shape_section2`](f64::shape_section2): Backbone of soft segment `section2`: the point at arc length `s` from its base.
+/// - [`fk_section1`](f64::fk_section1): Forward kinematics of frame `section1`: its pose in the
+///   base frame.
+/// - [`fk_section2`](f64::fk_section2): Forward kinematics of frame `section2`: its pose in the
+///   base frame.
+/// - [`jacobian_section1`](f64::jacobian_section1): Geometric Jacobian of frame `section1`'s
+///   origin, in the base frame.
+/// - [`jacobian_section2`](f64::jacobian_section2): Geometric Jacobian of frame `section2`'s
+///   origin, in the base frame.
+/// - [`shape_section1`](f64::shape_section1): Backbone of soft segment `section1`: the point at arc
+///   length `s` from its base.
+/// - [`shape_section2`](f64::shape_section2): Backbone of soft segment `section2`: the point at arc
+///   length `s` from its base.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
+/// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or
+///   a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `s_arc`: the entry of `arc`.
 #[allow(
     clippy::approx_constant,
@@ -32,13 +39,17 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1", "kappa2", "phi2"];
     /// Forward kinematics of frame `section1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 18 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -50,24 +61,28 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = libm::sincos(t0);
+        let (t3, t4) = libm::sincos(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
-            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
-            [-t4, 0.0, t3, 0.08 * t2],
+            [c_phi1 * t4, -s_phi1, c_phi1 * t3, c_phi1 * t5],
+            [s_phi1 * t4, c_phi1, s_phi1 * t3, s_phi1 * t5],
+            [-t3, 0.0, t4, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `section2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -81,53 +96,57 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = libm::sincos(t00);
+        let (t03, t04) = libm::sincos(t00);
         let t05 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let t06 = sphj0(0.015 * kappa2);
         let t07 = sphj0(t05);
         let t08 = 0.03 * t07;
-        let (t10, t09) = libm::sincos(t05);
+        let (t09, t10) = libm::sincos(t05);
         let t11 = kappa2 * t06 * t06;
         let t12 = 0.00045 * t11;
-        let t13 = t03 * c_phi2;
+        let t13 = t04 * c_phi2;
         let t14 = s_phi1 * s_phi2;
         let t15 = c_phi1 * s_phi2;
-        let t16 = t04 * c_phi2;
+        let t16 = t03 * c_phi2;
         let t17 = -0.00045 * t11;
-        let t18 = t09 * t13 - t04 * t10;
-        let t19 = t04 * t09 + t10 * t13;
-        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t04 * t08;
+        let t18 = t10 * t13 - t03 * t09;
+        let t19 = t03 * t10 + t09 * t13;
+        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t03 * t08;
         // outputs
         [
             [
-                c_phi1 * t18 - t09 * t14,
-                -s_phi1 * c_phi2 - t03 * t15,
-                c_phi1 * t19 - t10 * t14,
+                c_phi1 * t18 - t10 * t14,
+                -s_phi1 * c_phi2 - t04 * t15,
+                c_phi1 * t19 - t09 * t14,
                 t14 * t17 + c_phi1 * t20,
             ],
             [
-                t09 * t15 + s_phi1 * t18,
-                c_phi1 * c_phi2 - t03 * t14,
-                t10 * t15 + s_phi1 * t19,
+                t10 * t15 + s_phi1 * t18,
+                c_phi1 * c_phi2 - t04 * t14,
+                t09 * t15 + s_phi1 * t19,
                 t12 * t15 + s_phi1 * t20,
             ],
             [
-                -t03 * t10 - t09 * t16,
-                t04 * s_phi2,
-                t03 * t09 - t10 * t16,
-                0.08 * t02 + t16 * t17 + t03 * t08,
+                -t04 * t09 - t10 * t16,
+                t03 * s_phi2,
+                t04 * t10 - t09 * t16,
+                0.08 * t02 + t16 * t17 + t04 * t08,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `section1`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 40 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -156,13 +175,18 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `section2`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 205 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -177,7 +201,7 @@ pub mod f64 {
         let t01 = 0.04 * kappa1;
         let t02 = sphj0(t01);
         let t03 = t02 * t02;
-        let (t05, t04) = libm::sincos(t00);
+        let (t04, t05) = libm::sincos(t00);
         let t06 = sphj1(t01);
         let t07 = sphj1(t00);
         let t08 = 0.03 * kappa2;
@@ -194,18 +218,18 @@ pub mod f64 {
         let t18 = c_phi2 * t16;
         let t19 = s_phi2 * t17;
         let t20 = c_phi2 * t17;
-        let t21 = t04 * s_phi2;
+        let t21 = t05 * s_phi2;
         let t22 = c_phi1 * c_phi2 - s_phi1 * t21;
         let t23 = s_phi2 * t16;
         let t24 = -0.00045 * t23;
-        let t25 = t04 * t18;
-        let t26 = 0.03 * t05;
+        let t25 = t05 * t18;
+        let t26 = 0.03 * t04;
         let t27 = 0.0032 * kappa1 * t03 + 0.00045 * t25 + t12 * t26;
         let t28 = -0.0024 * t12;
         let t29 = 1.024e-5 * t02 * t06 * kappa1 * kappa1 - 0.0032 * t03
-            + 3.6e-5 * t05 * t18 + t04 * t28;
+            + 3.6e-5 * t04 * t18 + t05 * t28;
         let t30 = s_phi1 * c_phi2 + c_phi1 * t21;
-        let t31 = t04 * t20 + 2.7e-5 * t05 * t15;
+        let t31 = t05 * t20 + 2.7e-5 * t04 * t15;
         // outputs
         [
             [
@@ -221,21 +245,26 @@ pub mod f64 {
                 kappa2 * t11 * 0.00045 * t22,
             ],
             [
-                t05 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
+                t04 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
                 0.0,
-                t05 * t20 - 2.7e-5 * t04 * t15,
-                0.00045 * t05 * t23,
+                t04 * t20 - 2.7e-5 * t05 * t15,
+                0.00045 * t04 * t23,
             ],
-            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t05],
-            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t05],
-            [0.0, 1.0, s_phi2 * t26, t04],
+            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t04],
+            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t04],
+            [0.0, 1.0, s_phi2 * t26, t05],
         ]
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -256,9 +285,14 @@ pub mod f64 {
     }
     /// Backbone of soft segment `section2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
@@ -276,7 +310,7 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = libm::sincos(t00);
+        let (t03, t04) = libm::sincos(t00);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let t05 = kappa2 * s_arc;
         let t06 = sphj0(t05);
@@ -285,23 +319,29 @@ pub mod f64 {
         let t09 = t08 * t08 * kappa2 * s_arc * s_arc;
         let t10 = 0.5 * t09;
         let t11 = -0.5 * t09;
-        let t12 = 0.0032 * kappa1 * t01 * t01 + t04 * t07 + t03 * c_phi2 * t10;
+        let t12 = 0.0032 * kappa1 * t01 * t01 + t03 * t07 + t04 * c_phi2 * t10;
         // outputs
         [
             s_phi1 * s_phi2 * t11 + c_phi1 * t12,
             c_phi1 * s_phi2 * t10 + s_phi1 * t12,
-            0.08 * t02 + t04 * c_phi2 * t11 + t03 * t07,
+            0.08 * t02 + t03 * c_phi2 * t11 + t04 * t07,
         ]
     }
 }
 /// The kernels of `soft_needle_2` in `f32`:
 ///
-/// - [`fk_section1`](f32::fk_section1): Forward kinematics of frame `section1`: its pose in the base frame.
-/// - [`fk_section2`](f32::fk_section2): Forward kinematics of frame `section2`: its pose in the base frame.
-/// - [`jacobian_section1`](f32::jacobian_section1): Geometric Jacobian of frame `section1`'s origin, in the base frame.
-/// - [`jacobian_section2`](f32::jacobian_section2): Geometric Jacobian of frame `section2`'s origin, in the base frame.
-/// - [`shape_section1`](f32::shape_section1): Backbone of soft segment `section1`: the point at arc length `s` from its base.
-/// - [`shape_section2`](f32::shape_section2): Backbone of soft segment `section2`: the point at arc length `s` from its base.
+/// - [`fk_section1`](f32::fk_section1): Forward kinematics of frame `section1`: its pose in the
+///   base frame.
+/// - [`fk_section2`](f32::fk_section2): Forward kinematics of frame `section2`: its pose in the
+///   base frame.
+/// - [`jacobian_section1`](f32::jacobian_section1): Geometric Jacobian of frame `section1`'s
+///   origin, in the base frame.
+/// - [`jacobian_section2`](f32::jacobian_section2): Geometric Jacobian of frame `section2`'s
+///   origin, in the base frame.
+/// - [`shape_section1`](f32::shape_section1): Backbone of soft segment `section1`: the point at arc
+///   length `s` from its base.
+/// - [`shape_section2`](f32::shape_section2): Backbone of soft segment `section2`: the point at arc
+///   length `s` from its base.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -320,13 +360,17 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["kappa1", "phi1", "kappa2", "phi2"];
     /// Forward kinematics of frame `section1`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 18 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special), and 2 negations.
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 calls, 0 sqrt, 2 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -338,24 +382,28 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
         let t2 = sphj0(t0);
-        let (t4, t3) = trig::sincosf(t0);
+        let (t3, t4) = trig::sincosf(t0);
         let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
-            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
-            [-t4, 0.0, t3, 0.08 * t2],
+            [c_phi1 * t4, -s_phi1, c_phi1 * t3, c_phi1 * t5],
+            [s_phi1 * t4, c_phi1, s_phi1 * t3, s_phi1 * t5],
+            [-t3, 0.0, t4, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `section2`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 78 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special), and 2 negations.
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 calls, 0 sqrt, 4 special),
+    /// and 2 negations.
     ///
     /// # Arguments
     ///
@@ -369,53 +417,57 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = trig::sincosf(t00);
+        let (t03, t04) = trig::sincosf(t00);
         let t05 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t06 = sphj0(0.015 * kappa2);
         let t07 = sphj0(t05);
         let t08 = 0.03 * t07;
-        let (t10, t09) = trig::sincosf(t05);
+        let (t09, t10) = trig::sincosf(t05);
         let t11 = kappa2 * t06 * t06;
         let t12 = 0.00045 * t11;
-        let t13 = t03 * c_phi2;
+        let t13 = t04 * c_phi2;
         let t14 = s_phi1 * s_phi2;
         let t15 = c_phi1 * s_phi2;
-        let t16 = t04 * c_phi2;
+        let t16 = t03 * c_phi2;
         let t17 = -0.00045 * t11;
-        let t18 = t09 * t13 - t04 * t10;
-        let t19 = t04 * t09 + t10 * t13;
-        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t04 * t08;
+        let t18 = t10 * t13 - t03 * t09;
+        let t19 = t03 * t10 + t09 * t13;
+        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t03 * t08;
         // outputs
         [
             [
-                c_phi1 * t18 - t09 * t14,
-                -s_phi1 * c_phi2 - t03 * t15,
-                c_phi1 * t19 - t10 * t14,
+                c_phi1 * t18 - t10 * t14,
+                -s_phi1 * c_phi2 - t04 * t15,
+                c_phi1 * t19 - t09 * t14,
                 t14 * t17 + c_phi1 * t20,
             ],
             [
-                t09 * t15 + s_phi1 * t18,
-                c_phi1 * c_phi2 - t03 * t14,
-                t10 * t15 + s_phi1 * t19,
+                t10 * t15 + s_phi1 * t18,
+                c_phi1 * c_phi2 - t04 * t14,
+                t09 * t15 + s_phi1 * t19,
                 t12 * t15 + s_phi1 * t20,
             ],
             [
-                -t03 * t10 - t09 * t16,
-                t04 * s_phi2,
-                t03 * t09 - t10 * t16,
-                0.08 * t02 + t16 * t17 + t03 * t08,
+                -t04 * t09 - t10 * t16,
+                t03 * s_phi2,
+                t04 * t10 - t09 * t16,
+                0.08 * t02 + t16 * t17 + t04 * t08,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Geometric Jacobian of frame `section1`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 40 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 call, 0 sqrt, 3 special).
     ///
@@ -444,13 +496,18 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `section2`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 205 ops).
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
-    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7 special), and 4 negations.
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 7
+    /// special), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -465,7 +522,7 @@ pub mod f32 {
         let t01 = 0.04 * kappa1;
         let t02 = sphj0(t01);
         let t03 = t02 * t02;
-        let (t05, t04) = trig::sincosf(t00);
+        let (t04, t05) = trig::sincosf(t00);
         let t06 = sphj1(t01);
         let t07 = sphj1(t00);
         let t08 = 0.03 * kappa2;
@@ -482,18 +539,18 @@ pub mod f32 {
         let t18 = c_phi2 * t16;
         let t19 = s_phi2 * t17;
         let t20 = c_phi2 * t17;
-        let t21 = t04 * s_phi2;
+        let t21 = t05 * s_phi2;
         let t22 = c_phi1 * c_phi2 - s_phi1 * t21;
         let t23 = s_phi2 * t16;
         let t24 = -0.00045 * t23;
-        let t25 = t04 * t18;
-        let t26 = 0.03 * t05;
+        let t25 = t05 * t18;
+        let t26 = 0.03 * t04;
         let t27 = 0.0032 * kappa1 * t03 + 0.00045 * t25 + t12 * t26;
         let t28 = -0.0024 * t12;
         let t29 = 1.024e-5 * t02 * t06 * kappa1 * kappa1 - 0.0032 * t03
-            + 3.6e-5 * t05 * t18 + t04 * t28;
+            + 3.6e-5 * t04 * t18 + t05 * t28;
         let t30 = s_phi1 * c_phi2 + c_phi1 * t21;
-        let t31 = t04 * t20 + 2.7e-5 * t05 * t15;
+        let t31 = t05 * t20 + 2.7e-5 * t04 * t15;
         // outputs
         [
             [
@@ -509,21 +566,26 @@ pub mod f32 {
                 kappa2 * t11 * 0.00045 * t22,
             ],
             [
-                t05 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
+                t04 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
                 0.0,
-                t05 * t20 - 2.7e-5 * t04 * t15,
-                0.00045 * t05 * t23,
+                t04 * t20 - 2.7e-5 * t05 * t15,
+                0.00045 * t04 * t23,
             ],
-            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t05],
-            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t05],
-            [0.0, 1.0, s_phi2 * t26, t04],
+            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t04],
+            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t04],
+            [0.0, 1.0, s_phi2 * t26, t05],
         ]
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 call, 0 sqrt, 2 special).
     ///
@@ -544,9 +606,14 @@ pub mod f32 {
     }
     /// Backbone of soft segment `section2`: the point at arc length `s` from its base.
     ///
-    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
+    /// `arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current
+    /// length (constant curvature along the segment, so `s = l` is the frame origin of `fk`).
+    /// Returns the position (m) in the base frame. Finite and smooth at zero curvature. Beyond the
+    /// segment (`s < 0` or `s > l`) the same constant-curvature arc is continued: the result is the
+    /// point the arc would reach, not part of the segment; clamp `s` to `[0, l]` to stay on it.
     ///
-    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2` (1/m), `phi2` (rad).
+    /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (1/m), `phi1` (rad), `kappa2`
+    /// (1/m), `phi2` (rad).
     ///
     /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 calls, 0 sqrt, 4 special).
     ///
@@ -564,7 +631,7 @@ pub mod f32 {
         let (s_phi1, c_phi1) = trig::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
         let t02 = sphj0(t00);
-        let (t04, t03) = trig::sincosf(t00);
+        let (t03, t04) = trig::sincosf(t00);
         let (s_phi2, c_phi2) = trig::sincosf(phi2);
         let t05 = kappa2 * s_arc;
         let t06 = sphj0(t05);
@@ -573,21 +640,26 @@ pub mod f32 {
         let t09 = t08 * t08 * kappa2 * s_arc * s_arc;
         let t10 = 0.5 * t09;
         let t11 = -0.5 * t09;
-        let t12 = 0.0032 * kappa1 * t01 * t01 + t04 * t07 + t03 * c_phi2 * t10;
+        let t12 = 0.0032 * kappa1 * t01 * t01 + t03 * t07 + t04 * c_phi2 * t10;
         // outputs
         [
             s_phi1 * s_phi2 * t11 + c_phi1 * t12,
             c_phi1 * s_phi2 * t10 + s_phi1 * t12,
-            0.08 * t02 + t04 * c_phi2 * t11 + t03 * t07,
+            0.08 * t02 + t03 * c_phi2 * t11 + t04 * t07,
         ]
     }
 }
-/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.
+/// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun
+/// 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series
+/// below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation
+/// of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and
+/// its accuracy.
 #[allow(clippy::excessive_precision, clippy::unreadable_literal)]
 mod special {
     /// `S_n` in `f64`.
     pub(crate) mod f64 {
-        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f64`: 8 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f64) -> f64 {
             let u = x * x;
@@ -610,7 +682,8 @@ mod special {
                 libm::sin(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f64`: 10 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f64) -> f64 {
             let u = x * x;
@@ -634,9 +707,9 @@ mod special {
                                                                                 * (1.479714344392379e-16
                                                                                     + u * (-3.9145882126782513e-19)))))))))
             } else {
-                let (s, c) = libm::sincos(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = libm::sincos(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 j1 / x
             }
         }
@@ -645,7 +718,8 @@ mod special {
     pub(crate) mod f32 {
         /// The provider of `sinf`, `cosf`, `sincosf` and `atan2f` (model file `trig = "fast"`).
         use modelc_runtime::trig;
-        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x` otherwise.
+        /// `S_0(x) = j_0(x) = sin x / x` in `f32`: 4 Taylor terms for `|x| < 0.5`, `sin x / x`
+        /// otherwise.
         #[inline]
         pub(crate) fn sphj0(x: f32) -> f32 {
             let u = x * x;
@@ -655,7 +729,8 @@ mod special {
                 trig::sinf(x) / x
             }
         }
-        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
+        /// `S_1(x) = j_1(x) / x^1` in `f32`: 6 Taylor terms for `|x| < 1.5`, the closed form by
+        /// upward recurrence from `j_0 = sin x / x`, divided by `x^1` otherwise.
         #[inline]
         pub(crate) fn sphj1(x: f32) -> f32 {
             let u = x * x;
@@ -669,9 +744,9 @@ mod special {
                                         * (-2.2045855e-5
                                             + u * (2.5052108e-7 + u * (-1.9270852e-9)))))
             } else {
-                let (s, c) = trig::sincosf(x);
-                let j0 = s / x;
-                let j1 = (j0 - c) / x;
+                let (s_x, c_x) = trig::sincosf(x);
+                let j0 = s_x / x;
+                let j1 = (j0 - c_x) / x;
                 j1 / x
             }
         }

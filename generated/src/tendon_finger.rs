@@ -6,49 +6,94 @@
 
 /// The kernels of `tendon_finger` in `f64`:
 ///
-/// - [`fk_proximal`](f64::fk_proximal): Forward kinematics of frame `proximal`: its pose in the base frame.
-/// - [`fk_middle`](f64::fk_middle): Forward kinematics of frame `middle`: its pose in the base frame.
-/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
-/// - [`fk_fingertip`](f64::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the base frame.
-/// - [`jacobian_fingertip`](f64::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
-/// - [`static_force_fingertip`](f64::static_force_fingertip): Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
-/// - [`tendon_lengths`](f64::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
-/// - [`motor_positions`](f64::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
-/// - [`tendon_jacobian`](f64::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
-/// - [`motor_jacobian`](f64::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
-/// - [`tendon_torques`](f64::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
-/// - [`tensions_fingertip`](f64::tensions_fingertip): Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
-/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_proximal`](f64::fk_proximal): Forward kinematics of frame `proximal`: its pose in the
+///   base frame.
+/// - [`fk_middle`](f64::fk_middle): Forward kinematics of frame `middle`: its pose in the base
+///   frame.
+/// - [`fk_distal`](f64::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
+/// - [`fk_fingertip`](f64::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the
+///   base frame.
+/// - [`jacobian_fingertip`](f64::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s
+///   origin, in the base frame.
+/// - [`static_force_fingertip`](f64::static_force_fingertip): Joint torques that balance a wrench
+///   applied at frame `fingertip`: `tau = J^T F`.
+/// - [`tendon_lengths`](f64::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each
+///   tendon's routing elements.
+/// - [`motor_positions`](f64::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad
+///   (winding in is positive).
+/// - [`tendon_jacobian`](f64::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major),
+///   m/rad: `l_dot = L q_dot`.
+/// - [`motor_jacobian`](f64::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major),
+///   rad/rad: `p_dot = J_m q_dot`.
+/// - [`tendon_torques`](f64::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T`
+///   (N), N m.
+/// - [`tensions_fingertip`](f64::tensions_fingertip): Tendon tensions that hold the force `F` at
+///   frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+/// - [`mass_matrix`](f64::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f64::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f64::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f64::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f64::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f64::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f64::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f64::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f64::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such temporaries, counted from 0): it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
+/// - `s<k>_t<j>`: common subexpressions of a staged kernel's stage `k` (its stages that have such
+///   temporaries, counted from 0): it computes its named intermediates stage by stage, each from
+///   the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
 /// - `tension_0`, `tension_1`, `tension_2`, `tension_3`: the entries of `tensions`.
 /// - `force_x`, `force_y`, `force_z`: the entries of `force`.
-/// - `ten_`: the tension map: `ten_a_<k>_<i>` the entries of `A = -L^T`, `ten_b_<k>` of `J_v^T F`, `ten_n_<i>` the null vector of `A` (signed maximal minors), `ten_m_<r><c>` of `A A^T`, `ten_d` its determinant `|n|^2`, `ten_regular` and `ten_singular` the rank guard and its complement, `ten_y_<r>` `(A A^T)^-1 J_v^T F`, `ten_k` the null vector's scale, `ten_t0_<i>` the minimum-norm tensions, `ten_nu_<i>` the unit null vector, `ten_margin`, `ten_closed`, `ten_open2` the force-closure test; `ten_det` is `det A` (square case).
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `ten_`: the tension map: `ten_a_<k>_<i>` the entries of `A = -L^T`, `ten_b_<k>` of `J_v^T F`,
+///   `ten_n_<i>` the null vector of `A` (signed maximal minors), `ten_m_<r><c>` of `A A^T`, `ten_d`
+///   its determinant `|n|^2`, `ten_regular` and `ten_singular` the rank guard and its complement,
+///   `ten_y_<r>` `(A A^T)^-1 J_v^T F`, `ten_k` the null vector's scale, `ten_t0_<i>` the
+///   minimum-norm tensions, `ten_nu_<i>` the unit null vector, `ten_margin`, `ten_closed`,
+///   `ten_open2` the force-closure test; `ten_det` is `det A` (square case).
+/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the
+///   base frame, composed link by link.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>`
+///   entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its
+///   angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the
+///   same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and
+///   `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about
+///   the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes
+///   and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `g_`: Newton-Euler pass for `G` (`qd = qdd = 0`).
 /// - `p_`: Newton-Euler pass for the momentum `D qd` (zero velocity, `qdd = qd`, no gravity).
-/// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`, `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`, `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*` that force carried to an ancestor.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
-/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
-/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
+/// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`,
+///   `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the
+///   composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`,
+///   `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*`
+///   that force carried to an ancestor.
+/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is
+///   `dD[k][j] / dq[i]`.
+/// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the
+///   system the `LDL^T` solve works on.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals,
+///   `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of
+///   `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for
+///   several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or
+///   `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the
+///   identity).
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along
+///   `qd[k]` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -62,9 +107,11 @@ pub mod f64 {
     pub const JOINT_NAMES: [&str; N] = ["th1", "th2", "th3"];
     /// Forward kinematics of frame `proximal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -77,25 +124,28 @@ pub mod f64 {
     pub fn fk_proximal(q: &[f64; 3]) -> [[f64; 4]; 4] {
         let [th1, _, _] = *q;
         let t0 = 0.5 * th1;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = t1 * t1 - t2 * t2;
-        let t4 = t1 * t2;
+        let (t1, t2) = libm::sincos(t0);
+        let t3 = t2 * t2 - t1 * t1;
+        let t4 = t2 * t1;
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, t3, -2.0 * t4, -0.018 * t2],
-            [0.0, 2.0 * t4, t3, 0.018 * t1],
+            [0.0, t3, -2.0 * t4, -0.018 * t1],
+            [0.0, 2.0 * t4, t3, 0.018 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `middle`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -106,17 +156,17 @@ pub mod f64 {
         let [th1, th2, _] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = t03 - t04;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = t07 * t07 - t08 * t08;
-        let t10 = 0.012 * t07 + 0.025;
-        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
-        let t12 = t02 * t08;
-        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = t08 * t08 - t07 * t07;
+        let t10 = 0.012 * t08 + 0.025;
+        let t11 = t02 * t01 * t09 + t08 * t05 * t07;
+        let t12 = t01 * t07;
+        let t13 = t03 * t09 - 4.0 * t02 * t08 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
@@ -124,21 +174,24 @@ pub mod f64 {
                 0.0,
                 t13,
                 -2.0 * t11,
-                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+                -t07 * 0.012 * t05 - t01 * (t02 * (0.024 * t08 + 0.05) + 0.018),
             ],
-            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t02 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -149,13 +202,13 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -163,39 +216,39 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         // outputs
@@ -208,13 +261,16 @@ pub mod f64 {
     }
     /// Forward kinematics of frame `fingertip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 125 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -225,13 +281,13 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -239,39 +295,39 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -286,13 +342,17 @@ pub mod f64 {
     }
     /// Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -303,13 +363,13 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -317,35 +377,35 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -371,13 +431,16 @@ pub mod f64 {
     }
     /// Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for
+    /// this part; the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -390,13 +453,13 @@ pub mod f64 {
         let [_, w_fy, w_fz, w_mx, _, _] = *wrench;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -404,35 +467,35 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -450,11 +513,16 @@ pub mod f64 {
     }
     /// Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame).
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of
+    /// cosines); rolling contact joint
+    /// `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|`
+    /// between the holes `u` (proximal frame) and `v` (distal frame).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -465,35 +533,35 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = libm::sincos(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrt(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrt(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -508,11 +576,13 @@ pub mod f64 {
     }
     /// Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -523,35 +593,35 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = libm::sincos(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrt(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrt(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -572,11 +642,13 @@ pub mod f64 {
     }
     /// Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row
+    /// `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -587,39 +659,39 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = libm::sincos(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrt(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrt(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -629,16 +701,16 @@ pub mod f64 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
                 0.5 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 0.5 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
-                0.5 * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                0.5 * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [t33, 0.5 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
@@ -648,11 +720,14 @@ pub mod f64 {
     }
     /// Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the
+    /// joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -663,39 +738,39 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = libm::sincos(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrt(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrt(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -705,9 +780,9 @@ pub mod f64 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = -83.33333333333333 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
@@ -715,7 +790,7 @@ pub mod f64 {
                 -83.33333333333333 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 -83.33333333333333 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
                 -83.33333333333333
-                    * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [
@@ -729,11 +804,14 @@ pub mod f64 {
     }
     /// Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with the motor torques `T_m = r_spool T`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with
+    /// the motor torques `T_m = r_spool T`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -746,40 +824,40 @@ pub mod f64 {
         let [tension_0, tension_1, tension_2, tension_3] = *tensions;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = libm::sincos(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = libm::sincos(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
         let t21 = 0.006 * tension_3;
-        let t22 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t23 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t24 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t22 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t23 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t24 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t25 = libm::sqrt(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t23
                 + 6.25e-6 * t24 + 6.25e-6,
         );
-        let t26 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t27 = libm::sqrt(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t26 + 9e-6 * t22
                 + 9e-6,
         );
         let t28 = libm::sqrt(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t29 = libm::sqrt(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t23 + 9e-6 * t24
@@ -789,9 +867,9 @@ pub mod f64 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t26
                 + 1.225e-5 * t22 + 1.225e-5,
         );
-        let t31 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t32 = -t07 * t07 * t07;
-        let t33 = -t07 * t11;
+        let t31 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t32 = -t08 * t08 * t08;
+        let t33 = -t08 * t11;
         let t34 = 0.5 * tension_0;
         let t35 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t31);
         // outputs
@@ -801,17 +879,30 @@ pub mod f64 {
             -(t21 + 3.6e-5 * (t09 + t16 + t32 + t33) * t34 / t27
                 + 0.5 * tension_1 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t32 + t33)) / t30),
             -(t21
-                + (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                + (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     * t34 / t28),
         ]
     }
-    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with
+    /// `A = -L^T`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin of `fingertip`; `J_v` is its position Jacobian. Returns `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin
+    /// of `fingertip`; `J_v` is its position Jacobian. Returns
+    /// `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the
+    /// minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing
+    /// to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with
+    /// `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the
+    /// pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with
+    /// positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular
+    /// configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when
+    /// `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when
+    /// `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10
+    /// special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -824,13 +915,13 @@ pub mod f64 {
         let [_, force_y, force_z] = *force;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -838,70 +929,70 @@ pub mod f64 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = libm::sincos(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // ten_: tension map
-        let s4_t00 = s0_t1 * s0_t1;
-        let s4_t01 = s0_t2 * s0_t2;
-        let s4_t02 = s0_t1 * s0_t2;
-        let s4_t03 = -s2_t1;
-        let s4_t04 = s2_t1 * s2_t1;
-        let s4_t05 = s2_t2 * s2_t2;
-        let s4_t06 = s3_t2 * s3_t2;
-        let s4_t07 = s2_t1 * s2_t2;
+        let s4_t00 = s0_t2 * s0_t2;
+        let s4_t01 = s0_t1 * s0_t1;
+        let s4_t02 = s0_t2 * s0_t1;
+        let s4_t03 = -s2_t2;
+        let s4_t04 = s2_t2 * s2_t2;
+        let s4_t05 = s2_t1 * s2_t1;
+        let s4_t06 = s3_t1 * s3_t1;
+        let s4_t07 = s2_t2 * s2_t1;
         let s4_t08 = -fk_fingertip_pz;
         let s4_t09 = s4_t00 * s4_t01;
         let s4_t10 = s4_t04 * s4_t05;
-        let s4_t11 = -6.3e-5 * s3_t2;
-        let s4_t12 = -3.15e-5 * s3_t1;
-        let s4_t13 = s2_t1 * s2_t1 * s2_t1 * s2_t1 + s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s4_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t00;
-        let s4_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s4_t11 = -6.3e-5 * s3_t1;
+        let s4_t12 = -3.15e-5 * s3_t2;
+        let s4_t13 = s2_t2 * s2_t2 * s2_t2 * s2_t2 + s2_t1 * s2_t1 * s2_t1 * s2_t1;
+        let s4_t14 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t00;
+        let s4_t15 = s0_t2 * s0_t2 * s0_t2 * s0_t2 + s0_t1 * s0_t1 * s0_t1 * s0_t1;
         let s4_t16 = libm::sqrt(
             0.0003365 * s4_t01 + 0.0003115 * s4_t00 + 1.25e-5 * s4_t09 + 9e-5 * s4_t14
                 + 6.25e-6 * s4_t15 + 6.25e-6,
         );
-        let s4_t17 = -s2_t2 - s2_t2 * s2_t2 * s2_t2 - s2_t2 * s4_t04;
+        let s4_t17 = -s2_t1 - s2_t1 * s2_t1 * s2_t1 - s2_t1 * s4_t04;
         let s4_t18 = libm::sqrt(
             0.000162 * s4_t05 + 0.000126 * s4_t04 + 1.8e-5 * s4_t10 + 7.2e-5 * s4_t17
                 + 9e-6 * s4_t13 + 9e-6,
         );
         let s4_t19 = libm::sqrt(
-            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t2 * s3_t2 * s3_t2
-                + s3_t1 * s3_t1 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
+            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t1 * s3_t1 * s3_t1
+                + s3_t2 * s3_t2 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
                 + 1.225e-5
-                    * (s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2)
+                    * (s3_t2 * s3_t2 * s3_t2 * s3_t2 + s3_t1 * s3_t1 * s3_t1 * s3_t1)
                 + 1.225e-5,
         );
         let s4_t20 = libm::sqrt(
@@ -912,13 +1003,13 @@ pub mod f64 {
             0.0001685 * s4_t05 + 0.0001195 * s4_t04 + 2.45e-5 * s4_t10 + 8.4e-5 * s4_t17
                 + 1.225e-5 * s4_t13 + 1.225e-5,
         );
-        let s4_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t01;
-        let s4_t23 = -s2_t1 * s2_t1 * s2_t1;
-        let s4_t24 = -s2_t1 * s4_t05;
+        let s4_t22 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t01;
+        let s4_t23 = -s2_t2 * s2_t2 * s2_t2;
+        let s4_t24 = -s2_t2 * s4_t05;
         let ten_a_0_0 = -0.5 * (2.5e-5 * s4_t02 + 4.5e-5 * s4_t22) / s4_t16;
         let ten_a_1_0 = -0.5 * 3.6e-5 * (s4_t03 + s4_t07 + s4_t23 + s4_t24) / s4_t18;
         let ten_a_2_0 = -0.5
-            * (s4_t12 - 3.15e-5 * s3_t1 * s3_t1 * s3_t1 + 4.9e-5 * s3_t1 * s3_t2
+            * (s4_t12 - 3.15e-5 * s3_t2 * s3_t2 * s3_t2 + 4.9e-5 * s3_t2 * s3_t1
                 + s4_t06 * s4_t12) / s4_t19;
         let ten_a_0_1 = -0.5 * (3.6e-5 * s4_t02 + 5.4e-5 * s4_t22) / s4_t20;
         let ten_a_1_1 = -0.5 * (4.9e-5 * s4_t07 + 4.2e-5 * (s4_t03 + s4_t23 + s4_t24))
@@ -1048,11 +1139,17 @@ pub mod f64 {
             ten_regular,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1067,124 +1164,124 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s0_t1 + 1.41666667e-6;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s0_t2 + 1.41666667e-6;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let s1_t3 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s1_t3 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s1_t3 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s2_t2 * cr_proximal_end_hy + s2_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s2_t1 * cr_proximal_end_hy + s2_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s2_t1 * cr_proximal_0_fy - s2_t2 * cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * cr_proximal_0_fy - s2_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s3_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s3_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s3_t0;
         let cr_middle_0_middle_rolling_fy = s3_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_0_proximal_end_fy
-                    - s2_t2 * cr_middle_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_0_proximal_end_fy
+                    - s2_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s4_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s4_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s4_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s4_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.84333335e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
+                * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t2 + 3.84333335e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s5_t0;
         let cr_distal_0_middle_rolling_fy = s5_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_0_proximal_end_fy
-                    - s2_t2 * cr_distal_0_proximal_end_fz);
+                * (s2_t2 * cr_distal_0_proximal_end_fy
+                    - s2_t1 * cr_distal_0_proximal_end_fz);
         // outputs
         let s6_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -1220,7 +1317,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1235,51 +1333,51 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // g_: Newton-Euler pass, G
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let g_proximal_rolling_ay = 9.81 * s0_t1;
-        let g_proximal_rolling_az = -9.81 * s0_t2;
-        let g_proximal_ay = s0_t1 * g_proximal_rolling_ay
-            + s0_t2 * g_proximal_rolling_az;
-        let g_proximal_az = s0_t1 * g_proximal_rolling_az
-            - s0_t2 * g_proximal_rolling_ay;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let g_proximal_rolling_ay = 9.81 * s0_t2;
+        let g_proximal_rolling_az = -9.81 * s0_t1;
+        let g_proximal_ay = s0_t2 * g_proximal_rolling_ay
+            + s0_t1 * g_proximal_rolling_az;
+        let g_proximal_az = s0_t2 * g_proximal_rolling_az
+            - s0_t1 * g_proximal_rolling_ay;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let g_middle_rolling_ay = s1_t1 * g_proximal_ay + s1_t2 * g_proximal_az;
-        let g_middle_rolling_az = s1_t1 * g_proximal_az - s1_t2 * g_proximal_ay;
-        let g_middle_ay = s1_t1 * g_middle_rolling_ay + s1_t2 * g_middle_rolling_az;
-        let g_middle_az = s1_t1 * g_middle_rolling_az - s1_t2 * g_middle_rolling_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let g_middle_rolling_ay = s1_t2 * g_proximal_ay + s1_t1 * g_proximal_az;
+        let g_middle_rolling_az = s1_t2 * g_proximal_az - s1_t1 * g_proximal_ay;
+        let g_middle_ay = s1_t2 * g_middle_rolling_ay + s1_t1 * g_middle_rolling_az;
+        let g_middle_az = s1_t2 * g_middle_rolling_az - s1_t1 * g_middle_rolling_ay;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let g_distal_rolling_ay = s2_t1 * g_middle_ay + s2_t2 * g_middle_az;
-        let g_distal_rolling_az = s2_t1 * g_middle_az - s2_t2 * g_middle_ay;
-        let g_distal_ay = s2_t1 * g_distal_rolling_ay + s2_t2 * g_distal_rolling_az;
-        let g_distal_az = s2_t1 * g_distal_rolling_az - s2_t2 * g_distal_rolling_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let g_distal_rolling_ay = s2_t2 * g_middle_ay + s2_t1 * g_middle_az;
+        let g_distal_rolling_az = s2_t2 * g_middle_az - s2_t1 * g_middle_ay;
+        let g_distal_ay = s2_t2 * g_distal_rolling_ay + s2_t1 * g_distal_rolling_az;
+        let g_distal_az = s2_t2 * g_distal_rolling_az - s2_t1 * g_distal_rolling_ay;
         let g_distal_fby = 0.008 * g_distal_ay;
         let g_distal_fbz = 0.008 * g_distal_az;
         let g_distal_nx = -0.00775 * g_distal_fby;
-        let g_distal_rfy = s2_t1 * g_distal_fby - s2_t2 * g_distal_fbz;
-        let g_distal_rfz = s2_t2 * g_distal_fby + s2_t1 * g_distal_fbz;
+        let g_distal_rfy = s2_t2 * g_distal_fby - s2_t1 * g_distal_fbz;
+        let g_distal_rfz = s2_t1 * g_distal_fby + s2_t2 * g_distal_fbz;
         let g_distal_rolling_nx = g_distal_nx - 0.009 * g_distal_rfy;
-        let g_distal_rolling_rfy = s2_t1 * g_distal_rfy - s2_t2 * g_distal_rfz;
-        let g_distal_rolling_rfz = s2_t2 * g_distal_rfy + s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfy = s2_t2 * g_distal_rfy - s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfz = s2_t1 * g_distal_rfy + s2_t2 * g_distal_rfz;
         let g_middle_fby = 0.012 * g_middle_ay;
         let g_middle_fbz = 0.012 * g_middle_az;
         let g_middle_fy = g_distal_rolling_rfy + g_middle_fby;
         let g_middle_fz = g_distal_rolling_rfz + g_middle_fbz;
         let g_middle_nx = g_distal_rolling_nx - 0.0145 * g_distal_rolling_rfy
             - 0.00725 * g_middle_fby;
-        let g_middle_rfy = s1_t1 * g_middle_fy - s1_t2 * g_middle_fz;
-        let g_middle_rfz = s1_t2 * g_middle_fy + s1_t1 * g_middle_fz;
+        let g_middle_rfy = s1_t2 * g_middle_fy - s1_t1 * g_middle_fz;
+        let g_middle_rfz = s1_t1 * g_middle_fy + s1_t2 * g_middle_fz;
         let g_middle_rolling_nx = g_middle_nx - 0.012 * g_middle_rfy;
-        let g_middle_rolling_rfy = s1_t1 * g_middle_rfy - s1_t2 * g_middle_rfz;
-        let g_middle_rolling_rfz = s1_t2 * g_middle_rfy + s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfy = s1_t2 * g_middle_rfy - s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfz = s1_t1 * g_middle_rfy + s1_t2 * g_middle_rfz;
         let g_proximal_fby = 0.02 * g_proximal_ay;
         let g_proximal_fbz = 0.02 * g_proximal_az;
         let g_proximal_fy = g_middle_rolling_rfy + g_proximal_fby;
         let g_proximal_fz = g_middle_rolling_rfz + g_proximal_fbz;
         let g_proximal_nx = g_middle_rolling_nx - 0.025 * g_middle_rolling_rfy
             - 0.0125 * g_proximal_fby;
-        let g_proximal_rfy = s0_t1 * g_proximal_fy - s0_t2 * g_proximal_fz;
+        let g_proximal_rfy = s0_t2 * g_proximal_fy - s0_t1 * g_proximal_fz;
         let g_proximal_rolling_nx = g_proximal_nx - 0.018 * g_proximal_rfy;
         // outputs
         [
@@ -1292,7 +1390,8 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1312,51 +1411,51 @@ pub mod f64 {
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cq_proximal_ay = s0_t2 * cq_proximal_uz;
-        let cq_proximal_az = s0_t1 * cq_proximal_uz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let cq_proximal_ay = s0_t1 * cq_proximal_uz;
+        let cq_proximal_az = s0_t2 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let cq_middle_rolling_ay = s1_t1 * cq_proximal_ay + s1_t2 * cq_proximal_end_uz;
-        let cq_middle_rolling_az = s1_t1 * cq_proximal_end_uz - s1_t2 * cq_proximal_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let cq_middle_rolling_ay = s1_t2 * cq_proximal_ay + s1_t1 * cq_proximal_end_uz;
+        let cq_middle_rolling_az = s1_t2 * cq_proximal_end_uz - s1_t1 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_middle_uz = cq_middle_rolling_az
             - 0.012 * cq_middle_rolling_wx * cq_middle_rolling_wx;
-        let cq_middle_ay = s1_t1 * cq_middle_rolling_ay + s1_t2 * cq_middle_uz;
-        let cq_middle_az = s1_t1 * cq_middle_uz - s1_t2 * cq_middle_rolling_ay;
+        let cq_middle_ay = s1_t2 * cq_middle_rolling_ay + s1_t1 * cq_middle_uz;
+        let cq_middle_az = s1_t2 * cq_middle_uz - s1_t1 * cq_middle_rolling_ay;
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let cq_distal_rolling_ay = s2_t1 * cq_middle_ay + s2_t2 * cq_middle_end_uz;
-        let cq_distal_rolling_az = s2_t1 * cq_middle_end_uz - s2_t2 * cq_middle_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let cq_distal_rolling_ay = s2_t2 * cq_middle_ay + s2_t1 * cq_middle_end_uz;
+        let cq_distal_rolling_az = s2_t2 * cq_middle_end_uz - s2_t1 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         let cq_distal_uz = cq_distal_rolling_az
             - 0.009 * cq_distal_rolling_wx * cq_distal_rolling_wx;
-        let cq_distal_ay = s2_t1 * cq_distal_rolling_ay + s2_t2 * cq_distal_uz;
-        let cq_distal_az = s2_t1 * cq_distal_uz - s2_t2 * cq_distal_rolling_ay;
+        let cq_distal_ay = s2_t2 * cq_distal_rolling_ay + s2_t1 * cq_distal_uz;
+        let cq_distal_az = s2_t2 * cq_distal_uz - s2_t1 * cq_distal_rolling_ay;
         let cq_distal_fby = 0.008 * cq_distal_ay;
         let cq_distal_fbz = 0.008 * cq_distal_az - 6.2e-5 * cq_distal_wx * cq_distal_wx;
         let cq_distal_nx = -0.00775 * cq_distal_fby;
-        let cq_distal_rfy = s2_t1 * cq_distal_fby - s2_t2 * cq_distal_fbz;
-        let cq_distal_rfz = s2_t2 * cq_distal_fby + s2_t1 * cq_distal_fbz;
+        let cq_distal_rfy = s2_t2 * cq_distal_fby - s2_t1 * cq_distal_fbz;
+        let cq_distal_rfz = s2_t1 * cq_distal_fby + s2_t2 * cq_distal_fbz;
         let cq_distal_rolling_nx = cq_distal_nx - 0.009 * cq_distal_rfy;
-        let cq_distal_rolling_rfy = s2_t1 * cq_distal_rfy - s2_t2 * cq_distal_rfz;
-        let cq_distal_rolling_rfz = s2_t2 * cq_distal_rfy + s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfy = s2_t2 * cq_distal_rfy - s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfz = s2_t1 * cq_distal_rfy + s2_t2 * cq_distal_rfz;
         let cq_middle_fby = 0.012 * cq_middle_ay;
         let cq_middle_fbz = 0.012 * cq_middle_az - 8.7e-5 * cq_middle_wx * cq_middle_wx;
         let cq_middle_fy = cq_distal_rolling_rfy + cq_middle_fby;
         let cq_middle_fz = cq_distal_rolling_rfz + cq_middle_fbz;
         let cq_middle_nx = cq_distal_rolling_nx - 0.0145 * cq_distal_rolling_rfy
             - 0.00725 * cq_middle_fby;
-        let cq_middle_rfy = s1_t1 * cq_middle_fy - s1_t2 * cq_middle_fz;
-        let cq_middle_rfz = s1_t2 * cq_middle_fy + s1_t1 * cq_middle_fz;
+        let cq_middle_rfy = s1_t2 * cq_middle_fy - s1_t1 * cq_middle_fz;
+        let cq_middle_rfz = s1_t1 * cq_middle_fy + s1_t2 * cq_middle_fz;
         let cq_middle_rolling_nx = cq_middle_nx - 0.012 * cq_middle_rfy;
-        let cq_middle_rolling_rfy = s1_t1 * cq_middle_rfy - s1_t2 * cq_middle_rfz;
-        let cq_middle_rolling_rfz = s1_t2 * cq_middle_rfy + s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfy = s1_t2 * cq_middle_rfy - s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfz = s1_t1 * cq_middle_rfy + s1_t2 * cq_middle_rfz;
         let cq_proximal_fby = 0.02 * cq_proximal_ay;
         let cq_proximal_fbz = 0.02 * cq_proximal_az
             - 0.00025 * cq_proximal_wx * cq_proximal_wx;
@@ -1364,7 +1463,7 @@ pub mod f64 {
         let cq_proximal_fz = cq_middle_rolling_rfz + cq_proximal_fbz;
         let cq_proximal_nx = cq_middle_rolling_nx - 0.025 * cq_middle_rolling_rfy
             - 0.0125 * cq_proximal_fby;
-        let cq_proximal_rfy = s0_t1 * cq_proximal_fy - s0_t2 * cq_proximal_fz;
+        let cq_proximal_rfy = s0_t2 * cq_proximal_fy - s0_t1 * cq_proximal_fz;
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
@@ -1377,7 +1476,8 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 1250 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1402,138 +1502,138 @@ pub mod f64 {
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let tv0_cq_proximal_ay = s0_t2 * tv0_cq_proximal_uz;
-        let tv0_cq_proximal_az = s0_t1 * tv0_cq_proximal_uz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let tv0_cq_proximal_ay = s0_t1 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s0_t2 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let tv0_cq_middle_rolling_ay = s1_t1 * tv0_cq_proximal_ay
-            + s1_t2 * tv0_cq_proximal_end_uz;
-        let tv0_cq_middle_rolling_az = s1_t1 * tv0_cq_proximal_end_uz
-            - s1_t2 * tv0_cq_proximal_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let tv0_cq_middle_rolling_ay = s1_t2 * tv0_cq_proximal_ay
+            + s1_t1 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s1_t2 * tv0_cq_proximal_end_uz
+            - s1_t1 * tv0_cq_proximal_ay;
         let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let tv0_cq_middle_ay = s1_t1 * tv0_cq_middle_rolling_ay
-            + s1_t2 * tv0_cq_middle_uz;
-        let tv0_cq_middle_az = s1_t1 * tv0_cq_middle_uz
-            - s1_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_ay = s1_t2 * tv0_cq_middle_rolling_ay
+            + s1_t1 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s1_t2 * tv0_cq_middle_uz
+            - s1_t1 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let tv0_cq_distal_rolling_ay = s2_t1 * tv0_cq_middle_ay
-            + s2_t2 * tv0_cq_middle_end_uz;
-        let tv0_cq_distal_rolling_az = s2_t1 * tv0_cq_middle_end_uz
-            - s2_t2 * tv0_cq_middle_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let tv0_cq_distal_rolling_ay = s2_t2 * tv0_cq_middle_ay
+            + s2_t1 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s2_t2 * tv0_cq_middle_end_uz
+            - s2_t1 * tv0_cq_middle_ay;
         let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv0_cq_distal_ay = s2_t1 * tv0_cq_distal_rolling_ay
-            + s2_t2 * tv0_cq_distal_uz;
-        let tv0_cq_distal_az = s2_t1 * tv0_cq_distal_uz
-            - s2_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_ay = s2_t2 * tv0_cq_distal_rolling_ay
+            + s2_t1 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s2_t2 * tv0_cq_distal_uz
+            - s2_t1 * tv0_cq_distal_rolling_ay;
         let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
         let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
-        let tv0_cq_distal_rfy = s2_t1 * tv0_cq_distal_fby - s2_t2 * tv0_cq_distal_fbz;
-        let tv0_cq_distal_rfz = s2_t2 * tv0_cq_distal_fby + s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfy = s2_t2 * tv0_cq_distal_fby - s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s2_t1 * tv0_cq_distal_fby + s2_t2 * tv0_cq_distal_fbz;
         let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
-        let tv0_cq_distal_rolling_rfy = s2_t1 * tv0_cq_distal_rfy
-            - s2_t2 * tv0_cq_distal_rfz;
-        let tv0_cq_distal_rolling_rfz = s2_t2 * tv0_cq_distal_rfy
-            + s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfy = s2_t2 * tv0_cq_distal_rfy
+            - s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s2_t1 * tv0_cq_distal_rfy
+            + s2_t2 * tv0_cq_distal_rfz;
         let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
         let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
         let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
         let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
             - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
-        let tv0_cq_middle_rfy = s1_t1 * tv0_cq_middle_fy - s1_t2 * tv0_cq_middle_fz;
-        let tv0_cq_middle_rfz = s1_t2 * tv0_cq_middle_fy + s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfy = s1_t2 * tv0_cq_middle_fy - s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s1_t1 * tv0_cq_middle_fy + s1_t2 * tv0_cq_middle_fz;
         let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
-        let tv0_cq_middle_rolling_rfy = s1_t1 * tv0_cq_middle_rfy
-            - s1_t2 * tv0_cq_middle_rfz;
-        let tv0_cq_middle_rolling_rfz = s1_t2 * tv0_cq_middle_rfy
-            + s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfy = s1_t2 * tv0_cq_middle_rfy
+            - s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s1_t1 * tv0_cq_middle_rfy
+            + s1_t2 * tv0_cq_middle_rfz;
         let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
         let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
         let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
         let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
         let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
             - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
-        let tv0_cq_proximal_rfy = s0_t1 * tv0_cq_proximal_fy
-            - s0_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rfy = s0_t2 * tv0_cq_proximal_fy
+            - s0_t1 * tv0_cq_proximal_fz;
         let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
             - 0.018 * tv0_cq_proximal_rfy;
         // tv1_: Newton-Euler tangents along the rate of th2
         let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let tv1_cq_middle_ay = s1_t2 * tv1_cq_middle_uz;
-        let tv1_cq_middle_az = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_ay = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s1_t2 * tv1_cq_middle_uz;
         let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let tv1_cq_distal_rolling_ay = s2_t1 * tv1_cq_middle_ay
-            + s2_t2 * tv1_cq_middle_end_uz;
-        let tv1_cq_distal_rolling_az = s2_t1 * tv1_cq_middle_end_uz
-            - s2_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_rolling_ay = s2_t2 * tv1_cq_middle_ay
+            + s2_t1 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s2_t2 * tv1_cq_middle_end_uz
+            - s2_t1 * tv1_cq_middle_ay;
         let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv1_cq_distal_ay = s2_t1 * tv1_cq_distal_rolling_ay
-            + s2_t2 * tv1_cq_distal_uz;
-        let tv1_cq_distal_az = s2_t1 * tv1_cq_distal_uz
-            - s2_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_ay = s2_t2 * tv1_cq_distal_rolling_ay
+            + s2_t1 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s2_t2 * tv1_cq_distal_uz
+            - s2_t1 * tv1_cq_distal_rolling_ay;
         let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
         let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
-        let tv1_cq_distal_rfy = s2_t1 * tv1_cq_distal_fby - s2_t2 * tv1_cq_distal_fbz;
-        let tv1_cq_distal_rfz = s2_t2 * tv1_cq_distal_fby + s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfy = s2_t2 * tv1_cq_distal_fby - s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s2_t1 * tv1_cq_distal_fby + s2_t2 * tv1_cq_distal_fbz;
         let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
-        let tv1_cq_distal_rolling_rfy = s2_t1 * tv1_cq_distal_rfy
-            - s2_t2 * tv1_cq_distal_rfz;
-        let tv1_cq_distal_rolling_rfz = s2_t2 * tv1_cq_distal_rfy
-            + s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfy = s2_t2 * tv1_cq_distal_rfy
+            - s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s2_t1 * tv1_cq_distal_rfy
+            + s2_t2 * tv1_cq_distal_rfz;
         let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
         let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
         let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
         let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
             - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
-        let tv1_cq_middle_rfy = s1_t1 * tv1_cq_middle_fy - s1_t2 * tv1_cq_middle_fz;
-        let tv1_cq_middle_rfz = s1_t2 * tv1_cq_middle_fy + s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfy = s1_t2 * tv1_cq_middle_fy - s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s1_t1 * tv1_cq_middle_fy + s1_t2 * tv1_cq_middle_fz;
         let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
-        let tv1_cq_middle_rolling_rfy = s1_t1 * tv1_cq_middle_rfy
-            - s1_t2 * tv1_cq_middle_rfz;
-        let tv1_cq_middle_rolling_rfz = s1_t2 * tv1_cq_middle_rfy
-            + s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfy = s1_t2 * tv1_cq_middle_rfy
+            - s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s1_t1 * tv1_cq_middle_rfy
+            + s1_t2 * tv1_cq_middle_rfz;
         let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
             - 0.025 * tv1_cq_middle_rolling_rfy;
-        let tv1_cq_proximal_rfy = s0_t1 * tv1_cq_middle_rolling_rfy
-            - s0_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rfy = s0_t2 * tv1_cq_middle_rolling_rfy
+            - s0_t1 * tv1_cq_middle_rolling_rfz;
         let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
             - 0.018 * tv1_cq_proximal_rfy;
         // tv2_: Newton-Euler tangents along the rate of th3
         let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let tv2_cq_distal_ay = s2_t2 * tv2_cq_distal_uz;
-        let tv2_cq_distal_az = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_ay = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s2_t2 * tv2_cq_distal_uz;
         let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
         let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
-        let tv2_cq_distal_rfy = s2_t1 * tv2_cq_distal_fby - s2_t2 * tv2_cq_distal_fbz;
-        let tv2_cq_distal_rfz = s2_t2 * tv2_cq_distal_fby + s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfy = s2_t2 * tv2_cq_distal_fby - s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s2_t1 * tv2_cq_distal_fby + s2_t2 * tv2_cq_distal_fbz;
         let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
-        let tv2_cq_distal_rolling_rfy = s2_t1 * tv2_cq_distal_rfy
-            - s2_t2 * tv2_cq_distal_rfz;
-        let tv2_cq_distal_rolling_rfz = s2_t2 * tv2_cq_distal_rfy
-            + s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfy = s2_t2 * tv2_cq_distal_rfy
+            - s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s2_t1 * tv2_cq_distal_rfy
+            + s2_t2 * tv2_cq_distal_rfz;
         let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
             - 0.0145 * tv2_cq_distal_rolling_rfy;
-        let tv2_cq_middle_rfy = s1_t1 * tv2_cq_distal_rolling_rfy
-            - s1_t2 * tv2_cq_distal_rolling_rfz;
-        let tv2_cq_middle_rfz = s1_t2 * tv2_cq_distal_rolling_rfy
-            + s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfy = s1_t2 * tv2_cq_distal_rolling_rfy
+            - s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s1_t1 * tv2_cq_distal_rolling_rfy
+            + s1_t2 * tv2_cq_distal_rolling_rfz;
         let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
-        let tv2_cq_middle_rolling_rfy = s1_t1 * tv2_cq_middle_rfy
-            - s1_t2 * tv2_cq_middle_rfz;
-        let tv2_cq_middle_rolling_rfz = s1_t2 * tv2_cq_middle_rfy
-            + s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfy = s1_t2 * tv2_cq_middle_rfy
+            - s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s1_t1 * tv2_cq_middle_rfy
+            + s1_t2 * tv2_cq_middle_rfz;
         let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
             - 0.025 * tv2_cq_middle_rolling_rfy;
-        let tv2_cq_proximal_rfy = s0_t1 * tv2_cq_middle_rolling_rfy
-            - s0_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rfy = s0_t2 * tv2_cq_middle_rolling_rfy
+            - s0_t1 * tv2_cq_middle_rolling_rfz;
         let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
             - 0.018 * tv2_cq_proximal_rfy;
         // outputs
@@ -1559,7 +1659,8 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1574,94 +1675,94 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz
             + 0.00024;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s1_t1 * cr_middle_0_fy
-            - s1_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fy = s1_t2 * cr_middle_0_fy
+            - s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s1_t1
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_rolling_fy = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_rolling_fy = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s2_t1 * cr_proximal_end_hy - s2_t2 * cr_proximal_hz);
+            * (s2_t2 * cr_proximal_end_hy - s2_t1 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
         let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_proximal_0_fy + s2_t1 * cr_proximal_0_fz);
+            * (s2_t1 * cr_proximal_0_fy + s2_t2 * cr_proximal_0_fz);
         let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s2_t1 * cr_middle_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
+                + s2_t2 * cr_middle_rolling_0_proximal_end_fz);
         let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_0_proximal_end_fy
-                + s2_t1 * cr_middle_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_0_proximal_end_fy
+                + s2_t2 * cr_middle_0_proximal_end_fz);
         let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
+                + s2_t2 * cr_distal_rolling_0_proximal_end_fz);
         let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_0_proximal_end_fy
-                + s2_t1 * cr_distal_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_0_proximal_end_fy
+                + s2_t2 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
         let dd0_0_1 = 0.5
@@ -1671,113 +1772,113 @@ pub mod f64 {
             * (dd0_cr_distal_rolling_0_proximal_rolling_nx
                 + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let s3_t0 = -0.5 * s1_t2;
-        let s3_t1 = s1_t1 * cr_middle_end_hy;
+        let s3_t0 = -0.5 * s1_t1;
+        let s3_t1 = s1_t2 * cr_middle_end_hy;
         let dd1_cr_middle_rolling_hy = s3_t0 * cr_middle_end_hy
-            - 0.5 * s1_t1 * cr_middle_hz;
+            - 0.5 * s1_t2 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 + s3_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t2 * cr_middle_hz - s3_t1);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t1 * cr_middle_hz - s3_t1);
         let dd1_cr_proximal_end_hy = s3_t0 * cr_middle_rolling_hy
-            - s1_t2 * dd1_cr_middle_rolling_hz
-            - s1_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s1_t2 * dd1_cr_middle_rolling_hy
+            - s1_t1 * dd1_cr_middle_rolling_hz
+            - s1_t2 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
+        let dd1_cr_proximal_end_hz = s1_t1 * dd1_cr_middle_rolling_hy
             + s3_t0 * cr_middle_rolling_hz
-            + s1_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
+            + s1_t2 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd1_cr_proximal_end_hy + s2_t1 * dd1_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd1_cr_proximal_end_hy + s2_t2 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd1_cr_proximal_0_fy - s2_t2 * dd1_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd1_cr_proximal_0_fy - s2_t1 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t0 * cr_middle_rolling_0_fy
-            - s1_t2 * dd1_cr_middle_rolling_0_fz
-            - s1_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd1_cr_middle_rolling_0_fy
+            - s1_t1 * dd1_cr_middle_rolling_0_fz
+            - s1_t2 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd1_cr_middle_rolling_0_fy
             + s3_t0 * cr_middle_rolling_0_fz
-            + s1_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
+            + s1_t2 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s4_t0 = s1_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t2 * cr_middle_0_fy + s4_t0);
+                * (s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fz);
+        let s4_t0 = s1_t2 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t1 * cr_middle_0_fy + s4_t0);
         let dd1_cr_middle_0_middle_rolling_fy = s3_t0 * cr_middle_0_fy - 0.5 * s4_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t1 * cr_middle_0_fy
+        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t2 * cr_middle_0_fy
             + s3_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s3_t0 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_middle_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_middle_0_middle_rolling_fz
                     - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s1_t2 * dd1_cr_middle_0_middle_rolling_fy
+        let dd1_cr_middle_0_proximal_end_fz = s1_t1 * dd1_cr_middle_0_middle_rolling_fy
             + s3_t0 * cr_middle_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_middle_0_middle_rolling_fz
                     + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_0_proximal_end_fz);
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_rolling_0_middle_end_fy + s5_t0);
+            * (s1_t1 * cr_distal_rolling_0_middle_end_fy + s5_t0);
         let dd1_cr_distal_rolling_0_middle_rolling_fy = s3_t0
             * cr_distal_rolling_0_middle_end_fy - 0.5 * s5_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t1
+        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t0 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_rolling_0_middle_rolling_fz
                     - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t2
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s3_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_rolling_0_middle_rolling_fz
                     + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fz);
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_0_middle_end_fy + s6_t0);
+            * (s1_t1 * cr_distal_0_middle_end_fy + s6_t0);
         let dd1_cr_distal_0_middle_rolling_fy = s3_t0 * cr_distal_0_middle_end_fy
             - 0.5 * s6_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t1 * cr_distal_0_middle_end_fy
+        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t2 * cr_distal_0_middle_end_fy
             + s3_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s3_t0 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_0_middle_rolling_fz
                     - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s1_t2 * dd1_cr_distal_0_middle_rolling_fy
+        let dd1_cr_distal_0_proximal_end_fz = s1_t1 * dd1_cr_distal_0_middle_rolling_fy
             + s3_t0 * cr_distal_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_0_middle_rolling_fz
                     + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd1_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -1794,128 +1895,128 @@ pub mod f64 {
             * (dd1_cr_distal_rolling_0_middle_rolling_nx
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s7_t0 = -0.5 * s0_t2;
+        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t1;
+        let s7_t0 = -0.5 * s0_t1;
         let dd2_cr_middle_end_hy = s7_t0 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_0_distal_rolling_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
-        let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
+        let dd2_cr_middle_end_hz = s0_t1 * cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
+            + s0_t2 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s8_t0 = s1_t2 * dd2_cr_middle_end_hy + s1_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s1_t1 * dd2_cr_middle_end_hy
-            - s1_t2 * dd2_cr_middle_end_hz;
+        let s8_t0 = s1_t1 * dd2_cr_middle_end_hy + s1_t2 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hy = s1_t2 * dd2_cr_middle_end_hy
+            - s1_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hz = s8_t0;
         let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s8_t0;
-        let dd2_cr_proximal_end_hy = s1_t1 * dd2_cr_middle_rolling_hy
-            - s1_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s1_t2 * dd2_cr_middle_rolling_hy
-            + s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hy = s1_t2 * dd2_cr_middle_rolling_hy
+            - s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hz = s1_t1 * dd2_cr_middle_rolling_hy
+            + s1_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd2_cr_proximal_end_hy + s2_t1 * dd2_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd2_cr_proximal_end_hy + s2_t2 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd2_cr_proximal_0_fy - s2_t2 * dd2_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd2_cr_proximal_0_fy - s2_t1 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t1 * dd2_cr_middle_rolling_0_fy
-            - s1_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd2_cr_middle_rolling_0_fy
-            + s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t2 * dd2_cr_middle_rolling_0_fy
+            - s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd2_cr_middle_rolling_0_fy
+            + s1_t2 * dd2_cr_middle_rolling_0_fz;
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s9_t0 = s1_t1 * dd2_cr_middle_0_fy - s1_t2 * dd2_cr_middle_0_fz;
+        let s9_t0 = s1_t2 * dd2_cr_middle_0_fy - s1_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s9_t0;
         let dd2_cr_middle_0_middle_rolling_fy = s9_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s1_t2 * dd2_cr_middle_0_fy
-            + s1_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_middle_rolling_fz = s1_t1 * dd2_cr_middle_0_fy
+            + s1_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_proximal_end_fy = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_proximal_end_fz = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s7_t0 * cr_distal_rolling_0_fy
-            - s0_t2 * dd2_cr_distal_rolling_0_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            - s0_t1 * dd2_cr_distal_rolling_0_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t1 * dd2_cr_distal_rolling_0_fy
             + s7_t0 * cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
+            + s0_t2 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s10_t0 = s1_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s10_t0 = s1_t2 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
             - 0.012 * s10_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fy = s10_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t2
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
-        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
+                * (s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fz);
+        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t2;
         let dd2_cr_distal_0_middle_end_fy = s7_t0 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            - s0_t1
+            - s0_t1 * dd2_cr_distal_0_distal_rolling_fz
+            - s0_t2
                 * (0.5 * cr_distal_0_distal_rolling_fz
                     - dd2_cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+        let dd2_cr_distal_0_middle_end_fz = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_0_distal_rolling_fz
-            + s0_t1
+            + s0_t2
                 * (dd2_cr_distal_0_distal_rolling_fz
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s11_t0 = s1_t1 * dd2_cr_distal_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s11_t0 = s1_t2 * dd2_cr_distal_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
             - 0.012 * s11_t0;
         let dd2_cr_distal_0_middle_rolling_fy = s11_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s1_t2 * dd2_cr_distal_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_middle_rolling_fz = s1_t1 * dd2_cr_distal_0_middle_end_fy
+            + s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let dd2_cr_distal_0_proximal_end_fy = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_proximal_end_fz = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -1967,11 +2068,13 @@ pub mod f64 {
             [s12_t2, s12_t3, 0.0, s12_t4, s12_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -1992,68 +2095,68 @@ pub mod f64 {
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let id_proximal_rolling_ay = 9.81 * s0_t1;
-        let id_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let id_proximal_rolling_ay = 9.81 * s0_t2;
+        let id_proximal_rolling_az = -9.81 * s0_t1;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
         let id_proximal_dwx = 0.5 * th1_dd + id_proximal_rolling_dwx;
         let id_proximal_uy = id_proximal_rolling_ay - 0.018 * id_proximal_rolling_dwx;
         let id_proximal_uz = id_proximal_rolling_az
             - 0.018 * id_proximal_rolling_wx * id_proximal_rolling_wx;
-        let id_proximal_ay = s0_t1 * id_proximal_uy + s0_t2 * id_proximal_uz;
-        let id_proximal_az = s0_t1 * id_proximal_uz - s0_t2 * id_proximal_uy;
+        let id_proximal_ay = s0_t2 * id_proximal_uy + s0_t1 * id_proximal_uz;
+        let id_proximal_az = s0_t2 * id_proximal_uz - s0_t1 * id_proximal_uy;
         let id_proximal_end_uy = id_proximal_ay - 0.025 * id_proximal_dwx;
         let id_proximal_end_uz = id_proximal_az
             - 0.025 * id_proximal_wx * id_proximal_wx;
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let id_middle_rolling_ay = s1_t1 * id_proximal_end_uy
-            + s1_t2 * id_proximal_end_uz;
-        let id_middle_rolling_az = s1_t1 * id_proximal_end_uz
-            - s1_t2 * id_proximal_end_uy;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let id_middle_rolling_ay = s1_t2 * id_proximal_end_uy
+            + s1_t1 * id_proximal_end_uz;
+        let id_middle_rolling_az = s1_t2 * id_proximal_end_uz
+            - s1_t1 * id_proximal_end_uy;
         let id_middle_wx = 0.5 * th2_d + id_middle_rolling_wx;
         let id_middle_dwx = 0.5 * th2_dd + id_middle_rolling_dwx;
         let id_middle_uy = id_middle_rolling_ay - 0.012 * id_middle_rolling_dwx;
         let id_middle_uz = id_middle_rolling_az
             - 0.012 * id_middle_rolling_wx * id_middle_rolling_wx;
-        let id_middle_ay = s1_t1 * id_middle_uy + s1_t2 * id_middle_uz;
-        let id_middle_az = s1_t1 * id_middle_uz - s1_t2 * id_middle_uy;
+        let id_middle_ay = s1_t2 * id_middle_uy + s1_t1 * id_middle_uz;
+        let id_middle_az = s1_t2 * id_middle_uz - s1_t1 * id_middle_uy;
         let id_middle_end_uy = id_middle_ay - 0.0145 * id_middle_dwx;
         let id_middle_end_uz = id_middle_az - 0.0145 * id_middle_wx * id_middle_wx;
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let id_distal_rolling_ay = s2_t1 * id_middle_end_uy + s2_t2 * id_middle_end_uz;
-        let id_distal_rolling_az = s2_t1 * id_middle_end_uz - s2_t2 * id_middle_end_uy;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let id_distal_rolling_ay = s2_t2 * id_middle_end_uy + s2_t1 * id_middle_end_uz;
+        let id_distal_rolling_az = s2_t2 * id_middle_end_uz - s2_t1 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
         let id_distal_dwx = 0.5 * th3_dd + id_distal_rolling_dwx;
         let id_distal_uy = id_distal_rolling_ay - 0.009 * id_distal_rolling_dwx;
         let id_distal_uz = id_distal_rolling_az
             - 0.009 * id_distal_rolling_wx * id_distal_rolling_wx;
-        let id_distal_ay = s2_t1 * id_distal_uy + s2_t2 * id_distal_uz;
-        let id_distal_az = s2_t1 * id_distal_uz - s2_t2 * id_distal_uy;
+        let id_distal_ay = s2_t2 * id_distal_uy + s2_t1 * id_distal_uz;
+        let id_distal_az = s2_t2 * id_distal_uz - s2_t1 * id_distal_uy;
         let id_distal_fby = 0.008 * id_distal_ay - 6.2e-5 * id_distal_dwx;
         let id_distal_fbz = 0.008 * id_distal_az - 6.2e-5 * id_distal_wx * id_distal_wx;
         let id_distal_nx = 2.8816667e-7 * id_distal_dwx - 0.00775 * id_distal_fby;
-        let id_distal_rfy = s2_t1 * id_distal_fby - s2_t2 * id_distal_fbz;
-        let id_distal_rfz = s2_t2 * id_distal_fby + s2_t1 * id_distal_fbz;
+        let id_distal_rfy = s2_t2 * id_distal_fby - s2_t1 * id_distal_fbz;
+        let id_distal_rfz = s2_t1 * id_distal_fby + s2_t2 * id_distal_fbz;
         let id_distal_rolling_nx = id_distal_nx - 0.009 * id_distal_rfy;
-        let id_distal_rolling_rfy = s2_t1 * id_distal_rfy - s2_t2 * id_distal_rfz;
-        let id_distal_rolling_rfz = s2_t2 * id_distal_rfy + s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfy = s2_t2 * id_distal_rfy - s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfz = s2_t1 * id_distal_rfy + s2_t2 * id_distal_rfz;
         let id_middle_fby = 0.012 * id_middle_ay - 8.7e-5 * id_middle_dwx;
         let id_middle_fbz = 0.012 * id_middle_az - 8.7e-5 * id_middle_wx * id_middle_wx;
         let id_middle_fy = id_distal_rolling_rfy + id_middle_fby;
         let id_middle_fz = id_distal_rolling_rfz + id_middle_fbz;
         let id_middle_nx = id_distal_rolling_nx - 0.0145 * id_distal_rolling_rfy
             + 4.0225e-7 * id_middle_dwx - 0.00725 * id_middle_fby;
-        let id_middle_rfy = s1_t1 * id_middle_fy - s1_t2 * id_middle_fz;
-        let id_middle_rfz = s1_t2 * id_middle_fy + s1_t1 * id_middle_fz;
+        let id_middle_rfy = s1_t2 * id_middle_fy - s1_t1 * id_middle_fz;
+        let id_middle_rfz = s1_t1 * id_middle_fy + s1_t2 * id_middle_fz;
         let id_middle_rolling_nx = id_middle_nx - 0.012 * id_middle_rfy;
-        let id_middle_rolling_rfy = s1_t1 * id_middle_rfy - s1_t2 * id_middle_rfz;
-        let id_middle_rolling_rfz = s1_t2 * id_middle_rfy + s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfy = s1_t2 * id_middle_rfy - s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfz = s1_t1 * id_middle_rfy + s1_t2 * id_middle_rfz;
         let id_proximal_fby = 0.02 * id_proximal_ay - 0.00025 * id_proximal_dwx;
         let id_proximal_fbz = 0.02 * id_proximal_az
             - 0.00025 * id_proximal_wx * id_proximal_wx;
@@ -2061,7 +2164,7 @@ pub mod f64 {
         let id_proximal_fz = id_middle_rolling_rfz + id_proximal_fbz;
         let id_proximal_nx = id_middle_rolling_nx - 0.025 * id_middle_rolling_rfy
             + 1.3616667e-6 * id_proximal_dwx - 0.0125 * id_proximal_fby;
-        let id_proximal_rfy = s0_t1 * id_proximal_fy - s0_t2 * id_proximal_fz;
+        let id_proximal_rfy = s0_t2 * id_proximal_fy - s0_t1 * id_proximal_fz;
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
@@ -2070,13 +2173,19 @@ pub mod f64 {
             0.5 * (id_distal_nx + id_distal_rolling_nx),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this
+    /// part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2096,56 +2205,56 @@ pub mod f64 {
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let bi_proximal_rolling_ay = 9.81 * s0_t1;
-        let bi_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let bi_proximal_rolling_ay = 9.81 * s0_t2;
+        let bi_proximal_rolling_az = -9.81 * s0_t1;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
         let bi_proximal_uz = bi_proximal_rolling_az
             - 0.018 * bi_proximal_rolling_wx * bi_proximal_rolling_wx;
-        let bi_proximal_ay = s0_t1 * bi_proximal_rolling_ay + s0_t2 * bi_proximal_uz;
-        let bi_proximal_az = s0_t1 * bi_proximal_uz - s0_t2 * bi_proximal_rolling_ay;
+        let bi_proximal_ay = s0_t2 * bi_proximal_rolling_ay + s0_t1 * bi_proximal_uz;
+        let bi_proximal_az = s0_t2 * bi_proximal_uz - s0_t1 * bi_proximal_rolling_ay;
         let bi_proximal_end_uz = bi_proximal_az
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let bi_middle_rolling_ay = s1_t1 * bi_proximal_ay + s1_t2 * bi_proximal_end_uz;
-        let bi_middle_rolling_az = s1_t1 * bi_proximal_end_uz - s1_t2 * bi_proximal_ay;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let bi_middle_rolling_ay = s1_t2 * bi_proximal_ay + s1_t1 * bi_proximal_end_uz;
+        let bi_middle_rolling_az = s1_t2 * bi_proximal_end_uz - s1_t1 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
         let bi_middle_uz = bi_middle_rolling_az
             - 0.012 * bi_middle_rolling_wx * bi_middle_rolling_wx;
-        let bi_middle_ay = s1_t1 * bi_middle_rolling_ay + s1_t2 * bi_middle_uz;
-        let bi_middle_az = s1_t1 * bi_middle_uz - s1_t2 * bi_middle_rolling_ay;
+        let bi_middle_ay = s1_t2 * bi_middle_rolling_ay + s1_t1 * bi_middle_uz;
+        let bi_middle_az = s1_t2 * bi_middle_uz - s1_t1 * bi_middle_rolling_ay;
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let bi_distal_rolling_ay = s2_t1 * bi_middle_ay + s2_t2 * bi_middle_end_uz;
-        let bi_distal_rolling_az = s2_t1 * bi_middle_end_uz - s2_t2 * bi_middle_ay;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let bi_distal_rolling_ay = s2_t2 * bi_middle_ay + s2_t1 * bi_middle_end_uz;
+        let bi_distal_rolling_az = s2_t2 * bi_middle_end_uz - s2_t1 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
         let bi_distal_uz = bi_distal_rolling_az
             - 0.009 * bi_distal_rolling_wx * bi_distal_rolling_wx;
-        let bi_distal_ay = s2_t1 * bi_distal_rolling_ay + s2_t2 * bi_distal_uz;
-        let bi_distal_az = s2_t1 * bi_distal_uz - s2_t2 * bi_distal_rolling_ay;
+        let bi_distal_ay = s2_t2 * bi_distal_rolling_ay + s2_t1 * bi_distal_uz;
+        let bi_distal_az = s2_t2 * bi_distal_uz - s2_t1 * bi_distal_rolling_ay;
         let bi_distal_fby = 0.008 * bi_distal_ay;
         let bi_distal_fbz = 0.008 * bi_distal_az - 6.2e-5 * bi_distal_wx * bi_distal_wx;
         let bi_distal_nx = -0.00775 * bi_distal_fby;
-        let bi_distal_rfy = s2_t1 * bi_distal_fby - s2_t2 * bi_distal_fbz;
-        let bi_distal_rfz = s2_t2 * bi_distal_fby + s2_t1 * bi_distal_fbz;
+        let bi_distal_rfy = s2_t2 * bi_distal_fby - s2_t1 * bi_distal_fbz;
+        let bi_distal_rfz = s2_t1 * bi_distal_fby + s2_t2 * bi_distal_fbz;
         let bi_distal_rolling_nx = bi_distal_nx - 0.009 * bi_distal_rfy;
-        let bi_distal_rolling_rfy = s2_t1 * bi_distal_rfy - s2_t2 * bi_distal_rfz;
-        let bi_distal_rolling_rfz = s2_t2 * bi_distal_rfy + s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfy = s2_t2 * bi_distal_rfy - s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfz = s2_t1 * bi_distal_rfy + s2_t2 * bi_distal_rfz;
         let bi_middle_fby = 0.012 * bi_middle_ay;
         let bi_middle_fbz = 0.012 * bi_middle_az - 8.7e-5 * bi_middle_wx * bi_middle_wx;
         let bi_middle_fy = bi_distal_rolling_rfy + bi_middle_fby;
         let bi_middle_fz = bi_distal_rolling_rfz + bi_middle_fbz;
         let bi_middle_nx = bi_distal_rolling_nx - 0.0145 * bi_distal_rolling_rfy
             - 0.00725 * bi_middle_fby;
-        let bi_middle_rfy = s1_t1 * bi_middle_fy - s1_t2 * bi_middle_fz;
-        let bi_middle_rfz = s1_t2 * bi_middle_fy + s1_t1 * bi_middle_fz;
+        let bi_middle_rfy = s1_t2 * bi_middle_fy - s1_t1 * bi_middle_fz;
+        let bi_middle_rfz = s1_t1 * bi_middle_fy + s1_t2 * bi_middle_fz;
         let bi_middle_rolling_nx = bi_middle_nx - 0.012 * bi_middle_rfy;
-        let bi_middle_rolling_rfy = s1_t1 * bi_middle_rfy - s1_t2 * bi_middle_rfz;
-        let bi_middle_rolling_rfz = s1_t2 * bi_middle_rfy + s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfy = s1_t2 * bi_middle_rfy - s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfz = s1_t1 * bi_middle_rfy + s1_t2 * bi_middle_rfz;
         let bi_proximal_fby = 0.02 * bi_proximal_ay;
         let bi_proximal_fbz = 0.02 * bi_proximal_az
             - 0.00025 * bi_proximal_wx * bi_proximal_wx;
@@ -2153,122 +2262,122 @@ pub mod f64 {
         let bi_proximal_fz = bi_middle_rolling_rfz + bi_proximal_fbz;
         let bi_proximal_nx = bi_middle_rolling_nx - 0.025 * bi_middle_rolling_rfy
             - 0.0125 * bi_proximal_fby;
-        let bi_proximal_rfy = s0_t1 * bi_proximal_fy - s0_t2 * bi_proximal_fz;
+        let bi_proximal_rfy = s0_t2 * bi_proximal_fy - s0_t1 * bi_proximal_fz;
         let bi_proximal_rolling_nx = bi_proximal_nx - 0.018 * bi_proximal_rfy;
         // cr_: composite-rigid-body algorithm, D
-        let cr_distal_rolling_hy = -6.2e-5 * s2_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s2_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s2_t1 + 1.41666667e-6;
-        let cr_middle_end_hy = s2_t1 * cr_distal_rolling_hy
-            - s2_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s2_t2 * cr_distal_rolling_hy
-            + s2_t1 * cr_distal_rolling_hz;
+        let cr_distal_rolling_hy = -6.2e-5 * s2_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s2_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s2_t2 + 1.41666667e-6;
+        let cr_middle_end_hy = s2_t2 * cr_distal_rolling_hy
+            - s2_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s2_t1 * cr_distal_rolling_hy
+            + s2_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s3_t0 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let s3_t0 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s3_t0 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t0 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s0_t2 * cr_proximal_end_hy + s0_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s0_t1 * cr_proximal_end_hy + s0_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s0_t1 * cr_proximal_0_fy - s0_t2 * cr_proximal_0_fz);
+            - 0.018 * (s0_t2 * cr_proximal_0_fy - s0_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s4_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s4_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s4_t0;
         let cr_middle_0_middle_rolling_fy = s4_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_0_proximal_end_fy
-                    - s0_t2 * cr_middle_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_0_proximal_end_fy
+                    - s0_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s2_t1 * cr_distal_rolling_0_fy
-            - s2_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s2_t2 * cr_distal_rolling_0_fy
-            + s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s2_t2 * cr_distal_rolling_0_fy
+            - s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s2_t1 * cr_distal_rolling_0_fy
+            + s2_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s5_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s5_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t1 + 3.84333335e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t2;
-        let cr_distal_0_middle_end_fy = s2_t1 * cr_distal_0_distal_rolling_fy
-            - s2_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s2_t2 * cr_distal_0_distal_rolling_fy
-            + s2_t1 * cr_distal_0_distal_rolling_fz;
+                * (s0_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t2 + 3.84333335e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t1;
+        let cr_distal_0_middle_end_fy = s2_t2 * cr_distal_0_distal_rolling_fy
+            - s2_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s2_t1 * cr_distal_0_distal_rolling_fy
+            + s2_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s6_t0;
         let cr_distal_0_middle_rolling_fy = s6_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_0_proximal_end_fy
-                    - s0_t2 * cr_distal_0_proximal_end_fz);
+                * (s0_t2 * cr_distal_0_proximal_end_fy
+                    - s0_t1 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -2308,11 +2417,12 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 414 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2328,55 +2438,55 @@ pub mod f64 {
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let p_proximal_ay = s0_t1 * p_proximal_uy;
-        let p_proximal_az = -s0_t2 * p_proximal_uy;
+        let (s0_t1, s0_t2) = libm::sincos(s0_t0);
+        let p_proximal_ay = s0_t2 * p_proximal_uy;
+        let p_proximal_az = -s0_t1 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let p_middle_rolling_ay = s1_t1 * p_proximal_end_uy + s1_t2 * p_proximal_az;
-        let p_middle_rolling_az = s1_t1 * p_proximal_az - s1_t2 * p_proximal_end_uy;
+        let (s1_t1, s1_t2) = libm::sincos(s1_t0);
+        let p_middle_rolling_ay = s1_t2 * p_proximal_end_uy + s1_t1 * p_proximal_az;
+        let p_middle_rolling_az = s1_t2 * p_proximal_az - s1_t1 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
         let p_middle_uy = p_middle_rolling_ay - 0.012 * p_middle_rolling_dwx;
-        let p_middle_ay = s1_t1 * p_middle_uy + s1_t2 * p_middle_rolling_az;
-        let p_middle_az = s1_t1 * p_middle_rolling_az - s1_t2 * p_middle_uy;
+        let p_middle_ay = s1_t2 * p_middle_uy + s1_t1 * p_middle_rolling_az;
+        let p_middle_az = s1_t2 * p_middle_rolling_az - s1_t1 * p_middle_uy;
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let p_distal_rolling_ay = s2_t1 * p_middle_end_uy + s2_t2 * p_middle_az;
-        let p_distal_rolling_az = s2_t1 * p_middle_az - s2_t2 * p_middle_end_uy;
+        let (s2_t1, s2_t2) = libm::sincos(s2_t0);
+        let p_distal_rolling_ay = s2_t2 * p_middle_end_uy + s2_t1 * p_middle_az;
+        let p_distal_rolling_az = s2_t2 * p_middle_az - s2_t1 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
         let p_distal_uy = p_distal_rolling_ay - 0.009 * p_distal_rolling_dwx;
-        let p_distal_ay = s2_t1 * p_distal_uy + s2_t2 * p_distal_rolling_az;
-        let p_distal_az = s2_t1 * p_distal_rolling_az - s2_t2 * p_distal_uy;
+        let p_distal_ay = s2_t2 * p_distal_uy + s2_t1 * p_distal_rolling_az;
+        let p_distal_az = s2_t2 * p_distal_rolling_az - s2_t1 * p_distal_uy;
         let p_distal_fby = 0.008 * p_distal_ay - 6.2e-5 * p_distal_dwx;
         let p_distal_fbz = 0.008 * p_distal_az;
         let p_distal_nx = 2.8816667e-7 * p_distal_dwx - 0.00775 * p_distal_fby;
-        let p_distal_rfy = s2_t1 * p_distal_fby - s2_t2 * p_distal_fbz;
-        let p_distal_rfz = s2_t2 * p_distal_fby + s2_t1 * p_distal_fbz;
+        let p_distal_rfy = s2_t2 * p_distal_fby - s2_t1 * p_distal_fbz;
+        let p_distal_rfz = s2_t1 * p_distal_fby + s2_t2 * p_distal_fbz;
         let p_distal_rolling_nx = p_distal_nx - 0.009 * p_distal_rfy;
-        let p_distal_rolling_rfy = s2_t1 * p_distal_rfy - s2_t2 * p_distal_rfz;
-        let p_distal_rolling_rfz = s2_t2 * p_distal_rfy + s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfy = s2_t2 * p_distal_rfy - s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfz = s2_t1 * p_distal_rfy + s2_t2 * p_distal_rfz;
         let p_middle_fby = 0.012 * p_middle_ay - 8.7e-5 * p_middle_dwx;
         let p_middle_fbz = 0.012 * p_middle_az;
         let p_middle_fy = p_distal_rolling_rfy + p_middle_fby;
         let p_middle_fz = p_distal_rolling_rfz + p_middle_fbz;
         let p_middle_nx = p_distal_rolling_nx - 0.0145 * p_distal_rolling_rfy
             + 4.0225e-7 * p_middle_dwx - 0.00725 * p_middle_fby;
-        let p_middle_rfy = s1_t1 * p_middle_fy - s1_t2 * p_middle_fz;
-        let p_middle_rfz = s1_t2 * p_middle_fy + s1_t1 * p_middle_fz;
+        let p_middle_rfy = s1_t2 * p_middle_fy - s1_t1 * p_middle_fz;
+        let p_middle_rfz = s1_t1 * p_middle_fy + s1_t2 * p_middle_fz;
         let p_middle_rolling_nx = p_middle_nx - 0.012 * p_middle_rfy;
-        let p_middle_rolling_rfy = s1_t1 * p_middle_rfy - s1_t2 * p_middle_rfz;
-        let p_middle_rolling_rfz = s1_t2 * p_middle_rfy + s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfy = s1_t2 * p_middle_rfy - s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfz = s1_t1 * p_middle_rfy + s1_t2 * p_middle_rfz;
         let p_proximal_fby = 0.02 * p_proximal_ay - 0.00025 * p_proximal_dwx;
         let p_proximal_fbz = 0.02 * p_proximal_az;
         let p_proximal_fy = p_middle_rolling_rfy + p_proximal_fby;
         let p_proximal_fz = p_middle_rolling_rfz + p_proximal_fbz;
         let p_proximal_nx = p_middle_rolling_nx - 0.025 * p_middle_rolling_rfy
             + 1.3616667e-6 * p_proximal_dwx - 0.0125 * p_proximal_fby;
-        let p_proximal_rfy = s0_t1 * p_proximal_fy - s0_t2 * p_proximal_fz;
+        let p_proximal_rfy = s0_t2 * p_proximal_fy - s0_t1 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
         0.5
@@ -2386,7 +2496,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (world poses bound link by link would take 56 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2401,51 +2511,70 @@ pub mod f64 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = libm::sincos(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = libm::sincos(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
-        let t14 = 0.00121644 * t11 + 0.00070632;
+        let (t11, t12) = libm::sincos(t10);
+        let t13 = 0.00141264 * t12 + 0.00121644 * (t12 * t12 - t11 * t11) + 0.00398286;
+        let t14 = 0.00121644 * t12 + 0.00070632;
         let t15 = t08 * t14 - t09 * t14;
         // outputs
-        t02
-            * (t01
+        t01
+            * (t02
                 * (t09 * t13
-                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    + t07 * (t06 * t11 * (0.00486576 * t12 + 0.00282528) - 0.0047088)
                     - t08 * t13 - 0.014715) - 0.0070632)
-            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
-            - t12 * (t03 * t15 - t04 * t15)
+            - t06 * (0.0023544 * (t03 - t04) + t07 * (t03 * t13 - t04 * t13))
+            - t11 * (t03 * t15 - t04 * t15)
     }
 }
 /// The kernels of `tendon_finger` in `f32`:
 ///
-/// - [`fk_proximal`](f32::fk_proximal): Forward kinematics of frame `proximal`: its pose in the base frame.
-/// - [`fk_middle`](f32::fk_middle): Forward kinematics of frame `middle`: its pose in the base frame.
-/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base frame.
-/// - [`fk_fingertip`](f32::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the base frame.
-/// - [`jacobian_fingertip`](f32::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
-/// - [`static_force_fingertip`](f32::static_force_fingertip): Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
-/// - [`tendon_lengths`](f32::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
-/// - [`motor_positions`](f32::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
-/// - [`tendon_jacobian`](f32::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
-/// - [`motor_jacobian`](f32::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
-/// - [`tendon_torques`](f32::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
-/// - [`tensions_fingertip`](f32::tensions_fingertip): Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
-/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+/// - [`fk_proximal`](f32::fk_proximal): Forward kinematics of frame `proximal`: its pose in the
+///   base frame.
+/// - [`fk_middle`](f32::fk_middle): Forward kinematics of frame `middle`: its pose in the base
+///   frame.
+/// - [`fk_distal`](f32::fk_distal): Forward kinematics of frame `distal`: its pose in the base
+///   frame.
+/// - [`fk_fingertip`](f32::fk_fingertip): Forward kinematics of frame `fingertip`: its pose in the
+///   base frame.
+/// - [`jacobian_fingertip`](f32::jacobian_fingertip): Geometric Jacobian of frame `fingertip`'s
+///   origin, in the base frame.
+/// - [`static_force_fingertip`](f32::static_force_fingertip): Joint torques that balance a wrench
+///   applied at frame `fingertip`: `tau = J^T F`.
+/// - [`tendon_lengths`](f32::tendon_lengths): Lengths `l(q)` of the 4 tendons, m: the sum of each
+///   tendon's routing elements.
+/// - [`motor_positions`](f32::motor_positions): Motor angles `p(q)` of the 4 tendons' spools, rad
+///   (winding in is positive).
+/// - [`tendon_jacobian`](f32::tendon_jacobian): Tendon Jacobian `L = dl/dq` (4 x 3, row-major),
+///   m/rad: `l_dot = L q_dot`.
+/// - [`motor_jacobian`](f32::motor_jacobian): Motor Jacobian `J_m = dp/dq` (4 x 3, row-major),
+///   rad/rad: `p_dot = J_m q_dot`.
+/// - [`tendon_torques`](f32::tendon_torques): Joint torques `tau = -L^T T` from tendon tensions `T`
+///   (N), N m.
+/// - [`tensions_fingertip`](f32::tensions_fingertip): Tendon tensions that hold the force `F` at
+///   frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+/// - [`mass_matrix`](f32::mass_matrix): Joint-space mass matrix `D(q)` (symmetric, positive
+///   definite where every coordinate moves mass).
 /// - [`gravity`](f32::gravity): Gravity vector `G(q) = dV/dq`.
 /// - [`coriolis_vector`](f32::coriolis_vector): Coriolis and centrifugal torques `C(q, qd) qd`.
-/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
+/// - [`coriolis_matrix`](f32::coriolis_matrix): Coriolis matrix `C(q, qd)` from the Christoffel
+///   symbols (`Ddot - 2C` is skew-symmetric).
 /// - [`christoffel`](f32::christoffel): Christoffel symbols of the first kind `c_ijk`.
-/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
-/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+/// - [`inverse_dynamics`](f32::inverse_dynamics): Inverse dynamics
+///   `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+///   `F = viscous qd + coulomb sign(qd)`.
+/// - [`forward_dynamics`](f32::forward_dynamics): Forward dynamics
+///   `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an
+///   unrolled LDL^T solve.
 /// - [`kinetic_energy`](f32::kinetic_energy): Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
-/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
+/// - [`potential_energy`](f32::potential_energy): Potential energy `V = -sum m g . p_c` (J), plus
+///   elastic energy of soft segments.
 ///
 /// The names in the kernel bodies are explained in the docs of the sibling module `f64`.
 #[allow(
@@ -2463,9 +2592,11 @@ pub mod f32 {
     pub const JOINT_NAMES: [&str; N] = ["th1", "th2", "th3"];
     /// Forward kinematics of frame `proximal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 12).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 12 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -2478,25 +2609,28 @@ pub mod f32 {
     pub fn fk_proximal(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [th1, _, _] = *q;
         let t0 = 0.5 * th1;
-        let (t2, t1) = trig::sincosf(t0);
-        let t3 = t1 * t1 - t2 * t2;
-        let t4 = t1 * t2;
+        let (t1, t2) = trig::sincosf(t0);
+        let t3 = t2 * t2 - t1 * t1;
+        let t4 = t2 * t1;
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, t3, -2.0 * t4, -0.018 * t2],
-            [0.0, 2.0 * t4, t3, 0.018 * t1],
+            [0.0, t3, -2.0 * t4, -0.018 * t1],
+            [0.0, 2.0 * t4, t3, 0.018 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `middle`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 45).
+    /// Computed from the expanded products (link-by-link products of the frame transforms would
+    /// take 45 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2507,17 +2641,17 @@ pub mod f32 {
         let [th1, th2, _] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = t03 - t04;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = t07 * t07 - t08 * t08;
-        let t10 = 0.012 * t07 + 0.025;
-        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
-        let t12 = t02 * t08;
-        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = t08 * t08 - t07 * t07;
+        let t10 = 0.012 * t08 + 0.025;
+        let t11 = t02 * t01 * t09 + t08 * t05 * t07;
+        let t12 = t01 * t07;
+        let t13 = t03 * t09 - 4.0 * t02 * t08 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
@@ -2525,21 +2659,24 @@ pub mod f32 {
                 0.0,
                 t13,
                 -2.0 * t11,
-                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+                -t07 * 0.012 * t05 - t01 * (t02 * (0.024 * t08 + 0.05) + 0.018),
             ],
-            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t02 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
     /// Forward kinematics of frame `distal`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (80 ops for this part; the expanded products would take 104).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 104 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 80 (27 add, 47 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2550,13 +2687,13 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2564,39 +2701,39 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         // outputs
@@ -2609,13 +2746,16 @@ pub mod f32 {
     }
     /// Forward kinematics of frame `fingertip`: its pose in the base frame.
     ///
-    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in
+    /// `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (84 ops for this part; the expanded products would take 125).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 125 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 84 (29 add, 49 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -2626,13 +2766,13 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2640,39 +2780,39 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r11 = s3_t1 * fk_distal_rolling_r11
-            + s3_t2 * fk_distal_rolling_r12;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r21 = s3_t1 * fk_distal_rolling_r21
-            + s3_t2 * fk_distal_rolling_r22;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r11 = s3_t2 * fk_distal_rolling_r11
+            + s3_t1 * fk_distal_rolling_r12;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r21 = s3_t2 * fk_distal_rolling_r21
+            + s3_t1 * fk_distal_rolling_r22;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2687,13 +2827,17 @@ pub mod f32 {
     }
     /// Geometric Jacobian of frame `fingertip`'s origin, in the base frame.
     ///
-    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the
+    /// frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in
+    /// base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Computed by link-by-link products of the frame transforms (the expanded products would take
+    /// 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 94 (37 add, 51 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2704,13 +2848,13 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2718,35 +2862,35 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2772,13 +2916,16 @@ pub mod f32 {
     }
     /// Joint torques that balance a wrench applied at frame `fingertip`: `tau = J^T F`.
     ///
-    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both
+    /// in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (94 ops for this part; the expanded products would take 211).
+    /// Its Jacobian `J` is computed by link-by-link products of the frame transforms (94 ops for
+    /// this part; the expanded products would take 211 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4 negations.
+    /// Operation count after CSE: 106 (43 add, 57 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2791,13 +2938,13 @@ pub mod f32 {
         let [_, w_fy, w_fz, w_mx, _, _] = *wrench;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -2805,35 +2952,35 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
@@ -2851,11 +2998,16 @@ pub mod f32 {
     }
     /// Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame).
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of
+    /// cosines); rolling contact joint
+    /// `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) Rx(theta/2) v|`
+    /// between the holes `u` (proximal frame) and `v` (distal frame).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2 negations.
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 2
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2866,35 +3018,35 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = trig::sincosf(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = trig::sincosf(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrtf(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrtf(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -2909,11 +3061,13 @@ pub mod f32 {
     }
     /// Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4 negations.
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 calls, 5 sqrt), and 4
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2924,35 +3078,35 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = trig::sincosf(t10);
-        let t13 = t12 * t12;
+        let (t11, t12) = trig::sincosf(t10);
+        let t13 = t11 * t11;
         let t14 = t03 * t04;
         let t15 = t08 * t09;
-        let t16 = -6.3e-5 * t12;
-        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
-        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t16 = -6.3e-5 * t11;
+        let t17 = t07 * t07 * t07 * t07 + t06 * t06 * t06 * t06;
+        let t18 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t19 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t20 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
                 + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
+        let t21 = -t06 - t06 * t06 * t06 - t06 * t08;
         let t22 = libm::sqrtf(
             0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
                 + 9e-6,
         );
         let t23 = libm::sqrtf(
-            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
-                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
-                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t11 * t11 * t11
+                + t12 * t12 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t12 * t12 * t12 * t12 + t11 * t11 * t11 * t11) + 1.225e-5,
         );
         let t24 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
@@ -2973,11 +3127,13 @@ pub mod f32 {
     }
     /// Tendon Jacobian `L = dl/dq` (4 x 3, row-major), m/rad: `l_dot = L q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. Row
+    /// `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -2988,39 +3144,39 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = trig::sincosf(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = trig::sincosf(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrtf(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrtf(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -3030,16 +3186,16 @@ pub mod f32 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
                 0.5 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 0.5 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
-                0.5 * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                0.5 * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [t33, 0.5 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
@@ -3049,11 +3205,14 @@ pub mod f32 {
     }
     /// Motor Jacobian `J_m = dp/dq` (4 x 3, row-major), rad/rad: `p_dot = J_m q_dot`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the
+    /// joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6 negations.
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 calls, 5 sqrt), and 6
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3064,39 +3223,39 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = trig::sincosf(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = trig::sincosf(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
-        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
+        let t21 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t22 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t23 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t24 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
                 + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t25 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t26 = libm::sqrtf(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
                 + 9e-6,
         );
         let t27 = libm::sqrtf(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t28 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
@@ -3106,9 +3265,9 @@ pub mod f32 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
                 + 1.225e-5 * t21 + 1.225e-5,
         );
-        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t31 = -t07 * t07 * t07;
-        let t32 = -t07 * t11;
+        let t30 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t31 = -t08 * t08 * t08;
+        let t32 = -t08 * t11;
         let t33 = -83.333336 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
@@ -3116,7 +3275,7 @@ pub mod f32 {
                 -83.333336 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
                 -83.333336 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
                 -83.333336
-                    * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    * (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     / t27,
             ],
             [t33, -83.333336 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
@@ -3126,11 +3285,14 @@ pub mod f32 {
     }
     /// Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with the motor torques `T_m = r_spool T`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with
+    /// the motor torques `T_m = r_spool T`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9 negations.
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 calls, 5 sqrt), and 9
+    /// negations.
     ///
     /// # Arguments
     ///
@@ -3143,40 +3305,40 @@ pub mod f32 {
         let [tension_0, tension_1, tension_2, tension_3] = *tensions;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
-        let t05 = t01 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
+        let t05 = t02 * t01;
         let t06 = 0.5 * th2;
-        let (t08, t07) = trig::sincosf(t06);
-        let t09 = -t07;
-        let t10 = t07 * t07;
-        let t11 = t08 * t08;
+        let (t07, t08) = trig::sincosf(t06);
+        let t09 = -t08;
+        let t10 = t08 * t08;
+        let t11 = t07 * t07;
         let t12 = 0.5 * th3;
-        let (t14, t13) = trig::sincosf(t12);
-        let t15 = t14 * t14;
-        let t16 = t07 * t08;
+        let (t13, t14) = trig::sincosf(t12);
+        let t15 = t13 * t13;
+        let t16 = t08 * t07;
         let t17 = t03 * t04;
         let t18 = t10 * t11;
-        let t19 = -6.3e-5 * t14;
-        let t20 = -3.15e-5 * t13;
+        let t19 = -6.3e-5 * t13;
+        let t20 = -3.15e-5 * t14;
         let t21 = 0.006 * tension_3;
-        let t22 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
-        let t23 = -t02 - t02 * t02 * t02 - t02 * t03;
-        let t24 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t22 = t08 * t08 * t08 * t08 + t07 * t07 * t07 * t07;
+        let t23 = -t01 - t01 * t01 * t01 - t01 * t03;
+        let t24 = t02 * t02 * t02 * t02 + t01 * t01 * t01 * t01;
         let t25 = libm::sqrtf(
             0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t23
                 + 6.25e-6 * t24 + 6.25e-6,
         );
-        let t26 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = -t07 - t07 * t07 * t07 - t07 * t10;
         let t27 = libm::sqrtf(
             0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t26 + 9e-6 * t22
                 + 9e-6,
         );
         let t28 = libm::sqrtf(
-            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
-                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
-                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+            t19 + 0.0001055 * t15 - 6.3e-5 * t13 * t13 * t13
+                + t14 * t14 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t14 * t14 * t14 * t14 + t13 * t13 * t13 * t13) + 1.225e-5,
         );
         let t29 = libm::sqrtf(
             0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t23 + 9e-6 * t24
@@ -3186,9 +3348,9 @@ pub mod f32 {
             0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t26
                 + 1.225e-5 * t22 + 1.225e-5,
         );
-        let t31 = -t01 - t01 * t01 * t01 - t01 * t04;
-        let t32 = -t07 * t07 * t07;
-        let t33 = -t07 * t11;
+        let t31 = -t02 - t02 * t02 * t02 - t02 * t04;
+        let t32 = -t08 * t08 * t08;
+        let t33 = -t08 * t11;
         let t34 = 0.5 * tension_0;
         let t35 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t31);
         // outputs
@@ -3198,17 +3360,30 @@ pub mod f32 {
             -(t21 + 3.6e-5 * (t09 + t16 + t32 + t33) * t34 / t27
                 + 0.5 * tension_1 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t32 + t33)) / t30),
             -(t21
-                + (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                + (t20 - 3.15e-5 * t14 * t14 * t14 + 4.9e-5 * t14 * t13 + t15 * t20)
                     * t34 / t28),
         ]
     }
-    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
+    /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with
+    /// `A = -L^T`.
     ///
-    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`. `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin of `fingertip`; `J_v` is its position Jacobian. Returns `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
+    /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
+    /// `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin
+    /// of `fingertip`; `J_v` is its position Jacobian. Returns
+    /// `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the
+    /// minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing
+    /// to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with
+    /// `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the
+    /// pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with
+    /// positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular
+    /// configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when
+    /// `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when
+    /// `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10 special), and 12 negations.
+    /// Operation count after CSE: 457 (179 add, 237 mul, 19 div, 6 trig in 3 calls, 6 sqrt, 10
+    /// special), and 12 negations.
     ///
     /// # Arguments
     ///
@@ -3221,13 +3396,13 @@ pub mod f32 {
         let [_, force_y, force_z] = *force;
         // fk_: frame poses, link by link
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let s1_t0 = s0_t1 * fk_proximal_rolling_r12;
-        let s1_t1 = s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let fk_proximal_rolling_r11 = s0_t2;
+        let fk_proximal_rolling_r12 = -s0_t1;
+        let s1_t0 = s0_t2 * fk_proximal_rolling_r12;
+        let s1_t1 = s0_t1 * fk_proximal_rolling_r11;
+        let fk_proximal_r11 = s0_t2 * fk_proximal_rolling_r11
+            + s0_t1 * fk_proximal_rolling_r12;
         let fk_proximal_r12 = s1_t0 - s1_t1;
         let fk_proximal_r21 = s1_t1 - s1_t0;
         let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
@@ -3235,70 +3410,70 @@ pub mod f32 {
         let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
         let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r11;
         let s2_t0 = 0.5 * th2;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let s2_t3 = s2_t1 * fk_proximal_r11;
-        let s2_t4 = s2_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r11 = s2_t3 + s2_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s2_t1 * fk_proximal_r12 - s2_t4;
-        let fk_middle_rolling_r21 = s2_t4 + s2_t1 * fk_proximal_r21;
-        let fk_middle_rolling_r22 = s2_t3 - s2_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s2_t1 * fk_middle_rolling_r11
-            + s2_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s2_t1 * fk_middle_rolling_r12
-            - s2_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s2_t1 * fk_middle_rolling_r21
-            + s2_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s2_t1 * fk_middle_rolling_r22
-            - s2_t2 * fk_middle_rolling_r21;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let s2_t3 = s2_t2 * fk_proximal_r11;
+        let s2_t4 = s2_t1 * fk_proximal_r11;
+        let fk_middle_rolling_r11 = s2_t3 + s2_t1 * fk_proximal_r12;
+        let fk_middle_rolling_r12 = s2_t2 * fk_proximal_r12 - s2_t4;
+        let fk_middle_rolling_r21 = s2_t4 + s2_t2 * fk_proximal_r21;
+        let fk_middle_rolling_r22 = s2_t3 - s2_t1 * fk_proximal_r21;
+        let fk_middle_r11 = s2_t2 * fk_middle_rolling_r11
+            + s2_t1 * fk_middle_rolling_r12;
+        let fk_middle_r12 = s2_t2 * fk_middle_rolling_r12
+            - s2_t1 * fk_middle_rolling_r11;
+        let fk_middle_r21 = s2_t2 * fk_middle_rolling_r21
+            + s2_t1 * fk_middle_rolling_r22;
+        let fk_middle_r22 = s2_t2 * fk_middle_rolling_r22
+            - s2_t1 * fk_middle_rolling_r21;
         let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
         let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
         let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
         let fk_middle_end_pz = fk_middle_pz + 0.0145 * fk_middle_r22;
         let s3_t0 = 0.5 * th3;
-        let (s3_t2, s3_t1) = trig::sincosf(s3_t0);
-        let fk_distal_rolling_r11 = s3_t1 * fk_middle_r11 + s3_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s3_t1 * fk_middle_r12 - s3_t2 * fk_middle_r11;
-        let fk_distal_rolling_r21 = s3_t1 * fk_middle_r21 + s3_t2 * fk_middle_r22;
-        let fk_distal_rolling_r22 = s3_t1 * fk_middle_r22 - s3_t2 * fk_middle_r21;
-        let fk_distal_r12 = s3_t1 * fk_distal_rolling_r12
-            - s3_t2 * fk_distal_rolling_r11;
-        let fk_distal_r22 = s3_t1 * fk_distal_rolling_r22
-            - s3_t2 * fk_distal_rolling_r21;
+        let (s3_t1, s3_t2) = trig::sincosf(s3_t0);
+        let fk_distal_rolling_r11 = s3_t2 * fk_middle_r11 + s3_t1 * fk_middle_r12;
+        let fk_distal_rolling_r12 = s3_t2 * fk_middle_r12 - s3_t1 * fk_middle_r11;
+        let fk_distal_rolling_r21 = s3_t2 * fk_middle_r21 + s3_t1 * fk_middle_r22;
+        let fk_distal_rolling_r22 = s3_t2 * fk_middle_r22 - s3_t1 * fk_middle_r21;
+        let fk_distal_r12 = s3_t2 * fk_distal_rolling_r12
+            - s3_t1 * fk_distal_rolling_r11;
+        let fk_distal_r22 = s3_t2 * fk_distal_rolling_r22
+            - s3_t1 * fk_distal_rolling_r21;
         let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
         // ten_: tension map
-        let s4_t00 = s0_t1 * s0_t1;
-        let s4_t01 = s0_t2 * s0_t2;
-        let s4_t02 = s0_t1 * s0_t2;
-        let s4_t03 = -s2_t1;
-        let s4_t04 = s2_t1 * s2_t1;
-        let s4_t05 = s2_t2 * s2_t2;
-        let s4_t06 = s3_t2 * s3_t2;
-        let s4_t07 = s2_t1 * s2_t2;
+        let s4_t00 = s0_t2 * s0_t2;
+        let s4_t01 = s0_t1 * s0_t1;
+        let s4_t02 = s0_t2 * s0_t1;
+        let s4_t03 = -s2_t2;
+        let s4_t04 = s2_t2 * s2_t2;
+        let s4_t05 = s2_t1 * s2_t1;
+        let s4_t06 = s3_t1 * s3_t1;
+        let s4_t07 = s2_t2 * s2_t1;
         let s4_t08 = -fk_fingertip_pz;
         let s4_t09 = s4_t00 * s4_t01;
         let s4_t10 = s4_t04 * s4_t05;
-        let s4_t11 = -6.3e-5 * s3_t2;
-        let s4_t12 = -3.15e-5 * s3_t1;
-        let s4_t13 = s2_t1 * s2_t1 * s2_t1 * s2_t1 + s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s4_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t00;
-        let s4_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s4_t11 = -6.3e-5 * s3_t1;
+        let s4_t12 = -3.15e-5 * s3_t2;
+        let s4_t13 = s2_t2 * s2_t2 * s2_t2 * s2_t2 + s2_t1 * s2_t1 * s2_t1 * s2_t1;
+        let s4_t14 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t00;
+        let s4_t15 = s0_t2 * s0_t2 * s0_t2 * s0_t2 + s0_t1 * s0_t1 * s0_t1 * s0_t1;
         let s4_t16 = libm::sqrtf(
             0.0003365 * s4_t01 + 0.0003115 * s4_t00 + 1.25e-5 * s4_t09 + 9e-5 * s4_t14
                 + 6.25e-6 * s4_t15 + 6.25e-6,
         );
-        let s4_t17 = -s2_t2 - s2_t2 * s2_t2 * s2_t2 - s2_t2 * s4_t04;
+        let s4_t17 = -s2_t1 - s2_t1 * s2_t1 * s2_t1 - s2_t1 * s4_t04;
         let s4_t18 = libm::sqrtf(
             0.000162 * s4_t05 + 0.000126 * s4_t04 + 1.8e-5 * s4_t10 + 7.2e-5 * s4_t17
                 + 9e-6 * s4_t13 + 9e-6,
         );
         let s4_t19 = libm::sqrtf(
-            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t2 * s3_t2 * s3_t2
-                + s3_t1 * s3_t1 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
+            s4_t11 + 0.0001055 * s4_t06 - 6.3e-5 * s3_t1 * s3_t1 * s3_t1
+                + s3_t2 * s3_t2 * (s4_t11 + 2.45e-5 * s4_t06 + 5.65e-5)
                 + 1.225e-5
-                    * (s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2)
+                    * (s3_t2 * s3_t2 * s3_t2 * s3_t2 + s3_t1 * s3_t1 * s3_t1 * s3_t1)
                 + 1.225e-5,
         );
         let s4_t20 = libm::sqrtf(
@@ -3309,13 +3484,13 @@ pub mod f32 {
             0.0001685 * s4_t05 + 0.0001195 * s4_t04 + 2.45e-5 * s4_t10 + 8.4e-5 * s4_t17
                 + 1.225e-5 * s4_t13 + 1.225e-5,
         );
-        let s4_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s4_t01;
-        let s4_t23 = -s2_t1 * s2_t1 * s2_t1;
-        let s4_t24 = -s2_t1 * s4_t05;
+        let s4_t22 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s4_t01;
+        let s4_t23 = -s2_t2 * s2_t2 * s2_t2;
+        let s4_t24 = -s2_t2 * s4_t05;
         let ten_a_0_0 = -0.5 * (2.5e-5 * s4_t02 + 4.5e-5 * s4_t22) / s4_t16;
         let ten_a_1_0 = -0.5 * 3.6e-5 * (s4_t03 + s4_t07 + s4_t23 + s4_t24) / s4_t18;
         let ten_a_2_0 = -0.5
-            * (s4_t12 - 3.15e-5 * s3_t1 * s3_t1 * s3_t1 + 4.9e-5 * s3_t1 * s3_t2
+            * (s4_t12 - 3.15e-5 * s3_t2 * s3_t2 * s3_t2 + 4.9e-5 * s3_t2 * s3_t1
                 + s4_t06 * s4_t12) / s4_t19;
         let ten_a_0_1 = -0.5 * (3.6e-5 * s4_t02 + 5.4e-5 * s4_t22) / s4_t20;
         let ten_a_1_1 = -0.5 * (4.9e-5 * s4_t07 + 4.2e-5 * (s4_t03 + s4_t23 + s4_t24))
@@ -3445,11 +3620,17 @@ pub mod f32 {
             ten_regular,
         ]
     }
-    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
+    /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
+    /// mass).
     ///
-    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
+    /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units
+    /// kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some
+    /// coordinate moves no mass: a coordinate with no body beyond it, a soft segment's
+    /// bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves
+    /// nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// Computed by the symbolic composite-rigid-body algorithm (the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3464,124 +3645,124 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s0_t1 + 1.4166667e-6;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s0_t2 + 1.4166667e-6;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let s1_t3 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let s1_t3 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s1_t3 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s1_t3 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s2_t2 * cr_proximal_end_hy + s2_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s2_t1 * cr_proximal_end_hy + s2_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s2_t1 * cr_proximal_0_fy - s2_t2 * cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * cr_proximal_0_fy - s2_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s3_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s3_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s3_t0;
         let cr_middle_0_middle_rolling_fy = s3_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_middle_0_proximal_end_fy
-                    - s2_t2 * cr_middle_0_proximal_end_fz);
+                * (s2_t2 * cr_middle_0_proximal_end_fy
+                    - s2_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s4_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s4_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s4_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s4_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.8433333e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
+                * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t2 + 3.8433333e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s5_t0;
         let cr_distal_0_middle_rolling_fy = s5_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * cr_distal_0_proximal_end_fy
-                    - s2_t2 * cr_distal_0_proximal_end_fz);
+                * (s2_t2 * cr_distal_0_proximal_end_fy
+                    - s2_t1 * cr_distal_0_proximal_end_fz);
         // outputs
         let s6_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -3617,7 +3798,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 119
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3632,51 +3814,51 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // g_: Newton-Euler pass, G
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let g_proximal_rolling_ay = 9.81 * s0_t1;
-        let g_proximal_rolling_az = -9.81 * s0_t2;
-        let g_proximal_ay = s0_t1 * g_proximal_rolling_ay
-            + s0_t2 * g_proximal_rolling_az;
-        let g_proximal_az = s0_t1 * g_proximal_rolling_az
-            - s0_t2 * g_proximal_rolling_ay;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let g_proximal_rolling_ay = 9.81 * s0_t2;
+        let g_proximal_rolling_az = -9.81 * s0_t1;
+        let g_proximal_ay = s0_t2 * g_proximal_rolling_ay
+            + s0_t1 * g_proximal_rolling_az;
+        let g_proximal_az = s0_t2 * g_proximal_rolling_az
+            - s0_t1 * g_proximal_rolling_ay;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let g_middle_rolling_ay = s1_t1 * g_proximal_ay + s1_t2 * g_proximal_az;
-        let g_middle_rolling_az = s1_t1 * g_proximal_az - s1_t2 * g_proximal_ay;
-        let g_middle_ay = s1_t1 * g_middle_rolling_ay + s1_t2 * g_middle_rolling_az;
-        let g_middle_az = s1_t1 * g_middle_rolling_az - s1_t2 * g_middle_rolling_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let g_middle_rolling_ay = s1_t2 * g_proximal_ay + s1_t1 * g_proximal_az;
+        let g_middle_rolling_az = s1_t2 * g_proximal_az - s1_t1 * g_proximal_ay;
+        let g_middle_ay = s1_t2 * g_middle_rolling_ay + s1_t1 * g_middle_rolling_az;
+        let g_middle_az = s1_t2 * g_middle_rolling_az - s1_t1 * g_middle_rolling_ay;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let g_distal_rolling_ay = s2_t1 * g_middle_ay + s2_t2 * g_middle_az;
-        let g_distal_rolling_az = s2_t1 * g_middle_az - s2_t2 * g_middle_ay;
-        let g_distal_ay = s2_t1 * g_distal_rolling_ay + s2_t2 * g_distal_rolling_az;
-        let g_distal_az = s2_t1 * g_distal_rolling_az - s2_t2 * g_distal_rolling_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let g_distal_rolling_ay = s2_t2 * g_middle_ay + s2_t1 * g_middle_az;
+        let g_distal_rolling_az = s2_t2 * g_middle_az - s2_t1 * g_middle_ay;
+        let g_distal_ay = s2_t2 * g_distal_rolling_ay + s2_t1 * g_distal_rolling_az;
+        let g_distal_az = s2_t2 * g_distal_rolling_az - s2_t1 * g_distal_rolling_ay;
         let g_distal_fby = 0.008 * g_distal_ay;
         let g_distal_fbz = 0.008 * g_distal_az;
         let g_distal_nx = -0.00775 * g_distal_fby;
-        let g_distal_rfy = s2_t1 * g_distal_fby - s2_t2 * g_distal_fbz;
-        let g_distal_rfz = s2_t2 * g_distal_fby + s2_t1 * g_distal_fbz;
+        let g_distal_rfy = s2_t2 * g_distal_fby - s2_t1 * g_distal_fbz;
+        let g_distal_rfz = s2_t1 * g_distal_fby + s2_t2 * g_distal_fbz;
         let g_distal_rolling_nx = g_distal_nx - 0.009 * g_distal_rfy;
-        let g_distal_rolling_rfy = s2_t1 * g_distal_rfy - s2_t2 * g_distal_rfz;
-        let g_distal_rolling_rfz = s2_t2 * g_distal_rfy + s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfy = s2_t2 * g_distal_rfy - s2_t1 * g_distal_rfz;
+        let g_distal_rolling_rfz = s2_t1 * g_distal_rfy + s2_t2 * g_distal_rfz;
         let g_middle_fby = 0.012 * g_middle_ay;
         let g_middle_fbz = 0.012 * g_middle_az;
         let g_middle_fy = g_distal_rolling_rfy + g_middle_fby;
         let g_middle_fz = g_distal_rolling_rfz + g_middle_fbz;
         let g_middle_nx = g_distal_rolling_nx - 0.0145 * g_distal_rolling_rfy
             - 0.00725 * g_middle_fby;
-        let g_middle_rfy = s1_t1 * g_middle_fy - s1_t2 * g_middle_fz;
-        let g_middle_rfz = s1_t2 * g_middle_fy + s1_t1 * g_middle_fz;
+        let g_middle_rfy = s1_t2 * g_middle_fy - s1_t1 * g_middle_fz;
+        let g_middle_rfz = s1_t1 * g_middle_fy + s1_t2 * g_middle_fz;
         let g_middle_rolling_nx = g_middle_nx - 0.012 * g_middle_rfy;
-        let g_middle_rolling_rfy = s1_t1 * g_middle_rfy - s1_t2 * g_middle_rfz;
-        let g_middle_rolling_rfz = s1_t2 * g_middle_rfy + s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfy = s1_t2 * g_middle_rfy - s1_t1 * g_middle_rfz;
+        let g_middle_rolling_rfz = s1_t1 * g_middle_rfy + s1_t2 * g_middle_rfz;
         let g_proximal_fby = 0.02 * g_proximal_ay;
         let g_proximal_fbz = 0.02 * g_proximal_az;
         let g_proximal_fy = g_middle_rolling_rfy + g_proximal_fby;
         let g_proximal_fz = g_middle_rolling_rfz + g_proximal_fbz;
         let g_proximal_nx = g_middle_rolling_nx - 0.025 * g_middle_rolling_rfy
             - 0.0125 * g_proximal_fby;
-        let g_proximal_rfy = s0_t1 * g_proximal_fy - s0_t2 * g_proximal_fz;
+        let g_proximal_rfy = s0_t2 * g_proximal_fy - s0_t1 * g_proximal_fz;
         let g_proximal_rolling_nx = g_proximal_nx - 0.018 * g_proximal_rfy;
         // outputs
         [
@@ -3689,7 +3871,8 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1199
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3709,51 +3892,51 @@ pub mod f32 {
         let cq_proximal_wx = 0.5 * th1_d + cq_proximal_rolling_wx;
         let cq_proximal_uz = -0.018 * cq_proximal_rolling_wx * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let cq_proximal_ay = s0_t2 * cq_proximal_uz;
-        let cq_proximal_az = s0_t1 * cq_proximal_uz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let cq_proximal_ay = s0_t1 * cq_proximal_uz;
+        let cq_proximal_az = s0_t2 * cq_proximal_uz;
         let cq_proximal_end_uz = cq_proximal_az
             - 0.025 * cq_proximal_wx * cq_proximal_wx;
         let cq_middle_rolling_wx = 0.5 * th2_d + cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let cq_middle_rolling_ay = s1_t1 * cq_proximal_ay + s1_t2 * cq_proximal_end_uz;
-        let cq_middle_rolling_az = s1_t1 * cq_proximal_end_uz - s1_t2 * cq_proximal_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let cq_middle_rolling_ay = s1_t2 * cq_proximal_ay + s1_t1 * cq_proximal_end_uz;
+        let cq_middle_rolling_az = s1_t2 * cq_proximal_end_uz - s1_t1 * cq_proximal_ay;
         let cq_middle_wx = 0.5 * th2_d + cq_middle_rolling_wx;
         let cq_middle_uz = cq_middle_rolling_az
             - 0.012 * cq_middle_rolling_wx * cq_middle_rolling_wx;
-        let cq_middle_ay = s1_t1 * cq_middle_rolling_ay + s1_t2 * cq_middle_uz;
-        let cq_middle_az = s1_t1 * cq_middle_uz - s1_t2 * cq_middle_rolling_ay;
+        let cq_middle_ay = s1_t2 * cq_middle_rolling_ay + s1_t1 * cq_middle_uz;
+        let cq_middle_az = s1_t2 * cq_middle_uz - s1_t1 * cq_middle_rolling_ay;
         let cq_middle_end_uz = cq_middle_az - 0.0145 * cq_middle_wx * cq_middle_wx;
         let cq_distal_rolling_wx = 0.5 * th3_d + cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let cq_distal_rolling_ay = s2_t1 * cq_middle_ay + s2_t2 * cq_middle_end_uz;
-        let cq_distal_rolling_az = s2_t1 * cq_middle_end_uz - s2_t2 * cq_middle_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let cq_distal_rolling_ay = s2_t2 * cq_middle_ay + s2_t1 * cq_middle_end_uz;
+        let cq_distal_rolling_az = s2_t2 * cq_middle_end_uz - s2_t1 * cq_middle_ay;
         let cq_distal_wx = 0.5 * th3_d + cq_distal_rolling_wx;
         let cq_distal_uz = cq_distal_rolling_az
             - 0.009 * cq_distal_rolling_wx * cq_distal_rolling_wx;
-        let cq_distal_ay = s2_t1 * cq_distal_rolling_ay + s2_t2 * cq_distal_uz;
-        let cq_distal_az = s2_t1 * cq_distal_uz - s2_t2 * cq_distal_rolling_ay;
+        let cq_distal_ay = s2_t2 * cq_distal_rolling_ay + s2_t1 * cq_distal_uz;
+        let cq_distal_az = s2_t2 * cq_distal_uz - s2_t1 * cq_distal_rolling_ay;
         let cq_distal_fby = 0.008 * cq_distal_ay;
         let cq_distal_fbz = 0.008 * cq_distal_az - 6.2e-5 * cq_distal_wx * cq_distal_wx;
         let cq_distal_nx = -0.00775 * cq_distal_fby;
-        let cq_distal_rfy = s2_t1 * cq_distal_fby - s2_t2 * cq_distal_fbz;
-        let cq_distal_rfz = s2_t2 * cq_distal_fby + s2_t1 * cq_distal_fbz;
+        let cq_distal_rfy = s2_t2 * cq_distal_fby - s2_t1 * cq_distal_fbz;
+        let cq_distal_rfz = s2_t1 * cq_distal_fby + s2_t2 * cq_distal_fbz;
         let cq_distal_rolling_nx = cq_distal_nx - 0.009 * cq_distal_rfy;
-        let cq_distal_rolling_rfy = s2_t1 * cq_distal_rfy - s2_t2 * cq_distal_rfz;
-        let cq_distal_rolling_rfz = s2_t2 * cq_distal_rfy + s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfy = s2_t2 * cq_distal_rfy - s2_t1 * cq_distal_rfz;
+        let cq_distal_rolling_rfz = s2_t1 * cq_distal_rfy + s2_t2 * cq_distal_rfz;
         let cq_middle_fby = 0.012 * cq_middle_ay;
         let cq_middle_fbz = 0.012 * cq_middle_az - 8.7e-5 * cq_middle_wx * cq_middle_wx;
         let cq_middle_fy = cq_distal_rolling_rfy + cq_middle_fby;
         let cq_middle_fz = cq_distal_rolling_rfz + cq_middle_fbz;
         let cq_middle_nx = cq_distal_rolling_nx - 0.0145 * cq_distal_rolling_rfy
             - 0.00725 * cq_middle_fby;
-        let cq_middle_rfy = s1_t1 * cq_middle_fy - s1_t2 * cq_middle_fz;
-        let cq_middle_rfz = s1_t2 * cq_middle_fy + s1_t1 * cq_middle_fz;
+        let cq_middle_rfy = s1_t2 * cq_middle_fy - s1_t1 * cq_middle_fz;
+        let cq_middle_rfz = s1_t1 * cq_middle_fy + s1_t2 * cq_middle_fz;
         let cq_middle_rolling_nx = cq_middle_nx - 0.012 * cq_middle_rfy;
-        let cq_middle_rolling_rfy = s1_t1 * cq_middle_rfy - s1_t2 * cq_middle_rfz;
-        let cq_middle_rolling_rfz = s1_t2 * cq_middle_rfy + s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfy = s1_t2 * cq_middle_rfy - s1_t1 * cq_middle_rfz;
+        let cq_middle_rolling_rfz = s1_t1 * cq_middle_rfy + s1_t2 * cq_middle_rfz;
         let cq_proximal_fby = 0.02 * cq_proximal_ay;
         let cq_proximal_fbz = 0.02 * cq_proximal_az
             - 0.00025 * cq_proximal_wx * cq_proximal_wx;
@@ -3761,7 +3944,7 @@ pub mod f32 {
         let cq_proximal_fz = cq_middle_rolling_rfz + cq_proximal_fbz;
         let cq_proximal_nx = cq_middle_rolling_nx - 0.025 * cq_middle_rolling_rfy
             - 0.0125 * cq_proximal_fby;
-        let cq_proximal_rfy = s0_t1 * cq_proximal_fy - s0_t2 * cq_proximal_fz;
+        let cq_proximal_rfy = s0_t2 * cq_proximal_fy - s0_t1 * cq_proximal_fz;
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
@@ -3774,7 +3957,8 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate (254 ops for this part; the Lagrangian terms would take 1250).
+    /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
+    /// each rate (the Lagrangian terms would take 1250 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3799,138 +3983,138 @@ pub mod f32 {
         // tv0_: Newton-Euler tangents along the rate of th1
         let tv0_cq_proximal_uz = -0.018 * cq_proximal_rolling_wx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let tv0_cq_proximal_ay = s0_t2 * tv0_cq_proximal_uz;
-        let tv0_cq_proximal_az = s0_t1 * tv0_cq_proximal_uz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let tv0_cq_proximal_ay = s0_t1 * tv0_cq_proximal_uz;
+        let tv0_cq_proximal_az = s0_t2 * tv0_cq_proximal_uz;
         let tv0_cq_proximal_end_uz = tv0_cq_proximal_az - 0.05 * cq_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let tv0_cq_middle_rolling_ay = s1_t1 * tv0_cq_proximal_ay
-            + s1_t2 * tv0_cq_proximal_end_uz;
-        let tv0_cq_middle_rolling_az = s1_t1 * tv0_cq_proximal_end_uz
-            - s1_t2 * tv0_cq_proximal_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let tv0_cq_middle_rolling_ay = s1_t2 * tv0_cq_proximal_ay
+            + s1_t1 * tv0_cq_proximal_end_uz;
+        let tv0_cq_middle_rolling_az = s1_t2 * tv0_cq_proximal_end_uz
+            - s1_t1 * tv0_cq_proximal_ay;
         let tv0_cq_middle_uz = tv0_cq_middle_rolling_az - 0.024 * cq_middle_rolling_wx;
-        let tv0_cq_middle_ay = s1_t1 * tv0_cq_middle_rolling_ay
-            + s1_t2 * tv0_cq_middle_uz;
-        let tv0_cq_middle_az = s1_t1 * tv0_cq_middle_uz
-            - s1_t2 * tv0_cq_middle_rolling_ay;
+        let tv0_cq_middle_ay = s1_t2 * tv0_cq_middle_rolling_ay
+            + s1_t1 * tv0_cq_middle_uz;
+        let tv0_cq_middle_az = s1_t2 * tv0_cq_middle_uz
+            - s1_t1 * tv0_cq_middle_rolling_ay;
         let tv0_cq_middle_end_uz = tv0_cq_middle_az - 0.029 * cq_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let tv0_cq_distal_rolling_ay = s2_t1 * tv0_cq_middle_ay
-            + s2_t2 * tv0_cq_middle_end_uz;
-        let tv0_cq_distal_rolling_az = s2_t1 * tv0_cq_middle_end_uz
-            - s2_t2 * tv0_cq_middle_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let tv0_cq_distal_rolling_ay = s2_t2 * tv0_cq_middle_ay
+            + s2_t1 * tv0_cq_middle_end_uz;
+        let tv0_cq_distal_rolling_az = s2_t2 * tv0_cq_middle_end_uz
+            - s2_t1 * tv0_cq_middle_ay;
         let tv0_cq_distal_uz = tv0_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv0_cq_distal_ay = s2_t1 * tv0_cq_distal_rolling_ay
-            + s2_t2 * tv0_cq_distal_uz;
-        let tv0_cq_distal_az = s2_t1 * tv0_cq_distal_uz
-            - s2_t2 * tv0_cq_distal_rolling_ay;
+        let tv0_cq_distal_ay = s2_t2 * tv0_cq_distal_rolling_ay
+            + s2_t1 * tv0_cq_distal_uz;
+        let tv0_cq_distal_az = s2_t2 * tv0_cq_distal_uz
+            - s2_t1 * tv0_cq_distal_rolling_ay;
         let tv0_cq_distal_fby = 0.008 * tv0_cq_distal_ay;
         let tv0_cq_distal_fbz = 0.008 * tv0_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv0_cq_distal_nx = -0.00775 * tv0_cq_distal_fby;
-        let tv0_cq_distal_rfy = s2_t1 * tv0_cq_distal_fby - s2_t2 * tv0_cq_distal_fbz;
-        let tv0_cq_distal_rfz = s2_t2 * tv0_cq_distal_fby + s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfy = s2_t2 * tv0_cq_distal_fby - s2_t1 * tv0_cq_distal_fbz;
+        let tv0_cq_distal_rfz = s2_t1 * tv0_cq_distal_fby + s2_t2 * tv0_cq_distal_fbz;
         let tv0_cq_distal_rolling_nx = tv0_cq_distal_nx - 0.009 * tv0_cq_distal_rfy;
-        let tv0_cq_distal_rolling_rfy = s2_t1 * tv0_cq_distal_rfy
-            - s2_t2 * tv0_cq_distal_rfz;
-        let tv0_cq_distal_rolling_rfz = s2_t2 * tv0_cq_distal_rfy
-            + s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfy = s2_t2 * tv0_cq_distal_rfy
+            - s2_t1 * tv0_cq_distal_rfz;
+        let tv0_cq_distal_rolling_rfz = s2_t1 * tv0_cq_distal_rfy
+            + s2_t2 * tv0_cq_distal_rfz;
         let tv0_cq_middle_fby = 0.012 * tv0_cq_middle_ay;
         let tv0_cq_middle_fbz = 0.012 * tv0_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv0_cq_middle_fy = tv0_cq_distal_rolling_rfy + tv0_cq_middle_fby;
         let tv0_cq_middle_fz = tv0_cq_distal_rolling_rfz + tv0_cq_middle_fbz;
         let tv0_cq_middle_nx = tv0_cq_distal_rolling_nx
             - 0.0145 * tv0_cq_distal_rolling_rfy - 0.00725 * tv0_cq_middle_fby;
-        let tv0_cq_middle_rfy = s1_t1 * tv0_cq_middle_fy - s1_t2 * tv0_cq_middle_fz;
-        let tv0_cq_middle_rfz = s1_t2 * tv0_cq_middle_fy + s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfy = s1_t2 * tv0_cq_middle_fy - s1_t1 * tv0_cq_middle_fz;
+        let tv0_cq_middle_rfz = s1_t1 * tv0_cq_middle_fy + s1_t2 * tv0_cq_middle_fz;
         let tv0_cq_middle_rolling_nx = tv0_cq_middle_nx - 0.012 * tv0_cq_middle_rfy;
-        let tv0_cq_middle_rolling_rfy = s1_t1 * tv0_cq_middle_rfy
-            - s1_t2 * tv0_cq_middle_rfz;
-        let tv0_cq_middle_rolling_rfz = s1_t2 * tv0_cq_middle_rfy
-            + s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfy = s1_t2 * tv0_cq_middle_rfy
+            - s1_t1 * tv0_cq_middle_rfz;
+        let tv0_cq_middle_rolling_rfz = s1_t1 * tv0_cq_middle_rfy
+            + s1_t2 * tv0_cq_middle_rfz;
         let tv0_cq_proximal_fby = 0.02 * tv0_cq_proximal_ay;
         let tv0_cq_proximal_fbz = 0.02 * tv0_cq_proximal_az - 0.0005 * cq_proximal_wx;
         let tv0_cq_proximal_fy = tv0_cq_middle_rolling_rfy + tv0_cq_proximal_fby;
         let tv0_cq_proximal_fz = tv0_cq_middle_rolling_rfz + tv0_cq_proximal_fbz;
         let tv0_cq_proximal_nx = tv0_cq_middle_rolling_nx
             - 0.025 * tv0_cq_middle_rolling_rfy - 0.0125 * tv0_cq_proximal_fby;
-        let tv0_cq_proximal_rfy = s0_t1 * tv0_cq_proximal_fy
-            - s0_t2 * tv0_cq_proximal_fz;
+        let tv0_cq_proximal_rfy = s0_t2 * tv0_cq_proximal_fy
+            - s0_t1 * tv0_cq_proximal_fz;
         let tv0_cq_proximal_rolling_nx = tv0_cq_proximal_nx
             - 0.018 * tv0_cq_proximal_rfy;
         // tv1_: Newton-Euler tangents along the rate of th2
         let tv1_cq_middle_uz = -0.012 * cq_middle_rolling_wx;
-        let tv1_cq_middle_ay = s1_t2 * tv1_cq_middle_uz;
-        let tv1_cq_middle_az = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_ay = s1_t1 * tv1_cq_middle_uz;
+        let tv1_cq_middle_az = s1_t2 * tv1_cq_middle_uz;
         let tv1_cq_middle_end_uz = tv1_cq_middle_az - 0.029 * cq_middle_wx;
-        let tv1_cq_distal_rolling_ay = s2_t1 * tv1_cq_middle_ay
-            + s2_t2 * tv1_cq_middle_end_uz;
-        let tv1_cq_distal_rolling_az = s2_t1 * tv1_cq_middle_end_uz
-            - s2_t2 * tv1_cq_middle_ay;
+        let tv1_cq_distal_rolling_ay = s2_t2 * tv1_cq_middle_ay
+            + s2_t1 * tv1_cq_middle_end_uz;
+        let tv1_cq_distal_rolling_az = s2_t2 * tv1_cq_middle_end_uz
+            - s2_t1 * tv1_cq_middle_ay;
         let tv1_cq_distal_uz = tv1_cq_distal_rolling_az - 0.018 * cq_distal_rolling_wx;
-        let tv1_cq_distal_ay = s2_t1 * tv1_cq_distal_rolling_ay
-            + s2_t2 * tv1_cq_distal_uz;
-        let tv1_cq_distal_az = s2_t1 * tv1_cq_distal_uz
-            - s2_t2 * tv1_cq_distal_rolling_ay;
+        let tv1_cq_distal_ay = s2_t2 * tv1_cq_distal_rolling_ay
+            + s2_t1 * tv1_cq_distal_uz;
+        let tv1_cq_distal_az = s2_t2 * tv1_cq_distal_uz
+            - s2_t1 * tv1_cq_distal_rolling_ay;
         let tv1_cq_distal_fby = 0.008 * tv1_cq_distal_ay;
         let tv1_cq_distal_fbz = 0.008 * tv1_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv1_cq_distal_nx = -0.00775 * tv1_cq_distal_fby;
-        let tv1_cq_distal_rfy = s2_t1 * tv1_cq_distal_fby - s2_t2 * tv1_cq_distal_fbz;
-        let tv1_cq_distal_rfz = s2_t2 * tv1_cq_distal_fby + s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfy = s2_t2 * tv1_cq_distal_fby - s2_t1 * tv1_cq_distal_fbz;
+        let tv1_cq_distal_rfz = s2_t1 * tv1_cq_distal_fby + s2_t2 * tv1_cq_distal_fbz;
         let tv1_cq_distal_rolling_nx = tv1_cq_distal_nx - 0.009 * tv1_cq_distal_rfy;
-        let tv1_cq_distal_rolling_rfy = s2_t1 * tv1_cq_distal_rfy
-            - s2_t2 * tv1_cq_distal_rfz;
-        let tv1_cq_distal_rolling_rfz = s2_t2 * tv1_cq_distal_rfy
-            + s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfy = s2_t2 * tv1_cq_distal_rfy
+            - s2_t1 * tv1_cq_distal_rfz;
+        let tv1_cq_distal_rolling_rfz = s2_t1 * tv1_cq_distal_rfy
+            + s2_t2 * tv1_cq_distal_rfz;
         let tv1_cq_middle_fby = 0.012 * tv1_cq_middle_ay;
         let tv1_cq_middle_fbz = 0.012 * tv1_cq_middle_az - 0.000174 * cq_middle_wx;
         let tv1_cq_middle_fy = tv1_cq_distal_rolling_rfy + tv1_cq_middle_fby;
         let tv1_cq_middle_fz = tv1_cq_distal_rolling_rfz + tv1_cq_middle_fbz;
         let tv1_cq_middle_nx = tv1_cq_distal_rolling_nx
             - 0.0145 * tv1_cq_distal_rolling_rfy - 0.00725 * tv1_cq_middle_fby;
-        let tv1_cq_middle_rfy = s1_t1 * tv1_cq_middle_fy - s1_t2 * tv1_cq_middle_fz;
-        let tv1_cq_middle_rfz = s1_t2 * tv1_cq_middle_fy + s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfy = s1_t2 * tv1_cq_middle_fy - s1_t1 * tv1_cq_middle_fz;
+        let tv1_cq_middle_rfz = s1_t1 * tv1_cq_middle_fy + s1_t2 * tv1_cq_middle_fz;
         let tv1_cq_middle_rolling_nx = tv1_cq_middle_nx - 0.012 * tv1_cq_middle_rfy;
-        let tv1_cq_middle_rolling_rfy = s1_t1 * tv1_cq_middle_rfy
-            - s1_t2 * tv1_cq_middle_rfz;
-        let tv1_cq_middle_rolling_rfz = s1_t2 * tv1_cq_middle_rfy
-            + s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfy = s1_t2 * tv1_cq_middle_rfy
+            - s1_t1 * tv1_cq_middle_rfz;
+        let tv1_cq_middle_rolling_rfz = s1_t1 * tv1_cq_middle_rfy
+            + s1_t2 * tv1_cq_middle_rfz;
         let tv1_cq_proximal_nx = tv1_cq_middle_rolling_nx
             - 0.025 * tv1_cq_middle_rolling_rfy;
-        let tv1_cq_proximal_rfy = s0_t1 * tv1_cq_middle_rolling_rfy
-            - s0_t2 * tv1_cq_middle_rolling_rfz;
+        let tv1_cq_proximal_rfy = s0_t2 * tv1_cq_middle_rolling_rfy
+            - s0_t1 * tv1_cq_middle_rolling_rfz;
         let tv1_cq_proximal_rolling_nx = tv1_cq_proximal_nx
             - 0.018 * tv1_cq_proximal_rfy;
         // tv2_: Newton-Euler tangents along the rate of th3
         let tv2_cq_distal_uz = -0.009 * cq_distal_rolling_wx;
-        let tv2_cq_distal_ay = s2_t2 * tv2_cq_distal_uz;
-        let tv2_cq_distal_az = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_ay = s2_t1 * tv2_cq_distal_uz;
+        let tv2_cq_distal_az = s2_t2 * tv2_cq_distal_uz;
         let tv2_cq_distal_fby = 0.008 * tv2_cq_distal_ay;
         let tv2_cq_distal_fbz = 0.008 * tv2_cq_distal_az - 0.000124 * cq_distal_wx;
         let tv2_cq_distal_nx = -0.00775 * tv2_cq_distal_fby;
-        let tv2_cq_distal_rfy = s2_t1 * tv2_cq_distal_fby - s2_t2 * tv2_cq_distal_fbz;
-        let tv2_cq_distal_rfz = s2_t2 * tv2_cq_distal_fby + s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfy = s2_t2 * tv2_cq_distal_fby - s2_t1 * tv2_cq_distal_fbz;
+        let tv2_cq_distal_rfz = s2_t1 * tv2_cq_distal_fby + s2_t2 * tv2_cq_distal_fbz;
         let tv2_cq_distal_rolling_nx = tv2_cq_distal_nx - 0.009 * tv2_cq_distal_rfy;
-        let tv2_cq_distal_rolling_rfy = s2_t1 * tv2_cq_distal_rfy
-            - s2_t2 * tv2_cq_distal_rfz;
-        let tv2_cq_distal_rolling_rfz = s2_t2 * tv2_cq_distal_rfy
-            + s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfy = s2_t2 * tv2_cq_distal_rfy
+            - s2_t1 * tv2_cq_distal_rfz;
+        let tv2_cq_distal_rolling_rfz = s2_t1 * tv2_cq_distal_rfy
+            + s2_t2 * tv2_cq_distal_rfz;
         let tv2_cq_middle_nx = tv2_cq_distal_rolling_nx
             - 0.0145 * tv2_cq_distal_rolling_rfy;
-        let tv2_cq_middle_rfy = s1_t1 * tv2_cq_distal_rolling_rfy
-            - s1_t2 * tv2_cq_distal_rolling_rfz;
-        let tv2_cq_middle_rfz = s1_t2 * tv2_cq_distal_rolling_rfy
-            + s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfy = s1_t2 * tv2_cq_distal_rolling_rfy
+            - s1_t1 * tv2_cq_distal_rolling_rfz;
+        let tv2_cq_middle_rfz = s1_t1 * tv2_cq_distal_rolling_rfy
+            + s1_t2 * tv2_cq_distal_rolling_rfz;
         let tv2_cq_middle_rolling_nx = tv2_cq_middle_nx - 0.012 * tv2_cq_middle_rfy;
-        let tv2_cq_middle_rolling_rfy = s1_t1 * tv2_cq_middle_rfy
-            - s1_t2 * tv2_cq_middle_rfz;
-        let tv2_cq_middle_rolling_rfz = s1_t2 * tv2_cq_middle_rfy
-            + s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfy = s1_t2 * tv2_cq_middle_rfy
+            - s1_t1 * tv2_cq_middle_rfz;
+        let tv2_cq_middle_rolling_rfz = s1_t1 * tv2_cq_middle_rfy
+            + s1_t2 * tv2_cq_middle_rfz;
         let tv2_cq_proximal_nx = tv2_cq_middle_rolling_nx
             - 0.025 * tv2_cq_middle_rolling_rfy;
-        let tv2_cq_proximal_rfy = s0_t1 * tv2_cq_middle_rolling_rfy
-            - s0_t2 * tv2_cq_middle_rolling_rfz;
+        let tv2_cq_proximal_rfy = s0_t2 * tv2_cq_middle_rolling_rfy
+            - s0_t1 * tv2_cq_middle_rolling_rfz;
         let tv2_cq_proximal_rolling_nx = tv2_cq_proximal_nx
             - 0.018 * tv2_cq_proximal_rfy;
         // outputs
@@ -3956,7 +4140,8 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (514 ops for this part; the Lagrangian terms would take 1293).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
+    /// terms would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3971,94 +4156,94 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // cr_: composite-rigid-body algorithm, D
         let s0_t0 = 0.5 * th3;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let cr_distal_rolling_hy = -6.2e-5 * s0_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s0_t1 + 7.2e-5;
-        let cr_middle_end_hy = s0_t1 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s0_t2 * cr_distal_rolling_hy
-            + s0_t1 * cr_distal_rolling_hz;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let cr_distal_rolling_hy = -6.2e-5 * s0_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s0_t2 + 7.2e-5;
+        let cr_middle_end_hy = s0_t2 * cr_distal_rolling_hy
+            - s0_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s0_t1 * cr_distal_rolling_hy
+            + s0_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
+        let cr_middle_rolling_hz = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz
             + 0.00024;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_fy = s1_t1 * cr_middle_0_fy
-            - s1_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fy = s1_t2 * cr_middle_0_fy
+            - s1_t1 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s0_t1 * cr_distal_rolling_0_fy
-            - s0_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s0_t2 * cr_distal_rolling_0_fy
-            + s0_t1 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_rolling_fy = s1_t1
+        let cr_distal_rolling_0_middle_end_fy = s0_t2 * cr_distal_rolling_0_fy
+            - s0_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s0_t1 * cr_distal_rolling_0_fy
+            + s0_t2 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_rolling_fy = s1_t2
             * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
-        let cr_distal_0_middle_end_fy = s0_t1 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s0_t2 * cr_distal_0_distal_rolling_fy
-            + s0_t1 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_rolling_fy = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t1;
+        let cr_distal_0_middle_end_fy = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s0_t1 * cr_distal_0_distal_rolling_fy
+            + s0_t2 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_rolling_fy = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         // dd0_: derivatives along th1
         let s2_t0 = 0.5 * th1;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
         let dd0_cr_proximal_rolling_ixx = 0.018
-            * (s2_t1 * cr_proximal_end_hy - s2_t2 * cr_proximal_hz);
+            * (s2_t2 * cr_proximal_end_hy - s2_t1 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
         let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_proximal_0_fy + s2_t1 * cr_proximal_0_fz);
+            * (s2_t1 * cr_proximal_0_fy + s2_t2 * cr_proximal_0_fz);
         let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_rolling_0_proximal_end_fy
-                + s2_t1 * cr_middle_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_rolling_0_proximal_end_fy
+                + s2_t2 * cr_middle_rolling_0_proximal_end_fz);
         let dd0_cr_middle_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_middle_0_proximal_end_fy
-                + s2_t1 * cr_middle_0_proximal_end_fz);
+            * (s2_t1 * cr_middle_0_proximal_end_fy
+                + s2_t2 * cr_middle_0_proximal_end_fz);
         let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_rolling_0_proximal_end_fy
-                + s2_t1 * cr_distal_rolling_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_rolling_0_proximal_end_fy
+                + s2_t2 * cr_distal_rolling_0_proximal_end_fz);
         let dd0_cr_distal_0_proximal_rolling_nx = 0.009
-            * (s2_t2 * cr_distal_0_proximal_end_fy
-                + s2_t1 * cr_distal_0_proximal_end_fz);
+            * (s2_t1 * cr_distal_0_proximal_end_fy
+                + s2_t2 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
         let dd0_0_1 = 0.5
@@ -4068,113 +4253,113 @@ pub mod f32 {
             * (dd0_cr_distal_rolling_0_proximal_rolling_nx
                 + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let s3_t0 = -0.5 * s1_t2;
-        let s3_t1 = s1_t1 * cr_middle_end_hy;
+        let s3_t0 = -0.5 * s1_t1;
+        let s3_t1 = s1_t2 * cr_middle_end_hy;
         let dd1_cr_middle_rolling_hy = s3_t0 * cr_middle_end_hy
-            - 0.5 * s1_t1 * cr_middle_hz;
+            - 0.5 * s1_t2 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 + s3_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t2 * cr_middle_hz - s3_t1);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s1_t1 * cr_middle_hz - s3_t1);
         let dd1_cr_proximal_end_hy = s3_t0 * cr_middle_rolling_hy
-            - s1_t2 * dd1_cr_middle_rolling_hz
-            - s1_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
-        let dd1_cr_proximal_end_hz = s1_t2 * dd1_cr_middle_rolling_hy
+            - s1_t1 * dd1_cr_middle_rolling_hz
+            - s1_t2 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
+        let dd1_cr_proximal_end_hz = s1_t1 * dd1_cr_middle_rolling_hy
             + s3_t0 * cr_middle_rolling_hz
-            + s1_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
+            + s1_t2 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd1_cr_proximal_end_hy + s2_t1 * dd1_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd1_cr_proximal_end_hy + s2_t2 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd1_cr_proximal_0_fy - s2_t2 * dd1_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd1_cr_proximal_0_fy - s2_t1 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t0 * cr_middle_rolling_0_fy
-            - s1_t2 * dd1_cr_middle_rolling_0_fz
-            - s1_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
-        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd1_cr_middle_rolling_0_fy
+            - s1_t1 * dd1_cr_middle_rolling_0_fz
+            - s1_t2 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd1_cr_middle_rolling_0_fy
             + s3_t0 * cr_middle_rolling_0_fz
-            + s1_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
+            + s1_t2 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
-        let s4_t0 = s1_t1 * cr_middle_0_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t2 * cr_middle_0_fy + s4_t0);
+                * (s2_t2 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_rolling_0_proximal_end_fz);
+        let s4_t0 = s1_t2 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * (s1_t1 * cr_middle_0_fy + s4_t0);
         let dd1_cr_middle_0_middle_rolling_fy = s3_t0 * cr_middle_0_fy - 0.5 * s4_t0;
-        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t1 * cr_middle_0_fy
+        let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s1_t2 * cr_middle_0_fy
             + s3_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s3_t0 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_middle_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_middle_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_middle_0_middle_rolling_fz
                     - dd1_cr_middle_0_middle_rolling_fy);
-        let dd1_cr_middle_0_proximal_end_fz = s1_t2 * dd1_cr_middle_0_middle_rolling_fy
+        let dd1_cr_middle_0_proximal_end_fz = s1_t1 * dd1_cr_middle_0_middle_rolling_fy
             + s3_t0 * cr_middle_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_middle_0_middle_rolling_fz
                     + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_middle_0_proximal_end_fz);
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_middle_0_proximal_end_fz);
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_rolling_0_middle_end_fy + s5_t0);
+            * (s1_t1 * cr_distal_rolling_0_middle_end_fy + s5_t0);
         let dd1_cr_distal_rolling_0_middle_rolling_fy = s3_t0
             * cr_distal_rolling_0_middle_end_fy - 0.5 * s5_t0;
-        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t1
+        let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s1_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t0 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_rolling_0_middle_rolling_fz
                     - dd1_cr_distal_rolling_0_middle_rolling_fy);
-        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t2
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s3_t0 * cr_distal_rolling_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_rolling_0_middle_rolling_fz
                     + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fz;
+                * (s2_t2 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_rolling_0_proximal_end_fz);
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
-            * (s1_t2 * cr_distal_0_middle_end_fy + s6_t0);
+            * (s1_t1 * cr_distal_0_middle_end_fy + s6_t0);
         let dd1_cr_distal_0_middle_rolling_fy = s3_t0 * cr_distal_0_middle_end_fy
             - 0.5 * s6_t0;
-        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t1 * cr_distal_0_middle_end_fy
+        let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s1_t2 * cr_distal_0_middle_end_fy
             + s3_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s3_t0 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd1_cr_distal_0_middle_rolling_fz
-            - s1_t1
+            - s1_t1 * dd1_cr_distal_0_middle_rolling_fz
+            - s1_t2
                 * (0.5 * cr_distal_0_middle_rolling_fz
                     - dd1_cr_distal_0_middle_rolling_fy);
-        let dd1_cr_distal_0_proximal_end_fz = s1_t2 * dd1_cr_distal_0_middle_rolling_fy
+        let dd1_cr_distal_0_proximal_end_fz = s1_t1 * dd1_cr_distal_0_middle_rolling_fy
             + s3_t0 * cr_distal_0_middle_rolling_fz
-            + s1_t1
+            + s1_t2
                 * (dd1_cr_distal_0_middle_rolling_fz
                     + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd1_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd1_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd1_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4191,128 +4376,128 @@ pub mod f32 {
             * (dd1_cr_distal_rolling_0_middle_rolling_nx
                 + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
-        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let s7_t0 = -0.5 * s0_t2;
+        let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t1;
+        let s7_t0 = -0.5 * s0_t1;
         let dd2_cr_middle_end_hy = s7_t0 * cr_distal_rolling_hy
-            - s0_t2 * cr_distal_0_distal_rolling_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
-        let dd2_cr_middle_end_hz = s0_t2 * cr_distal_0_distal_rolling_fy
+            - s0_t1 * cr_distal_0_distal_rolling_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_hz - cr_distal_0_distal_rolling_fy);
+        let dd2_cr_middle_end_hz = s0_t1 * cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_rolling_hz
-            + s0_t1 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
+            + s0_t2 * (0.5 * cr_distal_rolling_hy + cr_distal_0_distal_rolling_fz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
-        let s8_t0 = s1_t2 * dd2_cr_middle_end_hy + s1_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hy = s1_t1 * dd2_cr_middle_end_hy
-            - s1_t2 * dd2_cr_middle_end_hz;
+        let s8_t0 = s1_t1 * dd2_cr_middle_end_hy + s1_t2 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hy = s1_t2 * dd2_cr_middle_end_hy
+            - s1_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hz = s8_t0;
         let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s8_t0;
-        let dd2_cr_proximal_end_hy = s1_t1 * dd2_cr_middle_rolling_hy
-            - s1_t2 * dd2_cr_middle_rolling_hz;
-        let dd2_cr_proximal_end_hz = s1_t2 * dd2_cr_middle_rolling_hy
-            + s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hy = s1_t2 * dd2_cr_middle_rolling_hy
+            - s1_t1 * dd2_cr_middle_rolling_hz;
+        let dd2_cr_proximal_end_hz = s1_t1 * dd2_cr_middle_rolling_hy
+            + s1_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * (s2_t2 * dd2_cr_proximal_end_hy + s2_t1 * dd2_cr_proximal_end_hz);
+            + 0.036 * (s2_t1 * dd2_cr_proximal_end_hy + s2_t2 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * (s2_t1 * dd2_cr_proximal_0_fy - s2_t2 * dd2_cr_proximal_0_fz);
+            - 0.018 * (s2_t2 * dd2_cr_proximal_0_fy - s2_t1 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
-        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t1 * dd2_cr_middle_rolling_0_fy
-            - s1_t2 * dd2_cr_middle_rolling_0_fz;
-        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t2 * dd2_cr_middle_rolling_0_fy
-            + s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fy = s1_t2 * dd2_cr_middle_rolling_0_fy
+            - s1_t1 * dd2_cr_middle_rolling_0_fz;
+        let dd2_cr_middle_rolling_0_proximal_end_fz = s1_t1 * dd2_cr_middle_rolling_0_fy
+            + s1_t2 * dd2_cr_middle_rolling_0_fz;
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s9_t0 = s1_t1 * dd2_cr_middle_0_fy - s1_t2 * dd2_cr_middle_0_fz;
+        let s9_t0 = s1_t2 * dd2_cr_middle_0_fy - s1_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s9_t0;
         let dd2_cr_middle_0_middle_rolling_fy = s9_t0;
-        let dd2_cr_middle_0_middle_rolling_fz = s1_t2 * dd2_cr_middle_0_fy
-            + s1_t1 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_proximal_end_fy = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
-        let dd2_cr_middle_0_proximal_end_fz = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_middle_rolling_fz = s1_t1 * dd2_cr_middle_0_fy
+            + s1_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_proximal_end_fy = s1_t2 * dd2_cr_middle_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_middle_0_middle_rolling_fz;
+        let dd2_cr_middle_0_proximal_end_fz = s1_t1 * dd2_cr_middle_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_middle_0_middle_rolling_fz;
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_middle_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_middle_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_middle_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * cr_distal_0_distal_rolling_fz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * cr_distal_0_distal_rolling_fy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s7_t0 * cr_distal_rolling_0_fy
-            - s0_t2 * dd2_cr_distal_rolling_0_fz
-            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
-        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            - s0_t1 * dd2_cr_distal_rolling_0_fz
+            - s0_t2 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t1 * dd2_cr_distal_rolling_0_fy
             + s7_t0 * cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
+            + s0_t2 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s10_t0 = s1_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s10_t0 = s1_t2 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
             - 0.012 * s10_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fy = s10_t0;
-        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let dd2_cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fy = s1_t2
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
-        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+        let dd2_cr_distal_rolling_0_proximal_end_fz = s1_t1
             * dd2_cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * dd2_cr_distal_rolling_0_middle_rolling_fz;
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
-        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
-        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
+                * (s2_t2 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_rolling_0_proximal_end_fz);
+        let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t1;
+        let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t2;
         let dd2_cr_distal_0_middle_end_fy = s7_t0 * cr_distal_0_distal_rolling_fy
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            - s0_t1
+            - s0_t1 * dd2_cr_distal_0_distal_rolling_fz
+            - s0_t2
                 * (0.5 * cr_distal_0_distal_rolling_fz
                     - dd2_cr_distal_0_distal_rolling_fy);
-        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+        let dd2_cr_distal_0_middle_end_fz = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
             + s7_t0 * cr_distal_0_distal_rolling_fz
-            + s0_t1
+            + s0_t2
                 * (dd2_cr_distal_0_distal_rolling_fz
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s11_t0 = s1_t1 * dd2_cr_distal_0_middle_end_fy
-            - s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s11_t0 = s1_t2 * dd2_cr_distal_0_middle_end_fy
+            - s1_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
             - 0.012 * s11_t0;
         let dd2_cr_distal_0_middle_rolling_fy = s11_t0;
-        let dd2_cr_distal_0_middle_rolling_fz = s1_t2 * dd2_cr_distal_0_middle_end_fy
-            + s1_t1 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_proximal_end_fy = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
-            - s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
-        let dd2_cr_distal_0_proximal_end_fz = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
-            + s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_middle_rolling_fz = s1_t1 * dd2_cr_distal_0_middle_end_fy
+            + s1_t2 * dd2_cr_distal_0_middle_end_fz;
+        let dd2_cr_distal_0_proximal_end_fy = s1_t2 * dd2_cr_distal_0_middle_rolling_fy
+            - s1_t1 * dd2_cr_distal_0_middle_rolling_fz;
+        let dd2_cr_distal_0_proximal_end_fz = s1_t1 * dd2_cr_distal_0_middle_rolling_fy
+            + s1_t2 * dd2_cr_distal_0_middle_rolling_fz;
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
             - 0.018
-                * (s2_t1 * dd2_cr_distal_0_proximal_end_fy
-                    - s2_t2 * dd2_cr_distal_0_proximal_end_fz);
+                * (s2_t2 * dd2_cr_distal_0_proximal_end_fy
+                    - s2_t1 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4364,11 +4549,13 @@ pub mod f32 {
             [s12_t2, s12_t3, 0.0, s12_t4, s12_t5, 0.0, dd2_0_2, dd2_1_2, 0.5 * dd2_2_2],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction
+    /// `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
+    /// Computed by symbolic recursive Newton-Euler passes (the Lagrangian terms would take 1389
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4389,68 +4576,68 @@ pub mod f32 {
         let id_proximal_rolling_wx = 0.5 * th1_d;
         let id_proximal_rolling_dwx = 0.5 * th1_dd;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let id_proximal_rolling_ay = 9.81 * s0_t1;
-        let id_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let id_proximal_rolling_ay = 9.81 * s0_t2;
+        let id_proximal_rolling_az = -9.81 * s0_t1;
         let id_proximal_wx = 0.5 * th1_d + id_proximal_rolling_wx;
         let id_proximal_dwx = 0.5 * th1_dd + id_proximal_rolling_dwx;
         let id_proximal_uy = id_proximal_rolling_ay - 0.018 * id_proximal_rolling_dwx;
         let id_proximal_uz = id_proximal_rolling_az
             - 0.018 * id_proximal_rolling_wx * id_proximal_rolling_wx;
-        let id_proximal_ay = s0_t1 * id_proximal_uy + s0_t2 * id_proximal_uz;
-        let id_proximal_az = s0_t1 * id_proximal_uz - s0_t2 * id_proximal_uy;
+        let id_proximal_ay = s0_t2 * id_proximal_uy + s0_t1 * id_proximal_uz;
+        let id_proximal_az = s0_t2 * id_proximal_uz - s0_t1 * id_proximal_uy;
         let id_proximal_end_uy = id_proximal_ay - 0.025 * id_proximal_dwx;
         let id_proximal_end_uz = id_proximal_az
             - 0.025 * id_proximal_wx * id_proximal_wx;
         let id_middle_rolling_wx = id_proximal_wx + 0.5 * th2_d;
         let id_middle_rolling_dwx = id_proximal_dwx + 0.5 * th2_dd;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let id_middle_rolling_ay = s1_t1 * id_proximal_end_uy
-            + s1_t2 * id_proximal_end_uz;
-        let id_middle_rolling_az = s1_t1 * id_proximal_end_uz
-            - s1_t2 * id_proximal_end_uy;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let id_middle_rolling_ay = s1_t2 * id_proximal_end_uy
+            + s1_t1 * id_proximal_end_uz;
+        let id_middle_rolling_az = s1_t2 * id_proximal_end_uz
+            - s1_t1 * id_proximal_end_uy;
         let id_middle_wx = 0.5 * th2_d + id_middle_rolling_wx;
         let id_middle_dwx = 0.5 * th2_dd + id_middle_rolling_dwx;
         let id_middle_uy = id_middle_rolling_ay - 0.012 * id_middle_rolling_dwx;
         let id_middle_uz = id_middle_rolling_az
             - 0.012 * id_middle_rolling_wx * id_middle_rolling_wx;
-        let id_middle_ay = s1_t1 * id_middle_uy + s1_t2 * id_middle_uz;
-        let id_middle_az = s1_t1 * id_middle_uz - s1_t2 * id_middle_uy;
+        let id_middle_ay = s1_t2 * id_middle_uy + s1_t1 * id_middle_uz;
+        let id_middle_az = s1_t2 * id_middle_uz - s1_t1 * id_middle_uy;
         let id_middle_end_uy = id_middle_ay - 0.0145 * id_middle_dwx;
         let id_middle_end_uz = id_middle_az - 0.0145 * id_middle_wx * id_middle_wx;
         let id_distal_rolling_wx = id_middle_wx + 0.5 * th3_d;
         let id_distal_rolling_dwx = id_middle_dwx + 0.5 * th3_dd;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let id_distal_rolling_ay = s2_t1 * id_middle_end_uy + s2_t2 * id_middle_end_uz;
-        let id_distal_rolling_az = s2_t1 * id_middle_end_uz - s2_t2 * id_middle_end_uy;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let id_distal_rolling_ay = s2_t2 * id_middle_end_uy + s2_t1 * id_middle_end_uz;
+        let id_distal_rolling_az = s2_t2 * id_middle_end_uz - s2_t1 * id_middle_end_uy;
         let id_distal_wx = 0.5 * th3_d + id_distal_rolling_wx;
         let id_distal_dwx = 0.5 * th3_dd + id_distal_rolling_dwx;
         let id_distal_uy = id_distal_rolling_ay - 0.009 * id_distal_rolling_dwx;
         let id_distal_uz = id_distal_rolling_az
             - 0.009 * id_distal_rolling_wx * id_distal_rolling_wx;
-        let id_distal_ay = s2_t1 * id_distal_uy + s2_t2 * id_distal_uz;
-        let id_distal_az = s2_t1 * id_distal_uz - s2_t2 * id_distal_uy;
+        let id_distal_ay = s2_t2 * id_distal_uy + s2_t1 * id_distal_uz;
+        let id_distal_az = s2_t2 * id_distal_uz - s2_t1 * id_distal_uy;
         let id_distal_fby = 0.008 * id_distal_ay - 6.2e-5 * id_distal_dwx;
         let id_distal_fbz = 0.008 * id_distal_az - 6.2e-5 * id_distal_wx * id_distal_wx;
         let id_distal_nx = 2.8816666e-7 * id_distal_dwx - 0.00775 * id_distal_fby;
-        let id_distal_rfy = s2_t1 * id_distal_fby - s2_t2 * id_distal_fbz;
-        let id_distal_rfz = s2_t2 * id_distal_fby + s2_t1 * id_distal_fbz;
+        let id_distal_rfy = s2_t2 * id_distal_fby - s2_t1 * id_distal_fbz;
+        let id_distal_rfz = s2_t1 * id_distal_fby + s2_t2 * id_distal_fbz;
         let id_distal_rolling_nx = id_distal_nx - 0.009 * id_distal_rfy;
-        let id_distal_rolling_rfy = s2_t1 * id_distal_rfy - s2_t2 * id_distal_rfz;
-        let id_distal_rolling_rfz = s2_t2 * id_distal_rfy + s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfy = s2_t2 * id_distal_rfy - s2_t1 * id_distal_rfz;
+        let id_distal_rolling_rfz = s2_t1 * id_distal_rfy + s2_t2 * id_distal_rfz;
         let id_middle_fby = 0.012 * id_middle_ay - 8.7e-5 * id_middle_dwx;
         let id_middle_fbz = 0.012 * id_middle_az - 8.7e-5 * id_middle_wx * id_middle_wx;
         let id_middle_fy = id_distal_rolling_rfy + id_middle_fby;
         let id_middle_fz = id_distal_rolling_rfz + id_middle_fbz;
         let id_middle_nx = id_distal_rolling_nx - 0.0145 * id_distal_rolling_rfy
             + 4.0225e-7 * id_middle_dwx - 0.00725 * id_middle_fby;
-        let id_middle_rfy = s1_t1 * id_middle_fy - s1_t2 * id_middle_fz;
-        let id_middle_rfz = s1_t2 * id_middle_fy + s1_t1 * id_middle_fz;
+        let id_middle_rfy = s1_t2 * id_middle_fy - s1_t1 * id_middle_fz;
+        let id_middle_rfz = s1_t1 * id_middle_fy + s1_t2 * id_middle_fz;
         let id_middle_rolling_nx = id_middle_nx - 0.012 * id_middle_rfy;
-        let id_middle_rolling_rfy = s1_t1 * id_middle_rfy - s1_t2 * id_middle_rfz;
-        let id_middle_rolling_rfz = s1_t2 * id_middle_rfy + s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfy = s1_t2 * id_middle_rfy - s1_t1 * id_middle_rfz;
+        let id_middle_rolling_rfz = s1_t1 * id_middle_rfy + s1_t2 * id_middle_rfz;
         let id_proximal_fby = 0.02 * id_proximal_ay - 0.00025 * id_proximal_dwx;
         let id_proximal_fbz = 0.02 * id_proximal_az
             - 0.00025 * id_proximal_wx * id_proximal_wx;
@@ -4458,7 +4645,7 @@ pub mod f32 {
         let id_proximal_fz = id_middle_rolling_rfz + id_proximal_fbz;
         let id_proximal_nx = id_middle_rolling_nx - 0.025 * id_middle_rolling_rfy
             + 1.3616667e-6 * id_proximal_dwx - 0.0125 * id_proximal_fby;
-        let id_proximal_rfy = s0_t1 * id_proximal_fy - s0_t2 * id_proximal_fz;
+        let id_proximal_rfy = s0_t2 * id_proximal_fy - s0_t1 * id_proximal_fz;
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
@@ -4467,13 +4654,19 @@ pub mod f32 {
             0.5 * (id_distal_nx + id_distal_rolling_nx),
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction
+    /// `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
+    /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot
+    /// of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN
+    /// propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this
+    /// part; the Lagrangian terms would take 1307 ops). `D` is computed by the symbolic
+    /// composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4493,56 +4686,56 @@ pub mod f32 {
         // bi_: Newton-Euler pass, C qd + G
         let bi_proximal_rolling_wx = 0.5 * th1_d;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let bi_proximal_rolling_ay = 9.81 * s0_t1;
-        let bi_proximal_rolling_az = -9.81 * s0_t2;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let bi_proximal_rolling_ay = 9.81 * s0_t2;
+        let bi_proximal_rolling_az = -9.81 * s0_t1;
         let bi_proximal_wx = 0.5 * th1_d + bi_proximal_rolling_wx;
         let bi_proximal_uz = bi_proximal_rolling_az
             - 0.018 * bi_proximal_rolling_wx * bi_proximal_rolling_wx;
-        let bi_proximal_ay = s0_t1 * bi_proximal_rolling_ay + s0_t2 * bi_proximal_uz;
-        let bi_proximal_az = s0_t1 * bi_proximal_uz - s0_t2 * bi_proximal_rolling_ay;
+        let bi_proximal_ay = s0_t2 * bi_proximal_rolling_ay + s0_t1 * bi_proximal_uz;
+        let bi_proximal_az = s0_t2 * bi_proximal_uz - s0_t1 * bi_proximal_rolling_ay;
         let bi_proximal_end_uz = bi_proximal_az
             - 0.025 * bi_proximal_wx * bi_proximal_wx;
         let bi_middle_rolling_wx = 0.5 * th2_d + bi_proximal_wx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let bi_middle_rolling_ay = s1_t1 * bi_proximal_ay + s1_t2 * bi_proximal_end_uz;
-        let bi_middle_rolling_az = s1_t1 * bi_proximal_end_uz - s1_t2 * bi_proximal_ay;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let bi_middle_rolling_ay = s1_t2 * bi_proximal_ay + s1_t1 * bi_proximal_end_uz;
+        let bi_middle_rolling_az = s1_t2 * bi_proximal_end_uz - s1_t1 * bi_proximal_ay;
         let bi_middle_wx = 0.5 * th2_d + bi_middle_rolling_wx;
         let bi_middle_uz = bi_middle_rolling_az
             - 0.012 * bi_middle_rolling_wx * bi_middle_rolling_wx;
-        let bi_middle_ay = s1_t1 * bi_middle_rolling_ay + s1_t2 * bi_middle_uz;
-        let bi_middle_az = s1_t1 * bi_middle_uz - s1_t2 * bi_middle_rolling_ay;
+        let bi_middle_ay = s1_t2 * bi_middle_rolling_ay + s1_t1 * bi_middle_uz;
+        let bi_middle_az = s1_t2 * bi_middle_uz - s1_t1 * bi_middle_rolling_ay;
         let bi_middle_end_uz = bi_middle_az - 0.0145 * bi_middle_wx * bi_middle_wx;
         let bi_distal_rolling_wx = 0.5 * th3_d + bi_middle_wx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let bi_distal_rolling_ay = s2_t1 * bi_middle_ay + s2_t2 * bi_middle_end_uz;
-        let bi_distal_rolling_az = s2_t1 * bi_middle_end_uz - s2_t2 * bi_middle_ay;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let bi_distal_rolling_ay = s2_t2 * bi_middle_ay + s2_t1 * bi_middle_end_uz;
+        let bi_distal_rolling_az = s2_t2 * bi_middle_end_uz - s2_t1 * bi_middle_ay;
         let bi_distal_wx = 0.5 * th3_d + bi_distal_rolling_wx;
         let bi_distal_uz = bi_distal_rolling_az
             - 0.009 * bi_distal_rolling_wx * bi_distal_rolling_wx;
-        let bi_distal_ay = s2_t1 * bi_distal_rolling_ay + s2_t2 * bi_distal_uz;
-        let bi_distal_az = s2_t1 * bi_distal_uz - s2_t2 * bi_distal_rolling_ay;
+        let bi_distal_ay = s2_t2 * bi_distal_rolling_ay + s2_t1 * bi_distal_uz;
+        let bi_distal_az = s2_t2 * bi_distal_uz - s2_t1 * bi_distal_rolling_ay;
         let bi_distal_fby = 0.008 * bi_distal_ay;
         let bi_distal_fbz = 0.008 * bi_distal_az - 6.2e-5 * bi_distal_wx * bi_distal_wx;
         let bi_distal_nx = -0.00775 * bi_distal_fby;
-        let bi_distal_rfy = s2_t1 * bi_distal_fby - s2_t2 * bi_distal_fbz;
-        let bi_distal_rfz = s2_t2 * bi_distal_fby + s2_t1 * bi_distal_fbz;
+        let bi_distal_rfy = s2_t2 * bi_distal_fby - s2_t1 * bi_distal_fbz;
+        let bi_distal_rfz = s2_t1 * bi_distal_fby + s2_t2 * bi_distal_fbz;
         let bi_distal_rolling_nx = bi_distal_nx - 0.009 * bi_distal_rfy;
-        let bi_distal_rolling_rfy = s2_t1 * bi_distal_rfy - s2_t2 * bi_distal_rfz;
-        let bi_distal_rolling_rfz = s2_t2 * bi_distal_rfy + s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfy = s2_t2 * bi_distal_rfy - s2_t1 * bi_distal_rfz;
+        let bi_distal_rolling_rfz = s2_t1 * bi_distal_rfy + s2_t2 * bi_distal_rfz;
         let bi_middle_fby = 0.012 * bi_middle_ay;
         let bi_middle_fbz = 0.012 * bi_middle_az - 8.7e-5 * bi_middle_wx * bi_middle_wx;
         let bi_middle_fy = bi_distal_rolling_rfy + bi_middle_fby;
         let bi_middle_fz = bi_distal_rolling_rfz + bi_middle_fbz;
         let bi_middle_nx = bi_distal_rolling_nx - 0.0145 * bi_distal_rolling_rfy
             - 0.00725 * bi_middle_fby;
-        let bi_middle_rfy = s1_t1 * bi_middle_fy - s1_t2 * bi_middle_fz;
-        let bi_middle_rfz = s1_t2 * bi_middle_fy + s1_t1 * bi_middle_fz;
+        let bi_middle_rfy = s1_t2 * bi_middle_fy - s1_t1 * bi_middle_fz;
+        let bi_middle_rfz = s1_t1 * bi_middle_fy + s1_t2 * bi_middle_fz;
         let bi_middle_rolling_nx = bi_middle_nx - 0.012 * bi_middle_rfy;
-        let bi_middle_rolling_rfy = s1_t1 * bi_middle_rfy - s1_t2 * bi_middle_rfz;
-        let bi_middle_rolling_rfz = s1_t2 * bi_middle_rfy + s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfy = s1_t2 * bi_middle_rfy - s1_t1 * bi_middle_rfz;
+        let bi_middle_rolling_rfz = s1_t1 * bi_middle_rfy + s1_t2 * bi_middle_rfz;
         let bi_proximal_fby = 0.02 * bi_proximal_ay;
         let bi_proximal_fbz = 0.02 * bi_proximal_az
             - 0.00025 * bi_proximal_wx * bi_proximal_wx;
@@ -4550,122 +4743,122 @@ pub mod f32 {
         let bi_proximal_fz = bi_middle_rolling_rfz + bi_proximal_fbz;
         let bi_proximal_nx = bi_middle_rolling_nx - 0.025 * bi_middle_rolling_rfy
             - 0.0125 * bi_proximal_fby;
-        let bi_proximal_rfy = s0_t1 * bi_proximal_fy - s0_t2 * bi_proximal_fz;
+        let bi_proximal_rfy = s0_t2 * bi_proximal_fy - s0_t1 * bi_proximal_fz;
         let bi_proximal_rolling_nx = bi_proximal_nx - 0.018 * bi_proximal_rfy;
         // cr_: composite-rigid-body algorithm, D
-        let cr_distal_rolling_hy = -6.2e-5 * s2_t2;
-        let cr_distal_rolling_hz = 6.2e-5 * s2_t1 + 7.2e-5;
-        let cr_distal_rolling_ixx = 1.116e-6 * s2_t1 + 1.4166667e-6;
-        let cr_middle_end_hy = s2_t1 * cr_distal_rolling_hy
-            - s2_t2 * cr_distal_rolling_hz;
-        let cr_middle_end_hz = s2_t2 * cr_distal_rolling_hy
-            + s2_t1 * cr_distal_rolling_hz;
+        let cr_distal_rolling_hy = -6.2e-5 * s2_t1;
+        let cr_distal_rolling_hz = 6.2e-5 * s2_t2 + 7.2e-5;
+        let cr_distal_rolling_ixx = 1.116e-6 * s2_t2 + 1.4166667e-6;
+        let cr_middle_end_hy = s2_t2 * cr_distal_rolling_hy
+            - s2_t1 * cr_distal_rolling_hz;
+        let cr_middle_end_hz = s2_t1 * cr_distal_rolling_hy
+            + s2_t2 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
-        let s3_t0 = s1_t2 * cr_middle_end_hy + s1_t1 * cr_middle_hz;
-        let cr_middle_rolling_hy = s1_t1 * cr_middle_end_hy - s1_t2 * cr_middle_hz;
+        let s3_t0 = s1_t1 * cr_middle_end_hy + s1_t2 * cr_middle_hz;
+        let cr_middle_rolling_hy = s1_t2 * cr_middle_end_hy - s1_t1 * cr_middle_hz;
         let cr_middle_rolling_hz = s3_t0 + 0.00024;
         let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t0 + 2.88e-6;
-        let cr_proximal_end_hy = s1_t1 * cr_middle_rolling_hy
-            - s1_t2 * cr_middle_rolling_hz;
-        let cr_proximal_end_hz = s1_t2 * cr_middle_rolling_hy
-            + s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hy = s1_t2 * cr_middle_rolling_hy
+            - s1_t1 * cr_middle_rolling_hz;
+        let cr_proximal_end_hz = s1_t1 * cr_middle_rolling_hy
+            + s1_t2 * cr_middle_rolling_hz;
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
         let cr_proximal_rolling_ixx = cr_proximal_ixx
-            + 0.036 * (s0_t2 * cr_proximal_end_hy + s0_t1 * cr_proximal_hz) + 1.296e-5;
+            + 0.036 * (s0_t1 * cr_proximal_end_hy + s0_t2 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            - 0.018 * (s0_t1 * cr_proximal_0_fy - s0_t2 * cr_proximal_0_fz);
+            - 0.018 * (s0_t2 * cr_proximal_0_fy - s0_t1 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
-        let cr_middle_rolling_0_proximal_end_fy = s1_t1 * cr_middle_rolling_0_fy
-            - s1_t2 * cr_middle_rolling_0_fz;
-        let cr_middle_rolling_0_proximal_end_fz = s1_t2 * cr_middle_rolling_0_fy
-            + s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fy = s1_t2 * cr_middle_rolling_0_fy
+            - s1_t1 * cr_middle_rolling_0_fz;
+        let cr_middle_rolling_0_proximal_end_fz = s1_t1 * cr_middle_rolling_0_fy
+            + s1_t2 * cr_middle_rolling_0_fz;
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_middle_rolling_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s4_t0 = s1_t1 * cr_middle_0_fy - s1_t2 * cr_middle_0_fz;
+        let s4_t0 = s1_t2 * cr_middle_0_fy - s1_t1 * cr_middle_0_fz;
         let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s4_t0;
         let cr_middle_0_middle_rolling_fy = s4_t0;
-        let cr_middle_0_middle_rolling_fz = s1_t2 * cr_middle_0_fy
-            + s1_t1 * cr_middle_0_fz;
-        let cr_middle_0_proximal_end_fy = s1_t1 * cr_middle_0_middle_rolling_fy
-            - s1_t2 * cr_middle_0_middle_rolling_fz;
-        let cr_middle_0_proximal_end_fz = s1_t2 * cr_middle_0_middle_rolling_fy
-            + s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_middle_rolling_fz = s1_t1 * cr_middle_0_fy
+            + s1_t2 * cr_middle_0_fz;
+        let cr_middle_0_proximal_end_fy = s1_t2 * cr_middle_0_middle_rolling_fy
+            - s1_t1 * cr_middle_0_middle_rolling_fz;
+        let cr_middle_0_proximal_end_fz = s1_t1 * cr_middle_0_middle_rolling_fy
+            + s1_t2 * cr_middle_0_middle_rolling_fz;
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_middle_0_proximal_end_fy
-                    - s0_t2 * cr_middle_0_proximal_end_fz);
+                * (s0_t2 * cr_middle_0_proximal_end_fy
+                    - s0_t1 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
-        let cr_distal_rolling_0_middle_end_fy = s2_t1 * cr_distal_rolling_0_fy
-            - s2_t2 * cr_distal_rolling_0_fz;
-        let cr_distal_rolling_0_middle_end_fz = s2_t2 * cr_distal_rolling_0_fy
-            + s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fy = s2_t2 * cr_distal_rolling_0_fy
+            - s2_t1 * cr_distal_rolling_0_fz;
+        let cr_distal_rolling_0_middle_end_fz = s2_t1 * cr_distal_rolling_0_fy
+            + s2_t2 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s5_t0 = s1_t1 * cr_distal_rolling_0_middle_end_fy
-            - s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s5_t0 = s1_t2 * cr_distal_rolling_0_middle_end_fy
+            - s1_t1 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
             - 0.012 * s5_t0;
         let cr_distal_rolling_0_middle_rolling_fy = s5_t0;
-        let cr_distal_rolling_0_middle_rolling_fz = s1_t2
+        let cr_distal_rolling_0_middle_rolling_fz = s1_t1
             * cr_distal_rolling_0_middle_end_fy
-            + s1_t1 * cr_distal_rolling_0_middle_end_fz;
-        let cr_distal_rolling_0_proximal_end_fy = s1_t1
+            + s1_t2 * cr_distal_rolling_0_middle_end_fz;
+        let cr_distal_rolling_0_proximal_end_fy = s1_t2
             * cr_distal_rolling_0_middle_rolling_fy
-            - s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
-        let cr_distal_rolling_0_proximal_end_fz = s1_t2
+            - s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+        let cr_distal_rolling_0_proximal_end_fz = s1_t1
             * cr_distal_rolling_0_middle_rolling_fy
-            + s1_t1 * cr_distal_rolling_0_middle_rolling_fz;
+            + s1_t2 * cr_distal_rolling_0_middle_rolling_fz;
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_rolling_0_proximal_end_fy
-                    - s0_t2 * cr_distal_rolling_0_proximal_end_fz);
-        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t1 + 3.8433333e-7;
-        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t1;
-        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t2;
-        let cr_distal_0_middle_end_fy = s2_t1 * cr_distal_0_distal_rolling_fy
-            - s2_t2 * cr_distal_0_distal_rolling_fz;
-        let cr_distal_0_middle_end_fz = s2_t2 * cr_distal_0_distal_rolling_fy
-            + s2_t1 * cr_distal_0_distal_rolling_fz;
+                * (s0_t2 * cr_distal_rolling_0_proximal_end_fy
+                    - s0_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let cr_distal_0_distal_rolling_nx = 2.79e-7 * s2_t2 + 3.8433333e-7;
+        let cr_distal_0_distal_rolling_fy = -3.1e-5 * s2_t2;
+        let cr_distal_0_distal_rolling_fz = -3.1e-5 * s2_t1;
+        let cr_distal_0_middle_end_fy = s2_t2 * cr_distal_0_distal_rolling_fy
+            - s2_t1 * cr_distal_0_distal_rolling_fz;
+        let cr_distal_0_middle_end_fz = s2_t1 * cr_distal_0_distal_rolling_fy
+            + s2_t2 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s6_t0 = s1_t1 * cr_distal_0_middle_end_fy
-            - s1_t2 * cr_distal_0_middle_end_fz;
+        let s6_t0 = s1_t2 * cr_distal_0_middle_end_fy
+            - s1_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s6_t0;
         let cr_distal_0_middle_rolling_fy = s6_t0;
-        let cr_distal_0_middle_rolling_fz = s1_t2 * cr_distal_0_middle_end_fy
-            + s1_t1 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_proximal_end_fy = s1_t1 * cr_distal_0_middle_rolling_fy
-            - s1_t2 * cr_distal_0_middle_rolling_fz;
-        let cr_distal_0_proximal_end_fz = s1_t2 * cr_distal_0_middle_rolling_fy
-            + s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_middle_rolling_fz = s1_t1 * cr_distal_0_middle_end_fy
+            + s1_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_proximal_end_fy = s1_t2 * cr_distal_0_middle_rolling_fy
+            - s1_t1 * cr_distal_0_middle_rolling_fz;
+        let cr_distal_0_proximal_end_fz = s1_t1 * cr_distal_0_middle_rolling_fy
+            + s1_t2 * cr_distal_0_middle_rolling_fz;
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
             - 0.018
-                * (s0_t1 * cr_distal_0_proximal_end_fy
-                    - s0_t2 * cr_distal_0_proximal_end_fz);
+                * (s0_t2 * cr_distal_0_proximal_end_fy
+                    - s0_t1 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -4705,11 +4898,12 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (`1/2 qd^T D qd` would take 414 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 calls, 0 sqrt), and 1
+    /// negation.
     ///
     /// # Arguments
     ///
@@ -4725,55 +4919,55 @@ pub mod f32 {
         let p_proximal_dwx = 0.5 * th1_d + p_proximal_rolling_dwx;
         let p_proximal_uy = -0.018 * p_proximal_rolling_dwx;
         let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = trig::sincosf(s0_t0);
-        let p_proximal_ay = s0_t1 * p_proximal_uy;
-        let p_proximal_az = -s0_t2 * p_proximal_uy;
+        let (s0_t1, s0_t2) = trig::sincosf(s0_t0);
+        let p_proximal_ay = s0_t2 * p_proximal_uy;
+        let p_proximal_az = -s0_t1 * p_proximal_uy;
         let p_proximal_end_uy = p_proximal_ay - 0.025 * p_proximal_dwx;
         let p_middle_rolling_dwx = 0.5 * th2_d + p_proximal_dwx;
         let s1_t0 = 0.5 * th2;
-        let (s1_t2, s1_t1) = trig::sincosf(s1_t0);
-        let p_middle_rolling_ay = s1_t1 * p_proximal_end_uy + s1_t2 * p_proximal_az;
-        let p_middle_rolling_az = s1_t1 * p_proximal_az - s1_t2 * p_proximal_end_uy;
+        let (s1_t1, s1_t2) = trig::sincosf(s1_t0);
+        let p_middle_rolling_ay = s1_t2 * p_proximal_end_uy + s1_t1 * p_proximal_az;
+        let p_middle_rolling_az = s1_t2 * p_proximal_az - s1_t1 * p_proximal_end_uy;
         let p_middle_dwx = 0.5 * th2_d + p_middle_rolling_dwx;
         let p_middle_uy = p_middle_rolling_ay - 0.012 * p_middle_rolling_dwx;
-        let p_middle_ay = s1_t1 * p_middle_uy + s1_t2 * p_middle_rolling_az;
-        let p_middle_az = s1_t1 * p_middle_rolling_az - s1_t2 * p_middle_uy;
+        let p_middle_ay = s1_t2 * p_middle_uy + s1_t1 * p_middle_rolling_az;
+        let p_middle_az = s1_t2 * p_middle_rolling_az - s1_t1 * p_middle_uy;
         let p_middle_end_uy = p_middle_ay - 0.0145 * p_middle_dwx;
         let p_distal_rolling_dwx = 0.5 * th3_d + p_middle_dwx;
         let s2_t0 = 0.5 * th3;
-        let (s2_t2, s2_t1) = trig::sincosf(s2_t0);
-        let p_distal_rolling_ay = s2_t1 * p_middle_end_uy + s2_t2 * p_middle_az;
-        let p_distal_rolling_az = s2_t1 * p_middle_az - s2_t2 * p_middle_end_uy;
+        let (s2_t1, s2_t2) = trig::sincosf(s2_t0);
+        let p_distal_rolling_ay = s2_t2 * p_middle_end_uy + s2_t1 * p_middle_az;
+        let p_distal_rolling_az = s2_t2 * p_middle_az - s2_t1 * p_middle_end_uy;
         let p_distal_dwx = 0.5 * th3_d + p_distal_rolling_dwx;
         let p_distal_uy = p_distal_rolling_ay - 0.009 * p_distal_rolling_dwx;
-        let p_distal_ay = s2_t1 * p_distal_uy + s2_t2 * p_distal_rolling_az;
-        let p_distal_az = s2_t1 * p_distal_rolling_az - s2_t2 * p_distal_uy;
+        let p_distal_ay = s2_t2 * p_distal_uy + s2_t1 * p_distal_rolling_az;
+        let p_distal_az = s2_t2 * p_distal_rolling_az - s2_t1 * p_distal_uy;
         let p_distal_fby = 0.008 * p_distal_ay - 6.2e-5 * p_distal_dwx;
         let p_distal_fbz = 0.008 * p_distal_az;
         let p_distal_nx = 2.8816666e-7 * p_distal_dwx - 0.00775 * p_distal_fby;
-        let p_distal_rfy = s2_t1 * p_distal_fby - s2_t2 * p_distal_fbz;
-        let p_distal_rfz = s2_t2 * p_distal_fby + s2_t1 * p_distal_fbz;
+        let p_distal_rfy = s2_t2 * p_distal_fby - s2_t1 * p_distal_fbz;
+        let p_distal_rfz = s2_t1 * p_distal_fby + s2_t2 * p_distal_fbz;
         let p_distal_rolling_nx = p_distal_nx - 0.009 * p_distal_rfy;
-        let p_distal_rolling_rfy = s2_t1 * p_distal_rfy - s2_t2 * p_distal_rfz;
-        let p_distal_rolling_rfz = s2_t2 * p_distal_rfy + s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfy = s2_t2 * p_distal_rfy - s2_t1 * p_distal_rfz;
+        let p_distal_rolling_rfz = s2_t1 * p_distal_rfy + s2_t2 * p_distal_rfz;
         let p_middle_fby = 0.012 * p_middle_ay - 8.7e-5 * p_middle_dwx;
         let p_middle_fbz = 0.012 * p_middle_az;
         let p_middle_fy = p_distal_rolling_rfy + p_middle_fby;
         let p_middle_fz = p_distal_rolling_rfz + p_middle_fbz;
         let p_middle_nx = p_distal_rolling_nx - 0.0145 * p_distal_rolling_rfy
             + 4.0225e-7 * p_middle_dwx - 0.00725 * p_middle_fby;
-        let p_middle_rfy = s1_t1 * p_middle_fy - s1_t2 * p_middle_fz;
-        let p_middle_rfz = s1_t2 * p_middle_fy + s1_t1 * p_middle_fz;
+        let p_middle_rfy = s1_t2 * p_middle_fy - s1_t1 * p_middle_fz;
+        let p_middle_rfz = s1_t1 * p_middle_fy + s1_t2 * p_middle_fz;
         let p_middle_rolling_nx = p_middle_nx - 0.012 * p_middle_rfy;
-        let p_middle_rolling_rfy = s1_t1 * p_middle_rfy - s1_t2 * p_middle_rfz;
-        let p_middle_rolling_rfz = s1_t2 * p_middle_rfy + s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfy = s1_t2 * p_middle_rfy - s1_t1 * p_middle_rfz;
+        let p_middle_rolling_rfz = s1_t1 * p_middle_rfy + s1_t2 * p_middle_rfz;
         let p_proximal_fby = 0.02 * p_proximal_ay - 0.00025 * p_proximal_dwx;
         let p_proximal_fbz = 0.02 * p_proximal_az;
         let p_proximal_fy = p_middle_rolling_rfy + p_proximal_fby;
         let p_proximal_fz = p_middle_rolling_rfz + p_proximal_fbz;
         let p_proximal_nx = p_middle_rolling_nx - 0.025 * p_middle_rolling_rfy
             + 1.3616667e-6 * p_proximal_dwx - 0.0125 * p_proximal_fby;
-        let p_proximal_rfy = s0_t1 * p_proximal_fy - s0_t2 * p_proximal_fz;
+        let p_proximal_rfy = s0_t2 * p_proximal_fy - s0_t1 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
         0.5
@@ -4783,7 +4977,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (world poses bound link by link would take 56 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4798,25 +4992,25 @@ pub mod f32 {
         let [th1, th2, th3] = *q;
         // intermediates
         let t00 = 0.5 * th1;
-        let (t02, t01) = trig::sincosf(t00);
-        let t03 = t01 * t01;
-        let t04 = t02 * t02;
+        let (t01, t02) = trig::sincosf(t00);
+        let t03 = t02 * t02;
+        let t04 = t01 * t01;
         let t05 = 0.5 * th2;
-        let (t07, t06) = trig::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
+        let (t06, t07) = trig::sincosf(t05);
+        let t08 = t07 * t07;
+        let t09 = t06 * t06;
         let t10 = 0.5 * th3;
-        let (t12, t11) = trig::sincosf(t10);
-        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
-        let t14 = 0.00121644 * t11 + 0.00070632;
+        let (t11, t12) = trig::sincosf(t10);
+        let t13 = 0.00141264 * t12 + 0.00121644 * (t12 * t12 - t11 * t11) + 0.00398286;
+        let t14 = 0.00121644 * t12 + 0.00070632;
         let t15 = t08 * t14 - t09 * t14;
         // outputs
-        t02
-            * (t01
+        t01
+            * (t02
                 * (t09 * t13
-                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    + t07 * (t06 * t11 * (0.00486576 * t12 + 0.00282528) - 0.0047088)
                     - t08 * t13 - 0.014715) - 0.0070632)
-            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
-            - t12 * (t03 * t15 - t04 * t15)
+            - t06 * (0.0023544 * (t03 - t04) + t07 * (t03 * t13 - t04 * t13))
+            - t11 * (t03 * t15 - t04 * t15)
     }
 }

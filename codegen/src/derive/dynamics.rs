@@ -6,7 +6,7 @@
 //! ([`Staged::merged`]).
 
 use super::{inverting_kernel, singular_coordinate, ArgSet, SingularMass, Stop};
-use crate::kernel::choice::Report;
+use crate::kernel::choice::{Report, WHOLE};
 use crate::kernel::{Arg, Kernel, Part, Shape, Staged};
 use crate::mechanics::dynamics::DynamicsTerms;
 use crate::mechanics::kinematics::Kinematics;
@@ -70,7 +70,7 @@ pub(crate) fn kernels(
     if o.asks(Dynamics::MassMatrix) {
         progress("mass_matrix");
         let chosen = dy.mass_matrix_chosen(cx);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: dm } = chosen.value;
         out.push(Kernel {
             name: "mass_matrix".into(),
@@ -92,7 +92,7 @@ pub(crate) fn kernels(
     if o.asks(Dynamics::Gravity) {
         progress("gravity");
         let chosen = dy.gravity_chosen(cx);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: gv } = chosen.value;
         out.push(Kernel {
             name: "gravity".into(),
@@ -110,7 +110,7 @@ pub(crate) fn kernels(
     if o.asks(Dynamics::Coriolis) {
         progress("coriolis");
         let chosen = dy.coriolis_vector(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: cqd } = chosen.value;
         out.push(Kernel {
             name: "coriolis_vector".into(),
@@ -125,7 +125,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "coriolis_vector")?;
         let chosen = dy.coriolis_matrix(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: c } = chosen.value;
         out.push(Kernel {
             name: "coriolis_matrix".into(),
@@ -147,7 +147,7 @@ pub(crate) fn kernels(
     if o.asks(Dynamics::Christoffel) {
         progress("christoffel");
         let chosen = dy.christoffel_chosen(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: tau } = chosen.value;
         out.push(Kernel {
             name: "christoffel".into(),
@@ -169,7 +169,7 @@ pub(crate) fn kernels(
     if o.asks(Dynamics::InverseDynamics) {
         progress("inverse_dynamics");
         let chosen = dy.inverse_dynamics(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values: tau } = chosen.value;
         out.push(Kernel {
             name: "inverse_dynamics".into(),
@@ -223,7 +223,7 @@ pub(crate) fn kernels(
     if o.asks(Dynamics::Energy) {
         progress("energy");
         let chosen = dy.kinetic_energy(cx, low);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values } = chosen.value;
         out.push(Kernel {
             name: "kinetic_energy".into(),
@@ -238,7 +238,7 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "kinetic_energy")?;
         let chosen = dy.potential_energy(cx);
-        let report = chosen.report("Computed");
+        let report = chosen.report(WHOLE);
         let Staged { stages, values } = chosen.value;
         out.push(Kernel {
             name: "potential_energy".into(),
