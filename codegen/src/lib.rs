@@ -20,8 +20,8 @@
 //! one way: model-dsl → mechanics → derive → kernel → emit → generate.
 //!
 //! The public API is the build.rs API ([`compile_models`], [`Config`],
-//! [`OutputSet`], [`Dynamics`], [`Limits`], [`Error`], [`Precision`]) and the symbolic
-//! engine [`sym`].
+//! [`OutputSet`], [`Dynamics`], [`FrameOutput`], [`Limits`], [`Error`], [`Precision`];
+//! the catalogue of outputs is [`model_dsl::catalogue`]) and the symbolic engine [`sym`].
 
 // Matrix code indexes rows and columns symmetrically (`d[i][j]`, `d[j][i]`);
 // iterator rewrites of those loops read worse.

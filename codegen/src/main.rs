@@ -237,38 +237,42 @@ fn models_of(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, ExitCode> {
 /// the same bytes wherever they are written. (The headers escape control
 /// characters on their own.)
 fn regenerate_command(inputs: &[PathBuf]) -> String {
-    let shown = |p: &Path, folder: bool| {
-        let mut s: String = p
-            .components()
-            .filter(|c| matches!(c, std::path::Component::Normal(_) | std::path::Component::ParentDir))
-            .map(|c| c.as_os_str().to_string_lossy().into_owned())
-            .collect::<Vec<_>>()
-            .join("/");
-        if p.is_absolute() && !s.starts_with('/') {
-            s.insert(0, '/');
-        }
-        if s.is_empty() {
-            // `.` or `./`: the current folder
-            s.push('.');
-        }
-        if folder && !s.ends_with('/') {
-            s.push('/');
-        }
-        if !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"_-./+".contains(&b)) {
-            s
-        } else {
-            format!("'{}'", s.replace('\'', "'\\''"))
-        }
-    };
     let mut cmd = String::from("cargo run -p codegen --bin modelc -- generate");
     if inputs.is_empty() {
         cmd.push_str(" models/");
     }
     for i in inputs {
         cmd.push(' ');
-        cmd.push_str(&shown(i, i.is_dir()));
+        cmd.push_str(&shown_input(i));
     }
     cmd
+}
+
+/// An input as the headers show it: `/`-separated, a folder with a trailing
+/// `/`, shell-quoted unless it holds only letters, digits and `_-./+`.
+fn shown_input(p: &Path) -> String {
+    let folder = p.is_dir();
+    let mut s: String = p
+        .components()
+        .filter(|c| matches!(c, std::path::Component::Normal(_) | std::path::Component::ParentDir))
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join("/");
+    if p.is_absolute() && !s.starts_with('/') {
+        s.insert(0, '/');
+    }
+    if s.is_empty() {
+        // `.` or `./`: the current folder
+        s.push('.');
+    }
+    if folder && !s.ends_with('/') {
+        s.push('/');
+    }
+    if !s.is_empty() && s.bytes().all(|b| b.is_ascii_alphanumeric() || b"_-./+".contains(&b)) {
+        s
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
 }
 
 /// `modelc generate`: see the command's help for what it guarantees.
@@ -289,6 +293,9 @@ fn generate_cmd(
     };
     let mut opts = opts.clone();
     opts.regenerate = regenerate_command(&inputs_shown);
+    if !inputs_shown.is_empty() {
+        opts.inputs = inputs_shown.iter().map(|i| shown_input(i)).collect();
+    }
     let gen = match generate::generate_crate_with(&files, &opts) {
         Ok(g) => g,
         Err(errs) => return fail(&errs),

@@ -327,35 +327,36 @@ fn outputs_lists_the_catalogue_a_model_file_accepts() {
     let out = modelc().arg("outputs").output().unwrap();
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).unwrap();
-    let listed: Vec<&str> = text
-        .lines()
-        .filter_map(|l| l.strip_prefix("  "))
-        .filter(|l| !l.starts_with(' '))
-        .filter_map(|l| l.split_whitespace().next())
-        .collect();
+    // the names, by section: per frame first, then the whole-model ones
+    let (per_frame, whole) = text.split_once("\nWhole model").expect("two sections");
+    let names = |section: &str| -> Vec<String> {
+        section
+            .lines()
+            .filter_map(|l| l.strip_prefix("  "))
+            .filter(|l| !l.starts_with(' '))
+            .filter_map(|l| l.split_whitespace().next())
+            .map(str::to_string)
+            .collect()
+    };
+    let (keys, dynamics) = (names(per_frame), names(whole));
+    assert_eq!(keys.len(), model_dsl::FrameOutput::EVERY.len(), "{text}");
+    assert_eq!(dynamics.len(), model_dsl::Dynamics::EVERY.len(), "{text}");
     let src = std::fs::read_to_string(root().join("models/planar_2link.toml")).unwrap();
     let base = &src[..src.find("[outputs]").unwrap()];
-    let (mut keys, mut dynamics) = (0, 0);
-    for name in &listed {
-        let frame_key = ["fk", "jacobian", "static_force", "jacobian_derivative"].contains(name);
-        let table = if frame_key {
-            keys += 1;
-            format!("[outputs]\n{name} = [\"link2\"]\n")
-        } else if text.contains(&format!("  {name} ")) && !name.starts_with("ik_") && *name != "tensions" {
-            dynamics += 1;
-            format!("[outputs]\ndynamics = [\"{name}\"]\n")
-        } else {
-            continue;
-        };
-        let m = model_dsl::load_str("planar_2link.toml", &format!("{base}{table}"));
+    let mut tables: Vec<String> = dynamics.iter().map(|d| format!("dynamics = [\"{d}\"]")).collect();
+    // the frame keys this arm can have (no closed form, no tendons, ...)
+    for k in &keys {
+        if ["fk", "jacobian", "static_force", "jacobian_derivative", "ik_numeric"].contains(&k.as_str()) {
+            tables.push(format!("{k} = [\"link2\"]"));
+        }
+    }
+    assert_eq!(tables.len(), dynamics.len() + 5, "{text}");
+    for t in &tables {
+        let m = model_dsl::load_str("planar_2link.toml", &format!("{base}[outputs]\n{t}\n"));
         assert!(
             m.is_ok(),
-            "`{name}`, listed by `modelc outputs`, is refused:\n{}",
+            "`{t}`, listed by `modelc outputs`, is refused:\n{}",
             m.unwrap_err().rendered
         );
-    }
-    assert_eq!((keys, dynamics), (4, 16), "{text}");
-    for key in ["ik_closed_form", "ik_numeric", "tensions"] {
-        assert!(listed.contains(&key), "{text}");
     }
 }

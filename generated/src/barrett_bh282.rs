@@ -659,8 +659,9 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 113 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 113 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
@@ -751,8 +752,8 @@ pub mod f64 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 88 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 88 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
@@ -4605,8 +4606,9 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 113 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 113 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
@@ -4697,8 +4699,8 @@ pub mod f32 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 88 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 88 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`

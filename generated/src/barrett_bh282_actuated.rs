@@ -541,8 +541,9 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 75 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 75 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j21` (`J21`, rad), `j31` (`J31`, rad).
@@ -590,8 +591,8 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 66 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 66 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j21` (`J21`, rad), `j31` (`J31`, rad).
@@ -1489,8 +1490,9 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 75 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 75 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j21` (`J21`, rad), `j31` (`J31`, rad).
@@ -1538,8 +1540,8 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 66 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 66 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j21` (`J21`, rad), `j31` (`J31`, rad).

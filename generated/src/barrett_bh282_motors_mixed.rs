@@ -574,8 +574,9 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 103 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
     /// (rad).
@@ -651,8 +652,8 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 94 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 94 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
     /// (rad).
@@ -1635,8 +1636,9 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 103 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 103 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
     /// (rad).
@@ -1712,8 +1714,8 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 94 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 94 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
     /// (rad).

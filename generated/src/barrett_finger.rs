@@ -223,8 +223,9 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 13 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -247,8 +248,8 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 7 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -460,9 +461,10 @@ pub mod f64 {
     /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
     /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
     /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
-    /// `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would
-    /// take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for
-    /// this part; symbolic recursive Newton-Euler passes would take 16 ops).
+    /// `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
+    /// tangents `dD/dq_i` of the staged mass matrix would take 13 ops). On its own (`gravity`), `G`
+    /// is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 7 + 9 + 10 = 26 ops.
@@ -1083,8 +1085,9 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 13 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 13 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1107,8 +1110,8 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 7 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 7 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1320,9 +1323,10 @@ pub mod f32 {
     /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
     /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
     /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
-    /// `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix would
-    /// take 13 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (10 ops for
-    /// this part; symbolic recursive Newton-Euler passes would take 16 ops).
+    /// `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
+    /// tangents `dD/dq_i` of the staged mass matrix would take 13 ops). On its own (`gravity`), `G`
+    /// is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
+    /// passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 7 + 9 + 10 = 26 ops.

@@ -171,8 +171,9 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 11 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 11 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -195,8 +196,8 @@ pub mod f64 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 5 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 5 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -504,8 +505,9 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 11 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 11 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///
@@ -528,8 +530,8 @@ pub mod f32 {
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 5 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 5 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (rad), `q2` (rad).
     ///

@@ -372,8 +372,9 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 58 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 58 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -415,8 +416,8 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 31 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -995,8 +996,9 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix would take 58 ops).
+    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 58 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///
@@ -1038,8 +1040,8 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 31 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 31 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (rad), `phi2` (rad), `phi3` (rad).
     ///

@@ -899,8 +899,9 @@ pub mod f64 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass
-    /// matrix (the Lagrangian terms would take 1469 ops).
+    /// Computed by `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms would take
+    /// 1469 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
     /// (rad), `q5` (rad), `q6` (rad).
@@ -1378,8 +1379,8 @@ pub mod f64 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 1616 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 1616 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
     /// (rad), `q5` (rad), `q6` (rad).
@@ -2981,10 +2982,11 @@ pub mod f64 {
     ///
     /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm
     /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
-    /// (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix (937 ops for this part; the Lagrangian terms would take
-    /// 1469 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for
-    /// this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469 ops). On
+    /// its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 256 + 937 + 29 = 1222 ops.
@@ -12792,8 +12794,9 @@ pub mod f32 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by `1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass
-    /// matrix (the Lagrangian terms would take 1469 ops).
+    /// Computed by `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms would take
+    /// 1469 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
     /// (rad), `q5` (rad), `q6` (rad).
@@ -13271,8 +13274,8 @@ pub mod f32 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 1616 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 1616 ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
     /// (rad), `q5` (rad), `q6` (rad).
@@ -14868,10 +14871,11 @@ pub mod f32 {
     ///
     /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm
     /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
-    /// (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)` over the forward-mode tangents
-    /// `dD/dq_i` of the staged mass matrix (937 ops for this part; the Lagrangian terms would take
-    /// 1469 ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for
-    /// this part; symbolic recursive Newton-Euler passes would take 48 ops).
+    /// (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469 ops). On
+    /// its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part;
+    /// symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 256 + 937 + 29 = 1222 ops.

@@ -2123,8 +2123,8 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 2320 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 2320 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///
@@ -6380,8 +6380,8 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (forward-mode tangents of the staged mass matrix (and
-    /// momentum) would take 2320 ops).
+    /// Computed from the Lagrangian terms (forward-mode tangents `dD/dq_i` of the staged mass
+    /// matrix would take 2320 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (rad), `dx` (SI), `dy` (SI), `dl` (m).
     ///

@@ -4172,8 +4172,8 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 4513 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 4513 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
     /// (SI).
@@ -10370,8 +10370,8 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 4513 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 4513 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
     /// (SI).

@@ -1659,8 +1659,8 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 1293 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -4140,8 +4140,8 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (the Lagrangian
-    /// terms would take 1293 ops).
+    /// Computed by forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms
+    /// would take 1293 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///

@@ -4,11 +4,17 @@
 //! Each row gives an output's name in the model format, its kind (one
 //! kernel set per listed frame, or one for the whole model), what it needs
 //! of the model, the functions it generates and what they compute. The
-//! front end's `[outputs]` validation, the IR's [`Outputs`](crate::Outputs),
-//! the build.rs API (`codegen::Dynamics`, `codegen::OutputSet`, re-exported
-//! from here) and the derivations read these rows; a new output is a row
-//! here, its raw key (for a per-frame output) and its derivation, which
-//! the compiler asks for through exhaustive matches.
+//! front end's `[outputs]` validation (names, "all", needs), the IR's
+//! [`Outputs`](crate::Outputs), the build.rs API (`codegen::Dynamics` and
+//! `codegen::FrameOutput` are these types; `codegen::OutputSet` keeps its
+//! frames by [`FrameOutput`]), `modelc outputs` and the choice of which
+//! kernel a singular mass matrix is reported for read these rows.
+//!
+//! A new dynamics output is a row here and its derivation (an
+//! `if outputs.asks(..)` branch in `codegen`'s `derive`); a new per-frame
+//! output also needs its raw key and its `Outputs` list, which exhaustive
+//! matches ask for. A test in `codegen` derives every row alone and fails
+//! when the kernels derived are not the ones its row names.
 //!
 //! May import: nothing of this crate (it is data).
 
@@ -72,7 +78,7 @@ macro_rules! catalogue {
 
         impl $ty {
             /// Every output of this kind, in the catalogue's order.
-            pub const EVERY: &'static [$ty] = &[$($ty::$variant),*];
+            pub const EVERY: [$ty; [$(stringify!($variant)),*].len()] = [$($ty::$variant),*];
 
             /// Its row of the catalogue.
             pub fn row(self) -> &'static Row {
@@ -210,11 +216,26 @@ impl Dynamics {
         self.row().in_all
     }
 
-    /// What `dynamics = "all"` means.
+    /// What `dynamics = "all"` means (the rows marked `in_all`; a test
+    /// keeps the two equal).
+    pub const ALL: [Dynamics; 7] = [
+        Dynamics::MassMatrix,
+        Dynamics::Coriolis,
+        Dynamics::Christoffel,
+        Dynamics::Gravity,
+        Dynamics::InverseDynamics,
+        Dynamics::ForwardDynamics,
+        Dynamics::Energy,
+    ];
+
+    /// What `dynamics = "all"` means, as an iterator.
     pub fn all() -> impl Iterator<Item = Dynamics> {
-        Dynamics::EVERY.iter().copied().filter(|d| d.in_all())
+        Dynamics::EVERY.into_iter().filter(|d| d.in_all())
     }
 }
+
+// the set is one `u32`
+const _: () = assert!(Dynamics::EVERY.len() <= 32);
 
 /// A set of [`Dynamics`] outputs, iterated in the catalogue's order.
 #[derive(Clone, Copy, Default, PartialEq, Eq, Hash)]
@@ -279,8 +300,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_are_unique_and_fit_the_set() {
-        assert!(Dynamics::EVERY.len() <= 32);
+    fn names_are_unique_and_all_is_the_marked_rows() {
+        assert_eq!(Dynamics::all().collect::<Vec<_>>(), Dynamics::ALL);
         let mut names: Vec<&str> = Dynamics::EVERY.iter().map(|d| d.name()).collect();
         names.extend(FrameOutput::EVERY.iter().map(|f| f.name()));
         let n = names.len();
@@ -288,7 +309,7 @@ mod tests {
         names.dedup();
         assert_eq!(names.len(), n);
         for d in Dynamics::EVERY {
-            assert_eq!(Dynamics::from_name(d.name()), Some(*d));
+            assert_eq!(Dynamics::from_name(d.name()), Some(d));
         }
         assert_eq!(Dynamics::from_name("all"), None);
     }

@@ -527,6 +527,16 @@ pub enum Precision {
     F64,
 }
 
+impl Precision {
+    /// Its name in the model format and in Rust (`"f32"`, `"f64"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+}
+
 /// Which functions to generate for a model.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Outputs {

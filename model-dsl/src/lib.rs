@@ -22,6 +22,8 @@
 //!   and lowering of each part of the file; `lower` runs them in order.
 //! - `diag`: diagnostics, rendered with codespan-reporting.
 //! - `urdf`: URDF input ([`import_str`], `.urdf` paths, the `urdf` key).
+//! - `overrides`: a build script's settings in place of the file's keys
+//!   ([`Overrides`]: outputs and precisions), read by the same passes.
 //!
 //! Entry points: [`load_file`], [`load_bytes`], [`load_str`], and
 //! [`read_model_file`] for loaders that read files themselves;

@@ -129,7 +129,7 @@ pub(crate) fn lower(
             if !kind.row().needs.contains(&Need::Coordinate) {
                 continue;
             }
-            if let Some(first) = r.frame_list(*kind).as_ref().and_then(|l| l.first()) {
+            if let Some(first) = r.frame_list(kind).as_ref().and_then(|l| l.first()) {
                 cx.push(no_dofs(kind.name(), first.span()));
             }
         }

@@ -1,5 +1,7 @@
 //! Settings given in place of a model file's own, by a build script: the
-//! `[outputs]` table.
+//! `[outputs]` table and the precisions. An override takes the place of
+//! the file's key: the file's own value of it is not read (so the model
+//! is what the file would be with the override written into it).
 //!
 //! An override is text in the model format (the body of an `[outputs]`
 //! table), read and validated by exactly the passes that read the file's
@@ -44,11 +46,16 @@ impl Overrides {
         self
     }
 
-    /// Replace the model's `precisions` by `precisions` (non-empty), before
-    /// validation: the checks that depend on them (constants within f32's
-    /// range) see these.
+    /// Replace the model's `precisions` by `precisions` (each once, in the
+    /// order f32, f64), before validation: the checks that depend on them
+    /// (constants within f32's range) see these. An empty list is refused
+    /// as the file's empty `precisions` is (`codegen::Config` refuses it
+    /// first, at the build script's call).
     pub fn precisions(mut self, precisions: &[crate::ir::Precision]) -> Self {
-        self.precisions = Some(precisions.to_vec());
+        let mut v = precisions.to_vec();
+        v.sort();
+        v.dedup();
+        self.precisions = Some(v);
         self
     }
 }
@@ -64,13 +71,7 @@ pub(crate) fn apply_precisions(raw: &mut RawFile, ov: &Overrides) {
         let at = m.precisions.as_ref().map_or(at.start..at.start, |p| p.span());
         let names = list
             .iter()
-            .map(|p| {
-                let name = match p {
-                    crate::ir::Precision::F32 => "f32",
-                    crate::ir::Precision::F64 => "f64",
-                };
-                Spanned::new(at.clone(), name.to_string())
-            })
+            .map(|p| Spanned::new(at.clone(), p.name().to_string()))
             .collect();
         m.precisions = Some(Spanned::new(at, names));
     }

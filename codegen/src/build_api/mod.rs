@@ -387,6 +387,7 @@ impl Config {
                 header_notes: overrides::apply(self, model, path)?,
                 limits: self.limits.clone(),
                 progress: false,
+                ..EmitOptions::default()
             })
         })
         .map_err(|problems| Error { problems })?;

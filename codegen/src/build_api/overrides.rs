@@ -1,11 +1,13 @@
-//! Applying a [`Config`]'s overrides (outputs, precisions, runtime
-//! parameters, module name) to a loaded model.
+//! A [`Config`]'s overrides: the outputs and precisions, which the front
+//! end reads in place of the file's own keys ([`front_end`]), and the
+//! runtime parameters, trigonometry provider and module name, applied to
+//! the model it loaded ([`apply`]).
 
 use super::error::{ConfigProblem, Problem};
 use super::outputs::OutputSet;
 use super::Config;
 use model_dsl::names::did_you_mean;
-use model_dsl::{Model, Precision};
+use model_dsl::Model;
 use std::path::Path;
 
 /// The overrides of `cfg` that the front end validates, as the file's own
@@ -19,10 +21,7 @@ pub(super) fn front_end(cfg: &Config) -> model_dsl::Overrides {
         ov = ov.outputs(&o.value.table(), &origin);
     }
     if let Some(p) = &cfg.precisions {
-        let mut v = p.value.clone();
-        v.sort();
-        v.dedup();
-        ov = ov.precisions(&v);
+        ov = ov.precisions(&p.value);
     }
     ov
 }
@@ -33,19 +32,9 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
     let mut problems = Vec::new();
     let mut notes = Vec::new();
     let shown = path.display().to_string();
-    if let Some(p) = &cfg.precisions {
-        let mut v = p.value.clone();
-        v.sort();
-        v.dedup();
-        model.precisions = v;
-        let names: Vec<&str> = model
-            .precisions
-            .iter()
-            .map(|p| match p {
-                Precision::F32 => "f32",
-                Precision::F64 => "f64",
-            })
-            .collect();
+    if cfg.precisions.is_some() {
+        // set by the front end (see `front_end`); recorded here
+        let names: Vec<&str> = model.precisions.iter().map(|p| p.name()).collect();
         notes.push(format!("build.rs override: precisions = [{}]", names.join(", ")));
     }
     if !cfg.runtime.is_empty() {

@@ -464,7 +464,7 @@ fn ik_and_tension_outputs_are_not_dropped() {
 
 #[test]
 fn every_dynamics_output_has_the_model_format_name() {
-    for &d in Dynamics::EVERY {
+    for d in Dynamics::EVERY {
         let set = OutputSet::new().dynamics(&[d]);
         let m = model_dsl::load_str_with(
             "puma560.toml",

@@ -36,7 +36,7 @@ fn derived(file: &str, table: &str) -> BTreeSet<String> {
 #[test]
 fn each_dynamics_output_derives_the_kernels_its_row_names() {
     let mut wrong = Vec::new();
-    for &d in Dynamics::EVERY {
+    for d in Dynamics::EVERY {
         let table = format!("dynamics = [\"{}\"]", d.name());
         // a rigid arm, and the same arm given by its energies
         for file in ["planar_2link.toml", "planar_2link_energies.toml"] {
@@ -55,7 +55,7 @@ fn each_dynamics_output_derives_the_kernels_its_row_names() {
 #[test]
 fn each_frame_output_derives_the_kernels_its_row_names() {
     let mut wrong = Vec::new();
-    for &k in FrameOutput::EVERY {
+    for k in FrameOutput::EVERY {
         // these three are checked by their own tests: a closed form and
         // tendons need other models, and the numeric IK is a function of
         // the run-time crate over `fk_` and `jacobian_`

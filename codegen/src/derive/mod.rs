@@ -113,10 +113,18 @@ impl From<LimitHit> for Stop {
 
 /// The first kernel the model asks for that inverts the mass matrix.
 pub(crate) fn inverting_kernel(o: &model_dsl::Outputs) -> Option<&'static str> {
-    o.dynamics
+    // the plainest first: the one a user most likely asked for on purpose
+    const BY_PRIORITY: [Dynamics; 4] = [
+        Dynamics::ForwardDynamics,
+        Dynamics::MassMatrixInverse,
+        Dynamics::ForwardDynamicsDerivatives,
+        Dynamics::ForwardDynamicsDqDqd,
+    ];
+    debug_assert!(Dynamics::EVERY
         .iter()
-        .find(|d| d.row().needs.contains(&model_dsl::catalogue::Need::InvertibleMass))
-        .map(Dynamics::name)
+        .filter(|d| d.row().needs.contains(&model_dsl::catalogue::Need::InvertibleMass))
+        .all(|d| BY_PRIORITY.contains(d)));
+    BY_PRIORITY.into_iter().find(|d| o.asks(*d)).map(Dynamics::name)
 }
 
 /// The coordinate at which `d` (the mass matrix, row-major `n x n`) is

@@ -208,6 +208,9 @@ pub struct EmitOptions {
     pub format: bool,
     /// The "Regenerate with:" line of the header.
     pub regenerate: String,
+    /// What the crate root says it was generated from: the inputs as given
+    /// (`models/` by default).
+    pub inputs: Vec<String>,
     /// Extra header lines (e.g. the overrides a build script applied).
     pub header_notes: Vec<String>,
     /// The limits of the derivation.
@@ -221,6 +224,7 @@ impl Default for EmitOptions {
         EmitOptions {
             format: true,
             regenerate: CLI_REGENERATE.to_string(),
+            inputs: vec!["models/".to_string()],
             header_notes: Vec::new(),
             limits: Limits::default(),
             progress: false,
@@ -493,7 +497,7 @@ pub fn generate_crate_with(models: &[PathBuf], opts: &EmitOptions) -> Result<Vec
     let outs = generate_each(models, |_, _, _| Ok(opts.clone()))?;
     let mut files = vec![GeneratedFile {
         path: PathBuf::from("src/lib.rs"),
-        contents: crate_root::lib_rs(models, &outs, opts),
+        contents: crate_root::lib_rs(&outs, opts),
     }];
     for o in &outs {
         files.push(GeneratedFile {

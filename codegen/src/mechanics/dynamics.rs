@@ -85,7 +85,7 @@ fn staged_potential(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &Extr
 }
 
 const CRBA_NAME: &str = "the symbolic composite-rigid-body algorithm";
-const TANGENT_NAME: &str = "forward-mode tangents of the staged mass matrix (and momentum)";
+const TANGENT_NAME: &str = "forward-mode tangents `dD/dq_i` of the staged mass matrix";
 
 /// The rigid-body joint forces by the symbolic Newton-Euler pass.
 pub(crate) struct RneaTerms {

@@ -17,10 +17,7 @@ pub fn float_type(float: Precision) -> TokenStream {
 
 /// `"f32"` or `"f64"`.
 pub fn float_name(float: Precision) -> &'static str {
-    match float {
-        Precision::F32 => "f32",
-        Precision::F64 => "f64",
-    }
+    float.name()
 }
 
 /// The literal of `v` in `float` (shortest round trip, exponent form for

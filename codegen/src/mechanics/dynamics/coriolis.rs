@@ -15,7 +15,8 @@ use crate::kernel::{bind_named, jvp, Choice, Stage, Staged};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id};
 
-const SPLIT_NAME: &str = "`1/2 (Ddot + A)` over the forward-mode tangents `dD/dq_i` of the staged mass matrix";
+const SPLIT_NAME: &str = "`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode \
+                          tangents `dD/dq_i` of the staged mass matrix";
 
 const MOMENTUM_NAME: &str =
     "`1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents of the staged mass matrix and momentum `p = D qd`";
