@@ -180,8 +180,27 @@ fn shipped(stem: &str) -> Option<ShippedStats> {
     })
 }
 
-/// The heading of `BENCHMARKS.md`'s section that `bench/cortex-m/run.sh` writes.
-const MCU_SECTION: &str = "## Microcontrollers (Cortex-M, QEMU)";
+/// The headings of `BENCHMARKS.md`'s sections written by scripts outside
+/// this report, kept as they are when it rewrites the file (each from its
+/// heading to the next `## ` heading or the end): `bench/robots/run.sh`
+/// (published URDFs against Pinocchio) and `bench/cortex-m/run.sh` (QEMU).
+const KEPT_SECTIONS: [&str; 2] = [
+    "## Published robots: example-robot-data against Pinocchio",
+    "## Microcontrollers (Cortex-M, QEMU)",
+];
+
+/// The sections of `old` that [`KEPT_SECTIONS`] names, in that order.
+fn kept_sections(old: &str) -> Vec<&str> {
+    KEPT_SECTIONS
+        .iter()
+        .filter_map(|h| {
+            let at = old.find(h)?;
+            let after = at + h.len();
+            let end = old[after..].find("\n## ").map_or(old.len(), |i| after + i + 1);
+            Some(&old[at..end])
+        })
+        .collect()
+}
 
 fn main() {
     let all = std::env::args().any(|a| a == "--all");
@@ -745,16 +764,17 @@ fn main() {
          generation times of table 2. We did not run SymPy or CasADi.\n"
     );
     let out = root.join("BENCHMARKS.md");
-    // the microcontroller section is written by `bench/cortex-m/run.sh`
-    // (QEMU, outside this report): keep it as it is
-    if let Some(mcu) = std::fs::read_to_string(&out)
-        .ok()
-        .and_then(|old| old.find(MCU_SECTION).map(|at| old[at..].to_string()))
-    {
+    // the published-robots and microcontroller sections are written by
+    // scripts outside this report: keep them as they are
+    let old = std::fs::read_to_string(&out).unwrap_or_default();
+    for kept in kept_sections(&old) {
         if !md.ends_with("\n\n") {
             md.push('\n');
         }
-        md.push_str(&mcu);
+        md.push_str(kept);
+        if !md.ends_with('\n') {
+            md.push('\n');
+        }
     }
     match std::fs::write(&out, md) {
         Ok(()) => eprintln!("[report] wrote {}", out.display()),
@@ -762,5 +782,28 @@ fn main() {
             eprintln!("error: {}: {e}", out.display());
             std::process::exit(3);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Both sections written outside the report are kept, whole, in order,
+    /// wherever they stand in the old file.
+    #[test]
+    fn kept_sections_are_taken_whole() {
+        let old = format!(
+            "# B\n\n## 1. T\n\nt\n\n{}\n\nx\n| a |\n\n## Goals\n\ng\n\n{}\n\nm\n",
+            super::KEPT_SECTIONS[0],
+            super::KEPT_SECTIONS[1]
+        );
+        let kept = super::kept_sections(&old);
+        assert_eq!(
+            kept,
+            [
+                format!("{}\n\nx\n| a |\n\n", super::KEPT_SECTIONS[0]),
+                format!("{}\n\nm\n", super::KEPT_SECTIONS[1])
+            ]
+        );
+        assert!(super::kept_sections("# B\n").is_empty());
     }
 }
