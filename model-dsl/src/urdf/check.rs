@@ -20,6 +20,27 @@ pub(crate) struct Tree {
     /// Joint index -> its coordinate name ([`coordinate_name`]; a fixed
     /// joint's own name).
     pub coords: Vec<String>,
+    /// The frame name of a link called `base` that is not the root
+    /// ([`renamed_base`]): `base` is the model's base frame.
+    pub base_link: Option<String>,
+}
+
+/// The frame name of a URDF link called `base` that is not the root link
+/// (the ROS-Industrial `base` of the UR arms, a fixed child of
+/// `base_link`): `base` is the model format's fixed world frame, so the
+/// link's frame is `urdf_base`, or `urdf_base_1`, `urdf_base_2`, ... when
+/// a link or joint is already that name in generated code.
+pub(crate) fn renamed_base(robot: &Robot) -> String {
+    let taken: std::collections::HashSet<String> = robot
+        .links
+        .iter()
+        .map(|l| names::frame_ident(&l.name.text))
+        .chain(robot.joints.iter().map(|j| names::frame_ident(&j.name.text)))
+        .collect();
+    std::iter::once("urdf_base".to_string())
+        .chain((1..).map(|k| format!("urdf_base_{k}")))
+        .find(|n| !taken.contains(&names::frame_ident(n)))
+        .expect("some suffix is free")
 }
 
 fn duplicates<'a>(what: &str, items: impl Iterator<Item = &'a super::read::Named>, errors: &mut Vec<Diag>) {
@@ -43,7 +64,7 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
     let before = errors.len();
     duplicates("link", robot.links.iter().map(|l| &l.name), errors);
     duplicates("joint", robot.joints.iter().map(|j| &j.name), errors);
-    if let Some(p) = names::module_name_problem(&names::module_name(&robot.name.text)) {
+    if let Some(p) = names::module_name_problem(&names::module_name(&robot.name.text)).filter(|_| !prefixed_name(&robot.name.text)) {
         errors.push(
             Diag::new(format!(
                 "the robot name `{}` gives no usable module name: {p}",
@@ -177,15 +198,8 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
         return None;
     }
     let root = roots[0];
-    for (i, l) in robot.links.iter().enumerate() {
-        if i != root && l.name.text == "base" {
-            errors.push(
-                Diag::new("a link called `base` that is not the root")
-                    .at(l.name.span.clone(), "this link")
-                    .help("`base` is the fixed world frame of the model format: only the root link may be called `base`; rename this link"),
-            );
-        }
-    }
+    let base_link = (robot.links[root].name.text != "base" && robot.links.iter().any(|l| l.name.text == "base"))
+        .then(|| renamed_base(robot));
     if robot.joints.is_empty() {
         errors.push(
             Diag::new("the robot has no joints: there is nothing to model")
@@ -204,7 +218,16 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
         children,
         coords,
         link_index,
+        base_link,
     })
+}
+
+/// Whether the model of a robot is named `robot_<name>`: when the robot's
+/// name gives no usable module name (`2dof_planar` starts with a digit,
+/// `type` is a keyword, `main` a binary's root) and the prefixed one does.
+pub(crate) fn prefixed_name(robot: &str) -> bool {
+    names::module_name_problem(&names::module_name(robot)).is_some()
+        && names::module_name_problem(&names::module_name(&format!("robot_{robot}"))).is_none()
 }
 
 fn quoted(v: &[String]) -> String {
@@ -327,11 +350,15 @@ fn joint_names(robot: &Robot, errors: &mut Vec<Diag>) -> Vec<String> {
 /// (`Link` and `link`, `arm 1` and `arm_1`).
 fn frame_names(robot: &Robot, errors: &mut Vec<Diag>) {
     let links: std::collections::HashSet<&str> = robot.links.iter().map(|l| l.name.text.as_str()).collect();
+    // a link `base` is the base frame (the root) or the frame `urdf_base`
+    // (any other link): in both cases no frame `base`
     let mut frames: Vec<(String, &super::read::Named, bool)> = robot
         .links
         .iter()
-        .filter(|l| l.name.text != "base")
-        .map(|l| (l.name.text.clone(), &l.name, true))
+        .map(|l| {
+            let name = if l.name.text == "base" { renamed_base(robot) } else { l.name.text.clone() };
+            (name, &l.name, true)
+        })
         .collect();
     for j in &robot.joints {
         if j.kind != Kind::Fixed && j.origin.rpy.iter().any(|&x| x != 0.0) {
@@ -397,6 +424,12 @@ fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {
         .collect();
     for (ji, j) in robot.joints.iter().enumerate() {
         let Some(m) = &j.mimic else { continue };
+        if j.kind == Kind::Fixed {
+            // a fixed joint does not move: its <mimic> (left in published
+            // files whose joints were fixed to reduce a model, as in
+            // Talos's grippers) says nothing; the import ignores it
+            continue;
+        }
         let Some(&ti) = by_name.get(m.joint.text.as_str()) else {
             errors.push(
                 Diag::new(format!(
@@ -414,8 +447,8 @@ fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {
         let t = &robot.joints[ti];
         let problem = if ti == ji {
             Some("a joint cannot mimic itself".to_string())
-        } else if j.kind == Kind::Fixed || t.kind == Kind::Fixed {
-            Some("fixed joints neither mimic nor are mimicked".to_string())
+        } else if t.kind == Kind::Fixed {
+            Some("a fixed joint is not mimicked (it has no coordinate to follow)".to_string())
         } else if j.kind.rotates() != t.kind.rotates() {
             Some(format!(
                 "`{}` is {} and `{}` is {}: a mimic joint follows a joint of its own kind here",

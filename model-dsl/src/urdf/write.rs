@@ -20,7 +20,7 @@
 //! ([`Out::source`]), so that a problem the model-file checks find in it
 //! is reported at the URDF's line and column.
 
-use super::check::{is_empty, link_tensor, rest_frame_name, Tree};
+use super::check::{is_empty, link_tensor, prefixed_name, rest_frame_name, Tree};
 use super::read::{Joint, Kind, Link, Robot};
 use crate::inertia::{check_tensor, TensorError};
 use crate::names::is_control_char;
@@ -169,6 +169,15 @@ fn nonzero(v: [f64; 3]) -> bool {
     v.iter().any(|&x| x != 0.0)
 }
 
+/// The frame name of the link called `name`: its name, but for a link
+/// `base` that is not the root ([`Tree::base_link`], `urdf_base`).
+fn link_frame<'a>(tree: &'a Tree, name: &'a str) -> &'a str {
+    match &tree.base_link {
+        Some(renamed) if name == "base" => renamed,
+        _ => name,
+    }
+}
+
 /// The frame name of a moving joint's rest frame: the joint's name, or
 /// `<joint>_origin` when a link has that name.
 fn joint_frame_name(tree: &Tree, j: &Joint) -> String {
@@ -243,7 +252,7 @@ fn joint(out: &mut Out, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root
     let parent = if root_is_base && j.parent.text == "base" {
         "base".to_string()
     } else {
-        j.parent.text.clone()
+        link_frame(tree, &j.parent.text).to_string()
     };
     out.from(&j.name.span);
     let _ = writeln!(
@@ -351,8 +360,15 @@ fn joint(out: &mut Out, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root
         xyz_in_link = [0.0; 3];
     }
     out.from(&link.name.span);
-    let _ = writeln!(out, "[[frame]]\nname = {}", toml_str(&link.name.text));
-    out.from(if link_parent == j.parent.text || link_parent == "base" {
+    let frame = link_frame(tree, &link.name.text);
+    if frame != link.name.text {
+        let _ = writeln!(
+            out,
+            "# link `base` is the frame `{frame}`: `base` is the model's fixed base frame (the root link's parent)"
+        );
+    }
+    let _ = writeln!(out, "[[frame]]\nname = {}", toml_str(frame));
+    out.from(if link_parent == link_frame(tree, &j.parent.text) || link_parent == "base" {
         &j.parent.span
     } else {
         &j.name.span
@@ -366,6 +382,15 @@ fn joint(out: &mut Out, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root
             }
             if nonzero(o.rpy) {
                 let _ = writeln!(out, "rpy = {}  # <origin rpy>{}", angles(o.rpy), exact_note(o.rpy));
+            }
+            if let Some(m) = &j.mimic {
+                out.from(&m.joint.span);
+                let _ = writeln!(
+                    out,
+                    "# <mimic joint=\"{}\"> ignored: a fixed joint does not move",
+                    shown(&m.joint.text)
+                );
+                out.from(&j.name.span);
             }
         }
         Kind::Revolute | Kind::Continuous => {
@@ -479,8 +504,17 @@ pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> Out {
     );
     let _ = writeln!(
         out,
-        "[model]\nname = {}\nunits = {{ length = \"m\", angle = \"rad\" }}\ngravity = [0, 0, -9.81]  # URDF has no gravity: -z, as in ROS (REP 103)\n",
-        toml_str(&model_name(&robot.name.text))
+        "[model]\nname = {}{}\nunits = {{ length = \"m\", angle = \"rad\" }}\ngravity = [0, 0, -9.81]  # URDF has no gravity: -z, as in ROS (REP 103)\n",
+        toml_str(&model_name(&robot.name.text)),
+        if prefixed_name(&robot.name.text) {
+            format!(
+                "  # the robot `{}`: its name alone gives no module name ({})",
+                shown(&robot.name.text),
+                crate::names::module_name_problem(&crate::names::module_name(&robot.name.text)).unwrap_or("")
+            )
+        } else {
+            String::new()
+        }
     );
     body_into(&mut out, robot, tree, file);
     out.from(&robot.name.span);
@@ -498,9 +532,9 @@ pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> Out {
         .enumerate()
         .any(|(i, l)| i != tree.root && l.inertial.as_ref().is_some_and(|x| !is_empty(x)));
     out.push_str("\n[outputs]\n");
-    list(&mut out, "fk", &leaves, &robot.name.span);
+    list(&mut out, "fk", &leaves, tree, &robot.name.span);
     if moving {
-        list(&mut out, "jacobian", &leaves, &robot.name.span);
+        list(&mut out, "jacobian", &leaves, tree, &robot.name.span);
         if bodies {
             out.push_str("dynamics = \"all\"\n");
         }
@@ -509,14 +543,14 @@ pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> Out {
 }
 
 /// `key = ["link", ...]`, each name mapped to its link's name in the URDF.
-fn list(out: &mut Out, key: &str, links: &[&Link], robot: &Range<usize>) {
+fn list(out: &mut Out, key: &str, links: &[&Link], tree: &Tree, robot: &Range<usize>) {
     let _ = write!(out, "{key} = [");
     for (k, l) in links.iter().enumerate() {
         if k > 0 {
             out.push_str(", ");
         }
         out.from(&l.name.span);
-        out.push_str(&toml_str(&l.name.text));
+        out.push_str(&toml_str(link_frame(tree, &l.name.text)));
         out.from(robot);
     }
     out.push_str("]\n");
@@ -524,10 +558,17 @@ fn list(out: &mut Out, key: &str, links: &[&Link], robot: &Range<usize>) {
 
 /// The model name of a robot: its name with every control, line-breaking
 /// or bidirectional-text character as a space (a model name is one line
-/// of plain text; the module name is the same either way).
+/// of plain text; the module name is the same either way), prefixed with
+/// `robot_` when the name alone gives no module name ([`prefixed_name`]:
+/// `2dof_planar` -> `robot_2dof_planar`).
 fn model_name(robot: &str) -> String {
-    robot
+    let name: String = robot
         .chars()
         .map(|c| if is_control_char(c) || c == '\u{feff}' { ' ' } else { c })
-        .collect()
+        .collect();
+    if prefixed_name(robot) {
+        format!("robot_{name}")
+    } else {
+        name
+    }
 }
