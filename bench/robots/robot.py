@@ -141,13 +141,23 @@ def harness_calls(module_text):
         name, args = m.group(1), m.group(2)
         counts = re.findall(r"Operation count after CSE: ([\d,]+)", f64[prev : m.start()])
         prev = m.end()
-        arg_names = [a.split(":")[0].strip() for a in args.split(",") if a.strip()]
-        if not arg_names or any(a not in ("q", "qd", "qdd") for a in arg_names):
+        arg_names = [a.split(":")[0].strip().lstrip("_") for a in args.split(",") if a.strip()]
+        # constant kernels (a frame fixed to the root, a Jacobian or mass
+        # matrix that does not depend on q) take no arguments
+        if any(a not in ("q", "qd", "qdd") for a in arg_names):
             continue
         if counts:
             ops[name] = int(counts[-1].replace(",", ""))
         calls.append('        put(&mut w, "%s", &m::%s(%s));' % (name, name, ", ".join("&" + a for a in arg_names)))
     return "\n".join(calls), ops
+
+
+def frame_ident(name):
+    """The identifier of a frame in kernel names (model_dsl::names::ident
+    for ASCII names: letters lower-cased, runs of other characters one `_`)."""
+    parts = re.split(r"[^A-Za-z0-9]+", name)
+    s = "_".join(p.lower() for p in parts if p)
+    return "q" + s if not s or s[0].isdigit() else s
 
 
 def mimics(urdf):
@@ -298,6 +308,11 @@ def main():
         if err >= worst.get(kind, (-1.0, ""))[0]:
             worst[kind] = (err, name)
 
+    # kernel suffix (the frame's identifier) -> URDF link name; the import
+    # names a link `base` that is not the root `urdf_base`
+    frames = {}
+    for f in fk:
+        frames[frame_ident(f)] = "base" if re.fullmatch(r"urdf_base(_\d+)?", f) else f
     for (q, qd, qdd), got in zip(states, blocks):
         qv, qdv, qddv = np.array(q), np.array(qd), np.array(qdd)
         # full configuration (continuous joints: cos, sin)
@@ -318,8 +333,8 @@ def main():
         pin.computeJointJacobians(pm, pd, qf)
         for name, v in got.items():
             if name.startswith("fk_") or name.startswith("jacobian_"):
-                link = name.split("_", 1)[1]
-                fid = [i for i, f in enumerate(pm.frames) if f.name == link or re.sub(r"\W", "_", f.name) == link]
+                link = frames.get(name.split("_", 1)[1], name.split("_", 1)[1])
+                fid = [i for i, f in enumerate(pm.frames) if f.name == link]
                 fid = [i for i in fid if pm.frames[i].type == pin.FrameType.BODY] or fid
                 if not fid:
                     worst.setdefault("missing", (float("inf"), name))

@@ -12,6 +12,7 @@ import datetime
 import json
 import os
 import platform
+import re
 import sys
 
 HEADING = "## Published robots: example-robot-data against Pinocchio (optional, not in CI)"
@@ -43,8 +44,13 @@ def ops_summary(ops):
     return ", ".join(parts)
 
 
-def one_line(text, limit=220):
-    t = " ".join((text or "").split())
+def one_line(text, limit=260):
+    # the first message, its location (paths from the package's robots/ folder)
+    text = re.sub(r"\S*/example-robot-data/robots/", "", text or "")
+    lines = [l.strip() for l in text.splitlines()]
+    keep = [l for l in lines if l.startswith("error") or l.startswith("-->") or l.startswith("|") and "^" in l]
+    t = " ".join(keep[:3]) if keep else " ".join(lines)
+    t = " ".join(t.split())
     t = t.replace("|", "\\|")
     return t if len(t) <= limit else t[: limit - 3] + "..."
 

@@ -64,7 +64,9 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
     let before = errors.len();
     duplicates("link", robot.links.iter().map(|l| &l.name), errors);
     duplicates("joint", robot.joints.iter().map(|j| &j.name), errors);
-    if let Some(p) = names::module_name_problem(&names::module_name(&robot.name.text)).filter(|_| !prefixed_name(&robot.name.text)) {
+    if let Some(p) =
+        names::module_name_problem(&names::module_name(&robot.name.text)).filter(|_| !prefixed_name(&robot.name.text))
+    {
         errors.push(
             Diag::new(format!(
                 "the robot name `{}` gives no usable module name: {p}",
@@ -356,7 +358,11 @@ fn frame_names(robot: &Robot, errors: &mut Vec<Diag>) {
         .links
         .iter()
         .map(|l| {
-            let name = if l.name.text == "base" { renamed_base(robot) } else { l.name.text.clone() };
+            let name = if l.name.text == "base" {
+                renamed_base(robot)
+            } else {
+                l.name.text.clone()
+            };
             (name, &l.name, true)
         })
         .collect();

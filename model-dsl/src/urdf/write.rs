@@ -368,11 +368,13 @@ fn joint(out: &mut Out, robot: &Robot, tree: &Tree, ji: usize, link: &Link, root
         );
     }
     let _ = writeln!(out, "[[frame]]\nname = {}", toml_str(frame));
-    out.from(if link_parent == link_frame(tree, &j.parent.text) || link_parent == "base" {
-        &j.parent.span
-    } else {
-        &j.name.span
-    });
+    out.from(
+        if link_parent == link_frame(tree, &j.parent.text) || link_parent == "base" {
+            &j.parent.span
+        } else {
+            &j.name.span
+        },
+    );
     let _ = writeln!(out, "parent = {}", toml_str(&link_parent));
     out.from(&j.name.span);
     match j.kind {
