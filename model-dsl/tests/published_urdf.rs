@@ -67,8 +67,10 @@ fn a_link_called_base_below_the_root_is_the_frame_urdf_base() {
     assert!(text.contains("fk = [\"shoulder_link\", \"urdf_base\"]"), "{text}");
     assert_eq!(m.independent_joints().len(), 1);
     // the corpus file that used to be refused
-    let m = load_file(Path::new("tests/corpus_urdf/accepted/link_called_base_below_the_root.urdf"))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let m = load_file(Path::new(
+        "tests/corpus_urdf/accepted/link_called_base_below_the_root.urdf",
+    ))
+    .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(parent_name(&m, "urdf_base").as_deref(), Some("world"));
     // a link already called `urdf_base`: the next free name
     let (text, m) = import(
@@ -134,7 +136,10 @@ fn a_mimic_in_a_fixed_joint_is_ignored() {
     let (text, m) = import("gripper.urdf", &urdf);
     assert_eq!(m.joints.len(), 1);
     assert_eq!(m.independent_joints().len(), 1);
-    assert!(text.contains("# <mimic joint=\"gripper_joint\"> ignored: a fixed joint does not move"), "{text}");
+    assert!(
+        text.contains("# <mimic joint=\"gripper_joint\"> ignored: a fixed joint does not move"),
+        "{text}"
+    );
     assert!(m.outputs.mass_matrix);
     // ignored whatever it names
     let urdf = GRIPPER.replace("KIND", "fixed").replace("LEADER", "no_such_joint");
@@ -156,7 +161,8 @@ fn a_movable_joint_that_mimics_a_fixed_joint_is_an_error() {
         );
     let e = import_str("gripper.urdf", &urdf).unwrap_err();
     assert!(
-        e.rendered.contains("joint `inner_joint` cannot mimic `fixed_one`: a fixed joint is not mimicked"),
+        e.rendered
+            .contains("joint `inner_joint` cannot mimic `fixed_one`: a fixed joint is not mimicked"),
         "{}",
         e.rendered
     );

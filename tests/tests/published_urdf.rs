@@ -45,13 +45,19 @@ fn eval(d: &codegen::internal::Derived, k: &Kernel, args: &[(&str, &DVector<f64>
     for a in &k.args {
         match a {
             Arg::Array { name, syms, .. } => {
-                let v = args.iter().find(|x| x.0 == name).unwrap_or_else(|| panic!("no {name}")).1;
+                let v = args
+                    .iter()
+                    .find(|x| x.0 == name)
+                    .unwrap_or_else(|| panic!("no {name}"))
+                    .1;
                 env.extend(syms.iter().copied().zip(v.iter().copied()));
             }
             Arg::Params { .. } => panic!("{}: no runtime parameters expected", k.name),
         }
     }
-    k.eval(&d.cx, &|s| env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN))
+    k.eval(&d.cx, &|s| {
+        env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN)
+    })
 }
 
 fn kernel<'a>(d: &'a codegen::internal::Derived, name: &str) -> &'a Kernel {
@@ -62,7 +68,9 @@ fn kernel<'a>(d: &'a codegen::internal::Derived, name: &str) -> &'a Kernel {
 }
 
 fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)])).collect()
+    (0..m.nrows())
+        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+        .collect()
 }
 
 fn assert_close(what: &str, got: &[f64], want: &[f64]) {
@@ -208,7 +216,11 @@ fn reference_model(path: &Path) -> (Model, HashMap<String, (String, f64, f64)>) 
                     let f = |k: &str, d: f64| m.attribute(k).map_or(d, |v| v.trim().parse().unwrap());
                     mimics.insert(
                         name.to_string(),
-                        (m.attribute("joint").unwrap().to_string(), f("multiplier", 1.0), f("offset", 0.0)),
+                        (
+                            m.attribute("joint").unwrap().to_string(),
+                            f("multiplier", 1.0),
+                            f("offset", 0.0),
+                        ),
                     );
                 }
                 Expr::Joint(JointId(model_joints.len() - 1))
@@ -281,7 +293,11 @@ fn check(case: &Case) {
     let text = model_dsl::read_model_file(&path).unwrap_or_else(|e| panic!("{e}"));
     let mut m = model_dsl::load_str(&format!("{}.toml", case.file), &text).unwrap_or_else(|e| panic!("{e}"));
     let o = &mut m.outputs;
-    assert!(o.mass_matrix && o.gravity && o.inverse_dynamics, "{}: the import asks for dynamics", case.file);
+    assert!(
+        o.mass_matrix && o.gravity && o.inverse_dynamics,
+        "{}: the import asks for dynamics",
+        case.file
+    );
     (o.christoffel, o.forward_dynamics, o.energy, o.coriolis) = (false, false, false, true);
     let ind = m.independent_joints();
     assert_eq!((ind.len(), m.outputs.fk.len()), (case.n, case.leaves), "{}", case.file);
@@ -289,9 +305,19 @@ fn check(case: &Case) {
 
     let (reference, mimics) = reference_model(&path);
     let nr = reference.joints.len();
-    let by_name: HashMap<&str, usize> = reference.joints.iter().enumerate().map(|(i, j)| (j.name.as_str(), i)).collect();
+    let by_name: HashMap<&str, usize> = reference
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.as_str(), i))
+        .collect();
     // E and c: q_ref = E q + c
-    let urdf_name = |j: JointId| m.joints[j.0].urdf_name.clone().unwrap_or_else(|| m.joints[j.0].name.clone());
+    let urdf_name = |j: JointId| {
+        m.joints[j.0]
+            .urdf_name
+            .clone()
+            .unwrap_or_else(|| m.joints[j.0].name.clone())
+    };
     let mut e = DMatrix::zeros(nr, case.n);
     let mut c = DVector::zeros(nr);
     fn row(
@@ -314,7 +340,11 @@ fn check(case: &Case) {
         c[r] = cr;
     }
     for name in ind_names.keys() {
-        assert!(by_name.contains_key(name.as_str()), "{}: `{name}` not in the reference", case.file);
+        assert!(
+            by_name.contains_key(name.as_str()),
+            "{}: `{name}` not in the reference",
+            case.file
+        );
     }
     let et = e.transpose();
 
@@ -330,7 +360,9 @@ fn check(case: &Case) {
             let frame = &m.frames[f.0].name;
             // the import names a link `base` below the root `urdf_base`
             let link = if frame == "urdf_base" { "base" } else { frame.as_str() };
-            let rf = reference.frame_by_name(link).unwrap_or_else(|| panic!("no link `{link}`"));
+            let rf = reference
+                .frame_by_name(link)
+                .unwrap_or_else(|| panic!("no link `{link}`"));
             let id = model_dsl::names::frame_ident(frame);
             let t = tests::fk(&reference, &qr, rf).unwrap();
             let want: Vec<f64> = (0..4).flat_map(|r| (0..4).map(move |c| t[(r, c)])).collect();
@@ -338,7 +370,11 @@ fn check(case: &Case) {
             assert_close(&format!("{fk} {at}"), &eval(&d, kernel(&d, &fk), &args), &want);
             let j = tests::geometric_jacobian(&reference, &qr, rf).unwrap() * &e;
             let jac = format!("jacobian_{id}");
-            assert_close(&format!("{jac} {at}"), &eval(&d, kernel(&d, &jac), &args), &row_major(&j));
+            assert_close(
+                &format!("{jac} {at}"),
+                &eval(&d, kernel(&d, &jac), &args),
+                &row_major(&j),
+            );
         }
         let mm = &et * tests::crba(&reference, &qr, Drive::Excluded).unwrap() * &e;
         assert_close(
@@ -347,7 +383,11 @@ fn check(case: &Case) {
             &row_major(&mm),
         );
         let g = &et * tests::gravity(&reference, &qr).unwrap();
-        assert_close(&format!("gravity {at}"), &eval(&d, kernel(&d, "gravity"), &args), g.as_slice());
+        assert_close(
+            &format!("gravity {at}"),
+            &eval(&d, kernel(&d, "gravity"), &args),
+            g.as_slice(),
+        );
         let cv = &et * tests::coriolis_vector(&reference, &qr, &qdr).unwrap();
         assert_close(
             &format!("coriolis_vector {at}"),
