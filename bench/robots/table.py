@@ -75,8 +75,13 @@ def main():
         "`example-robot-data` 6.0.0 with pip into a venv under `bench/robots/build/`).\n"
     )
     lines.append("- Date: %s" % datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
-    lines.append("- Machine: %s, %d CPU(s) online, %s %s" % (platform.processor() or platform.machine(),
-                                                             os.cpu_count(), platform.system(), platform.release()))
+    cpu = platform.machine()
+    try:
+        cpu = next(l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    lines.append("- Machine: %s, %d CPU(s) online, %s %s %s" % (cpu, os.cpu_count(), platform.system(),
+                                                                platform.release(), platform.machine()))
     lines.append("- Pinocchio %s (Python bindings of the `pin` wheel) as the reference" % os.environ.get("PIN_VERSION", "?"))
     lines.append("- %d of the package's URDFs run, %d pass (every output within %g of Pinocchio, relative to "
                  "max(max |reference entry|, 1) per output and state)" % (len(rows), passed, BOUND))

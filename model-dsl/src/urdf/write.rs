@@ -3,8 +3,9 @@
 //!
 //! Every link becomes a `[[frame]]` of the same name (so any link can be an
 //! output), except a root link called `base`, which is the model's base
-//! frame. A joint becomes a `[joints.<name>]` table (revolute and
-//! continuous: `revolute`; prismatic: `prismatic`; fixed: none) and the
+//! frame (a link `base` below the root is the frame `urdf_base`). A joint
+//! becomes a `[joints.<name>]` table (revolute and continuous:
+//! `revolute`; prismatic: `prismatic`; fixed: none) and the
 //! frame of its child link. A moving joint whose origin rotates (`rpy` not
 //! zero) adds a fixed frame named after the joint, its frame at rest
 //! (`Trans(xyz) Rpy(rpy)`), under which the child link's frame turns or
