@@ -229,6 +229,8 @@ def main():
 
     # 3. compile
     env = dict(os.environ, CARGO_TARGET_DIR=os.path.join(build, "target"))
+    # the robot's crate and harness from scratch (its dependencies stay built)
+    run(["cargo", "clean", "--release", "--quiet", "--offline", "-p", krate], cwd=crate, env=env)
     p, t = run(["cargo", "build", "--release", "--quiet", "--offline"], cwd=crate, env=env)
     res["compile_s"] = t
     if p.returncode != 0:
