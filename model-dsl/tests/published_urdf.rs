@@ -140,7 +140,7 @@ fn a_mimic_in_a_fixed_joint_is_ignored() {
         text.contains("# <mimic joint=\"gripper_joint\"> ignored: a fixed joint does not move"),
         "{text}"
     );
-    assert!(m.outputs.mass_matrix);
+    assert!(m.outputs.asks(model_dsl::Dynamics::MassMatrix));
     // ignored whatever it names
     let urdf = GRIPPER.replace("KIND", "fixed").replace("LEADER", "no_such_joint");
     import("gripper.urdf", &urdf);

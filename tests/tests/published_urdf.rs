@@ -292,13 +292,18 @@ fn check(case: &Case) {
     // what `modelc import` prints, read back as a model file
     let text = model_dsl::read_model_file(&path).unwrap_or_else(|e| panic!("{e}"));
     let mut m = model_dsl::load_str(&format!("{}.toml", case.file), &text).unwrap_or_else(|e| panic!("{e}"));
+    use model_dsl::Dynamics as D;
     let o = &mut m.outputs;
     assert!(
-        o.mass_matrix && o.gravity && o.inverse_dynamics,
+        [D::MassMatrix, D::Gravity, D::InverseDynamics]
+            .into_iter()
+            .all(|d| o.asks(d)),
         "{}: the import asks for dynamics",
         case.file
     );
-    (o.christoffel, o.forward_dynamics, o.energy, o.coriolis) = (false, false, false, true);
+    o.dynamics = [D::MassMatrix, D::Coriolis, D::Gravity, D::InverseDynamics]
+        .into_iter()
+        .collect();
     let ind = m.independent_joints();
     assert_eq!((ind.len(), m.outputs.fk.len()), (case.n, case.leaves), "{}", case.file);
     let d = generate::derive_model(&m, &m.path).unwrap_or_else(|e| panic!("{}: {e}", case.file));
