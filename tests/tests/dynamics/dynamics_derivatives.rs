@@ -19,9 +19,7 @@
 //! of their scale so that `qd +- h` never crosses `qd = 0`, where Coulomb
 //! friction jumps.
 
-mod common_dyn;
-
-use common_dyn::{coordinate_scales, model, sample_q, Rng};
+use crate::common_dyn::{coordinate_scales, model, sample_q, Rng};
 use nalgebra::{DMatrix, DVector};
 use tests::dynamics::{crba, forward_dynamics, rnea, Drive};
 

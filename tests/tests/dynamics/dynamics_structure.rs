@@ -17,9 +17,7 @@
 //! the Euler-Lagrange equations require. Every test prints the worst figure
 //! it saw (`cargo test -p tests --test dynamics_structure -- --nocapture`).
 
-mod common_dyn;
-
-use common_dyn::{
+use crate::common_dyn::{
     all, coordinate_scales, dynamics_modules_in_models_dir, friction, max_abs, model, norm_inf, sample_q, Dyn, Rng,
 };
 use model_dsl::Model;

@@ -28,9 +28,7 @@
 //! belongs in `T_0^2` (row 3, column 1). The closed-form arc transform
 //! `T_0^4` is the product of rows 1-4 (without row 5): tested below.
 
-mod common_dyn;
-
-use common_dyn::{model, norm_inf, sample_q, Rng};
+use crate::common_dyn::{model, norm_inf, sample_q, Rng};
 use generated::pcc_rigid_links::f64 as k;
 use model_dsl::Model;
 use nalgebra::{DMatrix, DVector, Matrix4};

@@ -11,9 +11,7 @@
 //!
 //! Figures: `cargo test -p tests --test dynamics_physics -- --nocapture`.
 
-mod common_dyn;
-
-use common_dyn::{all, coordinate_scales, friction, model, norm_inf, sample_q, Dyn, Rng};
+use crate::common_dyn::{all, coordinate_scales, friction, model, norm_inf, sample_q, Dyn, Rng};
 use nalgebra::DVector;
 use std::time::Instant;
 use tests::dynamics::sign;

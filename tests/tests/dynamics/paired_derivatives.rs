@@ -30,9 +30,7 @@
 //! operations deep at `u = 6e-8`, with the conditioning of `D` in the
 //! forward dynamics on top.
 
-mod common_dyn;
-
-use common_dyn::{coordinate_scales, model, sample_q, Rng};
+use crate::common_dyn::{coordinate_scales, model, sample_q, Rng};
 use nalgebra::{DMatrix, DVector};
 use tests::dynamics::{forward_dynamics, rnea, Drive};
 
