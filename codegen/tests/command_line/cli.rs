@@ -1,7 +1,6 @@
 //! The `modelc` command line: exit codes, diagnostics, no half-written output.
 
-mod common;
-use common::Scratch;
+use crate::common::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

@@ -4,9 +4,8 @@
 //! where a file should be, a name longer than NAME_MAX, a file where a
 //! folder should be, a read-only folder when not running as root).
 
-mod common;
+use crate::common::Scratch;
 use codegen::internal::{self as generate, GeneratedFile, Holder, OutputLock};
-use common::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};

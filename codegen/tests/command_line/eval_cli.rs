@@ -1,8 +1,7 @@
 //! `modelc eval` takes only finite numbers and only the arguments the output
 //! takes; anything else is a bad command line (exit 64) that says why.
 
-mod common;
-use common::Scratch;
+use crate::common::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
