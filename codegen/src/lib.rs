@@ -1,7 +1,7 @@
 //! # codegen: the symbolic engine, the derivations and the emitters
 //!
 //! The crate is a pipeline of layers; each may import only the layers its
-//! row names (a test, `tests/layers.rs`, reads this table and checks every
+//! row names (a test, `tests/generation/layers.rs`, reads this table and checks every
 //! `crate::` path against it):
 //!
 //! | layer | job | may import |

@@ -6,8 +6,8 @@
 //! with inertial data in `models/`, soft ones included (their lumped masses
 //! ride on virtual frames in Newton-Euler and enter the Lagrangian terms
 //! through their COM Jacobians). (Both are also checked against independent
-//! nalgebra references in `tests/tests/symbolic_vs_reference.rs` and
-//! `tests/tests/soft_dynamics.rs`.)
+//! nalgebra references in `tests/tests/models/symbolic_vs_reference.rs` and
+//! `tests/tests/soft/soft_dynamics.rs`.)
 
 use super::dynamics::DynamicsTerms;
 use super::kinematics::Kinematics;

@@ -46,7 +46,7 @@ fn check_on_a_broken_model_exits_2_with_location_and_writes_nothing() {
 
 /// Two small models (a rigid chain, a soft needle) given as files: the
 /// whole `models/` directory is generated once per test run, by
-/// `tests/tests/generated_crate.rs`, which also keeps `generated/` fresh.
+/// `tests/tests/models/generated_crate.rs`, which also keeps `generated/` fresh.
 const SMALL_MODELS: [&str; 2] = ["models/planar_2link.toml", "models/soft_needle_1.toml"];
 
 #[test]

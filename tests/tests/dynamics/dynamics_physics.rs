@@ -9,7 +9,7 @@
 //!   increases (passivity), and `E(t) + W(t) = E(0)` with `W` the work done
 //!   by friction, `int qd^T B qd dt`, integrated alongside.
 //!
-//! Figures: `cargo test -p tests --test dynamics_physics -- --nocapture`.
+//! Figures: `cargo test -p tests --test dynamics dynamics_physics:: -- --nocapture`.
 
 use crate::common_dyn::{all, coordinate_scales, friction, model, norm_inf, sample_q, Dyn, Rng};
 use nalgebra::DVector;

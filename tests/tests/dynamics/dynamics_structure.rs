@@ -15,7 +15,8 @@
 //! None of these compares against the reference of `tests/src` (that is
 //! `symbolic_vs_reference.rs`); they check that the kernels fit together as
 //! the Euler-Lagrange equations require. Every test prints the worst figure
-//! it saw (`cargo test -p tests --test dynamics_structure -- --nocapture`).
+//! it saw
+//! (`cargo test -p tests --test dynamics dynamics_structure:: -- --nocapture`).
 
 use crate::common_dyn::{
     all, coordinate_scales, dynamics_modules_in_models_dir, friction, max_abs, model, norm_inf, sample_q, Dyn, Rng,
