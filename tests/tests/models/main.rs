@@ -1,7 +1,10 @@
 //! Whole-model checks: every output of every shipped model against the
-//! independent references (`symbolic_vs_reference`), the URDF inputs
-//! (`urdf_models`), and the committed `generated/` crate being exactly what
-//! `models/` produce now (`generated_crate`).
+//! independent references (`symbolic_vs_reference`), the compiled static
+//! force and Christoffel kernels against them
+//! (`compiled_static_force_christoffel`), the URDF inputs (`urdf_models`),
+//! published URDFs as their makers ship them (`published_urdf`), and the
+//! committed `generated/` crate being exactly what `models/` produce now
+//! (`generated_crate`).
 //!
 //! One binary per theme, as `tests/models/main.rs` with one `mod` per
 //! former test file, instead of one binary per file: each binary links the
@@ -14,6 +17,8 @@
 //! run on their own by module path: `cargo test -p tests --test models
 //! generated_crate::`.
 
+mod compiled_static_force_christoffel;
 mod generated_crate;
+mod published_urdf;
 mod symbolic_vs_reference;
 mod urdf_models;
