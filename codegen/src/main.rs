@@ -491,20 +491,7 @@ fn eval_args(
 fn outputs_table() -> String {
     use model_dsl::catalogue::{Dynamics, FrameOutput, Need, Row};
     let needs = |r: &Row| {
-        let v: Vec<&str> = r
-            .needs
-            .iter()
-            .map(|n| match n {
-                Need::Coordinate => "a coordinate",
-                Need::Inertia => "inertial data",
-                Need::InertiaOrElastic => "inertial data or elastic energy",
-                Need::RigidOnly => "rigid bodies only",
-                Need::Tendons => "tendons",
-                Need::ClosedForm => "a recognised closed form",
-                Need::MovedFrame => "a moving frame",
-                Need::InvertibleMass => "a non-singular mass matrix",
-            })
-            .collect();
+        let v: Vec<&str> = r.needs.iter().copied().map(Need::describe).collect();
         if v.is_empty() {
             "-".to_string()
         } else {

@@ -43,6 +43,22 @@ pub enum Need {
     InvertibleMass,
 }
 
+impl Need {
+    /// What it asks of the model, in a few words (for `modelc outputs`).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Need::Coordinate => "a coordinate",
+            Need::Inertia => "inertial data",
+            Need::InertiaOrElastic => "inertial data or elastic energy",
+            Need::RigidOnly => "rigid bodies only",
+            Need::Tendons => "tendons",
+            Need::ClosedForm => "a recognised closed form",
+            Need::MovedFrame => "a moving frame",
+            Need::InvertibleMass => "a non-singular mass matrix",
+        }
+    }
+}
+
 /// One row of the catalogue.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Row {

@@ -587,6 +587,19 @@ impl Outputs {
         }
     }
 
+    /// The list of frames of a per-frame output, to fill in.
+    pub fn frames_mut(&mut self, kind: FrameOutput) -> &mut Vec<FrameId> {
+        match kind {
+            FrameOutput::Fk => &mut self.fk,
+            FrameOutput::Jacobian => &mut self.jacobian,
+            FrameOutput::StaticForce => &mut self.static_force,
+            FrameOutput::JacobianDerivative => &mut self.jacobian_derivative,
+            FrameOutput::IkClosedForm => &mut self.ik_closed_form,
+            FrameOutput::IkNumeric => &mut self.ik_numeric,
+            FrameOutput::Tensions => &mut self.tensions,
+        }
+    }
+
     /// Whether `d tau / dq` and `d tau / dqd` are derived: for their own
     /// kernels or for `inverse_dynamics_dq_dqd`.
     pub fn inverse_dynamics_partials(&self) -> bool {

@@ -79,10 +79,10 @@ pub(crate) fn lower(
 ) -> Outputs {
     let mut o = Outputs::default();
     let Some(r) = raw else { return o };
-    o.fk = frames(cx, FrameOutput::Fk, r, ids);
-    o.jacobian = frames(cx, FrameOutput::Jacobian, r, ids);
-    o.static_force = frames(cx, FrameOutput::StaticForce, r, ids);
-    o.jacobian_derivative = frames(cx, FrameOutput::JacobianDerivative, r, ids);
+    // every per-frame key of the catalogue, in its order
+    for kind in FrameOutput::EVERY {
+        *o.frames_mut(kind) = frames(cx, kind, r, ids);
+    }
     // `jdot_<qd_x>` would be `jdot_qd_<x>`
     let listed: Vec<&Name> = r.jacobian_derivative.iter().flatten().collect();
     for n in &listed {
@@ -98,8 +98,6 @@ pub(crate) fn lower(
             );
         }
     }
-    o.ik_closed_form = frames(cx, FrameOutput::IkClosedForm, r, ids);
-    o.ik_numeric = frames(cx, FrameOutput::IkNumeric, r, ids);
     // both would be `ik_<frame>`
     for n in r.ik_numeric.iter().flatten() {
         let name = n.get_ref().as_str();
@@ -123,7 +121,6 @@ pub(crate) fn lower(
             o.jacobian.push(f);
         }
     }
-    o.tensions = frames(cx, FrameOutput::Tensions, r, ids);
     if dofs == Some(0) {
         for kind in FrameOutput::EVERY {
             if !kind.row().needs.contains(&Need::Coordinate) {

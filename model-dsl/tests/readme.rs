@@ -34,12 +34,22 @@ fn the_format_reference_documents_every_output() {
             .any(|l| l.trim_start_matches("# ").starts_with(&format!("{} = [", k.name())));
         assert!(written, "no example of `{} = [...]`", k.name());
     }
+    // the sentence that says what "all" is, and the table of the others
+    let start = text.find("`dynamics` takes `\"all\"` or a list of").expect("the `dynamics` sentence");
+    let sentence = &text[start..start + text[start..].find("is these").expect("what \"all\" is")];
+    let words = ["", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine"];
+    let count = model_dsl::Dynamics::ALL.len();
+    assert!(
+        text[start..].contains(&format!("is these {}", words[count])),
+        "the format reference does not say \"all\" is {count} outputs"
+    );
     for d in model_dsl::Dynamics::EVERY {
-        let shown = if d.in_all() {
-            format!("`\"{}\"`", d.name())
+        if d.in_all() {
+            let shown = format!("`\"{}\"`", d.name());
+            assert!(sentence.contains(&shown), "the `dynamics` sentence lacks {shown}");
         } else {
-            format!("| `{}` |", d.name())
-        };
-        assert!(text.contains(&shown), "the format reference lacks {shown}");
+            let shown = format!("| `{}` |", d.name());
+            assert!(text.contains(&shown), "the table of by-name outputs lacks {shown}");
+        }
     }
 }

@@ -1,5 +1,6 @@
 //! What a build script selects instead of a model's `[outputs]` table.
 
+use model_dsl::catalogue::DynamicsSet;
 pub use model_dsl::catalogue::{Dynamics, FrameOutput};
 
 /// Append the frames not yet listed (a set: adding a frame twice is adding it once).
@@ -28,7 +29,7 @@ fn add(list: &mut Vec<String>, frames: &[&str]) {
 pub struct OutputSet {
     /// The frames of each per-frame output, in [`FrameOutput::EVERY`]'s order.
     frames: [Vec<String>; FrameOutput::EVERY.len()],
-    pub(super) dynamics: Vec<Dynamics>,
+    pub(super) dynamics: DynamicsSet,
 }
 
 impl OutputSet {
@@ -77,9 +78,9 @@ impl OutputSet {
 
     /// Add dynamics outputs.
     pub fn dynamics(mut self, which: &[Dynamics]) -> Self {
-        self.dynamics.extend_from_slice(which);
-        self.dynamics.sort();
-        self.dynamics.dedup();
+        for &d in which {
+            self.dynamics.insert(d);
+        }
         self
     }
 
@@ -126,7 +127,7 @@ impl OutputSet {
         if !self.dynamics.is_empty() {
             out.push_str(&format!(
                 "dynamics = {}\n",
-                array(self.dynamics.iter().map(|d| d.name()).collect())
+                array(self.dynamics.iter().map(Dynamics::name).collect())
             ));
         }
         out

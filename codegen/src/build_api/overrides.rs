@@ -4,7 +4,7 @@
 //! the model it loaded ([`apply`]).
 
 use super::error::{ConfigProblem, Problem};
-use super::outputs::OutputSet;
+use super::outputs::{Dynamics, OutputSet};
 use super::Config;
 use model_dsl::names::did_you_mean;
 use model_dsl::Model;
@@ -103,7 +103,7 @@ fn describe(o: &OutputSet) -> String {
         }
     }
     if !o.dynamics.is_empty() {
-        let d: Vec<&str> = o.dynamics.iter().map(|d| d.name()).collect();
+        let d: Vec<&str> = o.dynamics.iter().map(Dynamics::name).collect();
         parts.push(format!("dynamics [{}]", d.join(", ")));
     }
     parts.join("; ")

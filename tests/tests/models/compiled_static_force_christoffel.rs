@@ -8,17 +8,12 @@
 //! (The same kernels' symbolic forms are checked in
 //! `symbolic_vs_reference.rs`; this runs the code users run.)
 
-use model_dsl::Model;
 use nalgebra::{DMatrix, DVector};
 use tests::dynamics::{Drive, CHRISTOFFEL_REL_ERROR};
 use tests::sampling::{sample_q, Rng};
 use tests::shipped::model;
 
 const SAMPLES: usize = 25;
-
-fn frame(m: &Model, name: &str) -> model_dsl::FrameId {
-    model_dsl::FrameId(m.frames.iter().position(|f| f.name == name).expect("frame"))
-}
 
 /// A static force kernel of a generated module: `(q, wrench) -> tau`.
 type StaticForce = fn(&[f64], &[f64; 6]) -> Vec<f64>;
@@ -45,7 +40,7 @@ fn compiled_static_force_is_the_reference_jacobian_transposed_times_the_wrench()
     let mut rng = Rng(0x5eed_0f57_a71c);
     for (module, f, k) in kernels {
         let m = model(module);
-        let id = frame(&m, f);
+        let id = m.frame_by_name(f).expect("frame");
         for _ in 0..SAMPLES {
             let q = sample_q(&m, &mut rng);
             let w: [f64; 6] = std::array::from_fn(|_| rng.range(-5.0, 5.0));

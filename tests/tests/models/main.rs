@@ -19,6 +19,7 @@
 
 mod compiled_static_force_christoffel;
 mod generated_crate;
+mod kernel_eval;
 mod published_urdf;
 mod symbolic_vs_reference;
 mod urdf_models;

@@ -2,8 +2,8 @@
 //! the independent nalgebra references of `tests/src` (which share nothing
 //! with the symbolic path but the model IR), at many random states.
 
+use super::kernel_eval::{eval, row_major};
 use codegen::internal as generate;
-use codegen::internal::{Arg, Kernel};
 use model_dsl::Model;
 use nalgebra::{DMatrix, DVector};
 use std::collections::{BTreeMap, BTreeSet};
@@ -28,38 +28,6 @@ fn close(got: f64, want: f64, rel: f64, scale: f64) -> bool {
     (got - want).abs() <= rel * want.abs().max(scale)
 }
 
-/// Evaluate a kernel with named argument arrays.
-fn eval(d: &codegen::internal::Derived, k: &Kernel, args: &[(&str, &DVector<f64>)]) -> Vec<f64> {
-    let mut env = Vec::new();
-    for a in &k.args {
-        match a {
-            Arg::Array { name, syms, .. } => {
-                let v = args
-                    .iter()
-                    .find(|x| x.0 == name)
-                    .unwrap_or_else(|| panic!("{}: no {name}", k.name))
-                    .1;
-                env.extend(syms.iter().copied().zip(v.iter().copied()));
-            }
-            Arg::Params { fields } => {
-                for (f, s) in fields {
-                    let p = d
-                        .low
-                        .model
-                        .params
-                        .iter()
-                        .find(|p| codegen::internal::ident(&p.name) == *f)
-                        .unwrap();
-                    env.push((*s, p.value));
-                }
-            }
-        }
-    }
-    k.eval(&d.cx, &|s| {
-        env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN)
-    })
-}
-
 fn assert_all_close(what: &str, got: &[f64], want: &[f64], rel: f64, scale: f64) {
     assert_eq!(got.len(), want.len(), "{what}: length");
     for (i, (g, w)) in got.iter().zip(want).enumerate() {
@@ -76,12 +44,6 @@ fn assert_all_within(what: &str, got: &[f64], want: &[f64], tol: f64) {
             "{what}[{i}]: generated {g} vs reference {w} (tolerance {tol:e})"
         );
     }
-}
-
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows())
-        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
-        .collect()
 }
 
 /// The kinds of output the comparison knows, by kernel name (`fk_<frame>`,

@@ -17,8 +17,8 @@
 //! of quantities of order 1 to 20 (kg m^2, N m), so they agree to ~1e-14;
 //! the URDFs' decimal values differ from the DH models' sums by ~1e-17.
 
+use super::kernel_eval::{eval, kernel, row_major};
 use codegen::internal as generate;
-use codegen::internal::{Arg, Kernel};
 use model_dsl::{Expr, Frame, Inertia, Joint, JointKind, Model, Rotation, Transform};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use std::path::{Path, PathBuf};
@@ -30,39 +30,6 @@ const REL: f64 = 1e-12;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn eval(d: &codegen::internal::Derived, k: &Kernel, args: &[(&str, &DVector<f64>)]) -> Vec<f64> {
-    let mut env = Vec::new();
-    for a in &k.args {
-        match a {
-            Arg::Array { name, syms, .. } => {
-                let v = args
-                    .iter()
-                    .find(|x| x.0 == name)
-                    .unwrap_or_else(|| panic!("no {name}"))
-                    .1;
-                env.extend(syms.iter().copied().zip(v.iter().copied()));
-            }
-            Arg::Params { .. } => panic!("{}: no runtime parameters expected", k.name),
-        }
-    }
-    k.eval(&d.cx, &|s| {
-        env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN)
-    })
-}
-
-fn kernel<'a>(d: &'a codegen::internal::Derived, name: &str) -> &'a Kernel {
-    d.kernels
-        .iter()
-        .find(|k| k.name == name)
-        .unwrap_or_else(|| panic!("no kernel `{name}`"))
-}
-
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows())
-        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
-        .collect()
 }
 
 fn assert_close(what: &str, got: &[f64], want: &[f64]) {
