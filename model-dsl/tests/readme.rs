@@ -35,9 +35,13 @@ fn the_format_reference_documents_every_output() {
         assert!(written, "no example of `{} = [...]`", k.name());
     }
     // the sentence that says what "all" is, and the table of the others
-    let start = text.find("`dynamics` takes `\"all\"` or a list of").expect("the `dynamics` sentence");
+    let start = text
+        .find("`dynamics` takes `\"all\"` or a list of")
+        .expect("the `dynamics` sentence");
     let sentence = &text[start..start + text[start..].find("is these").expect("what \"all\" is")];
-    let words = ["", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine"];
+    let words = [
+        "", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
+    ];
     let count = model_dsl::Dynamics::ALL.len();
     assert!(
         text[start..].contains(&format!("is these {}", words[count])),
