@@ -316,7 +316,7 @@ impl Ctx {
     }
 
     /// `-x`, with the sign pushed into every term when `x` is a sum (so that
-    /// `looks_negative(negate_terms(x))` is false whenever `looks_negative(x)`).
+    /// `looks_negative(negate_terms(x))` is false whenever `looks_negative(x)`, except where terms tie; see [`Self::sign_flipped`]).
     pub fn negate_terms(&mut self, x: Id) -> Id {
         match self.node(x).clone() {
             Node::Add(ch) => {
@@ -325,6 +325,18 @@ impl Ctx {
             }
             _ => self.neg(x),
         }
+    }
+
+    /// `negate_terms(x)` when `x` looks negative and its negation does not:
+    /// the argument an odd or even function is rewritten to. `None` also
+    /// where both look negative (terms whose smallest monomial ties can
+    /// reorder when negated), so that such a rewrite never loops.
+    pub fn sign_flipped(&mut self, x: Id) -> Option<Id> {
+        if !self.looks_negative(x) {
+            return None;
+        }
+        let nx = self.negate_terms(x);
+        (!self.looks_negative(nx)).then_some(nx)
     }
 
     /// Whether an expression "looks negative": exactly one of `x` and `-x`

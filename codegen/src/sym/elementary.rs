@@ -29,8 +29,7 @@ impl Ctx {
             let v = n.to_f64().abs();
             return self.float(v);
         }
-        if self.looks_negative(x) {
-            let nx = self.negate_terms(x);
+        if let Some(nx) = self.sign_flipped(x) {
             return self.abs(nx);
         }
         self.intern(Node::Fn(Special::Abs, x))

@@ -258,8 +258,7 @@ impl Ctx {
         if let Some(n) = self.as_num(x) {
             return self.float(n.to_f64().sin());
         }
-        if self.looks_negative(x) {
-            let nx = self.negate_terms(x);
+        if let Some(nx) = self.sign_flipped(x) {
             let s = self.sin(nx);
             return self.neg(s);
         }
@@ -290,8 +289,7 @@ impl Ctx {
         if let Some(n) = self.as_num(x) {
             return self.float(n.to_f64().cos());
         }
-        if self.looks_negative(x) {
-            let nx = self.negate_terms(x);
+        if let Some(nx) = self.sign_flipped(x) {
             return self.cos(nx);
         }
         self.intern(Node::Cos(x))
@@ -318,8 +316,7 @@ impl Ctx {
         if let Some(v) = self.as_num(x) {
             return self.float(super::special::sphj(n, v.to_f64()));
         }
-        if self.looks_negative(x) {
-            let nx = self.negate_terms(x);
+        if let Some(nx) = self.sign_flipped(x) {
             return self.sphj(n, nx);
         }
         self.intern(Node::Fn(Special::SphJ(n), x))
@@ -337,8 +334,7 @@ impl Ctx {
                 0
             });
         }
-        if self.looks_negative(x) {
-            let nx = self.negate_terms(x);
+        if let Some(nx) = self.sign_flipped(x) {
             let s = self.sign(nx);
             return self.neg(s);
         }
