@@ -23,3 +23,4 @@ mod kernel_eval;
 mod published_urdf;
 mod symbolic_vs_reference;
 mod urdf_models;
+mod urdf_reading;

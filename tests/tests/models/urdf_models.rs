@@ -18,6 +18,7 @@
 //! the URDFs' decimal values differ from the DH models' sums by ~1e-17.
 
 use super::kernel_eval::{eval, kernel, row_major};
+use super::urdf_reading::{el, num, rpy, vec3};
 use codegen::internal as generate;
 use model_dsl::{Expr, Frame, Inertia, Joint, JointKind, Model, Rotation, Transform};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
@@ -137,28 +138,6 @@ fn barrett_finger_urdf_equals_finger_3_of_the_dh_hand() {
 }
 
 // ---------------------------------------------------------------- an independent URDF reader
-
-fn el<'a, 'i>(n: roxmltree::Node<'a, 'i>, tag: &str) -> Option<roxmltree::Node<'a, 'i>> {
-    n.children().find(|c| c.has_tag_name(tag))
-}
-
-fn vec3(s: Option<&str>) -> [f64; 3] {
-    let v: Vec<f64> = s
-        .unwrap_or("0 0 0")
-        .split_whitespace()
-        .map(|x| x.parse().unwrap())
-        .collect();
-    [v[0], v[1], v[2]]
-}
-
-fn num(v: f64) -> Expr {
-    Expr::Num(v)
-}
-
-/// `Rz(yaw) Ry(pitch) Rx(roll)`, from nalgebra's Euler angles.
-fn rpy(r: [f64; 3]) -> Matrix3<f64> {
-    *nalgebra::Rotation3::from_euler_angles(r[0], r[1], r[2]).matrix()
-}
 
 /// The rigid-body model of a URDF of revolute, continuous and fixed
 /// joints, read with roxmltree: per joint a fixed frame `Trans(xyz)
