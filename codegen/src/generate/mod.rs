@@ -8,7 +8,7 @@
 use crate::derive::{derive, derive_with, DeriveError, Derived, Invalid, Limits};
 use crate::emit::{listing, rust};
 use crate::kernel::choice::Report;
-use crate::kernel::{Arg, Kernel};
+use crate::kernel::{Arg, Kernel, KernelProgram};
 use crate::sym::OpCount;
 use model_dsl::Model;
 use module_items::{op_doc, params_struct};
@@ -281,8 +281,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
     precisions.dedup();
     // f64 first: it is the reference precision
     precisions.reverse();
+    // every kernel lowered once, to the typed program both back ends print
+    let programs: Vec<KernelProgram> = d.kernels.iter().map(|k| KernelProgram::new(&d.cx, k)).collect();
     // what the names in the kernel bodies mean, on the first precision module
-    let names = rust::names_doc(&d.cx, &d.kernels);
+    let names = rust::names_doc(&d.cx, &programs);
     let mut modules = Vec::new();
     let mut comments = rust::Comments::default();
     for (i, &float) in precisions.iter().enumerate() {
@@ -296,8 +298,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             .into_iter()
             .map(|j| proc_macro2::Literal::string(model.joints[j.0].external_name()));
         let mut fns = proc_macro2::TokenStream::new();
-        for k in &d.kernels {
-            fns.extend(rust::function(&d.cx, k, float, &op_doc(k, &d), &mut comments).map_err(emit_err)?);
+        for p in &programs {
+            fns.extend(
+                rust::program_function(&d.cx, p, float, &op_doc(p.kernel, &d), &mut comments).map_err(emit_err)?,
+            );
         }
         let ik_fns = rust::ik_module_items(model, &iks, float).map_err(emit_err)?;
         let numeric_ik_fns = rust::numeric_ik_items(&numeric_iks, &coordinate_limits, d.low.n(), takes_params, float)
@@ -402,8 +406,9 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
     );
     listing_text.push('\n');
     let mut stats = Vec::new();
-    for k in &d.kernels {
-        listing_text.push_str(&listing::kernel(&d.cx, k));
+    for p in &programs {
+        let k = p.kernel;
+        listing_text.push_str(&listing::program(&d.cx, p));
         listing_text.push('\n');
         stats.push(KernelStats {
             name: k.name.clone(),

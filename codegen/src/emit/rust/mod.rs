@@ -40,7 +40,7 @@
 //!   and free), computed by one `sincos` call as `let (s_q1, c_q1) = ...`;
 //!   other temporaries are `t<k>` (`s<k>_t<j>` in the `k`-th stage that has
 //!   such temporaries), numbered in the order they are written, the sine of
-//!   a pair before its cosine (`temp_names`).
+//!   a pair before its cosine (the kernel layer names them).
 //! - Bodies longer than [`SECTION_MIN_STATEMENTS`] statements get section
 //!   comments (`// inputs`, one per group of stages, `// outputs`):
 //!   `prettyplease` drops comments, so they are emitted as marker
@@ -54,17 +54,15 @@
 //!
 //! | module | job |
 //! |---|---|
-//! | `function` | a kernel to one function: inputs, temporaries, stages, outputs, docs |
+//! | `function` | a kernel program printed as one function (and its outlined tangent sections): signature, statements, outputs, docs |
 //! | `expr` | one expression to tokens, parenthesised by precedence |
-//! | `names` | the local names of temporaries (shared with the listing) |
-//! | `table` | the names table of a model module's docs, the section comments' labels |
+//! | `table` | the names table of a model module's docs |
 //! | `literal` | the target type ([`model_dsl::Precision`]): its name, `libm` functions, literals, [`EmitError`] |
 //! | `text` | the one escaping path for model text |
 //! | `format` | `prettyplease` formatting and section comments |
 //! | `wrap` | doc comments wrapped at a fixed width |
 //! | `special` | the `S_n` helpers of soft segments |
 //! | `trig` | the f32 trigonometry provider: one `use` per module that calls it |
-//! | `split` | large pass-and-tangents kernels as one function per tangent section |
 //! | `ik`, `ik_planar` | closed-form finger inverse kinematics (three-joint, two-joint) from a fixed template |
 //! | `ik_numeric` | numeric full-pose inverse kinematics: the model's kernels and limits passed to the runtime's solver |
 
@@ -75,15 +73,14 @@ mod ik;
 mod ik_numeric;
 mod ik_planar;
 mod literal;
-mod names;
 mod special;
-mod split;
 mod table;
 mod text;
 mod trig;
 mod wrap;
 
 pub use format::{format_file, format_items, strip_sections, Comments, SECTION_MIN_STATEMENTS};
+pub(crate) use function::program_function;
 pub use function::{function, Docs};
 pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
 pub use ik_numeric::{
@@ -91,11 +88,10 @@ pub use ik_numeric::{
 };
 pub use ik_planar::PLANAR_IK_CALLS;
 pub use literal::{float_literal, float_name, float_type, EmitError};
-pub(crate) use names::{temp_names, written_order};
 pub use special::{
     special_module, special_orders, special_use, sphj_condition, sphj_helper, sphj_switch, sphj_taylor, SPHJ_NOTES,
 };
-pub use table::names_doc;
+pub(crate) use table::names_doc;
 pub use text::{clean_line, doc_attrs, inert_markdown, text_lines};
 pub use trig::trig_use;
 pub use wrap::{unwrap_docs, wrap_docs, DOC_WIDTH};

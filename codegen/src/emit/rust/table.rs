@@ -1,11 +1,11 @@
 //! The names table of a model module's docs: what each kind of local name
 //! in the kernel bodies stands for (temporaries, `sin`/`cos` names, the
-//! prefixes of bound intermediates such as `id_`, `cr_`, `ldl_`), and the
-//! section comment each group of stages gets.
+//! bound intermediates of each stage role, such as `id_`, `cr_`, `ldl_`).
 
-use super::names::temp_names;
 use crate::kernel::names::{is_temporary_name, temp_base};
-use crate::kernel::{Arg, Kernel};
+use crate::kernel::program::{KernelProgram, StmtKind};
+use crate::kernel::roles::{NePass, Role};
+use crate::kernel::Arg;
 use crate::sym::Ctx;
 
 /// Entries of the names table ([`names_doc`]), one per kind of name.
@@ -66,113 +66,53 @@ const DOC_A: &str = "`a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`";
 const DOC_CONF: &str = "`kappa_<segment>`, `phi_<segment>`, `len_<segment>`: the segment's curvature, bending \
      plane and length from the inverse map";
 
-/// The names table entry and the section comment of a bound intermediate,
-/// from its name's prefix (as the derivations in `mechanics` and `derive`
-/// build them); `None` for a name of no known kind. `coords` names the
-/// coordinates in the section comments (`q[2]` is `q3` for a PUMA).
-pub(super) fn name_group(name: &str, coords: &[&str]) -> Option<(&'static str, String)> {
-    const FIXED: [(&str, &str, &str); 11] = [
-        ("fk_", DOC_FK, "fk_: frame poses, link by link"),
-        ("id_", DOC_ID, "id_: Newton-Euler pass, D qdd + C qd + G"),
-        ("bi_", DOC_BI, "bi_: Newton-Euler pass, C qd + G"),
-        ("cq_", DOC_CQ, "cq_: Newton-Euler pass, C qd"),
-        ("g_", DOC_G, "g_: Newton-Euler pass, G"),
-        ("p_", DOC_P, "p_: Newton-Euler pass, momentum D qd"),
-        ("cr_", DOC_CR, "cr_: composite-rigid-body algorithm, D"),
-        ("dt_", DOC_DT, "dt_: time derivatives"),
-        ("ldl_", DOC_LDL, "ldl_: LDL^T factorisation and solve"),
-        ("a_", DOC_A, "a_: J_v J_v^T + lambda^2 I"),
-        ("ten_", DOC_TEN, "ten_: tension map"),
-    ];
-    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
-    // `<p><digits>_<rest>` -> digits
-    let numbered = |p: &str| -> Option<String> {
-        let (d, _) = name.strip_prefix(p)?.split_once('_')?;
-        digits(d).then(|| d.to_string())
-    };
-    for (p, doc, label) in FIXED {
-        if name.starts_with(p) {
-            return Some((doc, label.to_string()));
-        }
+/// The names table entry of a stage role.
+fn doc(role: &Role) -> &'static str {
+    match role {
+        Role::FramePoses => DOC_FK,
+        Role::Pass(NePass::Full) => DOC_ID,
+        Role::Pass(NePass::Bias) => DOC_BI,
+        Role::Pass(NePass::Coriolis) => DOC_CQ,
+        Role::Pass(NePass::Gravity) => DOC_G,
+        Role::Pass(NePass::Momentum) => DOC_P,
+        Role::MassColumn(_) => DOC_M,
+        Role::Composite => DOC_CR,
+        Role::TimeDerivatives => DOC_DT,
+        Role::Factorisation => DOC_LDL,
+        Role::DampedGram => DOC_A,
+        Role::TensionMap => DOC_TEN,
+        Role::Derivatives(_) => DOC_DD,
+        Role::Tangents { .. } => DOC_TQ,
+        Role::RegressorPass | Role::RegressorColumn(_) => DOC_RG,
+        Role::FrameVelocities => DOC_HE,
+        Role::ForwardQdd => DOC_FDQDD,
+        Role::MomentumDerivatives(_) => DOC_DQ,
+        Role::MassRate => DOC_DDOT,
+        Role::MomentumJacobian => DOC_DPDQ,
+        Role::System => DOC_SYS,
+        Role::Jacobians => DOC_JV,
+        Role::SegmentConfiguration => DOC_CONF,
     }
-    let coord = |i: &str| {
-        let named = i.parse::<usize>().ok().and_then(|i| coords.get(i));
-        named.map_or_else(|| format!("q[{i}]"), |c| c.to_string())
-    };
-    if let Some(i) = numbered("dd") {
-        return Some((DOC_DD, format!("dd{i}_: derivatives along {}", coord(&i))));
-    }
-    if let Some(k) = numbered("tq") {
-        return Some((DOC_TQ, format!("tq{k}_: Newton-Euler tangents along {}", coord(&k))));
-    }
-    if let Some(k) = numbered("tv") {
-        return Some((
-            DOC_TQ,
-            format!("tv{k}_: Newton-Euler tangents along the rate of {}", coord(&k)),
-        ));
-    }
-    if name.starts_with("rg_") {
-        return Some((DOC_RG, "rg_: regressor pass".into()));
-    }
-    if let Some(j) = numbered("y") {
-        return Some((DOC_RG, format!("y{j}_: regressor column {j}")));
-    }
-    if name.starts_with("he_") {
-        return Some((DOC_HE, "he_: frame velocities".into()));
-    }
-    if name.strip_prefix("fd_qdd").is_some_and(digits) {
-        return Some((DOC_FDQDD, "fd_qdd: forward dynamics qdd".into()));
-    }
-    if let Some(j) = numbered("dq") {
-        return Some((DOC_DQ, format!("dq{j}_: momentum derivatives along {}", coord(&j))));
-    }
-    if let Some((a, b)) = name.strip_prefix("ddot").and_then(|r| r.split_once('_')) {
-        if digits(a) && digits(b) {
-            return Some((DOC_DDOT, "ddot, dp_dq: dD/dt and d(D qd)/dq".into()));
-        }
-    }
-    if let Some((a, b)) = name.strip_prefix("dp").and_then(|r| r.split_once("_dq")) {
-        if digits(a) && digits(b) {
-            // bound in the same stage as `ddot<k>_<j>`: the same section
-            return Some((DOC_DPDQ, "ddot, dp_dq: dD/dt and d(D qd)/dq".into()));
-        }
-    }
-    if let Some(j) = numbered("m") {
-        return Some((DOC_M, format!("m{j}_: Newton-Euler pass, column {j} of D")));
-    }
-    let system = name
-        .strip_prefix('d')
-        .and_then(|r| r.split_once('_'))
-        .is_some_and(|(a, b)| digits(a) && digits(b))
-        || name.strip_prefix('b').is_some_and(digits);
-    if system {
-        return Some((DOC_SYS, "D and tau - C qd - G - F for the solve".into()));
-    }
-    if name.starts_with("jv_") || name.starts_with("lq_") {
-        return Some((DOC_JV, "jv_, lq_: J_v and L".into()));
-    }
-    if ["kappa_", "phi_", "len_"].iter().any(|p| name.starts_with(p)) {
-        return Some((DOC_CONF, "segment configuration".into()));
-    }
-    None
 }
 
 /// The doc lines of a model module's names table: what each kind of local
 /// name in `kernels` stands for, only the kinds that occur, each once.
-pub fn names_doc(cx: &Ctx, kernels: &[Kernel]) -> Vec<String> {
+pub(crate) fn names_doc(cx: &Ctx, programs: &[KernelProgram]) -> Vec<String> {
     let mut bases: Vec<&str> = Vec::new();
     let (mut plain, mut staged, mut trig, mut ne) = (false, false, false, false);
     let mut groups: Vec<&'static str> = Vec::new();
     let mut entries: Vec<String> = Vec::new();
     let mut rates: Vec<&str> = Vec::new();
     let mut other: Vec<String> = Vec::new();
-    for k in kernels {
-        let l = k.lower(cx);
+    for prog in programs {
+        let (k, l) = (prog.kernel, &prog.lowered);
         let base = temp_base(cx, k);
-        let names = temp_names(cx, k, &l);
         let n = l.stages.len();
-        for prog in &names {
-            for t in prog {
+        for st in &prog.stmts {
+            if !matches!(st.kind, StmtKind::Temp { .. } | StmtKind::SinCos { .. }) {
+                continue;
+            }
+            for t in st.defs.iter().map(|&v| &prog.vars[v]) {
                 if is_temporary_name(t, base) {
                     if n == 0 {
                         plain = true;
@@ -190,8 +130,8 @@ pub fn names_doc(cx: &Ctx, kernels: &[Kernel]) -> Vec<String> {
         for (bindings, _) in &l.stages {
             for &b in bindings {
                 let name = cx.sym_name(b);
-                match name_group(name, &[]) {
-                    Some((doc, _)) => {
+                match Role::of(name).as_ref().map(doc) {
+                    Some(doc) => {
                         ne |= [DOC_ID, DOC_BI, DOC_CQ, DOC_G, DOC_P, DOC_M, DOC_RG].contains(&doc);
                         if !groups.contains(&doc) {
                             groups.push(doc);
@@ -286,27 +226,20 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_of_each_kind_have_their_entry_and_section() {
-        let coords = ["q1", "q2"];
-        let group = |name: &str| name_group(name, &coords);
-        assert_eq!(group("fk_link1_r01").map(|g| g.0), Some(DOC_FK));
-        assert_eq!(group("m1_base_fx").map(|g| g.0), Some(DOC_M));
-        assert_eq!(group("d0_1").map(|g| g.0), Some(DOC_SYS));
-        assert_eq!(group("b1").map(|g| g.0), Some(DOC_SYS));
-        assert_eq!(group("dp0_dq1").map(|g| g.0), Some(DOC_DPDQ));
-        assert_eq!(group("ddot0_1").map(|g| g.0), Some(DOC_DDOT));
-        assert_eq!(group("kappa_seg").map(|g| g.0), Some(DOC_CONF));
-        // the section comment names the coordinate
-        assert_eq!(
-            group("dd1_fk_link1_px").map(|g| g.1),
-            Some("dd1_: derivatives along q2".into())
-        );
-        assert_eq!(
-            name_group("dq3_p_link_fx", &coords).map(|g| g.1),
-            Some("dq3_: momentum derivatives along q[3]".into())
-        );
-        assert_eq!(group("elbow"), None);
-        assert_eq!(group("dx_1"), None);
+    fn every_role_has_its_entry() {
+        for (name, entry) in [
+            ("fk_link1_r01", DOC_FK),
+            ("m1_base_fx", DOC_M),
+            ("d0_1", DOC_SYS),
+            ("b1", DOC_SYS),
+            ("dp0_dq1", DOC_DPDQ),
+            ("ddot0_1", DOC_DDOT),
+            ("kappa_seg", DOC_CONF),
+            ("y3_link_fx", DOC_RG),
+            ("tv1_id_link_fx", DOC_TQ),
+        ] {
+            assert_eq!(Role::of(name).as_ref().map(doc), Some(entry), "{name}");
+        }
     }
 
     /// Every bound intermediate of the models has a known kind: the names
