@@ -888,16 +888,15 @@ pub mod f64 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
     /// `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin
-    /// of `fingertip`; `J_v` is its position Jacobian. Returns
-    /// `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the
-    /// minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing
-    /// to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with
-    /// `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the
-    /// pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with
-    /// positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular
-    /// configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when
-    /// `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when
-    /// `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
+    /// of `fingertip`; `J_v` is its position Jacobian. Returns `(T, T_0, n, margin, regular)`, each
+    /// vector of m = 4 entries in tendon order: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm
+    /// tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0);
+    /// `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the
+    /// least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing
+    /// is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular`,
+    /// whether `A` has full rank (false at a singular configuration, where `T = T_0 = n = 0`, and
+    /// exactly at the threshold). Use `T` only when `regular` and `margin > 1e-6`. Never NaN for
+    /// finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -909,7 +908,10 @@ pub mod f64 {
     /// * `q: &[f64; 3]`: joint positions (rad)
     /// * `force: &[f64; 3]`: fingertip force
     #[inline]
-    pub fn tensions_fingertip(q: &[f64; 3], force: &[f64; 3]) -> [f64; 14] {
+    pub fn tensions_fingertip(
+        q: &[f64; 3],
+        force: &[f64; 3],
+    ) -> ([f64; 4], [f64; 4], [f64; 4], f64, bool) {
         // inputs
         let [th1, th2, th3] = *q;
         let [_, force_y, force_z] = *force;
@@ -1122,22 +1124,18 @@ pub mod f64 {
         };
         let s11_t12 = 0.5 * ten_closed
             * (s11_t06 / (ten_nu_3 + ten_open2) + s11_t09 + s11_t10 * s11_t11);
-        [
-            ten_t0_0 + ten_nu_0 * s11_t12,
-            ten_t0_1 + ten_nu_1 * s11_t12,
-            ten_t0_2 + ten_nu_2 * s11_t12,
-            ten_t0_3 + ten_nu_3 * s11_t12,
-            ten_t0_0,
-            ten_t0_1,
-            ten_t0_2,
-            ten_t0_3,
-            ten_nu_0,
-            ten_nu_1,
-            ten_nu_2,
-            ten_nu_3,
+        (
+            [
+                ten_t0_0 + ten_nu_0 * s11_t12,
+                ten_t0_1 + ten_nu_1 * s11_t12,
+                ten_t0_2 + ten_nu_2 * s11_t12,
+                ten_t0_3 + ten_nu_3 * s11_t12,
+            ],
+            [ten_t0_0, ten_t0_1, ten_t0_2, ten_t0_3],
+            [ten_nu_0, ten_nu_1, ten_nu_2, ten_nu_3],
             ten_margin,
-            ten_regular,
-        ]
+            ten_regular > 0.5,
+        )
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
     /// mass).
@@ -3369,16 +3367,15 @@ pub mod f32 {
     ///
     /// Tendons in file order: `flexor_distal`, `flexor_middle`, `flexor_proximal`, `extensor`.
     /// `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the origin
-    /// of `fingertip`; `J_v` is its position Jacobian. Returns
-    /// `[T (m = 4), T_0 (4), n (4), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the
-    /// minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing
-    /// to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with
-    /// `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the
-    /// pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with
-    /// positive tensions), else `T = T_0`; `regular` = 1 where `A` has full rank (0 at a singular
-    /// configuration: then `T = T_0 = n = 0`; 1/2 exactly at the threshold). Use `T` only when
-    /// `regular == 1` and `margin > 1e-6`. Never NaN for finite input: the solve is regular when
-    /// `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
+    /// of `fingertip`; `J_v` is its position Jacobian. Returns `(T, T_0, n, margin, regular)`, each
+    /// vector of m = 4 entries in tendon order: `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm
+    /// tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0);
+    /// `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the
+    /// least tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing
+    /// is force-closed: any force can be held with positive tensions), else `T = T_0`; `regular`,
+    /// whether `A` has full rank (false at a singular configuration, where `T = T_0 = n = 0`, and
+    /// exactly at the threshold). Use `T` only when `regular` and `margin > 1e-6`. Never NaN for
+    /// finite input: the solve is regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n`.
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3390,7 +3387,10 @@ pub mod f32 {
     /// * `q: &[f32; 3]`: joint positions (rad)
     /// * `force: &[f32; 3]`: fingertip force
     #[inline]
-    pub fn tensions_fingertip(q: &[f32; 3], force: &[f32; 3]) -> [f32; 14] {
+    pub fn tensions_fingertip(
+        q: &[f32; 3],
+        force: &[f32; 3],
+    ) -> ([f32; 4], [f32; 4], [f32; 4], f32, bool) {
         // inputs
         let [th1, th2, th3] = *q;
         let [_, force_y, force_z] = *force;
@@ -3603,22 +3603,18 @@ pub mod f32 {
         };
         let s11_t12 = 0.5 * ten_closed
             * (s11_t06 / (ten_nu_3 + ten_open2) + s11_t09 + s11_t10 * s11_t11);
-        [
-            ten_t0_0 + ten_nu_0 * s11_t12,
-            ten_t0_1 + ten_nu_1 * s11_t12,
-            ten_t0_2 + ten_nu_2 * s11_t12,
-            ten_t0_3 + ten_nu_3 * s11_t12,
-            ten_t0_0,
-            ten_t0_1,
-            ten_t0_2,
-            ten_t0_3,
-            ten_nu_0,
-            ten_nu_1,
-            ten_nu_2,
-            ten_nu_3,
+        (
+            [
+                ten_t0_0 + ten_nu_0 * s11_t12,
+                ten_t0_1 + ten_nu_1 * s11_t12,
+                ten_t0_2 + ten_nu_2 * s11_t12,
+                ten_t0_3 + ten_nu_3 * s11_t12,
+            ],
+            [ten_t0_0, ten_t0_1, ten_t0_2, ten_t0_3],
+            [ten_nu_0, ten_nu_1, ten_nu_2, ten_nu_3],
             ten_margin,
-            ten_regular,
-        ]
+            ten_regular > 0.5,
+        )
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves
     /// mass).

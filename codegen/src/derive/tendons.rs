@@ -3,7 +3,7 @@
 //! force and the motor-to-joint inversion of antagonistic pulley pairs.
 
 use super::ArgSet;
-use crate::kernel::{Arg, Kernel, Shape, Stage};
+use crate::kernel::{Arg, Kernel, Part, Shape, Stage};
 use crate::mechanics::kinematics::Kinematics;
 use crate::mechanics::lower::{frame_ident, Lowering};
 use crate::mechanics::{tendons, tension};
@@ -141,23 +141,46 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         let id = frame_ident(fname);
         let layout = if m == n {
             format!(
-                "Returns `[T (m = {m}), slack, regular]`: the tensions `T = A^-1 J_v^T F` (N, by the adjugate), \
+                "Returns `(T, slack, regular)`: the tensions `T = A^-1 J_v^T F` (N, m = {m}, by the adjugate), \
                  `slack = min_i (T_i - P_i)` (>= 0: every tendon holds at least its pretension `P_i`), and \
-                 `regular` = 1 where `A` is invertible (0 at a singular configuration: then `T = 0`; 1/2 exactly \
-                 at the threshold)."
+                 `regular`, whether `A` is invertible (false at a singular configuration, where `T = 0`, and \
+                 exactly at the threshold)."
             )
         } else {
             format!(
-                "Returns `[T (m = {m}), T_0 ({m}), n ({m}), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the \
-                 minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); \
-                 `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least \
-                 tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is \
-                 force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 \
-                 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at \
-                 the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`."
+                "Returns `(T, T_0, n, margin, regular)`, each vector of m = {m} entries in tendon order: \
+                 `T_0 = A^T (A A^T)^-1 J_v^T F`, the minimum-norm tensions (N); `n`, the unit null vector of `A` \
+                 (`A n = 0`, entries summing to >= 0); `margin = min_i n_i`; `T = T_0 + lambda n` with \
+                 `lambda = max_i (P_i - T0_i) / n_i`, the least tensions with every `T_i >= P_i` (the \
+                 pretensions) when `margin > 1e-6` (the routing is force-closed: any force can be held with \
+                 positive tensions), else `T = T_0`; `regular`, whether `A` has full rank (false at a singular \
+                 configuration, where `T = T_0 = n = 0`, and exactly at the threshold). Use `T` only when \
+                 `regular` and `margin > 1e-6`."
             )
         };
-        let len = res.out.len();
+        let vector = |label: &str| Part {
+            label: label.into(),
+            shape: Shape::Vector(m),
+        };
+        let scalar = |label: &str, shape: Shape| Part {
+            label: label.into(),
+            shape,
+        };
+        let parts = if m == n {
+            vec![
+                vector("T"),
+                scalar("slack", Shape::Scalar),
+                scalar("regular", Shape::Flag),
+            ]
+        } else {
+            vec![
+                vector("T"),
+                vector("T0"),
+                vector("n"),
+                scalar("margin", Shape::Scalar),
+                scalar("regular", Shape::Flag),
+            ]
+        };
         out.push(Kernel {
             name: format!("tensions_{id}"),
             summary: format!(
@@ -180,7 +203,7 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
                     syms: res.force,
                 },
             ]),
-            shape: Shape::Vector(len),
+            shape: Shape::Tuple(parts),
             label: format!("tensions_{id}"),
             stages,
             exprs: res.out,

@@ -15,7 +15,7 @@ use std::fmt::Write;
 /// `label` (a tuple's values are named by their part's label).
 fn index_label(label: &str, shape: &Shape, i: usize) -> String {
     match shape {
-        Shape::Scalar => label.to_string(),
+        Shape::Scalar | Shape::Flag => label.to_string(),
         Shape::Vector(_) => format!("{label}[{i}]"),
         Shape::Matrix(_, c) => format!("{label}[{}][{}]", i / c, i % c),
         Shape::Tuple(_) => unreachable!("the parts of a tuple are not tuples"),
@@ -93,7 +93,8 @@ pub(crate) fn program(cx: &Ctx, prog: &KernelProgram) -> String {
     for part in &prog.parts {
         for (i, &o) in part.values.iter().enumerate() {
             let label = clean_line(&index_label(&part.label, &part.shape, i));
-            let _ = writeln!(s, "{label} = {}", cx.infix_with(o, &name));
+            let flag = if part.shape == Shape::Flag { " > 1/2" } else { "" };
+            let _ = writeln!(s, "{label} = {}{flag}", cx.infix_with(o, &name));
         }
     }
     s

@@ -36,6 +36,11 @@ pub enum Shape {
     Vector(usize),
     /// rows x cols, row-major `[[T; cols]; rows]`.
     Matrix(usize, usize),
+    /// A condition, returned as `bool`: its one value is 1 where the
+    /// condition holds and 0 where it does not (1/2 exactly at a
+    /// threshold, which counts as not holding); the condition is
+    /// `value > 1/2`.
+    Flag,
     /// A tuple of named parts (each a scalar, vector or matrix), returned
     /// as `(part0, part1, ...)`; the kernel's expressions are the parts'
     /// row-major values one after the other.
@@ -55,7 +60,7 @@ impl Shape {
     /// Number of values.
     pub fn len(&self) -> usize {
         match self {
-            Shape::Scalar => 1,
+            Shape::Scalar | Shape::Flag => 1,
             Shape::Vector(n) => *n,
             Shape::Matrix(r, c) => r * c,
             Shape::Tuple(parts) => parts.iter().map(|p| p.shape.len()).sum(),

@@ -308,15 +308,13 @@ mod tests {
     use crate::kernel::{Arg, Kernel, Shape, Stage};
     use crate::sym::{Ctx, Id, SymId};
 
-    /// A kernel of coordinate `q0` whose stages bind `stages` (name and
-    /// value, built from the symbols bound so far and `q0`) and whose
+    /// A binding of a test stage: its name, and its value from the
+    /// symbols bound so far (the coordinate first).
+    type Binding<'a> = (&'a str, &'a dyn Fn(&mut Ctx, &[Id]) -> Id);
+
+    /// A kernel of coordinate `q0` whose stages bind `stages` and whose
     /// outputs are the symbols `outputs`.
-    fn kernel(
-        cx: &mut Ctx,
-        q0: &str,
-        stages: &[&[(&str, &dyn Fn(&mut Ctx, &[Id]) -> Id)]],
-        outputs: &[&str],
-    ) -> Kernel {
+    fn kernel(cx: &mut Ctx, q0: &str, stages: &[&[Binding]], outputs: &[&str]) -> Kernel {
         let q = cx.symbol(q0);
         let mut bound: Vec<(String, SymId)> = vec![(q0.to_string(), q)];
         let mut st = Vec::new();

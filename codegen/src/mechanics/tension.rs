@@ -145,8 +145,9 @@ fn bind(cx: &mut Ctx, b: &mut Vec<(SymId, Id)>, name: String, e: Id) -> Id {
 pub(crate) struct Tensions {
     /// The force symbols `[fx, fy, fz]`.
     pub force: Vec<SymId>,
-    /// The outputs: over-actuated `[T (m), T_0 (m), n (m), margin, regular]`;
-    /// square `[T (m), min_i (T_i - P_i), regular]`.
+    /// The outputs, the parts one after the other: over-actuated `T (m),
+    /// T_0 (m), n (m), margin, regular`; square `T (m), min_i (T_i - P_i),
+    /// regular` (`regular` is 1, 0, or 1/2 exactly at the threshold).
     pub out: Vec<Id>,
 }
 

@@ -259,7 +259,7 @@ fn tension_map_matches_an_svd_solve() {
     for _ in 0..SAMPLES {
         let q = a3(&sample_q(&m, &mut rng));
         let f = rng.unit3() * rng.range(0.1, 5.0);
-        let out = k::tensions_fingertip(&q, &[f[0], f[1], f[2]]);
+        let (tensions, t0_map, null, margin_map, regular) = k::tensions_fingertip(&q, &[f[0], f[1], f[2]]);
         let l = mat(k::tendon_jacobian(&q));
         let a = -l.transpose();
         let jac = k::jacobian_fingertip(&q);
@@ -276,14 +276,14 @@ fn tension_map_matches_an_svd_solve() {
             nref = -nref;
         }
         let t0 = a.clone().pseudo_inverse(1e-14).unwrap() * &b;
-        assert_eq!(out[13], 1.0, "regular at q = {q:?}");
+        assert!(regular, "regular at q = {q:?}");
         for i in 0..4 {
             worst = worst
-                .max((out[4 + i] - t0[i]).abs())
-                .max((out[8 + i] - nref[i]).abs() * 100.0);
+                .max((t0_map[i] - t0[i]).abs())
+                .max((null[i] - nref[i]).abs() * 100.0);
         }
         let margin = nref.min();
-        worst = worst.max((out[12] - margin).abs() * 100.0);
+        worst = worst.max((margin_map - margin).abs() * 100.0);
         if margin > 1e-6 {
             closed_seen += 1;
             let lam = (0..4)
@@ -291,10 +291,14 @@ fn tension_map_matches_an_svd_solve() {
                 .fold(f64::NEG_INFINITY, f64::max);
             let t = &t0 + lam * &nref;
             for i in 0..4 {
-                worst = worst.max((out[i] - t[i]).abs());
-                assert!(out[i] >= 1.0 - 1e-9, "tension {i} below its pretension: {}", out[i]);
+                worst = worst.max((tensions[i] - t[i]).abs());
+                assert!(
+                    tensions[i] >= 1.0 - 1e-9,
+                    "tension {i} below its pretension: {}",
+                    tensions[i]
+                );
             }
-            let tv = DVector::from_column_slice(&out[..4]);
+            let tv = DVector::from_column_slice(&tensions);
             worst = worst.max((&a * tv - &b).amax());
         }
     }
@@ -304,20 +308,23 @@ fn tension_map_matches_an_svd_solve() {
 }
 
 /// At `q = [pi, pi, pi]` every flexor's moment arm `d cos(theta/2)` vanishes:
-/// `A` has rank 1, the map says so (`regular = 0`) and returns finite zeros.
+/// `A` has rank 1, the map says so (`regular` is false) and returns finite zeros.
 #[test]
 fn tension_map_flags_a_singular_configuration() {
     let pi = std::f64::consts::PI;
     for f in [[0.0, 0.0, 1.0], [0.3, -2.0, 0.5]] {
-        let out = k::tensions_fingertip(&[pi, pi, pi], &f);
-        assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
-        assert_eq!(out[13], 0.0, "{out:?}");
-        let of = generated::tendon_finger::f32::tensions_fingertip(
+        let (t, t0, n, margin, regular) = k::tensions_fingertip(&[pi, pi, pi], &f);
+        let all: Vec<f64> = t.iter().chain(&t0).chain(&n).copied().chain([margin]).collect();
+        assert!(all.iter().all(|x| x.is_finite()), "{all:?}");
+        assert!(t.iter().chain(&t0).chain(&n).all(|&x| x == 0.0), "{all:?}");
+        assert!(!regular, "{all:?}");
+        let (t, t0, n, margin, regular) = generated::tendon_finger::f32::tensions_fingertip(
             &[pi as f32; 3],
             &[f[0] as f32, f[1] as f32, f[2] as f32],
         );
-        assert!(of.iter().all(|x| x.is_finite()), "{of:?}");
-        assert_eq!(of[13], 0.0, "{of:?}");
+        let all: Vec<f32> = t.iter().chain(&t0).chain(&n).copied().chain([margin]).collect();
+        assert!(all.iter().all(|x| x.is_finite()), "{all:?}");
+        assert!(!regular, "{all:?}");
     }
 }
 
@@ -436,6 +443,19 @@ fn listing_shows_the_tendon_kernels() {
         }
     }
     assert!(text.contains("sign("), "the guards are written with sign()");
+    // the map's named parts, its flag a condition
+    for part in [
+        "T[0] = ",
+        "T0[3] = ",
+        "n[2] = ",
+        "margin = ",
+        "regular = ten_regular > 1/2",
+    ] {
+        assert!(
+            text.contains(&format!("\n{part}")),
+            "no `{part}` in the tension map's listing"
+        );
+    }
 }
 
 /// Motor-to-joint inversion of an antagonistic pulley pair (corpus model

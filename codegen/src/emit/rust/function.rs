@@ -269,6 +269,15 @@ fn outlined(prog: &KernelProgram, ty: &TokenStream, stmts: &[TokenStream], comme
 fn returned(ty: &TokenStream, shape: &Shape, outs: &[TokenStream]) -> (TokenStream, TokenStream) {
     match shape {
         Shape::Scalar => (quote!(#ty), outs[0].clone()),
+        Shape::Flag => {
+            let (v, half) = (&outs[0], Literal::f64_unsuffixed(0.5));
+            let v = if v.clone().into_iter().count() == 1 {
+                quote!(#v)
+            } else {
+                quote!((#v))
+            };
+            (quote!(bool), quote!(#v > #half))
+        }
         Shape::Vector(n) => {
             let n = Literal::usize_unsuffixed(*n);
             (quote!([#ty; #n]), quote!([#(#outs),*]))
