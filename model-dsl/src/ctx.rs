@@ -38,6 +38,8 @@ pub(crate) struct Ctx<'a> {
     pub rolling: Vec<crate::rolling::RollingJoint>,
     /// The model is generated in f32: constant values must fit its range.
     pub f32_range: bool,
+    /// The span of each frame's name (the first definition of a name).
+    pub frame_spans: HashMap<String, Range<usize>>,
 }
 
 impl<'a> Ctx<'a> {
@@ -54,6 +56,7 @@ impl<'a> Ctx<'a> {
             declared: Vec::new(),
             rolling: Vec::new(),
             f32_range: false,
+            frame_spans: HashMap::new(),
         }
     }
 

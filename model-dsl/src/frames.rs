@@ -191,6 +191,7 @@ pub(crate) fn lower(
             dup[i] = true;
         } else {
             index.insert(d.name.clone(), i);
+            cx.frame_spans.insert(d.name.clone(), d.name_span.clone());
             let id = frame_ident(&d.name);
             if let Some(&p) = idents.get(&id) {
                 cx.push(

@@ -129,9 +129,49 @@ pub struct Model {
     pub energies: Option<crate::formula::Energies>,
     /// Tendons (`[[tendon]]`), in file order.
     pub tendons: Vec<crate::tendon_ir::Tendon>,
+    /// Where the parameters, joints and frames are defined in the model
+    /// file.
+    pub spans: Spans,
+}
+
+/// Where the items of a [`Model`] are defined: the byte span of each
+/// parameter's, joint's and frame's name in the model file's text (after a
+/// byte-order mark), by index. An item that is not written in the model
+/// file itself (one of a URDF, which reports its own positions, or of a
+/// model built in code) has none; a model built in code may leave the
+/// lists empty.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Spans {
+    /// Per parameter, in [`Model::params`] order.
+    pub params: Vec<Option<std::ops::Range<usize>>>,
+    /// Per joint, in [`Model::joints`] order.
+    pub joints: Vec<Option<std::ops::Range<usize>>>,
+    /// Per frame, in [`Model::frames`] order.
+    pub frames: Vec<Option<std::ops::Range<usize>>>,
+}
+
+impl Spans {
+    /// Forget every span from `start` on (the text there is not the model
+    /// file's own).
+    pub(crate) fn before(&mut self, start: usize) {
+        for s in self.params.iter_mut().chain(&mut self.joints).chain(&mut self.frames) {
+            if s.as_ref().is_some_and(|r| r.start >= start) {
+                *s = None;
+            }
+        }
+    }
 }
 
 impl Model {
+    /// The span of the definition of the parameter, joint or frame called
+    /// `name` in the model file (see [`Spans`]).
+    pub fn span_of(&self, name: &str) -> Option<std::ops::Range<usize>> {
+        let find = |at: Option<usize>, spans: &[Option<std::ops::Range<usize>>]| spans.get(at?).cloned().flatten();
+        find(self.params.iter().position(|p| p.name == name), &self.spans.params)
+            .or_else(|| find(self.joints.iter().position(|j| j.name == name), &self.spans.joints))
+            .or_else(|| find(self.frames.iter().position(|f| f.name == name), &self.spans.frames))
+    }
+
     /// The independent (generalized) coordinates in file order: the joints
     /// without a coupling. Generated functions take `q` in this order.
     pub fn independent_joints(&self) -> Vec<JointId> {

@@ -421,12 +421,15 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
     overrides::apply_precisions(&mut raw, ov);
     let spliced = overrides::splice(&mut raw, &combined, ov)?;
     let text = spliced.as_ref().map_or(combined.as_str(), |s| s.text.as_str());
-    lower::lower(file_name, text, &raw).map_err(|d| {
+    let mut model = lower::lower(file_name, text, &raw).map_err(|d| {
         split(d, &|d| match &spliced {
             Some(s) => s.render(file_name, d),
             None => diag::render(file_name, &combined, d),
         })
-    })
+    })?;
+    // the URDF's items are located in the URDF, not by the text it was read as
+    model.spans.before(start);
+    Ok(model)
 }
 
 /// Model-file text (no byte-order mark, no override) checked as

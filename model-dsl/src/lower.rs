@@ -343,6 +343,12 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }
+    let declared = |name: &String| cx.syms.get(name).map(|s| s.1.clone());
+    let spans = crate::ir::Spans {
+        params: cx.params.iter().map(|p| declared(&p.name)).collect(),
+        joints: joints.iter().map(|j| declared(&j.name)).collect(),
+        frames: frames.iter().map(|f| cx.frame_spans.get(&f.name).cloned()).collect(),
+    };
     Ok(Model {
         name: m.name.get_ref().clone(),
         module,
@@ -358,5 +364,6 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         trig,
         energies,
         tendons,
+        spans,
     })
 }

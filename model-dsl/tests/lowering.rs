@@ -229,3 +229,30 @@ fn unreadable_file_is_an_error_value() {
     assert_eq!(e.count, 1);
     assert!(e.rendered.contains("cannot read model file"));
 }
+
+/// The IR says where each parameter, joint and frame is defined: the span
+/// of its name in the file (through a byte-order mark too); the items a
+/// URDF file brings in have none (the URDF reports its own positions).
+#[test]
+fn spans_locate_the_definitions() {
+    let src = "[model]\nname = \"s\"\n[params]\nl1 = \"0.3 m\"\n[joints]\nq1 = \"revolute\"\n\"q2\" = \"revolute\"\n\
+               [[chain]]\nparent = \"base\"\nconvention = \"standard\"\nrows = [\n\
+               { frame = \"link1\", a = \"l1\", alpha = 0, d = 0, theta = \"q1\" },\n\
+               { frame = \"link2\", a = 0.2, alpha = 0, d = 0, theta = \"q2\" },\n]\n\
+               [[frame]]\nname = \"tip\"\nparent = \"link2\"\ntranslation = [0.1, 0, 0]\n";
+    for bom in ["", "\u{feff}"] {
+        let text = format!("{bom}{src}");
+        let m = load_str("s.toml", &text).unwrap_or_else(|e| panic!("{}", e.rendered));
+        let body = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        let at = |name: &str| &body[m.span_of(name).unwrap_or_else(|| panic!("no span for {name}"))];
+        assert_eq!(at("l1"), "l1");
+        assert_eq!(at("q1"), "q1");
+        assert!(at("q2").contains("q2"), "{}", at("q2"));
+        assert!(at("link1").contains("link1") && at("tip").contains("tip"));
+        assert_eq!(m.spans.frames.len(), m.frames.len());
+        assert_eq!(m.span_of("nothing"), None);
+    }
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/urdf/planar_2link.toml");
+    let m = load_file(&p).unwrap_or_else(|e| panic!("{}", e.rendered));
+    assert!(!m.joints.is_empty() && m.joints.iter().all(|j| m.span_of(&j.name).is_none()));
+}

@@ -110,6 +110,7 @@ impl Builder {
                 trig: Default::default(),
                 energies: None,
                 tendons: Vec::new(),
+                spans: Default::default(),
             },
         }
     }

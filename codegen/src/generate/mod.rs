@@ -161,37 +161,30 @@ pub fn derive_model<'m>(model: &'m Model, file: &str) -> Result<Derived<'m>, Gen
     })
 }
 
-/// `file:line:col` of what a derivation error is about: the definition
-/// (as a key, `name = ...`) of the name an `Invalid::NameClash` names or
-/// of the coordinate at which a mass matrix is singular, or the `kinetic`
-/// formula of a singular mass matrix given by energies; else `file`.
-fn locate(file: &str, src: &str, e: &DeriveError) -> String {
-    let name = match e {
-        DeriveError::Invalid(Invalid::NameClash { name, .. }) => name,
-        DeriveError::Singular(s) => match &s.kinetic {
-            Some(span) => {
-                // spans index the text after a byte-order mark
-                let text = src.strip_prefix('\u{feff}').unwrap_or(src);
-                let before = &text[..span.start.min(text.len())];
-                let line = before.matches('\n').count() + 1;
-                let col = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
-                return format!("{file}:{line}:{col}");
-            }
-            None => &s.coordinate,
-        },
-        _ => return file.to_string(),
+/// `file:line:col` of what a derivation error is about: the definition of
+/// the name an `Invalid::NameClash` names or of the coordinate at which a
+/// mass matrix is singular (from the model's spans), or the `kinetic`
+/// formula of a singular mass matrix given by energies; else `file` (also
+/// for a URDF file, whose model's text is the one the importer wrote).
+fn locate(file: &str, src: &str, model: &Model, e: &DeriveError) -> String {
+    let span = match e {
+        DeriveError::Invalid(Invalid::NameClash { name, .. }) => model.span_of(name),
+        DeriveError::Singular(s) => s.kinetic.clone().or_else(|| model.span_of(&s.coordinate)),
+        _ => None,
     };
-    for (i, line) in src.lines().enumerate() {
-        let t = line.trim_start();
-        let key = t.strip_prefix('"').unwrap_or(t);
-        if let Some(rest) = key.strip_prefix(name.as_str()) {
-            let rest = rest.strip_prefix('"').unwrap_or(rest);
-            if rest.trim_start().starts_with('=') {
-                return format!("{file}:{}:{}", i + 1, line.len() - t.len() + 1);
-            }
+    let urdf = Path::new(file)
+        .extension()
+        .is_some_and(|x| x.eq_ignore_ascii_case("urdf"));
+    // spans index the text after a byte-order mark
+    let text = src.strip_prefix('\u{feff}').unwrap_or(src);
+    match span.and_then(|s| text.get(..s.start)) {
+        Some(before) if !urdf => {
+            let line = before.matches('\n').count() + 1;
+            let col = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+            format!("{file}:{line}:{col}")
         }
+        _ => file.to_string(),
     }
-    file.to_string()
 }
 
 /// The CLI's regenerate hint, written into the headers of `generated/`.
@@ -252,7 +245,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         }
     };
     let d = derive_with(model, &opts.limits, &mut report).map_err(|source| GenError::Derive {
-        file: locate(&file, src, &source),
+        file: locate(&file, src, model, &source),
         source,
     })?;
     let derive_time = t0.elapsed();

@@ -103,6 +103,7 @@ fn planar_2link() -> Model {
         trig: Default::default(),
         energies: None,
         tendons: vec![],
+        spans: Default::default(),
     }
 }
 
