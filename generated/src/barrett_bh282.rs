@@ -3728,12 +3728,12 @@ pub mod f64 {
     /// base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
-    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
-    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
-    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
-    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
-    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
-    /// range.
+    /// of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in
+    /// the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`,
+    /// elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho`
+    /// is the target's signed distance from the spread axis in the finger's plane, the elbow sign
+    /// that of the outer joint's bend. Each angle is the representative nearest the middle of its
+    /// joint's range.
     ///
     /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
     /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461]
@@ -3820,12 +3820,12 @@ pub mod f64 {
     /// base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
-    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
-    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
-    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
-    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
-    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
-    /// range.
+    /// of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in
+    /// the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`,
+    /// elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho`
+    /// is the target's signed distance from the spread axis in the finger's plane, the elbow sign
+    /// that of the outer joint's bend. Each angle is the representative nearest the middle of its
+    /// joint's range.
     ///
     /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
     /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461]
@@ -3915,8 +3915,8 @@ pub mod f64 {
     /// 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r`
     /// the projected target's distance from that axis, the law of cosines gives the cosine of the
     /// elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig,
-    /// Introduction to Robotics, section 4.6; the derivation is in the docs of
-    /// `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
+    /// Introduction to Robotics, section 4.6; the derivation is in the docs of the compiler's
+    /// `mechanics::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
     /// `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane
     /// along the first axis. Each angle is the representative nearest the middle of its joint's
     /// range.
@@ -7674,12 +7674,12 @@ pub mod f32 {
     /// base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
-    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
-    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
-    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
-    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
-    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
-    /// range.
+    /// of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in
+    /// the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`,
+    /// elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho`
+    /// is the target's signed distance from the spread axis in the finger's plane, the elbow sign
+    /// that of the outer joint's bend. Each angle is the representative nearest the middle of its
+    /// joint's range.
     ///
     /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
     /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J11` in [0.000000, 2.443461]
@@ -7758,12 +7758,12 @@ pub mod f32 {
     /// base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
-    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
-    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
-    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
-    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
-    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
-    /// range.
+    /// of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in
+    /// the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`,
+    /// elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho`
+    /// is the target's signed distance from the spread axis in the finger's plane, the elbow sign
+    /// that of the outer joint's bend. Each angle is the representative nearest the middle of its
+    /// joint's range.
     ///
     /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
     /// `OutsideLimits` outside `J41` in [0.000000, 3.141593] rad, `J21` in [0.000000, 2.443461]
@@ -7845,8 +7845,8 @@ pub mod f32 {
     /// 0.120894 m around the first axis (link lengths L1 = 0.070000 m, L2 = 0.050894 m). With `r`
     /// the projected target's distance from that axis, the law of cosines gives the cosine of the
     /// elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig,
-    /// Introduction to Robotics, section 4.6; the derivation is in the docs of
-    /// `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
+    /// Introduction to Robotics, section 4.6; the derivation is in the docs of the compiler's
+    /// `mechanics::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then
     /// `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane
     /// along the first axis. Each angle is the representative nearest the middle of its joint's
     /// range.

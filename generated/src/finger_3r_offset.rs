@@ -99,12 +99,12 @@ pub mod f64 {
     /// (m, base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
-    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
-    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
-    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
-    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
-    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
-    /// range.
+    /// of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in
+    /// the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`,
+    /// elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho`
+    /// is the target's signed distance from the spread axis in the finger's plane, the elbow sign
+    /// that of the outer joint's bend. Each angle is the representative nearest the middle of its
+    /// joint's range.
     ///
     /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
     /// `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-9 of a
@@ -266,12 +266,12 @@ pub mod f32 {
     /// (m, base frame).
     ///
     /// The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law
-    /// of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation
-    /// listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`),
-    /// (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the
-    /// target's signed distance from the spread axis in the finger's plane, the elbow sign that of
-    /// the outer joint's bend. Each angle is the representative nearest the middle of its joint's
-    /// range.
+    /// of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in
+    /// the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`,
+    /// elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho`
+    /// is the target's signed distance from the spread axis in the finger's plane, the elbow sign
+    /// that of the outer joint's bend. Each angle is the representative nearest the middle of its
+    /// joint's range.
     ///
     /// Status: `Unreachable` (angles zero) when the target is out of reach or not finite;
     /// `OutsideLimits` outside `inner` in [-0.174533, 2.094395] rad; `Singular` within 1e-4 of a

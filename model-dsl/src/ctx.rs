@@ -40,6 +40,8 @@ pub(crate) struct Ctx<'a> {
     pub f32_range: bool,
     /// The span of each frame's name (the first definition of a name).
     pub frame_spans: HashMap<String, Range<usize>>,
+    /// The span of each frame listed in `[outputs]`, by output.
+    pub output_spans: Vec<(crate::catalogue::FrameOutput, crate::ir::FrameId, Range<usize>)>,
 }
 
 impl<'a> Ctx<'a> {
@@ -57,6 +59,7 @@ impl<'a> Ctx<'a> {
             rolling: Vec::new(),
             f32_range: false,
             frame_spans: HashMap::new(),
+            output_spans: Vec::new(),
         }
     }
 

@@ -413,6 +413,19 @@ pub struct Finding {
     pub label: String,
     /// How to fix it.
     pub help: String,
+    /// Notes shown before the help.
+    pub notes: Vec<String>,
+}
+
+impl Finding {
+    /// The diagnostic of a finding.
+    pub(crate) fn diag(self) -> Diag {
+        let mut d = Diag::new(self.message).at(self.span, self.label);
+        for n in self.notes {
+            d = d.note(n);
+        }
+        d.help(self.help)
+    }
 }
 
 impl Diagnostics {
@@ -420,10 +433,7 @@ impl Diagnostics {
     /// loader), exactly like the loader's own errors. Their spans index the
     /// text as the model's spans do (after a byte-order mark).
     pub fn located(file_name: &str, src: &str, findings: Vec<Finding>) -> Diagnostics {
-        let diags = findings
-            .into_iter()
-            .map(|f| Diag::new(f.message).at(f.span, f.label).help(f.help))
-            .collect();
+        let diags = findings.into_iter().map(Finding::diag).collect();
         match src.strip_prefix(crate::BOM) {
             Some(text) => render(file_name, text, diags).shifted(crate::BOM.len()),
             None => render(file_name, src, diags),

@@ -148,6 +148,10 @@ pub struct Spans {
     pub joints: Vec<Option<std::ops::Range<usize>>>,
     /// Per frame, in [`Model::frames`] order.
     pub frames: Vec<Option<std::ops::Range<usize>>>,
+    /// Each frame listed in `[outputs]`: the output, the frame and the
+    /// span of its entry (which may be in a build script's override: the
+    /// loader's diagnostics locate it there).
+    pub outputs: Vec<(crate::catalogue::FrameOutput, FrameId, std::ops::Range<usize>)>,
 }
 
 impl Spans {
@@ -170,6 +174,15 @@ impl Model {
         find(self.params.iter().position(|p| p.name == name), &self.spans.params)
             .or_else(|| find(self.joints.iter().position(|j| j.name == name), &self.spans.joints))
             .or_else(|| find(self.frames.iter().position(|f| f.name == name), &self.spans.frames))
+    }
+
+    /// The span of frame `f`'s entry in the `[outputs]` list of `kind`.
+    pub fn output_span(&self, kind: crate::catalogue::FrameOutput, f: FrameId) -> Option<std::ops::Range<usize>> {
+        self.spans
+            .outputs
+            .iter()
+            .find(|o| o.0 == kind && o.1 == f)
+            .map(|o| o.2.clone())
     }
 
     /// The independent (generalized) coordinates in file order: the joints
@@ -590,7 +603,7 @@ pub struct Outputs {
     /// Jacobian, and `jdot_qd_<frame>(q, qd) = Jdot qd`, of each listed frame.
     pub jacobian_derivative: Vec<FrameId>,
     /// Closed-form finger inverse kinematics `ik_<frame>` of each listed
-    /// frame (see [`crate::finger_ik`]).
+    /// frame (the code generator checks that each has one).
     pub ik_closed_form: Vec<FrameId>,
     /// Numeric full-pose inverse kinematics `ik_<frame>` of each listed
     /// frame (damped least squares on its `fk_<frame>` and

@@ -7,10 +7,6 @@
 //!   kind, needs, kernels, doc), read by `outputs`, the IR and the compiler.
 //! - [`names`]: the naming policy (which names a file may use, how they
 //!   become Rust identifiers), shared with the code generator.
-//! - [`finger_ik`]: recognising a finger-like chain (spread joint, two
-//!   parallel joints) and the constants of its closed-form inverse
-//!   kinematics, for `[outputs] ik_closed_form`; [`planar_ik`]: the same
-//!   for a chain of two parallel joints (a finger without a spread joint).
 //! - `raw`: serde structs of the file as written (with spans).
 //! - `schema`: TOML syntax and schema (unknown/missing key, wrong type) errors.
 //! - `expr`, `units`, `numeric`: the expression language, units and
@@ -25,6 +21,12 @@
 //! - `overrides`: a build script's settings in place of the file's keys
 //!   ([`Overrides`]: outputs and precisions), read by the same passes.
 //!
+//! The front end only reads: it checks what the file says, not what can
+//! be derived from it. Checks that need the mechanics (formulas that fold
+//! to no finite value, frames without closed-form inverse kinematics) are
+//! the code generator's, passed to [`load_str_checked`] as a [`Check`] and
+//! reported like the loader's own errors.
+//!
 //! Entry points: [`load_file`], [`load_bytes`], [`load_str`], and
 //! [`read_model_file`] for loaders that read files themselves;
 //! [`import_str`] and [`model_dependencies`] for URDF input.
@@ -33,11 +35,9 @@
 //! depend on `codegen` (data flows one way: model-dsl -> sym -> mechanics -> emit).
 
 pub mod catalogue;
-pub mod finger_ik;
 pub mod formula;
 pub mod ir;
 pub mod names;
-pub mod planar_ik;
 pub mod tendon_ir;
 pub mod trig;
 
@@ -311,22 +311,55 @@ pub fn load_str(file_name: &str, src: &str) -> Result<Model, Diagnostics> {
 /// a build script's `[outputs]` and precisions), validated by the same passes as the
 /// file's; errors in an override are rendered against its own text.
 pub fn load_str_with(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagnostics> {
+    load_str_checked(file_name, src, ov, &|_| Vec::new())
+}
+
+/// A check that a later pass runs on a loaded model (the code generator's
+/// folding of formulas, its closed-form IK analysis): what it finds is
+/// reported as the loader's own errors are, at their place in the file or
+/// in a build script's override.
+pub type Check<'a> = &'a dyn Fn(&Model) -> Vec<Finding>;
+
+/// [`load_str_with`], then `check` on the loaded model: its findings are
+/// the load's errors (rendered as the loader's own), so every caller that
+/// loads with the same check accepts and refuses the same files.
+pub fn load_str_checked(file_name: &str, src: &str, ov: &Overrides, check: Check) -> Result<Model, Diagnostics> {
     match src.strip_prefix(BOM) {
-        Some(text) => load_text(file_name, text, ov).map_err(|d| d.shifted(BOM.len())),
-        None => load_text(file_name, src, ov),
+        Some(text) => load_text(file_name, text, ov, check).map_err(|d| d.shifted(BOM.len())),
+        None => load_text(file_name, src, ov, check),
+    }
+}
+
+/// The model, unless `check` finds something in it.
+fn checked(model: Model, check: Check) -> Result<Model, Vec<diag::Diag>> {
+    let found = check(&model);
+    if found.is_empty() {
+        Ok(model)
+    } else {
+        Err(found.into_iter().map(Finding::diag).collect())
     }
 }
 
 /// Lower a parsed, schema-checked file, with an override spliced in.
-fn lower_with(file_name: &str, text: &str, mut raw: raw::RawFile, ov: &Overrides) -> Result<Model, Diagnostics> {
+fn lower_with(
+    file_name: &str,
+    text: &str,
+    mut raw: raw::RawFile,
+    ov: &Overrides,
+    check: Check,
+) -> Result<Model, Diagnostics> {
     overrides::apply_precisions(&mut raw, ov);
     match overrides::splice(&mut raw, text, ov)? {
-        None => lower::lower(file_name, text, &raw).map_err(|d| diag::render(file_name, text, d)),
-        Some(s) => lower::lower(file_name, &s.text, &raw).map_err(|d| s.render(file_name, d)),
+        None => lower::lower(file_name, text, &raw)
+            .and_then(|m| checked(m, check))
+            .map_err(|d| diag::render(file_name, text, d)),
+        Some(s) => lower::lower(file_name, &s.text, &raw)
+            .and_then(|m| checked(m, check))
+            .map_err(|d| s.render(file_name, d)),
     }
 }
 
-fn load_text(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagnostics> {
+fn load_text(file_name: &str, src: &str, ov: &Overrides, check: Check) -> Result<Model, Diagnostics> {
     if src.trim().is_empty() {
         let d = diag::Diag::new("the model file is empty")
             .at(0..0, "nothing here")
@@ -338,20 +371,26 @@ fn load_text(file_name: &str, src: &str, ov: &Overrides) -> Result<Model, Diagno
         Err(e) => return Err(diag::render(file_name, src, vec![schema::toml_error(&e, src)])),
     };
     if let Some(u) = &raw.urdf {
-        return load_with_urdf(file_name, src, u, ov);
+        return load_with_urdf(file_name, src, u, ov, check);
     }
     let mut errors = Vec::new();
     schema::collect(&raw, src, &mut errors);
     if !errors.is_empty() {
         return Err(diag::render(file_name, src, errors));
     }
-    lower_with(file_name, src, raw, ov)
+    lower_with(file_name, src, raw, ov, check)
 }
 
 /// A model file with `urdf = "robot.urdf"`: the file's text followed by
 /// the URDF's frames and joints as [`import_str`] writes them, loaded as
 /// one model file. Errors in the URDF are diagnostics in the URDF.
-fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Overrides) -> Result<Model, Diagnostics> {
+fn load_with_urdf(
+    file_name: &str,
+    src: &str,
+    u: &raw::Spanned<String>,
+    ov: &Overrides,
+    check: Check,
+) -> Result<Model, Diagnostics> {
     let path = urdf_path(file_name, u.get_ref());
     let shown = path.display().to_string();
     let urdf_src = match read_text(&path) {
@@ -421,15 +460,16 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>, ov: &Ove
     overrides::apply_precisions(&mut raw, ov);
     let spliced = overrides::splice(&mut raw, &combined, ov)?;
     let text = spliced.as_ref().map_or(combined.as_str(), |s| s.text.as_str());
-    let mut model = lower::lower(file_name, text, &raw).map_err(|d| {
+    let render = |d| {
         split(d, &|d| match &spliced {
             Some(s) => s.render(file_name, d),
             None => diag::render(file_name, &combined, d),
         })
-    })?;
+    };
+    let mut model = lower::lower(file_name, text, &raw).map_err(render)?;
     // the URDF's items are located in the URDF, not by the text it was read as
     model.spans.before(start);
-    Ok(model)
+    checked(model, check).map_err(render)
 }
 
 /// Model-file text (no byte-order mark, no override) checked as

@@ -331,7 +331,6 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         // (a model without coordinates has its own error for `ik_numeric`)
         crate::outputs::unmoved_ik_frames(&mut cx, outs, &ids, &frames);
     }
-    crate::finger_ik::check(&mut cx, outs, &ids, &frames, &joints);
     let asked = outs.and_then(|o| o.tensions.as_ref()).and_then(|t| t.first());
     let tendons = crate::tendons::lower(
         &mut cx,
@@ -348,6 +347,7 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         params: cx.params.iter().map(|p| declared(&p.name)).collect(),
         joints: joints.iter().map(|j| declared(&j.name)).collect(),
         frames: frames.iter().map(|f| cx.frame_spans.get(&f.name).cloned()).collect(),
+        outputs: std::mem::take(&mut cx.output_spans),
     };
     Ok(Model {
         name: m.name.get_ref().clone(),

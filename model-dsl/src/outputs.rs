@@ -43,7 +43,10 @@ fn frames(cx: &mut Ctx, kind: FrameOutput, r: &RawOutputs, ids: &HashMap<String,
         }
         seen.insert(name, n.span());
         match ids.get(name) {
-            Some(Some(id)) => out.push(*id),
+            Some(Some(id)) => {
+                out.push(*id);
+                cx.output_spans.push((kind, *id, n.span()));
+            }
             Some(None) => {} // the frame has errors, already reported
             None => {
                 let hint = did_you_mean(name, ids.keys().map(String::as_str));

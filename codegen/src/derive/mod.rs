@@ -372,12 +372,15 @@ fn owners(cx: &Ctx, low: &Lowering) -> Result<Owners, DeriveError> {
     Ok(owner)
 }
 
-/// The parts of the model's formulas (energies, input map, tendon lengths)
-/// that fold to infinity or NaN, as findings located in the model file
-/// (see [`crate::mechanics::formula_check`]): no kernel can be derived
-/// from them, so loading refuses them before any derivation runs.
-pub(crate) fn formula_findings(model: &Model) -> Vec<model_dsl::Finding> {
-    crate::mechanics::formula_check::non_finite(model)
+/// What the code generator refuses of a model the front end accepts, as
+/// findings located in the model file (or a build script's override), so
+/// loading refuses them before any derivation runs: the parts of the
+/// model's formulas (energies, input map, tendon lengths) that fold to
+/// infinity or NaN ([`crate::mechanics::formula_check`]), and then the
+/// frames of `ik_closed_form` that have no closed form
+/// ([`crate::mechanics::finger_ik`]).
+pub(crate) fn model_checks(model: &Model) -> Vec<model_dsl::Finding> {
+    let mut found: Vec<model_dsl::Finding> = crate::mechanics::formula_check::non_finite(model)
         .into_iter()
         .map(|p| model_dsl::Finding {
             message: format!("a part of {} has no finite value", p.place),
@@ -387,7 +390,25 @@ pub(crate) fn formula_findings(model: &Model) -> Vec<model_dsl::Finding> {
                    zero (also one that cancels, like `x - x`), the logarithm of a number <= 0, the root of a \
                    negative number, `tan` at an odd multiple of pi/2 or an `exp` that overflows"
                 .into(),
+            notes: Vec::new(),
         })
+        .collect();
+    // only a model whose formulas fold is analysed for inverse kinematics
+    if found.is_empty() {
+        found = crate::mechanics::finger_ik::findings(model);
+    }
+    found
+}
+
+/// The closed forms of the frames of `[outputs] ik_closed_form` (a model
+/// loaded with [`formula_findings`] has one for each; `Err` says why one
+/// has none).
+pub(crate) fn closed_form_iks(model: &Model) -> Result<Vec<crate::kernel::ik::ClosedFormIk>, String> {
+    model
+        .outputs
+        .ik_closed_form
+        .iter()
+        .map(|&f| crate::mechanics::finger_ik::analyse(&model.frames, &model.joints, &model.params, f))
         .collect()
 }
 

@@ -3,8 +3,8 @@
 //! diff (the Rust is in [`super::rust`]'s `ik` template).
 
 use super::listing::comment;
-use model_dsl::finger_ik::{ClosedFormIk, FingerIk};
-use model_dsl::planar_ik::PlanarIk;
+use crate::kernel::ik::PlanarIk;
+use crate::kernel::ik::{ClosedFormIk, FingerIk};
 use model_dsl::Model;
 use std::fmt::Write;
 

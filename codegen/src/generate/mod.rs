@@ -140,17 +140,18 @@ pub fn load_with(path: &Path, ov: &model_dsl::Overrides) -> Result<(Model, Strin
     Ok((model, src))
 }
 
-/// Load a model from its text, and refuse the parts of its formulas that
-/// fold to infinity or NaN at their place in the file (what `check`, the
-/// CLI's generators and build.rs all run, so they refuse alike).
+/// Load a model from its text with the code generator's checks
+/// ([`crate::derive::model_checks`]: formulas that fold to infinity or
+/// NaN, frames without closed-form IK), refused at their place in the file
+/// (what `check`, the CLI's generators and build.rs all run, so they
+/// refuse alike).
 fn load_text(file: &str, src: &str, ov: &model_dsl::Overrides) -> Result<Model, GenError> {
-    let model = model_dsl::load_str_with(file, src, ov)?;
-    let found = crate::derive::formula_findings(&model);
-    if found.is_empty() {
-        Ok(model)
-    } else {
-        Err(model_dsl::Diagnostics::located(file, src, found).into())
-    }
+    Ok(model_dsl::load_str_checked(
+        file,
+        src,
+        ov,
+        &crate::derive::model_checks,
+    )?)
 }
 
 /// Derive a loaded model (for `eval`, `stats` and tests).
@@ -255,16 +256,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         msg: e.to_string(),
     };
     // closed-form finger IK: template functions, not kernels
-    let iks = model
-        .outputs
-        .ik_closed_form
-        .iter()
-        .map(|&f| model_dsl::finger_ik::analyse(&model.frames, &model.joints, &model.params, f))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|msg| GenError::Emit {
-            file: file.clone(),
-            msg,
-        })?;
+    let iks = crate::derive::closed_form_iks(model).map_err(|msg| GenError::Emit {
+        file: file.clone(),
+        msg,
+    })?;
     // numeric IK: the frames, how many coordinates move each, the limits
     let numeric_iks = rust::numeric_ik_frames(model, &d.cx, &d.kernels, d.low.n());
     let coordinate_limits = rust::coordinate_limits(model, d.low.n());

@@ -12,6 +12,7 @@
 //! | [`roles`] | the typed role of a stage (a Newton-Euler pass, the tangents along one coordinate, a factorisation, ...) |
 //! | [`program`] | the typed kernel program back ends print: the pass pipeline (lower, name, write statements by section, outline) |
 //! | [`outline`] | the outlining pass: large kernels' tangent sections as functions of their own |
+//! | [`ik`] | closed-form inverse kinematics as the constants of a fixed template |
 //! | [`validate`] | the checks a kernel passes before any emitter sees it |
 //! | [`values`] | a kernel's numeric values laid out by its shape (JSON, text), for `modelc eval` |
 //!
@@ -23,6 +24,7 @@
 //! outlined functions are decided here, target-independently.
 
 pub(crate) mod choice;
+pub(crate) mod ik;
 pub(crate) mod ir;
 pub(crate) mod names;
 pub(crate) mod outline;

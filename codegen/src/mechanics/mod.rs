@@ -30,6 +30,8 @@
 //! | [`dls`] | the damped-least-squares step through an actuator map |
 //! | [`tendons`] | tendon lengths over pulleys, pin and rolling contact joints; spool motor angles |
 //! | [`tension`] | tendon tensions for a fingertip force: minimum norm, null space, guarded |
+//! | [`finger_ik`] | closed-form inverse kinematics of a spread finger: recognising the chain, its constants |
+//! | [`planar_ik`] | the same for a planar two-link finger |
 //!
 //! May depend on: `sym`, `kernel` (staged values and choices), `model-dsl`.
 
@@ -40,6 +42,7 @@ pub(crate) mod dynamics;
 pub(crate) mod energies;
 pub(crate) mod energy_regressor;
 pub(crate) mod factored;
+pub(crate) mod finger_ik;
 pub(crate) mod formula_check;
 pub(crate) mod grouping;
 pub(crate) mod kinematics;
@@ -48,6 +51,7 @@ pub(crate) mod ldlt;
 pub(crate) mod limits;
 pub(crate) mod linalg;
 pub(crate) mod lower;
+pub(crate) mod planar_ik;
 pub(crate) mod regressor;
 pub(crate) mod rnea;
 pub(crate) mod soft_actuation;

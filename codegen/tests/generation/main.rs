@@ -22,4 +22,5 @@ mod limits;
 mod names;
 mod op_count_docs;
 mod planar_textbook;
+mod refused;
 mod runtime_params;

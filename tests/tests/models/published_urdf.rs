@@ -219,6 +219,7 @@ fn reference_model(path: &Path) -> (Model, HashMap<String, (String, f64, f64)>) 
         trig: Default::default(),
         energies: None,
         tendons: Vec::new(),
+        spans: Default::default(),
     };
     (model, mimics)
 }

@@ -274,6 +274,7 @@ fn reference_model(path: &Path) -> Model {
         trig: Default::default(),
         energies: None,
         tendons: Vec::new(),
+        spans: Default::default(),
     }
 }
 

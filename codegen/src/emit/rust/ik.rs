@@ -1,8 +1,8 @@
 //! Closed-form finger inverse kinematics to Rust: the `IkStatus` and
 //! `IkSolution` items of a precision module and one `ik_<frame>` function
-//! per frame, from the constants [`model_dsl::finger_ik::FingerIk`] (the
-//! derivation is in that module's docs); two-joint frames
-//! ([`model_dsl::planar_ik::PlanarIk`]) are written by `ik_planar`.
+//! per frame, from the constants `FingerIk` of `kernel::ik` (derived in
+//! `mechanics::finger_ik`); two-joint frames (`PlanarIk`) are written by
+//! `ik_planar`.
 //!
 //! Unlike the kernels these functions branch (four solutions, a status
 //! each), so they are written from a fixed template with the model's
@@ -13,7 +13,7 @@
 
 use super::literal::{float_literal, float_name, float_type, libm_fn, EmitError};
 use super::text::doc_attrs;
-use model_dsl::finger_ik::{ClosedFormIk, FingerIk};
+use crate::kernel::ik::{ClosedFormIk, FingerIk};
 use model_dsl::{Model, Precision};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -114,7 +114,7 @@ fn ik_doc(model: &Model, ik: &FingerIk, float: Precision) -> Vec<String> {
         .collect();
     vec![
         format!("Closed-form inverse kinematics of frame `{frame}`'s origin: the angles of the spread joint `{}`, the inner joint `{}` and the outer joint `{}` (rad) that put it at `target` (m, base frame).", j(0), j(1), j(2)),
-        "The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of `model_dsl::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.".to_string(),
+        "The chain is a spread joint followed by two parallel joints, solved by `atan2` and the law of cosines (the derivation is in the docs of the compiler's `mechanics::finger_ik` and in the equation listing). Returns the four solutions, in the order (spread branch `rho >= 0`, elbow `+`), (`rho >= 0`, elbow `-`), (`rho <= 0`, elbow `+`), (`rho <= 0`, elbow `-`): `rho` is the target's signed distance from the spread axis in the finger's plane, the elbow sign that of the outer joint's bend. Each angle is the representative nearest the middle of its joint's range.".to_string(),
         format!(
             "Status: `Unreachable` (angles zero) when the target is out of reach or not finite; `OutsideLimits` outside {}; `Singular` within {:e} of a straight or folded elbow (cosine) or of the spread axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.",
             if limits.is_empty() { "no limits (none set)".to_string() } else { limits.join(", ") },

@@ -1,8 +1,8 @@
 //! Closed-form inverse kinematics of a two-joint (planar) finger to Rust:
 //! the `IkSolution2` and `IkPlanar` items of a precision module and one
 //! `ik_<frame>` function per frame, from the constants
-//! [`model_dsl::planar_ik::PlanarIk`] (the derivation is in that module's
-//! docs). The status enum is the three-joint one of [`super::ik`].
+//! `PlanarIk` of `kernel::ik` (derived in `mechanics::planar_ik`). The
+//! status enum is the three-joint one of [`super::ik`].
 //!
 //! Like the three-joint template, nothing here indexes, divides by a value
 //! that can be zero or passes `sqrt` a negative argument: every output is
@@ -11,7 +11,7 @@
 use super::ik::{ik_eps, lincomb, wraps_and_status};
 use super::literal::{float_literal, float_name, float_type, libm_fn, EmitError};
 use super::text::doc_attrs;
-use model_dsl::planar_ik::PlanarIk;
+use crate::kernel::ik::PlanarIk;
 use model_dsl::{Model, Precision};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -54,7 +54,7 @@ fn planar_doc(model: &Model, ik: &PlanarIk, float: Precision) -> Vec<String> {
     let (l1, l2) = ik.lengths();
     vec![
         format!("Closed-form inverse kinematics of frame `{frame}`'s origin: the angles of the joints `{}` and `{}` (rad, two parallel axes) that put it at `target` (m, base frame), or at the target's projection on the plane of motion.", j(0), j(1)),
-        format!("The origin moves in a plane normal to the joints' axes, on the annulus {:.6} m <= r <= {:.6} m around the first axis (link lengths L1 = {l1:.6} m, L2 = {l2:.6} m). With `r` the projected target's distance from that axis, the law of cosines gives the cosine of the elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig, Introduction to Robotics, section 4.6; the derivation is in the docs of `model_dsl::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane along the first axis. Each angle is the representative nearest the middle of its joint's range.", (l1 - l2).abs(), l1 + l2),
+        format!("The origin moves in a plane normal to the joints' axes, on the annulus {:.6} m <= r <= {:.6} m around the first axis (link lengths L1 = {l1:.6} m, L2 = {l2:.6} m). With `r` the projected target's distance from that axis, the law of cosines gives the cosine of the elbow angle, `D = (r^2 - L1^2 - L2^2) / (2 L1 L2)`, and each angle is an `atan2` (Craig, Introduction to Robotics, section 4.6; the derivation is in the docs of the compiler's `mechanics::planar_ik` and in the equation listing). Returns both elbow branches (`+`, then `-`: the sign of the bend) and `off_plane`, the target's signed distance (m) from the plane along the first axis. Each angle is the representative nearest the middle of its joint's range.", (l1 - l2).abs(), l1 + l2),
         format!(
             "Status: `Unreachable` (angles zero) when the projection is outside the annulus or the target is not finite; `OffPlane` when `|off_plane| > plane_tol` (m; NaN counts as exceeded; the angles reach the projection); `OutsideLimits` outside {}; `Singular` within {:e} of a straight or folded elbow (cosine) or of the first axis (relative to the link lengths); otherwise `Ok`. Never NaN, never panics.",
             if limits.is_empty() { "no limits (none set)".to_string() } else { limits.join(", ") },

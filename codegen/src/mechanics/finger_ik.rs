@@ -38,71 +38,14 @@
 //! (Pieper 1968; Craig, *Introduction to Robotics*, section 4.7).
 //!
 //! A chain of two parallel revolute joints (a finger without a spread
-//! joint) is reduced by [`crate::planar_ik`]; [`analyse`] walks the chain
+//! joint) is reduced by [`super::planar_ik`]; [`analyse`] walks the chain
 //! once and returns either form as a [`ClosedFormIk`].
 
-use crate::ir::{DhConvention, Expr, Frame, FrameId, Joint, JointId, JointKind, Param, Rotation, Transform};
+use crate::kernel::ik::{ClosedFormIk, FingerIk};
+use model_dsl::{DhConvention, Expr, Frame, FrameId, Joint, JointId, JointKind, Param, Rotation, Transform};
 
 /// Tolerance of the structure tests (cosines, unit-vector components).
 const TOL: f64 = 1e-9;
-
-/// The constants of a frame's closed-form inverse kinematics (see the
-/// module docs for the symbols). Lengths in m, angles in rad.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FingerIk {
-    /// The frame whose origin is solved for.
-    pub frame: FrameId,
-    /// The spread, inner and outer joints, in chain order.
-    pub joints: [JointId; 3],
-    /// `k` in `theta = k q + offset` of each joint (`±1`).
-    pub signs: [f64; 3],
-    /// `M0` (base to the spread joint's frame before its rotation):
-    /// rotation, row-major.
-    pub r0: [[f64; 3]; 3],
-    /// `M0`: translation.
-    pub t0: [f64; 3],
-    /// `phi_n`, the angle of the second axis in the spread frame.
-    pub phi_n: f64,
-    /// `c`, the offset of the finger plane from the spread axis.
-    pub c: f64,
-    /// `rho0`.
-    pub rho0: f64,
-    /// `zeta0`.
-    pub zeta0: f64,
-    /// `phi_a`.
-    pub phi_a: f64,
-    /// `sigma` (`±1`).
-    pub sigma: f64,
-    /// `t2_xy`, the third joint's origin in the second joint's frame.
-    pub t2: [f64; 2],
-    /// `(m3_x, s m3_y)`.
-    pub m3: [f64; 2],
-    /// `beta`.
-    pub beta: f64,
-    /// `s` (`±1`).
-    pub s: f64,
-    /// The joints' limits (rad), if any.
-    pub limits: [Option<(f64, f64)>; 3],
-}
-
-/// The closed form of one frame of `[outputs] ik_closed_form`.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ClosedFormIk {
-    /// A spread joint, then two parallel joints (three joints).
-    Spread(FingerIk),
-    /// Two parallel joints (a planar two-link finger).
-    Planar(crate::planar_ik::PlanarIk),
-}
-
-impl ClosedFormIk {
-    /// The frame whose origin is solved for.
-    pub fn frame(&self) -> FrameId {
-        match self {
-            ClosedFormIk::Spread(ik) => ik.frame,
-            ClosedFormIk::Planar(ik) => ik.frame,
-        }
-    }
-}
 
 type Mat = [[f64; 4]; 4];
 
@@ -321,9 +264,14 @@ fn angle(x: f64, y: f64) -> f64 {
 }
 
 /// Recognise frame `f`'s chain (see the module docs and
-/// [`crate::planar_ik`]). `Err` says, in a sentence, why it does not
+/// [`super::planar_ik`]). `Err` says, in a sentence, why it does not
 /// qualify.
-pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId) -> Result<ClosedFormIk, String> {
+pub(crate) fn analyse(
+    frames: &[Frame],
+    joints: &[Joint],
+    params: &[Param],
+    f: FrameId,
+) -> Result<ClosedFormIk, String> {
     let mut path = Vec::new();
     let mut at = Some(f);
     while let Some(id) = at {
@@ -358,7 +306,7 @@ pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId)
         }
         let lim = |j: JointId| joints[j.0].limits;
         let limits = [lim(js[0].0), lim(js[1].0)];
-        return crate::planar_ik::reduce(f, &segs, &js, limits).map(ClosedFormIk::Planar);
+        return super::planar_ik::reduce(f, &segs, &js, limits).map(ClosedFormIk::Planar);
     }
     if js.len() != 3 {
         let names: Vec<String> = js.iter().map(|(j, _)| format!("`{}`", joints[j.0].name)).collect();
@@ -438,38 +386,30 @@ pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId)
     }))
 }
 
-/// Check every frame of `[outputs] ik_closed_form` (once the rest of the
-/// model is free of errors), with a diagnostic at the listed name.
-pub(crate) fn check(
-    cx: &mut crate::ctx::Ctx,
-    raw: Option<&crate::raw::RawOutputs>,
-    ids: &std::collections::HashMap<String, Option<FrameId>>,
-    frames: &[Frame],
-    joints: &[Joint],
-) {
-    if !cx.diags.is_empty() {
-        return;
-    }
-    let Some(list) = raw.and_then(|r| r.ik_closed_form.as_ref()) else {
-        return;
-    };
-    for name in list {
-        let Some(Some(f)) = ids.get(name.get_ref().as_str()) else {
-            continue;
-        };
-        if let Err(why) = analyse(frames, joints, &cx.params, *f) {
-            cx.push(
-                crate::diag::Diag::new(format!(
+/// Every frame of `[outputs] ik_closed_form` without a closed form, with
+/// why, at its entry in the list.
+pub(crate) fn findings(model: &model_dsl::Model) -> Vec<model_dsl::Finding> {
+    let mut out = Vec::new();
+    for &f in &model.outputs.ik_closed_form {
+        if let Err(why) = analyse(&model.frames, &model.joints, &model.params, f) {
+            let Some(span) = model.output_span(model_dsl::catalogue::FrameOutput::IkClosedForm, f) else {
+                continue;
+            };
+            out.push(model_dsl::Finding {
+                message: format!(
                     "frame `{}` has no closed-form finger inverse kinematics: {why}",
-                    name.get_ref()
-                ))
-                .at(name.span(), "listed in `ik_closed_form`")
-                .note(
+                    model.frames[f.0].name
+                ),
+                span,
+                label: "listed in `ik_closed_form`".into(),
+                notes: vec![
                     "closed-form IK needs a chain of revolute DH joints: two parallel joints (a planar two-link \
-                     finger), or a spread joint whose axis is perpendicular to the next, then two parallel joints",
-                )
-                .help("list only such frames in `ik_closed_form`"),
-            );
+                     finger), or a spread joint whose axis is perpendicular to the next, then two parallel joints"
+                        .into(),
+                ],
+                help: "list only such frames in `ik_closed_form`".into(),
+            });
         }
     }
+    out
 }

@@ -1,5 +1,5 @@
 //! Closed-form inverse kinematics of a planar two-joint finger: the
-//! constants of the closed form, from a chain [`crate::finger_ik`] has
+//! constants of the closed form, from a chain [`super::finger_ik`] has
 //! already walked and split into constant transforms around its joints.
 //!
 //! A frame qualifies when the chain from the base to it has exactly two
@@ -32,46 +32,11 @@
 //! Siciliano et al., *Robotics: Modelling, Planning and Control*, section
 //! 2.12.1), here for general DH geometry.
 //!
-//! May import: [`crate::ir`] (and the chain walk of [`crate::finger_ik`],
-//! which calls `reduce`).
+//! May import: `model-dsl`'s IR and `kernel::ik` (and is called by the
+//! chain walk of [`super::finger_ik`]).
 
-use crate::ir::{FrameId, JointId};
-
-/// The constants of a two-joint frame's closed-form inverse kinematics
-/// (see the module docs for the symbols). Lengths in m, angles in rad.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlanarIk {
-    /// The frame whose origin is solved for.
-    pub frame: FrameId,
-    /// The first and second joints, in chain order.
-    pub joints: [JointId; 2],
-    /// `k` in `theta = k q + offset` of each joint (`±1`).
-    pub signs: [f64; 2],
-    /// `M0` (base to the first joint's frame before its rotation):
-    /// rotation, row-major.
-    pub r0: [[f64; 3]; 3],
-    /// `M0`: translation.
-    pub t0: [f64; 3],
-    /// `c`, the height of the plane of motion along the first axis.
-    pub c: f64,
-    /// `t1_xy`, the second joint's origin in the first joint's frame.
-    pub t1: [f64; 2],
-    /// `m = (m2_x, s m2_y)`.
-    pub m2: [f64; 2],
-    /// `beta`.
-    pub beta: f64,
-    /// `s` (`±1`).
-    pub s: f64,
-    /// The joints' limits (rad), if any.
-    pub limits: [Option<(f64, f64)>; 2],
-}
-
-impl PlanarIk {
-    /// `L1 = |t1_xy|` and `L2 = |m|` (m).
-    pub fn lengths(&self) -> (f64, f64) {
-        (self.t1[0].hypot(self.t1[1]), self.m2[0].hypot(self.m2[1]))
-    }
-}
+use crate::kernel::ik::PlanarIk;
+use model_dsl::{FrameId, JointId};
 
 /// Tolerance of the structure tests (cosines, relative lengths).
 const TOL: f64 = 1e-9;
