@@ -320,6 +320,7 @@ def header(d):
         return nums([v for row in m for v in row])
     lines = [f"// Written by casadi_gen.py from the export of `{name}`.", "#pragma once", ""]
     lines.append(f"struct {name}_data {{")
+    lines.append("  static constexpr bool from_urdf = false;")
     lines.append(f"  static constexpr int n = {d['n']};")
     lines.append(f"  static constexpr int nj = {len(d['joints'])};")
     lines.append(f"  static constexpr double gravity[3] = {{{nums(d['gravity'])}}};")

@@ -2,8 +2,12 @@
 // `ffi/`), native Pinocchio (header-only, compiled here) and CasADi-generated
 // C (`casadi_gen.py`), per model and precision:
 //
-//   1. builds the Pinocchio model from the exported numbers (`<model>_data.hpp`,
-//      written by casadi_gen.py from `export_model`'s JSON);
+//   1. builds the Pinocchio model: for a shipped model file from the
+//      exported numbers (`<model>_data.hpp`, written by casadi_gen.py from
+//      `export_model`'s JSON); for a URDF-derived model with Pinocchio's
+//      URDF parser from the URDF itself (`pinocchio::urdf::buildModel`,
+//      fixed base, mimic joints as mimic joints), its coordinates checked
+//      by name against the generated kernels' (same order, one each);
 //   2. checks every competitor's outputs against the generated kernels at
 //      `CHECK_STATES` random states (bounds below) and aborts on a mismatch;
 //   3. times them interleaved: each round runs every (kernel, competitor)
@@ -21,7 +25,24 @@
 // origin, linear rows first, in base-frame axes (Pinocchio's
 // LOCAL_WORLD_ALIGNED); FK is the 4x4 pose in the base frame.
 //
+// URDF conventions matched: the base frame is the URDF's root link on both
+// sides (modelc imports it fixed at the base, Pinocchio without a root
+// joint makes it the world frame); FK and J are of the link's body frame;
+// a continuous joint, an angle for the generated kernels, is (cos, sin) in
+// Pinocchio's configuration (converted once per state, outside the timed
+// calls) and inside the CasADi traces; URDF <dynamics> damping is used by
+// neither (modelc imports it as a comment, Pinocchio's rnea and aba ignore
+// `model.damping`), so the viscous terms are zero. Pinocchio 4.1's `aba`,
+// `computeCoriolisMatrix` and analytical derivatives assert that the model
+// has no mimic joint: for a model with one (the Panda's second finger),
+// those rows have no Pinocchio entry.
+//
 // Built by run.sh; `models.hpp` (also written by run.sh) lists the models.
+// Compiled once per precision for the shipped models (a reduced joint
+// collection) and once per precision with -DURDF_MODELS=1 for the
+// URDF-derived ones (Pinocchio's default joint collection, the one its URDF
+// parser builds; a mimic joint cannot be carried over to another
+// collection).
 //
 // Over 600 lines because each kernel's value check and its timed calls are
 // written side by side for every competitor, so that what is checked is
@@ -29,6 +50,13 @@
 
 #include <pinocchio/multibody.hpp>
 
+#if URDF_MODELS
+#include <pinocchio/parsers/urdf.hpp>
+template <class T>
+using PModel = pinocchio::ModelTpl<T>;
+template <class T>
+using PData = pinocchio::DataTpl<T>;
+#else
 // The joint types the exported trees use (revolute about z or -z), plus
 // the mimic joint Pinocchio 4's model code requires in every collection.
 // A smaller collection than Pinocchio's default (25 types) keeps the
@@ -53,10 +81,12 @@ struct RevoluteCollectionTpl {
       JointDataVariant;
 };
 }  // namespace rev
+
 template <class T>
 using PModel = pinocchio::ModelTpl<T, 0, rev::RevoluteCollectionTpl>;
 template <class T>
 using PData = pinocchio::DataTpl<T, 0, rev::RevoluteCollectionTpl>;
+#endif
 
 #include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
@@ -131,6 +161,16 @@ struct Casadi {
   }
 };
 
+// One CasADi function of a model (listed in models.hpp): its key (`ne_m`,
+// `aba_fd`, ... as casadi_gen.py and trace_urdf name them), the algorithm
+// it traces (the table's "CasADi form") and its generated C.
+template <class T>
+struct CasFn {
+  const char *key, *form;
+  int (*f)(const T **, T **, casadi_int *, T *, int);
+  int (*work)(casadi_int *, casadi_int *, casadi_int *, casadi_int *);
+};
+
 #include "models.hpp"
 
 namespace {
@@ -138,6 +178,9 @@ namespace {
 constexpr int CHECK_STATES = 20;
 constexpr int STATES = 32;
 int ROUNDS = 201;
+// where the value checks write, per model, precision, kernel and
+// competitor, their largest relative difference (tab-separated; none if null)
+FILE *CHECKS = nullptr;
 
 // Tolerances of the value checks, relative to the largest magnitude of the
 // reference output (our f64 kernel at the same inputs): f64 outputs to
@@ -194,46 +237,124 @@ struct States {
 template <class T, class Data>
 PModel<T> build_model(pinocchio::FrameIndex &fid) {
   PModel<double> m;
-  typedef rev::RevoluteCollectionTpl<double, 0> Joints;
-  std::vector<pinocchio::JointIndex> ids;
-  for (int i = 0; i < Data::nj; ++i) {
-    const JointData &j = Data::joints[i];
-    if (j.q_index != i) {
-      fprintf(stderr, "joint %d drives coordinate %d: Pinocchio needs one joint per coordinate in order\n",
-              i, j.q_index);
+#if URDF_MODELS
+  if constexpr (Data::from_urdf) {
+    // Pinocchio's URDF parser on the URDF file itself: fixed base (no root
+    // joint), mimic joints as mimic joints
+    pinocchio::urdf::buildModel(std::string(Data::urdf), m, false, true);
+    if (m.nv != Data::n) {
+      fprintf(stderr, "%s: Pinocchio's model has %d velocity coordinates, the generated kernels %d\n", Data::urdf,
+              m.nv, Data::n);
       exit(3);
     }
+    for (int k = 0; k < Data::n; ++k) {
+      if (!m.existJointName(Data::names[k]) || m.joints[m.getJointId(Data::names[k])].idx_v() != k) {
+        fprintf(stderr, "%s: coordinate %d of the generated kernels, `%s`, is not Pinocchio's coordinate %d\n",
+                Data::urdf, k, Data::names[k], k);
+        exit(3);
+      }
+    }
+    if (!m.existFrame(Data::frame_name, pinocchio::BODY)) {
+      fprintf(stderr, "%s: no body frame `%s`\n", Data::urdf, Data::frame_name);
+      exit(3);
+    }
+    fid = m.getFrameId(Data::frame_name, pinocchio::BODY);
+    for (int k = 0; k < Data::n; ++k) m.armature[k] = Data::rotor_inertia[k];
+    return m.template cast<T>();
+  }
+#endif
+  if constexpr (!Data::from_urdf) {
+    typedef typename PModel<double>::JointCollection Joints;
+    std::vector<pinocchio::JointIndex> ids;
+    for (int i = 0; i < Data::nj; ++i) {
+      const JointData &j = Data::joints[i];
+      if (j.q_index != i) {
+        fprintf(stderr, "joint %d drives coordinate %d: Pinocchio needs one joint per coordinate in order\n", i,
+                j.q_index);
+        exit(3);
+      }
+      Eigen::Matrix3d r;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) r(a, b) = j.rotation[3 * a + b];
+      pinocchio::SE3 place(r, Eigen::Vector3d(j.translation[0], j.translation[1], j.translation[2]));
+      pinocchio::JointIndex parent = j.parent < 0 ? 0 : ids[j.parent];
+      pinocchio::JointIndex id;
+      if (j.axis_sign > 0)
+        id = m.addJoint(parent, typename Joints::JointModelRZ(), place, "j" + std::to_string(i));
+      else
+        id = m.addJoint(parent, typename Joints::JointModelRevoluteUnaligned(0.0, 0.0, -1.0), place,
+                        "j" + std::to_string(i));
+      ids.push_back(id);
+      Eigen::Matrix3d ic;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) ic(a, b) = j.inertia[3 * a + b];
+      m.appendBodyToJoint(id, pinocchio::Inertia(j.mass, Eigen::Vector3d(j.com[0], j.com[1], j.com[2]), ic),
+                          pinocchio::SE3::Identity());
+    }
+    for (int k = 0; k < Data::n; ++k) m.armature[k] = Data::rotor_inertia[k];
+    m.gravity.linear(Eigen::Vector3d(Data::gravity[0], Data::gravity[1], Data::gravity[2]));
+    const FrameData &fr = Data::frame;
     Eigen::Matrix3d r;
     for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) r(a, b) = j.rotation[3 * a + b];
-    pinocchio::SE3 place(r, Eigen::Vector3d(j.translation[0], j.translation[1], j.translation[2]));
-    pinocchio::JointIndex parent = j.parent < 0 ? 0 : ids[j.parent];
-    pinocchio::JointIndex id;
-    if (j.axis_sign > 0)
-      id = m.addJoint(parent, Joints::JointModelRZ(), place, "j" + std::to_string(i));
-    else
-      id = m.addJoint(parent, Joints::JointModelRevoluteUnaligned(0.0, 0.0, -1.0), place,
-                      "j" + std::to_string(i));
-    ids.push_back(id);
-    Eigen::Matrix3d ic;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) ic(a, b) = j.inertia[3 * a + b];
-    m.appendBodyToJoint(id,
-                        pinocchio::Inertia(j.mass, Eigen::Vector3d(j.com[0], j.com[1], j.com[2]), ic),
-                        pinocchio::SE3::Identity());
+      for (int b = 0; b < 3; ++b) r(a, b) = fr.rotation[3 * a + b];
+    pinocchio::JointIndex fj = fr.joint < 0 ? 0 : ids[fr.joint];
+    fid = m.addFrame(PModel<double>::Frame(
+        fr.name, fj, pinocchio::SE3(r, Eigen::Vector3d(fr.translation[0], fr.translation[1], fr.translation[2])),
+        pinocchio::OP_FRAME));
   }
-  for (int k = 0; k < Data::n; ++k) m.armature[k] = Data::rotor_inertia[k];
-  m.gravity.linear(Eigen::Vector3d(Data::gravity[0], Data::gravity[1], Data::gravity[2]));
-  const FrameData &fr = Data::frame;
-  Eigen::Matrix3d r;
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) r(a, b) = fr.rotation[3 * a + b];
-  pinocchio::JointIndex fj = fr.joint < 0 ? 0 : ids[fr.joint];
-  fid = m.addFrame(PModel<double>::Frame(fr.name, fj,
-                                    pinocchio::SE3(r, Eigen::Vector3d(fr.translation[0], fr.translation[1],
-                                                                      fr.translation[2])),
-                                    pinocchio::OP_FRAME));
   return m.template cast<T>();
+}
+
+// Per coordinate, the range the random states are drawn from: the model
+// file's limits for a shipped model; for a URDF-derived one Pinocchio's
+// position limits (the URDF's), or [-pi, pi] for a continuous joint and for
+// limits wider than a turn.
+template <class Data, class M>
+void state_limits(const M &model, double *lo, double *hi) {
+  if constexpr (Data::from_urdf) {
+    for (int k = 0; k < Data::n; ++k) {
+      const auto &jm = model.joints[model.getJointId(Data::names[k])];
+      double l = double(model.lowerPositionLimit[jm.idx_q()]), h = double(model.upperPositionLimit[jm.idx_q()]);
+      if (jm.nq() != 1 || !std::isfinite(l) || !std::isfinite(h) || h - l > 2 * M_PI || h <= l) {
+        l = -M_PI;
+        h = M_PI;
+      }
+      lo[k] = l;
+      hi[k] = h;
+    }
+  } else {
+    for (int k = 0; k < Data::n; ++k) {
+      lo[k] = Data::lower[k];
+      hi[k] = Data::upper[k];
+    }
+  }
+}
+
+// Pinocchio's configuration vector for the coordinates `q` (angles and
+// positions, the generated kernels' order, which build_model checked is
+// Pinocchio's velocity order): a continuous joint is (cos, sin).
+template <class M, class V>
+V configuration(const M &model, const V &q) {
+  V c(model.nq);
+  for (pinocchio::JointIndex j = 1; j < (pinocchio::JointIndex)model.njoints; ++j) {
+    const auto &jm = model.joints[j];
+    if (jm.nq() == 2) {
+      c[jm.idx_q()] = std::cos(q[jm.idx_v()]);
+      c[jm.idx_q() + 1] = std::sin(q[jm.idx_v()]);
+    } else if (jm.nq() == 1) {
+      c[jm.idx_q()] = q[jm.idx_v()];
+    }
+  }
+  return c;
+}
+
+// Whether the model has a mimic joint (which Pinocchio 4.1's aba,
+// computeCoriolisMatrix and analytical derivatives do not take).
+template <class M>
+bool has_mimic(const M &model) {
+  for (pinocchio::JointIndex j = 1; j < (pinocchio::JointIndex)model.njoints; ++j)
+    if (model.joints[j].shortname() == "JointModelMimic") return true;
+  return false;
 }
 
 template <class M>
@@ -305,6 +426,9 @@ void run_model(const char *name, bool f32) {
   PModel<T> model_nog = model;
   model_nog.gravity.setZero();
   PData<T> data(model), data_nog(model_nog);
+  const bool mimic = has_mimic(model);
+  double lo[n], hi[n];
+  state_limits<Data>(model, lo, hi);
   VecT visc(n);
   for (int k = 0; k < n; ++k) visc[k] = T(Data::viscous[k]);
 
@@ -316,7 +440,7 @@ void run_model(const char *name, bool f32) {
   for (int s = 0; s < STATES; ++s) {
     double q[n], qd[n], qdd[n], tau[n];
     for (int k = 0; k < n; ++k) {
-      q[k] = double(T(Data::lower[k] + (Data::upper[k] - Data::lower[k]) * u(rng)));
+      q[k] = double(T(lo[k] + (hi[k] - lo[k]) * u(rng)));
       qd[k] = double(T(2.0 * u(rng) - 1.0));
       qdd[k] = double(T(2.0 * u(rng) - 1.0));
     }
@@ -328,7 +452,10 @@ void run_model(const char *name, bool f32) {
       st.tau[s * n + k] = T(tau[k]);
     }
   }
-  auto qv = [&](int s) { return Eigen::Map<const VecT>(st.Q(s), n); };
+  // Pinocchio's configurations, made once per state (not timed)
+  std::vector<VecT> config;
+  for (int s = 0; s < STATES; ++s) config.push_back(configuration(model, VecT(Eigen::Map<const VecT>(st.Q(s), n))));
+  auto qv = [&](int s) -> const VecT & { return config[s]; };
   auto qdv = [&](int s) { return Eigen::Map<const VecT>(st.QD(s), n); };
   auto qddv = [&](int s) { return Eigen::Map<const VecT>(st.QDD(s), n); };
   auto tauv = [&](int s) { return Eigen::Map<const VecT>(st.TAU(s), n); };
@@ -374,8 +501,9 @@ void run_model(const char *name, bool f32) {
   };
   auto pin_m = [&](int s) { pinocchio::crba(model, data, qv(s)); sym(data); };
   add("M", "Pinocchio", [&](int s) { pin_m(s); clobber(); }, [&](int s) { pin_m(s); return rows(data.M); });
-  add("C", "Pinocchio", [&](int s) { pinocchio::computeCoriolisMatrix(model, data, qv(s), qdv(s)); clobber(); },
-      [&](int s) { pinocchio::computeCoriolisMatrix(model, data, qv(s), qdv(s)); return rows(data.C); });
+  if (!mimic)
+    add("C", "Pinocchio", [&](int s) { pinocchio::computeCoriolisMatrix(model, data, qv(s), qdv(s)); clobber(); },
+        [&](int s) { pinocchio::computeCoriolisMatrix(model, data, qv(s), qdv(s)); return rows(data.C); });
   VecT zero = VecT::Zero(n);
   add("C qd", "Pinocchio", [&](int s) { pinocchio::rnea(model_nog, data_nog, qv(s), qdv(s), zero); clobber(); },
       [&](int s) { pinocchio::rnea(model_nog, data_nog, qv(s), qdv(s), zero); return rows(data_nog.tau); });
@@ -386,16 +514,17 @@ void run_model(const char *name, bool f32) {
     pinocchio::computeCoriolisMatrix(model, data, qv(s), qdv(s));
     pinocchio::computeGeneralizedGravity(model, data, qv(s));
   };
-  add("M+C+G", "Pinocchio", [&](int s) { pin_mcg(s); clobber(); },
-      [&](int s) {
-        pin_mcg(s);
-        auto v = rows(data.M);
-        auto c = rows(data.C);
-        auto g = rows(data.g);
-        v.insert(v.end(), c.begin(), c.end());
-        v.insert(v.end(), g.begin(), g.end());
-        return v;
-      });
+  if (!mimic)
+    add("M+C+G", "Pinocchio", [&](int s) { pin_mcg(s); clobber(); },
+        [&](int s) {
+          pin_mcg(s);
+          auto v = rows(data.M);
+          auto c = rows(data.C);
+          auto g = rows(data.g);
+          v.insert(v.end(), c.begin(), c.end());
+          v.insert(v.end(), g.begin(), g.end());
+          return v;
+        });
   // M, C qd and G as a Pinocchio user gets them: crba, nonLinearEffects
   // (C qd + G) and computeGeneralizedGravity, C qd = nle - g
   VecT cqd(n);
@@ -425,7 +554,8 @@ void run_model(const char *name, bool f32) {
     tmp = tauv(s) - (visc.array() * qdv(s).array()).matrix();
     pinocchio::aba(model, data, qv(s), qdv(s), tmp);
   };
-  add("FD", "Pinocchio", [&](int s) { pin_fd(s); clobber(); }, [&](int s) { pin_fd(s); return rows(data.ddq); });
+  if (!mimic)
+    add("FD", "Pinocchio", [&](int s) { pin_fd(s); clobber(); }, [&](int s) { pin_fd(s); return rows(data.ddq); });
   auto pin_fk = [&](int s) {
     pinocchio::forwardKinematics(model, data, qv(s));
     pinocchio::updateFramePlacement(model, data, fid);
@@ -451,7 +581,7 @@ void run_model(const char *name, bool f32) {
   // value checks below run state after state and would see any
   // accumulation). Viscous friction as in ID and FD: + B on d/dqd of ID;
   // FD runs on tau - B qd, so its d/dqd gets - M^-1 B.
-  if constexpr (derivatives) {
+  if (derivatives && !mimic) {
     auto rdq = std::make_shared<MatT>(MatT::Zero(n, n)), rdv = std::make_shared<MatT>(MatT::Zero(n, n)),
          rda = std::make_shared<MatT>(MatT::Zero(n, n));
     auto pin_did = [&, rdq, rdv, rda](int s) {
@@ -482,11 +612,20 @@ void run_model(const char *name, bool f32) {
           return v;
         });
   }
-  // --- CasADi
-  auto cas = [&](const std::string &k, const std::string &who, Casadi<T> c, int r, int cols, bool fd_input) {
-    auto cp = std::make_shared<Casadi<T>>(c);
+  // --- CasADi (the functions models.hpp lists for the model: a model with
+  // a mimic joint has no ABA and no Coriolis-matrix trace)
+  const std::vector<CasFn<T>> cas_fns = Cas::fns();
+  auto find = [&](const std::string &key) -> const CasFn<T> * {
+    for (const auto &f : cas_fns)
+      if (key == f.key) return &f;
+    return nullptr;
+  };
+  auto cas = [&](const std::string &k, const std::string &key, int r, int cols, bool fd_input) {
+    const CasFn<T> *fn = find(key);
+    if (!fn) return;
+    auto cp = std::make_shared<Casadi<T>>(fn->f, fn->work);
     auto x = [&, fd_input](int s) { return fd_input ? st.TAU(s) : st.QDD(s); };
-    add(k, who, [=](int s) { (*cp)(st.Q(s), st.QD(s), x(s), o); clobber(); },
+    add(k, std::string("CasADi ") + fn->form, [=](int s) { (*cp)(st.Q(s), st.QD(s), x(s), o); clobber(); },
         [=](int s) {
           (*cp)(st.Q(s), st.QD(s), x(s), o);
           auto v = vec(o, r * cols);
@@ -494,16 +633,17 @@ void run_model(const char *name, bool f32) {
           return v;
         });
   };
-  cas("M", "CasADi NE", Cas::ne_m(), n, n, false);
-  cas("C qd", "CasADi NE", Cas::ne_cqd(), n, 1, false);
-  cas("G", "CasADi NE", Cas::ne_g(), n, 1, false);
-  cas("ID", "CasADi NE", Cas::ne_id(), n, 1, false);
-  cas("FD", "CasADi ABA", Cas::aba_fd(), n, 1, true);
-  cas("FK", "CasADi", Cas::fk(), 4, 4, false);
-  cas("J", "CasADi", Cas::jac(), 6, n, false);
-  {
-    auto cp = std::make_shared<Casadi<T>>(Cas::lag_mcg());
-    add("M+C+G", "CasADi Lagrangian", [=](int s) { (*cp)(st.Q(s), st.QD(s), st.QDD(s), o, o + n * n, o + 2 * n * n); clobber(); },
+  cas("M", "ne_m", n, n, false);
+  cas("C qd", "ne_cqd", n, 1, false);
+  cas("G", "ne_g", n, 1, false);
+  cas("ID", "ne_id", n, 1, false);
+  cas("FD", "aba_fd", n, 1, true);
+  cas("FK", "fk", 4, 4, false);
+  cas("J", "jac", 6, n, false);
+  if (const CasFn<T> *fn = find("lag_mcg")) {
+    auto cp = std::make_shared<Casadi<T>>(fn->f, fn->work);
+    add("M+C+G", std::string("CasADi ") + fn->form,
+        [=](int s) { (*cp)(st.Q(s), st.QD(s), st.QDD(s), o, o + n * n, o + 2 * n * n); clobber(); },
         [=](int s) {
           (*cp)(st.Q(s), st.QD(s), st.QDD(s), o, o + n * n, o + 2 * n * n);
           auto v = vec(o, 2 * n * n + n);
@@ -512,16 +652,17 @@ void run_model(const char *name, bool f32) {
           return v;
         });
   }
-  {
-    // M, C qd, G by the three Newton-Euler traces
-    auto cm = std::make_shared<Casadi<T>>(Cas::ne_m()), cc = std::make_shared<Casadi<T>>(Cas::ne_cqd()),
-         cg = std::make_shared<Casadi<T>>(Cas::ne_g());
+  if (find("ne_m") && find("ne_cqd") && find("ne_g")) {
+    // M, C qd, G by the three traces called one after the other
+    auto cm = std::make_shared<Casadi<T>>(find("ne_m")->f, find("ne_m")->work),
+         cc = std::make_shared<Casadi<T>>(find("ne_cqd")->f, find("ne_cqd")->work),
+         cg = std::make_shared<Casadi<T>>(find("ne_g")->f, find("ne_g")->work);
     auto call = [=](int s) {
       (*cm)(st.Q(s), st.QD(s), st.QDD(s), o);
       (*cc)(st.Q(s), st.QD(s), st.QDD(s), o + n * n);
       (*cg)(st.Q(s), st.QD(s), st.QDD(s), o + n * n + n);
     };
-    add("M+Cqd+G", "CasADi NE", [=](int s) { call(s); clobber(); },
+    add("M+Cqd+G", std::string("CasADi ") + Cas::mcqg_form, [=](int s) { call(s); clobber(); },
         [=](int s) {
           call(s);
           auto v = vec(o, n * n + 2 * n);
@@ -530,15 +671,21 @@ void run_model(const char *name, bool f32) {
         });
   }
   if constexpr (derivatives) {
-    cas("ID d/dq", "CasADi NE", Cas::id_dq(), n, n, false);
-    cas("ID d/dqd", "CasADi NE", Cas::id_dqd(), n, n, false);
-    cas("FD d/dq", "CasADi ABA", Cas::fd_dq(), n, n, true);
-    cas("FD d/dqd", "CasADi ABA", Cas::fd_dqd(), n, n, true);
+    cas("ID d/dq", "ne_id_dq", n, n, false);
+    cas("ID d/dqd", "ne_id_dqd", n, n, false);
+    cas("FD d/dq", "aba_fd_dq", n, n, true);
+    cas("FD d/dqd", "aba_fd_dqd", n, n, true);
   }
+  if (mimic)
+    fprintf(stderr,
+            "%s %s: a mimic joint: no Pinocchio C, M+C+G, FD or derivatives, no CasADi ABA or Coriolis matrix "
+            "(Pinocchio 4.1's aba, computeCoriolisMatrix and analytical derivatives do not take mimic joints)\n",
+            name, f32 ? "f32" : "f64");
 
   // --- value checks against our kernel (the first entry of each kernel is ours);
   // the reference is our f64 kernel at the same (rounded) inputs
   for (auto &e : es) {
+    double worst = 0;  // the largest |diff| / max|ref| over the states
     for (int s = 0; s < CHECK_STATES; ++s) {
       std::vector<double> got = e.value(s);
       std::vector<double> ref = ref_value<Ref, n>(e.kernel, st, s);
@@ -555,6 +702,7 @@ void run_model(const char *name, bool f32) {
         if (!(d <= err)) { err = d; at = i; }
       }
       double tol = tolerance(f32) * std::max(scale, 1e-300);
+      worst = std::max(worst, err / std::max(scale, 1e-300));
       if (!(err <= tol)) {
         fprintf(stderr,
                 "MISMATCH %s %s %s (%s) at state %d, entry %zu: %.17g vs reference %.17g "
@@ -564,7 +712,9 @@ void run_model(const char *name, bool f32) {
         exit(5);
       }
     }
+    if (CHECKS) fprintf(CHECKS, "%s\t%s\t%s\t%s\t%.3e\n", name, f32 ? "f32" : "f64", e.kernel.c_str(), e.who.c_str(), worst);
   }
+  if (CHECKS) fflush(CHECKS);
   fprintf(stderr, "%s %s: %zu entries agree at %d states (tolerance %.0e of each output's max magnitude)\n",
           name, f32 ? "f32" : "f64", es.size(), CHECK_STATES, tolerance(f32));
 
@@ -631,29 +781,56 @@ void run_model(const char *name, bool f32) {
 }  // namespace
 
 // Compiled once per precision (-DPRECISION=64 or 32: the models in that
-// precision) and once with -DPRECISION=0 (main), then linked together:
-// one TU instantiating Pinocchio for both scalars needs too much memory.
-void run_f64(int rounds);
-void run_f32(int rounds);
+// precision; with -DURDF_MODELS=1 the URDF-derived ones) and once with
+// -DPRECISION=0 (main), then linked together: one TU instantiating
+// Pinocchio for both scalars needs too much memory.
+void run_f64(int rounds, FILE *checks);
+void run_f32(int rounds, FILE *checks);
+void run_urdf_f64(int rounds, FILE *checks);
+void run_urdf_f32(int rounds, FILE *checks);
 
-#if PRECISION == 64
-void run_f64(int rounds) {
+#if PRECISION == 64 && !URDF_MODELS
+void run_f64(int rounds, FILE *checks) {
   ROUNDS = rounds;
+  CHECKS = checks;
   RUN_MODELS_F64();
 }
-#elif PRECISION == 32
-void run_f32(int rounds) {
+#elif PRECISION == 32 && !URDF_MODELS
+void run_f32(int rounds, FILE *checks) {
   ROUNDS = rounds;
+  CHECKS = checks;
   RUN_MODELS_F32();
 }
+#elif PRECISION == 64
+void run_urdf_f64(int rounds, FILE *checks) {
+  ROUNDS = rounds;
+  CHECKS = checks;
+  RUN_URDF_MODELS_F64();
+}
+#elif PRECISION == 32
+void run_urdf_f32(int rounds, FILE *checks) {
+  ROUNDS = rounds;
+  CHECKS = checks;
+  RUN_URDF_MODELS_F32();
+}
 #else
+// harness [rounds] [checks.tsv]: the table on stdout; with a second
+// argument, the largest relative difference of every value check to that file
 int main(int argc, char **argv) {
   int rounds = argc > 1 ? std::max(3, atoi(argv[1])) : 201;
+  FILE *checks = argc > 2 ? fopen(argv[2], "w") : nullptr;
+  if (argc > 2 && !checks) {
+    perror(argv[2]);
+    return 1;
+  }
   fprintf(stderr, "machine: %s; %d rounds, %d states\n", machine().c_str(), rounds, STATES);
   printf("| model | precision | kernel | generated (ns) | Pinocchio (ns) | Pinocchio / generated | CasADi (ns) | CasADi / generated | CasADi form |\n");
   printf("|---|---|---|---:|---:|---:|---:|---:|---|\n");
-  run_f64(rounds);
-  run_f32(rounds);
+  run_f64(rounds, checks);
+  run_urdf_f64(rounds, checks);
+  run_f32(rounds, checks);
+  run_urdf_f32(rounds, checks);
+  if (checks) fclose(checks);
   return 0;
 }
 #endif

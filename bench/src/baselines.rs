@@ -15,13 +15,20 @@ pub fn section(root: &Path) -> String {
     let mut s = String::from(
         "## 4. Baselines: Pinocchio and CasADi (optional, not in CI)\n\n\
          `bash bench/baselines/run.sh` (with `--native`, a second run with `-march=native` and \
-         `-C target-cpu=native`) installs what is missing — `pip install pin casadi` (Pinocchio's wheel \
-         ships its C++ headers and Boost; CasADi its code generator) and Debian's `libeigen3-dev` when no \
-         Eigen headers are found — exports each model's joint tree \
-         (`cargo run -p bench --bin export_model -- models/<model>.toml`), traces it in CasADi and generates C, \
-         builds one C++ harness with Pinocchio, the CasADi C and the generated kernels (a Rust static library, \
-         `bench/baselines/ffi/`, outside the workspace), checks every competitor's values against the generated \
-         kernels, times them interleaved and writes [`bench/baselines/RESULTS.md`](bench/baselines/RESULTS.md). \
+         `-C target-cpu=native`) installs what is missing into a venv under `bench/baselines/build/` — \
+         `pip install pin==4.1.0 casadi==3.8.2 example-robot-data==6.0.0 cmeel-urdfdom-headers==3.0.0` \
+         (Pinocchio's wheel ships its C++ headers, Boost and its URDF parser; CasADi its code generator, C++ \
+         headers and library; `example-robot-data` the published URDFs) — and Debian's `libeigen3-dev` when no \
+         Eigen headers are found. For the shipped models it exports each model's joint tree \
+         (`cargo run -p bench --bin export_model -- models/<model>.toml`), traces it in CasADi and generates C; \
+         for four published arms (Panda, Kinova Jaco 2, UR5, xArm7) it imports the package's URDF unedited \
+         (`modelc import`), generates their kernels into `bench/baselines/build/`, and traces Pinocchio's own \
+         algorithms on the model Pinocchio's URDF parser builds from the same file in CasADi (C++, \
+         `bench/baselines/trace_urdf.cpp`). It builds one C++ harness with Pinocchio (from the exported tree, or \
+         from the URDF with `pinocchio::urdf::buildModel`), the CasADi C and the generated kernels (a Rust static \
+         library, `bench/baselines/ffi/`, outside the workspace), checks every competitor's values against the \
+         generated kernels, times them interleaved and writes \
+         [`bench/baselines/RESULTS.md`](bench/baselines/RESULTS.md). \
          `report` copies that file here (without its title); run the script to refresh it.\n\n",
     );
     match std::fs::read_to_string(root.join(RESULTS)) {

@@ -16,6 +16,10 @@
 //! names of the generated kernels. Exit 2 when the model cannot be
 //! exported (couplings, pose or prismatic joints, soft segments).
 //!
+//! Models imported from a URDF (pose joints) do not come through here: for
+//! them the baselines' harness builds Pinocchio's model from the URDF file
+//! itself, with Pinocchio's URDF parser (`bench/baselines/urdf_models.py`).
+//!
 //! Numbers of the placements and bodies below 1e-14 in magnitude are
 //! written as 0: they are the rounding residue of `cos(pi/2)` and the like
 //! in the folding (the generator folds those exactly), and a 6e-17 left in

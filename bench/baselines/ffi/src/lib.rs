@@ -1,7 +1,10 @@
 //! `extern "C"` wrappers of the committed generated kernels of `puma560`,
 //! `chain7` and `barrett_finger` (the modules are included from
 //! `generated/src/` as they are, so this library times exactly the shipped
-//! code), for the C++ harness of `bench/baselines/`.
+//! code) and of the kernels run.sh generates from published URDFs into
+//! `bench/baselines/build/urdf/gen/` (the modules and their wrappers are
+//! listed in `bench/baselines/build/urdf_ffi.rs`, which run.sh writes), for
+//! the C++ harness of `bench/baselines/`.
 //!
 //! Every wrapper has the same C signature,
 //!
@@ -185,3 +188,7 @@ pub mod barrett_finger_ffi {
         derivatives!(barrett_finger, f32, 2);
     }
 }
+
+// The URDF-derived models: modules and wrappers written by run.sh
+// (`urdf_models.py glue`), with the macros above.
+include!("../../build/urdf_ffi.rs");
