@@ -44,7 +44,7 @@
 // parser builds; a mimic joint cannot be carried over to another
 // collection).
 //
-// Over 600 lines because each kernel's value check and its timed calls are
+// Over 800 lines because each kernel's value check and its timed calls are
 // written side by side for every competitor, so that what is checked is
 // visibly what is timed; split by competitor, they would drift apart.
 
@@ -184,9 +184,10 @@ FILE *CHECKS = nullptr;
 
 // Tolerances of the value checks, relative to the largest magnitude of the
 // reference output (our f64 kernel at the same inputs): f64 outputs to
-// 1e-9; f32 outputs (every competitor and ours in float) to 1e-3, about
-// 2^13 float epsilons, room for the conditioning of M in FD.
-double tolerance(bool f32) { return f32 ? 1e-3 : 1e-9; }
+// 1e-12 (the largest differences seen are below 5e-13, in FD, through the
+// conditioning of M); f32 outputs (every competitor and ours in float) to
+// 1e-3, about 2^13 float epsilons, room for the conditioning of M in FD.
+double tolerance(bool f32) { return f32 ? 1e-3 : 1e-12; }
 
 inline void clobber() { asm volatile("" : : : "memory"); }
 

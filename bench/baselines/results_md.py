@@ -224,7 +224,7 @@ def main():
         "configuration, made once per state outside the timed calls; URDF `<dynamics>` damping is used by neither side "
         "(modelc imports it as a comment; Pinocchio's `rnea` and `aba` ignore `model.damping`). "
         "Before timing, every competitor's outputs are checked "
-        "against the generated kernels at 20 random states within the joint limits (f64: to 1e-9 of each output's largest "
+        "against the generated kernels at 20 random states within the joint limits (f64: to 1e-12 of each output's largest "
         "magnitude; f32: to 1e-3, against the f64 kernels at the same rounded inputs); the run aborts on a mismatch, and the "
         "largest differences found are in the table below the timings.",
         "",

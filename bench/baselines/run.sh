@@ -38,6 +38,13 @@
 # generated kernels are a cargo build. After a change to `generated/` only
 # the Rust static library and the link are redone.
 #
+# From an empty build folder a run took about an hour on the project's
+# 2-core VM while other builds ran beside it (the CasADi C of chain7's
+# Lagrangian, the four header-only Pinocchio units, two of them with
+# Pinocchio's default joint collection at about 5 GB each, and the static
+# library of the generated kernels); a run with everything cached, well
+# under a minute (the timing itself takes seconds).
+#
 # ROUNDS=<k> sets the number of interleaved rounds (default 201);
 # JOBS=<k> the number of compilers run at once (default: the CPUs online).
 set -euo pipefail
@@ -120,7 +127,7 @@ done
 # cached <out> <inputs...> -- <command...>: runs `<command> -o <out>` in the
 # background (at most $njobs at once) unless <out> was made by the same
 # command from inputs with the same contents.
-pids=()
+outs=()
 built=0
 cached() {
   local out="$1" inputs=() key
@@ -132,13 +139,16 @@ cached() {
   while (( $(jobs -rp | wc -l) >= njobs )); do sleep 1; done
   log "${1##*/} ... -o ${out##*/}"
   built=$((built + 1))
+  outs+=("$out")
   ( rm -f "$out.key"; "$@" -o "$out" && printf '%s\n' "$key" > "$out.key" ) &
-  pids+=($!)
 }
+# waits for every job `cached` started; fails unless each wrote its key
+# (which it does only when its command succeeded)
 wait_all() {
-  local p
-  for p in "${pids[@]}"; do wait "$p"; done
-  pids=()
+  local o
+  wait
+  for o in "${outs[@]}"; do [[ -f "$o.key" ]] || { echo "failed to build ${o##*/}" >&2; exit 1; }; done
+  outs=()
 }
 
 # --- 3. the URDF-derived models: import, generate, trace
