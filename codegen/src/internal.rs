@@ -7,7 +7,7 @@ pub use crate::derive::{derive, derive_with, DeriveError, Derived};
 pub use crate::emit::{listing, rust};
 pub use crate::files::*;
 pub use crate::generate::*;
-pub use crate::kernel::choice::{Form, Report};
+pub use crate::kernel::choice::{Count, Form, Kind, Report};
 pub use crate::kernel::{values, Arg, Kernel, Part, Shape, Stage};
 pub use crate::mechanics::limits::LimitHit;
 pub use model_dsl::names::ident;

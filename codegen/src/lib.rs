@@ -20,7 +20,7 @@
 //! one way: model-dsl → mechanics → derive → kernel → emit → generate.
 //!
 //! The public API is the build.rs API ([`compile_models`], [`Config`],
-//! [`OutputSet`], [`Dynamics`], [`FrameOutput`], [`Limits`], [`Error`], [`Precision`];
+//! [`OutputSet`], [`Dynamics`], [`FrameOutput`], [`Limits`], [`CostModel`], [`Error`], [`Precision`];
 //! the catalogue of outputs is [`model_dsl::catalogue`]) and the symbolic engine [`sym`].
 
 // Matrix code indexes rows and columns symmetrically (`d[i][j]`, `d[j][i]`);
@@ -41,3 +41,4 @@ pub mod sym;
 pub use build_api::{compile_models, Config, Dynamics, Error, FrameOutput, OutputSet, Problem, ProblemKind};
 pub use derive::Limits;
 pub use model_dsl::{Precision, Trig};
+pub use sym::CostModel;

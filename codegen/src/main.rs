@@ -11,7 +11,8 @@
 //! another `generate` is writing; 4 derivation or emission failure; 64 bad
 //! command line: no model in the inputs, a subset of models that would
 //! orphan generated modules (without `--prune`), `eval` values that are not
-//! finite or arguments the output does not take.
+//! finite or arguments the output does not take, a `--cost` that does not
+//! read as weights.
 
 use clap::{Parser, Subcommand};
 use codegen::internal::{self as generate, GenError};
@@ -42,6 +43,17 @@ struct Cli {
     /// still go to stderr).
     #[arg(long, global = true)]
     quiet: bool,
+    /// The cost model: the price of each kind of operation, which picks the
+    /// emitted one of a quantity's equal forms and keeps or drops the
+    /// rewrites that should lower the cost. Comma-separated `name=weight`
+    /// pairs replacing default weights (`add=1, mul=1, div=4, sqrt=4,
+    /// call=30, sincos=40, special=50`; `call`: a lone sin, cos or atan2,
+    /// `sincos`: both of one angle in one call, `special`: a guarded special
+    /// function), whole numbers from 0 to 1000000, e.g. `--cost
+    /// sincos=10,call=8,div=14`. A model other than the default is named in
+    /// the generated headers; a bad name or weight is exit 64.
+    #[arg(long, global = true, value_name = "WEIGHTS", allow_hyphen_values = true)]
+    cost: Option<String>,
 }
 
 impl Cli {
@@ -57,6 +69,11 @@ impl Cli {
                 return Err(format!("--time-limit must be a positive number of seconds, got {t}"));
             }
             o.limits.time = Some(std::time::Duration::from_secs_f64(t));
+        }
+        if let Some(c) = &self.cost {
+            o.cost = c
+                .parse()
+                .map_err(|e| format!("--cost `{c}`: {e}\n  = help: e.g. `--cost sincos=10,call=8,div=14`"))?;
         }
         o.progress = self.progress || (!self.quiet && std::io::stderr().is_terminal());
         Ok(o)
@@ -128,7 +145,10 @@ enum Cmd {
     /// (with frames) or the `dynamics` name, the functions it generates,
     /// what they compute and what it needs of the model.
     Outputs,
-    /// Print operation counts (before and after CSE) and generation time per output.
+    /// Print operation counts (before and after CSE) and generation time per
+    /// output, and every formulation choice: each candidate form of the part
+    /// it decided with its count and weighted cost (under `--cost`), the
+    /// emitted one marked `*`.
     Stats { model: PathBuf },
     /// Evaluate one output numerically at a configuration.
     Eval {
@@ -233,11 +253,15 @@ fn models_of(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, ExitCode> {
 /// The command that regenerates an output, for its headers: the inputs as
 /// given (a folder with a trailing `/`, `./` dropped; `models/` when none),
 /// shell-quoted where a path holds other characters than letters, digits
-/// and `_-./+`. The output folder is left out, so that the same inputs give
+/// and `_-./+`, and `--cost` with every weight when the cost model is not
+/// the default. The output folder is left out, so that the same inputs give
 /// the same bytes wherever they are written. (The headers escape control
 /// characters on their own.)
-fn regenerate_command(inputs: &[PathBuf]) -> String {
+fn regenerate_command(inputs: &[PathBuf], cost: &codegen::CostModel) -> String {
     let mut cmd = String::from("cargo run -p codegen --bin modelc -- generate");
+    if *cost != codegen::CostModel::default() {
+        cmd.push_str(&format!(" --cost {}", cost.to_string().replace(' ', "")));
+    }
     if inputs.is_empty() {
         cmd.push_str(" models/");
     }
@@ -292,7 +316,7 @@ fn generate_cmd(
         Err(code) => return code,
     };
     let mut opts = opts.clone();
-    opts.regenerate = regenerate_command(&inputs_shown);
+    opts.regenerate = regenerate_command(&inputs_shown, &opts.cost);
     if !inputs_shown.is_empty() {
         opts.inputs = inputs_shown.iter().map(|i| shown_input(i)).collect();
     }
@@ -487,6 +511,41 @@ fn eval_args(
     Ok(given)
 }
 
+/// Every formulation choice of every kernel, for `modelc stats`: the
+/// part it decided and each candidate form with its count and its
+/// weighted cost under the cost model the choice was made by, the emitted
+/// one marked `*`.
+fn formulations(stats: &[generate::KernelStats], cost: &codegen::CostModel) -> String {
+    use codegen::internal::Count;
+    let mut out = String::new();
+    if stats.iter().all(|s| s.forms.is_empty()) {
+        return out;
+    }
+    out.push_str(&format!(
+        "formulations (every candidate with its count and weighted cost, the cheapest emitted and marked *; \
+         cost model {cost}):\n"
+    ));
+    for s in stats {
+        for r in &s.forms {
+            out.push_str(&format!("  {}: {} by one of:\n", s.name, r.part));
+            for (i, f) in r.forms.iter().enumerate() {
+                let mark = if i == r.emitted { '*' } else { ' ' };
+                let count = match f.count {
+                    Count::Emitted(c) => format!("{} ops, cost {}", c.total(), c.cost_with(&r.cost)),
+                    Count::Unshared(c) => format!(
+                        "{} ops before pair sharing (over 32 times an earlier form's cost), cost {}",
+                        c.total(),
+                        c.cost_with(&r.cost)
+                    ),
+                    Count::NotFormed(why) => format!("not formed, {why}"),
+                };
+                out.push_str(&format!("    {mark} {}: {count}\n", f.name));
+            }
+        }
+    }
+    out
+}
+
 /// The catalogue of outputs as text, for `modelc outputs`.
 fn outputs_table() -> String {
     use model_dsl::catalogue::{Dynamics, FrameOutput, Need, Row};
@@ -616,17 +675,7 @@ fn main() -> ExitCode {
                         );
                     }
                     println!("derivation {:?}, total generation {:?}", o.derive_time, o.total_time);
-                    // which formulation each kernel uses, with the other's count
-                    let mut header = false;
-                    for s in &o.stats {
-                        for r in &s.forms {
-                            if !header {
-                                println!("formulations (both counted, the cheaper emitted):");
-                                header = true;
-                            }
-                            println!("  {}: {r}", s.name);
-                        }
-                    }
+                    print!("{}", formulations(&o.stats, &opts.cost));
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(&[e]),
@@ -730,7 +779,7 @@ mod tests {
     fn the_regenerate_line_names_the_inputs_given() {
         let cmd = |inputs: &[&str]| {
             let inputs: Vec<PathBuf> = inputs.iter().map(PathBuf::from).collect();
-            regenerate_command(&inputs)
+            regenerate_command(&inputs, &Default::default())
         };
         let base = "cargo run -p codegen --bin modelc -- generate";
         // the repository's own command, however the folder is spelled
@@ -740,6 +789,15 @@ mod tests {
             assert_eq!(cmd(spelled), format!("{base} models/"), "{spelled:?}");
         }
         assert_eq!(cmd(&["."]), format!("{base} ./"));
+        // a cost model other than the default, every weight, before the inputs
+        let cheap = codegen::CostModel {
+            sincos: 1,
+            ..Default::default()
+        };
+        assert_eq!(
+            regenerate_command(&[], &cheap),
+            format!("{base} --cost add=1,mul=1,div=4,sqrt=4,call=30,sincos=1,special=50 models/")
+        );
         assert_eq!(cmd(&["./"]), format!("{base} ./"));
         assert_eq!(
             cmd(&["models/pendulum.toml", "/abs/x.toml"]),

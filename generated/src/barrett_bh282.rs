@@ -659,9 +659,12 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// Computed from `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix (`1/2 (Ddot + A)`,
     /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 113 ops).
+    /// the staged mass matrix would take 113 ops; `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents
+    /// of the staged mass matrix and momentum `p = D qd` would take 254 ops; the summed Christoffel
+    /// symbols of the Lagrangian mass matrix would take 109 ops; `1/2 d(C qd)/dqd`, forward-mode
+    /// tangents of the Newton-Euler Coriolis pass along each rate would take 366 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`
@@ -4606,9 +4609,12 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// Computed from `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix (`1/2 (Ddot + A)`,
     /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 113 ops).
+    /// the staged mass matrix would take 113 ops; `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents
+    /// of the staged mass matrix and momentum `p = D qd` would take 254 ops; the summed Christoffel
+    /// symbols of the Lagrangian mass matrix would take 109 ops; `1/2 d(C qd)/dqd`, forward-mode
+    /// tangents of the Newton-Euler Coriolis pass along each rate would take 366 ops).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j12` (`J12`, rad), `j21` (`J21`, rad), `j22` (`J22`, rad), `j31` (`J31`, rad), `j32`

@@ -541,9 +541,12 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// Computed from `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix (`1/2 (Ddot + A)`,
     /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 75 ops).
+    /// the staged mass matrix would take 75 ops; `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents
+    /// of the staged mass matrix and momentum `p = D qd` would take 206 ops; the summed Christoffel
+    /// symbols of the Lagrangian mass matrix would take 70 ops; `1/2 d(C qd)/dqd`, forward-mode
+    /// tangents of the Newton-Euler Coriolis pass along each rate would take 346 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j21` (`J21`, rad), `j31` (`J31`, rad).
@@ -1490,9 +1493,12 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
+    /// Computed from `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix (`1/2 (Ddot + A)`,
     /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 75 ops).
+    /// the staged mass matrix would take 75 ops; `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents
+    /// of the staged mass matrix and momentum `p = D qd` would take 206 ops; the summed Christoffel
+    /// symbols of the Lagrangian mass matrix would take 70 ops; `1/2 d(C qd)/dqd`, forward-mode
+    /// tangents of the Newton-Euler Coriolis pass along each rate would take 346 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (`J41`, rad), `j11` (`J11`, rad),
     /// `j21` (`J21`, rad), `j31` (`J31`, rad).

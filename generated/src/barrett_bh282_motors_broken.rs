@@ -439,9 +439,13 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
-    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 38 ops).
+    /// Computed from the summed Christoffel symbols of the Lagrangian mass matrix
+    /// (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
+    /// tangents `dD/dq_i` of the staged mass matrix would take 38 ops; `1/2 (Ddot + J_p - J_p^T)`,
+    /// forward-mode tangents of the staged mass matrix and momentum `p = D qd` would take 128 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 36 ops;
+    /// `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate
+    /// would take 193 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
     /// (rad).
@@ -1229,9 +1233,13 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
-    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 38 ops).
+    /// Computed from the summed Christoffel symbols of the Lagrangian mass matrix
+    /// (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
+    /// tangents `dD/dq_i` of the staged mass matrix would take 38 ops; `1/2 (Ddot + J_p - J_p^T)`,
+    /// forward-mode tangents of the staged mass matrix and momentum `p = D qd` would take 128 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 36 ops;
+    /// `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate
+    /// would take 193 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (rad), `m2` (rad), `m3` (rad), `m4`
     /// (rad).

@@ -223,9 +223,13 @@ pub mod f64 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
-    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 13 ops).
+    /// Computed from the summed Christoffel symbols of the Lagrangian mass matrix
+    /// (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
+    /// tangents `dD/dq_i` of the staged mass matrix would take 13 ops; `1/2 (Ddot + J_p - J_p^T)`,
+    /// forward-mode tangents of the staged mass matrix and momentum `p = D qd` would take 19 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 10 ops;
+    /// `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate
+    /// would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -460,11 +464,15 @@ pub mod f64 {
     ///
     /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
     /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
-    /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
-    /// `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
-    /// tangents `dD/dq_i` of the staged mass matrix would take 13 ops). On its own (`gravity`), `G`
-    /// is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
-    /// passes would take 16 ops).
+    /// (`coriolis_matrix`), `C` is computed from the summed Christoffel symbols of the Lagrangian
+    /// mass matrix (9 ops for this part; `1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 13 ops; `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents
+    /// of the staged mass matrix and momentum `p = D qd` would take 19 ops; `1/2 (Ddot + A)` over
+    /// `dD/dq` of the Lagrangian mass matrix would take 10 ops; `1/2 d(C qd)/dqd`, forward-mode
+    /// tangents of the Newton-Euler Coriolis pass along each rate would take 15 ops). On its own
+    /// (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 7 + 9 + 10 = 26 ops.
@@ -1085,9 +1093,13 @@ pub mod f32 {
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (`1/2 (Ddot + A)`,
-    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix would take 13 ops).
+    /// Computed from the summed Christoffel symbols of the Lagrangian mass matrix
+    /// (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
+    /// tangents `dD/dq_i` of the staged mass matrix would take 13 ops; `1/2 (Ddot + J_p - J_p^T)`,
+    /// forward-mode tangents of the staged mass matrix and momentum `p = D qd` would take 19 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 10 ops;
+    /// `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate
+    /// would take 15 ops).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (`J31`, rad), `j32` (`J32`, rad).
     ///
@@ -1322,11 +1334,15 @@ pub mod f32 {
     ///
     /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (7 ops for this part;
     /// the symbolic composite-rigid-body algorithm would take 7 ops). On its own
-    /// (`coriolis_matrix`), `C` is computed from the Lagrangian terms (9 ops for this part;
-    /// `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode
-    /// tangents `dD/dq_i` of the staged mass matrix would take 13 ops). On its own (`gravity`), `G`
-    /// is computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler
-    /// passes would take 16 ops).
+    /// (`coriolis_matrix`), `C` is computed from the summed Christoffel symbols of the Lagrangian
+    /// mass matrix (9 ops for this part; `1/2 (Ddot + A)`,
+    /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
+    /// the staged mass matrix would take 13 ops; `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents
+    /// of the staged mass matrix and momentum `p = D qd` would take 19 ops; `1/2 (Ddot + A)` over
+    /// `dD/dq` of the Lagrangian mass matrix would take 10 ops; `1/2 d(C qd)/dqd`, forward-mode
+    /// tangents of the Newton-Euler Coriolis pass along each rate would take 15 ops). On its own
+    /// (`gravity`), `G` is computed from the Lagrangian terms (10 ops for this part; symbolic
+    /// recursive Newton-Euler passes would take 16 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 7 + 9 + 10 = 26 ops.

@@ -900,8 +900,12 @@ pub mod f64 {
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
     /// Computed by `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
-    /// forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms would take
-    /// 1469 ops).
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix (`1/2 (Ddot + J_p - J_p^T)`,
+    /// forward-mode tangents of the staged mass matrix and momentum `p = D qd` would take 1161 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 1469 ops; the summed
+    /// Christoffel symbols of the Lagrangian mass matrix would take 1841 ops; `1/2 d(C qd)/dqd`,
+    /// forward-mode tangents of the Newton-Euler Coriolis pass along each rate would take 1041
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
     /// (rad), `q5` (rad), `q6` (rad).
@@ -2984,9 +2988,13 @@ pub mod f64 {
     /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
     /// (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)`,
     /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469 ops). On
-    /// its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part;
-    /// symbolic recursive Newton-Euler passes would take 48 ops).
+    /// the staged mass matrix (937 ops for this part; `1/2 (Ddot + J_p - J_p^T)`, forward-mode
+    /// tangents of the staged mass matrix and momentum `p = D qd` would take 1161 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 1469 ops; the summed
+    /// Christoffel symbols of the Lagrangian mass matrix would take 1841 ops; `1/2 d(C qd)/dqd`,
+    /// forward-mode tangents of the Newton-Euler Coriolis pass along each rate would take 1041
+    /// ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this
+    /// part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 256 + 937 + 29 = 1222 ops.
@@ -12795,8 +12803,12 @@ pub mod f32 {
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
     /// Computed by `1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
-    /// forward-mode tangents `dD/dq_i` of the staged mass matrix (the Lagrangian terms would take
-    /// 1469 ops).
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix (`1/2 (Ddot + J_p - J_p^T)`,
+    /// forward-mode tangents of the staged mass matrix and momentum `p = D qd` would take 1161 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 1469 ops; the summed
+    /// Christoffel symbols of the Lagrangian mass matrix would take 1841 ops; `1/2 d(C qd)/dqd`,
+    /// forward-mode tangents of the Newton-Euler Coriolis pass along each rate would take 1041
+    /// ops).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (rad), `q2` (rad), `q3` (rad), `q4`
     /// (rad), `q5` (rad), `q6` (rad).
@@ -14873,9 +14885,13 @@ pub mod f32 {
     /// (256 ops for this part; the Lagrangian terms would take 372 ops). On its own
     /// (`coriolis_matrix`), `C` is computed by `1/2 (Ddot + A)`,
     /// `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the forward-mode tangents `dD/dq_i` of
-    /// the staged mass matrix (937 ops for this part; the Lagrangian terms would take 1469 ops). On
-    /// its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part;
-    /// symbolic recursive Newton-Euler passes would take 48 ops).
+    /// the staged mass matrix (937 ops for this part; `1/2 (Ddot + J_p - J_p^T)`, forward-mode
+    /// tangents of the staged mass matrix and momentum `p = D qd` would take 1161 ops;
+    /// `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix would take 1469 ops; the summed
+    /// Christoffel symbols of the Lagrangian mass matrix would take 1841 ops; `1/2 d(C qd)/dqd`,
+    /// forward-mode tangents of the Newton-Euler Coriolis pass along each rate would take 1041
+    /// ops). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this
+    /// part; symbolic recursive Newton-Euler passes would take 48 ops).
     ///
     /// Here the three share one body, whose intermediates common to them are computed once; the
     /// separate kernels take 256 + 937 + 29 = 1222 ops.

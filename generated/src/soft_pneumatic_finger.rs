@@ -1310,7 +1310,12 @@ pub mod f64 {
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
-    /// each rate (the Lagrangian terms would take 4589 ops).
+    /// each rate (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix would take 4121 ops;
+    /// `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents of the staged mass matrix and momentum
+    /// `p = D qd` would take 5046 ops; `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix
+    /// would take 4705 ops; the summed Christoffel symbols of the Lagrangian mass matrix would take
+    /// 4589 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
     /// (SI).
@@ -7689,7 +7694,12 @@ pub mod f32 {
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
-    /// each rate (the Lagrangian terms would take 4589 ops).
+    /// each rate (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix would take 4121 ops;
+    /// `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents of the staged mass matrix and momentum
+    /// `p = D qd` would take 5046 ops; `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix
+    /// would take 4705 ops; the summed Christoffel symbols of the Lagrangian mass matrix would take
+    /// 4589 ops).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (SI), `dy1` (SI), `dx2` (SI), `dy2`
     /// (SI).

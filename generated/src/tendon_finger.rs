@@ -1477,7 +1477,12 @@ pub mod f64 {
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
-    /// each rate (the Lagrangian terms would take 1250 ops).
+    /// each rate (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix would take 548 ops;
+    /// `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents of the staged mass matrix and momentum
+    /// `p = D qd` would take 807 ops; `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix
+    /// would take 1250 ops; the summed Christoffel symbols of the Lagrangian mass matrix would take
+    /// 1320 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///
@@ -3958,7 +3963,12 @@ pub mod f32 {
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
     /// Computed by `1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along
-    /// each rate (the Lagrangian terms would take 1250 ops).
+    /// each rate (`1/2 (Ddot + A)`, `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`, over the
+    /// forward-mode tangents `dD/dq_i` of the staged mass matrix would take 548 ops;
+    /// `1/2 (Ddot + J_p - J_p^T)`, forward-mode tangents of the staged mass matrix and momentum
+    /// `p = D qd` would take 807 ops; `1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix
+    /// would take 1250 ops; the summed Christoffel symbols of the Lagrangian mass matrix would take
+    /// 1320 ops).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (rad), `th2` (rad), `th3` (rad).
     ///

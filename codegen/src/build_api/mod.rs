@@ -73,7 +73,7 @@ pub use outputs::{Dynamics, FrameOutput, OutputSet};
 
 use crate::files;
 use crate::generate::{self, EmitOptions, GeneratedFile};
-use crate::Limits;
+use crate::{CostModel, Limits};
 use model_dsl::Precision;
 use std::panic::Location;
 use std::path::{Path, PathBuf};
@@ -126,6 +126,7 @@ pub struct Config {
     cargo_metadata: bool,
     equations: bool,
     limits: Limits,
+    cost: CostModel,
 }
 
 impl Default for Config {
@@ -149,6 +150,7 @@ impl Config {
             cargo_metadata: true,
             equations: false,
             limits: Limits::default(),
+            cost: CostModel::default(),
         }
     }
 
@@ -244,6 +246,28 @@ impl Config {
     /// limit, with the outputs that stay cheap.
     pub fn limits(mut self, limits: Limits) -> Self {
         self.limits = limits;
+        self
+    }
+
+    /// Weigh operations by `cost` wherever the generator compares costs:
+    /// which of a quantity's equal forms is emitted, and the rewrites kept
+    /// only when they lower the cost (shared factor and term pairs, angle
+    /// sums, common factors). The default ([`CostModel::default`]: a lone
+    /// `sin`, `cos` or `atan2` call 30 additions, a `sincos` 40, a division
+    /// or square root 4, a special function 50, an addition or
+    /// multiplication 1) gives the code `modelc generate` gives; another
+    /// model is named in each generated file's header. Every form computes
+    /// the same values: only the operations differ.
+    ///
+    /// ```no_run
+    /// use codegen::{Config, CostModel};
+    /// // a target whose trigonometry is cheap (a CORDIC unit) and division dear
+    /// let cost = CostModel { call: 8, sincos: 10, div: 14, ..CostModel::default() };
+    /// // or from the command line's text: "call=8, sincos=10, div=14".parse().unwrap()
+    /// Config::new().cost_model(cost).compile(&["models/arm.toml"]).unwrap();
+    /// ```
+    pub fn cost_model(mut self, cost: CostModel) -> Self {
+        self.cost = cost;
         self
     }
 
@@ -386,6 +410,7 @@ impl Config {
                 regenerate: "cargo build (build.rs calls codegen::compile_models / codegen::Config)".into(),
                 header_notes: overrides::apply(self, model, path)?,
                 limits: self.limits.clone(),
+                cost: self.cost,
                 progress: false,
                 ..EmitOptions::default()
             })

@@ -351,7 +351,7 @@ fn mass_coriolis_gravity(
     let Staged { stages, values } = Staged::merged(cx, &parts);
     let separate: Vec<usize> = reports
         .iter()
-        .map(|r| r.used.ops.map_or(0, |c| c.total() as usize))
+        .map(|r| r.used().ops().map_or(0, |c| c.total() as usize))
         .collect();
     let how: Vec<String> = reports.iter().map(|r| r.to_string()).collect();
     Kernel {

@@ -396,11 +396,11 @@ fn inverse_dynamics(cx: &mut Ctx, low: &Lowering, et: &EnergyTerms) -> Vec<Id> {
 
 /// The Coriolis matrix from the Christoffel symbols of `M` or from the
 /// split `1/2 (Mdot + A)`, whichever has the lower weighted cost after CSE
-/// ([`crate::sym::OpCount::cost`]), as every formulation choice.
+/// ([`crate::sym::OpCount::cost_in`]), as every formulation choice.
 fn coriolis_matrix(cx: &mut Ctx, lg: &Lagrangian, low: &Lowering) -> Vec<Id> {
     let a: Vec<Id> = lg.coriolis_matrix_christoffel(cx, low).into_iter().flatten().collect();
     let b: Vec<Id> = lg.coriolis_matrix_split(cx, low).into_iter().flatten().collect();
-    let count = |cx: &Ctx, v: &[Id]| crate::kernel::Staged::plain(v.to_vec()).op_count(cx).cost();
+    let count = |cx: &Ctx, v: &[Id]| crate::kernel::Staged::plain(v.to_vec()).op_count(cx).cost_in(cx);
     if count(cx, &b) < count(cx, &a) {
         b
     } else {

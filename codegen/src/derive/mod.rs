@@ -36,7 +36,7 @@ use crate::mechanics::kinematics::Kinematics;
 pub use crate::mechanics::limits::Limits;
 use crate::mechanics::limits::{Budget, LimitHit};
 use crate::mechanics::lower::{ident, Lowering};
-use crate::sym::{Ctx, SymId};
+use crate::sym::{CostModel, Ctx, SymId};
 use model_dsl::Dynamics;
 use model_dsl::{JointKind, Model};
 
@@ -259,16 +259,20 @@ impl ArgSet {
     }
 }
 
-/// Derive every output the model asks for, with the default [`Limits`].
+/// Derive every output the model asks for, with the default [`Limits`]
+/// and [`CostModel`].
 pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
-    derive_with(model, &Limits::default(), &mut |_| {})
+    derive_with(model, &Limits::default(), &CostModel::default(), &mut |_| {})
 }
 
-/// Derive every output the model asks for within `limits`, calling
-/// `progress` with the name of each part as it starts.
+/// Derive every output the model asks for within `limits`, every cost
+/// compared under `cost` (formulation choices and cost-lowering rewrites,
+/// [`Ctx::set_cost_model`]), calling `progress` with the name of each part
+/// as it starts.
 pub fn derive_with<'m>(
     model: &'m Model,
     limits: &Limits,
+    cost: &CostModel,
     progress: &mut dyn FnMut(&str),
 ) -> Result<Derived<'m>, DeriveError> {
     let budget = Budget::new(limits);
@@ -277,6 +281,7 @@ pub fn derive_with<'m>(
         elapsed: budget.elapsed(),
     };
     let mut cx = Ctx::new();
+    cx.set_cost_model(*cost);
     cx.set_expand_max_terms(limits.expand_max_terms);
     // the rewriting passes stop early past the limits; every part is
     // checked after it, and the whole derivation at the end

@@ -7,7 +7,7 @@
 //! |---|---|
 //! | [`ir`] | the kernel IR: [`Kernel`], [`Arg`], [`Shape`] (and a tuple's [`Part`]s), [`Stage`], and its lowering to straight-line programs |
 //! | [`staged`] | staged values ([`Staged`]), named bindings, forward-mode tangents through bound intermediates, merging several staged values into one body |
-//! | [`choice`] | the choice between two equal formulations by operation count, with a structured [`Report`] |
+//! | [`choice`] | the choice among any number of equal formulations by weighted cost, with a structured [`Report`] of every candidate |
 //! | [`names`] | the names of emitted temporaries, chosen so they never shadow a symbol |
 //! | [`validate`] | the checks a kernel passes before any emitter sees it |
 //! | [`values`] | a kernel's numeric values laid out by its shape (JSON, text), for `modelc eval` |
@@ -22,7 +22,7 @@ pub(crate) mod staged;
 pub(crate) mod validate;
 pub mod values;
 
-pub(crate) use choice::Choice;
+pub(crate) use choice::{Candidate, Choice};
 pub(crate) use ir::Lowered;
 pub use ir::{Arg, Kernel, Part, Shape, Stage};
 pub(crate) use staged::{bind_named, jvp, Staged};

@@ -31,7 +31,7 @@ use crate::sym::{Ctx, Id};
 pub(crate) fn crba(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> Staged {
     let expanded = crba_with(cx, low, tree, rotor, false);
     let bound = crba_with(cx, low, tree, rotor, true);
-    if bound.op_count(cx).cost() < expanded.op_count(cx).cost() {
+    if bound.op_count(cx).cost_in(cx) < expanded.op_count(cx).cost_in(cx) {
         bound
     } else {
         expanded

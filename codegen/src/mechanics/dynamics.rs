@@ -1,8 +1,8 @@
 //! The dynamics of a model, `D(q) qdd + C(q, qd) qd + G(q) + F(qd) = tau`,
-//! every quantity in its two equal forms — the Lagrangian terms
+//! every quantity in its equal forms — the Lagrangian terms
 //! ([`super::lagrange`]) and staged passes (Newton-Euler, [`super::rnea`];
 //! composite-rigid-body, [`super::crba`]; forward-mode tangents of staged
-//! code) — of which the cheaper is chosen ([`Choice`]):
+//! code) — of which the cheapest is chosen ([`Choice`]):
 //!
 //! - inverse dynamics `tau = D qdd + C qd + G + F(qd)` with joint friction
 //!   `F = viscous qd + coulomb sign(qd)` (`sign(0) = 0`) and reflected
@@ -183,7 +183,7 @@ impl DynamicsTerms {
             budget.check(cx, "the mass matrix by Newton-Euler columns")?;
             let crba = super::crba::crba(cx, low, &tree, &rotor);
             budget.check(cx, "the mass matrix by the composite-rigid-body algorithm")?;
-            let d_crba = crba.op_count(cx).cost() < cols.op_count(cx).cost();
+            let d_crba = crba.op_count(cx).cost_in(cx) < cols.op_count(cx).cost_in(cx);
             let d_staged = if d_crba { crba } else { cols };
             RneaTerms {
                 tau: with_elastic(cx, tau),

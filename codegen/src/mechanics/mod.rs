@@ -2,8 +2,9 @@
 //!
 //! From the model IR to symbolic expressions, and nothing else: no kernel
 //! literals, no user-facing docs (those are `derive`'s). Staged results are
-//! [`crate::kernel::Staged`] values; where a quantity has two equal forms,
-//! both are built and the cheaper is taken by [`crate::kernel::Choice`].
+//! [`crate::kernel::Staged`] values; where a quantity has several equal
+//! forms, each is built and the cheapest is taken by
+//! [`crate::kernel::Choice`].
 //!
 //! | module | mathematics |
 //! |---|---|
@@ -21,7 +22,7 @@
 //! | [`energy_regressor`] | identification from energy: `T + V = Y_e pi` |
 //! | [`crba`] | the symbolic composite-rigid-body algorithm |
 //! | [`ldlt`] | the unrolled `L D L^T` solve of forward dynamics |
-//! | [`dynamics`] | every dynamics quantity in both forms, the cheaper chosen |
+//! | [`dynamics`] | every dynamics quantity in each of its forms (two, five for the Coriolis matrix), the cheapest chosen |
 //! | [`energies`] | formulas lowered; `M`, `G`, dissipation and inputs of a model given by its energies |
 //! | [`formula_check`] | the parts of formulas that fold to infinity or NaN, located |
 //! | [`soft_kinematics`] | the PCC arc transform, its motions and the backbone |

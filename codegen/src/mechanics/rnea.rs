@@ -106,8 +106,8 @@ pub(crate) fn inverse_dynamics(
 fn cheapest(cx: &Ctx, forms: Vec<Staged>) -> Staged {
     let mut best: Option<(u64, Staged)> = None;
     for st in forms {
-        // the weighted cost, as every formulation choice (`sym::CostModel`)
-        let ops = st.op_count(cx).cost();
+        // the weighted cost, as every formulation choice (the arena's `sym::CostModel`)
+        let ops = st.op_count(cx).cost_in(cx);
         if best.as_ref().is_none_or(|(b, _)| ops < *b) {
             best = Some((ops, st));
         }

@@ -15,8 +15,9 @@
 //! replace a call into `libm` (about 100 instructions, and a spill of
 //! every live register) by at most four multiplications and two additions.
 //! Whether that pays is decided by the weighted cost of the whole program
-//! set ([`super::count::CostModel`]), not per rewrite: the rewrite is kept
-//! only when it lowers [`OpCount::cost`](super::OpCount::cost).
+//! set under the arena's [`super::count::CostModel`], not per rewrite: the
+//! rewrite is kept only when it lowers that cost
+//! ([`OpCount::cost_in`](super::OpCount::cost_in)).
 //!
 //! Like [`super::pairs`], the rewritten nodes are built as given (the
 //! simplifying constructors would fold the products back into `sin(b + d)`
@@ -78,7 +79,7 @@ impl Ctx {
             return groups.to_vec();
         }
         let rewritten = self.apply_splits(groups, &splits);
-        if programs_count(self, &rewritten).cost() < programs_count(self, groups).cost() {
+        if programs_count(self, &rewritten).cost_in(self) < programs_count(self, groups).cost_in(self) {
             rewritten
         } else {
             groups.to_vec()

@@ -111,6 +111,8 @@ pub struct Ctx {
     pub(super) share_memo: HashMap<Vec<Vec<Id>>, Vec<Vec<Id>>>,
     /// Where the long rewriting passes stop early ([`Ctx::set_stop`]).
     stop: (Option<std::time::Instant>, Option<usize>),
+    /// The weights every cost comparison uses ([`Ctx::set_cost_model`]).
+    cost_model: super::count::CostModel,
 }
 
 impl Ctx {
@@ -124,6 +126,24 @@ impl Ctx {
     /// [`EXPAND_MAX_TERMS`](super::build::EXPAND_MAX_TERMS)).
     pub fn set_expand_max_terms(&mut self, n: usize) {
         self.expand_limit = Some(n);
+    }
+
+    /// Weigh operations by `m` ([`CostModel`](super::CostModel), default
+    /// [`CostModel::default`](super::CostModel::default)) wherever a
+    /// derivation in this arena compares costs: formulation choices, and
+    /// the rewrites kept only when they lower the cost (pair sharing,
+    /// common factors, angle-sum splits, CSE's moves). Set it before
+    /// deriving: results already memoised under another model are dropped.
+    pub fn set_cost_model(&mut self, m: super::count::CostModel) {
+        if m != self.cost_model {
+            self.share_memo.clear();
+        }
+        self.cost_model = m;
+    }
+
+    /// The weights costs are compared by ([`Ctx::set_cost_model`]).
+    pub fn cost_model(&self) -> &super::count::CostModel {
+        &self.cost_model
     }
 
     /// Let the long rewriting passes (pair sharing, common factors) stop

@@ -7,14 +7,17 @@
 //! factors (multiplied together first); `x^n` costs n-1 multiplications.
 //!
 //! Operations are not equally expensive, so formulation choices compare a
-//! weighted [`OpCount::cost`] ([`CostModel`]), not the plain count: a
-//! call into `libm` for a sine, cosine or both at once (`sincos`) runs
-//! about 70–100 instructions, a division or a square root one instruction
-//! of 13–20 cycles' latency, an addition or multiplication one of 3–4.
+//! weighted cost ([`OpCount::cost_in`], under the [`CostModel`] the arena
+//! holds), not the plain count: a call into `libm` for a sine, cosine or
+//! both at once (`sincos`) runs about 70–100 instructions, a division or a
+//! square root one instruction of 13–20 cycles' latency, an addition or
+//! multiplication one of 3–4.
 
 use super::arena::{Ctx, Id, Node};
 use std::collections::HashMap;
+use std::fmt;
 use std::ops::AddAssign;
+use std::str::FromStr;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 /// Arithmetic operations of an expression set or program, by kind.
@@ -42,7 +45,10 @@ pub struct OpCount {
 }
 
 /// The price of each kind of operation, in additions: what formulation
-/// choices minimise ([`OpCount::cost`]).
+/// choices and the rewrites kept only when they lower the cost minimise
+/// ([`OpCount::cost_with`]). A derivation weighs by the model its arena
+/// holds ([`Ctx::set_cost_model`], [`OpCount::cost_in`]); build scripts set
+/// it with `codegen::Config::cost_model`, the command line with `--cost`.
 ///
 /// The default weights come from instruction counts of the `libm` crate
 /// (callgrind, x86-64, arguments in [-3, 3]): `sin` 72 instructions per
@@ -51,22 +57,27 @@ pub struct OpCount {
 /// of loads and stores, and every call spills the live floating-point
 /// registers (all are caller-saved). A lone `sin`, `cos` or `atan2` is
 /// priced at 30 additions, a `sincos` at 40, a division or square root
-/// (one instruction of 13–20 cycles' latency against 3–4) at 4.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// (one instruction of 13–20 cycles' latency against 3–4) at 4, a guarded
+/// special function (a call with a branch) at 50: `add=1, mul=1, div=4,
+/// sqrt=4, call=30, sincos=40, special=50`, the form [`fmt::Display`]
+/// writes and [`str::parse`] reads (see [`CostModel::from_str`]). A target
+/// whose divisions, square roots or calls cost otherwise (a Cortex-M4F
+/// without a double-precision unit, a CORDIC sine) may weigh them so.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct CostModel {
-    /// An addition or subtraction.
+    /// An addition or subtraction (default 1).
     pub add: u64,
-    /// A multiplication.
+    /// A multiplication (default 1).
     pub mul: u64,
-    /// A division.
+    /// A division (default 4).
     pub div: u64,
-    /// A square root.
+    /// A square root (default 4).
     pub sqrt: u64,
-    /// A call for one sine, cosine or `atan2`.
+    /// A call for one sine, cosine or `atan2` (default 30).
     pub call: u64,
-    /// A call for the sine and cosine of one argument (`sincos`).
+    /// A call for the sine and cosine of one argument, `sincos` (default 40).
     pub sincos: u64,
-    /// A guarded special function (a call with a branch).
+    /// A guarded special function, a call with a branch (default 50).
     pub special: u64,
 }
 
@@ -84,6 +95,111 @@ impl Default for CostModel {
     }
 }
 
+impl CostModel {
+    /// The largest weight [`CostModel::from_str`] accepts: every cost stays
+    /// far from `u64::MAX` (the sums saturate anyway).
+    pub const MAX_WEIGHT: u64 = 1_000_000;
+
+    /// The weights by name, in the order [`fmt::Display`] writes them.
+    fn weights(&self) -> [(&'static str, u64); 7] {
+        [
+            ("add", self.add),
+            ("mul", self.mul),
+            ("div", self.div),
+            ("sqrt", self.sqrt),
+            ("call", self.call),
+            ("sincos", self.sincos),
+            ("special", self.special),
+        ]
+    }
+
+    fn weight_mut(&mut self, name: &str) -> Option<&mut u64> {
+        Some(match name {
+            "add" => &mut self.add,
+            "mul" => &mut self.mul,
+            "div" => &mut self.div,
+            "sqrt" => &mut self.sqrt,
+            "call" => &mut self.call,
+            "sincos" => &mut self.sincos,
+            "special" => &mut self.special,
+            _ => return None,
+        })
+    }
+}
+
+/// `add=1, mul=1, div=4, sqrt=4, call=30, sincos=40, special=50`: every
+/// weight, by name.
+impl fmt::Display for CostModel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let w: Vec<String> = self.weights().iter().map(|(n, v)| format!("{n}={v}")).collect();
+        f.write_str(&w.join(", "))
+    }
+}
+
+/// Why a text is not a [`CostModel`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CostModelError(String);
+
+impl fmt::Display for CostModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for CostModelError {}
+
+impl FromStr for CostModel {
+    type Err = CostModelError;
+
+    /// The default model with the weights `text` names changed:
+    /// comma-separated `name=weight` pairs (spaces around them ignored),
+    /// e.g. `sincos=35, div=10`, a name one of `add`, `mul`, `div`, `sqrt`,
+    /// `call` (a lone `sin`, `cos` or `atan2`), `sincos` and `special`, a
+    /// weight a whole number from 0 to [`CostModel::MAX_WEIGHT`]. A name
+    /// given twice, an unknown name or a weight that is not such a number
+    /// is an error saying which; an empty text is the default model.
+    fn from_str(text: &str) -> Result<CostModel, CostModelError> {
+        let mut m = CostModel::default();
+        let mut seen: Vec<&str> = Vec::new();
+        let names = || {
+            CostModel::default()
+                .weights()
+                .iter()
+                .map(|(n, _)| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        for pair in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
+            let Some((name, value)) = pair.split_once('=') else {
+                return Err(CostModelError(format!(
+                    "`{pair}` is not `name=weight` (e.g. `sincos=35`)"
+                )));
+            };
+            let (name, value) = (name.trim(), value.trim());
+            if seen.contains(&name) {
+                return Err(CostModelError(format!("the weight `{name}` is given twice")));
+            }
+            let Some(w) = m.weight_mut(name) else {
+                return Err(CostModelError(format!(
+                    "`{name}` is not a weight of the cost model; the weights are {}",
+                    names()
+                )));
+            };
+            match value.parse::<u64>() {
+                Ok(v) if v <= CostModel::MAX_WEIGHT => *w = v,
+                _ => {
+                    return Err(CostModelError(format!(
+                        "`{name}={value}`: a weight is a whole number from 0 to {}",
+                        CostModel::MAX_WEIGHT
+                    )))
+                }
+            }
+            seen.push(name);
+        }
+        Ok(m)
+    }
+}
+
 impl AddAssign for OpCount {
     fn add_assign(&mut self, o: OpCount) {
         self.add = self.add.saturating_add(o.add);
@@ -97,8 +213,8 @@ impl AddAssign for OpCount {
     }
 }
 
-impl std::fmt::Display for OpCount {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+impl fmt::Display for OpCount {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
             "{} ops: {} add, {} mul, {} div, {} trig, {} sqrt",
@@ -164,21 +280,32 @@ impl OpCount {
         self.trig.saturating_sub(self.sincos)
     }
 
-    /// The weighted cost under the default [`CostModel`].
+    /// The weighted cost under the default [`CostModel`] (a derivation
+    /// weighs by its arena's model: [`OpCount::cost_in`]).
     pub fn cost(&self) -> u64 {
         self.cost_with(&CostModel::default())
     }
 
-    /// The weighted cost under `m`.
+    /// The weighted cost under the model `cx` holds ([`Ctx::cost_model`]):
+    /// what formulation choices and cost-lowering rewrites compare.
+    pub fn cost_in(&self, cx: &Ctx) -> u64 {
+        self.cost_with(cx.cost_model())
+    }
+
+    /// The weighted cost under `m` (saturating: any weights are safe).
     pub fn cost_with(&self, m: &CostModel) -> u64 {
         let lone = self.trig.saturating_sub(2 * self.sincos);
-        self.add * m.add
-            + self.mul * m.mul
-            + self.div * m.div
-            + self.sqrt * m.sqrt
-            + lone * m.call
-            + self.sincos * m.sincos
-            + self.special * m.special
+        [
+            (self.add, m.add),
+            (self.mul, m.mul),
+            (self.div, m.div),
+            (self.sqrt, m.sqrt),
+            (lone, m.call),
+            (self.sincos, m.sincos),
+            (self.special, m.special),
+        ]
+        .iter()
+        .fold(0u64, |acc, &(n, w)| acc.saturating_add(n.saturating_mul(w)))
     }
 
     /// The cost of computing one node's own operation, its children given.
@@ -304,5 +431,76 @@ impl OpCount {
             total += OpCount::own(ctx, id);
         }
         total
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{CostModel, OpCount};
+
+    #[test]
+    fn a_cost_model_reads_what_it_writes_and_says_what_is_wrong() {
+        let d = CostModel::default();
+        assert_eq!(
+            d.to_string(),
+            "add=1, mul=1, div=4, sqrt=4, call=30, sincos=40, special=50"
+        );
+        assert_eq!(d.to_string().parse::<CostModel>(), Ok(d));
+        assert_eq!("".parse::<CostModel>(), Ok(d));
+        let m: CostModel = " sincos = 35, div=10 ,".parse().unwrap();
+        assert_eq!(
+            m,
+            CostModel {
+                sincos: 35,
+                div: 10,
+                ..d
+            }
+        );
+        let err = |s: &str| s.parse::<CostModel>().unwrap_err().to_string();
+        assert_eq!(err("div=x"), "`div=x`: a weight is a whole number from 0 to 1000000");
+        assert_eq!(
+            err("div=1.5"),
+            "`div=1.5`: a weight is a whole number from 0 to 1000000"
+        );
+        assert_eq!(
+            err("div=1000001"),
+            "`div=1000001`: a weight is a whole number from 0 to 1000000"
+        );
+        assert!(err("cos=1").starts_with("`cos` is not a weight of the cost model; the weights are `add`, "));
+        assert_eq!(err("add=1,add=2"), "the weight `add` is given twice");
+        assert_eq!(err("add"), "`add` is not `name=weight` (e.g. `sincos=35`)");
+    }
+
+    #[test]
+    fn the_cost_weighs_each_kind_and_saturates() {
+        // 2 lone calls and one sincos pair among 4 trig
+        let c = OpCount {
+            add: 3,
+            mul: 5,
+            div: 1,
+            trig: 4,
+            sqrt: 1,
+            special: 1,
+            sincos: 1,
+            neg: 7,
+        };
+        assert_eq!(c.cost(), 3 + 5 + 4 + 4 + 2 * 30 + 40 + 50);
+        let dear = CostModel {
+            call: CostModel::MAX_WEIGHT,
+            ..CostModel::default()
+        };
+        assert_eq!(c.cost_with(&dear), 3 + 5 + 4 + 4 + 2 * CostModel::MAX_WEIGHT + 40 + 50);
+        let huge = OpCount {
+            mul: u64::MAX / 2,
+            add: u64::MAX / 2,
+            ..OpCount::default()
+        };
+        assert_eq!(
+            huge.cost_with(&CostModel {
+                mul: 3,
+                ..CostModel::default()
+            }),
+            u64::MAX
+        );
     }
 }

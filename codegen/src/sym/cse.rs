@@ -236,8 +236,8 @@ fn count_temps(ctx: &Ctx, outputs: &[Id], temps: &[Id], known: &mut HashSet<Id>)
 /// takes its sine, and it gets a temporary, as when both are in one
 /// program. The later programs are then selected again, with the moved
 /// nodes known, and the move is kept when it lowers the weighted cost
-/// ([`OpCount::cost`]); when nothing moves (the common case) the first
-/// selection stands.
+/// ([`OpCount::cost_in`], the arena's [`CostModel`](super::CostModel));
+/// when nothing moves (the common case) the first selection stands.
 fn chain_temps(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
     let mut known: HashSet<Id> = HashSet::new();
     let mut temps: Vec<Vec<Id>> = Vec::with_capacity(groups.len());
@@ -298,7 +298,7 @@ fn chain_temps(ctx: &Ctx, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
         for (g, t) in groups.iter().zip(ts) {
             total += count_temps(ctx, g, t, &mut known);
         }
-        total.cost()
+        total.cost_in(ctx)
     };
     if cost(&moved) < cost(&temps) {
         moved

@@ -17,7 +17,7 @@
 //! flatten them again: the result is for straight-line programs only
 //! (counting, evaluation, emission), never for further derivation. The
 //! rewrite is kept only when it lowers the weighted cost after CSE
-//! ([`OpCount::cost`]).
+//! ([`OpCount::cost_in`], the arena's [`CostModel`](super::CostModel)).
 
 use super::arena::{Ctx, Id, Node};
 use super::count::OpCount;
@@ -376,7 +376,8 @@ impl Ctx {
     /// that several products or sums share computed once (see the module
     /// docs) and the common factors of a sum's terms taken out
     /// ([`super::factor`]); of these rewrites, in either order, the one
-    /// with the lowest weighted cost after CSE ([`OpCount::cost`]), or
+    /// with the lowest weighted cost after CSE ([`OpCount::cost_in`], the
+    /// arena's [`CostModel`](super::CostModel)), or
     /// `groups` itself when none lowers it.
     pub fn share_pairs(&mut self, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
         // the same programs are counted for a formulation choice and then
@@ -396,10 +397,10 @@ impl Ctx {
         if self.past_stop() {
             return groups.to_vec(); // see [`Ctx::set_stop`]
         }
-        let before = programs_count(self, groups).cost();
+        let before = programs_count(self, groups).cost_in(self);
         let mut best = (before, groups.to_vec());
         let mut consider = |cx: &Ctx, g: Vec<Vec<Id>>| {
-            let c = programs_count(cx, &g).cost();
+            let c = programs_count(cx, &g).cost_in(cx);
             if c < best.0 {
                 best = (c, g);
             }

@@ -1,7 +1,7 @@
 //! The `modelc` command line and writing an output folder: exit codes and
-//! diagnostics (`cli`, `eval_cli`), all-or-nothing writes, locking, orphans
-//! and subsets (`crate_writes`). `common` holds the scratch folders they
-//! share.
+//! diagnostics (`cli`, `eval_cli`), the cost model flag (`cost_flag`),
+//! all-or-nothing writes, locking, orphans and subsets (`crate_writes`).
+//! `common` holds the scratch folders they share.
 //!
 //! One binary per theme, as `tests/command_line/main.rs` with one `mod` per
 //! former test file, instead of one binary per file: each binary links
@@ -17,5 +17,6 @@
 mod common;
 
 mod cli;
+mod cost_flag;
 mod crate_writes;
 mod eval_cli;

@@ -100,7 +100,7 @@ fn over_the_symbolic_budget_the_staged_forms_give_the_same_values() {
         symbolic_mass_matrix_nodes: 10,
         ..Limits::default()
     };
-    let lean = codegen::internal::derive_with(&m, &small, &mut |_| {}).unwrap();
+    let lean = codegen::internal::derive_with(&m, &small, &Default::default(), &mut |_| {}).unwrap();
     let mm = lean.kernels.iter().find(|k| k.name == "mass_matrix").unwrap();
     assert!(
         mm.doc.iter().any(|d| d.contains("over its node budget")),

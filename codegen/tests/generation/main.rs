@@ -1,5 +1,6 @@
 //! Generating code from models: what `check` accepts compiles
 //! (`check_implies_compiles`), model text is only data (`emit_safety`),
+//! the choice among every form and a settable cost model (`formulations`),
 //! names, limits, runtime parameters, the operation counts in the docs, the
 //! planar arm's textbook form, and the layering of `codegen`'s own sources
 //! (`layers`).
@@ -17,6 +18,7 @@
 
 mod check_implies_compiles;
 mod emit_safety;
+mod formulations;
 mod layers;
 mod limits;
 mod names;

@@ -10,8 +10,7 @@
 //! so `C qd` is a quadratic form in `qd` whose Jacobian is `2 C`.
 
 use super::DynamicsTerms;
-use crate::kernel::choice::DYNAMICS_FORMS;
-use crate::kernel::{bind_named, jvp, Choice, Stage, Staged};
+use crate::kernel::{bind_named, jvp, Candidate, Choice, Stage, Staged};
 use crate::mechanics::lower::Lowering;
 use crate::sym::{Ctx, Id};
 
@@ -23,6 +22,10 @@ const MOMENTUM_NAME: &str =
 
 const RATE_TANGENT_NAME: &str =
     "`1/2 d(C qd)/dqd`, forward-mode tangents of the Newton-Euler Coriolis pass along each rate";
+
+const LAGRANGIAN_SPLIT_NAME: &str = "`1/2 (Ddot + A)` over `dD/dq` of the Lagrangian mass matrix";
+
+const CHRISTOFFEL_NAME: &str = "the summed Christoffel symbols of the Lagrangian mass matrix";
 
 impl DynamicsTerms {
     /// `C = 1/2 (Ddot + A)` over the staged, bound `dD/dq_i`: upper
@@ -59,32 +62,36 @@ impl DynamicsTerms {
     }
 
     /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
-    /// whichever of its equal forms costs less after CSE ([`cheaper`]): summed
-    /// Christoffel symbols, `1/2 (Ddot + A)` from dD/dq
-    /// (`Lagrangian::coriolis_matrix_split`), or `1/2 (Ddot + J_p - J_p^T)`
-    /// by forward-mode differentiation of the staged mass matrix and
-    /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]), or the split
-    /// form over the staged, bound `dD/dq` ([`Self::coriolis_matrix_staged_split`]),
-    /// or `1/2 d(C qd)/dqd` ([`Self::coriolis_matrix_rate_tangent`]).
+    /// whichever of its five equal forms costs least ([`Choice::among`]),
+    /// listed so (a tie goes to the later): the split form over the staged,
+    /// bound `dD/dq` ([`Self::coriolis_matrix_staged_split`]), `1/2 (Ddot +
+    /// J_p - J_p^T)` by forward-mode differentiation of the staged mass
+    /// matrix and momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]),
+    /// `1/2 (Ddot + A)` from the symbolic `dD/dq`
+    /// (`Lagrangian::coriolis_matrix_split`), summed Christoffel symbols,
+    /// and `1/2 d(C qd)/dqd` ([`Self::coriolis_matrix_rate_tangent`]).
     /// Differentiating `D` symbolically is skipped when its expressions are
     /// large (more than `Limits::differentiate_mass_matrix_nodes` DAG
-    /// nodes), where it only swells.
+    /// nodes), where it only swells: the two symbolic forms are then
+    /// reported as not formed.
     pub(crate) fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Choice {
-        // the staged forms: tangents of D and p, the split over bound dD/dq,
-        // and tangents of the Coriolis pass along the rates
-        let t = (self.coriolis_matrix_tangent(cx, low), MOMENTUM_NAME);
-        let s = (self.coriolis_matrix_staged_split(cx, low), SPLIT_NAME);
-        let v = (self.coriolis_matrix_rate_tangent(cx, low), RATE_TANGENT_NAME);
-        let ts = cheaper(cx, s, t);
-        let (staged, name) = cheaper(cx, v, ts);
-        if !self.lagrangian.differentiable {
-            return Choice::staged_only_because(cx, staged, self.why_not()).named(name, DYNAMICS_FORMS.1);
+        let t = self.coriolis_matrix_tangent(cx, low);
+        let s = self.coriolis_matrix_staged_split(cx, low);
+        let v = self.coriolis_matrix_rate_tangent(cx, low);
+        let mut forms = vec![Candidate::staged(SPLIT_NAME, s), Candidate::staged(MOMENTUM_NAME, t)];
+        if self.lagrangian.differentiable {
+            let plain = |m: Vec<Vec<Id>>| Staged::plain(m.into_iter().flatten().collect());
+            let a = plain(self.lagrangian.coriolis_matrix_christoffel(cx, low));
+            let b = plain(self.lagrangian.coriolis_matrix_split(cx, low));
+            forms.push(Candidate::symbolic(LAGRANGIAN_SPLIT_NAME, b));
+            forms.push(Candidate::symbolic(CHRISTOFFEL_NAME, a));
+        } else {
+            let why = self.why_not();
+            forms.push(Candidate::symbolic_not_formed(LAGRANGIAN_SPLIT_NAME, why));
+            forms.push(Candidate::symbolic_not_formed(CHRISTOFFEL_NAME, why));
         }
-        let plain = |m: Vec<Vec<Id>>| Staged::plain(m.into_iter().flatten().collect());
-        let a = (plain(self.lagrangian.coriolis_matrix_christoffel(cx, low)), "");
-        let b = (plain(self.lagrangian.coriolis_matrix_split(cx, low)), "");
-        let (lag, _) = cheaper(cx, b, a);
-        Choice::cheaper(cx, staged, lag).named(name, DYNAMICS_FORMS.1)
+        forms.push(Candidate::staged(RATE_TANGENT_NAME, v));
+        Choice::among(cx, forms)
     }
 
     /// `C = 1/2 d(C qd)/dqd` by forward-mode tangents of the Newton-Euler
@@ -160,39 +167,18 @@ impl DynamicsTerms {
     }
 }
 
-/// The cheaper of equal forms, `b` on a tie: by the weighted cost after
-/// CSE, or, where the two are within [`NEAR`] of each other, by the cost as
-/// emitted (pairs shared, angle sums split, values numbered;
-/// [`Staged::shared_op_count`], several times dearer to compute, so it
-/// decides only close calls).
-fn cheaper(cx: &mut Ctx, a: (Staged, &'static str), b: (Staged, &'static str)) -> (Staged, &'static str) {
-    let (ca, cb) = (a.0.op_count(cx).cost() as f64, b.0.op_count(cx).cost() as f64);
-    let a_wins = if (ca - cb).abs() > NEAR * ca.min(cb) {
-        ca < cb
-    } else {
-        a.0.shared_op_count(cx).cost() < b.0.shared_op_count(cx).cost()
-    };
-    if a_wins {
-        a
-    } else {
-        b
-    }
-}
-
-/// How close (relative cost after CSE) two forms must be for the count as
-/// emitted to decide between them.
-const NEAR: f64 = 0.25;
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mechanics::kinematics::Kinematics;
     use crate::mechanics::limits::{Budget, Limits};
 
-    /// The form the docs name is the form whose count they state, for each
-    /// shipped arm (the three staged forms have distinct names).
+    /// Every one of the five forms is reported, by its own name and with
+    /// its own count as emitted, and the emitted one is the cheapest, for
+    /// each shipped arm.
     #[test]
-    fn the_named_staged_form_is_the_counted_one() {
+    fn every_form_is_reported_with_its_own_count() {
+        use crate::kernel::choice::Count;
         for file in ["puma560.toml", "chain7.toml", "planar_2link.toml"] {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("../models")
@@ -204,21 +190,43 @@ mod tests {
             let extra = crate::mechanics::soft_dynamics::extra_dynamics(&mut cx, &low, &kin);
             let dy = DynamicsTerms::derive(&mut cx, &low, &kin, &extra, &Budget::new(&Limits::default())).unwrap();
             let choice = dy.coriolis_matrix(&mut cx, &low);
-            let forms = [
-                (dy.coriolis_matrix_tangent(&mut cx, &low), MOMENTUM_NAME),
-                (dy.coriolis_matrix_staged_split(&mut cx, &low), SPLIT_NAME),
-                (dy.coriolis_matrix_rate_tangent(&mut cx, &low), RATE_TANGENT_NAME),
-            ];
-            let named = forms
-                .iter()
-                .find(|(_, name)| *name == choice.names.0)
-                .expect("a staged form's name");
+            let names: Vec<&str> = choice.forms.iter().map(|f| f.name).collect();
             assert_eq!(
-                named.0.shared_op_count(&mut cx),
-                choice.staged_ops,
-                "{file}: {}",
-                choice.names.0
+                names,
+                [
+                    SPLIT_NAME,
+                    MOMENTUM_NAME,
+                    LAGRANGIAN_SPLIT_NAME,
+                    CHRISTOFFEL_NAME,
+                    RATE_TANGENT_NAME
+                ],
+                "{file}"
             );
+            let plain = |m: Vec<Vec<Id>>| Staged::plain(m.into_iter().flatten().collect());
+            let lagrangian = dy.lagrangian.differentiable;
+            let built = [
+                Some(dy.coriolis_matrix_staged_split(&mut cx, &low)),
+                Some(dy.coriolis_matrix_tangent(&mut cx, &low)),
+                lagrangian.then(|| plain(dy.lagrangian.coriolis_matrix_split(&mut cx, &low))),
+                lagrangian.then(|| plain(dy.lagrangian.coriolis_matrix_christoffel(&mut cx, &low))),
+                Some(dy.coriolis_matrix_rate_tangent(&mut cx, &low)),
+            ];
+            for (form, st) in choice.forms.iter().zip(&built) {
+                match (form.count, st) {
+                    (Count::Emitted(c), Some(st)) => {
+                        assert_eq!(st.shared_op_count(&mut cx), c, "{file}: {}", form.name)
+                    }
+                    (Count::Unshared(c), Some(st)) => assert_eq!(st.op_count(&cx), c, "{file}: {}", form.name),
+                    (Count::NotFormed(_), None) => {}
+                    (count, _) => panic!("{file}: {}: {count:?}", form.name),
+                }
+            }
+            // chain7's Lagrangian mass matrix is too large to differentiate
+            assert_eq!(lagrangian, file != "chain7.toml");
+            let emitted = built[choice.emitted].as_ref().expect("a formed form");
+            let least = choice.forms.iter().filter_map(|f| f.ops()).map(|c| c.cost()).min();
+            assert_eq!(choice.used().ops().map(|c| c.cost()), least, "{file}");
+            assert_eq!(choice.value.values, emitted.values, "{file}");
         }
     }
 }
