@@ -40,7 +40,7 @@ fn sym_name(cx: &Ctx, renamed: &HashMap<SymId, String>, id: Id) -> Option<String
 }
 
 /// The listing of one kernel (lowered to its program here: the code
-/// generator lowers each kernel once and prints it with [`program`]).
+/// generator lowers each kernel once and prints it with `program`).
 pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
     program(cx, &KernelProgram::new(cx, k))
 }

@@ -279,7 +279,7 @@ pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<
         return with;
     }
     let plain = share_pairs_of(cx, stages, exprs);
-    let cost = |cx: &Ctx, r: &(Vec<Stage>, Vec<Id>)| count(cx, &r.0, &r.1).cost();
+    let cost = |cx: &Ctx, r: &(Vec<Stage>, Vec<Id>)| count(cx, &r.0, &r.1).cost_in(cx);
     if cost(cx, &with) < cost(cx, &plain) {
         with
     } else {

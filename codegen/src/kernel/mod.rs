@@ -7,7 +7,7 @@
 //! |---|---|
 //! | [`ir`] | the kernel IR: [`Kernel`], [`Arg`], [`Shape`] (and a tuple's [`Part`]s), [`Stage`], and its lowering to straight-line programs |
 //! | [`staged`] | staged values ([`Staged`]), named bindings, forward-mode tangents through bound intermediates, merging several staged values into one body |
-//! | [`choice`] | the choice between two equal formulations by operation count, with a structured [`Report`] |
+//! | [`choice`] | the choice among any number of equal formulations by weighted cost, with a structured [`Report`] of every candidate |
 //! | [`names`] | the local names of symbols and temporaries, chosen so they never shadow a symbol |
 //! | [`roles`] | the typed role of a stage (a Newton-Euler pass, the tangents along one coordinate, a factorisation, ...) |
 //! | [`program`] | the typed kernel program back ends print: the pass pipeline (lower, name, write statements by section, outline) |
@@ -34,7 +34,7 @@ pub(crate) mod staged;
 pub(crate) mod validate;
 pub mod values;
 
-pub(crate) use choice::Choice;
+pub(crate) use choice::{Candidate, Choice};
 pub use ir::{Arg, Kernel, Part, Shape, Stage};
 pub(crate) use program::KernelProgram;
 pub(crate) use staged::{bind_named, jvp, Staged};

@@ -33,7 +33,7 @@ pub struct Docs {
 
 /// One kernel as a function for one float type (lowered to its program
 /// here: the code generator lowers each kernel once and prints it with
-/// [`program_function`]).
+/// `program_function`).
 pub fn function(
     cx: &Ctx,
     k: &Kernel,
