@@ -182,6 +182,29 @@ impl Kernel {
     }
 }
 
+#[cfg(test)]
+impl Kernel {
+    /// A kernel `k` of the coordinates `q` computing the vector `exprs`
+    /// after `stages` (for tests).
+    pub(crate) fn of_coordinates(q: Vec<SymId>, stages: Vec<Stage>, exprs: Vec<Id>) -> Kernel {
+        Kernel {
+            name: "k".into(),
+            summary: "A kernel.".into(),
+            doc: vec![],
+            args: vec![Arg::Array {
+                name: "q".into(),
+                doc: "coordinates".into(),
+                syms: q,
+            }],
+            shape: Shape::Vector(exprs.len()),
+            label: "y".into(),
+            stages,
+            exprs,
+            forms: vec![],
+        }
+    }
+}
+
 /// Evaluate `exprs` numerically (f64) after binding each stage in turn.
 pub(crate) fn eval_stages(cx: &Ctx, stages: &[Stage], exprs: &[Id], env: &dyn Fn(SymId) -> f64) -> Vec<f64> {
     let mut bound: Vec<(SymId, f64)> = Vec::new();

@@ -305,7 +305,7 @@ fn outline_run(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kernel::{Arg, Kernel, Shape, Stage};
+    use crate::kernel::{Kernel, Stage};
     use crate::sym::{Ctx, Id, SymId};
 
     /// A binding of a test stage: its name, and its value from the
@@ -336,21 +336,7 @@ mod tests {
                 cx.sym_expr(s)
             })
             .collect();
-        Kernel {
-            name: "k".into(),
-            summary: "A kernel.".into(),
-            doc: vec![],
-            args: vec![Arg::Array {
-                name: "q".into(),
-                doc: "coordinates".into(),
-                syms: vec![q],
-            }],
-            shape: Shape::Vector(exprs.len()),
-            label: "y".into(),
-            stages: st,
-            exprs,
-            forms: vec![],
-        }
+        Kernel::of_coordinates(vec![q], st, exprs)
     }
 
     /// The program of `k`, outlined whatever its size.

@@ -317,21 +317,7 @@ mod tests {
         let v: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
         let ab = cx.add(v[0], v[1]);
         let exprs = vec![cx.sin(ab), cx.sin(v[2]), cx.sin(v[0]), cx.cos(v[3]), cx.cos(v[1])];
-        Kernel {
-            name: "k".into(),
-            summary: "A kernel.".into(),
-            doc: vec![],
-            args: vec![Arg::Array {
-                name: "q".into(),
-                doc: "coordinates".into(),
-                syms,
-            }],
-            shape: Shape::Vector(exprs.len()),
-            label: "y".into(),
-            stages: vec![],
-            exprs,
-            forms: vec![],
-        }
+        Kernel::of_coordinates(syms, vec![], exprs)
     }
 
     #[test]
@@ -390,21 +376,7 @@ mod tests {
             cx.cos(v[1]),
             cx.sin(v[1]),
         ];
-        let k = Kernel {
-            name: "k".into(),
-            summary: "A kernel.".into(),
-            doc: vec![],
-            args: vec![Arg::Array {
-                name: "q".into(),
-                doc: "coordinates".into(),
-                syms,
-            }],
-            shape: Shape::Vector(exprs.len()),
-            label: "y".into(),
-            stages: vec![],
-            exprs,
-            forms: vec![],
-        };
+        let k = Kernel::of_coordinates(syms, vec![], exprs);
         let mut comments = Comments::default();
         let f = function(&cx, &k, Precision::F64, &Docs::default(), &mut comments).unwrap();
         let text = format_file(f, &comments).unwrap();
