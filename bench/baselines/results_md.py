@@ -206,7 +206,9 @@ def main():
         if os.path.exists(f):
             flags = open(f).read().strip()
             rust = "-C opt-level=3, codegen-units=1" + (", -C target-cpu=native" if tag == "native" else "")
-            lines.append(f"- Flags ({tag} run): gcc/g++ `{flags}` (harness, Pinocchio, CasADi C); rustc `{rust}` (generated kernels, static library)")
+            note = ("; the URDF-derived models' Pinocchio units with `-DEIGEN_MAX_ALIGN_BYTES=16`, the Eigen alignment of "
+                    "the wheel's URDF parser library, which shares their model" if tag == "native" else "")
+            lines.append(f"- Flags ({tag} run): gcc/g++ `{flags}` (harness, Pinocchio, CasADi C{note}); rustc `{rust}` (generated kernels, static library)")
     lines += [
         "- The VM (2 vCPUs) is shared with other work, which may run during a run: expect noise of tens of percent on single figures; "
         "the runs are interleaved (every round runs every kernel of every competitor once, order rotated per round) so the noise hits all alike, "

@@ -207,6 +207,11 @@ run_once() {  # $1: extra C/C++ flags ("" or -march=native), $2: rustc flags, $3
   for part in 64 32 u64 u32 0; do
     local def=(-DPRECISION=${part#u})
     [[ "$part" == u* ]] && def+=(-DURDF_MODELS=1)
+    # the URDF units share Pinocchio's model with the wheel's parser
+    # library, built without -march flags: keep its Eigen alignment (16
+    # bytes; AVX would make it 32, and the two halves would disagree on the
+    # model's layout)
+    [[ "$part" == u* && -n "$extra" ]] && def+=(-DEIGEN_MAX_ALIGN_BYTES=16)
     cached "$build/harness-$part-$tag.o" "${deps[@]}" -- g++ "${hflags[@]}" "${def[@]}" -c "$here/harness.cpp"
   done
   log "cargo build --release (bench/baselines/ffi, $tag)"
